@@ -1,0 +1,21 @@
+# The engine: lattice, material, springs, DEM time stepping. No file I/O.
+add_library(latdem
+  lattice/hex_lattice.cpp
+  lattice/node_set.cpp
+  material/material.cpp
+  springs/spring_stiffness.cpp
+  springs/spring_model.cpp
+  dem/lattice_model.cpp
+  dem/spring_forces.cpp
+  dem/stability.cpp
+  dem/time_function.cpp
+  dem/rigid_wall.cpp
+  dem/nodal_load.cpp
+  dem/velocity_verlet.cpp
+  dem/simulation.cpp
+  dem/linear_statics.cpp
+)
+add_library(latdem::latdem ALIAS latdem)
+target_include_directories(latdem PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(latdem PRIVATE ${LATDEM_WARNINGS})
+target_link_libraries(latdem PUBLIC fmt::fmt Eigen3::Eigen)

@@ -1,0 +1,65 @@
+#pragma once
+// The discrete system the integrator advances: lumped masses and connection
+// elements, each field in its own contiguous array (structure of arrays), so
+// the hot loops read only what they need and a later GPU or MPI port can move
+// them as flat buffers.
+#include <cstdint>
+#include <vector>
+
+#include "latdem/core/vec2.hpp"
+#include "latdem/lattice/hex_lattice.hpp"
+#include "latdem/material/material.hpp"
+#include "latdem/springs/spring_model.hpp"
+
+namespace latdem {
+
+/// How a spring measures its elongation.
+enum class Kinematics {
+  small,   ///< h = n0 . (u_j - u_i), force along the rest direction n0 (Eqs. 4-5)
+  finite,  ///< h = |x_j - x_i| - L, force along the current line: rotation invariant
+};
+
+/// How the lattice treats its free edges (SPEC.md section 6).
+enum class BoundaryTreatment {
+  paper,       ///< every spring K, every particle m = sqrt(3)/2 L^2 s rho (Eq. 2)
+  consistent,  ///< K/2 per bordering triangle; mass = rho s (1/3 of each triangle's area)
+};
+
+struct SpringArrays {
+  std::vector<NodeId> node_i;
+  std::vector<NodeId> node_j;
+  std::vector<Vec2> rest_direction;      ///< n0 = (X_j - X_i) / L, unit
+  std::vector<double> rest_length;       ///< L, m
+  std::vector<double> stiffness_normal;  ///< K or K_n, N/m
+  std::vector<double> stiffness_shear;   ///< K_s, N/m; empty for central-force models
+
+  [[nodiscard]] std::size_t size() const { return node_i.size(); }
+  [[nodiscard]] bool has_shear() const { return !stiffness_shear.empty(); }
+};
+
+struct LatticeModel {
+  std::vector<Vec2> reference_position;  ///< X, m
+  std::vector<double> mass;              ///< m_i, kg
+  std::vector<double> inverse_mass;      ///< 1/m_i, 1/kg
+  SpringArrays springs;
+  Kinematics kinematics = Kinematics::small;
+
+  [[nodiscard]] std::size_t node_count() const { return mass.size(); }
+};
+
+struct LatticeModelOptions {
+  SpringModel spring_model = SpringModel::k1;
+  Kinematics kinematics = Kinematics::small;
+  BoundaryTreatment boundary = BoundaryTreatment::paper;
+};
+
+/// Builds masses and springs on a lattice. Throws std::invalid_argument when
+/// the model refuses the material (see spring_model_refusal) or when the
+/// normal+shear model is asked for finite kinematics, which it does not define
+/// (a shear spring measured against fixed directions is not rotation invariant).
+LatticeModel build_lattice_model(const HexLattice& lattice, const Material& material, const LatticeModelOptions& options);
+
+/// Lumped particle mass m = sqrt(3)/2 L^2 s rho (Eq. 2), kg.
+double particle_mass(double spacing, const Material& material);
+
+}  // namespace latdem

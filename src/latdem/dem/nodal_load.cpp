@@ -1,0 +1,10 @@
+#include "latdem/dem/nodal_load.hpp"
+
+namespace latdem {
+
+void add_nodal_load(const NodalLoad& load, double t, std::span<Vec2> f) {
+  const Vec2 force = load.force_at(t);
+  for (NodeId n : load.nodes) f[n] += force;
+}
+
+}  // namespace latdem

@@ -1,0 +1,32 @@
+#pragma once
+// A rigid wall bonded to a set of particles: each prescribed displacement
+// component of its particles follows a function of time, the other component
+// (if free) is left to the springs.
+#include <optional>
+#include <span>
+#include <string>
+
+#include "latdem/dem/time_function.hpp"
+#include "latdem/lattice/node_set.hpp"
+
+namespace latdem {
+
+struct RigidWall {
+  std::string name;
+  NodeSet nodes;
+  std::optional<TimeFunction> ux;  ///< prescribed x displacement, m (nullopt: free)
+  std::optional<TimeFunction> uy;  ///< prescribed y displacement, m (nullopt: free)
+};
+
+/// Sets the prescribed components of the wall's particles to their values at time t.
+void impose_wall_motion(const RigidWall& wall, double t, std::span<Vec2> u, std::span<Vec2> v);
+
+/// The wall reaction: the sum of the spring forces on the wall's particles, N
+/// (the force the plate exerts on the wall; the wall pushes back with its negative).
+Vec2 wall_reaction(const RigidWall& wall, std::span<const Vec2> spring_force);
+
+/// Power the wall feeds into the plate, -sum over prescribed components of
+/// spring force times wall velocity, W.
+double wall_power(const RigidWall& wall, std::span<const Vec2> spring_force, double t);
+
+}  // namespace latdem

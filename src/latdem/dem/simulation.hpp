@@ -1,0 +1,84 @@
+#pragma once
+// A DEM run in memory: state arrays, walls, loads and the step loop. It owns
+// no files; the I/O layer observes it between steps.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "latdem/dem/lattice_model.hpp"
+#include "latdem/dem/nodal_load.hpp"
+#include "latdem/dem/rigid_wall.hpp"
+
+namespace latdem {
+
+struct SimulationSetup {
+  LatticeModel model;
+  std::vector<RigidWall> walls;
+  std::vector<NodalLoad> loads;
+  double dt = 0.0;       ///< s
+  double damping = 0.0;  ///< c of the viscous force -c m v, 1/s
+};
+
+class Simulation {
+ public:
+  /// Starts at t = 0 at rest with the walls at their t = 0 positions. Throws
+  /// std::invalid_argument when two walls prescribe the same component of a node.
+  explicit Simulation(SimulationSetup setup);
+
+  /// One velocity-Verlet step. With want_energy the force pass also sums the
+  /// elastic energy, so elastic_energy() costs nothing afterwards.
+  void step(bool want_energy = false);
+
+  /// For tests and initial conditions: change u or v, then call refresh() so
+  /// forces, reactions and powers match the new state.
+  std::span<Vec2> mutable_displacement() { return u_; }
+  std::span<Vec2> mutable_velocity() { return v_; }
+  void refresh();
+
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] std::int64_t steps_done() const { return steps_; }
+  [[nodiscard]] double dt() const { return dt_; }
+  [[nodiscard]] const LatticeModel& model() const { return model_; }
+  [[nodiscard]] const std::vector<RigidWall>& walls() const { return walls_; }
+  [[nodiscard]] std::span<const Vec2> displacement() const { return u_; }
+  [[nodiscard]] std::span<const Vec2> velocity() const { return v_; }
+  /// Total force on each particle (springs + external loads), N.
+  [[nodiscard]] std::span<const Vec2> force() const { return f_; }
+
+  /// Sum of spring forces on wall w's particles at the current time, N.
+  [[nodiscard]] Vec2 wall_reaction(std::size_t w) const { return reactions_[w]; }
+  /// Kinetic energy of the free velocity components (wall components move as
+  /// the wall prescribes and belong to it), J.
+  [[nodiscard]] double kinetic_energy() const;
+  /// Elastic energy stored in the springs, J.
+  [[nodiscard]] double elastic_energy();
+  /// Work done on the plate by walls and external loads since t = 0 (trapezoidal rule), J.
+  [[nodiscard]] double external_work() const { return external_work_; }
+  /// Energy taken out by viscous damping since t = 0, J.
+  [[nodiscard]] double damping_work() const { return damping_work_; }
+
+ private:
+  void evaluate_forces(bool want_energy);
+  [[nodiscard]] double input_power() const;
+  [[nodiscard]] double damping_power() const;
+
+  LatticeModel model_;
+  std::vector<RigidWall> walls_;
+  std::vector<NodalLoad> loads_;
+  double dt_;
+  double damping_;
+  std::vector<Vec2> u_, v_, f_;
+  std::vector<Vec2> free_;  ///< 1 for a free component, 0 for one a wall prescribes
+  std::vector<Vec2> reactions_;
+  double time_ = 0.0;
+  std::int64_t steps_ = 0;
+  double wall_power_ = 0.0;
+  double input_power_ = 0.0;
+  double damping_power_ = 0.0;
+  double external_work_ = 0.0;
+  double damping_work_ = 0.0;
+  double elastic_energy_ = 0.0;
+  bool elastic_energy_current_ = false;
+};
+
+}  // namespace latdem

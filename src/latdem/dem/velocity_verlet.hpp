@@ -1,0 +1,21 @@
+#pragma once
+// Velocity Verlet as two half kicks with the force pass between (the
+// integrator knows nothing of springs). Optional mass-proportional viscous
+// damping c (1/s), force -c m v, taken semi-implicitly so that c = 0 gives
+// plain velocity Verlet and any c >= 0 stays stable:
+//   v_{n+1/2} = v_n (1 - c dt/2) + (dt/2) f_n / m
+//   u_{n+1}   = u_n + dt v_{n+1/2}
+//   v_{n+1}   = (v_{n+1/2} + (dt/2) f_{n+1} / m) / (1 + c dt/2)
+#include <span>
+
+#include "latdem/core/vec2.hpp"
+
+namespace latdem {
+
+void kick_first_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
+                     double damping);
+void drift(std::span<Vec2> u, std::span<const Vec2> v, double dt);
+void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
+                      double damping);
+
+}  // namespace latdem

@@ -1,0 +1,153 @@
+#include "latdem/lattice/hex_lattice.hpp"
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+namespace latdem {
+namespace {
+
+constexpr double kRowPitch = 0.86602540378443864676;  // sqrt(3)/2: row spacing / L
+
+int rows_that_fit(double height, double spacing) {
+  // The small tolerance keeps a lattice whose last row lands exactly on y = B.
+  return static_cast<int>(std::floor(height / (spacing * kRowPitch) + 1e-9)) + 1;
+}
+
+int nodes_in_row(int row, int subdivisions) { return row % 2 == 0 ? subdivisions + 1 : subdivisions; }
+
+/// Slots of the up to three springs a node owns towards higher node ids.
+enum ForwardSlot { kRight = 0, kUpLeft = 1, kUpRight = 2 };
+constexpr SpringId kNoSpring = 0xffffffffu;
+
+}  // namespace
+
+LatticeGeometry lattice_geometry_from_subdivisions(double length, double height, int subdivisions) {
+  LatticeGeometry g;
+  g.length = length;
+  g.height = height;
+  g.subdivisions = subdivisions;
+  g.spacing = length / subdivisions;
+  g.rows = rows_that_fit(height, g.spacing);
+  return g;
+}
+
+LatticeGeometry lattice_geometry_from_spacing(double length, double height, double spacing) {
+  const double ratio = length / spacing;
+  const double nearest = std::round(ratio);
+  const int nx = std::abs(ratio - nearest) < 1e-9 * ratio ? static_cast<int>(nearest)
+                                                          : static_cast<int>(std::floor(ratio));
+  LatticeGeometry g;
+  g.length = length;
+  g.height = height;
+  g.subdivisions = nx;
+  g.spacing = spacing;
+  g.rows = rows_that_fit(height, spacing);
+  return g;
+}
+
+LatticeCounts lattice_counts(const LatticeGeometry& g) {
+  const std::uint64_t nx = static_cast<std::uint64_t>(g.subdivisions);
+  const std::uint64_t rows = static_cast<std::uint64_t>(g.rows);
+  const std::uint64_t even_rows = (rows + 1) / 2;
+  const std::uint64_t odd_rows = rows / 2;
+  LatticeCounts c;
+  c.nodes = even_rows * (nx + 1) + odd_rows * nx;
+  // Horizontal springs in each row, plus two per odd-row node to each adjacent row.
+  c.springs = even_rows * nx + odd_rows * (nx - 1) + (rows - 1) * 2 * nx;
+  c.triangles = (rows - 1) * (2 * nx - 1);
+  return c;
+}
+
+double lattice_triangle_area(double spacing) { return 0.5 * kRowPitch * spacing * spacing; }
+double hexagon_area(double spacing) { return kRowPitch * spacing * spacing; }
+
+HexLattice build_hex_lattice(const LatticeGeometry& g) {
+  if (g.subdivisions < 2 || g.rows < 2) {
+    throw std::invalid_argument("hex lattice needs at least 2 subdivisions and 2 rows");
+  }
+  const LatticeCounts counts = lattice_counts(g);
+  HexLattice lat;
+  lat.geometry = g;
+  lat.position.reserve(counts.nodes);
+  lat.row_of.reserve(counts.nodes);
+  lat.row_start.reserve(static_cast<std::size_t>(g.rows) + 1);
+
+  const double L = g.spacing;
+  for (int row = 0; row < g.rows; ++row) {
+    lat.row_start.push_back(static_cast<NodeId>(lat.position.size()));
+    const double x0 = row % 2 == 0 ? 0.0 : 0.5 * L;
+    const double y = row * kRowPitch * L;
+    for (int k = 0; k < nodes_in_row(row, g.subdivisions); ++k) {
+      lat.position.push_back({x0 + k * L, y});
+      lat.row_of.push_back(row);
+    }
+  }
+  lat.row_start.push_back(static_cast<NodeId>(lat.position.size()));
+
+  // Springs in node order, each node owning those to its right and upper
+  // neighbours: the two ends of a spring are close in memory.
+  const auto node_at = [&](int row, int k) { return lat.row_start[row] + static_cast<NodeId>(k); };
+  std::vector<std::array<SpringId, 3>> forward(counts.nodes, {kNoSpring, kNoSpring, kNoSpring});
+  lat.spring_i.reserve(counts.springs);
+  lat.spring_j.reserve(counts.springs);
+  const auto add_spring = [&](NodeId i, NodeId j, ForwardSlot slot) {
+    forward[i][slot] = static_cast<SpringId>(lat.spring_i.size());
+    lat.spring_i.push_back(i);
+    lat.spring_j.push_back(j);
+  };
+  for (int row = 0; row < g.rows; ++row) {
+    const int n = nodes_in_row(row, g.subdivisions);
+    const bool even = row % 2 == 0;
+    for (int k = 0; k < n; ++k) {
+      const NodeId i = node_at(row, k);
+      if (k + 1 < n) add_spring(i, i + 1, kRight);
+      if (row + 1 == g.rows) continue;
+      // Upper neighbours: for an even row at x = kL they are odd nodes k-1, k;
+      // for an odd row at x = (k+1/2)L they are even nodes k, k+1.
+      const int left = even ? k - 1 : k;
+      const int right = even ? k : k + 1;
+      const int upper_n = nodes_in_row(row + 1, g.subdivisions);
+      if (left >= 0 && left < upper_n) add_spring(i, node_at(row + 1, left), kUpLeft);
+      if (right >= 0 && right < upper_n) add_spring(i, node_at(row + 1, right), kUpRight);
+    }
+  }
+
+  // Triangles between each pair of rows, counter-clockwise.
+  lat.triangle_nodes.reserve(3 * counts.triangles);
+  const auto add_triangle = [&](NodeId a, NodeId b, NodeId c) {
+    lat.triangle_nodes.insert(lat.triangle_nodes.end(), {a, b, c});
+  };
+  const int nx = g.subdivisions;
+  for (int row = 0; row + 1 < g.rows; ++row) {
+    if (row % 2 == 0) {
+      for (int k = 0; k < nx; ++k) add_triangle(node_at(row, k), node_at(row, k + 1), node_at(row + 1, k));
+      for (int k = 0; k + 1 < nx; ++k)
+        add_triangle(node_at(row, k + 1), node_at(row + 1, k + 1), node_at(row + 1, k));
+    } else {
+      for (int k = 0; k + 1 < nx; ++k)
+        add_triangle(node_at(row, k), node_at(row, k + 1), node_at(row + 1, k + 1));
+      for (int k = 0; k < nx; ++k) add_triangle(node_at(row, k), node_at(row + 1, k + 1), node_at(row + 1, k));
+    }
+  }
+
+  // How many triangles border each spring: 2 inside, 1 along a free edge.
+  lat.spring_triangles.assign(lat.spring_i.size(), 0);
+  const auto spring_between = [&](NodeId a, NodeId b) {
+    if (a > b) std::swap(a, b);
+    ForwardSlot slot = kRight;
+    if (lat.row_of[a] != lat.row_of[b]) slot = lat.position[b].x < lat.position[a].x ? kUpLeft : kUpRight;
+    const SpringId s = forward[a][slot];
+    if (s == kNoSpring || lat.spring_j[s] != b) throw std::logic_error("triangle edge without a spring");
+    return s;
+  };
+  for (std::size_t t = 0; t < lat.triangle_count(); ++t) {
+    const NodeId* v = &lat.triangle_nodes[3 * t];
+    ++lat.spring_triangles[spring_between(v[0], v[1])];
+    ++lat.spring_triangles[spring_between(v[1], v[2])];
+    ++lat.spring_triangles[spring_between(v[2], v[0])];
+  }
+  return lat;
+}
+
+}  // namespace latdem

@@ -1,0 +1,71 @@
+#include "latdem/springs/spring_model.hpp"
+
+#include <array>
+#include <fmt/format.h>
+
+#include "latdem/springs/spring_stiffness.hpp"
+
+namespace latdem {
+namespace {
+
+constexpr std::array kModels = {
+    SpringModelInfo{"k1", SpringModel::k1, "single axial spring, K1 of Eq. 22 (matches d11; the paper's choice)"},
+    SpringModelInfo{"k2", SpringModel::k2, "single axial spring, K2 of Eq. 23 (matches d12)"},
+    SpringModelInfo{"normal_shear", SpringModel::normal_shear,
+                    "normal + shear springs of Eq. 24 (Griffiths & Mustoe), nu <= 1/3"},
+};
+
+}  // namespace
+
+std::span<const SpringModelInfo> spring_models() { return kModels; }
+
+std::optional<SpringModel> find_spring_model(std::string_view name) {
+  for (const auto& m : kModels)
+    if (m.name == name) return m.model;
+  return std::nullopt;
+}
+
+std::string_view spring_model_name(SpringModel model) {
+  for (const auto& m : kModels)
+    if (m.model == model) return m.name;
+  return "?";
+}
+
+std::optional<std::string> spring_model_refusal(SpringModel model, const Material& material) {
+  const double nu = plane_stress_constants(material).poisson_ratio;
+  const bool strain = material.plane == PlaneModel::plane_strain;
+  switch (model) {
+    case SpringModel::k1:
+      return std::nullopt;
+    case SpringModel::k2:
+      if (nu <= 0.0) return fmt::format("springs.model = \"k2\" needs poisson_ratio > 0 (K2 = 4 nu E s / (sqrt(3)(1 - nu^2)) is not positive otherwise)");
+      return std::nullopt;
+    case SpringModel::normal_shear:
+      if (nu > 1.0 / 3.0 + 1e-12) {
+        return strain ? fmt::format("springs.model = \"normal_shear\" needs poisson_ratio <= 1/4 in plane strain "
+                                    "(nu/(1-nu) = {:.4g} > 1/3 makes the shear spring K_s negative and the lattice unstable)",
+                                    nu)
+                      : fmt::format("springs.model = \"normal_shear\" needs poisson_ratio <= 1/3 "
+                                    "(nu = {:.4g} makes the shear spring K_s = E(1-3nu)s/(sqrt(3)(1-nu^2)) negative and the lattice unstable)",
+                                    nu);
+      }
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+SpringConstants spring_constants(SpringModel model, const Material& material) {
+  switch (model) {
+    case SpringModel::k1:
+      return {spring_stiffness_k1(material), 0.0};
+    case SpringModel::k2:
+      return {spring_stiffness_k2(material), 0.0};
+    case SpringModel::normal_shear: {
+      const auto ns = spring_stiffness_normal_shear(material);
+      return {ns.normal, ns.shear};
+    }
+  }
+  return {};
+}
+
+}  // namespace latdem

@@ -1,0 +1,38 @@
+#pragma once
+// The spring models a case file can name, registered in one table
+// (spring_model.cpp) under their case-file names.
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "latdem/material/material.hpp"
+
+namespace latdem {
+
+enum class SpringModel { k1, k2, normal_shear };
+
+struct SpringModelInfo {
+  std::string_view name;         ///< case-file name
+  SpringModel model;
+  std::string_view description;
+};
+
+/// Every model, in the order the docs list them.
+std::span<const SpringModelInfo> spring_models();
+std::optional<SpringModel> find_spring_model(std::string_view name);
+std::string_view spring_model_name(SpringModel model);
+
+/// Why this material cannot use this model (an empty optional when it can):
+/// K2 needs nu > 0, normal+shear needs nu <= 1/3 (its shear spring turns
+/// negative beyond). nu here is the plane-stress-equivalent ratio.
+std::optional<std::string> spring_model_refusal(SpringModel model, const Material& material);
+
+/// Spring constants of a model: normal (axial) and shear (zero for central models), N/m.
+struct SpringConstants {
+  double normal = 0.0;
+  double shear = 0.0;
+};
+SpringConstants spring_constants(SpringModel model, const Material& material);
+
+}  // namespace latdem
