@@ -1,0 +1,23 @@
+include(GoogleTest)
+
+# One executable per test file, named after it; each is discovered by ctest.
+function(latdem_test source)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_compile_options(${name} PRIVATE ${LATDEM_WARNINGS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE latdem_io GTest::gtest_main ${ARGN})
+  target_compile_definitions(${name} PRIVATE
+    LATDEM_BINARY="$<TARGET_FILE:latdem_cli>"
+    LATDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} latdem_cli)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB_RECURSE LATDEM_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+foreach(source ${LATDEM_TEST_SOURCES})
+  latdem_test(${source})
+endforeach()

@@ -1,0 +1,5 @@
+add_executable(latdem_cli main.cpp)
+set_target_properties(latdem_cli PROPERTIES OUTPUT_NAME latdem RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_compile_options(latdem_cli PRIVATE ${LATDEM_WARNINGS})
+target_compile_definitions(latdem_cli PRIVATE LATDEM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(latdem_cli PRIVATE latdem_io CLI11::CLI11)

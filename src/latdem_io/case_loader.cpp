@@ -1,0 +1,473 @@
+#include <algorithm>
+#include <cctype>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+
+#include "latdem_io/case_spec.hpp"
+#include "latdem_io/toml_reader.hpp"
+
+namespace latdem::io {
+namespace {
+
+bool is_identifier(std::string_view name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '_' || c == '-';
+  });
+}
+
+KeyOrigin origin_of(TableReader& r, std::string_view key) {
+  return {r.sources().where(r.node(key), r.key_path(key)), r.key_path(key)};
+}
+
+// ---- --set overrides --------------------------------------------------------
+
+struct PathSegment {
+  std::string key;
+  std::optional<std::size_t> index;  ///< "walls[1]" -> key walls, index 1
+};
+
+std::vector<PathSegment> split_key_path(const std::string& path, const std::string& where) {
+  std::vector<PathSegment> segments;
+  std::stringstream in(path);
+  std::string part;
+  while (std::getline(in, part, '.')) {
+    PathSegment seg;
+    const auto bracket = part.find('[');
+    if (bracket != std::string::npos) {
+      const auto close = part.find(']', bracket);
+      const std::string digits = part.substr(bracket + 1, close == std::string::npos ? 0 : close - bracket - 1);
+      if (close != part.size() - 1 || digits.empty() ||
+          !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); })) {
+        throw CaseError(where, path, "bad array index: write name[N] with N counted from 0");
+      }
+      seg.index = std::stoul(digits);
+      part = part.substr(0, bracket);
+    }
+    if (part.empty()) throw CaseError(where, path, "empty key in key path");
+    seg.key = part;
+    segments.push_back(std::move(seg));
+  }
+  if (segments.empty()) throw CaseError(where, path, "empty key path");
+  return segments;
+}
+
+void apply_override(toml::table& root, const std::string& text, SourceNames& sources) {
+  const std::string where = "--set " + text;
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) throw CaseError(where, "", "expected key=value, e.g. --set material.poisson_ratio=0.25");
+  std::string path = text.substr(0, eq);
+  path.erase(std::remove_if(path.begin(), path.end(), [](unsigned char c) { return std::isspace(c); }), path.end());
+  const std::string value_text = text.substr(eq + 1);
+
+  // A value that is not TOML (k2, auto, results/run-1) is taken as a string.
+  toml::table parsed;
+  try {
+    parsed = toml::parse("value = " + value_text);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{};
+    parsed.insert("value", value_text);
+  }
+  const toml::node& value = *parsed.get("value");
+
+  const auto segments = split_key_path(path, where);
+  toml::table* table = &root;
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    const PathSegment& seg = segments[s];
+    const bool last = s + 1 == segments.size();
+    if (seg.index) {
+      auto* array = table->get_as<toml::array>(seg.key);
+      if (array == nullptr || *seg.index >= array->size()) {
+        throw CaseError(where, path,
+                        fmt::format("'{}' has no element [{}] (it has {})", seg.key, *seg.index, array ? array->size() : 0));
+      }
+      if (last) {
+        array->replace(array->begin() + static_cast<std::ptrdiff_t>(*seg.index), value);
+        break;
+      }
+      table = array->get_as<toml::table>(*seg.index);
+      if (table == nullptr) throw CaseError(where, path, fmt::format("'{}[{}]' is not a table", seg.key, *seg.index));
+      continue;
+    }
+    if (last) {
+      table->insert_or_assign(seg.key, value);
+      break;
+    }
+    toml::node* next = table->get(seg.key);
+    if (next == nullptr) {
+      table->insert(seg.key, toml::table{});
+      next = table->get(seg.key);
+    }
+    if (!next->is_table()) throw CaseError(where, path, fmt::format("'{}' is not a table", seg.key));
+    table = next->as_table();
+  }
+  // Canonical form, as TableReader writes key paths: a.b[1].c
+  std::string canonical;
+  for (const auto& seg : segments) {
+    if (!canonical.empty()) canonical += '.';
+    canonical += seg.key;
+    if (seg.index) canonical += fmt::format("[{}]", *seg.index);
+  }
+  sources.add_override(canonical, text);
+}
+
+// ---- sections -----------------------------------------------------------------
+
+void require_positive(TableReader& r, std::string_view key, double value) {
+  if (!(value > 0.0)) r.fail(key, fmt::format("must be > 0, got {}", value));
+}
+
+void read_plate(TableReader& root, CaseSpec& c) {
+  TableReader r(root.table("plate"), "plate", root.sources());
+  c.length = r.number("length");
+  require_positive(r, "length", c.length);
+  c.height = r.number("height");
+  require_positive(r, "height", c.height);
+  c.thickness = r.number("thickness");
+  require_positive(r, "thickness", c.thickness);
+  r.finish();
+}
+
+void read_lattice(TableReader& root, CaseSpec& c) {
+  TableReader r(root.table("lattice"), "lattice", root.sources());
+  const auto nx = r.optional_integer("subdivisions");
+  c.spacing = r.optional_number("spacing");
+  const std::string boundary = r.choice("boundary", {"paper", "consistent"}, "paper");
+  c.boundary = boundary == "paper" ? BoundaryTreatment::paper : BoundaryTreatment::consistent;
+  if (nx && c.spacing) r.fail("spacing", "give either lattice.subdivisions or lattice.spacing, not both");
+  if (!nx && !c.spacing) r.fail("", "missing key: give lattice.subdivisions (nx) or lattice.spacing (L, m)");
+  if (nx) {
+    if (*nx < 2 || *nx > 100'000'000) r.fail("subdivisions", fmt::format("must be an integer in [2, 1e8], got {}", *nx));
+    c.subdivisions = static_cast<int>(*nx);
+    c.lattice_origin = origin_of(r, "subdivisions");
+  } else {
+    require_positive(r, "spacing", *c.spacing);
+    if (c.length / *c.spacing < 2.0 - 1e-9)
+      r.fail("spacing", fmt::format("must be at most plate.length / 2 = {} m, got {} m", c.length / 2, *c.spacing));
+    c.lattice_origin = origin_of(r, "spacing");
+  }
+  r.finish();
+}
+
+void read_material(TableReader& root, CaseSpec& c) {
+  TableReader r(root.table("material"), "material", root.sources());
+  Material& m = c.material;
+  m.youngs_modulus = r.number("youngs_modulus");
+  require_positive(r, "youngs_modulus", m.youngs_modulus);
+  m.poisson_ratio = r.number("poisson_ratio");
+  if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
+    r.fail("poisson_ratio", fmt::format("must be in (-1, 0.5), got {}", m.poisson_ratio));
+  c.poisson_origin = origin_of(r, "poisson_ratio");
+  m.density = r.number("density");
+  require_positive(r, "density", m.density);
+  m.plane = r.choice("plane", {"stress", "strain"}, "stress") == "stress" ? PlaneModel::plane_stress
+                                                                           : PlaneModel::plane_strain;
+  m.thickness = c.thickness;
+  r.finish();
+}
+
+void read_springs(TableReader& root, CaseSpec& c) {
+  static const toml::table empty;
+  const toml::table* t = root.optional_table("springs");
+  TableReader r(t ? *t : empty, "springs", root.sources());
+  std::vector<std::string> names;
+  for (const auto& m : spring_models()) names.emplace_back(m.name);
+  c.spring_model = *find_spring_model(r.choice("model", names, "k1"));
+  c.spring_origin = origin_of(r, "model");
+  c.kinematics = r.choice("kinematics", {"small", "finite"}, "small") == "small" ? Kinematics::small : Kinematics::finite;
+  if (auto why = spring_model_refusal(c.spring_model, c.material)) {
+    throw CaseError(c.spring_origin.where, "springs.model", *why + fmt::format(" [material.poisson_ratio at {}]", c.poisson_origin.where));
+  }
+  if (c.spring_model == SpringModel::normal_shear && c.kinematics == Kinematics::finite) {
+    r.fail("kinematics", "\"finite\" is not defined for springs.model = \"normal_shear\" (its shear spring is measured "
+                         "against fixed directions, so a rigid rotation would load it); use \"small\"");
+  }
+  r.finish();
+}
+
+void read_time(TableReader& root, CaseSpec& c) {
+  TableReader r(root.table("time"), "time", root.sources());
+  c.dt_origin = origin_of(r, "dt");
+  const toml::node* dt = r.node("dt");
+  if (dt == nullptr) r.fail("", "missing key 'time.dt' (seconds, or \"auto\")");
+  if (const auto* s = dt->as_string()) {
+    if (s->get() != "auto") r.fail("dt", fmt::format("expected a time step in seconds or \"auto\", got \"{}\"", s->get()));
+  } else {
+    c.dt = r.number("dt");
+    require_positive(r, "dt", *c.dt);
+  }
+  if (auto safety = r.optional_number("safety")) {
+    if (!(*safety > 0.0 && *safety <= 1.0)) r.fail("safety", fmt::format("must be in (0, 1], got {}", *safety));
+    c.dt_safety = *safety;
+  }
+  c.steps = r.optional_integer("steps");
+  c.end_time = r.optional_number("end_time");
+  if (c.steps && c.end_time) r.fail("end_time", "give either time.steps or time.end_time, not both");
+  if (!c.steps && !c.end_time) r.fail("", "missing key: give time.steps or time.end_time (s)");
+  if (c.steps && (*c.steps < 1 || *c.steps > 1'000'000'000'000LL))
+    r.fail("steps", fmt::format("must be in [1, 1e12], got {}", *c.steps));
+  if (c.end_time) require_positive(r, "end_time", *c.end_time);
+  c.damping = r.optional_number("damping").value_or(0.0);
+  if (c.damping < 0.0) r.fail("damping", fmt::format("must be >= 0 (1/s), got {}", c.damping));
+  r.finish();
+}
+
+void read_node_sets(TableReader& root, CaseSpec& c) {
+  const toml::table* t = root.optional_table("node_sets");
+  if (t == nullptr) return;
+  TableReader r(*t, "node_sets", root.sources());
+  const auto& builtin = builtin_node_set_names();
+  for (auto&& [key, node] : *t) {
+    const std::string name(key.str());
+    (void)r.node(name);
+    NodeSetSpec set;
+    set.name = name;
+    set.origin = origin_of(r, name);
+    if (!is_identifier(name)) r.fail(name, "a node set name may hold only letters, digits, '_' and '-'");
+    if (std::find(builtin.begin(), builtin.end(), name) != builtin.end())
+      r.fail(name, fmt::format("'{}' is a built-in node set and cannot be redefined", name));
+    if (const auto* s = node.as_string()) {
+      const std::string ref = s->get();
+      if (ref == "all") {
+        set.kind = NodeSetSpec::Kind::all;
+      } else if (ref == "left" || ref == "right" || ref == "bottom" || ref == "top") {
+        set.kind = NodeSetSpec::Kind::edge;
+        set.edge = ref == "left" ? LatticeEdge::left : ref == "right" ? LatticeEdge::right
+                   : ref == "bottom" ? LatticeEdge::bottom : LatticeEdge::top;
+      } else {
+        r.fail(name, fmt::format("'{}' is not one of: {}{}", ref, fmt::join(builtin, ", "), suggestion(ref, builtin)));
+      }
+    } else if (const auto* region = node.as_table()) {
+      TableReader rr(*region, r.key_path(name), root.sources());
+      const toml::table* box = rr.optional_table("box");
+      const toml::table* circle = rr.optional_table("circle");
+      if ((box != nullptr) == (circle != nullptr)) rr.fail("", "give exactly one of 'box' or 'circle'");
+      if (box) {
+        TableReader rb(*box, rr.key_path("box"), root.sources());
+        set.kind = NodeSetSpec::Kind::box;
+        set.box_min = rb.point("min");
+        set.box_max = rb.point("max");
+        if (!(set.box_min.x <= set.box_max.x && set.box_min.y <= set.box_max.y))
+          rb.fail("max", "must not be below 'min' in x or y");
+        rb.finish();
+      } else {
+        TableReader rc(*circle, rr.key_path("circle"), root.sources());
+        set.kind = NodeSetSpec::Kind::circle;
+        set.centre = rc.point("centre");
+        set.radius = rc.number("radius");
+        require_positive(rc, "radius", set.radius);
+        rc.finish();
+      }
+      rr.finish();
+    } else {
+      r.fail(name, fmt::format("expected a built-in set name or a table with 'box' or 'circle', got {}", type_name(node)));
+    }
+    c.node_sets.push_back(std::move(set));
+  }
+}
+
+std::vector<std::string> known_node_sets(const CaseSpec& c) {
+  std::vector<std::string> names = builtin_node_set_names();
+  for (const auto& s : c.node_sets) names.push_back(s.name);
+  return names;
+}
+
+std::string read_node_set_ref(TableReader& r, std::string_view key, const CaseSpec& c, std::string_view fallback = {}) {
+  const auto known = known_node_sets(c);
+  std::string name = fallback.empty() ? r.string(key) : r.optional_string(key).value_or(std::string(fallback));
+  if (std::find(known.begin(), known.end(), name) == known.end())
+    r.fail(key, fmt::format("no node set named '{}'; known: {}{}", name, fmt::join(known, ", "), suggestion(name, known)));
+  return name;
+}
+
+TimeFunction read_table_function(TableReader& r, std::string_view key, const toml::array& rows) {
+  std::vector<double> times, values;
+  for (const auto& row : rows) {
+    const auto* pair = row.as_array();
+    const auto t = pair && pair->size() == 2 ? as_number(*pair->get(0)) : std::nullopt;
+    const auto v = pair && pair->size() == 2 ? as_number(*pair->get(1)) : std::nullopt;
+    if (!t || !v || !std::isfinite(*t) || !std::isfinite(*v))
+      r.fail(key, "expected rows [t, value] of two finite numbers");
+    if (!times.empty() && *t <= times.back()) r.fail(key, "times must increase strictly from row to row");
+    times.push_back(*t);
+    values.push_back(*v);
+  }
+  if (times.size() < 2) r.fail(key, "needs at least two rows [t, value]");
+  if (times.front() < 0.0) r.fail(key, "times must be >= 0");
+  return TimeFunction::table(std::move(times), std::move(values));
+}
+
+/// A wall component: "free" (nullopt), "fixed", a number (held displacement),
+/// { velocity, end_displacement } or { table = [[t, u], ...] }.
+std::optional<TimeFunction> read_motion(TableReader& r, std::string_view key) {
+  const toml::node* n = r.node(key);
+  if (n == nullptr || (n->is_string() && n->as_string()->get() == "free")) return std::nullopt;
+  if (const auto* s = n->as_string()) {
+    if (s->get() == "fixed") return TimeFunction::constant(0.0);
+    r.fail(key, fmt::format("'{}' is not one of: free, fixed, a displacement (m), {{ velocity, end_displacement }}, "
+                            "{{ table = [[t, u], ...] }}{}",
+                            s->get(), suggestion(s->get(), {"free", "fixed"})));
+  }
+  if (as_number(*n)) return TimeFunction::constant(r.number(key));
+  const auto* t = n->as_table();
+  if (t == nullptr) r.fail(key, fmt::format("expected \"free\", \"fixed\", a number or a table, got {}", type_name(*n)));
+  TableReader m(*t, r.key_path(key), r.sources());
+  const toml::array* table = m.optional_array("table");
+  const bool has_velocity = m.has("velocity");
+  const bool has_end = m.has("end_displacement");
+  if (table && (has_velocity || has_end)) m.fail("table", "give either 'table' or 'velocity' with 'end_displacement'");
+  TimeFunction f;
+  if (table) {
+    f = read_table_function(m, "table", *table);
+  } else {
+    const double velocity = m.number("velocity");
+    const double end = m.number("end_displacement");
+    if (velocity == 0.0) m.fail("velocity", "must not be 0 (use \"fixed\" for a wall at rest)");
+    if (end == 0.0 || (end > 0.0) != (velocity > 0.0))
+      m.fail("end_displacement", fmt::format("must be non-zero with the sign of velocity ({} m/s), got {} m", velocity, end));
+    f = TimeFunction::ramp(velocity, end);
+  }
+  m.finish();
+  return f;
+}
+
+template <class Spec>
+void check_unique_name(TableReader& r, const std::vector<Spec>& earlier, const std::string& name, std::string_view what) {
+  if (!is_identifier(name)) r.fail("name", "a name may hold only letters, digits, '_' and '-'");
+  for (const auto& e : earlier)
+    if (e.name == name) r.fail("name", fmt::format("two {} are named '{}'", what, name));
+}
+
+template <class Fn>
+void for_each_table_in_array(TableReader& root, std::string_view key, Fn&& fn) {
+  const toml::array* array = root.optional_array(key);
+  if (array == nullptr) return;
+  for (std::size_t k = 0; k < array->size(); ++k) {
+    const auto* t = array->get(k)->as_table();
+    const std::string path = fmt::format("{}[{}]", key, k);
+    if (t == nullptr) throw CaseError(root.sources().where(array->get(k), path), path, "expected a table ([[" + std::string(key) + "]])");
+    TableReader r(*t, path, root.sources());
+    fn(r);
+    r.finish();
+  }
+}
+
+void read_walls(TableReader& root, CaseSpec& c) {
+  for_each_table_in_array(root, "walls", [&](TableReader& r) {
+    WallSpec w;
+    w.name = r.string("name");
+    check_unique_name(r, c.walls, w.name, "walls");
+    w.origin = origin_of(r, "name");
+    w.nodes = read_node_set_ref(r, "nodes", c);
+    w.nodes_origin = origin_of(r, "nodes");
+    w.ux = read_motion(r, "ux");
+    w.uy = read_motion(r, "uy");
+    if (!w.ux && !w.uy) r.fail("", "a wall must prescribe ux or uy (or both); both are free");
+    c.walls.push_back(std::move(w));
+  });
+}
+
+void read_loads(TableReader& root, CaseSpec& c) {
+  for_each_table_in_array(root, "loads", [&](TableReader& r) {
+    LoadSpec l;
+    l.name = r.string("name");
+    check_unique_name(r, c.loads, l.name, "loads");
+    l.origin = origin_of(r, "name");
+    l.nodes = read_node_set_ref(r, "nodes", c);
+    l.nodes_origin = origin_of(r, "nodes");
+    l.force_per_node = r.point("force");
+    if (const toml::array* factor = r.optional_array("factor")) l.factor = read_table_function(r, "factor", *factor);
+    c.loads.push_back(std::move(l));
+  });
+}
+
+void read_probes(TableReader& root, CaseSpec& c) {
+  for_each_table_in_array(root, "probes", [&](TableReader& r) {
+    ProbeSpec p;
+    p.name = r.string("name");
+    check_unique_name(r, c.probes, p.name, "probes");
+    p.origin = origin_of(r, "name");
+    p.at = r.point("at");
+    p.at_origin = origin_of(r, "at");
+    const double tol = 1e-9 * std::max(c.length, c.height);
+    if (p.at.x < -tol || p.at.x > c.length + tol || p.at.y < -tol || p.at.y > c.height + tol) {
+      r.fail("at", fmt::format("[{}, {}] is outside the plate [0, {}] x [0, {}] m", p.at.x, p.at.y, c.length, c.height));
+    }
+    p.on = read_node_set_ref(r, "on", c, "all");
+    p.on_origin = origin_of(r, "on");
+    c.probes.push_back(std::move(p));
+  });
+}
+
+void read_output(TableReader& root, CaseSpec& c) {
+  static const toml::table empty;
+  const toml::table* t = root.optional_table("output");
+  TableReader r(t ? *t : empty, "output", root.sources());
+  const std::string stem = c.source.stem().string();
+  c.output_dir = r.optional_string("dir").value_or("results/" + (stem.empty() ? std::string("case") : stem));
+  if (c.output_dir.empty()) r.fail("dir", "must not be empty");
+  if (auto h = r.optional_number("history_interval")) {
+    require_positive(r, "history_interval", *h);
+    c.history_interval = *h;
+  }
+  if (auto s = r.optional_number("snapshot_interval")) {
+    if (*s < 0.0) r.fail("snapshot_interval", fmt::format("must be >= 0 (0: first and last state only), got {}", *s));
+    c.snapshot_interval = *s;
+  }
+  c.write_vtu = r.optional_boolean("vtu").value_or(true);
+  r.finish();
+}
+
+CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesystem::path& source,
+                   const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides) apply_override(root, o, sources);
+  CaseSpec c;
+  c.source = source;
+  TableReader r(root, "", sources);
+  c.title = r.optional_string("title").value_or("");
+  read_plate(r, c);
+  read_lattice(r, c);
+  read_material(r, c);
+  read_springs(r, c);
+  read_time(r, c);
+  read_node_sets(r, c);
+  read_walls(r, c);
+  read_loads(r, c);
+  read_probes(r, c);
+  read_output(r, c);
+  r.finish({"springs", "node_sets", "walls", "loads", "probes", "output"});
+  return c;
+}
+
+[[noreturn]] void rethrow_parse_error(const toml::parse_error& e, const std::string& source_name) {
+  throw CaseError(fmt::format("{}:{}:{}", source_name, e.source().begin.line, e.source().begin.column), "",
+                  fmt::format("TOML syntax error: {}", e.description()));
+}
+
+}  // namespace
+
+const std::vector<std::string>& builtin_node_set_names() {
+  static const std::vector<std::string> names = {"left", "right", "bottom", "top", "all"};
+  return names;
+}
+
+CaseSpec parse_case(std::string_view text, const std::string& source_name, const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    rethrow_parse_error(e, source_name);
+  }
+  SourceNames sources(source_name);
+  return read_case(root, sources, source_name, overrides);
+}
+
+CaseSpec load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw CaseError(file.string(), "", "cannot open the case file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_case(buffer.str(), file.string(), overrides);
+}
+
+}  // namespace latdem::io

@@ -1,0 +1,132 @@
+#include "latdem_io/case_setup.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "latdem/dem/stability.hpp"
+#include "latdem_io/case_error.hpp"
+
+namespace latdem::io {
+namespace {
+
+std::uint64_t physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page = sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) : 0;
+}
+
+NodeSet resolve_node_set(const HexLattice& lat, const NodeSetSpec& s) {
+  switch (s.kind) {
+    case NodeSetSpec::Kind::edge: return edge_nodes(lat, s.edge);
+    case NodeSetSpec::Kind::all: return all_nodes(lat);
+    case NodeSetSpec::Kind::box: return nodes_in_box(lat, s.box_min, s.box_max);
+    case NodeSetSpec::Kind::circle: return nodes_in_circle(lat, s.centre, s.radius);
+  }
+  return {};
+}
+
+const NodeSet& used_node_set(const BuiltCase& built, const std::string& name, const KeyOrigin& origin) {
+  const NodeSet& set = built.node_sets.at(name);
+  if (set.empty()) throw CaseError(origin.where, origin.key, fmt::format("node set '{}' holds no lattice node", name));
+  return set;
+}
+
+}  // namespace
+
+std::uint64_t estimated_memory_bytes(const LatticeCounts& c) {
+  // State and model arrays per node and spring, the lattice kept beside them,
+  // and the temporary tables of the build.
+  return 160 * c.nodes + 96 * c.springs + 12 * c.triangles;
+}
+
+BuiltCase build_case(const CaseSpec& spec) {
+  const LatticeGeometry geometry =
+      spec.subdivisions ? lattice_geometry_from_subdivisions(spec.length, spec.height, *spec.subdivisions)
+                        : lattice_geometry_from_spacing(spec.length, spec.height, *spec.spacing);
+  if (geometry.rows < 2) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
+                    fmt::format("spacing L = {} m leaves a single row: plate.height = {} m must be at least "
+                                "L sqrt(3)/2 = {} m",
+                                geometry.spacing, spec.height, geometry.spacing * std::sqrt(3.0) / 2));
+  }
+  const LatticeCounts counts = lattice_counts(geometry);
+  const std::uint64_t need = estimated_memory_bytes(counts);
+  const std::uint64_t have = physical_memory_bytes();
+  if (counts.nodes > 0xfffffff0ull || (have > 0 && need > have)) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
+                    fmt::format("a lattice of {} particles and {} springs needs about {:.1f} GiB, more than this "
+                                "machine's {:.1f} GiB",
+                                counts.nodes, counts.springs, static_cast<double>(need) / (1ull << 30),
+                                static_cast<double>(have) / (1ull << 30)));
+  }
+
+  BuiltCase built;
+  built.lattice = build_hex_lattice(geometry);
+  const HexLattice& lat = built.lattice;
+  built.node_sets["left"] = edge_nodes(lat, LatticeEdge::left);
+  built.node_sets["right"] = edge_nodes(lat, LatticeEdge::right);
+  built.node_sets["bottom"] = edge_nodes(lat, LatticeEdge::bottom);
+  built.node_sets["top"] = edge_nodes(lat, LatticeEdge::top);
+  built.node_sets["all"] = all_nodes(lat);
+  for (const auto& s : spec.node_sets) built.node_sets[s.name] = resolve_node_set(lat, s);
+
+  SimulationSetup& setup = built.setup;
+  try {
+    setup.model = build_lattice_model(lat, spec.material, {spec.spring_model, spec.kinematics, spec.boundary});
+  } catch (const std::invalid_argument& e) {
+    throw CaseError(spec.spring_origin.where, "springs.model", e.what());
+  }
+
+  // Two walls may share a particle only if they prescribe different components.
+  std::map<std::pair<NodeId, int>, std::string> owner;
+  for (const WallSpec& w : spec.walls) {
+    RigidWall wall{w.name, used_node_set(built, w.nodes, w.nodes_origin), w.ux, w.uy};
+    for (NodeId n : wall.nodes) {
+      for (int component : {0, 1}) {
+        if (!(component == 0 ? wall.ux : wall.uy)) continue;
+        auto [it, inserted] = owner.emplace(std::pair{n, component}, w.name);
+        if (!inserted) {
+          throw CaseError(w.nodes_origin.where, w.nodes_origin.key,
+                          fmt::format("walls '{}' and '{}' both prescribe u{} of the particle at ({:.6g}, {:.6g}) m",
+                                      it->second, w.name, component == 0 ? 'x' : 'y', lat.position[n].x,
+                                      lat.position[n].y));
+        }
+      }
+    }
+    setup.walls.push_back(std::move(wall));
+  }
+  for (const LoadSpec& l : spec.loads) {
+    setup.loads.push_back({l.name, used_node_set(built, l.nodes, l.nodes_origin), l.force_per_node, l.factor});
+  }
+  for (const ProbeSpec& p : spec.probes) {
+    const NodeSet& candidates = used_node_set(built, p.on, p.on_origin);
+    built.probes.push_back({p.name, *nearest_node(lat, candidates, p.at)});
+  }
+
+  built.dt_bound = critical_time_step(setup.model);
+  if (spec.dt) {
+    if (*spec.dt > built.dt_bound) {
+      throw CaseError(spec.dt_origin.where, spec.dt_origin.key,
+                      fmt::format("dt = {:.6g} s is above the stability bound {:.6g} s of this lattice "
+                                  "(use dt <= {:.6g} s, or dt = \"auto\")",
+                                  *spec.dt, built.dt_bound, built.dt_bound));
+    }
+    setup.dt = *spec.dt;
+  } else {
+    setup.dt = spec.dt_safety * built.dt_bound;
+  }
+  setup.damping = spec.damping;
+
+  built.steps = spec.steps ? *spec.steps
+                           : std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(*spec.end_time / setup.dt - 1e-9)));
+  const auto every = [&](double interval, std::int64_t fallback) {
+    if (interval <= 0.0) return fallback;
+    return std::max<std::int64_t>(1, std::llround(interval / setup.dt));
+  };
+  built.history_every = every(spec.history_interval, std::max<std::int64_t>(1, built.steps / 1000));
+  built.snapshot_every = every(spec.snapshot_interval, 0);
+  return built;
+}
+
+}  // namespace latdem::io

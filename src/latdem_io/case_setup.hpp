@@ -1,0 +1,36 @@
+#pragma once
+// From a checked case to the objects the engine runs: the lattice, its node
+// sets, the DEM model, walls, loads, probes and the time step. Problems that
+// need the lattice to see (an empty node set, a dt above the stability bound,
+// a lattice too big for memory) are reported here, still as CaseError.
+#include <cstdint>
+#include <map>
+
+#include "latdem/dem/simulation.hpp"
+#include "latdem_io/case_spec.hpp"
+
+namespace latdem::io {
+
+struct Probe {
+  std::string name;
+  NodeId node = 0;
+};
+
+struct BuiltCase {
+  HexLattice lattice;
+  std::map<std::string, NodeSet> node_sets;
+  SimulationSetup setup;
+  std::vector<Probe> probes;
+  double dt_bound = 0.0;  ///< s, the stability bound of the lattice
+  std::int64_t steps = 0;
+  std::int64_t history_every = 1;   ///< steps between history rows
+  std::int64_t snapshot_every = 0;  ///< steps between VTU snapshots; 0 = first and last only
+};
+
+/// Bytes a run of this lattice holds in memory (approximate, for refusing
+/// lattices too big for this machine before allocating them).
+std::uint64_t estimated_memory_bytes(const LatticeCounts& counts);
+
+BuiltCase build_case(const CaseSpec& spec);
+
+}  // namespace latdem::io

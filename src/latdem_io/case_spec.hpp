@@ -1,0 +1,109 @@
+#pragma once
+// A case file, parsed and checked key by key but not yet built into a
+// lattice: every value in SI units, defaults filled in.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "latdem/dem/lattice_model.hpp"
+#include "latdem/dem/time_function.hpp"
+#include "latdem/lattice/node_set.hpp"
+#include "latdem_io/case_error.hpp"
+
+namespace latdem::io {
+
+/// Where a value came from, for errors raised after parsing (empty node set, probe off the plate, dt too large).
+struct KeyOrigin {
+  std::string where;  ///< "file:line" or "--set ..."
+  std::string key;    ///< dotted key path
+};
+
+struct NodeSetSpec {
+  enum class Kind { edge, all, box, circle };
+  std::string name;
+  Kind kind = Kind::all;
+  LatticeEdge edge = LatticeEdge::left;
+  Vec2 box_min, box_max;  ///< m
+  Vec2 centre;            ///< m
+  double radius = 0.0;    ///< m
+  KeyOrigin origin;
+};
+
+/// How a wall component moves; nullopt in WallSpec means "free".
+struct MotionSpec {
+  TimeFunction function;
+  std::string text;  ///< as the case file said it, for resolved-case.toml
+};
+
+struct WallSpec {
+  std::string name;
+  std::string nodes;  ///< node set name
+  std::optional<TimeFunction> ux, uy;
+  KeyOrigin origin, nodes_origin;
+};
+
+struct LoadSpec {
+  std::string name;
+  std::string nodes;
+  Vec2 force_per_node;  ///< N
+  TimeFunction factor = TimeFunction::constant(1.0);
+  KeyOrigin origin, nodes_origin;
+};
+
+struct ProbeSpec {
+  std::string name;
+  Vec2 at;                  ///< m
+  std::string on = "all";   ///< node set searched for the nearest node
+  KeyOrigin origin, at_origin, on_origin;
+};
+
+struct CaseSpec {
+  std::filesystem::path source;
+  std::string title;
+
+  double length = 0.0;     ///< H, m
+  double height = 0.0;     ///< B, m
+  double thickness = 0.0;  ///< s, m
+
+  std::optional<int> subdivisions;  ///< nx
+  std::optional<double> spacing;    ///< L, m
+  BoundaryTreatment boundary = BoundaryTreatment::paper;
+  KeyOrigin lattice_origin;
+
+  Material material;
+  KeyOrigin poisson_origin;
+  SpringModel spring_model = SpringModel::k1;
+  Kinematics kinematics = Kinematics::small;
+  KeyOrigin spring_origin;
+
+  std::optional<double> dt;  ///< s; nullopt = auto (safety * bound)
+  double dt_safety = 0.5;
+  KeyOrigin dt_origin;
+  std::optional<std::int64_t> steps;
+  std::optional<double> end_time;  ///< s
+  double damping = 0.0;            ///< 1/s
+
+  std::vector<NodeSetSpec> node_sets;
+  std::vector<WallSpec> walls;
+  std::vector<LoadSpec> loads;
+  std::vector<ProbeSpec> probes;
+
+  std::filesystem::path output_dir;
+  double history_interval = 0.0;   ///< s
+  double snapshot_interval = 0.0;  ///< s; 0 = first and last state only
+  bool write_vtu = true;
+};
+
+/// Reads and checks a case file, applying `overrides` ("key.path=value", as
+/// given to --set) first. Throws CaseError.
+CaseSpec load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+/// Same from text; `source_name` stands for the file in messages.
+CaseSpec parse_case(std::string_view text, const std::string& source_name,
+                    const std::vector<std::string>& overrides = {});
+
+/// The built-in node set names: left, right, bottom, top, all.
+const std::vector<std::string>& builtin_node_set_names();
+
+}  // namespace latdem::io

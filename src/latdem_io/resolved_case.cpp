@@ -1,0 +1,130 @@
+#include "latdem_io/resolved_case.hpp"
+
+#include <fmt/format.h>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace latdem::io {
+namespace {
+
+toml::array point(Vec2 p) { return toml::array{p.x, p.y}; }
+
+toml::array rows(const std::vector<double>& t, const std::vector<double>& v) {
+  toml::array out;
+  for (std::size_t k = 0; k < t.size(); ++k) out.push_back(toml::array{t[k], v[k]});
+  return out;
+}
+
+/// A wall component the way the case file writes it.
+void put_motion(toml::table& wall, std::string_view key, const std::optional<TimeFunction>& f) {
+  if (!f) {
+    wall.insert(key, "free");
+    return;
+  }
+  switch (f->kind) {
+    case TimeFunction::Kind::constant:
+      if (f->value0 == 0.0) wall.insert(key, "fixed");
+      else wall.insert(key, f->value0);
+      return;
+    case TimeFunction::Kind::ramp:
+      wall.insert(key, toml::table{{"velocity", f->rate}, {"end_displacement", f->end}});
+      return;
+    case TimeFunction::Kind::table:
+      wall.insert(key, toml::table{{"table", rows(f->times, f->values)}});
+      return;
+  }
+}
+
+std::string_view edge_name(LatticeEdge e) {
+  switch (e) {
+    case LatticeEdge::left: return "left";
+    case LatticeEdge::right: return "right";
+    case LatticeEdge::bottom: return "bottom";
+    case LatticeEdge::top: return "top";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
+  const LatticeGeometry& g = b.lattice.geometry;
+  toml::table root;
+  if (!c.title.empty()) root.insert("title", c.title);
+  root.insert("plate", toml::table{{"length", c.length}, {"height", c.height}, {"thickness", c.thickness}});
+  toml::table lattice;
+  if (c.subdivisions) lattice.insert("subdivisions", *c.subdivisions);
+  else lattice.insert("spacing", *c.spacing);
+  lattice.insert("boundary", c.boundary == BoundaryTreatment::paper ? "paper" : "consistent");
+  root.insert("lattice", std::move(lattice));
+  root.insert("material", toml::table{{"youngs_modulus", c.material.youngs_modulus},
+                                      {"poisson_ratio", c.material.poisson_ratio},
+                                      {"density", c.material.density},
+                                      {"plane", c.material.plane == PlaneModel::plane_stress ? "stress" : "strain"}});
+  root.insert("springs", toml::table{{"model", std::string(spring_model_name(c.spring_model))},
+                                     {"kinematics", c.kinematics == Kinematics::small ? "small" : "finite"}});
+  // The step actually used, whatever the case asked for ("auto" included).
+  root.insert("time", toml::table{{"dt", b.setup.dt}, {"steps", b.steps}, {"damping", c.damping}});
+  if (!c.node_sets.empty()) {
+    toml::table sets;
+    for (const auto& s : c.node_sets) {
+      switch (s.kind) {
+        case NodeSetSpec::Kind::edge: sets.insert(s.name, std::string(edge_name(s.edge))); break;
+        case NodeSetSpec::Kind::all: sets.insert(s.name, "all"); break;
+        case NodeSetSpec::Kind::box:
+          sets.insert(s.name, toml::table{{"box", toml::table{{"min", point(s.box_min)}, {"max", point(s.box_max)}}}});
+          break;
+        case NodeSetSpec::Kind::circle:
+          sets.insert(s.name,
+                      toml::table{{"circle", toml::table{{"centre", point(s.centre)}, {"radius", s.radius}}}});
+          break;
+      }
+    }
+    root.insert("node_sets", std::move(sets));
+  }
+  if (!c.walls.empty()) {
+    toml::array walls;
+    for (const auto& w : c.walls) {
+      toml::table t{{"name", w.name}, {"nodes", w.nodes}};
+      put_motion(t, "ux", w.ux);
+      put_motion(t, "uy", w.uy);
+      walls.push_back(std::move(t));
+    }
+    root.insert("walls", std::move(walls));
+  }
+  if (!c.loads.empty()) {
+    toml::array loads;
+    for (const auto& l : c.loads) {
+      toml::table t{{"name", l.name}, {"nodes", l.nodes}, {"force", point(l.force_per_node)}};
+      if (l.factor.kind == TimeFunction::Kind::table) t.insert("factor", rows(l.factor.times, l.factor.values));
+      loads.push_back(std::move(t));
+    }
+    root.insert("loads", std::move(loads));
+  }
+  if (!c.probes.empty()) {
+    toml::array probes;
+    for (const auto& p : c.probes) probes.push_back(toml::table{{"name", p.name}, {"at", point(p.at)}, {"on", p.on}});
+    root.insert("probes", std::move(probes));
+  }
+  root.insert("output", toml::table{{"dir", c.output_dir.string()},
+                                    {"history_interval", static_cast<double>(b.history_every) * b.setup.dt},
+                                    {"snapshot_interval", static_cast<double>(b.snapshot_every) * b.setup.dt},
+                                    {"vtu", c.write_vtu}});
+
+  std::ostringstream out;
+  out << "# latdem resolved case: the case as run, defaults filled in. SI units (m, kg, s, N, Pa).\n"
+      << fmt::format("# source: {}\n", c.source.string())
+      << fmt::format("# lattice: nx = {}, L = {:.10g} m, {} rows, {} particles, {} springs, {} triangles\n",
+                     g.subdivisions, g.spacing, g.rows, b.lattice.node_count(), b.lattice.spring_count(),
+                     b.lattice.triangle_count())
+      << fmt::format("# stability bound dt_crit = {:.10g} s; dt = {:.10g} s ({:.4g} of it)\n", b.dt_bound, b.setup.dt,
+                     b.setup.dt / b.dt_bound);
+  for (const auto& p : b.probes) {
+    const Vec2 x = b.lattice.position[p.node];
+    out << fmt::format("# probe {}: node {} at ({:.10g}, {:.10g}) m\n", p.name, p.node, x.x, x.y);
+  }
+  out << "\n" << toml::toml_formatter(root) << "\n";
+  return out.str();
+}
+
+}  // namespace latdem::io

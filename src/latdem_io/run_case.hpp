@@ -1,0 +1,34 @@
+#pragma once
+// Runs a built case and writes its result folder: history.csv, summary.json,
+// resolved-case.toml, and VTU snapshots with PVD collections.
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "latdem_io/case_setup.hpp"
+
+namespace latdem::io {
+
+struct RunProgress {
+  std::int64_t step = 0;
+  std::int64_t steps = 0;
+  double seconds = 0.0;  ///< wall time so far
+};
+
+struct RunOptions {
+  /// Called about every 0.25 s of wall time (and at the end); may be empty.
+  std::function<void(const RunProgress&)> progress;
+};
+
+/// Checks that `dir` may receive results: it does not exist, is empty, or
+/// holds an earlier latdem run (a resolved-case.toml), whose result files are
+/// replaced. Anything else would overwrite a user's files: CaseError. The
+/// folder is created, and its writability checked, here.
+void prepare_output_dir(const std::filesystem::path& dir);
+
+/// Runs the case to its last step and writes every output; returns the summary it wrote.
+nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions& options = {});
+
+/// Names of the files a run writes in its folder (for replacing an earlier run).
+const std::vector<std::string>& run_output_names();
+
+}  // namespace latdem::io

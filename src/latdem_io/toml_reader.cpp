@@ -1,0 +1,201 @@
+#include "latdem_io/toml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numeric>
+
+namespace latdem::io {
+
+std::string SourceNames::where(const toml::node* node, std::string_view key_path) const {
+  // An override replaces the node, so a node with a key path that was set on
+  // the command line is reported as coming from there.
+  for (const auto& [path, text] : overrides_) {
+    if (key_path == path || (key_path.size() > path.size() && key_path.substr(0, path.size()) == path &&
+                             (key_path[path.size()] == '.' || key_path[path.size()] == '['))) {
+      return "--set " + text;
+    }
+  }
+  if (node != nullptr && node->source().begin.line > 0) {
+    return fmt::format("{}:{}", file_, node->source().begin.line);
+  }
+  return file_;
+}
+
+std::optional<double> as_number(const toml::node& node) {
+  if (const auto* i = node.as_integer()) return static_cast<double>(i->get());
+  if (const auto* f = node.as_floating_point()) return f->get();
+  return std::nullopt;
+}
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  std::iota(row.begin(), row.end(), std::size_t{0});
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string suggestion(std::string_view wrong, const std::vector<std::string>& valid) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(3, wrong.size() / 2) + 1;
+  for (const auto& v : valid) {
+    const std::size_t d = edit_distance(wrong, v);
+    if (d < best_d) {
+      best_d = d;
+      best = v;
+    }
+  }
+  return best.empty() ? std::string() : fmt::format(" (did you mean '{}'?)", best);
+}
+
+std::string TableReader::key_path(std::string_view key) const {
+  if (path_.empty()) return std::string(key);
+  if (key.empty()) return path_;
+  return path_ + "." + std::string(key);
+}
+
+void TableReader::fail(std::string_view key, const std::string& message) const {
+  const toml::node* n = key.empty() ? static_cast<const toml::node*>(&table_) : table_.get(key);
+  if (n == nullptr) n = &table_;
+  throw CaseError(sources_.where(n, key_path(key)), key_path(key), message);
+}
+
+bool TableReader::has(std::string_view key) {
+  read_.emplace(key);
+  return table_.contains(key);
+}
+
+const toml::node* TableReader::node(std::string_view key) {
+  read_.emplace(key);
+  return table_.get(key);
+}
+
+const toml::node* TableReader::required(std::string_view key, std::string_view expected) {
+  const toml::node* n = node(key);
+  if (n == nullptr) fail("", fmt::format("missing key '{}' ({})", key_path(key), expected));
+  return n;
+}
+
+double TableReader::finite(const toml::node& n, std::string_view key) {
+  const auto value = as_number(n);
+  if (!value) fail(key, fmt::format("expected a number, got {}", type_name(n)));
+  if (!std::isfinite(*value)) fail(key, fmt::format("must be a finite number, got {}", *value));
+  return *value;
+}
+
+double TableReader::number(std::string_view key) { return finite(*required(key, "a number"), key); }
+
+std::optional<double> TableReader::optional_number(std::string_view key) {
+  const toml::node* n = node(key);
+  if (n == nullptr) return std::nullopt;
+  return finite(*n, key);
+}
+
+std::int64_t TableReader::integer(std::string_view key) {
+  const toml::node* n = required(key, "an integer");
+  if (const auto* i = n->as_integer()) return i->get();
+  fail(key, fmt::format("expected an integer, got {}", type_name(*n)));
+}
+
+std::optional<std::int64_t> TableReader::optional_integer(std::string_view key) {
+  if (node(key) == nullptr) return std::nullopt;
+  return integer(key);
+}
+
+std::string TableReader::string(std::string_view key) {
+  const toml::node* n = required(key, "a string");
+  if (const auto* s = n->as_string()) return s->get();
+  fail(key, fmt::format("expected a string, got {}", type_name(*n)));
+}
+
+std::optional<std::string> TableReader::optional_string(std::string_view key) {
+  if (node(key) == nullptr) return std::nullopt;
+  return string(key);
+}
+
+std::optional<bool> TableReader::optional_boolean(std::string_view key) {
+  const toml::node* n = node(key);
+  if (n == nullptr) return std::nullopt;
+  if (const auto* b = n->as_boolean()) return b->get();
+  fail(key, fmt::format("expected true or false, got {}", type_name(*n)));
+}
+
+Vec2 TableReader::point(std::string_view key) {
+  const toml::node* n = required(key, "an array [x, y]");
+  const auto* a = n->as_array();
+  if (a == nullptr || a->size() != 2) fail(key, fmt::format("expected an array of two numbers [x, y], got {}", type_name(*n)));
+  return {finite(*a->get(0), key), finite(*a->get(1), key)};
+}
+
+std::optional<Vec2> TableReader::optional_point(std::string_view key) {
+  if (node(key) == nullptr) return std::nullopt;
+  return point(key);
+}
+
+std::string TableReader::choice(std::string_view key, const std::vector<std::string>& allowed,
+                                std::string_view fallback) {
+  const toml::node* n = node(key);
+  if (n == nullptr) {
+    if (fallback.empty()) fail("", fmt::format("missing key '{}' (one of: {})", key_path(key), fmt::join(allowed, ", ")));
+    return std::string(fallback);
+  }
+  const auto* s = n->as_string();
+  if (s == nullptr) fail(key, fmt::format("expected a string, one of: {}; got {}", fmt::join(allowed, ", "), type_name(*n)));
+  if (std::find(allowed.begin(), allowed.end(), s->get()) == allowed.end()) {
+    fail(key, fmt::format("'{}' is not one of: {}{}", s->get(), fmt::join(allowed, ", "), suggestion(s->get(), allowed)));
+  }
+  return s->get();
+}
+
+const toml::table& TableReader::table(std::string_view key) {
+  const toml::node* n = required(key, "a table");
+  if (const auto* t = n->as_table()) return *t;
+  fail(key, fmt::format("expected a table, got {}", type_name(*n)));
+}
+
+const toml::table* TableReader::optional_table(std::string_view key) {
+  if (node(key) == nullptr) return nullptr;
+  return &table(key);
+}
+
+const toml::array* TableReader::optional_array(std::string_view key) {
+  const toml::node* n = node(key);
+  if (n == nullptr) return nullptr;
+  if (const auto* a = n->as_array()) return a;
+  fail(key, fmt::format("expected an array, got {}", type_name(*n)));
+}
+
+void TableReader::finish(const std::vector<std::string>& also_valid) {
+  std::vector<std::string> valid(read_.begin(), read_.end());
+  valid.insert(valid.end(), also_valid.begin(), also_valid.end());
+  for (auto&& [k, v] : table_) {
+    if (read_.contains(k.str())) continue;
+    throw CaseError(sources_.where(&v, key_path(k.str())), key_path(k.str()),
+                    fmt::format("unknown key '{}'{}", k.str(), suggestion(k.str(), valid)));
+  }
+}
+
+}  // namespace latdem::io
