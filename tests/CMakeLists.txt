@@ -4,7 +4,8 @@ include(GoogleTest)
 function(latdem_test source)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_compile_options(${name} PRIVATE ${LATDEM_WARNINGS})
+  # gtest assertion macros expand to if/else: a bare `if (...) EXPECT_...` is fine.
+  target_compile_options(${name} PRIVATE ${LATDEM_WARNINGS} -Wno-dangling-else)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE latdem_io GTest::gtest_main ${ARGN})
   target_compile_definitions(${name} PRIVATE

@@ -1,0 +1,32 @@
+#pragma once
+// Small lattices and materials the tests share.
+#include "latdem/dem/lattice_model.hpp"
+#include "latdem/lattice/node_set.hpp"
+
+namespace latdem::test {
+
+/// The paper's material (Section 4) at a chosen Poisson's ratio, plane stress.
+inline Material paper_material(double poisson_ratio = 0.33) {
+  return {17.1e9, poisson_ratio, 2500.0, 0.010, PlaneModel::plane_stress};
+}
+
+/// A plate of nx subdivisions with L = 10 mm and `rows` rows.
+inline HexLattice small_lattice(int nx, int rows, double spacing = 0.01) {
+  const double height = (rows - 1) * spacing * 0.8660254037844386 + 1e-9;
+  return build_hex_lattice(lattice_geometry_from_spacing(nx * spacing, height, spacing));
+}
+
+/// Nodes that have all six neighbours.
+inline NodeSet interior_nodes(const HexLattice& lattice) {
+  std::vector<int> degree(lattice.node_count(), 0);
+  for (std::size_t e = 0; e < lattice.spring_count(); ++e) {
+    ++degree[lattice.spring_i[e]];
+    ++degree[lattice.spring_j[e]];
+  }
+  NodeSet set;
+  for (NodeId n = 0; n < degree.size(); ++n)
+    if (degree[n] == 6) set.push_back(n);
+  return set;
+}
+
+}  // namespace latdem::test

@@ -1,0 +1,133 @@
+// The triangular lattice of SPEC.md section 1 and its node sets.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "latdem/lattice/node_set.hpp"
+#include "support/lattice_fixtures.hpp"
+
+using namespace latdem;
+
+TEST(HexLattice, SectionFourPlateHasThePapersParticleCountAndTheRegularSpringCount) {
+  const auto g = lattice_geometry_from_subdivisions(0.400, 0.100, 126);
+  EXPECT_DOUBLE_EQ(g.spacing, 0.4 / 126);
+  EXPECT_EQ(g.rows, 37);  // 36 row spacings of 2.750 mm = 99.0 mm <= B
+  const HexLattice lat = build_hex_lattice(g);
+  EXPECT_EQ(lat.node_count(), 4681u);     // paper: 4681 particles, 9362 dof
+  EXPECT_EQ(lat.spring_count(), 13716u);  // paper: 13717 ("slightly modified" boundary)
+  EXPECT_EQ(lat.triangle_count(), 9036u); // paper's ANSYS mesh: 9072
+  const LatticeCounts c = lattice_counts(g);
+  EXPECT_EQ(c.nodes, lat.node_count());
+  EXPECT_EQ(c.springs, lat.spring_count());
+  EXPECT_EQ(c.triangles, lat.triangle_count());
+}
+
+TEST(HexLattice, EveryRowSitsAtItsHeightWithOddRowsShiftedHalfASpacing) {
+  const HexLattice lat = test::small_lattice(6, 5);
+  const double L = lat.geometry.spacing;
+  for (NodeId n = 0; n < lat.node_count(); ++n) {
+    const int row = lat.row_of[n];
+    const auto k = static_cast<double>(n - lat.row_start[row]);
+    EXPECT_NEAR(lat.position[n].y, row * L * std::sqrt(3.0) / 2, 1e-15);
+    EXPECT_NEAR(lat.position[n].x, (row % 2 == 0 ? 0.0 : 0.5 * L) + k * L, 1e-15);
+  }
+  EXPECT_EQ(lat.row_start[1] - lat.row_start[0], 7u);  // even rows: nx + 1
+  EXPECT_EQ(lat.row_start[2] - lat.row_start[1], 6u);  // odd rows: nx
+}
+
+TEST(HexLattice, EverySpringJoinsNearestNeighboursOnce) {
+  const HexLattice lat = test::small_lattice(7, 6);
+  const double L = lat.geometry.spacing;
+  std::set<std::pair<NodeId, NodeId>> seen;
+  for (std::size_t e = 0; e < lat.spring_count(); ++e) {
+    const NodeId i = lat.spring_i[e], j = lat.spring_j[e];
+    EXPECT_LT(i, j);
+    EXPECT_NEAR(norm(lat.position[j] - lat.position[i]), L, 1e-14);
+    EXPECT_TRUE(seen.insert({i, j}).second);
+  }
+  // and no pair at distance L is missing
+  std::size_t neighbour_pairs = 0;
+  for (NodeId a = 0; a < lat.node_count(); ++a)
+    for (NodeId b = a + 1; b < lat.node_count(); ++b)
+      if (std::abs(norm(lat.position[b] - lat.position[a]) - L) < 1e-9 * L) ++neighbour_pairs;
+  EXPECT_EQ(neighbour_pairs, lat.spring_count());
+}
+
+TEST(HexLattice, TrianglesAreCounterClockwiseEquilateralAndTileThePlate) {
+  const HexLattice lat = test::small_lattice(5, 4);
+  const double L = lat.geometry.spacing;
+  double area = 0.0;
+  for (std::size_t t = 0; t < lat.triangle_count(); ++t) {
+    const Vec2 a = lat.position[lat.triangle_nodes[3 * t]];
+    const Vec2 b = lat.position[lat.triangle_nodes[3 * t + 1]];
+    const Vec2 c = lat.position[lat.triangle_nodes[3 * t + 2]];
+    const double signed_area = 0.5 * cross(b - a, c - a);
+    EXPECT_NEAR(signed_area, lattice_triangle_area(L), 1e-12 * L * L);
+    area += signed_area;
+  }
+  // The lattice covers a trapezoid-edged strip: rows-1 bands of (nx - 1/2) L width.
+  EXPECT_NEAR(area, 3 * (5 - 0.5) * L * L * std::sqrt(3.0) / 2, 1e-12);
+}
+
+TEST(HexLattice, SpringsOnTheFreeEdgesBorderOneTriangleInteriorSpringsTwo) {
+  const HexLattice lat = test::small_lattice(6, 5);
+  const double top = lat.position.back().y;
+  for (std::size_t e = 0; e < lat.spring_count(); ++e) {
+    const Vec2 a = lat.position[lat.spring_i[e]], b = lat.position[lat.spring_j[e]];
+    const bool horizontal_edge = a.y == b.y && (a.y == 0.0 || a.y == top);
+    if (horizontal_edge) {
+      EXPECT_EQ(lat.spring_triangles[e], 1) << e;
+    }
+  }
+  // Euler: each triangle has 3 edges; interior edges are shared by 2.
+  std::size_t sum = 0;
+  for (auto k : lat.spring_triangles) {
+    EXPECT_TRUE(k == 1 || k == 2);
+    sum += k;
+  }
+  EXPECT_EQ(sum, 3 * lat.triangle_count());
+}
+
+TEST(NodeSets, EdgesHoldTheFirstAndLastNodeOfEveryRowAndTheFirstAndLastRow) {
+  const HexLattice lat = test::small_lattice(6, 5);
+  const NodeSet left = edge_nodes(lat, LatticeEdge::left);
+  const NodeSet right = edge_nodes(lat, LatticeEdge::right);
+  ASSERT_EQ(left.size(), 5u);
+  ASSERT_EQ(right.size(), 5u);
+  const double L = lat.geometry.spacing;
+  for (std::size_t r = 0; r < 5; ++r) {
+    EXPECT_NEAR(lat.position[left[r]].x, r % 2 == 0 ? 0.0 : 0.5 * L, 1e-15);
+    EXPECT_NEAR(lat.position[right[r]].x, r % 2 == 0 ? 6 * L : 5.5 * L, 1e-15);
+  }
+  EXPECT_EQ(edge_nodes(lat, LatticeEdge::bottom).size(), 7u);
+  const NodeSet top = edge_nodes(lat, LatticeEdge::top);
+  EXPECT_EQ(top.size(), 7u);
+  for (NodeId n : top) EXPECT_EQ(lat.row_of[n], 4);
+}
+
+TEST(NodeSets, BoxAndCircleSelectExactlyTheNodesInside) {
+  const HexLattice lat = test::small_lattice(10, 9);
+  const Vec2 c{0.05, 0.035};
+  const double r = 0.021;
+  const NodeSet circle = nodes_in_circle(lat, c, r);
+  const NodeSet box = nodes_in_box(lat, {0.02, 0.01}, {0.06, 0.03});
+  for (NodeId n = 0; n < lat.node_count(); ++n) {
+    const Vec2 p = lat.position[n];
+    const bool in_circle = norm(p - c) <= r;
+    const bool in_box = p.x >= 0.02 - 1e-12 && p.x <= 0.06 + 1e-12 && p.y >= 0.01 - 1e-12 && p.y <= 0.03 + 1e-12;
+    EXPECT_EQ(std::binary_search(circle.begin(), circle.end(), n), in_circle) << n;
+    EXPECT_EQ(std::binary_search(box.begin(), box.end(), n), in_box) << n;
+  }
+  EXPECT_FALSE(circle.empty());
+  EXPECT_FALSE(box.empty());
+}
+
+TEST(NodeSets, ProbeEOfTheSectionFourPlateIsTheTopNodeAtMidLength) {
+  const HexLattice lat = build_hex_lattice(lattice_geometry_from_subdivisions(0.4, 0.1, 126));
+  const auto e = nearest_node(lat, edge_nodes(lat, LatticeEdge::top), {0.2, 0.1});
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NEAR(lat.position[*e].x, 0.2, 1e-15);
+  EXPECT_EQ(lat.row_of[*e], 36);
+  EXPECT_FALSE(nearest_node(lat, {}, {0.2, 0.1}).has_value());
+}
