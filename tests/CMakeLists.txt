@@ -18,6 +18,7 @@ endfunction()
 file(GLOB_RECURSE LATDEM_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 foreach(source ${LATDEM_TEST_SOURCES})
   latdem_test(${source})
