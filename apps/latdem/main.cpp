@@ -55,14 +55,16 @@ int main(int argc, char** argv) {
 
   CLI::App* run = app.add_subcommand("run", "run a case and write its result folder");
   run->add_option("case", case_file, "case file (TOML)")->required();
+  // One key=value per --set, so the case file may come before or after them.
   run->add_option("--set", overrides, "override a case key, e.g. --set material.poisson_ratio=0.25 (repeatable)")
+      ->expected(1)
       ->take_all();
   run->add_option("--out", out_dir, "result folder (default: output.dir of the case, or results/<case name>)");
   run->add_flag("-q,--quiet", quiet, "no progress line");
 
   CLI::App* check = app.add_subcommand("check", "read and check a case, print its lattice and time step, run nothing");
   check->add_option("case", case_file, "case file (TOML)")->required();
-  check->add_option("--set", overrides, "override a case key (repeatable)")->take_all();
+  check->add_option("--set", overrides, "override a case key (repeatable)")->expected(1)->take_all();
 
   try {
     app.parse(argc, argv);

@@ -198,6 +198,7 @@ void read_time(TableReader& root, CaseSpec& c) {
   }
   if (auto safety = r.optional_number("safety")) {
     if (!(*safety > 0.0 && *safety <= 1.0)) r.fail("safety", fmt::format("must be in (0, 1], got {}", *safety));
+    if (c.dt) r.fail("safety", "applies to time.dt = \"auto\" only; remove it or set dt = \"auto\"");
     c.dt_safety = *safety;
   }
   c.steps = r.optional_integer("steps");

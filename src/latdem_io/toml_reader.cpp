@@ -10,9 +10,13 @@ namespace latdem::io {
 std::string SourceNames::where(const toml::node* node, std::string_view key_path) const {
   // An override replaces the node, so a node with a key path that was set on
   // the command line is reported as coming from there.
+  const auto within = [](std::string_view inner, std::string_view outer) {
+    return inner == outer || (inner.size() > outer.size() && inner.substr(0, outer.size()) == outer &&
+                              (inner[outer.size()] == '.' || inner[outer.size()] == '['));
+  };
   for (const auto& [path, text] : overrides_) {
-    if (key_path == path || (key_path.size() > path.size() && key_path.substr(0, path.size()) == path &&
-                             (key_path[path.size()] == '.' || key_path[path.size()] == '['))) {
+    // The override set this key, or one inside it (and so created it).
+    if (within(key_path, path) || (node != nullptr && node->source().begin.line == 0 && within(path, key_path))) {
       return "--set " + text;
     }
   }
@@ -58,17 +62,31 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
-std::string suggestion(std::string_view wrong, const std::vector<std::string>& valid) {
-  std::string best;
+std::optional<std::string> nearest_name(std::string_view wrong, const std::vector<std::string>& valid) {
+  const auto common_prefix = [&](std::string_view v) {
+    std::size_t k = 0;
+    while (k < v.size() && k < wrong.size() && v[k] == wrong[k]) ++k;
+    return k;
+  };
+  std::optional<std::string> best;
   std::size_t best_d = std::max<std::size_t>(3, wrong.size() / 2) + 1;
+  std::size_t best_prefix = 0;
   for (const auto& v : valid) {
+    if (v == wrong) continue;
     const std::size_t d = edit_distance(wrong, v);
-    if (d < best_d) {
+    // Ties go to the name that starts like the typo (titel: title, not time).
+    if (d < best_d || (d == best_d && best && common_prefix(v) > best_prefix)) {
       best_d = d;
+      best_prefix = common_prefix(v);
       best = v;
     }
   }
-  return best.empty() ? std::string() : fmt::format(" (did you mean '{}'?)", best);
+  return best;
+}
+
+std::string suggestion(std::string_view wrong, const std::vector<std::string>& valid) {
+  const auto best = nearest_name(wrong, valid);
+  return best ? fmt::format(" (did you mean '{}'?)", *best) : std::string();
 }
 
 std::string TableReader::key_path(std::string_view key) const {
@@ -95,7 +113,18 @@ const toml::node* TableReader::node(std::string_view key) {
 
 const toml::node* TableReader::required(std::string_view key, std::string_view expected) {
   const toml::node* n = node(key);
-  if (n == nullptr) fail("", fmt::format("missing key '{}' ({})", key_path(key), expected));
+  if (n == nullptr) {
+    // A required key that is missing beside an unknown key that resembles
+    // it is a typo: say so, at the typo's line.
+    for (auto&& [k, v] : table_) {
+      if (read_.contains(k.str())) continue;
+      if (nearest_name(k.str(), {std::string(key)})) {
+        throw CaseError(sources_.where(&v, key_path(k.str())), key_path(k.str()),
+                        fmt::format("unknown key '{}' (did you mean '{}'?)", k.str(), key));
+      }
+    }
+    fail("", fmt::format("missing key '{}' ({})", key_path(key), expected));
+  }
   return n;
 }
 

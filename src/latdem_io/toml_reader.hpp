@@ -74,6 +74,8 @@ class TableReader {
 std::optional<double> as_number(const toml::node& node);
 /// Edit distance, for "did you mean".
 std::size_t edit_distance(std::string_view a, std::string_view b);
+/// The valid name nearest to `wrong` within a few edits, if any.
+std::optional<std::string> nearest_name(std::string_view wrong, const std::vector<std::string>& valid);
 /// " (did you mean 'x'?)" or "".
 std::string suggestion(std::string_view wrong, const std::vector<std::string>& valid);
 std::string type_name(const toml::node& node);
