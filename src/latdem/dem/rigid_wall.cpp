@@ -27,11 +27,4 @@ Vec2 wall_reaction(const RigidWall& wall, std::span<const Vec2> spring_force) {
   return r;
 }
 
-double wall_power(const RigidWall& wall, std::span<const Vec2> spring_force, double t) {
-  const Vec2 r = wall_reaction(wall, spring_force);
-  const double vx = wall.ux ? wall.ux->rate_at(t) : 0.0;
-  const double vy = wall.uy ? wall.uy->rate_at(t) : 0.0;
-  return -(r.x * vx + r.y * vy);
-}
-
 }  // namespace latdem

@@ -25,8 +25,4 @@ void impose_wall_motion(const RigidWall& wall, double t, std::span<Vec2> u, std:
 /// (the force the plate exerts on the wall; the wall pushes back with its negative).
 Vec2 wall_reaction(const RigidWall& wall, std::span<const Vec2> spring_force);
 
-/// Power the wall feeds into the plate, -sum over prescribed components of
-/// spring force times wall velocity, W.
-double wall_power(const RigidWall& wall, std::span<const Vec2> spring_force, double t);
-
 }  // namespace latdem

@@ -35,13 +35,13 @@ Simulation::Simulation(SimulationSetup setup)
     }
   }
   reactions_.assign(walls_.size(), {});
+  reactions_before_.assign(walls_.size(), {});
   refresh();
 }
 
 void Simulation::refresh() {
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
   evaluate_forces(false);
-  input_power_ = input_power();
   damping_power_ = damping_power();
 }
 
@@ -52,41 +52,56 @@ void Simulation::evaluate_forces(bool want_energy) {
     compute_spring_forces(model_.springs, model_.kinematics, u_, f_);
   }
   elastic_energy_current_ = want_energy;
-  // Reactions and wall power use spring forces alone: a load on a prescribed
-  // component goes straight into the wall.
-  wall_power_ = 0.0;
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    reactions_[w] = latdem::wall_reaction(walls_[w], f_);
-    wall_power_ += wall_power(walls_[w], f_, time_);
-  }
+  // Reactions use spring forces alone: a load on a prescribed component goes
+  // straight into the wall.
+  for (std::size_t w = 0; w < walls_.size(); ++w) reactions_[w] = latdem::wall_reaction(walls_[w], f_);
   for (const NodalLoad& load : loads_) add_nodal_load(load, time_, f_);
 }
 
 void Simulation::step(bool want_energy) {
+  const double t_before = time_;
   kick_first_half(v_, f_, model_.inverse_mass, dt_, damping_);
   drift(u_, v_, dt_);
   ++steps_;
   time_ = static_cast<double>(steps_) * dt_;  // no drift of t from repeated additions
+  // Work as force times displacement increment, with the force averaged over
+  // the step: exact for the piecewise-linear wall motions (a kink in a table
+  // or the start of a ramp) where a power-based rule would not be.
+  external_work_ += load_work(t_before);
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
+  reactions_before_ = reactions_;
   evaluate_forces(want_energy);
+  external_work_ += wall_work(t_before);
   kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_);
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
 
-  const double p_in = input_power();
   const double p_damp = damping_power();
-  external_work_ += 0.5 * dt_ * (input_power_ + p_in);
   damping_work_ += 0.5 * dt_ * (damping_power_ + p_damp);
-  input_power_ = p_in;
   damping_power_ = p_damp;
 }
 
-double Simulation::input_power() const {
-  double p = wall_power_;
+double Simulation::load_work(double t_before) const {
+  // Called after the drift: v holds v_{n+1/2}, so u_{n+1} - u_n = dt v.
+  double w = 0.0;
   for (const NodalLoad& load : loads_) {
-    const Vec2 force = load.force_at(time_);
-    for (NodeId node : load.nodes) p += force.x * free_[node].x * v_[node].x + force.y * free_[node].y * v_[node].y;
+    const Vec2 force = 0.5 * (load.force_at(t_before) + load.force_at(time_));
+    for (NodeId node : load.nodes) {
+      w += dt_ * (force.x * free_[node].x * v_[node].x + force.y * free_[node].y * v_[node].y);
+    }
   }
-  return p;
+  return w;
+}
+
+double Simulation::wall_work(double t_before) const {
+  // The wall holds its particles against the springs with -R.
+  double w = 0.0;
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const RigidWall& wall = walls_[k];
+    const Vec2 r = 0.5 * (reactions_before_[k] + reactions_[k]);
+    if (wall.ux) w -= r.x * (wall.ux->value(time_) - wall.ux->value(t_before));
+    if (wall.uy) w -= r.y * (wall.uy->value(time_) - wall.uy->value(t_before));
+  }
+  return w;
 }
 
 double Simulation::damping_power() const {

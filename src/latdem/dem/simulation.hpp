@@ -52,14 +52,16 @@ class Simulation {
   [[nodiscard]] double kinetic_energy() const;
   /// Elastic energy stored in the springs, J.
   [[nodiscard]] double elastic_energy();
-  /// Work done on the plate by walls and external loads since t = 0 (trapezoidal rule), J.
+  /// Work done on the plate by walls and external loads since t = 0, J: per
+  /// step, the force averaged over the step times the displacement increment.
   [[nodiscard]] double external_work() const { return external_work_; }
   /// Energy taken out by viscous damping since t = 0, J.
   [[nodiscard]] double damping_work() const { return damping_work_; }
 
  private:
   void evaluate_forces(bool want_energy);
-  [[nodiscard]] double input_power() const;
+  [[nodiscard]] double load_work(double t_before) const;
+  [[nodiscard]] double wall_work(double t_before) const;
   [[nodiscard]] double damping_power() const;
 
   LatticeModel model_;
@@ -69,11 +71,9 @@ class Simulation {
   double damping_;
   std::vector<Vec2> u_, v_, f_;
   std::vector<Vec2> free_;  ///< 1 for a free component, 0 for one a wall prescribes
-  std::vector<Vec2> reactions_;
+  std::vector<Vec2> reactions_, reactions_before_;
   double time_ = 0.0;
   std::int64_t steps_ = 0;
-  double wall_power_ = 0.0;
-  double input_power_ = 0.0;
   double damping_power_ = 0.0;
   double external_work_ = 0.0;
   double damping_work_ = 0.0;
