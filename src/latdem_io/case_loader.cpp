@@ -332,11 +332,14 @@ std::optional<TimeFunction> read_motion(TableReader& r, std::string_view key) {
   return f;
 }
 
+/// The name every wall, load and probe has: an identifier, unique among its kind.
 template <class Spec>
-void check_unique_name(TableReader& r, const std::vector<Spec>& earlier, const std::string& name, std::string_view what) {
-  if (!is_identifier(name)) r.fail("name", "a name may hold only letters, digits, '_' and '-'");
+void read_entry_name(TableReader& r, const std::vector<Spec>& earlier, Spec& spec, std::string_view what) {
+  spec.name = r.string("name");
+  if (!is_identifier(spec.name)) r.fail("name", "a name may hold only letters, digits, '_' and '-'");
   for (const auto& e : earlier)
-    if (e.name == name) r.fail("name", fmt::format("two {} are named '{}'", what, name));
+    if (e.name == spec.name) r.fail("name", fmt::format("two {} are named '{}'", what, spec.name));
+  spec.origin = origin_of(r, "name");
 }
 
 template <class Fn>
@@ -356,9 +359,7 @@ void for_each_table_in_array(TableReader& root, std::string_view key, Fn&& fn) {
 void read_walls(TableReader& root, CaseSpec& c) {
   for_each_table_in_array(root, "walls", [&](TableReader& r) {
     WallSpec w;
-    w.name = r.string("name");
-    check_unique_name(r, c.walls, w.name, "walls");
-    w.origin = origin_of(r, "name");
+    read_entry_name(r, c.walls, w, "walls");
     w.nodes = read_node_set_ref(r, "nodes", c);
     w.nodes_origin = origin_of(r, "nodes");
     w.ux = read_motion(r, "ux");
@@ -371,9 +372,7 @@ void read_walls(TableReader& root, CaseSpec& c) {
 void read_loads(TableReader& root, CaseSpec& c) {
   for_each_table_in_array(root, "loads", [&](TableReader& r) {
     LoadSpec l;
-    l.name = r.string("name");
-    check_unique_name(r, c.loads, l.name, "loads");
-    l.origin = origin_of(r, "name");
+    read_entry_name(r, c.loads, l, "loads");
     l.nodes = read_node_set_ref(r, "nodes", c);
     l.nodes_origin = origin_of(r, "nodes");
     l.force_per_node = r.point("force");
@@ -385,9 +384,7 @@ void read_loads(TableReader& root, CaseSpec& c) {
 void read_probes(TableReader& root, CaseSpec& c) {
   for_each_table_in_array(root, "probes", [&](TableReader& r) {
     ProbeSpec p;
-    p.name = r.string("name");
-    check_unique_name(r, c.probes, p.name, "probes");
-    p.origin = origin_of(r, "name");
+    read_entry_name(r, c.probes, p, "probes");
     p.at = r.point("at");
     p.at_origin = origin_of(r, "at");
     const double tol = 1e-9 * std::max(c.length, c.height);
