@@ -5,7 +5,8 @@ function(latdem_test source)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   # gtest assertion macros expand to if/else: a bare `if (...) EXPECT_...` is fine.
-  target_compile_options(${name} PRIVATE ${LATDEM_WARNINGS} -Wno-dangling-else)
+  # Aggregates with defaulted trailing members are initialised partly on purpose.
+  target_compile_options(${name} PRIVATE ${LATDEM_WARNINGS} -Wno-dangling-else -Wno-missing-field-initializers)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE latdem_io GTest::gtest_main ${ARGN})
   target_compile_definitions(${name} PRIVATE

@@ -10,6 +10,7 @@ namespace latdem {
 
 Simulation::Simulation(SimulationSetup setup)
     : model_(std::move(setup.model)),
+      internal_forces_(std::move(setup.internal_forces)),
       walls_(std::move(setup.walls)),
       loads_(std::move(setup.loads)),
       dt_(setup.dt),
@@ -46,7 +47,10 @@ void Simulation::refresh() {
 }
 
 void Simulation::evaluate_forces(bool want_energy) {
-  if (want_energy) {
+  if (internal_forces_) {
+    const double energy = internal_forces_->compute(u_, f_, want_energy);
+    if (want_energy) elastic_energy_ = energy;
+  } else if (want_energy) {
     elastic_energy_ = compute_spring_forces_and_energy(model_.springs, model_.kinematics, u_, f_);
   } else {
     compute_spring_forces(model_.springs, model_.kinematics, u_, f_);
@@ -119,7 +123,12 @@ double Simulation::kinetic_energy() const {
 
 double Simulation::elastic_energy() {
   if (!elastic_energy_current_) {
-    elastic_energy_ = latdem::elastic_energy(model_.springs, model_.kinematics, u_);
+    if (internal_forces_) {
+      std::vector<Vec2> scratch(u_.size());
+      elastic_energy_ = internal_forces_->compute(u_, scratch, true);
+    } else {
+      elastic_energy_ = latdem::elastic_energy(model_.springs, model_.kinematics, u_);
+    }
     elastic_energy_current_ = true;
   }
   return elastic_energy_;

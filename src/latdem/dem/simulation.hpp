@@ -5,6 +5,9 @@
 #include <span>
 #include <vector>
 
+#include <memory>
+
+#include "latdem/dem/internal_forces.hpp"
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/dem/nodal_load.hpp"
 #include "latdem/dem/rigid_wall.hpp"
@@ -12,11 +15,15 @@
 namespace latdem {
 
 struct SimulationSetup {
+  /// Particles (reference positions, lumped masses) and, for the DEM, the springs.
   LatticeModel model;
   std::vector<RigidWall> walls;
   std::vector<NodalLoad> loads;
   double dt = 0.0;       ///< s
   double damping = 0.0;  ///< c of the viscous force -c m v, 1/s
+  /// Another internal force law on the same particles (the FEM reference);
+  /// null: the springs of `model`.
+  std::shared_ptr<const InternalForces> internal_forces;
 };
 
 class Simulation {
@@ -50,7 +57,7 @@ class Simulation {
   /// Kinetic energy of the free velocity components (wall components move as
   /// the wall prescribes and belong to it), J.
   [[nodiscard]] double kinetic_energy() const;
-  /// Elastic energy stored in the springs, J.
+  /// Elastic energy stored in the springs (or elements), J.
   [[nodiscard]] double elastic_energy();
   /// Work done on the plate by walls and external loads since t = 0, J: per
   /// step, the force averaged over the step times the displacement increment.
@@ -65,6 +72,7 @@ class Simulation {
   [[nodiscard]] double damping_power() const;
 
   LatticeModel model_;
+  std::shared_ptr<const InternalForces> internal_forces_;
   std::vector<RigidWall> walls_;
   std::vector<NodalLoad> loads_;
   double dt_;

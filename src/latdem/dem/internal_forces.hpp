@@ -1,0 +1,24 @@
+#pragma once
+// The internal force law of a discretisation, as the integrator sees it.
+// The DEM's springs are the built-in law (Simulation calls the spring pass
+// directly); the FEM reference (src/latdem_fem) plugs in here. One call per
+// step, never one per element.
+#include <span>
+
+#include "latdem/core/vec2.hpp"
+
+namespace latdem {
+
+class InternalForces {
+ public:
+  virtual ~InternalForces() = default;
+  /// Overwrites f (one entry per node) with the internal forces at
+  /// displacement u, N. Returns the stored elastic energy (J) when
+  /// want_energy is true, and anything otherwise.
+  virtual double compute(std::span<const Vec2> u, std::span<Vec2> f, bool want_energy) const = 0;
+  /// Upper bound of the largest eigenvalue of M^-1 K for these lumped
+  /// masses, 1/s^2; the stability bound of the explicit step is 2/sqrt of it.
+  [[nodiscard]] virtual double max_frequency_squared_bound(std::span<const double> mass) const = 0;
+};
+
+}  // namespace latdem
