@@ -23,6 +23,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_subdirectory(src/latdem)
+add_subdirectory(src/latdem_fem)
 add_subdirectory(src/latdem_io)
 add_subdirectory(apps/latdem)
 

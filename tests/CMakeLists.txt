@@ -8,7 +8,7 @@ function(latdem_test source)
   # Aggregates with defaulted trailing members are initialised partly on purpose.
   target_compile_options(${name} PRIVATE ${LATDEM_WARNINGS} -Wno-dangling-else -Wno-missing-field-initializers)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE latdem_io GTest::gtest_main ${ARGN})
+  target_link_libraries(${name} PRIVATE latdem_io latdem_fem GTest::gtest_main ${ARGN})
   target_compile_definitions(${name} PRIVATE
     LATDEM_BINARY="$<TARGET_FILE:latdem_cli>"
     LATDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

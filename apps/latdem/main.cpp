@@ -2,11 +2,15 @@
 // Exit status: 0 success, 2 bad input (case file, --set, command line), 1 any other failure.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include "latdem_io/case_setup.hpp"
 #include "latdem_io/run_case.hpp"
+#include "latdem_io/study.hpp"
 
 namespace {
 
@@ -18,10 +22,16 @@ void print_setup(const latdem::io::CaseSpec& spec, const latdem::io::BuiltCase& 
   fmt::print("case        {}\n", spec.source.string());
   if (!spec.title.empty()) fmt::print("title       {}\n", spec.title);
   fmt::print("lattice     nx = {}, L = {:.6g} m, {} rows\n", g.subdivisions, g.spacing, g.rows);
-  fmt::print("counts      {} particles, {} springs, {} degrees of freedom, {} triangles\n", lat.node_count(),
-             lat.spring_count(), 2 * lat.node_count(), lat.triangle_count());
-  fmt::print("springs     {} ({} kinematics)\n", latdem::spring_model_name(spec.spring_model),
-             spec.kinematics == latdem::Kinematics::small ? "small" : "finite");
+  const char* kinematics = spec.kinematics == latdem::Kinematics::small ? "small" : "finite";
+  if (spec.solver == latdem::io::Solver::fem) {
+    fmt::print("counts      {} nodes, {} linear triangles, {} degrees of freedom\n", lat.node_count(),
+               lat.triangle_count(), 2 * lat.node_count());
+    fmt::print("solver      FEM, constant-strain triangles, lumped mass ({} kinematics)\n", kinematics);
+  } else {
+    fmt::print("counts      {} particles, {} springs, {} degrees of freedom, {} triangles\n", lat.node_count(),
+               lat.spring_count(), 2 * lat.node_count(), lat.triangle_count());
+    fmt::print("springs     {} ({} kinematics)\n", latdem::spring_model_name(spec.spring_model), kinematics);
+  }
   fmt::print("time step   dt = {:.6g} s, stability bound {:.6g} s ({:.3g} of it), {} steps to t = {:.6g} s\n",
              built.setup.dt, built.dt_bound, built.setup.dt / built.dt_bound, built.steps,
              static_cast<double>(built.steps) * built.setup.dt);
@@ -39,6 +49,35 @@ void print_progress(const latdem::io::RunProgress& p) {
                rate, left);
   if (p.step == p.steps) std::fputc('\n', stderr);
   std::fflush(stderr);
+}
+
+int run_study_command(const std::string& file, const std::vector<std::string>& overrides, const std::string& out_dir,
+                      unsigned jobs, bool plots) {
+  try {
+    latdem::io::StudySpec spec = latdem::io::load_study(file, overrides);
+    if (!out_dir.empty()) spec.output_dir = out_dir;
+    fmt::print("study       {}: base case {}, {} Poisson's ratios x {} models, {} at a time\n", file,
+               spec.base_case.string(), spec.poisson_ratios.size(), spec.models.size(), jobs);
+    std::fflush(stdout);
+    latdem::io::run_study(spec, jobs);
+    fmt::print("tables      {}/table.csv, {}/table.md\n", spec.output_dir.string(), spec.output_dir.string());
+    if (plots) {
+      // The figures come from matplotlib (Debian's python3-matplotlib).
+      const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+      const std::string command = fmt::format("'{}' '{}/plot_study.py' '{}'", python, LATDEM_TOOLS_DIR, spec.output_dir.string());
+      if (std::system(command.c_str()) != 0) {
+        fmt::print(stderr, "latdem: failed: plotting the study ({}) failed\n", command);
+        return 1;
+      }
+    }
+    return 0;
+  } catch (const latdem::io::CaseError& e) {
+    fmt::print(stderr, "latdem: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "latdem: failed: {}\n", e.what());
+    return 1;
+  }
 }
 
 }  // namespace
@@ -66,12 +105,26 @@ int main(int argc, char** argv) {
   check->add_option("case", case_file, "case file (TOML)")->required();
   check->add_option("--set", overrides, "override a case key (repeatable)")->expected(1)->take_all();
 
+  CLI::App* study = app.add_subcommand("study", "run a case for several Poisson's ratios and models, tabulate and plot");
+  std::string study_file;
+  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  bool no_plots = false;
+  study->add_option("study", study_file, "study file (TOML)")->required();
+  study->add_option("--set", overrides, "override a key of the base case in every run (repeatable)")
+      ->expected(1)
+      ->take_all();
+  study->add_option("--out", out_dir, "study folder (default: output_dir of the study file)");
+  study->add_option("-j,--jobs", jobs, "runs at a time (default: the number of cores)")->check(CLI::Range(1u, 1024u));
+  study->add_flag("--no-plots", no_plots, "tables only, no figures");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
   }
+
+  if (study->parsed()) return run_study_command(study_file, overrides, out_dir, jobs, !no_plots);
 
   try {
     latdem::io::CaseSpec spec = latdem::io::load_case(case_file, overrides);

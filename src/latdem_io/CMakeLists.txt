@@ -7,8 +7,9 @@ add_library(latdem_io
   history_csv.cpp
   vtu_writer.cpp
   run_case.cpp
+  study.cpp
 )
 add_library(latdem::io ALIAS latdem_io)
 target_include_directories(latdem_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(latdem_io PRIVATE ${LATDEM_WARNINGS})
-target_link_libraries(latdem_io PUBLIC latdem tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(latdem_io PUBLIC latdem latdem_fem tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)

@@ -175,6 +175,11 @@ void read_springs(TableReader& root, CaseSpec& c) {
   c.spring_model = *find_spring_model(r.choice("model", names, "k1"));
   c.spring_origin = origin_of(r, "model");
   c.kinematics = r.choice("kinematics", {"small", "finite"}, "small") == "small" ? Kinematics::small : Kinematics::finite;
+  // The FEM reference has no springs: their limits do not apply to it.
+  if (c.solver == Solver::fem) {
+    r.finish();
+    return;
+  }
   if (auto why = spring_model_refusal(c.spring_model, c.material)) {
     throw CaseError(c.spring_origin.where, "springs.model", *why + fmt::format(" [material.poisson_ratio at {}]", c.poisson_origin.where));
   }
@@ -423,6 +428,7 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   c.source = source;
   TableReader r(root, "", sources);
   c.title = r.optional_string("title").value_or("");
+  c.solver = r.choice("solver", {"dem", "fem"}, "dem") == "dem" ? Solver::dem : Solver::fem;
   read_plate(r, c);
   read_lattice(r, c);
   read_material(r, c);

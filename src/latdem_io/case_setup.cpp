@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "latdem/dem/stability.hpp"
+#include "latdem_fem/fem_model.hpp"
 #include "latdem_io/case_error.hpp"
 
 namespace latdem::io {
@@ -72,10 +73,23 @@ BuiltCase build_case(const CaseSpec& spec) {
   for (const auto& s : spec.node_sets) built.node_sets[s.name] = resolve_node_set(lat, s);
 
   SimulationSetup& setup = built.setup;
-  try {
-    setup.model = build_lattice_model(lat, spec.material, {spec.spring_model, spec.kinematics, spec.boundary});
-  } catch (const std::invalid_argument& e) {
-    throw CaseError(spec.spring_origin.where, "springs.model", e.what());
+  if (spec.solver == Solver::fem) {
+    // Linear triangles on the lattice's own triangulation, lumped masses:
+    // the particles are the FEM's nodes and the elements replace the springs.
+    auto fem = std::make_shared<const fem::LinearTriangleModel>(
+        fem::LinearTriangleModel::setup(lat, spec.material, spec.kinematics));
+    setup.model.reference_position = lat.position;
+    setup.model.mass = fem->lumped_mass();
+    setup.model.inverse_mass.resize(setup.model.mass.size());
+    for (std::size_t n = 0; n < setup.model.mass.size(); ++n) setup.model.inverse_mass[n] = 1.0 / setup.model.mass[n];
+    setup.model.kinematics = spec.kinematics;
+    setup.internal_forces = std::move(fem);
+  } else {
+    try {
+      setup.model = build_lattice_model(lat, spec.material, {spec.spring_model, spec.kinematics, spec.boundary});
+    } catch (const std::invalid_argument& e) {
+      throw CaseError(spec.spring_origin.where, "springs.model", e.what());
+    }
   }
 
   // Two walls may share a particle only if they prescribe different components.
@@ -104,7 +118,9 @@ BuiltCase build_case(const CaseSpec& spec) {
     built.probes.push_back({p.name, *nearest_node(lat, candidates, p.at)});
   }
 
-  built.dt_bound = critical_time_step(setup.model);
+  built.dt_bound = setup.internal_forces
+                       ? 2.0 / std::sqrt(setup.internal_forces->max_frequency_squared_bound(setup.model.mass))
+                       : critical_time_step(setup.model);
   if (spec.dt) {
     if (*spec.dt > built.dt_bound) {
       throw CaseError(spec.dt_origin.where, spec.dt_origin.key,

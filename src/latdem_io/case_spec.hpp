@@ -59,9 +59,14 @@ struct ProbeSpec {
   KeyOrigin origin, at_origin, on_origin;
 };
 
+/// Which discretisation runs the case: the lattice DEM, or the linear-triangle
+/// FEM reference on the same nodes (the paper's ANSYS comparison).
+enum class Solver { dem, fem };
+
 struct CaseSpec {
   std::filesystem::path source;
   std::string title;
+  Solver solver = Solver::dem;
 
   double length = 0.0;     ///< H, m
   double height = 0.0;     ///< B, m

@@ -51,6 +51,7 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   const LatticeGeometry& g = b.lattice.geometry;
   toml::table root;
   if (!c.title.empty()) root.insert("title", c.title);
+  root.insert("solver", c.solver == Solver::dem ? "dem" : "fem");
   root.insert("plate", toml::table{{"length", c.length}, {"height", c.height}, {"thickness", c.thickness}});
   toml::table lattice;
   if (c.subdivisions) lattice.insert("subdivisions", *c.subdivisions);

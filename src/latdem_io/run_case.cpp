@@ -41,10 +41,10 @@ class TimeAverage {
   std::vector<double> integral_, last_;
 };
 
-/// Probe displacements and wall reactions, in that order: the quantities averaged over time.
-std::vector<double> observed(const Simulation& sim, const BuiltCase& b) {
-  std::vector<double> v;
-  v.reserve(2 * (b.probes.size() + sim.walls().size()));
+/// Probe displacements and wall reactions, in that order: the quantities
+/// averaged over time. Fills `v` in place: it is called every step.
+void observe(const Simulation& sim, const BuiltCase& b, std::vector<double>& v) {
+  v.clear();
   for (const Probe& p : b.probes) {
     v.push_back(sim.displacement()[p.node].x);
     v.push_back(sim.displacement()[p.node].y);
@@ -53,7 +53,6 @@ std::vector<double> observed(const Simulation& sim, const BuiltCase& b) {
     v.push_back(sim.wall_reaction(w).x);
     v.push_back(sim.wall_reaction(w).y);
   }
-  return v;
 }
 
 class SnapshotWriter {
@@ -87,6 +86,8 @@ class SnapshotWriter {
     particles.point_vectors = {{"displacement", u}, {"velocity", sim.velocity()}};
     particles.point_scalars = {{"mass", m.mass}};
     write_vtu(dir_ / "vtu" / ("particles_" + stem + ".vtu"), particles);
+    particles_.add(sim.time(), "vtu/particles_" + stem + ".vtu");
+    if (s.size() == 0) return;  // the FEM has elements, not springs
     VtuPieces springs;
     springs.points = position_;
     springs.line_i = s.node_i;
@@ -94,7 +95,6 @@ class SnapshotWriter {
     springs.point_vectors = {{"displacement", u}};
     springs.cell_scalars = {{"force", spring_force_}, {"elongation", elongation_}};
     write_vtu(dir_ / "vtu" / ("springs_" + stem + ".vtu"), springs);
-    particles_.add(sim.time(), "vtu/particles_" + stem + ".vtu");
     springs_.add(sim.time(), "vtu/springs_" + stem + ".vtu");
   }
 
@@ -114,19 +114,21 @@ const std::vector<std::string>& run_output_names() {
   return names;
 }
 
-void prepare_output_dir(const fs::path& dir) {
+void prepare_output_dir(const fs::path& dir) { prepare_output_dir(dir, "resolved-case.toml", run_output_names()); }
+
+void prepare_output_dir(const fs::path& dir, const std::string& marker, const std::vector<std::string>& outputs) {
   std::error_code ec;
   const std::string where = "--out / output.dir";
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw CaseError(where, "output.dir", fmt::format("'{}' exists and is not a folder", dir.string()));
     const bool empty = fs::is_empty(dir, ec);
-    if (!empty && !fs::exists(dir / "resolved-case.toml", ec)) {
+    if (!empty && !fs::exists(dir / marker, ec)) {
       throw CaseError(where, "output.dir",
                       fmt::format("'{}' holds files that no latdem run wrote; choose another folder with --out, "
                                   "or empty it",
                                   dir.string()));
     }
-    for (const auto& name : run_output_names()) fs::remove_all(dir / name, ec);
+    for (const auto& name : outputs) fs::remove_all(dir / name, ec);
   } else {
     fs::create_directories(dir, ec);
     if (ec) throw CaseError(where, "output.dir", fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
@@ -162,9 +164,12 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   }
   for (const char* c : {"kinetic_energy", "elastic_energy", "external_work", "damping_work"}) columns.emplace_back(c);
   HistoryCsv history(dir / "history.csv", columns);
+  std::vector<double> observed;
+  observed.reserve(2 * (built.probes.size() + sim.walls().size()));
   const auto write_history = [&] {
     std::vector<double> row = {static_cast<double>(sim.steps_done()), sim.time()};
-    for (double v : observed(sim, built)) row.push_back(v);
+    observe(sim, built, observed);
+    for (double v : observed) row.push_back(v);
     row.push_back(sim.kinetic_energy());
     row.push_back(sim.elastic_energy());
     row.push_back(sim.external_work());
@@ -176,7 +181,8 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   if (spec.write_vtu) snapshots.emplace(dir, sim);
 
   TimeAverage averages(2 * (built.probes.size() + sim.walls().size()));
-  averages.start(observed(sim, built));
+  observe(sim, built, observed);
+  averages.start(observed);
   write_history();
   if (snapshots) snapshots->write(sim);
 
@@ -186,7 +192,8 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   for (std::int64_t n = 1; n <= steps; ++n) {
     const bool history_step = n % built.history_every == 0 || n == steps;
     sim.step(history_step);
-    averages.add(observed(sim, built), sim.dt());
+    observe(sim, built, observed);
+    averages.add(observed, sim.dt());
     if (history_step) write_history();
     if (snapshots && ((built.snapshot_every > 0 && n % built.snapshot_every == 0) || n == steps)) snapshots->write(sim);
     if (options.progress && (n & 255) == 0) {
@@ -207,7 +214,9 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
                         {"rows", geometry.rows},                 {"particles", node_count},
                         {"springs", spring_count},               {"triangles", triangle_count},
                         {"degrees_of_freedom", 2 * node_count}};
-  summary["spring_model"] = std::string(spring_model_name(spec.spring_model));
+  summary["solver"] = spec.solver == Solver::dem ? "dem" : "fem";
+  summary["spring_model"] = spec.solver == Solver::dem ? nlohmann::json(std::string(spring_model_name(spec.spring_model)))
+                                                       : nlohmann::json(nullptr);
   summary["kinematics"] = spec.kinematics == Kinematics::small ? "small" : "finite";
   summary["dt"] = sim.dt();
   summary["dt_bound"] = built.dt_bound;
@@ -215,7 +224,8 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   summary["end_time"] = sim.time();
   summary["wall_time_s"] = seconds;
   summary["particle_steps_per_second"] = seconds > 0 ? static_cast<double>(node_count) * static_cast<double>(steps) / seconds : 0.0;
-  const auto last = observed(sim, built);
+  observe(sim, built, observed);
+  const std::vector<double>& last = observed;
   std::size_t k = 0;
   for (const Probe& p : built.probes) {
     const Vec2 x = sim.model().reference_position[p.node];

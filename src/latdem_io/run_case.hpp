@@ -25,6 +25,11 @@ struct RunOptions {
 /// folder is created, and its writability checked, here.
 void prepare_output_dir(const std::filesystem::path& dir);
 
+/// The same rule for any kind of result folder: `marker` is the file that
+/// shows latdem made it, `outputs` the names it replaces.
+void prepare_output_dir(const std::filesystem::path& dir, const std::string& marker,
+                        const std::vector<std::string>& outputs);
+
 /// Runs the case to its last step and writes every output; returns the summary it wrote.
 nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions& options = {});
 

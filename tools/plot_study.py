@@ -1,0 +1,101 @@
+#!/usr/bin/python3
+"""Figures of a latdem study folder, like the paper's Figs. 4-7:
+histories of u_E and q_E for each Poisson's ratio (every model against FEM),
+and their time averages against Poisson's ratio.
+
+Usage: tools/plot_study.py STUDY_DIR [PROBE] [WALL]   (writes STUDY_DIR/figures/*.png)
+"""
+import csv
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+STYLE = {
+    "fem": dict(color="black", lw=2.0, ls="-", label="FEM (linear triangles)"),
+    "k1": dict(color="tab:blue", lw=1.2, ls="--", label="DEM, single spring K1 (Eq. 22)"),
+    "k2": dict(color="tab:orange", lw=1.2, ls="-.", label="DEM, single spring K2 (Eq. 23)"),
+    "normal_shear": dict(color="tab:green", lw=1.2, ls=":", label="DEM, normal + shear (Eq. 24)"),
+}
+
+
+def style(model):
+    return STYLE.get(model, dict(lw=1.2, label=model))
+
+
+def read_history(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+
+def histories(study, runs, column, ylabel, target):
+    ratios = sorted({r["poisson_ratio"] for r in runs})
+    cols = 3
+    nrows = (len(ratios) + cols - 1) // cols
+    fig, axes = plt.subplots(nrows, cols, figsize=(4.2 * cols, 3.0 * nrows), sharex=True, squeeze=False)
+    for ax, nu in zip(axes.flat, ratios):
+        for r in runs:
+            if r["poisson_ratio"] != nu or r["refused"]:
+                continue
+            h = read_history(study / r["dir"] / "history.csv")
+            ax.plot([t * 1e3 for t in h["time"]], [v * 1e3 for v in h[column]], **style(r["model"]))
+        ax.set_title(f"ν = {nu:.2f}")
+        ax.grid(alpha=0.3)
+        ax.set_ylabel(ylabel)
+    for ax in axes.flat[len(ratios):]:
+        ax.axis("off")
+    for ax in axes[-1]:
+        ax.set_xlabel("time (ms)")
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8)
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    fig.savefig(target, dpi=120)
+    plt.close(fig)
+    print(f"wrote {target}")
+
+
+def averages(table, column, ylabel, target, scale=1e3):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    models = []
+    for row in table:
+        if row["model"] not in models:
+            models.append(row["model"])
+    for model in models:
+        pts = [(float(r["poisson_ratio"]), float(r[column]) * scale) for r in table if r["model"] == model and r[column]]
+        if pts:
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", **style(model))
+    ax.set_xlabel("Poisson's ratio ν")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(target, dpi=120)
+    plt.close(fig)
+    print(f"wrote {target}")
+
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    study = Path(sys.argv[1])
+    probe = sys.argv[2] if len(sys.argv) > 2 else "E"
+    wall = sys.argv[3] if len(sys.argv) > 3 else "AB"
+    runs = json.loads((study / "runs.json").read_text())
+    with open(study / "table.csv", newline="") as f:
+        table = list(csv.DictReader(f))
+    out = study / "figures"
+    out.mkdir(exist_ok=True)
+    histories(study, runs, f"{probe}_ux", f"$u_{probe}$ (mm)", out / "fig4-uE-histories.png")
+    averages(table, "uE_average", f"time average of $u_{probe}$ (mm)", out / "fig5-uE-average.png")
+    histories(study, runs, f"{probe}_uy", f"$q_{probe}$ (mm)", out / "fig6-qE-histories.png")
+    averages(table, "qE_average", f"time average of $q_{probe}$ (mm)", out / "fig7-qE-average.png")
+    averages(table, "R_end", f"reaction on {wall} at the end (kN)", out / "reaction-end.png", scale=1e-3)
+
+
+if __name__ == "__main__":
+    main()
