@@ -95,6 +95,7 @@ def main():
     histories(study, runs, f"{probe}_uy", f"$q_{probe}$ (mm)", out / "fig6-qE-histories.png")
     averages(table, "qE_average", f"time average of $q_{probe}$ (mm)", out / "fig7-qE-average.png")
     averages(table, "R_end", f"reaction on {wall} at the end (kN)", out / "reaction-end.png", scale=1e-3)
+    averages(table, "R_average", f"time average of the reaction on {wall} (kN)", out / "reaction-average.png", scale=1e-3)
 
 
 if __name__ == "__main__":

@@ -34,6 +34,7 @@ std::optional<double> value_of(const StudyRun& run, const StudySpec& study, std:
     case 0: return probe["time_average"]["ux"].get<double>();
     case 1: return probe["time_average"]["uy"].get<double>();
     case 2: return wall["final_reaction"]["Rx"].get<double>();
+    case 3: return wall["time_average_reaction"]["Rx"].get<double>();
     default: return std::nullopt;
   }
 }
@@ -49,6 +50,7 @@ void write_tables(const StudySpec& study, const std::vector<StudyRun>& runs) {
       {"uE_average", fmt::format("Time average of u_{} (longitudinal displacement)", study.probe), 1e3, "mm"},
       {"qE_average", fmt::format("Time average of q_{} (transversal displacement)", study.probe), 1e3, "mm"},
       {"R_end", fmt::format("Reaction on {} at the end of the run", study.wall), 1e-3, "kN"},
+      {"R_average", fmt::format("Time average of the reaction on {}", study.wall), 1e-3, "kN"},
   };
   const bool has_fem = std::find(study.models.begin(), study.models.end(), "fem") != study.models.end();
 
