@@ -16,15 +16,19 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 STYLE = {
-    "fem": dict(color="black", lw=2.0, ls="-", label="FEM (linear triangles)"),
-    "k1": dict(color="tab:blue", lw=1.2, ls="--", label="DEM, single spring K1 (Eq. 22)"),
-    "k2": dict(color="tab:orange", lw=1.2, ls="-.", label="DEM, single spring K2 (Eq. 23)"),
-    "normal_shear": dict(color="tab:green", lw=1.2, ls=":", label="DEM, normal + shear (Eq. 24)"),
+    "fem": dict(color="0.55", lw=3.0, ls="-", marker="o", label="FEM (linear triangles)", zorder=1),
+    "k1": dict(color="tab:blue", lw=1.2, ls="--", marker="^", label="DEM, single spring K1 (Eq. 22)", zorder=3),
+    "k2": dict(color="tab:orange", lw=1.2, ls="-.", marker="v", label="DEM, single spring K2 (Eq. 23)", zorder=3),
+    "normal_shear": dict(color="tab:green", lw=1.4, ls=":", marker="s", label="DEM, normal + shear (Eq. 24)",
+                         zorder=4),
 }
 
 
-def style(model):
-    return STYLE.get(model, dict(lw=1.2, label=model))
+def style(model, markers=True):
+    st = dict(STYLE.get(model, dict(lw=1.2, label=model)))
+    if not markers:
+        st.pop("marker", None)
+    return st
 
 
 def read_history(path):
@@ -43,7 +47,7 @@ def histories(study, runs, column, ylabel, target):
             if r["poisson_ratio"] != nu or r["refused"]:
                 continue
             h = read_history(study / r["dir"] / "history.csv")
-            ax.plot([t * 1e3 for t in h["time"]], [v * 1e3 for v in h[column]], **style(r["model"]))
+            ax.plot([t * 1e3 for t in h["time"]], [v * 1e3 for v in h[column]], **style(r["model"], markers=False))
         ax.set_title(f"ν = {nu:.2f}")
         ax.grid(alpha=0.3)
         ax.set_ylabel(ylabel)
@@ -68,7 +72,7 @@ def averages(table, column, ylabel, target, scale=1e3):
     for model in models:
         pts = [(float(r["poisson_ratio"]), float(r[column]) * scale) for r in table if r["model"] == model and r[column]]
         if pts:
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", **style(model))
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], **style(model))
     ax.set_xlabel("Poisson's ratio ν")
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)

@@ -114,7 +114,10 @@ TEST(FemReference, DemWithConsistentBoundaryAndFemAreOneSystemAtOneThird) {
 TEST(FemReference, PapersDemAgreesWithFemAtNuOneThirdToTheMeasuredTolerance) {
   // The Section 4 plate as the paper ran it (nu = 0.33, uniform masses, full
   // edge springs) against FEM. Measured: <u_E> 0.005 %, <q_E> 1.0 %, R_AB at
-  // 2 ms 0.8 %. The 1 % in q_E is the paper boundary's extra edge stiffness.
+  // 2 ms 0.8 %, <R_AB> 2.5 %. The 1 % in q_E is the lattice's own Poisson's
+  // ratio, 1/3 against the material's 0.33 (q scales with nu: 0.3333/0.33 =
+  // 1.010); the 2.5 % in the mean reaction is the paper boundary's extra
+  // edge springs (37 rows acting as 37, not 36, row spacings high).
   latdem::test::TempDir tmp("dem-fem");
   nlohmann::json results[2];
   for (int k = 0; k < 2; ++k) {
