@@ -2,6 +2,7 @@
 add_library(latdem
   lattice/hex_lattice.cpp
   lattice/node_set.cpp
+  lattice/lattice_defects.cpp
   material/material.cpp
   springs/spring_stiffness.cpp
   springs/spring_model.cpp
@@ -14,8 +15,13 @@ add_library(latdem
   dem/velocity_verlet.cpp
   dem/simulation.cpp
   dem/linear_statics.cpp
+  fracture/counter_rng.cpp
+  fracture/spring_strength.cpp
 )
 add_library(latdem::latdem ALIAS latdem)
 target_include_directories(latdem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(latdem PRIVATE ${LATDEM_WARNINGS})
 target_link_libraries(latdem PUBLIC fmt::fmt Eigen3::Eigen)
+# The strength generator promises the same numbers on every machine: no fused
+# multiply-adds that a compiler might or might not form.
+set_source_files_properties(fracture/counter_rng.cpp fracture/spring_strength.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -132,6 +132,10 @@ void read_lattice(TableReader& root, CaseSpec& c) {
   TableReader r(root.table("lattice"), "lattice", root.sources());
   const auto nx = r.optional_integer("subdivisions");
   c.spacing = r.optional_number("spacing");
+  if (const auto rows = r.optional_integer("rows")) {
+    if (*rows < 2 || *rows > 100'000'000) r.fail("rows", fmt::format("must be an integer in [2, 1e8], got {}", *rows));
+    c.rows = static_cast<int>(*rows);
+  }
   const std::string boundary = r.choice("boundary", {"paper", "consistent"}, "paper");
   c.boundary = boundary == "paper" ? BoundaryTreatment::paper : BoundaryTreatment::consistent;
   if (nx && c.spacing) r.fail("spacing", "give either lattice.subdivisions or lattice.spacing, not both");
@@ -215,6 +219,53 @@ void read_time(TableReader& root, CaseSpec& c) {
   if (c.end_time) require_positive(r, "end_time", *c.end_time);
   c.damping = r.optional_number("damping").value_or(0.0);
   if (c.damping < 0.0) r.fail("damping", fmt::format("must be >= 0 (1/s), got {}", c.damping));
+  r.finish();
+}
+
+void read_fracture(TableReader& root, CaseSpec& c) {
+  const toml::table* t = root.optional_table("fracture");
+  if (t == nullptr) return;
+  TableReader r(*t, "fracture", root.sources());
+  FractureSpec& f = c.fracture;
+  f.enabled = true;
+  f.origin = origin_of(r, "strength");
+  StrengthSpec& s = f.strength;
+  s.mean = r.number("strength");
+  require_positive(r, "strength", s.mean);
+  const std::string distribution = r.choice("distribution", {"homogeneous", "gaussian", "weibull"}, "homogeneous");
+  const auto alpha = r.optional_number("alpha");
+  const auto sd = r.optional_number("standard_deviation");
+  const auto modulus = r.optional_number("weibull_modulus");
+  const auto seed = r.optional_integer("seed");
+  const auto only_for = [&](bool given, std::string_view key, std::string_view for_what) {
+    if (given) r.fail(key, fmt::format("applies to fracture.distribution = \"{}\" only", for_what));
+  };
+  if (distribution == "homogeneous") {
+    s.distribution = StrengthDistribution::homogeneous;
+    only_for(alpha.has_value(), "alpha", "gaussian");
+    only_for(sd.has_value(), "standard_deviation", "gaussian");
+    only_for(modulus.has_value(), "weibull_modulus", "weibull");
+  } else if (distribution == "gaussian") {
+    s.distribution = StrengthDistribution::gaussian;
+    only_for(modulus.has_value(), "weibull_modulus", "weibull");
+    if (!alpha) r.fail("", "missing key 'fracture.alpha' (strengths are kept within [(1-alpha), (1+alpha)] strength)");
+    if (!(*alpha >= 0.0 && *alpha < 1.0)) r.fail("alpha", fmt::format("must be in [0, 1), got {}", *alpha));
+    s.alpha = *alpha;
+    // Default: the band is +-2 standard deviations (the paper gives none).
+    s.standard_deviation = sd.value_or(0.5 * s.alpha * s.mean);
+    if (sd) require_positive(r, "standard_deviation", *sd);
+    if (s.alpha > 0.0 && s.alpha * s.mean < 1e-4 * s.standard_deviation)
+      r.fail("alpha", "the band (1 +- alpha) strength is too narrow for this standard deviation");
+  } else {
+    s.distribution = StrengthDistribution::weibull;
+    only_for(alpha.has_value(), "alpha", "gaussian");
+    only_for(sd.has_value(), "standard_deviation", "gaussian");
+    if (!modulus) r.fail("", "missing key 'fracture.weibull_modulus' (the Weibull shape m > 0)");
+    require_positive(r, "weibull_modulus", *modulus);
+    s.weibull_modulus = *modulus;
+  }
+  if (seed && *seed < 0) r.fail("seed", fmt::format("must be >= 0, got {}", *seed));
+  s.seed = static_cast<std::uint64_t>(seed.value_or(1));
   r.finish();
 }
 
@@ -386,6 +437,49 @@ void read_loads(TableReader& root, CaseSpec& c) {
   });
 }
 
+void read_defects(TableReader& root, CaseSpec& c) {
+  for_each_table_in_array(root, "defects", [&](TableReader& r) {
+    DefectSpec d;
+    const std::string kind = r.choice("kind", {"hole", "slit", "weak_zone"}, "");
+    d.origin = origin_of(r, "kind");
+    if (kind == "hole") {
+      d.kind = DefectSpec::Kind::hole;
+      d.centre = r.point("centre");
+      d.radius = r.number("radius");
+      require_positive(r, "radius", d.radius);
+    } else if (kind == "slit") {
+      if (c.solver == Solver::fem) r.fail("kind", "a slit cuts springs; the FEM reference has none");
+      d.kind = DefectSpec::Kind::slit;
+      d.from = r.point("from");
+      d.to = r.point("to");
+      if (norm(d.to - d.from) == 0.0) r.fail("to", "the slit's ends coincide");
+    } else {
+      d.kind = DefectSpec::Kind::weak_zone;
+      if (!c.fracture.enabled) r.fail("kind", "a weak zone needs a [fracture] table (it scales strengths)");
+      const toml::table* box = r.optional_table("box");
+      const toml::table* circle = r.optional_table("circle");
+      if ((box != nullptr) == (circle != nullptr)) r.fail("", "give exactly one of 'box' or 'circle'");
+      if (box) {
+        TableReader rb(*box, r.key_path("box"), root.sources());
+        d.box = true;
+        d.box_min = rb.point("min");
+        d.box_max = rb.point("max");
+        if (!(d.box_min.x <= d.box_max.x && d.box_min.y <= d.box_max.y)) rb.fail("max", "must not be below 'min' in x or y");
+        rb.finish();
+      } else {
+        TableReader rc(*circle, r.key_path("circle"), root.sources());
+        d.centre = rc.point("centre");
+        d.radius = rc.number("radius");
+        require_positive(rc, "radius", d.radius);
+        rc.finish();
+      }
+      d.factor = r.number("factor");
+      if (d.factor < 0.0) r.fail("factor", fmt::format("must be >= 0, got {}", d.factor));
+    }
+    c.defects.push_back(d);
+  });
+}
+
 void read_probes(TableReader& root, CaseSpec& c) {
   for_each_table_in_array(root, "probes", [&](TableReader& r) {
     ProbeSpec p;
@@ -434,12 +528,17 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   read_material(r, c);
   read_springs(r, c);
   read_time(r, c);
+  read_fracture(r, c);
+  if (c.solver == Solver::fem && c.fracture.enabled) {
+    throw CaseError(c.fracture.origin.where, "fracture", "the FEM reference has no springs to break: remove [fracture] or use solver = \"dem\"");
+  }
+  read_defects(r, c);
   read_node_sets(r, c);
   read_walls(r, c);
   read_loads(r, c);
   read_probes(r, c);
   read_output(r, c);
-  r.finish({"springs", "node_sets", "walls", "loads", "probes", "output"});
+  r.finish({"springs", "node_sets", "walls", "loads", "probes", "output", "fracture", "defects", "solver"});
   return c;
 }
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "latdem/dem/stability.hpp"
+#include "latdem/lattice/lattice_defects.hpp"
 #include "latdem_fem/fem_model.hpp"
 #include "latdem_io/case_error.hpp"
 
@@ -42,9 +43,20 @@ std::uint64_t estimated_memory_bytes(const LatticeCounts& c) {
 }
 
 BuiltCase build_case(const CaseSpec& spec) {
-  const LatticeGeometry geometry =
+  LatticeGeometry geometry =
       spec.subdivisions ? lattice_geometry_from_subdivisions(spec.length, spec.height, *spec.subdivisions)
                         : lattice_geometry_from_spacing(spec.length, spec.height, *spec.spacing);
+  if (spec.rows) {
+    // An explicit row count may overshoot B by less than one row spacing
+    // (the paper's fine grid of Section 5 does: 71 rows span 101 mm).
+    const double pitch = geometry.spacing * std::sqrt(3.0) / 2;
+    if ((*spec.rows - 1) * pitch > spec.height + pitch * (1 - 1e-9)) {
+      throw CaseError(spec.lattice_origin.where, "lattice.rows",
+                      fmt::format("{} rows span {:.6g} m, more than plate.height = {} m plus one row spacing ({:.6g} m)",
+                                  *spec.rows, (*spec.rows - 1) * pitch, spec.height, pitch));
+    }
+    geometry.rows = *spec.rows;
+  }
   if (geometry.rows < 2) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
                     fmt::format("spacing L = {} m leaves a single row: plate.height = {} m must be at least "
@@ -64,6 +76,13 @@ BuiltCase build_case(const CaseSpec& spec) {
 
   BuiltCase built;
   built.lattice = build_hex_lattice(geometry);
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::hole) continue;
+    const NodeSet removed = nodes_in_circle(built.lattice, d.centre, d.radius);
+    if (removed.empty()) throw CaseError(d.origin.where, d.origin.key, "the hole removes no particle: enlarge its radius or move it");
+    if (removed.size() == built.lattice.node_count()) throw CaseError(d.origin.where, d.origin.key, "the hole removes every particle");
+    built.lattice = without_nodes(built.lattice, removed);
+  }
   const HexLattice& lat = built.lattice;
   built.node_sets["left"] = edge_nodes(lat, LatticeEdge::left);
   built.node_sets["right"] = edge_nodes(lat, LatticeEdge::right);
@@ -90,6 +109,26 @@ BuiltCase build_case(const CaseSpec& spec) {
     } catch (const std::invalid_argument& e) {
       throw CaseError(spec.spring_origin.where, "springs.model", e.what());
     }
+  }
+
+  if (spec.fracture.enabled) {
+    // R_ij = sigma_0,ij A_eff (Eqs. 25-27); a weak zone scales sigma_0 inside it.
+    std::vector<double>& capacity = setup.model.springs.capacity;
+    capacity = spring_strengths(spec.fracture.strength, lat.spring_count());
+    const double area = effective_area(geometry.spacing, spec.thickness);
+    for (double& c : capacity) c *= area;
+    for (const DefectSpec& d : spec.defects) {
+      if (d.kind != DefectSpec::Kind::weak_zone) continue;
+      const auto inside = d.box ? springs_in_box(lat, d.box_min, d.box_max) : springs_in_circle(lat, d.centre, d.radius);
+      if (inside.empty()) throw CaseError(d.origin.where, d.origin.key, "the weak zone holds no spring");
+      for (SpringId e : inside) capacity[e] *= d.factor;
+    }
+  }
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::slit) continue;
+    const auto cut = springs_crossing(lat, d.from, d.to);
+    if (cut.empty()) throw CaseError(d.origin.where, d.origin.key, "the slit crosses no spring");
+    setup.initially_broken.insert(setup.initially_broken.end(), cut.begin(), cut.end());
   }
 
   // Two walls may share a particle only if they prescribe different components.

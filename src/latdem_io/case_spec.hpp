@@ -9,6 +9,7 @@
 
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/dem/time_function.hpp"
+#include "latdem/fracture/spring_strength.hpp"
 #include "latdem/lattice/node_set.hpp"
 #include "latdem_io/case_error.hpp"
 
@@ -59,6 +60,26 @@ struct ProbeSpec {
   KeyOrigin origin, at_origin, on_origin;
 };
 
+/// Spring rupture (SPEC.md section 5): strengths and how they are drawn.
+struct FractureSpec {
+  bool enabled = false;
+  StrengthSpec strength;
+  KeyOrigin origin;
+};
+
+/// The paper's "imitated defect" and its kin.
+struct DefectSpec {
+  enum class Kind { hole, slit, weak_zone };
+  Kind kind = Kind::hole;
+  Vec2 centre;             ///< hole, circular weak zone, m
+  double radius = 0.0;     ///< m
+  Vec2 from, to;           ///< slit ends, m
+  bool box = false;        ///< weak zone: box (true) or circle
+  Vec2 box_min, box_max;   ///< m
+  double factor = 1.0;     ///< weak zone: strength multiplier
+  KeyOrigin origin;
+};
+
 /// Which discretisation runs the case: the lattice DEM, or the linear-triangle
 /// FEM reference on the same nodes (the paper's ANSYS comparison).
 enum class Solver { dem, fem };
@@ -74,6 +95,7 @@ struct CaseSpec {
 
   std::optional<int> subdivisions;  ///< nx
   std::optional<double> spacing;    ///< L, m
+  std::optional<int> rows;          ///< node rows; default: as many as fit in the height
   BoundaryTreatment boundary = BoundaryTreatment::paper;
   KeyOrigin lattice_origin;
 
@@ -89,6 +111,9 @@ struct CaseSpec {
   std::optional<std::int64_t> steps;
   std::optional<double> end_time;  ///< s
   double damping = 0.0;            ///< 1/s
+
+  FractureSpec fracture;
+  std::vector<DefectSpec> defects;
 
   std::vector<NodeSetSpec> node_sets;
   std::vector<WallSpec> walls;

@@ -56,6 +56,7 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   toml::table lattice;
   if (c.subdivisions) lattice.insert("subdivisions", *c.subdivisions);
   else lattice.insert("spacing", *c.spacing);
+  if (c.rows) lattice.insert("rows", *c.rows);
   lattice.insert("boundary", c.boundary == BoundaryTreatment::paper ? "paper" : "consistent");
   root.insert("lattice", std::move(lattice));
   root.insert("material", toml::table{{"youngs_modulus", c.material.youngs_modulus},
@@ -66,6 +67,45 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
                                      {"kinematics", c.kinematics == Kinematics::small ? "small" : "finite"}});
   // The step actually used, whatever the case asked for ("auto" included).
   root.insert("time", toml::table{{"dt", b.setup.dt}, {"steps", b.steps}, {"damping", c.damping}});
+  if (c.fracture.enabled) {
+    const StrengthSpec& st = c.fracture.strength;
+    toml::table f{{"strength", st.mean}};
+    switch (st.distribution) {
+      case StrengthDistribution::homogeneous: f.insert("distribution", "homogeneous"); break;
+      case StrengthDistribution::gaussian:
+        f.insert("distribution", "gaussian");
+        f.insert("alpha", st.alpha);
+        f.insert("standard_deviation", st.standard_deviation);
+        break;
+      case StrengthDistribution::weibull:
+        f.insert("distribution", "weibull");
+        f.insert("weibull_modulus", st.weibull_modulus);
+        break;
+    }
+    f.insert("seed", static_cast<std::int64_t>(st.seed));
+    root.insert("fracture", std::move(f));
+  }
+  if (!c.defects.empty()) {
+    toml::array defects;
+    for (const auto& d : c.defects) {
+      switch (d.kind) {
+        case DefectSpec::Kind::hole:
+          defects.push_back(toml::table{{"kind", "hole"}, {"centre", point(d.centre)}, {"radius", d.radius}});
+          break;
+        case DefectSpec::Kind::slit:
+          defects.push_back(toml::table{{"kind", "slit"}, {"from", point(d.from)}, {"to", point(d.to)}});
+          break;
+        case DefectSpec::Kind::weak_zone: {
+          toml::table t{{"kind", "weak_zone"}, {"factor", d.factor}};
+          if (d.box) t.insert("box", toml::table{{"min", point(d.box_min)}, {"max", point(d.box_max)}});
+          else t.insert("circle", toml::table{{"centre", point(d.centre)}, {"radius", d.radius}});
+          defects.push_back(std::move(t));
+          break;
+        }
+      }
+    }
+    root.insert("defects", std::move(defects));
+  }
   if (!c.node_sets.empty()) {
     toml::table sets;
     for (const auto& s : c.node_sets) {

@@ -7,6 +7,7 @@
 
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem_io/case_error.hpp"
+#include "latdem_io/fracture_output.hpp"
 #include "latdem_io/history_csv.hpp"
 #include "latdem_io/resolved_case.hpp"
 #include "latdem_io/vtu_writer.hpp"
@@ -63,7 +64,8 @@ class SnapshotWriter {
         springs_(dir / "springs.pvd"),
         position_(sim.model().node_count()),
         spring_force_(sim.model().springs.size()),
-        elongation_(sim.model().springs.size()) {
+        elongation_(sim.model().springs.size()),
+        broken_(sim.model().springs.size(), 0) {
     fs::create_directories(dir / "vtu");
   }
 
@@ -72,9 +74,12 @@ class SnapshotWriter {
     const auto u = sim.displacement();
     for (std::size_t n = 0; n < position_.size(); ++n) position_[n] = m.reference_position[n] + u[n];
     const SpringArrays& s = m.springs;
+    const auto broken = sim.broken();
     for (std::size_t e = 0; e < s.size(); ++e) {
+      const bool is_broken = !broken.empty() && broken[e] != 0;
+      broken_[e] = is_broken ? 1 : 0;
       // Axial force, positive in tension.
-      const Vec2 f = spring_force_on_i(s, m.kinematics, u, e);
+      const Vec2 f = spring_force_on_i(s, m.kinematics, u, e, is_broken);
       const Vec2 current = s.rest_length[e] * s.rest_direction[e] + u[s.node_j[e]] - u[s.node_i[e]];
       spring_force_[e] = dot(f, (1.0 / norm(current)) * current);
       elongation_[e] = m.kinematics == Kinematics::small ? dot(s.rest_direction[e], u[s.node_j[e]] - u[s.node_i[e]])
@@ -94,6 +99,7 @@ class SnapshotWriter {
     springs.line_j = s.node_j;
     springs.point_vectors = {{"displacement", u}};
     springs.cell_scalars = {{"force", spring_force_}, {"elongation", elongation_}};
+    springs.cell_ints = {{"broken", broken_}};
     write_vtu(dir_ / "vtu" / ("springs_" + stem + ".vtu"), springs);
     springs_.add(sim.time(), "vtu/springs_" + stem + ".vtu");
   }
@@ -103,14 +109,15 @@ class SnapshotWriter {
   PvdCollection particles_, springs_;
   std::vector<Vec2> position_;
   std::vector<double> spring_force_, elongation_;
+  std::vector<std::int32_t> broken_;
   int count_ = 0;
 };
 
 }  // namespace
 
 const std::vector<std::string>& run_output_names() {
-  static const std::vector<std::string> names = {"history.csv",   "summary.json", "resolved-case.toml",
-                                                 "particles.pvd", "springs.pvd",  "vtu"};
+  static const std::vector<std::string> names = {"history.csv", "summary.json", "resolved-case.toml", "particles.pvd",
+                                                 "springs.pvd", "vtu",          "breaks.csv",         "particles.csv"};
   return names;
 }
 
@@ -163,9 +170,16 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
     columns.push_back(w.name + "_Ry");
   }
   for (const char* c : {"kinetic_energy", "elastic_energy", "external_work", "damping_work"}) columns.emplace_back(c);
+  const bool rupture = sim.has_rupture();
+  if (rupture) {
+    columns.emplace_back("fracture_energy");
+    columns.emplace_back("broken_springs");
+    columns.emplace_back("max_tensile_stress");  // F / A_eff of the most loaded intact spring, Pa
+  }
   HistoryCsv history(dir / "history.csv", columns);
   std::vector<double> observed;
   observed.reserve(2 * (built.probes.size() + sim.walls().size()));
+  std::optional<FractureRecorder> fracture;
   const auto write_history = [&] {
     std::vector<double> row = {static_cast<double>(sim.steps_done()), sim.time()};
     observe(sim, built, observed);
@@ -174,11 +188,17 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
     row.push_back(sim.elastic_energy());
     row.push_back(sim.external_work());
     row.push_back(sim.damping_work());
+    if (rupture) {
+      row.push_back(sim.fracture_energy());
+      row.push_back(static_cast<double>(sim.broken_count()));
+      row.push_back(fracture->measure_tension(sim).stress);
+    }
     history.write_row(row);
   };
 
   std::optional<SnapshotWriter> snapshots;
   if (spec.write_vtu) snapshots.emplace(dir, sim);
+  if (rupture) fracture.emplace(dir, sim, effective_area(built.lattice.geometry.spacing, spec.thickness));
 
   TimeAverage averages(2 * (built.probes.size() + sim.walls().size()));
   observe(sim, built, observed);
@@ -194,6 +214,7 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
     sim.step(history_step);
     observe(sim, built, observed);
     averages.add(observed, sim.dt());
+    if (fracture) fracture->after_step(sim);
     if (history_step) write_history();
     if (snapshots && ((built.snapshot_every > 0 && n % built.snapshot_every == 0) || n == steps)) snapshots->write(sim);
     if (options.progress && (n & 255) == 0) {
@@ -247,6 +268,10 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
                        {"elastic", sim.elastic_energy()},
                        {"external_work", sim.external_work()},
                        {"damping_work", sim.damping_work()}};
+  if (fracture) {
+    summary["energy"]["fracture"] = sim.fracture_energy();
+    summary["fracture"] = fracture->summary(sim);
+  }
   write_text_file(dir / "summary.json", summary.dump(2) + "\n");
   return summary;
 }

@@ -32,6 +32,7 @@ struct SpringArrays {
   std::vector<double> rest_length;       ///< L, m
   std::vector<double> stiffness_normal;  ///< K or K_n, N/m
   std::vector<double> stiffness_shear;   ///< K_s, N/m; empty for central-force models
+  std::vector<double> capacity;          ///< R = sigma_0 A_eff, N (Eq. 25); empty: springs never break
 
   [[nodiscard]] std::size_t size() const { return node_i.size(); }
   [[nodiscard]] bool has_shear() const { return !stiffness_shear.empty(); }

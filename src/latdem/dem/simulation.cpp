@@ -1,6 +1,7 @@
 #include "latdem/dem/simulation.hpp"
 
 #include <fmt/format.h>
+#include <limits>
 #include <stdexcept>
 
 #include "latdem/dem/spring_forces.hpp"
@@ -37,24 +38,45 @@ Simulation::Simulation(SimulationSetup setup)
   }
   reactions_.assign(walls_.size(), {});
   reactions_before_.assign(walls_.size(), {});
+  const std::size_t n_springs = model_.springs.size();
+  if (!model_.springs.capacity.empty() || !setup.initially_broken.empty()) {
+    if (internal_forces_) throw std::invalid_argument("springs cannot break in a discretisation without springs");
+    broken_.assign(n_springs, 0);
+    if (model_.springs.capacity.empty()) unbreakable_.assign(n_springs, std::numeric_limits<double>::infinity());
+    for (SpringId e : setup.initially_broken) {
+      if (e >= n_springs) throw std::invalid_argument(fmt::format("spring {} does not exist", e));
+      broken_count_ += broken_[e] == 0;
+      broken_[e] = 1;
+    }
+  }
   refresh();
 }
 
 void Simulation::refresh() {
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
-  evaluate_forces(false);
+  evaluate_forces(false, false);
   damping_power_ = damping_power();
 }
 
-void Simulation::evaluate_forces(bool want_energy) {
+void Simulation::evaluate_forces(bool want_energy, bool after_drift) {
+  const std::size_t breaks_before = breaks_.size();
+  RuptureState rupture{model_.springs.capacity.empty() ? std::span<const double>(unbreakable_)
+                                                       : std::span<const double>(model_.springs.capacity),
+                       broken_, &breaks_, after_drift ? std::span<const Vec2>(v_) : std::span<const Vec2>(), dt_};
+  RuptureState* state = broken_.empty() ? nullptr : &rupture;
   if (internal_forces_) {
     const double energy = internal_forces_->compute(u_, f_, want_energy);
     if (want_energy) elastic_energy_ = energy;
   } else if (want_energy) {
-    elastic_energy_ = compute_spring_forces_and_energy(model_.springs, model_.kinematics, u_, f_);
+    elastic_energy_ = compute_spring_forces_and_energy(model_.springs, model_.kinematics, u_, f_, state);
   } else {
-    compute_spring_forces(model_.springs, model_.kinematics, u_, f_);
+    compute_spring_forces(model_.springs, model_.kinematics, u_, f_, state);
   }
+  for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
+    breaks_[b].time = time_;
+    fracture_energy_ += breaks_[b].energy;
+  }
+  broken_count_ += breaks_.size() - breaks_before;
   elastic_energy_current_ = want_energy;
   // Reactions use spring forces alone: a load on a prescribed component goes
   // straight into the wall.
@@ -74,7 +96,7 @@ void Simulation::step(bool want_energy) {
   external_work_ += load_work(t_before);
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
   reactions_before_ = reactions_;
-  evaluate_forces(want_energy);
+  evaluate_forces(want_energy, true);
   external_work_ += wall_work(t_before);
   kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_);
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
@@ -127,7 +149,7 @@ double Simulation::elastic_energy() {
       std::vector<Vec2> scratch(u_.size());
       elastic_energy_ = internal_forces_->compute(u_, scratch, true);
     } else {
-      elastic_energy_ = latdem::elastic_energy(model_.springs, model_.kinematics, u_);
+      elastic_energy_ = latdem::elastic_energy(model_.springs, model_.kinematics, u_, broken_);
     }
     elastic_energy_current_ = true;
   }

@@ -11,6 +11,7 @@
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/dem/nodal_load.hpp"
 #include "latdem/dem/rigid_wall.hpp"
+#include "latdem/fracture/tensile_rupture.hpp"
 
 namespace latdem {
 
@@ -24,6 +25,8 @@ struct SimulationSetup {
   /// Another internal force law on the same particles (the FEM reference);
   /// null: the springs of `model`.
   std::shared_ptr<const InternalForces> internal_forces;
+  /// Springs broken before the start (a slit defect): contact only.
+  std::vector<SpringId> initially_broken;
 };
 
 class Simulation {
@@ -65,8 +68,20 @@ class Simulation {
   /// Energy taken out by viscous damping since t = 0, J.
   [[nodiscard]] double damping_work() const { return damping_work_; }
 
+  /// Whether springs can break (capacities given) or some started broken.
+  [[nodiscard]] bool has_rupture() const { return !broken_.empty(); }
+  /// 1 for each broken spring (empty without rupture).
+  [[nodiscard]] std::span<const std::uint8_t> broken() const { return broken_; }
+  [[nodiscard]] std::size_t broken_count() const { return broken_count_; }
+  /// Every break so far, in time order (and spring order within a step).
+  [[nodiscard]] const std::vector<SpringBreak>& breaks() const { return breaks_; }
+  /// Elastic energy the broken springs held when they broke, J: with it the
+  /// balance kinetic + elastic + fracture + damping = external work closes.
+  [[nodiscard]] double fracture_energy() const { return fracture_energy_; }
+
  private:
-  void evaluate_forces(bool want_energy);
+  /// after_drift: v holds the drift velocity v_{n+1/2} (inside step()).
+  void evaluate_forces(bool want_energy, bool after_drift);
   [[nodiscard]] double load_work(double t_before) const;
   [[nodiscard]] double wall_work(double t_before) const;
   [[nodiscard]] double damping_power() const;
@@ -87,6 +102,11 @@ class Simulation {
   double damping_work_ = 0.0;
   double elastic_energy_ = 0.0;
   bool elastic_energy_current_ = false;
+  std::vector<std::uint8_t> broken_;
+  std::vector<double> unbreakable_;  ///< infinite capacities when only a slit breaks springs
+  std::vector<SpringBreak> breaks_;
+  std::size_t broken_count_ = 0;
+  double fracture_energy_ = 0.0;
 };
 
 }  // namespace latdem

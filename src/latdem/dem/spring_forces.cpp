@@ -7,43 +7,70 @@
 namespace latdem {
 namespace {
 
-/// Force on node i and energy of one spring. Small kinematics: elongation
-/// h = n0.(u_j - u_i) (Eq. 5) and shear slip g = t0.(u_j - u_i), forces along
-/// the fixed directions n0, t0. Finite: h = |L n0 + u_j - u_i| - L along the
-/// current line.
+/// How spring e is deformed. Small kinematics: elongation h = n0.(u_j - u_i)
+/// (Eq. 5) and shear slip g = t0.(u_j - u_i), forces along the fixed n0, t0.
+/// Finite: h = |L n0 + u_j - u_i| - L along the current line.
+struct SpringDeformation {
+  double h;
+  double g;
+  Vec2 normal;   ///< unit direction of the normal force on node i (from i toward j)
+  Vec2 tangent;
+};
+
 template <Kinematics kKinematics, bool kShear>
+inline SpringDeformation deformation(const SpringArrays& s, std::size_t e, Vec2 du) {
+  const Vec2 n0 = s.rest_direction[e];
+  if constexpr (kKinematics == Kinematics::small) {
+    if constexpr (kShear) {
+      const Vec2 t0 = perpendicular(n0);
+      return {dot(n0, du), dot(t0, du), n0, t0};
+    } else {
+      return {dot(n0, du), 0.0, n0, {}};
+    }
+  } else {
+    const double L = s.rest_length[e];
+    const Vec2 d = L * n0 + du;
+    const double len = norm(d);
+    return {len - L, 0.0, (1.0 / len) * d, {}};
+  }
+}
+
 struct SpringEvaluation {
   Vec2 force_on_i;
   double energy;
 };
 
-template <Kinematics kKinematics, bool kShear>
-inline SpringEvaluation<kKinematics, kShear> evaluate(const SpringArrays& s, std::size_t e, Vec2 du) {
-  const Vec2 n0 = s.rest_direction[e];
-  const LinearSpring normal{s.stiffness_normal[e]};
-  if constexpr (kKinematics == Kinematics::small) {
-    const double h = dot(n0, du);
-    Vec2 force = normal.force(h) * n0;
-    double energy = normal.energy(h);
-    if constexpr (kShear) {
-      const Vec2 t0 = perpendicular(n0);
-      const LinearSpring shear{s.stiffness_shear[e]};
-      const double g = dot(t0, du);
-      force += shear.force(g) * t0;
-      energy += shear.energy(g);
-    }
-    return {force, energy};
+/// The spring's law in its state: intact, a linear normal (and shear) spring;
+/// broken, contact in compression only.
+template <bool kShear>
+inline SpringEvaluation evaluate(const SpringArrays& s, std::size_t e, const SpringDeformation& d, bool broken) {
+  const double K = s.stiffness_normal[e];
+  if (broken) return {recontact_force(K, d.h) * d.normal, recontact_energy(K, d.h)};
+  const LinearSpring normal{K};
+  if constexpr (kShear) {
+    const LinearSpring shear{s.stiffness_shear[e]};
+    return {normal.force(d.h) * d.normal + shear.force(d.g) * d.tangent, normal.energy(d.h) + shear.energy(d.g)};
   } else {
-    const double L = s.rest_length[e];
-    const Vec2 d = L * n0 + du;
-    const double len = norm(d);
-    const double h = len - L;
-    return {(normal.force(h) / len) * d, normal.energy(h)};
+    return {normal.force(d.h) * d.normal, normal.energy(d.h)};
   }
 }
 
-template <Kinematics kKinematics, bool kShear, bool kEnergy>
-double force_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2> f) {
+/// Energy spring e takes with it as it breaks (see released_energy): its
+/// elongation one step back comes from undoing the last drift, u - dt v.
+template <Kinematics kKinematics, bool kShear>
+double released(const SpringArrays& s, std::size_t e, const SpringDeformation& now, std::span<const Vec2> u,
+                const RuptureState& r) {
+  const NodeId i = s.node_i[e], j = s.node_j[e];
+  if (r.drift_velocity.empty()) return evaluate<kShear>(s, e, now, false).energy;
+  const Vec2 du_before = (u[j] - r.dt * r.drift_velocity[j]) - (u[i] - r.dt * r.drift_velocity[i]);
+  const SpringDeformation before = deformation<kKinematics, kShear>(s, e, du_before);
+  double energy = released_energy(s.stiffness_normal[e], before.h, now.h);
+  if constexpr (kShear) energy += released_energy(s.stiffness_shear[e], before.g, now.g);
+  return energy;
+}
+
+template <Kinematics kKinematics, bool kShear, bool kEnergy, bool kRupture>
+double force_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2> f, RuptureState* rupture) {
   for (Vec2& fi : f) fi = {};
   double energy = 0.0;
   const std::size_t n = s.size();
@@ -52,7 +79,19 @@ double force_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2
   for (std::size_t e = 0; e < n; ++e) {
     const NodeId i = node_i[e];
     const NodeId j = node_j[e];
-    const auto r = evaluate<kKinematics, kShear>(s, e, u[j] - u[i]);
+    const SpringDeformation d = deformation<kKinematics, kShear>(s, e, u[j] - u[i]);
+    bool broken = false;
+    if constexpr (kRupture) {
+      broken = rupture->broken[e] != 0;
+      const double tension = s.stiffness_normal[e] * d.h;
+      if (!broken && TensileRupture{rupture->capacity[e]}.breaks(tension)) {
+        // Decided on the positions of this step, before the force is applied.
+        rupture->broken[e] = 1;
+        rupture->breaks->push_back({0.0, static_cast<std::uint32_t>(e), tension, released<kKinematics, kShear>(s, e, d, u, *rupture)});
+        broken = true;
+      }
+    }
+    const SpringEvaluation r = evaluate<kShear>(s, e, d, broken);
     f[i] += r.force_on_i;
     f[j] -= r.force_on_i;
     if constexpr (kEnergy) energy += r.energy;
@@ -60,39 +99,69 @@ double force_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2
   return energy;
 }
 
-template <bool kEnergy>
-double dispatch(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f) {
+template <bool kEnergy, bool kRupture>
+double dispatch_kinematics(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f,
+                           RuptureState* rupture) {
   if (kin == Kinematics::small) {
-    return s.has_shear() ? force_pass<Kinematics::small, true, kEnergy>(s, u, f)
-                         : force_pass<Kinematics::small, false, kEnergy>(s, u, f);
+    return s.has_shear() ? force_pass<Kinematics::small, true, kEnergy, kRupture>(s, u, f, rupture)
+                         : force_pass<Kinematics::small, false, kEnergy, kRupture>(s, u, f, rupture);
   }
   // build_lattice_model refuses shear springs with finite kinematics.
-  return force_pass<Kinematics::finite, false, kEnergy>(s, u, f);
+  return force_pass<Kinematics::finite, false, kEnergy, kRupture>(s, u, f, rupture);
+}
+
+template <bool kEnergy>
+double dispatch(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f,
+                RuptureState* rupture) {
+  return rupture != nullptr ? dispatch_kinematics<kEnergy, true>(s, kin, u, f, rupture)
+                            : dispatch_kinematics<kEnergy, false>(s, kin, u, f, nullptr);
 }
 
 }  // namespace
 
-void compute_spring_forces(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f) {
-  dispatch<false>(s, kin, u, f);
+void compute_spring_forces(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f,
+                           RuptureState* rupture) {
+  dispatch<false>(s, kin, u, f, rupture);
 }
 
 double compute_spring_forces_and_energy(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u,
-                                        std::span<Vec2> f) {
-  return dispatch<true>(s, kin, u, f);
+                                        std::span<Vec2> f, RuptureState* rupture) {
+  return dispatch<true>(s, kin, u, f, rupture);
 }
 
-double elastic_energy(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u) {
-  std::vector<Vec2> scratch(u.size());
-  return dispatch<true>(s, kin, u, scratch);
+double elastic_energy(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u,
+                      std::span<const std::uint8_t> broken) {
+  double energy = 0.0;
+  for (std::size_t e = 0; e < s.size(); ++e) energy += spring_energy(s, kin, u, e, !broken.empty() && broken[e] != 0);
+  return energy;
 }
 
-Vec2 spring_force_on_i(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::size_t e) {
+namespace {
+
+SpringEvaluation evaluate_one(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::size_t e,
+                              bool broken) {
   const Vec2 du = u[s.node_j[e]] - u[s.node_i[e]];
   if (kin == Kinematics::small) {
-    return s.has_shear() ? evaluate<Kinematics::small, true>(s, e, du).force_on_i
-                         : evaluate<Kinematics::small, false>(s, e, du).force_on_i;
+    return s.has_shear() ? evaluate<true>(s, e, deformation<Kinematics::small, true>(s, e, du), broken)
+                         : evaluate<false>(s, e, deformation<Kinematics::small, false>(s, e, du), broken);
   }
-  return evaluate<Kinematics::finite, false>(s, e, du).force_on_i;
+  return evaluate<false>(s, e, deformation<Kinematics::finite, false>(s, e, du), broken);
+}
+
+}  // namespace
+
+double spring_elongation(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::size_t e) {
+  const Vec2 du = u[s.node_j[e]] - u[s.node_i[e]];
+  return kin == Kinematics::small ? deformation<Kinematics::small, false>(s, e, du).h
+                                  : deformation<Kinematics::finite, false>(s, e, du).h;
+}
+
+double spring_energy(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::size_t e, bool broken) {
+  return evaluate_one(s, kin, u, e, broken).energy;
+}
+
+Vec2 spring_force_on_i(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::size_t e, bool broken) {
+  return evaluate_one(s, kin, u, e, broken).force_on_i;
 }
 
 }  // namespace latdem

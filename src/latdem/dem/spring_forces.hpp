@@ -5,21 +5,34 @@
 #include <span>
 
 #include "latdem/dem/lattice_model.hpp"
+#include "latdem/fracture/tensile_rupture.hpp"
 
 namespace latdem {
 
 /// Overwrites f with the sum of spring forces for displacements u (m -> N).
+/// With `rupture`, a spring whose tensile force reaches its capacity breaks
+/// here, before its force is applied, so the forces the pass adds are those
+/// of the springs' new state and stay equal and opposite.
 void compute_spring_forces(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u,
-                           std::span<Vec2> f);
+                           std::span<Vec2> f, RuptureState* rupture = nullptr);
 
 /// Same, and returns the elastic energy stored in the springs, J.
 double compute_spring_forces_and_energy(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u,
-                                        std::span<Vec2> f);
+                                        std::span<Vec2> f, RuptureState* rupture = nullptr);
 
-/// Elastic energy alone, J.
-double elastic_energy(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u);
+/// Elastic energy alone, J (broken springs, given by `broken`, hold energy only in compression).
+double elastic_energy(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u,
+                      std::span<const std::uint8_t> broken = {});
+
+/// Elongation h of spring e (Eq. 5 for small kinematics, |x_j - x_i| - L for finite), m.
+double spring_elongation(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u, std::size_t e);
+
+/// Elastic energy of spring e, J.
+double spring_energy(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u, std::size_t e,
+                     bool broken = false);
 
 /// The force spring e exerts on its node i (the force on node j is its negative), N.
-Vec2 spring_force_on_i(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u, std::size_t e);
+Vec2 spring_force_on_i(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u, std::size_t e,
+                       bool broken = false);
 
 }  // namespace latdem

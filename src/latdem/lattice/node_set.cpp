@@ -8,11 +8,14 @@ NodeSet edge_nodes(const HexLattice& lat, LatticeEdge edge) {
   NodeSet set;
   const int rows = lat.geometry.rows;
   switch (edge) {
+    // A row emptied by a hole has no edge node.
     case LatticeEdge::left:
-      for (int r = 0; r < rows; ++r) set.push_back(lat.row_start[r]);
+      for (int r = 0; r < rows; ++r)
+        if (lat.row_start[r + 1] > lat.row_start[r]) set.push_back(lat.row_start[r]);
       break;
     case LatticeEdge::right:
-      for (int r = 0; r < rows; ++r) set.push_back(lat.row_start[r + 1] - 1);
+      for (int r = 0; r < rows; ++r)
+        if (lat.row_start[r + 1] > lat.row_start[r]) set.push_back(lat.row_start[r + 1] - 1);
       break;
     case LatticeEdge::bottom:
       for (NodeId n = lat.row_start[0]; n < lat.row_start[1]; ++n) set.push_back(n);

@@ -1,0 +1,91 @@
+#include "latdem/lattice/lattice_defects.hpp"
+
+#include <algorithm>
+#include <unordered_map>
+
+namespace latdem {
+namespace {
+
+constexpr NodeId kRemoved = 0xffffffffu;
+
+bool segments_cross(Vec2 p, Vec2 q, Vec2 a, Vec2 b) {
+  // Orientation tests; collinear overlaps count as crossing.
+  const auto side = [](Vec2 o, Vec2 x, Vec2 y) { return cross(x - o, y - o); };
+  const double d1 = side(a, b, p), d2 = side(a, b, q), d3 = side(p, q, a), d4 = side(p, q, b);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+  const auto on_segment = [](Vec2 o, Vec2 x, Vec2 y) {
+    return std::min(o.x, x.x) <= y.x && y.x <= std::max(o.x, x.x) && std::min(o.y, x.y) <= y.y &&
+           y.y <= std::max(o.y, x.y);
+  };
+  return (d1 == 0 && on_segment(a, b, p)) || (d2 == 0 && on_segment(a, b, q)) || (d3 == 0 && on_segment(p, q, a)) ||
+         (d4 == 0 && on_segment(p, q, b));
+}
+
+Vec2 midpoint(const HexLattice& lat, SpringId e) {
+  return 0.5 * (lat.position[lat.spring_i[e]] + lat.position[lat.spring_j[e]]);
+}
+
+}  // namespace
+
+HexLattice without_nodes(const HexLattice& lat, const NodeSet& removed) {
+  std::vector<NodeId> new_id(lat.node_count(), 0);
+  for (NodeId n : removed) new_id[n] = kRemoved;
+  HexLattice out;
+  out.geometry = lat.geometry;
+  NodeId next = 0;
+  for (NodeId n = 0; n < lat.node_count(); ++n) {
+    if (new_id[n] == kRemoved) continue;
+    new_id[n] = next++;
+    out.position.push_back(lat.position[n]);
+    out.row_of.push_back(lat.row_of[n]);
+  }
+  out.row_start.assign(static_cast<std::size_t>(lat.geometry.rows) + 1, 0);
+  for (int r = 0; r <= lat.geometry.rows; ++r) {
+    out.row_start[r] = static_cast<NodeId>(std::lower_bound(out.row_of.begin(), out.row_of.end(), r) - out.row_of.begin());
+  }
+  std::unordered_map<std::uint64_t, SpringId> spring_of;
+  for (std::size_t e = 0; e < lat.spring_count(); ++e) {
+    const NodeId i = new_id[lat.spring_i[e]], j = new_id[lat.spring_j[e]];
+    if (i == kRemoved || j == kRemoved) continue;
+    spring_of[(static_cast<std::uint64_t>(i) << 32) | j] = static_cast<SpringId>(out.spring_i.size());
+    out.spring_i.push_back(i);
+    out.spring_j.push_back(j);
+  }
+  out.spring_triangles.assign(out.spring_i.size(), 0);
+  for (std::size_t t = 0; t < lat.triangle_count(); ++t) {
+    const NodeId a = new_id[lat.triangle_nodes[3 * t]], b = new_id[lat.triangle_nodes[3 * t + 1]],
+                 c = new_id[lat.triangle_nodes[3 * t + 2]];
+    if (a == kRemoved || b == kRemoved || c == kRemoved) continue;
+    out.triangle_nodes.insert(out.triangle_nodes.end(), {a, b, c});
+    for (auto [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+      if (p > q) std::swap(p, q);
+      ++out.spring_triangles[spring_of.at((static_cast<std::uint64_t>(p) << 32) | q)];
+    }
+  }
+  return out;
+}
+
+std::vector<SpringId> springs_crossing(const HexLattice& lat, Vec2 a, Vec2 b) {
+  std::vector<SpringId> out;
+  for (SpringId e = 0; e < lat.spring_count(); ++e)
+    if (segments_cross(lat.position[lat.spring_i[e]], lat.position[lat.spring_j[e]], a, b)) out.push_back(e);
+  return out;
+}
+
+std::vector<SpringId> springs_in_box(const HexLattice& lat, Vec2 lo, Vec2 hi) {
+  std::vector<SpringId> out;
+  for (SpringId e = 0; e < lat.spring_count(); ++e) {
+    const Vec2 m = midpoint(lat, e);
+    if (m.x >= lo.x && m.x <= hi.x && m.y >= lo.y && m.y <= hi.y) out.push_back(e);
+  }
+  return out;
+}
+
+std::vector<SpringId> springs_in_circle(const HexLattice& lat, Vec2 centre, double radius) {
+  std::vector<SpringId> out;
+  for (SpringId e = 0; e < lat.spring_count(); ++e)
+    if (norm(midpoint(lat, e) - centre) <= radius) out.push_back(e);
+  return out;
+}
+
+}  // namespace latdem

@@ -1,0 +1,125 @@
+#include "latdem_io/fracture_output.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+
+#include "latdem/dem/spring_forces.hpp"
+#include <stdexcept>
+
+namespace latdem::io {
+
+namespace {
+/// Fracture ends when the reaction has fallen below this fraction of its peak.
+constexpr double kFractureEndFraction = 0.05;
+}  // namespace
+
+FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area)
+    : breaks_path_(dir / "breaks.csv"), walls_(sim.walls().size()), effective_area_(effective_area) {
+  const LatticeModel& m = sim.model();
+  {
+    std::FILE* particles = std::fopen((dir / "particles.csv").c_str(), "w");
+    if (particles == nullptr) throw std::runtime_error(fmt::format("cannot write {}", (dir / "particles.csv").string()));
+    std::fputs("node,x,y\n", particles);
+    for (std::size_t n = 0; n < m.node_count(); ++n)
+      std::fprintf(particles, "%zu,%.17g,%.17g\n", n, m.reference_position[n].x, m.reference_position[n].y);
+    std::fclose(particles);
+  }
+  breaks_ = std::fopen(breaks_path_.c_str(), "w");
+  if (breaks_ == nullptr) throw std::runtime_error(fmt::format("cannot write {}", breaks_path_.string()));
+  std::fputs("time,spring,node_i,node_j,x,y,force,energy\n", breaks_);
+  after_step(sim);  // springs that start broken are not breaks; this only starts the wall tracks
+}
+
+FractureRecorder::~FractureRecorder() {
+  if (breaks_ != nullptr) std::fclose(breaks_);
+}
+
+void FractureRecorder::after_step(const Simulation& sim) {
+  const auto& breaks = sim.breaks();
+  if (breaks.size() > written_) {
+    const LatticeModel& m = sim.model();
+    for (; written_ < breaks.size(); ++written_) {
+      const SpringBreak& b = breaks[written_];
+      const NodeId i = m.springs.node_i[b.spring], j = m.springs.node_j[b.spring];
+      const Vec2 mid = 0.5 * (m.reference_position[i] + m.reference_position[j]);
+      std::fprintf(breaks_, "%.17g,%u,%u,%u,%.17g,%.17g,%.17g,%.17g\n", b.time, b.spring, i, j, mid.x, mid.y, b.force,
+                   b.energy);
+    }
+    if (std::fflush(breaks_) != 0) throw std::runtime_error(fmt::format("cannot write {}", breaks_path_.string()));
+  }
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    WallTrack& t = walls_[w];
+    const double r = norm(sim.wall_reaction(w));
+    if (r > t.peak) {
+      t.peak = r;
+      t.peak_time = sim.time();
+      t.fell_below_at = -1.0;
+    } else if (t.fell_below_at < 0.0 && !breaks.empty() && r < kFractureEndFraction * t.peak) {
+      t.fell_below_at = sim.time();
+    }
+  }
+}
+
+FractureRecorder::Tension FractureRecorder::measure_tension(const Simulation& sim) {
+  const LatticeModel& m = sim.model();
+  const SpringArrays& s = m.springs;
+  const auto broken = sim.broken();
+  Tension now;
+  SpringId where = 0;
+  for (std::size_t e = 0; e < s.size(); ++e) {
+    if (broken[e] != 0) continue;
+    const double force = s.stiffness_normal[e] * spring_elongation(s, m.kinematics, sim.displacement(), e);
+    if (force <= 0.0) continue;
+    now.stress = std::max(now.stress, force / effective_area_);
+    if (!s.capacity.empty() && force / s.capacity[e] > now.ratio) {
+      now.ratio = force / s.capacity[e];
+      where = static_cast<SpringId>(e);
+    }
+  }
+  if (now.ratio > peak_.ratio) {
+    peak_ = now;
+    peak_time_ = sim.time();
+    peak_spring_ = where;
+  }
+  return now;
+}
+
+nlohmann::json FractureRecorder::summary(const Simulation& sim) const {
+  nlohmann::json s;
+  s["broken_springs"] = sim.broken_count();
+  s["breaks"] = sim.breaks().size();
+  s["fracture_energy"] = sim.fracture_energy();
+  {
+    const LatticeModel& m = sim.model();
+    const Vec2 mid = 0.5 * (m.reference_position[m.springs.node_i[peak_spring_]] +
+                            m.reference_position[m.springs.node_j[peak_spring_]]);
+    // Sampled at history steps: the highest load any intact spring carried
+    // relative to its own capacity (>= 1 means it broke).
+    s["peak_tension"] = {{"ratio_to_capacity", peak_.ratio}, {"stress", peak_.stress}, {"time", peak_time_},
+                         {"spring", peak_spring_}, {"x", mid.x}, {"y", mid.y}};
+  }
+  if (sim.breaks().empty()) {
+    s["first_break"] = nullptr;
+  } else {
+    const SpringBreak& b = sim.breaks().front();
+    const LatticeModel& m = sim.model();
+    const Vec2 mid = 0.5 * (m.reference_position[m.springs.node_i[b.spring]] + m.reference_position[m.springs.node_j[b.spring]]);
+    s["first_break"] = {{"time", b.time}, {"spring", b.spring}, {"x", mid.x}, {"y", mid.y}, {"force", b.force}};
+  }
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const WallTrack& t = walls_[w];
+    nlohmann::json j = {{"peak_reaction", t.peak}, {"peak_time", t.peak_time}};
+    // Fracture duration: first debond until the reaction falls below 5 % of its peak.
+    if (t.fell_below_at >= 0.0 && !sim.breaks().empty()) {
+      j["reaction_below_5_percent_at"] = t.fell_below_at;
+      j["fracture_duration"] = t.fell_below_at - sim.breaks().front().time;
+    } else {
+      j["reaction_below_5_percent_at"] = nullptr;
+      j["fracture_duration"] = nullptr;
+    }
+    s["walls"][sim.walls()[w].name] = j;
+  }
+  return s;
+}
+
+}  // namespace latdem::io

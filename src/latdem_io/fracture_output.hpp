@@ -1,0 +1,50 @@
+#pragma once
+// What a run with breakable springs writes beside the usual results:
+// breaks.csv (every break, as it happens), particles.csv (the reference
+// lattice, for crack pictures), and a fracture section of summary.json
+// (first debond, broken count, fracture duration per wall).
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "latdem/dem/simulation.hpp"
+
+namespace latdem::io {
+
+class FractureRecorder {
+ public:
+  /// `effective_area`: A_eff of Eq. 27, to turn spring forces into stresses.
+  FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area);
+  ~FractureRecorder();
+  FractureRecorder(const FractureRecorder&) = delete;
+  FractureRecorder& operator=(const FractureRecorder&) = delete;
+
+  /// Writes the breaks since the last call and follows the wall reactions.
+  void after_step(const Simulation& sim);
+  [[nodiscard]] nlohmann::json summary(const Simulation& sim) const;
+
+  /// The largest tensile stress F/A_eff of an intact spring now, Pa, and its
+  /// ratio to that spring's strength; also kept as the run's peak.
+  struct Tension {
+    double stress = 0.0;
+    double ratio = 0.0;
+  };
+  Tension measure_tension(const Simulation& sim);
+
+ private:
+  struct WallTrack {
+    double peak = 0.0;            ///< largest |R| so far, N
+    double peak_time = 0.0;
+    double fell_below_at = -1.0;  ///< first time after the peak with |R| < 5 % of it; -1: not yet
+  };
+  std::FILE* breaks_ = nullptr;
+  std::filesystem::path breaks_path_;
+  std::size_t written_ = 0;
+  std::vector<WallTrack> walls_;
+  double effective_area_;
+  Tension peak_;
+  double peak_time_ = 0.0;
+  SpringId peak_spring_ = 0;
+};
+
+}  // namespace latdem::io
