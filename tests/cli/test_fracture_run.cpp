@@ -1,0 +1,95 @@
+// A reduced Section 5 fracture case through the real command: the break
+// log, the reference lattice for crack pictures, the fracture summary and
+// the energy columns are written and agree with each other.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support/cli.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::vector<std::string>> read_rows(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
+  latdem::test::TempDir tmp("fracture");
+  const std::string reduced =
+      "--set lattice.subdivisions=60 --set lattice.rows=19 --set defects[0].radius=0.0167 "
+      "--set 'defects[0].centre=[0.2, 0.05196152422706632]' --set fracture.strength=40e6 --set time.end_time=2.5e-3 "
+      "--set time.safety=0.1 --set output.snapshot_interval=5e-4 -q";
+  const auto r = latdem::test::run_latdem("run cases/plate-fracture-homogeneous.toml " + reduced + " --out '" +
+                                              (tmp.path() / "out").string() + "'",
+                                          LATDEM_SOURCE_DIR);
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const fs::path out = tmp.path() / "out";
+  std::ifstream summary_file(out / "summary.json");
+  const auto summary = nlohmann::json::parse(summary_file);
+  const auto& f = summary["fracture"];
+  const auto breaks = read_rows(out / "breaks.csv");
+  ASSERT_EQ(breaks[0], (std::vector<std::string>{"time", "spring", "node_i", "node_j", "x", "y", "force", "energy"}));
+  EXPECT_EQ(breaks.size() - 1, f["breaks"].get<std::size_t>());
+  EXPECT_EQ(f["broken_springs"].get<std::size_t>(), f["breaks"].get<std::size_t>());  // no slit: all broke in the run
+  EXPECT_GT(f["broken_springs"].get<std::size_t>(), 100u);
+  // The first debond is the first row of the log, near the hole.
+  EXPECT_DOUBLE_EQ(std::stod(breaks[1][0]), f["first_break"]["time"].get<double>());
+  const double x = f["first_break"]["x"].get<double>(), y = f["first_break"]["y"].get<double>();
+  EXPECT_LT(std::hypot(x - 0.2, y - 0.052), 0.05);
+  // Particles: 19 rows of 61/60 minus the hole.
+  EXPECT_EQ(read_rows(out / "particles.csv").size() - 1, summary["lattice"]["particles"].get<std::size_t>());
+  // History: broken count rises to the final count; the balance closes to the
+  // O(dt^2) error of this coarse step (1e-4).
+  const auto h = read_rows(out / "history.csv");
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(h[0].begin(), h[0].end(), name) - h[0].begin());
+  };
+  double worst = 0.0;
+  for (std::size_t k = 1; k < h.size(); ++k) {
+    const double balance = std::stod(h[k][col("kinetic_energy")]) + std::stod(h[k][col("elastic_energy")]) +
+                           std::stod(h[k][col("fracture_energy")]) - std::stod(h[k][col("external_work")]);
+    worst = std::max(worst, std::abs(balance));
+  }
+  EXPECT_LT(worst, 1e-4 * std::stod(h.back()[col("external_work")]));
+  EXPECT_EQ(std::stod(h.back()[col("broken_springs")]), f["broken_springs"].get<double>());
+  EXPECT_GT(std::stod(h.back()[col("fracture_energy")]), 0.0);
+  // The reaction peaks and falls: the duration is measured.
+  EXPECT_GT(f["walls"]["AB"]["fracture_duration"].get<double>(), 0.0);
+  // Snapshots carry the spring state.
+  std::ifstream vtu(out / "vtu" / "springs_000005.vtu");
+  const std::string text((std::istreambuf_iterator<char>(vtu)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("Name=\"broken\""), std::string::npos);
+}
+
+TEST(FractureRun, FractureInputIsChecked) {
+  latdem::test::TempDir tmp("fracture-bad");
+  struct Bad {
+    std::string set, expected;
+  };
+  for (const Bad& b : std::vector<Bad>{{"fracture.strength=-1", "fracture.strength"},
+                                       {"fracture.alpha=1.0", "fracture.alpha"},
+                                       {"fracture.distribution=weibul", "did you mean 'weibull'"},
+                                       {"defects[0].radius=1e-6", "removes no particle"},
+                                       {"solver=fem", "no springs to break"}}) {
+    const auto r = latdem::test::run_latdem("run cases/plate-fracture-heterogeneous.toml --set " + b.set + " --out '" +
+                                                (tmp.path() / "out").string() + "'",
+                                            LATDEM_SOURCE_DIR);
+    EXPECT_EQ(r.exit_status, 2) << b.set << "\n" << r.output;
+    EXPECT_NE(r.output.find(b.expected), std::string::npos) << b.set << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(tmp.path() / "out")) << b.set;
+  }
+}
