@@ -8,6 +8,8 @@ add_library(latdem
   springs/spring_model.cpp
   dem/lattice_model.cpp
   dem/spring_forces.cpp
+  dem/area_forces.cpp
+  dem/lattice_forces.cpp
   dem/stability.cpp
   dem/time_function.cpp
   dem/rigid_wall.cpp

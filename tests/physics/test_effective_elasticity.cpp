@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "latdem/dem/linear_statics.hpp"
-#include "latdem/dem/spring_forces.hpp"
+#include "latdem/dem/lattice_forces.hpp"
 #include "latdem/springs/spring_stiffness.hpp"
 #include "support/lattice_fixtures.hpp"
 
@@ -39,7 +39,7 @@ Measured stretch(const Material& material, SpringModel model_kind, BoundaryTreat
   const auto u = solve_linear_static(model, fixed, {});
 
   std::vector<Vec2> f(lat.node_count());
-  compute_spring_forces(model.springs, model.kinematics, u, f);
+  compute_lattice_forces(model, u, f);
   double reaction = 0.0;
   for (NodeId n : edge_nodes(lat, LatticeEdge::right)) reaction -= f[n].x;
 
@@ -92,6 +92,20 @@ TEST(EffectiveElasticity, PlaneStrainNormalShearLatticeRespondsWithTheMappedCons
   const Measured got = stretch(m, SpringModel::normal_shear, BoundaryTreatment::consistent);
   EXPECT_NEAR(got.youngs_modulus / (m.youngs_modulus / (1 - 0.04)), 1.0, 1e-3);
   EXPECT_NEAR(got.poisson_ratio / 0.25, 1.0, 1e-3);
+}
+
+TEST(EffectiveElasticity, SpringAreaLatticeHasTheMaterialsModulusAndPoissonRatioForAnyNu) {
+  for (auto plane : {PlaneModel::plane_stress, PlaneModel::plane_strain}) {
+    for (double nu : {0.1, 0.25, 0.33, 0.45}) {
+      Material m = test::paper_material(nu);
+      m.plane = plane;
+      // In-plane response: plane stress E, nu; plane strain E/(1-nu^2), nu/(1-nu).
+      const auto expected = plane_stress_constants(m);
+      const Measured got = stretch(m, SpringModel::central_area, BoundaryTreatment::consistent);
+      EXPECT_NEAR(got.youngs_modulus / expected.youngs_modulus, 1.0, 1e-3) << "nu = " << nu;
+      EXPECT_NEAR(got.poisson_ratio / expected.poisson_ratio, 1.0, 1e-3) << "nu = " << nu;
+    }
+  }
 }
 
 TEST(EffectiveElasticity, PaperBoundaryActsAsIfThePlateWereOneRowTaller) {

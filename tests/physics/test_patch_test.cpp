@@ -4,6 +4,7 @@
 // ends feel a force.
 #include <gtest/gtest.h>
 
+#include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/springs/spring_stiffness.hpp"
 #include "support/lattice_fixtures.hpp"
@@ -33,14 +34,14 @@ TEST(PatchTest, AffineDisplacementLeavesInteriorParticlesInEquilibrium) {
   const HexLattice lat = test::small_lattice(12, 9);
   const NodeSet interior = test::interior_nodes(lat);
   ASSERT_GT(interior.size(), 50u);
-  for (auto model_kind : {SpringModel::k1, SpringModel::k2, SpringModel::normal_shear}) {
+  for (auto model_kind : {SpringModel::k1, SpringModel::k2, SpringModel::normal_shear, SpringModel::central_area}) {
     for (auto kinematics : {Kinematics::small, Kinematics::finite}) {
       if (model_kind == SpringModel::normal_shear && kinematics == Kinematics::finite) continue;
       const LatticeModel model = build_lattice_model(lat, test::paper_material(0.25), {model_kind, kinematics});
       // Strains of 1e-3 with shear and a rigid shift.
       const auto u = affine(model, 1.0e-3, 0.4e-3, -0.7e-3, 0.6e-3, {2e-4, -1e-4});
       std::vector<Vec2> f(model.node_count());
-      compute_spring_forces(model.springs, model.kinematics, u, f);
+      compute_lattice_forces(model, u, f);
       const double edge_scale = largest(f);  // edge particles are loaded
       ASSERT_GT(edge_scale, 0.0);
       for (NodeId n : interior) EXPECT_LT(norm(f[n]), 1e-12 * edge_scale) << spring_model_name(model_kind) << " node " << n;

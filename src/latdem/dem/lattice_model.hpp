@@ -38,11 +38,25 @@ struct SpringArrays {
   [[nodiscard]] bool has_shear() const { return !stiffness_shear.empty(); }
 };
 
+/// Three-body terms on the lattice triangles (the central_area model):
+/// energy (1/2) C (A - A0)^2 / A0 per triangle, A the (current or linearised)
+/// area. A triangle whose edge springs include a broken one carries none.
+struct TriangleAreaTerms {
+  std::vector<NodeId> nodes;      ///< 3 per triangle, counter-clockwise
+  std::vector<SpringId> springs;  ///< its 3 edges, for rupture
+  std::vector<double> rest_area;  ///< A0, m^2
+  std::vector<double> stiffness;  ///< C, N/m (may be negative: see spring_area_constants)
+
+  [[nodiscard]] std::size_t size() const { return rest_area.size(); }
+  [[nodiscard]] bool empty() const { return rest_area.empty(); }
+};
+
 struct LatticeModel {
   std::vector<Vec2> reference_position;  ///< X, m
   std::vector<double> mass;              ///< m_i, kg
   std::vector<double> inverse_mass;      ///< 1/m_i, 1/kg
   SpringArrays springs;
+  TriangleAreaTerms area;
   Kinematics kinematics = Kinematics::small;
 
   [[nodiscard]] std::size_t node_count() const { return mass.size(); }

@@ -29,10 +29,35 @@ Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const SpringArrays& 
   return K;
 }
 
+Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& model) {
+  Eigen::SparseMatrix<double> K = assemble_small_strain_stiffness(model.springs, model.node_count());
+  const TriangleAreaTerms& a = model.area;
+  if (a.empty()) return K;
+  // (C / A0) g g^T with g the stacked area gradients of the triangle's corners.
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(36 * a.size());
+  for (std::size_t t = 0; t < a.size(); ++t) {
+    const NodeId n[3] = {a.nodes[3 * t], a.nodes[3 * t + 1], a.nodes[3 * t + 2]};
+    double g[6];
+    for (int k = 0; k < 3; ++k) {
+      const Vec2 pb = model.reference_position[n[(k + 1) % 3]], pc = model.reference_position[n[(k + 2) % 3]];
+      g[2 * k] = 0.5 * (pb.y - pc.y);
+      g[2 * k + 1] = 0.5 * (pc.x - pb.x);
+    }
+    const double c = a.stiffness[t] / a.rest_area[t];
+    for (int r = 0; r < 6; ++r)
+      for (int q = 0; q < 6; ++q)
+        entries.emplace_back(2 * n[r / 2] + r % 2, 2 * n[q / 2] + q % 2, c * g[r] * g[q]);
+  }
+  Eigen::SparseMatrix<double> KA(K.rows(), K.cols());
+  KA.setFromTriplets(entries.begin(), entries.end());
+  return K + KA;
+}
+
 std::vector<Vec2> solve_linear_static(const LatticeModel& model, std::span<const PrescribedComponent> prescribed,
                                       std::span<const Vec2> external_force) {
   const std::size_t n = model.node_count();
-  const Eigen::SparseMatrix<double> K = assemble_small_strain_stiffness(model.springs, n);
+  const Eigen::SparseMatrix<double> K = assemble_small_strain_stiffness(model);
   const auto dofs = static_cast<Eigen::Index>(2 * n);
 
   Eigen::VectorXd u_full = Eigen::VectorXd::Zero(dofs);

@@ -12,6 +12,8 @@ namespace latdem {
 
 /// Global stiffness (2 dof per node, x then y) of the small-kinematics springs, N/m.
 Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const SpringArrays& springs, std::size_t node_count);
+/// Same with the model's triangle area terms added.
+Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& model);
 
 struct PrescribedComponent {
   NodeId node;

@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "latdem/dem/spring_forces.hpp"
+#include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/velocity_verlet.hpp"
 
 namespace latdem {
@@ -67,10 +67,9 @@ void Simulation::evaluate_forces(bool want_energy, bool after_drift) {
   if (internal_forces_) {
     const double energy = internal_forces_->compute(u_, f_, want_energy);
     if (want_energy) elastic_energy_ = energy;
-  } else if (want_energy) {
-    elastic_energy_ = compute_spring_forces_and_energy(model_.springs, model_.kinematics, u_, f_, state);
   } else {
-    compute_spring_forces(model_.springs, model_.kinematics, u_, f_, state);
+    const double energy = compute_lattice_forces(model_, u_, f_, state, want_energy);
+    if (want_energy) elastic_energy_ = energy;
   }
   for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
     breaks_[b].time = time_;
@@ -149,7 +148,7 @@ double Simulation::elastic_energy() {
       std::vector<Vec2> scratch(u_.size());
       elastic_energy_ = internal_forces_->compute(u_, scratch, true);
     } else {
-      elastic_energy_ = latdem::elastic_energy(model_.springs, model_.kinematics, u_, broken_);
+      elastic_energy_ = lattice_elastic_energy(model_, u_, broken_);
     }
     elastic_energy_current_ = true;
   }

@@ -20,11 +20,24 @@ double max_frequency_squared_bound(const LatticeModel& model) {
     for (NodeId a : {s.node_i[e], s.node_j[e]})
       for (int c = 0; c < 3; ++c) block[a][c] += 2.0 * k[c];
   }
+  // Area terms: u^T K_A u = (C / A0) (sum_a g_a . u_a)^2 <= 3 (C / A0) sum_a |g_a|^2 |u_a|^2
+  // (Cauchy-Schwarz) when C > 0; a negative C only lowers the spectrum.
+  std::vector<double> area_extra(model.node_count(), 0.0);
+  const TriangleAreaTerms& area = model.area;
+  for (std::size_t t = 0; t < area.size(); ++t) {
+    if (area.stiffness[t] <= 0.0) continue;
+    const NodeId n[3] = {area.nodes[3 * t], area.nodes[3 * t + 1], area.nodes[3 * t + 2]};
+    for (int k = 0; k < 3; ++k) {
+      const Vec2 opposite = model.reference_position[n[(k + 2) % 3]] - model.reference_position[n[(k + 1) % 3]];
+      const double g2 = 0.25 * dot(opposite, opposite);
+      area_extra[n[k]] += 3.0 * area.stiffness[t] / area.rest_area[t] * g2;
+    }
+  }
   double bound = 0.0;
   for (std::size_t a = 0; a < block.size(); ++a) {
     const auto [xx, xy, yy] = block[a];
     const double largest = 0.5 * (xx + yy) + std::sqrt(0.25 * (xx - yy) * (xx - yy) + xy * xy);
-    bound = std::max(bound, largest * model.inverse_mass[a]);
+    bound = std::max(bound, (largest + area_extra[a]) * model.inverse_mass[a]);
   }
   return bound;
 }

@@ -141,11 +141,14 @@ HexLattice build_hex_lattice(const LatticeGeometry& g) {
     if (s == kNoSpring || lat.spring_j[s] != b) throw std::logic_error("triangle edge without a spring");
     return s;
   };
+  lat.triangle_springs.reserve(lat.triangle_nodes.size());
   for (std::size_t t = 0; t < lat.triangle_count(); ++t) {
     const NodeId* v = &lat.triangle_nodes[3 * t];
-    ++lat.spring_triangles[spring_between(v[0], v[1])];
-    ++lat.spring_triangles[spring_between(v[1], v[2])];
-    ++lat.spring_triangles[spring_between(v[2], v[0])];
+    for (int k = 0; k < 3; ++k) {
+      const SpringId e = spring_between(v[k], v[(k + 1) % 3]);
+      lat.triangle_springs.push_back(e);
+      ++lat.spring_triangles[e];
+    }
   }
   return lat;
 }

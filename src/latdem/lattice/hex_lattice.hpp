@@ -45,6 +45,7 @@ struct HexLattice {
   std::vector<NodeId> spring_j;     ///< spring end j
   std::vector<std::uint8_t> spring_triangles;  ///< lattice triangles bordering the spring: 1 on a free edge, 2 inside
   std::vector<NodeId> triangle_nodes;  ///< 3 nodes per triangle, counter-clockwise
+  std::vector<SpringId> triangle_springs;  ///< its 3 edges: (n0,n1), (n1,n2), (n2,n0)
 
   [[nodiscard]] std::size_t node_count() const { return position.size(); }
   [[nodiscard]] std::size_t spring_count() const { return spring_i.size(); }

@@ -59,7 +59,9 @@ HexLattice without_nodes(const HexLattice& lat, const NodeSet& removed) {
     out.triangle_nodes.insert(out.triangle_nodes.end(), {a, b, c});
     for (auto [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
       if (p > q) std::swap(p, q);
-      ++out.spring_triangles[spring_of.at((static_cast<std::uint64_t>(p) << 32) | q)];
+      const SpringId e = spring_of.at((static_cast<std::uint64_t>(p) << 32) | q);
+      out.triangle_springs.push_back(e);
+      ++out.spring_triangles[e];
     }
   }
   return out;

@@ -13,6 +13,8 @@ constexpr std::array kModels = {
     SpringModelInfo{"k2", SpringModel::k2, "single axial spring, K2 of Eq. 23 (matches d12)"},
     SpringModelInfo{"normal_shear", SpringModel::normal_shear,
                     "normal + shear springs of Eq. 24 (Griffiths & Mustoe), nu <= 1/3"},
+    SpringModelInfo{"central_area", SpringModel::central_area,
+                    "central springs + a triangle area term: E and nu of the material for any nu (docs/theory.md)"},
 };
 
 }  // namespace
@@ -36,6 +38,7 @@ std::optional<std::string> spring_model_refusal(SpringModel model, const Materia
   const bool strain = material.plane == PlaneModel::plane_strain;
   switch (model) {
     case SpringModel::k1:
+    case SpringModel::central_area:
       return std::nullopt;
     case SpringModel::k2:
       if (nu <= 0.0) return fmt::format("springs.model = \"k2\" needs poisson_ratio > 0 (K2 = 4 nu E s / (sqrt(3)(1 - nu^2)) is not positive otherwise)");
@@ -62,7 +65,11 @@ SpringConstants spring_constants(SpringModel model, const Material& material) {
       return {spring_stiffness_k2(material), 0.0};
     case SpringModel::normal_shear: {
       const auto ns = spring_stiffness_normal_shear(material);
-      return {ns.normal, ns.shear};
+      return {ns.normal, ns.shear, 0.0};
+    }
+    case SpringModel::central_area: {
+      const auto sa = spring_area_constants(material);
+      return {sa.spring, 0.0, sa.area};
     }
   }
   return {};

@@ -10,7 +10,7 @@
 
 namespace latdem {
 
-enum class SpringModel { k1, k2, normal_shear };
+enum class SpringModel { k1, k2, normal_shear, central_area };
 
 struct SpringModelInfo {
   std::string_view name;         ///< case-file name
@@ -28,10 +28,11 @@ std::string_view spring_model_name(SpringModel model);
 /// negative beyond). nu here is the plane-stress-equivalent ratio.
 std::optional<std::string> spring_model_refusal(SpringModel model, const Material& material);
 
-/// Spring constants of a model: normal (axial) and shear (zero for central models), N/m.
+/// Spring constants of a model: normal (axial), shear (zero for central models), area term, N/m.
 struct SpringConstants {
   double normal = 0.0;
   double shear = 0.0;
+  double area = 0.0;  ///< C of the triangle area term, N/m (central_area only)
 };
 SpringConstants spring_constants(SpringModel model, const Material& material);
 

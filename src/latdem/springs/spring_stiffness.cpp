@@ -22,6 +22,11 @@ NormalShearStiffness spring_stiffness_normal_shear(const Material& m) {
   return {E * m.thickness / (kSqrt3 * (1.0 - nu)), E * (1.0 - 3.0 * nu) * m.thickness / (kSqrt3 * (1.0 - nu * nu))};
 }
 
+SpringAreaConstants spring_area_constants(const Material& m) {
+  const auto [E, nu] = plane_stress_constants(m);
+  return {2.0 * E * m.thickness / (kSqrt3 * (1.0 + nu)), E * m.thickness * (3.0 * nu - 1.0) / (2.0 * (1.0 - nu * nu))};
+}
+
 LatticeElasticConstants central_lattice_elastic_constants(double K, double thickness) {
   return {2.0 * K / (kSqrt3 * thickness), 1.0 / 3.0};
 }

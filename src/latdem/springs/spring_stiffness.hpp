@@ -23,6 +23,23 @@ struct NormalShearStiffness {
 };
 NormalShearStiffness spring_stiffness_normal_shear(const Material& material);
 
+/// Central springs plus a term on each lattice triangle's area change, the
+/// lattice that is right for any Poisson's ratio (docs/theory.md). With K/2
+/// of each spring per bordering triangle and energy (1/2) C (A - A0)^2 / A0
+/// per triangle, the lattice's energy per unit volume under a uniform strain
+/// is mu eps:eps + (lambda/2) (tr eps)^2 with mu = sqrt(3) K / (4 s) and
+/// lambda = mu + C / s. Matching the material's mu = E / (2 (1 + nu)) and
+/// plane-stress lambda = E nu / (1 - nu^2):
+///   K = 2 E s / (sqrt(3) (1 + nu)),   C = E s (3 nu - 1) / (2 (1 - nu^2)).
+/// C < 0 for nu < 1/3; the lattice stays stable for every nu in (-1, 1/2)
+/// because each triangle's energy is then exactly the linear triangle's,
+/// which is positive definite (its 2D bulk modulus lambda + mu = E / (2 (1 - nu)) > 0).
+struct SpringAreaConstants {
+  double spring = 0.0;  ///< K, N/m
+  double area = 0.0;    ///< C, N/m (energy (1/2) C (dA)^2 / A0)
+};
+SpringAreaConstants spring_area_constants(const Material& material);
+
 /// The plane-stress modulus and Poisson's ratio of a central-force triangular
 /// lattice with spring constant K: E_lattice = 2 K / (sqrt(3) s), nu = 1/3,
 /// whatever the material (SPEC.md section 3).

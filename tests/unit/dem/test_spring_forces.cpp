@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/linear_statics.hpp"
 #include "latdem/dem/spring_forces.hpp"
 #include "support/lattice_fixtures.hpp"
@@ -21,7 +22,8 @@ struct Variant {
 
 std::string variant_name(const testing::TestParamInfo<Variant>& info) {
   return std::string(spring_model_name(info.param.model)) +
-         (info.param.kinematics == Kinematics::small ? "_small" : "_finite");
+         (info.param.kinematics == Kinematics::small ? "_small" : "_finite") + "_nu" +
+         std::to_string(static_cast<int>(std::lround(100 * info.param.poisson_ratio)));
 }
 
 std::vector<Vec2> random_displacement(std::size_t n, double amplitude, unsigned seed) {
@@ -44,7 +46,7 @@ TEST_P(SpringForces, AreEqualAndOppositeSoTheyAddToZero) {
   // Large displacements (10 % of L) so finite kinematics is really nonlinear.
   const auto u = random_displacement(model_.node_count(), 1e-3, 1);
   std::vector<Vec2> f(model_.node_count());
-  compute_spring_forces(model_.springs, model_.kinematics, u, f);
+  compute_lattice_forces(model_, u, f);
   Vec2 total;
   double moment = 0.0, scale = 0.0;
   for (std::size_t n = 0; n < f.size(); ++n) {
@@ -54,7 +56,7 @@ TEST_P(SpringForces, AreEqualAndOppositeSoTheyAddToZero) {
   }
   EXPECT_LT(norm(total), 1e-12 * scale);
   // Central forces along the current line also conserve angular momentum.
-  if (!model_.springs.has_shear() && model_.kinematics == Kinematics::finite) {
+  if (!model_.springs.has_shear() && model_.kinematics == Kinematics::finite) {  // area terms are central too
     EXPECT_LT(std::abs(moment), 1e-12 * scale);
   }
 }
@@ -62,7 +64,7 @@ TEST_P(SpringForces, AreEqualAndOppositeSoTheyAddToZero) {
 TEST_P(SpringForces, AreMinusTheGradientOfTheElasticEnergy) {
   auto u = random_displacement(model_.node_count(), 1e-3, 2);
   std::vector<Vec2> f(model_.node_count());
-  compute_spring_forces(model_.springs, model_.kinematics, u, f);
+  compute_lattice_forces(model_, u, f);
   const double h = 1e-8;  // m; central difference error ~ h^2 E'''
   double max_force = 0.0;
   for (const Vec2& x : f) max_force = std::max(max_force, norm(x));
@@ -71,9 +73,9 @@ TEST_P(SpringForces, AreMinusTheGradientOfTheElasticEnergy) {
       double& component = c == 0 ? u[n].x : u[n].y;
       const double saved = component;
       component = saved + h;
-      const double e_plus = elastic_energy(model_.springs, model_.kinematics, u);
+      const double e_plus = lattice_elastic_energy(model_, u);
       component = saved - h;
-      const double e_minus = elastic_energy(model_.springs, model_.kinematics, u);
+      const double e_minus = lattice_elastic_energy(model_, u);
       component = saved;
       const double numeric = -(e_plus - e_minus) / (2 * h);
       EXPECT_NEAR(c == 0 ? f[n].x : f[n].y, numeric, 1e-6 * max_force) << "node " << n << " component " << c;
@@ -84,8 +86,8 @@ TEST_P(SpringForces, AreMinusTheGradientOfTheElasticEnergy) {
 TEST_P(SpringForces, AgreeWithTheAssembledStiffnessForSmallDisplacements) {
   const auto u = random_displacement(model_.node_count(), 1e-9, 3);  // tiny: finite ~ linear
   std::vector<Vec2> f(model_.node_count());
-  compute_spring_forces(model_.springs, model_.kinematics, u, f);
-  const auto K = assemble_small_strain_stiffness(model_.springs, model_.node_count());
+  compute_lattice_forces(model_, u, f);
+  const auto K = assemble_small_strain_stiffness(model_);
   Eigen::VectorXd uv(2 * u.size());
   for (std::size_t n = 0; n < u.size(); ++n) uv.segment<2>(2 * static_cast<Eigen::Index>(n)) << u[n].x, u[n].y;
   const Eigen::VectorXd Ku = K * uv;
@@ -101,12 +103,16 @@ INSTANTIATE_TEST_SUITE_P(AllModels, SpringForces,
                                          Variant{SpringModel::k1, Kinematics::finite, 0.25},
                                          Variant{SpringModel::k2, Kinematics::small, 0.25},
                                          Variant{SpringModel::k2, Kinematics::finite, 0.25},
-                                         Variant{SpringModel::normal_shear, Kinematics::small, 0.2}),
+                                         Variant{SpringModel::normal_shear, Kinematics::small, 0.2},
+                                         Variant{SpringModel::central_area, Kinematics::small, 0.1},
+                                         Variant{SpringModel::central_area, Kinematics::finite, 0.1},
+                                         Variant{SpringModel::central_area, Kinematics::finite, 0.45}),
                          variant_name);
 
 TEST(FiniteKinematics, ARigidRotationBy30DegreesAndATranslationGiveNoForce) {
-  const LatticeModel model = build_lattice_model(test::small_lattice(8, 6), test::paper_material(),
-                                                 {SpringModel::k1, Kinematics::finite, BoundaryTreatment::paper});
+  for (auto kind : {SpringModel::k1, SpringModel::central_area}) {
+  const LatticeModel model = build_lattice_model(test::small_lattice(8, 6), test::paper_material(0.45),
+                                                 {kind, Kinematics::finite, BoundaryTreatment::paper});
   const double angle = M_PI / 6;
   const Vec2 shift{0.013, -0.021};
   std::vector<Vec2> u(model.node_count());
@@ -116,12 +122,13 @@ TEST(FiniteKinematics, ARigidRotationBy30DegreesAndATranslationGiveNoForce) {
     u[n] = x + shift - X;
   }
   std::vector<Vec2> f(model.node_count());
-  const double energy = compute_spring_forces_and_energy(model.springs, model.kinematics, u, f);
+  const double energy = compute_lattice_forces(model, u, f, nullptr, true);
   // Round-off of |d| - L is ~1e-16 L; times K that is ~1e-11 N.
   const double K = model.springs.stiffness_normal[0];
   const double L = model.springs.rest_length[0];
-  for (const Vec2& x : f) EXPECT_LT(norm(x), 1e-13 * K * L);
+  for (const Vec2& x : f) EXPECT_LT(norm(x), 1e-13 * K * L) << spring_model_name(kind);
   EXPECT_LT(energy, 1e-24 * K * L * L);
+  }
 }
 
 TEST(SmallKinematics, ARigidRotationDoesLoadTheSprings) {
