@@ -21,13 +21,14 @@ namespace {
 /// oscillation at (omega_1 dt)^2 / 8 instead of that of the lattice's top
 /// frequency, so the check measures conservation, not the fluctuation every
 /// symplectic step has.
-Simulation released_plate(Kinematics kinematics, double dt_fraction, double damping = 0.0) {
+Simulation released_plate(Kinematics kinematics, double dt_fraction, double damping = 0.0,
+                          SpringModel spring_model = SpringModel::k1, double poisson_ratio = 0.33) {
   // Long and slender like the paper's plate, so its lowest mode is slow.
   const HexLattice lat = test::small_lattice(40, 9);
-  LatticeModel model = build_lattice_model(lat, test::paper_material(), {SpringModel::k1, kinematics});
+  LatticeModel model = build_lattice_model(lat, test::paper_material(poisson_ratio), {spring_model, kinematics});
   const double dt = dt_fraction * critical_time_step(model);
   const auto n = static_cast<Eigen::Index>(model.node_count());
-  const Eigen::MatrixXd K = Eigen::MatrixXd(assemble_small_strain_stiffness(model.springs, model.node_count()));
+  const Eigen::MatrixXd K = Eigen::MatrixXd(assemble_small_strain_stiffness(model));
   const double inv_sqrt_m = 1.0 / std::sqrt(model.mass[0]);  // uniform masses (paper boundary)
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> modes(inv_sqrt_m * inv_sqrt_m * K);
   // Modes 0-2 are the rigid motions (zero frequency).
@@ -56,6 +57,21 @@ TEST(VelocityVerlet, UndampedFreeVibrationKeepsItsEnergyOver1e5Steps) {
     }
     EXPECT_LT(worst, 1e-6) << (kinematics == Kinematics::small ? "small" : "finite");
     EXPECT_GT(sim.kinetic_energy(), 1e-3 * e0);  // it really vibrated
+  }
+}
+
+TEST(VelocityVerlet, SpringAreaLatticeKeepsItsEnergyToo) {
+  // Negative (nu = 0.1) and positive (nu = 0.45) area constants, finite kinematics.
+  for (double nu : {0.1, 0.45}) {
+    Simulation sim = released_plate(Kinematics::finite, 0.046, 0.0, SpringModel::central_area, nu);
+    const double e0 = total_energy(sim);
+    double worst = 0.0;
+    for (int s = 1; s <= 100000; ++s) {
+      sim.step(s % 100 == 0);
+      if (s % 100 == 0) worst = std::max(worst, std::abs(total_energy(sim) - e0) / e0);
+    }
+    EXPECT_LT(worst, 1e-6) << "nu = " << nu;
+    EXPECT_GT(sim.kinetic_energy(), 1e-3 * e0);
   }
 }
 
