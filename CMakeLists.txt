@@ -21,11 +21,17 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
 
 add_subdirectory(src/latdem)
 add_subdirectory(src/latdem_fem)
 add_subdirectory(src/latdem_io)
 add_subdirectory(apps/latdem)
+
+option(LATDEM_BUILD_BENCHMARKS "Build the micro-benchmarks and the scaling benchmark in bench/ (needs Google Benchmark)" OFF)
+if(LATDEM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 
 if(LATDEM_BUILD_TESTS)
   enable_testing()

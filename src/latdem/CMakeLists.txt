@@ -9,6 +9,7 @@ add_library(latdem
   dem/lattice_model.cpp
   dem/spring_forces.cpp
   dem/area_forces.cpp
+  dem/band_schedule.cpp
   dem/lattice_forces.cpp
   dem/stability.cpp
   dem/time_function.cpp
@@ -23,7 +24,7 @@ add_library(latdem
 add_library(latdem::latdem ALIAS latdem)
 target_include_directories(latdem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(latdem PRIVATE ${LATDEM_WARNINGS})
-target_link_libraries(latdem PUBLIC fmt::fmt Eigen3::Eigen)
+target_link_libraries(latdem PUBLIC fmt::fmt Eigen3::Eigen OpenMP::OpenMP_CXX)
 # The strength generator promises the same numbers on every machine: no fused
 # multiply-adds that a compiler might or might not form.
 set_source_files_properties(fracture/counter_rng.cpp fracture/spring_strength.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

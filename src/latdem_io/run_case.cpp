@@ -1,6 +1,7 @@
 #include "latdem_io/run_case.hpp"
 
 #include <chrono>
+#include <omp.h>
 #include <fmt/format.h>
 #include <fstream>
 #include <system_error>
@@ -244,6 +245,7 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   summary["steps"] = steps;
   summary["end_time"] = sim.time();
   summary["wall_time_s"] = seconds;
+  summary["threads"] = omp_get_max_threads();
   summary["particle_steps_per_second"] = seconds > 0 ? static_cast<double>(node_count) * static_cast<double>(steps) / seconds : 0.0;
   observe(sim, built, observed);
   const std::vector<double>& last = observed;

@@ -12,9 +12,9 @@ inline void area_gradients(Vec2 p0, Vec2 p1, Vec2 p2, Vec2 g[3]) {
 
 template <Kinematics kKinematics, bool kRupture, bool kEnergy>
 double area_pass(const TriangleAreaTerms& a, const std::vector<Vec2>& X, std::span<const Vec2> u, std::span<Vec2> f,
-                 std::span<const std::uint8_t> broken) {
+                 std::span<const std::uint8_t> broken, std::size_t begin, std::size_t end) {
   double energy = 0.0;
-  for (std::size_t t = 0; t < a.size(); ++t) {
+  for (std::size_t t = begin; t < end; ++t) {
     if constexpr (kRupture) {
       if (broken[a.springs[3 * t]] | broken[a.springs[3 * t + 1]] | broken[a.springs[3 * t + 2]]) continue;
     }
@@ -40,18 +40,28 @@ double area_pass(const TriangleAreaTerms& a, const std::vector<Vec2>& X, std::sp
 
 template <bool kRupture, bool kEnergy>
 double dispatch(const TriangleAreaTerms& a, const std::vector<Vec2>& X, Kinematics kin, std::span<const Vec2> u,
-                std::span<Vec2> f, std::span<const std::uint8_t> broken) {
-  return kin == Kinematics::small ? area_pass<Kinematics::small, kRupture, kEnergy>(a, X, u, f, broken)
-                                  : area_pass<Kinematics::finite, kRupture, kEnergy>(a, X, u, f, broken);
+                std::span<Vec2> f, std::span<const std::uint8_t> broken, std::size_t begin, std::size_t end) {
+  return kin == Kinematics::small ? area_pass<Kinematics::small, kRupture, kEnergy>(a, X, u, f, broken, begin, end)
+                                  : area_pass<Kinematics::finite, kRupture, kEnergy>(a, X, u, f, broken, begin, end);
 }
 
 }  // namespace
 
+double add_area_forces_range(const TriangleAreaTerms& a, const std::vector<Vec2>& X, Kinematics kin,
+                             std::span<const Vec2> u, std::span<Vec2> f, std::span<const std::uint8_t> broken,
+                             std::size_t begin, std::size_t end, bool want_energy) {
+  if (a.empty() || begin >= end) return 0.0;
+  if (broken.empty()) {
+    return want_energy ? dispatch<false, true>(a, X, kin, u, f, broken, begin, end)
+                       : dispatch<false, false>(a, X, kin, u, f, broken, begin, end);
+  }
+  return want_energy ? dispatch<true, true>(a, X, kin, u, f, broken, begin, end)
+                     : dispatch<true, false>(a, X, kin, u, f, broken, begin, end);
+}
+
 double add_area_forces(const TriangleAreaTerms& a, const std::vector<Vec2>& X, Kinematics kin, std::span<const Vec2> u,
                        std::span<Vec2> f, std::span<const std::uint8_t> broken, bool want_energy) {
-  if (a.empty()) return 0.0;
-  if (broken.empty()) return want_energy ? dispatch<false, true>(a, X, kin, u, f, broken) : dispatch<false, false>(a, X, kin, u, f, broken);
-  return want_energy ? dispatch<true, true>(a, X, kin, u, f, broken) : dispatch<true, false>(a, X, kin, u, f, broken);
+  return add_area_forces_range(a, X, kin, u, f, broken, 0, a.size(), want_energy);
 }
 
 }  // namespace latdem

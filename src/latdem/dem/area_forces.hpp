@@ -17,4 +17,10 @@ double add_area_forces(const TriangleAreaTerms& area, const std::vector<Vec2>& r
                        Kinematics kinematics, std::span<const Vec2> u, std::span<Vec2> f,
                        std::span<const std::uint8_t> broken, bool want_energy);
 
+/// The same over triangles [begin, end) only (the banded pass's building block).
+double add_area_forces_range(const TriangleAreaTerms& area, const std::vector<Vec2>& reference_position,
+                             Kinematics kinematics, std::span<const Vec2> u, std::span<Vec2> f,
+                             std::span<const std::uint8_t> broken, std::size_t begin, std::size_t end,
+                             bool want_energy);
+
 }  // namespace latdem

@@ -8,10 +8,20 @@
 
 namespace latdem {
 
+/// Per-band scratch the threaded pass reuses from step to step (no
+/// allocation in the step loop once it has grown).
+struct ForceWorkspace {
+  std::vector<double> energy;                     ///< per band (phase A), then per boundary (phase B)
+  std::vector<std::vector<SpringBreak>> breaks;   ///< likewise
+};
+
 /// Overwrites f with the springs' and area terms' forces; returns the
-/// elastic energy (J) when want_energy.
+/// elastic energy (J) when want_energy. Runs the model's band schedule on
+/// the OpenMP threads; the result does not depend on their number. Breaks
+/// are appended to rupture->breaks in spring order.
 double compute_lattice_forces(const LatticeModel& model, std::span<const Vec2> u, std::span<Vec2> f,
-                              RuptureState* rupture = nullptr, bool want_energy = false);
+                              RuptureState* rupture = nullptr, bool want_energy = false,
+                              ForceWorkspace* workspace = nullptr);
 
 /// Elastic energy of springs and area terms, J.
 double lattice_elastic_energy(const LatticeModel& model, std::span<const Vec2> u,

@@ -64,6 +64,7 @@ LatticeModel build_lattice_model(const HexLattice& lat, const Material& material
       a.rest_area[t] = 0.5 * cross(p1 - p0, p2 - p0);
     }
   }
+  model.schedule = band_schedule(lat, default_rows_per_band(lat.geometry.rows));
   return model;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "latdem/core/vec2.hpp"
+#include "latdem/dem/band_schedule.hpp"
 #include "latdem/lattice/hex_lattice.hpp"
 #include "latdem/material/material.hpp"
 #include "latdem/springs/spring_model.hpp"
@@ -58,6 +59,8 @@ struct LatticeModel {
   SpringArrays springs;
   TriangleAreaTerms area;
   Kinematics kinematics = Kinematics::small;
+  /// How the force pass shares the lattice among threads (empty: one band).
+  BandSchedule schedule;
 
   [[nodiscard]] std::size_t node_count() const { return mass.size(); }
 };

@@ -68,7 +68,7 @@ void Simulation::evaluate_forces(bool want_energy, bool after_drift) {
     const double energy = internal_forces_->compute(u_, f_, want_energy);
     if (want_energy) elastic_energy_ = energy;
   } else {
-    const double energy = compute_lattice_forces(model_, u_, f_, state, want_energy);
+    const double energy = compute_lattice_forces(model_, u_, f_, state, want_energy, &workspace_);
     if (want_energy) elastic_energy_ = energy;
   }
   for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {

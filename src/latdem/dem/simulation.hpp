@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "latdem/dem/internal_forces.hpp"
+#include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/dem/nodal_load.hpp"
 #include "latdem/dem/rigid_wall.hpp"
@@ -102,6 +103,7 @@ class Simulation {
   double damping_work_ = 0.0;
   double elastic_energy_ = 0.0;
   bool elastic_energy_current_ = false;
+  ForceWorkspace workspace_;
   std::vector<std::uint8_t> broken_;
   std::vector<double> unbreakable_;  ///< infinite capacities when only a slit breaks springs
   std::vector<SpringBreak> breaks_;

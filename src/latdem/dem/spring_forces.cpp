@@ -69,16 +69,20 @@ double released(const SpringArrays& s, std::size_t e, const SpringDeformation& n
   return energy;
 }
 
-template <Kinematics kKinematics, bool kShear, bool kEnergy, bool kRupture>
-double force_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2> f, RuptureState* rupture) {
-  for (Vec2& fi : f) fi = {};
+template <Kinematics kKinematics, bool kShear, bool kEnergy, bool kRupture, BandPart kPart>
+double force_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2> f, RuptureState* rupture,
+                  std::size_t begin, std::size_t end, NodeId node_limit) {
   double energy = 0.0;
-  const std::size_t n = s.size();
   const NodeId* node_i = s.node_i.data();
   const NodeId* node_j = s.node_j.data();
-  for (std::size_t e = 0; e < n; ++e) {
+  for (std::size_t e = begin; e < end; ++e) {
     const NodeId i = node_i[e];
     const NodeId j = node_j[e];
+    if constexpr (kPart == BandPart::inside) {
+      if (j >= node_limit) continue;
+    } else if constexpr (kPart == BandPart::crossing) {
+      if (j < node_limit) continue;
+    }
     const SpringDeformation d = deformation<kKinematics, kShear>(s, e, u[j] - u[i]);
     bool broken = false;
     if constexpr (kRupture) {
@@ -99,34 +103,56 @@ double force_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2
   return energy;
 }
 
-template <bool kEnergy, bool kRupture>
+template <bool kEnergy, bool kRupture, BandPart kPart>
 double dispatch_kinematics(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f,
-                           RuptureState* rupture) {
+                           RuptureState* rupture, std::size_t begin, std::size_t end, NodeId limit) {
   if (kin == Kinematics::small) {
-    return s.has_shear() ? force_pass<Kinematics::small, true, kEnergy, kRupture>(s, u, f, rupture)
-                         : force_pass<Kinematics::small, false, kEnergy, kRupture>(s, u, f, rupture);
+    return s.has_shear() ? force_pass<Kinematics::small, true, kEnergy, kRupture, kPart>(s, u, f, rupture, begin, end, limit)
+                         : force_pass<Kinematics::small, false, kEnergy, kRupture, kPart>(s, u, f, rupture, begin, end, limit);
   }
   // build_lattice_model refuses shear springs with finite kinematics.
-  return force_pass<Kinematics::finite, false, kEnergy, kRupture>(s, u, f, rupture);
+  return force_pass<Kinematics::finite, false, kEnergy, kRupture, kPart>(s, u, f, rupture, begin, end, limit);
 }
 
-template <bool kEnergy>
+template <bool kEnergy, bool kRupture>
+double dispatch_part(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f,
+                     RuptureState* rupture, std::size_t begin, std::size_t end, NodeId limit, BandPart part) {
+  switch (part) {
+    case BandPart::all: return dispatch_kinematics<kEnergy, kRupture, BandPart::all>(s, kin, u, f, rupture, begin, end, limit);
+    case BandPart::inside: return dispatch_kinematics<kEnergy, kRupture, BandPart::inside>(s, kin, u, f, rupture, begin, end, limit);
+    case BandPart::crossing: return dispatch_kinematics<kEnergy, kRupture, BandPart::crossing>(s, kin, u, f, rupture, begin, end, limit);
+  }
+  return 0.0;
+}
+
 double dispatch(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f,
-                RuptureState* rupture) {
-  return rupture != nullptr ? dispatch_kinematics<kEnergy, true>(s, kin, u, f, rupture)
-                            : dispatch_kinematics<kEnergy, false>(s, kin, u, f, nullptr);
+                RuptureState* rupture, std::size_t begin, std::size_t end, NodeId limit, BandPart part, bool energy) {
+  if (rupture != nullptr) {
+    return energy ? dispatch_part<true, true>(s, kin, u, f, rupture, begin, end, limit, part)
+                  : dispatch_part<false, true>(s, kin, u, f, rupture, begin, end, limit, part);
+  }
+  return energy ? dispatch_part<true, false>(s, kin, u, f, nullptr, begin, end, limit, part)
+                : dispatch_part<false, false>(s, kin, u, f, nullptr, begin, end, limit, part);
 }
 
 }  // namespace
 
+double add_spring_forces_range(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f,
+                               RuptureState* rupture, std::size_t begin, std::size_t end, NodeId node_limit,
+                               BandPart part, bool want_energy) {
+  return dispatch(s, kin, u, f, rupture, begin, end, node_limit, part, want_energy);
+}
+
 void compute_spring_forces(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f,
                            RuptureState* rupture) {
-  dispatch<false>(s, kin, u, f, rupture);
+  for (Vec2& fi : f) fi = {};
+  dispatch(s, kin, u, f, rupture, 0, s.size(), 0, BandPart::all, false);
 }
 
 double compute_spring_forces_and_energy(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u,
                                         std::span<Vec2> f, RuptureState* rupture) {
-  return dispatch<true>(s, kin, u, f, rupture);
+  for (Vec2& fi : f) fi = {};
+  return dispatch(s, kin, u, f, rupture, 0, s.size(), 0, BandPart::all, true);
 }
 
 double elastic_energy(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u,

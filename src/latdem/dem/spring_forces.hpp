@@ -20,6 +20,17 @@ void compute_spring_forces(const SpringArrays& springs, Kinematics kinematics, s
 double compute_spring_forces_and_energy(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u,
                                         std::span<Vec2> f, RuptureState* rupture = nullptr);
 
+/// Which springs of a range a pass takes, by whether node_j reaches `node_limit`
+/// (the first node of the next band, see band_schedule.hpp).
+enum class BandPart { all, inside, crossing };
+
+/// Adds (does not overwrite) the forces of springs [begin, end) that fall in
+/// `part`; returns their energy when want_energy. The building block of the
+/// banded, threaded pass in lattice_forces.cpp.
+double add_spring_forces_range(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u,
+                               std::span<Vec2> f, RuptureState* rupture, std::size_t begin, std::size_t end,
+                               NodeId node_limit, BandPart part, bool want_energy);
+
 /// Elastic energy alone, J (broken springs, given by `broken`, hold energy only in compression).
 double elastic_energy(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u,
                       std::span<const std::uint8_t> broken = {});

@@ -1,0 +1,39 @@
+#pragma once
+// How the force pass splits a lattice among threads without two threads ever
+// adding to the same particle: the rows are cut into bands (a fixed number of
+// rows each, chosen from the lattice alone, never from the thread count).
+// Phase A runs the springs and triangles inside each band, one band per
+// task; phase B the ones that cross from a band's last row into the next,
+// one boundary per task. Bands of at least two rows keep the boundaries
+// apart. Every particle receives its forces in an order fixed by the
+// lattice, so results are bitwise identical for any thread count. (The same
+// cut is the first step toward MPI domains, with phase B as the halo.)
+#include <cstddef>
+#include <vector>
+
+#include "latdem/lattice/hex_lattice.hpp"
+
+namespace latdem {
+
+struct BandSchedule {
+  std::vector<NodeId> node_begin;                ///< band b owns nodes [node_begin[b], node_begin[b+1])
+  std::vector<std::size_t> spring_begin;         ///< springs whose node_i is in band b (springs are node-major)
+  std::vector<std::size_t> spring_last_row;      ///< first spring owned by band b's last row
+  std::vector<std::size_t> triangle_begin;       ///< triangles whose lowest node is in band b
+  std::vector<std::size_t> triangle_last_row;    ///< first triangle owned by band b's last row (all cross)
+
+  [[nodiscard]] std::size_t bands() const { return node_begin.empty() ? 0 : node_begin.size() - 1; }
+  [[nodiscard]] bool empty() const { return bands() == 0; }
+};
+
+/// Bands of `rows_per_band` rows (>= 2) over a lattice whose springs are
+/// node-major and whose triangles are ordered by their lower row.
+BandSchedule band_schedule(const HexLattice& lattice, int rows_per_band);
+
+/// The rows per band latdem uses: about 64 bands, at least 2 rows each.
+int default_rows_per_band(int rows);
+
+/// One band holding everything: the serial order of a model without a lattice.
+BandSchedule single_band(std::size_t nodes, std::size_t springs, std::size_t triangles);
+
+}  // namespace latdem
