@@ -4,6 +4,9 @@
 #include <fmt/format.h>
 
 #include "latdem/dem/spring_forces.hpp"
+#include "latdem_io/checkpoint.hpp"
+#include <cstring>
+#include <unistd.h>
 #include <stdexcept>
 
 namespace latdem::io {
@@ -26,8 +29,51 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
   }
   breaks_ = std::fopen(breaks_path_.c_str(), "w");
   if (breaks_ == nullptr) throw std::runtime_error(fmt::format("cannot write {}", breaks_path_.string()));
-  std::fputs("time,spring,node_i,node_j,x,y,force,energy\n", breaks_);
+  const char* header = "time,spring,node_i,node_j,x,y,force,energy\n";
+  std::fputs(header, breaks_);
+  breaks_bytes_ = std::strlen(header);
   after_step(sim);  // springs that start broken are not breaks; this only starts the wall tracks
+}
+
+FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
+                                   const DriverState& saved)
+    : breaks_path_(dir / "breaks.csv"), walls_(sim.walls().size()), effective_area_(effective_area) {
+  std::error_code ec;
+  if (std::filesystem::file_size(breaks_path_, ec) < saved.breaks_bytes || ec) {
+    throw std::runtime_error(fmt::format("{} is shorter than at the checkpoint", breaks_path_.string()));
+  }
+  std::filesystem::resize_file(breaks_path_, saved.breaks_bytes);
+  breaks_ = std::fopen(breaks_path_.c_str(), "a");
+  if (breaks_ == nullptr) throw std::runtime_error(fmt::format("cannot write {}", breaks_path_.string()));
+  breaks_bytes_ = saved.breaks_bytes;
+  written_ = static_cast<std::size_t>(saved.breaks_written);
+  if (saved.wall_peak.size() != walls_.size()) throw std::runtime_error("checkpoint: wall tracks do not fit the case");
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    walls_[w] = {saved.wall_peak[w], saved.wall_peak_time[w], saved.wall_fell_below_at[w]};
+  }
+  peak_ = {saved.peak_tension_stress, saved.peak_tension_ratio};
+  peak_time_ = saved.peak_tension_time;
+  peak_spring_ = saved.peak_tension_spring;
+}
+
+void FractureRecorder::save(DriverState& out) {
+  if (std::fflush(breaks_) != 0 || ::fsync(::fileno(breaks_)) != 0) {
+    throw std::runtime_error(fmt::format("cannot write {}", breaks_path_.string()));
+  }
+  out.breaks_bytes = breaks_bytes_;
+  out.breaks_written = written_;
+  out.wall_peak.clear();
+  out.wall_peak_time.clear();
+  out.wall_fell_below_at.clear();
+  for (const WallTrack& t : walls_) {
+    out.wall_peak.push_back(t.peak);
+    out.wall_peak_time.push_back(t.peak_time);
+    out.wall_fell_below_at.push_back(t.fell_below_at);
+  }
+  out.peak_tension_stress = peak_.stress;
+  out.peak_tension_ratio = peak_.ratio;
+  out.peak_tension_time = peak_time_;
+  out.peak_tension_spring = peak_spring_;
 }
 
 FractureRecorder::~FractureRecorder() {
@@ -42,8 +88,10 @@ void FractureRecorder::after_step(const Simulation& sim) {
       const SpringBreak& b = breaks[written_];
       const NodeId i = m.springs.node_i[b.spring], j = m.springs.node_j[b.spring];
       const Vec2 mid = 0.5 * (m.reference_position[i] + m.reference_position[j]);
-      std::fprintf(breaks_, "%.17g,%u,%u,%u,%.17g,%.17g,%.17g,%.17g\n", b.time, b.spring, i, j, mid.x, mid.y, b.force,
-                   b.energy);
+      const int n = std::fprintf(breaks_, "%.17g,%u,%u,%u,%.17g,%.17g,%.17g,%.17g\n", b.time, b.spring, i, j, mid.x,
+                                 mid.y, b.force, b.energy);
+      if (n < 0) throw std::runtime_error(fmt::format("cannot write {}", breaks_path_.string()));
+      breaks_bytes_ += static_cast<std::uint64_t>(n);
     }
     if (std::fflush(breaks_) != 0) throw std::runtime_error(fmt::format("cannot write {}", breaks_path_.string()));
   }

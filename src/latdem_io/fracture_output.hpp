@@ -15,6 +15,11 @@ class FractureRecorder {
  public:
   /// `effective_area`: A_eff of Eq. 27, to turn spring forces into stresses.
   FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area);
+  /// Continues from a checkpoint: breaks.csv cut back to what it held then.
+  FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
+                   const struct DriverState& saved);
+  /// Its part of a checkpoint; makes breaks.csv durable first.
+  void save(struct DriverState& out);
   ~FractureRecorder();
   FractureRecorder(const FractureRecorder&) = delete;
   FractureRecorder& operator=(const FractureRecorder&) = delete;
@@ -40,6 +45,7 @@ class FractureRecorder {
   std::FILE* breaks_ = nullptr;
   std::filesystem::path breaks_path_;
   std::size_t written_ = 0;
+  std::uint64_t breaks_bytes_ = 0;
   std::vector<WallTrack> walls_;
   double effective_area_;
   Tension peak_;

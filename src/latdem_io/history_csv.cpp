@@ -1,7 +1,10 @@
 #include "latdem_io/history_csv.hpp"
 
 #include <fmt/format.h>
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
+#include <unistd.h>
 
 namespace latdem::io {
 
@@ -11,10 +14,28 @@ HistoryCsv::HistoryCsv(const std::filesystem::path& path, std::vector<std::strin
   if (file_ == nullptr) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
   const std::string header = fmt::format("{}\n", fmt::join(columns, ","));
   if (std::fputs(header.c_str(), file_) < 0) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
+  bytes_ = header.size();
+}
+
+HistoryCsv::HistoryCsv(const std::filesystem::path& path, std::size_t columns, std::uint64_t keep_bytes)
+    : path_(path), columns_(columns), bytes_(keep_bytes) {
+  std::error_code ec;
+  if (std::filesystem::file_size(path, ec) < keep_bytes || ec) {
+    throw std::runtime_error(fmt::format("{} is shorter than at the checkpoint", path.string()));
+  }
+  std::filesystem::resize_file(path, keep_bytes);
+  file_ = std::fopen(path.c_str(), "a");
+  if (file_ == nullptr) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
 }
 
 HistoryCsv::~HistoryCsv() {
   if (file_ != nullptr) std::fclose(file_);
+}
+
+void HistoryCsv::sync() {
+  if (std::fflush(file_) != 0 || ::fsync(::fileno(file_)) != 0) {
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
+  }
 }
 
 void HistoryCsv::write_row(const std::vector<double>& values) {
@@ -27,8 +48,9 @@ void HistoryCsv::write_row(const std::vector<double>& values) {
   }
   line_ += '\n';
   if (std::fputs(line_.c_str(), file_) < 0 || std::fflush(file_) != 0) {
-    throw std::runtime_error(fmt::format("cannot write {}", path_.string()));
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
   }
+  bytes_ += line_.size();
 }
 
 }  // namespace latdem::io

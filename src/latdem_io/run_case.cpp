@@ -1,6 +1,7 @@
 #include "latdem_io/run_case.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <omp.h>
 #include <fmt/format.h>
 #include <fstream>
@@ -8,6 +9,7 @@
 
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem_io/case_error.hpp"
+#include "latdem_io/checkpoint.hpp"
 #include "latdem_io/fracture_output.hpp"
 #include "latdem_io/history_csv.hpp"
 #include "latdem_io/resolved_case.hpp"
@@ -38,6 +40,16 @@ class TimeAverage {
     last_ = values;
   }
   [[nodiscard]] double average(std::size_t k, double duration) const { return integral_[k] / duration; }
+  void save(DriverState& d) const {
+    d.average_integral = integral_;
+    d.average_last = last_;
+  }
+  void restore(const DriverState& d) {
+    if (d.average_integral.size() != integral_.size() || d.average_last.size() != last_.size())
+      throw std::runtime_error("checkpoint: averages do not fit the case");
+    integral_ = d.average_integral;
+    last_ = d.average_last;
+  }
 
  private:
   std::vector<double> integral_, last_;
@@ -70,7 +82,19 @@ class SnapshotWriter {
     fs::create_directories(dir / "vtu");
   }
 
+  /// After a resume: the snapshots already written, listed again.
+  void restore(const std::vector<double>& times, bool has_springs) {
+    for (const double t : times) {
+      const std::string stem = fmt::format("{:06d}", count_++);
+      particles_.add(t, "vtu/particles_" + stem + ".vtu");
+      if (has_springs) springs_.add(t, "vtu/springs_" + stem + ".vtu");
+      times_.push_back(t);
+    }
+  }
+  [[nodiscard]] const std::vector<double>& times() const { return times_; }
+
   void write(const Simulation& sim) {
+    times_.push_back(sim.time());
     const LatticeModel& m = sim.model();
     const auto u = sim.displacement();
     for (std::size_t n = 0; n < position_.size(); ++n) position_[n] = m.reference_position[n] + u[n];
@@ -111,14 +135,45 @@ class SnapshotWriter {
   std::vector<Vec2> position_;
   std::vector<double> spring_force_, elongation_;
   std::vector<std::int32_t> broken_;
+  std::vector<double> times_;
   int count_ = 0;
 };
+
+/// Stops a run whose state is no longer finite or has left the plate's
+/// neighbourhood: writes blowup.json (and a last snapshot) and throws.
+void check_bounded(const Simulation& sim, double length_scale, const fs::path& dir, SnapshotWriter* snapshots) {
+  const auto u = sim.displacement();
+  const auto v = sim.velocity();
+  const double limit = 10.0 * length_scale;
+  for (std::size_t n = 0; n < u.size(); ++n) {
+    const bool finite = std::isfinite(u[n].x) && std::isfinite(u[n].y) && std::isfinite(v[n].x) && std::isfinite(v[n].y);
+    if (finite && std::abs(u[n].x) <= limit && std::abs(u[n].y) <= limit) continue;
+    const Vec2 x = sim.model().reference_position[n];
+    const std::string what =
+        fmt::format("the run blew up at step {} (t = {:.6g} s): particle {} at ({:.6g}, {:.6g}) m has u = ({:.3g}, {:.3g}) m, "
+                    "v = ({:.3g}, {:.3g}) m/s{}; dt = {:.4g} s",
+                    sim.steps_done(), sim.time(), n, x.x, x.y, u[n].x, u[n].y, v[n].x, v[n].y,
+                    finite ? fmt::format(", beyond 10 x (plate length + height) = {:.3g} m", limit) : ", not finite",
+                    sim.dt());
+    nlohmann::json j = {{"status", "blew_up"}, {"step", sim.steps_done()}, {"time", sim.time()}, {"particle", n},
+                        {"position", {x.x, x.y}}, {"message", what}};
+    // JSON has no NaN: non-finite values are written as strings.
+    const auto number = [](double d) { return std::isfinite(d) ? nlohmann::json(d) : nlohmann::json(fmt::format("{}", d)); };
+    j["displacement"] = {number(u[n].x), number(u[n].y)};
+    j["velocity"] = {number(v[n].x), number(v[n].y)};
+    write_text_file(dir / "blowup.json", j.dump(2) + "\n");
+    if (snapshots) snapshots->write(sim);
+    throw BlowUpError(what);
+  }
+}
 
 }  // namespace
 
 const std::vector<std::string>& run_output_names() {
-  static const std::vector<std::string> names = {"history.csv", "summary.json", "resolved-case.toml", "particles.pvd",
-                                                 "springs.pvd", "vtu",          "breaks.csv",         "particles.csv"};
+  static const std::vector<std::string> names = {"history.csv",   "summary.json", "resolved-case.toml",
+                                                 "particles.pvd", "springs.pvd",  "vtu",
+                                                 "breaks.csv",    "particles.csv", "checkpoints",
+                                                 "blowup.json"};
   return names;
 }
 
@@ -159,7 +214,10 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   const std::size_t triangle_count = built.lattice.triangle_count();
   const LatticeGeometry geometry = built.lattice.geometry;
   Simulation sim(std::move(built.setup));
-  write_text_file(dir / "resolved-case.toml", resolved);
+  const Checkpoint* resume = options.resume;
+  // A resumed run keeps the resolved case it started with: its hash ties the checkpoints to it.
+  if (resume == nullptr) write_text_file(dir / "resolved-case.toml", resolved);
+  const std::uint64_t case_hash = resume != nullptr ? resume->case_hash : fnv1a64(resolved.data(), resolved.size());
 
   std::vector<std::string> columns = {"step", "time"};
   for (const Probe& p : built.probes) {
@@ -177,7 +235,13 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
     columns.emplace_back("broken_springs");
     columns.emplace_back("max_tensile_stress");  // F / A_eff of the most loaded intact spring, Pa
   }
-  HistoryCsv history(dir / "history.csv", columns);
+  std::optional<HistoryCsv> history_file;
+  if (resume != nullptr) {
+    history_file.emplace(dir / "history.csv", columns.size(), resume->driver.history_bytes);
+  } else {
+    history_file.emplace(dir / "history.csv", columns);
+  }
+  HistoryCsv& history = *history_file;
   std::vector<double> observed;
   observed.reserve(2 * (built.probes.size() + sim.walls().size()));
   std::optional<FractureRecorder> fracture;
@@ -198,26 +262,64 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   };
 
   std::optional<SnapshotWriter> snapshots;
-  if (spec.write_vtu) snapshots.emplace(dir, sim);
-  if (rupture) fracture.emplace(dir, sim, effective_area(built.lattice.geometry.spacing, spec.thickness));
-
+  const double a_eff = effective_area(built.lattice.geometry.spacing, spec.thickness);
   TimeAverage averages(2 * (built.probes.size() + sim.walls().size()));
-  observe(sim, built, observed);
-  averages.start(observed);
-  write_history();
-  if (snapshots) snapshots->write(sim);
+  if (resume != nullptr) {
+    sim.restore(resume->simulation);
+    averages.restore(resume->driver);
+    if (spec.write_vtu) {
+      snapshots.emplace(dir, sim);
+      snapshots->restore(resume->driver.snapshot_times, sim.model().springs.size() > 0);
+    }
+    if (rupture) fracture.emplace(dir, sim, a_eff, resume->driver);
+  } else {
+    if (spec.write_vtu) snapshots.emplace(dir, sim);
+    if (rupture) fracture.emplace(dir, sim, a_eff);
+    observe(sim, built, observed);
+    averages.start(observed);
+    write_history();
+    if (snapshots) snapshots->write(sim);
+  }
+
+  const auto save_checkpoint = [&] {
+    Checkpoint c;
+    c.case_hash = case_hash;
+    c.simulation = sim.state();
+    averages.save(c.driver);
+    history.sync();
+    c.driver.history_bytes = history.bytes();
+    if (fracture) fracture->save(c.driver);
+    if (snapshots) c.driver.snapshot_times = snapshots->times();
+    write_checkpoint(dir, c);
+  };
 
   const auto start = Clock::now();
   auto last_report = start;
+  auto last_checkpoint = start;
   const std::int64_t steps = built.steps;
-  for (std::int64_t n = 1; n <= steps; ++n) {
+  const double length_scale = spec.length + spec.height;
+  std::string status = "completed";
+  for (std::int64_t n = sim.steps_done() + 1; n <= steps; ++n) {
     const bool history_step = n % built.history_every == 0 || n == steps;
     sim.step(history_step);
     observe(sim, built, observed);
     averages.add(observed, sim.dt());
     if (fracture) fracture->after_step(sim);
+    // Checked before the row is written: every row in the files stays finite.
+    if (history_step || n % 1000 == 0) check_bounded(sim, length_scale, dir, snapshots ? &*snapshots : nullptr);
     if (history_step) write_history();
     if (snapshots && ((built.snapshot_every > 0 && n % built.snapshot_every == 0) || n == steps)) snapshots->write(sim);
+    const bool stop = options.stop_requested != nullptr && options.stop_requested->load();
+    if (n < steps && (stop || (options.checkpoint_every > 0 && n % options.checkpoint_every == 0) ||
+                      (options.checkpoint_seconds > 0 && (n & 63) == 0 &&
+                       std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > options.checkpoint_seconds))) {
+      save_checkpoint();
+      last_checkpoint = Clock::now();
+      if (stop) {
+        status = "interrupted";
+        break;
+      }
+    }
     if (options.progress && (n & 255) == 0) {
       const auto now = Clock::now();
       if (now - last_report > std::chrono::milliseconds(250)) {
@@ -227,7 +329,7 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
     }
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  if (options.progress) options.progress({steps, steps, seconds});
+  if (options.progress && status == "completed") options.progress({steps, steps, seconds});
 
   nlohmann::json summary;
   summary["case"] = spec.source.string();
@@ -242,11 +344,14 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   summary["kinematics"] = spec.kinematics == Kinematics::small ? "small" : "finite";
   summary["dt"] = sim.dt();
   summary["dt_bound"] = built.dt_bound;
-  summary["steps"] = steps;
+  summary["status"] = status;
+  summary["steps"] = sim.steps_done();
+  summary["resumed_from_step"] = resume != nullptr ? nlohmann::json(resume->simulation.steps) : nlohmann::json(nullptr);
   summary["end_time"] = sim.time();
   summary["wall_time_s"] = seconds;
   summary["threads"] = omp_get_max_threads();
-  summary["particle_steps_per_second"] = seconds > 0 ? static_cast<double>(node_count) * static_cast<double>(steps) / seconds : 0.0;
+  const double steps_run = static_cast<double>(sim.steps_done() - (resume != nullptr ? resume->simulation.steps : 0));
+  summary["particle_steps_per_second"] = seconds > 0 ? static_cast<double>(node_count) * steps_run / seconds : 0.0;
   observe(sim, built, observed);
   const std::vector<double>& last = observed;
   std::size_t k = 0;

@@ -1,7 +1,9 @@
 #pragma once
 // Runs a built case and writes its result folder: history.csv, summary.json,
 // resolved-case.toml, and VTU snapshots with PVD collections.
+#include <atomic>
 #include <functional>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "latdem_io/case_setup.hpp"
@@ -14,9 +16,24 @@ struct RunProgress {
   double seconds = 0.0;  ///< wall time so far
 };
 
+struct Checkpoint;
+
 struct RunOptions {
   /// Called about every 0.25 s of wall time (and at the end); may be empty.
   std::function<void(const RunProgress&)> progress;
+  /// Checkpoint every so many steps (0: never) and/or every so many seconds of wall time (0: never).
+  std::int64_t checkpoint_every = 0;
+  double checkpoint_seconds = 0.0;
+  /// Continue from this checkpoint instead of t = 0 (the folder's files are cut back to it).
+  const Checkpoint* resume = nullptr;
+  /// Set (by a signal handler) to stop after the current step with a checkpoint.
+  const std::atomic<bool>* stop_requested = nullptr;
+};
+
+/// The run's state stopped being finite or bounded (exit status 3).
+class BlowUpError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// Checks that `dir` may receive results: it does not exist, is empty, or

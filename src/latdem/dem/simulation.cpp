@@ -105,6 +105,32 @@ void Simulation::step(bool want_energy) {
   damping_power_ = p_damp;
 }
 
+SimulationState Simulation::state() const {
+  return {steps_, u_, v_, f_, reactions_, external_work_, damping_work_, damping_power_, fracture_energy_, broken_, breaks_};
+}
+
+void Simulation::restore(const SimulationState& s) {
+  if (s.u.size() != u_.size() || s.v.size() != v_.size() || s.f.size() != f_.size() ||
+      s.reactions.size() != reactions_.size() || s.broken.size() != broken_.size() || s.steps < 0) {
+    throw std::invalid_argument("the saved state does not fit this model");
+  }
+  steps_ = s.steps;
+  time_ = static_cast<double>(steps_) * dt_;
+  u_ = s.u;
+  v_ = s.v;
+  f_ = s.f;
+  reactions_ = s.reactions;
+  external_work_ = s.external_work;
+  damping_work_ = s.damping_work;
+  damping_power_ = s.damping_power;
+  fracture_energy_ = s.fracture_energy;
+  broken_ = s.broken;
+  breaks_ = s.breaks;
+  broken_count_ = 0;
+  for (std::uint8_t b : broken_) broken_count_ += b;
+  elastic_energy_current_ = false;
+}
+
 double Simulation::load_work(double t_before) const {
   // Called after the drift: v holds v_{n+1/2}, so u_{n+1} - u_n = dt v.
   double w = 0.0;

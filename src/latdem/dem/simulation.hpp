@@ -30,6 +30,16 @@ struct SimulationSetup {
   std::vector<SpringId> initially_broken;
 };
 
+/// Everything that changes during a run: enough to continue it bitwise as
+/// if it had never stopped (checkpoints).
+struct SimulationState {
+  std::int64_t steps = 0;
+  std::vector<Vec2> u, v, f, reactions;
+  double external_work = 0.0, damping_work = 0.0, damping_power = 0.0, fracture_energy = 0.0;
+  std::vector<std::uint8_t> broken;
+  std::vector<SpringBreak> breaks;
+};
+
 class Simulation {
  public:
   /// Starts at t = 0 at rest with the walls at their t = 0 positions. Throws
@@ -79,6 +89,11 @@ class Simulation {
   /// Elastic energy the broken springs held when they broke, J: with it the
   /// balance kinetic + elastic + fracture + damping = external work closes.
   [[nodiscard]] double fracture_energy() const { return fracture_energy_; }
+
+  [[nodiscard]] SimulationState state() const;
+  /// Continues from a saved state of the same model. Throws
+  /// std::invalid_argument if its array sizes do not fit this model.
+  void restore(const SimulationState& state);
 
  private:
   /// after_drift: v holds the drift velocity v_{n+1/2} (inside step()).

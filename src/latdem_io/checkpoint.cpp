@@ -1,0 +1,315 @@
+#include "latdem_io/checkpoint.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <fstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace latdem::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr char kMagic[8] = {'L', 'A', 'T', 'D', 'E', 'M', 'C', 'K'};
+constexpr char kTrailer[9] = {'L', 'A', 'T', 'D', 'E', 'M', 'E', 'N', 'D'};
+constexpr std::uint32_t kByteOrder = 0x01020304u;
+enum Tag : std::uint32_t { kSimulation = 1, kDriver = 2 };
+
+class Writer {
+ public:
+  template <class T>
+  void put(const T& x) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&x);
+    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+  }
+  template <class T>
+  void put_vector(const std::vector<T>& v) {
+    put<std::uint64_t>(v.size());
+    const auto* p = reinterpret_cast<const std::uint8_t*>(v.data());
+    bytes_.insert(bytes_.end(), p, p + v.size() * sizeof(T));
+  }
+  void put_raw(const void* p, std::size_t n) {
+    const auto* b = static_cast<const std::uint8_t*>(p);
+    bytes_.insert(bytes_.end(), b, b + n);
+  }
+  std::vector<std::uint8_t>& bytes() { return bytes_; }
+
+ private:
+  std::vector<std::uint8_t> bytes_;
+};
+
+class Reader {
+ public:
+  Reader(const std::uint8_t* data, std::size_t size, std::string what) : p_(data), end_(data + size), what_(std::move(what)) {}
+  template <class T>
+  T get() {
+    T x;
+    need(sizeof(T));
+    std::memcpy(&x, p_, sizeof(T));
+    p_ += sizeof(T);
+    return x;
+  }
+  template <class T>
+  std::vector<T> get_vector() {
+    const auto n = get<std::uint64_t>();
+    if (n > static_cast<std::uint64_t>(end_ - p_) / sizeof(T)) fail("an array longer than its section");
+    std::vector<T> v(static_cast<std::size_t>(n));
+    if (n > 0) std::memcpy(v.data(), p_, static_cast<std::size_t>(n) * sizeof(T));
+    p_ += n * sizeof(T);
+    return v;
+  }
+  const std::uint8_t* take(std::size_t n) {
+    need(n);
+    const std::uint8_t* at = p_;
+    p_ += n;
+    return at;
+  }
+  [[nodiscard]] std::size_t left() const { return static_cast<std::size_t>(end_ - p_); }
+  [[noreturn]] void fail(const std::string& why) const { throw std::runtime_error(what_ + ": " + why); }
+
+ private:
+  void need(std::size_t n) const {
+    if (n > static_cast<std::size_t>(end_ - p_)) fail("truncated");
+  }
+  const std::uint8_t* p_;
+  const std::uint8_t* end_;
+  std::string what_;
+};
+
+std::vector<std::uint8_t> simulation_section(const SimulationState& s) {
+  Writer w;
+  w.put(s.steps);
+  w.put_vector(s.u);
+  w.put_vector(s.v);
+  w.put_vector(s.f);
+  w.put_vector(s.reactions);
+  w.put(s.external_work);
+  w.put(s.damping_work);
+  w.put(s.damping_power);
+  w.put(s.fracture_energy);
+  w.put_vector(s.broken);
+  // Field by field: the struct's padding bytes would make the file's bytes vary.
+  w.put<std::uint64_t>(s.breaks.size());
+  for (const SpringBreak& b : s.breaks) {
+    w.put(b.time);
+    w.put(b.spring);
+    w.put(b.force);
+    w.put(b.energy);
+  }
+  return std::move(w.bytes());
+}
+
+SimulationState read_simulation(Reader& r) {
+  SimulationState s;
+  s.steps = r.get<std::int64_t>();
+  s.u = r.get_vector<Vec2>();
+  s.v = r.get_vector<Vec2>();
+  s.f = r.get_vector<Vec2>();
+  s.reactions = r.get_vector<Vec2>();
+  s.external_work = r.get<double>();
+  s.damping_work = r.get<double>();
+  s.damping_power = r.get<double>();
+  s.fracture_energy = r.get<double>();
+  s.broken = r.get_vector<std::uint8_t>();
+  const auto n = r.get<std::uint64_t>();
+  if (n > r.left() / 28) r.fail("a break log longer than its section");
+  s.breaks.resize(static_cast<std::size_t>(n));
+  for (SpringBreak& b : s.breaks) {
+    b.time = r.get<double>();
+    b.spring = r.get<std::uint32_t>();
+    b.force = r.get<double>();
+    b.energy = r.get<double>();
+  }
+  return s;
+}
+
+std::vector<std::uint8_t> driver_section(const DriverState& d) {
+  Writer w;
+  w.put_vector(d.average_integral);
+  w.put_vector(d.average_last);
+  w.put(d.history_bytes);
+  w.put(d.breaks_bytes);
+  w.put(d.breaks_written);
+  w.put_vector(d.wall_peak);
+  w.put_vector(d.wall_peak_time);
+  w.put_vector(d.wall_fell_below_at);
+  w.put(d.peak_tension_stress);
+  w.put(d.peak_tension_ratio);
+  w.put(d.peak_tension_time);
+  w.put(d.peak_tension_spring);
+  w.put_vector(d.snapshot_times);
+  return std::move(w.bytes());
+}
+
+DriverState read_driver(Reader& r) {
+  DriverState d;
+  d.average_integral = r.get_vector<double>();
+  d.average_last = r.get_vector<double>();
+  d.history_bytes = r.get<std::uint64_t>();
+  d.breaks_bytes = r.get<std::uint64_t>();
+  d.breaks_written = r.get<std::uint64_t>();
+  d.wall_peak = r.get_vector<double>();
+  d.wall_peak_time = r.get_vector<double>();
+  d.wall_fell_below_at = r.get_vector<double>();
+  d.peak_tension_stress = r.get<double>();
+  d.peak_tension_ratio = r.get<double>();
+  d.peak_tension_time = r.get<double>();
+  d.peak_tension_spring = r.get<std::uint32_t>();
+  d.snapshot_times = r.get_vector<double>();
+  return d;
+}
+
+void write_all_and_sync(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error(fmt::format("cannot create {}: {}", path.string(), std::strerror(errno)));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      throw std::runtime_error(fmt::format("cannot write {}: {}", path.string(), std::strerror(err)));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    throw std::runtime_error(fmt::format("cannot flush {} to disk: {}", path.string(), std::strerror(errno)));
+  }
+}
+
+void sync_folder(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+std::vector<fs::path> checkpoint_files(const fs::path& dir) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with("checkpoint-") && e.path().extension() == ".lck") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());  // zero-padded step numbers: oldest first
+  return files;
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h) {
+  const auto* p = static_cast<const std::uint8_t*>(data);
+  for (std::size_t k = 0; k < size; ++k) {
+    h ^= p[k];
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+std::vector<std::uint8_t> encode_checkpoint(const Checkpoint& c) {
+  Writer w;
+  w.put_raw(kMagic, sizeof kMagic);
+  w.put(kCheckpointVersion);
+  w.put(kByteOrder);
+  w.put(c.case_hash);
+  w.put<std::uint32_t>(2);
+  for (auto [tag, body] : {std::pair{kSimulation, simulation_section(c.simulation)}, std::pair{kDriver, driver_section(c.driver)}}) {
+    w.put<std::uint32_t>(tag);
+    w.put<std::uint64_t>(body.size());
+    w.put_raw(body.data(), body.size());
+    w.put<std::uint64_t>(fnv1a64(body.data(), body.size()));
+  }
+  w.put_raw(kTrailer, sizeof kTrailer);
+  return std::move(w.bytes());
+}
+
+Checkpoint decode_checkpoint(const std::uint8_t* data, std::size_t size) {
+  Reader r(data, size, "checkpoint");
+  if (std::memcmp(r.take(sizeof kMagic), kMagic, sizeof kMagic) != 0) r.fail("not a latdem checkpoint (bad magic)");
+  const auto version = r.get<std::uint32_t>();
+  const auto order = r.get<std::uint32_t>();
+  if (order != kByteOrder) r.fail("written on a machine of the other byte order");
+  if (version != kCheckpointVersion) {
+    r.fail(fmt::format("format version {} is not {} (this latdem reads version {} only)", version, kCheckpointVersion,
+                       kCheckpointVersion));
+  }
+  Checkpoint c;
+  c.case_hash = r.get<std::uint64_t>();
+  const auto sections = r.get<std::uint32_t>();
+  bool have_simulation = false, have_driver = false;
+  for (std::uint32_t k = 0; k < sections; ++k) {
+    const auto tag = r.get<std::uint32_t>();
+    const auto bytes = r.get<std::uint64_t>();
+    if (bytes > r.left()) r.fail(fmt::format("section {} is truncated", k));
+    const std::uint8_t* body = r.take(static_cast<std::size_t>(bytes));
+    if (r.get<std::uint64_t>() != fnv1a64(body, static_cast<std::size_t>(bytes))) r.fail(fmt::format("section {} fails its checksum", k));
+    Reader section(body, static_cast<std::size_t>(bytes), fmt::format("checkpoint section {}", k));
+    if (tag == kSimulation) {
+      c.simulation = read_simulation(section);
+      have_simulation = true;
+    } else if (tag == kDriver) {
+      c.driver = read_driver(section);
+      have_driver = true;
+    } else {
+      r.fail(fmt::format("unknown section tag {}", tag));
+    }
+    if (section.left() != 0) r.fail(fmt::format("section {} has {} bytes too many", k, section.left()));
+  }
+  if (!have_simulation || !have_driver) r.fail("a section is missing");
+  if (r.left() != sizeof kTrailer || std::memcmp(r.take(sizeof kTrailer), kTrailer, sizeof kTrailer) != 0) {
+    r.fail("no trailing magic (truncated or appended to)");
+  }
+  return c;
+}
+
+fs::path write_checkpoint(const fs::path& run_dir, const Checkpoint& c) {
+  const fs::path dir = run_dir / "checkpoints";
+  fs::create_directories(dir);
+  const fs::path target = dir / fmt::format("checkpoint-{:012d}.lck", c.simulation.steps);
+  const fs::path tmp = target.string() + ".tmp";
+  try {
+    write_all_and_sync(tmp, encode_checkpoint(c));
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+  fs::rename(tmp, target);
+  sync_folder(dir);
+  // Keep the newest two: if the newest is ever unreadable the one before it is still there.
+  auto files = checkpoint_files(dir);
+  for (std::size_t k = 0; k + 2 < files.size(); ++k) {
+    std::error_code ec;
+    fs::remove(files[k], ec);
+  }
+  return target;
+}
+
+LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t case_hash) {
+  auto files = checkpoint_files(run_dir / "checkpoints");
+  LoadedCheckpoint out;
+  for (auto it = files.rbegin(); it != files.rend(); ++it) {
+    std::ifstream in(*it, std::ios::binary);
+    std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    try {
+      Checkpoint c = decode_checkpoint(bytes.data(), bytes.size());
+      if (c.case_hash != case_hash) throw std::runtime_error("written for another case (resolved-case.toml changed)");
+      out.checkpoint = std::move(c);
+      out.file = *it;
+      return out;
+    } catch (const std::exception& e) {
+      out.skipped.push_back(fmt::format("{}: {}", it->filename().string(), e.what()));
+    }
+  }
+  std::string why = fmt::format("no usable checkpoint in {}", (run_dir / "checkpoints").string());
+  for (const auto& s : out.skipped) why += "\n  " + s;
+  throw std::runtime_error(why);
+}
+
+}  // namespace latdem::io

@@ -1,0 +1,68 @@
+#pragma once
+// Checkpoints: the full state of a run in one binary file, so a run killed
+// at any moment (kill -9 included) continues bitwise as if it had not been.
+//
+// Layout (little-endian on the machines latdem runs on; the marker refuses
+// any other):
+//   "LATDEMCK"  u32 format version  u32 0x01020304 (byte order)
+//   u64 FNV-1a hash of resolved-case.toml   u32 section count
+//   per section: u32 tag, u64 size, size bytes, u64 FNV-1a of those bytes
+//   "LATDEMEND"
+// Written to a temporary file, fsynced, renamed into place (and the folder
+// fsynced); the previous checkpoint is kept, so a crash during a write
+// leaves the last good one.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "latdem/dem/simulation.hpp"
+
+namespace latdem::io {
+
+constexpr std::uint32_t kCheckpointVersion = 1;
+
+/// What the run driver keeps beside the simulation: partial sums and where
+/// its files stood, to cut them back on resume.
+struct DriverState {
+  std::vector<double> average_integral, average_last;
+  std::uint64_t history_bytes = 0;  ///< size of history.csv at the checkpoint
+  std::uint64_t breaks_bytes = 0;   ///< size of breaks.csv (0 without fracture)
+  std::uint64_t breaks_written = 0;
+  std::vector<double> wall_peak, wall_peak_time, wall_fell_below_at;
+  double peak_tension_stress = 0.0, peak_tension_ratio = 0.0, peak_tension_time = 0.0;
+  std::uint32_t peak_tension_spring = 0;
+  std::vector<double> snapshot_times;  ///< one per VTU snapshot written
+};
+
+struct Checkpoint {
+  std::uint64_t case_hash = 0;
+  SimulationState simulation;
+  DriverState driver;
+};
+
+/// FNV-1a, 64 bits.
+std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t seed = 0xcbf29ce484222325ull);
+
+/// The checkpoint as bytes, and back. decode throws std::runtime_error
+/// naming what is wrong (magic, version, byte order, a checksum, a size).
+std::vector<std::uint8_t> encode_checkpoint(const Checkpoint& c);
+Checkpoint decode_checkpoint(const std::uint8_t* data, std::size_t size);
+
+/// Writes DIR/checkpoints/checkpoint-<step>.lck (tmp + fsync + rename) and
+/// keeps the newest two. Throws std::runtime_error on any I/O failure,
+/// leaving the earlier checkpoints as they were.
+std::filesystem::path write_checkpoint(const std::filesystem::path& run_dir, const Checkpoint& c);
+
+struct LoadedCheckpoint {
+  Checkpoint checkpoint;
+  std::filesystem::path file;
+  std::vector<std::string> skipped;  ///< newer files refused, with why
+};
+/// The newest checkpoint in DIR/checkpoints that reads back whole and whose
+/// case hash is `case_hash`; throws std::runtime_error listing every file
+/// refused when none does.
+LoadedCheckpoint load_newest_checkpoint(const std::filesystem::path& run_dir, std::uint64_t case_hash);
+
+}  // namespace latdem::io
