@@ -3,4 +3,4 @@ set_target_properties(latdem_cli PROPERTIES OUTPUT_NAME latdem RUNTIME_OUTPUT_DI
 target_compile_options(latdem_cli PRIVATE ${LATDEM_WARNINGS})
 target_compile_definitions(latdem_cli PRIVATE LATDEM_VERSION="${PROJECT_VERSION}"
   LATDEM_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
-target_link_libraries(latdem_cli PRIVATE latdem_io CLI11::CLI11)
+target_link_libraries(latdem_cli PRIVATE latdem_io CLI11::CLI11 OpenMP::OpenMP_CXX)

@@ -1,20 +1,31 @@
 // latdem: the command line. Thin wiring of CLI11 onto the I/O library.
 // Exit status: 0 success, 2 bad input (case file, --set, command line), 1 any other failure.
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
+#include <fstream>
+#include <optional>
 #include <cstdlib>
 #include <filesystem>
 #include <thread>
 #include <fmt/format.h>
+#include <omp.h>
 #include <unistd.h>
 
 #include "latdem_io/case_setup.hpp"
+#include "latdem_io/checkpoint.hpp"
 #include "latdem_io/run_case.hpp"
 #include "latdem_io/study.hpp"
 
 namespace {
 
 constexpr int kExitBadInput = 2;
+constexpr int kExitBlowUp = 3;
+
+/// SIGINT / SIGTERM: finish the step, write a checkpoint, exit 0.
+std::atomic<bool> g_stop_requested{false};
+extern "C" void request_stop(int) { g_stop_requested.store(true); }
 
 void print_setup(const latdem::io::CaseSpec& spec, const latdem::io::BuiltCase& built) {
   const auto& lat = built.lattice;
@@ -74,6 +85,9 @@ int run_study_command(const std::string& file, const std::vector<std::string>& o
   } catch (const latdem::io::CaseError& e) {
     fmt::print(stderr, "latdem: error: {}\n", e.what());
     return kExitBadInput;
+  } catch (const latdem::io::BlowUpError& e) {
+    fmt::print(stderr, "latdem: blow-up: {} (diagnostics in blowup.json)\n", e.what());
+    return kExitBlowUp;
   } catch (const std::exception& e) {
     fmt::print(stderr, "latdem: failed: {}\n", e.what());
     return 1;
@@ -93,13 +107,26 @@ int main(int argc, char** argv) {
   bool quiet = false;
 
   CLI::App* run = app.add_subcommand("run", "run a case and write its result folder");
-  run->add_option("case", case_file, "case file (TOML)")->required();
+  run->add_option("case", case_file, "case file (TOML); not with --resume");
   // One key=value per --set, so the case file may come before or after them.
   run->add_option("--set", overrides, "override a case key, e.g. --set material.poisson_ratio=0.25 (repeatable)")
       ->expected(1)
       ->take_all();
   run->add_option("--out", out_dir, "result folder (default: output.dir of the case, or results/<case name>)");
   run->add_flag("-q,--quiet", quiet, "no progress line");
+  int threads = 0;
+  run->add_option("--threads", threads, "OpenMP threads for the force pass (default: all cores); results do not depend on it")
+      ->check(CLI::Range(1, 4096));
+  std::string resume_dir;
+  std::int64_t checkpoint_every = 0;
+  double checkpoint_seconds = 300.0;
+  run->add_option("--resume", resume_dir,
+                  "continue the run in DIR from its newest valid checkpoint (DIR's resolved-case.toml is the case)");
+  run->add_option("--checkpoint-every", checkpoint_every, "write a checkpoint every N steps (default: never by count)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 62));
+  run->add_option("--checkpoint-seconds", checkpoint_seconds,
+                  "write a checkpoint every S seconds of wall time (default 300; 0: never)")
+      ->check(CLI::Range(0.0, 1e9));
 
   CLI::App* check = app.add_subcommand("check", "read and check a case, print its lattice and time step, run nothing");
   check->add_option("case", case_file, "case file (TOML)")->required();
@@ -124,21 +151,68 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
 
-  if (study->parsed()) return run_study_command(study_file, overrides, out_dir, jobs, !no_plots);
+  if (study->parsed()) {
+    // The study runs its cases side by side: one thread each.
+    omp_set_num_threads(1);
+    return run_study_command(study_file, overrides, out_dir, jobs, !no_plots);
+  }
+  if (threads > 0) omp_set_num_threads(threads);
+
+  const bool resuming = run->parsed() && !resume_dir.empty();
+  if (run->parsed() && resuming == !case_file.empty()) {
+    fmt::print(stderr, "latdem: error: give either a case file or --resume DIR\n");
+    return kExitBadInput;
+  }
+  if (resuming && (!overrides.empty() || !out_dir.empty())) {
+    fmt::print(stderr, "latdem: error: --resume continues the run as it was: no --set or --out with it\n");
+    return kExitBadInput;
+  }
 
   try {
-    latdem::io::CaseSpec spec = latdem::io::load_case(case_file, overrides);
-    if (!out_dir.empty()) spec.output_dir = out_dir;
+    std::optional<latdem::io::LoadedCheckpoint> loaded;
+    latdem::io::CaseSpec spec;
+    if (resuming) {
+      // The run's own resolved case; its text must be the one the checkpoints were made for.
+      const std::filesystem::path resolved = std::filesystem::path(resume_dir) / "resolved-case.toml";
+      std::ifstream in(resolved, std::ios::binary);
+      if (!in) throw latdem::io::CaseError(resolved.string(), "", "cannot open: is this a latdem result folder?");
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      spec = latdem::io::parse_case(text, resolved.string());
+      spec.output_dir = resume_dir;
+      try {
+        loaded = latdem::io::load_newest_checkpoint(resume_dir, latdem::io::fnv1a64(text.data(), text.size()));
+      } catch (const std::runtime_error& e) {
+        throw latdem::io::CaseError(resume_dir, "", e.what());
+      }
+    } else {
+      spec = latdem::io::load_case(case_file, overrides);
+      if (!out_dir.empty()) spec.output_dir = out_dir;
+    }
     latdem::io::BuiltCase built = latdem::io::build_case(spec);
     print_setup(spec, built);
     if (check->parsed()) return 0;
 
-    latdem::io::prepare_output_dir(spec.output_dir);
+    if (!resuming) latdem::io::prepare_output_dir(spec.output_dir);
     fmt::print("output      {}\n", spec.output_dir.string());
+    if (loaded) {
+      for (const auto& skipped : loaded->skipped) fmt::print("skipped     {}\n", skipped);
+      fmt::print("resume      from step {} ({})\n", loaded->checkpoint.simulation.steps, loaded->file.filename().string());
+    }
     std::fflush(stdout);
     latdem::io::RunOptions options;
     if (!quiet && isatty(STDERR_FILENO)) options.progress = print_progress;
+    options.checkpoint_every = checkpoint_every;
+    options.checkpoint_seconds = checkpoint_seconds;
+    options.resume = loaded ? &loaded->checkpoint : nullptr;
+    options.stop_requested = &g_stop_requested;
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
     const auto summary = latdem::io::run_case(spec, std::move(built), options);
+    if (summary["status"] == "interrupted") {
+      fmt::print("stopped     at step {} by a signal; checkpoint written: latdem run --resume '{}'\n",
+                 summary["steps"].get<long long>(), spec.output_dir.string());
+      return 0;
+    }
     fmt::print("done        {} steps in {:.3f} s, {:.4g} particle-steps/s\n", summary["steps"].get<long long>(),
                summary["wall_time_s"].get<double>(), summary["particle_steps_per_second"].get<double>());
     for (const auto& [name, probe] : summary["probes"].items()) {
@@ -154,6 +228,9 @@ int main(int argc, char** argv) {
   } catch (const latdem::io::CaseError& e) {
     fmt::print(stderr, "latdem: error: {}\n", e.what());
     return kExitBadInput;
+  } catch (const latdem::io::BlowUpError& e) {
+    fmt::print(stderr, "latdem: blow-up: {} (diagnostics in blowup.json)\n", e.what());
+    return kExitBlowUp;
   } catch (const std::exception& e) {
     fmt::print(stderr, "latdem: failed: {}\n", e.what());
     return 1;

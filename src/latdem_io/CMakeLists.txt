@@ -7,6 +7,7 @@ add_library(latdem_io
   history_csv.cpp
   vtu_writer.cpp
   run_case.cpp
+  checkpoint.cpp
   fracture_output.cpp
   study.cpp
 )
