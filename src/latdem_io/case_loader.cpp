@@ -269,6 +269,36 @@ void read_fracture(TableReader& root, CaseSpec& c) {
   r.finish();
 }
 
+/// `box = { min, max }` or `circle = { centre, radius }` in table r: node
+/// sets and weak zones share the form.
+struct Region {
+  bool box = false;
+  Vec2 min, max, centre;
+  double radius = 0.0;
+};
+
+Region read_region(TableReader& r) {
+  const toml::table* box = r.optional_table("box");
+  const toml::table* circle = r.optional_table("circle");
+  if ((box != nullptr) == (circle != nullptr)) r.fail("", "give exactly one of 'box' or 'circle'");
+  Region g;
+  if (box) {
+    TableReader rb(*box, r.key_path("box"), r.sources());
+    g.box = true;
+    g.min = rb.point("min");
+    g.max = rb.point("max");
+    if (!(g.min.x <= g.max.x && g.min.y <= g.max.y)) rb.fail("max", "must not be below 'min' in x or y");
+    rb.finish();
+  } else {
+    TableReader rc(*circle, r.key_path("circle"), r.sources());
+    g.centre = rc.point("centre");
+    g.radius = rc.number("radius");
+    require_positive(rc, "radius", g.radius);
+    rc.finish();
+  }
+  return g;
+}
+
 void read_node_sets(TableReader& root, CaseSpec& c) {
   const toml::table* t = root.optional_table("node_sets");
   if (t == nullptr) return;
@@ -296,25 +326,12 @@ void read_node_sets(TableReader& root, CaseSpec& c) {
       }
     } else if (const auto* region = node.as_table()) {
       TableReader rr(*region, r.key_path(name), root.sources());
-      const toml::table* box = rr.optional_table("box");
-      const toml::table* circle = rr.optional_table("circle");
-      if ((box != nullptr) == (circle != nullptr)) rr.fail("", "give exactly one of 'box' or 'circle'");
-      if (box) {
-        TableReader rb(*box, rr.key_path("box"), root.sources());
-        set.kind = NodeSetSpec::Kind::box;
-        set.box_min = rb.point("min");
-        set.box_max = rb.point("max");
-        if (!(set.box_min.x <= set.box_max.x && set.box_min.y <= set.box_max.y))
-          rb.fail("max", "must not be below 'min' in x or y");
-        rb.finish();
-      } else {
-        TableReader rc(*circle, rr.key_path("circle"), root.sources());
-        set.kind = NodeSetSpec::Kind::circle;
-        set.centre = rc.point("centre");
-        set.radius = rc.number("radius");
-        require_positive(rc, "radius", set.radius);
-        rc.finish();
-      }
+      const Region g = read_region(rr);
+      set.kind = g.box ? NodeSetSpec::Kind::box : NodeSetSpec::Kind::circle;
+      set.box_min = g.min;
+      set.box_max = g.max;
+      set.centre = g.centre;
+      set.radius = g.radius;
       rr.finish();
     } else {
       r.fail(name, fmt::format("expected a built-in set name or a table with 'box' or 'circle', got {}", type_name(node)));
@@ -456,23 +473,12 @@ void read_defects(TableReader& root, CaseSpec& c) {
     } else {
       d.kind = DefectSpec::Kind::weak_zone;
       if (!c.fracture.enabled) r.fail("kind", "a weak zone needs a [fracture] table (it scales strengths)");
-      const toml::table* box = r.optional_table("box");
-      const toml::table* circle = r.optional_table("circle");
-      if ((box != nullptr) == (circle != nullptr)) r.fail("", "give exactly one of 'box' or 'circle'");
-      if (box) {
-        TableReader rb(*box, r.key_path("box"), root.sources());
-        d.box = true;
-        d.box_min = rb.point("min");
-        d.box_max = rb.point("max");
-        if (!(d.box_min.x <= d.box_max.x && d.box_min.y <= d.box_max.y)) rb.fail("max", "must not be below 'min' in x or y");
-        rb.finish();
-      } else {
-        TableReader rc(*circle, r.key_path("circle"), root.sources());
-        d.centre = rc.point("centre");
-        d.radius = rc.number("radius");
-        require_positive(rc, "radius", d.radius);
-        rc.finish();
-      }
+      const Region g = read_region(r);
+      d.box = g.box;
+      d.box_min = g.min;
+      d.box_max = g.max;
+      d.centre = g.centre;
+      d.radius = g.radius;
       d.factor = r.number("factor");
       if (d.factor < 0.0) r.fail("factor", fmt::format("must be >= 0, got {}", d.factor));
     }

@@ -8,24 +8,10 @@
 #include <sstream>
 
 #include "support/cli.hpp"
+#include "support/csv.hpp"
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::vector<std::vector<std::string>> read_rows(const fs::path& path) {
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::stringstream s(line);
-    for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
-}  // namespace
 
 TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
   latdem::test::TempDir tmp("fracture");
@@ -41,7 +27,7 @@ TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
   std::ifstream summary_file(out / "summary.json");
   const auto summary = nlohmann::json::parse(summary_file);
   const auto& f = summary["fracture"];
-  const auto breaks = read_rows(out / "breaks.csv");
+  const auto breaks = latdem::test::read_csv_rows(out / "breaks.csv");
   ASSERT_EQ(breaks[0], (std::vector<std::string>{"time", "spring", "node_i", "node_j", "x", "y", "force", "energy"}));
   EXPECT_EQ(breaks.size() - 1, f["breaks"].get<std::size_t>());
   EXPECT_EQ(f["broken_springs"].get<std::size_t>(), f["breaks"].get<std::size_t>());  // no slit: all broke in the run
@@ -51,10 +37,10 @@ TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
   const double x = f["first_break"]["x"].get<double>(), y = f["first_break"]["y"].get<double>();
   EXPECT_LT(std::hypot(x - 0.2, y - 0.052), 0.05);
   // Particles: 19 rows of 61/60 minus the hole.
-  EXPECT_EQ(read_rows(out / "particles.csv").size() - 1, summary["lattice"]["particles"].get<std::size_t>());
+  EXPECT_EQ(latdem::test::read_csv_rows(out / "particles.csv").size() - 1, summary["lattice"]["particles"].get<std::size_t>());
   // History: broken count rises to the final count; the balance closes to the
   // O(dt^2) error of this coarse step (1e-4).
-  const auto h = read_rows(out / "history.csv");
+  const auto h = latdem::test::read_csv_rows(out / "history.csv");
   const auto col = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(h[0].begin(), h[0].end(), name) - h[0].begin());
   };

@@ -8,25 +8,10 @@
 #include <sstream>
 
 #include "support/cli.hpp"
+#include "support/csv.hpp"
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::stringstream s(line);
-    for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
-    if (!line.empty() && line.back() == ',') cells.emplace_back();
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
-}  // namespace
 
 TEST(StudyCommand, RunsEveryPairTabulatesAgainstFemAndPlots) {
   latdem::test::TempDir tmp("study");
@@ -42,7 +27,7 @@ TEST(StudyCommand, RunsEveryPairTabulatesAgainstFemAndPlots) {
                         "figures/fig5-uE-average.png", "figures/fig6-qE-histories.png", "figures/fig7-qE-average.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
 
-  const auto rows = read_csv(out / "table.csv");
+  const auto rows = latdem::test::read_csv_rows(out / "table.csv");
   ASSERT_EQ(rows.size(), 1u + 2u * 3u);
   const auto& header = rows[0];
   const auto col = [&](const std::string& name) {
