@@ -23,6 +23,19 @@ find_package(nlohmann_json REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer on every target (scripts/test-sanitizers.sh).
+option(LATDEM_SANITIZE "Build every target with -fsanitize=address,undefined" OFF)
+if(LATDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC's -Wmaybe-uninitialized gives false positives under -fsanitize=address
+  # (GCC's manual says so; GCC 12 flags std::regex's own code), which -Werror
+  # would turn into build failures.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+endif()
+
 add_subdirectory(src/latdem)
 add_subdirectory(src/latdem_fem)
 add_subdirectory(src/latdem_io)
@@ -37,4 +50,10 @@ if(LATDEM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+# libFuzzer harnesses in tests/fuzz (clang only; scripts/fuzz.sh configures build-fuzz).
+option(LATDEM_FUZZ "Build the libFuzzer harnesses in tests/fuzz (needs clang)" OFF)
+if(LATDEM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

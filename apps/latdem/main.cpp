@@ -15,6 +15,7 @@
 
 #include "latdem_io/case_setup.hpp"
 #include "latdem_io/checkpoint.hpp"
+#include "latdem_io/lammps_export.hpp"
 #include "latdem_io/run_case.hpp"
 #include "latdem_io/study.hpp"
 
@@ -94,6 +95,33 @@ int run_study_command(const std::string& file, const std::vector<std::string>& o
   }
 }
 
+int run_export_lammps_command(const std::string& file, const std::vector<std::string>& overrides,
+                              const std::string& dir) {
+  try {
+    // The case is built exactly as `run` builds it.
+    const latdem::io::CaseSpec spec = latdem::io::load_case(file, overrides);
+    const latdem::io::BuiltCase built = latdem::io::build_case(spec);
+    print_setup(spec, built);
+    const latdem::io::LammpsExport e = latdem::io::export_lammps(spec, built, dir);
+    fmt::print("data file   {}: {} atoms of {} type(s), {} harmonic bonds of {} type(s)\n", e.data_file.string(),
+               e.atoms, e.atom_types, e.bonds, e.bond_types);
+    fmt::print("input       {}: {} steps in {} run command(s), history every {} steps\n", e.input_file.string(),
+               built.steps, e.runs, built.history_every);
+    fmt::print("run it      cd '{}' && lmp -in in.latdem   (writes lammps-history.txt)\n", dir);
+    for (const auto& note : e.notes) fmt::print("note        {}\n", note);
+    return 0;
+  } catch (const latdem::io::CaseError& e) {
+    fmt::print(stderr, "latdem: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const latdem::io::BlowUpError& e) {
+    fmt::print(stderr, "latdem: blow-up: {} (diagnostics in blowup.json)\n", e.what());
+    return kExitBlowUp;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "latdem: failed: {}\n", e.what());
+    return 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -144,6 +172,15 @@ int main(int argc, char** argv) {
   study->add_option("-j,--jobs", jobs, "runs at a time (default: the number of cores)")->check(CLI::Range(1u, 1024u));
   study->add_flag("--no-plots", no_plots, "tables only, no figures");
 
+  CLI::App* export_command = app.add_subcommand("export", "write a case as input for another code (run nothing)");
+  export_command->require_subcommand(1);
+  CLI::App* export_lammps = export_command->add_subcommand(
+      "lammps", "write DIR/lattice.data and DIR/in.latdem, a LAMMPS run of the case (finite-kinematics bonds)");
+  std::string export_dir;
+  export_lammps->add_option("case", case_file, "case file (TOML)")->required();
+  export_lammps->add_option("dir", export_dir, "folder for lattice.data and in.latdem")->required();
+  export_lammps->add_option("--set", overrides, "override a case key (repeatable)")->expected(1)->take_all();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -157,6 +194,7 @@ int main(int argc, char** argv) {
     return run_study_command(study_file, overrides, out_dir, jobs, !no_plots);
   }
   if (threads > 0) omp_set_num_threads(threads);
+  if (export_lammps->parsed()) return run_export_lammps_command(case_file, overrides, export_dir);
 
   const bool resuming = run->parsed() && !resume_dir.empty();
   if (run->parsed() && resuming == !case_file.empty()) {

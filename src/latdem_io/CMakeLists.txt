@@ -10,6 +10,7 @@ add_library(latdem_io
   checkpoint.cpp
   fracture_output.cpp
   study.cpp
+  lammps_export.cpp
 )
 add_library(latdem::io ALIAS latdem_io)
 target_include_directories(latdem_io PUBLIC ${PROJECT_SOURCE_DIR}/src)

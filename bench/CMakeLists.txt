@@ -1,0 +1,18 @@
+# Benchmarks (configure with -DLATDEM_BUILD_BENCHMARKS=ON; see docs/performance.md):
+#   bench/micro/    Google Benchmark: the spring force pass, the velocity-Verlet
+#                   kernels, and a STREAM-like triad for the memory bandwidth
+#   bench/scaling/  a full Simulation::step on plates of 1e4 ... 4e6 particles
+# Built with the project's flags (Release: -O3, no -march=native), so they
+# time the code latdem runs.
+find_package(benchmark REQUIRED)
+
+add_executable(latdem_bench_micro micro/bench_kernels.cpp)
+target_compile_options(latdem_bench_micro PRIVATE ${LATDEM_WARNINGS})
+target_link_libraries(latdem_bench_micro PRIVATE latdem benchmark::benchmark)
+set_target_properties(latdem_bench_micro PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+add_executable(latdem_bench_scaling scaling/scaling.cpp)
+target_compile_options(latdem_bench_scaling PRIVATE ${LATDEM_WARNINGS})
+target_compile_definitions(latdem_bench_scaling PRIVATE LATDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(latdem_bench_scaling PRIVATE latdem_io)
+set_target_properties(latdem_bench_scaling PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

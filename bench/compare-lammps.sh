@@ -1,0 +1,141 @@
+#!/usr/bin/env bash
+# latdem against LAMMPS on the paper's Section 4 plate (cases/plate-elastic.toml,
+# 4681 particles, 13716 springs, 44069 steps) with finite kinematics, on this
+# machine, in one go:
+#   1. installs Debian's lammps if `lmp` is missing (apt-get), builds latdem (Release, build-bench/)
+#   2. exports the case with `latdem export lammps`, runs latdem and LAMMPS on
+#      1 process, and on 2 (MPI, or OpenMP threads if the package has them)
+#   3. checks that every LAMMPS history agrees with latdem's: max |difference|
+#      of u_E (E_ux), q_E (E_uy) and R_AB (AB_Rx) <= 1e-6 of each one's peak |value|
+#      over the run; stops with exit status 1 otherwise
+#   4. prints the wall times (best of REPEATS runs): the step loop's time
+#      (latdem: summary.json wall_time_s; LAMMPS: the sum of its "Loop time"
+#      lines) and the whole process, and the ratio LAMMPS / latdem
+# Results: results/compare-lammps/. Environment: REPEATS (default 3), BUILD_DIR
+# (default build-bench), EXTRA_SET (more --set overrides for both codes, e.g.
+# EXTRA_SET="lattice.subdivisions=252 time.dt=auto").
+# latdem is serial today; when it gains --threads N, add its 2-thread row here.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+repeats=${REPEATS:-3}
+build=${BUILD_DIR:-build-bench}
+out=$root/results/compare-lammps
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+
+# ---- 1. LAMMPS and latdem ---------------------------------------------------
+if ! command -v lmp >/dev/null 2>&1; then
+  echo "== installing lammps (Debian package)"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends lammps openmpi-bin
+fi
+lmp_help=$(lmp -h)
+lmp_version=$(printf '%s\n' "$lmp_help" | sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - //p' | head -1)
+parallel=""
+if printf '%s\n' "$lmp_help" | grep -q '^MPI v' && ! printf '%s\n' "$lmp_help" | grep -qi 'MPI STUBS'; then
+  if ! command -v mpirun >/dev/null 2>&1; then
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends openmpi-bin || true
+  fi
+  command -v mpirun >/dev/null 2>&1 && parallel="mpi"
+fi
+if [ -z "$parallel" ] && printf '%s\n' "$lmp_help" | awk '/^Installed packages/{f=1} /^List of individual/{f=0} f' | grep -qw OPENMP; then
+  parallel="omp"
+fi
+
+echo "== building latdem (Release, $build/)"
+scripts/install-deps.sh
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j"$(nproc)" --target latdem_cli >/dev/null
+latdem=$root/$build/bin/latdem
+
+# ---- 2. export and runs -----------------------------------------------------
+sets=(--set springs.kinematics=finite --set output.vtu=false)
+for s in ${EXTRA_SET:-}; do sets+=(--set "$s"); done
+case_file=cases/plate-elastic.toml
+rm -rf "$out"
+mkdir -p "$out"
+timed() { python3 bench/timed.py "$@"; }
+field() { python3 -c "import json,sys; print(json.loads(sys.argv[1])[sys.argv[2]])" "$1" "$2"; }
+loop_time() { awk '/^Loop time of/ {s += $4} END {printf "%.3f\n", s}' "$1"; }
+
+# Each timed run appends "loop_s process_s others_cpu_s" to $out/NAME.runs.
+latdem_runs=$out/latdem.runs
+for r in $(seq "$repeats"); do
+  t=$(timed --stdout "$out/latdem.out" -- "$latdem" run "$case_file" "${sets[@]}" --out "$out/latdem" -q)
+  [ "$(field "$t" rc)" -eq 0 ] || { cat "$out/latdem.out" >&2; echo "latdem failed" >&2; exit 1; }
+  loop=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['wall_time_s'])" "$out/latdem/summary.json")
+  echo "$loop $(field "$t" wall_s) $(field "$t" others_cpu_s)" >> "$latdem_runs"
+  echo "   latdem run $r: step loop $loop s, process $(field "$t" wall_s) s (other processes: $(field "$t" others_cpu_s) s CPU)"
+done
+
+mpirun_flags=()
+[ "$(id -u)" -ne 0 ] || mpirun_flags+=(--allow-run-as-root)
+run_lammps() {  # run_lammps NAME NPROC
+  local name=$1 np=$2 dir=$out/$1
+  "$latdem" export lammps "$case_file" "$dir" "${sets[@]}" > "$out/$name-export.out"
+  local cmd=(lmp -in in.latdem -screen none -log log.lammps)
+  if [ "$np" -gt 1 ] && [ "$parallel" = mpi ]; then cmd=(mpirun "${mpirun_flags[@]}" -np "$np" "${cmd[@]}"); fi
+  if [ "$np" -gt 1 ] && [ "$parallel" = omp ]; then cmd+=(-sf omp -pk omp "$np"); fi
+  echo "   command: (cd $dir && ${cmd[*]})"
+  for r in $(seq "$repeats"); do
+    rm -f "$dir/lammps-history.txt" "$dir/log.lammps"
+    local t
+    t=$(timed --cwd "$dir" --stdout "$dir/lmp.out" -- "${cmd[@]}")
+    [ "$(field "$t" rc)" -eq 0 ] || { echo "LAMMPS failed: see $dir/lmp.out and $dir/log.lammps" >&2; exit 1; }
+    local loop
+    loop=$(loop_time "$dir/log.lammps")
+    echo "$loop $(field "$t" wall_s) $(field "$t" others_cpu_s)" >> "$out/$name.runs"
+    echo "   $name run $r: loop $loop s, process $(field "$t" wall_s) s (other processes: $(field "$t" others_cpu_s) s CPU)"
+  done
+}
+echo "== LAMMPS $lmp_version, 1 process"
+run_lammps lammps-np1 1
+if [ -n "$parallel" ]; then
+  echo "== LAMMPS, 2 processes ($parallel)"
+  run_lammps lammps-np2 2
+else
+  echo "== this LAMMPS has neither MPI nor OpenMP: no 2-process run"
+fi
+
+# ---- 3. the histories must agree --------------------------------------------
+echo "== histories (u_E = E_ux, q_E = E_uy, R_AB = AB_Rx; tolerance 1e-6 of the peak)"
+compared=0
+for name in lammps-np1 lammps-np2; do
+  [ -f "$out/$name.runs" ] || continue
+  compared=$((compared + 1))
+  echo "-- $name"
+  if ! python3 bench/compare_histories.py --tolerance 1e-6 "$out/latdem/history.csv" "$out/$name/lammps-history.txt" \
+      E_ux E_uy AB_Rx; then
+    echo "compare-lammps: FAILED: the LAMMPS history ($name) disagrees with latdem's; timings are meaningless" >&2
+    exit 1
+  fi
+done
+[ "$compared" -gt 0 ] || { echo "compare-lammps: FAILED: no LAMMPS history to compare" >&2; exit 1; }
+
+# ---- 4. timings --------------------------------------------------------------
+echo
+echo "== $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; best of $repeats runs (by step-loop time)"
+python3 - "$out" <<'PY'
+import os, sys
+out = sys.argv[1]
+def best(name):
+    path = os.path.join(out, name + ".runs")
+    if not os.path.exists(path):
+        return None
+    runs = [tuple(map(float, line.split())) for line in open(path) if line.strip()]
+    return min(runs)  # the fastest step loop, with its process time and the others' CPU
+lat = best("latdem")
+print("| code | processes | step loop (s) | whole process (s) | LAMMPS / latdem (loop) | LAMMPS / latdem (process) | other processes' CPU (s) |")
+print("|---|---:|---:|---:|---:|---:|---:|")
+print(f"| latdem | 1 | {lat[0]:.3f} | {lat[1]:.3f} | 1 | 1 | {lat[2]:.1f} |")
+disturbed = lat[2] > 0.05 * lat[1]
+for name, np in (("lammps-np1", 1), ("lammps-np2", 2)):
+    b = best(name)
+    if b is None:
+        continue
+    disturbed = disturbed or b[2] > 0.05 * b[1]
+    print(f"| LAMMPS | {np} | {b[0]:.3f} | {b[1]:.3f} | {b[0] / lat[0]:.2f} | {b[1] / lat[1]:.2f} | {b[2]:.1f} |")
+if disturbed:
+    print("\nwarning: other processes used more than 5 % of a run's time in CPU: the timings are disturbed; rerun on an idle machine")
+PY

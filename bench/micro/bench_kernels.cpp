@@ -1,0 +1,151 @@
+// Micro-benchmarks of the kernels of one step (docs/performance.md):
+//   SpringForces/<kinematics>/<particles>  latdem::compute_spring_forces on the
+//       Section 4 plate's lattice (aspect 4:1, k1 springs) refined to about
+//       1e4, 1e5 and 1e6 particles, with small random displacements
+//   KickFirstHalf, Drift, KickSecondHalf    the velocity-Verlet kernels
+//   Triad                                   a[i] = b[i] + s c[i] (STREAM's triad)
+//       on arrays from cache size to far beyond it: the memory bandwidth the
+//       kernels above can hope for, measured in the same run
+// Counters: particles/s or elements/s, and bytes/s counting each array a
+// kernel reads or writes once per element (no write-allocate), the way STREAM
+// counts the triad (24 bytes per element); G = 1e9.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "latdem/dem/lattice_model.hpp"
+#include "latdem/dem/spring_forces.hpp"
+#include "latdem/dem/velocity_verlet.hpp"
+#include "latdem/lattice/hex_lattice.hpp"
+#include "latdem/material/material.hpp"
+
+namespace {
+
+using latdem::Kinematics;
+using latdem::Vec2;
+
+/// The plate of cases/plate-elastic.toml with nx chosen for about `particles` particles.
+latdem::HexLattice plate_lattice(std::int64_t particles) {
+  int nx = 8;
+  while (latdem::lattice_counts(latdem::lattice_geometry_from_subdivisions(0.4, 0.1, nx)).nodes <
+         static_cast<std::uint64_t>(particles))
+    nx = std::max(nx + 1, static_cast<int>(nx * 1.01));
+  return latdem::build_hex_lattice(latdem::lattice_geometry_from_subdivisions(0.4, 0.1, nx));
+}
+
+struct Plate {
+  latdem::LatticeModel model;
+  std::vector<Vec2> u, v, f;
+};
+
+Plate make_plate(std::int64_t particles, Kinematics kinematics) {
+  const latdem::HexLattice lattice = plate_lattice(particles);
+  latdem::Material material;
+  material.youngs_modulus = 17.1e9;
+  material.poisson_ratio = 0.33;
+  material.density = 2500.0;
+  material.thickness = 0.01;
+  Plate p;
+  p.model = latdem::build_lattice_model(lattice, material, {latdem::SpringModel::k1, kinematics, latdem::BoundaryTreatment::paper});
+  const std::size_t n = p.model.node_count();
+  std::mt19937_64 random(42);
+  std::uniform_real_distribution<double> jitter(-1e-4 * lattice.geometry.spacing, 1e-4 * lattice.geometry.spacing);
+  p.u.resize(n);
+  p.v.resize(n);
+  p.f.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    p.u[k] = {jitter(random), jitter(random)};
+    p.v[k] = {jitter(random), jitter(random)};
+  }
+  latdem::compute_spring_forces(p.model.springs, kinematics, p.u, p.f);
+  return p;
+}
+
+void set_counters(benchmark::State& state, std::size_t particles, double bytes_per_particle) {
+  const auto iterations = static_cast<double>(state.iterations());
+  state.counters["particles"] = static_cast<double>(particles);
+  state.counters["particles_per_s"] =
+      benchmark::Counter(iterations * static_cast<double>(particles), benchmark::Counter::kIsRate);
+  state.counters["bytes_per_s"] = benchmark::Counter(iterations * static_cast<double>(particles) * bytes_per_particle,
+                                                     benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
+}
+
+template <Kinematics kKinematics>
+void SpringForces(benchmark::State& state) {
+  Plate p = make_plate(state.range(0), kKinematics);
+  const std::size_t n = p.model.node_count(), springs = p.model.springs.size();
+  for (auto _ : state) {
+    latdem::compute_spring_forces(p.model.springs, kKinematics, p.u, p.f);
+    benchmark::DoNotOptimize(p.f.data());
+    benchmark::ClobberMemory();
+  }
+  // f zeroed (16 B), u read (16), f read and written (32); per spring node_i,
+  // node_j (8), n0 (16), K (8), and L (8) for finite kinematics.
+  const double per_spring = kKinematics == Kinematics::small ? 32.0 : 40.0;
+  const double springs_per_particle = static_cast<double>(springs) / static_cast<double>(n);
+  set_counters(state, n, 64.0 + per_spring * springs_per_particle);
+  state.counters["springs"] = static_cast<double>(springs);
+}
+
+void KickFirstHalf(benchmark::State& state) {
+  Plate p = make_plate(state.range(0), Kinematics::small);
+  for (auto _ : state) {
+    latdem::kick_first_half(p.v, p.f, p.model.inverse_mass, 4.5e-8, 0.0);
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, p.model.node_count(), 56.0);  // v, f, 1/m read; v written
+}
+
+void Drift(benchmark::State& state) {
+  Plate p = make_plate(state.range(0), Kinematics::small);
+  for (auto _ : state) {
+    latdem::drift(p.u, p.v, 1e-30);  // a tiny dt keeps u from growing over millions of calls
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, p.model.node_count(), 48.0);  // u, v read; u written
+}
+
+void KickSecondHalf(benchmark::State& state) {
+  Plate p = make_plate(state.range(0), Kinematics::small);
+  for (auto _ : state) {
+    latdem::kick_second_half(p.v, p.f, p.model.inverse_mass, 4.5e-8, 0.0);
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, p.model.node_count(), 56.0);
+}
+
+void Triad(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  const double s = 3.0;
+  for (auto _ : state) {
+    double* __restrict pa = a.data();
+    const double* __restrict pb = b.data();
+    const double* __restrict pc = c.data();
+    for (std::size_t i = 0; i < n; ++i) pa[i] = pb[i] + s * pc[i];
+    benchmark::DoNotOptimize(a.data());
+    benchmark::ClobberMemory();
+  }
+  const auto iterations = static_cast<double>(state.iterations());
+  state.counters["array_MiB"] = static_cast<double>(n * sizeof(double)) / (1 << 20);
+  state.counters["bytes_per_s"] = benchmark::Counter(iterations * static_cast<double>(n) * 24.0,
+                                                     benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
+}
+
+void Sizes(benchmark::internal::Benchmark* b) {
+  b->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMicrosecond);
+}
+
+}  // namespace
+
+BENCHMARK(SpringForces<Kinematics::small>)->Name("SpringForces/small")->Apply(Sizes);
+BENCHMARK(SpringForces<Kinematics::finite>)->Name("SpringForces/finite")->Apply(Sizes);
+BENCHMARK(KickFirstHalf)->Apply(Sizes);
+BENCHMARK(Drift)->Apply(Sizes);
+BENCHMARK(KickSecondHalf)->Apply(Sizes);
+// 8 MiB per array (3 arrays: in the 32 MiB class of last-level caches), 128 MiB and 1 GiB.
+BENCHMARK(Triad)->Arg(1 << 20)->Arg(1 << 24)->Arg(1 << 27)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

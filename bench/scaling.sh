@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Full-step scaling of latdem on this machine (docs/performance.md):
+# Simulation::step on the Section 4 plate refined to about 1e4, 1e5, 1e6 and
+# 4e6 particles, small and finite kinematics, against a triad bandwidth
+# measured in the same run. With --micro, also the Google Benchmark
+# micro-benchmarks of the force pass, the velocity-Verlet kernels and the triad.
+#   bench/scaling.sh [--micro] [ARGS for latdem_bench_scaling, e.g. --sizes 1e4,1e5 --min-time 2]
+# Builds in build-bench/ (BUILD_DIR) with -DLATDEM_BUILD_BENCHMARKS=ON; needs
+# Debian's libbenchmark-dev (installed here if missing) and about 3.5 GB of memory
+# (1 GiB triad arrays, the 4e6-particle plate).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${BUILD_DIR:-build-bench}
+micro=0
+if [ "${1:-}" = "--micro" ]; then micro=1; shift; fi
+
+scripts/install-deps.sh
+if ! dpkg-query -W -f='${Status}' libbenchmark-dev 2>/dev/null | grep -q "install ok installed"; then
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends libbenchmark-dev
+fi
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DLATDEM_BUILD_BENCHMARKS=ON >/dev/null
+cmake --build "$build" -j"$(nproc)" --target latdem_bench_scaling latdem_bench_micro >/dev/null
+
+echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores, $(free -g | awk '/^Mem:/ {print $2}') GiB;" \
+     "load average $(cut -d' ' -f1-3 /proc/loadavg) (timings need an otherwise idle machine)"
+"$build/bin/latdem_bench_scaling" "$@"
+if [ "$micro" -eq 1 ]; then
+  echo
+  # Medians of 5 repetitions: robust against the odd run another process disturbs.
+  "$build/bin/latdem_bench_micro" --benchmark_min_time=0.5 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+fi

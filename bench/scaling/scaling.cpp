@@ -1,0 +1,229 @@
+// Times a full Simulation::step (kick, drift, walls, force pass, kick) on the
+// Section 4 plate (cases/plate-elastic.toml, dt = "auto") refined to about
+// 1e4, 1e5, 1e6 and 4e6 particles, with small and finite kinematics, and
+// compares it with the memory bandwidth of a STREAM-like triad measured in the
+// same run (docs/performance.md explains the byte count).
+//
+//   latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite]
+//                        [--min-time SECONDS] [--triad-mib MIB] [--threads 1]
+//
+// Prints a Markdown table on stdout (and each row on stderr as it is measured).
+// A timed batch during which other processes used CPU is left out (column
+// "clean batches"); a row is flagged when every batch was disturbed.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <sstream>
+#include <string>
+#include <sys/resource.h>
+#include <unistd.h>
+#include <vector>
+
+#include "latdem/dem/simulation.hpp"
+#include "latdem_io/case_setup.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+/// CPU seconds the other processes of the machine have used so far: all CPU
+/// time in /proc/stat minus this process's. On a machine whose cores are
+/// shared, another process slows this one down while it still shows 100 %
+/// CPU, so a timed batch during which this grows is thrown away.
+double others_cpu_seconds() {
+  std::FILE* f = std::fopen("/proc/stat", "r");
+  if (f == nullptr) return 0.0;
+  unsigned long long user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0;
+  const int got = std::fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu", &user, &nice, &system, &idle, &iowait, &irq,
+                              &softirq);
+  std::fclose(f);
+  if (got != 7) return 0.0;
+  const double all = static_cast<double>(user + nice + system + irq + softirq) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  rusage self{};
+  getrusage(RUSAGE_SELF, &self);
+  const double mine = static_cast<double>(self.ru_utime.tv_sec + self.ru_stime.tv_sec) +
+                      1e-6 * static_cast<double>(self.ru_utime.tv_usec + self.ru_stime.tv_usec);
+  return all - mine;
+}
+
+/// Bytes the step's arrays hold per particle (LatticeModel, SpringArrays, Simulation state).
+double held_bytes_per_particle(const latdem::Simulation& sim) {
+  const auto& m = sim.model();
+  const double n = static_cast<double>(m.node_count());
+  const auto& s = m.springs;
+  const double model = static_cast<double>(m.reference_position.size() * sizeof(latdem::Vec2) +
+                                           m.mass.size() * sizeof(double) + m.inverse_mass.size() * sizeof(double));
+  const double spring_arrays = static_cast<double>(
+      s.node_i.size() * sizeof(latdem::NodeId) + s.node_j.size() * sizeof(latdem::NodeId) +
+      s.rest_direction.size() * sizeof(latdem::Vec2) + s.rest_length.size() * sizeof(double) +
+      s.stiffness_normal.size() * sizeof(double) + s.stiffness_shear.size() * sizeof(double));
+  const double state = 4.0 * n * static_cast<double>(sizeof(latdem::Vec2));  // u, v, f and the free-component mask
+  return (model + spring_arrays + state) / n;
+}
+
+/// Best triad bandwidth a[i] = b[i] + s c[i] over `reps` undisturbed sweeps
+/// (at most 4 reps tries), bytes/s (24 bytes per element, as STREAM counts it).
+double triad_bandwidth(std::size_t mib_per_array, int reps) {
+  const std::size_t n = mib_per_array * (1u << 20) / sizeof(double);
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  double best = 1e300, best_any = 1e300;
+  for (int r = 0, good = 0; good < reps && r < 4 * reps; ++r) {
+    const double others0 = others_cpu_seconds();
+    const auto start = Clock::now();
+    double* __restrict pa = a.data();
+    const double* __restrict pb = b.data();
+    const double* __restrict pc = c.data();
+    for (std::size_t i = 0; i < n; ++i) pa[i] = pb[i] + 3.0 * pc[i];
+    const double t = seconds_since(start);
+    best_any = std::min(best_any, t);
+    if (others_cpu_seconds() - others0 > 0.02 * t) continue;
+    ++good;
+    best = std::min(best, t);
+  }
+  volatile double sink = a[n / 2];
+  (void)sink;
+  return 24.0 * static_cast<double>(n) / (best < 1e300 ? best : best_any);
+}
+
+/// nx of the 400 x 100 mm plate with the fewest particles >= target.
+int subdivisions_for(double target) {
+  int nx = 8;
+  while (static_cast<double>(latdem::lattice_counts(latdem::lattice_geometry_from_subdivisions(0.4, 0.1, nx)).nodes) <
+         target)
+    ++nx;
+  return nx;
+}
+
+/// Bytes one step reads and writes per particle, each array once per kernel
+/// (docs/performance.md): kick 56 + drift 48 + force pass (f zeroed 16, u
+/// read 16, f read and written 32, per spring 32 small / 40 finite) + kick 56.
+double bytes_per_particle_step(latdem::Kinematics kinematics, double springs_per_particle) {
+  const double per_spring = kinematics == latdem::Kinematics::small ? 32.0 : 40.0;
+  return 56.0 + 48.0 + 64.0 + per_spring * springs_per_particle + 56.0;
+}
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  for (std::string s; std::getline(in, s, ',');) parts.push_back(s);
+  return parts;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<double> sizes = {1e4, 1e5, 1e6, 4e6};
+  std::vector<std::string> kinematics = {"small", "finite"};
+  double min_time = 1.0;
+  std::size_t triad_mib = 1024;
+  for (int k = 1; k < argc; ++k) {
+    const std::string arg = argv[k];
+    const bool has_value = k + 1 < argc;
+    if (arg == "--sizes" && has_value) {
+      sizes.clear();
+      for (const auto& s : split(argv[++k])) sizes.push_back(std::stod(s));
+    } else if (arg == "--kinematics" && has_value) {
+      kinematics = split(argv[++k]);
+    } else if (arg == "--min-time" && has_value) {
+      min_time = std::stod(argv[++k]);
+    } else if (arg == "--triad-mib" && has_value) {
+      triad_mib = static_cast<std::size_t>(std::stoul(argv[++k]));
+    } else if (arg == "--threads" && has_value) {
+      // Room for the threaded engine (issue 6): the step is serial today.
+      if (std::string(argv[++k]) != "1") {
+        fmt::print(stderr, "latdem_bench_scaling: the engine is serial for now; only --threads 1 is possible\n");
+        return 2;
+      }
+    } else {
+      fmt::print(stderr,
+                 "usage: latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite] "
+                 "[--min-time S] [--triad-mib MIB] [--threads 1]\n");
+      return 2;
+    }
+  }
+
+  const double triad_start = triad_bandwidth(triad_mib, 10);
+  fmt::print(stderr, "triad at the start: {:.2f} GB/s; rows as they come (of triad: of this one):\n", triad_start / 1e9);
+  struct Row {
+    std::string text;
+    double moved;  // bytes/s
+  };
+  std::vector<Row> rows;
+
+  const std::string case_file = std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml";
+  for (const std::string& kin : kinematics) {
+    for (double target : sizes) {
+      const int nx = subdivisions_for(target);
+      std::size_t particles = 0, springs = 0;
+      double per_step = 0.0, bytes = 0.0, held = 0.0;
+      std::int64_t timed = 0;
+      int clean = 0, batches = 0;
+      {
+        latdem::io::CaseSpec spec =
+            latdem::io::load_case(case_file, {fmt::format("lattice.subdivisions={}", nx), "springs.kinematics=" + kin,
+                                              "time.dt=auto"});
+        latdem::io::BuiltCase built = latdem::io::build_case(spec);
+        particles = built.lattice.node_count();
+        springs = built.lattice.spring_count();
+        latdem::Simulation sim(std::move(built.setup));
+        built = {};  // what a run holds beside the simulation is not part of the step
+        held = held_bytes_per_particle(sim);
+        for (int s = 0; s < 3; ++s) sim.step();
+        // Batches of about min_time / 3 each.
+        std::int64_t batch = 1;
+        for (;;) {
+          const auto start = Clock::now();
+          for (std::int64_t s = 0; s < batch; ++s) sim.step();
+          const double t = seconds_since(start);
+          if (t > 0.05 * min_time) {
+            batch = std::max<std::int64_t>(1, static_cast<std::int64_t>(static_cast<double>(batch) * (min_time / 3) / t));
+            break;
+          }
+          batch *= 2;
+        }
+        // Up to 12 batches: the best of the first three undisturbed ones, or,
+        // if other processes disturbed every batch, the best of all (flagged).
+        double best_clean = 1e300, best_any = 1e300;
+        for (int tries = 0; clean < 3 && tries < 12; ++tries) {
+          const double others0 = others_cpu_seconds();
+          const auto t0 = Clock::now();
+          for (std::int64_t s = 0; s < batch; ++s) sim.step();
+          const double t = seconds_since(t0) / static_cast<double>(batch);
+          timed += batch;
+          ++batches;
+          best_any = std::min(best_any, t);
+          if (others_cpu_seconds() - others0 > 0.02 * t * static_cast<double>(batch)) continue;
+          ++clean;
+          best_clean = std::min(best_clean, t);
+        }
+        per_step = clean > 0 ? best_clean : best_any;
+        bytes = bytes_per_particle_step(sim.model().kinematics,
+                                        static_cast<double>(springs) / static_cast<double>(particles));
+      }
+      const double rate = static_cast<double>(particles) / per_step;
+      const double moved = rate * bytes;
+      rows.push_back({fmt::format("| {} | {} | {} | {} | {} | {:.4g} ms | {:.3g} | {:.0f} | {:.2f} | {{}} | {:.0f} B | {}/{}{} |",
+                                  kin, particles, springs, nx, timed, per_step * 1e3, rate, bytes, moved / 1e9, held,
+                                  clean, batches, clean == 0 ? " (disturbed)" : ""),
+                      moved});
+      fmt::print(stderr, "{}\n", fmt::format(fmt::runtime(rows.back().text), fmt::format("{:.0f} %", 100.0 * moved / triad_start)));
+    }
+  }
+  // The host's memory bandwidth can change while the table is measured: the
+  // triad again, and the fractions against the better of the two.
+  const double triad_end = triad_bandwidth(triad_mib, 10);
+  const double triad = std::max(triad_start, triad_end);
+  fmt::print("triad a = b + s c, 3 arrays of {} MiB, best of 10 sweeps undisturbed by other processes: {:.2f} GB/s "
+             "before the table, {:.2f} GB/s after it; \"of triad\" is of the better, {:.2f} GB/s\n\n",
+             triad_mib, triad_start / 1e9, triad_end / 1e9, triad / 1e9);
+  fmt::print("| kinematics | particles | springs | nx | steps timed | time/step | particle-steps/s | bytes/particle-step "
+             "| GB/s | of triad | held bytes/particle | clean batches |\n");
+  fmt::print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const Row& r : rows) fmt::print("{}\n", fmt::format(fmt::runtime(r.text), fmt::format("{:.0f} %", 100.0 * r.moved / triad)));
+  return 0;
+}

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Builds everything in build-asan/ with AddressSanitizer + UndefinedBehaviorSanitizer
+# (-DLATDEM_SANITIZE=ON, Debug at -O1 -g1 so asserts stay on and
+# reports have file:line, warnings still errors)
+# and runs the whole ctest suite under them. Exits non-zero on any sanitizer
+# report, in a test executable or in a latdem binary a CLI test starts.
+#
+#   scripts/test-sanitizers.sh [CTEST ARGS...]   e.g. -R Fracture, or -E 'a|b'
+#
+# A sanitizer report fails the run three ways, so that none is lost in a
+# latdem process a CLI test starts and whose output it keeps to itself:
+#  - the process exits with status 86 (exitcode=86), which no latdem command
+#    uses, so a CLI test expecting status 0, 1, 2 or 3 fails on it;
+#  - ASan and LSan reports also go to files in build-asan/sanitizer-logs/
+#    (log_path), printed at the end; any file there fails the run;
+#  - UBSan, linked beside ASan, ignores log_path and writes to stderr: the
+#    script looks for "runtime error:" in everything the tests printed
+#    (build-asan/Testing/Temporary/LastTest.log).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+scripts/install-deps.sh
+
+build=build-asan
+logs="$root/$build/sanitizer-logs"
+rm -rf "$logs"
+mkdir -p "$logs"
+
+# halt_on_error: stop at the first report. detect_leaks: LeakSanitizer at exit.
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:exitcode=86:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1:log_path=$logs/asan:log_exe_name=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:exitcode=86"
+# No LeakSanitizer suppressions: GCC's libgomp reports no leak at exit here.
+
+start=$(date +%s)
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+  -DLATDEM_SANITIZE=ON -DLATDEM_WERROR=ON -DCMAKE_EXPORT_COMPILE_COMMANDS=OFF >/dev/null
+# The build runs each test executable once (gtest_discover_tests), under the sanitizers too.
+cmake --build "$build" -j"$(nproc)"
+built=$(date +%s)
+
+# Tests left out (they pass without sanitizers and run in scripts/test.sh):
+# none. On 2 cores the build takes about 4 minutes and the whole suite under
+# the sanitizers under 3 (the slowest tests, the fracture seeds and the
+# DEM-vs-FEM plate, about 60 s and 40 s), so nothing needs leaving out yet.
+# To leave a test out, add its ctest name (a regex) here with the reason.
+excluded=()
+exclude_args=()
+if [ ${#excluded[@]} -gt 0 ]; then
+  exclude_args=(-E "$(IFS='|'; echo "${excluded[*]}")")
+fi
+
+status=0
+(cd "$build" && ctest -j"$(nproc)" --output-on-failure --timeout 1200 "${exclude_args[@]}" "$@") || status=$?
+done_at=$(date +%s)
+
+reports=$(find "$logs" -type f | sort)
+if [ -n "$reports" ]; then
+  echo "=== sanitizer reports (build-asan/sanitizer-logs) ==="
+  for f in $reports; do
+    echo "--- $f"
+    cat "$f"
+  done
+  [ "$status" -ne 0 ] || status=86
+fi
+if grep -n -E ': runtime error: |ERROR: (Address|Leak)Sanitizer' "$build"/Testing/Temporary/LastTest*.log; then
+  echo "=== UndefinedBehaviorSanitizer reports above (from $build/Testing/Temporary/LastTest.log) ==="
+  [ "$status" -ne 0 ] || status=86
+fi
+echo "sanitizers: build $((built - start)) s, tests $((done_at - built)) s, status $status"
+exit "$status"

@@ -1,0 +1,58 @@
+#pragma once
+// Writes a built case as a LAMMPS run (`latdem export lammps`): a data file
+// of atoms and harmonic bonds and an input script that integrates it as
+// `latdem run` does, so that the two codes can be checked against each other
+// and timed on the same problem (bench/compare-lammps.sh, docs/performance.md).
+//
+// What maps onto LAMMPS (units si, dimension 2, atom_style bond):
+//   particle            -> atom, one atom type per distinct mass
+//   spring K, L         -> bond_style harmonic, one bond type per distinct
+//                          (K, L), coefficient K/2 (LAMMPS: E = K_b (r - r0)^2) and r0 = L
+//   velocity Verlet, dt -> fix nve on the atoms no wall holds, timestep dt
+//   wall, both ux and uy constant (or fixed) -> atoms left out of the integration
+//   wall with a ramp    -> fix move linear at the ramp's velocity, then held;
+//                          the run is split where a ramp ends
+//   load                -> fix addforce (a tabulated factor as an equal-style variable)
+//   probe, wall reaction-> columns of lammps-history.txt (fix print), named
+//                          as in history.csv
+// Refused (CaseError, with the key that causes it): solver = "fem",
+// springs.model = "normal_shear" (shear springs have no bond equivalent),
+// time.damping > 0 (latdem's semi-implicit damping has no LAMMPS match), a
+// wall with a free component and a wall following a table. LAMMPS bonds are
+// finite-kinematics: a small-kinematics case is exported with a note.
+// The library prints nothing; the notes come back in the result.
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "latdem_io/case_setup.hpp"
+
+namespace latdem::io {
+
+struct LammpsExport {
+  std::filesystem::path data_file;    ///< DIR/lattice.data
+  std::filesystem::path input_file;   ///< DIR/in.latdem
+  std::filesystem::path history_file; ///< DIR/lammps-history.txt, written by LAMMPS when it runs the input
+  std::size_t atoms = 0;
+  std::size_t bonds = 0;
+  std::size_t atom_types = 0;
+  std::size_t bond_types = 0;
+  std::size_t runs = 0;  ///< `run` commands (the run is split where a wall ramp ends)
+  /// Things the user should know, e.g. that small kinematics is not what LAMMPS computes.
+  std::vector<std::string> notes;
+};
+
+/// The files an export writes in its folder (replaced by a new export there).
+const std::vector<std::string>& lammps_export_output_names();
+
+/// Throws CaseError if LAMMPS cannot reproduce the case (see above); writes nothing.
+void check_lammps_exportable(const CaseSpec& spec, const BuiltCase& built);
+
+/// Checks the case, prepares `dir` (created if missing; refused if it holds
+/// files but no in.latdem of an earlier export) and writes lattice.data and
+/// in.latdem into it. Throws CaseError for bad input, std::runtime_error when
+/// a file cannot be written.
+LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const std::filesystem::path& dir);
+
+}  // namespace latdem::io

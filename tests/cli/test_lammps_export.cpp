@@ -1,0 +1,344 @@
+// `latdem export lammps` through the real command: the data file holds the
+// reduced Section 4 plate's particles and springs with the right masses and
+// bond constants (K/2, LAMMPS's harmonic bond being K (r - r0)^2), the input
+// script has the case's time step and step count, cases LAMMPS cannot
+// reproduce are refused with exit status 2, and, where LAMMPS is installed
+// (/usr/bin/lmp; not in CI), LAMMPS's run of the export matches latdem's run
+// of the case to 1e-6 of the peak of each compared history column.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/cli.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using latdem::test::run_latdem;
+using latdem::test::TempDir;
+
+const char* kReducedFinite = "--set lattice.subdivisions=24 --set springs.kinematics=finite";
+constexpr const char* kLammps = "/usr/bin/lmp";
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> words(const std::string& line) {
+  std::vector<std::string> w;
+  std::stringstream in(line);
+  for (std::string s; in >> s;) w.push_back(s);
+  return w;
+}
+
+/// A LAMMPS data file: header counts and the lines of each section.
+struct DataFile {
+  std::map<std::string, long> counts;  ///< "atoms", "bonds", "atom types", "bond types"
+  std::map<std::string, std::vector<std::vector<std::string>>> sections;
+};
+
+DataFile read_data_file(const fs::path& path) {
+  DataFile d;
+  const auto lines = split_lines(read_text(path));
+  std::string section;
+  for (std::size_t k = 1; k < lines.size(); ++k) {  // line 0 is the title
+    std::string line = lines[k].substr(0, lines[k].find('#'));
+    const auto w = words(line);
+    if (w.empty()) continue;
+    if (section.empty() && std::isdigit(static_cast<unsigned char>(w[0][0])) && w.size() >= 2 &&
+        !std::isdigit(static_cast<unsigned char>(w.back()[0])) && w.back() != "xhi" && w.back() != "yhi" &&
+        w.back() != "zhi") {
+      std::string what = w[1];
+      for (std::size_t j = 2; j < w.size(); ++j) what += " " + w[j];
+      d.counts[what] = std::stol(w[0]);
+    } else if (!std::isdigit(static_cast<unsigned char>(w[0][0])) && w[0][0] != '-') {
+      section = w[0] == "Bond" ? "Bond Coeffs" : w[0];
+    } else if (!section.empty()) {
+      d.sections[section].push_back(w);
+    }
+  }
+  return d;
+}
+
+/// Columns and rows of a history: latdem's CSV or LAMMPS's whitespace table
+/// (its first '#' line names the columns).
+struct History {
+  std::vector<std::string> columns;
+  std::map<long, std::vector<double>> by_step;
+  [[nodiscard]] std::size_t column(const std::string& name) const {
+    for (std::size_t k = 0; k < columns.size(); ++k)
+      if (columns[k] == name) return k;
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+History read_history(const fs::path& path, bool csv) {
+  History h;
+  for (std::string line : split_lines(read_text(path))) {
+    if (csv)
+      for (char& c : line)
+        if (c == ',') c = ' ';
+    if (line.empty()) continue;
+    if (line[0] == '#' || (csv && h.columns.empty())) {
+      if (h.columns.empty()) h.columns = words(line[0] == '#' ? line.substr(1) : line);
+      continue;
+    }
+    std::vector<double> row;
+    for (const auto& w : words(line)) row.push_back(std::stod(w));
+    EXPECT_EQ(row.size(), h.columns.size()) << line;
+    const long step = std::lround(row[0]);
+    EXPECT_EQ(h.by_step.count(step), 0u) << "step " << step << " twice in " << path;
+    h.by_step[step] = row;
+  }
+  return h;
+}
+
+/// max |LAMMPS - latdem| / peak |latdem| of a column over the steps both hold.
+double relative_difference(const History& latdem, const History& lammps, const std::string& column,
+                           std::size_t* compared) {
+  const std::size_t a = latdem.column(column), b = lammps.column(column);
+  double peak = 0.0, worst = 0.0;
+  *compared = 0;
+  for (const auto& [step, row] : latdem.by_step) {
+    peak = std::max(peak, std::abs(row[a]));
+    const auto it = lammps.by_step.find(step);
+    if (it == lammps.by_step.end()) continue;
+    ++*compared;
+    worst = std::max(worst, std::abs(row[a] - it->second[b]));
+  }
+  return peak > 0 ? worst / peak : worst;
+}
+
+/// Exports and runs a case with latdem and LAMMPS, and checks that the
+/// histories agree on every row latdem writes.
+void expect_lammps_matches_latdem(const std::string& case_args, const std::vector<std::string>& columns) {
+  TempDir tmp("lammps-run");
+  const fs::path dir = tmp.path() / "lammps", out = tmp.path() / "latdem";
+  const auto e = run_latdem("export lammps " + case_args + " '" + dir.string() + "'", LATDEM_SOURCE_DIR);
+  ASSERT_EQ(e.exit_status, 0) << e.output;
+  const auto r = run_latdem("run " + case_args + " --set output.vtu=false -q --out '" + out.string() + "'",
+                            LATDEM_SOURCE_DIR);
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const std::string command = "cd '" + dir.string() + "' && " + kLammps +
+                              " -in in.latdem -screen none -log log.lammps > lmp.out 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_text(dir / "lmp.out") << read_text(dir / "log.lammps");
+  const History latdem = read_history(out / "history.csv", true);
+  const History lammps = read_history(dir / "lammps-history.txt", false);
+  // Same rows: step 0, every history interval, the last step.
+  ASSERT_EQ(lammps.by_step.size(), latdem.by_step.size());
+  for (const auto& column : columns) {
+    std::size_t compared = 0;
+    const double rel = relative_difference(latdem, lammps, column, &compared);
+    EXPECT_EQ(compared, latdem.by_step.size()) << column;
+    EXPECT_LE(rel, 1e-6) << column << ": max |LAMMPS - latdem| / peak |latdem|";
+  }
+}
+
+}  // namespace
+
+TEST(LammpsExport, DataFileHoldsTheReducedPlate) {
+  TempDir tmp("lammps-export");
+  const fs::path dir = tmp.path() / "lammps";
+  const auto r =
+      run_latdem(std::string("export lammps cases/plate-elastic.toml '") + dir.string() + "' " + kReducedFinite,
+                 LATDEM_SOURCE_DIR);
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_NE(r.output.find("172 atoms of 1 type(s), 453 harmonic bonds of 1 type(s)"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("note"), std::string::npos) << "no note for finite kinematics: " << r.output;
+
+  const DataFile d = read_data_file(dir / "lattice.data");
+  EXPECT_EQ(d.counts.at("atoms"), 172);
+  EXPECT_EQ(d.counts.at("bonds"), 453);
+  EXPECT_EQ(d.counts.at("atom types"), 1);
+  EXPECT_EQ(d.counts.at("bond types"), 1);
+  ASSERT_EQ(d.sections.at("Atoms").size(), 172u);
+  ASSERT_EQ(d.sections.at("Bonds").size(), 453u);
+
+  // The paper's boundary: every particle m = sqrt(3)/2 L^2 s rho (Eq. 2) and
+  // every spring K1 = 4 sqrt(3) E s / (9 (1 - nu^2)) (Eq. 22), rest length L.
+  const double L = 0.4 / 24, s = 0.010, rho = 2500.0, E = 17.1e9, nu = 0.33;
+  const double mass = std::sqrt(3.0) / 2 * L * L * s * rho;
+  const double k1 = 4 * std::sqrt(3.0) * E * s / (9 * (1 - nu * nu));
+  ASSERT_EQ(d.sections.at("Masses").size(), 1u);
+  EXPECT_NEAR(std::stod(d.sections.at("Masses")[0][1]), mass, 1e-12 * mass);
+  ASSERT_EQ(d.sections.at("Bond Coeffs").size(), 1u);
+  const auto& coeff = d.sections.at("Bond Coeffs")[0];
+  ASSERT_EQ(coeff.size(), 3u);
+  EXPECT_NEAR(std::stod(coeff[1]), k1 / 2, 1e-12 * k1) << "LAMMPS's harmonic K_b is K/2";
+  EXPECT_NEAR(std::stod(coeff[2]), L, 1e-12 * L);
+
+  // Every bond joins two distinct atoms of the file, 2D coordinates.
+  for (const auto& b : d.sections.at("Bonds")) {
+    ASSERT_EQ(b.size(), 4u);
+    const long i = std::stol(b[2]), j = std::stol(b[3]);
+    EXPECT_TRUE(i >= 1 && i <= 172 && j >= 1 && j <= 172 && i != j);
+  }
+  for (const auto& a : d.sections.at("Atoms")) EXPECT_EQ(std::stod(a.at(5)), 0.0);
+
+  // The script: 2D, bonds, dt of the case and all 44069 steps.
+  const auto script = split_lines(read_text(dir / "in.latdem"));
+  double dt = 0.0;
+  long steps = 0;
+  bool two_d = false, nve = false;
+  for (const auto& line : script) {
+    const auto w = words(line);
+    if (w.empty()) continue;
+    if (w[0] == "timestep") dt = std::stod(w.at(1));
+    if (w[0] == "run") steps += std::stol(w.at(1));
+    if (w[0] == "dimension") two_d = w.at(1) == "2";
+    if (w[0] == "fix" && w.size() > 3 && w[3] == "nve") nve = true;
+  }
+  EXPECT_TRUE(two_d);
+  EXPECT_TRUE(nve);
+  EXPECT_DOUBLE_EQ(dt, 4.538e-8);
+  EXPECT_EQ(steps, 44069);
+}
+
+TEST(LammpsExport, SmallKinematicsIsExportedWithANote) {
+  TempDir tmp("lammps-small");
+  const auto r = run_latdem("export lammps cases/plate-elastic.toml --set lattice.subdivisions=24 '" +
+                                (tmp.path() / "x").string() + "'",
+                            LATDEM_SOURCE_DIR);
+  EXPECT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_NE(r.output.find("note        springs.kinematics = \"small\""), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(tmp.path() / "x" / "in.latdem"));
+}
+
+TEST(LammpsExport, RefusesWhatLammpsCannotReproduce) {
+  struct Refusal {
+    std::string overrides;
+    std::string says;
+  };
+  const std::vector<Refusal> refusals = {
+      {"--set solver=fem", "solver: solver = \"fem\" cannot be exported"},
+      {"--set springs.model=normal_shear --set springs.kinematics=small --set material.poisson_ratio=0.25",
+       "springs.model: springs.model = \"normal_shear\" cannot be exported"},
+      {"--set 'walls[0].uy=free'", "walls[0].uy: wall 'AB' leaves uy free"},
+      {"--set 'walls[1].ux={ table = [[0.0, 0.0], [1.0e-3, -1.0e-3]] }'", "walls[1].ux: wall 'CD' moves ux by a table"},
+      {"--set time.damping=10.0", "time.damping: time.damping = 10 1/s cannot be exported"},
+  };
+  for (const auto& refusal : refusals) {
+    TempDir tmp("lammps-refuse");
+    const fs::path dir = tmp.path() / "lammps";
+    const auto r = run_latdem("export lammps cases/plate-elastic.toml --set lattice.subdivisions=24 " +
+                                  refusal.overrides + " '" + dir.string() + "'",
+                              LATDEM_SOURCE_DIR);
+    EXPECT_EQ(r.exit_status, 2) << refusal.overrides << "\n" << r.output;
+    EXPECT_NE(r.output.find("latdem: error: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(refusal.says), std::string::npos) << refusal.overrides << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(dir)) << "nothing is written for a refused case";
+  }
+}
+
+TEST(LammpsExport, RefusesAFolderOfSomeoneElsesFiles) {
+  TempDir tmp("lammps-folder");
+  std::ofstream(tmp.path() / "notes.txt") << "mine\n";
+  const auto r = run_latdem("export lammps cases/plate-elastic.toml --set lattice.subdivisions=24 '" +
+                                tmp.path().string() + "'",
+                            LATDEM_SOURCE_DIR);
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_TRUE(fs::exists(tmp.path() / "notes.txt"));
+  EXPECT_FALSE(fs::exists(tmp.path() / "in.latdem"));
+  // An earlier export's folder is replaced.
+  const fs::path again = tmp.path() / "again";
+  for (int k = 0; k < 2; ++k) {
+    const auto e = run_latdem("export lammps cases/plate-elastic.toml --set lattice.subdivisions=24 '" +
+                                  again.string() + "'",
+                              LATDEM_SOURCE_DIR);
+    EXPECT_EQ(e.exit_status, 0) << e.output;
+  }
+}
+
+TEST(LammpsExport, CommandLineErrorsExitTwo) {
+  EXPECT_EQ(run_latdem("export lammps cases/plate-elastic.toml", LATDEM_SOURCE_DIR).exit_status, 2);
+  EXPECT_EQ(run_latdem("export gromacs cases/plate-elastic.toml /tmp/x", LATDEM_SOURCE_DIR).exit_status, 2);
+  EXPECT_EQ(run_latdem("export lammps missing.toml /tmp/latdem-never-written", LATDEM_SOURCE_DIR).exit_status, 2);
+}
+
+TEST(LammpsRun, ReducedPlateMatchesLatdem) {
+  if (!fs::exists(kLammps)) GTEST_SKIP() << kLammps << " is not installed (apt-get install lammps)";
+  expect_lammps_matches_latdem(std::string("cases/plate-elastic.toml ") + kReducedFinite,
+                               {"E_ux", "E_uy", "AB_Rx", "CD_Rx", "kinetic_energy", "elastic_energy"});
+}
+
+TEST(LammpsRun, RampEndingBeforeTheLastStepSplitsTheRun) {
+  if (!fs::exists(kLammps)) GTEST_SKIP() << kLammps << " is not installed (apt-get install lammps)";
+  // CD reaches -2 mm at step 44073 (2e-3 / 4.538e-8 = 44072.3) and is held after it.
+  expect_lammps_matches_latdem(std::string("cases/plate-elastic.toml ") + kReducedFinite + " --set time.steps=46000",
+                               {"E_ux", "E_uy", "AB_Rx", "CD_Rx"});
+}
+
+TEST(LammpsRun, LoadsTablesConsistentBoundaryAndDisplacedWalls) {
+  if (!fs::exists(kLammps)) GTEST_SKIP() << kLammps << " is not installed (apt-get install lammps)";
+  TempDir tmp("lammps-mix");
+  const fs::path file = tmp.path() / "mix.toml";
+  std::ofstream(file) << R"(
+[plate]
+length = 0.4
+height = 0.1
+thickness = 0.01
+[lattice]
+subdivisions = 20
+boundary = "consistent"
+[material]
+youngs_modulus = 17.1e9
+poisson_ratio = 0.3
+density = 2500.0
+[springs]
+model = "k2"
+kinematics = "finite"
+[time]
+dt = 1e-7
+steps = 6000
+[node_sets]
+mid = { box = { min = [0.15, 0.0], max = [0.25, 0.1] } }
+[[walls]]
+name = "AB"
+nodes = "left"
+ux = 1.0e-5
+uy = "fixed"
+[[walls]]
+name = "CD-1"
+nodes = "right"
+ux = { velocity = -2.0, end_displacement = -5.0e-4 }
+uy = { velocity = 0.5, end_displacement = 1.23e-4 }
+[[loads]]
+name = "P"
+nodes = "top"
+force = [10.0, -500.0]
+factor = [[0.0, 0.0], [1.0e-4, 1.0], [3.0e-4, -0.5]]
+[[loads]]
+name = "Q"
+nodes = "mid"
+force = [0.0, 100.0]
+[[probes]]
+name = "E"
+at = [0.2, 0.1]
+on = "top"
+[[probes]]
+name = "F"
+at = [0.4, 0.05]
+[output]
+history_interval = 1.3e-6
+)";
+  const std::string quoted = std::string("'").append(file.string()).append("'");
+  expect_lammps_matches_latdem(quoted, {"E_ux", "E_uy", "F_ux", "F_uy", "AB_Rx", "AB_Ry", "CD-1_Rx",
+                                                           "CD-1_Ry", "kinetic_energy", "elastic_energy"});
+}
