@@ -43,13 +43,20 @@ std::uint64_t estimated_memory_bytes(const LatticeCounts& c) {
 }
 
 BuiltCase build_case(const CaseSpec& spec) {
+  // Refuse sizes whose counts would not even fit an int before computing them.
+  const double spacing = spec.subdivisions ? spec.length / *spec.subdivisions : *spec.spacing;
+  const double pitch = spacing * std::sqrt(3.0) / 2;
+  if (spec.length / spacing > 1e8 || spec.height / pitch > 1e8) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
+                    fmt::format("a lattice of {:.3g} x {:.3g} spacings is far too large (at most 1e8 each way)",
+                                spec.length / spacing, spec.height / pitch));
+  }
   LatticeGeometry geometry =
       spec.subdivisions ? lattice_geometry_from_subdivisions(spec.length, spec.height, *spec.subdivisions)
                         : lattice_geometry_from_spacing(spec.length, spec.height, *spec.spacing);
   if (spec.rows) {
     // An explicit row count may overshoot B by less than one row spacing
     // (the paper's fine grid of Section 5 does: 71 rows span 101 mm).
-    const double pitch = geometry.spacing * std::sqrt(3.0) / 2;
     if ((*spec.rows - 1) * pitch > spec.height + pitch * (1 - 1e-9)) {
       throw CaseError(spec.lattice_origin.where, "lattice.rows",
                       fmt::format("{} rows span {:.6g} m, more than plate.height = {} m plus one row spacing ({:.6g} m)",
@@ -157,6 +164,10 @@ BuiltCase build_case(const CaseSpec& spec) {
     built.probes.push_back({p.name, *nearest_node(lat, candidates, p.at)});
   }
 
+  if (setup.internal_forces == nullptr && setup.model.springs.size() == 0) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
+                    "the lattice has no spring left (a hole removed them all?): nothing holds the particles together");
+  }
   built.dt_bound = setup.internal_forces
                        ? 2.0 / std::sqrt(setup.internal_forces->max_frequency_squared_bound(setup.model.mass))
                        : critical_time_step(setup.model);
@@ -173,8 +184,17 @@ BuiltCase build_case(const CaseSpec& spec) {
   }
   setup.damping = spec.damping;
 
-  built.steps = spec.steps ? *spec.steps
-                           : std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(*spec.end_time / setup.dt - 1e-9)));
+  if (spec.steps) {
+    built.steps = *spec.steps;
+  } else {
+    const double steps = std::ceil(*spec.end_time / setup.dt - 1e-9);
+    if (!(steps <= 1e12)) {
+      throw CaseError(spec.dt_origin.where, "time.end_time",
+                      fmt::format("end_time = {:.6g} s at dt = {:.6g} s needs {:.3g} steps, more than 1e12", *spec.end_time,
+                                  setup.dt, steps));
+    }
+    built.steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(steps));
+  }
   const auto every = [&](double interval, std::int64_t fallback) {
     if (interval <= 0.0) return fallback;
     return std::max<std::int64_t>(1, std::llround(interval / setup.dt));

@@ -27,6 +27,8 @@ double spring_strength(const StrengthSpec& s, std::uint64_t id) {
     case StrengthDistribution::gaussian: {
       // Truncation by rejection: redraw until inside the band.
       const double lo = (1.0 - s.alpha) * s.mean, hi = (1.0 + s.alpha) * s.mean;
+      // A band narrower than 1e-4 deviations is the mean: rejection would take forever.
+      if (hi - lo < 1e-4 * s.standard_deviation) return s.mean;
       std::uint64_t k = 0;
       for (int attempt = 0; attempt < 100000; ++attempt) {
         const double x = s.mean + s.standard_deviation * standard_normal(s.seed, id, k);
