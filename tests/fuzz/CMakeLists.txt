@@ -11,3 +11,9 @@ target_compile_options(fuzz_case_loader PRIVATE ${LATDEM_WARNINGS} -fsanitize=fu
 target_link_options(fuzz_case_loader PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(fuzz_case_loader PRIVATE latdem_io)
 set_target_properties(fuzz_case_loader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+add_executable(fuzz_checkpoint_reader fuzz_checkpoint_reader.cpp)
+target_compile_options(fuzz_checkpoint_reader PRIVATE ${LATDEM_WARNINGS} -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_checkpoint_reader PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_checkpoint_reader PRIVATE latdem_io)
+set_target_properties(fuzz_checkpoint_reader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
