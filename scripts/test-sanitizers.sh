@@ -39,11 +39,21 @@ cmake --build "$build" -j"$(nproc)"
 built=$(date +%s)
 
 # Tests left out (they pass without sanitizers and run in scripts/test.sh):
-# none. On 2 cores the build takes about 4 minutes and the whole suite under
-# the sanitizers under 3 (the slowest tests, the fracture seeds and the
-# DEM-vs-FEM plate, about 60 s and 40 s), so nothing needs leaving out yet.
-# To leave a test out, add its ctest name (a regex) here with the reason.
-excluded=()
+# the two checkpoint tests that race the process on a clock. They signal the
+# latdem process a fixed time after starting it (SIGTERM after 100 ms; twelve
+# SIGKILLs 20-160 ms in, each expecting some checkpoint to have been written),
+# and under ASan latdem starts and steps several times slower: on a loaded
+# 2-core machine the SIGTERM lands before main() installs its handler (exit
+# 143) and the kills land before the first checkpoint is complete ("no usable
+# checkpoint"). They passed here on a quiet machine and failed on a busy one.
+# The other checkpoint tests (damaged files, write failure) run here.
+# Time on 2 cores: build about 4 minutes, the suite under 3 (quiet machine;
+# twice that with other jobs beside it). The slowest tests, the fracture
+# seeds and the DEM-vs-FEM plate (60 s, 40 s), stay in.
+excluded=(
+  'Checkpoints\.SigtermWritesACheckpointExitsZeroAndTheRunResumes'
+  'Checkpoints\.TwelveKillNinesAtRandomMomentsThenResumesEndBitwiseAsTheUninterruptedRun'
+)
 exclude_args=()
 if [ ${#excluded[@]} -gt 0 ]; then
   exclude_args=(-E "$(IFS='|'; echo "${excluded[*]}")")
