@@ -175,6 +175,13 @@ void check_lammps_exportable(const CaseSpec& spec, const BuiltCase& built) {
                                 "the undamped case",
                                 built.setup.damping));
   }
+  // Debian's LAMMPS, like most builds (-DLAMMPS_SMALLBIG), numbers atoms with 32-bit signed ids.
+  constexpr std::size_t kMaxAtoms = 2147483647;
+  if (built.setup.model.node_count() > kMaxAtoms) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
+                    fmt::format("a lattice of {} particles is too big for LAMMPS's 32-bit atom ids (at most {})",
+                                built.setup.model.node_count(), kMaxAtoms));
+  }
   for (std::size_t k = 0; k < spec.walls.size(); ++k) {
     const WallSpec& w = spec.walls[k];
     const std::string key = entry_key(w.origin.key);

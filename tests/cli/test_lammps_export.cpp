@@ -7,7 +7,9 @@
 // of the case to 1e-6 of the peak of each compared history column.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
