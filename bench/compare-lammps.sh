@@ -3,18 +3,18 @@
 # 4681 particles, 13716 springs, 44069 steps) with finite kinematics, on this
 # machine, in one go:
 #   1. installs Debian's lammps if `lmp` is missing (apt-get), builds latdem (Release, build-bench/)
-#   2. exports the case with `latdem export lammps`, runs latdem and LAMMPS on
-#      1 process, and on 2 (MPI, or OpenMP threads if the package has them)
+#   2. exports the case with `latdem export lammps`, runs latdem on 1 thread and
+#      on all cores (--threads), and LAMMPS on 1 process and on 2 (MPI, or
+#      OpenMP threads if the package has them)
 #   3. checks that every LAMMPS history agrees with latdem's: max |difference|
 #      of u_E (E_ux), q_E (E_uy) and R_AB (AB_Rx) <= 1e-6 of each one's peak |value|
 #      over the run; stops with exit status 1 otherwise
 #   4. prints the wall times (best of REPEATS runs): the step loop's time
 #      (latdem: summary.json wall_time_s; LAMMPS: the sum of its "Loop time"
-#      lines) and the whole process, and the ratio LAMMPS / latdem
+#      lines) and the whole process, and the ratios to latdem on 1 thread
 # Results: results/compare-lammps/. Environment: REPEATS (default 3), BUILD_DIR
 # (default build-bench), EXTRA_SET (more --set overrides for both codes, e.g.
 # EXTRA_SET="lattice.subdivisions=252 time.dt=auto").
-# latdem is serial today; when it gains --threads N, add its 2-thread row here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -60,13 +60,19 @@ field() { python3 -c "import json,sys; print(json.loads(sys.argv[1])[sys.argv[2]
 loop_time() { awk '/^Loop time of/ {s += $4} END {printf "%.3f\n", s}' "$1"; }
 
 # Each timed run appends "loop_s process_s others_cpu_s" to $out/NAME.runs.
-latdem_runs=$out/latdem.runs
-for r in $(seq "$repeats"); do
-  t=$(timed --stdout "$out/latdem.out" -- "$latdem" run "$case_file" "${sets[@]}" --out "$out/latdem" -q)
-  [ "$(field "$t" rc)" -eq 0 ] || { cat "$out/latdem.out" >&2; echo "latdem failed" >&2; exit 1; }
-  loop=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['wall_time_s'])" "$out/latdem/summary.json")
-  echo "$loop $(field "$t" wall_s) $(field "$t" others_cpu_s)" >> "$latdem_runs"
-  echo "   latdem run $r: step loop $loop s, process $(field "$t" wall_s) s (other processes: $(field "$t" others_cpu_s) s CPU)"
+# latdem on 1 thread, and on all cores (--threads; the threaded force pass
+# engages only above 50000 springs, the kicks above 20000 particles).
+latdem_threads=(1)
+[ "$(nproc)" -gt 1 ] && latdem_threads+=("$(nproc)")
+for th in "${latdem_threads[@]}"; do
+  name=latdem-t$th
+  for r in $(seq "$repeats"); do
+    t=$(timed --stdout "$out/$name.out" -- "$latdem" run "$case_file" "${sets[@]}" --threads "$th" --out "$out/$name" -q)
+    [ "$(field "$t" rc)" -eq 0 ] || { cat "$out/$name.out" >&2; echo "latdem failed" >&2; exit 1; }
+    loop=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['wall_time_s'])" "$out/$name/summary.json")
+    echo "$loop $(field "$t" wall_s) $(field "$t" others_cpu_s)" >> "$out/$name.runs"
+    echo "   latdem --threads $th run $r: step loop $loop s, process $(field "$t" wall_s) s (other processes: $(field "$t" others_cpu_s) s CPU)"
+  done
 done
 
 mpirun_flags=()
@@ -105,7 +111,7 @@ for name in lammps-np1 lammps-np2; do
   [ -f "$out/$name.runs" ] || continue
   compared=$((compared + 1))
   echo "-- $name"
-  if ! python3 bench/compare_histories.py --tolerance 1e-6 "$out/latdem/history.csv" "$out/$name/lammps-history.txt" \
+  if ! python3 bench/compare_histories.py --tolerance 1e-6 "$out/latdem-t1/history.csv" "$out/$name/lammps-history.txt" \
       E_ux E_uy AB_Rx; then
     echo "compare-lammps: FAILED: the LAMMPS history ($name) disagrees with latdem's; timings are meaningless" >&2
     exit 1
@@ -125,17 +131,20 @@ def best(name):
         return None
     runs = [tuple(map(float, line.split())) for line in open(path) if line.strip()]
     return min(runs)  # the fastest step loop, with its process time and the others' CPU
-lat = best("latdem")
-print("| code | processes | step loop (s) | whole process (s) | LAMMPS / latdem (loop) | LAMMPS / latdem (process) | other processes' CPU (s) |")
+lat = best("latdem-t1")
+print("| code | processes or threads | step loop (s) | whole process (s) | time / latdem on 1 thread (loop) | time / latdem on 1 thread (process) | other processes' CPU (s) |")
 print("|---|---:|---:|---:|---:|---:|---:|")
-print(f"| latdem | 1 | {lat[0]:.3f} | {lat[1]:.3f} | 1 | 1 | {lat[2]:.1f} |")
-disturbed = lat[2] > 0.05 * lat[1]
-for name, np in (("lammps-np1", 1), ("lammps-np2", 2)):
+disturbed = False
+for name, code, n in [("latdem-t1", "latdem", 1)] + [(f"latdem-t{t}", "latdem", t) for t in range(2, 257)] + \
+        [("lammps-np1", "LAMMPS", 1), ("lammps-np2", "LAMMPS", 2)]:
     b = best(name)
     if b is None:
         continue
     disturbed = disturbed or b[2] > 0.05 * b[1]
-    print(f"| LAMMPS | {np} | {b[0]:.3f} | {b[1]:.3f} | {b[0] / lat[0]:.2f} | {b[1] / lat[1]:.2f} | {b[2]:.1f} |")
+    ratio = "1" if name == "latdem-t1" else (f"{b[0] / lat[0]:.2f}", f"{b[1] / lat[1]:.2f}")
+    r0, r1 = (ratio, ratio) if ratio == "1" else ratio
+    unit = "thread" if code == "latdem" else "process"
+    print(f"| {code} | {n} {unit if n == 1 else unit + ('es' if unit == 'process' else 's')} | {b[0]:.3f} | {b[1]:.3f} | {r0} | {r1} | {b[2]:.1f} |")
 if disturbed:
     print("\nwarning: other processes used more than 5 % of a run's time in CPU: the timings are disturbed; rerun on an idle machine")
 PY

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Full-step scaling of latdem on this machine (docs/performance.md):
 # Simulation::step on the Section 4 plate refined to about 1e4, 1e5, 1e6 and
-# 4e6 particles, small and finite kinematics, against a triad bandwidth
-# measured in the same run. With --micro, also the Google Benchmark
-# micro-benchmarks of the force pass, the velocity-Verlet kernels and the triad.
-#   bench/scaling.sh [--micro] [ARGS for latdem_bench_scaling, e.g. --sizes 1e4,1e5 --min-time 2]
+# 4e6 particles, small and finite kinematics, on 1 and all OpenMP threads,
+# against a triad bandwidth measured in the same run on as many threads.
+# With --micro, also the Google Benchmark micro-benchmarks of the force
+# passes, the velocity-Verlet kernels and the triad, on 1 and 2 threads.
+#   bench/scaling.sh [--micro] [ARGS for latdem_bench_scaling, e.g. --sizes 1e4,1e5 --threads 1,2 --min-time 2]
 # Builds in build-bench/ (BUILD_DIR) with -DLATDEM_BUILD_BENCHMARKS=ON; needs
 # Debian's libbenchmark-dev (installed here if missing) and about 3.5 GB of memory
 # (1 GiB triad arrays, the 4e6-particle plate).

@@ -1,9 +1,14 @@
 // Micro-benchmarks of the kernels of one step (docs/performance.md):
-//   SpringForces/<kinematics>/<particles>  latdem::compute_spring_forces on the
-//       Section 4 plate's lattice (aspect 4:1, k1 springs) refined to about
-//       1e4, 1e5 and 1e6 particles, with small random displacements
-//   KickFirstHalf, Drift, KickSecondHalf    the velocity-Verlet kernels
-//   Triad                                   a[i] = b[i] + s c[i] (STREAM's triad)
+//   SpringForces/<kinematics>/<particles>   latdem::compute_spring_forces (the
+//       serial spring pass) on the Section 4 plate's lattice (aspect 4:1, k1
+//       springs) refined to about 1e4, 1e5 and 1e6 particles, with small
+//       random displacements
+//   LatticeForces/<kinematics>/<particles>/<threads>   latdem::compute_lattice_forces,
+//       the banded pass Simulation::step runs, on 1 and 2 OpenMP threads (it
+//       goes parallel above 50000 springs)
+//   KickFirstHalf, Drift, KickSecondHalf /<particles>/<threads>   the
+//       velocity-Verlet kernels (parallel from 20000 particles)
+//   Triad/<elements>/<threads>               a[i] = b[i] + s c[i] (STREAM's triad)
 //       on arrays from cache size to far beyond it: the memory bandwidth the
 //       kernels above can hope for, measured in the same run
 // Counters: particles/s or elements/s, and bytes/s counting each array a
@@ -12,9 +17,11 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <omp.h>
 #include <random>
 #include <vector>
 
+#include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/dem/velocity_verlet.hpp"
@@ -89,8 +96,24 @@ void SpringForces(benchmark::State& state) {
   state.counters["springs"] = static_cast<double>(springs);
 }
 
+template <Kinematics kKinematics>
+void LatticeForces(benchmark::State& state) {
+  Plate p = make_plate(state.range(0), kKinematics);
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  latdem::ForceWorkspace workspace;
+  const std::size_t n = p.model.node_count(), springs = p.model.springs.size();
+  for (auto _ : state) {
+    latdem::compute_lattice_forces(p.model, p.u, p.f, nullptr, false, &workspace);
+    benchmark::DoNotOptimize(p.f.data());
+    benchmark::ClobberMemory();
+  }
+  const double per_spring = kKinematics == Kinematics::small ? 32.0 : 40.0;
+  set_counters(state, n, 64.0 + per_spring * static_cast<double>(springs) / static_cast<double>(n));
+}
+
 void KickFirstHalf(benchmark::State& state) {
   Plate p = make_plate(state.range(0), Kinematics::small);
+  omp_set_num_threads(static_cast<int>(state.range(1)));
   for (auto _ : state) {
     latdem::kick_first_half(p.v, p.f, p.model.inverse_mass, 4.5e-8, 0.0);
     benchmark::ClobberMemory();
@@ -100,6 +123,7 @@ void KickFirstHalf(benchmark::State& state) {
 
 void Drift(benchmark::State& state) {
   Plate p = make_plate(state.range(0), Kinematics::small);
+  omp_set_num_threads(static_cast<int>(state.range(1)));
   for (auto _ : state) {
     latdem::drift(p.u, p.v, 1e-30);  // a tiny dt keeps u from growing over millions of calls
     benchmark::ClobberMemory();
@@ -109,6 +133,7 @@ void Drift(benchmark::State& state) {
 
 void KickSecondHalf(benchmark::State& state) {
   Plate p = make_plate(state.range(0), Kinematics::small);
+  omp_set_num_threads(static_cast<int>(state.range(1)));
   for (auto _ : state) {
     latdem::kick_second_half(p.v, p.f, p.model.inverse_mass, 4.5e-8, 0.0);
     benchmark::ClobberMemory();
@@ -120,11 +145,14 @@ void Triad(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
   const double s = 3.0;
+  const int threads = static_cast<int>(state.range(1));
+  const auto count = static_cast<std::ptrdiff_t>(n);
   for (auto _ : state) {
     double* __restrict pa = a.data();
     const double* __restrict pb = b.data();
     const double* __restrict pc = c.data();
-    for (std::size_t i = 0; i < n; ++i) pa[i] = pb[i] + s * pc[i];
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::ptrdiff_t i = 0; i < count; ++i) pa[i] = pb[i] + s * pc[i];
     benchmark::DoNotOptimize(a.data());
     benchmark::ClobberMemory();
   }
@@ -138,14 +166,28 @@ void Sizes(benchmark::internal::Benchmark* b) {
   b->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMicrosecond);
 }
 
+void SizesAndThreads(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"particles", "threads"})->Unit(benchmark::kMicrosecond);
+  for (const std::int64_t n : {10'000, 100'000, 1'000'000})
+    for (const std::int64_t t : {1, 2}) b->Args({n, t});
+}
+
 }  // namespace
 
 BENCHMARK(SpringForces<Kinematics::small>)->Name("SpringForces/small")->Apply(Sizes);
 BENCHMARK(SpringForces<Kinematics::finite>)->Name("SpringForces/finite")->Apply(Sizes);
-BENCHMARK(KickFirstHalf)->Apply(Sizes);
-BENCHMARK(Drift)->Apply(Sizes);
-BENCHMARK(KickSecondHalf)->Apply(Sizes);
-// 8 MiB per array (3 arrays: in the 32 MiB class of last-level caches), 128 MiB and 1 GiB.
-BENCHMARK(Triad)->Arg(1 << 20)->Arg(1 << 24)->Arg(1 << 27)->Unit(benchmark::kMillisecond);
+BENCHMARK(LatticeForces<Kinematics::small>)->Name("LatticeForces/small")->Apply(SizesAndThreads)->UseRealTime();
+BENCHMARK(LatticeForces<Kinematics::finite>)->Name("LatticeForces/finite")->Apply(SizesAndThreads)->UseRealTime();
+BENCHMARK(KickFirstHalf)->Apply(SizesAndThreads)->UseRealTime();
+BENCHMARK(Drift)->Apply(SizesAndThreads)->UseRealTime();
+BENCHMARK(KickSecondHalf)->Apply(SizesAndThreads)->UseRealTime();
+// 8 MiB per array (3 arrays: 24 MiB), 128 MiB and 1 GiB, on 1 and 2 threads.
+BENCHMARK(Triad)
+    ->ArgNames({"elements", "threads"})
+    ->Args({1 << 20, 1})->Args({1 << 20, 2})
+    ->Args({1 << 24, 1})->Args({1 << 24, 2})
+    ->Args({1 << 27, 1})->Args({1 << 27, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

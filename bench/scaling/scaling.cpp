@@ -1,11 +1,12 @@
 // Times a full Simulation::step (kick, drift, walls, force pass, kick) on the
 // Section 4 plate (cases/plate-elastic.toml, dt = "auto") refined to about
-// 1e4, 1e5, 1e6 and 4e6 particles, with small and finite kinematics, and
+// 1e4, 1e5, 1e6 and 4e6 particles, with small and finite kinematics, on 1 and
+// on all OpenMP threads (the engine's threaded force pass and kicks), and
 // compares it with the memory bandwidth of a STREAM-like triad measured in the
-// same run (docs/performance.md explains the byte count).
+// same run on as many threads (docs/performance.md explains the byte count).
 //
 //   latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite]
-//                        [--min-time SECONDS] [--triad-mib MIB] [--threads 1]
+//                        [--threads 1,2] [--min-time SECONDS] [--triad-mib MIB]
 //
 // Prints a Markdown table on stdout (and each row on stderr as it is measured).
 // A timed batch during which other processes used CPU is left out (column
@@ -16,6 +17,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fmt/format.h>
+#include <map>
+#include <omp.h>
 #include <sstream>
 #include <string>
 #include <sys/resource.h>
@@ -66,19 +69,22 @@ double held_bytes_per_particle(const latdem::Simulation& sim) {
   return (model + spring_arrays + state) / n;
 }
 
-/// Best triad bandwidth a[i] = b[i] + s c[i] over `reps` undisturbed sweeps
-/// (at most 4 reps tries), bytes/s (24 bytes per element, as STREAM counts it).
-double triad_bandwidth(std::size_t mib_per_array, int reps) {
+/// Best triad bandwidth a[i] = b[i] + s c[i] on `threads` OpenMP threads over
+/// `reps` undisturbed sweeps (at most 4 reps tries), bytes/s (24 bytes per
+/// element, as STREAM counts it).
+double triad_bandwidth(std::size_t mib_per_array, int threads, int reps) {
   const std::size_t n = mib_per_array * (1u << 20) / sizeof(double);
   std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
   double best = 1e300, best_any = 1e300;
+  const auto count = static_cast<std::ptrdiff_t>(n);
   for (int r = 0, good = 0; good < reps && r < 4 * reps; ++r) {
     const double others0 = others_cpu_seconds();
     const auto start = Clock::now();
     double* __restrict pa = a.data();
     const double* __restrict pb = b.data();
     const double* __restrict pc = c.data();
-    for (std::size_t i = 0; i < n; ++i) pa[i] = pb[i] + 3.0 * pc[i];
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::ptrdiff_t i = 0; i < count; ++i) pa[i] = pb[i] + 3.0 * pc[i];
     const double t = seconds_since(start);
     best_any = std::min(best_any, t);
     if (others_cpu_seconds() - others0 > 0.02 * t) continue;
@@ -119,6 +125,8 @@ std::vector<std::string> split(const std::string& text) {
 int main(int argc, char** argv) {
   std::vector<double> sizes = {1e4, 1e5, 1e6, 4e6};
   std::vector<std::string> kinematics = {"small", "finite"};
+  std::vector<int> threads = {1};
+  if (omp_get_max_threads() > 1) threads.push_back(omp_get_max_threads());
   double min_time = 1.0;
   std::size_t triad_mib = 1024;
   for (int k = 1; k < argc; ++k) {
@@ -129,29 +137,29 @@ int main(int argc, char** argv) {
       for (const auto& s : split(argv[++k])) sizes.push_back(std::stod(s));
     } else if (arg == "--kinematics" && has_value) {
       kinematics = split(argv[++k]);
+    } else if (arg == "--threads" && has_value) {
+      threads.clear();
+      for (const auto& s : split(argv[++k])) threads.push_back(std::max(1, std::stoi(s)));
     } else if (arg == "--min-time" && has_value) {
       min_time = std::stod(argv[++k]);
     } else if (arg == "--triad-mib" && has_value) {
       triad_mib = static_cast<std::size_t>(std::stoul(argv[++k]));
-    } else if (arg == "--threads" && has_value) {
-      // Room for the threaded engine (issue 6): the step is serial today.
-      if (std::string(argv[++k]) != "1") {
-        fmt::print(stderr, "latdem_bench_scaling: the engine is serial for now; only --threads 1 is possible\n");
-        return 2;
-      }
     } else {
       fmt::print(stderr,
-                 "usage: latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite] "
-                 "[--min-time S] [--triad-mib MIB] [--threads 1]\n");
+                 "usage: latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite] [--threads 1,2] "
+                 "[--min-time S] [--triad-mib MIB]\n");
       return 2;
     }
   }
 
-  const double triad_start = triad_bandwidth(triad_mib, 10);
-  fmt::print(stderr, "triad at the start: {:.2f} GB/s; rows as they come (of triad: of this one):\n", triad_start / 1e9);
+  // The host's memory bandwidth can change while the table is measured: the
+  // triad before and after it, and the fractions against the better of the two.
+  std::map<int, double> triad_start, triad;
+  for (int t : threads) triad_start[t] = triad_bandwidth(triad_mib, t, 10);
   struct Row {
-    std::string text;
-    double moved;  // bytes/s
+    std::string text;  // with {} for the fraction of the triad
+    double moved;      // bytes/s
+    int threads;
   };
   std::vector<Row> rows;
 
@@ -159,29 +167,28 @@ int main(int argc, char** argv) {
   for (const std::string& kin : kinematics) {
     for (double target : sizes) {
       const int nx = subdivisions_for(target);
-      std::size_t particles = 0, springs = 0;
-      double per_step = 0.0, bytes = 0.0, held = 0.0;
-      std::int64_t timed = 0;
-      int clean = 0, batches = 0;
-      {
-        latdem::io::CaseSpec spec =
-            latdem::io::load_case(case_file, {fmt::format("lattice.subdivisions={}", nx), "springs.kinematics=" + kin,
-                                              "time.dt=auto"});
-        latdem::io::BuiltCase built = latdem::io::build_case(spec);
-        particles = built.lattice.node_count();
-        springs = built.lattice.spring_count();
-        latdem::Simulation sim(std::move(built.setup));
-        built = {};  // what a run holds beside the simulation is not part of the step
-        held = held_bytes_per_particle(sim);
+      latdem::io::CaseSpec spec = latdem::io::load_case(
+          case_file, {fmt::format("lattice.subdivisions={}", nx), "springs.kinematics=" + kin, "time.dt=auto"});
+      latdem::io::BuiltCase built = latdem::io::build_case(spec);
+      const std::size_t particles = built.lattice.node_count(), springs = built.lattice.spring_count();
+      latdem::Simulation sim(std::move(built.setup));
+      built = {};  // what a run holds beside the simulation is not part of the step
+      const double held = held_bytes_per_particle(sim);
+      const double bytes = bytes_per_particle_step(sim.model().kinematics,
+                                                   static_cast<double>(springs) / static_cast<double>(particles));
+      double one_thread = 0.0;
+      for (int t : threads) {
+        omp_set_num_threads(t);
         for (int s = 0; s < 3; ++s) sim.step();
         // Batches of about min_time / 3 each.
         std::int64_t batch = 1;
         for (;;) {
           const auto start = Clock::now();
           for (std::int64_t s = 0; s < batch; ++s) sim.step();
-          const double t = seconds_since(start);
-          if (t > 0.05 * min_time) {
-            batch = std::max<std::int64_t>(1, static_cast<std::int64_t>(static_cast<double>(batch) * (min_time / 3) / t));
+          const double elapsed = seconds_since(start);
+          if (elapsed > 0.05 * min_time) {
+            batch = std::max<std::int64_t>(
+                1, static_cast<std::int64_t>(static_cast<double>(batch) * (min_time / 3) / elapsed));
             break;
           }
           batch *= 2;
@@ -189,41 +196,45 @@ int main(int argc, char** argv) {
         // Up to 12 batches: the best of the first three undisturbed ones, or,
         // if other processes disturbed every batch, the best of all (flagged).
         double best_clean = 1e300, best_any = 1e300;
+        int clean = 0, batches = 0;
         for (int tries = 0; clean < 3 && tries < 12; ++tries) {
           const double others0 = others_cpu_seconds();
           const auto t0 = Clock::now();
           for (std::int64_t s = 0; s < batch; ++s) sim.step();
-          const double t = seconds_since(t0) / static_cast<double>(batch);
-          timed += batch;
+          const double elapsed = seconds_since(t0);
           ++batches;
-          best_any = std::min(best_any, t);
-          if (others_cpu_seconds() - others0 > 0.02 * t * static_cast<double>(batch)) continue;
+          best_any = std::min(best_any, elapsed / static_cast<double>(batch));
+          if (others_cpu_seconds() - others0 > 0.02 * elapsed) continue;
           ++clean;
-          best_clean = std::min(best_clean, t);
+          best_clean = std::min(best_clean, elapsed / static_cast<double>(batch));
         }
-        per_step = clean > 0 ? best_clean : best_any;
-        bytes = bytes_per_particle_step(sim.model().kinematics,
-                                        static_cast<double>(springs) / static_cast<double>(particles));
+        const double per_step = clean > 0 ? best_clean : best_any;
+        if (t == threads.front()) one_thread = per_step;
+        const double rate = static_cast<double>(particles) / per_step;
+        const double moved = rate * bytes;
+        rows.push_back({fmt::format("| {} | {} | {} | {} | {} | {:.4g} ms | {:.3g} | {:.2f} | {:.0f} | {:.2f} | {{}} | {:.0f} B | "
+                                    "{}/{}{} |",
+                                    kin, t, particles, springs, nx, per_step * 1e3, rate, one_thread / per_step, bytes,
+                                    moved / 1e9, held, clean, batches, clean == 0 ? " (disturbed)" : ""),
+                        moved, t});
+        fmt::print(stderr, "{}\n",
+                   fmt::format(fmt::runtime(rows.back().text), fmt::format("{:.0f} %", 100.0 * moved / triad_start[t])));
       }
-      const double rate = static_cast<double>(particles) / per_step;
-      const double moved = rate * bytes;
-      rows.push_back({fmt::format("| {} | {} | {} | {} | {} | {:.4g} ms | {:.3g} | {:.0f} | {:.2f} | {{}} | {:.0f} B | {}/{}{} |",
-                                  kin, particles, springs, nx, timed, per_step * 1e3, rate, bytes, moved / 1e9, held,
-                                  clean, batches, clean == 0 ? " (disturbed)" : ""),
-                      moved});
-      fmt::print(stderr, "{}\n", fmt::format(fmt::runtime(rows.back().text), fmt::format("{:.0f} %", 100.0 * moved / triad_start)));
     }
   }
-  // The host's memory bandwidth can change while the table is measured: the
-  // triad again, and the fractions against the better of the two.
-  const double triad_end = triad_bandwidth(triad_mib, 10);
-  const double triad = std::max(triad_start, triad_end);
-  fmt::print("triad a = b + s c, 3 arrays of {} MiB, best of 10 sweeps undisturbed by other processes: {:.2f} GB/s "
-             "before the table, {:.2f} GB/s after it; \"of triad\" is of the better, {:.2f} GB/s\n\n",
-             triad_mib, triad_start / 1e9, triad_end / 1e9, triad / 1e9);
-  fmt::print("| kinematics | particles | springs | nx | steps timed | time/step | particle-steps/s | bytes/particle-step "
-             "| GB/s | of triad | held bytes/particle | clean batches |\n");
-  fmt::print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (const Row& r : rows) fmt::print("{}\n", fmt::format(fmt::runtime(r.text), fmt::format("{:.0f} %", 100.0 * r.moved / triad)));
+  fmt::print("triad a = b + s c, 3 arrays of {} MiB, best of 10 sweeps undisturbed by other processes:\n", triad_mib);
+  for (int t : threads) {
+    const double end = triad_bandwidth(triad_mib, t, 10);
+    triad[t] = std::max(triad_start[t], end);
+    fmt::print("  {} thread(s): {:.2f} GB/s before the table, {:.2f} GB/s after it\n", t, triad_start[t] / 1e9, end / 1e9);
+  }
+  fmt::print("\"of triad\": of the better of the two on as many threads; speed-up: time/step on {} thread(s) / this\n\n",
+             threads.front());
+  fmt::print("| kinematics | threads | particles | springs | nx | time/step | particle-steps/s | speed-up | "
+             "bytes/particle-step | GB/s | of triad | held bytes/particle | clean batches |\n");
+  fmt::print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const Row& r : rows) {
+    fmt::print("{}\n", fmt::format(fmt::runtime(r.text), fmt::format("{:.0f} %", 100.0 * r.moved / triad[r.threads])));
+  }
   return 0;
 }

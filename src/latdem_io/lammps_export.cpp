@@ -168,6 +168,27 @@ void check_lammps_exportable(const CaseSpec& spec, const BuiltCase& built) {
                     "springs.model = \"normal_shear\" cannot be exported to LAMMPS: its shear springs, measured "
                     "against fixed directions, have no LAMMPS bond equivalent; use k1 or k2");
   }
+  if (spec.spring_model == SpringModel::central_area || !built.setup.model.area.empty()) {
+    throw CaseError(spec.spring_origin.where, "springs.model",
+                    "springs.model = \"central_area\" cannot be exported to LAMMPS: its triangle area terms have no "
+                    "LAMMPS bond or angle equivalent; use k1 or k2");
+  }
+  if (spec.fracture.enabled || !built.setup.model.springs.capacity.empty()) {
+    throw CaseError(spec.fracture.origin.where, spec.fracture.origin.key.empty() ? "fracture" : spec.fracture.origin.key,
+                    "a case with fracture cannot be exported to LAMMPS: latdem's springs break at their capacity and "
+                    "then act in compression only (re-contact); LAMMPS's harmonic bonds never break, and fix "
+                    "bond/break has no re-contact; export the case without [fracture]");
+  }
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::slit) continue;
+    throw CaseError(d.origin.where, d.origin.key,
+                    "a slit cannot be exported to LAMMPS: its springs start broken and act in compression only "
+                    "(re-contact), which no LAMMPS bond style does; a hole (particles removed) can be exported");
+  }
+  if (!built.setup.initially_broken.empty()) {
+    throw CaseError(file, "defects", "springs that start broken act in compression only (re-contact), which no LAMMPS "
+                                     "bond style does: the case cannot be exported to LAMMPS");
+  }
   if (built.setup.damping != 0.0) {
     throw CaseError(file, "time.damping",
                     fmt::format("time.damping = {} 1/s cannot be exported to LAMMPS: latdem integrates the viscous "

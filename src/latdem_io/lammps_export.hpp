@@ -16,9 +16,11 @@
 //   probe, wall reaction-> columns of lammps-history.txt (fix print), named
 //                          as in history.csv
 // Refused (CaseError, with the key that causes it): solver = "fem",
-// springs.model = "normal_shear" (shear springs have no bond equivalent),
-// time.damping > 0 (latdem's semi-implicit damping has no LAMMPS match), a
-// wall with a free component and a wall following a table. LAMMPS bonds are
+// springs.model = "normal_shear" (shear springs have no bond equivalent) and
+// "central_area" (nor have its triangle area terms), [fracture] and slits
+// (broken springs act in compression only), time.damping > 0 (latdem's
+// semi-implicit damping has no LAMMPS match), a wall with a free component, a
+// wall following a table, more than 2^31 - 1 particles. LAMMPS bonds are
 // finite-kinematics: a small-kinematics case is exported with a note.
 // The library prints nothing; the notes come back in the result.
 #include <cstddef>

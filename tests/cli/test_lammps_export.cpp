@@ -235,6 +235,8 @@ TEST(LammpsExport, RefusesWhatLammpsCannotReproduce) {
       {"--set 'walls[0].uy=free'", "walls[0].uy: wall 'AB' leaves uy free"},
       {"--set 'walls[1].ux={ table = [[0.0, 0.0], [1.0e-3, -1.0e-3]] }'", "walls[1].ux: wall 'CD' moves ux by a table"},
       {"--set time.damping=10.0", "time.damping: time.damping = 10 1/s cannot be exported"},
+      {"--set springs.model=central_area", "springs.model: springs.model = \"central_area\" cannot be exported"},
+      {"--set fracture.strength=250e6", "a case with fracture cannot be exported"},
   };
   for (const auto& refusal : refusals) {
     TempDir tmp("lammps-refuse");
@@ -247,6 +249,28 @@ TEST(LammpsExport, RefusesWhatLammpsCannotReproduce) {
     EXPECT_NE(r.output.find(refusal.says), std::string::npos) << refusal.overrides << "\n" << r.output;
     EXPECT_FALSE(fs::exists(dir)) << "nothing is written for a refused case";
   }
+}
+
+TEST(LammpsExport, RefusesASlitAndExportsAHole) {
+  TempDir tmp("lammps-defects");
+  const std::string plate = read_text(fs::path(LATDEM_SOURCE_DIR) / "cases/plate-elastic.toml");
+  const fs::path slit = tmp.path() / "slit.toml", hole = tmp.path() / "hole.toml";
+  std::ofstream(slit) << plate << "\n[[defects]]\nkind = \"slit\"\nfrom = [0.19, 0.05]\nto = [0.21, 0.05]\n";
+  std::ofstream(hole) << plate << "\n[[defects]]\nkind = \"hole\"\ncentre = [0.2, 0.05]\nradius = 0.02\n";
+  const auto r = run_latdem("export lammps '" + slit.string() + "' --set lattice.subdivisions=24 '" +
+                            (tmp.path() / "slit").string() + "'");
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_NE(r.output.find("a slit cannot be exported to LAMMPS"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(tmp.path() / "slit"));
+  // A hole removes particles with their springs: the data file holds what is left.
+  const auto h = run_latdem("export lammps '" + hole.string() + "' --set lattice.subdivisions=24 '" +
+                            (tmp.path() / "hole").string() + "'");
+  ASSERT_EQ(h.exit_status, 0) << h.output;
+  const DataFile d = read_data_file(tmp.path() / "hole" / "lattice.data");
+  EXPECT_LT(d.counts.at("atoms"), 172);
+  EXPECT_LT(d.counts.at("bonds"), 453);
+  EXPECT_EQ(static_cast<long>(d.sections.at("Atoms").size()), d.counts.at("atoms"));
+  EXPECT_EQ(static_cast<long>(d.sections.at("Bonds").size()), d.counts.at("bonds"));
 }
 
 TEST(LammpsExport, RefusesAFolderOfSomeoneElsesFiles) {
