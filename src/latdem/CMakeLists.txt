@@ -10,6 +10,7 @@ add_library(latdem
   dem/spring_forces.cpp
   dem/area_forces.cpp
   dem/band_schedule.cpp
+  dem/spring_runs.cpp
   dem/lattice_forces.cpp
   dem/stability.cpp
   dem/time_function.cpp
@@ -28,3 +29,7 @@ target_link_libraries(latdem PUBLIC fmt::fmt Eigen3::Eigen OpenMP::OpenMP_CXX)
 # The strength generator promises the same numbers on every machine: no fused
 # multiply-adds that a compiler might or might not form.
 set_source_files_properties(fracture/counter_rng.cpp fracture/spring_strength.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The vectorised passes: sqrt must not set errno (or it does not vectorise),
+# and no fused multiply-adds, so that the AVX-512, AVX2 and baseline versions
+# of a pass give the same bits (spring_runs.cpp, velocity_verlet.cpp).
+set_source_files_properties(dem/spring_runs.cpp dem/velocity_verlet.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")

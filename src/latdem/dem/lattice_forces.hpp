@@ -13,6 +13,12 @@ namespace latdem {
 struct ForceWorkspace {
   std::vector<double> energy;                     ///< per band (phase A), then per boundary (phase B)
   std::vector<std::vector<SpringBreak>> breaks;   ///< likewise
+  /// The broken state in run order (model.runs), kept equal to rupture->broken
+  /// by the pass itself; whoever changes rupture->broken otherwise (a restore)
+  /// sets broken_slot_current = false.
+  std::vector<std::uint8_t> broken_slot;
+  bool broken_slot_current = false;
+  std::vector<double> capacity_slot;  ///< rupture->capacity in run order, when the model has none
 };
 
 /// Overwrites f with the springs' and area terms' forces; returns the

@@ -1,8 +1,15 @@
 #include "latdem/dem/lattice_model.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace latdem {
+namespace {
+
+/// Unit vectors from a node to its neighbours of higher id: along the row, up-right, up-left.
+const Vec2 kLatticeDirections[] = {{1.0, 0.0}, {0.5, 0.8660254037844386}, {-0.5, 0.8660254037844386}};
+
+}  // namespace
 
 double particle_mass(double spacing, const Material& material) {
   return hexagon_area(spacing) * material.thickness * material.density;
@@ -48,6 +55,16 @@ LatticeModel build_lattice_model(const HexLattice& lat, const Material& material
     const double len = norm(d);
     s.rest_length[e] = len;
     s.rest_direction[e] = (1.0 / len) * d;
+    // The positions carry round-off of a few ulps; the lattice's springs have
+    // exactly L and one of three directions. Using those makes every spring
+    // of a row direction bitwise alike, which lets the force pass treat a
+    // row as one run (spring_runs.hpp).
+    for (const Vec2 exact : kLatticeDirections) {
+      if (std::abs(len - L) <= 1e-9 * L && norm(s.rest_direction[e] - exact) <= 1e-9) {
+        s.rest_length[e] = L;
+        s.rest_direction[e] = exact;
+      }
+    }
     // Each bordering triangle owns half of an interior spring.
     const double share = opt.boundary == BoundaryTreatment::paper ? 1.0 : 0.5 * lat.spring_triangles[e];
     s.stiffness_normal[e] = share * k.normal;

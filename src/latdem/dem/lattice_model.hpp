@@ -8,6 +8,7 @@
 
 #include "latdem/core/vec2.hpp"
 #include "latdem/dem/band_schedule.hpp"
+#include "latdem/dem/spring_runs.hpp"
 #include "latdem/lattice/hex_lattice.hpp"
 #include "latdem/material/material.hpp"
 #include "latdem/springs/spring_model.hpp"
@@ -61,6 +62,10 @@ struct LatticeModel {
   Kinematics kinematics = Kinematics::small;
   /// How the force pass shares the lattice among threads (empty: one band).
   BandSchedule schedule;
+  /// The springs as runs for the fast force pass (built by the Simulation
+  /// from `springs` and `schedule` once capacities are set; empty: the pass
+  /// reads `springs` one at a time).
+  SpringRuns runs;
 
   [[nodiscard]] std::size_t node_count() const { return mass.size(); }
 };

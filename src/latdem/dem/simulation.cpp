@@ -49,6 +49,12 @@ Simulation::Simulation(SimulationSetup setup)
       broken_[e] = 1;
     }
   }
+  if (!internal_forces_ && model_.springs.size() > 0) {
+    model_.runs = build_spring_runs(model_.springs, model_.schedule);
+    if (model_.runs.capacity.empty() && !broken_.empty()) {
+      model_.runs.capacity.assign(model_.runs.slots(), std::numeric_limits<double>::infinity());
+    }
+  }
   refresh();
 }
 
@@ -85,8 +91,7 @@ void Simulation::evaluate_forces(bool want_energy, bool after_drift) {
 
 void Simulation::step(bool want_energy) {
   const double t_before = time_;
-  kick_first_half(v_, f_, model_.inverse_mass, dt_, damping_);
-  drift(u_, v_, dt_);
+  kick_first_half_and_drift(u_, v_, f_, model_.inverse_mass, dt_, damping_);
   ++steps_;
   time_ = static_cast<double>(steps_) * dt_;  // no drift of t from repeated additions
   // Work as force times displacement increment, with the force averaged over
@@ -125,6 +130,7 @@ void Simulation::restore(const SimulationState& s) {
   damping_power_ = s.damping_power;
   fracture_energy_ = s.fracture_energy;
   broken_ = s.broken;
+  workspace_.broken_slot_current = false;
   breaks_ = s.breaks;
   broken_count_ = 0;
   for (std::uint8_t b : broken_) broken_count_ += b;

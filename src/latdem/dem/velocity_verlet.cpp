@@ -1,24 +1,78 @@
 #include "latdem/dem/velocity_verlet.hpp"
 
+#include <algorithm>
 #include <cstddef>
+#include <omp.h>
+
+#include "latdem/core/vector_versions.hpp"
 
 namespace latdem {
 namespace {
 
-/// Runs body(n) for n in [0, count): on the OpenMP threads when the arrays
-/// are large enough to pay for a parallel region, else in a plain loop (an
-/// outlined region costs microseconds a step on small lattices).
+/// Runs body(begin, end) over [0, count): split in one contiguous block per
+/// OpenMP thread when the arrays are large enough to pay for a parallel
+/// region, else in one call (an outlined region costs microseconds a step
+/// on small lattices). Each particle's update is independent of the others,
+/// so the split never changes a result.
 template <class Body>
-inline void for_each_particle(std::size_t count, Body&& body) {
+inline void for_particle_blocks(std::size_t count, Body&& body) {
   constexpr std::size_t kParallelFrom = 20000;
   const auto n = static_cast<std::ptrdiff_t>(count);
-  if (count >= kParallelFrom) {
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t k = 0; k < n; ++k) body(k);
+  if (count >= kParallelFrom && omp_get_max_threads() > 1) {
+#pragma omp parallel
+    {
+      const std::ptrdiff_t threads = omp_get_num_threads(), t = omp_get_thread_num();
+      body(n * t / threads, n * (t + 1) / threads);
+    }
   } else {
-    for (std::ptrdiff_t k = 0; k < n; ++k) body(k);
+    body(0, n);
   }
 }
+
+// The loops work on the x and y doubles of each Vec2 so that they vectorise
+// as plain streams.
+LATDEM_VECTOR_VERSIONS void first_half_kick(double* __restrict v, const double* __restrict f,
+                                            const double* __restrict inverse_mass, std::ptrdiff_t begin,
+                                            std::ptrdiff_t end, double half_dt, double keep) {
+  for (std::ptrdiff_t k = begin; k < end; ++k) {
+    const double a = half_dt * inverse_mass[k];
+    v[2 * k] = keep * v[2 * k] + a * f[2 * k];
+    v[2 * k + 1] = keep * v[2 * k + 1] + a * f[2 * k + 1];
+  }
+}
+
+LATDEM_VECTOR_VERSIONS void first_half_kick_and_drift(double* __restrict u, double* __restrict v,
+                                                      const double* __restrict f, const double* __restrict inverse_mass,
+                                                      std::ptrdiff_t begin, std::ptrdiff_t end, double half_dt,
+                                                      double keep, double dt) {
+  for (std::ptrdiff_t k = begin; k < end; ++k) {
+    const double a = half_dt * inverse_mass[k];
+    const double vx = keep * v[2 * k] + a * f[2 * k];
+    const double vy = keep * v[2 * k + 1] + a * f[2 * k + 1];
+    v[2 * k] = vx;
+    v[2 * k + 1] = vy;
+    u[2 * k] += dt * vx;
+    u[2 * k + 1] += dt * vy;
+  }
+}
+
+LATDEM_VECTOR_VERSIONS void drift_block(double* __restrict u, const double* __restrict v, std::ptrdiff_t begin,
+                                        std::ptrdiff_t end, double dt) {
+  for (std::ptrdiff_t k = 2 * begin; k < 2 * end; ++k) u[k] += dt * v[k];
+}
+
+LATDEM_VECTOR_VERSIONS void second_half_kick(double* __restrict v, const double* __restrict f,
+                                             const double* __restrict inverse_mass, std::ptrdiff_t begin,
+                                             std::ptrdiff_t end, double half_dt, double scale) {
+  for (std::ptrdiff_t k = begin; k < end; ++k) {
+    const double a = half_dt * inverse_mass[k];
+    v[2 * k] = scale * (v[2 * k] + a * f[2 * k]);
+    v[2 * k + 1] = scale * (v[2 * k + 1] + a * f[2 * k + 1]);
+  }
+}
+
+double* components(std::span<Vec2> a) { return &a.data()->x; }
+const double* components(std::span<const Vec2> a) { return &a.data()->x; }
 
 }  // namespace
 
@@ -26,18 +80,31 @@ void kick_first_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const
                      double damping) {
   const double half_dt = 0.5 * dt;
   const double keep = 1.0 - damping * half_dt;
-  for_each_particle(v.size(), [&](std::ptrdiff_t k) { v[k] = keep * v[k] + (half_dt * inverse_mass[k]) * f[k]; });
+  for_particle_blocks(v.size(), [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+    first_half_kick(components(v), components(f), inverse_mass.data(), b, e, half_dt, keep);
+  });
+}
+
+void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<const Vec2> f,
+                               std::span<const double> inverse_mass, double dt, double damping) {
+  const double half_dt = 0.5 * dt;
+  const double keep = 1.0 - damping * half_dt;
+  for_particle_blocks(v.size(), [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+    first_half_kick_and_drift(components(u), components(v), components(f), inverse_mass.data(), b, e, half_dt, keep, dt);
+  });
 }
 
 void drift(std::span<Vec2> u, std::span<const Vec2> v, double dt) {
-  for_each_particle(u.size(), [&](std::ptrdiff_t k) { u[k] += dt * v[k]; });
+  for_particle_blocks(u.size(), [&](std::ptrdiff_t b, std::ptrdiff_t e) { drift_block(components(u), components(v), b, e, dt); });
 }
 
 void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
                       double damping) {
   const double half_dt = 0.5 * dt;
   const double scale = 1.0 / (1.0 + damping * half_dt);
-  for_each_particle(v.size(), [&](std::ptrdiff_t k) { v[k] = scale * (v[k] + (half_dt * inverse_mass[k]) * f[k]); });
+  for_particle_blocks(v.size(), [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+    second_half_kick(components(v), components(f), inverse_mass.data(), b, e, half_dt, scale);
+  });
 }
 
 }  // namespace latdem

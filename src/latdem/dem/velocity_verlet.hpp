@@ -14,6 +14,9 @@ namespace latdem {
 
 void kick_first_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
                      double damping);
+/// kick_first_half then drift in one sweep over the arrays (the same bits).
+void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<const Vec2> f,
+                               std::span<const double> inverse_mass, double dt, double damping);
 void drift(std::span<Vec2> u, std::span<const Vec2> v, double dt);
 void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
                       double damping);

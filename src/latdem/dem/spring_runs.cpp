@@ -1,0 +1,277 @@
+#include "latdem/dem/spring_runs.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <stdexcept>
+#include <tuple>
+
+#include "latdem/core/vector_versions.hpp"
+#include "latdem/dem/lattice_model.hpp"
+
+// Each pass below exists in vector versions (vector_versions.hpp); this file
+// is built with -fno-math-errno too, so that sqrt vectorises. Every version
+// computes each spring with the same IEEE operations as compute_spring_forces.
+
+namespace latdem {
+
+SpringRuns build_spring_runs(const SpringArrays& s, const BandSchedule& schedule) {
+  const BandSchedule local = schedule.empty() ? single_band(0, s.size(), 0) : BandSchedule{};
+  const BandSchedule& bands = schedule.empty() ? local : schedule;
+  SpringRuns r;
+  r.stiffness_normal.reserve(s.size());
+  r.spring_of_slot.reserve(s.size());
+  if (s.has_shear()) r.stiffness_shear.reserve(s.size());
+  if (!s.capacity.empty()) r.capacity.reserve(s.size());
+  const auto key = [&](SpringId e) {
+    return std::tuple{s.node_j[e] - s.node_i[e], std::bit_cast<std::uint64_t>(s.rest_direction[e].x),
+                      std::bit_cast<std::uint64_t>(s.rest_direction[e].y), std::bit_cast<std::uint64_t>(s.rest_length[e]),
+                      s.node_i[e]};
+  };
+  std::vector<SpringId> part;
+  const auto add_part = [&](std::size_t begin, std::size_t end, NodeId limit, bool crossing) {
+    part.clear();
+    for (std::size_t e = begin; e < end; ++e) {
+      const bool crosses = schedule.empty() ? false : s.node_j[e] >= limit;
+      if (crosses == crossing) part.push_back(static_cast<SpringId>(e));
+    }
+    std::sort(part.begin(), part.end(), [&](SpringId a, SpringId b) { return key(a) < key(b); });
+    for (std::size_t k = 0; k < part.size(); ++k) {
+      const SpringId e = part[k];
+      bool extends = false;
+      if (!r.runs.empty() && k > 0) {
+        const SpringRun& last = r.runs.back();
+        const SpringId p = part[k - 1];
+        extends = std::get<0>(key(p)) == std::get<0>(key(e)) && std::get<1>(key(p)) == std::get<1>(key(e)) &&
+                  std::get<2>(key(p)) == std::get<2>(key(e)) && std::get<3>(key(p)) == std::get<3>(key(e)) &&
+                  s.node_i[e] == last.first_i + last.count;
+      }
+      if (extends) {
+        ++r.runs.back().count;
+      } else {
+        r.runs.push_back({s.node_i[e], s.node_j[e] - s.node_i[e], 1, static_cast<std::uint32_t>(r.spring_of_slot.size()),
+                          s.rest_direction[e], s.rest_length[e]});
+      }
+      r.spring_of_slot.push_back(e);
+      r.stiffness_normal.push_back(s.stiffness_normal[e]);
+      if (s.has_shear()) r.stiffness_shear.push_back(s.stiffness_shear[e]);
+      if (!s.capacity.empty()) r.capacity.push_back(s.capacity[e]);
+    }
+  };
+  for (std::size_t b = 0; b < bands.bands(); ++b) {
+    r.band_run_begin.push_back(r.runs.size());
+    add_part(bands.spring_begin[b], bands.spring_begin[b + 1], bands.node_begin[b + 1], false);
+    r.band_run_crossing.push_back(r.runs.size());
+    add_part(bands.spring_begin[b], bands.spring_begin[b + 1], bands.node_begin[b + 1], true);
+  }
+  r.band_run_begin.push_back(r.runs.size());
+  if (r.slots() != s.size()) throw std::logic_error("the band schedule does not cover every spring");
+  return r;
+}
+
+void gather_slots(const SpringRuns& runs, std::span<const std::uint8_t> per_spring, std::vector<std::uint8_t>& per_slot) {
+  per_slot.resize(runs.slots());
+  for (std::size_t k = 0; k < runs.slots(); ++k) per_slot[k] = per_spring[runs.spring_of_slot[k]];
+}
+
+namespace {
+
+/// Springs computed together: their forces wait in these buffers (on the
+/// stack, in L1) between the computing loop and the two adding loops.
+constexpr std::ptrdiff_t kChunk = 128;
+
+struct PassArgs {
+  const SpringRuns* runs;
+  const Vec2* u;
+  Vec2* f;
+  RunRuptureState* rupture;
+  std::size_t run_begin, run_end;
+};
+
+/// Elongation of one spring of a run from its end displacements (as in
+/// spring_forces.cpp), for the energy a breaking spring releases.
+template <Kinematics kKinematics>
+inline double elongation(const SpringRun& run, Vec2 du) {
+  if constexpr (kKinematics == Kinematics::small) {
+    return dot(run.rest_direction, du);
+  } else {
+    return norm(run.rest_length * run.rest_direction + du) - run.rest_length;
+  }
+}
+
+/// Records the break of slot `slot` (spring i = first_i + k of `run`).
+template <Kinematics kKinematics, bool kShear>
+void record_break(const SpringRuns& R, const SpringRun& run, std::ptrdiff_t k, double h, double g, const Vec2* u,
+                  RunRuptureState& rupture) {
+  const std::size_t slot = run.first_slot + static_cast<std::size_t>(k);
+  const double K = R.stiffness_normal[slot];
+  const NodeId i = run.first_i + static_cast<NodeId>(k), j = i + run.offset;
+  double energy = 0.0;
+  if (rupture.drift_velocity.empty()) {
+    energy = 0.5 * K * h * h;
+    if constexpr (kShear) energy += 0.5 * R.stiffness_shear[slot] * g * g;
+  } else {
+    // Its elongation one step back comes from undoing the last drift, u - dt v.
+    const std::span<const Vec2> v = rupture.drift_velocity;
+    const Vec2 du_before = (u[j] - rupture.dt * v[j]) - (u[i] - rupture.dt * v[i]);
+    energy = released_energy(K, elongation<kKinematics>(run, du_before), h);
+    if constexpr (kShear) {
+      energy += released_energy(R.stiffness_shear[slot], dot(perpendicular(run.rest_direction), du_before), g);
+    }
+  }
+  rupture.broken_slot[slot] = 1;
+  rupture.broken_spring[R.spring_of_slot[slot]] = 1;
+  rupture.breaks->push_back({0.0, R.spring_of_slot[slot], K * h, energy});
+}
+
+template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
+[[gnu::always_inline]] inline double run_pass(const PassArgs& a) {
+  const SpringRuns& R = *a.runs;
+  double energy = 0.0;
+  alignas(64) double Fx[kChunk], Fy[kChunk], H[kChunk], G[kChunk], Ex[kChunk], Ey[kChunk];
+  for (std::size_t r = a.run_begin; r < a.run_end; ++r) {
+    const SpringRun run = R.runs[r];
+    const Vec2 n0 = run.rest_direction;
+    const Vec2 t0 = perpendicular(n0);
+    const double L = run.rest_length;
+    const Vec2 d0 = L * n0;
+    for (std::ptrdiff_t c0 = 0; c0 < static_cast<std::ptrdiff_t>(run.count); c0 += kChunk) {
+      const std::ptrdiff_t n = std::min<std::ptrdiff_t>(kChunk, static_cast<std::ptrdiff_t>(run.count) - c0);
+      const std::size_t slot0 = run.first_slot + static_cast<std::size_t>(c0);
+      const Vec2* __restrict ui = a.u + run.first_i + c0;
+      const Vec2* __restrict uj = ui + run.offset;
+      const double* __restrict K = R.stiffness_normal.data() + slot0;
+      const double* __restrict Ks = kShear ? R.stiffness_shear.data() + slot0 : nullptr;
+      // 1. Deformation: elongation h (and slip g), direction of the normal force.
+      for (std::ptrdiff_t s = 0; s < n; ++s) {
+        const double dux = uj[s].x - ui[s].x, duy = uj[s].y - ui[s].y;
+        if constexpr (kKinematics == Kinematics::small) {
+          H[s] = n0.x * dux + n0.y * duy;
+          if constexpr (kShear) G[s] = t0.x * dux + t0.y * duy;
+        } else {
+          const double dx = d0.x + dux, dy = d0.y + duy;
+          const double len = std::sqrt(dx * dx + dy * dy);
+          const double inv = 1.0 / len;
+          H[s] = len - L;
+          Ex[s] = inv * dx;
+          Ey[s] = inv * dy;
+        }
+      }
+      // 2. Rupture, decided before the force is applied; breaks are rare, so
+      // a vectorised test first and the bookkeeping only when one breaks.
+      const std::uint8_t* broken = nullptr;
+      if constexpr (kRupture) {
+        const double* __restrict cap = R.capacity.data() + slot0;
+        const std::uint8_t* __restrict b = a.rupture->broken_slot.data() + slot0;
+        int any = 0;
+        for (std::ptrdiff_t s = 0; s < n; ++s) any |= static_cast<int>(b[s] == 0) & static_cast<int>(K[s] * H[s] >= cap[s]);
+        if (any != 0) {
+          for (std::ptrdiff_t s = 0; s < n; ++s) {
+            if (b[s] == 0 && TensileRupture{cap[s]}.breaks(K[s] * H[s])) {
+              record_break<kKinematics, kShear>(R, run, c0 + s, H[s], kShear ? G[s] : 0.0, a.u, *a.rupture);
+            }
+          }
+        }
+        broken = b;
+      }
+      // 3. Forces (a broken spring pushes back in compression only: re-contact).
+      for (std::ptrdiff_t s = 0; s < n; ++s) {
+        double normal_force = K[s] * H[s];
+        if constexpr (kRupture) normal_force = broken[s] != 0 && H[s] > 0.0 ? 0.0 : normal_force;
+        if constexpr (kKinematics == Kinematics::small) {
+          if constexpr (kShear) {
+            double shear_force = Ks[s] * G[s];
+            if constexpr (kRupture) shear_force = broken[s] != 0 ? 0.0 : shear_force;
+            Fx[s] = normal_force * n0.x + shear_force * t0.x;
+            Fy[s] = normal_force * n0.y + shear_force * t0.y;
+          } else {
+            Fx[s] = normal_force * n0.x;
+            Fy[s] = normal_force * n0.y;
+          }
+        } else {
+          Fx[s] = normal_force * Ex[s];
+          Fy[s] = normal_force * Ey[s];
+        }
+      }
+      if constexpr (kEnergy) {
+        for (std::ptrdiff_t s = 0; s < n; ++s) {
+          const bool is_broken = kRupture && broken[s] != 0;
+          if (is_broken) {
+            energy += recontact_energy(K[s], H[s]);
+          } else {
+            if constexpr (kShear) {
+              energy += 0.5 * K[s] * H[s] * H[s] + 0.5 * Ks[s] * G[s] * G[s];
+            } else {
+              energy += 0.5 * K[s] * H[s] * H[s];
+            }
+          }
+        }
+      }
+      // 4. Equal and opposite: +F on the i ends, -F on the j ends.
+      Vec2* __restrict fi = a.f + run.first_i + c0;
+      for (std::ptrdiff_t s = 0; s < n; ++s) {
+        fi[s].x += Fx[s];
+        fi[s].y += Fy[s];
+      }
+      Vec2* __restrict fj = a.f + run.first_i + run.offset + c0;
+      for (std::ptrdiff_t s = 0; s < n; ++s) {
+        fj[s].x -= Fx[s];
+        fj[s].y -= Fy[s];
+      }
+    }
+  }
+  return energy;
+}
+
+// One entry point per variant, each compiled in the vector versions above.
+#define LATDEM_RUN_PASS(NAME, KIN, SHEAR, RUPTURE, ENERGY) \
+  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { return run_pass<KIN, SHEAR, RUPTURE, ENERGY>(a); }
+LATDEM_RUN_PASS(small_pass, Kinematics::small, false, false, false)
+LATDEM_RUN_PASS(small_pass_energy, Kinematics::small, false, false, true)
+LATDEM_RUN_PASS(small_pass_rupture, Kinematics::small, false, true, false)
+LATDEM_RUN_PASS(small_pass_rupture_energy, Kinematics::small, false, true, true)
+LATDEM_RUN_PASS(shear_pass, Kinematics::small, true, false, false)
+LATDEM_RUN_PASS(shear_pass_energy, Kinematics::small, true, false, true)
+LATDEM_RUN_PASS(shear_pass_rupture, Kinematics::small, true, true, false)
+LATDEM_RUN_PASS(shear_pass_rupture_energy, Kinematics::small, true, true, true)
+LATDEM_RUN_PASS(finite_pass, Kinematics::finite, false, false, false)
+LATDEM_RUN_PASS(finite_pass_energy, Kinematics::finite, false, false, true)
+LATDEM_RUN_PASS(finite_pass_rupture, Kinematics::finite, false, true, false)
+LATDEM_RUN_PASS(finite_pass_rupture_energy, Kinematics::finite, false, true, true)
+#undef LATDEM_RUN_PASS
+
+}  // namespace
+
+double add_spring_run_forces(const SpringRuns& runs, Kinematics kinematics, std::span<const Vec2> u, std::span<Vec2> f,
+                             RunRuptureState* rupture, std::size_t run_begin, std::size_t run_end, bool want_energy) {
+  if (rupture != nullptr && (rupture->capacity.size() != runs.slots() || rupture->broken_slot.size() != runs.slots())) {
+    throw std::invalid_argument("rupture state does not fit the spring runs");
+  }
+  const PassArgs a{&runs, u.data(), f.data(), rupture, run_begin, run_end};
+  const int variant = (rupture != nullptr ? 2 : 0) + (want_energy ? 1 : 0);
+  if (kinematics == Kinematics::finite) {
+    // build_lattice_model refuses shear springs with finite kinematics.
+    switch (variant) {
+      case 0: return finite_pass(a);
+      case 1: return finite_pass_energy(a);
+      case 2: return finite_pass_rupture(a);
+      default: return finite_pass_rupture_energy(a);
+    }
+  }
+  if (runs.has_shear()) {
+    switch (variant) {
+      case 0: return shear_pass(a);
+      case 1: return shear_pass_energy(a);
+      case 2: return shear_pass_rupture(a);
+      default: return shear_pass_rupture_energy(a);
+    }
+  }
+  switch (variant) {
+    case 0: return small_pass(a);
+    case 1: return small_pass_energy(a);
+    case 2: return small_pass_rupture(a);
+    default: return small_pass_rupture_energy(a);
+  }
+}
+
+}  // namespace latdem
