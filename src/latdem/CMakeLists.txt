@@ -18,6 +18,7 @@ add_library(latdem
   dem/nodal_load.cpp
   dem/velocity_verlet.cpp
   dem/simulation.cpp
+  dem/simulation_sweep.cpp
   dem/linear_statics.cpp
   fracture/counter_rng.cpp
   fracture/spring_strength.cpp
@@ -31,5 +32,5 @@ target_link_libraries(latdem PUBLIC fmt::fmt Eigen3::Eigen OpenMP::OpenMP_CXX)
 set_source_files_properties(fracture/counter_rng.cpp fracture/spring_strength.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # The vectorised passes: sqrt must not set errno (or it does not vectorise),
 # and no fused multiply-adds, so that the AVX-512, AVX2 and baseline versions
-# of a pass give the same bits (spring_runs.cpp, velocity_verlet.cpp).
-set_source_files_properties(dem/spring_runs.cpp dem/velocity_verlet.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
+# of a pass give the same bits (and the fused step repeats the kick's arithmetic).
+set_source_files_properties(dem/spring_runs.cpp dem/velocity_verlet.cpp dem/simulation_sweep.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cstring>
-#include <type_traits>
 #include <omp.h>
+#include <type_traits>
 
 #include "latdem/dem/area_forces.hpp"
 #include "latdem/dem/spring_forces.hpp"
@@ -11,105 +11,110 @@
 
 namespace latdem {
 
-double compute_lattice_forces(const LatticeModel& m, std::span<const Vec2> u, std::span<Vec2> f, RuptureState* rupture,
-                              bool want_energy, ForceWorkspace* workspace) {
-  const BandSchedule local = m.schedule.empty() ? single_band(m.node_count(), m.springs.size(), m.area.size()) : BandSchedule{};
-  const BandSchedule& s = m.schedule.empty() ? local : m.schedule;
-  const std::size_t bands = s.bands();
-  ForceWorkspace scratch;
-  ForceWorkspace& ws = workspace != nullptr ? *workspace : scratch;
+LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> u, std::span<Vec2> f,
+                                   RuptureState* rupture, bool want_energy, ForceWorkspace& ws)
+    : m_(m), u_(u), f_(f), rupture_(rupture), want_energy_(want_energy), ws_(ws) {
+  if (m.schedule.empty()) single_ = single_band(m.node_count(), m.springs.size(), m.area.size());
+  schedule_ = m.schedule.empty() ? &single_ : &m.schedule;
+  const std::size_t bands = schedule_->bands();
   ws.energy.assign(2 * bands, 0.0);
   if (ws.breaks.size() < 2 * bands) ws.breaks.resize(2 * bands);
   for (auto& b : ws.breaks) b.clear();
-  const std::span<const std::uint8_t> broken =
-      rupture ? std::span<const std::uint8_t>(rupture->broken) : std::span<const std::uint8_t>();
-  // A parallel region costs microseconds a step: measured on this 2-core
-  // machine, two threads lose on the Section 4 plate (13716 springs: 1.57 s
-  // against 1.88 s) and win 1.4x at 220000 springs.
   // The run pass needs runs over the same bands, and with rupture the
   // springs' capacities in run order.
-  const bool use_runs = !m.runs.empty() && m.runs.band_run_crossing.size() == bands &&
-                        (rupture == nullptr || m.runs.capacity.size() == m.runs.slots() ||
-                         rupture->capacity.size() == m.springs.size());
-  std::span<const double> rupture_capacity_slots;
-  if (use_runs && rupture != nullptr) {
+  use_runs_ = !m.runs.empty() && m.runs.band_run_crossing.size() == bands &&
+              (rupture == nullptr || m.runs.capacity.size() == m.runs.slots() ||
+               rupture->capacity.size() == m.springs.size());
+  if (use_runs_ && rupture != nullptr) {
     if (!ws.broken_slot_current || ws.broken_slot.size() != m.runs.slots()) {
       gather_slots(m.runs, rupture->broken, ws.broken_slot);
       ws.broken_slot_current = true;
     }
     if (m.runs.capacity.empty()) {
-      // Capacities not in the model (a slit alone breaks springs): all the same.
-      if (ws.capacity_slot.size() != m.runs.slots()) ws.capacity_slot.resize(m.runs.slots());
+      // Capacities not in the model (given by the caller alone).
+      ws.capacity_slot.resize(m.runs.slots());
       for (std::size_t k = 0; k < m.runs.slots(); ++k) ws.capacity_slot[k] = rupture->capacity[m.runs.spring_of_slot[k]];
-      rupture_capacity_slots = ws.capacity_slot;
+      capacity_slots_ = ws.capacity_slot;
+    } else {
+      capacity_slots_ = m.runs.capacity;
     }
   }
-  const bool parallel = m.springs.size() > 50000 && omp_get_max_threads() > 1;
+}
+
+void LatticeForcePass::inside(std::size_t b) { run(b, false, b); }
+
+void LatticeForcePass::crossing(std::size_t b) { run(bands() + b, true, b); }
+
+void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b) {
+  // Each task writes only its own workspace slot.
+  const BandSchedule& s = *schedule_;
+  double e = 0.0;
+  if (use_runs_) {
+    RunRuptureState run_state;
+    if (rupture_ != nullptr) {
+      run_state = {capacity_slots_, ws_.broken_slot, rupture_->broken, &ws_.breaks[slot], rupture_->drift_velocity,
+                   rupture_->dt};
+    }
+    const std::size_t run_begin = crossing ? m_.runs.band_run_crossing[b] : m_.runs.band_run_begin[b];
+    const std::size_t run_end = crossing ? m_.runs.band_run_begin[b + 1] : m_.runs.band_run_crossing[b];
+    e = add_spring_run_forces(m_.runs, m_.kinematics, u_, f_, rupture_ != nullptr ? &run_state : nullptr, run_begin,
+                              run_end, want_energy_);
+  } else {
+    RuptureState local_state;
+    if (rupture_ != nullptr) {
+      local_state = *rupture_;
+      local_state.breaks = &ws_.breaks[slot];
+    }
+    const std::size_t spring_begin = crossing ? s.spring_last_row[b] : s.spring_begin[b];
+    e = add_spring_forces_range(m_.springs, m_.kinematics, u_, f_, rupture_ != nullptr ? &local_state : nullptr,
+                                spring_begin, s.spring_begin[b + 1], s.node_begin[b + 1],
+                                crossing ? BandPart::crossing : BandPart::inside, want_energy_);
+  }
+  const std::span<const std::uint8_t> broken =
+      rupture_ ? std::span<const std::uint8_t>(rupture_->broken) : std::span<const std::uint8_t>();
+  const std::size_t triangle_begin = crossing ? s.triangle_last_row[b] : s.triangle_begin[b];
+  const std::size_t triangle_end = crossing ? s.triangle_begin[b + 1] : s.triangle_last_row[b];
+  e += add_area_forces_range(m_.area, m_.reference_position, m_.kinematics, u_, f_, broken, triangle_begin, triangle_end,
+                             want_energy_);
+  ws_.energy[slot] = e;
+}
+
+double LatticeForcePass::finish() {
+  double energy = 0.0;
+  for (double e : ws_.energy) energy += e;
+  if (rupture_ != nullptr && rupture_->breaks != nullptr) {
+    const std::size_t before = rupture_->breaks->size();
+    for (const auto& b : ws_.breaks) rupture_->breaks->insert(rupture_->breaks->end(), b.begin(), b.end());
+    std::sort(rupture_->breaks->begin() + static_cast<std::ptrdiff_t>(before), rupture_->breaks->end(),
+              [](const SpringBreak& x, const SpringBreak& y) { return x.spring < y.spring; });
+  }
+  return energy;
+}
+
+double compute_lattice_forces(const LatticeModel& m, std::span<const Vec2> u, std::span<Vec2> f, RuptureState* rupture,
+                              bool want_energy, ForceWorkspace* workspace) {
+  ForceWorkspace scratch;
+  LatticeForcePass pass(m, u, f, rupture, want_energy, workspace != nullptr ? *workspace : scratch);
   // Vec2{} is all zero bits: memset is the fastest way to clear it.
   static_assert(std::is_trivially_copyable_v<Vec2>);
   std::memset(static_cast<void*>(f.data()), 0, f.size_bytes());
-
-  // One task per band, then one per boundary; each writes only its own
-  // workspace slot, and every particle gets its forces in the same order.
-  const auto run = [&](std::size_t slot, std::size_t spring_begin, std::size_t spring_end, NodeId limit, BandPart part,
-                       std::size_t triangle_begin, std::size_t triangle_end) {
-    RuptureState* state = nullptr;
-    RuptureState local_state;
-    if (rupture != nullptr) {
-      local_state = *rupture;
-      local_state.breaks = &ws.breaks[slot];
-      state = &local_state;
-    }
-    double e = 0.0;
-    if (use_runs) {
-      RunRuptureState run_state;
-      if (rupture != nullptr) {
-        run_state = {m.runs.capacity.empty() ? rupture_capacity_slots : std::span<const double>(m.runs.capacity),
-                     ws.broken_slot, rupture->broken, &ws.breaks[slot], rupture->drift_velocity, rupture->dt};
-      }
-      const bool crossing = part == BandPart::crossing;
-      const std::size_t b = crossing ? slot - bands : slot;
-      const std::size_t run_begin = crossing ? m.runs.band_run_crossing[b] : m.runs.band_run_begin[b];
-      const std::size_t run_end = crossing ? m.runs.band_run_begin[b + 1] : m.runs.band_run_crossing[b];
-      e = add_spring_run_forces(m.runs, m.kinematics, u, f, rupture != nullptr ? &run_state : nullptr, run_begin, run_end,
-                                want_energy);
-    } else {
-      e = add_spring_forces_range(m.springs, m.kinematics, u, f, state, spring_begin, spring_end, limit, part, want_energy);
-    }
-    e += add_area_forces_range(m.area, m.reference_position, m.kinematics, u, f, broken, triangle_begin, triangle_end, want_energy);
-    ws.energy[slot] = e;
-  };
-  const auto n_bands = static_cast<std::ptrdiff_t>(bands);
-  const auto inside = [&](std::ptrdiff_t b) {
-    run(static_cast<std::size_t>(b), s.spring_begin[b], s.spring_begin[b + 1], s.node_begin[b + 1], BandPart::inside,
-        s.triangle_begin[b], s.triangle_last_row[b]);
-  };
-  const auto crossing = [&](std::ptrdiff_t b) {
-    run(bands + static_cast<std::size_t>(b), s.spring_last_row[b], s.spring_begin[b + 1], s.node_begin[b + 1],
-        BandPart::crossing, s.triangle_last_row[b], s.triangle_begin[b + 1]);
-  };
+  // A parallel region costs microseconds (3 us on the 2-core machine of
+  // docs/performance.md): worth it only for large lattices.
+  const bool parallel = m.springs.size() > 50000 && omp_get_max_threads() > 1;
+  const auto bands = static_cast<std::ptrdiff_t>(pass.bands());
   if (parallel) {
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
-      for (std::ptrdiff_t b = 0; b < n_bands; ++b) inside(b);
+      for (std::ptrdiff_t b = 0; b < bands; ++b) pass.inside(static_cast<std::size_t>(b));
 #pragma omp for schedule(static)
-      for (std::ptrdiff_t b = 0; b < n_bands - 1; ++b) crossing(b);
+      for (std::ptrdiff_t b = 0; b < bands - 1; ++b) pass.crossing(static_cast<std::size_t>(b));
     }
   } else {
-    for (std::ptrdiff_t b = 0; b < n_bands; ++b) inside(b);
-    for (std::ptrdiff_t b = 0; b < n_bands - 1; ++b) crossing(b);
+    for (std::ptrdiff_t b = 0; b < bands; ++b) pass.inside(static_cast<std::size_t>(b));
+    for (std::ptrdiff_t b = 0; b < bands - 1; ++b) pass.crossing(static_cast<std::size_t>(b));
   }
-
-  double energy = 0.0;
-  for (double e : ws.energy) energy += e;
-  if (rupture != nullptr && rupture->breaks != nullptr) {
-    const std::size_t before = rupture->breaks->size();
-    for (const auto& b : ws.breaks) rupture->breaks->insert(rupture->breaks->end(), b.begin(), b.end());
-    std::sort(rupture->breaks->begin() + static_cast<std::ptrdiff_t>(before), rupture->breaks->end(),
-              [](const SpringBreak& x, const SpringBreak& y) { return x.spring < y.spring; });
-  }
-  return energy;
+  return pass.finish();
 }
 
 double lattice_elastic_energy(const LatticeModel& m, std::span<const Vec2> u, std::span<const std::uint8_t> broken) {

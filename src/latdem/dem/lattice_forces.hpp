@@ -11,7 +11,7 @@ namespace latdem {
 /// Per-band scratch the threaded pass reuses from step to step (no
 /// allocation in the step loop once it has grown).
 struct ForceWorkspace {
-  std::vector<double> energy;                     ///< per band (phase A), then per boundary (phase B)
+  std::vector<double> energy;                     ///< per band (inside), then per boundary (crossing)
   std::vector<std::vector<SpringBreak>> breaks;   ///< likewise
   /// The broken state in run order (model.runs), kept equal to rupture->broken
   /// by the pass itself; whoever changes rupture->broken otherwise (a restore)
@@ -19,6 +19,43 @@ struct ForceWorkspace {
   std::vector<std::uint8_t> broken_slot;
   bool broken_slot_current = false;
   std::vector<double> capacity_slot;  ///< rupture->capacity in run order, when the model has none
+};
+
+/// One evaluation of the lattice forces, band by band (band_schedule.hpp):
+/// the building block of compute_lattice_forces and of the fused step
+/// (Simulation::sweep_step). Call inside(b) for every band and crossing(b)
+/// for every boundary b < bands() - 1, crossing(b) after inside(b) and
+/// inside(b + 1), each with f already zero at the nodes it adds to; calls
+/// on different bands (or boundaries) may run on different threads, and
+/// each particle gets its forces in the same order whatever the threads.
+/// Then finish().
+class LatticeForcePass {
+ public:
+  LatticeForcePass(const LatticeModel& model, std::span<const Vec2> u, std::span<Vec2> f, RuptureState* rupture,
+                   bool want_energy, ForceWorkspace& workspace);
+  [[nodiscard]] std::size_t bands() const { return schedule_->bands(); }
+  [[nodiscard]] const BandSchedule& schedule() const { return *schedule_; }
+  /// Springs and triangles with every node in band b.
+  void inside(std::size_t b);
+  /// Springs and triangles from band b's last row into band b + 1.
+  void crossing(std::size_t b);
+  /// Appends the breaks to rupture->breaks in spring order; returns the
+  /// elastic energy (J) when want_energy.
+  double finish();
+
+ private:
+  void run(std::size_t slot, bool crossing, std::size_t b);
+
+  const LatticeModel& m_;
+  std::span<const Vec2> u_;
+  std::span<Vec2> f_;
+  RuptureState* rupture_;
+  bool want_energy_;
+  ForceWorkspace& ws_;
+  BandSchedule single_;
+  const BandSchedule* schedule_;
+  bool use_runs_ = false;
+  std::span<const double> capacity_slots_;
 };
 
 /// Overwrites f with the springs' and area terms' forces; returns the

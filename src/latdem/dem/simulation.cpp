@@ -1,6 +1,7 @@
 #include "latdem/dem/simulation.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -54,7 +55,27 @@ Simulation::Simulation(SimulationSetup setup)
     if (model_.runs.capacity.empty() && !broken_.empty()) {
       model_.runs.capacity.assign(model_.runs.slots(), std::numeric_limits<double>::infinity());
     }
+    sweep_ = true;
   }
+  band_node_begin_ = model_.schedule.empty() ? std::vector<NodeId>{0, static_cast<NodeId>(n)} : model_.schedule.node_begin;
+  const auto by_band = [&](const NodeSet& nodes, std::vector<NodeId>& sorted, std::vector<std::size_t>& band_begin) {
+    sorted = nodes;
+    std::sort(sorted.begin(), sorted.end());
+    band_begin.clear();
+    for (NodeId first : band_node_begin_) {
+      band_begin.push_back(static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), first) - sorted.begin()));
+    }
+  };
+  wall_nodes_.resize(walls_.size());
+  wall_band_begin_.resize(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) by_band(walls_[w].nodes, wall_nodes_[w], wall_band_begin_[w]);
+  load_nodes_.resize(loads_.size());
+  load_band_begin_.resize(loads_.size());
+  for (std::size_t l = 0; l < loads_.size(); ++l) by_band(loads_[l].nodes, load_nodes_[l], load_band_begin_[l]);
+  band_reactions_.assign((band_node_begin_.size() - 1) * walls_.size(), {});
+  wall_value_.assign(walls_.size(), {});
+  wall_rate_.assign(walls_.size(), {});
+  load_force_.assign(loads_.size(), {});
   refresh();
 }
 
@@ -64,11 +85,41 @@ void Simulation::refresh() {
   damping_power_ = damping_power();
 }
 
+RuptureState Simulation::rupture_state(bool after_drift) {
+  return {model_.springs.capacity.empty() ? std::span<const double>(unbreakable_)
+                                          : std::span<const double>(model_.springs.capacity),
+          broken_, &breaks_, after_drift ? std::span<const Vec2>(v_) : std::span<const Vec2>(), dt_};
+}
+
+void Simulation::account_breaks(std::size_t breaks_before) {
+  for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
+    breaks_[b].time = time_;
+    fracture_energy_ += breaks_[b].energy;
+  }
+  broken_count_ += breaks_.size() - breaks_before;
+}
+
+void Simulation::band_reactions(std::size_t band) {
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    Vec2 r;
+    const std::vector<NodeId>& nodes = wall_nodes_[w];
+    for (std::size_t k = wall_band_begin_[w][band]; k < wall_band_begin_[w][band + 1]; ++k) r += f_[nodes[k]];
+    band_reactions_[band * walls_.size() + w] = r;
+  }
+}
+
+void Simulation::sum_reactions() {
+  const std::size_t bands = band_node_begin_.size() - 1;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    Vec2 r;
+    for (std::size_t b = 0; b < bands; ++b) r += band_reactions_[b * walls_.size() + w];
+    reactions_[w] = r;
+  }
+}
+
 void Simulation::evaluate_forces(bool want_energy, bool after_drift) {
   const std::size_t breaks_before = breaks_.size();
-  RuptureState rupture{model_.springs.capacity.empty() ? std::span<const double>(unbreakable_)
-                                                       : std::span<const double>(model_.springs.capacity),
-                       broken_, &breaks_, after_drift ? std::span<const Vec2>(v_) : std::span<const Vec2>(), dt_};
+  RuptureState rupture = rupture_state(after_drift);
   RuptureState* state = broken_.empty() ? nullptr : &rupture;
   if (internal_forces_) {
     const double energy = internal_forces_->compute(u_, f_, want_energy);
@@ -77,19 +128,27 @@ void Simulation::evaluate_forces(bool want_energy, bool after_drift) {
     const double energy = compute_lattice_forces(model_, u_, f_, state, want_energy, &workspace_);
     if (want_energy) elastic_energy_ = energy;
   }
-  for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
-    breaks_[b].time = time_;
-    fracture_energy_ += breaks_[b].energy;
-  }
-  broken_count_ += breaks_.size() - breaks_before;
+  account_breaks(breaks_before);
   elastic_energy_current_ = want_energy;
   // Reactions use spring forces alone: a load on a prescribed component goes
-  // straight into the wall.
-  for (std::size_t w = 0; w < walls_.size(); ++w) reactions_[w] = latdem::wall_reaction(walls_[w], f_);
+  // straight into the wall. Summed band by band, as the fused step does.
+  for (std::size_t b = 0; b + 1 < band_node_begin_.size(); ++b) band_reactions(b);
+  sum_reactions();
   for (const NodalLoad& load : loads_) add_nodal_load(load, time_, f_);
 }
 
 void Simulation::step(bool want_energy) {
+  if (sweep_) {
+    step_by_sweep(want_energy);
+  } else {
+    step_by_passes(want_energy);
+  }
+  const double p_damp = damping_power();
+  damping_work_ += 0.5 * dt_ * (damping_power_ + p_damp);
+  damping_power_ = p_damp;
+}
+
+void Simulation::step_by_passes(bool want_energy) {
   const double t_before = time_;
   kick_first_half_and_drift(u_, v_, f_, model_.inverse_mass, dt_, damping_);
   ++steps_;
@@ -104,10 +163,6 @@ void Simulation::step(bool want_energy) {
   external_work_ += wall_work(t_before);
   kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_);
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
-
-  const double p_damp = damping_power();
-  damping_work_ += 0.5 * dt_ * (damping_power_ + p_damp);
-  damping_power_ = p_damp;
 }
 
 SimulationState Simulation::state() const {

@@ -98,6 +98,17 @@ class Simulation {
  private:
   /// after_drift: v holds the drift velocity v_{n+1/2} (inside step()).
   void evaluate_forces(bool want_energy, bool after_drift);
+  /// The step as separate passes over the arrays (kick and drift, walls,
+  /// forces, kick): for the FEM and for models without spring runs.
+  void step_by_passes(bool want_energy);
+  /// The same step as one sweep over the bands (simulation_sweep.cpp).
+  void step_by_sweep(bool want_energy);
+  /// Wall reactions from f (spring forces only): per band, then the bands in order.
+  void sum_reactions();
+  void band_reactions(std::size_t band);
+  [[nodiscard]] RuptureState rupture_state(bool after_drift);
+  /// After a force evaluation: time stamps and energy of the new breaks.
+  void account_breaks(std::size_t breaks_before);
   [[nodiscard]] double load_work(double t_before) const;
   [[nodiscard]] double wall_work(double t_before) const;
   [[nodiscard]] double damping_power() const;
@@ -111,6 +122,15 @@ class Simulation {
   std::vector<Vec2> u_, v_, f_;
   std::vector<Vec2> free_;  ///< 1 for a free component, 0 for one a wall prescribes
   std::vector<Vec2> reactions_, reactions_before_;
+  // Walls and loads by band of the model's schedule: node_begin of each
+  // band, each wall's (load's) nodes in ascending order, and where each band
+  // starts in them; the reactions of each band (band * walls + wall).
+  bool sweep_ = false;
+  std::vector<NodeId> band_node_begin_;
+  std::vector<std::vector<NodeId>> wall_nodes_, load_nodes_;
+  std::vector<std::vector<std::size_t>> wall_band_begin_, load_band_begin_;
+  std::vector<Vec2> band_reactions_;
+  std::vector<Vec2> wall_value_, wall_rate_, load_force_;  ///< at the time of the step in progress
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   double damping_power_ = 0.0;

@@ -142,8 +142,45 @@ template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
       const Vec2* __restrict uj = ui + run.offset;
       const double* __restrict K = R.stiffness_normal.data() + slot0;
       const double* __restrict Ks = kShear ? R.stiffness_shear.data() + slot0 : nullptr;
+      // The i ends take +F in the loop that computes F; the j ends, -F, in a
+      // loop of their own (along a row, j = i + 1: one loop would carry a
+      // dependence from each spring to the next).
+      Vec2* __restrict fi = a.f + run.first_i + c0;
+      if constexpr (!kRupture) {
+        // Deformation and force in one loop: the pass is bound by its loads
+        // and stores, not its arithmetic.
+        for (std::ptrdiff_t s = 0; s < n; ++s) {
+          const double dux = uj[s].x - ui[s].x, duy = uj[s].y - ui[s].y;
+          if constexpr (kKinematics == Kinematics::small) {
+            const double h = n0.x * dux + n0.y * duy;
+            const double normal_force = K[s] * h;
+            if constexpr (kEnergy) H[s] = h;
+            if constexpr (kShear) {
+              const double g = t0.x * dux + t0.y * duy;
+              const double shear_force = Ks[s] * g;
+              if constexpr (kEnergy) G[s] = g;
+              Fx[s] = normal_force * n0.x + shear_force * t0.x;
+              Fy[s] = normal_force * n0.y + shear_force * t0.y;
+            } else {
+              Fx[s] = normal_force * n0.x;
+              Fy[s] = normal_force * n0.y;
+            }
+          } else {
+            const double dx = d0.x + dux, dy = d0.y + duy;
+            const double len = std::sqrt(dx * dx + dy * dy);
+            const double inv = 1.0 / len;
+            const double h = len - L;
+            const double normal_force = K[s] * h;
+            if constexpr (kEnergy) H[s] = h;
+            Fx[s] = normal_force * (inv * dx);
+            Fy[s] = normal_force * (inv * dy);
+          }
+          fi[s].x += Fx[s];
+          fi[s].y += Fy[s];
+        }
+      }
       // 1. Deformation: elongation h (and slip g), direction of the normal force.
-      for (std::ptrdiff_t s = 0; s < n; ++s) {
+      for (std::ptrdiff_t s = 0; s < n && kRupture; ++s) {
         const double dux = uj[s].x - ui[s].x, duy = uj[s].y - ui[s].y;
         if constexpr (kKinematics == Kinematics::small) {
           H[s] = n0.x * dux + n0.y * duy;
@@ -175,7 +212,7 @@ template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
         broken = b;
       }
       // 3. Forces (a broken spring pushes back in compression only: re-contact).
-      for (std::ptrdiff_t s = 0; s < n; ++s) {
+      for (std::ptrdiff_t s = 0; s < n && kRupture; ++s) {
         double normal_force = K[s] * H[s];
         if constexpr (kRupture) normal_force = broken[s] != 0 && H[s] > 0.0 ? 0.0 : normal_force;
         if constexpr (kKinematics == Kinematics::small) {
@@ -192,6 +229,8 @@ template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
           Fx[s] = normal_force * Ex[s];
           Fy[s] = normal_force * Ey[s];
         }
+        fi[s].x += Fx[s];
+        fi[s].y += Fy[s];
       }
       if constexpr (kEnergy) {
         for (std::ptrdiff_t s = 0; s < n; ++s) {
@@ -207,12 +246,7 @@ template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
           }
         }
       }
-      // 4. Equal and opposite: +F on the i ends, -F on the j ends.
-      Vec2* __restrict fi = a.f + run.first_i + c0;
-      for (std::ptrdiff_t s = 0; s < n; ++s) {
-        fi[s].x += Fx[s];
-        fi[s].y += Fy[s];
-      }
+      // 4. Equal and opposite: -F on the j ends.
       Vec2* __restrict fj = a.f + run.first_i + run.offset + c0;
       for (std::ptrdiff_t s = 0; s < n; ++s) {
         fj[s].x -= Fx[s];

@@ -107,4 +107,20 @@ void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<cons
   });
 }
 
+void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<const Vec2> f,
+                               std::span<const double> inverse_mass, double dt, double damping, std::size_t begin,
+                               std::size_t end) {
+  const double half_dt = 0.5 * dt;
+  first_half_kick_and_drift(components(u), components(v), components(f), inverse_mass.data(),
+                            static_cast<std::ptrdiff_t>(begin), static_cast<std::ptrdiff_t>(end), half_dt,
+                            1.0 - damping * half_dt, dt);
+}
+
+void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
+                      double damping, std::size_t begin, std::size_t end) {
+  const double half_dt = 0.5 * dt;
+  second_half_kick(components(v), components(f), inverse_mass.data(), static_cast<std::ptrdiff_t>(begin),
+                   static_cast<std::ptrdiff_t>(end), half_dt, 1.0 / (1.0 + damping * half_dt));
+}
+
 }  // namespace latdem

@@ -6,6 +6,7 @@
 //   v_{n+1/2} = v_n (1 - c dt/2) + (dt/2) f_n / m
 //   u_{n+1}   = u_n + dt v_{n+1/2}
 //   v_{n+1}   = (v_{n+1/2} + (dt/2) f_{n+1} / m) / (1 + c dt/2)
+#include <cstddef>
 #include <span>
 
 #include "latdem/core/vec2.hpp"
@@ -20,5 +21,13 @@ void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<c
 void drift(std::span<Vec2> u, std::span<const Vec2> v, double dt);
 void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
                       double damping);
+
+/// The same updates on particles [begin, end) only, on the calling thread
+/// (the fused step of Simulation works band by band).
+void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<const Vec2> f,
+                               std::span<const double> inverse_mass, double dt, double damping, std::size_t begin,
+                               std::size_t end);
+void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
+                      double damping, std::size_t begin, std::size_t end);
 
 }  // namespace latdem

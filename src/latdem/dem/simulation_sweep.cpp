@@ -1,0 +1,141 @@
+// The fused step: one velocity-Verlet step as a single sweep over the bands
+// of the lattice (band_schedule.hpp), so that each band's particles are
+// kicked, drifted, given their forces and kicked again while they are in
+// the cache, instead of four passes over arrays that do not fit in it.
+//
+// Sweeping the bands b = 0, 1, ...: kick and drift band b + 1 (its forces of
+// the last step are still in f; then clear them), the springs inside band b,
+// the springs crossing from band b - 1 into b; band b - 1 now has all its
+// forces: its wall reactions, loads, second half kick. Every particle gets
+// the same operations in the same order as in step_by_passes, except the sums
+// whose order is fixed by the bands here and there alike (forces, reactions).
+//
+// On T threads the bands are cut into T groups of at least two; each thread
+// sweeps its group, leaving the springs across group boundaries; after one
+// barrier each thread does the boundary above its group and finishes the two
+// bands beside it. A band's first and last rows differ (bands have two rows
+// or more), so each particle still gets its forces in the same order: the
+// result is bitwise the same for any number of threads.
+#include <algorithm>
+#include <cstring>
+#include <omp.h>
+
+#include "latdem/dem/simulation.hpp"
+#include "latdem/dem/velocity_verlet.hpp"
+
+namespace latdem {
+namespace {
+
+/// Below this many particles a parallel region (3 us on the machine of
+/// docs/performance.md) costs more than a second thread saves.
+constexpr std::size_t kSweepParallelFrom = 4000;
+
+}  // namespace
+
+void Simulation::step_by_sweep(bool want_energy) {
+  const double t_before = time_;
+  const double half_dt = 0.5 * dt_;
+  const double keep = 1.0 - damping_ * half_dt;
+  // The loads' work uses the drift velocity v_{n+1/2} of their particles:
+  // computed here, ahead of the kick, exactly as the kick will compute it.
+  for (const NodalLoad& load : loads_) {
+    const Vec2 force = 0.5 * (load.force_at(t_before) + load.force_at(static_cast<double>(steps_ + 1) * dt_));
+    for (NodeId node : load.nodes) {
+      const double a = half_dt * model_.inverse_mass[node];
+      const double vx = keep * v_[node].x + a * f_[node].x, vy = keep * v_[node].y + a * f_[node].y;
+      external_work_ += dt_ * (force.x * free_[node].x * vx + force.y * free_[node].y * vy);
+    }
+  }
+  ++steps_;
+  time_ = static_cast<double>(steps_) * dt_;
+  reactions_before_ = reactions_;
+
+  // Walls and loads at the new time, evaluated once for all bands.
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const RigidWall& wall = walls_[w];
+    wall_value_[w] = {wall.ux ? wall.ux->value(time_) : 0.0, wall.uy ? wall.uy->value(time_) : 0.0};
+    wall_rate_[w] = {wall.ux ? wall.ux->rate_at(time_) : 0.0, wall.uy ? wall.uy->rate_at(time_) : 0.0};
+  }
+  for (std::size_t l = 0; l < loads_.size(); ++l) load_force_[l] = loads_[l].force_at(time_);
+
+  const std::size_t breaks_before = breaks_.size();
+  RuptureState rupture = rupture_state(true);
+  LatticeForcePass pass(model_, u_, f_, broken_.empty() ? nullptr : &rupture, want_energy, workspace_);
+  const std::size_t bands = pass.bands();
+  const std::vector<NodeId>& node_begin = band_node_begin_;
+
+  const auto impose_walls = [&](std::size_t b) {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const std::vector<NodeId>& nodes = wall_nodes_[w];
+      const bool x = walls_[w].ux.has_value(), y = walls_[w].uy.has_value();
+      for (std::size_t k = wall_band_begin_[w][b]; k < wall_band_begin_[w][b + 1]; ++k) {
+        const NodeId n = nodes[k];
+        if (x) {
+          u_[n].x = wall_value_[w].x;
+          v_[n].x = wall_rate_[w].x;
+        }
+        if (y) {
+          u_[n].y = wall_value_[w].y;
+          v_[n].y = wall_rate_[w].y;
+        }
+      }
+    }
+  };
+  const auto start_band = [&](std::size_t b) {
+    kick_first_half_and_drift(u_, v_, f_, model_.inverse_mass, dt_, damping_, node_begin[b], node_begin[b + 1]);
+    impose_walls(b);
+    std::memset(static_cast<void*>(f_.data() + node_begin[b]), 0, (node_begin[b + 1] - node_begin[b]) * sizeof(Vec2));
+  };
+  const auto finish_band = [&](std::size_t b) {
+    band_reactions(b);
+    for (std::size_t l = 0; l < loads_.size(); ++l) {
+      const std::vector<NodeId>& nodes = load_nodes_[l];
+      for (std::size_t k = load_band_begin_[l][b]; k < load_band_begin_[l][b + 1]; ++k) f_[nodes[k]] += load_force_[l];
+    }
+    kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_, node_begin[b], node_begin[b + 1]);
+    impose_walls(b);
+  };
+  // Bands [g0, g1) of one thread; with g0 > 0 band g0 waits for the boundary
+  // below it, with g1 < bands band g1 - 1 for the boundary above.
+  const auto sweep_group = [&](std::size_t g0, std::size_t g1) {
+    for (std::size_t b = g0; b < g1; ++b) {
+      if (b == g0) start_band(b);
+      if (b + 1 < g1) start_band(b + 1);
+      pass.inside(b);
+      if (b > g0) {
+        pass.crossing(b - 1);
+        if (b - 1 > g0 || g0 == 0) finish_band(b - 1);
+      }
+    }
+    if (g1 == bands && (g1 - 1 > g0 || g0 == 0)) finish_band(g1 - 1);
+  };
+
+  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(omp_get_max_threads()), bands / 2);
+  if (threads > 1 && model_.node_count() >= kSweepParallelFrom) {
+#pragma omp parallel num_threads(static_cast<int>(threads))
+    {
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      const std::size_t group_threads = static_cast<std::size_t>(omp_get_num_threads());
+      const auto group_begin = [&](std::size_t k) { return bands * k / group_threads; };
+      sweep_group(group_begin(t), group_begin(t + 1));
+#pragma omp barrier
+      if (t + 1 < group_threads) {
+        const std::size_t boundary = group_begin(t + 1) - 1;
+        pass.crossing(boundary);
+        finish_band(boundary);
+        finish_band(boundary + 1);
+      }
+    }
+  } else {
+    sweep_group(0, bands);
+  }
+
+  const double energy = pass.finish();
+  if (want_energy) elastic_energy_ = energy;
+  elastic_energy_current_ = want_energy;
+  account_breaks(breaks_before);
+  sum_reactions();
+  external_work_ += wall_work(t_before);
+}
+
+}  // namespace latdem
