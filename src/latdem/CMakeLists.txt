@@ -33,4 +33,5 @@ set_source_files_properties(fracture/counter_rng.cpp fracture/spring_strength.cp
 # The vectorised passes: sqrt must not set errno (or it does not vectorise),
 # and no fused multiply-adds, so that the AVX-512, AVX2 and baseline versions
 # of a pass give the same bits (and the fused step repeats the kick's arithmetic).
-set_source_files_properties(dem/spring_runs.cpp dem/velocity_verlet.cpp dem/simulation_sweep.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
+# -Wno-psabi: simd.hpp's vectors cross only inlined calls, never an ABI boundary.
+set_source_files_properties(dem/spring_runs.cpp dem/velocity_verlet.cpp dem/simulation_sweep.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")

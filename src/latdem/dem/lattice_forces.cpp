@@ -17,14 +17,17 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> 
   if (m.schedule.empty()) single_ = single_band(m.node_count(), m.springs.size(), m.area.size());
   schedule_ = m.schedule.empty() ? &single_ : &m.schedule;
   const std::size_t bands = schedule_->bands();
-  ws.energy.assign(2 * bands, 0.0);
-  if (ws.breaks.size() < 2 * bands) ws.breaks.resize(2 * bands);
-  for (auto& b : ws.breaks) b.clear();
+  if (ws.slots.size() < 2 * bands) ws.slots.resize(2 * bands);
+  for (auto& slot : ws.slots) {
+    slot.energy = 0.0;
+    slot.breaks.clear();
+  }
   // The run pass needs runs over the same bands, and with rupture the
   // springs' capacities in run order.
   use_runs_ = !m.runs.empty() && m.runs.band_run_crossing.size() == bands &&
               (rupture == nullptr || m.runs.capacity.size() == m.runs.slots() ||
                rupture->capacity.size() == m.springs.size());
+  split_ = use_runs_ && rupture == nullptr && !m.runs.has_shear() && m.area.empty();
   if (use_runs_ && rupture != nullptr) {
     if (!ws.broken_slot_current || ws.broken_slot.size() != m.runs.slots()) {
       gather_slots(m.runs, rupture->broken, ws.broken_slot);
@@ -45,25 +48,30 @@ void LatticeForcePass::inside(std::size_t b) { run(b, false, b); }
 
 void LatticeForcePass::crossing(std::size_t b) { run(bands() + b, true, b); }
 
-void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b) {
+void LatticeForcePass::crossing_i_ends(std::size_t b) { run(bands() + b, true, b, RunEnds::i); }
+
+void LatticeForcePass::crossing_j_ends(std::size_t b) { run(bands() + b, true, b, RunEnds::j); }
+
+void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEnds ends) {
   // Each task writes only its own workspace slot.
   const BandSchedule& s = *schedule_;
   double e = 0.0;
   if (use_runs_) {
     RunRuptureState run_state;
     if (rupture_ != nullptr) {
-      run_state = {capacity_slots_, ws_.broken_slot, rupture_->broken, &ws_.breaks[slot], rupture_->drift_velocity,
+      run_state = {capacity_slots_, ws_.broken_slot, rupture_->broken, &ws_.slots[slot].breaks, rupture_->drift_velocity,
                    rupture_->dt};
     }
     const std::size_t run_begin = crossing ? m_.runs.band_run_crossing[b] : m_.runs.band_run_begin[b];
     const std::size_t run_end = crossing ? m_.runs.band_run_begin[b + 1] : m_.runs.band_run_crossing[b];
     e = add_spring_run_forces(m_.runs, m_.kinematics, u_, f_, rupture_ != nullptr ? &run_state : nullptr, run_begin,
-                              run_end, want_energy_);
+                              run_end, want_energy_, ends);
+    if (ends == RunEnds::j) return;  // the i ends' half holds the energy and the area terms: split_ has none
   } else {
     RuptureState local_state;
     if (rupture_ != nullptr) {
       local_state = *rupture_;
-      local_state.breaks = &ws_.breaks[slot];
+      local_state.breaks = &ws_.slots[slot].breaks;
     }
     const std::size_t spring_begin = crossing ? s.spring_last_row[b] : s.spring_begin[b];
     e = add_spring_forces_range(m_.springs, m_.kinematics, u_, f_, rupture_ != nullptr ? &local_state : nullptr,
@@ -76,15 +84,15 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b) {
   const std::size_t triangle_end = crossing ? s.triangle_begin[b + 1] : s.triangle_last_row[b];
   e += add_area_forces_range(m_.area, m_.reference_position, m_.kinematics, u_, f_, broken, triangle_begin, triangle_end,
                              want_energy_);
-  ws_.energy[slot] = e;
+  ws_.slots[slot].energy = e;
 }
 
 double LatticeForcePass::finish() {
   double energy = 0.0;
-  for (double e : ws_.energy) energy += e;
+  for (const auto& slot : ws_.slots) energy += slot.energy;
   if (rupture_ != nullptr && rupture_->breaks != nullptr) {
     const std::size_t before = rupture_->breaks->size();
-    for (const auto& b : ws_.breaks) rupture_->breaks->insert(rupture_->breaks->end(), b.begin(), b.end());
+    for (const auto& slot : ws_.slots) rupture_->breaks->insert(rupture_->breaks->end(), slot.breaks.begin(), slot.breaks.end());
     std::sort(rupture_->breaks->begin() + static_cast<std::ptrdiff_t>(before), rupture_->breaks->end(),
               [](const SpringBreak& x, const SpringBreak& y) { return x.spring < y.spring; });
   }

@@ -11,8 +11,13 @@ namespace latdem {
 /// Per-band scratch the threaded pass reuses from step to step (no
 /// allocation in the step loop once it has grown).
 struct ForceWorkspace {
-  std::vector<double> energy;                     ///< per band (inside), then per boundary (crossing)
-  std::vector<std::vector<SpringBreak>> breaks;   ///< likewise
+  /// One cache line per slot: threads writing neighbouring slots would
+  /// otherwise pass the line between their cores at every write.
+  struct alignas(64) Slot {
+    double energy = 0.0;
+    std::vector<SpringBreak> breaks;
+  };
+  std::vector<Slot> slots;  ///< per band (inside), then per boundary (crossing)
   /// The broken state in run order (model.runs), kept equal to rupture->broken
   /// by the pass itself; whoever changes rupture->broken otherwise (a restore)
   /// sets broken_slot_current = false.
@@ -39,12 +44,19 @@ class LatticeForcePass {
   void inside(std::size_t b);
   /// Springs and triangles from band b's last row into band b + 1.
   void crossing(std::size_t b);
+  /// Whether crossing(b) can be done as two halves, crossing_i_ends(b) and
+  /// crossing_j_ends(b), each adding the forces on one band's particles
+  /// only (elastic central springs without area terms): same forces, same
+  /// order at every particle, and no thread writes the other band.
+  [[nodiscard]] bool can_split_crossing() const { return split_; }
+  void crossing_i_ends(std::size_t b);
+  void crossing_j_ends(std::size_t b);
   /// Appends the breaks to rupture->breaks in spring order; returns the
   /// elastic energy (J) when want_energy.
   double finish();
 
  private:
-  void run(std::size_t slot, bool crossing, std::size_t b);
+  void run(std::size_t slot, bool crossing, std::size_t b, RunEnds ends = RunEnds::both);
 
   const LatticeModel& m_;
   std::span<const Vec2> u_;
@@ -55,6 +67,7 @@ class LatticeForcePass {
   BandSchedule single_;
   const BandSchedule* schedule_;
   bool use_runs_ = false;
+  bool split_ = false;
   std::span<const double> capacity_slots_;
 };
 

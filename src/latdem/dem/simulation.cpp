@@ -16,7 +16,8 @@ Simulation::Simulation(SimulationSetup setup)
       walls_(std::move(setup.walls)),
       loads_(std::move(setup.loads)),
       dt_(setup.dt),
-      damping_(setup.damping) {
+      damping_(setup.damping),
+      parallel_from_particles_(setup.parallel_from_particles) {
   const std::size_t n = model_.node_count();
   u_.assign(n, {});
   v_.assign(n, {});
@@ -55,7 +56,7 @@ Simulation::Simulation(SimulationSetup setup)
     if (model_.runs.capacity.empty() && !broken_.empty()) {
       model_.runs.capacity.assign(model_.runs.slots(), std::numeric_limits<double>::infinity());
     }
-    sweep_ = true;
+    sweep_ = setup.fused_step;
   }
   band_node_begin_ = model_.schedule.empty() ? std::vector<NodeId>{0, static_cast<NodeId>(n)} : model_.schedule.node_begin;
   const auto by_band = [&](const NodeSet& nodes, std::vector<NodeId>& sorted, std::vector<std::size_t>& band_begin) {
@@ -72,7 +73,7 @@ Simulation::Simulation(SimulationSetup setup)
   load_nodes_.resize(loads_.size());
   load_band_begin_.resize(loads_.size());
   for (std::size_t l = 0; l < loads_.size(); ++l) by_band(loads_[l].nodes, load_nodes_[l], load_band_begin_[l]);
-  band_reactions_.assign((band_node_begin_.size() - 1) * walls_.size(), {});
+  band_reactions_.assign((band_node_begin_.size() - 1) * reaction_stride(), {});
   wall_value_.assign(walls_.size(), {});
   wall_rate_.assign(walls_.size(), {});
   load_force_.assign(loads_.size(), {});
@@ -104,7 +105,7 @@ void Simulation::band_reactions(std::size_t band) {
     Vec2 r;
     const std::vector<NodeId>& nodes = wall_nodes_[w];
     for (std::size_t k = wall_band_begin_[w][band]; k < wall_band_begin_[w][band + 1]; ++k) r += f_[nodes[k]];
-    band_reactions_[band * walls_.size() + w] = r;
+    band_reactions_[band * reaction_stride() + w] = r;
   }
 }
 
@@ -112,7 +113,7 @@ void Simulation::sum_reactions() {
   const std::size_t bands = band_node_begin_.size() - 1;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     Vec2 r;
-    for (std::size_t b = 0; b < bands; ++b) r += band_reactions_[b * walls_.size() + w];
+    for (std::size_t b = 0; b < bands; ++b) r += band_reactions_[b * reaction_stride() + w];
     reactions_[w] = r;
   }
 }

@@ -28,6 +28,17 @@ struct SimulationSetup {
   std::shared_ptr<const InternalForces> internal_forces;
   /// Springs broken before the start (a slit defect): contact only.
   std::vector<SpringId> initially_broken;
+  /// The step runs on the OpenMP threads from this many particles on. Below
+  /// it the threads' synchronisation costs more than a second thread saves:
+  /// on the 2-core machine of docs/performance.md, where a cache line takes
+  /// 217 ns from one core to the other, a barrier 1.5 us and a parallel
+  /// region 3 us, two threads are 1.2x slower than one on the Section 4 plate
+  /// (4681 particles, 18 us a step) and no faster at 18287 particles, 1.35x
+  /// faster at 1e5. (Tests set 0 to run small lattices on threads.)
+  std::size_t parallel_from_particles = 30000;
+  /// The step as one sweep over the bands (false: as separate passes over the
+  /// whole arrays; the same bits, slower; for tests and comparisons).
+  bool fused_step = true;
 };
 
 /// Everything that changes during a run: enough to continue it bitwise as
@@ -119,17 +130,21 @@ class Simulation {
   std::vector<NodalLoad> loads_;
   double dt_;
   double damping_;
+  std::size_t parallel_from_particles_;
   std::vector<Vec2> u_, v_, f_;
   std::vector<Vec2> free_;  ///< 1 for a free component, 0 for one a wall prescribes
   std::vector<Vec2> reactions_, reactions_before_;
   // Walls and loads by band of the model's schedule: node_begin of each
   // band, each wall's (load's) nodes in ascending order, and where each band
-  // starts in them; the reactions of each band (band * walls + wall).
+  // starts in them; the reactions of each band (band * reaction_stride() + wall).
   bool sweep_ = false;
   std::vector<NodeId> band_node_begin_;
   std::vector<std::vector<NodeId>> wall_nodes_, load_nodes_;
   std::vector<std::vector<std::size_t>> wall_band_begin_, load_band_begin_;
   std::vector<Vec2> band_reactions_;
+  /// Entries per band in band_reactions_: 64 bytes apart, so that threads
+  /// finishing neighbouring bands never write the same cache line.
+  [[nodiscard]] std::size_t reaction_stride() const { return walls_.size() + 4; }
   std::vector<Vec2> wall_value_, wall_rate_, load_force_;  ///< at the time of the step in progress
   double time_ = 0.0;
   std::int64_t steps_ = 0;

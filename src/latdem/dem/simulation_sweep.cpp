@@ -24,13 +24,6 @@
 #include "latdem/dem/velocity_verlet.hpp"
 
 namespace latdem {
-namespace {
-
-/// Below this many particles a parallel region (3 us on the machine of
-/// docs/performance.md) costs more than a second thread saves.
-constexpr std::size_t kSweepParallelFrom = 4000;
-
-}  // namespace
 
 void Simulation::step_by_sweep(bool want_energy) {
   const double t_before = time_;
@@ -38,14 +31,16 @@ void Simulation::step_by_sweep(bool want_energy) {
   const double keep = 1.0 - damping_ * half_dt;
   // The loads' work uses the drift velocity v_{n+1/2} of their particles:
   // computed here, ahead of the kick, exactly as the kick will compute it.
+  double load_work = 0.0;
   for (const NodalLoad& load : loads_) {
     const Vec2 force = 0.5 * (load.force_at(t_before) + load.force_at(static_cast<double>(steps_ + 1) * dt_));
     for (NodeId node : load.nodes) {
       const double a = half_dt * model_.inverse_mass[node];
       const double vx = keep * v_[node].x + a * f_[node].x, vy = keep * v_[node].y + a * f_[node].y;
-      external_work_ += dt_ * (force.x * free_[node].x * vx + force.y * free_[node].y * vy);
+      load_work += dt_ * (force.x * free_[node].x * vx + force.y * free_[node].y * vy);
     }
   }
+  external_work_ += load_work;
   ++steps_;
   time_ = static_cast<double>(steps_) * dt_;
   reactions_before_ = reactions_;
@@ -82,9 +77,8 @@ void Simulation::step_by_sweep(bool want_energy) {
     }
   };
   const auto start_band = [&](std::size_t b) {
-    kick_first_half_and_drift(u_, v_, f_, model_.inverse_mass, dt_, damping_, node_begin[b], node_begin[b + 1]);
+    kick_first_half_drift_and_clear_force(u_, v_, f_, model_.inverse_mass, dt_, damping_, node_begin[b], node_begin[b + 1]);
     impose_walls(b);
-    std::memset(static_cast<void*>(f_.data() + node_begin[b]), 0, (node_begin[b + 1] - node_begin[b]) * sizeof(Vec2));
   };
   const auto finish_band = [&](std::size_t b) {
     band_reactions(b);
@@ -111,7 +105,7 @@ void Simulation::step_by_sweep(bool want_energy) {
   };
 
   const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(omp_get_max_threads()), bands / 2);
-  if (threads > 1 && model_.node_count() >= kSweepParallelFrom) {
+  if (threads > 1 && model_.node_count() >= parallel_from_particles_) {
 #pragma omp parallel num_threads(static_cast<int>(threads))
     {
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
@@ -119,7 +113,19 @@ void Simulation::step_by_sweep(bool want_energy) {
       const auto group_begin = [&](std::size_t k) { return bands * k / group_threads; };
       sweep_group(group_begin(t), group_begin(t + 1));
 #pragma omp barrier
-      if (t + 1 < group_threads) {
+      if (pass.can_split_crossing()) {
+        // Each thread gives the springs across its two boundaries the forces
+        // on its own particles: it reads a row of its neighbours' u and
+        // writes nothing of theirs, so no cache line changes cores twice.
+        if (t + 1 < group_threads) {
+          pass.crossing_i_ends(group_begin(t + 1) - 1);
+          finish_band(group_begin(t + 1) - 1);
+        }
+        if (t > 0) {
+          pass.crossing_j_ends(group_begin(t) - 1);
+          finish_band(group_begin(t));
+        }
+      } else if (t + 1 < group_threads) {
         const std::size_t boundary = group_begin(t + 1) - 1;
         pass.crossing(boundary);
         finish_band(boundary);

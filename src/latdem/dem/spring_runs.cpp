@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "latdem/core/simd.hpp"
 #include "latdem/core/vector_versions.hpp"
 #include "latdem/dem/lattice_model.hpp"
 
@@ -86,6 +87,7 @@ struct PassArgs {
   Vec2* f;
   RunRuptureState* rupture;
   std::size_t run_begin, run_end;
+  bool add_i = true, add_j = true;  ///< which ends take the forces (RunEnds)
 };
 
 /// Elongation of one spring of a run from its end displacements (as in
@@ -122,6 +124,131 @@ void record_break(const SpringRuns& R, const SpringRun& run, std::ptrdiff_t k, d
   rupture.broken_slot[slot] = 1;
   rupture.broken_spring[R.spring_of_slot[slot]] = 1;
   rupture.breaks->push_back({0.0, R.spring_of_slot[slot], K * h, energy});
+}
+
+/// One spring of central_pass outside its blocks of four: the same operations.
+template <Kinematics kKinematics>
+inline Vec2 scalar_force(Vec2 n0, double L, double K, double dux, double duy, double& energy, bool want_energy) {
+  double h = 0.0;
+  Vec2 direction = n0;
+  if constexpr (kKinematics == Kinematics::small) {
+    h = n0.x * dux + n0.y * duy;
+  } else {
+    const Vec2 d0 = L * n0;
+    const double dx = d0.x + dux, dy = d0.y + duy;
+    const double len = std::sqrt(dx * dx + dy * dy);
+    const double inv = 1.0 / len;
+    h = len - L;
+    direction = {inv * dx, inv * dy};
+  }
+  if (want_energy) energy += 0.5 * K * h * h;
+  const double normal_force = K * h;
+  return {normal_force * direction.x, normal_force * direction.y};
+}
+
+/// The elastic pass of central springs (no shear, no rupture), eight
+/// springs at a time on the interleaved x, y of u and f (simd.hpp): no
+/// shuffle for the loads and stores, one to sum the components of n0 . du
+/// (or d . d), one to give K to both components; finite kinematics gathers
+/// the eight |d|^2 into one vector for the square root and the division.
+/// Each spring's force takes the same operations as in compute_spring_forces.
+template <Kinematics kKinematics, bool kEnergy>
+[[gnu::always_inline]] inline double central_pass(const PassArgs& a) {
+  using simd::v8;
+  const SpringRuns& R = *a.runs;
+  v8 energy8 = simd::splat(0.0);  // each spring's energy in both its lanes
+  double energy = 0.0;
+  double* f = &a.f->x;
+  const double* u = &a.u->x;
+  for (std::size_t r = a.run_begin; r < a.run_end; ++r) {
+    const SpringRun run = R.runs[r];
+    const Vec2 n0 = run.rest_direction;
+    const double L = run.rest_length;
+    const Vec2 d0 = L * n0;
+    const v8 N = simd::splat2(n0.x, n0.y), D0 = simd::splat2(d0.x, d0.y), Lv = simd::splat(L);
+    const std::ptrdiff_t count = run.count, off = 2 * static_cast<std::ptrdiff_t>(run.offset);
+    const double* K = R.stiffness_normal.data() + run.first_slot;
+    const double* ui = u + 2 * static_cast<std::ptrdiff_t>(run.first_i);
+    double* fi = f + 2 * static_cast<std::ptrdiff_t>(run.first_i);
+    // Forces on the i ends of springs s .. s + 7, as two vectors of four.
+    const auto forces = [&](std::ptrdiff_t s, v8& Fa, v8& Fb) {
+      const v8 du_a = simd::load(ui + 2 * s + off) - simd::load(ui + 2 * s);
+      const v8 du_b = simd::load(ui + 2 * s + 8 + off) - simd::load(ui + 2 * s + 8);
+      const v8 ka = simd::pairs(simd::load4(K + s)), kb = simd::pairs(simd::load4(K + s + 4));
+      v8 ha, hb;
+      if constexpr (kKinematics == Kinematics::small) {
+        ha = simd::pair_sums(N * du_a);
+        hb = simd::pair_sums(N * du_b);
+        Fa = (ka * ha) * N;
+        Fb = (kb * hb) * N;
+      } else {
+        const v8 da = D0 + du_a, db = D0 + du_b;
+        const v8 len = simd::sqrt(simd::evens(simd::pair_sums(da * da), simd::pair_sums(db * db)));
+        const v8 inv = 1.0 / len;
+        ha = simd::low_pairs(len) - Lv;
+        hb = simd::high_pairs(len) - Lv;
+        Fa = (ka * ha) * (simd::low_pairs(inv) * da);
+        Fb = (kb * hb) * (simd::high_pairs(inv) * db);
+      }
+      if constexpr (kEnergy) energy8 += (0.5 * ka) * ha * ha + (0.5 * kb) * hb * hb;
+    };
+    const auto scalar = [&](std::ptrdiff_t s) {
+      return scalar_force<kKinematics>(n0, L, K[s], ui[2 * s + off] - ui[2 * s], ui[2 * s + off + 1] - ui[2 * s + 1],
+                                       energy, kEnergy);
+    };
+    std::ptrdiff_t s = 0;
+    if (run.offset == 1 && a.add_i && a.add_j) {
+      // Along a row node k is the j end of spring k - 1 and the i end of
+      // spring k: f_k += F_k - F_(k-1), one load and store per node.
+      v8 previous = simd::splat(0.0);
+      for (; s + 8 <= count; s += 8) {
+        v8 Fa, Fb;
+        forces(s, Fa, Fb);
+        simd::store(fi + 2 * s, simd::load(fi + 2 * s) + (Fa - simd::shift_in(previous, Fa)));
+        simd::store(fi + 2 * s + 8, simd::load(fi + 2 * s + 8) + (Fb - simd::shift_in(Fa, Fb)));
+        previous = Fb;
+      }
+      Vec2 before = {previous[6], previous[7]};
+      for (; s < count; ++s) {
+        const Vec2 F = scalar(s);
+        fi[2 * s] += F.x - before.x;
+        fi[2 * s + 1] += F.y - before.y;
+        before = F;
+      }
+      fi[2 * count] -= before.x;
+      fi[2 * count + 1] -= before.y;
+    } else {
+      double* fj = fi + off;
+      for (; s + 8 <= count; s += 8) {
+        v8 Fa, Fb;
+        forces(s, Fa, Fb);
+        if (a.add_i) {
+          simd::store(fi + 2 * s, simd::load(fi + 2 * s) + Fa);
+          simd::store(fi + 2 * s + 8, simd::load(fi + 2 * s + 8) + Fb);
+        }
+        if (a.add_j) {
+          simd::store(fj + 2 * s, simd::load(fj + 2 * s) - Fa);
+          simd::store(fj + 2 * s + 8, simd::load(fj + 2 * s + 8) - Fb);
+        }
+      }
+      for (; s < count; ++s) {
+        const Vec2 F = scalar(s);
+        if (a.add_i) {
+          fi[2 * s] += F.x;
+          fi[2 * s + 1] += F.y;
+        }
+        if (a.add_j) {
+          fj[2 * s] -= F.x;
+          fj[2 * s + 1] -= F.y;
+        }
+      }
+    }
+  }
+  if constexpr (kEnergy) {
+    // Both lanes of a spring hold its energy: the even lanes sum them once.
+    energy += (energy8[0] + energy8[2]) + (energy8[4] + energy8[6]);
+  }
+  return energy;
 }
 
 template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
@@ -260,16 +387,16 @@ template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
 // One entry point per variant, each compiled in the vector versions above.
 #define LATDEM_RUN_PASS(NAME, KIN, SHEAR, RUPTURE, ENERGY) \
   LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { return run_pass<KIN, SHEAR, RUPTURE, ENERGY>(a); }
-LATDEM_RUN_PASS(small_pass, Kinematics::small, false, false, false)
-LATDEM_RUN_PASS(small_pass_energy, Kinematics::small, false, false, true)
+LATDEM_VECTOR_VERSIONS double small_pass(const PassArgs& a) { return central_pass<Kinematics::small, false>(a); }
+LATDEM_VECTOR_VERSIONS double small_pass_energy(const PassArgs& a) { return central_pass<Kinematics::small, true>(a); }
 LATDEM_RUN_PASS(small_pass_rupture, Kinematics::small, false, true, false)
 LATDEM_RUN_PASS(small_pass_rupture_energy, Kinematics::small, false, true, true)
 LATDEM_RUN_PASS(shear_pass, Kinematics::small, true, false, false)
 LATDEM_RUN_PASS(shear_pass_energy, Kinematics::small, true, false, true)
 LATDEM_RUN_PASS(shear_pass_rupture, Kinematics::small, true, true, false)
 LATDEM_RUN_PASS(shear_pass_rupture_energy, Kinematics::small, true, true, true)
-LATDEM_RUN_PASS(finite_pass, Kinematics::finite, false, false, false)
-LATDEM_RUN_PASS(finite_pass_energy, Kinematics::finite, false, false, true)
+LATDEM_VECTOR_VERSIONS double finite_pass(const PassArgs& a) { return central_pass<Kinematics::finite, false>(a); }
+LATDEM_VECTOR_VERSIONS double finite_pass_energy(const PassArgs& a) { return central_pass<Kinematics::finite, true>(a); }
 LATDEM_RUN_PASS(finite_pass_rupture, Kinematics::finite, false, true, false)
 LATDEM_RUN_PASS(finite_pass_rupture_energy, Kinematics::finite, false, true, true)
 #undef LATDEM_RUN_PASS
@@ -277,11 +404,17 @@ LATDEM_RUN_PASS(finite_pass_rupture_energy, Kinematics::finite, false, true, tru
 }  // namespace
 
 double add_spring_run_forces(const SpringRuns& runs, Kinematics kinematics, std::span<const Vec2> u, std::span<Vec2> f,
-                             RunRuptureState* rupture, std::size_t run_begin, std::size_t run_end, bool want_energy) {
+                             RunRuptureState* rupture, std::size_t run_begin, std::size_t run_end, bool want_energy,
+                             RunEnds ends) {
   if (rupture != nullptr && (rupture->capacity.size() != runs.slots() || rupture->broken_slot.size() != runs.slots())) {
     throw std::invalid_argument("rupture state does not fit the spring runs");
   }
-  const PassArgs a{&runs, u.data(), f.data(), rupture, run_begin, run_end};
+  if (ends != RunEnds::both && (rupture != nullptr || runs.has_shear())) {
+    throw std::invalid_argument("only elastic central springs can give their forces to one end at a time");
+  }
+  // The j ends alone: the energy was counted with the i ends.
+  if (ends == RunEnds::j) want_energy = false;
+  const PassArgs a{&runs, u.data(), f.data(), rupture, run_begin, run_end, ends != RunEnds::j, ends != RunEnds::i};
   const int variant = (rupture != nullptr ? 2 : 0) + (want_energy ? 1 : 0);
   if (kinematics == Kinematics::finite) {
     // build_lattice_model refuses shear springs with finite kinematics.

@@ -64,13 +64,20 @@ struct RunRuptureState {
   double dt = 0.0;
 };
 
+/// Which ends of the springs take their forces: both, or the i (j) ends
+/// alone, so that two threads can each compute the springs between their
+/// particles and give each its own end's force without writing to the
+/// other's (elastic central springs only). The j-ends pass counts no energy.
+enum class RunEnds { both, i, j };
+
 /// Adds the forces of runs [run_begin, run_end) to f; returns their elastic
 /// energy (J) when want_energy. With `rupture`, a spring whose tension
 /// reaches its capacity breaks before its force is applied (as in
 /// compute_spring_forces) and its break is appended to rupture->breaks.
 /// The forces on each particle are added in run order.
 double add_spring_run_forces(const SpringRuns& runs, Kinematics kinematics, std::span<const Vec2> u, std::span<Vec2> f,
-                             RunRuptureState* rupture, std::size_t run_begin, std::size_t run_end, bool want_energy);
+                             RunRuptureState* rupture, std::size_t run_begin, std::size_t run_end, bool want_energy,
+                             RunEnds ends = RunEnds::both);
 
 /// The per-slot copy of a per-spring flag array (broken state), for RunRuptureState.
 void gather_slots(const SpringRuns& runs, std::span<const std::uint8_t> per_spring, std::vector<std::uint8_t>& per_slot);

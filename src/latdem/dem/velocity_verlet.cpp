@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <omp.h>
 
+#include "latdem/core/simd.hpp"
 #include "latdem/core/vector_versions.hpp"
 
 namespace latdem {
@@ -41,11 +42,31 @@ LATDEM_VECTOR_VERSIONS void first_half_kick(double* __restrict v, const double* 
   }
 }
 
-LATDEM_VECTOR_VERSIONS void first_half_kick_and_drift(double* __restrict u, double* __restrict v,
-                                                      const double* __restrict f, const double* __restrict inverse_mass,
-                                                      std::ptrdiff_t begin, std::ptrdiff_t end, double half_dt,
-                                                      double keep, double dt) {
-  for (std::ptrdiff_t k = begin; k < end; ++k) {
+// Eight particles at a time on the interleaved x, y (simd.hpp): the
+// auto-vectoriser would split them into x and y and back with shuffles that
+// cost more than the arithmetic. The same operations for every particle.
+template <bool kClearForce, class Force>  // Force: double* (kClearForce) or const double*
+[[gnu::always_inline]] inline void first_kick_drift(double* __restrict u, double* __restrict v, Force __restrict f,
+                                                    const double* __restrict inverse_mass, std::ptrdiff_t begin,
+                                                    std::ptrdiff_t end, double half_dt, double keep, double dt) {
+  using simd::v8;
+  const v8 H = simd::splat(half_dt), Keep = simd::splat(keep), Dt = simd::splat(dt), zero = simd::splat(0.0);
+  std::ptrdiff_t k = begin;
+  for (; k + 8 <= end; k += 8) {
+    const v8 m = simd::load(inverse_mass + k);
+    const v8 a_lo = H * simd::low_pairs(m), a_hi = H * simd::high_pairs(m);
+    const v8 v_lo = Keep * simd::load(v + 2 * k) + a_lo * simd::load(f + 2 * k);
+    const v8 v_hi = Keep * simd::load(v + 2 * k + 8) + a_hi * simd::load(f + 2 * k + 8);
+    simd::store(v + 2 * k, v_lo);
+    simd::store(v + 2 * k + 8, v_hi);
+    simd::store(u + 2 * k, simd::load(u + 2 * k) + Dt * v_lo);
+    simd::store(u + 2 * k + 8, simd::load(u + 2 * k + 8) + Dt * v_hi);
+    if constexpr (kClearForce) {
+      simd::store(f + 2 * k, zero);
+      simd::store(f + 2 * k + 8, zero);
+    }
+  }
+  for (; k < end; ++k) {
     const double a = half_dt * inverse_mass[k];
     const double vx = keep * v[2 * k] + a * f[2 * k];
     const double vy = keep * v[2 * k + 1] + a * f[2 * k + 1];
@@ -53,7 +74,22 @@ LATDEM_VECTOR_VERSIONS void first_half_kick_and_drift(double* __restrict u, doub
     v[2 * k + 1] = vy;
     u[2 * k] += dt * vx;
     u[2 * k + 1] += dt * vy;
+    if constexpr (kClearForce) f[2 * k] = f[2 * k + 1] = 0.0;
   }
+}
+
+LATDEM_VECTOR_VERSIONS void first_half_kick_and_drift(double* __restrict u, double* __restrict v,
+                                                      const double* __restrict f,
+                                                      const double* __restrict inverse_mass, std::ptrdiff_t begin,
+                                                      std::ptrdiff_t end, double half_dt, double keep, double dt) {
+  first_kick_drift<false>(u, v, f, inverse_mass, begin, end, half_dt, keep, dt);
+}
+
+LATDEM_VECTOR_VERSIONS void first_half_kick_drift_and_clear(double* __restrict u, double* __restrict v,
+                                                            double* __restrict f, const double* __restrict inverse_mass,
+                                                            std::ptrdiff_t begin, std::ptrdiff_t end, double half_dt,
+                                                            double keep, double dt) {
+  first_kick_drift<true>(u, v, f, inverse_mass, begin, end, half_dt, keep, dt);
 }
 
 LATDEM_VECTOR_VERSIONS void drift_block(double* __restrict u, const double* __restrict v, std::ptrdiff_t begin,
@@ -64,7 +100,16 @@ LATDEM_VECTOR_VERSIONS void drift_block(double* __restrict u, const double* __re
 LATDEM_VECTOR_VERSIONS void second_half_kick(double* __restrict v, const double* __restrict f,
                                              const double* __restrict inverse_mass, std::ptrdiff_t begin,
                                              std::ptrdiff_t end, double half_dt, double scale) {
-  for (std::ptrdiff_t k = begin; k < end; ++k) {
+  using simd::v8;
+  const v8 H = simd::splat(half_dt), Scale = simd::splat(scale);
+  std::ptrdiff_t k = begin;
+  for (; k + 8 <= end; k += 8) {
+    const v8 m = simd::load(inverse_mass + k);
+    const v8 a_lo = H * simd::low_pairs(m), a_hi = H * simd::high_pairs(m);
+    simd::store(v + 2 * k, Scale * (simd::load(v + 2 * k) + a_lo * simd::load(f + 2 * k)));
+    simd::store(v + 2 * k + 8, Scale * (simd::load(v + 2 * k + 8) + a_hi * simd::load(f + 2 * k + 8)));
+  }
+  for (; k < end; ++k) {
     const double a = half_dt * inverse_mass[k];
     v[2 * k] = scale * (v[2 * k] + a * f[2 * k]);
     v[2 * k + 1] = scale * (v[2 * k + 1] + a * f[2 * k + 1]);
@@ -90,7 +135,8 @@ void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<c
   const double half_dt = 0.5 * dt;
   const double keep = 1.0 - damping * half_dt;
   for_particle_blocks(v.size(), [&](std::ptrdiff_t b, std::ptrdiff_t e) {
-    first_half_kick_and_drift(components(u), components(v), components(f), inverse_mass.data(), b, e, half_dt, keep, dt);
+    first_half_kick_and_drift(components(u), components(v), components(f), inverse_mass.data(), b, e,
+                              half_dt, keep, dt);
   });
 }
 
@@ -114,6 +160,15 @@ void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<c
   first_half_kick_and_drift(components(u), components(v), components(f), inverse_mass.data(),
                             static_cast<std::ptrdiff_t>(begin), static_cast<std::ptrdiff_t>(end), half_dt,
                             1.0 - damping * half_dt, dt);
+}
+
+void kick_first_half_drift_and_clear_force(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f,
+                                           std::span<const double> inverse_mass, double dt, double damping,
+                                           std::size_t begin, std::size_t end) {
+  const double half_dt = 0.5 * dt;
+  first_half_kick_drift_and_clear(components(u), components(v), components(f), inverse_mass.data(),
+                                  static_cast<std::ptrdiff_t>(begin), static_cast<std::ptrdiff_t>(end), half_dt,
+                                  1.0 - damping * half_dt, dt);
 }
 
 void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,

@@ -29,5 +29,9 @@ void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<c
                                std::size_t end);
 void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
                       double damping, std::size_t begin, std::size_t end);
+/// kick_first_half_and_drift on [begin, end), then f = 0 there (its last use).
+void kick_first_half_drift_and_clear_force(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f,
+                                           std::span<const double> inverse_mass, double dt, double damping,
+                                           std::size_t begin, std::size_t end);
 
 }  // namespace latdem

@@ -1,0 +1,49 @@
+#pragma once
+// Fixed-width vectors of doubles through GCC's vector extensions: each
+// marked function (vector_versions.hpp) compiles them to its own ISA (one
+// AVX-512 register, two AVX2, four SSE2). They let the hot loops work on
+// the interleaved x, y of Vec2 arrays as they lie in memory, where the
+// auto-vectoriser would split them into x and y with a shuffle per load and
+// store, and the shuffles, not the arithmetic, would bound the loop.
+#include <cstring>
+
+namespace latdem::simd {
+
+/// Four Vec2: x0 y0 x1 y1 x2 y2 x3 y3.
+using v8 = double __attribute__((vector_size(64)));
+using v4 = double __attribute__((vector_size(32)));
+
+[[gnu::always_inline]] inline v8 load(const double* p) {
+  v8 r;
+  std::memcpy(&r, p, sizeof r);
+  return r;
+}
+[[gnu::always_inline]] inline v4 load4(const double* p) {
+  v4 r;
+  std::memcpy(&r, p, sizeof r);
+  return r;
+}
+[[gnu::always_inline]] inline void store(double* p, v8 x) { std::memcpy(p, &x, sizeof x); }
+
+/// a0 a0 a1 a1 a2 a2 a3 a3: one value per Vec2, for both its components.
+[[gnu::always_inline]] inline v8 pairs(v4 a) { return __builtin_shufflevector(a, a, 0, 0, 1, 1, 2, 2, 3, 3); }
+/// x0+y0 twice, x1+y1 twice, ...: the sum of each Vec2's components.
+[[gnu::always_inline]] inline v8 pair_sums(v8 a) { return a + __builtin_shufflevector(a, a, 1, 0, 3, 2, 5, 4, 7, 6); }
+/// The even lanes of a, then those of b: a0 a2 a4 a6 b0 b2 b4 b6.
+[[gnu::always_inline]] inline v8 evens(v8 a, v8 b) { return __builtin_shufflevector(a, b, 0, 2, 4, 6, 8, 10, 12, 14); }
+/// Lanes 0-3 (4-7) of a, each twice: the inverse of evens.
+[[gnu::always_inline]] inline v8 low_pairs(v8 a) { return __builtin_shufflevector(a, a, 0, 0, 1, 1, 2, 2, 3, 3); }
+[[gnu::always_inline]] inline v8 high_pairs(v8 a) { return __builtin_shufflevector(a, a, 4, 4, 5, 5, 6, 6, 7, 7); }
+/// The last Vec2 of a, then the first three of b.
+[[gnu::always_inline]] inline v8 shift_in(v8 a, v8 b) { return __builtin_shufflevector(a, b, 6, 7, 8, 9, 10, 11, 12, 13); }
+/// Lane by lane; with -fno-math-errno the compiler makes it one vector sqrt.
+[[gnu::always_inline]] inline v8 sqrt(v8 a) {
+  v8 r;
+  for (int k = 0; k < 8; ++k) r[k] = __builtin_sqrt(a[k]);
+  return r;
+}
+[[gnu::always_inline]] inline v8 splat(double a) { return v8{a, a, a, a, a, a, a, a}; }
+/// The Vec2 (x, y) four times.
+[[gnu::always_inline]] inline v8 splat2(double x, double y) { return v8{x, y, x, y, x, y, x, y}; }
+
+}  // namespace latdem::simd

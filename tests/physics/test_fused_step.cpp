@@ -1,0 +1,115 @@
+// The fused step (one sweep over the bands: Simulation::step_by_sweep) is the
+// velocity-Verlet step of separate passes over the whole arrays, to the bit:
+// same kicks, same forces added in the same order at every particle, same
+// walls, loads, reactions and work, on one thread or several.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include "latdem/dem/simulation.hpp"
+#include "latdem/dem/stability.hpp"
+#include "support/lattice_fixtures.hpp"
+
+using namespace latdem;
+
+namespace {
+
+struct Options {
+  Kinematics kinematics = Kinematics::small;
+  SpringModel spring_model = SpringModel::k1;
+  bool fracture = false;
+};
+
+/// A strip with everything the step handles: a clamped end, an end pushed
+/// in x and free in y, a load with a table factor (also on wall particles),
+/// damping, the consistent boundary (masses and stiffnesses that vary).
+SimulationSetup strip_setup(const Options& o) {
+  const HexLattice lattice = test::small_lattice(60, 23);
+  LatticeModel model =
+      build_lattice_model(lattice, test::paper_material(0.25), {o.spring_model, o.kinematics, BoundaryTreatment::consistent});
+  if (o.fracture) {
+    model.springs.capacity.resize(model.springs.size());
+    for (std::size_t e = 0; e < model.springs.size(); ++e) {
+      // Weak enough that springs break within the run, unequal so they break one by one.
+      model.springs.capacity[e] = model.springs.stiffness_normal[e] * 2e-6 * (1.0 + 0.37 * static_cast<double>(e % 7));
+    }
+  }
+  const NodeSet left = edge_nodes(lattice, LatticeEdge::left), right = edge_nodes(lattice, LatticeEdge::right);
+  NodeSet loaded = nodes_in_box(lattice, {0.2, 0.0}, {0.6, 0.05});
+  loaded.push_back(left[3]);  // a load on a clamped particle goes into the wall
+  SimulationSetup setup{std::move(model),
+                        {{"clamp", left, TimeFunction::constant(0.0), TimeFunction::constant(0.0)},
+                         {"push", right, TimeFunction::ramp(-2.0, -1e-4), std::nullopt}},
+                        {{"table", loaded, {150.0, -400.0}, TimeFunction::table({0.0, 2e-5, 6e-5}, {0.0, 1.0, -0.5})}},
+                        0.0,
+                        /*damping=*/300.0};
+  setup.dt = 0.4 * critical_time_step(setup.model);
+  setup.parallel_from_particles = 0;
+  return setup;
+}
+
+struct Outcome {
+  std::vector<Vec2> u, v, f, reactions;
+  double external_work, damping_work, elastic_energy;
+  std::size_t breaks;
+};
+
+Outcome run(const Options& o, bool fused, int threads, int steps) {
+  omp_set_num_threads(threads);
+  SimulationSetup setup = strip_setup(o);
+  setup.fused_step = fused;
+  Simulation sim(setup);
+  for (int n = 1; n <= steps; ++n) sim.step(n % 50 == 0);
+  Outcome out{{sim.displacement().begin(), sim.displacement().end()},
+              {sim.velocity().begin(), sim.velocity().end()},
+              {sim.force().begin(), sim.force().end()},
+              {},
+              sim.external_work(),
+              sim.damping_work(),
+              sim.elastic_energy(),
+              sim.breaks().size()};
+  for (std::size_t w = 0; w < sim.walls().size(); ++w) out.reactions.push_back(sim.wall_reaction(w));
+  omp_set_num_threads(1);
+  return out;
+}
+
+void expect_bitwise_equal(const Outcome& a, const Outcome& b) {
+  ASSERT_EQ(a.u.size(), b.u.size());
+  for (std::size_t n = 0; n < a.u.size(); ++n) {
+    ASSERT_EQ(a.u[n].x, b.u[n].x) << n;
+    ASSERT_EQ(a.u[n].y, b.u[n].y) << n;
+    ASSERT_EQ(a.v[n].x, b.v[n].x) << n;
+    ASSERT_EQ(a.v[n].y, b.v[n].y) << n;
+    ASSERT_EQ(a.f[n].x, b.f[n].x) << n;
+    ASSERT_EQ(a.f[n].y, b.f[n].y) << n;
+  }
+  for (std::size_t w = 0; w < a.reactions.size(); ++w) {
+    EXPECT_EQ(a.reactions[w].x, b.reactions[w].x);
+    EXPECT_EQ(a.reactions[w].y, b.reactions[w].y);
+  }
+  EXPECT_EQ(a.external_work, b.external_work);
+  EXPECT_EQ(a.damping_work, b.damping_work);
+  EXPECT_EQ(a.elastic_energy, b.elastic_energy);
+  EXPECT_EQ(a.breaks, b.breaks);
+}
+
+class FusedStep : public testing::TestWithParam<Options> {};
+
+}  // namespace
+
+TEST_P(FusedStep, IsBitwiseTheStepBySeparatePassesOnOneAndSeveralThreads) {
+  const Outcome passes = run(GetParam(), false, 1, 400);
+  EXPECT_GT(std::abs(passes.external_work), 0.0);
+  if (GetParam().fracture) EXPECT_GT(passes.breaks, 10u);
+  expect_bitwise_equal(passes, run(GetParam(), true, 1, 400));
+  expect_bitwise_equal(passes, run(GetParam(), true, 2, 400));
+  expect_bitwise_equal(passes, run(GetParam(), true, 3, 400));
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, FusedStep,
+                         testing::Values(Options{Kinematics::small, SpringModel::k1, false},
+                                         Options{Kinematics::finite, SpringModel::k1, false},
+                                         Options{Kinematics::small, SpringModel::normal_shear, false},
+                                         Options{Kinematics::finite, SpringModel::central_area, false},
+                                         Options{Kinematics::small, SpringModel::k1, true},
+                                         Options{Kinematics::finite, SpringModel::k2, true}));
