@@ -12,6 +12,8 @@ namespace latdem::simd {
 /// Four Vec2: x0 y0 x1 y1 x2 y2 x3 y3.
 using v8 = double __attribute__((vector_size(64)));
 using v4 = double __attribute__((vector_size(32)));
+/// A lane mask: all ones (true) or zero.
+using m8 = long long __attribute__((vector_size(64)));
 
 [[gnu::always_inline]] inline v8 load(const double* p) {
   v8 r;
@@ -36,6 +38,32 @@ using v4 = double __attribute__((vector_size(32)));
 [[gnu::always_inline]] inline v8 high_pairs(v8 a) { return __builtin_shufflevector(a, a, 4, 4, 5, 5, 6, 6, 7, 7); }
 /// The last Vec2 of a, then the first three of b.
 [[gnu::always_inline]] inline v8 shift_in(v8 a, v8 b) { return __builtin_shufflevector(a, b, 6, 7, 8, 9, 10, 11, 12, 13); }
+// Masks from sign bits and integer arithmetic, not from vector comparisons:
+// GCC lowers comparisons early, for the baseline ISA, one lane at a time,
+// even in the AVX-512 version of a function.
+[[gnu::always_inline]] inline m8 bits(v8 x) {
+  m8 b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+/// All ones where x >= +0 (sign bit clear), zero where x < 0.
+[[gnu::always_inline]] inline m8 nonnegative(v8 x) { return ~(bits(x) >> 63); }
+/// All ones where x is +0.0, zero where x > 0 (x >= +0).
+[[gnu::always_inline]] inline m8 zero_lanes(v8 x) { return (bits(x) - 1) >> 63; }
+/// Whether any lane of a mask is set.
+[[gnu::always_inline]] inline bool any(m8 m) {
+  m |= __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
+  m |= __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5);
+  m |= __builtin_shufflevector(m, m, 1, 0, 3, 2, 5, 4, 7, 6);
+  return m[0] != 0;
+}
+/// max(x, 0), exactly: (x + |x|) / 2.
+[[gnu::always_inline]] inline v8 positive_part(v8 x) {
+  const m8 b = bits(x) & ~(m8{1, 1, 1, 1, 1, 1, 1, 1} << 63);
+  v8 magnitude;
+  std::memcpy(&magnitude, &b, sizeof magnitude);
+  return 0.5 * (x + magnitude);
+}
 /// Lane by lane; with -fno-math-errno the compiler makes it one vector sqrt.
 [[gnu::always_inline]] inline v8 sqrt(v8 a) {
   v8 r;

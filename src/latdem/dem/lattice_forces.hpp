@@ -21,7 +21,7 @@ struct ForceWorkspace {
   /// The broken state in run order (model.runs), kept equal to rupture->broken
   /// by the pass itself; whoever changes rupture->broken otherwise (a restore)
   /// sets broken_slot_current = false.
-  std::vector<std::uint8_t> broken_slot;
+  std::vector<double> broken_slot;  ///< 1.0 broken, 0.0 intact: loads straight into vectors
   bool broken_slot_current = false;
   std::vector<double> capacity_slot;  ///< rupture->capacity in run order, when the model has none
 };

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
 
 #include "latdem/core/simd.hpp"
 #include "latdem/core/vector_versions.hpp"
@@ -70,9 +71,9 @@ SpringRuns build_spring_runs(const SpringArrays& s, const BandSchedule& schedule
   return r;
 }
 
-void gather_slots(const SpringRuns& runs, std::span<const std::uint8_t> per_spring, std::vector<std::uint8_t>& per_slot) {
+void gather_slots(const SpringRuns& runs, std::span<const std::uint8_t> per_spring, std::vector<double>& per_slot) {
   per_slot.resize(runs.slots());
-  for (std::size_t k = 0; k < runs.slots(); ++k) per_slot[k] = per_spring[runs.spring_of_slot[k]];
+  for (std::size_t k = 0; k < runs.slots(); ++k) per_slot[k] = per_spring[runs.spring_of_slot[k]] != 0 ? 1.0 : 0.0;
 }
 
 namespace {
@@ -121,9 +122,21 @@ void record_break(const SpringRuns& R, const SpringRun& run, std::ptrdiff_t k, d
       energy += released_energy(R.stiffness_shear[slot], dot(perpendicular(run.rest_direction), du_before), g);
     }
   }
-  rupture.broken_slot[slot] = 1;
+  rupture.broken_slot[slot] = 1.0;
   rupture.broken_spring[R.spring_of_slot[slot]] = 1;
   rupture.breaks->push_back({0.0, R.spring_of_slot[slot], K * h, energy});
+}
+
+/// The elongation h of a central spring, as central_pass computes it.
+template <Kinematics kKinematics>
+inline double elongation_of(Vec2 n0, double L, double dux, double duy) {
+  if constexpr (kKinematics == Kinematics::small) {
+    return n0.x * dux + n0.y * duy;
+  } else {
+    const Vec2 d0 = L * n0;
+    const double dx = d0.x + dux, dy = d0.y + duy;
+    return std::sqrt(dx * dx + dy * dy) - L;
+  }
 }
 
 /// One spring of central_pass outside its blocks of four: the same operations.
@@ -146,13 +159,40 @@ inline Vec2 scalar_force(Vec2 n0, double L, double K, double dux, double duy, do
   return {normal_force * direction.x, normal_force * direction.y};
 }
 
-/// The elastic pass of central springs (no shear, no rupture), eight
+/// scalar_force for a spring that can break (slot `first_slot + s` of run).
+template <Kinematics kKinematics>
+inline Vec2 scalar_force_with_rupture(const SpringRuns& R, const SpringRun& run, std::ptrdiff_t s, double dux,
+                                      double duy, const PassArgs& a, double& energy, bool want_energy) {
+  const std::size_t slot = run.first_slot + static_cast<std::size_t>(s);
+  const double K = R.stiffness_normal[slot];
+  double h = 0.0;
+  Vec2 direction = run.rest_direction;
+  if constexpr (kKinematics == Kinematics::small) {
+    h = direction.x * dux + direction.y * duy;
+  } else {
+    const Vec2 d0 = run.rest_length * run.rest_direction;
+    const double dx = d0.x + dux, dy = d0.y + duy;
+    const double len = std::sqrt(dx * dx + dy * dy);
+    const double inv = 1.0 / len;
+    h = len - run.rest_length;
+    direction = {inv * dx, inv * dy};
+  }
+  if (a.rupture->broken_slot[slot] == 0.0 && TensileRupture{R.capacity[slot]}.breaks(K * h)) {
+    record_break<kKinematics, false>(R, run, s, h, 0.0, a.u, *a.rupture);
+  }
+  const bool slack = a.rupture->broken_slot[slot] != 0.0 && h > 0.0;
+  if (want_energy && !slack) energy += 0.5 * K * h * h;
+  const double normal_force = slack ? 0.0 : K * h;
+  return {normal_force * direction.x, normal_force * direction.y};
+}
+
+/// The pass of central springs (no shear), eight
 /// springs at a time on the interleaved x, y of u and f (simd.hpp): no
 /// shuffle for the loads and stores, one to sum the components of n0 . du
 /// (or d . d), one to give K to both components; finite kinematics gathers
 /// the eight |d|^2 into one vector for the square root and the division.
 /// Each spring's force takes the same operations as in compute_spring_forces.
-template <Kinematics kKinematics, bool kEnergy>
+template <Kinematics kKinematics, bool kEnergy, bool kRupture>
 [[gnu::always_inline]] inline double central_pass(const PassArgs& a) {
   using simd::v8;
   const SpringRuns& R = *a.runs;
@@ -171,11 +211,12 @@ template <Kinematics kKinematics, bool kEnergy>
     const double* ui = u + 2 * static_cast<std::ptrdiff_t>(run.first_i);
     double* fi = f + 2 * static_cast<std::ptrdiff_t>(run.first_i);
     // Forces on the i ends of springs s .. s + 7, as two vectors of four.
-    const auto forces = [&](std::ptrdiff_t s, v8& Fa, v8& Fb) {
+    simd::m8 breaking = simd::m8{};  // lanes whose spring may break (kRupture)
+    const auto forces = [&](std::ptrdiff_t s, v8& Fa, v8& Fb) __attribute__((always_inline)) {
       const v8 du_a = simd::load(ui + 2 * s + off) - simd::load(ui + 2 * s);
       const v8 du_b = simd::load(ui + 2 * s + 8 + off) - simd::load(ui + 2 * s + 8);
       const v8 ka = simd::pairs(simd::load4(K + s)), kb = simd::pairs(simd::load4(K + s + 4));
-      v8 ha, hb;
+      v8 ha, hb, Ea, Eb;  // elongations; unit directions (finite kinematics)
       if constexpr (kKinematics == Kinematics::small) {
         ha = simd::pair_sums(N * du_a);
         hb = simd::pair_sums(N * du_b);
@@ -187,14 +228,85 @@ template <Kinematics kKinematics, bool kEnergy>
         const v8 inv = 1.0 / len;
         ha = simd::low_pairs(len) - Lv;
         hb = simd::high_pairs(len) - Lv;
-        Fa = (ka * ha) * (simd::low_pairs(inv) * da);
-        Fb = (kb * hb) * (simd::high_pairs(inv) * db);
+        Ea = simd::low_pairs(inv) * da;
+        Eb = simd::high_pairs(inv) * db;
+        Fa = (ka * ha) * Ea;
+        Fb = (kb * hb) * Eb;
       }
-      if constexpr (kEnergy) energy8 += (0.5 * ka) * ha * ha + (0.5 * kb) * hb * hb;
+      if constexpr (kRupture) {
+        // Breaks are rare: the vector loop marks the springs that may break
+        // and applies their intact forces; settle_breaks then breaks them
+        // and takes those forces back. No vector comparisons: GCC lowers
+        // those before it makes the vector versions, for the baseline ISA,
+        // one lane at a time; sign bits and exact arithmetic do the same.
+        const std::size_t slot = run.first_slot + static_cast<std::size_t>(s);
+        const v8 broken = simd::load(a.rupture->broken_slot.data() + slot);
+        const double* cap = R.capacity.data() + slot;
+        const v8 capacity = simd::load(cap);
+        // Tension minus capacity is >= 0 exactly when the spring breaks.
+        const simd::m8 candidates = (simd::nonnegative(ka * ha - simd::low_pairs(capacity)) &
+                                     simd::zero_lanes(simd::low_pairs(broken))) |
+                                    (simd::nonnegative(kb * hb - simd::high_pairs(capacity)) &
+                                     simd::zero_lanes(simd::high_pairs(broken)));
+        breaking |= candidates;
+        // A broken spring (1.0 in `broken`) pushes back in compression only
+        // (re-contact): its normal force K h - K max(h, 0) is K min(h, 0),
+        // exactly; an intact one's, K h - 0.
+        const v8 broken_a = simd::low_pairs(broken), broken_b = simd::high_pairs(broken);
+        const v8 stretch_a = simd::positive_part(ha), stretch_b = simd::positive_part(hb);
+        const v8 force_a = ka * ha - broken_a * (ka * stretch_a), force_b = kb * hb - broken_b * (kb * stretch_b);
+        if constexpr (kKinematics == Kinematics::small) {
+          Fa = force_a * N;
+          Fb = force_b * N;
+        } else {
+          Fa = force_a * (Ea);
+          Fb = force_b * (Eb);
+        }
+        if constexpr (kEnergy) {
+          energy8 += ((0.5 * ka) * ha * ha - broken_a * ((0.5 * ka) * stretch_a * stretch_a)) +
+                     ((0.5 * kb) * hb * hb - broken_b * ((0.5 * kb) * stretch_b * stretch_b));
+        }
+      } else if constexpr (kEnergy) {
+        energy8 += (0.5 * ka) * ha * ha + (0.5 * kb) * hb * hb;
+      }
     };
-    const auto scalar = [&](std::ptrdiff_t s) {
-      return scalar_force<kKinematics>(n0, L, K[s], ui[2 * s + off] - ui[2 * s], ui[2 * s + off + 1] - ui[2 * s + 1],
-                                       energy, kEnergy);
+    // After the vector loop over springs [0, end): break the springs whose
+    // tension reached their capacity and take back the forces it gave them
+    // (a spring breaks in tension, so its broken force is zero); in run
+    // order, so the result does not depend on the threads.
+    const auto settle_breaks = [&](std::ptrdiff_t end) {
+      if constexpr (kRupture) {
+        if (!simd::any(breaking)) return;
+        const double* cap = R.capacity.data() + run.first_slot;
+        for (std::ptrdiff_t k = 0; k < end; ++k) {
+          const std::size_t slot = run.first_slot + static_cast<std::size_t>(k);
+          if (a.rupture->broken_slot[slot] != 0.0) continue;
+          double unused = 0.0;
+          const double dux = ui[2 * k + off] - ui[2 * k], duy = ui[2 * k + off + 1] - ui[2 * k + 1];
+          const double h = elongation_of<kKinematics>(n0, L, dux, duy);
+          if (!TensileRupture{cap[k]}.breaks(K[k] * h)) continue;
+          const Vec2 F = scalar_force<kKinematics>(n0, L, K[k], dux, duy, unused, false);
+          record_break<kKinematics, false>(R, run, k, h, 0.0, a.u, *a.rupture);
+          if (a.add_i) {
+            fi[2 * k] -= F.x;
+            fi[2 * k + 1] -= F.y;
+          }
+          if (a.add_j) {
+            fi[2 * k + off] += F.x;
+            fi[2 * k + off + 1] += F.y;
+          }
+          if constexpr (kEnergy) energy -= 0.5 * K[k] * h * h;
+        }
+      }
+    };
+    const auto scalar = [&](std::ptrdiff_t s) __attribute__((always_inline)) {
+      if constexpr (kRupture) {
+        return scalar_force_with_rupture<kKinematics>(R, run, s, ui[2 * s + off] - ui[2 * s],
+                                                       ui[2 * s + off + 1] - ui[2 * s + 1], a, energy, kEnergy);
+      } else {
+        return scalar_force<kKinematics>(n0, L, K[s], ui[2 * s + off] - ui[2 * s], ui[2 * s + off + 1] - ui[2 * s + 1],
+                                         energy, kEnergy);
+      }
     };
     std::ptrdiff_t s = 0;
     if (run.offset == 1 && a.add_i && a.add_j) {
@@ -209,6 +321,7 @@ template <Kinematics kKinematics, bool kEnergy>
         previous = Fb;
       }
       Vec2 before = {previous[6], previous[7]};
+      settle_breaks(s);
       for (; s < count; ++s) {
         const Vec2 F = scalar(s);
         fi[2 * s] += F.x - before.x;
@@ -231,6 +344,7 @@ template <Kinematics kKinematics, bool kEnergy>
           simd::store(fj + 2 * s + 8, simd::load(fj + 2 * s + 8) - Fb);
         }
       }
+      settle_breaks(s);
       for (; s < count; ++s) {
         const Vec2 F = scalar(s);
         if (a.add_i) {
@@ -323,10 +437,10 @@ template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
       }
       // 2. Rupture, decided before the force is applied; breaks are rare, so
       // a vectorised test first and the bookkeeping only when one breaks.
-      const std::uint8_t* broken = nullptr;
+      const double* broken = nullptr;
       if constexpr (kRupture) {
         const double* __restrict cap = R.capacity.data() + slot0;
-        const std::uint8_t* __restrict b = a.rupture->broken_slot.data() + slot0;
+        const double* __restrict b = a.rupture->broken_slot.data() + slot0;
         int any = 0;
         for (std::ptrdiff_t s = 0; s < n; ++s) any |= static_cast<int>(b[s] == 0) & static_cast<int>(K[s] * H[s] >= cap[s]);
         if (any != 0) {
@@ -341,11 +455,11 @@ template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
       // 3. Forces (a broken spring pushes back in compression only: re-contact).
       for (std::ptrdiff_t s = 0; s < n && kRupture; ++s) {
         double normal_force = K[s] * H[s];
-        if constexpr (kRupture) normal_force = broken[s] != 0 && H[s] > 0.0 ? 0.0 : normal_force;
+        if constexpr (kRupture) normal_force = broken[s] != 0.0 && H[s] > 0.0 ? 0.0 : normal_force;
         if constexpr (kKinematics == Kinematics::small) {
           if constexpr (kShear) {
             double shear_force = Ks[s] * G[s];
-            if constexpr (kRupture) shear_force = broken[s] != 0 ? 0.0 : shear_force;
+            if constexpr (kRupture) shear_force = broken[s] != 0.0 ? 0.0 : shear_force;
             Fx[s] = normal_force * n0.x + shear_force * t0.x;
             Fy[s] = normal_force * n0.y + shear_force * t0.y;
           } else {
@@ -361,7 +475,7 @@ template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
       }
       if constexpr (kEnergy) {
         for (std::ptrdiff_t s = 0; s < n; ++s) {
-          const bool is_broken = kRupture && broken[s] != 0;
+          const bool is_broken = kRupture && broken[s] != 0.0;
           if (is_broken) {
             energy += recontact_energy(K[s], H[s]);
           } else {
@@ -387,18 +501,21 @@ template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
 // One entry point per variant, each compiled in the vector versions above.
 #define LATDEM_RUN_PASS(NAME, KIN, SHEAR, RUPTURE, ENERGY) \
   LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { return run_pass<KIN, SHEAR, RUPTURE, ENERGY>(a); }
-LATDEM_VECTOR_VERSIONS double small_pass(const PassArgs& a) { return central_pass<Kinematics::small, false>(a); }
-LATDEM_VECTOR_VERSIONS double small_pass_energy(const PassArgs& a) { return central_pass<Kinematics::small, true>(a); }
-LATDEM_RUN_PASS(small_pass_rupture, Kinematics::small, false, true, false)
-LATDEM_RUN_PASS(small_pass_rupture_energy, Kinematics::small, false, true, true)
+#define LATDEM_CENTRAL_PASS(NAME, KIN, ENERGY, RUPTURE) \
+  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { return central_pass<KIN, ENERGY, RUPTURE>(a); }
+LATDEM_CENTRAL_PASS(small_pass, Kinematics::small, false, false)
+LATDEM_CENTRAL_PASS(small_pass_energy, Kinematics::small, true, false)
+LATDEM_CENTRAL_PASS(small_pass_rupture, Kinematics::small, false, true)
+LATDEM_CENTRAL_PASS(small_pass_rupture_energy, Kinematics::small, true, true)
 LATDEM_RUN_PASS(shear_pass, Kinematics::small, true, false, false)
 LATDEM_RUN_PASS(shear_pass_energy, Kinematics::small, true, false, true)
 LATDEM_RUN_PASS(shear_pass_rupture, Kinematics::small, true, true, false)
 LATDEM_RUN_PASS(shear_pass_rupture_energy, Kinematics::small, true, true, true)
-LATDEM_VECTOR_VERSIONS double finite_pass(const PassArgs& a) { return central_pass<Kinematics::finite, false>(a); }
-LATDEM_VECTOR_VERSIONS double finite_pass_energy(const PassArgs& a) { return central_pass<Kinematics::finite, true>(a); }
-LATDEM_RUN_PASS(finite_pass_rupture, Kinematics::finite, false, true, false)
-LATDEM_RUN_PASS(finite_pass_rupture_energy, Kinematics::finite, false, true, true)
+LATDEM_CENTRAL_PASS(finite_pass, Kinematics::finite, false, false)
+LATDEM_CENTRAL_PASS(finite_pass_energy, Kinematics::finite, true, false)
+LATDEM_CENTRAL_PASS(finite_pass_rupture, Kinematics::finite, false, true)
+LATDEM_CENTRAL_PASS(finite_pass_rupture_energy, Kinematics::finite, true, true)
+#undef LATDEM_CENTRAL_PASS
 #undef LATDEM_RUN_PASS
 
 }  // namespace

@@ -57,7 +57,7 @@ SpringRuns build_spring_runs(const SpringArrays& springs, const BandSchedule& sc
 /// per spring id (what the rest of latdem reads) is kept equal to it.
 struct RunRuptureState {
   std::span<const double> capacity;        ///< per slot, N
-  std::span<std::uint8_t> broken_slot;     ///< per slot
+  std::span<double> broken_slot;           ///< per slot: 1.0 broken, 0.0 intact
   std::span<std::uint8_t> broken_spring;   ///< per spring id
   std::vector<SpringBreak>* breaks = nullptr;
   std::span<const Vec2> drift_velocity;    ///< see RuptureState
@@ -80,6 +80,6 @@ double add_spring_run_forces(const SpringRuns& runs, Kinematics kinematics, std:
                              RunEnds ends = RunEnds::both);
 
 /// The per-slot copy of a per-spring flag array (broken state), for RunRuptureState.
-void gather_slots(const SpringRuns& runs, std::span<const std::uint8_t> per_spring, std::vector<std::uint8_t>& per_slot);
+void gather_slots(const SpringRuns& runs, std::span<const std::uint8_t> per_spring, std::vector<double>& per_slot);
 
 }  // namespace latdem

@@ -138,7 +138,7 @@ TEST(SpringRuns, BreakTheSpringsTheOneSpringAtATimePassBreaksAndPushBackOnlyInCo
     std::vector<std::uint8_t> broken_one(m.springs.size(), 0), broken_runs(m.springs.size(), 0);
     std::vector<SpringBreak> breaks_one, breaks_runs;
     RuptureState one{m.springs.capacity, broken_one, &breaks_one, v, 1e-6};
-    std::vector<std::uint8_t> broken_slot;
+    std::vector<double> broken_slot;
     gather_slots(runs, broken_runs, broken_slot);
     RunRuptureState in_runs{runs.capacity, broken_slot, broken_runs, &breaks_runs, v, 1e-6};
 
@@ -152,7 +152,7 @@ TEST(SpringRuns, BreakTheSpringsTheOneSpringAtATimePassBreaksAndPushBackOnlyInCo
     }
     ASSERT_GT(breaks_one.size(), m.springs.size() / 10);
     EXPECT_EQ(broken_runs, broken_one);
-    std::vector<std::uint8_t> slot_state;
+    std::vector<double> slot_state;
     gather_slots(runs, broken_runs, slot_state);
     EXPECT_EQ(slot_state, broken_slot);
     std::sort(breaks_runs.begin(), breaks_runs.end(), [](auto& a, auto& b) { return a.spring < b.spring; });
