@@ -60,8 +60,8 @@ field() { python3 -c "import json,sys; print(json.loads(sys.argv[1])[sys.argv[2]
 loop_time() { awk '/^Loop time of/ {s += $4} END {printf "%.3f\n", s}' "$1"; }
 
 # Each timed run appends "loop_s process_s others_cpu_s" to $out/NAME.runs.
-# latdem on 1 thread, and on all cores (--threads; the threaded force pass
-# engages only above 50000 springs, the kicks above 20000 particles).
+# latdem on 1 thread, and on all cores (--threads; the step uses the threads
+# only from 30000 particles on: SimulationSetup::parallel_from_particles).
 latdem_threads=(1)
 [ "$(nproc)" -gt 1 ] && latdem_threads+=("$(nproc)")
 for th in "${latdem_threads[@]}"; do

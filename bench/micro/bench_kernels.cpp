@@ -3,9 +3,10 @@
 //       serial spring pass) on the Section 4 plate's lattice (aspect 4:1, k1
 //       springs) refined to about 1e4, 1e5 and 1e6 particles, with small
 //       random displacements
-//   LatticeForces/<kinematics>/<particles>/<threads>   latdem::compute_lattice_forces,
-//       the banded pass Simulation::step runs, on 1 and 2 OpenMP threads (it
-//       goes parallel above 50000 springs)
+//   LatticeForces/<kinematics>/<particles>/<threads>   latdem::compute_lattice_forces
+//       over the spring runs (spring_runs.hpp), the vector pass of the step, on
+//       1 and 2 OpenMP threads (it goes parallel above 50000 springs); the
+//       step itself runs the same kernel band by band (bench/scaling)
 //   KickFirstHalf, Drift, KickSecondHalf /<particles>/<threads>   the
 //       velocity-Verlet kernels (parallel from 20000 particles)
 //   Triad/<elements>/<threads>               a[i] = b[i] + s c[i] (STREAM's triad)
@@ -24,6 +25,7 @@
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/dem/spring_forces.hpp"
+#include "latdem/dem/spring_runs.hpp"
 #include "latdem/dem/velocity_verlet.hpp"
 #include "latdem/lattice/hex_lattice.hpp"
 #include "latdem/material/material.hpp"
@@ -67,6 +69,7 @@ Plate make_plate(std::int64_t particles, Kinematics kinematics) {
     p.v[k] = {jitter(random), jitter(random)};
   }
   latdem::compute_spring_forces(p.model.springs, kinematics, p.u, p.f);
+  p.model.runs = latdem::build_spring_runs(p.model.springs, p.model.schedule);
   return p;
 }
 
@@ -107,8 +110,8 @@ void LatticeForces(benchmark::State& state) {
     benchmark::DoNotOptimize(p.f.data());
     benchmark::ClobberMemory();
   }
-  const double per_spring = kKinematics == Kinematics::small ? 32.0 : 40.0;
-  set_counters(state, n, 64.0 + per_spring * static_cast<double>(springs) / static_cast<double>(n));
+  // f zeroed (16 B), u read (16), f read and written (32); per spring its K (8).
+  set_counters(state, n, 64.0 + 8.0 * static_cast<double>(springs) / static_cast<double>(n));
 }
 
 void KickFirstHalf(benchmark::State& state) {

@@ -1,7 +1,7 @@
-// Times a full Simulation::step (kick, drift, walls, force pass, kick) on the
-// Section 4 plate (cases/plate-elastic.toml, dt = "auto") refined to about
-// 1e4, 1e5, 1e6 and 4e6 particles, with small and finite kinematics, on 1 and
-// on all OpenMP threads (the engine's threaded force pass and kicks), and
+// Times a full Simulation::step (the fused sweep: kick, drift, walls, forces,
+// kick, band by band) on the Section 4 plate (cases/plate-elastic.toml,
+// dt = "auto") refined to about 1e4, 1e5, 1e6 and 4e6 particles, with small
+// and finite kinematics, on 1 and on all OpenMP threads, and
 // compares it with the memory bandwidth of a STREAM-like triad measured in the
 // same run on as many threads (docs/performance.md explains the byte count).
 //
@@ -65,8 +65,14 @@ double held_bytes_per_particle(const latdem::Simulation& sim) {
       s.node_i.size() * sizeof(latdem::NodeId) + s.node_j.size() * sizeof(latdem::NodeId) +
       s.rest_direction.size() * sizeof(latdem::Vec2) + s.rest_length.size() * sizeof(double) +
       s.stiffness_normal.size() * sizeof(double) + s.stiffness_shear.size() * sizeof(double));
+  // The force pass's own copy: the springs as runs, their stiffness and id per slot.
+  const auto& r = m.runs;
+  const double runs = static_cast<double>(r.runs.size() * sizeof(latdem::SpringRun) +
+                                          r.stiffness_normal.size() * sizeof(double) +
+                                          r.stiffness_shear.size() * sizeof(double) +
+                                          r.spring_of_slot.size() * sizeof(latdem::SpringId));
   const double state = 4.0 * n * static_cast<double>(sizeof(latdem::Vec2));  // u, v, f and the free-component mask
-  return (model + spring_arrays + state) / n;
+  return (model + spring_arrays + runs + state) / n;
 }
 
 /// Best triad bandwidth a[i] = b[i] + s c[i] on `threads` OpenMP threads over
@@ -105,13 +111,12 @@ int subdivisions_for(double target) {
   return nx;
 }
 
-/// Bytes one step reads and writes per particle, each array once per kernel
-/// (docs/performance.md): kick 56 + drift 48 + force pass (f zeroed 16, u
-/// read 16, f read and written 32, per spring 32 small / 40 finite) + kick 56.
-double bytes_per_particle_step(latdem::Kinematics kinematics, double springs_per_particle) {
-  const double per_spring = kinematics == latdem::Kinematics::small ? 32.0 : 40.0;
-  return 56.0 + 48.0 + 64.0 + per_spring * springs_per_particle + 56.0;
-}
+/// Bytes one step moves between memory and the cores per particle
+/// (docs/performance.md): the fused step sweeps the lattice once, band by
+/// band, and each band's arrays stay in the cache from its first kick to its
+/// second: u, v and f read and written (96), 1/m read (8), and per spring
+/// its stiffness (8; the runs hold the rest). The same for both kinematics.
+double bytes_per_particle_step(double springs_per_particle) { return 96.0 + 8.0 + 8.0 * springs_per_particle; }
 
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> parts;
@@ -174,8 +179,7 @@ int main(int argc, char** argv) {
       latdem::Simulation sim(std::move(built.setup));
       built = {};  // what a run holds beside the simulation is not part of the step
       const double held = held_bytes_per_particle(sim);
-      const double bytes = bytes_per_particle_step(sim.model().kinematics,
-                                                   static_cast<double>(springs) / static_cast<double>(particles));
+      const double bytes = bytes_per_particle_step(static_cast<double>(springs) / static_cast<double>(particles));
       double one_thread = 0.0;
       for (int t : threads) {
         omp_set_num_threads(t);

@@ -31,6 +31,7 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> 
   if (use_runs_ && rupture != nullptr) {
     if (!ws.broken_slot_current || ws.broken_slot.size() != m.runs.slots()) {
       gather_slots(m.runs, rupture->broken, ws.broken_slot);
+      runs_with_broken(m.runs, ws.broken_slot, ws.run_has_broken);
       ws.broken_slot_current = true;
     }
     if (m.runs.capacity.empty()) {
@@ -59,8 +60,8 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
   if (use_runs_) {
     RunRuptureState run_state;
     if (rupture_ != nullptr) {
-      run_state = {capacity_slots_, ws_.broken_slot, rupture_->broken, &ws_.slots[slot].breaks, rupture_->drift_velocity,
-                   rupture_->dt};
+      run_state = {capacity_slots_,           ws_.broken_slot,          rupture_->broken, &ws_.slots[slot].breaks,
+                   rupture_->drift_velocity, rupture_->dt,             ws_.run_has_broken};
     }
     const std::size_t run_begin = crossing ? m_.runs.band_run_crossing[b] : m_.runs.band_run_begin[b];
     const std::size_t run_end = crossing ? m_.runs.band_run_begin[b + 1] : m_.runs.band_run_crossing[b];

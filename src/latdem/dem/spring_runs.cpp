@@ -76,6 +76,13 @@ void gather_slots(const SpringRuns& runs, std::span<const std::uint8_t> per_spri
   for (std::size_t k = 0; k < runs.slots(); ++k) per_slot[k] = per_spring[runs.spring_of_slot[k]] != 0 ? 1.0 : 0.0;
 }
 
+void runs_with_broken(const SpringRuns& runs, std::span<const double> broken_slot, std::vector<std::uint8_t>& per_run) {
+  per_run.assign(runs.runs.size(), 0);
+  for (std::size_t r = 0; r < runs.runs.size(); ++r) {
+    for (std::uint32_t k = 0; k < runs.runs[r].count; ++k) per_run[r] |= broken_slot[runs.runs[r].first_slot + k] != 0.0;
+  }
+}
+
 namespace {
 
 /// Springs computed together: their forces wait in these buffers (on the
@@ -104,7 +111,7 @@ inline double elongation(const SpringRun& run, Vec2 du) {
 
 /// Records the break of slot `slot` (spring i = first_i + k of `run`).
 template <Kinematics kKinematics, bool kShear>
-void record_break(const SpringRuns& R, const SpringRun& run, std::ptrdiff_t k, double h, double g, const Vec2* u,
+void record_break(const SpringRuns& R, std::size_t run_index, const SpringRun& run, std::ptrdiff_t k, double h, double g, const Vec2* u,
                   RunRuptureState& rupture) {
   const std::size_t slot = run.first_slot + static_cast<std::size_t>(k);
   const double K = R.stiffness_normal[slot];
@@ -123,6 +130,7 @@ void record_break(const SpringRuns& R, const SpringRun& run, std::ptrdiff_t k, d
     }
   }
   rupture.broken_slot[slot] = 1.0;
+  if (!rupture.run_has_broken.empty()) rupture.run_has_broken[run_index] = 1;
   rupture.broken_spring[R.spring_of_slot[slot]] = 1;
   rupture.breaks->push_back({0.0, R.spring_of_slot[slot], K * h, energy});
 }
@@ -161,7 +169,7 @@ inline Vec2 scalar_force(Vec2 n0, double L, double K, double dux, double duy, do
 
 /// scalar_force for a spring that can break (slot `first_slot + s` of run).
 template <Kinematics kKinematics>
-inline Vec2 scalar_force_with_rupture(const SpringRuns& R, const SpringRun& run, std::ptrdiff_t s, double dux,
+inline Vec2 scalar_force_with_rupture(const SpringRuns& R, std::size_t run_index, const SpringRun& run, std::ptrdiff_t s, double dux,
                                       double duy, const PassArgs& a, double& energy, bool want_energy) {
   const std::size_t slot = run.first_slot + static_cast<std::size_t>(s);
   const double K = R.stiffness_normal[slot];
@@ -178,7 +186,7 @@ inline Vec2 scalar_force_with_rupture(const SpringRuns& R, const SpringRun& run,
     direction = {inv * dx, inv * dy};
   }
   if (a.rupture->broken_slot[slot] == 0.0 && TensileRupture{R.capacity[slot]}.breaks(K * h)) {
-    record_break<kKinematics, false>(R, run, s, h, 0.0, a.u, *a.rupture);
+    record_break<kKinematics, false>(R, run_index, run, s, h, 0.0, a.u, *a.rupture);
   }
   const bool slack = a.rupture->broken_slot[slot] != 0.0 && h > 0.0;
   if (want_energy && !slack) energy += 0.5 * K * h * h;
@@ -212,6 +220,8 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
     double* fi = f + 2 * static_cast<std::ptrdiff_t>(run.first_i);
     // Forces on the i ends of springs s .. s + 7, as two vectors of four.
     simd::m8 breaking = simd::m8{};  // lanes whose spring may break (kRupture)
+    // Whether the run holds broken springs: without, no re-contact law.
+    const bool run_has_broken = kRupture && (a.rupture->run_has_broken.empty() || a.rupture->run_has_broken[r] != 0);
     const auto forces = [&](std::ptrdiff_t s, v8& Fa, v8& Fb) __attribute__((always_inline)) {
       const v8 du_a = simd::load(ui + 2 * s + off) - simd::load(ui + 2 * s);
       const v8 du_b = simd::load(ui + 2 * s + 8 + off) - simd::load(ui + 2 * s + 8);
@@ -240,15 +250,19 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
         // those before it makes the vector versions, for the baseline ISA,
         // one lane at a time; sign bits and exact arithmetic do the same.
         const std::size_t slot = run.first_slot + static_cast<std::size_t>(s);
-        const v8 broken = simd::load(a.rupture->broken_slot.data() + slot);
         const double* cap = R.capacity.data() + slot;
         const v8 capacity = simd::load(cap);
-        // Tension minus capacity is >= 0 exactly when the spring breaks.
-        const simd::m8 candidates = (simd::nonnegative(ka * ha - simd::low_pairs(capacity)) &
-                                     simd::zero_lanes(simd::low_pairs(broken))) |
-                                    (simd::nonnegative(kb * hb - simd::high_pairs(capacity)) &
-                                     simd::zero_lanes(simd::high_pairs(broken)));
-        breaking |= candidates;
+        if (!run_has_broken) {
+          // All eight intact: tension minus capacity >= 0 exactly when one breaks.
+          breaking |= simd::nonnegative(ka * ha - simd::low_pairs(capacity)) |
+                      simd::nonnegative(kb * hb - simd::high_pairs(capacity));
+          if constexpr (kEnergy) energy8 += (0.5 * ka) * ha * ha + (0.5 * kb) * hb * hb;
+          return;
+        }
+        const v8 broken = simd::load(a.rupture->broken_slot.data() + slot);
+        // An intact spring breaks when its tension minus capacity is >= 0.
+        breaking |= (simd::nonnegative(ka * ha - simd::low_pairs(capacity)) & simd::zero_lanes(simd::low_pairs(broken))) |
+                    (simd::nonnegative(kb * hb - simd::high_pairs(capacity)) & simd::zero_lanes(simd::high_pairs(broken)));
         // A broken spring (1.0 in `broken`) pushes back in compression only
         // (re-contact): its normal force K h - K max(h, 0) is K min(h, 0),
         // exactly; an intact one's, K h - 0.
@@ -259,8 +273,8 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
           Fa = force_a * N;
           Fb = force_b * N;
         } else {
-          Fa = force_a * (Ea);
-          Fb = force_b * (Eb);
+          Fa = force_a * Ea;
+          Fb = force_b * Eb;
         }
         if constexpr (kEnergy) {
           energy8 += ((0.5 * ka) * ha * ha - broken_a * ((0.5 * ka) * stretch_a * stretch_a)) +
@@ -286,7 +300,7 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
           const double h = elongation_of<kKinematics>(n0, L, dux, duy);
           if (!TensileRupture{cap[k]}.breaks(K[k] * h)) continue;
           const Vec2 F = scalar_force<kKinematics>(n0, L, K[k], dux, duy, unused, false);
-          record_break<kKinematics, false>(R, run, k, h, 0.0, a.u, *a.rupture);
+          record_break<kKinematics, false>(R, r, run, k, h, 0.0, a.u, *a.rupture);
           if (a.add_i) {
             fi[2 * k] -= F.x;
             fi[2 * k + 1] -= F.y;
@@ -301,7 +315,7 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
     };
     const auto scalar = [&](std::ptrdiff_t s) __attribute__((always_inline)) {
       if constexpr (kRupture) {
-        return scalar_force_with_rupture<kKinematics>(R, run, s, ui[2 * s + off] - ui[2 * s],
+        return scalar_force_with_rupture<kKinematics>(R, r, run, s, ui[2 * s + off] - ui[2 * s],
                                                        ui[2 * s + off + 1] - ui[2 * s + 1], a, energy, kEnergy);
       } else {
         return scalar_force<kKinematics>(n0, L, K[s], ui[2 * s + off] - ui[2 * s], ui[2 * s + off + 1] - ui[2 * s + 1],
@@ -446,7 +460,7 @@ template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
         if (any != 0) {
           for (std::ptrdiff_t s = 0; s < n; ++s) {
             if (b[s] == 0 && TensileRupture{cap[s]}.breaks(K[s] * H[s])) {
-              record_break<kKinematics, kShear>(R, run, c0 + s, H[s], kShear ? G[s] : 0.0, a.u, *a.rupture);
+              record_break<kKinematics, kShear>(R, r, run, c0 + s, H[s], kShear ? G[s] : 0.0, a.u, *a.rupture);
             }
           }
         }

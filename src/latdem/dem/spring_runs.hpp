@@ -62,6 +62,10 @@ struct RunRuptureState {
   std::vector<SpringBreak>* breaks = nullptr;
   std::span<const Vec2> drift_velocity;    ///< see RuptureState
   double dt = 0.0;
+  /// Per run, 1 if any of its springs is broken (kept by the pass; empty:
+  /// every run may hold broken springs). A run without broken springs needs
+  /// no re-contact law, only the test for new breaks.
+  std::span<std::uint8_t> run_has_broken;
 };
 
 /// Which ends of the springs take their forces: both, or the i (j) ends
@@ -81,5 +85,7 @@ double add_spring_run_forces(const SpringRuns& runs, Kinematics kinematics, std:
 
 /// The per-slot copy of a per-spring flag array (broken state), for RunRuptureState.
 void gather_slots(const SpringRuns& runs, std::span<const std::uint8_t> per_spring, std::vector<double>& per_slot);
+/// run_has_broken for a per-slot broken state.
+void runs_with_broken(const SpringRuns& runs, std::span<const double> broken_slot, std::vector<std::uint8_t>& per_run);
 
 }  // namespace latdem
