@@ -43,8 +43,9 @@ built=$(date +%s)
 # latdem process a fixed time after starting it (SIGTERM after 100 ms; twelve
 # SIGKILLs 20-160 ms in, each expecting some checkpoint to have been written),
 # and under ASan latdem starts and steps several times slower: on a loaded
-# 2-core machine the SIGTERM lands before main() installs its handler (exit
-# 143) and the kills land before the first checkpoint is complete ("no usable
+# 2-core machine the SIGTERM can land before main() runs at all (the handler
+# is installed right after the command line is parsed; exit 143 before that)
+# and the kills land before the first checkpoint is complete ("no usable
 # checkpoint"). They passed here on a quiet machine and failed on a busy one.
 # The other checkpoint tests (damaged files, write failure) run here.
 # Time on 2 cores: build about 4 minutes, the suite under 3 (quiet machine;

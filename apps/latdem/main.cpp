@@ -206,6 +206,13 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  // From here on SIGINT / SIGTERM ask the run to stop: one that arrives while
+  // the case is read and the lattice built is honoured at the first step
+  // (a checkpoint, exit 0), instead of killing a half-started run.
+  if (run->parsed()) {
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+  }
   try {
     std::optional<latdem::io::LoadedCheckpoint> loaded;
     latdem::io::CaseSpec spec;
@@ -243,8 +250,6 @@ int main(int argc, char** argv) {
     options.checkpoint_seconds = checkpoint_seconds;
     options.resume = loaded ? &loaded->checkpoint : nullptr;
     options.stop_requested = &g_stop_requested;
-    std::signal(SIGINT, request_stop);
-    std::signal(SIGTERM, request_stop);
     const auto summary = latdem::io::run_case(spec, std::move(built), options);
     if (summary["status"] == "interrupted") {
       fmt::print("stopped     at step {} by a signal; checkpoint written: latdem run --resume '{}'\n",

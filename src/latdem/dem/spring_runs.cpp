@@ -379,75 +379,32 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
   return energy;
 }
 
-template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
-[[gnu::always_inline]] inline double run_pass(const PassArgs& a) {
+/// The pass of normal + shear springs (small kinematics only: a shear spring
+/// measured against fixed directions has no finite form), a chunk of springs
+/// at a time: the deformation, the rupture test, the forces, each a loop the
+/// compiler vectorises, through buffers in L1. Slower than central_pass (the
+/// auto-vectoriser splits x and y), and the least used model.
+template <bool kRupture, bool kEnergy>
+[[gnu::always_inline]] inline double shear_run_pass(const PassArgs& a) {
   const SpringRuns& R = *a.runs;
   double energy = 0.0;
-  alignas(64) double Fx[kChunk], Fy[kChunk], H[kChunk], G[kChunk], Ex[kChunk], Ey[kChunk];
+  alignas(64) double Fx[kChunk], Fy[kChunk], H[kChunk], G[kChunk];
   for (std::size_t r = a.run_begin; r < a.run_end; ++r) {
     const SpringRun run = R.runs[r];
     const Vec2 n0 = run.rest_direction;
     const Vec2 t0 = perpendicular(n0);
-    const double L = run.rest_length;
-    const Vec2 d0 = L * n0;
     for (std::ptrdiff_t c0 = 0; c0 < static_cast<std::ptrdiff_t>(run.count); c0 += kChunk) {
       const std::ptrdiff_t n = std::min<std::ptrdiff_t>(kChunk, static_cast<std::ptrdiff_t>(run.count) - c0);
       const std::size_t slot0 = run.first_slot + static_cast<std::size_t>(c0);
       const Vec2* __restrict ui = a.u + run.first_i + c0;
       const Vec2* __restrict uj = ui + run.offset;
       const double* __restrict K = R.stiffness_normal.data() + slot0;
-      const double* __restrict Ks = kShear ? R.stiffness_shear.data() + slot0 : nullptr;
-      // The i ends take +F in the loop that computes F; the j ends, -F, in a
-      // loop of their own (along a row, j = i + 1: one loop would carry a
-      // dependence from each spring to the next).
-      Vec2* __restrict fi = a.f + run.first_i + c0;
-      if constexpr (!kRupture) {
-        // Deformation and force in one loop: the pass is bound by its loads
-        // and stores, not its arithmetic.
-        for (std::ptrdiff_t s = 0; s < n; ++s) {
-          const double dux = uj[s].x - ui[s].x, duy = uj[s].y - ui[s].y;
-          if constexpr (kKinematics == Kinematics::small) {
-            const double h = n0.x * dux + n0.y * duy;
-            const double normal_force = K[s] * h;
-            if constexpr (kEnergy) H[s] = h;
-            if constexpr (kShear) {
-              const double g = t0.x * dux + t0.y * duy;
-              const double shear_force = Ks[s] * g;
-              if constexpr (kEnergy) G[s] = g;
-              Fx[s] = normal_force * n0.x + shear_force * t0.x;
-              Fy[s] = normal_force * n0.y + shear_force * t0.y;
-            } else {
-              Fx[s] = normal_force * n0.x;
-              Fy[s] = normal_force * n0.y;
-            }
-          } else {
-            const double dx = d0.x + dux, dy = d0.y + duy;
-            const double len = std::sqrt(dx * dx + dy * dy);
-            const double inv = 1.0 / len;
-            const double h = len - L;
-            const double normal_force = K[s] * h;
-            if constexpr (kEnergy) H[s] = h;
-            Fx[s] = normal_force * (inv * dx);
-            Fy[s] = normal_force * (inv * dy);
-          }
-          fi[s].x += Fx[s];
-          fi[s].y += Fy[s];
-        }
-      }
-      // 1. Deformation: elongation h (and slip g), direction of the normal force.
-      for (std::ptrdiff_t s = 0; s < n && kRupture; ++s) {
+      const double* __restrict Ks = R.stiffness_shear.data() + slot0;
+      // 1. Deformation: elongation h and slip g.
+      for (std::ptrdiff_t s = 0; s < n; ++s) {
         const double dux = uj[s].x - ui[s].x, duy = uj[s].y - ui[s].y;
-        if constexpr (kKinematics == Kinematics::small) {
-          H[s] = n0.x * dux + n0.y * duy;
-          if constexpr (kShear) G[s] = t0.x * dux + t0.y * duy;
-        } else {
-          const double dx = d0.x + dux, dy = d0.y + duy;
-          const double len = std::sqrt(dx * dx + dy * dy);
-          const double inv = 1.0 / len;
-          H[s] = len - L;
-          Ex[s] = inv * dx;
-          Ey[s] = inv * dy;
-        }
+        H[s] = n0.x * dux + n0.y * duy;
+        G[s] = t0.x * dux + t0.y * duy;
       }
       // 2. Rupture, decided before the force is applied; breaks are rare, so
       // a vectorised test first and the bookkeeping only when one breaks.
@@ -460,44 +417,35 @@ template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
         if (any != 0) {
           for (std::ptrdiff_t s = 0; s < n; ++s) {
             if (b[s] == 0 && TensileRupture{cap[s]}.breaks(K[s] * H[s])) {
-              record_break<kKinematics, kShear>(R, r, run, c0 + s, H[s], kShear ? G[s] : 0.0, a.u, *a.rupture);
+              record_break<Kinematics::small, true>(R, r, run, c0 + s, H[s], G[s], a.u, *a.rupture);
             }
           }
         }
         broken = b;
       }
-      // 3. Forces (a broken spring pushes back in compression only: re-contact).
-      for (std::ptrdiff_t s = 0; s < n && kRupture; ++s) {
+      // 3. Forces (a broken spring pushes back in compression only, without
+      // shear: re-contact); the i ends take +F here. The j ends take -F in a
+      // loop of their own: along a row j = i + 1, and one loop would carry a
+      // dependence from each spring to the next.
+      Vec2* __restrict fi = a.f + run.first_i + c0;
+      for (std::ptrdiff_t s = 0; s < n; ++s) {
         double normal_force = K[s] * H[s];
-        if constexpr (kRupture) normal_force = broken[s] != 0.0 && H[s] > 0.0 ? 0.0 : normal_force;
-        if constexpr (kKinematics == Kinematics::small) {
-          if constexpr (kShear) {
-            double shear_force = Ks[s] * G[s];
-            if constexpr (kRupture) shear_force = broken[s] != 0.0 ? 0.0 : shear_force;
-            Fx[s] = normal_force * n0.x + shear_force * t0.x;
-            Fy[s] = normal_force * n0.y + shear_force * t0.y;
-          } else {
-            Fx[s] = normal_force * n0.x;
-            Fy[s] = normal_force * n0.y;
-          }
-        } else {
-          Fx[s] = normal_force * Ex[s];
-          Fy[s] = normal_force * Ey[s];
+        double shear_force = Ks[s] * G[s];
+        if constexpr (kRupture) {
+          normal_force = broken[s] != 0.0 && H[s] > 0.0 ? 0.0 : normal_force;
+          shear_force = broken[s] != 0.0 ? 0.0 : shear_force;
         }
+        Fx[s] = normal_force * n0.x + shear_force * t0.x;
+        Fy[s] = normal_force * n0.y + shear_force * t0.y;
         fi[s].x += Fx[s];
         fi[s].y += Fy[s];
       }
       if constexpr (kEnergy) {
         for (std::ptrdiff_t s = 0; s < n; ++s) {
-          const bool is_broken = kRupture && broken[s] != 0.0;
-          if (is_broken) {
+          if (kRupture && broken[s] != 0.0) {
             energy += recontact_energy(K[s], H[s]);
           } else {
-            if constexpr (kShear) {
-              energy += 0.5 * K[s] * H[s] * H[s] + 0.5 * Ks[s] * G[s] * G[s];
-            } else {
-              energy += 0.5 * K[s] * H[s] * H[s];
-            }
+            energy += 0.5 * K[s] * H[s] * H[s] + 0.5 * Ks[s] * G[s] * G[s];
           }
         }
       }
@@ -513,24 +461,24 @@ template <Kinematics kKinematics, bool kShear, bool kRupture, bool kEnergy>
 }
 
 // One entry point per variant, each compiled in the vector versions above.
-#define LATDEM_RUN_PASS(NAME, KIN, SHEAR, RUPTURE, ENERGY) \
-  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { return run_pass<KIN, SHEAR, RUPTURE, ENERGY>(a); }
+#define LATDEM_SHEAR_PASS(NAME, RUPTURE, ENERGY) \
+  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { return shear_run_pass<RUPTURE, ENERGY>(a); }
 #define LATDEM_CENTRAL_PASS(NAME, KIN, ENERGY, RUPTURE) \
   LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { return central_pass<KIN, ENERGY, RUPTURE>(a); }
 LATDEM_CENTRAL_PASS(small_pass, Kinematics::small, false, false)
 LATDEM_CENTRAL_PASS(small_pass_energy, Kinematics::small, true, false)
 LATDEM_CENTRAL_PASS(small_pass_rupture, Kinematics::small, false, true)
 LATDEM_CENTRAL_PASS(small_pass_rupture_energy, Kinematics::small, true, true)
-LATDEM_RUN_PASS(shear_pass, Kinematics::small, true, false, false)
-LATDEM_RUN_PASS(shear_pass_energy, Kinematics::small, true, false, true)
-LATDEM_RUN_PASS(shear_pass_rupture, Kinematics::small, true, true, false)
-LATDEM_RUN_PASS(shear_pass_rupture_energy, Kinematics::small, true, true, true)
+LATDEM_SHEAR_PASS(shear_pass, false, false)
+LATDEM_SHEAR_PASS(shear_pass_energy, false, true)
+LATDEM_SHEAR_PASS(shear_pass_rupture, true, false)
+LATDEM_SHEAR_PASS(shear_pass_rupture_energy, true, true)
 LATDEM_CENTRAL_PASS(finite_pass, Kinematics::finite, false, false)
 LATDEM_CENTRAL_PASS(finite_pass_energy, Kinematics::finite, true, false)
 LATDEM_CENTRAL_PASS(finite_pass_rupture, Kinematics::finite, false, true)
 LATDEM_CENTRAL_PASS(finite_pass_rupture_energy, Kinematics::finite, true, true)
 #undef LATDEM_CENTRAL_PASS
-#undef LATDEM_RUN_PASS
+#undef LATDEM_SHEAR_PASS
 
 }  // namespace
 
