@@ -1,17 +1,17 @@
 // latdem: the command line. Thin wiring of CLI11 onto the I/O library.
 // Exit status: 0 success, 2 bad input (case file, --set, command line), 1 any other failure.
+#include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
-#include <optional>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <thread>
-#include <fmt/format.h>
-#include <omp.h>
-#include <unistd.h>
 
 #include "latdem_io/case_setup.hpp"
 #include "latdem_io/checkpoint.hpp"
@@ -26,7 +26,9 @@ constexpr int kExitBlowUp = 3;
 
 /// SIGINT / SIGTERM: finish the step, write a checkpoint, exit 0.
 std::atomic<bool> g_stop_requested{false};
-extern "C" void request_stop(int) { g_stop_requested.store(true); }
+extern "C" void request_stop(int) {
+  g_stop_requested.store(true);
+}
 
 void print_setup(const latdem::io::CaseSpec& spec, const latdem::io::BuiltCase& built) {
   const auto& lat = built.lattice;
@@ -76,7 +78,8 @@ int run_study_command(const std::string& file, const std::vector<std::string>& o
     if (plots) {
       // The figures come from matplotlib (Debian's python3-matplotlib).
       const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-      const std::string command = fmt::format("'{}' '{}/plot_study.py' '{}'", python, LATDEM_TOOLS_DIR, spec.output_dir.string());
+      const std::string command =
+          fmt::format("'{}' '{}/plot_study.py' '{}'", python, LATDEM_TOOLS_DIR, spec.output_dir.string());
       if (std::system(command.c_str()) != 0) {
         fmt::print(stderr, "latdem: failed: plotting the study ({}) failed\n", command);
         return 1;
@@ -143,7 +146,9 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "result folder (default: output.dir of the case, or results/<case name>)");
   run->add_flag("-q,--quiet", quiet, "no progress line");
   int threads = 0;
-  run->add_option("--threads", threads, "OpenMP threads for the force pass (default: all cores); results do not depend on it")
+  run->add_option("--threads", threads,
+                  "OpenMP threads for the step (default: all cores; used from 30000 particles on); results do not "
+                  "depend on it")
       ->check(CLI::Range(1, 4096));
   std::string resume_dir;
   std::int64_t checkpoint_every = 0;
@@ -160,7 +165,8 @@ int main(int argc, char** argv) {
   check->add_option("case", case_file, "case file (TOML)")->required();
   check->add_option("--set", overrides, "override a case key (repeatable)")->expected(1)->take_all();
 
-  CLI::App* study = app.add_subcommand("study", "run a case for several Poisson's ratios and models, tabulate and plot");
+  CLI::App* study =
+      app.add_subcommand("study", "run a case for several Poisson's ratios and models, tabulate and plot");
   std::string study_file;
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   bool no_plots = false;
@@ -241,7 +247,8 @@ int main(int argc, char** argv) {
     fmt::print("output      {}\n", spec.output_dir.string());
     if (loaded) {
       for (const auto& skipped : loaded->skipped) fmt::print("skipped     {}\n", skipped);
-      fmt::print("resume      from step {} ({})\n", loaded->checkpoint.simulation.steps, loaded->file.filename().string());
+      fmt::print("resume      from step {} ({})\n", loaded->checkpoint.simulation.steps,
+                 loaded->file.filename().string());
     }
     std::fflush(stdout);
     latdem::io::RunOptions options;

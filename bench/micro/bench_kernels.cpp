@@ -17,8 +17,8 @@
 // counts the triad (24 bytes per element); G = 1e9.
 #include <benchmark/benchmark.h>
 
-#include <cmath>
 #include <omp.h>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -57,7 +57,8 @@ Plate make_plate(std::int64_t particles, Kinematics kinematics) {
   material.density = 2500.0;
   material.thickness = 0.01;
   Plate p;
-  p.model = latdem::build_lattice_model(lattice, material, {latdem::SpringModel::k1, kinematics, latdem::BoundaryTreatment::paper});
+  p.model = latdem::build_lattice_model(lattice, material,
+                                        {latdem::SpringModel::k1, kinematics, latdem::BoundaryTreatment::paper});
   const std::size_t n = p.model.node_count();
   std::mt19937_64 random(42);
   std::uniform_real_distribution<double> jitter(-1e-4 * lattice.geometry.spacing, 1e-4 * lattice.geometry.spacing);
@@ -187,9 +188,12 @@ BENCHMARK(KickSecondHalf)->Apply(SizesAndThreads)->UseRealTime();
 // 8 MiB per array (3 arrays: 24 MiB), 128 MiB and 1 GiB, on 1 and 2 threads.
 BENCHMARK(Triad)
     ->ArgNames({"elements", "threads"})
-    ->Args({1 << 20, 1})->Args({1 << 20, 2})
-    ->Args({1 << 24, 1})->Args({1 << 24, 2})
-    ->Args({1 << 27, 1})->Args({1 << 27, 2})
+    ->Args({1 << 20, 1})
+    ->Args({1 << 20, 2})
+    ->Args({1 << 24, 1})
+    ->Args({1 << 24, 2})
+    ->Args({1 << 27, 1})
+    ->Args({1 << 27, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

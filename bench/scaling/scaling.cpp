@@ -11,18 +11,18 @@
 // Prints a Markdown table on stdout (and each row on stderr as it is measured).
 // A timed batch during which other processes used CPU is left out (column
 // "clean batches"); a row is flagged when every batch was disturbed.
+#include <fmt/format.h>
+#include <omp.h>
+#include <sys/resource.h>
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <map>
-#include <omp.h>
 #include <sstream>
 #include <string>
-#include <sys/resource.h>
-#include <unistd.h>
 #include <vector>
 
 #include "latdem/dem/simulation.hpp"
@@ -32,7 +32,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
 
 /// CPU seconds the other processes of the machine have used so far: all CPU
 /// time in /proc/stat minus this process's. On a machine whose cores are
@@ -42,11 +44,12 @@ double others_cpu_seconds() {
   std::FILE* f = std::fopen("/proc/stat", "r");
   if (f == nullptr) return 0.0;
   unsigned long long user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0;
-  const int got = std::fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu", &user, &nice, &system, &idle, &iowait, &irq,
-                              &softirq);
+  const int got =
+      std::fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu", &user, &nice, &system, &idle, &iowait, &irq, &softirq);
   std::fclose(f);
   if (got != 7) return 0.0;
-  const double all = static_cast<double>(user + nice + system + irq + softirq) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  const double all =
+      static_cast<double>(user + nice + system + irq + softirq) / static_cast<double>(sysconf(_SC_CLK_TCK));
   rusage self{};
   getrusage(RUSAGE_SELF, &self);
   const double mine = static_cast<double>(self.ru_utime.tv_sec + self.ru_stime.tv_sec) +
@@ -61,16 +64,15 @@ double held_bytes_per_particle(const latdem::Simulation& sim) {
   const auto& s = m.springs;
   const double model = static_cast<double>(m.reference_position.size() * sizeof(latdem::Vec2) +
                                            m.mass.size() * sizeof(double) + m.inverse_mass.size() * sizeof(double));
-  const double spring_arrays = static_cast<double>(
-      s.node_i.size() * sizeof(latdem::NodeId) + s.node_j.size() * sizeof(latdem::NodeId) +
-      s.rest_direction.size() * sizeof(latdem::Vec2) + s.rest_length.size() * sizeof(double) +
-      s.stiffness_normal.size() * sizeof(double) + s.stiffness_shear.size() * sizeof(double));
+  const double spring_arrays =
+      static_cast<double>(s.node_i.size() * sizeof(latdem::NodeId) + s.node_j.size() * sizeof(latdem::NodeId) +
+                          s.rest_direction.size() * sizeof(latdem::Vec2) + s.rest_length.size() * sizeof(double) +
+                          s.stiffness_normal.size() * sizeof(double) + s.stiffness_shear.size() * sizeof(double));
   // The force pass's own copy: the springs as runs, their stiffness and id per slot.
   const auto& r = m.runs;
-  const double runs = static_cast<double>(r.runs.size() * sizeof(latdem::SpringRun) +
-                                          r.stiffness_normal.size() * sizeof(double) +
-                                          r.stiffness_shear.size() * sizeof(double) +
-                                          r.spring_of_slot.size() * sizeof(latdem::SpringId));
+  const double runs = static_cast<double>(
+      r.runs.size() * sizeof(latdem::SpringRun) + r.stiffness_normal.size() * sizeof(double) +
+      r.stiffness_shear.size() * sizeof(double) + r.spring_of_slot.size() * sizeof(latdem::SpringId));
   const double state = 4.0 * n * static_cast<double>(sizeof(latdem::Vec2));  // u, v, f and the free-component mask
   return (model + spring_arrays + runs + state) / n;
 }
@@ -116,7 +118,9 @@ int subdivisions_for(double target) {
 /// band, and each band's arrays stay in the cache from its first kick to its
 /// second: u, v and f read and written (96), 1/m read (8), and per spring
 /// its stiffness (8; the runs hold the rest). The same for both kinematics.
-double bytes_per_particle_step(double springs_per_particle) { return 96.0 + 8.0 + 8.0 * springs_per_particle; }
+double bytes_per_particle_step(double springs_per_particle) {
+  return 96.0 + 8.0 + 8.0 * springs_per_particle;
+}
 
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> parts;
@@ -216,13 +220,15 @@ int main(int argc, char** argv) {
         if (t == threads.front()) one_thread = per_step;
         const double rate = static_cast<double>(particles) / per_step;
         const double moved = rate * bytes;
-        rows.push_back({fmt::format("| {} | {} | {} | {} | {} | {:.4g} ms | {:.3g} | {:.2f} | {:.0f} | {:.2f} | {{}} | {:.0f} B | "
-                                    "{}/{}{} |",
-                                    kin, t, particles, springs, nx, per_step * 1e3, rate, one_thread / per_step, bytes,
-                                    moved / 1e9, held, clean, batches, clean == 0 ? " (disturbed)" : ""),
-                        moved, t});
-        fmt::print(stderr, "{}\n",
-                   fmt::format(fmt::runtime(rows.back().text), fmt::format("{:.0f} %", 100.0 * moved / triad_start[t])));
+        rows.push_back(
+            {fmt::format("| {} | {} | {} | {} | {} | {:.4g} ms | {:.3g} | {:.2f} | {:.0f} | {:.2f} | {{}} | {:.0f} B | "
+                         "{}/{}{} |",
+                         kin, t, particles, springs, nx, per_step * 1e3, rate, one_thread / per_step, bytes,
+                         moved / 1e9, held, clean, batches, clean == 0 ? " (disturbed)" : ""),
+             moved, t});
+        fmt::print(
+            stderr, "{}\n",
+            fmt::format(fmt::runtime(rows.back().text), fmt::format("{:.0f} %", 100.0 * moved / triad_start[t])));
       }
     }
   }
@@ -230,12 +236,15 @@ int main(int argc, char** argv) {
   for (int t : threads) {
     const double end = triad_bandwidth(triad_mib, t, 10);
     triad[t] = std::max(triad_start[t], end);
-    fmt::print("  {} thread(s): {:.2f} GB/s before the table, {:.2f} GB/s after it\n", t, triad_start[t] / 1e9, end / 1e9);
+    fmt::print("  {} thread(s): {:.2f} GB/s before the table, {:.2f} GB/s after it\n", t, triad_start[t] / 1e9,
+               end / 1e9);
   }
-  fmt::print("\"of triad\": of the better of the two on as many threads; speed-up: time/step on {} thread(s) / this\n\n",
-             threads.front());
-  fmt::print("| kinematics | threads | particles | springs | nx | time/step | particle-steps/s | speed-up | "
-             "bytes/particle-step | GB/s | of triad | held bytes/particle | clean batches |\n");
+  fmt::print(
+      "\"of triad\": of the better of the two on as many threads; speed-up: time/step on {} thread(s) / this\n\n",
+      threads.front());
+  fmt::print(
+      "| kinematics | threads | particles | springs | nx | time/step | particle-steps/s | speed-up | "
+      "bytes/particle-step | GB/s | of triad | held bytes/particle | clean batches |\n");
   fmt::print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows) {
     fmt::print("{}\n", fmt::format(fmt::runtime(r.text), fmt::format("{:.0f} %", 100.0 * r.moved / triad[r.threads])));

@@ -25,8 +25,8 @@ struct Options {
 /// damping, the consistent boundary (masses and stiffnesses that vary).
 SimulationSetup strip_setup(const Options& o) {
   const HexLattice lattice = test::small_lattice(60, 23);
-  LatticeModel model =
-      build_lattice_model(lattice, test::paper_material(0.25), {o.spring_model, o.kinematics, BoundaryTreatment::consistent});
+  LatticeModel model = build_lattice_model(lattice, test::paper_material(0.25),
+                                           {o.spring_model, o.kinematics, BoundaryTreatment::consistent});
   if (o.fracture) {
     model.springs.capacity.resize(model.springs.size());
     for (std::size_t e = 0; e < model.springs.size(); ++e) {

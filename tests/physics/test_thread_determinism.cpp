@@ -86,8 +86,8 @@ TEST(ThreadDeterminism, FractureRunIsBitwiseTheSameOnOneTwoAndThreeThreads) {
 
 TEST(ThreadDeterminism, SpringAreaModelIsBitwiseTheSameOnOneAndTwoThreads) {
   // nx = 340: 99 rows, 100 000 springs.
-  const std::vector<std::string> o = {"lattice.subdivisions=340", "springs.model=central_area", "material.poisson_ratio=0.2",
-                                      "springs.kinematics=finite", "time.dt=auto"};
+  const std::vector<std::string> o = {"lattice.subdivisions=340", "springs.model=central_area",
+                                      "material.poisson_ratio=0.2", "springs.kinematics=finite", "time.dt=auto"};
   const Outcome one = run_with_threads(1, "plate-elastic.toml", o, 800);
   expect_identical(one, run_with_threads(2, "plate-elastic.toml", o, 800));
 }

@@ -25,19 +25,33 @@ using m8 = long long __attribute__((vector_size(64)));
   std::memcpy(&r, p, sizeof r);
   return r;
 }
-[[gnu::always_inline]] inline void store(double* p, v8 x) { std::memcpy(p, &x, sizeof x); }
+[[gnu::always_inline]] inline void store(double* p, v8 x) {
+  std::memcpy(p, &x, sizeof x);
+}
 
 /// a0 a0 a1 a1 a2 a2 a3 a3: one value per Vec2, for both its components.
-[[gnu::always_inline]] inline v8 pairs(v4 a) { return __builtin_shufflevector(a, a, 0, 0, 1, 1, 2, 2, 3, 3); }
+[[gnu::always_inline]] inline v8 pairs(v4 a) {
+  return __builtin_shufflevector(a, a, 0, 0, 1, 1, 2, 2, 3, 3);
+}
 /// x0+y0 twice, x1+y1 twice, ...: the sum of each Vec2's components.
-[[gnu::always_inline]] inline v8 pair_sums(v8 a) { return a + __builtin_shufflevector(a, a, 1, 0, 3, 2, 5, 4, 7, 6); }
+[[gnu::always_inline]] inline v8 pair_sums(v8 a) {
+  return a + __builtin_shufflevector(a, a, 1, 0, 3, 2, 5, 4, 7, 6);
+}
 /// The even lanes of a, then those of b: a0 a2 a4 a6 b0 b2 b4 b6.
-[[gnu::always_inline]] inline v8 evens(v8 a, v8 b) { return __builtin_shufflevector(a, b, 0, 2, 4, 6, 8, 10, 12, 14); }
+[[gnu::always_inline]] inline v8 evens(v8 a, v8 b) {
+  return __builtin_shufflevector(a, b, 0, 2, 4, 6, 8, 10, 12, 14);
+}
 /// Lanes 0-3 (4-7) of a, each twice: the inverse of evens.
-[[gnu::always_inline]] inline v8 low_pairs(v8 a) { return __builtin_shufflevector(a, a, 0, 0, 1, 1, 2, 2, 3, 3); }
-[[gnu::always_inline]] inline v8 high_pairs(v8 a) { return __builtin_shufflevector(a, a, 4, 4, 5, 5, 6, 6, 7, 7); }
+[[gnu::always_inline]] inline v8 low_pairs(v8 a) {
+  return __builtin_shufflevector(a, a, 0, 0, 1, 1, 2, 2, 3, 3);
+}
+[[gnu::always_inline]] inline v8 high_pairs(v8 a) {
+  return __builtin_shufflevector(a, a, 4, 4, 5, 5, 6, 6, 7, 7);
+}
 /// The last Vec2 of a, then the first three of b.
-[[gnu::always_inline]] inline v8 shift_in(v8 a, v8 b) { return __builtin_shufflevector(a, b, 6, 7, 8, 9, 10, 11, 12, 13); }
+[[gnu::always_inline]] inline v8 shift_in(v8 a, v8 b) {
+  return __builtin_shufflevector(a, b, 6, 7, 8, 9, 10, 11, 12, 13);
+}
 // Masks from sign bits and integer arithmetic, not from vector comparisons:
 // GCC lowers comparisons early, for the baseline ISA, one lane at a time,
 // even in the AVX-512 version of a function.
@@ -47,9 +61,13 @@ using m8 = long long __attribute__((vector_size(64)));
   return b;
 }
 /// All ones where x >= +0 (sign bit clear), zero where x < 0.
-[[gnu::always_inline]] inline m8 nonnegative(v8 x) { return ~(bits(x) >> 63); }
+[[gnu::always_inline]] inline m8 nonnegative(v8 x) {
+  return ~(bits(x) >> 63);
+}
 /// All ones where x is +0.0, zero where x > 0 (x >= +0).
-[[gnu::always_inline]] inline m8 zero_lanes(v8 x) { return (bits(x) - 1) >> 63; }
+[[gnu::always_inline]] inline m8 zero_lanes(v8 x) {
+  return (bits(x) - 1) >> 63;
+}
 /// Whether any lane of a mask is set.
 [[gnu::always_inline]] inline bool any(m8 m) {
   m |= __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
@@ -70,8 +88,12 @@ using m8 = long long __attribute__((vector_size(64)));
   for (int k = 0; k < 8; ++k) r[k] = __builtin_sqrt(a[k]);
   return r;
 }
-[[gnu::always_inline]] inline v8 splat(double a) { return v8{a, a, a, a, a, a, a, a}; }
+[[gnu::always_inline]] inline v8 splat(double a) {
+  return v8{a, a, a, a, a, a, a, a};
+}
 /// The Vec2 (x, y) four times.
-[[gnu::always_inline]] inline v8 splat2(double x, double y) { return v8{x, y, x, y, x, y, x, y}; }
+[[gnu::always_inline]] inline v8 splat2(double x, double y) {
+  return v8{x, y, x, y, x, y, x, y};
+}
 
 }  // namespace latdem::simd

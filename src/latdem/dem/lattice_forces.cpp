@@ -1,8 +1,8 @@
 #include "latdem/dem/lattice_forces.hpp"
 
+#include <omp.h>
 #include <algorithm>
 #include <cstring>
-#include <omp.h>
 #include <type_traits>
 
 #include "latdem/dem/area_forces.hpp"
@@ -24,9 +24,9 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> 
   }
   // The run pass needs runs over the same bands, and with rupture the
   // springs' capacities in run order.
-  use_runs_ = !m.runs.empty() && m.runs.band_run_crossing.size() == bands &&
-              (rupture == nullptr || m.runs.capacity.size() == m.runs.slots() ||
-               rupture->capacity.size() == m.springs.size());
+  use_runs_ =
+      !m.runs.empty() && m.runs.band_run_crossing.size() == bands &&
+      (rupture == nullptr || m.runs.capacity.size() == m.runs.slots() || rupture->capacity.size() == m.springs.size());
   split_ = use_runs_ && rupture == nullptr && !m.runs.has_shear() && m.area.empty();
   if (use_runs_ && rupture != nullptr) {
     if (!ws.broken_slot_current || ws.broken_slot.size() != m.runs.slots()) {
@@ -37,7 +37,8 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> 
     if (m.runs.capacity.empty()) {
       // Capacities not in the model (given by the caller alone).
       ws.capacity_slot.resize(m.runs.slots());
-      for (std::size_t k = 0; k < m.runs.slots(); ++k) ws.capacity_slot[k] = rupture->capacity[m.runs.spring_of_slot[k]];
+      for (std::size_t k = 0; k < m.runs.slots(); ++k)
+        ws.capacity_slot[k] = rupture->capacity[m.runs.spring_of_slot[k]];
       capacity_slots_ = ws.capacity_slot;
     } else {
       capacity_slots_ = m.runs.capacity;
@@ -45,13 +46,21 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> 
   }
 }
 
-void LatticeForcePass::inside(std::size_t b) { run(b, false, b); }
+void LatticeForcePass::inside(std::size_t b) {
+  run(b, false, b);
+}
 
-void LatticeForcePass::crossing(std::size_t b) { run(bands() + b, true, b); }
+void LatticeForcePass::crossing(std::size_t b) {
+  run(bands() + b, true, b);
+}
 
-void LatticeForcePass::crossing_i_ends(std::size_t b) { run(bands() + b, true, b, RunEnds::i); }
+void LatticeForcePass::crossing_i_ends(std::size_t b) {
+  run(bands() + b, true, b, RunEnds::i);
+}
 
-void LatticeForcePass::crossing_j_ends(std::size_t b) { run(bands() + b, true, b, RunEnds::j); }
+void LatticeForcePass::crossing_j_ends(std::size_t b) {
+  run(bands() + b, true, b, RunEnds::j);
+}
 
 void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEnds ends) {
   // Each task writes only its own workspace slot.
@@ -60,8 +69,8 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
   if (use_runs_) {
     RunRuptureState run_state;
     if (rupture_ != nullptr) {
-      run_state = {capacity_slots_,           ws_.broken_slot,          rupture_->broken, &ws_.slots[slot].breaks,
-                   rupture_->drift_velocity, rupture_->dt,             ws_.run_has_broken};
+      run_state = {capacity_slots_,          ws_.broken_slot, rupture_->broken,  &ws_.slots[slot].breaks,
+                   rupture_->drift_velocity, rupture_->dt,    ws_.run_has_broken};
     }
     const std::size_t run_begin = crossing ? m_.runs.band_run_crossing[b] : m_.runs.band_run_begin[b];
     const std::size_t run_end = crossing ? m_.runs.band_run_begin[b + 1] : m_.runs.band_run_crossing[b];
@@ -83,8 +92,8 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
       rupture_ ? std::span<const std::uint8_t>(rupture_->broken) : std::span<const std::uint8_t>();
   const std::size_t triangle_begin = crossing ? s.triangle_last_row[b] : s.triangle_begin[b];
   const std::size_t triangle_end = crossing ? s.triangle_begin[b + 1] : s.triangle_last_row[b];
-  e += add_area_forces_range(m_.area, m_.reference_position, m_.kinematics, u_, f_, broken, triangle_begin, triangle_end,
-                             want_energy_);
+  e += add_area_forces_range(m_.area, m_.reference_position, m_.kinematics, u_, f_, broken, triangle_begin,
+                             triangle_end, want_energy_);
   ws_.slots[slot].energy = e;
 }
 
@@ -93,7 +102,8 @@ double LatticeForcePass::finish() {
   for (const auto& slot : ws_.slots) energy += slot.energy;
   if (rupture_ != nullptr && rupture_->breaks != nullptr) {
     const std::size_t before = rupture_->breaks->size();
-    for (const auto& slot : ws_.slots) rupture_->breaks->insert(rupture_->breaks->end(), slot.breaks.begin(), slot.breaks.end());
+    for (const auto& slot : ws_.slots)
+      rupture_->breaks->insert(rupture_->breaks->end(), slot.breaks.begin(), slot.breaks.end());
     std::sort(rupture_->breaks->begin() + static_cast<std::ptrdiff_t>(before), rupture_->breaks->end(),
               [](const SpringBreak& x, const SpringBreak& y) { return x.spring < y.spring; });
   }

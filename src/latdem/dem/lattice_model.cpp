@@ -77,7 +77,8 @@ LatticeModel build_lattice_model(const HexLattice& lat, const Material& material
     a.rest_area.resize(lat.triangle_count());
     a.stiffness.assign(lat.triangle_count(), k.area);
     for (std::size_t t = 0; t < lat.triangle_count(); ++t) {
-      const Vec2 p0 = lat.position[a.nodes[3 * t]], p1 = lat.position[a.nodes[3 * t + 1]], p2 = lat.position[a.nodes[3 * t + 2]];
+      const Vec2 p0 = lat.position[a.nodes[3 * t]], p1 = lat.position[a.nodes[3 * t + 1]],
+                 p2 = lat.position[a.nodes[3 * t + 2]];
       a.rest_area[t] = 0.5 * cross(p1 - p0, p2 - p0);
     }
   }

@@ -80,7 +80,8 @@ struct LatticeModelOptions {
 /// the model refuses the material (see spring_model_refusal) or when the
 /// normal+shear model is asked for finite kinematics, which it does not define
 /// (a shear spring measured against fixed directions is not rotation invariant).
-LatticeModel build_lattice_model(const HexLattice& lattice, const Material& material, const LatticeModelOptions& options);
+LatticeModel build_lattice_model(const HexLattice& lattice, const Material& material,
+                                 const LatticeModelOptions& options);
 
 /// Lumped particle mass m = sqrt(3)/2 L^2 s rho (Eq. 2), kg.
 double particle_mass(double spacing, const Material& material);

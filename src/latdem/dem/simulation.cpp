@@ -58,13 +58,15 @@ Simulation::Simulation(SimulationSetup setup)
     }
     sweep_ = setup.fused_step;
   }
-  band_node_begin_ = model_.schedule.empty() ? std::vector<NodeId>{0, static_cast<NodeId>(n)} : model_.schedule.node_begin;
+  band_node_begin_ =
+      model_.schedule.empty() ? std::vector<NodeId>{0, static_cast<NodeId>(n)} : model_.schedule.node_begin;
   const auto by_band = [&](const NodeSet& nodes, std::vector<NodeId>& sorted, std::vector<std::size_t>& band_begin) {
     sorted = nodes;
     std::sort(sorted.begin(), sorted.end());
     band_begin.clear();
     for (NodeId first : band_node_begin_) {
-      band_begin.push_back(static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), first) - sorted.begin()));
+      band_begin.push_back(
+          static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), first) - sorted.begin()));
     }
   };
   wall_nodes_.resize(walls_.size());
@@ -167,7 +169,8 @@ void Simulation::step_by_passes(bool want_energy) {
 }
 
 SimulationState Simulation::state() const {
-  return {steps_, u_, v_, f_, reactions_, external_work_, damping_work_, damping_power_, fracture_energy_, broken_, breaks_};
+  return {steps_,           u_,      v_,     f_, reactions_, external_work_, damping_work_, damping_power_,
+          fracture_energy_, broken_, breaks_};
 }
 
 void Simulation::restore(const SimulationState& s) {

@@ -16,9 +16,9 @@
 // bands beside it. A band's first and last rows differ (bands have two rows
 // or more), so each particle still gets its forces in the same order: the
 // result is bitwise the same for any number of threads.
+#include <omp.h>
 #include <algorithm>
 #include <cstring>
-#include <omp.h>
 
 #include "latdem/dem/simulation.hpp"
 #include "latdem/dem/velocity_verlet.hpp"
@@ -77,7 +77,8 @@ void Simulation::step_by_sweep(bool want_energy) {
     }
   };
   const auto start_band = [&](std::size_t b) {
-    kick_first_half_drift_and_clear_force(u_, v_, f_, model_.inverse_mass, dt_, damping_, node_begin[b], node_begin[b + 1]);
+    kick_first_half_drift_and_clear_force(u_, v_, f_, model_.inverse_mass, dt_, damping_, node_begin[b],
+                                          node_begin[b + 1]);
     impose_walls(b);
   };
   const auto finish_band = [&](std::size_t b) {
@@ -106,7 +107,7 @@ void Simulation::step_by_sweep(bool want_energy) {
 
   const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(omp_get_max_threads()), bands / 2);
   if (threads > 1 && model_.node_count() >= parallel_from_particles_) {
-#pragma omp parallel num_threads(static_cast<int>(threads))
+#pragma omp parallel num_threads(static_cast <int>(threads))
     {
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
       const std::size_t group_threads = static_cast<std::size_t>(omp_get_num_threads());

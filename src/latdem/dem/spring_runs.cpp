@@ -27,8 +27,8 @@ SpringRuns build_spring_runs(const SpringArrays& s, const BandSchedule& schedule
   if (!s.capacity.empty()) r.capacity.reserve(s.size());
   const auto key = [&](SpringId e) {
     return std::tuple{s.node_j[e] - s.node_i[e], std::bit_cast<std::uint64_t>(s.rest_direction[e].x),
-                      std::bit_cast<std::uint64_t>(s.rest_direction[e].y), std::bit_cast<std::uint64_t>(s.rest_length[e]),
-                      s.node_i[e]};
+                      std::bit_cast<std::uint64_t>(s.rest_direction[e].y),
+                      std::bit_cast<std::uint64_t>(s.rest_length[e]), s.node_i[e]};
   };
   std::vector<SpringId> part;
   const auto add_part = [&](std::size_t begin, std::size_t end, NodeId limit, bool crossing) {
@@ -51,8 +51,8 @@ SpringRuns build_spring_runs(const SpringArrays& s, const BandSchedule& schedule
       if (extends) {
         ++r.runs.back().count;
       } else {
-        r.runs.push_back({s.node_i[e], s.node_j[e] - s.node_i[e], 1, static_cast<std::uint32_t>(r.spring_of_slot.size()),
-                          s.rest_direction[e], s.rest_length[e]});
+        r.runs.push_back({s.node_i[e], s.node_j[e] - s.node_i[e], 1,
+                          static_cast<std::uint32_t>(r.spring_of_slot.size()), s.rest_direction[e], s.rest_length[e]});
       }
       r.spring_of_slot.push_back(e);
       r.stiffness_normal.push_back(s.stiffness_normal[e]);
@@ -79,7 +79,8 @@ void gather_slots(const SpringRuns& runs, std::span<const std::uint8_t> per_spri
 void runs_with_broken(const SpringRuns& runs, std::span<const double> broken_slot, std::vector<std::uint8_t>& per_run) {
   per_run.assign(runs.runs.size(), 0);
   for (std::size_t r = 0; r < runs.runs.size(); ++r) {
-    for (std::uint32_t k = 0; k < runs.runs[r].count; ++k) per_run[r] |= broken_slot[runs.runs[r].first_slot + k] != 0.0;
+    for (std::uint32_t k = 0; k < runs.runs[r].count; ++k)
+      per_run[r] |= broken_slot[runs.runs[r].first_slot + k] != 0.0;
   }
 }
 
@@ -111,8 +112,8 @@ inline double elongation(const SpringRun& run, Vec2 du) {
 
 /// Records the break of slot `slot` (spring i = first_i + k of `run`).
 template <Kinematics kKinematics, bool kShear>
-void record_break(const SpringRuns& R, std::size_t run_index, const SpringRun& run, std::ptrdiff_t k, double h, double g, const Vec2* u,
-                  RunRuptureState& rupture) {
+void record_break(const SpringRuns& R, std::size_t run_index, const SpringRun& run, std::ptrdiff_t k, double h,
+                  double g, const Vec2* u, RunRuptureState& rupture) {
   const std::size_t slot = run.first_slot + static_cast<std::size_t>(k);
   const double K = R.stiffness_normal[slot];
   const NodeId i = run.first_i + static_cast<NodeId>(k), j = i + run.offset;
@@ -169,8 +170,9 @@ inline Vec2 scalar_force(Vec2 n0, double L, double K, double dux, double duy, do
 
 /// scalar_force for a spring that can break (slot `first_slot + s` of run).
 template <Kinematics kKinematics>
-inline Vec2 scalar_force_with_rupture(const SpringRuns& R, std::size_t run_index, const SpringRun& run, std::ptrdiff_t s, double dux,
-                                      double duy, const PassArgs& a, double& energy, bool want_energy) {
+inline Vec2 scalar_force_with_rupture(const SpringRuns& R, std::size_t run_index, const SpringRun& run,
+                                      std::ptrdiff_t s, double dux, double duy, const PassArgs& a, double& energy,
+                                      bool want_energy) {
   const std::size_t slot = run.first_slot + static_cast<std::size_t>(s);
   const double K = R.stiffness_normal[slot];
   double h = 0.0;
@@ -222,7 +224,7 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
     simd::m8 breaking = simd::m8{};  // lanes whose spring may break (kRupture)
     // Whether the run holds broken springs: without, no re-contact law.
     const bool run_has_broken = kRupture && (a.rupture->run_has_broken.empty() || a.rupture->run_has_broken[r] != 0);
-    const auto forces = [&](std::ptrdiff_t s, v8& Fa, v8& Fb) __attribute__((always_inline)) {
+    const auto forces = [&](std::ptrdiff_t s, v8 & Fa, v8 & Fb) __attribute__((always_inline)) {
       const v8 du_a = simd::load(ui + 2 * s + off) - simd::load(ui + 2 * s);
       const v8 du_b = simd::load(ui + 2 * s + 8 + off) - simd::load(ui + 2 * s + 8);
       const v8 ka = simd::pairs(simd::load4(K + s)), kb = simd::pairs(simd::load4(K + s + 4));
@@ -261,8 +263,9 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
         }
         const v8 broken = simd::load(a.rupture->broken_slot.data() + slot);
         // An intact spring breaks when its tension minus capacity is >= 0.
-        breaking |= (simd::nonnegative(ka * ha - simd::low_pairs(capacity)) & simd::zero_lanes(simd::low_pairs(broken))) |
-                    (simd::nonnegative(kb * hb - simd::high_pairs(capacity)) & simd::zero_lanes(simd::high_pairs(broken)));
+        breaking |=
+            (simd::nonnegative(ka * ha - simd::low_pairs(capacity)) & simd::zero_lanes(simd::low_pairs(broken))) |
+            (simd::nonnegative(kb * hb - simd::high_pairs(capacity)) & simd::zero_lanes(simd::high_pairs(broken)));
         // A broken spring (1.0 in `broken`) pushes back in compression only
         // (re-contact): its normal force K h - K max(h, 0) is K min(h, 0),
         // exactly; an intact one's, K h - 0.
@@ -316,7 +319,7 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
     const auto scalar = [&](std::ptrdiff_t s) __attribute__((always_inline)) {
       if constexpr (kRupture) {
         return scalar_force_with_rupture<kKinematics>(R, r, run, s, ui[2 * s + off] - ui[2 * s],
-                                                       ui[2 * s + off + 1] - ui[2 * s + 1], a, energy, kEnergy);
+                                                      ui[2 * s + off + 1] - ui[2 * s + 1], a, energy, kEnergy);
       } else {
         return scalar_force<kKinematics>(n0, L, K[s], ui[2 * s + off] - ui[2 * s], ui[2 * s + off + 1] - ui[2 * s + 1],
                                          energy, kEnergy);
@@ -413,7 +416,8 @@ template <bool kRupture, bool kEnergy>
         const double* __restrict cap = R.capacity.data() + slot0;
         const double* __restrict b = a.rupture->broken_slot.data() + slot0;
         int any = 0;
-        for (std::ptrdiff_t s = 0; s < n; ++s) any |= static_cast<int>(b[s] == 0) & static_cast<int>(K[s] * H[s] >= cap[s]);
+        for (std::ptrdiff_t s = 0; s < n; ++s)
+          any |= static_cast<int>(b[s] == 0) & static_cast<int>(K[s] * H[s] >= cap[s]);
         if (any != 0) {
           for (std::ptrdiff_t s = 0; s < n; ++s) {
             if (b[s] == 0 && TensileRupture{cap[s]}.breaks(K[s] * H[s])) {
@@ -461,10 +465,14 @@ template <bool kRupture, bool kEnergy>
 }
 
 // One entry point per variant, each compiled in the vector versions above.
-#define LATDEM_SHEAR_PASS(NAME, RUPTURE, ENERGY) \
-  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { return shear_run_pass<RUPTURE, ENERGY>(a); }
-#define LATDEM_CENTRAL_PASS(NAME, KIN, ENERGY, RUPTURE) \
-  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { return central_pass<KIN, ENERGY, RUPTURE>(a); }
+#define LATDEM_SHEAR_PASS(NAME, RUPTURE, ENERGY)          \
+  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { \
+    return shear_run_pass<RUPTURE, ENERGY>(a);            \
+  }
+#define LATDEM_CENTRAL_PASS(NAME, KIN, ENERGY, RUPTURE)   \
+  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { \
+    return central_pass<KIN, ENERGY, RUPTURE>(a);         \
+  }
 LATDEM_CENTRAL_PASS(small_pass, Kinematics::small, false, false)
 LATDEM_CENTRAL_PASS(small_pass_energy, Kinematics::small, true, false)
 LATDEM_CENTRAL_PASS(small_pass_rupture, Kinematics::small, false, true)
@@ -498,25 +506,37 @@ double add_spring_run_forces(const SpringRuns& runs, Kinematics kinematics, std:
   if (kinematics == Kinematics::finite) {
     // build_lattice_model refuses shear springs with finite kinematics.
     switch (variant) {
-      case 0: return finite_pass(a);
-      case 1: return finite_pass_energy(a);
-      case 2: return finite_pass_rupture(a);
-      default: return finite_pass_rupture_energy(a);
+      case 0:
+        return finite_pass(a);
+      case 1:
+        return finite_pass_energy(a);
+      case 2:
+        return finite_pass_rupture(a);
+      default:
+        return finite_pass_rupture_energy(a);
     }
   }
   if (runs.has_shear()) {
     switch (variant) {
-      case 0: return shear_pass(a);
-      case 1: return shear_pass_energy(a);
-      case 2: return shear_pass_rupture(a);
-      default: return shear_pass_rupture_energy(a);
+      case 0:
+        return shear_pass(a);
+      case 1:
+        return shear_pass_energy(a);
+      case 2:
+        return shear_pass_rupture(a);
+      default:
+        return shear_pass_rupture_energy(a);
     }
   }
   switch (variant) {
-    case 0: return small_pass(a);
-    case 1: return small_pass_energy(a);
-    case 2: return small_pass_rupture(a);
-    default: return small_pass_rupture_energy(a);
+    case 0:
+      return small_pass(a);
+    case 1:
+      return small_pass_energy(a);
+    case 2:
+      return small_pass_rupture(a);
+    default:
+      return small_pass_rupture_energy(a);
   }
 }
 

@@ -25,12 +25,12 @@ struct SpringArrays;
 enum class Kinematics;
 
 struct SpringRun {
-  NodeId first_i = 0;        ///< node i of the run's first spring
-  NodeId offset = 0;         ///< j - i, the same for every spring of the run
-  std::uint32_t count = 0;   ///< springs in the run
+  NodeId first_i = 0;            ///< node i of the run's first spring
+  NodeId offset = 0;             ///< j - i, the same for every spring of the run
+  std::uint32_t count = 0;       ///< springs in the run
   std::uint32_t first_slot = 0;  ///< position of its first spring in the per-slot arrays
-  Vec2 rest_direction;       ///< n0, unit
-  double rest_length = 0.0;  ///< L, m
+  Vec2 rest_direction;           ///< n0, unit
+  double rest_length = 0.0;      ///< L, m
 };
 
 struct SpringRuns {
@@ -56,11 +56,11 @@ SpringRuns build_spring_runs(const SpringArrays& springs, const BandSchedule& sc
 /// Rupture as the run pass sees it: capacities and state per slot; the state
 /// per spring id (what the rest of latdem reads) is kept equal to it.
 struct RunRuptureState {
-  std::span<const double> capacity;        ///< per slot, N
-  std::span<double> broken_slot;           ///< per slot: 1.0 broken, 0.0 intact
-  std::span<std::uint8_t> broken_spring;   ///< per spring id
+  std::span<const double> capacity;       ///< per slot, N
+  std::span<double> broken_slot;          ///< per slot: 1.0 broken, 0.0 intact
+  std::span<std::uint8_t> broken_spring;  ///< per spring id
   std::vector<SpringBreak>* breaks = nullptr;
-  std::span<const Vec2> drift_velocity;    ///< see RuptureState
+  std::span<const Vec2> drift_velocity;  ///< see RuptureState
   double dt = 0.0;
   /// Per run, 1 if any of its springs is broken (kept by the pass; empty:
   /// every run may hold broken springs). A run without broken springs needs

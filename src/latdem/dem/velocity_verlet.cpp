@@ -1,8 +1,8 @@
 #include "latdem/dem/velocity_verlet.hpp"
 
+#include <omp.h>
 #include <algorithm>
 #include <cstddef>
-#include <omp.h>
 
 #include "latdem/core/simd.hpp"
 #include "latdem/core/vector_versions.hpp"
@@ -79,9 +79,9 @@ template <bool kClearForce, class Force>  // Force: double* (kClearForce) or con
 }
 
 LATDEM_VECTOR_VERSIONS void first_half_kick_and_drift(double* __restrict u, double* __restrict v,
-                                                      const double* __restrict f,
-                                                      const double* __restrict inverse_mass, std::ptrdiff_t begin,
-                                                      std::ptrdiff_t end, double half_dt, double keep, double dt) {
+                                                      const double* __restrict f, const double* __restrict inverse_mass,
+                                                      std::ptrdiff_t begin, std::ptrdiff_t end, double half_dt,
+                                                      double keep, double dt) {
   first_kick_drift<false>(u, v, f, inverse_mass, begin, end, half_dt, keep, dt);
 }
 
@@ -116,8 +116,12 @@ LATDEM_VECTOR_VERSIONS void second_half_kick(double* __restrict v, const double*
   }
 }
 
-double* components(std::span<Vec2> a) { return &a.data()->x; }
-const double* components(std::span<const Vec2> a) { return &a.data()->x; }
+double* components(std::span<Vec2> a) {
+  return &a.data()->x;
+}
+const double* components(std::span<const Vec2> a) {
+  return &a.data()->x;
+}
 
 }  // namespace
 
@@ -135,13 +139,14 @@ void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<c
   const double half_dt = 0.5 * dt;
   const double keep = 1.0 - damping * half_dt;
   for_particle_blocks(v.size(), [&](std::ptrdiff_t b, std::ptrdiff_t e) {
-    first_half_kick_and_drift(components(u), components(v), components(f), inverse_mass.data(), b, e,
-                              half_dt, keep, dt);
+    first_half_kick_and_drift(components(u), components(v), components(f), inverse_mass.data(), b, e, half_dt, keep,
+                              dt);
   });
 }
 
 void drift(std::span<Vec2> u, std::span<const Vec2> v, double dt) {
-  for_particle_blocks(u.size(), [&](std::ptrdiff_t b, std::ptrdiff_t e) { drift_block(components(u), components(v), b, e, dt); });
+  for_particle_blocks(u.size(),
+                      [&](std::ptrdiff_t b, std::ptrdiff_t e) { drift_block(components(u), components(v), b, e, dt); });
 }
 
 void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
