@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <bit>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <stdexcept>
@@ -125,11 +127,14 @@ void write_atomically(const std::filesystem::path& path, const char* who,
     throw std::runtime_error(fmt::format("{}: {} '{}'", who, why, path.string()));
   };
   {
+    // errno names the cause (no space left, permission, file too large);
+    // iostreams keep it from the failing call on the C libraries latdem uses.
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail("cannot open for writing");
+    if (!out) fail(fmt::format("cannot open ({}) for writing", errno != 0 ? std::strerror(errno) : "unknown error"));
     write(out);
     out.close();
-    if (!out) fail("write failed for");
+    if (!out) fail(fmt::format("write failed ({}) for", errno != 0 ? std::strerror(errno) : "unknown error"));
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);

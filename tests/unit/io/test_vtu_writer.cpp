@@ -3,6 +3,9 @@
 // for bit.
 #include <gtest/gtest.h>
 
+#include <cerrno>
+#include <cstring>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -355,7 +358,7 @@ TEST_F(VtuWriterTest, MismatchedSizesThrowInvalidArgument) {
   EXPECT_FALSE(fs::exists(dir_ / "bad.vtu.tmp"));
 }
 
-TEST_F(VtuWriterTest, MissingDirectoryThrowsRuntimeErrorNamingThePath) {
+TEST_F(VtuWriterTest, MissingDirectoryThrowsRuntimeErrorNamingThePathAndTheCause) {
   const fs::path file = dir_ / "no_such_dir" / "x.vtu";
   VtuPieces pieces;
   pieces.points = kPoints;
@@ -364,6 +367,7 @@ TEST_F(VtuWriterTest, MissingDirectoryThrowsRuntimeErrorNamingThePath) {
     FAIL() << "expected std::runtime_error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::strerror(ENOENT)), std::string::npos) << e.what();
   }
 
   PvdCollection pvd(dir_ / "no_such_dir" / "run.pvd");
