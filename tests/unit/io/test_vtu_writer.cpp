@@ -3,13 +3,12 @@
 // for bit.
 #include <gtest/gtest.h>
 
-#include <cerrno>
-#include <cstring>
-
 #include <algorithm>
 #include <bit>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
