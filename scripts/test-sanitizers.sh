@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds everything in build-asan/ with AddressSanitizer + UndefinedBehaviorSanitizer
 # (-DLATDEM_SANITIZE=ON, Debug at -O1 -g1 so asserts stay on and
-# reports have file:line, warnings still errors)
-# and runs the whole ctest suite under them. Exits non-zero on any sanitizer
+# reports have file:line, warnings still errors; for the ISA below the one
+# the normal suite runs, see isa_flags) and runs the whole ctest suite under them. Exits non-zero on any sanitizer
 # report, in a test executable or in a latdem binary a CLI test starts.
 #
 #   scripts/test-sanitizers.sh [CTEST ARGS...]   e.g. -R Fracture, or -E 'a|b'
@@ -31,8 +31,20 @@ export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:exitcode=86:check_initializa
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:exitcode=86"
 # No LeakSanitizer suppressions: GCC's libgomp reports no leak at exit here.
 
+# The vector passes exist in AVX-512, AVX2 and baseline versions and the
+# normal suite (scripts/test.sh) runs the one this CPU picks. This build runs
+# the next one down: on an AVX-512 CPU everything is built for AVX2
+# (x86-64-v3) without the runtime versions; on an AVX2 CPU, for the baseline.
+isa_flags=""
+if grep -qw avx512f /proc/cpuinfo; then
+  isa_flags="-march=x86-64-v3 -DLATDEM_NO_TARGET_CLONES"
+elif grep -qw avx2 /proc/cpuinfo; then
+  isa_flags="-DLATDEM_NO_TARGET_CLONES"
+fi
+echo "sanitizer build: CXXFLAGS ${isa_flags:-(none)}"
+
 start=$(date +%s)
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DCMAKE_CXX_FLAGS="$isa_flags" \
   -DLATDEM_SANITIZE=ON -DLATDEM_WERROR=ON -DCMAKE_EXPORT_COMPILE_COMMANDS=OFF >/dev/null
 # The build runs each test executable once (gtest_discover_tests), under the sanitizers too.
 cmake --build "$build" -j"$(nproc)"

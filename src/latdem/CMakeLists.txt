@@ -25,13 +25,14 @@ add_library(latdem
 )
 add_library(latdem::latdem ALIAS latdem)
 target_include_directories(latdem PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_compile_options(latdem PRIVATE ${LATDEM_WARNINGS})
+# No fused multiply-adds anywhere in the engine: whether the compiler forms
+# them depends on -march, and the engine promises the same bits for the same
+# case: from the strength generator on every machine, from the AVX-512, AVX2
+# and baseline versions of the vector passes, and from the fused step and the
+# step by passes (which repeat each other's arithmetic in different files).
+target_compile_options(latdem PRIVATE ${LATDEM_WARNINGS} -ffp-contract=off)
 target_link_libraries(latdem PUBLIC fmt::fmt Eigen3::Eigen OpenMP::OpenMP_CXX)
-# The strength generator promises the same numbers on every machine: no fused
-# multiply-adds that a compiler might or might not form.
-set_source_files_properties(fracture/counter_rng.cpp fracture/spring_strength.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-# The vectorised passes: sqrt must not set errno (or it does not vectorise),
-# and no fused multiply-adds, so that the AVX-512, AVX2 and baseline versions
-# of a pass give the same bits (and the fused step repeats the kick's arithmetic).
+# The vector passes: sqrt must not set errno (or it does not vectorise).
 # -Wno-psabi: simd.hpp's vectors cross only inlined calls, never an ABI boundary.
-set_source_files_properties(dem/spring_runs.cpp dem/velocity_verlet.cpp dem/simulation_sweep.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")
+set_source_files_properties(dem/spring_runs.cpp dem/velocity_verlet.cpp dem/simulation_sweep.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-Wno-psabi")
