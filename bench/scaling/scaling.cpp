@@ -6,7 +6,11 @@
 // same run on as many threads (docs/performance.md explains the byte count).
 //
 //   latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite]
-//                        [--threads 1,2] [--min-time SECONDS] [--triad-mib MIB]
+//                        [--threads 1,2] [--step fused,passes] [--min-time SECONDS]
+//                        [--triad-mib MIB]
+//
+// --step passes times the same step as separate passes over the whole arrays
+// (SimulationSetup::fused_step = false): what the fused sweep saves.
 //
 // Prints a Markdown table on stdout (and each row on stderr as it is measured).
 // A timed batch during which other processes used CPU is left out (column
@@ -118,8 +122,12 @@ int subdivisions_for(double target) {
 /// band, and each band's arrays stay in the cache from its first kick to its
 /// second: u, v and f read and written (96), 1/m read (8), and per spring
 /// its stiffness (8; the runs hold the rest). The same for both kinematics.
-double bytes_per_particle_step(double springs_per_particle) {
-  return 96.0 + 8.0 + 8.0 * springs_per_particle;
+/// The step by passes (--step passes) goes over the whole arrays three
+/// times instead: kick and drift (u, v, f, 1/m read, u, v written: 88), the
+/// force pass (f cleared 16, u read 16, f read and written 32), the second
+/// kick (v, f, 1/m read, v written: 56), and K per spring.
+double bytes_per_particle_step(double springs_per_particle, bool fused) {
+  return (fused ? 96.0 + 8.0 : 88.0 + 64.0 + 56.0) + 8.0 * springs_per_particle;
 }
 
 std::vector<std::string> split(const std::string& text) {
@@ -134,6 +142,7 @@ std::vector<std::string> split(const std::string& text) {
 int main(int argc, char** argv) {
   std::vector<double> sizes = {1e4, 1e5, 1e6, 4e6};
   std::vector<std::string> kinematics = {"small", "finite"};
+  std::vector<std::string> steps = {"fused"};  // "passes": the same step as separate passes (SimulationSetup::fused_step)
   std::vector<int> threads = {1};
   if (omp_get_max_threads() > 1) threads.push_back(omp_get_max_threads());
   double min_time = 1.0;
@@ -146,6 +155,8 @@ int main(int argc, char** argv) {
       for (const auto& s : split(argv[++k])) sizes.push_back(std::stod(s));
     } else if (arg == "--kinematics" && has_value) {
       kinematics = split(argv[++k]);
+    } else if (arg == "--step" && has_value) {
+      steps = split(argv[++k]);
     } else if (arg == "--threads" && has_value) {
       threads.clear();
       for (const auto& s : split(argv[++k])) threads.push_back(std::max(1, std::stoi(s)));
@@ -156,7 +167,7 @@ int main(int argc, char** argv) {
     } else {
       fmt::print(stderr,
                  "usage: latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite] [--threads 1,2] "
-                 "[--min-time S] [--triad-mib MIB]\n");
+                 "[--step fused,passes] [--min-time S] [--triad-mib MIB]\n");
       return 2;
     }
   }
@@ -173,6 +184,7 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
 
   const std::string case_file = std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml";
+  for (const std::string& step_kind : steps)
   for (const std::string& kin : kinematics) {
     for (double target : sizes) {
       const int nx = subdivisions_for(target);
@@ -180,10 +192,12 @@ int main(int argc, char** argv) {
           case_file, {fmt::format("lattice.subdivisions={}", nx), "springs.kinematics=" + kin, "time.dt=auto"});
       latdem::io::BuiltCase built = latdem::io::build_case(spec);
       const std::size_t particles = built.lattice.node_count(), springs = built.lattice.spring_count();
+      built.setup.fused_step = step_kind != "passes";
       latdem::Simulation sim(std::move(built.setup));
       built = {};  // what a run holds beside the simulation is not part of the step
       const double held = held_bytes_per_particle(sim);
-      const double bytes = bytes_per_particle_step(static_cast<double>(springs) / static_cast<double>(particles));
+      const double bytes =
+          bytes_per_particle_step(static_cast<double>(springs) / static_cast<double>(particles), step_kind != "passes");
       double one_thread = 0.0;
       for (int t : threads) {
         omp_set_num_threads(t);
@@ -223,7 +237,8 @@ int main(int argc, char** argv) {
         rows.push_back(
             {fmt::format("| {} | {} | {} | {} | {} | {:.4g} ms | {:.3g} | {:.2f} | {:.0f} | {:.2f} | {{}} | {:.0f} B | "
                          "{}/{}{} |",
-                         kin, t, particles, springs, nx, per_step * 1e3, rate, one_thread / per_step, bytes,
+                         step_kind == "passes" ? kin + " (passes)" : kin, t, particles, springs, nx, per_step * 1e3,
+                         rate, one_thread / per_step, bytes,
                          moved / 1e9, held, clean, batches, clean == 0 ? " (disturbed)" : ""),
              moved, t});
         fmt::print(
