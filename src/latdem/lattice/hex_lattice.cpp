@@ -3,18 +3,32 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace latdem {
 namespace {
 
 constexpr double kRowPitch = 0.86602540378443864676;  // sqrt(3)/2: row spacing / L
 
-int rows_that_fit(double height, double spacing) {
-  // The small tolerance keeps a lattice whose last row lands exactly on y = B.
-  return static_cast<int>(std::floor(height / (spacing * kRowPitch) + 1e-9)) + 1;
+/// x as an int, refused unless it is a finite count in [lowest, 2^30]: an
+/// out-of-range float-to-int cast is undefined behaviour, and no lattice
+/// that large fits in memory anyway.
+int checked_count(double x, int lowest, const char* what) {
+  if (!(x >= lowest && x <= 1073741824.0)) {
+    throw std::invalid_argument(std::string(what) + " must be between " + std::to_string(lowest) + " and 2^30, got " +
+                                std::to_string(x));
+  }
+  return static_cast<int>(x);
 }
 
-int nodes_in_row(int row, int subdivisions) { return row % 2 == 0 ? subdivisions + 1 : subdivisions; }
+int rows_that_fit(double height, double spacing) {
+  // The small tolerance keeps a lattice whose last row lands exactly on y = B.
+  return checked_count(std::floor(height / (spacing * kRowPitch) + 1e-9), 0, "the rows below the height") + 1;
+}
+
+int nodes_in_row(int row, int subdivisions) {
+  return row % 2 == 0 ? subdivisions + 1 : subdivisions;
+}
 
 /// Slots of the up to three springs a node owns towards higher node ids.
 enum ForwardSlot { kRight = 0, kUpLeft = 1, kUpRight = 2 };
@@ -35,8 +49,8 @@ LatticeGeometry lattice_geometry_from_subdivisions(double length, double height,
 LatticeGeometry lattice_geometry_from_spacing(double length, double height, double spacing) {
   const double ratio = length / spacing;
   const double nearest = std::round(ratio);
-  const int nx = std::abs(ratio - nearest) < 1e-9 * ratio ? static_cast<int>(nearest)
-                                                          : static_cast<int>(std::floor(ratio));
+  const int nx = checked_count(std::abs(ratio - nearest) < 1e-9 * ratio ? nearest : std::floor(ratio), 1,
+                               "the subdivisions length / spacing");
   LatticeGeometry g;
   g.length = length;
   g.height = height;
@@ -59,8 +73,12 @@ LatticeCounts lattice_counts(const LatticeGeometry& g) {
   return c;
 }
 
-double lattice_triangle_area(double spacing) { return 0.5 * kRowPitch * spacing * spacing; }
-double hexagon_area(double spacing) { return kRowPitch * spacing * spacing; }
+double lattice_triangle_area(double spacing) {
+  return 0.5 * kRowPitch * spacing * spacing;
+}
+double hexagon_area(double spacing) {
+  return kRowPitch * spacing * spacing;
+}
 
 HexLattice build_hex_lattice(const LatticeGeometry& g) {
   if (g.subdivisions < 2 || g.rows < 2) {
@@ -122,11 +140,9 @@ HexLattice build_hex_lattice(const LatticeGeometry& g) {
   for (int row = 0; row + 1 < g.rows; ++row) {
     if (row % 2 == 0) {
       for (int k = 0; k < nx; ++k) add_triangle(node_at(row, k), node_at(row, k + 1), node_at(row + 1, k));
-      for (int k = 0; k + 1 < nx; ++k)
-        add_triangle(node_at(row, k + 1), node_at(row + 1, k + 1), node_at(row + 1, k));
+      for (int k = 0; k + 1 < nx; ++k) add_triangle(node_at(row, k + 1), node_at(row + 1, k + 1), node_at(row + 1, k));
     } else {
-      for (int k = 0; k + 1 < nx; ++k)
-        add_triangle(node_at(row, k), node_at(row, k + 1), node_at(row + 1, k + 1));
+      for (int k = 0; k + 1 < nx; ++k) add_triangle(node_at(row, k), node_at(row, k + 1), node_at(row + 1, k + 1));
       for (int k = 0; k < nx; ++k) add_triangle(node_at(row, k), node_at(row + 1, k + 1), node_at(row + 1, k));
     }
   }

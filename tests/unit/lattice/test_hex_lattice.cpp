@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 #include "latdem/lattice/node_set.hpp"
 #include "support/lattice_fixtures.hpp"
@@ -14,9 +15,9 @@ TEST(HexLattice, SectionFourPlateHasThePapersParticleCountAndTheRegularSpringCou
   EXPECT_DOUBLE_EQ(g.spacing, 0.4 / 126);
   EXPECT_EQ(g.rows, 37);  // 36 row spacings of 2.750 mm = 99.0 mm <= B
   const HexLattice lat = build_hex_lattice(g);
-  EXPECT_EQ(lat.node_count(), 4681u);     // paper: 4681 particles, 9362 dof
-  EXPECT_EQ(lat.spring_count(), 13716u);  // paper: 13717 ("slightly modified" boundary)
-  EXPECT_EQ(lat.triangle_count(), 9036u); // paper's ANSYS mesh: 9072
+  EXPECT_EQ(lat.node_count(), 4681u);      // paper: 4681 particles, 9362 dof
+  EXPECT_EQ(lat.spring_count(), 13716u);   // paper: 13717 ("slightly modified" boundary)
+  EXPECT_EQ(lat.triangle_count(), 9036u);  // paper's ANSYS mesh: 9072
   const LatticeCounts c = lattice_counts(g);
   EXPECT_EQ(c.nodes, lat.node_count());
   EXPECT_EQ(c.springs, lat.spring_count());
@@ -130,4 +131,18 @@ TEST(NodeSets, ProbeEOfTheSectionFourPlateIsTheTopNodeAtMidLength) {
   EXPECT_NEAR(lat.position[*e].x, 0.2, 1e-15);
   EXPECT_EQ(lat.row_of[*e], 36);
   EXPECT_FALSE(nearest_node(lat, {}, {0.2, 0.1}).has_value());
+}
+
+TEST(HexLattice, GeometryRefusesCountsThatAreNotFiniteIntegersInRange) {
+  // Each would be an out-of-range float-to-int cast (undefined behaviour)
+  // if the geometry did not check it first.
+  EXPECT_THROW(lattice_geometry_from_spacing(0.4, 0.1, 0.0), std::invalid_argument);     // H / L infinite
+  EXPECT_THROW(lattice_geometry_from_spacing(0.4, 0.1, 1e-300), std::invalid_argument);  // nx beyond 2^30
+  EXPECT_THROW(lattice_geometry_from_spacing(0.4, 0.1, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(lattice_geometry_from_spacing(0.4, 0.1, 1.0), std::invalid_argument);     // nx = 0
+  EXPECT_THROW(lattice_geometry_from_spacing(0.4, 1e300, 0.01), std::invalid_argument);  // rows beyond 2^30
+  EXPECT_THROW(lattice_geometry_from_subdivisions(0.4, std::nan(""), 126), std::invalid_argument);
+  const LatticeGeometry ok = lattice_geometry_from_spacing(0.4, 0.1, 0.4 / 126);
+  EXPECT_EQ(ok.subdivisions, 126);
+  EXPECT_EQ(ok.rows, 37);
 }
