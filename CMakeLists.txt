@@ -24,10 +24,12 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 
 # AddressSanitizer + UndefinedBehaviorSanitizer on every target (scripts/test-sanitizers.sh).
-option(LATDEM_SANITIZE "Build every target with -fsanitize=address,undefined" OFF)
+# float-cast-overflow is not part of "undefined" in GCC or clang: an
+# out-of-range double-to-int cast (a lattice size from a case file) is.
+option(LATDEM_SANITIZE "Build every target with -fsanitize=address,undefined,float-cast-overflow" OFF)
 if(LATDEM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all)
   # GCC's -Wmaybe-uninitialized gives false positives under -fsanitize=address
   # (GCC's manual says so; GCC 12 flags std::regex's own code), which -Werror
   # would turn into build failures.
