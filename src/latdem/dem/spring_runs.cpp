@@ -25,10 +25,12 @@ SpringRuns build_spring_runs(const SpringArrays& s, const BandSchedule& schedule
   r.spring_of_slot.reserve(s.size());
   if (s.has_shear()) r.stiffness_shear.reserve(s.size());
   if (!s.capacity.empty()) r.capacity.reserve(s.size());
-  const auto key = [&](SpringId e) {
+  // Springs of one run share j - i, n0 and L bit for bit; within a part they
+  // are sorted by that, then by i, so each run is a stretch of the order.
+  const auto geometry = [&](SpringId e) {
     return std::tuple{s.node_j[e] - s.node_i[e], std::bit_cast<std::uint64_t>(s.rest_direction[e].x),
                       std::bit_cast<std::uint64_t>(s.rest_direction[e].y),
-                      std::bit_cast<std::uint64_t>(s.rest_length[e]), s.node_i[e]};
+                      std::bit_cast<std::uint64_t>(s.rest_length[e])};
   };
   std::vector<SpringId> part;
   const auto add_part = [&](std::size_t begin, std::size_t end, NodeId limit, bool crossing) {
@@ -37,17 +39,13 @@ SpringRuns build_spring_runs(const SpringArrays& s, const BandSchedule& schedule
       const bool crosses = schedule.empty() ? false : s.node_j[e] >= limit;
       if (crosses == crossing) part.push_back(static_cast<SpringId>(e));
     }
-    std::sort(part.begin(), part.end(), [&](SpringId a, SpringId b) { return key(a) < key(b); });
+    std::sort(part.begin(), part.end(), [&](SpringId a, SpringId b) {
+      return std::pair{geometry(a), s.node_i[a]} < std::pair{geometry(b), s.node_i[b]};
+    });
     for (std::size_t k = 0; k < part.size(); ++k) {
       const SpringId e = part[k];
-      bool extends = false;
-      if (!r.runs.empty() && k > 0) {
-        const SpringRun& last = r.runs.back();
-        const SpringId p = part[k - 1];
-        extends = std::get<0>(key(p)) == std::get<0>(key(e)) && std::get<1>(key(p)) == std::get<1>(key(e)) &&
-                  std::get<2>(key(p)) == std::get<2>(key(e)) && std::get<3>(key(p)) == std::get<3>(key(e)) &&
-                  s.node_i[e] == last.first_i + last.count;
-      }
+      const bool extends =
+          k > 0 && geometry(part[k - 1]) == geometry(e) && s.node_i[e] == r.runs.back().first_i + r.runs.back().count;
       if (extends) {
         ++r.runs.back().count;
       } else {
@@ -99,15 +97,32 @@ struct PassArgs {
   bool add_i = true, add_j = true;  ///< which ends take the forces (RunEnds)
 };
 
-/// Elongation of one spring of a run from its end displacements (as in
-/// spring_forces.cpp), for the energy a breaking spring releases.
+/// A central spring's elongation h and the unit direction of its force on
+/// its i end, from its end displacements du = u_j - u_i: the operations of
+/// spring_forces.cpp, one spring at a time (outside the vector blocks).
+struct CentralDeformation {
+  double h;
+  Vec2 direction;
+};
+
 template <Kinematics kKinematics>
-inline double elongation(const SpringRun& run, Vec2 du) {
+inline CentralDeformation central_deformation(const SpringRun& run, double dux, double duy) {
+  const Vec2 n0 = run.rest_direction;
   if constexpr (kKinematics == Kinematics::small) {
-    return dot(run.rest_direction, du);
+    return {n0.x * dux + n0.y * duy, n0};
   } else {
-    return norm(run.rest_length * run.rest_direction + du) - run.rest_length;
+    const double L = run.rest_length;
+    const Vec2 d0 = L * n0;
+    const double dx = d0.x + dux, dy = d0.y + duy;
+    const double len = std::sqrt(dx * dx + dy * dy);
+    const double inv = 1.0 / len;
+    return {len - L, {inv * dx, inv * dy}};
   }
+}
+
+/// The force on the i end of a spring with normal force K h.
+inline Vec2 central_force(double normal_force, const CentralDeformation& d) {
+  return {normal_force * d.direction.x, normal_force * d.direction.y};
 }
 
 /// Records the break of slot `slot` (spring i = first_i + k of `run`).
@@ -125,7 +140,7 @@ void record_break(const SpringRuns& R, std::size_t run_index, const SpringRun& r
     // Its elongation one step back comes from undoing the last drift, u - dt v.
     const std::span<const Vec2> v = rupture.drift_velocity;
     const Vec2 du_before = (u[j] - rupture.dt * v[j]) - (u[i] - rupture.dt * v[i]);
-    energy = released_energy(K, elongation<kKinematics>(run, du_before), h);
+    energy = released_energy(K, central_deformation<kKinematics>(run, du_before.x, du_before.y).h, h);
     if constexpr (kShear) {
       energy += released_energy(R.stiffness_shear[slot], dot(perpendicular(run.rest_direction), du_before), g);
     }
@@ -136,36 +151,12 @@ void record_break(const SpringRuns& R, std::size_t run_index, const SpringRun& r
   rupture.breaks->push_back({0.0, R.spring_of_slot[slot], K * h, energy});
 }
 
-/// The elongation h of a central spring, as central_pass computes it.
+/// One spring of central_pass outside its blocks of eight: the same operations.
 template <Kinematics kKinematics>
-inline double elongation_of(Vec2 n0, double L, double dux, double duy) {
-  if constexpr (kKinematics == Kinematics::small) {
-    return n0.x * dux + n0.y * duy;
-  } else {
-    const Vec2 d0 = L * n0;
-    const double dx = d0.x + dux, dy = d0.y + duy;
-    return std::sqrt(dx * dx + dy * dy) - L;
-  }
-}
-
-/// One spring of central_pass outside its blocks of four: the same operations.
-template <Kinematics kKinematics>
-inline Vec2 scalar_force(Vec2 n0, double L, double K, double dux, double duy, double& energy, bool want_energy) {
-  double h = 0.0;
-  Vec2 direction = n0;
-  if constexpr (kKinematics == Kinematics::small) {
-    h = n0.x * dux + n0.y * duy;
-  } else {
-    const Vec2 d0 = L * n0;
-    const double dx = d0.x + dux, dy = d0.y + duy;
-    const double len = std::sqrt(dx * dx + dy * dy);
-    const double inv = 1.0 / len;
-    h = len - L;
-    direction = {inv * dx, inv * dy};
-  }
-  if (want_energy) energy += 0.5 * K * h * h;
-  const double normal_force = K * h;
-  return {normal_force * direction.x, normal_force * direction.y};
+inline Vec2 scalar_force(const SpringRun& run, double K, double dux, double duy, double& energy, bool want_energy) {
+  const CentralDeformation d = central_deformation<kKinematics>(run, dux, duy);
+  if (want_energy) energy += 0.5 * K * d.h * d.h;
+  return central_force(K * d.h, d);
 }
 
 /// scalar_force for a spring that can break (slot `first_slot + s` of run).
@@ -175,25 +166,13 @@ inline Vec2 scalar_force_with_rupture(const SpringRuns& R, std::size_t run_index
                                       bool want_energy) {
   const std::size_t slot = run.first_slot + static_cast<std::size_t>(s);
   const double K = R.stiffness_normal[slot];
-  double h = 0.0;
-  Vec2 direction = run.rest_direction;
-  if constexpr (kKinematics == Kinematics::small) {
-    h = direction.x * dux + direction.y * duy;
-  } else {
-    const Vec2 d0 = run.rest_length * run.rest_direction;
-    const double dx = d0.x + dux, dy = d0.y + duy;
-    const double len = std::sqrt(dx * dx + dy * dy);
-    const double inv = 1.0 / len;
-    h = len - run.rest_length;
-    direction = {inv * dx, inv * dy};
+  const CentralDeformation d = central_deformation<kKinematics>(run, dux, duy);
+  if (a.rupture->broken_slot[slot] == 0.0 && TensileRupture{R.capacity[slot]}.breaks(K * d.h)) {
+    record_break<kKinematics, false>(R, run_index, run, s, d.h, 0.0, a.u, *a.rupture);
   }
-  if (a.rupture->broken_slot[slot] == 0.0 && TensileRupture{R.capacity[slot]}.breaks(K * h)) {
-    record_break<kKinematics, false>(R, run_index, run, s, h, 0.0, a.u, *a.rupture);
-  }
-  const bool slack = a.rupture->broken_slot[slot] != 0.0 && h > 0.0;
-  if (want_energy && !slack) energy += 0.5 * K * h * h;
-  const double normal_force = slack ? 0.0 : K * h;
-  return {normal_force * direction.x, normal_force * direction.y};
+  const bool slack = a.rupture->broken_slot[slot] != 0.0 && d.h > 0.0;
+  if (want_energy && !slack) energy += 0.5 * K * d.h * d.h;
+  return central_force(slack ? 0.0 : K * d.h, d);
 }
 
 /// The pass of central springs (no shear), eight
@@ -298,11 +277,11 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
         for (std::ptrdiff_t k = 0; k < end; ++k) {
           const std::size_t slot = run.first_slot + static_cast<std::size_t>(k);
           if (a.rupture->broken_slot[slot] != 0.0) continue;
-          double unused = 0.0;
-          const double dux = ui[2 * k + off] - ui[2 * k], duy = ui[2 * k + off + 1] - ui[2 * k + 1];
-          const double h = elongation_of<kKinematics>(n0, L, dux, duy);
+          const CentralDeformation d =
+              central_deformation<kKinematics>(run, ui[2 * k + off] - ui[2 * k], ui[2 * k + off + 1] - ui[2 * k + 1]);
+          const double h = d.h;
           if (!TensileRupture{cap[k]}.breaks(K[k] * h)) continue;
-          const Vec2 F = scalar_force<kKinematics>(n0, L, K[k], dux, duy, unused, false);
+          const Vec2 F = central_force(K[k] * h, d);
           record_break<kKinematics, false>(R, r, run, k, h, 0.0, a.u, *a.rupture);
           if (a.add_i) {
             fi[2 * k] -= F.x;
@@ -321,7 +300,7 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
         return scalar_force_with_rupture<kKinematics>(R, r, run, s, ui[2 * s + off] - ui[2 * s],
                                                       ui[2 * s + off + 1] - ui[2 * s + 1], a, energy, kEnergy);
       } else {
-        return scalar_force<kKinematics>(n0, L, K[s], ui[2 * s + off] - ui[2 * s], ui[2 * s + off + 1] - ui[2 * s + 1],
+        return scalar_force<kKinematics>(run, K[s], ui[2 * s + off] - ui[2 * s], ui[2 * s + off + 1] - ui[2 * s + 1],
                                          energy, kEnergy);
       }
     };
