@@ -1,5 +1,8 @@
 #pragma once
 // Small lattices and materials the tests share.
+#include <random>
+#include <vector>
+
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/lattice/node_set.hpp"
 
@@ -14,6 +17,15 @@ inline Material paper_material(double poisson_ratio = 0.33) {
 inline HexLattice small_lattice(int nx, int rows, double spacing = 0.01) {
   const double height = (rows - 1) * spacing * 0.8660254037844386 + 1e-9;
   return build_hex_lattice(lattice_geometry_from_spacing(nx * spacing, height, spacing));
+}
+
+/// Displacements with each component uniform in [-amplitude, amplitude], m.
+inline std::vector<Vec2> random_displacement(std::size_t n, double amplitude, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> uni(-amplitude, amplitude);
+  std::vector<Vec2> u(n);
+  for (auto& x : u) x = {uni(gen), uni(gen)};
+  return u;
 }
 
 /// Nodes that have all six neighbours.

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/linear_statics.hpp"
@@ -26,14 +25,6 @@ std::string variant_name(const testing::TestParamInfo<Variant>& info) {
          std::to_string(static_cast<int>(std::lround(100 * info.param.poisson_ratio)));
 }
 
-std::vector<Vec2> random_displacement(std::size_t n, double amplitude, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> uni(-amplitude, amplitude);
-  std::vector<Vec2> u(n);
-  for (auto& x : u) x = {uni(gen), uni(gen)};
-  return u;
-}
-
 class SpringForces : public testing::TestWithParam<Variant> {
  protected:
   LatticeModel model_ = build_lattice_model(test::small_lattice(6, 5), test::paper_material(GetParam().poisson_ratio),
@@ -44,7 +35,7 @@ class SpringForces : public testing::TestWithParam<Variant> {
 
 TEST_P(SpringForces, AreEqualAndOppositeSoTheyAddToZero) {
   // Large displacements (10 % of L) so finite kinematics is really nonlinear.
-  const auto u = random_displacement(model_.node_count(), 1e-3, 1);
+  const auto u = test::random_displacement(model_.node_count(), 1e-3, 1);
   std::vector<Vec2> f(model_.node_count());
   compute_lattice_forces(model_, u, f);
   Vec2 total;
@@ -62,7 +53,7 @@ TEST_P(SpringForces, AreEqualAndOppositeSoTheyAddToZero) {
 }
 
 TEST_P(SpringForces, AreMinusTheGradientOfTheElasticEnergy) {
-  auto u = random_displacement(model_.node_count(), 1e-3, 2);
+  auto u = test::random_displacement(model_.node_count(), 1e-3, 2);
   std::vector<Vec2> f(model_.node_count());
   compute_lattice_forces(model_, u, f);
   const double h = 1e-8;  // m; central difference error ~ h^2 E'''
@@ -84,7 +75,7 @@ TEST_P(SpringForces, AreMinusTheGradientOfTheElasticEnergy) {
 }
 
 TEST_P(SpringForces, AgreeWithTheAssembledStiffnessForSmallDisplacements) {
-  const auto u = random_displacement(model_.node_count(), 1e-9, 3);  // tiny: finite ~ linear
+  const auto u = test::random_displacement(model_.node_count(), 1e-9, 3);  // tiny: finite ~ linear
   std::vector<Vec2> f(model_.node_count());
   compute_lattice_forces(model_, u, f);
   const auto K = assemble_small_strain_stiffness(model_);
@@ -111,23 +102,23 @@ INSTANTIATE_TEST_SUITE_P(AllModels, SpringForces,
 
 TEST(FiniteKinematics, ARigidRotationBy30DegreesAndATranslationGiveNoForce) {
   for (auto kind : {SpringModel::k1, SpringModel::central_area}) {
-  const LatticeModel model = build_lattice_model(test::small_lattice(8, 6), test::paper_material(0.45),
-                                                 {kind, Kinematics::finite, BoundaryTreatment::paper});
-  const double angle = M_PI / 6;
-  const Vec2 shift{0.013, -0.021};
-  std::vector<Vec2> u(model.node_count());
-  for (std::size_t n = 0; n < u.size(); ++n) {
-    const Vec2 X = model.reference_position[n];
-    const Vec2 x{std::cos(angle) * X.x - std::sin(angle) * X.y, std::sin(angle) * X.x + std::cos(angle) * X.y};
-    u[n] = x + shift - X;
-  }
-  std::vector<Vec2> f(model.node_count());
-  const double energy = compute_lattice_forces(model, u, f, nullptr, true);
-  // Round-off of |d| - L is ~1e-16 L; times K that is ~1e-11 N.
-  const double K = model.springs.stiffness_normal[0];
-  const double L = model.springs.rest_length[0];
-  for (const Vec2& x : f) EXPECT_LT(norm(x), 1e-13 * K * L) << spring_model_name(kind);
-  EXPECT_LT(energy, 1e-24 * K * L * L);
+    const LatticeModel model = build_lattice_model(test::small_lattice(8, 6), test::paper_material(0.45),
+                                                   {kind, Kinematics::finite, BoundaryTreatment::paper});
+    const double angle = M_PI / 6;
+    const Vec2 shift{0.013, -0.021};
+    std::vector<Vec2> u(model.node_count());
+    for (std::size_t n = 0; n < u.size(); ++n) {
+      const Vec2 X = model.reference_position[n];
+      const Vec2 x{std::cos(angle) * X.x - std::sin(angle) * X.y, std::sin(angle) * X.x + std::cos(angle) * X.y};
+      u[n] = x + shift - X;
+    }
+    std::vector<Vec2> f(model.node_count());
+    const double energy = compute_lattice_forces(model, u, f, nullptr, true);
+    // Round-off of |d| - L is ~1e-16 L; times K that is ~1e-11 N.
+    const double K = model.springs.stiffness_normal[0];
+    const double L = model.springs.rest_length[0];
+    for (const Vec2& x : f) EXPECT_LT(norm(x), 1e-13 * K * L) << spring_model_name(kind);
+    EXPECT_LT(energy, 1e-24 * K * L * L);
   }
 }
 
@@ -153,13 +144,16 @@ TEST(LatticeModel, MassesFollowEquation2OrTheTriangleShares) {
   const double hexagon = std::sqrt(3.0) / 2 * 0.01 * 0.01 * m.thickness * m.density;
   for (double mass : paper.mass) EXPECT_DOUBLE_EQ(mass, hexagon);
 
-  const LatticeModel consistent = build_lattice_model(lat, m, {SpringModel::k1, Kinematics::small, BoundaryTreatment::consistent});
+  const LatticeModel consistent =
+      build_lattice_model(lat, m, {SpringModel::k1, Kinematics::small, BoundaryTreatment::consistent});
   double total = 0.0;
   for (double mass : consistent.mass) total += mass;
-  EXPECT_NEAR(total, static_cast<double>(lat.triangle_count()) * lattice_triangle_area(0.01) * m.thickness * m.density, 1e-12 * total);
+  EXPECT_NEAR(total, static_cast<double>(lat.triangle_count()) * lattice_triangle_area(0.01) * m.thickness * m.density,
+              1e-12 * total);
   for (NodeId n : test::interior_nodes(lat)) EXPECT_NEAR(consistent.mass[n], hexagon, 1e-15);
   for (std::size_t e = 0; e < lat.spring_count(); ++e) {
-    EXPECT_DOUBLE_EQ(consistent.springs.stiffness_normal[e], paper.springs.stiffness_normal[e] * 0.5 * lat.spring_triangles[e]);
+    EXPECT_DOUBLE_EQ(consistent.springs.stiffness_normal[e],
+                     paper.springs.stiffness_normal[e] * 0.5 * lat.spring_triangles[e]);
   }
 }
 

@@ -17,14 +17,6 @@ using namespace latdem;
 
 namespace {
 
-std::vector<Vec2> random_displacement(std::size_t n, double amplitude, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> uni(-amplitude, amplitude);
-  std::vector<Vec2> u(n);
-  for (auto& x : u) x = {uni(gen), uni(gen)};
-  return u;
-}
-
 double max_norm(const std::vector<Vec2>& f) {
   double m = 0.0;
   for (Vec2 x : f) m = std::max(m, norm(x));
@@ -104,7 +96,7 @@ TEST(SpringRuns, GiveTheForcesAndEnergyOfTheOneSpringAtATimePass) {
       const LatticeModel m = wide_model(c.model, c.kinematics, hole);
       const SpringRuns runs = build_spring_runs(m.springs, m.schedule);
       // 5 % of L: finite kinematics is really nonlinear.
-      const auto u = random_displacement(m.node_count(), 5e-4, 7);
+      const auto u = test::random_displacement(m.node_count(), 5e-4, 7);
       std::vector<Vec2> f_one(m.node_count()), f_runs(m.node_count());
       const double e_one = compute_spring_forces_and_energy(m.springs, m.kinematics, u, f_one);
       const double e_runs = run_pass(m, runs, u, f_runs, nullptr, true);
@@ -133,8 +125,8 @@ TEST(SpringRuns, BreakTheSpringsTheOneSpringAtATimePassBreaksAndPushBackOnlyInCo
       m.springs.capacity[e] = m.springs.stiffness_normal[e] * 2e-4 * (0.5 + uni(gen));
     }
     const SpringRuns runs = build_spring_runs(m.springs, m.schedule);
-    const auto u = random_displacement(m.node_count(), 5e-4, 11);
-    const auto v = random_displacement(m.node_count(), 1.0, 12);
+    const auto u = test::random_displacement(m.node_count(), 5e-4, 11);
+    const auto v = test::random_displacement(m.node_count(), 1.0, 12);
 
     std::vector<std::uint8_t> broken_one(m.springs.size(), 0), broken_runs(m.springs.size(), 0);
     std::vector<SpringBreak> breaks_one, breaks_runs;
@@ -179,7 +171,7 @@ TEST(SpringRuns, AnIrregularLatticeMakesShortRunsThatAreStillExact) {
   }
   const SpringRuns runs = build_spring_runs(m.springs, m.schedule);
   EXPECT_EQ(runs.runs.size(), m.springs.size());
-  const auto u = random_displacement(m.node_count(), 5e-4, 9);
+  const auto u = test::random_displacement(m.node_count(), 5e-4, 9);
   std::vector<Vec2> f_one(m.node_count()), f_runs(m.node_count());
   compute_spring_forces(m.springs, m.kinematics, u, f_one);
   run_pass(m, runs, u, f_runs, nullptr, false);

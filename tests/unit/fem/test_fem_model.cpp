@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <random>
 
 #include "latdem/dem/linear_statics.hpp"
 #include "latdem/dem/simulation.hpp"
@@ -20,20 +19,14 @@ using namespace latdem::fem;
 
 namespace {
 
-HexLattice patch_lattice() { return build_hex_lattice(lattice_geometry_from_spacing(0.12, 0.07, 0.01)); }
+HexLattice patch_lattice() {
+  return build_hex_lattice(lattice_geometry_from_spacing(0.12, 0.07, 0.01));
+}
 
 Material material(double nu, PlaneModel plane = PlaneModel::plane_stress) {
   Material m = test::paper_material(nu);
   m.plane = plane;
   return m;
-}
-
-std::vector<Vec2> random_displacement(std::size_t n, double amplitude, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> uni(-amplitude, amplitude);
-  std::vector<Vec2> u(n);
-  for (auto& x : u) x = {uni(gen), uni(gen)};
-  return u;
 }
 
 /// u = G X + c for every node.
@@ -53,7 +46,9 @@ double max_norm(const std::vector<Vec2>& v) {
 }
 
 /// Force scale of a unit strain on one element edge, E s L (N).
-double unit_strain_force(const Material& m, double spacing) { return m.youngs_modulus * m.thickness * spacing; }
+double unit_strain_force(const Material& m, double spacing) {
+  return m.youngs_modulus * m.thickness * spacing;
+}
 
 class FemKinematics : public testing::TestWithParam<Kinematics> {};
 
@@ -85,7 +80,7 @@ TEST_P(FemKinematics, ForcesAreMinusTheEnergyGradient) {
   // finite kinematics is far from linear.
   const HexLattice lat = test::small_lattice(5, 4);
   const auto model = LinearTriangleModel::setup(lat, material(0.3, PlaneModel::plane_strain), GetParam());
-  auto u = random_displacement(lat.node_count(), 1e-3, 7);
+  auto u = test::random_displacement(lat.node_count(), 1e-3, 7);
   std::vector<Vec2> f(lat.node_count()), scratch(lat.node_count());
   (void)model.compute(u, f, false);
   const double scale = max_norm(f);
@@ -106,7 +101,7 @@ TEST_P(FemKinematics, ForcesAreMinusTheEnergyGradient) {
 TEST_P(FemKinematics, ForcesAddToZero) {
   const HexLattice lat = test::small_lattice(6, 5);
   const auto model = LinearTriangleModel::setup(lat, material(0.2), GetParam());
-  const auto u = random_displacement(lat.node_count(), 1e-3, 3);
+  const auto u = test::random_displacement(lat.node_count(), 1e-3, 3);
   std::vector<Vec2> f(lat.node_count());
   (void)model.compute(u, f, false);
   Vec2 total;
@@ -128,7 +123,7 @@ TEST_P(FemKinematics, SmallKinematicsIsMinusKu) {
   const HexLattice lat = test::small_lattice(6, 5);
   const auto model = LinearTriangleModel::setup(lat, material(0.25), GetParam());
   const double amplitude = GetParam() == Kinematics::small ? 1e-3 : 1e-9;
-  const auto u = random_displacement(lat.node_count(), amplitude, 5);
+  const auto u = test::random_displacement(lat.node_count(), amplitude, 5);
   std::vector<Vec2> f(lat.node_count());
   const double energy = model.compute(u, f, true);
   Eigen::VectorXd uv(2 * static_cast<Eigen::Index>(u.size()));
@@ -231,7 +226,7 @@ TEST(FemModel, HistoriesEqualConsistentK1LatticeAtOneThird) {
   const double dt = 0.5 * 2.0 / std::sqrt(fem->max_frequency_squared_bound(particles.mass));
   Simulation a(SimulationSetup{dem, {}, {}, dt, 0.0});
   Simulation b(SimulationSetup{particles, {}, {}, dt, 0.0, fem});
-  const auto u0 = random_displacement(lat.node_count(), 1e-6, 11);
+  const auto u0 = test::random_displacement(lat.node_count(), 1e-6, 11);
   std::copy(u0.begin(), u0.end(), a.mutable_displacement().begin());
   std::copy(u0.begin(), u0.end(), b.mutable_displacement().begin());
   a.refresh();
@@ -262,9 +257,11 @@ TEST(FemModel, StabilityBoundIsSafeAndWithinAFactorTwo) {
     for (const auto* mass : {&lumped, &uniform}) {
       const Eigen::MatrixXd K = Eigen::MatrixXd(model.assemble_stiffness());
       Eigen::VectorXd inv_sqrt_m(K.rows());
-      for (Eigen::Index d = 0; d < K.rows(); ++d) inv_sqrt_m[d] = 1.0 / std::sqrt((*mass)[static_cast<std::size_t>(d / 2)]);
+      for (Eigen::Index d = 0; d < K.rows(); ++d)
+        inv_sqrt_m[d] = 1.0 / std::sqrt((*mass)[static_cast<std::size_t>(d / 2)]);
       const Eigen::MatrixXd A = inv_sqrt_m.asDiagonal() * K * inv_sqrt_m.asDiagonal();
-      const double exact = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+      const double exact =
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
       const double bound = model.max_frequency_squared_bound(*mass);
       EXPECT_GE(bound, exact * (1.0 - 1e-12));
       EXPECT_LE(bound, (mass == &lumped ? 2.0 : 2.5) * exact);
