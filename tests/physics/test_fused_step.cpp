@@ -9,6 +9,7 @@
 #include "latdem/dem/simulation.hpp"
 #include "latdem/dem/stability.hpp"
 #include "support/lattice_fixtures.hpp"
+#include "support/simulation_outcome.hpp"
 
 using namespace latdem;
 
@@ -48,11 +49,7 @@ SimulationSetup strip_setup(const Options& o) {
   return setup;
 }
 
-struct Outcome {
-  std::vector<Vec2> u, v, f, reactions;
-  double external_work, damping_work, elastic_energy;
-  std::size_t breaks;
-};
+using Outcome = test::SimulationOutcome;
 
 Outcome run(const Options& o, bool fused, int threads, int steps) {
   omp_set_num_threads(threads);
@@ -60,37 +57,9 @@ Outcome run(const Options& o, bool fused, int threads, int steps) {
   setup.fused_step = fused;
   Simulation sim(setup);
   for (int n = 1; n <= steps; ++n) sim.step(n % 50 == 0);
-  Outcome out{{sim.displacement().begin(), sim.displacement().end()},
-              {sim.velocity().begin(), sim.velocity().end()},
-              {sim.force().begin(), sim.force().end()},
-              {},
-              sim.external_work(),
-              sim.damping_work(),
-              sim.elastic_energy(),
-              sim.breaks().size()};
-  for (std::size_t w = 0; w < sim.walls().size(); ++w) out.reactions.push_back(sim.wall_reaction(w));
+  const Outcome out = test::outcome_of(sim);
   omp_set_num_threads(1);
   return out;
-}
-
-void expect_bitwise_equal(const Outcome& a, const Outcome& b) {
-  ASSERT_EQ(a.u.size(), b.u.size());
-  for (std::size_t n = 0; n < a.u.size(); ++n) {
-    ASSERT_EQ(a.u[n].x, b.u[n].x) << n;
-    ASSERT_EQ(a.u[n].y, b.u[n].y) << n;
-    ASSERT_EQ(a.v[n].x, b.v[n].x) << n;
-    ASSERT_EQ(a.v[n].y, b.v[n].y) << n;
-    ASSERT_EQ(a.f[n].x, b.f[n].x) << n;
-    ASSERT_EQ(a.f[n].y, b.f[n].y) << n;
-  }
-  for (std::size_t w = 0; w < a.reactions.size(); ++w) {
-    EXPECT_EQ(a.reactions[w].x, b.reactions[w].x);
-    EXPECT_EQ(a.reactions[w].y, b.reactions[w].y);
-  }
-  EXPECT_EQ(a.external_work, b.external_work);
-  EXPECT_EQ(a.damping_work, b.damping_work);
-  EXPECT_EQ(a.elastic_energy, b.elastic_energy);
-  EXPECT_EQ(a.breaks, b.breaks);
 }
 
 class FusedStep : public testing::TestWithParam<Options> {};
@@ -100,10 +69,10 @@ class FusedStep : public testing::TestWithParam<Options> {};
 TEST_P(FusedStep, IsBitwiseTheStepBySeparatePassesOnOneAndSeveralThreads) {
   const Outcome passes = run(GetParam(), false, 1, 400);
   EXPECT_GT(std::abs(passes.external_work), 0.0);
-  if (GetParam().fracture) EXPECT_GT(passes.breaks, 10u);
-  expect_bitwise_equal(passes, run(GetParam(), true, 1, 400));
-  expect_bitwise_equal(passes, run(GetParam(), true, 2, 400));
-  expect_bitwise_equal(passes, run(GetParam(), true, 3, 400));
+  if (GetParam().fracture) EXPECT_GT(passes.breaks.size(), 10u);
+  test::expect_bitwise_equal(passes, run(GetParam(), true, 1, 400));
+  test::expect_bitwise_equal(passes, run(GetParam(), true, 2, 400));
+  test::expect_bitwise_equal(passes, run(GetParam(), true, 3, 400));
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, FusedStep,

@@ -9,18 +9,13 @@
 #include <omp.h>
 
 #include "latdem_io/case_setup.hpp"
+#include "support/simulation_outcome.hpp"
 
 using namespace latdem;
 
 namespace {
 
-struct Outcome {
-  std::vector<Vec2> u, v;
-  std::vector<SpringBreak> breaks;
-  double energy = 0.0;
-  std::vector<Vec2> reactions;
-  double work = 0.0;
-};
+using Outcome = test::SimulationOutcome;
 
 Outcome run_with_threads(int threads, const std::string& case_file, const std::vector<std::string>& overrides,
                          std::int64_t steps) {
@@ -29,37 +24,9 @@ Outcome run_with_threads(int threads, const std::string& case_file, const std::v
   c.setup.parallel_from_particles = 0;
   Simulation sim(c.setup);
   for (std::int64_t n = 1; n <= steps; ++n) sim.step(n == steps);
-  Outcome o{{sim.displacement().begin(), sim.displacement().end()},
-            {sim.velocity().begin(), sim.velocity().end()},
-            sim.breaks(),
-            sim.elastic_energy()};
-  for (std::size_t w = 0; w < sim.walls().size(); ++w) o.reactions.push_back(sim.wall_reaction(w));
-  o.work = sim.external_work();
+  const Outcome o = test::outcome_of(sim);
   omp_set_num_threads(1);
   return o;
-}
-
-void expect_identical(const Outcome& a, const Outcome& b) {
-  ASSERT_EQ(a.u.size(), b.u.size());
-  for (std::size_t n = 0; n < a.u.size(); ++n) {
-    ASSERT_EQ(a.u[n].x, b.u[n].x) << n;
-    ASSERT_EQ(a.u[n].y, b.u[n].y) << n;
-    ASSERT_EQ(a.v[n].x, b.v[n].x) << n;
-    ASSERT_EQ(a.v[n].y, b.v[n].y) << n;
-  }
-  ASSERT_EQ(a.breaks.size(), b.breaks.size());
-  for (std::size_t k = 0; k < a.breaks.size(); ++k) {
-    ASSERT_EQ(a.breaks[k].spring, b.breaks[k].spring);
-    ASSERT_EQ(a.breaks[k].time, b.breaks[k].time);
-    ASSERT_EQ(a.breaks[k].energy, b.breaks[k].energy);
-  }
-  EXPECT_EQ(a.energy, b.energy);
-  ASSERT_EQ(a.reactions.size(), b.reactions.size());
-  for (std::size_t w = 0; w < a.reactions.size(); ++w) {
-    EXPECT_EQ(a.reactions[w].x, b.reactions[w].x);
-    EXPECT_EQ(a.reactions[w].y, b.reactions[w].y);
-  }
-  EXPECT_EQ(a.work, b.work);
 }
 
 }  // namespace
@@ -70,8 +37,8 @@ TEST(ThreadDeterminism, ElasticPlateIsBitwiseTheSameOnOneTwoAndThreeThreads) {
   for (const char* kinematics : {"springs.kinematics=small", "springs.kinematics=finite"}) {
     const Outcome one = run_with_threads(1, "plate-elastic.toml", {kinematics}, 2000);
     EXPECT_NE(one.reactions.at(1).x, 0.0);  // the moving wall CD
-    expect_identical(one, run_with_threads(2, "plate-elastic.toml", {kinematics}, 2000));
-    expect_identical(one, run_with_threads(3, "plate-elastic.toml", {kinematics}, 2000));
+    test::expect_bitwise_equal(one, run_with_threads(2, "plate-elastic.toml", {kinematics}, 2000));
+    test::expect_bitwise_equal(one, run_with_threads(3, "plate-elastic.toml", {kinematics}, 2000));
   }
 }
 
@@ -80,8 +47,8 @@ TEST(ThreadDeterminism, FractureRunIsBitwiseTheSameOnOneTwoAndThreeThreads) {
   const std::vector<std::string> o = {"fracture.strength=8e6", "fracture.standard_deviation=0.8e6", "time.safety=0.2"};
   const Outcome one = run_with_threads(1, "plate-fracture-heterogeneous.toml", o, 3000);
   ASSERT_GT(one.breaks.size(), 10u);
-  expect_identical(one, run_with_threads(2, "plate-fracture-heterogeneous.toml", o, 3000));
-  expect_identical(one, run_with_threads(3, "plate-fracture-heterogeneous.toml", o, 3000));
+  test::expect_bitwise_equal(one, run_with_threads(2, "plate-fracture-heterogeneous.toml", o, 3000));
+  test::expect_bitwise_equal(one, run_with_threads(3, "plate-fracture-heterogeneous.toml", o, 3000));
 }
 
 TEST(ThreadDeterminism, SpringAreaModelIsBitwiseTheSameOnOneAndTwoThreads) {
@@ -89,5 +56,5 @@ TEST(ThreadDeterminism, SpringAreaModelIsBitwiseTheSameOnOneAndTwoThreads) {
   const std::vector<std::string> o = {"lattice.subdivisions=340", "springs.model=central_area",
                                       "material.poisson_ratio=0.2", "springs.kinematics=finite", "time.dt=auto"};
   const Outcome one = run_with_threads(1, "plate-elastic.toml", o, 800);
-  expect_identical(one, run_with_threads(2, "plate-elastic.toml", o, 800));
+  test::expect_bitwise_equal(one, run_with_threads(2, "plate-elastic.toml", o, 800));
 }
