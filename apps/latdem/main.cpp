@@ -55,6 +55,24 @@ void print_setup(const latdem::io::CaseSpec& spec, const latdem::io::BuiltCase& 
   }
 }
 
+/// Runs a command and turns what it throws into latdem's message on stderr
+/// and exit status: 2 for bad input, 3 for a blow-up, 1 for any other failure.
+template <class Command>
+int with_exit_status(Command&& command) {
+  try {
+    return command();
+  } catch (const latdem::io::CaseError& e) {
+    fmt::print(stderr, "latdem: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const latdem::io::BlowUpError& e) {
+    fmt::print(stderr, "latdem: blow-up: {} (diagnostics in blowup.json)\n", e.what());
+    return kExitBlowUp;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "latdem: failed: {}\n", e.what());
+    return 1;
+  }
+}
+
 void print_progress(const latdem::io::RunProgress& p) {
   const double rate = p.seconds > 0 ? static_cast<double>(p.step) / p.seconds : 0.0;
   const double left = rate > 0 ? static_cast<double>(p.steps - p.step) / rate : 0.0;
@@ -67,7 +85,7 @@ void print_progress(const latdem::io::RunProgress& p) {
 
 int run_study_command(const std::string& file, const std::vector<std::string>& overrides, const std::string& out_dir,
                       unsigned jobs, bool plots) {
-  try {
+  return with_exit_status([&] {
     latdem::io::StudySpec spec = latdem::io::load_study(file, overrides);
     if (!out_dir.empty()) spec.output_dir = out_dir;
     fmt::print("study       {}: base case {}, {} Poisson's ratios x {} models, {} at a time\n", file,
@@ -86,21 +104,12 @@ int run_study_command(const std::string& file, const std::vector<std::string>& o
       }
     }
     return 0;
-  } catch (const latdem::io::CaseError& e) {
-    fmt::print(stderr, "latdem: error: {}\n", e.what());
-    return kExitBadInput;
-  } catch (const latdem::io::BlowUpError& e) {
-    fmt::print(stderr, "latdem: blow-up: {} (diagnostics in blowup.json)\n", e.what());
-    return kExitBlowUp;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "latdem: failed: {}\n", e.what());
-    return 1;
-  }
+  });
 }
 
 int run_export_lammps_command(const std::string& file, const std::vector<std::string>& overrides,
                               const std::string& dir) {
-  try {
+  return with_exit_status([&] {
     // The case is built exactly as `run` builds it.
     const latdem::io::CaseSpec spec = latdem::io::load_case(file, overrides);
     const latdem::io::BuiltCase built = latdem::io::build_case(spec);
@@ -113,16 +122,7 @@ int run_export_lammps_command(const std::string& file, const std::vector<std::st
     fmt::print("run it      cd '{}' && lmp -in in.latdem   (writes lammps-history.txt)\n", dir);
     for (const auto& note : e.notes) fmt::print("note        {}\n", note);
     return 0;
-  } catch (const latdem::io::CaseError& e) {
-    fmt::print(stderr, "latdem: error: {}\n", e.what());
-    return kExitBadInput;
-  } catch (const latdem::io::BlowUpError& e) {
-    fmt::print(stderr, "latdem: blow-up: {} (diagnostics in blowup.json)\n", e.what());
-    return kExitBlowUp;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "latdem: failed: {}\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace
@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
   }
-  try {
+  return with_exit_status([&] {
     std::optional<latdem::io::LoadedCheckpoint> loaded;
     latdem::io::CaseSpec spec;
     if (resuming) {
@@ -275,14 +275,5 @@ int main(int argc, char** argv) {
                  wall["final_reaction"]["Rx"].get<double>(), wall["time_average_reaction"]["Rx"].get<double>());
     }
     return 0;
-  } catch (const latdem::io::CaseError& e) {
-    fmt::print(stderr, "latdem: error: {}\n", e.what());
-    return kExitBadInput;
-  } catch (const latdem::io::BlowUpError& e) {
-    fmt::print(stderr, "latdem: blow-up: {} (diagnostics in blowup.json)\n", e.what());
-    return kExitBlowUp;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "latdem: failed: {}\n", e.what());
-    return 1;
-  }
+  });
 }
