@@ -481,42 +481,15 @@ double add_spring_run_forces(const SpringRuns& runs, Kinematics kinematics, std:
   // The j ends alone: the energy was counted with the i ends.
   if (ends == RunEnds::j) want_energy = false;
   const PassArgs a{&runs, u.data(), f.data(), rupture, run_begin, run_end, ends != RunEnds::j, ends != RunEnds::i};
-  const int variant = (rupture != nullptr ? 2 : 0) + (want_energy ? 1 : 0);
-  if (kinematics == Kinematics::finite) {
-    // build_lattice_model refuses shear springs with finite kinematics.
-    switch (variant) {
-      case 0:
-        return finite_pass(a);
-      case 1:
-        return finite_pass_energy(a);
-      case 2:
-        return finite_pass_rupture(a);
-      default:
-        return finite_pass_rupture_energy(a);
-    }
-  }
-  if (runs.has_shear()) {
-    switch (variant) {
-      case 0:
-        return shear_pass(a);
-      case 1:
-        return shear_pass_energy(a);
-      case 2:
-        return shear_pass_rupture(a);
-      default:
-        return shear_pass_rupture_energy(a);
-    }
-  }
-  switch (variant) {
-    case 0:
-      return small_pass(a);
-    case 1:
-      return small_pass_energy(a);
-    case 2:
-      return small_pass_rupture(a);
-    default:
-      return small_pass_rupture_energy(a);
-  }
+  // Indexed by [model][rupture][energy]; build_lattice_model refuses shear
+  // springs with finite kinematics.
+  using Pass = double (*)(const PassArgs&);
+  static constexpr Pass kPasses[3][2][2] = {
+      {{small_pass, small_pass_energy}, {small_pass_rupture, small_pass_rupture_energy}},
+      {{shear_pass, shear_pass_energy}, {shear_pass_rupture, shear_pass_rupture_energy}},
+      {{finite_pass, finite_pass_energy}, {finite_pass_rupture, finite_pass_rupture_energy}}};
+  const int model = kinematics == Kinematics::finite ? 2 : runs.has_shear() ? 1 : 0;
+  return kPasses[model][rupture != nullptr ? 1 : 0][want_energy ? 1 : 0](a);
 }
 
 }  // namespace latdem
