@@ -7,7 +7,7 @@
 //       over the spring runs (spring_runs.hpp), the vector pass of the step, on
 //       1 and 2 OpenMP threads (it goes parallel above 50000 springs); the
 //       step itself runs the same kernel band by band (bench/scaling)
-//   KickFirstHalf, Drift, KickSecondHalf /<particles>/<threads>   the
+//   KickFirstHalfAndDrift, KickSecondHalf /<particles>/<threads>   the
 //       velocity-Verlet kernels over the whole arrays (parallel from 20000
 //       particles; the step runs them band by band)
 //   Triad/<elements>/<threads>               a[i] = b[i] + s c[i] (STREAM's triad)
@@ -116,24 +116,15 @@ void LatticeForces(benchmark::State& state) {
   set_counters(state, n, 64.0 + 8.0 * static_cast<double>(springs) / static_cast<double>(n));
 }
 
-void KickFirstHalf(benchmark::State& state) {
+void KickFirstHalfAndDrift(benchmark::State& state) {
   Plate p = make_plate(state.range(0), Kinematics::small);
   omp_set_num_threads(static_cast<int>(state.range(1)));
   for (auto _ : state) {
-    latdem::kick_first_half(p.v, p.f, p.model.inverse_mass, 4.5e-8, 0.0);
+    // A tiny dt keeps v and u from growing over millions of calls.
+    latdem::kick_first_half_and_drift(p.u, p.v, p.f, p.model.inverse_mass, 1e-30, 0.0);
     benchmark::ClobberMemory();
   }
-  set_counters(state, p.model.node_count(), 56.0);  // v, f, 1/m read; v written
-}
-
-void Drift(benchmark::State& state) {
-  Plate p = make_plate(state.range(0), Kinematics::small);
-  omp_set_num_threads(static_cast<int>(state.range(1)));
-  for (auto _ : state) {
-    latdem::drift(p.u, p.v, 1e-30);  // a tiny dt keeps u from growing over millions of calls
-    benchmark::ClobberMemory();
-  }
-  set_counters(state, p.model.node_count(), 48.0);  // u, v read; u written
+  set_counters(state, p.model.node_count(), 88.0);  // u, v, f, 1/m read; u, v written
 }
 
 void KickSecondHalf(benchmark::State& state) {
@@ -183,8 +174,7 @@ BENCHMARK(SpringForces<Kinematics::small>)->Name("SpringForces/small")->Apply(Si
 BENCHMARK(SpringForces<Kinematics::finite>)->Name("SpringForces/finite")->Apply(Sizes);
 BENCHMARK(LatticeForces<Kinematics::small>)->Name("LatticeForces/small")->Apply(SizesAndThreads)->UseRealTime();
 BENCHMARK(LatticeForces<Kinematics::finite>)->Name("LatticeForces/finite")->Apply(SizesAndThreads)->UseRealTime();
-BENCHMARK(KickFirstHalf)->Apply(SizesAndThreads)->UseRealTime();
-BENCHMARK(Drift)->Apply(SizesAndThreads)->UseRealTime();
+BENCHMARK(KickFirstHalfAndDrift)->Apply(SizesAndThreads)->UseRealTime();
 BENCHMARK(KickSecondHalf)->Apply(SizesAndThreads)->UseRealTime();
 // 8 MiB per array (3 arrays: 24 MiB), 128 MiB and 1 GiB, on 1 and 2 threads.
 BENCHMARK(Triad)

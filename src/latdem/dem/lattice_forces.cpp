@@ -23,25 +23,16 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> 
     slot.breaks.clear();
   }
   // The run pass needs runs over the same bands, and with rupture the
-  // springs' capacities in run order.
-  use_runs_ =
-      !m.runs.empty() && m.runs.band_run_crossing.size() == bands &&
-      (rupture == nullptr || m.runs.capacity.size() == m.runs.slots() || rupture->capacity.size() == m.springs.size());
+  // springs' capacities in run order (the Simulation gives them; anyone else
+  // gets the one-spring-at-a-time pass).
+  use_runs_ = !m.runs.empty() && m.runs.band_run_crossing.size() == bands &&
+              (rupture == nullptr || m.runs.capacity.size() == m.runs.slots());
   split_ = use_runs_ && rupture == nullptr && !m.runs.has_shear() && m.area.empty();
   if (use_runs_ && rupture != nullptr) {
     if (!ws.broken_slot_current || ws.broken_slot.size() != m.runs.slots()) {
       gather_slots(m.runs, rupture->broken, ws.broken_slot);
       runs_with_broken(m.runs, ws.broken_slot, ws.run_has_broken);
       ws.broken_slot_current = true;
-    }
-    if (m.runs.capacity.empty()) {
-      // Capacities not in the model (given by the caller alone).
-      ws.capacity_slot.resize(m.runs.slots());
-      for (std::size_t k = 0; k < m.runs.slots(); ++k)
-        ws.capacity_slot[k] = rupture->capacity[m.runs.spring_of_slot[k]];
-      capacity_slots_ = ws.capacity_slot;
-    } else {
-      capacity_slots_ = m.runs.capacity;
     }
   }
 }
@@ -69,7 +60,7 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
   if (use_runs_) {
     RunRuptureState run_state;
     if (rupture_ != nullptr) {
-      run_state = {capacity_slots_,          ws_.broken_slot, rupture_->broken,  &ws_.slots[slot].breaks,
+      run_state = {m_.runs.capacity,         ws_.broken_slot, rupture_->broken,  &ws_.slots[slot].breaks,
                    rupture_->drift_velocity, rupture_->dt,    ws_.run_has_broken};
     }
     const std::size_t run_begin = crossing ? m_.runs.band_run_crossing[b] : m_.runs.band_run_begin[b];

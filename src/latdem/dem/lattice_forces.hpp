@@ -24,7 +24,6 @@ struct ForceWorkspace {
   std::vector<double> broken_slot;  ///< 1.0 broken, 0.0 intact: loads straight into vectors
   bool broken_slot_current = false;
   std::vector<std::uint8_t> run_has_broken;  ///< per run of model.runs, with broken_slot
-  std::vector<double> capacity_slot;         ///< rupture->capacity in run order, when the model has none
 };
 
 /// One evaluation of the lattice forces, band by band (band_schedule.hpp):
@@ -69,7 +68,6 @@ class LatticeForcePass {
   const BandSchedule* schedule_;
   bool use_runs_ = false;
   bool split_ = false;
-  std::span<const double> capacity_slots_;
 };
 
 /// Overwrites f with the springs' and area terms' forces; returns the

@@ -30,18 +30,6 @@ inline void for_particle_blocks(std::size_t count, Body&& body) {
   }
 }
 
-// The loops work on the x and y doubles of each Vec2 so that they vectorise
-// as plain streams.
-LATDEM_VECTOR_VERSIONS void first_half_kick(double* __restrict v, const double* __restrict f,
-                                            const double* __restrict inverse_mass, std::ptrdiff_t begin,
-                                            std::ptrdiff_t end, double half_dt, double keep) {
-  for (std::ptrdiff_t k = begin; k < end; ++k) {
-    const double a = half_dt * inverse_mass[k];
-    v[2 * k] = keep * v[2 * k] + a * f[2 * k];
-    v[2 * k + 1] = keep * v[2 * k + 1] + a * f[2 * k + 1];
-  }
-}
-
 // Eight particles at a time on the interleaved x, y (simd.hpp): the
 // auto-vectoriser would split them into x and y and back with shuffles that
 // cost more than the arithmetic. The same operations for every particle.
@@ -92,11 +80,6 @@ LATDEM_VECTOR_VERSIONS void first_half_kick_drift_and_clear(double* __restrict u
   first_kick_drift<true>(u, v, f, inverse_mass, begin, end, half_dt, keep, dt);
 }
 
-LATDEM_VECTOR_VERSIONS void drift_block(double* __restrict u, const double* __restrict v, std::ptrdiff_t begin,
-                                        std::ptrdiff_t end, double dt) {
-  for (std::ptrdiff_t k = 2 * begin; k < 2 * end; ++k) u[k] += dt * v[k];
-}
-
 LATDEM_VECTOR_VERSIONS void second_half_kick(double* __restrict v, const double* __restrict f,
                                              const double* __restrict inverse_mass, std::ptrdiff_t begin,
                                              std::ptrdiff_t end, double half_dt, double scale) {
@@ -125,15 +108,6 @@ const double* components(std::span<const Vec2> a) {
 
 }  // namespace
 
-void kick_first_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
-                     double damping) {
-  const double half_dt = 0.5 * dt;
-  const double keep = 1.0 - damping * half_dt;
-  for_particle_blocks(v.size(), [&](std::ptrdiff_t b, std::ptrdiff_t e) {
-    first_half_kick(components(v), components(f), inverse_mass.data(), b, e, half_dt, keep);
-  });
-}
-
 void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<const Vec2> f,
                                std::span<const double> inverse_mass, double dt, double damping) {
   const double half_dt = 0.5 * dt;
@@ -142,11 +116,6 @@ void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<c
     first_half_kick_and_drift(components(u), components(v), components(f), inverse_mass.data(), b, e, half_dt, keep,
                               dt);
   });
-}
-
-void drift(std::span<Vec2> u, std::span<const Vec2> v, double dt) {
-  for_particle_blocks(u.size(),
-                      [&](std::ptrdiff_t b, std::ptrdiff_t e) { drift_block(components(u), components(v), b, e, dt); });
 }
 
 void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,

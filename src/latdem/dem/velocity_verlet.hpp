@@ -13,12 +13,10 @@
 
 namespace latdem {
 
-void kick_first_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
-                     double damping);
-/// kick_first_half then drift in one sweep over the arrays (the same bits).
+/// The first half kick, v_{n+1/2}, then the drift, u_{n+1}, in one sweep over the arrays.
 void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<const Vec2> f,
                                std::span<const double> inverse_mass, double dt, double damping);
-void drift(std::span<Vec2> u, std::span<const Vec2> v, double dt);
+/// The second half kick, v_{n+1}.
 void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
                       double damping);
 
