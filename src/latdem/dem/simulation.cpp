@@ -76,8 +76,7 @@ Simulation::Simulation(SimulationSetup setup)
   load_band_begin_.resize(loads_.size());
   for (std::size_t l = 0; l < loads_.size(); ++l) by_band(loads_[l].nodes, load_nodes_[l], load_band_begin_[l]);
   band_reactions_.assign((band_node_begin_.size() - 1) * reaction_stride(), {});
-  wall_value_.assign(walls_.size(), {});
-  wall_rate_.assign(walls_.size(), {});
+  wall_motion_.assign(walls_.size(), {});
   load_force_.assign(loads_.size(), {});
   refresh();
 }

@@ -145,7 +145,8 @@ class Simulation {
   /// Entries per band in band_reactions_: 64 bytes apart, so that threads
   /// finishing neighbouring bands never write the same cache line.
   [[nodiscard]] std::size_t reaction_stride() const { return walls_.size() + 4; }
-  std::vector<Vec2> wall_value_, wall_rate_, load_force_;  ///< at the time of the step in progress
+  std::vector<WallMotion> wall_motion_;  ///< at the time of the step in progress
+  std::vector<Vec2> load_force_;         ///< likewise
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   double damping_power_ = 0.0;

@@ -46,11 +46,7 @@ void Simulation::step_by_sweep(bool want_energy) {
   reactions_before_ = reactions_;
 
   // Walls and loads at the new time, evaluated once for all bands.
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    const RigidWall& wall = walls_[w];
-    wall_value_[w] = {wall.ux ? wall.ux->value(time_) : 0.0, wall.uy ? wall.uy->value(time_) : 0.0};
-    wall_rate_[w] = {wall.ux ? wall.ux->rate_at(time_) : 0.0, wall.uy ? wall.uy->rate_at(time_) : 0.0};
-  }
+  for (std::size_t w = 0; w < walls_.size(); ++w) wall_motion_[w] = wall_motion_at(walls_[w], time_);
   for (std::size_t l = 0; l < loads_.size(); ++l) load_force_[l] = loads_[l].force_at(time_);
 
   const std::size_t breaks_before = breaks_.size();
@@ -61,19 +57,10 @@ void Simulation::step_by_sweep(bool want_energy) {
 
   const auto impose_walls = [&](std::size_t b) {
     for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const std::vector<NodeId>& nodes = wall_nodes_[w];
-      const bool x = walls_[w].ux.has_value(), y = walls_[w].uy.has_value();
-      for (std::size_t k = wall_band_begin_[w][b]; k < wall_band_begin_[w][b + 1]; ++k) {
-        const NodeId n = nodes[k];
-        if (x) {
-          u_[n].x = wall_value_[w].x;
-          v_[n].x = wall_rate_[w].x;
-        }
-        if (y) {
-          u_[n].y = wall_value_[w].y;
-          v_[n].y = wall_rate_[w].y;
-        }
-      }
+      const std::span<const NodeId> nodes(wall_nodes_[w]);
+      impose_wall_motion(walls_[w], wall_motion_[w],
+                         nodes.subspan(wall_band_begin_[w][b], wall_band_begin_[w][b + 1] - wall_band_begin_[w][b]), u_,
+                         v_);
     }
   };
   const auto start_band = [&](std::size_t b) {
