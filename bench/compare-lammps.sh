@@ -21,21 +21,18 @@ root=$PWD
 repeats=${REPEATS:-3}
 build=${BUILD_DIR:-build-bench}
 out=$root/results/compare-lammps
-SUDO=""
-[ "$(id -u)" -eq 0 ] || SUDO="sudo"
 
 # ---- 1. LAMMPS and latdem ---------------------------------------------------
 if ! command -v lmp >/dev/null 2>&1; then
   echo "== installing lammps (Debian package)"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends lammps openmpi-bin
+  scripts/install-deps.sh lammps openmpi-bin
 fi
 lmp_help=$(lmp -h)
 lmp_version=$(printf '%s\n' "$lmp_help" | sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - //p' | head -1)
 parallel=""
 if printf '%s\n' "$lmp_help" | grep -q '^MPI v' && ! printf '%s\n' "$lmp_help" | grep -qi 'MPI STUBS'; then
   if ! command -v mpirun >/dev/null 2>&1; then
-    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends openmpi-bin || true
+    scripts/install-deps.sh openmpi-bin || true
   fi
   command -v mpirun >/dev/null 2>&1 && parallel="mpi"
 fi

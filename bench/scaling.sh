@@ -15,13 +15,7 @@ build=${BUILD_DIR:-build-bench}
 micro=0
 if [ "${1:-}" = "--micro" ]; then micro=1; shift; fi
 
-scripts/install-deps.sh
-if ! dpkg-query -W -f='${Status}' libbenchmark-dev 2>/dev/null | grep -q "install ok installed"; then
-  SUDO=""
-  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends libbenchmark-dev
-fi
+scripts/install-deps.sh libbenchmark-dev
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DLATDEM_BUILD_BENCHMARKS=ON >/dev/null
 cmake --build "$build" -j"$(nproc)" --target latdem_bench_scaling latdem_bench_micro >/dev/null
 

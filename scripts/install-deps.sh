@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Installs everything latdem needs to build, test and plot, from Debian's packages.
+# Installs everything latdem needs to build, test and plot, from Debian's
+# packages, and the packages named as arguments (what the benchmarks and the
+# fuzzer need beside it):  scripts/install-deps.sh [PACKAGE ...]
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libeigen3-dev
   libgtest-dev libgmock-dev
   python3 python3-matplotlib python3-numpy
+  "$@"
 )
 missing=()
 for p in "${packages[@]}"; do
