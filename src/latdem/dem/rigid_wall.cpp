@@ -27,9 +27,9 @@ void impose_wall_motion(const RigidWall& wall, const WallMotion& motion, std::sp
   }
 }
 
-Vec2 wall_reaction(const RigidWall& wall, std::span<const Vec2> spring_force) {
+Vec2 wall_reaction(std::span<const NodeId> nodes, std::span<const Vec2> spring_force) {
   Vec2 r;
-  for (NodeId n : wall.nodes) r += spring_force[n];
+  for (NodeId n : nodes) r += spring_force[n];
   return r;
 }
 

@@ -31,8 +31,9 @@ void impose_wall_motion(const RigidWall& wall, double t, std::span<Vec2> u, std:
 void impose_wall_motion(const RigidWall& wall, const WallMotion& motion, std::span<const NodeId> nodes,
                         std::span<Vec2> u, std::span<Vec2> v);
 
-/// The wall reaction: the sum of the spring forces on the wall's particles, N
-/// (the force the plate exerts on the wall; the wall pushes back with its negative).
-Vec2 wall_reaction(const RigidWall& wall, std::span<const Vec2> spring_force);
+/// The wall reaction from the wall's particles `nodes` (all, or a band's):
+/// the sum of the spring forces on them, N (the force the plate exerts on the
+/// wall; the wall pushes back with its negative).
+Vec2 wall_reaction(std::span<const NodeId> nodes, std::span<const Vec2> spring_force);
 
 }  // namespace latdem

@@ -103,10 +103,7 @@ void Simulation::account_breaks(std::size_t breaks_before) {
 
 void Simulation::band_reactions(std::size_t band) {
   for (std::size_t w = 0; w < walls_.size(); ++w) {
-    Vec2 r;
-    const std::vector<NodeId>& nodes = wall_nodes_[w];
-    for (std::size_t k = wall_band_begin_[w][band]; k < wall_band_begin_[w][band + 1]; ++k) r += f_[nodes[k]];
-    band_reactions_[band * reaction_stride() + w] = r;
+    band_reactions_[band * reaction_stride() + w] = latdem::wall_reaction(wall_nodes_in_band(w, band), f_);
   }
 }
 

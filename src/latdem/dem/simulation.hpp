@@ -145,6 +145,11 @@ class Simulation {
   /// Entries per band in band_reactions_: 64 bytes apart, so that threads
   /// finishing neighbouring bands never write the same cache line.
   [[nodiscard]] std::size_t reaction_stride() const { return walls_.size() + 4; }
+  /// Wall w's particles in band b, ascending.
+  [[nodiscard]] std::span<const NodeId> wall_nodes_in_band(std::size_t w, std::size_t b) const {
+    return std::span<const NodeId>(wall_nodes_[w])
+        .subspan(wall_band_begin_[w][b], wall_band_begin_[w][b + 1] - wall_band_begin_[w][b]);
+  }
   std::vector<WallMotion> wall_motion_;  ///< at the time of the step in progress
   std::vector<Vec2> load_force_;         ///< likewise
   double time_ = 0.0;

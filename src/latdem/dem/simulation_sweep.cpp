@@ -57,10 +57,7 @@ void Simulation::step_by_sweep(bool want_energy) {
 
   const auto impose_walls = [&](std::size_t b) {
     for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const std::span<const NodeId> nodes(wall_nodes_[w]);
-      impose_wall_motion(walls_[w], wall_motion_[w],
-                         nodes.subspan(wall_band_begin_[w][b], wall_band_begin_[w][b + 1] - wall_band_begin_[w][b]), u_,
-                         v_);
+      impose_wall_motion(walls_[w], wall_motion_[w], wall_nodes_in_band(w, b), u_, v_);
     }
   };
   const auto start_band = [&](std::size_t b) {
