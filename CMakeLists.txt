@@ -38,10 +38,20 @@ if(LATDEM_SANITIZE)
   endif()
 endif()
 
+include(GNUInstallDirs)
 add_subdirectory(src/latdem)
 add_subdirectory(src/latdem_fem)
 add_subdirectory(src/latdem_io)
 add_subdirectory(apps/latdem)
+
+# cmake --install build --prefix PREFIX: PREFIX/bin/latdem, the paper's cases
+# in PREFIX/share/latdem/cases, the plotting tools the study calls in
+# PREFIX/share/latdem/tools, the docs in PREFIX/share/doc/latdem.
+install(TARGETS latdem_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/latdem/cases)
+install(DIRECTORY tools/ DESTINATION ${CMAKE_INSTALL_DATADIR}/latdem/tools FILES_MATCHING PATTERN "*.py")
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md ARCHITECTURE.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 option(LATDEM_BUILD_BENCHMARKS "Build the micro-benchmarks and the scaling benchmark in bench/ (needs Google Benchmark)" OFF)
 if(LATDEM_BUILD_BENCHMARKS)

@@ -11,7 +11,9 @@ function(latdem_test source)
   target_link_libraries(${name} PRIVATE latdem_io latdem_fem GTest::gtest_main ${ARGN})
   target_compile_definitions(${name} PRIVATE
     LATDEM_BINARY="$<TARGET_FILE:latdem_cli>"
-    LATDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    LATDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    LATDEM_BUILD_DIR="${PROJECT_BINARY_DIR}"
+    LATDEM_CMAKE_COMMAND="${CMAKE_COMMAND}")
   add_dependencies(${name} latdem_cli)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()

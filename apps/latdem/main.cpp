@@ -30,29 +30,96 @@ extern "C" void request_stop(int) {
   g_stop_requested.store(true);
 }
 
-void print_setup(const latdem::io::CaseSpec& spec, const latdem::io::BuiltCase& built) {
+/// The setup block of `run`, `check` and `export`: what was built, before anything runs.
+std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::BuiltCase& built) {
   const auto& lat = built.lattice;
   const auto& g = lat.geometry;
-  fmt::print("case        {}\n", spec.source.string());
-  if (!spec.title.empty()) fmt::print("title       {}\n", spec.title);
-  fmt::print("lattice     nx = {}, L = {:.6g} m, {} rows\n", g.subdivisions, g.spacing, g.rows);
+  std::string out = fmt::format("case        {}\n", spec.source.string());
+  if (!spec.title.empty()) out += fmt::format("title       {}\n", spec.title);
+  out += fmt::format("lattice     nx = {}, L = {:.6g} m, {} rows\n", g.subdivisions, g.spacing, g.rows);
   const char* kinematics = spec.kinematics == latdem::Kinematics::small ? "small" : "finite";
   if (spec.solver == latdem::io::Solver::fem) {
-    fmt::print("counts      {} nodes, {} linear triangles, {} degrees of freedom\n", lat.node_count(),
-               lat.triangle_count(), 2 * lat.node_count());
-    fmt::print("solver      FEM, constant-strain triangles, lumped mass ({} kinematics)\n", kinematics);
+    out += fmt::format("counts      {} nodes, {} linear triangles, {} degrees of freedom\n", lat.node_count(),
+                       lat.triangle_count(), 2 * lat.node_count());
+    out += fmt::format("solver      FEM, constant-strain triangles, lumped mass ({} kinematics)\n", kinematics);
   } else {
-    fmt::print("counts      {} particles, {} springs, {} degrees of freedom, {} triangles\n", lat.node_count(),
-               lat.spring_count(), 2 * lat.node_count(), lat.triangle_count());
-    fmt::print("springs     {} ({} kinematics)\n", latdem::spring_model_name(spec.spring_model), kinematics);
+    out += fmt::format("counts      {} particles, {} springs, {} degrees of freedom, {} triangles\n", lat.node_count(),
+                       lat.spring_count(), 2 * lat.node_count(), lat.triangle_count());
+    out += fmt::format("springs     {} ({} kinematics)\n", latdem::spring_model_name(spec.spring_model), kinematics);
   }
-  fmt::print("time step   dt = {:.6g} s, stability bound {:.6g} s ({:.3g} of it), {} steps to t = {:.6g} s\n",
-             built.setup.dt, built.dt_bound, built.setup.dt / built.dt_bound, built.steps,
-             static_cast<double>(built.steps) * built.setup.dt);
+  out += fmt::format("time step   dt = {:.6g} s, stability bound {:.6g} s ({:.3g} of it), {} steps to t = {:.6g} s\n",
+                     built.setup.dt, built.dt_bound, built.setup.dt / built.dt_bound, built.steps,
+                     static_cast<double>(built.steps) * built.setup.dt);
   for (const auto& p : built.probes) {
     const auto x = lat.position[p.node];
-    fmt::print("probe       {} = node {} at ({:.6g}, {:.6g}) m\n", p.name, p.node, x.x, x.y);
+    out += fmt::format("probe       {} = node {} at ({:.6g}, {:.6g}) m\n", p.name, p.node, x.x, x.y);
   }
+  return out;
+}
+
+/// Writes a block in one piece, so that runs side by side (scripts, `&`)
+/// never interleave inside it.
+void print_block(std::FILE* stream, const std::string& text) {
+  std::fputs(text.c_str(), stream);
+  std::fflush(stream);
+}
+
+/// Notices go to stderr, with -q too: they say the results may not be what
+/// the user thinks they are.
+void print_notices(const latdem::io::BuiltCase& built) {
+  std::string out;
+  for (const auto& notice : built.notices) out += fmt::format("latdem: notice: {}\n", notice);
+  if (!out.empty()) print_block(stderr, out);
+}
+
+/// How many steps this invocation ran, and from where: a resumed run did
+/// not run the steps before its checkpoint.
+std::string steps_run_text(const nlohmann::json& summary) {
+  const auto last = summary["steps"].get<long long>();
+  if (summary["resumed_from_step"].is_null()) return fmt::format("{} steps", last);
+  const auto first = summary["resumed_from_step"].get<long long>();
+  return fmt::format("{} steps ({} to {}, resumed from step {})", last - first, first + 1, last, first);
+}
+
+/// The probes' and walls' final values and the fracture count, on one line.
+std::string result_values_text(const nlohmann::json& summary) {
+  std::vector<std::string> parts;
+  for (const auto& [name, probe] : summary["probes"].items())
+    parts.push_back(fmt::format("{}: ux = {:.6e} m, uy = {:.6e} m", name, probe["final"]["ux"].get<double>(),
+                                probe["final"]["uy"].get<double>()));
+  for (const auto& [name, wall] : summary["walls"].items())
+    parts.push_back(fmt::format("{}: Rx = {:.6e} N", name, wall["final_reaction"]["Rx"].get<double>()));
+  if (summary.contains("fracture"))
+    parts.push_back(fmt::format("{} broken springs", summary["fracture"]["broken_springs"].get<long long>()));
+  return fmt::format("{}", fmt::join(parts, "; "));
+}
+
+/// The block `run` ends with; it names the case and its folder, so runs side
+/// by side can be told apart.
+std::string result_text(const latdem::io::CaseSpec& spec, const nlohmann::json& summary) {
+  std::string out = fmt::format("done        {} -> {}: {} in {:.3f} s, {:.4g} particle-steps/s\n", spec.source.string(),
+                                spec.output_dir.string(), steps_run_text(summary), summary["wall_time_s"].get<double>(),
+                                summary["particle_steps_per_second"].get<double>());
+  for (const auto& [name, probe] : summary["probes"].items()) {
+    out += fmt::format("probe {:<6}final ux = {:.6e} m, uy = {:.6e} m; time average ux = {:.6e} m, uy = {:.6e} m\n",
+                       name, probe["final"]["ux"].get<double>(), probe["final"]["uy"].get<double>(),
+                       probe["time_average"]["ux"].get<double>(), probe["time_average"]["uy"].get<double>());
+  }
+  for (const auto& [name, wall] : summary["walls"].items()) {
+    out += fmt::format("wall {:<7}final Rx = {:.6e} N; time average Rx = {:.6e} N\n", name,
+                       wall["final_reaction"]["Rx"].get<double>(), wall["time_average_reaction"]["Rx"].get<double>());
+  }
+  if (summary.contains("fracture")) {
+    const auto& f = summary["fracture"];
+    out += fmt::format("fracture    {} broken springs\n", f["broken_springs"].get<long long>());
+  }
+  return out;
+}
+
+/// -q: the one line a quiet run prints.
+std::string quiet_result_line(const latdem::io::CaseSpec& spec, const nlohmann::json& summary) {
+  return fmt::format("{} -> {}: done, {} in {:.3f} s; {}\n", spec.source.string(), spec.output_dir.string(),
+                     steps_run_text(summary), summary["wall_time_s"].get<double>(), result_values_text(summary));
 }
 
 /// Runs a command and turns what it throws into latdem's message on stderr
@@ -83,21 +150,32 @@ void print_progress(const latdem::io::RunProgress& p) {
   std::fflush(stderr);
 }
 
+/// The plotting scripts: beside an installed binary (PREFIX/bin/latdem finds
+/// PREFIX/share/latdem/tools), else in the source tree it was built from.
+std::filesystem::path tools_dir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = exe.parent_path().parent_path() / LATDEM_INSTALLED_TOOLS_DIR;
+    if (std::filesystem::exists(installed / "plot_study.py", ec)) return installed;
+  }
+  return LATDEM_TOOLS_DIR;
+}
+
 int run_study_command(const std::string& file, const std::vector<std::string>& overrides, const std::string& out_dir,
                       unsigned jobs, bool plots) {
   return with_exit_status([&] {
     latdem::io::StudySpec spec = latdem::io::load_study(file, overrides);
     if (!out_dir.empty()) spec.output_dir = out_dir;
-    fmt::print("study       {}: base case {}, {} Poisson's ratios x {} models, {} at a time\n", file,
-               spec.base_case.string(), spec.poisson_ratios.size(), spec.models.size(), jobs);
-    std::fflush(stdout);
-    latdem::io::run_study(spec, jobs);
+    std::vector<latdem::io::StudyRun> plan = latdem::io::plan_study(spec);
+    print_block(stdout, latdem::io::study_plan_text(spec, plan, jobs));
+    latdem::io::run_study(spec, std::move(plan), jobs);
     fmt::print("tables      {}/table.csv, {}/table.md\n", spec.output_dir.string(), spec.output_dir.string());
     if (plots) {
       // The figures come from matplotlib (Debian's python3-matplotlib).
       const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
       const std::string command =
-          fmt::format("'{}' '{}/plot_study.py' '{}'", python, LATDEM_TOOLS_DIR, spec.output_dir.string());
+          fmt::format("'{}' '{}/plot_study.py' '{}'", python, tools_dir().string(), spec.output_dir.string());
       if (std::system(command.c_str()) != 0) {
         fmt::print(stderr, "latdem: failed: plotting the study ({}) failed\n", command);
         return 1;
@@ -113,7 +191,8 @@ int run_export_lammps_command(const std::string& file, const std::vector<std::st
     // The case is built exactly as `run` builds it.
     const latdem::io::CaseSpec spec = latdem::io::load_case(file, overrides);
     const latdem::io::BuiltCase built = latdem::io::build_case(spec);
-    print_setup(spec, built);
+    print_block(stdout, setup_text(spec, built));
+    print_notices(built);
     const latdem::io::LammpsExport e = latdem::io::export_lammps(spec, built, dir);
     fmt::print("data file   {}: {} atoms of {} type(s), {} harmonic bonds of {} type(s)\n", e.data_file.string(),
                e.atoms, e.atom_types, e.bonds, e.bond_types);
@@ -131,6 +210,12 @@ int main(int argc, char** argv) {
   CLI::App app{"latdem: lattice discrete element method for 2D elastodynamics and brittle fracture"};
   app.set_version_flag("--version", std::string("latdem ") + LATDEM_VERSION);
   app.require_subcommand(1);
+  // Command-line errors read like latdem's other errors. Set before the
+  // subcommands are added: each copies its parent's.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return fmt::format(
+        "latdem: error: {}\n'latdem --help' lists the commands, 'latdem COMMAND --help' their options.\n", e.what());
+  });
 
   std::string case_file;
   std::vector<std::string> overrides;
@@ -240,17 +325,28 @@ int main(int argc, char** argv) {
       if (!out_dir.empty()) spec.output_dir = out_dir;
     }
     latdem::io::BuiltCase built = latdem::io::build_case(spec);
-    print_setup(spec, built);
-    if (check->parsed()) return 0;
+    // -q: errors, notices and one result line, nothing else.
+    std::string setup = quiet && !check->parsed() ? std::string() : setup_text(spec, built);
+    if (check->parsed()) {
+      print_block(stdout, setup);
+      print_notices(built);
+      return 0;
+    }
 
     if (!resuming) latdem::io::prepare_output_dir(spec.output_dir);
-    fmt::print("output      {}\n", spec.output_dir.string());
-    if (loaded) {
-      for (const auto& skipped : loaded->skipped) fmt::print("skipped     {}\n", skipped);
-      fmt::print("resume      from step {} ({})\n", loaded->checkpoint.simulation.steps,
-                 loaded->file.filename().string());
+    if (!quiet) {
+      setup += fmt::format("output      {}\n", spec.output_dir.string());
+      if (loaded) {
+        setup += fmt::format("resume      from step {} ({})\n", loaded->checkpoint.simulation.steps,
+                             loaded->file.filename().string());
+      }
+      print_block(stdout, setup);
     }
-    std::fflush(stdout);
+    // A damaged checkpoint passed over is news with -q too.
+    if (loaded) {
+      for (const auto& skipped : loaded->skipped) built.notices.push_back("skipped " + skipped);
+    }
+    print_notices(built);
     latdem::io::RunOptions options;
     if (!quiet && isatty(STDERR_FILENO)) options.progress = print_progress;
     options.checkpoint_every = checkpoint_every;
@@ -259,21 +355,14 @@ int main(int argc, char** argv) {
     options.stop_requested = &g_stop_requested;
     const auto summary = latdem::io::run_case(spec, std::move(built), options);
     if (summary["status"] == "interrupted") {
-      fmt::print("stopped     at step {} by a signal; checkpoint written: latdem run --resume '{}'\n",
-                 summary["steps"].get<long long>(), spec.output_dir.string());
+      print_block(stdout,
+                  fmt::format("{}stopped at step {} by a signal; checkpoint written: latdem run --resume '{}'\n",
+                              quiet ? spec.source.string() + " -> " + spec.output_dir.string() + ": "
+                                    : std::string("stopped     "),
+                              summary["steps"].get<long long>(), spec.output_dir.string()));
       return 0;
     }
-    fmt::print("done        {} steps in {:.3f} s, {:.4g} particle-steps/s\n", summary["steps"].get<long long>(),
-               summary["wall_time_s"].get<double>(), summary["particle_steps_per_second"].get<double>());
-    for (const auto& [name, probe] : summary["probes"].items()) {
-      fmt::print("probe {}     final ux = {:.6e} m, uy = {:.6e} m; time average ux = {:.6e} m, uy = {:.6e} m\n", name,
-                 probe["final"]["ux"].get<double>(), probe["final"]["uy"].get<double>(),
-                 probe["time_average"]["ux"].get<double>(), probe["time_average"]["uy"].get<double>());
-    }
-    for (const auto& [name, wall] : summary["walls"].items()) {
-      fmt::print("wall {}     final Rx = {:.6e} N; time average Rx = {:.6e} N\n", name,
-                 wall["final_reaction"]["Rx"].get<double>(), wall["time_average_reaction"]["Rx"].get<double>());
-    }
+    print_block(stdout, quiet ? quiet_result_line(spec, summary) : result_text(spec, summary));
     return 0;
   });
 }

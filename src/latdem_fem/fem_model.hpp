@@ -1,5 +1,5 @@
 #pragma once
-// The paper's FEM reference (SPEC.md sections 4 and 6): linear
+// The paper's FEM reference (docs/model.md sections 4 and 6): linear
 // (constant-strain) triangles on the nodes and triangles of the DEM lattice,
 // with row-sum lumped masses, driven by the same explicit integrator through
 // latdem::InternalForces. Shaped like a small classic FEM program: setup()
@@ -54,7 +54,7 @@ class LinearTriangleModel final : public InternalForces {
 
   /// Row-sum lumped masses, kg: rho s A / 3 to each node of every element.
   /// Interior nodes get a whole hexagon, rho s sqrt(3)/2 L^2 (Eq. 2), edge
-  /// nodes their share: the consistent boundary of SPEC.md section 6.
+  /// nodes their share: the consistent boundary of docs/model.md section 6.
   [[nodiscard]] std::vector<double> lumped_mass() const;
 
   /// Global small-strain stiffness, N/m: 2 dof per node (x then y), the sum

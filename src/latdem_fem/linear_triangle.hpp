@@ -1,6 +1,6 @@
 #pragma once
 // One linear (constant-strain) triangle, the element of the paper's FEM
-// reference (SPEC.md section 4: "linear triangles on the same grid").
+// reference (docs/model.md section 4: "linear triangles on the same grid").
 //
 // Shape functions N_a(X), a = 0, 1, 2, are linear in the reference position
 // X, so their gradients grad N_a (1/m) are constant over the element and so is

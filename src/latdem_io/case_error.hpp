@@ -11,10 +11,15 @@ class CaseError : public std::runtime_error {
  public:
   /// `where` is "file:line" or "--set key=value"; `key` the dotted key path.
   CaseError(std::string where, std::string key, const std::string& message)
-      : std::runtime_error(format(where, key, message)), where_(std::move(where)), key_(std::move(key)) {}
+      : std::runtime_error(format(where, key, message)),
+        where_(std::move(where)),
+        key_(std::move(key)),
+        message_(message) {}
 
   [[nodiscard]] const std::string& where() const { return where_; }
   [[nodiscard]] const std::string& key() const { return key_; }
+  /// What is wrong, without where.
+  [[nodiscard]] const std::string& message() const { return message_; }
 
  private:
   static std::string format(const std::string& where, const std::string& key, const std::string& message) {
@@ -24,6 +29,7 @@ class CaseError : public std::runtime_error {
   }
   std::string where_;
   std::string key_;
+  std::string message_;
 };
 
 }  // namespace latdem::io

@@ -1,8 +1,8 @@
 #include "latdem_io/case_setup.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
 #include <unistd.h>
+#include <cmath>
 
 #include "latdem/dem/stability.hpp"
 #include "latdem/lattice/lattice_defects.hpp"
@@ -12,6 +12,10 @@
 namespace latdem::io {
 namespace {
 
+std::string_view plane_name(PlaneModel plane) {
+  return plane == PlaneModel::plane_stress ? "plane stress" : "plane strain";
+}
+
 std::uint64_t physical_memory_bytes() {
   const long pages = sysconf(_SC_PHYS_PAGES);
   const long page = sysconf(_SC_PAGESIZE);
@@ -20,10 +24,14 @@ std::uint64_t physical_memory_bytes() {
 
 NodeSet resolve_node_set(const HexLattice& lat, const NodeSetSpec& s) {
   switch (s.kind) {
-    case NodeSetSpec::Kind::edge: return edge_nodes(lat, s.edge);
-    case NodeSetSpec::Kind::all: return all_nodes(lat);
-    case NodeSetSpec::Kind::box: return nodes_in_box(lat, s.box_min, s.box_max);
-    case NodeSetSpec::Kind::circle: return nodes_in_circle(lat, s.centre, s.radius);
+    case NodeSetSpec::Kind::edge:
+      return edge_nodes(lat, s.edge);
+    case NodeSetSpec::Kind::all:
+      return all_nodes(lat);
+    case NodeSetSpec::Kind::box:
+      return nodes_in_box(lat, s.box_min, s.box_max);
+    case NodeSetSpec::Kind::circle:
+      return nodes_in_circle(lat, s.centre, s.radius);
   }
   return {};
 }
@@ -42,6 +50,20 @@ std::uint64_t estimated_memory_bytes(const LatticeCounts& c) {
   return 160 * c.nodes + 96 * c.springs + 12 * c.triangles;
 }
 
+std::optional<std::string> spring_model_notice(SpringModel model, const Material& material) {
+  const auto mismatch = spring_model_mismatch(model, material);
+  if (!mismatch) return std::nullopt;
+  std::string honouring = "springs.model = \"central_area\"";
+  if (!spring_model_refusal(SpringModel::normal_shear, material)) honouring += " or \"normal_shear\"";
+  return fmt::format(
+      "springs.model = \"{}\" is a single-spring lattice, whose Poisson's ratio is {:.4g} ({}) whatever the "
+      "material: this one behaves as E = {:.4g} Pa, nu = {:.4g}, not as the case's E = {:.4g} Pa, nu = {:.4g}, and "
+      "its transverse displacements follow the lattice. {} honours nu = {:.4g} (docs/theory.md)",
+      spring_model_name(model), mismatch->lattice_poisson_ratio, plane_name(material.plane),
+      mismatch->lattice_youngs_modulus, mismatch->lattice_poisson_ratio, material.youngs_modulus,
+      material.poisson_ratio, honouring, material.poisson_ratio);
+}
+
 BuiltCase build_case(const CaseSpec& spec) {
   // Refuse sizes whose counts would not even fit an int before computing them.
   const double spacing = spec.subdivisions ? spec.length / *spec.subdivisions : *spec.spacing;
@@ -51,16 +73,17 @@ BuiltCase build_case(const CaseSpec& spec) {
                     fmt::format("a lattice of {:.3g} x {:.3g} spacings is far too large (at most 1e8 each way)",
                                 spec.length / spacing, spec.height / pitch));
   }
-  LatticeGeometry geometry =
-      spec.subdivisions ? lattice_geometry_from_subdivisions(spec.length, spec.height, *spec.subdivisions)
-                        : lattice_geometry_from_spacing(spec.length, spec.height, *spec.spacing);
+  LatticeGeometry geometry = spec.subdivisions
+                                 ? lattice_geometry_from_subdivisions(spec.length, spec.height, *spec.subdivisions)
+                                 : lattice_geometry_from_spacing(spec.length, spec.height, *spec.spacing);
   if (spec.rows) {
     // An explicit row count may overshoot B by less than one row spacing
     // (the paper's fine grid of Section 5 does: 71 rows span 101 mm).
     if ((*spec.rows - 1) * pitch > spec.height + pitch * (1 - 1e-9)) {
-      throw CaseError(spec.lattice_origin.where, "lattice.rows",
-                      fmt::format("{} rows span {:.6g} m, more than plate.height = {} m plus one row spacing ({:.6g} m)",
-                                  *spec.rows, (*spec.rows - 1) * pitch, spec.height, pitch));
+      throw CaseError(
+          spec.lattice_origin.where, "lattice.rows",
+          fmt::format("{} rows span {:.6g} m, more than plate.height = {} m plus one row spacing ({:.6g} m)",
+                      *spec.rows, (*spec.rows - 1) * pitch, spec.height, pitch));
     }
     geometry.rows = *spec.rows;
   }
@@ -86,8 +109,10 @@ BuiltCase build_case(const CaseSpec& spec) {
   for (const DefectSpec& d : spec.defects) {
     if (d.kind != DefectSpec::Kind::hole) continue;
     const NodeSet removed = nodes_in_circle(built.lattice, d.centre, d.radius);
-    if (removed.empty()) throw CaseError(d.origin.where, d.origin.key, "the hole removes no particle: enlarge its radius or move it");
-    if (removed.size() == built.lattice.node_count()) throw CaseError(d.origin.where, d.origin.key, "the hole removes every particle");
+    if (removed.empty())
+      throw CaseError(d.origin.where, d.origin.key, "the hole removes no particle: enlarge its radius or move it");
+    if (removed.size() == built.lattice.node_count())
+      throw CaseError(d.origin.where, d.origin.key, "the hole removes every particle");
     built.lattice = without_nodes(built.lattice, removed);
   }
   const HexLattice& lat = built.lattice;
@@ -116,6 +141,8 @@ BuiltCase build_case(const CaseSpec& spec) {
     } catch (const std::invalid_argument& e) {
       throw CaseError(spec.spring_origin.where, "springs.model", e.what());
     }
+    if (auto notice = spring_model_notice(spec.spring_model, spec.material))
+      built.notices.push_back(std::move(*notice));
   }
 
   if (spec.fracture.enabled) {
@@ -126,7 +153,8 @@ BuiltCase build_case(const CaseSpec& spec) {
     for (double& c : capacity) c *= area;
     for (const DefectSpec& d : spec.defects) {
       if (d.kind != DefectSpec::Kind::weak_zone) continue;
-      const auto inside = d.box ? springs_in_box(lat, d.box_min, d.box_max) : springs_in_circle(lat, d.centre, d.radius);
+      const auto inside =
+          d.box ? springs_in_box(lat, d.box_min, d.box_max) : springs_in_circle(lat, d.centre, d.radius);
       if (inside.empty()) throw CaseError(d.origin.where, d.origin.key, "the weak zone holds no spring");
       for (SpringId e : inside) capacity[e] *= d.factor;
     }
@@ -147,10 +175,10 @@ BuiltCase build_case(const CaseSpec& spec) {
         if (!(component == 0 ? wall.ux : wall.uy)) continue;
         auto [it, inserted] = owner.emplace(std::pair{n, component}, w.name);
         if (!inserted) {
-          throw CaseError(w.nodes_origin.where, w.nodes_origin.key,
-                          fmt::format("walls '{}' and '{}' both prescribe u{} of the particle at ({:.6g}, {:.6g}) m",
-                                      it->second, w.name, component == 0 ? 'x' : 'y', lat.position[n].x,
-                                      lat.position[n].y));
+          throw CaseError(
+              w.nodes_origin.where, w.nodes_origin.key,
+              fmt::format("walls '{}' and '{}' both prescribe u{} of the particle at ({:.6g}, {:.6g}) m", it->second,
+                          w.name, component == 0 ? 'x' : 'y', lat.position[n].x, lat.position[n].y));
         }
       }
     }
@@ -190,8 +218,8 @@ BuiltCase build_case(const CaseSpec& spec) {
     const double steps = std::ceil(*spec.end_time / setup.dt - 1e-9);
     if (!(steps <= 1e12)) {
       throw CaseError(spec.dt_origin.where, "time.end_time",
-                      fmt::format("end_time = {:.6g} s at dt = {:.6g} s needs {:.3g} steps, more than 1e12", *spec.end_time,
-                                  setup.dt, steps));
+                      fmt::format("end_time = {:.6g} s at dt = {:.6g} s needs {:.3g} steps, more than 1e12",
+                                  *spec.end_time, setup.dt, steps));
     }
     built.steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(steps));
   }

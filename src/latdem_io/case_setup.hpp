@@ -25,7 +25,15 @@ struct BuiltCase {
   std::int64_t steps = 0;
   std::int64_t history_every = 1;   ///< steps between history rows
   std::int64_t snapshot_every = 0;  ///< steps between VTU snapshots; 0 = first and last only
+  /// What the user should know before trusting the results (a lattice whose
+  /// Poisson's ratio is not the material's), one sentence each.
+  std::vector<std::string> notices;
 };
+
+/// The notice for a single-spring model given a Poisson's ratio its lattice
+/// cannot have, naming the lattice's real E and nu and the models that honour
+/// the material's (empty when there is nothing to say).
+std::optional<std::string> spring_model_notice(SpringModel model, const Material& material);
 
 /// Bytes a run of this lattice holds in memory (approximate, for refusing
 /// lattices too big for this machine before allocating them).

@@ -55,12 +55,12 @@ struct LoadSpec {
 
 struct ProbeSpec {
   std::string name;
-  Vec2 at;                  ///< m
-  std::string on = "all";   ///< node set searched for the nearest node
+  Vec2 at;                 ///< m
+  std::string on = "all";  ///< node set searched for the nearest node
   KeyOrigin origin, at_origin, on_origin;
 };
 
-/// Spring rupture (SPEC.md section 5): strengths and how they are drawn.
+/// Spring rupture (docs/model.md section 5): strengths and how they are drawn.
 struct FractureSpec {
   bool enabled = false;
   StrengthSpec strength;
@@ -71,12 +71,12 @@ struct FractureSpec {
 struct DefectSpec {
   enum class Kind { hole, slit, weak_zone };
   Kind kind = Kind::hole;
-  Vec2 centre;             ///< hole, circular weak zone, m
-  double radius = 0.0;     ///< m
-  Vec2 from, to;           ///< slit ends, m
-  bool box = false;        ///< weak zone: box (true) or circle
-  Vec2 box_min, box_max;   ///< m
-  double factor = 1.0;     ///< weak zone: strength multiplier
+  Vec2 centre;            ///< hole, circular weak zone, m
+  double radius = 0.0;    ///< m
+  Vec2 from, to;          ///< slit ends, m
+  bool box = false;       ///< weak zone: box (true) or circle
+  Vec2 box_min, box_max;  ///< m
+  double factor = 1.0;    ///< weak zone: strength multiplier
   KeyOrigin origin;
 };
 

@@ -1,13 +1,19 @@
 #include "latdem_io/resolved_case.hpp"
 
 #include <fmt/format.h>
-#include <sstream>
 #include <toml++/toml.h>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cstring>
+#include <sstream>
 
 namespace latdem::io {
 namespace {
 
-toml::array point(Vec2 p) { return toml::array{p.x, p.y}; }
+toml::array point(Vec2 p) {
+  return toml::array{p.x, p.y};
+}
 
 toml::array rows(const std::vector<double>& t, const std::vector<double>& v) {
   toml::array out;
@@ -23,8 +29,10 @@ void put_motion(toml::table& wall, std::string_view key, const std::optional<Tim
   }
   switch (f->kind) {
     case TimeFunction::Kind::constant:
-      if (f->value0 == 0.0) wall.insert(key, "fixed");
-      else wall.insert(key, f->value0);
+      if (f->value0 == 0.0)
+        wall.insert(key, "fixed");
+      else
+        wall.insert(key, f->value0);
       return;
     case TimeFunction::Kind::ramp:
       wall.insert(key, toml::table{{"velocity", f->rate}, {"end_displacement", f->end}});
@@ -37,12 +45,74 @@ void put_motion(toml::table& wall, std::string_view key, const std::optional<Tim
 
 std::string_view edge_name(LatticeEdge e) {
   switch (e) {
-    case LatticeEdge::left: return "left";
-    case LatticeEdge::right: return "right";
-    case LatticeEdge::bottom: return "bottom";
-    case LatticeEdge::top: return "top";
+    case LatticeEdge::left:
+      return "left";
+    case LatticeEdge::right:
+      return "right";
+    case LatticeEdge::bottom:
+      return "bottom";
+    case LatticeEdge::top:
+      return "top";
   }
   return "?";
+}
+
+bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
+
+/// toml++ writes every float with 17 significant digits (0.33 becomes
+/// 0.33000000000000002). The shortest text that reads back to the same
+/// double (std::to_chars) says the same and is what the user wrote. Strings
+/// and comments are copied as they are.
+std::string with_shortest_floats(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  std::size_t k = 0;
+  const auto copy_until = [&](std::string_view end, std::size_t from) {
+    const std::size_t stop = text.find(end, from);
+    const std::size_t next = stop == std::string_view::npos ? text.size() : stop + end.size();
+    out.append(text.substr(k, next - k));
+    k = next;
+  };
+  while (k < text.size()) {
+    const char c = text[k];
+    if (text.substr(k, 3) == "\"\"\"" || text.substr(k, 3) == "'''") {
+      copy_until(text.substr(k, 3), k + 3);
+    } else if (c == '\'') {
+      copy_until("'", k + 1);
+    } else if (c == '"') {
+      std::size_t e = k + 1;
+      while (e < text.size() && text[e] != '"') e += text[e] == '\\' ? 2 : 1;
+      copy_until("\"", std::min(e, text.size()));
+    } else if (c == '#') {
+      copy_until("\n", k);
+    } else if ((is_digit(c) || (c == '-' && k + 1 < text.size() && is_digit(text[k + 1]))) &&
+               (k == 0 || std::strchr(" \t=[,", text[k - 1]) != nullptr)) {
+      std::size_t e = k;
+      while (e < text.size() && (std::isalnum(static_cast<unsigned char>(text[e])) || std::strchr(".+-_", text[e])))
+        ++e;
+      const std::string_view token = text.substr(k, e - k);
+      double value = 0.0;
+      const auto parsed = std::from_chars(token.data(), token.data() + token.size(), value);
+      const bool is_float =
+          token.find_first_of(".eE") != std::string_view::npos && token.find_first_of("_xob") == std::string_view::npos;
+      if (is_float && parsed.ec == std::errc() && parsed.ptr == token.data() + token.size()) {
+        std::array<char, 32> buffer{};
+        const auto written = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+        const std::string_view shortest(buffer.data(), static_cast<std::size_t>(written.ptr - buffer.data()));
+        out.append(shortest);
+        if (shortest.find_first_of(".e") == std::string_view::npos) out.append(".0");  // stays a TOML float
+      } else {
+        out.append(token);
+      }
+      k = e;
+    } else {
+      out.push_back(c);
+      ++k;
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -54,8 +124,10 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   root.insert("solver", c.solver == Solver::dem ? "dem" : "fem");
   root.insert("plate", toml::table{{"length", c.length}, {"height", c.height}, {"thickness", c.thickness}});
   toml::table lattice;
-  if (c.subdivisions) lattice.insert("subdivisions", *c.subdivisions);
-  else lattice.insert("spacing", *c.spacing);
+  if (c.subdivisions)
+    lattice.insert("subdivisions", *c.subdivisions);
+  else
+    lattice.insert("spacing", *c.spacing);
   if (c.rows) lattice.insert("rows", *c.rows);
   lattice.insert("boundary", c.boundary == BoundaryTreatment::paper ? "paper" : "consistent");
   root.insert("lattice", std::move(lattice));
@@ -71,7 +143,9 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
     const StrengthSpec& st = c.fracture.strength;
     toml::table f{{"strength", st.mean}};
     switch (st.distribution) {
-      case StrengthDistribution::homogeneous: f.insert("distribution", "homogeneous"); break;
+      case StrengthDistribution::homogeneous:
+        f.insert("distribution", "homogeneous");
+        break;
       case StrengthDistribution::gaussian:
         f.insert("distribution", "gaussian");
         f.insert("alpha", st.alpha);
@@ -97,8 +171,10 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
           break;
         case DefectSpec::Kind::weak_zone: {
           toml::table t{{"kind", "weak_zone"}, {"factor", d.factor}};
-          if (d.box) t.insert("box", toml::table{{"min", point(d.box_min)}, {"max", point(d.box_max)}});
-          else t.insert("circle", toml::table{{"centre", point(d.centre)}, {"radius", d.radius}});
+          if (d.box)
+            t.insert("box", toml::table{{"min", point(d.box_min)}, {"max", point(d.box_max)}});
+          else
+            t.insert("circle", toml::table{{"centre", point(d.centre)}, {"radius", d.radius}});
           defects.push_back(std::move(t));
           break;
         }
@@ -110,14 +186,17 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
     toml::table sets;
     for (const auto& s : c.node_sets) {
       switch (s.kind) {
-        case NodeSetSpec::Kind::edge: sets.insert(s.name, std::string(edge_name(s.edge))); break;
-        case NodeSetSpec::Kind::all: sets.insert(s.name, "all"); break;
+        case NodeSetSpec::Kind::edge:
+          sets.insert(s.name, std::string(edge_name(s.edge)));
+          break;
+        case NodeSetSpec::Kind::all:
+          sets.insert(s.name, "all");
+          break;
         case NodeSetSpec::Kind::box:
           sets.insert(s.name, toml::table{{"box", toml::table{{"min", point(s.box_min)}, {"max", point(s.box_max)}}}});
           break;
         case NodeSetSpec::Kind::circle:
-          sets.insert(s.name,
-                      toml::table{{"circle", toml::table{{"centre", point(s.centre)}, {"radius", s.radius}}}});
+          sets.insert(s.name, toml::table{{"circle", toml::table{{"centre", point(s.centre)}, {"radius", s.radius}}}});
           break;
       }
     }
@@ -164,7 +243,9 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
     const Vec2 x = b.lattice.position[p.node];
     out << fmt::format("# probe {}: node {} at ({:.10g}, {:.10g}) m\n", p.name, p.node, x.x, x.y);
   }
-  out << "\n" << toml::toml_formatter(root) << "\n";
+  std::ostringstream body;
+  body << toml::toml_formatter(root);
+  out << "\n" << with_shortest_floats(body.str()) << "\n";
   return out.str();
 }
 

@@ -1,9 +1,9 @@
 #include "latdem_io/run_case.hpp"
 
+#include <fmt/format.h>
+#include <omp.h>
 #include <chrono>
 #include <cmath>
-#include <omp.h>
-#include <fmt/format.h>
 #include <fstream>
 #include <system_error>
 
@@ -146,19 +146,21 @@ void check_bounded(const Simulation& sim, double length_scale, const fs::path& d
   const auto v = sim.velocity();
   const double limit = 10.0 * length_scale;
   for (std::size_t n = 0; n < u.size(); ++n) {
-    const bool finite = std::isfinite(u[n].x) && std::isfinite(u[n].y) && std::isfinite(v[n].x) && std::isfinite(v[n].y);
+    const bool finite =
+        std::isfinite(u[n].x) && std::isfinite(u[n].y) && std::isfinite(v[n].x) && std::isfinite(v[n].y);
     if (finite && std::abs(u[n].x) <= limit && std::abs(u[n].y) <= limit) continue;
     const Vec2 x = sim.model().reference_position[n];
-    const std::string what =
-        fmt::format("the run blew up at step {} (t = {:.6g} s): particle {} at ({:.6g}, {:.6g}) m has u = ({:.3g}, {:.3g}) m, "
-                    "v = ({:.3g}, {:.3g}) m/s{}; dt = {:.4g} s",
-                    sim.steps_done(), sim.time(), n, x.x, x.y, u[n].x, u[n].y, v[n].x, v[n].y,
-                    finite ? fmt::format(", beyond 10 x (plate length + height) = {:.3g} m", limit) : ", not finite",
-                    sim.dt());
-    nlohmann::json j = {{"status", "blew_up"}, {"step", sim.steps_done()}, {"time", sim.time()}, {"particle", n},
-                        {"position", {x.x, x.y}}, {"message", what}};
+    const std::string what = fmt::format(
+        "the run blew up at step {} (t = {:.6g} s): particle {} at ({:.6g}, {:.6g}) m has u = ({:.3g}, {:.3g}) m, "
+        "v = ({:.3g}, {:.3g}) m/s{}; dt = {:.4g} s",
+        sim.steps_done(), sim.time(), n, x.x, x.y, u[n].x, u[n].y, v[n].x, v[n].y,
+        finite ? fmt::format(", beyond 10 x (plate length + height) = {:.3g} m", limit) : ", not finite", sim.dt());
+    nlohmann::json j = {{"status", "blew_up"}, {"step", sim.steps_done()}, {"time", sim.time()},
+                        {"particle", n},       {"position", {x.x, x.y}},   {"message", what}};
     // JSON has no NaN: non-finite values are written as strings.
-    const auto number = [](double d) { return std::isfinite(d) ? nlohmann::json(d) : nlohmann::json(fmt::format("{}", d)); };
+    const auto number = [](double d) {
+      return std::isfinite(d) ? nlohmann::json(d) : nlohmann::json(fmt::format("{}", d));
+    };
     j["displacement"] = {number(u[n].x), number(u[n].y)};
     j["velocity"] = {number(v[n].x), number(v[n].y)};
     write_text_file(dir / "blowup.json", j.dump(2) + "\n");
@@ -170,20 +172,22 @@ void check_bounded(const Simulation& sim, double length_scale, const fs::path& d
 }  // namespace
 
 const std::vector<std::string>& run_output_names() {
-  static const std::vector<std::string> names = {"history.csv",   "summary.json", "resolved-case.toml",
-                                                 "particles.pvd", "springs.pvd",  "vtu",
-                                                 "breaks.csv",    "particles.csv", "checkpoints",
-                                                 "blowup.json"};
+  static const std::vector<std::string> names = {"history.csv", "summary.json", "resolved-case.toml", "particles.pvd",
+                                                 "springs.pvd", "vtu",          "breaks.csv",         "particles.csv",
+                                                 "checkpoints", "blowup.json"};
   return names;
 }
 
-void prepare_output_dir(const fs::path& dir) { prepare_output_dir(dir, "resolved-case.toml", run_output_names()); }
+void prepare_output_dir(const fs::path& dir) {
+  prepare_output_dir(dir, "resolved-case.toml", run_output_names());
+}
 
 void prepare_output_dir(const fs::path& dir, const std::string& marker, const std::vector<std::string>& outputs) {
   std::error_code ec;
   const std::string where = "--out / output.dir";
   if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) throw CaseError(where, "output.dir", fmt::format("'{}' exists and is not a folder", dir.string()));
+    if (!fs::is_directory(dir, ec))
+      throw CaseError(where, "output.dir", fmt::format("'{}' exists and is not a folder", dir.string()));
     const bool empty = fs::is_empty(dir, ec);
     if (!empty && !fs::exists(dir / marker, ec)) {
       throw CaseError(where, "output.dir",
@@ -310,9 +314,10 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
     if (history_step) write_history();
     if (snapshots && ((built.snapshot_every > 0 && n % built.snapshot_every == 0) || n == steps)) snapshots->write(sim);
     const bool stop = options.stop_requested != nullptr && options.stop_requested->load();
-    if (n < steps && (stop || (options.checkpoint_every > 0 && n % options.checkpoint_every == 0) ||
-                      (options.checkpoint_seconds > 0 && (n & 63) == 0 &&
-                       std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > options.checkpoint_seconds))) {
+    if (n < steps &&
+        (stop || (options.checkpoint_every > 0 && n % options.checkpoint_every == 0) ||
+         (options.checkpoint_seconds > 0 && (n & 63) == 0 &&
+          std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > options.checkpoint_seconds))) {
       save_checkpoint();
       last_checkpoint = Clock::now();
       if (stop) {
@@ -334,13 +339,17 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   nlohmann::json summary;
   summary["case"] = spec.source.string();
   summary["title"] = spec.title;
-  summary["lattice"] = {{"subdivisions", geometry.subdivisions}, {"spacing", geometry.spacing},
-                        {"rows", geometry.rows},                 {"particles", node_count},
-                        {"springs", spring_count},               {"triangles", triangle_count},
+  summary["lattice"] = {{"subdivisions", geometry.subdivisions},
+                        {"spacing", geometry.spacing},
+                        {"rows", geometry.rows},
+                        {"particles", node_count},
+                        {"springs", spring_count},
+                        {"triangles", triangle_count},
                         {"degrees_of_freedom", 2 * node_count}};
   summary["solver"] = spec.solver == Solver::dem ? "dem" : "fem";
-  summary["spring_model"] = spec.solver == Solver::dem ? nlohmann::json(std::string(spring_model_name(spec.spring_model)))
-                                                       : nlohmann::json(nullptr);
+  summary["spring_model"] = spec.solver == Solver::dem
+                                ? nlohmann::json(std::string(spring_model_name(spec.spring_model)))
+                                : nlohmann::json(nullptr);
   summary["kinematics"] = spec.kinematics == Kinematics::small ? "small" : "finite";
   summary["dt"] = sim.dt();
   summary["dt_bound"] = built.dt_bound;
@@ -349,7 +358,10 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   summary["resumed_from_step"] = resume != nullptr ? nlohmann::json(resume->simulation.steps) : nlohmann::json(nullptr);
   summary["end_time"] = sim.time();
   summary["wall_time_s"] = seconds;
-  summary["threads"] = omp_get_max_threads();
+  // The threads the step ran on (one below parallel_from_particles), and
+  // those it was allowed (--threads, OMP_NUM_THREADS or the cores).
+  summary["threads"] = sim.step_threads();
+  summary["threads_available"] = omp_get_max_threads();
   const double steps_run = static_cast<double>(sim.steps_done() - (resume != nullptr ? resume->simulation.steps : 0));
   summary["particle_steps_per_second"] = seconds > 0 ? static_cast<double>(node_count) * steps_run / seconds : 0.0;
   observe(sim, built, observed);
@@ -357,18 +369,19 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   std::size_t k = 0;
   for (const Probe& p : built.probes) {
     const Vec2 x = sim.model().reference_position[p.node];
-    summary["probes"][p.name] = {{"node", p.node},
-                                 {"position", {x.x, x.y}},
-                                 {"final", {{"ux", last[k]}, {"uy", last[k + 1]}}},
-                                 {"time_average", {{"ux", averages.average(k, sim.time())},
-                                                   {"uy", averages.average(k + 1, sim.time())}}}};
+    summary["probes"][p.name] = {
+        {"node", p.node},
+        {"position", {x.x, x.y}},
+        {"final", {{"ux", last[k]}, {"uy", last[k + 1]}}},
+        {"time_average", {{"ux", averages.average(k, sim.time())}, {"uy", averages.average(k + 1, sim.time())}}}};
     k += 2;
   }
   for (const RigidWall& w : sim.walls()) {
-    summary["walls"][w.name] = {{"particles", w.nodes.size()},
-                                {"final_reaction", {{"Rx", last[k]}, {"Ry", last[k + 1]}}},
-                                {"time_average_reaction", {{"Rx", averages.average(k, sim.time())},
-                                                           {"Ry", averages.average(k + 1, sim.time())}}}};
+    summary["walls"][w.name] = {
+        {"particles", w.nodes.size()},
+        {"final_reaction", {{"Rx", last[k]}, {"Ry", last[k + 1]}}},
+        {"time_average_reaction",
+         {{"Rx", averages.average(k, sim.time())}, {"Ry", averages.average(k + 1, sim.time())}}}};
     k += 2;
   }
   summary["energy"] = {{"kinetic", sim.kinetic_energy()},

@@ -1,8 +1,8 @@
 #include "latdem_io/study.hpp"
 
+#include <fmt/format.h>
 #include <atomic>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -17,7 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string run_name(const std::string& model, double nu) { return fmt::format("{}-nu{:.2f}", model, nu); }
+std::string run_name(const std::string& model, double nu) {
+  return fmt::format("{}-nu{:.2f}", model, nu);
+}
 
 struct Quantity {
   std::string column;  ///< CSV column
@@ -31,11 +33,16 @@ std::optional<double> value_of(const StudyRun& run, const StudySpec& study, std:
   const auto& probe = run.summary["probes"][study.probe];
   const auto& wall = run.summary["walls"][study.wall];
   switch (quantity) {
-    case 0: return probe["time_average"]["ux"].get<double>();
-    case 1: return probe["time_average"]["uy"].get<double>();
-    case 2: return wall["final_reaction"]["Rx"].get<double>();
-    case 3: return wall["time_average_reaction"]["Rx"].get<double>();
-    default: return std::nullopt;
+    case 0:
+      return probe["time_average"]["ux"].get<double>();
+    case 1:
+      return probe["time_average"]["uy"].get<double>();
+    case 2:
+      return wall["final_reaction"]["Rx"].get<double>();
+    case 3:
+      return wall["time_average_reaction"]["Rx"].get<double>();
+    default:
+      return std::nullopt;
   }
 }
 
@@ -103,7 +110,8 @@ void write_tables(const StudySpec& study, const std::vector<StudyRun>& runs) {
   std::vector<std::string> refusals;
   for (const auto& r : runs)
     if (r.refused) refusals.push_back(fmt::format("- {} at ν = {:.2f}: {}", r.model, r.poisson_ratio, *r.refused));
-  if (!refusals.empty()) md << "\nNot run (the model refuses the material):\n\n" << fmt::format("{}\n", fmt::join(refusals, "\n"));
+  if (!refusals.empty())
+    md << "\nNot run (the model refuses the material):\n\n" << fmt::format("{}\n", fmt::join(refusals, "\n"));
 }
 
 }  // namespace
@@ -164,7 +172,15 @@ StudySpec load_study(const fs::path& file, const std::vector<std::string>& overr
   s.overrides.insert(s.overrides.end(), overrides.begin(), overrides.end());
   s.probe = r.optional_string("probe").value_or("E");
   s.wall = r.optional_string("wall").value_or("AB");
-  s.output_dir = r.optional_string("output_dir").value_or("results/" + file.stem().string());
+  // [output] dir, as in a case file: one spelling for both kinds of file.
+  if (r.has("output_dir"))
+    r.fail("output_dir", "the study's folder is written [output] dir = \"...\", as in a case file");
+  const toml::table empty;
+  const toml::table* output = r.optional_table("output");
+  TableReader output_reader(output ? *output : empty, "output", sources);
+  s.output_dir = output_reader.optional_string("dir").value_or("results/" + file.stem().string());
+  if (s.output_dir.empty()) output_reader.fail("dir", "must not be empty");
+  output_reader.finish();
   r.finish();
 
   // Every run must load: check the base case with the study's overrides now,
@@ -179,18 +195,67 @@ StudySpec load_study(const fs::path& file, const std::vector<std::string>& overr
 }
 
 const std::vector<std::string>& study_output_names() {
-  static const std::vector<std::string> names = {"study.toml", "runs", "runs.json", "table.csv", "table.md",
-                                                 "figures"};
+  static const std::vector<std::string> names = {"study.toml", "runs", "runs.json", "table.csv", "table.md", "figures"};
   return names;
 }
 
-std::vector<StudyRun> run_study(const StudySpec& study, unsigned threads) {
+namespace {
+
+/// The --set lines of one pair: the study's, then its nu and model.
+std::vector<std::string> run_overrides(const StudySpec& study, const StudyRun& run) {
+  std::vector<std::string> overrides = study.overrides;
+  overrides.push_back(fmt::format("material.poisson_ratio={}", run.poisson_ratio));
+  overrides.push_back(run.model == "fem" ? "solver=fem" : "springs.model=" + run.model);
+  overrides.push_back("output.vtu=false");
+  return overrides;
+}
+
+}  // namespace
+
+std::vector<StudyRun> plan_study(const StudySpec& study) {
+  std::vector<StudyRun> plan;
+  for (double nu : study.poisson_ratios) {
+    for (const auto& model : study.models) {
+      StudyRun run{nu, model, study.output_dir / "runs" / run_name(model, nu), std::nullopt, std::nullopt, {}};
+      try {
+        const CaseSpec spec = load_case(study.base_case, run_overrides(study, run));
+        if (spec.solver == Solver::dem) run.notice = spring_model_notice(spec.spring_model, spec.material);
+      } catch (const CaseError& e) {
+        if (e.key() != "springs.model") throw;
+        run.refused = e.message();
+      }
+      plan.push_back(std::move(run));
+    }
+  }
+  return plan;
+}
+
+std::string study_plan_text(const StudySpec& study, const std::vector<StudyRun>& plan, unsigned threads) {
+  const auto refused = std::count_if(plan.begin(), plan.end(), [](const StudyRun& r) { return r.refused.has_value(); });
+  std::string out = fmt::format(
+      "study       {}: base case {}, {} Poisson's ratios x {} models = {} pairs: {} to run, {} refused; {} at a time\n",
+      study.source.string(), study.base_case.string(), study.poisson_ratios.size(), study.models.size(), plan.size(),
+      static_cast<std::ptrdiff_t>(plan.size()) - refused, refused, threads);
+  for (const auto& r : plan)
+    if (r.refused) out += fmt::format("refused     {} at nu = {:.2f}: {}\n", r.model, r.poisson_ratio, *r.refused);
+  // One line per model whose lattice does not have the material's nu.
+  for (const auto& model : study.models) {
+    std::vector<std::string> ratios;
+    for (const auto& r : plan)
+      if (r.model == model && r.notice) ratios.push_back(fmt::format("{:.2f}", r.poisson_ratio));
+    if (ratios.empty()) continue;
+    out += fmt::format(
+        "notice      {} at nu = {}: a single-spring lattice has nu = 1/3 whatever the material; these runs' transverse "
+        "displacements (q_{}) show the lattice, not the material (central_area honours nu)\n",
+        model, fmt::join(ratios, ", "), study.probe);
+  }
+  return out;
+}
+
+std::vector<StudyRun> run_study(const StudySpec& study, std::vector<StudyRun> plan, unsigned threads) {
   prepare_output_dir(study.output_dir, "study.toml", study_output_names());
   fs::copy_file(study.source, study.output_dir / "study.toml", fs::copy_options::overwrite_existing);
-  std::vector<StudyRun> runs;
-  for (double nu : study.poisson_ratios)
-    for (const auto& model : study.models)
-      runs.push_back({nu, model, study.output_dir / "runs" / run_name(model, nu), std::nullopt, {}});
+  std::vector<StudyRun> runs = std::move(plan);
 
   // Each run is independent: a shared counter hands them out.
   std::atomic<std::size_t> next{0};
@@ -199,12 +264,9 @@ std::vector<StudyRun> run_study(const StudySpec& study, unsigned threads) {
   const auto worker = [&] {
     for (std::size_t k = next++; k < runs.size(); k = next++) {
       StudyRun& run = runs[k];
-      std::vector<std::string> overrides = study.overrides;
-      overrides.push_back(fmt::format("material.poisson_ratio={}", run.poisson_ratio));
-      overrides.push_back(run.model == "fem" ? "solver=fem" : "springs.model=" + run.model);
-      overrides.push_back("output.vtu=false");
+      if (run.refused) continue;
       try {
-        CaseSpec spec = load_case(study.base_case, overrides);
+        CaseSpec spec = load_case(study.base_case, run_overrides(study, run));
         spec.output_dir = run.dir;
         BuiltCase built = build_case(spec);
         prepare_output_dir(run.dir);
@@ -213,13 +275,6 @@ std::vector<StudyRun> run_study(const StudySpec& study, unsigned threads) {
         fmt::print("  {:<22} {:8.2f} s\n", run_name(run.model, run.poisson_ratio),
                    run.summary["wall_time_s"].get<double>());
         std::fflush(stdout);
-      } catch (const CaseError& e) {
-        if (e.key() != "springs.model") {
-          std::lock_guard lock(print);
-          if (!failure) failure = std::current_exception();
-          return;
-        }
-        run.refused = e.what();
       } catch (...) {
         std::lock_guard lock(print);
         if (!failure) failure = std::current_exception();
@@ -235,7 +290,8 @@ std::vector<StudyRun> run_study(const StudySpec& study, unsigned threads) {
   write_tables(study, runs);
   nlohmann::json index = nlohmann::json::array();
   for (const auto& r : runs) {
-    index.push_back({{"poisson_ratio", r.poisson_ratio}, {"model", r.model},
+    index.push_back({{"poisson_ratio", r.poisson_ratio},
+                     {"model", r.model},
                      {"dir", fs::relative(r.dir, study.output_dir).string()},
                      {"refused", r.refused ? nlohmann::json(*r.refused) : nlohmann::json(nullptr)}});
   }

@@ -1,8 +1,8 @@
 #include "latdem_io/toml_reader.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <numeric>
 
 namespace latdem::io {
@@ -34,16 +34,26 @@ std::optional<double> as_number(const toml::node& node) {
 
 std::string type_name(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
   }
 }
 
@@ -79,6 +89,14 @@ std::optional<std::string> nearest_name(std::string_view wrong, const std::vecto
       best_d = d;
       best_prefix = common_prefix(v);
       best = v;
+    }
+  }
+  if (best) return best;
+  // A shortened name (youngs: youngs_modulus) is far from the whole one in
+  // edits but says which key was meant: the shortest key it begins.
+  if (wrong.size() >= 3) {
+    for (const auto& v : valid) {
+      if (v.size() > wrong.size() && v.starts_with(wrong) && (!best || v.size() < best->size())) best = v;
     }
   }
   return best;
@@ -135,7 +153,9 @@ double TableReader::finite(const toml::node& n, std::string_view key) {
   return *value;
 }
 
-double TableReader::number(std::string_view key) { return finite(*required(key, "a number"), key); }
+double TableReader::number(std::string_view key) {
+  return finite(*required(key, "a number"), key);
+}
 
 std::optional<double> TableReader::optional_number(std::string_view key) {
   const toml::node* n = node(key);
@@ -175,7 +195,8 @@ std::optional<bool> TableReader::optional_boolean(std::string_view key) {
 Vec2 TableReader::point(std::string_view key) {
   const toml::node* n = required(key, "an array [x, y]");
   const auto* a = n->as_array();
-  if (a == nullptr || a->size() != 2) fail(key, fmt::format("expected an array of two numbers [x, y], got {}", type_name(*n)));
+  if (a == nullptr || a->size() != 2)
+    fail(key, fmt::format("expected an array of two numbers [x, y], got {}", type_name(*n)));
   return {finite(*a->get(0), key), finite(*a->get(1), key)};
 }
 
@@ -188,13 +209,16 @@ std::string TableReader::choice(std::string_view key, const std::vector<std::str
                                 std::string_view fallback) {
   const toml::node* n = node(key);
   if (n == nullptr) {
-    if (fallback.empty()) fail("", fmt::format("missing key '{}' (one of: {})", key_path(key), fmt::join(allowed, ", ")));
+    if (fallback.empty())
+      fail("", fmt::format("missing key '{}' (one of: {})", key_path(key), fmt::join(allowed, ", ")));
     return std::string(fallback);
   }
   const auto* s = n->as_string();
-  if (s == nullptr) fail(key, fmt::format("expected a string, one of: {}; got {}", fmt::join(allowed, ", "), type_name(*n)));
+  if (s == nullptr)
+    fail(key, fmt::format("expected a string, one of: {}; got {}", fmt::join(allowed, ", "), type_name(*n)));
   if (std::find(allowed.begin(), allowed.end(), s->get()) == allowed.end()) {
-    fail(key, fmt::format("'{}' is not one of: {}{}", s->get(), fmt::join(allowed, ", "), suggestion(s->get(), allowed)));
+    fail(key,
+         fmt::format("'{}' is not one of: {}{}", s->get(), fmt::join(allowed, ", "), suggestion(s->get(), allowed)));
   }
   return s->get();
 }

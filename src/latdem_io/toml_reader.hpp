@@ -2,11 +2,11 @@
 // Typed, checked access to one TOML table of a case file. Every key read is
 // remembered, so finish() can refuse the keys nobody asked for, with the
 // nearest valid name suggested: a typo never passes silently.
+#include <toml++/toml.h>
 #include <optional>
 #include <set>
 #include <string>
 #include <string_view>
-#include <toml++/toml.h>
 #include <vector>
 
 #include "latdem/core/vec2.hpp"
@@ -18,7 +18,9 @@ namespace latdem::io {
 class SourceNames {
  public:
   explicit SourceNames(std::string file) : file_(std::move(file)) {}
-  void add_override(std::string key_path, std::string text) { overrides_.emplace_back(std::move(key_path), std::move(text)); }
+  void add_override(std::string key_path, std::string text) {
+    overrides_.emplace_back(std::move(key_path), std::move(text));
+  }
   [[nodiscard]] std::string where(const toml::node* node, std::string_view key_path) const;
   [[nodiscard]] const std::string& file() const { return file_; }
 
@@ -74,7 +76,8 @@ class TableReader {
 std::optional<double> as_number(const toml::node& node);
 /// Edit distance, for "did you mean".
 std::size_t edit_distance(std::string_view a, std::string_view b);
-/// The valid name nearest to `wrong` within a few edits, if any.
+/// The valid name nearest to `wrong` within a few edits, else the shortest
+/// valid name that `wrong` (3 characters or more) begins, if any.
 std::optional<std::string> nearest_name(std::string_view wrong, const std::vector<std::string>& valid);
 /// " (did you mean 'x'?)" or "".
 std::string suggestion(std::string_view wrong, const std::vector<std::string>& valid);

@@ -97,7 +97,8 @@ Edit set(std::string key, std::string line, int occurrence = 1) {
 Edit insert_after(std::string key, std::string line, int occurrence = 1) {
   return [=](const std::string& text) {
     auto lines = split_lines(text);
-    if (auto k = find_key_line(lines, key, occurrence)) lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(*k + 1), line);
+    if (auto k = find_key_line(lines, key, occurrence))
+      lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(*k + 1), line);
     return join_lines(lines);
   };
 }
@@ -117,7 +118,9 @@ Edit append(std::string more) {
 }
 
 /// `line` followed by the marker the test looks for.
-std::string marked(const std::string& line) { return line + "  " + std::string(kMarker); }
+std::string marked(const std::string& line) {
+  return line + "  " + std::string(kMarker);
+}
 
 /// cases/plate-elastic.toml with subdivisions = 8 and steps = 20.
 std::string small_base_case() {
@@ -128,7 +131,9 @@ std::string small_base_case() {
   return text;
 }
 
-bool contains(const std::string& text, std::string_view part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, std::string_view part) {
+  return text.find(part) != std::string::npos;
+}
 
 /// The text with 1-based line numbers, for failure messages.
 std::string numbered(const std::string& text) {
@@ -147,18 +152,20 @@ std::optional<std::size_t> marked_line(const std::string& text) {
 }
 
 struct BadInput {
-  std::string name{};                 ///< test name: letters, digits, '_'
-  std::vector<Edit> edits{};          ///< applied in order to the small base case
-  std::vector<std::string> expected{};///< substrings the output must contain
-  std::string extra_args{};           ///< appended to `run CASE --out OUT -q`
-  std::string out{};                  ///< --out folder; empty: <tempdir>/out
+  std::string name{};                   ///< test name: letters, digits, '_'
+  std::vector<Edit> edits{};            ///< applied in order to the small base case
+  std::vector<std::string> expected{};  ///< substrings the output must contain
+  std::string extra_args{};             ///< appended to `run CASE --out OUT -q`
+  std::string out{};                    ///< --out folder; empty: <tempdir>/out
   std::string case_arg = "case.toml";
-  bool user_file_in_out = false;      ///< out exists beforehand and holds notes.txt
-  bool latdem_error_line = true;      ///< the message is latdem's "latdem: error: ..." (not CLI11's)
-  double max_seconds = 0.0;           ///< > 0: the refusal must come this fast
+  bool user_file_in_out = false;  ///< out exists beforehand and holds notes.txt
+  bool latdem_error_line = true;  ///< the message is latdem's "latdem: error: ..." (not CLI11's)
+  double max_seconds = 0.0;       ///< > 0: the refusal must come this fast
 };
 
-void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const BadInput& c, std::ostream* os) {
+  *os << c.name;
+}
 
 std::vector<BadInput> bad_inputs() {
   std::vector<BadInput> v;
@@ -181,6 +188,9 @@ std::vector<BadInput> bad_inputs() {
   add({.name = "unknown_key_in_material",
        .edits = {set("poisson_ratio", marked("poisson_ration = 0.33"))},
        .expected = {"material.poisson_ration", "did you mean 'poisson_ratio'"}});
+  add({.name = "shortened_key_in_material",
+       .edits = {set("youngs_modulus", marked("youngs = 17.1e9"))},
+       .expected = {"material.youngs", "unknown key", "did you mean 'youngs_modulus'"}});
   add({.name = "unknown_key_in_material_beside_the_right_one",
        .edits = {insert_after("poisson_ratio", marked("poisson_ration = 0.25"))},
        .expected = {"material.poisson_ration", "did you mean 'poisson_ratio'"}});
@@ -304,7 +314,9 @@ std::vector<BadInput> bad_inputs() {
 
   // ---- output folder --------------------------------------------------------------
   add({.name = "unwritable_output_folder", .expected = {"output.dir"}, .out = "/proc/latdem-x"});
-  add({.name = "output_folder_with_user_file", .expected = {"output.dir", "no latdem run wrote"}, .user_file_in_out = true});
+  add({.name = "output_folder_with_user_file",
+       .expected = {"output.dir", "no latdem run wrote"},
+       .user_file_in_out = true});
 
   // ---- command line -------------------------------------------------------------
   add({.name = "set_unknown_key",
@@ -316,7 +328,10 @@ std::vector<BadInput> bad_inputs() {
   add({.name = "set_index_out_of_range",
        .expected = {"--set walls[5].ux=fixed", "walls[5]", "no element [5]"},
        .extra_args = "--set 'walls[5].ux=fixed'"});
-  add({.name = "unknown_option", .expected = {"--frobnicate"}, .extra_args = "--frobnicate", .latdem_error_line = false});
+  add({.name = "unknown_option",
+       .expected = {"--frobnicate"},
+       .extra_args = "--frobnicate",
+       .latdem_error_line = false});
   add({.name = "missing_case_file", .expected = {"missing.toml", "cannot open"}, .case_arg = "missing.toml"});
   return v;
 }
@@ -370,7 +385,7 @@ TEST(BadInputControl, SmallBaseCaseRunsAndWritesSummary) {
   TempDir dir("bad-input-control");
   write_text(dir.path() / "case.toml", small_base_case());
   const fs::path out = dir.path() / "out";
-  const auto result = run_latdem("run case.toml --out '" + out.string() + "' -q", dir.path());
+  const auto result = run_latdem("run case.toml --out '" + out.string() + "'", dir.path());
   SCOPED_TRACE(result.output);
   EXPECT_EQ(result.exit_status, 0);
   EXPECT_TRUE(fs::exists(out / "summary.json"));

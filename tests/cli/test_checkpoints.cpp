@@ -6,14 +6,14 @@
 // the last good checkpoint; a blow-up stops with status 3.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <chrono>
 #include <csignal>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <thread>
 
 #include "support/cli.hpp"
@@ -23,11 +23,26 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kCase = {
-    LATDEM_SOURCE_DIR "/cases/plate-fracture-heterogeneous.toml", "--set", "lattice.subdivisions=60", "--set", "lattice.rows=19",
-    "--set", "defects[0].radius=0.0167", "--set", "defects[0].centre=[0.2,0.0519615]", "--set",
-    "fracture.strength=40e6", "--set", "fracture.standard_deviation=4e6", "--set", "time.end_time=2.5e-3",
-    "--set", "time.safety=0.1", "--set", "output.snapshot_interval=5e-4", "-q"};
+const std::vector<std::string> kCase = {LATDEM_SOURCE_DIR "/cases/plate-fracture-heterogeneous.toml",
+                                        "--set",
+                                        "lattice.subdivisions=60",
+                                        "--set",
+                                        "lattice.rows=19",
+                                        "--set",
+                                        "defects[0].radius=0.0167",
+                                        "--set",
+                                        "defects[0].centre=[0.2,0.0519615]",
+                                        "--set",
+                                        "fracture.strength=40e6",
+                                        "--set",
+                                        "fracture.standard_deviation=4e6",
+                                        "--set",
+                                        "time.end_time=2.5e-3",
+                                        "--set",
+                                        "time.safety=0.1",
+                                        "--set",
+                                        "output.snapshot_interval=5e-4",
+                                        "-q"};
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -67,7 +82,8 @@ void expect_same_results(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(read_file(a / "particles.pvd"), read_file(b / "particles.pvd"));
   const auto sa = nlohmann::json::parse(read_file(a / "summary.json"));
   const auto sb = nlohmann::json::parse(read_file(b / "summary.json"));
-  for (const char* key : {"probes", "walls", "fracture", "energy", "steps", "status"}) EXPECT_EQ(sa[key], sb[key]) << key;
+  for (const char* key : {"probes", "walls", "fracture", "energy", "steps", "status"})
+    EXPECT_EQ(sa[key], sb[key]) << key;
 }
 
 }  // namespace
@@ -88,7 +104,8 @@ int Checkpoints::reference_status_ = -1;
 
 TEST_F(Checkpoints, TwelveKillNinesAtRandomMomentsThenResumesEndBitwiseAsTheUninterruptedRun) {
   ASSERT_EQ(reference_status_, 0);
-  ASSERT_GT(nlohmann::json::parse(read_file(reference() / "summary.json"))["fracture"]["broken_springs"].get<int>(), 100);
+  ASSERT_GT(nlohmann::json::parse(read_file(reference() / "summary.json"))["fracture"]["broken_springs"].get<int>(),
+            100);
   const fs::path out = tmp_->path() / "killed";
   std::mt19937 gen(20071207);
   std::uniform_int_distribution<int> delay_ms(20, 160);
@@ -153,8 +170,11 @@ TEST_F(Checkpoints, CorruptTruncatedFutureAndForeignCheckpointsAreRefused) {
   write(files[1], flipped);
   auto r = resume();
   EXPECT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_NE(r.output.find("latdem: notice: skipped"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("checksum"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("resume      from step 6000"), std::string::npos) << r.output;
+  // -q's one line says how many steps this run ran, and from where.
+  EXPECT_NE(r.output.find(" steps (6001 to "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("resumed from step 6000)"), std::string::npos) << r.output;
   expect_same_results(reference(), out);
 
   // Both unusable: truncated, and from a future format version.
@@ -207,7 +227,8 @@ TEST(BlowUp, ARunThatLeavesThePlateStopsWithStatusThreeAndValidRows) {
   // A wall flung at 1e5 m/s toward 100 m: after 0.5 ms it is far outside any plate.
   const auto r = latdem::test::run_latdem(
       "run cases/plate-elastic.toml --set lattice.subdivisions=24 -q --set time.steps=20000 "
-      "--set 'walls[1].ux={ velocity = 1.0e5, end_displacement = 100.0 }' --out '" + (tmp.path() / "out").string() + "'",
+      "--set 'walls[1].ux={ velocity = 1.0e5, end_displacement = 100.0 }' --out '" +
+          (tmp.path() / "out").string() + "'",
       LATDEM_SOURCE_DIR);
   EXPECT_EQ(r.exit_status, 3) << r.output;
   EXPECT_NE(r.output.find("blew up at step"), std::string::npos) << r.output;

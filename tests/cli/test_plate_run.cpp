@@ -4,6 +4,8 @@
 // resolved case reruns to the same result.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -48,7 +50,7 @@ json read_json(const fs::path& path) {
   return json::parse(in);
 }
 
-const char* kReduced = "--set lattice.subdivisions=24 -q";
+const char* kReduced = "--set lattice.subdivisions=24";
 
 }  // namespace
 
@@ -76,6 +78,48 @@ TEST_F(PlateRun, SucceedsAndPrintsTheCounts) {
   // 4 rows of 25 + 3 rows of 24 particles; 4*24 + 3*23 + 6*48 springs.
   EXPECT_NE(output_.find("172 particles, 453 springs, 344 degrees of freedom"), std::string::npos) << output_;
   EXPECT_NE(output_.find("stability bound"), std::string::npos);
+  // The result block names its case and folder: runs side by side can be told apart.
+  EXPECT_NE(output_.find("done        cases/plate-elastic.toml -> " + out().string() + ": 44069 steps in "),
+            std::string::npos)
+      << output_;
+  EXPECT_EQ(output_.find("notice"), std::string::npos) << "nu = 0.33 is the lattice's 1/3 within 1 %: " << output_;
+}
+
+TEST_F(PlateRun, QuietPrintsOneLineNamingTheCaseAndItsResults) {
+  const fs::path quiet = tmp_->path() / "quiet";
+  const auto r = latdem::test::run_latdem(
+      std::string("run cases/plate-elastic.toml ") + kReduced + " -q --out '" + quiet.string() + "'",
+      LATDEM_SOURCE_DIR);
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_EQ(r.output.rfind("cases/plate-elastic.toml -> " + quiet.string() + ": done, 44069 steps in ", 0), 0u)
+      << r.output;
+  const json s = read_json(quiet / "summary.json");
+  // The line's numbers are the summary's.
+  EXPECT_NE(r.output.find(fmt::format("E: ux = {:.6e} m", s["probes"]["E"]["final"]["ux"].get<double>())),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(fmt::format("AB: Rx = {:.6e} N", s["walls"]["AB"]["final_reaction"]["Rx"].get<double>())),
+            std::string::npos)
+      << r.output;
+}
+
+TEST_F(PlateRun, SummaryReportsTheThreadsTheStepRanOn) {
+  // 172 particles run on one thread whatever --threads allows (a second
+  // costs more than it gives below 30000 particles): the summary says so.
+  const json small = read_json(out() / "summary.json");
+  EXPECT_EQ(small["threads"], 1);
+  const fs::path large = tmp_->path() / "large";
+  const auto r = latdem::test::run_latdem(
+      "run cases/plate-elastic.toml --set lattice.subdivisions=330 --set "
+      "time.steps=4 --set output.vtu=false --threads 2 -q --out '" +
+          large.string() + "'",
+      LATDEM_SOURCE_DIR);
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const json s = read_json(large / "summary.json");
+  ASSERT_GE(s["lattice"]["particles"].get<int>(), 30000);
+  EXPECT_EQ(s["threads"], 2);
+  EXPECT_EQ(s["threads_available"], 2);
 }
 
 TEST_F(PlateRun, WritesEveryResultFile) {
@@ -153,11 +197,53 @@ TEST_F(PlateRun, ASecondRunReplacesAnEarlierRunInTheSameFolder) {
 
 TEST(PlateCheck, CheckPrintsTheSetupAndWritesNothing) {
   latdem::test::TempDir tmp("check");
-  const auto r = latdem::test::run_latdem("check '" + std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml'",
-                                          tmp.path());
+  const auto r =
+      latdem::test::run_latdem("check '" + std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml'", tmp.path());
   EXPECT_EQ(r.exit_status, 0) << r.output;
   EXPECT_NE(r.output.find("4681 particles, 13716 springs, 9362 degrees of freedom"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::is_empty(tmp.path()));
+}
+
+TEST(PlateCheck, ASingleSpringGivenAPoissonRatioItCannotHaveSaysSo) {
+  const std::string plate = "check '" + std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml' ";
+  // K1 at nu = 0.25 is a lattice of nu = 1/3 and E = 8 E / (9 (1 - nu^2)) = 16.21 GPa.
+  const auto k1 = latdem::test::run_latdem(plate + "--set material.poisson_ratio=0.25");
+  EXPECT_EQ(k1.exit_status, 0) << k1.output;
+  EXPECT_NE(k1.output.find("latdem: notice: springs.model = \"k1\" is a single-spring lattice, whose Poisson's ratio "
+                           "is 0.3333 (plane stress)"),
+            std::string::npos)
+      << k1.output;
+  EXPECT_NE(k1.output.find("E = 1.621e+10 Pa, nu = 0.3333, not as the case's E = 1.71e+10 Pa, nu = 0.25"),
+            std::string::npos)
+      << k1.output;
+  EXPECT_NE(k1.output.find("springs.model = \"central_area\" or \"normal_shear\" honours nu = 0.25"), std::string::npos)
+      << k1.output;
+  // Above 1/3 normal + shear cannot help: only central_area is offered.
+  const auto k2 = latdem::test::run_latdem(plate + "--set material.poisson_ratio=0.4 --set springs.model=k2");
+  EXPECT_NE(k2.output.find("\"k2\" is a single-spring lattice"), std::string::npos) << k2.output;
+  EXPECT_NE(k2.output.find("springs.model = \"central_area\" honours nu = 0.4"), std::string::npos) << k2.output;
+  // In plane strain the same lattice has nu = 1/4: a case of nu = 0.25 is honoured.
+  const auto strain = latdem::test::run_latdem(plate + "--set material.poisson_ratio=0.25 --set material.plane=strain");
+  EXPECT_EQ(strain.output.find("notice"), std::string::npos) << strain.output;
+  const auto strain_off =
+      latdem::test::run_latdem(plate + "--set material.poisson_ratio=0.3 --set material.plane=strain");
+  EXPECT_NE(strain_off.output.find("Poisson's ratio is 0.25 (plane strain)"), std::string::npos) << strain_off.output;
+  // Models that honour nu, and the FEM, say nothing.
+  for (const char* set : {"--set springs.model=central_area", "--set springs.model=normal_shear", "--set solver=fem"}) {
+    const auto r = latdem::test::run_latdem(plate + "--set material.poisson_ratio=0.25 " + set);
+    EXPECT_EQ(r.exit_status, 0) << r.output;
+    EXPECT_EQ(r.output.find("notice"), std::string::npos) << set << ": " << r.output;
+  }
+}
+
+TEST(PlateCheck, CommandLineErrorsReadLikeLatdemsOtherErrors) {
+  const auto r = latdem::test::run_latdem("run cases/plate-elastic.toml --threads 0", LATDEM_SOURCE_DIR);
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_EQ(r.output.rfind("latdem: error: --threads", 0), 0u) << r.output;
+  const auto unknown = latdem::test::run_latdem("run cases/plate-elastic.toml --frobnicate", LATDEM_SOURCE_DIR);
+  EXPECT_EQ(unknown.exit_status, 2);
+  EXPECT_EQ(unknown.output.rfind("latdem: error: ", 0), 0u) << unknown.output;
+  EXPECT_NE(unknown.output.find("--frobnicate"), std::string::npos) << unknown.output;
 }
 
 TEST(PlateCheck, VersionAndHelpExitZero) {

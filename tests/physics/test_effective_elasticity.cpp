@@ -1,13 +1,13 @@
 // The lattice as a continuum: a long strip stretched statically between two
-// walls shows, in its middle, the modulus and Poisson's ratio of SPEC.md
+// walls shows, in its middle, the modulus and Poisson's ratio of docs/model.md
 // section 3. K1 and K2 give nu = 1/3 and E = 2K/(sqrt(3) s) whatever the
 // material; normal+shear springs give the material's own E and nu.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "latdem/dem/linear_statics.hpp"
 #include "latdem/dem/lattice_forces.hpp"
+#include "latdem/dem/linear_statics.hpp"
 #include "latdem/springs/spring_stiffness.hpp"
 #include "support/lattice_fixtures.hpp"
 
@@ -109,7 +109,7 @@ TEST(EffectiveElasticity, SpringAreaLatticeHasTheMaterialsModulusAndPoissonRatio
 }
 
 TEST(EffectiveElasticity, PaperBoundaryActsAsIfThePlateWereOneRowTaller) {
-  // SPEC.md section 6: with full springs on the free edges, the strip is
+  // docs/model.md section 6: with full springs on the free edges, the strip is
   // stiffer than its height says, as if it had one more row spacing.
   const Material m = test::paper_material(1.0 / 3);
   const Measured got = stretch(m, SpringModel::k1, BoundaryTreatment::paper, /*paper_height=*/true);

@@ -1,6 +1,6 @@
 // The FEM reference against closed forms and against the DEM: a P-wave at
 // the continuum speed, a static compression that matches uniaxial stress,
-// and, at nu = 1/3, the DEM and FEM being one discrete system (SPEC.md
+// and, at nu = 1/3, the DEM and FEM being one discrete system (docs/model.md
 // section 6) or, with the paper's boundary, agreeing to a measured tolerance.
 #include <gtest/gtest.h>
 
@@ -31,19 +31,23 @@ TEST(FemReference, PWaveArrivesAtDistanceOverTheContinuumSpeed) {
   const HexLattice lat = test::small_lattice(nx, rows);
   for (double nu : {0.2, 0.4}) {
     const Material m = test::paper_material(nu);
-    auto fem = std::make_shared<const fem::LinearTriangleModel>(fem::LinearTriangleModel::setup(lat, m, Kinematics::small));
+    auto fem =
+        std::make_shared<const fem::LinearTriangleModel>(fem::LinearTriangleModel::setup(lat, m, Kinematics::small));
     LatticeModel particles;
     particles.reference_position = lat.position;
     particles.mass = fem->lumped_mass();
     for (double mass : particles.mass) particles.inverse_mass.push_back(1.0 / mass);
     const double dt = 0.3 * 2.0 / std::sqrt(fem->max_frequency_squared_bound(particles.mass));
     const double v0 = 0.01;
-    Simulation sim(SimulationSetup{
-        particles,
-        {{"pusher", edge_nodes(lat, LatticeEdge::left), TimeFunction::ramp(v0, 1.0), std::nullopt},
-         {"bottom", edge_nodes(lat, LatticeEdge::bottom), std::nullopt, TimeFunction::constant(0.0)},
-         {"top", edge_nodes(lat, LatticeEdge::top), std::nullopt, TimeFunction::constant(0.0)}},
-        {}, dt, 0.0, fem});
+    Simulation sim(
+        SimulationSetup{particles,
+                        {{"pusher", edge_nodes(lat, LatticeEdge::left), TimeFunction::ramp(v0, 1.0), std::nullopt},
+                         {"bottom", edge_nodes(lat, LatticeEdge::bottom), std::nullopt, TimeFunction::constant(0.0)},
+                         {"top", edge_nodes(lat, LatticeEdge::top), std::nullopt, TimeFunction::constant(0.0)}},
+                        {},
+                        dt,
+                        0.0,
+                        fem});
     const double c = std::sqrt(elasticity_matrix(m).d11 / m.density);
     const NodeId probe = lat.row_start[rows / 2] + nx / 3;
     const double D = lat.position[probe].x;
@@ -58,9 +62,9 @@ TEST(FemReference, DampedStaticCompressionMatchesUniaxialStress) {
   // uy: uniaxial stress sigma = E eps. The ends are zig-zag (odd rows end half
   // a spacing in), so the loaded length is taken as H - L/2, their mean.
   const double delta = 0.2e-3, nu = 0.25;
-  io::BuiltCase built = plate_case({"solver=fem", "material.poisson_ratio=0.25", "walls[0].uy=free", "walls[1].uy=free",
-                                     "walls[1].ux={ velocity = -1.0, end_displacement = -2.0e-4 }", "time.dt=auto",
-                                     "time.damping=2.0e4"});
+  io::BuiltCase built =
+      plate_case({"solver=fem", "material.poisson_ratio=0.25", "walls[0].uy=free", "walls[1].uy=free",
+                  "walls[1].ux={ velocity = -1.0, end_displacement = -2.0e-4 }", "time.dt=auto", "time.damping=2.0e4"});
   const HexLattice& lat = built.lattice;
   const int mid_row = lat.geometry.rows / 2;
   built.setup.walls.push_back({"hold", {lat.row_start[mid_row]}, std::nullopt, TimeFunction::constant(0.0)});

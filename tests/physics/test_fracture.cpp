@@ -1,11 +1,11 @@
-// Brittle fracture (SPEC.md section 5): a spring breaks at its capacity and
+// Brittle fracture (docs/model.md section 5): a spring breaks at its capacity and
 // not a step before, re-contacts in compression only, random strengths are
 // reproducible by seed, a symmetric plate breaks in mirror pairs, and the
 // energy balance gains the released energy and still closes.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/lattice/lattice_defects.hpp"
@@ -39,9 +39,9 @@ Simulation single_spring(double stiffness, double capacity, TimeFunction pull, d
 /// The Section 5 case shrunk to nx = 60 (19 rows, the hole scaled with L),
 /// strength low enough that it breaks within 2.5 ms.
 io::BuiltCase reduced_fracture_case(const std::string& which, std::vector<std::string> extra = {}) {
-  std::vector<std::string> o = {"lattice.subdivisions=60",        "lattice.rows=19",
-                                "defects[0].radius=0.0167",       "defects[0].centre=[0.2, 0.05196152422706632]",
-                                "fracture.strength=40e6",         "time.end_time=2.5e-3"};
+  std::vector<std::string> o = {"lattice.subdivisions=60",  "lattice.rows=19",
+                                "defects[0].radius=0.0167", "defects[0].centre=[0.2, 0.05196152422706632]",
+                                "fracture.strength=40e6",   "time.end_time=2.5e-3"};
   if (which == "heterogeneous") o.push_back("fracture.standard_deviation=4e6");
   o.insert(o.end(), extra.begin(), extra.end());
   return io::build_case(io::load_case(std::string(LATDEM_SOURCE_DIR) + "/cases/plate-fracture-" + which + ".toml", o));
@@ -94,7 +94,8 @@ TEST(Rupture, ABrokenSpringPushesBackInCompressionOnlyAndNeverPullsAgain) {
 }
 
 TEST(Rupture, RecontactForceIsKhInCompressionAndZeroInTension) {
-  LatticeModel m = build_lattice_model(test::small_lattice(3, 2), test::paper_material(), {SpringModel::k1, Kinematics::small});
+  LatticeModel m =
+      build_lattice_model(test::small_lattice(3, 2), test::paper_material(), {SpringModel::k1, Kinematics::small});
   std::vector<Vec2> u(m.node_count());
   const NodeId j = m.springs.node_j[0];
   const double K = m.springs.stiffness_normal[0];
@@ -118,7 +119,8 @@ TEST(Fracture, EqualSeedsGiveIdenticalBreakLogsAndDifferentSeedsDifferentOnes) {
     ASSERT_EQ(a[k].force, b[k].force) << k;
   }
   std::size_t same = 0;
-  while (same < std::min(a.size(), c.size()) && a[same].spring == c[same].spring && a[same].time == c[same].time) ++same;
+  while (same < std::min(a.size(), c.size()) && a[same].spring == c[same].spring && a[same].time == c[same].time)
+    ++same;
   EXPECT_LT(same, 10u) << "a different seed should change the break log early";
 }
 
@@ -138,7 +140,8 @@ TEST(Fracture, HomogeneousPlateBreaksInMirrorPairsAboutItsLongAxis) {
     bool found = false;
     for (std::size_t q = 0; q < breaks.size() && breaks[q].time <= breaks[k].time; ++q) {
       if (breaks[q].time != breaks[k].time) continue;
-      const Vec2 m = 0.5 * (lat.position[lat.spring_i[breaks[q].spring]] + lat.position[lat.spring_j[breaks[q].spring]]);
+      const Vec2 m =
+          0.5 * (lat.position[lat.spring_i[breaks[q].spring]] + lat.position[lat.spring_j[breaks[q].spring]]);
       if (norm(m - target) < 1e-9) found = true;
     }
     if (!found) break;
@@ -164,7 +167,8 @@ TEST(Fracture, EnergyBalanceWithReleasedEnergyClosesToOneMillionthOfTheWork) {
     const bool check = n % 200 == 0;
     sim.step(check);
     if (check) {
-      worst = std::max(worst, std::abs(sim.kinetic_energy() + sim.elastic_energy() + sim.fracture_energy() - sim.external_work()));
+      worst = std::max(
+          worst, std::abs(sim.kinetic_energy() + sim.elastic_energy() + sim.fracture_energy() - sim.external_work()));
     }
   }
   ASSERT_GT(sim.broken_count(), 500u);
@@ -206,12 +210,13 @@ TEST(Defects, ASlitAcrossTheStripSeparatesItUnderTension) {
   SimulationSetup setup{m,
                         {{"left", edge_nodes(lat, LatticeEdge::left), TimeFunction::constant(0.0), std::nullopt},
                          {"right", edge_nodes(lat, LatticeEdge::right), TimeFunction::ramp(0.1, 1.0), std::nullopt}},
-                        {}, 1e-8};
+                        {},
+                        1e-8};
   setup.initially_broken = cut;
   Simulation sim(setup);
   for (int n = 0; n < 2000; ++n) sim.step();
   EXPECT_EQ(sim.broken_count(), cut.size());
-  EXPECT_TRUE(sim.breaks().empty());  // started broken: not breaks
+  EXPECT_TRUE(sim.breaks().empty());                 // started broken: not breaks
   EXPECT_GT(std::abs(sim.wall_reaction(1).x), 1.0);  // the right half is being pulled
   // The left half never feels it (to round-off of |d| - L at h = 0, 1e-19 m).
   EXPECT_LT(std::abs(sim.wall_reaction(0).x), 1e-12);
@@ -220,11 +225,13 @@ TEST(Defects, ASlitAcrossTheStripSeparatesItUnderTension) {
 }
 
 TEST(Defects, AWeakZoneScalesTheCapacityOfTheSpringsInside) {
-  const io::BuiltCase plain = io::build_case(io::load_case(std::string(LATDEM_SOURCE_DIR) + "/cases/plate-fracture-homogeneous.toml",
-                                                           {"lattice.subdivisions=60", "lattice.rows=19", "defects[0].radius=0.0167"}));
+  const io::BuiltCase plain =
+      io::build_case(io::load_case(std::string(LATDEM_SOURCE_DIR) + "/cases/plate-fracture-homogeneous.toml",
+                                   {"lattice.subdivisions=60", "lattice.rows=19", "defects[0].radius=0.0167"}));
   const io::BuiltCase weak = io::build_case(io::load_case(
       std::string(LATDEM_SOURCE_DIR) + "/cases/plate-fracture-homogeneous.toml",
-      {"lattice.subdivisions=60", "lattice.rows=19", "defects[0]={ kind = \"weak_zone\", factor = 0.25, circle = { centre = [0.2, 0.05], radius = 0.02 } }"}));
+      {"lattice.subdivisions=60", "lattice.rows=19",
+       "defects[0]={ kind = \"weak_zone\", factor = 0.25, circle = { centre = [0.2, 0.05], radius = 0.02 } }"}));
   const auto inside = springs_in_circle(weak.lattice, {0.2, 0.05}, 0.02);
   ASSERT_FALSE(inside.empty());
   const double full = 250e6 * effective_area(weak.lattice.geometry.spacing, 0.01);

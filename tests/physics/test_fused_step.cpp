@@ -9,6 +9,7 @@
 #include "latdem/dem/simulation.hpp"
 #include "latdem/dem/stability.hpp"
 #include "support/lattice_fixtures.hpp"
+#include "support/param_names.hpp"
 #include "support/simulation_outcome.hpp"
 
 using namespace latdem;
@@ -20,6 +21,14 @@ struct Options {
   SpringModel spring_model = SpringModel::k1;
   bool fracture = false;
 };
+
+std::string options_label(const Options& o) {
+  return std::string(spring_model_name(o.spring_model)) + "_" + kinematics_label(o.kinematics) +
+         (o.fracture ? "_fracture" : "");
+}
+void PrintTo(const Options& o, std::ostream* os) {
+  *os << options_label(o);
+}
 
 /// A strip with everything the step handles: a clamped end, an end pushed
 /// in x and free in y, a load with a table factor (also on wall particles),
@@ -81,4 +90,5 @@ INSTANTIATE_TEST_SUITE_P(Models, FusedStep,
                                          Options{Kinematics::small, SpringModel::normal_shear, false},
                                          Options{Kinematics::finite, SpringModel::central_area, false},
                                          Options{Kinematics::small, SpringModel::k1, true},
-                                         Options{Kinematics::finite, SpringModel::k2, true}));
+                                         Options{Kinematics::finite, SpringModel::k2, true}),
+                         [](const testing::TestParamInfo<Options>& p) { return options_label(p.param); });

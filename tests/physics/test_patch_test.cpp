@@ -44,7 +44,8 @@ TEST(PatchTest, AffineDisplacementLeavesInteriorParticlesInEquilibrium) {
       compute_lattice_forces(model, u, f);
       const double edge_scale = largest(f);  // edge particles are loaded
       ASSERT_GT(edge_scale, 0.0);
-      for (NodeId n : interior) EXPECT_LT(norm(f[n]), 1e-12 * edge_scale) << spring_model_name(model_kind) << " node " << n;
+      for (NodeId n : interior)
+        EXPECT_LT(norm(f[n]), 1e-12 * edge_scale) << spring_model_name(model_kind) << " node " << n;
     }
   }
 }
@@ -73,7 +74,7 @@ TEST(PatchTest, UniaxialStressAtOneThirdLeavesFreeEdgesUnloadedAndTheEndsCarryTh
     for (NodeId n : right) reaction[pass] -= f[n].x;
   }
   // sigma = E eps over the height (rows - 1) L sqrt(3)/2 (consistent), as if
-  // one row spacing taller with the paper's full edge springs (SPEC.md section 6).
+  // one row spacing taller with the paper's full edge springs (docs/model.md section 6).
   const double K = spring_stiffness_k1(m);
   const double sigma = 2 * K / (std::sqrt(3.0) * m.thickness) * eps;
   const double height = (rows - 1) * lat.geometry.spacing * std::sqrt(3.0) / 2;

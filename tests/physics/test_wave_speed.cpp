@@ -32,7 +32,7 @@ Arrival p_wave_arrival(SpringModel model_kind, double poisson_ratio, BoundaryTre
       {"top", edge_nodes(lat, LatticeEdge::top), std::nullopt, TimeFunction::constant(0.0)},
   };
   const double dt = 0.3 * critical_time_step(model);
-  // Wave speed of the lattice: d11 of the spring model (SPEC.md section 3).
+  // Wave speed of the lattice: d11 of the spring model (docs/model.md section 3).
   double d11 = elasticity_matrix(m).d11;
   if (model_kind != SpringModel::normal_shear) {
     const double K = spring_constants(model_kind, m).normal;  // an interior spring's K, either boundary
@@ -56,7 +56,8 @@ Arrival p_wave_arrival(SpringModel model_kind, double poisson_ratio, BoundaryTre
 TEST(WaveSpeed, PWaveFrontArrivesAtDistanceOverC) {
   for (auto boundary : {BoundaryTreatment::consistent, BoundaryTreatment::paper}) {
     const Arrival a = p_wave_arrival(SpringModel::k1, 0.33, boundary);
-    EXPECT_NEAR(a.measured / a.expected, 1.0, 0.02) << "measured " << a.measured << " s, expected " << a.expected << " s";
+    EXPECT_NEAR(a.measured / a.expected, 1.0, 0.02)
+        << "measured " << a.measured << " s, expected " << a.expected << " s";
     RecordProperty(boundary == BoundaryTreatment::paper ? "ratio_paper" : "ratio_consistent",
                    std::to_string(a.measured / a.expected));
   }

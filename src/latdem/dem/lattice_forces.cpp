@@ -110,7 +110,7 @@ double compute_lattice_forces(const LatticeModel& m, std::span<const Vec2> u, st
   std::memset(static_cast<void*>(f.data()), 0, f.size_bytes());
   // A parallel region costs microseconds (3 us on the 2-core machine of
   // docs/performance.md): worth it only for large lattices.
-  const bool parallel = m.springs.size() > 50000 && omp_get_max_threads() > 1;
+  const bool parallel = m.springs.size() > kForcesInParallelFromSprings && omp_get_max_threads() > 1;
   const auto bands = static_cast<std::ptrdiff_t>(pass.bands());
   if (parallel) {
 #pragma omp parallel

@@ -70,6 +70,9 @@ class LatticeForcePass {
   bool split_ = false;
 };
 
+/// compute_lattice_forces runs on the OpenMP threads above this many springs.
+inline constexpr std::size_t kForcesInParallelFromSprings = 50000;
+
 /// Overwrites f with the springs' and area terms' forces; returns the
 /// elastic energy (J) when want_energy. Runs the model's band schedule on
 /// the OpenMP threads; the result does not depend on their number. Breaks

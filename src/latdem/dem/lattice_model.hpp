@@ -21,7 +21,7 @@ enum class Kinematics {
   finite,  ///< h = |x_j - x_i| - L, force along the current line: rotation invariant
 };
 
-/// How the lattice treats its free edges (SPEC.md section 6).
+/// How the lattice treats its free edges (docs/model.md section 6).
 enum class BoundaryTreatment {
   paper,       ///< every spring K, every particle m = sqrt(3)/2 L^2 s rho (Eq. 2)
   consistent,  ///< K/2 per bordering triangle; mass = rho s (1/3 of each triangle's area)

@@ -1,6 +1,7 @@
 #include "latdem/dem/simulation.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
@@ -99,6 +100,20 @@ void Simulation::account_breaks(std::size_t breaks_before) {
     fracture_energy_ += breaks_[b].energy;
   }
   broken_count_ += breaks_.size() - breaks_before;
+}
+
+int Simulation::step_threads() const {
+  const int available = omp_get_max_threads();
+  if (sweep_) {
+    // As step_by_sweep decides: at least two bands per thread.
+    const std::size_t bands = band_node_begin_.size() - 1;
+    const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(available), bands / 2);
+    return threads > 1 && model_.node_count() >= parallel_from_particles_ ? static_cast<int>(threads) : 1;
+  }
+  // step_by_passes: the kicks and, for the springs, the force pass decide alone.
+  const bool kicks = model_.node_count() >= kKicksInParallelFromParticles;
+  const bool forces = internal_forces_ == nullptr && model_.springs.size() > kForcesInParallelFromSprings;
+  return kicks || forces ? available : 1;
 }
 
 void Simulation::band_reactions(std::size_t band) {

@@ -57,6 +57,10 @@ class Simulation {
   /// std::invalid_argument when two walls prescribe the same component of a node.
   explicit Simulation(SimulationSetup setup);
 
+  /// The OpenMP threads step() runs on with the present omp_get_max_threads():
+  /// 1 for lattices too small to gain from more (parallel_from_particles).
+  [[nodiscard]] int step_threads() const;
+
   /// One velocity-Verlet step. With want_energy the force pass also sums the
   /// elastic energy, so elastic_energy() costs nothing afterwards.
   void step(bool want_energy = false);

@@ -17,9 +17,8 @@ namespace {
 /// so the split never changes a result.
 template <class Body>
 inline void for_particle_blocks(std::size_t count, Body&& body) {
-  constexpr std::size_t kParallelFrom = 20000;
   const auto n = static_cast<std::ptrdiff_t>(count);
-  if (count >= kParallelFrom && omp_get_max_threads() > 1) {
+  if (count >= kKicksInParallelFromParticles && omp_get_max_threads() > 1) {
 #pragma omp parallel
     {
       const std::ptrdiff_t threads = omp_get_num_threads(), t = omp_get_thread_num();

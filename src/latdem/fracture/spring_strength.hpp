@@ -1,5 +1,5 @@
 #pragma once
-// Tensile strengths sigma_0,ij of the connection elements (SPEC.md section 5)
+// Tensile strengths sigma_0,ij of the connection elements (docs/model.md section 5)
 // and the capacity R_ij = sigma_0,ij A_eff a spring breaks at (Eqs. 25-27).
 #include <cstdint>
 #include <vector>
@@ -14,10 +14,10 @@ enum class StrengthDistribution {
 
 struct StrengthSpec {
   StrengthDistribution distribution = StrengthDistribution::homogeneous;
-  double mean = 0.0;                  ///< sigma_0, Pa (Weibull: the scale)
-  double standard_deviation = 0.0;    ///< Pa, Gaussian only
-  double alpha = 0.0;                 ///< truncation half-width / sigma_0, Gaussian only, in [0, 1)
-  double weibull_modulus = 0.0;       ///< m > 0, Weibull only
+  double mean = 0.0;                ///< sigma_0, Pa (Weibull: the scale)
+  double standard_deviation = 0.0;  ///< Pa, Gaussian only
+  double alpha = 0.0;               ///< truncation half-width / sigma_0, Gaussian only, in [0, 1)
+  double weibull_modulus = 0.0;     ///< m > 0, Weibull only
   std::uint64_t seed = 0;
 };
 

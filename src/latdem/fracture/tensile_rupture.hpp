@@ -1,14 +1,14 @@
 #pragma once
-// Brittle rupture of a connection element (SPEC.md section 5, the paper's
+// Brittle rupture of a connection element (docs/model.md section 5, the paper's
 // Eqs. 25-27): a spring breaks, once and for ever, when its tensile force
 // reaches its capacity R = sigma_0 A_eff. A broken spring carries no tension
 // but pushes back as a spring whenever its ends are pressed together
 // (h <= 0): re-contact, never regaining tensile strength.
 #include <cstdint>
 
-#include "latdem/core/vec2.hpp"
 #include <span>
 #include <vector>
+#include "latdem/core/vec2.hpp"
 
 namespace latdem {
 
@@ -18,22 +18,26 @@ struct TensileRupture {
 };
 
 /// A broken spring's normal force for elongation h: K h in compression, 0 in tension.
-constexpr double recontact_force(double stiffness, double h) { return h <= 0.0 ? stiffness * h : 0.0; }
-constexpr double recontact_energy(double stiffness, double h) { return h <= 0.0 ? 0.5 * stiffness * h * h : 0.0; }
+constexpr double recontact_force(double stiffness, double h) {
+  return h <= 0.0 ? stiffness * h : 0.0;
+}
+constexpr double recontact_energy(double stiffness, double h) {
+  return h <= 0.0 ? 0.5 * stiffness * h * h : 0.0;
+}
 
 /// One spring's break, as the force pass found it.
 struct SpringBreak {
-  double time = 0.0;          ///< s
-  std::uint32_t spring = 0;   ///< spring id
-  double force = 0.0;         ///< tensile force when it broke, N (>= its capacity)
-  double energy = 0.0;        ///< elastic energy it held, released by the break, J
+  double time = 0.0;         ///< s
+  std::uint32_t spring = 0;  ///< spring id
+  double force = 0.0;        ///< tensile force when it broke, N (>= its capacity)
+  double energy = 0.0;       ///< elastic energy it held, released by the break, J
 };
 
 /// What the force pass needs to break springs: their capacities, their
 /// state (1 = broken), and where to record breaks.
 struct RuptureState {
-  std::span<const double> capacity;  ///< N, one per spring
-  std::span<std::uint8_t> broken;    ///< one per spring, 0 or 1
+  std::span<const double> capacity;            ///< N, one per spring
+  std::span<std::uint8_t> broken;              ///< one per spring, 0 or 1
   std::vector<SpringBreak>* breaks = nullptr;  ///< appended in spring order
   /// The velocities of the drift that led to these positions and its step,
   /// to recover each breaking spring's elongation one step earlier.

@@ -1,6 +1,6 @@
 #pragma once
 // The regular triangular ("hexagonal particle") lattice over a rectangle
-// (SPEC.md section 1). Row j sits at y = j * L * sqrt(3)/2; even rows start at
+// (docs/model.md section 1). Row j sits at y = j * L * sqrt(3)/2; even rows start at
 // x = 0 and hold nx + 1 nodes, odd rows start at x = L/2 and hold nx nodes.
 // Rows are added while they fit inside the height B, so the lattice spans
 // (rows - 1) * L * sqrt(3)/2 <= B.
@@ -15,11 +15,11 @@ using NodeId = std::uint32_t;
 using SpringId = std::uint32_t;
 
 struct LatticeGeometry {
-  double length = 0.0;  ///< H, extent along x, m
-  double height = 0.0;  ///< B, extent along y, m
-  double spacing = 0.0; ///< L, nearest-neighbour distance, m
-  int subdivisions = 0; ///< nx, spacings along an even row
-  int rows = 0;         ///< number of node rows
+  double length = 0.0;   ///< H, extent along x, m
+  double height = 0.0;   ///< B, extent along y, m
+  double spacing = 0.0;  ///< L, nearest-neighbour distance, m
+  int subdivisions = 0;  ///< nx, spacings along an even row
+  int rows = 0;          ///< number of node rows
 };
 
 /// Chooses nx = H / L (rounded to the nearest integer when H/L is within
@@ -38,14 +38,14 @@ LatticeCounts lattice_counts(const LatticeGeometry& geometry);
 
 struct HexLattice {
   LatticeGeometry geometry;
-  std::vector<Vec2> position;       ///< reference node positions X, m
-  std::vector<int> row_of;          ///< row index of each node
-  std::vector<NodeId> row_start;    ///< first node of each row; row_start[rows] = node count
-  std::vector<NodeId> spring_i;     ///< spring end i (i < j)
-  std::vector<NodeId> spring_j;     ///< spring end j
+  std::vector<Vec2> position;                  ///< reference node positions X, m
+  std::vector<int> row_of;                     ///< row index of each node
+  std::vector<NodeId> row_start;               ///< first node of each row; row_start[rows] = node count
+  std::vector<NodeId> spring_i;                ///< spring end i (i < j)
+  std::vector<NodeId> spring_j;                ///< spring end j
   std::vector<std::uint8_t> spring_triangles;  ///< lattice triangles bordering the spring: 1 on a free edge, 2 inside
-  std::vector<NodeId> triangle_nodes;  ///< 3 nodes per triangle, counter-clockwise
-  std::vector<SpringId> triangle_springs;  ///< its 3 edges: (n0,n1), (n1,n2), (n2,n0)
+  std::vector<NodeId> triangle_nodes;          ///< 3 nodes per triangle, counter-clockwise
+  std::vector<SpringId> triangle_springs;      ///< its 3 edges: (n0,n1), (n1,n2), (n2,n0)
 
   [[nodiscard]] std::size_t node_count() const { return position.size(); }
   [[nodiscard]] std::size_t spring_count() const { return spring_i.size(); }

@@ -1,5 +1,5 @@
 #pragma once
-// Geometric defects of a lattice (the paper's "imitated defect", SPEC.md
+// Geometric defects of a lattice (the paper's "imitated defect", docs/model.md
 // section 5): particles removed (a hole), springs that cross a segment (a
 // slit, started broken), springs inside a region (a weak zone).
 #include <vector>

@@ -14,7 +14,7 @@ struct Material {
 
 /// The constants that enter the paper's plane-stress formulas. Plane stress
 /// passes E and nu through; plane strain maps E -> E/(1-nu^2) and
-/// nu -> nu/(1-nu) (SPEC.md section 3), so every stiffness formula is written
+/// nu -> nu/(1-nu) (docs/model.md section 3), so every stiffness formula is written
 /// once, for plane stress.
 struct PlaneStressConstants {
   double youngs_modulus = 0.0;  ///< Pa

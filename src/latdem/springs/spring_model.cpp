@@ -1,7 +1,8 @@
 #include "latdem/springs/spring_model.hpp"
 
-#include <array>
 #include <fmt/format.h>
+#include <array>
+#include <cmath>
 
 #include "latdem/springs/spring_stiffness.hpp"
 
@@ -19,7 +20,9 @@ constexpr std::array kModels = {
 
 }  // namespace
 
-std::span<const SpringModelInfo> spring_models() { return kModels; }
+std::span<const SpringModelInfo> spring_models() {
+  return kModels;
+}
 
 std::optional<SpringModel> find_spring_model(std::string_view name) {
   for (const auto& m : kModels)
@@ -41,20 +44,43 @@ std::optional<std::string> spring_model_refusal(SpringModel model, const Materia
     case SpringModel::central_area:
       return std::nullopt;
     case SpringModel::k2:
-      if (nu <= 0.0) return fmt::format("springs.model = \"k2\" needs poisson_ratio > 0 (K2 = 4 nu E s / (sqrt(3)(1 - nu^2)) is not positive otherwise)");
+      if (nu <= 0.0)
+        return fmt::format(
+            "springs.model = \"k2\" needs poisson_ratio > 0 (K2 = 4 nu E s / (sqrt(3)(1 - nu^2)) is not positive "
+            "otherwise)");
       return std::nullopt;
     case SpringModel::normal_shear:
       if (nu > 1.0 / 3.0 + 1e-12) {
-        return strain ? fmt::format("springs.model = \"normal_shear\" needs poisson_ratio <= 1/4 in plane strain "
-                                    "(nu/(1-nu) = {:.4g} > 1/3 makes the shear spring K_s negative and the lattice unstable)",
-                                    nu)
-                      : fmt::format("springs.model = \"normal_shear\" needs poisson_ratio <= 1/3 "
-                                    "(nu = {:.4g} makes the shear spring K_s = E(1-3nu)s/(sqrt(3)(1-nu^2)) negative and the lattice unstable)",
-                                    nu);
+        return strain ? fmt::format(
+                            "springs.model = \"normal_shear\" needs poisson_ratio <= 1/4 in plane strain "
+                            "(nu/(1-nu) = {:.4g} > 1/3 makes the shear spring K_s negative and the lattice unstable)",
+                            nu)
+                      : fmt::format(
+                            "springs.model = \"normal_shear\" needs poisson_ratio <= 1/3 "
+                            "(nu = {:.4g} makes the shear spring K_s = E(1-3nu)s/(sqrt(3)(1-nu^2)) negative and the "
+                            "lattice unstable)",
+                            nu);
       }
       return std::nullopt;
   }
   return std::nullopt;
+}
+
+std::optional<LatticeMismatch> spring_model_mismatch(SpringModel model, const Material& material) {
+  if (model != SpringModel::k1 && model != SpringModel::k2) return std::nullopt;
+  if (spring_model_refusal(model, material)) return std::nullopt;
+  const LatticeElasticConstants stress =
+      central_lattice_elastic_constants(spring_constants(model, material).normal, material.thickness);
+  LatticeMismatch lattice{stress.youngs_modulus, stress.poisson_ratio};
+  if (material.plane == PlaneModel::plane_strain) {
+    // Back from the plane-stress-equivalent constants: nu = nu'/(1 + nu'), E = E'(1 - nu^2).
+    lattice.lattice_poisson_ratio = stress.poisson_ratio / (1.0 + stress.poisson_ratio);
+    lattice.lattice_youngs_modulus =
+        stress.youngs_modulus * (1.0 - lattice.lattice_poisson_ratio * lattice.lattice_poisson_ratio);
+  }
+  if (std::abs(lattice.lattice_poisson_ratio - material.poisson_ratio) <= kPoissonRatioMatchTolerance)
+    return std::nullopt;
+  return lattice;
 }
 
 SpringConstants spring_constants(SpringModel model, const Material& material) {

@@ -13,7 +13,7 @@ namespace latdem {
 enum class SpringModel { k1, k2, normal_shear, central_area };
 
 struct SpringModelInfo {
-  std::string_view name;         ///< case-file name
+  std::string_view name;  ///< case-file name
   SpringModel model;
   std::string_view description;
 };
@@ -27,6 +27,21 @@ std::string_view spring_model_name(SpringModel model);
 /// K2 needs nu > 0, normal+shear needs nu <= 1/3 (its shear spring turns
 /// negative beyond). nu here is the plane-stress-equivalent ratio.
 std::optional<std::string> spring_model_refusal(SpringModel model, const Material& material);
+
+/// A lattice whose Poisson's ratio is not the material's: the single-spring
+/// models (k1, k2) behave as an isotropic solid with nu = 1/3 (plane stress;
+/// 1/4 in plane strain) and E = 2 K / (sqrt(3) s) whatever the material
+/// (docs/model.md section 3). Both constants in the material's own plane model.
+struct LatticeMismatch {
+  double lattice_youngs_modulus = 0.0;  ///< Pa
+  double lattice_poisson_ratio = 0.0;
+};
+/// Poisson's ratios closer than this to the lattice's count as matched (the
+/// paper's 0.33 for 1/3).
+inline constexpr double kPoissonRatioMatchTolerance = 0.005;
+/// The lattice's real constants when a single-spring model is given a
+/// Poisson's ratio it cannot have (empty for every other model and material).
+std::optional<LatticeMismatch> spring_model_mismatch(SpringModel model, const Material& material);
 
 /// Spring constants of a model: normal (axial), shear (zero for central models), area term, N/m.
 struct SpringConstants {

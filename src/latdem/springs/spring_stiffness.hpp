@@ -1,6 +1,6 @@
 #pragma once
 // Spring constants of the lattice from E, nu and the thickness s, by energy
-// equivalence with plane-stress elasticity (the paper's Section 3, SPEC.md
+// equivalence with plane-stress elasticity (the paper's Section 3, docs/model.md
 // section 3). All in N/m. Plane strain enters through plane_stress_constants().
 #include "latdem/material/material.hpp"
 
@@ -42,7 +42,7 @@ SpringAreaConstants spring_area_constants(const Material& material);
 
 /// The plane-stress modulus and Poisson's ratio of a central-force triangular
 /// lattice with spring constant K: E_lattice = 2 K / (sqrt(3) s), nu = 1/3,
-/// whatever the material (SPEC.md section 3).
+/// whatever the material (docs/model.md section 3).
 struct LatticeElasticConstants {
   double youngs_modulus = 0.0;
   double poisson_ratio = 0.0;

@@ -8,6 +8,7 @@
 #include "latdem/dem/linear_statics.hpp"
 #include "latdem/dem/spring_forces.hpp"
 #include "support/lattice_fixtures.hpp"
+#include "support/param_names.hpp"
 
 using namespace latdem;
 
@@ -19,10 +20,15 @@ struct Variant {
   double poisson_ratio;
 };
 
+std::string variant_label(const Variant& v) {
+  return std::string(spring_model_name(v.model)) + "_" + kinematics_label(v.kinematics) + "_nu" +
+         std::to_string(static_cast<int>(std::lround(100 * v.poisson_ratio)));
+}
 std::string variant_name(const testing::TestParamInfo<Variant>& info) {
-  return std::string(spring_model_name(info.param.model)) +
-         (info.param.kinematics == Kinematics::small ? "_small" : "_finite") + "_nu" +
-         std::to_string(static_cast<int>(std::lround(100 * info.param.poisson_ratio)));
+  return variant_label(info.param);
+}
+void PrintTo(const Variant& v, std::ostream* os) {
+  *os << variant_label(v);
 }
 
 class SpringForces : public testing::TestWithParam<Variant> {

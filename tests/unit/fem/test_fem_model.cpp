@@ -1,6 +1,6 @@
 // The linear-triangle FEM reference on the lattice: patch test, forces as
 // -dW/du, rigid motions, balance, the exact DEM identity at nu = 1/3
-// (SPEC.md section 6), lumped masses and the stability bound.
+// (docs/model.md section 6), lumped masses and the stability bound.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -13,6 +13,7 @@
 #include "latdem/springs/spring_stiffness.hpp"
 #include "latdem_fem/fem_model.hpp"
 #include "support/lattice_fixtures.hpp"
+#include "support/param_names.hpp"
 
 using namespace latdem;
 using namespace latdem::fem;
@@ -53,7 +54,7 @@ double unit_strain_force(const Material& m, double spacing) {
 class FemKinematics : public testing::TestWithParam<Kinematics> {};
 
 std::string kinematics_name(const testing::TestParamInfo<Kinematics>& info) {
-  return info.param == Kinematics::small ? "small" : "finite";
+  return kinematics_label(info.param);
 }
 
 }  // namespace
@@ -190,7 +191,7 @@ TEST(FemModel, LumpedMassesAddUpToThePlate) {
 }
 
 TEST(FemModel, EqualsConsistentK1LatticeAtOneThird) {
-  // SPEC.md section 6: at nu = 1/3, plane stress, small kinematics, one
+  // docs/model.md section 6: at nu = 1/3, plane stress, small kinematics, one
   // triangle's three half-springs K1/2 have exactly the linear triangle's
   // energy, so the consistent-boundary DEM and the FEM are one system.
   const HexLattice lat = patch_lattice();

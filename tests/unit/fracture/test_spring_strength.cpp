@@ -1,4 +1,4 @@
-// Random strengths (SPEC.md section 5): the counter-based generator is a pure
+// Random strengths (docs/model.md section 5): the counter-based generator is a pure
 // function of (seed, spring id), bitwise the same everywhere, and the drawn
 // strengths have the mean, deviation and bounds asked for.
 #include <gtest/gtest.h>

@@ -8,6 +8,7 @@
 
 #include "latdem_io/case_setup.hpp"
 #include "latdem_io/resolved_case.hpp"
+#include "latdem_io/toml_reader.hpp"
 
 using namespace latdem;
 using namespace latdem::io;
@@ -104,6 +105,17 @@ TEST(CaseLoader, UnknownKeysAreRefusedWithTheNearestValidName) {
   EXPECT_NE(std::string(typo.what()).find("did you mean 'density'"), std::string::npos) << typo.what();
 }
 
+TEST(CaseLoader, AShortenedKeyIsOfferedTheKeyItBegins) {
+  // 'youngs' is eight edits from 'youngs_modulus', too many for a typo, but
+  // it is how the key starts: the user meant it.
+  const CaseError e = error_of(replace(plate_text(), "youngs_modulus =", "youngs ="));
+  EXPECT_EQ(e.key(), "material.youngs");
+  EXPECT_NE(std::string(e.what()).find("did you mean 'youngs_modulus'"), std::string::npos) << e.what();
+  EXPECT_EQ(nearest_name("poisson", {"density", "poisson_ratio", "youngs_modulus"}), "poisson_ratio");
+  // Two letters say nothing: no guess.
+  EXPECT_EQ(nearest_name("po", {"density", "poisson_ratio_long_name"}), std::nullopt);
+}
+
 TEST(CaseLoader, OverrideErrorsPointAtTheCommandLine) {
   const CaseError e = error_of(plate_text(), {"springs.modle=k2"});
   EXPECT_EQ(e.where(), "--set springs.modle=k2");
@@ -143,6 +155,26 @@ TEST(CaseLoader, ResolvedCaseReadsBackToTheSameRun) {
   EXPECT_DOUBLE_EQ(again.walls[1].ux->end, -2e-3);
   EXPECT_EQ(rebuilt.probes[0].node, built.probes[0].node);
   EXPECT_EQ(rebuilt.history_every, built.history_every);
+}
+
+TEST(CaseLoader, ResolvedCaseWritesEachNumberInItsShortestExactForm) {
+  // 0.33 is not a binary fraction: written with 17 digits it reads
+  // 0.33000000000000002. The shortest form that reads back to the same
+  // double is what the user wrote, and loses no bit.
+  const CaseSpec first = parse_case(plate_text(), "plate.toml", {"time.dt=auto", "material.youngs_modulus=1.71e10"});
+  const BuiltCase built = build_case(first);
+  const std::string text = resolved_case_toml(first, built);
+  EXPECT_NE(text.find("poisson_ratio = 0.33\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("youngs_modulus = 1.71e+10\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("density = 2500.0\n"), std::string::npos) << text;  // still a float to TOML
+  EXPECT_EQ(text.find("0000000"), std::string::npos) << text;
+  const CaseSpec again = parse_case(text, "resolved-case.toml");
+  const BuiltCase rebuilt = build_case(again);
+  EXPECT_EQ(again.material.poisson_ratio, first.material.poisson_ratio);
+  EXPECT_EQ(again.material.youngs_modulus, first.material.youngs_modulus);
+  EXPECT_EQ(rebuilt.setup.dt, built.setup.dt);  // an automatic dt (not a short decimal) keeps its bits too
+  const std::string text_again = resolved_case_toml(again, rebuilt);  // after its header of comments
+  EXPECT_EQ(text_again.substr(text_again.find("\n\n")), text.substr(text.find("\n\n")));
 }
 
 TEST(CaseLoader, DefaultOutputFolderIsNamedAfterTheCase) {

@@ -1,4 +1,4 @@
-// The triangular lattice of SPEC.md section 1 and its node sets.
+// The triangular lattice of docs/model.md section 1 and its node sets.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Spring constants of SPEC.md section 3 (the paper's Eqs. 22-24).
+// Spring constants of docs/model.md section 3 (the paper's Eqs. 22-24).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -76,4 +76,35 @@ TEST(SpringModels, RefuseMaterialsTheyCannotRepresent) {
   EXPECT_TRUE(spring_model_refusal(SpringModel::normal_shear, strain).has_value());
   strain.poisson_ratio = 0.25;  // exactly 1/3 after mapping
   EXPECT_FALSE(spring_model_refusal(SpringModel::normal_shear, strain).has_value());
+}
+
+TEST(SpringModels, ASingleSpringLatticeAwayFromItsPoissonRatioReportsItsRealConstants) {
+  // K1 at nu = 0.25: the lattice is the isotropic solid of nu = 1/3 and
+  // E = 2 K1 / (sqrt(3) s) = 8 E / (9 (1 - nu^2)) (docs/model.md section 3).
+  const Material quarter = test::paper_material(0.25);
+  const auto k1 = spring_model_mismatch(SpringModel::k1, quarter);
+  ASSERT_TRUE(k1.has_value());
+  EXPECT_NEAR(k1->lattice_poisson_ratio, 1.0 / 3.0, 1e-15);
+  EXPECT_NEAR(k1->lattice_youngs_modulus, 8.0 * 17.1e9 / (9.0 * (1.0 - 0.0625)), 1e-6 * 17.1e9);
+  // K2 = 4 nu E s / (sqrt(3)(1 - nu^2)): E_lattice = 8 nu E / (3 (1 - nu^2)).
+  const auto k2 = spring_model_mismatch(SpringModel::k2, quarter);
+  ASSERT_TRUE(k2.has_value());
+  EXPECT_NEAR(k2->lattice_youngs_modulus, 8.0 * 0.25 * 17.1e9 / (3.0 * (1.0 - 0.0625)), 1e-6 * 17.1e9);
+  // The models that honour nu have nothing to report.
+  EXPECT_FALSE(spring_model_mismatch(SpringModel::central_area, quarter));
+  EXPECT_FALSE(spring_model_mismatch(SpringModel::normal_shear, quarter));
+  // The paper's 0.33 is 1/3 within the tolerance; 1/3 itself exactly.
+  EXPECT_FALSE(spring_model_mismatch(SpringModel::k1, test::paper_material(0.33)));
+  EXPECT_FALSE(spring_model_mismatch(SpringModel::k1, test::paper_material(1.0 / 3.0)));
+  // Plane strain maps nu -> nu / (1 - nu): the lattice's 1/3 is a plane-strain
+  // nu of 1/4, with E = E' (1 - 1/16). At nu = 0.25 the lattice is right.
+  Material strain = quarter;
+  strain.plane = PlaneModel::plane_strain;
+  EXPECT_FALSE(spring_model_mismatch(SpringModel::k1, strain));
+  strain.poisson_ratio = 0.3;
+  const auto off = spring_model_mismatch(SpringModel::k1, strain);
+  ASSERT_TRUE(off.has_value());
+  EXPECT_NEAR(off->lattice_poisson_ratio, 0.25, 1e-15);
+  const double e_prime = 8.0 * (17.1e9 / (1.0 - 0.09)) / (9.0 * (1.0 - std::pow(0.3 / 0.7, 2)));
+  EXPECT_NEAR(off->lattice_youngs_modulus, e_prime * (1.0 - 0.0625), 1e-6 * 17.1e9);
 }
