@@ -1,12 +1,19 @@
 #!/usr/bin/python3
 """Figures of latdem fracture runs, like the paper's Figs. 8-10: the reaction
 on a wall and the broken-spring count against time for several runs on one
-plot, and crack pictures (the lattice, broken springs drawn thick) at given
-times.
+plot (fig8-reaction-and-breaks.png), and crack pictures at given times
+(cracks-<run folder>-<t>ms.png): the lattice in its reference configuration,
+intact springs thin and grey, broken springs thick and black, the case's
+defects (hole, slit, weak zone) outlined.
+
+Each run is named by what its resolved-case.toml says: the case kind
+(homogeneous or heterogeneous strengths) and the strength sigma_0 (with the
+distribution's spread). A =LABEL after a run folder is put in front of that.
 
 Usage: tools/plot_fracture.py OUT_DIR RUN_DIR[=LABEL] ... [--wall AB] [--times 1.7e-3 2.0e-3 2.3e-3]
 """
 import csv
+import io
 import sys
 from pathlib import Path
 
@@ -14,7 +21,17 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Circle, Rectangle  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import run_info  # noqa: E402
+
+DEFECT_COLOUR = "tab:red"
+# Intact springs: thin, light enough for the black broken springs to stand out.
+INTACT_COLOUR = "0.62"
 
 
 def read_csv(path):
@@ -26,41 +43,186 @@ def column(rows, name):
     return [float(r[name]) for r in rows]
 
 
+class Run:
+    def __init__(self, path, prefix):
+        self.dir = Path(path)
+        self.case = run_info.read_case(self.dir)
+        if self.case.get("fracture") is None:
+            sys.exit(f"{self.dir}: its resolved-case.toml has no [fracture]: not a fracture run")
+        self.label = run_info.fracture_label(self.case)
+        if prefix:
+            self.label = f"{prefix}: {self.label}"
+
+
 def reaction_plot(runs, wall, target):
-    fig, (ax_r, ax_b) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for label, d in runs:
-        h = read_csv(d / "history.csv")
+    fig, (ax_r, ax_b) = plt.subplots(2, 1, figsize=(7.5, 6.5), sharex=True)
+    for run in runs:
+        h = read_csv(run.dir / "history.csv")
         t = [x * 1e3 for x in column(h, "time")]
-        ax_r.plot(t, [-x * 1e-3 for x in column(h, f"{wall}_Rx")], label=label, lw=1.2)
-        ax_b.plot(t, column(h, "broken_springs"), label=label, lw=1.2)
+        ax_r.plot(t, [-x * 1e-3 for x in column(h, f"{wall}_Rx")], label=run.label, lw=1.2)
+        ax_b.plot(t, column(h, "broken_springs"), label=run.label, lw=1.2)
+    # Where the loading stops, if every run stops it at the same time.
+    stops = {run_info.wall_stop(r.case) for r in runs}
+    if len(stops) == 1 and None not in stops:
+        ts, name, disp = stops.pop()
+        ts *= 1e3
+        for ax in (ax_r, ax_b):
+            ax.axvline(ts, color="0.4", lw=0.8, ls="--")
+        ax_b.annotate(f"{name} stops ({abs(disp) * 1e3:.3g} mm)", (ts, 1), xycoords=("data", "axes fraction"),
+                      xytext=(-4, -4), textcoords="offset points", ha="right", va="top", fontsize=8, color="0.3")
     ax_r.set_ylabel(f"compressive reaction on {wall} (kN)")
     ax_b.set_ylabel("broken springs")
     ax_b.set_xlabel("time (ms)")
     for ax in (ax_r, ax_b):
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+    ax_r.legend(fontsize=8, loc="upper left")
+    ax_b.legend(fontsize=8, loc="upper left")
+    common, _ = run_info.split_common([r.case for r in runs])
+    ax_r.set_title(f"Reaction on {wall} and broken springs" + (f"\n{common}" if len(runs) > 1 and common else ""),
+                   fontsize=9)
     fig.tight_layout()
     fig.savefig(target, dpi=130)
     plt.close(fig)
     print(f"wrote {target}")
 
 
-def crack_picture(label, d, t, target):
-    nodes = read_csv(d / "particles.csv")
-    x = column(nodes, "x")
-    y = column(nodes, "y")
-    breaks = [b for b in read_csv(d / "breaks.csv") if float(b["time"]) <= t]
-    segments = [((x[int(b["node_i"])] * 1e3, y[int(b["node_i"])] * 1e3), (x[int(b["node_j"])] * 1e3, y[int(b["node_j"])] * 1e3))
-                for b in breaks]
-    fig, ax = plt.subplots(figsize=(10, 2.9))
-    ax.scatter([v * 1e3 for v in x], [v * 1e3 for v in y], s=0.15, color="0.7", linewidths=0)
-    ax.add_collection(LineCollection(segments, colors="black", linewidths=1.6))
+def lattice_springs(xy, spacing):
+    """Every pair of particles one lattice spacing apart (the lattice's springs), as index pairs."""
+    cell = 1.01 * spacing
+    keys = np.floor(xy / cell).astype(np.int64)
+    cells = {}
+    for i, (cx, cy) in enumerate(map(tuple, keys)):
+        cells.setdefault((cx, cy), []).append(i)
+    pairs = []
+    for (cx, cy), members in cells.items():
+        near = []
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                near += cells.get((cx + dx, cy + dy), [])
+        near = np.array(near)
+        for i in members:
+            d = np.hypot(*(xy[near] - xy[i]).T)
+            js = near[(near > i) & (np.abs(d - spacing) < 1e-6 * spacing)]
+            pairs += [(i, j) for j in js]
+    return np.array(pairs, dtype=np.int64).reshape(-1, 2)
+
+
+def crosses(a, b, p, q):
+    """For segments a[k]-b[k] (arrays of points): does each cross the segment p-q?"""
+    def orient(u, v, w):
+        return (v[..., 0] - u[..., 0]) * (w[..., 1] - u[..., 1]) - (v[..., 1] - u[..., 1]) * (w[..., 0] - u[..., 0])
+    p, q = np.asarray(p, float), np.asarray(q, float)
+    return (orient(a, b, p) * orient(a, b, q) < 0) & (orient(p, q, a) * orient(p, q, b) < 0)
+
+
+class Lattice:
+    """The reference lattice of a run: its particles (particles.csv), its springs
+    (neighbours one spacing apart, less those a slit starts broken) and its breaks."""
+
+    def __init__(self, run):
+        nodes = read_csv(run.dir / "particles.csv")
+        self.ids = np.array([int(n["node"]) for n in nodes])
+        self.xy = np.array([[float(n["x"]), float(n["y"])] for n in nodes])
+        self.index = {nid: k for k, nid in enumerate(self.ids)}
+        case = run.case
+        summary = run_info.read_summary(run.dir) or {}
+        spacing = summary.get("lattice", {}).get("spacing") or case["plate"]["length"] / case["lattice"]["subdivisions"]
+        self.springs = lattice_springs(self.xy, spacing)
+        # The springs a slit crosses start broken (contact only); breaks.csv lists only later breaks.
+        cut = np.zeros(len(self.springs), dtype=bool)
+        for d in case.get("defects", []):
+            if d.get("kind") == "slit":
+                a, b = self.xy[self.springs[:, 0]], self.xy[self.springs[:, 1]]
+                cut |= crosses(a, b, d["from"], d["to"])
+        self.initially_broken = self.springs[cut]
+        self.breaks = read_csv(run.dir / "breaks.csv")
+        expected = summary.get("lattice", {}).get("springs")
+        if expected is not None and expected != len(self.springs):
+            print(f"warning: {run.dir}: found {len(self.springs)} springs between neighbours, "
+                  f"summary.json says {expected}; the picture may miss some", file=sys.stderr)
+
+    def segments_mm(self, pairs):
+        return np.stack([self.xy[pairs[:, 0]], self.xy[pairs[:, 1]]], axis=1) * 1e3
+
+    def broken_until(self, t):
+        """The springs broken at time t: those a slit starts broken and those breaks.csv lists until t."""
+        pairs = [(self.index[int(b["node_i"])], self.index[int(b["node_j"])])
+                 for b in self.breaks if float(b["time"]) <= t]
+        return np.concatenate([self.initially_broken, np.array(pairs, dtype=np.int64).reshape(-1, 2)])
+
+
+def draw_defects(ax, case):
+    handles = []
+    for d in case.get("defects", []):
+        kind, text = d.get("kind"), run_info.defect_text(d)
+        if kind == "hole":
+            (cx, cy), r = d["centre"], d["radius"]
+            ax.add_patch(Circle((cx * 1e3, cy * 1e3), r * 1e3, fill=False, ec=DEFECT_COLOUR, lw=1.4, zorder=4))
+            handles.append(Line2D([], [], ls="none", marker="o", mfc="none", mec=DEFECT_COLOUR, ms=7, label=text))
+        elif kind == "slit":
+            (x0, y0), (x1, y1) = d["from"], d["to"]
+            ax.plot([x0 * 1e3, x1 * 1e3], [y0 * 1e3, y1 * 1e3], color=DEFECT_COLOUR, lw=1.4, zorder=4)
+            handles.append(Line2D([], [], color=DEFECT_COLOUR, lw=1.4, label=text))
+        elif kind == "weak_zone":
+            if "circle" in d:
+                (cx, cy), r = d["circle"]["centre"], d["circle"]["radius"]
+                ax.add_patch(Circle((cx * 1e3, cy * 1e3), r * 1e3, fill=False, ec=DEFECT_COLOUR, lw=1.2, ls="--",
+                                    zorder=4))
+            elif "box" in d:
+                (x0, y0), (x1, y1) = d["box"]["min"], d["box"]["max"]
+                ax.add_patch(Rectangle((x0 * 1e3, y0 * 1e3), (x1 - x0) * 1e3, (y1 - y0) * 1e3, fill=False,
+                                       ec=DEFECT_COLOUR, lw=1.2, ls="--", zorder=4))
+            handles.append(Line2D([], [], color=DEFECT_COLOUR, lw=1.2, ls="--", label=text))
+    return handles
+
+
+def save_small_png(fig, target, dpi):
+    """Saves the figure as a 64-colour palette PNG: the anti-aliased lattice of
+    some 50000 springs takes 0.5-0.7 MB in full colour, 0.05-0.15 MB so, and
+    looks the same. Full colour where Pillow (a matplotlib dependency) is missing."""
+    try:
+        from PIL import Image
+    except ImportError:
+        fig.savefig(target, dpi=dpi, bbox_inches="tight")
+        return
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=dpi, bbox_inches="tight", format="png")
+    buf.seek(0)
+    image = Image.open(buf).convert("RGB")
+    image.quantize(colors=64, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE).save(target, optimize=True)
+
+
+def crack_picture(run, lattice, t, target):
+    broken = lattice.broken_until(t)
+    broken_keys = {(min(i, j), max(i, j)) for i, j in broken}
+    intact = np.array([p for p in map(tuple, lattice.springs) if p not in broken_keys], dtype=np.int64).reshape(-1, 2)
+    fig, ax = plt.subplots(figsize=(12, 3.9))
+    ax.add_collection(LineCollection(lattice.segments_mm(intact), colors=INTACT_COLOUR, linewidths=0.35,
+                                     zorder=1))
+    ax.add_collection(LineCollection(lattice.segments_mm(broken), colors="black", linewidths=1.5, zorder=3))
+    handles = [Line2D([], [], color=INTACT_COLOUR, lw=1.0, label="intact spring"),
+               Line2D([], [], color="black", lw=1.5, label="broken spring")]
+    handles += draw_defects(ax, run.case)
+    x_mm, y_mm = lattice.xy[:, 0] * 1e3, lattice.xy[:, 1] * 1e3
+    for w in run.case.get("walls", []):
+        side = w.get("nodes")
+        if side in ("left", "right"):
+            x = x_mm.min() if side == "left" else x_mm.max()
+            moving = isinstance(w.get("ux"), dict)
+            ax.text(x + (-3 if side == "left" else 3), 0.5 * (y_mm.min() + y_mm.max()),
+                    f"{w['name']} ({'pushed' if moving else 'fixed'})", rotation=90, va="center",
+                    ha="right" if side == "left" else "left", fontsize=8)
+    ax.set_xlim(x_mm.min() - 14, x_mm.max() + 14)
+    ax.set_ylim(y_mm.min() - 3, y_mm.max() + 3)
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
-    ax.set_title(f"{label}: t = {t * 1e3:.2f} ms, {len(breaks)} broken springs")
+    ax.set_title(f"{run.label}: t = {t * 1e3:.2f} ms, {len(broken)} broken springs (reference positions)",
+                 fontsize=10)
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=len(handles), fontsize=8,
+              frameon=False)
     fig.tight_layout()
-    fig.savefig(target, dpi=130)
+    save_small_png(fig, target, dpi=150)
     plt.close(fig)
     print(f"wrote {target}")
 
@@ -80,13 +242,18 @@ def main():
             while args and not args[0].startswith("--"):
                 times.append(float(args.pop(0)))
         else:
-            path, _, label = a.partition("=")
-            runs.append((label or Path(path).name, Path(path)))
+            path, _, prefix = a.partition("=")
+            runs.append(Run(path, prefix))
+    if not runs:
+        sys.exit(__doc__)
     out.mkdir(parents=True, exist_ok=True)
     reaction_plot(runs, wall, out / "fig8-reaction-and-breaks.png")
-    for label, d in runs:
+    for run in runs:
+        if not times:
+            continue
+        lattice = Lattice(run)
         for t in times:
-            crack_picture(label, d, t, out / f"cracks-{d.name}-{t * 1e3:.2f}ms.png")
+            crack_picture(run, lattice, t, out / f"cracks-{run.dir.name}-{t * 1e3:.2f}ms.png")
 
 
 if __name__ == "__main__":

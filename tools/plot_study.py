@@ -15,17 +15,33 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from run_info import model_name  # noqa: E402
+
+# Each model's line; the labels are the readable names of tools/run_info.py
+# (with the paper's equation where the paper has the model).
 STYLE = {
-    "fem": dict(color="0.55", lw=3.0, ls="-", marker="o", label="FEM (linear triangles)", zorder=1),
-    "k1": dict(color="tab:blue", lw=1.2, ls="--", marker="^", label="DEM, single spring K1 (Eq. 22)", zorder=3),
-    "k2": dict(color="tab:orange", lw=1.2, ls="-.", marker="v", label="DEM, single spring K2 (Eq. 23)", zorder=3),
-    "normal_shear": dict(color="tab:green", lw=1.4, ls=":", marker="s", label="DEM, normal + shear (Eq. 24)",
-                         zorder=4),
+    "fem": dict(color="0.55", lw=3.0, ls="-", marker="o", zorder=1),
+    "k1": dict(color="tab:blue", lw=1.2, ls="--", marker="^", zorder=3, eq="Eq. 22"),
+    "k2": dict(color="tab:orange", lw=1.2, ls="-.", marker="v", zorder=3, eq="Eq. 23"),
+    "normal_shear": dict(color="tab:green", lw=1.4, ls=":", marker="s", zorder=4, eq="Eq. 24"),
+    "central_area": dict(color="tab:red", lw=1.0, ls="-", marker="x", zorder=5),
+    "triangle_springs": dict(color="tab:purple", lw=1.0, ls="--", marker="+", zorder=6),
 }
 
 
+def label(model):
+    """'DEM, single spring K1 (Eq. 22)', 'FEM (linear triangles)', ..."""
+    if model == "fem":
+        return model_name(model)
+    eq = STYLE.get(model, {}).get("eq")
+    return f"DEM, {model_name(model)}" + (f" ({eq})" if eq else "")
+
+
 def style(model, markers=True):
-    st = dict(STYLE.get(model, dict(lw=1.2, label=model)))
+    st = dict(STYLE.get(model, dict(lw=1.2)))
+    st.pop("eq", None)
+    st["label"] = label(model)
     if not markers:
         st.pop("marker", None)
     return st
@@ -55,9 +71,16 @@ def histories(study, runs, column, ylabel, target):
         ax.axis("off")
     for ax in axes[-1]:
         ax.set_xlabel("time (ms)")
-    handles, labels = axes.flat[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8)
-    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    handles, labels = [], []
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    ncol = min(len(labels), 3)
+    legend_rows = (len(labels) + ncol - 1) // ncol
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=9, frameon=False)
+    fig.tight_layout(rect=(0, 0.035 * legend_rows + 0.01, 1, 1))
     fig.savefig(target, dpi=120)
     plt.close(fig)
     print(f"wrote {target}")
