@@ -36,7 +36,11 @@ std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::Built
   const auto& g = lat.geometry;
   std::string out = fmt::format("case        {}\n", spec.source.string());
   if (!spec.title.empty()) out += fmt::format("title       {}\n", spec.title);
-  out += fmt::format("lattice     nx = {}, L = {:.6g} m, {} rows\n", g.subdivisions, g.spacing, g.rows);
+  if (spec.lattice_kind == latdem::io::LatticeKind::random) {
+    out += fmt::format("lattice     random, mean spacing L = {:.6g} m, seed {}\n", g.spacing, spec.lattice_seed);
+  } else {
+    out += fmt::format("lattice     nx = {}, L = {:.6g} m, {} rows\n", g.subdivisions, g.spacing, g.rows);
+  }
   const char* kinematics = spec.kinematics == latdem::Kinematics::small ? "small" : "finite";
   if (spec.solver == latdem::io::Solver::fem) {
     out += fmt::format("counts      {} nodes, {} linear triangles, {} degrees of freedom\n", lat.node_count(),

@@ -1,14 +1,17 @@
 # The engine: lattice, material, springs, DEM time stepping. No file I/O.
 add_library(latdem
   lattice/hex_lattice.cpp
+  lattice/triangulation.cpp
   lattice/node_set.cpp
   lattice/lattice_defects.cpp
   material/material.cpp
   springs/spring_stiffness.cpp
   springs/spring_model.cpp
+  springs/triangle_springs.cpp
   dem/lattice_model.cpp
   dem/spring_forces.cpp
   dem/area_forces.cpp
+  dem/coupling_forces.cpp
   dem/band_schedule.cpp
   dem/spring_runs.cpp
   dem/lattice_forces.cpp
@@ -32,6 +35,22 @@ target_include_directories(latdem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # step by passes (which repeat each other's arithmetic in different files).
 target_compile_options(latdem PRIVATE ${LATDEM_WARNINGS} -ffp-contract=off)
 target_link_libraries(latdem PUBLIC fmt::fmt Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+# The random lattice's Delaunay triangulation (CGAL 5.5, header-only). Only
+# lattice/random_lattice.cpp includes CGAL, and it is compiled apart: CGAL's
+# target adds -frounding-math (for its interval arithmetic), which must not
+# reach the engine's hot loops. Its objects go into latdem; CGAL's libraries
+# (GMP, MPFR for the exact fallback of the predicates) are linked, not its flags.
+find_package(CGAL REQUIRED)
+add_library(latdem_random_lattice OBJECT lattice/random_lattice.cpp)
+if(BUILD_SHARED_LIBS)
+  set_target_properties(latdem_random_lattice PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
+target_include_directories(latdem_random_lattice PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(latdem_random_lattice PRIVATE ${LATDEM_WARNINGS} -ffp-contract=off)
+target_link_libraries(latdem_random_lattice PRIVATE CGAL::CGAL fmt::fmt Eigen3::Eigen)
+target_link_libraries(latdem PRIVATE latdem_random_lattice)
+
 # The vector passes: sqrt must not set errno (or it does not vectorise).
 # -Wno-psabi: simd.hpp's vectors cross only inlined calls, never an ABI boundary.
 set_source_files_properties(dem/spring_runs.cpp dem/velocity_verlet.cpp dem/simulation_sweep.cpp PROPERTIES COMPILE_OPTIONS

@@ -1,6 +1,6 @@
+#include <fmt/format.h>
 #include <algorithm>
 #include <cctype>
-#include <fmt/format.h>
 #include <fstream>
 #include <sstream>
 
@@ -11,9 +11,8 @@ namespace latdem::io {
 namespace {
 
 bool is_identifier(std::string_view name) {
-  return !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
-    return std::isalnum(c) || c == '_' || c == '-';
-  });
+  return !name.empty() &&
+         std::all_of(name.begin(), name.end(), [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; });
 }
 
 KeyOrigin origin_of(TableReader& r, std::string_view key) {
@@ -55,7 +54,8 @@ std::vector<PathSegment> split_key_path(const std::string& path, const std::stri
 void apply_override(toml::table& root, const std::string& text, SourceNames& sources) {
   const std::string where = "--set " + text;
   const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) throw CaseError(where, "", "expected key=value, e.g. --set material.poisson_ratio=0.25");
+  if (eq == std::string::npos || eq == 0)
+    throw CaseError(where, "", "expected key=value, e.g. --set material.poisson_ratio=0.25");
   std::string path = text.substr(0, eq);
   path.erase(std::remove_if(path.begin(), path.end(), [](unsigned char c) { return std::isspace(c); }), path.end());
   const std::string value_text = text.substr(eq + 1);
@@ -78,8 +78,9 @@ void apply_override(toml::table& root, const std::string& text, SourceNames& sou
     if (seg.index) {
       auto* array = table->get_as<toml::array>(seg.key);
       if (array == nullptr || *seg.index >= array->size()) {
-        throw CaseError(where, path,
-                        fmt::format("'{}' has no element [{}] (it has {})", seg.key, *seg.index, array ? array->size() : 0));
+        throw CaseError(
+            where, path,
+            fmt::format("'{}' has no element [{}] (it has {})", seg.key, *seg.index, array ? array->size() : 0));
       }
       if (last) {
         array->replace(array->begin() + static_cast<std::ptrdiff_t>(*seg.index), value);
@@ -130,6 +131,34 @@ void read_plate(TableReader& root, CaseSpec& c) {
 
 void read_lattice(TableReader& root, CaseSpec& c) {
   TableReader r(root.table("lattice"), "lattice", root.sources());
+  if (r.choice("kind", {"hex", "random"}, "hex") == "random") {
+    // Seeded points at a mean spacing, no rows: the regular lattice's keys do not apply.
+    c.lattice_kind = LatticeKind::random;
+    for (const char* key : {"subdivisions", "rows"}) {
+      if (r.has(key))
+        r.fail(key, "a random lattice (lattice.kind = \"random\") has no rows: give lattice.spacing only");
+    }
+    if (r.has("boundary") && r.choice("boundary", {"paper", "consistent"}, "consistent") == "paper") {
+      r.fail("boundary",
+             "a random lattice's masses are a third of each of a particle's triangles (\"consistent\"); "
+             "\"paper\" is the regular lattice's uniform hexagon mass");
+    }
+    c.boundary = BoundaryTreatment::consistent;
+    c.spacing = r.optional_number("spacing");
+    if (!c.spacing) r.fail("", "missing key: a random lattice needs lattice.spacing (the mean spring length, m)");
+    require_positive(r, "spacing", *c.spacing);
+    if (*c.spacing > std::min(c.length, c.height) / 2) {
+      r.fail("spacing", fmt::format("must be at most half the plate's smaller side, {} m, got {} m",
+                                    std::min(c.length, c.height) / 2, *c.spacing));
+    }
+    c.lattice_origin = origin_of(r, "spacing");
+    if (const auto seed = r.optional_integer("seed")) {
+      if (*seed < 0) r.fail("seed", fmt::format("must be an integer >= 0, got {}", *seed));
+      c.lattice_seed = static_cast<std::uint64_t>(*seed);
+    }
+    r.finish();
+    return;
+  }
   const auto nx = r.optional_integer("subdivisions");
   c.spacing = r.optional_number("spacing");
   if (const auto rows = r.optional_integer("rows")) {
@@ -141,7 +170,8 @@ void read_lattice(TableReader& root, CaseSpec& c) {
   if (nx && c.spacing) r.fail("spacing", "give either lattice.subdivisions or lattice.spacing, not both");
   if (!nx && !c.spacing) r.fail("", "missing key: give lattice.subdivisions (nx) or lattice.spacing (L, m)");
   if (nx) {
-    if (*nx < 2 || *nx > 100'000'000) r.fail("subdivisions", fmt::format("must be an integer in [2, 1e8], got {}", *nx));
+    if (*nx < 2 || *nx > 100'000'000)
+      r.fail("subdivisions", fmt::format("must be an integer in [2, 1e8], got {}", *nx));
     c.subdivisions = static_cast<int>(*nx);
     c.lattice_origin = origin_of(r, "subdivisions");
   } else {
@@ -165,7 +195,7 @@ void read_material(TableReader& root, CaseSpec& c) {
   m.density = r.number("density");
   require_positive(r, "density", m.density);
   m.plane = r.choice("plane", {"stress", "strain"}, "stress") == "stress" ? PlaneModel::plane_stress
-                                                                           : PlaneModel::plane_strain;
+                                                                          : PlaneModel::plane_strain;
   m.thickness = c.thickness;
   r.finish();
 }
@@ -178,18 +208,26 @@ void read_springs(TableReader& root, CaseSpec& c) {
   for (const auto& m : spring_models()) names.emplace_back(m.name);
   c.spring_model = *find_spring_model(r.choice("model", names, "k1"));
   c.spring_origin = origin_of(r, "model");
-  c.kinematics = r.choice("kinematics", {"small", "finite"}, "small") == "small" ? Kinematics::small : Kinematics::finite;
+  c.kinematics =
+      r.choice("kinematics", {"small", "finite"}, "small") == "small" ? Kinematics::small : Kinematics::finite;
   // The FEM reference has no springs: their limits do not apply to it.
   if (c.solver == Solver::fem) {
     r.finish();
     return;
   }
+  if (c.lattice_kind == LatticeKind::random && !is_per_triangle(c.spring_model)) {
+    r.fail("model", fmt::format("\"{}\" is calibrated for the regular lattice's equilateral triangles; on "
+                                "lattice.kind = \"random\" use \"triangle_springs\" (docs/theory.md)",
+                                spring_model_name(c.spring_model)));
+  }
   if (auto why = spring_model_refusal(c.spring_model, c.material)) {
-    throw CaseError(c.spring_origin.where, "springs.model", *why + fmt::format(" [material.poisson_ratio at {}]", c.poisson_origin.where));
+    throw CaseError(c.spring_origin.where, "springs.model",
+                    *why + fmt::format(" [material.poisson_ratio at {}]", c.poisson_origin.where));
   }
   if (c.spring_model == SpringModel::normal_shear && c.kinematics == Kinematics::finite) {
-    r.fail("kinematics", "\"finite\" is not defined for springs.model = \"normal_shear\" (its shear spring is measured "
-                         "against fixed directions, so a rigid rotation would load it); use \"small\"");
+    r.fail("kinematics",
+           "\"finite\" is not defined for springs.model = \"normal_shear\" (its shear spring is measured "
+           "against fixed directions, so a rigid rotation would load it); use \"small\"");
   }
   r.finish();
 }
@@ -200,7 +238,8 @@ void read_time(TableReader& root, CaseSpec& c) {
   const toml::node* dt = r.node("dt");
   if (dt == nullptr) r.fail("", "missing key 'time.dt' (seconds, or \"auto\")");
   if (const auto* s = dt->as_string()) {
-    if (s->get() != "auto") r.fail("dt", fmt::format("expected a time step in seconds or \"auto\", got \"{}\"", s->get()));
+    if (s->get() != "auto")
+      r.fail("dt", fmt::format("expected a time step in seconds or \"auto\", got \"{}\"", s->get()));
   } else {
     c.dt = r.number("dt");
     require_positive(r, "dt", *c.dt);
@@ -319,8 +358,10 @@ void read_node_sets(TableReader& root, CaseSpec& c) {
         set.kind = NodeSetSpec::Kind::all;
       } else if (ref == "left" || ref == "right" || ref == "bottom" || ref == "top") {
         set.kind = NodeSetSpec::Kind::edge;
-        set.edge = ref == "left" ? LatticeEdge::left : ref == "right" ? LatticeEdge::right
-                   : ref == "bottom" ? LatticeEdge::bottom : LatticeEdge::top;
+        set.edge = ref == "left"     ? LatticeEdge::left
+                   : ref == "right"  ? LatticeEdge::right
+                   : ref == "bottom" ? LatticeEdge::bottom
+                                     : LatticeEdge::top;
       } else {
         r.fail(name, fmt::format("'{}' is not one of: {}{}", ref, fmt::join(builtin, ", "), suggestion(ref, builtin)));
       }
@@ -334,7 +375,8 @@ void read_node_sets(TableReader& root, CaseSpec& c) {
       set.radius = g.radius;
       rr.finish();
     } else {
-      r.fail(name, fmt::format("expected a built-in set name or a table with 'box' or 'circle', got {}", type_name(node)));
+      r.fail(name,
+             fmt::format("expected a built-in set name or a table with 'box' or 'circle', got {}", type_name(node)));
     }
     c.node_sets.push_back(std::move(set));
   }
@@ -350,7 +392,8 @@ std::string read_node_set_ref(TableReader& r, std::string_view key, const CaseSp
   const auto known = known_node_sets(c);
   std::string name = fallback.empty() ? r.string(key) : r.optional_string(key).value_or(std::string(fallback));
   if (std::find(known.begin(), known.end(), name) == known.end())
-    r.fail(key, fmt::format("no node set named '{}'; known: {}{}", name, fmt::join(known, ", "), suggestion(name, known)));
+    r.fail(key,
+           fmt::format("no node set named '{}'; known: {}{}", name, fmt::join(known, ", "), suggestion(name, known)));
   return name;
 }
 
@@ -384,7 +427,8 @@ std::optional<TimeFunction> read_motion(TableReader& r, std::string_view key) {
   }
   if (as_number(*n)) return TimeFunction::constant(r.number(key));
   const auto* t = n->as_table();
-  if (t == nullptr) r.fail(key, fmt::format("expected \"free\", \"fixed\", a number or a table, got {}", type_name(*n)));
+  if (t == nullptr)
+    r.fail(key, fmt::format("expected \"free\", \"fixed\", a number or a table, got {}", type_name(*n)));
   TableReader m(*t, r.key_path(key), r.sources());
   const toml::array* table = m.optional_array("table");
   const bool has_velocity = m.has("velocity");
@@ -398,7 +442,8 @@ std::optional<TimeFunction> read_motion(TableReader& r, std::string_view key) {
     const double end = m.number("end_displacement");
     if (velocity == 0.0) m.fail("velocity", "must not be 0 (use \"fixed\" for a wall at rest)");
     if (end == 0.0 || (end > 0.0) != (velocity > 0.0))
-      m.fail("end_displacement", fmt::format("must be non-zero with the sign of velocity ({} m/s), got {} m", velocity, end));
+      m.fail("end_displacement",
+             fmt::format("must be non-zero with the sign of velocity ({} m/s), got {} m", velocity, end));
     f = TimeFunction::ramp(velocity, end);
   }
   m.finish();
@@ -422,7 +467,9 @@ void for_each_table_in_array(TableReader& root, std::string_view key, Fn&& fn) {
   for (std::size_t k = 0; k < array->size(); ++k) {
     const auto* t = array->get(k)->as_table();
     const std::string path = fmt::format("{}[{}]", key, k);
-    if (t == nullptr) throw CaseError(root.sources().where(array->get(k), path), path, "expected a table ([[" + std::string(key) + "]])");
+    if (t == nullptr)
+      throw CaseError(root.sources().where(array->get(k), path), path,
+                      "expected a table ([[" + std::string(key) + "]])");
     TableReader r(*t, path, root.sources());
     fn(r);
     r.finish();
@@ -494,7 +541,8 @@ void read_probes(TableReader& root, CaseSpec& c) {
     p.at_origin = origin_of(r, "at");
     const double tol = 1e-9 * std::max(c.length, c.height);
     if (p.at.x < -tol || p.at.x > c.length + tol || p.at.y < -tol || p.at.y > c.height + tol) {
-      r.fail("at", fmt::format("[{}, {}] is outside the plate [0, {}] x [0, {}] m", p.at.x, p.at.y, c.length, c.height));
+      r.fail("at",
+             fmt::format("[{}, {}] is outside the plate [0, {}] x [0, {}] m", p.at.x, p.at.y, c.length, c.height));
     }
     p.on = read_node_set_ref(r, "on", c, "all");
     p.on_origin = origin_of(r, "on");
@@ -536,9 +584,17 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   read_time(r, c);
   read_fracture(r, c);
   if (c.solver == Solver::fem && c.fracture.enabled) {
-    throw CaseError(c.fracture.origin.where, "fracture", "the FEM reference has no springs to break: remove [fracture] or use solver = \"dem\"");
+    throw CaseError(c.fracture.origin.where, "fracture",
+                    "the FEM reference has no springs to break: remove [fracture] or use solver = \"dem\"");
   }
   read_defects(r, c);
+  if (c.lattice_kind == LatticeKind::random && (c.fracture.enabled || !c.defects.empty())) {
+    // Strengths and defects are defined on the regular lattice's spacing and rows for now.
+    const KeyOrigin& o = c.fracture.enabled ? c.fracture.origin : c.defects.front().origin;
+    throw CaseError(o.where, c.fracture.enabled ? "fracture" : o.key,
+                    "fracture and defects are not yet defined on a random lattice (lattice.kind = \"random\"): "
+                    "their strengths and shapes assume the regular lattice's spacing; use lattice.kind = \"hex\"");
+  }
   read_node_sets(r, c);
   read_walls(r, c);
   read_loads(r, c);

@@ -6,6 +6,7 @@
 
 #include "latdem/dem/stability.hpp"
 #include "latdem/lattice/lattice_defects.hpp"
+#include "latdem/lattice/random_lattice.hpp"
 #include "latdem_fem/fem_model.hpp"
 #include "latdem_io/case_error.hpp"
 
@@ -64,7 +65,10 @@ std::optional<std::string> spring_model_notice(SpringModel model, const Material
       material.poisson_ratio, honouring, material.poisson_ratio);
 }
 
-BuiltCase build_case(const CaseSpec& spec) {
+namespace {
+
+/// The regular lattice of the case, holes cut out.
+HexLattice build_case_hex_lattice(const CaseSpec& spec, LatticeGeometry& geometry) {
   // Refuse sizes whose counts would not even fit an int before computing them.
   const double spacing = spec.subdivisions ? spec.length / *spec.subdivisions : *spec.spacing;
   const double pitch = spacing * std::sqrt(3.0) / 2;
@@ -73,9 +77,8 @@ BuiltCase build_case(const CaseSpec& spec) {
                     fmt::format("a lattice of {:.3g} x {:.3g} spacings is far too large (at most 1e8 each way)",
                                 spec.length / spacing, spec.height / pitch));
   }
-  LatticeGeometry geometry = spec.subdivisions
-                                 ? lattice_geometry_from_subdivisions(spec.length, spec.height, *spec.subdivisions)
-                                 : lattice_geometry_from_spacing(spec.length, spec.height, *spec.spacing);
+  geometry = spec.subdivisions ? lattice_geometry_from_subdivisions(spec.length, spec.height, *spec.subdivisions)
+                               : lattice_geometry_from_spacing(spec.length, spec.height, *spec.spacing);
   if (spec.rows) {
     // An explicit row count may overshoot B by less than one row spacing
     // (the paper's fine grid of Section 5 does: 71 rows span 101 mm).
@@ -104,16 +107,68 @@ BuiltCase build_case(const CaseSpec& spec) {
                                 static_cast<double>(have) / (1ull << 30)));
   }
 
-  BuiltCase built;
-  built.lattice = build_hex_lattice(geometry);
+  HexLattice lattice = build_hex_lattice(geometry);
   for (const DefectSpec& d : spec.defects) {
     if (d.kind != DefectSpec::Kind::hole) continue;
-    const NodeSet removed = nodes_in_circle(built.lattice, d.centre, d.radius);
+    const NodeSet removed = nodes_in_circle(lattice, d.centre, d.radius);
     if (removed.empty())
       throw CaseError(d.origin.where, d.origin.key, "the hole removes no particle: enlarge its radius or move it");
-    if (removed.size() == built.lattice.node_count())
+    if (removed.size() == lattice.node_count())
       throw CaseError(d.origin.where, d.origin.key, "the hole removes every particle");
-    built.lattice = without_nodes(built.lattice, removed);
+    lattice = without_nodes(lattice, removed);
+  }
+  return lattice;
+}
+
+/// A random lattice of the case (lattice.kind = "random"), refused before it
+/// is built when it would not fit in memory.
+Triangulation build_case_random_lattice(const CaseSpec& spec) {
+  const RandomLatticeSpec random{spec.length, spec.height, *spec.spacing, spec.lattice_seed};
+  const std::uint64_t nodes = random_lattice_node_estimate(random);
+  // A planar triangulation has about 3 edges and 2 triangles per node.
+  const LatticeCounts counts{nodes, 3 * nodes, 2 * nodes};
+  const std::uint64_t need = estimated_memory_bytes(counts);
+  const std::uint64_t have = physical_memory_bytes();
+  if (nodes > 0x3ffffff0ull || (have > 0 && need > have)) {
+    throw CaseError(
+        spec.lattice_origin.where, spec.lattice_origin.key,
+        fmt::format("a random lattice of about {} particles needs about {:.1f} GiB, more than this "
+                    "machine's {:.1f} GiB",
+                    nodes, static_cast<double>(need) / (1ull << 30), static_cast<double>(have) / (1ull << 30)));
+  }
+  try {
+    return build_random_lattice(random);
+  } catch (const std::invalid_argument& e) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key, e.what());
+  }
+}
+
+/// A triangulation in the HexLattice the rest of the case setup reads: no
+/// rows (node sets then go by coordinates), the mean spacing as L.
+HexLattice as_lattice(const Triangulation& t, const CaseSpec& spec) {
+  HexLattice lattice;
+  lattice.geometry = {spec.length, spec.height, *spec.spacing, 0, 0};
+  lattice.position = t.position;
+  lattice.spring_i = t.spring_i;
+  lattice.spring_j = t.spring_j;
+  lattice.spring_triangles = t.spring_triangles;
+  lattice.triangle_nodes = t.triangle_nodes;
+  lattice.triangle_springs = t.triangle_springs;
+  return lattice;
+}
+
+}  // namespace
+
+BuiltCase build_case(const CaseSpec& spec) {
+  BuiltCase built;
+  LatticeGeometry geometry;
+  std::optional<Triangulation> irregular;
+  if (spec.lattice_kind == LatticeKind::random) {
+    irregular = build_case_random_lattice(spec);
+    built.lattice = as_lattice(*irregular, spec);
+    geometry = built.lattice.geometry;
+  } else {
+    built.lattice = build_case_hex_lattice(spec, geometry);
   }
   const HexLattice& lat = built.lattice;
   built.node_sets["left"] = edge_nodes(lat, LatticeEdge::left);
@@ -137,7 +192,9 @@ BuiltCase build_case(const CaseSpec& spec) {
     setup.internal_forces = std::move(fem);
   } else {
     try {
-      setup.model = build_lattice_model(lat, spec.material, {spec.spring_model, spec.kinematics, spec.boundary});
+      const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary};
+      setup.model = irregular ? build_lattice_model(*irregular, spec.material, options)
+                              : build_lattice_model(lat, spec.material, options);
     } catch (const std::invalid_argument& e) {
       throw CaseError(spec.spring_origin.where, "springs.model", e.what());
     }

@@ -84,6 +84,10 @@ struct DefectSpec {
 /// FEM reference on the same nodes (the paper's ANSYS comparison).
 enum class Solver { dem, fem };
 
+/// How the plate is covered: the paper's regular hexagonal lattice, or a
+/// seeded random point set and its Delaunay triangulation (random_lattice.hpp).
+enum class LatticeKind { hex, random };
+
 struct CaseSpec {
   std::filesystem::path source;
   std::string title;
@@ -93,6 +97,8 @@ struct CaseSpec {
   double height = 0.0;     ///< B, m
   double thickness = 0.0;  ///< s, m
 
+  LatticeKind lattice_kind = LatticeKind::hex;
+  std::uint64_t lattice_seed = 0;   ///< random lattices: the seed of the point set
   std::optional<int> subdivisions;  ///< nx
   std::optional<double> spacing;    ///< L, m
   std::optional<int> rows;          ///< node rows; default: as many as fit in the height

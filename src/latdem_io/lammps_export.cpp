@@ -1,10 +1,10 @@
 #include "latdem_io/lammps_export.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <fmt/format.h>
 #include <iterator>
 #include <map>
 #include <stdexcept>
@@ -22,9 +22,13 @@ namespace fs = std::filesystem;
 /// and constants of one kind of particle or spring differ only by round-off.
 constexpr double kSameValue = 1e-12;
 
-std::string num(double v) { return fmt::format("{:.17g}", v); }
+std::string num(double v) {
+  return fmt::format("{:.17g}", v);
+}
 /// A number inside a LAMMPS formula: negative ones in parentheses.
-std::string term(double v) { return v < 0 ? fmt::format("({:.17g})", v) : num(v); }
+std::string term(double v) {
+  return v < 0 ? fmt::format("({:.17g})", v) : num(v);
+}
 
 /// "walls[1].name" -> "walls[1]"
 std::string entry_key(const std::string& name_key) {
@@ -88,8 +92,8 @@ std::string time_function_formula(const TimeFunction& f) {
     case TimeFunction::Kind::table: {
       const auto& t = f.times;
       const auto& u = f.values;
-      std::string s = fmt::format("(v_t<={})*{}+(v_t>={})*{}", term(t.front()), term(u.front()), term(t.back()),
-                                  term(u.back()));
+      std::string s =
+          fmt::format("(v_t<={})*{}+(v_t>={})*{}", term(t.front()), term(u.front()), term(t.back()), term(u.back()));
       for (std::size_t k = 0; k + 1 < t.size(); ++k) {
         s += fmt::format("+(v_t>{0})*(v_t<{1})*(v_t>={2})*(v_t<{3})*({4}+((v_t-{2})/({3}-{2}))*({5}-{4}))",
                          term(t.front()), term(t.back()), term(t[k]), term(t[k + 1]), term(u[k]), term(u[k + 1]));
@@ -102,7 +106,7 @@ std::string time_function_formula(const TimeFunction& f) {
 
 /// One prescribed wall component, as LAMMPS moves it.
 struct ComponentMotion {
-  double initial = 0.0;       ///< u at t = 0, m
+  double initial = 0.0;  ///< u at t = 0, m
   bool ramp = false;
   double rate = 0.0;          ///< m/s
   double end = 0.0;           ///< m
@@ -126,16 +130,21 @@ ComponentMotion component_motion(const TimeFunction& f, double dt, std::int64_t 
   m.rate = f.rate;
   m.end = f.end;
   // TimeFunction::value: rate * t while |rate t| < |end|, with t = n dt as the engine computes it.
-  const auto moving = [&](std::int64_t n) { return std::abs(f.rate * (static_cast<double>(n) * dt)) < std::abs(f.end); };
+  const auto moving = [&](std::int64_t n) {
+    return std::abs(f.rate * (static_cast<double>(n) * dt)) < std::abs(f.end);
+  };
   const double guess = std::floor(f.end / f.rate / dt);
-  std::int64_t n = guess > static_cast<double>(steps) ? steps + 1 : std::max<std::int64_t>(1, static_cast<std::int64_t>(guess) - 2);
+  std::int64_t n =
+      guess > static_cast<double>(steps) ? steps + 1 : std::max<std::int64_t>(1, static_cast<std::int64_t>(guess) - 2);
   while (n > 1 && !moving(n - 1)) --n;
   while (n <= steps && moving(n)) ++n;
   m.end_step = n;
   return m;
 }
 
-const char* kinematics_name(Kinematics k) { return k == Kinematics::small ? "small" : "finite"; }
+const char* kinematics_name(Kinematics k) {
+  return k == Kinematics::small ? "small" : "finite";
+}
 
 std::string motion_text(const ComponentMotion& m) {
   if (!m.ramp) return m.initial == 0.0 ? "fixed" : fmt::format("held at {} m", num(m.initial));
@@ -173,8 +182,14 @@ void check_lammps_exportable(const CaseSpec& spec, const BuiltCase& built) {
                     "springs.model = \"central_area\" cannot be exported to LAMMPS: its triangle area terms have no "
                     "LAMMPS bond or angle equivalent; use k1 or k2");
   }
+  if (spec.spring_model == SpringModel::triangle_springs || !built.setup.model.couplings.empty()) {
+    throw CaseError(spec.spring_origin.where, "springs.model",
+                    "springs.model = \"triangle_springs\" cannot be exported to LAMMPS: its couplings between a "
+                    "triangle's edges have no LAMMPS bond or angle equivalent; use k1 or k2");
+  }
   if (spec.fracture.enabled || !built.setup.model.springs.capacity.empty()) {
-    throw CaseError(spec.fracture.origin.where, spec.fracture.origin.key.empty() ? "fracture" : spec.fracture.origin.key,
+    throw CaseError(spec.fracture.origin.where,
+                    spec.fracture.origin.key.empty() ? "fracture" : spec.fracture.origin.key,
                     "a case with fracture cannot be exported to LAMMPS: latdem's springs break at their capacity and "
                     "then act in compression only (re-contact); LAMMPS's harmonic bonds never break, and fix "
                     "bond/break has no re-contact; export the case without [fracture]");
@@ -186,8 +201,9 @@ void check_lammps_exportable(const CaseSpec& spec, const BuiltCase& built) {
                     "(re-contact), which no LAMMPS bond style does; a hole (particles removed) can be exported");
   }
   if (!built.setup.initially_broken.empty()) {
-    throw CaseError(file, "defects", "springs that start broken act in compression only (re-contact), which no LAMMPS "
-                                     "bond style does: the case cannot be exported to LAMMPS");
+    throw CaseError(file, "defects",
+                    "springs that start broken act in compression only (re-contact), which no LAMMPS "
+                    "bond style does: the case cannot be exported to LAMMPS");
   }
   if (built.setup.damping != 0.0) {
     throw CaseError(file, "time.damping",
@@ -284,8 +300,9 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
   data.reserve(96 * n_atoms + 48 * n_bonds + 4096);
   auto d = std::back_inserter(data);
   const auto& g = built.lattice.geometry;
-  fmt::format_to(d, "LAMMPS data file (atom_style bond, units si, 2d) written by latdem export lammps: {}, nx = {}, L = {} m\n\n",
-                 spec.source.filename().string(), g.subdivisions, num(g.spacing));
+  fmt::format_to(
+      d, "LAMMPS data file (atom_style bond, units si, 2d) written by latdem export lammps: {}, nx = {}, L = {} m\n\n",
+      spec.source.filename().string(), g.subdivisions, num(g.spacing));
   fmt::format_to(d, "{} atoms\n{} bonds\n{} atom types\n{} bond types\n\n", n_atoms, n_bonds, result.atom_types,
                  result.bond_types);
   double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
@@ -300,7 +317,8 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
   fmt::format_to(d, "{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi\n\n", num(xlo - pad), num(xhi + pad), num(ylo - pad),
                  num(yhi + pad), num(-0.5 * pad), num(0.5 * pad));
   fmt::format_to(d, "Masses\n\n");
-  for (std::size_t t = 0; t < mass_types.value.size(); ++t) fmt::format_to(d, "{} {}\n", t + 1, num(mass_types.value[t]));
+  for (std::size_t t = 0; t < mass_types.value.size(); ++t)
+    fmt::format_to(d, "{} {}\n", t + 1, num(mass_types.value[t]));
   fmt::format_to(d, "\nBond Coeffs # harmonic\n\n");
   for (const auto& [key, type] : bond_type_of) {
     // LAMMPS's harmonic bond: E = K_b (r - r0)^2, so K_b = K/2 for the spring's E = K h^2 / 2.
@@ -322,16 +340,17 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
   auto o = std::back_inserter(in);
   fmt::format_to(o, "# LAMMPS input written by `latdem export lammps` from {}\n", spec.source.string());
   if (!spec.title.empty()) fmt::format_to(o, "# title: {}\n", spec.title);
-  fmt::format_to(o,
-                 "# {} atoms (particles) of {} type(s), {} harmonic bonds (springs {}) of {} type(s); nx = {}, L = {} m\n"
-                 "# latdem kinematics: {}{}\n"
-                 "# Reproduces `latdem run` of the same case: velocity Verlet, dt = {} s, {} steps, walls, loads;\n"
-                 "# writes lammps-history.txt with the columns of history.csv at step 0, every {} steps and at the last.\n"
-                 "# Run it in this folder: lmp -in in.latdem (or mpirun -np N lmp -in in.latdem).\n\n",
-                 n_atoms, result.atom_types, n_bonds, spring_model_name(spec.spring_model), result.bond_types,
-                 g.subdivisions, num(g.spacing), kinematics_name(model.kinematics),
-                 model.kinematics == Kinematics::small ? " (LAMMPS bonds are finite: compare with a finite run only)" : "",
-                 num(dt), steps, every);
+  fmt::format_to(
+      o,
+      "# {} atoms (particles) of {} type(s), {} harmonic bonds (springs {}) of {} type(s); nx = {}, L = {} m\n"
+      "# latdem kinematics: {}{}\n"
+      "# Reproduces `latdem run` of the same case: velocity Verlet, dt = {} s, {} steps, walls, loads;\n"
+      "# writes lammps-history.txt with the columns of history.csv at step 0, every {} steps and at the last.\n"
+      "# Run it in this folder: lmp -in in.latdem (or mpirun -np N lmp -in in.latdem).\n\n",
+      n_atoms, result.atom_types, n_bonds, spring_model_name(spec.spring_model), result.bond_types, g.subdivisions,
+      num(g.spacing), kinematics_name(model.kinematics),
+      model.kinematics == Kinematics::small ? " (LAMMPS bonds are finite: compare with a finite run only)" : "",
+      num(dt), steps, every);
   fmt::format_to(o,
                  "units           si\n"
                  "dimension       2\n"
@@ -355,8 +374,8 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
     const RigidWall& wall = built.setup.walls[w];
     const std::string group = fmt::format("wall_{}", w + 1);
     wall_groups.push_back(group);
-    fmt::format_to(o, "# wall {}: {} particles, ux {}, uy {}\n", wall.name, wall.nodes.size(), motion_text(motion[w][0]),
-                   motion_text(motion[w][1]));
+    fmt::format_to(o, "# wall {}: {} particles, ux {}, uy {}\n", wall.name, wall.nodes.size(),
+                   motion_text(motion[w][0]), motion_text(motion[w][1]));
     write_group(in, group, wall.nodes);
   }
   if (n_walls > 0) {
@@ -399,14 +418,15 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
   // Observed quantities, named as in history.csv.
   std::vector<std::string> columns = {"step", "time"};
   std::vector<std::string> values = {"$(step)", "$(v_t:%.17g)"};
-  fmt::format_to(o, "\n# Observed as in history.csv: probe displacements x - X, wall reactions (sum of the bond\n"
-                    "# forces on the wall's atoms; no fix changes their forces), kinetic energy of the free atoms,\n"
-                    "# bond energy.\n");
+  fmt::format_to(o,
+                 "\n# Observed as in history.csv: probe displacements x - X, wall reactions (sum of the bond\n"
+                 "# forces on the wall's atoms; no fix changes their forces), kinetic energy of the free atoms,\n"
+                 "# bond energy.\n");
   for (std::size_t p = 0; p < built.probes.size(); ++p) {
     const Probe& probe = built.probes[p];
     const Vec2 x0 = model.reference_position[probe.node];
-    fmt::format_to(o, "variable p{0}_ux equal x[{1}]-{2}   # probe {3} = particle {4}\n", p + 1, probe.node + 1, term(x0.x),
-                   probe.name, probe.node);
+    fmt::format_to(o, "variable p{0}_ux equal x[{1}]-{2}   # probe {3} = particle {4}\n", p + 1, probe.node + 1,
+                   term(x0.x), probe.name, probe.node);
     fmt::format_to(o, "variable p{0}_uy equal y[{1}]-{2}\n", p + 1, probe.node + 1, term(x0.y));
     columns.push_back(probe.name + "_ux");
     columns.push_back(probe.name + "_uy");
@@ -458,8 +478,8 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
       const std::string& name = built.setup.walls[w].name;
       if (was.x != 0.0 || was.y != 0.0) fmt::format_to(o, "unfix move_{}\n", w + 1);
       if (v.x != 0.0 || v.y != 0.0) {
-        fmt::format_to(o, "fix move_{} {} move linear {} {} 0.0   # wall {}\n", w + 1, wall_groups[w], num(v.x), num(v.y),
-                       name);
+        fmt::format_to(o, "fix move_{} {} move linear {} {} 0.0   # wall {}\n", w + 1, wall_groups[w], num(v.x),
+                       num(v.y), name);
       } else {
         fmt::format_to(o, "velocity {} set 0.0 0.0 0.0   # wall {} held from here on\n", wall_groups[w], name);
       }

@@ -124,6 +124,10 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   root.insert("solver", c.solver == Solver::dem ? "dem" : "fem");
   root.insert("plate", toml::table{{"length", c.length}, {"height", c.height}, {"thickness", c.thickness}});
   toml::table lattice;
+  if (c.lattice_kind == LatticeKind::random) {
+    lattice.insert("kind", "random");
+    lattice.insert("seed", static_cast<std::int64_t>(c.lattice_seed));
+  }
   if (c.subdivisions)
     lattice.insert("subdivisions", *c.subdivisions);
   else

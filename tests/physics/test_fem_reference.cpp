@@ -115,6 +115,35 @@ TEST(FemReference, DemWithConsistentBoundaryAndFemAreOneSystemAtOneThird) {
   EXPECT_LT(worst_reaction, 1e-10 * largest_reaction);
 }
 
+TEST(FemReference, TriangleSpringsAndFemAreOneSystemAtAnyPoissonRatio) {
+  // triangle_springs carries each linear triangle's energy in its edges: on
+  // the FEM's own nodes, with the consistent masses, it is the FEM for every
+  // nu, not only at 1/3 (small kinematics, the case's dt for both).
+  for (const char* nu : {"0.1", "0.45"}) {
+    const std::vector<std::string> common = {std::string("material.poisson_ratio=") + nu, "lattice.boundary=consistent",
+                                             "lattice.subdivisions=63", "time.steps=6000"};
+    auto dem_overrides = common, fem_overrides = common;
+    dem_overrides.push_back("springs.model=triangle_springs");
+    fem_overrides.push_back("solver=fem");
+    const io::BuiltCase dem_case = plate_case(dem_overrides);
+    Simulation dem(dem_case.setup);
+    Simulation fem(plate_case(fem_overrides).setup);
+    ASSERT_EQ(dem.dt(), fem.dt());
+    double worst = 0.0, largest = 0.0;
+    for (int s = 1; s <= 6000; ++s) {
+      dem.step();
+      fem.step();
+      if (s % 500 != 0) continue;
+      for (std::size_t n = 0; n < dem_case.lattice.node_count(); ++n) {
+        worst = std::max(worst, norm(dem.displacement()[n] - fem.displacement()[n]));
+        largest = std::max(largest, norm(dem.displacement()[n]));
+      }
+    }
+    EXPECT_GT(largest, 1e-4);
+    EXPECT_LT(worst, 1e-10 * largest) << "nu = " << nu;
+  }
+}
+
 TEST(FemReference, PapersDemAgreesWithFemAtNuOneThirdToTheMeasuredTolerance) {
   // The Section 4 plate as the paper ran it (nu = 0.33, uniform masses, full
   // edge springs) against FEM. Measured: <u_E> 0.005 %, <q_E> 1.0 %, R_AB at

@@ -90,5 +90,7 @@ INSTANTIATE_TEST_SUITE_P(Models, FusedStep,
                                          Options{Kinematics::small, SpringModel::normal_shear, false},
                                          Options{Kinematics::finite, SpringModel::central_area, false},
                                          Options{Kinematics::small, SpringModel::k1, true},
-                                         Options{Kinematics::finite, SpringModel::k2, true}),
+                                         Options{Kinematics::finite, SpringModel::k2, true},
+                                         Options{Kinematics::finite, SpringModel::triangle_springs, false},
+                                         Options{Kinematics::small, SpringModel::triangle_springs, true}),
                          [](const testing::TestParamInfo<Options>& p) { return options_label(p.param); });

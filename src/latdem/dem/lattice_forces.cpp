@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "latdem/dem/area_forces.hpp"
+#include "latdem/dem/coupling_forces.hpp"
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/dem/spring_runs.hpp"
 
@@ -14,7 +15,8 @@ namespace latdem {
 LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> u, std::span<Vec2> f,
                                    RuptureState* rupture, bool want_energy, ForceWorkspace& ws)
     : m_(m), u_(u), f_(f), rupture_(rupture), want_energy_(want_energy), ws_(ws) {
-  if (m.schedule.empty()) single_ = single_band(m.node_count(), m.springs.size(), m.area.size());
+  if (m.schedule.empty())
+    single_ = single_band(m.node_count(), m.springs.size(), std::max(m.area.size(), m.couplings.size()));
   schedule_ = m.schedule.empty() ? &single_ : &m.schedule;
   const std::size_t bands = schedule_->bands();
   if (ws.slots.size() < 2 * bands) ws.slots.resize(2 * bands);
@@ -27,7 +29,7 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> 
   // gets the one-spring-at-a-time pass).
   use_runs_ = !m.runs.empty() && m.runs.band_run_crossing.size() == bands &&
               (rupture == nullptr || m.runs.capacity.size() == m.runs.slots());
-  split_ = use_runs_ && rupture == nullptr && !m.runs.has_shear() && m.area.empty();
+  split_ = use_runs_ && rupture == nullptr && !m.runs.has_shear() && m.area.empty() && m.couplings.empty();
   if (use_runs_ && rupture != nullptr) {
     if (!ws.broken_slot_current || ws.broken_slot.size() != m.runs.slots()) {
       gather_slots(m.runs, rupture->broken, ws.broken_slot);
@@ -85,6 +87,8 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
   const std::size_t triangle_end = crossing ? s.triangle_begin[b + 1] : s.triangle_last_row[b];
   e += add_area_forces_range(m_.area, m_.reference_position, m_.kinematics, u_, f_, broken, triangle_begin,
                              triangle_end, want_energy_);
+  e += add_coupling_forces_range(m_.couplings, m_.springs, m_.kinematics, u_, f_, broken, triangle_begin, triangle_end,
+                                 want_energy_);
   ws_.slots[slot].energy = e;
 }
 
@@ -129,9 +133,11 @@ double compute_lattice_forces(const LatticeModel& m, std::span<const Vec2> u, st
 
 double lattice_elastic_energy(const LatticeModel& m, std::span<const Vec2> u, std::span<const std::uint8_t> broken) {
   double energy = elastic_energy(m.springs, m.kinematics, u, broken);
-  if (!m.area.empty()) {
+  if (!m.area.empty() || !m.couplings.empty()) {
     std::vector<Vec2> scratch(u.size());
     energy += add_area_forces(m.area, m.reference_position, m.kinematics, u, scratch, broken, true);
+    energy += add_coupling_forces_range(m.couplings, m.springs, m.kinematics, u, scratch, broken, 0, m.couplings.size(),
+                                        true);
   }
   return energy;
 }

@@ -1,13 +1,62 @@
 #include "latdem/dem/lattice_model.hpp"
 
+#include <fmt/format.h>
 #include <cmath>
 #include <stdexcept>
+
+#include "latdem/springs/triangle_springs.hpp"
 
 namespace latdem {
 namespace {
 
 /// Unit vectors from a node to its neighbours of higher id: along the row, up-right, up-left.
 const Vec2 kLatticeDirections[] = {{1.0, 0.0}, {0.5, 0.8660254037844386}, {-0.5, 0.8660254037844386}};
+
+void check_model_options(const Material& material, const LatticeModelOptions& opt) {
+  if (auto why = spring_model_refusal(opt.spring_model, material)) throw std::invalid_argument(*why);
+  if (opt.spring_model == SpringModel::normal_shear && opt.kinematics == Kinematics::finite) {
+    throw std::invalid_argument(
+        "springs.model = \"normal_shear\" is defined for springs.kinematics = \"small\" only: its shear spring is "
+        "measured against fixed directions, so under finite rotations it would produce forces from a rigid motion");
+  }
+}
+
+/// triangle_springs: each triangle adds M_kk to its edges' springs and keeps
+/// its three couplings (triangle_springs.hpp). Springs bordering one
+/// triangle (free edges) get one share, interior springs two.
+void add_triangle_springs(LatticeModel& model, const std::vector<Vec2>& position,
+                          const std::vector<NodeId>& triangle_nodes, const std::vector<SpringId>& triangle_springs,
+                          const Material& material) {
+  const std::size_t triangles = triangle_nodes.size() / 3;
+  model.springs.stiffness_normal.assign(model.springs.size(), 0.0);
+  TriangleCouplingTerms& c = model.couplings;
+  c.springs = triangle_springs;
+  c.coupling.resize(3 * triangles);
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const TriangleEdgeStiffness m =
+        triangle_edge_stiffness(position[triangle_nodes[3 * t]], position[triangle_nodes[3 * t + 1]],
+                                position[triangle_nodes[3 * t + 2]], material);
+    for (std::size_t k = 0; k < 3; ++k) {
+      model.springs.stiffness_normal[triangle_springs[3 * t + k]] += m.spring[k];
+      c.coupling[3 * t + k] = m.coupling[k];
+    }
+  }
+}
+
+/// Lumped masses: a third of every triangle a particle belongs to.
+std::vector<double> triangle_share_masses(const std::vector<Vec2>& position, const std::vector<NodeId>& triangle_nodes,
+                                          const Material& material) {
+  std::vector<double> mass(position.size(), 0.0);
+  for (std::size_t t = 0; 3 * t < triangle_nodes.size(); ++t) {
+    const NodeId a = triangle_nodes[3 * t], b = triangle_nodes[3 * t + 1], c = triangle_nodes[3 * t + 2];
+    const double third = 0.5 * std::abs(cross(position[b] - position[a], position[c] - position[a])) *
+                         material.thickness * material.density / 3.0;
+    mass[a] += third;
+    mass[b] += third;
+    mass[c] += third;
+  }
+  return mass;
+}
 
 }  // namespace
 
@@ -16,12 +65,7 @@ double particle_mass(double spacing, const Material& material) {
 }
 
 LatticeModel build_lattice_model(const HexLattice& lat, const Material& material, const LatticeModelOptions& opt) {
-  if (auto why = spring_model_refusal(opt.spring_model, material)) throw std::invalid_argument(*why);
-  if (opt.spring_model == SpringModel::normal_shear && opt.kinematics == Kinematics::finite) {
-    throw std::invalid_argument(
-        "springs.model = \"normal_shear\" is defined for springs.kinematics = \"small\" only: its shear spring is "
-        "measured against fixed directions, so under finite rotations it would produce forces from a rigid motion");
-  }
+  check_model_options(material, opt);
   const std::size_t n_nodes = lat.node_count();
   const std::size_t n_springs = lat.spring_count();
   const double L = lat.geometry.spacing;
@@ -82,7 +126,43 @@ LatticeModel build_lattice_model(const HexLattice& lat, const Material& material
       a.rest_area[t] = 0.5 * cross(p1 - p0, p2 - p0);
     }
   }
+  if (is_per_triangle(opt.spring_model)) {
+    add_triangle_springs(model, lat.position, lat.triangle_nodes, lat.triangle_springs, material);
+  }
   model.schedule = band_schedule(lat, default_rows_per_band(lat.geometry.rows));
+  return model;
+}
+
+LatticeModel build_lattice_model(const Triangulation& tri, const Material& material, const LatticeModelOptions& opt) {
+  check_model_options(material, opt);
+  if (!is_per_triangle(opt.spring_model)) {
+    throw std::invalid_argument(fmt::format(
+        "springs.model = \"{}\" is calibrated for the regular lattice's equilateral triangles; on an irregular lattice "
+        "use springs.model = \"triangle_springs\"",
+        spring_model_name(opt.spring_model)));
+  }
+  if (const auto lonely = isolated_nodes(tri); !lonely.empty()) {
+    throw std::invalid_argument(
+        fmt::format("node {} belongs to no triangle: it would have no mass and no spring", lonely.front()));
+  }
+  LatticeModel model;
+  model.kinematics = opt.kinematics;
+  model.reference_position = tri.position;
+  model.mass = triangle_share_masses(tri.position, tri.triangle_nodes, material);
+  model.inverse_mass.resize(model.mass.size());
+  for (std::size_t n = 0; n < model.mass.size(); ++n) model.inverse_mass[n] = 1.0 / model.mass[n];
+  SpringArrays& s = model.springs;
+  s.node_i = tri.spring_i;
+  s.node_j = tri.spring_j;
+  s.rest_direction.resize(tri.spring_count());
+  s.rest_length.resize(tri.spring_count());
+  for (std::size_t e = 0; e < tri.spring_count(); ++e) {
+    const Vec2 d = tri.position[s.node_j[e]] - tri.position[s.node_i[e]];
+    s.rest_length[e] = norm(d);
+    s.rest_direction[e] = (1.0 / s.rest_length[e]) * d;
+  }
+  add_triangle_springs(model, tri.position, tri.triangle_nodes, tri.triangle_springs, material);
+  model.schedule = single_band(tri.node_count(), tri.spring_count(), tri.triangle_count());
   return model;
 }
 

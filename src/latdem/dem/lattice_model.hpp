@@ -10,6 +10,7 @@
 #include "latdem/dem/band_schedule.hpp"
 #include "latdem/dem/spring_runs.hpp"
 #include "latdem/lattice/hex_lattice.hpp"
+#include "latdem/lattice/triangulation.hpp"
 #include "latdem/material/material.hpp"
 #include "latdem/springs/spring_model.hpp"
 
@@ -53,12 +54,25 @@ struct TriangleAreaTerms {
   [[nodiscard]] bool empty() const { return rest_area.empty(); }
 };
 
+/// The edge couplings of the triangle_springs law (triangle_springs.hpp):
+/// energy M_kl h_k h_l for each pair of a triangle's edges, h the edges'
+/// elongations (their own springs K = M_kk are in SpringArrays). A triangle
+/// with a broken edge spring carries none.
+struct TriangleCouplingTerms {
+  std::vector<SpringId> springs;  ///< 3 per triangle: edges 0, 1, 2
+  std::vector<double> coupling;   ///< 3 per triangle: M_01, M_12, M_20, N/m (either sign)
+
+  [[nodiscard]] std::size_t size() const { return coupling.size() / 3; }
+  [[nodiscard]] bool empty() const { return coupling.empty(); }
+};
+
 struct LatticeModel {
   std::vector<Vec2> reference_position;  ///< X, m
   std::vector<double> mass;              ///< m_i, kg
   std::vector<double> inverse_mass;      ///< 1/m_i, 1/kg
   SpringArrays springs;
   TriangleAreaTerms area;
+  TriangleCouplingTerms couplings;
   Kinematics kinematics = Kinematics::small;
   /// How the force pass shares the lattice among threads (empty: one band).
   BandSchedule schedule;
@@ -81,6 +95,14 @@ struct LatticeModelOptions {
 /// normal+shear model is asked for finite kinematics, which it does not define
 /// (a shear spring measured against fixed directions is not rotation invariant).
 LatticeModel build_lattice_model(const HexLattice& lattice, const Material& material,
+                                 const LatticeModelOptions& options);
+
+/// The same on any triangulation (triangulation.hpp): masses rho s (1/3 of
+/// each triangle's area), springs along the edges. Only per-triangle models
+/// (triangle_springs) are defined there: the others' constants assume the
+/// regular lattice's equilateral triangles; std::invalid_argument for them.
+/// One band: the force pass runs on one thread.
+LatticeModel build_lattice_model(const Triangulation& triangulation, const Material& material,
                                  const LatticeModelOptions& options);
 
 /// Lumped particle mass m = sqrt(3)/2 L^2 s rho (Eq. 2), kg.

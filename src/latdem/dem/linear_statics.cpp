@@ -31,6 +31,36 @@ Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const SpringArrays& 
 
 Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& model) {
   Eigen::SparseMatrix<double> K = assemble_small_strain_stiffness(model.springs, model.node_count());
+  const TriangleCouplingTerms& couplings = model.couplings;
+  if (!couplings.empty()) {
+    // M_kl (b_k b_l^T + b_l b_k^T), with h_k = b_k . u = n_k . (u_j - u_i).
+    const SpringArrays& s = model.springs;
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(3 * 32 * couplings.size());
+    const auto add_pair = [&](SpringId e, SpringId g, double m) {
+      const int ends_e[2] = {static_cast<int>(s.node_i[e]), static_cast<int>(s.node_j[e])};
+      const int ends_g[2] = {static_cast<int>(s.node_i[g]), static_cast<int>(s.node_j[g])};
+      const Vec2 ne = s.rest_direction[e], ng = s.rest_direction[g];
+      const double be[2] = {ne.x, ne.y}, bg[2] = {ng.x, ng.y};
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) {
+          const double sign = (a == 0 ? -1.0 : 1.0) * (b == 0 ? -1.0 : 1.0);
+          for (int r = 0; r < 2; ++r)
+            for (int q = 0; q < 2; ++q) {
+              entries.emplace_back(2 * ends_e[a] + r, 2 * ends_g[b] + q, sign * m * be[r] * bg[q]);
+              entries.emplace_back(2 * ends_g[b] + q, 2 * ends_e[a] + r, sign * m * be[r] * bg[q]);
+            }
+        }
+    };
+    for (std::size_t t = 0; t < couplings.size(); ++t) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        add_pair(couplings.springs[3 * t + k], couplings.springs[3 * t + (k + 1) % 3], couplings.coupling[3 * t + k]);
+      }
+    }
+    Eigen::SparseMatrix<double> KC(K.rows(), K.cols());
+    KC.setFromTriplets(entries.begin(), entries.end());
+    K += KC;
+  }
   const TriangleAreaTerms& a = model.area;
   if (a.empty()) return K;
   // (C / A0) g g^T with g the stacked area gradients of the triangle's corners.
@@ -46,8 +76,7 @@ Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& 
     }
     const double c = a.stiffness[t] / a.rest_area[t];
     for (int r = 0; r < 6; ++r)
-      for (int q = 0; q < 6; ++q)
-        entries.emplace_back(2 * n[r / 2] + r % 2, 2 * n[q / 2] + q % 2, c * g[r] * g[q]);
+      for (int q = 0; q < 6; ++q) entries.emplace_back(2 * n[r / 2] + r % 2, 2 * n[q / 2] + q % 2, c * g[r] * g[q]);
   }
   Eigen::SparseMatrix<double> KA(K.rows(), K.cols());
   KA.setFromTriplets(entries.begin(), entries.end());
@@ -93,7 +122,8 @@ std::vector<Vec2> solve_linear_static(const LatticeModel& model, std::span<const
   Eigen::SparseMatrix<double> K_ff(n_free, n_free);
   K_ff.setFromTriplets(free_entries.begin(), free_entries.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(K_ff);
-  if (solver.info() != Eigen::Success) throw std::runtime_error("static stiffness is singular: constrain rigid motions");
+  if (solver.info() != Eigen::Success)
+    throw std::runtime_error("static stiffness is singular: constrain rigid motions");
   const Eigen::VectorXd u_free = solver.solve(rhs);
   if (solver.info() != Eigen::Success || !u_free.allFinite() ||
       (solver.vectorD().array().abs() < 1e-12 * solver.vectorD().cwiseAbs().maxCoeff()).any()) {

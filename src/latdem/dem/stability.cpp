@@ -9,11 +9,22 @@ namespace latdem {
 
 double max_frequency_squared_bound(const LatticeModel& model) {
   const SpringArrays& s = model.springs;
+  // Edge couplings: 2 M_kl h_k h_l <= |M_kl| (h_k^2 + h_l^2), so they weigh
+  // on the bound as springs of |M_kl| on both edges.
+  std::vector<double> coupling_extra(s.size(), 0.0);
+  const TriangleCouplingTerms& couplings = model.couplings;
+  for (std::size_t t = 0; t < couplings.size(); ++t) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double m = std::abs(couplings.coupling[3 * t + k]);
+      coupling_extra[couplings.springs[3 * t + k]] += m;
+      coupling_extra[couplings.springs[3 * t + (k + 1) % 3]] += m;
+    }
+  }
   std::vector<std::array<double, 3>> block(model.node_count(), {0.0, 0.0, 0.0});  // xx, xy, yy
   for (std::size_t e = 0; e < s.size(); ++e) {
     const Vec2 n = s.rest_direction[e];
     const Vec2 t = perpendicular(n);
-    const double kn = s.stiffness_normal[e];
+    const double kn = std::abs(s.stiffness_normal[e]) + coupling_extra[e];
     const double ks = s.has_shear() ? std::abs(s.stiffness_shear[e]) : 0.0;
     const std::array<double, 3> k = {kn * n.x * n.x + ks * t.x * t.x, kn * n.x * n.y + ks * t.x * t.y,
                                      kn * n.y * n.y + ks * t.y * t.y};
@@ -42,6 +53,8 @@ double max_frequency_squared_bound(const LatticeModel& model) {
   return bound;
 }
 
-double critical_time_step(const LatticeModel& model) { return 2.0 / std::sqrt(max_frequency_squared_bound(model)); }
+double critical_time_step(const LatticeModel& model) {
+  return 2.0 / std::sqrt(max_frequency_squared_bound(model));
+}
 
 }  // namespace latdem

@@ -7,6 +7,27 @@ namespace latdem {
 NodeSet edge_nodes(const HexLattice& lat, LatticeEdge edge) {
   NodeSet set;
   const int rows = lat.geometry.rows;
+  if (lat.row_start.empty()) {
+    // A lattice without rows (a random one): the nodes on the extreme lines.
+    const double tol = 1e-9 * lat.geometry.spacing;
+    double lo_x = 0.0, hi_x = 0.0, lo_y = 0.0, hi_y = 0.0;
+    for (std::size_t n = 0; n < lat.node_count(); ++n) {
+      const Vec2 p = lat.position[n];
+      if (n == 0 || p.x < lo_x) lo_x = p.x;
+      if (n == 0 || p.x > hi_x) hi_x = p.x;
+      if (n == 0 || p.y < lo_y) lo_y = p.y;
+      if (n == 0 || p.y > hi_y) hi_y = p.y;
+    }
+    for (NodeId n = 0; n < lat.node_count(); ++n) {
+      const Vec2 p = lat.position[n];
+      const bool on = edge == LatticeEdge::left     ? p.x <= lo_x + tol
+                      : edge == LatticeEdge::right  ? p.x >= hi_x - tol
+                      : edge == LatticeEdge::bottom ? p.y <= lo_y + tol
+                                                    : p.y >= hi_y - tol;
+      if (on) set.push_back(n);
+    }
+    return set;
+  }
   switch (edge) {
     // A row emptied by a hole has no edge node.
     case LatticeEdge::left:

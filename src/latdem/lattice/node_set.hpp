@@ -16,7 +16,8 @@ enum class LatticeEdge { left, right, bottom, top };
 
 /// left/right: the first/last node of every row (the particles whose hexagons
 /// touch x = 0 or x = nx L: even rows end on the line, odd rows half a spacing
-/// inside it). bottom/top: the first/last row.
+/// inside it). bottom/top: the first/last row. A lattice without rows (a
+/// random one, row_start empty): the nodes on its extreme x and y lines.
 NodeSet edge_nodes(const HexLattice& lattice, LatticeEdge edge);
 NodeSet all_nodes(const HexLattice& lattice);
 /// Nodes with lo.x <= x <= hi.x and lo.y <= y <= hi.y (a tolerance of 1e-9 L

@@ -16,6 +16,9 @@ constexpr std::array kModels = {
                     "normal + shear springs of Eq. 24 (Griffiths & Mustoe), nu <= 1/3"},
     SpringModelInfo{"central_area", SpringModel::central_area,
                     "central springs + a triangle area term: E and nu of the material for any nu (docs/theory.md)"},
+    SpringModelInfo{"triangle_springs", SpringModel::triangle_springs,
+                    "the linear triangle in its edges' elongations: springs and edge couplings per triangle, E and nu "
+                    "of the material for any nu on any triangulation (docs/theory.md)"},
 };
 
 }  // namespace
@@ -42,6 +45,7 @@ std::optional<std::string> spring_model_refusal(SpringModel model, const Materia
   switch (model) {
     case SpringModel::k1:
     case SpringModel::central_area:
+    case SpringModel::triangle_springs:
       return std::nullopt;
     case SpringModel::k2:
       if (nu <= 0.0)
@@ -97,8 +101,14 @@ SpringConstants spring_constants(SpringModel model, const Material& material) {
       const auto sa = spring_area_constants(material);
       return {sa.spring, 0.0, sa.area};
     }
+    case SpringModel::triangle_springs:
+      return {};
   }
   return {};
+}
+
+bool is_per_triangle(SpringModel model) {
+  return model == SpringModel::triangle_springs;
 }
 
 }  // namespace latdem

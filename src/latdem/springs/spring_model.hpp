@@ -10,7 +10,7 @@
 
 namespace latdem {
 
-enum class SpringModel { k1, k2, normal_shear, central_area };
+enum class SpringModel { k1, k2, normal_shear, central_area, triangle_springs };
 
 struct SpringModelInfo {
   std::string_view name;  ///< case-file name
@@ -43,7 +43,12 @@ inline constexpr double kPoissonRatioMatchTolerance = 0.005;
 /// Poisson's ratio it cannot have (empty for every other model and material).
 std::optional<LatticeMismatch> spring_model_mismatch(SpringModel model, const Material& material);
 
+/// Whether the model's stiffness is set triangle by triangle (triangle_springs)
+/// rather than by one set of constants for every spring.
+bool is_per_triangle(SpringModel model);
+
 /// Spring constants of a model: normal (axial), shear (zero for central models), area term, N/m.
+/// Zero for a per-triangle model (triangle_springs.hpp gives its constants).
 struct SpringConstants {
   double normal = 0.0;
   double shear = 0.0;

@@ -103,7 +103,9 @@ INSTANTIATE_TEST_SUITE_P(AllModels, SpringForces,
                                          Variant{SpringModel::normal_shear, Kinematics::small, 0.2},
                                          Variant{SpringModel::central_area, Kinematics::small, 0.1},
                                          Variant{SpringModel::central_area, Kinematics::finite, 0.1},
-                                         Variant{SpringModel::central_area, Kinematics::finite, 0.45}),
+                                         Variant{SpringModel::central_area, Kinematics::finite, 0.45},
+                                         Variant{SpringModel::triangle_springs, Kinematics::small, 0.1},
+                                         Variant{SpringModel::triangle_springs, Kinematics::finite, 0.45}),
                          variant_name);
 
 TEST(FiniteKinematics, ARigidRotationBy30DegreesAndATranslationGiveNoForce) {
