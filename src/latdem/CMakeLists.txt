@@ -12,6 +12,7 @@ add_library(latdem
   dem/spring_forces.cpp
   dem/area_forces.cpp
   dem/coupling_forces.cpp
+  dem/triangle_stress.cpp
   dem/band_schedule.cpp
   dem/spring_runs.cpp
   dem/lattice_forces.cpp
@@ -36,13 +37,15 @@ target_include_directories(latdem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(latdem PRIVATE ${LATDEM_WARNINGS} -ffp-contract=off)
 target_link_libraries(latdem PUBLIC fmt::fmt Eigen3::Eigen OpenMP::OpenMP_CXX)
 
-# The random lattice's Delaunay triangulation (CGAL 5.5, header-only). Only
-# lattice/random_lattice.cpp includes CGAL, and it is compiled apart: CGAL's
+# The random lattice's constrained Delaunay triangulation and the domain's
+# Boolean operations (CGAL 5.5, header-only). Only lattice/random_lattice.cpp
+# and lattice/domain.cpp include CGAL, and they are compiled apart: CGAL's
 # target adds -frounding-math (for its interval arithmetic), which must not
-# reach the engine's hot loops. Its objects go into latdem; CGAL's libraries
-# (GMP, MPFR for the exact fallback of the predicates) are linked, not its flags.
+# reach the engine's hot loops. Their objects go into latdem; CGAL's libraries
+# (GMP, MPFR: the exact fallback of the predicates, and the exact numbers of
+# the domain's Boolean operations) are linked, not its flags.
 find_package(CGAL REQUIRED)
-add_library(latdem_random_lattice OBJECT lattice/random_lattice.cpp)
+add_library(latdem_random_lattice OBJECT lattice/random_lattice.cpp lattice/domain.cpp)
 if(BUILD_SHARED_LIBS)
   set_target_properties(latdem_random_lattice PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()

@@ -1,7 +1,9 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "latdem_io/case_spec.hpp"
@@ -118,8 +120,124 @@ void require_positive(TableReader& r, std::string_view key, double value) {
   if (!(value > 0.0)) r.fail(key, fmt::format("must be > 0, got {}", value));
 }
 
+template <class Fn>
+void for_each_table_in_array(TableReader& root, std::string_view key, Fn&& fn) {
+  const toml::array* array = root.optional_array(key);
+  if (array == nullptr) return;
+  for (std::size_t k = 0; k < array->size(); ++k) {
+    const auto* t = array->get(k)->as_table();
+    const std::string path = fmt::format("{}[{}]", root.key_path(key), k);
+    if (t == nullptr)
+      throw CaseError(root.sources().where(array->get(k), path), path,
+                      "expected a table ([[" + std::string(key) + "]])");
+    TableReader r(*t, path, root.sources());
+    fn(r);
+    r.finish();
+  }
+}
+
+/// The points of an array of [x, y] arrays (a polygon's vertices).
+std::vector<Vec2> read_points(TableReader& r, std::string_view key) {
+  const toml::array* a = r.optional_array(key);
+  if (a == nullptr) r.fail("", fmt::format("missing key '{}' (an array of [x, y] points)", key));
+  std::vector<Vec2> points;
+  for (const auto& v : *a) {
+    const auto* xy = v.as_array();
+    const auto x = xy != nullptr && xy->size() == 2 ? as_number(*xy->get(0)) : std::nullopt;
+    const auto y = xy != nullptr && xy->size() == 2 ? as_number(*xy->get(1)) : std::nullopt;
+    if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y))
+      r.fail(key, fmt::format("point {} is not an array of two finite numbers [x, y]", points.size()));
+    points.push_back({*x, *y});
+  }
+  return points;
+}
+
+/// [domain]: [[domain.parts]] added to or cut from one another in order.
+void read_domain(TableReader& root, CaseSpec& c) {
+  const toml::table* t = root.optional_table("domain");
+  if (t == nullptr) return;
+  TableReader d(*t, "domain", root.sources());
+  Domain domain;
+  for_each_table_in_array(d, "parts", [&](TableReader& r) {
+    DomainPrimitive p;
+    p.name = r.path();
+    if (!r.has("kind")) r.fail("", "missing key 'kind' (\"polygon\", \"rectangle\", \"disc\" or \"notch\")");
+    const std::string kind = r.choice("kind", {"polygon", "rectangle", "disc", "notch"}, "polygon");
+    p.cut = r.optional_boolean("cut").value_or(false);
+    if (kind == "polygon") {
+      p.kind = DomainPrimitive::Kind::polygon;
+      p.vertices = read_points(r, "vertices");
+      if (p.vertices.size() < 3)
+        r.fail("vertices", fmt::format("a polygon needs at least 3 vertices, got {}", p.vertices.size()));
+    } else if (kind == "rectangle") {
+      p.kind = DomainPrimitive::Kind::rectangle;
+      p.min = r.point("min");
+      p.max = r.point("max");
+      if (!(p.min.x < p.max.x && p.min.y < p.max.y)) r.fail("max", "must be above and right of 'min'");
+    } else if (kind == "disc") {
+      p.kind = DomainPrimitive::Kind::disc;
+      p.centre = r.point("centre");
+      p.radius = r.number("radius");
+      require_positive(r, "radius", p.radius);
+    } else {
+      p.kind = DomainPrimitive::Kind::notch;
+      p.from = r.point("from");
+      p.to = r.point("to");
+      if (norm(p.to - p.from) == 0.0) r.fail("to", "a notch needs 'to' apart from 'from'");
+      p.width = r.number("width");
+      require_positive(r, "width", p.width);
+    }
+    if (domain.parts.empty() && p.cut) r.fail("cut", "the first part must add to the domain (cut = false)");
+    domain.parts.push_back(std::move(p));
+  });
+  if (domain.parts.empty()) d.fail("parts", "expected at least one [[domain.parts]]");
+  c.domain_origin = origin_of(d, "parts");
+  d.finish();
+  // The bounding box of what is added: the specimen's length scale.
+  Vec2 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  Vec2 hi = -1.0 * lo;
+  const auto grow = [&](Vec2 p) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  };
+  for (const auto& p : domain.parts) {
+    if (p.cut) continue;
+    switch (p.kind) {
+      case DomainPrimitive::Kind::polygon:
+        for (const Vec2 v : p.vertices) grow(v);
+        break;
+      case DomainPrimitive::Kind::rectangle:
+        grow(p.min);
+        grow(p.max);
+        break;
+      case DomainPrimitive::Kind::disc:
+        grow(p.centre - Vec2{p.radius, p.radius});
+        grow(p.centre + Vec2{p.radius, p.radius});
+        break;
+      case DomainPrimitive::Kind::notch:
+        grow(p.from);
+        grow(p.to);
+        break;
+    }
+  }
+  c.length = hi.x - lo.x;
+  c.height = hi.y - lo.y;
+  if (!(c.length > 0.0 && c.height > 0.0)) d.fail("parts", "the parts that add to the domain enclose no area");
+  c.domain = std::move(domain);
+}
+
 void read_plate(TableReader& root, CaseSpec& c) {
   TableReader r(root.table("plate"), "plate", root.sources());
+  if (c.domain) {
+    // The shape is the domain's: a length and height here would be ignored.
+    for (const char* key : {"length", "height"}) {
+      if (r.has(key)) r.fail(key, "with a [domain] the specimen's shape is the domain's: give plate.thickness only");
+    }
+    c.thickness = r.number("thickness");
+    require_positive(r, "thickness", c.thickness);
+    r.finish();
+    return;
+  }
   c.length = r.number("length");
   require_positive(r, "length", c.length);
   c.height = r.number("height");
@@ -356,6 +474,8 @@ void read_node_sets(TableReader& root, CaseSpec& c) {
       const std::string ref = s->get();
       if (ref == "all") {
         set.kind = NodeSetSpec::Kind::all;
+      } else if (ref == "boundary") {
+        set.kind = NodeSetSpec::Kind::boundary;
       } else if (ref == "left" || ref == "right" || ref == "bottom" || ref == "top") {
         set.kind = NodeSetSpec::Kind::edge;
         set.edge = ref == "left"     ? LatticeEdge::left
@@ -365,6 +485,33 @@ void read_node_sets(TableReader& root, CaseSpec& c) {
       } else {
         r.fail(name, fmt::format("'{}' is not one of: {}{}", ref, fmt::join(builtin, ", "), suggestion(ref, builtin)));
       }
+    } else if (const auto* part = node.as_table();
+               part != nullptr && (part->contains("segment") || part->contains("arc"))) {
+      // Parts of the boundary, by geometry.
+      TableReader rr(*part, r.key_path(name), root.sources());
+      if (part->contains("segment") && part->contains("arc")) rr.fail("", "give exactly one of 'segment' or 'arc'");
+      const bool segment = part->contains("segment");
+      TableReader rg(rr.table(segment ? "segment" : "arc"), rr.key_path(segment ? "segment" : "arc"), root.sources());
+      if (segment) {
+        set.kind = NodeSetSpec::Kind::segment;
+        set.from = rg.point("from");
+        set.to = rg.point("to");
+      } else {
+        set.kind = NodeSetSpec::Kind::arc;
+        set.centre = rg.point("centre");
+        set.radius = rg.number("radius");
+        require_positive(rg, "radius", set.radius);
+        set.from_degrees = rg.number("from_degrees");
+        set.to_degrees = rg.number("to_degrees");
+        if (!(set.to_degrees >= set.from_degrees))
+          rg.fail("to_degrees", fmt::format("must be >= from_degrees = {}, got {}", set.from_degrees, set.to_degrees));
+      }
+      if (const auto tol = rg.optional_number("tolerance")) {
+        require_positive(rg, "tolerance", *tol);
+        set.tolerance = *tol;
+      }
+      rg.finish();
+      rr.finish();
     } else if (const auto* region = node.as_table()) {
       TableReader rr(*region, r.key_path(name), root.sources());
       const Region g = read_region(rr);
@@ -376,7 +523,8 @@ void read_node_sets(TableReader& root, CaseSpec& c) {
       rr.finish();
     } else {
       r.fail(name,
-             fmt::format("expected a built-in set name or a table with 'box' or 'circle', got {}", type_name(node)));
+             fmt::format("expected a built-in set name or a table with 'box', 'circle', 'segment' or 'arc', got {}",
+                         type_name(node)));
     }
     c.node_sets.push_back(std::move(set));
   }
@@ -458,22 +606,6 @@ void read_entry_name(TableReader& r, const std::vector<Spec>& earlier, Spec& spe
   for (const auto& e : earlier)
     if (e.name == spec.name) r.fail("name", fmt::format("two {} are named '{}'", what, spec.name));
   spec.origin = origin_of(r, "name");
-}
-
-template <class Fn>
-void for_each_table_in_array(TableReader& root, std::string_view key, Fn&& fn) {
-  const toml::array* array = root.optional_array(key);
-  if (array == nullptr) return;
-  for (std::size_t k = 0; k < array->size(); ++k) {
-    const auto* t = array->get(k)->as_table();
-    const std::string path = fmt::format("{}[{}]", key, k);
-    if (t == nullptr)
-      throw CaseError(root.sources().where(array->get(k), path), path,
-                      "expected a table ([[" + std::string(key) + "]])");
-    TableReader r(*t, path, root.sources());
-    fn(r);
-    r.finish();
-  }
 }
 
 void read_walls(TableReader& root, CaseSpec& c) {
@@ -577,8 +709,14 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   TableReader r(root, "", sources);
   c.title = r.optional_string("title").value_or("");
   c.solver = r.choice("solver", {"dem", "fem"}, "dem") == "dem" ? Solver::dem : Solver::fem;
+  read_domain(r, c);
   read_plate(r, c);
   read_lattice(r, c);
+  if (c.domain && c.lattice_kind != LatticeKind::random) {
+    throw CaseError(c.domain_origin.where, "lattice.kind",
+                    "a [domain] is covered by a random lattice (lattice.kind = \"random\"); the regular lattice "
+                    "covers [plate]'s rectangle only, for now");
+  }
   read_material(r, c);
   read_springs(r, c);
   read_time(r, c);
@@ -600,7 +738,7 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   read_loads(r, c);
   read_probes(r, c);
   read_output(r, c);
-  r.finish({"springs", "node_sets", "walls", "loads", "probes", "output", "fracture", "defects", "solver"});
+  r.finish({"springs", "node_sets", "walls", "loads", "probes", "output", "fracture", "defects", "solver", "domain"});
   return c;
 }
 
@@ -612,7 +750,7 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
 }  // namespace
 
 const std::vector<std::string>& builtin_node_set_names() {
-  static const std::vector<std::string> names = {"left", "right", "bottom", "top", "all"};
+  static const std::vector<std::string> names = {"left", "right", "bottom", "top", "all", "boundary"};
   return names;
 }
 

@@ -23,6 +23,11 @@ std::uint64_t physical_memory_bytes() {
   return pages > 0 && page > 0 ? static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) : 0;
 }
 
+/// Boundary parts are found within half a spacing unless the case says otherwise.
+double tolerance_or_half_spacing(const HexLattice& lat, const NodeSetSpec& s) {
+  return s.tolerance > 0.0 ? s.tolerance : 0.5 * lat.geometry.spacing;
+}
+
 NodeSet resolve_node_set(const HexLattice& lat, const NodeSetSpec& s) {
   switch (s.kind) {
     case NodeSetSpec::Kind::edge:
@@ -33,6 +38,13 @@ NodeSet resolve_node_set(const HexLattice& lat, const NodeSetSpec& s) {
       return nodes_in_box(lat, s.box_min, s.box_max);
     case NodeSetSpec::Kind::circle:
       return nodes_in_circle(lat, s.centre, s.radius);
+    case NodeSetSpec::Kind::boundary:
+      return boundary_nodes(lat);
+    case NodeSetSpec::Kind::segment:
+      return boundary_nodes_on_segment(lat, s.from, s.to, tolerance_or_half_spacing(lat, s));
+    case NodeSetSpec::Kind::arc:
+      return boundary_nodes_on_arc(lat, s.centre, s.radius, s.from_degrees, s.to_degrees,
+                                   tolerance_or_half_spacing(lat, s));
   }
   return {};
 }
@@ -124,7 +136,16 @@ HexLattice build_case_hex_lattice(const CaseSpec& spec, LatticeGeometry& geometr
 /// is built when it would not fit in memory.
 Triangulation build_case_random_lattice(const CaseSpec& spec) {
   const RandomLatticeSpec random{spec.length, spec.height, *spec.spacing, spec.lattice_seed};
-  const std::uint64_t nodes = random_lattice_node_estimate(random);
+  std::optional<DomainBoundary> boundary;
+  if (spec.domain) {
+    try {
+      boundary = domain_boundary(*spec.domain, *spec.spacing);
+    } catch (const std::invalid_argument& e) {
+      throw CaseError(spec.domain_origin.where, "domain", e.what());
+    }
+  }
+  const std::uint64_t nodes =
+      boundary ? random_lattice_node_estimate(*boundary, *spec.spacing) : random_lattice_node_estimate(random);
   // A planar triangulation has about 3 edges and 2 triangles per node.
   const LatticeCounts counts{nodes, 3 * nodes, 2 * nodes};
   const std::uint64_t need = estimated_memory_bytes(counts);
@@ -137,7 +158,7 @@ Triangulation build_case_random_lattice(const CaseSpec& spec) {
                     nodes, static_cast<double>(need) / (1ull << 30), static_cast<double>(have) / (1ull << 30)));
   }
   try {
-    return build_random_lattice(random);
+    return boundary ? build_random_lattice(*boundary, *spec.spacing, spec.lattice_seed) : build_random_lattice(random);
   } catch (const std::invalid_argument& e) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key, e.what());
   }
@@ -176,6 +197,7 @@ BuiltCase build_case(const CaseSpec& spec) {
   built.node_sets["bottom"] = edge_nodes(lat, LatticeEdge::bottom);
   built.node_sets["top"] = edge_nodes(lat, LatticeEdge::top);
   built.node_sets["all"] = all_nodes(lat);
+  built.node_sets["boundary"] = boundary_nodes(lat);
   for (const auto& s : spec.node_sets) built.node_sets[s.name] = resolve_node_set(lat, s);
 
   SimulationSetup& setup = built.setup;

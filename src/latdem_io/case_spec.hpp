@@ -10,6 +10,7 @@
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/dem/time_function.hpp"
 #include "latdem/fracture/spring_strength.hpp"
+#include "latdem/lattice/domain.hpp"
 #include "latdem/lattice/node_set.hpp"
 #include "latdem_io/case_error.hpp"
 
@@ -22,13 +23,16 @@ struct KeyOrigin {
 };
 
 struct NodeSetSpec {
-  enum class Kind { edge, all, box, circle };
+  enum class Kind { edge, all, box, circle, boundary, segment, arc };
   std::string name;
   Kind kind = Kind::all;
   LatticeEdge edge = LatticeEdge::left;
-  Vec2 box_min, box_max;  ///< m
-  Vec2 centre;            ///< m
-  double radius = 0.0;    ///< m
+  Vec2 box_min, box_max;                        ///< m
+  Vec2 centre;                                  ///< m
+  double radius = 0.0;                          ///< m
+  Vec2 from, to;                                ///< segment, m
+  double from_degrees = 0.0, to_degrees = 0.0;  ///< arc
+  double tolerance = 0.0;                       ///< segment, arc: m; 0 = half the lattice spacing
   KeyOrigin origin;
 };
 
@@ -93,8 +97,11 @@ struct CaseSpec {
   std::string title;
   Solver solver = Solver::dem;
 
-  double length = 0.0;     ///< H, m
-  double height = 0.0;     ///< B, m
+  double length = 0.0;  ///< H, m (with a [domain]: its bounding box's width)
+  double height = 0.0;  ///< B, m (with a [domain]: its bounding box's height)
+  /// The specimen's shape when it is not [plate]'s rectangle [0, H] x [0, B].
+  std::optional<Domain> domain;
+  KeyOrigin domain_origin;
   double thickness = 0.0;  ///< s, m
 
   LatticeKind lattice_kind = LatticeKind::hex;

@@ -115,6 +115,38 @@ std::string with_shortest_floats(std::string_view text) {
   return out;
 }
 
+/// One [[domain.parts]] as the case file writes it.
+toml::table domain_part(const DomainPrimitive& p) {
+  toml::table t;
+  switch (p.kind) {
+    case DomainPrimitive::Kind::polygon: {
+      toml::array vertices;
+      for (const Vec2 v : p.vertices) vertices.push_back(point(v));
+      t.insert("kind", "polygon");
+      t.insert("vertices", std::move(vertices));
+      break;
+    }
+    case DomainPrimitive::Kind::rectangle:
+      t.insert("kind", "rectangle");
+      t.insert("min", point(p.min));
+      t.insert("max", point(p.max));
+      break;
+    case DomainPrimitive::Kind::disc:
+      t.insert("kind", "disc");
+      t.insert("centre", point(p.centre));
+      t.insert("radius", p.radius);
+      break;
+    case DomainPrimitive::Kind::notch:
+      t.insert("kind", "notch");
+      t.insert("from", point(p.from));
+      t.insert("to", point(p.to));
+      t.insert("width", p.width);
+      break;
+  }
+  t.insert("cut", p.cut);
+  return t;
+}
+
 }  // namespace
 
 std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
@@ -122,7 +154,14 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   toml::table root;
   if (!c.title.empty()) root.insert("title", c.title);
   root.insert("solver", c.solver == Solver::dem ? "dem" : "fem");
-  root.insert("plate", toml::table{{"length", c.length}, {"height", c.height}, {"thickness", c.thickness}});
+  if (c.domain) {
+    root.insert("plate", toml::table{{"thickness", c.thickness}});
+    toml::array parts;
+    for (const DomainPrimitive& p : c.domain->parts) parts.push_back(domain_part(p));
+    root.insert("domain", toml::table{{"parts", std::move(parts)}});
+  } else {
+    root.insert("plate", toml::table{{"length", c.length}, {"height", c.height}, {"thickness", c.thickness}});
+  }
   toml::table lattice;
   if (c.lattice_kind == LatticeKind::random) {
     lattice.insert("kind", "random");
@@ -202,6 +241,24 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
         case NodeSetSpec::Kind::circle:
           sets.insert(s.name, toml::table{{"circle", toml::table{{"centre", point(s.centre)}, {"radius", s.radius}}}});
           break;
+        case NodeSetSpec::Kind::boundary:
+          sets.insert(s.name, "boundary");
+          break;
+        case NodeSetSpec::Kind::segment: {
+          toml::table segment{{"from", point(s.from)}, {"to", point(s.to)}};
+          if (s.tolerance > 0.0) segment.insert("tolerance", s.tolerance);
+          sets.insert(s.name, toml::table{{"segment", std::move(segment)}});
+          break;
+        }
+        case NodeSetSpec::Kind::arc: {
+          toml::table arc{{"centre", point(s.centre)},
+                          {"radius", s.radius},
+                          {"from_degrees", s.from_degrees},
+                          {"to_degrees", s.to_degrees}};
+          if (s.tolerance > 0.0) arc.insert("tolerance", s.tolerance);
+          sets.insert(s.name, toml::table{{"arc", std::move(arc)}});
+          break;
+        }
       }
     }
     root.insert("node_sets", std::move(sets));

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "latdem/dem/spring_forces.hpp"
+#include "latdem/dem/triangle_stress.hpp"
 #include "latdem_io/case_error.hpp"
 #include "latdem_io/checkpoint.hpp"
 #include "latdem_io/fracture_output.hpp"
@@ -71,10 +72,15 @@ void observe(const Simulation& sim, const BuiltCase& b, std::vector<double>& v) 
 
 class SnapshotWriter {
  public:
-  SnapshotWriter(const fs::path& dir, const Simulation& sim)
+  /// `triangle_nodes` and `material`: the triangles.pvd view, each lattice
+  /// triangle coloured by its stress (triangle_stress.hpp).
+  SnapshotWriter(const fs::path& dir, const Simulation& sim, std::vector<NodeId> triangle_nodes, Material material)
       : dir_(dir),
         particles_(dir / "particles.pvd"),
         springs_(dir / "springs.pvd"),
+        triangles_(dir / "triangles.pvd"),
+        triangle_nodes_(std::move(triangle_nodes)),
+        material_(material),
         position_(sim.model().node_count()),
         spring_force_(sim.model().springs.size()),
         elongation_(sim.model().springs.size()),
@@ -88,6 +94,7 @@ class SnapshotWriter {
       const std::string stem = fmt::format("{:06d}", count_++);
       particles_.add(t, "vtu/particles_" + stem + ".vtu");
       if (has_springs) springs_.add(t, "vtu/springs_" + stem + ".vtu");
+      if (!triangle_nodes_.empty()) triangles_.add(t, "vtu/triangles_" + stem + ".vtu");
       times_.push_back(t);
     }
   }
@@ -117,6 +124,7 @@ class SnapshotWriter {
     particles.point_scalars = {{"mass", m.mass}};
     write_vtu(dir_ / "vtu" / ("particles_" + stem + ".vtu"), particles);
     particles_.add(sim.time(), "vtu/particles_" + stem + ".vtu");
+    if (!triangle_nodes_.empty()) write_triangles(sim, stem);
     if (s.size() == 0) return;  // the FEM has elements, not springs
     VtuPieces springs;
     springs.points = position_;
@@ -130,8 +138,36 @@ class SnapshotWriter {
   }
 
  private:
+  void write_triangles(const Simulation& sim, const std::string& stem) {
+    const auto stress =
+        triangle_stresses(sim.model().reference_position, triangle_nodes_, sim.displacement(), material_);
+    const std::size_t n = stress.size();
+    for (auto* field : {&stress_xx_, &stress_yy_, &stress_xy_, &max_principal_, &von_mises_}) field->resize(n);
+    for (std::size_t t = 0; t < n; ++t) {
+      stress_xx_[t] = stress[t].xx;
+      stress_yy_[t] = stress[t].yy;
+      stress_xy_[t] = stress[t].xy;
+      max_principal_[t] = stress[t].max_principal();
+      von_mises_[t] = stress[t].von_mises();
+    }
+    VtuPieces triangles;
+    triangles.points = position_;
+    triangles.triangles = triangle_nodes_;
+    triangles.point_vectors = {{"displacement", sim.displacement()}};
+    triangles.cell_scalars = {{"stress_xx", stress_xx_},
+                              {"stress_yy", stress_yy_},
+                              {"stress_xy", stress_xy_},
+                              {"max_principal_stress", max_principal_},
+                              {"von_mises_stress", von_mises_}};
+    write_vtu(dir_ / "vtu" / ("triangles_" + stem + ".vtu"), triangles);
+    triangles_.add(sim.time(), "vtu/triangles_" + stem + ".vtu");
+  }
+
   fs::path dir_;
-  PvdCollection particles_, springs_;
+  PvdCollection particles_, springs_, triangles_;
+  std::vector<NodeId> triangle_nodes_;
+  Material material_;
+  std::vector<double> stress_xx_, stress_yy_, stress_xy_, max_principal_, von_mises_;
   std::vector<Vec2> position_;
   std::vector<double> spring_force_, elongation_;
   std::vector<std::int32_t> broken_;
@@ -172,9 +208,9 @@ void check_bounded(const Simulation& sim, double length_scale, const fs::path& d
 }  // namespace
 
 const std::vector<std::string>& run_output_names() {
-  static const std::vector<std::string> names = {"history.csv", "summary.json", "resolved-case.toml", "particles.pvd",
-                                                 "springs.pvd", "vtu",          "breaks.csv",         "particles.csv",
-                                                 "checkpoints", "blowup.json"};
+  static const std::vector<std::string> names = {
+      "history.csv", "summary.json", "resolved-case.toml", "particles.pvd", "springs.pvd", "triangles.pvd",
+      "vtu",         "breaks.csv",   "particles.csv",      "checkpoints",   "blowup.json"};
   return names;
 }
 
@@ -272,12 +308,12 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
     sim.restore(resume->simulation);
     averages.restore(resume->driver);
     if (spec.write_vtu) {
-      snapshots.emplace(dir, sim);
+      snapshots.emplace(dir, sim, built.lattice.triangle_nodes, spec.material);
       snapshots->restore(resume->driver.snapshot_times, sim.model().springs.size() > 0);
     }
     if (rupture) fracture.emplace(dir, sim, a_eff, resume->driver);
   } else {
-    if (spec.write_vtu) snapshots.emplace(dir, sim);
+    if (spec.write_vtu) snapshots.emplace(dir, sim, built.lattice.triangle_nodes, spec.material);
     if (rupture) fracture.emplace(dir, sim, a_eff);
     observe(sim, built, observed);
     averages.start(observed);

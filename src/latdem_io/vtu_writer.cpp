@@ -64,12 +64,23 @@ std::string xml_escape(std::string_view s) {
   r.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': r += "&amp;"; break;
-      case '<': r += "&lt;"; break;
-      case '>': r += "&gt;"; break;
-      case '"': r += "&quot;"; break;
-      case '\'': r += "&apos;"; break;
-      default: r += c;
+      case '&':
+        r += "&amp;";
+        break;
+      case '<':
+        r += "&lt;";
+        break;
+      case '>':
+        r += "&gt;";
+        break;
+      case '"':
+        r += "&quot;";
+        break;
+      case '\'':
+        r += "&apos;";
+        break;
+      default:
+        r += c;
     }
   }
   return r;
@@ -81,8 +92,8 @@ void check_name(const std::string& name, const char* what) {
 
 void check_size(const std::string& name, std::size_t got, std::size_t want, const char* per) {
   if (got != want) {
-    throw std::invalid_argument(fmt::format("write_vtu: field '{}' has {} values, expected {} (one per {})",
-                                            name, got, want, per));
+    throw std::invalid_argument(
+        fmt::format("write_vtu: field '{}' has {} values, expected {} (one per {})", name, got, want, per));
   }
 }
 
@@ -144,16 +155,28 @@ void write_atomically(const std::filesystem::path& path, const char* who,
 }  // namespace
 
 std::size_t vtu_cell_count(const VtuPieces& pieces) {
-  return pieces.line_i.empty() && pieces.line_j.empty() ? pieces.points.size() : pieces.line_i.size();
+  if (!pieces.line_i.empty() || !pieces.line_j.empty()) return pieces.line_i.size();
+  return pieces.triangles.empty() ? pieces.points.size() : pieces.triangles.size() / 3;
 }
 
 void write_vtu(const std::filesystem::path& path, const VtuPieces& pieces) {
   const std::size_t n_points = pieces.points.size();
   if (pieces.line_i.size() != pieces.line_j.size()) {
-    throw std::invalid_argument(fmt::format("write_vtu: line_i has {} entries but line_j has {}",
-                                            pieces.line_i.size(), pieces.line_j.size()));
+    throw std::invalid_argument(
+        fmt::format("write_vtu: line_i has {} entries but line_j has {}", pieces.line_i.size(), pieces.line_j.size()));
   }
   const bool lines = !pieces.line_i.empty();
+  const bool triangles = !lines && !pieces.triangles.empty();
+  if (triangles) {
+    if (pieces.triangles.size() % 3 != 0)
+      throw std::invalid_argument(
+          fmt::format("write_vtu: {} triangle entries, not 3 per triangle", pieces.triangles.size()));
+    for (const latdem::NodeId v : pieces.triangles) {
+      if (v >= n_points)
+        throw std::invalid_argument(
+            fmt::format("write_vtu: a triangle refers to point {}, past the {} points", v, n_points));
+    }
+  }
   const std::size_t n_cells = vtu_cell_count(pieces);
   if (lines) {
     for (std::size_t k = 0; k < n_cells; ++k) {
@@ -188,16 +211,18 @@ void write_vtu(const std::filesystem::path& path, const VtuPieces& pieces) {
   }
 
   ArraySpec points = vector_array("", pieces.points);
-  const std::size_t nodes_per_cell = lines ? 2 : 1;
+  const std::size_t nodes_per_cell = lines ? 2 : triangles ? 3 : 1;
   const auto li = pieces.line_i;
   const auto lj = pieces.line_j;
+  const auto tri = pieces.triangles;
   std::vector<ArraySpec> cells;
-  cells.push_back({"connectivity", "Int64", 1, 8 * std::uint64_t{n_cells * nodes_per_cell},
-                   [=](LeSink& s) {
+  cells.push_back({"connectivity", "Int64", 1, 8 * std::uint64_t{n_cells * nodes_per_cell}, [=](LeSink& s) {
                      for (std::size_t k = 0; k < n_cells; ++k) {
                        if (lines) {
                          s.i64(std::int64_t{li[k]});
                          s.i64(std::int64_t{lj[k]});
+                       } else if (triangles) {
+                         for (std::size_t c = 0; c < 3; ++c) s.i64(std::int64_t{tri[3 * k + c]});
                        } else {
                          s.i64(static_cast<std::int64_t>(k));
                        }
@@ -206,7 +231,7 @@ void write_vtu(const std::filesystem::path& path, const VtuPieces& pieces) {
   cells.push_back({"offsets", "Int64", 1, 8 * std::uint64_t{n_cells}, [=](LeSink& s) {
                      for (std::size_t k = 1; k <= n_cells; ++k) s.i64(static_cast<std::int64_t>(k * nodes_per_cell));
                    }});
-  const std::uint8_t cell_type = lines ? 3 : 1;  // VTK_LINE : VTK_VERTEX
+  const std::uint8_t cell_type = lines ? 3 : triangles ? 5 : 1;  // VTK_LINE, VTK_TRIANGLE, VTK_VERTEX
   cells.push_back({"types", "UInt8", 1, std::uint64_t{n_cells}, [=](LeSink& s) {
                      for (std::size_t k = 0; k < n_cells; ++k) s.u8(cell_type);
                    }});
@@ -271,9 +296,8 @@ void PvdCollection::add(double time, const std::string& relative_file, int part)
   }
   xml += "  </Collection>\n";
   xml += "</VTKFile>\n";
-  write_atomically(path_, "PvdCollection::add", [&](std::ofstream& out) {
-    out.write(xml.data(), static_cast<std::streamsize>(xml.size()));
-  });
+  write_atomically(path_, "PvdCollection::add",
+                   [&](std::ofstream& out) { out.write(xml.data(), static_cast<std::streamsize>(xml.size())); });
 }
 
 }  // namespace latdem::io

@@ -35,6 +35,8 @@ struct VtuPieces {
   /// otherwise one VTK_LINE (type 3) per (line_i[k], line_j[k]).
   std::span<const latdem::NodeId> line_i;
   std::span<const latdem::NodeId> line_j;
+  /// Or, when not empty (and no lines), one VTK_TRIANGLE (type 5) per three entries.
+  std::span<const latdem::NodeId> triangles;
   std::vector<VtuVectorField> point_vectors;  ///< one value per point
   std::vector<VtuScalarField> point_scalars;  ///< one value per point
   std::vector<VtuScalarField> cell_scalars;   ///< one value per cell

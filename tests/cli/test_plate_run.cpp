@@ -123,12 +123,14 @@ TEST_F(PlateRun, SummaryReportsTheThreadsTheStepRanOn) {
 }
 
 TEST_F(PlateRun, WritesEveryResultFile) {
-  for (const char* f : {"history.csv", "summary.json", "resolved-case.toml", "particles.pvd", "springs.pvd"})
+  for (const char* f :
+       {"history.csv", "summary.json", "resolved-case.toml", "particles.pvd", "springs.pvd", "triangles.pvd"})
     EXPECT_TRUE(fs::exists(out() / f)) << f;
-  // Snapshots every 1e-4 s (2204 steps) of 44069: the first, 19 between, the last.
+  // Snapshots every 1e-4 s (2204 steps) of 44069: the first, 19 between, the
+  // last; each of particles, springs and triangles.
   std::size_t vtu = 0;
   for (const auto& e : fs::directory_iterator(out() / "vtu")) vtu += e.path().extension() == ".vtu";
-  EXPECT_EQ(vtu, 2u * 21u);
+  EXPECT_EQ(vtu, 3u * 21u);
   std::ifstream pvd(out() / "particles.pvd");
   const std::string text((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("vtu/particles_000020.vtu"), std::string::npos);
@@ -192,7 +194,7 @@ TEST_F(PlateRun, ASecondRunReplacesAnEarlierRunInTheSameFolder) {
   EXPECT_EQ(read_json(out() / "summary.json")["steps"], 100);
   std::size_t vtu = 0;
   for (const auto& e : fs::directory_iterator(out() / "vtu")) vtu += e.path().extension() == ".vtu";
-  EXPECT_EQ(vtu, 4u);  // no snapshot of the earlier run is left behind
+  EXPECT_EQ(vtu, 6u);  // no snapshot of the earlier run is left behind
 }
 
 TEST(PlateCheck, CheckPrintsTheSetupAndWritesNothing) {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "latdem_io/case_setup.hpp"
+#include "latdem_io/resolved_case.hpp"
 #include "support/cli.hpp"
 
 using namespace latdem;
@@ -159,4 +160,96 @@ TEST(RandomLatticeCase, WhatARandomLatticeCannotTakeIsRefusedByName) {
   std::string coarse = random_plate();
   coarse.replace(coarse.find("spacing = 0.005"), 15, "spacing = 0.08");
   refused(coarse, "lattice.spacing", "at most half the plate's smaller side");
+}
+
+TEST(RandomLatticeCase, TheShippedSpecimensBuildWithTheirBoundaryParts) {
+  const std::string cases = std::string(LATDEM_SOURCE_DIR) + "/cases/";
+  // Brazilian disc: the platens' arcs hold the disc's boundary nodes within
+  // 2.5 degrees of its poles, a node exactly at each pole among them.
+  const io::BuiltCase disc = io::build_case(io::load_case(cases + "brazilian-disc.toml"));
+  for (const char* arc : {"top_arc", "bottom_arc"}) {
+    const NodeSet& set = disc.node_sets.at(arc);
+    EXPECT_GE(set.size(), 3u) << arc;
+    bool pole = false;
+    for (NodeId n : set) {
+      const Vec2 p = disc.lattice.position[n];
+      EXPECT_NEAR(norm(p), 0.05, 1e-12) << arc;
+      EXPECT_LT(std::abs(p.x), 0.05 * std::sin(2.5 * M_PI / 180) + 1e-12) << arc;
+      pole |= p.x == 0.0;
+    }
+    EXPECT_TRUE(pole) << arc;
+  }
+  // Notched beam: no spring crosses the notch, and the supports and the load
+  // point are the few boundary nodes where the case puts them.
+  const io::BuiltCase beam = io::build_case(io::load_case(cases + "notched-beam-3pb.toml"));
+  const auto& x = beam.lattice.position;
+  for (std::size_t e = 0; e < beam.lattice.spring_count(); ++e) {
+    const Vec2 a = x[beam.lattice.spring_i[e]], c = x[beam.lattice.spring_j[e]];
+    const bool crosses = (a.x < 0.199 && c.x > 0.201) || (c.x < 0.199 && a.x > 0.201);
+    EXPECT_FALSE(crosses && std::max(a.y, c.y) < 0.05) << "spring " << e << " bridges the notch";
+  }
+  for (const char* set : {"left_support", "right_support", "load_point"}) {
+    EXPECT_GE(beam.node_sets.at(set).size(), 1u) << set;
+    EXPECT_LE(beam.node_sets.at(set).size(), 4u) << set;
+  }
+  // Plate with a hole: the hole's nodes are on its circle.
+  const io::BuiltCase plate = io::build_case(io::load_case(cases + "plate-with-hole.toml"));
+  EXPECT_GE(plate.node_sets.at("hole").size(), 32u);
+  for (NodeId n : plate.node_sets.at("hole"))
+    EXPECT_NEAR(norm(plate.lattice.position[n] - Vec2{0.1, 0.1}), 0.01, 1e-12);
+}
+
+TEST(RandomLatticeCase, ADomainReadsBackFromTheResolvedCase) {
+  const std::string file = std::string(LATDEM_SOURCE_DIR) + "/cases/notched-beam-3pb.toml";
+  const io::CaseSpec first = io::load_case(file, {"lattice.spacing=0.005"});
+  const io::BuiltCase b = io::build_case(first);
+  const io::CaseSpec again = io::parse_case(io::resolved_case_toml(first, b), "resolved-case.toml");
+  const io::BuiltCase rebuilt = io::build_case(again);
+  ASSERT_EQ(rebuilt.lattice.node_count(), b.lattice.node_count());
+  for (std::size_t n = 0; n < b.lattice.node_count(); ++n) {
+    EXPECT_EQ(rebuilt.lattice.position[n].x, b.lattice.position[n].x);
+    EXPECT_EQ(rebuilt.lattice.position[n].y, b.lattice.position[n].y);
+  }
+  EXPECT_EQ(rebuilt.lattice.triangle_nodes, b.lattice.triangle_nodes);
+  EXPECT_EQ(rebuilt.node_sets, b.node_sets);
+}
+
+TEST(RandomLatticeCase, BadGeometryIsRefusedByName) {
+  latdem::test::TempDir dir("random-geometry");
+  const std::string head =
+      "[plate]\nthickness = 0.01\n[lattice]\nkind = \"random\"\nspacing = 0.005\n"
+      "[material]\nyoungs_modulus = 17.1e9\npoisson_ratio = 0.25\ndensity = 2500.0\n"
+      "[springs]\nmodel = \"triangle_springs\"\n[time]\ndt = \"auto\"\nsteps = 10\n";
+  const auto refused = [&](const std::string& domain, const std::string& key, const std::string& words) {
+    std::ofstream(dir.path() / "bad.toml") << head << domain;
+    const auto r = latdem::test::run_latdem("run bad.toml --out out", dir.path());
+    EXPECT_EQ(r.exit_status, 2) << r.output;
+    EXPECT_NE(r.output.find(key), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(words), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir.path() / "out"));
+  };
+  const std::string square = "[[domain.parts]]\nkind = \"rectangle\"\nmin = [0, 0]\nmax = [0.1, 0.1]\n";
+  refused("[[domain.parts]]\nkind = \"polygon\"\nvertices = [[0, 0], [0.1, 0.1], [0.1, 0], [0, 0.1]]\n",
+          "domain.parts[0]", "not simple");
+  refused(square + "[[domain.parts]]\nkind = \"disc\"\ncentre = [0.5, 0.5]\nradius = 0.01\ncut = true\n",
+          "domain.parts[1]", "outside");
+  refused("[[domain.parts]]\nkind = \"disc\"\ncentre = [0.5, 0.5]\nradius = 0.01\ncut = true\n", "domain.parts[0].cut",
+          "must add");
+  refused(
+      square + "[[domain.parts]]\nkind = \"notch\"\nfrom = [-0.1, 0.05]\nto = [0.2, 0.05]\nwidth = 0.3\ncut = true\n",
+      "domain", "empty");
+  refused(square + "[[domain.parts]]\nkind = \"triangle\"\n", "domain.parts[1].kind", "not one of");
+  // [plate] gives the thickness only: a length would be ignored.
+  std::ofstream(dir.path() / "bad.toml") << "[plate]\nlength = 0.1\n" << head.substr(8) << square;
+  const auto r = latdem::test::run_latdem("check bad.toml", dir.path());
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_NE(r.output.find("plate.length: with a [domain]"), std::string::npos) << r.output;
+  // The regular lattice does not cover a domain yet.
+  std::string hex = head + square;
+  hex.replace(hex.find("kind = \"random\"\n"), 16, "");
+  hex.replace(hex.find("spacing = 0.005"), 15, "subdivisions = 20");
+  std::ofstream(dir.path() / "bad.toml") << hex;
+  const auto h = latdem::test::run_latdem("check bad.toml", dir.path());
+  EXPECT_EQ(h.exit_status, 2) << h.output;
+  EXPECT_NE(h.output.find("lattice.kind"), std::string::npos) << h.output;
 }

@@ -1,5 +1,8 @@
 #include "latdem/lattice/node_set.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace latdem {
@@ -69,6 +72,47 @@ NodeSet nodes_in_circle(const HexLattice& lat, Vec2 centre, double radius) {
   NodeSet set;
   for (NodeId n = 0; n < lat.node_count(); ++n) {
     if (norm(lat.position[n] - centre) <= radius + tol) set.push_back(n);
+  }
+  return set;
+}
+
+NodeSet boundary_nodes(const HexLattice& lat) {
+  std::vector<std::uint8_t> on(lat.node_count(), 0);
+  for (std::size_t e = 0; e < lat.spring_count(); ++e) {
+    if (lat.spring_triangles[e] == 1) on[lat.spring_i[e]] = on[lat.spring_j[e]] = 1;
+  }
+  NodeSet set;
+  for (NodeId n = 0; n < lat.node_count(); ++n)
+    if (on[n] != 0) set.push_back(n);
+  return set;
+}
+
+NodeSet boundary_nodes_on_segment(const HexLattice& lat, Vec2 from, Vec2 to, double tolerance) {
+  const Vec2 d = to - from;
+  const double length2 = dot(d, d);
+  NodeSet set;
+  for (NodeId n : boundary_nodes(lat)) {
+    const Vec2 p = lat.position[n] - from;
+    const double s = length2 > 0.0 ? std::clamp(dot(p, d) / length2, 0.0, 1.0) : 0.0;
+    if (norm(p - s * d) <= tolerance) set.push_back(n);
+  }
+  return set;
+}
+
+NodeSet boundary_nodes_on_arc(const HexLattice& lat, Vec2 centre, double radius, double from_degrees, double to_degrees,
+                              double tolerance) {
+  // Angles in [0, 360) and the range as a start and a counter-clockwise sweep.
+  const auto wrap = [](double a) { return a - 360.0 * std::floor(a / 360.0); };
+  const double start = wrap(from_degrees);
+  const double sweep = to_degrees - from_degrees >= 360.0 ? 360.0 : wrap(to_degrees - from_degrees);
+  const double slack = 1e-9;  // degrees: a node exactly on a limit stays in on every machine's atan2
+  NodeSet set;
+  for (NodeId n : boundary_nodes(lat)) {
+    const Vec2 p = lat.position[n] - centre;
+    if (std::abs(norm(p) - radius) > tolerance) continue;
+    const double angle = wrap(std::atan2(p.y, p.x) * (180.0 / 3.14159265358979323846));
+    const double past = wrap(angle - start);
+    if (past <= sweep + slack || past >= 360.0 - slack) set.push_back(n);
   }
   return set;
 }

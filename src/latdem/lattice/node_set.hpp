@@ -26,6 +26,19 @@ NodeSet nodes_in_box(const HexLattice& lattice, Vec2 lo, Vec2 hi);
 /// Nodes with |x - centre| <= radius (same tolerance).
 NodeSet nodes_in_circle(const HexLattice& lattice, Vec2 centre, double radius);
 
+/// The nodes on the lattice's boundary: both ends of every spring that
+/// borders one triangle only (outer edges, holes, notch flanks).
+NodeSet boundary_nodes(const HexLattice& lattice);
+/// Boundary nodes within `tolerance` of the segment from -> to ("the 10 mm
+/// of the left edge between the notches", "a notch flank").
+NodeSet boundary_nodes_on_segment(const HexLattice& lattice, Vec2 from, Vec2 to, double tolerance);
+/// Boundary nodes within `tolerance` of the circle (centre, radius) whose
+/// polar angle about the centre lies in [from_degrees, to_degrees],
+/// counter-clockwise from +x (the range may wrap past 360: 350 to 10). "The
+/// arc of the disc within 5 degrees of the top": 85 to 95.
+NodeSet boundary_nodes_on_arc(const HexLattice& lattice, Vec2 centre, double radius, double from_degrees,
+                              double to_degrees, double tolerance);
+
 /// The node of `candidates` nearest to `point`; ties go to the lowest id.
 std::optional<NodeId> nearest_node(const HexLattice& lattice, const NodeSet& candidates, Vec2 point);
 

@@ -1,8 +1,10 @@
 #include "latdem/lattice/random_lattice.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -16,8 +18,10 @@
 #pragma GCC diagnostic ignored "-Wconversion"
 #pragma GCC diagnostic ignored "-Wshadow"
 #pragma GCC diagnostic ignored "-Wpedantic"
-#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Constrained_triangulation_face_base_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #pragma GCC diagnostic pop
 
@@ -55,6 +59,15 @@ constexpr int kCandidatesPerNode = 30;
 constexpr std::uint64_t kPositionStream = 0xffffffff00000001ull;
 
 constexpr double kMaxNodes = 1073741824.0;  // 2^30
+// A square of 2^30 nodes needs 3.7 * 2^30 sampling cells; a domain whose
+// bounding box is mostly empty (a thin diagonal strip) may need more.
+constexpr double kMaxGridCells = 4294967296.0;  // 2^32
+
+// Candidates within this fraction of r of a boundary edge count as on it and
+// are refused: it keeps every interior node off the boundary by more than the
+// rounding of the point-in-domain test (and the rounding of a slanted edge's
+// nodes), so none falls just outside.
+constexpr double kBoundaryClearance = 1e-9;
 
 void require_positive_length(double value, const char* name) {
   if (!(std::isfinite(value) && value > 0.0)) {
@@ -115,27 +128,89 @@ std::vector<Vec2> boundary_nodes(const RandomLatticeSpec& spec, double r) {
   return nodes;
 }
 
-/// Bridson's background grid: square cells of side about r / 1.5, whose
-/// diagonal (0.943 r) is shorter than r, so a cell holds at most one node; it
-/// stores that node's position (NaN when empty: a NaN distance passes every
-/// test). Cell (i, j) holds the x with trunc(x * 1.5 / r) = i: any monotone
-/// rule would do, as long as insert and is_free use the same.
+/// The nodes on a domain's loops, in loop order (the order in which they seed
+/// the sampling), and the boundary edges between consecutive ones. Each loop
+/// edge is cut into side_subdivisions pieces, counted from its lower end in
+/// (x, y) so that an edge gives the same nodes whichever way a loop runs it
+/// (and a rectangle's sides the nodes of boundary_nodes above). An edge
+/// shorter than r is one piece: its ends are corners, and corners are kept.
+struct BoundaryChain {
+  std::vector<Vec2> nodes;
+  std::vector<std::array<Vec2, 2>> edges;
+};
+
+BoundaryChain boundary_chain(const DomainBoundary& boundary, double spacing, double r) {
+  BoundaryChain chain;
+  for (const auto& loop : boundary.loops) {
+    std::vector<Vec2> ring;  // this loop's nodes in its own order
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      const Vec2 from = loop[k], to = loop[(k + 1) % loop.size()];
+      if (from.x == to.x && from.y == to.y) continue;  // a vertex given twice: one node, no edge
+      ring.push_back(from);
+      const bool forward = from.x != to.x ? from.x < to.x : from.y < to.y;
+      const Vec2 low = forward ? from : to, d = forward ? to - from : from - to;
+      const std::uint64_t n = side_subdivisions(norm(d), spacing, r);
+      const auto pieces = static_cast<double>(n);
+      for (std::uint64_t j = 1; j < n; ++j) {
+        const auto step = static_cast<double>(forward ? j : n - j);
+        ring.push_back({low.x + step * d.x / pieces, low.y + step * d.y / pieces});
+      }
+    }
+    for (std::size_t k = 0; k < ring.size(); ++k) chain.edges.push_back({ring[k], ring[(k + 1) % ring.size()]});
+    chain.nodes.insert(chain.nodes.end(), ring.begin(), ring.end());
+  }
+  // Loops may share a vertex (a domain pinched at a point): one node there.
+  std::vector<std::size_t> order(chain.nodes.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  const auto& p = chain.nodes;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return p[a].x != p[b].x ? p[a].x < p[b].x : p[a].y < p[b].y; });
+  std::vector<bool> repeat(p.size(), false);
+  for (std::size_t k = 1; k < order.size(); ++k)
+    repeat[order[k]] = p[order[k]].x == p[order[k - 1]].x && p[order[k]].y == p[order[k - 1]].y;
+  std::vector<Vec2> unique;
+  unique.reserve(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (!repeat[k]) unique.push_back(p[k]);
+  chain.nodes = std::move(unique);
+  return chain;
+}
+
+/// Bridson's background grid over the box [lower_left, upper_right]: square
+/// cells of side about r / 1.5, whose diagonal (0.943 r) is shorter than r,
+/// so a cell holds at most one node of nodes r apart; it stores that node's
+/// position (NaN when empty: a NaN distance passes every test). Cell (i, j)
+/// holds the x with trunc((x - x0) * 1.5 / r) = i: any monotone rule would
+/// do, as long as insert and is_free use the same. Boundary nodes of a domain
+/// may be closer than r (a notch narrower than r, a sharp corner): a second
+/// node in a cell goes to a side table, looked up only for cells flagged as
+/// crowded (an interior node, r from every node, never crowds a cell).
 class DiscGrid {
  public:
-  DiscGrid(double length, double height, double r)
-      : cells_per_metre_(1.5 / r),
+  DiscGrid(Vec2 lower_left, Vec2 upper_right, double r)
+      : origin_(lower_left),
+        cells_per_metre_(1.5 / r),
         r2_(r * r),
         reach_(r),
-        columns_(static_cast<std::size_t>(length * cells_per_metre_) + 1),
-        rows_(static_cast<std::size_t>(height * cells_per_metre_) + 1),
+        columns_(static_cast<std::size_t>((upper_right.x - lower_left.x) * cells_per_metre_) + 1),
+        rows_(static_cast<std::size_t>((upper_right.y - lower_left.y) * cells_per_metre_) + 1),
         node_(columns_ * rows_, Vec2{std::numeric_limits<double>::quiet_NaN(), 0.0}) {}
 
-  void insert(Vec2 p) { node_[row(p.y) * columns_ + column(p.x)] = p; }
+  void insert(Vec2 p) {
+    const std::size_t cell = row(p.y) * columns_ + column(p.x);
+    if (std::isnan(node_[cell].x)) {
+      node_[cell] = p;
+      return;
+    }
+    if (crowded_.empty()) crowded_.assign(node_.size(), false);
+    crowded_[cell] = true;
+    extra_.emplace(cell, p);
+  }
 
   /// Whether no node is closer than r to p (the cells within r of it: 4 x 4).
   [[nodiscard]] bool is_free(Vec2 p) const {
-    const std::size_t i0 = column(std::max(0.0, p.x - reach_)), i1 = column(p.x + reach_);
-    const std::size_t j0 = row(std::max(0.0, p.y - reach_)), j1 = row(p.y + reach_);
+    const std::size_t i0 = column(p.x - reach_), i1 = column(p.x + reach_);
+    const std::size_t j0 = row(p.y - reach_), j1 = row(p.y + reach_);
     for (std::size_t j = j0; j <= j1; ++j) {
       const Vec2* line = &node_[j * columns_];
       for (std::size_t i = i0; i <= i1; ++i) {
@@ -143,33 +218,47 @@ class DiscGrid {
         if (dot(d, d) < r2_) return false;
       }
     }
+    if (crowded_.empty()) return true;
+    for (std::size_t j = j0; j <= j1; ++j) {
+      for (std::size_t i = i0; i <= i1; ++i) {
+        if (!crowded_[j * columns_ + i]) continue;
+        const auto [first, last] = extra_.equal_range(j * columns_ + i);
+        for (auto e = first; e != last; ++e) {
+          const Vec2 d = e->second - p;
+          if (dot(d, d) < r2_) return false;
+        }
+      }
+    }
     return true;
   }
 
  private:
-  // x >= 0 here, so truncation is the floor (and exact on every machine).
+  // x - x0 >= 0 after the max, so truncation is the floor (and exact on every
+  // machine). For the rectangle x0 = 0, and x - 0 == x.
   [[nodiscard]] std::size_t column(double x) const {
-    return std::min(static_cast<std::size_t>(x * cells_per_metre_), columns_ - 1);
+    return std::min(static_cast<std::size_t>(std::max(0.0, x - origin_.x) * cells_per_metre_), columns_ - 1);
   }
   [[nodiscard]] std::size_t row(double y) const {
-    return std::min(static_cast<std::size_t>(y * cells_per_metre_), rows_ - 1);
+    return std::min(static_cast<std::size_t>(std::max(0.0, y - origin_.y) * cells_per_metre_), rows_ - 1);
   }
 
+  Vec2 origin_;
   double cells_per_metre_, r2_, reach_;
   std::size_t columns_, rows_;
   std::vector<Vec2> node_;
+  std::vector<bool> crowded_;               ///< empty until a cell gets a second node
+  std::multimap<std::size_t, Vec2> extra_;  ///< the second and later nodes of crowded cells
 };
 
 /// Bridson (2007), "Fast Poisson disk sampling in arbitrary dimensions":
 /// starting from the boundary nodes (all active), take a random active node,
 /// try up to 30 candidates uniform in its annulus r <= d < 2r; keep the first
-/// inside the rectangle and at least r from every node, or retire the node
+/// inside the domain and at least r from every node, or retire the node
 /// when none is. Appends the interior nodes to `nodes`. The annulus is
 /// sampled by rejection from the square [-2r, 2r]^2 (acceptance 3 pi / 16),
 /// so only IEEE-exact operations decide a position.
-void fill_poisson_disc(const RandomLatticeSpec& spec, double r, std::vector<Vec2>& nodes) {
-  const double H = spec.length, B = spec.height;
-  DiscGrid grid(H, B, r);
+template <class Inside>
+void fill_poisson_disc(std::uint64_t seed, double r, DiscGrid& grid, const Inside& inside, std::vector<Vec2>& nodes) {
   std::vector<NodeId> active;
   active.reserve(nodes.size());
   for (std::size_t k = 0; k < nodes.size(); ++k) {
@@ -179,20 +268,22 @@ void fill_poisson_disc(const RandomLatticeSpec& spec, double r, std::vector<Vec2
   std::uint64_t draw = 0;
   while (!active.empty()) {
     // A uniform index: the top 32 bits of the draw scaled to the list's length.
-    const std::size_t pick = ((counter_draw(spec.seed, kPositionStream, draw++) >> 32) * active.size()) >> 32;
+    const std::size_t pick = ((counter_draw(seed, kPositionStream, draw++) >> 32) * active.size()) >> 32;
     const Vec2 centre = nodes[active[pick]];
     bool placed = false;
     for (int attempt = 0; attempt < kCandidatesPerNode && !placed; ++attempt) {
       Vec2 d;
       double d2;
       do {
-        d = {4.0 * counter_uniform(spec.seed, kPositionStream, draw) - 2.0,
-             4.0 * counter_uniform(spec.seed, kPositionStream, draw + 1) - 2.0};
+        d = {4.0 * counter_uniform(seed, kPositionStream, draw) - 2.0,
+             4.0 * counter_uniform(seed, kPositionStream, draw + 1) - 2.0};
         draw += 2;
         d2 = dot(d, d);
       } while (!(d2 >= 1.0 && d2 < 4.0));
       const Vec2 q = centre + r * d;
-      if (!(q.x > 0.0 && q.x < H && q.y > 0.0 && q.y < B) || !grid.is_free(q)) continue;
+      // Both tests are pure, so their order changes no result; the grid's,
+      // first, rejects most candidates and is the cheaper on a domain.
+      if (!grid.is_free(q) || !inside(q)) continue;
       grid.insert(q);
       active.push_back(static_cast<NodeId>(nodes.size()));
       nodes.push_back(q);
@@ -220,31 +311,46 @@ void sort_by_band(std::vector<Vec2>& nodes, double spacing) {
   for (std::size_t k = 0; k < nodes.size(); ++k) nodes[k] = keyed[k].p;
 }
 
+/// Faces of the triangulation: how many boundary edges separate each from the
+/// unbounded outside (CGAL's "mark_domains" example). Odd: inside the domain.
+struct FaceNesting {
+  int level = -1;
+};
+
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Delaunay = CGAL::Delaunay_triangulation_2<
-    Kernel, CGAL::Triangulation_data_structure_2<CGAL::Triangulation_vertex_base_with_info_2<NodeId, Kernel>>>;
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<NodeId, Kernel>;
+using FaceBase =
+    CGAL::Constrained_triangulation_face_base_2<Kernel, CGAL::Triangulation_face_base_with_info_2<FaceNesting, Kernel>>;
+// Boundary edges that cross would need a new vertex at the crossing: refused
+// (the domain's loops never cross; rounding to doubles could only make them
+// cross where a feature is about 1e-16 of the domain's size).
+using ConstrainedDelaunay =
+    CGAL::Constrained_Delaunay_triangulation_2<Kernel, CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>,
+                                               CGAL::No_constraint_intersection_requiring_constructions_tag>;
 
 /// Where four nodes are cocircular both diagonals are Delaunay and CGAL's
 /// choice depends on its insertion order (a shuffle and a median sort, whose
 /// ties follow the standard library). Make the choice canonical: in every
-/// cocircular quad keep the diagonal at the quad's lowest node id. Each flip
-/// lowers the sum over such diagonals of their lower end's id, so this ends;
-/// its fixed point in a cocircular polygon is the fan from its lowest node.
-/// Random nodes are cocircular with probability 0; the boundary nodes of a
-/// rectangle only one spacing high can be (two above two). A flip rewires
-/// two faces in place, so the edge iterator stays valid but may miss an edge
-/// or see one twice: passes repeat until one flips nothing.
-void canonical_cocircular_diagonals(Delaunay& dt) {
+/// cocircular quad not split by a boundary edge keep the diagonal at the
+/// quad's lowest node id. Each flip lowers the sum over such diagonals of
+/// their lower end's id, so this ends; its fixed point in a cocircular polygon
+/// is the fan from its lowest node. Random nodes are cocircular with
+/// probability 0; the boundary nodes of a rectangle only one spacing high can
+/// be (two above two). A flip rewires two faces in place, so the edge iterator
+/// stays valid but may miss an edge or see one twice: passes repeat until one
+/// flips nothing.
+void canonical_cocircular_diagonals(ConstrainedDelaunay& dt) {
   const auto incircle = dt.geom_traits().side_of_oriented_circle_2_object();
   for (bool flipped = true; flipped;) {
     flipped = false;
     for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e) {
-      const Delaunay::Face_handle f = e->first;
+      ConstrainedDelaunay::Face_handle f = e->first;
       const int i = e->second;
-      const Delaunay::Face_handle g = f->neighbor(i);
-      if (dt.is_infinite(f) || dt.is_infinite(g)) continue;
-      const Delaunay::Vertex_handle a = f->vertex(i), b = f->vertex(Delaunay::cw(i)), c = f->vertex(Delaunay::ccw(i));
-      const Delaunay::Vertex_handle d = dt.mirror_vertex(f, i);
+      const ConstrainedDelaunay::Face_handle g = f->neighbor(i);
+      if (dt.is_infinite(f) || dt.is_infinite(g) || f->is_constrained(i)) continue;
+      const ConstrainedDelaunay::Vertex_handle a = f->vertex(i), b = f->vertex(ConstrainedDelaunay::cw(i)),
+                                               c = f->vertex(ConstrainedDelaunay::ccw(i));
+      const ConstrainedDelaunay::Vertex_handle d = dt.mirror_vertex(f, i);
       if (incircle(a->point(), b->point(), c->point(), d->point()) != CGAL::ON_ORIENTED_BOUNDARY) continue;
       if (std::min(a->info(), d->info()) < std::min(b->info(), c->info())) {
         dt.flip(f, i);
@@ -254,16 +360,70 @@ void canonical_cocircular_diagonals(Delaunay& dt) {
   }
 }
 
-/// The Delaunay triangles of `nodes` (node ids into it), each counter-clockwise
-/// from its lowest id, sorted: a function of the node set alone.
-std::vector<NodeId> delaunay_triangles(const std::vector<Vec2>& nodes) {
+/// Nesting levels of all faces: 0 for those reached from the infinite face
+/// without crossing a boundary edge, one more across each.
+void mark_nesting(ConstrainedDelaunay& dt) {
+  for (auto f = dt.all_faces_begin(); f != dt.all_faces_end(); ++f) f->info().level = -1;
+  std::vector<ConstrainedDelaunay::Edge> border;  // edges to cross once their region is done
+  auto flood = [&](ConstrainedDelaunay::Face_handle start, int level) {
+    std::vector<ConstrainedDelaunay::Face_handle> stack{start};
+    while (!stack.empty()) {
+      const ConstrainedDelaunay::Face_handle f = stack.back();
+      stack.pop_back();
+      if (f->info().level != -1) continue;
+      f->info().level = level;
+      for (int i = 0; i < 3; ++i) {
+        const ConstrainedDelaunay::Face_handle n = f->neighbor(i);
+        if (n->info().level != -1) continue;
+        if (f->is_constrained(i)) {
+          border.emplace_back(f, i);
+        } else {
+          stack.push_back(n);
+        }
+      }
+    }
+  };
+  flood(dt.infinite_face(), 0);
+  // First in, first out: regions are reached in order of their level (any
+  // order gives the same parity, which is all that is read).
+  for (std::size_t k = 0; k < border.size(); ++k) {
+    const ConstrainedDelaunay::Face_handle n = border[k].first->neighbor(border[k].second);
+    if (n->info().level == -1) flood(n, border[k].first->info().level + 1);
+  }
+}
+
+/// The constrained Delaunay triangles of `nodes` (ids into it) with the
+/// boundary edges `edges` as constraints, those inside the domain (an odd
+/// nesting level), each counter-clockwise from its lowest id, sorted: a
+/// function of the node set and the edges alone.
+std::vector<NodeId> constrained_delaunay_triangles(const std::vector<Vec2>& nodes,
+                                                   const std::vector<std::array<Vec2, 2>>& edges) {
   std::vector<std::pair<Kernel::Point_2, NodeId>> points;
   points.reserve(nodes.size());
   for (std::size_t k = 0; k < nodes.size(); ++k)
     points.emplace_back(Kernel::Point_2(nodes[k].x, nodes[k].y), static_cast<NodeId>(k));
-  Delaunay dt(points.begin(), points.end());
+  ConstrainedDelaunay dt;
+  dt.insert(points.begin(), points.end());
   points = {};
+
+  // The edges' ends by position: nodes sorted by (x, y), searched.
+  std::vector<ConstrainedDelaunay::Vertex_handle> vertex(nodes.size());
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) vertex[v->info()] = v;
+  std::vector<NodeId> by_position(nodes.size());
+  for (std::size_t k = 0; k < nodes.size(); ++k) by_position[k] = static_cast<NodeId>(k);
+  const auto less = [](Vec2 a, Vec2 b) { return a.x != b.x ? a.x < b.x : a.y < b.y; };
+  std::sort(by_position.begin(), by_position.end(), [&](NodeId a, NodeId b) { return less(nodes[a], nodes[b]); });
+  auto id_of = [&](Vec2 p) {
+    return *std::lower_bound(by_position.begin(), by_position.end(), p,
+                             [&](NodeId a, Vec2 q) { return less(nodes[a], q); });
+  };
+  try {
+    for (const auto& e : edges) dt.insert_constraint(vertex[id_of(e[0])], vertex[id_of(e[1])]);
+  } catch (const ConstrainedDelaunay::Intersection_of_constraints_exception&) {
+    throw std::invalid_argument("random lattice: the domain's boundary crosses itself");
+  }
   canonical_cocircular_diagonals(dt);
+  mark_nesting(dt);
 
   struct Triangle {
     NodeId n[3];
@@ -271,6 +431,7 @@ std::vector<NodeId> delaunay_triangles(const std::vector<Vec2>& nodes) {
   std::vector<Triangle> triangles;
   triangles.reserve(static_cast<std::size_t>(dt.number_of_faces()));
   for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+    if (f->info().level % 2 == 0) continue;
     Triangle t{{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()}};  // CGAL: counter-clockwise
     std::rotate(t.n, std::min_element(t.n, t.n + 3), t.n + 3);
     triangles.push_back(t);
@@ -282,6 +443,84 @@ std::vector<NodeId> delaunay_triangles(const std::vector<Vec2>& nodes) {
   out.reserve(3 * triangles.size());
   for (const Triangle& t : triangles) out.insert(out.end(), t.n, t.n + 3);
   return out;
+}
+
+/// Drops nodes that no triangle uses, keeping the others' order (so ids still
+/// increase by band, and the triangles' canonical order holds). A safeguard:
+/// every interior node is strictly inside and every boundary node on a
+/// triangle's edge, so this finds none unless the boundary is degenerate.
+void drop_unused_nodes(std::vector<Vec2>& nodes, std::vector<NodeId>& triangles) {
+  constexpr NodeId kUnused = std::numeric_limits<NodeId>::max();
+  std::vector<NodeId> renumbered(nodes.size(), kUnused);
+  for (const NodeId n : triangles) renumbered[n] = 0;
+  NodeId next = 0;
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    if (renumbered[k] == kUnused) continue;
+    renumbered[k] = next++;
+    nodes[kept++] = nodes[k];
+  }
+  if (kept == nodes.size()) return;
+  nodes.resize(kept);
+  for (NodeId& n : triangles) n = renumbered[n];
+}
+
+/// The lattice from its boundary (nodes in seeding order, edges) and its
+/// sampling region (the grid's box and the inside test).
+template <class Inside>
+Triangulation random_lattice(BoundaryChain chain, Vec2 lower_left, Vec2 upper_right, const Inside& inside,
+                             double spacing, std::uint64_t seed) {
+  const double r = random_lattice_min_distance(spacing);
+  std::vector<Vec2> nodes = std::move(chain.nodes);
+  {
+    DiscGrid grid(lower_left, upper_right, r);
+    fill_poisson_disc(seed, r, grid, inside, nodes);
+  }
+  sort_by_band(nodes, spacing);
+  std::vector<NodeId> triangles = constrained_delaunay_triangles(nodes, chain.edges);
+  drop_unused_nodes(nodes, triangles);
+  return triangulation_from_triangles(std::move(nodes), std::move(triangles));
+}
+
+void check(const DomainBoundary& boundary, double spacing) {
+  require_positive_length(spacing, "spacing");
+  if (boundary.loops.empty()) throw std::invalid_argument("random lattice: the domain has no boundary loops");
+  for (std::size_t l = 0; l < boundary.loops.size(); ++l) {
+    const auto& loop = boundary.loops[l];
+    if (loop.size() < 3)
+      throw std::invalid_argument("random lattice: boundary loop " + std::to_string(l) + " has " +
+                                  std::to_string(loop.size()) + " vertices; a loop needs at least 3");
+    for (const Vec2 v : loop)
+      if (!(std::isfinite(v.x) && std::isfinite(v.y)))
+        throw std::invalid_argument("random lattice: boundary loop " + std::to_string(l) +
+                                    " has a vertex that is not finite");
+  }
+  if (!(domain_area(boundary) > 0.0))
+    throw std::invalid_argument(
+        "random lattice: the boundary loops enclose no area (outer loops run counter-clockwise, holes clockwise)");
+  const auto estimate = static_cast<double>(random_lattice_node_estimate(boundary, spacing));
+  if (!(estimate <= kMaxNodes)) {
+    throw std::invalid_argument("random lattice: spacing " + std::to_string(spacing) + " m gives about " +
+                                std::to_string(estimate) + " nodes on a domain of " +
+                                std::to_string(domain_area(boundary)) + " m^2; at most 2^30 are allowed (spacing >= " +
+                                std::to_string(spacing * std::sqrt(estimate / kMaxNodes)) + " m)");
+  }
+  Vec2 lower_left = boundary.loops[0][0], upper_right = lower_left;
+  for (const auto& loop : boundary.loops) {
+    for (const Vec2 v : loop) {
+      lower_left = {std::min(lower_left.x, v.x), std::min(lower_left.y, v.y)};
+      upper_right = {std::max(upper_right.x, v.x), std::max(upper_right.y, v.y)};
+    }
+  }
+  const Vec2 size = upper_right - lower_left;
+  const double per_metre = 1.5 / random_lattice_min_distance(spacing);
+  const double cells = (size.x * per_metre + 1.0) * (size.y * per_metre + 1.0);
+  if (!(cells <= kMaxGridCells)) {
+    throw std::invalid_argument("random lattice: the domain's bounding box, " + std::to_string(size.x) + " x " +
+                                std::to_string(size.y) + " m, needs " + std::to_string(cells) +
+                                " sampling cells at spacing " + std::to_string(spacing) +
+                                " m; at most 2^32 are allowed");
+  }
 }
 
 }  // namespace
@@ -300,14 +539,38 @@ std::uint64_t random_lattice_node_estimate(const RandomLatticeSpec& spec) {
   return static_cast<std::uint64_t>(nodes);
 }
 
+std::uint64_t random_lattice_node_estimate(const DomainBoundary& boundary, double spacing) {
+  const double r = random_lattice_min_distance(spacing);
+  const double nodes = kNodesPerMinDistanceSquared * domain_area(boundary) / (r * r) +
+                       kNodesPerPerimeterOverMinDistance * domain_perimeter(boundary) / r;
+  if (!(nodes < 1.8e19)) return std::numeric_limits<std::uint64_t>::max();
+  if (!(nodes > 0.0)) return 0;  // loops the wrong way round: no area
+  return static_cast<std::uint64_t>(nodes);
+}
+
 Triangulation build_random_lattice(const RandomLatticeSpec& spec) {
   check(spec);
+  const double H = spec.length, B = spec.height;
   const double r = random_lattice_min_distance(spec.spacing);
-  std::vector<Vec2> nodes = boundary_nodes(spec, r);
-  fill_poisson_disc(spec, r, nodes);
-  sort_by_band(nodes, spec.spacing);
-  std::vector<NodeId> triangles = delaunay_triangles(nodes);
-  return triangulation_from_triangles(std::move(nodes), std::move(triangles));
+  // The same nodes as the domain path would put on the rectangle, but seeded
+  // side by side (bottom, top, left, right) as this lattice always was: its
+  // bits stay those of earlier versions.
+  DomainBoundary rectangle;
+  rectangle.loops.push_back({{0.0, 0.0}, {H, 0.0}, {H, B}, {0.0, B}});
+  BoundaryChain chain = boundary_chain(rectangle, spec.spacing, r);
+  chain.nodes = boundary_nodes(spec, r);
+  const auto inside = [H, B](Vec2 q) { return q.x > 0.0 && q.x < H && q.y > 0.0 && q.y < B; };
+  return random_lattice(std::move(chain), {0.0, 0.0}, {H, B}, inside, spec.spacing, spec.seed);
+}
+
+Triangulation build_random_lattice(const DomainBoundary& boundary, double spacing, std::uint64_t seed) {
+  check(boundary, spacing);
+  const double r = random_lattice_min_distance(spacing);
+  const DomainLocator locator(boundary);
+  const double clearance = kBoundaryClearance * r;
+  const auto inside = [&](Vec2 q) { return locator.locate(q, clearance) == DomainLocator::Where::inside; };
+  return random_lattice(boundary_chain(boundary, spacing, r), locator.lower_left(), locator.upper_right(), inside,
+                        spacing, seed);
 }
 
 }  // namespace latdem

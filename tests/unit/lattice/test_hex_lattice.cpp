@@ -146,3 +146,36 @@ TEST(HexLattice, GeometryRefusesCountsThatAreNotFiniteIntegersInRange) {
   EXPECT_EQ(ok.subdivisions, 126);
   EXPECT_EQ(ok.rows, 37);
 }
+
+TEST(NodeSets, TheBoundaryIsThePerimeterAndSegmentsPickPartsOfIt) {
+  const HexLattice lat = test::small_lattice(8, 5);  // L = 10 mm
+  std::set<NodeId> perimeter;
+  for (const auto edge : {LatticeEdge::left, LatticeEdge::right, LatticeEdge::bottom, LatticeEdge::top})
+    for (NodeId n : edge_nodes(lat, edge)) perimeter.insert(n);
+  const NodeSet boundary = boundary_nodes(lat);
+  EXPECT_EQ(std::set<NodeId>(boundary.begin(), boundary.end()), perimeter);
+  // The first 30 mm of the bottom edge: its nodes at x = 0, 10, 20, 30 mm.
+  const NodeSet part = boundary_nodes_on_segment(lat, {0.0, 0.0}, {0.03, 0.0}, 1e-9);
+  EXPECT_EQ(part, (NodeSet{0, 1, 2, 3}));
+  // Interior nodes are never on a boundary part, however wide the tolerance.
+  const NodeSet wide = boundary_nodes_on_segment(lat, {0.0, 0.017}, {0.08, 0.017}, 0.02);
+  for (NodeId n : wide) EXPECT_TRUE(perimeter.count(n)) << n;
+}
+
+TEST(NodeSets, AnArcPicksTheBoundaryNodesOnItsCircleWithinItsAngles) {
+  // The plate's four corners lie on one circle about its centre (rows 0 and
+  // 4 are both even rows): each quadrant's arc holds its corner alone, at
+  // +-23.4 degrees from the x axis (atan(34.6 mm / 80 mm)).
+  const HexLattice lat = test::small_lattice(8, 5);
+  const Vec2 top_right = lat.position[lat.row_start[5] - 1];
+  const Vec2 centre = 0.5 * (lat.position[0] + top_right);
+  const double radius = norm(top_right - centre);
+  EXPECT_EQ(boundary_nodes_on_arc(lat, centre, radius, 0.0, 90.0, 1e-9), (NodeSet{lat.row_start[5] - 1}));
+  EXPECT_EQ(boundary_nodes_on_arc(lat, centre, radius, 180.0, 270.0, 1e-9), (NodeSet{0}));
+  EXPECT_EQ(boundary_nodes_on_arc(lat, centre, radius, 150.0, 160.0, 1e-9), (NodeSet{lat.row_start[4]}));
+  EXPECT_TRUE(boundary_nodes_on_arc(lat, centre, radius, 30.0, 150.0, 1e-9).empty());
+  // A range that wraps past 360 degrees: the bottom-right corner at -23.4.
+  EXPECT_EQ(boundary_nodes_on_arc(lat, centre, radius, 330.0, 340.0, 1e-9), (NodeSet{lat.row_start[1] - 1}));
+  EXPECT_EQ(boundary_nodes_on_arc(lat, centre, radius, -30.0, 30.0, 1e-9).size(), 2u);
+  EXPECT_EQ(boundary_nodes_on_arc(lat, centre, radius, -10.0, 350.0, 1e-9).size(), 4u);  // a full turn
+}

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -292,4 +293,358 @@ TEST(RandomLattice, RefusesBadInputNamingTheParameter) {
   // 1 m^2 at a 1 um spacing: about 6e11 nodes, refused before anything is built.
   EXPECT_NE(message_of({1.0, 1.0, 1e-6, 1}).find("at most 2^30"), std::string::npos);
   EXPECT_GT(random_lattice_node_estimate({1.0, 1.0, 1e-6, 1}), 1ull << 30);
+}
+
+// ---------------------------------------------------------------------------
+// Any domain: the lattice on the boundary of domain.hpp's primitives.
+
+namespace {
+
+DomainPrimitive domain_rectangle(Vec2 min, Vec2 max, bool cut) {
+  DomainPrimitive p;
+  p.kind = DomainPrimitive::Kind::rectangle;
+  p.cut = cut;
+  p.min = min;
+  p.max = max;
+  p.name = "rectangle";
+  return p;
+}
+
+DomainPrimitive domain_disc(Vec2 centre, double radius, bool cut) {
+  DomainPrimitive p;
+  p.kind = DomainPrimitive::Kind::disc;
+  p.cut = cut;
+  p.centre = centre;
+  p.radius = radius;
+  p.name = "disc";
+  return p;
+}
+
+// The single-edge-notched beam: 200 x 50 mm, notched from the middle of the
+// bottom edge to mid-height, 2 mm wide (or as wide as given).
+constexpr double kNotchX = 0.1, kNotchTip = 0.025;
+
+Domain notched_beam(double width) {
+  DomainPrimitive n;
+  n.kind = DomainPrimitive::Kind::notch;
+  n.cut = true;
+  n.from = {kNotchX, 0.0};
+  n.to = {kNotchX, kNotchTip};
+  n.width = width;
+  n.name = "notch";
+  return Domain{{domain_rectangle({0.0, 0.0}, {0.2, 0.05}, false), n}};
+}
+
+struct DomainCase {
+  const char* name;
+  Domain domain;
+  double spacing;
+  long pieces, holes;             ///< for the Euler characteristic V - E + F = pieces - holes
+  double notch_half_width = 0.0;  ///< > 0 for the notched beams
+};
+
+/// Each has 600 to 2500 nodes: milliseconds to build.
+std::vector<DomainCase> domain_cases() {
+  DomainPrimitive l;
+  l.kind = DomainPrimitive::Kind::polygon;
+  l.vertices = {{0.0, 0.0}, {0.1, 0.0}, {0.1, 0.04}, {0.04, 0.04}, {0.04, 0.1}, {0.0, 0.1}};
+  l.name = "L";
+  return {
+      {"plate with a hole",
+       Domain{{domain_rectangle({0.0, 0.0}, {0.2, 0.1}, false), domain_disc({0.1, 0.05}, 0.02, true)}}, 0.004, 1, 1},
+      {"Brazilian disc", Domain{{domain_disc({0.0, 0.0}, 0.05, false)}}, 0.0025, 1, 0},
+      // r = 2.8 mm: the notch (2 mm) is narrower than the minimum distance...
+      {"notched beam, r > notch width", notched_beam(0.002), 0.004, 1, 0, 0.001},
+      // ... and here (r = 1.8 mm) wider.
+      {"notched beam, r < notch width", notched_beam(0.002), 0.0025, 1, 0, 0.001},
+      // A saw cut 0.3 mm wide, narrower than a sampling cell (r / 1.5 = 1.9
+      // mm): nodes facing each other across it share cells.
+      {"notched beam, hairline notch", notched_beam(0.0003), 0.004, 1, 0, 0.00015},
+      {"L-shape", Domain{{l}}, 0.004, 1, 0},
+      {"two squares apart",
+       Domain{{domain_rectangle({0.0, 0.0}, {0.05, 0.05}, false), domain_rectangle({0.051, 0.0}, {0.1, 0.05}, false)}},
+       0.004, 2, 0},
+      // Pinched: two squares that share one corner, one node there.
+      {"two squares touching at a corner",
+       Domain{{domain_rectangle({0.0, 0.0}, {0.05, 0.05}, false), domain_rectangle({0.05, 0.05}, {0.1, 0.1}, false)}},
+       0.004, 1, 0},
+  };
+}
+
+/// The loop edge (loop, first vertex) along which a and b both lie, within
+/// `tolerance`; {-1, -1} for none.
+std::array<long, 2> loop_edge_holding(const DomainBoundary& b, Vec2 p, Vec2 q, double tolerance) {
+  auto distance = [](Vec2 x, Vec2 a, Vec2 c) {
+    const Vec2 e = c - a;
+    const double t = std::clamp(dot(x - a, e) / dot(e, e), 0.0, 1.0);
+    return norm(x - (a + t * e));
+  };
+  for (std::size_t l = 0; l < b.loops.size(); ++l) {
+    const auto& loop = b.loops[l];
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      const Vec2 a = loop[k], c = loop[(k + 1) % loop.size()];
+      if (distance(p, a, c) <= tolerance && distance(q, a, c) <= tolerance)
+        return {static_cast<long>(l), static_cast<long>(k)};
+    }
+  }
+  return {-1, -1};
+}
+
+bool on_boundary(const DomainBoundary& b, Vec2 p, double tolerance) {
+  return loop_edge_holding(b, p, p, tolerance)[0] >= 0;
+}
+
+}  // namespace
+
+TEST(DomainLattice, TrianglesAreCounterClockwiseAndTileTheDomainsPolygon) {
+  for (const DomainCase& c : domain_cases()) {
+    const DomainBoundary b = domain_boundary(c.domain, c.spacing);
+    const Triangulation t = build_random_lattice(b, c.spacing, 1);
+    double area = 0.0;
+    for (std::size_t k = 0; k < t.triangle_count(); ++k) {
+      const auto v = corners(t, k);
+      const double twice_area = cross(v[1] - v[0], v[2] - v[0]);
+      EXPECT_GT(twice_area, 0.0) << c.name << ", triangle " << k;
+      area += 0.5 * twice_area;
+    }
+    EXPECT_NEAR(area, domain_area(b), 1e-12 * domain_area(b)) << c.name;
+    EXPECT_TRUE(isolated_nodes(t).empty()) << c.name;
+  }
+}
+
+TEST(DomainLattice, NoTriangleLiesOutsideTheDomainOrInItsHoleOrNotch) {
+  for (const DomainCase& c : domain_cases()) {
+    const DomainBoundary b = domain_boundary(c.domain, c.spacing);
+    const Triangulation t = build_random_lattice(b, c.spacing, 2);
+    for (std::size_t k = 0; k < t.triangle_count(); ++k) {
+      const auto v = corners(t, k);
+      const Vec2 centroid = (1.0 / 3.0) * (v[0] + v[1] + v[2]);
+      EXPECT_TRUE(domain_contains(b, centroid)) << c.name << ", triangle " << k;
+    }
+    // Nor does any spring leave it (its midpoint would be outside).
+    for (SpringId s = 0; s < t.spring_count(); ++s)
+      EXPECT_TRUE(domain_contains(b, 0.5 * (t.position[t.spring_i[s]] + t.position[t.spring_j[s]]))) << c.name;
+  }
+  // The hole and the notch by their own geometry, not through domain_contains.
+  const std::vector<DomainCase> cases = domain_cases();
+  {
+    const DomainCase& c = cases[0];
+    const Triangulation t = build_random_lattice(domain_boundary(c.domain, c.spacing), c.spacing, 2);
+    const double inradius = 0.02 * std::cos(std::numbers::pi / 32.0);  // of the hole's 32-gon
+    for (std::size_t k = 0; k < t.triangle_count(); ++k) {
+      const auto v = corners(t, k);
+      EXPECT_GT(norm((1.0 / 3.0) * (v[0] + v[1] + v[2]) - Vec2{0.1, 0.05}), inradius) << "triangle " << k;
+    }
+  }
+  for (const DomainCase& c : cases) {
+    if (c.notch_half_width == 0.0) continue;
+    const Triangulation t = build_random_lattice(domain_boundary(c.domain, c.spacing), c.spacing, 2);
+    for (std::size_t k = 0; k < t.triangle_count(); ++k) {
+      const auto v = corners(t, k);
+      const Vec2 centroid = (1.0 / 3.0) * (v[0] + v[1] + v[2]);
+      EXPECT_FALSE(std::abs(centroid.x - kNotchX) < c.notch_half_width && centroid.y < kNotchTip)
+          << c.name << ", triangle " << k;
+    }
+    for (const Vec2 p : t.position)
+      EXPECT_FALSE(std::abs(p.x - kNotchX) < 0.999 * c.notch_half_width && p.y < kNotchTip) << c.name;
+  }
+}
+
+TEST(DomainLattice, NoSpringCrossesTheNotch) {
+  // The flanks are closer than r but for one case: only the boundary edges
+  // (constraints) keep them unjoined.
+  for (const DomainCase& c : domain_cases()) {
+    if (c.notch_half_width == 0.0) continue;
+    const Triangulation t = build_random_lattice(domain_boundary(c.domain, c.spacing), c.spacing, 3);
+    std::size_t across = 0;
+    for (SpringId s = 0; s < t.spring_count(); ++s) {
+      const Vec2 a = t.position[t.spring_i[s]], b = t.position[t.spring_j[s]];
+      if ((a.x - kNotchX) * (b.x - kNotchX) >= 0.0) continue;  // both on one side
+      ++across;
+      // Where it passes the notch's middle line, it is above the tip.
+      const double y = a.y + (kNotchX - a.x) * (b.y - a.y) / (b.x - a.x);
+      EXPECT_GE(y, kNotchTip * (1.0 - 1e-12)) << c.name << ", spring " << s;
+    }
+    EXPECT_GT(across, 5u) << c.name;  // above the tip the beam holds together
+  }
+}
+
+TEST(DomainLattice, BoundaryEdgesRunAlongTheLoopsAndEveryCornerIsANode) {
+  for (const DomainCase& c : domain_cases()) {
+    const DomainBoundary b = domain_boundary(c.domain, c.spacing);
+    const Triangulation t = build_random_lattice(b, c.spacing, 4);
+    const double tolerance = 1e-12 * 0.2;
+    std::size_t boundary_springs = 0;
+    for (SpringId s = 0; s < t.spring_count(); ++s) {
+      const Vec2 p = t.position[t.spring_i[s]], q = t.position[t.spring_j[s]];
+      const bool along_an_edge = loop_edge_holding(b, p, q, tolerance)[0] >= 0;
+      EXPECT_EQ(t.spring_triangles[s] == 1, along_an_edge) << c.name << ", spring " << s;
+      boundary_springs += t.spring_triangles[s] == 1;
+    }
+    // The boundary springs chain the boundary nodes into the loops: as many
+    // of each, but for a corner where the boundary passes twice (a pinch),
+    // which is one node and two more springs.
+    const auto boundary_nodes =
+        std::count_if(t.position.begin(), t.position.end(), [&](Vec2 p) { return on_boundary(b, p, tolerance); });
+    std::vector<std::array<double, 2>> corners_met;
+    for (const auto& loop : b.loops)
+      for (const Vec2 corner : loop) corners_met.push_back({corner.x, corner.y});
+    std::sort(corners_met.begin(), corners_met.end());
+    const auto passes_again = static_cast<long>(corners_met.size()) -
+                              (std::unique(corners_met.begin(), corners_met.end()) - corners_met.begin());
+    EXPECT_EQ(static_cast<long>(boundary_springs), boundary_nodes + passes_again) << c.name;
+    // Every corner is one node.
+    for (const auto& loop : b.loops)
+      for (const Vec2 corner : loop)
+        EXPECT_EQ(std::count_if(t.position.begin(), t.position.end(),
+                                [&](Vec2 p) { return p.x == corner.x && p.y == corner.y; }),
+                  1)
+            << c.name << ", corner (" << corner.x << ", " << corner.y << ")";
+  }
+}
+
+TEST(DomainLattice, InteriorNodesAreAtLeastTheMinimumDistanceFromEveryNode) {
+  // By brute force: across a notch the nearest node need not be a neighbour.
+  for (const DomainCase& c : domain_cases()) {
+    const DomainBoundary b = domain_boundary(c.domain, c.spacing);
+    const Triangulation t = build_random_lattice(b, c.spacing, 5);
+    const double r = random_lattice_min_distance(c.spacing);
+    std::vector<bool> interior(t.node_count());
+    for (NodeId n = 0; n < t.node_count(); ++n) interior[n] = !on_boundary(b, t.position[n], 1e-12 * 0.2);
+    double shortest2 = std::numeric_limits<double>::infinity();
+    for (NodeId i = 0; i < t.node_count(); ++i) {
+      if (!interior[i]) continue;
+      for (NodeId j = 0; j < t.node_count(); ++j) {
+        if (j == i) continue;
+        const Vec2 d = t.position[j] - t.position[i];
+        shortest2 = std::min(shortest2, dot(d, d));
+      }
+    }
+    EXPECT_GE(shortest2, r * r) << c.name;
+    EXPECT_GT(std::count(interior.begin(), interior.end(), true), 100) << c.name;
+  }
+}
+
+TEST(DomainLattice, NoNodeIsInsideTheCircumcircleOfANeighbouringTriangle) {
+  // Inside the domain the triangulation is Delaunay: every interior edge is
+  // unconstrained (only boundary edges are constraints).
+  for (const DomainCase& c : domain_cases()) {
+    const Triangulation t = build_random_lattice(domain_boundary(c.domain, c.spacing), c.spacing, 6);
+    const double tolerance = 1e-9 * std::pow(c.spacing, 4);
+    const auto sides = triangles_of_springs(t);
+    for (SpringId s = 0; s < t.spring_count(); ++s) {
+      if (t.spring_triangles[s] != 2) continue;
+      for (int k = 0; k < 2; ++k) {
+        const std::size_t here = sides[s][k], there = sides[s][1 - k];
+        EXPECT_LE(incircle(corners(t, here), t.position[opposite_node(t, there, s)]), tolerance)
+            << c.name << ", edge " << s;
+      }
+    }
+  }
+}
+
+TEST(DomainLattice, EulerCharacteristicIsPiecesMinusHoles) {
+  for (const DomainCase& c : domain_cases()) {
+    const Triangulation t = build_random_lattice(domain_boundary(c.domain, c.spacing), c.spacing, 7);
+    const auto v = static_cast<long>(t.node_count()), e = static_cast<long>(t.spring_count()),
+               f = static_cast<long>(t.triangle_count());
+    EXPECT_EQ(v - e + f, c.pieces - c.holes) << c.name;
+  }
+}
+
+TEST(DomainLattice, TheSameSeedGivesBitwiseTheSameLatticeAndAnotherSeedAnotherOne) {
+  for (const DomainCase& c : domain_cases()) {
+    const DomainBoundary b = domain_boundary(c.domain, c.spacing);
+    const Triangulation x = build_random_lattice(b, c.spacing, 8);
+    const Triangulation y = build_random_lattice(domain_boundary(c.domain, c.spacing), c.spacing, 8);
+    ASSERT_EQ(x.node_count(), y.node_count()) << c.name;
+    EXPECT_EQ(std::memcmp(x.position.data(), y.position.data(), x.node_count() * sizeof(Vec2)), 0) << c.name;
+    EXPECT_EQ(x.triangle_nodes, y.triangle_nodes) << c.name;
+    const Triangulation z = build_random_lattice(b, c.spacing, 9);
+    EXPECT_FALSE(z.node_count() == x.node_count() &&
+                 std::memcmp(x.position.data(), z.position.data(), x.node_count() * sizeof(Vec2)) == 0)
+        << c.name;
+  }
+}
+
+TEST(DomainLattice, NodeIdsIncreaseWithTheRowBandThenWithXAndTrianglesAreSorted) {
+  for (const DomainCase& c : domain_cases()) {
+    const Triangulation t = build_random_lattice(domain_boundary(c.domain, c.spacing), c.spacing, 10);
+    for (NodeId n = 1; n < t.node_count(); ++n) {
+      const Vec2 a = t.position[n - 1], b = t.position[n];
+      const double band_a = std::floor(a.y / c.spacing), band_b = std::floor(b.y / c.spacing);
+      EXPECT_LE(band_a, band_b) << c.name;
+      if (band_a == band_b) EXPECT_TRUE(a.x < b.x || (a.x == b.x && a.y < b.y)) << c.name;
+    }
+    for (std::size_t k = 0; k < t.triangle_count(); ++k) {
+      const NodeId* v = &t.triangle_nodes[3 * k];
+      EXPECT_LT(v[0], v[1]);
+      EXPECT_LT(v[0], v[2]);
+      if (k > 0) EXPECT_TRUE(std::lexicographical_compare(v - 3, v, v, v + 3));
+    }
+  }
+}
+
+TEST(DomainLattice, MeanEdgeLengthAndNodeCountAreThoseOfTheRectangle) {
+  // The rectangle's constants carry over: the fit of the node count
+  // (area / r^2 and perimeter / r) and r = spacing / 1.4187.
+  for (const DomainCase& c : domain_cases()) {
+    const DomainBoundary b = domain_boundary(c.domain, c.spacing);
+    const Triangulation t = build_random_lattice(b, c.spacing, 11);
+    double total = 0.0;
+    for (SpringId s = 0; s < t.spring_count(); ++s)
+      total += norm(t.position[t.spring_j[s]] - t.position[t.spring_i[s]]);
+    EXPECT_NEAR(total / static_cast<double>(t.spring_count()), c.spacing, 0.03 * c.spacing) << c.name;
+    const auto estimate = static_cast<double>(random_lattice_node_estimate(b, c.spacing));
+    EXPECT_NEAR(estimate, static_cast<double>(t.node_count()), 0.03 * static_cast<double>(t.node_count())) << c.name;
+  }
+}
+
+TEST(DomainLattice, ARectangleAsADomainHasTheRectanglesBoundaryNodes) {
+  // Only the order in which they seed the sampling differs.
+  const Triangulation spec = build_random_lattice(kPlate);
+  const DomainBoundary b =
+      domain_boundary(Domain{{domain_rectangle({0.0, 0.0}, {kPlate.length, kPlate.height}, false)}}, kPlate.spacing);
+  const Triangulation domain = build_random_lattice(b, kPlate.spacing, kPlate.seed);
+  auto boundary_of = [](const Triangulation& t) {
+    std::vector<std::array<double, 2>> out;
+    for (const Vec2 p : t.position)
+      if (on_side(p, kPlate)) out.push_back({p.x, p.y});
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  EXPECT_EQ(boundary_of(spec), boundary_of(domain));
+  EXPECT_NEAR(static_cast<double>(domain.node_count()), static_cast<double>(spec.node_count()),
+              0.02 * static_cast<double>(spec.node_count()));
+}
+
+TEST(DomainLattice, RefusesBadBoundariesNamingTheRule) {
+  auto message = [](const DomainBoundary& b, double spacing) -> std::string {
+    try {
+      (void)build_random_lattice(b, spacing, 1);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "(no exception)";
+  };
+  const DomainBoundary square{{{{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}, {0.0, 1.0}}}};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (double bad : {0.0, -1.0, nan})
+    EXPECT_NE(message(square, bad).find("spacing must be finite and > 0"), std::string::npos);
+  EXPECT_NE(message(DomainBoundary{}, 0.1).find("no boundary loops"), std::string::npos);
+  EXPECT_NE(message(DomainBoundary{{{{0.0, 0.0}, {1.0, 0.0}}}}, 0.1).find("at least 3"), std::string::npos);
+  EXPECT_NE(message(DomainBoundary{{{{0.0, 0.0}, {nan, 0.0}, {0.0, 1.0}}}}, 0.1).find("not finite"), std::string::npos);
+  EXPECT_NE(message(square, 1e-6).find("at most 2^30"), std::string::npos);
+  EXPECT_NE(message(DomainBoundary{{{{0.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}, {1.0, 0.0}}}}, 0.1).find("enclose no area"),
+            std::string::npos);  // clockwise: a hole with nothing around it
+  // A vertex given twice is one node.
+  const Triangulation twice =
+      build_random_lattice(DomainBoundary{{{{0.0, 0.0}, {1.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}, {0.0, 1.0}}}}, 0.1, 1);
+  EXPECT_NEAR(static_cast<double>(twice.node_count()),
+              static_cast<double>(build_random_lattice(square, 0.1, 1).node_count()),
+              0.1 * static_cast<double>(twice.node_count()));
+  EXPECT_TRUE(isolated_nodes(twice).empty());
+  // A bow tie with lobes of unequal area: its edges cross.
+  EXPECT_NE(message(DomainBoundary{{{{0.0, 0.0}, {1.0, 1.0}, {1.0, 0.0}, {0.0, 2.0}}}}, 0.2).find("crosses itself"),
+            std::string::npos);
 }
