@@ -627,7 +627,13 @@ void read_loads(TableReader& root, CaseSpec& c) {
     read_entry_name(r, c.loads, l, "loads");
     l.nodes = read_node_set_ref(r, "nodes", c);
     l.nodes_origin = origin_of(r, "nodes");
-    l.force_per_node = r.point("force");
+    if (r.has("force") == r.has("traction"))
+      r.fail("", "give exactly one of 'force' (N on each particle) or 'traction' (Pa on the set's boundary)");
+    if (r.has("force")) {
+      l.force_per_node = r.point("force");
+    } else {
+      l.traction = r.point("traction");
+    }
     if (const toml::array* factor = r.optional_array("factor")) l.factor = read_table_function(r, "factor", *factor);
     c.loads.push_back(std::move(l));
   });

@@ -49,6 +49,33 @@ NodeSet resolve_node_set(const HexLattice& lat, const NodeSetSpec& s) {
   return {};
 }
 
+/// A traction t (Pa) on the boundary between a set's particles gives
+/// particle k the force t s l_k, with l_k half the length of each boundary
+/// edge (a spring bordering one triangle) that joins it to another particle
+/// of the set: the consistent load of linear edges under a uniform traction.
+std::vector<double> traction_weights(const HexLattice& lat, const NodeSet& nodes, double thickness,
+                                     const std::string& name, const KeyOrigin& origin) {
+  std::vector<std::int64_t> index(lat.node_count(), -1);
+  for (std::size_t k = 0; k < nodes.size(); ++k) index[nodes[k]] = static_cast<std::int64_t>(k);
+  std::vector<double> weight(nodes.size(), 0.0);
+  for (std::size_t e = 0; e < lat.spring_count(); ++e) {
+    const std::int64_t a = index[lat.spring_i[e]], b = index[lat.spring_j[e]];
+    if (lat.spring_triangles[e] != 1 || a < 0 || b < 0) continue;
+    const double half = 0.5 * norm(lat.position[lat.spring_j[e]] - lat.position[lat.spring_i[e]]) * thickness;
+    weight[static_cast<std::size_t>(a)] += half;
+    weight[static_cast<std::size_t>(b)] += half;
+  }
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    if (weight[k] == 0.0) {
+      throw CaseError(origin.where, origin.key,
+                      fmt::format("node set '{}' holds particle {} at ({:.6g}, {:.6g}) m, which no boundary edge joins "
+                                  "to another particle of the set: a traction acts on a stretch of boundary",
+                                  name, nodes[k], lat.position[nodes[k]].x, lat.position[nodes[k]].y));
+    }
+  }
+  return weight;
+}
+
 const NodeSet& used_node_set(const BuiltCase& built, const std::string& name, const KeyOrigin& origin) {
   const NodeSet& set = built.node_sets.at(name);
   if (set.empty()) throw CaseError(origin.where, origin.key, fmt::format("node set '{}' holds no lattice node", name));
@@ -264,7 +291,13 @@ BuiltCase build_case(const CaseSpec& spec) {
     setup.walls.push_back(std::move(wall));
   }
   for (const LoadSpec& l : spec.loads) {
-    setup.loads.push_back({l.name, used_node_set(built, l.nodes, l.nodes_origin), l.force_per_node, l.factor});
+    const NodeSet& nodes = used_node_set(built, l.nodes, l.nodes_origin);
+    if (l.traction) {
+      setup.loads.push_back({l.name, nodes, *l.traction, l.factor,
+                             traction_weights(lat, nodes, spec.thickness, l.nodes, l.nodes_origin)});
+      continue;
+    }
+    setup.loads.push_back({l.name, nodes, l.force_per_node, l.factor, {}});
   }
   for (const ProbeSpec& p : spec.probes) {
     const NodeSet& candidates = used_node_set(built, p.on, p.on_origin);

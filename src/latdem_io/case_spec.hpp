@@ -53,6 +53,9 @@ struct LoadSpec {
   std::string name;
   std::string nodes;
   Vec2 force_per_node;  ///< N
+  /// Instead of force_per_node: a traction, Pa, on the boundary edges between
+  /// the set's particles, each particle taking its tributary length.
+  std::optional<Vec2> traction;
   TimeFunction factor = TimeFunction::constant(1.0);
   KeyOrigin origin, nodes_origin;
 };

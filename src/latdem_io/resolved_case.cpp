@@ -276,7 +276,12 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   if (!c.loads.empty()) {
     toml::array loads;
     for (const auto& l : c.loads) {
-      toml::table t{{"name", l.name}, {"nodes", l.nodes}, {"force", point(l.force_per_node)}};
+      toml::table t{{"name", l.name}, {"nodes", l.nodes}};
+      if (l.traction) {
+        t.insert("traction", point(*l.traction));
+      } else {
+        t.insert("force", point(l.force_per_node));
+      }
       if (l.factor.kind == TimeFunction::Kind::table) t.insert("factor", rows(l.factor.times, l.factor.values));
       loads.push_back(std::move(t));
     }

@@ -1,6 +1,7 @@
 #pragma once
 // External forces F_i,ext (Eq. 3) on a set of particles: the same force on
-// each, scaled by a function of time.
+// each, or that force times a weight per particle (a traction spread over
+// the particles' shares of a boundary), scaled by a function of time.
 #include <span>
 #include <string>
 
@@ -12,10 +13,15 @@ namespace latdem {
 struct NodalLoad {
   std::string name;
   NodeSet nodes;
-  Vec2 force_per_node;                              ///< N
+  Vec2 force_per_node;  ///< N
   TimeFunction factor = TimeFunction::constant(1.0);
+  /// Per particle, in the order of `nodes`: its force is weight times
+  /// force_per_node. Empty: 1 for every particle (the same force on each).
+  std::vector<double> weight;
 
   [[nodiscard]] Vec2 force_at(double t) const { return factor.value(t) * force_per_node; }
+  /// Particle k's force when the load's force per node is `force`.
+  [[nodiscard]] Vec2 on(std::size_t k, Vec2 force) const { return weight.empty() ? force : weight[k] * force; }
 };
 
 /// f += the load at time t on each of its particles.

@@ -75,7 +75,28 @@ Simulation::Simulation(SimulationSetup setup)
   for (std::size_t w = 0; w < walls_.size(); ++w) by_band(walls_[w].nodes, wall_nodes_[w], wall_band_begin_[w]);
   load_nodes_.resize(loads_.size());
   load_band_begin_.resize(loads_.size());
-  for (std::size_t l = 0; l < loads_.size(); ++l) by_band(loads_[l].nodes, load_nodes_[l], load_band_begin_[l]);
+  for (std::size_t l = 0; l < loads_.size(); ++l) {
+    NodalLoad& load = loads_[l];
+    if (!load.weight.empty() && load.weight.size() != load.nodes.size())
+      throw std::invalid_argument(
+          fmt::format("load \"{}\": {} weights for {} particles", load.name, load.weight.size(), load.nodes.size()));
+    if (!load.weight.empty() && !std::is_sorted(load.nodes.begin(), load.nodes.end())) {
+      // The sweep walks each load's particles in id order: keep the weights with them.
+      std::vector<std::size_t> order(load.nodes.size());
+      for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+      std::sort(order.begin(), order.end(),
+                [&](std::size_t a, std::size_t b) { return load.nodes[a] < load.nodes[b]; });
+      NodeSet nodes(order.size());
+      std::vector<double> weight(load.weight.empty() ? 0 : order.size());
+      for (std::size_t k = 0; k < order.size(); ++k) {
+        nodes[k] = load.nodes[order[k]];
+        if (!weight.empty()) weight[k] = load.weight[order[k]];
+      }
+      load.nodes = std::move(nodes);
+      load.weight = std::move(weight);
+    }
+    by_band(load.nodes, load_nodes_[l], load_band_begin_[l]);
+  }
   band_reactions_.assign((band_node_begin_.size() - 1) * reaction_stride(), {});
   wall_motion_.assign(walls_.size(), {});
   load_force_.assign(loads_.size(), {});
@@ -211,8 +232,10 @@ double Simulation::load_work(double t_before) const {
   // Called after the drift: v holds v_{n+1/2}, so u_{n+1} - u_n = dt v.
   double w = 0.0;
   for (const NodalLoad& load : loads_) {
-    const Vec2 force = 0.5 * (load.force_at(t_before) + load.force_at(time_));
-    for (NodeId node : load.nodes) {
+    const Vec2 mean = 0.5 * (load.force_at(t_before) + load.force_at(time_));
+    for (std::size_t k = 0; k < load.nodes.size(); ++k) {
+      const NodeId node = load.nodes[k];
+      const Vec2 force = load.on(k, mean);
       w += dt_ * (force.x * free_[node].x * v_[node].x + force.y * free_[node].y * v_[node].y);
     }
   }

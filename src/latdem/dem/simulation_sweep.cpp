@@ -33,8 +33,10 @@ void Simulation::step_by_sweep(bool want_energy) {
   // computed here, ahead of the kick, exactly as the kick will compute it.
   double load_work = 0.0;
   for (const NodalLoad& load : loads_) {
-    const Vec2 force = 0.5 * (load.force_at(t_before) + load.force_at(static_cast<double>(steps_ + 1) * dt_));
-    for (NodeId node : load.nodes) {
+    const Vec2 mean = 0.5 * (load.force_at(t_before) + load.force_at(static_cast<double>(steps_ + 1) * dt_));
+    for (std::size_t k = 0; k < load.nodes.size(); ++k) {
+      const NodeId node = load.nodes[k];
+      const Vec2 force = load.on(k, mean);
       const double a = half_dt * model_.inverse_mass[node];
       const double vx = keep * v_[node].x + a * f_[node].x, vy = keep * v_[node].y + a * f_[node].y;
       load_work += dt_ * (force.x * free_[node].x * vx + force.y * free_[node].y * vy);
@@ -69,7 +71,9 @@ void Simulation::step_by_sweep(bool want_energy) {
     band_reactions(b);
     for (std::size_t l = 0; l < loads_.size(); ++l) {
       const std::vector<NodeId>& nodes = load_nodes_[l];
-      for (std::size_t k = load_band_begin_[l][b]; k < load_band_begin_[l][b + 1]; ++k) f_[nodes[k]] += load_force_[l];
+      const NodalLoad& load = loads_[l];
+      for (std::size_t k = load_band_begin_[l][b]; k < load_band_begin_[l][b + 1]; ++k)
+        f_[nodes[k]] += load.on(k, load_force_[l]);
     }
     kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_, node_begin[b], node_begin[b + 1]);
     impose_walls(b);
