@@ -743,8 +743,16 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   read_walls(r, c);
   read_loads(r, c);
   read_probes(r, c);
+  for_each_table_in_array(r, "initial_velocities", [&](TableReader& t) {
+    InitialVelocitySpec v;
+    v.nodes = read_node_set_ref(t, "nodes", c);
+    v.nodes_origin = origin_of(t, "nodes");
+    v.velocity = t.point("velocity");
+    c.initial_velocities.push_back(std::move(v));
+  });
   read_output(r, c);
-  r.finish({"springs", "node_sets", "walls", "loads", "probes", "output", "fracture", "defects", "solver", "domain"});
+  r.finish({"springs", "node_sets", "walls", "loads", "probes", "output", "fracture", "defects", "solver", "domain",
+            "initial_velocities"});
   return c;
 }
 

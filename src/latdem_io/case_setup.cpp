@@ -290,6 +290,8 @@ BuiltCase build_case(const CaseSpec& spec) {
     }
     setup.walls.push_back(std::move(wall));
   }
+  for (const InitialVelocitySpec& v : spec.initial_velocities)
+    setup.initial_velocities.push_back({used_node_set(built, v.nodes, v.nodes_origin), v.velocity});
   for (const LoadSpec& l : spec.loads) {
     const NodeSet& nodes = used_node_set(built, l.nodes, l.nodes_origin);
     if (l.traction) {

@@ -60,6 +60,13 @@ struct LoadSpec {
   KeyOrigin origin, nodes_origin;
 };
 
+/// [[initial_velocities]]: a velocity at t = 0 on a node set.
+struct InitialVelocitySpec {
+  std::string nodes;
+  Vec2 velocity;  ///< m/s
+  KeyOrigin nodes_origin;
+};
+
 struct ProbeSpec {
   std::string name;
   Vec2 at;                 ///< m
@@ -135,6 +142,7 @@ struct CaseSpec {
   std::vector<WallSpec> walls;
   std::vector<LoadSpec> loads;
   std::vector<ProbeSpec> probes;
+  std::vector<InitialVelocitySpec> initial_velocities;
 
   std::filesystem::path output_dir;
   double history_interval = 0.0;   ///< s

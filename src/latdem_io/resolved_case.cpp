@@ -273,6 +273,12 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
     }
     root.insert("walls", std::move(walls));
   }
+  if (!c.initial_velocities.empty()) {
+    toml::array velocities;
+    for (const auto& v : c.initial_velocities)
+      velocities.push_back(toml::table{{"nodes", v.nodes}, {"velocity", point(v.velocity)}});
+    root.insert("initial_velocities", std::move(velocities));
+  }
   if (!c.loads.empty()) {
     toml::array loads;
     for (const auto& l : c.loads) {

@@ -253,3 +253,17 @@ TEST(RandomLatticeCase, BadGeometryIsRefusedByName) {
   EXPECT_EQ(h.exit_status, 2) << h.output;
   EXPECT_NE(h.output.find("lattice.kind"), std::string::npos) << h.output;
 }
+
+TEST(RandomLatticeCase, InitialVelocitiesComeFromTheCaseAndReadBack) {
+  const std::string text = random_plate("", "[[initial_velocities]]\nnodes = \"top\"\nvelocity = [0.0, -5.0]\n");
+  const io::CaseSpec spec = io::parse_case(text, "impact.toml");
+  const io::BuiltCase b = io::build_case(spec);
+  ASSERT_EQ(b.setup.initial_velocities.size(), 1u);
+  EXPECT_EQ(b.setup.initial_velocities[0].nodes, b.node_sets.at("top"));
+  EXPECT_EQ(b.setup.initial_velocities[0].velocity.y, -5.0);
+  const std::string resolved = io::resolved_case_toml(spec, b);
+  EXPECT_NE(resolved.find("[[initial_velocities]]"), std::string::npos) << resolved;
+  EXPECT_EQ(io::parse_case(resolved, "resolved.toml").initial_velocities.at(0).velocity.y, -5.0);
+  EXPECT_THROW(io::parse_case(random_plate("", "[[initial_velocities]]\nnodes = \"top\"\n"), "bad.toml"),
+               io::CaseError);
+}

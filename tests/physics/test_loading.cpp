@@ -68,7 +68,8 @@ TEST(Loading, TabulatedWallMotionIsFollowedAndItsWorkIsStored) {
   while (sim.time() < 4e-4) {
     sim.step(true);
     for (NodeId n : s.right) ASSERT_DOUBLE_EQ(sim.displacement()[n].x, table.value(sim.time()));
-    worst_balance = std::max(worst_balance, std::abs(sim.kinetic_energy() + sim.elastic_energy() - sim.external_work()));
+    worst_balance =
+        std::max(worst_balance, std::abs(sim.kinetic_energy() + sim.elastic_energy() - sim.external_work()));
   }
   EXPECT_DOUBLE_EQ(sim.displacement()[s.right[0]].x, -1e-5);  // held after the last row
   EXPECT_GT(sim.external_work(), 0.0);
@@ -91,4 +92,34 @@ TEST(TimeFunction, RampTableAndConstantGiveValueAndRate) {
   EXPECT_DOUBLE_EQ(table.value(10.0), 1.0);
   EXPECT_DOUBLE_EQ(table.rate_at(10.0), 0.0);
   EXPECT_DOUBLE_EQ(TimeFunction::constant(3.0).value(7.0), 3.0);
+}
+
+TEST(Loading, AnInitialVelocityGivesTheMomentumAndEnergyItShould) {
+  // The whole strip launched at v, no wall: it translates rigidly (every
+  // spring keeps its length, so no force), with momentum M v and kinetic
+  // energy M v^2 / 2 for ever. A clamped end keeps its wall's zero velocity.
+  Strip s;
+  const Vec2 v{2.0, -1.0};
+  double mass = 0.0;
+  for (double m : s.model.mass) mass += m;
+  SimulationSetup free_flight{s.model, {}, {}, 0.2 * critical_time_step(s.model), 0.0};
+  free_flight.initial_velocities = {{all_nodes(s.lattice), v}};
+  Simulation sim(free_flight);
+  EXPECT_NEAR(sim.kinetic_energy(), 0.5 * mass * dot(v, v), 1e-12 * mass);
+  for (int n = 0; n < 500; ++n) sim.step();
+  for (std::size_t k = 0; k < s.lattice.node_count(); ++k) {
+    EXPECT_NEAR(sim.displacement()[k].x, v.x * sim.time(), 1e-15);
+    EXPECT_NEAR(sim.displacement()[k].y, v.y * sim.time(), 1e-15);
+  }
+  EXPECT_NEAR(sim.kinetic_energy(), 0.5 * mass * dot(v, v), 1e-12 * mass);
+
+  SimulationSetup clamped{s.model,
+                          {{"clamp", s.left, TimeFunction::constant(0.0), TimeFunction::constant(0.0)}},
+                          {},
+                          0.2 * critical_time_step(s.model),
+                          0.0};
+  clamped.initial_velocities = {{all_nodes(s.lattice), v}};
+  const Simulation held(clamped);
+  for (NodeId k : s.left) EXPECT_EQ(norm(held.velocity()[k]), 0.0);
+  EXPECT_EQ(held.velocity()[s.right.front()].x, v.x);
 }

@@ -100,6 +100,12 @@ Simulation::Simulation(SimulationSetup setup)
   band_reactions_.assign((band_node_begin_.size() - 1) * reaction_stride(), {});
   wall_motion_.assign(walls_.size(), {});
   load_force_.assign(loads_.size(), {});
+  for (const InitialVelocity& iv : setup.initial_velocities) {
+    for (NodeId node : iv.nodes) {
+      if (node >= n) throw std::invalid_argument(fmt::format("initial velocity: particle {} does not exist", node));
+      v_[node] = {free_[node].x * iv.velocity.x, free_[node].y * iv.velocity.y};
+    }
+  }
   refresh();
 }
 

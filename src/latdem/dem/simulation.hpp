@@ -16,6 +16,12 @@
 
 namespace latdem {
 
+/// A velocity given at t = 0 to a set of particles (an impactor, a projectile).
+struct InitialVelocity {
+  NodeSet nodes;
+  Vec2 velocity;  ///< m/s
+};
+
 struct SimulationSetup {
   /// Particles (reference positions, lumped masses) and, for the DEM, the springs.
   LatticeModel model;
@@ -28,6 +34,9 @@ struct SimulationSetup {
   std::shared_ptr<const InternalForces> internal_forces;
   /// Springs broken before the start (a slit defect): contact only.
   std::vector<SpringId> initially_broken;
+  /// Velocities at t = 0 (later sets win where sets overlap); components a
+  /// wall prescribes keep the wall's.
+  std::vector<InitialVelocity> initial_velocities;
   /// The step runs on the OpenMP threads from this many particles on. Below
   /// it the threads' synchronisation costs more than a second thread saves:
   /// on the 2-core machine of docs/performance.md, where a cache line takes
@@ -53,7 +62,7 @@ struct SimulationState {
 
 class Simulation {
  public:
-  /// Starts at t = 0 at rest with the walls at their t = 0 positions. Throws
+  /// Starts at t = 0 at rest (but for setup.initial_velocities) with the walls at their t = 0 positions. Throws
   /// std::invalid_argument when two walls prescribe the same component of a node.
   explicit Simulation(SimulationSetup setup);
 
