@@ -6,8 +6,10 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include "latdem/dem/simulation.hpp"
 #include "latdem/dem/stability.hpp"
+#include "latdem/lattice/random_lattice.hpp"
 #include "support/lattice_fixtures.hpp"
 #include "support/param_names.hpp"
 #include "support/simulation_outcome.hpp"
@@ -94,3 +96,68 @@ INSTANTIATE_TEST_SUITE_P(Models, FusedStep,
                                          Options{Kinematics::finite, SpringModel::triangle_springs, false},
                                          Options{Kinematics::small, SpringModel::triangle_springs, true}),
                          [](const testing::TestParamInfo<Options>& p) { return options_label(p.param); });
+
+namespace {
+
+/// A random lattice (slabs of y by connectivity) with a clamped end, a pushed
+/// end, a traction-like weighted load, damping and, optionally, weak springs.
+Outcome run_random(bool fracture, bool fused, int threads, int steps) {
+  omp_set_num_threads(threads);
+  const Triangulation t = build_random_lattice({0.3, 0.08, 0.004, 3});
+  LatticeModel model = build_lattice_model(
+      t, test::paper_material(0.3), {SpringModel::triangle_springs, Kinematics::finite, BoundaryTreatment::consistent});
+  if (fracture) {
+    model.springs.capacity.resize(model.springs.size());
+    for (std::size_t e = 0; e < model.springs.size(); ++e)
+      model.springs.capacity[e] = model.springs.stiffness_normal[e] * 1e-6 * (1.0 + 0.37 * static_cast<double>(e % 7));
+  }
+  NodeSet left, right, loaded;
+  for (NodeId n = 0; n < t.node_count(); ++n) {
+    if (t.position[n].x == 0.0) left.push_back(n);
+    if (t.position[n].x == 0.3) right.push_back(n);
+    if (t.position[n].y == 0.08 && t.position[n].x > 0.1 && t.position[n].x < 0.2) loaded.push_back(n);
+  }
+  std::vector<double> weight(loaded.size());
+  for (std::size_t k = 0; k < weight.size(); ++k) weight[k] = 0.5 + 0.1 * static_cast<double>(k % 5);
+  SimulationSetup setup{std::move(model),
+                        {{"clamp", left, TimeFunction::constant(0.0), TimeFunction::constant(0.0)},
+                         {"push", right, TimeFunction::ramp(-2.0, -1e-4), std::nullopt}},
+                        {{"press", loaded, {0.0, -300.0}, TimeFunction::constant(1.0), weight}},
+                        0.0,
+                        /*damping=*/300.0};
+  setup.dt = 0.4 * critical_time_step(setup.model);
+  setup.parallel_from_particles = 0;
+  setup.fused_step = fused;
+  Simulation sim(setup);
+  for (int n = 1; n <= steps; ++n) sim.step(n % 50 == 0);
+  const Outcome out = test::outcome_of(sim);
+  omp_set_num_threads(1);
+  return out;
+}
+
+}  // namespace
+
+TEST(FusedStepOnARandomLattice, HasSeveralBandsAndIsBitwiseTheStepByPassesOnOneAndSeveralThreads) {
+  const Triangulation t = build_random_lattice({0.3, 0.08, 0.004, 3});
+  const LatticeModel model = build_lattice_model(
+      t, test::paper_material(0.3), {SpringModel::triangle_springs, Kinematics::finite, BoundaryTreatment::consistent});
+  EXPECT_GE(model.schedule.bands(), 4u) << "slabs of y";
+  // Every spring joins its band or the next, as the passes need.
+  const auto band_of = [&](NodeId n) {
+    return static_cast<std::size_t>(
+               std::upper_bound(model.schedule.node_begin.begin(), model.schedule.node_begin.end(), n) -
+               model.schedule.node_begin.begin()) -
+           1;
+  };
+  for (std::size_t e = 0; e < model.springs.size(); ++e)
+    EXPECT_LE(band_of(model.springs.node_j[e]) - band_of(model.springs.node_i[e]), 1u) << e;
+  for (const bool fracture : {false, true}) {
+    const Outcome passes = run_random(fracture, false, 1, 300);
+    EXPECT_GT(std::abs(passes.external_work), 0.0);
+    if (fracture) EXPECT_GT(passes.breaks.size(), 10u);
+    test::expect_bitwise_equal(passes, run_random(fracture, true, 1, 300));
+    test::expect_bitwise_equal(passes, run_random(fracture, true, 2, 300));
+    test::expect_bitwise_equal(passes, run_random(fracture, true, 3, 300));
+    test::expect_bitwise_equal(passes, run_random(fracture, false, 2, 300));
+  }
+}

@@ -1,10 +1,13 @@
 #include "latdem/dem/band_schedule.hpp"
 
 #include <algorithm>
+#include <vector>
 
 namespace latdem {
 
-int default_rows_per_band(int rows) { return std::max(2, rows / 64); }
+int default_rows_per_band(int rows) {
+  return std::max(2, rows / 64);
+}
 
 BandSchedule band_schedule(const HexLattice& lat, int rows_per_band) {
   rows_per_band = std::max(2, rows_per_band);
@@ -13,13 +16,16 @@ BandSchedule band_schedule(const HexLattice& lat, int rows_per_band) {
   // First spring / triangle owned by a node with id >= n (springs sorted by node_i,
   // triangles by their lowest node).
   const auto first_spring_from = [&](NodeId n) {
-    return static_cast<std::size_t>(std::lower_bound(lat.spring_i.begin(), lat.spring_i.end(), n) - lat.spring_i.begin());
+    return static_cast<std::size_t>(std::lower_bound(lat.spring_i.begin(), lat.spring_i.end(), n) -
+                                    lat.spring_i.begin());
   };
   std::vector<NodeId> triangle_low(lat.triangle_count());
   for (std::size_t t = 0; t < triangle_low.size(); ++t)
-    triangle_low[t] = std::min({lat.triangle_nodes[3 * t], lat.triangle_nodes[3 * t + 1], lat.triangle_nodes[3 * t + 2]});
+    triangle_low[t] =
+        std::min({lat.triangle_nodes[3 * t], lat.triangle_nodes[3 * t + 1], lat.triangle_nodes[3 * t + 2]});
   const auto first_triangle_from = [&](NodeId n) {
-    return static_cast<std::size_t>(std::lower_bound(triangle_low.begin(), triangle_low.end(), n) - triangle_low.begin());
+    return static_cast<std::size_t>(std::lower_bound(triangle_low.begin(), triangle_low.end(), n) -
+                                    triangle_low.begin());
   };
   for (int r = 0; r < rows; r += rows_per_band) {
     // A last band of one row would touch the previous boundary: merge it.
@@ -37,6 +43,67 @@ BandSchedule band_schedule(const HexLattice& lat, int rows_per_band) {
   s.node_begin.push_back(static_cast<NodeId>(lat.node_count()));
   s.spring_begin.push_back(lat.spring_count());
   s.triangle_begin.push_back(lat.triangle_count());
+  return s;
+}
+
+BandSchedule band_schedule_by_connectivity(std::size_t n, const std::vector<NodeId>& spring_i,
+                                           const std::vector<NodeId>& spring_j,
+                                           const std::vector<NodeId>& triangle_nodes, std::size_t nodes_per_band) {
+  const std::size_t springs = spring_i.size(), triangles = triangle_nodes.size() / 3;
+  if (n == 0) return single_band(n, springs, triangles);
+  // reach[i]: the highest node joined to any node <= i (every triangle edge is a spring).
+  std::vector<NodeId> reach(n);
+  for (std::size_t i = 0; i < n; ++i) reach[i] = static_cast<NodeId>(i);
+  for (std::size_t e = 0; e < springs; ++e) reach[spring_i[e]] = std::max(reach[spring_i[e]], spring_j[e]);
+  for (std::size_t i = 1; i < n; ++i) reach[i] = std::max(reach[i], reach[i - 1]);
+  // crosser[c]: the lowest node joined to a node >= c (n: none), for a cut at c.
+  std::vector<NodeId> crosser(n + 1, static_cast<NodeId>(n));
+  for (std::size_t e = 0; e < springs; ++e) crosser[spring_j[e]] = std::min(crosser[spring_j[e]], spring_i[e]);
+  for (std::size_t c = n; c-- > 0;) crosser[c] = std::min(crosser[c], crosser[c + 1]);
+  const auto first_spring_from = [&](NodeId node) {
+    return static_cast<std::size_t>(std::lower_bound(spring_i.begin(), spring_i.end(), node) - spring_i.begin());
+  };
+  std::vector<NodeId> low(triangles);
+  for (std::size_t t = 0; t < triangles; ++t)
+    low[t] = std::min({triangle_nodes[3 * t], triangle_nodes[3 * t + 1], triangle_nodes[3 * t + 2]});
+  const auto first_triangle_from = [&](NodeId node) {
+    return static_cast<std::size_t>(std::lower_bound(low.begin(), low.end(), node) - low.begin());
+  };
+  if (!std::is_sorted(spring_i.begin(), spring_i.end()) || !std::is_sorted(low.begin(), low.end()))
+    return single_band(n, springs, triangles);
+
+  // Cuts c_0 = 0 < c_1 < ... : a cut c is valid after the previous one p when
+  // the springs of nodes below p stay below c (each joins the same or the next
+  // band), and what crosses p stays below the first node that crosses c.
+  std::vector<NodeId> cuts = {0};
+  nodes_per_band = std::max<std::size_t>(nodes_per_band, 2);
+  for (;;) {
+    const NodeId p = cuts.back();
+    // The band before p must reach no further than the next band, and what
+    // crosses p must end below the first node that crosses the next cut (so
+    // two boundaries' crossing parts share no node, on any thread).
+    const auto valid = [&](std::size_t cut) { return p == 0 || (reach[p - 1] < cut && reach[p - 1] < crosser[cut]); };
+    std::size_t c = p + nodes_per_band;
+    while (c < n && !valid(c)) ++c;
+    // A last band of a few nodes would only cost a boundary: it joins the one before.
+    if (c + nodes_per_band / 2 >= n) break;
+    cuts.push_back(static_cast<NodeId>(c));
+  }
+  BandSchedule s;
+  for (std::size_t b = 0; b < cuts.size(); ++b) {
+    const NodeId first = cuts[b];
+    const NodeId next = b + 1 < cuts.size() ? cuts[b + 1] : static_cast<NodeId>(n);
+    // The crossing part starts at the first node that reaches the next band.
+    const NodeId crossing_from = b + 1 < cuts.size() ? std::max(first, crosser[next]) : next;
+    s.node_begin.push_back(first);
+    s.spring_begin.push_back(first_spring_from(first));
+    s.spring_last_row.push_back(first_spring_from(crossing_from));
+    s.triangle_begin.push_back(first_triangle_from(first));
+    s.triangle_last_row.push_back(first_triangle_from(crossing_from));
+  }
+  s.node_begin.push_back(static_cast<NodeId>(n));
+  s.spring_begin.push_back(springs);
+  s.triangle_begin.push_back(triangles);
   return s;
 }
 

@@ -16,11 +16,11 @@
 namespace latdem {
 
 struct BandSchedule {
-  std::vector<NodeId> node_begin;                ///< band b owns nodes [node_begin[b], node_begin[b+1])
-  std::vector<std::size_t> spring_begin;         ///< springs whose node_i is in band b (springs are node-major)
-  std::vector<std::size_t> spring_last_row;      ///< first spring owned by band b's last row
-  std::vector<std::size_t> triangle_begin;       ///< triangles whose lowest node is in band b
-  std::vector<std::size_t> triangle_last_row;    ///< first triangle owned by band b's last row (all cross)
+  std::vector<NodeId> node_begin;              ///< band b owns nodes [node_begin[b], node_begin[b+1])
+  std::vector<std::size_t> spring_begin;       ///< springs whose node_i is in band b (springs are node-major)
+  std::vector<std::size_t> spring_last_row;    ///< first spring owned by band b's last row
+  std::vector<std::size_t> triangle_begin;     ///< triangles whose lowest node is in band b
+  std::vector<std::size_t> triangle_last_row;  ///< first triangle owned by band b's last row (all cross)
 
   [[nodiscard]] std::size_t bands() const { return node_begin.empty() ? 0 : node_begin.size() - 1; }
   [[nodiscard]] bool empty() const { return bands() == 0; }
@@ -32,6 +32,17 @@ BandSchedule band_schedule(const HexLattice& lattice, int rows_per_band);
 
 /// The rows per band latdem uses: about 64 bands, at least 2 rows each.
 int default_rows_per_band(int rows);
+
+/// Bands of any lattice whose springs are node-major (sorted by node_i,
+/// node_i < node_j) and whose triangles are sorted by their lowest node,
+/// cut by node id (about `nodes_per_band` each) where the connectivity
+/// allows: every spring joins the same or the next band, and the nodes the
+/// crossing of one boundary touches are apart from those of the next. A
+/// lattice numbered slab by slab (the random lattice: by bands of y) cuts
+/// into slabs. Fewer bands, down to one, where it does not allow more.
+BandSchedule band_schedule_by_connectivity(std::size_t node_count, const std::vector<NodeId>& spring_i,
+                                           const std::vector<NodeId>& spring_j,
+                                           const std::vector<NodeId>& triangle_nodes, std::size_t nodes_per_band);
 
 /// One band holding everything: the serial order of a model without a lattice.
 BandSchedule single_band(std::size_t nodes, std::size_t springs, std::size_t triangles);

@@ -162,7 +162,10 @@ LatticeModel build_lattice_model(const Triangulation& tri, const Material& mater
     s.rest_direction[e] = (1.0 / s.rest_length[e]) * d;
   }
   add_triangle_springs(model, tri.position, tri.triangle_nodes, tri.triangle_springs, material);
-  model.schedule = single_band(tri.node_count(), tri.spring_count(), tri.triangle_count());
+  // About 64 bands, as on the regular lattice (default_rows_per_band), where
+  // the numbering allows: slabs of y for the random lattice.
+  model.schedule = band_schedule_by_connectivity(tri.node_count(), tri.spring_i, tri.spring_j, tri.triangle_nodes,
+                                                 std::max<std::size_t>(tri.node_count() / 64, 64));
   return model;
 }
 

@@ -101,7 +101,7 @@ LatticeModel build_lattice_model(const HexLattice& lattice, const Material& mate
 /// each triangle's area), springs along the edges. Only per-triangle models
 /// (triangle_springs) are defined there: the others' constants assume the
 /// regular lattice's equilateral triangles; std::invalid_argument for them.
-/// One band: the force pass runs on one thread.
+/// Bands by connectivity (band_schedule_by_connectivity): slabs of y for a random lattice.
 LatticeModel build_lattice_model(const Triangulation& triangulation, const Material& material,
                                  const LatticeModelOptions& options);
 
