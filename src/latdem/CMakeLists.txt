@@ -53,6 +53,13 @@ target_include_directories(latdem_random_lattice PRIVATE ${PROJECT_SOURCE_DIR}/s
 target_compile_options(latdem_random_lattice PRIVATE ${LATDEM_WARNINGS} -ffp-contract=off)
 target_link_libraries(latdem_random_lattice PRIVATE CGAL::CGAL fmt::fmt Eigen3::Eigen)
 target_link_libraries(latdem PRIVATE latdem_random_lattice)
+if(LATDEM_SANITIZE)
+  # CGAL's arrangements (the domain's Boolean operations) downcast their
+  # half-edge records to faces by design (CGAL/Arrangement_2/
+  # Arrangement_2_iterators.h), which UBSan's vptr check reports as a wrong
+  # dynamic type. Only that check is off, and only in these two files.
+  target_compile_options(latdem_random_lattice PRIVATE -fno-sanitize=vptr)
+endif()
 
 # The vector passes: sqrt must not set errno (or it does not vectorise).
 # -Wno-psabi: simd.hpp's vectors cross only inlined calls, never an ABI boundary.
