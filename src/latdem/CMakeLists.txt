@@ -1,6 +1,8 @@
 # The engine: lattice, material, springs, DEM time stepping. No file I/O.
 add_library(latdem
+  core/portable_trig.cpp
   lattice/hex_lattice.cpp
+  lattice/clipped_hex_lattice.cpp
   lattice/triangulation.cpp
   lattice/node_set.cpp
   lattice/lattice_defects.cpp

@@ -25,6 +25,8 @@
 #include <CGAL/Polygon_with_holes_2.h>
 #pragma GCC diagnostic pop
 
+#include "latdem/core/portable_trig.hpp"
+
 namespace latdem {
 namespace {
 
@@ -41,69 +43,6 @@ using ExactPolygonSet = CGAL::Polygon_set_2<Exact>;
 constexpr double kPi = 3.14159265358979323846;
 constexpr std::size_t kMinDiscSides = 12;
 constexpr double kMaxDiscSides = 16777216.0;  // 2^24
-
-// ---------------------------------------------------------------------------
-// The circle without libm. sin and cos of libm differ between libraries in the
-// last bit, and a lattice must be the same on every machine, so the disc's
-// vertices use their own: the Taylor series of cos and sin on |x| <= pi / 4,
-// to x^16 and x^17. The first terms left out, x^18 / 18! and x^19 / 19!, are
-// below 2.1e-18 and 8.1e-20 there, under a fiftieth of an ulp of the result;
-// the coefficients 1 / k! are correctly rounded (k! is exact in a double up to
-// 18!), so the sums are within about 1 ulp of cos and sin. The angle
-// 2 pi k / n is first reduced in integers to the nearest multiple of pi / 2
-// plus a remainder x, which leaves only the rounding of x itself (1 ulp of
-// pi / 4) and the exact quarter turns.
-
-/// (-1)^j / (2j)! and (-1)^j / (2j + 1)!, j = 0 .. 8.
-struct TaylorCoefficients {
-  std::array<double, 9> cosine{}, sine{};
-};
-constexpr TaylorCoefficients kTaylor = [] {
-  TaylorCoefficients t;
-  double factorial = 1.0;  // (2j)!
-  for (int j = 0; j < 9; ++j) {
-    const double sign = j % 2 == 0 ? 1.0 : -1.0;
-    t.cosine[static_cast<std::size_t>(j)] = sign / factorial;
-    factorial *= static_cast<double>(2 * j + 1);
-    t.sine[static_cast<std::size_t>(j)] = sign / factorial;
-    factorial *= static_cast<double>(2 * j + 2);
-  }
-  return t;
-}();
-
-struct CosSin {
-  double c, s;
-};
-
-/// cos x and sin x for |x| <= pi / 4, by Horner's rule in x^2.
-CosSin cos_sin_near_zero(double x) {
-  const double x2 = x * x;
-  double c = kTaylor.cosine[8], s = kTaylor.sine[8];
-  for (std::size_t j = 8; j-- > 0;) {
-    c = c * x2 + kTaylor.cosine[j];
-    s = s * x2 + kTaylor.sine[j];
-  }
-  return {c, x * s};
-}
-
-/// cos and sin of 2 pi k / n: k / n = q / 4 + m / (4n) with q the nearest
-/// quarter turn, so the remainder x = (pi / 2) m / n has |x| <= pi / 4, and a
-/// quarter turn only swaps and negates (exactly).
-CosSin cos_sin_of_turn_fraction(std::size_t k, std::size_t n) {
-  const std::size_t q = (8 * k + n) / (2 * n);  // round(4k / n), halves up
-  const auto m = static_cast<double>(static_cast<long long>(4 * k) - static_cast<long long>(q * n));
-  const CosSin r = cos_sin_near_zero(0.5 * kPi * m / static_cast<double>(n));
-  switch (q % 4) {
-    case 0:
-      return {r.c, r.s};
-    case 1:
-      return {-r.s, r.c};
-    case 2:
-      return {-r.c, -r.s};
-    default:
-      return {r.s, -r.c};
-  }
-}
 
 // ---------------------------------------------------------------------------
 // Primitives as exact polygons, each checked first.

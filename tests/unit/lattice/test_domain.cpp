@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "latdem/lattice/domain.hpp"
+#include "support/domain_parts.hpp"
 
 using namespace latdem;
 
@@ -20,45 +21,10 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-DomainPrimitive rectangle(Vec2 min, Vec2 max, bool cut, std::string name) {
-  DomainPrimitive p;
-  p.kind = DomainPrimitive::Kind::rectangle;
-  p.cut = cut;
-  p.min = min;
-  p.max = max;
-  p.name = std::move(name);
-  return p;
-}
-
-DomainPrimitive disc(Vec2 centre, double radius, bool cut, std::string name) {
-  DomainPrimitive p;
-  p.kind = DomainPrimitive::Kind::disc;
-  p.cut = cut;
-  p.centre = centre;
-  p.radius = radius;
-  p.name = std::move(name);
-  return p;
-}
-
-DomainPrimitive notch(Vec2 from, Vec2 to, double width, std::string name) {
-  DomainPrimitive p;
-  p.kind = DomainPrimitive::Kind::notch;
-  p.cut = true;
-  p.from = from;
-  p.to = to;
-  p.width = width;
-  p.name = std::move(name);
-  return p;
-}
-
-DomainPrimitive polygon(std::vector<Vec2> vertices, bool cut, std::string name) {
-  DomainPrimitive p;
-  p.kind = DomainPrimitive::Kind::polygon;
-  p.cut = cut;
-  p.vertices = std::move(vertices);
-  p.name = std::move(name);
-  return p;
-}
+using test::disc;
+using test::notch;
+using test::polygon;
+using test::rectangle;
 
 // The four specimens of issue 12, in metres.
 // A 200 x 100 mm plate with a central hole of radius 20 mm.

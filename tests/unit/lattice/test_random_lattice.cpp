@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "latdem/lattice/random_lattice.hpp"
+#include "support/domain_parts.hpp"
 
 using namespace latdem;
 
@@ -300,39 +301,12 @@ TEST(RandomLattice, RefusesBadInputNamingTheParameter) {
 
 namespace {
 
-DomainPrimitive domain_rectangle(Vec2 min, Vec2 max, bool cut) {
-  DomainPrimitive p;
-  p.kind = DomainPrimitive::Kind::rectangle;
-  p.cut = cut;
-  p.min = min;
-  p.max = max;
-  p.name = "rectangle";
-  return p;
-}
-
-DomainPrimitive domain_disc(Vec2 centre, double radius, bool cut) {
-  DomainPrimitive p;
-  p.kind = DomainPrimitive::Kind::disc;
-  p.cut = cut;
-  p.centre = centre;
-  p.radius = radius;
-  p.name = "disc";
-  return p;
-}
-
 // The single-edge-notched beam: 200 x 50 mm, notched from the middle of the
 // bottom edge to mid-height, 2 mm wide (or as wide as given).
 constexpr double kNotchX = 0.1, kNotchTip = 0.025;
 
 Domain notched_beam(double width) {
-  DomainPrimitive n;
-  n.kind = DomainPrimitive::Kind::notch;
-  n.cut = true;
-  n.from = {kNotchX, 0.0};
-  n.to = {kNotchX, kNotchTip};
-  n.width = width;
-  n.name = "notch";
-  return Domain{{domain_rectangle({0.0, 0.0}, {0.2, 0.05}, false), n}};
+  return Domain{{test::rectangle({0.0, 0.0}, {0.2, 0.05}), test::notch({kNotchX, 0.0}, {kNotchX, kNotchTip}, width)}};
 }
 
 struct DomainCase {
@@ -351,8 +325,8 @@ std::vector<DomainCase> domain_cases() {
   l.name = "L";
   return {
       {"plate with a hole",
-       Domain{{domain_rectangle({0.0, 0.0}, {0.2, 0.1}, false), domain_disc({0.1, 0.05}, 0.02, true)}}, 0.004, 1, 1},
-      {"Brazilian disc", Domain{{domain_disc({0.0, 0.0}, 0.05, false)}}, 0.0025, 1, 0},
+       Domain{{test::rectangle({0.0, 0.0}, {0.2, 0.1}, false), test::disc({0.1, 0.05}, 0.02, true)}}, 0.004, 1, 1},
+      {"Brazilian disc", Domain{{test::disc({0.0, 0.0}, 0.05, false)}}, 0.0025, 1, 0},
       // r = 2.8 mm: the notch (2 mm) is narrower than the minimum distance...
       {"notched beam, r > notch width", notched_beam(0.002), 0.004, 1, 0, 0.001},
       // ... and here (r = 1.8 mm) wider.
@@ -362,11 +336,11 @@ std::vector<DomainCase> domain_cases() {
       {"notched beam, hairline notch", notched_beam(0.0003), 0.004, 1, 0, 0.00015},
       {"L-shape", Domain{{l}}, 0.004, 1, 0},
       {"two squares apart",
-       Domain{{domain_rectangle({0.0, 0.0}, {0.05, 0.05}, false), domain_rectangle({0.051, 0.0}, {0.1, 0.05}, false)}},
+       Domain{{test::rectangle({0.0, 0.0}, {0.05, 0.05}, false), test::rectangle({0.051, 0.0}, {0.1, 0.05}, false)}},
        0.004, 2, 0},
       // Pinched: two squares that share one corner, one node there.
       {"two squares touching at a corner",
-       Domain{{domain_rectangle({0.0, 0.0}, {0.05, 0.05}, false), domain_rectangle({0.05, 0.05}, {0.1, 0.1}, false)}},
+       Domain{{test::rectangle({0.0, 0.0}, {0.05, 0.05}, false), test::rectangle({0.05, 0.05}, {0.1, 0.1}, false)}},
        0.004, 1, 0},
   };
 }
@@ -604,7 +578,7 @@ TEST(DomainLattice, ARectangleAsADomainHasTheRectanglesBoundaryNodes) {
   // Only the order in which they seed the sampling differs.
   const Triangulation spec = build_random_lattice(kPlate);
   const DomainBoundary b =
-      domain_boundary(Domain{{domain_rectangle({0.0, 0.0}, {kPlate.length, kPlate.height}, false)}}, kPlate.spacing);
+      domain_boundary(Domain{{test::rectangle({0.0, 0.0}, {kPlate.length, kPlate.height}, false)}}, kPlate.spacing);
   const Triangulation domain = build_random_lattice(b, kPlate.spacing, kPlate.seed);
   auto boundary_of = [](const Triangulation& t) {
     std::vector<std::array<double, 2>> out;
