@@ -38,6 +38,13 @@ std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::Built
   if (!spec.title.empty()) out += fmt::format("title       {}\n", spec.title);
   if (spec.lattice_kind == latdem::io::LatticeKind::random) {
     out += fmt::format("lattice     random, mean spacing L = {:.6g} m, seed {}\n", g.spacing, spec.lattice_seed);
+  } else if (spec.lattice_kind == latdem::io::LatticeKind::mesh) {
+    out += spec.mesh ? fmt::format("lattice     mesh {}, mean edge {:.6g} m, {} physical groups\n",
+                                   spec.mesh_file.string(), spec.mesh->mean_edge_length, spec.mesh->node_groups.size())
+                     : fmt::format("lattice     mesh by Gmsh, element size {:.6g} m\n", g.spacing);
+  } else if (latdem::io::is_triangulated(spec)) {
+    out += fmt::format("lattice     hex, L = {:.6g} m at {:.6g} degrees, clipped to the {}\n", g.spacing,
+                       spec.lattice_angle, spec.domain ? "domain" : "plate");
   } else {
     out += fmt::format("lattice     nx = {}, L = {:.6g} m, {} rows\n", g.subdivisions, g.spacing, g.rows);
   }
@@ -92,7 +99,8 @@ std::string result_values_text(const nlohmann::json& summary) {
     parts.push_back(fmt::format("{}: ux = {:.6e} m, uy = {:.6e} m", name, probe["final"]["ux"].get<double>(),
                                 probe["final"]["uy"].get<double>()));
   for (const auto& [name, wall] : summary["walls"].items())
-    parts.push_back(fmt::format("{}: Rx = {:.6e} N", name, wall["final_reaction"]["Rx"].get<double>()));
+    parts.push_back(fmt::format("{}: Rx = {:.6e} N, Ry = {:.6e} N", name, wall["final_reaction"]["Rx"].get<double>(),
+                                wall["final_reaction"]["Ry"].get<double>()));
   if (summary.contains("fracture"))
     parts.push_back(fmt::format("{} broken springs", summary["fracture"]["broken_springs"].get<long long>()));
   return fmt::format("{}", fmt::join(parts, "; "));
@@ -110,8 +118,11 @@ std::string result_text(const latdem::io::CaseSpec& spec, const nlohmann::json& 
                        probe["time_average"]["ux"].get<double>(), probe["time_average"]["uy"].get<double>());
   }
   for (const auto& [name, wall] : summary["walls"].items()) {
-    out += fmt::format("wall {:<7}final Rx = {:.6e} N; time average Rx = {:.6e} N\n", name,
-                       wall["final_reaction"]["Rx"].get<double>(), wall["time_average_reaction"]["Rx"].get<double>());
+    // Both components: a wall may hold x (the paper's plate), y (a support) or both.
+    out += fmt::format("wall {:<7}final Rx = {:.6e} N, Ry = {:.6e} N; time average Rx = {:.6e} N, Ry = {:.6e} N\n",
+                       name, wall["final_reaction"]["Rx"].get<double>(), wall["final_reaction"]["Ry"].get<double>(),
+                       wall["time_average_reaction"]["Rx"].get<double>(),
+                       wall["time_average_reaction"]["Ry"].get<double>());
   }
   if (summary.contains("fracture")) {
     const auto& f = summary["fracture"];

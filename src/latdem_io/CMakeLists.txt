@@ -11,8 +11,41 @@ add_library(latdem_io
   fracture_output.cpp
   study.cpp
   lammps_export.cpp
+  gmsh_mesh.cpp
 )
 add_library(latdem::io ALIAS latdem_io)
 target_include_directories(latdem_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(latdem_io PRIVATE ${LATDEM_WARNINGS})
 target_link_libraries(latdem_io PUBLIC latdem latdem_fem tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+
+# Gmsh (libgmsh, 4.8 or later) reads .msh/.geo files and meshes domains
+# (gmsh_module.cpp). Debian's libgmsh-dev ships no CMake config file: found by
+# its header and library. Its header is a system header, so that its own
+# warnings do not meet -Werror.
+find_path(GMSH_INCLUDE_DIR gmsh.h)
+find_library(GMSH_LIBRARY gmsh)
+if(NOT GMSH_INCLUDE_DIR OR NOT GMSH_LIBRARY)
+  message(FATAL_ERROR "Gmsh's C++ API was not found (gmsh.h: ${GMSH_INCLUDE_DIR}, libgmsh: ${GMSH_LIBRARY}). "
+                      "Install it (Debian/Ubuntu: apt-get install libgmsh-dev) or point CMake at it with "
+                      "-DGMSH_INCLUDE_DIR=<dir of gmsh.h> -DGMSH_LIBRARY=<path of libgmsh.so>.")
+endif()
+# libgmsh pulls in about 95 shared libraries (OpenCASCADE, FLTK, ...) whose
+# start-up costs a few tenths of a second, so it lives in a module that
+# gmsh_mesh.cpp loads with dlopen only when a case needs a mesh. The module
+# carries its own copy of the triangulation code it calls.
+add_library(latdem_gmsh MODULE gmsh_module.cpp ${PROJECT_SOURCE_DIR}/src/latdem/lattice/triangulation.cpp)
+target_include_directories(latdem_gmsh PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(latdem_gmsh SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
+target_compile_options(latdem_gmsh PRIVATE ${LATDEM_WARNINGS} -ffp-contract=off)
+set_target_properties(latdem_gmsh PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(latdem_gmsh PRIVATE ${GMSH_LIBRARY} fmt::fmt OpenMP::OpenMP_CXX)
+target_link_options(latdem_gmsh PRIVATE -Wl,--no-undefined)
+install(TARGETS latdem_gmsh LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/latdem)
+
+add_dependencies(latdem_io latdem_gmsh)
+target_link_libraries(latdem_io PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(latdem_io PRIVATE
+  LATDEM_GMSH_MODULE_NAME="$<TARGET_FILE_NAME:latdem_gmsh>"
+  LATDEM_GMSH_MODULE_RELATIVE="${CMAKE_INSTALL_LIBDIR}/latdem/$<TARGET_FILE_NAME:latdem_gmsh>"
+  LATDEM_GMSH_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/latdem/$<TARGET_FILE_NAME:latdem_gmsh>"
+  LATDEM_GMSH_MODULE_BUILT="$<TARGET_FILE:latdem_gmsh>")

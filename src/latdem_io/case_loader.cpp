@@ -220,14 +220,30 @@ void read_domain(TableReader& root, CaseSpec& c) {
         break;
     }
   }
+  c.lower_left = lo;
   c.length = hi.x - lo.x;
   c.height = hi.y - lo.y;
   if (!(c.length > 0.0 && c.height > 0.0)) d.fail("parts", "the parts that add to the domain enclose no area");
   c.domain = std::move(domain);
 }
 
-void read_plate(TableReader& root, CaseSpec& c) {
+/// Whether the case's lattice is a mesh file, whose nodes are the specimen's shape.
+bool shape_from_mesh_file(const toml::table& root) {
+  const toml::table* lattice = root["lattice"].as_table();
+  return lattice != nullptr && (*lattice)["kind"].value<std::string>() == "mesh" && lattice->contains("file");
+}
+
+void read_plate(TableReader& root, CaseSpec& c, bool shape_from_mesh) {
   TableReader r(root.table("plate"), "plate", root.sources());
+  if (shape_from_mesh) {
+    for (const char* key : {"length", "height"}) {
+      if (r.has(key)) r.fail(key, "a mesh file (lattice.file) is the specimen's shape: give plate.thickness only");
+    }
+    c.thickness = r.number("thickness");
+    require_positive(r, "thickness", c.thickness);
+    r.finish();
+    return;
+  }
   if (c.domain) {
     // The shape is the domain's: a length and height here would be ignored.
     for (const char* key : {"length", "height"}) {
@@ -247,36 +263,142 @@ void read_plate(TableReader& root, CaseSpec& c) {
   r.finish();
 }
 
+/// lattice.kind = "random": seeded points at a mean spacing, no rows.
+void read_random_lattice(TableReader& r, CaseSpec& c) {
+  c.spacing = r.optional_number("spacing");
+  if (!c.spacing) r.fail("", "missing key: a random lattice needs lattice.spacing (the mean spring length, m)");
+  require_positive(r, "spacing", *c.spacing);
+  if (*c.spacing > std::min(c.length, c.height) / 2) {
+    r.fail("spacing", fmt::format("must be at most half the plate's smaller side, {} m, got {} m",
+                                  std::min(c.length, c.height) / 2, *c.spacing));
+  }
+  c.lattice_origin = origin_of(r, "spacing");
+  if (const auto seed = r.optional_integer("seed")) {
+    if (*seed < 0) r.fail("seed", fmt::format("must be an integer >= 0, got {}", *seed));
+    c.lattice_seed = static_cast<std::uint64_t>(*seed);
+  }
+}
+
+/// lattice.kind = "mesh": a Gmsh file's triangles (the specimen's shape is
+/// the mesh's) or Gmsh's mesh of the [domain] at a target size.
+void read_mesh_lattice(TableReader& r, CaseSpec& c, const std::filesystem::path& case_dir) {
+  if (r.has("file") == r.has("element_size")) {
+    r.fail("",
+           "give exactly one of lattice.file (a Gmsh .msh or .geo file) or lattice.element_size (m: Gmsh "
+           "meshes the [domain] or [plate]'s rectangle)");
+  }
+  if (r.has("element_size")) {
+    c.mesh_element_size = r.number("element_size");
+    require_positive(r, "element_size", *c.mesh_element_size);
+    if (*c.mesh_element_size > std::min(c.length, c.height) / 2) {
+      r.fail("element_size", fmt::format("must be at most half the specimen's smaller side, {} m, got {} m",
+                                         std::min(c.length, c.height) / 2, *c.mesh_element_size));
+    }
+    c.spacing = c.mesh_element_size;
+    c.lattice_origin = origin_of(r, "element_size");
+    return;
+  }
+  if (c.domain) {
+    throw CaseError(c.domain_origin.where, "domain",
+                    "a mesh file (lattice.file) is the specimen's shape: remove [domain], or use "
+                    "lattice.element_size to let Gmsh mesh the domain");
+  }
+  const std::filesystem::path file(r.string("file"));
+  c.mesh_file = file.is_absolute() || case_dir.empty() ? file : case_dir / file;
+  c.lattice_origin = origin_of(r, "file");
+  try {
+    c.mesh = std::make_shared<const MeshLattice>(read_gmsh_mesh(c.mesh_file));
+  } catch (const MeshError& e) {
+    r.fail("file", e.what());
+  }
+  const auto& position = c.mesh->triangulation.position;
+  Vec2 lo = position.front(), hi = position.front();
+  for (const Vec2 p : position) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  }
+  c.lower_left = lo;
+  c.length = hi.x - lo.x;
+  c.height = hi.y - lo.y;
+  c.spacing = c.mesh->mean_edge_length;
+}
+
+/// lattice.kind = "hex" at an angle or on a [domain]: the paper's lattice
+/// clipped to the shape.
+void read_clipped_hex_lattice(TableReader& r, CaseSpec& c) {
+  for (const char* key : {"subdivisions", "rows"}) {
+    if (r.has(key)) {
+      r.fail(key,
+             "a hex lattice at an angle or on a [domain] is clipped to the shape, without rows: give "
+             "lattice.spacing");
+    }
+  }
+  c.spacing = r.optional_number("spacing");
+  if (!c.spacing) r.fail("", "missing key: a hex lattice at an angle or on a [domain] needs lattice.spacing (L, m)");
+  require_positive(r, "spacing", *c.spacing);
+  if (*c.spacing > std::min(c.length, c.height) / 2) {
+    r.fail("spacing", fmt::format("must be at most half the specimen's smaller side, {} m, got {} m",
+                                  std::min(c.length, c.height) / 2, *c.spacing));
+  }
+  c.lattice_origin = origin_of(r, "spacing");
+  c.lattice_node = r.optional_point("origin").value_or(c.lower_left);
+}
+
 void read_lattice(TableReader& root, CaseSpec& c) {
   TableReader r(root.table("lattice"), "lattice", root.sources());
-  if (r.choice("kind", {"hex", "random"}, "hex") == "random") {
-    // Seeded points at a mean spacing, no rows: the regular lattice's keys do not apply.
-    c.lattice_kind = LatticeKind::random;
-    for (const char* key : {"subdivisions", "rows"}) {
-      if (r.has(key))
-        r.fail(key, "a random lattice (lattice.kind = \"random\") has no rows: give lattice.spacing only");
+  std::vector<std::string> kinds;
+  for (const auto& k : kLatticeKinds) kinds.emplace_back(k.name);
+  const std::string kind = r.choice("kind", kinds, "hex");
+  for (const auto& k : kLatticeKinds)
+    if (kind == k.name) c.lattice_kind = k.kind;
+  if (c.lattice_kind == LatticeKind::hex) {
+    if (const auto angle = r.optional_number("angle")) {
+      if (!std::isfinite(*angle)) r.fail("angle", fmt::format("must be a finite angle in degrees, got {}", *angle));
+      c.lattice_angle = *angle;
     }
+  } else {
+    for (const char* key : {"angle", "origin"})
+      if (r.has(key)) r.fail(key, fmt::format("only a hex lattice has an angle and an origin node, not \"{}\"", kind));
+  }
+  if (c.lattice_kind != LatticeKind::random && r.has("seed"))
+    r.fail("seed", fmt::format("only a random lattice has a seed, not \"{}\"", kind));
+  if (c.lattice_kind != LatticeKind::mesh) {
+    for (const char* key : {"file", "element_size"})
+      if (r.has(key)) r.fail(key, fmt::format("only a mesh lattice (lattice.kind = \"mesh\") has lattice.{}", key));
+  }
+  const bool triangulated = is_triangulated(c);
+  if (triangulated) {
+    // No rows, and masses from the triangles: the regular lattice's keys do not apply.
+    if (c.lattice_kind != LatticeKind::hex) {
+      for (const char* key : {"subdivisions", "rows"}) {
+        if (r.has(key))
+          r.fail(key, fmt::format("a {} lattice (lattice.kind = \"{}\") has no rows: give lattice.{}", kind, kind,
+                                  c.lattice_kind == LatticeKind::mesh ? "file or lattice.element_size" : "spacing"));
+      }
+    }
+    if (c.lattice_kind == LatticeKind::mesh && r.has("spacing"))
+      r.fail("spacing", "a mesh lattice's spacing is its mesh's: give lattice.element_size to set it");
     if (r.has("boundary") && r.choice("boundary", {"paper", "consistent"}, "consistent") == "paper") {
       r.fail("boundary",
-             "a random lattice's masses are a third of each of a particle's triangles (\"consistent\"); "
-             "\"paper\" is the regular lattice's uniform hexagon mass");
+             "this lattice's masses are a third of each of a particle's triangles (\"consistent\"); "
+             "\"paper\" is the regular lattice's uniform hexagon mass on [plate]'s rectangle");
     }
     c.boundary = BoundaryTreatment::consistent;
-    c.spacing = r.optional_number("spacing");
-    if (!c.spacing) r.fail("", "missing key: a random lattice needs lattice.spacing (the mean spring length, m)");
-    require_positive(r, "spacing", *c.spacing);
-    if (*c.spacing > std::min(c.length, c.height) / 2) {
-      r.fail("spacing", fmt::format("must be at most half the plate's smaller side, {} m, got {} m",
-                                    std::min(c.length, c.height) / 2, *c.spacing));
-    }
-    c.lattice_origin = origin_of(r, "spacing");
-    if (const auto seed = r.optional_integer("seed")) {
-      if (*seed < 0) r.fail("seed", fmt::format("must be an integer >= 0, got {}", *seed));
-      c.lattice_seed = static_cast<std::uint64_t>(*seed);
+    switch (c.lattice_kind) {
+      case LatticeKind::random:
+        read_random_lattice(r, c);
+        break;
+      case LatticeKind::mesh:
+        read_mesh_lattice(r, c, c.source.parent_path());
+        break;
+      case LatticeKind::hex:
+        read_clipped_hex_lattice(r, c);
+        break;
     }
     r.finish();
     return;
   }
+  if (r.has("origin")) r.fail("origin", "the hex lattice on [plate] at angle 0 starts at (0, 0); give lattice.angle");
   const auto nx = r.optional_integer("subdivisions");
   c.spacing = r.optional_number("spacing");
   if (const auto rows = r.optional_integer("rows")) {
@@ -333,10 +455,13 @@ void read_springs(TableReader& root, CaseSpec& c) {
     r.finish();
     return;
   }
-  if (c.lattice_kind == LatticeKind::random && !is_per_triangle(c.spring_model)) {
-    r.fail("model", fmt::format("\"{}\" is calibrated for the regular lattice's equilateral triangles; on "
-                                "lattice.kind = \"random\" use \"triangle_springs\" (docs/theory.md)",
-                                spring_model_name(c.spring_model)));
+  if (is_triangulated(c) && !is_per_triangle(c.spring_model)) {
+    r.fail("model", fmt::format("\"{}\" is calibrated for the regular lattice's rows on [plate]'s rectangle; on "
+                                "lattice.kind = \"{}\"{} use \"triangle_springs\" (docs/theory.md)",
+                                spring_model_name(c.spring_model), lattice_kind_name(c.lattice_kind),
+                                c.lattice_kind != LatticeKind::hex ? ""
+                                : c.domain                         ? " on a [domain]"
+                                                                   : " at an angle"));
   }
   if (auto why = spring_model_refusal(c.spring_model, c.material)) {
     throw CaseError(c.spring_origin.where, "springs.model",
@@ -468,6 +593,8 @@ void read_node_sets(TableReader& root, CaseSpec& c) {
     set.name = name;
     set.origin = origin_of(r, name);
     if (!is_identifier(name)) r.fail(name, "a node set name may hold only letters, digits, '_' and '-'");
+    if (c.mesh && c.mesh->node_groups.contains(name))
+      r.fail(name, fmt::format("the mesh file {} already has a physical group named '{}'", c.mesh_file.string(), name));
     if (std::find(builtin.begin(), builtin.end(), name) != builtin.end())
       r.fail(name, fmt::format("'{}' is a built-in node set and cannot be redefined", name));
     if (const auto* s = node.as_string()) {
@@ -532,6 +659,11 @@ void read_node_sets(TableReader& root, CaseSpec& c) {
 
 std::vector<std::string> known_node_sets(const CaseSpec& c) {
   std::vector<std::string> names = builtin_node_set_names();
+  // A mesh's physical group takes the place of a built-in set of its name
+  // (the curve a user drew and called "left" is what they mean by left).
+  if (c.mesh)
+    for (const auto& [group, nodes] : c.mesh->node_groups)
+      if (std::find(names.begin(), names.end(), group) == names.end()) names.push_back(group);
   for (const auto& s : c.node_sets) names.push_back(s.name);
   return names;
 }
@@ -678,9 +810,10 @@ void read_probes(TableReader& root, CaseSpec& c) {
     p.at = r.point("at");
     p.at_origin = origin_of(r, "at");
     const double tol = 1e-9 * std::max(c.length, c.height);
-    if (p.at.x < -tol || p.at.x > c.length + tol || p.at.y < -tol || p.at.y > c.height + tol) {
-      r.fail("at",
-             fmt::format("[{}, {}] is outside the plate [0, {}] x [0, {}] m", p.at.x, p.at.y, c.length, c.height));
+    const Vec2 lo = c.lower_left, hi = c.lower_left + Vec2{c.length, c.height};
+    if (p.at.x < lo.x - tol || p.at.x > hi.x + tol || p.at.y < lo.y - tol || p.at.y > hi.y + tol) {
+      r.fail("at", fmt::format("[{}, {}] is outside the specimen's bounding box [{}, {}] x [{}, {}] m", p.at.x, p.at.y,
+                               lo.x, hi.x, lo.y, hi.y));
     }
     p.on = read_node_set_ref(r, "on", c, "all");
     p.on_origin = origin_of(r, "on");
@@ -716,13 +849,8 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   c.title = r.optional_string("title").value_or("");
   c.solver = r.choice("solver", {"dem", "fem"}, "dem") == "dem" ? Solver::dem : Solver::fem;
   read_domain(r, c);
-  read_plate(r, c);
+  read_plate(r, c, shape_from_mesh_file(root));
   read_lattice(r, c);
-  if (c.domain && c.lattice_kind != LatticeKind::random) {
-    throw CaseError(c.domain_origin.where, "lattice.kind",
-                    "a [domain] is covered by a random lattice (lattice.kind = \"random\"); the regular lattice "
-                    "covers [plate]'s rectangle only, for now");
-  }
   read_material(r, c);
   read_springs(r, c);
   read_time(r, c);
@@ -732,12 +860,17 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
                     "the FEM reference has no springs to break: remove [fracture] or use solver = \"dem\"");
   }
   read_defects(r, c);
-  if (c.lattice_kind == LatticeKind::random && (c.fracture.enabled || !c.defects.empty())) {
+  if (is_triangulated(c) && (c.fracture.enabled || !c.defects.empty())) {
     // Strengths and defects are defined on the regular lattice's spacing and rows for now.
     const KeyOrigin& o = c.fracture.enabled ? c.fracture.origin : c.defects.front().origin;
     throw CaseError(o.where, c.fracture.enabled ? "fracture" : o.key,
-                    "fracture and defects are not yet defined on a random lattice (lattice.kind = \"random\"): "
-                    "their strengths and shapes assume the regular lattice's spacing; use lattice.kind = \"hex\"");
+                    fmt::format("fracture and defects are not yet defined on lattice.kind = \"{}\"{}: their "
+                                "strengths and shapes assume the regular lattice's rows; use lattice.kind = \"hex\" "
+                                "on [plate] at angle 0",
+                                lattice_kind_name(c.lattice_kind),
+                                c.lattice_kind != LatticeKind::hex ? ""
+                                : c.domain                         ? " on a [domain]"
+                                                                   : " at an angle"));
   }
   read_node_sets(r, c);
   read_walls(r, c);
@@ -762,6 +895,16 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
 }
 
 }  // namespace
+
+const char* lattice_kind_name(LatticeKind kind) {
+  for (const auto& k : kLatticeKinds)
+    if (k.kind == kind) return k.name;
+  return "?";
+}
+
+bool is_triangulated(const CaseSpec& c) {
+  return c.lattice_kind != LatticeKind::hex || c.domain.has_value() || c.lattice_angle != 0.0;
+}
 
 const std::vector<std::string>& builtin_node_set_names() {
   static const std::vector<std::string> names = {"left", "right", "bottom", "top", "all", "boundary"};

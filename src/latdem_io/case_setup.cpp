@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "latdem/dem/stability.hpp"
+#include "latdem/lattice/clipped_hex_lattice.hpp"
 #include "latdem/lattice/lattice_defects.hpp"
 #include "latdem/lattice/random_lattice.hpp"
 #include "latdem_fem/fem_model.hpp"
@@ -159,36 +160,70 @@ HexLattice build_case_hex_lattice(const CaseSpec& spec, LatticeGeometry& geometr
   return lattice;
 }
 
-/// A random lattice of the case (lattice.kind = "random"), refused before it
-/// is built when it would not fit in memory.
-Triangulation build_case_random_lattice(const CaseSpec& spec) {
-  const RandomLatticeSpec random{spec.length, spec.height, *spec.spacing, spec.lattice_seed};
-  std::optional<DomainBoundary> boundary;
-  if (spec.domain) {
-    try {
-      boundary = domain_boundary(*spec.domain, *spec.spacing);
-    } catch (const std::invalid_argument& e) {
-      throw CaseError(spec.domain_origin.where, "domain", e.what());
-    }
+/// The boundary of the case's shape at the lattice's resolution: its
+/// [domain], or [plate]'s rectangle.
+DomainBoundary case_domain_boundary(const CaseSpec& spec) {
+  if (!spec.domain) {
+    const Vec2 corner[4] = {{0.0, 0.0}, {spec.length, 0.0}, {spec.length, spec.height}, {0.0, spec.height}};
+    return DomainBoundary{{{corner[0], corner[1], corner[2], corner[3]}}};
   }
-  const std::uint64_t nodes =
-      boundary ? random_lattice_node_estimate(*boundary, *spec.spacing) : random_lattice_node_estimate(random);
+  try {
+    return domain_boundary(*spec.domain, *spec.spacing);
+  } catch (const std::invalid_argument& e) {
+    throw CaseError(spec.domain_origin.where, "domain", e.what());
+  }
+}
+
+/// Refuses a lattice of about `nodes` particles that would not fit in memory.
+void require_memory_for(std::uint64_t nodes, const CaseSpec& spec) {
   // A planar triangulation has about 3 edges and 2 triangles per node.
   const LatticeCounts counts{nodes, 3 * nodes, 2 * nodes};
   const std::uint64_t need = estimated_memory_bytes(counts);
   const std::uint64_t have = physical_memory_bytes();
   if (nodes > 0x3ffffff0ull || (have > 0 && need > have)) {
-    throw CaseError(
-        spec.lattice_origin.where, spec.lattice_origin.key,
-        fmt::format("a random lattice of about {} particles needs about {:.1f} GiB, more than this "
-                    "machine's {:.1f} GiB",
-                    nodes, static_cast<double>(need) / (1ull << 30), static_cast<double>(have) / (1ull << 30)));
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
+                    fmt::format("a {} lattice of about {} particles needs about {:.1f} GiB, more than this "
+                                "machine's {:.1f} GiB",
+                                lattice_kind_name(spec.lattice_kind), nodes, static_cast<double>(need) / (1ull << 30),
+                                static_cast<double>(have) / (1ull << 30)));
   }
+}
+
+/// The lattice of a case that is_triangulated: random, clipped hex or mesh,
+/// refused before it is built when it would not fit in memory.
+Triangulation build_case_triangulation(const CaseSpec& spec) {
   try {
-    return boundary ? build_random_lattice(*boundary, *spec.spacing, spec.lattice_seed) : build_random_lattice(random);
+    switch (spec.lattice_kind) {
+      case LatticeKind::random: {
+        if (!spec.domain) {
+          const RandomLatticeSpec random{spec.length, spec.height, *spec.spacing, spec.lattice_seed};
+          require_memory_for(random_lattice_node_estimate(random), spec);
+          return build_random_lattice(random);
+        }
+        const DomainBoundary boundary = case_domain_boundary(spec);
+        require_memory_for(random_lattice_node_estimate(boundary, *spec.spacing), spec);
+        return build_random_lattice(boundary, *spec.spacing, spec.lattice_seed);
+      }
+      case LatticeKind::hex: {
+        const DomainBoundary boundary = case_domain_boundary(spec);
+        require_memory_for(clipped_hex_lattice_node_estimate(boundary, *spec.spacing), spec);
+        return build_clipped_hex_lattice(boundary, {*spec.spacing, spec.lattice_angle, spec.lattice_node});
+      }
+      case LatticeKind::mesh: {
+        if (spec.mesh) return spec.mesh->triangulation;
+        const DomainBoundary boundary = case_domain_boundary(spec);
+        // Gmsh's triangles are about equilateral at the target size.
+        const double nodes = domain_area(boundary) / (0.5 * std::sqrt(3.0) * *spec.spacing * *spec.spacing);
+        require_memory_for(nodes > 1e18 ? ~0ull : static_cast<std::uint64_t>(nodes), spec);
+        return mesh_domain(boundary, *spec.mesh_element_size, 0x3ffffff0ull).triangulation;
+      }
+    }
   } catch (const std::invalid_argument& e) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key, e.what());
+  } catch (const MeshError& e) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key, e.what());
   }
+  throw std::logic_error("unknown lattice kind");
 }
 
 /// A triangulation in the HexLattice the rest of the case setup reads: no
@@ -211,8 +246,8 @@ BuiltCase build_case(const CaseSpec& spec) {
   BuiltCase built;
   LatticeGeometry geometry;
   std::optional<Triangulation> irregular;
-  if (spec.lattice_kind == LatticeKind::random) {
-    irregular = build_case_random_lattice(spec);
+  if (is_triangulated(spec)) {
+    irregular = build_case_triangulation(spec);
     built.lattice = as_lattice(*irregular, spec);
     geometry = built.lattice.geometry;
   } else {
@@ -225,6 +260,11 @@ BuiltCase build_case(const CaseSpec& spec) {
   built.node_sets["top"] = edge_nodes(lat, LatticeEdge::top);
   built.node_sets["all"] = all_nodes(lat);
   built.node_sets["boundary"] = boundary_nodes(lat);
+  if (spec.mesh) {
+    // The mesh file's physical groups, by name (checked against the built-in
+    // and the case's own sets when the case was loaded).
+    for (const auto& [group, nodes] : spec.mesh->node_groups) built.node_sets[group] = nodes;
+  }
   for (const auto& s : spec.node_sets) built.node_sets[s.name] = resolve_node_set(lat, s);
 
   SimulationSetup& setup = built.setup;

@@ -3,6 +3,7 @@
 // lattice: every value in SI units, defaults filled in.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "latdem/lattice/domain.hpp"
 #include "latdem/lattice/node_set.hpp"
 #include "latdem_io/case_error.hpp"
+#include "latdem_io/gmsh_mesh.hpp"
 
 namespace latdem::io {
 
@@ -98,24 +100,45 @@ struct DefectSpec {
 /// FEM reference on the same nodes (the paper's ANSYS comparison).
 enum class Solver { dem, fem };
 
-/// How the plate is covered: the paper's regular hexagonal lattice, or a
-/// seeded random point set and its Delaunay triangulation (random_lattice.hpp).
-enum class LatticeKind { hex, random };
+/// How the specimen is covered: the paper's regular hexagonal lattice (on
+/// [plate]'s rectangle its own fast path; at an angle or on a [domain],
+/// clipped_hex_lattice.hpp), a seeded random point set and its Delaunay
+/// triangulation (random_lattice.hpp), or the triangles of a Gmsh mesh
+/// (gmsh_mesh.hpp), read from a file or made from the domain.
+enum class LatticeKind { hex, random, mesh };
+
+/// The case-file names of the lattice kinds, in the enum's order: the one
+/// place they are spelt.
+struct LatticeKindName {
+  LatticeKind kind;
+  const char* name;
+};
+inline constexpr LatticeKindName kLatticeKinds[] = {
+    {LatticeKind::hex, "hex"}, {LatticeKind::random, "random"}, {LatticeKind::mesh, "mesh"}};
+const char* lattice_kind_name(LatticeKind kind);
 
 struct CaseSpec {
   std::filesystem::path source;
   std::string title;
   Solver solver = Solver::dem;
 
-  double length = 0.0;  ///< H, m (with a [domain]: its bounding box's width)
-  double height = 0.0;  ///< B, m (with a [domain]: its bounding box's height)
+  double length = 0.0;  ///< H, m (with a [domain] or a mesh file: its bounding box's width)
+  double height = 0.0;  ///< B, m (with a [domain] or a mesh file: its bounding box's height)
+  Vec2 lower_left;      ///< the bounding box's lower left corner, m ((0, 0) for [plate])
   /// The specimen's shape when it is not [plate]'s rectangle [0, H] x [0, B].
   std::optional<Domain> domain;
   KeyOrigin domain_origin;
   double thickness = 0.0;  ///< s, m
 
   LatticeKind lattice_kind = LatticeKind::hex;
-  std::uint64_t lattice_seed = 0;   ///< random lattices: the seed of the point set
+  std::uint64_t lattice_seed = 0;           ///< random lattices: the seed of the point set
+  double lattice_angle = 0.0;               ///< hex lattices: the first lattice direction, degrees from +x
+  Vec2 lattice_node;                        ///< hex lattices off the fast path: one lattice node, m
+  std::filesystem::path mesh_file;          ///< mesh lattices read from a file (absolute, or relative to the cwd)
+  std::optional<double> mesh_element_size;  ///< mesh lattices Gmsh makes from the domain: target size, m
+  /// The mesh file's lattice, read when the case is loaded (its bounding box
+  /// and physical groups are part of the case's checks).
+  std::shared_ptr<const MeshLattice> mesh;
   std::optional<int> subdivisions;  ///< nx
   std::optional<double> spacing;    ///< L, m
   std::optional<int> rows;          ///< node rows; default: as many as fit in the height
@@ -156,6 +179,11 @@ CaseSpec load_case(const std::filesystem::path& file, const std::vector<std::str
 /// Same from text; `source_name` stands for the file in messages.
 CaseSpec parse_case(std::string_view text, const std::string& source_name,
                     const std::vector<std::string>& overrides = {});
+
+/// Whether the case's lattice reaches the engine as a triangulation (any
+/// lattice but the regular one on [plate]'s rectangle at angle 0): then only
+/// per-triangle spring models, consistent masses and node sets by geometry.
+bool is_triangulated(const CaseSpec& c);
 
 /// The built-in node set names: left, right, bottom, top, all.
 const std::vector<std::string>& builtin_node_set_names();

@@ -154,23 +154,34 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   toml::table root;
   if (!c.title.empty()) root.insert("title", c.title);
   root.insert("solver", c.solver == Solver::dem ? "dem" : "fem");
-  if (c.domain) {
+  if (c.domain || c.mesh) {
     root.insert("plate", toml::table{{"thickness", c.thickness}});
+  }
+  if (c.domain) {
     toml::array parts;
     for (const DomainPrimitive& p : c.domain->parts) parts.push_back(domain_part(p));
     root.insert("domain", toml::table{{"parts", std::move(parts)}});
-  } else {
+  } else if (!c.mesh) {
     root.insert("plate", toml::table{{"length", c.length}, {"height", c.height}, {"thickness", c.thickness}});
   }
   toml::table lattice;
-  if (c.lattice_kind == LatticeKind::random) {
-    lattice.insert("kind", "random");
-    lattice.insert("seed", static_cast<std::int64_t>(c.lattice_seed));
+  lattice.insert("kind", lattice_kind_name(c.lattice_kind));
+  if (c.lattice_kind == LatticeKind::random) lattice.insert("seed", static_cast<std::int64_t>(c.lattice_seed));
+  if (c.lattice_kind == LatticeKind::hex && is_triangulated(c)) {
+    lattice.insert("angle", c.lattice_angle);
+    lattice.insert("origin", toml::array{c.lattice_node.x, c.lattice_node.y});
   }
-  if (c.subdivisions)
+  if (c.lattice_kind == LatticeKind::mesh) {
+    // Absolute: the resolved case sits in the output folder, not beside the case.
+    if (c.mesh_element_size)
+      lattice.insert("element_size", *c.mesh_element_size);
+    else
+      lattice.insert("file", std::filesystem::absolute(c.mesh_file).lexically_normal().string());
+  } else if (c.subdivisions) {
     lattice.insert("subdivisions", *c.subdivisions);
-  else
+  } else {
     lattice.insert("spacing", *c.spacing);
+  }
   if (c.rows) lattice.insert("rows", *c.rows);
   lattice.insert("boundary", c.boundary == BoundaryTreatment::paper ? "paper" : "consistent");
   root.insert("lattice", std::move(lattice));

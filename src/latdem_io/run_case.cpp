@@ -403,6 +403,9 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   observe(sim, built, observed);
   const std::vector<double>& last = observed;
   std::size_t k = 0;
+  // Always present, empty when the case has none: readers need not test for them.
+  summary["probes"] = nlohmann::json::object();
+  summary["walls"] = nlohmann::json::object();
   for (const Probe& p : built.probes) {
     const Vec2 x = sim.model().reference_position[p.node];
     summary["probes"][p.name] = {

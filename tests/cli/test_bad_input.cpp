@@ -290,7 +290,7 @@ std::vector<BadInput> bad_inputs() {
        .expected = {"walls[0]", "both are free"}});
   add({.name = "probe_outside_plate",
        .edits = {set("at", marked("at = [0.5, 0.05]"))},
-       .expected = {"probes[0].at", "outside the plate"}});
+       .expected = {"probes[0].at", "outside the specimen"}});
   add({.name = "two_walls_prescribe_same_component",
        .edits = {append("[[walls]]\nname = \"AB2\"\n" + marked("nodes = \"left\"") + "\nux = \"fixed\"\n")},
        .expected = {"walls[2].nodes", "'AB'", "'AB2'", "both prescribe ux"}});

@@ -43,6 +43,13 @@ TEST(Install, IntoAPrefixGivesABinaryThatRunsTheInstalledCases) {
   ASSERT_TRUE(summary.good());
   EXPECT_EQ(nlohmann::json::parse(summary)["steps"], 44069);
 
+  // A mesh case, whose Gmsh module is installed beside the binary's prefix.
+  EXPECT_TRUE(fs::exists(prefix.path() / "lib" / "latdem" / "liblatdem_gmsh.so"));
+  EXPECT_TRUE(fs::exists(cases / "meshes" / "notched-beam.geo"));
+  const auto mesh = run("check '" + (cases / "notched-beam-3pb-mesh.toml").string() + "'");
+  EXPECT_EQ(mesh.exit_status, 0) << mesh.output;
+  EXPECT_NE(mesh.output.find("physical groups"), std::string::npos) << mesh.output;
+
   // The installed study plots with the installed tools.
   std::ofstream(work.path() / "study.toml") << "case = '" << (cases / "plate-elastic.toml").string() << "'\n"
                                             << "poisson_ratios = [0.3]\nmodels = ['k1', 'fem']\n"

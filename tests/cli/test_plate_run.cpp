@@ -104,6 +104,20 @@ TEST_F(PlateRun, QuietPrintsOneLineNamingTheCaseAndItsResults) {
       << r.output;
 }
 
+TEST_F(PlateRun, QuietWorksForACaseWithoutProbesOrWalls) {
+  // A free plate: nothing to report but the steps, and the summary still
+  // holds (empty) probes and walls.
+  const fs::path quiet = tmp_->path() / "free";
+  const auto r = latdem::test::run_latdem(std::string("run cases/plate-elastic.toml ") + kReduced +
+                                              " --set walls=[] --set probes=[] -q --out '" + quiet.string() + "'",
+                                          LATDEM_SOURCE_DIR);
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_NE(r.output.find(": done, 44069 steps in "), std::string::npos) << r.output;
+  const json s = read_json(quiet / "summary.json");
+  EXPECT_TRUE(s["probes"].is_object() && s["probes"].empty());
+  EXPECT_TRUE(s["walls"].is_object() && s["walls"].empty());
+}
+
 TEST_F(PlateRun, SummaryReportsTheThreadsTheStepRanOn) {
   // 172 particles run on one thread whatever --threads allows (a second
   // costs more than it gives below 30000 particles): the summary says so.

@@ -156,7 +156,7 @@ TEST(RandomLatticeCase, WhatARandomLatticeCannotTakeIsRefusedByName) {
   std::string k1 = random_plate();
   k1.replace(k1.find("\"triangle_springs\""), 18, "\"k1\"");
   refused(k1, "springs.model", "use \"triangle_springs\"");
-  refused(random_plate("", "[fracture]\nstrength = 1e6\n"), "fracture", "not yet defined on a random lattice");
+  refused(random_plate("", "[fracture]\nstrength = 1e6\n"), "fracture", "not yet defined on lattice.kind = \"random\"");
   std::string coarse = random_plate();
   coarse.replace(coarse.find("spacing = 0.005"), 15, "spacing = 0.08");
   refused(coarse, "lattice.spacing", "at most half the plate's smaller side");
@@ -244,14 +244,15 @@ TEST(RandomLatticeCase, BadGeometryIsRefusedByName) {
   const auto r = latdem::test::run_latdem("check bad.toml", dir.path());
   EXPECT_EQ(r.exit_status, 2) << r.output;
   EXPECT_NE(r.output.find("plate.length: with a [domain]"), std::string::npos) << r.output;
-  // The regular lattice does not cover a domain yet.
+  // The regular lattice on a domain is clipped to it: it has no rows.
   std::string hex = head + square;
   hex.replace(hex.find("kind = \"random\"\n"), 16, "");
   hex.replace(hex.find("spacing = 0.005"), 15, "subdivisions = 20");
   std::ofstream(dir.path() / "bad.toml") << hex;
   const auto h = latdem::test::run_latdem("check bad.toml", dir.path());
   EXPECT_EQ(h.exit_status, 2) << h.output;
-  EXPECT_NE(h.output.find("lattice.kind"), std::string::npos) << h.output;
+  EXPECT_NE(h.output.find("lattice.subdivisions"), std::string::npos) << h.output;
+  EXPECT_NE(h.output.find("without rows"), std::string::npos) << h.output;
 }
 
 TEST(RandomLatticeCase, InitialVelocitiesComeFromTheCaseAndReadBack) {

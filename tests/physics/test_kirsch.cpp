@@ -1,11 +1,14 @@
 // The plate with a circular hole in uniaxial tension (cases/plate-with-hole.toml)
-// on a random lattice: the hoop stress at the hole's edge, where the tension
+// on a random lattice and on Gmsh's mesh of the same domain: the hoop stress at the hole's edge, where the tension
 // crosses it, is about 3 times the remote stress (Kirsch's solution for an
 // infinite plate; Heywood's finite-width factor gives 3.03 for d/W = 0.1).
 // Static, from the assembled stiffness.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/linear_statics.hpp"
@@ -13,9 +16,10 @@
 
 using namespace latdem;
 
-TEST(Kirsch, TheHoopStressAtTheHoleIsThreeTimesTheRemoteStressOnAFineRandomLattice) {
-  const io::BuiltCase b = io::build_case(
-      io::load_case(std::string(LATDEM_SOURCE_DIR) + "/cases/plate-with-hole.toml", {"lattice.spacing=0.001"}));
+namespace {
+
+/// The hoop stress at the hole's edge over the remote stress, static.
+double stress_concentration(const io::BuiltCase& b) {
   const LatticeModel& model = b.setup.model;
   const auto& x = b.lattice.position;
   // Bottom on rollers, top pulled by delta; one corner held in x.
@@ -46,7 +50,7 @@ TEST(Kirsch, TheHoopStressAtTheHoleIsThreeTimesTheRemoteStressOnAFineRandomLatti
     const double d = norm(x[n] - (centre + Vec2{radius, 0.0}));
     if (d < best) best = d, edge_node = n;
   }
-  ASSERT_LT(best, 1e-12);
+  EXPECT_LT(best, 1e-12);
   double strain = 0.0;
   int springs = 0;
   for (std::size_t e = 0; e < model.springs.size(); ++e) {
@@ -57,9 +61,31 @@ TEST(Kirsch, TheHoopStressAtTheHoleIsThreeTimesTheRemoteStressOnAFineRandomLatti
     strain += dot(model.springs.rest_direction[e], u[j] - u[i]) / model.springs.rest_length[e];
     ++springs;
   }
-  ASSERT_EQ(springs, 2);
+  EXPECT_EQ(springs, 2);
   const double hoop = 30e9 * strain / springs;
-  const double kt = hoop / remote;
+  return hoop / remote;
+}
+
+const std::string kCase = std::string(LATDEM_SOURCE_DIR) + "/cases/plate-with-hole.toml";
+
+}  // namespace
+
+TEST(Kirsch, TheHoopStressAtTheHoleIsThreeTimesTheRemoteStressOnAFineRandomLattice) {
+  const double kt = stress_concentration(io::build_case(io::load_case(kCase, {"lattice.spacing=0.001"})));
+  RecordProperty("stress_concentration", std::to_string(kt));
+  EXPECT_NEAR(kt, 3.03, 0.05 * 3.03);
+}
+
+TEST(Kirsch, TheHoopStressAtTheHoleIsThreeTimesTheRemoteStressOnAGmshMesh) {
+  // The same case with Gmsh's triangles of the domain at the same size.
+  std::ifstream in(kCase);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string mesh = text.str();
+  const std::string random_lattice =
+      mesh.substr(mesh.find("kind = \"random\""), mesh.find("[material]") - mesh.find("kind = \"random\""));
+  mesh.replace(mesh.find(random_lattice), random_lattice.size(), "kind = \"mesh\"\nelement_size = 0.001\n\n");
+  const double kt = stress_concentration(io::build_case(io::parse_case(mesh, "plate-with-hole-mesh.toml")));
   RecordProperty("stress_concentration", std::to_string(kt));
   EXPECT_NEAR(kt, 3.03, 0.05 * 3.03);
 }

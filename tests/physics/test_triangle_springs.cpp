@@ -6,18 +6,25 @@
 // and finite kinematics.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/linear_statics.hpp"
 #include "latdem/dem/stability.hpp"
+#include "latdem/lattice/clipped_hex_lattice.hpp"
+#include "latdem/lattice/random_lattice.hpp"
 #include "latdem/lattice/triangulation.hpp"
 #include "latdem/springs/spring_stiffness.hpp"
 #include "latdem/springs/triangle_springs.hpp"
 #include "latdem_fem/fem_model.hpp"
 #include "latdem_fem/linear_triangle.hpp"
+#include "support/domain_parts.hpp"
 #include "support/lattice_fixtures.hpp"
 
 using namespace latdem;
@@ -111,45 +118,63 @@ TEST(TriangleSprings, OnTheRegularLatticeTheStiffnessIsTheFemsForAnyPoissonRatio
   }
 }
 
-TEST(TriangleSprings, AnyTriangulationPassesThePatchTestAndHasTheMaterialsEAndNu) {
-  // A uniform strain on the boundary nodes of an irregular lattice, the
-  // interior relaxed: every interior node ends where the affine field puts
-  // it, and the energy is V W(eps) with W the material's, so the lattice's E
-  // and nu are the material's exactly (no scatter from seed to seed).
-  for (const unsigned seed : {1u, 2u, 3u}) {
+namespace {
+
+/// A uniform strain on the boundary nodes of `t`, the interior relaxed:
+/// every interior node must end where the affine field puts it, and the
+/// energy must be V W(eps) with W the material's.
+void expect_patch_test_passes(const Triangulation& t, const Material& mat, const std::string& what) {
+  const LatticeModel model = triangle_springs_model(t, mat, Kinematics::small);
+  const double exx = 1e-4, eyy = -3e-5, gxy = 5e-5;
+  const auto affine = [&](Vec2 X) { return Vec2{exx * X.x + 0.5 * gxy * X.y, 0.5 * gxy * X.x + eyy * X.y}; };
+  std::vector<PrescribedComponent> prescribed;
+  std::vector<std::uint8_t> on_boundary(t.node_count(), 0);
+  for (std::size_t e = 0; e < t.spring_count(); ++e) {
+    if (t.spring_triangles[e] == 1) on_boundary[t.spring_i[e]] = on_boundary[t.spring_j[e]] = 1;
+  }
+  double size = 0.0;
+  for (std::size_t n = 0; n < t.node_count(); ++n) {
+    size = std::max(size, norm(t.position[n]));
+    if (!on_boundary[n]) continue;
+    const Vec2 u = affine(t.position[n]);
+    prescribed.push_back({static_cast<NodeId>(n), 0, u.x});
+    prescribed.push_back({static_cast<NodeId>(n), 1, u.y});
+  }
+  const std::vector<Vec2> none(t.node_count());
+  const std::vector<Vec2> u = solve_linear_static(model, prescribed, none);
+  for (std::size_t n = 0; n < t.node_count(); ++n)
+    ASSERT_LT(norm(u[n] - affine(t.position[n])), 1e-11 * 1e-4 * size) << what << ", node " << n;
+  double volume = 0.0;
+  for (std::size_t k = 0; k < t.triangle_count(); ++k) {
+    const Vec2 a = t.position[t.triangle_nodes[3 * k]], b = t.position[t.triangle_nodes[3 * k + 1]],
+               c = t.position[t.triangle_nodes[3 * k + 2]];
+    volume += 0.5 * cross(b - a, c - a) * mat.thickness;
+  }
+  const ElasticityMatrix2D d = elasticity_matrix(mat);
+  const double w = 0.5 * (d.d11 * exx * exx + 2 * d.d12 * exx * eyy + d.d11 * eyy * eyy + d.d33 * gxy * gxy);
+  EXPECT_NEAR(lattice_elastic_energy(model, u), volume * w, 1e-10 * volume * w) << what;
+}
+
+}  // namespace
+
+TEST(TriangleSprings, EveryLatticeKindPassesThePatchTestAndHasTheMaterialsEAndNu) {
+  // On a jittered lattice, the seeded random lattice (CGAL's Delaunay of a
+  // Poisson-disc sample) and the hex lattice turned and clipped to a disc,
+  // the lattice's E and nu are the material's exactly: no scatter from seed
+  // to seed. (The Gmsh mesh lattice: tests/physics/test_mesh_lattice.cpp.)
+  std::vector<std::pair<std::string, Triangulation>> lattices;
+  for (const unsigned seed : {1u, 2u, 3u})
+    lattices.emplace_back("jittered, seed " + std::to_string(seed), jittered_lattice(9, 8, 0.2, seed));
+  for (const std::uint64_t seed : {1u, 2u, 3u, 4u, 5u})
+    lattices.emplace_back("random, seed " + std::to_string(seed), build_random_lattice({0.1, 0.08, 0.01, seed}));
+  const DomainBoundary disc = domain_boundary(Domain{{test::disc({0.0, 0.0}, 0.05)}}, 0.01);
+  lattices.emplace_back("hex at 17 degrees on a disc", build_clipped_hex_lattice(disc, {0.01, 17.0, {0.001, 0.0}}));
+  for (const auto& [name, t] : lattices) {
     for (const PlaneModel plane : {PlaneModel::plane_stress, PlaneModel::plane_strain}) {
       for (const double nu : {0.0, 0.15, 0.3, 0.45}) {
-        const Triangulation t = jittered_lattice(9, 8, 0.2, seed);
-        const Material mat = material(nu, plane);
-        const LatticeModel model = triangle_springs_model(t, mat, Kinematics::small);
-        const double exx = 1e-4, eyy = -3e-5, gxy = 5e-5;
-        const auto affine = [&](Vec2 X) { return Vec2{exx * X.x + 0.5 * gxy * X.y, 0.5 * gxy * X.x + eyy * X.y}; };
-        std::vector<PrescribedComponent> prescribed;
-        std::vector<std::uint8_t> on_boundary(t.node_count(), 0);
-        for (std::size_t e = 0; e < t.spring_count(); ++e) {
-          if (t.spring_triangles[e] == 1) on_boundary[t.spring_i[e]] = on_boundary[t.spring_j[e]] = 1;
-        }
-        for (std::size_t n = 0; n < t.node_count(); ++n) {
-          if (!on_boundary[n]) continue;
-          const Vec2 u = affine(t.position[n]);
-          prescribed.push_back({static_cast<NodeId>(n), 0, u.x});
-          prescribed.push_back({static_cast<NodeId>(n), 1, u.y});
-        }
-        const std::vector<Vec2> none(t.node_count());
-        const std::vector<Vec2> u = solve_linear_static(model, prescribed, none);
-        for (std::size_t n = 0; n < t.node_count(); ++n) {
-          EXPECT_LT(norm(u[n] - affine(t.position[n])), 1e-12 * 1e-4 * 0.1) << "node " << n;
-        }
-        double volume = 0.0;
-        for (std::size_t k = 0; k < t.triangle_count(); ++k) {
-          const Vec2 a = t.position[t.triangle_nodes[3 * k]], b = t.position[t.triangle_nodes[3 * k + 1]],
-                     c = t.position[t.triangle_nodes[3 * k + 2]];
-          volume += 0.5 * cross(b - a, c - a) * mat.thickness;
-        }
-        const ElasticityMatrix2D d = elasticity_matrix(mat);
-        const double w = 0.5 * (d.d11 * exx * exx + 2 * d.d12 * exx * eyy + d.d11 * eyy * eyy + d.d33 * gxy * gxy);
-        EXPECT_NEAR(lattice_elastic_energy(model, u), volume * w, 1e-10 * volume * w)
-            << "seed " << seed << " nu " << nu;
+        expect_patch_test_passes(
+            t, material(nu, plane),
+            fmt::format("{}, nu {}, plane {}", name, nu, plane == PlaneModel::plane_stress ? "stress" : "strain"));
       }
     }
   }

@@ -1,6 +1,7 @@
 #include "latdem/lattice/triangulation.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -71,6 +72,57 @@ std::vector<NodeId> isolated_nodes(const Triangulation& t) {
   for (std::size_t k = 0; k < used.size(); ++k)
     if (used[k] == 0) out.push_back(static_cast<NodeId>(k));
   return out;
+}
+
+Triangulation renumbered_by_band(const Triangulation& t, double band_width) {
+  std::vector<NodeId> new_id;
+  return renumbered_by_band(t, band_width, new_id);
+}
+
+Triangulation renumbered_by_band(const Triangulation& t, double band_width, std::vector<NodeId>& new_id) {
+  if (!(std::isfinite(band_width) && band_width > 0.0))
+    throw std::invalid_argument("renumbering by band: the band width " + std::to_string(band_width) +
+                                " m is not finite and positive");
+  const std::size_t n = t.node_count();
+  struct Keyed {
+    double band;
+    Vec2 p;
+    NodeId old;
+  };
+  std::vector<Keyed> keyed(n);
+  for (std::size_t k = 0; k < n; ++k)
+    keyed[k] = {std::floor(t.position[k].y / band_width), t.position[k], static_cast<NodeId>(k)};
+  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) {
+    return a.band != b.band ? a.band < b.band
+           : a.p.x != b.p.x ? a.p.x < b.p.x
+           : a.p.y != b.p.y ? a.p.y < b.p.y
+                            : a.old < b.old;
+  });
+  new_id.assign(n, 0);
+  std::vector<Vec2> position(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    new_id[keyed[k].old] = static_cast<NodeId>(k);
+    position[k] = keyed[k].p;
+  }
+  // Triangles mapped through, each rotated to start at its lowest node (a
+  // rotation keeps it counter-clockwise), sorted: the canonical order the band
+  // schedule reads (triangles sorted by their lowest node).
+  struct Triangle {
+    NodeId v[3];
+  };
+  std::vector<Triangle> triangles(t.triangle_count());
+  for (std::size_t k = 0; k < triangles.size(); ++k) {
+    Triangle& tri = triangles[k];
+    for (int c = 0; c < 3; ++c) tri.v[c] = new_id[t.triangle_nodes[3 * k + static_cast<std::size_t>(c)]];
+    std::rotate(tri.v, std::min_element(tri.v, tri.v + 3), tri.v + 3);
+  }
+  std::sort(triangles.begin(), triangles.end(), [](const Triangle& a, const Triangle& b) {
+    return std::lexicographical_compare(a.v, a.v + 3, b.v, b.v + 3);
+  });
+  std::vector<NodeId> nodes;
+  nodes.reserve(3 * triangles.size());
+  for (const Triangle& tri : triangles) nodes.insert(nodes.end(), tri.v, tri.v + 3);
+  return triangulation_from_triangles(std::move(position), std::move(nodes));
 }
 
 }  // namespace latdem

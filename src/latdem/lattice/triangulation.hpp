@@ -37,4 +37,18 @@ Triangulation triangulation_of(const HexLattice& lattice);
 /// Nodes that belong to no triangle (they would have no spring and no mass).
 std::vector<NodeId> isolated_nodes(const Triangulation& t);
 
+/// The same triangulation with its nodes renumbered by the row band
+/// floor(y / band_width), then by x, then by y (then by the old id, for nodes
+/// at one position), the order random_lattice.cpp's sort_by_band gives, so
+/// that band_schedule_by_connectivity cuts it into slabs of y. Each triangle,
+/// mapped through, starts at its lowest node (still counter-clockwise), the
+/// triangles sorted by their nodes, and the edges rebuilt by
+/// triangulation_from_triangles. Positions are permuted, bitwise unchanged. Throws
+/// std::invalid_argument for a band_width that is not finite and positive.
+Triangulation renumbered_by_band(const Triangulation& t, double band_width);
+
+/// The same, also giving the permutation: new_id[old] is the old node's id in
+/// the result (new_id has node_count() entries), so node sets can follow.
+Triangulation renumbered_by_band(const Triangulation& t, double band_width, std::vector<NodeId>& new_id);
+
 }  // namespace latdem
