@@ -1,5 +1,6 @@
 # Case files, result writers and the run driver around the engine.
 add_library(latdem_io
+  atomic_file.cpp
   toml_reader.cpp
   case_loader.cpp
   case_setup.cpp

@@ -1,12 +1,14 @@
 #include "latdem_io/checkpoint.hpp"
 
-#include <algorithm>
-#include <cstring>
+#include "latdem_io/atomic_file.hpp"
+
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
+#include <algorithm>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace latdem::io {
 namespace {
@@ -44,7 +46,8 @@ class Writer {
 
 class Reader {
  public:
-  Reader(const std::uint8_t* data, std::size_t size, std::string what) : p_(data), end_(data + size), what_(std::move(what)) {}
+  Reader(const std::uint8_t* data, std::size_t size, std::string what)
+      : p_(data), end_(data + size), what_(std::move(what)) {}
   template <class T>
   T get() {
     T x;
@@ -163,33 +166,6 @@ DriverState read_driver(Reader& r) {
   return d;
 }
 
-void write_all_and_sync(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error(fmt::format("cannot create {}: {}", path.string(), std::strerror(errno)));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      throw std::runtime_error(fmt::format("cannot write {}: {}", path.string(), std::strerror(err)));
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    throw std::runtime_error(fmt::format("cannot flush {} to disk: {}", path.string(), std::strerror(errno)));
-  }
-}
-
-void sync_folder(const fs::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-}
-
 std::vector<fs::path> checkpoint_files(const fs::path& dir) {
   std::vector<fs::path> files;
   std::error_code ec;
@@ -219,7 +195,8 @@ std::vector<std::uint8_t> encode_checkpoint(const Checkpoint& c) {
   w.put(kByteOrder);
   w.put(c.case_hash);
   w.put<std::uint32_t>(2);
-  for (auto [tag, body] : {std::pair{kSimulation, simulation_section(c.simulation)}, std::pair{kDriver, driver_section(c.driver)}}) {
+  for (auto [tag, body] :
+       {std::pair{kSimulation, simulation_section(c.simulation)}, std::pair{kDriver, driver_section(c.driver)}}) {
     w.put<std::uint32_t>(tag);
     w.put<std::uint64_t>(body.size());
     w.put_raw(body.data(), body.size());
@@ -248,7 +225,8 @@ Checkpoint decode_checkpoint(const std::uint8_t* data, std::size_t size) {
     const auto bytes = r.get<std::uint64_t>();
     if (bytes > r.left()) r.fail(fmt::format("section {} is truncated", k));
     const std::uint8_t* body = r.take(static_cast<std::size_t>(bytes));
-    if (r.get<std::uint64_t>() != fnv1a64(body, static_cast<std::size_t>(bytes))) r.fail(fmt::format("section {} fails its checksum", k));
+    if (r.get<std::uint64_t>() != fnv1a64(body, static_cast<std::size_t>(bytes)))
+      r.fail(fmt::format("section {} fails its checksum", k));
     Reader section(body, static_cast<std::size_t>(bytes), fmt::format("checkpoint section {}", k));
     if (tag == kSimulation) {
       c.simulation = read_simulation(section);
@@ -272,16 +250,9 @@ fs::path write_checkpoint(const fs::path& run_dir, const Checkpoint& c) {
   const fs::path dir = run_dir / "checkpoints";
   fs::create_directories(dir);
   const fs::path target = dir / fmt::format("checkpoint-{:012d}.lck", c.simulation.steps);
-  const fs::path tmp = target.string() + ".tmp";
-  try {
-    write_all_and_sync(tmp, encode_checkpoint(c));
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
-  }
-  fs::rename(tmp, target);
-  sync_folder(dir);
+  const std::vector<std::uint8_t> bytes = encode_checkpoint(c);
+  write_file_atomically(target, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                        Durability::synced);
   // Keep the newest two: if the newest is ever unreadable the one before it is still there.
   auto files = checkpoint_files(dir);
   for (std::size_t k = 0; k + 2 < files.size(); ++k) {

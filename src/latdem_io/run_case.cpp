@@ -9,6 +9,7 @@
 
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/dem/triangle_stress.hpp"
+#include "latdem_io/atomic_file.hpp"
 #include "latdem_io/case_error.hpp"
 #include "latdem_io/checkpoint.hpp"
 #include "latdem_io/fracture_output.hpp"
@@ -20,16 +21,6 @@ namespace latdem::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-void write_text_file(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
-  }
-  fs::rename(tmp, path);
-}
 
 /// Time averages over [0, t] by the trapezoidal rule, step by step.
 class TimeAverage {
@@ -199,7 +190,7 @@ void check_bounded(const Simulation& sim, double length_scale, const fs::path& d
     };
     j["displacement"] = {number(u[n].x), number(u[n].y)};
     j["velocity"] = {number(v[n].x), number(v[n].y)};
-    write_text_file(dir / "blowup.json", j.dump(2) + "\n");
+    write_file_atomically(dir / "blowup.json", j.dump(2) + "\n");
     if (snapshots) snapshots->write(sim);
     throw BlowUpError(what);
   }
@@ -256,7 +247,7 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   Simulation sim(std::move(built.setup));
   const Checkpoint* resume = options.resume;
   // A resumed run keeps the resolved case it started with: its hash ties the checkpoints to it.
-  if (resume == nullptr) write_text_file(dir / "resolved-case.toml", resolved);
+  if (resume == nullptr) write_file_atomically(dir / "resolved-case.toml", resolved);
   const std::uint64_t case_hash = resume != nullptr ? resume->case_hash : fnv1a64(resolved.data(), resolved.size());
 
   std::vector<std::string> columns = {"step", "time"};
@@ -431,7 +422,7 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
     summary["energy"]["fracture"] = sim.fracture_energy();
     summary["fracture"] = fracture->summary(sim);
   }
-  write_text_file(dir / "summary.json", summary.dump(2) + "\n");
+  write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
   return summary;
 }
 

@@ -1,5 +1,7 @@
 #include "latdem_io/vtu_writer.hpp"
 
+#include "latdem_io/atomic_file.hpp"
+
 #include <fmt/format.h>
 
 #include <bit>
@@ -19,7 +21,7 @@ namespace {
 /// memcpy, so the file is LittleEndian whatever the host's byte order.
 class LeSink {
  public:
-  explicit LeSink(std::ofstream& out) : out_(out) { buffer_.reserve(kChunk); }
+  explicit LeSink(std::ostream& out) : out_(out) { buffer_.reserve(kChunk); }
   LeSink(const LeSink&) = delete;
   LeSink& operator=(const LeSink&) = delete;
 
@@ -44,7 +46,7 @@ class LeSink {
 
  private:
   static constexpr std::size_t kChunk = std::size_t{1} << 16;
-  std::ofstream& out_;
+  std::ostream& out_;
   std::vector<char> buffer_;
 };
 
@@ -124,32 +126,6 @@ void append_data_array_xml(std::string& xml, const ArraySpec& a) {
   if (!a.name.empty()) xml += fmt::format(" Name=\"{}\"", xml_escape(a.name));
   if (a.components != 1) xml += fmt::format(" NumberOfComponents=\"{}\"", a.components);
   xml += fmt::format(" format=\"appended\" offset=\"{}\"/>\n", a.offset);
-}
-
-/// Writes `write` to path + ".tmp", then renames it over path; removes the
-/// temporary on any failure so no stray half file is left behind.
-void write_atomically(const std::filesystem::path& path, const char* who,
-                      const std::function<void(std::ofstream&)>& write) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  const auto fail = [&](const std::string& why) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error(fmt::format("{}: {} '{}'", who, why, path.string()));
-  };
-  {
-    // errno names the cause (no space left, permission, file too large);
-    // iostreams keep it from the failing call on the C libraries latdem uses.
-    errno = 0;
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail(fmt::format("cannot open ({}) for writing", errno != 0 ? std::strerror(errno) : "unknown error"));
-    write(out);
-    out.close();
-    if (!out) fail(fmt::format("write failed ({}) for", errno != 0 ? std::strerror(errno) : "unknown error"));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) fail(fmt::format("cannot rename temporary ({}) to", ec.message()));
 }
 
 }  // namespace
@@ -269,7 +245,7 @@ void write_vtu(const std::filesystem::path& path, const VtuPieces& pieces) {
   xml += "  </UnstructuredGrid>\n";
   xml += "  <AppendedData encoding=\"raw\">\n   _";
 
-  write_atomically(path, "write_vtu", [&](std::ofstream& out) {
+  write_file_atomically(path, [&](std::ostream& out) {
     out.write(xml.data(), static_cast<std::streamsize>(xml.size()));
     LeSink sink(out);
     for (const ArraySpec* a : order) {
@@ -296,8 +272,7 @@ void PvdCollection::add(double time, const std::string& relative_file, int part)
   }
   xml += "  </Collection>\n";
   xml += "</VTKFile>\n";
-  write_atomically(path_, "PvdCollection::add",
-                   [&](std::ofstream& out) { out.write(xml.data(), static_cast<std::streamsize>(xml.size())); });
+  write_file_atomically(path_, xml);
 }
 
 }  // namespace latdem::io
