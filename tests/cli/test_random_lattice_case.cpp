@@ -12,6 +12,7 @@
 #include "latdem_io/case_setup.hpp"
 #include "latdem_io/resolved_case.hpp"
 #include "support/cli.hpp"
+#include "support/side_by_side.hpp"
 
 using namespace latdem;
 namespace fs = std::filesystem;
@@ -71,18 +72,10 @@ TEST(RandomLatticeCase, TriangleSpringsAreTheFemOnTheSameRandomTriangles) {
     const io::BuiltCase dem_case = built(random_plate(), common);
     Simulation dem(dem_case.setup);
     Simulation fem(built(random_plate(), fem_overrides).setup);
-    double worst = 0.0, largest = 0.0;
-    for (int s = 1; s <= 1500; ++s) {
-      dem.step();
-      fem.step();
-      if (s % 100 != 0) continue;
-      for (std::size_t n = 0; n < dem_case.lattice.node_count(); ++n) {
-        worst = std::max(worst, norm(dem.displacement()[n] - fem.displacement()[n]));
-        largest = std::max(largest, norm(dem.displacement()[n]));
-      }
-    }
-    EXPECT_GT(largest, 1e-4);
-    EXPECT_LT(worst, 1e-10 * largest) << "nu = " << nu;
+    const test::SideBySide r = test::run_side_by_side(dem, fem, 1500, 100);
+    EXPECT_GT(r.largest_displacement, 1e-4);
+    EXPECT_LT(r.worst_displacement, 1e-10 * r.largest_displacement) << "nu = " << nu;
+    EXPECT_LT(r.worst_reaction, 1e-10 * r.largest_reaction) << "nu = " << nu;
   }
 }
 

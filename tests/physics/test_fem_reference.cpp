@@ -12,6 +12,7 @@
 #include "latdem_io/run_case.hpp"
 #include "support/cli.hpp"
 #include "support/lattice_fixtures.hpp"
+#include "support/side_by_side.hpp"
 
 using namespace latdem;
 
@@ -97,22 +98,11 @@ TEST(FemReference, DemWithConsistentBoundaryAndFemAreOneSystemAtOneThird) {
   Simulation dem(dem_case.setup);
   Simulation fem(plate_case(fem_overrides).setup);
   ASSERT_EQ(dem.dt(), fem.dt());
-  double worst = 0.0, largest = 0.0, worst_reaction = 0.0, largest_reaction = 0.0;
-  for (int s = 1; s <= 20000; ++s) {
-    dem.step();
-    fem.step();
-    if (s % 500 != 0) continue;
-    for (std::size_t n = 0; n < dem_case.lattice.node_count(); ++n) {
-      worst = std::max(worst, norm(dem.displacement()[n] - fem.displacement()[n]));
-      largest = std::max(largest, norm(dem.displacement()[n]));
-    }
-    worst_reaction = std::max(worst_reaction, norm(dem.wall_reaction(0) - fem.wall_reaction(0)));
-    largest_reaction = std::max(largest_reaction, norm(dem.wall_reaction(0)));
-  }
-  EXPECT_GT(largest, 1e-4);
-  RecordProperty("worst_relative", std::to_string(worst / largest));
-  EXPECT_LT(worst, 1e-10 * largest);
-  EXPECT_LT(worst_reaction, 1e-10 * largest_reaction);
+  const test::SideBySide r = test::run_side_by_side(dem, fem, 20000, 500);
+  EXPECT_GT(r.largest_displacement, 1e-4);
+  RecordProperty("worst_relative", std::to_string(r.worst_displacement / r.largest_displacement));
+  EXPECT_LT(r.worst_displacement, 1e-10 * r.largest_displacement);
+  EXPECT_LT(r.worst_reaction, 1e-10 * r.largest_reaction);
 }
 
 TEST(FemReference, TriangleSpringsAndFemAreOneSystemAtAnyPoissonRatio) {
@@ -129,18 +119,9 @@ TEST(FemReference, TriangleSpringsAndFemAreOneSystemAtAnyPoissonRatio) {
     Simulation dem(dem_case.setup);
     Simulation fem(plate_case(fem_overrides).setup);
     ASSERT_EQ(dem.dt(), fem.dt());
-    double worst = 0.0, largest = 0.0;
-    for (int s = 1; s <= 6000; ++s) {
-      dem.step();
-      fem.step();
-      if (s % 500 != 0) continue;
-      for (std::size_t n = 0; n < dem_case.lattice.node_count(); ++n) {
-        worst = std::max(worst, norm(dem.displacement()[n] - fem.displacement()[n]));
-        largest = std::max(largest, norm(dem.displacement()[n]));
-      }
-    }
-    EXPECT_GT(largest, 1e-4);
-    EXPECT_LT(worst, 1e-10 * largest) << "nu = " << nu;
+    const test::SideBySide r = test::run_side_by_side(dem, fem, 6000, 500);
+    EXPECT_GT(r.largest_displacement, 1e-4);
+    EXPECT_LT(r.worst_displacement, 1e-10 * r.largest_displacement) << "nu = " << nu;
   }
 }
 

@@ -3,8 +3,8 @@
 // spring takes the area terms of its two triangles with it.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <Eigen/Dense>
+#include <cmath>
 #include <random>
 
 #include "latdem/dem/area_forces.hpp"
@@ -16,6 +16,7 @@
 #include "latdem_fem/fem_model.hpp"
 #include "latdem_io/case_setup.hpp"
 #include "support/lattice_fixtures.hpp"
+#include "support/side_by_side.hpp"
 
 using namespace latdem;
 
@@ -27,7 +28,8 @@ TEST(SpringAreaModel, IsTheLinearTriangleFemOnTheSameNodesForAnyNu) {
     for (double nu : {-0.3, 0.1, 0.25, 0.45}) {
       Material m = test::paper_material(nu);
       m.plane = plane;
-      const LatticeModel dem = build_lattice_model(lat, m, {SpringModel::central_area, Kinematics::small, BoundaryTreatment::consistent});
+      const LatticeModel dem =
+          build_lattice_model(lat, m, {SpringModel::central_area, Kinematics::small, BoundaryTreatment::consistent});
       const auto fem = fem::LinearTriangleModel::setup(lat, m, Kinematics::small);
       const Eigen::MatrixXd Kd = Eigen::MatrixXd(assemble_small_strain_stiffness(dem));
       const Eigen::MatrixXd Kf = Eigen::MatrixXd(fem.assemble_stiffness());
@@ -40,30 +42,24 @@ TEST(SpringAreaModel, IsTheLinearTriangleFemOnTheSameNodesForAnyNu) {
 
 TEST(SpringAreaModel, PlateHistoriesMatchFemToRoundOffAtNuOneQuarter) {
   const std::string plate = std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml";
-  const std::vector<std::string> common = {"material.poisson_ratio=0.25", "lattice.boundary=consistent", "lattice.subdivisions=63"};
+  const std::vector<std::string> common = {"material.poisson_ratio=0.25", "lattice.boundary=consistent",
+                                           "lattice.subdivisions=63"};
   auto dem_set = common, fem_set = common;
   dem_set.push_back("springs.model=central_area");
   fem_set.push_back("solver=fem");
   const io::BuiltCase dem_case = io::build_case(io::load_case(plate, dem_set));
   Simulation dem(dem_case.setup), fem(io::build_case(io::load_case(plate, fem_set)).setup);
   ASSERT_EQ(dem.dt(), fem.dt());
-  double worst = 0.0, largest = 0.0;
-  for (int s = 1; s <= 20000; ++s) {
-    dem.step();
-    fem.step();
-    if (s % 1000 != 0) continue;
-    for (std::size_t n = 0; n < dem_case.lattice.node_count(); ++n) {
-      worst = std::max(worst, norm(dem.displacement()[n] - fem.displacement()[n]));
-      largest = std::max(largest, norm(dem.displacement()[n]));
-    }
-  }
-  EXPECT_GT(largest, 1e-4);
-  EXPECT_LT(worst, 1e-10 * largest);
+  const test::SideBySide r = test::run_side_by_side(dem, fem, 20000, 1000);
+  EXPECT_GT(r.largest_displacement, 1e-4);
+  EXPECT_LT(r.worst_displacement, 1e-10 * r.largest_displacement);
+  EXPECT_LT(r.worst_reaction, 1e-10 * r.largest_reaction);
 }
 
 TEST(SpringAreaModel, ABrokenSpringRemovesTheAreaTermsOfItsTwoTriangles) {
   const HexLattice lat = test::small_lattice(6, 5);
-  const LatticeModel m = build_lattice_model(lat, test::paper_material(0.45), {SpringModel::central_area, Kinematics::finite});
+  const LatticeModel m =
+      build_lattice_model(lat, test::paper_material(0.45), {SpringModel::central_area, Kinematics::finite});
   std::mt19937 gen(5);
   std::uniform_real_distribution<double> uni(-1e-4, 1e-4);
   std::vector<Vec2> u(m.node_count());
@@ -82,7 +78,8 @@ TEST(SpringAreaModel, ABrokenSpringRemovesTheAreaTermsOfItsTwoTriangles) {
     skipped += touches;
     if (touches) continue;
     TriangleAreaTerms one;
-    one.nodes.assign(m.area.nodes.begin() + 3 * static_cast<std::ptrdiff_t>(t), m.area.nodes.begin() + 3 * static_cast<std::ptrdiff_t>(t) + 3);
+    one.nodes.assign(m.area.nodes.begin() + 3 * static_cast<std::ptrdiff_t>(t),
+                     m.area.nodes.begin() + 3 * static_cast<std::ptrdiff_t>(t) + 3);
     one.springs = {0, 0, 0};
     one.rest_area = {m.area.rest_area[t]};
     one.stiffness = {m.area.stiffness[t]};
@@ -98,11 +95,13 @@ TEST(SpringAreaModel, ASlitLeavesNoAreaTermHoldingThePiecesTogether) {
   // left half still never feels the right half being pulled away.
   const HexLattice lat = test::small_lattice(20, 7);
   const auto cut = springs_crossing(lat, {0.1025, -0.01}, {0.1025, 0.1});
-  LatticeModel m = build_lattice_model(lat, test::paper_material(0.45), {SpringModel::central_area, Kinematics::finite});
+  LatticeModel m =
+      build_lattice_model(lat, test::paper_material(0.45), {SpringModel::central_area, Kinematics::finite});
   SimulationSetup setup{m,
                         {{"left", edge_nodes(lat, LatticeEdge::left), TimeFunction::constant(0.0), std::nullopt},
                          {"right", edge_nodes(lat, LatticeEdge::right), TimeFunction::ramp(0.1, 1.0), std::nullopt}},
-                        {}, 1e-8};
+                        {},
+                        1e-8};
   setup.initially_broken = cut;
   Simulation sim(setup);
   for (int n = 0; n < 2000; ++n) sim.step();
@@ -114,10 +113,12 @@ TEST(SpringAreaModel, ASlitLeavesNoAreaTermHoldingThePiecesTogether) {
 
 TEST(SpringAreaModel, StabilityBoundStaysAboveTheSpectrum) {
   for (double nu : {0.1, 0.45}) {
-    const LatticeModel m = build_lattice_model(test::small_lattice(10, 8), test::paper_material(nu), {SpringModel::central_area});
+    const LatticeModel m =
+        build_lattice_model(test::small_lattice(10, 8), test::paper_material(nu), {SpringModel::central_area});
     const Eigen::MatrixXd K = Eigen::MatrixXd(assemble_small_strain_stiffness(m));
     const double inv_m = 1.0 / m.mass[0];
-    const double exact = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(inv_m * K, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+    const double exact =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(inv_m * K, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
     const double bound = max_frequency_squared_bound(m);
     EXPECT_GE(bound, exact) << nu;
     EXPECT_LT(bound, 2.0 * exact) << nu;
