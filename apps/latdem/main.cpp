@@ -13,6 +13,7 @@
 #include <optional>
 #include <thread>
 
+#include "latdem_io/case_names.hpp"
 #include "latdem_io/case_setup.hpp"
 #include "latdem_io/checkpoint.hpp"
 #include "latdem_io/lammps_export.hpp"
@@ -48,7 +49,7 @@ std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::Built
   } else {
     out += fmt::format("lattice     nx = {}, L = {:.6g} m, {} rows\n", g.subdivisions, g.spacing, g.rows);
   }
-  const char* kinematics = spec.kinematics == latdem::Kinematics::small ? "small" : "finite";
+  const char* kinematics = latdem::io::case_name(latdem::io::kKinematicsNames, spec.kinematics);
   if (spec.solver == latdem::io::Solver::fem) {
     out += fmt::format("counts      {} nodes, {} linear triangles, {} degrees of freedom\n", lat.node_count(),
                        lat.triangle_count(), 2 * lat.node_count());

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "latdem_io/case_names.hpp"
 #include "latdem_io/case_spec.hpp"
 #include "latdem_io/toml_reader.hpp"
 
@@ -346,11 +347,8 @@ void read_clipped_hex_lattice(TableReader& r, CaseSpec& c) {
 
 void read_lattice(TableReader& root, CaseSpec& c) {
   TableReader r(root.table("lattice"), "lattice", root.sources());
-  std::vector<std::string> kinds;
-  for (const auto& k : kLatticeKinds) kinds.emplace_back(k.name);
-  const std::string kind = r.choice("kind", kinds, "hex");
-  for (const auto& k : kLatticeKinds)
-    if (kind == k.name) c.lattice_kind = k.kind;
+  const std::string kind = r.choice("kind", case_names(kLatticeKindNames), "hex");
+  c.lattice_kind = case_value(kLatticeKindNames, kind);
   if (c.lattice_kind == LatticeKind::hex) {
     if (const auto angle = r.optional_number("angle")) {
       if (!std::isfinite(*angle)) r.fail("angle", fmt::format("must be a finite angle in degrees, got {}", *angle));
@@ -378,7 +376,8 @@ void read_lattice(TableReader& root, CaseSpec& c) {
     }
     if (c.lattice_kind == LatticeKind::mesh && r.has("spacing"))
       r.fail("spacing", "a mesh lattice's spacing is its mesh's: give lattice.element_size to set it");
-    if (r.has("boundary") && r.choice("boundary", {"paper", "consistent"}, "consistent") == "paper") {
+    if (r.has("boundary") && case_value(kBoundaryNames, r.choice("boundary", case_names(kBoundaryNames),
+                                                                 "consistent")) == BoundaryTreatment::paper) {
       r.fail("boundary",
              "this lattice's masses are a third of each of a particle's triangles (\"consistent\"); "
              "\"paper\" is the regular lattice's uniform hexagon mass on [plate]'s rectangle");
@@ -405,8 +404,7 @@ void read_lattice(TableReader& root, CaseSpec& c) {
     if (*rows < 2 || *rows > 100'000'000) r.fail("rows", fmt::format("must be an integer in [2, 1e8], got {}", *rows));
     c.rows = static_cast<int>(*rows);
   }
-  const std::string boundary = r.choice("boundary", {"paper", "consistent"}, "paper");
-  c.boundary = boundary == "paper" ? BoundaryTreatment::paper : BoundaryTreatment::consistent;
+  c.boundary = case_value(kBoundaryNames, r.choice("boundary", case_names(kBoundaryNames), "paper"));
   if (nx && c.spacing) r.fail("spacing", "give either lattice.subdivisions or lattice.spacing, not both");
   if (!nx && !c.spacing) r.fail("", "missing key: give lattice.subdivisions (nx) or lattice.spacing (L, m)");
   if (nx) {
@@ -434,8 +432,7 @@ void read_material(TableReader& root, CaseSpec& c) {
   c.poisson_origin = origin_of(r, "poisson_ratio");
   m.density = r.number("density");
   require_positive(r, "density", m.density);
-  m.plane = r.choice("plane", {"stress", "strain"}, "stress") == "stress" ? PlaneModel::plane_stress
-                                                                          : PlaneModel::plane_strain;
+  m.plane = case_value(kPlaneNames, r.choice("plane", case_names(kPlaneNames), "stress"));
   m.thickness = c.thickness;
   r.finish();
 }
@@ -448,8 +445,7 @@ void read_springs(TableReader& root, CaseSpec& c) {
   for (const auto& m : spring_models()) names.emplace_back(m.name);
   c.spring_model = *find_spring_model(r.choice("model", names, "k1"));
   c.spring_origin = origin_of(r, "model");
-  c.kinematics =
-      r.choice("kinematics", {"small", "finite"}, "small") == "small" ? Kinematics::small : Kinematics::finite;
+  c.kinematics = case_value(kKinematicsNames, r.choice("kinematics", case_names(kKinematicsNames), "small"));
   // The FEM reference has no springs: their limits do not apply to it.
   if (c.solver == Solver::fem) {
     r.finish();
@@ -458,7 +454,7 @@ void read_springs(TableReader& root, CaseSpec& c) {
   if (is_triangulated(c) && !is_per_triangle(c.spring_model)) {
     r.fail("model", fmt::format("\"{}\" is calibrated for the regular lattice's rows on [plate]'s rectangle; on "
                                 "lattice.kind = \"{}\"{} use \"triangle_springs\" (docs/theory.md)",
-                                spring_model_name(c.spring_model), lattice_kind_name(c.lattice_kind),
+                                spring_model_name(c.spring_model), case_name(kLatticeKindNames, c.lattice_kind),
                                 c.lattice_kind != LatticeKind::hex ? ""
                                 : c.domain                         ? " on a [domain]"
                                                                    : " at an angle"));
@@ -514,7 +510,8 @@ void read_fracture(TableReader& root, CaseSpec& c) {
   StrengthSpec& s = f.strength;
   s.mean = r.number("strength");
   require_positive(r, "strength", s.mean);
-  const std::string distribution = r.choice("distribution", {"homogeneous", "gaussian", "weibull"}, "homogeneous");
+  const StrengthDistribution distribution =
+      case_value(kDistributionNames, r.choice("distribution", case_names(kDistributionNames), "homogeneous"));
   const auto alpha = r.optional_number("alpha");
   const auto sd = r.optional_number("standard_deviation");
   const auto modulus = r.optional_number("weibull_modulus");
@@ -522,12 +519,12 @@ void read_fracture(TableReader& root, CaseSpec& c) {
   const auto only_for = [&](bool given, std::string_view key, std::string_view for_what) {
     if (given) r.fail(key, fmt::format("applies to fracture.distribution = \"{}\" only", for_what));
   };
-  if (distribution == "homogeneous") {
+  if (distribution == StrengthDistribution::homogeneous) {
     s.distribution = StrengthDistribution::homogeneous;
     only_for(alpha.has_value(), "alpha", "gaussian");
     only_for(sd.has_value(), "standard_deviation", "gaussian");
     only_for(modulus.has_value(), "weibull_modulus", "weibull");
-  } else if (distribution == "gaussian") {
+  } else if (distribution == StrengthDistribution::gaussian) {
     s.distribution = StrengthDistribution::gaussian;
     only_for(modulus.has_value(), "weibull_modulus", "weibull");
     if (!alpha) r.fail("", "missing key 'fracture.alpha' (strengths are kept within [(1-alpha), (1+alpha)] strength)");
@@ -847,7 +844,7 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   c.source = source;
   TableReader r(root, "", sources);
   c.title = r.optional_string("title").value_or("");
-  c.solver = r.choice("solver", {"dem", "fem"}, "dem") == "dem" ? Solver::dem : Solver::fem;
+  c.solver = case_value(kSolverNames, r.choice("solver", case_names(kSolverNames), "dem"));
   read_domain(r, c);
   read_plate(r, c, shape_from_mesh_file(root));
   read_lattice(r, c);
@@ -867,7 +864,7 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
                     fmt::format("fracture and defects are not yet defined on lattice.kind = \"{}\"{}: their "
                                 "strengths and shapes assume the regular lattice's rows; use lattice.kind = \"hex\" "
                                 "on [plate] at angle 0",
-                                lattice_kind_name(c.lattice_kind),
+                                case_name(kLatticeKindNames, c.lattice_kind),
                                 c.lattice_kind != LatticeKind::hex ? ""
                                 : c.domain                         ? " on a [domain]"
                                                                    : " at an angle"));
@@ -897,9 +894,7 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
 }  // namespace
 
 const char* lattice_kind_name(LatticeKind kind) {
-  for (const auto& k : kLatticeKinds)
-    if (k.kind == kind) return k.name;
-  return "?";
+  return case_name(kLatticeKindNames, kind);
 }
 
 bool is_triangulated(const CaseSpec& c) {

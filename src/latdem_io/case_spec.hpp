@@ -106,15 +106,7 @@ enum class Solver { dem, fem };
 /// triangulation (random_lattice.hpp), or the triangles of a Gmsh mesh
 /// (gmsh_mesh.hpp), read from a file or made from the domain.
 enum class LatticeKind { hex, random, mesh };
-
-/// The case-file names of the lattice kinds, in the enum's order: the one
-/// place they are spelt.
-struct LatticeKindName {
-  LatticeKind kind;
-  const char* name;
-};
-inline constexpr LatticeKindName kLatticeKinds[] = {
-    {LatticeKind::hex, "hex"}, {LatticeKind::random, "random"}, {LatticeKind::mesh, "mesh"}};
+/// The case file's word for a lattice kind (the table: case_names.hpp).
 const char* lattice_kind_name(LatticeKind kind);
 
 struct CaseSpec {

@@ -1,5 +1,7 @@
 #include "latdem_io/resolved_case.hpp"
 
+#include "latdem_io/case_names.hpp"
+
 #include <fmt/format.h>
 #include <toml++/toml.h>
 #include <array>
@@ -153,7 +155,7 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   const LatticeGeometry& g = b.lattice.geometry;
   toml::table root;
   if (!c.title.empty()) root.insert("title", c.title);
-  root.insert("solver", c.solver == Solver::dem ? "dem" : "fem");
+  root.insert("solver", case_name(kSolverNames, c.solver));
   if (c.domain || c.mesh) {
     root.insert("plate", toml::table{{"thickness", c.thickness}});
   }
@@ -165,7 +167,7 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
     root.insert("plate", toml::table{{"length", c.length}, {"height", c.height}, {"thickness", c.thickness}});
   }
   toml::table lattice;
-  lattice.insert("kind", lattice_kind_name(c.lattice_kind));
+  lattice.insert("kind", case_name(kLatticeKindNames, c.lattice_kind));
   if (c.lattice_kind == LatticeKind::random) lattice.insert("seed", static_cast<std::int64_t>(c.lattice_seed));
   if (c.lattice_kind == LatticeKind::hex && is_triangulated(c)) {
     lattice.insert("angle", c.lattice_angle);
@@ -183,30 +185,28 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
     lattice.insert("spacing", *c.spacing);
   }
   if (c.rows) lattice.insert("rows", *c.rows);
-  lattice.insert("boundary", c.boundary == BoundaryTreatment::paper ? "paper" : "consistent");
+  lattice.insert("boundary", case_name(kBoundaryNames, c.boundary));
   root.insert("lattice", std::move(lattice));
   root.insert("material", toml::table{{"youngs_modulus", c.material.youngs_modulus},
                                       {"poisson_ratio", c.material.poisson_ratio},
                                       {"density", c.material.density},
-                                      {"plane", c.material.plane == PlaneModel::plane_stress ? "stress" : "strain"}});
+                                      {"plane", case_name(kPlaneNames, c.material.plane)}});
   root.insert("springs", toml::table{{"model", std::string(spring_model_name(c.spring_model))},
-                                     {"kinematics", c.kinematics == Kinematics::small ? "small" : "finite"}});
+                                     {"kinematics", case_name(kKinematicsNames, c.kinematics)}});
   // The step actually used, whatever the case asked for ("auto" included).
   root.insert("time", toml::table{{"dt", b.setup.dt}, {"steps", b.steps}, {"damping", c.damping}});
   if (c.fracture.enabled) {
     const StrengthSpec& st = c.fracture.strength;
     toml::table f{{"strength", st.mean}};
+    f.insert("distribution", case_name(kDistributionNames, st.distribution));
     switch (st.distribution) {
       case StrengthDistribution::homogeneous:
-        f.insert("distribution", "homogeneous");
         break;
       case StrengthDistribution::gaussian:
-        f.insert("distribution", "gaussian");
         f.insert("alpha", st.alpha);
         f.insert("standard_deviation", st.standard_deviation);
         break;
       case StrengthDistribution::weibull:
-        f.insert("distribution", "weibull");
         f.insert("weibull_modulus", st.weibull_modulus);
         break;
     }

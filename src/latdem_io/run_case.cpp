@@ -11,6 +11,7 @@
 #include "latdem/dem/triangle_stress.hpp"
 #include "latdem_io/atomic_file.hpp"
 #include "latdem_io/case_error.hpp"
+#include "latdem_io/case_names.hpp"
 #include "latdem_io/checkpoint.hpp"
 #include "latdem_io/fracture_output.hpp"
 #include "latdem_io/history_csv.hpp"
@@ -373,11 +374,11 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
                         {"springs", spring_count},
                         {"triangles", triangle_count},
                         {"degrees_of_freedom", 2 * node_count}};
-  summary["solver"] = spec.solver == Solver::dem ? "dem" : "fem";
+  summary["solver"] = case_name(kSolverNames, spec.solver);
   summary["spring_model"] = spec.solver == Solver::dem
                                 ? nlohmann::json(std::string(spring_model_name(spec.spring_model)))
                                 : nlohmann::json(nullptr);
-  summary["kinematics"] = spec.kinematics == Kinematics::small ? "small" : "finite";
+  summary["kinematics"] = case_name(kKinematicsNames, spec.kinematics);
   summary["dt"] = sim.dt();
   summary["dt_bound"] = built.dt_bound;
   summary["status"] = status;
