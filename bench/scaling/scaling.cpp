@@ -7,7 +7,13 @@
 //
 //   latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite]
 //                        [--threads 1,2] [--step fused,passes] [--min-time SECONDS]
-//                        [--triad-mib MIB]
+//                        [--triad-mib MIB] [--lattice hex,random]
+//
+// --lattice random runs the same plate on a random lattice
+// (build_random_lattice, springs.model = "triangle_springs" with its edge
+// couplings, the consistent boundary) of about the same particle count, the
+// walls on its left and right edges as on the regular one; with both, the
+// table ends with the ratio random / hex of particle-steps/s.
 //
 // --step passes times the same step as separate passes over the whole arrays
 // (SimulationSetup::fused_step = false): what the fused sweep saves.
@@ -27,9 +33,12 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "latdem/dem/simulation.hpp"
+#include "latdem/dem/stability.hpp"
+#include "latdem/lattice/random_lattice.hpp"
 #include "latdem_io/case_setup.hpp"
 
 namespace {
@@ -77,8 +86,14 @@ double held_bytes_per_particle(const latdem::Simulation& sim) {
   const double runs = static_cast<double>(
       r.runs.size() * sizeof(latdem::SpringRun) + r.stiffness_normal.size() * sizeof(double) +
       r.stiffness_shear.size() * sizeof(double) + r.spring_of_slot.size() * sizeof(latdem::SpringId));
+  // Or the indexed pass's copy (irregular lattices), and the couplings.
+  const auto& x = m.indexed;
+  const auto bytes = [](const auto& v) { return static_cast<double>(v.size() * sizeof(v[0])); };
+  const double indexed = bytes(x.node_i) + bytes(x.node_j) + bytes(x.rest) + bytes(x.rest_length) + bytes(x.stiffness) +
+                         bytes(x.capacity) + bytes(x.spring_of_slot) + bytes(x.triangle_edges) + bytes(x.coupling) +
+                         bytes(m.couplings.springs) + bytes(m.couplings.coupling);
   const double state = 4.0 * n * static_cast<double>(sizeof(latdem::Vec2));  // u, v, f and the free-component mask
-  return (model + spring_arrays + runs + state) / n;
+  return (model + spring_arrays + runs + indexed + state) / n;
 }
 
 /// Best triad bandwidth a[i] = b[i] + s c[i] on `threads` OpenMP threads over
@@ -130,6 +145,39 @@ double bytes_per_particle_step(double springs_per_particle, bool fused) {
   return (fused ? 96.0 + 8.0 : 88.0 + 64.0 + 56.0) + 8.0 * springs_per_particle;
 }
 
+/// The spacing of a random lattice over the plate with about `target` particles.
+double random_spacing_for(double length, double height, double target) {
+  double lo = 1e-6, hi = std::min(length, height) / 2;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = std::sqrt(lo * hi);
+    const auto nodes = static_cast<double>(latdem::random_lattice_node_estimate({length, height, mid, 1}));
+    (nodes > target ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+/// The case's plate on a random lattice of about `target` particles:
+/// triangle_springs (with couplings), the consistent boundary, AB clamped,
+/// CD pushed as in the case, dt at the case's safety factor of the bound.
+latdem::SimulationSetup random_plate(const latdem::io::CaseSpec& spec, double target, std::size_t& springs) {
+  const double spacing = random_spacing_for(spec.length, spec.height, target);
+  const latdem::Triangulation t = latdem::build_random_lattice({spec.length, spec.height, spacing, 1});
+  springs = t.spring_count();
+  latdem::SimulationSetup setup;
+  setup.model = latdem::build_lattice_model(
+      t, spec.material,
+      {latdem::SpringModel::triangle_springs, spec.kinematics, latdem::BoundaryTreatment::consistent});
+  latdem::NodeSet left, right;
+  for (latdem::NodeId n = 0; n < t.node_count(); ++n) {
+    if (t.position[n].x == 0.0) left.push_back(n);
+    if (t.position[n].x == spec.length) right.push_back(n);
+  }
+  setup.walls = {{"AB", left, latdem::TimeFunction::constant(0.0), latdem::TimeFunction::constant(0.0)},
+                 {"CD", right, latdem::TimeFunction::ramp(-1.0, -2.0e-3), latdem::TimeFunction::constant(0.0)}};
+  setup.dt = spec.dt_safety * latdem::critical_time_step(setup.model);
+  return setup;
+}
+
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> parts;
   std::stringstream in(text);
@@ -143,6 +191,7 @@ int main(int argc, char** argv) {
   std::vector<double> sizes = {1e4, 1e5, 1e6, 4e6};
   std::vector<std::string> kinematics = {"small", "finite"};
   std::vector<std::string> steps = {"fused"};  // "passes": the same step as separate passes (SimulationSetup::fused_step)
+  std::vector<std::string> lattices = {"hex"};  // "random": the same plate on a random lattice
   std::vector<int> threads = {1};
   if (omp_get_max_threads() > 1) threads.push_back(omp_get_max_threads());
   double min_time = 1.0;
@@ -155,6 +204,8 @@ int main(int argc, char** argv) {
       for (const auto& s : split(argv[++k])) sizes.push_back(std::stod(s));
     } else if (arg == "--kinematics" && has_value) {
       kinematics = split(argv[++k]);
+    } else if (arg == "--lattice" && has_value) {
+      lattices = split(argv[++k]);
     } else if (arg == "--step" && has_value) {
       steps = split(argv[++k]);
     } else if (arg == "--threads" && has_value) {
@@ -167,7 +218,7 @@ int main(int argc, char** argv) {
     } else {
       fmt::print(stderr,
                  "usage: latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite] [--threads 1,2] "
-                 "[--step fused,passes] [--min-time S] [--triad-mib MIB]\n");
+                 "[--step fused,passes] [--min-time S] [--triad-mib MIB] [--lattice hex,random]\n");
       return 2;
     }
   }
@@ -182,71 +233,89 @@ int main(int argc, char** argv) {
     int threads;
   };
   std::vector<Row> rows;
+  // particle-steps/s by (lattice, step, kinematics, size, threads), for the ratio random / hex.
+  std::map<std::tuple<std::string, std::string, std::string, double, int>, double> rates;
 
   const std::string case_file = std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml";
-  for (const std::string& step_kind : steps)
-  for (const std::string& kin : kinematics) {
-    for (double target : sizes) {
-      const int nx = subdivisions_for(target);
-      latdem::io::CaseSpec spec = latdem::io::load_case(
-          case_file, {fmt::format("lattice.subdivisions={}", nx), "springs.kinematics=" + kin, "time.dt=auto"});
-      latdem::io::BuiltCase built = latdem::io::build_case(spec);
-      const std::size_t particles = built.lattice.node_count(), springs = built.lattice.spring_count();
-      built.setup.fused_step = step_kind != "passes";
-      latdem::Simulation sim(std::move(built.setup));
-      built = {};  // what a run holds beside the simulation is not part of the step
-      const double held = held_bytes_per_particle(sim);
-      const double bytes =
-          bytes_per_particle_step(static_cast<double>(springs) / static_cast<double>(particles), step_kind != "passes");
-      double one_thread = 0.0;
-      for (int t : threads) {
-        omp_set_num_threads(t);
-        for (int s = 0; s < 3; ++s) sim.step();
-        // Batches of about min_time / 3 each.
-        std::int64_t batch = 1;
-        for (;;) {
-          const auto start = Clock::now();
-          for (std::int64_t s = 0; s < batch; ++s) sim.step();
-          const double elapsed = seconds_since(start);
-          if (elapsed > 0.05 * min_time) {
-            batch = std::max<std::int64_t>(
-                1, static_cast<std::int64_t>(static_cast<double>(batch) * (min_time / 3) / elapsed));
-            break;
+  for (const std::string& lattice_kind : lattices)
+    for (const std::string& step_kind : steps)
+      for (const std::string& kin : kinematics) {
+        for (double target : sizes) {
+          const int nx = subdivisions_for(target);
+          latdem::io::CaseSpec spec = latdem::io::load_case(
+              case_file, {fmt::format("lattice.subdivisions={}", nx), "springs.kinematics=" + kin, "time.dt=auto"});
+          std::size_t springs = 0;
+          latdem::SimulationSetup setup;
+          if (lattice_kind == "random") {
+            // As many particles as the regular lattice of this size.
+            setup = random_plate(
+                spec,
+                static_cast<double>(
+                    latdem::lattice_counts(latdem::lattice_geometry_from_subdivisions(0.4, 0.1, nx)).nodes),
+                springs);
+          } else {
+            latdem::io::BuiltCase built = latdem::io::build_case(spec);
+            springs = built.lattice.spring_count();
+            setup = std::move(built.setup);
+            // what a run holds beside the simulation is not part of the step
           }
-          batch *= 2;
+          const std::size_t particles = setup.model.node_count();
+          setup.fused_step = step_kind != "passes";
+          latdem::Simulation sim(std::move(setup));
+          const double held = held_bytes_per_particle(sim);
+          const double bytes = bytes_per_particle_step(static_cast<double>(springs) / static_cast<double>(particles),
+                                                       step_kind != "passes");
+          double one_thread = 0.0;
+          for (int t : threads) {
+            omp_set_num_threads(t);
+            for (int s = 0; s < 3; ++s) sim.step();
+            // Batches of about min_time / 3 each.
+            std::int64_t batch = 1;
+            for (;;) {
+              const auto start = Clock::now();
+              for (std::int64_t s = 0; s < batch; ++s) sim.step();
+              const double elapsed = seconds_since(start);
+              if (elapsed > 0.05 * min_time) {
+                batch = std::max<std::int64_t>(
+                    1, static_cast<std::int64_t>(static_cast<double>(batch) * (min_time / 3) / elapsed));
+                break;
+              }
+              batch *= 2;
+            }
+            // Up to 12 batches: the best of the first three undisturbed ones, or,
+            // if other processes disturbed every batch, the best of all (flagged).
+            double best_clean = 1e300, best_any = 1e300;
+            int clean = 0, batches = 0;
+            for (int tries = 0; clean < 3 && tries < 12; ++tries) {
+              const double others0 = others_cpu_seconds();
+              const auto t0 = Clock::now();
+              for (std::int64_t s = 0; s < batch; ++s) sim.step();
+              const double elapsed = seconds_since(t0);
+              ++batches;
+              best_any = std::min(best_any, elapsed / static_cast<double>(batch));
+              if (others_cpu_seconds() - others0 > 0.02 * elapsed) continue;
+              ++clean;
+              best_clean = std::min(best_clean, elapsed / static_cast<double>(batch));
+            }
+            const double per_step = clean > 0 ? best_clean : best_any;
+            if (t == threads.front()) one_thread = per_step;
+            const double rate = static_cast<double>(particles) / per_step;
+            rates[{lattice_kind, step_kind, kin, target, t}] = rate;
+            const double moved = rate * bytes;
+            rows.push_back(
+                {fmt::format(
+                     "| {} | {} | {} | {} | {} | {:.4g} ms | {:.3g} | {:.2f} | {:.0f} | {:.2f} | {{}} | {:.0f} B | "
+                     "{}/{}{} |",
+                     (lattice_kind == "random" ? "random " : "") + (step_kind == "passes" ? kin + " (passes)" : kin), t,
+                     particles, springs, nx, per_step * 1e3, rate, one_thread / per_step, bytes, moved / 1e9, held,
+                     clean, batches, clean == 0 ? " (disturbed)" : ""),
+                 moved, t});
+            fmt::print(
+                stderr, "{}\n",
+                fmt::format(fmt::runtime(rows.back().text), fmt::format("{:.0f} %", 100.0 * moved / triad_start[t])));
+          }
         }
-        // Up to 12 batches: the best of the first three undisturbed ones, or,
-        // if other processes disturbed every batch, the best of all (flagged).
-        double best_clean = 1e300, best_any = 1e300;
-        int clean = 0, batches = 0;
-        for (int tries = 0; clean < 3 && tries < 12; ++tries) {
-          const double others0 = others_cpu_seconds();
-          const auto t0 = Clock::now();
-          for (std::int64_t s = 0; s < batch; ++s) sim.step();
-          const double elapsed = seconds_since(t0);
-          ++batches;
-          best_any = std::min(best_any, elapsed / static_cast<double>(batch));
-          if (others_cpu_seconds() - others0 > 0.02 * elapsed) continue;
-          ++clean;
-          best_clean = std::min(best_clean, elapsed / static_cast<double>(batch));
-        }
-        const double per_step = clean > 0 ? best_clean : best_any;
-        if (t == threads.front()) one_thread = per_step;
-        const double rate = static_cast<double>(particles) / per_step;
-        const double moved = rate * bytes;
-        rows.push_back(
-            {fmt::format("| {} | {} | {} | {} | {} | {:.4g} ms | {:.3g} | {:.2f} | {:.0f} | {:.2f} | {{}} | {:.0f} B | "
-                         "{}/{}{} |",
-                         step_kind == "passes" ? kin + " (passes)" : kin, t, particles, springs, nx, per_step * 1e3,
-                         rate, one_thread / per_step, bytes,
-                         moved / 1e9, held, clean, batches, clean == 0 ? " (disturbed)" : ""),
-             moved, t});
-        fmt::print(
-            stderr, "{}\n",
-            fmt::format(fmt::runtime(rows.back().text), fmt::format("{:.0f} %", 100.0 * moved / triad_start[t])));
       }
-    }
-  }
   fmt::print("triad a = b + s c, 3 arrays of {} MiB, best of 10 sweeps undisturbed by other processes:\n", triad_mib);
   for (int t : threads) {
     const double end = triad_bandwidth(triad_mib, t, 10);
@@ -263,6 +332,22 @@ int main(int argc, char** argv) {
   fmt::print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows) {
     fmt::print("{}\n", fmt::format(fmt::runtime(r.text), fmt::format("{:.0f} %", 100.0 * r.moved / triad[r.threads])));
+  }
+  if (std::find(lattices.begin(), lattices.end(), "hex") != lattices.end() &&
+      std::find(lattices.begin(), lattices.end(), "random") != lattices.end()) {
+    // The random lattice (triangle_springs) against the regular one of the same size (its own model).
+    fmt::print(
+        "\n| kinematics | step | size | threads | hex particle-steps/s | random particle-steps/s | random / hex |\n");
+    fmt::print("|---|---|---:|---:|---:|---:|---:|\n");
+    for (const std::string& step_kind : steps)
+      for (const std::string& kin : kinematics)
+        for (double target : sizes)
+          for (int t : threads) {
+            const double hex = rates[{"hex", step_kind, kin, target, t}];
+            const double random = rates[{"random", step_kind, kin, target, t}];
+            fmt::print("| {} | {} | {:.0e} | {} | {:.3g} | {:.3g} | {:.2f} |\n", kin, step_kind, target, t, hex, random,
+                       random / hex);
+          }
   }
   return 0;
 }

@@ -17,6 +17,7 @@ add_library(latdem
   dem/triangle_stress.cpp
   dem/band_schedule.cpp
   dem/spring_runs.cpp
+  dem/indexed_springs.cpp
   dem/lattice_forces.cpp
   dem/stability.cpp
   dem/time_function.cpp
@@ -65,5 +66,5 @@ endif()
 
 # The vector passes: sqrt must not set errno (or it does not vectorise).
 # -Wno-psabi: simd.hpp's vectors cross only inlined calls, never an ABI boundary.
-set_source_files_properties(dem/spring_runs.cpp dem/velocity_verlet.cpp dem/simulation_sweep.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(dem/spring_runs.cpp dem/indexed_springs.cpp dem/velocity_verlet.cpp dem/simulation_sweep.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-Wno-psabi")

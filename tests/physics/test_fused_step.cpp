@@ -161,3 +161,55 @@ TEST(FusedStepOnARandomLattice, HasSeveralBandsAndIsBitwiseTheStepByPassesOnOneA
     test::expect_bitwise_equal(passes, run_random(fracture, false, 2, 300));
   }
 }
+
+namespace {
+
+/// The random lattice of run_random in small kinematics, with springs broken
+/// before the start (a slit: contact only) and, optionally, weak springs:
+/// the indexed pass's re-contact law and its dropped couplings.
+Outcome run_random_small(bool fracture, bool fused, int threads, int steps) {
+  omp_set_num_threads(threads);
+  const Triangulation t = build_random_lattice({0.3, 0.08, 0.004, 3});
+  LatticeModel model = build_lattice_model(
+      t, test::paper_material(0.3), {SpringModel::triangle_springs, Kinematics::small, BoundaryTreatment::consistent});
+  if (fracture) {
+    model.springs.capacity.resize(model.springs.size());
+    for (std::size_t e = 0; e < model.springs.size(); ++e)
+      model.springs.capacity[e] = model.springs.stiffness_normal[e] * 1e-6 * (1.0 + 0.37 * static_cast<double>(e % 7));
+  }
+  NodeSet left, right;
+  for (NodeId n = 0; n < t.node_count(); ++n) {
+    if (t.position[n].x == 0.0) left.push_back(n);
+    if (t.position[n].x == 0.3) right.push_back(n);
+  }
+  SimulationSetup setup{std::move(model),
+                        {{"clamp", left, TimeFunction::constant(0.0), TimeFunction::constant(0.0)},
+                         {"pull", right, TimeFunction::ramp(2.0, 1e-4), std::nullopt}},
+                        {},
+                        0.0,
+                        /*damping=*/0.0};
+  for (SpringId e = 0; e < setup.model.springs.size(); e += 13) setup.initially_broken.push_back(e);
+  setup.dt = 0.4 * critical_time_step(setup.model);
+  setup.parallel_from_particles = 0;
+  setup.fused_step = fused;
+  Simulation sim(setup);
+  EXPECT_FALSE(sim.model().indexed.empty()) << "the indexed pass";
+  for (int n = 1; n <= steps; ++n) sim.step(n % 50 == 0);
+  const Outcome out = test::outcome_of(sim);
+  omp_set_num_threads(1);
+  return out;
+}
+
+}  // namespace
+
+TEST(FusedStepOnARandomLattice, WithBrokenSpringsInSmallKinematicsIsBitwiseTheStepByPassesOnOneAndSeveralThreads) {
+  for (const bool fracture : {false, true}) {
+    const Outcome passes = run_random_small(fracture, false, 1, 300);
+    EXPECT_GT(std::abs(passes.external_work), 0.0);
+    if (fracture) EXPECT_GT(passes.breaks.size(), 10u);
+    test::expect_bitwise_equal(passes, run_random_small(fracture, true, 1, 300));
+    test::expect_bitwise_equal(passes, run_random_small(fracture, true, 2, 300));
+    test::expect_bitwise_equal(passes, run_random_small(fracture, true, 3, 300));
+    test::expect_bitwise_equal(passes, run_random_small(fracture, false, 3, 300));
+  }
+}

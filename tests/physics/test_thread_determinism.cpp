@@ -58,3 +58,12 @@ TEST(ThreadDeterminism, SpringAreaModelIsBitwiseTheSameOnOneAndTwoThreads) {
   const Outcome one = run_with_threads(1, "plate-elastic.toml", o, 800);
   test::expect_bitwise_equal(one, run_with_threads(2, "plate-elastic.toml", o, 800));
 }
+
+TEST(ThreadDeterminism, RandomLatticeIsBitwiseTheSameOnOneTwoAndThreeThreads) {
+  // The plate with a hole on a random lattice (triangle_springs: the indexed
+  // force pass with its couplings), coarsened.
+  const std::vector<std::string> o = {"lattice.spacing=0.005", "time.end_time=2e-5"};
+  const Outcome one = run_with_threads(1, "plate-with-hole.toml", o, 400);
+  test::expect_bitwise_equal(one, run_with_threads(2, "plate-with-hole.toml", o, 400));
+  test::expect_bitwise_equal(one, run_with_threads(3, "plate-with-hole.toml", o, 400));
+}

@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
 #include <type_traits>
 
 #include "latdem/dem/area_forces.hpp"
@@ -27,8 +28,24 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> 
   // The run pass needs runs over the same bands, and with rupture the
   // springs' capacities in run order (the Simulation gives them; anyone else
   // gets the one-spring-at-a-time pass).
-  use_runs_ = !m.runs.empty() && m.runs.band_run_crossing.size() == bands &&
+  use_indexed_ = !m.indexed.empty() && m.indexed.bands() == bands && m.indexed.kinematics == m.kinematics &&
+                 m.area.empty() && !m.springs.has_shear() &&
+                 (rupture == nullptr || m.indexed.capacity.size() == m.indexed.slots());
+  use_runs_ = !use_indexed_ && !m.runs.empty() && m.runs.band_run_crossing.size() == bands &&
               (rupture == nullptr || m.runs.capacity.size() == m.runs.slots());
+  if (use_indexed_) {
+    // Sized once (grown, never shrunk): the step allocates nothing after its first call.
+    // One scratch per thread number the bands may run on: those of a region
+    // the pass starts, or of the region it is called in.
+    const auto threads = static_cast<std::size_t>(std::max({1, omp_get_max_threads(), omp_get_num_threads()}));
+    if (ws.indexed_local.size() < threads) ws.indexed_local.resize(threads);
+    for (IndexedScratch& scratch : ws.indexed_local) scratch.reserve(m.indexed.max_inside_slots);
+    ws.indexed_regions.reserve(m.indexed.region_slots);
+    if (rupture != nullptr && (!ws.broken_slot_current || ws.broken_indexed.size() != m.indexed.slots())) {
+      gather_indexed_slots(m.indexed, rupture->broken, ws.broken_indexed);
+      ws.broken_slot_current = true;
+    }
+  }
   split_ = use_runs_ && rupture == nullptr && !m.runs.has_shear() && m.area.empty() && m.couplings.empty();
   if (use_runs_ && rupture != nullptr) {
     if (!ws.broken_slot_current || ws.broken_slot.size() != m.runs.slots()) {
@@ -59,6 +76,24 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
   // Each task writes only its own workspace slot.
   const BandSchedule& s = *schedule_;
   double e = 0.0;
+  if (use_indexed_) {
+    IndexedRupture state;
+    if (rupture_ != nullptr) {
+      state = {ws_.broken_indexed, rupture_->broken, &ws_.slots[slot].breaks, rupture_->drift_velocity, rupture_->dt};
+    }
+    IndexedRupture* r = rupture_ != nullptr ? &state : nullptr;
+    if (crossing) {
+      e = add_indexed_crossing(m_.indexed, u_, f_, r, b, ws_.indexed_regions, want_energy_);
+    } else {
+      // The band's scratch is the thread's: bands on one thread run one after the other.
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      if (t >= ws_.indexed_local.size())
+        throw std::logic_error("more OpenMP threads than the force pass was set up for");
+      e = add_indexed_inside(m_.indexed, u_, f_, r, b, ws_.indexed_local[t], ws_.indexed_regions, want_energy_);
+    }
+    ws_.slots[slot].energy = e;  // the couplings are in the indexed pass; no area terms
+    return;
+  }
   if (use_runs_) {
     RunRuptureState run_state;
     if (rupture_ != nullptr) {
@@ -103,6 +138,11 @@ double LatticeForcePass::finish() {
               [](const SpringBreak& x, const SpringBreak& y) { return x.spring < y.spring; });
   }
   return energy;
+}
+
+bool indexed_pass_pays(const LatticeModel& m) {
+  if (m.runs.empty() || m.springs.has_shear() || !m.area.empty()) return false;
+  return static_cast<double>(m.runs.slots()) < kIndexedBelowSpringsPerRun * static_cast<double>(m.runs.runs.size());
 }
 
 double compute_lattice_forces(const LatticeModel& m, std::span<const Vec2> u, std::span<Vec2> f, RuptureState* rupture,

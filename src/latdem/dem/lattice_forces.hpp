@@ -24,6 +24,12 @@ struct ForceWorkspace {
   std::vector<double> broken_slot;  ///< 1.0 broken, 0.0 intact: loads straight into vectors
   bool broken_slot_current = false;
   std::vector<std::uint8_t> run_has_broken;  ///< per run of model.runs, with broken_slot
+  /// The indexed pass (model.indexed): the broken state per slot (kept like
+  /// broken_slot, with broken_slot_current), one scratch per OpenMP thread
+  /// for a band's springs, and one for the boundaries' regions.
+  std::vector<std::uint8_t> broken_indexed;
+  std::vector<IndexedScratch> indexed_local;
+  IndexedScratch indexed_regions;
 };
 
 /// One evaluation of the lattice forces, band by band (band_schedule.hpp):
@@ -67,8 +73,14 @@ class LatticeForcePass {
   BandSchedule single_;
   const BandSchedule* schedule_;
   bool use_runs_ = false;
+  bool use_indexed_ = false;
   bool split_ = false;
 };
+
+/// Whether the indexed pass (indexed_springs.hpp) is faster than the run
+/// pass for a model whose runs are built: central springs without area terms
+/// whose runs hold fewer than kIndexedBelowSpringsPerRun springs on average.
+bool indexed_pass_pays(const LatticeModel& model);
 
 /// compute_lattice_forces runs on the OpenMP threads above this many springs.
 inline constexpr std::size_t kForcesInParallelFromSprings = 50000;

@@ -54,7 +54,14 @@ Simulation::Simulation(SimulationSetup setup)
   }
   if (!internal_forces_ && model_.springs.size() > 0) {
     model_.runs = build_spring_runs(model_.springs, model_.schedule);
-    if (model_.runs.capacity.empty() && !broken_.empty()) {
+    if (indexed_pass_pays(model_)) {
+      // An irregular lattice: runs of about one spring; the indexed pass instead.
+      model_.indexed = build_indexed_springs(model_.springs, model_.couplings, model_.schedule, model_.kinematics);
+      model_.runs = {};
+      if (model_.indexed.capacity.empty() && !broken_.empty()) {
+        model_.indexed.capacity.assign(model_.indexed.slots(), std::numeric_limits<double>::infinity());
+      }
+    } else if (model_.runs.capacity.empty() && !broken_.empty()) {
       model_.runs.capacity.assign(model_.runs.slots(), std::numeric_limits<double>::infinity());
     }
     sweep_ = setup.fused_step;
