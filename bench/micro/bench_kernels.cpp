@@ -8,7 +8,7 @@
 //       1 and 2 OpenMP threads (it goes parallel above 50000 springs); the
 //       step itself runs the same kernel band by band (bench/scaling)
 //   KickFirstHalfAndDrift, KickSecondHalf /<particles>/<threads>   the
-//       velocity-Verlet kernels over the whole arrays (parallel from 20000
+//       velocity-Verlet kernels over the whole arrays (parallel from kThreadsPayFromParticles
 //       particles; the step runs them band by band)
 //   Triad/<elements>/<threads>               a[i] = b[i] + s c[i] (STREAM's triad)
 //       on arrays from cache size to far beyond it: the memory bandwidth the

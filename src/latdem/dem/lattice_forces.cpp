@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "latdem/core/threads.hpp"
 #include "latdem/dem/area_forces.hpp"
 #include "latdem/dem/coupling_forces.hpp"
 #include "latdem/dem/spring_forces.hpp"
@@ -154,7 +155,7 @@ double compute_lattice_forces(const LatticeModel& m, std::span<const Vec2> u, st
   std::memset(static_cast<void*>(f.data()), 0, f.size_bytes());
   // A parallel region costs microseconds (3 us on the 2-core machine of
   // docs/performance.md): worth it only for large lattices.
-  const bool parallel = m.springs.size() > kForcesInParallelFromSprings && omp_get_max_threads() > 1;
+  const bool parallel = m.node_count() >= kThreadsPayFromParticles && omp_get_max_threads() > 1;
   const auto bands = static_cast<std::ptrdiff_t>(pass.bands());
   if (parallel) {
 #pragma omp parallel

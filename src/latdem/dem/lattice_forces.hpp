@@ -82,9 +82,6 @@ class LatticeForcePass {
 /// whose runs hold fewer than kIndexedBelowSpringsPerRun springs on average.
 bool indexed_pass_pays(const LatticeModel& model);
 
-/// compute_lattice_forces runs on the OpenMP threads above this many springs.
-inline constexpr std::size_t kForcesInParallelFromSprings = 50000;
-
 /// Overwrites f with the springs' and area terms' forces; returns the
 /// elastic energy (J) when want_energy. Runs the model's band schedule on
 /// the OpenMP threads; the result does not depend on their number. Breaks

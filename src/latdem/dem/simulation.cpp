@@ -145,9 +145,7 @@ int Simulation::step_threads() const {
     return threads > 1 && model_.node_count() >= parallel_from_particles_ ? static_cast<int>(threads) : 1;
   }
   // step_by_passes: the kicks and, for the springs, the force pass decide alone.
-  const bool kicks = model_.node_count() >= kKicksInParallelFromParticles;
-  const bool forces = internal_forces_ == nullptr && model_.springs.size() > kForcesInParallelFromSprings;
-  return kicks || forces ? available : 1;
+  return model_.node_count() >= kThreadsPayFromParticles ? available : 1;
 }
 
 void Simulation::band_reactions(std::size_t band) {

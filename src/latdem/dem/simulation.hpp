@@ -7,6 +7,7 @@
 
 #include <memory>
 
+#include "latdem/core/threads.hpp"
 #include "latdem/dem/internal_forces.hpp"
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/lattice_model.hpp"
@@ -37,14 +38,9 @@ struct SimulationSetup {
   /// Velocities at t = 0 (later sets win where sets overlap); components a
   /// wall prescribes keep the wall's.
   std::vector<InitialVelocity> initial_velocities;
-  /// The step runs on the OpenMP threads from this many particles on. Below
-  /// it the threads' synchronisation costs more than a second thread saves:
-  /// on the 2-core machine of docs/performance.md, where a cache line takes
-  /// 217 ns from one core to the other, a barrier 1.5 us and a parallel
-  /// region 3 us, two threads are 1.2x slower than one on the Section 4 plate
-  /// (4681 particles, 18 us a step) and no faster at 18287 particles, 1.35x
-  /// faster at 1e5. (Tests set 0 to run small lattices on threads.)
-  std::size_t parallel_from_particles = 30000;
+  /// The fused step runs on the OpenMP threads from this many particles on
+  /// (core/threads.hpp says why; tests set 0 to run small lattices on threads).
+  std::size_t parallel_from_particles = kThreadsPayFromParticles;
   /// The step as one sweep over the bands (false: as separate passes over the
   /// whole arrays; the same bits, slower; for tests and comparisons).
   bool fused_step = true;

@@ -18,7 +18,7 @@ namespace {
 template <class Body>
 inline void for_particle_blocks(std::size_t count, Body&& body) {
   const auto n = static_cast<std::ptrdiff_t>(count);
-  if (count >= kKicksInParallelFromParticles && omp_get_max_threads() > 1) {
+  if (count >= kThreadsPayFromParticles && omp_get_max_threads() > 1) {
 #pragma omp parallel
     {
       const std::ptrdiff_t threads = omp_get_num_threads(), t = omp_get_thread_num();

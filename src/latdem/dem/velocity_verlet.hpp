@@ -9,13 +9,10 @@
 #include <cstddef>
 #include <span>
 
+#include "latdem/core/threads.hpp"
 #include "latdem/core/vec2.hpp"
 
 namespace latdem {
-
-/// The whole-array kicks run on the OpenMP threads from this many particles
-/// on; below it a parallel region costs more than it saves.
-inline constexpr std::size_t kKicksInParallelFromParticles = 20000;
 
 /// The first half kick, v_{n+1/2}, then the drift, u_{n+1}, in one sweep over the arrays.
 void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<const Vec2> f,
