@@ -236,6 +236,102 @@ void prepare_output_dir(const fs::path& dir, const std::string& marker, const st
   fs::remove(probe, ec);
 }
 
+/// history.csv's columns: step and time, each probe's displacement, each
+/// wall's reaction, the energy accounts, and with rupture its three.
+std::vector<std::string> history_columns(const BuiltCase& built, const Simulation& sim) {
+  std::vector<std::string> columns = {"step", "time"};
+  for (const Probe& p : built.probes) {
+    columns.push_back(p.name + "_ux");
+    columns.push_back(p.name + "_uy");
+  }
+  for (const RigidWall& w : sim.walls()) {
+    columns.push_back(w.name + "_Rx");
+    columns.push_back(w.name + "_Ry");
+  }
+  for (const char* c : {"kinetic_energy", "elastic_energy", "external_work", "damping_work"}) columns.emplace_back(c);
+  if (sim.has_rupture()) {
+    columns.emplace_back("fracture_energy");
+    columns.emplace_back("broken_springs");
+    columns.emplace_back("max_tensile_stress");  // F / A_eff of the most loaded intact spring, Pa
+  }
+  return columns;
+}
+
+/// What was built, kept before the setup moves into the Simulation.
+struct BuiltCounts {
+  std::size_t nodes, springs, triangles;
+  LatticeGeometry geometry;
+};
+
+/// summary.json: the case, the lattice, the run's steps and speed, each
+/// probe's and wall's final and time-averaged values, the energy accounts.
+nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulation& sim, const BuiltCounts& counts,
+                           const std::string& status, double seconds, const Checkpoint* resume,
+                           const TimeAverage& averages, const FractureRecorder* fracture) {
+  const std::size_t node_count = counts.nodes, spring_count = counts.springs, triangle_count = counts.triangles;
+  const LatticeGeometry& geometry = counts.geometry;
+  nlohmann::json summary;
+  summary["case"] = spec.source.string();
+  summary["title"] = spec.title;
+  summary["lattice"] = {{"subdivisions", geometry.subdivisions},
+                        {"spacing", geometry.spacing},
+                        {"rows", geometry.rows},
+                        {"particles", node_count},
+                        {"springs", spring_count},
+                        {"triangles", triangle_count},
+                        {"degrees_of_freedom", 2 * node_count}};
+  summary["solver"] = case_name(kSolverNames, spec.solver);
+  summary["spring_model"] = spec.solver == Solver::dem
+                                ? nlohmann::json(std::string(spring_model_name(spec.spring_model)))
+                                : nlohmann::json(nullptr);
+  summary["kinematics"] = case_name(kKinematicsNames, spec.kinematics);
+  summary["dt"] = sim.dt();
+  summary["dt_bound"] = built.dt_bound;
+  summary["status"] = status;
+  summary["steps"] = sim.steps_done();
+  summary["resumed_from_step"] = resume != nullptr ? nlohmann::json(resume->simulation.steps) : nlohmann::json(nullptr);
+  summary["end_time"] = sim.time();
+  summary["wall_time_s"] = seconds;
+  // The threads the step ran on (one below parallel_from_particles), and
+  // those it was allowed (--threads, OMP_NUM_THREADS or the cores).
+  summary["threads"] = sim.step_threads();
+  summary["threads_available"] = omp_get_max_threads();
+  const double steps_run = static_cast<double>(sim.steps_done() - (resume != nullptr ? resume->simulation.steps : 0));
+  summary["particle_steps_per_second"] = seconds > 0 ? static_cast<double>(node_count) * steps_run / seconds : 0.0;
+  std::vector<double> last;
+  observe(sim, built, last);
+  std::size_t k = 0;
+  // Always present, empty when the case has none: readers need not test for them.
+  summary["probes"] = nlohmann::json::object();
+  summary["walls"] = nlohmann::json::object();
+  for (const Probe& p : built.probes) {
+    const Vec2 x = sim.model().reference_position[p.node];
+    summary["probes"][p.name] = {
+        {"node", p.node},
+        {"position", {x.x, x.y}},
+        {"final", {{"ux", last[k]}, {"uy", last[k + 1]}}},
+        {"time_average", {{"ux", averages.average(k, sim.time())}, {"uy", averages.average(k + 1, sim.time())}}}};
+    k += 2;
+  }
+  for (const RigidWall& w : sim.walls()) {
+    summary["walls"][w.name] = {
+        {"particles", w.nodes.size()},
+        {"final_reaction", {{"Rx", last[k]}, {"Ry", last[k + 1]}}},
+        {"time_average_reaction",
+         {{"Rx", averages.average(k, sim.time())}, {"Ry", averages.average(k + 1, sim.time())}}}};
+    k += 2;
+  }
+  summary["energy"] = {{"kinetic", sim.kinetic_energy()},
+                       {"elastic", sim.elastic_energy()},
+                       {"external_work", sim.external_work()},
+                       {"damping_work", sim.damping_work()}};
+  if (fracture) {
+    summary["energy"]["fracture"] = sim.fracture_energy();
+    summary["fracture"] = fracture->summary(sim);
+  }
+  return summary;
+}
+
 nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
   const fs::path dir = spec.output_dir;
@@ -251,22 +347,8 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   if (resume == nullptr) write_file_atomically(dir / "resolved-case.toml", resolved);
   const std::uint64_t case_hash = resume != nullptr ? resume->case_hash : fnv1a64(resolved.data(), resolved.size());
 
-  std::vector<std::string> columns = {"step", "time"};
-  for (const Probe& p : built.probes) {
-    columns.push_back(p.name + "_ux");
-    columns.push_back(p.name + "_uy");
-  }
-  for (const RigidWall& w : sim.walls()) {
-    columns.push_back(w.name + "_Rx");
-    columns.push_back(w.name + "_Ry");
-  }
-  for (const char* c : {"kinetic_energy", "elastic_energy", "external_work", "damping_work"}) columns.emplace_back(c);
+  const std::vector<std::string> columns = history_columns(built, sim);
   const bool rupture = sim.has_rupture();
-  if (rupture) {
-    columns.emplace_back("fracture_energy");
-    columns.emplace_back("broken_springs");
-    columns.emplace_back("max_tensile_stress");  // F / A_eff of the most loaded intact spring, Pa
-  }
   std::optional<HistoryCsv> history_file;
   if (resume != nullptr) {
     history_file.emplace(dir / "history.csv", columns.size(), resume->driver.history_bytes);
@@ -364,65 +446,8 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (options.progress && status == "completed") options.progress({steps, steps, seconds});
 
-  nlohmann::json summary;
-  summary["case"] = spec.source.string();
-  summary["title"] = spec.title;
-  summary["lattice"] = {{"subdivisions", geometry.subdivisions},
-                        {"spacing", geometry.spacing},
-                        {"rows", geometry.rows},
-                        {"particles", node_count},
-                        {"springs", spring_count},
-                        {"triangles", triangle_count},
-                        {"degrees_of_freedom", 2 * node_count}};
-  summary["solver"] = case_name(kSolverNames, spec.solver);
-  summary["spring_model"] = spec.solver == Solver::dem
-                                ? nlohmann::json(std::string(spring_model_name(spec.spring_model)))
-                                : nlohmann::json(nullptr);
-  summary["kinematics"] = case_name(kKinematicsNames, spec.kinematics);
-  summary["dt"] = sim.dt();
-  summary["dt_bound"] = built.dt_bound;
-  summary["status"] = status;
-  summary["steps"] = sim.steps_done();
-  summary["resumed_from_step"] = resume != nullptr ? nlohmann::json(resume->simulation.steps) : nlohmann::json(nullptr);
-  summary["end_time"] = sim.time();
-  summary["wall_time_s"] = seconds;
-  // The threads the step ran on (one below parallel_from_particles), and
-  // those it was allowed (--threads, OMP_NUM_THREADS or the cores).
-  summary["threads"] = sim.step_threads();
-  summary["threads_available"] = omp_get_max_threads();
-  const double steps_run = static_cast<double>(sim.steps_done() - (resume != nullptr ? resume->simulation.steps : 0));
-  summary["particle_steps_per_second"] = seconds > 0 ? static_cast<double>(node_count) * steps_run / seconds : 0.0;
-  observe(sim, built, observed);
-  const std::vector<double>& last = observed;
-  std::size_t k = 0;
-  // Always present, empty when the case has none: readers need not test for them.
-  summary["probes"] = nlohmann::json::object();
-  summary["walls"] = nlohmann::json::object();
-  for (const Probe& p : built.probes) {
-    const Vec2 x = sim.model().reference_position[p.node];
-    summary["probes"][p.name] = {
-        {"node", p.node},
-        {"position", {x.x, x.y}},
-        {"final", {{"ux", last[k]}, {"uy", last[k + 1]}}},
-        {"time_average", {{"ux", averages.average(k, sim.time())}, {"uy", averages.average(k + 1, sim.time())}}}};
-    k += 2;
-  }
-  for (const RigidWall& w : sim.walls()) {
-    summary["walls"][w.name] = {
-        {"particles", w.nodes.size()},
-        {"final_reaction", {{"Rx", last[k]}, {"Ry", last[k + 1]}}},
-        {"time_average_reaction",
-         {{"Rx", averages.average(k, sim.time())}, {"Ry", averages.average(k + 1, sim.time())}}}};
-    k += 2;
-  }
-  summary["energy"] = {{"kinetic", sim.kinetic_energy()},
-                       {"elastic", sim.elastic_energy()},
-                       {"external_work", sim.external_work()},
-                       {"damping_work", sim.damping_work()}};
-  if (fracture) {
-    summary["energy"]["fracture"] = sim.fracture_energy();
-    summary["fracture"] = fracture->summary(sim);
-  }
+  const nlohmann::json summary = run_summary(spec, built, sim, {node_count, spring_count, triangle_count, geometry},
+                                             status, seconds, resume, averages, fracture ? &*fracture : nullptr);
   write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
   return summary;
 }
