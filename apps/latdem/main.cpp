@@ -40,9 +40,18 @@ std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::Built
   if (spec.lattice_kind == latdem::io::LatticeKind::random) {
     out += fmt::format("lattice     random, mean spacing L = {:.6g} m, seed {}\n", g.spacing, spec.lattice_seed);
   } else if (spec.lattice_kind == latdem::io::LatticeKind::mesh) {
-    out += spec.mesh ? fmt::format("lattice     mesh {}, mean edge {:.6g} m, {} physical groups\n",
-                                   spec.mesh_file.string(), spec.mesh->mean_edge_length, spec.mesh->node_groups.size())
-                     : fmt::format("lattice     mesh by Gmsh, element size {:.6g} m\n", g.spacing);
+    if (spec.mesh) {
+      out += fmt::format("lattice     mesh {}, mean edge {:.6g} m\n", spec.mesh_file.string(),
+                         spec.mesh->mean_edge_length);
+      // The physical groups a case can name as node sets, with their sizes.
+      std::vector<std::string> groups;
+      for (const auto& [name, nodes] : spec.mesh->node_groups)
+        groups.push_back(fmt::format("{} ({})", name, nodes.size()));
+      out += fmt::format("groups      {}\n",
+                         groups.empty() ? std::string("none") : fmt::format("{}", fmt::join(groups, ", ")));
+    } else {
+      out += fmt::format("lattice     mesh by Gmsh, element size {:.6g} m\n", g.spacing);
+    }
   } else if (latdem::io::is_triangulated(spec)) {
     out += fmt::format("lattice     hex, L = {:.6g} m at {:.6g} degrees, clipped to the {}\n", g.spacing,
                        spec.lattice_angle, spec.domain ? "domain" : "plate");

@@ -48,7 +48,7 @@ TEST(Install, IntoAPrefixGivesABinaryThatRunsTheInstalledCases) {
   EXPECT_TRUE(fs::exists(cases / "meshes" / "notched-beam.geo"));
   const auto mesh = run("check '" + (cases / "notched-beam-3pb-mesh.toml").string() + "'");
   EXPECT_EQ(mesh.exit_status, 0) << mesh.output;
-  EXPECT_NE(mesh.output.find("physical groups"), std::string::npos) << mesh.output;
+  EXPECT_NE(mesh.output.find("load_point (1)"), std::string::npos) << mesh.output;
 
   // The installed study plots with the installed tools.
   std::ofstream(work.path() / "study.toml") << "case = '" << (cases / "plate-elastic.toml").string() << "'\n"

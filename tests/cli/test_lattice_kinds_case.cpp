@@ -123,6 +123,9 @@ TEST(LatticeKindsCase, AMeshCaseRunsFromItsFolderAndItsResolvedCaseRunsFromAnywh
   const auto again = latdem::test::run_latdem("check ../out/resolved-case.toml", dir.path() / "elsewhere");
   EXPECT_EQ(again.exit_status, 0) << again.output;
   EXPECT_NE(again.output.find("lattice     mesh"), std::string::npos) << again.output;
+  // check lists the physical groups a case can name, with their sizes.
+  EXPECT_NE(again.output.find("groups      1:20 ("), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("hole ("), std::string::npos) << again.output;
 }
 
 TEST(LatticeKindsCase, GmshMeshesTheDomainAtTheElementSizeWithEveryDomainVertexANode) {
