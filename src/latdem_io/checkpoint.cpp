@@ -90,10 +90,10 @@ std::vector<std::uint8_t> simulation_section(const SimulationState& s) {
   w.put_vector(s.v);
   w.put_vector(s.f);
   w.put_vector(s.reactions);
-  w.put(s.external_work);
-  w.put(s.damping_work);
-  w.put(s.damping_power);
-  w.put(s.fracture_energy);
+  w.put(s.energy.external_work);
+  w.put(s.energy.damping_work);
+  w.put(s.energy.damping_power);
+  w.put(s.energy.fracture_energy);
   w.put_vector(s.broken);
   // Field by field: the struct's padding bytes would make the file's bytes vary.
   w.put<std::uint64_t>(s.breaks.size());
@@ -113,10 +113,10 @@ SimulationState read_simulation(Reader& r) {
   s.v = r.get_vector<Vec2>();
   s.f = r.get_vector<Vec2>();
   s.reactions = r.get_vector<Vec2>();
-  s.external_work = r.get<double>();
-  s.damping_work = r.get<double>();
-  s.damping_power = r.get<double>();
-  s.fracture_energy = r.get<double>();
+  s.energy.external_work = r.get<double>();
+  s.energy.damping_work = r.get<double>();
+  s.energy.damping_power = r.get<double>();
+  s.energy.fracture_energy = r.get<double>();
   s.broken = r.get_vector<std::uint8_t>();
   const auto n = r.get<std::uint64_t>();
   if (n > r.left() / 28) r.fail("a break log longer than its section");

@@ -119,7 +119,7 @@ Simulation::Simulation(SimulationSetup setup)
 void Simulation::refresh() {
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
   evaluate_forces(false, false);
-  damping_power_ = damping_power();
+  energy_.damping_power = damping_power();
 }
 
 RuptureState Simulation::rupture_state(bool after_drift) {
@@ -131,7 +131,7 @@ RuptureState Simulation::rupture_state(bool after_drift) {
 void Simulation::account_breaks(std::size_t breaks_before) {
   for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
     breaks_[b].time = time_;
-    fracture_energy_ += breaks_[b].energy;
+    energy_.fracture_energy += breaks_[b].energy;
   }
   broken_count_ += breaks_.size() - breaks_before;
 }
@@ -189,9 +189,7 @@ void Simulation::step(bool want_energy) {
   } else {
     step_by_passes(want_energy);
   }
-  const double p_damp = damping_power();
-  damping_work_ += 0.5 * dt_ * (damping_power_ + p_damp);
-  damping_power_ = p_damp;
+  energy_.add_damping_step(dt_, damping_power());
 }
 
 void Simulation::step_by_passes(bool want_energy) {
@@ -202,18 +200,17 @@ void Simulation::step_by_passes(bool want_energy) {
   // Work as force times displacement increment, with the force averaged over
   // the step: exact for the piecewise-linear wall motions (a kink in a table
   // or the start of a ramp) where a power-based rule would not be.
-  external_work_ += load_work(t_before);
+  energy_.external_work += load_work(t_before);
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
   reactions_before_ = reactions_;
   evaluate_forces(want_energy, true);
-  external_work_ += wall_work(t_before);
+  energy_.external_work += wall_work(t_before);
   kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_);
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
 }
 
 SimulationState Simulation::state() const {
-  return {steps_,           u_,      v_,     f_, reactions_, external_work_, damping_work_, damping_power_,
-          fracture_energy_, broken_, breaks_};
+  return {steps_, u_, v_, f_, reactions_, energy_, broken_, breaks_};
 }
 
 void Simulation::restore(const SimulationState& s) {
@@ -227,10 +224,7 @@ void Simulation::restore(const SimulationState& s) {
   v_ = s.v;
   f_ = s.f;
   reactions_ = s.reactions;
-  external_work_ = s.external_work;
-  damping_work_ = s.damping_work;
-  damping_power_ = s.damping_power;
-  fracture_energy_ = s.fracture_energy;
+  energy_ = s.energy;
   broken_ = s.broken;
   workspace_.broken_slot_current = false;
   breaks_ = s.breaks;

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "latdem/core/threads.hpp"
+#include "latdem/dem/energy_accounts.hpp"
 #include "latdem/dem/internal_forces.hpp"
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/lattice_model.hpp"
@@ -51,7 +52,7 @@ struct SimulationSetup {
 struct SimulationState {
   std::int64_t steps = 0;
   std::vector<Vec2> u, v, f, reactions;
-  double external_work = 0.0, damping_work = 0.0, damping_power = 0.0, fracture_energy = 0.0;
+  EnergyAccounts energy;
   std::vector<std::uint8_t> broken;
   std::vector<SpringBreak> breaks;
 };
@@ -95,9 +96,9 @@ class Simulation {
   [[nodiscard]] double elastic_energy();
   /// Work done on the plate by walls and external loads since t = 0, J: per
   /// step, the force averaged over the step times the displacement increment.
-  [[nodiscard]] double external_work() const { return external_work_; }
+  [[nodiscard]] double external_work() const { return energy_.external_work; }
   /// Energy taken out by viscous damping since t = 0, J.
-  [[nodiscard]] double damping_work() const { return damping_work_; }
+  [[nodiscard]] double damping_work() const { return energy_.damping_work; }
 
   /// Whether springs can break (capacities given) or some started broken.
   [[nodiscard]] bool has_rupture() const { return !broken_.empty(); }
@@ -108,7 +109,8 @@ class Simulation {
   [[nodiscard]] const std::vector<SpringBreak>& breaks() const { return breaks_; }
   /// Elastic energy the broken springs held when they broke, J: with it the
   /// balance kinetic + elastic + fracture + damping = external work closes.
-  [[nodiscard]] double fracture_energy() const { return fracture_energy_; }
+  [[nodiscard]] double fracture_energy() const { return energy_.fracture_energy; }
+  [[nodiscard]] const EnergyAccounts& energy_accounts() const { return energy_; }
 
   [[nodiscard]] SimulationState state() const;
   /// Continues from a saved state of the same model. Throws
@@ -163,9 +165,7 @@ class Simulation {
   std::vector<Vec2> load_force_;         ///< likewise
   double time_ = 0.0;
   std::int64_t steps_ = 0;
-  double damping_power_ = 0.0;
-  double external_work_ = 0.0;
-  double damping_work_ = 0.0;
+  EnergyAccounts energy_;
   double elastic_energy_ = 0.0;
   bool elastic_energy_current_ = false;
   ForceWorkspace workspace_;
@@ -173,7 +173,6 @@ class Simulation {
   std::vector<double> unbreakable_;  ///< infinite capacities when only a slit breaks springs
   std::vector<SpringBreak> breaks_;
   std::size_t broken_count_ = 0;
-  double fracture_energy_ = 0.0;
 };
 
 }  // namespace latdem

@@ -42,7 +42,7 @@ void Simulation::step_by_sweep(bool want_energy) {
       load_work += dt_ * (force.x * free_[node].x * vx + force.y * free_[node].y * vy);
     }
   }
-  external_work_ += load_work;
+  energy_.external_work += load_work;
   ++steps_;
   time_ = static_cast<double>(steps_) * dt_;
   reactions_before_ = reactions_;
@@ -130,7 +130,7 @@ void Simulation::step_by_sweep(bool want_energy) {
   elastic_energy_current_ = want_energy;
   account_breaks(breaks_before);
   sum_reactions();
-  external_work_ += wall_work(t_before);
+  energy_.external_work += wall_work(t_before);
 }
 
 }  // namespace latdem

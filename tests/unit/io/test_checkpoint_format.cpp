@@ -22,10 +22,10 @@ Checkpoint sample() {
     c.simulation.f.push_back({n * 10.0, -3.0});
   }
   c.simulation.reactions = {{1.5, -2.5}, {3.0, 4.0}};
-  c.simulation.external_work = 12.5;
-  c.simulation.damping_work = 0.25;
-  c.simulation.damping_power = 1e-3;
-  c.simulation.fracture_energy = 0.75;
+  c.simulation.energy.external_work = 12.5;
+  c.simulation.energy.damping_work = 0.25;
+  c.simulation.energy.damping_power = 1e-3;
+  c.simulation.energy.fracture_energy = 0.75;
   c.simulation.broken = {0, 1, 0, 0, 1};
   c.simulation.breaks = {{1e-4, 1, 55.0, 0.1}, {2e-4, 4, 66.0, 0.2}};
   c.driver.average_integral = {1.0, 2.0, 3.0, 4.0};
@@ -115,8 +115,12 @@ TEST(CheckpointFormat, RandomDamageNeverCrashesTheReader) {
     for (int e = 0; e < edits; ++e) {
       const std::size_t at = gen() % bad.size();
       switch (gen() % 3) {
-        case 0: bad[at] = static_cast<std::uint8_t>(gen()); break;
-        case 1: bad.insert(bad.begin() + static_cast<std::ptrdiff_t>(at), static_cast<std::uint8_t>(gen())); break;
+        case 0:
+          bad[at] = static_cast<std::uint8_t>(gen());
+          break;
+        case 1:
+          bad.insert(bad.begin() + static_cast<std::ptrdiff_t>(at), static_cast<std::uint8_t>(gen()));
+          break;
         default:
           for (std::size_t b = at; b < std::min(bad.size(), at + 8); ++b) bad[b] = 0xff;
       }
