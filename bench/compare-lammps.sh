@@ -1,26 +1,34 @@
 #!/usr/bin/env bash
 # latdem against LAMMPS on the paper's Section 4 plate (cases/plate-elastic.toml,
-# 4681 particles, 13716 springs, 44069 steps) with finite kinematics, on this
+# 4681 particles, 13716 springs, 44069 steps; or the case CASE names, e.g. its
+# random-lattice twin cases/plate-elastic-random.toml, whose triangle_springs
+# couplings LAMMPS runs as class2 angles) with finite kinematics, on this
 # machine, in one go:
 #   1. installs Debian's lammps if `lmp` is missing (apt-get), builds latdem (Release, build-bench/)
 #   2. exports the case with `latdem export lammps`, runs latdem on 1 thread and
 #      on all cores (--threads), and LAMMPS on 1 process and on 2 (MPI, or
 #      OpenMP threads if the package has them)
 #   3. checks that every LAMMPS history agrees with latdem's: max |difference|
-#      of u_E (E_ux), q_E (E_uy) and R_AB (AB_Rx) <= 1e-6 of each one's peak |value|
-#      over the run; stops with exit status 1 otherwise
+#      of u_E (E_ux), q_E (E_uy) and R_AB (AB_Rx) (or the HISTORY_COLUMNS given) <= 1e-6
+#      of each one's peak |value| over the run; stops with exit status 1 otherwise
 #   4. prints the wall times (best of REPEATS runs): the step loop's time
 #      (latdem: summary.json wall_time_s; LAMMPS: the sum of its "Loop time"
 #      lines) and the whole process, and the ratios to latdem on 1 thread
-# Results: results/compare-lammps/. Environment: REPEATS (default 3), BUILD_DIR
-# (default build-bench), EXTRA_SET (more --set overrides for both codes, e.g.
-# EXTRA_SET="lattice.subdivisions=252 time.dt=auto").
+# Results: results/compare-lammps/ (or OUT_DIR). Environment: REPEATS (default 3),
+# BUILD_DIR (default build-bench), CASE (default cases/plate-elastic.toml),
+# HISTORY_COLUMNS (history columns compared, default "E_ux E_uy AB_Rx"), OUT_DIR,
+# EXTRA_SET (more --set overrides for both codes, e.g.
+# EXTRA_SET="lattice.subdivisions=252 time.dt=auto", or for the random twin
+# CASE=cases/plate-elastic-random.toml EXTRA_SET="lattice.spacing=1.0e-3 time.end_time=1.0e-4").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 repeats=${REPEATS:-3}
 build=${BUILD_DIR:-build-bench}
-out=$root/results/compare-lammps
+out=${OUT_DIR:-$root/results/compare-lammps}
+case "$out" in /*) ;; *) out=$root/$out ;; esac
+case_file=${CASE:-cases/plate-elastic.toml}
+read -r -a columns <<< "${HISTORY_COLUMNS:-E_ux E_uy AB_Rx}"
 
 # ---- 1. LAMMPS and latdem ---------------------------------------------------
 if ! command -v lmp >/dev/null 2>&1; then
@@ -49,7 +57,6 @@ latdem=$root/$build/bin/latdem
 # ---- 2. export and runs -----------------------------------------------------
 sets=(--set springs.kinematics=finite --set output.vtu=false)
 for s in ${EXTRA_SET:-}; do sets+=(--set "$s"); done
-case_file=cases/plate-elastic.toml
 rm -rf "$out"
 mkdir -p "$out"
 timed() { python3 bench/timed.py "$@"; }
@@ -102,14 +109,14 @@ else
 fi
 
 # ---- 3. the histories must agree --------------------------------------------
-echo "== histories (u_E = E_ux, q_E = E_uy, R_AB = AB_Rx; tolerance 1e-6 of the peak)"
+echo "== $case_file: histories (${columns[*]}; tolerance 1e-6 of the peak)"
 compared=0
 for name in lammps-np1 lammps-np2; do
   [ -f "$out/$name.runs" ] || continue
   compared=$((compared + 1))
   echo "-- $name"
   if ! python3 bench/compare_histories.py --tolerance 1e-6 "$out/latdem-t1/history.csv" "$out/$name/lammps-history.txt" \
-      E_ux E_uy AB_Rx; then
+      "${columns[@]}"; then
     echo "compare-lammps: FAILED: the LAMMPS history ($name) disagrees with latdem's; timings are meaningless" >&2
     exit 1
   fi
@@ -118,6 +125,9 @@ done
 
 # ---- 4. timings --------------------------------------------------------------
 echo
+lattice_counts=$(python3 -c "import json,sys; l=json.load(open(sys.argv[1]))['lattice']; print(l['particles'], 'particles,', l['springs'], 'springs,', l['triangles'], 'triangles')" "$out/latdem-t1/summary.json" 2>/dev/null || true)
+echo "== $case_file: $lattice_counts; $(sed -n 's/^\([0-9]*\) angles$/\1 LAMMPS angles/p' "$out/lammps-np1/lattice.data" | head -1)"
+echo "   LAMMPS data file $(du -m "$out/lammps-np1/lattice.data" | cut -f1) MB, read_data (1 process):$(sed -n 's/^ *read_data CPU = / /p' "$out/lammps-np1/log.lammps" | head -1)"
 echo "== $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; best of $repeats runs (by step-loop time)"
 python3 - "$out" <<'PY'
 import os, sys

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <iterator>
-#include <map>
 #include <stdexcept>
+#include <utility>
 
 #include "latdem/springs/spring_model.hpp"
 #include "latdem_io/case_error.hpp"
@@ -21,6 +21,23 @@ namespace fs = std::filesystem;
 /// Values closer than this (relative) share an atom or bond type: the masses
 /// and constants of one kind of particle or spring differ only by round-off.
 constexpr double kSameValue = 1e-12;
+
+/// More distinct masses than this are given per atom (fix property/atom
+/// rmass, one atom type): LAMMPS holds some tables per pair of atom types
+/// (the neighbour cutoffs) even with no pair style, which a random lattice's
+/// one mass per particle would make N^2.
+constexpr std::size_t kMaxAtomTypes = 64;
+
+/// More distinct types than this are numbered in the order LAMMPS first
+/// visits them instead of their values' order (number_types).
+constexpr std::size_t kMaxSortedTypes = 64;
+
+/// One class2 angle (i, j, k), j the vertex its two bonds share: a coupling
+/// M h_ij h_jk of triangle_springs.
+struct Angle {
+  std::size_t type = 0;  ///< 1-based
+  NodeId i = 0, j = 0, k = 0;
+};
 
 std::string num(double v) {
   return fmt::format("{:.17g}", v);
@@ -58,6 +75,50 @@ Classes classify(const std::vector<double>& values) {
     c.of[k] = static_cast<std::size_t>(std::distance(c.value.begin(), it) - 1);
   }
   return c;
+}
+
+/// Type numbers for items with these keys, in the items' order: `of[item]`
+/// (1-based) and `key[type - 1]`. A few types are numbered in the keys'
+/// sorted order; many (a random lattice's, about one per spring or coupling)
+/// in the order of their first item, which is the order LAMMPS visits them
+/// (bonds by their first atom, angles by their middle atom, each atom's in
+/// the file's order), so its per-type coefficient arrays are read almost in
+/// sequence rather than at random: at 1e5 particles LAMMPS runs 3.8x faster
+/// so, within 10 % of the same network with a single bond and angle type.
+template <class Key>
+struct Types {
+  std::vector<std::size_t> of;
+  std::vector<Key> key;
+};
+template <class Key>
+Types<Key> number_types(const std::vector<Key>& keys) {
+  const std::size_t n = keys.size();
+  std::vector<std::size_t> by_key(n);
+  for (std::size_t k = 0; k < n; ++k) by_key[k] = k;
+  std::stable_sort(by_key.begin(), by_key.end(), [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+  // Groups of equal keys in sorted order; each group's first item (the
+  // sort is stable) is its first in the items' order.
+  std::vector<std::size_t> group_of(n), first_of_group;
+  for (std::size_t r = 0; r < n; ++r) {
+    if (r == 0 || keys[by_key[r - 1]] < keys[by_key[r]]) first_of_group.push_back(by_key[r]);
+    group_of[by_key[r]] = first_of_group.size() - 1;
+  }
+  const std::size_t groups = first_of_group.size();
+  std::vector<std::size_t> type_of_group(groups);
+  for (std::size_t g = 0; g < groups; ++g) type_of_group[g] = g;
+  if (groups > kMaxSortedTypes) {
+    std::vector<std::size_t> by_first(groups);
+    for (std::size_t g = 0; g < groups; ++g) by_first[g] = g;
+    std::sort(by_first.begin(), by_first.end(),
+              [&](std::size_t a, std::size_t b) { return first_of_group[a] < first_of_group[b]; });
+    for (std::size_t t = 0; t < groups; ++t) type_of_group[by_first[t]] = t;
+  }
+  Types<Key> t;
+  t.key.resize(groups);
+  for (std::size_t g = 0; g < groups; ++g) t.key[type_of_group[g]] = keys[first_of_group[g]];
+  t.of.resize(n);
+  for (std::size_t k = 0; k < n; ++k) t.of[k] = type_of_group[group_of[k]] + 1;
+  return t;
 }
 
 /// Atom ids (node + 1) as LAMMPS `group ... id` arguments, runs of
@@ -182,11 +243,6 @@ void check_lammps_exportable(const CaseSpec& spec, const BuiltCase& built) {
                     "springs.model = \"central_area\" cannot be exported to LAMMPS: its triangle area terms have no "
                     "LAMMPS bond or angle equivalent; use k1 or k2");
   }
-  if (spec.spring_model == SpringModel::triangle_springs || !built.setup.model.couplings.empty()) {
-    throw CaseError(spec.spring_origin.where, "springs.model",
-                    "springs.model = \"triangle_springs\" cannot be exported to LAMMPS: its couplings between a "
-                    "triangle's edges have no LAMMPS bond or angle equivalent; use k1 or k2");
-  }
   if (spec.fracture.enabled || !built.setup.model.springs.capacity.empty()) {
     throw CaseError(spec.fracture.origin.where,
                     spec.fracture.origin.key.empty() ? "fracture" : spec.fracture.origin.key,
@@ -264,12 +320,74 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
   const Classes mass_types = classify(model.mass);
   const Classes k_classes = classify(springs.stiffness_normal);
   const Classes l_classes = classify(springs.rest_length);
-  std::map<std::pair<std::size_t, std::size_t>, std::size_t> bond_type_of;
-  for (std::size_t e = 0; e < n_bonds; ++e) bond_type_of.emplace(std::pair{k_classes.of[e], l_classes.of[e]}, 0);
-  std::size_t next_type = 0;
-  for (auto& [key, type] : bond_type_of) type = ++next_type;
-  result.atom_types = mass_types.value.size();
-  result.bond_types = bond_type_of.size();
+  std::vector<std::pair<std::size_t, std::size_t>> bond_keys(n_bonds);
+  for (std::size_t e = 0; e < n_bonds; ++e) bond_keys[e] = {k_classes.of[e], l_classes.of[e]};
+  const auto bond_types = number_types(bond_keys);
+  result.per_atom_masses = mass_types.value.size() > kMaxAtomTypes;
+  result.atom_types = result.per_atom_masses ? 1 : mass_types.value.size();
+  result.bond_types = bond_types.key.size();
+
+  // Couplings: one angle per non-zero M_kl, one angle type per distinct (M, L_k, L_l).
+  const TriangleCouplingTerms& couplings = model.couplings;
+  std::vector<Angle> angles;
+  std::vector<double> angle_coupling;                     // M of each angle, in `angles`' order
+  std::vector<std::array<std::size_t, 2>> angle_lengths;  // the L classes of its two bonds
+  {
+    for (std::size_t t = 0; t < couplings.size(); ++t) {
+      for (int p = 0; p < 3; ++p) {
+        const double m = couplings.coupling[3 * t + p];
+        if (m == 0.0) continue;  // no energy, no force: no angle
+        const SpringId a = couplings.springs[3 * t + p], b = couplings.springs[3 * t + (p + 1) % 3];
+        // The shared vertex j: a = (i, j), b = (j, k) in some orientation.
+        const NodeId ai = springs.node_i[a], aj = springs.node_j[a], bi = springs.node_i[b], bj = springs.node_j[b];
+        Angle angle;
+        if (ai == bi || ai == bj) {
+          angle = {0, aj, ai, ai == bi ? bj : bi};
+        } else if (aj == bi || aj == bj) {
+          angle = {0, ai, aj, aj == bi ? bj : bi};
+        } else {
+          throw std::logic_error(fmt::format("triangle {}: edges {} and {} share no vertex", t, a, b));
+        }
+        angles.push_back(angle);
+        angle_coupling.push_back(m);
+        angle_lengths.push_back({l_classes.of[a], l_classes.of[b]});
+      }
+    }
+  }
+  const Classes m_classes = classify(angle_coupling);
+  // Angles in the order LAMMPS holds them (each with its middle atom, newton_bond on).
+  std::vector<std::size_t> angle_order(angles.size());
+  for (std::size_t a = 0; a < angles.size(); ++a) angle_order[a] = a;
+  std::stable_sort(angle_order.begin(), angle_order.end(),
+                   [&](std::size_t a, std::size_t b) { return angles[a].j < angles[b].j; });
+  std::vector<std::array<std::size_t, 3>> angle_keys(angles.size());
+  for (std::size_t r = 0; r < angles.size(); ++r) {
+    const std::size_t a = angle_order[r];
+    angle_keys[r] = {m_classes.of[a], angle_lengths[a][0], angle_lengths[a][1]};
+  }
+  const auto angle_types = number_types(angle_keys);
+  {
+    std::vector<Angle> sorted(angles.size());
+    for (std::size_t r = 0; r < angles.size(); ++r) {
+      sorted[r] = angles[angle_order[r]];
+      sorted[r].type = angle_types.of[r];
+    }
+    angles = std::move(sorted);
+  }
+  result.angles = angles.size();
+  result.angle_types = angle_types.key.size();
+  const bool with_angles = !angles.empty();
+  const bool triangulated = is_triangulated(spec);
+  if (with_angles) {
+    result.notes.push_back(fmt::format(
+        "the triangles' couplings are {} class2 angles (bond-bond term only, E = M (r_ij - r1)(r_jk - r2)) of {} "
+        "type(s)",
+        angles.size(), result.angle_types));
+  }
+  if (result.per_atom_masses) {
+    result.notes.push_back(fmt::format("{} distinct masses: given per atom (fix property/atom rmass), one atom type",
+                                       mass_types.value.size()));
+  }
   const double max_rest_length = l_classes.value.empty() ? built.lattice.geometry.spacing : l_classes.value.back();
 
   // Walls: initial displacement of their atoms and their motion.
@@ -297,14 +415,27 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
 
   // ---- lattice.data --------------------------------------------------------
   std::string data;
-  data.reserve(96 * n_atoms + 48 * n_bonds + 4096);
+  data.reserve(96 * n_atoms + 48 * n_bonds + 80 * angles.size() + 4096);
   auto d = std::back_inserter(data);
   const auto& g = built.lattice.geometry;
-  fmt::format_to(
-      d, "LAMMPS data file (atom_style bond, units si, 2d) written by latdem export lammps: {}, nx = {}, L = {} m\n\n",
-      spec.source.filename().string(), g.subdivisions, num(g.spacing));
-  fmt::format_to(d, "{} atoms\n{} bonds\n{} atom types\n{} bond types\n\n", n_atoms, n_bonds, result.atom_types,
-                 result.bond_types);
+  const char* atom_style = with_angles ? "angle" : "bond";
+  if (triangulated) {
+    fmt::format_to(
+        d,
+        "LAMMPS data file (atom_style {}, units si, 2d) written by latdem export lammps: {}, {} lattice, L = {} m\n\n",
+        atom_style, spec.source.filename().string(), lattice_kind_name(spec.lattice_kind), num(g.spacing));
+  } else {
+    fmt::format_to(
+        d, "LAMMPS data file (atom_style {}, units si, 2d) written by latdem export lammps: {}, nx = {}, L = {} m\n\n",
+        atom_style, spec.source.filename().string(), g.subdivisions, num(g.spacing));
+  }
+  if (with_angles) {
+    fmt::format_to(d, "{} atoms\n{} bonds\n{} angles\n{} atom types\n{} bond types\n{} angle types\n\n", n_atoms,
+                   n_bonds, angles.size(), result.atom_types, result.bond_types, result.angle_types);
+  } else {
+    fmt::format_to(d, "{} atoms\n{} bonds\n{} atom types\n{} bond types\n\n", n_atoms, n_bonds, result.atom_types,
+                   result.bond_types);
+  }
   double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
   for (std::size_t n = 0; n < n_atoms; ++n) {
     const Vec2 x = model.reference_position[n] + initial_u[n];
@@ -316,23 +447,47 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
   const double pad = max_rest_length;
   fmt::format_to(d, "{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi\n\n", num(xlo - pad), num(xhi + pad), num(ylo - pad),
                  num(yhi + pad), num(-0.5 * pad), num(0.5 * pad));
-  fmt::format_to(d, "Masses\n\n");
-  for (std::size_t t = 0; t < mass_types.value.size(); ++t)
-    fmt::format_to(d, "{} {}\n", t + 1, num(mass_types.value[t]));
-  fmt::format_to(d, "\nBond Coeffs # harmonic\n\n");
-  for (const auto& [key, type] : bond_type_of) {
-    // LAMMPS's harmonic bond: E = K_b (r - r0)^2, so K_b = K/2 for the spring's E = K h^2 / 2.
-    fmt::format_to(d, "{} {} {}\n", type, num(0.5 * k_classes.value[key.first]), num(l_classes.value[key.second]));
+  if (!result.per_atom_masses) {
+    fmt::format_to(d, "Masses\n\n");
+    for (std::size_t t = 0; t < mass_types.value.size(); ++t)
+      fmt::format_to(d, "{} {}\n", t + 1, num(mass_types.value[t]));
+    fmt::format_to(d, "\n");
   }
-  fmt::format_to(d, "\nAtoms # bond\n\n");
+  fmt::format_to(d, "Bond Coeffs # harmonic\n\n");
+  for (std::size_t t = 0; t < bond_types.key.size(); ++t) {
+    // LAMMPS's harmonic bond: E = K_b (r - r0)^2, so K_b = K/2 for the spring's E = K h^2 / 2.
+    const auto& [k, l] = bond_types.key[t];
+    fmt::format_to(d, "{} {} {}\n", t + 1, num(0.5 * k_classes.value[k]), num(l_classes.value[l]));
+  }
+  if (with_angles) {
+    // class2's bond-bond term E = M (r_ij - r1)(r_jk - r2); its angle and
+    // bond-angle coefficients are all 0, set in in.latdem (angle_coeff *).
+    fmt::format_to(d, "\nBondBond Coeffs\n\n");
+    for (std::size_t t = 0; t < angle_types.key.size(); ++t) {
+      const auto& key = angle_types.key[t];
+      fmt::format_to(d, "{} {} {} {}\n", t + 1, num(m_classes.value[key[0]]), num(l_classes.value[key[1]]),
+                     num(l_classes.value[key[2]]));
+    }
+  }
+  fmt::format_to(d, "\nAtoms # {}\n\n", atom_style);
   for (std::size_t n = 0; n < n_atoms; ++n) {
     const Vec2 x = model.reference_position[n] + initial_u[n];
-    fmt::format_to(d, "{} 1 {} {} {} 0\n", n + 1, mass_types.of[n] + 1, num(x.x), num(x.y));
+    fmt::format_to(d, "{} 1 {} {} {} 0\n", n + 1, result.per_atom_masses ? 1 : mass_types.of[n] + 1, num(x.x),
+                   num(x.y));
   }
   fmt::format_to(d, "\nBonds\n\n");
   for (std::size_t e = 0; e < n_bonds; ++e) {
-    fmt::format_to(d, "{} {} {} {}\n", e + 1, bond_type_of.at({k_classes.of[e], l_classes.of[e]}),
-                   springs.node_i[e] + 1, springs.node_j[e] + 1);
+    fmt::format_to(d, "{} {} {} {}\n", e + 1, bond_types.of[e], springs.node_i[e] + 1, springs.node_j[e] + 1);
+  }
+  if (with_angles) {
+    fmt::format_to(d, "\nAngles\n\n");
+    for (std::size_t a = 0; a < angles.size(); ++a)
+      fmt::format_to(d, "{} {} {} {} {}\n", a + 1, angles[a].type, angles[a].i + 1, angles[a].j + 1, angles[a].k + 1);
+  }
+  if (result.per_atom_masses) {
+    // Read by fix property/atom rmass (read_data ... fix latdem_mass NULL PerAtomMasses).
+    fmt::format_to(d, "\nPerAtomMasses\n\n");
+    for (std::size_t n = 0; n < n_atoms; ++n) fmt::format_to(d, "{} {}\n", n + 1, num(model.mass[n]));
   }
 
   // ---- in.latdem -----------------------------------------------------------
@@ -340,27 +495,55 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
   auto o = std::back_inserter(in);
   fmt::format_to(o, "# LAMMPS input written by `latdem export lammps` from {}\n", spec.source.string());
   if (!spec.title.empty()) fmt::format_to(o, "# title: {}\n", spec.title);
+  const std::string lattice_text = triangulated ? fmt::format("{} lattice", lattice_kind_name(spec.lattice_kind))
+                                                : fmt::format("nx = {}", g.subdivisions);
+  fmt::format_to(o,
+                 "# {} atoms (particles) of {} type(s), {} harmonic bonds (springs {}) of {} type(s); {}, L = {} m\n",
+                 n_atoms, result.atom_types, n_bonds, spring_model_name(spec.spring_model), result.bond_types,
+                 lattice_text, num(g.spacing));
+  if (with_angles) {
+    fmt::format_to(o, "# {} class2 angles (the triangles' edge couplings, bond-bond term only) of {} type(s)\n",
+                   angles.size(), result.angle_types);
+  }
   fmt::format_to(
       o,
-      "# {} atoms (particles) of {} type(s), {} harmonic bonds (springs {}) of {} type(s); nx = {}, L = {} m\n"
       "# latdem kinematics: {}{}\n"
       "# Reproduces `latdem run` of the same case: velocity Verlet, dt = {} s, {} steps, walls, loads;\n"
       "# writes lammps-history.txt with the columns of history.csv at step 0, every {} steps and at the last.\n"
       "# Run it in this folder: lmp -in in.latdem (or mpirun -np N lmp -in in.latdem).\n\n",
-      n_atoms, result.atom_types, n_bonds, spring_model_name(spec.spring_model), result.bond_types, g.subdivisions,
-      num(g.spacing), kinematics_name(model.kinematics),
+      kinematics_name(model.kinematics),
       model.kinematics == Kinematics::small ? " (LAMMPS bonds are finite: compare with a finite run only)" : "",
       num(dt), steps, every);
   fmt::format_to(o,
                  "units           si\n"
                  "dimension       2\n"
                  "boundary        s s p\n"
-                 "atom_style      bond\n"
+                 "atom_style      {}\n"
                  "atom_modify     sort 0 0.0        # atoms come in lattice order, already local in memory\n"
                  "pair_style      none              # springs only: no pair interactions, no pair neighbour list\n"
-                 "bond_style      harmonic          # E = K_b (r - r0)^2, K_b = K/2\n"
-                 "special_bonds   lj/coul 1.0 1.0 1.0  # no pair style: no pair is excluded, no 1-3/1-4 lists\n"
-                 "read_data       lattice.data\n\n"
+                 "bond_style      harmonic          # E = K_b (r - r0)^2, K_b = K/2\n",
+                 atom_style);
+  if (with_angles) {
+    fmt::format_to(o, "angle_style     class2            # bond-bond term only: E = M (r_ij - r1)(r_jk - r2)\n");
+  }
+  fmt::format_to(o, "special_bonds   lj/coul 1.0 1.0 1.0  # no pair style: no pair is excluded, no 1-3/1-4 lists\n");
+  if (result.per_atom_masses) {
+    fmt::format_to(o,
+                   "# One mass per particle: per-atom masses (rmass), which fix nve and compute ke use; ghost\n"
+                   "# atoms need none.\n"
+                   "fix             latdem_mass all property/atom rmass ghost no\n"
+                   "read_data       lattice.data fix latdem_mass NULL PerAtomMasses\n");
+  } else {
+    fmt::format_to(o, "read_data       lattice.data\n");
+  }
+  if (with_angles) {
+    fmt::format_to(o,
+                   "angle_coeff     * 0.0 0.0 0.0 0.0      # no angle term (theta0 K2 K3 K4)\n"
+                   "angle_coeff     * ba 0.0 0.0 0.0 0.0   # no bond-angle term; the bond-bond M, r1, r2 are in "
+                   "lattice.data\n");
+  }
+  fmt::format_to(o,
+                 "\n"
                  "# Bonds only: the skin is one spacing (the bond list is rebuilt after an atom has moved L/2),\n"
                  "# and ghost atoms reach every bond partner (LAMMPS asks for at least 1.5 r0 + skin).\n"
                  "neighbor        {} bin\n"
@@ -441,7 +624,7 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
     values.push_back(fmt::format("$(v_w{}_Rx:%.17g)", w + 1));
     values.push_back(fmt::format("$(v_w{}_Ry:%.17g)", w + 1));
   }
-  fmt::format_to(o, "compute ke_free free ke\ncompute pe_bond all pe bond\n");
+  fmt::format_to(o, "compute ke_free free ke\ncompute pe_bond all pe bond{}\n", with_angles ? " angle" : "");
   columns.emplace_back("kinetic_energy");
   columns.emplace_back("elastic_energy");
   values.emplace_back("$(c_ke_free:%.17g)");

@@ -2,9 +2,12 @@
 // reduced Section 4 plate's particles and springs with the right masses and
 // bond constants (K/2, LAMMPS's harmonic bond being K (r - r0)^2), the input
 // script has the case's time step and step count, cases LAMMPS cannot
-// reproduce are refused with exit status 2, and, where LAMMPS is installed
+// reproduce are refused with exit status 2, triangle_springs on a random
+// lattice becomes class2 angles (one per coupling, over the two bonds of the
+// coupled edges) with per-atom masses, and, where LAMMPS is installed
 // (/usr/bin/lmp; not in CI), LAMMPS's run of the export matches latdem's run
-// of the case to 1e-6 of the peak of each compared history column.
+// of the case to 1e-6 of the peak of each compared history column (the
+// regular plate, a random lattice and a turned hex lattice).
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -26,6 +29,8 @@ using latdem::test::run_latdem;
 using latdem::test::TempDir;
 
 const char* kReducedFinite = "--set lattice.subdivisions=24 --set springs.kinematics=finite";
+/// cases/plate-elastic-random.toml reduced to about 200 particles and 0.2 ms.
+const char* kRandomReduced = "--set lattice.spacing=0.015 --set time.end_time=2.0e-4";
 constexpr const char* kLammps = "/usr/bin/lmp";
 
 std::string read_text(const fs::path& path) {
@@ -135,11 +140,11 @@ void expect_lammps_matches_latdem(const std::string& case_args, const std::vecto
   const fs::path dir = tmp.path() / "lammps", out = tmp.path() / "latdem";
   const auto e = run_latdem("export lammps " + case_args + " '" + dir.string() + "'", LATDEM_SOURCE_DIR);
   ASSERT_EQ(e.exit_status, 0) << e.output;
-  const auto r = run_latdem("run " + case_args + " --set output.vtu=false -q --out '" + out.string() + "'",
-                            LATDEM_SOURCE_DIR);
+  const auto r =
+      run_latdem("run " + case_args + " --set output.vtu=false -q --out '" + out.string() + "'", LATDEM_SOURCE_DIR);
   ASSERT_EQ(r.exit_status, 0) << r.output;
-  const std::string command = "cd '" + dir.string() + "' && " + kLammps +
-                              " -in in.latdem -screen none -log log.lammps > lmp.out 2>&1";
+  const std::string command =
+      "cd '" + dir.string() + "' && " + kLammps + " -in in.latdem -screen none -log log.lammps > lmp.out 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << read_text(dir / "lmp.out") << read_text(dir / "log.lammps");
   const History latdem = read_history(out / "history.csv", true);
   const History lammps = read_history(dir / "lammps-history.txt", false);
@@ -213,11 +218,102 @@ TEST(LammpsExport, DataFileHoldsTheReducedPlate) {
   EXPECT_EQ(steps, 44069);
 }
 
+TEST(LammpsExport, RandomLatticeCouplingsAreClass2Angles) {
+  // triangle_springs on a random lattice: every coupling M h_k h_l of two
+  // edges of a triangle is a class2 angle (i, j, k) over the edges' bonds
+  // (i, j) and (j, k) with the edges' rest lengths; every particle has its
+  // own mass, so the masses are per atom.
+  TempDir tmp("lammps-random");
+  const fs::path dir = tmp.path() / "lammps";
+  const auto r =
+      run_latdem(std::string("export lammps cases/plate-elastic-random.toml '") + dir.string() + "' " + kRandomReduced,
+                 LATDEM_SOURCE_DIR);
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_NE(r.output.find("class2 angles"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("given per atom"), std::string::npos) << r.output;
+
+  const DataFile d = read_data_file(dir / "lattice.data");
+  const long atoms = d.counts.at("atoms"), bonds = d.counts.at("bonds"), angles = d.counts.at("angles");
+  EXPECT_GT(atoms, 100);
+  EXPECT_EQ(d.counts.at("atom types"), 1);
+  EXPECT_EQ(d.sections.count("Masses"), 0u) << "per-atom masses: no Masses section";
+  ASSERT_EQ(static_cast<long>(d.sections.at("Atoms").size()), atoms);
+  ASSERT_EQ(static_cast<long>(d.sections.at("Bonds").size()), bonds);
+  ASSERT_EQ(static_cast<long>(d.sections.at("Angles").size()), angles);
+  ASSERT_EQ(static_cast<long>(d.sections.at("PerAtomMasses").size()), atoms);
+  ASSERT_EQ(static_cast<long>(d.sections.at("Bond Coeffs").size()), d.counts.at("bond types"));
+  ASSERT_EQ(static_cast<long>(d.sections.at("BondBond").size()), d.counts.at("angle types"));
+  // A random lattice: nearly every spring has its own (K, L); the
+  // Delaunay triangulation of N points has about 3N edges and 2N
+  // triangles, each of 3 couplings.
+  EXPECT_GT(d.counts.at("bond types"), bonds / 2);
+  EXPECT_GT(angles, 4 * atoms);
+  EXPECT_LE(angles, 3 * (2 * atoms));
+
+  // The masses are the plate's: 0.4 x 0.1 x 0.01 m of 2500 kg/m^3 = 1 kg.
+  double total_mass = 0.0;
+  for (const auto& m : d.sections.at("PerAtomMasses")) total_mass += std::stod(m.at(1));
+  EXPECT_NEAR(total_mass, 1.0, 1e-12);
+
+  // Bonds by atom pair, with their rest length; angles over two bonds that
+  // meet at the angle's middle atom, r1 and r2 those bonds' r0.
+  std::map<long, double> r0_of_type;
+  for (const auto& c : d.sections.at("Bond Coeffs")) r0_of_type[std::stol(c.at(0))] = std::stod(c.at(2));
+  std::map<std::pair<long, long>, double> r0_of_pair;
+  for (const auto& b : d.sections.at("Bonds")) {
+    const long i = std::stol(b.at(2)), j = std::stol(b.at(3));
+    r0_of_pair[{std::min(i, j), std::max(i, j)}] = r0_of_type.at(std::stol(b.at(1)));
+  }
+  std::map<long, std::vector<double>> bb_of_type;
+  for (const auto& c : d.sections.at("BondBond"))
+    bb_of_type[std::stol(c.at(0))] = {std::stod(c.at(1)), std::stod(c.at(2)), std::stod(c.at(3))};
+  for (const auto& a : d.sections.at("Angles")) {
+    ASSERT_EQ(a.size(), 5u);
+    const long i = std::stol(a[2]), j = std::stol(a[3]), k = std::stol(a[4]);
+    const auto ij = r0_of_pair.find({std::min(i, j), std::max(i, j)});
+    const auto jk = r0_of_pair.find({std::min(j, k), std::max(j, k)});
+    ASSERT_NE(ij, r0_of_pair.end()) << "angle " << a[0] << ": no bond " << i << "-" << j;
+    ASSERT_NE(jk, r0_of_pair.end()) << "angle " << a[0] << ": no bond " << j << "-" << k;
+    const auto& bb = bb_of_type.at(std::stol(a[1]));
+    EXPECT_NE(bb[0], 0.0) << "a zero coupling gives no angle";
+    EXPECT_NEAR(bb[1], ij->second, 1e-12 * ij->second);
+    EXPECT_NEAR(bb[2], jk->second, 1e-12 * jk->second);
+  }
+
+  // Many types are numbered in the order LAMMPS visits them (bonds by their
+  // first atom, angles by their middle one), so that it reads its per-type
+  // coefficients in sequence: each new type is the next number.
+  long last_middle = 0, bond_max = 0, angle_max = 0;
+  for (const auto& b : d.sections.at("Bonds")) {
+    const long type = std::stol(b.at(1));
+    EXPECT_LE(type, bond_max + 1) << "bond " << b[0];
+    bond_max = std::max(bond_max, type);
+  }
+  for (const auto& a : d.sections.at("Angles")) {
+    const long type = std::stol(a.at(1)), middle = std::stol(a.at(3));
+    EXPECT_LE(type, angle_max + 1) << "angle " << a[0];
+    EXPECT_GE(middle, last_middle) << "angle " << a[0] << ": angles come by their middle atom";
+    angle_max = std::max(angle_max, type);
+    last_middle = middle;
+  }
+
+  // The script: class2 angles with their angle and bond-angle terms off,
+  // per-atom masses, bond and angle energy as elastic_energy.
+  const std::string script = read_text(dir / "in.latdem");
+  for (const char* line :
+       {"atom_style      angle\n", "angle_style     class2 ",
+        "fix             latdem_mass all property/atom rmass ghost no\n",
+        "read_data       lattice.data fix latdem_mass NULL PerAtomMasses\n", "angle_coeff     * 0.0 0.0 0.0 0.0 ",
+        "angle_coeff     * ba 0.0 0.0 0.0 0.0 ", "compute pe_bond all pe bond angle\n"}) {
+    EXPECT_NE(script.find(line), std::string::npos) << line;
+  }
+}
+
 TEST(LammpsExport, SmallKinematicsIsExportedWithANote) {
   TempDir tmp("lammps-small");
-  const auto r = run_latdem("export lammps cases/plate-elastic.toml --set lattice.subdivisions=24 '" +
-                                (tmp.path() / "x").string() + "'",
-                            LATDEM_SOURCE_DIR);
+  const auto r = run_latdem(
+      "export lammps cases/plate-elastic.toml --set lattice.subdivisions=24 '" + (tmp.path() / "x").string() + "'",
+      LATDEM_SOURCE_DIR);
   EXPECT_EQ(r.exit_status, 0) << r.output;
   EXPECT_NE(r.output.find("note        springs.kinematics = \"small\""), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(tmp.path() / "x" / "in.latdem"));
@@ -276,18 +372,18 @@ TEST(LammpsExport, RefusesASlitAndExportsAHole) {
 TEST(LammpsExport, RefusesAFolderOfSomeoneElsesFiles) {
   TempDir tmp("lammps-folder");
   std::ofstream(tmp.path() / "notes.txt") << "mine\n";
-  const auto r = run_latdem("export lammps cases/plate-elastic.toml --set lattice.subdivisions=24 '" +
-                                tmp.path().string() + "'",
-                            LATDEM_SOURCE_DIR);
+  const auto r =
+      run_latdem("export lammps cases/plate-elastic.toml --set lattice.subdivisions=24 '" + tmp.path().string() + "'",
+                 LATDEM_SOURCE_DIR);
   EXPECT_EQ(r.exit_status, 2) << r.output;
   EXPECT_TRUE(fs::exists(tmp.path() / "notes.txt"));
   EXPECT_FALSE(fs::exists(tmp.path() / "in.latdem"));
   // An earlier export's folder is replaced.
   const fs::path again = tmp.path() / "again";
   for (int k = 0; k < 2; ++k) {
-    const auto e = run_latdem("export lammps cases/plate-elastic.toml --set lattice.subdivisions=24 '" +
-                                  again.string() + "'",
-                              LATDEM_SOURCE_DIR);
+    const auto e =
+        run_latdem("export lammps cases/plate-elastic.toml --set lattice.subdivisions=24 '" + again.string() + "'",
+                   LATDEM_SOURCE_DIR);
     EXPECT_EQ(e.exit_status, 0) << e.output;
   }
 }
@@ -365,6 +461,34 @@ at = [0.4, 0.05]
 history_interval = 1.3e-6
 )";
   const std::string quoted = std::string("'").append(file.string()).append("'");
-  expect_lammps_matches_latdem(quoted, {"E_ux", "E_uy", "F_ux", "F_uy", "AB_Rx", "AB_Ry", "CD-1_Rx",
-                                                           "CD-1_Ry", "kinetic_energy", "elastic_energy"});
+  expect_lammps_matches_latdem(quoted, {"E_ux", "E_uy", "F_ux", "F_uy", "AB_Rx", "AB_Ry", "CD-1_Rx", "CD-1_Ry",
+                                        "kinetic_energy", "elastic_energy"});
+}
+
+TEST(LammpsRun, RandomLatticeTriangleSpringsMatchLatdem) {
+  if (!fs::exists(kLammps)) GTEST_SKIP() << kLammps << " is not installed (apt-get install lammps)";
+  // Couplings as class2 angles, one mass per particle (fix property/atom rmass).
+  expect_lammps_matches_latdem(std::string("cases/plate-elastic-random.toml ") + kRandomReduced,
+                               {"E_ux", "E_uy", "AB_Rx", "CD_Rx", "kinetic_energy", "elastic_energy"});
+}
+
+TEST(LammpsRun, TurnedHexLatticeTriangleSpringsMatchLatdem) {
+  if (!fs::exists(kLammps)) GTEST_SKIP() << kLammps << " is not installed (apt-get install lammps)";
+  // The regular lattice turned by 20 degrees and clipped to the plate: few
+  // distinct masses (atom types), couplings at nu = 0.2 (class2 angles).
+  TempDir tmp("lammps-hex");
+  std::string text = read_text(fs::path(LATDEM_SOURCE_DIR) / "cases/plate-elastic-random.toml");
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"kind = \"random\"", "kind = \"hex\"\nangle = 20.0"}, {"seed = 1", ""}}) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text = text.substr(0, at) + to + text.substr(at + from.size());
+  }
+  const fs::path file = tmp.path() / "hex.toml";
+  std::ofstream(file) << text;
+  const std::string args =
+      std::string("'")
+          .append(file.string())
+          .append("' --set lattice.spacing=0.015 --set material.poisson_ratio=0.2 --set time.end_time=2.0e-4");
+  expect_lammps_matches_latdem(args, {"E_ux", "E_uy", "AB_Rx", "CD_Rx", "kinetic_energy", "elastic_energy"});
 }
