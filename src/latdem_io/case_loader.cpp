@@ -231,7 +231,18 @@ void read_domain(TableReader& root, CaseSpec& c) {
 /// Whether the case's lattice is a mesh file, whose nodes are the specimen's shape.
 bool shape_from_mesh_file(const toml::table& root) {
   const toml::table* lattice = root["lattice"].as_table();
-  return lattice != nullptr && (*lattice)["kind"].value<std::string>() == "mesh" && lattice->contains("file");
+  return lattice != nullptr &&
+         (*lattice)["kind"].value<std::string>() == case_name(kLatticeKindNames, LatticeKind::mesh) &&
+         lattice->contains("file");
+}
+
+/// `lattice.kind = "K"` as a message names a triangulated lattice, with
+/// what puts a hex lattice off its fast path.
+std::string lattice_words(const CaseSpec& c) {
+  return fmt::format("lattice.kind = \"{}\"{}", case_name(kLatticeKindNames, c.lattice_kind),
+                     c.lattice_kind != LatticeKind::hex ? ""
+                     : c.domain                         ? " on a [domain]"
+                                                        : " at an angle");
 }
 
 void read_plate(TableReader& root, CaseSpec& c, bool shape_from_mesh) {
@@ -264,16 +275,27 @@ void read_plate(TableReader& root, CaseSpec& c, bool shape_from_mesh) {
   r.finish();
 }
 
+/// The length key of a lattice without rows (lattice.spacing or
+/// lattice.element_size): required (`missing` says why), positive, at most
+/// half the specimen's (`shape`'s) smaller side. It is also c.spacing, and
+/// where the lattice's errors point.
+double read_lattice_length(TableReader& r, CaseSpec& c, const char* key, const char* missing, const char* shape) {
+  const std::optional<double> value = r.optional_number(key);
+  if (!value) r.fail("", missing);
+  require_positive(r, key, *value);
+  if (*value > std::min(c.length, c.height) / 2) {
+    r.fail(key, fmt::format("must be at most half the {}'s smaller side, {} m, got {} m", shape,
+                            std::min(c.length, c.height) / 2, *value));
+  }
+  c.spacing = value;
+  c.lattice_origin = origin_of(r, key);
+  return *value;
+}
+
 /// lattice.kind = "random": seeded points at a mean spacing, no rows.
 void read_random_lattice(TableReader& r, CaseSpec& c) {
-  c.spacing = r.optional_number("spacing");
-  if (!c.spacing) r.fail("", "missing key: a random lattice needs lattice.spacing (the mean spring length, m)");
-  require_positive(r, "spacing", *c.spacing);
-  if (*c.spacing > std::min(c.length, c.height) / 2) {
-    r.fail("spacing", fmt::format("must be at most half the plate's smaller side, {} m, got {} m",
-                                  std::min(c.length, c.height) / 2, *c.spacing));
-  }
-  c.lattice_origin = origin_of(r, "spacing");
+  read_lattice_length(r, c, "spacing",
+                      "missing key: a random lattice needs lattice.spacing (the mean spring length, m)", "plate");
   if (const auto seed = r.optional_integer("seed")) {
     if (*seed < 0) r.fail("seed", fmt::format("must be an integer >= 0, got {}", *seed));
     c.lattice_seed = static_cast<std::uint64_t>(*seed);
@@ -289,14 +311,8 @@ void read_mesh_lattice(TableReader& r, CaseSpec& c, const std::filesystem::path&
            "meshes the [domain] or [plate]'s rectangle)");
   }
   if (r.has("element_size")) {
-    c.mesh_element_size = r.number("element_size");
-    require_positive(r, "element_size", *c.mesh_element_size);
-    if (*c.mesh_element_size > std::min(c.length, c.height) / 2) {
-      r.fail("element_size", fmt::format("must be at most half the specimen's smaller side, {} m, got {} m",
-                                         std::min(c.length, c.height) / 2, *c.mesh_element_size));
-    }
-    c.spacing = c.mesh_element_size;
-    c.lattice_origin = origin_of(r, "element_size");
+    c.mesh_element_size =
+        read_lattice_length(r, c, "element_size", "missing key: lattice.element_size (m)", "specimen");
     return;
   }
   if (c.domain) {
@@ -334,14 +350,9 @@ void read_clipped_hex_lattice(TableReader& r, CaseSpec& c) {
              "lattice.spacing");
     }
   }
-  c.spacing = r.optional_number("spacing");
-  if (!c.spacing) r.fail("", "missing key: a hex lattice at an angle or on a [domain] needs lattice.spacing (L, m)");
-  require_positive(r, "spacing", *c.spacing);
-  if (*c.spacing > std::min(c.length, c.height) / 2) {
-    r.fail("spacing", fmt::format("must be at most half the specimen's smaller side, {} m, got {} m",
-                                  std::min(c.length, c.height) / 2, *c.spacing));
-  }
-  c.lattice_origin = origin_of(r, "spacing");
+  read_lattice_length(r, c, "spacing",
+                      "missing key: a hex lattice at an angle or on a [domain] needs lattice.spacing (L, m)",
+                      "specimen");
   c.lattice_node = r.optional_point("origin").value_or(c.lower_left);
 }
 
@@ -453,11 +464,8 @@ void read_springs(TableReader& root, CaseSpec& c) {
   }
   if (is_triangulated(c) && !is_per_triangle(c.spring_model)) {
     r.fail("model", fmt::format("\"{}\" is calibrated for the regular lattice's rows on [plate]'s rectangle; on "
-                                "lattice.kind = \"{}\"{} use \"triangle_springs\" (docs/theory.md)",
-                                spring_model_name(c.spring_model), case_name(kLatticeKindNames, c.lattice_kind),
-                                c.lattice_kind != LatticeKind::hex ? ""
-                                : c.domain                         ? " on a [domain]"
-                                                                   : " at an angle"));
+                                "{} use \"triangle_springs\" (docs/theory.md)",
+                                spring_model_name(c.spring_model), lattice_words(c)));
   }
   if (auto why = spring_model_refusal(c.spring_model, c.material)) {
     throw CaseError(c.spring_origin.where, "springs.model",
@@ -861,13 +869,10 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
     // Strengths and defects are defined on the regular lattice's spacing and rows for now.
     const KeyOrigin& o = c.fracture.enabled ? c.fracture.origin : c.defects.front().origin;
     throw CaseError(o.where, c.fracture.enabled ? "fracture" : o.key,
-                    fmt::format("fracture and defects are not yet defined on lattice.kind = \"{}\"{}: their "
+                    fmt::format("fracture and defects are not yet defined on {}: their "
                                 "strengths and shapes assume the regular lattice's rows; use lattice.kind = \"hex\" "
                                 "on [plate] at angle 0",
-                                case_name(kLatticeKindNames, c.lattice_kind),
-                                c.lattice_kind != LatticeKind::hex ? ""
-                                : c.domain                         ? " on a [domain]"
-                                                                   : " at an angle"));
+                                lattice_words(c)));
   }
   read_node_sets(r, c);
   read_walls(r, c);
