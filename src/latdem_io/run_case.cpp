@@ -257,19 +257,14 @@ std::vector<std::string> history_columns(const BuiltCase& built, const Simulatio
   return columns;
 }
 
-/// What was built, kept before the setup moves into the Simulation.
-struct BuiltCounts {
-  std::size_t nodes, springs, triangles;
-  LatticeGeometry geometry;
-};
-
 /// summary.json: the case, the lattice, the run's steps and speed, each
 /// probe's and wall's final and time-averaged values, the energy accounts.
-nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulation& sim, const BuiltCounts& counts,
-                           const std::string& status, double seconds, const Checkpoint* resume,
-                           const TimeAverage& averages, const FractureRecorder* fracture) {
-  const std::size_t node_count = counts.nodes, spring_count = counts.springs, triangle_count = counts.triangles;
-  const LatticeGeometry& geometry = counts.geometry;
+/// (built.setup has moved into sim; built.lattice is whole.)
+nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulation& sim, const std::string& status,
+                           double seconds, const Checkpoint* resume, const TimeAverage& averages,
+                           const FractureRecorder* fracture) {
+  const std::size_t node_count = built.lattice.node_count();
+  const LatticeGeometry& geometry = built.lattice.geometry;
   nlohmann::json summary;
   summary["case"] = spec.source.string();
   summary["title"] = spec.title;
@@ -277,8 +272,8 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
                         {"spacing", geometry.spacing},
                         {"rows", geometry.rows},
                         {"particles", node_count},
-                        {"springs", spring_count},
-                        {"triangles", triangle_count},
+                        {"springs", built.lattice.spring_count()},
+                        {"triangles", built.lattice.triangle_count()},
                         {"degrees_of_freedom", 2 * node_count}};
   summary["solver"] = case_name(kSolverNames, spec.solver);
   summary["spring_model"] = spec.solver == Solver::dem
@@ -337,10 +332,6 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   const fs::path dir = spec.output_dir;
   const std::string resolved = resolved_case_toml(spec, built);
 
-  const std::size_t node_count = built.lattice.node_count();
-  const std::size_t spring_count = built.lattice.spring_count();
-  const std::size_t triangle_count = built.lattice.triangle_count();
-  const LatticeGeometry geometry = built.lattice.geometry;
   Simulation sim(std::move(built.setup));
   const Checkpoint* resume = options.resume;
   // A resumed run keeps the resolved case it started with: its hash ties the checkpoints to it.
@@ -446,8 +437,8 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (options.progress && status == "completed") options.progress({steps, steps, seconds});
 
-  const nlohmann::json summary = run_summary(spec, built, sim, {node_count, spring_count, triangle_count, geometry},
-                                             status, seconds, resume, averages, fracture ? &*fracture : nullptr);
+  const nlohmann::json summary =
+      run_summary(spec, built, sim, status, seconds, resume, averages, fracture ? &*fracture : nullptr);
   write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
   return summary;
 }
