@@ -10,7 +10,9 @@
 #include <utility>
 
 #include "latdem/springs/spring_model.hpp"
+#include "latdem_io/atomic_file.hpp"
 #include "latdem_io/case_error.hpp"
+#include "latdem_io/case_names.hpp"
 #include "latdem_io/run_case.hpp"
 
 namespace latdem::io {
@@ -203,20 +205,9 @@ ComponentMotion component_motion(const TimeFunction& f, double dt, std::int64_t 
   return m;
 }
 
-const char* kinematics_name(Kinematics k) {
-  return k == Kinematics::small ? "small" : "finite";
-}
-
 std::string motion_text(const ComponentMotion& m) {
   if (!m.ramp) return m.initial == 0.0 ? "fixed" : fmt::format("held at {} m", num(m.initial));
   return fmt::format("ramp at {} m/s to {} m", num(m.rate), num(m.end));
-}
-
-void write_file(const fs::path& path, const std::string& text) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
 }
 
 }  // namespace
@@ -511,7 +502,7 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
       "# Reproduces `latdem run` of the same case: velocity Verlet, dt = {} s, {} steps, walls, loads;\n"
       "# writes lammps-history.txt with the columns of history.csv at step 0, every {} steps and at the last.\n"
       "# Run it in this folder: lmp -in in.latdem (or mpirun -np N lmp -in in.latdem).\n\n",
-      kinematics_name(model.kinematics),
+      case_name(kKinematicsNames, model.kinematics),
       model.kinematics == Kinematics::small ? " (LAMMPS bonds are finite: compare with a finite run only)" : "",
       num(dt), steps, every);
   fmt::format_to(o,
@@ -676,8 +667,8 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
   result.data_file = dir / "lattice.data";
   result.input_file = dir / "in.latdem";
   result.history_file = dir / "lammps-history.txt";
-  write_file(result.data_file, data);
-  write_file(result.input_file, in);
+  write_file_atomically(result.data_file, data);
+  write_file_atomically(result.input_file, in);
   return result;
 }
 
