@@ -12,6 +12,8 @@ namespace latdem::simd {
 /// Four Vec2: x0 y0 x1 y1 x2 y2 x3 y3.
 using v8 = double __attribute__((vector_size(64)));
 using v4 = double __attribute__((vector_size(32)));
+/// One Vec2's x and y.
+using v2 = double __attribute__((vector_size(16)));
 /// A lane mask: all ones (true) or zero.
 using m8 = long long __attribute__((vector_size(64)));
 
@@ -26,6 +28,14 @@ using m8 = long long __attribute__((vector_size(64)));
   return r;
 }
 [[gnu::always_inline]] inline void store(double* p, v8 x) {
+  std::memcpy(p, &x, sizeof x);
+}
+[[gnu::always_inline]] inline v2 load2(const double* p) {
+  v2 r;
+  std::memcpy(&r, p, sizeof r);
+  return r;
+}
+[[gnu::always_inline]] inline void store2(double* p, v2 x) {
   std::memcpy(p, &x, sizeof x);
 }
 

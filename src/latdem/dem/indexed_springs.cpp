@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 
 #include "latdem/core/simd.hpp"
@@ -160,18 +159,11 @@ namespace {
 /// energy) run over this many slots at a time, in L1.
 constexpr std::size_t kChunk = 512;
 
+using simd::load2;
+using simd::store2;
+using simd::v2;
 using simd::v8;
-using v2 = double __attribute__((vector_size(16)));
 using v4 = simd::v4;
-
-[[gnu::always_inline]] inline v2 load2(const double* p) {
-  v2 r;
-  std::memcpy(&r, p, sizeof r);
-  return r;
-}
-[[gnu::always_inline]] inline void store2(double* p, v2 x) {
-  std::memcpy(p, &x, sizeof x);
-}
 
 struct PassArgs {
   const IndexedSprings* springs;
