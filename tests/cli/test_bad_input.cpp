@@ -22,6 +22,9 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/files.hpp"
+
+using latdem::test::read_file;
 
 namespace {
 
@@ -31,13 +34,6 @@ using latdem::test::TempDir;
 
 constexpr std::string_view kMarker = "# <- HERE";
 constexpr std::string_view kUserNotes = "my notes: do not delete\n";
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
 
 void write_text(const fs::path& path, std::string_view text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -124,7 +120,7 @@ std::string marked(const std::string& line) {
 
 /// cases/plate-elastic.toml with subdivisions = 8 and steps = 20.
 std::string small_base_case() {
-  std::string text = read_text(fs::path(LATDEM_SOURCE_DIR) / "cases" / "plate-elastic.toml");
+  std::string text = read_file(fs::path(LATDEM_SOURCE_DIR) / "cases" / "plate-elastic.toml");
   EXPECT_FALSE(text.empty()) << "cannot read cases/plate-elastic.toml";
   text = set("subdivisions", "subdivisions = 8")(text);
   text = set("steps", "steps = 20")(text);
@@ -367,7 +363,7 @@ TEST_P(BadInputTest, ExitsWithStatus2NamesTheKeyAndWritesNothing) {
 
   if (c.user_file_in_out) {
     // The user's folder is left as it was: notes.txt alone, unchanged.
-    EXPECT_EQ(read_text(out / "notes.txt"), kUserNotes);
+    EXPECT_EQ(read_file(out / "notes.txt"), kUserNotes);
     std::vector<std::string> entries;
     for (const auto& e : fs::directory_iterator(out)) entries.push_back(e.path().filename().string());
     EXPECT_EQ(entries, std::vector<std::string>{"notes.txt"});

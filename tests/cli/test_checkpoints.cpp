@@ -17,6 +17,9 @@
 #include <thread>
 
 #include "support/cli.hpp"
+#include "support/files.hpp"
+
+using latdem::test::read_file;
 
 extern char** environ;
 namespace fs = std::filesystem;
@@ -43,11 +46,6 @@ const std::vector<std::string> kCase = {LATDEM_SOURCE_DIR "/cases/plate-fracture
                                         "--set",
                                         "output.snapshot_interval=5e-4",
                                         "-q"};
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 pid_t spawn_latdem(std::vector<std::string> args) {
   args.insert(args.begin(), LATDEM_BINARY);

@@ -21,6 +21,9 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/files.hpp"
+
+using latdem::test::read_file;
 
 namespace {
 
@@ -32,13 +35,6 @@ const char* kReducedFinite = "--set lattice.subdivisions=24 --set springs.kinema
 /// cases/plate-elastic-random.toml reduced to about 200 particles and 0.2 ms.
 const char* kRandomReduced = "--set lattice.spacing=0.015 --set time.end_time=2.0e-4";
 constexpr const char* kLammps = "/usr/bin/lmp";
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
 
 std::vector<std::string> split_lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -62,7 +58,7 @@ struct DataFile {
 
 DataFile read_data_file(const fs::path& path) {
   DataFile d;
-  const auto lines = split_lines(read_text(path));
+  const auto lines = split_lines(read_file(path));
   std::string section;
   for (std::size_t k = 1; k < lines.size(); ++k) {  // line 0 is the title
     std::string line = lines[k].substr(0, lines[k].find('#'));
@@ -98,7 +94,7 @@ struct History {
 
 History read_history(const fs::path& path, bool csv) {
   History h;
-  for (std::string line : split_lines(read_text(path))) {
+  for (std::string line : split_lines(read_file(path))) {
     if (csv)
       for (char& c : line)
         if (c == ',') c = ' ';
@@ -145,7 +141,7 @@ void expect_lammps_matches_latdem(const std::string& case_args, const std::vecto
   ASSERT_EQ(r.exit_status, 0) << r.output;
   const std::string command =
       "cd '" + dir.string() + "' && " + kLammps + " -in in.latdem -screen none -log log.lammps > lmp.out 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0) << read_text(dir / "lmp.out") << read_text(dir / "log.lammps");
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_file(dir / "lmp.out") << read_file(dir / "log.lammps");
   const History latdem = read_history(out / "history.csv", true);
   const History lammps = read_history(dir / "lammps-history.txt", false);
   // Same rows: step 0, every history interval, the last step.
@@ -200,7 +196,7 @@ TEST(LammpsExport, DataFileHoldsTheReducedPlate) {
   for (const auto& a : d.sections.at("Atoms")) EXPECT_EQ(std::stod(a.at(5)), 0.0);
 
   // The script: 2D, bonds, dt of the case and all 44069 steps.
-  const auto script = split_lines(read_text(dir / "in.latdem"));
+  const auto script = split_lines(read_file(dir / "in.latdem"));
   double dt = 0.0;
   long steps = 0;
   bool two_d = false, nve = false;
@@ -299,7 +295,7 @@ TEST(LammpsExport, RandomLatticeCouplingsAreClass2Angles) {
 
   // The script: class2 angles with their angle and bond-angle terms off,
   // per-atom masses, bond and angle energy as elastic_energy.
-  const std::string script = read_text(dir / "in.latdem");
+  const std::string script = read_file(dir / "in.latdem");
   for (const char* line :
        {"atom_style      angle\n", "angle_style     class2 ",
         "fix             latdem_mass all property/atom rmass ghost no\n",
@@ -349,7 +345,7 @@ TEST(LammpsExport, RefusesWhatLammpsCannotReproduce) {
 
 TEST(LammpsExport, RefusesASlitAndExportsAHole) {
   TempDir tmp("lammps-defects");
-  const std::string plate = read_text(fs::path(LATDEM_SOURCE_DIR) / "cases/plate-elastic.toml");
+  const std::string plate = read_file(fs::path(LATDEM_SOURCE_DIR) / "cases/plate-elastic.toml");
   const fs::path slit = tmp.path() / "slit.toml", hole = tmp.path() / "hole.toml";
   std::ofstream(slit) << plate << "\n[[defects]]\nkind = \"slit\"\nfrom = [0.19, 0.05]\nto = [0.21, 0.05]\n";
   std::ofstream(hole) << plate << "\n[[defects]]\nkind = \"hole\"\ncentre = [0.2, 0.05]\nradius = 0.02\n";
@@ -477,7 +473,7 @@ TEST(LammpsRun, TurnedHexLatticeTriangleSpringsMatchLatdem) {
   // The regular lattice turned by 20 degrees and clipped to the plate: few
   // distinct masses (atom types), couplings at nu = 0.2 (class2 angles).
   TempDir tmp("lammps-hex");
-  std::string text = read_text(fs::path(LATDEM_SOURCE_DIR) / "cases/plate-elastic-random.toml");
+  std::string text = read_file(fs::path(LATDEM_SOURCE_DIR) / "cases/plate-elastic-random.toml");
   for (const auto& [from, to] :
        {std::pair<std::string, std::string>{"kind = \"random\"", "kind = \"hex\"\nangle = 20.0"}, {"seed = 1", ""}}) {
     const auto at = text.find(from);

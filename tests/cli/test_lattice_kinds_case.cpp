@@ -11,6 +11,7 @@
 #include "latdem_io/case_setup.hpp"
 #include "latdem_io/resolved_case.hpp"
 #include "support/cli.hpp"
+#include "support/lattice_fixtures.hpp"
 
 using namespace latdem;
 namespace fs = std::filesystem;
@@ -140,12 +141,7 @@ TEST(LatticeKindsCase, GmshMeshesTheDomainAtTheElementSizeWithEveryDomainVertexA
   bool vertex = false;  // the hole polygon's vertex at angle 0
   for (const Vec2 p : b.lattice.position) vertex |= norm(p - Vec2{0.12, 0.05}) < 1e-12;
   EXPECT_TRUE(vertex);
-  double area = 0.0;
-  for (std::size_t k = 0; k < b.lattice.triangle_count(); ++k) {
-    const auto& t = b.lattice.triangle_nodes;
-    const auto& x = b.lattice.position;
-    area += 0.5 * cross(x[t[3 * k + 1]] - x[t[3 * k]], x[t[3 * k + 2]] - x[t[3 * k]]);
-  }
+  const double area = test::total_area(b.lattice);
   // The rectangle less the hole's polygon: a 28-gon (disc_polygon_sides) of area (n/2) R^2 sin(2 pi / n).
   ASSERT_EQ(disc_polygon_sides(0.02, 0.005), 28u);
   EXPECT_NEAR(area, 0.02 - 14.0 * 0.02 * 0.02 * std::sin(2.0 * M_PI / 28.0), 1e-12);

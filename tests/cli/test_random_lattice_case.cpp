@@ -12,7 +12,10 @@
 #include "latdem_io/case_setup.hpp"
 #include "latdem_io/resolved_case.hpp"
 #include "support/cli.hpp"
+#include "support/files.hpp"
 #include "support/side_by_side.hpp"
+
+using latdem::test::read_file;
 
 using namespace latdem;
 namespace fs = std::filesystem;
@@ -36,13 +39,6 @@ std::string random_plate(const std::string& extra_lattice = "", const std::strin
 
 io::BuiltCase built(const std::string& text, const std::vector<std::string>& overrides = {}) {
   return io::build_case(io::parse_case(text, "random.toml", overrides));
-}
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 }  // namespace

@@ -32,6 +32,15 @@ void PrintTo(const Options& o, std::ostream* os) {
   *os << options_label(o);
 }
 
+/// Capacities that break springs within a run, unequal so that they break
+/// one by one: K times `elongation` (m) times 1 to 3.2.
+void give_weak_capacities(LatticeModel& model, double elongation) {
+  model.springs.capacity.resize(model.springs.size());
+  for (std::size_t e = 0; e < model.springs.size(); ++e)
+    model.springs.capacity[e] =
+        model.springs.stiffness_normal[e] * elongation * (1.0 + 0.37 * static_cast<double>(e % 7));
+}
+
 /// A strip with everything the step handles: a clamped end, an end pushed
 /// in x and free in y, a load with a table factor (also on wall particles),
 /// damping, the consistent boundary (masses and stiffnesses that vary).
@@ -39,13 +48,7 @@ SimulationSetup strip_setup(const Options& o) {
   const HexLattice lattice = test::small_lattice(60, 23);
   LatticeModel model = build_lattice_model(lattice, test::paper_material(0.25),
                                            {o.spring_model, o.kinematics, BoundaryTreatment::consistent});
-  if (o.fracture) {
-    model.springs.capacity.resize(model.springs.size());
-    for (std::size_t e = 0; e < model.springs.size(); ++e) {
-      // Weak enough that springs break within the run, unequal so they break one by one.
-      model.springs.capacity[e] = model.springs.stiffness_normal[e] * 2e-6 * (1.0 + 0.37 * static_cast<double>(e % 7));
-    }
-  }
+  if (o.fracture) give_weak_capacities(model, 2e-6);
   const NodeSet left = edge_nodes(lattice, LatticeEdge::left), right = edge_nodes(lattice, LatticeEdge::right);
   NodeSet loaded = nodes_in_box(lattice, {0.2, 0.0}, {0.6, 0.05});
   loaded.push_back(left[3]);  // a load on a clamped particle goes into the wall
@@ -62,15 +65,20 @@ SimulationSetup strip_setup(const Options& o) {
 
 using Outcome = test::SimulationOutcome;
 
-Outcome run(const Options& o, bool fused, int threads, int steps) {
+/// Runs `steps` steps of the setup on `threads` threads, fused or by passes
+/// (the energy every 50 steps), and returns where it ends.
+Outcome run_setup(SimulationSetup setup, bool fused, int threads, int steps) {
   omp_set_num_threads(threads);
-  SimulationSetup setup = strip_setup(o);
   setup.fused_step = fused;
   Simulation sim(setup);
   for (int n = 1; n <= steps; ++n) sim.step(n % 50 == 0);
   const Outcome out = test::outcome_of(sim);
   omp_set_num_threads(1);
   return out;
+}
+
+Outcome run(const Options& o, bool fused, int threads, int steps) {
+  return run_setup(strip_setup(o), fused, threads, steps);
 }
 
 class FusedStep : public testing::TestWithParam<Options> {};
@@ -101,16 +109,20 @@ namespace {
 
 /// A random lattice (slabs of y by connectivity) with a clamped end, a pushed
 /// end, a traction-like weighted load, damping and, optionally, weak springs.
+const Triangulation& random_plate() {
+  static const Triangulation t = build_random_lattice({0.3, 0.08, 0.004, 3});
+  return t;
+}
+
+LatticeModel random_plate_model(Kinematics kinematics) {
+  return build_lattice_model(random_plate(), test::paper_material(0.3),
+                             {SpringModel::triangle_springs, kinematics, BoundaryTreatment::consistent});
+}
+
 Outcome run_random(bool fracture, bool fused, int threads, int steps) {
-  omp_set_num_threads(threads);
-  const Triangulation t = build_random_lattice({0.3, 0.08, 0.004, 3});
-  LatticeModel model = build_lattice_model(
-      t, test::paper_material(0.3), {SpringModel::triangle_springs, Kinematics::finite, BoundaryTreatment::consistent});
-  if (fracture) {
-    model.springs.capacity.resize(model.springs.size());
-    for (std::size_t e = 0; e < model.springs.size(); ++e)
-      model.springs.capacity[e] = model.springs.stiffness_normal[e] * 1e-6 * (1.0 + 0.37 * static_cast<double>(e % 7));
-  }
+  const Triangulation& t = random_plate();
+  LatticeModel model = random_plate_model(Kinematics::finite);
+  if (fracture) give_weak_capacities(model, 1e-6);
   NodeSet left, right, loaded;
   for (NodeId n = 0; n < t.node_count(); ++n) {
     if (t.position[n].x == 0.0) left.push_back(n);
@@ -127,20 +139,13 @@ Outcome run_random(bool fracture, bool fused, int threads, int steps) {
                         /*damping=*/300.0};
   setup.dt = 0.4 * critical_time_step(setup.model);
   setup.parallel_from_particles = 0;
-  setup.fused_step = fused;
-  Simulation sim(setup);
-  for (int n = 1; n <= steps; ++n) sim.step(n % 50 == 0);
-  const Outcome out = test::outcome_of(sim);
-  omp_set_num_threads(1);
-  return out;
+  return run_setup(std::move(setup), fused, threads, steps);
 }
 
 }  // namespace
 
 TEST(FusedStepOnARandomLattice, HasSeveralBandsAndIsBitwiseTheStepByPassesOnOneAndSeveralThreads) {
-  const Triangulation t = build_random_lattice({0.3, 0.08, 0.004, 3});
-  const LatticeModel model = build_lattice_model(
-      t, test::paper_material(0.3), {SpringModel::triangle_springs, Kinematics::finite, BoundaryTreatment::consistent});
+  const LatticeModel model = random_plate_model(Kinematics::finite);
   EXPECT_GE(model.schedule.bands(), 4u) << "slabs of y";
   // Every spring joins its band or the next, as the passes need.
   const auto band_of = [&](NodeId n) {
@@ -168,15 +173,9 @@ namespace {
 /// before the start (a slit: contact only) and, optionally, weak springs:
 /// the indexed pass's re-contact law and its dropped couplings.
 Outcome run_random_small(bool fracture, bool fused, int threads, int steps) {
-  omp_set_num_threads(threads);
-  const Triangulation t = build_random_lattice({0.3, 0.08, 0.004, 3});
-  LatticeModel model = build_lattice_model(
-      t, test::paper_material(0.3), {SpringModel::triangle_springs, Kinematics::small, BoundaryTreatment::consistent});
-  if (fracture) {
-    model.springs.capacity.resize(model.springs.size());
-    for (std::size_t e = 0; e < model.springs.size(); ++e)
-      model.springs.capacity[e] = model.springs.stiffness_normal[e] * 1e-6 * (1.0 + 0.37 * static_cast<double>(e % 7));
-  }
+  const Triangulation& t = random_plate();
+  LatticeModel model = random_plate_model(Kinematics::small);
+  if (fracture) give_weak_capacities(model, 1e-6);
   NodeSet left, right;
   for (NodeId n = 0; n < t.node_count(); ++n) {
     if (t.position[n].x == 0.0) left.push_back(n);
@@ -191,13 +190,8 @@ Outcome run_random_small(bool fracture, bool fused, int threads, int steps) {
   for (SpringId e = 0; e < setup.model.springs.size(); e += 13) setup.initially_broken.push_back(e);
   setup.dt = 0.4 * critical_time_step(setup.model);
   setup.parallel_from_particles = 0;
-  setup.fused_step = fused;
-  Simulation sim(setup);
-  EXPECT_FALSE(sim.model().indexed.empty()) << "the indexed pass";
-  for (int n = 1; n <= steps; ++n) sim.step(n % 50 == 0);
-  const Outcome out = test::outcome_of(sim);
-  omp_set_num_threads(1);
-  return out;
+  EXPECT_FALSE(Simulation(setup).model().indexed.empty()) << "the indexed pass";
+  return run_setup(std::move(setup), fused, threads, steps);
 }
 
 }  // namespace

@@ -6,13 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/linear_statics.hpp"
 #include "latdem_io/case_setup.hpp"
+#include "support/files.hpp"
 
 using namespace latdem;
 
@@ -78,13 +77,11 @@ TEST(Kirsch, TheHoopStressAtTheHoleIsThreeTimesTheRemoteStressOnAFineRandomLatti
 
 TEST(Kirsch, TheHoopStressAtTheHoleIsThreeTimesTheRemoteStressOnAGmshMesh) {
   // The same case with Gmsh's triangles of the domain at the same size.
-  std::ifstream in(kCase);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string mesh = text.str();
-  const std::string random_lattice =
-      mesh.substr(mesh.find("kind = \"random\""), mesh.find("[material]") - mesh.find("kind = \"random\""));
-  mesh.replace(mesh.find(random_lattice), random_lattice.size(), "kind = \"mesh\"\nelement_size = 0.001\n\n");
+  std::string mesh = test::read_file(kCase);
+  // [lattice]'s random keys, up to [material], become the mesh's.
+  const std::size_t from = mesh.find("kind = \"random\""), to = mesh.find("[material]");
+  ASSERT_LT(from, to);
+  mesh.replace(from, to - from, "kind = \"mesh\"\nelement_size = 0.001\n\n");
   const double kt = stress_concentration(io::build_case(io::parse_case(mesh, "plate-with-hole-mesh.toml")));
   RecordProperty("stress_concentration", std::to_string(kt));
   EXPECT_NEAR(kt, 3.03, 0.05 * 3.03);

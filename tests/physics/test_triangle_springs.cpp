@@ -144,12 +144,7 @@ void expect_patch_test_passes(const Triangulation& t, const Material& mat, const
   const std::vector<Vec2> u = solve_linear_static(model, prescribed, none);
   for (std::size_t n = 0; n < t.node_count(); ++n)
     ASSERT_LT(norm(u[n] - affine(t.position[n])), 1e-11 * 1e-4 * size) << what << ", node " << n;
-  double volume = 0.0;
-  for (std::size_t k = 0; k < t.triangle_count(); ++k) {
-    const Vec2 a = t.position[t.triangle_nodes[3 * k]], b = t.position[t.triangle_nodes[3 * k + 1]],
-               c = t.position[t.triangle_nodes[3 * k + 2]];
-    volume += 0.5 * cross(b - a, c - a) * mat.thickness;
-  }
+  const double volume = test::total_area(t) * mat.thickness;
   const ElasticityMatrix2D d = elasticity_matrix(mat);
   const double w = 0.5 * (d.d11 * exx * exx + 2 * d.d12 * exx * eyy + d.d11 * eyy * eyy + d.d33 * gxy * gxy);
   EXPECT_NEAR(lattice_elastic_energy(model, u), volume * w, 1e-10 * volume * w) << what;

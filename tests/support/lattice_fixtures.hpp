@@ -19,6 +19,24 @@ inline HexLattice small_lattice(int nx, int rows, double spacing = 0.01) {
   return build_hex_lattice(lattice_geometry_from_spacing(nx * spacing, height, spacing));
 }
 
+/// The signed area of triangle k of a lattice or triangulation (anything
+/// with `position` and `triangle_nodes`), m^2: positive counter-clockwise.
+template <class Lattice>
+double triangle_area(const Lattice& lattice, std::size_t k) {
+  const Vec2 a = lattice.position[lattice.triangle_nodes[3 * k]],
+             b = lattice.position[lattice.triangle_nodes[3 * k + 1]],
+             c = lattice.position[lattice.triangle_nodes[3 * k + 2]];
+  return 0.5 * cross(b - a, c - a);
+}
+
+/// The sum of its triangles' areas, m^2.
+template <class Lattice>
+double total_area(const Lattice& lattice) {
+  double area = 0.0;
+  for (std::size_t k = 0; k < lattice.triangle_nodes.size() / 3; ++k) area += triangle_area(lattice, k);
+  return area;
+}
+
 /// Displacements with each component uniform in [-amplitude, amplitude], m.
 inline std::vector<Vec2> random_displacement(std::size_t n, double amplitude, unsigned seed) {
   std::mt19937 gen(seed);

@@ -3,34 +3,25 @@
 // the path and the cause.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "latdem_io/atomic_file.hpp"
 #include "support/cli.hpp"
+#include "support/files.hpp"
+
+using latdem::test::read_file;
 
 using namespace latdem::io;
 namespace fs = std::filesystem;
-
-namespace {
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
 
 TEST(AtomicFile, WritesTheWholeFileAndLeavesNoTemporary) {
   latdem::test::TempDir dir("atomic");
   const fs::path path = dir.path() / "summary.json";
   write_file_atomically(path, std::string_view("{\"steps\": 1}\n"));
-  EXPECT_EQ(read(path), "{\"steps\": 1}\n");
+  EXPECT_EQ(read_file(path), "{\"steps\": 1}\n");
   write_file_atomically(path, std::string_view("second"), Durability::synced);
-  EXPECT_EQ(read(path), "second");
+  EXPECT_EQ(read_file(path), "second");
   EXPECT_FALSE(fs::exists(dir.path() / "summary.json.tmp"));
 }
 
@@ -44,7 +35,7 @@ TEST(AtomicFile, AWriterThatFailsHalfWayLeavesTheOldFileAndNoTemporary) {
                                        throw std::runtime_error("disk gone");
                                      }),
                std::runtime_error);
-  EXPECT_EQ(read(path), "the user's file");
+  EXPECT_EQ(read_file(path), "the user's file");
   EXPECT_FALSE(fs::exists(dir.path() / "particles.vtu.tmp"));
 }
 

@@ -22,7 +22,10 @@
 
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/lattice/domain.hpp"
+#include "support/files.hpp"
 #include "support/lattice_fixtures.hpp"
+
+using latdem::test::read_file;
 
 using namespace latdem;
 
@@ -77,18 +80,6 @@ Msh41Counts read_msh41_counts(const std::filesystem::path& file) {
     }
   }
   return out;
-}
-
-double triangle_area(const Triangulation& t, std::size_t k) {
-  const Vec2 a = t.position[t.triangle_nodes[3 * k]], b = t.position[t.triangle_nodes[3 * k + 1]],
-             c = t.position[t.triangle_nodes[3 * k + 2]];
-  return 0.5 * cross(b - a, c - a);
-}
-
-double total_area(const Triangulation& t) {
-  double area = 0.0;
-  for (std::size_t k = 0; k < t.triangle_count(); ++k) area += triangle_area(t, k);
-  return area;
 }
 
 /// Nodes on an edge that borders one triangle only.
@@ -168,13 +159,6 @@ struct ScratchDir {
   }
 };
 
-std::string file_text(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void write_text(const std::filesystem::path& file, const std::string& text) {
   std::ofstream(file, std::ios::binary) << text;
 }
@@ -214,7 +198,7 @@ TEST(GmshMesh, AMsh41FileGivesTheFilesTrianglesAndTheNodesTheyUse) {
   // The only node no triangle uses is the hole's centre, a geometry point in a physical group.
   EXPECT_EQ(counts.nodes, counts.triangle_nodes.size() + 1);
   EXPECT_TRUE(isolated_nodes(t).empty());
-  for (std::size_t k = 0; k < t.triangle_count(); ++k) ASSERT_GT(triangle_area(t, k), 0.0) << "counter-clockwise";
+  for (std::size_t k = 0; k < t.triangle_count(); ++k) ASSERT_GT(test::triangle_area(t, k), 0.0) << "counter-clockwise";
   // Euler: a plate with one hole has V - E + F = 0.
   EXPECT_EQ(t.node_count() + t.triangle_count(), t.spring_count());
 }
@@ -224,7 +208,7 @@ TEST(GmshMesh, TheTrianglesTileThePlateLessThePolygonOfTheHole) {
   const Triangulation& t = mesh.triangulation;
   const std::vector<NodeId>& hole = mesh_node_group(mesh, "hole");
   const double hole_polygon = polygon_area_about(t, hole, kHoleCentre);
-  EXPECT_NEAR(total_area(t), 1.0 * 0.5 - hole_polygon, 1e-12 * 0.5);
+  EXPECT_NEAR(test::total_area(t), 1.0 * 0.5 - hole_polygon, 1e-12 * 0.5);
   // The polygon is inscribed in the circle, short of it by about (2 pi / n)^2 / 6.
   const double circle = std::numbers::pi * kHoleRadius * kHoleRadius;
   const double n = static_cast<double>(hole.size());
@@ -312,13 +296,13 @@ TEST(GmshMesh, RenumberingByBandPermutesNodesAndKeepsEveryTriangleAndEdge) {
   };
   EXPECT_EQ(triangle_set(r, nullptr), triangle_set(t, &new_id));
   EXPECT_EQ(r.spring_count(), t.spring_count());
-  EXPECT_NEAR(total_area(r), total_area(t), 1e-15);
+  EXPECT_NEAR(test::total_area(r), test::total_area(t), 1e-15);
   // Triangles start at their lowest node and come sorted: the band schedule's order.
   for (std::size_t k = 0; k < r.triangle_count(); ++k) {
     EXPECT_LT(r.triangle_nodes[3 * k], r.triangle_nodes[3 * k + 1]);
     EXPECT_LT(r.triangle_nodes[3 * k], r.triangle_nodes[3 * k + 2]);
     if (k > 0) EXPECT_LE(r.triangle_nodes[3 * (k - 1)], r.triangle_nodes[3 * k]);
-    EXPECT_GT(triangle_area(r, k), 0.0);
+    EXPECT_GT(test::triangle_area(r, k), 0.0);
   }
   // The two-argument form is the same lattice.
   const Triangulation again = renumbered_by_band(t, w);
@@ -368,7 +352,7 @@ TEST(GmshMesh, AGeoFileIsMeshedInTwoDimensionsWithItsPhysicalGroups) {
   EXPECT_GT(t.node_count(), 100u);
   const auto& hole = mesh_node_group(mesh, "hole");
   for (const NodeId n : hole) EXPECT_NEAR(norm(t.position[n] - kHoleCentre), kHoleRadius, 1e-12);
-  EXPECT_NEAR(total_area(t), 0.5 - polygon_area_about(t, hole, kHoleCentre), 1e-12 * 0.5);
+  EXPECT_NEAR(test::total_area(t), 0.5 - polygon_area_about(t, hole, kHoleCentre), 1e-12 * 0.5);
   for (const NodeId n : mesh_node_group(mesh, "top")) EXPECT_EQ(t.position[n].y, 0.5);
   expect_band_order(mesh);
   // Meshing is deterministic: a second read is bitwise the same.
@@ -382,12 +366,12 @@ TEST(GmshMesh, MissingUnreadableAndUnknownFilesAreRefusedByName) {
   expect_refused(data("no_such_mesh.msh"), {"does not exist"});
   expect_refused(data(""), {"is not a regular file"});  // the folder
   const ScratchDir dir("files");
-  write_text(dir.path / "plate.stl", file_text(data("plate_with_hole.msh")));
+  write_text(dir.path / "plate.stl", read_file(data("plate_with_hole.msh")));
   expect_refused(dir.path / "plate.stl", {"unknown extension '.stl'", ".msh", ".geo"});
   write_text(dir.path / "empty.msh", "");
   expect_refused(dir.path / "empty.msh", {"is empty"});
   // The extension's case does not matter.
-  write_text(dir.path / "PLATE.MSH", file_text(data("plate_with_hole.msh")));
+  write_text(dir.path / "PLATE.MSH", read_file(data("plate_with_hole.msh")));
   EXPECT_EQ(xy(read_gmsh_mesh(dir.path / "PLATE.MSH").triangulation.position),
             xy(read_gmsh_mesh(data("plate_with_hole.msh")).triangulation.position));
 }
@@ -396,7 +380,7 @@ TEST(GmshMesh, FilesGmshCannotParseOrThatEndTooSoonAreRefusedWithGmshsReason) {
   // Cut in the elements (the fixture), in the nodes, in the header.
   expect_refused(data("plate_with_hole_truncated.msh"),
                  {"Gmsh cannot read it", "truncated", "Could not read elements"});
-  const std::string whole = file_text(data("plate_with_hole.msh"));
+  const std::string whole = read_file(data("plate_with_hole.msh"));
   const ScratchDir dir("truncated");
   write_text(dir.path / "nodes.msh", whole.substr(0, whole.find("$Nodes") + 200));
   expect_refused(dir.path / "nodes.msh", {"Could not read nodes"});
@@ -510,12 +494,12 @@ void expect_tiles_domain(const MeshLattice& mesh, const DomainBoundary& boundary
   for (const auto& loop : boundary.loops)
     for (const Vec2 v : loop) EXPECT_TRUE(nodes.count({v.x, v.y})) << "vertex " << v.x << ", " << v.y;
   const double area = domain_area(boundary);
-  EXPECT_NEAR(total_area(t), area, 1e-12 * area);
+  EXPECT_NEAR(test::total_area(t), area, 1e-12 * area);
   for (std::size_t k = 0; k < t.triangle_count(); ++k) {
     const Vec2 c = (1.0 / 3) * (t.position[t.triangle_nodes[3 * k]] + t.position[t.triangle_nodes[3 * k + 1]] +
                                 t.position[t.triangle_nodes[3 * k + 2]]);
     EXPECT_EQ(locator.locate(c, tol), DomainLocator::Where::inside) << "triangle " << k;
-    EXPECT_GT(triangle_area(t, k), 0.0);
+    EXPECT_GT(test::triangle_area(t, k), 0.0);
   }
   expect_band_order(mesh);
 }
@@ -550,7 +534,7 @@ TEST(MeshDomain, APlateWithAHoleIsTiledWithNoTriangleInTheHole) {
   expect_tiles_domain(mesh, boundary);
   EXPECT_NEAR(mesh.mean_edge_length / h, 1.0, 0.15);
   // The hole's polygon is exact: area = plate - polygon.
-  EXPECT_NEAR(total_area(mesh.triangulation), 0.5 - std::abs(domain_area(DomainBoundary{{boundary.loops[1]}})),
+  EXPECT_NEAR(test::total_area(mesh.triangulation), 0.5 - std::abs(domain_area(DomainBoundary{{boundary.loops[1]}})),
               1e-12 * 0.5);
   expect_bitwise_equal(mesh_domain(boundary, h, 100000), mesh);
   // Two separate pieces (each outer loop followed by its holes) are meshed alike.

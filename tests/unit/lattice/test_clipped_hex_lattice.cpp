@@ -13,24 +13,13 @@
 #include "latdem/lattice/clipped_hex_lattice.hpp"
 #include "latdem/lattice/hex_lattice.hpp"
 #include "support/domain_parts.hpp"
+#include "support/lattice_fixtures.hpp"
 
 using namespace latdem;
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-double triangle_area(const Triangulation& t, std::size_t k) {
-  const Vec2 a = t.position[t.triangle_nodes[3 * k]], b = t.position[t.triangle_nodes[3 * k + 1]],
-             c = t.position[t.triangle_nodes[3 * k + 2]];
-  return 0.5 * cross(b - a, c - a);
-}
-
-double total_area(const Triangulation& t) {
-  double area = 0.0;
-  for (std::size_t k = 0; k < t.triangle_count(); ++k) area += triangle_area(t, k);
-  return area;
-}
 
 /// Whether segment pq crosses segment ab at a point inside both.
 bool segments_cross(Vec2 p, Vec2 q, Vec2 a, Vec2 b) {
@@ -81,7 +70,7 @@ TEST(ClippedHexLattice, TrianglesLieInsideTheDomainAndCoverItToAStaircaseOneTria
   for (const double angle : {0.0, 10.0, 30.0}) {
     const Triangulation t = build_clipped_hex_lattice(boundary, {L, angle, {0.0, 0.0}});
     for (std::size_t k = 0; k < t.triangle_count(); ++k) {
-      ASSERT_GT(triangle_area(t, k), 0.0);
+      ASSERT_GT(test::triangle_area(t, k), 0.0);
       const Vec2 centroid =
           (1.0 / 3.0) * (t.position[t.triangle_nodes[3 * k]] + t.position[t.triangle_nodes[3 * k + 1]] +
                          t.position[t.triangle_nodes[3 * k + 2]]);
@@ -89,7 +78,7 @@ TEST(ClippedHexLattice, TrianglesLieInsideTheDomainAndCoverItToAStaircaseOneTria
     }
     // What is missing is a strip along the boundary at most one triangle
     // height (sqrt(3)/2 L) deep; nothing is added.
-    const double missing = domain_area(boundary) - total_area(t);
+    const double missing = domain_area(boundary) - test::total_area(t);
     EXPECT_GE(missing, -1e-12) << "angle " << angle;
     EXPECT_LE(missing, domain_perimeter(boundary) * std::sqrt(3.0) / 2.0 * L) << "angle " << angle;
   }
