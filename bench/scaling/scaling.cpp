@@ -7,13 +7,16 @@
 //
 //   latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite]
 //                        [--threads 1,2] [--step fused,passes] [--min-time SECONDS]
-//                        [--triad-mib MIB] [--lattice hex,random]
+//                        [--triad-mib MIB] [--lattice hex,hex-triangles,random]
 //
 // --lattice random runs the same plate on a random lattice
 // (build_random_lattice, springs.model = "triangle_springs" with its edge
 // couplings, the consistent boundary) of about the same particle count, the
-// walls on its left and right edges as on the regular one; with both, the
-// table ends with the ratio random / hex of particle-steps/s.
+// walls on its left and right edges as on the regular one; hex-triangles
+// the regular lattice with that law (springs.model = "triangle_springs"),
+// so that one law is timed on both lattices. With hex and random, the
+// table ends with the ratios random / hex (and random / hex-triangles) of
+// particle-steps/s.
 //
 // --step passes times the same step as separate passes over the whole arrays
 // (SimulationSetup::fused_step = false): what the fused sweep saves.
@@ -190,7 +193,8 @@ std::vector<std::string> split(const std::string& text) {
 int main(int argc, char** argv) {
   std::vector<double> sizes = {1e4, 1e5, 1e6, 4e6};
   std::vector<std::string> kinematics = {"small", "finite"};
-  std::vector<std::string> steps = {"fused"};  // "passes": the same step as separate passes (SimulationSetup::fused_step)
+  std::vector<std::string> steps = {
+      "fused"};  // "passes": the same step as separate passes (SimulationSetup::fused_step)
   std::vector<std::string> lattices = {"hex"};  // "random": the same plate on a random lattice
   std::vector<int> threads = {1};
   if (omp_get_max_threads() > 1) threads.push_back(omp_get_max_threads());
@@ -218,7 +222,7 @@ int main(int argc, char** argv) {
     } else {
       fmt::print(stderr,
                  "usage: latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite] [--threads 1,2] "
-                 "[--step fused,passes] [--min-time S] [--triad-mib MIB] [--lattice hex,random]\n");
+                 "[--step fused,passes] [--min-time S] [--triad-mib MIB] [--lattice hex,hex-triangles,random]\n");
       return 2;
     }
   }
@@ -242,8 +246,10 @@ int main(int argc, char** argv) {
       for (const std::string& kin : kinematics) {
         for (double target : sizes) {
           const int nx = subdivisions_for(target);
-          latdem::io::CaseSpec spec = latdem::io::load_case(
-              case_file, {fmt::format("lattice.subdivisions={}", nx), "springs.kinematics=" + kin, "time.dt=auto"});
+          std::vector<std::string> overrides = {fmt::format("lattice.subdivisions={}", nx), "springs.kinematics=" + kin,
+                                                "time.dt=auto"};
+          if (lattice_kind == "hex-triangles") overrides.emplace_back("springs.model=triangle_springs");
+          latdem::io::CaseSpec spec = latdem::io::load_case(case_file, overrides);
           std::size_t springs = 0;
           latdem::SimulationSetup setup;
           if (lattice_kind == "random") {
@@ -306,8 +312,9 @@ int main(int argc, char** argv) {
                 {fmt::format(
                      "| {} | {} | {} | {} | {} | {:.4g} ms | {:.3g} | {:.2f} | {:.0f} | {:.2f} | {{}} | {:.0f} B | "
                      "{}/{}{} |",
-                     (lattice_kind == "random" ? "random " : "") + (step_kind == "passes" ? kin + " (passes)" : kin), t,
-                     particles, springs, nx, per_step * 1e3, rate, one_thread / per_step, bytes, moved / 1e9, held,
+                     (lattice_kind == "hex" ? std::string() : lattice_kind + " ") +
+                         (step_kind == "passes" ? kin + " (passes)" : kin),
+                     t, particles, springs, nx, per_step * 1e3, rate, one_thread / per_step, bytes, moved / 1e9, held,
                      clean, batches, clean == 0 ? " (disturbed)" : ""),
                  moved, t});
             fmt::print(
@@ -335,18 +342,23 @@ int main(int argc, char** argv) {
   }
   if (std::find(lattices.begin(), lattices.end(), "hex") != lattices.end() &&
       std::find(lattices.begin(), lattices.end(), "random") != lattices.end()) {
-    // The random lattice (triangle_springs) against the regular one of the same size (its own model).
+    // The random lattice (triangle_springs) against the regular one of the
+    // same size, with its own model and (where timed) with triangle_springs.
+    const bool same_law = std::find(lattices.begin(), lattices.end(), "hex-triangles") != lattices.end();
     fmt::print(
-        "\n| kinematics | step | size | threads | hex particle-steps/s | random particle-steps/s | random / hex |\n");
-    fmt::print("|---|---|---:|---:|---:|---:|---:|\n");
+        "\n| kinematics | step | size | threads | hex particle-steps/s | random particle-steps/s | random / hex |{}\n",
+        same_law ? " hex-triangles particle-steps/s | random / hex-triangles |" : "");
+    fmt::print("|---|---|---:|---:|---:|---:|---:|{}\n", same_law ? "---:|---:|" : "");
     for (const std::string& step_kind : steps)
       for (const std::string& kin : kinematics)
         for (double target : sizes)
           for (int t : threads) {
             const double hex = rates[{"hex", step_kind, kin, target, t}];
             const double random = rates[{"random", step_kind, kin, target, t}];
-            fmt::print("| {} | {} | {:.0e} | {} | {:.3g} | {:.3g} | {:.2f} |\n", kin, step_kind, target, t, hex, random,
-                       random / hex);
+            const double hex_triangles = rates[{"hex-triangles", step_kind, kin, target, t}];
+            fmt::print("| {} | {} | {:.0e} | {} | {:.3g} | {:.3g} | {:.2f} |{}\n", kin, step_kind, target, t, hex,
+                       random, random / hex,
+                       same_law ? fmt::format(" {:.3g} | {:.2f} |", hex_triangles, random / hex_triangles) : "");
           }
   }
   return 0;

@@ -18,12 +18,50 @@
 namespace latdem {
 
 void IndexedScratch::reserve(std::size_t slots) {
-  if (h.size() >= slots) return;
-  h.resize(slots);
-  axial.resize(slots);
-  dir.resize(2 * slots);
-  force.resize(4 * slots);
+  if (h.size() < slots) {
+    h.resize(slots);
+    axial.resize(slots);
+    dir.resize(2 * slots);
+  }
+  // The pad sits after the slots asked for; the passes never write there.
+  if (force.size() < 4 * slots + 4) force.resize(4 * slots + 4);
+  force[4 * slots] = force[4 * slots + 1] = -0.0;
 }
+
+namespace {
+
+/// Scatter rows (IndexedSprings::scatter_node) for slots [s0, s1) whose
+/// force scratch starts at v2 index `first` for slot s0; `pad` is the -0.0
+/// pair's v2 index.
+void add_scatter_rows(IndexedSprings& r, std::size_t s0, std::size_t s1, std::size_t first, std::size_t pad) {
+  struct Entry {
+    NodeId node;
+    std::uint32_t v2;
+  };
+  std::vector<Entry> entries;
+  entries.reserve(2 * (s1 - s0));
+  const auto index = [](std::size_t v) {
+    if (v > UINT32_MAX) throw std::length_error("indexed springs: a band's scratch exceeds 2^32 forces");
+    return static_cast<std::uint32_t>(v);
+  };
+  for (std::size_t k = s0; k < s1; ++k) {
+    entries.push_back({r.node_i[k], index(first + 2 * (k - s0))});
+    entries.push_back({r.node_j[k], index(first + 2 * (k - s0) + 1)});
+  }
+  // By node; each node's entries stay in slot order.
+  std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.node < b.node; });
+  for (std::size_t e = 0; e < entries.size();) {
+    const NodeId node = entries[e].node;
+    r.scatter_node.push_back(node);
+    for (std::size_t w = 0; w < kScatterWidth; ++w) {
+      const bool own = e < entries.size() && entries[e].node == node;
+      r.scatter_entry.push_back(own ? entries[e++].v2 : index(pad));
+    }
+  }
+  r.row_begin.push_back(r.scatter_node.size());
+}
+
+}  // namespace
 
 IndexedSprings build_indexed_springs(const SpringArrays& s, const TriangleCouplingTerms& c,
                                      const BandSchedule& schedule, Kinematics kinematics) {
@@ -144,6 +182,15 @@ IndexedSprings build_indexed_springs(const SpringArrays& s, const TriangleCoupli
   }
   r.triangle_begin.push_back(r.coupling.size() / 3);
 
+  // The scatter rows of inside(b) (A(b), force scratch indexed from
+  // band_begin[b]) and crossing(b) (the region, from region_offset[b]).
+  r.row_begin.push_back(0);
+  for (std::size_t b = 0; b < bands; ++b) {
+    add_scatter_rows(r, r.inside_begin[b], r.deferred_begin[b], 2 * (r.inside_begin[b] - r.band_begin[b]),
+                     2 * r.max_inside_slots);
+    const std::size_t region_end = b + 1 < bands ? r.inside_begin[b + 1] : r.deferred_begin[b];
+    add_scatter_rows(r, r.deferred_begin[b], region_end, 2 * r.region_offset[b], 2 * r.region_slots);
+  }
   return r;
 }
 
@@ -373,30 +420,22 @@ template <Kinematics kKinematics>
   }
 }
 
-/// The forces to the nodes, spring by spring in slot order: f_i += F (a
-/// node's i ends summed in a register, in the same order: springs are
-/// sorted by node i within each slot group), f_j += -F (the same as f_j - F).
-/// (Gathering each node's forces from a list of its springs instead, the
-/// same sums, was measured slower: the lists' loop exits mispredict.)
-[[gnu::always_inline]] inline void scatter(const IndexedSprings& S, std::size_t s0, std::size_t s1,
-                                           const double* __restrict force, double* __restrict f) {
-  if (s0 == s1) return;
-  const NodeId* __restrict ni = S.node_i.data();
-  const NodeId* __restrict nj = S.node_j.data();
-  std::size_t current = 2 * static_cast<std::size_t>(ni[s0]);
-  v2 sum = load2(f + current);
-  for (std::size_t k = s0; k < s1; ++k) {
-    const std::size_t i = 2 * static_cast<std::size_t>(ni[k]), j = 2 * static_cast<std::size_t>(nj[k]);
-    if (i != current) {
-      store2(f + current, sum);
-      current = i;
-      sum = load2(f + current);
-    }
-    sum += load2(force + 4 * (k - s0));
-    // j > i: never the node summed in the register.
-    store2(f + j, load2(f + j) + load2(force + 4 * (k - s0) + 2));
+/// The forces to the nodes by the rows of pass `pass`
+/// (IndexedSprings::scatter_node): per row, f_n plus its entries in order.
+/// (Spring by spring instead, f_i += F and f_j += -F, gives the same sums
+/// but was measured 2.4 times slower: each node's change of i mispredicts,
+/// and with f_i in memory every add waits for the previous store.)
+[[gnu::always_inline]] inline void scatter(const IndexedSprings& S, std::size_t pass, const double* __restrict force,
+                                           double* __restrict f) {
+  const NodeId* __restrict node = S.scatter_node.data();
+  const std::uint32_t* __restrict entry = S.scatter_entry.data();
+  for (std::size_t row = S.row_begin[pass]; row < S.row_begin[pass + 1]; ++row) {
+    const std::uint32_t* e = entry + kScatterWidth * row;
+    double* at = f + 2 * static_cast<std::size_t>(node[row]);
+    v2 sum = load2(at);
+    for (std::size_t w = 0; w < kScatterWidth; ++w) sum += load2(force + 2 * static_cast<std::size_t>(e[w]));
+    store2(at, sum);
   }
-  store2(f + current, sum);
 }
 
 /// Measure, rupture and energy of slots [s0, s1) into scratch (h, ax, dir at s0).
@@ -440,7 +479,7 @@ template <Kinematics kKinematics, bool kRupture, bool kEnergy>
   // the band's nodes.
   const std::size_t a0 = S.inside_begin[b] - s0, a1 = S.deferred_begin[b] - s0;
   forces<kKinematics>(S, s0 + a0, s0 + a1, ax + a0, dir + 2 * a0, L.force.data() + 4 * a0);
-  scatter(S, s0 + a0, s0 + a1, L.force.data() + 4 * a0, &a.f->x);
+  scatter(S, 2 * b, L.force.data(), &a.f->x);
   // The others wait in their boundary's region.
   const bool directions = kKinematics == Kinematics::finite;
   if (b > 0) {
@@ -466,9 +505,8 @@ template <Kinematics kKinematics, bool kRupture, bool kEnergy>
     energy += coupling_stage<kRupture, kEnergy>(S, S.triangle_crossing[b], S.triangle_begin[b + 1],
                                                 kRupture ? a.rupture->broken_slot.data() + r0 : nullptr, h, ax);
   }
-  double* force = R.force.data() + 4 * base;
-  forces<kKinematics>(S, r0, r1, ax, dir, force);
-  scatter(S, r0, r1, force, &a.f->x);
+  forces<kKinematics>(S, r0, r1, ax, dir, R.force.data() + 4 * base);
+  scatter(S, 2 * b + 1, R.force.data(), &a.f->x);
   return energy;
 }
 
@@ -508,8 +546,12 @@ double dispatch(bool crossing, const IndexedSprings& S, std::span<const Vec2> u,
                 bool want_energy) {
   if (index >= S.bands() || (crossing && index + 1 >= S.bands()))
     throw std::invalid_argument("no such band or boundary of the indexed springs");
-  if (regions.h.size() < S.region_slots || (local != nullptr && local->h.size() < S.max_inside_slots))
-    throw std::invalid_argument("indexed springs: scratch too small");
+  const auto fits = [](const IndexedScratch& s, std::size_t slots) {
+    return s.h.size() >= slots && s.force.size() >= 4 * slots + 4 && s.force[4 * slots] == 0.0 &&
+           std::signbit(s.force[4 * slots]) && std::signbit(s.force[4 * slots + 1]);
+  };
+  if (!fits(regions, S.region_slots) || (local != nullptr && !fits(*local, S.max_inside_slots)))
+    throw std::invalid_argument("indexed springs: scratch too small (IndexedScratch::reserve)");
   if (rupture != nullptr && (rupture->broken_slot.size() != S.slots() || S.capacity.size() != S.slots()))
     throw std::invalid_argument("rupture state does not fit the indexed springs");
   const PassArgs a{&S, u.data(), f.data(), rupture, index, local, &regions};

@@ -76,6 +76,19 @@ struct IndexedSprings {
   std::vector<std::uint32_t> triangle_edges;  ///< 3 per triangle: edges 0, 1, 2
   std::vector<double> coupling;               ///< 3 per triangle: M_01, M_12, M_20, N/m
   std::vector<std::size_t> triangle_begin, triangle_crossing;
+  // The scatter as rows over the nodes a pass touches (nodes in increasing
+  // order): row r adds to node scatter_node[r], in order, the kScatterWidth
+  // v2 of the pass's force scratch at 2 * scatter_entry[kScatterWidth r + w]
+  // doubles: a spring's F (i end) or -F (j end), each node's in slot order
+  // (the order of the spring-by-spring scatter, so the same sums), padded
+  // with the scratch's -0.0 pair (x + -0.0 is x for every x). A node with
+  // more entries takes several rows. Pass p's rows: [row_begin[p],
+  // row_begin[p + 1]), p = 2 b for inside(b), 2 b + 1 for crossing(b).
+  // Every row loads and adds the same number of v2: no branch depends on
+  // how many springs a node has.
+  std::vector<NodeId> scatter_node;
+  std::vector<std::uint32_t> scatter_entry;
+  std::vector<std::size_t> row_begin;
 
   [[nodiscard]] bool empty() const { return spring_of_slot.empty(); }
   [[nodiscard]] std::size_t slots() const { return spring_of_slot.size(); }
@@ -92,6 +105,9 @@ struct IndexedSprings {
 /// near 1.5-2 springs a run.
 inline constexpr double kIndexedBelowSpringsPerRun = 2.0;
 
+/// Entries of one scatter row (IndexedSprings::scatter_node).
+inline constexpr std::size_t kScatterWidth = 4;
+
 /// The springs (and couplings, which may be empty) in slot order over the
 /// bands of `schedule` (empty: one band). Throws std::logic_error where the
 /// schedule's bands do not fit the springs or the triangles (a spring
@@ -102,8 +118,9 @@ IndexedSprings build_indexed_springs(const SpringArrays& springs, const Triangle
 
 /// Scratch of one measured slot range: h and axial force per slot, 2 per
 /// slot (x, y) for the direction (finite kinematics), 4 for the force and
-/// its negative (f_j += -F is f_j - F, bit for bit). Sized once; the pass
-/// allocates nothing.
+/// its negative (f_j += -F is f_j - F, bit for bit), and after the last
+/// slot's force the pair -0.0, -0.0 that pads the scatter rows. Sized once;
+/// the pass allocates nothing.
 struct IndexedScratch {
   std::vector<double> h, axial, dir, force;
   void reserve(std::size_t slots);

@@ -182,6 +182,65 @@ TEST(IndexedSprings, HoldEverySpringOnceInItsBandsSlotGroups) {
   EXPECT_EQ(I.coupling.size(), m.couplings.coupling.size());
 }
 
+// The scatter rows add each spring's F to its node i and -F to its node j
+// exactly once, in the pass that completes the spring (A(b) in inside(b),
+// the region in crossing(b)), each node's in slot order, padded only with
+// the -0.0 pair after the pass's slots.
+TEST(IndexedSprings, ScatterRowsAddEachSpringEndOnceInSlotOrder) {
+  const LatticeModel m = indexed_model(random_model(Kinematics::small));
+  const IndexedSprings& I = m.indexed;
+  ASSERT_EQ(I.row_begin.size(), 2 * I.bands() + 1);
+  ASSERT_EQ(I.scatter_entry.size(), kScatterWidth * I.scatter_node.size());
+  std::vector<int> ends(2 * I.slots(), 0);
+  for (std::size_t pass = 0; pass < 2 * I.bands(); ++pass) {
+    const std::size_t b = pass / 2;
+    const bool crossing = pass % 2 == 1;
+    // v2 index of slot s0's F in the pass's scratch, the pad's, and the slots.
+    const std::size_t s0 = crossing ? I.deferred_begin[b] : I.inside_begin[b];
+    const std::size_t s1 =
+        crossing ? (b + 1 < I.bands() ? I.inside_begin[b + 1] : I.deferred_begin[b]) : I.deferred_begin[b];
+    const std::size_t first = crossing ? 2 * I.region_offset[b] : 2 * (I.inside_begin[b] - I.band_begin[b]);
+    const std::size_t pad = crossing ? 2 * I.region_slots : 2 * I.max_inside_slots;
+    NodeId last_node = 0;
+    std::size_t last_entry = 0;  // of last_node
+    for (std::size_t row = I.row_begin[pass]; row < I.row_begin[pass + 1]; ++row) {
+      const NodeId n = I.scatter_node[row];
+      if (row > I.row_begin[pass]) ASSERT_LE(last_node, n) << "rows in node order";
+      const bool continues = row > I.row_begin[pass] && n == last_node;
+      bool padded = false;
+      for (std::size_t w = 0; w < kScatterWidth; ++w) {
+        const std::size_t v = I.scatter_entry[kScatterWidth * row + w];
+        if (v == pad) {
+          padded = true;
+          continue;
+        }
+        ASSERT_FALSE(padded) << "a pad only after the row's entries";
+        ASSERT_GE(v, first);
+        const std::size_t slot = s0 + (v - first) / 2, end = (v - first) % 2;
+        ASSERT_LT(slot, s1) << "an entry of another pass";
+        EXPECT_EQ(end == 0 ? I.node_i[slot] : I.node_j[slot], n);
+        if (continues || w > 0) EXPECT_LT(last_entry, v) << "slot order within a node";
+        ++ends[2 * slot + end];
+        last_entry = v;
+      }
+      last_node = n;
+    }
+  }
+  EXPECT_TRUE(std::all_of(ends.begin(), ends.end(), [](int c) { return c == 1; }));
+}
+
+// A scratch the pass cannot trust (not reserved, so no -0.0 pad) is refused.
+TEST(IndexedSprings, RefuseAScratchWithoutItsPad) {
+  const LatticeModel m = indexed_model(random_model(Kinematics::small));
+  std::vector<Vec2> u(m.node_count()), f(m.node_count());
+  IndexedScratch local, regions;
+  local.reserve(m.indexed.max_inside_slots);
+  regions.reserve(m.indexed.region_slots);
+  EXPECT_NO_THROW(add_indexed_inside(m.indexed, u, f, nullptr, 0, local, regions, false));
+  local.force[4 * m.indexed.max_inside_slots] = 0.0;  // +0.0: x + 0.0 turns -0.0 into +0.0
+  EXPECT_THROW(add_indexed_inside(m.indexed, u, f, nullptr, 0, local, regions, false), std::invalid_argument);
+}
+
 TEST(IndexedSprings, PassIsBitwiseTheScalarReferenceWithAndWithoutRupture) {
   for (const Kinematics kinematics : {Kinematics::small, Kinematics::finite}) {
     LatticeModel m = random_model(kinematics);
