@@ -29,6 +29,7 @@ add_library(latdem
   dem/linear_statics.cpp
   fracture/counter_rng.cpp
   fracture/spring_strength.cpp
+  fracture/fracture_energy.cpp
 )
 add_library(latdem::latdem ALIAS latdem)
 target_include_directories(latdem PUBLIC ${PROJECT_SOURCE_DIR}/src)
