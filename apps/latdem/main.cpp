@@ -219,8 +219,10 @@ int run_export_lammps_command(const std::string& file, const std::vector<std::st
     print_block(stdout, setup_text(spec, built));
     print_notices(built);
     const latdem::io::LammpsExport e = latdem::io::export_lammps(spec, built, dir);
-    fmt::print("data file   {}: {} atoms of {} type(s), {} harmonic bonds of {} type(s)\n", e.data_file.string(),
-               e.atoms, e.atom_types, e.bonds, e.bond_types);
+    fmt::print("data file   {}: {} atoms of {} type(s){}, {} harmonic bonds of {} type(s)", e.data_file.string(),
+               e.atoms, e.atom_types, e.per_atom_masses ? " with per-atom masses" : "", e.bonds, e.bond_types);
+    if (e.angles > 0) fmt::print(", {} class2 angles of {} type(s)", e.angles, e.angle_types);
+    fmt::print("\n");
     fmt::print("input       {}: {} steps in {} run command(s), history every {} steps\n", e.input_file.string(),
                built.steps, e.runs, built.history_every);
     fmt::print("run it      cd '{}' && lmp -in in.latdem   (writes lammps-history.txt)\n", dir);

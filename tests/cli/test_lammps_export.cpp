@@ -8,6 +8,7 @@
 // (/usr/bin/lmp; not in CI), LAMMPS's run of the export matches latdem's run
 // of the case to 1e-6 of the peak of each compared history column (the
 // regular plate, a random lattice and a turned hex lattice).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -237,6 +238,11 @@ TEST(LammpsExport, RandomLatticeCouplingsAreClass2Angles) {
   ASSERT_EQ(static_cast<long>(d.sections.at("Bonds").size()), bonds);
   ASSERT_EQ(static_cast<long>(d.sections.at("Angles").size()), angles);
   ASSERT_EQ(static_cast<long>(d.sections.at("PerAtomMasses").size()), atoms);
+  // The command's summary counts what it wrote.
+  EXPECT_NE(r.output.find(fmt::format("{} atoms of 1 type(s) with per-atom masses, {} harmonic bonds", atoms, bonds)),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(fmt::format(", {} class2 angles of", angles)), std::string::npos) << r.output;
   ASSERT_EQ(static_cast<long>(d.sections.at("Bond Coeffs").size()), d.counts.at("bond types"));
   ASSERT_EQ(static_cast<long>(d.sections.at("BondBond").size()), d.counts.at("angle types"));
   // A random lattice: nearly every spring has its own (K, L); the
