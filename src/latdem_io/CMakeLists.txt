@@ -2,6 +2,7 @@
 add_library(latdem_io
   atomic_file.cpp
   toml_reader.cpp
+  case_schema.cpp
   case_loader.cpp
   case_setup.cpp
   resolved_case.cpp

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "latdem_io/case_names.hpp"
+#include "latdem_io/case_schema.hpp"
 #include "latdem_io/case_spec.hpp"
 #include "latdem_io/toml_reader.hpp"
 
@@ -155,44 +156,46 @@ std::vector<Vec2> read_points(TableReader& r, std::string_view key) {
 
 /// [domain]: [[domain.parts]] added to or cut from one another in order.
 void read_domain(TableReader& root, CaseSpec& c) {
-  const toml::table* t = root.optional_table("domain");
+  const toml::table* t = root.optional_table(keys::domain.name);
   if (t == nullptr) return;
-  TableReader d(*t, "domain", root.sources());
+  TableReader d(*t, std::string(keys::domain.name), root.sources());
   Domain domain;
-  for_each_table_in_array(d, "parts", [&](TableReader& r) {
+  for_each_table_in_array(d, keys::parts.name, [&](TableReader& r) {
     DomainPrimitive p;
     p.name = r.path();
-    if (!r.has("kind")) r.fail("", "missing key 'kind' (\"polygon\", \"rectangle\", \"disc\" or \"notch\")");
-    const std::string kind = r.choice("kind", {"polygon", "rectangle", "disc", "notch"}, "polygon");
-    p.cut = r.optional_boolean("cut").value_or(false);
+    if (!r.has(keys::part_kind.name))
+      r.fail("", "missing key 'kind' (\"polygon\", \"rectangle\", \"disc\" or \"notch\")");
+    const std::string kind = r.choice(keys::part_kind.name, {"polygon", "rectangle", "disc", "notch"}, "polygon");
+    p.cut = r.optional_boolean(keys::part_cut.name).value_or(false);
     if (kind == "polygon") {
       p.kind = DomainPrimitive::Kind::polygon;
-      p.vertices = read_points(r, "vertices");
+      p.vertices = read_points(r, keys::part_vertices.name);
       if (p.vertices.size() < 3)
-        r.fail("vertices", fmt::format("a polygon needs at least 3 vertices, got {}", p.vertices.size()));
+        r.fail(keys::part_vertices.name, fmt::format("a polygon needs at least 3 vertices, got {}", p.vertices.size()));
     } else if (kind == "rectangle") {
       p.kind = DomainPrimitive::Kind::rectangle;
-      p.min = r.point("min");
-      p.max = r.point("max");
-      if (!(p.min.x < p.max.x && p.min.y < p.max.y)) r.fail("max", "must be above and right of 'min'");
+      p.min = r.point(keys::part_min.name);
+      p.max = r.point(keys::part_max.name);
+      if (!(p.min.x < p.max.x && p.min.y < p.max.y)) r.fail(keys::part_max.name, "must be above and right of 'min'");
     } else if (kind == "disc") {
       p.kind = DomainPrimitive::Kind::disc;
-      p.centre = r.point("centre");
-      p.radius = r.number("radius");
-      require_positive(r, "radius", p.radius);
+      p.centre = r.point(keys::part_centre.name);
+      p.radius = r.number(keys::part_radius.name);
+      require_positive(r, keys::part_radius.name, p.radius);
     } else {
       p.kind = DomainPrimitive::Kind::notch;
-      p.from = r.point("from");
-      p.to = r.point("to");
-      if (norm(p.to - p.from) == 0.0) r.fail("to", "a notch needs 'to' apart from 'from'");
-      p.width = r.number("width");
-      require_positive(r, "width", p.width);
+      p.from = r.point(keys::part_from.name);
+      p.to = r.point(keys::part_to.name);
+      if (norm(p.to - p.from) == 0.0) r.fail(keys::part_to.name, "a notch needs 'to' apart from 'from'");
+      p.width = r.number(keys::part_width.name);
+      require_positive(r, keys::part_width.name, p.width);
     }
-    if (domain.parts.empty() && p.cut) r.fail("cut", "the first part must add to the domain (cut = false)");
+    if (domain.parts.empty() && p.cut)
+      r.fail(keys::part_cut.name, "the first part must add to the domain (cut = false)");
     domain.parts.push_back(std::move(p));
   });
-  if (domain.parts.empty()) d.fail("parts", "expected at least one [[domain.parts]]");
-  c.domain_origin = origin_of(d, "parts");
+  if (domain.parts.empty()) d.fail(keys::parts.name, "expected at least one [[domain.parts]]");
+  c.domain_origin = origin_of(d, keys::parts.name);
   d.finish();
   // The bounding box of what is added: the specimen's length scale.
   Vec2 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
@@ -224,16 +227,16 @@ void read_domain(TableReader& root, CaseSpec& c) {
   c.lower_left = lo;
   c.length = hi.x - lo.x;
   c.height = hi.y - lo.y;
-  if (!(c.length > 0.0 && c.height > 0.0)) d.fail("parts", "the parts that add to the domain enclose no area");
+  if (!(c.length > 0.0 && c.height > 0.0)) d.fail(keys::parts.name, "the parts that add to the domain enclose no area");
   c.domain = std::move(domain);
 }
 
 /// Whether the case's lattice is a mesh file, whose nodes are the specimen's shape.
 bool shape_from_mesh_file(const toml::table& root) {
-  const toml::table* lattice = root["lattice"].as_table();
+  const toml::table* lattice = root[keys::lattice.name].as_table();
   return lattice != nullptr &&
-         (*lattice)["kind"].value<std::string>() == case_name(kLatticeKindNames, LatticeKind::mesh) &&
-         lattice->contains("file");
+         (*lattice)[keys::lattice_kind.name].value<std::string>() == case_name(kLatticeKindNames, LatticeKind::mesh) &&
+         lattice->contains(keys::file.name);
 }
 
 /// `lattice.kind = "K"` as a message names a triangulated lattice, with
@@ -246,32 +249,32 @@ std::string lattice_words(const CaseSpec& c) {
 }
 
 void read_plate(TableReader& root, CaseSpec& c, bool shape_from_mesh) {
-  TableReader r(root.table("plate"), "plate", root.sources());
+  TableReader r(root.table(keys::plate.name), std::string(keys::plate.name), root.sources());
   if (shape_from_mesh) {
-    for (const char* key : {"length", "height"}) {
+    for (const std::string_view key : {keys::length.name, keys::height.name}) {
       if (r.has(key)) r.fail(key, "a mesh file (lattice.file) is the specimen's shape: give plate.thickness only");
     }
-    c.thickness = r.number("thickness");
-    require_positive(r, "thickness", c.thickness);
+    c.thickness = r.number(keys::thickness.name);
+    require_positive(r, keys::thickness.name, c.thickness);
     r.finish();
     return;
   }
   if (c.domain) {
     // The shape is the domain's: a length and height here would be ignored.
-    for (const char* key : {"length", "height"}) {
+    for (const std::string_view key : {keys::length.name, keys::height.name}) {
       if (r.has(key)) r.fail(key, "with a [domain] the specimen's shape is the domain's: give plate.thickness only");
     }
-    c.thickness = r.number("thickness");
-    require_positive(r, "thickness", c.thickness);
+    c.thickness = r.number(keys::thickness.name);
+    require_positive(r, keys::thickness.name, c.thickness);
     r.finish();
     return;
   }
-  c.length = r.number("length");
-  require_positive(r, "length", c.length);
-  c.height = r.number("height");
-  require_positive(r, "height", c.height);
-  c.thickness = r.number("thickness");
-  require_positive(r, "thickness", c.thickness);
+  c.length = r.number(keys::length.name);
+  require_positive(r, keys::length.name, c.length);
+  c.height = r.number(keys::height.name);
+  require_positive(r, keys::height.name, c.height);
+  c.thickness = r.number(keys::thickness.name);
+  require_positive(r, keys::thickness.name, c.thickness);
   r.finish();
 }
 
@@ -279,7 +282,7 @@ void read_plate(TableReader& root, CaseSpec& c, bool shape_from_mesh) {
 /// lattice.element_size): required (`missing` says why), positive, at most
 /// half the specimen's (`shape`'s) smaller side. It is also c.spacing, and
 /// where the lattice's errors point.
-double read_lattice_length(TableReader& r, CaseSpec& c, const char* key, const char* missing, const char* shape) {
+double read_lattice_length(TableReader& r, CaseSpec& c, std::string_view key, const char* missing, const char* shape) {
   const std::optional<double> value = r.optional_number(key);
   if (!value) r.fail("", missing);
   require_positive(r, key, *value);
@@ -294,10 +297,10 @@ double read_lattice_length(TableReader& r, CaseSpec& c, const char* key, const c
 
 /// lattice.kind = "random": seeded points at a mean spacing, no rows.
 void read_random_lattice(TableReader& r, CaseSpec& c) {
-  read_lattice_length(r, c, "spacing",
+  read_lattice_length(r, c, keys::spacing.name,
                       "missing key: a random lattice needs lattice.spacing (the mean spring length, m)", "plate");
-  if (const auto seed = r.optional_integer("seed")) {
-    if (*seed < 0) r.fail("seed", fmt::format("must be an integer >= 0, got {}", *seed));
+  if (const auto seed = r.optional_integer(keys::lattice_seed.name)) {
+    if (*seed < 0) r.fail(keys::lattice_seed.name, fmt::format("must be an integer >= 0, got {}", *seed));
     c.lattice_seed = static_cast<std::uint64_t>(*seed);
   }
 }
@@ -305,28 +308,28 @@ void read_random_lattice(TableReader& r, CaseSpec& c) {
 /// lattice.kind = "mesh": a Gmsh file's triangles (the specimen's shape is
 /// the mesh's) or Gmsh's mesh of the [domain] at a target size.
 void read_mesh_lattice(TableReader& r, CaseSpec& c, const std::filesystem::path& case_dir) {
-  if (r.has("file") == r.has("element_size")) {
+  if (r.has(keys::file.name) == r.has(keys::element_size.name)) {
     r.fail("",
            "give exactly one of lattice.file (a Gmsh .msh or .geo file) or lattice.element_size (m: Gmsh "
            "meshes the [domain] or [plate]'s rectangle)");
   }
-  if (r.has("element_size")) {
+  if (r.has(keys::element_size.name)) {
     c.mesh_element_size =
-        read_lattice_length(r, c, "element_size", "missing key: lattice.element_size (m)", "specimen");
+        read_lattice_length(r, c, keys::element_size.name, "missing key: lattice.element_size (m)", "specimen");
     return;
   }
   if (c.domain) {
-    throw CaseError(c.domain_origin.where, "domain",
+    throw CaseError(c.domain_origin.where, std::string(keys::domain.name),
                     "a mesh file (lattice.file) is the specimen's shape: remove [domain], or use "
                     "lattice.element_size to let Gmsh mesh the domain");
   }
-  const std::filesystem::path file(r.string("file"));
+  const std::filesystem::path file(r.string(keys::file.name));
   c.mesh_file = file.is_absolute() || case_dir.empty() ? file : case_dir / file;
-  c.lattice_origin = origin_of(r, "file");
+  c.lattice_origin = origin_of(r, keys::file.name);
   try {
     c.mesh = std::make_shared<const MeshLattice>(read_gmsh_mesh(c.mesh_file));
   } catch (const MeshError& e) {
-    r.fail("file", e.what());
+    r.fail(keys::file.name, e.what());
   }
   const auto& position = c.mesh->triangulation.position;
   Vec2 lo = position.front(), hi = position.front();
@@ -343,53 +346,56 @@ void read_mesh_lattice(TableReader& r, CaseSpec& c, const std::filesystem::path&
 /// lattice.kind = "hex" at an angle or on a [domain]: the paper's lattice
 /// clipped to the shape.
 void read_clipped_hex_lattice(TableReader& r, CaseSpec& c) {
-  for (const char* key : {"subdivisions", "rows"}) {
+  for (const std::string_view key : {keys::subdivisions.name, keys::rows.name}) {
     if (r.has(key)) {
       r.fail(key,
              "a hex lattice at an angle or on a [domain] is clipped to the shape, without rows: give "
              "lattice.spacing");
     }
   }
-  read_lattice_length(r, c, "spacing",
+  read_lattice_length(r, c, keys::spacing.name,
                       "missing key: a hex lattice at an angle or on a [domain] needs lattice.spacing (L, m)",
                       "specimen");
-  c.lattice_node = r.optional_point("origin").value_or(c.lower_left);
+  c.lattice_node = r.optional_point(keys::origin.name).value_or(c.lower_left);
 }
 
 void read_lattice(TableReader& root, CaseSpec& c) {
-  TableReader r(root.table("lattice"), "lattice", root.sources());
-  const std::string kind = r.choice("kind", case_names(kLatticeKindNames), "hex");
+  TableReader r(root.table(keys::lattice.name), std::string(keys::lattice.name), root.sources());
+  const std::string kind = r.choice(keys::lattice_kind.name, case_names(kLatticeKindNames), "hex");
   c.lattice_kind = case_value(kLatticeKindNames, kind);
   if (c.lattice_kind == LatticeKind::hex) {
-    if (const auto angle = r.optional_number("angle")) {
-      if (!std::isfinite(*angle)) r.fail("angle", fmt::format("must be a finite angle in degrees, got {}", *angle));
+    if (const auto angle = r.optional_number(keys::angle.name)) {
+      if (!std::isfinite(*angle))
+        r.fail(keys::angle.name, fmt::format("must be a finite angle in degrees, got {}", *angle));
       c.lattice_angle = *angle;
     }
   } else {
-    for (const char* key : {"angle", "origin"})
+    for (const std::string_view key : {keys::angle.name, keys::origin.name})
       if (r.has(key)) r.fail(key, fmt::format("only a hex lattice has an angle and an origin node, not \"{}\"", kind));
   }
-  if (c.lattice_kind != LatticeKind::random && r.has("seed"))
-    r.fail("seed", fmt::format("only a random lattice has a seed, not \"{}\"", kind));
+  if (c.lattice_kind != LatticeKind::random && r.has(keys::lattice_seed.name))
+    r.fail(keys::lattice_seed.name, fmt::format("only a random lattice has a seed, not \"{}\"", kind));
   if (c.lattice_kind != LatticeKind::mesh) {
-    for (const char* key : {"file", "element_size"})
+    for (const std::string_view key : {keys::file.name, keys::element_size.name})
       if (r.has(key)) r.fail(key, fmt::format("only a mesh lattice (lattice.kind = \"mesh\") has lattice.{}", key));
   }
   const bool triangulated = is_triangulated(c);
   if (triangulated) {
     // No rows, and masses from the triangles: the regular lattice's keys do not apply.
     if (c.lattice_kind != LatticeKind::hex) {
-      for (const char* key : {"subdivisions", "rows"}) {
+      for (const std::string_view key : {keys::subdivisions.name, keys::rows.name}) {
         if (r.has(key))
-          r.fail(key, fmt::format("a {} lattice (lattice.kind = \"{}\") has no rows: give lattice.{}", kind, kind,
-                                  c.lattice_kind == LatticeKind::mesh ? "file or lattice.element_size" : "spacing"));
+          r.fail(key, fmt::format(
+                          "a {} lattice (lattice.kind = \"{}\") has no rows: give lattice.{}", kind, kind,
+                          c.lattice_kind == LatticeKind::mesh ? "file or lattice.element_size" : keys::spacing.name));
       }
     }
-    if (c.lattice_kind == LatticeKind::mesh && r.has("spacing"))
-      r.fail("spacing", "a mesh lattice's spacing is its mesh's: give lattice.element_size to set it");
-    if (r.has("boundary") && case_value(kBoundaryNames, r.choice("boundary", case_names(kBoundaryNames),
-                                                                 "consistent")) == BoundaryTreatment::paper) {
-      r.fail("boundary",
+    if (c.lattice_kind == LatticeKind::mesh && r.has(keys::spacing.name))
+      r.fail(keys::spacing.name, "a mesh lattice's spacing is its mesh's: give lattice.element_size to set it");
+    if (r.has(keys::boundary.name) &&
+        case_value(kBoundaryNames, r.choice(keys::boundary.name, case_names(kBoundaryNames), "consistent")) ==
+            BoundaryTreatment::paper) {
+      r.fail(keys::boundary.name,
              "this lattice's masses are a third of each of a particle's triangles (\"consistent\"); "
              "\"paper\" is the regular lattice's uniform hexagon mass on [plate]'s rectangle");
     }
@@ -408,71 +414,75 @@ void read_lattice(TableReader& root, CaseSpec& c) {
     r.finish();
     return;
   }
-  if (r.has("origin")) r.fail("origin", "the hex lattice on [plate] at angle 0 starts at (0, 0); give lattice.angle");
-  const auto nx = r.optional_integer("subdivisions");
-  c.spacing = r.optional_number("spacing");
-  if (const auto rows = r.optional_integer("rows")) {
-    if (*rows < 2 || *rows > 100'000'000) r.fail("rows", fmt::format("must be an integer in [2, 1e8], got {}", *rows));
+  if (r.has(keys::origin.name))
+    r.fail(keys::origin.name, "the hex lattice on [plate] at angle 0 starts at (0, 0); give lattice.angle");
+  const auto nx = r.optional_integer(keys::subdivisions.name);
+  c.spacing = r.optional_number(keys::spacing.name);
+  if (const auto rows = r.optional_integer(keys::rows.name)) {
+    if (*rows < 2 || *rows > 100'000'000)
+      r.fail(keys::rows.name, fmt::format("must be an integer in [2, 1e8], got {}", *rows));
     c.rows = static_cast<int>(*rows);
   }
-  c.boundary = case_value(kBoundaryNames, r.choice("boundary", case_names(kBoundaryNames), "paper"));
-  if (nx && c.spacing) r.fail("spacing", "give either lattice.subdivisions or lattice.spacing, not both");
+  c.boundary = case_value(kBoundaryNames, r.choice(keys::boundary.name, case_names(kBoundaryNames), "paper"));
+  if (nx && c.spacing) r.fail(keys::spacing.name, "give either lattice.subdivisions or lattice.spacing, not both");
   if (!nx && !c.spacing) r.fail("", "missing key: give lattice.subdivisions (nx) or lattice.spacing (L, m)");
   if (nx) {
     if (*nx < 2 || *nx > 100'000'000)
-      r.fail("subdivisions", fmt::format("must be an integer in [2, 1e8], got {}", *nx));
+      r.fail(keys::subdivisions.name, fmt::format("must be an integer in [2, 1e8], got {}", *nx));
     c.subdivisions = static_cast<int>(*nx);
-    c.lattice_origin = origin_of(r, "subdivisions");
+    c.lattice_origin = origin_of(r, keys::subdivisions.name);
   } else {
-    require_positive(r, "spacing", *c.spacing);
+    require_positive(r, keys::spacing.name, *c.spacing);
     if (c.length / *c.spacing < 2.0 - 1e-9)
-      r.fail("spacing", fmt::format("must be at most plate.length / 2 = {} m, got {} m", c.length / 2, *c.spacing));
-    c.lattice_origin = origin_of(r, "spacing");
+      r.fail(keys::spacing.name,
+             fmt::format("must be at most plate.length / 2 = {} m, got {} m", c.length / 2, *c.spacing));
+    c.lattice_origin = origin_of(r, keys::spacing.name);
   }
   r.finish();
 }
 
 void read_material(TableReader& root, CaseSpec& c) {
-  TableReader r(root.table("material"), "material", root.sources());
+  TableReader r(root.table(keys::material.name), std::string(keys::material.name), root.sources());
   Material& m = c.material;
-  m.youngs_modulus = r.number("youngs_modulus");
-  require_positive(r, "youngs_modulus", m.youngs_modulus);
-  m.poisson_ratio = r.number("poisson_ratio");
+  m.youngs_modulus = r.number(keys::youngs_modulus.name);
+  require_positive(r, keys::youngs_modulus.name, m.youngs_modulus);
+  m.poisson_ratio = r.number(keys::poisson_ratio.name);
   if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
-    r.fail("poisson_ratio", fmt::format("must be in (-1, 0.5), got {}", m.poisson_ratio));
-  c.poisson_origin = origin_of(r, "poisson_ratio");
-  m.density = r.number("density");
-  require_positive(r, "density", m.density);
-  m.plane = case_value(kPlaneNames, r.choice("plane", case_names(kPlaneNames), "stress"));
+    r.fail(keys::poisson_ratio.name, fmt::format("must be in (-1, 0.5), got {}", m.poisson_ratio));
+  c.poisson_origin = origin_of(r, keys::poisson_ratio.name);
+  m.density = r.number(keys::density.name);
+  require_positive(r, keys::density.name, m.density);
+  m.plane = case_value(kPlaneNames, r.choice(keys::plane.name, case_names(kPlaneNames), "stress"));
   m.thickness = c.thickness;
   r.finish();
 }
 
 void read_springs(TableReader& root, CaseSpec& c) {
   static const toml::table empty;
-  const toml::table* t = root.optional_table("springs");
-  TableReader r(t ? *t : empty, "springs", root.sources());
+  const toml::table* t = root.optional_table(keys::springs.name);
+  TableReader r(t ? *t : empty, std::string(keys::springs.name), root.sources());
   std::vector<std::string> names;
   for (const auto& m : spring_models()) names.emplace_back(m.name);
-  c.spring_model = *find_spring_model(r.choice("model", names, "k1"));
-  c.spring_origin = origin_of(r, "model");
-  c.kinematics = case_value(kKinematicsNames, r.choice("kinematics", case_names(kKinematicsNames), "small"));
+  c.spring_model = *find_spring_model(r.choice(keys::model.name, names, "k1"));
+  c.spring_origin = origin_of(r, keys::model.name);
+  c.kinematics = case_value(kKinematicsNames, r.choice(keys::kinematics.name, case_names(kKinematicsNames), "small"));
   // The FEM reference has no springs: their limits do not apply to it.
   if (c.solver == Solver::fem) {
     r.finish();
     return;
   }
   if (is_triangulated(c) && !is_per_triangle(c.spring_model)) {
-    r.fail("model", fmt::format("\"{}\" is calibrated for the regular lattice's rows on [plate]'s rectangle; on "
-                                "{} use \"triangle_springs\" (docs/theory.md)",
-                                spring_model_name(c.spring_model), lattice_words(c)));
+    r.fail(keys::model.name,
+           fmt::format("\"{}\" is calibrated for the regular lattice's rows on [plate]'s rectangle; on "
+                       "{} use \"triangle_springs\" (docs/theory.md)",
+                       spring_model_name(c.spring_model), lattice_words(c)));
   }
   if (auto why = spring_model_refusal(c.spring_model, c.material)) {
-    throw CaseError(c.spring_origin.where, "springs.model",
+    throw CaseError(c.spring_origin.where, r.key_path(keys::model.name),
                     *why + fmt::format(" [material.poisson_ratio at {}]", c.poisson_origin.where));
   }
   if (c.spring_model == SpringModel::normal_shear && c.kinematics == Kinematics::finite) {
-    r.fail("kinematics",
+    r.fail(keys::kinematics.name,
            "\"finite\" is not defined for springs.model = \"normal_shear\" (its shear spring is measured "
            "against fixed directions, so a rigid rotation would load it); use \"small\"");
   }
@@ -480,78 +490,79 @@ void read_springs(TableReader& root, CaseSpec& c) {
 }
 
 void read_time(TableReader& root, CaseSpec& c) {
-  TableReader r(root.table("time"), "time", root.sources());
-  c.dt_origin = origin_of(r, "dt");
-  const toml::node* dt = r.node("dt");
+  TableReader r(root.table(keys::time.name), std::string(keys::time.name), root.sources());
+  c.dt_origin = origin_of(r, keys::dt.name);
+  const toml::node* dt = r.node(keys::dt.name);
   if (dt == nullptr) r.fail("", "missing key 'time.dt' (seconds, or \"auto\")");
   if (const auto* s = dt->as_string()) {
     if (s->get() != "auto")
-      r.fail("dt", fmt::format("expected a time step in seconds or \"auto\", got \"{}\"", s->get()));
+      r.fail(keys::dt.name, fmt::format("expected a time step in seconds or \"auto\", got \"{}\"", s->get()));
   } else {
-    c.dt = r.number("dt");
-    require_positive(r, "dt", *c.dt);
+    c.dt = r.number(keys::dt.name);
+    require_positive(r, keys::dt.name, *c.dt);
   }
-  if (auto safety = r.optional_number("safety")) {
-    if (!(*safety > 0.0 && *safety <= 1.0)) r.fail("safety", fmt::format("must be in (0, 1], got {}", *safety));
-    if (c.dt) r.fail("safety", "applies to time.dt = \"auto\" only; remove it or set dt = \"auto\"");
+  if (auto safety = r.optional_number(keys::safety.name)) {
+    if (!(*safety > 0.0 && *safety <= 1.0))
+      r.fail(keys::safety.name, fmt::format("must be in (0, 1], got {}", *safety));
+    if (c.dt) r.fail(keys::safety.name, "applies to time.dt = \"auto\" only; remove it or set dt = \"auto\"");
     c.dt_safety = *safety;
   }
-  c.steps = r.optional_integer("steps");
-  c.end_time = r.optional_number("end_time");
-  if (c.steps && c.end_time) r.fail("end_time", "give either time.steps or time.end_time, not both");
+  c.steps = r.optional_integer(keys::steps.name);
+  c.end_time = r.optional_number(keys::end_time.name);
+  if (c.steps && c.end_time) r.fail(keys::end_time.name, "give either time.steps or time.end_time, not both");
   if (!c.steps && !c.end_time) r.fail("", "missing key: give time.steps or time.end_time (s)");
   if (c.steps && (*c.steps < 1 || *c.steps > 1'000'000'000'000LL))
-    r.fail("steps", fmt::format("must be in [1, 1e12], got {}", *c.steps));
-  if (c.end_time) require_positive(r, "end_time", *c.end_time);
-  c.damping = r.optional_number("damping").value_or(0.0);
-  if (c.damping < 0.0) r.fail("damping", fmt::format("must be >= 0 (1/s), got {}", c.damping));
+    r.fail(keys::steps.name, fmt::format("must be in [1, 1e12], got {}", *c.steps));
+  if (c.end_time) require_positive(r, keys::end_time.name, *c.end_time);
+  c.damping = r.optional_number(keys::damping.name).value_or(0.0);
+  if (c.damping < 0.0) r.fail(keys::damping.name, fmt::format("must be >= 0 (1/s), got {}", c.damping));
   r.finish();
 }
 
 void read_fracture(TableReader& root, CaseSpec& c) {
-  const toml::table* t = root.optional_table("fracture");
+  const toml::table* t = root.optional_table(keys::fracture.name);
   if (t == nullptr) return;
-  TableReader r(*t, "fracture", root.sources());
+  TableReader r(*t, std::string(keys::fracture.name), root.sources());
   FractureSpec& f = c.fracture;
   f.enabled = true;
-  f.origin = origin_of(r, "strength");
+  f.origin = origin_of(r, keys::strength.name);
   StrengthSpec& s = f.strength;
-  s.mean = r.number("strength");
-  require_positive(r, "strength", s.mean);
+  s.mean = r.number(keys::strength.name);
+  require_positive(r, keys::strength.name, s.mean);
   const StrengthDistribution distribution =
-      case_value(kDistributionNames, r.choice("distribution", case_names(kDistributionNames), "homogeneous"));
-  const auto alpha = r.optional_number("alpha");
-  const auto sd = r.optional_number("standard_deviation");
-  const auto modulus = r.optional_number("weibull_modulus");
-  const auto seed = r.optional_integer("seed");
+      case_value(kDistributionNames, r.choice(keys::distribution.name, case_names(kDistributionNames), "homogeneous"));
+  const auto alpha = r.optional_number(keys::alpha.name);
+  const auto sd = r.optional_number(keys::standard_deviation.name);
+  const auto modulus = r.optional_number(keys::weibull_modulus.name);
+  const auto seed = r.optional_integer(keys::fracture_seed.name);
   const auto only_for = [&](bool given, std::string_view key, std::string_view for_what) {
     if (given) r.fail(key, fmt::format("applies to fracture.distribution = \"{}\" only", for_what));
   };
   if (distribution == StrengthDistribution::homogeneous) {
     s.distribution = StrengthDistribution::homogeneous;
-    only_for(alpha.has_value(), "alpha", "gaussian");
-    only_for(sd.has_value(), "standard_deviation", "gaussian");
-    only_for(modulus.has_value(), "weibull_modulus", "weibull");
+    only_for(alpha.has_value(), keys::alpha.name, "gaussian");
+    only_for(sd.has_value(), keys::standard_deviation.name, "gaussian");
+    only_for(modulus.has_value(), keys::weibull_modulus.name, "weibull");
   } else if (distribution == StrengthDistribution::gaussian) {
     s.distribution = StrengthDistribution::gaussian;
-    only_for(modulus.has_value(), "weibull_modulus", "weibull");
+    only_for(modulus.has_value(), keys::weibull_modulus.name, "weibull");
     if (!alpha) r.fail("", "missing key 'fracture.alpha' (strengths are kept within [(1-alpha), (1+alpha)] strength)");
-    if (!(*alpha >= 0.0 && *alpha < 1.0)) r.fail("alpha", fmt::format("must be in [0, 1), got {}", *alpha));
+    if (!(*alpha >= 0.0 && *alpha < 1.0)) r.fail(keys::alpha.name, fmt::format("must be in [0, 1), got {}", *alpha));
     s.alpha = *alpha;
     // Default: the band is +-2 standard deviations (the paper gives none).
     s.standard_deviation = sd.value_or(0.5 * s.alpha * s.mean);
-    if (sd) require_positive(r, "standard_deviation", *sd);
+    if (sd) require_positive(r, keys::standard_deviation.name, *sd);
     if (s.alpha > 0.0 && s.alpha * s.mean < 1e-4 * s.standard_deviation)
-      r.fail("alpha", "the band (1 +- alpha) strength is too narrow for this standard deviation");
+      r.fail(keys::alpha.name, "the band (1 +- alpha) strength is too narrow for this standard deviation");
   } else {
     s.distribution = StrengthDistribution::weibull;
-    only_for(alpha.has_value(), "alpha", "gaussian");
-    only_for(sd.has_value(), "standard_deviation", "gaussian");
+    only_for(alpha.has_value(), keys::alpha.name, "gaussian");
+    only_for(sd.has_value(), keys::standard_deviation.name, "gaussian");
     if (!modulus) r.fail("", "missing key 'fracture.weibull_modulus' (the Weibull shape m > 0)");
-    require_positive(r, "weibull_modulus", *modulus);
+    require_positive(r, keys::weibull_modulus.name, *modulus);
     s.weibull_modulus = *modulus;
   }
-  if (seed && *seed < 0) r.fail("seed", fmt::format("must be >= 0, got {}", *seed));
+  if (seed && *seed < 0) r.fail(keys::fracture_seed.name, fmt::format("must be >= 0, got {}", *seed));
   s.seed = static_cast<std::uint64_t>(seed.value_or(1));
   r.finish();
 }
@@ -565,19 +576,19 @@ struct Region {
 };
 
 Region read_region(TableReader& r) {
-  const toml::table* box = r.optional_table("box");
-  const toml::table* circle = r.optional_table("circle");
+  const toml::table* box = r.optional_table(keys::defect_box.name);
+  const toml::table* circle = r.optional_table(keys::defect_circle.name);
   if ((box != nullptr) == (circle != nullptr)) r.fail("", "give exactly one of 'box' or 'circle'");
   Region g;
   if (box) {
-    TableReader rb(*box, r.key_path("box"), r.sources());
+    TableReader rb(*box, r.key_path(keys::defect_box.name), r.sources());
     g.box = true;
     g.min = rb.point("min");
     g.max = rb.point("max");
     if (!(g.min.x <= g.max.x && g.min.y <= g.max.y)) rb.fail("max", "must not be below 'min' in x or y");
     rb.finish();
   } else {
-    TableReader rc(*circle, r.key_path("circle"), r.sources());
+    TableReader rc(*circle, r.key_path(keys::defect_circle.name), r.sources());
     g.centre = rc.point("centre");
     g.radius = rc.number("radius");
     require_positive(rc, "radius", g.radius);
@@ -587,9 +598,9 @@ Region read_region(TableReader& r) {
 }
 
 void read_node_sets(TableReader& root, CaseSpec& c) {
-  const toml::table* t = root.optional_table("node_sets");
+  const toml::table* t = root.optional_table(keys::node_sets.name);
   if (t == nullptr) return;
-  TableReader r(*t, "node_sets", root.sources());
+  TableReader r(*t, std::string(keys::node_sets.name), root.sources());
   const auto& builtin = builtin_node_set_names();
   for (auto&& [key, node] : *t) {
     const std::string name(key.str());
@@ -737,111 +748,115 @@ std::optional<TimeFunction> read_motion(TableReader& r, std::string_view key) {
 
 /// The name every wall, load and probe has: an identifier, unique among its kind.
 template <class Spec>
-void read_entry_name(TableReader& r, const std::vector<Spec>& earlier, Spec& spec, std::string_view what) {
-  spec.name = r.string("name");
-  if (!is_identifier(spec.name)) r.fail("name", "a name may hold only letters, digits, '_' and '-'");
+void read_entry_name(TableReader& r, const CaseKey& name_key, const std::vector<Spec>& earlier, Spec& spec,
+                     std::string_view what) {
+  spec.name = r.string(name_key.name);
+  if (!is_identifier(spec.name)) r.fail(name_key.name, "a name may hold only letters, digits, '_' and '-'");
   for (const auto& e : earlier)
-    if (e.name == spec.name) r.fail("name", fmt::format("two {} are named '{}'", what, spec.name));
-  spec.origin = origin_of(r, "name");
+    if (e.name == spec.name) r.fail(name_key.name, fmt::format("two {} are named '{}'", what, spec.name));
+  spec.origin = origin_of(r, name_key.name);
 }
 
 void read_walls(TableReader& root, CaseSpec& c) {
-  for_each_table_in_array(root, "walls", [&](TableReader& r) {
+  for_each_table_in_array(root, keys::walls.name, [&](TableReader& r) {
     WallSpec w;
-    read_entry_name(r, c.walls, w, "walls");
-    w.nodes = read_node_set_ref(r, "nodes", c);
-    w.nodes_origin = origin_of(r, "nodes");
-    w.ux = read_motion(r, "ux");
-    w.uy = read_motion(r, "uy");
+    read_entry_name(r, keys::wall_name, c.walls, w, "walls");
+    w.nodes = read_node_set_ref(r, keys::wall_nodes.name, c);
+    w.nodes_origin = origin_of(r, keys::wall_nodes.name);
+    w.ux = read_motion(r, keys::ux.name);
+    w.uy = read_motion(r, keys::uy.name);
     if (!w.ux && !w.uy) r.fail("", "a wall must prescribe ux or uy (or both); both are free");
     c.walls.push_back(std::move(w));
   });
 }
 
 void read_loads(TableReader& root, CaseSpec& c) {
-  for_each_table_in_array(root, "loads", [&](TableReader& r) {
+  for_each_table_in_array(root, keys::loads.name, [&](TableReader& r) {
     LoadSpec l;
-    read_entry_name(r, c.loads, l, "loads");
-    l.nodes = read_node_set_ref(r, "nodes", c);
-    l.nodes_origin = origin_of(r, "nodes");
-    if (r.has("force") == r.has("traction"))
+    read_entry_name(r, keys::load_name, c.loads, l, "loads");
+    l.nodes = read_node_set_ref(r, keys::load_nodes.name, c);
+    l.nodes_origin = origin_of(r, keys::load_nodes.name);
+    if (r.has(keys::force.name) == r.has(keys::traction.name))
       r.fail("", "give exactly one of 'force' (N on each particle) or 'traction' (Pa on the set's boundary)");
-    if (r.has("force")) {
-      l.force_per_node = r.point("force");
+    if (r.has(keys::force.name)) {
+      l.force_per_node = r.point(keys::force.name);
     } else {
-      l.traction = r.point("traction");
+      l.traction = r.point(keys::traction.name);
     }
-    if (const toml::array* factor = r.optional_array("factor")) l.factor = read_table_function(r, "factor", *factor);
+    if (const toml::array* factor = r.optional_array(keys::load_factor.name))
+      l.factor = read_table_function(r, keys::load_factor.name, *factor);
     c.loads.push_back(std::move(l));
   });
 }
 
 void read_defects(TableReader& root, CaseSpec& c) {
-  for_each_table_in_array(root, "defects", [&](TableReader& r) {
+  for_each_table_in_array(root, keys::defects.name, [&](TableReader& r) {
     DefectSpec d;
-    const std::string kind = r.choice("kind", {"hole", "slit", "weak_zone"}, "");
-    d.origin = origin_of(r, "kind");
+    const std::string kind = r.choice(keys::defect_kind.name, {"hole", "slit", "weak_zone"}, "");
+    d.origin = origin_of(r, keys::defect_kind.name);
     if (kind == "hole") {
       d.kind = DefectSpec::Kind::hole;
-      d.centre = r.point("centre");
-      d.radius = r.number("radius");
-      require_positive(r, "radius", d.radius);
+      d.centre = r.point(keys::defect_centre.name);
+      d.radius = r.number(keys::defect_radius.name);
+      require_positive(r, keys::defect_radius.name, d.radius);
     } else if (kind == "slit") {
-      if (c.solver == Solver::fem) r.fail("kind", "a slit cuts springs; the FEM reference has none");
+      if (c.solver == Solver::fem) r.fail(keys::defect_kind.name, "a slit cuts springs; the FEM reference has none");
       d.kind = DefectSpec::Kind::slit;
-      d.from = r.point("from");
-      d.to = r.point("to");
-      if (norm(d.to - d.from) == 0.0) r.fail("to", "the slit's ends coincide");
+      d.from = r.point(keys::defect_from.name);
+      d.to = r.point(keys::defect_to.name);
+      if (norm(d.to - d.from) == 0.0) r.fail(keys::defect_to.name, "the slit's ends coincide");
     } else {
       d.kind = DefectSpec::Kind::weak_zone;
-      if (!c.fracture.enabled) r.fail("kind", "a weak zone needs a [fracture] table (it scales strengths)");
+      if (!c.fracture.enabled)
+        r.fail(keys::defect_kind.name, "a weak zone needs a [fracture] table (it scales strengths)");
       const Region g = read_region(r);
       d.box = g.box;
       d.box_min = g.min;
       d.box_max = g.max;
       d.centre = g.centre;
       d.radius = g.radius;
-      d.factor = r.number("factor");
-      if (d.factor < 0.0) r.fail("factor", fmt::format("must be >= 0, got {}", d.factor));
+      d.factor = r.number(keys::defect_factor.name);
+      if (d.factor < 0.0) r.fail(keys::defect_factor.name, fmt::format("must be >= 0, got {}", d.factor));
     }
     c.defects.push_back(d);
   });
 }
 
 void read_probes(TableReader& root, CaseSpec& c) {
-  for_each_table_in_array(root, "probes", [&](TableReader& r) {
+  for_each_table_in_array(root, keys::probes.name, [&](TableReader& r) {
     ProbeSpec p;
-    read_entry_name(r, c.probes, p, "probes");
-    p.at = r.point("at");
-    p.at_origin = origin_of(r, "at");
+    read_entry_name(r, keys::probe_name, c.probes, p, "probes");
+    p.at = r.point(keys::at.name);
+    p.at_origin = origin_of(r, keys::at.name);
     const double tol = 1e-9 * std::max(c.length, c.height);
     const Vec2 lo = c.lower_left, hi = c.lower_left + Vec2{c.length, c.height};
     if (p.at.x < lo.x - tol || p.at.x > hi.x + tol || p.at.y < lo.y - tol || p.at.y > hi.y + tol) {
-      r.fail("at", fmt::format("[{}, {}] is outside the specimen's bounding box [{}, {}] x [{}, {}] m", p.at.x, p.at.y,
-                               lo.x, hi.x, lo.y, hi.y));
+      r.fail(keys::at.name, fmt::format("[{}, {}] is outside the specimen's bounding box [{}, {}] x [{}, {}] m", p.at.x,
+                                        p.at.y, lo.x, hi.x, lo.y, hi.y));
     }
-    p.on = read_node_set_ref(r, "on", c, "all");
-    p.on_origin = origin_of(r, "on");
+    p.on = read_node_set_ref(r, keys::on.name, c, "all");
+    p.on_origin = origin_of(r, keys::on.name);
     c.probes.push_back(std::move(p));
   });
 }
 
 void read_output(TableReader& root, CaseSpec& c) {
   static const toml::table empty;
-  const toml::table* t = root.optional_table("output");
-  TableReader r(t ? *t : empty, "output", root.sources());
+  const toml::table* t = root.optional_table(keys::output.name);
+  TableReader r(t ? *t : empty, std::string(keys::output.name), root.sources());
   const std::string stem = c.source.stem().string();
-  c.output_dir = r.optional_string("dir").value_or("results/" + (stem.empty() ? std::string("case") : stem));
-  if (c.output_dir.empty()) r.fail("dir", "must not be empty");
-  if (auto h = r.optional_number("history_interval")) {
-    require_positive(r, "history_interval", *h);
+  c.output_dir = r.optional_string(keys::dir.name).value_or("results/" + (stem.empty() ? std::string("case") : stem));
+  if (c.output_dir.empty()) r.fail(keys::dir.name, "must not be empty");
+  if (auto h = r.optional_number(keys::history_interval.name)) {
+    require_positive(r, keys::history_interval.name, *h);
     c.history_interval = *h;
   }
-  if (auto s = r.optional_number("snapshot_interval")) {
-    if (*s < 0.0) r.fail("snapshot_interval", fmt::format("must be >= 0 (0: first and last state only), got {}", *s));
+  if (auto s = r.optional_number(keys::snapshot_interval.name)) {
+    if (*s < 0.0)
+      r.fail(keys::snapshot_interval.name, fmt::format("must be >= 0 (0: first and last state only), got {}", *s));
     c.snapshot_interval = *s;
   }
-  c.write_vtu = r.optional_boolean("vtu").value_or(true);
+  c.write_vtu = r.optional_boolean(keys::vtu.name).value_or(true);
   r.finish();
 }
 
@@ -851,8 +866,8 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   CaseSpec c;
   c.source = source;
   TableReader r(root, "", sources);
-  c.title = r.optional_string("title").value_or("");
-  c.solver = case_value(kSolverNames, r.choice("solver", case_names(kSolverNames), "dem"));
+  c.title = r.optional_string(keys::title.name).value_or("");
+  c.solver = case_value(kSolverNames, r.choice(keys::solver.name, case_names(kSolverNames), "dem"));
   read_domain(r, c);
   read_plate(r, c, shape_from_mesh_file(root));
   read_lattice(r, c);
@@ -861,14 +876,14 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   read_time(r, c);
   read_fracture(r, c);
   if (c.solver == Solver::fem && c.fracture.enabled) {
-    throw CaseError(c.fracture.origin.where, "fracture",
+    throw CaseError(c.fracture.origin.where, std::string(keys::fracture.name),
                     "the FEM reference has no springs to break: remove [fracture] or use solver = \"dem\"");
   }
   read_defects(r, c);
   if (is_triangulated(c) && (c.fracture.enabled || !c.defects.empty())) {
     // Strengths and defects are defined on the regular lattice's spacing and rows for now.
     const KeyOrigin& o = c.fracture.enabled ? c.fracture.origin : c.defects.front().origin;
-    throw CaseError(o.where, c.fracture.enabled ? "fracture" : o.key,
+    throw CaseError(o.where, c.fracture.enabled ? std::string(keys::fracture.name) : o.key,
                     fmt::format("fracture and defects are not yet defined on {}: their "
                                 "strengths and shapes assume the regular lattice's rows; use lattice.kind = \"hex\" "
                                 "on [plate] at angle 0",
@@ -878,16 +893,18 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   read_walls(r, c);
   read_loads(r, c);
   read_probes(r, c);
-  for_each_table_in_array(r, "initial_velocities", [&](TableReader& t) {
+  for_each_table_in_array(r, keys::initial_velocities.name, [&](TableReader& t) {
     InitialVelocitySpec v;
-    v.nodes = read_node_set_ref(t, "nodes", c);
-    v.nodes_origin = origin_of(t, "nodes");
-    v.velocity = t.point("velocity");
+    v.nodes = read_node_set_ref(t, keys::velocity_nodes.name, c);
+    v.nodes_origin = origin_of(t, keys::velocity_nodes.name);
+    v.velocity = t.point(keys::velocity.name);
     c.initial_velocities.push_back(std::move(v));
   });
   read_output(r, c);
-  r.finish({"springs", "node_sets", "walls", "loads", "probes", "output", "fracture", "defects", "solver", "domain",
-            "initial_velocities"});
+  // Every top-level key is a suggestion for a typo, also those this case did not read.
+  std::vector<std::string> top_level;
+  for (const CaseKey& k : table_keys("")) top_level.emplace_back(k.name);
+  r.finish(top_level);
   return c;
 }
 

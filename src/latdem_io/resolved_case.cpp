@@ -1,6 +1,7 @@
 #include "latdem_io/resolved_case.hpp"
 
 #include "latdem_io/case_names.hpp"
+#include "latdem_io/case_schema.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -124,28 +125,28 @@ toml::table domain_part(const DomainPrimitive& p) {
     case DomainPrimitive::Kind::polygon: {
       toml::array vertices;
       for (const Vec2 v : p.vertices) vertices.push_back(point(v));
-      t.insert("kind", "polygon");
-      t.insert("vertices", std::move(vertices));
+      t.insert(keys::part_kind.name, "polygon");
+      t.insert(keys::part_vertices.name, std::move(vertices));
       break;
     }
     case DomainPrimitive::Kind::rectangle:
-      t.insert("kind", "rectangle");
-      t.insert("min", point(p.min));
-      t.insert("max", point(p.max));
+      t.insert(keys::part_kind.name, "rectangle");
+      t.insert(keys::part_min.name, point(p.min));
+      t.insert(keys::part_max.name, point(p.max));
       break;
     case DomainPrimitive::Kind::disc:
-      t.insert("kind", "disc");
-      t.insert("centre", point(p.centre));
-      t.insert("radius", p.radius);
+      t.insert(keys::part_kind.name, "disc");
+      t.insert(keys::part_centre.name, point(p.centre));
+      t.insert(keys::part_radius.name, p.radius);
       break;
     case DomainPrimitive::Kind::notch:
-      t.insert("kind", "notch");
-      t.insert("from", point(p.from));
-      t.insert("to", point(p.to));
-      t.insert("width", p.width);
+      t.insert(keys::part_kind.name, "notch");
+      t.insert(keys::part_from.name, point(p.from));
+      t.insert(keys::part_to.name, point(p.to));
+      t.insert(keys::part_width.name, p.width);
       break;
   }
-  t.insert("cut", p.cut);
+  t.insert(keys::part_cut.name, p.cut);
   return t;
 }
 
@@ -154,87 +155,96 @@ toml::table domain_part(const DomainPrimitive& p) {
 std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   const LatticeGeometry& g = b.lattice.geometry;
   toml::table root;
-  if (!c.title.empty()) root.insert("title", c.title);
-  root.insert("solver", case_name(kSolverNames, c.solver));
+  if (!c.title.empty()) root.insert(keys::title.name, c.title);
+  root.insert(keys::solver.name, case_name(kSolverNames, c.solver));
   if (c.domain || c.mesh) {
-    root.insert("plate", toml::table{{"thickness", c.thickness}});
+    root.insert(keys::plate.name, toml::table{{keys::thickness.name, c.thickness}});
   }
   if (c.domain) {
     toml::array parts;
     for (const DomainPrimitive& p : c.domain->parts) parts.push_back(domain_part(p));
-    root.insert("domain", toml::table{{"parts", std::move(parts)}});
+    root.insert(keys::domain.name, toml::table{{keys::parts.name, std::move(parts)}});
   } else if (!c.mesh) {
-    root.insert("plate", toml::table{{"length", c.length}, {"height", c.height}, {"thickness", c.thickness}});
+    root.insert(
+        keys::plate.name,
+        toml::table{{keys::length.name, c.length}, {keys::height.name, c.height}, {keys::thickness.name, c.thickness}});
   }
   toml::table lattice;
-  lattice.insert("kind", case_name(kLatticeKindNames, c.lattice_kind));
-  if (c.lattice_kind == LatticeKind::random) lattice.insert("seed", static_cast<std::int64_t>(c.lattice_seed));
+  lattice.insert(keys::lattice_kind.name, case_name(kLatticeKindNames, c.lattice_kind));
+  if (c.lattice_kind == LatticeKind::random)
+    lattice.insert(keys::lattice_seed.name, static_cast<std::int64_t>(c.lattice_seed));
   if (c.lattice_kind == LatticeKind::hex && is_triangulated(c)) {
-    lattice.insert("angle", c.lattice_angle);
-    lattice.insert("origin", toml::array{c.lattice_node.x, c.lattice_node.y});
+    lattice.insert(keys::angle.name, c.lattice_angle);
+    lattice.insert(keys::origin.name, toml::array{c.lattice_node.x, c.lattice_node.y});
   }
   if (c.lattice_kind == LatticeKind::mesh) {
     // Absolute: the resolved case sits in the output folder, not beside the case.
     if (c.mesh_element_size)
-      lattice.insert("element_size", *c.mesh_element_size);
+      lattice.insert(keys::element_size.name, *c.mesh_element_size);
     else
-      lattice.insert("file", std::filesystem::absolute(c.mesh_file).lexically_normal().string());
+      lattice.insert(keys::file.name, std::filesystem::absolute(c.mesh_file).lexically_normal().string());
   } else if (c.subdivisions) {
-    lattice.insert("subdivisions", *c.subdivisions);
+    lattice.insert(keys::subdivisions.name, *c.subdivisions);
   } else {
-    lattice.insert("spacing", *c.spacing);
+    lattice.insert(keys::spacing.name, *c.spacing);
   }
-  if (c.rows) lattice.insert("rows", *c.rows);
-  lattice.insert("boundary", case_name(kBoundaryNames, c.boundary));
-  root.insert("lattice", std::move(lattice));
-  root.insert("material", toml::table{{"youngs_modulus", c.material.youngs_modulus},
-                                      {"poisson_ratio", c.material.poisson_ratio},
-                                      {"density", c.material.density},
-                                      {"plane", case_name(kPlaneNames, c.material.plane)}});
-  root.insert("springs", toml::table{{"model", std::string(spring_model_name(c.spring_model))},
-                                     {"kinematics", case_name(kKinematicsNames, c.kinematics)}});
+  if (c.rows) lattice.insert(keys::rows.name, *c.rows);
+  lattice.insert(keys::boundary.name, case_name(kBoundaryNames, c.boundary));
+  root.insert(keys::lattice.name, std::move(lattice));
+  root.insert(keys::material.name, toml::table{{keys::youngs_modulus.name, c.material.youngs_modulus},
+                                               {keys::poisson_ratio.name, c.material.poisson_ratio},
+                                               {keys::density.name, c.material.density},
+                                               {keys::plane.name, case_name(kPlaneNames, c.material.plane)}});
+  root.insert(keys::springs.name, toml::table{{keys::model.name, std::string(spring_model_name(c.spring_model))},
+                                              {keys::kinematics.name, case_name(kKinematicsNames, c.kinematics)}});
   // The step actually used, whatever the case asked for ("auto" included).
-  root.insert("time", toml::table{{"dt", b.setup.dt}, {"steps", b.steps}, {"damping", c.damping}});
+  root.insert(keys::time.name,
+              toml::table{{keys::dt.name, b.setup.dt}, {keys::steps.name, b.steps}, {keys::damping.name, c.damping}});
   if (c.fracture.enabled) {
     const StrengthSpec& st = c.fracture.strength;
-    toml::table f{{"strength", st.mean}};
-    f.insert("distribution", case_name(kDistributionNames, st.distribution));
+    toml::table f{{keys::strength.name, st.mean}};
+    f.insert(keys::distribution.name, case_name(kDistributionNames, st.distribution));
     switch (st.distribution) {
       case StrengthDistribution::homogeneous:
         break;
       case StrengthDistribution::gaussian:
-        f.insert("alpha", st.alpha);
-        f.insert("standard_deviation", st.standard_deviation);
+        f.insert(keys::alpha.name, st.alpha);
+        f.insert(keys::standard_deviation.name, st.standard_deviation);
         break;
       case StrengthDistribution::weibull:
-        f.insert("weibull_modulus", st.weibull_modulus);
+        f.insert(keys::weibull_modulus.name, st.weibull_modulus);
         break;
     }
-    f.insert("seed", static_cast<std::int64_t>(st.seed));
-    root.insert("fracture", std::move(f));
+    f.insert(keys::lattice_seed.name, static_cast<std::int64_t>(st.seed));
+    root.insert(keys::fracture.name, std::move(f));
   }
   if (!c.defects.empty()) {
     toml::array defects;
     for (const auto& d : c.defects) {
       switch (d.kind) {
         case DefectSpec::Kind::hole:
-          defects.push_back(toml::table{{"kind", "hole"}, {"centre", point(d.centre)}, {"radius", d.radius}});
+          defects.push_back(toml::table{{keys::defect_kind.name, "hole"},
+                                        {keys::defect_centre.name, point(d.centre)},
+                                        {keys::defect_radius.name, d.radius}});
           break;
         case DefectSpec::Kind::slit:
-          defects.push_back(toml::table{{"kind", "slit"}, {"from", point(d.from)}, {"to", point(d.to)}});
+          defects.push_back(toml::table{{keys::defect_kind.name, "slit"},
+                                        {keys::defect_from.name, point(d.from)},
+                                        {keys::defect_to.name, point(d.to)}});
           break;
         case DefectSpec::Kind::weak_zone: {
-          toml::table t{{"kind", "weak_zone"}, {"factor", d.factor}};
+          toml::table t{{keys::defect_kind.name, "weak_zone"}, {keys::defect_factor.name, d.factor}};
           if (d.box)
-            t.insert("box", toml::table{{"min", point(d.box_min)}, {"max", point(d.box_max)}});
+            t.insert(keys::defect_box.name, toml::table{{"min", point(d.box_min)}, {"max", point(d.box_max)}});
           else
-            t.insert("circle", toml::table{{"centre", point(d.centre)}, {"radius", d.radius}});
+            t.insert(keys::defect_circle.name,
+                     toml::table{{keys::defect_centre.name, point(d.centre)}, {keys::defect_radius.name, d.radius}});
           defects.push_back(std::move(t));
           break;
         }
       }
     }
-    root.insert("defects", std::move(defects));
+    root.insert(keys::defects.name, std::move(defects));
   }
   if (!c.node_sets.empty()) {
     toml::table sets;
@@ -272,47 +282,51 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
         }
       }
     }
-    root.insert("node_sets", std::move(sets));
+    root.insert(keys::node_sets.name, std::move(sets));
   }
   if (!c.walls.empty()) {
     toml::array walls;
     for (const auto& w : c.walls) {
-      toml::table t{{"name", w.name}, {"nodes", w.nodes}};
-      put_motion(t, "ux", w.ux);
-      put_motion(t, "uy", w.uy);
+      toml::table t{{keys::wall_name.name, w.name}, {keys::wall_nodes.name, w.nodes}};
+      put_motion(t, keys::ux.name, w.ux);
+      put_motion(t, keys::uy.name, w.uy);
       walls.push_back(std::move(t));
     }
-    root.insert("walls", std::move(walls));
+    root.insert(keys::walls.name, std::move(walls));
   }
   if (!c.initial_velocities.empty()) {
     toml::array velocities;
     for (const auto& v : c.initial_velocities)
-      velocities.push_back(toml::table{{"nodes", v.nodes}, {"velocity", point(v.velocity)}});
-    root.insert("initial_velocities", std::move(velocities));
+      velocities.push_back(toml::table{{keys::velocity_nodes.name, v.nodes}, {keys::velocity.name, point(v.velocity)}});
+    root.insert(keys::initial_velocities.name, std::move(velocities));
   }
   if (!c.loads.empty()) {
     toml::array loads;
     for (const auto& l : c.loads) {
-      toml::table t{{"name", l.name}, {"nodes", l.nodes}};
+      toml::table t{{keys::load_name.name, l.name}, {keys::load_nodes.name, l.nodes}};
       if (l.traction) {
-        t.insert("traction", point(*l.traction));
+        t.insert(keys::traction.name, point(*l.traction));
       } else {
-        t.insert("force", point(l.force_per_node));
+        t.insert(keys::force.name, point(l.force_per_node));
       }
-      if (l.factor.kind == TimeFunction::Kind::table) t.insert("factor", rows(l.factor.times, l.factor.values));
+      if (l.factor.kind == TimeFunction::Kind::table)
+        t.insert(keys::load_factor.name, rows(l.factor.times, l.factor.values));
       loads.push_back(std::move(t));
     }
-    root.insert("loads", std::move(loads));
+    root.insert(keys::loads.name, std::move(loads));
   }
   if (!c.probes.empty()) {
     toml::array probes;
-    for (const auto& p : c.probes) probes.push_back(toml::table{{"name", p.name}, {"at", point(p.at)}, {"on", p.on}});
-    root.insert("probes", std::move(probes));
+    for (const auto& p : c.probes)
+      probes.push_back(
+          toml::table{{keys::probe_name.name, p.name}, {keys::at.name, point(p.at)}, {keys::on.name, p.on}});
+    root.insert(keys::probes.name, std::move(probes));
   }
-  root.insert("output", toml::table{{"dir", c.output_dir.string()},
-                                    {"history_interval", static_cast<double>(b.history_every) * b.setup.dt},
-                                    {"snapshot_interval", static_cast<double>(b.snapshot_every) * b.setup.dt},
-                                    {"vtu", c.write_vtu}});
+  root.insert(keys::output.name,
+              toml::table{{keys::dir.name, c.output_dir.string()},
+                          {keys::history_interval.name, static_cast<double>(b.history_every) * b.setup.dt},
+                          {keys::snapshot_interval.name, static_cast<double>(b.snapshot_every) * b.setup.dt},
+                          {keys::vtu.name, c.write_vtu}});
 
   std::ostringstream out;
   out << "# latdem resolved case: the case as run, defaults filled in. SI units (m, kg, s, N, Pa).\n"
