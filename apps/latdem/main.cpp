@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "latdem_io/case_names.hpp"
+#include "latdem_io/case_schema.hpp"
 #include "latdem_io/case_setup.hpp"
 #include "latdem_io/checkpoint.hpp"
 #include "latdem_io/lammps_export.hpp"
@@ -229,6 +230,29 @@ int run_export_lammps_command(const std::string& file, const std::vector<std::st
   });
 }
 
+/// `latdem keys [TABLE]`: the case schema (case_schema.hpp) as Markdown.
+int run_keys_command(const std::optional<std::string>& table) {
+  if (!table) {
+    std::string out;
+    for (const std::string_view t : latdem::io::case_tables()) {
+      if (!out.empty()) out += "\n";
+      out += latdem::io::keys_markdown(t);
+    }
+    fmt::print("{}", out);
+    return 0;
+  }
+  const auto found = latdem::io::find_case_table(*table);
+  if (!found) {
+    std::vector<std::string> known;
+    for (const std::string_view t : latdem::io::case_tables())
+      known.emplace_back(t.empty() ? std::string("top") : std::string(t));
+    fmt::print(stderr, "latdem: error: keys: no table '{}'; known: {}\n", *table, fmt::join(known, ", "));
+    return kExitBadInput;
+  }
+  fmt::print("{}", latdem::io::keys_markdown(*found));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -297,6 +321,13 @@ int main(int argc, char** argv) {
   export_lammps->add_option("dir", export_dir, "folder for lattice.data and in.latdem")->required();
   export_lammps->add_option("--set", overrides, "override a case key (repeatable)")->expected(1)->take_all();
 
+  CLI::App* keys_command =
+      app.add_subcommand("keys", "print the case file's keys (all tables, or TABLE's) as Markdown tables");
+  std::string keys_table;
+  bool keys_table_given = false;
+  keys_command->add_option("table", keys_table, "one table: top, plate, lattice, material, walls, ...")
+      ->each([&](const std::string&) { keys_table_given = true; });
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -304,6 +335,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
 
+  if (keys_command->parsed()) return run_keys_command(keys_table_given ? std::optional(keys_table) : std::nullopt);
   if (study->parsed()) {
     // The study runs its cases side by side: one thread each.
     omp_set_num_threads(1);
