@@ -107,6 +107,10 @@ bool is_array_of_tables(std::string_view table) {
 
 }  // namespace
 
+std::string dotted_name(const CaseKey& key) {
+  return key.table.empty() ? std::string(key.name) : fmt::format("{}.{}", key.table, key.name);
+}
+
 std::span<const CaseKey> case_keys() {
   return kKeys;
 }

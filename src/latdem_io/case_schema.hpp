@@ -495,6 +495,9 @@ inline constexpr CaseKey vtu{"output",
 
 }  // namespace keys
 
+/// Where a key of a plain table is: "springs.model", "title" (not for the
+/// keys of arrays of tables, whose paths hold an index: walls[0].ux).
+std::string dotted_name(const CaseKey& key);
 /// Every key, in the order docs/case-files.md presents them.
 std::span<const CaseKey> case_keys();
 /// The tables of case_keys(), each once, in their order ("" is the top level).

@@ -10,6 +10,7 @@
 #include "latdem/lattice/random_lattice.hpp"
 #include "latdem_fem/fem_model.hpp"
 #include "latdem_io/case_error.hpp"
+#include "latdem_io/case_schema.hpp"
 
 namespace latdem::io {
 namespace {
@@ -124,7 +125,7 @@ HexLattice build_case_hex_lattice(const CaseSpec& spec, LatticeGeometry& geometr
     // (the paper's fine grid of Section 5 does: 71 rows span 101 mm).
     if ((*spec.rows - 1) * pitch > spec.height + pitch * (1 - 1e-9)) {
       throw CaseError(
-          spec.lattice_origin.where, "lattice.rows",
+          spec.lattice_origin.where, dotted_name(keys::rows),
           fmt::format("{} rows span {:.6g} m, more than plate.height = {} m plus one row spacing ({:.6g} m)",
                       *spec.rows, (*spec.rows - 1) * pitch, spec.height, pitch));
     }
@@ -170,7 +171,7 @@ DomainBoundary case_domain_boundary(const CaseSpec& spec) {
   try {
     return domain_boundary(*spec.domain, *spec.spacing);
   } catch (const std::invalid_argument& e) {
-    throw CaseError(spec.domain_origin.where, "domain", e.what());
+    throw CaseError(spec.domain_origin.where, dotted_name(keys::domain), e.what());
   }
 }
 
@@ -285,7 +286,7 @@ BuiltCase build_case(const CaseSpec& spec) {
       setup.model = irregular ? build_lattice_model(*irregular, spec.material, options)
                               : build_lattice_model(lat, spec.material, options);
     } catch (const std::invalid_argument& e) {
-      throw CaseError(spec.spring_origin.where, "springs.model", e.what());
+      throw CaseError(spec.spring_origin.where, dotted_name(keys::model), e.what());
     }
     if (auto notice = spring_model_notice(spec.spring_model, spec.material))
       built.notices.push_back(std::move(*notice));
@@ -371,7 +372,7 @@ BuiltCase build_case(const CaseSpec& spec) {
   } else {
     const double steps = std::ceil(*spec.end_time / setup.dt - 1e-9);
     if (!(steps <= 1e12)) {
-      throw CaseError(spec.dt_origin.where, "time.end_time",
+      throw CaseError(spec.dt_origin.where, dotted_name(keys::end_time),
                       fmt::format("end_time = {:.6g} s at dt = {:.6g} s needs {:.3g} steps, more than 1e12",
                                   *spec.end_time, setup.dt, steps));
     }

@@ -13,6 +13,7 @@
 #include "latdem_io/atomic_file.hpp"
 #include "latdem_io/case_error.hpp"
 #include "latdem_io/case_names.hpp"
+#include "latdem_io/case_schema.hpp"
 #include "latdem_io/run_case.hpp"
 
 namespace latdem::io {
@@ -220,23 +221,23 @@ const std::vector<std::string>& lammps_export_output_names() {
 void check_lammps_exportable(const CaseSpec& spec, const BuiltCase& built) {
   const std::string file = spec.source.string();
   if (spec.solver == Solver::fem || built.setup.internal_forces) {
-    throw CaseError(file, "solver",
+    throw CaseError(file, dotted_name(keys::solver),
                     "solver = \"fem\" cannot be exported to LAMMPS (its triangles have no bond equivalent); export "
                     "the lattice (solver = \"dem\")");
   }
   if (spec.spring_model == SpringModel::normal_shear || built.setup.model.springs.has_shear()) {
-    throw CaseError(spec.spring_origin.where, "springs.model",
+    throw CaseError(spec.spring_origin.where, dotted_name(keys::model),
                     "springs.model = \"normal_shear\" cannot be exported to LAMMPS: its shear springs, measured "
                     "against fixed directions, have no LAMMPS bond equivalent; use k1 or k2");
   }
   if (spec.spring_model == SpringModel::central_area || !built.setup.model.area.empty()) {
-    throw CaseError(spec.spring_origin.where, "springs.model",
+    throw CaseError(spec.spring_origin.where, dotted_name(keys::model),
                     "springs.model = \"central_area\" cannot be exported to LAMMPS: its triangle area terms have no "
                     "LAMMPS bond or angle equivalent; use k1 or k2");
   }
   if (spec.fracture.enabled || !built.setup.model.springs.capacity.empty()) {
     throw CaseError(spec.fracture.origin.where,
-                    spec.fracture.origin.key.empty() ? "fracture" : spec.fracture.origin.key,
+                    spec.fracture.origin.key.empty() ? dotted_name(keys::fracture) : spec.fracture.origin.key,
                     "a case with fracture cannot be exported to LAMMPS: latdem's springs break at their capacity and "
                     "then act in compression only (re-contact); LAMMPS's harmonic bonds never break, and fix "
                     "bond/break has no re-contact; export the case without [fracture]");
@@ -248,12 +249,12 @@ void check_lammps_exportable(const CaseSpec& spec, const BuiltCase& built) {
                     "(re-contact), which no LAMMPS bond style does; a hole (particles removed) can be exported");
   }
   if (!built.setup.initially_broken.empty()) {
-    throw CaseError(file, "defects",
+    throw CaseError(file, dotted_name(keys::defects),
                     "springs that start broken act in compression only (re-contact), which no LAMMPS "
                     "bond style does: the case cannot be exported to LAMMPS");
   }
   if (built.setup.damping != 0.0) {
-    throw CaseError(file, "time.damping",
+    throw CaseError(file, dotted_name(keys::damping),
                     fmt::format("time.damping = {} 1/s cannot be exported to LAMMPS: latdem integrates the viscous "
                                 "force semi-implicitly and fix viscous does not, so the runs would differ; export "
                                 "the undamped case",

@@ -12,6 +12,7 @@
 #include "latdem_io/atomic_file.hpp"
 #include "latdem_io/case_error.hpp"
 #include "latdem_io/case_names.hpp"
+#include "latdem_io/case_schema.hpp"
 #include "latdem_io/checkpoint.hpp"
 #include "latdem_io/fracture_output.hpp"
 #include "latdem_io/history_csv.hpp"
@@ -215,10 +216,10 @@ void prepare_output_dir(const fs::path& dir, const std::string& marker, const st
   const std::string where = "--out / output.dir";
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec))
-      throw CaseError(where, "output.dir", fmt::format("'{}' exists and is not a folder", dir.string()));
+      throw CaseError(where, dotted_name(keys::dir), fmt::format("'{}' exists and is not a folder", dir.string()));
     const bool empty = fs::is_empty(dir, ec);
     if (!empty && !fs::exists(dir / marker, ec)) {
-      throw CaseError(where, "output.dir",
+      throw CaseError(where, dotted_name(keys::dir),
                       fmt::format("'{}' holds files that no latdem run wrote; choose another folder with --out, "
                                   "or empty it",
                                   dir.string()));
@@ -226,12 +227,13 @@ void prepare_output_dir(const fs::path& dir, const std::string& marker, const st
     for (const auto& name : outputs) fs::remove_all(dir / name, ec);
   } else {
     fs::create_directories(dir, ec);
-    if (ec) throw CaseError(where, "output.dir", fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
+    if (ec)
+      throw CaseError(where, dotted_name(keys::dir), fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
   }
   const fs::path probe = dir / ".latdem-write-test";
   {
     std::ofstream out(probe);
-    if (!out) throw CaseError(where, "output.dir", fmt::format("cannot write into '{}'", dir.string()));
+    if (!out) throw CaseError(where, dotted_name(keys::dir), fmt::format("cannot write into '{}'", dir.string()));
   }
   fs::remove(probe, ec);
 }
