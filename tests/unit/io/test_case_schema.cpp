@@ -443,6 +443,43 @@ TEST(CaseSchema, EveryKeyIsReadByItsSchemaName) {
   }
 }
 
+TEST(CaseSchema, AllowedWordsAreTheOnesTheLoaderAccepts) {
+  // Every key whose `allowed` lists words (also those the loader spells
+  // itself, a domain part's and a defect's kind): a word not among them is
+  // refused with the loader's own list, which is the schema's.
+  const auto bases = base_cases();
+  std::vector<toml::table> parsed;
+  for (const BaseCase& base : bases)
+    parsed.push_back(base.text.empty() ? toml::parse_file(base.file.string()) : toml::parse(base.text));
+  int checked = 0;
+  for (const CaseKey& key : case_keys()) {
+    if (!key.allowed.starts_with("`\"")) continue;
+    std::vector<std::string> words;
+    const std::string list_text = listed(key);
+    for (std::string_view rest = list_text; !rest.empty();) {
+      const auto open = rest.find("`\"");
+      if (open == std::string_view::npos) break;
+      const auto close = rest.find("\"`", open + 2);
+      words.emplace_back(rest.substr(open + 2, close - open - 2));
+      rest = rest.substr(close + 2);
+    }
+    std::optional<std::string> path;
+    std::size_t b = 0;
+    for (; b < bases.size() && !path; ++b) path = where_given(parsed[b], key);
+    ASSERT_TRUE(path) << key.name;
+    try {
+      load(bases[b - 1], {*path + "=nonsense"});
+      ADD_FAILURE() << *path << " = \"nonsense\" was accepted";
+    } catch (const CaseError& e) {
+      std::string list;
+      for (const auto& w : words) list += (list.empty() ? "" : ", ") + w;
+      EXPECT_TRUE(e.message().starts_with("'nonsense' is not one of: " + list)) << *path << ": " << e.message();
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 9);
+}
+
 TEST(CaseSchema, KeysMarkdownHasOneRowPerKey) {
   const std::string text = keys_markdown("material");
   EXPECT_TRUE(text.starts_with("## [material]\n\n| Key | Type | Unit | Required / default | Allowed | Meaning |\n"));
