@@ -525,10 +525,32 @@ void read_fracture(TableReader& root, CaseSpec& c) {
   TableReader r(*t, std::string(keys::fracture.name), root.sources());
   FractureSpec& f = c.fracture;
   f.enabled = true;
-  f.origin = origin_of(r, keys::strength.name);
   StrengthSpec& s = f.strength;
-  s.mean = r.number(keys::strength.name);
-  require_positive(r, keys::strength.name, s.mean);
+  // A strength (R = sigma_0 A_eff) or a fracture energy (R = sqrt(2 K e)), not both.
+  f.fracture_energy = r.optional_number(keys::fracture_energy.name);
+  if (f.fracture_energy) {
+    f.origin = origin_of(r, keys::fracture_energy.name);
+    if (r.has(keys::strength.name)) {
+      r.fail(keys::strength.name, "give fracture.strength (Pa) or fracture.fracture_energy (J/m^2), not both");
+    }
+    require_positive(r, keys::fracture_energy.name, *f.fracture_energy);
+    s.mean = 1.0;  // the strength factor's distribution about 1
+  } else {
+    if (!r.has(keys::strength.name)) {
+      // A misspelt one is the likely cause: name it.
+      std::string hint;
+      for (const auto& [name, node] : *t) {
+        const std::string near =
+            suggestion(name.str(), {std::string(keys::strength.name), std::string(keys::fracture_energy.name)});
+        if (!near.empty()) hint = fmt::format("; '{}'{}", name.str(), near);
+      }
+      r.fail("", fmt::format("missing key 'fracture.strength' (Pa): give it or 'fracture.fracture_energy' (J/m^2){}",
+                             hint));
+    }
+    f.origin = origin_of(r, keys::strength.name);
+    s.mean = r.number(keys::strength.name);
+    require_positive(r, keys::strength.name, s.mean);
+  }
   const StrengthDistribution distribution =
       case_value(kDistributionNames, r.choice(keys::distribution.name, case_names(kDistributionNames), "homogeneous"));
   const auto alpha = r.optional_number(keys::alpha.name);
@@ -551,6 +573,11 @@ void read_fracture(TableReader& root, CaseSpec& c) {
     s.alpha = *alpha;
     // Default: the band is +-2 standard deviations (the paper gives none).
     s.standard_deviation = sd.value_or(0.5 * s.alpha * s.mean);
+    if (sd && f.fracture_energy) {
+      r.fail(keys::standard_deviation.name,
+             "is in Pa and applies with fracture.strength; with fracture.fracture_energy each spring's capacity "
+             "factor has the standard deviation alpha/2");
+    }
     if (sd) require_positive(r, keys::standard_deviation.name, *sd);
     if (s.alpha > 0.0 && s.alpha * s.mean < 1e-4 * s.standard_deviation)
       r.fail(keys::alpha.name, "the band (1 +- alpha) strength is too narrow for this standard deviation");

@@ -290,9 +290,19 @@ inline constexpr CaseKey strength{"fracture",
                                   "strength",
                                   "number",
                                   "Pa",
-                                  "required",
+                                  "one of `strength`, `fracture_energy`",
                                   "> 0",
-                                  "σ0: the strength (homogeneous), the mean (gaussian) or the scale (weibull)."};
+                                  "σ0: the strength (homogeneous), the mean (gaussian) or the scale (weibull); "
+                                  "R = σ0 A_eff."};
+inline constexpr CaseKey fracture_energy{
+    "fracture",
+    "fracture_energy",
+    "number",
+    "J/m^2",
+    "one of `strength`, `fracture_energy`",
+    "> 0",
+    "G_F: R = √(2 K e), e the energy the spring's share of a crack is worth (docs/fracture.md), times the "
+    "spring's strength factor drawn about 1."};
 inline constexpr CaseKey distribution{"fracture",
                                       "distribution",
                                       "string",
@@ -312,7 +322,7 @@ inline constexpr CaseKey standard_deviation{"fracture",
                                             "number",
                                             "Pa",
                                             "gaussian: α·σ0/2",
-                                            "> 0; gaussian only",
+                                            "> 0; gaussian with `strength` only",
                                             "Of the Gaussian before truncation."};
 inline constexpr CaseKey weibull_modulus{"fracture",
                                          "weibull_modulus",

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "latdem/dem/stability.hpp"
+#include "latdem/fracture/fracture_energy.hpp"
 #include "latdem/lattice/clipped_hex_lattice.hpp"
 #include "latdem/lattice/lattice_defects.hpp"
 #include "latdem/lattice/random_lattice.hpp"
@@ -293,11 +294,24 @@ BuiltCase build_case(const CaseSpec& spec) {
   }
 
   if (spec.fracture.enabled) {
-    // R_ij = sigma_0,ij A_eff (Eqs. 25-27); a weak zone scales sigma_0 inside it.
     std::vector<double>& capacity = setup.model.springs.capacity;
     capacity = spring_strengths(spec.fracture.strength, lat.spring_count());
-    const double area = effective_area(geometry.spacing, spec.thickness);
-    for (double& c : capacity) c *= area;
+    if (spec.fracture.fracture_energy) {
+      // R = sqrt(2 K e) times the spring's strength factor: cracks along the
+      // hex lattice's rows, or straight cracks in the mean elsewhere, take G_F.
+      const CrackCalibration calibration =
+          spec.lattice_kind == LatticeKind::hex ? CrackCalibration::lattice_rows : CrackCalibration::isotropic;
+      const std::vector<double> energy =
+          spring_break_energies(calibration, *spec.fracture.fracture_energy, spec.thickness, geometry.spacing,
+                                lat.position, lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
+      const std::vector<double>& K = setup.model.springs.stiffness_normal;
+      for (std::size_t e = 0; e < capacity.size(); ++e) capacity[e] *= capacity_for_break_energy(K[e], energy[e]);
+    } else {
+      // R_ij = sigma_0,ij A_eff (Eqs. 25-27).
+      const double area = effective_area(geometry.spacing, spec.thickness);
+      for (double& c : capacity) c *= area;
+    }
+    // A weak zone scales the capacity inside it.
     for (const DefectSpec& d : spec.defects) {
       if (d.kind != DefectSpec::Kind::weak_zone) continue;
       const auto inside =

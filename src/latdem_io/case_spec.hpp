@@ -79,6 +79,10 @@ struct ProbeSpec {
 /// Spring rupture (docs/model.md section 5): strengths and how they are drawn.
 struct FractureSpec {
   bool enabled = false;
+  /// G_F, J/m^2: each spring's capacity from the energy it takes with it
+  /// (fracture_energy.hpp) times its strength factor, `strength` then being
+  /// that factor's distribution about 1. Empty: R = sigma_0 A_eff (Eq. 25).
+  std::optional<double> fracture_energy;
   StrengthSpec strength;
   KeyOrigin origin;
 };

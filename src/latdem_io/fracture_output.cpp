@@ -1,13 +1,13 @@
 #include "latdem_io/fracture_output.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 
+#include <unistd.h>
+#include <cstring>
+#include <stdexcept>
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem_io/checkpoint.hpp"
-#include <cstring>
-#include <unistd.h>
-#include <stdexcept>
 
 namespace latdem::io {
 
@@ -21,7 +21,8 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
   const LatticeModel& m = sim.model();
   {
     std::FILE* particles = std::fopen((dir / "particles.csv").c_str(), "w");
-    if (particles == nullptr) throw std::runtime_error(fmt::format("cannot write {}", (dir / "particles.csv").string()));
+    if (particles == nullptr)
+      throw std::runtime_error(fmt::format("cannot write {}", (dir / "particles.csv").string()));
     std::fputs("node,x,y\n", particles);
     for (std::size_t n = 0; n < m.node_count(); ++n)
       std::fprintf(particles, "%zu,%.17g,%.17g\n", n, m.reference_position[n].x, m.reference_position[n].y);
@@ -143,15 +144,20 @@ nlohmann::json FractureRecorder::summary(const Simulation& sim) const {
                             m.reference_position[m.springs.node_j[peak_spring_]]);
     // Sampled at history steps: the highest load any intact spring carried
     // relative to its own capacity (>= 1 means it broke).
-    s["peak_tension"] = {{"ratio_to_capacity", peak_.ratio}, {"stress", peak_.stress}, {"time", peak_time_},
-                         {"spring", peak_spring_}, {"x", mid.x}, {"y", mid.y}};
+    s["peak_tension"] = {{"ratio_to_capacity", peak_.ratio},
+                         {"stress", peak_.stress},
+                         {"time", peak_time_},
+                         {"spring", peak_spring_},
+                         {"x", mid.x},
+                         {"y", mid.y}};
   }
   if (sim.breaks().empty()) {
     s["first_break"] = nullptr;
   } else {
     const SpringBreak& b = sim.breaks().front();
     const LatticeModel& m = sim.model();
-    const Vec2 mid = 0.5 * (m.reference_position[m.springs.node_i[b.spring]] + m.reference_position[m.springs.node_j[b.spring]]);
+    const Vec2 mid =
+        0.5 * (m.reference_position[m.springs.node_i[b.spring]] + m.reference_position[m.springs.node_j[b.spring]]);
     s["first_break"] = {{"time", b.time}, {"spring", b.spring}, {"x", mid.x}, {"y", mid.y}, {"force", b.force}};
   }
   for (std::size_t w = 0; w < walls_.size(); ++w) {

@@ -38,7 +38,7 @@ class FractureRecorder {
 
  private:
   struct WallTrack {
-    double peak = 0.0;            ///< largest |R| so far, N
+    double peak = 0.0;  ///< largest |R| so far, N
     double peak_time = 0.0;
     double fell_below_at = -1.0;  ///< first time after the peak with |R| < 5 % of it; -1: not yet
   };

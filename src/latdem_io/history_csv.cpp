@@ -1,10 +1,10 @@
 #include "latdem_io/history_csv.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace latdem::io {
 

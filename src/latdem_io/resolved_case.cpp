@@ -202,20 +202,25 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
               toml::table{{keys::dt.name, b.setup.dt}, {keys::steps.name, b.steps}, {keys::damping.name, c.damping}});
   if (c.fracture.enabled) {
     const StrengthSpec& st = c.fracture.strength;
-    toml::table f{{keys::strength.name, st.mean}};
+    toml::table f;
+    if (c.fracture.fracture_energy)
+      f.insert(keys::fracture_energy.name, *c.fracture.fracture_energy);
+    else
+      f.insert(keys::strength.name, st.mean);
     f.insert(keys::distribution.name, case_name(kDistributionNames, st.distribution));
     switch (st.distribution) {
       case StrengthDistribution::homogeneous:
         break;
       case StrengthDistribution::gaussian:
         f.insert(keys::alpha.name, st.alpha);
-        f.insert(keys::standard_deviation.name, st.standard_deviation);
+        // With a fracture energy the deviation is alpha/2 of the factor, not a key.
+        if (!c.fracture.fracture_energy) f.insert(keys::standard_deviation.name, st.standard_deviation);
         break;
       case StrengthDistribution::weibull:
         f.insert(keys::weibull_modulus.name, st.weibull_modulus);
         break;
     }
-    f.insert(keys::lattice_seed.name, static_cast<std::int64_t>(st.seed));
+    f.insert(keys::fracture_seed.name, static_cast<std::int64_t>(st.seed));
     root.insert(keys::fracture.name, std::move(f));
   }
   if (!c.defects.empty()) {

@@ -3,8 +3,8 @@
 // resolved-case.toml, and VTU snapshots with PVD collections.
 #include <atomic>
 #include <functional>
-#include <stdexcept>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "latdem_io/case_setup.hpp"
 

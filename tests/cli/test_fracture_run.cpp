@@ -9,9 +9,9 @@
 
 #include "support/cli.hpp"
 #include "support/csv.hpp"
+#include "support/files.hpp"
 
 namespace fs = std::filesystem;
-
 
 TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
   latdem::test::TempDir tmp("fracture");
@@ -19,9 +19,9 @@ TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
       "--set lattice.subdivisions=60 --set lattice.rows=19 --set defects[0].radius=0.0167 "
       "--set 'defects[0].centre=[0.2, 0.05196152422706632]' --set fracture.strength=40e6 --set time.end_time=2.5e-3 "
       "--set time.safety=0.1 --set output.snapshot_interval=5e-4 -q";
-  const auto r = latdem::test::run_latdem("run cases/plate-fracture-homogeneous.toml " + reduced + " --out '" +
-                                              (tmp.path() / "out").string() + "'",
-                                          LATDEM_SOURCE_DIR);
+  const auto r = latdem::test::run_latdem(
+      "run cases/plate-fracture-homogeneous.toml " + reduced + " --out '" + (tmp.path() / "out").string() + "'",
+      LATDEM_SOURCE_DIR);
   ASSERT_EQ(r.exit_status, 0) << r.output;
   const fs::path out = tmp.path() / "out";
   std::ifstream summary_file(out / "summary.json");
@@ -37,7 +37,8 @@ TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
   const double x = f["first_break"]["x"].get<double>(), y = f["first_break"]["y"].get<double>();
   EXPECT_LT(std::hypot(x - 0.2, y - 0.052), 0.05);
   // Particles: 19 rows of 61/60 minus the hole.
-  EXPECT_EQ(latdem::test::read_csv_rows(out / "particles.csv").size() - 1, summary["lattice"]["particles"].get<std::size_t>());
+  EXPECT_EQ(latdem::test::read_csv_rows(out / "particles.csv").size() - 1,
+            summary["lattice"]["particles"].get<std::size_t>());
   // History: broken count rises to the final count; the balance closes to the
   // O(dt^2) error of this coarse step (1e-4).
   const auto h = latdem::test::read_csv_rows(out / "history.csv");
@@ -71,11 +72,52 @@ TEST(FractureRun, FractureInputIsChecked) {
                                        {"fracture.distribution=weibul", "did you mean 'weibull'"},
                                        {"defects[0].radius=1e-6", "removes no particle"},
                                        {"solver=fem", "no springs to break"}}) {
-    const auto r = latdem::test::run_latdem("run cases/plate-fracture-heterogeneous.toml --set " + b.set + " --out '" +
-                                                (tmp.path() / "out").string() + "'",
-                                            LATDEM_SOURCE_DIR);
+    const auto r = latdem::test::run_latdem(
+        "run cases/plate-fracture-heterogeneous.toml --set " + b.set + " --out '" + (tmp.path() / "out").string() + "'",
+        LATDEM_SOURCE_DIR);
     EXPECT_EQ(r.exit_status, 2) << b.set << "\n" << r.output;
     EXPECT_NE(r.output.find(b.expected), std::string::npos) << b.set << "\n" << r.output;
     EXPECT_FALSE(fs::exists(tmp.path() / "out")) << b.set;
   }
+}
+
+// fracture.fracture_energy (J/m^2) instead of fracture.strength: checked as
+// strictly as the strength, and never beside it.
+TEST(FractureRun, FractureEnergyInputIsChecked) {
+  latdem::test::TempDir tmp("fracture-energy-bad");
+  const std::string homogeneous =
+      latdem::test::read_file(fs::path(LATDEM_SOURCE_DIR) / "cases/plate-fracture-homogeneous.toml");
+  const auto with_fracture = [&](const std::string& table) {
+    std::string text = homogeneous;
+    const auto at = text.find("strength = 250.0e6");
+    EXPECT_NE(at, std::string::npos);
+    text.replace(at, text.find('\n', at) - at, table);
+    const fs::path file = tmp.path() / "case.toml";
+    std::ofstream(file) << text;
+    return file;
+  };
+  struct Bad {
+    std::string table, set, expected;
+  };
+  for (const Bad& b :
+       std::vector<Bad>{{"fracture_energy = 0.0", "", "fracture.fracture_energy"},
+                        {"fracture_energy = -5.0", "", "fracture.fracture_energy"},
+                        {"strength = 250.0e6", "--set fracture.fracture_energy=40", "not both"},
+                        {"fracture_energy = 40.0",
+                         "--set fracture.distribution=gaussian --set fracture.alpha=0.2 "
+                         "--set fracture.standard_deviation=1e6",
+                         "fracture.standard_deviation"},
+                        {"", "", "missing key 'fracture.strength' (Pa): give it or 'fracture.fracture_energy'"},
+                        {"fracture_energi = 40.0", "", "did you mean 'fracture_energy'"}}) {
+    const fs::path file = with_fracture(b.table);
+    const auto r = latdem::test::run_latdem(
+        "run '" + file.string() + "' " + b.set + " --out '" + (tmp.path() / "out").string() + "'", LATDEM_SOURCE_DIR);
+    EXPECT_EQ(r.exit_status, 2) << b.table << " " << b.set << "\n" << r.output;
+    EXPECT_NE(r.output.find(b.expected), std::string::npos) << b.table << " " << b.set << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(tmp.path() / "out")) << b.table;
+  }
+  // A good one is accepted and read back from its resolved case.
+  const fs::path good = with_fracture("fracture_energy = 40.0");
+  const auto r = latdem::test::run_latdem("check '" + good.string() + "'", LATDEM_SOURCE_DIR);
+  EXPECT_EQ(r.exit_status, 0) << r.output;
 }
