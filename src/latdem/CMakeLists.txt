@@ -7,6 +7,7 @@ add_library(latdem
   lattice/node_set.cpp
   lattice/lattice_defects.cpp
   material/material.cpp
+  material/wave_speeds.cpp
   springs/spring_stiffness.cpp
   springs/spring_model.cpp
   springs/triangle_springs.cpp
