@@ -31,6 +31,7 @@ add_library(latdem
   fracture/counter_rng.cpp
   fracture/spring_strength.cpp
   fracture/fracture_energy.cpp
+  fracture/crack_tracker.cpp
 )
 add_library(latdem::latdem ALIAS latdem)
 target_include_directories(latdem PUBLIC ${PROJECT_SOURCE_DIR}/src)
