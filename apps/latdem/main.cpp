@@ -138,6 +138,14 @@ std::string result_text(const latdem::io::CaseSpec& spec, const nlohmann::json& 
   if (summary.contains("fracture")) {
     const auto& f = summary["fracture"];
     out += fmt::format("fracture    {} broken springs\n", f["broken_springs"].get<long long>());
+    if (f.contains("cracks")) {
+      const auto& c = f["cracks"];
+      out += fmt::format(
+          "cracks      {} crack(s), {} branch event(s); peak crack speed {:.4g} m/s = {:.3f} c_R "
+          "(Rayleigh speed c_R = {:.4g} m/s)\n",
+          c["cracks"].size(), c["branches"].size(), c["peak_crack_speed"].get<double>(),
+          c["peak_crack_speed_over_rayleigh"].get<double>(), c["rayleigh_speed"].get<double>());
+    }
   }
   return out;
 }

@@ -11,6 +11,7 @@ add_library(latdem_io
   run_case.cpp
   checkpoint.cpp
   fracture_output.cpp
+  crack_output.cpp
   study.cpp
   lammps_export.cpp
   gmsh_mesh.cpp

@@ -14,6 +14,7 @@
 #include "latdem_io/case_names.hpp"
 #include "latdem_io/case_schema.hpp"
 #include "latdem_io/checkpoint.hpp"
+#include "latdem_io/crack_output.hpp"
 #include "latdem_io/fracture_output.hpp"
 #include "latdem_io/history_csv.hpp"
 #include "latdem_io/resolved_case.hpp"
@@ -203,7 +204,7 @@ void check_bounded(const Simulation& sim, double length_scale, const fs::path& d
 const std::vector<std::string>& run_output_names() {
   static const std::vector<std::string> names = {
       "history.csv", "summary.json", "resolved-case.toml", "particles.pvd", "springs.pvd", "triangles.pvd",
-      "vtu",         "breaks.csv",   "particles.csv",      "checkpoints",   "blowup.json"};
+      "vtu",         "breaks.csv",   "crack.csv",          "particles.csv", "checkpoints", "blowup.json"};
   return names;
 }
 
@@ -325,6 +326,7 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
   if (fracture) {
     summary["energy"]["fracture"] = sim.fracture_energy();
     summary["fracture"] = fracture->summary(sim);
+    summary["fracture"]["cracks"] = write_crack_record(spec.output_dir, built.lattice, sim, spec.material);
   }
   return summary;
 }

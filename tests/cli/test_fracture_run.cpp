@@ -56,6 +56,21 @@ TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
   EXPECT_GT(std::stod(h.back()[col("fracture_energy")]), 0.0);
   // The reaction peaks and falls: the duration is measured.
   EXPECT_GT(f["walls"]["AB"]["fracture_duration"].get<double>(), 0.0);
+  // The cracks: crack.csv has a row per break; every break is in one crack;
+  // the cracks run slower than the Rayleigh speed of the material, which for
+XX
+  const auto& c = f["cracks"];
+  const auto crack_rows = latdem::test::read_csv_rows(out / "crack.csv");
+  ASSERT_EQ(crack_rows[0], (std::vector<std::string>{"time", "crack", "x", "y", "length", "speed"}));
+  EXPECT_EQ(crack_rows.size() - 1, f["breaks"].get<std::size_t>());
+  std::size_t springs = 0;
+  for (const auto& k : c["cracks"]) springs += k["springs"].get<std::size_t>();
+  EXPECT_EQ(springs, f["broken_springs"].get<std::size_t>());
+  const double c_s = std::sqrt(17.1e9 / (2 * (1 + 0.33)) / 2500.0);
+  EXPECT_NEAR(c["shear_wave_speed"].get<double>(), c_s, 1e-9 * c_s);
+  EXPECT_NEAR(c["rayleigh_speed"].get<double>() / c_s, 0.919, 0.001);
+  EXPECT_GT(c["peak_crack_speed"].get<double>(), 0.0);
+  EXPECT_LT(c["peak_crack_speed_over_rayleigh"].get<double>(), 1.0);
   // Snapshots carry the spring state.
   std::ifstream vtu(out / "vtu" / "springs_000005.vtu");
   const std::string text((std::istreambuf_iterator<char>(vtu)), std::istreambuf_iterator<char>());

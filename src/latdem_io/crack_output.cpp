@@ -1,0 +1,76 @@
+#include "latdem_io/crack_output.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <vector>
+
+#include "latdem/fracture/crack_tracker.hpp"
+#include "latdem/material/wave_speeds.hpp"
+#include "latdem_io/atomic_file.hpp"
+
+namespace latdem::io {
+namespace {
+
+nlohmann::json point(Vec2 p) {
+  return nlohmann::json::array({p.x, p.y});
+}
+
+}  // namespace
+
+nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLattice& lattice, const Simulation& sim,
+                                  const Material& material) {
+  std::vector<std::uint8_t> in_log(lattice.spring_count(), 0);
+  for (const SpringBreak& b : sim.breaks()) in_log[b.spring] = 1;
+  std::vector<SpringId> initially_broken;
+  const auto broken = sim.broken();
+  for (SpringId e = 0; e < broken.size(); ++e)
+    if (broken[e] != 0 && in_log[e] == 0) initially_broken.push_back(e);
+  CrackTracker tracker(crack_lattice_of(lattice), initially_broken);
+  tracker.add(std::span<const SpringBreak>(sim.breaks()));
+
+  // speed: empty until the crack has broken as many springs as its window.
+  std::string csv = "time,crack,x,y,length,speed\n";
+  for (const TipSample& s : tracker.samples()) {
+    csv += fmt::format("{:.17g},{},{:.17g},{:.17g},{:.17g},{}\n", s.time, s.crack, s.position.x, s.position.y, s.length,
+                       std::isfinite(s.speed) ? fmt::format("{:.17g}", s.speed) : std::string());
+  }
+  write_file_atomically(dir / "crack.csv", csv);
+
+  const ElasticWaveSpeeds c = elastic_wave_speeds(material);
+  nlohmann::json out;
+  out["rayleigh_speed"] = c.rayleigh;
+  out["shear_wave_speed"] = c.s;
+  out["p_wave_speed"] = c.p;
+  double peak = 0.0;
+  nlohmann::json cracks = nlohmann::json::array();
+  for (const Crack& k : tracker.cracks()) {
+    if (!k.active()) continue;
+    peak = std::max(peak, k.peak_speed);
+    cracks.push_back({{"id", k.id},
+                      {"initial", k.initial},
+                      {"first_break_time", k.first_break_time},
+                      {"last_break_time", k.last_break_time},
+                      {"springs", k.springs},
+                      {"length", k.length},
+                      {"tips", k.tips},
+                      {"boundary_ends", k.boundary_ends},
+                      {"extent", {point(k.extent_min), point(k.extent_max)}},
+                      {"peak_speed", k.peak_speed},
+                      {"peak_speed_over_rayleigh", k.peak_speed / c.rayleigh}});
+  }
+  out["cracks"] = std::move(cracks);
+  out["peak_crack_speed"] = peak;
+  out["peak_crack_speed_over_rayleigh"] = peak / c.rayleigh;
+  nlohmann::json branches = nlohmann::json::array();
+  for (const BranchEvent& b : tracker.branches())
+    branches.push_back({{"time", b.time}, {"crack", b.crack}, {"position", point(b.position)}});
+  out["branches"] = std::move(branches);
+  nlohmann::json merges = nlohmann::json::array();
+  for (const MergeEvent& m : tracker.merges())
+    merges.push_back({{"time", m.time}, {"kept", m.kept}, {"absorbed", m.absorbed}, {"position", point(m.position)}});
+  out["merges"] = std::move(merges);
+  return out;
+}
+
+}  // namespace latdem::io

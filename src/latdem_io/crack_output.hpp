@@ -1,0 +1,23 @@
+#pragma once
+// What a run with breakable springs writes about its cracks
+// (fracture/crack_tracker.hpp): crack.csv, one row per break (the crack it
+// joined, where, the crack's length and windowed speed then), and the
+// cracks' part of summary.json: each crack, the branch and merge events, and
+// the peak crack speed beside the material's Rayleigh speed c_R, which a
+// running crack in a continuum cannot exceed.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "latdem/dem/simulation.hpp"
+#include "latdem/lattice/hex_lattice.hpp"
+#include "latdem/material/material.hpp"
+
+namespace latdem::io {
+
+/// Tracks the run's cracks from its breaks so far (the springs broken and
+/// not in the break log started broken: a slit), writes DIR/crack.csv
+/// (atomically) and returns the summary part.
+nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLattice& lattice, const Simulation& sim,
+                                  const Material& material);
+
+}  // namespace latdem::io
