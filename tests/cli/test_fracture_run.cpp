@@ -57,8 +57,8 @@ TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
   // The reaction peaks and falls: the duration is measured.
   EXPECT_GT(f["walls"]["AB"]["fracture_duration"].get<double>(), 0.0);
   // The cracks: crack.csv has a row per break; every break is in one crack;
-  // the cracks run slower than the Rayleigh speed of the material, which for
-XX
+  // the material's Rayleigh speed is that of plane stress: Rayleigh's
+  // equation at nu' = nu / (1 + nu) = 0.248, c_R = 0.919 c_S.
   const auto& c = f["cracks"];
   const auto crack_rows = latdem::test::read_csv_rows(out / "crack.csv");
   ASSERT_EQ(crack_rows[0], (std::vector<std::string>{"time", "crack", "x", "y", "length", "speed"}));
