@@ -71,6 +71,14 @@ def strength_text(case, long=False):
     if fr is None:
         return None
     dist = fr.get("distribution", "homogeneous")
+    if "fracture_energy" in fr:
+        # Capacities from the fracture energy; the distribution is a factor about 1.
+        text = f"G_F = {fr['fracture_energy']:.4g} J/m²"
+        if dist == "gaussian":
+            text += f", Gaussian factor within ±{fr.get('alpha', 0) * 100:.3g} %"
+        elif dist == "weibull":
+            text += f", Weibull factor m = {fr.get('weibull_modulus', '?'):g}"
+        return text
     s0 = fr["strength"]
     if dist == "homogeneous":
         return f"σ0 = {mpa(s0)}"

@@ -1,8 +1,10 @@
 // A reduced Section 5 fracture case through the real command: the break
 // log, the reference lattice for crack pictures, the fracture summary and
 // the energy columns are written and agree with each other.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -71,6 +73,13 @@ TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
   EXPECT_NEAR(c["rayleigh_speed"].get<double>() / c_s, 0.919, 0.001);
   EXPECT_GT(c["peak_crack_speed"].get<double>(), 0.0);
   EXPECT_LT(c["peak_crack_speed_over_rayleigh"].get<double>(), 1.0);
+  // The crack pictures are drawn from these outputs.
+  const std::string plot =
+      fmt::format("'{}' '{}' '{}' > /dev/null 2>&1", (fs::path(LATDEM_SOURCE_DIR) / "tools/plot_cracks.py").string(),
+                  out.string(), (out / "figures").string());
+  ASSERT_EQ(std::system(plot.c_str()), 0) << plot;
+  for (const char* png : {"cracks-time.png", "crack-speed.png", "reaction.png"})
+    EXPECT_GT(fs::file_size(out / "figures" / png), 10000u) << png;
   // Snapshots carry the spring state.
   std::ifstream vtu(out / "vtu" / "springs_000005.vtu");
   const std::string text((std::istreambuf_iterator<char>(vtu)), std::istreambuf_iterator<char>());
