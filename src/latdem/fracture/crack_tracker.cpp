@@ -20,6 +20,34 @@ void widen(Crack& crack, Vec2 p) {
   crack.extent_max = {std::max(crack.extent_max.x, p.x), std::max(crack.extent_max.y, p.y)};
 }
 
+/// The least-squares slope of value against time over the newest `window`
+/// entries of a chain (previous[i], the one before i), NaN with fewer, or
+/// with all of them at one time (faster than the run resolves). Times and
+/// values are taken from the newest so that the sums do not lose the
+/// window's spread to the size of the time itself.
+template <class Time, class Value>
+double windowed_slope(std::size_t newest, const std::vector<std::size_t>& previous, std::size_t window, Time time,
+                      Value value) {
+  const double t0 = time(newest), v0 = value(newest);
+  std::size_t n = 0;
+  double sum_t = 0.0, sum_v = 0.0;
+  for (std::size_t i = newest; i != kNoSample && n < window; i = previous[i], ++n) {
+    sum_t += time(i) - t0;
+    sum_v += value(i) - v0;
+  }
+  if (n < window) return std::numeric_limits<double>::quiet_NaN();
+  const double mean_t = sum_t / static_cast<double>(n), mean_v = sum_v / static_cast<double>(n);
+  double stt = 0.0, stv = 0.0;
+  std::size_t k = 0;
+  for (std::size_t i = newest; k < n; i = previous[i], ++k) {
+    const double dt = time(i) - t0 - mean_t;
+    stt += dt * dt;
+    stv += dt * (value(i) - v0 - mean_v);
+  }
+  if (stt == 0.0) return std::numeric_limits<double>::quiet_NaN();
+  return stv / stt;
+}
+
 }  // namespace
 
 CrackTracker::CrackTracker(const CrackLattice& lattice, std::span<const SpringId> initially_broken,
@@ -66,6 +94,8 @@ CrackTracker::CrackTracker(const CrackLattice& lattice, std::span<const SpringId
   broken_edges_.assign(triangles, 0);
   crack_of_spring_.assign(springs, kNoCrack);
   tip_slot_.assign(triangles, 0);
+  tip_in_.assign(triangles, kNoTip);
+  passed_by_.assign(triangles, kNoTip);
   start_broken(initially_broken);
 }
 
@@ -127,6 +157,7 @@ void CrackTracker::start_broken(std::span<const SpringId> initially_broken) {
       ++crack.tips;
       tip_slot_[t] = static_cast<std::uint32_t>(tip_triangles_.size());
       tip_triangles_.push_back(t);
+      birth(t, edge, crack.id, 0.0, true);
     }
   }
   active_cracks_ = cracks_.size();
@@ -184,6 +215,7 @@ CrackId CrackTracker::merge(CrackId a, CrackId b, const SpringBreak& spring_brea
   k.length += m.length;
   k.first_break_time = std::min(k.first_break_time, m.first_break_time);
   k.peak_speed = std::max(k.peak_speed, m.peak_speed);
+  k.peak_growth_rate = std::max(k.peak_growth_rate, m.peak_growth_rate);
   widen(k, m.extent_min);
   widen(k, m.extent_max);
   --active_cracks_;
@@ -213,6 +245,7 @@ void CrackTracker::add(const SpringBreak& spring_break) {
   for (const TriangleId t : side)
     if (t != kOutside) ++broken_edges_[t];
 
+  const bool joins = beside[0] != kNoCrack && beside[1] != kNoCrack && beside[0] != beside[1];
   CrackId id = beside[0] != kNoCrack ? beside[0] : beside[1];
   if (id == kNoCrack) {
     id = static_cast<CrackId>(cracks_.size());
@@ -224,7 +257,7 @@ void CrackTracker::add(const SpringBreak& spring_break) {
     parent_.push_back(id);
     last_sample_.push_back(kNoSample);
     ++active_cracks_;
-  } else if (beside[0] != kNoCrack && beside[1] != kNoCrack && beside[0] != beside[1]) {
+  } else if (joins) {
     id = merge(beside[0], beside[1], spring_break);
   }
   crack_of_spring_[s] = id;
@@ -257,48 +290,108 @@ void CrackTracker::add(const SpringBreak& spring_break) {
       tip_triangles_.pop_back();
     }
   }
-  // A fork: the break completes one triangle and opens a tip in the other.
-  // (Completing a triangle whose far side is the outside reaches the
-  // boundary; one whose far side was cracked already closes a loop or joins
-  // another crack: no new tip, no fork.)
+  // The tip in a triangle that had one broken edge advances into the
+  // triangle beyond, where that had none, or dies.
+  TipId moved = kNoTip;
   for (int k = 0; k < 2; ++k) {
-    const TriangleId fork = side[k], beyond = side[1 - k];
-    if (fork != kOutside && beyond != kOutside && broken_edges_[fork] == 3 && broken_edges_[beyond] == 1) {
-      branches_.push_back({time, id, fork, centroid_[fork]});
+    const TriangleId from = side[k], beyond = side[1 - k];
+    if (from == kOutside || broken_edges_[from] != 2) continue;
+    if (beyond != kOutside && broken_edges_[beyond] == 1) {
+      moved = tip_in_[from];
+      advance(moved, beyond, s, time);
+    } else {
+      kill(from, beyond == kOutside ? TipDeath::boundary : joins ? TipDeath::merged : TipDeath::other, time);
+    }
+  }
+  // A triangle with one broken edge and no tip moved in: a tip is born, of
+  // a new crack, or of a fork where the break completes the triangle on its
+  // other side (completing a triangle whose far side is the outside reaches
+  // the boundary; one whose far side was cracked already closes a loop or
+  // joins another crack: no new tip, no fork).
+  TipId born = kNoTip;
+  for (int k = 0; k < 2; ++k) {
+    const TriangleId t = side[k], fork = side[1 - k];
+    if (t == kOutside || broken_edges_[t] != 1 || tip_in_[t] != kNoTip) continue;
+    const TipId tip = birth(t, s, id, time, false);
+    if (born == kNoTip) born = tip;
+    if (fork != kOutside && broken_edges_[fork] == 3) {
+      tip_tracks_[tip].branched_from = passed_by_[fork];
+      branches_.push_back({time, id, fork, centroid_[fork], tip, passed_by_[fork]});
     }
   }
 
+  const TipId tip = moved != kNoTip ? moved : born;
+  const double speed = tip != kNoTip ? tip_tracks_[tip].speed : std::numeric_limits<double>::quiet_NaN();
+  if (speed > crack.peak_speed) crack.peak_speed = speed;  // false for NaN
   const std::size_t sample = samples_.size();
-  samples_.push_back({id, time, midpoint_[s], crack.length, crack.grown_length, 0.0});
+  samples_.push_back({id, time, midpoint_[s], crack.length, crack.grown_length, tip, speed});
   previous_sample_.push_back(last_sample_[id]);
   last_sample_[id] = sample;
-  const double speed = windowed_speed(sample);
-  samples_[sample].speed = speed;
-  if (speed > crack.peak_speed) crack.peak_speed = speed;  // false for NaN
+  const double rate = growth_rate(sample);
+  if (rate > crack.peak_growth_rate) crack.peak_growth_rate = rate;
 }
 
-double CrackTracker::windowed_speed(std::size_t newest) const {
-  // Least squares over the window, times taken from the newest so that the
-  // sums do not lose the window's spread to the size of the time itself.
-  const double t0 = samples_[newest].time, g0 = samples_[newest].grown_length;
-  std::size_t n = 0;
-  double sum_t = 0.0, sum_g = 0.0;
-  for (std::size_t i = newest; i != kNoSample && n < options_.speed_window; i = previous_sample_[i], ++n) {
-    sum_t += samples_[i].time - t0;
-    sum_g += samples_[i].grown_length - g0;
-  }
-  if (n < options_.speed_window) return std::numeric_limits<double>::quiet_NaN();
-  const double mean_t = sum_t / static_cast<double>(n), mean_g = sum_g / static_cast<double>(n);
-  double stt = 0.0, stg = 0.0;
-  std::size_t k = 0;
-  for (std::size_t i = newest; k < n; i = previous_sample_[i], ++k) {
-    const double dt = samples_[i].time - t0 - mean_t;
-    stt += dt * dt;
-    stg += dt * (samples_[i].grown_length - g0 - mean_g);
-  }
-  // All of the window's breaks in one time step: faster than the run resolves.
-  if (stt == 0.0) return std::numeric_limits<double>::quiet_NaN();
-  return stg / stt;
+TipId CrackTracker::birth(TriangleId triangle, SpringId spring, CrackId crack, double time, bool initial) {
+  const auto id = static_cast<TipId>(tip_tracks_.size());
+  TipTrack tip;
+  tip.id = id;
+  tip.crack = crack;
+  tip.initial = initial;
+  tip.birth_time = time;
+  tip.birth_position = tip.position = midpoint_[spring];
+  tip.triangle = triangle;
+  tip.spring = spring;
+  tip.speed = std::numeric_limits<double>::quiet_NaN();
+  tip_tracks_.push_back(tip);
+  tip_in_[triangle] = id;
+  last_point_.push_back(tip_points_.size());
+  previous_point_.push_back(kNoSample);
+  tip_points_.push_back({time, tip.position, 0.0});
+  return id;
+}
+
+void CrackTracker::advance(TipId id, TriangleId to, SpringId spring, double time) {
+  TipTrack& tip = tip_tracks_[id];
+  const Vec2 p = midpoint_[spring];
+  tip.travelled += norm(p - tip.position);  // inside the triangle it leaves: the crack length's polyline
+  tip_in_[tip.triangle] = kNoTip;
+  passed_by_[tip.triangle] = id;
+  tip_in_[to] = id;
+  tip.triangle = to;
+  tip.spring = spring;
+  tip.position = p;
+  ++tip.advances;
+  previous_point_.push_back(last_point_[id]);
+  last_point_[id] = tip_points_.size();
+  tip_points_.push_back({time, p, tip.travelled});
+  tip.speed = tip_speed(id);
+  if (tip.speed > tip.peak_speed) tip.peak_speed = tip.speed;  // false for NaN
+}
+
+void CrackTracker::kill(TriangleId triangle, TipDeath why, double time) {
+  TipTrack& tip = tip_tracks_[tip_in_[triangle]];
+  tip.death = why;
+  tip.death_time = time;
+  tip_in_[triangle] = kNoTip;
+}
+
+double CrackTracker::growth_rate(std::size_t newest) const {
+  return windowed_slope(
+      newest, previous_sample_, options_.speed_window, [&](std::size_t i) { return samples_[i].time; },
+      [&](std::size_t i) { return samples_[i].grown_length; });
+}
+
+double CrackTracker::tip_speed(TipId tip) const {
+  return windowed_slope(
+      last_point_[tip], previous_point_, options_.speed_window, [&](std::size_t i) { return tip_points_[i].time; },
+      [&](std::size_t i) { return tip_points_[i].travelled; });
+}
+
+std::vector<TipPoint> CrackTracker::tip_track_history(TipId id) const {
+  std::vector<TipPoint> history;
+  for (std::size_t i = last_point_.at(id); i != kNoSample; i = previous_point_[i]) history.push_back(tip_points_[i]);
+  std::reverse(history.begin(), history.end());
+  return history;
 }
 
 std::vector<CrackTip> CrackTracker::tips(CrackId id) const {

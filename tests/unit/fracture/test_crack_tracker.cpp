@@ -147,6 +147,7 @@ TEST(CrackTracker, ARowCrackBrokenAtConstantIntervalsRunsAtTheImposedSpeed) {
     }
   }
   EXPECT_NEAR(tracker.crack(0).peak_speed, imposed, 0.01 * imposed);
+  EXPECT_NEAR(tracker.crack(0).peak_growth_rate, imposed, 0.01 * imposed);
 }
 
 TEST(CrackTracker, TheWindowedSpeedSmoothsBreaksQuantisedToTimeSteps) {
@@ -174,6 +175,181 @@ TEST(CrackTracker, TheWindowedSpeedSmoothsBreaksQuantisedToTimeSteps) {
   EXPECT_LT(raw_low, 0.85 * imposed);
   EXPECT_GT(raw_high, 1.2 * imposed);
   EXPECT_NEAR(tracker.crack(0).peak_speed, imposed, 0.02 * imposed);
+  // The same, read off the tip: one tip, its history one point per break.
+  ASSERT_EQ(tracker.tip_tracks().size(), 1u);
+  const TipTrack& tip = tracker.tip_track(0);
+  EXPECT_NEAR(tip.speed, imposed, 0.02 * imposed);
+  EXPECT_NEAR(tip.peak_speed, imposed, 0.02 * imposed);
+  const auto points = tracker.tip_track_history(0);
+  ASSERT_EQ(points.size(), history.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    EXPECT_DOUBLE_EQ(points[k].time, history[k].time) << k;
+    EXPECT_NEAR(points[k].travelled, history[k].length, 1e-12) << k;
+  }
+}
+
+TEST(CrackTracker, AnEdgeCrackAtConstantSpeedIsOneTipThatAdvancesHalfASpacingABreakAndDiesAtTheFarBoundary) {
+  const HexLattice l = test::small_lattice(40, 9, kSpacing);
+  const double y = 4.5 * kRowPitch;
+  const auto row = springs_along(l, {-kSpacing, y}, {l.geometry.length + kSpacing, y});
+  ASSERT_EQ(row.size(), 80u);
+  const double dt = 2.5e-6, v = 0.5 * kSpacing / dt;  // 2000 m/s
+  const CrackTracker tracker = track_cracks(crack_lattice_of(l), breaks_at(row, 0.0, dt), {});
+
+  ASSERT_EQ(tracker.tip_tracks().size(), 1u);
+  const TipTrack& tip = tracker.tip_track(0);
+  EXPECT_EQ(tip.id, 0u);
+  EXPECT_EQ(tip.crack, 0u);
+  EXPECT_FALSE(tip.initial);
+  EXPECT_EQ(tip.branched_from, kNoTip);
+  EXPECT_DOUBLE_EQ(tip.birth_time, 0.0);
+  EXPECT_NEAR(tip.birth_position.x, 0.25 * kSpacing, 1e-12);
+  // Born on the first spring, advanced by the next 78, dead at the last: a
+  // free edge, the crack has reached the outside.
+  EXPECT_EQ(tip.advances, 78u);
+  EXPECT_NEAR(tip.travelled, 78 * 0.5 * kSpacing, 1e-12);
+  EXPECT_FALSE(tip.alive());
+  EXPECT_EQ(tip.death, TipDeath::boundary);
+  EXPECT_DOUBLE_EQ(tip.death_time, 79 * dt);
+  EXPECT_EQ(tip.spring, row[78]);
+  EXPECT_NEAR(tip.position.x, 0.25 * kSpacing + 78 * 0.5 * kSpacing, 1e-12);
+  EXPECT_NEAR(tip.position.y, y, 1e-12);
+  EXPECT_NEAR(tip.speed, v, 0.01 * v);
+  EXPECT_NEAR(tip.peak_speed, v, 0.01 * v);
+  EXPECT_NEAR(tracker.crack(0).peak_speed, v, 0.01 * v);
+  EXPECT_NEAR(tracker.crack(0).peak_growth_rate, v, 0.01 * v) << "one tip: the growth rate is its speed";
+
+  const auto history = tracker.tip_track_history(0);
+  ASSERT_EQ(history.size(), 79u);  // its birth and 78 advances
+  for (std::size_t k = 0; k < history.size(); ++k) {
+    EXPECT_DOUBLE_EQ(history[k].time, static_cast<double>(k) * dt) << k;
+    EXPECT_NEAR(history[k].travelled, static_cast<double>(k) * 0.5 * kSpacing, 1e-12) << k;
+    EXPECT_NEAR(history[k].position.x, 0.25 * kSpacing + static_cast<double>(k) * 0.5 * kSpacing, 1e-12) << k;
+  }
+  const auto samples = tracker.samples();
+  ASSERT_EQ(samples.size(), 80u);
+  const std::size_t window = CrackTrackerOptions{}.speed_window;
+  for (std::size_t k = 0; k + 1 < samples.size(); ++k) {
+    EXPECT_EQ(samples[k].tip, 0u) << k;
+    if (k + 1 < window) {
+      EXPECT_TRUE(std::isnan(samples[k].speed)) << k;
+    } else {
+      EXPECT_NEAR(samples[k].speed, v, 0.01 * v) << k;
+    }
+  }
+  EXPECT_EQ(samples.back().tip, kNoTip) << "the last break killed the tip";
+  EXPECT_TRUE(std::isnan(samples.back().speed));
+}
+
+TEST(CrackTracker, ACrackStartedInThePlateGrowsByTwoTipsEachAtItsOwnSpeed) {
+  const HexLattice l = test::small_lattice(40, 9, kSpacing);
+  const double y = 4.5 * kRowPitch;
+  const auto row = springs_along(l, {-kSpacing, y}, {l.geometry.length + kSpacing, y});
+  const double dt = 2.5e-6, v = 0.5 * kSpacing / dt;
+  // From row[40] both ways, one spring every dt at each end, the left end
+  // half a dt after the right.
+  std::vector<SpringBreak> breaks{{0.0, row[40]}};
+  for (std::size_t k = 1; k <= 30; ++k) {
+    breaks.push_back({static_cast<double>(k) * dt, row[40 + k]});
+    breaks.push_back({(static_cast<double>(k) + 0.5) * dt, row[40 - k]});
+  }
+  const CrackTracker tracker = track_cracks(crack_lattice_of(l), breaks, {});
+  ASSERT_EQ(tracker.cracks().size(), 1u);
+  EXPECT_EQ(tracker.crack(0).tips, 2u);
+  ASSERT_EQ(tracker.tip_tracks().size(), 2u);
+  for (const TipTrack& tip : tracker.tip_tracks()) {
+    EXPECT_TRUE(tip.alive());
+    EXPECT_EQ(tip.crack, 0u);
+    EXPECT_DOUBLE_EQ(tip.birth_time, 0.0);
+    EXPECT_EQ(tip.advances, 30u);
+    EXPECT_NEAR(tip.travelled, 30 * 0.5 * kSpacing, 1e-12);
+    EXPECT_NEAR(tip.speed, v, 0.01 * v) << "tip " << tip.id;
+    EXPECT_NEAR(tip.peak_speed, v, 0.01 * v) << "tip " << tip.id;
+    EXPECT_NEAR(std::abs(tip.position.x - tip.birth_position.x), 30 * 0.5 * kSpacing, 1e-12);
+  }
+  EXPECT_NE(tracker.tip_track(0).spring, tracker.tip_track(1).spring);
+  EXPECT_NEAR(tracker.crack(0).peak_speed, v, 0.01 * v) << "the peak tip speed";
+  EXPECT_NEAR(tracker.crack(0).peak_growth_rate, 2.0 * v, 0.01 * 2.0 * v) << "the sum over the two tips";
+  // Each break's sample carries the tip it moved: the one on its side.
+  const double x_start = tracker.midpoint(row[40]).x;
+  for (std::size_t k = 1; k < tracker.samples().size(); ++k) {
+    const TipSample& sample = tracker.samples()[k];
+    ASSERT_NE(sample.tip, kNoTip);
+    const TipTrack& tip = tracker.tip_track(sample.tip);
+    EXPECT_EQ(tip.position.x < x_start, sample.position.x < x_start) << k;
+  }
+}
+
+TEST(CrackTracker, AtAForkTheTipGoesOnAlongTheFirstArmAndANewTipRunsAlongTheOther) {
+  const HexLattice l = test::small_lattice(40, 33, kSpacing);
+  // As in the branch test above, rows 16-17: the row crack ends in the up
+  // triangle whose apex is at x = 20.5 L; from there two arms at +-60
+  // degrees, the up arm a spring every 2 dt, the down arm every 3 dt.
+  const double y = 16.5 * kRowPitch;
+  const Vec2 fork{20.5 * kSpacing, y};
+  const auto row = springs_along(l, {-kSpacing, y}, fork);
+  const double arm = 12.0 * kSpacing;
+  auto up = springs_along(l, fork, fork + arm * Vec2{0.5, 0.8660254037844386});
+  auto down = springs_along(l, fork, fork + arm * Vec2{0.5, -0.8660254037844386});
+  ASSERT_GE(up.size(), 22u);
+  ASSERT_GE(down.size(), 22u);
+  up.resize(22);
+  down.resize(22);
+  const double dt = 2.5e-6, v = 0.5 * kSpacing / dt;
+  std::vector<SpringBreak> breaks = breaks_at(row, 0.0, dt);
+  const double t_arms = static_cast<double>(row.size()) * dt;
+  for (std::size_t k = 0; k < up.size(); ++k) breaks.push_back({t_arms + static_cast<double>(2 * k) * dt, up[k]});
+  for (std::size_t k = 0; k < down.size(); ++k)
+    breaks.push_back({t_arms + static_cast<double>(1 + 3 * k) * dt, down[k]});
+  std::stable_sort(breaks.begin(), breaks.end(),
+                   [](const SpringBreak& p, const SpringBreak& q) { return p.time < q.time; });
+  const double t_fork = t_arms + dt;
+
+  CrackTracker tracker(crack_lattice_of(l), {});
+  for (const SpringBreak& b : breaks) {
+    tracker.add(b);
+    if (b.time < t_fork) {
+      ASSERT_EQ(tracker.tip_tracks().size(), 1u);
+      if (b.time >= 15 * dt && b.time < t_arms) EXPECT_NEAR(tracker.tip_track(0).speed, v, 0.01 * v) << b.time;
+    }
+  }
+  ASSERT_EQ(tracker.branches().size(), 1u);
+  const BranchEvent& branch = tracker.branches()[0];
+  EXPECT_DOUBLE_EQ(branch.time, t_fork);
+  EXPECT_EQ(branch.triangle, triangle_with_edges(l, {row.back(), up.front(), down.front()}));
+  EXPECT_EQ(branch.from, 0u);
+  EXPECT_EQ(branch.tip, 1u);
+
+  // The row crack's tip went on along the up arm, the first out of the fork.
+  ASSERT_EQ(tracker.tip_tracks().size(), 2u);
+  const TipTrack& first = tracker.tip_track(0);
+  const TipTrack& second = tracker.tip_track(1);
+  EXPECT_TRUE(first.alive());
+  EXPECT_TRUE(second.alive());
+  EXPECT_EQ(first.spring, up.back());
+  EXPECT_EQ(first.advances, row.size() - 1 + up.size());
+  EXPECT_NEAR(first.travelled, static_cast<double>(first.advances) * 0.5 * kSpacing, 1e-12);
+  EXPECT_NEAR(first.peak_speed, v, 0.01 * v);
+  EXPECT_NEAR(first.speed, v / 2, 0.01 * v / 2);
+  EXPECT_EQ(second.branched_from, 0u);
+  EXPECT_DOUBLE_EQ(second.birth_time, t_fork);
+  EXPECT_EQ(second.spring, down.back());
+  EXPECT_NEAR(second.birth_position.x, tracker.midpoint(down.front()).x, 1e-15);
+  EXPECT_EQ(second.advances, down.size() - 1);
+  EXPECT_NEAR(second.travelled, static_cast<double>(second.advances) * 0.5 * kSpacing, 1e-12);
+  EXPECT_NEAR(second.speed, v / 3, 0.01 * v / 3);
+  EXPECT_NEAR(second.peak_speed, v / 3, 0.01 * v / 3);
+  EXPECT_NEAR(tracker.crack(0).peak_speed, v, 0.01 * v);
+  // Once each window is all in its arm, every sample is at the arm's speed.
+  const std::size_t window = CrackTrackerOptions{}.speed_window;
+  std::size_t up_advances = 0, down_points = 0;
+  for (const TipSample& sample : tracker.samples()) {
+    if (sample.time < t_arms) continue;
+    if (sample.tip == 0u && ++up_advances >= window) EXPECT_NEAR(sample.speed, v / 2, 0.01 * v / 2) << sample.time;
+    if (sample.tip == 1u && ++down_points >= window) EXPECT_NEAR(sample.speed, v / 3, 0.01 * v / 3) << sample.time;
+  }
+  EXPECT_EQ(up_advances, up.size());
+  EXPECT_EQ(down_points, down.size());
 }
 
 TEST(CrackTracker, ACrackAcrossThePlateHasNoTipAndTwoBoundaryEnds) {
@@ -300,6 +476,57 @@ TEST(CrackTracker, TwoCracksStartedApartKeepTheirIdsUntilTheyMeetAndMergeIntoThe
   EXPECT_TRUE(tracker.branches().empty());
 }
 
+TEST(CrackTracker, TheTipsOfTwoCracksThatMeetDieMerged) {
+  const double a = 0.01;
+  const Triangulation grid = square_grid(20, 6, a);
+  const double y = 3.5 * a;
+  const auto row = springs_along(grid, {-a, y}, {21.0 * a, y});
+  ASSERT_EQ(row.size(), 41u);
+  // Crack 0 from row[6] both ways, crack 1 from row[24]; crack 0's right tip
+  // and crack 1's left one meet at row[15]; the outer tips go on.
+  std::vector<SpringBreak> breaks{{0.0, row[6]}, {0.5e-6, row[24]}};
+  double t = 1e-6;
+  for (std::size_t k = 1; k <= 4; ++k) {
+    breaks.push_back({t, row[6 + k]});
+    breaks.push_back({t, row[6 - k]});
+    breaks.push_back({t + 0.5e-6, row[24 - k]});
+    breaks.push_back({t + 0.5e-6, row[24 + k]});
+    t += 1e-6;
+  }
+  for (std::size_t k = 5; k <= 8; ++k) {
+    breaks.push_back({t, row[6 + k]});
+    breaks.push_back({t + 0.5e-6, row[24 - k]});
+    t += 1e-6;
+  }
+  const double t_merge = t;
+  breaks.push_back({t_merge, row[15]});
+  const CrackTracker tracker = track_cracks(crack_lattice_of(grid), breaks, {});
+  ASSERT_EQ(tracker.merges().size(), 1u);
+  ASSERT_EQ(tracker.tip_tracks().size(), 4u);
+  // Each crack's two tips born at its first break, side by side.
+  TipId right_of_0 = kNoTip, left_of_1 = kNoTip;
+  for (const TipTrack& tip : tracker.tip_tracks()) {
+    if (tip.crack == 0u && tip.position.x > tip.birth_position.x) right_of_0 = tip.id;
+    if (tip.crack == 1u && tip.position.x < tip.birth_position.x) left_of_1 = tip.id;
+  }
+  ASSERT_NE(right_of_0, kNoTip);
+  ASSERT_NE(left_of_1, kNoTip);
+  for (const TipTrack& tip : tracker.tip_tracks()) {
+    EXPECT_EQ(tracker.crack_of_tip(tip.id), 0u);
+    if (tip.id == right_of_0 || tip.id == left_of_1) {
+      EXPECT_EQ(tip.death, TipDeath::merged) << tip.id;
+      EXPECT_DOUBLE_EQ(tip.death_time, t_merge) << tip.id;
+      EXPECT_EQ(tip.advances, 8u) << tip.id;
+    } else {
+      EXPECT_TRUE(tip.alive()) << tip.id;
+      EXPECT_EQ(tip.advances, 4u) << tip.id;
+      EXPECT_EQ(tracker.tip_in(tip.triangle), tip.id);
+    }
+  }
+  EXPECT_EQ(tracker.crack(0).tips, 2u);
+  EXPECT_EQ(tracker.samples().back().tip, kNoTip);
+}
+
 TEST(CrackTracker, AnInitiallyBrokenSlitIsACrackAtTimeZeroButNoBreak) {
   const HexLattice l = test::small_lattice(40, 9, kSpacing);
   const double y = 4.5 * kRowPitch;
@@ -336,6 +563,26 @@ TEST(CrackTracker, AnInitiallyBrokenSlitIsACrackAtTimeZeroButNoBreak) {
   EXPECT_NEAR(grown.grown_length, static_cast<double>(beyond.size()) * 0.5 * kSpacing, 1e-12);
   EXPECT_NEAR(grown.length, static_cast<double>(9 + beyond.size()) * 0.5 * kSpacing, 1e-12);
   EXPECT_EQ(tracker.tip_history(0).size(), beyond.size());
+  // Its two ends are tips 0 and 1, present at the start; the right one
+  // advanced, the left one never moved; the lone break is a new crack with
+  // two new tips.
+  ASSERT_EQ(tracker.tip_tracks().size(), 4u);
+  std::size_t advanced = 0;
+  for (TipId id = 0; id < 2; ++id) {
+    const TipTrack& tip = tracker.tip_track(id);
+    EXPECT_TRUE(tip.initial);
+    EXPECT_TRUE(tip.alive());
+    EXPECT_EQ(tip.crack, 0u);
+    if (tip.advances > 0) {
+      ++advanced;
+      EXPECT_EQ(tip.advances, beyond.size());
+      EXPECT_EQ(tip.spring, beyond.back());
+      EXPECT_NEAR(tip.travelled, grown.grown_length, 1e-12);
+    }
+  }
+  EXPECT_EQ(advanced, 1u);
+  EXPECT_FALSE(tracker.tip_track(2).initial);
+  EXPECT_EQ(tracker.tip_track(2).crack, 1u);
   EXPECT_FALSE(tracker.crack(1).initial);
   EXPECT_EQ(tracker.crack(1).tips, 2u);
   EXPECT_DOUBLE_EQ(tracker.crack(1).length, 0.0);
@@ -363,6 +610,14 @@ TEST(CrackTracker, AParticleKnockedLooseIsAClosedCrackWithNoTipAndNoBranch) {
   EXPECT_TRUE(tracker.merges().empty());
   // The hexagon through the spokes' midpoints, of side L/2.
   EXPECT_NEAR(tracker.crack(0).length, 6 * 0.5 * kSpacing, 1e-12);
+  // Two tips born at the first spoke ran round the node, one advancing at
+  // each spoke, and met at the last: the crack ran into itself.
+  ASSERT_EQ(tracker.tip_tracks().size(), 2u);
+  EXPECT_EQ(tracker.tip_track(0).advances + tracker.tip_track(1).advances, 4u);
+  for (const TipTrack& tip : tracker.tip_tracks()) {
+    EXPECT_EQ(tip.death, TipDeath::other);
+    EXPECT_DOUBLE_EQ(tip.death_time, 5e-6);
+  }
 }
 
 TEST(CrackTracker, RefusesBreaksOutOfOrderTwiceOrOfNoSpring) {
