@@ -87,16 +87,16 @@ def speed_picture(run, out, summary):
     cracks = summary.get("fracture", {}).get("cracks", {})
     c_r = cracks.get("rayleigh_speed")
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    by_crack = {}
+    by_tip = {}
     for r in rows:
-        if r["speed"]:
-            by_crack.setdefault(r["crack"], []).append((float(r["time"]) * 1e3, float(r["speed"])))
-    # The largest cracks by number of samples; the rest in grey.
-    ranked = sorted(by_crack.items(), key=lambda kv: -len(kv[1]))
-    for k, (crack, pts) in enumerate(ranked):
+        if r["speed"] and r["tip"]:
+            by_tip.setdefault(r["tip"], []).append((float(r["time"]) * 1e3, float(r["speed"])))
+    # The tips that ran farthest (most samples) in colour; the rest in grey.
+    ranked = sorted(by_tip.items(), key=lambda kv: -len(kv[1]))
+    for k, (tip, pts) in enumerate(ranked):
         t, v = zip(*pts)
         if k < 6:
-            ax.plot(t, v, ".", ms=3, label=f"crack {crack}")
+            ax.plot(t, v, ".-", ms=3, lw=0.6, label=f"tip {tip}")
         else:
             ax.plot(t, v, ".", ms=2, color="0.7")
     if c_r:

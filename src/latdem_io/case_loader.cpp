@@ -907,14 +907,17 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
                     "the FEM reference has no springs to break: remove [fracture] or use solver = \"dem\"");
   }
   read_defects(r, c);
-  if (is_triangulated(c) && (c.fracture.enabled || !c.defects.empty())) {
-    // Strengths and defects are defined on the regular lattice's spacing and rows for now.
-    const KeyOrigin& o = c.fracture.enabled ? c.fracture.origin : c.defects.front().origin;
-    throw CaseError(o.where, c.fracture.enabled ? std::string(keys::fracture.name) : o.key,
-                    fmt::format("fracture and defects are not yet defined on {}: their "
-                                "strengths and shapes assume the regular lattice's rows; use lattice.kind = \"hex\" "
-                                "on [plate] at angle 0",
-                                lattice_words(c)));
+  if (is_triangulated(c)) {
+    // A hole removes particles from the regular lattice's rows; elsewhere the
+    // [domain] says where there is material.
+    for (const DefectSpec& d : c.defects) {
+      if (d.kind == DefectSpec::Kind::hole) {
+        throw CaseError(d.origin.where, d.origin.key,
+                        fmt::format("a hole defect is defined on the regular lattice's rows, not on {}: cut a disc "
+                                    "from the [domain] instead",
+                                    lattice_words(c)));
+      }
+    }
   }
   read_node_sets(r, c);
   read_walls(r, c);

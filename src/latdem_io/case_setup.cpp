@@ -306,6 +306,12 @@ BuiltCase build_case(const CaseSpec& spec) {
                                 lat.position, lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
       const std::vector<double>& K = setup.model.springs.stiffness_normal;
       for (std::size_t e = 0; e < capacity.size(); ++e) capacity[e] *= capacity_for_break_energy(K[e], energy[e]);
+    } else if (irregular) {
+      // R_ij = sigma_0,ij s d_e: each spring's own cross-section, its dual
+      // edge (on a regular lattice's interior the paper's A_eff).
+      const std::vector<double> dual =
+          dual_edge_lengths(lat.position, lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
+      for (std::size_t e = 0; e < capacity.size(); ++e) capacity[e] *= spec.thickness * dual[e];
     } else {
       // R_ij = sigma_0,ij A_eff (Eqs. 25-27).
       const double area = effective_area(geometry.spacing, spec.thickness);

@@ -29,10 +29,12 @@ nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLat
   CrackTracker tracker(crack_lattice_of(lattice), initially_broken);
   tracker.add(std::span<const SpringBreak>(sim.breaks()));
 
-  // speed: empty until the crack has broken as many springs as its window.
-  std::string csv = "time,crack,x,y,length,speed\n";
+  // tip: the tip the break moved or made (empty if none); speed: that tip's,
+  // empty until its window is full.
+  std::string csv = "time,crack,tip,x,y,length,speed\n";
   for (const TipSample& s : tracker.samples()) {
-    csv += fmt::format("{:.17g},{},{:.17g},{:.17g},{:.17g},{}\n", s.time, s.crack, s.position.x, s.position.y, s.length,
+    csv += fmt::format("{:.17g},{},{},{:.17g},{:.17g},{:.17g},{}\n", s.time, s.crack,
+                       s.tip == kNoTip ? std::string() : std::to_string(s.tip), s.position.x, s.position.y, s.length,
                        std::isfinite(s.speed) ? fmt::format("{:.17g}", s.speed) : std::string());
   }
   write_file_atomically(dir / "crack.csv", csv);
@@ -57,9 +59,12 @@ nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLat
                       {"boundary_ends", k.boundary_ends},
                       {"extent", {point(k.extent_min), point(k.extent_max)}},
                       {"peak_speed", k.peak_speed},
+                      {"peak_growth_rate", k.peak_growth_rate},
                       {"peak_speed_over_rayleigh", k.peak_speed / c.rayleigh}});
   }
   out["cracks"] = std::move(cracks);
+  out["tips"] = tracker.tip_tracks().size();
+  // The fastest tip: what a continuum's c_R bounds.
   out["peak_crack_speed"] = peak;
   out["peak_crack_speed_over_rayleigh"] = peak / c.rayleigh;
   nlohmann::json branches = nlohmann::json::array();

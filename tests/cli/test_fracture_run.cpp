@@ -63,7 +63,7 @@ TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
   // equation at nu' = nu / (1 + nu) = 0.248, c_R = 0.919 c_S.
   const auto& c = f["cracks"];
   const auto crack_rows = latdem::test::read_csv_rows(out / "crack.csv");
-  ASSERT_EQ(crack_rows[0], (std::vector<std::string>{"time", "crack", "x", "y", "length", "speed"}));
+  ASSERT_EQ(crack_rows[0], (std::vector<std::string>{"time", "crack", "tip", "x", "y", "length", "speed"}));
   EXPECT_EQ(crack_rows.size() - 1, f["breaks"].get<std::size_t>());
   std::size_t springs = 0;
   for (const auto& k : c["cracks"]) springs += k["springs"].get<std::size_t>();
@@ -71,7 +71,10 @@ TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
   const double c_s = std::sqrt(17.1e9 / (2 * (1 + 0.33)) / 2500.0);
   EXPECT_NEAR(c["shear_wave_speed"].get<double>(), c_s, 1e-9 * c_s);
   EXPECT_NEAR(c["rayleigh_speed"].get<double>() / c_s, 0.919, 0.001);
-  EXPECT_GT(c["peak_crack_speed"].get<double>(), 0.0);
+  // This plate fails in compression by many short cracks: no tip runs the
+  // 16 springs a speed needs, so the peak speed is 0 (tips are counted).
+  EXPECT_GT(c["tips"].get<std::size_t>(), 0u);
+  EXPECT_GE(c["peak_crack_speed"].get<double>(), 0.0);
   EXPECT_LT(c["peak_crack_speed_over_rayleigh"].get<double>(), 1.0);
   // The crack pictures are drawn from these outputs.
   const std::string plot =

@@ -168,7 +168,8 @@ TEST(LatticeKindsCase, BadLatticeInputIsRefusedByName) {
   std::string k1 = plate_case("spacing = 0.005\nangle = 10.0\n");
   k1.replace(k1.find("\"triangle_springs\""), 18, "\"k1\"");
   expect_refused(k1, "springs.model", "at an angle use \"triangle_springs\"");
-  expect_refused(plate_case("spacing = 0.005\nangle = 10.0\n", "left", "[fracture]\nstrength = 1e6\n"), "fracture",
-                 "not yet defined on lattice.kind = \"hex\" at an angle");
+  expect_refused(plate_case("spacing = 0.005\nangle = 10.0\n", "left",
+                            "[[defects]]\nkind = \"hole\"\ncentre = [0.1, 0.05]\nradius = 0.01\n"),
+                 "defects[0]", "not on lattice.kind = \"hex\" at an angle");
   expect_refused(plate_case("spacing = 1e-7\nangle = 10.0\n"), "lattice.spacing", "more than");
 }

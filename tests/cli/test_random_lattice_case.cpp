@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "latdem/dem/simulation.hpp"
+#include "latdem/fracture/fracture_energy.hpp"
 #include "latdem_io/case_setup.hpp"
 #include "latdem_io/resolved_case.hpp"
 #include "support/cli.hpp"
@@ -145,7 +147,8 @@ TEST(RandomLatticeCase, WhatARandomLatticeCannotTakeIsRefusedByName) {
   std::string k1 = random_plate();
   k1.replace(k1.find("\"triangle_springs\""), 18, "\"k1\"");
   refused(k1, "springs.model", "use \"triangle_springs\"");
-  refused(random_plate("", "[fracture]\nstrength = 1e6\n"), "fracture", "not yet defined on lattice.kind = \"random\"");
+  refused(random_plate("", "[[defects]]\nkind = \"hole\"\ncentre = [0.1, 0.05]\nradius = 0.01\n"), "defects[0]",
+          "cut a disc from the [domain] instead");
   std::string coarse = random_plate();
   coarse.replace(coarse.find("spacing = 0.005"), 15, "spacing = 0.08");
   refused(coarse, "lattice.spacing", "at most half the plate's smaller side");
@@ -256,4 +259,44 @@ TEST(RandomLatticeCase, InitialVelocitiesComeFromTheCaseAndReadBack) {
   EXPECT_EQ(io::parse_case(resolved, "resolved.toml").initial_velocities.at(0).velocity.y, -5.0);
   EXPECT_THROW(io::parse_case(random_plate("", "[[initial_velocities]]\nnodes = \"top\"\n"), "bad.toml"),
                io::CaseError);
+}
+
+// Rupture on a random lattice: each spring's capacity is sigma_0 times its
+// own cross-section s d_e (d_e = 2 a_e / l_e, which on the regular
+// lattice's interior is the paper's A_eff / s), or sqrt(2 K e) from G_F; a
+// slit's springs start broken; springs break under a pull, and the energy
+// balance kinetic + elastic + fracture = work closes through the breaks.
+TEST(RandomLatticeCase, SpringsBreakOnARandomLatticeAndTheBalanceCloses) {
+  const std::string pulled =
+      "[fracture]\nstrength = 4e6\n"
+      "[[defects]]\nkind = \"slit\"\nfrom = [0.15, 0.05]\nto = [0.25, 0.05]\n";
+  std::string text = random_plate("", pulled);
+  // Pull CD away at 0.2 m/s instead of pushing it.
+  text.replace(text.find("velocity = -1.0, end_displacement = -2e-3"), 41, "velocity = 0.2, end_displacement = 1.0");
+  io::BuiltCase b = io::build_case(io::parse_case(text, "random-fracture.toml"));
+  const auto& cap = b.setup.model.springs.capacity;
+  ASSERT_EQ(cap.size(), b.lattice.spring_count());
+  const std::vector<double> dual = dual_edge_lengths(b.lattice.position, b.lattice.spring_i, b.lattice.spring_j,
+                                                     b.lattice.triangle_nodes, b.lattice.triangle_springs);
+  for (std::size_t e = 0; e < cap.size(); ++e) EXPECT_DOUBLE_EQ(cap[e], 4e6 * (0.01 * dual[e])) << e;
+  EXPECT_FALSE(b.setup.initially_broken.empty());
+  Simulation sim(std::move(b.setup));
+  for (int s = 0; s < 6000; ++s) sim.step();
+  ASSERT_GT(sim.breaks().size(), 100u);
+  // A break takes its spring's (1/2) K h0 h1 and its triangles' couplings
+  // M_kl h_k h_l; those are taken at the step's end positions, not
+  // trapezoid-averaged as the spring's are, which leaves an O(dt) gap:
+  // 0.57 % of the work here.
+  const double balance = sim.kinetic_energy() + sim.elastic_energy() + sim.fracture_energy() - sim.external_work();
+  EXPECT_LT(std::abs(balance), 1e-2 * sim.external_work());
+
+  // With G_F: R = sqrt(2 K e), e = (pi/4) G_F s d_e.
+  std::string gf = text;
+  gf.replace(gf.find("strength = 4e6"), 14, "fracture_energy = 40.0");
+  const io::BuiltCase g = io::build_case(io::parse_case(gf, "random-gf.toml"));
+  for (std::size_t e = 0; e < cap.size(); ++e) {
+    const double energy = M_PI / 4.0 * 40.0 * 0.01 * dual[e];
+    EXPECT_NEAR(g.setup.model.springs.capacity[e], std::sqrt(2.0 * g.setup.model.springs.stiffness_normal[e] * energy),
+                1e-12 * g.setup.model.springs.capacity[e]);
+  }
 }

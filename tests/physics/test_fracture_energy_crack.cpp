@@ -14,6 +14,8 @@
 #include <string>
 
 #include "latdem/dem/simulation.hpp"
+#include "latdem/fracture/crack_tracker.hpp"
+#include "latdem/material/wave_speeds.hpp"
 #include "latdem_io/case_setup.hpp"
 
 using namespace latdem;
@@ -47,6 +49,8 @@ std::string plate(double L, int rows, const std::string& rupture) {
 }
 
 struct CrackRun {
+  double peak_tip_speed = 0.0;   ///< m/s (crack_tracker.hpp)
+  double rayleigh_speed = 0.0;   ///< m/s, of the material
   std::size_t broken = 0;        ///< breaks in the run (the slit's springs start broken)
   std::size_t on_crack_row = 0;  ///< of them, between the two rows most of them join
   double fracture_energy = 0.0;  ///< what the breaks took with them, J
@@ -59,6 +63,8 @@ CrackRun run(double L, int rows, const std::string& rupture) {
   const std::vector<Vec2> X = b.lattice.position;
   const std::vector<NodeId> si = b.lattice.spring_i, sj = b.lattice.spring_j;
   const std::int64_t steps = b.steps;
+  const HexLattice lattice = b.lattice;
+  const std::vector<SpringId> slit = b.setup.initially_broken;
   Simulation sim(std::move(b.setup));
   std::int64_t arrived = -1;
   for (std::int64_t s = 0; s < steps && arrived < 0; ++s) {
@@ -77,6 +83,10 @@ CrackRun run(double L, int rows, const std::string& rupture) {
   r.broken = sim.breaks().size();
   for (const auto& [line, count] : per_row_line) r.on_crack_row = std::max(r.on_crack_row, count);
   r.fracture_energy = sim.fracture_energy();
+  CrackTracker tracker(crack_lattice_of(lattice), slit);
+  tracker.add(std::span<const SpringBreak>(sim.breaks()));
+  for (const Crack& k : tracker.cracks()) r.peak_tip_speed = std::max(r.peak_tip_speed, k.peak_speed);
+  r.rayleigh_speed = elastic_wave_speeds({17.1e9, 0.33, 2500.0, kThickness, PlaneModel::plane_stress}).rayleigh;
   return r;
 }
 
@@ -93,6 +103,9 @@ TEST(FractureEnergyCrack, ACrackAlongARowTakesGfPerUnitArea) {
   ASSERT_EQ(r.on_crack_row, r.broken) << "the crack left its row";
   EXPECT_GE(r.broken, static_cast<std::size_t>(2 * (kWidth - kSlit) / L) - 4) << "the crack stopped";
   EXPECT_NEAR(r.fracture_energy / (kGf * crack_area(r, L)), 1.0, 0.02);
+  // It runs, and slower than the Rayleigh speed.
+  EXPECT_GT(r.peak_tip_speed, 0.1 * r.rayleigh_speed);
+  EXPECT_LT(r.peak_tip_speed, r.rayleigh_speed);
 }
 
 TEST(FractureEnergyCrack, GfKeepsWhatTheCrackTakesAsTheLatticeIsRefinedAndStrengthDoesNot) {

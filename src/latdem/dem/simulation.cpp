@@ -11,6 +11,21 @@
 
 namespace latdem {
 
+namespace {
+
+constexpr std::uint32_t kNoTriangle = 0xffffffffu;
+
+/// Spring e's elongation at displacements u, as the force passes measure it.
+double elongation_at(const LatticeModel& m, std::span<const Vec2> u, SpringId e) {
+  const Vec2 du = u[m.springs.node_j[e]] - u[m.springs.node_i[e]];
+  const Vec2 n0 = m.springs.rest_direction[e];
+  if (m.kinematics == Kinematics::small) return dot(n0, du);
+  const double L = m.springs.rest_length[e];
+  return norm(L * n0 + du) - L;
+}
+
+}  // namespace
+
 Simulation::Simulation(SimulationSetup setup)
     : model_(std::move(setup.model)),
       internal_forces_(std::move(setup.internal_forces)),
@@ -50,6 +65,19 @@ Simulation::Simulation(SimulationSetup setup)
       if (e >= n_springs) throw std::invalid_argument(fmt::format("spring {} does not exist", e));
       broken_count_ += broken_[e] == 0;
       broken_[e] = 1;
+    }
+    if (!model_.couplings.empty()) {
+      const TriangleCouplingTerms& c = model_.couplings;
+      coupling_triangles_of_spring_.assign(2 * n_springs, kNoTriangle);
+      couplings_released_.assign(c.size(), 0);
+      for (std::uint32_t t = 0; t < c.size(); ++t) {
+        for (int k = 0; k < 3; ++k) {
+          const SpringId e = c.springs[3 * t + static_cast<std::size_t>(k)];
+          std::uint32_t* slot = &coupling_triangles_of_spring_[2 * e];
+          (slot[0] == kNoTriangle ? slot[0] : slot[1]) = t;
+          if (broken_[e] != 0) couplings_released_[t] = 1;  // never had them
+        }
+      }
     }
   }
   if (!internal_forces_ && model_.springs.size() > 0) {
@@ -128,7 +156,23 @@ RuptureState Simulation::rupture_state(bool after_drift) {
           broken_, &breaks_, after_drift ? std::span<const Vec2>(v_) : std::span<const Vec2>(), dt_};
 }
 
+void Simulation::release_couplings(std::size_t breaks_before) {
+  const TriangleCouplingTerms& c = model_.couplings;
+  for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
+    for (int k = 0; k < 2; ++k) {
+      const std::uint32_t t = coupling_triangles_of_spring_[2 * breaks_[b].spring + static_cast<std::size_t>(k)];
+      if (t == kNoTriangle || couplings_released_[t] != 0) continue;
+      couplings_released_[t] = 1;
+      double h[3];
+      for (int edge = 0; edge < 3; ++edge) h[edge] = elongation_at(model_, u_, c.springs[3 * t + edge]);
+      breaks_[b].energy +=
+          c.coupling[3 * t] * h[0] * h[1] + c.coupling[3 * t + 1] * h[1] * h[2] + c.coupling[3 * t + 2] * h[2] * h[0];
+    }
+  }
+}
+
 void Simulation::account_breaks(std::size_t breaks_before) {
+  if (!couplings_released_.empty() && breaks_.size() > breaks_before) release_couplings(breaks_before);
   for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
     breaks_[b].time = time_;
     energy_.fracture_energy += breaks_[b].energy;
@@ -230,6 +274,11 @@ void Simulation::restore(const SimulationState& s) {
   breaks_ = s.breaks;
   broken_count_ = 0;
   for (std::uint8_t b : broken_) broken_count_ += b;
+  for (std::size_t t = 0; t < couplings_released_.size(); ++t) {
+    couplings_released_[t] = 0;
+    for (int k = 0; k < 3; ++k)
+      couplings_released_[t] |= broken_[model_.couplings.springs[3 * t + static_cast<std::size_t>(k)]];
+  }
   elastic_energy_current_ = false;
 }
 

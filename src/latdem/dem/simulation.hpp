@@ -171,6 +171,14 @@ class Simulation {
   ForceWorkspace workspace_;
   std::vector<std::uint8_t> broken_;
   std::vector<double> unbreakable_;  ///< infinite capacities when only a slit breaks springs
+  // The edge couplings a break takes with it (triangle_springs): per spring
+  // its coupling triangles (2 slots, kNone where fewer), and per triangle
+  // whether its couplings are gone (an edge broken).
+  std::vector<std::uint32_t> coupling_triangles_of_spring_;
+  std::vector<std::uint8_t> couplings_released_;
+  /// The couplings of intact triangles with an edge among the new breaks,
+  /// at the positions the breaks were found at, go with the first such break.
+  void release_couplings(std::size_t breaks_before);
   std::vector<SpringBreak> breaks_;
   std::size_t broken_count_ = 0;
 };

@@ -45,6 +45,16 @@ std::vector<double> spring_break_energies(CrackCalibration calibration, double f
                                           std::span<const NodeId> triangle_nodes,
                                           std::span<const SpringId> triangle_springs);
 
+/// Each spring's dual edge d_e = 2 a_e / l_e, m: a_e a third of each
+/// triangle it borders, l_e its length, so that sum(l_e d_e / 2) is the
+/// area. On the hex lattice an interior spring's is L / sqrt(3), and s d_e
+/// is the paper's A_eff = (sqrt(3)/3) L s (Eq. 27): the cross-section a
+/// spring stands for on any triangulation. Throws std::invalid_argument for
+/// a spring that borders no triangle.
+std::vector<double> dual_edge_lengths(std::span<const Vec2> position, std::span<const NodeId> spring_i,
+                                      std::span<const NodeId> spring_j, std::span<const NodeId> triangle_nodes,
+                                      std::span<const SpringId> triangle_springs);
+
 /// The force at which a linear spring of stiffness K holds the energy e:
 /// R = sqrt(2 K e), N.
 double capacity_for_break_energy(double stiffness, double energy);

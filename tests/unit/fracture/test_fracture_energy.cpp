@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "latdem/fracture/fracture_energy.hpp"
+#include "latdem/fracture/spring_strength.hpp"
 #include "latdem/lattice/random_lattice.hpp"
 #include "support/lattice_fixtures.hpp"
 
@@ -136,5 +137,18 @@ TEST(FractureEnergy, RefusesAFractureEnergyThicknessOrSpacingThatIsNotPositive) 
     EXPECT_THROW(spring_break_energies(CrackCalibration::lattice_rows, kFractureEnergy, kThickness, bad, l.position,
                                        l.spring_i, l.spring_j, l.triangle_nodes, l.triangle_springs),
                  std::invalid_argument);
+  }
+}
+
+// The dual edge is the paper's effective cross-section on the regular
+// lattice: s d_e = A_eff = (sqrt(3)/3) L s for every interior spring, half
+// of it on a free edge.
+TEST(FractureEnergy, TheDualEdgeIsThePapersEffectiveAreaOnTheHexLattice) {
+  const double L = 0.002;
+  const HexLattice l = test::small_lattice(30, 11, L);
+  const auto d = dual_edge_lengths(l.position, l.spring_i, l.spring_j, l.triangle_nodes, l.triangle_springs);
+  for (std::size_t s = 0; s < l.spring_count(); ++s) {
+    const double expected = (l.spring_triangles[s] == 2 ? 1.0 : 0.5) * effective_area(L, kThickness) / kThickness;
+    EXPECT_NEAR(d[s], expected, 1e-12 * expected) << s;
   }
 }
