@@ -114,14 +114,7 @@ void CrackTracker::start_broken(std::span<const SpringId> initially_broken) {
   std::vector<SpringId> reached;
   for (const SpringId first : initially_broken) {
     if (crack_of_spring_[first] != kNoCrack) continue;
-    const auto id = static_cast<CrackId>(cracks_.size());
-    Crack crack;
-    crack.id = id;
-    crack.initial = true;
-    crack.extent_min = crack.extent_max = midpoint_[first];
-    cracks_.push_back(crack);
-    parent_.push_back(id);
-    last_sample_.push_back(kNoSample);
+    const CrackId id = new_crack(first, true, 0.0);
     crack_of_spring_[first] = id;
     reached.assign(1, first);
     while (!reached.empty()) {
@@ -202,6 +195,20 @@ CrackId CrackTracker::crack_beside(TriangleId t, SpringId spring) {
   return kNoCrack;
 }
 
+CrackId CrackTracker::new_crack(SpringId first, bool initial, double time) {
+  const auto id = static_cast<CrackId>(cracks_.size());
+  Crack crack;
+  crack.id = id;
+  crack.initial = initial;
+  crack.first_break_time = time;
+  crack.extent_min = crack.extent_max = midpoint_[first];
+  cracks_.push_back(crack);
+  parent_.push_back(id);
+  last_sample_.push_back(kNoSample);
+  ++active_cracks_;
+  return id;
+}
+
 CrackId CrackTracker::merge(CrackId a, CrackId b, const SpringBreak& spring_break) {
   const CrackId kept = std::min(a, b), absorbed = std::max(a, b);
   parent_[absorbed] = kept;
@@ -248,15 +255,7 @@ void CrackTracker::add(const SpringBreak& spring_break) {
   const bool joins = beside[0] != kNoCrack && beside[1] != kNoCrack && beside[0] != beside[1];
   CrackId id = beside[0] != kNoCrack ? beside[0] : beside[1];
   if (id == kNoCrack) {
-    id = static_cast<CrackId>(cracks_.size());
-    Crack crack;
-    crack.id = id;
-    crack.first_break_time = time;
-    crack.extent_min = crack.extent_max = midpoint_[s];
-    cracks_.push_back(crack);
-    parent_.push_back(id);
-    last_sample_.push_back(kNoSample);
-    ++active_cracks_;
+    id = new_crack(s, false, time);
   } else if (joins) {
     id = merge(beside[0], beside[1], spring_break);
   }

@@ -255,6 +255,8 @@ class CrackTracker {
   /// The crack of another broken edge of the triangle than `spring`, or kNoCrack.
   CrackId crack_beside(TriangleId triangle, SpringId spring);
   CrackId merge(CrackId a, CrackId b, const SpringBreak& spring_break);
+  /// A new crack of one spring (its first), present at the start or born at `time`.
+  CrackId new_crack(SpringId first, bool initial, double time);
   double growth_rate(std::size_t sample) const;
   double tip_speed(TipId tip) const;
   void start_broken(std::span<const SpringId> initially_broken);
