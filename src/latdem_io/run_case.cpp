@@ -80,6 +80,14 @@ class SnapshotWriter {
         elongation_(sim.model().springs.size()),
         broken_(sim.model().springs.size(), 0) {
     fs::create_directories(dir / "vtu");
+    if (sim.has_rupture()) {
+      springs_at_.assign(position_.size(), 0.0);
+      for (std::size_t e = 0; e < sim.model().springs.size(); ++e) {
+        springs_at_[sim.model().springs.node_i[e]] += 1.0;
+        springs_at_[sim.model().springs.node_j[e]] += 1.0;
+      }
+      damage_.resize(position_.size());
+    }
   }
 
   /// After a resume: the snapshots already written, listed again.
@@ -116,6 +124,18 @@ class SnapshotWriter {
     particles.points = position_;
     particles.point_vectors = {{"displacement", u}, {"velocity", sim.velocity()}};
     particles.point_scalars = {{"mass", m.mass}};
+    if (!damage_.empty()) {
+      // The fraction of a particle's springs that are broken, 0 to 1.
+      std::fill(damage_.begin(), damage_.end(), 0.0);
+      for (std::size_t e = 0; e < s.size(); ++e) {
+        if (broken_[e] == 0) continue;
+        damage_[s.node_i[e]] += 1.0;
+        damage_[s.node_j[e]] += 1.0;
+      }
+      for (std::size_t n = 0; n < damage_.size(); ++n)
+        damage_[n] = springs_at_[n] > 0.0 ? damage_[n] / springs_at_[n] : 0.0;
+      particles.point_scalars.push_back({"damage", damage_});
+    }
     write_vtu(dir_ / "vtu" / ("particles_" + stem + ".vtu"), particles);
     particles_.add(sim.time(), "vtu/particles_" + stem + ".vtu");
     if (!triangle_nodes_.empty()) write_triangles(sim, stem);
@@ -165,6 +185,7 @@ class SnapshotWriter {
   std::vector<Vec2> position_;
   std::vector<double> spring_force_, elongation_;
   std::vector<std::int32_t> broken_;
+  std::vector<double> springs_at_, damage_;  ///< per particle, with rupture only
   std::vector<double> times_;
   int count_ = 0;
 };

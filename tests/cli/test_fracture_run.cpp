@@ -87,6 +87,8 @@ TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
   std::ifstream vtu(out / "vtu" / "springs_000005.vtu");
   const std::string text((std::istreambuf_iterator<char>(vtu)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("Name=\"broken\""), std::string::npos);
+  // ... and the particles their damage, the fraction of their springs broken.
+  EXPECT_NE(latdem::test::read_file(out / "vtu" / "particles_000005.vtu").find("Name=\"damage\""), std::string::npos);
 }
 
 TEST(FractureRun, FractureInputIsChecked) {
