@@ -1,0 +1,108 @@
+#!/usr/bin/python3
+"""The Brazilian test (docs/benchmarks.md): cases/brazilian-disc.toml pressed
+between its platens until it splits, against the tensile strength f_t that
+the same lattice material has in direct tension (cases/direct-tension.toml),
+for several random-lattice seeds. The splitting stress is 2P/(pi D t), P the
+top platen's peak push; the direct tensile strength the bar's peak pull over
+its cross-section.
+
+Usage: bench/fracture/brazilian.py [--latdem build/bin/latdem] [--out results/brazilian]
+                                   [--seeds 1,2,3,4,5] [--strength 10e6] [--jobs 2]
+About 10 s a run on one core of the 2-core VM of docs/performance.md.
+"""
+import argparse
+import concurrent.futures
+import csv
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+DISC, BAR = ROOT / "cases/brazilian-disc.toml", ROOT / "cases/direct-tension.toml"
+D, T = 0.1, 0.01  # the disc's diameter and thickness, m
+BAR_WIDTH = 0.05  # m
+
+
+def peak(folder, column):
+    with open(folder / "history.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    best = max(rows, key=lambda r: abs(float(r[column])))
+    b0 = float(rows[0]["broken_springs"])
+    first = next((r for r in rows if float(r["broken_springs"]) > b0), None)
+    return abs(float(best[column])), float(best["time"]), (abs(float(first[column])) if first else float("nan"))
+
+
+def run(latdem, out, kind, seed, strength, arc=None):
+    folder = out / (f"{kind}-seed{seed}" if arc is None else f"{kind}-arc{arc:g}-seed{seed}")
+    common = ["-q", "--threads", "1", "--out", str(folder), "--set", f"lattice.seed={seed}",
+              "--set", f"fracture.strength={strength!r}", "--set", "output.snapshot_interval=0.0"]
+    if kind == "disc":
+        # The platens hold the arcs within `arc` degrees of the poles.
+        cmd = [latdem, "run", str(DISC), *common, "--set", "walls[0].uy={velocity=-0.01, end_displacement=-1e-3}",
+               "--set", "time.end_time=5e-3",
+               "--set", f"node_sets.top_arc.arc.from_degrees={90 - arc!r}",
+               "--set", f"node_sets.top_arc.arc.to_degrees={90 + arc!r}",
+               "--set", f"node_sets.bottom_arc.arc.from_degrees={270 - arc!r}",
+               "--set", f"node_sets.bottom_arc.arc.to_degrees={270 + arc!r}"]
+    else:
+        cmd = [latdem, "run", str(BAR), *common]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    if kind == "disc":
+        p, t, first = peak(folder, "platen_top_Ry")
+        stress, at_first = 2 * p / (math.pi * D * T), 2 * first / (math.pi * D * T)
+    else:
+        p, t, first = peak(folder, "top_Ry")
+        stress, at_first = p / (BAR_WIDTH * T), first / (BAR_WIDTH * T)
+    summary = json.loads((folder / "summary.json").read_text())
+    first_xy = summary["fracture"]["first_break"]
+    where = (first_xy["x"], first_xy["y"]) if first_xy else (float("nan"), float("nan"))
+    return {"kind": kind, "seed": seed, "arc": arc, "stress": stress, "at_first_break": at_first, "time": t,
+            "first_break_at": where}
+
+
+def mean_sd(xs):
+    m = sum(xs) / len(xs)
+    return m, math.sqrt(sum((x - m) ** 2 for x in xs) / max(1, len(xs) - 1))
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--latdem", default=str(ROOT / "build/bin/latdem"))
+    p.add_argument("--out", default=str(ROOT / "results/brazilian"))
+    p.add_argument("--seeds", default="1,2,3,4,5")
+    p.add_argument("--strength", type=float, default=10e6)
+    p.add_argument("--arcs", default="2.5,10", help="half-widths of the platens' arcs, degrees")
+    p.add_argument("--jobs", type=int, default=2)
+    args = p.parse_args(argv[1:])
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    seeds = [int(s) for s in args.seeds.split(",")]
+    arcs = [float(a) for a in args.arcs.split(",")]
+    jobs = [("disc", s, a) for a in arcs for s in seeds] + [("bar", s, None) for s in seeds]
+    with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+        results = list(pool.map(lambda j: run(args.latdem, out, j[0], j[1], args.strength, j[2]), jobs))
+    bar = [r for r in results if r["kind"] == "bar"]
+    mt, st = mean_sd([b["stress"] for b in bar])
+    lines = ["| specimen | seed | strength (MPa) | at the first break (MPa) | first break at (x, y) mm |",
+             "|---|---:|---:|---:|---|"]
+    for r in results:
+        name = "bar, direct tension f_t" if r["kind"] == "bar" else f"disc, platens ±{r['arc']:g}°, 2P/(πDt)"
+        x, y = r["first_break_at"]
+        lines.append(f"| {name} | {r['seed']} | {r['stress'] / 1e6:.3f} | {r['at_first_break'] / 1e6:.3f} | "
+                     f"({x * 1e3:.1f}, {y * 1e3:.1f}) |")
+    lines.append("")
+    lines.append(f"spring strength {args.strength / 1e6:g} MPa; direct tension f_t = {mt / 1e6:.3f} ± {st / 1e6:.3f} MPa")
+    for a in arcs:
+        ms, ss = mean_sd([r["stress"] for r in results if r["kind"] == "disc" and r["arc"] == a])
+        lines.append(f"platens ±{a:g}°: 2P/(πDt) = {ms / 1e6:.3f} ± {ss / 1e6:.3f} MPa, {ms / mt:.3f} of f_t")
+    text = "\n".join(lines) + "\n"
+    (out / "brazilian.md").write_text(text)
+    (out / "brazilian.json").write_text(json.dumps(results, indent=2) + "\n")
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
