@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "latdem/dem/lattice_forces.hpp"
+#include "latdem/dem/spring_forces.hpp"
 #include "latdem/dem/velocity_verlet.hpp"
 
 namespace latdem {
@@ -14,15 +15,6 @@ namespace latdem {
 namespace {
 
 constexpr std::uint32_t kNoTriangle = 0xffffffffu;
-
-/// Spring e's elongation at displacements u, as the force passes measure it.
-double elongation_at(const LatticeModel& m, std::span<const Vec2> u, SpringId e) {
-  const Vec2 du = u[m.springs.node_j[e]] - u[m.springs.node_i[e]];
-  const Vec2 n0 = m.springs.rest_direction[e];
-  if (m.kinematics == Kinematics::small) return dot(n0, du);
-  const double L = m.springs.rest_length[e];
-  return norm(L * n0 + du) - L;
-}
 
 }  // namespace
 
@@ -164,7 +156,8 @@ void Simulation::release_couplings(std::size_t breaks_before) {
       if (t == kNoTriangle || couplings_released_[t] != 0) continue;
       couplings_released_[t] = 1;
       double h[3];
-      for (int edge = 0; edge < 3; ++edge) h[edge] = elongation_at(model_, u_, c.springs[3 * t + edge]);
+      for (int edge = 0; edge < 3; ++edge)
+        h[edge] = spring_elongation(model_.springs, model_.kinematics, u_, c.springs[3 * t + edge]);
       breaks_[b].energy +=
           c.coupling[3 * t] * h[0] * h[1] + c.coupling[3 * t + 1] * h[1] * h[2] + c.coupling[3 * t + 2] * h[2] * h[0];
     }
