@@ -44,6 +44,26 @@ std::vector<SpringId> springs_along(const Lattice& l, Vec2 a, Vec2 b) {
   return springs;
 }
 
+/// A row crack along the line y from the left edge to the up triangle whose
+/// apex is at x = 20.5 L, and from there two arms of `arm_springs` springs
+/// each at +-60 degrees: the springs a fork breaks, in the order it would.
+struct ForkSprings {
+  Vec2 at;  ///< the fork: the apex's abscissa, the row line's height
+  std::vector<SpringId> row, up, down;
+};
+ForkSprings fork_springs(const HexLattice& l, double y, double arm_length, std::size_t arm_springs) {
+  ForkSprings f;
+  f.at = {20.5 * kSpacing, y};
+  f.row = springs_along(l, {-kSpacing, y}, f.at);
+  f.up = springs_along(l, f.at, f.at + arm_length * Vec2{0.5, 0.8660254037844386});
+  f.down = springs_along(l, f.at, f.at + arm_length * Vec2{0.5, -0.8660254037844386});
+  EXPECT_GE(f.up.size(), arm_springs);
+  EXPECT_GE(f.down.size(), arm_springs);
+  f.up.resize(arm_springs);
+  f.down.resize(arm_springs);
+  return f;
+}
+
 /// The springs broken one after another at t0, t0 + dt, ...
 std::vector<SpringBreak> breaks_at(const std::vector<SpringId>& springs, double t0, double dt) {
   std::vector<SpringBreak> breaks;
@@ -285,16 +305,8 @@ TEST(CrackTracker, AtAForkTheTipGoesOnAlongTheFirstArmAndANewTipRunsAlongTheOthe
   // As in the branch test above, rows 16-17: the row crack ends in the up
   // triangle whose apex is at x = 20.5 L; from there two arms at +-60
   // degrees, the up arm a spring every 2 dt, the down arm every 3 dt.
-  const double y = 16.5 * kRowPitch;
-  const Vec2 fork{20.5 * kSpacing, y};
-  const auto row = springs_along(l, {-kSpacing, y}, fork);
-  const double arm = 12.0 * kSpacing;
-  auto up = springs_along(l, fork, fork + arm * Vec2{0.5, 0.8660254037844386});
-  auto down = springs_along(l, fork, fork + arm * Vec2{0.5, -0.8660254037844386});
-  ASSERT_GE(up.size(), 22u);
-  ASSERT_GE(down.size(), 22u);
-  up.resize(22);
-  down.resize(22);
+  const auto [fork, row, up, down] = fork_springs(l, 16.5 * kRowPitch, 12.0 * kSpacing, 22);
+  ASSERT_EQ(up.size(), 22u);
   const double dt = 2.5e-6, v = 0.5 * kSpacing / dt;
   std::vector<SpringBreak> breaks = breaks_at(row, 0.0, dt);
   const double t_arms = static_cast<double>(row.size()) * dt;
@@ -369,16 +381,8 @@ TEST(CrackTracker, ARowCrackThatForksIntoTheTwoOtherLatticeDirectionsBranchesOnc
   const HexLattice l = test::small_lattice(40, 17, kSpacing);
   // The row crack ends in the up triangle of rows 8-9 whose apex is at
   // x = 20.5 L; from its apex's abscissa at mid-row, two arms at +-60 degrees.
-  const double y = 8.5 * kRowPitch;
-  const Vec2 fork{20.5 * kSpacing, y};
-  const auto row = springs_along(l, {-kSpacing, y}, fork);
-  const double arm = 5.0 * kSpacing;
-  auto up = springs_along(l, fork, fork + arm * Vec2{0.5, 0.8660254037844386});
-  auto down = springs_along(l, fork, fork + arm * Vec2{0.5, -0.8660254037844386});
-  ASSERT_GE(up.size(), 8u);
-  ASSERT_GE(down.size(), 8u);
-  up.resize(8);
-  down.resize(8);
+  const auto [fork, row, up, down] = fork_springs(l, 8.5 * kRowPitch, 5.0 * kSpacing, 8);
+  ASSERT_EQ(up.size(), 8u);
 
   const double dt = 1e-6;
   std::vector<SpringBreak> breaks = breaks_at(row, 0.0, dt);
