@@ -58,16 +58,16 @@ struct CrackRun {
 
 /// Runs until the crack reaches the plate's far edge.
 CrackRun run(double L, int rows, const std::string& rupture) {
-  io::BuiltCase b = io::build_case(io::parse_case(plate(L, rows, rupture), "crack.toml"));
+  const io::CaseSpec spec = io::parse_case(plate(L, rows, rupture), "crack.toml");
+  io::BuiltCase b = io::build_case(spec);
   const double row = L * std::sqrt(3.0) / 2.0;
-  const std::vector<Vec2> X = b.lattice.position;
-  const std::vector<NodeId> si = b.lattice.spring_i, sj = b.lattice.spring_j;
-  const std::int64_t steps = b.steps;
-  const HexLattice lattice = b.lattice;
+  // The lattice stays whole in b when its setup moves into the Simulation.
+  const std::vector<Vec2>& X = b.lattice.position;
+  const std::vector<NodeId>&si = b.lattice.spring_i, &sj = b.lattice.spring_j;
   const std::vector<SpringId> slit = b.setup.initially_broken;
   Simulation sim(std::move(b.setup));
   std::int64_t arrived = -1;
-  for (std::int64_t s = 0; s < steps && arrived < 0; ++s) {
+  for (std::int64_t s = 0; s < b.steps && arrived < 0; ++s) {
     sim.step();
     if (arrived < 0 && !sim.breaks().empty()) {
       const SpringBreak& last = sim.breaks().back();
@@ -83,10 +83,10 @@ CrackRun run(double L, int rows, const std::string& rupture) {
   r.broken = sim.breaks().size();
   for (const auto& [line, count] : per_row_line) r.on_crack_row = std::max(r.on_crack_row, count);
   r.fracture_energy = sim.fracture_energy();
-  CrackTracker tracker(crack_lattice_of(lattice), slit);
+  CrackTracker tracker(crack_lattice_of(b.lattice), slit);
   tracker.add(std::span<const SpringBreak>(sim.breaks()));
   for (const Crack& k : tracker.cracks()) r.peak_tip_speed = std::max(r.peak_tip_speed, k.peak_speed);
-  r.rayleigh_speed = elastic_wave_speeds({17.1e9, 0.33, 2500.0, kThickness, PlaneModel::plane_stress}).rayleigh;
+  r.rayleigh_speed = elastic_wave_speeds(spec.material).rayleigh;
   return r;
 }
 
