@@ -9,6 +9,7 @@
 #include "latdem_io/case_names.hpp"
 #include "latdem_io/case_schema.hpp"
 #include "latdem_io/case_spec.hpp"
+#include "latdem_io/case_table.hpp"
 #include "latdem_io/toml_reader.hpp"
 
 namespace latdem::io {
@@ -1000,6 +1001,33 @@ bool is_triangulated(const CaseSpec& c) {
 const std::vector<std::string>& builtin_node_set_names() {
   static const std::vector<std::string> names = {"left", "right", "bottom", "top", "all", "boundary"};
   return names;
+}
+
+toml::table case_table(std::string_view text, const std::string& source_name,
+                       const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    rethrow_parse_error(e, source_name);
+  }
+  SourceNames sources(source_name);
+  for (const auto& o : overrides) apply_override(root, o, sources);
+  return root;
+}
+
+const toml::node* find_case_key(const toml::table& root, const std::string& key_path) {
+  const toml::node* node = &root;
+  for (const PathSegment& seg : split_key_path(key_path, key_path)) {
+    const toml::table* table = node->as_table();
+    node = table != nullptr ? table->get(seg.key) : nullptr;
+    if (node != nullptr && seg.index) {
+      const toml::array* array = node->as_array();
+      node = array != nullptr && *seg.index < array->size() ? array->get(*seg.index) : nullptr;
+    }
+    if (node == nullptr) return nullptr;
+  }
+  return node;
 }
 
 CaseSpec parse_case(std::string_view text, const std::string& source_name, const std::vector<std::string>& overrides) {

@@ -147,6 +147,7 @@ std::vector<std::uint8_t> driver_section(const DriverState& d) {
   w.put(d.peak_tension_time);
   w.put(d.peak_tension_spring);
   w.put_vector(d.snapshot_times);
+  w.put_vector(d.history_rows);
   return std::move(w.bytes());
 }
 
@@ -165,6 +166,7 @@ DriverState read_driver(Reader& r) {
   d.peak_tension_time = r.get<double>();
   d.peak_tension_spring = r.get<std::uint32_t>();
   d.snapshot_times = r.get_vector<double>();
+  d.history_rows = r.get_vector<double>();
   return d;
 }
 

@@ -21,7 +21,8 @@
 
 namespace latdem::io {
 
-constexpr std::uint32_t kCheckpointVersion = 2;  // 2: softening springs' peak elongations
+// 2: softening springs' peak elongations; 3: the history rows of a run that keeps them in memory
+constexpr std::uint32_t kCheckpointVersion = 3;
 
 /// What the run driver keeps beside the simulation: partial sums and where
 /// its files stood, to cut them back on resume.
@@ -34,6 +35,9 @@ struct DriverState {
   double peak_tension_stress = 0.0, peak_tension_ratio = 0.0, peak_tension_time = 0.0;
   std::uint32_t peak_tension_spring = 0;
   std::vector<double> snapshot_times;  ///< one per VTU snapshot written
+  /// Every history row so far, row after row, when the run keeps them in
+  /// memory (the Python module); empty when history.csv holds them.
+  std::vector<double> history_rows;
 };
 
 struct Checkpoint {

@@ -37,7 +37,7 @@ nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLat
                        s.tip == kNoTip ? std::string() : std::to_string(s.tip), s.position.x, s.position.y, s.length,
                        std::isfinite(s.speed) ? fmt::format("{:.17g}", s.speed) : std::string());
   }
-  write_file_atomically(dir / "crack.csv", csv);
+  if (!dir.empty()) write_file_atomically(dir / "crack.csv", csv);
 
   const ElasticWaveSpeeds c = elastic_wave_speeds(material);
   nlohmann::json out;

@@ -16,7 +16,7 @@ namespace latdem::io {
 
 /// Tracks the run's cracks from its breaks so far (the springs broken and
 /// not in the break log started broken: a slit), writes DIR/crack.csv
-/// (atomically) and returns the summary part.
+/// (atomically; not with an empty `dir`) and returns the summary part.
 nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLattice& lattice, const Simulation& sim,
                                   const Material& material);
 

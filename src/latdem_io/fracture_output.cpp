@@ -17,7 +17,12 @@ constexpr double kFractureEndFraction = 0.05;
 }  // namespace
 
 FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area)
-    : breaks_path_(dir / "breaks.csv"), walls_(sim.walls().size()), effective_area_(effective_area) {
+    : walls_(sim.walls().size()), effective_area_(effective_area) {
+  if (dir.empty()) {
+    after_step(sim);
+    return;
+  }
+  breaks_path_ = dir / "breaks.csv";
   const LatticeModel& m = sim.model();
   {
     std::FILE* particles = std::fopen((dir / "particles.csv").c_str(), "w");
@@ -38,15 +43,18 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
 
 FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
                                    const DriverState& saved)
-    : breaks_path_(dir / "breaks.csv"), walls_(sim.walls().size()), effective_area_(effective_area) {
-  std::error_code ec;
-  if (std::filesystem::file_size(breaks_path_, ec) < saved.breaks_bytes || ec) {
-    throw std::runtime_error(fmt::format("{} is shorter than at the checkpoint", breaks_path_.string()));
+    : walls_(sim.walls().size()), effective_area_(effective_area) {
+  if (!dir.empty()) {
+    breaks_path_ = dir / "breaks.csv";
+    std::error_code ec;
+    if (std::filesystem::file_size(breaks_path_, ec) < saved.breaks_bytes || ec) {
+      throw std::runtime_error(fmt::format("{} is shorter than at the checkpoint", breaks_path_.string()));
+    }
+    std::filesystem::resize_file(breaks_path_, saved.breaks_bytes);
+    breaks_ = std::fopen(breaks_path_.c_str(), "a");
+    if (breaks_ == nullptr) throw std::runtime_error(fmt::format("cannot write {}", breaks_path_.string()));
+    breaks_bytes_ = saved.breaks_bytes;
   }
-  std::filesystem::resize_file(breaks_path_, saved.breaks_bytes);
-  breaks_ = std::fopen(breaks_path_.c_str(), "a");
-  if (breaks_ == nullptr) throw std::runtime_error(fmt::format("cannot write {}", breaks_path_.string()));
-  breaks_bytes_ = saved.breaks_bytes;
   written_ = static_cast<std::size_t>(saved.breaks_written);
   if (saved.wall_peak.size() != walls_.size()) throw std::runtime_error("checkpoint: wall tracks do not fit the case");
   for (std::size_t w = 0; w < walls_.size(); ++w) {
@@ -58,7 +66,7 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
 }
 
 void FractureRecorder::save(DriverState& out) {
-  if (std::fflush(breaks_) != 0 || ::fsync(::fileno(breaks_)) != 0) {
+  if (breaks_ != nullptr && (std::fflush(breaks_) != 0 || ::fsync(::fileno(breaks_)) != 0)) {
     throw std::runtime_error(fmt::format("cannot write {}", breaks_path_.string()));
   }
   out.breaks_bytes = breaks_bytes_;
@@ -83,7 +91,9 @@ FractureRecorder::~FractureRecorder() {
 
 void FractureRecorder::after_step(const Simulation& sim) {
   const auto& breaks = sim.breaks();
-  if (breaks.size() > written_) {
+  if (breaks_ == nullptr) {
+    written_ = breaks.size();
+  } else if (breaks.size() > written_) {
     const LatticeModel& m = sim.model();
     for (; written_ < breaks.size(); ++written_) {
       const SpringBreak& b = breaks[written_];

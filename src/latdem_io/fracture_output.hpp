@@ -14,6 +14,7 @@ namespace latdem::io {
 class FractureRecorder {
  public:
   /// `effective_area`: A_eff of Eq. 27, to turn spring forces into stresses.
+  /// An empty `dir`: no files, only the summary's records.
   FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area);
   /// Continues from a checkpoint: breaks.csv cut back to what it held then.
   FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,

@@ -1,234 +1,18 @@
 #include "latdem_io/run_case.hpp"
 
 #include <fmt/format.h>
-#include <omp.h>
 #include <chrono>
-#include <cmath>
 #include <fstream>
 #include <system_error>
 
-#include "latdem/dem/spring_forces.hpp"
-#include "latdem/dem/triangle_stress.hpp"
 #include "latdem_io/atomic_file.hpp"
 #include "latdem_io/case_error.hpp"
-#include "latdem_io/case_names.hpp"
 #include "latdem_io/case_schema.hpp"
 #include "latdem_io/checkpoint.hpp"
-#include "latdem_io/crack_output.hpp"
-#include "latdem_io/fracture_output.hpp"
-#include "latdem_io/history_csv.hpp"
-#include "latdem_io/resolved_case.hpp"
-#include "latdem_io/vtu_writer.hpp"
 
 namespace latdem::io {
-namespace {
 
 namespace fs = std::filesystem;
-
-/// Time averages over [0, t] by the trapezoidal rule, step by step.
-class TimeAverage {
- public:
-  explicit TimeAverage(std::size_t n) : integral_(n, 0.0), last_(n, 0.0) {}
-  void start(const std::vector<double>& values) { last_ = values; }
-  void add(const std::vector<double>& values, double dt) {
-    for (std::size_t k = 0; k < values.size(); ++k) integral_[k] += 0.5 * dt * (last_[k] + values[k]);
-    last_ = values;
-  }
-  [[nodiscard]] double average(std::size_t k, double duration) const { return integral_[k] / duration; }
-  void save(DriverState& d) const {
-    d.average_integral = integral_;
-    d.average_last = last_;
-  }
-  void restore(const DriverState& d) {
-    if (d.average_integral.size() != integral_.size() || d.average_last.size() != last_.size())
-      throw std::runtime_error("checkpoint: averages do not fit the case");
-    integral_ = d.average_integral;
-    last_ = d.average_last;
-  }
-
- private:
-  std::vector<double> integral_, last_;
-};
-
-/// Probe displacements and wall reactions, in that order: the quantities
-/// averaged over time. Fills `v` in place: it is called every step.
-void observe(const Simulation& sim, const BuiltCase& b, std::vector<double>& v) {
-  v.clear();
-  for (const Probe& p : b.probes) {
-    v.push_back(sim.displacement()[p.node].x);
-    v.push_back(sim.displacement()[p.node].y);
-  }
-  for (std::size_t w = 0; w < sim.walls().size(); ++w) {
-    v.push_back(sim.wall_reaction(w).x);
-    v.push_back(sim.wall_reaction(w).y);
-  }
-}
-
-class SnapshotWriter {
- public:
-  /// `triangle_nodes` and `material`: the triangles.pvd view, each lattice
-  /// triangle coloured by its stress (triangle_stress.hpp).
-  SnapshotWriter(const fs::path& dir, const Simulation& sim, std::vector<NodeId> triangle_nodes, Material material)
-      : dir_(dir),
-        particles_(dir / "particles.pvd"),
-        springs_(dir / "springs.pvd"),
-        triangles_(dir / "triangles.pvd"),
-        triangle_nodes_(std::move(triangle_nodes)),
-        material_(material),
-        position_(sim.model().node_count()),
-        spring_force_(sim.model().springs.size()),
-        elongation_(sim.model().springs.size()),
-        broken_(sim.model().springs.size(), 0) {
-    fs::create_directories(dir / "vtu");
-    if (sim.has_rupture()) {
-      springs_at_.assign(position_.size(), 0.0);
-      for (std::size_t e = 0; e < sim.model().springs.size(); ++e) {
-        springs_at_[sim.model().springs.node_i[e]] += 1.0;
-        springs_at_[sim.model().springs.node_j[e]] += 1.0;
-      }
-      damage_.resize(position_.size());
-      if (!sim.model().springs.critical_elongation.empty()) spring_damage_.resize(sim.model().springs.size());
-    }
-  }
-
-  /// After a resume: the snapshots already written, listed again.
-  void restore(const std::vector<double>& times, bool has_springs) {
-    for (const double t : times) {
-      const std::string stem = fmt::format("{:06d}", count_++);
-      particles_.add(t, "vtu/particles_" + stem + ".vtu");
-      if (has_springs) springs_.add(t, "vtu/springs_" + stem + ".vtu");
-      if (!triangle_nodes_.empty()) triangles_.add(t, "vtu/triangles_" + stem + ".vtu");
-      times_.push_back(t);
-    }
-  }
-  [[nodiscard]] const std::vector<double>& times() const { return times_; }
-
-  void write(const Simulation& sim) {
-    times_.push_back(sim.time());
-    const LatticeModel& m = sim.model();
-    const auto u = sim.displacement();
-    for (std::size_t n = 0; n < position_.size(); ++n) position_[n] = m.reference_position[n] + u[n];
-    const SpringArrays& s = m.springs;
-    const auto broken = sim.broken();
-    for (std::size_t e = 0; e < s.size(); ++e) {
-      const bool is_broken = !broken.empty() && broken[e] != 0;
-      broken_[e] = is_broken ? 1 : 0;
-      // Axial force, positive in tension; a softening spring's in tension is (1 - D) of the intact one's.
-      const Vec2 f = spring_force_on_i(s, m.kinematics, u, e, is_broken);
-      const Vec2 current = s.rest_length[e] * s.rest_direction[e] + u[s.node_j[e]] - u[s.node_i[e]];
-      spring_force_[e] = dot(f, (1.0 / norm(current)) * current);
-      elongation_[e] = m.kinematics == Kinematics::small ? dot(s.rest_direction[e], u[s.node_j[e]] - u[s.node_i[e]])
-                                                         : norm(current) - s.rest_length[e];
-      if (!spring_damage_.empty()) {
-        spring_damage_[e] = sim.spring_damage(static_cast<SpringId>(e));
-        if (!is_broken && elongation_[e] > 0.0) spring_force_[e] *= 1.0 - spring_damage_[e];
-      }
-    }
-    const std::string stem = fmt::format("{:06d}", count_++);
-    VtuPieces particles;
-    particles.points = position_;
-    particles.point_vectors = {{"displacement", u}, {"velocity", sim.velocity()}};
-    particles.point_scalars = {{"mass", m.mass}};
-    if (!damage_.empty()) {
-      // The mean damage of a particle's springs, 0 to 1: the fraction that
-      // are broken, softening springs counting with their D.
-      std::fill(damage_.begin(), damage_.end(), 0.0);
-      for (std::size_t e = 0; e < s.size(); ++e) {
-        const double d = spring_damage_.empty() ? broken_[e] : spring_damage_[e];
-        damage_[s.node_i[e]] += d;
-        damage_[s.node_j[e]] += d;
-      }
-      for (std::size_t n = 0; n < damage_.size(); ++n)
-        damage_[n] = springs_at_[n] > 0.0 ? damage_[n] / springs_at_[n] : 0.0;
-      particles.point_scalars.push_back({"damage", damage_});
-    }
-    write_vtu(dir_ / "vtu" / ("particles_" + stem + ".vtu"), particles);
-    particles_.add(sim.time(), "vtu/particles_" + stem + ".vtu");
-    if (!triangle_nodes_.empty()) write_triangles(sim, stem);
-    if (s.size() == 0) return;  // the FEM has elements, not springs
-    VtuPieces springs;
-    springs.points = position_;
-    springs.line_i = s.node_i;
-    springs.line_j = s.node_j;
-    springs.point_vectors = {{"displacement", u}};
-    springs.cell_scalars = {{"force", spring_force_}, {"elongation", elongation_}};
-    if (!spring_damage_.empty()) springs.cell_scalars.push_back({"damage", spring_damage_});
-    springs.cell_ints = {{"broken", broken_}};
-    write_vtu(dir_ / "vtu" / ("springs_" + stem + ".vtu"), springs);
-    springs_.add(sim.time(), "vtu/springs_" + stem + ".vtu");
-  }
-
- private:
-  void write_triangles(const Simulation& sim, const std::string& stem) {
-    const auto stress =
-        triangle_stresses(sim.model().reference_position, triangle_nodes_, sim.displacement(), material_);
-    const std::size_t n = stress.size();
-    for (auto* field : {&stress_xx_, &stress_yy_, &stress_xy_, &max_principal_, &von_mises_}) field->resize(n);
-    for (std::size_t t = 0; t < n; ++t) {
-      stress_xx_[t] = stress[t].xx;
-      stress_yy_[t] = stress[t].yy;
-      stress_xy_[t] = stress[t].xy;
-      max_principal_[t] = stress[t].max_principal();
-      von_mises_[t] = stress[t].von_mises();
-    }
-    VtuPieces triangles;
-    triangles.points = position_;
-    triangles.triangles = triangle_nodes_;
-    triangles.point_vectors = {{"displacement", sim.displacement()}};
-    triangles.cell_scalars = {{"stress_xx", stress_xx_},
-                              {"stress_yy", stress_yy_},
-                              {"stress_xy", stress_xy_},
-                              {"max_principal_stress", max_principal_},
-                              {"von_mises_stress", von_mises_}};
-    write_vtu(dir_ / "vtu" / ("triangles_" + stem + ".vtu"), triangles);
-    triangles_.add(sim.time(), "vtu/triangles_" + stem + ".vtu");
-  }
-
-  fs::path dir_;
-  PvdCollection particles_, springs_, triangles_;
-  std::vector<NodeId> triangle_nodes_;
-  Material material_;
-  std::vector<double> stress_xx_, stress_yy_, stress_xy_, max_principal_, von_mises_;
-  std::vector<Vec2> position_;
-  std::vector<double> spring_force_, elongation_;
-  std::vector<std::int32_t> broken_;
-  std::vector<double> springs_at_, damage_;  ///< per particle, with rupture only
-  std::vector<double> spring_damage_;        ///< per spring, with softening only
-  std::vector<double> times_;
-  int count_ = 0;
-};
-
-/// Stops a run whose state is no longer finite or has left the plate's
-/// neighbourhood: writes blowup.json (and a last snapshot) and throws.
-void check_bounded(const Simulation& sim, double length_scale, const fs::path& dir, SnapshotWriter* snapshots) {
-  const auto u = sim.displacement();
-  const auto v = sim.velocity();
-  const double limit = 10.0 * length_scale;
-  for (std::size_t n = 0; n < u.size(); ++n) {
-    const bool finite =
-        std::isfinite(u[n].x) && std::isfinite(u[n].y) && std::isfinite(v[n].x) && std::isfinite(v[n].y);
-    if (finite && std::abs(u[n].x) <= limit && std::abs(u[n].y) <= limit) continue;
-    const Vec2 x = sim.model().reference_position[n];
-    const std::string what = fmt::format(
-        "the run blew up at step {} (t = {:.6g} s): particle {} at ({:.6g}, {:.6g}) m has u = ({:.3g}, {:.3g}) m, "
-        "v = ({:.3g}, {:.3g}) m/s{}; dt = {:.4g} s",
-        sim.steps_done(), sim.time(), n, x.x, x.y, u[n].x, u[n].y, v[n].x, v[n].y,
-        finite ? fmt::format(", beyond 10 x (plate length + height) = {:.3g} m", limit) : ", not finite", sim.dt());
-    nlohmann::json j = {{"status", "blew_up"}, {"step", sim.steps_done()}, {"time", sim.time()},
-                        {"particle", n},       {"position", {x.x, x.y}},   {"message", what}};
-    // JSON has no NaN: non-finite values are written as strings.
-    const auto number = [](double d) {
-      return std::isfinite(d) ? nlohmann::json(d) : nlohmann::json(fmt::format("{}", d));
-    };
-    j["displacement"] = {number(u[n].x), number(u[n].y)};
-    j["velocity"] = {number(v[n].x), number(v[n].y)};
-    write_file_atomically(dir / "blowup.json", j.dump(2) + "\n");
-    if (snapshots) snapshots->write(sim);
-    throw BlowUpError(what);
-  }
-}
-
-}  // namespace
 
 const std::vector<std::string>& run_output_names() {
   static const std::vector<std::string> names = {
@@ -268,191 +52,23 @@ void prepare_output_dir(const fs::path& dir, const std::string& marker, const st
   fs::remove(probe, ec);
 }
 
-/// history.csv's columns: step and time, each probe's displacement, each
-/// wall's reaction, the energy accounts, and with rupture its three.
-std::vector<std::string> history_columns(const BuiltCase& built, const Simulation& sim) {
-  std::vector<std::string> columns = {"step", "time"};
-  for (const Probe& p : built.probes) {
-    columns.push_back(p.name + "_ux");
-    columns.push_back(p.name + "_uy");
-  }
-  for (const RigidWall& w : sim.walls()) {
-    columns.push_back(w.name + "_Rx");
-    columns.push_back(w.name + "_Ry");
-  }
-  for (const char* c : {"kinetic_energy", "elastic_energy", "external_work", "damping_work"}) columns.emplace_back(c);
-  if (sim.has_rupture()) {
-    columns.emplace_back("fracture_energy");
-    columns.emplace_back("broken_springs");
-    columns.emplace_back("max_tensile_stress");  // F / A_eff of the most loaded intact spring, Pa
-  }
-  return columns;
-}
-
-/// summary.json: the case, the lattice, the run's steps and speed, each
-/// probe's and wall's final and time-averaged values, the energy accounts.
-/// (built.setup has moved into sim; built.lattice is whole.)
-nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulation& sim, const std::string& status,
-                           double seconds, const Checkpoint* resume, const TimeAverage& averages,
-                           const FractureRecorder* fracture) {
-  const std::size_t node_count = built.lattice.node_count();
-  const LatticeGeometry& geometry = built.lattice.geometry;
-  nlohmann::json summary;
-  summary["case"] = spec.source.string();
-  summary["title"] = spec.title;
-  summary["lattice"] = {{"subdivisions", geometry.subdivisions},
-                        {"spacing", geometry.spacing},
-                        {"rows", geometry.rows},
-                        {"particles", node_count},
-                        {"springs", built.lattice.spring_count()},
-                        {"triangles", built.lattice.triangle_count()},
-                        {"degrees_of_freedom", 2 * node_count}};
-  summary["solver"] = case_name(kSolverNames, spec.solver);
-  summary["spring_model"] = spec.solver == Solver::dem
-                                ? nlohmann::json(std::string(spring_model_name(spec.spring_model)))
-                                : nlohmann::json(nullptr);
-  summary["kinematics"] = case_name(kKinematicsNames, spec.kinematics);
-  summary["dt"] = sim.dt();
-  summary["dt_bound"] = built.dt_bound;
-  summary["status"] = status;
-  summary["steps"] = sim.steps_done();
-  summary["resumed_from_step"] = resume != nullptr ? nlohmann::json(resume->simulation.steps) : nlohmann::json(nullptr);
-  summary["end_time"] = sim.time();
-  summary["wall_time_s"] = seconds;
-  // The threads the step ran on (one below parallel_from_particles), and
-  // those it was allowed (--threads, OMP_NUM_THREADS or the cores).
-  summary["threads"] = sim.step_threads();
-  summary["threads_available"] = omp_get_max_threads();
-  const double steps_run = static_cast<double>(sim.steps_done() - (resume != nullptr ? resume->simulation.steps : 0));
-  summary["particle_steps_per_second"] = seconds > 0 ? static_cast<double>(node_count) * steps_run / seconds : 0.0;
-  std::vector<double> last;
-  observe(sim, built, last);
-  std::size_t k = 0;
-  // Always present, empty when the case has none: readers need not test for them.
-  summary["probes"] = nlohmann::json::object();
-  summary["walls"] = nlohmann::json::object();
-  for (const Probe& p : built.probes) {
-    const Vec2 x = sim.model().reference_position[p.node];
-    summary["probes"][p.name] = {
-        {"node", p.node},
-        {"position", {x.x, x.y}},
-        {"final", {{"ux", last[k]}, {"uy", last[k + 1]}}},
-        {"time_average", {{"ux", averages.average(k, sim.time())}, {"uy", averages.average(k + 1, sim.time())}}}};
-    k += 2;
-  }
-  for (const RigidWall& w : sim.walls()) {
-    summary["walls"][w.name] = {
-        {"particles", w.nodes.size()},
-        {"final_reaction", {{"Rx", last[k]}, {"Ry", last[k + 1]}}},
-        {"time_average_reaction",
-         {{"Rx", averages.average(k, sim.time())}, {"Ry", averages.average(k + 1, sim.time())}}}};
-    k += 2;
-  }
-  summary["energy"] = {{"kinetic", sim.kinetic_energy()},
-                       {"elastic", sim.elastic_energy()},
-                       {"external_work", sim.external_work()},
-                       {"damping_work", sim.damping_work()}};
-  if (fracture) {
-    summary["energy"]["fracture"] = sim.fracture_energy();
-    summary["fracture"] = fracture->summary(sim);
-    summary["fracture"]["cracks"] = write_crack_record(spec.output_dir, built.lattice, sim, spec.material);
-  }
-  return summary;
-}
-
 nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
-  const fs::path dir = spec.output_dir;
-  const std::string resolved = resolved_case_toml(spec, built);
-
-  Simulation sim(std::move(built.setup));
-  const Checkpoint* resume = options.resume;
-  // A resumed run keeps the resolved case it started with: its hash ties the checkpoints to it.
-  if (resume == nullptr) write_file_atomically(dir / "resolved-case.toml", resolved);
-  const std::uint64_t case_hash = resume != nullptr ? resume->case_hash : fnv1a64(resolved.data(), resolved.size());
-
-  const std::vector<std::string> columns = history_columns(built, sim);
-  const bool rupture = sim.has_rupture();
-  std::optional<HistoryCsv> history_file;
-  if (resume != nullptr) {
-    history_file.emplace(dir / "history.csv", columns.size(), resume->driver.history_bytes);
-  } else {
-    history_file.emplace(dir / "history.csv", columns);
-  }
-  HistoryCsv& history = *history_file;
-  std::vector<double> observed;
-  observed.reserve(2 * (built.probes.size() + sim.walls().size()));
-  std::optional<FractureRecorder> fracture;
-  const auto write_history = [&] {
-    std::vector<double> row = {static_cast<double>(sim.steps_done()), sim.time()};
-    observe(sim, built, observed);
-    for (double v : observed) row.push_back(v);
-    row.push_back(sim.kinetic_energy());
-    row.push_back(sim.elastic_energy());
-    row.push_back(sim.external_work());
-    row.push_back(sim.damping_work());
-    if (rupture) {
-      row.push_back(sim.fracture_energy());
-      row.push_back(static_cast<double>(sim.broken_count()));
-      row.push_back(fracture->measure_tension(sim).stress);
-    }
-    history.write_row(row);
-  };
-
-  std::optional<SnapshotWriter> snapshots;
-  const double a_eff = effective_area(built.lattice.geometry.spacing, spec.thickness);
-  TimeAverage averages(2 * (built.probes.size() + sim.walls().size()));
-  if (resume != nullptr) {
-    sim.restore(resume->simulation);
-    averages.restore(resume->driver);
-    if (spec.write_vtu) {
-      snapshots.emplace(dir, sim, built.lattice.triangle_nodes, spec.material);
-      snapshots->restore(resume->driver.snapshot_times, sim.model().springs.size() > 0);
-    }
-    if (rupture) fracture.emplace(dir, sim, a_eff, resume->driver);
-  } else {
-    if (spec.write_vtu) snapshots.emplace(dir, sim, built.lattice.triangle_nodes, spec.material);
-    if (rupture) fracture.emplace(dir, sim, a_eff);
-    observe(sim, built, observed);
-    averages.start(observed);
-    write_history();
-    if (snapshots) snapshots->write(sim);
-  }
-
-  const auto save_checkpoint = [&] {
-    Checkpoint c;
-    c.case_hash = case_hash;
-    c.simulation = sim.state();
-    averages.save(c.driver);
-    history.sync();
-    c.driver.history_bytes = history.bytes();
-    if (fracture) fracture->save(c.driver);
-    if (snapshots) c.driver.snapshot_times = snapshots->times();
-    write_checkpoint(dir, c);
-  };
-
+  CaseRun run(spec, std::move(built), {.dir = spec.output_dir, .keep_history = false, .resume = options.resume});
+  const Simulation& sim = run.simulation();
   const auto start = Clock::now();
   auto last_report = start;
   auto last_checkpoint = start;
-  const std::int64_t steps = built.steps;
-  const double length_scale = spec.length + spec.height;
+  const std::int64_t steps = run.planned_steps();
   std::string status = "completed";
   for (std::int64_t n = sim.steps_done() + 1; n <= steps; ++n) {
-    const bool history_step = n % built.history_every == 0 || n == steps;
-    sim.step(history_step);
-    observe(sim, built, observed);
-    averages.add(observed, sim.dt());
-    if (fracture) fracture->after_step(sim);
-    // Checked before the row is written: every row in the files stays finite.
-    if (history_step || n % 1000 == 0) check_bounded(sim, length_scale, dir, snapshots ? &*snapshots : nullptr);
-    if (history_step) write_history();
-    if (snapshots && ((built.snapshot_every > 0 && n % built.snapshot_every == 0) || n == steps)) snapshots->write(sim);
+    run.step();
     const bool stop = options.stop_requested != nullptr && options.stop_requested->load();
     if (n < steps &&
         (stop || (options.checkpoint_every > 0 && n % options.checkpoint_every == 0) ||
          (options.checkpoint_seconds > 0 && (n & 63) == 0 &&
           std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > options.checkpoint_seconds))) {
-      save_checkpoint();
+      write_checkpoint(spec.output_dir, run.checkpoint());
       last_checkpoint = Clock::now();
       if (stop) {
         status = "interrupted";
@@ -470,9 +86,8 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (options.progress && status == "completed") options.progress({steps, steps, seconds});
 
-  const nlohmann::json summary =
-      run_summary(spec, built, sim, status, seconds, resume, averages, fracture ? &*fracture : nullptr);
-  write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+  const nlohmann::json summary = run.summary(status, seconds);
+  write_file_atomically(spec.output_dir / "summary.json", summary.dump(2) + "\n");
   return summary;
 }
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/case_run.hpp"
 
 namespace latdem::io {
 
@@ -28,12 +28,6 @@ struct RunOptions {
   const Checkpoint* resume = nullptr;
   /// Set (by a signal handler) to stop after the current step with a checkpoint.
   const std::atomic<bool>* stop_requested = nullptr;
-};
-
-/// The run's state stopped being finite or bounded (exit status 3).
-class BlowUpError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 /// Checks that `dir` may receive results: it does not exist, is empty, or

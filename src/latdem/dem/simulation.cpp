@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/spring_forces.hpp"
@@ -283,6 +284,11 @@ void Simulation::step_by_passes(bool want_energy) {
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
   // After the kick, as the fused step does: the same state, the same bits.
   account_breaks(pending.breaks_before, pending.softening_dissipation, StepStage::kicked);
+}
+
+void Simulation::set_load_factor(std::size_t k, TimeFunction factor) {
+  if (k >= loads_.size()) throw std::out_of_range("set_load_factor: no load " + std::to_string(k));
+  loads_[k].factor = std::move(factor);
 }
 
 SimulationState Simulation::state() const {

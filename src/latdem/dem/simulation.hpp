@@ -77,6 +77,12 @@ class Simulation {
   std::span<Vec2> mutable_displacement() { return u_; }
   std::span<Vec2> mutable_velocity() { return v_; }
   void refresh();
+  /// Replaces load k's factor of time (setup.loads order) from the next
+  /// step on: a load driven from outside the engine (the Python module's
+  /// load hooks) is given piece by piece. The force now is not recomputed;
+  /// the new factor should agree with the old one at the present time.
+  void set_load_factor(std::size_t k, TimeFunction factor);
+  [[nodiscard]] std::size_t load_count() const { return loads_.size(); }
   /// 1 for each of particle n's components that is free, 0 for one a wall prescribes.
   [[nodiscard]] Vec2 free_components(NodeId n) const { return free_[n]; }
 

@@ -1,0 +1,92 @@
+#pragma once
+// A built case being run, with everything the run keeps beside the engine's
+// state: the history rows, the time averages of the probes and reactions,
+// the fracture and crack records, the VTU snapshots, checkpoints and the
+// summary. The command line (run_case.hpp) and the Python module both step
+// it, so a run from either gives the same rows, files and summary, bit for
+// bit. With no folder it writes nothing and keeps the history in memory.
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "latdem_io/case_setup.hpp"
+
+namespace latdem::io {
+
+struct Checkpoint;
+
+/// The run's state stopped being finite or bounded (exit status 3).
+class BlowUpError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// history.csv's columns: step and time, each probe's displacement, each
+/// wall's reaction, the energy accounts, and with rupture its three.
+std::vector<std::string> history_columns(const BuiltCase& built, const Simulation& sim);
+
+class CaseRun {
+ public:
+  struct Options {
+    /// The result folder (prepared by prepare_output_dir); empty: no files.
+    std::filesystem::path dir;
+    /// Keep every history row in memory (history_rows()), and in checkpoints.
+    bool keep_history = false;
+    /// Continue from this checkpoint instead of t = 0 (the folder's files are cut back to it).
+    const Checkpoint* resume = nullptr;
+  };
+
+  /// `built.setup` moves into the simulation; the spec is copied.
+  CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options);
+  ~CaseRun();
+  CaseRun(const CaseRun&) = delete;
+  CaseRun& operator=(const CaseRun&) = delete;
+
+  /// One step and its bookkeeping: averages, breaks, the bound check, and on
+  /// history steps (every history_every-th, and the planned last) a history
+  /// row; VTU snapshots at their steps. Throws BlowUpError (writing
+  /// blowup.json and a last snapshot into the folder) when the state is no
+  /// longer finite or bounded.
+  void step();
+
+  [[nodiscard]] Simulation& simulation() { return sim_; }
+  [[nodiscard]] const Simulation& simulation() const { return sim_; }
+  [[nodiscard]] const BuiltCase& built() const { return built_; }
+  [[nodiscard]] const CaseSpec& spec() const { return spec_; }
+  [[nodiscard]] std::int64_t planned_steps() const { return built_.steps; }
+  [[nodiscard]] const std::vector<std::string>& history_columns() const { return columns_; }
+  /// The history rows so far, row after row (keep_history only).
+  [[nodiscard]] const std::vector<double>& history_rows() const { return rows_; }
+  /// The resolved case the run is tied to (resolved-case.toml), and its hash.
+  [[nodiscard]] const std::string& resolved_case() const { return resolved_; }
+  [[nodiscard]] std::uint64_t case_hash() const { return case_hash_; }
+  [[nodiscard]] const Checkpoint* resumed_from() const { return resume_; }
+
+  /// The full state, the folder's files made durable first.
+  [[nodiscard]] Checkpoint checkpoint();
+  /// The summary (summary.json's content) now; with a folder it also
+  /// writes crack.csv for a run with rupture.
+  [[nodiscard]] nlohmann::json summary(const std::string& status, double seconds);
+
+ private:
+  void write_history_row();
+
+  CaseSpec spec_;
+  BuiltCase built_;
+  std::string resolved_;  ///< of built_ before its setup moves into sim_
+  Simulation sim_;
+  std::filesystem::path dir_;
+  bool keep_history_;
+  const Checkpoint* resume_;
+  std::uint64_t case_hash_ = 0;
+  std::vector<std::string> columns_;
+  std::vector<double> rows_, row_, observed_;
+  struct Records;  ///< averages, history file, fracture, snapshots
+  std::unique_ptr<Records> records_;
+};
+
+}  // namespace latdem::io
