@@ -1,6 +1,6 @@
 # The Python module `latdem` (docs/python.md), built beside bin/latdem:
 # build/python/latdem.*.so, importable with PYTHONPATH=build/python.
-pybind11_add_module(latdem_python MODULE latdem_module.cpp)
+pybind11_add_module(latdem_python MODULE latdem_module.cpp py_values.cpp py_case.cpp py_simulation.cpp py_study.cpp)
 set_target_properties(latdem_python PROPERTIES OUTPUT_NAME latdem LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_link_libraries(latdem_python PRIVATE latdem::io)
 target_compile_options(latdem_python PRIVATE ${LATDEM_WARNINGS})

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "latdem_io/case_schema.hpp"
+
 namespace latdem::io {
 
 std::string SourceNames::where(const toml::node* node, std::string_view key_path) const {
@@ -14,7 +16,9 @@ std::string SourceNames::where(const toml::node* node, std::string_view key_path
     return inner == outer || (inner.size() > outer.size() && inner.substr(0, outer.size()) == outer &&
                               (inner[outer.size()] == '.' || inner[outer.size()] == '['));
   };
-  for (const auto& [path, text] : overrides_) {
+  // The last override of a key is the one in force.
+  for (auto o = overrides_.rbegin(); o != overrides_.rend(); ++o) {
+    const auto& [path, text] = *o;
     // The override set this key, or one inside it (and so created it).
     if (within(key_path, path) || (node != nullptr && node->source().begin.line == 0 && within(path, key_path))) {
       return "--set " + text;
@@ -129,13 +133,34 @@ const toml::node* TableReader::node(std::string_view key) {
   return table_.get(key);
 }
 
+namespace {
+
+/// A reader's path as the schema names its table: "walls[1]" -> "walls[]".
+std::string schema_table(std::string_view path) {
+  std::string out;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    out += path[k];
+    if (path[k] == '[') {
+      while (k + 1 < path.size() && path[k + 1] != ']') ++k;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 const toml::node* TableReader::required(std::string_view key, std::string_view expected) {
   const toml::node* n = node(key);
   if (n == nullptr) {
     // A required key that is missing beside an unknown key that resembles
-    // it is a typo: say so, at the typo's line.
+    // it is a typo: say so, at the typo's line. A key the table allows
+    // (read later: `nodes` beside a missing `name`) is no typo.
+    const std::vector<CaseKey> allowed = table_keys(schema_table(path_));
+    const auto is_allowed = [&](std::string_view k) {
+      return std::any_of(allowed.begin(), allowed.end(), [&](const CaseKey& a) { return a.name == k; });
+    };
     for (auto&& [k, v] : table_) {
-      if (read_.contains(k.str())) continue;
+      if (read_.contains(k.str()) || is_allowed(k.str())) continue;
       if (nearest_name(k.str(), {std::string(key)})) {
         throw CaseError(sources_.where(&v, key_path(k.str())), key_path(k.str()),
                         fmt::format("unknown key '{}' (did you mean '{}'?)", k.str(), key));

@@ -123,6 +123,15 @@ TEST(CaseLoader, OverrideErrorsPointAtTheCommandLine) {
   const CaseError range = error_of(plate_text(), {"material.youngs_modulus=-1"});
   EXPECT_EQ(range.where(), "--set material.youngs_modulus=-1");
   EXPECT_EQ(range.key(), "material.youngs_modulus");
+  // A key set twice is in force as the last assignment set it: that one is named.
+  const CaseError twice = error_of(plate_text(), {"material.youngs_modulus=1e9", "material.youngs_modulus=-2"});
+  EXPECT_EQ(twice.where(), "--set material.youngs_modulus=-2");
+}
+
+TEST(CaseLoader, AMissingKeyBesideAnAllowedOneIsReportedAsMissing) {
+  // 'nodes' is near 'name' but is a key of [[loads]]: the name is missing, not misspelt.
+  const CaseError e = error_of(plate_text() + "\n[[loads]]\nnodes = \"top\"\nforce = [0.0, 1.0]\n");
+  EXPECT_NE(std::string(e.what()).find("missing key 'loads[0].name'"), std::string::npos) << e.what();
 }
 
 TEST(CaseLoader, SafetyFactorWithAGivenDtIsAContradiction) {
