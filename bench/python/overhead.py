@@ -2,9 +2,11 @@
 """What driving latdem from Python costs (issue 14: < 3 % over the CLI's run
 of the plate, callbacks excluded). Runs cases/plate-elastic.toml with the
 command line (its summary.json wall_time_s: the step loop with its history
-rows and snapshots) and with the module's Simulation.run() (the step loop
-alone, in chunks of 64 steps with the GIL released), alternately, --repeat
-times each, one thread, and prints the medians and their ratio.
+rows and snapshots), with the module's Simulation.run() keeping the rows in
+memory, and with run() writing the command line's files (build(out=...)),
+in turn, --repeat times each, one thread, and prints the medians and their
+ratios. All three step the same driver (io::CaseRun); Python steps it in
+chunks of 64 with the GIL released.
 
 Usage: PYTHONPATH=build/python bench/python/overhead.py [--latdem build/bin/latdem] [--repeat 5] [--set key=value ...]
 """
@@ -30,7 +32,7 @@ def main(argv):
     args = p.parse_args(argv[1:])
     os.environ["OMP_NUM_THREADS"] = "1"
     import latdem
-    cli, py = [], []
+    cli, py, py_files = [], [], []
     for _ in range(args.repeat):
         with tempfile.TemporaryDirectory() as tmp:
             out = Path(tmp) / "run"
@@ -42,11 +44,17 @@ def main(argv):
         start = time.perf_counter()
         sim.run()
         py.append(time.perf_counter() - start)
-    c, q = statistics.median(cli), statistics.median(py)
+        with tempfile.TemporaryDirectory() as tmp:
+            files = latdem.load_case(PLATE, args.overrides + ["output.snapshot_interval=0.0"]).build(out=tmp + "/run")
+            start = time.perf_counter()
+            files.run()
+            py_files.append(time.perf_counter() - start)
+    c, q, f = statistics.median(cli), statistics.median(py), statistics.median(py_files)
     print(f"plate, {sim.particle_count} particles, {sim.steps_done} steps, one thread, {args.repeat} runs each")
     print(f"CLI run loop (wall_time_s): median {c:.3f} s, all {', '.join(f'{x:.3f}' for x in cli)}")
     print(f"Python Simulation.run():    median {q:.3f} s, all {', '.join(f'{x:.3f}' for x in py)}")
-    print(f"Python / CLI = {q / c:.4f}")
+    print(f"Python run(), with files:   median {f:.3f} s, all {', '.join(f'{x:.3f}' for x in py_files)}")
+    print(f"Python / CLI = {q / c:.4f} (rows in memory), {f / c:.4f} (the same files)")
     return 0
 
 

@@ -1,0 +1,37 @@
+"""The examples in examples/python run, on reduced lattices, and show what
+they say they show: Fig. 5's models meet the FEM at nu = 1/3, where the
+single-spring lattice's own Poisson's ratio is the material's; the crack
+picture draws every break the run made."""
+import re
+import subprocess
+import sys
+
+from conftest import ROOT
+
+EXAMPLES = ROOT / "examples/python"
+
+
+def run_example(name, out, *overrides):
+    done = subprocess.run([sys.executable, str(EXAMPLES / name), str(out), *overrides], check=True,
+                          capture_output=True, text=True, timeout=300)
+    assert out.stat().st_size > 10_000  # a figure, not an empty canvas
+    return done.stdout
+
+
+def test_fig5_poisson_sweep_meets_the_fem_at_one_third(tmp_path):
+    printed = run_example("fig5_poisson_sweep.py", tmp_path / "fig5.png", "lattice.subdivisions=40", "time.steps=3000")
+    u = {m: [float(v) for v in values.split(",")] for m, values in re.findall(r"(\w+):([-\d.,]+)", printed)}
+    assert set(u) == {"k1", "k2", "normal_shear", "fem"} and all(len(v) == 5 for v in u.values())
+    for model in ("k1", "k2", "normal_shear"):
+        assert abs(u[model][-1] / u["fem"][-1] - 1.0) < 0.02, (model, u)
+    # k2 (Eq. 23) softens the lattice as nu falls: at 0.1 it is far from the FEM.
+    assert abs(u["k2"][0]) < 0.5 * abs(u["fem"][0])
+
+
+def test_crack_picture_draws_the_runs_breaks(tmp_path):
+    printed = run_example("crack_picture.py", tmp_path / "crack.png", "lattice.subdivisions=60", "lattice.rows=19",
+                          "defects[0].radius=0.0167", "defects[0].centre=[0.2, 0.05196152422706632]",
+                          "fracture.strength=40e6", "fracture.standard_deviation=4e6", "time.end_time=2.5e-3",
+                          "time.safety=0.1")
+    broken = int(re.match(r"(\d+) broken springs", printed).group(1))
+    assert broken > 100
