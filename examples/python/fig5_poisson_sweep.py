@@ -16,4 +16,4 @@ u = dict(zip(runs, latdem.study(str(Path(__file__).parents[2] / "cases/plate-ela
 for m in models:
     plt.plot(nus, [1e3 * u[m, nu] for nu in nus], marker="o", label=m)
 plt.xlabel("Poisson's ratio ν"), plt.ylabel("time average of $u_E$ (mm)"), plt.legend(), plt.tight_layout(), plt.savefig(out, dpi=120)
-print(" ".join(f"{m}:" + ",".join(f"{1e3 * u[m, nu]:.5f}" for nu in nus) for m in models))
+print(" ".join(f"{m}:" + ",".join(f"{1e3 * u[m, nu]:.6g}" for nu in nus) for m in models))
