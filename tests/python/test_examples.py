@@ -25,7 +25,8 @@ def test_fig5_poisson_sweep_meets_the_fem_near_one_third(tmp_path):
     # (0.33, the paper's value, is not quite 1/3: within 3 % on this coarse lattice.)
     for model in ("k1", "k2", "normal_shear"):
         assert abs(u[model][-1] / u["fem"][-1] - 1.0) < 0.03, (model, u)
-    # k2 (Eq. 23) softens the lattice as nu falls: at 0.1 it is far from the FEM.
+    # K2 = 3 nu K1 (Eq. 23) is 3.3 times softer at nu = 0.1: in these 3000 steps its slower
+    # wave has barely moved E, the FEM's has (over the full run the averages meet, Fig. 5).
     assert abs(u["k2"][0]) < 0.5 * abs(u["fem"][0])
 
 
