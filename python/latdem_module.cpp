@@ -4,6 +4,7 @@
 // command line's own driver with the GIL released and Ctrl-C turned into
 // KeyboardInterrupt between steps, the state as numpy arrays that view the
 // engine's memory, read-only, and studies over both cores.
+#include <omp.h>
 #include <pybind11/pybind11.h>
 
 #include <charconv>
@@ -59,6 +60,17 @@ PYBIND11_MODULE(latdem, m) {
       PyErr_SetString(blow_up_error.ptr(), e.what());
     }
   });
+  m.def(
+      "set_threads",
+      [](int n) {
+        if (n < 1) throw py::value_error("set_threads(n): n must be >= 1");
+        omp_set_num_threads(n);
+      },
+      py::arg("n"),
+      "The OpenMP threads a step may use from now on (as --threads; the default: OMP_NUM_THREADS or the cores). "
+      "The results do not depend on it.");
+  m.def(
+      "threads", [] { return omp_get_max_threads(); }, "The OpenMP threads a step may use.");
   python::bind_case(m);
   python::bind_simulation(m);
   python::bind_study(m);

@@ -59,6 +59,11 @@ void set_key(PyCase& c, const std::string& key, py::handle value) {
 void bind_case(py::module_& m) {
   py::class_<PyCase>(m, "Case", "A case as loaded and checked: its file or dict, with the overrides set on it since.")
       .def_property_readonly("title", [](const PyCase& c) { return c.spec.title; })
+      .def("__repr__",
+           [](const PyCase& c) {
+             return "<latdem.Case " + c.name +
+                    (c.overrides.empty() ? "" : " with " + std::to_string(c.overrides.size()) + " overrides") + ">";
+           })
       .def_property_readonly(
           "name", [](const PyCase& c) { return c.name; }, "What messages call the case.")
       .def_property_readonly(

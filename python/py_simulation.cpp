@@ -177,6 +177,8 @@ void PySimulation::run(std::optional<double> until, std::optional<std::int64_t> 
     step(n, self);
     if (!callback.is_none()) callback(self);
   }
+  // A run folder is complete at the planned end, as the command line leaves it.
+  if (!dir_.empty() && sim().steps_done() >= planned_steps_) (void)summary();
 }
 
 void PySimulation::set_velocity(const std::string& nodes, std::pair<double, double> velocity) {
@@ -257,6 +259,12 @@ void bind_simulation(py::module_& m) {
       });
 
   py::class_<PySimulation>(m, "Simulation", "A run: velocity-Verlet steps of the built case.")
+      .def("__repr__",
+           [](PySimulation& s) {
+             return "<latdem.Simulation: " + std::to_string(s.sim().model().node_count()) + " particles, step " +
+                    std::to_string(s.sim().steps_done()) + " of " + std::to_string(s.run().planned_steps()) +
+                    ", t = " + py::repr(py::float_(s.sim().time())).cast<std::string>() + " s>";
+           })
       .def(
           "step", [](py::object self, std::int64_t n) { self.cast<PySimulation&>().step(n, self); }, py::arg("n") = 1,
           "n steps, the GIL released; Ctrl-C raises KeyboardInterrupt between steps.")

@@ -2,7 +2,9 @@
 spring between its particles' reference positions, the broken ones coloured
 by when they broke (recorded by a break callback as the run goes), like the
 paper's Figs. 9-10. Usage: crack_picture.py [OUT.png] [KEY=VALUE ...]
-(the full case: 17 076 particles, 577 000 steps, a few minutes on one core)."""
+(the full case: 17 076 particles, 577 000 steps, about a minute on one core).
+At the paper's sigma_0 = 250 MPa nothing breaks (docs/fracture.md says why),
+so the example runs at a quarter of it, where latdem's plate splits."""
 import sys
 from pathlib import Path
 
@@ -16,7 +18,9 @@ from matplotlib.collections import LineCollection  # noqa: E402
 import latdem  # noqa: E402
 
 out = sys.argv[1] if len(sys.argv) > 1 else "crack.png"
-case = latdem.load_case(str(Path(__file__).parents[2] / "cases/plate-fracture-heterogeneous.toml"), sys.argv[2:])
+QUARTER_STRENGTH = ["fracture.strength=62.5e6", "fracture.standard_deviation=6.25e6"]
+case = latdem.load_case(str(Path(__file__).parents[2] / "cases/plate-fracture-heterogeneous.toml"),
+                        QUARTER_STRENGTH + sys.argv[2:])
 sim = case.build()
 broke_at = np.full(sim.spring_count, np.nan)
 sim.on_break(lambda s, b: broke_at.__setitem__(b.spring, b.time))

@@ -115,3 +115,23 @@ def test_set_velocity_moves_a_node_sets_free_components_only():
         sim.set_velocity("top", (math.nan, 0.0))
     with pytest.raises(KeyError):
         sim.node_set("nowhere")
+
+
+def test_threads_are_set_and_checked():
+    # (The plate is below the particle count threads pay from, so both runs
+    # step on one thread; the C++ suite checks the bits on several.)
+    with pytest.raises(ValueError):
+        latdem.set_threads(0)
+    before = latdem.threads()
+    runs = []
+    for n in (1, 2):
+        latdem.set_threads(n)
+        assert latdem.threads() == n
+        case = latdem.load_case(PLATE, ["time.steps=300"])
+        sim = case.build()
+        sim.run()
+        runs.append(sim.displacement.copy())
+        assert repr(sim).startswith(f"<latdem.Simulation: {sim.particle_count} particles, step 300 of 300")
+    latdem.set_threads(before)
+    assert np.array_equal(runs[0], runs[1])
+    assert repr(case) == f"<latdem.Case {PLATE} with 1 overrides>"
