@@ -1003,14 +1003,22 @@ const std::vector<std::string>& builtin_node_set_names() {
   return names;
 }
 
-toml::table case_table(std::string_view text, const std::string& source_name,
-                       const std::vector<std::string>& overrides) {
-  toml::table root;
+namespace {
+
+/// The case's TOML, a syntax error reported as a CaseError at its line.
+toml::table parse_case_text(std::string_view text, const std::string& source_name) {
   try {
-    root = toml::parse(text, source_name);
+    return toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
     rethrow_parse_error(e, source_name);
   }
+}
+
+}  // namespace
+
+toml::table case_table(std::string_view text, const std::string& source_name,
+                       const std::vector<std::string>& overrides) {
+  toml::table root = parse_case_text(text, source_name);
   SourceNames sources(source_name);
   for (const auto& o : overrides) apply_override(root, o, sources);
   return root;
@@ -1031,12 +1039,7 @@ const toml::node* find_case_key(const toml::table& root, const std::string& key_
 }
 
 CaseSpec parse_case(std::string_view text, const std::string& source_name, const std::vector<std::string>& overrides) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source_name);
-  } catch (const toml::parse_error& e) {
-    rethrow_parse_error(e, source_name);
-  }
+  toml::table root = parse_case_text(text, source_name);
   SourceNames sources(source_name);
   return read_case(root, sources, source_name, overrides);
 }
