@@ -13,6 +13,7 @@
 
 #include "latdem_io/case_error.hpp"
 #include "latdem_io/case_run.hpp"
+#include "latdem_io/case_schema.hpp"
 #include "py_case.hpp"
 #include "py_simulation.hpp"
 
@@ -71,6 +72,18 @@ PYBIND11_MODULE(latdem, m) {
       "The results do not depend on it.");
   m.def(
       "threads", [] { return omp_get_max_threads(); }, "The OpenMP threads a step may use.");
+  m.def(
+      "keys",
+      [] {
+        py::list out;
+        for (const io::CaseKey& k : io::case_keys())
+          out.append(py::dict(py::arg("table") = k.table, py::arg("name") = k.name, py::arg("type") = k.type,
+                              py::arg("unit") = k.unit, py::arg("default") = k.fallback, py::arg("allowed") = k.allowed,
+                              py::arg("meaning") = k.meaning));
+        return out;
+      },
+      "Every case-file key as `latdem keys` prints it: table (\"walls[]\" for an array of tables), name, type, "
+      "unit, default, allowed, meaning.");
   python::bind_case(m);
   python::bind_simulation(m);
   python::bind_study(m);

@@ -55,7 +55,11 @@ PySimulation::PySimulation(const PyCase& c, const std::optional<std::string>& ou
   } else if (out) {
     spec.output_dir = *out;
   }
-  io::BuiltCase built = io::build_case(spec);
+  // Building a lattice of millions takes seconds: other Python threads run meanwhile.
+  io::BuiltCase built = [&] {
+    py::gil_scoped_release release;
+    return io::build_case(spec);
+  }();
   history_every_ = built.history_every;
   planned_steps_ = built.steps;
   dt_ = built.setup.dt;

@@ -73,3 +73,14 @@ def test_a_bad_dict_names_its_key_path_and_the_line_of_to_toml():
         latdem.case_from_dict(keys)
     lines = latdem.case_from_dict({**keys, "material": {**keys["material"], "youngs_modulus": 1.0}}).to_toml()
     assert lines.splitlines()[caught.value.line - 1].startswith("youngs_modulus")
+
+
+def test_the_keys_are_the_loaders():
+    keys = {(k["table"], k["name"]): k for k in latdem.keys()}
+    assert keys["material", "poisson_ratio"]["allowed"] == "-1 < nu < 0.5"
+    assert keys["walls[]", "nodes"]["default"] == "required"
+    # Every key the plate sets is one the loader knows.
+    case = latdem.load_case(PLATE).to_dict()
+    for table, entries in case.items():
+        if isinstance(entries, dict):
+            assert all(("" if table == "title" else table, k) in keys for k in entries), table
