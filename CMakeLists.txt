@@ -53,10 +53,21 @@ if(LATDEM_PYTHON)
   endif()
 endif()
 
+# Runs over MPI ranks (src/latdem_mpi, docs/parallel.md): off by default, so
+# that latdem builds and passes its tests where no MPI is installed;
+# scripts/build.sh turns it on with Debian's Open MPI.
+option(LATDEM_MPI "Build mpirun -np N latdem run (needs libopenmpi-dev)" OFF)
+if(LATDEM_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+
 include(GNUInstallDirs)
 add_subdirectory(src/latdem)
 add_subdirectory(src/latdem_fem)
 add_subdirectory(src/latdem_io)
+if(LATDEM_MPI)
+  add_subdirectory(src/latdem_mpi)
+endif()
 add_subdirectory(apps/latdem)
 if(LATDEM_PYTHON)
   add_subdirectory(python)

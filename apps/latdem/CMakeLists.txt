@@ -5,3 +5,7 @@ target_compile_definitions(latdem_cli PRIVATE LATDEM_VERSION="${PROJECT_VERSION}
   LATDEM_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools"
   LATDEM_INSTALLED_TOOLS_DIR="${CMAKE_INSTALL_DATADIR}/latdem/tools")
 target_link_libraries(latdem_cli PRIVATE latdem_io CLI11::CLI11 OpenMP::OpenMP_CXX)
+if(LATDEM_MPI)
+  target_link_libraries(latdem_cli PRIVATE latdem_mpi)
+  target_compile_definitions(latdem_cli PRIVATE LATDEM_WITH_MPI=1)
+endif()

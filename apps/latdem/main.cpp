@@ -20,6 +20,10 @@
 #include "latdem_io/lammps_export.hpp"
 #include "latdem_io/run_case.hpp"
 #include "latdem_io/study.hpp"
+#ifdef LATDEM_WITH_MPI
+#include "latdem_mpi/mpi_domain.hpp"
+#include "latdem_mpi/mpi_session.hpp"
+#endif
 
 namespace {
 
@@ -156,19 +160,32 @@ std::string quiet_result_line(const latdem::io::CaseSpec& spec, const nlohmann::
                      steps_run_text(summary), summary["wall_time_s"].get<double>(), result_values_text(summary));
 }
 
+/// This process's rank and the ranks of the run (1 without mpirun), and
+/// how to end them all.
+int g_rank = 0;
+int g_ranks = 1;
+void (*g_abort_all)(int status) = nullptr;
+
 /// Runs a command and turns what it throws into latdem's message on stderr
 /// and exit status: 2 for bad input, 3 for a blow-up, 1 for any other failure.
+/// Over MPI ranks, bad input and a blow-up happen on every rank alike and
+/// rank 0 says so; any other failure is one rank's, which says so and ends
+/// them all.
 template <class Command>
 int with_exit_status(Command&& command) {
   try {
     return command();
   } catch (const latdem::io::CaseError& e) {
-    fmt::print(stderr, "latdem: error: {}\n", e.what());
+    if (g_rank == 0) fmt::print(stderr, "latdem: error: {}\n", e.what());
     return kExitBadInput;
   } catch (const latdem::io::BlowUpError& e) {
-    fmt::print(stderr, "latdem: blow-up: {} (diagnostics in blowup.json)\n", e.what());
+    if (g_rank == 0) fmt::print(stderr, "latdem: blow-up: {} (diagnostics in blowup.json)\n", e.what());
     return kExitBlowUp;
   } catch (const std::exception& e) {
+    if (g_ranks > 1) {
+      fmt::print(stderr, "latdem: failed on rank {} of {}: {}; stopping every rank\n", g_rank, g_ranks, e.what());
+      if (g_abort_all != nullptr) g_abort_all(1);
+    }
     fmt::print(stderr, "latdem: failed: {}\n", e.what());
     return 1;
   }
@@ -266,6 +283,15 @@ int run_keys_command(const std::optional<std::string>& table) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef LATDEM_WITH_MPI
+  // Under mpirun: every rank parses and checks the case alike; rank 0 alone
+  // prints and writes the result folder.
+  static latdem::mpi::Session session(argc, argv);
+  g_rank = session.rank();
+  g_ranks = session.size();
+  g_abort_all = [](int status) { session.abort(status); };
+  if (g_rank != 0 && std::freopen("/dev/null", "w", stdout) == nullptr) return 1;
+#endif
   CLI::App app{"latdem: lattice discrete element method for 2D elastodynamics and brittle fracture"};
   app.set_version_flag("--version", std::string("latdem ") + LATDEM_VERSION);
   app.require_subcommand(1);
@@ -400,7 +426,38 @@ int main(int argc, char** argv) {
       return 0;
     }
 
+    latdem::io::RunOptions options;
+#ifdef LATDEM_WITH_MPI
+    if (session.size() > 1) {
+      if (const auto refusal = latdem::distributed_step_refusal(built.setup))
+        throw latdem::io::CaseError("mpirun -np " + std::to_string(session.size()), "", *refusal);
+      std::vector<latdem::NodeId> probes;
+      for (const auto& p : built.probes) probes.push_back(p.node);
+      try {
+        options.domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, built.setup.model, probes);
+      } catch (const std::invalid_argument& e) {
+        throw latdem::io::CaseError("mpirun -np " + std::to_string(session.size()), "", e.what());
+      }
+      options.writes_files = session.rank() == 0;
+      options.agree = [](bool mine) { return session.agree(mine); };
+      quiet = quiet || session.rank() != 0;
+    }
+    // Rank 0 prepares the folder; every rank learns whether it could.
+    std::optional<latdem::io::CaseError> unprepared;
+    if (!resuming && session.rank() == 0) {
+      try {
+        latdem::io::prepare_output_dir(spec.output_dir);
+      } catch (const latdem::io::CaseError& e) {
+        unprepared = e;
+      }
+    }
+    if (!session.all(!unprepared)) {
+      if (unprepared) throw *unprepared;
+      return kExitBadInput;
+    }
+#else
     if (!resuming) latdem::io::prepare_output_dir(spec.output_dir);
+#endif
     if (!quiet) {
       setup += fmt::format("output      {}\n", spec.output_dir.string());
       if (loaded) {
@@ -413,8 +470,7 @@ int main(int argc, char** argv) {
     if (loaded) {
       for (const auto& skipped : loaded->skipped) built.notices.push_back("skipped " + skipped);
     }
-    print_notices(built);
-    latdem::io::RunOptions options;
+    if (g_rank == 0) print_notices(built);
     if (!quiet && isatty(STDERR_FILENO)) options.progress = print_progress;
     options.checkpoint_every = checkpoint_every;
     options.checkpoint_seconds = checkpoint_seconds;

@@ -339,6 +339,7 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
       resume_(options.resume),
       columns_(io::history_columns(built_, sim_)),
       records_(std::make_unique<Records>(2 * (built_.probes.size() + sim_.walls().size()))) {
+  if (options.domain) sim_.set_domain(options.domain);  // before anything is written
   const bool files = !dir_.empty();
   // A resumed run keeps the resolved case it started with: its hash ties the checkpoints to it.
   case_hash_ = resume_ != nullptr ? resume_->case_hash : fnv1a64(resolved_.data(), resolved_.size());
@@ -403,7 +404,11 @@ void CaseRun::step() {
   const std::int64_t n = sim_.steps_done() + 1;
   const std::int64_t steps = built_.steps;
   const bool history_step = n % built_.history_every == 0 || n == steps;
+  const bool snapshot_step =
+      spec_.write_vtu && ((built_.snapshot_every > 0 && n % built_.snapshot_every == 0) || n == steps);
   sim_.step(history_step);
+  // Over MPI ranks, the whole state is made current where it is read whole.
+  if (history_step || snapshot_step || n % 1000 == 0) sim_.gather_state();
   observe(sim_, built_, observed_);
   r.averages.add(observed_, sim_.dt());
   if (r.fracture) r.fracture->after_step(sim_);
@@ -411,12 +416,12 @@ void CaseRun::step() {
   if (history_step || n % 1000 == 0)
     check_bounded(sim_, spec_.length + spec_.height, dir_, r.snapshots ? &*r.snapshots : nullptr);
   if (history_step) write_history_row();
-  if (r.snapshots && ((built_.snapshot_every > 0 && n % built_.snapshot_every == 0) || n == steps))
-    r.snapshots->write(sim_);
+  if (r.snapshots && snapshot_step) r.snapshots->write(sim_);
 }
 
 Checkpoint CaseRun::checkpoint() {
   Records& r = *records_;
+  sim_.gather_state();
   Checkpoint c;
   c.case_hash = case_hash_;
   c.simulation = sim_.state();
@@ -432,6 +437,7 @@ Checkpoint CaseRun::checkpoint() {
 }
 
 nlohmann::json CaseRun::summary(const std::string& status, double seconds) {
+  sim_.gather_state();
   return run_summary(spec_, built_, sim_, status, seconds, resume_, records_->averages,
                      records_->fracture ? &*records_->fracture : nullptr, dir_);
 }

@@ -38,6 +38,8 @@ class CaseRun {
     bool keep_history = false;
     /// Continue from this checkpoint instead of t = 0 (the folder's files are cut back to it).
     const Checkpoint* resume = nullptr;
+    /// The part of the lattice this process steps in a run over MPI ranks; null: all of it.
+    std::shared_ptr<StepDomain> domain;
   };
 
   /// `built.setup` moves into the simulation; the spec is copied.

@@ -54,8 +54,11 @@ void prepare_output_dir(const fs::path& dir, const std::string& marker, const st
 
 nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
-  CaseRun run(spec, std::move(built), {.dir = spec.output_dir, .keep_history = false, .resume = options.resume});
+  const fs::path dir = options.writes_files ? spec.output_dir : fs::path();
+  CaseRun run(spec, std::move(built),
+              {.dir = dir, .keep_history = false, .resume = options.resume, .domain = options.domain});
   const Simulation& sim = run.simulation();
+  const auto agree = [&](bool mine) { return options.agree ? options.agree(mine) : mine; };
   const auto start = Clock::now();
   auto last_report = start;
   auto last_checkpoint = start;
@@ -63,12 +66,15 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   std::string status = "completed";
   for (std::int64_t n = sim.steps_done() + 1; n <= steps; ++n) {
     run.step();
-    const bool stop = options.stop_requested != nullptr && options.stop_requested->load();
-    if (n < steps &&
-        (stop || (options.checkpoint_every > 0 && n % options.checkpoint_every == 0) ||
-         (options.checkpoint_seconds > 0 && (n & 63) == 0 &&
-          std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > options.checkpoint_seconds))) {
-      write_checkpoint(spec.output_dir, run.checkpoint());
+    // Over MPI ranks the stop is an agreement among them, looked at every 64 steps.
+    const bool stop = (!options.agree || (n & 63) == 0) &&
+                      agree(options.stop_requested != nullptr && options.stop_requested->load());
+    const bool by_time =
+        options.checkpoint_seconds > 0 && (n & 63) == 0 &&
+        agree(std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > options.checkpoint_seconds);
+    if (n < steps && (stop || (options.checkpoint_every > 0 && n % options.checkpoint_every == 0) || by_time)) {
+      const Checkpoint c = run.checkpoint();
+      if (options.writes_files) write_checkpoint(spec.output_dir, c);
       last_checkpoint = Clock::now();
       if (stop) {
         status = "interrupted";
@@ -87,7 +93,7 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   if (options.progress && status == "completed") options.progress({steps, steps, seconds});
 
   const nlohmann::json summary = run.summary(status, seconds);
-  write_file_atomically(spec.output_dir / "summary.json", summary.dump(2) + "\n");
+  if (options.writes_files) write_file_atomically(spec.output_dir / "summary.json", summary.dump(2) + "\n");
   return summary;
 }
 

@@ -3,6 +3,7 @@
 // resolved-case.toml, and VTU snapshots with PVD collections.
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -28,6 +29,14 @@ struct RunOptions {
   const Checkpoint* resume = nullptr;
   /// Set (by a signal handler) to stop after the current step with a checkpoint.
   const std::atomic<bool>* stop_requested = nullptr;
+  /// A run over MPI ranks (latdem_mpi): the part of the lattice this rank
+  /// steps; null: one process.
+  std::shared_ptr<StepDomain> domain;
+  /// Whether this process writes the result folder (rank 0 of a distributed run).
+  bool writes_files = true;
+  /// Rank 0's value of a decision every rank must take alike (stop, a
+  /// checkpoint by wall time); empty: this process's own.
+  std::function<bool(bool)> agree;
 };
 
 /// Checks that `dir` may receive results: it does not exist, is empty, or

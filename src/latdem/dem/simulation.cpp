@@ -9,6 +9,7 @@
 
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/spring_forces.hpp"
+#include "latdem/dem/step_domain.hpp"
 #include "latdem/dem/velocity_verlet.hpp"
 #include "latdem/fracture/linear_softening.hpp"
 
@@ -284,6 +285,37 @@ void Simulation::step_by_passes(bool want_energy) {
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
   // After the kick, as the fused step does: the same state, the same bits.
   account_breaks(pending.breaks_before, pending.softening_dissipation, StepStage::kicked);
+}
+
+std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup) {
+  const bool springs = !setup.internal_forces && setup.model.springs.size() > 0;
+  const bool rupture = !setup.model.springs.capacity.empty() || !setup.initially_broken.empty();
+  if (!springs || !setup.fused_step) return "a run over several processes needs the DEM's fused step (not the FEM)";
+  if (setup.damping != 0.0) return "a run over several processes has no viscous damping (time.damping) yet";
+  if (!setup.model.springs.critical_elongation.empty())
+    return "a run over several processes has no softening springs (fracture.softening) yet";
+  if (!setup.model.couplings.empty() && rupture)
+    return "a run over several processes cannot break triangle_springs yet";
+  if (setup.model.schedule.bands() < 2) return "a run over several processes needs a lattice of two bands or more";
+  return std::nullopt;
+}
+
+void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
+  if (!sweep_ || damping_ != 0.0 || !peak_elongation_.empty() || (!model_.couplings.empty() && !broken_.empty()))
+    throw std::invalid_argument("this run cannot be spread over processes (distributed_step_refusal says why)");
+  const std::size_t bands = band_node_begin_.size() - 1;
+  if (domain->first_band() >= domain->end_band() || domain->end_band() > bands)
+    throw std::invalid_argument("a domain's bands must be a non-empty range of the model's");
+  std::size_t load_nodes = 0;
+  for (const NodalLoad& load : loads_) load_nodes += load.nodes.size();
+  load_work_terms_.assign(load_nodes, 0.0);
+  domain_ = std::move(domain);
+}
+
+void Simulation::gather_state() {
+  if (!domain_) return;
+  domain_->gather_state(u_, v_, f_, broken_, peak_elongation_);
+  workspace_.broken_slot_current = false;  // other processes' breaks are in broken_ now
 }
 
 void Simulation::set_load_factor(std::size_t k, TimeFunction factor) {

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "latdem/core/threads.hpp"
 #include "latdem/dem/energy_accounts.hpp"
@@ -15,6 +17,10 @@
 #include "latdem/dem/nodal_load.hpp"
 #include "latdem/dem/rigid_wall.hpp"
 #include "latdem/fracture/tensile_rupture.hpp"
+
+namespace latdem {
+class StepDomain;
+}
 
 namespace latdem {
 
@@ -58,6 +64,11 @@ struct SimulationState {
   std::vector<double> peak_elongation;  ///< softening springs only, m
 };
 
+/// Why a run of `setup` cannot be spread over processes yet (the FEM,
+/// viscous damping, softening springs, breakable triangle_springs), or
+/// nothing when it can.
+std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup);
+
 class Simulation {
  public:
   /// Starts at t = 0 at rest (but for setup.initial_velocities) with the walls at their t = 0 positions. Throws
@@ -77,6 +88,15 @@ class Simulation {
   std::span<Vec2> mutable_displacement() { return u_; }
   std::span<Vec2> mutable_velocity() { return v_; }
   void refresh();
+  /// Steps only the bands `domain` gives this process (step_domain.hpp),
+  /// for a run spread over processes. Throws std::invalid_argument for what
+  /// the distributed step does not do yet (distributed_step_refusal).
+  void set_domain(std::shared_ptr<StepDomain> domain);
+  [[nodiscard]] bool distributed() const { return domain_ != nullptr; }
+  /// Makes the whole state (u, v, f, broken flags, peak elongations) current
+  /// on every process before it is read as a whole; alone, does nothing.
+  /// Every process calls it at the same steps.
+  void gather_state();
   /// Replaces load k's factor of time (setup.loads order) from the next
   /// step on: a load driven from outside the engine (the Python module's
   /// load hooks) is given piece by piece. The force now is not recomputed;
@@ -158,6 +178,8 @@ class Simulation {
 
   LatticeModel model_;
   std::shared_ptr<const InternalForces> internal_forces_;
+  std::shared_ptr<StepDomain> domain_;
+  std::vector<double> load_work_terms_;  ///< per load particle, with a domain
   std::vector<RigidWall> walls_;
   std::vector<NodalLoad> loads_;
   double dt_;

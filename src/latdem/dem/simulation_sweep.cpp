@@ -21,6 +21,7 @@
 #include <cstring>
 
 #include "latdem/dem/simulation.hpp"
+#include "latdem/dem/step_domain.hpp"
 #include "latdem/dem/velocity_verlet.hpp"
 
 namespace latdem {
@@ -31,18 +32,32 @@ void Simulation::step_by_sweep(bool want_energy) {
   const double keep = 1.0 - damping_ * half_dt;
   // The loads' work uses the drift velocity v_{n+1/2} of their particles:
   // computed here, ahead of the kick, exactly as the kick will compute it.
+  // Over several processes each term comes from its particle's process, and
+  // the sum, in the same order, once every term is in (complete_step).
+  const NodeId owned_begin = domain_ ? band_node_begin_[domain_->first_band()] : 0;
+  const NodeId owned_end = domain_ ? band_node_begin_[domain_->end_band()] : static_cast<NodeId>(u_.size());
   double load_work = 0.0;
+  std::size_t term = 0;
   for (const NodalLoad& load : loads_) {
     const Vec2 mean = 0.5 * (load.force_at(t_before) + load.force_at(static_cast<double>(steps_ + 1) * dt_));
-    for (std::size_t k = 0; k < load.nodes.size(); ++k) {
+    for (std::size_t k = 0; k < load.nodes.size(); ++k, ++term) {
       const NodeId node = load.nodes[k];
+      if (domain_ && (node < owned_begin || node >= owned_end)) {
+        load_work_terms_[term] = 0.0;
+        continue;
+      }
       const Vec2 force = load.on(k, mean);
       const double a = half_dt * model_.inverse_mass[node];
       const double vx = keep * v_[node].x + a * f_[node].x, vy = keep * v_[node].y + a * f_[node].y;
-      load_work += dt_ * (force.x * free_[node].x * vx + force.y * free_[node].y * vy);
+      const double w = dt_ * (force.x * free_[node].x * vx + force.y * free_[node].y * vy);
+      if (domain_) {
+        load_work_terms_[term] = w;
+      } else {
+        load_work += w;
+      }
     }
   }
-  energy_.external_work += load_work;
+  if (!domain_) energy_.external_work += load_work;
   ++steps_;
   time_ = static_cast<double>(steps_) * dt_;
   reactions_before_ = reactions_;
@@ -94,7 +109,31 @@ void Simulation::step_by_sweep(bool want_energy) {
   };
 
   const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(omp_get_max_threads()), bands / 2);
-  if (threads > 1 && model_.node_count() >= parallel_from_particles_) {
+  if (domain_) {
+    // This process's bands [g0, g1): the edge bands drift first, so that
+    // their halo travels while the interior forces are computed; the
+    // crossings at the edges wait for the neighbours' halo.
+    const std::size_t g0 = domain_->first_band(), g1 = domain_->end_band();
+    start_band(g0);
+    if (g1 - 1 > g0) start_band(g1 - 1);
+    domain_->start_halo(u_, v_);
+    for (std::size_t b = g0; b < g1; ++b) {
+      if (b + 1 < g1 - 1) start_band(b + 1);
+      pass.inside(b);
+      if (b > g0) {
+        pass.crossing(b - 1);
+        if (b - 1 > g0 || g0 == 0) finish_band(b - 1);
+      }
+    }
+    domain_->finish_halo();
+    if (g0 > 0) pass.crossing(g0 - 1);
+    if (g1 < bands) pass.crossing(g1 - 1);
+    if (g0 > 0) finish_band(g0);
+    if (g1 - 1 > g0 || (g0 == 0 && g1 - 1 == g0)) finish_band(g1 - 1);
+    domain_->complete_step(workspace_.slots, band_reactions_, reaction_stride(), load_work_terms_, u_);
+    for (const double w : load_work_terms_) load_work += w;
+    energy_.external_work += load_work;
+  } else if (threads > 1 && model_.node_count() >= parallel_from_particles_) {
 #pragma omp parallel num_threads(static_cast <int>(threads))
     {
       const auto t = static_cast<std::size_t>(omp_get_thread_num());

@@ -1,0 +1,47 @@
+#pragma once
+// What a distributed run gives the fused step (latdem_mpi): the bands this
+// process owns, the halo of its two boundaries, and the completion of what
+// the other processes computed. Every process calls these at the same points
+// of every step, in the same order, so each particle still gets its forces
+// in the serial order and every sum is taken in the serial order: the
+// results are bitwise those of one process. The engine itself stays free of
+// MPI.
+//
+// A process steps its bands [first_band, end_band) and the two boundary
+// crossings beside them (the one below is computed by both neighbours, each
+// for its own particles); it reads the u and v of the neighbours' particles
+// those crossings touch (the halo, exchanged after the edge bands' drift
+// while the interior forces are computed) and nothing else of theirs. Its
+// arrays have the size of the whole lattice; the entries of other processes'
+// particles are stale between gather_state() calls.
+#include <cstdint>
+#include <span>
+
+#include "latdem/core/vec2.hpp"
+#include "latdem/dem/lattice_forces.hpp"
+
+namespace latdem {
+
+class StepDomain {
+ public:
+  virtual ~StepDomain() = default;
+  [[nodiscard]] virtual std::size_t first_band() const = 0;
+  [[nodiscard]] virtual std::size_t end_band() const = 0;
+  /// Starts sending this process's halo nodes' u and v to its neighbours and
+  /// receiving theirs into u and v.
+  virtual void start_halo(std::span<Vec2> u, std::span<Vec2> v) = 0;
+  /// Returns when the neighbours' halo has arrived.
+  virtual void finish_halo() = 0;
+  /// After this process's bands are done: fills the force pass's slots
+  /// (inside slots per band, then crossing slots per boundary) and the band
+  /// reactions (`stride` entries per band) that other processes own; sums
+  /// the load work terms (each owned by one process, zero elsewhere) over
+  /// the processes; and gives every process the u of the watched particles.
+  virtual void complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions,
+                             std::size_t stride, std::span<double> load_work_terms, std::span<Vec2> u) = 0;
+  /// Makes u, v, f, the broken flags and the peak elongations whole on every process.
+  virtual void gather_state(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f,
+                            std::span<std::uint8_t> broken, std::span<double> peak_elongation) = 0;
+};
+
+}  // namespace latdem

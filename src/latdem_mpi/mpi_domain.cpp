@@ -1,0 +1,226 @@
+#include "latdem_mpi/mpi_domain.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+namespace latdem::mpi {
+
+namespace {
+
+/// Doubles per break in the completion message: time, spring, force, energy
+/// (a spring id is exact in a double).
+constexpr std::size_t kBreakDoubles = 4;
+
+int as_int(std::size_t n) {
+  if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw std::length_error("an MPI message of more than 2^31 elements");
+  return static_cast<int>(n);
+}
+
+}  // namespace
+
+std::vector<std::size_t> slab_bands(const BandSchedule& schedule, int ranks) {
+  const std::size_t bands = schedule.bands();
+  if (ranks < 1) throw std::invalid_argument("at least one rank");
+  if (static_cast<std::size_t>(ranks) > bands) {
+    throw std::invalid_argument(
+        fmt::format("{} ranks for a lattice of {} slabs (bands): run on at most {} ranks", ranks, bands, bands));
+  }
+  // Rank r starts at the first band whose particles reach r/ranks of them
+  // all, each rank keeping at least one band.
+  const double nodes = static_cast<double>(schedule.node_begin.back());
+  std::vector<std::size_t> first(static_cast<std::size_t>(ranks) + 1, 0);
+  first.back() = bands;
+  for (std::size_t r = 1; r < static_cast<std::size_t>(ranks); ++r) {
+    const double target = nodes * static_cast<double>(r) / ranks;
+    std::size_t b = first[r - 1] + 1;
+    while (b < bands - (static_cast<std::size_t>(ranks) - r) && static_cast<double>(schedule.node_begin[b]) < target)
+      ++b;
+    first[r] = b;
+  }
+  return first;
+}
+
+BoundaryHalo boundary_halo(const LatticeModel& m, std::size_t b) {
+  const BandSchedule& s = m.schedule;
+  const NodeId cut = s.node_begin[b + 1];
+  BoundaryHalo h{cut, cut, cut, cut};
+  const auto touch = [&](NodeId n) {
+    if (n < cut) {
+      h.below_begin = std::min(h.below_begin, n);
+    } else {
+      h.above_end = std::max(h.above_end, static_cast<NodeId>(n + 1));
+    }
+  };
+  for (std::size_t e = s.spring_last_row[b]; e < s.spring_begin[b + 1]; ++e) {
+    touch(m.springs.node_i[e]);
+    touch(m.springs.node_j[e]);
+  }
+  for (std::size_t t = s.triangle_last_row[b]; t < s.triangle_begin[b + 1]; ++t) {
+    if (!m.area.empty())
+      for (int k = 0; k < 3; ++k) touch(m.area.nodes[3 * t + static_cast<std::size_t>(k)]);
+    if (!m.couplings.empty())
+      for (int k = 0; k < 3; ++k) {
+        const SpringId e = m.couplings.springs[3 * t + static_cast<std::size_t>(k)];
+        touch(m.springs.node_i[e]);
+        touch(m.springs.node_j[e]);
+      }
+  }
+  return h;
+}
+
+MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeId> watched)
+    : comm_(comm), watched_(std::move(watched)) {
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &size_);
+  if (model.schedule.empty()) throw std::invalid_argument("this model has no bands to share among ranks");
+  bands_ = model.schedule.bands();
+  first_ = slab_bands(model.schedule, size_);
+  node_begin_ = model.schedule.node_begin;
+  spring_begin_ = model.schedule.spring_begin;
+  if (first_band() > 0) below_ = boundary_halo(model, first_band() - 1);
+  if (end_band() < bands_) above_ = boundary_halo(model, end_band() - 1);
+  counts_.resize(static_cast<std::size_t>(size_));
+  displacements_.resize(static_cast<std::size_t>(size_));
+}
+
+int MpiDomain::owner_of_band(std::size_t b) const {
+  return static_cast<int>(std::upper_bound(first_.begin(), first_.end(), b) - first_.begin()) - 1;
+}
+
+NodeId MpiDomain::node_begin_of(int rank) const {
+  return node_begin_[first_[static_cast<std::size_t>(rank)]];
+}
+
+std::size_t MpiDomain::spring_begin_of(int rank) const {
+  return spring_begin_[first_[static_cast<std::size_t>(rank)]];
+}
+
+void MpiDomain::start_halo(std::span<Vec2> u, std::span<Vec2> v) {
+  requests_.clear();
+  const auto post = [&](bool receive, NodeId begin, NodeId end, int peer) {
+    if (end <= begin) return;
+    const int count = as_int(2 * static_cast<std::size_t>(end - begin));
+    for (int field = 0; field < 2; ++field) {
+      double* data = &(field == 0 ? u : v)[begin].x;
+      MPI_Request& r = requests_.emplace_back();
+      if (receive) {
+        MPI_Irecv(data, count, MPI_DOUBLE, peer, field, comm_, &r);
+      } else {
+        MPI_Isend(data, count, MPI_DOUBLE, peer, field, comm_, &r);
+      }
+    }
+  };
+  if (first_band() > 0) {
+    post(true, below_.below_begin, below_.below_end, rank_ - 1);
+    post(false, below_.above_begin, below_.above_end, rank_ - 1);
+  }
+  if (end_band() < bands_) {
+    post(true, above_.above_begin, above_.above_end, rank_ + 1);
+    post(false, above_.below_begin, above_.below_end, rank_ + 1);
+  }
+}
+
+void MpiDomain::finish_halo() {
+  MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+  requests_.clear();
+}
+
+void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions,
+                              std::size_t stride, std::span<double> load_work_terms, std::span<Vec2> u) {
+  // What rank r owns, in the order it is packed: its bands' inside slots,
+  // its crossing slots (the boundary above each of its bands but the last
+  // band's), its bands' reactions, its watched particles' u.
+  const auto owned_slots = [&](int r, auto&& visit) {
+    const std::size_t g0 = first_[static_cast<std::size_t>(r)], g1 = first_[static_cast<std::size_t>(r) + 1];
+    for (std::size_t b = g0; b < g1; ++b) visit(slots[b]);
+    for (std::size_t b = g0; b < g1 && b + 1 < bands_; ++b) visit(slots[bands_ + b]);
+  };
+  const auto owns_node = [&](int r, NodeId n) { return n >= node_begin_of(r) && n < node_begin_of(r + 1); };
+  send_.clear();
+  owned_slots(rank_, [&](const ForceWorkspace::Slot& s) {
+    send_.push_back(s.energy);
+    send_.push_back(s.softening_dissipation);
+    send_.push_back(static_cast<double>(s.breaks.size()));
+    for (const SpringBreak& b : s.breaks) send_.insert(send_.end(), {b.time, double(b.spring), b.force, b.energy});
+  });
+  for (std::size_t k = first_band() * stride; k < end_band() * stride; ++k) {
+    send_.push_back(band_reactions[k].x);
+    send_.push_back(band_reactions[k].y);
+  }
+  for (const NodeId n : watched_) {
+    if (!owns_node(rank_, n)) continue;
+    send_.push_back(u[n].x);
+    send_.push_back(u[n].y);
+  }
+  const int mine = as_int(send_.size());
+  MPI_Allgather(&mine, 1, MPI_INT, counts_.data(), 1, MPI_INT, comm_);
+  std::size_t total = 0;
+  for (int r = 0; r < size_; ++r) {
+    displacements_[static_cast<std::size_t>(r)] = as_int(total);
+    total += static_cast<std::size_t>(counts_[static_cast<std::size_t>(r)]);
+  }
+  receive_.resize(total);
+  MPI_Allgatherv(send_.data(), mine, MPI_DOUBLE, receive_.data(), counts_.data(), displacements_.data(), MPI_DOUBLE,
+                 comm_);
+  if (!load_work_terms.empty()) {
+    // Each term is nonzero on one rank at most: the sum is that term, exactly.
+    MPI_Allreduce(MPI_IN_PLACE, load_work_terms.data(), as_int(load_work_terms.size()), MPI_DOUBLE, MPI_SUM, comm_);
+  }
+  for (int r = 0; r < size_; ++r) {
+    if (r == rank_) continue;
+    const double* p = receive_.data() + displacements_[static_cast<std::size_t>(r)];
+    owned_slots(r, [&](ForceWorkspace::Slot& s) {
+      s.energy = *p++;
+      s.softening_dissipation = *p++;
+      const auto n = static_cast<std::size_t>(*p++);
+      s.breaks.resize(n);
+      for (SpringBreak& b : s.breaks) {
+        b = {p[0], static_cast<std::uint32_t>(p[1]), p[2], p[3]};
+        p += kBreakDoubles;
+      }
+    });
+    const std::size_t g0 = first_[static_cast<std::size_t>(r)], g1 = first_[static_cast<std::size_t>(r) + 1];
+    for (std::size_t k = g0 * stride; k < g1 * stride; ++k) {
+      band_reactions[k] = {p[0], p[1]};
+      p += 2;
+    }
+    for (const NodeId n : watched_) {
+      if (!owns_node(r, n)) continue;
+      u[n] = {p[0], p[1]};
+      p += 2;
+    }
+  }
+}
+
+void MpiDomain::gather_state(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f, std::span<std::uint8_t> broken,
+                             std::span<double> peak_elongation) {
+  const auto gather = [&](void* data, MPI_Datatype type, std::size_t per_item, auto begin_of) {
+    for (int r = 0; r < size_; ++r) {
+      displacements_[static_cast<std::size_t>(r)] = as_int(per_item * begin_of(r));
+      counts_[static_cast<std::size_t>(r)] = as_int(per_item * (begin_of(r + 1) - begin_of(r)));
+    }
+    MPI_Allgatherv(MPI_IN_PLACE, 0, type, data, counts_.data(), displacements_.data(), type, comm_);
+  };
+  const auto node_begin = [&](int r) { return static_cast<std::size_t>(node_begin_of(r)); };
+  for (std::span<Vec2> a : {u, v, f}) gather(&a.data()->x, MPI_DOUBLE, 2, node_begin);
+  const auto spring_begin = [&](int r) { return spring_begin_of(r); };
+  if (!broken.empty()) gather(broken.data(), MPI_BYTE, 1, spring_begin);
+  if (!peak_elongation.empty()) gather(peak_elongation.data(), MPI_DOUBLE, 1, spring_begin);
+}
+
+std::size_t MpiDomain::halo_bytes_per_step() const {
+  std::size_t nodes = 0;
+  if (first_band() > 0) nodes += below_.above_end - below_.above_begin;
+  if (end_band() < bands_) nodes += above_.below_end - above_.below_begin;
+  return nodes * 2 * sizeof(Vec2);  // u and v
+}
+
+int MpiDomain::halo_messages_per_step() const {
+  return 2 * ((first_band() > 0 ? 1 : 0) + (end_band() < bands_ ? 1 : 0));
+}
+
+}  // namespace latdem::mpi

@@ -1,0 +1,67 @@
+#pragma once
+// A run over MPI ranks, each stepping a slab of the lattice's bands
+// (band_schedule.hpp) and exchanging its halo with its two neighbours
+// (step_domain.hpp says what the step asks of it). The slabs are whole bands,
+// so every particle gets its forces in the serial order and every sum is
+// taken in the serial order: the run is bitwise the serial one for any
+// number of ranks.
+#include <mpi.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "latdem/dem/lattice_model.hpp"
+#include "latdem/dem/step_domain.hpp"
+
+namespace latdem::mpi {
+
+/// The bands each of `ranks` ranks steps: rank r has [first[r], first[r+1]),
+/// about the same number of particles each. Throws std::invalid_argument
+/// when there are more ranks than bands.
+std::vector<std::size_t> slab_bands(const BandSchedule& schedule, int ranks);
+
+/// The particles of the neighbour across boundary b (between bands b and b+1)
+/// that crossing(b) reads: [begin, end) below the boundary (band b's) and above it (band b+1's).
+struct BoundaryHalo {
+  NodeId below_begin = 0, below_end = 0;
+  NodeId above_begin = 0, above_end = 0;
+};
+BoundaryHalo boundary_halo(const LatticeModel& model, std::size_t boundary);
+
+class MpiDomain : public StepDomain {
+ public:
+  /// `watched`: the particles whose u every rank needs after every step (the probes).
+  MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeId> watched);
+
+  [[nodiscard]] std::size_t first_band() const override { return first_[static_cast<std::size_t>(rank_)]; }
+  [[nodiscard]] std::size_t end_band() const override { return first_[static_cast<std::size_t>(rank_) + 1]; }
+  void start_halo(std::span<Vec2> u, std::span<Vec2> v) override;
+  void finish_halo() override;
+  void complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
+                     std::span<double> load_work_terms, std::span<Vec2> u) override;
+  void gather_state(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f, std::span<std::uint8_t> broken,
+                    std::span<double> peak_elongation) override;
+
+  /// Bytes and messages this rank sends per step in the halo and in complete_step (without breaks).
+  [[nodiscard]] std::size_t halo_bytes_per_step() const;
+  [[nodiscard]] int halo_messages_per_step() const;
+
+ private:
+  [[nodiscard]] int owner_of_band(std::size_t b) const;
+  [[nodiscard]] NodeId node_begin_of(int rank) const;
+  [[nodiscard]] std::size_t spring_begin_of(int rank) const;
+
+  MPI_Comm comm_;
+  int rank_ = 0, size_ = 1;
+  std::size_t bands_ = 0;
+  std::vector<std::size_t> first_;  ///< per rank, then bands
+  std::vector<NodeId> node_begin_;  ///< the schedule's
+  std::vector<std::size_t> spring_begin_;
+  BoundaryHalo below_, above_;  ///< of this rank's lower and upper boundaries
+  std::vector<NodeId> watched_;
+  std::vector<MPI_Request> requests_;
+  std::vector<double> send_, receive_;
+  std::vector<int> counts_, displacements_;
+};
+
+}  // namespace latdem::mpi
