@@ -7,5 +7,6 @@ scripts/install-deps.sh
 # whichever python3 comes first on PATH.
 python=()
 [ -x /usr/bin/python3 ] && python=(-DPython3_EXECUTABLE=/usr/bin/python3)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${python[@]}" >/dev/null
+# With MPI (mpirun -np N latdem run, docs/parallel.md): Debian's Open MPI.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DLATDEM_MPI=ON "${python[@]}" >/dev/null
 cmake --build build -j"$(nproc)" "$@"

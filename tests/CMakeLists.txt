@@ -33,3 +33,10 @@ if(LATDEM_PYTHON)
   set_tests_properties(python.pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LATDEM_BINARY=$<TARGET_FILE:latdem_cli>")
 endif()
+
+# Runs over MPI ranks (tests/mpi, pytest driving mpirun), where MPI is built.
+if(LATDEM_MPI)
+  find_package(Python3 COMPONENTS Interpreter)
+  add_test(NAME mpi.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/mpi)
+  set_tests_properties(mpi.pytest PROPERTIES ENVIRONMENT "LATDEM_BINARY=$<TARGET_FILE:latdem_cli>")
+endif()

@@ -67,8 +67,8 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   for (std::int64_t n = sim.steps_done() + 1; n <= steps; ++n) {
     run.step();
     // Over MPI ranks the stop is an agreement among them, looked at every 64 steps.
-    const bool stop = (!options.agree || (n & 63) == 0) &&
-                      agree(options.stop_requested != nullptr && options.stop_requested->load());
+    const bool stop =
+        (!options.agree || (n & 63) == 0) && agree(options.stop_requested != nullptr && options.stop_requested->load());
     const bool by_time =
         options.checkpoint_seconds > 0 && (n & 63) == 0 &&
         agree(std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > options.checkpoint_seconds);

@@ -129,8 +129,8 @@ void MpiDomain::finish_halo() {
   requests_.clear();
 }
 
-void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions,
-                              std::size_t stride, std::span<double> load_work_terms, std::span<Vec2> u) {
+void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
+                              std::span<double> load_work_terms, std::span<Vec2> u) {
   // What rank r owns, in the order it is packed: its bands' inside slots,
   // its crossing slots (the boundary above each of its bands but the last
   // band's), its bands' reactions, its watched particles' u.

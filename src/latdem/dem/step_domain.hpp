@@ -37,11 +37,11 @@ class StepDomain {
   /// reactions (`stride` entries per band) that other processes own; sums
   /// the load work terms (each owned by one process, zero elsewhere) over
   /// the processes; and gives every process the u of the watched particles.
-  virtual void complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions,
-                             std::size_t stride, std::span<double> load_work_terms, std::span<Vec2> u) = 0;
+  virtual void complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
+                             std::span<double> load_work_terms, std::span<Vec2> u) = 0;
   /// Makes u, v, f, the broken flags and the peak elongations whole on every process.
-  virtual void gather_state(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f,
-                            std::span<std::uint8_t> broken, std::span<double> peak_elongation) = 0;
+  virtual void gather_state(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f, std::span<std::uint8_t> broken,
+                            std::span<double> peak_elongation) = 0;
 };
 
 }  // namespace latdem

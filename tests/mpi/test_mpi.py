@@ -1,0 +1,141 @@
+"""mpirun -np N latdem run as a specification: on any number of ranks the
+run is bitwise the serial one (history.csv, breaks.csv, crack.csv,
+summary.json less its wall time, the VTU snapshots), with breaks across the
+ranks' boundaries, area terms, edge couplings and loads; a run resumes on
+another number of ranks with the same bits; bad input and too many ranks are
+refused once, by rank 0, with exit 2 on every rank. Run by ctest (mpi.pytest)
+with LATDEM_BINARY set to bin/latdem. Small lattices: CI has two cores."""
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+LATDEM = os.environ.get("LATDEM_BINARY", str(ROOT / "build/bin/latdem"))
+PLATE = ROOT / "cases/plate-elastic.toml"
+FRACTURE = ROOT / "cases/plate-fracture-homogeneous.toml"
+RANDOM = ROOT / "cases/plate-elastic-random.toml"
+FRACTURE_REDUCED = ["lattice.subdivisions=60", "lattice.rows=19", "defects[0].radius=0.0167",
+                    "defects[0].centre=[0.2, 0.05196152422706632]", "fracture.strength=40e6",
+                    "time.end_time=2.5e-3", "time.safety=0.1"]
+# More ranks than cores: let a waiting rank give its core away instead of spinning.
+ENV = {**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+       "OMPI_MCA_mpi_yield_when_idle": "1", "OMPI_MCA_rmaps_base_oversubscribe": "1", "OMP_NUM_THREADS": "1"}
+
+
+def sets(overrides):
+    return [a for o in overrides for a in ("--set", o)]
+
+
+def latdem(args, ranks=None, check=True):
+    command = ([LATDEM] if ranks is None else ["mpirun", "-np", str(ranks), LATDEM]) + [str(a) for a in args]
+    done = subprocess.run(command, env=ENV, capture_output=True, text=True, timeout=600)
+    if check and done.returncode != 0:
+        raise AssertionError(f"{command} exited {done.returncode}:\n{done.stdout}\n{done.stderr}")
+    return done
+
+
+def same_results(serial, parallel):
+    for name in ("history.csv", "breaks.csv", "crack.csv"):
+        if (serial / name).exists():
+            assert (parallel / name).read_bytes() == (serial / name).read_bytes(), name
+    drop = ("wall_time_s", "particle_steps_per_second", "threads", "threads_available")
+    a, b = (json.loads((d / "summary.json").read_text()) for d in (serial, parallel))
+    assert {k: v for k, v in a.items() if k not in drop} == {k: v for k, v in b.items() if k not in drop}
+    vtus = sorted((serial / "vtu").glob("*.vtu"))
+    for v in vtus:
+        assert (parallel / "vtu" / v.name).read_bytes() == v.read_bytes(), v.name
+
+
+def run_both(tmp_path, case, overrides, ranks):
+    serial, parallel = tmp_path / "serial", tmp_path / f"np{ranks}"
+    latdem(["run", case, "-q", "--out", serial, *sets(overrides)])
+    latdem(["run", case, "-q", "--out", parallel, *sets(overrides)], ranks=ranks)
+    return serial, parallel
+
+
+@pytest.mark.parametrize("ranks", [1, 2, 3, 4])
+def test_the_elastic_plate_is_bitwise_the_serial_run_on_any_ranks(tmp_path, ranks):
+    serial, parallel = run_both(tmp_path, PLATE, ["time.steps=3000", "output.snapshot_interval=2e-5"], ranks)
+    same_results(serial, parallel)
+    assert len(list((serial / "vtu").glob("particles_*.vtu"))) >= 4
+
+
+@pytest.mark.parametrize("ranks", [2, 3])
+def test_a_fracture_run_breaks_across_the_ranks_boundaries_bitwise(tmp_path, ranks):
+    serial, parallel = run_both(tmp_path, FRACTURE, FRACTURE_REDUCED, ranks)
+    same_results(serial, parallel)
+    rows = (serial / "breaks.csv").read_text().splitlines()[1:]
+    ys = [float(r.split(",")[5]) for r in rows]
+    # Breaks all over the plate's height: in every rank's slab of rows.
+    assert len(ys) > 500 and min(ys) < 0.02 and max(ys) > 0.08
+
+
+def test_area_terms_are_bitwise_the_serial_run(tmp_path):
+    serial, parallel = run_both(tmp_path, PLATE, ["time.steps=1500", "springs.model=central_area",
+                                                  "material.poisson_ratio=0.25"], 2)
+    same_results(serial, parallel)
+
+
+def test_triangle_springs_on_the_hex_lattice_are_bitwise_the_serial_run(tmp_path):
+    # The edge couplings of the crossing triangles, across the ranks' boundaries.
+    serial, parallel = run_both(tmp_path, PLATE, ["time.steps=1500", "springs.model=triangle_springs",
+                                                  "material.poisson_ratio=0.25"], 3)
+    same_results(serial, parallel)
+
+
+def test_loads_spanning_ranks_are_bitwise_the_serial_run(tmp_path):
+    case = tmp_path / "loaded.toml"
+    case.write_text(PLATE.read_text() + '\n[[loads]]\nname = "P"\nnodes = "top"\nforce = [0.0, -50.0]\n'
+                    'factor = [[0.0, 0.0], [1.0e-4, 1.0]]\n\n[[loads]]\nname = "S"\nnodes = "left"\n'
+                    'force = [0.0, 20.0]\n')
+    serial, parallel = run_both(tmp_path, case, ["time.steps=1500"], 3)
+    same_results(serial, parallel)
+
+
+def test_a_run_resumes_on_another_number_of_ranks_bitwise(tmp_path):
+    overrides = FRACTURE_REDUCED
+    serial = tmp_path / "serial"
+    latdem(["run", FRACTURE, "-q", "--out", serial, *sets(overrides)])
+    run = tmp_path / "run"
+    latdem(["run", FRACTURE, "-q", "--out", run, "--checkpoint-every", "4000", *sets(overrides)], ranks=2)
+    checkpoints = sorted((run / "checkpoints").glob("checkpoint-*.lck"))
+    assert [c.name for c in checkpoints] == ["checkpoint-000000004000.lck", "checkpoint-000000008000.lck"]
+    # The newest checkpoint is step 8000: three ranks go on from there, cutting the files back to it.
+    done = latdem(["run", "--resume", run, "-q"], ranks=3)
+    assert "resumed from step 8000" in done.stdout
+    # Its summary says where it came from and that it resumed; the rest is the serial run's.
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["resumed_from_step"] == 8000
+    summary.update(resumed_from_step=None, case=json.loads((serial / "summary.json").read_text())["case"])
+    (run / "summary.json").write_text(json.dumps(summary))
+    same_results(serial, run)
+
+
+def test_bad_input_is_refused_once_with_exit_2_on_every_rank(tmp_path):
+    done = latdem(["run", PLATE, "-q", "--out", tmp_path / "x", "--set", "material.poisson_ratio=0.7"], ranks=3,
+                  check=False)
+    assert done.returncode == 2
+    assert done.stderr.count("material.poisson_ratio: must be") == 1, done.stderr
+    assert not (tmp_path / "x").exists()
+
+
+def test_more_ranks_than_slabs_is_a_clear_error(tmp_path):
+    # 5 rows make two bands of at least two rows: two slabs at most.
+    done = latdem(["run", PLATE, "-q", "--out", tmp_path / "x", "--set", "lattice.rows=5"], ranks=3, check=False)
+    assert done.returncode == 2
+    assert done.stderr.count("3 ranks for a lattice of 2 slabs") == 1, done.stderr
+    assert not (tmp_path / "x").exists()
+
+
+@pytest.mark.parametrize("case, overrides, why", [
+    (PLATE, ["solver=fem"], "not the FEM"),
+    (PLATE, ["time.damping=100.0"], "no viscous damping"),
+    (RANDOM, [], "irregular (random or meshed) lattice"),
+], ids=["fem", "damping", "random"])
+def test_what_does_not_run_over_ranks_yet_is_refused(tmp_path, case, overrides, why):
+    done = latdem(["run", case, "-q", "--out", tmp_path / "x", *sets(overrides)], ranks=2, check=False)
+    assert done.returncode == 2 and done.stderr.count(why) == 1, done.stderr
+    assert not (tmp_path / "x").exists()
