@@ -139,3 +139,26 @@ def test_what_does_not_run_over_ranks_yet_is_refused(tmp_path, case, overrides, 
     done = latdem(["run", case, "-q", "--out", tmp_path / "x", *sets(overrides)], ranks=2, check=False)
     assert done.returncode == 2 and done.stderr.count(why) == 1, done.stderr
     assert not (tmp_path / "x").exists()
+
+
+def test_a_killed_rank_stops_the_job_and_resume_continues_bitwise(tmp_path):
+    import signal
+    import time
+    serial = tmp_path / "serial"
+    latdem(["run", PLATE, "-q", "--out", serial])
+    run = tmp_path / "run"
+    job = subprocess.Popen(["mpirun", "-np", "2", LATDEM, "run", str(PLATE), "-q", "--out", str(run),
+                            "--checkpoint-every", "5000"], env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True)
+    deadline = time.monotonic() + 120
+    while not list((run / "checkpoints").glob("*.lck")) and time.monotonic() < deadline and job.poll() is None:
+        time.sleep(0.01)
+    ranks = subprocess.run(["pgrep", "-P", str(job.pid)], capture_output=True, text=True).stdout.split()
+    assert job.poll() is None and len(ranks) == 2, "the run ended before a checkpoint could be awaited"
+    os.kill(int(ranks[-1]), signal.SIGKILL)
+    _, err = job.communicate(timeout=120)
+    assert job.returncode != 0
+    assert "exited on signal 9" in err  # mpirun's word: the whole job stopped
+    done = latdem(["run", "--resume", run, "-q"], ranks=3)
+    assert "resumed from step" in done.stdout
+    assert (run / "history.csv").read_bytes() == (serial / "history.csv").read_bytes()
