@@ -433,11 +433,14 @@ int main(int argc, char** argv) {
         throw latdem::io::CaseError("mpirun -np " + std::to_string(session.size()), "", *refusal);
       std::vector<latdem::NodeId> probes;
       for (const auto& p : built.probes) probes.push_back(p.node);
+      std::shared_ptr<latdem::mpi::MpiDomain> domain;
       try {
-        options.domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, built.setup.model, probes);
+        domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, built.setup.model, probes);
       } catch (const std::invalid_argument& e) {
         throw latdem::io::CaseError("mpirun -np " + std::to_string(session.size()), "", e.what());
       }
+      if (!quiet) setup += fmt::format("mpi         {}\n", domain->describe(built.setup.walls.size()));
+      options.domain = domain;
       options.writes_files = session.rank() == 0;
       options.agree = [](bool mine) { return session.agree(mine); };
       quiet = quiet || session.rank() != 0;

@@ -21,7 +21,7 @@ echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores
 printf "| particles | how | step loop (s) | ns per particle-step | history equal to 1 thread |\n|---|---|---|---|---|\n"
 for n in "${sizes[@]}"; do
   case_args=(run cases/plate-elastic.toml -q --set "lattice.subdivisions=$n" --set "time.steps=$steps"
-             --set output.vtu=false --set output.history_interval=1.0)
+             --set output.vtu=false --set output.history_interval=1.0 --set time.dt=auto)
   particles=$("$latdem" check cases/plate-elastic.toml --set "lattice.subdivisions=$n" | sed -n "s/^counts *\([0-9]*\) particles.*/\1/p")
   for how in "1 thread" "2 threads" "mpirun -np 1" "mpirun -np 2"; do
     out="$tmp/$n-${how// /_}"

@@ -224,3 +224,23 @@ int MpiDomain::halo_messages_per_step() const {
 }
 
 }  // namespace latdem::mpi
+
+namespace latdem::mpi {
+
+std::size_t MpiDomain::completion_doubles_per_step(std::size_t walls) const {
+  const std::size_t bands = end_band() - first_band();
+  const std::size_t crossings = end_band() < bands_ ? bands : bands - 1;
+  // energy, softening dissipation and break count per slot; the reactions
+  // (the Simulation's stride: walls + 4 entries a band), 2 doubles each.
+  return 3 * (bands + crossings) + 2 * (walls + 4) * bands;
+}
+
+std::string MpiDomain::describe(std::size_t walls) const {
+  return fmt::format(
+      "{} ranks; rank {}: bands {}-{} of {} ({} particles), halo {} B in {} messages a step, {} B to "
+      "the completion's all-gather",
+      size_, rank_, first_band(), end_band() - 1, bands_, node_begin_of(rank_ + 1) - node_begin_of(rank_),
+      halo_bytes_per_step(), halo_messages_per_step(), sizeof(double) * completion_doubles_per_step(walls));
+}
+
+}  // namespace latdem::mpi

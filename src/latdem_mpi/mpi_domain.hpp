@@ -8,6 +8,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "latdem/dem/lattice_model.hpp"
@@ -42,9 +43,14 @@ class MpiDomain : public StepDomain {
   void gather_state(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f, std::span<std::uint8_t> broken,
                     std::span<double> peak_elongation) override;
 
-  /// Bytes and messages this rank sends per step in the halo and in complete_step (without breaks).
+  /// Bytes and messages this rank sends per step in the halo (u and v of
+  /// its halo particles, to each neighbour), and the doubles it gives the
+  /// completion's all-gather (without breaks).
   [[nodiscard]] std::size_t halo_bytes_per_step() const;
   [[nodiscard]] int halo_messages_per_step() const;
+  [[nodiscard]] std::size_t completion_doubles_per_step(std::size_t walls) const;
+  /// One line for the run's setup: the ranks, this rank's bands and particles, its halo.
+  [[nodiscard]] std::string describe(std::size_t walls) const;
 
  private:
   [[nodiscard]] int owner_of_band(std::size_t b) const;
