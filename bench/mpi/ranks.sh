@@ -22,7 +22,7 @@ printf "| particles | how | step loop (s) | ns per particle-step | history equal
 for n in "${sizes[@]}"; do
   case_args=(run cases/plate-elastic.toml -q --set "lattice.subdivisions=$n" --set "time.steps=$steps"
              --set output.vtu=false --set output.history_interval=1.0 --set time.dt=auto)
-  particles=$("$latdem" check cases/plate-elastic.toml --set "lattice.subdivisions=$n" | sed -n "s/^counts *\([0-9]*\) particles.*/\1/p")
+  particles=$("$latdem" check cases/plate-elastic.toml --set "lattice.subdivisions=$n" --set time.dt=auto | sed -n "s/^counts *\([0-9]*\) particles.*/\1/p")
   for how in "1 thread" "2 threads" "mpirun -np 1" "mpirun -np 2"; do
     out="$tmp/$n-${how// /_}"
     case "$how" in

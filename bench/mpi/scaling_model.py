@@ -1,0 +1,73 @@
+#!/usr/bin/python3
+"""The scaling model of docs/parallel.md: one step's time on P ranks from
+what one rank measures (the step's cost per particle on one thread, the halo
+and completion bytes of bench/mpi/ranks.sh and the run's `mpi` line) and a
+network's latency and bandwidth (assumed: arguments).
+
+Per rank and step, on a plate of n_x particles a row and N in all, cut into
+P slabs of rows (one band or more each):
+  compute   c N / P
+  halo      2 neighbours x 2 messages (u, v): 4 alpha + 2 * 32 n_x / beta
+  complete  an all-gather of every rank's slots and reactions, b bytes each
+            (ring: (P - 1) b / beta, tree: log2(P) alpha)
+            + an all-gather of the counts (log2(P) alpha)
+The halo can overlap the interior forces (the step posts it first); the
+model counts it in full, so its efficiency c N / P / (sum) is a lower bound.
+
+Usage: bench/mpi/scaling_model.py [--c 5.9e-9] [--alpha 1.5e-6] [--beta 1e10] [--band-bytes 144]
+"""
+import argparse
+import math
+
+
+def step_time(n, nx, p, c, alpha, beta, band_bytes):
+    compute = c * n / p
+    halo = (4 * alpha + 2 * 32 * nx / beta) if p > 1 else 0.0
+    complete = (2 * math.log2(p) * alpha + (p - 1) * band_bytes / beta) if p > 1 else 0.0
+    return compute, halo + complete
+
+
+def plate_row(n):
+    # The Section 4 plate (0.4 m x 0.1 m, hexagonal rows 0.866 L apart): n = n_x * 0.289 n_x.
+    return math.sqrt(n / (0.1 / 0.4 / (math.sqrt(3) / 2)))
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--c", type=float, default=5.9e-9, help="s per particle-step on one thread (measured)")
+    p.add_argument("--alpha", type=float, default=1.5e-6, help="message latency, s (assumed: InfiniBand)")
+    p.add_argument("--beta", type=float, default=1.0e10, help="bandwidth, B/s (assumed)")
+    p.add_argument("--band-bytes", type=float, default=144.0,
+                   help="completion bytes of a rank with one band (3 + 3 doubles of slots, 12 of reactions)")
+    a = p.parse_args()
+    ranks = [64, 128, 256, 512, 1024, 2048, 4096]
+    print(f"c = {a.c:.3g} s, alpha = {a.alpha:.3g} s, beta = {a.beta:.3g} B/s, {a.band_bytes:.0f} B a rank")
+    print("\nstrong scaling: communication share of the step, and efficiency")
+    print("| particles | n_x | " + " | ".join(f"P = {r}" for r in ranks) + " | 10 % from P |")
+    print("|---|---|" + "---|" * len(ranks) + "---|")
+    for n in (1e7, 1e8, 1e9):
+        nx = plate_row(n)
+        cells, ten = [], None
+        for r in ranks:
+            compute, comm = step_time(n, nx, r, a.c, a.alpha, a.beta, a.band_bytes)
+            cells.append(f"{100 * comm / (compute + comm):.1f} % ({compute / (compute + comm):.2f})")
+        r = 2
+        while r < 1 << 20:
+            compute, comm = step_time(n, nx, r, a.c, a.alpha, a.beta, a.band_bytes)
+            if comm > 0.1 * (compute + comm):
+                ten = r
+                break
+            r += max(1, r // 64)
+        print(f"| {n:.0e} | {nx:.0f} | " + " | ".join(cells) + f" | {ten} |")
+    print("\nweak scaling, 1e6 particles a rank (the plate grows in rows, n_x = 1861):")
+    print("| " + " | ".join(f"P = {r}" for r in ranks) + " |")
+    print("|" + "---|" * len(ranks))
+    cells = []
+    for r in ranks:
+        compute, comm = step_time(1e6 * r, 1861, r, a.c, a.alpha, a.beta, a.band_bytes)
+        cells.append(f"{100 * comm / (compute + comm):.1f} % ({compute / (compute + comm):.3f})")
+    print("| " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()
