@@ -38,5 +38,7 @@ endif()
 if(LATDEM_MPI)
   find_package(Python3 COMPONENTS Interpreter)
   add_test(NAME mpi.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/mpi)
-  set_tests_properties(mpi.pytest PROPERTIES ENVIRONMENT "LATDEM_BINARY=$<TARGET_FILE:latdem_cli>")
+  # Alone on the machine: its ranks would otherwise share the cores with other tests.
+  set_tests_properties(mpi.pytest PROPERTIES ENVIRONMENT "LATDEM_BINARY=$<TARGET_FILE:latdem_cli>" RUN_SERIAL TRUE
+    TIMEOUT 1200)
 endif()
