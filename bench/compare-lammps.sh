@@ -50,7 +50,10 @@ fi
 
 echo "== building latdem (Release, $build/)"
 scripts/install-deps.sh
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+# With MPI where Open MPI is installed: latdem on 2 ranks beside LAMMPS on 2.
+mpi_build=OFF
+command -v mpicxx >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1 && mpi_build=ON
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DLATDEM_MPI=$mpi_build >/dev/null
 cmake --build "$build" -j"$(nproc)" --target latdem_cli >/dev/null
 latdem=$root/$build/bin/latdem
 
@@ -81,6 +84,20 @@ done
 
 mpirun_flags=()
 [ "$(id -u)" -ne 0 ] || mpirun_flags+=(--allow-run-as-root)
+# latdem on 2 MPI ranks, one thread each: its history must be latdem's on 1 thread, byte for byte.
+if [ "$mpi_build" = ON ]; then
+  name=latdem-np2
+  for r in $(seq "$repeats"); do
+    t=$(timed --stdout "$out/$name.out" -- env OMP_NUM_THREADS=1 mpirun "${mpirun_flags[@]}" -np 2 "$latdem" run "$case_file" \
+      "${sets[@]}" --out "$out/$name" -q)
+    [ "$(field "$t" rc)" -eq 0 ] || { cat "$out/$name.out" >&2; echo "latdem on 2 ranks failed" >&2; exit 1; }
+    cmp -s "$out/latdem-t1/history.csv" "$out/$name/history.csv" ||
+      { echo "compare-lammps: FAILED: latdem on 2 ranks is not bitwise latdem on 1 thread" >&2; exit 1; }
+    loop=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['wall_time_s'])" "$out/$name/summary.json")
+    echo "$loop $(field "$t" wall_s) $(field "$t" others_cpu_s)" >> "$out/$name.runs"
+    echo "   latdem on 2 MPI ranks run $r: step loop $loop s, process $(field "$t" wall_s) s, history bitwise latdem's"
+  done
+fi
 run_lammps() {  # run_lammps NAME NPROC
   local name=$1 np=$2 dir=$out/$1
   "$latdem" export lammps "$case_file" "$dir" "${sets[@]}" > "$out/$name-export.out"
@@ -143,14 +160,14 @@ print("| code | processes or threads | step loop (s) | whole process (s) | time 
 print("|---|---:|---:|---:|---:|---:|---:|")
 disturbed = False
 for name, code, n in [("latdem-t1", "latdem", 1)] + [(f"latdem-t{t}", "latdem", t) for t in range(2, 257)] + \
-        [("lammps-np1", "LAMMPS", 1), ("lammps-np2", "LAMMPS", 2)]:
+        [("latdem-np2", "latdem (MPI)", 2), ("lammps-np1", "LAMMPS", 1), ("lammps-np2", "LAMMPS", 2)]:
     b = best(name)
     if b is None:
         continue
     disturbed = disturbed or b[2] > 0.05 * b[1]
     ratio = "1" if name == "latdem-t1" else (f"{b[0] / lat[0]:.2f}", f"{b[1] / lat[1]:.2f}")
     r0, r1 = (ratio, ratio) if ratio == "1" else ratio
-    unit = "thread" if code == "latdem" else "process"
+    unit = "thread" if code == "latdem" else "process"  # latdem (MPI) and LAMMPS: processes
     print(f"| {code} | {n} {unit if n == 1 else unit + ('es' if unit == 'process' else 's')} | {b[0]:.3f} | {b[1]:.3f} | {r0} | {r1} | {b[2]:.1f} |")
 if disturbed:
     print("\nwarning: other processes used more than 5 % of a run's time in CPU: the timings are disturbed; rerun on an idle machine")
