@@ -95,7 +95,8 @@ PySimulation::PySimulation(const PyCase& c, const std::optional<std::string>& ou
   }
   run_ = std::make_unique<io::CaseRun>(
       spec, std::move(built),
-      io::CaseRun::Options{.dir = dir_, .keep_history = true, .resume = resume_ ? &*resume_ : nullptr});
+      io::CaseRun::Options{
+          .dir = dir_, .keep_history = true, .resume = resume_ ? &*resume_ : nullptr, .domain = nullptr});
   breaks_delivered_ = sim().breaks().size();
 }
 

@@ -124,6 +124,29 @@ void MpiDomain::start_halo(std::span<Vec2> u, std::span<Vec2> v) {
   }
 }
 
+void MpiDomain::start_region_halo(std::span<double> region_h, const IndexedSprings& springs) {
+  // Boundary b's crossing is computed by both its ranks: each sends the
+  // part its own inside pass measured (below: D_hi(b); above: D_lo(b + 1)).
+  const auto post = [&](bool receive, RegionPart part, int peer) {
+    if (part.slots == 0) return;
+    MPI_Request& r = requests_.emplace_back();
+    double* data = region_h.data() + part.offset;
+    if (receive) {
+      MPI_Irecv(data, as_int(part.slots), MPI_DOUBLE, peer, 2, comm_, &r);
+    } else {
+      MPI_Isend(data, as_int(part.slots), MPI_DOUBLE, peer, 2, comm_, &r);
+    }
+  };
+  if (first_band() > 0) {
+    post(true, region_below(springs, first_band() - 1), rank_ - 1);
+    post(false, region_above(springs, first_band() - 1), rank_ - 1);
+  }
+  if (end_band() < bands_) {
+    post(true, region_above(springs, end_band() - 1), rank_ + 1);
+    post(false, region_below(springs, end_band() - 1), rank_ + 1);
+  }
+}
+
 void MpiDomain::finish_halo() {
   MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
   requests_.clear();

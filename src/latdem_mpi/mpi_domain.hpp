@@ -37,6 +37,7 @@ class MpiDomain : public StepDomain {
   [[nodiscard]] std::size_t first_band() const override { return first_[static_cast<std::size_t>(rank_)]; }
   [[nodiscard]] std::size_t end_band() const override { return first_[static_cast<std::size_t>(rank_) + 1]; }
   void start_halo(std::span<Vec2> u, std::span<Vec2> v) override;
+  void start_region_halo(std::span<double> region_h, const IndexedSprings& springs) override;
   void finish_halo() override;
   void complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
                      std::span<double> load_work_terms, std::span<Vec2> u) override;

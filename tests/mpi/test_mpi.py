@@ -1,7 +1,7 @@
 """mpirun -np N latdem run as a specification: on any number of ranks the
 run is bitwise the serial one (history.csv, breaks.csv, crack.csv,
 summary.json less its wall time, the VTU snapshots), with breaks across the
-ranks' boundaries, area terms, edge couplings and loads; a run resumes on
+ranks' boundaries, area terms, edge couplings, a random lattice and loads; a run resumes on
 another number of ranks with the same bits; bad input and too many ranks are
 refused once, by rank 0, with exit 2 on every rank. Run by ctest (mpi.pytest)
 with LATDEM_BINARY set to bin/latdem. Small lattices: CI has two cores."""
@@ -79,6 +79,13 @@ def test_area_terms_are_bitwise_the_serial_run(tmp_path):
     same_results(serial, parallel)
 
 
+@pytest.mark.parametrize("ranks", [2, 3])
+def test_a_random_lattice_is_bitwise_the_serial_run(tmp_path, ranks):
+    # The indexed pass: each crossing also reads what the inside passes beside it measured.
+    serial, parallel = run_both(tmp_path, RANDOM, ["time.end_time=1e-4"], ranks)
+    same_results(serial, parallel)
+
+
 def test_triangle_springs_on_the_hex_lattice_are_bitwise_the_serial_run(tmp_path):
     # The edge couplings of the crossing triangles, across the ranks' boundaries.
     serial, parallel = run_both(tmp_path, PLATE, ["time.steps=1500", "springs.model=triangle_springs",
@@ -133,8 +140,8 @@ def test_more_ranks_than_slabs_is_a_clear_error(tmp_path):
 @pytest.mark.parametrize("case, overrides, why", [
     (PLATE, ["solver=fem"], "not the FEM"),
     (PLATE, ["time.damping=100.0"], "no viscous damping"),
-    (RANDOM, [], "irregular (random or meshed) lattice"),
-], ids=["fem", "damping", "random"])
+    (RANDOM, ["fracture.strength=1e6"], "cannot break triangle_springs"),
+], ids=["fem", "damping", "breakable-triangle-springs"])
 def test_what_does_not_run_over_ranks_yet_is_refused(tmp_path, case, overrides, why):
     done = latdem(["run", case, "-q", "--out", tmp_path / "x", *sets(overrides)], ranks=2, check=False)
     assert done.returncode == 2 and done.stderr.count(why) == 1, done.stderr

@@ -146,6 +146,22 @@ double add_indexed_inside(const IndexedSprings& springs, std::span<const Vec2> u
 double add_indexed_crossing(const IndexedSprings& springs, std::span<const Vec2> u, std::span<Vec2> f,
                             IndexedRupture* rupture, std::size_t boundary, IndexedScratch& regions, bool want_energy);
 
+/// Where boundary b's region scratch (IndexedScratch of the crossing pass)
+/// holds what the inside passes beside it measured: D_hi(b), from
+/// inside(b), and D_lo(b + 1), from inside(b + 1); offset and slot count.
+/// A run over processes sends these h to the neighbour that computes the
+/// same crossing (step_domain.hpp).
+struct RegionPart {
+  std::size_t offset = 0, slots = 0;
+};
+inline RegionPart region_below(const IndexedSprings& s, std::size_t b) {
+  return {s.region_offset[b], s.crossing_begin[b] - s.deferred_begin[b]};
+}
+inline RegionPart region_above(const IndexedSprings& s, std::size_t b) {
+  return {s.region_offset[b] + (s.band_begin[b + 1] - s.deferred_begin[b]),
+          s.inside_begin[b + 1] - s.band_begin[b + 1]};
+}
+
 /// The per-slot copy of the per-spring broken state.
 void gather_indexed_slots(const IndexedSprings& springs, std::span<const std::uint8_t> per_spring,
                           std::vector<std::uint8_t>& per_slot);

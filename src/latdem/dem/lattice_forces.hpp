@@ -56,6 +56,10 @@ class LatticeForcePass {
   /// only (elastic central springs without area terms): same forces, same
   /// order at every particle, and no thread writes the other band.
   [[nodiscard]] bool can_split_crossing() const { return split_; }
+  /// Whether the indexed pass runs (an irregular lattice), and its region
+  /// scratch's h, which a crossing reads from the inside passes beside it.
+  [[nodiscard]] bool indexed() const { return use_indexed_; }
+  [[nodiscard]] std::span<double> region_h() { return ws_.indexed_regions.h; }
   void crossing_i_ends(std::size_t b);
   void crossing_j_ends(std::size_t b);
   /// Appends the breaks to rupture->breaks in spring order; returns the

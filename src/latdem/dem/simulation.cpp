@@ -297,20 +297,11 @@ std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup
   if (!setup.model.couplings.empty() && rupture)
     return "a run over several processes cannot break triangle_springs yet";
   if (setup.model.schedule.bands() < 2) return "a run over several processes needs a lattice of two bands or more";
-  // An irregular lattice takes the indexed pass, whose crossings reuse what
-  // the bands beside them measured: not split among processes yet.
-  const bool shear_or_area = setup.model.springs.has_shear() || !setup.model.area.empty();
-  if (!shear_or_area) {
-    const SpringRuns runs = build_spring_runs(setup.model.springs, setup.model.schedule);
-    if (static_cast<double>(runs.slots()) < kIndexedBelowSpringsPerRun * static_cast<double>(runs.runs.size()))
-      return "a run over several processes cannot step an irregular (random or meshed) lattice yet";
-  }
   return std::nullopt;
 }
 
 void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
-  if (!sweep_ || damping_ != 0.0 || !peak_elongation_.empty() || (!model_.couplings.empty() && !broken_.empty()) ||
-      !model_.indexed.empty())
+  if (!sweep_ || damping_ != 0.0 || !peak_elongation_.empty() || (!model_.couplings.empty() && !broken_.empty()))
     throw std::invalid_argument("this run cannot be spread over processes (distributed_step_refusal says why)");
   const std::size_t bands = band_node_begin_.size() - 1;
   if (domain->first_band() >= domain->end_band() || domain->end_band() > bands)

@@ -117,9 +117,14 @@ void Simulation::step_by_sweep(bool want_energy) {
     start_band(g0);
     if (g1 - 1 > g0) start_band(g1 - 1);
     domain_->start_halo(u_, v_);
+    // The edge bands' inside forces first: the indexed pass's crossings read
+    // what they measured, which then travels while the interior is computed.
+    pass.inside(g0);
+    if (g1 - 1 > g0) pass.inside(g1 - 1);
+    if (pass.indexed()) domain_->start_region_halo(pass.region_h(), model_.indexed);
     for (std::size_t b = g0; b < g1; ++b) {
       if (b + 1 < g1 - 1) start_band(b + 1);
-      pass.inside(b);
+      if (b != g0 && b != g1 - 1) pass.inside(b);
       if (b > g0) {
         pass.crossing(b - 1);
         if (b - 1 > g0 || g0 == 0) finish_band(b - 1);

@@ -18,6 +18,7 @@
 #include <span>
 
 #include "latdem/core/vec2.hpp"
+#include "latdem/dem/indexed_springs.hpp"
 #include "latdem/dem/lattice_forces.hpp"
 
 namespace latdem {
@@ -30,7 +31,12 @@ class StepDomain {
   /// Starts sending this process's halo nodes' u and v to its neighbours and
   /// receiving theirs into u and v.
   virtual void start_halo(std::span<Vec2> u, std::span<Vec2> v) = 0;
-  /// Returns when the neighbours' halo has arrived.
+  /// With the indexed pass (an irregular lattice), after the edge bands'
+  /// inside passes: starts sending what they measured for the crossings at
+  /// this process's edges (IndexedSprings' region parts) and receiving the
+  /// neighbours' into `region_h`.
+  virtual void start_region_halo(std::span<double> region_h, const IndexedSprings& springs) = 0;
+  /// Returns when the neighbours' halo (and region halo) has arrived.
   virtual void finish_halo() = 0;
   /// After this process's bands are done: fills the force pass's slots
   /// (inside slots per band, then crossing slots per boundary) and the band
