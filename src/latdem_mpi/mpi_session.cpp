@@ -15,7 +15,9 @@ bool launched_by_mpi() {
 
 Session::Session(int& argc, char**& argv) {
   if (!launched_by_mpi()) return;
-  MPI_Init(&argc, &argv);
+  // The step's OpenMP threads leave the messages to the main thread.
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   active_ = true;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);

@@ -86,6 +86,23 @@ def test_a_random_lattice_is_bitwise_the_serial_run(tmp_path, ranks):
     same_results(serial, parallel)
 
 
+@pytest.mark.parametrize("case, overrides", [
+    (PLATE, ["lattice.subdivisions=330", "time.steps=150"]),
+    (RANDOM, ["lattice.spacing=1.0e-3", "time.end_time=1e-5"]),
+], ids=["plate-31k", "random-50k"])
+def test_threads_within_ranks_are_bitwise_the_serial_run(tmp_path, case, overrides):
+    # Lattices above the 30 000 particles threads are used from: each rank sweeps its bands on 2 threads.
+    serial, parallel = tmp_path / "serial", tmp_path / "np2x2"
+    latdem(["run", case, "-q", "--threads", "1", "--out", serial, *sets(overrides)])
+    env_threads = {**ENV, "OMP_NUM_THREADS": "2"}
+    done = subprocess.run(["mpirun", "-np", "2", LATDEM, "run", str(case), "--threads", "2", "--out", str(parallel),
+                           *sets(overrides)], env=env_threads, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert "mpi         2 ranks" in done.stdout
+    assert json.loads((parallel / "summary.json").read_text())["threads"] == 2
+    same_results(serial, parallel)
+
+
 def test_triangle_springs_on_the_hex_lattice_are_bitwise_the_serial_run(tmp_path):
     # The edge couplings of the crossing triangles, across the ranks' boundaries.
     serial, parallel = run_both(tmp_path, PLATE, ["time.steps=1500", "springs.model=triangle_springs",

@@ -122,19 +122,53 @@ void Simulation::step_by_sweep(bool want_energy) {
     pass.inside(g0);
     if (g1 - 1 > g0) pass.inside(g1 - 1);
     if (pass.indexed()) domain_->start_region_halo(pass.region_h(), model_.indexed);
-    for (std::size_t b = g0; b < g1; ++b) {
-      if (b + 1 < g1 - 1) start_band(b + 1);
-      if (b != g0 && b != g1 - 1) pass.inside(b);
-      if (b > g0) {
-        pass.crossing(b - 1);
-        if (b - 1 > g0 || g0 == 0) finish_band(b - 1);
+    const auto is_edge = [&](std::size_t b) { return b == g0 || b == g1 - 1; };
+    // A group [a, e) of the process's bands, as sweep_group, the edge bands
+    // already started and their inside forces done. Left unfinished: band a
+    // (a > 0) and band e - 1 (e < bands), which wait for other crossings.
+    const auto domain_group = [&](std::size_t a, std::size_t e) {
+      if (!is_edge(a)) start_band(a);
+      for (std::size_t b = a; b < e; ++b) {
+        if (b + 1 < e && !is_edge(b + 1)) start_band(b + 1);
+        if (!is_edge(b)) pass.inside(b);
+        if (b > a) {
+          pass.crossing(b - 1);
+          if (b - 1 > a || a == 0) finish_band(b - 1);
+        }
       }
+      if (e == bands && (e - 1 > a || a == 0)) finish_band(e - 1);
+    };
+    const auto finish_group_edges = [&](std::size_t a, std::size_t e) {
+      if (a > 0) finish_band(a);
+      if (e < bands && !(e - 1 == a && a > 0)) finish_band(e - 1);
+    };
+    const auto edge_crossings = [&] {
+      domain_->finish_halo();
+      if (g0 > 0) pass.crossing(g0 - 1);
+      if (g1 < bands) pass.crossing(g1 - 1);
+    };
+    const std::size_t group_threads =
+        std::min<std::size_t>(static_cast<std::size_t>(omp_get_max_threads()), (g1 - g0) / 2);
+    if (group_threads > 1 && model_.node_count() >= parallel_from_particles_) {
+#pragma omp parallel num_threads(static_cast <int>(group_threads))
+      {
+        const auto t = static_cast<std::size_t>(omp_get_thread_num());
+        const std::size_t n = static_cast<std::size_t>(omp_get_num_threads());
+        const auto group_begin = [&](std::size_t k) { return g0 + (g1 - g0) * k / n; };
+        domain_group(group_begin(t), group_begin(t + 1));
+#pragma omp barrier
+        if (t + 1 < n) pass.crossing(group_begin(t + 1) - 1);
+          // The messages on the thread that initialised MPI (MPI_THREAD_FUNNELED).
+#pragma omp master
+        edge_crossings();
+#pragma omp barrier
+        finish_group_edges(group_begin(t), group_begin(t + 1));
+      }
+    } else {
+      domain_group(g0, g1);
+      edge_crossings();
+      finish_group_edges(g0, g1);
     }
-    domain_->finish_halo();
-    if (g0 > 0) pass.crossing(g0 - 1);
-    if (g1 < bands) pass.crossing(g1 - 1);
-    if (g0 > 0) finish_band(g0);
-    if (g1 - 1 > g0 || (g0 == 0 && g1 - 1 == g0)) finish_band(g1 - 1);
     domain_->complete_step(workspace_.slots, band_reactions_, reaction_stride(), load_work_terms_, u_);
     for (const double w : load_work_terms_) load_work += w;
     energy_.external_work += load_work;
