@@ -73,6 +73,14 @@ def test_a_fracture_run_breaks_across_the_ranks_boundaries_bitwise(tmp_path, ran
     assert len(ys) > 500 and min(ys) < 0.02 and max(ys) > 0.08
 
 
+def test_softening_springs_are_bitwise_the_serial_run(tmp_path):
+    # Linear softening: the crossing springs' peak elongations are kept alike on both ranks beside them.
+    overrides = FRACTURE_REDUCED + ["fracture.softening=linear", "fracture.softening_length=2e-5"]
+    serial, parallel = run_both(tmp_path, FRACTURE, overrides, 2)
+    same_results(serial, parallel)
+    assert len((serial / "breaks.csv").read_text().splitlines()) > 100
+
+
 def test_area_terms_are_bitwise_the_serial_run(tmp_path):
     serial, parallel = run_both(tmp_path, PLATE, ["time.steps=1500", "springs.model=central_area",
                                                   "material.poisson_ratio=0.25"], 2)

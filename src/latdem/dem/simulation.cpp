@@ -292,8 +292,6 @@ std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup
   const bool rupture = !setup.model.springs.capacity.empty() || !setup.initially_broken.empty();
   if (!springs || !setup.fused_step) return "a run over several processes needs the DEM's fused step (not the FEM)";
   if (setup.damping != 0.0) return "a run over several processes has no viscous damping (time.damping) yet";
-  if (!setup.model.springs.critical_elongation.empty())
-    return "a run over several processes has no softening springs (fracture.softening) yet";
   if (!setup.model.couplings.empty() && rupture)
     return "a run over several processes cannot break triangle_springs yet";
   if (setup.model.schedule.bands() < 2) return "a run over several processes needs a lattice of two bands or more";
@@ -301,7 +299,7 @@ std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup
 }
 
 void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
-  if (!sweep_ || damping_ != 0.0 || !peak_elongation_.empty() || (!model_.couplings.empty() && !broken_.empty()))
+  if (!sweep_ || damping_ != 0.0 || (!model_.couplings.empty() && !broken_.empty()))
     throw std::invalid_argument("this run cannot be spread over processes (distributed_step_refusal says why)");
   const std::size_t bands = band_node_begin_.size() - 1;
   if (domain->first_band() >= domain->end_band() || domain->end_band() > bands)
