@@ -34,8 +34,10 @@ if(LATDEM_PYTHON)
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LATDEM_BINARY=$<TARGET_FILE:latdem_cli>")
 endif()
 
-# Runs over MPI ranks (tests/mpi, pytest driving mpirun), where MPI is built.
+# Runs over MPI ranks (tests/mpi: the slabs and halos in process, and pytest
+# driving mpirun), where MPI is built.
 if(LATDEM_MPI)
+  latdem_test(${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_slabs.cpp latdem_mpi)
   find_package(Python3 COMPONENTS Interpreter)
   add_test(NAME mpi.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/mpi)
   # Alone on the machine: its ranks would otherwise share the cores with other tests.
