@@ -364,6 +364,11 @@ void read_lattice(TableReader& root, CaseSpec& c) {
   TableReader r(root.table(keys::lattice.name), std::string(keys::lattice.name), root.sources());
   const std::string kind = r.choice(keys::lattice_kind.name, case_names(kLatticeKindNames), "hex");
   c.lattice_kind = case_value(kLatticeKindNames, kind);
+  if (const auto bands = r.optional_integer(keys::bands.name)) {
+    if (*bands < 1 || *bands > 100'000'000)
+      r.fail(keys::bands.name, fmt::format("must be an integer in [1, 1e8], got {}", *bands));
+    c.bands = static_cast<int>(*bands);
+  }
   if (c.lattice_kind == LatticeKind::hex) {
     if (const auto angle = r.optional_number(keys::angle.name)) {
       if (!std::isfinite(*angle))

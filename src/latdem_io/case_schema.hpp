@@ -168,6 +168,16 @@ inline constexpr CaseKey rows{"lattice",
                               "as many as fit in `plate.height`",
                               "2 ... 1e8; the rows may overshoot B by less than one row spacing",
                               "The number of node rows (hex on [plate] at angle 0 only)."};
+inline constexpr CaseKey bands{"lattice",
+                               "bands",
+                               "integer",
+                               "-",
+                               "about 64: `rows` / 64 rows a band, at least 2 (hex on [plate]); 1/64 of the particles",
+                               "1 ... 1e8",
+                               "How many bands the step sweeps the lattice in: threads and MPI ranks (one rank a band "
+                               "at most) share it by bands. The bands fix the order in which a particle sums its "
+                               "forces: any thread or rank count gives the same bits for the same bands, other "
+                               "bands may differ in the last bits."};
 inline constexpr CaseKey boundary{"lattice",
                                   "boundary",
                                   "string",

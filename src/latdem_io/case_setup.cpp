@@ -284,7 +284,8 @@ BuiltCase build_case(const CaseSpec& spec) {
     setup.internal_forces = std::move(fem);
   } else {
     try {
-      const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary};
+      const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary,
+                                        static_cast<std::size_t>(spec.bands.value_or(0))};
       setup.model = irregular ? build_lattice_model(*irregular, spec.material, options)
                               : build_lattice_model(lat, spec.material, options);
     } catch (const std::invalid_argument& e) {

@@ -155,6 +155,7 @@ struct CaseSpec {
   std::optional<int> subdivisions;  ///< nx
   std::optional<double> spacing;    ///< L, m
   std::optional<int> rows;          ///< node rows; default: as many as fit in the height
+  std::optional<int> bands;         ///< bands of the step's sweep; default: about 64
   BoundaryTreatment boundary = BoundaryTreatment::paper;
   KeyOrigin lattice_origin;
 

@@ -189,6 +189,7 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
     lattice.insert(keys::spacing.name, *c.spacing);
   }
   if (c.rows) lattice.insert(keys::rows.name, *c.rows);
+  if (c.bands) lattice.insert(keys::bands.name, *c.bands);
   lattice.insert(keys::boundary.name, case_name(kBoundaryNames, c.boundary));
   root.insert(keys::lattice.name, std::move(lattice));
   root.insert(keys::material.name, toml::table{{keys::youngs_modulus.name, c.material.youngs_modulus},

@@ -146,6 +146,17 @@ def test_a_run_resumes_on_another_number_of_ranks_bitwise(tmp_path):
     same_results(serial, run)
 
 
+def test_finer_bands_allow_more_ranks_with_the_bits_of_the_same_bands_serially(tmp_path):
+    # 9 rows: 4 bands of 2 rows at most; lattice.bands = 4 asks for them all (the default, rows / 64 = 0 -> 2
+    # rows a band, is the same here), so 4 ranks run; the serial run with the same bands has the same bits.
+    overrides = ["lattice.rows=9", "lattice.bands=4", "time.steps=800"]
+    serial, parallel = run_both(tmp_path, PLATE, overrides, 4)
+    same_results(serial, parallel)
+    refused = latdem(["run", PLATE, "-q", "--out", tmp_path / "x", *sets(overrides)], ranks=5, check=False)
+    assert refused.returncode == 2 and "5 ranks for a lattice of 4 slabs" in refused.stderr
+    assert "bands = 4" in (parallel / "resolved-case.toml").read_text()
+
+
 def test_bad_input_is_refused_once_with_exit_2_on_every_rank(tmp_path):
     done = latdem(["run", PLATE, "-q", "--out", tmp_path / "x", "--set", "material.poisson_ratio=0.7"], ranks=3,
                   check=False)

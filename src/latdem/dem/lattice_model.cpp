@@ -129,7 +129,11 @@ LatticeModel build_lattice_model(const HexLattice& lat, const Material& material
   if (is_per_triangle(opt.spring_model)) {
     add_triangle_springs(model, lat.position, lat.triangle_nodes, lat.triangle_springs, material);
   }
-  model.schedule = band_schedule(lat, default_rows_per_band(lat.geometry.rows));
+  const int rows = lat.geometry.rows;
+  model.schedule = band_schedule(
+      lat, opt.bands > 0
+               ? std::max(2, rows / static_cast<int>(std::min<std::size_t>(opt.bands, static_cast<std::size_t>(rows))))
+               : default_rows_per_band(rows));
   return model;
 }
 
@@ -164,8 +168,10 @@ LatticeModel build_lattice_model(const Triangulation& tri, const Material& mater
   add_triangle_springs(model, tri.position, tri.triangle_nodes, tri.triangle_springs, material);
   // About 64 bands, as on the regular lattice (default_rows_per_band), where
   // the numbering allows: slabs of y for the random lattice.
-  model.schedule = band_schedule_by_connectivity(tri.node_count(), tri.spring_i, tri.spring_j, tri.triangle_nodes,
-                                                 std::max<std::size_t>(tri.node_count() / 64, 64));
+  const std::size_t nodes_per_band = opt.bands > 0 ? std::max<std::size_t>(tri.node_count() / opt.bands, 2)
+                                                   : std::max<std::size_t>(tri.node_count() / 64, 64);
+  model.schedule =
+      band_schedule_by_connectivity(tri.node_count(), tri.spring_i, tri.spring_j, tri.triangle_nodes, nodes_per_band);
   return model;
 }
 

@@ -96,6 +96,8 @@ struct LatticeModelOptions {
   SpringModel spring_model = SpringModel::k1;
   Kinematics kinematics = Kinematics::small;
   BoundaryTreatment boundary = BoundaryTreatment::paper;
+  /// Bands of the step's sweep (band_schedule.hpp); 0: about 64.
+  std::size_t bands = 0;
 };
 
 /// Builds masses and springs on a lattice. Throws std::invalid_argument when

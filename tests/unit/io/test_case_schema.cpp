@@ -242,6 +242,7 @@ thickness = 0.01
 kind = "hex"
 subdivisions = 20
 rows = 5
+bands = 2
 boundary = "paper"
 [material]
 youngs_modulus = 1e10
