@@ -95,11 +95,13 @@ void Simulation::step_by_sweep(bool want_energy) {
   };
   // Bands [g0, g1) of one thread; with g0 > 0 band g0 waits for the boundary
   // below it, with g1 < bands band g1 - 1 for the boundary above.
-  const auto sweep_group = [&](std::size_t g0, std::size_t g1) {
+  // `done(b)`: band b is already started and has its inside forces (a
+  // process's edge bands, whose halo goes out first).
+  const auto sweep_group = [&](std::size_t g0, std::size_t g1, const auto& done) {
     for (std::size_t b = g0; b < g1; ++b) {
-      if (b == g0) start_band(b);
-      if (b + 1 < g1) start_band(b + 1);
-      pass.inside(b);
+      if (b == g0 && !done(b)) start_band(b);
+      if (b + 1 < g1 && !done(b + 1)) start_band(b + 1);
+      if (!done(b)) pass.inside(b);
       if (b > g0) {
         pass.crossing(b - 1);
         if (b - 1 > g0 || g0 == 0) finish_band(b - 1);
@@ -108,6 +110,7 @@ void Simulation::step_by_sweep(bool want_energy) {
     if (g1 == bands && (g1 - 1 > g0 || g0 == 0)) finish_band(g1 - 1);
   };
 
+  const auto none_done = [](std::size_t) { return false; };
   const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(omp_get_max_threads()), bands / 2);
   if (domain_) {
     // This process's bands [g0, g1): the edge bands drift first, so that
@@ -123,21 +126,8 @@ void Simulation::step_by_sweep(bool want_energy) {
     if (g1 - 1 > g0) pass.inside(g1 - 1);
     if (pass.indexed()) domain_->start_region_halo(pass.region_h(), model_.indexed);
     const auto is_edge = [&](std::size_t b) { return b == g0 || b == g1 - 1; };
-    // A group [a, e) of the process's bands, as sweep_group, the edge bands
-    // already started and their inside forces done. Left unfinished: band a
-    // (a > 0) and band e - 1 (e < bands), which wait for other crossings.
-    const auto domain_group = [&](std::size_t a, std::size_t e) {
-      if (!is_edge(a)) start_band(a);
-      for (std::size_t b = a; b < e; ++b) {
-        if (b + 1 < e && !is_edge(b + 1)) start_band(b + 1);
-        if (!is_edge(b)) pass.inside(b);
-        if (b > a) {
-          pass.crossing(b - 1);
-          if (b - 1 > a || a == 0) finish_band(b - 1);
-        }
-      }
-      if (e == bands && (e - 1 > a || a == 0)) finish_band(e - 1);
-    };
+    // What sweep_group leaves: band a (a > 0) and band e - 1 (e < bands),
+    // which wait for the crossings beside their group.
     const auto finish_group_edges = [&](std::size_t a, std::size_t e) {
       if (a > 0) finish_band(a);
       if (e < bands && !(e - 1 == a && a > 0)) finish_band(e - 1);
@@ -155,7 +145,7 @@ void Simulation::step_by_sweep(bool want_energy) {
         const auto t = static_cast<std::size_t>(omp_get_thread_num());
         const std::size_t n = static_cast<std::size_t>(omp_get_num_threads());
         const auto group_begin = [&](std::size_t k) { return g0 + (g1 - g0) * k / n; };
-        domain_group(group_begin(t), group_begin(t + 1));
+        sweep_group(group_begin(t), group_begin(t + 1), is_edge);
 #pragma omp barrier
         if (t + 1 < n) pass.crossing(group_begin(t + 1) - 1);
           // The messages on the thread that initialised MPI (MPI_THREAD_FUNNELED).
@@ -165,7 +155,7 @@ void Simulation::step_by_sweep(bool want_energy) {
         finish_group_edges(group_begin(t), group_begin(t + 1));
       }
     } else {
-      domain_group(g0, g1);
+      sweep_group(g0, g1, is_edge);
       edge_crossings();
       finish_group_edges(g0, g1);
     }
@@ -178,7 +168,7 @@ void Simulation::step_by_sweep(bool want_energy) {
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
       const std::size_t group_threads = static_cast<std::size_t>(omp_get_num_threads());
       const auto group_begin = [&](std::size_t k) { return bands * k / group_threads; };
-      sweep_group(group_begin(t), group_begin(t + 1));
+      sweep_group(group_begin(t), group_begin(t + 1), none_done);
 #pragma omp barrier
       if (pass.can_split_crossing()) {
         // Each thread gives the springs across its two boundaries the forces
@@ -200,7 +190,7 @@ void Simulation::step_by_sweep(bool want_energy) {
       }
     }
   } else {
-    sweep_group(0, bands);
+    sweep_group(0, bands, none_done);
   }
 
   const double energy = pass.finish();
