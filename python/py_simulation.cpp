@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <map>
 
 #include "latdem_io/atomic_file.hpp"
 #include "latdem_io/case_error.hpp"
@@ -19,6 +20,18 @@ namespace latdem::python {
 namespace fs = std::filesystem;
 
 namespace {
+
+/// "a, b, c": the names a lookup could have meant, for its error.
+template <class Range, class Name>
+std::string names_of(const Range& items, Name name) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ", ") + name(item);
+  return out;
+}
+
+std::string node_set_names(const std::map<std::string, NodeSet>& sets) {
+  return names_of(sets, [](const auto& entry) { return entry.first; });
+}
 
 /// How many steps run with the GIL released before Ctrl-C is looked at:
 /// a few milliseconds on the paper's plate.
@@ -84,9 +97,8 @@ PySimulation::PySimulation(const PyCase& c, const std::optional<std::string>& ou
   for (const LoadHook& h : c.load_hooks) {
     const auto set = built.node_sets.find(h.nodes);
     if (set == built.node_sets.end()) {
-      std::string known;
-      for (const auto& [k, v] : built.node_sets) known += (known.empty() ? "" : ", ") + k;
-      throw py::value_error("add_load: no node set named '" + h.nodes + "'; the case's: " + known);
+      throw py::value_error("add_load: no node set named '" + h.nodes +
+                            "'; the case's: " + node_set_names(built.node_sets));
     }
     Hook hook{h.factor, built.setup.loads.size(), 0, std::nullopt};
     NodalLoad load{h.name, set->second, h.force, hook_table(hook, start), {}};
@@ -131,7 +143,7 @@ void PySimulation::refresh_hooks() {
 BreakRecord PySimulation::break_record(const SpringBreak& b) const {
   const LatticeModel& m = run_->simulation().model();
   const NodeId i = m.springs.node_i[b.spring], j = m.springs.node_j[b.spring];
-  const Vec2 mid = 0.5 * (m.reference_position[i] + m.reference_position[j]);
+  const Vec2 mid = m.spring_midpoint(b.spring);
   return {b.time, b.spring, i, j, mid.x, mid.y, b.force, b.energy};
 }
 
@@ -202,18 +214,15 @@ const NodeSet& PySimulation::node_set(const std::string& name) const {
   const auto& sets = run_->built().node_sets;
   const auto found = sets.find(name);
   if (found != sets.end()) return found->second;
-  std::string known;
-  for (const auto& [k, v] : sets) known += (known.empty() ? "" : ", ") + k;
-  throw py::key_error("no node set named '" + name + "'; the case's: " + known);
+  throw py::key_error("no node set named '" + name + "'; the case's: " + node_set_names(sets));
 }
 
 std::size_t PySimulation::wall_index(const std::string& name) const {
   const auto& walls = run_->simulation().walls();
   for (std::size_t w = 0; w < walls.size(); ++w)
     if (walls[w].name == name) return w;
-  std::string known;
-  for (const auto& w : walls) known += (known.empty() ? "" : ", ") + w.name;
-  throw py::key_error("no wall named '" + name + "'; the case's walls: " + known);
+  throw py::key_error("no wall named '" + name +
+                      "'; the case's walls: " + names_of(walls, [](const RigidWall& w) { return w.name; }));
 }
 
 py::dict PySimulation::summary() {

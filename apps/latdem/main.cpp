@@ -429,15 +429,16 @@ int main(int argc, char** argv) {
     latdem::io::RunOptions options;
 #ifdef LATDEM_WITH_MPI
     if (session.size() > 1) {
+      const std::string where = "mpirun -np " + std::to_string(session.size());
       if (const auto refusal = latdem::distributed_step_refusal(built.setup))
-        throw latdem::io::CaseError("mpirun -np " + std::to_string(session.size()), "", *refusal);
+        throw latdem::io::CaseError(where, "", *refusal);
       std::vector<latdem::NodeId> probes;
       for (const auto& p : built.probes) probes.push_back(p.node);
       std::shared_ptr<latdem::mpi::MpiDomain> domain;
       try {
         domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, built.setup.model, probes);
       } catch (const std::invalid_argument& e) {
-        throw latdem::io::CaseError("mpirun -np " + std::to_string(session.size()), "", e.what());
+        throw latdem::io::CaseError(where, "", e.what());
       }
       if (!quiet) setup += fmt::format("mpi         {}\n", domain->describe(built.setup.walls.size()));
       options.domain = domain;

@@ -406,15 +406,15 @@ void CaseRun::step() {
   const bool history_step = n % built_.history_every == 0 || n == steps;
   const bool snapshot_step =
       spec_.write_vtu && ((built_.snapshot_every > 0 && n % built_.snapshot_every == 0) || n == steps);
+  const bool bound_check = history_step || n % 1000 == 0;
   sim_.step(history_step);
   // Over MPI ranks, the whole state is made current where it is read whole.
-  if (history_step || snapshot_step || n % 1000 == 0) sim_.gather_state();
+  if (bound_check || snapshot_step) sim_.gather_state();
   observe(sim_, built_, observed_);
   r.averages.add(observed_, sim_.dt());
   if (r.fracture) r.fracture->after_step(sim_);
   // Checked before the row is written: every row in the files stays finite.
-  if (history_step || n % 1000 == 0)
-    check_bounded(sim_, spec_.length + spec_.height, dir_, r.snapshots ? &*r.snapshots : nullptr);
+  if (bound_check) check_bounded(sim_, spec_.length + spec_.height, dir_, r.snapshots ? &*r.snapshots : nullptr);
   if (history_step) write_history_row();
   if (r.snapshots && snapshot_step) r.snapshots->write(sim_);
 }

@@ -58,15 +58,10 @@ class CaseRun {
   [[nodiscard]] Simulation& simulation() { return sim_; }
   [[nodiscard]] const Simulation& simulation() const { return sim_; }
   [[nodiscard]] const BuiltCase& built() const { return built_; }
-  [[nodiscard]] const CaseSpec& spec() const { return spec_; }
   [[nodiscard]] std::int64_t planned_steps() const { return built_.steps; }
   [[nodiscard]] const std::vector<std::string>& history_columns() const { return columns_; }
   /// The history rows so far, row after row (keep_history only).
   [[nodiscard]] const std::vector<double>& history_rows() const { return rows_; }
-  /// The resolved case the run is tied to (resolved-case.toml), and its hash.
-  [[nodiscard]] const std::string& resolved_case() const { return resolved_; }
-  [[nodiscard]] std::uint64_t case_hash() const { return case_hash_; }
-  [[nodiscard]] const Checkpoint* resumed_from() const { return resume_; }
 
   /// The full state, the folder's files made durable first.
   [[nodiscard]] Checkpoint checkpoint();

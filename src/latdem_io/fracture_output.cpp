@@ -98,7 +98,7 @@ void FractureRecorder::after_step(const Simulation& sim) {
     for (; written_ < breaks.size(); ++written_) {
       const SpringBreak& b = breaks[written_];
       const NodeId i = m.springs.node_i[b.spring], j = m.springs.node_j[b.spring];
-      const Vec2 mid = 0.5 * (m.reference_position[i] + m.reference_position[j]);
+      const Vec2 mid = m.spring_midpoint(b.spring);
       const int n = std::fprintf(breaks_, "%.17g,%u,%u,%u,%.17g,%.17g,%.17g,%.17g\n", b.time, b.spring, i, j, mid.x,
                                  mid.y, b.force, b.energy);
       if (n < 0) throw std::runtime_error(fmt::format("cannot write {}", breaks_path_.string()));
@@ -149,9 +149,7 @@ nlohmann::json FractureRecorder::summary(const Simulation& sim) const {
   s["breaks"] = sim.breaks().size();
   s["fracture_energy"] = sim.fracture_energy();
   {
-    const LatticeModel& m = sim.model();
-    const Vec2 mid = 0.5 * (m.reference_position[m.springs.node_i[peak_spring_]] +
-                            m.reference_position[m.springs.node_j[peak_spring_]]);
+    const Vec2 mid = sim.model().spring_midpoint(peak_spring_);
     // Sampled at history steps: the highest load any intact spring carried
     // relative to its own capacity (>= 1 means it broke).
     s["peak_tension"] = {{"ratio_to_capacity", peak_.ratio},
@@ -165,9 +163,7 @@ nlohmann::json FractureRecorder::summary(const Simulation& sim) const {
     s["first_break"] = nullptr;
   } else {
     const SpringBreak& b = sim.breaks().front();
-    const LatticeModel& m = sim.model();
-    const Vec2 mid =
-        0.5 * (m.reference_position[m.springs.node_i[b.spring]] + m.reference_position[m.springs.node_j[b.spring]]);
+    const Vec2 mid = sim.model().spring_midpoint(b.spring);
     s["first_break"] = {{"time", b.time}, {"spring", b.spring}, {"x", mid.x}, {"y", mid.y}, {"force", b.force}};
   }
   for (std::size_t w = 0; w < walls_.size(); ++w) {

@@ -87,10 +87,6 @@ MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeI
   displacements_.resize(static_cast<std::size_t>(size_));
 }
 
-int MpiDomain::owner_of_band(std::size_t b) const {
-  return static_cast<int>(std::upper_bound(first_.begin(), first_.end(), b) - first_.begin()) - 1;
-}
-
 NodeId MpiDomain::node_begin_of(int rank) const {
   return node_begin_[first_[static_cast<std::size_t>(rank)]];
 }

@@ -54,7 +54,6 @@ class MpiDomain : public StepDomain {
   [[nodiscard]] std::string describe(std::size_t walls) const;
 
  private:
-  [[nodiscard]] int owner_of_band(std::size_t b) const;
   [[nodiscard]] NodeId node_begin_of(int rank) const;
   [[nodiscard]] std::size_t spring_begin_of(int rank) const;
 

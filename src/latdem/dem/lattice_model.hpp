@@ -90,6 +90,11 @@ struct LatticeModel {
   IndexedSprings indexed;
 
   [[nodiscard]] std::size_t node_count() const { return mass.size(); }
+  /// Spring e's midpoint in the reference configuration, m: where the
+  /// break records (breaks.csv, summary.json, the Python module) place it.
+  [[nodiscard]] Vec2 spring_midpoint(SpringId e) const {
+    return 0.5 * (reference_position[springs.node_i[e]] + reference_position[springs.node_j[e]]);
+  }
 };
 
 struct LatticeModelOptions {

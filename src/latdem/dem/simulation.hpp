@@ -92,7 +92,6 @@ class Simulation {
   /// for a run spread over processes. Throws std::invalid_argument for what
   /// the distributed step does not do yet (distributed_step_refusal).
   void set_domain(std::shared_ptr<StepDomain> domain);
-  [[nodiscard]] bool distributed() const { return domain_ != nullptr; }
   /// Makes the whole state (u, v, f, broken flags, peak elongations) current
   /// on every process before it is read as a whole; alone, does nothing.
   /// Every process calls it at the same steps.
@@ -102,7 +101,6 @@ class Simulation {
   /// load hooks) is given piece by piece. The force now is not recomputed;
   /// the new factor should agree with the old one at the present time.
   void set_load_factor(std::size_t k, TimeFunction factor);
-  [[nodiscard]] std::size_t load_count() const { return loads_.size(); }
   /// 1 for each of particle n's components that is free, 0 for one a wall prescribes.
   [[nodiscard]] Vec2 free_components(NodeId n) const { return free_[n]; }
 
