@@ -105,10 +105,12 @@ PySimulation::PySimulation(const PyCase& c, const std::optional<std::string>& ou
     built.setup.loads.push_back(std::move(load));
     hooks_.push_back(std::move(hook));
   }
-  run_ = std::make_unique<io::CaseRun>(
-      spec, std::move(built),
-      io::CaseRun::Options{
-          .dir = dir_, .keep_history = true, .resume = resume_ ? &*resume_ : nullptr, .domain = nullptr});
+  run_ = std::make_unique<io::CaseRun>(spec, std::move(built),
+                                       io::CaseRun::Options{.dir = dir_,
+                                                            .keep_history = true,
+                                                            .resume = resume_ ? &*resume_ : nullptr,
+                                                            .domain = nullptr,
+                                                            .writes_shared_files = true});
   breaks_delivered_ = sim().breaks().size();
 }
 

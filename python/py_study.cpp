@@ -32,8 +32,9 @@ void run_one(const io::CaseSpec& spec, bool one_thread, bool keep_history, const
   try {
     io::BuiltCase built = io::build_case(spec);
     if (one_thread) built.setup.parallel_from_particles = std::numeric_limits<std::size_t>::max();
-    io::CaseRun run(spec, std::move(built),
-                    {.dir = {}, .keep_history = keep_history, .resume = nullptr, .domain = nullptr});
+    io::CaseRun run(
+        spec, std::move(built),
+        {.dir = {}, .keep_history = keep_history, .resume = nullptr, .domain = nullptr, .writes_shared_files = true});
     const auto start = std::chrono::steady_clock::now();
     while (run.simulation().steps_done() < run.planned_steps() && !stop.load(std::memory_order_relaxed)) run.step();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -10,6 +10,7 @@ packages=(
   libcgal-dev libgmsh-dev
   python3 python3-matplotlib python3-numpy
   pybind11-dev python3-dev python3-pytest
+  python3-vtk9
   libopenmpi-dev openmpi-bin
   "$@"
 )

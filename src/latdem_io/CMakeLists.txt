@@ -8,6 +8,7 @@ add_library(latdem_io
   resolved_case.cpp
   history_csv.cpp
   vtu_writer.cpp
+  snapshot_writer.cpp
   case_run.cpp
   run_case.cpp
   checkpoint.cpp

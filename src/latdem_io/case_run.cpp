@@ -14,6 +14,7 @@
 #include "latdem_io/fracture_output.hpp"
 #include "latdem_io/history_csv.hpp"
 #include "latdem_io/resolved_case.hpp"
+#include "latdem_io/snapshot_writer.hpp"
 #include "latdem_io/vtu_writer.hpp"
 
 namespace latdem::io {
@@ -59,140 +60,6 @@ void observe(const Simulation& sim, const BuiltCase& b, std::vector<double>& v) 
     v.push_back(sim.wall_reaction(w).y);
   }
 }
-
-class SnapshotWriter {
- public:
-  /// `triangle_nodes` and `material`: the triangles.pvd view, each lattice
-  /// triangle coloured by its stress (triangle_stress.hpp).
-  SnapshotWriter(const fs::path& dir, const Simulation& sim, std::vector<NodeId> triangle_nodes, Material material)
-      : dir_(dir),
-        particles_(dir / "particles.pvd"),
-        springs_(dir / "springs.pvd"),
-        triangles_(dir / "triangles.pvd"),
-        triangle_nodes_(std::move(triangle_nodes)),
-        material_(material),
-        position_(sim.model().node_count()),
-        spring_force_(sim.model().springs.size()),
-        elongation_(sim.model().springs.size()),
-        broken_(sim.model().springs.size(), 0) {
-    fs::create_directories(dir / "vtu");
-    if (sim.has_rupture()) {
-      springs_at_.assign(position_.size(), 0.0);
-      for (std::size_t e = 0; e < sim.model().springs.size(); ++e) {
-        springs_at_[sim.model().springs.node_i[e]] += 1.0;
-        springs_at_[sim.model().springs.node_j[e]] += 1.0;
-      }
-      damage_.resize(position_.size());
-      if (!sim.model().springs.critical_elongation.empty()) spring_damage_.resize(sim.model().springs.size());
-    }
-  }
-
-  /// After a resume: the snapshots already written, listed again.
-  void restore(const std::vector<double>& times, bool has_springs) {
-    for (const double t : times) {
-      const std::string stem = fmt::format("{:06d}", count_++);
-      particles_.add(t, "vtu/particles_" + stem + ".vtu");
-      if (has_springs) springs_.add(t, "vtu/springs_" + stem + ".vtu");
-      if (!triangle_nodes_.empty()) triangles_.add(t, "vtu/triangles_" + stem + ".vtu");
-      times_.push_back(t);
-    }
-  }
-  [[nodiscard]] const std::vector<double>& times() const { return times_; }
-
-  void write(const Simulation& sim) {
-    times_.push_back(sim.time());
-    const LatticeModel& m = sim.model();
-    const auto u = sim.displacement();
-    for (std::size_t n = 0; n < position_.size(); ++n) position_[n] = m.reference_position[n] + u[n];
-    const SpringArrays& s = m.springs;
-    const auto broken = sim.broken();
-    for (std::size_t e = 0; e < s.size(); ++e) {
-      const bool is_broken = !broken.empty() && broken[e] != 0;
-      broken_[e] = is_broken ? 1 : 0;
-      // Axial force, positive in tension; a softening spring's in tension is (1 - D) of the intact one's.
-      const Vec2 f = spring_force_on_i(s, m.kinematics, u, e, is_broken);
-      const Vec2 current = s.rest_length[e] * s.rest_direction[e] + u[s.node_j[e]] - u[s.node_i[e]];
-      spring_force_[e] = dot(f, (1.0 / norm(current)) * current);
-      elongation_[e] = m.kinematics == Kinematics::small ? dot(s.rest_direction[e], u[s.node_j[e]] - u[s.node_i[e]])
-                                                         : norm(current) - s.rest_length[e];
-      if (!spring_damage_.empty()) {
-        spring_damage_[e] = sim.spring_damage(static_cast<SpringId>(e));
-        if (!is_broken && elongation_[e] > 0.0) spring_force_[e] *= 1.0 - spring_damage_[e];
-      }
-    }
-    const std::string stem = fmt::format("{:06d}", count_++);
-    VtuPieces particles;
-    particles.points = position_;
-    particles.point_vectors = {{"displacement", u}, {"velocity", sim.velocity()}};
-    particles.point_scalars = {{"mass", m.mass}};
-    if (!damage_.empty()) {
-      // The mean damage of a particle's springs, 0 to 1: the fraction that
-      // are broken, softening springs counting with their D.
-      std::fill(damage_.begin(), damage_.end(), 0.0);
-      for (std::size_t e = 0; e < s.size(); ++e) {
-        const double d = spring_damage_.empty() ? broken_[e] : spring_damage_[e];
-        damage_[s.node_i[e]] += d;
-        damage_[s.node_j[e]] += d;
-      }
-      for (std::size_t n = 0; n < damage_.size(); ++n)
-        damage_[n] = springs_at_[n] > 0.0 ? damage_[n] / springs_at_[n] : 0.0;
-      particles.point_scalars.push_back({"damage", damage_});
-    }
-    write_vtu(dir_ / "vtu" / ("particles_" + stem + ".vtu"), particles);
-    particles_.add(sim.time(), "vtu/particles_" + stem + ".vtu");
-    if (!triangle_nodes_.empty()) write_triangles(sim, stem);
-    if (s.size() == 0) return;  // the FEM has elements, not springs
-    VtuPieces springs;
-    springs.points = position_;
-    springs.line_i = s.node_i;
-    springs.line_j = s.node_j;
-    springs.point_vectors = {{"displacement", u}};
-    springs.cell_scalars = {{"force", spring_force_}, {"elongation", elongation_}};
-    if (!spring_damage_.empty()) springs.cell_scalars.push_back({"damage", spring_damage_});
-    springs.cell_ints = {{"broken", broken_}};
-    write_vtu(dir_ / "vtu" / ("springs_" + stem + ".vtu"), springs);
-    springs_.add(sim.time(), "vtu/springs_" + stem + ".vtu");
-  }
-
- private:
-  void write_triangles(const Simulation& sim, const std::string& stem) {
-    const auto stress =
-        triangle_stresses(sim.model().reference_position, triangle_nodes_, sim.displacement(), material_);
-    const std::size_t n = stress.size();
-    for (auto* field : {&stress_xx_, &stress_yy_, &stress_xy_, &max_principal_, &von_mises_}) field->resize(n);
-    for (std::size_t t = 0; t < n; ++t) {
-      stress_xx_[t] = stress[t].xx;
-      stress_yy_[t] = stress[t].yy;
-      stress_xy_[t] = stress[t].xy;
-      max_principal_[t] = stress[t].max_principal();
-      von_mises_[t] = stress[t].von_mises();
-    }
-    VtuPieces triangles;
-    triangles.points = position_;
-    triangles.triangles = triangle_nodes_;
-    triangles.point_vectors = {{"displacement", sim.displacement()}};
-    triangles.cell_scalars = {{"stress_xx", stress_xx_},
-                              {"stress_yy", stress_yy_},
-                              {"stress_xy", stress_xy_},
-                              {"max_principal_stress", max_principal_},
-                              {"von_mises_stress", von_mises_}};
-    write_vtu(dir_ / "vtu" / ("triangles_" + stem + ".vtu"), triangles);
-    triangles_.add(sim.time(), "vtu/triangles_" + stem + ".vtu");
-  }
-
-  fs::path dir_;
-  PvdCollection particles_, springs_, triangles_;
-  std::vector<NodeId> triangle_nodes_;
-  Material material_;
-  std::vector<double> stress_xx_, stress_yy_, stress_xy_, max_principal_, von_mises_;
-  std::vector<Vec2> position_;
-  std::vector<double> spring_force_, elongation_;
-  std::vector<std::int32_t> broken_;
-  std::vector<double> springs_at_, damage_;  ///< per particle, with rupture only
-  std::vector<double> spring_damage_;        ///< per spring, with softening only
-  std::vector<double> times_;
-  int count_ = 0;
-};
 
 /// Stops a run whose state is no longer finite or has left the plate's
 /// neighbourhood: writes blowup.json (and a last snapshot) and throws.
@@ -334,13 +201,18 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
       built_(std::move(built)),
       resolved_(resolved_case_toml(spec_, built_)),
       sim_(std::move(built_.setup)),
-      dir_(options.dir),
+      dir_(options.writes_shared_files ? options.dir : std::filesystem::path()),
+      piece_dir_(options.dir),
       keep_history_(options.keep_history),
       resume_(options.resume),
       columns_(io::history_columns(built_, sim_)),
       records_(std::make_unique<Records>(2 * (built_.probes.size() + sim_.walls().size()))) {
   if (options.domain) sim_.set_domain(options.domain);  // before anything is written
   const bool files = !dir_.empty();
+  const bool snapshots = spec_.write_vtu && !piece_dir_.empty();
+  const auto start_snapshots = [&] {
+    records_->snapshots.emplace(piece_dir_, sim_, built_.lattice.triangle_nodes, spec_.material, options.domain.get());
+  };
   // A resumed run keeps the resolved case it started with: its hash ties the checkpoints to it.
   case_hash_ = resume_ != nullptr ? resume_->case_hash : fnv1a64(resolved_.data(), resolved_.size());
   if (files && resume_ == nullptr) write_file_atomically(dir_ / "resolved-case.toml", resolved_);
@@ -357,19 +229,15 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
         throw std::runtime_error("checkpoint: its history rows do not fit the case's columns");
       rows_ = saved.history_rows;
     }
-    if (files) {
-      r.history.emplace(dir_ / "history.csv", columns_.size(), saved.history_bytes);
-      if (spec_.write_vtu) {
-        r.snapshots.emplace(dir_, sim_, built_.lattice.triangle_nodes, spec_.material);
-        r.snapshots->restore(saved.snapshot_times, sim_.model().springs.size() > 0);
-      }
+    if (files) r.history.emplace(dir_ / "history.csv", columns_.size(), saved.history_bytes);
+    if (snapshots) {
+      start_snapshots();
+      r.snapshots->restore(saved.snapshot_times, sim_.model().springs.size() > 0);
     }
     if (sim_.has_rupture()) r.fracture.emplace(dir_, sim_, a_eff, saved);
   } else {
-    if (files) {
-      r.history.emplace(dir_ / "history.csv", columns_);
-      if (spec_.write_vtu) r.snapshots.emplace(dir_, sim_, built_.lattice.triangle_nodes, spec_.material);
-    }
+    if (files) r.history.emplace(dir_ / "history.csv", columns_);
+    if (snapshots) start_snapshots();
     if (sim_.has_rupture()) r.fracture.emplace(dir_, sim_, a_eff);
     observe(sim_, built_, observed_);
     r.averages.start(observed_);
@@ -409,7 +277,8 @@ void CaseRun::step() {
   const bool bound_check = history_step || n % 1000 == 0;
   sim_.step(history_step);
   // Over MPI ranks, the whole state is made current where it is read whole.
-  if (bound_check || snapshot_step) sim_.gather_state();
+  // (Snapshots are written in pieces, each rank's from its own particles.)
+  if (bound_check) sim_.gather_state();
   observe(sim_, built_, observed_);
   r.averages.add(observed_, sim_.dt());
   if (r.fracture) r.fracture->after_step(sim_);

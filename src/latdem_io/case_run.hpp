@@ -40,6 +40,9 @@ class CaseRun {
     const Checkpoint* resume = nullptr;
     /// The part of the lattice this process steps in a run over MPI ranks; null: all of it.
     std::shared_ptr<StepDomain> domain;
+    /// Whether this process writes the folder's files (all but rank 0 of a
+    /// run over MPI ranks write only their pieces of the snapshots).
+    bool writes_shared_files = true;
   };
 
   /// `built.setup` moves into the simulation; the spec is copied.
@@ -76,7 +79,8 @@ class CaseRun {
   BuiltCase built_;
   std::string resolved_;  ///< of built_ before its setup moves into sim_
   Simulation sim_;
-  std::filesystem::path dir_;
+  std::filesystem::path dir_;        ///< where the shared files go; empty on ranks that write none
+  std::filesystem::path piece_dir_;  ///< where this process's snapshot pieces go
   bool keep_history_;
   const Checkpoint* resume_;
   std::uint64_t case_hash_ = 0;

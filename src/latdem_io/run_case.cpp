@@ -54,9 +54,12 @@ void prepare_output_dir(const fs::path& dir, const std::string& marker, const st
 
 nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
-  const fs::path dir = options.writes_files ? spec.output_dir : fs::path();
   CaseRun run(spec, std::move(built),
-              {.dir = dir, .keep_history = false, .resume = options.resume, .domain = options.domain});
+              {.dir = spec.output_dir,
+               .keep_history = false,
+               .resume = options.resume,
+               .domain = options.domain,
+               .writes_shared_files = options.writes_files});
   const Simulation& sim = run.simulation();
   const auto agree = [&](bool mine) { return options.agree ? options.agree(mine) : mine; };
   const auto start = Clock::now();

@@ -258,6 +258,34 @@ void write_vtu(const std::filesystem::path& path, const VtuPieces& pieces) {
   });
 }
 
+void write_pvtu(const std::filesystem::path& path, const VtuPieces& layout, std::span<const std::string> piece_files) {
+  const auto declare = [](std::string& xml, const char* type, const std::string& name, int components) {
+    xml += fmt::format("      <PDataArray type=\"{}\"", type);
+    if (!name.empty()) xml += fmt::format(" Name=\"{}\"", xml_escape(name));
+    if (components != 1) xml += fmt::format(" NumberOfComponents=\"{}\"", components);
+    xml += "/>\n";
+  };
+  std::string xml;
+  xml += "<?xml version=\"1.0\"?>\n";
+  xml += "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  xml += "  <PUnstructuredGrid GhostLevel=\"0\">\n";
+  xml += "    <PPointData>\n";
+  for (const auto& f : layout.point_vectors) declare(xml, "Float64", f.name, 3);
+  for (const auto& f : layout.point_scalars) declare(xml, "Float64", f.name, 1);
+  xml += "    </PPointData>\n";
+  xml += "    <PCellData>\n";
+  for (const auto& f : layout.cell_scalars) declare(xml, "Float64", f.name, 1);
+  for (const auto& f : layout.cell_ints) declare(xml, "Int32", f.name, 1);
+  xml += "    </PCellData>\n";
+  xml += "    <PPoints>\n";
+  declare(xml, "Float64", "", 3);
+  xml += "    </PPoints>\n";
+  for (const std::string& piece : piece_files) xml += fmt::format("    <Piece Source=\"{}\"/>\n", xml_escape(piece));
+  xml += "  </PUnstructuredGrid>\n";
+  xml += "</VTKFile>\n";
+  write_file_atomically(path, xml);
+}
+
 PvdCollection::PvdCollection(std::filesystem::path pvd_path) : path_(std::move(pvd_path)) {}
 
 void PvdCollection::add(double time, const std::string& relative_file, int part) {

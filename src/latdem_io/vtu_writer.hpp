@@ -55,6 +55,12 @@ struct VtuPieces {
 /// field name is empty; std::runtime_error (naming the path) on I/O failure.
 void write_vtu(const std::filesystem::path& path, const VtuPieces& pieces);
 
+/// Writes a .pvtu: a parallel VTU over `piece_files` (paths relative to the
+/// .pvtu's folder), each a .vtu with the fields of `layout` (only their names
+/// and kinds are read), so ParaView opens the pieces of a run over MPI ranks
+/// as one data set. Atomic as write_vtu.
+void write_pvtu(const std::filesystem::path& path, const VtuPieces& layout, std::span<const std::string> piece_files);
+
 /// A .pvd collection of time steps. Each add() rewrites the whole file
 /// (tmp + rename), so the .pvd is valid after every call, even if the run
 /// is killed later. The constructor does not touch the disk.

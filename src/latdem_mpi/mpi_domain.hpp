@@ -34,6 +34,12 @@ class MpiDomain : public StepDomain {
   /// `watched`: the particles whose u every rank needs after every step (the probes).
   MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeId> watched);
 
+  [[nodiscard]] int rank() const override { return rank_; }
+  [[nodiscard]] int ranks() const override { return size_; }
+  [[nodiscard]] std::pair<NodeId, NodeId> owned_nodes() const override {
+    return {node_begin_of(rank_), node_begin_of(rank_ + 1)};
+  }
+  void barrier() override { MPI_Barrier(comm_); }
   [[nodiscard]] std::size_t first_band() const override { return first_[static_cast<std::size_t>(rank_)]; }
   [[nodiscard]] std::size_t end_band() const override { return first_[static_cast<std::size_t>(rank_) + 1]; }
   void start_halo(std::span<Vec2> u, std::span<Vec2> v) override;

@@ -1,6 +1,7 @@
 """mpirun -np N latdem run as a specification: on any number of ranks the
 run is bitwise the serial one (history.csv, breaks.csv, crack.csv,
-summary.json less its wall time, the VTU snapshots), with breaks across the
+summary.json less its wall time, the VTU snapshots: one piece per rank
+under a .pvtu, read with VTK's own readers, which ParaView uses), with breaks across the
 ranks' boundaries, area terms, edge couplings, a random lattice and loads; a run resumes on
 another number of ranks with the same bits; bad input and too many ranks are
 refused once, by rank 0, with exit 2 on every rank. Run by ctest (mpi.pytest)
@@ -10,7 +11,10 @@ import os
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkIOXML import vtkXMLPUnstructuredGridReader, vtkXMLUnstructuredGridReader
 
 ROOT = Path(__file__).resolve().parents[2]
 LATDEM = os.environ.get("LATDEM_BINARY", str(ROOT / "build/bin/latdem"))
@@ -37,6 +41,32 @@ def latdem(args, ranks=None, check=True):
     return done
 
 
+def read_vtu(path):
+    """Points, connectivity, offsets, point data and cell data of a .vtu or a .pvtu (its pieces merged)."""
+    reader = vtkXMLPUnstructuredGridReader() if path.suffix == ".pvtu" else vtkXMLUnstructuredGridReader()
+    reader.SetFileName(str(path))
+    reader.Update()
+    grid = reader.GetOutput()
+    cells = grid.GetCells()
+    data = lambda d: {d.GetArrayName(k): vtk_to_numpy(d.GetArray(k)) for k in range(d.GetNumberOfArrays())}
+    return (vtk_to_numpy(grid.GetPoints().GetData()), vtk_to_numpy(cells.GetConnectivityArray()),
+            vtk_to_numpy(cells.GetOffsetsArray()), data(grid.GetPointData()), data(grid.GetCellData()))
+
+
+def same_snapshot(serial_vtu, parallel_pvtu):
+    """The pieces hold the serial file's cells in its order, each with the same points and the same data, bit for
+    bit (a piece repeats the points of its cells' other ends, so points are compared cell by cell)."""
+    points, connectivity, offsets, point_data, cell_data = read_vtu(serial_vtu)
+    p_points, p_connectivity, p_offsets, p_point_data, p_cell_data = read_vtu(parallel_pvtu)
+    assert np.array_equal(offsets, p_offsets)
+    assert cell_data.keys() == p_cell_data.keys() and point_data.keys() == p_point_data.keys()
+    for name in cell_data:
+        assert np.array_equal(cell_data[name], p_cell_data[name]), name
+    assert np.array_equal(points[connectivity], p_points[p_connectivity])
+    for name in point_data:
+        assert np.array_equal(point_data[name][connectivity], p_point_data[name][p_connectivity]), name
+
+
 def same_results(serial, parallel):
     for name in ("history.csv", "breaks.csv", "crack.csv"):
         if (serial / name).exists():
@@ -44,9 +74,14 @@ def same_results(serial, parallel):
     drop = ("wall_time_s", "particle_steps_per_second", "threads", "threads_available")
     a, b = (json.loads((d / "summary.json").read_text()) for d in (serial, parallel))
     assert {k: v for k, v in a.items() if k not in drop} == {k: v for k, v in b.items() if k not in drop}
-    vtus = sorted((serial / "vtu").glob("*.vtu"))
-    for v in vtus:
-        assert (parallel / "vtu" / v.name).read_bytes() == v.read_bytes(), v.name
+    pieces = any((parallel / "vtu").glob("*.pvtu"))  # not on one rank: that is one process
+    for v in sorted((serial / "vtu").glob("*.vtu")):
+        if pieces:
+            same_snapshot(v, parallel / "vtu" / (v.stem + ".pvtu"))
+        else:
+            assert (parallel / "vtu" / v.name).read_bytes() == v.read_bytes(), v.name
+    for pvd in serial.glob("*.pvd"):
+        assert (parallel / pvd.name).read_text() == pvd.read_text().replace(".vtu", ".pvtu" if pieces else ".vtu")
 
 
 def run_both(tmp_path, case, overrides, ranks):
@@ -61,6 +96,13 @@ def test_the_elastic_plate_is_bitwise_the_serial_run_on_any_ranks(tmp_path, rank
     serial, parallel = run_both(tmp_path, PLATE, ["time.steps=3000", "output.snapshot_interval=2e-5"], ranks)
     same_results(serial, parallel)
     assert len(list((serial / "vtu").glob("particles_*.vtu"))) >= 4
+    # One piece per rank, each of its own particles only: together the whole lattice once.
+    if ranks > 1:
+        pieces = sorted((parallel / "vtu").glob("particles_000001_p*.vtu"))
+        assert len(pieces) == ranks
+        counts = [len(read_vtu(p)[0]) for p in pieces]
+        assert sum(counts) == len(read_vtu(serial / "vtu/particles_000001.vtu")[0])
+        assert max(counts) < 0.6 * sum(counts)
 
 
 @pytest.mark.parametrize("ranks", [2, 3])

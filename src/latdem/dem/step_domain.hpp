@@ -16,6 +16,7 @@
 // particles are stale between gather_state() calls.
 #include <cstdint>
 #include <span>
+#include <utility>
 
 #include "latdem/core/vec2.hpp"
 #include "latdem/dem/indexed_springs.hpp"
@@ -26,6 +27,15 @@ namespace latdem {
 class StepDomain {
  public:
   virtual ~StepDomain() = default;
+  /// This process's place among the processes, and their number.
+  [[nodiscard]] virtual int rank() const = 0;
+  [[nodiscard]] virtual int ranks() const = 0;
+  /// The particles this process owns, [first, second): its bands'. A spring
+  /// or triangle is the owner's of its lowest particle, which is where the
+  /// output pieces and checkpoints put it (its state is current there).
+  [[nodiscard]] virtual std::pair<NodeId, NodeId> owned_nodes() const = 0;
+  /// Returns once every process has called it.
+  virtual void barrier() = 0;
   [[nodiscard]] virtual std::size_t first_band() const = 0;
   [[nodiscard]] virtual std::size_t end_band() const = 0;
   /// Starts sending this process's halo nodes' u and v to its neighbours and
