@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "latdem/dem/spring_forces.hpp"
+#include "latdem/dem/step_domain.hpp"
 #include "latdem/dem/triangle_stress.hpp"
 #include "latdem_io/atomic_file.hpp"
 #include "latdem_io/case_names.hpp"
@@ -203,6 +204,7 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
       sim_(std::move(built_.setup)),
       dir_(options.writes_shared_files ? options.dir : std::filesystem::path()),
       piece_dir_(options.dir),
+      domain_(options.domain),
       keep_history_(options.keep_history),
       resume_(options.resume),
       columns_(io::history_columns(built_, sim_)),
@@ -290,10 +292,47 @@ void CaseRun::step() {
 
 Checkpoint CaseRun::checkpoint() {
   Records& r = *records_;
-  sim_.gather_state();
   Checkpoint c;
   c.case_hash = case_hash_;
-  c.simulation = sim_.state();
+  if (domain_ == nullptr) {
+    c.simulation = sim_.state();
+  } else {
+    // Each rank's particles and springs go into its own piece: no rank gathers the whole state.
+    std::vector<Vec2> reactions;
+    for (std::size_t w = 0; w < sim_.walls().size(); ++w) reactions.push_back(sim_.wall_reaction(w));
+    c.simulation = {.steps = sim_.steps_done(),
+                    .u = {},
+                    .v = {},
+                    .f = {},
+                    .reactions = reactions,
+                    .energy = sim_.energy_accounts(),
+                    .broken = {},
+                    .breaks = sim_.breaks(),
+                    .peak_elongation = {}};
+    for (int k = 0; k < domain_->ranks(); ++k) {
+      c.piece_node_begin.push_back(domain_->owned_nodes(k).first);
+      c.piece_spring_begin.push_back(domain_->owned_springs(k).first);
+    }
+    c.piece_node_begin.push_back(domain_->owned_nodes(domain_->ranks() - 1).second);
+    c.piece_spring_begin.push_back(domain_->owned_springs(domain_->ranks() - 1).second);
+    const int rank = domain_->rank();
+    const auto [n0, n1] = domain_->owned_nodes(rank);
+    const auto [e0, e1] = domain_->owned_springs(rank);
+    const auto part = [](auto all, std::size_t begin, std::size_t end) {
+      using T = std::remove_const_t<typename decltype(all)::element_type>;
+      return all.empty() ? std::vector<T>() : std::vector<T>(all.begin() + begin, all.begin() + end);
+    };
+    c.piece = CheckpointPiece{.steps = sim_.steps_done(),
+                              .rank = static_cast<std::uint32_t>(rank),
+                              .ranks = static_cast<std::uint32_t>(domain_->ranks()),
+                              .node_begin = n0,
+                              .spring_begin = e0,
+                              .u = part(sim_.displacement(), n0, n1),
+                              .v = part(sim_.velocity(), n0, n1),
+                              .f = part(sim_.force(), n0, n1),
+                              .broken = part(sim_.broken(), e0, e1),
+                              .peak_elongation = part(sim_.peak_elongation(), e0, e1)};
+  }
   r.averages.save(c.driver);
   if (r.history) {
     r.history->sync();

@@ -66,7 +66,8 @@ class CaseRun {
   /// The history rows so far, row after row (keep_history only).
   [[nodiscard]] const std::vector<double>& history_rows() const { return rows_; }
 
-  /// The full state, the folder's files made durable first.
+  /// The full state, the folder's files made durable first; over MPI ranks,
+  /// what rank 0 writes and this rank's piece (Checkpoint::piece).
   [[nodiscard]] Checkpoint checkpoint();
   /// The summary (summary.json's content) now; with a folder it also
   /// writes crack.csv for a run with rupture.
@@ -81,6 +82,7 @@ class CaseRun {
   Simulation sim_;
   std::filesystem::path dir_;        ///< where the shared files go; empty on ranks that write none
   std::filesystem::path piece_dir_;  ///< where this process's snapshot pieces go
+  std::shared_ptr<StepDomain> domain_;
   bool keep_history_;
   const Checkpoint* resume_;
   std::uint64_t case_hash_ = 0;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 namespace latdem::io {
@@ -18,7 +19,7 @@ namespace fs = std::filesystem;
 constexpr char kMagic[8] = {'L', 'A', 'T', 'D', 'E', 'M', 'C', 'K'};
 constexpr char kTrailer[9] = {'L', 'A', 'T', 'D', 'E', 'M', 'E', 'N', 'D'};
 constexpr std::uint32_t kByteOrder = 0x01020304u;
-enum Tag : std::uint32_t { kSimulation = 1, kDriver = 2 };
+enum Tag : std::uint32_t { kSimulation = 1, kDriver = 2, kLayout = 3, kPiece = 4 };
 
 class Writer {
  public:
@@ -192,15 +193,18 @@ std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h) {
   return h;
 }
 
-std::vector<std::uint8_t> encode_checkpoint(const Checkpoint& c) {
+namespace {
+
+using Section = std::pair<Tag, std::vector<std::uint8_t>>;
+
+std::vector<std::uint8_t> encode_sections(std::uint64_t case_hash, const std::vector<Section>& sections) {
   Writer w;
   w.put_raw(kMagic, sizeof kMagic);
   w.put(kCheckpointVersion);
   w.put(kByteOrder);
-  w.put(c.case_hash);
-  w.put<std::uint32_t>(2);
-  for (auto [tag, body] :
-       {std::pair{kSimulation, simulation_section(c.simulation)}, std::pair{kDriver, driver_section(c.driver)}}) {
+  w.put(case_hash);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(sections.size()));
+  for (const auto& [tag, body] : sections) {
     w.put<std::uint32_t>(tag);
     w.put<std::uint64_t>(body.size());
     w.put_raw(body.data(), body.size());
@@ -210,20 +214,22 @@ std::vector<std::uint8_t> encode_checkpoint(const Checkpoint& c) {
   return std::move(w.bytes());
 }
 
-Checkpoint decode_checkpoint(const std::uint8_t* data, std::size_t size) {
-  Reader r(data, size, "checkpoint");
+/// Checks the frame and each section's checksum, and gives each section to
+/// `read` (which reads it to its end); returns the case hash.
+template <class Read>
+std::uint64_t decode_sections(const std::uint8_t* data, std::size_t size, const std::string& what, Read read) {
+  Reader r(data, size, what);
   if (std::memcmp(r.take(sizeof kMagic), kMagic, sizeof kMagic) != 0) r.fail("not a latdem checkpoint (bad magic)");
   const auto version = r.get<std::uint32_t>();
   const auto order = r.get<std::uint32_t>();
   if (order != kByteOrder) r.fail("written on a machine of the other byte order");
-  if (version != kCheckpointVersion) {
-    r.fail(fmt::format("format version {} is not {} (this latdem reads version {} only)", version, kCheckpointVersion,
+  // Version 3 is version 4 without pieces.
+  if (version != kCheckpointVersion && version != 3) {
+    r.fail(fmt::format("format version {} is not {} (this latdem reads versions 3 and {})", version, kCheckpointVersion,
                        kCheckpointVersion));
   }
-  Checkpoint c;
-  c.case_hash = r.get<std::uint64_t>();
+  const auto case_hash = r.get<std::uint64_t>();
   const auto sections = r.get<std::uint32_t>();
-  bool have_simulation = false, have_driver = false;
   for (std::uint32_t k = 0; k < sections; ++k) {
     const auto tag = r.get<std::uint32_t>();
     const auto bytes = r.get<std::uint64_t>();
@@ -231,23 +237,140 @@ Checkpoint decode_checkpoint(const std::uint8_t* data, std::size_t size) {
     const std::uint8_t* body = r.take(static_cast<std::size_t>(bytes));
     if (r.get<std::uint64_t>() != fnv1a64(body, static_cast<std::size_t>(bytes)))
       r.fail(fmt::format("section {} fails its checksum", k));
-    Reader section(body, static_cast<std::size_t>(bytes), fmt::format("checkpoint section {}", k));
+    Reader section(body, static_cast<std::size_t>(bytes), fmt::format("{} section {}", what, k));
+    if (!read(tag, section)) r.fail(fmt::format("unknown section tag {}", tag));
+    if (section.left() != 0) r.fail(fmt::format("section {} has {} bytes too many", k, section.left()));
+  }
+  if (r.left() != sizeof kTrailer || std::memcmp(r.take(sizeof kTrailer), kTrailer, sizeof kTrailer) != 0) {
+    r.fail("no trailing magic (truncated or appended to)");
+  }
+  return case_hash;
+}
+
+std::vector<std::uint8_t> piece_section(const CheckpointPiece& p) {
+  Writer w;
+  w.put(p.steps);
+  w.put(p.rank);
+  w.put(p.ranks);
+  w.put(p.node_begin);
+  w.put(p.spring_begin);
+  w.put_vector(p.u);
+  w.put_vector(p.v);
+  w.put_vector(p.f);
+  w.put_vector(p.broken);
+  w.put_vector(p.peak_elongation);
+  return std::move(w.bytes());
+}
+
+CheckpointPiece read_piece(Reader& r) {
+  CheckpointPiece p;
+  p.steps = r.get<std::int64_t>();
+  p.rank = r.get<std::uint32_t>();
+  p.ranks = r.get<std::uint32_t>();
+  p.node_begin = r.get<std::uint64_t>();
+  p.spring_begin = r.get<std::uint64_t>();
+  p.u = r.get_vector<Vec2>();
+  p.v = r.get_vector<Vec2>();
+  p.f = r.get_vector<Vec2>();
+  p.broken = r.get_vector<std::uint8_t>();
+  p.peak_elongation = r.get_vector<double>();
+  return p;
+}
+
+fs::path piece_path(const fs::path& dir, std::int64_t steps, std::uint32_t rank) {
+  return dir / fmt::format("checkpoint-{:012d}.rank-{:05d}.lcp", steps, rank);
+}
+
+/// Puts the pieces of checkpoint `main` (in `dir`) into its simulation state.
+void read_pieces(const fs::path& dir, Checkpoint& c) {
+  const auto ranks = static_cast<std::uint32_t>(c.piece_node_begin.size() - 1);
+  SimulationState& s = c.simulation;
+  const std::size_t nodes = c.piece_node_begin.back(), springs = c.piece_spring_begin.back();
+  s.u.resize(nodes);
+  s.v.resize(nodes);
+  s.f.resize(nodes);
+  for (std::uint32_t r = 0; r < ranks; ++r) {
+    const fs::path file = piece_path(dir, s.steps, r);
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw std::runtime_error(fmt::format("its piece {} is missing", file.filename().string()));
+    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::optional<CheckpointPiece> p;
+    const auto hash =
+        decode_sections(bytes.data(), bytes.size(), file.filename().string(), [&](std::uint32_t tag, Reader& sr) {
+          if (tag != kPiece) return false;
+          p = read_piece(sr);
+          return true;
+        });
+    const std::size_t n0 = c.piece_node_begin[r], n1 = c.piece_node_begin[r + 1];
+    const std::size_t e0 = c.piece_spring_begin[r], e1 = c.piece_spring_begin[r + 1];
+    const auto fits = [&](std::size_t got, std::size_t want) { return got == want || (want > 0 && got == 0); };
+    if (!p || hash != c.case_hash || p->steps != s.steps || p->rank != r || p->ranks != ranks || p->node_begin != n0 ||
+        p->spring_begin != e0 || p->u.size() != n1 - n0 || p->v.size() != n1 - n0 || p->f.size() != n1 - n0 ||
+        !fits(p->broken.size(), e1 - e0) || !fits(p->peak_elongation.size(), e1 - e0)) {
+      throw std::runtime_error(fmt::format("its piece {} does not fit it", file.filename().string()));
+    }
+    std::copy(p->u.begin(), p->u.end(), s.u.begin() + static_cast<std::ptrdiff_t>(n0));
+    std::copy(p->v.begin(), p->v.end(), s.v.begin() + static_cast<std::ptrdiff_t>(n0));
+    std::copy(p->f.begin(), p->f.end(), s.f.begin() + static_cast<std::ptrdiff_t>(n0));
+    // Every rank has rupture or none does; likewise softening.
+    if (!p->broken.empty()) {
+      s.broken.resize(springs);
+      std::copy(p->broken.begin(), p->broken.end(), s.broken.begin() + static_cast<std::ptrdiff_t>(e0));
+    }
+    if (!p->peak_elongation.empty()) {
+      s.peak_elongation.resize(springs);
+      std::copy(p->peak_elongation.begin(), p->peak_elongation.end(),
+                s.peak_elongation.begin() + static_cast<std::ptrdiff_t>(e0));
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_checkpoint(const Checkpoint& c) {
+  std::vector<Section> sections = {{kSimulation, simulation_section(c.simulation)},
+                                   {kDriver, driver_section(c.driver)}};
+  if (!c.piece_node_begin.empty()) {
+    Writer w;
+    w.put_vector(c.piece_node_begin);
+    w.put_vector(c.piece_spring_begin);
+    sections.emplace_back(kLayout, std::move(w.bytes()));
+  }
+  return encode_sections(c.case_hash, sections);
+}
+
+Checkpoint decode_checkpoint(const std::uint8_t* data, std::size_t size) {
+  Checkpoint c;
+  bool have_simulation = false, have_driver = false;
+  c.case_hash = decode_sections(data, size, "checkpoint", [&](std::uint32_t tag, Reader& section) {
     if (tag == kSimulation) {
       c.simulation = read_simulation(section);
       have_simulation = true;
     } else if (tag == kDriver) {
       c.driver = read_driver(section);
       have_driver = true;
+    } else if (tag == kLayout) {
+      c.piece_node_begin = section.get_vector<std::uint64_t>();
+      c.piece_spring_begin = section.get_vector<std::uint64_t>();
+      if (c.piece_node_begin.size() < 2 || c.piece_spring_begin.size() != c.piece_node_begin.size())
+        section.fail("a piece layout of no pieces");
     } else {
-      r.fail(fmt::format("unknown section tag {}", tag));
+      return false;
     }
-    if (section.left() != 0) r.fail(fmt::format("section {} has {} bytes too many", k, section.left()));
-  }
-  if (!have_simulation || !have_driver) r.fail("a section is missing");
-  if (r.left() != sizeof kTrailer || std::memcmp(r.take(sizeof kTrailer), kTrailer, sizeof kTrailer) != 0) {
-    r.fail("no trailing magic (truncated or appended to)");
-  }
+    return true;
+  });
+  if (!have_simulation || !have_driver) throw std::runtime_error("checkpoint: a section is missing");
   return c;
+}
+
+fs::path write_checkpoint_piece(const fs::path& run_dir, const Checkpoint& c) {
+  const fs::path dir = run_dir / "checkpoints";
+  fs::create_directories(dir);
+  const fs::path target = piece_path(dir, c.piece->steps, c.piece->rank);
+  const std::vector<std::uint8_t> bytes = encode_sections(c.case_hash, {{kPiece, piece_section(*c.piece)}});
+  write_file_atomically(target, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                        Durability::synced);
+  return target;
 }
 
 fs::path write_checkpoint(const fs::path& run_dir, const Checkpoint& c) {
@@ -259,10 +382,20 @@ fs::path write_checkpoint(const fs::path& run_dir, const Checkpoint& c) {
                         Durability::synced);
   // Keep the newest two: if the newest is ever unreadable the one before it is still there.
   auto files = checkpoint_files(dir);
-  for (std::size_t k = 0; k + 2 < files.size(); ++k) {
-    std::error_code ec;
-    fs::remove(files[k], ec);
+  std::error_code ec;
+  for (std::size_t k = 0; k + 2 < files.size(); ++k) fs::remove(files[k], ec);
+  // And their pieces only: older ones, and those a killed run wrote for a
+  // checkpoint it did not finish, go (none newer than this one exists yet).
+  std::vector<std::string> kept;
+  for (std::size_t k = files.size() < 2 ? 0 : files.size() - 2; k < files.size(); ++k)
+    kept.push_back(files[k].stem().string());
+  std::vector<fs::path> stale;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() != ".lcp") continue;
+    if (std::find(kept.begin(), kept.end(), name.substr(0, name.find('.'))) == kept.end()) stale.push_back(e.path());
   }
+  for (const fs::path& p : stale) fs::remove(p, ec);
   return target;
 }
 
@@ -275,6 +408,7 @@ LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t c
     try {
       Checkpoint c = decode_checkpoint(bytes.data(), bytes.size());
       if (c.case_hash != case_hash) throw std::runtime_error("written for another case (resolved-case.toml changed)");
+      if (!c.piece_node_begin.empty()) read_pieces(it->parent_path(), c);
       out.checkpoint = std::move(c);
       out.file = *it;
       return out;

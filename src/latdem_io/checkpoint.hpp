@@ -11,6 +11,12 @@
 // Written to a temporary file, fsynced, renamed into place (and the folder
 // fsynced); the previous checkpoint is kept, so a crash during a write
 // leaves the last good one.
+//
+// Over MPI ranks every rank writes its particles' and springs' state into a
+// piece file of its own (checkpoint-<step>.rank-<r>.lcp, the same layout with
+// one section), and rank 0, once all are written, the checkpoint with the
+// rest and where each piece goes. A run resumes from the pieces on any
+// number of ranks, or on one process.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -21,8 +27,9 @@
 
 namespace latdem::io {
 
-// 2: softening springs' peak elongations; 3: the history rows of a run that keeps them in memory
-constexpr std::uint32_t kCheckpointVersion = 3;
+// 2: softening springs' peak elongations; 3: the history rows of a run that
+// keeps them in memory; 4: the state in pieces, one per MPI rank (3 is read too)
+constexpr std::uint32_t kCheckpointVersion = 4;
 
 /// What the run driver keeps beside the simulation: partial sums and where
 /// its files stood, to cut them back on resume.
@@ -40,10 +47,29 @@ struct DriverState {
   std::vector<double> history_rows;
 };
 
+/// One MPI rank's part of the state: the u, v, f of its particles from
+/// node_begin on, and the broken flags and peak elongations of their springs
+/// from spring_begin on.
+struct CheckpointPiece {
+  std::int64_t steps = 0;
+  std::uint32_t rank = 0, ranks = 1;
+  std::uint64_t node_begin = 0, spring_begin = 0;
+  std::vector<Vec2> u, v, f;
+  std::vector<std::uint8_t> broken;
+  std::vector<double> peak_elongation;
+};
+
 struct Checkpoint {
   std::uint64_t case_hash = 0;
+  /// In pieces (piece_node_begin not empty), without the per-particle and
+  /// per-spring arrays: those are in the pieces.
   SimulationState simulation;
   DriverState driver;
+  /// Where each rank's piece starts, and (last) the ends: ranks + 1 entries;
+  /// empty when the checkpoint holds the whole state.
+  std::vector<std::uint64_t> piece_node_begin, piece_spring_begin;
+  /// This rank's piece, to write beside the checkpoint (write_checkpoint_piece).
+  std::optional<CheckpointPiece> piece;
 };
 
 /// FNV-1a, 64 bits.
@@ -55,17 +81,21 @@ std::vector<std::uint8_t> encode_checkpoint(const Checkpoint& c);
 Checkpoint decode_checkpoint(const std::uint8_t* data, std::size_t size);
 
 /// Writes DIR/checkpoints/checkpoint-<step>.lck (tmp + fsync + rename) and
-/// keeps the newest two. Throws std::runtime_error on any I/O failure,
-/// leaving the earlier checkpoints as they were.
+/// keeps the newest two (and their pieces). Throws std::runtime_error on any
+/// I/O failure, leaving the earlier checkpoints as they were. Over MPI ranks,
+/// rank 0 calls it once every rank's write_checkpoint_piece has returned.
 std::filesystem::path write_checkpoint(const std::filesystem::path& run_dir, const Checkpoint& c);
+/// Writes this rank's piece, c.piece, beside where write_checkpoint writes c.
+std::filesystem::path write_checkpoint_piece(const std::filesystem::path& run_dir, const Checkpoint& c);
 
 struct LoadedCheckpoint {
   Checkpoint checkpoint;
   std::filesystem::path file;
   std::vector<std::string> skipped;  ///< newer files refused, with why
 };
-/// The newest checkpoint in DIR/checkpoints that reads back whole and whose
-/// case hash is `case_hash`; throws std::runtime_error listing every file
+/// The newest checkpoint in DIR/checkpoints that reads back whole, with all
+/// its pieces, and whose case hash is `case_hash`, with the state of its
+/// pieces put together (the whole state, as one process's); throws std::runtime_error listing every file
 /// refused when none does.
 LoadedCheckpoint load_newest_checkpoint(const std::filesystem::path& run_dir, std::uint64_t case_hash);
 

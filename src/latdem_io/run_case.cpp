@@ -5,6 +5,7 @@
 #include <fstream>
 #include <system_error>
 
+#include "latdem/dem/step_domain.hpp"
 #include "latdem_io/atomic_file.hpp"
 #include "latdem_io/case_error.hpp"
 #include "latdem_io/case_schema.hpp"
@@ -77,6 +78,9 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
         agree(std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > options.checkpoint_seconds);
     if (n < steps && (stop || (options.checkpoint_every > 0 && n % options.checkpoint_every == 0) || by_time)) {
       const Checkpoint c = run.checkpoint();
+      // Over MPI ranks: every rank's piece, then (once all are in) rank 0's checkpoint naming them.
+      if (c.piece) write_checkpoint_piece(spec.output_dir, c);
+      if (options.domain) options.domain->barrier();
       if (options.writes_files) write_checkpoint(spec.output_dir, c);
       last_checkpoint = Clock::now();
       if (stop) {

@@ -62,7 +62,7 @@ SnapshotWriter::SnapshotWriter(const fs::path& dir, const Simulation& sim, const
   if (domain_ == nullptr) {
     triangle_nodes_ = triangle_nodes;
   } else {
-    std::tie(own_begin_, own_end_) = domain_->owned_nodes();
+    std::tie(own_begin_, own_end_) = domain_->owned_nodes(domain_->rank());
     cut_piece(
         own_begin_, own_end_, s.size(), 2,
         [&](std::size_t e, std::size_t k) { return k == 0 ? s.node_i[e] : s.node_j[e]; }, spring_piece_.points,

@@ -36,8 +36,11 @@ class MpiDomain : public StepDomain {
 
   [[nodiscard]] int rank() const override { return rank_; }
   [[nodiscard]] int ranks() const override { return size_; }
-  [[nodiscard]] std::pair<NodeId, NodeId> owned_nodes() const override {
-    return {node_begin_of(rank_), node_begin_of(rank_ + 1)};
+  [[nodiscard]] std::pair<NodeId, NodeId> owned_nodes(int rank) const override {
+    return {node_begin_of(rank), node_begin_of(rank + 1)};
+  }
+  [[nodiscard]] std::pair<std::size_t, std::size_t> owned_springs(int rank) const override {
+    return {spring_begin_of(rank), spring_begin_of(rank + 1)};
   }
   void barrier() override { MPI_Barrier(comm_); }
   [[nodiscard]] std::size_t first_band() const override { return first_[static_cast<std::size_t>(rank_)]; }

@@ -177,6 +177,12 @@ def test_a_run_resumes_on_another_number_of_ranks_bitwise(tmp_path):
     latdem(["run", FRACTURE, "-q", "--out", run, "--checkpoint-every", "4000", *sets(overrides)], ranks=2)
     checkpoints = sorted((run / "checkpoints").glob("checkpoint-*.lck"))
     assert [c.name for c in checkpoints] == ["checkpoint-000000004000.lck", "checkpoint-000000008000.lck"]
+    # Each rank wrote its own piece of each: its particles' and springs' state, about half the lattice's.
+    pieces = sorted((run / "checkpoints").glob("checkpoint-000000008000.rank-*.lcp"))
+    assert [p.name for p in pieces] == ["checkpoint-000000008000.rank-00000.lcp",
+                                        "checkpoint-000000008000.rank-00001.lcp"]
+    sizes = [p.stat().st_size for p in pieces]
+    assert max(sizes) < 0.6 * sum(sizes)
     # The newest checkpoint is step 8000: three ranks go on from there, cutting the files back to it.
     done = latdem(["run", "--resume", run, "-q"], ranks=3)
     assert "resumed from step 8000" in done.stdout
@@ -186,6 +192,38 @@ def test_a_run_resumes_on_another_number_of_ranks_bitwise(tmp_path):
     summary.update(resumed_from_step=None, case=json.loads((serial / "summary.json").read_text())["case"])
     (run / "summary.json").write_text(json.dumps(summary))
     same_results(serial, run)
+
+
+def test_checkpoints_in_pieces_resume_on_one_process_and_whole_ones_on_ranks(tmp_path):
+    serial = tmp_path / "serial"
+    latdem(["run", FRACTURE, "-q", "--out", serial, *sets(FRACTURE_REDUCED)])
+    # 2 ranks -> one process, and one process -> 2 ranks: the same bits as the run never stopped.
+    for first, then in ((2, None), (None, 2)):
+        run = tmp_path / f"from-{first}"
+        latdem(["run", FRACTURE, "-q", "--out", run, "--checkpoint-every", "5000", *sets(FRACTURE_REDUCED)],
+               ranks=first)
+        done = latdem(["run", "--resume", run, "-q"], ranks=then)
+        assert "resumed from step 10000" in done.stdout
+        for name in ("history.csv", "breaks.csv", "crack.csv"):
+            assert (run / name).read_bytes() == (serial / name).read_bytes(), name
+        # The snapshots before step 10000 are as the first part wrote them, whole or in pieces; the PVD lists both.
+        listed = (run / "particles.pvd").read_text()
+        assert ".pvtu" in listed and '.vtu"' in listed
+        for v in sorted((serial / "vtu").glob("particles_*.vtu")):
+            kept = run / "vtu" / v.name
+            if kept.exists():
+                assert kept.read_bytes() == v.read_bytes()
+            else:
+                same_snapshot(v, run / "vtu" / (v.stem + ".pvtu"))
+
+
+def test_a_checkpoint_missing_a_piece_is_passed_over_for_the_one_before(tmp_path):
+    run = tmp_path / "run"
+    latdem(["run", FRACTURE, "-q", "--out", run, "--checkpoint-every", "4000", *sets(FRACTURE_REDUCED)], ranks=2)
+    (run / "checkpoints/checkpoint-000000008000.rank-00001.lcp").unlink()
+    done = latdem(["run", "--resume", run, "-q"], ranks=2)
+    assert "resumed from step 4000" in done.stdout
+    assert "checkpoint-000000008000.lck: its piece checkpoint-000000008000.rank-00001.lcp is missing" in done.stderr
 
 
 def test_finer_bands_allow_more_ranks_with_the_bits_of_the_same_bands_serially(tmp_path):

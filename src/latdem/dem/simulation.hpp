@@ -135,6 +135,8 @@ class Simulation {
   /// Spring e's damage D: 1 broken, 0 intact, and in between for a softening
   /// spring past its peak (linear_softening.hpp).
   [[nodiscard]] double spring_damage(SpringId e) const;
+  /// Softening springs' largest elongation so far, m (empty: brittle springs).
+  [[nodiscard]] std::span<const double> peak_elongation() const { return peak_elongation_; }
   /// Every break so far, in time order (and spring order within a step).
   [[nodiscard]] const std::vector<SpringBreak>& breaks() const { return breaks_; }
   /// Elastic energy the broken springs held when they broke, J: with it the

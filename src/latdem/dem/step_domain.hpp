@@ -30,10 +30,12 @@ class StepDomain {
   /// This process's place among the processes, and their number.
   [[nodiscard]] virtual int rank() const = 0;
   [[nodiscard]] virtual int ranks() const = 0;
-  /// The particles this process owns, [first, second): its bands'. A spring
-  /// or triangle is the owner's of its lowest particle, which is where the
-  /// output pieces and checkpoints put it (its state is current there).
-  [[nodiscard]] virtual std::pair<NodeId, NodeId> owned_nodes() const = 0;
+  /// The particles process `rank` owns, [first, second): its bands'. A
+  /// spring or triangle is the owner's of its lowest particle, which is where
+  /// the output pieces and checkpoints put it (its state is current there).
+  [[nodiscard]] virtual std::pair<NodeId, NodeId> owned_nodes(int rank) const = 0;
+  /// The springs of those particles, [first, second) (springs are node-major).
+  [[nodiscard]] virtual std::pair<std::size_t, std::size_t> owned_springs(int rank) const = 0;
   /// Returns once every process has called it.
   virtual void barrier() = 0;
   [[nodiscard]] virtual std::size_t first_band() const = 0;

@@ -148,3 +148,80 @@ TEST(CheckpointFormat, AFutureVersionAndTheOtherByteOrderAreNamed) {
     EXPECT_NE(std::string(e.what()).find("byte order"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+
+/// sample()'s state cut into pieces as ranks own it: particles [0, 3) and
+/// [3, 7), springs [0, 2) and [2, 5); the checkpoint keeps the rest.
+Checkpoint in_pieces(const Checkpoint& whole, std::vector<Checkpoint>& pieces) {
+  Checkpoint c = whole;
+  c.piece_node_begin = {0, 3, 7};
+  c.piece_spring_begin = {0, 2, 5};
+  for (auto* a : {&c.simulation.u, &c.simulation.v, &c.simulation.f}) a->clear();
+  c.simulation.broken.clear();
+  for (std::uint32_t r = 0; r < 2; ++r) {
+    const std::size_t n0 = c.piece_node_begin[r], n1 = c.piece_node_begin[r + 1];
+    const std::size_t e0 = c.piece_spring_begin[r], e1 = c.piece_spring_begin[r + 1];
+    const auto& s = whole.simulation;
+    Checkpoint p = c;
+    p.piece = CheckpointPiece{.steps = s.steps,
+                              .rank = r,
+                              .ranks = 2,
+                              .node_begin = n0,
+                              .spring_begin = e0,
+                              .u = {s.u.begin() + n0, s.u.begin() + n1},
+                              .v = {s.v.begin() + n0, s.v.begin() + n1},
+                              .f = {s.f.begin() + n0, s.f.begin() + n1},
+                              .broken = {s.broken.begin() + e0, s.broken.begin() + e1},
+                              .peak_elongation = {}};
+    pieces.push_back(p);
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(CheckpointFormat, PiecesPutTogetherAreTheWholeStateExactly) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "latdem-checkpoint-pieces";
+  std::filesystem::remove_all(dir);
+  const Checkpoint whole = sample();
+  std::vector<Checkpoint> pieces;
+  const Checkpoint c = in_pieces(whole, pieces);
+  for (const Checkpoint& p : pieces) write_checkpoint_piece(dir, p);
+  write_checkpoint(dir, c);
+  const LoadedCheckpoint loaded = load_newest_checkpoint(dir, c.case_hash);
+  const SimulationState& got = loaded.checkpoint.simulation;
+  // Vec2 has no ==: compare the components' bits through the encoded whole state.
+  Checkpoint as_whole = loaded.checkpoint;
+  as_whole.piece_node_begin.clear();
+  as_whole.piece_spring_begin.clear();
+  EXPECT_EQ(encode_checkpoint(as_whole), encode_checkpoint(whole));
+  EXPECT_EQ(got.broken, whole.simulation.broken);
+  EXPECT_TRUE(loaded.skipped.empty());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CheckpointFormat, APieceThatDoesNotFitItsCheckpointIsRefusedAndTheOneBeforeIsTaken) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "latdem-checkpoint-misfit";
+  std::filesystem::remove_all(dir);
+  std::vector<Checkpoint> pieces;
+  const Checkpoint older = in_pieces(sample(), pieces);
+  for (const Checkpoint& p : pieces) write_checkpoint_piece(dir, p);
+  write_checkpoint(dir, older);
+  // A newer checkpoint whose rank-1 piece is rank 0's of that step renamed: the wrong particles.
+  Checkpoint newer_whole = sample();
+  newer_whole.simulation.steps += 100;
+  pieces.clear();
+  const Checkpoint newer = in_pieces(newer_whole, pieces);
+  const auto p0 = write_checkpoint_piece(dir, pieces[0]);
+  const auto p1 = write_checkpoint_piece(dir, pieces[1]);
+  write_checkpoint(dir, newer);
+  std::filesystem::copy_file(p0, p1, std::filesystem::copy_options::overwrite_existing);
+  const LoadedCheckpoint loaded = load_newest_checkpoint(dir, newer.case_hash);
+  EXPECT_EQ(loaded.checkpoint.simulation.steps, older.simulation.steps);
+  ASSERT_EQ(loaded.skipped.size(), 1u);
+  EXPECT_NE(loaded.skipped[0].find("does not fit it"), std::string::npos) << loaded.skipped[0];
+  // Only the two newest checkpoints' pieces are kept.
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir / "checkpoints"), {}), 6);
+  std::filesystem::remove_all(dir);
+}
