@@ -64,14 +64,29 @@ void observe(const Simulation& sim, const BuiltCase& b, std::vector<double>& v) 
 
 /// Stops a run whose state is no longer finite or has left the plate's
 /// neighbourhood: writes blowup.json (and a last snapshot) and throws.
-void check_bounded(const Simulation& sim, double length_scale, const fs::path& dir, SnapshotWriter* snapshots) {
+/// Over MPI ranks each looks at its own particles and, if any finds one
+/// astray, they gather the state and report the first, as one process would.
+void check_bounded(Simulation& sim, double length_scale, const fs::path& dir, SnapshotWriter* snapshots,
+                   StepDomain* domain) {
+  const double limit = 10.0 * length_scale;
+  const auto bounded = [&](std::size_t n) {
+    const Vec2 u = sim.displacement()[n], v = sim.velocity()[n];
+    return std::isfinite(u.x) && std::isfinite(u.y) && std::isfinite(v.x) && std::isfinite(v.y) &&
+           std::abs(u.x) <= limit && std::abs(u.y) <= limit;
+  };
+  if (domain != nullptr) {
+    const auto [begin, end] = domain->owned_nodes(domain->rank());
+    bool astray = false;
+    for (std::size_t n = begin; n < end && !astray; ++n) astray = !bounded(n);
+    if (!domain->any(astray)) return;
+    sim.gather_state();
+  }
   const auto u = sim.displacement();
   const auto v = sim.velocity();
-  const double limit = 10.0 * length_scale;
   for (std::size_t n = 0; n < u.size(); ++n) {
+    if (bounded(n)) continue;
     const bool finite =
         std::isfinite(u[n].x) && std::isfinite(u[n].y) && std::isfinite(v[n].x) && std::isfinite(v[n].y);
-    if (finite && std::abs(u[n].x) <= limit && std::abs(u[n].y) <= limit) continue;
     const Vec2 x = sim.model().reference_position[n];
     const std::string what = fmt::format(
         "the run blew up at step {} (t = {:.6g} s): particle {} at ({:.6g}, {:.6g}) m has u = ({:.3g}, {:.3g}) m, "
@@ -263,7 +278,7 @@ void CaseRun::write_history_row() {
   if (records_->fracture) {
     row_.push_back(sim_.fracture_energy());
     row_.push_back(static_cast<double>(sim_.broken_count()));
-    row_.push_back(records_->fracture->measure_tension(sim_).stress);
+    row_.push_back(records_->fracture->measure_tension(sim_, domain_.get()).stress);
   }
   if (records_->history) records_->history->write_row(row_);
   if (keep_history_) rows_.insert(rows_.end(), row_.begin(), row_.end());
@@ -278,14 +293,12 @@ void CaseRun::step() {
       spec_.write_vtu && ((built_.snapshot_every > 0 && n % built_.snapshot_every == 0) || n == steps);
   const bool bound_check = history_step || n % 1000 == 0;
   sim_.step(history_step);
-  // Over MPI ranks, the whole state is made current where it is read whole.
-  // (Snapshots are written in pieces, each rank's from its own particles.)
-  if (bound_check) sim_.gather_state();
   observe(sim_, built_, observed_);
   r.averages.add(observed_, sim_.dt());
   if (r.fracture) r.fracture->after_step(sim_);
   // Checked before the row is written: every row in the files stays finite.
-  if (bound_check) check_bounded(sim_, spec_.length + spec_.height, dir_, r.snapshots ? &*r.snapshots : nullptr);
+  if (bound_check)
+    check_bounded(sim_, spec_.length + spec_.height, dir_, r.snapshots ? &*r.snapshots : nullptr, domain_.get());
   if (history_step) write_history_row();
   if (r.snapshots && snapshot_step) r.snapshots->write(sim_);
 }

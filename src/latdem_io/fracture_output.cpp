@@ -1,10 +1,13 @@
 #include "latdem_io/fracture_output.hpp"
 
+#include "latdem/dem/step_domain.hpp"
+
 #include <fmt/format.h>
 #include <algorithm>
 
 #include <unistd.h>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem_io/checkpoint.hpp"
@@ -119,13 +122,15 @@ void FractureRecorder::after_step(const Simulation& sim) {
   }
 }
 
-FractureRecorder::Tension FractureRecorder::measure_tension(const Simulation& sim) {
+FractureRecorder::Tension FractureRecorder::measure_tension(const Simulation& sim, StepDomain* domain) {
   const LatticeModel& m = sim.model();
   const SpringArrays& s = m.springs;
   const auto broken = sim.broken();
   Tension now;
   SpringId where = 0;
-  for (std::size_t e = 0; e < s.size(); ++e) {
+  const auto [first, end] =
+      domain != nullptr ? domain->owned_springs(domain->rank()) : std::pair<std::size_t, std::size_t>(0, s.size());
+  for (std::size_t e = first; e < end; ++e) {
     if (broken[e] != 0) continue;
     const double force = s.stiffness_normal[e] * spring_elongation(s, m.kinematics, sim.displacement(), e);
     if (force <= 0.0) continue;
@@ -134,6 +139,14 @@ FractureRecorder::Tension FractureRecorder::measure_tension(const Simulation& si
       now.ratio = force / s.capacity[e];
       where = static_cast<SpringId>(e);
     }
+  }
+  if (domain != nullptr) {
+    // The largest of each, and the first spring with the largest ratio, as one process finds them.
+    now.stress = domain->max(now.stress);
+    const double ratio = domain->max(now.ratio);
+    where = static_cast<SpringId>(
+        ratio == 0.0 ? 0 : domain->min(now.ratio == ratio ? where : std::numeric_limits<std::uint64_t>::max()));
+    now.ratio = ratio;
   }
   if (now.ratio > peak_.ratio) {
     peak_ = now;

@@ -35,7 +35,8 @@ class FractureRecorder {
     double stress = 0.0;
     double ratio = 0.0;
   };
-  Tension measure_tension(const Simulation& sim);
+  /// `domain`: over MPI ranks, each measures its own springs and they agree on the largest.
+  Tension measure_tension(const Simulation& sim, StepDomain* domain = nullptr);
 
  private:
   struct WallTrack {

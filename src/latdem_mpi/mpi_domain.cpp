@@ -231,6 +231,32 @@ void MpiDomain::gather_state(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec
   if (!peak_elongation.empty()) gather(peak_elongation.data(), MPI_DOUBLE, 1, spring_begin);
 }
 
+double MpiDomain::ordered_sum(const std::function<double(double)>& add_own) {
+  constexpr int kRunningSum = 3;  // apart from the halo's tags
+  double running = 0.0;
+  if (rank_ > 0) MPI_Recv(&running, 1, MPI_DOUBLE, rank_ - 1, kRunningSum, comm_, MPI_STATUS_IGNORE);
+  running = add_own(running);
+  if (rank_ + 1 < size_) MPI_Send(&running, 1, MPI_DOUBLE, rank_ + 1, kRunningSum, comm_);
+  MPI_Bcast(&running, 1, MPI_DOUBLE, size_ - 1, comm_);
+  return running;
+}
+
+bool MpiDomain::any(bool mine) {
+  int v = mine ? 1 : 0;
+  MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT, MPI_MAX, comm_);
+  return v != 0;
+}
+
+double MpiDomain::max(double mine) {
+  MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  return mine;
+}
+
+std::uint64_t MpiDomain::min(std::uint64_t mine) {
+  MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_UINT64_T, MPI_MIN, comm_);
+  return mine;
+}
+
 std::size_t MpiDomain::halo_bytes_per_step() const {
   std::size_t nodes = 0;
   if (first_band() > 0) nodes += below_.above_end - below_.above_begin;

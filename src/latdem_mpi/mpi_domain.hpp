@@ -43,6 +43,10 @@ class MpiDomain : public StepDomain {
     return {spring_begin_of(rank), spring_begin_of(rank + 1)};
   }
   void barrier() override { MPI_Barrier(comm_); }
+  [[nodiscard]] double ordered_sum(const std::function<double(double)>& add_own) override;
+  [[nodiscard]] bool any(bool mine) override;
+  [[nodiscard]] double max(double mine) override;
+  [[nodiscard]] std::uint64_t min(std::uint64_t mine) override;
   [[nodiscard]] std::size_t first_band() const override { return first_[static_cast<std::size_t>(rank_)]; }
   [[nodiscard]] std::size_t end_band() const override { return first_[static_cast<std::size_t>(rank_) + 1]; }
   void start_halo(std::span<Vec2> u, std::span<Vec2> v) override;

@@ -237,6 +237,19 @@ def test_finer_bands_allow_more_ranks_with_the_bits_of_the_same_bands_serially(t
     assert "bands = 4" in (parallel / "resolved-case.toml").read_text()
 
 
+def test_a_blow_up_is_found_by_the_rank_it_happens_on_and_reported_as_one_process_would(tmp_path):
+    # A wall flung at 1e5 m/s toward 100 m: the ranks look at their own particles, agree, and report the first.
+    overrides = ["lattice.subdivisions=24", "time.steps=20000",
+                 "walls[1].ux={ velocity = 1.0e5, end_displacement = 100.0 }"]
+    serial, parallel = tmp_path / "serial", tmp_path / "np2"
+    runs = [latdem(["run", PLATE, "-q", "--out", d, *sets(overrides)], ranks=n, check=False)
+            for d, n in ((serial, None), (parallel, 2))]
+    assert [r.returncode for r in runs] == [3, 3]
+    assert runs[1].stderr.count("blew up at step") == 1, runs[1].stderr
+    assert (parallel / "blowup.json").read_bytes() == (serial / "blowup.json").read_bytes()
+    assert (parallel / "history.csv").read_bytes() == (serial / "history.csv").read_bytes()
+
+
 def test_bad_input_is_refused_once_with_exit_2_on_every_rank(tmp_path):
     done = latdem(["run", PLATE, "-q", "--out", tmp_path / "x", "--set", "material.poisson_ratio=0.7"], ranks=3,
                   check=False)

@@ -384,11 +384,18 @@ double Simulation::damping_power() const {
 }
 
 double Simulation::kinetic_energy() const {
-  double ke = 0.0;
-  for (std::size_t n = 0; n < v_.size(); ++n) {
-    ke += model_.mass[n] * (free_[n].x * v_[n].x * v_[n].x + free_[n].y * v_[n].y * v_[n].y);
+  const auto add = [&](double ke, std::size_t begin, std::size_t end) {
+    for (std::size_t n = begin; n < end; ++n) {
+      ke += model_.mass[n] * (free_[n].x * v_[n].x * v_[n].x + free_[n].y * v_[n].y * v_[n].y);
+    }
+    return ke;
+  };
+  if (domain_ != nullptr) {
+    // Each rank's particles' velocities are current on it alone: the sum runs through the ranks in turn.
+    const auto [begin, end] = domain_->owned_nodes(domain_->rank());
+    return 0.5 * domain_->ordered_sum([&](double ke) { return add(ke, begin, end); });
   }
-  return 0.5 * ke;
+  return 0.5 * add(0.0, 0, v_.size());
 }
 
 double Simulation::elastic_energy() {

@@ -15,6 +15,7 @@
 // arrays have the size of the whole lattice; the entries of other processes'
 // particles are stale between gather_state() calls.
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <utility>
 
@@ -38,6 +39,14 @@ class StepDomain {
   [[nodiscard]] virtual std::pair<std::size_t, std::size_t> owned_springs(int rank) const = 0;
   /// Returns once every process has called it.
   virtual void barrier() = 0;
+  /// A sum over all particles in the serial order, bit for bit: each process
+  /// in turn continues the running sum over its own particles
+  /// (`add_own(running)` returns it continued); every process gets the total.
+  [[nodiscard]] virtual double ordered_sum(const std::function<double(double)>& add_own) = 0;
+  /// Whether any process says so; the largest value; the smallest.
+  [[nodiscard]] virtual bool any(bool mine) = 0;
+  [[nodiscard]] virtual double max(double mine) = 0;
+  [[nodiscard]] virtual std::uint64_t min(std::uint64_t mine) = 0;
   [[nodiscard]] virtual std::size_t first_band() const = 0;
   [[nodiscard]] virtual std::size_t end_band() const = 0;
   /// Starts sending this process's halo nodes' u and v to its neighbours and
