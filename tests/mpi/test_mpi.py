@@ -123,6 +123,16 @@ def test_softening_springs_are_bitwise_the_serial_run(tmp_path):
     assert len((serial / "breaks.csv").read_text().splitlines()) > 100
 
 
+@pytest.mark.parametrize("ranks", [2, 3])
+def test_viscous_damping_is_bitwise_the_serial_run(tmp_path, ranks):
+    # Its power, 2 c E_kin, summed every step through the ranks in turn, in the serial order.
+    serial, parallel = run_both(tmp_path, PLATE, ["time.steps=3000", "time.damping=2000.0"], ranks)
+    same_results(serial, parallel)
+    history = (serial / "history.csv").read_text().splitlines()
+    damping_work = float(history[-1].split(",")[history[0].split(",").index("damping_work")])
+    assert damping_work > 0.0
+
+
 def test_area_terms_are_bitwise_the_serial_run(tmp_path):
     serial, parallel = run_both(tmp_path, PLATE, ["time.steps=1500", "springs.model=central_area",
                                                   "material.poisson_ratio=0.25"], 2)
@@ -268,9 +278,8 @@ def test_more_ranks_than_slabs_is_a_clear_error(tmp_path):
 
 @pytest.mark.parametrize("case, overrides, why", [
     (PLATE, ["solver=fem"], "not the FEM"),
-    (PLATE, ["time.damping=100.0"], "no viscous damping"),
     (RANDOM, ["fracture.strength=1e6"], "cannot break triangle_springs"),
-], ids=["fem", "damping", "breakable-triangle-springs"])
+], ids=["fem", "breakable-triangle-springs"])
 def test_what_does_not_run_over_ranks_yet_is_refused(tmp_path, case, overrides, why):
     done = latdem(["run", case, "-q", "--out", tmp_path / "x", *sets(overrides)], ranks=2, check=False)
     assert done.returncode == 2 and done.stderr.count(why) == 1, done.stderr

@@ -291,7 +291,6 @@ std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup
   const bool springs = !setup.internal_forces && setup.model.springs.size() > 0;
   const bool rupture = !setup.model.springs.capacity.empty() || !setup.initially_broken.empty();
   if (!springs || !setup.fused_step) return "a run over several processes needs the DEM's fused step (not the FEM)";
-  if (setup.damping != 0.0) return "a run over several processes has no viscous damping (time.damping) yet";
   if (!setup.model.couplings.empty() && rupture)
     return "a run over several processes cannot break triangle_springs yet";
   if (setup.model.schedule.bands() < 2) return "a run over several processes needs a lattice of two bands or more";
@@ -299,7 +298,7 @@ std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup
 }
 
 void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
-  if (!sweep_ || damping_ != 0.0 || (!model_.couplings.empty() && !broken_.empty()))
+  if (!sweep_ || (!model_.couplings.empty() && !broken_.empty()))
     throw std::invalid_argument("this run cannot be spread over processes (distributed_step_refusal says why)");
   const std::size_t bands = band_node_begin_.size() - 1;
   if (domain->first_band() >= domain->end_band() || domain->end_band() > bands)
@@ -379,6 +378,8 @@ double Simulation::wall_work(double t_before) const {
 }
 
 double Simulation::damping_power() const {
+  // Over MPI ranks a sum through the ranks in turn every step (kinetic_energy):
+  // P messages in a row a step, the price of the serial bits.
   if (damping_ == 0.0) return 0.0;
   return 2.0 * damping_ * kinetic_energy();
 }

@@ -65,8 +65,7 @@ struct SimulationState {
 };
 
 /// Why a run of `setup` cannot be spread over processes yet (the FEM,
-/// viscous damping, breakable triangle_springs), or
-/// nothing when it can.
+/// breakable triangle_springs), or nothing when it can.
 std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup);
 
 class Simulation {
