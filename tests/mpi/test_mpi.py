@@ -170,11 +170,12 @@ def test_triangle_springs_on_the_hex_lattice_are_bitwise_the_serial_run(tmp_path
     same_results(serial, parallel)
 
 
-def test_loads_spanning_ranks_are_bitwise_the_serial_run(tmp_path):
+def test_loads_and_a_traction_spanning_ranks_are_bitwise_the_serial_run(tmp_path):
+    # A traction on the right edge, which every rank's slab meets, is nodal forces from the edges' lengths.
     case = tmp_path / "loaded.toml"
     case.write_text(PLATE.read_text() + '\n[[loads]]\nname = "P"\nnodes = "top"\nforce = [0.0, -50.0]\n'
                     'factor = [[0.0, 0.0], [1.0e-4, 1.0]]\n\n[[loads]]\nname = "S"\nnodes = "left"\n'
-                    'force = [0.0, 20.0]\n')
+                    'force = [0.0, 20.0]\n\n[[loads]]\nname = "T"\nnodes = "right"\ntraction = [0.0, 2.0e5]\n')
     serial, parallel = run_both(tmp_path, case, ["time.steps=1500"], 3)
     same_results(serial, parallel)
 
