@@ -72,6 +72,30 @@ BoundaryHalo boundary_halo(const LatticeModel& m, std::size_t b) {
   return h;
 }
 
+namespace {
+
+/// The springs of band `band`'s inside pass (both ends in the band, its
+/// last row's too) that the triangle terms of crossing(boundary) read.
+std::vector<SpringId> crossing_triangle_springs(const LatticeModel& m, std::size_t boundary, std::size_t band) {
+  const BandSchedule& s = m.schedule;
+  std::vector<SpringId> ids;
+  const auto in_band = [&](NodeId n) { return n >= s.node_begin[band] && n < s.node_begin[band + 1]; };
+  const auto take = [&](SpringId e) {
+    if (in_band(m.springs.node_i[e]) && in_band(m.springs.node_j[e])) ids.push_back(e);
+  };
+  for (std::size_t t = s.triangle_last_row[boundary]; t < s.triangle_begin[boundary + 1]; ++t) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!m.area.empty()) take(m.area.springs[3 * t + k]);
+      if (!m.couplings.empty()) take(m.couplings.springs[3 * t + k]);
+    }
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
+}  // namespace
+
 MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeId> watched)
     : comm_(comm), watched_(std::move(watched)) {
   MPI_Comm_rank(comm_, &rank_);
@@ -83,6 +107,16 @@ MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeI
   spring_begin_ = model.schedule.spring_begin;
   if (first_band() > 0) below_ = boundary_halo(model, first_band() - 1);
   if (end_band() < bands_) above_ = boundary_halo(model, end_band() - 1);
+  if (!model.springs.capacity.empty() && (!model.area.empty() || !model.couplings.empty())) {
+    if (first_band() > 0) {
+      flags_to_below_ = crossing_triangle_springs(model, first_band() - 1, first_band());
+      flags_from_below_ = crossing_triangle_springs(model, first_band() - 1, first_band() - 1);
+    }
+    if (end_band() < bands_) {
+      flags_to_above_ = crossing_triangle_springs(model, end_band() - 1, end_band() - 1);
+      flags_from_above_ = crossing_triangle_springs(model, end_band() - 1, end_band());
+    }
+  }
   counts_.resize(static_cast<std::size_t>(size_));
   displacements_.resize(static_cast<std::size_t>(size_));
 }
@@ -143,9 +177,67 @@ void MpiDomain::start_region_halo(std::span<double> region_h, const IndexedSprin
   }
 }
 
+void MpiDomain::start_broken_halo(std::span<std::uint8_t> broken) {
+  constexpr int kBrokenHalo = 5;
+  broken_ = broken;
+  const auto post = [&](const std::vector<SpringId>& out, std::vector<std::uint8_t>& out_flags,
+                        const std::vector<SpringId>& in, std::vector<std::uint8_t>& in_flags, int peer) {
+    out_flags.resize(out.size());
+    for (std::size_t k = 0; k < out.size(); ++k) out_flags[k] = broken[out[k]];
+    in_flags.resize(in.size());
+    if (!out.empty())
+      MPI_Isend(out_flags.data(), as_int(out.size()), MPI_BYTE, peer, kBrokenHalo, comm_, &requests_.emplace_back());
+    if (!in.empty())
+      MPI_Irecv(in_flags.data(), as_int(in.size()), MPI_BYTE, peer, kBrokenHalo, comm_, &requests_.emplace_back());
+  };
+  if (first_band() > 0) post(flags_to_below_, flags_out_below_, flags_from_below_, flags_in_below_, rank_ - 1);
+  if (end_band() < bands_) post(flags_to_above_, flags_out_above_, flags_from_above_, flags_in_above_, rank_ + 1);
+}
+
+void MpiDomain::start_broken_slot_halo(std::span<std::uint8_t> broken_slot, std::span<std::uint8_t> broken,
+                                       const IndexedSprings& springs) {
+  constexpr int kBrokenHalo = 5;
+  broken_slot_ = broken_slot;
+  broken_ = broken;
+  indexed_ = &springs;
+  slots_in_.clear();
+  const auto post = [&](std::size_t out_begin, std::size_t out_end, std::size_t in_begin, std::size_t in_end,
+                        int peer) {
+    if (out_end > out_begin)
+      MPI_Isend(broken_slot.data() + out_begin, as_int(out_end - out_begin), MPI_BYTE, peer, kBrokenHalo, comm_,
+                &requests_.emplace_back());
+    if (in_end > in_begin) {
+      MPI_Irecv(broken_slot.data() + in_begin, as_int(in_end - in_begin), MPI_BYTE, peer, kBrokenHalo, comm_,
+                &requests_.emplace_back());
+      slots_in_.emplace_back(in_begin, in_end);
+    }
+  };
+  const IndexedSprings& s = springs;
+  // Boundary b's crossing reads D_hi(b), of inside(b), and D_lo(b + 1), of inside(b + 1).
+  if (first_band() > 0) {
+    const std::size_t g0 = first_band(), b = g0 - 1;
+    post(s.band_begin[g0], s.inside_begin[g0], s.deferred_begin[b], s.crossing_begin[b], rank_ - 1);
+  }
+  if (end_band() < bands_) {
+    const std::size_t b = end_band() - 1;
+    post(s.deferred_begin[b], s.crossing_begin[b], s.band_begin[b + 1], s.inside_begin[b + 1], rank_ + 1);
+  }
+}
+
 void MpiDomain::finish_halo() {
   MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
   requests_.clear();
+  if (indexed_ != nullptr) {
+    for (const auto& [begin, end] : slots_in_)
+      for (std::size_t k = begin; k < end; ++k) broken_[indexed_->spring_of_slot[k]] = broken_slot_[k];
+    indexed_ = nullptr;
+    broken_ = {};
+    return;
+  }
+  if (broken_.empty()) return;
+  for (std::size_t k = 0; k < flags_from_below_.size(); ++k) broken_[flags_from_below_[k]] = flags_in_below_[k];
+  for (std::size_t k = 0; k < flags_from_above_.size(); ++k) broken_[flags_from_above_[k]] = flags_in_above_[k];
+  broken_ = {};
 }
 
 void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
@@ -185,10 +277,7 @@ void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<V
   receive_.resize(total);
   MPI_Allgatherv(send_.data(), mine, MPI_DOUBLE, receive_.data(), counts_.data(), displacements_.data(), MPI_DOUBLE,
                  comm_);
-  if (!load_work_terms.empty()) {
-    // Each term is nonzero on one rank at most: the sum is that term, exactly.
-    MPI_Allreduce(MPI_IN_PLACE, load_work_terms.data(), as_int(load_work_terms.size()), MPI_DOUBLE, MPI_SUM, comm_);
-  }
+  sum_owned_terms(load_work_terms);
   for (int r = 0; r < size_; ++r) {
     if (r == rank_) continue;
     const double* p = receive_.data() + displacements_[static_cast<std::size_t>(r)];
@@ -239,6 +328,31 @@ double MpiDomain::ordered_sum(const std::function<double(double)>& add_own) {
   if (rank_ + 1 < size_) MPI_Send(&running, 1, MPI_DOUBLE, rank_ + 1, kRunningSum, comm_);
   MPI_Bcast(&running, 1, MPI_DOUBLE, size_ - 1, comm_);
   return running;
+}
+
+void MpiDomain::sum_owned_terms(std::span<double> terms) {
+  // Each term is nonzero on one rank at most: the sum is that term, exactly.
+  if (!terms.empty()) MPI_Allreduce(MPI_IN_PLACE, terms.data(), as_int(terms.size()), MPI_DOUBLE, MPI_SUM, comm_);
+}
+
+void MpiDomain::exchange_upper_halo(std::span<Vec2> v, std::span<Vec2> f) {
+  constexpr int kUpperHalo = 4;  // apart from the step's halo tags
+  std::vector<MPI_Request> requests;
+  const auto post = [&](bool receive, NodeId begin, NodeId end, int peer) {
+    if (end <= begin) return;
+    const int count = as_int(2 * static_cast<std::size_t>(end - begin));
+    for (double* data : {&v[begin].x, &f[begin].x}) {
+      MPI_Request& r = requests.emplace_back();
+      if (receive) {
+        MPI_Irecv(data, count, MPI_DOUBLE, peer, kUpperHalo, comm_, &r);
+      } else {
+        MPI_Isend(data, count, MPI_DOUBLE, peer, kUpperHalo, comm_, &r);
+      }
+    }
+  };
+  if (end_band() < bands_) post(true, above_.above_begin, above_.above_end, rank_ + 1);
+  if (first_band() > 0) post(false, below_.above_begin, below_.above_end, rank_ - 1);
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
 }
 
 bool MpiDomain::any(bool mine) {

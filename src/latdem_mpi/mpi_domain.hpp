@@ -44,6 +44,8 @@ class MpiDomain : public StepDomain {
   }
   void barrier() override { MPI_Barrier(comm_); }
   [[nodiscard]] double ordered_sum(const std::function<double(double)>& add_own) override;
+  void sum_owned_terms(std::span<double> terms) override;
+  void exchange_upper_halo(std::span<Vec2> v, std::span<Vec2> f) override;
   [[nodiscard]] bool any(bool mine) override;
   [[nodiscard]] double max(double mine) override;
   [[nodiscard]] std::uint64_t min(std::uint64_t mine) override;
@@ -51,6 +53,9 @@ class MpiDomain : public StepDomain {
   [[nodiscard]] std::size_t end_band() const override { return first_[static_cast<std::size_t>(rank_) + 1]; }
   void start_halo(std::span<Vec2> u, std::span<Vec2> v) override;
   void start_region_halo(std::span<double> region_h, const IndexedSprings& springs) override;
+  void start_broken_halo(std::span<std::uint8_t> broken) override;
+  void start_broken_slot_halo(std::span<std::uint8_t> broken_slot, std::span<std::uint8_t> broken,
+                              const IndexedSprings& springs) override;
   void finish_halo() override;
   void complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
                      std::span<double> load_work_terms, std::span<Vec2> u) override;
@@ -80,6 +85,15 @@ class MpiDomain : public StepDomain {
   std::vector<NodeId> watched_;
   std::vector<MPI_Request> requests_;
   std::vector<double> send_, receive_;
+  /// The springs inside an edge band (mine: to send; the neighbour's: to
+  /// receive) that the triangles of the crossing between them read, below and above.
+  std::vector<SpringId> flags_to_below_, flags_from_below_, flags_to_above_, flags_from_above_;
+  std::vector<std::uint8_t> flags_out_below_, flags_in_below_, flags_out_above_, flags_in_above_;
+  std::span<std::uint8_t> broken_;  ///< where the received flags go (finish_halo)
+  /// With the indexed pass: the slots received [first, second), whose springs' flags follow them.
+  std::span<std::uint8_t> broken_slot_;
+  const IndexedSprings* indexed_ = nullptr;
+  std::vector<std::pair<std::size_t, std::size_t>> slots_in_;
   std::vector<int> counts_, displacements_;
 };
 

@@ -133,6 +133,26 @@ def test_viscous_damping_is_bitwise_the_serial_run(tmp_path, ranks):
     assert damping_work > 0.0
 
 
+@pytest.mark.parametrize("model", ["central_area", "triangle_springs"])
+def test_triangle_terms_with_breaks_across_the_ranks_boundaries_are_bitwise_the_serial_run(tmp_path, model):
+    # A crossing's triangles read edges that the inside passes beside it may just have broken, on the other
+    # rank: their flags travel with the halo. A broken edge takes its triangle's couplings with it, measured by
+    # the rank of the triangle's lowest particle.
+    overrides = FRACTURE_REDUCED + [f"springs.model={model}", "material.poisson_ratio=0.25"]
+    serial, parallel = run_both(tmp_path, FRACTURE, overrides, 3)
+    same_results(serial, parallel)
+    ys = [float(r.split(",")[5]) for r in (serial / "breaks.csv").read_text().splitlines()[1:]]
+    assert len(ys) > 500 and min(ys) < 0.02 and max(ys) > 0.08
+
+
+@pytest.mark.parametrize("ranks", [2, 3])
+def test_a_random_lattice_breaking_is_bitwise_the_serial_run(tmp_path, ranks):
+    # The indexed pass: the broken flags of the springs a crossing's region shares with the inside passes travel.
+    serial, parallel = run_both(tmp_path, RANDOM, ["fracture.strength=5e6", "time.end_time=4e-4"], ranks)
+    same_results(serial, parallel)
+    assert len((serial / "breaks.csv").read_text().splitlines()) > 1000
+
+
 def test_area_terms_are_bitwise_the_serial_run(tmp_path):
     serial, parallel = run_both(tmp_path, PLATE, ["time.steps=1500", "springs.model=central_area",
                                                   "material.poisson_ratio=0.25"], 2)
@@ -277,13 +297,9 @@ def test_more_ranks_than_slabs_is_a_clear_error(tmp_path):
     assert not (tmp_path / "x").exists()
 
 
-@pytest.mark.parametrize("case, overrides, why", [
-    (PLATE, ["solver=fem"], "not the FEM"),
-    (RANDOM, ["fracture.strength=1e6"], "cannot break triangle_springs"),
-], ids=["fem", "breakable-triangle-springs"])
-def test_what_does_not_run_over_ranks_yet_is_refused(tmp_path, case, overrides, why):
-    done = latdem(["run", case, "-q", "--out", tmp_path / "x", *sets(overrides)], ranks=2, check=False)
-    assert done.returncode == 2 and done.stderr.count(why) == 1, done.stderr
+def test_the_fem_does_not_run_over_ranks_yet_and_is_refused(tmp_path):
+    done = latdem(["run", PLATE, "-q", "--out", tmp_path / "x", "--set", "solver=fem"], ranks=2, check=False)
+    assert done.returncode == 2 and done.stderr.count("not the FEM") == 1, done.stderr
     assert not (tmp_path / "x").exists()
 
 

@@ -182,24 +182,48 @@ void Simulation::release_couplings(std::size_t breaks_before, StepStage stage) {
   // as (1/2) K h0 h1 for the spring itself (tensile_rupture.hpp).
   const TriangleCouplingTerms& c = model_.couplings;
   const SpringArrays& s = model_.springs;
+  const auto released_energy = [&](std::size_t t) {
+    double h0[3], h1[3];
+    for (std::size_t edge = 0; edge < 3; ++edge) {
+      const SpringId e = c.springs[3 * t + edge];
+      h1[edge] = spring_elongation(s, model_.kinematics, u_, e);
+      h0[edge] = spring_elongation_for(
+          s, model_.kinematics, e,
+          displacement_before_step(s.node_j[e], stage) - displacement_before_step(s.node_i[e], stage));
+    }
+    const auto pair = [&](std::size_t a, std::size_t z) { return 0.5 * (h0[a] * h1[z] + h1[a] * h0[z]); };
+    return c.coupling[3 * t] * pair(0, 1) + c.coupling[3 * t + 1] * pair(1, 2) + c.coupling[3 * t + 2] * pair(2, 0);
+  };
+  // Which triangles each new break releases: the same on every process, from the whole break log.
+  std::vector<std::pair<std::size_t, std::uint32_t>> released;  // (break, triangle)
   for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
     for (int k = 0; k < 2; ++k) {
       const std::uint32_t t = coupling_triangles_of_spring_[2 * breaks_[b].spring + static_cast<std::size_t>(k)];
       if (t == kNoTriangle || couplings_released_[t] != 0) continue;
       couplings_released_[t] = 1;
-      double h0[3], h1[3];
-      for (std::size_t edge = 0; edge < 3; ++edge) {
-        const SpringId e = c.springs[3 * t + edge];
-        h1[edge] = spring_elongation(s, model_.kinematics, u_, e);
-        h0[edge] = spring_elongation_for(
-            s, model_.kinematics, e,
-            displacement_before_step(s.node_j[e], stage) - displacement_before_step(s.node_i[e], stage));
-      }
-      const auto pair = [&](std::size_t a, std::size_t z) { return 0.5 * (h0[a] * h1[z] + h1[a] * h0[z]); };
-      breaks_[b].energy +=
-          c.coupling[3 * t] * pair(0, 1) + c.coupling[3 * t + 1] * pair(1, 2) + c.coupling[3 * t + 2] * pair(2, 0);
+      released.emplace_back(b, t);
     }
   }
+  if (!domain_) {
+    for (const auto& [b, t] : released) breaks_[b].energy += released_energy(t);
+    return;
+  }
+  // Over MPI ranks the owner of a triangle's lowest particle measures it,
+  // with its upper neighbour's particles' v and f of the step's end (which
+  // undo the step), and every rank adds the energies in the log's order.
+  if (released.empty()) return;
+  domain_->exchange_upper_halo(v_, f_);
+  const auto [own_begin, own_end] = domain_->owned_nodes(domain_->rank());
+  released_energy_.assign(released.size(), 0.0);
+  for (std::size_t k = 0; k < released.size(); ++k) {
+    const std::uint32_t t = released[k].second;
+    NodeId lowest = s.node_i[c.springs[3 * t]];
+    for (std::size_t edge = 0; edge < 3; ++edge)
+      lowest = std::min({lowest, s.node_i[c.springs[3 * t + edge]], s.node_j[c.springs[3 * t + edge]]});
+    if (lowest >= own_begin && lowest < own_end) released_energy_[k] = released_energy(t);
+  }
+  domain_->sum_owned_terms(released_energy_);
+  for (std::size_t k = 0; k < released.size(); ++k) breaks_[released[k].first].energy += released_energy_[k];
 }
 
 void Simulation::account_breaks(std::size_t breaks_before, double softening_dissipation, StepStage stage) {
@@ -289,16 +313,13 @@ void Simulation::step_by_passes(bool want_energy) {
 
 std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup) {
   const bool springs = !setup.internal_forces && setup.model.springs.size() > 0;
-  const bool rupture = !setup.model.springs.capacity.empty() || !setup.initially_broken.empty();
   if (!springs || !setup.fused_step) return "a run over several processes needs the DEM's fused step (not the FEM)";
-  if (!setup.model.couplings.empty() && rupture)
-    return "a run over several processes cannot break triangle_springs yet";
   if (setup.model.schedule.bands() < 2) return "a run over several processes needs a lattice of two bands or more";
   return std::nullopt;
 }
 
 void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
-  if (!sweep_ || (!model_.couplings.empty() && !broken_.empty()))
+  if (!sweep_)
     throw std::invalid_argument("this run cannot be spread over processes (distributed_step_refusal says why)");
   const std::size_t bands = band_node_begin_.size() - 1;
   if (domain->first_band() >= domain->end_band() || domain->end_band() > bands)

@@ -64,8 +64,8 @@ struct SimulationState {
   std::vector<double> peak_elongation;  ///< softening springs only, m
 };
 
-/// Why a run of `setup` cannot be spread over processes yet (the FEM,
-/// breakable triangle_springs), or nothing when it can.
+/// Why a run of `setup` cannot be spread over processes yet (the FEM), or
+/// nothing when it can.
 std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup);
 
 class Simulation {
@@ -219,6 +219,7 @@ class Simulation {
   // whether its couplings are gone (an edge broken).
   std::vector<std::uint32_t> coupling_triangles_of_spring_;
   std::vector<std::uint8_t> couplings_released_;
+  std::vector<double> released_energy_;  ///< per triangle a step's breaks release, with a domain
   /// The couplings of intact triangles with an edge among the new breaks,
   /// at the positions the breaks were found at, go with the first such break.
   void release_couplings(std::size_t breaks_before, StepStage stage);

@@ -125,6 +125,13 @@ void Simulation::step_by_sweep(bool want_energy) {
     pass.inside(g0);
     if (g1 - 1 > g0) pass.inside(g1 - 1);
     if (pass.indexed()) domain_->start_region_halo(pass.region_h(), model_.indexed);
+    if (!broken_.empty() && (!model_.area.empty() || !model_.couplings.empty())) {
+      if (pass.indexed()) {
+        domain_->start_broken_slot_halo(workspace_.broken_indexed, broken_, model_.indexed);
+      } else {
+        domain_->start_broken_halo(broken_);
+      }
+    }
     const auto is_edge = [&](std::size_t b) { return b == g0 || b == g1 - 1; };
     // What sweep_group leaves: band a (a > 0) and band e - 1 (e < bands),
     // which wait for the crossings beside their group.

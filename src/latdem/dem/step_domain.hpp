@@ -43,6 +43,13 @@ class StepDomain {
   /// in turn continues the running sum over its own particles
   /// (`add_own(running)` returns it continued); every process gets the total.
   [[nodiscard]] virtual double ordered_sum(const std::function<double(double)>& add_own) = 0;
+  /// Terms each computed by one process (zero on the others), made whole on
+  /// every process: a term plus zeros is the term, exactly.
+  virtual void sum_owned_terms(std::span<double> terms) = 0;
+  /// After the step: receives into v and f those the upper neighbour's
+  /// particles have now, for the particles its crossing touches (the halo's
+  /// upper half), and sends it this process's likewise.
+  virtual void exchange_upper_halo(std::span<Vec2> v, std::span<Vec2> f) = 0;
   /// Whether any process says so; the largest value; the smallest.
   [[nodiscard]] virtual bool any(bool mine) = 0;
   [[nodiscard]] virtual double max(double mine) = 0;
@@ -57,7 +64,19 @@ class StepDomain {
   /// this process's edges (IndexedSprings' region parts) and receiving the
   /// neighbours' into `region_h`.
   virtual void start_region_halo(std::span<double> region_h, const IndexedSprings& springs) = 0;
-  /// Returns when the neighbours' halo (and region halo) has arrived.
+  /// With rupture and triangle terms (area or couplings), after the edge
+  /// bands' inside passes: starts sending the broken flags of the springs
+  /// inside them that the triangles of the crossing at that edge read
+  /// (springs the step may just have broken), and receiving the neighbours'
+  /// into `broken`, so that each crossing sees the breaks one process would.
+  virtual void start_broken_halo(std::span<std::uint8_t> broken) = 0;
+  /// The same for the indexed pass, whose crossings read the broken state
+  /// per slot of the springs their region shares with the inside passes
+  /// (D_hi and D_lo, indexed_springs.hpp): `broken_slot` is sent and
+  /// received, and `broken` follows it.
+  virtual void start_broken_slot_halo(std::span<std::uint8_t> broken_slot, std::span<std::uint8_t> broken,
+                                      const IndexedSprings& springs) = 0;
+  /// Returns when the neighbours' halo (and region and broken halos) has arrived.
   virtual void finish_halo() = 0;
   /// After this process's bands are done: fills the force pass's slots
   /// (inside slots per band, then crossing slots per boundary) and the band
