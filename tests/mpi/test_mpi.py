@@ -169,7 +169,10 @@ def test_a_random_lattice_is_bitwise_the_serial_run(tmp_path, ranks):
 @pytest.mark.parametrize("case, overrides", [
     (PLATE, ["lattice.subdivisions=330", "time.steps=150"]),
     (RANDOM, ["lattice.spacing=1.0e-3", "time.end_time=1e-5"]),
-], ids=["plate-31k", "random-50k"])
+    # A wall at 20 m/s into a weak random lattice: some 14 000 breaks in 634 steps, in every thread's bands.
+    (RANDOM, ["lattice.spacing=1.0e-3", "time.end_time=3e-5", "fracture.strength=5e6",
+              "walls[1].ux={ velocity = -20.0, end_displacement = -2.0e-3 }"]),
+], ids=["plate-31k", "random-50k", "random-50k-breaking"])
 def test_threads_within_ranks_are_bitwise_the_serial_run(tmp_path, case, overrides):
     # Lattices above the 30 000 particles threads are used from: each rank sweeps its bands on 2 threads.
     serial, parallel = tmp_path / "serial", tmp_path / "np2x2"
