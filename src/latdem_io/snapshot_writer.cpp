@@ -71,6 +71,10 @@ SnapshotWriter::SnapshotWriter(const fs::path& dir, const Simulation& sim, const
         own_begin_, own_end_, triangle_nodes.size() / 3, 3,
         [&](std::size_t t, std::size_t k) { return triangle_nodes[3 * t + k]; }, triangle_piece_.points,
         triangle_piece_.cells, triangle_piece_.connectivity);
+    for (std::size_t k = 0; k < spring_piece_.cells.size(); ++k) {
+      spring_line_i_.push_back(spring_piece_.connectivity[2 * k]);
+      spring_line_j_.push_back(spring_piece_.connectivity[2 * k + 1]);
+    }
     for (const std::size_t t : triangle_piece_.cells)
       for (std::size_t k = 0; k < 3; ++k) triangle_nodes_.push_back(triangle_nodes[3 * t + k]);
   }
@@ -198,17 +202,10 @@ void SnapshotWriter::write(const Simulation& sim) {
   written_.emplace_back(&particles_, file_name("particles", stem));
   if (has_triangles_) write_triangles(sim, stem);
   if (s.size() > 0) {  // the FEM has elements, not springs
-    std::vector<NodeId> line_i, line_j;
-    if (!whole) {
-      for (std::size_t k = 0; k < spring_piece_.cells.size(); ++k) {
-        line_i.push_back(spring_piece_.connectivity[2 * k]);
-        line_j.push_back(spring_piece_.connectivity[2 * k + 1]);
-      }
-    }
     VtuPieces springs;
     springs.points = positions_at(spring_piece_, sim, spring_position_);
-    springs.line_i = whole ? std::span<const NodeId>(s.node_i) : std::span<const NodeId>(line_i);
-    springs.line_j = whole ? std::span<const NodeId>(s.node_j) : std::span<const NodeId>(line_j);
+    springs.line_i = whole ? std::span<const NodeId>(s.node_i) : std::span<const NodeId>(spring_line_i_);
+    springs.line_j = whole ? std::span<const NodeId>(s.node_j) : std::span<const NodeId>(spring_line_j_);
     springs.point_vectors = {{"displacement", at_points(spring_piece_, u, spring_u_)}};
     springs.cell_scalars = {{"force", spring_force_}, {"elongation", elongation_}};
     if (!spring_damage_.empty()) springs.cell_scalars.push_back({"damage", spring_damage_});

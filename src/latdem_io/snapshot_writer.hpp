@@ -58,6 +58,7 @@ class SnapshotWriter {
   NodeId own_begin_ = 0, own_end_ = 0;  ///< this rank's particles
   PvdCollection particles_, springs_, triangles_;
   Piece spring_piece_, triangle_piece_;
+  std::vector<NodeId> spring_line_i_, spring_line_j_;  ///< spring_piece_'s connectivity, the ends apart
   bool has_triangles_;
   std::vector<NodeId> triangle_nodes_;  ///< the triangles of triangle_piece_, 3 particles each
   Material material_;

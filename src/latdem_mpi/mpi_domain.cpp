@@ -395,11 +395,15 @@ std::size_t MpiDomain::completion_doubles_per_step(std::size_t walls) const {
 }
 
 std::string MpiDomain::describe(std::size_t walls) const {
+  const std::size_t flags = flags_to_below_.size() + flags_to_above_.size();
+  const int flag_messages = (flags_to_below_.empty() ? 0 : 1) + (flags_to_above_.empty() ? 0 : 1);
   return fmt::format(
-      "{} ranks; rank {}: bands {}-{} of {} ({} particles), halo {} B in {} messages a step, {} B to "
+      "{} ranks; rank {}: bands {}-{} of {} ({} particles), halo {} B in {} messages a step{}, {} B to "
       "the completion's all-gather",
       size_, rank_, first_band(), end_band() - 1, bands_, node_begin_of(rank_ + 1) - node_begin_of(rank_),
-      halo_bytes_per_step(), halo_messages_per_step(), sizeof(double) * completion_doubles_per_step(walls));
+      halo_bytes_per_step(), halo_messages_per_step(),
+      flags == 0 ? std::string() : fmt::format(" (and {} B of broken flags in {})", flags, flag_messages),
+      sizeof(double) * completion_doubles_per_step(walls));
 }
 
 }  // namespace latdem::mpi
