@@ -421,6 +421,14 @@ int main(int argc, char** argv) {
     // -q: errors, notices and one result line, nothing else.
     std::string setup = quiet && !check->parsed() ? std::string() : setup_text(spec, built);
     if (check->parsed()) {
+      // How many MPI ranks the case can take: one a band at most (docs/parallel.md).
+      if (!quiet) {
+        const auto refusal = latdem::distributed_step_refusal(built.setup);
+        const std::size_t bands = built.setup.model.schedule.bands();
+        setup += refusal
+                     ? fmt::format("ranks       one process: {}\n", *refusal)
+                     : fmt::format("ranks       up to {} over MPI (a band each; lattice.bands asks for more)\n", bands);
+      }
       print_block(stdout, setup);
       print_notices(built);
       return 0;

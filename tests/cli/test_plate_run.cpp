@@ -217,7 +217,14 @@ TEST(PlateCheck, CheckPrintsTheSetupAndWritesNothing) {
       latdem::test::run_latdem("check '" + std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml'", tmp.path());
   EXPECT_EQ(r.exit_status, 0) << r.output;
   EXPECT_NE(r.output.find("4681 particles, 13716 springs, 9362 degrees of freedom"), std::string::npos) << r.output;
+  // 37 rows in bands of 2 rows: 18 bands, one MPI rank each at most.
+  EXPECT_NE(r.output.find("ranks       up to 18 over MPI"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::is_empty(tmp.path()));
+  const auto fem = latdem::test::run_latdem(
+      "check '" + std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml' --set solver=fem", tmp.path());
+  EXPECT_NE(fem.output.find("ranks       one process: a run over several processes needs the DEM's fused step"),
+            std::string::npos)
+      << fem.output;
 }
 
 TEST(PlateCheck, ASingleSpringGivenAPoissonRatioItCannotHaveSaysSo) {
