@@ -436,6 +436,7 @@ int main(int argc, char** argv) {
 
     latdem::io::RunOptions options;
 #ifdef LATDEM_WITH_MPI
+    std::shared_ptr<latdem::mpi::MpiDomain> mpi_domain;
     if (session.size() > 1) {
       const std::string where = "mpirun -np " + std::to_string(session.size());
       if (const auto refusal = latdem::distributed_step_refusal(built.setup))
@@ -450,6 +451,7 @@ int main(int argc, char** argv) {
       }
       if (!quiet) setup += fmt::format("mpi         {}\n", domain->describe(built.setup.walls.size()));
       options.domain = domain;
+      mpi_domain = domain;
       options.writes_files = session.rank() == 0;
       options.agree = [](bool mine) { return session.agree(mine); };
       quiet = quiet || session.rank() != 0;
@@ -489,6 +491,12 @@ int main(int argc, char** argv) {
     options.resume = loaded ? &loaded->checkpoint : nullptr;
     options.stop_requested = &g_stop_requested;
     const auto summary = latdem::io::run_case(spec, std::move(built), options);
+#ifdef LATDEM_WITH_MPI
+    if (mpi_domain) {
+      const std::string times = mpi_domain->time_report(summary["wall_time_s"].get<double>());  // on every rank
+      if (!quiet) print_block(stdout, times + "\n");
+    }
+#endif
     if (summary["status"] == "interrupted") {
       print_block(stdout,
                   fmt::format("{}stopped at step {} by a signal; checkpoint written: latdem run --resume '{}'\n",

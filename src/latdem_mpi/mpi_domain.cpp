@@ -224,8 +224,16 @@ void MpiDomain::start_broken_slot_halo(std::span<std::uint8_t> broken_slot, std:
   }
 }
 
+void MpiDomain::progress() {
+  int done = 0;
+  if (!requests_.empty()) MPI_Testall(static_cast<int>(requests_.size()), requests_.data(), &done, MPI_STATUSES_IGNORE);
+  if (done != 0) requests_.clear();
+}
+
 void MpiDomain::finish_halo() {
+  const double start = MPI_Wtime();
   MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+  halo_wait_s_ += MPI_Wtime() - start;
   requests_.clear();
   if (indexed_ != nullptr) {
     for (const auto& [begin, end] : slots_in_)
@@ -242,6 +250,7 @@ void MpiDomain::finish_halo() {
 
 void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
                               std::span<double> load_work_terms, std::span<Vec2> u) {
+  const double start = MPI_Wtime();
   // What rank r owns, in the order it is packed: its bands' inside slots,
   // its crossing slots (the boundary above each of its bands but the last
   // band's), its bands' reactions, its watched particles' u.
@@ -302,6 +311,7 @@ void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<V
       p += 2;
     }
   }
+  completion_s_ += MPI_Wtime() - start;
 }
 
 void MpiDomain::gather_state(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f, std::span<std::uint8_t> broken,
@@ -392,6 +402,15 @@ std::size_t MpiDomain::completion_doubles_per_step(std::size_t walls) const {
   // energy, softening dissipation and break count per slot; the reactions
   // (the Simulation's stride: walls + 4 entries a band), 2 doubles each.
   return 3 * (bands + crossings) + 2 * (walls + 4) * bands;
+}
+
+std::string MpiDomain::time_report(double loop_seconds) {
+  double most[2] = {halo_wait_s_, completion_s_};
+  MPI_Reduce(rank_ == 0 ? MPI_IN_PLACE : most, most, 2, MPI_DOUBLE, MPI_MAX, 0, comm_);
+  return fmt::format(
+      "mpi         of the {:.3f} s step loop, a rank waited at most {:.3f} s for its halos and spent {:.3f} s "
+      "completing steps (waiting for the slowest included)",
+      loop_seconds, most[0], most[1]);
 }
 
 std::string MpiDomain::describe(std::size_t walls) const {

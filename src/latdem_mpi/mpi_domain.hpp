@@ -56,6 +56,7 @@ class MpiDomain : public StepDomain {
   void start_broken_halo(std::span<std::uint8_t> broken) override;
   void start_broken_slot_halo(std::span<std::uint8_t> broken_slot, std::span<std::uint8_t> broken,
                               const IndexedSprings& springs) override;
+  void progress() override;
   void finish_halo() override;
   void complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
                      std::span<double> load_work_terms, std::span<Vec2> u) override;
@@ -70,6 +71,10 @@ class MpiDomain : public StepDomain {
   [[nodiscard]] std::size_t completion_doubles_per_step(std::size_t walls) const;
   /// One line for the run's setup: the ranks, this rank's bands and particles, its halo.
   [[nodiscard]] std::string describe(std::size_t walls) const;
+  /// After the run, on every rank (a reduction): how long the ranks waited
+  /// for their halos and spent completing steps, the most of any rank, for
+  /// a step loop of `loop_seconds`; one line, for rank 0 to print.
+  [[nodiscard]] std::string time_report(double loop_seconds);
 
  private:
   [[nodiscard]] NodeId node_begin_of(int rank) const;
@@ -95,6 +100,7 @@ class MpiDomain : public StepDomain {
   const IndexedSprings* indexed_ = nullptr;
   std::vector<std::pair<std::size_t, std::size_t>> slots_in_;
   std::vector<int> counts_, displacements_;
+  double halo_wait_s_ = 0.0, completion_s_ = 0.0;  ///< this rank's, so far
 };
 
 }  // namespace latdem::mpi

@@ -182,6 +182,8 @@ def test_threads_within_ranks_are_bitwise_the_serial_run(tmp_path, case, overrid
                            *sets(overrides)], env=env_threads, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr
     assert "mpi         2 ranks" in done.stdout
+    # After the run, rank 0 alone says how long the ranks waited on each other.
+    assert done.stdout.count("a rank waited at most") == 1, done.stdout
     assert json.loads((parallel / "summary.json").read_text())["threads"] == 2
     same_results(serial, parallel)
 

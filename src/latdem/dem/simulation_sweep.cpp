@@ -96,9 +96,13 @@ void Simulation::step_by_sweep(bool want_energy) {
   // Bands [g0, g1) of one thread; with g0 > 0 band g0 waits for the boundary
   // below it, with g1 < bands band g1 - 1 for the boundary above.
   // `done(b)`: band b is already started and has its inside forces (a
-  // process's edge bands, whose halo goes out first).
-  const auto sweep_group = [&](std::size_t g0, std::size_t g1, const auto& done) {
+  // process's edge bands, whose halo goes out first). `progress`: let the
+  // halo's messages move on before each band (an MPI library moves a large
+  // message only inside its calls: without this the halo would travel only
+  // once the interior is done).
+  const auto sweep_group = [&](std::size_t g0, std::size_t g1, const auto& done, bool progress = false) {
     for (std::size_t b = g0; b < g1; ++b) {
+      if (progress) domain_->progress();
       if (b == g0 && !done(b)) start_band(b);
       if (b + 1 < g1 && !done(b + 1)) start_band(b + 1);
       if (!done(b)) pass.inside(b);
@@ -152,7 +156,8 @@ void Simulation::step_by_sweep(bool want_energy) {
         const auto t = static_cast<std::size_t>(omp_get_thread_num());
         const std::size_t n = static_cast<std::size_t>(omp_get_num_threads());
         const auto group_begin = [&](std::size_t k) { return g0 + (g1 - g0) * k / n; };
-        sweep_group(group_begin(t), group_begin(t + 1), is_edge);
+        // Thread 0 is the one that initialised MPI (MPI_THREAD_FUNNELED): it moves the halo on.
+        sweep_group(group_begin(t), group_begin(t + 1), is_edge, t == 0);
 #pragma omp barrier
         if (t + 1 < n) pass.crossing(group_begin(t + 1) - 1);
           // The messages on the thread that initialised MPI (MPI_THREAD_FUNNELED).
@@ -162,7 +167,7 @@ void Simulation::step_by_sweep(bool want_energy) {
         finish_group_edges(group_begin(t), group_begin(t + 1));
       }
     } else {
-      sweep_group(g0, g1, is_edge);
+      sweep_group(g0, g1, is_edge, true);
       edge_crossings();
       finish_group_edges(g0, g1);
     }

@@ -76,6 +76,9 @@ class StepDomain {
   /// received, and `broken` follows it.
   virtual void start_broken_slot_halo(std::span<std::uint8_t> broken_slot, std::span<std::uint8_t> broken,
                                       const IndexedSprings& springs) = 0;
+  /// Lets the halo's messages move on while the interior is computed (an
+  /// MPI library may move a large message only inside its calls).
+  virtual void progress() = 0;
   /// Returns when the neighbours' halo (and region and broken halos) has arrived.
   virtual void finish_halo() = 0;
   /// After this process's bands are done: fills the force pass's slots
