@@ -37,6 +37,17 @@ extern "C" void request_stop(int) {
 }
 
 /// The setup block of `run`, `check` and `export`: what was built, before anything runs.
+/// The slabs the FEM's elements are shared among MPI ranks by: the bands a
+/// DEM model of the same lattice would have (about 64, or lattice.bands; the plate's of rows).
+latdem::BandSchedule fem_partition(const latdem::io::CaseSpec& spec, const latdem::io::BuiltCase& built) {
+  const auto& lat = built.lattice;
+  const auto bands = static_cast<std::size_t>(spec.bands.value_or(0));
+  if (!latdem::io::is_triangulated(spec))
+    return latdem::band_schedule(lat, latdem::rows_per_band_for(lat.geometry.rows, bands));
+  return latdem::band_schedule_by_connectivity(lat.node_count(), lat.spring_i, lat.spring_j, lat.triangle_nodes,
+                                               latdem::nodes_per_band_for(lat.node_count(), bands));
+}
+
 std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::BuiltCase& built) {
   const auto& lat = built.lattice;
   const auto& g = lat.geometry;
@@ -424,7 +435,8 @@ int main(int argc, char** argv) {
       // How many MPI ranks the case can take: one a band at most (docs/parallel.md).
       if (!quiet) {
         const auto refusal = latdem::distributed_step_refusal(built.setup);
-        const std::size_t bands = built.setup.model.schedule.bands();
+        const std::size_t bands =
+            built.setup.internal_forces ? fem_partition(spec, built).bands() : built.setup.model.schedule.bands();
         setup += refusal
                      ? fmt::format("ranks       one process: {}\n", *refusal)
                      : fmt::format("ranks       up to {} over MPI (a band each; lattice.bands asks for more)\n", bands);
@@ -445,7 +457,13 @@ int main(int argc, char** argv) {
       for (const auto& p : built.probes) probes.push_back(p.node);
       std::shared_ptr<latdem::mpi::MpiDomain> domain;
       try {
-        domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, built.setup.model, probes);
+        if (built.setup.internal_forces) {
+          // The FEM: its elements are the lattice's triangles, in slabs of the lattice's bands.
+          domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, fem_partition(spec, built),
+                                                            built.lattice.triangle_nodes, probes);
+        } else {
+          domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, built.setup.model, probes);
+        }
       } catch (const std::invalid_argument& e) {
         throw latdem::io::CaseError(where, "", e.what());
       }

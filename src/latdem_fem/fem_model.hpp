@@ -39,6 +39,9 @@ class LinearTriangleModel final : public InternalForces {
   /// returns the elastic energy (J) when want_energy, 0 otherwise. Allocates
   /// nothing. Throws std::invalid_argument when u or f is not node_count() long.
   double compute(std::span<const Vec2> u, std::span<Vec2> f, bool want_energy) const override;
+  /// The same for particles [begin, end) from `elements` (InternalForces::compute_part).
+  void compute_part(std::span<const Vec2> u, std::span<Vec2> f, std::span<const std::uint32_t> elements, NodeId begin,
+                    NodeId end, std::vector<double>* energy_terms) const override;
 
   /// Upper bound of lambda_max(M^-1 K), 1/s^2, for the diagonal masses given
   /// (one per node, kg). Node-by-node element bound: for any u,
@@ -73,8 +76,13 @@ class LinearTriangleModel final : public InternalForces {
   [[nodiscard]] double thickness() const { return thickness_; }
 
  private:
+  template <Kinematics K, class Subtract>
+  double element(std::size_t e, std::span<const Vec2> u, Subtract subtract) const;
   template <Kinematics K>
   double accumulate(std::span<const Vec2> u, std::span<Vec2> f) const;
+  template <Kinematics K>
+  void accumulate_part(std::span<const Vec2> u, std::span<Vec2> f, std::span<const std::uint32_t> elements,
+                       NodeId begin, NodeId end, std::vector<double>* energy_terms) const;
 
   std::vector<std::array<NodeId, 3>> element_nodes_;
   std::vector<LinearTriangle> elements_;

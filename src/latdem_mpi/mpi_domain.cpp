@@ -121,6 +121,102 @@ MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeI
   displacements_.resize(static_cast<std::size_t>(size_));
 }
 
+MpiDomain::MpiDomain(MPI_Comm comm, const BandSchedule& partition, std::span<const NodeId> element_nodes,
+                     std::vector<NodeId> watched)
+    : comm_(comm), watched_(std::move(watched)) {
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &size_);
+  if (partition.empty()) throw std::invalid_argument("this lattice has no bands to share among ranks");
+  bands_ = partition.bands();
+  first_ = slab_bands(partition, size_);
+  node_begin_ = partition.node_begin;
+  spring_begin_.assign(bands_ + 1, 0);  // no springs: elements
+  counts_.resize(static_cast<std::size_t>(size_));
+  displacements_.resize(static_cast<std::size_t>(size_));
+  const auto owner = [&](NodeId n) {
+    int r = 0;
+    while (n >= node_begin_of(r + 1)) ++r;
+    return r;
+  };
+  const auto [begin, end] = owned_nodes(rank_);
+  // Rank r reads the u of every particle of every element with a particle of
+  // its own; each side finds both lists from the same elements.
+  std::vector<NodeId> lists[4];  // send below, receive below, send above, receive above
+  int last_owner = 0;
+  for (std::size_t e = 0; 3 * e < element_nodes.size(); ++e) {
+    const NodeId* v = &element_nodes[3 * e];
+    const NodeId lowest = std::min({v[0], v[1], v[2]});
+    const int lo = owner(lowest);
+    if (lo < last_owner) throw std::invalid_argument("elements not sorted by their lowest particle");
+    last_owner = lo;
+    int hi = lo;
+    for (int k = 0; k < 3; ++k) hi = std::max(hi, owner(v[k]));
+    if (hi > lo + 1) throw std::invalid_argument("an element spans more than two ranks' slabs");
+    if (lo != rank_ && hi != rank_) continue;
+    elements_.push_back(static_cast<std::uint32_t>(e));
+    if (lo == hi) continue;
+    // An element across the boundary between ranks lo and hi = lo + 1: each reads the other's particles.
+    for (int k = 0; k < 3; ++k) {
+      const bool mine = v[k] >= begin && v[k] < end;
+      if (rank_ == hi) lists[mine ? 0 : 1].push_back(v[k]);
+      if (rank_ == lo) lists[mine ? 2 : 3].push_back(v[k]);
+    }
+  }
+  for (auto& l : lists) {
+    std::sort(l.begin(), l.end());
+    l.erase(std::unique(l.begin(), l.end()), l.end());
+  }
+  send_below_ = std::move(lists[0]);
+  receive_below_ = std::move(lists[1]);
+  send_above_ = std::move(lists[2]);
+  receive_above_ = std::move(lists[3]);
+}
+
+void MpiDomain::exchange_element_halo(std::span<Vec2> u) {
+  constexpr int kElementHalo = 6;
+  const double start = MPI_Wtime();
+  std::vector<double>&out_below = element_out_below_, &out_above = element_out_above_;
+  std::vector<double>&in_below = element_in_below_, &in_above = element_in_above_;
+  in_below.resize(2 * receive_below_.size());
+  in_above.resize(2 * receive_above_.size());
+  const auto pack = [&](const std::vector<NodeId>& nodes, std::vector<double>& out) {
+    out.clear();
+    for (const NodeId n : nodes) out.insert(out.end(), {u[n].x, u[n].y});
+  };
+  pack(send_below_, out_below);
+  pack(send_above_, out_above);
+  requests_.clear();
+  std::vector<MPI_Request>& requests = requests_;
+  const auto post = [&](std::vector<double>& out, std::vector<double>& in, int peer) {
+    if (!out.empty())
+      MPI_Isend(out.data(), as_int(out.size()), MPI_DOUBLE, peer, kElementHalo, comm_, &requests.emplace_back());
+    if (!in.empty())
+      MPI_Irecv(in.data(), as_int(in.size()), MPI_DOUBLE, peer, kElementHalo, comm_, &requests.emplace_back());
+  };
+  if (rank_ > 0) post(out_below, in_below, rank_ - 1);
+  if (rank_ + 1 < size_) post(out_above, in_above, rank_ + 1);
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  requests.clear();
+  const auto unpack = [&](const std::vector<NodeId>& nodes, const std::vector<double>& in) {
+    for (std::size_t k = 0; k < nodes.size(); ++k) u[nodes[k]] = {in[2 * k], in[2 * k + 1]};
+  };
+  unpack(receive_below_, in_below);
+  unpack(receive_above_, in_above);
+  halo_wait_s_ += MPI_Wtime() - start;
+}
+
+void MpiDomain::complete_watched(std::span<Vec2> u) {
+  const auto [begin, end] = owned_nodes(rank_);
+  send_.clear();
+  for (const NodeId n : watched_) {
+    const bool mine = n >= begin && n < end;
+    send_.push_back(mine ? u[n].x : 0.0);
+    send_.push_back(mine ? u[n].y : 0.0);
+  }
+  sum_owned_terms(send_);
+  for (std::size_t k = 0; k < watched_.size(); ++k) u[watched_[k]] = {send_[2 * k], send_[2 * k + 1]};
+}
+
 NodeId MpiDomain::node_begin_of(int rank) const {
   return node_begin_[first_[static_cast<std::size_t>(rank)]];
 }
@@ -382,6 +478,7 @@ std::uint64_t MpiDomain::min(std::uint64_t mine) {
 }
 
 std::size_t MpiDomain::halo_bytes_per_step() const {
+  if (!elements_.empty()) return (send_below_.size() + send_above_.size()) * sizeof(Vec2);  // the FEM: u
   std::size_t nodes = 0;
   if (first_band() > 0) nodes += below_.above_end - below_.above_begin;
   if (end_band() < bands_) nodes += above_.below_end - above_.below_begin;
@@ -389,6 +486,7 @@ std::size_t MpiDomain::halo_bytes_per_step() const {
 }
 
 int MpiDomain::halo_messages_per_step() const {
+  if (!elements_.empty()) return (send_below_.empty() ? 0 : 1) + (send_above_.empty() ? 0 : 1);
   return 2 * ((first_band() > 0 ? 1 : 0) + (end_band() < bands_ ? 1 : 0));
 }
 
@@ -397,6 +495,7 @@ int MpiDomain::halo_messages_per_step() const {
 namespace latdem::mpi {
 
 std::size_t MpiDomain::completion_doubles_per_step(std::size_t walls) const {
+  if (!elements_.empty()) return 0;  // the FEM sums owned terms instead
   const std::size_t bands = end_band() - first_band();
   const std::size_t crossings = end_band() < bands_ ? bands : bands - 1;
   // energy, softening dissipation and break count per slot; the reactions

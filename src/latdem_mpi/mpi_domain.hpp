@@ -33,6 +33,11 @@ class MpiDomain : public StepDomain {
  public:
   /// `watched`: the particles whose u every rank needs after every step (the probes).
   MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeId> watched);
+  /// For the FEM (elements stepped by passes, not springs): slabs of the
+  /// `partition`'s bands, and the elements `element_nodes` (3 particles each,
+  /// sorted by their lowest particle) of each slab's particles.
+  MpiDomain(MPI_Comm comm, const BandSchedule& partition, std::span<const NodeId> element_nodes,
+            std::vector<NodeId> watched);
 
   [[nodiscard]] int rank() const override { return rank_; }
   [[nodiscard]] int ranks() const override { return size_; }
@@ -46,6 +51,9 @@ class MpiDomain : public StepDomain {
   [[nodiscard]] double ordered_sum(const std::function<double(double)>& add_own) override;
   void sum_owned_terms(std::span<double> terms) override;
   void exchange_upper_halo(std::span<Vec2> v, std::span<Vec2> f) override;
+  [[nodiscard]] std::span<const std::uint32_t> elements() const override { return elements_; }
+  void exchange_element_halo(std::span<Vec2> u) override;
+  void complete_watched(std::span<Vec2> u) override;
   [[nodiscard]] bool any(bool mine) override;
   [[nodiscard]] double max(double mine) override;
   [[nodiscard]] std::uint64_t min(std::uint64_t mine) override;
@@ -101,6 +109,11 @@ class MpiDomain : public StepDomain {
   std::vector<std::pair<std::size_t, std::size_t>> slots_in_;
   std::vector<int> counts_, displacements_;
   double halo_wait_s_ = 0.0, completion_s_ = 0.0;  ///< this rank's, so far
+  // The FEM: this rank's elements, and the particles whose u it sends to and
+  // receives from the neighbours below and above.
+  std::vector<std::uint32_t> elements_;
+  std::vector<NodeId> send_below_, receive_below_, send_above_, receive_above_;
+  std::vector<double> element_out_below_, element_out_above_, element_in_below_, element_in_above_;
 };
 
 }  // namespace latdem::mpi

@@ -222,9 +222,8 @@ TEST(PlateCheck, CheckPrintsTheSetupAndWritesNothing) {
   EXPECT_TRUE(fs::is_empty(tmp.path()));
   const auto fem = latdem::test::run_latdem(
       "check '" + std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml' --set solver=fem", tmp.path());
-  EXPECT_NE(fem.output.find("ranks       one process: a run over several processes needs the DEM's fused step"),
-            std::string::npos)
-      << fem.output;
+  // The FEM's elements go in slabs of the same bands.
+  EXPECT_NE(fem.output.find("ranks       up to 18 over MPI"), std::string::npos) << fem.output;
 }
 
 TEST(PlateCheck, ASingleSpringGivenAPoissonRatioItCannotHaveSaysSo) {

@@ -153,6 +153,35 @@ def test_a_random_lattice_breaking_is_bitwise_the_serial_run(tmp_path, ranks):
     assert len((serial / "breaks.csv").read_text().splitlines()) > 1000
 
 
+@pytest.mark.parametrize("kinematics, ranks", [("small", 2), ("finite", 3)])
+def test_the_fem_is_bitwise_the_serial_run(tmp_path, kinematics, ranks):
+    # Each rank computes the elements with a particle of its own, adding to its own particles only, in the
+    # elements' order; the reactions, probes and energy are summed from each rank's terms in the serial order.
+    overrides = ["solver=fem", f"springs.kinematics={kinematics}", "time.steps=3000",
+                 "output.snapshot_interval=2e-5"]
+    serial, parallel = run_both(tmp_path, PLATE, overrides, ranks)
+    same_results(serial, parallel)
+    assert len(list((parallel / "vtu").glob("triangles_*.pvtu"))) >= 4
+
+
+def test_the_fem_on_a_random_lattice_is_bitwise_the_serial_run(tmp_path):
+    serial, parallel = run_both(tmp_path, RANDOM, ["solver=fem", "time.end_time=1e-4"], 2)
+    same_results(serial, parallel)
+
+
+def test_the_fem_with_loads_and_damping_resumes_on_other_ranks_bitwise(tmp_path):
+    case = tmp_path / "loaded.toml"
+    case.write_text(PLATE.read_text() + '\n[[loads]]\nname = "T"\nnodes = "right"\ntraction = [0.0, 2.0e5]\n')
+    overrides = ["solver=fem", "time.steps=3000", "time.damping=2000.0"]
+    serial = tmp_path / "serial"
+    latdem(["run", case, "-q", "--out", serial, *sets(overrides)])
+    run = tmp_path / "run"
+    latdem(["run", case, "-q", "--out", run, "--checkpoint-every", "1000", *sets(overrides)], ranks=3)
+    done = latdem(["run", "--resume", run, "-q"], ranks=2)
+    assert "resumed from step 2000" in done.stdout
+    assert (run / "history.csv").read_bytes() == (serial / "history.csv").read_bytes()
+
+
 def test_area_terms_are_bitwise_the_serial_run(tmp_path):
     serial, parallel = run_both(tmp_path, PLATE, ["time.steps=1500", "springs.model=central_area",
                                                   "material.poisson_ratio=0.25"], 2)
@@ -299,12 +328,6 @@ def test_more_ranks_than_slabs_is_a_clear_error(tmp_path):
     done = latdem(["run", PLATE, "-q", "--out", tmp_path / "x", "--set", "lattice.rows=5"], ranks=3, check=False)
     assert done.returncode == 2
     assert done.stderr.count("3 ranks for a lattice of 2 slabs") == 1, done.stderr
-    assert not (tmp_path / "x").exists()
-
-
-def test_the_fem_does_not_run_over_ranks_yet_and_is_refused(tmp_path):
-    done = latdem(["run", PLATE, "-q", "--out", tmp_path / "x", "--set", "solver=fem"], ranks=2, check=False)
-    assert done.returncode == 2 and done.stderr.count("not the FEM") == 1, done.stderr
     assert not (tmp_path / "x").exists()
 
 

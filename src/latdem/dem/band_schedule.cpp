@@ -9,6 +9,15 @@ int default_rows_per_band(int rows) {
   return std::max(2, rows / 64);
 }
 
+int rows_per_band_for(int rows, std::size_t bands) {
+  if (bands == 0) return default_rows_per_band(rows);
+  return std::max(2, rows / static_cast<int>(std::min<std::size_t>(bands, static_cast<std::size_t>(rows))));
+}
+
+std::size_t nodes_per_band_for(std::size_t nodes, std::size_t bands) {
+  return bands > 0 ? std::max<std::size_t>(nodes / bands, 2) : std::max<std::size_t>(nodes / 64, 64);
+}
+
 BandSchedule band_schedule(const HexLattice& lat, int rows_per_band) {
   rows_per_band = std::max(2, rows_per_band);
   BandSchedule s;

@@ -32,6 +32,11 @@ BandSchedule band_schedule(const HexLattice& lattice, int rows_per_band);
 
 /// The rows per band latdem uses: about 64 bands, at least 2 rows each.
 int default_rows_per_band(int rows);
+/// The rows per band for about `bands` bands (lattice.bands; 0: the default).
+int rows_per_band_for(int rows, std::size_t bands);
+/// The nodes per band of an irregular lattice (band_schedule_by_connectivity)
+/// for about `bands` bands (0: about 64, at least 64 nodes each).
+std::size_t nodes_per_band_for(std::size_t nodes, std::size_t bands);
 
 /// Bands of any lattice whose springs are node-major (sorted by node_i,
 /// node_i < node_j) and whose triangles are sorted by their lowest node,

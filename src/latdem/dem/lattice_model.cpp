@@ -130,10 +130,7 @@ LatticeModel build_lattice_model(const HexLattice& lat, const Material& material
     add_triangle_springs(model, lat.position, lat.triangle_nodes, lat.triangle_springs, material);
   }
   const int rows = lat.geometry.rows;
-  model.schedule = band_schedule(
-      lat, opt.bands > 0
-               ? std::max(2, rows / static_cast<int>(std::min<std::size_t>(opt.bands, static_cast<std::size_t>(rows))))
-               : default_rows_per_band(rows));
+  model.schedule = band_schedule(lat, rows_per_band_for(rows, opt.bands));
   return model;
 }
 
@@ -168,10 +165,8 @@ LatticeModel build_lattice_model(const Triangulation& tri, const Material& mater
   add_triangle_springs(model, tri.position, tri.triangle_nodes, tri.triangle_springs, material);
   // About 64 bands, as on the regular lattice (default_rows_per_band), where
   // the numbering allows: slabs of y for the random lattice.
-  const std::size_t nodes_per_band = opt.bands > 0 ? std::max<std::size_t>(tri.node_count() / opt.bands, 2)
-                                                   : std::max<std::size_t>(tri.node_count() / 64, 64);
-  model.schedule =
-      band_schedule_by_connectivity(tri.node_count(), tri.spring_i, tri.spring_j, tri.triangle_nodes, nodes_per_band);
+  model.schedule = band_schedule_by_connectivity(tri.node_count(), tri.spring_i, tri.spring_j, tri.triangle_nodes,
+                                                 nodes_per_band_for(tri.node_count(), opt.bands));
   return model;
 }
 

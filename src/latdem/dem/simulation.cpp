@@ -136,6 +136,9 @@ Simulation::Simulation(SimulationSetup setup)
     by_band(load.nodes, load_nodes_[l], load_band_begin_[l]);
   }
   band_reactions_.assign((band_node_begin_.size() - 1) * reaction_stride(), {});
+  std::size_t load_nodes = 0;
+  for (const NodalLoad& load : loads_) load_nodes += load.nodes.size();
+  load_work_terms_.assign(load_nodes, 0.0);
   wall_motion_.assign(walls_.size(), {});
   load_force_.assign(loads_.size(), {});
   for (const InitialVelocity& iv : setup.initial_velocities) {
@@ -254,6 +257,31 @@ void Simulation::band_reactions(std::size_t band) {
   }
 }
 
+void Simulation::owned_reactions() {
+  // Each wall particle's force from its rank, the others' zero: summed over
+  // the ranks, every term is whole, and each band's reaction is summed from
+  // them in the serial order.
+  const auto [begin, end] = domain_->owned_nodes(domain_->rank());
+  reaction_terms_.clear();
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    for (const NodeId n : wall_nodes_[w]) {
+      const bool mine = n >= begin && n < end;
+      reaction_terms_.push_back(mine ? f_[n].x : 0.0);
+      reaction_terms_.push_back(mine ? f_[n].y : 0.0);
+    }
+  }
+  domain_->sum_owned_terms(reaction_terms_);
+  const double* term = reaction_terms_.data();
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    for (std::size_t b = 0; b + 1 < band_node_begin_.size(); ++b) {
+      Vec2 r;
+      for (std::size_t k = wall_band_begin_[w][b]; k < wall_band_begin_[w][b + 1]; ++k, term += 2)
+        r += {term[0], term[1]};
+      band_reactions_[b * reaction_stride() + w] = r;
+    }
+  }
+}
+
 void Simulation::sum_reactions() {
   const std::size_t bands = band_node_begin_.size() - 1;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
@@ -267,7 +295,20 @@ Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool aft
   const std::size_t breaks_before = breaks_.size();
   RuptureState rupture = rupture_state(after_drift);
   RuptureState* state = broken_.empty() ? nullptr : &rupture;
-  if (internal_forces_) {
+  if (internal_forces_ && domain_) {
+    // Over MPI ranks (the FEM): this rank's particles' forces from their
+    // elements, once the neighbours' u of those elements is in; the energy
+    // summed through the ranks in the elements' order.
+    domain_->exchange_element_halo(u_);
+    const auto [begin, end] = domain_->owned_nodes(domain_->rank());
+    internal_forces_->compute_part(u_, f_, domain_->elements(), begin, end, want_energy ? &energy_terms_ : nullptr);
+    if (want_energy) {
+      elastic_energy_ = 0.5 * domain_->ordered_sum([&](double twice) {
+        for (const double term : energy_terms_) twice += term;
+        return twice;
+      });
+    }
+  } else if (internal_forces_) {
     const double energy = internal_forces_->compute(u_, f_, want_energy);
     if (want_energy) elastic_energy_ = energy;
   } else {
@@ -277,7 +318,11 @@ Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool aft
   elastic_energy_current_ = want_energy;
   // Reactions use spring forces alone: a load on a prescribed component goes
   // straight into the wall. Summed band by band, as the fused step does.
-  for (std::size_t b = 0; b + 1 < band_node_begin_.size(); ++b) band_reactions(b);
+  if (domain_) {
+    owned_reactions();
+  } else {
+    for (std::size_t b = 0; b + 1 < band_node_begin_.size(); ++b) band_reactions(b);
+  }
   sum_reactions();
   for (const NodalLoad& load : loads_) add_nodal_load(load, time_, f_);
   return {breaks_before, rupture.softening_dissipation};
@@ -294,7 +339,14 @@ void Simulation::step(bool want_energy) {
 
 void Simulation::step_by_passes(bool want_energy) {
   const double t_before = time_;
-  kick_first_half_and_drift(u_, v_, f_, model_.inverse_mass, dt_, damping_);
+  // Over MPI ranks (the FEM) each rank kicks its own particles.
+  const auto [own_begin, own_end] =
+      domain_ ? domain_->owned_nodes(domain_->rank()) : std::pair<NodeId, NodeId>(0, static_cast<NodeId>(u_.size()));
+  if (domain_) {
+    kick_first_half_and_drift(u_, v_, f_, model_.inverse_mass, dt_, damping_, own_begin, own_end);
+  } else {
+    kick_first_half_and_drift(u_, v_, f_, model_.inverse_mass, dt_, damping_);
+  }
   ++steps_;
   time_ = static_cast<double>(steps_) * dt_;  // no drift of t from repeated additions
   // Work as force times displacement increment, with the force averaged over
@@ -305,28 +357,32 @@ void Simulation::step_by_passes(bool want_energy) {
   reactions_before_ = reactions_;
   const PendingBreaks pending = evaluate_forces(want_energy, true);
   energy_.external_work += wall_work(t_before);
-  kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_);
+  if (domain_) {
+    kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_, own_begin, own_end);
+    domain_->complete_watched(u_);
+  } else {
+    kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_);
+  }
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
   // After the kick, as the fused step does: the same state, the same bits.
   account_breaks(pending.breaks_before, pending.softening_dissipation, StepStage::kicked);
 }
 
 std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup) {
-  const bool springs = !setup.internal_forces && setup.model.springs.size() > 0;
-  if (!springs || !setup.fused_step) return "a run over several processes needs the DEM's fused step (not the FEM)";
+  if (setup.internal_forces) return std::nullopt;  // the FEM: slabs of the lattice's bands (MpiDomain)
+  const bool springs = setup.model.springs.size() > 0;
+  if (!springs || !setup.fused_step) return "a run over several processes needs the DEM's fused step";
   if (setup.model.schedule.bands() < 2) return "a run over several processes needs a lattice of two bands or more";
   return std::nullopt;
 }
 
 void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
-  if (!sweep_)
+  if (!sweep_ && !internal_forces_)
     throw std::invalid_argument("this run cannot be spread over processes (distributed_step_refusal says why)");
   const std::size_t bands = band_node_begin_.size() - 1;
-  if (domain->first_band() >= domain->end_band() || domain->end_band() > bands)
+  // (The FEM's slabs are of the lattice's bands; its own sums have one band.)
+  if (sweep_ && (domain->first_band() >= domain->end_band() || domain->end_band() > bands))
     throw std::invalid_argument("a domain's bands must be a non-empty range of the model's");
-  std::size_t load_nodes = 0;
-  for (const NodalLoad& load : loads_) load_nodes += load.nodes.size();
-  load_work_terms_.assign(load_nodes, 0.0);
   domain_ = std::move(domain);
 }
 
@@ -372,17 +428,28 @@ void Simulation::restore(const SimulationState& s) {
   elastic_energy_current_ = false;
 }
 
-double Simulation::load_work(double t_before) const {
-  // Called after the drift: v holds v_{n+1/2}, so u_{n+1} - u_n = dt v.
-  double w = 0.0;
+double Simulation::load_work(double t_before) {
+  // Called after the drift: v holds v_{n+1/2}, so u_{n+1} - u_n = dt v. Over
+  // MPI ranks each term comes from its particle's rank, summed in order.
+  const auto [begin, end] =
+      domain_ ? domain_->owned_nodes(domain_->rank()) : std::pair<NodeId, NodeId>(0, static_cast<NodeId>(u_.size()));
+  std::size_t term = 0;
   for (const NodalLoad& load : loads_) {
     const Vec2 mean = 0.5 * (load.force_at(t_before) + load.force_at(time_));
-    for (std::size_t k = 0; k < load.nodes.size(); ++k) {
+    for (std::size_t k = 0; k < load.nodes.size(); ++k, ++term) {
       const NodeId node = load.nodes[k];
       const Vec2 force = load.on(k, mean);
-      w += dt_ * (force.x * free_[node].x * v_[node].x + force.y * free_[node].y * v_[node].y);
+      const double w = dt_ * (force.x * free_[node].x * v_[node].x + force.y * free_[node].y * v_[node].y);
+      if (domain_) {
+        load_work_terms_[term] = node >= begin && node < end ? w : 0.0;
+      } else {
+        load_work_terms_[term] = w;
+      }
     }
   }
+  if (domain_) domain_->sum_owned_terms(load_work_terms_);
+  double w = 0.0;
+  for (const double t : load_work_terms_) w += t;
   return w;
 }
 

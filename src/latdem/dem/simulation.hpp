@@ -171,14 +171,18 @@ class Simulation {
   /// Times the new breaks and adds them, and the softening springs' damage
   /// (J), to the fracture energy.
   void account_breaks(std::size_t breaks_before, double softening_dissipation, StepStage stage);
-  [[nodiscard]] double load_work(double t_before) const;
+  [[nodiscard]] double load_work(double t_before);
+  /// Over MPI ranks (the FEM): the band reactions from each rank's wall particles' forces.
+  void owned_reactions();
   [[nodiscard]] double wall_work(double t_before) const;
   [[nodiscard]] double damping_power() const;
 
   LatticeModel model_;
   std::shared_ptr<const InternalForces> internal_forces_;
   std::shared_ptr<StepDomain> domain_;
-  std::vector<double> load_work_terms_;  ///< per load particle, with a domain
+  std::vector<double> load_work_terms_;  ///< per load particle, in order
+  std::vector<double> energy_terms_;     ///< over MPI ranks, the FEM: this rank's elements' energy terms
+  std::vector<double> reaction_terms_;   ///< over MPI ranks, the FEM: per wall particle, x and y
   std::vector<RigidWall> walls_;
   std::vector<NodalLoad> loads_;
   double dt_;

@@ -50,6 +50,13 @@ class StepDomain {
   /// particles have now, for the particles its crossing touches (the halo's
   /// upper half), and sends it this process's likewise.
   virtual void exchange_upper_halo(std::span<Vec2> v, std::span<Vec2> f) = 0;
+  /// With another internal force law (the FEM's elements, stepped by
+  /// passes): the elements with a particle of this process's, ascending,
+  /// and the exchange of u for the particles of theirs the neighbours own.
+  [[nodiscard]] virtual std::span<const std::uint32_t> elements() const = 0;
+  virtual void exchange_element_halo(std::span<Vec2> u) = 0;
+  /// After such a step: gives every process the u of the watched particles.
+  virtual void complete_watched(std::span<Vec2> u) = 0;
   /// Whether any process says so; the largest value; the smallest.
   [[nodiscard]] virtual bool any(bool mine) = 0;
   [[nodiscard]] virtual double max(double mine) = 0;

@@ -15,7 +15,7 @@ struct TimeFunction {
   double value0 = 0.0;
   double rate = 0.0;  ///< per second
   double end = 0.0;
-  std::vector<double> times;   ///< strictly increasing, s
+  std::vector<double> times;  ///< strictly increasing, s
   std::vector<double> values;
 
   static TimeFunction constant(double value) { return {Kind::constant, value, 0.0, 0.0, {}, {}}; }
