@@ -133,10 +133,10 @@ MpiDomain::MpiDomain(MPI_Comm comm, const BandSchedule& partition, std::span<con
   spring_begin_.assign(bands_ + 1, 0);  // no springs: elements
   counts_.resize(static_cast<std::size_t>(size_));
   displacements_.resize(static_cast<std::size_t>(size_));
+  std::vector<NodeId> rank_begin;  // of ranks 1, 2, ...: a particle's rank is how many it reaches
+  for (int r = 1; r < size_; ++r) rank_begin.push_back(node_begin_of(r));
   const auto owner = [&](NodeId n) {
-    int r = 0;
-    while (n >= node_begin_of(r + 1)) ++r;
-    return r;
+    return static_cast<int>(std::upper_bound(rank_begin.begin(), rank_begin.end(), n) - rank_begin.begin());
   };
   const auto [begin, end] = owned_nodes(rank_);
   // Rank r reads the u of every particle of every element with a particle of

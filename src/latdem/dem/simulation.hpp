@@ -64,8 +64,8 @@ struct SimulationState {
   std::vector<double> peak_elongation;  ///< softening springs only, m
 };
 
-/// Why a run of `setup` cannot be spread over processes yet (the FEM), or
-/// nothing when it can.
+/// Why a run of `setup` cannot be spread over processes (a lattice of one
+/// band; the DEM without its fused step), or nothing when it can.
 std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup);
 
 class Simulation {
