@@ -216,7 +216,7 @@ void Simulation::release_couplings(std::size_t breaks_before, StepStage stage) {
   // undo the step), and every rank adds the energies in the log's order.
   if (released.empty()) return;
   domain_->exchange_upper_halo(v_, f_);
-  const auto [own_begin, own_end] = domain_->owned_nodes(domain_->rank());
+  const auto [own_begin, own_end] = own_nodes();
   released_energy_.assign(released.size(), 0.0);
   for (std::size_t k = 0; k < released.size(); ++k) {
     const std::uint32_t t = released[k].second;
@@ -257,11 +257,15 @@ void Simulation::band_reactions(std::size_t band) {
   }
 }
 
+std::pair<NodeId, NodeId> Simulation::own_nodes() const {
+  return domain_ ? domain_->owned_nodes(domain_->rank()) : std::pair<NodeId, NodeId>(0, static_cast<NodeId>(u_.size()));
+}
+
 void Simulation::owned_reactions() {
   // Each wall particle's force from its rank, the others' zero: summed over
   // the ranks, every term is whole, and each band's reaction is summed from
   // them in the serial order.
-  const auto [begin, end] = domain_->owned_nodes(domain_->rank());
+  const auto [begin, end] = own_nodes();
   reaction_terms_.clear();
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     for (const NodeId n : wall_nodes_[w]) {
@@ -300,7 +304,7 @@ Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool aft
     // elements, once the neighbours' u of those elements is in; the energy
     // summed through the ranks in the elements' order.
     domain_->exchange_element_halo(u_);
-    const auto [begin, end] = domain_->owned_nodes(domain_->rank());
+    const auto [begin, end] = own_nodes();
     internal_forces_->compute_part(u_, f_, domain_->elements(), begin, end, want_energy ? &energy_terms_ : nullptr);
     if (want_energy) {
       elastic_energy_ = 0.5 * domain_->ordered_sum([&](double twice) {
@@ -340,8 +344,7 @@ void Simulation::step(bool want_energy) {
 void Simulation::step_by_passes(bool want_energy) {
   const double t_before = time_;
   // Over MPI ranks (the FEM) each rank kicks its own particles.
-  const auto [own_begin, own_end] =
-      domain_ ? domain_->owned_nodes(domain_->rank()) : std::pair<NodeId, NodeId>(0, static_cast<NodeId>(u_.size()));
+  const auto [own_begin, own_end] = own_nodes();
   if (domain_) {
     kick_first_half_and_drift(u_, v_, f_, model_.inverse_mass, dt_, damping_, own_begin, own_end);
   } else {
@@ -431,8 +434,7 @@ void Simulation::restore(const SimulationState& s) {
 double Simulation::load_work(double t_before) {
   // Called after the drift: v holds v_{n+1/2}, so u_{n+1} - u_n = dt v. Over
   // MPI ranks each term comes from its particle's rank, summed in order.
-  const auto [begin, end] =
-      domain_ ? domain_->owned_nodes(domain_->rank()) : std::pair<NodeId, NodeId>(0, static_cast<NodeId>(u_.size()));
+  const auto [begin, end] = own_nodes();
   std::size_t term = 0;
   for (const NodalLoad& load : loads_) {
     const Vec2 mean = 0.5 * (load.force_at(t_before) + load.force_at(time_));
@@ -473,18 +475,16 @@ double Simulation::damping_power() const {
 }
 
 double Simulation::kinetic_energy() const {
-  const auto add = [&](double ke, std::size_t begin, std::size_t end) {
-    for (std::size_t n = begin; n < end; ++n) {
+  // Over MPI ranks each rank's particles' velocities are current on it alone:
+  // the sum runs through the ranks in turn, in the serial order.
+  const auto [first, last] = own_nodes();
+  const auto add = [&, first = first, last = last](double ke) {
+    for (std::size_t n = first; n < last; ++n) {
       ke += model_.mass[n] * (free_[n].x * v_[n].x * v_[n].x + free_[n].y * v_[n].y * v_[n].y);
     }
     return ke;
   };
-  if (domain_ != nullptr) {
-    // Each rank's particles' velocities are current on it alone: the sum runs through the ranks in turn.
-    const auto [begin, end] = domain_->owned_nodes(domain_->rank());
-    return 0.5 * domain_->ordered_sum([&](double ke) { return add(ke, begin, end); });
-  }
-  return 0.5 * add(0.0, 0, v_.size());
+  return 0.5 * (domain_ ? domain_->ordered_sum(add) : add(0.0));
 }
 
 double Simulation::elastic_energy() {

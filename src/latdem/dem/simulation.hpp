@@ -172,6 +172,8 @@ class Simulation {
   /// (J), to the fracture energy.
   void account_breaks(std::size_t breaks_before, double softening_dissipation, StepStage stage);
   [[nodiscard]] double load_work(double t_before);
+  /// The particles this process steps, [first, second): all of them without a domain.
+  [[nodiscard]] std::pair<NodeId, NodeId> own_nodes() const;
   /// Over MPI ranks (the FEM): the band reactions from each rank's wall particles' forces.
   void owned_reactions();
   [[nodiscard]] double wall_work(double t_before) const;

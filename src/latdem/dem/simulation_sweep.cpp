@@ -34,8 +34,7 @@ void Simulation::step_by_sweep(bool want_energy) {
   // computed here, ahead of the kick, exactly as the kick will compute it.
   // Over several processes each term comes from its particle's process, and
   // the sum, in the same order, once every term is in (complete_step).
-  const NodeId owned_begin = domain_ ? band_node_begin_[domain_->first_band()] : 0;
-  const NodeId owned_end = domain_ ? band_node_begin_[domain_->end_band()] : static_cast<NodeId>(u_.size());
+  const auto [owned_begin, owned_end] = own_nodes();
   double load_work = 0.0;
   std::size_t term = 0;
   for (const NodalLoad& load : loads_) {
