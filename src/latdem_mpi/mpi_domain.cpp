@@ -10,6 +10,17 @@ namespace latdem::mpi {
 
 namespace {
 
+/// Message tags, one per kind of message, so that no two kinds in flight at
+/// once can be matched for each other (a kind of two fields takes two).
+enum Tag : int {
+  kHalo = 0,  // u, then v
+  kRegionHalo = 2,
+  kRunningSum = 3,
+  kUpperHalo = 4,  // v, then f
+  kBrokenHalo = 6,
+  kElementHalo = 7,
+};
+
 /// Doubles per break in the completion message: time, spring, force, energy
 /// (a spring id is exact in a double).
 constexpr std::size_t kBreakDoubles = 4;
@@ -173,7 +184,6 @@ MpiDomain::MpiDomain(MPI_Comm comm, const BandSchedule& partition, std::span<con
 }
 
 void MpiDomain::exchange_element_halo(std::span<Vec2> u) {
-  constexpr int kElementHalo = 6;
   const double start = MPI_Wtime();
   std::vector<double>&out_below = element_out_below_, &out_above = element_out_above_;
   std::vector<double>&in_below = element_in_below_, &in_above = element_in_above_;
@@ -225,20 +235,26 @@ std::size_t MpiDomain::spring_begin_of(int rank) const {
   return spring_begin_[first_[static_cast<std::size_t>(rank)]];
 }
 
+void MpiDomain::post_nodes(bool receive, std::initializer_list<std::span<Vec2>> fields, NodeId begin, NodeId end,
+                           int peer, int tag) {
+  if (end <= begin) return;
+  const int count = as_int(2 * static_cast<std::size_t>(end - begin));
+  for (const std::span<Vec2> field : fields) {
+    double* data = &field[begin].x;
+    MPI_Request& r = requests_.emplace_back();
+    if (receive) {
+      MPI_Irecv(data, count, MPI_DOUBLE, peer, tag, comm_, &r);
+    } else {
+      MPI_Isend(data, count, MPI_DOUBLE, peer, tag, comm_, &r);
+    }
+    ++tag;
+  }
+}
+
 void MpiDomain::start_halo(std::span<Vec2> u, std::span<Vec2> v) {
   requests_.clear();
   const auto post = [&](bool receive, NodeId begin, NodeId end, int peer) {
-    if (end <= begin) return;
-    const int count = as_int(2 * static_cast<std::size_t>(end - begin));
-    for (int field = 0; field < 2; ++field) {
-      double* data = &(field == 0 ? u : v)[begin].x;
-      MPI_Request& r = requests_.emplace_back();
-      if (receive) {
-        MPI_Irecv(data, count, MPI_DOUBLE, peer, field, comm_, &r);
-      } else {
-        MPI_Isend(data, count, MPI_DOUBLE, peer, field, comm_, &r);
-      }
-    }
+    post_nodes(receive, {u, v}, begin, end, peer, kHalo);
   };
   if (first_band() > 0) {
     post(true, below_.below_begin, below_.below_end, rank_ - 1);
@@ -258,9 +274,9 @@ void MpiDomain::start_region_halo(std::span<double> region_h, const IndexedSprin
     MPI_Request& r = requests_.emplace_back();
     double* data = region_h.data() + part.offset;
     if (receive) {
-      MPI_Irecv(data, as_int(part.slots), MPI_DOUBLE, peer, 2, comm_, &r);
+      MPI_Irecv(data, as_int(part.slots), MPI_DOUBLE, peer, kRegionHalo, comm_, &r);
     } else {
-      MPI_Isend(data, as_int(part.slots), MPI_DOUBLE, peer, 2, comm_, &r);
+      MPI_Isend(data, as_int(part.slots), MPI_DOUBLE, peer, kRegionHalo, comm_, &r);
     }
   };
   if (first_band() > 0) {
@@ -274,7 +290,6 @@ void MpiDomain::start_region_halo(std::span<double> region_h, const IndexedSprin
 }
 
 void MpiDomain::start_broken_halo(std::span<std::uint8_t> broken) {
-  constexpr int kBrokenHalo = 5;
   broken_ = broken;
   const auto post = [&](const std::vector<SpringId>& out, std::vector<std::uint8_t>& out_flags,
                         const std::vector<SpringId>& in, std::vector<std::uint8_t>& in_flags, int peer) {
@@ -292,7 +307,6 @@ void MpiDomain::start_broken_halo(std::span<std::uint8_t> broken) {
 
 void MpiDomain::start_broken_slot_halo(std::span<std::uint8_t> broken_slot, std::span<std::uint8_t> broken,
                                        const IndexedSprings& springs) {
-  constexpr int kBrokenHalo = 5;
   broken_slot_ = broken_slot;
   broken_ = broken;
   indexed_ = &springs;
@@ -427,7 +441,6 @@ void MpiDomain::gather_state(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec
 }
 
 double MpiDomain::ordered_sum(const std::function<double(double)>& add_own) {
-  constexpr int kRunningSum = 3;  // apart from the halo's tags
   double running = 0.0;
   if (rank_ > 0) MPI_Recv(&running, 1, MPI_DOUBLE, rank_ - 1, kRunningSum, comm_, MPI_STATUS_IGNORE);
   running = add_own(running);
@@ -442,23 +455,11 @@ void MpiDomain::sum_owned_terms(std::span<double> terms) {
 }
 
 void MpiDomain::exchange_upper_halo(std::span<Vec2> v, std::span<Vec2> f) {
-  constexpr int kUpperHalo = 4;  // apart from the step's halo tags
-  std::vector<MPI_Request> requests;
-  const auto post = [&](bool receive, NodeId begin, NodeId end, int peer) {
-    if (end <= begin) return;
-    const int count = as_int(2 * static_cast<std::size_t>(end - begin));
-    for (double* data : {&v[begin].x, &f[begin].x}) {
-      MPI_Request& r = requests.emplace_back();
-      if (receive) {
-        MPI_Irecv(data, count, MPI_DOUBLE, peer, kUpperHalo, comm_, &r);
-      } else {
-        MPI_Isend(data, count, MPI_DOUBLE, peer, kUpperHalo, comm_, &r);
-      }
-    }
-  };
-  if (end_band() < bands_) post(true, above_.above_begin, above_.above_end, rank_ + 1);
-  if (first_band() > 0) post(false, below_.above_begin, below_.above_end, rank_ - 1);
-  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  requests_.clear();
+  if (end_band() < bands_) post_nodes(true, {v, f}, above_.above_begin, above_.above_end, rank_ + 1, kUpperHalo);
+  if (first_band() > 0) post_nodes(false, {v, f}, below_.above_begin, below_.above_end, rank_ - 1, kUpperHalo);
+  MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+  requests_.clear();
 }
 
 bool MpiDomain::any(bool mine) {

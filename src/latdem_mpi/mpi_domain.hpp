@@ -8,6 +8,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,10 @@ class MpiDomain : public StepDomain {
 
  private:
   [[nodiscard]] NodeId node_begin_of(int rank) const;
+  /// Posts (into requests_) a receive or a send of particles [begin, end) of
+  /// each of `fields` from or to `peer`, with tags tag, tag + 1, ...
+  void post_nodes(bool receive, std::initializer_list<std::span<Vec2>> fields, NodeId begin, NodeId end, int peer,
+                  int tag);
   [[nodiscard]] std::size_t spring_begin_of(int rank) const;
 
   MPI_Comm comm_;
