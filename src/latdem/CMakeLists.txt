@@ -17,6 +17,7 @@ add_library(latdem
   dem/coupling_forces.cpp
   dem/triangle_stress.cpp
   dem/band_schedule.cpp
+  dem/model_window.cpp
   dem/spring_runs.cpp
   dem/indexed_springs.cpp
   dem/lattice_forces.cpp

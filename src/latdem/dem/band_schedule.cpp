@@ -18,10 +18,23 @@ std::size_t nodes_per_band_for(std::size_t nodes, std::size_t bands) {
   return bands > 0 ? std::max<std::size_t>(nodes / bands, 2) : std::max<std::size_t>(nodes / 64, 64);
 }
 
-BandSchedule band_schedule(const HexLattice& lat, int rows_per_band) {
+std::vector<int> band_first_rows(int rows, int rows_per_band) {
   rows_per_band = std::max(2, rows_per_band);
+  std::vector<int> first;
+  for (int r = 0; r < rows; r += rows_per_band) {
+    first.push_back(r);
+    // A last band of one row would touch the previous boundary: merge it.
+    if (rows - (r + rows_per_band) < 2) break;
+  }
+  first.push_back(rows);
+  return first;
+}
+
+BandSchedule band_schedule(const HexLattice& lat, int rows_per_band) {
+  if (!lat.whole())
+    return band_schedule_of_rows(lat.geometry, rows_per_band, lat.first_row,
+                                 lat.first_row + static_cast<int>(lat.row_start.size()) - 1);
   BandSchedule s;
-  const int rows = lat.geometry.rows;
   // First spring / triangle owned by a node with id >= n (springs sorted by node_i,
   // triangles by their lowest node).
   const auto first_spring_from = [&](NodeId n) {
@@ -36,22 +49,49 @@ BandSchedule band_schedule(const HexLattice& lat, int rows_per_band) {
     return static_cast<std::size_t>(std::lower_bound(triangle_low.begin(), triangle_low.end(), n) -
                                     triangle_low.begin());
   };
-  for (int r = 0; r < rows; r += rows_per_band) {
-    // A last band of one row would touch the previous boundary: merge it.
-    const int end = rows - (r + rows_per_band) < 2 ? rows : r + rows_per_band;
-    const NodeId first = lat.row_start[r];
-    const NodeId last_row = lat.row_start[end - 1];
+  const std::vector<int> first_rows = band_first_rows(lat.geometry.rows, rows_per_band);
+  for (std::size_t b = 0; b + 1 < first_rows.size(); ++b) {
+    const NodeId first = lat.row_start[first_rows[b]];
+    const NodeId last_row = lat.row_start[first_rows[b + 1] - 1];
     s.node_begin.push_back(first);
     s.spring_begin.push_back(first_spring_from(first));
     s.spring_last_row.push_back(first_spring_from(last_row));
     s.triangle_begin.push_back(first_triangle_from(first));
     s.triangle_last_row.push_back(first_triangle_from(last_row));
-    if (end == rows) break;
-    r = end - rows_per_band;
   }
   s.node_begin.push_back(static_cast<NodeId>(lat.node_count()));
   s.spring_begin.push_back(lat.spring_count());
   s.triangle_begin.push_back(lat.triangle_count());
+  return s;
+}
+
+BandSchedule band_schedule_of_rows(const LatticeGeometry& g, int rows_per_band, int first_row, int end_row) {
+  // What build_hex_lattice_rows holds before each of its rows, in closed
+  // form: row R has n(R) nodes and owns n(R) - 1 springs along it, 2 nx up
+  // to the next row and 2 nx - 1 triangles with it (where that row is held).
+  const auto nodes_in = [&](int row) { return row % 2 == 0 ? g.subdivisions + 1 : g.subdivisions; };
+  const int nx = g.subdivisions;
+  std::vector<std::size_t> nodes_before{0}, springs_before{0}, triangles_before{0};
+  for (int row = first_row; row < end_row; ++row) {
+    const bool up = row + 1 < end_row;
+    nodes_before.push_back(nodes_before.back() + static_cast<std::size_t>(nodes_in(row)));
+    springs_before.push_back(springs_before.back() + static_cast<std::size_t>(nodes_in(row) - 1 + (up ? 2 * nx : 0)));
+    triangles_before.push_back(triangles_before.back() + static_cast<std::size_t>(up ? 2 * nx - 1 : 0));
+  }
+  const auto held = [&](int row) { return static_cast<std::size_t>(std::clamp(row, first_row, end_row) - first_row); };
+  BandSchedule s;
+  const std::vector<int> first_rows = band_first_rows(g.rows, rows_per_band);
+  for (std::size_t b = 0; b + 1 < first_rows.size(); ++b) {
+    const std::size_t first = held(first_rows[b]), last_row = held(first_rows[b + 1] - 1);
+    s.node_begin.push_back(static_cast<NodeId>(nodes_before[first]));
+    s.spring_begin.push_back(springs_before[first]);
+    s.spring_last_row.push_back(springs_before[last_row]);
+    s.triangle_begin.push_back(triangles_before[first]);
+    s.triangle_last_row.push_back(triangles_before[last_row]);
+  }
+  s.node_begin.push_back(static_cast<NodeId>(nodes_before.back()));
+  s.spring_begin.push_back(springs_before.back());
+  s.triangle_begin.push_back(triangles_before.back());
   return s;
 }
 

@@ -27,8 +27,21 @@ struct BandSchedule {
 };
 
 /// Bands of `rows_per_band` rows (>= 2) over a lattice whose springs are
-/// node-major and whose triangles are ordered by their lower row.
+/// node-major and whose triangles are ordered by their lower row. For a
+/// range of a lattice's rows (build_hex_lattice_rows), band_schedule_of_rows.
 BandSchedule band_schedule(const HexLattice& lattice, int rows_per_band);
+
+/// The first row of each band of `rows_per_band` rows over `rows` rows, then `rows`.
+std::vector<int> band_first_rows(int rows, int rows_per_band);
+
+/// The bands of the whole lattice of `geometry` (holes none) in the
+/// numbering of its rows [first_row, end_row) alone (build_hex_lattice_rows),
+/// computed without building anything: every band of the whole lattice is
+/// there, in the same order, each cut to the rows held (a band outside them
+/// holds nothing). For rows [0, rows) it is band_schedule of the whole
+/// lattice. A rank of a run over MPI steps its own bands of this with the
+/// band indices one process uses.
+BandSchedule band_schedule_of_rows(const LatticeGeometry& geometry, int rows_per_band, int first_row, int end_row);
 
 /// The rows per band latdem uses: about 64 bands, at least 2 rows each.
 int default_rows_per_band(int rows);

@@ -8,6 +8,10 @@
 namespace latdem {
 
 double max_frequency_squared_bound(const LatticeModel& model) {
+  return max_frequency_squared_bound(model, 0, static_cast<NodeId>(model.node_count()));
+}
+
+double max_frequency_squared_bound(const LatticeModel& model, NodeId begin, NodeId end) {
   const SpringArrays& s = model.springs;
   // Edge couplings: 2 M_kl h_k h_l <= |M_kl| (h_k^2 + h_l^2), so they weigh
   // on the bound as springs of |M_kl| on both edges.
@@ -45,7 +49,7 @@ double max_frequency_squared_bound(const LatticeModel& model) {
     }
   }
   double bound = 0.0;
-  for (std::size_t a = 0; a < block.size(); ++a) {
+  for (std::size_t a = begin; a < end; ++a) {
     const auto [xx, xy, yy] = block[a];
     const double largest = 0.5 * (xx + yy) + std::sqrt(0.25 * (xx - yy) * (xx - yy) + xy * xy);
     bound = std::max(bound, (largest + area_extra[a]) * model.inverse_mass[a]);

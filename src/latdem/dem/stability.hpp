@@ -14,6 +14,11 @@ namespace latdem {
 /// value. Finite kinematics adds a geometric stiffness of order
 /// (force / length), negligible at the small strains of an elastic solid.
 double max_frequency_squared_bound(const LatticeModel& model);
+/// The same bound's largest term over particles [begin, end) alone: over a
+/// window (model_window.hpp) whose springs and triangles include all of
+/// those particles', each term is the whole model's bit for bit, so the
+/// largest over the ranks' own particles is the whole bound.
+double max_frequency_squared_bound(const LatticeModel& model, NodeId begin, NodeId end);
 
 /// dt_crit = 2 / omega_max: velocity Verlet is stable for dt < dt_crit (s).
 double critical_time_step(const LatticeModel& model);

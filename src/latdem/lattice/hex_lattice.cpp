@@ -81,18 +81,29 @@ double hexagon_area(double spacing) {
 }
 
 HexLattice build_hex_lattice(const LatticeGeometry& g) {
+  return build_hex_lattice_rows(g, 0, g.rows);
+}
+
+HexLattice build_hex_lattice_rows(const LatticeGeometry& g, int first_row, int end_row) {
   if (g.subdivisions < 2 || g.rows < 2) {
     throw std::invalid_argument("hex lattice needs at least 2 subdivisions and 2 rows");
   }
-  const LatticeCounts counts = lattice_counts(g);
+  if (first_row < 0 || end_row > g.rows || end_row - first_row < 1) {
+    throw std::invalid_argument("rows [" + std::to_string(first_row) + ", " + std::to_string(end_row) +
+                                ") are not a range of the lattice's " + std::to_string(g.rows));
+  }
+  const LatticeCounts counts = lattice_counts({g.length, g.height, g.spacing, g.subdivisions, end_row - first_row});
   HexLattice lat;
   lat.geometry = g;
+  lat.first_row = first_row;
   lat.position.reserve(counts.nodes);
   lat.row_of.reserve(counts.nodes);
-  lat.row_start.reserve(static_cast<std::size_t>(g.rows) + 1);
+  lat.row_start.reserve(static_cast<std::size_t>(end_row - first_row) + 1);
 
+  // Positions from the global row index alone: a range of rows has the
+  // whole lattice's coordinates, bit for bit.
   const double L = g.spacing;
-  for (int row = 0; row < g.rows; ++row) {
+  for (int row = first_row; row < end_row; ++row) {
     lat.row_start.push_back(static_cast<NodeId>(lat.position.size()));
     const double x0 = row % 2 == 0 ? 0.0 : 0.5 * L;
     const double y = row * kRowPitch * L;
@@ -105,8 +116,8 @@ HexLattice build_hex_lattice(const LatticeGeometry& g) {
 
   // Springs in node order, each node owning those to its right and upper
   // neighbours: the two ends of a spring are close in memory.
-  const auto node_at = [&](int row, int k) { return lat.row_start[row] + static_cast<NodeId>(k); };
-  std::vector<std::array<SpringId, 3>> forward(counts.nodes, {kNoSpring, kNoSpring, kNoSpring});
+  const auto node_at = [&](int row, int k) { return lat.row_start[row - first_row] + static_cast<NodeId>(k); };
+  std::vector<std::array<SpringId, 3>> forward(lat.position.size(), {kNoSpring, kNoSpring, kNoSpring});
   lat.spring_i.reserve(counts.springs);
   lat.spring_j.reserve(counts.springs);
   const auto add_spring = [&](NodeId i, NodeId j, ForwardSlot slot) {
@@ -114,13 +125,13 @@ HexLattice build_hex_lattice(const LatticeGeometry& g) {
     lat.spring_i.push_back(i);
     lat.spring_j.push_back(j);
   };
-  for (int row = 0; row < g.rows; ++row) {
+  for (int row = first_row; row < end_row; ++row) {
     const int n = nodes_in_row(row, g.subdivisions);
     const bool even = row % 2 == 0;
     for (int k = 0; k < n; ++k) {
       const NodeId i = node_at(row, k);
       if (k + 1 < n) add_spring(i, i + 1, kRight);
-      if (row + 1 == g.rows) continue;
+      if (row + 1 == end_row) continue;
       // Upper neighbours: for an even row at x = kL they are odd nodes k-1, k;
       // for an odd row at x = (k+1/2)L they are even nodes k, k+1.
       const int left = even ? k - 1 : k;
@@ -137,7 +148,7 @@ HexLattice build_hex_lattice(const LatticeGeometry& g) {
     lat.triangle_nodes.insert(lat.triangle_nodes.end(), {a, b, c});
   };
   const int nx = g.subdivisions;
-  for (int row = 0; row + 1 < g.rows; ++row) {
+  for (int row = first_row; row + 1 < end_row; ++row) {
     if (row % 2 == 0) {
       for (int k = 0; k < nx; ++k) add_triangle(node_at(row, k), node_at(row, k + 1), node_at(row + 1, k));
       for (int k = 0; k + 1 < nx; ++k) add_triangle(node_at(row, k + 1), node_at(row + 1, k + 1), node_at(row + 1, k));
@@ -146,7 +157,6 @@ HexLattice build_hex_lattice(const LatticeGeometry& g) {
       for (int k = 0; k < nx; ++k) add_triangle(node_at(row, k), node_at(row + 1, k + 1), node_at(row + 1, k));
     }
   }
-
   // How many triangles border each spring: 2 inside, 1 along a free edge.
   lat.spring_triangles.assign(lat.spring_i.size(), 0);
   const auto spring_between = [&](NodeId a, NodeId b) {

@@ -37,12 +37,13 @@ struct LatticeCounts {
 LatticeCounts lattice_counts(const LatticeGeometry& geometry);
 
 struct HexLattice {
-  LatticeGeometry geometry;
-  std::vector<Vec2> position;                  ///< reference node positions X, m
-  std::vector<int> row_of;                     ///< row index of each node
-  std::vector<NodeId> row_start;               ///< first node of each row; row_start[rows] = node count
-  std::vector<NodeId> spring_i;                ///< spring end i (i < j)
-  std::vector<NodeId> spring_j;                ///< spring end j
+  LatticeGeometry geometry;       ///< of the whole lattice, also when this holds a range of its rows
+  int first_row = 0;              ///< the whole lattice's index of this one's row 0 (build_hex_lattice_rows)
+  std::vector<Vec2> position;     ///< reference node positions X, m
+  std::vector<int> row_of;        ///< the whole lattice's row index of each node
+  std::vector<NodeId> row_start;  ///< first node of each row held; row_start.back() = node count
+  std::vector<NodeId> spring_i;   ///< spring end i (i < j)
+  std::vector<NodeId> spring_j;   ///< spring end j
   std::vector<std::uint8_t> spring_triangles;  ///< lattice triangles bordering the spring: 1 on a free edge, 2 inside
   std::vector<NodeId> triangle_nodes;          ///< 3 nodes per triangle, counter-clockwise
   std::vector<SpringId> triangle_springs;      ///< its 3 edges: (n0,n1), (n1,n2), (n2,n0)
@@ -50,9 +51,20 @@ struct HexLattice {
   [[nodiscard]] std::size_t node_count() const { return position.size(); }
   [[nodiscard]] std::size_t spring_count() const { return spring_i.size(); }
   [[nodiscard]] std::size_t triangle_count() const { return triangle_nodes.size() / 3; }
+  /// Whether this holds every row of `geometry` (not a range of them).
+  [[nodiscard]] bool whole() const {
+    return first_row == 0 && row_start.size() == static_cast<std::size_t>(geometry.rows) + 1;
+  }
 };
 
 HexLattice build_hex_lattice(const LatticeGeometry& geometry);
+
+/// Rows [first_row, end_row) of that lattice alone, with the springs and
+/// triangles among them: what one MPI rank builds of a lattice larger than
+/// a machine. Its positions are the whole lattice's, bit for bit, and its
+/// nodes, springs and triangles are the whole's in the same order, numbered
+/// from 0 (the whole's node row_start[first_row] is node 0 here).
+HexLattice build_hex_lattice_rows(const LatticeGeometry& geometry, int first_row, int end_row);
 
 /// Area of one lattice triangle, sqrt(3)/4 * L^2 (m^2).
 double lattice_triangle_area(double spacing);
