@@ -48,6 +48,35 @@ latdem::BandSchedule fem_partition(const latdem::io::CaseSpec& spec, const latde
                                                latdem::nodes_per_band_for(lat.node_count(), bands));
 }
 
+#ifdef LATDEM_WITH_MPI
+/// The reductions a window build (build_case_window) asks of the ranks, over MPI_COMM_WORLD.
+latdem::io::RankReductions world_reductions(int rank, int ranks) {
+  latdem::io::RankReductions r;
+  r.rank = rank;
+  r.ranks = ranks;
+  r.max = [](double mine) {
+    MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    return mine;
+  };
+  const auto reduce = [](MPI_Op op) {
+    return [op](std::uint64_t mine) {
+      MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_UINT64_T, op, MPI_COMM_WORLD);
+      return mine;
+    };
+  };
+  r.min = reduce(MPI_MIN);
+  r.sum = reduce(MPI_SUM);
+  r.broadcast = [rank](const std::string& mine, int root) {
+    int size = rank == root ? static_cast<int>(mine.size()) : 0;
+    MPI_Bcast(&size, 1, MPI_INT, root, MPI_COMM_WORLD);
+    std::string text = rank == root ? mine : std::string(static_cast<std::size_t>(size), '\0');
+    MPI_Bcast(text.data(), size, MPI_CHAR, root, MPI_COMM_WORLD);
+    return text;
+  };
+  return r;
+}
+#endif
+
 std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::BuiltCase& built) {
   const auto& lat = built.lattice;
   const auto& g = lat.geometry;
@@ -76,21 +105,19 @@ std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::Built
   }
   const char* kinematics = latdem::io::case_name(latdem::io::kKinematicsNames, spec.kinematics);
   if (spec.solver == latdem::io::Solver::fem) {
-    out += fmt::format("counts      {} nodes, {} linear triangles, {} degrees of freedom\n", lat.node_count(),
-                       lat.triangle_count(), 2 * lat.node_count());
+    out += fmt::format("counts      {} nodes, {} linear triangles, {} degrees of freedom\n", built.counts.nodes,
+                       built.counts.triangles, 2 * built.counts.nodes);
     out += fmt::format("solver      FEM, constant-strain triangles, lumped mass ({} kinematics)\n", kinematics);
   } else {
-    out += fmt::format("counts      {} particles, {} springs, {} degrees of freedom, {} triangles\n", lat.node_count(),
-                       lat.spring_count(), 2 * lat.node_count(), lat.triangle_count());
+    out += fmt::format("counts      {} particles, {} springs, {} degrees of freedom, {} triangles\n",
+                       built.counts.nodes, built.counts.springs, 2 * built.counts.nodes, built.counts.triangles);
     out += fmt::format("springs     {} ({} kinematics)\n", latdem::spring_model_name(spec.spring_model), kinematics);
   }
   out += fmt::format("time step   dt = {:.6g} s, stability bound {:.6g} s ({:.3g} of it), {} steps to t = {:.6g} s\n",
                      built.setup.dt, built.dt_bound, built.setup.dt / built.dt_bound, built.steps,
                      static_cast<double>(built.steps) * built.setup.dt);
-  for (const auto& p : built.probes) {
-    const auto x = lat.position[p.node];
-    out += fmt::format("probe       {} = node {} at ({:.6g}, {:.6g}) m\n", p.name, p.node, x.x, x.y);
-  }
+  for (const auto& p : built.probes)
+    out += fmt::format("probe       {} = node {} at ({:.6g}, {:.6g}) m\n", p.name, p.node, p.position.x, p.position.y);
   return out;
 }
 
@@ -428,7 +455,15 @@ int main(int argc, char** argv) {
       spec = latdem::io::load_case(case_file, overrides);
       if (!out_dir.empty()) spec.output_dir = out_dir;
     }
+#ifdef LATDEM_WITH_MPI
+    // Over MPI ranks each builds only its window of the lattice where the case allows it.
+    const bool windowed = session.size() > 1 && !check->parsed() && !latdem::io::window_build_refusal(spec);
+    latdem::io::BuiltCase built =
+        windowed ? latdem::io::build_case_window(spec, world_reductions(session.rank(), session.size()))
+                 : latdem::io::build_case(spec);
+#else
     latdem::io::BuiltCase built = latdem::io::build_case(spec);
+#endif
     // -q: errors, notices and one result line, nothing else.
     std::string setup = quiet && !check->parsed() ? std::string() : setup_text(spec, built);
     if (check->parsed()) {
@@ -461,13 +496,28 @@ int main(int argc, char** argv) {
           // The FEM: its elements are the lattice's triangles, in slabs of the lattice's bands.
           domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, fem_partition(spec, built),
                                                             built.lattice.triangle_nodes, probes);
+        } else if (built.window) {
+          domain = std::make_shared<latdem::mpi::MpiDomain>(
+              MPI_COMM_WORLD, built.setup.model, built.window->whole_schedule, built.window->node_begin, probes);
         } else {
           domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, built.setup.model, probes);
         }
       } catch (const std::invalid_argument& e) {
         throw latdem::io::CaseError(where, "", e.what());
       }
-      if (!quiet) setup += fmt::format("mpi         {}\n", domain->describe(built.setup.walls.size()));
+      // What each rank holds: its window, or the whole lattice (and why).
+      std::uint64_t most = built.setup.model.node_count();
+      MPI_Allreduce(MPI_IN_PLACE, &most, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
+      if (!quiet) {
+        setup += fmt::format("mpi         {}\n", domain->describe(built.setup.walls.size()));
+        const auto why = latdem::io::window_build_refusal(spec);
+        setup += built.window ? fmt::format("memory      each rank holds its window: at most {} of the {} particles\n",
+                                            most, built.counts.nodes)
+                              : fmt::format(
+                                    "memory      each rank holds the whole lattice ({} particles): "
+                                    "windows do not take {} yet\n",
+                                    built.counts.nodes, why ? *why : std::string("this case"));
+      }
       options.domain = domain;
       mpi_domain = domain;
       options.writes_files = session.rank() == 0;

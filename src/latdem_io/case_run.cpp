@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 #include <omp.h>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <optional>
 
 #include "latdem/dem/spring_forces.hpp"
@@ -49,12 +51,14 @@ class TimeAverage {
 };
 
 /// Probe displacements and wall reactions, in that order: the quantities
-/// averaged over time. Fills `v` in place: it is called every step.
-void observe(const Simulation& sim, const BuiltCase& b, std::vector<double>& v) {
+/// averaged over time. Fills `v` in place: it is called every step. Over
+/// MPI ranks a probe's u comes from the domain, whichever rank holds it.
+void observe(const Simulation& sim, const BuiltCase& b, const StepDomain* domain, std::vector<double>& v) {
   v.clear();
-  for (const Probe& p : b.probes) {
-    v.push_back(sim.displacement()[p.node].x);
-    v.push_back(sim.displacement()[p.node].y);
+  for (std::size_t k = 0; k < b.probes.size(); ++k) {
+    const Vec2 u = domain != nullptr ? domain->watched_displacement(k) : sim.displacement()[b.probes[k].node];
+    v.push_back(u.x);
+    v.push_back(u.y);
   }
   for (std::size_t w = 0; w < sim.walls().size(); ++w) {
     v.push_back(sim.wall_reaction(w).x);
@@ -64,47 +68,62 @@ void observe(const Simulation& sim, const BuiltCase& b, std::vector<double>& v) 
 
 /// Stops a run whose state is no longer finite or has left the plate's
 /// neighbourhood: writes blowup.json (and a last snapshot) and throws.
-/// Over MPI ranks each looks at its own particles and, if any finds one
-/// astray, they gather the state and report the first, as one process would.
+/// Over MPI ranks each looks at its own particles; if any finds one astray,
+/// the one of lowest id is reported, as one process would, from its rank's values.
 void check_bounded(Simulation& sim, double length_scale, const fs::path& dir, SnapshotWriter* snapshots,
                    StepDomain* domain) {
   const double limit = 10.0 * length_scale;
-  const auto bounded = [&](std::size_t n) {
-    const Vec2 u = sim.displacement()[n], v = sim.velocity()[n];
-    return std::isfinite(u.x) && std::isfinite(u.y) && std::isfinite(v.x) && std::isfinite(v.y) &&
-           std::abs(u.x) <= limit && std::abs(u.y) <= limit;
-  };
-  if (domain != nullptr) {
-    const auto [begin, end] = domain->owned_nodes(domain->rank());
-    bool astray = false;
-    for (std::size_t n = begin; n < end && !astray; ++n) astray = !bounded(n);
-    if (!domain->any(astray)) return;
-    sim.gather_state();
-  }
   const auto u = sim.displacement();
   const auto v = sim.velocity();
-  for (std::size_t n = 0; n < u.size(); ++n) {
-    if (bounded(n)) continue;
-    const bool finite =
-        std::isfinite(u[n].x) && std::isfinite(u[n].y) && std::isfinite(v[n].x) && std::isfinite(v[n].y);
+  const auto bounded = [&](std::size_t n) {
+    return std::isfinite(u[n].x) && std::isfinite(u[n].y) && std::isfinite(v[n].x) && std::isfinite(v[n].y) &&
+           std::abs(u[n].x) <= limit && std::abs(u[n].y) <= limit;
+  };
+  const NodeId offset = domain != nullptr ? domain->node_offset() : 0;
+  std::size_t begin = 0, end = u.size();
+  if (domain != nullptr) std::tie(begin, end) = domain->owned_nodes(domain->rank());
+  std::size_t astray = end;
+  for (std::size_t n = begin; n < end && astray == end; ++n)
+    if (!bounded(n - offset)) astray = n;
+  if (domain != nullptr && !domain->any(astray != end)) return;
+  if (domain == nullptr && astray == end) return;
+  std::uint64_t n = astray;
+  // The particle's values, from the rank that holds it (the others give all ones, which no value's bits are).
+  std::array<double, 6> values{};
+  if (domain != nullptr) {
+    n = domain->min(astray != end ? astray : ~0ull);
+    const bool mine = n >= begin && n < end;
+    const std::size_t local = mine ? n - offset : 0;
+    const Vec2 x = sim.model().reference_position[local];
+    const std::array<double, 6> own = {x.x, x.y, u[local].x, u[local].y, v[local].x, v[local].y};
+    for (std::size_t k = 0; k < 6; ++k) {
+      std::uint64_t bits = ~0ull;
+      if (mine) std::memcpy(&bits, &own[k], sizeof bits);
+      bits = domain->min(bits);
+      std::memcpy(&values[k], &bits, sizeof bits);
+    }
+  } else {
     const Vec2 x = sim.model().reference_position[n];
-    const std::string what = fmt::format(
-        "the run blew up at step {} (t = {:.6g} s): particle {} at ({:.6g}, {:.6g}) m has u = ({:.3g}, {:.3g}) m, "
-        "v = ({:.3g}, {:.3g}) m/s{}; dt = {:.4g} s",
-        sim.steps_done(), sim.time(), n, x.x, x.y, u[n].x, u[n].y, v[n].x, v[n].y,
-        finite ? fmt::format(", beyond 10 x (plate length + height) = {:.3g} m", limit) : ", not finite", sim.dt());
-    nlohmann::json j = {{"status", "blew_up"}, {"step", sim.steps_done()}, {"time", sim.time()},
-                        {"particle", n},       {"position", {x.x, x.y}},   {"message", what}};
-    // JSON has no NaN: non-finite values are written as strings.
-    const auto number = [](double d) {
-      return std::isfinite(d) ? nlohmann::json(d) : nlohmann::json(fmt::format("{}", d));
-    };
-    j["displacement"] = {number(u[n].x), number(u[n].y)};
-    j["velocity"] = {number(v[n].x), number(v[n].y)};
-    if (!dir.empty()) write_file_atomically(dir / "blowup.json", j.dump(2) + "\n");
-    if (snapshots) snapshots->write(sim);
-    throw BlowUpError(what);
+    values = {x.x, x.y, u[n].x, u[n].y, v[n].x, v[n].y};
   }
+  const bool finite =
+      std::isfinite(values[2]) && std::isfinite(values[3]) && std::isfinite(values[4]) && std::isfinite(values[5]);
+  const std::string what = fmt::format(
+      "the run blew up at step {} (t = {:.6g} s): particle {} at ({:.6g}, {:.6g}) m has u = ({:.3g}, {:.3g}) m, "
+      "v = ({:.3g}, {:.3g}) m/s{}; dt = {:.4g} s",
+      sim.steps_done(), sim.time(), n, values[0], values[1], values[2], values[3], values[4], values[5],
+      finite ? fmt::format(", beyond 10 x (plate length + height) = {:.3g} m", limit) : ", not finite", sim.dt());
+  nlohmann::json j = {{"status", "blew_up"}, {"step", sim.steps_done()},           {"time", sim.time()},
+                      {"particle", n},       {"position", {values[0], values[1]}}, {"message", what}};
+  // JSON has no NaN: non-finite values are written as strings.
+  const auto number = [](double d) {
+    return std::isfinite(d) ? nlohmann::json(d) : nlohmann::json(fmt::format("{}", d));
+  };
+  j["displacement"] = {number(values[2]), number(values[3])};
+  j["velocity"] = {number(values[4]), number(values[5])};
+  if (!dir.empty()) write_file_atomically(dir / "blowup.json", j.dump(2) + "\n");
+  if (snapshots) snapshots->write(sim);
+  throw BlowUpError(what);
 }
 
 }  // namespace
@@ -134,10 +153,10 @@ namespace {
 /// probe's and wall's final and time-averaged values, the energy accounts.
 /// (built.setup has moved into sim; built.lattice is whole.) With a
 /// folder, a run with rupture also writes its crack.csv.
-nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulation& sim, const std::string& status,
-                           double seconds, const Checkpoint* resume, const TimeAverage& averages,
-                           const FractureRecorder* fracture, const fs::path& dir) {
-  const std::size_t node_count = built.lattice.node_count();
+nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulation& sim, const StepDomain* domain,
+                           const std::string& status, double seconds, const Checkpoint* resume,
+                           const TimeAverage& averages, const FractureRecorder* fracture, const fs::path& dir) {
+  const std::size_t node_count = built.counts.nodes;
   const LatticeGeometry& geometry = built.lattice.geometry;
   nlohmann::json summary;
   summary["case"] = spec.source.string();
@@ -146,8 +165,8 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
                         {"spacing", geometry.spacing},
                         {"rows", geometry.rows},
                         {"particles", node_count},
-                        {"springs", built.lattice.spring_count()},
-                        {"triangles", built.lattice.triangle_count()},
+                        {"springs", built.counts.springs},
+                        {"triangles", built.counts.triangles},
                         {"degrees_of_freedom", 2 * node_count}};
   summary["solver"] = case_name(kSolverNames, spec.solver);
   summary["spring_model"] = spec.solver == Solver::dem
@@ -168,23 +187,23 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
   const double steps_run = static_cast<double>(sim.steps_done() - (resume != nullptr ? resume->simulation.steps : 0));
   summary["particle_steps_per_second"] = seconds > 0 ? static_cast<double>(node_count) * steps_run / seconds : 0.0;
   std::vector<double> last;
-  observe(sim, built, last);
+  observe(sim, built, domain, last);
   std::size_t k = 0;
   // Always present, empty when the case has none: readers need not test for them.
   summary["probes"] = nlohmann::json::object();
   summary["walls"] = nlohmann::json::object();
   for (const Probe& p : built.probes) {
-    const Vec2 x = sim.model().reference_position[p.node];
     summary["probes"][p.name] = {
         {"node", p.node},
-        {"position", {x.x, x.y}},
+        {"position", {p.position.x, p.position.y}},
         {"final", {{"ux", last[k]}, {"uy", last[k + 1]}}},
         {"time_average", {{"ux", averages.average(k, sim.time())}, {"uy", averages.average(k + 1, sim.time())}}}};
     k += 2;
   }
-  for (const RigidWall& w : sim.walls()) {
+  for (std::size_t n = 0; n < sim.walls().size(); ++n) {
+    const RigidWall& w = sim.walls()[n];
     summary["walls"][w.name] = {
-        {"particles", w.nodes.size()},
+        {"particles", built.window ? built.window->wall_particles[n] : w.nodes.size()},
         {"final_reaction", {{"Rx", last[k]}, {"Ry", last[k + 1]}}},
         {"time_average_reaction",
          {{"Rx", averages.average(k, sim.time())}, {"Ry", averages.average(k + 1, sim.time())}}}};
@@ -239,7 +258,26 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
   Records& r = *records_;
   if (resume_ != nullptr) {
     const DriverState& saved = resume_->driver;
-    sim_.restore(resume_->simulation);
+    if (built_.window) {
+      // This rank's window of the checkpoint's state.
+      const SimulationState& whole = resume_->simulation;
+      if (!whole.broken.empty() || !whole.peak_elongation.empty())
+        throw std::logic_error("a window holds no broken springs (window_build_refusal)");
+      const std::size_t begin = built_.window->node_begin, end = begin + sim_.model().node_count();
+      if (whole.u.size() < end) throw std::runtime_error("checkpoint: its state does not fit the case");
+      const auto cut = [&](const std::vector<Vec2>& all) {
+        return std::vector<Vec2>(all.begin() + static_cast<std::ptrdiff_t>(begin),
+                                 all.begin() + static_cast<std::ptrdiff_t>(end));
+      };
+      SimulationState mine = whole;
+      mine.u = cut(whole.u);
+      mine.v = cut(whole.v);
+      mine.f = cut(whole.f);
+      sim_.restore(mine);
+    } else {
+      sim_.restore(resume_->simulation);
+    }
+    if (domain_) domain_->complete_watched(sim_.displacement());
     r.averages.restore(saved);
     if (keep_history_) {
       if (saved.history_rows.size() % columns_.size() != 0)
@@ -256,7 +294,8 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
     if (files) r.history.emplace(dir_ / "history.csv", columns_);
     if (snapshots) start_snapshots();
     if (sim_.has_rupture()) r.fracture.emplace(dir_, sim_, a_eff);
-    observe(sim_, built_, observed_);
+    if (domain_) domain_->complete_watched(sim_.displacement());  // the probes' u at the start
+    observe(sim_, built_, domain_.get(), observed_);
     r.averages.start(observed_);
     write_history_row();
     if (r.snapshots) r.snapshots->write(sim_);
@@ -269,7 +308,7 @@ void CaseRun::write_history_row() {
   row_.clear();
   row_.push_back(static_cast<double>(sim_.steps_done()));
   row_.push_back(sim_.time());
-  observe(sim_, built_, observed_);
+  observe(sim_, built_, domain_.get(), observed_);
   for (double v : observed_) row_.push_back(v);
   row_.push_back(sim_.kinetic_energy());
   row_.push_back(sim_.elastic_energy());
@@ -293,7 +332,7 @@ void CaseRun::step() {
       spec_.write_vtu && ((built_.snapshot_every > 0 && n % built_.snapshot_every == 0) || n == steps);
   const bool bound_check = history_step || n % 1000 == 0;
   sim_.step(history_step);
-  observe(sim_, built_, observed_);
+  observe(sim_, built_, domain_.get(), observed_);
   r.averages.add(observed_, sim_.dt());
   if (r.fracture) r.fracture->after_step(sim_);
   // Checked before the row is written: every row in the files stays finite.
@@ -331,20 +370,23 @@ Checkpoint CaseRun::checkpoint() {
     const int rank = domain_->rank();
     const auto [n0, n1] = domain_->owned_nodes(rank);
     const auto [e0, e1] = domain_->owned_springs(rank);
-    const auto part = [](auto all, std::size_t begin, std::size_t end) {
+    // In this rank's ids (its window's, where it holds one).
+    const auto part = [](auto all, std::size_t begin, std::size_t end, std::size_t offset) {
       using T = std::remove_const_t<typename decltype(all)::element_type>;
-      return all.empty() ? std::vector<T>() : std::vector<T>(all.begin() + begin, all.begin() + end);
+      return all.empty() ? std::vector<T>()
+                         : std::vector<T>(all.begin() + (begin - offset), all.begin() + (end - offset));
     };
+    const std::size_t nodes_less = domain_->node_offset(), springs_less = domain_->spring_offset();
     c.piece = CheckpointPiece{.steps = sim_.steps_done(),
                               .rank = static_cast<std::uint32_t>(rank),
                               .ranks = static_cast<std::uint32_t>(domain_->ranks()),
                               .node_begin = n0,
                               .spring_begin = e0,
-                              .u = part(sim_.displacement(), n0, n1),
-                              .v = part(sim_.velocity(), n0, n1),
-                              .f = part(sim_.force(), n0, n1),
-                              .broken = part(sim_.broken(), e0, e1),
-                              .peak_elongation = part(sim_.peak_elongation(), e0, e1)};
+                              .u = part(sim_.displacement(), n0, n1, nodes_less),
+                              .v = part(sim_.velocity(), n0, n1, nodes_less),
+                              .f = part(sim_.force(), n0, n1, nodes_less),
+                              .broken = part(sim_.broken(), e0, e1, springs_less),
+                              .peak_elongation = part(sim_.peak_elongation(), e0, e1, springs_less)};
   }
   r.averages.save(c.driver);
   if (r.history) {
@@ -358,8 +400,7 @@ Checkpoint CaseRun::checkpoint() {
 }
 
 nlohmann::json CaseRun::summary(const std::string& status, double seconds) {
-  sim_.gather_state();
-  return run_summary(spec_, built_, sim_, status, seconds, resume_, records_->averages,
+  return run_summary(spec_, built_, sim_, domain_.get(), status, seconds, resume_, records_->averages,
                      records_->fracture ? &*records_->fracture : nullptr, dir_);
 }
 

@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 #include <unistd.h>
 #include <cmath>
+#include <cstring>
+#include <limits>
 
+#include "latdem/dem/model_window.hpp"
 #include "latdem/dem/stability.hpp"
 #include "latdem/fracture/fracture_energy.hpp"
 #include "latdem/fracture/linear_softening.hpp"
@@ -110,8 +113,9 @@ std::optional<std::string> spring_model_notice(SpringModel model, const Material
 
 namespace {
 
-/// The regular lattice of the case, holes cut out.
-HexLattice build_case_hex_lattice(const CaseSpec& spec, LatticeGeometry& geometry) {
+/// The regular lattice's geometry of the case, refused when it leaves one row.
+LatticeGeometry case_hex_geometry(const CaseSpec& spec) {
+  LatticeGeometry geometry;
   // Refuse sizes whose counts would not even fit an int before computing them.
   const double spacing = spec.subdivisions ? spec.length / *spec.subdivisions : *spec.spacing;
   const double pitch = spacing * std::sqrt(3.0) / 2;
@@ -139,7 +143,11 @@ HexLattice build_case_hex_lattice(const CaseSpec& spec, LatticeGeometry& geometr
                                 "L sqrt(3)/2 = {} m",
                                 geometry.spacing, spec.height, geometry.spacing * std::sqrt(3.0) / 2));
   }
-  const LatticeCounts counts = lattice_counts(geometry);
+  return geometry;
+}
+
+/// Refuses `counts` (what this process will hold) when they would not fit in memory.
+void require_memory_for(const LatticeCounts& counts, const CaseSpec& spec) {
   const std::uint64_t need = estimated_memory_bytes(counts);
   const std::uint64_t have = physical_memory_bytes();
   if (counts.nodes > 0xfffffff0ull || (have > 0 && need > have)) {
@@ -149,7 +157,12 @@ HexLattice build_case_hex_lattice(const CaseSpec& spec, LatticeGeometry& geometr
                                 counts.nodes, counts.springs, static_cast<double>(need) / (1ull << 30),
                                 static_cast<double>(have) / (1ull << 30)));
   }
+}
 
+/// The regular lattice of the case, holes cut out.
+HexLattice build_case_hex_lattice(const CaseSpec& spec, LatticeGeometry& geometry) {
+  geometry = case_hex_geometry(spec);
+  require_memory_for(lattice_counts(geometry), spec);
   HexLattice lattice = build_hex_lattice(geometry);
   for (const DefectSpec& d : spec.defects) {
     if (d.kind != DefectSpec::Kind::hole) continue;
@@ -243,6 +256,72 @@ HexLattice as_lattice(const Triangulation& t, const CaseSpec& spec) {
   return lattice;
 }
 
+/// The plate's edges and all of it, by name.
+void add_edge_node_sets(BuiltCase& built) {
+  const HexLattice& lat = built.lattice;
+  built.node_sets["left"] = edge_nodes(lat, LatticeEdge::left);
+  built.node_sets["right"] = edge_nodes(lat, LatticeEdge::right);
+  built.node_sets["bottom"] = edge_nodes(lat, LatticeEdge::bottom);
+  built.node_sets["top"] = edge_nodes(lat, LatticeEdge::top);
+  built.node_sets["all"] = all_nodes(lat);
+}
+
+/// Two walls may share a particle only if they prescribe different components.
+void refuse_shared_wall_components(const std::vector<RigidWall>& walls, const CaseSpec& spec, const HexLattice& lat) {
+  std::map<std::pair<NodeId, int>, std::string> owner;
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const RigidWall& wall = walls[k];
+    const KeyOrigin& origin = spec.walls[k].nodes_origin;
+    for (NodeId n : wall.nodes) {
+      for (int component : {0, 1}) {
+        if (!(component == 0 ? wall.ux : wall.uy)) continue;
+        auto [it, inserted] = owner.emplace(std::pair{n, component}, wall.name);
+        if (!inserted) {
+          throw CaseError(origin.where, origin.key,
+                          fmt::format("walls '{}' and '{}' both prescribe u{} of the particle at ({:.6g}, {:.6g}) m",
+                                      it->second, wall.name, component == 0 ? 'x' : 'y', lat.position[n].x,
+                                      lat.position[n].y));
+        }
+      }
+    }
+  }
+}
+
+/// dt (from the bound or the case), damping, steps and output intervals.
+void set_time_stepping(BuiltCase& built, const CaseSpec& spec) {
+  SimulationSetup& setup = built.setup;
+  if (spec.dt) {
+    if (*spec.dt > built.dt_bound) {
+      throw CaseError(spec.dt_origin.where, spec.dt_origin.key,
+                      fmt::format("dt = {:.6g} s is above the stability bound {:.6g} s of this lattice "
+                                  "(use dt <= {:.6g} s, or dt = \"auto\")",
+                                  *spec.dt, built.dt_bound, built.dt_bound));
+    }
+    setup.dt = *spec.dt;
+  } else {
+    setup.dt = spec.dt_safety * built.dt_bound;
+  }
+  setup.damping = spec.damping;
+
+  if (spec.steps) {
+    built.steps = *spec.steps;
+  } else {
+    const double steps = std::ceil(*spec.end_time / setup.dt - 1e-9);
+    if (!(steps <= 1e12)) {
+      throw CaseError(spec.dt_origin.where, dotted_name(keys::end_time),
+                      fmt::format("end_time = {:.6g} s at dt = {:.6g} s needs {:.3g} steps, more than 1e12",
+                                  *spec.end_time, setup.dt, steps));
+    }
+    built.steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(steps));
+  }
+  const auto every = [&](double interval, std::int64_t fallback) {
+    if (interval <= 0.0) return fallback;
+    return std::max<std::int64_t>(1, std::llround(interval / setup.dt));
+  };
+  built.history_every = every(spec.history_interval, std::max<std::int64_t>(1, built.steps / 1000));
+  built.snapshot_every = every(spec.snapshot_interval, 0);
+}
+
 }  // namespace
 
 BuiltCase build_case(const CaseSpec& spec) {
@@ -257,11 +336,7 @@ BuiltCase build_case(const CaseSpec& spec) {
     built.lattice = build_case_hex_lattice(spec, geometry);
   }
   const HexLattice& lat = built.lattice;
-  built.node_sets["left"] = edge_nodes(lat, LatticeEdge::left);
-  built.node_sets["right"] = edge_nodes(lat, LatticeEdge::right);
-  built.node_sets["bottom"] = edge_nodes(lat, LatticeEdge::bottom);
-  built.node_sets["top"] = edge_nodes(lat, LatticeEdge::top);
-  built.node_sets["all"] = all_nodes(lat);
+  add_edge_node_sets(built);
   built.node_sets["boundary"] = boundary_nodes(lat);
   if (spec.mesh) {
     // The mesh file's physical groups, by name (checked against the built-in
@@ -385,24 +460,9 @@ BuiltCase build_case(const CaseSpec& spec) {
     setup.initially_broken.insert(setup.initially_broken.end(), cut.begin(), cut.end());
   }
 
-  // Two walls may share a particle only if they prescribe different components.
-  std::map<std::pair<NodeId, int>, std::string> owner;
-  for (const WallSpec& w : spec.walls) {
-    RigidWall wall{w.name, used_node_set(built, w.nodes, w.nodes_origin), w.ux, w.uy};
-    for (NodeId n : wall.nodes) {
-      for (int component : {0, 1}) {
-        if (!(component == 0 ? wall.ux : wall.uy)) continue;
-        auto [it, inserted] = owner.emplace(std::pair{n, component}, w.name);
-        if (!inserted) {
-          throw CaseError(
-              w.nodes_origin.where, w.nodes_origin.key,
-              fmt::format("walls '{}' and '{}' both prescribe u{} of the particle at ({:.6g}, {:.6g}) m", it->second,
-                          w.name, component == 0 ? 'x' : 'y', lat.position[n].x, lat.position[n].y));
-        }
-      }
-    }
-    setup.walls.push_back(std::move(wall));
-  }
+  for (const WallSpec& w : spec.walls)
+    setup.walls.push_back({w.name, used_node_set(built, w.nodes, w.nodes_origin), w.ux, w.uy});
+  refuse_shared_wall_components(setup.walls, spec, lat);
   for (const InitialVelocitySpec& v : spec.initial_velocities)
     setup.initial_velocities.push_back({used_node_set(built, v.nodes, v.nodes_origin), v.velocity});
   for (const LoadSpec& l : spec.loads) {
@@ -416,7 +476,8 @@ BuiltCase build_case(const CaseSpec& spec) {
   }
   for (const ProbeSpec& p : spec.probes) {
     const NodeSet& candidates = used_node_set(built, p.on, p.on_origin);
-    built.probes.push_back({p.name, *nearest_node(lat, candidates, p.at)});
+    const NodeId node = *nearest_node(lat, candidates, p.at);
+    built.probes.push_back({p.name, node, lat.position[node]});
   }
 
   if (setup.internal_forces == nullptr && setup.model.springs.size() == 0) {
@@ -426,36 +487,167 @@ BuiltCase build_case(const CaseSpec& spec) {
   built.dt_bound = setup.internal_forces
                        ? 2.0 / std::sqrt(setup.internal_forces->max_frequency_squared_bound(setup.model.mass))
                        : critical_time_step(setup.model);
-  if (spec.dt) {
-    if (*spec.dt > built.dt_bound) {
-      throw CaseError(spec.dt_origin.where, spec.dt_origin.key,
-                      fmt::format("dt = {:.6g} s is above the stability bound {:.6g} s of this lattice "
-                                  "(use dt <= {:.6g} s, or dt = \"auto\")",
-                                  *spec.dt, built.dt_bound, built.dt_bound));
-    }
-    setup.dt = *spec.dt;
-  } else {
-    setup.dt = spec.dt_safety * built.dt_bound;
-  }
-  setup.damping = spec.damping;
+  set_time_stepping(built, spec);
+  built.counts = {lat.node_count(), lat.spring_count(), lat.triangle_count()};
+  return built;
+}
 
-  if (spec.steps) {
-    built.steps = *spec.steps;
-  } else {
-    const double steps = std::ceil(*spec.end_time / setup.dt - 1e-9);
-    if (!(steps <= 1e12)) {
-      throw CaseError(spec.dt_origin.where, dotted_name(keys::end_time),
-                      fmt::format("end_time = {:.6g} s at dt = {:.6g} s needs {:.3g} steps, more than 1e12",
-                                  *spec.end_time, setup.dt, steps));
+std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
+  if (spec.solver != Solver::dem) return "the FEM";
+  if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
+  if (!spec.defects.empty()) return "defects";
+  if (spec.fracture.enabled) return "fracture";
+  if (!spec.loads.empty()) return "loads";
+  // Node sets found on the boundary would find the window's cut rows too.
+  std::vector<std::string> used;
+  for (const WallSpec& w : spec.walls) used.push_back(w.nodes);
+  for (const ProbeSpec& p : spec.probes) used.push_back(p.on);
+  for (const InitialVelocitySpec& v : spec.initial_velocities) used.push_back(v.nodes);
+  for (const std::string& name : used) {
+    if (name == "boundary") return "the boundary node set";
+    for (const NodeSetSpec& n : spec.node_sets) {
+      if (n.name == name && (n.kind == NodeSetSpec::Kind::boundary || n.kind == NodeSetSpec::Kind::segment ||
+                             n.kind == NodeSetSpec::Kind::arc))
+        return fmt::format("node set '{}' on the boundary", name);
     }
-    built.steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(steps));
   }
-  const auto every = [&](double interval, std::int64_t fallback) {
-    if (interval <= 0.0) return fallback;
-    return std::max<std::int64_t>(1, std::llround(interval / setup.dt));
+  return std::nullopt;
+}
+
+namespace {
+
+/// Runs `build` on every rank; if it throws a CaseError on any, every rank
+/// throws the lowest such rank's.
+template <typename Build>
+void agreed(const RankReductions& over, Build&& build) {
+  std::optional<CaseError> error;
+  try {
+    build();
+  } catch (const CaseError& e) {
+    error = e;
+  }
+  const auto first = static_cast<int>(
+      over.min(error ? static_cast<std::uint64_t>(over.rank) : static_cast<std::uint64_t>(over.ranks)));
+  if (first == over.ranks) return;
+  const auto part = [&](const std::string& mine) { return over.broadcast(mine, first); };
+  const std::string where = part(error ? error->where() : ""), key = part(error ? error->key() : "");
+  const std::string message = part(error ? error->message() : "");
+  throw CaseError(where, key, message);
+}
+
+/// A double's bits as an integer: of the same order for non-negative doubles.
+std::uint64_t ordered_bits(double d) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &d, sizeof bits);
+  return bits;
+}
+
+}  // namespace
+
+BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
+  if (const auto why = window_build_refusal(spec)) throw std::logic_error("build_case_window: " + *why);
+  BuiltCase built;
+  CaseWindow window;
+  LatticeGeometry geometry;
+  std::size_t g0 = 0, g1 = 0;         // this rank's bands
+  NodeId own_begin = 0, own_end = 0;  // its particles, in the window's ids
+  agreed(over, [&] {
+    geometry = case_hex_geometry(spec);
+    const int rows_per_band = rows_per_band_for(geometry.rows, static_cast<std::size_t>(spec.bands.value_or(0)));
+    window.whole_schedule = band_schedule_of_rows(geometry, rows_per_band, 0, geometry.rows);
+    std::vector<std::size_t> slabs;
+    try {
+      slabs = slab_bands(window.whole_schedule, over.ranks);
+    } catch (const std::invalid_argument& e) {
+      throw CaseError("mpirun -np " + std::to_string(over.ranks), "", e.what());
+    }
+    g0 = slabs[static_cast<std::size_t>(over.rank)];
+    g1 = slabs[static_cast<std::size_t>(over.rank) + 1];
+    // The slab's rows and one row of each neighbour's (the halo its crossings
+    // read), built from one more row on each side: the window's edge rows
+    // then have all their triangles, so their masses and springs are the
+    // whole lattice's (model_window.hpp).
+    const std::vector<int> first_rows = band_first_rows(geometry.rows, rows_per_band);
+    const int first = std::max(0, first_rows[g0] - 1), end = std::min(geometry.rows, first_rows[g1] + 1);
+    const int built_first = std::max(0, first - 1), built_end = std::min(geometry.rows, end + 1);
+    const HexLattice rows = build_hex_lattice_rows(geometry, built_first, built_end);
+    require_memory_for(LatticeCounts{rows.node_count(), rows.spring_count(), rows.triangle_count()}, spec);
+    const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary,
+                                      static_cast<std::size_t>(spec.bands.value_or(0))};
+    try {
+      const LatticeModel model = build_lattice_model(rows, spec.material, options);
+      built.setup.model = model_window(model, rows.row_start[first - built_first], rows.row_start[end - built_first]);
+    } catch (const std::invalid_argument& e) {
+      throw CaseError(spec.spring_origin.where, dotted_name(keys::model), e.what());
+    }
+    built.lattice = build_hex_lattice_rows(geometry, first, end);
+    window.node_begin = first == 0
+                            ? 0
+                            : static_cast<NodeId>(lattice_counts({geometry.length, geometry.height, geometry.spacing,
+                                                                  geometry.subdivisions, first})
+                                                      .nodes);
+    own_begin = window.whole_schedule.node_begin[g0] - window.node_begin;
+    own_end = window.whole_schedule.node_begin[g1] - window.node_begin;
+    if (auto notice = spring_model_notice(spec.spring_model, spec.material))
+      built.notices.push_back(std::move(*notice));
+  });
+  const HexLattice& lat = built.lattice;
+  add_edge_node_sets(built);
+  for (const auto& set : spec.node_sets) built.node_sets[set.name] = resolve_node_set(lat, set);
+  // A set's particles over the whole lattice: each rank counts its own.
+  const auto whole_size = [&](const NodeSet& set) {
+    std::uint64_t mine = 0;
+    for (const NodeId n : set) mine += n >= own_begin && n < own_end;
+    return over.sum(mine);
   };
-  built.history_every = every(spec.history_interval, std::max<std::int64_t>(1, built.steps / 1000));
-  built.snapshot_every = every(spec.snapshot_interval, 0);
+  const auto used = [&](const std::string& name, const KeyOrigin& origin) -> const NodeSet& {
+    const NodeSet& set = built.node_sets.at(name);
+    if (whole_size(set) == 0)
+      throw CaseError(origin.where, origin.key, fmt::format("node set '{}' holds no lattice node", name));
+    return set;
+  };
+
+  SimulationSetup& setup = built.setup;
+  for (const WallSpec& w : spec.walls) {
+    setup.walls.push_back({w.name, used(w.nodes, w.nodes_origin), w.ux, w.uy});
+    window.wall_particles.push_back(whole_size(setup.walls.back().nodes));
+  }
+  agreed(over, [&] { refuse_shared_wall_components(setup.walls, spec, lat); });
+  for (const InitialVelocitySpec& v : spec.initial_velocities)
+    setup.initial_velocities.push_back({used(v.nodes, v.nodes_origin), v.velocity});
+  for (const ProbeSpec& p : spec.probes) {
+    // The nearest of this rank's own candidates, then the nearest of those
+    // (ties to the lowest id, as nearest_node's scan gives them).
+    NodeSet own;
+    for (const NodeId n : used(p.on, p.on_origin))
+      if (n >= own_begin && n < own_end) own.push_back(n);
+    const std::optional<NodeId> mine = nearest_node(lat, own, p.at);
+    const double d2 =
+        mine ? dot(lat.position[*mine] - p.at, lat.position[*mine] - p.at) : std::numeric_limits<double>::infinity();
+    const std::uint64_t nearest = over.min(ordered_bits(d2));
+    const std::uint64_t global = mine ? *mine + window.node_begin : std::numeric_limits<std::uint64_t>::max();
+    const auto node = static_cast<NodeId>(over.min(ordered_bits(d2) == nearest ? global : ~0ull));
+    built.probes.push_back({p.name, node, {}});
+  }
+  for (Probe& p : built.probes) {
+    // Every rank learns the probe's position from the rank that holds it:
+    // the others give all ones, which no coordinate's bits are.
+    const bool holds = p.node >= window.node_begin + own_begin && p.node < window.node_begin + own_end;
+    const Vec2 x = holds ? lat.position[p.node - window.node_begin] : Vec2{};
+    const auto from_holder = [&](double v) {
+      const std::uint64_t bits = over.min(holds ? ordered_bits(v) : ~0ull);
+      double d = 0.0;
+      std::memcpy(&d, &bits, sizeof d);
+      return d;
+    };
+    p.position = {from_holder(x.x), from_holder(x.y)};
+  }
+
+  // The whole lattice's bound: the largest of the ranks' own particles' terms, exactly.
+  built.dt_bound = 2.0 / std::sqrt(over.max(max_frequency_squared_bound(setup.model, own_begin, own_end)));
+  set_time_stepping(built, spec);
+  built.counts = lattice_counts(geometry);
+  built.window = std::move(window);
   return built;
 }
 

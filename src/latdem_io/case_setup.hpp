@@ -4,6 +4,7 @@
 // need the lattice to see (an empty node set, a dt above the stability bound,
 // a lattice too big for memory) are reported here, still as CaseError.
 #include <cstdint>
+#include <functional>
 #include <map>
 
 #include "latdem/dem/simulation.hpp"
@@ -13,11 +14,24 @@ namespace latdem::io {
 
 struct Probe {
   std::string name;
-  NodeId node = 0;
+  NodeId node = 0;  ///< the whole lattice's id
+  Vec2 position;    ///< its reference position, m
+};
+
+/// What one MPI rank built of a lattice it does not hold whole
+/// (build_case_window): its window, the slab it steps and the rows of its
+/// neighbours its crossings read, numbered from 0.
+struct CaseWindow {
+  NodeId node_begin = 0;                      ///< the whole lattice's id of the window's particle 0
+  BandSchedule whole_schedule;                ///< the whole lattice's bands, in its ids
+  std::vector<std::uint64_t> wall_particles;  ///< each wall's particles in the whole lattice
 };
 
 struct BuiltCase {
+  /// The lattice, or with a window the rows of it this rank holds.
   HexLattice lattice;
+  LatticeCounts counts;  ///< of the whole lattice
+  std::optional<CaseWindow> window;
   std::map<std::string, NodeSet> node_sets;
   SimulationSetup setup;
   std::vector<Probe> probes;
@@ -40,5 +54,28 @@ std::optional<std::string> spring_model_notice(SpringModel model, const Material
 std::uint64_t estimated_memory_bytes(const LatticeCounts& counts);
 
 BuiltCase build_case(const CaseSpec& spec);
+
+/// Why `spec` cannot be built a window per MPI rank (build_case_window), or
+/// nothing when it can: so far the DEM on the rectangular hex plate, without
+/// defects, fracture or loads, its node sets edges, boxes, circles or all.
+std::optional<std::string> window_build_refusal(const CaseSpec& spec);
+
+/// What the window build asks of the ranks: every rank calls each at the same points.
+struct RankReductions {
+  int rank = 0, ranks = 1;
+  std::function<double(double)> max;
+  std::function<std::uint64_t(std::uint64_t)> min;
+  std::function<std::uint64_t(std::uint64_t)> sum;
+  /// The text `root` has, on every rank.
+  std::function<std::string(const std::string&, int root)> broadcast;
+};
+
+/// The case as this rank of `over_ranks` holds it: the rows of its slab of
+/// the bands and one row of each neighbour's, built alone, never the whole
+/// lattice. The model is the whole model's window (model_window.hpp) bit for
+/// bit, walls and initial velocities hold the window's particles, probes the
+/// whole lattice's nearest particles, and dt the whole lattice's bound. Bad
+/// input is refused on every rank with the same CaseError.
+BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over_ranks);
 
 }  // namespace latdem::io

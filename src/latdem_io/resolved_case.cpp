@@ -341,13 +341,11 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   out << "# latdem resolved case: the case as run, defaults filled in. SI units (m, kg, s, N, Pa).\n"
       << fmt::format("# source: {}\n", c.source.string())
       << fmt::format("# lattice: nx = {}, L = {:.10g} m, {} rows, {} particles, {} springs, {} triangles\n",
-                     g.subdivisions, g.spacing, g.rows, b.lattice.node_count(), b.lattice.spring_count(),
-                     b.lattice.triangle_count())
+                     g.subdivisions, g.spacing, g.rows, b.counts.nodes, b.counts.springs, b.counts.triangles)
       << fmt::format("# stability bound dt_crit = {:.10g} s; dt = {:.10g} s ({:.4g} of it)\n", b.dt_bound, b.setup.dt,
                      b.setup.dt / b.dt_bound);
   for (const auto& p : b.probes) {
-    const Vec2 x = b.lattice.position[p.node];
-    out << fmt::format("# probe {}: node {} at ({:.10g}, {:.10g}) m\n", p.name, p.node, x.x, x.y);
+    out << fmt::format("# probe {}: node {} at ({:.10g}, {:.10g}) m\n", p.name, p.node, p.position.x, p.position.y);
   }
   std::ostringstream body;
   body << toml::toml_formatter(root);

@@ -63,6 +63,8 @@ SnapshotWriter::SnapshotWriter(const fs::path& dir, const Simulation& sim, const
     triangle_nodes_ = triangle_nodes;
   } else {
     std::tie(own_begin_, own_end_) = domain_->owned_nodes(domain_->rank());
+    own_begin_ -= domain_->node_offset();  // in this rank's ids: its window's, where it holds one
+    own_end_ -= domain_->node_offset();
     cut_piece(
         own_begin_, own_end_, s.size(), 2,
         [&](std::size_t e, std::size_t k) { return k == 0 ? s.node_i[e] : s.node_j[e]; }, spring_piece_.points,

@@ -33,28 +33,6 @@ int as_int(std::size_t n) {
 
 }  // namespace
 
-std::vector<std::size_t> slab_bands(const BandSchedule& schedule, int ranks) {
-  const std::size_t bands = schedule.bands();
-  if (ranks < 1) throw std::invalid_argument("at least one rank");
-  if (static_cast<std::size_t>(ranks) > bands) {
-    throw std::invalid_argument(
-        fmt::format("{} ranks for a lattice of {} slabs (bands): run on at most {} ranks", ranks, bands, bands));
-  }
-  // Rank r starts at the first band whose particles reach r/ranks of them
-  // all, each rank keeping at least one band.
-  const double nodes = static_cast<double>(schedule.node_begin.back());
-  std::vector<std::size_t> first(static_cast<std::size_t>(ranks) + 1, 0);
-  first.back() = bands;
-  for (std::size_t r = 1; r < static_cast<std::size_t>(ranks); ++r) {
-    const double target = nodes * static_cast<double>(r) / ranks;
-    std::size_t b = first[r - 1] + 1;
-    while (b < bands - (static_cast<std::size_t>(ranks) - r) && static_cast<double>(schedule.node_begin[b]) < target)
-      ++b;
-    first[r] = b;
-  }
-  return first;
-}
-
 BoundaryHalo boundary_halo(const LatticeModel& m, std::size_t b) {
   const BandSchedule& s = m.schedule;
   const NodeId cut = s.node_begin[b + 1];
@@ -108,7 +86,7 @@ std::vector<SpringId> crossing_triangle_springs(const LatticeModel& m, std::size
 }  // namespace
 
 MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeId> watched)
-    : comm_(comm), watched_(std::move(watched)) {
+    : comm_(comm), watched_(std::move(watched)), watched_u_(watched_.size()) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &size_);
   if (model.schedule.empty()) throw std::invalid_argument("this model has no bands to share among ranks");
@@ -116,6 +94,32 @@ MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeI
   first_ = slab_bands(model.schedule, size_);
   node_begin_ = model.schedule.node_begin;
   spring_begin_ = model.schedule.spring_begin;
+  find_halos(model);
+}
+
+MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& window, const BandSchedule& whole, NodeId window_begin,
+                     std::vector<NodeId> watched)
+    : comm_(comm),
+      holds_whole_(false),
+      node_offset_(window_begin),
+      watched_(std::move(watched)),
+      watched_u_(watched_.size()) {
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &size_);
+  if (whole.empty() || window.schedule.bands() != whole.bands())
+    throw std::invalid_argument("a window's bands must be the whole lattice's");
+  bands_ = whole.bands();
+  first_ = slab_bands(whole, size_);
+  node_begin_ = whole.node_begin;
+  spring_begin_ = whole.spring_begin;
+  if (window.schedule.node_begin[first_band()] + window_begin != node_begin_of(rank_) ||
+      window.schedule.node_begin[end_band()] + window_begin != node_begin_of(rank_ + 1))
+    throw std::invalid_argument("a rank's window must hold its slab");
+  spring_offset_ = spring_begin_of(rank_) - window.schedule.spring_begin[first_band()];
+  find_halos(window);
+}
+
+void MpiDomain::find_halos(const LatticeModel& model) {
   if (first_band() > 0) below_ = boundary_halo(model, first_band() - 1);
   if (end_band() < bands_) above_ = boundary_halo(model, end_band() - 1);
   if (!model.springs.capacity.empty() && (!model.area.empty() || !model.couplings.empty())) {
@@ -134,7 +138,7 @@ MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeI
 
 MpiDomain::MpiDomain(MPI_Comm comm, const BandSchedule& partition, std::span<const NodeId> element_nodes,
                      std::vector<NodeId> watched)
-    : comm_(comm), watched_(std::move(watched)) {
+    : comm_(comm), watched_(std::move(watched)), watched_u_(watched_.size()) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &size_);
   if (partition.empty()) throw std::invalid_argument("this lattice has no bands to share among ranks");
@@ -215,16 +219,16 @@ void MpiDomain::exchange_element_halo(std::span<Vec2> u) {
   halo_wait_s_ += MPI_Wtime() - start;
 }
 
-void MpiDomain::complete_watched(std::span<Vec2> u) {
+void MpiDomain::complete_watched(std::span<const Vec2> u) {
   const auto [begin, end] = owned_nodes(rank_);
   send_.clear();
   for (const NodeId n : watched_) {
     const bool mine = n >= begin && n < end;
-    send_.push_back(mine ? u[n].x : 0.0);
-    send_.push_back(mine ? u[n].y : 0.0);
+    send_.push_back(mine ? u[n - node_offset_].x : 0.0);
+    send_.push_back(mine ? u[n - node_offset_].y : 0.0);
   }
   sum_owned_terms(send_);
-  for (std::size_t k = 0; k < watched_.size(); ++k) u[watched_[k]] = {send_[2 * k], send_[2 * k + 1]};
+  for (std::size_t k = 0; k < watched_.size(); ++k) watched_u_[k] = {send_[2 * k], send_[2 * k + 1]};
 }
 
 NodeId MpiDomain::node_begin_of(int rank) const {
@@ -381,10 +385,11 @@ void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<V
     send_.push_back(band_reactions[k].x);
     send_.push_back(band_reactions[k].y);
   }
-  for (const NodeId n : watched_) {
-    if (!owns_node(rank_, n)) continue;
-    send_.push_back(u[n].x);
-    send_.push_back(u[n].y);
+  for (std::size_t k = 0; k < watched_.size(); ++k) {
+    if (!owns_node(rank_, watched_[k])) continue;
+    watched_u_[k] = u[watched_[k] - node_offset_];
+    send_.push_back(watched_u_[k].x);
+    send_.push_back(watched_u_[k].y);
   }
   const int mine = as_int(send_.size());
   MPI_Allgather(&mine, 1, MPI_INT, counts_.data(), 1, MPI_INT, comm_);
@@ -415,29 +420,13 @@ void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<V
       band_reactions[k] = {p[0], p[1]};
       p += 2;
     }
-    for (const NodeId n : watched_) {
-      if (!owns_node(r, n)) continue;
-      u[n] = {p[0], p[1]};
+    for (std::size_t k = 0; k < watched_.size(); ++k) {
+      if (!owns_node(r, watched_[k])) continue;
+      watched_u_[k] = {p[0], p[1]};
       p += 2;
     }
   }
   completion_s_ += MPI_Wtime() - start;
-}
-
-void MpiDomain::gather_state(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f, std::span<std::uint8_t> broken,
-                             std::span<double> peak_elongation) {
-  const auto gather = [&](void* data, MPI_Datatype type, std::size_t per_item, auto begin_of) {
-    for (int r = 0; r < size_; ++r) {
-      displacements_[static_cast<std::size_t>(r)] = as_int(per_item * begin_of(r));
-      counts_[static_cast<std::size_t>(r)] = as_int(per_item * (begin_of(r + 1) - begin_of(r)));
-    }
-    MPI_Allgatherv(MPI_IN_PLACE, 0, type, data, counts_.data(), displacements_.data(), type, comm_);
-  };
-  const auto node_begin = [&](int r) { return static_cast<std::size_t>(node_begin_of(r)); };
-  for (std::span<Vec2> a : {u, v, f}) gather(&a.data()->x, MPI_DOUBLE, 2, node_begin);
-  const auto spring_begin = [&](int r) { return spring_begin_of(r); };
-  if (!broken.empty()) gather(broken.data(), MPI_BYTE, 1, spring_begin);
-  if (!peak_elongation.empty()) gather(peak_elongation.data(), MPI_DOUBLE, 1, spring_begin);
 }
 
 double MpiDomain::ordered_sum(const std::function<double(double)>& add_own) {

@@ -17,10 +17,7 @@
 
 namespace latdem::mpi {
 
-/// The bands each of `ranks` ranks steps: rank r has [first[r], first[r+1]),
-/// about the same number of particles each. Throws std::invalid_argument
-/// when there are more ranks than bands.
-std::vector<std::size_t> slab_bands(const BandSchedule& schedule, int ranks);
+using latdem::slab_bands;
 
 /// The particles of the neighbour across boundary b (between bands b and b+1)
 /// that crossing(b) reads: [begin, end) below the boundary (band b's) and above it (band b+1's).
@@ -34,6 +31,11 @@ class MpiDomain : public StepDomain {
  public:
   /// `watched`: the particles whose u every rank needs after every step (the probes).
   MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeId> watched);
+  /// A rank that holds only its window of the lattice (model_window.hpp):
+  /// `window` in its own ids, its particle 0 the whole lattice's
+  /// `window_begin`; `whole` the whole lattice's bands, in the whole's ids.
+  MpiDomain(MPI_Comm comm, const LatticeModel& window, const BandSchedule& whole, NodeId window_begin,
+            std::vector<NodeId> watched);
   /// For the FEM (elements stepped by passes, not springs): slabs of the
   /// `partition`'s bands, and the elements `element_nodes` (3 particles each,
   /// sorted by their lowest particle) of each slab's particles.
@@ -48,13 +50,17 @@ class MpiDomain : public StepDomain {
   [[nodiscard]] std::pair<std::size_t, std::size_t> owned_springs(int rank) const override {
     return {spring_begin_of(rank), spring_begin_of(rank + 1)};
   }
+  [[nodiscard]] bool holds_whole() const override { return holds_whole_; }
+  [[nodiscard]] NodeId node_offset() const override { return node_offset_; }
+  [[nodiscard]] std::size_t spring_offset() const override { return spring_offset_; }
+  [[nodiscard]] Vec2 watched_displacement(std::size_t k) const override { return watched_u_[k]; }
   void barrier() override { MPI_Barrier(comm_); }
   [[nodiscard]] double ordered_sum(const std::function<double(double)>& add_own) override;
   void sum_owned_terms(std::span<double> terms) override;
   void exchange_upper_halo(std::span<Vec2> v, std::span<Vec2> f) override;
   [[nodiscard]] std::span<const std::uint32_t> elements() const override { return elements_; }
   void exchange_element_halo(std::span<Vec2> u) override;
-  void complete_watched(std::span<Vec2> u) override;
+  void complete_watched(std::span<const Vec2> u) override;
   [[nodiscard]] bool any(bool mine) override;
   [[nodiscard]] double max(double mine) override;
   [[nodiscard]] std::uint64_t min(std::uint64_t mine) override;
@@ -69,8 +75,6 @@ class MpiDomain : public StepDomain {
   void finish_halo() override;
   void complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
                      std::span<double> load_work_terms, std::span<Vec2> u) override;
-  void gather_state(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f, std::span<std::uint8_t> broken,
-                    std::span<double> peak_elongation) override;
 
   /// Bytes and messages this rank sends per step in the halo (u and v of
   /// its halo particles, to each neighbour), and the doubles it gives the
@@ -87,6 +91,8 @@ class MpiDomain : public StepDomain {
 
  private:
   [[nodiscard]] NodeId node_begin_of(int rank) const;
+  /// The halos and broken-flag lists of the slab's boundaries, from `model` (whole or window).
+  void find_halos(const LatticeModel& model);
   /// Posts (into requests_) a receive or a send of particles [begin, end) of
   /// each of `fields` from or to `peer`, with tags tag, tag + 1, ...
   void post_nodes(bool receive, std::initializer_list<std::span<Vec2>> fields, NodeId begin, NodeId end, int peer,
@@ -99,8 +105,12 @@ class MpiDomain : public StepDomain {
   std::vector<std::size_t> first_;  ///< per rank, then bands
   std::vector<NodeId> node_begin_;  ///< the schedule's
   std::vector<std::size_t> spring_begin_;
-  BoundaryHalo below_, above_;  ///< of this rank's lower and upper boundaries
+  BoundaryHalo below_, above_;  ///< of this rank's lower and upper boundaries, in its own ids
+  bool holds_whole_ = true;
+  NodeId node_offset_ = 0;
+  std::size_t spring_offset_ = 0;
   std::vector<NodeId> watched_;
+  std::vector<Vec2> watched_u_;
   std::vector<MPI_Request> requests_;
   std::vector<double> send_, receive_;
   /// The springs inside an edge band (mine: to send; the neighbour's: to

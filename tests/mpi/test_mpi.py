@@ -67,6 +67,16 @@ def same_snapshot(serial_vtu, parallel_pvtu):
         assert np.array_equal(point_data[name][connectivity], p_point_data[name][p_connectivity]), name
 
 
+def same_snapshots_whole_or_in_pieces(serial_vtus, run):
+    """Each serial snapshot is in the run's folder byte for byte, or in pieces with the same bits."""
+    for v in serial_vtus:
+        kept = run / "vtu" / v.name
+        if kept.exists():
+            assert kept.read_bytes() == v.read_bytes()
+        else:
+            same_snapshot(v, run / "vtu" / (v.stem + ".pvtu"))
+
+
 def same_results(serial, parallel):
     for name in ("history.csv", "breaks.csv", "crack.csv"):
         if (serial / name).exists():
@@ -196,14 +206,14 @@ def test_a_random_lattice_is_bitwise_the_serial_run(tmp_path, ranks):
 
 
 @pytest.mark.parametrize("case, overrides", [
-    (PLATE, ["lattice.subdivisions=330", "time.steps=150"]),
-    (RANDOM, ["lattice.spacing=1.0e-3", "time.end_time=1e-5"]),
-    # A wall at 20 m/s into a weak random lattice: some 14 000 breaks in 634 steps, in every thread's bands.
-    (RANDOM, ["lattice.spacing=1.0e-3", "time.end_time=3e-5", "fracture.strength=5e6",
+    (PLATE, ["lattice.subdivisions=470", "time.steps=150"]),
+    (RANDOM, ["lattice.spacing=0.88e-3", "time.end_time=1e-5"]),
+    # A wall at 20 m/s into a weak random lattice: breaks in every thread's bands.
+    (RANDOM, ["lattice.spacing=0.88e-3", "time.end_time=3e-5", "fracture.strength=5e6",
               "walls[1].ux={ velocity = -20.0, end_displacement = -2.0e-3 }"]),
-], ids=["plate-31k", "random-50k", "random-50k-breaking"])
+], ids=["plate-63k", "random-65k", "random-65k-breaking"])
 def test_threads_within_ranks_are_bitwise_the_serial_run(tmp_path, case, overrides):
-    # Lattices above the 30 000 particles threads are used from: each rank sweeps its bands on 2 threads.
+    # More than the 30 000 particles a rank uses threads from: each rank sweeps its bands on 2 threads.
     serial, parallel = tmp_path / "serial", tmp_path / "np2x2"
     latdem(["run", case, "-q", "--threads", "1", "--out", serial, *sets(overrides)])
     env_threads = {**ENV, "OMP_NUM_THREADS": "2"}
@@ -274,12 +284,7 @@ def test_checkpoints_in_pieces_resume_on_one_process_and_whole_ones_on_ranks(tmp
         # The snapshots before step 10000 are as the first part wrote them, whole or in pieces; the PVD lists both.
         listed = (run / "particles.pvd").read_text()
         assert ".pvtu" in listed and '.vtu"' in listed
-        for v in sorted((serial / "vtu").glob("particles_*.vtu")):
-            kept = run / "vtu" / v.name
-            if kept.exists():
-                assert kept.read_bytes() == v.read_bytes()
-            else:
-                same_snapshot(v, run / "vtu" / (v.stem + ".pvtu"))
+        same_snapshots_whole_or_in_pieces(sorted((serial / "vtu").glob("particles_*.vtu")), run)
 
 
 def test_a_checkpoint_missing_a_piece_is_passed_over_for_the_one_before(tmp_path):
@@ -352,3 +357,61 @@ def test_a_killed_rank_stops_the_job_and_resume_continues_bitwise(tmp_path):
     done = latdem(["run", "--resume", run, "-q"], ranks=3)
     assert "resumed from step" in done.stdout
     assert (run / "history.csv").read_bytes() == (serial / "history.csv").read_bytes()
+
+
+def test_each_rank_builds_and_holds_only_its_window_of_the_plate(tmp_path):
+    # The plate's rows are built rank by rank: each holds its slab and a row of each neighbour's, never the whole.
+    done = latdem(["run", PLATE, "--out", tmp_path / "np3", "--set", "time.steps=300"], ranks=3)
+    line = next(l for l in done.stdout.splitlines() if l.startswith("memory"))
+    held, whole = (int(w) for w in line.split("at most ")[1].split(" particles")[0].split(" of the "))
+    assert whole == json.loads((tmp_path / "np3/summary.json").read_text())["lattice"]["particles"]
+    assert held < 0.45 * whole, line
+    # What windows do not take yet runs with the whole lattice on every rank, and says so.
+    done = latdem(["run", FRACTURE, "--out", tmp_path / "fracture", *sets(FRACTURE_REDUCED),
+                   "--set", "time.end_time=1e-5"], ranks=2)
+    assert "each rank holds the whole lattice" in done.stdout and "windows do not take defects yet" in done.stdout
+
+
+def test_windows_resume_on_other_ranks_and_from_one_process_bitwise(tmp_path):
+    # Damped, so that every step sums the kinetic energy through the ranks' windows.
+    overrides = ["time.steps=4000", "time.damping=2000.0", "output.snapshot_interval=4e-5"]
+    serial = tmp_path / "serial"
+    latdem(["run", PLATE, "-q", "--out", serial, *sets(overrides)])
+    for first, then in ((2, 3), (3, None), (None, 2)):
+        run = tmp_path / f"from-{first}-on-{then}"
+        latdem(["run", PLATE, "-q", "--out", run, "--checkpoint-every", "1500", *sets(overrides)], ranks=first)
+        done = latdem(["run", "--resume", run, "-q"], ranks=then)
+        assert "resumed from step 3000" in done.stdout
+        assert (run / "history.csv").read_bytes() == (serial / "history.csv").read_bytes()
+        same_snapshots_whole_or_in_pieces(sorted((serial / "vtu").glob("particles_*.vtu"))[-2:], run)
+
+
+def test_an_interrupted_window_run_sums_its_elastic_energy_over_the_ranks(tmp_path):
+    # Stopped between history rows, the summary's elastic energy is summed from each rank's own springs and
+    # triangles in one process's order; a serial run to the same step has it from its last force pass (the same
+    # terms in another order: equal to round-off).
+    import signal
+    import time
+    # A history row every 1009 steps: the stop, at a multiple of 64 steps before step 64 x 1009, is between rows.
+    overrides = ["springs.model=central_area", "output.history_interval=4.578842e-05"]
+    run = tmp_path / "run"
+    job = subprocess.Popen(["mpirun", "-np", "2", LATDEM, "run", str(PLATE), "-q", "--out", str(run),
+                            *sets(overrides)], env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while (not (run / "history.csv").exists() or len((run / "history.csv").read_text().splitlines()) < 3) \
+            and time.monotonic() < deadline and job.poll() is None:
+        time.sleep(0.01)
+    rank0 = min(int(p) for p in subprocess.run(["pgrep", "-P", str(job.pid)], capture_output=True,
+                                                text=True).stdout.split())
+    os.kill(rank0, signal.SIGTERM)
+    out, err = job.communicate(timeout=120)
+    assert job.returncode == 0, err
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["status"] == "interrupted"
+    steps = summary["steps"]
+    assert steps % 64 == 0 and steps % 1009 != 0 and steps < 44069
+    serial = tmp_path / "serial"
+    latdem(["run", PLATE, "-q", "--out", serial, *sets(overrides), "--set", f"time.steps={steps}"])
+    expected = json.loads((serial / "summary.json").read_text())["energy"]["elastic"]
+    assert summary["energy"]["elastic"] == pytest.approx(expected, rel=1e-12)
+    assert expected > 0

@@ -1,6 +1,9 @@
 #include "latdem/dem/band_schedule.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 namespace latdem {
@@ -93,6 +96,28 @@ BandSchedule band_schedule_of_rows(const LatticeGeometry& g, int rows_per_band, 
   s.spring_begin.push_back(springs_before.back());
   s.triangle_begin.push_back(triangles_before.back());
   return s;
+}
+
+std::vector<std::size_t> slab_bands(const BandSchedule& schedule, int ranks) {
+  const std::size_t bands = schedule.bands();
+  if (ranks < 1) throw std::invalid_argument("at least one rank");
+  if (static_cast<std::size_t>(ranks) > bands) {
+    throw std::invalid_argument(
+        fmt::format("{} ranks for a lattice of {} slabs (bands): run on at most {} ranks", ranks, bands, bands));
+  }
+  // Rank r starts at the first band whose particles reach r/ranks of them
+  // all, each rank keeping at least one band.
+  const double nodes = static_cast<double>(schedule.node_begin.back());
+  std::vector<std::size_t> first(static_cast<std::size_t>(ranks) + 1, 0);
+  first.back() = bands;
+  for (std::size_t r = 1; r < static_cast<std::size_t>(ranks); ++r) {
+    const double target = nodes * static_cast<double>(r) / ranks;
+    std::size_t b = first[r - 1] + 1;
+    while (b < bands - (static_cast<std::size_t>(ranks) - r) && static_cast<double>(schedule.node_begin[b]) < target)
+      ++b;
+    first[r] = b;
+  }
+  return first;
 }
 
 BandSchedule band_schedule_by_connectivity(std::size_t n, const std::vector<NodeId>& spring_i,

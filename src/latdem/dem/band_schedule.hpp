@@ -62,6 +62,11 @@ BandSchedule band_schedule_by_connectivity(std::size_t node_count, const std::ve
                                            const std::vector<NodeId>& spring_j,
                                            const std::vector<NodeId>& triangle_nodes, std::size_t nodes_per_band);
 
+/// The bands each of `ranks` ranks (MPI) steps: rank r has [first[r], first[r+1]),
+/// about the same number of particles each. Throws std::invalid_argument
+/// when there are more ranks than bands.
+std::vector<std::size_t> slab_bands(const BandSchedule& schedule, int ranks);
+
 /// One band holding everything: the serial order of a model without a lattice.
 BandSchedule single_band(std::size_t nodes, std::size_t springs, std::size_t triangles);
 

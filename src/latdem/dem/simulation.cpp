@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "latdem/dem/area_forces.hpp"
+#include "latdem/dem/coupling_forces.hpp"
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/dem/step_domain.hpp"
@@ -242,10 +244,10 @@ void Simulation::account_breaks(std::size_t breaks_before, double softening_diss
 int Simulation::step_threads() const {
   const int available = omp_get_max_threads();
   if (sweep_) {
-    // As step_by_sweep decides: at least two bands per thread.
-    const std::size_t bands = band_node_begin_.size() - 1;
+    // As step_by_sweep decides: at least two of this process's bands per thread.
+    const std::size_t bands = domain_ ? domain_->end_band() - domain_->first_band() : band_node_begin_.size() - 1;
     const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(available), bands / 2);
-    return threads > 1 && model_.node_count() >= parallel_from_particles_ ? static_cast<int>(threads) : 1;
+    return threads > 1 && threads_pay() ? static_cast<int>(threads) : 1;
   }
   // step_by_passes: the kicks and, for the springs, the force pass decide alone.
   return model_.node_count() >= kThreadsPayFromParticles ? available : 1;
@@ -258,7 +260,20 @@ void Simulation::band_reactions(std::size_t band) {
 }
 
 std::pair<NodeId, NodeId> Simulation::own_nodes() const {
-  return domain_ ? domain_->owned_nodes(domain_->rank()) : std::pair<NodeId, NodeId>(0, static_cast<NodeId>(u_.size()));
+  if (!domain_) return {0, static_cast<NodeId>(u_.size())};
+  const auto [begin, end] = domain_->owned_nodes(domain_->rank());
+  return {begin - domain_->node_offset(), end - domain_->node_offset()};
+}
+
+bool Simulation::threads_pay() const {
+  const auto [begin, end] = own_nodes();
+  return end - begin >= parallel_from_particles_;
+}
+
+std::pair<std::size_t, std::size_t> Simulation::own_springs() const {
+  if (!domain_) return {0, model_.springs.size()};
+  const auto [begin, end] = domain_->owned_springs(domain_->rank());
+  return {begin - domain_->spring_offset(), end - domain_->spring_offset()};
 }
 
 void Simulation::owned_reactions() {
@@ -389,12 +404,6 @@ void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
   domain_ = std::move(domain);
 }
 
-void Simulation::gather_state() {
-  if (!domain_) return;
-  domain_->gather_state(u_, v_, f_, broken_, peak_elongation_);
-  workspace_.broken_slot_current = false;  // other processes' breaks are in broken_ now
-}
-
 void Simulation::set_load_factor(std::size_t k, TimeFunction factor) {
   if (k >= loads_.size()) throw std::out_of_range("set_load_factor: no load " + std::to_string(k));
   loads_[k].factor = std::move(factor);
@@ -488,6 +497,10 @@ double Simulation::kinetic_energy() const {
 }
 
 double Simulation::elastic_energy() {
+  if (!elastic_energy_current_ && domain_) {
+    elastic_energy_ = distributed_elastic_energy();
+    elastic_energy_current_ = true;
+  }
   if (!elastic_energy_current_) {
     if (internal_forces_) {
       std::vector<Vec2> scratch(u_.size());
@@ -498,6 +511,51 @@ double Simulation::elastic_energy() {
     elastic_energy_current_ = true;
   }
   return elastic_energy_;
+}
+
+double Simulation::distributed_elastic_energy() {
+  // As one process sums it (lattice_elastic_energy): the springs, then the
+  // area terms, then the couplings, each a running sum through the ranks'
+  // own springs and triangles in turn.
+  if (internal_forces_) {
+    // The FEM: the u its elements read of the neighbours' particles is still the step's.
+    std::vector<Vec2> scratch(u_.size());
+    const auto [begin, end] = own_nodes();
+    internal_forces_->compute_part(u_, scratch, domain_->elements(), begin, end, &energy_terms_);
+    return 0.5 * domain_->ordered_sum([&](double twice) {
+      for (const double term : energy_terms_) twice += term;
+      return twice;
+    });
+  }
+  const auto [e0, e1] = own_springs();
+  double energy = domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {
+    return elastic_energy_continued(model_.springs, model_.kinematics, u_, broken_, peak_elongation_, e0, e1, running);
+  });
+  if (model_.area.empty() && model_.couplings.empty()) return energy;
+  // The halo's u is the step's (exchanged before its forces), so the
+  // triangles at this rank's edges read what one process would.
+  const std::size_t t0 = model_.schedule.triangle_begin[domain_->first_band()];
+  const std::size_t t1 = model_.schedule.triangle_begin[domain_->end_band()];
+  std::vector<Vec2> scratch(u_.size());
+  const auto each_triangle = [&](auto&& term_of) {
+    return domain_->ordered_sum([&](double running) {
+      for (std::size_t t = t0; t < t1; ++t) running += term_of(t);
+      return running;
+    });
+  };
+  if (!model_.area.empty()) {
+    energy += each_triangle([&](std::size_t t) {
+      return add_area_forces_range(model_.area, model_.reference_position, model_.kinematics, u_, scratch, broken_, t,
+                                   t + 1, true);
+    });
+  }
+  if (!model_.couplings.empty()) {
+    energy += each_triangle([&](std::size_t t) {
+      return add_coupling_forces_range(model_.couplings, model_.springs, model_.kinematics, u_, scratch, broken_, t,
+                                       t + 1, true);
+    });
+  }
+  return energy;
 }
 
 double Simulation::spring_damage(SpringId e) const {

@@ -91,10 +91,6 @@ class Simulation {
   /// for a run spread over processes. Throws std::invalid_argument for what
   /// the distributed step does not do yet (distributed_step_refusal).
   void set_domain(std::shared_ptr<StepDomain> domain);
-  /// Makes the whole state (u, v, f, broken flags, peak elongations) current
-  /// on every process before it is read as a whole; alone, does nothing.
-  /// Every process calls it at the same steps.
-  void gather_state();
   /// Replaces load k's factor of time (setup.loads order) from the next
   /// step on: a load driven from outside the engine (the Python module's
   /// load hooks) is given piece by piece. The force now is not recomputed;
@@ -174,6 +170,12 @@ class Simulation {
   [[nodiscard]] double load_work(double t_before);
   /// The particles this process steps, [first, second): all of them without a domain.
   [[nodiscard]] std::pair<NodeId, NodeId> own_nodes() const;
+  /// Whether this process has enough particles of its own for threads to pay (parallel_from_particles).
+  [[nodiscard]] bool threads_pay() const;
+  /// Likewise the springs of those particles.
+  [[nodiscard]] std::pair<std::size_t, std::size_t> own_springs() const;
+  /// Over MPI ranks: the elastic energy summed in one process's order from each rank's own terms.
+  [[nodiscard]] double distributed_elastic_energy();
   /// Over MPI ranks (the FEM): the band reactions from each rank's wall particles' forces.
   void owned_reactions();
   [[nodiscard]] double wall_work(double t_before) const;

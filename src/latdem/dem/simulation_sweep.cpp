@@ -149,7 +149,7 @@ void Simulation::step_by_sweep(bool want_energy) {
     };
     const std::size_t group_threads =
         std::min<std::size_t>(static_cast<std::size_t>(omp_get_max_threads()), (g1 - g0) / 2);
-    if (group_threads > 1 && model_.node_count() >= parallel_from_particles_) {
+    if (group_threads > 1 && threads_pay()) {
 #pragma omp parallel num_threads(static_cast <int>(group_threads))
       {
         const auto t = static_cast<std::size_t>(omp_get_thread_num());
@@ -173,7 +173,7 @@ void Simulation::step_by_sweep(bool want_energy) {
     domain_->complete_step(workspace_.slots, band_reactions_, reaction_stride(), load_work_terms_, u_);
     for (const double w : load_work_terms_) load_work += w;
     energy_.external_work += load_work;
-  } else if (threads > 1 && model_.node_count() >= parallel_from_particles_) {
+  } else if (threads > 1 && threads_pay()) {
 #pragma omp parallel num_threads(static_cast <int>(threads))
     {
       const auto t = static_cast<std::size_t>(omp_get_thread_num());

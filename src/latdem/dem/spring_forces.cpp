@@ -218,8 +218,13 @@ double compute_spring_forces_and_energy(const SpringArrays& s, Kinematics kin, s
 
 double elastic_energy(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u,
                       std::span<const std::uint8_t> broken, std::span<const double> peak_elongation) {
-  double energy = 0.0;
-  for (std::size_t e = 0; e < s.size(); ++e) {
+  return elastic_energy_continued(s, kin, u, broken, peak_elongation, 0, s.size(), 0.0);
+}
+
+double elastic_energy_continued(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u,
+                                std::span<const std::uint8_t> broken, std::span<const double> peak_elongation,
+                                std::size_t begin, std::size_t end, double energy) {
+  for (std::size_t e = begin; e < end; ++e) {
     const bool is_broken = !broken.empty() && broken[e] != 0;
     if (!peak_elongation.empty() && !is_broken) {
       const double K = s.stiffness_normal[e];

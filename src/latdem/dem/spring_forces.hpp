@@ -37,6 +37,11 @@ double add_spring_forces_range(const SpringArrays& springs, Kinematics kinematic
 /// their damage leaves).
 double elastic_energy(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u,
                       std::span<const std::uint8_t> broken = {}, std::span<const double> peak_elongation = {});
+/// The same sum continued from `energy` over springs [begin, end): a sum
+/// through MPI ranks in turn is one process's, bit for bit.
+double elastic_energy_continued(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u,
+                                std::span<const std::uint8_t> broken, std::span<const double> peak_elongation,
+                                std::size_t begin, std::size_t end, double energy);
 
 /// Elongation h of spring e (Eq. 5 for small kinematics, |x_j - x_i| - L for finite), m.
 double spring_elongation(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u, std::size_t e);

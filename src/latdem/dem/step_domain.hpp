@@ -12,8 +12,9 @@
 // for its own particles); it reads the u and v of the neighbours' particles
 // those crossings touch (the halo, exchanged after the edge bands' drift
 // while the interior forces are computed) and nothing else of theirs. Its
-// arrays have the size of the whole lattice; the entries of other processes'
-// particles are stale between gather_state() calls.
+// arrays have the size of the whole lattice, whose other processes' entries
+// it never reads, or (holds_whole() false) of its window alone: its slab and
+// that halo, its particle 0 the whole lattice's node_offset().
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -37,6 +38,14 @@ class StepDomain {
   [[nodiscard]] virtual std::pair<NodeId, NodeId> owned_nodes(int rank) const = 0;
   /// The springs of those particles, [first, second) (springs are node-major).
   [[nodiscard]] virtual std::pair<std::size_t, std::size_t> owned_springs(int rank) const = 0;
+  /// Whether this process's arrays are the whole lattice's, or its window's.
+  [[nodiscard]] virtual bool holds_whole() const { return true; }
+  /// The whole lattice's ids of this process's particle 0 and of its first
+  /// own spring less its index here: its ids are the whole's less these.
+  [[nodiscard]] virtual NodeId node_offset() const { return 0; }
+  [[nodiscard]] virtual std::size_t spring_offset() const { return 0; }
+  /// The u of watched particle k (the constructor's list) after the last step, m.
+  [[nodiscard]] virtual Vec2 watched_displacement(std::size_t k) const = 0;
   /// Returns once every process has called it.
   virtual void barrier() = 0;
   /// A sum over all particles in the serial order, bit for bit: each process
@@ -55,8 +64,8 @@ class StepDomain {
   /// and the exchange of u for the particles of theirs the neighbours own.
   [[nodiscard]] virtual std::span<const std::uint32_t> elements() const = 0;
   virtual void exchange_element_halo(std::span<Vec2> u) = 0;
-  /// After such a step: gives every process the u of the watched particles.
-  virtual void complete_watched(std::span<Vec2> u) = 0;
+  /// After such a step: gives every process the u of the watched particles (watched_displacement).
+  virtual void complete_watched(std::span<const Vec2> u) = 0;
   /// Whether any process says so; the largest value; the smallest.
   [[nodiscard]] virtual bool any(bool mine) = 0;
   [[nodiscard]] virtual double max(double mine) = 0;
@@ -92,12 +101,10 @@ class StepDomain {
   /// (inside slots per band, then crossing slots per boundary) and the band
   /// reactions (`stride` entries per band) that other processes own; sums
   /// the load work terms (each owned by one process, zero elsewhere) over
-  /// the processes; and gives every process the u of the watched particles.
+  /// the processes; and gives every process the u of the watched particles
+  /// (watched_displacement).
   virtual void complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
                              std::span<double> load_work_terms, std::span<Vec2> u) = 0;
-  /// Makes u, v, f, the broken flags and the peak elongations whole on every process.
-  virtual void gather_state(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f, std::span<std::uint8_t> broken,
-                            std::span<double> peak_elongation) = 0;
 };
 
 }  // namespace latdem

@@ -31,21 +31,26 @@ NodeSet edge_nodes(const HexLattice& lat, LatticeEdge edge) {
     }
     return set;
   }
+  // A range of the rows (build_hex_lattice_rows) has the bottom or top
+  // edge only where it holds the whole lattice's first or last row.
+  const int held = static_cast<int>(lat.row_start.size()) - 1;
   switch (edge) {
     // A row emptied by a hole has no edge node.
     case LatticeEdge::left:
-      for (int r = 0; r < rows; ++r)
+      for (int r = 0; r < held; ++r)
         if (lat.row_start[r + 1] > lat.row_start[r]) set.push_back(lat.row_start[r]);
       break;
     case LatticeEdge::right:
-      for (int r = 0; r < rows; ++r)
+      for (int r = 0; r < held; ++r)
         if (lat.row_start[r + 1] > lat.row_start[r]) set.push_back(lat.row_start[r + 1] - 1);
       break;
     case LatticeEdge::bottom:
-      for (NodeId n = lat.row_start[0]; n < lat.row_start[1]; ++n) set.push_back(n);
+      if (lat.first_row == 0)
+        for (NodeId n = lat.row_start[0]; n < lat.row_start[1]; ++n) set.push_back(n);
       break;
     case LatticeEdge::top:
-      for (NodeId n = lat.row_start[rows - 1]; n < lat.row_start[rows]; ++n) set.push_back(n);
+      if (lat.first_row + held == rows)
+        for (NodeId n = lat.row_start[held - 1]; n < lat.row_start[held]; ++n) set.push_back(n);
       break;
   }
   return set;
