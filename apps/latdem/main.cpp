@@ -437,6 +437,7 @@ int main(int argc, char** argv) {
   }
   return with_exit_status([&] {
     std::optional<latdem::io::LoadedCheckpoint> loaded;
+    std::uint64_t resolved_hash = 0;  // of the resumed run's resolved case
     latdem::io::CaseSpec spec;
     if (resuming) {
       // The run's own resolved case; its text must be the one the checkpoints were made for.
@@ -446,11 +447,7 @@ int main(int argc, char** argv) {
       const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       spec = latdem::io::parse_case(text, resolved.string());
       spec.output_dir = resume_dir;
-      try {
-        loaded = latdem::io::load_newest_checkpoint(resume_dir, latdem::io::fnv1a64(text.data(), text.size()));
-      } catch (const std::runtime_error& e) {
-        throw latdem::io::CaseError(resume_dir, "", e.what());
-      }
+      resolved_hash = latdem::io::fnv1a64(text.data(), text.size());
     } else {
       spec = latdem::io::load_case(case_file, overrides);
       if (!out_dir.empty()) spec.output_dir = out_dir;
@@ -464,6 +461,52 @@ int main(int argc, char** argv) {
 #else
     latdem::io::BuiltCase built = latdem::io::build_case(spec);
 #endif
+    if (resuming) {
+      try {
+        if (!built.window) {
+          loaded = latdem::io::load_newest_checkpoint(resume_dir, resolved_hash);
+        } else {
+#ifdef LATDEM_WITH_MPI
+          // Each rank reads its window's particles alone; the ranks agree on
+          // the checkpoint (one may find a piece the others do not read damaged).
+          latdem::io::CheckpointReading reading{
+              {built.window->node_begin, built.window->node_begin + built.setup.model.node_count()}};
+          const auto over = world_reductions(session.rank(), session.size());
+          std::vector<std::string> passed_over;  // by the rank that went furthest back
+          for (;;) {
+            std::optional<std::string> failure;
+            try {
+              loaded = latdem::io::load_newest_checkpoint(resume_dir, resolved_hash, reading);
+            } catch (const std::runtime_error& e) {
+              failure = e.what();
+            }
+            // The lowest failing rank's reason, on every rank.
+            const auto failing =
+                static_cast<int>(over.min(static_cast<std::uint64_t>(failure ? session.rank() : session.size())));
+            if (failing < session.size())
+              throw latdem::io::CaseError(resume_dir, "", over.broadcast(failure.value_or(""), failing));
+            const auto steps = static_cast<std::uint64_t>(loaded->checkpoint.simulation.steps);
+            const std::uint64_t oldest = over.min(steps);
+            if (session.all(steps == oldest)) {
+              if (!passed_over.empty()) loaded->skipped = passed_over;
+              break;
+            }
+            // Every rank then says what the rank that went furthest back passed over, and why.
+            const auto root = static_cast<int>(over.min(steps == oldest ? static_cast<std::uint64_t>(session.rank())
+                                                                        : static_cast<std::uint64_t>(session.size())));
+            std::string why;
+            for (const auto& line : loaded->skipped) why += line + "\n";
+            why = over.broadcast(why, root);
+            for (std::size_t at = 0, next; (next = why.find('\n', at)) != std::string::npos; at = next + 1)
+              passed_over.push_back(why.substr(at, next - at));
+            reading.newest_step = static_cast<std::int64_t>(oldest);
+          }
+#endif
+        }
+      } catch (const std::runtime_error& e) {
+        throw latdem::io::CaseError(resume_dir, "", e.what());
+      }
+    }
     // -q: errors, notices and one result line, nothing else.
     std::string setup = quiet && !check->parsed() ? std::string() : setup_text(spec, built);
     if (check->parsed()) {

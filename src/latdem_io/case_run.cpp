@@ -263,8 +263,11 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
       const SimulationState& whole = resume_->simulation;
       if (!whole.broken.empty() || !whole.peak_elongation.empty())
         throw std::logic_error("a window holds no broken springs (window_build_refusal)");
-      const std::size_t begin = built_.window->node_begin, end = begin + sim_.model().node_count();
-      if (whole.u.size() < end) throw std::runtime_error("checkpoint: its state does not fit the case");
+      if (built_.window->node_begin < resume_->state_node_begin)
+        throw std::runtime_error("checkpoint: its state does not hold this rank's window");
+      const std::size_t begin = built_.window->node_begin - resume_->state_node_begin;
+      const std::size_t end = begin + sim_.model().node_count();
+      if (whole.u.size() < end) throw std::runtime_error("checkpoint: its state does not hold this rank's window");
       const auto cut = [&](const std::vector<Vec2>& all) {
         return std::vector<Vec2>(all.begin() + static_cast<std::ptrdiff_t>(begin),
                                  all.begin() + static_cast<std::ptrdiff_t>(end));

@@ -281,16 +281,29 @@ fs::path piece_path(const fs::path& dir, std::int64_t steps, std::uint32_t rank)
   return dir / fmt::format("checkpoint-{:012d}.rank-{:05d}.lcp", steps, rank);
 }
 
-/// Puts the pieces of checkpoint `main` (in `dir`) into its simulation state.
-void read_pieces(const fs::path& dir, Checkpoint& c) {
+/// Puts the pieces of checkpoint `main` (in `dir`) into its simulation
+/// state: their particles' u, v, f in [nodes.first, nodes.second), and every
+/// spring's flags. Pieces holding none of those particles and no springs'
+/// state are only looked for.
+void read_pieces(const fs::path& dir, Checkpoint& c, std::pair<std::uint64_t, std::uint64_t> nodes) {
   const auto ranks = static_cast<std::uint32_t>(c.piece_node_begin.size() - 1);
   SimulationState& s = c.simulation;
-  const std::size_t nodes = c.piece_node_begin.back(), springs = c.piece_spring_begin.back();
-  s.u.resize(nodes);
-  s.v.resize(nodes);
-  s.f.resize(nodes);
+  const std::size_t springs = c.piece_spring_begin.back();
+  const std::size_t a = nodes.first, b = std::min<std::size_t>(nodes.second, c.piece_node_begin.back());
+  if (a >= b) throw std::runtime_error("it holds none of the particles asked for");
+  c.state_node_begin = a;
+  s.u.resize(b - a);
+  s.v.resize(b - a);
+  s.f.resize(b - a);
   for (std::uint32_t r = 0; r < ranks; ++r) {
     const fs::path file = piece_path(dir, s.steps, r);
+    if (!fs::exists(file)) throw std::runtime_error(fmt::format("its piece {} is missing", file.filename().string()));
+  }
+  for (std::uint32_t r = 0; r < ranks; ++r) {
+    const fs::path file = piece_path(dir, s.steps, r);
+    const std::size_t n0 = c.piece_node_begin[r], n1 = c.piece_node_begin[r + 1];
+    const std::size_t e0 = c.piece_spring_begin[r], e1 = c.piece_spring_begin[r + 1];
+    if ((n1 <= a || n0 >= b) && e1 == e0) continue;
     std::ifstream in(file, std::ios::binary);
     if (!in) throw std::runtime_error(fmt::format("its piece {} is missing", file.filename().string()));
     const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -301,17 +314,20 @@ void read_pieces(const fs::path& dir, Checkpoint& c) {
           p = read_piece(sr);
           return true;
         });
-    const std::size_t n0 = c.piece_node_begin[r], n1 = c.piece_node_begin[r + 1];
-    const std::size_t e0 = c.piece_spring_begin[r], e1 = c.piece_spring_begin[r + 1];
     const auto fits = [&](std::size_t got, std::size_t want) { return got == want || (want > 0 && got == 0); };
     if (!p || hash != c.case_hash || p->steps != s.steps || p->rank != r || p->ranks != ranks || p->node_begin != n0 ||
         p->spring_begin != e0 || p->u.size() != n1 - n0 || p->v.size() != n1 - n0 || p->f.size() != n1 - n0 ||
         !fits(p->broken.size(), e1 - e0) || !fits(p->peak_elongation.size(), e1 - e0)) {
       throw std::runtime_error(fmt::format("its piece {} does not fit it", file.filename().string()));
     }
-    std::copy(p->u.begin(), p->u.end(), s.u.begin() + static_cast<std::ptrdiff_t>(n0));
-    std::copy(p->v.begin(), p->v.end(), s.v.begin() + static_cast<std::ptrdiff_t>(n0));
-    std::copy(p->f.begin(), p->f.end(), s.f.begin() + static_cast<std::ptrdiff_t>(n0));
+    // The piece's particles among those asked for.
+    const std::size_t from = std::max(n0, a), to = std::min(n1, b);
+    for (auto [field, whole] : {std::pair{&p->u, &s.u}, std::pair{&p->v, &s.v}, std::pair{&p->f, &s.f}}) {
+      if (from < to)
+        std::copy(field->begin() + static_cast<std::ptrdiff_t>(from - n0),
+                  field->begin() + static_cast<std::ptrdiff_t>(to - n0),
+                  whole->begin() + static_cast<std::ptrdiff_t>(from - a));
+    }
     // Every rank has rupture or none does; likewise softening.
     if (!p->broken.empty()) {
       s.broken.resize(springs);
@@ -400,6 +416,11 @@ fs::path write_checkpoint(const fs::path& run_dir, const Checkpoint& c) {
 }
 
 LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t case_hash) {
+  return load_newest_checkpoint(run_dir, case_hash, {{0, std::numeric_limits<std::uint64_t>::max()}});
+}
+
+LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t case_hash,
+                                        const CheckpointReading& reading) {
   auto files = checkpoint_files(run_dir / "checkpoints");
   LoadedCheckpoint out;
   for (auto it = files.rbegin(); it != files.rend(); ++it) {
@@ -407,8 +428,21 @@ LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t c
     std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     try {
       Checkpoint c = decode_checkpoint(bytes.data(), bytes.size());
+      bytes = {};
+      if (c.simulation.steps > reading.newest_step) continue;
       if (c.case_hash != case_hash) throw std::runtime_error("written for another case (resolved-case.toml changed)");
-      if (!c.piece_node_begin.empty()) read_pieces(it->parent_path(), c);
+      if (!c.piece_node_begin.empty()) {
+        read_pieces(it->parent_path(), c, reading.nodes);
+      } else if (reading.nodes.first > 0 || reading.nodes.second < c.simulation.u.size()) {
+        // A whole checkpoint: the range of it.
+        const std::size_t a = reading.nodes.first,
+                          b = std::min<std::size_t>(reading.nodes.second, c.simulation.u.size());
+        if (a >= b) throw std::runtime_error("it holds none of the particles asked for");
+        for (std::vector<Vec2>* field : {&c.simulation.u, &c.simulation.v, &c.simulation.f})
+          *field = std::vector<Vec2>(field->begin() + static_cast<std::ptrdiff_t>(a),
+                                     field->begin() + static_cast<std::ptrdiff_t>(b));
+        c.state_node_begin = a;
+      }
       out.checkpoint = std::move(c);
       out.file = *it;
       return out;

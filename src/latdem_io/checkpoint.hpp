@@ -19,6 +19,7 @@
 // number of ranks, or on one process.
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,6 +71,9 @@ struct Checkpoint {
   std::vector<std::uint64_t> piece_node_begin, piece_spring_begin;
   /// This rank's piece, to write beside the checkpoint (write_checkpoint_piece).
   std::optional<CheckpointPiece> piece;
+  /// The whole lattice's id of simulation.u[0]: not 0 where only a range of
+  /// the particles was read (CheckpointReading::nodes). Not written.
+  std::uint64_t state_node_begin = 0;
 };
 
 /// FNV-1a, 64 bits.
@@ -98,5 +102,18 @@ struct LoadedCheckpoint {
 /// pieces put together (the whole state, as one process's); throws std::runtime_error listing every file
 /// refused when none does.
 LoadedCheckpoint load_newest_checkpoint(const std::filesystem::path& run_dir, std::uint64_t case_hash);
+
+/// What a rank holding only its window reads of a checkpoint.
+struct CheckpointReading {
+  /// The particles [first, second) of the whole lattice: u, v and f of these
+  /// alone are read, and of a checkpoint in pieces only the pieces that hold
+  /// them (every piece must still be there).
+  std::pair<std::uint64_t, std::uint64_t> nodes;
+  /// The newest step to take: ranks that disagree on the newest usable
+  /// checkpoint (one of them found its piece damaged) take the oldest of theirs.
+  std::int64_t newest_step = std::numeric_limits<std::int64_t>::max();
+};
+LoadedCheckpoint load_newest_checkpoint(const std::filesystem::path& run_dir, std::uint64_t case_hash,
+                                        const CheckpointReading& reading);
 
 }  // namespace latdem::io

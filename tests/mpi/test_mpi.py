@@ -415,3 +415,20 @@ def test_an_interrupted_window_run_sums_its_elastic_energy_over_the_ranks(tmp_pa
     expected = json.loads((serial / "summary.json").read_text())["energy"]["elastic"]
     assert summary["energy"]["elastic"] == pytest.approx(expected, rel=1e-12)
     assert expected > 0
+
+
+def test_ranks_reading_their_windows_agree_on_a_checkpoint_when_one_finds_its_piece_damaged(tmp_path):
+    # On 3 ranks, rank 0 reads only the lower piece of a 2-rank checkpoint; rank 2 reads the upper one, damaged:
+    # all three go back to the checkpoint before, and say why once.
+    overrides = ["time.steps=4000"]
+    serial = tmp_path / "serial"
+    latdem(["run", PLATE, "-q", "--out", serial, *sets(overrides)])
+    run = tmp_path / "run"
+    latdem(["run", PLATE, "-q", "--out", run, "--checkpoint-every", "1500", *sets(overrides)], ranks=2)
+    piece = run / "checkpoints/checkpoint-000000003000.rank-00001.lcp"
+    piece.write_bytes(piece.read_bytes()[:-100])
+    done = latdem(["run", "--resume", run, "-q"], ranks=3)
+    assert "resumed from step 1500" in done.stdout
+    assert done.stderr.count("skipped checkpoint-000000003000.lck: checkpoint-000000003000.rank-00001.lcp") == 1, \
+        done.stderr
+    assert (run / "history.csv").read_bytes() == (serial / "history.csv").read_bytes()
