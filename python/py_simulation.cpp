@@ -101,7 +101,7 @@ PySimulation::PySimulation(const PyCase& c, const std::optional<std::string>& ou
                             "'; the case's: " + node_set_names(built.node_sets));
     }
     Hook hook{h.factor, built.setup.loads.size(), 0, std::nullopt};
-    NodalLoad load{h.name, set->second, h.force, hook_table(hook, start), {}};
+    NodalLoad load{h.name, set->second, h.force, hook_table(hook, start), {}, {}, 0};
     built.setup.loads.push_back(std::move(load));
     hooks_.push_back(std::move(hook));
   }

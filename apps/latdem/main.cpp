@@ -66,6 +66,11 @@ latdem::io::RankReductions world_reductions(int rank, int ranks) {
   };
   r.min = reduce(MPI_MIN);
   r.sum = reduce(MPI_SUM);
+  r.sum_below = [rank](std::uint64_t mine) {
+    std::uint64_t below = 0;
+    MPI_Exscan(&mine, &below, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    return rank == 0 ? 0 : below;  // MPI leaves rank 0's undefined
+  };
   r.broadcast = [rank](const std::string& mine, int root) {
     int size = rank == root ? static_cast<int>(mine.size()) : 0;
     MPI_Bcast(&size, 1, MPI_INT, root, MPI_COMM_WORLD);

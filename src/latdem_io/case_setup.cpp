@@ -61,7 +61,8 @@ NodeSet resolve_node_set(const HexLattice& lat, const NodeSetSpec& s) {
 /// edge (a spring bordering one triangle) that joins it to another particle
 /// of the set: the consistent load of linear edges under a uniform traction.
 std::vector<double> traction_weights(const HexLattice& lat, const NodeSet& nodes, double thickness,
-                                     const std::string& name, const KeyOrigin& origin) {
+                                     const std::string& name, const KeyOrigin& origin,
+                                     std::pair<NodeId, NodeId> checked = {0, 0xffffffffu}) {
   std::vector<std::int64_t> index(lat.node_count(), -1);
   for (std::size_t k = 0; k < nodes.size(); ++k) index[nodes[k]] = static_cast<std::int64_t>(k);
   std::vector<double> weight(nodes.size(), 0.0);
@@ -72,8 +73,9 @@ std::vector<double> traction_weights(const HexLattice& lat, const NodeSet& nodes
     weight[static_cast<std::size_t>(a)] += half;
     weight[static_cast<std::size_t>(b)] += half;
   }
+  // (A window's cut rows look like a boundary: there only its own particles are checked.)
   for (std::size_t k = 0; k < nodes.size(); ++k) {
-    if (weight[k] == 0.0) {
+    if (weight[k] == 0.0 && nodes[k] >= checked.first && nodes[k] < checked.second) {
       throw CaseError(origin.where, origin.key,
                       fmt::format("node set '{}' holds particle {} at ({:.6g}, {:.6g}) m, which no boundary edge joins "
                                   "to another particle of the set: a traction acts on a stretch of boundary",
@@ -277,10 +279,10 @@ void refuse_shared_wall_components(const std::vector<RigidWall>& walls, const Ca
         if (!(component == 0 ? wall.ux : wall.uy)) continue;
         auto [it, inserted] = owner.emplace(std::pair{n, component}, wall.name);
         if (!inserted) {
-          throw CaseError(origin.where, origin.key,
-                          fmt::format("walls '{}' and '{}' both prescribe u{} of the particle at ({:.6g}, {:.6g}) m",
-                                      it->second, wall.name, component == 0 ? 'x' : 'y', lat.position[n].x,
-                                      lat.position[n].y));
+          throw CaseError(
+              origin.where, origin.key,
+              fmt::format("walls '{}' and '{}' both prescribe u{} of the particle at ({:.6g}, {:.6g}) m", it->second,
+                          wall.name, component == 0 ? 'x' : 'y', lat.position[n].x, lat.position[n].y));
         }
       }
     }
@@ -468,11 +470,16 @@ BuiltCase build_case(const CaseSpec& spec) {
   for (const LoadSpec& l : spec.loads) {
     const NodeSet& nodes = used_node_set(built, l.nodes, l.nodes_origin);
     if (l.traction) {
-      setup.loads.push_back({l.name, nodes, *l.traction, l.factor,
-                             traction_weights(lat, nodes, spec.thickness, l.nodes, l.nodes_origin)});
+      setup.loads.push_back({l.name,
+                             nodes,
+                             *l.traction,
+                             l.factor,
+                             traction_weights(lat, nodes, spec.thickness, l.nodes, l.nodes_origin),
+                             {},
+                             0});
       continue;
     }
-    setup.loads.push_back({l.name, nodes, l.force_per_node, l.factor, {}});
+    setup.loads.push_back({l.name, nodes, l.force_per_node, l.factor, {}, {}, 0});
   }
   for (const ProbeSpec& p : spec.probes) {
     const NodeSet& candidates = used_node_set(built, p.on, p.on_origin);
@@ -497,7 +504,6 @@ std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
   if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
   if (!spec.defects.empty()) return "defects";
   if (spec.fracture.enabled) return "fracture";
-  if (!spec.loads.empty()) return "loads";
   // Node sets found on the boundary would find the window's cut rows too.
   std::vector<std::string> used;
   for (const WallSpec& w : spec.walls) used.push_back(w.nodes);
@@ -615,6 +621,24 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   agreed(over, [&] { refuse_shared_wall_components(setup.walls, spec, lat); });
   for (const InitialVelocitySpec& v : spec.initial_velocities)
     setup.initial_velocities.push_back({used(v.nodes, v.nodes_origin), v.velocity});
+  for (const LoadSpec& l : spec.loads) {
+    NodalLoad load{l.name, used(l.nodes, l.nodes_origin), l.traction ? *l.traction : l.force_per_node, l.factor, {}, {},
+                   0};
+    if (l.traction) {
+      agreed(over, [&] {
+        load.weight = traction_weights(lat, load.nodes, spec.thickness, l.nodes, l.nodes_origin, {own_begin, own_end});
+      });
+    }
+    // Each own particle's place among the whole load's: after the ranks' below.
+    std::uint64_t own = 0;
+    for (const NodeId n : load.nodes) own += n >= own_begin && n < own_end;
+    std::uint64_t place = over.sum_below(own);
+    load.whole_count = over.sum(own);
+    for (const NodeId n : load.nodes)
+      load.whole_place.push_back(n >= own_begin && n < own_end ? static_cast<std::uint32_t>(place++)
+                                                               : NodalLoad::kNotOwned);
+    setup.loads.push_back(std::move(load));
+  }
   for (const ProbeSpec& p : spec.probes) {
     // The nearest of this rank's own candidates, then the nearest of those
     // (ties to the lowest id, as nearest_node's scan gives them).

@@ -57,7 +57,7 @@ BuiltCase build_case(const CaseSpec& spec);
 
 /// Why `spec` cannot be built a window per MPI rank (build_case_window), or
 /// nothing when it can: so far the DEM on the rectangular hex plate, without
-/// defects, fracture or loads, its node sets edges, boxes, circles or all.
+/// defects or fracture, its node sets edges, boxes, circles or all.
 std::optional<std::string> window_build_refusal(const CaseSpec& spec);
 
 /// What the window build asks of the ranks: every rank calls each at the same points.
@@ -66,6 +66,8 @@ struct RankReductions {
   std::function<double(double)> max;
   std::function<std::uint64_t(std::uint64_t)> min;
   std::function<std::uint64_t(std::uint64_t)> sum;
+  /// The sum over the ranks below this one (0 on rank 0).
+  std::function<std::uint64_t(std::uint64_t)> sum_below;
   /// The text `root` has, on every rank.
   std::function<std::string(const std::string&, int root)> broadcast;
 };

@@ -432,3 +432,18 @@ def test_ranks_reading_their_windows_agree_on_a_checkpoint_when_one_finds_its_pi
     assert done.stderr.count("skipped checkpoint-000000003000.lck: checkpoint-000000003000.rank-00001.lcp") == 1, \
         done.stderr
     assert (run / "history.csv").read_bytes() == (serial / "history.csv").read_bytes()
+
+
+def test_windows_start_from_a_displaced_wall_with_a_traction_bitwise(tmp_path):
+    # The reactions of t = 0 come from the start's forces, before any step: each band's from its owner. A
+    # traction's weights on a window are its own particles' (a window's cut rows look like a boundary).
+    case = tmp_path / "displaced.toml"
+    case.write_text(PLATE.read_text() + '\n[[loads]]\nname = "T"\nnodes = "right"\ntraction = [0.0, 2.0e5]\n')
+    overrides = ["time.steps=600", "walls[1].ux=1.0e-6"]
+    serial = tmp_path / "serial"
+    latdem(["run", case, "-q", "--out", serial, *sets(overrides)])
+    done = latdem(["run", case, "--out", tmp_path / "np3", *sets(overrides)], ranks=3)
+    assert "each rank holds its window" in done.stdout
+    rows = (serial / "history.csv").read_text().splitlines()
+    assert float(rows[1].split(",")[6]) != 0.0  # CD_Rx at t = 0
+    same_results(serial, tmp_path / "np3")

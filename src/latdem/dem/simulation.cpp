@@ -128,18 +128,28 @@ Simulation::Simulation(SimulationSetup setup)
                 [&](std::size_t a, std::size_t b) { return load.nodes[a] < load.nodes[b]; });
       NodeSet nodes(order.size());
       std::vector<double> weight(load.weight.empty() ? 0 : order.size());
+      std::vector<std::uint32_t> place(load.whole_place.empty() ? 0 : order.size());
       for (std::size_t k = 0; k < order.size(); ++k) {
         nodes[k] = load.nodes[order[k]];
         if (!weight.empty()) weight[k] = load.weight[order[k]];
+        if (!place.empty()) place[k] = load.whole_place[order[k]];
       }
       load.nodes = std::move(nodes);
       load.weight = std::move(weight);
+      load.whole_place = std::move(place);
     }
     by_band(load.nodes, load_nodes_[l], load_band_begin_[l]);
   }
   band_reactions_.assign((band_node_begin_.size() - 1) * reaction_stride(), {});
+  // One work term per particle of each whole load, in its order.
   std::size_t load_nodes = 0;
-  for (const NodalLoad& load : loads_) load_nodes += load.nodes.size();
+  for (const NodalLoad& load : loads_) {
+    if (load.whole_count > 0 && load.whole_place.size() != load.nodes.size())
+      throw std::invalid_argument(fmt::format("load \"{}\": {} places for {} particles", load.name,
+                                              load.whole_place.size(), load.nodes.size()));
+    load_term_begin_.push_back(load_nodes);
+    load_nodes += load.whole_count > 0 ? load.whole_count : load.nodes.size();
+  }
   load_work_terms_.assign(load_nodes, 0.0);
   wall_motion_.assign(walls_.size(), {});
   load_force_.assign(loads_.size(), {});
@@ -263,6 +273,11 @@ std::pair<NodeId, NodeId> Simulation::own_nodes() const {
   if (!domain_) return {0, static_cast<NodeId>(u_.size())};
   const auto [begin, end] = domain_->owned_nodes(domain_->rank());
   return {begin - domain_->node_offset(), end - domain_->node_offset()};
+}
+
+std::size_t Simulation::load_term(std::size_t l, std::size_t k) const {
+  const NodalLoad& load = loads_[l];
+  return load_term_begin_[l] + (load.whole_place.empty() ? k : load.whole_place[k]);
 }
 
 bool Simulation::threads_pay() const {
@@ -402,6 +417,18 @@ void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
   if (sweep_ && (domain->first_band() >= domain->end_band() || domain->end_band() > bands))
     throw std::invalid_argument("a domain's bands must be a non-empty range of the model's");
   domain_ = std::move(domain);
+  // The forces of the start were found without the domain: on a window,
+  // the reactions of the bands this process does not own are partial.
+  // Each band's reaction from its owner (from the spring forces alone, as
+  // refresh() found them), summed over the processes.
+  if (sweep_) {
+    for (std::size_t b = 0; b < bands; ++b) {
+      if (b < domain_->first_band() || b >= domain_->end_band())
+        for (std::size_t w = 0; w < walls_.size(); ++w) band_reactions_[b * reaction_stride() + w] = {};
+    }
+    domain_->sum_owned_terms(std::span<double>(&band_reactions_.data()->x, 2 * band_reactions_.size()));
+    sum_reactions();
+  }
 }
 
 void Simulation::set_load_factor(std::size_t k, TimeFunction factor) {
@@ -444,18 +471,16 @@ double Simulation::load_work(double t_before) {
   // Called after the drift: v holds v_{n+1/2}, so u_{n+1} - u_n = dt v. Over
   // MPI ranks each term comes from its particle's rank, summed in order.
   const auto [begin, end] = own_nodes();
-  std::size_t term = 0;
-  for (const NodalLoad& load : loads_) {
+  std::fill(load_work_terms_.begin(), load_work_terms_.end(), 0.0);
+  for (std::size_t l = 0; l < loads_.size(); ++l) {
+    const NodalLoad& load = loads_[l];
     const Vec2 mean = 0.5 * (load.force_at(t_before) + load.force_at(time_));
-    for (std::size_t k = 0; k < load.nodes.size(); ++k, ++term) {
+    for (std::size_t k = 0; k < load.nodes.size(); ++k) {
       const NodeId node = load.nodes[k];
+      if (domain_ && (node < begin || node >= end)) continue;
       const Vec2 force = load.on(k, mean);
-      const double w = dt_ * (force.x * free_[node].x * v_[node].x + force.y * free_[node].y * v_[node].y);
-      if (domain_) {
-        load_work_terms_[term] = node >= begin && node < end ? w : 0.0;
-      } else {
-        load_work_terms_[term] = w;
-      }
+      load_work_terms_[load_term(l, k)] =
+          dt_ * (force.x * free_[node].x * v_[node].x + force.y * free_[node].y * v_[node].y);
     }
   }
   if (domain_) domain_->sum_owned_terms(load_work_terms_);

@@ -184,9 +184,12 @@ class Simulation {
   LatticeModel model_;
   std::shared_ptr<const InternalForces> internal_forces_;
   std::shared_ptr<StepDomain> domain_;
-  std::vector<double> load_work_terms_;  ///< per load particle, in order
-  std::vector<double> energy_terms_;     ///< over MPI ranks, the FEM: this rank's elements' energy terms
-  std::vector<double> reaction_terms_;   ///< over MPI ranks, the FEM: per wall particle, x and y
+  std::vector<double> load_work_terms_;       ///< per load particle, in order (of the whole loads)
+  std::vector<std::size_t> load_term_begin_;  ///< where each load's terms start in load_work_terms_
+  /// Where load l's particle k puts its work term.
+  [[nodiscard]] std::size_t load_term(std::size_t l, std::size_t k) const;
+  std::vector<double> energy_terms_;    ///< over MPI ranks, the FEM: this rank's elements' energy terms
+  std::vector<double> reaction_terms_;  ///< over MPI ranks, the FEM: per wall particle, x and y
   std::vector<RigidWall> walls_;
   std::vector<NodalLoad> loads_;
   double dt_;

@@ -36,21 +36,19 @@ void Simulation::step_by_sweep(bool want_energy) {
   // the sum, in the same order, once every term is in (complete_step).
   const auto [owned_begin, owned_end] = own_nodes();
   double load_work = 0.0;
-  std::size_t term = 0;
-  for (const NodalLoad& load : loads_) {
+  if (domain_) std::fill(load_work_terms_.begin(), load_work_terms_.end(), 0.0);
+  for (std::size_t l = 0; l < loads_.size(); ++l) {
+    const NodalLoad& load = loads_[l];
     const Vec2 mean = 0.5 * (load.force_at(t_before) + load.force_at(static_cast<double>(steps_ + 1) * dt_));
-    for (std::size_t k = 0; k < load.nodes.size(); ++k, ++term) {
+    for (std::size_t k = 0; k < load.nodes.size(); ++k) {
       const NodeId node = load.nodes[k];
-      if (domain_ && (node < owned_begin || node >= owned_end)) {
-        load_work_terms_[term] = 0.0;
-        continue;
-      }
+      if (domain_ && (node < owned_begin || node >= owned_end)) continue;
       const Vec2 force = load.on(k, mean);
       const double a = half_dt * model_.inverse_mass[node];
       const double vx = keep * v_[node].x + a * f_[node].x, vy = keep * v_[node].y + a * f_[node].y;
       const double w = dt_ * (force.x * free_[node].x * vx + force.y * free_[node].y * vy);
       if (domain_) {
-        load_work_terms_[term] = w;
+        load_work_terms_[load_term(l, k)] = w;
       } else {
         load_work += w;
       }
