@@ -523,6 +523,16 @@ int main(int argc, char** argv) {
         setup += refusal
                      ? fmt::format("ranks       one process: {}\n", *refusal)
                      : fmt::format("ranks       up to {} over MPI (a band each; lattice.bands asks for more)\n", bands);
+        if (!refusal) {
+          const auto whole = latdem::io::window_build_refusal(spec);
+          setup += whole ? fmt::format(
+                               "memory      over MPI each rank holds the whole lattice (windows do not take "
+                               "{} yet)\n",
+                               *whole)
+                         : std::string(
+                               "memory      over MPI each rank builds and holds only its window of the "
+                               "lattice\n");
+        }
       }
       print_block(stdout, setup);
       print_notices(built);
