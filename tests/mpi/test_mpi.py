@@ -447,3 +447,22 @@ def test_windows_start_from_a_displaced_wall_with_a_traction_bitwise(tmp_path):
     rows = (serial / "history.csv").read_text().splitlines()
     assert float(rows[1].split(",")[6]) != 0.0  # CD_Rx at t = 0
     same_results(serial, tmp_path / "np3")
+
+
+def test_windows_find_boxes_circles_initial_velocities_and_probes_as_one_process(tmp_path):
+    # Sets by coordinates on each window, velocities given to a box across the ranks (the later set winning
+    # where they overlap), and probes whose nearest particle is on another rank's slab than the point.
+    case = tmp_path / "sets.toml"
+    text = PLATE.read_text().replace("[[probes]]", '[node_sets]\nimpactor = { box = { min = [0.15, 0.02], max = '
+                                     '[0.25, 0.08] } }\ncore = { circle = { centre = [0.2, 0.05], radius = 0.01 } }\n'
+                                     'floor = "bottom"\n\n[[probes]]', 1)
+    text += ('\n[[probes]]\nname = "C"\nat = [0.2, 0.051]\non = "core"\n\n[[probes]]\nname = "F"\nat = [0.13, 0.09]\n'
+             'on = "floor"\n\n[[initial_velocities]]\nnodes = "impactor"\nvelocity = [0.0, -5.0]\n\n'
+             '[[initial_velocities]]\nnodes = "core"\nvelocity = [1.0, 0.0]\n')
+    case.write_text(text)
+    serial = tmp_path / "serial"
+    latdem(["run", case, "-q", "--out", serial, "--set", "time.steps=800"])
+    done = latdem(["run", case, "--out", tmp_path / "np3", "--set", "time.steps=800"], ranks=3)
+    assert "each rank holds its window" in done.stdout
+    assert json.loads((serial / "summary.json").read_text())["energy"]["kinetic"] > 0
+    same_results(serial, tmp_path / "np3")
