@@ -6,62 +6,18 @@
 // as one process holding everything does.
 #include <gtest/gtest.h>
 
-#include <cstring>
-
 #include "latdem/dem/model_window.hpp"
 #include "latdem/dem/stability.hpp"
 #include "support/lattice_fixtures.hpp"
+#include "support/same_model.hpp"
 
 using namespace latdem;
+using test::expect_same;
+using test::expect_same_model;
+using test::expect_same_schedule;
+using test::same_bits;
 
 namespace {
-
-bool same_bits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
-}
-
-bool same_bits(Vec2 a, Vec2 b) {
-  return same_bits(a.x, b.x) && same_bits(a.y, b.y);
-}
-
-template <typename T>
-void expect_same(const std::vector<T>& a, const std::vector<T>& b, const char* what) {
-  ASSERT_EQ(a.size(), b.size()) << what;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    if constexpr (std::is_floating_point_v<T> || std::is_same_v<T, Vec2>) {
-      ASSERT_TRUE(same_bits(a[k], b[k])) << what << " differs at " << k;
-    } else {
-      ASSERT_EQ(a[k], b[k]) << what << " differs at " << k;
-    }
-  }
-}
-
-void expect_same_schedule(const BandSchedule& a, const BandSchedule& b) {
-  expect_same(a.node_begin, b.node_begin, "node_begin");
-  expect_same(a.spring_begin, b.spring_begin, "spring_begin");
-  expect_same(a.spring_last_row, b.spring_last_row, "spring_last_row");
-  expect_same(a.triangle_begin, b.triangle_begin, "triangle_begin");
-  expect_same(a.triangle_last_row, b.triangle_last_row, "triangle_last_row");
-}
-
-void expect_same_model(const LatticeModel& a, const LatticeModel& b) {
-  expect_same(a.reference_position, b.reference_position, "reference_position");
-  expect_same(a.mass, b.mass, "mass");
-  expect_same(a.inverse_mass, b.inverse_mass, "inverse_mass");
-  expect_same(a.springs.node_i, b.springs.node_i, "node_i");
-  expect_same(a.springs.node_j, b.springs.node_j, "node_j");
-  expect_same(a.springs.rest_direction, b.springs.rest_direction, "rest_direction");
-  expect_same(a.springs.rest_length, b.springs.rest_length, "rest_length");
-  expect_same(a.springs.stiffness_normal, b.springs.stiffness_normal, "stiffness_normal");
-  expect_same(a.springs.stiffness_shear, b.springs.stiffness_shear, "stiffness_shear");
-  expect_same(a.area.nodes, b.area.nodes, "area.nodes");
-  expect_same(a.area.springs, b.area.springs, "area.springs");
-  expect_same(a.area.rest_area, b.area.rest_area, "area.rest_area");
-  expect_same(a.area.stiffness, b.area.stiffness, "area.stiffness");
-  expect_same(a.couplings.springs, b.couplings.springs, "couplings.springs");
-  expect_same(a.couplings.coupling, b.couplings.coupling, "couplings.coupling");
-  expect_same_schedule(a.schedule, b.schedule);
-}
 
 /// Plates with an even and an odd number of rows and of subdivisions.
 std::vector<LatticeGeometry> plates() {

@@ -1,0 +1,185 @@
+// The window build (build_case_window) as a specification: P ranks, each
+// building only its rows, hold between them exactly the case one process
+// builds. The ranks here are threads meeting at a barrier for each of the
+// build's reductions, so the test needs no MPI and runs under the sanitizers.
+#include <gtest/gtest.h>
+
+#include <barrier>
+#include <limits>
+#include <string>
+#include <thread>
+
+#include "latdem/dem/model_window.hpp"
+#include "latdem_io/case_error.hpp"
+#include "latdem_io/case_setup.hpp"
+#include "support/same_model.hpp"
+
+using namespace latdem;
+using namespace latdem::io;
+
+namespace {
+
+const std::string kPlate = std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml";
+
+/// Reductions over `ranks` threads: each writes its value, all meet, each
+/// reads every value, all meet again before the next.
+class ThreadRanks {
+ public:
+  explicit ThreadRanks(int ranks) : ranks_(ranks), meet_(ranks), numbers_(ranks), texts_(ranks) {}
+
+  RankReductions of(int rank) {
+    RankReductions r;
+    r.rank = rank;
+    r.ranks = ranks_;
+    r.max = [this, rank](double mine) {
+      double out = -std::numeric_limits<double>::infinity();
+      exchange(rank, std::bit_cast<std::uint64_t>(mine),
+               [&](int, std::uint64_t v) { out = std::max(out, std::bit_cast<double>(v)); });
+      return out;
+    };
+    r.min = [this, rank](std::uint64_t mine) {
+      std::uint64_t out = ~0ull;
+      exchange(rank, mine, [&](int, std::uint64_t v) { out = std::min(out, v); });
+      return out;
+    };
+    r.sum = [this, rank](std::uint64_t mine) {
+      std::uint64_t out = 0;
+      exchange(rank, mine, [&](int, std::uint64_t v) { out += v; });
+      return out;
+    };
+    r.sum_below = [this, rank](std::uint64_t mine) {
+      std::uint64_t out = 0;
+      exchange(rank, mine, [&](int from, std::uint64_t v) { out += from < rank ? v : 0; });
+      return out;
+    };
+    r.broadcast = [this, rank](const std::string& mine, int root) {
+      texts_[static_cast<std::size_t>(rank)] = mine;
+      meet_.arrive_and_wait();
+      std::string out = texts_[static_cast<std::size_t>(root)];
+      meet_.arrive_and_wait();
+      return out;
+    };
+    return r;
+  }
+
+ private:
+  template <typename Read>
+  void exchange(int rank, std::uint64_t mine, Read&& read) {
+    numbers_[static_cast<std::size_t>(rank)] = mine;
+    meet_.arrive_and_wait();
+    for (int k = 0; k < ranks_; ++k) read(k, numbers_[static_cast<std::size_t>(k)]);
+    meet_.arrive_and_wait();
+  }
+
+  int ranks_;
+  std::barrier<> meet_;
+  std::vector<std::uint64_t> numbers_;
+  std::vector<std::string> texts_;
+};
+
+/// Each of `ranks` ranks' window build of `spec` (or the CaseError each threw).
+struct RankBuild {
+  std::optional<BuiltCase> built;
+  std::optional<std::string> error;
+};
+std::vector<RankBuild> build_on_ranks(const CaseSpec& spec, int ranks) {
+  ThreadRanks world(ranks);
+  std::vector<RankBuild> out(static_cast<std::size_t>(ranks));
+  std::vector<std::thread> threads;
+  for (int r = 0; r < ranks; ++r) {
+    threads.emplace_back([&, r] {
+      try {
+        out[static_cast<std::size_t>(r)].built = build_case_window(spec, world.of(r));
+      } catch (const CaseError& e) {
+        out[static_cast<std::size_t>(r)].error = e.what();
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  return out;
+}
+
+}  // namespace
+
+TEST(CaseWindow, TheRanksWindowsAreTheWholeCasesCutAtTheirSlabs) {
+  // A traction on the right edge, a box of initial velocity, probes on two sets.
+  CaseSpec spec = load_case(
+      kPlate, {"lattice.subdivisions=40", "lattice.boundary=consistent", "springs.model=central_area", "time.dt=auto"});
+  spec.loads.push_back({"T", "right", {}, Vec2{0.0, 2.0e5}, TimeFunction::constant(1.0), {}, {}});
+  spec.node_sets.push_back(
+      {"core", NodeSetSpec::Kind::circle, LatticeEdge::left, {}, {}, {0.2, 0.05}, 0.02, {}, {}, 0.0, 0.0, 0.0, {}});
+  spec.initial_velocities.push_back({"core", {0.0, -3.0}, {}});
+  spec.probes.push_back({"C", {0.21, 0.049}, "core", {}, {}, {}});
+  ASSERT_FALSE(window_build_refusal(spec));
+  const BuiltCase whole = build_case(spec);
+  for (const int ranks : {1, 2, 3, 5}) {
+    const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
+    std::uint64_t owned = 0;
+    for (int r = 0; r < ranks; ++r) {
+      SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks);
+      const RankBuild& mine = built[static_cast<std::size_t>(r)];
+      ASSERT_TRUE(mine.built) << mine.error.value_or("");
+      const BuiltCase& b = *mine.built;
+      ASSERT_TRUE(b.window);
+      const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
+      test::expect_same_model(b.setup.model, model_window(whole.setup.model, begin, end));
+      if (ranks > 1) EXPECT_LT(10 * b.setup.model.node_count(), 7 * whole.setup.model.node_count());
+      // dt, the counts and the probes are the whole case's.
+      EXPECT_TRUE(test::same_bits(b.dt_bound, whole.dt_bound));
+      EXPECT_TRUE(test::same_bits(b.setup.dt, whole.setup.dt));
+      EXPECT_EQ(b.steps, whole.steps);
+      EXPECT_EQ(b.counts.nodes, whole.counts.nodes);
+      EXPECT_EQ(b.counts.springs, whole.counts.springs);
+      ASSERT_EQ(b.probes.size(), whole.probes.size());
+      for (std::size_t p = 0; p < b.probes.size(); ++p) {
+        EXPECT_EQ(b.probes[p].node, whole.probes[p].node) << b.probes[p].name;
+        EXPECT_TRUE(test::same_bits(b.probes[p].position, whole.probes[p].position));
+      }
+      // Walls, loads and initial velocities hold the window's particles of the whole's.
+      const auto window_of = [&](const NodeSet& set) {
+        NodeSet in;
+        for (const NodeId n : set)
+          if (n >= begin && n < end) in.push_back(n - begin);
+        return in;
+      };
+      for (std::size_t w = 0; w < whole.setup.walls.size(); ++w) {
+        EXPECT_EQ(b.setup.walls[w].nodes, window_of(whole.setup.walls[w].nodes));
+        EXPECT_EQ(b.window->wall_particles[w], whole.setup.walls[w].nodes.size());
+      }
+      EXPECT_EQ(b.setup.initial_velocities[0].nodes, window_of(whole.setup.initial_velocities[0].nodes));
+      const NodalLoad& load = b.setup.loads[0];
+      const NodalLoad& whole_load = whole.setup.loads[0];
+      ASSERT_EQ(load.nodes, window_of(whole_load.nodes));
+      EXPECT_EQ(load.whole_count, whole_load.nodes.size());
+      for (std::size_t k = 0; k < load.nodes.size(); ++k) {
+        if (load.whole_place[k] == NodalLoad::kNotOwned) continue;
+        // Its place in the whole load: the same particle, the same traction weight.
+        EXPECT_EQ(whole_load.nodes[load.whole_place[k]], load.nodes[k] + begin);
+        EXPECT_TRUE(test::same_bits(whole_load.weight[load.whole_place[k]], load.weight[k]));
+        ++owned;
+      }
+    }
+    EXPECT_EQ(owned, whole.setup.loads[0].nodes.size()) << "each load particle owned by one rank";
+  }
+}
+
+TEST(CaseWindow, BadInputOneRankFindsIsRefusedOnEveryRankWithItsMessage) {
+  // Two walls prescribing uy of the bottom-left corner: only the lowest rank's window holds it.
+  CaseSpec spec = load_case(kPlate, {"lattice.subdivisions=40"});
+  spec.walls.push_back({"floor", "bottom", std::nullopt, TimeFunction::constant(0.0), {}, {}});
+  const std::vector<RankBuild> built = build_on_ranks(spec, 3);
+  for (const RankBuild& r : built) {
+    ASSERT_TRUE(r.error);
+    EXPECT_NE(r.error->find("walls 'AB' and 'floor' both prescribe uy of the particle at (0, 0) m"), std::string::npos)
+        << *r.error;
+  }
+  // A node set no rank's window holds a particle of.
+  CaseSpec empty = load_case(kPlate, {"lattice.subdivisions=40"});
+  empty.node_sets.push_back(
+      {"nowhere", NodeSetSpec::Kind::circle, LatticeEdge::left, {}, {}, {0.2, 0.05}, 1e-6, {}, {}, 0.0, 0.0, 0.0, {}});
+  empty.probes.push_back({"N", {0.2, 0.05}, "nowhere", {}, {}, {}});
+  for (const RankBuild& r : build_on_ranks(empty, 3)) {
+    ASSERT_TRUE(r.error);
+    EXPECT_NE(r.error->find("node set 'nowhere' holds no lattice node"), std::string::npos) << *r.error;
+  }
+}
