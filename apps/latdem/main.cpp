@@ -479,17 +479,14 @@ int main(int argc, char** argv) {
           const auto over = world_reductions(session.rank(), session.size());
           std::vector<std::string> passed_over;  // by the rank that went furthest back
           for (;;) {
-            std::optional<std::string> failure;
-            try {
-              loaded = latdem::io::load_newest_checkpoint(resume_dir, resolved_hash, reading);
-            } catch (const std::runtime_error& e) {
-              failure = e.what();
-            }
-            // The lowest failing rank's reason, on every rank.
-            const auto failing =
-                static_cast<int>(over.min(static_cast<std::uint64_t>(failure ? session.rank() : session.size())));
-            if (failing < session.size())
-              throw latdem::io::CaseError(resume_dir, "", over.broadcast(failure.value_or(""), failing));
+            // A rank that finds no usable checkpoint: every rank gives its reason.
+            latdem::io::agreed_over_ranks(over, [&] {
+              try {
+                loaded = latdem::io::load_newest_checkpoint(resume_dir, resolved_hash, reading);
+              } catch (const std::runtime_error& e) {
+                throw latdem::io::CaseError(resume_dir, "", e.what());
+              }
+            });
             const auto steps = static_cast<std::uint64_t>(loaded->checkpoint.simulation.steps);
             const std::uint64_t oldest = over.min(steps);
             if (session.all(steps == oldest)) {

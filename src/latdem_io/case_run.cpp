@@ -4,7 +4,6 @@
 #include <omp.h>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <optional>
 
 #include "latdem/dem/spring_forces.hpp"
@@ -88,7 +87,7 @@ void check_bounded(Simulation& sim, double length_scale, const fs::path& dir, Sn
   if (domain != nullptr && !domain->any(astray != end)) return;
   if (domain == nullptr && astray == end) return;
   std::uint64_t n = astray;
-  // The particle's values, from the rank that holds it (the others give all ones, which no value's bits are).
+  // The particle's values, from the rank that holds it.
   std::array<double, 6> values{};
   if (domain != nullptr) {
     n = domain->min(astray != end ? astray : ~0ull);
@@ -96,12 +95,8 @@ void check_bounded(Simulation& sim, double length_scale, const fs::path& dir, Sn
     const std::size_t local = mine ? n - offset : 0;
     const Vec2 x = sim.model().reference_position[local];
     const std::array<double, 6> own = {x.x, x.y, u[local].x, u[local].y, v[local].x, v[local].y};
-    for (std::size_t k = 0; k < 6; ++k) {
-      std::uint64_t bits = ~0ull;
-      if (mine) std::memcpy(&bits, &own[k], sizeof bits);
-      bits = domain->min(bits);
-      std::memcpy(&values[k], &bits, sizeof bits);
-    }
+    const auto min = [&](std::uint64_t bits) { return domain->min(bits); };
+    for (std::size_t k = 0; k < 6; ++k) values[k] = from_holder(min, mine, own[k]);
   } else {
     const Vec2 x = sim.model().reference_position[n];
     values = {x.x, x.y, u[n].x, u[n].y, v[n].x, v[n].y};
@@ -258,28 +253,10 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
   Records& r = *records_;
   if (resume_ != nullptr) {
     const DriverState& saved = resume_->driver;
-    if (built_.window) {
-      // This rank's window of the checkpoint's state.
-      const SimulationState& whole = resume_->simulation;
-      if (!whole.broken.empty() || !whole.peak_elongation.empty())
-        throw std::logic_error("a window holds no broken springs (window_build_refusal)");
-      if (built_.window->node_begin < resume_->state_node_begin)
-        throw std::runtime_error("checkpoint: its state does not hold this rank's window");
-      const std::size_t begin = built_.window->node_begin - resume_->state_node_begin;
-      const std::size_t end = begin + sim_.model().node_count();
-      if (whole.u.size() < end) throw std::runtime_error("checkpoint: its state does not hold this rank's window");
-      const auto cut = [&](const std::vector<Vec2>& all) {
-        return std::vector<Vec2>(all.begin() + static_cast<std::ptrdiff_t>(begin),
-                                 all.begin() + static_cast<std::ptrdiff_t>(end));
-      };
-      SimulationState mine = whole;
-      mine.u = cut(whole.u);
-      mine.v = cut(whole.v);
-      mine.f = cut(whole.f);
-      sim_.restore(mine);
-    } else {
-      sim_.restore(resume_->simulation);
-    }
+    // A window's rank read its window's particles alone (CheckpointReading); restore() checks the sizes.
+    if (resume_->state_node_begin != (built_.window ? built_.window->node_begin : 0))
+      throw std::runtime_error("checkpoint: its state does not start at this rank's window");
+    sim_.restore(resume_->simulation);
     if (domain_) domain_->complete_watched(sim_.displacement());
     r.averages.restore(saved);
     if (keep_history_) {

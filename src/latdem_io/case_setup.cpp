@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <unistd.h>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #include "latdem/dem/model_window.hpp"
@@ -520,15 +519,10 @@ std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
   return std::nullopt;
 }
 
-namespace {
-
-/// Runs `build` on every rank; if it throws a CaseError on any, every rank
-/// throws the lowest such rank's.
-template <typename Build>
-void agreed(const RankReductions& over, Build&& build) {
+void agreed_over_ranks(const RankReductions& over, const std::function<void()>& work) {
   std::optional<CaseError> error;
   try {
-    build();
+    work();
   } catch (const CaseError& e) {
     error = e;
   }
@@ -541,11 +535,11 @@ void agreed(const RankReductions& over, Build&& build) {
   throw CaseError(where, key, message);
 }
 
+namespace {
+
 /// A double's bits as an integer: of the same order for non-negative doubles.
 std::uint64_t ordered_bits(double d) {
-  std::uint64_t bits = 0;
-  std::memcpy(&bits, &d, sizeof bits);
-  return bits;
+  return std::bit_cast<std::uint64_t>(d);
 }
 
 }  // namespace
@@ -557,7 +551,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   LatticeGeometry geometry;
   std::size_t g0 = 0, g1 = 0;         // this rank's bands
   NodeId own_begin = 0, own_end = 0;  // its particles, in the window's ids
-  agreed(over, [&] {
+  agreed_over_ranks(over, [&] {
     geometry = case_hex_geometry(spec);
     const int rows_per_band = rows_per_band_for(geometry.rows, static_cast<std::size_t>(spec.bands.value_or(0)));
     window.whole_schedule = band_schedule_of_rows(geometry, rows_per_band, 0, geometry.rows);
@@ -618,14 +612,14 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     setup.walls.push_back({w.name, used(w.nodes, w.nodes_origin), w.ux, w.uy});
     window.wall_particles.push_back(whole_size(setup.walls.back().nodes));
   }
-  agreed(over, [&] { refuse_shared_wall_components(setup.walls, spec, lat); });
+  agreed_over_ranks(over, [&] { refuse_shared_wall_components(setup.walls, spec, lat); });
   for (const InitialVelocitySpec& v : spec.initial_velocities)
     setup.initial_velocities.push_back({used(v.nodes, v.nodes_origin), v.velocity});
   for (const LoadSpec& l : spec.loads) {
     NodalLoad load{l.name, used(l.nodes, l.nodes_origin), l.traction ? *l.traction : l.force_per_node, l.factor, {}, {},
                    0};
     if (l.traction) {
-      agreed(over, [&] {
+      agreed_over_ranks(over, [&] {
         load.weight = traction_weights(lat, load.nodes, spec.thickness, l.nodes, l.nodes_origin, {own_begin, own_end});
       });
     }
@@ -654,17 +648,10 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     built.probes.push_back({p.name, node, {}});
   }
   for (Probe& p : built.probes) {
-    // Every rank learns the probe's position from the rank that holds it:
-    // the others give all ones, which no coordinate's bits are.
+    // Every rank learns the probe's position from the rank that holds it.
     const bool holds = p.node >= window.node_begin + own_begin && p.node < window.node_begin + own_end;
     const Vec2 x = holds ? lat.position[p.node - window.node_begin] : Vec2{};
-    const auto from_holder = [&](double v) {
-      const std::uint64_t bits = over.min(holds ? ordered_bits(v) : ~0ull);
-      double d = 0.0;
-      std::memcpy(&d, &bits, sizeof d);
-      return d;
-    };
-    p.position = {from_holder(x.x), from_holder(x.y)};
+    p.position = {from_holder(over.min, holds, x.x), from_holder(over.min, holds, x.y)};
   }
 
   // The whole lattice's bound: the largest of the ranks' own particles' terms, exactly.

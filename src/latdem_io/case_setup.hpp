@@ -3,6 +3,7 @@
 // sets, the DEM model, walls, loads, probes and the time step. Problems that
 // need the lattice to see (an empty node set, a dt above the stability bound,
 // a lattice too big for memory) are reported here, still as CaseError.
+#include <bit>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -71,6 +72,19 @@ struct RankReductions {
   /// The text `root` has, on every rank.
   std::function<std::string(const std::string&, int root)> broadcast;
 };
+
+/// Runs `work` on every rank; if it throws a CaseError on any, every rank
+/// throws the lowest such rank's (a rank that finds bad input the others do
+/// not see, and they, refuse it alike). Every rank calls it at the same point.
+void agreed_over_ranks(const RankReductions& over, const std::function<void()>& work);
+
+/// The value of the one rank that `holds` it, on every rank, bit for bit
+/// (NaN and -0 too): the others give all ones, which no value's bits are,
+/// and `min` (a minimum over the ranks of 64-bit integers) keeps the holder's.
+template <typename Min>
+double from_holder(Min&& min, bool holds, double value) {
+  return std::bit_cast<double>(min(holds ? std::bit_cast<std::uint64_t>(value) : ~std::uint64_t{0}));
+}
 
 /// The case as this rank of `over_ranks` holds it: the rows of its slab of
 /// the bands and one row of each neighbour's, built alone, never the whole

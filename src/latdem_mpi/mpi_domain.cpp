@@ -99,11 +99,7 @@ MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeI
 
 MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& window, const BandSchedule& whole, NodeId window_begin,
                      std::vector<NodeId> watched)
-    : comm_(comm),
-      holds_whole_(false),
-      node_offset_(window_begin),
-      watched_(std::move(watched)),
-      watched_u_(watched_.size()) {
+    : comm_(comm), node_offset_(window_begin), watched_(std::move(watched)), watched_u_(watched_.size()) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &size_);
   if (whole.empty() || window.schedule.bands() != whole.bands())
@@ -363,7 +359,7 @@ void MpiDomain::finish_halo() {
 }
 
 void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
-                              std::span<double> load_work_terms, std::span<Vec2> u) {
+                              std::span<double> load_work_terms, std::span<const Vec2> u) {
   const double start = MPI_Wtime();
   // What rank r owns, in the order it is packed: its bands' inside slots,
   // its crossing slots (the boundary above each of its bands but the last

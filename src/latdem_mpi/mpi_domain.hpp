@@ -50,7 +50,6 @@ class MpiDomain : public StepDomain {
   [[nodiscard]] std::pair<std::size_t, std::size_t> owned_springs(int rank) const override {
     return {spring_begin_of(rank), spring_begin_of(rank + 1)};
   }
-  [[nodiscard]] bool holds_whole() const override { return holds_whole_; }
   [[nodiscard]] NodeId node_offset() const override { return node_offset_; }
   [[nodiscard]] std::size_t spring_offset() const override { return spring_offset_; }
   [[nodiscard]] Vec2 watched_displacement(std::size_t k) const override { return watched_u_[k]; }
@@ -74,7 +73,7 @@ class MpiDomain : public StepDomain {
   void progress() override;
   void finish_halo() override;
   void complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
-                     std::span<double> load_work_terms, std::span<Vec2> u) override;
+                     std::span<double> load_work_terms, std::span<const Vec2> u) override;
 
   /// Bytes and messages this rank sends per step in the halo (u and v of
   /// its halo particles, to each neighbour), and the doubles it gives the
@@ -106,7 +105,6 @@ class MpiDomain : public StepDomain {
   std::vector<NodeId> node_begin_;  ///< the schedule's
   std::vector<std::size_t> spring_begin_;
   BoundaryHalo below_, above_;  ///< of this rank's lower and upper boundaries, in its own ids
-  bool holds_whole_ = true;
   NodeId node_offset_ = 0;
   std::size_t spring_offset_ = 0;
   std::vector<NodeId> watched_;

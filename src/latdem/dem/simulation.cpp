@@ -336,12 +336,7 @@ Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool aft
     domain_->exchange_element_halo(u_);
     const auto [begin, end] = own_nodes();
     internal_forces_->compute_part(u_, f_, domain_->elements(), begin, end, want_energy ? &energy_terms_ : nullptr);
-    if (want_energy) {
-      elastic_energy_ = 0.5 * domain_->ordered_sum([&](double twice) {
-        for (const double term : energy_terms_) twice += term;
-        return twice;
-      });
-    }
+    if (want_energy) elastic_energy_ = element_energy_over_ranks();
   } else if (internal_forces_) {
     const double energy = internal_forces_->compute(u_, f_, want_energy);
     if (want_energy) elastic_energy_ = energy;
@@ -538,6 +533,13 @@ double Simulation::elastic_energy() {
   return elastic_energy_;
 }
 
+double Simulation::element_energy_over_ranks() const {
+  return 0.5 * domain_->ordered_sum([&](double twice) {
+    for (const double term : energy_terms_) twice += term;
+    return twice;
+  });
+}
+
 double Simulation::distributed_elastic_energy() {
   // As one process sums it (lattice_elastic_energy): the springs, then the
   // area terms, then the couplings, each a running sum through the ranks'
@@ -547,10 +549,7 @@ double Simulation::distributed_elastic_energy() {
     std::vector<Vec2> scratch(u_.size());
     const auto [begin, end] = own_nodes();
     internal_forces_->compute_part(u_, scratch, domain_->elements(), begin, end, &energy_terms_);
-    return 0.5 * domain_->ordered_sum([&](double twice) {
-      for (const double term : energy_terms_) twice += term;
-      return twice;
-    });
+    return element_energy_over_ranks();
   }
   const auto [e0, e1] = own_springs();
   double energy = domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {

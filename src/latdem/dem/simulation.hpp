@@ -176,6 +176,8 @@ class Simulation {
   [[nodiscard]] std::pair<std::size_t, std::size_t> own_springs() const;
   /// Over MPI ranks: the elastic energy summed in one process's order from each rank's own terms.
   [[nodiscard]] double distributed_elastic_energy();
+  /// The FEM over MPI ranks: half the sum of energy_terms_ (this rank's elements'), through the ranks in turn.
+  [[nodiscard]] double element_energy_over_ranks() const;
   /// Over MPI ranks (the FEM): the band reactions from each rank's wall particles' forces.
   void owned_reactions();
   [[nodiscard]] double wall_work(double t_before) const;

@@ -13,7 +13,7 @@
 // those crossings touch (the halo, exchanged after the edge bands' drift
 // while the interior forces are computed) and nothing else of theirs. Its
 // arrays have the size of the whole lattice, whose other processes' entries
-// it never reads, or (holds_whole() false) of its window alone: its slab and
+// it never reads, or of its window alone (model_window.hpp): its slab and
 // that halo, its particle 0 the whole lattice's node_offset().
 #include <cstdint>
 #include <functional>
@@ -38,8 +38,6 @@ class StepDomain {
   [[nodiscard]] virtual std::pair<NodeId, NodeId> owned_nodes(int rank) const = 0;
   /// The springs of those particles, [first, second) (springs are node-major).
   [[nodiscard]] virtual std::pair<std::size_t, std::size_t> owned_springs(int rank) const = 0;
-  /// Whether this process's arrays are the whole lattice's, or its window's.
-  [[nodiscard]] virtual bool holds_whole() const { return true; }
   /// The whole lattice's ids of this process's particle 0 and of its first
   /// own spring less its index here: its ids are the whole's less these.
   [[nodiscard]] virtual NodeId node_offset() const { return 0; }
@@ -104,7 +102,7 @@ class StepDomain {
   /// the processes; and gives every process the u of the watched particles
   /// (watched_displacement).
   virtual void complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
-                             std::span<double> load_work_terms, std::span<Vec2> u) = 0;
+                             std::span<double> load_work_terms, std::span<const Vec2> u) = 0;
 };
 
 }  // namespace latdem
