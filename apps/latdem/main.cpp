@@ -505,6 +505,8 @@ int main(int argc, char** argv) {
           }
 #endif
         }
+      } catch (const latdem::io::CaseError&) {
+        throw;  // the ranks' agreed refusal, already naming the folder
       } catch (const std::runtime_error& e) {
         throw latdem::io::CaseError(resume_dir, "", e.what());
       }

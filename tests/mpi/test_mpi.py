@@ -466,3 +466,11 @@ def test_windows_find_boxes_circles_initial_velocities_and_probes_as_one_process
     assert "each rank holds its window" in done.stdout
     assert json.loads((serial / "summary.json").read_text())["energy"]["kinetic"] > 0
     same_results(serial, tmp_path / "np3")
+
+
+def test_a_window_resume_without_a_checkpoint_is_refused_once_naming_the_folder_once(tmp_path):
+    run = tmp_path / "run"
+    latdem(["run", PLATE, "-q", "--out", run, "--set", "time.steps=100"], ranks=2)
+    done = latdem(["run", "--resume", run, "-q"], ranks=2, check=False)
+    assert done.returncode == 2
+    assert done.stderr.count(f"latdem: error: {run}: no usable checkpoint in {run / 'checkpoints'}") == 1, done.stderr
