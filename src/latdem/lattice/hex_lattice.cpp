@@ -80,6 +80,107 @@ double hexagon_area(double spacing) {
   return kRowPitch * spacing * spacing;
 }
 
+Vec2 hex_node_position(const LatticeGeometry& g, int row, int k) {
+  const double L = g.spacing;
+  const double x0 = row % 2 == 0 ? 0.0 : 0.5 * L;
+  return {x0 + k * L, row * kRowPitch * L};
+}
+
+std::uint64_t hex_row_node_begin(const LatticeGeometry& g, int row) {
+  return lattice_counts({g.length, g.height, g.spacing, g.subdivisions, row}).nodes;
+}
+
+std::uint64_t hex_row_spring_begin(const LatticeGeometry& g, int row) {
+  if (row == 0) return 0;
+  // The springs among rows [0, row) and the up-links of row - 1: those among
+  // rows [0, row + 1) less row's own horizontal ones.
+  if (row == g.rows) return lattice_counts(g).springs;
+  const std::uint64_t horizontal = static_cast<std::uint64_t>(nodes_in_row(row, g.subdivisions)) - 1;
+  return lattice_counts({g.length, g.height, g.spacing, g.subdivisions, row + 1}).springs - horizontal;
+}
+
+std::uint64_t hex_row_triangle_begin(const LatticeGeometry& g, int row) {
+  const auto nx = static_cast<std::uint64_t>(g.subdivisions);
+  return static_cast<std::uint64_t>(std::min(row, g.rows - 1)) * (2 * nx - 1);
+}
+
+namespace {
+
+/// The last row whose `begin` is at most `id`: begin is ascending in the row.
+template <class Begin>
+int last_row_at_or_below(const LatticeGeometry& g, std::uint64_t id, Begin begin) {
+  int lo = 0, hi = g.rows - 1;
+  while (lo < hi) {
+    const int mid = lo + (hi - lo + 1) / 2;
+    if (begin(mid) <= id) {
+      lo = mid;
+    } else {
+      hi = mid - 1;
+    }
+  }
+  return lo;
+}
+
+}  // namespace
+
+int hex_row_of_node(const LatticeGeometry& g, std::uint64_t node) {
+  if (node >= lattice_counts(g).nodes) throw std::invalid_argument("node " + std::to_string(node) + " is not in the lattice");
+  return last_row_at_or_below(g, node, [&](int row) { return hex_row_node_begin(g, row); });
+}
+
+int hex_row_of_spring(const LatticeGeometry& g, std::uint64_t spring) {
+  if (spring >= lattice_counts(g).springs)
+    throw std::invalid_argument("spring " + std::to_string(spring) + " is not in the lattice");
+  return last_row_at_or_below(g, spring, [&](int row) { return hex_row_spring_begin(g, row); });
+}
+
+Vec2 hex_node_position(const LatticeGeometry& g, std::uint64_t node) {
+  const int row = hex_row_of_node(g, node);
+  return hex_node_position(g, row, static_cast<int>(node - hex_row_node_begin(g, row)));
+}
+
+HexSpringEnds hex_spring_ends(const LatticeGeometry& g, std::uint64_t spring) {
+  const int row = hex_row_of_spring(g, spring);
+  const int n = nodes_in_row(row, g.subdivisions);
+  const bool up = row + 1 < g.rows, even = row % 2 == 0;
+  const int upper_n = up ? nodes_in_row(row + 1, g.subdivisions) : 0;
+  // Node k's springs in build_hex_lattice_rows' order: right, upper left, upper right.
+  const auto owned = [&](int k, int* to_row, int* to_k) {
+    int count = 0;
+    const auto add = [&](int r, int kk) {
+      to_row[count] = r;
+      to_k[count] = kk;
+      ++count;
+    };
+    if (k + 1 < n) add(row, k + 1);
+    if (up) {
+      const int left = even ? k - 1 : k, right = even ? k : k + 1;
+      if (left >= 0 && left < upper_n) add(row + 1, left);
+      if (right >= 0 && right < upper_n) add(row + 1, right);
+    }
+    return count;
+  };
+  // The springs nodes [0, k) of the row own: every node but the row's ends
+  // owns 3 with an upper row (an even row's first 2, its last 1; an odd
+  // row's last 2), 1 without (the last none).
+  const auto owned_before = [&](int k) -> std::uint64_t {
+    const auto kk = static_cast<std::uint64_t>(k);
+    if (!up) return std::min<std::uint64_t>(kk, static_cast<std::uint64_t>(n - 1));
+    if (!even) return 3 * kk;
+    return k == 0 ? 0 : 2 + 3 * (kk - 1);
+  };
+  const std::uint64_t offset = spring - hex_row_spring_begin(g, row);
+  int k = std::min(n - 1, static_cast<int>(offset / (up ? 3 : 1)));
+  while (k > 0 && owned_before(k) > offset) --k;
+  while (k + 1 < n && owned_before(k + 1) <= offset) ++k;
+  int to_row[3], to_k[3];
+  const int count = owned(k, to_row, to_k);
+  const auto s = static_cast<int>(offset - owned_before(k));
+  if (s >= count) throw std::logic_error("hex_spring_ends: no spring " + std::to_string(spring));
+  return {hex_row_node_begin(g, row) + static_cast<std::uint64_t>(k),
+          hex_row_node_begin(g, to_row[s]) + static_cast<std::uint64_t>(to_k[s])};
+}
+
 HexLattice build_hex_lattice(const LatticeGeometry& g) {
   return build_hex_lattice_rows(g, 0, g.rows);
 }
@@ -102,13 +203,10 @@ HexLattice build_hex_lattice_rows(const LatticeGeometry& g, int first_row, int e
 
   // Positions from the global row index alone: a range of rows has the
   // whole lattice's coordinates, bit for bit.
-  const double L = g.spacing;
   for (int row = first_row; row < end_row; ++row) {
     lat.row_start.push_back(static_cast<NodeId>(lat.position.size()));
-    const double x0 = row % 2 == 0 ? 0.0 : 0.5 * L;
-    const double y = row * kRowPitch * L;
     for (int k = 0; k < nodes_in_row(row, g.subdivisions); ++k) {
-      lat.position.push_back({x0 + k * L, y});
+      lat.position.push_back(hex_node_position(g, row, k));
       lat.row_of.push_back(row);
     }
   }

@@ -66,6 +66,29 @@ HexLattice build_hex_lattice(const LatticeGeometry& geometry);
 /// from 0 (the whole's node row_start[first_row] is node 0 here).
 HexLattice build_hex_lattice_rows(const LatticeGeometry& geometry, int first_row, int end_row);
 
+/// Where the whole lattice numbers row `row`'s things, without building
+/// anything: its first node, its first spring (springs are node-major, each
+/// node owning those to its right and upper neighbours) and the first
+/// triangle between it and the row above. `row` may be `geometry.rows`: the
+/// counts.
+std::uint64_t hex_row_node_begin(const LatticeGeometry& geometry, int row);
+std::uint64_t hex_row_spring_begin(const LatticeGeometry& geometry, int row);
+std::uint64_t hex_row_triangle_begin(const LatticeGeometry& geometry, int row);
+/// The row holding whole-lattice node `node`, or spring `spring` (its end i).
+int hex_row_of_node(const LatticeGeometry& geometry, std::uint64_t node);
+int hex_row_of_spring(const LatticeGeometry& geometry, std::uint64_t spring);
+
+/// Reference position of node k of a row, as build_hex_lattice_rows puts it (the same bits).
+Vec2 hex_node_position(const LatticeGeometry& geometry, int row, int k);
+Vec2 hex_node_position(const LatticeGeometry& geometry, std::uint64_t node);
+
+/// The two ends of whole-lattice spring `spring`, i < j, from the closed
+/// form alone: what a rank holding one window names another's spring by.
+struct HexSpringEnds {
+  std::uint64_t i = 0, j = 0;
+};
+HexSpringEnds hex_spring_ends(const LatticeGeometry& geometry, std::uint64_t spring);
+
 /// Area of one lattice triangle, sqrt(3)/4 * L^2 (m^2).
 double lattice_triangle_area(double spacing);
 /// Area of one hexagonal particle, sqrt(3)/2 * L^2 (m^2), the paper's A_i (Eq. 12).

@@ -1,6 +1,7 @@
 // The triangular lattice of docs/model.md section 1 and its node sets.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -178,4 +179,40 @@ TEST(NodeSets, AnArcPicksTheBoundaryNodesOnItsCircleWithinItsAngles) {
   EXPECT_EQ(boundary_nodes_on_arc(lat, centre, radius, 330.0, 340.0, 1e-9), (NodeSet{lat.row_start[1] - 1}));
   EXPECT_EQ(boundary_nodes_on_arc(lat, centre, radius, -30.0, 30.0, 1e-9).size(), 2u);
   EXPECT_EQ(boundary_nodes_on_arc(lat, centre, radius, -10.0, 350.0, 1e-9).size(), 4u);  // a full turn
+}
+
+// What a rank holding one window knows of the rest: the whole lattice's
+// numbering, from the geometry alone, is the built lattice's.
+TEST(HexLattice, TheClosedFormNumberingIsTheBuiltLatticesForEveryNodeSpringAndTriangle) {
+  for (const int nx : {2, 3, 6, 7}) {
+    for (const int rows : {2, 3, 5, 6}) {
+      LatticeGeometry g{1.0, 1.0, 1.0 / nx, nx, rows};
+      const HexLattice lat = build_hex_lattice(g);
+      for (int row = 0; row <= rows; ++row) {
+        EXPECT_EQ(hex_row_node_begin(g, row), lat.row_start[static_cast<std::size_t>(row)]);
+        // The first spring whose end i is in the row, the first triangle above it.
+        std::uint64_t spring = 0, triangle = 0;
+        while (spring < lat.spring_count() && lat.row_of[lat.spring_i[spring]] < row) ++spring;
+        while (triangle < lat.triangle_count() && lat.row_of[lat.triangle_nodes[3 * triangle]] < row &&
+               lat.row_of[lat.triangle_nodes[3 * triangle + 1]] < row)
+          ++triangle;
+        EXPECT_EQ(hex_row_spring_begin(g, row), spring) << nx << " " << rows << " row " << row;
+        EXPECT_EQ(hex_row_triangle_begin(g, row), triangle) << nx << " " << rows << " row " << row;
+      }
+      for (NodeId n = 0; n < lat.node_count(); ++n) {
+        EXPECT_EQ(hex_row_of_node(g, n), lat.row_of[n]);
+        const Vec2 x = hex_node_position(g, n);
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(x.x), std::bit_cast<std::uint64_t>(lat.position[n].x));
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(x.y), std::bit_cast<std::uint64_t>(lat.position[n].y));
+      }
+      for (SpringId e = 0; e < lat.spring_count(); ++e) {
+        const HexSpringEnds ends = hex_spring_ends(g, e);
+        EXPECT_EQ(ends.i, lat.spring_i[e]) << nx << " " << rows << " spring " << e;
+        EXPECT_EQ(ends.j, lat.spring_j[e]) << nx << " " << rows << " spring " << e;
+        EXPECT_EQ(hex_row_of_spring(g, e), lat.row_of[lat.spring_i[e]]);
+      }
+      EXPECT_THROW(hex_spring_ends(g, lat.spring_count()), std::invalid_argument);
+      EXPECT_THROW(hex_node_position(g, static_cast<std::uint64_t>(lat.node_count())), std::invalid_argument);
+    }
+  }
 }
