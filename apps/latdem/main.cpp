@@ -475,7 +475,8 @@ int main(int argc, char** argv) {
           // Each rank reads its window's particles alone; the ranks agree on
           // the checkpoint (one may find a piece the others do not read damaged).
           latdem::io::CheckpointReading reading{
-              {built.window->node_begin, built.window->node_begin + built.setup.model.node_count()}};
+              {built.window->node_begin, built.window->node_begin + built.setup.model.node_count()},
+              built.window->springs};
           const auto over = world_reductions(session.rank(), session.size());
           std::vector<std::string> passed_over;  // by the rank that went furthest back
           for (;;) {

@@ -33,6 +33,7 @@ add_library(latdem
   fracture/spring_strength.cpp
   fracture/fracture_energy.cpp
   fracture/crack_tracker.cpp
+  fracture/crack_neighbourhood.cpp
 )
 add_library(latdem::latdem ALIAS latdem)
 target_include_directories(latdem PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -10,6 +10,7 @@
 #include "latdem/dem/step_domain.hpp"
 #include "latdem/dem/triangle_stress.hpp"
 #include "latdem_io/atomic_file.hpp"
+#include "latdem_io/case_error.hpp"
 #include "latdem_io/case_names.hpp"
 #include "latdem_io/checkpoint.hpp"
 #include "latdem_io/crack_output.hpp"
@@ -211,7 +212,8 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
   if (fracture) {
     summary["energy"]["fracture"] = sim.fracture_energy();
     summary["fracture"] = fracture->summary(sim);
-    summary["fracture"]["cracks"] = write_crack_record(dir, built.lattice, sim, spec.material);
+    summary["fracture"]["cracks"] =
+        write_crack_record(dir, built.lattice, sim, spec.material, built.window.has_value());
   }
   return summary;
 }
@@ -250,6 +252,13 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
   observed_.reserve(2 * (built_.probes.size() + sim_.walls().size()));
   row_.reserve(columns_.size());
   const double a_eff = effective_area(built_.lattice.geometry.spacing, spec_.thickness);
+  const LatticeGeometry* window_plate = built_.window ? &built_.lattice.geometry : nullptr;
+  if (built_.window && domain_->any(!sim_.breaks().empty())) {
+    // Found before the ranks shared the work, by each on its window alone: no one log of them.
+    throw CaseError(spec_.source.string(), "",
+                    "springs break at t = 0, before the first step (a wall displaced from the start?): over MPI "
+                    "ranks that case runs on one process, or with its walls starting at rest");
+  }
   Records& r = *records_;
   if (resume_ != nullptr) {
     const DriverState& saved = resume_->driver;
@@ -269,11 +278,11 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
       start_snapshots();
       r.snapshots->restore(saved.snapshot_times, sim_.model().springs.size() > 0);
     }
-    if (sim_.has_rupture()) r.fracture.emplace(dir_, sim_, a_eff, saved);
+    if (sim_.has_rupture()) r.fracture.emplace(dir_, sim_, a_eff, saved, window_plate);
   } else {
     if (files) r.history.emplace(dir_ / "history.csv", columns_);
     if (snapshots) start_snapshots();
-    if (sim_.has_rupture()) r.fracture.emplace(dir_, sim_, a_eff);
+    if (sim_.has_rupture()) r.fracture.emplace(dir_, sim_, a_eff, window_plate);
     if (domain_) domain_->complete_watched(sim_.displacement());  // the probes' u at the start
     observe(sim_, built_, domain_.get(), observed_);
     r.averages.start(observed_);

@@ -325,6 +325,105 @@ void set_time_stepping(BuiltCase& built, const CaseSpec& spec) {
 
 }  // namespace
 
+namespace {
+
+/// Each spring's capacity R (and, softening, its critical elongation h_c)
+/// from fracture.*: spring e's strength is drawn for the whole lattice's
+/// spring first_spring + e, so a window's springs get the whole's; the
+/// calibrations read `lat`, which must hold every triangle of the springs
+/// [checked.first, checked.second). `weak_zones` scales the capacities
+/// before the softening takes them. Returns the strength a softening spring
+/// given G_F must stay below, the least over those springs (Pa; infinity
+/// where there is no such limit): refuse_strength_at_or_above checks it once
+/// the ranks agree on it.
+double set_fracture_capacities(LatticeModel& model, const HexLattice& lat, bool irregular, const CaseSpec& spec,
+                               const LatticeGeometry& geometry, std::uint64_t first_spring,
+                               std::pair<std::size_t, std::size_t> checked,
+                               const std::function<void(std::vector<double>&)>& weak_zones) {
+  std::vector<double>& capacity = model.springs.capacity;
+  capacity.resize(model.springs.size());
+  for (std::size_t e = 0; e < capacity.size(); ++e)
+    capacity[e] = spring_strength(spec.fracture.strength, first_spring + e);
+  const bool softening = spec.fracture.softening != Softening::none;
+  if (softening && (model.springs.has_shear() || !model.area.empty() || !model.couplings.empty())) {
+    throw CaseError(
+        spec.fracture.softening_origin.where, dotted_name(keys::softening),
+        fmt::format("softening springs are central springs alone: springs.model = \"{}\" has {} "
+                    "terms; use \"k1\" or \"k2\", or fracture.softening = \"none\"",
+                    spring_model_name(spec.spring_model), model.springs.has_shear() ? "shear" : "three-body"));
+  }
+  const auto break_energies = [&] {
+    // Cracks along the hex lattice's rows, or straight cracks in the mean elsewhere, take G_F.
+    const CrackCalibration calibration =
+        spec.lattice_kind == LatticeKind::hex ? CrackCalibration::lattice_rows : CrackCalibration::isotropic;
+    return spring_break_energies(calibration, *spec.fracture.fracture_energy, spec.thickness, geometry.spacing,
+                                 lat.position, lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
+  };
+  // Each spring's cross-section A_e for R = sigma_0 A_e: its own s d_e, d_e
+  // its dual edge (on a regular lattice's interior the paper's A_eff), or
+  // A_eff (Eqs. 25-27).
+  std::vector<double> section;
+  if (spec.fracture.fracture_energy && !softening) {
+    // R = sqrt(2 K e) times the spring's strength factor.
+    const std::vector<double> energy = break_energies();
+    const std::vector<double>& K = model.springs.stiffness_normal;
+    for (std::size_t e = 0; e < capacity.size(); ++e) capacity[e] *= capacity_for_break_energy(K[e], energy[e]);
+  } else if (spec.fracture.tensile) {
+    // R = K l f_t / E': the spring's strain h / l reaches f_t / E', the
+    // uniaxial strain at f_t along it, when its tension K h reaches R.
+    const double modulus = plane_stress_constants(spec.material).youngs_modulus;
+    const SpringArrays& springs = model.springs;
+    section.resize(capacity.size());
+    for (std::size_t e = 0; e < capacity.size(); ++e)
+      section[e] = springs.stiffness_normal[e] * springs.rest_length[e] / modulus;
+  } else if (irregular) {
+    section = dual_edge_lengths(lat.position, lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
+    for (double& a : section) a *= spec.thickness;
+  } else {
+    section.assign(capacity.size(), effective_area(geometry.spacing, spec.thickness));
+  }
+  if (!section.empty())
+    for (std::size_t e = 0; e < capacity.size(); ++e) capacity[e] *= section[e];
+  if (weak_zones) weak_zones(capacity);
+  double limit = std::numeric_limits<double>::infinity();  // Pa
+  if (softening) {
+    // From the peak R / K on, linearly to nothing at h_c (linear_softening.hpp).
+    const std::vector<double>& K = model.springs.stiffness_normal;
+    std::vector<double>& critical = model.springs.critical_elongation;
+    critical.resize(capacity.size());
+    if (spec.fracture.softening_length) {
+      for (std::size_t e = 0; e < capacity.size(); ++e)
+        critical[e] = capacity[e] / K[e] + *spec.fracture.softening_length;
+    } else {
+      // h_c = 2 e / R makes the spring dissipate e. A spring whose R is at or
+      // above sqrt(2 K e) cannot: it holds e before it softens at all. The
+      // given strength must stay below that; a drawn one above it breaks at
+      // once (h_c = R / K), taking R^2 / (2 K) > e.
+      const std::vector<double> energy = break_energies();
+      for (std::size_t e = 0; e < capacity.size(); ++e) {
+        if (e >= checked.first && e < checked.second)
+          limit = std::min(limit, capacity_for_break_energy(K[e], energy[e]) / section[e]);
+        critical[e] = capacity[e] > 0.0
+                          ? std::max(critical_elongation_for_energy(capacity[e], energy[e]), capacity[e] / K[e])
+                          : 0.0;  // a weak zone of factor 0: broken at the first tension
+      }
+    }
+  }
+  return limit;
+}
+
+void refuse_strength_at_or_above(const CaseSpec& spec, double limit) {
+  if (spec.fracture.strength.mean < limit) return;
+  throw CaseError(spec.fracture.origin.where,
+                  dotted_name(spec.fracture.tensile ? keys::tensile_strength : keys::strength),
+                  fmt::format("must be below {:.4g} Pa with fracture.softening = \"linear\" and this "
+                              "fracture_energy, got {:.4g} Pa: a spring that strong holds its share of G_F "
+                              "before it starts to soften (lower the strength or raise the fracture energy)",
+                              limit, spec.fracture.strength.mean));
+}
+
+}  // namespace
+
 BuiltCase build_case(const CaseSpec& spec) {
   BuiltCase built;
   LatticeGeometry geometry;
@@ -372,87 +471,18 @@ BuiltCase build_case(const CaseSpec& spec) {
   }
 
   if (spec.fracture.enabled) {
-    std::vector<double>& capacity = setup.model.springs.capacity;
-    capacity = spring_strengths(spec.fracture.strength, lat.spring_count());
-    const bool softening = spec.fracture.softening != Softening::none;
-    if (softening && (setup.model.springs.has_shear() || !setup.model.area.empty() || !setup.model.couplings.empty())) {
-      throw CaseError(
-          spec.fracture.softening_origin.where, dotted_name(keys::softening),
-          fmt::format("softening springs are central springs alone: springs.model = \"{}\" has {} "
-                      "terms; use \"k1\" or \"k2\", or fracture.softening = \"none\"",
-                      spring_model_name(spec.spring_model), setup.model.springs.has_shear() ? "shear" : "three-body"));
-    }
-    const auto break_energies = [&] {
-      // Cracks along the hex lattice's rows, or straight cracks in the mean elsewhere, take G_F.
-      const CrackCalibration calibration =
-          spec.lattice_kind == LatticeKind::hex ? CrackCalibration::lattice_rows : CrackCalibration::isotropic;
-      return spring_break_energies(calibration, *spec.fracture.fracture_energy, spec.thickness, geometry.spacing,
-                                   lat.position, lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
-    };
-    // Each spring's cross-section A_e for R = sigma_0 A_e: its own s d_e, d_e
-    // its dual edge (on a regular lattice's interior the paper's A_eff), or
-    // A_eff (Eqs. 25-27).
-    std::vector<double> section;
-    if (spec.fracture.fracture_energy && !softening) {
-      // R = sqrt(2 K e) times the spring's strength factor.
-      const std::vector<double> energy = break_energies();
-      const std::vector<double>& K = setup.model.springs.stiffness_normal;
-      for (std::size_t e = 0; e < capacity.size(); ++e) capacity[e] *= capacity_for_break_energy(K[e], energy[e]);
-    } else if (spec.fracture.tensile) {
-      // R = K l f_t / E': the spring's strain h / l reaches f_t / E', the
-      // uniaxial strain at f_t along it, when its tension K h reaches R.
-      const double modulus = plane_stress_constants(spec.material).youngs_modulus;
-      const SpringArrays& springs = setup.model.springs;
-      section.resize(capacity.size());
-      for (std::size_t e = 0; e < capacity.size(); ++e)
-        section[e] = springs.stiffness_normal[e] * springs.rest_length[e] / modulus;
-    } else if (irregular) {
-      section = dual_edge_lengths(lat.position, lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
-      for (double& a : section) a *= spec.thickness;
-    } else {
-      section.assign(capacity.size(), effective_area(geometry.spacing, spec.thickness));
-    }
-    if (!section.empty())
-      for (std::size_t e = 0; e < capacity.size(); ++e) capacity[e] *= section[e];
-    // A weak zone scales the capacity inside it.
-    for (const DefectSpec& d : spec.defects) {
-      if (d.kind != DefectSpec::Kind::weak_zone) continue;
-      const auto inside =
-          d.box ? springs_in_box(lat, d.box_min, d.box_max) : springs_in_circle(lat, d.centre, d.radius);
-      if (inside.empty()) throw CaseError(d.origin.where, d.origin.key, "the weak zone holds no spring");
-      for (SpringId e : inside) capacity[e] *= d.factor;
-    }
-    if (softening) {
-      // From the peak R / K on, linearly to nothing at h_c (linear_softening.hpp).
-      const std::vector<double>& K = setup.model.springs.stiffness_normal;
-      std::vector<double>& critical = setup.model.springs.critical_elongation;
-      critical.resize(capacity.size());
-      if (spec.fracture.softening_length) {
-        for (std::size_t e = 0; e < capacity.size(); ++e)
-          critical[e] = capacity[e] / K[e] + *spec.fracture.softening_length;
-      } else {
-        // h_c = 2 e / R makes the spring dissipate e. A spring whose R is at or
-        // above sqrt(2 K e) cannot: it holds e before it softens at all. The
-        // given strength must stay below that; a drawn one above it breaks at
-        // once (h_c = R / K), taking R^2 / (2 K) > e.
-        const std::vector<double> energy = break_energies();
-        double limit = std::numeric_limits<double>::infinity();  // Pa
-        for (std::size_t e = 0; e < capacity.size(); ++e) {
-          limit = std::min(limit, capacity_for_break_energy(K[e], energy[e]) / section[e]);
-          critical[e] = capacity[e] > 0.0
-                            ? std::max(critical_elongation_for_energy(capacity[e], energy[e]), capacity[e] / K[e])
-                            : 0.0;  // a weak zone of factor 0: broken at the first tension
-        }
-        if (!(spec.fracture.strength.mean < limit)) {
-          throw CaseError(spec.fracture.origin.where,
-                          dotted_name(spec.fracture.tensile ? keys::tensile_strength : keys::strength),
-                          fmt::format("must be below {:.4g} Pa with fracture.softening = \"linear\" and this "
-                                      "fracture_energy, got {:.4g} Pa: a spring that strong holds its share of G_F "
-                                      "before it starts to soften (lower the strength or raise the fracture energy)",
-                                      limit, spec.fracture.strength.mean));
-        }
+    const auto weak_zones = [&](std::vector<double>& capacity) {
+      // A weak zone scales the capacity inside it.
+      for (const DefectSpec& d : spec.defects) {
+        if (d.kind != DefectSpec::Kind::weak_zone) continue;
+        const auto inside =
+            d.box ? springs_in_box(lat, d.box_min, d.box_max) : springs_in_circle(lat, d.centre, d.radius);
+        if (inside.empty()) throw CaseError(d.origin.where, d.origin.key, "the weak zone holds no spring");
+        for (SpringId e : inside) capacity[e] *= d.factor;
       }
-    }
+    };
+    refuse_strength_at_or_above(spec, set_fracture_capacities(setup.model, lat, irregular.has_value(), spec, geometry,
+                                                              0, {0, setup.model.springs.size()}, weak_zones));
   }
   for (const DefectSpec& d : spec.defects) {
     if (d.kind != DefectSpec::Kind::slit) continue;
@@ -502,7 +532,10 @@ std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
   if (spec.solver != Solver::dem) return "the FEM";
   if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
   if (!spec.defects.empty()) return "defects";
-  if (spec.fracture.enabled) return "fracture";
+  // A break releases its triangles' couplings, measured where the
+  // triangle's lowest particle is: the ranks would need one list of them.
+  if (spec.fracture.enabled && spec.spring_model == SpringModel::triangle_springs)
+    return "fracture with springs.model = \"triangle_springs\"";
   // Node sets found on the boundary would find the window's cut rows too.
   std::vector<std::string> used;
   for (const WallSpec& w : spec.walls) used.push_back(w.nodes);
@@ -551,6 +584,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   LatticeGeometry geometry;
   std::size_t g0 = 0, g1 = 0;         // this rank's bands
   NodeId own_begin = 0, own_end = 0;  // its particles, in the window's ids
+  double softening_limit = std::numeric_limits<double>::infinity();
   agreed_over_ranks(over, [&] {
     geometry = case_hex_geometry(spec);
     const int rows_per_band = rows_per_band_for(geometry.rows, static_cast<std::size_t>(spec.bands.value_or(0)));
@@ -574,11 +608,31 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     require_memory_for(LatticeCounts{rows.node_count(), rows.spring_count(), rows.triangle_count()}, spec);
     const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary,
                                       static_cast<std::size_t>(spec.bands.value_or(0))};
+    LatticeModel model;
     try {
-      const LatticeModel model = build_lattice_model(rows, spec.material, options);
-      built.setup.model = model_window(model, rows.row_start[first - built_first], rows.row_start[end - built_first]);
+      model = build_lattice_model(rows, spec.material, options);
     } catch (const std::invalid_argument& e) {
       throw CaseError(spec.spring_origin.where, dotted_name(keys::model), e.what());
+    }
+    // The rows built number their springs as the whole lattice does, less
+    // the springs below them: all but the top guard row's, which no window
+    // spring is.
+    const std::uint64_t built_spring_begin = hex_row_spring_begin(geometry, built_first);
+    if (spec.fracture.enabled) {
+      const auto own_spring = [&](int row) { return hex_row_spring_begin(geometry, row) - built_spring_begin; };
+      softening_limit = set_fracture_capacities(model, rows, false, spec, geometry, built_spring_begin,
+                                                {own_spring(first_rows[g0]), own_spring(first_rows[g1])}, {});
+    }
+    ModelWindow kept;
+    built.setup.model =
+        model_window(model, rows.row_start[first - built_first], rows.row_start[end - built_first], &kept);
+    for (const SpringId e : kept.springs) {
+      const std::uint64_t whole = built_spring_begin + e;
+      if (window.springs.empty() || window.springs.back().second != whole) {
+        window.springs.emplace_back(whole, whole + 1);
+      } else {
+        ++window.springs.back().second;
+      }
     }
     built.lattice = build_hex_lattice_rows(geometry, first, end);
     window.node_begin = first == 0
@@ -591,6 +645,8 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     if (auto notice = spring_model_notice(spec.spring_model, spec.material))
       built.notices.push_back(std::move(*notice));
   });
+  // The least over the whole lattice's springs: the least of the ranks' own.
+  refuse_strength_at_or_above(spec, std::bit_cast<double>(over.min(ordered_bits(softening_limit))));
   const HexLattice& lat = built.lattice;
   add_edge_node_sets(built);
   for (const auto& set : spec.node_sets) built.node_sets[set.name] = resolve_node_set(lat, set);

@@ -26,6 +26,10 @@ struct CaseWindow {
   NodeId node_begin = 0;                      ///< the whole lattice's id of the window's particle 0
   BandSchedule whole_schedule;                ///< the whole lattice's bands, in its ids
   std::vector<std::uint64_t> wall_particles;  ///< each wall's particles in the whole lattice
+  /// The whole lattice's ids of the window's springs, in ranges [first,
+  /// second) in the window's order: its springs from the row below its slab
+  /// to its slab's top row are one range, its top row's ones each.
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> springs;
 };
 
 struct BuiltCase {
@@ -58,7 +62,8 @@ BuiltCase build_case(const CaseSpec& spec);
 
 /// Why `spec` cannot be built a window per MPI rank (build_case_window), or
 /// nothing when it can: so far the DEM on the rectangular hex plate, without
-/// defects or fracture, its node sets edges, boxes, circles or all.
+/// defects, breaking or not (but not triangle_springs breaking), its node
+/// sets edges, boxes, circles or all.
 std::optional<std::string> window_build_refusal(const CaseSpec& spec);
 
 /// What the window build asks of the ranks: every rank calls each at the same points.

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 namespace latdem::io {
 namespace {
@@ -281,15 +282,55 @@ fs::path piece_path(const fs::path& dir, std::int64_t steps, std::uint32_t rank)
   return dir / fmt::format("checkpoint-{:012d}.rank-{:05d}.lcp", steps, rank);
 }
 
+/// The springs a reading asks for: its ranges, or every spring's.
+std::vector<std::pair<std::uint64_t, std::uint64_t>> springs_asked(const CheckpointReading& reading,
+                                                                   std::uint64_t springs) {
+  if (reading.springs.empty()) return {{0, springs}};
+  for (const auto& [first, end] : reading.springs)
+    if (first > end || end > springs) throw std::runtime_error("it holds none of the springs asked for");
+  return reading.springs;
+}
+
+/// Copies what a part of the whole's springs [e0, e1) holds of the springs
+/// asked for into their places in `out` (of the ranges' total size).
+template <class T>
+void copy_asked(const std::vector<T>& part, std::uint64_t e0,
+                const std::vector<std::pair<std::uint64_t, std::uint64_t>>& asked, std::vector<T>& out) {
+  const std::uint64_t e1 = e0 + part.size();
+  std::size_t place = 0;
+  for (const auto& [first, end] : asked) {
+    const std::uint64_t from = std::max(first, e0), to = std::min(end, e1);
+    if (from < to)
+      std::copy(part.begin() + static_cast<std::ptrdiff_t>(from - e0),
+                part.begin() + static_cast<std::ptrdiff_t>(to - e0),
+                out.begin() + static_cast<std::ptrdiff_t>(place + (from - first)));
+    place += end - first;
+  }
+}
+
+std::size_t asked_count(const std::vector<std::pair<std::uint64_t, std::uint64_t>>& asked) {
+  std::size_t n = 0;
+  for (const auto& [first, end] : asked) n += end - first;
+  return n;
+}
+
+bool asks_any_of(const std::vector<std::pair<std::uint64_t, std::uint64_t>>& asked, std::uint64_t e0,
+                 std::uint64_t e1) {
+  for (const auto& [first, end] : asked)
+    if (first < e1 && e0 < end) return true;
+  return false;
+}
+
 /// Puts the pieces of checkpoint `main` (in `dir`) into its simulation
-/// state: their particles' u, v, f in [nodes.first, nodes.second), and every
-/// spring's flags. Pieces holding none of those particles and no springs'
-/// state are only looked for.
-void read_pieces(const fs::path& dir, Checkpoint& c, std::pair<std::uint64_t, std::uint64_t> nodes) {
+/// state: their particles' u, v, f in [nodes.first, nodes.second), and the
+/// flags of the springs asked for. Pieces holding none of those are only
+/// looked for.
+void read_pieces(const fs::path& dir, Checkpoint& c, const CheckpointReading& reading) {
   const auto ranks = static_cast<std::uint32_t>(c.piece_node_begin.size() - 1);
   SimulationState& s = c.simulation;
-  const std::size_t springs = c.piece_spring_begin.back();
-  const std::size_t a = nodes.first, b = std::min<std::size_t>(nodes.second, c.piece_node_begin.back());
+  const auto asked = springs_asked(reading, c.piece_spring_begin.back());
+  const std::size_t springs = asked_count(asked);
+  const std::size_t a = reading.nodes.first, b = std::min<std::size_t>(reading.nodes.second, c.piece_node_begin.back());
   if (a >= b) throw std::runtime_error("it holds none of the particles asked for");
   c.state_node_begin = a;
   s.u.resize(b - a);
@@ -303,7 +344,7 @@ void read_pieces(const fs::path& dir, Checkpoint& c, std::pair<std::uint64_t, st
     const fs::path file = piece_path(dir, s.steps, r);
     const std::size_t n0 = c.piece_node_begin[r], n1 = c.piece_node_begin[r + 1];
     const std::size_t e0 = c.piece_spring_begin[r], e1 = c.piece_spring_begin[r + 1];
-    if ((n1 <= a || n0 >= b) && e1 == e0) continue;
+    if ((n1 <= a || n0 >= b) && !asks_any_of(asked, e0, e1)) continue;
     std::ifstream in(file, std::ios::binary);
     if (!in) throw std::runtime_error(fmt::format("its piece {} is missing", file.filename().string()));
     const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -331,12 +372,11 @@ void read_pieces(const fs::path& dir, Checkpoint& c, std::pair<std::uint64_t, st
     // Every rank has rupture or none does; likewise softening.
     if (!p->broken.empty()) {
       s.broken.resize(springs);
-      std::copy(p->broken.begin(), p->broken.end(), s.broken.begin() + static_cast<std::ptrdiff_t>(e0));
+      copy_asked(p->broken, e0, asked, s.broken);
     }
     if (!p->peak_elongation.empty()) {
       s.peak_elongation.resize(springs);
-      std::copy(p->peak_elongation.begin(), p->peak_elongation.end(),
-                s.peak_elongation.begin() + static_cast<std::ptrdiff_t>(e0));
+      copy_asked(p->peak_elongation, e0, asked, s.peak_elongation);
     }
   }
 }
@@ -416,7 +456,7 @@ fs::path write_checkpoint(const fs::path& run_dir, const Checkpoint& c) {
 }
 
 LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t case_hash) {
-  return load_newest_checkpoint(run_dir, case_hash, {{0, std::numeric_limits<std::uint64_t>::max()}});
+  return load_newest_checkpoint(run_dir, case_hash, {{0, std::numeric_limits<std::uint64_t>::max()}, {}});
 }
 
 LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t case_hash,
@@ -432,8 +472,8 @@ LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t c
       if (c.simulation.steps > reading.newest_step) continue;
       if (c.case_hash != case_hash) throw std::runtime_error("written for another case (resolved-case.toml changed)");
       if (!c.piece_node_begin.empty()) {
-        read_pieces(it->parent_path(), c, reading.nodes);
-      } else if (reading.nodes.first > 0 || reading.nodes.second < c.simulation.u.size()) {
+        read_pieces(it->parent_path(), c, reading);
+      } else if (reading.nodes.first > 0 || reading.nodes.second < c.simulation.u.size() || !reading.springs.empty()) {
         // A whole checkpoint: the range of it.
         const std::size_t a = reading.nodes.first,
                           b = std::min<std::size_t>(reading.nodes.second, c.simulation.u.size());
@@ -442,6 +482,17 @@ LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t c
           *field = std::vector<Vec2>(field->begin() + static_cast<std::ptrdiff_t>(a),
                                      field->begin() + static_cast<std::ptrdiff_t>(b));
         c.state_node_begin = a;
+        // And the springs asked for, where it holds their state (rupture; softening's peaks).
+        SimulationState& s = c.simulation;
+        const auto cut = [&](auto& field) {
+          if (field.empty()) return;
+          const auto asked = springs_asked(reading, field.size());
+          std::remove_reference_t<decltype(field)> part(asked_count(asked));
+          copy_asked(field, 0, asked, part);
+          field = std::move(part);
+        };
+        cut(s.broken);
+        cut(s.peak_elongation);
       }
       out.checkpoint = std::move(c);
       out.file = *it;

@@ -109,6 +109,10 @@ struct CheckpointReading {
   /// alone are read, and of a checkpoint in pieces only the pieces that hold
   /// them (every piece must still be there).
   std::pair<std::uint64_t, std::uint64_t> nodes;
+  /// The springs, as ranges of the whole lattice's ids in the order the
+  /// state holds them (CaseWindow::springs): their flags alone are read, and
+  /// only the pieces that hold them. Empty: every spring.
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> springs;
   /// The newest step to take: ranks that disagree on the newest usable
   /// checkpoint (one of them found its piece damaged) take the oldest of theirs.
   std::int64_t newest_step = std::numeric_limits<std::int64_t>::max();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "latdem/fracture/crack_neighbourhood.hpp"
 #include "latdem/fracture/crack_tracker.hpp"
 #include "latdem/material/wave_speeds.hpp"
 #include "latdem_io/atomic_file.hpp"
@@ -18,8 +19,9 @@ nlohmann::json point(Vec2 p) {
 
 }  // namespace
 
-nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLattice& lattice, const Simulation& sim,
-                                  const Material& material) {
+namespace {
+
+CrackTracker whole_lattice_tracker(const HexLattice& lattice, const Simulation& sim) {
   std::vector<std::uint8_t> in_log(lattice.spring_count(), 0);
   for (const SpringBreak& b : sim.breaks()) in_log[b.spring] = 1;
   std::vector<SpringId> initially_broken;
@@ -28,6 +30,25 @@ nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLat
     if (broken[e] != 0 && in_log[e] == 0) initially_broken.push_back(e);
   CrackTracker tracker(crack_lattice_of(lattice), initially_broken);
   tracker.add(std::span<const SpringBreak>(sim.breaks()));
+  return tracker;
+}
+
+/// A window starts with nothing broken (windows take no slits): the log is every broken spring.
+CrackTracker window_tracker(const HexLattice& lattice, const Simulation& sim) {
+  std::vector<std::uint64_t> broken;
+  broken.reserve(sim.breaks().size());
+  for (const SpringBreak& b : sim.breaks()) broken.push_back(b.spring);
+  const CrackNeighbourhood near = hex_crack_neighbourhood(lattice.geometry, broken);
+  CrackTracker tracker(near.lattice(), {});
+  tracker.add(std::span<const SpringBreak>(near.compact_breaks(sim.breaks())));
+  return tracker;
+}
+
+}  // namespace
+
+nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLattice& lattice, const Simulation& sim,
+                                  const Material& material, bool window) {
+  const CrackTracker tracker = window ? window_tracker(lattice, sim) : whole_lattice_tracker(lattice, sim);
 
   // tip: the tip the break moved or made (empty if none); speed: that tip's,
   // empty until its window is full.

@@ -10,6 +10,7 @@
 #include <limits>
 #include <stdexcept>
 #include "latdem/dem/spring_forces.hpp"
+#include "latdem/lattice/hex_lattice.hpp"
 #include "latdem_io/checkpoint.hpp"
 
 namespace latdem::io {
@@ -19,21 +20,45 @@ namespace {
 constexpr double kFractureEndFraction = 0.05;
 }  // namespace
 
-FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area)
+FractureRecorder::SpringPlace FractureRecorder::place(const Simulation& sim, std::uint64_t spring) const {
+  if (window_plate_) {
+    const HexSpringEnds ends = hex_spring_ends(*window_plate_, spring);
+    return {ends.i, ends.j,
+            0.5 * (hex_node_position(*window_plate_, ends.i) + hex_node_position(*window_plate_, ends.j))};
+  }
+  const LatticeModel& m = sim.model();
+  const auto e = static_cast<SpringId>(spring);
+  return {m.springs.node_i[e], m.springs.node_j[e], m.spring_midpoint(e)};
+}
+
+FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
+                                   const LatticeGeometry* window_plate)
     : walls_(sim.walls().size()), effective_area_(effective_area) {
+  if (window_plate != nullptr) window_plate_ = *window_plate;
   if (dir.empty()) {
     after_step(sim);
     return;
   }
   breaks_path_ = dir / "breaks.csv";
-  const LatticeModel& m = sim.model();
   {
     std::FILE* particles = std::fopen((dir / "particles.csv").c_str(), "w");
     if (particles == nullptr)
       throw std::runtime_error(fmt::format("cannot write {}", (dir / "particles.csv").string()));
     std::fputs("node,x,y\n", particles);
-    for (std::size_t n = 0; n < m.node_count(); ++n)
-      std::fprintf(particles, "%zu,%.17g,%.17g\n", n, m.reference_position[n].x, m.reference_position[n].y);
+    const auto put = [&](std::uint64_t n, Vec2 x) {
+      std::fprintf(particles, "%llu,%.17g,%.17g\n", static_cast<unsigned long long>(n), x.x, x.y);
+    };
+    if (window_plate_) {
+      // The whole plate's, row by row from the closed form: this rank holds its window alone.
+      std::uint64_t n = 0;
+      for (int row = 0; row < window_plate_->rows; ++row) {
+        const auto in_row = static_cast<int>(hex_row_node_begin(*window_plate_, row + 1) - n);
+        for (int k = 0; k < in_row; ++k, ++n) put(n, hex_node_position(*window_plate_, row, k));
+      }
+    } else {
+      const LatticeModel& m = sim.model();
+      for (std::size_t n = 0; n < m.node_count(); ++n) put(n, m.reference_position[n]);
+    }
     std::fclose(particles);
   }
   breaks_ = std::fopen(breaks_path_.c_str(), "w");
@@ -45,8 +70,9 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
 }
 
 FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
-                                   const DriverState& saved)
+                                   const DriverState& saved, const LatticeGeometry* window_plate)
     : walls_(sim.walls().size()), effective_area_(effective_area) {
+  if (window_plate != nullptr) window_plate_ = *window_plate;
   if (!dir.empty()) {
     breaks_path_ = dir / "breaks.csv";
     std::error_code ec;
@@ -97,13 +123,12 @@ void FractureRecorder::after_step(const Simulation& sim) {
   if (breaks_ == nullptr) {
     written_ = breaks.size();
   } else if (breaks.size() > written_) {
-    const LatticeModel& m = sim.model();
     for (; written_ < breaks.size(); ++written_) {
       const SpringBreak& b = breaks[written_];
-      const NodeId i = m.springs.node_i[b.spring], j = m.springs.node_j[b.spring];
-      const Vec2 mid = m.spring_midpoint(b.spring);
-      const int n = std::fprintf(breaks_, "%.17g,%u,%u,%u,%.17g,%.17g,%.17g,%.17g\n", b.time, b.spring, i, j, mid.x,
-                                 mid.y, b.force, b.energy);
+      const SpringPlace at = place(sim, b.spring);
+      const int n = std::fprintf(breaks_, "%.17g,%u,%llu,%llu,%.17g,%.17g,%.17g,%.17g\n", b.time, b.spring,
+                                 static_cast<unsigned long long>(at.i), static_cast<unsigned long long>(at.j),
+                                 at.midpoint.x, at.midpoint.y, b.force, b.energy);
       if (n < 0) throw std::runtime_error(fmt::format("cannot write {}", breaks_path_.string()));
       breaks_bytes_ += static_cast<std::uint64_t>(n);
     }
@@ -128,8 +153,7 @@ FractureRecorder::Tension FractureRecorder::measure_tension(const Simulation& si
   const auto broken = sim.broken();
   Tension now;
   SpringId where = 0;
-  const auto [first, end] =
-      domain != nullptr ? domain->owned_springs(domain->rank()) : std::pair<std::size_t, std::size_t>(0, s.size());
+  const auto [first, end] = sim.own_springs();  // this process's ids
   for (std::size_t e = first; e < end; ++e) {
     if (broken[e] != 0) continue;
     const double force = s.stiffness_normal[e] * spring_elongation(s, m.kinematics, sim.displacement(), e);
@@ -144,6 +168,7 @@ FractureRecorder::Tension FractureRecorder::measure_tension(const Simulation& si
     // The largest of each, and the first spring with the largest ratio, as one process finds them.
     now.stress = domain->max(now.stress);
     const double ratio = domain->max(now.ratio);
+    where += static_cast<SpringId>(domain->spring_offset());  // the whole lattice's id
     where = static_cast<SpringId>(
         ratio == 0.0 ? 0 : domain->min(now.ratio == ratio ? where : std::numeric_limits<std::uint64_t>::max()));
     now.ratio = ratio;
@@ -162,7 +187,7 @@ nlohmann::json FractureRecorder::summary(const Simulation& sim) const {
   s["breaks"] = sim.breaks().size();
   s["fracture_energy"] = sim.fracture_energy();
   {
-    const Vec2 mid = sim.model().spring_midpoint(peak_spring_);
+    const Vec2 mid = place(sim, peak_spring_).midpoint;
     // Sampled at history steps: the highest load any intact spring carried
     // relative to its own capacity (>= 1 means it broke).
     s["peak_tension"] = {{"ratio_to_capacity", peak_.ratio},
@@ -176,7 +201,7 @@ nlohmann::json FractureRecorder::summary(const Simulation& sim) const {
     s["first_break"] = nullptr;
   } else {
     const SpringBreak& b = sim.breaks().front();
-    const Vec2 mid = sim.model().spring_midpoint(b.spring);
+    const Vec2 mid = place(sim, b.spring).midpoint;
     s["first_break"] = {{"time", b.time}, {"spring", b.spring}, {"x", mid.x}, {"y", mid.y}, {"force", b.force}};
   }
   for (std::size_t w = 0; w < walls_.size(); ++w) {

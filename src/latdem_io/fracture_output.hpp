@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "latdem/dem/simulation.hpp"
 
@@ -14,11 +15,14 @@ namespace latdem::io {
 class FractureRecorder {
  public:
   /// `effective_area`: A_eff of Eq. 27, to turn spring forces into stresses.
-  /// An empty `dir`: no files, only the summary's records.
-  FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area);
+  /// An empty `dir`: no files, only the summary's records. `window_plate`:
+  /// the hex plate's geometry where `sim` holds a window of it alone (an MPI
+  /// rank's), whose closed form then places the springs and particles.
+  FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
+                   const LatticeGeometry* window_plate = nullptr);
   /// Continues from a checkpoint: breaks.csv cut back to what it held then.
   FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
-                   const struct DriverState& saved);
+                   const struct DriverState& saved, const LatticeGeometry* window_plate = nullptr);
   /// Its part of a checkpoint; makes breaks.csv durable first.
   void save(struct DriverState& out);
   ~FractureRecorder();
@@ -44,6 +48,14 @@ class FractureRecorder {
     double peak_time = 0.0;
     double fell_below_at = -1.0;  ///< first time after the peak with |R| < 5 % of it; -1: not yet
   };
+  /// Whole spring e's ends and midpoint, the model's (X_i + X_j) / 2 to the bit.
+  struct SpringPlace {
+    std::uint64_t i = 0, j = 0;
+    Vec2 midpoint{};
+  };
+  [[nodiscard]] SpringPlace place(const Simulation& sim, std::uint64_t spring) const;
+
+  std::optional<LatticeGeometry> window_plate_;
   std::FILE* breaks_ = nullptr;
   std::filesystem::path breaks_path_;
   std::size_t written_ = 0;

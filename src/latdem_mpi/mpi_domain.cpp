@@ -370,6 +370,12 @@ void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<V
     for (std::size_t b = g0; b < g1 && b + 1 < bands_; ++b) visit(slots[bands_ + b]);
   };
   const auto owns_node = [&](int r, NodeId n) { return n >= node_begin_of(r) && n < node_begin_of(r + 1); };
+  // Every rank's log names the breaks by the whole lattice's ids (a window's are its own less spring_offset).
+  if (spring_offset_ != 0) {
+    owned_slots(rank_, [&](ForceWorkspace::Slot& s) {
+      for (SpringBreak& b : s.breaks) b.spring += static_cast<SpringId>(spring_offset_);
+    });
+  }
   send_.clear();
   owned_slots(rank_, [&](const ForceWorkspace::Slot& s) {
     send_.push_back(s.energy);

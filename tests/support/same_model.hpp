@@ -49,6 +49,8 @@ inline void expect_same_model(const LatticeModel& a, const LatticeModel& b) {
   expect_same(a.springs.rest_length, b.springs.rest_length, "rest_length");
   expect_same(a.springs.stiffness_normal, b.springs.stiffness_normal, "stiffness_normal");
   expect_same(a.springs.stiffness_shear, b.springs.stiffness_shear, "stiffness_shear");
+  expect_same(a.springs.capacity, b.springs.capacity, "capacity");
+  expect_same(a.springs.critical_elongation, b.springs.critical_elongation, "critical_elongation");
   expect_same(a.area.nodes, b.area.nodes, "area.nodes");
   expect_same(a.area.springs, b.area.springs, "area.springs");
   expect_same(a.area.rest_area, b.area.rest_area, "area.rest_area");

@@ -453,7 +453,16 @@ void Simulation::restore(const SimulationState& s) {
   workspace_.broken_slot_current = false;
   breaks_ = s.breaks;
   broken_count_ = 0;
-  for (std::uint8_t b : broken_) broken_count_ += b;
+  if (domain_) {
+    // Over processes, each counts its own springs (on a window it holds no other's flags).
+    const auto [e0, e1] = own_springs();
+    broken_count_ = static_cast<std::size_t>(domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {
+      for (std::size_t e = e0; e < e1; ++e) running += broken_[e];
+      return running;
+    }));
+  } else {
+    for (std::uint8_t b : broken_) broken_count_ += b;
+  }
   for (std::size_t t = 0; t < couplings_released_.size(); ++t) {
     couplings_released_[t] = 0;
     for (int k = 0; k < 3; ++k)

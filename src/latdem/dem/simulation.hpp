@@ -127,12 +127,18 @@ class Simulation {
   /// 1 for each broken spring (empty without rupture).
   [[nodiscard]] std::span<const std::uint8_t> broken() const { return broken_; }
   [[nodiscard]] std::size_t broken_count() const { return broken_count_; }
+  /// The particles this process steps, [first, second), in its ids: all of them without a domain.
+  [[nodiscard]] std::pair<NodeId, NodeId> own_nodes() const;
+  /// Likewise the springs of those particles.
+  [[nodiscard]] std::pair<std::size_t, std::size_t> own_springs() const;
   /// Spring e's damage D: 1 broken, 0 intact, and in between for a softening
   /// spring past its peak (linear_softening.hpp).
   [[nodiscard]] double spring_damage(SpringId e) const;
   /// Softening springs' largest elongation so far, m (empty: brittle springs).
   [[nodiscard]] std::span<const double> peak_elongation() const { return peak_elongation_; }
-  /// Every break so far, in time order (and spring order within a step).
+  /// Every break so far, in time order (and spring order within a step),
+  /// on every process, by the whole lattice's spring ids (a window's own
+  /// ids plus StepDomain::spring_offset()).
   [[nodiscard]] const std::vector<SpringBreak>& breaks() const { return breaks_; }
   /// Elastic energy the broken springs held when they broke, J: with it the
   /// balance kinetic + elastic + fracture + damping = external work closes.
@@ -168,12 +174,8 @@ class Simulation {
   /// (J), to the fracture energy.
   void account_breaks(std::size_t breaks_before, double softening_dissipation, StepStage stage);
   [[nodiscard]] double load_work(double t_before);
-  /// The particles this process steps, [first, second): all of them without a domain.
-  [[nodiscard]] std::pair<NodeId, NodeId> own_nodes() const;
   /// Whether this process has enough particles of its own for threads to pay (parallel_from_particles).
   [[nodiscard]] bool threads_pay() const;
-  /// Likewise the springs of those particles.
-  [[nodiscard]] std::pair<std::size_t, std::size_t> own_springs() const;
   /// Over MPI ranks: the elastic energy summed in one process's order from each rank's own terms.
   [[nodiscard]] double distributed_elastic_energy();
   /// The FEM over MPI ranks: half the sum of energy_terms_ (this rank's elements'), through the ranks in turn.

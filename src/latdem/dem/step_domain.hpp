@@ -100,7 +100,9 @@ class StepDomain {
   /// reactions (`stride` entries per band) that other processes own; sums
   /// the load work terms (each owned by one process, zero elsewhere) over
   /// the processes; and gives every process the u of the watched particles
-  /// (watched_displacement).
+  /// (watched_displacement). The slots' breaks then name their springs by
+  /// the whole lattice's ids (this process's own plus spring_offset()), the
+  /// break log's ids on every process.
   virtual void complete_step(std::span<ForceWorkspace::Slot> slots, std::span<Vec2> band_reactions, std::size_t stride,
                              std::span<double> load_work_terms, std::span<const Vec2> u) = 0;
 };

@@ -124,7 +124,8 @@ int last_row_at_or_below(const LatticeGeometry& g, std::uint64_t id, Begin begin
 }  // namespace
 
 int hex_row_of_node(const LatticeGeometry& g, std::uint64_t node) {
-  if (node >= lattice_counts(g).nodes) throw std::invalid_argument("node " + std::to_string(node) + " is not in the lattice");
+  if (node >= lattice_counts(g).nodes)
+    throw std::invalid_argument("node " + std::to_string(node) + " is not in the lattice");
   return last_row_at_or_below(g, node, [&](int row) { return hex_row_node_begin(g, row); });
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <barrier>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <thread>
@@ -181,5 +182,82 @@ TEST(CaseWindow, BadInputOneRankFindsIsRefusedOnEveryRankWithItsMessage) {
   for (const RankBuild& r : build_on_ranks(empty, 3)) {
     ASSERT_TRUE(r.error);
     EXPECT_NE(r.error->find("node set 'nowhere' holds no lattice node"), std::string::npos) << *r.error;
+  }
+}
+
+namespace {
+
+/// A breaking plate of 40 x 13 rows without a hole, its [fracture] section `fracture` (and `springs` its model).
+CaseSpec breaking_plate(const std::string& fracture, const std::string& springs = "k1") {
+  const std::string path = testing::TempDir() + "/breaking-plate.toml";
+  std::ofstream(path) << "[plate]\nlength = 0.4\nheight = 0.1\nthickness = 0.01\n"
+                         "[lattice]\nsubdivisions = 40\nrows = 13\n"
+                         "[material]\nyoungs_modulus = 17.1e9\npoisson_ratio = 0.25\ndensity = 2500.0\n"
+                         "[springs]\nmodel = \""
+                      << springs << "\"\n[time]\ndt = \"auto\"\nend_time = 1e-4\n[fracture]\n"
+                      << fracture
+                      << "\n[[walls]]\nname = \"AB\"\nnodes = \"left\"\nux = \"fixed\"\nuy = \"fixed\"\n"
+                         "[[walls]]\nname = \"CD\"\nnodes = \"right\"\nux = { velocity = -1.0, end_displacement = "
+                         "-1e-3 }\nuy = \"fixed\"\n";
+  return load_case(path, {});
+}
+
+}  // namespace
+
+TEST(CaseWindow, ABreakingPlatesWindowsHoldTheWholeCasesStrengthsAndNameTheirSpringsByTheWholesIds) {
+  // Strengths drawn per spring by the whole lattice's id; the calibrations
+  // (G_F per spring, the softening's h_c) from the rows built around each
+  // window, whose edge rows have all their triangles.
+  const std::string gaussian = "distribution = \"gaussian\"\nalpha = 0.2\nstandard_deviation = 25e6\nseed = 7\n";
+  const std::vector<std::pair<std::string, std::string>> variants = {
+      {"strength = 250e6\n" + gaussian, "k1"},
+      {"strength = 250e6\n" + gaussian, "central_area"},
+      {"fracture_energy = 40.0\n", "k1"},
+      {"tensile_strength = 5e6\ndistribution = \"weibull\"\nweibull_modulus = 6.0\nseed = 3\n", "k2"},
+      {"softening = \"linear\"\nfracture_energy = 40.0\nstrength = 10e6\n" + gaussian, "k1"},
+      {"softening = \"linear\"\nsoftening_length = 2e-5\nstrength = 250e6\n", "k1"},
+  };
+  for (const auto& [fracture, springs] : variants) {
+    const CaseSpec spec = breaking_plate(fracture, springs);
+    ASSERT_FALSE(window_build_refusal(spec));
+    const BuiltCase whole = build_case(spec);
+    ASSERT_FALSE(whole.setup.model.springs.capacity.empty());
+    for (const int ranks : {2, 3, 5}) {
+      const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
+      for (int r = 0; r < ranks; ++r) {
+        SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks << ", " << springs << ", " << fracture);
+        const RankBuild& mine = built[static_cast<std::size_t>(r)];
+        ASSERT_TRUE(mine.built) << mine.error.value_or("");
+        const BuiltCase& b = *mine.built;
+        const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
+        test::expect_same_model(b.setup.model, model_window(whole.setup.model, begin, end));
+        // The window's spring k is the whole's spring of the k-th id its ranges list.
+        std::size_t k = 0;
+        for (const auto& [first, last] : b.window->springs) {
+          for (std::uint64_t e = first; e < last; ++e, ++k) {
+            ASSERT_LT(k, b.setup.model.springs.size());
+            ASSERT_EQ(b.setup.model.springs.node_i[k] + begin, whole.setup.model.springs.node_i[e]);
+            ASSERT_EQ(b.setup.model.springs.node_j[k] + begin, whole.setup.model.springs.node_j[e]);
+          }
+        }
+        EXPECT_EQ(k, b.setup.model.springs.size());
+      }
+    }
+  }
+}
+
+TEST(CaseWindow, ASofteningStrengthAboveWhatTheWholePlatesSpringsAllowIsRefusedOnEveryRankAsOneProcessDoes) {
+  // The bound sqrt(2 K e) / A_e is the least over the whole plate's springs: each rank's own, then the least.
+  const CaseSpec spec = breaking_plate("softening = \"linear\"\nfracture_energy = 1.0\nstrength = 250e6\n");
+  std::string serial;
+  try {
+    (void)build_case(spec);
+  } catch (const CaseError& e) {
+    serial = e.what();
+  }
+  ASSERT_NE(serial.find("must be below"), std::string::npos) << serial;
+  for (const RankBuild& r : build_on_ranks(spec, 3)) {
+    ASSERT_TRUE(r.error);
+    EXPECT_EQ(*r.error, serial);
   }
 }

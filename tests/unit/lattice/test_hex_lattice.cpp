@@ -1,6 +1,7 @@
 // The triangular lattice of docs/model.md section 1 and its node sets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <set>
@@ -193,9 +194,11 @@ TEST(HexLattice, TheClosedFormNumberingIsTheBuiltLatticesForEveryNodeSpringAndTr
         // The first spring whose end i is in the row, the first triangle above it.
         std::uint64_t spring = 0, triangle = 0;
         while (spring < lat.spring_count() && lat.row_of[lat.spring_i[spring]] < row) ++spring;
-        while (triangle < lat.triangle_count() && lat.row_of[lat.triangle_nodes[3 * triangle]] < row &&
-               lat.row_of[lat.triangle_nodes[3 * triangle + 1]] < row)
-          ++triangle;
+        const auto lowest_row = [&](std::uint64_t t) {
+          return std::min({lat.row_of[lat.triangle_nodes[3 * t]], lat.row_of[lat.triangle_nodes[3 * t + 1]],
+                           lat.row_of[lat.triangle_nodes[3 * t + 2]]});
+        };
+        while (triangle < lat.triangle_count() && lowest_row(triangle) < row) ++triangle;
         EXPECT_EQ(hex_row_spring_begin(g, row), spring) << nx << " " << rows << " row " << row;
         EXPECT_EQ(hex_row_triangle_begin(g, row), triangle) << nx << " " << rows << " row " << row;
       }
