@@ -2,6 +2,7 @@
 add_library(latdem
   core/portable_trig.cpp
   lattice/hex_lattice.cpp
+  lattice/hex_plate.cpp
   lattice/clipped_hex_lattice.cpp
   lattice/triangulation.cpp
   lattice/node_set.cpp

@@ -213,7 +213,7 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
     summary["energy"]["fracture"] = sim.fracture_energy();
     summary["fracture"] = fracture->summary(sim);
     summary["fracture"]["cracks"] =
-        write_crack_record(dir, built.lattice, sim, spec.material, built.window.has_value());
+        write_crack_record(dir, built.lattice, sim, spec.material, built.window ? built.window->plate.get() : nullptr);
   }
   return summary;
 }
@@ -252,7 +252,7 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
   observed_.reserve(2 * (built_.probes.size() + sim_.walls().size()));
   row_.reserve(columns_.size());
   const double a_eff = effective_area(built_.lattice.geometry.spacing, spec_.thickness);
-  const LatticeGeometry* window_plate = built_.window ? &built_.lattice.geometry : nullptr;
+  const HexPlate* window_plate = built_.window ? built_.window->plate.get() : nullptr;
   if (built_.window && domain_->any(!sim_.breaks().empty())) {
     // Found before the ranks shared the work, by each on its window alone: no one log of them.
     throw CaseError(spec_.source.string(), "",

@@ -161,6 +161,29 @@ void require_memory_for(const LatticeCounts& counts, const CaseSpec& spec) {
 }
 
 /// The regular lattice of the case, holes cut out.
+/// The plate of `geometry` less the case's holes, known row by row; refuses
+/// a hole that removes no particle or the last ones, as the whole build does.
+HexPlate case_hex_plate(const CaseSpec& spec, const LatticeGeometry& geometry) {
+  std::vector<CircularHole> holes;
+  std::vector<const DefectSpec*> of;
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::hole) continue;
+    holes.push_back({d.centre, d.radius});
+    of.push_back(&d);
+  }
+  HexPlate plate(geometry, std::move(holes));
+  std::uint64_t left = lattice_counts(geometry).nodes;
+  for (std::size_t h = 0; h < of.size(); ++h) {
+    const std::uint64_t removed = plate.removed_by_hole()[h];
+    if (removed == 0)
+      throw CaseError(of[h]->origin.where, of[h]->origin.key,
+                      "the hole removes no particle: enlarge its radius or move it");
+    if (removed == left) throw CaseError(of[h]->origin.where, of[h]->origin.key, "the hole removes every particle");
+    left -= removed;
+  }
+  return plate;
+}
+
 HexLattice build_case_hex_lattice(const CaseSpec& spec, LatticeGeometry& geometry) {
   geometry = case_hex_geometry(spec);
   require_memory_for(lattice_counts(geometry), spec);
@@ -531,7 +554,8 @@ BuiltCase build_case(const CaseSpec& spec) {
 std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
   if (spec.solver != Solver::dem) return "the FEM";
   if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
-  if (!spec.defects.empty()) return "defects";
+  for (const DefectSpec& d : spec.defects)
+    if (d.kind != DefectSpec::Kind::hole) return "slits and weak zones";
   // A break releases its triangles' couplings, measured where the
   // triangle's lowest particle is: the ranks would need one list of them.
   if (spec.fracture.enabled && spec.spring_model == SpringModel::triangle_springs)
@@ -587,8 +611,10 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   double softening_limit = std::numeric_limits<double>::infinity();
   agreed_over_ranks(over, [&] {
     geometry = case_hex_geometry(spec);
+    window.plate = std::make_shared<const HexPlate>(case_hex_plate(spec, geometry));
+    const HexPlate& plate = *window.plate;
     const int rows_per_band = rows_per_band_for(geometry.rows, static_cast<std::size_t>(spec.bands.value_or(0)));
-    window.whole_schedule = band_schedule_of_rows(geometry, rows_per_band, 0, geometry.rows);
+    window.whole_schedule = band_schedule_of_rows(plate, rows_per_band, 0, geometry.rows);
     std::vector<std::size_t> slabs;
     try {
       slabs = slab_bands(window.whole_schedule, over.ranks);
@@ -604,7 +630,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     const std::vector<int> first_rows = band_first_rows(geometry.rows, rows_per_band);
     const int first = std::max(0, first_rows[g0] - 1), end = std::min(geometry.rows, first_rows[g1] + 1);
     const int built_first = std::max(0, first - 1), built_end = std::min(geometry.rows, end + 1);
-    const HexLattice rows = build_hex_lattice_rows(geometry, built_first, built_end);
+    const HexLattice rows = plate.rows(built_first, built_end);
     require_memory_for(LatticeCounts{rows.node_count(), rows.spring_count(), rows.triangle_count()}, spec);
     const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary,
                                       static_cast<std::size_t>(spec.bands.value_or(0))};
@@ -617,9 +643,9 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     // The rows built number their springs as the whole lattice does, less
     // the springs below them: all but the top guard row's, which no window
     // spring is.
-    const std::uint64_t built_spring_begin = hex_row_spring_begin(geometry, built_first);
+    const std::uint64_t built_spring_begin = plate.row_spring_begin(built_first);
     if (spec.fracture.enabled) {
-      const auto own_spring = [&](int row) { return hex_row_spring_begin(geometry, row) - built_spring_begin; };
+      const auto own_spring = [&](int row) { return plate.row_spring_begin(row) - built_spring_begin; };
       softening_limit = set_fracture_capacities(model, rows, false, spec, geometry, built_spring_begin,
                                                 {own_spring(first_rows[g0]), own_spring(first_rows[g1])}, {});
     }
@@ -634,12 +660,8 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
         ++window.springs.back().second;
       }
     }
-    built.lattice = build_hex_lattice_rows(geometry, first, end);
-    window.node_begin = first == 0
-                            ? 0
-                            : static_cast<NodeId>(lattice_counts({geometry.length, geometry.height, geometry.spacing,
-                                                                  geometry.subdivisions, first})
-                                                      .nodes);
+    built.lattice = plate.rows(first, end);
+    window.node_begin = static_cast<NodeId>(plate.row_node_begin(first));
     own_begin = window.whole_schedule.node_begin[g0] - window.node_begin;
     own_end = window.whole_schedule.node_begin[g1] - window.node_begin;
     if (auto notice = spring_model_notice(spec.spring_model, spec.material))
@@ -713,7 +735,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   // The whole lattice's bound: the largest of the ranks' own particles' terms, exactly.
   built.dt_bound = 2.0 / std::sqrt(over.max(max_frequency_squared_bound(setup.model, own_begin, own_end)));
   set_time_stepping(built, spec);
-  built.counts = lattice_counts(geometry);
+  built.counts = window.plate->counts();
   built.window = std::move(window);
   return built;
 }

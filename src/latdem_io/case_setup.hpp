@@ -7,8 +7,10 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 
 #include "latdem/dem/simulation.hpp"
+#include "latdem/lattice/hex_plate.hpp"
 #include "latdem_io/case_spec.hpp"
 
 namespace latdem::io {
@@ -30,6 +32,8 @@ struct CaseWindow {
   /// second) in the window's order: its springs from the row below its slab
   /// to its slab's top row are one range, its top row's ones each.
   std::vector<std::pair<std::uint64_t, std::uint64_t>> springs;
+  /// The whole plate, row by row without building it (its holes' rows built once).
+  std::shared_ptr<const HexPlate> plate;
 };
 
 struct BuiltCase {
@@ -61,9 +65,9 @@ std::uint64_t estimated_memory_bytes(const LatticeCounts& counts);
 BuiltCase build_case(const CaseSpec& spec);
 
 /// Why `spec` cannot be built a window per MPI rank (build_case_window), or
-/// nothing when it can: so far the DEM on the rectangular hex plate, without
-/// defects, breaking or not (but not triangle_springs breaking), its node
-/// sets edges, boxes, circles or all.
+/// nothing when it can: so far the DEM on the rectangular hex plate, with
+/// holes but no slits or weak zones, breaking or not (but not
+/// triangle_springs breaking), its node sets edges, boxes, circles or all.
 std::optional<std::string> window_build_refusal(const CaseSpec& spec);
 
 /// What the window build asks of the ranks: every rank calls each at the same points.

@@ -34,11 +34,11 @@ CrackTracker whole_lattice_tracker(const HexLattice& lattice, const Simulation& 
 }
 
 /// A window starts with nothing broken (windows take no slits): the log is every broken spring.
-CrackTracker window_tracker(const HexLattice& lattice, const Simulation& sim) {
+CrackTracker window_tracker(const HexPlate& plate, const Simulation& sim) {
   std::vector<std::uint64_t> broken;
   broken.reserve(sim.breaks().size());
   for (const SpringBreak& b : sim.breaks()) broken.push_back(b.spring);
-  const CrackNeighbourhood near = hex_crack_neighbourhood(lattice.geometry, broken);
+  const CrackNeighbourhood near = hex_crack_neighbourhood(plate, broken);
   CrackTracker tracker(near.lattice(), {});
   tracker.add(std::span<const SpringBreak>(near.compact_breaks(sim.breaks())));
   return tracker;
@@ -47,8 +47,9 @@ CrackTracker window_tracker(const HexLattice& lattice, const Simulation& sim) {
 }  // namespace
 
 nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLattice& lattice, const Simulation& sim,
-                                  const Material& material, bool window) {
-  const CrackTracker tracker = window ? window_tracker(lattice, sim) : whole_lattice_tracker(lattice, sim);
+                                  const Material& material, const HexPlate* window_plate) {
+  const CrackTracker tracker =
+      window_plate != nullptr ? window_tracker(*window_plate, sim) : whole_lattice_tracker(lattice, sim);
 
   // tip: the tip the break moved or made (empty if none); speed: that tip's,
   // empty until its window is full.

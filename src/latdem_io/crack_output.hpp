@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "latdem/dem/simulation.hpp"
-#include "latdem/lattice/hex_lattice.hpp"
+#include "latdem/lattice/hex_plate.hpp"
 #include "latdem/material/material.hpp"
 
 namespace latdem::io {
@@ -17,11 +17,11 @@ namespace latdem::io {
 /// Tracks the run's cracks from its breaks so far (the springs broken and
 /// not in the break log started broken: a slit), writes DIR/crack.csv
 /// (atomically; not with an empty `dir`) and returns the summary part.
-/// `window`: `lattice` holds an MPI rank's window of the hex plate alone;
-/// the tracker then reads the broken springs' neighbourhood of the whole
-/// plate from its closed form (crack_neighbourhood.hpp), with the same
-/// results.
+/// `window_plate`: where `lattice` holds an MPI rank's window of that plate
+/// alone; the tracker then reads the broken springs' neighbourhood of the
+/// whole plate, built a few rows at a time (crack_neighbourhood.hpp), with
+/// the same results.
 nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLattice& lattice, const Simulation& sim,
-                                  const Material& material, bool window = false);
+                                  const Material& material, const HexPlate* window_plate = nullptr);
 
 }  // namespace latdem::io

@@ -22,9 +22,8 @@ constexpr double kFractureEndFraction = 0.05;
 
 FractureRecorder::SpringPlace FractureRecorder::place(const Simulation& sim, std::uint64_t spring) const {
   if (window_plate_) {
-    const HexSpringEnds ends = hex_spring_ends(*window_plate_, spring);
-    return {ends.i, ends.j,
-            0.5 * (hex_node_position(*window_plate_, ends.i) + hex_node_position(*window_plate_, ends.j))};
+    const HexSpringEnds ends = window_plate_->spring_ends(spring);
+    return {ends.i, ends.j, 0.5 * (window_plate_->node_position(ends.i) + window_plate_->node_position(ends.j))};
   }
   const LatticeModel& m = sim.model();
   const auto e = static_cast<SpringId>(spring);
@@ -32,7 +31,7 @@ FractureRecorder::SpringPlace FractureRecorder::place(const Simulation& sim, std
 }
 
 FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
-                                   const LatticeGeometry* window_plate)
+                                   const HexPlate* window_plate)
     : walls_(sim.walls().size()), effective_area_(effective_area) {
   if (window_plate != nullptr) window_plate_ = *window_plate;
   if (dir.empty()) {
@@ -49,11 +48,10 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
       std::fprintf(particles, "%llu,%.17g,%.17g\n", static_cast<unsigned long long>(n), x.x, x.y);
     };
     if (window_plate_) {
-      // The whole plate's, row by row from the closed form: this rank holds its window alone.
+      // The whole plate's, a row at a time: this rank holds its window alone.
       std::uint64_t n = 0;
-      for (int row = 0; row < window_plate_->rows; ++row) {
-        const auto in_row = static_cast<int>(hex_row_node_begin(*window_plate_, row + 1) - n);
-        for (int k = 0; k < in_row; ++k, ++n) put(n, hex_node_position(*window_plate_, row, k));
+      for (int row = 0; row < window_plate_->geometry().rows; ++row) {
+        for (const Vec2& x : window_plate_->rows(row, row + 1).position) put(n++, x);
       }
     } else {
       const LatticeModel& m = sim.model();
@@ -70,7 +68,7 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
 }
 
 FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
-                                   const DriverState& saved, const LatticeGeometry* window_plate)
+                                   const DriverState& saved, const HexPlate* window_plate)
     : walls_(sim.walls().size()), effective_area_(effective_area) {
   if (window_plate != nullptr) window_plate_ = *window_plate;
   if (!dir.empty()) {

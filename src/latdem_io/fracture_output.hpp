@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "latdem/dem/simulation.hpp"
+#include "latdem/lattice/hex_plate.hpp"
 
 namespace latdem::io {
 
@@ -16,13 +17,13 @@ class FractureRecorder {
  public:
   /// `effective_area`: A_eff of Eq. 27, to turn spring forces into stresses.
   /// An empty `dir`: no files, only the summary's records. `window_plate`:
-  /// the hex plate's geometry where `sim` holds a window of it alone (an MPI
-  /// rank's), whose closed form then places the springs and particles.
+  /// the plate (with its holes) where `sim` holds a window of it alone (an
+  /// MPI rank's): it places the springs and particles, row by row.
   FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
-                   const LatticeGeometry* window_plate = nullptr);
+                   const HexPlate* window_plate = nullptr);
   /// Continues from a checkpoint: breaks.csv cut back to what it held then.
   FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
-                   const struct DriverState& saved, const LatticeGeometry* window_plate = nullptr);
+                   const struct DriverState& saved, const HexPlate* window_plate = nullptr);
   /// Its part of a checkpoint; makes breaks.csv durable first.
   void save(struct DriverState& out);
   ~FractureRecorder();
@@ -55,7 +56,7 @@ class FractureRecorder {
   };
   [[nodiscard]] SpringPlace place(const Simulation& sim, std::uint64_t spring) const;
 
-  std::optional<LatticeGeometry> window_plate_;
+  std::optional<HexPlate> window_plate_;
   std::FILE* breaks_ = nullptr;
   std::filesystem::path breaks_path_;
   std::size_t written_ = 0;

@@ -24,6 +24,10 @@ RANDOM = ROOT / "cases/plate-elastic-random.toml"
 FRACTURE_REDUCED = ["lattice.subdivisions=60", "lattice.rows=19", "defects[0].radius=0.0167",
                     "defects[0].centre=[0.2, 0.05196152422706632]", "fracture.strength=40e6",
                     "time.end_time=2.5e-3", "time.safety=0.1"]
+HETEROGENEOUS = ROOT / "cases/plate-fracture-heterogeneous.toml"
+# The heterogeneous plate without its hole (windows take no defects yet), weak enough to break all over.
+WINDOW_FRACTURE = ["lattice.subdivisions=60", "lattice.rows=19", "fracture.strength=12e6", "time.end_time=2.5e-3",
+                   "time.safety=0.1"]
 # More ranks than cores: let a waiting rank give its core away instead of spinning.
 ENV = {**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
        "OMPI_MCA_mpi_yield_when_idle": "1", "OMPI_MCA_rmaps_base_oversubscribe": "1", "OMP_NUM_THREADS": "1"}
@@ -94,6 +98,23 @@ def same_results(serial, parallel):
         assert (parallel / pvd.name).read_text() == pvd.read_text().replace(".vtu", ".pvtu" if pieces else ".vtu")
 
 
+def without_defects(case, tmp_path):
+    """The case with its [[defects]] tables left out."""
+    kept, skipping = [], False
+    for line in case.read_text().splitlines():
+        if line.startswith("["):
+            skipping = line.strip() == "[[defects]]"
+        if not skipping:
+            kept.append(line)
+    path = tmp_path / f"{case.stem}-no-defects.toml"
+    path.write_text("\n".join(kept) + "\n")
+    return path
+
+
+def memory_line(stdout):
+    return next(l for l in stdout.splitlines() if l.startswith("memory"))
+
+
 def run_both(tmp_path, case, overrides, ranks):
     serial, parallel = tmp_path / "serial", tmp_path / f"np{ranks}"
     latdem(["run", case, "-q", "--out", serial, *sets(overrides)])
@@ -117,6 +138,7 @@ def test_the_elastic_plate_is_bitwise_the_serial_run_on_any_ranks(tmp_path, rank
 
 @pytest.mark.parametrize("ranks", [2, 3])
 def test_a_fracture_run_breaks_across_the_ranks_boundaries_bitwise(tmp_path, ranks):
+    # The paper's plate with its hole: each rank builds its rows less the hole's particles.
     serial, parallel = run_both(tmp_path, FRACTURE, FRACTURE_REDUCED, ranks)
     same_results(serial, parallel)
     rows = (serial / "breaks.csv").read_text().splitlines()[1:]
@@ -366,10 +388,6 @@ def test_each_rank_builds_and_holds_only_its_window_of_the_plate(tmp_path):
     held, whole = (int(w) for w in line.split("at most ")[1].split(" particles")[0].split(" of the "))
     assert whole == json.loads((tmp_path / "np3/summary.json").read_text())["lattice"]["particles"]
     assert held < 0.45 * whole, line
-    # What windows do not take yet runs with the whole lattice on every rank, and says so.
-    done = latdem(["run", FRACTURE, "--out", tmp_path / "fracture", *sets(FRACTURE_REDUCED),
-                   "--set", "time.end_time=1e-5"], ranks=2)
-    assert "each rank holds the whole lattice" in done.stdout and "windows do not take defects yet" in done.stdout
 
 
 def test_windows_resume_on_other_ranks_and_from_one_process_bitwise(tmp_path):
@@ -474,3 +492,66 @@ def test_a_window_resume_without_a_checkpoint_is_refused_once_naming_the_folder_
     done = latdem(["run", "--resume", run, "-q"], ranks=2, check=False)
     assert done.returncode == 2
     assert done.stderr.count(f"latdem: error: {run}: no usable checkpoint in {run / 'checkpoints'}") == 1, done.stderr
+
+
+@pytest.mark.parametrize("ranks", [2, 3])
+def test_windows_break_across_the_ranks_boundaries_bitwise(tmp_path, ranks):
+    # Strengths drawn by the whole lattice's spring id on each window; the break log, breaks.csv's ends and
+    # midpoints and the crack tracker's neighbourhoods in the whole lattice's ids, from its closed form.
+    case = without_defects(HETEROGENEOUS, tmp_path)
+    serial = tmp_path / "serial"
+    latdem(["run", case, "-q", "--out", serial, *sets(WINDOW_FRACTURE)])
+    parallel = tmp_path / f"np{ranks}"
+    done = latdem(["run", case, "--out", parallel, *sets(WINDOW_FRACTURE)], ranks=ranks)
+    line = memory_line(done.stdout)
+    assert "each rank holds its window" in line
+    held, whole = (int(w) for w in line.split("at most ")[1].split(" particles")[0].split(" of the "))
+    assert held < (0.6 if ranks == 2 else 0.5) * whole, line  # a slab of 19 / ranks rows and two halo rows
+    same_results(serial, parallel)
+    assert (parallel / "particles.csv").read_bytes() == (serial / "particles.csv").read_bytes()
+    ys = [float(r.split(",")[5]) for r in (serial / "breaks.csv").read_text().splitlines()[1:]]
+    assert len(ys) > 1000 and min(ys) < 0.02 and max(ys) > 0.08
+    cracks = json.loads((serial / "summary.json").read_text())["fracture"]["cracks"]
+    assert len(cracks["cracks"]) > 5 and cracks["tips"] > 100
+
+
+@pytest.mark.parametrize("overrides", [
+    ["springs.model=central_area", "material.poisson_ratio=0.25", "fracture.strength=6e6"],
+    ["fracture.softening=linear", "fracture.softening_length=1e-5", "fracture.strength=6e6"],
+])
+def test_windows_break_bitwise_with_area_terms_and_softening(tmp_path, overrides):
+    # Area terms read their edges' broken flags across the windows' edges; softening springs keep their peak
+    # elongations on both ranks beside a crossing.
+    case = without_defects(HETEROGENEOUS, tmp_path)
+    serial, parallel = run_both(tmp_path, case, WINDOW_FRACTURE + overrides, 3)
+    same_results(serial, parallel)
+    assert len((serial / "breaks.csv").read_text().splitlines()) > 1000
+
+
+def test_breaking_windows_resume_on_other_ranks_and_from_one_process_bitwise(tmp_path):
+    # Each rank reads its window's springs' flags alone, from whichever pieces hold them.
+    case = without_defects(HETEROGENEOUS, tmp_path)
+    serial = tmp_path / "serial"
+    latdem(["run", case, "-q", "--out", serial, *sets(WINDOW_FRACTURE)])
+    for first, then in ((2, 3), (3, None), (None, 2)):
+        run = tmp_path / f"from-{first}-on-{then}"
+        latdem(["run", case, "-q", "--out", run, "--checkpoint-every", "4000", *sets(WINDOW_FRACTURE)], ranks=first)
+        done = latdem(["run", "--resume", run, "-q"], ranks=then)
+        assert "resumed from step 8000" in done.stdout
+        for name in ("history.csv", "breaks.csv", "crack.csv"):
+            assert (run / name).read_bytes() == (serial / name).read_bytes(), (first, then, name)
+        summary = json.loads((run / "summary.json").read_text())
+        assert summary["fracture"] == json.loads((serial / "summary.json").read_text())["fracture"]
+
+
+def test_what_windows_do_not_take_yet_runs_with_the_whole_lattice_and_says_why(tmp_path):
+    # A slit, and triangle_springs breaking (a break releases its triangles' couplings).
+    slit = tmp_path / "slit.toml"
+    slit.write_text(FRACTURE.read_text() + '\n[[defects]]\nkind = "slit"\nfrom = [0.19, 0.03]\nto = [0.21, 0.03]\n')
+    for case, overrides, why in (
+            (slit, FRACTURE_REDUCED, "slits and weak zones"),
+            (without_defects(HETEROGENEOUS, tmp_path), WINDOW_FRACTURE + ["springs.model=triangle_springs",
+                                                                          "material.poisson_ratio=0.25"],
+             'fracture with springs.model = "triangle_springs"')):
+        done = latdem(["check", case, *sets(overrides)])
+        assert "each rank holds the whole lattice" in done.stdout and f"windows do not take {why} yet" in done.stdout

@@ -34,9 +34,6 @@ std::vector<int> band_first_rows(int rows, int rows_per_band) {
 }
 
 BandSchedule band_schedule(const HexLattice& lat, int rows_per_band) {
-  if (!lat.whole())
-    return band_schedule_of_rows(lat.geometry, rows_per_band, lat.first_row,
-                                 lat.first_row + static_cast<int>(lat.row_start.size()) - 1);
   BandSchedule s;
   // First spring / triangle owned by a node with id >= n (springs sorted by node_i,
   // triangles by their lowest node).
@@ -52,10 +49,14 @@ BandSchedule band_schedule(const HexLattice& lat, int rows_per_band) {
     return static_cast<std::size_t>(std::lower_bound(triangle_low.begin(), triangle_low.end(), n) -
                                     triangle_low.begin());
   };
+  // Every band of the whole lattice, cut to the rows this one holds (all of
+  // them, or a range: build_hex_lattice_rows).
+  const int first_held = lat.first_row, end_held = lat.first_row + static_cast<int>(lat.row_start.size()) - 1;
+  const auto row_begin = [&](int row) { return lat.row_start[std::clamp(row, first_held, end_held) - first_held]; };
   const std::vector<int> first_rows = band_first_rows(lat.geometry.rows, rows_per_band);
   for (std::size_t b = 0; b + 1 < first_rows.size(); ++b) {
-    const NodeId first = lat.row_start[first_rows[b]];
-    const NodeId last_row = lat.row_start[first_rows[b + 1] - 1];
+    const NodeId first = row_begin(first_rows[b]);
+    const NodeId last_row = row_begin(first_rows[b + 1] - 1);
     s.node_begin.push_back(first);
     s.spring_begin.push_back(first_spring_from(first));
     s.spring_last_row.push_back(first_spring_from(last_row));
@@ -69,21 +70,21 @@ BandSchedule band_schedule(const HexLattice& lat, int rows_per_band) {
 }
 
 BandSchedule band_schedule_of_rows(const LatticeGeometry& g, int rows_per_band, int first_row, int end_row) {
-  // What build_hex_lattice_rows holds before each of its rows, in closed
-  // form: row R has n(R) nodes and owns n(R) - 1 springs along it, 2 nx up
-  // to the next row and 2 nx - 1 triangles with it (where that row is held).
-  const auto nodes_in = [&](int row) { return row % 2 == 0 ? g.subdivisions + 1 : g.subdivisions; };
-  const int nx = g.subdivisions;
+  return band_schedule_of_rows(HexPlate(g, {}), rows_per_band, first_row, end_row);
+}
+
+BandSchedule band_schedule_of_rows(const HexPlate& plate, int rows_per_band, int first_row, int end_row) {
+  // What HexPlate::rows holds before each of its rows, row by row.
   std::vector<std::size_t> nodes_before{0}, springs_before{0}, triangles_before{0};
   for (int row = first_row; row < end_row; ++row) {
-    const bool up = row + 1 < end_row;
-    nodes_before.push_back(nodes_before.back() + static_cast<std::size_t>(nodes_in(row)));
-    springs_before.push_back(springs_before.back() + static_cast<std::size_t>(nodes_in(row) - 1 + (up ? 2 * nx : 0)));
-    triangles_before.push_back(triangles_before.back() + static_cast<std::size_t>(up ? 2 * nx - 1 : 0));
+    const HexRowCounts c = plate.row_counts(row, row + 1 < end_row);
+    nodes_before.push_back(nodes_before.back() + c.nodes);
+    springs_before.push_back(springs_before.back() + c.springs);
+    triangles_before.push_back(triangles_before.back() + c.triangles);
   }
   const auto held = [&](int row) { return static_cast<std::size_t>(std::clamp(row, first_row, end_row) - first_row); };
   BandSchedule s;
-  const std::vector<int> first_rows = band_first_rows(g.rows, rows_per_band);
+  const std::vector<int> first_rows = band_first_rows(plate.geometry().rows, rows_per_band);
   for (std::size_t b = 0; b + 1 < first_rows.size(); ++b) {
     const std::size_t first = held(first_rows[b]), last_row = held(first_rows[b + 1] - 1);
     s.node_begin.push_back(static_cast<NodeId>(nodes_before[first]));

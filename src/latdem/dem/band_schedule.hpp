@@ -11,7 +11,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "latdem/lattice/hex_lattice.hpp"
+#include "latdem/lattice/hex_plate.hpp"
 
 namespace latdem {
 
@@ -28,7 +28,9 @@ struct BandSchedule {
 
 /// Bands of `rows_per_band` rows (>= 2) over a lattice whose springs are
 /// node-major and whose triangles are ordered by their lower row. For a
-/// range of a lattice's rows (build_hex_lattice_rows), band_schedule_of_rows.
+/// range of a lattice's rows (build_hex_lattice_rows, HexPlate::rows) every
+/// band of the whole lattice, cut to the rows held, as band_schedule_of_rows
+/// finds without building them.
 BandSchedule band_schedule(const HexLattice& lattice, int rows_per_band);
 
 /// The first row of each band of `rows_per_band` rows over `rows` rows, then `rows`.
@@ -42,6 +44,8 @@ std::vector<int> band_first_rows(int rows, int rows_per_band);
 /// lattice. A rank of a run over MPI steps its own bands of this with the
 /// band indices one process uses.
 BandSchedule band_schedule_of_rows(const LatticeGeometry& geometry, int rows_per_band, int first_row, int end_row);
+/// The same for a plate with holes.
+BandSchedule band_schedule_of_rows(const HexPlate& plate, int rows_per_band, int first_row, int end_row);
 
 /// The rows per band latdem uses: about 64 bands, at least 2 rows each.
 int default_rows_per_band(int rows);

@@ -453,7 +453,7 @@ void Simulation::restore(const SimulationState& s) {
   workspace_.broken_slot_current = false;
   breaks_ = s.breaks;
   broken_count_ = 0;
-  if (domain_) {
+  if (domain_ && !broken_.empty()) {
     // Over processes, each counts its own springs (on a window it holds no other's flags).
     const auto [e0, e1] = own_springs();
     broken_count_ = static_cast<std::size_t>(domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {

@@ -150,22 +150,27 @@ CrackNeighbourhood crack_neighbourhood(const CrackLattice& whole, std::span<cons
 }
 
 CrackNeighbourhood hex_crack_neighbourhood(const LatticeGeometry& g, std::span<const std::uint64_t> broken) {
+  return hex_crack_neighbourhood(HexPlate(g, {}), broken);
+}
+
+CrackNeighbourhood hex_crack_neighbourhood(const HexPlate& plate, std::span<const std::uint64_t> broken) {
+  const LatticeGeometry& g = plate.geometry();
   const std::vector<std::uint64_t> cut = sorted_distinct(broken);
   Found found;
   // Springs are numbered row by row of their end i, so the broken ones of
   // one row are consecutive in `cut`.
   for (std::size_t begin = 0; begin < cut.size();) {
-    const int row = hex_row_of_spring(g, cut[begin]);
+    const int row = plate.row_of_spring(cut[begin]);
     std::size_t end = begin + 1;
-    while (end < cut.size() && hex_row_of_spring(g, cut[end]) == row) ++end;
+    while (end < cut.size() && cut[end] < plate.row_spring_begin(row + 1)) ++end;
     // A spring with end i in `row` borders triangles between rows row - 1
     // and row + 1, whose edges have their end i in rows row - 1 to row + 1.
     // Built up to row + 2 (or the top), those rows have their up-links, so
     // their springs are numbered as in the whole.
     const int first_row = std::max(0, row - 1), end_row = std::min(g.rows, row + 3);
-    const HexLattice rows = build_hex_lattice_rows(g, first_row, end_row);
-    const std::uint64_t node0 = hex_row_node_begin(g, first_row), spring0 = hex_row_spring_begin(g, first_row),
-                        triangle0 = hex_row_triangle_begin(g, first_row);
+    const HexLattice rows = plate.rows(first_row, end_row);
+    const std::uint64_t node0 = plate.row_node_begin(first_row), spring0 = plate.row_spring_begin(first_row),
+                        triangle0 = plate.row_triangle_begin(first_row);
     std::vector<std::uint8_t> is_cut(rows.spring_count(), 0);
     for (std::size_t k = begin; k < end; ++k) {
       const std::uint64_t local = cut[k] - spring0;

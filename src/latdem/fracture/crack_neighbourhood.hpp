@@ -18,7 +18,7 @@
 #include "latdem/core/vec2.hpp"
 #include "latdem/fracture/crack_tracker.hpp"
 #include "latdem/fracture/tensile_rupture.hpp"
-#include "latdem/lattice/hex_lattice.hpp"
+#include "latdem/lattice/hex_plate.hpp"
 
 namespace latdem {
 
@@ -60,5 +60,7 @@ CrackNeighbourhood crack_neighbourhood(const CrackLattice& whole, std::span<cons
 /// the whole lattice, bit for bit. Throws std::invalid_argument for a spring
 /// not in the lattice.
 CrackNeighbourhood hex_crack_neighbourhood(const LatticeGeometry& geometry, std::span<const std::uint64_t> broken);
+/// The same of a plate with holes (hex_plate.hpp).
+CrackNeighbourhood hex_crack_neighbourhood(const HexPlate& plate, std::span<const std::uint64_t> broken);
 
 }  // namespace latdem

@@ -32,6 +32,7 @@ HexLattice without_nodes(const HexLattice& lat, const NodeSet& removed) {
   for (NodeId n : removed) new_id[n] = kRemoved;
   HexLattice out;
   out.geometry = lat.geometry;
+  out.first_row = lat.first_row;
   NodeId next = 0;
   for (NodeId n = 0; n < lat.node_count(); ++n) {
     if (new_id[n] == kRemoved) continue;
@@ -39,9 +40,12 @@ HexLattice without_nodes(const HexLattice& lat, const NodeSet& removed) {
     out.position.push_back(lat.position[n]);
     out.row_of.push_back(lat.row_of[n]);
   }
-  out.row_start.assign(static_cast<std::size_t>(lat.geometry.rows) + 1, 0);
-  for (int r = 0; r <= lat.geometry.rows; ++r) {
-    out.row_start[r] = static_cast<NodeId>(std::lower_bound(out.row_of.begin(), out.row_of.end(), r) - out.row_of.begin());
+  // The rows it holds (all of them, or a range: build_hex_lattice_rows), each where its first kept node is.
+  out.row_start.assign(lat.row_start.size(), 0);
+  for (std::size_t k = 0; k < out.row_start.size(); ++k) {
+    const int r = lat.first_row + static_cast<int>(k);
+    out.row_start[k] =
+        static_cast<NodeId>(std::lower_bound(out.row_of.begin(), out.row_of.end(), r) - out.row_of.begin());
   }
   std::unordered_map<std::uint64_t, SpringId> spring_of;
   for (std::size_t e = 0; e < lat.spring_count(); ++e) {

@@ -261,3 +261,58 @@ TEST(CaseWindow, ASofteningStrengthAboveWhatTheWholePlatesSpringsAllowIsRefusedO
     EXPECT_EQ(*r.error, serial);
   }
 }
+
+TEST(CaseWindow, APlateWithHolesIsCutIntoWindowsAsOneProcessBuildsIt) {
+  // The paper's hole at the centre, one cutting the bottom edge and one
+  // straddling a slab boundary: each rank builds its rows less the holes'
+  // particles, numbered as the whole holed lattice numbers them.
+  CaseSpec spec = breaking_plate("strength = 250e6\n");
+  const double L = 0.4 / 40;
+  const auto hole = [](Vec2 centre, double radius) {
+    DefectSpec d;
+    d.kind = DefectSpec::Kind::hole;
+    d.centre = centre;
+    d.radius = radius;
+    return d;
+  };
+  spec.defects = {hole({0.2, 0.052}, 2.5 * L), hole({0.1, 0.0}, 1.5 * L), hole({0.3, 0.035}, 2.0 * L)};
+  ASSERT_FALSE(window_build_refusal(spec));
+  const BuiltCase whole = build_case(spec);
+  for (const int ranks : {2, 3, 5}) {
+    const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
+    for (int r = 0; r < ranks; ++r) {
+      SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks);
+      const RankBuild& mine = built[static_cast<std::size_t>(r)];
+      ASSERT_TRUE(mine.built) << mine.error.value_or("");
+      const BuiltCase& b = *mine.built;
+      const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
+      test::expect_same_model(b.setup.model, model_window(whole.setup.model, begin, end));
+      EXPECT_EQ(b.counts.nodes, whole.counts.nodes);
+      EXPECT_EQ(b.counts.springs, whole.counts.springs);
+      EXPECT_EQ(b.counts.triangles, whole.counts.triangles);
+      std::size_t k = 0;
+      for (const auto& [first, last] : b.window->springs) {
+        for (std::uint64_t e = first; e < last; ++e, ++k) {
+          ASSERT_EQ(b.setup.model.springs.node_i[k] + begin, whole.setup.model.springs.node_i[e]);
+          ASSERT_EQ(b.setup.model.springs.node_j[k] + begin, whole.setup.model.springs.node_j[e]);
+        }
+      }
+      EXPECT_EQ(k, b.setup.model.springs.size());
+      for (std::size_t w = 0; w < whole.setup.walls.size(); ++w)
+        EXPECT_EQ(b.window->wall_particles[w], whole.setup.walls[w].nodes.size());
+    }
+  }
+  // A hole that removes nothing is refused on every rank as one process refuses it.
+  spec.defects.push_back(hole({0.2, 0.2}, 0.1 * L));
+  std::string serial;
+  try {
+    (void)build_case(spec);
+  } catch (const CaseError& e) {
+    serial = e.what();
+  }
+  ASSERT_NE(serial.find("the hole removes no particle"), std::string::npos) << serial;
+  for (const RankBuild& r : build_on_ranks(spec, 3)) {
+    ASSERT_TRUE(r.error);
+    EXPECT_EQ(*r.error, serial);
+  }
+}
