@@ -212,8 +212,10 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
   if (fracture) {
     summary["energy"]["fracture"] = sim.fracture_energy();
     summary["fracture"] = fracture->summary(sim);
-    summary["fracture"]["cracks"] =
-        write_crack_record(dir, built.lattice, sim, spec.material, built.window ? built.window->plate.get() : nullptr);
+    summary["fracture"]["cracks"] = built.window
+                                        ? write_crack_record(dir, built.lattice, sim, spec.material,
+                                                             built.window->plate.get(), built.window->initially_broken)
+                                        : write_crack_record(dir, built.lattice, sim, spec.material);
   }
   return summary;
 }

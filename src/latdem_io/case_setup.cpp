@@ -554,8 +554,6 @@ BuiltCase build_case(const CaseSpec& spec) {
 std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
   if (spec.solver != Solver::dem) return "the FEM";
   if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
-  for (const DefectSpec& d : spec.defects)
-    if (d.kind != DefectSpec::Kind::hole) return "slits and weak zones";
   // A break releases its triangles' couplings, measured where the
   // triangle's lowest particle is: the ranks would need one list of them.
   if (spec.fracture.enabled && spec.spring_model == SpringModel::triangle_springs)
@@ -606,9 +604,11 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   BuiltCase built;
   CaseWindow window;
   LatticeGeometry geometry;
-  std::size_t g0 = 0, g1 = 0;         // this rank's bands
-  NodeId own_begin = 0, own_end = 0;  // its particles, in the window's ids
+  std::size_t g0 = 0, g1 = 0;                           // this rank's bands
+  NodeId own_begin = 0, own_end = 0;                    // its particles, in the window's ids
+  std::pair<std::uint64_t, std::uint64_t> own_springs;  // its springs
   double softening_limit = std::numeric_limits<double>::infinity();
+  std::vector<std::uint64_t> weak_zone_springs;  // of each weak zone, this rank's own
   agreed_over_ranks(over, [&] {
     geometry = case_hex_geometry(spec);
     window.plate = std::make_shared<const HexPlate>(case_hex_plate(spec, geometry));
@@ -644,11 +644,29 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     // the springs below them: all but the top guard row's, which no window
     // spring is.
     const std::uint64_t built_spring_begin = plate.row_spring_begin(built_first);
+    const auto own_spring = [&](int row) { return plate.row_spring_begin(row) - built_spring_begin; };
+    own_springs = {own_spring(first_rows[g0]), own_spring(first_rows[g1])};
     if (spec.fracture.enabled) {
-      const auto own_spring = [&](int row) { return plate.row_spring_begin(row) - built_spring_begin; };
-      softening_limit = set_fracture_capacities(model, rows, false, spec, geometry, built_spring_begin,
-                                                {own_spring(first_rows[g0]), own_spring(first_rows[g1])}, {});
+      const auto weak_zones = [&](std::vector<double>& capacity) {
+        // A weak zone scales the capacity inside it; the ranks count their own springs there.
+        for (const DefectSpec& d : spec.defects) {
+          if (d.kind != DefectSpec::Kind::weak_zone) continue;
+          const auto inside =
+              d.box ? springs_in_box(rows, d.box_min, d.box_max) : springs_in_circle(rows, d.centre, d.radius);
+          std::uint64_t own = 0;
+          for (SpringId e : inside) {
+            capacity[e] *= d.factor;
+            own += e >= own_springs.first && e < own_springs.second;
+          }
+          weak_zone_springs.push_back(own);
+        }
+      };
+      softening_limit =
+          set_fracture_capacities(model, rows, false, spec, geometry, built_spring_begin, own_springs, weak_zones);
     }
+    // Own springs in the window's ids from here on.
+    const std::uint64_t window_spring_begin = plate.row_spring_begin(first) - built_spring_begin;
+    own_springs = {own_springs.first - window_spring_begin, own_springs.second - window_spring_begin};
     ModelWindow kept;
     built.setup.model =
         model_window(model, rows.row_start[first - built_first], rows.row_start[end - built_first], &kept);
@@ -667,9 +685,31 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     if (auto notice = spring_model_notice(spec.spring_model, spec.material))
       built.notices.push_back(std::move(*notice));
   });
+  const HexLattice& lat = built.lattice;
+  std::size_t zone = 0;
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::weak_zone || !spec.fracture.enabled) continue;
+    if (over.sum(weak_zone_springs[zone++]) == 0)
+      throw CaseError(d.origin.where, d.origin.key, "the weak zone holds no spring");
+  }
   // The least over the whole lattice's springs: the least of the ranks' own.
   refuse_strength_at_or_above(spec, std::bit_cast<double>(over.min(ordered_bits(softening_limit))));
-  const HexLattice& lat = built.lattice;
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::slit) continue;
+    // Every window spring across it starts broken (those of the crossing below too, which this rank
+    // computes for its own particles); the ranks count their own.
+    const auto cut = springs_crossing(lat, d.from, d.to);
+    std::uint64_t own = 0;
+    for (SpringId e : cut) own += e >= own_springs.first && e < own_springs.second;
+    if (over.sum(own) == 0) throw CaseError(d.origin.where, d.origin.key, "the slit crosses no spring");
+    built.setup.initially_broken.insert(built.setup.initially_broken.end(), cut.begin(), cut.end());
+    // The whole plate's, for the crack tracker: from the rows the slit spans.
+    const std::vector<std::uint64_t> whole = springs_crossing(*window.plate, d.from, d.to);
+    window.initially_broken.insert(window.initially_broken.end(), whole.begin(), whole.end());
+  }
+  std::sort(window.initially_broken.begin(), window.initially_broken.end());
+  window.initially_broken.erase(std::unique(window.initially_broken.begin(), window.initially_broken.end()),
+                                window.initially_broken.end());
   add_edge_node_sets(built);
   for (const auto& set : spec.node_sets) built.node_sets[set.name] = resolve_node_set(lat, set);
   // A set's particles over the whole lattice: each rank counts its own.

@@ -34,6 +34,8 @@ struct CaseWindow {
   std::vector<std::pair<std::uint64_t, std::uint64_t>> springs;
   /// The whole plate, row by row without building it (its holes' rows built once).
   std::shared_ptr<const HexPlate> plate;
+  /// The whole plate's springs its slits cut (started broken), ascending.
+  std::vector<std::uint64_t> initially_broken;
 };
 
 struct BuiltCase {

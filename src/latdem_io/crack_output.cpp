@@ -33,13 +33,18 @@ CrackTracker whole_lattice_tracker(const HexLattice& lattice, const Simulation& 
   return tracker;
 }
 
-/// A window starts with nothing broken (windows take no slits): the log is every broken spring.
-CrackTracker window_tracker(const HexPlate& plate, const Simulation& sim) {
-  std::vector<std::uint64_t> broken;
-  broken.reserve(sim.breaks().size());
+/// The springs that started broken (ascending, as the whole lattice's
+/// tracker gets them) and those in the log, in their neighbourhood.
+CrackTracker window_tracker(const HexPlate& plate, const Simulation& sim,
+                            std::span<const std::uint64_t> initially_broken) {
+  std::vector<std::uint64_t> broken(initially_broken.begin(), initially_broken.end());
+  broken.reserve(broken.size() + sim.breaks().size());
   for (const SpringBreak& b : sim.breaks()) broken.push_back(b.spring);
   const CrackNeighbourhood near = hex_crack_neighbourhood(plate, broken);
-  CrackTracker tracker(near.lattice(), {});
+  std::vector<SpringId> started;
+  started.reserve(initially_broken.size());
+  for (const std::uint64_t e : initially_broken) started.push_back(near.compact_spring(e));
+  CrackTracker tracker(near.lattice(), started);
   tracker.add(std::span<const SpringBreak>(near.compact_breaks(sim.breaks())));
   return tracker;
 }
@@ -47,9 +52,10 @@ CrackTracker window_tracker(const HexPlate& plate, const Simulation& sim) {
 }  // namespace
 
 nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLattice& lattice, const Simulation& sim,
-                                  const Material& material, const HexPlate* window_plate) {
-  const CrackTracker tracker =
-      window_plate != nullptr ? window_tracker(*window_plate, sim) : whole_lattice_tracker(lattice, sim);
+                                  const Material& material, const HexPlate* window_plate,
+                                  std::span<const std::uint64_t> window_initially_broken) {
+  const CrackTracker tracker = window_plate != nullptr ? window_tracker(*window_plate, sim, window_initially_broken)
+                                                       : whole_lattice_tracker(lattice, sim);
 
   // tip: the tip the break moved or made (empty if none); speed: that tip's,
   // empty until its window is full.

@@ -5,8 +5,10 @@
 // cracks' part of summary.json: each crack, the branch and merge events, and
 // the peak crack speed beside the material's Rayleigh speed c_R, which a
 // running crack in a continuum cannot exceed.
+#include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <span>
 
 #include "latdem/dem/simulation.hpp"
 #include "latdem/lattice/hex_plate.hpp"
@@ -20,8 +22,10 @@ namespace latdem::io {
 /// `window_plate`: where `lattice` holds an MPI rank's window of that plate
 /// alone; the tracker then reads the broken springs' neighbourhood of the
 /// whole plate, built a few rows at a time (crack_neighbourhood.hpp), with
-/// the same results.
+/// the same results; `window_initially_broken` are the whole plate's
+/// springs that started broken (CaseWindow::initially_broken).
 nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLattice& lattice, const Simulation& sim,
-                                  const Material& material, const HexPlate* window_plate = nullptr);
+                                  const Material& material, const HexPlate* window_plate = nullptr,
+                                  std::span<const std::uint64_t> window_initially_broken = {});
 
 }  // namespace latdem::io

@@ -544,12 +544,30 @@ def test_breaking_windows_resume_on_other_ranks_and_from_one_process_bitwise(tmp
         assert summary["fracture"] == json.loads((serial / "summary.json").read_text())["fracture"]
 
 
+def test_windows_take_the_holed_plate_with_a_slit_and_a_weak_zone_bitwise(tmp_path):
+    # The slit's springs start broken on every window that holds them, counted once; the crack tracker starts
+    # from them (found on the rows the slit spans); the weak zone's springs are weaker on every window.
+    case = tmp_path / "defects.toml"
+    case.write_text(FRACTURE.read_text() + '\n[[defects]]\nkind = "slit"\nfrom = [0.1, 0.02]\nto = [0.12, 0.07]\n'
+                    '\n[[defects]]\nkind = "weak_zone"\nbox = { min = [0.27, 0.0], max = [0.31, 0.1] }\n'
+                    'factor = 0.6\n')
+    serial = tmp_path / "serial"
+    latdem(["run", case, "-q", "--out", serial, *sets(FRACTURE_REDUCED)])
+    parallel = tmp_path / "np3"
+    done = latdem(["run", case, "--out", parallel, *sets(FRACTURE_REDUCED)], ranks=3)
+    assert "each rank holds its window" in memory_line(done.stdout)
+    same_results(serial, parallel)
+    summary = json.loads((serial / "summary.json").read_text())
+    assert any(c["initial"] for c in summary["fracture"]["cracks"]["cracks"])
+    history = (serial / "history.csv").read_text().splitlines()
+    broken = history[0].split(",").index("broken_springs")
+    assert float(history[1].split(",")[broken]) > 5  # the slit's, at t = 0
+
+
 def test_what_windows_do_not_take_yet_runs_with_the_whole_lattice_and_says_why(tmp_path):
-    # A slit, and triangle_springs breaking (a break releases its triangles' couplings).
-    slit = tmp_path / "slit.toml"
-    slit.write_text(FRACTURE.read_text() + '\n[[defects]]\nkind = "slit"\nfrom = [0.19, 0.03]\nto = [0.21, 0.03]\n')
+    # triangle_springs breaking (a break releases its triangles' couplings), and a random lattice.
     for case, overrides, why in (
-            (slit, FRACTURE_REDUCED, "slits and weak zones"),
+            (RANDOM, [], "a lattice other than the hex lattice on the rectangular plate"),
             (without_defects(HETEROGENEOUS, tmp_path), WINDOW_FRACTURE + ["springs.model=triangle_springs",
                                                                           "material.poisson_ratio=0.25"],
              'fracture with springs.model = "triangle_springs"')):

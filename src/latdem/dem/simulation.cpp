@@ -424,6 +424,22 @@ void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
     domain_->sum_owned_terms(std::span<double>(&band_reactions_.data()->x, 2 * band_reactions_.size()));
     sum_reactions();
   }
+  count_broken();  // springs started broken (a slit): each once, by its owner
+}
+
+void Simulation::count_broken() {
+  broken_count_ = 0;
+  if (domain_ && !broken_.empty()) {
+    // Over processes, each counts its own springs (on a window it holds no other's flags, and its halo's
+    // may be another's too).
+    const auto [e0, e1] = own_springs();
+    broken_count_ = static_cast<std::size_t>(domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {
+      for (std::size_t e = e0; e < e1; ++e) running += broken_[e];
+      return running;
+    }));
+  } else {
+    for (std::uint8_t b : broken_) broken_count_ += b;
+  }
 }
 
 void Simulation::set_load_factor(std::size_t k, TimeFunction factor) {
@@ -452,17 +468,7 @@ void Simulation::restore(const SimulationState& s) {
   peak_elongation_ = s.peak_elongation;
   workspace_.broken_slot_current = false;
   breaks_ = s.breaks;
-  broken_count_ = 0;
-  if (domain_ && !broken_.empty()) {
-    // Over processes, each counts its own springs (on a window it holds no other's flags).
-    const auto [e0, e1] = own_springs();
-    broken_count_ = static_cast<std::size_t>(domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {
-      for (std::size_t e = e0; e < e1; ++e) running += broken_[e];
-      return running;
-    }));
-  } else {
-    for (std::uint8_t b : broken_) broken_count_ += b;
-  }
+  count_broken();
   for (std::size_t t = 0; t < couplings_released_.size(); ++t) {
     couplings_released_[t] = 0;
     for (int k = 0; k < 3; ++k)

@@ -174,6 +174,8 @@ class Simulation {
   /// (J), to the fracture energy.
   void account_breaks(std::size_t breaks_before, double softening_dissipation, StepStage stage);
   [[nodiscard]] double load_work(double t_before);
+  /// broken_count_ from the flags: over processes each counts its own springs.
+  void count_broken();
   /// Whether this process has enough particles of its own for threads to pay (parallel_from_particles).
   [[nodiscard]] bool threads_pay() const;
   /// Over MPI ranks: the elastic energy summed in one process's order from each rank's own terms.

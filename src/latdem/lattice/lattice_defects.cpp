@@ -1,6 +1,7 @@
 #include "latdem/lattice/lattice_defects.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <unordered_map>
 
 namespace latdem {
@@ -75,6 +76,30 @@ std::vector<SpringId> springs_crossing(const HexLattice& lat, Vec2 a, Vec2 b) {
   std::vector<SpringId> out;
   for (SpringId e = 0; e < lat.spring_count(); ++e)
     if (segments_cross(lat.position[lat.spring_i[e]], lat.position[lat.spring_j[e]], a, b)) out.push_back(e);
+  return out;
+}
+
+std::vector<std::uint64_t> springs_crossing(const HexPlate& plate, Vec2 a, Vec2 b) {
+  const LatticeGeometry& g = plate.geometry();
+  // A spring across the segment has its end i at most a row below the
+  // segment's lowest point and no higher than its highest: one row more
+  // each side to spare.
+  const double pitch = 0.86602540378443864676 * g.spacing;
+  const auto row_at = [&](double y) {
+    return static_cast<int>(std::clamp(std::floor(y / pitch), -1.0, static_cast<double>(g.rows)));
+  };
+  const int first = std::max(0, row_at(std::min(a.y, b.y)) - 2);
+  const int end = std::min(g.rows, row_at(std::max(a.y, b.y)) + 2);
+  constexpr int kRowsAtATime = 64;
+  std::vector<std::uint64_t> out;
+  for (int r0 = first; r0 < end; r0 += kRowsAtATime) {
+    // Rows [r0, r1) and the row above, whose up-links numbered as the whole's.
+    const int r1 = std::min(end, r0 + kRowsAtATime);
+    const HexLattice rows = plate.rows(r0, std::min(g.rows, r1 + 1));
+    const std::uint64_t owned = plate.row_spring_begin(r1) - plate.row_spring_begin(r0);
+    for (const SpringId e : springs_crossing(rows, a, b))
+      if (e < owned) out.push_back(plate.row_spring_begin(r0) + e);
+  }
   return out;
 }
 

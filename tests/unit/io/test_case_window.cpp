@@ -4,6 +4,7 @@
 // build's reductions, so the test needs no MPI and runs under the sanitizers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <barrier>
 #include <fstream>
 #include <limits>
@@ -314,5 +315,48 @@ TEST(CaseWindow, APlateWithHolesIsCutIntoWindowsAsOneProcessBuildsIt) {
   for (const RankBuild& r : build_on_ranks(spec, 3)) {
     ASSERT_TRUE(r.error);
     EXPECT_EQ(*r.error, serial);
+  }
+}
+
+TEST(CaseWindow, ASlitAndAWeakZoneAreCutIntoWindowsAsOneProcessBuildsThem) {
+  // The slit's springs start broken on each window that holds them (its
+  // halo's too, which the rank computes), and the window knows the whole
+  // plate's list for the crack tracker; the weak zone's capacities are the
+  // whole's.
+  CaseSpec spec = breaking_plate("strength = 250e6\n");
+  DefectSpec slit;
+  slit.kind = DefectSpec::Kind::slit;
+  slit.from = {0.1, 0.01};
+  slit.to = {0.14, 0.09};
+  DefectSpec weak;
+  weak.kind = DefectSpec::Kind::weak_zone;
+  weak.box = true;
+  weak.box_min = {0.25, 0.0};
+  weak.box_max = {0.3, 0.1};
+  weak.factor = 0.5;
+  spec.defects = {slit, weak};
+  const BuiltCase whole = build_case(spec);
+  ASSERT_GT(whole.setup.initially_broken.size(), 10u);
+  std::vector<std::uint64_t> whole_slit(whole.setup.initially_broken.begin(), whole.setup.initially_broken.end());
+  std::sort(whole_slit.begin(), whole_slit.end());
+  for (const int ranks : {2, 3, 5}) {
+    const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
+    for (int r = 0; r < ranks; ++r) {
+      SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks);
+      const RankBuild& mine = built[static_cast<std::size_t>(r)];
+      ASSERT_TRUE(mine.built) << mine.error.value_or("");
+      const BuiltCase& b = *mine.built;
+      const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
+      test::expect_same_model(b.setup.model, model_window(whole.setup.model, begin, end));
+      EXPECT_EQ(b.window->initially_broken, whole_slit);
+      // The window's broken springs are the whole's it holds.
+      std::vector<std::uint64_t> held;
+      std::size_t k = 0;
+      for (const auto& [first, last] : b.window->springs)
+        for (std::uint64_t e = first; e < last; ++e, ++k)
+          if (std::binary_search(whole_slit.begin(), whole_slit.end(), e)) held.push_back(k);
+      std::vector<std::uint64_t> mine_broken(b.setup.initially_broken.begin(), b.setup.initially_broken.end());
+      EXPECT_EQ(mine_broken, held);
+    }
   }
 }
