@@ -233,7 +233,10 @@ def test_a_random_lattice_is_bitwise_the_serial_run(tmp_path, ranks):
     # A wall at 20 m/s into a weak random lattice: breaks in every thread's bands.
     (RANDOM, ["lattice.spacing=0.88e-3", "time.end_time=3e-5", "fracture.strength=5e6",
               "walls[1].ux={ velocity = -20.0, end_displacement = -2.0e-3 }"]),
-], ids=["plate-63k", "random-65k", "random-65k-breaking"])
+    # The holed plate's windows, a wall at 20 m/s into weak springs: breaks in every thread's bands.
+    (FRACTURE, ["lattice.subdivisions=470", "lattice.rows=137", "fracture.strength=5e6", "time.safety=0.1",
+                "time.end_time=3e-5", "walls[1].ux={ velocity = -20.0, end_displacement = -2.0e-3 }"]),
+], ids=["plate-63k", "random-65k", "random-65k-breaking", "holed-plate-63k-breaking"])
 def test_threads_within_ranks_are_bitwise_the_serial_run(tmp_path, case, overrides):
     # More than the 30 000 particles a rank uses threads from: each rank sweeps its bands on 2 threads.
     serial, parallel = tmp_path / "serial", tmp_path / "np2x2"
