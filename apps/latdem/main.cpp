@@ -555,8 +555,9 @@ int main(int argc, char** argv) {
           domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, fem_partition(spec, built),
                                                             built.lattice.triangle_nodes, probes);
         } else if (built.window) {
-          domain = std::make_shared<latdem::mpi::MpiDomain>(
-              MPI_COMM_WORLD, built.setup.model, built.window->whole_schedule, built.window->node_begin, probes);
+          domain =
+              std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, built.setup.model, built.window->whole_schedule,
+                                                       built.window->node_begin, probes, built.window->springs);
         } else {
           domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, built.setup.model, probes);
         }

@@ -554,10 +554,6 @@ BuiltCase build_case(const CaseSpec& spec) {
 std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
   if (spec.solver != Solver::dem) return "the FEM";
   if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
-  // A break releases its triangles' couplings, measured where the
-  // triangle's lowest particle is: the ranks would need one list of them.
-  if (spec.fracture.enabled && spec.spring_model == SpringModel::triangle_springs)
-    return "fracture with springs.model = \"triangle_springs\"";
   // Node sets found on the boundary would find the window's cut rows too.
   std::vector<std::string> used;
   for (const WallSpec& w : spec.walls) used.push_back(w.nodes);

@@ -98,8 +98,18 @@ MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeI
 }
 
 MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& window, const BandSchedule& whole, NodeId window_begin,
-                     std::vector<NodeId> watched)
-    : comm_(comm), node_offset_(window_begin), watched_(std::move(watched)), watched_u_(watched_.size()) {
+                     std::vector<NodeId> watched, std::vector<std::pair<std::uint64_t, std::uint64_t>> whole_springs)
+    : comm_(comm),
+      node_offset_(window_begin),
+      whole_springs_(std::move(whole_springs)),
+      watched_(std::move(watched)),
+      watched_u_(watched_.size()) {
+  std::size_t held = 0;
+  for (const auto& [first, end] : whole_springs_) {
+    whole_springs_before_.push_back(held);
+    held += end - first;
+  }
+  if (held != window.springs.size()) throw std::invalid_argument("a window's spring ranges must name its springs");
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &size_);
   if (whole.empty() || window.schedule.bands() != whole.bands())
@@ -113,6 +123,17 @@ MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& window, const BandSchedu
     throw std::invalid_argument("a rank's window must hold its slab");
   spring_offset_ = spring_begin_of(rank_) - window.schedule.spring_begin[first_band()];
   find_halos(window);
+}
+
+std::optional<std::size_t> MpiDomain::local_spring(std::uint64_t whole) const {
+  if (whole_springs_.empty()) return static_cast<std::size_t>(whole);
+  // The last range starting at or below it.
+  const auto it = std::upper_bound(whole_springs_.begin(), whole_springs_.end(), whole,
+                                   [](std::uint64_t w, const auto& range) { return w < range.first; });
+  if (it == whole_springs_.begin()) return std::nullopt;
+  const auto k = static_cast<std::size_t>(it - whole_springs_.begin()) - 1;
+  if (whole >= whole_springs_[k].second) return std::nullopt;
+  return whole_springs_before_[k] + static_cast<std::size_t>(whole - whole_springs_[k].first);
 }
 
 void MpiDomain::find_halos(const LatticeModel& model) {

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,9 +34,11 @@ class MpiDomain : public StepDomain {
   MpiDomain(MPI_Comm comm, const LatticeModel& model, std::vector<NodeId> watched);
   /// A rank that holds only its window of the lattice (model_window.hpp):
   /// `window` in its own ids, its particle 0 the whole lattice's
-  /// `window_begin`; `whole` the whole lattice's bands, in the whole's ids.
+  /// `window_begin`; `whole` the whole lattice's bands, in the whole's ids;
+  /// `whole_springs` the whole's ids of the window's springs, as ranges in
+  /// their order (CaseWindow::springs).
   MpiDomain(MPI_Comm comm, const LatticeModel& window, const BandSchedule& whole, NodeId window_begin,
-            std::vector<NodeId> watched);
+            std::vector<NodeId> watched, std::vector<std::pair<std::uint64_t, std::uint64_t>> whole_springs);
   /// For the FEM (elements stepped by passes, not springs): slabs of the
   /// `partition`'s bands, and the elements `element_nodes` (3 particles each,
   /// sorted by their lowest particle) of each slab's particles.
@@ -52,6 +55,7 @@ class MpiDomain : public StepDomain {
   }
   [[nodiscard]] NodeId node_offset() const override { return node_offset_; }
   [[nodiscard]] std::size_t spring_offset() const override { return spring_offset_; }
+  [[nodiscard]] std::optional<std::size_t> local_spring(std::uint64_t whole) const override;
   [[nodiscard]] Vec2 watched_displacement(std::size_t k) const override { return watched_u_[k]; }
   void barrier() override { MPI_Barrier(comm_); }
   [[nodiscard]] double ordered_sum(const std::function<double(double)>& add_own) override;
@@ -107,6 +111,8 @@ class MpiDomain : public StepDomain {
   BoundaryHalo below_, above_;  ///< of this rank's lower and upper boundaries, in its own ids
   NodeId node_offset_ = 0;
   std::size_t spring_offset_ = 0;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> whole_springs_;  ///< a window's; empty: the whole's
+  std::vector<std::size_t> whole_springs_before_;                       ///< the window's springs before each range
   std::vector<NodeId> watched_;
   std::vector<Vec2> watched_u_;
   std::vector<MPI_Request> requests_;

@@ -169,7 +169,7 @@ def test_viscous_damping_is_bitwise_the_serial_run(tmp_path, ranks):
 def test_triangle_terms_with_breaks_across_the_ranks_boundaries_are_bitwise_the_serial_run(tmp_path, model):
     # A crossing's triangles read edges that the inside passes beside it may just have broken, on the other
     # rank: their flags travel with the halo. A broken edge takes its triangle's couplings with it, measured by
-    # the rank of the triangle's lowest particle.
+    # the rank of the triangle's lowest particle, which may hold the edge in its halo row alone (windows).
     overrides = FRACTURE_REDUCED + [f"springs.model={model}", "material.poisson_ratio=0.25"]
     serial, parallel = run_both(tmp_path, FRACTURE, overrides, 3)
     same_results(serial, parallel)
@@ -521,10 +521,12 @@ def test_windows_break_across_the_ranks_boundaries_bitwise(tmp_path, ranks):
 @pytest.mark.parametrize("overrides", [
     ["springs.model=central_area", "material.poisson_ratio=0.25", "fracture.strength=6e6"],
     ["fracture.softening=linear", "fracture.softening_length=1e-5", "fracture.strength=6e6"],
-])
-def test_windows_break_bitwise_with_area_terms_and_softening(tmp_path, overrides):
+    ["springs.model=triangle_springs", "material.poisson_ratio=0.25", "fracture.strength=3e6"],
+], ids=["central_area", "softening", "triangle_springs"])
+def test_windows_break_bitwise_with_area_terms_softening_and_edge_couplings(tmp_path, overrides):
     # Area terms read their edges' broken flags across the windows' edges; softening springs keep their peak
-    # elongations on both ranks beside a crossing.
+    # elongations on both ranks beside a crossing; a break releases its triangles' couplings, each measured by
+    # the rank of its lowest particle, which may hold the broken edge in its halo row alone.
     case = without_defects(HETEROGENEOUS, tmp_path)
     serial, parallel = run_both(tmp_path, case, WINDOW_FRACTURE + overrides, 3)
     same_results(serial, parallel)
@@ -568,11 +570,9 @@ def test_windows_take_the_holed_plate_with_a_slit_and_a_weak_zone_bitwise(tmp_pa
 
 
 def test_what_windows_do_not_take_yet_runs_with_the_whole_lattice_and_says_why(tmp_path):
-    # triangle_springs breaking (a break releases its triangles' couplings), and a random lattice.
+    # A random lattice, and the FEM.
     for case, overrides, why in (
             (RANDOM, [], "a lattice other than the hex lattice on the rectangular plate"),
-            (without_defects(HETEROGENEOUS, tmp_path), WINDOW_FRACTURE + ["springs.model=triangle_springs",
-                                                                          "material.poisson_ratio=0.25"],
-             'fracture with springs.model = "triangle_springs"')):
+            (PLATE, ["solver=fem"], "the FEM")):
         done = latdem(["check", case, *sets(overrides)])
         assert "each rank holds the whole lattice" in done.stdout and f"windows do not take {why} yet" in done.stdout

@@ -209,36 +209,55 @@ void Simulation::release_couplings(std::size_t breaks_before, StepStage stage) {
     const auto pair = [&](std::size_t a, std::size_t z) { return 0.5 * (h0[a] * h1[z] + h1[a] * h0[z]); };
     return c.coupling[3 * t] * pair(0, 1) + c.coupling[3 * t + 1] * pair(1, 2) + c.coupling[3 * t + 2] * pair(2, 0);
   };
-  // Which triangles each new break releases: the same on every process, from the whole break log.
-  std::vector<std::pair<std::size_t, std::uint32_t>> released;  // (break, triangle)
-  for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
-    for (int k = 0; k < 2; ++k) {
-      const std::uint32_t t = coupling_triangles_of_spring_[2 * breaks_[b].spring + static_cast<std::size_t>(k)];
-      if (t == kNoTriangle || couplings_released_[t] != 0) continue;
-      couplings_released_[t] = 1;
-      released.emplace_back(b, t);
-    }
-  }
   if (!domain_) {
-    for (const auto& [b, t] : released) breaks_[b].energy += released_energy(t);
+    for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
+      for (int k = 0; k < 2; ++k) {
+        const std::uint32_t t = coupling_triangles_of_spring_[2 * breaks_[b].spring + static_cast<std::size_t>(k)];
+        if (t == kNoTriangle || couplings_released_[t] != 0) continue;
+        couplings_released_[t] = 1;
+        breaks_[b].energy += released_energy(t);
+      }
+    }
     return;
   }
-  // Over MPI ranks the owner of a triangle's lowest particle measures it,
-  // with its upper neighbour's particles' v and f of the step's end (which
-  // undo the step), and every rank adds the energies in the log's order.
-  if (released.empty()) return;
+  // Over MPI ranks every rank has the same new breaks (in the whole
+  // lattice's ids) and marks the triangles of them it holds; the owner of a
+  // triangle's lowest particle measures it, with its upper neighbour's
+  // particles' v and f of the step's end (which undo the step). Each break
+  // releases at most two triangles, in the order of their whole-lattice ids:
+  // where a window holds one alone, a spring along a row, the one below the
+  // row comes first. Every rank adds the energies in that order.
+  const std::size_t fresh = breaks_.size() - breaks_before;
   domain_->exchange_upper_halo(v_, f_);
   const auto [own_begin, own_end] = own_nodes();
-  released_energy_.assign(released.size(), 0.0);
-  for (std::size_t k = 0; k < released.size(); ++k) {
-    const std::uint32_t t = released[k].second;
-    NodeId lowest = s.node_i[c.springs[3 * t]];
-    for (std::size_t edge = 0; edge < 3; ++edge)
-      lowest = std::min({lowest, s.node_i[c.springs[3 * t + edge]], s.node_j[c.springs[3 * t + edge]]});
-    if (lowest >= own_begin && lowest < own_end) released_energy_[k] = released_energy(t);
+  released_energy_.assign(4 * fresh, 0.0);  // per break and side: the energy, and 1 where measured
+  for (std::size_t k = 0; k < fresh; ++k) {
+    const std::optional<std::size_t> e = domain_->local_spring(breaks_[breaks_before + k].spring);
+    if (!e) continue;  // nor any triangle of it: a window's triangles have their edges
+    const std::uint32_t* triangles = &coupling_triangles_of_spring_[2 * *e];
+    for (int side = 0; side < 2; ++side) {
+      const std::uint32_t t = triangles[side];
+      if (t == kNoTriangle || couplings_released_[t] != 0) continue;
+      couplings_released_[t] = 1;
+      NodeId lowest = s.node_i[c.springs[3 * t]];
+      for (std::size_t edge = 0; edge < 3; ++edge)
+        lowest = std::min({lowest, s.node_i[c.springs[3 * t + edge]], s.node_j[c.springs[3 * t + edge]]});
+      if (lowest < own_begin || lowest >= own_end) continue;
+      // Held alone, a spring along a row's triangle above it is its second.
+      const bool alone = triangles[1 - side] == kNoTriangle;
+      const double row_y = model_.reference_position[s.node_i[*e]].y;
+      const bool above =
+          model_.reference_position[s.node_j[*e]].y == row_y && model_.reference_position[lowest].y == row_y;
+      const std::size_t slot = alone ? (above ? 1 : 0) : static_cast<std::size_t>(side);
+      released_energy_[4 * k + 2 * slot] = released_energy(t);
+      released_energy_[4 * k + 2 * slot + 1] = 1.0;
+    }
   }
   domain_->sum_owned_terms(released_energy_);
-  for (std::size_t k = 0; k < released.size(); ++k) breaks_[released[k].first].energy += released_energy_[k];
+  for (std::size_t k = 0; k < fresh; ++k)
+    for (std::size_t slot = 0; slot < 2; ++slot)
+      if (released_energy_[4 * k + 2 * slot + 1] != 0.0)
+        breaks_[breaks_before + k].energy += released_energy_[4 * k + 2 * slot];
 }
 
 void Simulation::account_breaks(std::size_t breaks_before, double softening_dissipation, StepStage stage) {

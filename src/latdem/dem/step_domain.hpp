@@ -17,6 +17,7 @@
 // that halo, its particle 0 the whole lattice's node_offset().
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <utility>
 
@@ -42,6 +43,10 @@ class StepDomain {
   /// own spring less its index here: its ids are the whole's less these.
   [[nodiscard]] virtual NodeId node_offset() const { return 0; }
   [[nodiscard]] virtual std::size_t spring_offset() const { return 0; }
+  /// This process's id of the whole lattice's spring `whole`, or none where it does not hold it.
+  [[nodiscard]] virtual std::optional<std::size_t> local_spring(std::uint64_t whole) const {
+    return static_cast<std::size_t>(whole);
+  }
   /// The u of watched particle k (the constructor's list) after the last step, m.
   [[nodiscard]] virtual Vec2 watched_displacement(std::size_t k) const = 0;
   /// Returns once every process has called it.

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 namespace latdem {
 namespace {
@@ -48,11 +47,13 @@ HexLattice without_nodes(const HexLattice& lat, const NodeSet& removed) {
     out.row_start[k] =
         static_cast<NodeId>(std::lower_bound(out.row_of.begin(), out.row_of.end(), r) - out.row_of.begin());
   }
-  std::unordered_map<std::uint64_t, SpringId> spring_of;
+  // Each kept spring's new id (4 bytes a spring: a lattice of 1e7 particles
+  // would otherwise need a hash map of its 3e7 springs beside its copy).
+  std::vector<SpringId> new_spring(lat.spring_count(), kRemoved);
   for (std::size_t e = 0; e < lat.spring_count(); ++e) {
     const NodeId i = new_id[lat.spring_i[e]], j = new_id[lat.spring_j[e]];
     if (i == kRemoved || j == kRemoved) continue;
-    spring_of[(static_cast<std::uint64_t>(i) << 32) | j] = static_cast<SpringId>(out.spring_i.size());
+    new_spring[e] = static_cast<SpringId>(out.spring_i.size());
     out.spring_i.push_back(i);
     out.spring_j.push_back(j);
   }
@@ -62,9 +63,9 @@ HexLattice without_nodes(const HexLattice& lat, const NodeSet& removed) {
                  c = new_id[lat.triangle_nodes[3 * t + 2]];
     if (a == kRemoved || b == kRemoved || c == kRemoved) continue;
     out.triangle_nodes.insert(out.triangle_nodes.end(), {a, b, c});
-    for (auto [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
-      if (p > q) std::swap(p, q);
-      const SpringId e = spring_of.at((static_cast<std::uint64_t>(p) << 32) | q);
+    // Its edges (a, b), (b, c), (c, a) are the old triangle's, in that order.
+    for (std::size_t k = 0; k < 3; ++k) {
+      const SpringId e = new_spring[lat.triangle_springs[3 * t + k]];
       out.triangle_springs.push_back(e);
       ++out.spring_triangles[e];
     }
