@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "latdem/lattice/row_search.hpp"
+
 namespace latdem {
 namespace {
 
@@ -104,35 +106,16 @@ std::uint64_t hex_row_triangle_begin(const LatticeGeometry& g, int row) {
   return static_cast<std::uint64_t>(std::min(row, g.rows - 1)) * (2 * nx - 1);
 }
 
-namespace {
-
-/// The last row whose `begin` is at most `id`: begin is ascending in the row.
-template <class Begin>
-int last_row_at_or_below(const LatticeGeometry& g, std::uint64_t id, Begin begin) {
-  int lo = 0, hi = g.rows - 1;
-  while (lo < hi) {
-    const int mid = lo + (hi - lo + 1) / 2;
-    if (begin(mid) <= id) {
-      lo = mid;
-    } else {
-      hi = mid - 1;
-    }
-  }
-  return lo;
-}
-
-}  // namespace
-
 int hex_row_of_node(const LatticeGeometry& g, std::uint64_t node) {
   if (node >= lattice_counts(g).nodes)
     throw std::invalid_argument("node " + std::to_string(node) + " is not in the lattice");
-  return last_row_at_or_below(g, node, [&](int row) { return hex_row_node_begin(g, row); });
+  return last_row_at_or_below(g.rows, node, [&](int row) { return hex_row_node_begin(g, row); });
 }
 
 int hex_row_of_spring(const LatticeGeometry& g, std::uint64_t spring) {
   if (spring >= lattice_counts(g).springs)
     throw std::invalid_argument("spring " + std::to_string(spring) + " is not in the lattice");
-  return last_row_at_or_below(g, spring, [&](int row) { return hex_row_spring_begin(g, row); });
+  return last_row_at_or_below(g.rows, spring, [&](int row) { return hex_row_spring_begin(g, row); });
 }
 
 Vec2 hex_node_position(const LatticeGeometry& g, std::uint64_t node) {

@@ -8,6 +8,7 @@
 
 #include "latdem/lattice/lattice_defects.hpp"
 #include "latdem/lattice/node_set.hpp"
+#include "latdem/lattice/row_search.hpp"
 
 namespace latdem {
 namespace {
@@ -191,26 +192,6 @@ HexLattice HexPlate::rows(int first_row, int end_row) const {
     if (removals_[k].nodes > 0) return holed(std::move(built));
   return built;
 }
-
-namespace {
-
-/// The last row whose `begin` is at most `id` (begin is ascending in the
-/// row): the row holding `id`, also where rows with nothing share a begin.
-template <class Begin>
-int last_row_at_or_below(int rows, std::uint64_t id, Begin begin) {
-  int lo = 0, hi = rows - 1;
-  while (lo < hi) {
-    const int mid = lo + (hi - lo + 1) / 2;
-    if (begin(mid) <= id) {
-      lo = mid;
-    } else {
-      hi = mid - 1;
-    }
-  }
-  return lo;
-}
-
-}  // namespace
 
 int HexPlate::row_of_node(std::uint64_t node) const {
   if (node >= row_node_begin(geometry_.rows))

@@ -203,6 +203,57 @@ CaseSpec breaking_plate(const std::string& fracture, const std::string& springs 
   return load_case(path, {});
 }
 
+/// One process refuses `spec` with a message holding `what`; 3 ranks refuse it, each with that message.
+void expect_refused_on_every_rank_as_one_process(const CaseSpec& spec, const std::string& what) {
+  std::string serial;
+  try {
+    (void)build_case(spec);
+  } catch (const CaseError& e) {
+    serial = e.what();
+  }
+  ASSERT_NE(serial.find(what), std::string::npos) << serial;
+  for (const RankBuild& r : build_on_ranks(spec, 3)) {
+    ASSERT_TRUE(r.error);
+    EXPECT_EQ(*r.error, serial);
+  }
+}
+
+/// On 2, 3 and 5 ranks, each window of `spec` is the whole case's model cut
+/// at its slab, bit for bit (capacities and h_c too), its spring ranges
+/// name the whole's springs with the same ends, and its counts and wall
+/// sizes are the whole's; `also(window, whole ids of its springs)` checks
+/// the rest.
+template <class Also>
+void expect_windows_are_the_whole_cut(const CaseSpec& spec, const BuiltCase& whole, Also&& also) {
+  ASSERT_FALSE(window_build_refusal(spec));
+  for (const int ranks : {2, 3, 5}) {
+    const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
+    for (int r = 0; r < ranks; ++r) {
+      SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks);
+      const RankBuild& mine = built[static_cast<std::size_t>(r)];
+      ASSERT_TRUE(mine.built) << mine.error.value_or("");
+      const BuiltCase& b = *mine.built;
+      const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
+      test::expect_same_model(b.setup.model, model_window(whole.setup.model, begin, end));
+      EXPECT_EQ(b.counts.nodes, whole.counts.nodes);
+      EXPECT_EQ(b.counts.springs, whole.counts.springs);
+      EXPECT_EQ(b.counts.triangles, whole.counts.triangles);
+      for (std::size_t w = 0; w < whole.setup.walls.size(); ++w)
+        EXPECT_EQ(b.window->wall_particles[w], whole.setup.walls[w].nodes.size());
+      // The window's spring k is the whole's spring of the k-th id its ranges list.
+      std::vector<std::uint64_t> ids;
+      for (const auto& [first, last] : b.window->springs)
+        for (std::uint64_t e = first; e < last; ++e) ids.push_back(e);
+      ASSERT_EQ(ids.size(), b.setup.model.springs.size());
+      for (std::size_t k = 0; k < ids.size(); ++k) {
+        ASSERT_EQ(b.setup.model.springs.node_i[k] + begin, whole.setup.model.springs.node_i[ids[k]]);
+        ASSERT_EQ(b.setup.model.springs.node_j[k] + begin, whole.setup.model.springs.node_j[ids[k]]);
+      }
+      also(b, ids);
+    }
+  }
+}
+
 }  // namespace
 
 TEST(CaseWindow, ABreakingPlatesWindowsHoldTheWholeCasesStrengthsAndNameTheirSpringsByTheWholesIds) {
@@ -219,48 +270,18 @@ TEST(CaseWindow, ABreakingPlatesWindowsHoldTheWholeCasesStrengthsAndNameTheirSpr
       {"softening = \"linear\"\nsoftening_length = 2e-5\nstrength = 250e6\n", "k1"},
   };
   for (const auto& [fracture, springs] : variants) {
+    SCOPED_TRACE(springs + ", " + fracture);
     const CaseSpec spec = breaking_plate(fracture, springs);
-    ASSERT_FALSE(window_build_refusal(spec));
     const BuiltCase whole = build_case(spec);
     ASSERT_FALSE(whole.setup.model.springs.capacity.empty());
-    for (const int ranks : {2, 3, 5}) {
-      const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
-      for (int r = 0; r < ranks; ++r) {
-        SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks << ", " << springs << ", " << fracture);
-        const RankBuild& mine = built[static_cast<std::size_t>(r)];
-        ASSERT_TRUE(mine.built) << mine.error.value_or("");
-        const BuiltCase& b = *mine.built;
-        const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
-        test::expect_same_model(b.setup.model, model_window(whole.setup.model, begin, end));
-        // The window's spring k is the whole's spring of the k-th id its ranges list.
-        std::size_t k = 0;
-        for (const auto& [first, last] : b.window->springs) {
-          for (std::uint64_t e = first; e < last; ++e, ++k) {
-            ASSERT_LT(k, b.setup.model.springs.size());
-            ASSERT_EQ(b.setup.model.springs.node_i[k] + begin, whole.setup.model.springs.node_i[e]);
-            ASSERT_EQ(b.setup.model.springs.node_j[k] + begin, whole.setup.model.springs.node_j[e]);
-          }
-        }
-        EXPECT_EQ(k, b.setup.model.springs.size());
-      }
-    }
+    expect_windows_are_the_whole_cut(spec, whole, [](const BuiltCase&, const std::vector<std::uint64_t>&) {});
   }
 }
 
 TEST(CaseWindow, ASofteningStrengthAboveWhatTheWholePlatesSpringsAllowIsRefusedOnEveryRankAsOneProcessDoes) {
   // The bound sqrt(2 K e) / A_e is the least over the whole plate's springs: each rank's own, then the least.
-  const CaseSpec spec = breaking_plate("softening = \"linear\"\nfracture_energy = 1.0\nstrength = 250e6\n");
-  std::string serial;
-  try {
-    (void)build_case(spec);
-  } catch (const CaseError& e) {
-    serial = e.what();
-  }
-  ASSERT_NE(serial.find("must be below"), std::string::npos) << serial;
-  for (const RankBuild& r : build_on_ranks(spec, 3)) {
-    ASSERT_TRUE(r.error);
-    EXPECT_EQ(*r.error, serial);
-  }
+  expect_refused_on_every_rank_as_one_process(
+      breaking_plate("softening = \"linear\"\nfracture_energy = 1.0\nstrength = 250e6\n"), "must be below");
 }
 
 TEST(CaseWindow, APlateWithHolesIsCutIntoWindowsAsOneProcessBuildsIt) {
@@ -277,45 +298,12 @@ TEST(CaseWindow, APlateWithHolesIsCutIntoWindowsAsOneProcessBuildsIt) {
     return d;
   };
   spec.defects = {hole({0.2, 0.052}, 2.5 * L), hole({0.1, 0.0}, 1.5 * L), hole({0.3, 0.035}, 2.0 * L)};
-  ASSERT_FALSE(window_build_refusal(spec));
   const BuiltCase whole = build_case(spec);
-  for (const int ranks : {2, 3, 5}) {
-    const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
-    for (int r = 0; r < ranks; ++r) {
-      SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks);
-      const RankBuild& mine = built[static_cast<std::size_t>(r)];
-      ASSERT_TRUE(mine.built) << mine.error.value_or("");
-      const BuiltCase& b = *mine.built;
-      const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
-      test::expect_same_model(b.setup.model, model_window(whole.setup.model, begin, end));
-      EXPECT_EQ(b.counts.nodes, whole.counts.nodes);
-      EXPECT_EQ(b.counts.springs, whole.counts.springs);
-      EXPECT_EQ(b.counts.triangles, whole.counts.triangles);
-      std::size_t k = 0;
-      for (const auto& [first, last] : b.window->springs) {
-        for (std::uint64_t e = first; e < last; ++e, ++k) {
-          ASSERT_EQ(b.setup.model.springs.node_i[k] + begin, whole.setup.model.springs.node_i[e]);
-          ASSERT_EQ(b.setup.model.springs.node_j[k] + begin, whole.setup.model.springs.node_j[e]);
-        }
-      }
-      EXPECT_EQ(k, b.setup.model.springs.size());
-      for (std::size_t w = 0; w < whole.setup.walls.size(); ++w)
-        EXPECT_EQ(b.window->wall_particles[w], whole.setup.walls[w].nodes.size());
-    }
-  }
+  ASSERT_LT(whole.counts.nodes, 40u * 13u);
+  expect_windows_are_the_whole_cut(spec, whole, [](const BuiltCase&, const std::vector<std::uint64_t>&) {});
   // A hole that removes nothing is refused on every rank as one process refuses it.
   spec.defects.push_back(hole({0.2, 0.2}, 0.1 * L));
-  std::string serial;
-  try {
-    (void)build_case(spec);
-  } catch (const CaseError& e) {
-    serial = e.what();
-  }
-  ASSERT_NE(serial.find("the hole removes no particle"), std::string::npos) << serial;
-  for (const RankBuild& r : build_on_ranks(spec, 3)) {
-    ASSERT_TRUE(r.error);
-    EXPECT_EQ(*r.error, serial);
-  }
+  expect_refused_on_every_rank_as_one_process(spec, "the hole removes no particle");
 }
 
 TEST(CaseWindow, ASlitAndAWeakZoneAreCutIntoWindowsAsOneProcessBuildsThem) {
@@ -339,24 +327,12 @@ TEST(CaseWindow, ASlitAndAWeakZoneAreCutIntoWindowsAsOneProcessBuildsThem) {
   ASSERT_GT(whole.setup.initially_broken.size(), 10u);
   std::vector<std::uint64_t> whole_slit(whole.setup.initially_broken.begin(), whole.setup.initially_broken.end());
   std::sort(whole_slit.begin(), whole_slit.end());
-  for (const int ranks : {2, 3, 5}) {
-    const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
-    for (int r = 0; r < ranks; ++r) {
-      SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks);
-      const RankBuild& mine = built[static_cast<std::size_t>(r)];
-      ASSERT_TRUE(mine.built) << mine.error.value_or("");
-      const BuiltCase& b = *mine.built;
-      const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
-      test::expect_same_model(b.setup.model, model_window(whole.setup.model, begin, end));
-      EXPECT_EQ(b.window->initially_broken, whole_slit);
-      // The window's broken springs are the whole's it holds.
-      std::vector<std::uint64_t> held;
-      std::size_t k = 0;
-      for (const auto& [first, last] : b.window->springs)
-        for (std::uint64_t e = first; e < last; ++e, ++k)
-          if (std::binary_search(whole_slit.begin(), whole_slit.end(), e)) held.push_back(k);
-      std::vector<std::uint64_t> mine_broken(b.setup.initially_broken.begin(), b.setup.initially_broken.end());
-      EXPECT_EQ(mine_broken, held);
-    }
-  }
+  expect_windows_are_the_whole_cut(spec, whole, [&](const BuiltCase& b, const std::vector<std::uint64_t>& ids) {
+    EXPECT_EQ(b.window->initially_broken, whole_slit);
+    // The window's broken springs are the whole's it holds.
+    std::vector<std::uint64_t> held;
+    for (std::size_t k = 0; k < ids.size(); ++k)
+      if (std::binary_search(whole_slit.begin(), whole_slit.end(), ids[k])) held.push_back(k);
+    EXPECT_EQ(std::vector<std::uint64_t>(b.setup.initially_broken.begin(), b.setup.initially_broken.end()), held);
+  });
 }
