@@ -243,6 +243,12 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
       columns_(io::history_columns(built_, sim_)),
       records_(std::make_unique<Records>(2 * (built_.probes.size() + sim_.walls().size()))) {
   if (options.domain) sim_.set_domain(options.domain);  // before anything is written
+  if (built_.window && domain_->any(!sim_.breaks().empty())) {
+    // Found before the ranks shared the work, by each on its window alone: no one log of them.
+    throw CaseError(spec_.source.string(), "",
+                    "springs break at t = 0, before the first step (a wall displaced from the start?): over MPI "
+                    "ranks that case runs on one process, or with its walls starting at rest");
+  }
   const bool files = !dir_.empty();
   const bool snapshots = spec_.write_vtu && !piece_dir_.empty();
   const auto start_snapshots = [&] {
@@ -255,12 +261,6 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
   row_.reserve(columns_.size());
   const double a_eff = effective_area(built_.lattice.geometry.spacing, spec_.thickness);
   const HexPlate* window_plate = built_.window ? built_.window->plate.get() : nullptr;
-  if (built_.window && domain_->any(!sim_.breaks().empty())) {
-    // Found before the ranks shared the work, by each on its window alone: no one log of them.
-    throw CaseError(spec_.source.string(), "",
-                    "springs break at t = 0, before the first step (a wall displaced from the start?): over MPI "
-                    "ranks that case runs on one process, or with its walls starting at rest");
-  }
   Records& r = *records_;
   if (resume_ != nullptr) {
     const DriverState& saved = resume_->driver;

@@ -576,3 +576,18 @@ def test_what_windows_do_not_take_yet_runs_with_the_whole_lattice_and_says_why(t
             (PLATE, ["solver=fem"], "the FEM")):
         done = latdem(["check", case, *sets(overrides)])
         assert "each rank holds the whole lattice" in done.stdout and f"windows do not take {why} yet" in done.stdout
+
+
+def test_springs_breaking_at_t0_on_windows_are_refused_once_writing_nothing(tmp_path):
+    # A wall displaced from the start pulls the edge springs past their strength before the first step: each
+    # rank found those breaks on its window alone, so there is no one log of them to run on from.
+    case = without_defects(HETEROGENEOUS, tmp_path)
+    overrides = WINDOW_FRACTURE + ["time.end_time=2.5e-5", "walls[1].ux=1e-4"]
+    serial = tmp_path / "serial"
+    latdem(["run", case, "-q", "--out", serial, *sets(overrides)])
+    assert float((serial / "breaks.csv").read_text().splitlines()[1].split(",")[0]) == 0.0
+    run = tmp_path / "np2"
+    done = latdem(["run", case, "-q", "--out", run, *sets(overrides)], ranks=2, check=False)
+    assert done.returncode == 2
+    assert done.stderr.count("springs break at t = 0, before the first step") == 1, done.stderr
+    assert not run.exists() or not any(run.iterdir())
