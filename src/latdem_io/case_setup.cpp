@@ -72,7 +72,8 @@ std::vector<double> traction_weights(const HexLattice& lat, const NodeSet& nodes
     weight[static_cast<std::size_t>(a)] += half;
     weight[static_cast<std::size_t>(b)] += half;
   }
-  // (A window's cut rows look like a boundary: there only its own particles are checked.)
+  // (On a window only its own particles are checked: a halo particle's
+  // boundary edge may lie beyond the window, and its owner loads it.)
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     if (weight[k] == 0.0 && nodes[k] >= checked.first && nodes[k] < checked.second) {
       throw CaseError(origin.where, origin.key,
@@ -554,19 +555,6 @@ BuiltCase build_case(const CaseSpec& spec) {
 std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
   if (spec.solver != Solver::dem) return "the FEM";
   if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
-  // Node sets found on the boundary would find the window's cut rows too.
-  std::vector<std::string> used;
-  for (const WallSpec& w : spec.walls) used.push_back(w.nodes);
-  for (const ProbeSpec& p : spec.probes) used.push_back(p.on);
-  for (const InitialVelocitySpec& v : spec.initial_velocities) used.push_back(v.nodes);
-  for (const std::string& name : used) {
-    if (name == "boundary") return "the boundary node set";
-    for (const NodeSetSpec& n : spec.node_sets) {
-      if (n.name == name && (n.kind == NodeSetSpec::Kind::boundary || n.kind == NodeSetSpec::Kind::segment ||
-                             n.kind == NodeSetSpec::Kind::arc))
-        return fmt::format("node set '{}' on the boundary", name);
-    }
-  }
   return std::nullopt;
 }
 
@@ -675,6 +663,14 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
       }
     }
     built.lattice = plate.rows(first, end);
+    // Its springs' triangles as the whole lattice counts them (the rows built
+    // around it hold every triangle of its springs): its cut rows are no
+    // boundary, so the boundary's node sets and a traction's edges are the
+    // whole's.
+    if (built.lattice.spring_count() != kept.springs.size())
+      throw std::logic_error("build_case_window: the window's lattice and model hold different springs");
+    for (std::size_t k = 0; k < kept.springs.size(); ++k)
+      built.lattice.spring_triangles[k] = rows.spring_triangles[kept.springs[k]];
     window.node_begin = static_cast<NodeId>(plate.row_node_begin(first));
     own_begin = window.whole_schedule.node_begin[g0] - window.node_begin;
     own_end = window.whole_schedule.node_begin[g1] - window.node_begin;
@@ -682,6 +678,8 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
       built.notices.push_back(std::move(*notice));
   });
   const HexLattice& lat = built.lattice;
+  add_edge_node_sets(built);
+  built.node_sets["boundary"] = boundary_nodes(lat);
   std::size_t zone = 0;
   for (const DefectSpec& d : spec.defects) {
     if (d.kind != DefectSpec::Kind::weak_zone || !spec.fracture.enabled) continue;
@@ -706,7 +704,6 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   std::sort(window.initially_broken.begin(), window.initially_broken.end());
   window.initially_broken.erase(std::unique(window.initially_broken.begin(), window.initially_broken.end()),
                                 window.initially_broken.end());
-  add_edge_node_sets(built);
   for (const auto& set : spec.node_sets) built.node_sets[set.name] = resolve_node_set(lat, set);
   // A set's particles over the whole lattice: each rank counts its own.
   const auto whole_size = [&](const NodeSet& set) {

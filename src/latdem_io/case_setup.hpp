@@ -68,7 +68,7 @@ BuiltCase build_case(const CaseSpec& spec);
 
 /// Why `spec` cannot be built a window per MPI rank (build_case_window), or
 /// nothing when it can: so far the DEM on the rectangular hex plate, with
-/// its defects, breaking or not, its node sets edges, boxes, circles or all.
+/// its defects, breaking or not.
 std::optional<std::string> window_build_refusal(const CaseSpec& spec);
 
 /// What the window build asks of the ranks: every rank calls each at the same points.

@@ -591,3 +591,20 @@ def test_springs_breaking_at_t0_on_windows_are_refused_once_writing_nothing(tmp_
     assert done.returncode == 2
     assert done.stderr.count("springs break at t = 0, before the first step") == 1, done.stderr
     assert not run.exists() or not any(run.iterdir())
+
+
+def test_windows_take_node_sets_on_the_boundary_bitwise(tmp_path):
+    # A window's cut rows are no boundary (its springs' triangles are counted on the rows built around it):
+    # a traction on a segment of the top, a probe on the hole's rim and one on the boundary, on 3 ranks.
+    case = tmp_path / "boundary-sets.toml"
+    text = FRACTURE.read_text().replace("[[walls]]", '[node_sets]\ntop_right = { segment = { from = [0.2, 0.1039], '
+                                         'to = [0.4, 0.1039] } }\nrim = { arc = { centre = [0.2, 0.05196152422706632], '
+                                         'radius = 0.0167, from_degrees = 0.0, to_degrees = 360.0 } }\n\n[[walls]]', 1)
+    text += ('\n[[loads]]\nname = "T"\nnodes = "top_right"\ntraction = [0.0, -3.0e6]\n\n[[probes]]\nname = "R"\n'
+             'at = [0.2, 0.03]\non = "rim"\n\n[[probes]]\nname = "B"\nat = [0.0, 0.05]\non = "boundary"\n')
+    case.write_text(text)
+    serial = tmp_path / "serial"
+    latdem(["run", case, "-q", "--out", serial, *sets(FRACTURE_REDUCED)])
+    done = latdem(["run", case, "--out", tmp_path / "np3", *sets(FRACTURE_REDUCED)], ranks=3)
+    assert "each rank holds its window" in memory_line(done.stdout)
+    same_results(serial, tmp_path / "np3")

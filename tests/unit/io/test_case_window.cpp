@@ -336,3 +336,60 @@ TEST(CaseWindow, ASlitAndAWeakZoneAreCutIntoWindowsAsOneProcessBuildsThem) {
     EXPECT_EQ(std::vector<std::uint64_t>(b.setup.initially_broken.begin(), b.setup.initially_broken.end()), held);
   });
 }
+
+TEST(CaseWindow, NodeSetsOnTheBoundaryHoldTheWholeCasesParticlesOnEveryWindow) {
+  // A window's cut rows are no boundary: its springs' triangles are counted
+  // on the rows built around it, so the boundary, a segment of it and an arc
+  // of the hole's rim hold the window's particles of the whole case's sets.
+  CaseSpec spec = breaking_plate("strength = 250e6\n");
+  DefectSpec hole;
+  hole.kind = DefectSpec::Kind::hole;
+  hole.centre = {0.2, 0.052};
+  hole.radius = 0.025;
+  spec.defects = {hole};
+  NodeSetSpec top_right;
+  top_right.name = "right_half_of_top";
+  top_right.kind = NodeSetSpec::Kind::segment;
+  top_right.from = {0.2, 0.1039};
+  top_right.to = {0.4, 0.1039};
+  NodeSetSpec rim;
+  rim.name = "rim";
+  rim.kind = NodeSetSpec::Kind::arc;
+  rim.centre = hole.centre;
+  rim.radius = hole.radius;
+  rim.to_degrees = 360.0;
+  spec.node_sets = {top_right, rim};
+  spec.loads.push_back({"T", "right_half_of_top", {}, Vec2{0.0, -2.0e5}, TimeFunction::constant(1.0), {}, {}});
+  spec.probes.push_back({"R", {0.2, 0.03}, "rim", {}, {}, {}});
+  spec.probes.push_back({"B", {0.0, 0.05}, "boundary", {}, {}, {}});
+  const BuiltCase whole = build_case(spec);
+  ASSERT_GT(whole.node_sets.at("rim").size(), 10u);
+  for (const int ranks : {2, 3, 5}) {
+    const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
+    std::uint64_t owned_load = 0;
+    for (int r = 0; r < ranks; ++r) {
+      SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks);
+      const RankBuild& mine = built[static_cast<std::size_t>(r)];
+      ASSERT_TRUE(mine.built) << mine.error.value_or("");
+      const BuiltCase& b = *mine.built;
+      // Every particle of the window, its halo rows' too.
+      const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
+      for (const char* name : {"boundary", "right_half_of_top", "rim", "left", "top"}) {
+        NodeSet held, whole_cut;
+        for (const NodeId n : b.node_sets.at(name)) held.push_back(n + begin);
+        for (const NodeId n : whole.node_sets.at(name))
+          if (n >= begin && n < end) whole_cut.push_back(n);
+        EXPECT_EQ(held, whole_cut) << name;
+      }
+      for (std::size_t p = 0; p < whole.probes.size(); ++p) EXPECT_EQ(b.probes[p].node, whole.probes[p].node);
+      const NodalLoad& load = b.setup.loads[0];
+      for (std::size_t k = 0; k < load.nodes.size(); ++k) {
+        if (load.whole_place[k] == NodalLoad::kNotOwned) continue;
+        EXPECT_EQ(whole.setup.loads[0].nodes[load.whole_place[k]], load.nodes[k] + begin);
+        EXPECT_TRUE(test::same_bits(whole.setup.loads[0].weight[load.whole_place[k]], load.weight[k]));
+        ++owned_load;
+      }
+    }
+    EXPECT_EQ(owned_load, whole.setup.loads[0].nodes.size());
+  }
+}
