@@ -351,6 +351,34 @@ void set_time_stepping(BuiltCase& built, const CaseSpec& spec) {
 
 namespace {
 
+/// Scales the capacity of each weak zone's springs by its factor; returns,
+/// per weak zone in the case's order, how many of its springs lie in
+/// `counted` (a window's own; every spring on one process).
+std::vector<std::uint64_t> scale_weak_zones(const CaseSpec& spec, const HexLattice& lat, std::vector<double>& capacity,
+                                            std::pair<std::uint64_t, std::uint64_t> counted) {
+  std::vector<std::uint64_t> springs;
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::weak_zone) continue;
+    const auto inside = d.box ? springs_in_box(lat, d.box_min, d.box_max) : springs_in_circle(lat, d.centre, d.radius);
+    std::uint64_t in = 0;
+    for (SpringId e : inside) {
+      capacity[e] *= d.factor;
+      in += e >= counted.first && e < counted.second;
+    }
+    springs.push_back(in);
+  }
+  return springs;
+}
+
+/// Refuses the first weak zone that holds no spring (`springs`: scale_weak_zones', over the whole lattice).
+void refuse_empty_weak_zones(const CaseSpec& spec, const std::vector<std::uint64_t>& springs) {
+  std::size_t zone = 0;
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::weak_zone) continue;
+    if (springs[zone++] == 0) throw CaseError(d.origin.where, d.origin.key, "the weak zone holds no spring");
+  }
+}
+
 /// Each spring's capacity R (and, softening, its critical elongation h_c)
 /// from fracture.*: spring e's strength is drawn for the whole lattice's
 /// spring first_spring + e, so a window's springs get the whole's; the
@@ -360,10 +388,10 @@ namespace {
 /// given G_F must stay below, the least over those springs (Pa; infinity
 /// where there is no such limit): refuse_strength_at_or_above checks it once
 /// the ranks agree on it.
-double set_fracture_capacities(LatticeModel& model, const HexLattice& lat, bool irregular, const CaseSpec& spec,
-                               const LatticeGeometry& geometry, std::uint64_t first_spring,
-                               std::pair<std::size_t, std::size_t> checked,
+double set_fracture_capacities(LatticeModel& model, const HexLattice& lat, const CaseSpec& spec,
+                               std::uint64_t first_spring, std::pair<std::size_t, std::size_t> checked,
                                const std::function<void(std::vector<double>&)>& weak_zones) {
+  const LatticeGeometry& geometry = lat.geometry;
   std::vector<double>& capacity = model.springs.capacity;
   capacity.resize(model.springs.size());
   for (std::size_t e = 0; e < capacity.size(); ++e)
@@ -400,7 +428,7 @@ double set_fracture_capacities(LatticeModel& model, const HexLattice& lat, bool 
     section.resize(capacity.size());
     for (std::size_t e = 0; e < capacity.size(); ++e)
       section[e] = springs.stiffness_normal[e] * springs.rest_length[e] / modulus;
-  } else if (irregular) {
+  } else if (is_triangulated(spec)) {
     section = dual_edge_lengths(lat.position, lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
     for (double& a : section) a *= spec.thickness;
   } else {
@@ -496,17 +524,10 @@ BuiltCase build_case(const CaseSpec& spec) {
 
   if (spec.fracture.enabled) {
     const auto weak_zones = [&](std::vector<double>& capacity) {
-      // A weak zone scales the capacity inside it.
-      for (const DefectSpec& d : spec.defects) {
-        if (d.kind != DefectSpec::Kind::weak_zone) continue;
-        const auto inside =
-            d.box ? springs_in_box(lat, d.box_min, d.box_max) : springs_in_circle(lat, d.centre, d.radius);
-        if (inside.empty()) throw CaseError(d.origin.where, d.origin.key, "the weak zone holds no spring");
-        for (SpringId e : inside) capacity[e] *= d.factor;
-      }
+      refuse_empty_weak_zones(spec, scale_weak_zones(spec, lat, capacity, {0, capacity.size()}));
     };
-    refuse_strength_at_or_above(spec, set_fracture_capacities(setup.model, lat, irregular.has_value(), spec, geometry,
-                                                              0, {0, setup.model.springs.size()}, weak_zones));
+    refuse_strength_at_or_above(
+        spec, set_fracture_capacities(setup.model, lat, spec, 0, {0, setup.model.springs.size()}, weak_zones));
   }
   for (const DefectSpec& d : spec.defects) {
     if (d.kind != DefectSpec::Kind::slit) continue;
@@ -631,22 +652,11 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     const auto own_spring = [&](int row) { return plate.row_spring_begin(row) - built_spring_begin; };
     own_springs = {own_spring(first_rows[g0]), own_spring(first_rows[g1])};
     if (spec.fracture.enabled) {
+      // The ranks count their own springs in each weak zone.
       const auto weak_zones = [&](std::vector<double>& capacity) {
-        // A weak zone scales the capacity inside it; the ranks count their own springs there.
-        for (const DefectSpec& d : spec.defects) {
-          if (d.kind != DefectSpec::Kind::weak_zone) continue;
-          const auto inside =
-              d.box ? springs_in_box(rows, d.box_min, d.box_max) : springs_in_circle(rows, d.centre, d.radius);
-          std::uint64_t own = 0;
-          for (SpringId e : inside) {
-            capacity[e] *= d.factor;
-            own += e >= own_springs.first && e < own_springs.second;
-          }
-          weak_zone_springs.push_back(own);
-        }
+        weak_zone_springs = scale_weak_zones(spec, rows, capacity, own_springs);
       };
-      softening_limit =
-          set_fracture_capacities(model, rows, false, spec, geometry, built_spring_begin, own_springs, weak_zones);
+      softening_limit = set_fracture_capacities(model, rows, spec, built_spring_begin, own_springs, weak_zones);
     }
     // Own springs in the window's ids from here on.
     const std::uint64_t window_spring_begin = plate.row_spring_begin(first) - built_spring_begin;
@@ -680,11 +690,9 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   const HexLattice& lat = built.lattice;
   add_edge_node_sets(built);
   built.node_sets["boundary"] = boundary_nodes(lat);
-  std::size_t zone = 0;
-  for (const DefectSpec& d : spec.defects) {
-    if (d.kind != DefectSpec::Kind::weak_zone || !spec.fracture.enabled) continue;
-    if (over.sum(weak_zone_springs[zone++]) == 0)
-      throw CaseError(d.origin.where, d.origin.key, "the weak zone holds no spring");
+  if (spec.fracture.enabled) {
+    for (std::uint64_t& springs : weak_zone_springs) springs = over.sum(springs);
+    refuse_empty_weak_zones(spec, weak_zone_springs);
   }
   // The least over the whole lattice's springs: the least of the ranks' own.
   refuse_strength_at_or_above(spec, std::bit_cast<double>(over.min(ordered_bits(softening_limit))));

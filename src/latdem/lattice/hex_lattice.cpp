@@ -5,8 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "latdem/lattice/row_search.hpp"
-
 namespace latdem {
 namespace {
 
@@ -35,6 +33,34 @@ int nodes_in_row(int row, int subdivisions) {
 /// Slots of the up to three springs a node owns towards higher node ids.
 enum ForwardSlot { kRight = 0, kUpLeft = 1, kUpRight = 2 };
 constexpr SpringId kNoSpring = 0xffffffffu;
+
+/// The neighbours node k of `row` owns its springs to, in the order the
+/// springs are numbered: right, upper left, upper right (those that exist;
+/// the upper ones where row + 1 is held too, `up`).
+struct ForwardNeighbours {
+  int count = 0;
+  ForwardSlot slot[3]{};
+  int row[3]{}, k[3]{};
+};
+ForwardNeighbours forward_neighbours(const LatticeGeometry& g, int row, int k, bool up) {
+  ForwardNeighbours out;
+  const auto add = [&](ForwardSlot slot, int r, int kk) {
+    out.slot[out.count] = slot;
+    out.row[out.count] = r;
+    out.k[out.count] = kk;
+    ++out.count;
+  };
+  if (k + 1 < nodes_in_row(row, g.subdivisions)) add(kRight, row, k + 1);
+  if (!up) return out;
+  // For an even row at x = kL they are odd nodes k-1, k; for an odd row at
+  // x = (k+1/2)L they are even nodes k, k+1.
+  const bool even = row % 2 == 0;
+  const int left = even ? k - 1 : k, right = even ? k : k + 1;
+  const int upper_n = nodes_in_row(row + 1, g.subdivisions);
+  if (left >= 0 && left < upper_n) add(kUpLeft, row + 1, left);
+  if (right >= 0 && right < upper_n) add(kUpRight, row + 1, right);
+  return out;
+}
 
 }  // namespace
 
@@ -106,44 +132,20 @@ std::uint64_t hex_row_triangle_begin(const LatticeGeometry& g, int row) {
   return static_cast<std::uint64_t>(std::min(row, g.rows - 1)) * (2 * nx - 1);
 }
 
-int hex_row_of_node(const LatticeGeometry& g, std::uint64_t node) {
-  if (node >= lattice_counts(g).nodes)
-    throw std::invalid_argument("node " + std::to_string(node) + " is not in the lattice");
-  return last_row_at_or_below(g.rows, node, [&](int row) { return hex_row_node_begin(g, row); });
+std::pair<int, int> hex_rows_reached(const LatticeGeometry& g, double y_low, double y_high) {
+  const int top = g.rows - 1;
+  const double pitch = kRowPitch * g.spacing;
+  const double lo = std::floor(y_low / pitch) - 1.0;
+  const double hi = std::ceil(y_high / pitch) + 1.0;
+  // Infinities (an infinite range, a zero spacing): every row, to be safe.
+  if (std::isnan(lo) || std::isnan(hi)) return {0, top};
+  if (hi < 0.0 || lo > top || lo > hi) return {1, 0};
+  return {lo < 0.0 ? 0 : static_cast<int>(lo), hi > top ? top : static_cast<int>(hi)};
 }
 
-int hex_row_of_spring(const LatticeGeometry& g, std::uint64_t spring) {
-  if (spring >= lattice_counts(g).springs)
-    throw std::invalid_argument("spring " + std::to_string(spring) + " is not in the lattice");
-  return last_row_at_or_below(g.rows, spring, [&](int row) { return hex_row_spring_begin(g, row); });
-}
-
-Vec2 hex_node_position(const LatticeGeometry& g, std::uint64_t node) {
-  const int row = hex_row_of_node(g, node);
-  return hex_node_position(g, row, static_cast<int>(node - hex_row_node_begin(g, row)));
-}
-
-HexSpringEnds hex_spring_ends(const LatticeGeometry& g, std::uint64_t spring) {
-  const int row = hex_row_of_spring(g, spring);
+HexSpringEnds hex_spring_ends(const LatticeGeometry& g, int row, std::uint64_t offset) {
   const int n = nodes_in_row(row, g.subdivisions);
   const bool up = row + 1 < g.rows, even = row % 2 == 0;
-  const int upper_n = up ? nodes_in_row(row + 1, g.subdivisions) : 0;
-  // Node k's springs in build_hex_lattice_rows' order: right, upper left, upper right.
-  const auto owned = [&](int k, int* to_row, int* to_k) {
-    int count = 0;
-    const auto add = [&](int r, int kk) {
-      to_row[count] = r;
-      to_k[count] = kk;
-      ++count;
-    };
-    if (k + 1 < n) add(row, k + 1);
-    if (up) {
-      const int left = even ? k - 1 : k, right = even ? k : k + 1;
-      if (left >= 0 && left < upper_n) add(row + 1, left);
-      if (right >= 0 && right < upper_n) add(row + 1, right);
-    }
-    return count;
-  };
   // The springs nodes [0, k) of the row own: every node but the row's ends
   // owns 3 with an upper row (an even row's first 2, its last 1; an odd
   // row's last 2), 1 without (the last none).
@@ -153,16 +155,16 @@ HexSpringEnds hex_spring_ends(const LatticeGeometry& g, std::uint64_t spring) {
     if (!even) return 3 * kk;
     return k == 0 ? 0 : 2 + 3 * (kk - 1);
   };
-  const std::uint64_t offset = spring - hex_row_spring_begin(g, row);
   int k = std::min(n - 1, static_cast<int>(offset / (up ? 3 : 1)));
   while (k > 0 && owned_before(k) > offset) --k;
   while (k + 1 < n && owned_before(k + 1) <= offset) ++k;
-  int to_row[3], to_k[3];
-  const int count = owned(k, to_row, to_k);
-  const auto s = static_cast<int>(offset - owned_before(k));
-  if (s >= count) throw std::logic_error("hex_spring_ends: no spring " + std::to_string(spring));
+  const ForwardNeighbours to = forward_neighbours(g, row, k, up);
+  const std::uint64_t s = offset - owned_before(k);
+  if (s >= static_cast<std::uint64_t>(to.count)) {
+    throw std::invalid_argument("row " + std::to_string(row) + " owns no spring " + std::to_string(offset));
+  }
   return {hex_row_node_begin(g, row) + static_cast<std::uint64_t>(k),
-          hex_row_node_begin(g, to_row[s]) + static_cast<std::uint64_t>(to_k[s])};
+          hex_row_node_begin(g, to.row[s]) + static_cast<std::uint64_t>(to.k[s])};
 }
 
 HexLattice build_hex_lattice(const LatticeGeometry& g) {
@@ -208,19 +210,9 @@ HexLattice build_hex_lattice_rows(const LatticeGeometry& g, int first_row, int e
     lat.spring_j.push_back(j);
   };
   for (int row = first_row; row < end_row; ++row) {
-    const int n = nodes_in_row(row, g.subdivisions);
-    const bool even = row % 2 == 0;
-    for (int k = 0; k < n; ++k) {
-      const NodeId i = node_at(row, k);
-      if (k + 1 < n) add_spring(i, i + 1, kRight);
-      if (row + 1 == end_row) continue;
-      // Upper neighbours: for an even row at x = kL they are odd nodes k-1, k;
-      // for an odd row at x = (k+1/2)L they are even nodes k, k+1.
-      const int left = even ? k - 1 : k;
-      const int right = even ? k : k + 1;
-      const int upper_n = nodes_in_row(row + 1, g.subdivisions);
-      if (left >= 0 && left < upper_n) add_spring(i, node_at(row + 1, left), kUpLeft);
-      if (right >= 0 && right < upper_n) add_spring(i, node_at(row + 1, right), kUpRight);
+    for (int k = 0; k < nodes_in_row(row, g.subdivisions); ++k) {
+      const ForwardNeighbours to = forward_neighbours(g, row, k, row + 1 < end_row);
+      for (int s = 0; s < to.count; ++s) add_spring(node_at(row, k), node_at(to.row[s], to.k[s]), to.slot[s]);
     }
   }
 

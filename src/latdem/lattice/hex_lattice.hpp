@@ -5,6 +5,7 @@
 // Rows are added while they fit inside the height B, so the lattice spans
 // (rows - 1) * L * sqrt(3)/2 <= B.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "latdem/core/vec2.hpp"
@@ -74,20 +75,21 @@ HexLattice build_hex_lattice_rows(const LatticeGeometry& geometry, int first_row
 std::uint64_t hex_row_node_begin(const LatticeGeometry& geometry, int row);
 std::uint64_t hex_row_spring_begin(const LatticeGeometry& geometry, int row);
 std::uint64_t hex_row_triangle_begin(const LatticeGeometry& geometry, int row);
-/// The row holding whole-lattice node `node`, or spring `spring` (its end i).
-int hex_row_of_node(const LatticeGeometry& geometry, std::uint64_t node);
-int hex_row_of_spring(const LatticeGeometry& geometry, std::uint64_t spring);
+/// The rows [first, second] whose y lies in [y_low, y_high], a row to spare
+/// on each side, clamped to the lattice; first > second where none does.
+std::pair<int, int> hex_rows_reached(const LatticeGeometry& geometry, double y_low, double y_high);
 
 /// Reference position of node k of a row, as build_hex_lattice_rows puts it (the same bits).
 Vec2 hex_node_position(const LatticeGeometry& geometry, int row, int k);
-Vec2 hex_node_position(const LatticeGeometry& geometry, std::uint64_t node);
 
-/// The two ends of whole-lattice spring `spring`, i < j, from the closed
+/// The two ends, i < j, of the whole lattice's spring hex_row_spring_begin(row)
+/// + offset (the offset-th of those row `row`'s nodes own), from the closed
 /// form alone: what a rank holding one window names another's spring by.
+/// Throws std::invalid_argument for an offset past the row's springs.
 struct HexSpringEnds {
   std::uint64_t i = 0, j = 0;
 };
-HexSpringEnds hex_spring_ends(const LatticeGeometry& geometry, std::uint64_t spring);
+HexSpringEnds hex_spring_ends(const LatticeGeometry& geometry, int row, std::uint64_t offset);
 
 /// Area of one lattice triangle, sqrt(3)/4 * L^2 (m^2).
 double lattice_triangle_area(double spacing);

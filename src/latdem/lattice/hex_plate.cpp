@@ -8,12 +8,9 @@
 
 #include "latdem/lattice/lattice_defects.hpp"
 #include "latdem/lattice/node_set.hpp"
-#include "latdem/lattice/row_search.hpp"
 
 namespace latdem {
 namespace {
-
-constexpr double kRowPitch = 0.86602540378443864676;  // sqrt(3)/2: row spacing / L
 
 std::uint64_t nodes_in_row(const LatticeGeometry& g, int row) {
   const auto nx = static_cast<std::uint64_t>(g.subdivisions);
@@ -24,18 +21,28 @@ std::uint64_t nodes_in_row(const LatticeGeometry& g, int row) {
 /// on each side (and so also the row below its lowest: that row's
 /// up-links and triangles go with it); lo > hi where it reaches none.
 std::pair<int, int> rows_reached(const LatticeGeometry& g, const CircularHole& hole) {
-  const int top = g.rows - 1;
   // nodes_in_circle's test, |x - centre| <= radius + 1e-9 L: no particle
   // farther than `reach` in y is removed.
   const double reach = hole.radius + 1e-9 * g.spacing;
   if (std::isnan(reach) || std::isnan(hole.centre.y) || reach < 0.0) return {1, 0};
-  const double pitch = kRowPitch * g.spacing;
-  const double lo = std::floor((hole.centre.y - reach) / pitch) - 1.0;
-  const double hi = std::ceil((hole.centre.y + reach) / pitch) + 1.0;
-  // Infinities (an infinite radius, a zero spacing): every row, to be safe.
-  if (std::isnan(lo) || std::isnan(hi)) return {0, top};
-  if (hi < 0.0 || lo > top || lo > hi) return {1, 0};
-  return {lo < 0.0 ? 0 : static_cast<int>(lo), hi > top ? top : static_cast<int>(hi)};
+  return hex_rows_reached(g, hole.centre.y - reach, hole.centre.y + reach);
+}
+
+/// The last row of [0, rows) whose `begin(row)` (ascending in the row) is at
+/// most `id`: the row holding `id`, also where rows holding nothing (emptied
+/// by a hole) share a begin with the row after them.
+template <class Begin>
+int last_row_at_or_below(int rows, std::uint64_t id, Begin begin) {
+  int lo = 0, hi = rows - 1;
+  while (lo < hi) {
+    const int mid = lo + (hi - lo + 1) / 2;
+    if (begin(mid) <= id) {
+      lo = mid;
+    } else {
+      hi = mid - 1;
+    }
+  }
+  return lo;
 }
 
 }  // namespace
@@ -220,7 +227,7 @@ HexSpringEnds HexPlate::spring_ends(std::uint64_t spring) const {
     // Neither this row nor the one above lost a node (that would have cost
     // this row up-links): the closed form, its ends shifted by the nodes
     // the rows below lost.
-    const HexSpringEnds ends = hex_spring_ends(geometry_, hex_row_spring_begin(geometry_, row) + offset);
+    const HexSpringEnds ends = hex_spring_ends(geometry_, row, offset);
     const std::uint64_t shift = hex_row_node_begin(geometry_, row) - row_node_begin(row);
     return {ends.i - shift, ends.j - shift};
   }

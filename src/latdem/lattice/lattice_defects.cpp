@@ -1,7 +1,6 @@
 #include "latdem/lattice/lattice_defects.hpp"
 
 #include <algorithm>
-#include <cmath>
 
 namespace latdem {
 namespace {
@@ -83,14 +82,9 @@ std::vector<SpringId> springs_crossing(const HexLattice& lat, Vec2 a, Vec2 b) {
 std::vector<std::uint64_t> springs_crossing(const HexPlate& plate, Vec2 a, Vec2 b) {
   const LatticeGeometry& g = plate.geometry();
   // A spring across the segment has its end i at most a row below the
-  // segment's lowest point and no higher than its highest: one row more
-  // each side to spare.
-  const double pitch = 0.86602540378443864676 * g.spacing;
-  const auto row_at = [&](double y) {
-    return static_cast<int>(std::clamp(std::floor(y / pitch), -1.0, static_cast<double>(g.rows)));
-  };
-  const int first = std::max(0, row_at(std::min(a.y, b.y)) - 2);
-  const int end = std::min(g.rows, row_at(std::max(a.y, b.y)) + 2);
+  // segment's lowest point (the row to spare) and no higher than its highest.
+  const auto [first, last] = hex_rows_reached(g, std::min(a.y, b.y), std::max(a.y, b.y));
+  const int end = last + 1;
   constexpr int kRowsAtATime = 64;
   std::vector<std::uint64_t> out;
   for (int r0 = first; r0 < end; r0 += kRowsAtATime) {

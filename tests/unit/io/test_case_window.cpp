@@ -101,6 +101,20 @@ std::vector<RankBuild> build_on_ranks(const CaseSpec& spec, int ranks) {
   return out;
 }
 
+/// The particles of a window's load this rank owns, each at its place in
+/// the whole case's load: the same particle, the same traction weight.
+/// Returns how many it owns.
+std::uint64_t expect_owned_load_places(const NodalLoad& load, const NodalLoad& whole_load, NodeId window_begin) {
+  std::uint64_t owned = 0;
+  for (std::size_t k = 0; k < load.nodes.size(); ++k) {
+    if (load.whole_place[k] == NodalLoad::kNotOwned) continue;
+    EXPECT_EQ(whole_load.nodes[load.whole_place[k]], load.nodes[k] + window_begin);
+    EXPECT_TRUE(test::same_bits(whole_load.weight[load.whole_place[k]], load.weight[k]));
+    ++owned;
+  }
+  return owned;
+}
+
 }  // namespace
 
 TEST(CaseWindow, TheRanksWindowsAreTheWholeCasesCutAtTheirSlabs) {
@@ -153,13 +167,7 @@ TEST(CaseWindow, TheRanksWindowsAreTheWholeCasesCutAtTheirSlabs) {
       const NodalLoad& whole_load = whole.setup.loads[0];
       ASSERT_EQ(load.nodes, window_of(whole_load.nodes));
       EXPECT_EQ(load.whole_count, whole_load.nodes.size());
-      for (std::size_t k = 0; k < load.nodes.size(); ++k) {
-        if (load.whole_place[k] == NodalLoad::kNotOwned) continue;
-        // Its place in the whole load: the same particle, the same traction weight.
-        EXPECT_EQ(whole_load.nodes[load.whole_place[k]], load.nodes[k] + begin);
-        EXPECT_TRUE(test::same_bits(whole_load.weight[load.whole_place[k]], load.weight[k]));
-        ++owned;
-      }
+      owned += expect_owned_load_places(load, whole_load, begin);
     }
     EXPECT_EQ(owned, whole.setup.loads[0].nodes.size()) << "each load particle owned by one rank";
   }
@@ -364,32 +372,20 @@ TEST(CaseWindow, NodeSetsOnTheBoundaryHoldTheWholeCasesParticlesOnEveryWindow) {
   spec.probes.push_back({"B", {0.0, 0.05}, "boundary", {}, {}, {}});
   const BuiltCase whole = build_case(spec);
   ASSERT_GT(whole.node_sets.at("rim").size(), 10u);
-  for (const int ranks : {2, 3, 5}) {
-    const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
-    std::uint64_t owned_load = 0;
-    for (int r = 0; r < ranks; ++r) {
-      SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks);
-      const RankBuild& mine = built[static_cast<std::size_t>(r)];
-      ASSERT_TRUE(mine.built) << mine.error.value_or("");
-      const BuiltCase& b = *mine.built;
-      // Every particle of the window, its halo rows' too.
-      const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
-      for (const char* name : {"boundary", "right_half_of_top", "rim", "left", "top"}) {
-        NodeSet held, whole_cut;
-        for (const NodeId n : b.node_sets.at(name)) held.push_back(n + begin);
-        for (const NodeId n : whole.node_sets.at(name))
-          if (n >= begin && n < end) whole_cut.push_back(n);
-        EXPECT_EQ(held, whole_cut) << name;
-      }
-      for (std::size_t p = 0; p < whole.probes.size(); ++p) EXPECT_EQ(b.probes[p].node, whole.probes[p].node);
-      const NodalLoad& load = b.setup.loads[0];
-      for (std::size_t k = 0; k < load.nodes.size(); ++k) {
-        if (load.whole_place[k] == NodalLoad::kNotOwned) continue;
-        EXPECT_EQ(whole.setup.loads[0].nodes[load.whole_place[k]], load.nodes[k] + begin);
-        EXPECT_TRUE(test::same_bits(whole.setup.loads[0].weight[load.whole_place[k]], load.weight[k]));
-        ++owned_load;
-      }
+  std::uint64_t owned_load = 0;
+  expect_windows_are_the_whole_cut(spec, whole, [&](const BuiltCase& b, const std::vector<std::uint64_t>&) {
+    // Every particle of the window, its halo rows' too.
+    const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
+    for (const char* name : {"boundary", "right_half_of_top", "rim", "left", "top"}) {
+      NodeSet held, whole_cut;
+      for (const NodeId n : b.node_sets.at(name)) held.push_back(n + begin);
+      for (const NodeId n : whole.node_sets.at(name))
+        if (n >= begin && n < end) whole_cut.push_back(n);
+      EXPECT_EQ(held, whole_cut) << name;
     }
-    EXPECT_EQ(owned_load, whole.setup.loads[0].nodes.size());
-  }
+    for (std::size_t p = 0; p < whole.probes.size(); ++p) EXPECT_EQ(b.probes[p].node, whole.probes[p].node);
+    owned_load += expect_owned_load_places(b.setup.loads[0], whole.setup.loads[0], begin);
+  });
+  // Each load particle owned by one rank, on each of the three rank counts.
+  EXPECT_EQ(owned_load, 3 * whole.setup.loads[0].nodes.size());
 }

@@ -203,19 +203,21 @@ TEST(HexLattice, TheClosedFormNumberingIsTheBuiltLatticesForEveryNodeSpringAndTr
         EXPECT_EQ(hex_row_triangle_begin(g, row), triangle) << nx << " " << rows << " row " << row;
       }
       for (NodeId n = 0; n < lat.node_count(); ++n) {
-        EXPECT_EQ(hex_row_of_node(g, n), lat.row_of[n]);
-        const Vec2 x = hex_node_position(g, n);
+        const int row = lat.row_of[n];
+        const Vec2 x = hex_node_position(g, row, static_cast<int>(n - lat.row_start[static_cast<std::size_t>(row)]));
         EXPECT_EQ(std::bit_cast<std::uint64_t>(x.x), std::bit_cast<std::uint64_t>(lat.position[n].x));
         EXPECT_EQ(std::bit_cast<std::uint64_t>(x.y), std::bit_cast<std::uint64_t>(lat.position[n].y));
       }
       for (SpringId e = 0; e < lat.spring_count(); ++e) {
-        const HexSpringEnds ends = hex_spring_ends(g, e);
+        const int row = lat.row_of[lat.spring_i[e]];
+        const HexSpringEnds ends = hex_spring_ends(g, row, e - hex_row_spring_begin(g, row));
         EXPECT_EQ(ends.i, lat.spring_i[e]) << nx << " " << rows << " spring " << e;
         EXPECT_EQ(ends.j, lat.spring_j[e]) << nx << " " << rows << " spring " << e;
-        EXPECT_EQ(hex_row_of_spring(g, e), lat.row_of[lat.spring_i[e]]);
       }
-      EXPECT_THROW(hex_spring_ends(g, lat.spring_count()), std::invalid_argument);
-      EXPECT_THROW(hex_node_position(g, static_cast<std::uint64_t>(lat.node_count())), std::invalid_argument);
+      // Past a row's springs there is none.
+      for (int row = 0; row < rows; ++row)
+        EXPECT_THROW(hex_spring_ends(g, row, hex_row_spring_begin(g, row + 1) - hex_row_spring_begin(g, row)),
+                     std::invalid_argument);
     }
   }
 }

@@ -408,7 +408,8 @@ TEST(HexPlate, ALargePlateIsCountedWithoutBuildingIt) {
     EXPECT_EQ(ends.j, plate.row_node_begin(lo) + holed.spring_j[e]);
   }
   // Beyond the hole the closed form, shifted by what it removed.
-  const HexSpringEnds last = plate.spring_ends(counts.springs - 1), closed = hex_spring_ends(g, whole.springs - 1);
+  const HexSpringEnds last = plate.spring_ends(counts.springs - 1),
+                      closed = hex_spring_ends(g, g.rows - 1, whole.springs - 1 - hex_row_spring_begin(g, g.rows - 1));
   EXPECT_EQ(last.i, closed.i - removed);
   EXPECT_EQ(last.j, closed.j - removed);
   EXPECT_EQ(plate.row_of_node(counts.nodes - 1), g.rows - 1);
