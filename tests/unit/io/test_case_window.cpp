@@ -198,7 +198,9 @@ namespace {
 
 /// A breaking plate of 40 x 13 rows without a hole, its [fracture] section `fracture` (and `springs` its model).
 CaseSpec breaking_plate(const std::string& fracture, const std::string& springs = "k1") {
-  const std::string path = testing::TempDir() + "/breaking-plate.toml";
+  // A file of this test's own: ctest runs the tests of this file as processes side by side.
+  const std::string path =
+      testing::TempDir() + "/breaking-plate-" + testing::UnitTest::GetInstance()->current_test_info()->name() + ".toml";
   std::ofstream(path) << "[plate]\nlength = 0.4\nheight = 0.1\nthickness = 0.01\n"
                          "[lattice]\nsubdivisions = 40\nrows = 13\n"
                          "[material]\nyoungs_modulus = 17.1e9\npoisson_ratio = 0.25\ndensity = 2500.0\n"
