@@ -34,6 +34,15 @@ if(LATDEM_PYTHON)
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LATDEM_BINARY=$<TARGET_FILE:latdem_cli>")
 endif()
 
+# The docs against the program (tests/docs, pytest): the files, columns and
+# fields docs/case-files.md lists and the commands README.md lists, against
+# small runs of the command line. Needs only Python 3 and pytest.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/docs)
+  set_tests_properties(docs.pytest PROPERTIES ENVIRONMENT "LATDEM_BINARY=$<TARGET_FILE:latdem_cli>")
+endif()
+
 # Runs over MPI ranks (tests/mpi: the slabs and halos in process, and pytest
 # driving mpirun), where MPI is built.
 if(LATDEM_MPI)
