@@ -1,7 +1,8 @@
 #pragma once
-// A case in Python: its TOML text, the overrides set on it since, the case
-// the loader made of both (checked, as the command line checks it), and the
-// loads a script drives from Python.
+// A case in Python: its TOML text (less the lines of keys deleted since),
+// the overrides set on it since, as --set lines, the case the loader made of
+// both (checked, as the command line checks it), and the loads a script
+// drives from Python.
 #include <pybind11/pybind11.h>
 
 #include <string>
@@ -24,7 +25,7 @@ struct LoadHook {
 };
 
 struct PyCase {
-  std::string text;  ///< the TOML the case came from
+  std::string text;  ///< the TOML the case came from, deleted keys' lines blanked
   std::string name;  ///< what messages call it: the file's path, or "<dict>"
   std::vector<std::string> overrides;
   io::CaseSpec spec;

@@ -109,16 +109,27 @@ void write_table(std::ostringstream& out, const std::string& path, const py::dic
 std::string toml_literal(py::handle value, const std::string& key) {
   // bool before int: Python's bool is an int.
   if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
-  if (py::isinstance<py::int_>(value)) return py::str(value).cast<std::string>();
+  if (py::isinstance<py::int_>(value)) {
+    long long n = 0;
+    try {
+      n = value.cast<long long>();
+    } catch (const py::cast_error&) {
+      throw py::value_error("'" + key + "': " + py::str(value).cast<std::string>() +
+                            " is outside TOML's integers (64 bits)");
+    }
+    return std::to_string(n);
+  }
   if (py::isinstance<py::float_>(value)) {
     const double d = value.cast<double>();
     if (std::isnan(d)) return "nan";
     if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
-    return py::repr(value).cast<std::string>();  // the shortest text that reads back as d
+    return py::repr(py::float_(d)).cast<std::string>();  // the shortest text that reads back as d
   }
   if (py::isinstance<py::str>(value)) {
+    // A "basic" string, as case files write them (not 'literal', not multi-line).
     std::ostringstream out;
-    out << toml::value<std::string>(value.cast<std::string>());
+    out << toml::toml_formatter(toml::value<std::string>(value.cast<std::string>()),
+                                toml::format_flags::allow_unicode_strings);
     return out.str();
   }
   if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
@@ -134,15 +145,21 @@ std::string toml_literal(py::handle value, const std::string& key) {
     std::string out = "{";
     std::size_t k = 0;
     for (const auto& [name, item] : value.cast<py::dict>()) {
-      const std::string n = py::str(name).cast<std::string>();
+      if (!py::isinstance<py::str>(name))
+        throw py::type_error("'" + key + "': a table's keys must be strings, got " +
+                             py::repr(name).cast<std::string>());
+      const std::string n = name.cast<std::string>();
       out += (k++ > 0 ? ", " : " ") + toml_key(n) + " = " + toml_literal(item, key + "." + n);
     }
     return out + " }";
   }
-  // numpy scalars and other numbers: as the float they stand for.
+  // numpy scalars and arrays: as the Python values they hold (np.int64 an int, an array a list).
+  if (py::hasattr(value, "tolist")) return toml_literal(value.attr("tolist")(), key);
+  // Other numbers: as the float they stand for.
   if (py::hasattr(value, "__float__")) return toml_literal(py::float_(py::reinterpret_borrow<py::object>(value)), key);
-  throw py::type_error("'" + key + "': a case value must be a bool, int, float, str, list or dict, got " +
-                       py::str(py::type::of(value)).cast<std::string>());
+  throw py::type_error("'" + key + "': a case value must be a bool, int, float, str, list, tuple or dict, got " +
+                       py::str(py::type::of(value)).cast<std::string>() +
+                       (value.is_none() ? " (del case[key] removes a key)" : ""));
 }
 
 std::string toml_text(const py::dict& table) {

@@ -20,8 +20,9 @@ namespace py = pybind11;
 py::object to_python(const nlohmann::json& value);
 py::object to_python(const toml::node& value);
 
-/// A Python value (bool, int, float, str, list/tuple, dict) as a TOML value
-/// literal, floats written to round-trip; TypeError naming `key` otherwise.
+/// A Python value (bool, int, float, str, list/tuple, dict as an inline
+/// table, numpy scalar or array) as a TOML value literal, floats written to
+/// round-trip; TypeError naming `key` otherwise.
 std::string toml_literal(py::handle value, const std::string& key);
 
 /// A dict as case-file text: scalars as `key = value`, dicts as [tables],

@@ -1,11 +1,15 @@
 """Cases in Python: read any key, change any key with the command line's
-checks (a refusal leaves the case as it was), and build a case from a dict
-that runs bitwise like the file it came from."""
+checks (a refusal leaves the case as it was), from a Python value or from
+the TOML text --set takes, to runs bitwise the command line's; delete a key,
+a table or an array's entry; and build a case from a dict that runs bitwise
+like the file it came from."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import latdem
-from conftest import PLATE
+from conftest import FRACTURE, FRACTURE_REDUCED, PLATE, run_cli
 
 
 def test_keys_read_as_the_file_and_overrides_set_them():
@@ -84,3 +88,138 @@ def test_the_keys_are_the_loaders():
     for table, entries in case.items():
         if isinstance(entries, dict):
             assert all(("" if table == "title" else table, k) in keys for k in entries), table
+
+
+# The reduced fracture plate (conftest's FRACTURE_REDUCED) in --set's words, a defect and
+# [fracture] given whole as inline tables.
+HOLE = {"kind": "hole", "centre": [0.2, 0.05196152422706632], "radius": 0.0167}
+SETS = ["lattice.subdivisions=60", "lattice.rows=19",
+        'defects[0]={ kind = "hole", centre = [0.2, 0.05196152422706632], radius = 0.0167 }',
+        'fracture={ strength = 40e6, distribution = "homogeneous" }',
+        "time.end_time=2.5e-3", "time.safety=0.1", "springs.kinematics=finite"]
+
+
+def test_python_values_and_toml_text_run_bitwise_as_the_command_lines_set(tmp_path):
+    cli = run_cli(FRACTURE, SETS, tmp_path / "cli")
+    by_value = latdem.load_case(FRACTURE)
+    by_value["lattice.subdivisions"] = 60
+    by_value["lattice.rows"] = np.int64(19)  # numpy values as the Python values they hold
+    by_value["defects[0]"] = HOLE  # a dict is an inline table: the whole entry
+    by_value["fracture"] = {"strength": 40e6, "distribution": "homogeneous"}
+    by_value["time.end_time"] = 2.5e-3
+    by_value["time.safety"] = 0.1
+    by_value["springs.kinematics"] = "finite"
+    by_text = latdem.load_case(FRACTURE)
+    for assignment in SETS[:4]:
+        by_text.set(assignment)  # exactly as --set takes it
+    for assignment in SETS[4:]:
+        by_text.set(*assignment.split("=", 1))  # or key and value text apart
+    assert by_text.overrides == SETS
+    assert by_value.to_dict() == by_text.to_dict()
+    for case, out in ((by_value, tmp_path / "value"), (by_text, tmp_path / "text")):
+        sim = case.build(out=str(out))
+        sim.run()
+        assert sim.broken_count > 100  # the bits through breaks
+        for name in ("history.csv", "breaks.csv"):
+            assert (out / name).read_bytes() == (cli / name).read_bytes(), (out, name)
+
+
+def test_text_is_read_as_set_reads_it_and_a_str_value_is_a_string():
+    case = latdem.load_case(FRACTURE)
+    case.set("defects[0].centre", "[0.2, 0.06]")
+    case.set("springs.model", "k2")  # not TOML: a string, as for --set
+    case.set("output.dir", '"results/x"')
+    assert case["defects[0].centre"] == [0.2, 0.06]
+    assert case["springs.model"] == "k2" and case["output.dir"] == "results/x"
+    # case[key] = "..." is always the string: the loader wants a point here.
+    with pytest.raises(latdem.CaseError, match="got a string") as caught:
+        case["defects[0].centre"] = "[0.2, 0.06]"
+    assert caught.value.key == "defects[0].centre"
+    assert case["defects[0].centre"] == [0.2, 0.06]
+
+
+def test_setting_a_table_replaces_the_keys_set_inside_it():
+    case = latdem.load_case(FRACTURE)
+    case["fracture.strength"] = 1e6
+    case["walls[1].uy"] = 0.0
+    case["fracture"] = {"strength": 2e6, "distribution": "homogeneous"}
+    assert case.overrides == ["walls[1].uy=0.0", 'fracture={ strength = 2000000.0, distribution = "homogeneous" }']
+    case["fracture.strength"] = 3e6  # inside the table set: after it
+    assert case["fracture"] == {"strength": 3e6, "distribution": "homogeneous"}
+
+
+def test_deleting_fracture_gives_a_run_without_breaks():
+    intact = latdem.load_case(FRACTURE, FRACTURE_REDUCED)
+    case = intact.copy()
+    del case["fracture"]
+    assert "fracture" not in case and "fracture.strength" not in case
+    assert case.overrides == [o for o in FRACTURE_REDUCED if not o.startswith("fracture.")]
+    assert case.to_dict() == {k: v for k, v in intact.to_dict().items() if k != "fracture"}
+    # The file's lines lose [fracture]'s and keep their numbers.
+    file_lines = Path(FRACTURE).read_text().splitlines()
+    lines = case.text.splitlines()
+    assert len(lines) == len(file_lines) and "[fracture]" not in lines
+    assert not any(line.startswith(("strength", "distribution")) for line in lines)
+    assert all(line in ("", file_line) for line, file_line in zip(lines, file_lines))
+    sim = case.build()
+    sim.run()
+    assert sim.broken_count == 0 and sim.breaks == [] and len(sim.capacity) == 0
+    whole = intact.build()
+    whole.run()
+    assert whole.broken_count > 100 and whole.steps_done == sim.steps_done
+
+
+def test_deleting_a_dotted_key_or_an_array_entry():
+    case = latdem.load_case(PLATE, ["walls[1].uy=0.0", "walls[0].uy=0.0", "time.steps=10"])
+    del case["lattice.boundary"]  # the loader's default applies: "paper" here too
+    assert "lattice.boundary" not in case and "lattice.subdivisions" in case
+    del case["walls[0]"]  # AB: CD is walls[0] now, its override with it
+    assert case["walls[0].name"] == "CD" and "walls[1]" not in case
+    assert case.overrides == ["walls[0].uy=0.0", "time.steps=10"]
+    assert case.build().walls == ["CD"]
+    del case["probes"]
+    assert "probes" not in case
+    # A deleted required key is refused, at the file's line, and the case is as it was.
+    plate_line = Path(PLATE).read_text().splitlines().index("[plate]") + 1
+    with pytest.raises(latdem.CaseError, match="missing key 'plate.length'") as caught:
+        del case["plate.length"]
+    assert caught.value.line == plate_line
+    assert case["plate.length"] == 0.4
+
+
+def test_deleting_inside_a_value_rewrites_the_case_as_its_to_toml():
+    case = latdem.load_case(FRACTURE, ["time.safety=0.1"])
+    case.set("fracture", '{ strength = 40e6, distribution = "gaussian", alpha = 0.2, seed = 7 }')
+    before = case.to_dict()
+    del case["fracture.seed"]  # inside a value an override gave
+    del before["fracture"]["seed"]
+    assert case.to_dict() == before and case.overrides == [] and case.text == case.to_toml()
+    # Messages cite the lines of that text now.
+    with pytest.raises(latdem.CaseError) as caught:
+        del case["fracture.alpha"]
+    assert case.text.splitlines()[caught.value.line - 1] == "[fracture]"
+
+
+def test_bad_keys_and_values_raise_naming_the_key():
+    case = latdem.load_case(FRACTURE)
+    with pytest.raises(KeyError, match=r"'walls\[2\]' is not set"):
+        del case["walls[2]"]
+    with pytest.raises(KeyError, match="'fracture.seed' is not set"):
+        del case["fracture.seed"]
+    with pytest.raises(latdem.CaseError, match="bad array index"):
+        del case["walls[x]"]
+    with pytest.raises(latdem.CaseError, match=r"has no element \[3\]") as caught:
+        case["defects[3].radius"] = 0.01
+    assert caught.value.key == "defects[3].radius"
+    with pytest.raises(latdem.CaseError, match="expected key=value"):
+        case.set("material.poisson_ratio")
+    with pytest.raises(latdem.CaseError) as caught:
+        case.set("material.poisson_ratio", "0.7")
+    assert caught.value.key == "material.poisson_ratio" and caught.value.where == "--set material.poisson_ratio=0.7"
+    with pytest.raises(TypeError, match="'time.steps'.*del case"):
+        case["time.steps"] = None
+    with pytest.raises(TypeError, match="'fracture': a table's keys must be strings"):
+        case["fracture"] = {1: 2.0}
+    with pytest.raises(ValueError, match="'time.steps'.*64 bits"):
+        case["time.steps"] = 2**70
+    assert case.overrides == []

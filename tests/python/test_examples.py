@@ -1,4 +1,4 @@
-"""The examples in examples/python run, on reduced lattices, and show what
+"""The examples in examples/python run, reduced by their --small flag, and show what
 they say they show: Fig. 5's models meet the FEM near nu = 1/3, where the
 single-spring lattice's own Poisson's ratio is the material's; the crack
 picture draws every break the run made."""
@@ -11,15 +11,15 @@ from conftest import ROOT
 EXAMPLES = ROOT / "examples/python"
 
 
-def run_example(name, out, *overrides):
-    done = subprocess.run([sys.executable, str(EXAMPLES / name), str(out), *overrides], check=True,
+def run_example(name, out, *flags):
+    done = subprocess.run([sys.executable, str(EXAMPLES / name), str(out), *flags], check=True,
                           capture_output=True, text=True, timeout=300)
     assert out.stat().st_size > 10_000  # a figure, not an empty canvas
     return done.stdout
 
 
 def test_fig5_poisson_sweep_meets_the_fem_near_one_third(tmp_path):
-    printed = run_example("fig5_poisson_sweep.py", tmp_path / "fig5.png", "lattice.subdivisions=40", "time.steps=3000")
+    printed = run_example("fig5_poisson_sweep.py", tmp_path / "fig5.png", "--small")
     u = {m: [float(v) for v in values.split(",")] for m, values in re.findall(r"(\w+):([-\d.,e+]+)", printed)}
     assert set(u) == {"k1", "k2", "normal_shear", "fem"} and all(len(v) == 5 for v in u.values())
     # (0.33, the paper's value, is not quite 1/3: within 3 % on this coarse lattice.)
@@ -31,9 +31,7 @@ def test_fig5_poisson_sweep_meets_the_fem_near_one_third(tmp_path):
 
 
 def test_crack_picture_draws_the_runs_breaks(tmp_path):
-    printed = run_example("crack_picture.py", tmp_path / "crack.png", "lattice.subdivisions=60", "lattice.rows=19",
-                          "defects[0].radius=0.0167", "defects[0].centre=[0.2, 0.05196152422706632]",
-                          "fracture.strength=40e6", "fracture.standard_deviation=4e6", "time.end_time=2.5e-3",
-                          "time.safety=0.1")
-    broken = int(re.match(r"(\d+) broken springs", printed).group(1))
-    assert broken > 100
+    # --set goes on top of --small, as latdem run's on the file: here 2 ms instead of its 2.5.
+    printed = run_example("crack_picture.py", tmp_path / "crack.png", "--small", "--set", "time.end_time=2e-3")
+    broken, end = re.match(r"(\d+) broken springs by t = ([\d.]+) ms", printed).groups()
+    assert int(broken) > 100 and end == "2.00"
