@@ -3,11 +3,13 @@
 histories of u_E and q_E for each Poisson's ratio (every model against FEM),
 and their time averages against Poisson's ratio.
 
-Usage: tools/plot_study.py STUDY_DIR [PROBE] [WALL]   (writes STUDY_DIR/figures/*.png)
+Usage: tools/plot_study.py STUDY_DIR [PROBE] [WALL]   (writes STUDY_DIR/figures/*.png;
+PROBE and WALL default to the study's own, from its study.toml)
 """
 import csv
 import json
 import sys
+import tomllib
 from pathlib import Path
 
 import matplotlib
@@ -110,8 +112,13 @@ def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
     study = Path(sys.argv[1])
-    probe = sys.argv[2] if len(sys.argv) > 2 else "E"
-    wall = sys.argv[3] if len(sys.argv) > 3 else "AB"
+    # The probe and wall the study tabulated (its study.toml, as latdem copied it), unless given.
+    spec = {}
+    if (study / "study.toml").exists():
+        with open(study / "study.toml", "rb") as f:
+            spec = tomllib.load(f)
+    probe = sys.argv[2] if len(sys.argv) > 2 else spec.get("probe", "E")
+    wall = sys.argv[3] if len(sys.argv) > 3 else spec.get("wall", "AB")
     runs = json.loads((study / "runs.json").read_text())
     with open(study / "table.csv", newline="") as f:
         table = list(csv.DictReader(f))

@@ -63,34 +63,59 @@ def strength_kind(case):
     return "homogeneous" if fr.get("distribution", "homogeneous") == "homogeneous" else "heterogeneous"
 
 
+# The inputs a spring's capacity may come from ([fracture] keys) and their symbols.
+STRENGTH_KEYS = (("strength", "σ0"), ("tensile_strength", "f_t"))
+
+
+def energy_text(g_f):
+    return f"G_F = {g_f:.4g} J/m²"
+
+
+def softening_text(fr, energy_named=False):
+    """', linear softening to G_F = 100 J/m²' (or 'over 0.05 mm'), '' for brittle
+    springs; energy_named: the text before already gives G_F."""
+    if fr.get("softening", "none") != "linear":
+        return ""
+    if "fracture_energy" in fr and not energy_named:
+        return f", linear softening to {energy_text(fr['fracture_energy'])}"
+    if "softening_length" in fr:
+        return f", linear softening over {fr['softening_length'] * 1e3:.4g} mm"
+    return ", linear softening"
+
+
 def strength_text(case, long=False):
     """The strengths of a fracture case in words, or None without [fracture]:
     'σ0 = 62.5 MPa' (homogeneous); 'σ0 = 62.5 MPa, Gaussian sd 6.25 MPa'
-    (long: '..., truncated to ±20 %'); 'Weibull σ0 = 62.5 MPa, m = 10'."""
+    (long: '..., truncated to ±20 %'); 'Weibull σ0 = 62.5 MPa, m = 10';
+    'f_t = 3 MPa' from a tensile strength; 'G_F = 100 J/m²' from a fracture
+    energy alone; ', linear softening to G_F = ...' after softening springs."""
     fr = case.get("fracture")
     if fr is None:
         return None
     dist = fr.get("distribution", "homogeneous")
-    if "fracture_energy" in fr:
-        # Capacities from the fracture energy; the distribution is a factor about 1.
-        text = f"G_F = {fr['fracture_energy']:.4g} J/m²"
+    given = [(key, symbol) for key, symbol in STRENGTH_KEYS if key in fr]
+    if not given:
+        # Capacities from the fracture energy alone; the distribution is a factor about 1.
+        text = energy_text(fr["fracture_energy"]) if "fracture_energy" in fr else "strength not given"
         if dist == "gaussian":
             text += f", Gaussian factor within ±{fr.get('alpha', 0) * 100:.3g} %"
         elif dist == "weibull":
             text += f", Weibull factor m = {fr.get('weibull_modulus', '?'):g}"
-        return text
-    s0 = fr["strength"]
+        return text + softening_text(fr, energy_named="fracture_energy" in fr)
+    key, symbol = given[0]
+    value = f"{symbol} = {mpa(fr[key])}"
     if dist == "homogeneous":
-        return f"σ0 = {mpa(s0)}"
-    if dist == "gaussian":
-        text = f"σ0 = {mpa(s0)}, Gaussian sd {mpa(fr['standard_deviation'])}" if "standard_deviation" in fr \
-            else f"σ0 = {mpa(s0)}, Gaussian"
+        text = value
+    elif dist == "gaussian":
+        text = f"{value}, Gaussian sd {mpa(fr['standard_deviation'])}" if "standard_deviation" in fr \
+            else f"{value}, Gaussian"
         if long and "alpha" in fr:
             text += f", truncated to ±{fr['alpha'] * 100:.3g} %"
-        return text
-    if dist == "weibull":
-        return f"Weibull σ0 = {mpa(s0)}, m = {fr.get('weibull_modulus', '?'):g}"
-    return f"{dist}, σ0 = {mpa(s0)}"
+    elif dist == "weibull":
+        text = f"Weibull {value}, m = {fr.get('weibull_modulus', '?'):g}"
+    else:
+        text = f"{dist}, {value}"
+    return text + softening_text(fr)
 
 
 def fracture_label(case, long=False):
@@ -120,6 +145,54 @@ def wall_stop(case):
             m = w.get(comp)
             if isinstance(m, dict) and m.get("velocity") and "end_displacement" in m:
                 return m["end_displacement"] / m["velocity"], w.get("name", "?"), m["end_displacement"]
+    return None
+
+
+def moves(motion):
+    """Whether a wall motion (the case file's forms) displaces the wall: a ramp, a
+    table or a non-zero held displacement; "fixed", "free" and 0 do not."""
+    if isinstance(motion, dict):
+        return True
+    return isinstance(motion, (int, float)) and not isinstance(motion, bool) and motion != 0
+
+
+def holds(motion):
+    """Whether a wall component is prescribed (and so carries a reaction): all but "free"."""
+    return motion is not None and motion != "free"
+
+
+def reaction_components(case):
+    """The wall reactions that say how the specimen is loaded, as [(wall name, 'x' or 'y')]:
+    each wall's reaction along the components it moves, and on a wall that does not
+    move, along the axes the others move it (the paper's AB, held while CD pushes in
+    x: AB's R_x; a bar's bottom, held while its top is pulled in y: the bottom's R_y).
+    With no wall moving (a specimen under loads), every component the walls hold."""
+    walls = case.get("walls", [])
+    moving_axes = {axis for w in walls for axis in ("x", "y") if moves(w.get(f"u{axis}"))}
+    components = []
+    for w in walls:
+        own = [axis for axis in ("x", "y") if moves(w.get(f"u{axis}"))]
+        if not own:
+            own = [axis for axis in ("x", "y")
+                   if holds(w.get(f"u{axis}")) and (axis in moving_axes or not moving_axes)]
+        components += [(w.get("name", "?"), axis) for axis in own]
+    return components
+
+
+# The outward normal of the specimen on the built-in node sets along its edges,
+# as (axis, sign): the force the specimen exerts on a wall there points outward
+# when it is compressed and inward when it is pulled.
+OUTWARD_NORMALS = {"left": ("x", -1), "right": ("x", 1), "bottom": ("y", -1), "top": ("y", 1)}
+
+
+def outward_sign(case, wall_name, axis):
+    """+1 or -1: the sign that makes the wall's reaction along axis the
+    compression of the specimen there; None where the wall's node set is not
+    one of its edges along that axis."""
+    for w in case.get("walls", []):
+        if w.get("name") == wall_name:
+            normal = OUTWARD_NORMALS.get(w.get("nodes"))
+            return normal[1] if normal and normal[0] == axis else None
     return None
 
 

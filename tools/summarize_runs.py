@@ -3,7 +3,8 @@
 wrote (summary.json and resolved-case.toml; never from latdem's terminal
 output). Python 3.11 standard library only.
 
-  fracture table (runs with [fracture]): strengths, broken springs when the
+  fracture table (runs with [fracture]): strengths (what the capacities come
+    from: sigma_0, f_t or G_F, and the softening), broken springs when the
     loading wall stops and at the end, the first break (time, where), the
     peak tension, per wall the peak reaction and the fracture duration, the
     energy balance, the run time;
@@ -80,12 +81,38 @@ def distribution(case):
     return dist, None
 
 
+def capacity(case):
+    """What the springs' capacities come from, in ASCII: 'sigma_0 62.5 MPa',
+    'f_t 3 MPa' or 'G_F 100 J/m^2'; '-' without [fracture]."""
+    fr = case.get("fracture") or {}
+    if "strength" in fr:
+        return f"sigma_0 {fr['strength'] * 1e-6:.4g} MPa"
+    if "tensile_strength" in fr:
+        return f"f_t {fr['tensile_strength'] * 1e-6:.4g} MPa"
+    if "fracture_energy" in fr:
+        return f"G_F {fr['fracture_energy']:.4g} J/m^2"
+    return "-"
+
+
+def softening(case):
+    """'-' for brittle springs; 'linear, G_F 100 J/m^2' or 'linear, 0.01 mm' (the softening length)."""
+    fr = case.get("fracture") or {}
+    if fr.get("softening", "none") != "linear":
+        return "-"
+    # With a strength, the fracture energy sets how far the force falls, not the capacity.
+    if "fracture_energy" in fr and ("strength" in fr or "tensile_strength" in fr):
+        return f"linear, G_F {fr['fracture_energy']:.4g} J/m^2"
+    if "softening_length" in fr:
+        return f"linear, {fr['softening_length'] * 1e3:.4g} mm"
+    return "linear"
+
+
 def fracture_table(runs, walls):
     """Two tables, one row per run in each: the strengths and the breaks; the
     wall reactions, the energy balance and the run time."""
     stops = {run_info.wall_stop(c) for _, c, _ in runs}
     stop = stops.pop() if len(stops) == 1 else None
-    head1 = ["run", ("strengths", ""), ("sigma_0", "MPa"), ("sd", "MPa")]
+    head1 = ["run", ("strengths", ""), ("capacity", "from"), ("softening", ""), ("sd", "MPa")]
     head1 += [("broken at", f"{stop[1]} stop")] if stop else []
     head1 += [("broken", "at end"), ("first break", "ms"), ("first break at", "(x, y) mm"),
               ("peak tension", "MPa"), ("", "/capacity")]
@@ -97,8 +124,7 @@ def fracture_table(runs, walls):
     for d, case, s in runs:
         fr = case.get("fracture")
         dist, sd = distribution(case)
-        row1 = [d.name, dist if fr else "no [fracture]", num(fr["strength"] if fr else None, 1e-6, 4, "g"),
-                num(sd, 1e-6, 4, "g")]
+        row1 = [d.name, dist if fr else "no [fracture]", capacity(case), softening(case), num(sd, 1e-6, 4, "g")]
         row2 = [d.name]
         f = (s or {}).get("fracture")
         if s is None or f is None:
@@ -129,7 +155,7 @@ def fracture_table(runs, walls):
         "midpoint, reference positions.",
         "peak tension: the highest F/A_eff an intact spring reached, and F over its own capacity (1: it broke).",
     ]
-    print_table(head1, rows1, notes, left=(0, 1))
+    print_table(head1, rows1, notes, left=(0, 1, 2, 3))
     print()
     print_table(head2, rows2, [
         "peak: the largest compressive reaction on the wall; fracture duration: from the first break until the "
@@ -138,7 +164,19 @@ def fracture_table(runs, walls):
         "run time: wall-clock seconds of the step loop (summary.json's wall_time_s)."])
 
 
+def loading_axis(runs, wall):
+    """'x' or 'y': the component along which the first run that has the wall loads
+    through it (run_info.reaction_components: the plate's AB and CD x, a bar
+    pulled at its top y); x where no run says."""
+    for _, case, _ in runs:
+        for name, axis in run_info.reaction_components(case):
+            if name == wall:
+                return axis
+    return "x"
+
+
 def elastic_table(runs, walls):
+    axes = {w: loading_axis(runs, w) for w in walls}
     probes = []
     for _, _, s in runs:
         for p in (s or {}).get("probes", {}):
@@ -148,11 +186,11 @@ def elastic_table(runs, walls):
     for p in probes:
         header += [(f"u_{p} end", "mm"), (f"q_{p} end", "mm")]
     for w in walls:
-        header += [(f"R_{w},x end", "kN")]
+        header += [(f"R_{w},{axes[w]} end", "kN")]
     for p in probes:
         header += [(f"u_{p} avg", "mm"), (f"q_{p} avg", "mm")]
     for w in walls:
-        header += [(f"R_{w},x avg", "kN")]
+        header += [(f"R_{w},{axes[w]} avg", "kN")]
     header += [("end", "ms"), ("run time", "s")]
     rows, notes = [], []
     for d, case, s in runs:
@@ -168,12 +206,12 @@ def elastic_table(runs, walls):
             fin = (ps.get(p) or {}).get("final") or {}
             row += [num(fin.get("ux"), 1e3, 6), num(fin.get("uy"), 1e3, 6)]
         for w in walls:
-            row += [num(((ws.get(w) or {}).get("final_reaction") or {}).get("Rx"), 1e-3, 3)]
+            row += [num(((ws.get(w) or {}).get("final_reaction") or {}).get(f"R{axes[w]}"), 1e-3, 3)]
         for p in probes:
             avg = (ps.get(p) or {}).get("time_average") or {}
             row += [num(avg.get("ux"), 1e3, 6), num(avg.get("uy"), 1e3, 6)]
         for w in walls:
-            row += [num(((ws.get(w) or {}).get("time_average_reaction") or {}).get("Rx"), 1e-3, 3)]
+            row += [num(((ws.get(w) or {}).get("time_average_reaction") or {}).get(f"R{axes[w]}"), 1e-3, 3)]
         row += [num(s.get("end_time"), 1e3, 3), num(s.get("wall_time_s"), 1.0, 3, "g")]
         rows.append(row)
     notes.append("u, q: the probe's displacement along x and y; R: the force the plate exerts on the wall "
