@@ -2,8 +2,10 @@
 // Exit status: 0 success, 2 bad input (case file, --set, command line), 1 any other failure.
 #include <fmt/format.h>
 #include <omp.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -13,13 +15,16 @@
 #include <optional>
 #include <thread>
 
+#include "latdem_io/case_description.hpp"
 #include "latdem_io/case_names.hpp"
 #include "latdem_io/case_schema.hpp"
 #include "latdem_io/case_setup.hpp"
 #include "latdem_io/checkpoint.hpp"
 #include "latdem_io/lammps_export.hpp"
+#include "latdem_io/plausibility.hpp"
 #include "latdem_io/run_case.hpp"
 #include "latdem_io/study.hpp"
+#include "latdem_io/toml_reader.hpp"
 #ifdef LATDEM_WITH_MPI
 #include "latdem_mpi/mpi_domain.hpp"
 #include "latdem_mpi/mpi_session.hpp"
@@ -116,8 +121,13 @@ std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::Built
   } else {
     out += fmt::format("counts      {} particles, {} springs, {} degrees of freedom, {} triangles\n",
                        built.counts.nodes, built.counts.springs, 2 * built.counts.nodes, built.counts.triangles);
-    out += fmt::format("springs     {} ({} kinematics)\n", latdem::spring_model_name(spec.spring_model), kinematics);
+    out += fmt::format("springs     {} ({} kinematics){}\n", latdem::spring_model_name(spec.spring_model), kinematics,
+                       !spec.spring_model_defaulted ? ""
+                       : latdem::io::is_triangulated(spec)
+                           ? "; springs.model not given: the default on this lattice (k1 fits the hex plate only)"
+                           : "; springs.model not given: the default on the hex plate");
   }
+  out += latdem::io::material_text(spec);
   out += fmt::format("time step   dt = {:.6g} s, stability bound {:.6g} s ({:.3g} of it), {} steps to t = {:.6g} s\n",
                      built.setup.dt, built.dt_bound, built.setup.dt / built.dt_bound, built.steps,
                      static_cast<double>(built.steps) * built.setup.dt);
@@ -170,14 +180,17 @@ std::string result_text(const latdem::io::CaseSpec& spec, const nlohmann::json& 
   std::string out = fmt::format("done        {} -> {}: {} in {:.3f} s, {:.4g} particle-steps/s\n", spec.source.string(),
                                 spec.output_dir.string(), steps_run_text(summary), summary["wall_time_s"].get<double>(),
                                 summary["particle_steps_per_second"].get<double>());
+  if (summary["stop_reason"].is_string())
+    out += fmt::format("stopped     at step {}, t = {:.6g} s: {}\n", summary["steps"].get<long long>(),
+                       summary["end_time"].get<double>(), summary["stop_reason"].get<std::string>());
   for (const auto& [name, probe] : summary["probes"].items()) {
-    out += fmt::format("probe {:<6}final ux = {:.6e} m, uy = {:.6e} m; time average ux = {:.6e} m, uy = {:.6e} m\n",
+    out += fmt::format("probe {:<6} final ux = {:.6e} m, uy = {:.6e} m; time average ux = {:.6e} m, uy = {:.6e} m\n",
                        name, probe["final"]["ux"].get<double>(), probe["final"]["uy"].get<double>(),
                        probe["time_average"]["ux"].get<double>(), probe["time_average"]["uy"].get<double>());
   }
   for (const auto& [name, wall] : summary["walls"].items()) {
     // Both components: a wall may hold x (the paper's plate), y (a support) or both.
-    out += fmt::format("wall {:<7}final Rx = {:.6e} N, Ry = {:.6e} N; time average Rx = {:.6e} N, Ry = {:.6e} N\n",
+    out += fmt::format("wall {:<7} final Rx = {:.6e} N, Ry = {:.6e} N; time average Rx = {:.6e} N, Ry = {:.6e} N\n",
                        name, wall["final_reaction"]["Rx"].get<double>(), wall["final_reaction"]["Ry"].get<double>(),
                        wall["time_average_reaction"]["Rx"].get<double>(),
                        wall["time_average_reaction"]["Ry"].get<double>());
@@ -187,11 +200,22 @@ std::string result_text(const latdem::io::CaseSpec& spec, const nlohmann::json& 
     out += fmt::format("fracture    {} broken springs\n", f["broken_springs"].get<long long>());
     if (f.contains("cracks")) {
       const auto& c = f["cracks"];
+      const auto speed = [&](const char* key, const char* ratio_key) {
+        return fmt::format("{:.4g} m/s = {:.3f} c_R", c[key].get<double>(), c[ratio_key].get<double>());
+      };
+      const std::string tip = c["peak_crack_speed"].is_number()
+                                  ? speed("peak_crack_speed", "peak_crack_speed_over_rayleigh")
+                                  : "not measured (" + c.value("peak_crack_speed_note", std::string()) + ")";
+      const std::string front =
+          c["front_speed"].is_object()
+              ? fmt::format("{:.4g} m/s = {:.3f} c_R over {:.4g} m", c["front_speed"]["speed"].get<double>(),
+                            c["front_speed"]["over_rayleigh"].get<double>(), c["front_speed"]["reach"].get<double>())
+              : "not measured (" + c.value("front_speed_note", std::string()) + ")";
       out += fmt::format(
-          "cracks      {} crack(s), {} branch event(s); peak crack speed {:.4g} m/s = {:.3f} c_R "
-          "(Rayleigh speed c_R = {:.4g} m/s)\n",
-          c["cracks"].size(), c["branches"].size(), c["peak_crack_speed"].get<double>(),
-          c["peak_crack_speed_over_rayleigh"].get<double>(), c["rayleigh_speed"].get<double>());
+          "cracks      {} crack(s), {} branch event(s); Rayleigh speed c_R = {:.4g} m/s\n"
+          "            peak tip speed {}\n"
+          "            front speed {}\n",
+          c["cracks"].size(), c["branches"].size(), c["rayleigh_speed"].get<double>(), tip, front);
     }
   }
   return out;
@@ -199,8 +223,13 @@ std::string result_text(const latdem::io::CaseSpec& spec, const nlohmann::json& 
 
 /// -q: the one line a quiet run prints.
 std::string quiet_result_line(const latdem::io::CaseSpec& spec, const nlohmann::json& summary) {
-  return fmt::format("{} -> {}: done, {} in {:.3f} s; {}\n", spec.source.string(), spec.output_dir.string(),
-                     steps_run_text(summary), summary["wall_time_s"].get<double>(), result_values_text(summary));
+  const std::string stopped = summary["stop_reason"].is_string()
+                                  ? fmt::format(" (stopped at t = {:.6g} s: {})", summary["end_time"].get<double>(),
+                                                summary["stop_reason"].get<std::string>())
+                                  : std::string();
+  return fmt::format("{} -> {}: done, {}{} in {:.3f} s; {}\n", spec.source.string(), spec.output_dir.string(),
+                     steps_run_text(summary), stopped, summary["wall_time_s"].get<double>(),
+                     result_values_text(summary));
 }
 
 /// This process's rank and the ranks of the run (1 without mpirun), and
@@ -300,13 +329,24 @@ int run_export_lammps_command(const std::string& file, const std::vector<std::st
   });
 }
 
-/// `latdem keys [TABLE]`: the case schema (case_schema.hpp) as Markdown.
-int run_keys_command(const std::optional<std::string>& table) {
+/// The terminal's width in columns (80 when it says none).
+std::size_t terminal_width() {
+  winsize w{};
+  if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &w) == 0 && w.ws_col >= 40) return w.ws_col;
+  return 80;
+}
+
+/// `latdem keys [TABLE]`: the case schema (case_schema.hpp), as Markdown
+/// (for docs and pipes) or as plain text wrapped to the terminal.
+int run_keys_command(const std::optional<std::string>& table, bool markdown) {
+  const auto text = [&](std::string_view t) {
+    return markdown ? latdem::io::keys_markdown(t) : latdem::io::keys_plain(t, terminal_width());
+  };
   if (!table) {
     std::string out;
     for (const std::string_view t : latdem::io::case_tables()) {
       if (!out.empty()) out += "\n";
-      out += latdem::io::keys_markdown(t);
+      out += text(t);
     }
     fmt::print("{}", out);
     return 0;
@@ -316,10 +356,13 @@ int run_keys_command(const std::optional<std::string>& table) {
     std::vector<std::string> known;
     for (const std::string_view t : latdem::io::case_tables())
       known.emplace_back(t.empty() ? std::string("top") : std::string(t));
-    fmt::print(stderr, "latdem: error: keys: no table '{}'; known: {}\n", *table, fmt::join(known, ", "));
+    std::vector<std::string> names;  // as a user would type them: walls for [[walls]]
+    for (const std::string& k : known) names.push_back(k.ends_with("[]") ? k.substr(0, k.size() - 2) : k);
+    fmt::print(stderr, "latdem: error: keys: no table '{}'{}; known: {}\n", *table,
+               latdem::io::suggestion(*table, names), fmt::join(names, ", "));
     return kExitBadInput;
   }
-  fmt::print("{}", latdem::io::keys_markdown(*found));
+  fmt::print("{}", text(*found));
   return 0;
 }
 
@@ -357,7 +400,9 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->take_all();
   run->add_option("--out", out_dir, "result folder (default: output.dir of the case, or results/<case name>)");
-  run->add_flag("-q,--quiet", quiet, "no progress line");
+  run->add_flag("-q,--quiet", quiet,
+                "print only errors, notices and one line of results: no setup block (lattice, time step, estimate, "
+                "output), no progress line, no results block");
   int threads = 0;
   run->add_option("--threads", threads,
                   "OpenMP threads for the step (default: all cores; used from 30000 particles on); results do not "
@@ -400,13 +445,28 @@ int main(int argc, char** argv) {
   export_lammps->add_option("dir", export_dir, "folder for lattice.data and in.latdem")->required();
   export_lammps->add_option("--set", overrides, "override a case key (repeatable)")->expected(1)->take_all();
 
-  CLI::App* keys_command =
-      app.add_subcommand("keys", "print the case file's keys (all tables, or TABLE's) as Markdown tables");
+  CLI::App* keys_command = app.add_subcommand(
+      "keys", "print the case file's keys (all tables, or TABLE's): plain text on a terminal, else Markdown tables");
   std::string keys_table;
   bool keys_table_given = false;
-  keys_command->add_option("table", keys_table, "one table: top, plate, lattice, material, walls, ...")
+  keys_command->add_option("table", keys_table, "one table: top, plate, lattice, material, fracture, stop, walls, ...")
       ->each([&](const std::string&) { keys_table_given = true; });
+  bool keys_markdown = false, keys_plain = false;
+  keys_command->add_flag("--markdown", keys_markdown, "Markdown tables, as docs/case-files.md has them");
+  keys_command->add_flag("--plain", keys_plain, "plain text wrapped to the terminal")->excludes("--markdown");
 
+  // A mistyped command: name the nearest one (CLI11 only says the word was not expected).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> commands;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      commands.push_back(sub->get_name());
+    if (std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
+      if (g_rank == 0)
+        fmt::print(stderr, "latdem: error: no command '{}'{}; the commands: {}\n'latdem --help' says what each does.\n",
+                   argv[1], latdem::io::suggestion(argv[1], commands), fmt::join(commands, ", "));
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -414,7 +474,9 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
 
-  if (keys_command->parsed()) return run_keys_command(keys_table_given ? std::optional(keys_table) : std::nullopt);
+  if (keys_command->parsed())
+    return run_keys_command(keys_table_given ? std::optional(keys_table) : std::nullopt,
+                            keys_markdown || (!keys_plain && !isatty(STDOUT_FILENO)));
   if (study->parsed()) {
     // The study runs its cases side by side: one thread each.
     omp_set_num_threads(1);
@@ -514,7 +576,15 @@ int main(int argc, char** argv) {
     }
     // -q: errors, notices and one result line, nothing else.
     std::string setup = quiet && !check->parsed() ? std::string() : setup_text(spec, built);
+    // What the run will take, said before it starts: over ranks their threads add up.
+    const int workers = omp_get_max_threads() * g_ranks;
+    const auto estimate = latdem::io::estimated_run_time(spec, built, workers);
+    setup += fmt::format("estimate    about {} on {} core(s) ({:.3g} particle-steps a second assumed)\n",
+                         latdem::io::duration_words(estimate.seconds), workers, estimate.particle_steps_per_second);
+    for (std::string& notice : latdem::io::run_time_notices(estimate)) built.notices.push_back(std::move(notice));
     if (check->parsed()) {
+      // What the capacities mean: the strength and fracture energy they stand for.
+      setup += latdem::io::fracture_text(spec, built);
       // How many MPI ranks the case can take: one a band at most (docs/parallel.md).
       if (!quiet) {
         const auto refusal = latdem::distributed_step_refusal(built.setup);
@@ -626,7 +696,7 @@ int main(int argc, char** argv) {
 #endif
     if (summary["status"] == "interrupted") {
       print_block(stdout,
-                  fmt::format("{}stopped at step {} by a signal; checkpoint written: latdem run --resume '{}'\n",
+                  fmt::format("{}interrupted at step {} by a signal; checkpoint written: latdem run --resume '{}'\n",
                               quiet ? spec.source.string() + " -> " + spec.output_dir.string() + ": "
                                     : std::string("stopped     "),
                               summary["steps"].get<long long>(), spec.output_dir.string()));

@@ -35,6 +35,7 @@ add_library(latdem
   fracture/fracture_energy.cpp
   fracture/crack_tracker.cpp
   fracture/crack_neighbourhood.cpp
+  fracture/crack_front.cpp
 )
 add_library(latdem::latdem ALIAS latdem)
 target_include_directories(latdem PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -5,6 +5,8 @@ add_library(latdem_io
   case_schema.cpp
   case_loader.cpp
   case_setup.cpp
+  plausibility.cpp
+  case_description.cpp
   resolved_case.cpp
   history_csv.cpp
   vtu_writer.cpp
@@ -44,7 +46,15 @@ target_include_directories(latdem_gmsh SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
 target_compile_options(latdem_gmsh PRIVATE ${LATDEM_WARNINGS} -ffp-contract=off)
 set_target_properties(latdem_gmsh PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(latdem_gmsh PRIVATE ${GMSH_LIBRARY} fmt::fmt OpenMP::OpenMP_CXX)
-target_link_options(latdem_gmsh PRIVATE -Wl,--no-undefined)
+# --no-undefined makes a library the module lacks a link error here rather
+# than a dlopen error at run time. Not under clang's sanitizers: clang links
+# their runtimes (ASan, UBSan, libFuzzer's __sanitizer_cov_trace_* hooks) into
+# the executable only, and a shared object leaves their symbols undefined for
+# the executable to supply when it is loaded (GCC's sanitizers link
+# libasan.so into the module, so there it stays on).
+if(NOT (CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND (LATDEM_SANITIZE OR CMAKE_CXX_FLAGS MATCHES "-fsanitize")))
+  target_link_options(latdem_gmsh PRIVATE -Wl,--no-undefined)
+endif()
 install(TARGETS latdem_gmsh LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/latdem)
 
 add_dependencies(latdem_io latdem_gmsh)

@@ -469,7 +469,12 @@ void read_springs(TableReader& root, CaseSpec& c) {
   TableReader r(t ? *t : empty, std::string(keys::springs.name), root.sources());
   std::vector<std::string> names;
   for (const auto& m : spring_models()) names.emplace_back(m.name);
-  c.spring_model = *find_spring_model(r.choice(keys::model.name, names, "k1"));
+  // The default is the law the lattice needs: k1 is calibrated on the
+  // regular lattice's rows alone; any other lattice takes the per-triangle law
+  // that gives the material's E and nu on it.
+  c.spring_model_defaulted = !r.has(keys::model.name);
+  c.spring_model =
+      *find_spring_model(r.choice(keys::model.name, names, is_triangulated(c) ? "triangle_springs" : "k1"));
   c.spring_origin = origin_of(r, keys::model.name);
   c.kinematics = case_value(kKinematicsNames, r.choice(keys::kinematics.name, case_names(kKinematicsNames), "small"));
   // The FEM reference has no springs: their limits do not apply to it.
@@ -847,6 +852,61 @@ void read_walls(TableReader& root, CaseSpec& c) {
   });
 }
 
+/// Whether a wall component's prescribed motion ever leaves 0.
+bool moves(const std::optional<TimeFunction>& f) {
+  if (!f) return false;
+  switch (f->kind) {
+    case TimeFunction::Kind::constant:
+      return f->value0 != 0.0;
+    case TimeFunction::Kind::ramp:
+      return f->rate != 0.0 && f->end != 0.0;
+    case TimeFunction::Kind::table:
+      return std::any_of(f->values.begin(), f->values.end(), [](double v) { return v != 0.0; });
+  }
+  return false;
+}
+
+void read_stop(TableReader& root, CaseSpec& c) {
+  const toml::table* t = root.optional_table(keys::stop.name);
+  if (t == nullptr) return;
+  TableReader r(*t, std::string(keys::stop.name), root.sources());
+  StopSpec& s = c.stop;
+  s.origin = origin_of(root, keys::stop.name);
+  if (auto f = r.optional_number(keys::stop_load_fraction.name)) {
+    if (!(*f > 0.0 && *f < 1.0)) r.fail(keys::stop_load_fraction.name, fmt::format("must be in (0, 1), got {}", *f));
+    s.load_fraction = *f;
+  }
+  if (auto w = r.optional_string(keys::stop_wall.name)) {
+    if (!s.load_fraction) r.fail(keys::stop_wall.name, "names the load of stop.load_fraction: give that too");
+    const auto named = std::find_if(c.walls.begin(), c.walls.end(), [&](const WallSpec& x) { return x.name == *w; });
+    if (named == c.walls.end()) {
+      std::vector<std::string> names;
+      for (const WallSpec& x : c.walls) names.push_back("'" + x.name + "'");
+      r.fail(keys::stop_wall.name,
+             fmt::format("no wall named '{}'; the case's walls: {}", *w,
+                         names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
+    }
+    s.wall = *w;
+  } else if (s.load_fraction) {
+    const auto moving =
+        std::find_if(c.walls.begin(), c.walls.end(), [](const WallSpec& x) { return moves(x.ux) || moves(x.uy); });
+    if (moving == c.walls.end())
+      r.fail(keys::stop_load_fraction.name,
+             "needs a load: no wall of the case moves; name the wall whose reaction is the load with stop.wall");
+    s.wall = moving->name;
+  }
+  if (auto n = r.optional_integer(keys::stop_breaks.name)) {
+    if (*n < 1) r.fail(keys::stop_breaks.name, fmt::format("must be >= 1, got {}", *n));
+    s.breaks = *n;
+  }
+  s.crack_spans = r.optional_boolean(keys::stop_crack_spans.name).value_or(false);
+  if (s.any() && !c.fracture.enabled)
+    throw CaseError(s.origin.where, std::string(keys::stop.name),
+                    "ends a run that breaks: the case has no [fracture], so nothing can fail; remove [stop] or add "
+                    "[fracture]");
+  r.finish();
+}
+
 void read_loads(TableReader& root, CaseSpec& c) {
   for_each_table_in_array(root, keys::loads.name, [&](TableReader& r) {
     LoadSpec l;
@@ -972,6 +1032,7 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   read_node_sets(r, c);
   read_walls(r, c);
   read_loads(r, c);
+  read_stop(r, c);
   read_probes(r, c);
   for_each_table_in_array(r, keys::initial_velocities.name, [&](TableReader& t) {
     InitialVelocitySpec v;

@@ -157,9 +157,13 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
   nlohmann::json summary;
   summary["case"] = spec.source.string();
   summary["title"] = spec.title;
-  summary["lattice"] = {{"subdivisions", geometry.subdivisions},
+  // Rows and subdivisions are the regular lattice's on [plate]; any other
+  // lattice has none (null), and its spacing is its mean.
+  const bool regular = !is_triangulated(spec);
+  summary["lattice"] = {{"kind", lattice_kind_name(spec.lattice_kind)},
+                        {"subdivisions", regular ? nlohmann::json(geometry.subdivisions) : nlohmann::json(nullptr)},
                         {"spacing", geometry.spacing},
-                        {"rows", geometry.rows},
+                        {"rows", regular ? nlohmann::json(geometry.rows) : nlohmann::json(nullptr)},
                         {"particles", node_count},
                         {"springs", built.counts.springs},
                         {"triangles", built.counts.triangles},
@@ -180,6 +184,9 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
   // those it was allowed (--threads, OMP_NUM_THREADS or the cores).
   summary["threads"] = sim.step_threads();
   summary["threads_available"] = omp_get_max_threads();
+  // The MPI ranks it ran on (1: one process). Like the wall time and the
+  // threads, the one field a run over ranks may differ in from a serial one.
+  summary["ranks"] = domain != nullptr ? domain->ranks() : 1;
   const double steps_run = static_cast<double>(sim.steps_done() - (resume != nullptr ? resume->simulation.steps : 0));
   summary["particle_steps_per_second"] = seconds > 0 ? static_cast<double>(node_count) * steps_run / seconds : 0.0;
   std::vector<double> last;
@@ -249,6 +256,15 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
                     "springs break at t = 0, before the first step (a wall displaced from the start?): over MPI "
                     "ranks that case runs on one process, or with its walls starting at rest");
   }
+  if (spec_.stop.crack_spans) {
+    // Before a resume restores the flags: the break log holds every break since t = 0.
+    const auto broken = sim_.broken();
+    initially_broken_.assign(broken.begin(), broken.end());
+  }
+  if (spec_.stop.load_fraction) {
+    while (stop_wall_ < sim_.walls().size() && sim_.walls()[stop_wall_].name != spec_.stop.wall) ++stop_wall_;
+    if (stop_wall_ == sim_.walls().size()) throw std::logic_error("stop.wall names no wall of the simulation");
+  }
   const bool files = !dir_.empty();
   const bool snapshots = spec_.write_vtu && !piece_dir_.empty();
   const auto start_snapshots = [&] {
@@ -312,6 +328,81 @@ void CaseRun::write_history_row() {
   }
   if (records_->history) records_->history->write_row(row_);
   if (keep_history_) rows_.insert(rows_.end(), row_.begin(), row_.end());
+  last_row_step_ = sim_.steps_done();
+}
+
+bool CaseRun::specimen_in_pieces() const {
+  // The specimen's rigid pieces: its triangles whose three springs are
+  // intact, joined across the intact springs they share. A path of single
+  // springs or a particle that two pieces share carries no load the way a
+  // piece does (a chain of central springs is a mechanism), so it joins
+  // nothing. The springs cut are those broken at the start and in the break
+  // log (the same on every MPI rank).
+  const HexLattice& lat = built_.lattice;
+  const std::size_t triangles = lat.triangle_count();
+  std::vector<std::uint8_t> cut = initially_broken_;
+  for (const SpringBreak& b : sim_.breaks()) cut[b.spring] = 1;
+  constexpr std::uint32_t kNone = 0xffffffffu;
+  std::vector<std::uint32_t> parent(triangles, kNone);  // kNone: a triangle with a cut edge
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const SpringId* e = &lat.triangle_springs[3 * t];
+    if (cut[e[0]] == 0 && cut[e[1]] == 0 && cut[e[2]] == 0) parent[t] = static_cast<std::uint32_t>(t);
+  }
+  const auto root = [&](std::uint32_t t) {
+    while (parent[t] != t) t = parent[t] = parent[parent[t]];
+    return t;
+  };
+  // Each intact spring joins the intact triangles it borders (one or two).
+  std::vector<std::uint32_t> first_side(lat.spring_count(), kNone);
+  for (std::size_t t = 0; t < triangles; ++t) {
+    if (parent[t] == kNone) continue;
+    for (int k = 0; k < 3; ++k) {
+      const SpringId e = lat.triangle_springs[3 * t + k];
+      if (first_side[e] == kNone) {
+        first_side[e] = static_cast<std::uint32_t>(t);
+        continue;
+      }
+      const std::uint32_t a = root(first_side[e]), b = root(static_cast<std::uint32_t>(t));
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  std::vector<std::uint32_t> size(triangles, 0);
+  for (std::size_t t = 0; t < triangles; ++t)
+    if (parent[t] != kNone) ++size[root(static_cast<std::uint32_t>(t))];
+  const auto piece = static_cast<std::uint32_t>(std::max<std::size_t>(1, (triangles + 99) / 100));
+  return std::count_if(size.begin(), size.end(), [&](std::uint32_t m) { return m >= piece; }) >= 2;
+}
+
+void CaseRun::look_for_failure(bool history_step) {
+  const StopSpec& stop = spec_.stop;
+  if (!stop.any() || stop_reason_ || sim_.breaks().empty()) return;
+  const std::size_t breaks = sim_.breaks().size();
+  if (stop.breaks && breaks >= static_cast<std::size_t>(*stop.breaks)) {
+    stop_reason_ = fmt::format("{} springs have broken (stop.breaks = {})", breaks, *stop.breaks);
+    return;
+  }
+  if (stop.load_fraction && records_->fracture) {
+    const double peak = records_->fracture->wall_peak(stop_wall_);
+    const double load = norm(sim_.wall_reaction(stop_wall_));
+    if (peak > 0.0 && load < *stop.load_fraction * peak) {
+      stop_reason_ = fmt::format(
+          "the load |R| of wall {} fell to {:.4g} N, {:.3g} of its peak {:.4g} N "
+          "(stop.load_fraction = {})",
+          spec_.stop.wall, load, load / peak, peak, *stop.load_fraction);
+      return;
+    }
+  }
+  if (stop.crack_spans && history_step && breaks != breaks_looked_at_) {
+    breaks_looked_at_ = breaks;
+    if (specimen_in_pieces()) stop_reason_ = "cracks span the specimen: it is in two pieces or more (stop.crack_spans)";
+  }
+}
+
+void CaseRun::finish_early() {
+  if (last_row_step_ != sim_.steps_done()) write_history_row();
+  Records& r = *records_;
+  if (r.snapshots && (r.snapshots->times().empty() || r.snapshots->times().back() != sim_.time()))
+    r.snapshots->write(sim_);
 }
 
 void CaseRun::step() {
@@ -331,6 +422,7 @@ void CaseRun::step() {
     check_bounded(sim_, spec_.length + spec_.height, dir_, r.snapshots ? &*r.snapshots : nullptr, domain_.get());
   if (history_step) write_history_row();
   if (r.snapshots && snapshot_step) r.snapshots->write(sim_);
+  look_for_failure(history_step);
 }
 
 Checkpoint CaseRun::checkpoint() {
@@ -391,8 +483,10 @@ Checkpoint CaseRun::checkpoint() {
 }
 
 nlohmann::json CaseRun::summary(const std::string& status, double seconds) {
-  return run_summary(spec_, built_, sim_, domain_.get(), status, seconds, resume_, records_->averages,
-                     records_->fracture ? &*records_->fracture : nullptr, dir_);
+  nlohmann::json j = run_summary(spec_, built_, sim_, domain_.get(), status, seconds, resume_, records_->averages,
+                                 records_->fracture ? &*records_->fracture : nullptr, dir_);
+  j["stop_reason"] = stop_reason_ ? nlohmann::json(*stop_reason_) : nlohmann::json(nullptr);
+  return j;
 }
 
 }  // namespace latdem::io

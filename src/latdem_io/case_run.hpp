@@ -69,12 +69,24 @@ class CaseRun {
   /// The full state, the folder's files made durable first; over MPI ranks,
   /// what rank 0 writes and this rank's piece (Checkpoint::piece).
   [[nodiscard]] Checkpoint checkpoint();
+  /// Why the run has failed and may end now ([stop]: its load fell below a
+  /// fraction of its peak, N springs broke, cracks span the specimen), or
+  /// nothing. Looked at by step(); the same on every MPI rank.
+  [[nodiscard]] const std::optional<std::string>& stop_reason() const { return stop_reason_; }
+  /// Ends a run before its planned last step (a [stop] or a signal): the
+  /// history row and VTU snapshot of the last step, where it had none.
+  void finish_early();
+
   /// The summary (summary.json's content) now; with a folder it also
   /// writes crack.csv for a run with rupture.
   [[nodiscard]] nlohmann::json summary(const std::string& status, double seconds);
 
  private:
   void write_history_row();
+  /// Sets stop_reason_ when a [stop] condition is met (history_step: a step with a row).
+  void look_for_failure(bool history_step);
+  /// Whether the specimen is in two rigid pieces or more, each of >= 1 % of its triangles.
+  [[nodiscard]] bool specimen_in_pieces() const;
 
   CaseSpec spec_;
   BuiltCase built_;
@@ -88,7 +100,12 @@ class CaseRun {
   std::uint64_t case_hash_ = 0;
   std::vector<std::string> columns_;
   std::vector<double> rows_, row_, observed_;
-  struct Records;  ///< averages, history file, fracture, snapshots
+  std::int64_t last_row_step_ = -1;
+  std::optional<std::string> stop_reason_;
+  std::size_t stop_wall_ = 0;                   ///< [stop]'s load wall, an index of sim_.walls()
+  std::vector<std::uint8_t> initially_broken_;  ///< stop.crack_spans: the springs broken at t = 0
+  std::size_t breaks_looked_at_ = 0;            ///< stop.crack_spans: the breaks when it last looked
+  struct Records;                               ///< averages, history file, fracture, snapshots
   std::unique_ptr<Records> records_;
 };
 

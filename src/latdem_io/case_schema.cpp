@@ -16,6 +16,7 @@ constexpr std::array kKeys{keys::title,
                            keys::springs,
                            keys::time,
                            keys::fracture,
+                           keys::stop,
                            keys::defects,
                            keys::node_sets,
                            keys::walls,
@@ -69,6 +70,10 @@ constexpr std::array kKeys{keys::title,
                            keys::standard_deviation,
                            keys::weibull_modulus,
                            keys::fracture_seed,
+                           keys::stop_load_fraction,
+                           keys::stop_wall,
+                           keys::stop_breaks,
+                           keys::stop_crack_spans,
                            keys::defect_kind,
                            keys::defect_centre,
                            keys::defect_radius,
@@ -77,6 +82,7 @@ constexpr std::array kKeys{keys::title,
                            keys::defect_box,
                            keys::defect_circle,
                            keys::defect_factor,
+                           keys::node_set_entry,
                            keys::wall_name,
                            keys::wall_nodes,
                            keys::ux,
@@ -158,6 +164,56 @@ std::string keys_markdown(std::string_view table) {
     if (k.table != table) continue;
     out += fmt::format("| {} | {} | {} | {} | {} | {} |\n", key_cell(k), cell(k.type), cell(k.unit), cell(k.fallback),
                        cell(k.allowed), cell(k.meaning));
+  }
+  return out;
+}
+
+namespace {
+
+/// `text` without Markdown's backquotes and escapes.
+std::string plain(std::string_view text) {
+  std::string out;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    if (text[k] == '`') continue;
+    if (text[k] == '\\' && k + 1 < text.size()) ++k;
+    out += text[k];
+  }
+  return out;
+}
+
+/// `text` in lines of at most `width` columns (a longer word alone on its
+/// line), each starting with `indent`.
+std::string wrapped(const std::string& text, std::size_t width, const std::string& indent) {
+  std::string out, line;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t end = text.find(' ', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string word = text.substr(at, end - at);
+    at = end + 1;
+    if (word.empty()) continue;
+    if (!line.empty() && indent.size() + line.size() + 1 + word.size() > width) {
+      out += indent + line + "\n";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+  }
+  if (!line.empty()) out += indent + line + "\n";
+  return out;
+}
+
+}  // namespace
+
+std::string keys_plain(std::string_view table, std::size_t width) {
+  std::string out = table_heading(table) + "\n";
+  for (const CaseKey& k : kKeys) {
+    if (k.table != table) continue;
+    std::string facts = plain(k.type);
+    if (k.unit != "-") facts += ", " + plain(k.unit);
+    facts += "; " + plain(k.fallback);
+    if (!k.allowed.empty()) facts += "; " + plain(k.allowed);
+    out += wrapped(plain(key_cell(k)) + "  (" + facts + ")", width, "  ");
+    out += wrapped(plain(k.meaning), width, "      ");
   }
   return out;
 }

@@ -53,6 +53,13 @@ inline constexpr CaseKey springs{
 inline constexpr CaseKey time{"", "time", "table", "-", "required", "", "Time step and duration."};
 inline constexpr CaseKey fracture{
     "", "fracture", "table", "-", "optional, no fracture", "", "Spring strengths: springs break."};
+inline constexpr CaseKey stop{"",
+                              "stop",
+                              "table",
+                              "-",
+                              "optional, run to the end time",
+                              "",
+                              "End a breaking run once the specimen has failed (needs `[fracture]`)."};
 inline constexpr CaseKey defects{
     "", "defects", "array of tables", "-", "optional, none", "", "Holes, slits and weak zones."};
 inline constexpr CaseKey node_sets{
@@ -251,9 +258,12 @@ inline constexpr CaseKey plane{"material",
 
 // ---- [springs] --------------------------------------------------------------
 inline constexpr CaseKey model{
-    "springs",          "model",
-    "string",           "-",
-    "`\"k1\"`",         "`\"k1\"`, `\"k2\"`, `\"normal_shear\"`, `\"central_area\"`, `\"triangle_springs\"`",
+    "springs",
+    "model",
+    "string",
+    "-",
+    "`\"k1\"` on the hex plate; `\"triangle_springs\"` on random, mesh and turned or clipped hex lattices",
+    "`\"k1\"`, `\"k2\"`, `\"normal_shear\"`, `\"central_area\"`, `\"triangle_springs\"`",
     "The spring model."};
 inline constexpr CaseKey kinematics{"springs",
                                     "kinematics",
@@ -373,6 +383,41 @@ inline constexpr CaseKey fracture_seed{"fracture",
                                        ">= 0",
                                        "Each spring's strength is a pure function of (seed, spring id)."};
 
+// ---- [stop] -----------------------------------------------------------------
+inline constexpr CaseKey stop_load_fraction{
+    "stop",
+    "load_fraction",
+    "number",
+    "-",
+    "optional, none",
+    "in (0, 1)",
+    "End the run once a spring has broken and the load, |R| of `stop.wall`, has fallen below this fraction "
+    "of its peak (the post-peak curve down to it is kept)."};
+inline constexpr CaseKey stop_wall{"stop",
+                                   "wall",
+                                   "string",
+                                   "-",
+                                   "the first wall that moves",
+                                   "a wall's `name`",
+                                   "The wall whose reaction is the load of `load_fraction`."};
+inline constexpr CaseKey stop_breaks{"stop",
+                                     "breaks",
+                                     "integer",
+                                     "-",
+                                     "optional, none",
+                                     ">= 1",
+                                     "End the run once this many springs have broken in it."};
+inline constexpr CaseKey stop_crack_spans{
+    "stop",
+    "crack_spans",
+    "boolean",
+    "-",
+    "`false`",
+    "`true`, `false`",
+    "End the run once cracks span the specimen: it is in two pieces or more of at least 1 % of its triangles "
+    "each, a piece being triangles of intact springs joined across their shared springs (looked at on history "
+    "rows)."};
+
 // ---- [[defects]] ------------------------------------------------------------
 inline constexpr CaseKey defect_kind{"defects[]",
                                      "kind",
@@ -420,6 +465,17 @@ inline constexpr CaseKey defect_factor{"defects[]",
                                        "required for weak_zone",
                                        ">= 0",
                                        "`\"weak_zone\"`: multiplies the strength of every spring inside."};
+
+// ---- [node_sets] ------------------------------------------------------------
+inline constexpr CaseKey node_set_entry{
+    "node_sets",
+    "NAME",
+    "string or table",
+    "-",
+    "optional",
+    "a built-in set's name, `{ box = { min, max } }`, `{ circle = { centre, radius } }`, `{ segment = { from, to, "
+    "tolerance } }`, `{ arc = { centre, radius, from_degrees, to_degrees, tolerance } }`",
+    "A node set named NAME (letters, digits, `_`, `-`; not a built-in name): the forms below."};
 
 // ---- [[walls]] --------------------------------------------------------------
 inline constexpr CaseKey wall_name{"walls[]",
@@ -555,6 +611,10 @@ std::string key_cell(const CaseKey& key);
 /// One table's keys as a Markdown section: "## HEADING", then the table
 /// | Key | Type | Unit | Required / default | Allowed | Meaning |.
 std::string keys_markdown(std::string_view table);
+/// The same as plain text for a terminal `width` columns wide: each key on
+/// a line with its type, unit, default and allowed values, its meaning
+/// wrapped and indented below it; no Markdown markup.
+std::string keys_plain(std::string_view table, std::size_t width);
 /// The table a `latdem keys TABLE` argument names: "material", "[material]",
 /// "walls", "[[walls]]", "walls[]", "top" (the top level); nullopt if none.
 std::optional<std::string_view> find_case_table(std::string_view argument);

@@ -15,6 +15,7 @@
 #include "latdem_fem/fem_model.hpp"
 #include "latdem_io/case_error.hpp"
 #include "latdem_io/case_schema.hpp"
+#include "latdem_io/plausibility.hpp"
 
 namespace latdem::io {
 namespace {
@@ -134,8 +135,10 @@ LatticeGeometry case_hex_geometry(const CaseSpec& spec) {
     if ((*spec.rows - 1) * pitch > spec.height + pitch * (1 - 1e-9)) {
       throw CaseError(
           spec.lattice_origin.where, dotted_name(keys::rows),
-          fmt::format("{} rows span {:.6g} m, more than plate.height = {} m plus one row spacing ({:.6g} m)",
-                      *spec.rows, (*spec.rows - 1) * pitch, spec.height, pitch));
+          fmt::format("{} rows span {:.6g} m, more than plate.height = {} m plus one row spacing ({:.6g} m): at "
+                      "most {} rows fit",
+                      *spec.rows, (*spec.rows - 1) * pitch, spec.height, pitch,
+                      static_cast<long long>(std::floor((spec.height + pitch * (1 - 1e-9)) / pitch)) + 1));
     }
     geometry.rows = *spec.rows;
   }
@@ -161,6 +164,24 @@ void require_memory_for(const LatticeCounts& counts, const CaseSpec& spec) {
   }
 }
 
+/// "the hole removes no particle", and why: it lies outside the plate, or
+/// falls between the lattice's particles.
+std::string hole_removes_nothing(const DefectSpec& d, const CaseSpec& spec, double spacing) {
+  const double nearest_x = std::clamp(d.centre.x, 0.0, spec.length),
+               nearest_y = std::clamp(d.centre.y, 0.0, spec.height);
+  const double gap = std::hypot(d.centre.x - nearest_x, d.centre.y - nearest_y);
+  if (gap >= d.radius) {
+    return fmt::format(
+        "the hole of radius {:.6g} m at ({:.6g}, {:.6g}) m removes no particle: it lies outside the "
+        "plate [0, {:.6g}] x [0, {:.6g}] m ({:.6g} m from it); move its centre onto the plate",
+        d.radius, d.centre.x, d.centre.y, spec.length, spec.height, gap - d.radius);
+  }
+  return fmt::format(
+      "the hole of radius {:.6g} m removes no particle: it falls between the lattice's particles "
+      "(spacing {:.6g} m); enlarge its radius or move it",
+      d.radius, spacing);
+}
+
 /// The regular lattice of the case, holes cut out.
 /// The plate of `geometry` less the case's holes, known row by row; refuses
 /// a hole that removes no particle or the last ones, as the whole build does.
@@ -177,8 +198,7 @@ HexPlate case_hex_plate(const CaseSpec& spec, const LatticeGeometry& geometry) {
   for (std::size_t h = 0; h < of.size(); ++h) {
     const std::uint64_t removed = plate.removed_by_hole()[h];
     if (removed == 0)
-      throw CaseError(of[h]->origin.where, of[h]->origin.key,
-                      "the hole removes no particle: enlarge its radius or move it");
+      throw CaseError(of[h]->origin.where, of[h]->origin.key, hole_removes_nothing(*of[h], spec, geometry.spacing));
     if (removed == left) throw CaseError(of[h]->origin.where, of[h]->origin.key, "the hole removes every particle");
     left -= removed;
   }
@@ -192,8 +212,7 @@ HexLattice build_case_hex_lattice(const CaseSpec& spec, LatticeGeometry& geometr
   for (const DefectSpec& d : spec.defects) {
     if (d.kind != DefectSpec::Kind::hole) continue;
     const NodeSet removed = nodes_in_circle(lattice, d.centre, d.radius);
-    if (removed.empty())
-      throw CaseError(d.origin.where, d.origin.key, "the hole removes no particle: enlarge its radius or move it");
+    if (removed.empty()) throw CaseError(d.origin.where, d.origin.key, hole_removes_nothing(d, spec, geometry.spacing));
     if (removed.size() == lattice.node_count())
       throw CaseError(d.origin.where, d.origin.key, "the hole removes every particle");
     lattice = without_nodes(lattice, removed);
@@ -570,12 +589,15 @@ BuiltCase build_case(const CaseSpec& spec) {
                        : critical_time_step(setup.model);
   set_time_stepping(built, spec);
   built.counts = {lat.node_count(), lat.spring_count(), lat.triangle_count()};
+  for (std::string& notice : plausibility_notices(spec)) built.notices.push_back(std::move(notice));
   return built;
 }
 
 std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
   if (spec.solver != Solver::dem) return "the FEM";
   if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
+  // Whether the specimen has come apart is a question about the whole lattice's intact springs.
+  if (spec.stop.crack_spans) return "stop.crack_spans";
   return std::nullopt;
 }
 
@@ -778,6 +800,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   set_time_stepping(built, spec);
   built.counts = window.plate->counts();
   built.window = std::move(window);
+  for (std::string& notice : plausibility_notices(spec)) built.notices.push_back(std::move(notice));
   return built;
 }
 

@@ -104,6 +104,22 @@ struct FractureSpec {
   KeyOrigin origin;
 };
 
+/// [stop]: when a breaking run has failed and may end before its end time.
+/// Each condition is looked at after every step (crack_spans on history
+/// steps); the first met ends the run with status "stopped".
+struct StopSpec {
+  /// End once a spring has broken and |R| of the wall `wall` has fallen below
+  /// this fraction of its peak.
+  std::optional<double> load_fraction;
+  std::string wall;  ///< the load's wall; empty: the first wall that moves
+  /// End once this many springs have broken during the run.
+  std::optional<std::int64_t> breaks;
+  /// End once the specimen is in two rigid pieces of >= 1 % of its triangles each (CaseRun::specimen_in_pieces).
+  bool crack_spans = false;
+  KeyOrigin origin;
+  [[nodiscard]] bool any() const { return load_fraction || breaks || crack_spans; }
+};
+
 /// The paper's "imitated defect" and its kin.
 struct DefectSpec {
   enum class Kind { hole, slit, weak_zone };
@@ -162,6 +178,8 @@ struct CaseSpec {
   Material material;
   KeyOrigin poisson_origin;
   SpringModel spring_model = SpringModel::k1;
+  /// springs.model was not given: the lattice's default (k1 on the hex plate, triangle_springs elsewhere).
+  bool spring_model_defaulted = false;
   Kinematics kinematics = Kinematics::small;
   KeyOrigin spring_origin;
 
@@ -173,6 +191,7 @@ struct CaseSpec {
   double damping = 0.0;            ///< 1/s
 
   FractureSpec fracture;
+  StopSpec stop;
   std::vector<DefectSpec> defects;
 
   std::vector<NodeSetSpec> node_sets;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "latdem/fracture/crack_front.hpp"
 #include "latdem/fracture/crack_neighbourhood.hpp"
 #include "latdem/fracture/crack_tracker.hpp"
 #include "latdem/material/wave_speeds.hpp"
@@ -92,9 +93,47 @@ nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLat
   }
   out["cracks"] = std::move(cracks);
   out["tips"] = tracker.tip_tracks().size();
-  // The fastest tip: what a continuum's c_R bounds.
-  out["peak_crack_speed"] = peak;
-  out["peak_crack_speed_over_rayleigh"] = peak / c.rayleigh;
+  // The fastest tip: what a continuum's c_R bounds. A tip's speed is a fit
+  // over its window of points (CrackTrackerOptions): until a window fills,
+  // there is none, which is no speed of 0.
+  if (peak > 0.0) {
+    out["peak_crack_speed"] = peak;
+    out["peak_crack_speed_over_rayleigh"] = peak / c.rayleigh;
+  } else {
+    std::uint32_t most_advances = 0;
+    for (const TipTrack& t : tracker.tip_tracks()) most_advances = std::max(most_advances, t.advances);
+    const std::size_t window = CrackTrackerOptions{}.speed_window;
+    out["peak_crack_speed"] = nullptr;
+    out["peak_crack_speed_over_rayleigh"] = nullptr;
+    out["peak_crack_speed_note"] =
+        sim.breaks().empty()
+            ? std::string("not measured: no spring broke")
+            : fmt::format(
+                  "not measured: no crack tip advanced {} times in a row (the most: {}), the {} points "
+                  "of the tracker's speed window; see front_speed",
+                  window - 1, most_advances, window);
+  }
+  // The front's speed from the breaks, which needs no tip to run long.
+  const double spacing = lattice.geometry.spacing;
+  const CrackId longest = longest_reaching_crack(tracker);
+  const auto front = longest == kNoCrack ? std::nullopt : crack_front_speed(tracker, longest, 4.0 * spacing);
+  if (front) {
+    out["front_speed"] = {{"speed", front->speed},
+                          {"over_rayleigh", front->speed / c.rayleigh},
+                          {"crack", front->crack},
+                          {"reach", front->reach},
+                          {"duration", front->duration},
+                          {"breaks", front->breaks},
+                          {"method",
+                           "least-squares slope of the reach (farthest break of the crack from its first) against "
+                           "time, over the breaks between 10 % and 90 % of the final reach"}};
+  } else {
+    out["front_speed"] = nullptr;
+    out["front_speed_note"] = fmt::format(
+        "not measured: no crack reached 4 spacings ({:.3g} m) from its first break through 3 breaks at distinct "
+        "times",
+        4.0 * spacing);
+  }
   nlohmann::json branches = nlohmann::json::array();
   for (const BranchEvent& b : tracker.branches())
     branches.push_back({{"time", b.time}, {"crack", b.crack}, {"position", point(b.position)}});

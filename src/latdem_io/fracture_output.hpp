@@ -33,6 +33,8 @@ class FractureRecorder {
   /// Writes the breaks since the last call and follows the wall reactions.
   void after_step(const Simulation& sim);
   [[nodiscard]] nlohmann::json summary(const Simulation& sim) const;
+  /// The largest |R| of wall w so far, N (followed by after_step).
+  [[nodiscard]] double wall_peak(std::size_t w) const { return walls_[w].peak; }
 
   /// The largest tensile stress F/A_eff of an intact spring now, Pa, and its
   /// ratio to that spring's strength; also kept as the run's peak.

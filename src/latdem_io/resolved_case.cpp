@@ -331,6 +331,16 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
           toml::table{{keys::probe_name.name, p.name}, {keys::at.name, point(p.at)}, {keys::on.name, p.on}});
     root.insert(keys::probes.name, std::move(probes));
   }
+  if (c.stop.any()) {
+    toml::table stop;
+    if (c.stop.load_fraction) {
+      stop.insert(keys::stop_load_fraction.name, *c.stop.load_fraction);
+      stop.insert(keys::stop_wall.name, c.stop.wall);
+    }
+    if (c.stop.breaks) stop.insert(keys::stop_breaks.name, *c.stop.breaks);
+    if (c.stop.crack_spans) stop.insert(keys::stop_crack_spans.name, true);
+    root.insert(keys::stop.name, std::move(stop));
+  }
   root.insert(keys::output.name,
               toml::table{{keys::dir.name, c.output_dir.string()},
                           {keys::history_interval.name, static_cast<double>(b.history_every) * b.setup.dt},
@@ -340,8 +350,14 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   std::ostringstream out;
   out << "# latdem resolved case: the case as run, defaults filled in. SI units (m, kg, s, N, Pa).\n"
       << fmt::format("# source: {}\n", c.source.string())
-      << fmt::format("# lattice: nx = {}, L = {:.10g} m, {} rows, {} particles, {} springs, {} triangles\n",
-                     g.subdivisions, g.spacing, g.rows, b.counts.nodes, b.counts.springs, b.counts.triangles)
+      << (is_triangulated(c)
+              ? fmt::format("# lattice: {}, mean spacing L = {:.10g} m, {} particles, {} springs, {} "
+                            "triangles\n",
+                            lattice_kind_name(c.lattice_kind), g.spacing, b.counts.nodes, b.counts.springs,
+                            b.counts.triangles)
+              : fmt::format("# lattice: nx = {}, L = {:.10g} m, {} rows, {} particles, {} springs, {} "
+                            "triangles\n",
+                            g.subdivisions, g.spacing, g.rows, b.counts.nodes, b.counts.springs, b.counts.triangles))
       << fmt::format("# stability bound dt_crit = {:.10g} s; dt = {:.10g} s ({:.4g} of it)\n", b.dt_bound, b.setup.dt,
                      b.setup.dt / b.dt_bound);
   for (const auto& p : b.probes) {

@@ -70,6 +70,11 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   std::string status = "completed";
   for (std::int64_t n = sim.steps_done() + 1; n <= steps; ++n) {
     run.step();
+    if (run.stop_reason()) {
+      run.finish_early();
+      status = "stopped";
+      break;
+    }
     // Over MPI ranks the stop is an agreement among them, looked at every 64 steps.
     const bool stop =
         (!options.agree || (n & 63) == 0) && agree(options.stop_requested != nullptr && options.stop_requested->load());
@@ -97,7 +102,7 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
     }
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  if (options.progress && status == "completed") options.progress({steps, steps, seconds});
+  if (options.progress && status != "interrupted") options.progress({steps, steps, seconds});
 
   const nlohmann::json summary = run.summary(status, seconds);
   if (options.writes_files) write_file_atomically(spec.output_dir / "summary.json", summary.dump(2) + "\n");

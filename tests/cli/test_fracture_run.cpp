@@ -72,10 +72,22 @@ TEST(FractureRun, ReducedHomogeneousCaseWritesItsBreaksAndClosesItsBalance) {
   EXPECT_NEAR(c["shear_wave_speed"].get<double>(), c_s, 1e-9 * c_s);
   EXPECT_NEAR(c["rayleigh_speed"].get<double>() / c_s, 0.919, 0.001);
   // This plate fails in compression by many short cracks: no tip runs the
-  // 16 springs a speed needs, so the peak speed is 0 (tips are counted).
+  // 16 springs a speed needs, so the tip speed is not measured - null, and
+  // the note says why, never a speed of 0 (tips are counted).
   EXPECT_GT(c["tips"].get<std::size_t>(), 0u);
-  EXPECT_GE(c["peak_crack_speed"].get<double>(), 0.0);
-  EXPECT_LT(c["peak_crack_speed_over_rayleigh"].get<double>(), 1.0);
+  if (c["peak_crack_speed"].is_null()) {
+    EXPECT_TRUE(c["peak_crack_speed_over_rayleigh"].is_null());
+    EXPECT_NE(c["peak_crack_speed_note"].get<std::string>().find("not measured"), std::string::npos);
+  } else {
+    EXPECT_GT(c["peak_crack_speed"].get<double>(), 0.0);
+    EXPECT_LT(c["peak_crack_speed_over_rayleigh"].get<double>(), 1.0);
+  }
+  // The front speed asks no tip to run long: it is measured from the breaks,
+  // and a crack's front cannot outrun the P wave that loads it.
+  if (c["front_speed"].is_object()) {
+    EXPECT_GT(c["front_speed"]["speed"].get<double>(), 0.0);
+    EXPECT_LT(c["front_speed"]["speed"].get<double>(), c["p_wave_speed"].get<double>());
+  }
   // The crack pictures are drawn from these outputs.
   const std::string plot =
       fmt::format("'{}' '{}' '{}' > /dev/null 2>&1", (fs::path(LATDEM_SOURCE_DIR) / "tools/plot_cracks.py").string(),
@@ -96,11 +108,13 @@ TEST(FractureRun, FractureInputIsChecked) {
   struct Bad {
     std::string set, expected;
   };
-  for (const Bad& b : std::vector<Bad>{{"fracture.strength=-1", "fracture.strength"},
-                                       {"fracture.alpha=1.0", "fracture.alpha"},
-                                       {"fracture.distribution=weibul", "did you mean 'weibull'"},
-                                       {"defects[0].radius=1e-6", "removes no particle"},
-                                       {"solver=fem", "no springs to break"}}) {
+  for (const Bad& b : std::vector<Bad>{
+           {"fracture.strength=-1", "fracture.strength"},
+           {"fracture.alpha=1.0", "fracture.alpha"},
+           {"fracture.distribution=weibul", "did you mean 'weibull'"},
+           {"defects[0].radius=1e-6", "removes no particle: it falls between"},
+           {"defects[0].centre=[0.5,0.05]", "removes no particle: it lies outside the plate [0, 0.4] x [0, 0.1"},
+           {"solver=fem", "no springs to break"}}) {
     const auto r = latdem::test::run_latdem(
         "run cases/plate-fracture-heterogeneous.toml --set " + b.set + " --out '" + (tmp.path() / "out").string() + "'",
         LATDEM_SOURCE_DIR);

@@ -85,7 +85,7 @@ def same_results(serial, parallel):
     for name in ("history.csv", "breaks.csv", "crack.csv"):
         if (serial / name).exists():
             assert (parallel / name).read_bytes() == (serial / name).read_bytes(), name
-    drop = ("wall_time_s", "particle_steps_per_second", "threads", "threads_available")
+    drop = ("wall_time_s", "particle_steps_per_second", "threads", "threads_available", "ranks")
     a, b = (json.loads((d / "summary.json").read_text()) for d in (serial, parallel))
     assert {k: v for k, v in a.items() if k not in drop} == {k: v for k, v in b.items() if k not in drop}
     pieces = any((parallel / "vtu").glob("*.pvtu"))  # not on one rank: that is one process

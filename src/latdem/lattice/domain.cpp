@@ -65,7 +65,18 @@ void require_positive(double value, const std::string& name, const char* field) 
 ExactPolygon counter_clockwise(const std::vector<Vec2>& vertices) {
   ExactPolygon polygon;
   for (const Vec2 v : vertices) polygon.push_back(ExactPoint(v.x, v.y));
-  if (polygon.area() < 0) polygon.reverse_orientation();
+  // The turn at the lowest-leftmost vertex is the polygon's orientation: one
+  // exact predicate on input points. (Its lazy exact area would be a sum of
+  // as many terms as sides, whose expression tree a disc of 10^5 sides
+  // overflows the stack to destroy.)
+  const std::size_t n = vertices.size();
+  std::size_t low = 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if (vertices[k].x < vertices[low].x || (vertices[k].x == vertices[low].x && vertices[k].y < vertices[low].y))
+      low = k;
+  const auto point = [&](std::size_t k) { return ExactPoint(vertices[k].x, vertices[k].y); };
+  if (CGAL::orientation(point((low + n - 1) % n), point(low), point((low + 1) % n)) == CGAL::CLOCKWISE)
+    polygon.reverse_orientation();
   return polygon;
 }
 

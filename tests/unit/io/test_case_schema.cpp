@@ -205,8 +205,9 @@ void expect_schema_keys(const toml::table& t, const std::string& table, const st
   };
   const auto keys = table_keys(table);
   for (auto&& [k, v] : t) {
-    const bool known =
-        std::any_of(keys.begin(), keys.end(), [&](const CaseKey& entry) { return entry.name == k.str(); });
+    // NAME stands for any name the user chooses ([node_sets]).
+    const bool known = std::any_of(keys.begin(), keys.end(),
+                                   [&](const CaseKey& entry) { return entry.name == k.str() || entry.name == "NAME"; });
     EXPECT_TRUE(known) << file << ": the resolved case writes '" << k.str() << "' in table '" << table
                        << "', not a schema key";
     const std::string path = table.empty() ? std::string(k.str()) : table + "." + std::string(k.str());
@@ -263,6 +264,11 @@ distribution = "gaussian"
 alpha = 0.2
 standard_deviation = 1e5
 seed = 3
+[stop]
+load_fraction = 0.05
+wall = "AB"
+breaks = 100
+crack_spans = true
 [[defects]]
 kind = "hole"
 centre = [0.2, 0.05]
@@ -436,6 +442,8 @@ TEST(CaseSchema, EveryKeyIsReadByItsSchemaName) {
   for (const CaseKey& key : case_keys()) {
     // A key given beside its misspelling: the loader reads the key by its
     // schema name, so the misspelling is unknown, and the name suggested.
+    // (A NAME of the user's own has no misspelling: another name is another set.)
+    if (key.name == "NAME") continue;
     std::optional<std::string> path;
     std::size_t b = 0;
     for (; b < bases.size() && !path; ++b) path = where_given(parsed[b], key);

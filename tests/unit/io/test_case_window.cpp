@@ -313,7 +313,7 @@ TEST(CaseWindow, APlateWithHolesIsCutIntoWindowsAsOneProcessBuildsIt) {
   expect_windows_are_the_whole_cut(spec, whole, [](const BuiltCase&, const std::vector<std::uint64_t>&) {});
   // A hole that removes nothing is refused on every rank as one process refuses it.
   spec.defects.push_back(hole({0.2, 0.2}, 0.1 * L));
-  expect_refused_on_every_rank_as_one_process(spec, "the hole removes no particle");
+  expect_refused_on_every_rank_as_one_process(spec, "removes no particle: it lies outside the plate");
 }
 
 TEST(CaseWindow, ASlitAndAWeakZoneAreCutIntoWindowsAsOneProcessBuildsThem) {
