@@ -160,7 +160,10 @@ void PySimulation::deliver_breaks(const py::object& self) {
 void PySimulation::step(std::int64_t n, const py::object& self) {
   if (n < 0) throw py::value_error("step(n): n must be >= 0");
   const bool watch_breaks = !break_callback_.is_none();
-  while (n > 0) {
+  // [stop] ends the stepping once, where it is met; stepping on after it is the caller's choice.
+  const bool stopped_before = run_->stop_reason().has_value();
+  const auto stops_now = [&] { return !stopped_before && run_->stop_reason().has_value(); };
+  while (n > 0 && !stops_now()) {
     refresh_hooks();
     std::int64_t chunk = std::min(n, kStepsBetweenSignalChecks);
     for (const Hook& h : hooks_) chunk = std::min(chunk, h.valid_until - sim().steps_done());
@@ -170,10 +173,11 @@ void PySimulation::step(std::int64_t n, const py::object& self) {
       const auto start = std::chrono::steady_clock::now();
       const std::size_t breaks_before = sim().breaks().size();
       // Stops after a step that broke springs, so the callback sees the state they broke in.
-      while (done < chunk && !(watch_breaks && sim().breaks().size() > breaks_before)) {
+      while (done < chunk && !(watch_breaks && sim().breaks().size() > breaks_before) && !stops_now()) {
         run_->step();
         ++done;
       }
+      if (stops_now()) run_->finish_early();
       seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
     n -= done;
@@ -191,13 +195,14 @@ void PySimulation::run(std::optional<double> until, std::optional<std::int64_t> 
   }
   if (every && *every < 1) throw py::value_error("run(every=n): n must be >= 1");
   if (!callback.is_none() && !every) throw py::value_error("run(callback=f) needs every=n (steps)");
-  while (sim().steps_done() < end) {
+  const bool stopped_before = run_->stop_reason().has_value();
+  while (sim().steps_done() < end && (stopped_before || !run_->stop_reason())) {
     const std::int64_t n = every ? std::min(*every, end - sim().steps_done()) : end - sim().steps_done();
     step(n, self);
     if (!callback.is_none()) callback(self);
   }
-  // A run folder is complete at the planned end, as the command line leaves it.
-  if (!dir_.empty() && sim().steps_done() >= planned_steps_) (void)summary();
+  // A run folder is complete at the planned end or a [stop], as the command line leaves it.
+  if (!dir_.empty() && (sim().steps_done() >= planned_steps_ || run_->stop_reason())) (void)summary();
 }
 
 void PySimulation::set_velocity(const std::string& nodes, std::pair<double, double> velocity) {
@@ -228,7 +233,9 @@ std::size_t PySimulation::wall_index(const std::string& name) const {
 }
 
 py::dict PySimulation::summary() {
-  const std::string status = sim().steps_done() >= planned_steps_ ? "completed" : "partial";
+  const std::string status = run_->stop_reason()                    ? "stopped"
+                             : sim().steps_done() >= planned_steps_ ? "completed"
+                                                                    : "partial";
   const nlohmann::json s = run_->summary(status, seconds_);
   if (!dir_.empty()) io::write_file_atomically(dir_ / "summary.json", s.dump(2) + "\n");
   return to_python(s).cast<py::dict>();
@@ -330,6 +337,7 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly("dt", [](PySimulation& s) { return s.sim().dt(); })
       .def_property_readonly("steps_done", [](PySimulation& s) { return s.sim().steps_done(); })
       .def_property_readonly("planned_steps", [](PySimulation& s) { return s.run().planned_steps(); })
+      .def_property_readonly("stop_reason", [](PySimulation& s) { return s.run().stop_reason(); })
       .def_property_readonly("particle_count", [](PySimulation& s) { return s.sim().model().node_count(); })
       .def_property_readonly("spring_count", [](PySimulation& s) { return s.sim().model().springs.size(); })
       .def_property_readonly("walls",

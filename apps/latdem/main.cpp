@@ -250,6 +250,15 @@ int with_exit_status(Command&& command) {
   } catch (const latdem::io::CaseError& e) {
     if (g_rank == 0) fmt::print(stderr, "latdem: error: {}\n", e.what());
     return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    // Where the size checks' estimates fall short (CGAL, Gmsh, the sampler):
+    // the case asked for more than there is, which is the case's to change.
+    if (g_rank == 0)
+      fmt::print(stderr,
+                 "latdem: error: out of memory: the case needs more than the {:.1f} GiB this process may use; a "
+                 "coarser lattice (lattice.spacing, lattice.subdivisions or lattice.element_size) needs less\n",
+                 static_cast<double>(latdem::io::usable_memory_bytes()) / (1ull << 30));
+    return kExitBadInput;
   } catch (const latdem::io::BlowUpError& e) {
     if (g_rank == 0) fmt::print(stderr, "latdem: blow-up: {} (diagnostics in blowup.json)\n", e.what());
     return kExitBlowUp;

@@ -1,8 +1,10 @@
 #include "latdem_io/case_setup.hpp"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <cmath>
+#include <fstream>
 #include <limits>
 
 #include "latdem/dem/model_window.hpp"
@@ -18,16 +20,35 @@
 #include "latdem_io/plausibility.hpp"
 
 namespace latdem::io {
+
+/// The memory this process may use: the machine's, or less where a limit
+/// says so (ulimit -v, a cgroup's memory.max: a batch job's or a container's).
+std::uint64_t usable_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page = sysconf(_SC_PAGESIZE);
+  std::uint64_t have = pages > 0 && page > 0 ? static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) : 0;
+  const auto at_most = [&](std::uint64_t limit) {
+    if (limit > 0 && (have == 0 || limit < have)) have = limit;
+  };
+  rlimit address_space{};
+  if (getrlimit(RLIMIT_AS, &address_space) == 0 && address_space.rlim_cur != RLIM_INFINITY)
+    at_most(static_cast<std::uint64_t>(address_space.rlim_cur));
+  if (std::ifstream cgroup("/sys/fs/cgroup/memory.max"); cgroup) {
+    std::string limit;
+    if (cgroup >> limit && limit != "max") {
+      try {
+        at_most(std::stoull(limit));
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  return have;
+}
+
 namespace {
 
 std::string_view plane_name(PlaneModel plane) {
   return plane == PlaneModel::plane_stress ? "plane stress" : "plane strain";
-}
-
-std::uint64_t physical_memory_bytes() {
-  const long pages = sysconf(_SC_PHYS_PAGES);
-  const long page = sysconf(_SC_PAGESIZE);
-  return pages > 0 && page > 0 ? static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) : 0;
 }
 
 /// Boundary parts are found within half a spacing unless the case says otherwise.
@@ -154,11 +175,11 @@ LatticeGeometry case_hex_geometry(const CaseSpec& spec) {
 /// Refuses `counts` (what this process will hold) when they would not fit in memory.
 void require_memory_for(const LatticeCounts& counts, const CaseSpec& spec) {
   const std::uint64_t need = estimated_memory_bytes(counts);
-  const std::uint64_t have = physical_memory_bytes();
+  const std::uint64_t have = usable_memory_bytes();
   if (counts.nodes > 0xfffffff0ull || (have > 0 && need > have)) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
-                    fmt::format("a lattice of {} particles and {} springs needs about {:.1f} GiB, more than this "
-                                "machine's {:.1f} GiB",
+                    fmt::format("a lattice of {} particles and {} springs needs about {:.1f} GiB, more than the "
+                                "{:.1f} GiB this process may use (a coarser lattice needs less)",
                                 counts.nodes, counts.springs, static_cast<double>(need) / (1ull << 30),
                                 static_cast<double>(have) / (1ull << 30)));
   }
@@ -239,11 +260,11 @@ void require_memory_for(std::uint64_t nodes, const CaseSpec& spec) {
   // A planar triangulation has about 3 edges and 2 triangles per node.
   const LatticeCounts counts{nodes, 3 * nodes, 2 * nodes};
   const std::uint64_t need = estimated_memory_bytes(counts);
-  const std::uint64_t have = physical_memory_bytes();
+  const std::uint64_t have = usable_memory_bytes();
   if (nodes > 0x3ffffff0ull || (have > 0 && need > have)) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
-                    fmt::format("a {} lattice of about {} particles needs about {:.1f} GiB, more than this "
-                                "machine's {:.1f} GiB",
+                    fmt::format("a {} lattice of about {} particles needs about {:.1f} GiB, more than the "
+                                "{:.1f} GiB this process may use (a coarser lattice needs less)",
                                 lattice_kind_name(spec.lattice_kind), nodes, static_cast<double>(need) / (1ull << 30),
                                 static_cast<double>(have) / (1ull << 30)));
   }

@@ -60,6 +60,10 @@ struct BuiltCase {
 /// the material's (empty when there is nothing to say).
 std::optional<std::string> spring_model_notice(SpringModel model, const Material& material);
 
+/// The bytes this process may hold: the machine's memory, or less where
+/// ulimit -v or a cgroup's memory.max says so (0: unknown).
+std::uint64_t usable_memory_bytes();
+
 /// Bytes a run of this lattice holds in memory (approximate, for refusing
 /// lattices too big for this machine before allocating them).
 std::uint64_t estimated_memory_bytes(const LatticeCounts& counts);

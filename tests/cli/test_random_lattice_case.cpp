@@ -305,3 +305,38 @@ TEST(RandomLatticeCase, SpringsBreakOnARandomLatticeAndTheBalanceCloses) {
                 1e-12 * g.setup.model.springs.capacity[e]);
   }
 }
+
+TEST(RandomLatticeCase, WithoutASpringsTableItTakesTheLawItNeedsAndCheckSaysSo) {
+  // k1 is calibrated on the hex lattice's rows; a random lattice left to its
+  // default gets triangle_springs, bit for bit the run that names it.
+  latdem::test::TempDir dir("random-default-law");
+  std::string defaulted = random_plate();
+  defaulted.erase(defaulted.find("[springs]\n"), std::string("[springs]\nmodel = \"triangle_springs\"\n").size());
+  std::ofstream(dir.path() / "default.toml") << defaulted;
+  std::ofstream(dir.path() / "named.toml") << random_plate();
+  const auto check = latdem::test::run_latdem("check default.toml", dir.path());
+  ASSERT_EQ(check.exit_status, 0) << check.output;
+  EXPECT_NE(check.output.find("springs     triangle_springs"), std::string::npos) << check.output;
+  EXPECT_NE(check.output.find("springs.model not given: the default on this lattice"), std::string::npos)
+      << check.output;
+  for (const char* name : {"default", "named"}) {
+    const auto r =
+        latdem::test::run_latdem(fmt::format("run {}.toml -q --out {} --set time.steps=200", name, name), dir.path());
+    ASSERT_EQ(r.exit_status, 0) << r.output;
+  }
+  EXPECT_EQ(read_file(dir.path() / "default/history.csv"), read_file(dir.path() / "named/history.csv"));
+  // The summary says what lattice it was, with no rows of a lattice that has none.
+  const std::string summary = read_file(dir.path() / "default/summary.json");
+  EXPECT_NE(summary.find("\"kind\": \"random\""), std::string::npos);
+  EXPECT_NE(summary.find("\"rows\": null"), std::string::npos);
+}
+
+TEST(RandomLatticeCase, ALatticeTooFineForMemoryIsRefusedWithWhatItWouldNeed) {
+  // The 100 mm Brazilian disc at 1 um: 1e10 particles. Its domain's disc has
+  // 3e5 sides (a sum of that many lazy exact terms once overflowed the stack).
+  const auto r =
+      latdem::test::run_latdem("check cases/brazilian-disc.toml --set lattice.spacing=1e-6", LATDEM_SOURCE_DIR);
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_NE(r.output.find("lattice.spacing: a random lattice of about"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("GiB, more than the"), std::string::npos) << r.output;
+}
