@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "latdem_io/case_description.hpp"
@@ -33,6 +34,10 @@
 namespace {
 
 constexpr int kExitBadInput = 2;
+#ifdef LATDEM_WITH_MPI
+/// Below this many particles a rank, a run over MPI ranks is likely slower than one process.
+constexpr std::uint64_t kLeastParticlesPerRank = 10000;
+#endif
 constexpr int kExitBlowUp = 3;
 
 /// SIGINT / SIGTERM: finish the step, write a checkpoint, exit 0.
@@ -479,7 +484,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
+    // Over MPI ranks every rank parses alike: rank 0 alone says what is wrong.
+    std::ostringstream elsewhere;
+    const int code = g_rank == 0 ? app.exit(e) : app.exit(e, elsewhere, elsewhere);
     return code == 0 ? 0 : kExitBadInput;
   }
 
@@ -643,6 +650,15 @@ int main(int argc, char** argv) {
       } catch (const std::invalid_argument& e) {
         throw latdem::io::CaseError(where, "", e.what());
       }
+      // Too few particles a rank: each step's halo exchange then costs more than the
+      // rank's share of the work (a 1148-particle plate: 5.3 s on 2 ranks, 1.2 s on one).
+      if (built.counts.nodes < kLeastParticlesPerRank * static_cast<std::uint64_t>(session.size()))
+        built.notices.push_back(fmt::format(
+            "this case of {} particles will likely run slower on {} ranks than on one process: each rank steps "
+            "about {} particles, and below about {} a rank the halo exchange of every step costs more than the "
+            "work it shares (docs/parallel.md); run it without mpirun, or use --threads",
+            built.counts.nodes, session.size(), built.counts.nodes / static_cast<std::uint64_t>(session.size()),
+            kLeastParticlesPerRank));
       // What each rank holds: its window, or the whole lattice (and why).
       std::uint64_t most = built.setup.model.node_count();
       MPI_Allreduce(MPI_IN_PLACE, &most, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);

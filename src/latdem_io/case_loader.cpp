@@ -193,6 +193,17 @@ void read_domain(TableReader& root, CaseSpec& c) {
     }
     if (domain.parts.empty() && p.cut)
       r.fail(keys::part_cut.name, "the first part must add to the domain (cut = false)");
+    // A part an override changed is that override's to answer for.
+    std::string where = origin_of(r, keys::part_kind.name).where;
+    for (const CaseKey& key : {keys::part_kind, keys::part_cut, keys::part_vertices, keys::part_min, keys::part_max,
+                               keys::part_centre, keys::part_radius, keys::part_from, keys::part_to, keys::part_width}) {
+      if (!r.has(key.name)) continue;
+      if (std::string w = origin_of(r, key.name).where; w.starts_with("--set")) {
+        where = std::move(w);
+        break;
+      }
+    }
+    c.domain_part_where.push_back(std::move(where));
     domain.parts.push_back(std::move(p));
   });
   if (domain.parts.empty()) d.fail(keys::parts.name, "expected at least one [[domain.parts]]");
@@ -309,12 +320,12 @@ void read_random_lattice(TableReader& r, CaseSpec& c) {
 /// lattice.kind = "mesh": a Gmsh file's triangles (the specimen's shape is
 /// the mesh's) or Gmsh's mesh of the [domain] at a target size.
 void read_mesh_lattice(TableReader& r, CaseSpec& c, const std::filesystem::path& case_dir) {
-  if (r.has(keys::file.name) == r.has(keys::element_size.name)) {
+  if (!r.has(keys::file.name) && !r.has(keys::element_size.name)) {
     r.fail("",
-           "give exactly one of lattice.file (a Gmsh .msh or .geo file) or lattice.element_size (m: Gmsh "
-           "meshes the [domain] or [plate]'s rectangle)");
+           "give lattice.file (a Gmsh .msh or .geo file; a .geo may take lattice.element_size beside it) or "
+           "lattice.element_size alone (m: Gmsh meshes the [domain] or [plate]'s rectangle)");
   }
-  if (r.has(keys::element_size.name)) {
+  if (!r.has(keys::file.name)) {
     c.mesh_element_size =
         read_lattice_length(r, c, keys::element_size.name, "missing key: lattice.element_size (m)", "specimen");
     return;
@@ -327,11 +338,26 @@ void read_mesh_lattice(TableReader& r, CaseSpec& c, const std::filesystem::path&
   const std::filesystem::path file(r.string(keys::file.name));
   c.mesh_file = file.is_absolute() || case_dir.empty() ? file : case_dir / file;
   c.lattice_origin = origin_of(r, keys::file.name);
+  // Beside a .geo, the size Gmsh meshes it at (coarser or finer than its own).
+  std::optional<double> geo_size;
+  if (r.has(keys::element_size.name)) {
+    geo_size = r.number(keys::element_size.name);
+    require_positive(r, keys::element_size.name, *geo_size);
+    std::string extension = file.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    if (extension != ".geo")
+      r.fail(keys::element_size.name,
+             fmt::format("'{}' is a mesh already: an element size re-meshes a .geo only (remove "
+                         "lattice.element_size, or give the .geo the mesh was made from)",
+                         file.string()));
+  }
   try {
-    c.mesh = std::make_shared<const MeshLattice>(read_gmsh_mesh(c.mesh_file));
+    c.mesh = std::make_shared<const MeshLattice>(read_gmsh_mesh(c.mesh_file, geo_size.value_or(0.0)));
   } catch (const MeshError& e) {
     r.fail(keys::file.name, e.what());
   }
+  c.mesh_geo_size = geo_size;
   const auto& position = c.mesh->triangulation.position;
   Vec2 lo = position.front(), hi = position.front();
   for (const Vec2 p : position) {

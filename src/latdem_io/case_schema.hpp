@@ -219,16 +219,18 @@ inline constexpr CaseKey file{
     "file",
     "string",
     "-",
-    "`\"mesh\"`: one of `file`, `element_size`",
+    "`\"mesh\"`: `file`, `element_size` or both (a `.geo`)",
     "a `.msh` (any version Gmsh reads, ASCII or binary) or `.geo` file, relative to the case file",
     "The mesh, which is the specimen."};
 inline constexpr CaseKey element_size{"lattice",
                                       "element_size",
                                       "number",
                                       "m",
-                                      "`\"mesh\"`: one of `file`, `element_size`",
+                                      "`\"mesh\"`: `file`, `element_size` or both (a `.geo`)",
                                       "> 0, <= half the specimen's smaller side",
-                                      "Gmsh meshes the [domain] (or [plate]'s rectangle) at this target size."};
+                                      "Gmsh meshes the [domain] (or [plate]'s rectangle) at this target size; "
+                                      "beside a `.geo` `file`, the geometry at this size everywhere (its points' "
+                                      "sizes ignored)."};
 inline constexpr CaseKey lattice_seed{
     "lattice", "seed", "integer", "-", "`0`", ">= 0; `\"random\"` only", "The random point set's seed."};
 

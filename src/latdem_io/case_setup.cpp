@@ -251,7 +251,17 @@ DomainBoundary case_domain_boundary(const CaseSpec& spec) {
   try {
     return domain_boundary(*spec.domain, *spec.spacing);
   } catch (const std::invalid_argument& e) {
-    throw CaseError(spec.domain_origin.where, dotted_name(keys::domain), e.what());
+    // The part the message names, from where it was given (its line, or the --set that changed it).
+    std::string where = spec.domain_origin.where;
+    const std::string what = e.what();
+    if (const auto at = what.find("domain.parts["); at != std::string::npos) {
+      const std::size_t k = std::strtoull(what.c_str() + at + 13, nullptr, 10);
+      if (k < spec.domain_part_where.size()) where = spec.domain_part_where[k];
+    }
+    throw CaseError(where, dotted_name(keys::domain),
+                    fmt::format("{} (the domain's parts that add span [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] m)", what,
+                                spec.lower_left.x, spec.lower_left.x + spec.length, spec.lower_left.y,
+                                spec.lower_left.y + spec.height));
   }
 }
 

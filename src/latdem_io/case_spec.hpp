@@ -157,6 +157,8 @@ struct CaseSpec {
   /// The specimen's shape when it is not [plate]'s rectangle [0, H] x [0, B].
   std::optional<Domain> domain;
   KeyOrigin domain_origin;
+  /// Where each domain part was given: the --set that changed it, else its line.
+  std::vector<std::string> domain_part_where;
   double thickness = 0.0;  ///< s, m
 
   LatticeKind lattice_kind = LatticeKind::hex;
@@ -165,6 +167,7 @@ struct CaseSpec {
   Vec2 lattice_node;                        ///< hex lattices off the fast path: one lattice node, m
   std::filesystem::path mesh_file;          ///< mesh lattices read from a file (absolute, or relative to the cwd)
   std::optional<double> mesh_element_size;  ///< mesh lattices Gmsh makes from the domain: target size, m
+  std::optional<double> mesh_geo_size;      ///< a .geo file meshed at this size (lattice.element_size beside it), m
   /// The mesh file's lattice, read when the case is loaded (its bounding box
   /// and physical groups are part of the case's checks).
   std::shared_ptr<const MeshLattice> mesh;

@@ -14,7 +14,7 @@
 namespace latdem {
 namespace {
 
-using ReadMesh = bool (*)(const std::filesystem::path*, MeshLattice*, std::string*) noexcept;
+using ReadMesh = bool (*)(const std::filesystem::path*, double, MeshLattice*, std::string*) noexcept;
 using MeshDomain = bool (*)(const DomainBoundary*, double, std::uint64_t, double, double, MeshLattice*,
                             std::string*) noexcept;
 
@@ -70,12 +70,12 @@ const GmshModule& gmsh_module() {
 
 }  // namespace
 
-MeshLattice read_gmsh_mesh(const std::filesystem::path& file) {
+MeshLattice read_gmsh_mesh(const std::filesystem::path& file, double element_size) {
   const GmshModule& module = gmsh_module();
   if (module.read_mesh == nullptr) throw MeshError("mesh file '" + file.string() + "': " + module.failure);
   MeshLattice mesh;
   std::string error;
-  if (!module.read_mesh(&file, &mesh, &error)) throw MeshError(error);
+  if (!module.read_mesh(&file, element_size, &mesh, &error)) throw MeshError(error);
   return mesh;
 }
 

@@ -52,8 +52,10 @@ struct MeshError : std::runtime_error {
 /// triangles once per physical group) count once. A physical group whose nodes are all dropped (a
 /// physical point at a node no triangle uses) stays, empty. Groups of different dimensions with the
 /// same name are joined. A .geo is meshed as mesh_domain does (one thread, its own options kept).
-/// Positions are the file's x and y, in metres.
-MeshLattice read_gmsh_mesh(const std::filesystem::path& file);
+/// Positions are the file's x and y, in metres. `element_size` > 0 (m): a .geo is meshed at that
+/// size everywhere (Mesh.MeshSizeMin = Mesh.MeshSizeMax = it, the sizes its points give ignored),
+/// to coarsen or refine it from the case; MeshError for a .msh, which is meshed already.
+MeshLattice read_gmsh_mesh(const std::filesystem::path& file, double element_size = 0.0);
 
 /// Meshes a domain's boundary loops (DomainBoundary from domain.hpp: each outer loop counter-clockwise
 /// followed by its clockwise holes) with Gmsh's 2D mesher at a target element size (m), first-order

@@ -357,7 +357,7 @@ void set_meshing_options() {
 
 namespace gmsh_module {
 
-MeshLattice read_gmsh_mesh(const std::filesystem::path& file) {
+MeshLattice read_gmsh_mesh(const std::filesystem::path& file, double element_size) {
   const std::string context = "mesh file '" + file.string() + "'";
   std::error_code ec;
   const auto status = std::filesystem::status(file, ec);
@@ -375,6 +375,10 @@ MeshLattice read_gmsh_mesh(const std::filesystem::path& file) {
                     "geometry, meshed in 2D)");
   }
   if (std::filesystem::file_size(file, ec) == 0 && !ec) throw MeshError(context + " is empty");
+  if (element_size != 0.0 && extension == ".msh")
+    throw MeshError(context + " is a mesh already: an element size re-meshes a .geo geometry only");
+  if (element_size != 0.0 && !(std::isfinite(element_size) && element_size > 0.0))
+    throw MeshError(context + ": the element size " + number(element_size) + " m is not finite and positive");
 
   GmshSession session;
   run_gmsh(session, context,
@@ -397,6 +401,12 @@ MeshLattice read_gmsh_mesh(const std::filesystem::path& file) {
     }
     run_gmsh(session, context, "Gmsh failed to mesh it in 2D", [&] {
       set_meshing_options();
+      if (element_size > 0.0) {
+        // The case's size everywhere, instead of the sizes the file gives its points.
+        gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+        gmsh::option::setNumber("Mesh.MeshSizeMin", element_size);
+        gmsh::option::setNumber("Mesh.MeshSizeMax", element_size);
+      }
       gmsh::model::mesh::generate(2);
     });
   }
@@ -498,10 +508,11 @@ MeshLattice mesh_domain(const DomainBoundary& boundary, double element_size, std
 // The module's interface (gmsh_mesh.cpp declares the same): C linkage so that
 // dlsym finds them by these names; every failure comes back as a message.
 extern "C" __attribute__((visibility("default"))) bool latdem_gmsh_read_mesh(const std::filesystem::path* file,
+                                                                             double element_size,
                                                                              latdem::MeshLattice* out,
                                                                              std::string* error) noexcept {
   try {
-    *out = latdem::gmsh_module::read_gmsh_mesh(*file);
+    *out = latdem::gmsh_module::read_gmsh_mesh(*file, element_size);
     return true;
   } catch (const std::exception& e) {
     *error = e.what();

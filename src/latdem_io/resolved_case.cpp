@@ -183,6 +183,7 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
       lattice.insert(keys::element_size.name, *c.mesh_element_size);
     else
       lattice.insert(keys::file.name, std::filesystem::absolute(c.mesh_file).lexically_normal().string());
+    if (c.mesh_geo_size) lattice.insert(keys::element_size.name, *c.mesh_geo_size);
   } else if (c.subdivisions) {
     lattice.insert(keys::subdivisions.name, *c.subdivisions);
   } else {

@@ -157,7 +157,7 @@ TEST(LatticeKindsCase, BadLatticeInputIsRefusedByName) {
                  "node_sets.hole", "physical group");
   std::string both = mesh_case(kGmshData + "plate_with_hole.msh");
   both.replace(both.find("[material]"), 0, "element_size = 0.01\n");
-  expect_refused(both, "lattice", "exactly one of lattice.file");
+  expect_refused(both, "lattice.element_size", "is a mesh already: an element size re-meshes a .geo only");
   std::string sized = mesh_case(kGmshData + "plate_with_hole.msh");
   sized.replace(sized.find("[plate]\n"), 8, "[plate]\nlength = 1.0\n");
   expect_refused(sized, "plate.length", "mesh file");
@@ -172,4 +172,24 @@ TEST(LatticeKindsCase, BadLatticeInputIsRefusedByName) {
                             "[[defects]]\nkind = \"hole\"\ncentre = [0.1, 0.05]\nradius = 0.01\n"),
                  "defects[0]", "not on lattice.kind = \"hex\" at an angle");
   expect_refused(plate_case("spacing = 1e-7\nangle = 10.0\n"), "lattice.spacing", "more than");
+}
+
+TEST(LatticeKindsCase, AGeoFileIsMeshedAtTheCasesElementSizeAndItsResolvedCaseKeepsIt) {
+  // The notched beam's .geo at h and 2h: a mesh of about equilateral
+  // triangles of side h holds about A / (sqrt(3)/4 h^2) / 2 nodes, so halving
+  // the size quadruples the count (less the boundary's share); the resolved
+  // case carries the size, so it builds the same mesh again.
+  const std::string beam = std::string(LATDEM_SOURCE_DIR) + "/cases/notched-beam-3pb-mesh.toml";
+  const auto nodes = [&](const std::vector<std::string>& overrides) {
+    return io::build_case(io::load_case(beam, overrides)).counts.nodes;
+  };
+  const std::size_t fine = nodes({"lattice.element_size=0.005"});
+  const std::size_t coarse = nodes({"lattice.element_size=0.01"});
+  EXPECT_NE(nodes({}), coarse) << "the file's own sizes differ";
+  EXPECT_NEAR(static_cast<double>(fine) / static_cast<double>(coarse), 4.0, 0.6) << fine << " / " << coarse;
+  const io::CaseSpec spec = io::load_case(beam, {"lattice.element_size=0.01"});
+  const std::string resolved = io::resolved_case_toml(spec, io::build_case(spec));
+  EXPECT_NE(resolved.find("element_size = 0.01"), std::string::npos) << resolved;
+  EXPECT_EQ(io::build_case(io::parse_case(resolved, "resolved.toml")).counts.nodes, coarse);
+  // (A .msh is meshed already: a size beside it is refused, BadLatticeInputIsRefusedByName.)
 }

@@ -340,3 +340,16 @@ TEST(RandomLatticeCase, ALatticeTooFineForMemoryIsRefusedWithWhatItWouldNeed) {
   EXPECT_NE(r.output.find("lattice.spacing: a random lattice of about"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("GiB, more than the"), std::string::npos) << r.output;
 }
+
+TEST(RandomLatticeCase, ADomainPartAnOverrideBrokeIsReportedAsTheOverrideWithTheDomainsExtent) {
+  // The plate-with-hole case's hole grown past the plate by --set: the
+  // error is the --set's, not the case file's line, and says how large the domain is.
+  const auto r = latdem::test::run_latdem("check cases/plate-with-hole.toml --set 'domain.parts[1].radius=0.5'",
+                                          LATDEM_SOURCE_DIR);
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_NE(r.output.find("latdem: error: --set domain.parts[1].radius=0.5: domain: domain.parts[1] (cut) leaves "
+                          "nothing"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("span [0, 0.2] x [0, 0.2] m"), std::string::npos) << r.output;
+}

@@ -353,6 +353,20 @@ def test_bad_input_is_refused_once_with_exit_2_on_every_rank(tmp_path):
     assert not (tmp_path / "x").exists()
 
 
+def test_a_command_line_error_is_printed_once_and_a_small_case_says_it_runs_faster_on_one_process(tmp_path):
+    done = latdem(["run", PLATE, "--bogus"], ranks=3, check=False)
+    assert done.returncode == 2
+    assert done.stderr.count("The following argument was not expected: --bogus") == 1, done.stderr
+    # 4681 particles on 2 ranks: fewer than 10 000 a rank, a step's halo costs more than half its work.
+    small = latdem(["run", PLATE, "-q", "--out", tmp_path / "small", "--set", "time.steps=100"], ranks=2)
+    assert small.stderr.count("will likely run slower on 2 ranks than on one process") == 1, small.stderr
+    summary = json.loads((tmp_path / "small/summary.json").read_text())
+    assert summary["ranks"] == 2
+    serial = latdem(["run", PLATE, "-q", "--out", tmp_path / "serial", "--set", "time.steps=100"])
+    assert json.loads((tmp_path / "serial/summary.json").read_text())["ranks"] == 1
+    assert "slower" not in serial.stderr
+
+
 def test_more_ranks_than_slabs_is_a_clear_error(tmp_path):
     # 5 rows make two bands of at least two rows: two slabs at most.
     done = latdem(["run", PLATE, "-q", "--out", tmp_path / "x", "--set", "lattice.rows=5"], ranks=3, check=False)
