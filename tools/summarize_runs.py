@@ -158,7 +158,7 @@ def fracture_table(runs, walls):
     print_table(head1, rows1, notes, left=(0, 1, 2, 3))
     print()
     print_table(head2, rows2, [
-        "peak: the largest compressive reaction on the wall; fracture duration: from the first break until the "
+        "peak: the largest |R| of the wall's reaction (pushed or pulled); fracture duration: from the first break until the "
         "reaction fell below 5 % of its peak.",
         "energy balance: (external work - kinetic - elastic - fracture - damping energy) / external work, at the end.",
         "run time: wall-clock seconds of the step loop (summary.json's wall_time_s)."])
