@@ -208,14 +208,20 @@ std::string result_text(const latdem::io::CaseSpec& spec, const nlohmann::json& 
       const auto speed = [&](const char* key, const char* ratio_key) {
         return fmt::format("{:.4g} m/s = {:.3f} c_R", c[key].get<double>(), c[ratio_key].get<double>());
       };
+      // "not measured: why" -> "not measured (why)".
+      const auto unmeasured = [&](const char* note) {
+        std::string why = c.value(note, std::string());
+        if (why.starts_with("not measured: ")) why.erase(0, 14);
+        return "not measured (" + why + ")";
+      };
       const std::string tip = c["peak_crack_speed"].is_number()
                                   ? speed("peak_crack_speed", "peak_crack_speed_over_rayleigh")
-                                  : "not measured (" + c.value("peak_crack_speed_note", std::string()) + ")";
+                                  : unmeasured("peak_crack_speed_note");
       const std::string front =
           c["front_speed"].is_object()
               ? fmt::format("{:.4g} m/s = {:.3f} c_R over {:.4g} m", c["front_speed"]["speed"].get<double>(),
                             c["front_speed"]["over_rayleigh"].get<double>(), c["front_speed"]["reach"].get<double>())
-              : "not measured (" + c.value("front_speed_note", std::string()) + ")";
+              : unmeasured("front_speed_note");
       out += fmt::format(
           "cracks      {} crack(s), {} branch event(s); Rayleigh speed c_R = {:.4g} m/s\n"
           "            peak tip speed {}\n"

@@ -107,7 +107,7 @@ nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLat
     out["peak_crack_speed_over_rayleigh"] = nullptr;
     out["peak_crack_speed_note"] =
         sim.breaks().empty()
-            ? std::string("not measured: no spring broke")
+            ? std::string("not measured: no spring broke during the run")
             : fmt::format(
                   "not measured: no crack tip advanced {} times in a row (the most: {}), the {} points "
                   "of the tracker's speed window; see front_speed",
