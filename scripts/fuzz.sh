@@ -8,7 +8,8 @@
 #
 # Builds build-fuzz/ with clang (-fsanitize=fuzzer-no-link,address,undefined on
 # every library, Debug at -O1 so asserts stay on; the harness links
-# -fsanitize=fuzzer), seeds from cases/*.toml and fuzz/corpus/, uses the
+# -fsanitize=fuzzer), seeds from cases/*.toml, fuzz/corpus/ and the earlier
+# findings in tests/fuzz/regressions/, uses the
 # dictionary tests/fuzz/case.dict, and keeps what it learns in
 # build-fuzz/corpus/. Prints the executions and exec/s. Exits non-zero if it
 # finds a crash, a sanitizer report, a leak, an input that runs longer than
@@ -35,6 +36,8 @@ rm -rf "$build/seeds"
 mkdir -p "$build/seeds"
 cp cases/*.toml "$build/seeds/"
 [ -d fuzz/corpus ] && cp fuzz/corpus/* "$build/seeds/"
+# What it found before (tests/fuzz/regressions/README.md): each run replays them.
+cp tests/fuzz/regressions/*.toml tests/fuzz/regressions/crash-* "$build/seeds/"
 find "$build/artifacts" -type f | sort > "$build/artifacts-before.txt"
 
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1"

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "latdem/lattice/clipped_hex_lattice.hpp"
 #include "latdem_io/case_names.hpp"
 #include "latdem_io/case_schema.hpp"
 #include "latdem_io/case_spec.hpp"
@@ -384,6 +385,13 @@ void read_clipped_hex_lattice(TableReader& r, CaseSpec& c) {
                       "missing key: a hex lattice at an angle or on a [domain] needs lattice.spacing (L, m)",
                       "specimen");
   c.lattice_node = r.optional_point(keys::origin.name).value_or(c.lower_left);
+  const Vec2 upper_right = c.lower_left + Vec2{c.length, c.height};
+  const double far = clipped_hex_lattice_origin_spacings(c.lower_left, upper_right, {*c.spacing, 0.0, c.lattice_node});
+  if (!(far <= kMaxOriginSpacings)) {
+    r.fail(keys::origin.name, fmt::format("lies {:.3g} spacings from the specimen's bounding box; at most 1e6 are "
+                                          "allowed: put the node nearer the specimen",
+                                          far));
+  }
 }
 
 void read_lattice(TableReader& root, CaseSpec& c) {

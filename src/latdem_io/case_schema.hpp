@@ -212,7 +212,8 @@ inline constexpr CaseKey origin{"lattice",
                                 "[x, y]",
                                 "m",
                                 "the specimen's lower left corner",
-                                "finite; `\"hex\"` at an angle or on a [domain] only",
+                                "within 1e6 spacings of the specimen's bounding box; `\"hex\"` at an angle or on a "
+                                "[domain] only",
                                 "One lattice node; the lattice turns about it."};
 inline constexpr CaseKey file{
     "lattice",

@@ -28,6 +28,8 @@ TEST(FuzzRegressions, EveryFindingIsRefusedOrBuiltQuickly) {
       {"crash-7c731a69d7fc800c7108c9ad7ee14ea774910e96", 2, "time.end_time"},
       {"crash-a0262ab4cc1a0e5c785b3771c2d899606796a294", 2, "time.end_time"},
       {"slow-gaussian-alpha-zero.toml", 0, "time step"},
+      {"ub-clipped-hex-origin-far.toml", 2, "spacings from the specimen's bounding box"},
+      {"oom-cut-disc-huge-radius.toml", 0, "time step"},
   };
   for (const Finding& f : findings) {
     const auto start = std::chrono::steady_clock::now();

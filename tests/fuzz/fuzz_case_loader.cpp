@@ -19,9 +19,11 @@
 namespace {
 
 /// Lattices above this are not built: the point is the loader's and the
-/// builder's checks, not allocating what the case asks for. The Section 5
-/// cases (17076 particles) still build.
-constexpr std::uint64_t kMaxNodes = 20000;
+/// builder's checks, not allocating what the case asks for. Small, so that
+/// the fuzzer runs fast: a random lattice of 20000 nodes takes about 2 s
+/// under the sanitizers, one of 4000 a few tenths (the cases/ seeds
+/// that are larger build once their spacing is mutated up).
+constexpr std::uint64_t kMaxNodes = 4000;
 /// Lattices above this many nodes (160 PB at build_case's 160 bytes a node)
 /// fit no machine: build_case must refuse them before allocating anything, so
 /// they are built too, to test that refusal.

@@ -369,7 +369,14 @@ template <bool kRupture>
 // Gathers and adds by index: kept scalar (the same operations either way;
 // the vector versions would emulate the gathers, and the adds to the
 // triangles' shared edges cannot be vectorised).
+// Clang has no optimize attribute (under -Werror the fuzz build, clang's
+// only one, fails on it): its loops vectorise without reordering a sum, as
+// GCC's do, and -ffp-contract=off is on for the whole library.
+#if defined(__clang__)
+#define LATDEM_SCALAR_LOOPS [[gnu::noinline]]
+#else
 #define LATDEM_SCALAR_LOOPS [[gnu::noinline, gnu::optimize("no-tree-vectorize", "fp-contract=off")]]
+#endif
 
 /// The couplings of triangles [t0, t1) (edges as indices into h, ax and
 /// broken): N_k += M_kl h_l + M_km h_m for each edge k of an intact

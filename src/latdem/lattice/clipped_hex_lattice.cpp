@@ -110,6 +110,12 @@ std::uint64_t clipped_hex_lattice_node_estimate(const DomainBoundary& boundary, 
   return nodes >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : static_cast<std::uint64_t>(nodes);
 }
 
+double clipped_hex_lattice_origin_spacings(Vec2 lower_left, Vec2 upper_right, const ClippedHexLatticeSpec& spec) {
+  const double dx = std::max({lower_left.x - spec.origin.x, spec.origin.x - upper_right.x, 0.0});
+  const double dy = std::max({lower_left.y - spec.origin.y, spec.origin.y - upper_right.y, 0.0});
+  return std::hypot(dx, dy) / spec.spacing;  // inf only beyond the doubles, nan for a nan origin
+}
+
 Triangulation build_clipped_hex_lattice(const DomainBoundary& boundary, const ClippedHexLatticeSpec& spec) {
   const double L = spec.spacing;
   if (!(std::isfinite(L) && L > 0.0))
@@ -126,6 +132,16 @@ Triangulation build_clipped_hex_lattice(const DomainBoundary& boundary, const Cl
 
   const DomainLocator locator(boundary);
   const Vec2 lo = locator.lower_left(), hi = locator.upper_right();
+  // Node indices count spacings from the origin, and positions are the
+  // origin plus up to that many spacings: far off, they would overflow the
+  // integer casts below, and lose their regularity to rounding well before.
+  const double origin_spacings = clipped_hex_lattice_origin_spacings(lo, hi, spec);
+  if (!(origin_spacings <= kMaxOriginSpacings)) {
+    throw std::invalid_argument(
+        fmt::format("lattice.origin ({}, {}) m lies {:.3g} spacings from the domain's bounding box; at most 1e6 are "
+                    "allowed: put the node nearer the domain",
+                    spec.origin.x, spec.origin.y, origin_spacings));
+  }
   const CosSin turn = cos_sin_of_degrees(spec.angle_degrees);
   // Lattice coordinates (x', y') turned back by the angle: p = origin + R q.
   const auto to_world = [&](Vec2 q) {

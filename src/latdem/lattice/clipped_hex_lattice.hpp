@@ -22,6 +22,14 @@ struct ClippedHexLatticeSpec {
 /// lattices too big for memory. Does not check its arguments.
 std::uint64_t clipped_hex_lattice_node_estimate(const DomainBoundary& boundary, double spacing);
 
+/// How far build_clipped_hex_lattice lets spec.origin lie from the domain's
+/// bounding box, in spacings: a node position, the origin plus that many
+/// spacings, is then within about 1e-10 L of the lattice's own.
+inline constexpr double kMaxOriginSpacings = 1e6;
+/// The distance of spec.origin from the box [lower_left, upper_right], in
+/// spacings spec.spacing (inf when that overflows, nan when the origin is nan).
+double clipped_hex_lattice_origin_spacings(Vec2 lower_left, Vec2 upper_right, const ClippedHexLatticeSpec& spec);
+
 /// The nodes origin + i a1 + j a2 (a1 = L (cos t, sin t), a2 = a1 turned by
 /// 60 degrees) and the lattice triangles (i, j)(i+1, j)(i, j+1) and
 /// (i+1, j)(i+1, j+1)(i, j+1) that lie inside the domain: their corners
@@ -36,7 +44,8 @@ std::uint64_t clipped_hex_lattice_node_estimate(const DomainBoundary& boundary, 
 /// are those of the paper's lattice (hex_lattice.hpp) where both exist.
 /// Throws std::invalid_argument naming the parameter and its allowed range:
 /// a spacing that is not finite and positive, an angle or origin that is not
-/// finite, more than 2^30 nodes, no boundary loop, or a domain that holds no
+/// finite, an origin more than kMaxOriginSpacings spacings from the domain's
+/// bounding box, more than 2^30 nodes, no boundary loop, or a domain that holds no
 /// whole triangle of the lattice ("refine lattice.spacing").
 Triangulation build_clipped_hex_lattice(const DomainBoundary& boundary, const ClippedHexLatticeSpec& spec);
 

@@ -23,6 +23,7 @@
 #include <CGAL/Polygon_2.h>
 #include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
+#include <CGAL/convex_hull_2.h>
 #pragma GCC diagnostic pop
 
 #include "latdem/core/portable_trig.hpp"
@@ -145,6 +146,96 @@ Exact::FT area_of(const ExactPolygonSet& set) {
   return area;
 }
 
+/// A part's bounding box, grown into [lo, hi]: it holds the part's polygon.
+void grow_bounds(const DomainPrimitive& part, Vec2& lo, Vec2& hi) {
+  const auto grow = [&](Vec2 p) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  };
+  switch (part.kind) {
+    case DomainPrimitive::Kind::polygon:
+      for (const Vec2 v : part.vertices) grow(v);
+      break;
+    case DomainPrimitive::Kind::rectangle:
+      grow(part.min);
+      grow(part.max);
+      break;
+    case DomainPrimitive::Kind::disc:  // its polygon is inscribed in the circle
+      grow(part.centre - Vec2{part.radius, part.radius});
+      grow(part.centre + Vec2{part.radius, part.radius});
+      break;
+    case DomainPrimitive::Kind::notch:  // the rectangle of its width about from -> to
+      for (const Vec2 end : {part.from, part.to}) {
+        grow(end - Vec2{part.width, part.width});
+        grow(end + Vec2{part.width, part.width});
+      }
+      break;
+  }
+}
+
+/// A disc cut from a domain that lies in the box [lo, hi] (every part added
+/// so far does). Of the disc's polygon P only P ∩ box matters, and a disc far
+/// larger than the domain (a gently curved edge, or a fuzzed radius) has up to
+/// 2^24 sides, which CGAL's exact Boolean operations take about 1.6 kB and
+/// 10 us each to cut: 27 GB for 2^24. Returns P' = the convex hull of P's
+/// vertices within 2 L of the box and of the box's corners inside P. P' ⊆ P
+/// (P is convex), and P' holds every vertex of P ∩ box (P's vertices in the
+/// box, the box's corners in P, and where P's edges, at most L long, cross
+/// the box: between two hull points), so P' ∩ box = P ∩ box: the cut leaves
+/// the same domain, bitwise, at the cost of the disc's sides near the domain.
+/// (P as rounded to doubles is convex, which is checked: its vertices near
+/// the box must all be corners of their hull.) Throws as polygon_of does,
+/// and for a P' without area (P does not reach into the box: the cut removes
+/// nothing).
+ExactPolygon cut_disc_polygon(const DomainPrimitive& part, const std::string& name, double spacing, Vec2 lo, Vec2 hi) {
+  require_finite(part.centre, name, "centre");
+  require_positive(part.radius, name, "disc radius");
+  std::size_t sides = 0;
+  try {
+    sides = disc_polygon_sides(part.radius, spacing);
+  } catch (const std::invalid_argument& e) {
+    refuse(name, e.what());
+  }
+  const auto vertex = [&](std::size_t k) {  // disc_polygon's vertex k
+    const CosSin cs = cos_sin_of_turn_fraction(k % sides, sides);
+    return Vec2{part.centre.x + part.radius * cs.c, part.centre.y + part.radius * cs.s};
+  };
+  const double margin = 2.0 * spacing;
+  std::vector<ExactPoint> points;
+  for (std::size_t k = 0; k < sides; ++k) {
+    const Vec2 v = vertex(k);
+    if (v.x >= lo.x - margin && v.x <= hi.x + margin && v.y >= lo.y - margin && v.y <= hi.y + margin)
+      points.emplace_back(v.x, v.y);
+  }
+  std::vector<ExactPoint> hull;
+  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull));
+  // Rounded to doubles the polygon is convex while the rounding (an ulp of the
+  // centre's coordinates) stays below its sagitta; where it does not (a disc
+  // of millions of sides far from the origin), the whole polygon, as before.
+  if (hull.size() != points.size()) return counter_clockwise(disc_polygon(part.centre, part.radius, sides));
+  const ExactPoint centre(part.centre.x, part.centre.y);
+  for (const Vec2 corner : {lo, Vec2{hi.x, lo.y}, hi, Vec2{lo.x, hi.y}}) {
+    // In P when in one of its fan triangles (centre, v_k, v_k+1): the one at
+    // the corner's angle, give or take two (atan2 rounds far below the
+    // 2 pi / 2^24 a triangle spans).
+    const double turn = std::atan2(corner.y - part.centre.y, corner.x - part.centre.x) / (2.0 * kPi);
+    const auto k0 = static_cast<std::size_t>(std::floor((turn < 0.0 ? turn + 1.0 : turn) * static_cast<double>(sides)));
+    const ExactPoint c(corner.x, corner.y);
+    bool inside = false;
+    for (std::size_t k = k0 + sides - 2; !inside && k <= k0 + sides + 2; ++k) {
+      const Vec2 a = vertex(k), b = vertex(k + 1);
+      const ExactPoint pa(a.x, a.y), pb(b.x, b.y);
+      inside = CGAL::orientation(centre, pa, c) != CGAL::CLOCKWISE && CGAL::orientation(pa, pb, c) != CGAL::CLOCKWISE &&
+               CGAL::orientation(pb, centre, c) != CGAL::CLOCKWISE;
+    }
+    if (inside) points.push_back(c);
+  }
+  hull.clear();
+  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull));  // counter-clockwise
+  if (hull.size() < 3) throw std::invalid_argument(name + " (cut) lies outside the domain: it removes nothing");
+  return ExactPolygon(hull.begin(), hull.end());
+}
+
 // ---------------------------------------------------------------------------
 // Back to doubles.
 
@@ -238,10 +329,16 @@ DomainBoundary domain_boundary(const Domain& domain, double spacing) {
   if (domain.parts.empty()) throw std::invalid_argument("domain: it has no parts; the first part must add to it");
 
   ExactPolygonSet set;
+  // The bounding box of the parts added so far: it holds the domain.
+  Vec2 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  Vec2 hi = -1.0 * lo;
   for (std::size_t k = 0; k < domain.parts.size(); ++k) {
     const DomainPrimitive& part = domain.parts[k];
     const std::string name = part.name.empty() ? fmt::format("domain.parts[{}]", k) : part.name;
-    const ExactPolygon polygon = polygon_of(part, name, spacing);
+    const ExactPolygon polygon = k > 0 && part.cut && part.kind == DomainPrimitive::Kind::disc
+                                     ? cut_disc_polygon(part, name, spacing, lo, hi)
+                                     : polygon_of(part, name, spacing);
+    if (!part.cut) grow_bounds(part, lo, hi);
     if (k == 0) {
       if (part.cut)
         refuse(name, "the first part must add to the domain (cut = false): there is nothing to cut from yet");

@@ -162,4 +162,12 @@ TEST(ClippedHexLattice, RefusesBadParametersNamingThem) {
   EXPECT_NE(message({0.004, std::nan(""), {}}).find("lattice.angle"), std::string::npos);
   EXPECT_NE(message({0.5, 0.0, {}}).find("refine lattice.spacing"), std::string::npos);
   EXPECT_NE(message({1e-7, 0.0, {}}).find("2^30"), std::string::npos);
+  // An origin far off: its node indices would not fit a long long (found by
+  // fuzzing, tests/fuzz/regressions/ub-clipped-hex-origin-far.toml), and
+  // well before that the nodes would lose their spacing to rounding.
+  EXPECT_NE(message({0.004, 30.0, {1e300, 0.0}}).find("lattice.origin (1e+300, 0) m lies 2.5e+302 spacings"),
+            std::string::npos);
+  EXPECT_NE(message({0.004, 30.0, {0.2 + 4001.0, 0.0}}).find("lattice.origin"), std::string::npos);
+  // Up to 1e6 spacings off is allowed.
+  EXPECT_EQ(message({0.004, 30.0, {0.2 + 3999.996, 0.05}}), "no error");
 }

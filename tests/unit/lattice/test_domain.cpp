@@ -342,3 +342,58 @@ TEST(DomainBoundary, RefusesBadPartsNamingThePartAndTheRule) {
   EXPECT_NE(message_of(kBrazilianDisc, nan).find("spacing must be finite and > 0"), std::string::npos);
   EXPECT_NE(message_of(kBrazilianDisc, 1e-9).find("at most 2^24"), std::string::npos);
 }
+
+// A cut disc is cut as its polygon's part near the domain (domain.cpp,
+// cut_disc_polygon): the same domain, bitwise, as the whole polygon, which a
+// polygon part of the same vertices still cuts in full.
+TEST(DomainBoundary, ACutDiscLeavesWhatItsWholePolygonLeaves) {
+  const double spacing = 0.002;
+  struct Cut {
+    Vec2 centre;
+    double radius;
+  };
+  const Cut cuts[] = {
+      {{0.02, 0.01}, 0.004},       // a hole inside the plate
+      {{0.02, -1.0}, 1.005},       // a curved bottom edge: 3142 sides, 30 of them near the plate
+      {{0.05, 0.03}, 0.02},        // the upper right corner, the plate's corner inside the disc
+      {{-0.5, 0.01}, 0.5 + 0.01},  // through the left part of the plate, top to bottom
+      {{0.02, 0.01}, 0.0215},      // all but the plate's four corners
+  };
+  for (const Cut& c : cuts) {
+    const std::size_t sides = disc_polygon_sides(c.radius, spacing);
+    const Domain as_disc{{rectangle({0.0, 0.0}, {0.04, 0.02}), disc(c.centre, c.radius, true)}};
+    const Domain as_polygon{
+        {rectangle({0.0, 0.0}, {0.04, 0.02}), polygon(disc_polygon(c.centre, c.radius, sides), true)}};
+    const DomainBoundary a = domain_boundary(as_disc, spacing), b = domain_boundary(as_polygon, spacing);
+    ASSERT_EQ(a.loops.size(), b.loops.size()) << c.radius;
+    for (std::size_t l = 0; l < a.loops.size(); ++l) {
+      ASSERT_EQ(a.loops[l].size(), b.loops[l].size()) << c.radius << " loop " << l;
+      for (std::size_t k = 0; k < a.loops[l].size(); ++k) {
+        EXPECT_EQ(a.loops[l][k].x, b.loops[l][k].x) << c.radius << " loop " << l << " vertex " << k;
+        EXPECT_EQ(a.loops[l][k].y, b.loops[l][k].y) << c.radius << " loop " << l << " vertex " << k;
+      }
+    }
+  }
+}
+
+// A disc of 2^24 sides cut from a small plate takes its few sides near the
+// plate, not the 27 GB and minutes of cutting them all (found by fuzzing the
+// case loader: tests/fuzz/regressions/oom-cut-disc-huge-radius.toml).
+TEST(DomainBoundary, AHugeCutDiscCostsOnlyItsSidesNearTheDomain) {
+  const double spacing = 0.002, radius = 5340.005;  // 16776664 sides, just under 2^24
+  ASSERT_GT(disc_polygon_sides(radius, spacing), 16000000u);
+  const Domain domain{{rectangle({0.0, 0.0}, {0.04, 0.02}), disc({0.02, -5340.0}, radius, true)}};
+  const DomainBoundary b = domain_boundary(domain, spacing);
+  ASSERT_EQ(b.loops.size(), 1u);
+  double lowest = 1.0;
+  for (const Vec2 v : b.loops[0]) lowest = std::min(lowest, v.y);
+  EXPECT_NEAR(lowest, 0.005 - 0.02 * 0.02 / (2 * radius), 1e-9);  // the arc's ends at x = 0 and 0.04
+  EXPECT_LT(b.loops[0].size(), 40u);
+  // A disc that holds the whole plate leaves nothing; one far off removes nothing.
+  EXPECT_NE(message_of({{rectangle({0.0, 0.0}, {0.04, 0.02}), disc({0.02, 0.01}, 5000.0, true, "big")}}, spacing)
+                .find("big (cut) leaves nothing"),
+            std::string::npos);
+  EXPECT_NE(message_of({{rectangle({0.0, 0.0}, {0.04, 0.02}), disc({0.02, -5340.0}, 5339.99, true, "far")}}, spacing)
+                .find("far (cut) lies outside the domain"),
+            std::string::npos);
+}
