@@ -37,10 +37,22 @@ endif()
 # The docs against the program (tests/docs, pytest): the files, columns and
 # fields docs/case-files.md lists and the commands README.md lists, against
 # small runs of the command line. Needs only Python 3 and pytest.
+# The Python found first may lack pytest (a pyenv one, say) where Debian's has it.
 find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
-  add_test(NAME docs.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/docs)
+set(LATDEM_PYTEST_PYTHON "")
+foreach(candidate ${Python3_EXECUTABLE} /usr/bin/python3)
+  if(NOT LATDEM_PYTEST_PYTHON AND EXISTS "${candidate}")
+    execute_process(COMMAND "${candidate}" -c "import pytest" RESULT_VARIABLE no_pytest OUTPUT_QUIET ERROR_QUIET)
+    if(no_pytest EQUAL 0)
+      set(LATDEM_PYTEST_PYTHON "${candidate}")
+    endif()
+  endif()
+endforeach()
+if(LATDEM_PYTEST_PYTHON)
+  add_test(NAME docs.pytest COMMAND ${LATDEM_PYTEST_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/docs)
   set_tests_properties(docs.pytest PROPERTIES ENVIRONMENT "LATDEM_BINARY=$<TARGET_FILE:latdem_cli>")
+else()
+  message(WARNING "no Python with pytest (Debian's python3-pytest): docs.pytest is not registered")
 endif()
 
 # Runs over MPI ranks (tests/mpi: the slabs and halos in process, and pytest
