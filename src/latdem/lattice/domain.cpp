@@ -62,22 +62,22 @@ void require_positive(double value, const std::string& name, const char* field) 
     refuse(name, fmt::format("{} must be finite and > 0 m, got {}", field, value));
 }
 
+/// Whether a simple polygon runs counter-clockwise: the turn at its
+/// lowest-leftmost vertex, one exact predicate. (Its lazy exact area would be
+/// a sum of as many terms as sides, whose expression tree a disc of 10^5
+/// sides overflows the stack to destroy.)
+bool is_counter_clockwise(const ExactPolygon& polygon) {
+  const auto lowest = polygon.left_vertex();  // lexicographically smallest: exact comparisons
+  const auto before = lowest == polygon.vertices_begin() ? std::prev(polygon.vertices_end()) : std::prev(lowest);
+  const auto after = std::next(lowest) == polygon.vertices_end() ? polygon.vertices_begin() : std::next(lowest);
+  return CGAL::orientation(*before, *lowest, *after) == CGAL::COUNTERCLOCKWISE;
+}
+
 /// A simple polygon of non-zero area, counter-clockwise (what Polygon_set_2 takes).
 ExactPolygon counter_clockwise(const std::vector<Vec2>& vertices) {
   ExactPolygon polygon;
   for (const Vec2 v : vertices) polygon.push_back(ExactPoint(v.x, v.y));
-  // The turn at the lowest-leftmost vertex is the polygon's orientation: one
-  // exact predicate on input points. (Its lazy exact area would be a sum of
-  // as many terms as sides, whose expression tree a disc of 10^5 sides
-  // overflows the stack to destroy.)
-  const std::size_t n = vertices.size();
-  std::size_t low = 0;
-  for (std::size_t k = 1; k < n; ++k)
-    if (vertices[k].x < vertices[low].x || (vertices[k].x == vertices[low].x && vertices[k].y < vertices[low].y))
-      low = k;
-  const auto point = [&](std::size_t k) { return ExactPoint(vertices[k].x, vertices[k].y); };
-  if (CGAL::orientation(point((low + n - 1) % n), point(low), point((low + 1) % n)) == CGAL::CLOCKWISE)
-    polygon.reverse_orientation();
+  if (!is_counter_clockwise(polygon)) polygon.reverse_orientation();
   return polygon;
 }
 
@@ -133,17 +133,6 @@ ExactPolygon polygon_of(const DomainPrimitive& part, const std::string& name, do
     }
   }
   refuse(name, "unknown kind of part");
-}
-
-Exact::FT area_of(const ExactPolygonSet& set) {
-  std::vector<ExactPolygonWithHoles> pieces;
-  set.polygons_with_holes(std::back_inserter(pieces));
-  Exact::FT area = 0;
-  for (const ExactPolygonWithHoles& piece : pieces) {
-    area += CGAL::abs(piece.outer_boundary().area());
-    for (auto hole = piece.holes_begin(); hole != piece.holes_end(); ++hole) area -= CGAL::abs(hole->area());
-  }
-  return area;
 }
 
 /// A part's bounding box, grown into [lo, hi]: it holds the part's polygon.
@@ -255,7 +244,7 @@ double signed_area(const std::vector<Vec2>& loop) {
 /// wherever an input edge was split, and a lattice node there would be
 /// pointless); starting at its lowest vertex.
 std::vector<Vec2> loop_of(ExactPolygon polygon, int orientation) {
-  if ((polygon.area() > 0) != (orientation > 0)) polygon.reverse_orientation();
+  if (is_counter_clockwise(polygon) != (orientation > 0)) polygon.reverse_orientation();
   std::vector<ExactPoint> points(polygon.vertices_begin(), polygon.vertices_end());
   for (bool dropped = true; dropped && points.size() > 3;) {
     dropped = false;
@@ -344,11 +333,11 @@ DomainBoundary domain_boundary(const Domain& domain, double spacing) {
         refuse(name, "the first part must add to the domain (cut = false): there is nothing to cut from yet");
       set = ExactPolygonSet(polygon);
     } else if (part.cut) {
-      const Exact::FT before = area_of(set);
+      // Regularised: a cut that only touches the domain's boundary removes nothing.
+      if (!set.do_intersect(polygon))
+        throw std::invalid_argument(name + " (cut) lies outside the domain: it removes nothing");
       set.difference(polygon);
       if (set.is_empty()) throw std::invalid_argument(name + " (cut) leaves nothing: the domain is empty");
-      if (area_of(set) == before)
-        throw std::invalid_argument(name + " (cut) lies outside the domain: it removes nothing");
     } else {
       // A part apart from the rest is allowed: the domain may have several pieces.
       set.join(polygon);
