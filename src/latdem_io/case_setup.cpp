@@ -305,7 +305,7 @@ Triangulation build_case_triangulation(const CaseSpec& spec) {
         const DomainBoundary boundary = case_domain_boundary(spec);
         // Gmsh's triangles are about equilateral at the target size.
         const double nodes = domain_area(boundary) / (0.5 * std::sqrt(3.0) * *spec.spacing * *spec.spacing);
-        require_memory_for(nodes > 1e18 ? ~0ull : static_cast<std::uint64_t>(nodes), spec);
+        require_memory_for(!(nodes <= 1e18) ? ~0ull : static_cast<std::uint64_t>(nodes), spec);  // nan too
         return mesh_domain(boundary, *spec.mesh_element_size, 0x3ffffff0ull).triangulation;
       }
     }

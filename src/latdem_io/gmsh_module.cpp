@@ -37,6 +37,29 @@ std::string number(double x) {
   return buffer;
 }
 
+/// Gmsh's MAX_LC: it takes any mesh size above as this, so an element size
+/// beyond it would mesh a domain of that scale in edges of 1e22 m, without end.
+constexpr double kMaxElementSize = 1e22;
+
+/// Refuses an element size Gmsh cannot honour (above kMaxElementSize), or one
+/// that gives more than kMaxNodes nodes on `area` m^2 within `perimeter` m,
+/// before Gmsh spends its time and memory on it.
+void require_element_size(const std::string& context, double h, double area, double perimeter, double vertices,
+                          double max_nodes, const char* where) {
+  if (!(h < kMaxElementSize)) {
+    throw MeshError(context + ": the element size " + number(h) + " m is above Gmsh's largest, " +
+                    number(kMaxElementSize) + " m (it meshes at that size instead)");
+  }
+  const double estimate = 2.0 * area / (std::sqrt(3.0) * h * h) + perimeter / (2.0 * h) + vertices;
+  const double limit = std::min(max_nodes, static_cast<double>(kMaxNodes));
+  if (!(estimate <= limit)) {
+    throw MeshError(context + ": element size " + number(h) + " m gives about " + number(estimate) + " nodes on " +
+                    where + " of " + number(area) + " m^2; at most " + number(limit) +
+                    " are allowed (element size >= about " + number(h * std::sqrt(estimate / std::max(limit, 1.0))) +
+                    " m)");
+  }
+}
+
 /// Gmsh's state is global and not thread-safe: one lock for every use.
 std::mutex& gmsh_mutex() {
   static std::mutex mutex;
@@ -399,6 +422,15 @@ MeshLattice read_gmsh_mesh(const std::filesystem::path& file, double element_siz
                       (dim < 0 ? std::string("empty") : std::to_string(dim) + "D") +
                       "); latdem meshes a .geo's plane surfaces in 2D");
     }
+    if (element_size > 0.0) {
+      // Its bounding box bounds its area: refuse a size that would mesh it
+      // in more nodes than any lattice may have, before Gmsh tries.
+      double x0 = 0.0, y0 = 0.0, z0 = 0.0, x1 = 0.0, y1 = 0.0, z1 = 0.0;
+      run_gmsh(session, context, "Gmsh cannot give its bounding box",
+               [&] { gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1); });
+      require_element_size(context, element_size, (x1 - x0) * (y1 - y0), 2.0 * ((x1 - x0) + (y1 - y0)), 0.0,
+                           static_cast<double>(kMaxNodes), "its bounding box");
+    }
     run_gmsh(session, context, "Gmsh failed to mesh it in 2D", [&] {
       set_meshing_options();
       if (element_size > 0.0) {
@@ -451,14 +483,8 @@ MeshLattice mesh_domain(const DomainBoundary& boundary, double element_size, std
                     ": the boundary loops enclose no area (outer loops run counter-clockwise, holes "
                     "clockwise)");
   const double h = element_size;
-  const double estimate = 2.0 * area / (std::sqrt(3.0) * h * h) + perimeter / (2.0 * h) + static_cast<double>(vertices);
-  if (!(estimate <= static_cast<double>(max_nodes)) || !(estimate <= static_cast<double>(kMaxNodes))) {
-    const double limit = std::min(static_cast<double>(max_nodes), static_cast<double>(kMaxNodes));
-    throw MeshError(context + ": element size " + number(h) + " m gives about " + number(estimate) +
-                    " nodes on a domain of " + number(area) + " m^2; at most " + number(limit) +
-                    " are allowed (element size >= about " + number(h * std::sqrt(estimate / std::max(limit, 1.0))) +
-                    " m)");
-  }
+  require_element_size(context, h, area, perimeter, static_cast<double>(vertices), static_cast<double>(max_nodes),
+                       "a domain");
 
   GmshSession session;
   run_gmsh(session, context, "Gmsh failed to mesh the domain", [&] {

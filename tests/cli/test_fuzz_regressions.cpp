@@ -30,6 +30,11 @@ TEST(FuzzRegressions, EveryFindingIsRefusedOrBuiltQuickly) {
       {"slow-gaussian-alpha-zero.toml", 0, "time step"},
       {"ub-clipped-hex-origin-far.toml", 2, "spacings from the specimen's bounding box"},
       {"oom-cut-disc-huge-radius.toml", 0, "time step"},
+      {"crash-cgal-domain-coordinates-1e150.toml", 2, "vertices[1] must lie within 1e50 m of the origin"},
+      {"ub-nan-node-estimate-huge-plate.toml", 2, "hex lattice of about"},
+      {"ub-nan-mesh-estimate-huge-plate.toml", 2, "mesh lattice of about"},
+      {"timeout-geo-tiny-element-size.toml", 2, "nodes on its bounding box"},
+      {"timeout-mesh-element-size-above-gmsh-max.toml", 2, "above Gmsh's largest, 1e+22 m"},
   };
   for (const Finding& f : findings) {
     const auto start = std::chrono::steady_clock::now();

@@ -1,11 +1,15 @@
 // libFuzzer harness for the case-file loader: any bytes go through
 // latdem::io::parse_case, and a case that parses is built with
 // latdem::io::build_case when its lattice is small (or far too big for any
-// machine, which build_case must refuse). A CaseError is the
+// machine, which build_case must refuse). A case whose .geo parse_case would
+// mesh into a big lattice is skipped. A CaseError is the
 // expected answer to bad input; any other exception, a sanitizer report, a
 // hang or an allocation above libFuzzer's -rss_limit_mb is a finding.
 // Built by tests/fuzz/CMakeLists.txt (LATDEM_FUZZ=ON, clang); run by
 // scripts/fuzz.sh.
+#include <toml++/toml.h>
+
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -52,10 +56,33 @@ bool worth_building(const latdem::io::CaseSpec& spec) {
   return latdem::lattice_counts(g).nodes <= kMaxNodes;
 }
 
+/// Whether the case meshes a .geo at a lattice.element_size that gives more
+/// than about kMaxNodes nodes: parse_case has Gmsh mesh it then and there,
+/// before worth_building can look at the lattice, and Gmsh takes minutes for
+/// a million nodes. (The .geo files the dictionary names, in tests/data/gmsh
+/// and cases/meshes, span at most 1 x 0.5 m.) Read with toml++ itself, so a
+/// key given any way TOML allows is seen; text that does not parse is left
+/// to parse_case.
+bool meshes_a_big_geo(std::string_view text) {
+  try {
+    const toml::table root = toml::parse(text);
+    const auto size = root["lattice"]["element_size"].value<double>();
+    const auto file = root["lattice"]["file"].value<std::string>();
+    if (!size || !file || file->size() < 4) return false;
+    std::string extension = file->substr(file->size() - 4);
+    for (char& ch : extension) ch = static_cast<char>(ch >= 'A' && ch <= 'Z' ? ch - 'A' + 'a' : ch);
+    const double smallest = std::sqrt(2.0 * 1.0 * 0.5 / (std::sqrt(3.0) * static_cast<double>(kMaxNodes)));
+    return extension == ".geo" && *size < smallest;
+  } catch (const toml::parse_error&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
+  if (meshes_a_big_geo(text)) return 0;
   try {
     const latdem::io::CaseSpec spec = latdem::io::parse_case(text, "fuzz.toml");
     if (worth_building(spec)) (void)latdem::io::build_case(spec);

@@ -107,7 +107,8 @@ bool cross_properly(Vec2 p, Vec2 q, Vec2 a, Vec2 b, double tolerance) {
 std::uint64_t clipped_hex_lattice_node_estimate(const DomainBoundary& boundary, double spacing) {
   const double hexagon = 2.0 * kRowPitch * 0.5 * spacing * spacing;  // sqrt(3)/2 L^2
   const double nodes = domain_area(boundary) / hexagon + domain_perimeter(boundary) / spacing;
-  return nodes >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : static_cast<std::uint64_t>(nodes);
+  // Saturate, and send NaN (an area that overflowed: inf - inf) to the top, rather than cast out of range.
+  return !(nodes < 1.8e19) ? std::numeric_limits<std::uint64_t>::max() : static_cast<std::uint64_t>(nodes);
 }
 
 double clipped_hex_lattice_origin_spacings(Vec2 lower_left, Vec2 upper_right, const ClippedHexLatticeSpec& spec) {

@@ -52,14 +52,24 @@ constexpr double kMaxDiscSides = 16777216.0;  // 2^24
   throw std::invalid_argument(name + ": " + rule);
 }
 
+// CGAL's exact kernel decides first in interval arithmetic, which is sound
+// only while its products of coordinates (up to the fifth degree, comparing
+// where edges cross) do not overflow: a triangle of 1e150 m already trips
+// its assertions (tests/fuzz/regressions), and would get wrong answers
+// without them.
+constexpr double kMaxCoordinate = 1e50;
+
 void require_finite(Vec2 value, const std::string& name, const std::string& field) {
   if (!(std::isfinite(value.x) && std::isfinite(value.y)))
     refuse(name, fmt::format("{} must be finite, got ({}, {})", field, value.x, value.y));
+  if (!(std::abs(value.x) <= kMaxCoordinate && std::abs(value.y) <= kMaxCoordinate))
+    refuse(name, fmt::format("{} must lie within 1e50 m of the origin, got ({}, {})", field, value.x, value.y));
 }
 
 void require_positive(double value, const std::string& name, const char* field) {
   if (!(std::isfinite(value) && value > 0.0))
     refuse(name, fmt::format("{} must be finite and > 0 m, got {}", field, value));
+  if (!(value <= kMaxCoordinate)) refuse(name, fmt::format("{} must be at most 1e50 m, got {}", field, value));
 }
 
 /// Whether a simple polygon runs counter-clockwise: the turn at its

@@ -306,6 +306,12 @@ TEST(DomainBoundary, RefusesBadPartsNamingThePartAndTheRule) {
   }
   refuses(Domain{{polygon({{0.0, 0.0}, {nan, 0.0}, {0.0, 1.0}}, false, "domain.parts[0]")}}, "domain.parts[0]",
           "vertices[1] must be finite");
+  // Coordinates beyond CGAL's interval filters (fuzzing: a triangle of 1e150 m tripped its assertions).
+  refuses(Domain{{polygon({{0.0, 0.0}, {1e150, 0.0}, {0.0, 1e150}}, false, "domain.parts[0]")}}, "domain.parts[0]",
+          "vertices[1] must lie within 1e50 m of the origin, got (1e+150, 0)");
+  refuses(Domain{{plate, disc({0.1, 0.05}, 1e51, true, "domain.parts[1]")}}, "domain.parts[1]",
+          "disc radius must be at most 1e50 m");
+  EXPECT_EQ(message_of(Domain{{polygon({{0.0, 0.0}, {1e50, 0.0}, {0.0, 1e50}})}}, 1e49), "(no exception)");
   // Rectangles.
   refuses(Domain{{rectangle({0.0, 0.0}, {inf, 1.0}, false, "domain.parts[0]")}}, "domain.parts[0]",
           "max must be finite");
