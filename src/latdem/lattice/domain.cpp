@@ -83,6 +83,18 @@ bool is_counter_clockwise(const ExactPolygon& polygon) {
   return CGAL::orientation(*before, *lowest, *after) == CGAL::COUNTERCLOCKWISE;
 }
 
+/// A disc part's centre and radius checked, and the sides of its polygon at
+/// the spacing (refused, naming the part, where there would be too many).
+std::size_t checked_disc_sides(const DomainPrimitive& part, const std::string& name, double spacing) {
+  require_finite(part.centre, name, "centre");
+  require_positive(part.radius, name, "disc radius");
+  try {
+    return disc_polygon_sides(part.radius, spacing);
+  } catch (const std::invalid_argument& e) {
+    refuse(name, e.what());
+  }
+}
+
 /// A simple polygon of non-zero area, counter-clockwise (what Polygon_set_2 takes).
 ExactPolygon counter_clockwise(const std::vector<Vec2>& vertices) {
   ExactPolygon polygon;
@@ -117,14 +129,7 @@ ExactPolygon polygon_of(const DomainPrimitive& part, const std::string& name, do
       return counter_clockwise({part.min, {part.max.x, part.min.y}, part.max, {part.min.x, part.max.y}});
     }
     case DomainPrimitive::Kind::disc: {
-      require_finite(part.centre, name, "centre");
-      require_positive(part.radius, name, "disc radius");
-      std::size_t sides = 0;
-      try {
-        sides = disc_polygon_sides(part.radius, spacing);
-      } catch (const std::invalid_argument& e) {
-        refuse(name, e.what());
-      }
+      const std::size_t sides = checked_disc_sides(part, name, spacing);
       return counter_clockwise(disc_polygon(part.centre, part.radius, sides));
     }
     case DomainPrimitive::Kind::notch: {
@@ -187,14 +192,7 @@ void grow_bounds(const DomainPrimitive& part, Vec2& lo, Vec2& hi) {
 /// and for a P' without area (P does not reach into the box: the cut removes
 /// nothing).
 ExactPolygon cut_disc_polygon(const DomainPrimitive& part, const std::string& name, double spacing, Vec2 lo, Vec2 hi) {
-  require_finite(part.centre, name, "centre");
-  require_positive(part.radius, name, "disc radius");
-  std::size_t sides = 0;
-  try {
-    sides = disc_polygon_sides(part.radius, spacing);
-  } catch (const std::invalid_argument& e) {
-    refuse(name, e.what());
-  }
+  const std::size_t sides = checked_disc_sides(part, name, spacing);
   const auto vertex = [&](std::size_t k) {  // disc_polygon's vertex k
     const CosSin cs = cos_sin_of_turn_fraction(k % sides, sides);
     return Vec2{part.centre.x + part.radius * cs.c, part.centre.y + part.radius * cs.s};
