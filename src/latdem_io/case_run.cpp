@@ -184,8 +184,8 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
   // those it was allowed (--threads, OMP_NUM_THREADS or the cores).
   summary["threads"] = sim.step_threads();
   summary["threads_available"] = omp_get_max_threads();
-  // The MPI ranks it ran on (1: one process). Like the wall time and the
-  // threads, the one field a run over ranks may differ in from a serial one.
+  // The MPI ranks it ran on (1: one process): with the wall time and the
+  // threads, what a run over ranks may differ in from a serial one.
   summary["ranks"] = domain != nullptr ? domain->ranks() : 1;
   const double steps_run = static_cast<double>(sim.steps_done() - (resume != nullptr ? resume->simulation.steps : 0));
   summary["particle_steps_per_second"] = seconds > 0 ? static_cast<double>(node_count) * steps_run / seconds : 0.0;

@@ -73,7 +73,7 @@ class CaseRun {
   /// fraction of its peak, N springs broke, cracks span the specimen), or
   /// nothing. Looked at by step(); the same on every MPI rank.
   [[nodiscard]] const std::optional<std::string>& stop_reason() const { return stop_reason_; }
-  /// Ends a run before its planned last step (a [stop] or a signal): the
+  /// Ends a run that a [stop] ended before its planned last step: the
   /// history row and VTU snapshot of the last step, where it had none.
   void finish_early();
 
