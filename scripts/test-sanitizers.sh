@@ -60,6 +60,9 @@ built=$(date +%s)
 # and the kills land before the first checkpoint is complete ("no usable
 # checkpoint"). They passed here on a quiet machine and failed on a busy one.
 # The other checkpoint tests (damaged files, write failure) run here.
+# The golden runs labelled golden-slow (tests/CMakeLists.txt) stay out too:
+# full fracture runs of 5-40 s each, several times that under ASan; the
+# fast golden runs stay in, and check the bits on this build's ISA.
 # Time on 2 cores: build about 4 minutes, the suite under 3 (quiet machine;
 # twice that with other jobs beside it). The slowest tests, the fracture
 # seeds and the DEM-vs-FEM plate (60 s, 40 s), stay in.
@@ -73,7 +76,7 @@ if [ ${#excluded[@]} -gt 0 ]; then
 fi
 
 status=0
-(cd "$build" && ctest -j"$(nproc)" --output-on-failure --timeout 1200 "${exclude_args[@]}" "$@") || status=$?
+(cd "$build" && ctest -j"$(nproc)" --output-on-failure --timeout 1200 -LE golden-slow "${exclude_args[@]}" "$@") || status=$?
 done_at=$(date +%s)
 
 reports=$(find "$logs" -type f | sort)

@@ -65,3 +65,33 @@ if(LATDEM_MPI)
   set_tests_properties(mpi.pytest PROPERTIES ENVIRONMENT "LATDEM_BINARY=$<TARGET_FILE:latdem_cli>" RUN_SERIAL TRUE
     TIMEOUT 1200)
 endif()
+
+# The regression anchor (tests/regression/golden.py): every output of the
+# paper's cases, the benchmark cases and the MPI tests' configurations, bit
+# for bit as golden.json records them; one test per entry, labelled
+# golden-slow where a run takes over about 5 s (the sanitizer run leaves those out).
+find_package(Python3 COMPONENTS Interpreter)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/regression/golden.json LATDEM_GOLDEN)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regression/golden.json)
+string(JSON golden_count LENGTH "${LATDEM_GOLDEN}" entries)
+math(EXPR golden_last "${golden_count} - 1")
+foreach(k RANGE ${golden_last})
+  # string(JSON ... ERROR_VARIABLE e) sets e to NOTFOUND where the member is there.
+  string(JSON golden_name GET "${LATDEM_GOLDEN}" entries ${k} name)
+  string(JSON golden_ranks ERROR_VARIABLE ranks_missing GET "${LATDEM_GOLDEN}" entries ${k} ranks)
+  string(JSON golden_slow ERROR_VARIABLE slow_missing GET "${LATDEM_GOLDEN}" entries ${k} slow)
+  if(ranks_missing STREQUAL "NOTFOUND" AND NOT LATDEM_MPI)
+    continue()
+  endif()
+  add_test(NAME golden.${golden_name}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/golden.py
+            --binary $<TARGET_FILE:latdem_cli> check ${golden_name})
+  if(slow_missing STREQUAL "NOTFOUND")
+    set_tests_properties(golden.${golden_name} PROPERTIES LABELS golden-slow)
+  else()
+    set_tests_properties(golden.${golden_name} PROPERTIES LABELS golden)
+  endif()
+  if(ranks_missing STREQUAL "NOTFOUND")
+    set_tests_properties(golden.${golden_name} PROPERTIES RUN_SERIAL TRUE)
+  endif()
+endforeach()
