@@ -3,7 +3,8 @@
 // latdem.CaseError naming its key, file and line), runs stepped by the
 // command line's own driver with the GIL released and Ctrl-C turned into
 // KeyboardInterrupt between steps, the state as numpy arrays that view the
-// engine's memory, read-only, and studies over both cores.
+// engine's memory, read-only, studies over both cores, and under mpirun
+// runs over the job's ranks.
 #include <omp.h>
 #include <pybind11/pybind11.h>
 
@@ -15,6 +16,7 @@
 #include "latdem_io/case_run.hpp"
 #include "latdem_io/case_schema.hpp"
 #include "py_case.hpp"
+#include "py_ranks.hpp"
 #include "py_simulation.hpp"
 
 namespace py = pybind11;
@@ -72,6 +74,13 @@ PYBIND11_MODULE(latdem, m) {
       "The results do not depend on it.");
   m.def(
       "threads", [] { return omp_get_max_threads(); }, "The OpenMP threads a step may use.");
+  m.def(
+      "ranks", [] { return python::run_ranks()->ranks(); },
+      "The MPI ranks a run is shared among: mpirun's -np where mpirun started this Python (and the module was "
+      "built with MPI), else 1.");
+  m.def(
+      "rank", [] { return python::run_ranks()->rank(); },
+      "This process's rank among them (0 without mpirun): rank 0 writes the result folder.");
   m.def(
       "keys",
       [] {

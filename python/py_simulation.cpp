@@ -11,8 +11,10 @@
 
 #include "latdem_io/atomic_file.hpp"
 #include "latdem_io/case_error.hpp"
+#include "latdem_io/fracture_output.hpp"
 #include "latdem_io/resolved_case.hpp"
 #include "latdem_io/run_case.hpp"
+#include "py_ranks.hpp"
 #include "py_values.hpp"
 
 namespace latdem::python {
@@ -59,7 +61,14 @@ io::Checkpoint read_resume(const fs::path& from, std::uint64_t case_hash) {
 }  // namespace
 
 PySimulation::PySimulation(const PyCase& c, const std::optional<std::string>& out,
-                           const std::optional<std::string>& resume) {
+                           const std::optional<std::string>& resume)
+    : ranks_(run_ranks()) {
+  // Each rank holds its part of the state alone; what a script changes or
+  // saves of it from outside the run is not shared among them yet.
+  if (ranks_->ranks() > 1 && (resume || !c.load_hooks.empty())) {
+    throw py::value_error(std::string(resume ? "resume" : "add_load") + ": not in a run over MPI ranks yet (" +
+                          std::to_string(ranks_->ranks()) + " here): run it without mpirun");
+  }
   // As `latdem run --out` does: the folder given is the run's output.dir
   // (resolved-case.toml says so, and the checkpoints' case hash covers it).
   io::CaseSpec spec = c.spec;
@@ -71,7 +80,7 @@ PySimulation::PySimulation(const PyCase& c, const std::optional<std::string>& ou
   // Building a lattice of millions takes seconds: other Python threads run meanwhile.
   io::BuiltCase built = [&] {
     py::gil_scoped_release release;
-    return io::build_case(spec);
+    return ranks_->build(spec);
   }();
   history_every_ = built.history_every;
   planned_steps_ = built.steps;
@@ -89,7 +98,7 @@ PySimulation::PySimulation(const PyCase& c, const std::optional<std::string>& ou
     }
   } else if (out) {
     dir_ = *out;
-    io::prepare_output_dir(dir_);
+    ranks_->prepare_output_dir(dir_);
   }
   // The hooks' loads go after the case's, their first pieces in place before
   // the simulation sums its forces at the start.
@@ -105,12 +114,15 @@ PySimulation::PySimulation(const PyCase& c, const std::optional<std::string>& ou
     built.setup.loads.push_back(std::move(load));
     hooks_.push_back(std::move(hook));
   }
+  io::RunOptions ranks_part;
+  (void)ranks_->distribute(spec, built, ranks_part);  // the setup block's lines about the ranks: the CLI's
+  writes_files_ = ranks_part.writes_files;
   run_ = std::make_unique<io::CaseRun>(spec, std::move(built),
                                        io::CaseRun::Options{.dir = dir_,
                                                             .keep_history = true,
                                                             .resume = resume_ ? &*resume_ : nullptr,
-                                                            .domain = nullptr,
-                                                            .writes_shared_files = true});
+                                                            .domain = ranks_part.domain,
+                                                            .writes_shared_files = writes_files_});
   breaks_delivered_ = sim().breaks().size();
 }
 
@@ -143,10 +155,11 @@ void PySimulation::refresh_hooks() {
 }
 
 BreakRecord PySimulation::break_record(const SpringBreak& b) const {
-  const LatticeModel& m = run_->simulation().model();
-  const NodeId i = m.springs.node_i[b.spring], j = m.springs.node_j[b.spring];
-  const Vec2 mid = m.spring_midpoint(b.spring);
-  return {b.time, b.spring, i, j, mid.x, mid.y, b.force, b.energy};
+  // A rank holding its window names the spring and its ends by the whole plate's ids, as breaks.csv does.
+  const auto& window = run_->built().window;
+  const io::SpringPlace at = io::spring_place(run_->simulation(), window ? window->plate.get() : nullptr, b.spring);
+  return {b.time,  b.spring, static_cast<NodeId>(at.i), static_cast<NodeId>(at.j), at.midpoint.x, at.midpoint.y,
+          b.force, b.energy};
 }
 
 void PySimulation::deliver_breaks(const py::object& self) {
@@ -237,11 +250,13 @@ py::dict PySimulation::summary() {
                              : sim().steps_done() >= planned_steps_ ? "completed"
                                                                     : "partial";
   const nlohmann::json s = run_->summary(status, seconds_);
-  if (!dir_.empty()) io::write_file_atomically(dir_ / "summary.json", s.dump(2) + "\n");
+  if (!dir_.empty() && writes_files_) io::write_file_atomically(dir_ / "summary.json", s.dump(2) + "\n");
   return to_python(s).cast<py::dict>();
 }
 
 std::string PySimulation::save_checkpoint(const std::optional<std::string>& path) {
+  if (ranks_->ranks() > 1)
+    throw py::value_error("save_checkpoint(): not in a run over MPI ranks yet: run it without mpirun");
   const io::Checkpoint c = run_->checkpoint();
   if (path) {
     const std::vector<std::uint8_t> bytes = io::encode_checkpoint(c);

@@ -1,7 +1,8 @@
 #pragma once
 // A run in Python: the command line's run driver (io::CaseRun), stepped with
 // the GIL released, its load hooks sampled per history interval and its
-// breaks handed to a callback as they happen.
+// breaks handed to a callback as they happen. Under mpirun it runs over the
+// job's ranks as `mpirun latdem run` does (py_ranks.hpp).
 #include <pybind11/pybind11.h>
 
 #include <filesystem>
@@ -12,6 +13,7 @@
 
 #include "latdem_io/case_run.hpp"
 #include "latdem_io/checkpoint.hpp"
+#include "latdem_io/ranks.hpp"
 #include "py_case.hpp"
 
 namespace latdem::python {
@@ -50,6 +52,7 @@ class PySimulation {
 
   Simulation& sim() { return run_->simulation(); }
   io::CaseRun& run() { return *run_; }
+  [[nodiscard]] const io::Ranks& ranks() const { return *ranks_; }
 
  private:
   struct Hook {
@@ -65,9 +68,11 @@ class PySimulation {
   void refresh_hooks();
   void deliver_breaks(const py::object& self);
 
+  std::unique_ptr<io::Ranks> ranks_;      ///< outlives run_, which may step a domain of them
   std::optional<io::Checkpoint> resume_;  ///< outlives run_, which points to it
   std::unique_ptr<io::CaseRun> run_;
   std::filesystem::path dir_;
+  bool writes_files_ = true;  ///< rank 0's, over MPI ranks
   std::int64_t history_every_ = 1, planned_steps_ = 0;
   double dt_ = 0.0;
   std::vector<Hook> hooks_;

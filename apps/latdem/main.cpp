@@ -21,23 +21,21 @@
 #include "latdem_io/case_schema.hpp"
 #include "latdem_io/case_setup.hpp"
 #include "latdem_io/checkpoint.hpp"
+#include "latdem_io/fem_partition.hpp"
 #include "latdem_io/lammps_export.hpp"
 #include "latdem_io/plausibility.hpp"
+#include "latdem_io/ranks.hpp"
 #include "latdem_io/run_case.hpp"
 #include "latdem_io/study.hpp"
 #include "latdem_io/toml_reader.hpp"
 #ifdef LATDEM_WITH_MPI
-#include "latdem_mpi/mpi_domain.hpp"
+#include "latdem_mpi/distributed_run.hpp"
 #include "latdem_mpi/mpi_session.hpp"
 #endif
 
 namespace {
 
 constexpr int kExitBadInput = 2;
-#ifdef LATDEM_WITH_MPI
-/// Below this many particles a rank, a run over MPI ranks is likely slower than one process.
-constexpr std::uint64_t kLeastParticlesPerRank = 10000;
-#endif
 constexpr int kExitBlowUp = 3;
 
 /// SIGINT / SIGTERM: finish the step, write a checkpoint, exit 0.
@@ -47,51 +45,6 @@ extern "C" void request_stop(int) {
 }
 
 /// The setup block of `run`, `check` and `export`: what was built, before anything runs.
-/// The slabs the FEM's elements are shared among MPI ranks by: the bands a
-/// DEM model of the same lattice would have (about 64, or lattice.bands; the plate's of rows).
-latdem::BandSchedule fem_partition(const latdem::io::CaseSpec& spec, const latdem::io::BuiltCase& built) {
-  const auto& lat = built.lattice;
-  const auto bands = static_cast<std::size_t>(spec.bands.value_or(0));
-  if (!latdem::io::is_triangulated(spec))
-    return latdem::band_schedule(lat, latdem::rows_per_band_for(lat.geometry.rows, bands));
-  return latdem::band_schedule_by_connectivity(lat.node_count(), lat.spring_i, lat.spring_j, lat.triangle_nodes,
-                                               latdem::nodes_per_band_for(lat.node_count(), bands));
-}
-
-#ifdef LATDEM_WITH_MPI
-/// The reductions a window build (build_case_window) asks of the ranks, over MPI_COMM_WORLD.
-latdem::io::RankReductions world_reductions(int rank, int ranks) {
-  latdem::io::RankReductions r;
-  r.rank = rank;
-  r.ranks = ranks;
-  r.max = [](double mine) {
-    MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-    return mine;
-  };
-  const auto reduce = [](MPI_Op op) {
-    return [op](std::uint64_t mine) {
-      MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_UINT64_T, op, MPI_COMM_WORLD);
-      return mine;
-    };
-  };
-  r.min = reduce(MPI_MIN);
-  r.sum = reduce(MPI_SUM);
-  r.sum_below = [rank](std::uint64_t mine) {
-    std::uint64_t below = 0;
-    MPI_Exscan(&mine, &below, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
-    return rank == 0 ? 0 : below;  // MPI leaves rank 0's undefined
-  };
-  r.broadcast = [rank](const std::string& mine, int root) {
-    int size = rank == root ? static_cast<int>(mine.size()) : 0;
-    MPI_Bcast(&size, 1, MPI_INT, root, MPI_COMM_WORLD);
-    std::string text = rank == root ? mine : std::string(static_cast<std::size_t>(size), '\0');
-    MPI_Bcast(text.data(), size, MPI_CHAR, root, MPI_COMM_WORLD);
-    return text;
-  };
-  return r;
-}
-#endif
-
 std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::BuiltCase& built) {
   const auto& lat = built.lattice;
   const auto& g = lat.geometry;
@@ -397,7 +350,12 @@ int main(int argc, char** argv) {
   g_ranks = session.size();
   g_abort_all = [](int status) { session.abort(status); };
   if (g_rank != 0 && std::freopen("/dev/null", "w", stdout) == nullptr) return 1;
+  static latdem::mpi::DistributedRun run_ranks(session);
+#else
+  static latdem::io::Ranks run_ranks;
 #endif
+  // What a run asks of its ranks: one process, or those of mpirun's job.
+  latdem::io::Ranks& ranks = run_ranks;
   CLI::App app{"latdem: lattice discrete element method for 2D elastodynamics and brittle fracture"};
   app.set_version_flag("--version", std::string("latdem ") + LATDEM_VERSION);
   app.require_subcommand(1);
@@ -541,55 +499,11 @@ int main(int argc, char** argv) {
       spec = latdem::io::load_case(case_file, overrides);
       if (!out_dir.empty()) spec.output_dir = out_dir;
     }
-#ifdef LATDEM_WITH_MPI
     // Over MPI ranks each builds only its window of the lattice where the case allows it.
-    const bool windowed = session.size() > 1 && !check->parsed() && !latdem::io::window_build_refusal(spec);
-    latdem::io::BuiltCase built =
-        windowed ? latdem::io::build_case_window(spec, world_reductions(session.rank(), session.size()))
-                 : latdem::io::build_case(spec);
-#else
-    latdem::io::BuiltCase built = latdem::io::build_case(spec);
-#endif
+    latdem::io::BuiltCase built = check->parsed() ? latdem::io::build_case(spec) : ranks.build(spec);
     if (resuming) {
       try {
-        if (!built.window) {
-          loaded = latdem::io::load_newest_checkpoint(resume_dir, resolved_hash);
-        } else {
-#ifdef LATDEM_WITH_MPI
-          // Each rank reads its window's particles alone; the ranks agree on
-          // the checkpoint (one may find a piece the others do not read damaged).
-          latdem::io::CheckpointReading reading{
-              {built.window->node_begin, built.window->node_begin + built.setup.model.node_count()},
-              built.window->springs};
-          const auto over = world_reductions(session.rank(), session.size());
-          std::vector<std::string> passed_over;  // by the rank that went furthest back
-          for (;;) {
-            // A rank that finds no usable checkpoint: every rank gives its reason.
-            latdem::io::agreed_over_ranks(over, [&] {
-              try {
-                loaded = latdem::io::load_newest_checkpoint(resume_dir, resolved_hash, reading);
-              } catch (const std::runtime_error& e) {
-                throw latdem::io::CaseError(resume_dir, "", e.what());
-              }
-            });
-            const auto steps = static_cast<std::uint64_t>(loaded->checkpoint.simulation.steps);
-            const std::uint64_t oldest = over.min(steps);
-            if (session.all(steps == oldest)) {
-              if (!passed_over.empty()) loaded->skipped = passed_over;
-              break;
-            }
-            // Every rank then says what the rank that went furthest back passed over, and why.
-            const auto root = static_cast<int>(over.min(steps == oldest ? static_cast<std::uint64_t>(session.rank())
-                                                                        : static_cast<std::uint64_t>(session.size())));
-            std::string why;
-            for (const auto& line : loaded->skipped) why += line + "\n";
-            why = over.broadcast(why, root);
-            for (std::size_t at = 0, next; (next = why.find('\n', at)) != std::string::npos; at = next + 1)
-              passed_over.push_back(why.substr(at, next - at));
-            reading.newest_step = static_cast<std::int64_t>(oldest);
-          }
-#endif
-        }
+        loaded = ranks.load_checkpoint(resume_dir, resolved_hash, built);
       } catch (const latdem::io::CaseError&) {
         throw;  // the ranks' agreed refusal, already naming the folder
       } catch (const std::runtime_error& e) {
@@ -610,8 +524,8 @@ int main(int argc, char** argv) {
       // How many MPI ranks the case can take: one a band at most (docs/parallel.md).
       if (!quiet) {
         const auto refusal = latdem::distributed_step_refusal(built.setup);
-        const std::size_t bands =
-            built.setup.internal_forces ? fem_partition(spec, built).bands() : built.setup.model.schedule.bands();
+        const std::size_t bands = built.setup.internal_forces ? latdem::io::fem_partition(spec, built).bands()
+                                                              : built.setup.model.schedule.bands();
         setup += refusal
                      ? fmt::format("ranks       one process: {}\n", *refusal)
                      : fmt::format("ranks       up to {} over MPI (a band each; lattice.bands asks for more)\n", bands);
@@ -632,74 +546,10 @@ int main(int argc, char** argv) {
     }
 
     latdem::io::RunOptions options;
-#ifdef LATDEM_WITH_MPI
-    std::shared_ptr<latdem::mpi::MpiDomain> mpi_domain;
-    if (session.size() > 1) {
-      const std::string where = "mpirun -np " + std::to_string(session.size());
-      if (const auto refusal = latdem::distributed_step_refusal(built.setup))
-        throw latdem::io::CaseError(where, "", *refusal);
-      std::vector<latdem::NodeId> probes;
-      for (const auto& p : built.probes) probes.push_back(p.node);
-      std::shared_ptr<latdem::mpi::MpiDomain> domain;
-      try {
-        if (built.setup.internal_forces) {
-          // The FEM: its elements are the lattice's triangles, in slabs of the lattice's bands.
-          domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, fem_partition(spec, built),
-                                                            built.lattice.triangle_nodes, probes);
-        } else if (built.window) {
-          domain =
-              std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, built.setup.model, built.window->whole_schedule,
-                                                       built.window->node_begin, probes, built.window->springs);
-        } else {
-          domain = std::make_shared<latdem::mpi::MpiDomain>(MPI_COMM_WORLD, built.setup.model, probes);
-        }
-      } catch (const std::invalid_argument& e) {
-        throw latdem::io::CaseError(where, "", e.what());
-      }
-      // Too few particles a rank: each step's halo exchange then costs more than the
-      // rank's share of the work (a 1148-particle plate: 5.3 s on 2 ranks, 1.2 s on one).
-      if (built.counts.nodes < kLeastParticlesPerRank * static_cast<std::uint64_t>(session.size()))
-        built.notices.push_back(fmt::format(
-            "this case of {} particles will likely run slower on {} ranks than on one process: each rank steps "
-            "about {} particles, and below about {} a rank the halo exchange of every step costs more than the "
-            "work it shares (docs/parallel.md); run it without mpirun, or use --threads",
-            built.counts.nodes, session.size(), built.counts.nodes / static_cast<std::uint64_t>(session.size()),
-            kLeastParticlesPerRank));
-      // What each rank holds: its window, or the whole lattice (and why).
-      std::uint64_t most = built.setup.model.node_count();
-      MPI_Allreduce(MPI_IN_PLACE, &most, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
-      if (!quiet) {
-        setup += fmt::format("mpi         {}\n", domain->describe(built.setup.walls.size()));
-        const auto why = latdem::io::window_build_refusal(spec);
-        setup += built.window ? fmt::format("memory      each rank holds its window: at most {} of the {} particles\n",
-                                            most, built.counts.nodes)
-                              : fmt::format(
-                                    "memory      each rank holds the whole lattice ({} particles): "
-                                    "windows do not take {} yet\n",
-                                    built.counts.nodes, why ? *why : std::string("this case"));
-      }
-      options.domain = domain;
-      mpi_domain = domain;
-      options.writes_files = session.rank() == 0;
-      options.agree = [](bool mine) { return session.agree(mine); };
-      quiet = quiet || session.rank() != 0;
-    }
-    // Rank 0 prepares the folder; every rank learns whether it could.
-    std::optional<latdem::io::CaseError> unprepared;
-    if (!resuming && session.rank() == 0) {
-      try {
-        latdem::io::prepare_output_dir(spec.output_dir);
-      } catch (const latdem::io::CaseError& e) {
-        unprepared = e;
-      }
-    }
-    if (!session.all(!unprepared)) {
-      if (unprepared) throw *unprepared;
-      return kExitBadInput;
-    }
-#else
-    if (!resuming) latdem::io::prepare_output_dir(spec.output_dir);
-#endif
+    const std::string ranks_text = ranks.distribute(spec, built, options);
+    if (!quiet) setup += ranks_text;
+    quiet = quiet || g_rank != 0;
+    if (!resuming) ranks.prepare_output_dir(spec.output_dir);
     if (!quiet) {
       setup += fmt::format("output      {}\n", spec.output_dir.string());
       if (loaded) {
@@ -719,12 +569,8 @@ int main(int argc, char** argv) {
     options.resume = loaded ? &loaded->checkpoint : nullptr;
     options.stop_requested = &g_stop_requested;
     const auto summary = latdem::io::run_case(spec, std::move(built), options);
-#ifdef LATDEM_WITH_MPI
-    if (mpi_domain) {
-      const std::string times = mpi_domain->time_report(summary["wall_time_s"].get<double>());  // on every rank
-      if (!quiet) print_block(stdout, times + "\n");
-    }
-#endif
+    const std::string times = ranks.time_report(summary);  // on every rank
+    if (!quiet && !times.empty()) print_block(stdout, times + "\n");
     if (summary["status"] == "interrupted") {
       print_block(stdout,
                   fmt::format("{}interrupted at step {} by a signal; checkpoint written: latdem run --resume '{}'\n",

@@ -5,6 +5,8 @@ add_library(latdem_io
   case_schema.cpp
   case_loader.cpp
   case_setup.cpp
+  fem_partition.cpp
+  ranks.cpp
   plausibility.cpp
   case_description.cpp
   resolved_case.cpp

@@ -20,10 +20,10 @@ namespace {
 constexpr double kFractureEndFraction = 0.05;
 }  // namespace
 
-FractureRecorder::SpringPlace FractureRecorder::place(const Simulation& sim, std::uint64_t spring) const {
-  if (window_plate_) {
-    const HexSpringEnds ends = window_plate_->spring_ends(spring);
-    return {ends.i, ends.j, 0.5 * (window_plate_->node_position(ends.i) + window_plate_->node_position(ends.j))};
+SpringPlace spring_place(const Simulation& sim, const HexPlate* window_plate, std::uint64_t spring) {
+  if (window_plate != nullptr) {
+    const HexSpringEnds ends = window_plate->spring_ends(spring);
+    return {ends.i, ends.j, 0.5 * (window_plate->node_position(ends.i) + window_plate->node_position(ends.j))};
   }
   const LatticeModel& m = sim.model();
   const auto e = static_cast<SpringId>(spring);

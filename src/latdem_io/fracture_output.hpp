@@ -13,6 +13,15 @@
 
 namespace latdem::io {
 
+/// Whole spring e's ends and midpoint, the model's (X_i + X_j) / 2 to the bit.
+struct SpringPlace {
+  std::uint64_t i = 0, j = 0;
+  Vec2 midpoint{};
+};
+/// `window_plate`: the plate where `sim` holds a window of it alone (an MPI
+/// rank's), whose springs are named by the whole plate's ids; null: `sim`'s own.
+[[nodiscard]] SpringPlace spring_place(const Simulation& sim, const HexPlate* window_plate, std::uint64_t spring);
+
 class FractureRecorder {
  public:
   /// `effective_area`: A_eff of Eq. 27, to turn spring forces into stresses.
@@ -51,12 +60,9 @@ class FractureRecorder {
     double peak_time = 0.0;
     double fell_below_at = -1.0;  ///< first time after the peak with |R| < 5 % of it; -1: not yet
   };
-  /// Whole spring e's ends and midpoint, the model's (X_i + X_j) / 2 to the bit.
-  struct SpringPlace {
-    std::uint64_t i = 0, j = 0;
-    Vec2 midpoint{};
-  };
-  [[nodiscard]] SpringPlace place(const Simulation& sim, std::uint64_t spring) const;
+  [[nodiscard]] SpringPlace place(const Simulation& sim, std::uint64_t spring) const {
+    return spring_place(sim, window_plate_ ? &*window_plate_ : nullptr, spring);
+  }
 
   std::optional<HexPlate> window_plate_;
   std::FILE* breaks_ = nullptr;

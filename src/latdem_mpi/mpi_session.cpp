@@ -14,17 +14,30 @@ bool launched_by_mpi() {
 }
 
 Session::Session(int& argc, char**& argv) {
+  start(&argc, &argv);
+}
+
+Session::Session() {
+  start(nullptr, nullptr);
+}
+
+void Session::start(int* argc, char*** argv) {
   if (!launched_by_mpi()) return;
-  // The step's OpenMP threads leave the messages to the main thread.
-  int provided = 0;
-  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (initialised == 0) {
+    // The step's OpenMP threads leave the messages to the main thread.
+    int provided = 0;
+    MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+    owned_ = true;
+  }
   active_ = true;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
 }
 
 Session::~Session() {
-  if (active_) MPI_Finalize();
+  if (owned_) MPI_Finalize();
 }
 
 bool Session::agree(bool mine) const {

@@ -1,12 +1,15 @@
 #pragma once
-// MPI for the command line: initialised only in a process that mpirun (or
-// another MPI launcher) started, so that `latdem run` alone starts as fast
-// as ever; finalised at the end.
+// MPI for the command line and the Python module: initialised only in a
+// process that mpirun (or another MPI launcher) started, so that `latdem run`
+// alone starts as fast as ever; finalised at the end.
 namespace latdem::mpi {
 
 class Session {
  public:
   Session(int& argc, char**& argv);
+  /// Without the command line (the Python module): MPI that another library
+  /// (mpi4py) initialised is used as it is, and left to it to finalise.
+  Session();
   ~Session();
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
@@ -23,7 +26,10 @@ class Session {
   [[noreturn]] void abort(int status) const;
 
  private:
+  void start(int* argc, char*** argv);
+
   bool active_ = false;
+  bool owned_ = false;  ///< initialised here, so finalised here
   int rank_ = 0, size_ = 1;
 };
 

@@ -622,3 +622,50 @@ def test_windows_take_node_sets_on_the_boundary_bitwise(tmp_path):
     done = latdem(["run", case, "--out", tmp_path / "np3", *sets(FRACTURE_REDUCED)], ranks=3)
     assert "each rank holds its window" in memory_line(done.stdout)
     same_results(serial, tmp_path / "np3")
+
+
+# The Python module beside the binary (build/python), and a script that runs a case with it to the end.
+PYTHON_MODULE_DIR = Path(os.environ.get("LATDEM_PYTHON_DIR", Path(LATDEM).resolve().parents[1] / "python"))
+PYTHON_RUN = """
+import json, sys
+import latdem
+case, out, overrides = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
+sim = latdem.load_case(case, overrides).build(out=out)
+sim.run()
+breaks = [(b.time, b.spring, b.node_i, b.node_j, b.x, b.y, b.force, b.energy) for b in sim.breaks]
+with open(f"{out}.rank-{latdem.rank()}.json", "w") as f:
+    json.dump({"ranks": latdem.ranks(), "summary": sim.summary(), "breaks": breaks}, f)
+"""
+
+
+@pytest.mark.parametrize("case, overrides", [(PLATE, ["time.steps=3000", "output.snapshot_interval=2e-5"]),
+                                             (FRACTURE, FRACTURE_REDUCED)], ids=["elastic", "fracture"])
+@pytest.mark.parametrize("ranks", [2, 3])
+def test_a_case_run_from_python_under_mpirun_is_bitwise_the_serial_run(tmp_path, case, overrides, ranks):
+    if not any(PYTHON_MODULE_DIR.glob("latdem*.so")):
+        pytest.skip(f"no Python module in {PYTHON_MODULE_DIR}")
+    serial, parallel = tmp_path / "serial", tmp_path / f"python-np{ranks}"
+    latdem(["run", case, "-q", "--out", serial, *sets(overrides)])
+    script = tmp_path / "run.py"
+    script.write_text(PYTHON_RUN)
+    env = {**ENV, "PYTHONPATH": os.pathsep.join([str(PYTHON_MODULE_DIR), os.environ.get("PYTHONPATH", "")])}
+    command = ["mpirun", "-np", str(ranks), "/usr/bin/python3", str(script), str(case), str(parallel),
+               json.dumps(overrides)]
+    done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, f"{command} exited {done.returncode}:\n{done.stdout}\n{done.stderr}"
+    # Rank 0 wrote the serial run's folder, each rank its own piece of every snapshot.
+    same_results(serial, parallel)
+    assert len(list((parallel / "vtu").glob("particles_000001_p*.vtu"))) == ranks
+    # Every rank returns the summary rank 0 wrote, and the whole run's breaks, as breaks.csv has them.
+    drop = ("wall_time_s", "particle_steps_per_second")
+    written = {k: v for k, v in json.loads((parallel / "summary.json").read_text()).items() if k not in drop}
+    assert written["ranks"] == ranks
+    breaks = serial / "breaks.csv"  # none without fracture
+    rows = [[float(x) for x in r.split(",")] for r in breaks.read_text().splitlines()[1:]] if breaks.exists() else []
+    for rank in range(ranks):
+        got = json.loads(Path(f"{parallel}.rank-{rank}.json").read_text())
+        assert got["ranks"] == ranks
+        assert {k: v for k, v in got["summary"].items() if k not in drop} == written, rank
+        assert [[float(x) for x in b] for b in got["breaks"]] == rows, rank
+    if case == FRACTURE:
+        assert len(rows) > 500

@@ -1,0 +1,19 @@
+#include "py_ranks.hpp"
+
+#ifdef LATDEM_WITH_MPI
+#include "latdem_mpi/distributed_run.hpp"
+#include "latdem_mpi/mpi_session.hpp"
+#endif
+
+namespace latdem::python {
+
+std::unique_ptr<io::Ranks> run_ranks() {
+#ifdef LATDEM_WITH_MPI
+  // Finalised by its destructor at exit, after Python has let go of every run.
+  static const mpi::Session session;
+  if (session.active()) return std::make_unique<mpi::DistributedRun>(session);
+#endif
+  return std::make_unique<io::Ranks>();
+}
+
+}  // namespace latdem::python
