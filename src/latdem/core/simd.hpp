@@ -7,6 +7,8 @@
 // store, and the shuffles, not the arithmetic, would bound the loop.
 #include <cstring>
 
+#include "latdem/core/lanes.hpp"
+
 namespace latdem::simd {
 
 /// Four Vec2: x0 y0 x1 y1 x2 y2 x3 y3.
@@ -107,3 +109,16 @@ using m8 = long long __attribute__((vector_size(64)));
 }
 
 }  // namespace latdem::simd
+
+namespace latdem::lanes {
+
+/// The laws' primitives eight lanes at a time (lanes.hpp). at_least is the
+/// sign bit of a - b, which is +0 exactly when a == b and never rounds to
+/// zero otherwise: a >= b in every lane, without a vector comparison.
+template <>
+struct Lanes<simd::v8> {
+  [[gnu::always_inline]] static simd::v8 positive_part(simd::v8 x) { return simd::positive_part(x); }
+  [[gnu::always_inline]] static simd::m8 at_least(simd::v8 a, simd::v8 b) { return simd::nonnegative(a - b); }
+};
+
+}  // namespace latdem::lanes

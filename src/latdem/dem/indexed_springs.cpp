@@ -254,14 +254,14 @@ template <Kinematics kKinematics>
       const v8 ha = simd::pair_sums(Ra * du_a), hb = simd::pair_sums(Rb * du_b);  // n0 . du
       const v8 ka = simd::pairs(simd::load4(K + k)), kb = simd::pairs(simd::load4(K + k + 4));
       simd::store(h + k, simd::evens(ha, hb));
-      simd::store(ax + k, simd::evens(ka * ha, kb * hb));
+      simd::store(ax + k, simd::evens(LinearSpring<v8>{ka}.force(ha), LinearSpring<v8>{kb}.force(hb)));
     } else {
       const v8 da = Ra + du_a, db = Rb + du_b;  // L n0 + du
       const v8 len = simd::sqrt(simd::evens(simd::pair_sums(da * da), simd::pair_sums(db * db)));
       const v8 inv = 1.0 / len;
       const v8 H = len - simd::load(L + k);
       simd::store(h + k, H);
-      simd::store(ax + k, simd::load(K + k) * H);
+      simd::store(ax + k, LinearSpring<v8>{simd::load(K + k)}.force(H));
       simd::store(dir + 2 * k, simd::low_pairs(inv) * da);
       simd::store(dir + 2 * k + 8, simd::high_pairs(inv) * db);
     }
@@ -272,14 +272,14 @@ template <Kinematics kKinematics>
     if constexpr (kKinematics == Kinematics::small) {
       const double H = R[2 * k] * dux + R[2 * k + 1] * duy;
       h[k] = H;
-      ax[k] = K[k] * H;
+      ax[k] = LinearSpring{K[k]}.force(H);
     } else {
       const double dx = R[2 * k] + dux, dy = R[2 * k + 1] + duy;
       const double len = std::sqrt(dx * dx + dy * dy);
       const double inv = 1.0 / len;
       const double H = len - L[k];
       h[k] = H;
-      ax[k] = K[k] * H;
+      ax[k] = LinearSpring{K[k]}.force(H);
       dir[2 * k] = inv * dx;
       dir[2 * k + 1] = inv * dy;
     }
@@ -307,10 +307,7 @@ template <Kinematics kKinematics>
   if (R.drift_velocity.empty()) {
     energy = LinearSpring{K}.energy(h);
   } else {
-    // Its elongation one step back comes from undoing the last drift, u - dt v.
-    const NodeId i = S.node_i[slot], j = S.node_j[slot];
-    const std::span<const Vec2> v = R.drift_velocity;
-    const Vec2 du_before = (u[j] - R.dt * v[j]) - (u[i] - R.dt * v[i]);
+    const Vec2 du_before = end_difference_before_drift(u, R.drift_velocity, R.dt, S.node_i[slot], S.node_j[slot]);
     energy = released_energy(K, elongation<kKinematics>(S, slot, du_before), h);
   }
   R.broken_slot[slot] = 1;
@@ -331,7 +328,7 @@ template <Kinematics kKinematics>
   {
     const std::uint8_t* __restrict b = R.broken_slot.data() + s0;
     for (std::ptrdiff_t k = 0; k < n; ++k) {
-      breaking |= static_cast<int>(b[k] == 0) & static_cast<int>(ax[k] >= cap[k]);
+      breaking |= static_cast<int>(b[k] == 0) & static_cast<int>(TensileRupture{cap[k]}.breaks(ax[k]));
       broken |= b[k];
     }
   }
@@ -344,7 +341,8 @@ template <Kinematics kKinematics>
   }
   if ((breaking | broken) != 0) {
     const std::uint8_t* __restrict b = R.broken_slot.data() + s0;
-    for (std::ptrdiff_t k = 0; k < n; ++k) ax[k] = b[k] != 0 && !(h[k] <= 0.0) ? 0.0 : ax[k];
+    const double* __restrict K = S.stiffness.data() + s0;
+    for (std::ptrdiff_t k = 0; k < n; ++k) ax[k] = RupturedSpring{K[k], static_cast<double>(b[k])}.force(h[k]);
   }
 }
 
@@ -356,12 +354,10 @@ template <bool kRupture>
   double energy = 0.0;
   for (std::size_t k = 0; k < s1 - s0; ++k) {
     if constexpr (kRupture) {
-      if (R->broken_slot[s0 + k] != 0) {
-        energy += recontact_energy(K[k], h[k]);
-        continue;
-      }
+      energy += RupturedSpring{K[k], static_cast<double>(R->broken_slot[s0 + k])}.energy(h[k]);
+    } else {
+      energy += LinearSpring{K[k]}.energy(h[k]);
     }
-    energy += LinearSpring{K[k]}.energy(h[k]);
   }
   return energy;
 }

@@ -41,15 +41,15 @@ struct SpringEvaluation {
   double energy;
 };
 
-/// The spring's law in its state: intact, a linear normal (and shear) spring;
-/// broken, contact in compression only.
+/// The spring's law in its state (spring_laws.hpp, tensile_rupture.hpp):
+/// intact, a linear normal (and shear) spring; broken, contact in
+/// compression only.
 template <bool kShear>
 inline SpringEvaluation evaluate(const SpringArrays& s, std::size_t e, const SpringDeformation& d, bool broken) {
-  const double K = s.stiffness_normal[e];
-  if (broken) return {recontact_force(K, d.h) * d.normal, recontact_energy(K, d.h)};
-  const LinearSpring normal{K};
+  const double b = broken ? 1.0 : 0.0;
+  const RupturedSpring normal{s.stiffness_normal[e], b};
   if constexpr (kShear) {
-    const LinearSpring shear{s.stiffness_shear[e]};
+    const RupturedShear shear{s.stiffness_shear[e], b};
     return {normal.force(d.h) * d.normal + shear.force(d.g) * d.tangent, normal.energy(d.h) + shear.energy(d.g)};
   } else {
     return {normal.force(d.h) * d.normal, normal.energy(d.h)};
@@ -62,9 +62,8 @@ template <Kinematics kKinematics, bool kShear>
 SpringDeformation deformation_before(const SpringArrays& s, std::size_t e, const SpringDeformation& now,
                                      std::span<const Vec2> u, const RuptureState& r) {
   if (r.drift_velocity.empty()) return now;
-  const NodeId i = s.node_i[e], j = s.node_j[e];
-  const Vec2 du_before = (u[j] - r.dt * r.drift_velocity[j]) - (u[i] - r.dt * r.drift_velocity[i]);
-  return deformation<kKinematics, kShear>(s, e, du_before);
+  return deformation<kKinematics, kShear>(
+      s, e, end_difference_before_drift(u.data(), r.drift_velocity, r.dt, s.node_i[e], s.node_j[e]));
 }
 
 /// Energy spring e takes with it as it breaks (see released_energy).
@@ -133,7 +132,7 @@ double force_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2
       broken = true;
     } else if constexpr (kRupture) {
       broken = rupture->broken[e] != 0;
-      const double tension = s.stiffness_normal[e] * d.h;
+      const double tension = LinearSpring{s.stiffness_normal[e]}.force(d.h);
       if (!broken && TensileRupture{rupture->capacity[e]}.breaks(tension)) {
         // Decided on the positions of this step, before the force is applied.
         rupture->broken[e] = 1;

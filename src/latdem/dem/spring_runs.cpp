@@ -10,6 +10,7 @@
 #include "latdem/core/simd.hpp"
 #include "latdem/core/vector_versions.hpp"
 #include "latdem/dem/lattice_model.hpp"
+#include "latdem/springs/spring_laws.hpp"
 
 // Each pass below exists in vector versions (vector_versions.hpp); this file
 // is built with -fno-math-errno too, so that sqrt vectorises. Every version
@@ -134,12 +135,10 @@ void record_break(const SpringRuns& R, std::size_t run_index, const SpringRun& r
   const NodeId i = run.first_i + static_cast<NodeId>(k), j = i + run.offset;
   double energy = 0.0;
   if (rupture.drift_velocity.empty()) {
-    energy = 0.5 * K * h * h;
-    if constexpr (kShear) energy += 0.5 * R.stiffness_shear[slot] * g * g;
+    energy = LinearSpring{K}.energy(h);
+    if constexpr (kShear) energy += LinearSpring{R.stiffness_shear[slot]}.energy(g);
   } else {
-    // Its elongation one step back comes from undoing the last drift, u - dt v.
-    const std::span<const Vec2> v = rupture.drift_velocity;
-    const Vec2 du_before = (u[j] - rupture.dt * v[j]) - (u[i] - rupture.dt * v[i]);
+    const Vec2 du_before = end_difference_before_drift(u, rupture.drift_velocity, rupture.dt, i, j);
     energy = released_energy(K, central_deformation<kKinematics>(run, du_before.x, du_before.y).h, h);
     if constexpr (kShear) {
       energy += released_energy(R.stiffness_shear[slot], dot(perpendicular(run.rest_direction), du_before), g);
@@ -155,8 +154,9 @@ void record_break(const SpringRuns& R, std::size_t run_index, const SpringRun& r
 template <Kinematics kKinematics>
 inline Vec2 scalar_force(const SpringRun& run, double K, double dux, double duy, double& energy, bool want_energy) {
   const CentralDeformation d = central_deformation<kKinematics>(run, dux, duy);
-  if (want_energy) energy += 0.5 * K * d.h * d.h;
-  return central_force(K * d.h, d);
+  const LinearSpring law{K};
+  if (want_energy) energy += law.energy(d.h);
+  return central_force(law.force(d.h), d);
 }
 
 /// scalar_force for a spring that can break (slot `first_slot + s` of run).
@@ -170,9 +170,9 @@ inline Vec2 scalar_force_with_rupture(const SpringRuns& R, std::size_t run_index
   if (a.rupture->broken_slot[slot] == 0.0 && TensileRupture{R.capacity[slot]}.breaks(K * d.h)) {
     record_break<kKinematics, false>(R, run_index, run, s, d.h, 0.0, a.u, *a.rupture);
   }
-  const bool slack = a.rupture->broken_slot[slot] != 0.0 && d.h > 0.0;
-  if (want_energy && !slack) energy += 0.5 * K * d.h * d.h;
-  return central_force(slack ? 0.0 : K * d.h, d);
+  const RupturedSpring law{K, a.rupture->broken_slot[slot]};
+  if (want_energy) energy += law.energy(d.h);
+  return central_force(law.force(d.h), d);
 }
 
 /// The pass of central springs (no shear), eight
@@ -208,11 +208,12 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
       const v8 du_b = simd::load(ui + 2 * s + 8 + off) - simd::load(ui + 2 * s + 8);
       const v8 ka = simd::pairs(simd::load4(K + s)), kb = simd::pairs(simd::load4(K + s + 4));
       v8 ha, hb, Ea, Eb;  // elongations; unit directions (finite kinematics)
+      const LinearSpring<v8> intact_a{ka}, intact_b{kb};
       if constexpr (kKinematics == Kinematics::small) {
         ha = simd::pair_sums(N * du_a);
         hb = simd::pair_sums(N * du_b);
-        Fa = (ka * ha) * N;
-        Fb = (kb * hb) * N;
+        Fa = intact_a.force(ha) * N;
+        Fb = intact_b.force(hb) * N;
       } else {
         const v8 da = D0 + du_a, db = D0 + du_b;
         const v8 len = simd::sqrt(simd::evens(simd::pair_sums(da * da), simd::pair_sums(db * db)));
@@ -221,8 +222,8 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
         hb = simd::high_pairs(len) - Lv;
         Ea = simd::low_pairs(inv) * da;
         Eb = simd::high_pairs(inv) * db;
-        Fa = (ka * ha) * Ea;
-        Fb = (kb * hb) * Eb;
+        Fa = intact_a.force(ha) * Ea;
+        Fb = intact_b.force(hb) * Eb;
       }
       if constexpr (kRupture) {
         // Breaks are rare: the vector loop marks the springs that may break
@@ -233,24 +234,21 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
         const std::size_t slot = run.first_slot + static_cast<std::size_t>(s);
         const double* cap = R.capacity.data() + slot;
         const v8 capacity = simd::load(cap);
+        const TensileRupture<v8> rupture_a{simd::low_pairs(capacity)}, rupture_b{simd::high_pairs(capacity)};
         if (!run_has_broken) {
-          // All eight intact: tension minus capacity >= 0 exactly when one breaks.
-          breaking |= simd::nonnegative(ka * ha - simd::low_pairs(capacity)) |
-                      simd::nonnegative(kb * hb - simd::high_pairs(capacity));
-          if constexpr (kEnergy) energy8 += (0.5 * ka) * ha * ha + (0.5 * kb) * hb * hb;
+          // All eight intact.
+          breaking |= rupture_a.breaks(intact_a.force(ha)) | rupture_b.breaks(intact_b.force(hb));
+          if constexpr (kEnergy) energy8 += intact_a.energy(ha) + intact_b.energy(hb);
           return;
         }
         const v8 broken = simd::load(a.rupture->broken_slot.data() + slot);
-        // An intact spring breaks when its tension minus capacity is >= 0.
-        breaking |=
-            (simd::nonnegative(ka * ha - simd::low_pairs(capacity)) & simd::zero_lanes(simd::low_pairs(broken))) |
-            (simd::nonnegative(kb * hb - simd::high_pairs(capacity)) & simd::zero_lanes(simd::high_pairs(broken)));
-        // A broken spring (1.0 in `broken`) pushes back in compression only
-        // (re-contact): its normal force K h - K max(h, 0) is K min(h, 0),
-        // exactly; an intact one's, K h - 0.
         const v8 broken_a = simd::low_pairs(broken), broken_b = simd::high_pairs(broken);
-        const v8 stretch_a = simd::positive_part(ha), stretch_b = simd::positive_part(hb);
-        const v8 force_a = ka * ha - broken_a * (ka * stretch_a), force_b = kb * hb - broken_b * (kb * stretch_b);
+        // An intact spring (0.0 in `broken`) breaks.
+        breaking |= (rupture_a.breaks(intact_a.force(ha)) & simd::zero_lanes(broken_a)) |
+                    (rupture_b.breaks(intact_b.force(hb)) & simd::zero_lanes(broken_b));
+        // A broken one (1.0) pushes back in compression only: re-contact.
+        const RupturedSpring<v8> law_a{ka, broken_a}, law_b{kb, broken_b};
+        const v8 force_a = law_a.force(ha), force_b = law_b.force(hb);
         if constexpr (kKinematics == Kinematics::small) {
           Fa = force_a * N;
           Fb = force_b * N;
@@ -258,12 +256,9 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
           Fa = force_a * Ea;
           Fb = force_b * Eb;
         }
-        if constexpr (kEnergy) {
-          energy8 += ((0.5 * ka) * ha * ha - broken_a * ((0.5 * ka) * stretch_a * stretch_a)) +
-                     ((0.5 * kb) * hb * hb - broken_b * ((0.5 * kb) * stretch_b * stretch_b));
-        }
+        if constexpr (kEnergy) energy8 += law_a.energy(ha) + law_b.energy(hb);
       } else if constexpr (kEnergy) {
-        energy8 += (0.5 * ka) * ha * ha + (0.5 * kb) * hb * hb;
+        energy8 += intact_a.energy(ha) + intact_b.energy(hb);
       }
     };
     // After the vector loop over springs [0, end): break the springs whose
@@ -280,8 +275,9 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
           const CentralDeformation d =
               central_deformation<kKinematics>(run, ui[2 * k + off] - ui[2 * k], ui[2 * k + off + 1] - ui[2 * k + 1]);
           const double h = d.h;
-          if (!TensileRupture{cap[k]}.breaks(K[k] * h)) continue;
-          const Vec2 F = central_force(K[k] * h, d);
+          const LinearSpring intact{K[k]};
+          if (!TensileRupture{cap[k]}.breaks(intact.force(h))) continue;
+          const Vec2 F = central_force(intact.force(h), d);
           record_break<kKinematics, false>(R, r, run, k, h, 0.0, a.u, *a.rupture);
           if (a.add_i) {
             fi[2 * k] -= F.x;
@@ -291,7 +287,7 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
             fi[2 * k + off] += F.x;
             fi[2 * k + off + 1] += F.y;
           }
-          if constexpr (kEnergy) energy -= 0.5 * K[k] * h * h;
+          if constexpr (kEnergy) energy -= intact.energy(h);
         }
       }
     };
@@ -396,7 +392,7 @@ template <bool kRupture, bool kEnergy>
         const double* __restrict b = a.rupture->broken_slot.data() + slot0;
         int any = 0;
         for (std::ptrdiff_t s = 0; s < n; ++s)
-          any |= static_cast<int>(b[s] == 0) & static_cast<int>(K[s] * H[s] >= cap[s]);
+          any |= static_cast<int>(b[s] == 0) & static_cast<int>(TensileRupture{cap[s]}.breaks(K[s] * H[s]));
         if (any != 0) {
           for (std::ptrdiff_t s = 0; s < n; ++s) {
             if (b[s] == 0 && TensileRupture{cap[s]}.breaks(K[s] * H[s])) {
@@ -412,11 +408,13 @@ template <bool kRupture, bool kEnergy>
       // dependence from each spring to the next.
       Vec2* __restrict fi = a.f + run.first_i + c0;
       for (std::ptrdiff_t s = 0; s < n; ++s) {
-        double normal_force = K[s] * H[s];
-        double shear_force = Ks[s] * G[s];
+        double normal_force, shear_force;
         if constexpr (kRupture) {
-          normal_force = broken[s] != 0.0 && H[s] > 0.0 ? 0.0 : normal_force;
-          shear_force = broken[s] != 0.0 ? 0.0 : shear_force;
+          normal_force = RupturedSpring{K[s], broken[s]}.force(H[s]);
+          shear_force = RupturedShear{Ks[s], broken[s]}.force(G[s]);
+        } else {
+          normal_force = LinearSpring{K[s]}.force(H[s]);
+          shear_force = LinearSpring{Ks[s]}.force(G[s]);
         }
         Fx[s] = normal_force * n0.x + shear_force * t0.x;
         Fy[s] = normal_force * n0.y + shear_force * t0.y;
@@ -425,10 +423,10 @@ template <bool kRupture, bool kEnergy>
       }
       if constexpr (kEnergy) {
         for (std::ptrdiff_t s = 0; s < n; ++s) {
-          if (kRupture && broken[s] != 0.0) {
-            energy += recontact_energy(K[s], H[s]);
+          if constexpr (kRupture) {
+            energy += RupturedSpring{K[s], broken[s]}.energy(H[s]) + RupturedShear{Ks[s], broken[s]}.energy(G[s]);
           } else {
-            energy += 0.5 * K[s] * H[s] * H[s] + 0.5 * Ks[s] * G[s] * G[s];
+            energy += LinearSpring{K[s]}.energy(H[s]) + LinearSpring{Ks[s]}.energy(G[s]);
           }
         }
       }

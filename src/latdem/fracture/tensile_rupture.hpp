@@ -8,22 +8,54 @@
 
 #include <span>
 #include <vector>
+
+#include "latdem/core/ids.hpp"
+#include "latdem/core/lanes.hpp"
 #include "latdem/core/vec2.hpp"
+#include "latdem/springs/spring_laws.hpp"
 
 namespace latdem {
 
+/// Whether a spring breaks: its tensile force has reached its capacity
+/// (over T = double or simd::v8, core/lanes.hpp: a bool or a lane mask).
+template <class T>
 struct TensileRupture {
-  double capacity;  ///< R, N
-  [[nodiscard]] constexpr bool breaks(double tensile_force) const { return tensile_force >= capacity; }
+  T capacity;  ///< R, N
+  [[nodiscard]] constexpr auto breaks(T tensile_force) const { return lanes::at_least(tensile_force, capacity); }
 };
+template <class T>
+TensileRupture(T) -> TensileRupture<T>;
 
-/// A broken spring's normal force for elongation h: K h in compression, 0 in tension.
-constexpr double recontact_force(double stiffness, double h) {
-  return h <= 0.0 ? stiffness * h : 0.0;
-}
-constexpr double recontact_energy(double stiffness, double h) {
-  return h <= 0.0 ? 0.5 * stiffness * h * h : 0.0;
-}
+/// A spring's normal law across rupture: intact (broken = 0), K h; broken
+/// (broken = 1), re-contact, K h in compression and nothing in tension,
+/// written as K h - broken K max(h, 0), exact in both states, so that eight
+/// springs of either state share one expression (core/lanes.hpp).
+template <class T>
+struct RupturedSpring {
+  T stiffness;  ///< K, N/m
+  T broken;     ///< 0 intact, 1 broken
+  [[nodiscard]] constexpr T force(T h) const { return stiffness * h - broken * (stiffness * lanes::positive_part(h)); }
+  [[nodiscard]] constexpr T energy(T h) const {
+    const T stretch = lanes::positive_part(h);
+    return LinearSpring<T>{stiffness}.energy(h) - broken * ((0.5 * stiffness) * stretch * stretch);
+  }
+};
+template <class T>
+RupturedSpring(T, T) -> RupturedSpring<T>;
+
+/// A shear spring across rupture: K_s g intact, nothing once its element broke.
+template <class T>
+struct RupturedShear {
+  T stiffness;  ///< K_s, N/m
+  T broken;     ///< 0 intact, 1 broken
+  [[nodiscard]] constexpr T force(T g) const { return stiffness * g - broken * (stiffness * g); }
+  [[nodiscard]] constexpr T energy(T g) const {
+    const LinearSpring<T> intact{stiffness};
+    return intact.energy(g) - broken * intact.energy(g);
+  }
+};
+template <class T>
+RupturedShear(T, T) -> RupturedShear<T>;
 
 /// One spring's break, as the force pass found it.
 struct SpringBreak {
@@ -58,6 +90,13 @@ struct RuptureState {
 /// nothing at every break. (1/2) K h0 h1 is what the spring held, less that.
 constexpr double released_energy(double stiffness, double h_before, double h_after) {
   return 0.5 * stiffness * h_before * h_after;
+}
+
+/// u_j - u_i one step back, from undoing the drift that led to u: u - dt v
+/// (v the drift's velocities), for released_energy's h_before.
+inline Vec2 end_difference_before_drift(const Vec2* u, std::span<const Vec2> drift_velocity, double dt, NodeId i,
+                                        NodeId j) {
+  return (u[j] - dt * drift_velocity[j]) - (u[i] - dt * drift_velocity[i]);
 }
 
 }  // namespace latdem

@@ -8,12 +8,10 @@
 #include <utility>
 #include <vector>
 
+#include "latdem/core/ids.hpp"
 #include "latdem/core/vec2.hpp"
 
 namespace latdem {
-
-using NodeId = std::uint32_t;
-using SpringId = std::uint32_t;
 
 struct LatticeGeometry {
   double length = 0.0;   ///< H, extent along x, m

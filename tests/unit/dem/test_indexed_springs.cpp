@@ -84,9 +84,10 @@ Reference reference_pass(const LatticeModel& m, std::span<const Vec2> u, std::ve
         r.breaks.push_back({0.0, e, K * h[e], released_energy(K, deformation(e, du_before, unused), h[e])});
         (*broken)[e] = 1;
       }
-      if ((*broken)[e] != 0) N[e] = recontact_force(K, h[e]);
+      if ((*broken)[e] != 0) N[e] = h[e] <= 0.0 ? K * h[e] : 0.0;  // re-contact: compression only
     }
-    r.energy += broken != nullptr && (*broken)[e] != 0 ? recontact_energy(K, h[e]) : 0.5 * K * h[e] * h[e];
+    r.energy +=
+        broken != nullptr && (*broken)[e] != 0 ? (h[e] <= 0.0 ? 0.5 * K * h[e] * h[e] : 0.0) : 0.5 * K * h[e] * h[e];
   }
   // Inside triangles of every band, then the crossing ones.
   for (const bool crossing : {false, true}) {
