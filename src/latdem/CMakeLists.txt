@@ -30,7 +30,7 @@ add_library(latdem
   dem/simulation.cpp
   dem/simulation_sweep.cpp
   dem/linear_statics.cpp
-  fracture/counter_rng.cpp
+  core/counter_rng.cpp
   fracture/spring_strength.cpp
   fracture/fracture_energy.cpp
   fracture/crack_tracker.cpp

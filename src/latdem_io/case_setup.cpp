@@ -447,12 +447,11 @@ double set_fracture_capacities(LatticeModel& model, const HexLattice& lat, const
   for (std::size_t e = 0; e < capacity.size(); ++e)
     capacity[e] = spring_strength(spec.fracture.strength, first_spring + e);
   const bool softening = spec.fracture.softening != Softening::none;
-  if (softening && (model.springs.has_shear() || !model.area.empty() || !model.couplings.empty())) {
-    throw CaseError(
-        spec.fracture.softening_origin.where, dotted_name(keys::softening),
-        fmt::format("softening springs are central springs alone: springs.model = \"{}\" has {} "
-                    "terms; use \"k1\" or \"k2\", or fracture.softening = \"none\"",
-                    spring_model_name(spec.spring_model), model.springs.has_shear() ? "shear" : "three-body"));
+  if (softening && !model.terms().softening()) {
+    throw CaseError(spec.fracture.softening_origin.where, dotted_name(keys::softening),
+                    fmt::format("softening springs are central springs alone: springs.model = \"{}\" has {} "
+                                "terms; use \"k1\" or \"k2\", or fracture.softening = \"none\"",
+                                spring_model_name(spec.spring_model), model.terms().shear ? "shear" : "three-body"));
   }
   const auto break_energies = [&] {
     // Cracks along the hex lattice's rows, or straight cracks in the mean elsewhere, take G_F.

@@ -225,12 +225,12 @@ void check_lammps_exportable(const CaseSpec& spec, const BuiltCase& built) {
                     "solver = \"fem\" cannot be exported to LAMMPS (its triangles have no bond equivalent); export "
                     "the lattice (solver = \"dem\")");
   }
-  if (spec.spring_model == SpringModel::normal_shear || built.setup.model.springs.has_shear()) {
+  if (built.setup.model.terms().shear) {
     throw CaseError(spec.spring_origin.where, dotted_name(keys::model),
                     "springs.model = \"normal_shear\" cannot be exported to LAMMPS: its shear springs, measured "
                     "against fixed directions, have no LAMMPS bond equivalent; use k1 or k2");
   }
-  if (spec.spring_model == SpringModel::central_area || !built.setup.model.area.empty()) {
+  if (built.setup.model.terms().area) {
     throw CaseError(spec.spring_origin.where, dotted_name(keys::model),
                     "springs.model = \"central_area\" cannot be exported to LAMMPS: its triangle area terms have no "
                     "LAMMPS bond or angle equivalent; use k1 or k2");

@@ -32,8 +32,9 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> 
   // gets the one-spring-at-a-time pass).
   // Softening springs have the one-spring-at-a-time pass alone.
   const bool softening = rupture != nullptr && !rupture->peak_elongation.empty();
+  const SpringModelTerms terms = m.terms();
   use_indexed_ = !softening && !m.indexed.empty() && m.indexed.bands() == bands &&
-                 m.indexed.kinematics == m.kinematics && m.area.empty() && !m.springs.has_shear() &&
+                 m.indexed.kinematics == m.kinematics && terms.indexed_pass() &&
                  (rupture == nullptr || m.indexed.capacity.size() == m.indexed.slots());
   use_runs_ = !softening && !use_indexed_ && !m.runs.empty() && m.runs.band_run_crossing.size() == bands &&
               (rupture == nullptr || m.runs.capacity.size() == m.runs.slots());
@@ -50,7 +51,7 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> 
       ws.broken_slot_current = true;
     }
   }
-  split_ = use_runs_ && rupture == nullptr && !m.runs.has_shear() && m.area.empty() && m.couplings.empty();
+  split_ = use_runs_ && rupture == nullptr && terms.one_end_at_a_time();
   if (use_runs_ && rupture != nullptr) {
     if (!ws.broken_slot_current || ws.broken_slot.size() != m.runs.slots()) {
       gather_slots(m.runs, rupture->broken, ws.broken_slot);
@@ -126,10 +127,15 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
       rupture_ ? std::span<const std::uint8_t>(rupture_->broken) : std::span<const std::uint8_t>();
   const std::size_t triangle_begin = crossing ? s.triangle_last_row[b] : s.triangle_begin[b];
   const std::size_t triangle_end = crossing ? s.triangle_begin[b + 1] : s.triangle_last_row[b];
-  e += add_area_forces_range(m_.area, m_.reference_position, m_.kinematics, u_, f_, broken, triangle_begin,
-                             triangle_end, want_energy_);
-  e += add_coupling_forces_range(m_.couplings, m_.springs, m_.kinematics, u_, f_, broken, triangle_begin, triangle_end,
-                                 want_energy_);
+  const SpringModelTerms terms = m_.terms();
+  if (terms.area) {
+    e += add_area_forces_range(m_.area, m_.reference_position, m_.kinematics, u_, f_, broken, triangle_begin,
+                               triangle_end, want_energy_);
+  }
+  if (terms.couplings) {
+    e += add_coupling_forces_range(m_.couplings, m_.springs, m_.kinematics, u_, f_, broken, triangle_begin,
+                                   triangle_end, want_energy_);
+  }
   ws_.slots[slot].energy = e;
 }
 
@@ -151,7 +157,7 @@ double LatticeForcePass::finish() {
 }
 
 bool indexed_pass_pays(const LatticeModel& m) {
-  if (m.runs.empty() || m.springs.has_shear() || !m.area.empty()) return false;
+  if (m.runs.empty() || !m.terms().indexed_pass()) return false;
   return static_cast<double>(m.runs.slots()) < kIndexedBelowSpringsPerRun * static_cast<double>(m.runs.runs.size());
 }
 
@@ -184,7 +190,7 @@ double compute_lattice_forces(const LatticeModel& m, std::span<const Vec2> u, st
 double lattice_elastic_energy(const LatticeModel& m, std::span<const Vec2> u, std::span<const std::uint8_t> broken,
                               std::span<const double> peak_elongation) {
   double energy = elastic_energy(m.springs, m.kinematics, u, broken, peak_elongation);
-  if (!m.area.empty() || !m.couplings.empty()) {
+  if (m.terms().triangle_terms()) {
     std::vector<Vec2> scratch(u.size());
     energy += add_area_forces(m.area, m.reference_position, m.kinematics, u, scratch, broken, true);
     energy += add_coupling_forces_range(m.couplings, m.springs, m.kinematics, u, scratch, broken, 0, m.couplings.size(),

@@ -14,7 +14,7 @@ const Vec2 kLatticeDirections[] = {{1.0, 0.0}, {0.5, 0.8660254037844386}, {-0.5,
 
 void check_model_options(const Material& material, const LatticeModelOptions& opt) {
   if (auto why = spring_model_refusal(opt.spring_model, material)) throw std::invalid_argument(*why);
-  if (opt.spring_model == SpringModel::normal_shear && opt.kinematics == Kinematics::finite) {
+  if (!spring_model_terms(opt.spring_model).finite_kinematics() && opt.kinematics == Kinematics::finite) {
     throw std::invalid_argument(
         "springs.model = \"normal_shear\" is defined for springs.kinematics = \"small\" only: its shear spring is "
         "measured against fixed directions, so under finite rotations it would produce forces from a rigid motion");
@@ -72,6 +72,7 @@ LatticeModel build_lattice_model(const HexLattice& lat, const Material& material
 
   LatticeModel model;
   model.kinematics = opt.kinematics;
+  model.spring_model = opt.spring_model;
   model.reference_position = lat.position;
 
   if (opt.boundary == BoundaryTreatment::paper) {
@@ -148,6 +149,7 @@ LatticeModel build_lattice_model(const Triangulation& tri, const Material& mater
   }
   LatticeModel model;
   model.kinematics = opt.kinematics;
+  model.spring_model = opt.spring_model;
   model.reference_position = tri.position;
   model.mass = triangle_share_masses(tri.position, tri.triangle_nodes, material);
   model.inverse_mass.resize(model.mass.size());

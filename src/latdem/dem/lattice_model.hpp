@@ -71,6 +71,9 @@ struct TriangleCouplingTerms {
 };
 
 struct LatticeModel {
+  /// What its elements are made of (spring_model.hpp), which says which of
+  /// the arrays below it fills and which terms the passes evaluate.
+  SpringModel spring_model = SpringModel::k1;
   std::vector<Vec2> reference_position;  ///< X, m
   std::vector<double> mass;              ///< m_i, kg
   std::vector<double> inverse_mass;      ///< 1/m_i, 1/kg
@@ -90,6 +93,7 @@ struct LatticeModel {
   IndexedSprings indexed;
 
   [[nodiscard]] std::size_t node_count() const { return mass.size(); }
+  [[nodiscard]] SpringModelTerms terms() const { return spring_model_terms(spring_model); }
   /// Spring e's midpoint in the reference configuration, m: where the
   /// break records (breaks.csv, summary.json, the Python module) place it.
   [[nodiscard]] Vec2 spring_midpoint(SpringId e) const {

@@ -35,6 +35,7 @@ LatticeModel model_window(const LatticeModel& model, NodeId begin, NodeId end, M
   const auto local = [&](NodeId n) { return static_cast<NodeId>(n - begin); };
   LatticeModel w;
   w.kinematics = model.kinematics;
+  w.spring_model = model.spring_model;
   w.reference_position.assign(model.reference_position.begin() + begin, model.reference_position.begin() + end);
   w.mass.assign(model.mass.begin() + begin, model.mass.begin() + end);
   w.inverse_mass.assign(model.inverse_mass.begin() + begin, model.inverse_mass.begin() + end);
@@ -59,22 +60,23 @@ LatticeModel model_window(const LatticeModel& model, NodeId begin, NodeId end, M
   // alike), and a triangle among the window's particles has its three edges there too.
   const auto spring_index = [&](SpringId e) { return static_cast<SpringId>(kept_below(springs, e)); };
   std::vector<std::uint32_t> triangles;
-  const std::size_t triangle_count = !model.area.empty() ? model.area.size() : model.couplings.size();
+  const SpringModelTerms terms = model.terms();
+  const std::size_t triangle_count = terms.area ? model.area.size() : model.couplings.size();
   for (std::size_t t = 0; t < triangle_count; ++t) {
     bool all = true;
     for (std::size_t k = 0; k < 3; ++k) {
-      const SpringId e = !model.area.empty() ? model.area.springs[3 * t + k] : model.couplings.springs[3 * t + k];
+      const SpringId e = terms.area ? model.area.springs[3 * t + k] : model.couplings.springs[3 * t + k];
       all = all && inside(s.node_i[e]) && inside(s.node_j[e]);
     }
     if (all) triangles.push_back(static_cast<std::uint32_t>(t));
   }
-  if (!model.area.empty()) {
+  if (terms.area) {
     for (const NodeId n : kept_entries(model.area.nodes, triangles, 3)) w.area.nodes.push_back(local(n));
     for (const SpringId e : kept_entries(model.area.springs, triangles, 3)) w.area.springs.push_back(spring_index(e));
     w.area.rest_area = kept_entries(model.area.rest_area, triangles);
     w.area.stiffness = kept_entries(model.area.stiffness, triangles);
   }
-  if (!model.couplings.empty()) {
+  if (terms.couplings) {
     for (const SpringId e : kept_entries(model.couplings.springs, triangles, 3))
       w.couplings.springs.push_back(spring_index(e));
     w.couplings.coupling = kept_entries(model.couplings.coupling, triangles, 3);

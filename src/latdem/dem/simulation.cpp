@@ -31,6 +31,15 @@ Simulation::Simulation(SimulationSetup setup)
       dt_(setup.dt),
       damping_(setup.damping),
       parallel_from_particles_(setup.parallel_from_particles) {
+  // The passes read the model's terms, not which arrays are filled: a model
+  // built by hand must fill what its spring model says it has, and nothing else.
+  const SpringModelTerms terms = model_.terms();
+  const SpringArrays& springs = model_.springs;
+  if ((terms.shear ? springs.stiffness_shear.size() != springs.size() : springs.has_shear()) ||
+      (!terms.area && !model_.area.empty()) || (!terms.couplings && !model_.couplings.empty())) {
+    throw std::invalid_argument(fmt::format("the lattice model's arrays do not hold what springs.model = \"{}\" has",
+                                            spring_model_name(model_.spring_model)));
+  }
   const std::size_t n = model_.node_count();
   u_.assign(n, {});
   v_.assign(n, {});
@@ -61,7 +70,7 @@ Simulation::Simulation(SimulationSetup setup)
     if (!model_.springs.critical_elongation.empty()) {
       if (model_.springs.critical_elongation.size() != n_springs || model_.springs.capacity.size() != n_springs)
         throw std::invalid_argument("softening springs need a capacity and a critical elongation each");
-      if (model_.springs.has_shear() || !model_.area.empty() || !model_.couplings.empty())
+      if (!model_.terms().softening())
         throw std::invalid_argument("softening is for central springs alone (no shear, area or coupling terms)");
       peak_elongation_.assign(n_springs, 0.0);
     }
@@ -70,7 +79,7 @@ Simulation::Simulation(SimulationSetup setup)
       broken_count_ += broken_[e] == 0;
       broken_[e] = 1;
     }
-    if (!model_.couplings.empty()) {
+    if (model_.terms().couplings) {
       const TriangleCouplingTerms& c = model_.couplings;
       coupling_triangles_of_spring_.assign(2 * n_springs, kNoTriangle);
       couplings_released_.assign(c.size(), 0);
@@ -589,7 +598,8 @@ double Simulation::distributed_elastic_energy() {
   double energy = domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {
     return elastic_energy_continued(model_.springs, model_.kinematics, u_, broken_, peak_elongation_, e0, e1, running);
   });
-  if (model_.area.empty() && model_.couplings.empty()) return energy;
+  const SpringModelTerms terms = model_.terms();
+  if (!terms.triangle_terms()) return energy;
   // The halo's u is the step's (exchanged before its forces), so the
   // triangles at this rank's edges read what one process would.
   const std::size_t t0 = model_.schedule.triangle_begin[domain_->first_band()];
@@ -601,13 +611,13 @@ double Simulation::distributed_elastic_energy() {
       return running;
     });
   };
-  if (!model_.area.empty()) {
+  if (terms.area) {
     energy += each_triangle([&](std::size_t t) {
       return add_area_forces_range(model_.area, model_.reference_position, model_.kinematics, u_, scratch, broken_, t,
                                    t + 1, true);
     });
   }
-  if (!model_.couplings.empty()) {
+  if (terms.couplings) {
     energy += each_triangle([&](std::size_t t) {
       return add_coupling_forces_range(model_.couplings, model_.springs, model_.kinematics, u_, scratch, broken_, t,
                                        t + 1, true);

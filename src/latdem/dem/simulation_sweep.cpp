@@ -126,7 +126,7 @@ void Simulation::step_by_sweep(bool want_energy) {
     pass.inside(g0);
     if (g1 - 1 > g0) pass.inside(g1 - 1);
     if (pass.indexed()) domain_->start_region_halo(pass.region_h(), model_.indexed);
-    if (!broken_.empty() && (!model_.area.empty() || !model_.couplings.empty())) {
+    if (!broken_.empty() && model_.terms().triangle_terms()) {
       if (pass.indexed()) {
         domain_->start_broken_slot_halo(workspace_.broken_indexed, broken_, model_.indexed);
       } else {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "latdem/fracture/counter_rng.hpp"
+#include "latdem/core/counter_rng.hpp"
 
 namespace latdem {
 namespace {

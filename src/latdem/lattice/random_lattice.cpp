@@ -25,7 +25,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #pragma GCC diagnostic pop
 
-#include "latdem/fracture/counter_rng.hpp"
+#include "latdem/core/counter_rng.hpp"
 
 namespace latdem {
 namespace {

@@ -9,16 +9,24 @@
 namespace latdem {
 namespace {
 
+constexpr SpringModelTerms kCentral{};
 constexpr std::array kModels = {
-    SpringModelInfo{"k1", SpringModel::k1, "single axial spring, K1 of Eq. 22 (matches d11; the paper's choice)"},
-    SpringModelInfo{"k2", SpringModel::k2, "single axial spring, K2 of Eq. 23 (matches d12)"},
-    SpringModelInfo{"normal_shear", SpringModel::normal_shear,
-                    "normal + shear springs of Eq. 24 (Griffiths & Mustoe), nu <= 1/3"},
-    SpringModelInfo{"central_area", SpringModel::central_area,
-                    "central springs + a triangle area term: E and nu of the material for any nu (docs/theory.md)"},
-    SpringModelInfo{"triangle_springs", SpringModel::triangle_springs,
+    SpringModelInfo{"k1", SpringModel::k1, "single axial spring, K1 of Eq. 22 (matches d11; the paper's choice)",
+                    kCentral},
+    SpringModelInfo{"k2", SpringModel::k2, "single axial spring, K2 of Eq. 23 (matches d12)", kCentral},
+    SpringModelInfo{"normal_shear",
+                    SpringModel::normal_shear,
+                    "normal + shear springs of Eq. 24 (Griffiths & Mustoe), nu <= 1/3",
+                    {.shear = true}},
+    SpringModelInfo{"central_area",
+                    SpringModel::central_area,
+                    "central springs + a triangle area term: E and nu of the material for any nu (docs/theory.md)",
+                    {.area = true}},
+    SpringModelInfo{"triangle_springs",
+                    SpringModel::triangle_springs,
                     "the linear triangle in its edges' elongations: springs and edge couplings per triangle, E and nu "
-                    "of the material for any nu on any triangulation (docs/theory.md)"},
+                    "of the material for any nu on any triangulation (docs/theory.md)",
+                    {.couplings = true}},
 };
 
 }  // namespace
@@ -31,6 +39,12 @@ std::optional<SpringModel> find_spring_model(std::string_view name) {
   for (const auto& m : kModels)
     if (m.name == name) return m.model;
   return std::nullopt;
+}
+
+SpringModelTerms spring_model_terms(SpringModel model) {
+  for (const auto& m : kModels)
+    if (m.model == model) return m.terms;
+  return {};
 }
 
 std::string_view spring_model_name(SpringModel model) {

@@ -12,14 +12,41 @@ namespace latdem {
 
 enum class SpringModel { k1, k2, normal_shear, central_area, triangle_springs };
 
+/// What a model's connection elements are made of: the force passes, the
+/// step and the checks read this, not which of the model's arrays are filled.
+/// Every model has a normal spring per element (SpringArrays).
+struct SpringModelTerms {
+  bool shear = false;      ///< a shear spring beside each normal one (SpringArrays::stiffness_shear)
+  bool area = false;       ///< a three-body area term per triangle (TriangleAreaTerms)
+  bool couplings = false;  ///< couplings between each triangle's edges (TriangleCouplingTerms)
+
+  /// Terms on triangles, which a broken edge takes with it.
+  [[nodiscard]] constexpr bool triangle_terms() const { return area || couplings; }
+  /// Finite kinematics (force along the current line): a shear spring,
+  /// measured against fixed directions, has no such form.
+  [[nodiscard]] constexpr bool finite_kinematics() const { return !shear; }
+  /// Linear softening (linear_softening.hpp): central springs alone.
+  [[nodiscard]] constexpr bool softening() const { return !shear && !area && !couplings; }
+  /// The vector passes (dem/spring_runs.hpp, dem/indexed_springs.hpp) take
+  /// central springs, and the indexed pass their couplings; area terms go
+  /// triangle by triangle after either (dem/area_forces.hpp).
+  [[nodiscard]] constexpr bool indexed_pass() const { return !shear && !area; }
+  /// A crossing's springs can give their forces one end at a time (two
+  /// threads, each writing its own band): elastic central springs alone.
+  [[nodiscard]] constexpr bool one_end_at_a_time() const { return !shear && !area && !couplings; }
+};
+
 struct SpringModelInfo {
   std::string_view name;  ///< case-file name
   SpringModel model;
   std::string_view description;
+  SpringModelTerms terms;
 };
 
 /// Every model, in the order the docs list them.
 std::span<const SpringModelInfo> spring_models();
+/// The terms of a model (its entry's).
+SpringModelTerms spring_model_terms(SpringModel model);
 std::optional<SpringModel> find_spring_model(std::string_view name);
 std::string_view spring_model_name(SpringModel model);
 

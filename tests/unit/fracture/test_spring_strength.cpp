@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "latdem/fracture/counter_rng.hpp"
+#include "latdem/core/counter_rng.hpp"
 #include "latdem/fracture/spring_strength.hpp"
 
 using namespace latdem;

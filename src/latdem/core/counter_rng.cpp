@@ -1,4 +1,4 @@
-#include "latdem/fracture/counter_rng.hpp"
+#include "latdem/core/counter_rng.hpp"
 
 #include <limits>
 
