@@ -16,6 +16,7 @@
 #include "latdem_io/crack_output.hpp"
 #include "latdem_io/fracture_output.hpp"
 #include "latdem_io/history_csv.hpp"
+#include "latdem_io/output_files.hpp"
 #include "latdem_io/resolved_case.hpp"
 #include "latdem_io/snapshot_writer.hpp"
 #include "latdem_io/vtu_writer.hpp"
@@ -117,7 +118,7 @@ void check_bounded(Simulation& sim, double length_scale, const fs::path& dir, Sn
   };
   j["displacement"] = {number(values[2]), number(values[3])};
   j["velocity"] = {number(values[4]), number(values[5])};
-  if (!dir.empty()) write_file_atomically(dir / "blowup.json", j.dump(2) + "\n");
+  if (!dir.empty()) write_file_atomically(dir / output_files::blowup, j.dump(2) + "\n");
   if (snapshots) snapshots->write(sim);
   throw BlowUpError(what);
 }
@@ -272,7 +273,7 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
   };
   // A resumed run keeps the resolved case it started with: its hash ties the checkpoints to it.
   case_hash_ = resume_ != nullptr ? resume_->case_hash : fnv1a64(resolved_.data(), resolved_.size());
-  if (files && resume_ == nullptr) write_file_atomically(dir_ / "resolved-case.toml", resolved_);
+  if (files && resume_ == nullptr) write_file_atomically(dir_ / output_files::resolved_case, resolved_);
   observed_.reserve(2 * (built_.probes.size() + sim_.walls().size()));
   row_.reserve(columns_.size());
   const double a_eff = effective_area(built_.lattice.geometry.spacing, spec_.thickness);
@@ -291,14 +292,14 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
         throw std::runtime_error("checkpoint: its history rows do not fit the case's columns");
       rows_ = saved.history_rows;
     }
-    if (files) r.history.emplace(dir_ / "history.csv", columns_.size(), saved.history_bytes);
+    if (files) r.history.emplace(dir_ / output_files::history, columns_.size(), saved.history_bytes);
     if (snapshots) {
       start_snapshots();
       r.snapshots->restore(saved.snapshot_times, sim_.model().springs.size() > 0);
     }
     if (sim_.has_rupture()) r.fracture.emplace(dir_, sim_, a_eff, saved, window_plate);
   } else {
-    if (files) r.history.emplace(dir_ / "history.csv", columns_);
+    if (files) r.history.emplace(dir_ / output_files::history, columns_);
     if (snapshots) start_snapshots();
     if (sim_.has_rupture()) r.fracture.emplace(dir_, sim_, a_eff, window_plate);
     if (domain_) domain_->complete_watched(sim_.displacement());  // the probes' u at the start

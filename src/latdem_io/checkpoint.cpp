@@ -1,6 +1,7 @@
 #include "latdem_io/checkpoint.hpp"
 
 #include "latdem_io/atomic_file.hpp"
+#include "latdem_io/output_files.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -420,7 +421,7 @@ Checkpoint decode_checkpoint(const std::uint8_t* data, std::size_t size) {
 }
 
 fs::path write_checkpoint_piece(const fs::path& run_dir, const Checkpoint& c) {
-  const fs::path dir = run_dir / "checkpoints";
+  const fs::path dir = run_dir / output_files::checkpoints;
   fs::create_directories(dir);
   const fs::path target = piece_path(dir, c.piece->steps, c.piece->rank);
   const std::vector<std::uint8_t> bytes = encode_sections(c.case_hash, {{kPiece, piece_section(*c.piece)}});
@@ -430,7 +431,7 @@ fs::path write_checkpoint_piece(const fs::path& run_dir, const Checkpoint& c) {
 }
 
 fs::path write_checkpoint(const fs::path& run_dir, const Checkpoint& c) {
-  const fs::path dir = run_dir / "checkpoints";
+  const fs::path dir = run_dir / output_files::checkpoints;
   fs::create_directories(dir);
   const fs::path target = dir / fmt::format("checkpoint-{:012d}.lck", c.simulation.steps);
   const std::vector<std::uint8_t> bytes = encode_checkpoint(c);
@@ -461,7 +462,7 @@ LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t c
 
 LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t case_hash,
                                         const CheckpointReading& reading) {
-  auto files = checkpoint_files(run_dir / "checkpoints");
+  auto files = checkpoint_files(run_dir / output_files::checkpoints);
   LoadedCheckpoint out;
   for (auto it = files.rbegin(); it != files.rend(); ++it) {
     std::ifstream in(*it, std::ios::binary);
@@ -501,7 +502,7 @@ LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t c
       out.skipped.push_back(fmt::format("{}: {}", it->filename().string(), e.what()));
     }
   }
-  std::string why = fmt::format("no usable checkpoint in {}", (run_dir / "checkpoints").string());
+  std::string why = fmt::format("no usable checkpoint in {}", (run_dir / output_files::checkpoints).string());
   for (const auto& s : out.skipped) why += "\n  " + s;
   throw std::runtime_error(why);
 }

@@ -10,6 +10,7 @@
 #include "latdem/fracture/crack_tracker.hpp"
 #include "latdem/material/wave_speeds.hpp"
 #include "latdem_io/atomic_file.hpp"
+#include "latdem_io/output_files.hpp"
 
 namespace latdem::io {
 namespace {
@@ -66,7 +67,7 @@ nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLat
                        s.tip == kNoTip ? std::string() : std::to_string(s.tip), s.position.x, s.position.y, s.length,
                        std::isfinite(s.speed) ? fmt::format("{:.17g}", s.speed) : std::string());
   }
-  if (!dir.empty()) write_file_atomically(dir / "crack.csv", csv);
+  if (!dir.empty()) write_file_atomically(dir / output_files::crack, csv);
 
   const ElasticWaveSpeeds c = elastic_wave_speeds(material);
   nlohmann::json out;

@@ -12,6 +12,7 @@
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/lattice/hex_lattice.hpp"
 #include "latdem_io/checkpoint.hpp"
+#include "latdem_io/output_files.hpp"
 
 namespace latdem::io {
 
@@ -38,11 +39,11 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
     after_step(sim);
     return;
   }
-  breaks_path_ = dir / "breaks.csv";
+  breaks_path_ = dir / output_files::breaks;
   {
-    std::FILE* particles = std::fopen((dir / "particles.csv").c_str(), "w");
+    std::FILE* particles = std::fopen((dir / output_files::particles).c_str(), "w");
     if (particles == nullptr)
-      throw std::runtime_error(fmt::format("cannot write {}", (dir / "particles.csv").string()));
+      throw std::runtime_error(fmt::format("cannot write {}", (dir / output_files::particles).string()));
     std::fputs("node,x,y\n", particles);
     const auto put = [&](std::uint64_t n, Vec2 x) {
       std::fprintf(particles, "%llu,%.17g,%.17g\n", static_cast<unsigned long long>(n), x.x, x.y);
@@ -72,7 +73,7 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
     : walls_(sim.walls().size()), effective_area_(effective_area) {
   if (window_plate != nullptr) window_plate_ = *window_plate;
   if (!dir.empty()) {
-    breaks_path_ = dir / "breaks.csv";
+    breaks_path_ = dir / output_files::breaks;
     std::error_code ec;
     if (std::filesystem::file_size(breaks_path_, ec) < saved.breaks_bytes || ec) {
       throw std::runtime_error(fmt::format("{} is shorter than at the checkpoint", breaks_path_.string()));

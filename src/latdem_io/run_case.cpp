@@ -10,20 +10,19 @@
 #include "latdem_io/case_error.hpp"
 #include "latdem_io/case_schema.hpp"
 #include "latdem_io/checkpoint.hpp"
+#include "latdem_io/output_files.hpp"
 
 namespace latdem::io {
 
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& run_output_names() {
-  static const std::vector<std::string> names = {
-      "history.csv", "summary.json", "resolved-case.toml", "particles.pvd", "springs.pvd", "triangles.pvd",
-      "vtu",         "breaks.csv",   "crack.csv",          "particles.csv", "checkpoints", "blowup.json"};
+  static const std::vector<std::string> names(output_files::all.begin(), output_files::all.end());
   return names;
 }
 
 void prepare_output_dir(const fs::path& dir) {
-  prepare_output_dir(dir, "resolved-case.toml", run_output_names());
+  prepare_output_dir(dir, std::string(output_files::resolved_case), run_output_names());
 }
 
 void prepare_output_dir(const fs::path& dir, const std::string& marker, const std::vector<std::string>& outputs) {
@@ -105,7 +104,7 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   if (options.progress && status != "interrupted") options.progress({steps, steps, seconds});
 
   const nlohmann::json summary = run.summary(status, seconds);
-  if (options.writes_files) write_file_atomically(spec.output_dir / "summary.json", summary.dump(2) + "\n");
+  if (options.writes_files) write_file_atomically(spec.output_dir / output_files::summary, summary.dump(2) + "\n");
   return summary;
 }
 

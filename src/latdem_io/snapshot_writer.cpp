@@ -7,6 +7,7 @@
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/dem/step_domain.hpp"
 #include "latdem/dem/triangle_stress.hpp"
+#include "latdem_io/output_files.hpp"
 
 namespace latdem::io {
 
@@ -50,12 +51,12 @@ SnapshotWriter::SnapshotWriter(const fs::path& dir, const Simulation& sim, const
                                const Material& material, StepDomain* domain)
     : dir_(dir),
       domain_(domain),
-      particles_(dir / "particles.pvd"),
-      springs_(dir / "springs.pvd"),
-      triangles_(dir / "triangles.pvd"),
+      particles_(dir / output_files::particles_series),
+      springs_(dir / output_files::springs_series),
+      triangles_(dir / output_files::triangles_series),
       has_triangles_(!triangle_nodes.empty()),
       material_(material) {
-  fs::create_directories(dir / "vtu");
+  fs::create_directories(dir / output_files::snapshots);
   const LatticeModel& m = sim.model();
   const SpringArrays& s = m.springs;
   own_end_ = static_cast<NodeId>(m.node_count());
@@ -100,7 +101,7 @@ SnapshotWriter::SnapshotWriter(const fs::path& dir, const Simulation& sim, const
 }
 
 std::string SnapshotWriter::file_name(const std::string& kind, const std::string& stem) const {
-  return fmt::format("vtu/{}_{}.{}", kind, stem, domain_ == nullptr ? "vtu" : "pvtu");
+  return fmt::format("{}/{}_{}.{}", output_files::snapshots, kind, stem, domain_ == nullptr ? "vtu" : "pvtu");
 }
 
 void SnapshotWriter::restore(const std::vector<double>& times, bool has_springs) {
@@ -110,8 +111,8 @@ void SnapshotWriter::restore(const std::vector<double>& times, bool has_springs)
     if (domain_ != nullptr && domain_->rank() != 0) continue;  // rank 0 keeps the PVDs
     // Written in pieces or whole, as the run was then (a run may resume on another number of ranks).
     const auto written = [&](const std::string& kind) {
-      const std::string pieces = fmt::format("vtu/{}_{}.pvtu", kind, stem);
-      return fs::exists(dir_ / pieces) ? pieces : fmt::format("vtu/{}_{}.vtu", kind, stem);
+      const std::string pieces = fmt::format("{}/{}_{}.pvtu", output_files::snapshots, kind, stem);
+      return fs::exists(dir_ / pieces) ? pieces : fmt::format("{}/{}_{}.vtu", output_files::snapshots, kind, stem);
     };
     particles_.add(t, written("particles"));
     if (has_springs) springs_.add(t, written("springs"));
@@ -143,13 +144,14 @@ void SnapshotWriter::write_file(const std::string& kind, const std::string& stem
   // first part wrote after the checkpoint, whole or in pieces.
   std::error_code ignored;
   if (domain_ == nullptr) {
-    fs::remove(dir_ / fmt::format("vtu/{}_{}.pvtu", kind, stem), ignored);
+    fs::remove(dir_ / fmt::format("{}/{}_{}.pvtu", output_files::snapshots, kind, stem), ignored);
     write_vtu(dir_ / file_name(kind, stem), pieces);
     return;
   }
-  if (domain_->rank() == 0) fs::remove(dir_ / fmt::format("vtu/{}_{}.vtu", kind, stem), ignored);
+  if (domain_->rank() == 0)
+    fs::remove(dir_ / fmt::format("{}/{}_{}.vtu", output_files::snapshots, kind, stem), ignored);
   const auto piece_of = [&](int r) { return fmt::format("{}_{}_p{}.vtu", kind, stem, r); };
-  write_vtu(dir_ / "vtu" / piece_of(domain_->rank()), pieces);
+  write_vtu(dir_ / output_files::snapshots / piece_of(domain_->rank()), pieces);
   if (domain_->rank() != 0) return;
   std::vector<std::string> sources;
   for (int r = 0; r < domain_->ranks(); ++r) sources.push_back(piece_of(r));
