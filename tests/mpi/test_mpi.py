@@ -638,21 +638,26 @@ with open(f"{out}.rank-{latdem.rank()}.json", "w") as f:
 """
 
 
+def python_over_ranks(ranks, script, *args, cwd=None):
+    """mpirun -np RANKS python3 SCRIPT ARGS with the module beside the binary; skipped where it is not built."""
+    if not any(PYTHON_MODULE_DIR.glob("latdem*.so")):
+        pytest.skip(f"no Python module in {PYTHON_MODULE_DIR}")
+    env = {**ENV, "PYTHONPATH": os.pathsep.join([str(PYTHON_MODULE_DIR), os.environ.get("PYTHONPATH", "")])}
+    command = ["mpirun", "-np", str(ranks), "/usr/bin/python3", str(script), *map(str, args)]
+    done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=600, cwd=cwd)
+    assert done.returncode == 0, f"{command} exited {done.returncode}:\n{done.stdout}\n{done.stderr}"
+    return done
+
+
 @pytest.mark.parametrize("case, overrides", [(PLATE, ["time.steps=3000", "output.snapshot_interval=2e-5"]),
                                              (FRACTURE, FRACTURE_REDUCED)], ids=["elastic", "fracture"])
 @pytest.mark.parametrize("ranks", [2, 3])
 def test_a_case_run_from_python_under_mpirun_is_bitwise_the_serial_run(tmp_path, case, overrides, ranks):
-    if not any(PYTHON_MODULE_DIR.glob("latdem*.so")):
-        pytest.skip(f"no Python module in {PYTHON_MODULE_DIR}")
     serial, parallel = tmp_path / "serial", tmp_path / f"python-np{ranks}"
     latdem(["run", case, "-q", "--out", serial, *sets(overrides)])
     script = tmp_path / "run.py"
     script.write_text(PYTHON_RUN)
-    env = {**ENV, "PYTHONPATH": os.pathsep.join([str(PYTHON_MODULE_DIR), os.environ.get("PYTHONPATH", "")])}
-    command = ["mpirun", "-np", str(ranks), "/usr/bin/python3", str(script), str(case), str(parallel),
-               json.dumps(overrides)]
-    done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=600)
-    assert done.returncode == 0, f"{command} exited {done.returncode}:\n{done.stdout}\n{done.stderr}"
+    python_over_ranks(ranks, script, case, parallel, json.dumps(overrides))
     # Rank 0 wrote the serial run's folder, each rank its own piece of every snapshot.
     same_results(serial, parallel)
     assert len(list((parallel / "vtu").glob("particles_000001_p*.vtu"))) == ranks
@@ -669,3 +674,25 @@ def test_a_case_run_from_python_under_mpirun_is_bitwise_the_serial_run(tmp_path,
         assert [[float(x) for x in b] for b in got["breaks"]] == rows, rank
     if case == FRACTURE:
         assert len(rows) > 500
+
+
+def test_what_python_does_not_share_among_ranks_yet_is_refused_on_every_rank(tmp_path):
+    script = tmp_path / "refused.py"
+    script.write_text(f"""
+import latdem
+case = latdem.load_case({str(PLATE)!r}, ["time.steps=10"])
+sim = case.build()
+refused = []
+for call in (lambda: sim.save_checkpoint("x.lcp"), lambda: case.build(resume="x.lcp"),
+             lambda: case.add_load("top", (0.0, -1.0), lambda t: 1.0) or case.build()):
+    try:
+        call()
+    except ValueError as e:
+        refused.append(str(e))
+open(f"refused.{{latdem.rank()}}-of-{{latdem.ranks()}}.txt", "w").write("\\n".join(refused))
+""")
+    python_over_ranks(2, script, cwd=tmp_path)
+    for rank in range(2):
+        refused = (tmp_path / f"refused.{rank}-of-2.txt").read_text().splitlines()
+        assert [r.split(":")[0] for r in refused] == ["save_checkpoint()", "resume", "add_load"], refused
+        assert all("not in a run over MPI ranks yet" in r for r in refused), refused
