@@ -47,6 +47,7 @@ latdem::HexLattice plate_lattice(std::int64_t particles) {
 
 struct Plate {
   latdem::LatticeModel model;
+  latdem::ForceLayout layout;  ///< the runs the step reads
   std::vector<Vec2> u, v, f;
 };
 
@@ -71,7 +72,7 @@ Plate make_plate(std::int64_t particles, Kinematics kinematics) {
     p.v[k] = {jitter(random), jitter(random)};
   }
   latdem::compute_spring_forces(p.model.springs, kinematics, p.u, p.f);
-  p.model.runs = latdem::build_spring_runs(p.model.springs, p.model.schedule);
+  p.layout.runs = latdem::build_spring_runs(p.model.springs, p.model.schedule);
   return p;
 }
 
@@ -108,7 +109,7 @@ void LatticeForces(benchmark::State& state) {
   latdem::ForceWorkspace workspace;
   const std::size_t n = p.model.node_count(), springs = p.model.springs.size();
   for (auto _ : state) {
-    latdem::compute_lattice_forces(p.model, p.u, p.f, nullptr, false, &workspace);
+    latdem::compute_lattice_forces(p.model, p.u, p.f, nullptr, false, &workspace, &p.layout);
     benchmark::DoNotOptimize(p.f.data());
     benchmark::ClobberMemory();
   }

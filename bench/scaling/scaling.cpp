@@ -85,12 +85,12 @@ double held_bytes_per_particle(const latdem::Simulation& sim) {
                           s.rest_direction.size() * sizeof(latdem::Vec2) + s.rest_length.size() * sizeof(double) +
                           s.stiffness_normal.size() * sizeof(double) + s.stiffness_shear.size() * sizeof(double));
   // The force pass's own copy: the springs as runs, their stiffness and id per slot.
-  const auto& r = m.runs;
+  const auto& r = sim.layout().runs;
   const double runs = static_cast<double>(
       r.runs.size() * sizeof(latdem::SpringRun) + r.stiffness_normal.size() * sizeof(double) +
       r.stiffness_shear.size() * sizeof(double) + r.spring_of_slot.size() * sizeof(latdem::SpringId));
   // Or the indexed pass's copy (irregular lattices), and the couplings.
-  const auto& x = m.indexed;
+  const auto& x = sim.layout().indexed;
   const auto bytes = [](const auto& v) { return static_cast<double>(v.size() * sizeof(v[0])); };
   const double indexed = bytes(x.node_i) + bytes(x.node_j) + bytes(x.rest) + bytes(x.rest_length) + bytes(x.stiffness) +
                          bytes(x.capacity) + bytes(x.spring_of_slot) + bytes(x.triangle_edges) + bytes(x.coupling) +

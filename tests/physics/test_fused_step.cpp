@@ -190,7 +190,7 @@ Outcome run_random_small(bool fracture, bool fused, int threads, int steps) {
   for (SpringId e = 0; e < setup.model.springs.size(); e += 13) setup.initially_broken.push_back(e);
   setup.dt = 0.4 * critical_time_step(setup.model);
   setup.parallel_from_particles = 0;
-  EXPECT_FALSE(Simulation(setup).model().indexed.empty()) << "the indexed pass";
+  EXPECT_FALSE(Simulation(setup).layout().indexed.empty()) << "the indexed pass";
   return run_setup(std::move(setup), fused, threads, steps);
 }
 

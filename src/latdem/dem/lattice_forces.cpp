@@ -14,9 +14,21 @@
 
 namespace latdem {
 
-LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> u, std::span<Vec2> f,
-                                   RuptureState* rupture, bool want_energy, ForceWorkspace& ws)
-    : m_(m), u_(u), f_(f), rupture_(rupture), want_energy_(want_energy), ws_(ws) {
+namespace {
+const ForceLayout kNoLayout;
+}  // namespace
+
+LatticeForcePass::LatticeForcePass(const LatticeModel& m, const ForceLayout* layout, std::span<const Vec2> u,
+                                   std::span<Vec2> f, RuptureState* rupture, bool want_energy, ForceWorkspace& ws)
+    : m_(m),
+      layout_(layout != nullptr ? *layout : kNoLayout),
+      u_(u),
+      f_(f),
+      rupture_(rupture),
+      want_energy_(want_energy),
+      ws_(ws) {
+  const SpringRuns& runs = layout_.runs;
+  const IndexedSprings& indexed = layout_.indexed;
   if (m.schedule.empty())
     single_ = single_band(m.node_count(), m.springs.size(), std::max(m.area.size(), m.couplings.size()));
   schedule_ = m.schedule.empty() ? &single_ : &m.schedule;
@@ -28,34 +40,33 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, std::span<const Vec2> 
     slot.breaks.clear();
   }
   // The run pass needs runs over the same bands, and with rupture the
-  // springs' capacities in run order (the Simulation gives them; anyone else
-  // gets the one-spring-at-a-time pass).
+  // springs' capacities in run order (the layout the caller gives; without
+  // one, the one-spring-at-a-time pass).
   // Softening springs have the one-spring-at-a-time pass alone.
   const bool softening = rupture != nullptr && !rupture->peak_elongation.empty();
   const SpringModelTerms terms = m.terms();
-  use_indexed_ = !softening && !m.indexed.empty() && m.indexed.bands() == bands &&
-                 m.indexed.kinematics == m.kinematics && terms.indexed_pass() &&
-                 (rupture == nullptr || m.indexed.capacity.size() == m.indexed.slots());
-  use_runs_ = !softening && !use_indexed_ && !m.runs.empty() && m.runs.band_run_crossing.size() == bands &&
-              (rupture == nullptr || m.runs.capacity.size() == m.runs.slots());
+  use_indexed_ = !softening && !indexed.empty() && indexed.bands() == bands && indexed.kinematics == m.kinematics &&
+                 terms.indexed_pass() && (rupture == nullptr || indexed.capacity.size() == indexed.slots());
+  use_runs_ = !softening && !use_indexed_ && !runs.empty() && runs.band_run_crossing.size() == bands &&
+              (rupture == nullptr || runs.capacity.size() == runs.slots());
   if (use_indexed_) {
     // Sized once (grown, never shrunk): the step allocates nothing after its first call.
     // One scratch per thread number the bands may run on: those of a region
     // the pass starts, or of the region it is called in.
     const auto threads = static_cast<std::size_t>(std::max({1, omp_get_max_threads(), omp_get_num_threads()}));
     if (ws.indexed_local.size() < threads) ws.indexed_local.resize(threads);
-    for (IndexedScratch& scratch : ws.indexed_local) scratch.reserve(m.indexed.max_inside_slots);
-    ws.indexed_regions.reserve(m.indexed.region_slots);
-    if (rupture != nullptr && (!ws.broken_slot_current || ws.broken_indexed.size() != m.indexed.slots())) {
-      gather_indexed_slots(m.indexed, rupture->broken, ws.broken_indexed);
+    for (IndexedScratch& scratch : ws.indexed_local) scratch.reserve(indexed.max_inside_slots);
+    ws.indexed_regions.reserve(indexed.region_slots);
+    if (rupture != nullptr && (!ws.broken_slot_current || ws.broken_indexed.size() != indexed.slots())) {
+      gather_indexed_slots(indexed, rupture->broken, ws.broken_indexed);
       ws.broken_slot_current = true;
     }
   }
   split_ = use_runs_ && rupture == nullptr && terms.one_end_at_a_time();
   if (use_runs_ && rupture != nullptr) {
-    if (!ws.broken_slot_current || ws.broken_slot.size() != m.runs.slots()) {
-      gather_slots(m.runs, rupture->broken, ws.broken_slot);
-      runs_with_broken(m.runs, ws.broken_slot, ws.run_has_broken);
+    if (!ws.broken_slot_current || ws.broken_slot.size() != runs.slots()) {
+      gather_slots(runs, rupture->broken, ws.broken_slot);
+      runs_with_broken(runs, ws.broken_slot, ws.run_has_broken);
       ws.broken_slot_current = true;
     }
   }
@@ -88,13 +99,13 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
     }
     IndexedRupture* r = rupture_ != nullptr ? &state : nullptr;
     if (crossing) {
-      e = add_indexed_crossing(m_.indexed, u_, f_, r, b, ws_.indexed_regions, want_energy_);
+      e = add_indexed_crossing(layout_.indexed, u_, f_, r, b, ws_.indexed_regions, want_energy_);
     } else {
       // The band's scratch is the thread's: bands on one thread run one after the other.
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
       if (t >= ws_.indexed_local.size())
         throw std::logic_error("more OpenMP threads than the force pass was set up for");
-      e = add_indexed_inside(m_.indexed, u_, f_, r, b, ws_.indexed_local[t], ws_.indexed_regions, want_energy_);
+      e = add_indexed_inside(layout_.indexed, u_, f_, r, b, ws_.indexed_local[t], ws_.indexed_regions, want_energy_);
     }
     ws_.slots[slot].energy = e;  // the couplings are in the indexed pass; no area terms
     return;
@@ -102,13 +113,13 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
   if (use_runs_) {
     RunRuptureState run_state;
     if (rupture_ != nullptr) {
-      run_state = {m_.runs.capacity,         ws_.broken_slot, rupture_->broken,  &ws_.slots[slot].breaks,
+      run_state = {layout_.runs.capacity,    ws_.broken_slot, rupture_->broken,  &ws_.slots[slot].breaks,
                    rupture_->drift_velocity, rupture_->dt,    ws_.run_has_broken};
     }
-    const std::size_t run_begin = crossing ? m_.runs.band_run_crossing[b] : m_.runs.band_run_begin[b];
-    const std::size_t run_end = crossing ? m_.runs.band_run_begin[b + 1] : m_.runs.band_run_crossing[b];
-    e = add_spring_run_forces(m_.runs, m_.kinematics, u_, f_, rupture_ != nullptr ? &run_state : nullptr, run_begin,
-                              run_end, want_energy_, ends);
+    const std::size_t run_begin = crossing ? layout_.runs.band_run_crossing[b] : layout_.runs.band_run_begin[b];
+    const std::size_t run_end = crossing ? layout_.runs.band_run_begin[b + 1] : layout_.runs.band_run_crossing[b];
+    e = add_spring_run_forces(layout_.runs, m_.kinematics, u_, f_, rupture_ != nullptr ? &run_state : nullptr,
+                              run_begin, run_end, want_energy_, ends);
     if (ends == RunEnds::j) return;  // the i ends' half holds the energy and the area terms: split_ has none
   } else {
     RuptureState local_state;
@@ -156,15 +167,10 @@ double LatticeForcePass::finish() {
   return energy;
 }
 
-bool indexed_pass_pays(const LatticeModel& m) {
-  if (m.runs.empty() || !m.terms().indexed_pass()) return false;
-  return static_cast<double>(m.runs.slots()) < kIndexedBelowSpringsPerRun * static_cast<double>(m.runs.runs.size());
-}
-
 double compute_lattice_forces(const LatticeModel& m, std::span<const Vec2> u, std::span<Vec2> f, RuptureState* rupture,
-                              bool want_energy, ForceWorkspace* workspace) {
+                              bool want_energy, ForceWorkspace* workspace, const ForceLayout* layout) {
   ForceWorkspace scratch;
-  LatticeForcePass pass(m, u, f, rupture, want_energy, workspace != nullptr ? *workspace : scratch);
+  LatticeForcePass pass(m, layout, u, f, rupture, want_energy, workspace != nullptr ? *workspace : scratch);
   // Vec2{} is all zero bits: memset is the fastest way to clear it.
   static_assert(std::is_trivially_copyable_v<Vec2>);
   std::memset(static_cast<void*>(f.data()), 0, f.size_bytes());

@@ -3,6 +3,7 @@
 // followed by the triangle area terms, which see the springs' new state.
 #include <span>
 
+#include "latdem/dem/force_layout.hpp"
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/fracture/tensile_rupture.hpp"
 
@@ -19,13 +20,13 @@ struct ForceWorkspace {
     std::vector<SpringBreak> breaks;
   };
   std::vector<Slot> slots;  ///< per band (inside), then per boundary (crossing)
-  /// The broken state in run order (model.runs), kept equal to rupture->broken
+  /// The broken state in run order (layout.runs), kept equal to rupture->broken
   /// by the pass itself; whoever changes rupture->broken otherwise (a restore)
   /// sets broken_slot_current = false.
   std::vector<double> broken_slot;  ///< 1.0 broken, 0.0 intact: loads straight into vectors
   bool broken_slot_current = false;
   std::vector<std::uint8_t> run_has_broken;  ///< per run of model.runs, with broken_slot
-  /// The indexed pass (model.indexed): the broken state per slot (kept like
+  /// The indexed pass (layout.indexed): the broken state per slot (kept like
   /// broken_slot, with broken_slot_current), one scratch per OpenMP thread
   /// for a band's springs, and one for the boundaries' regions.
   std::vector<std::uint8_t> broken_indexed;
@@ -43,8 +44,10 @@ struct ForceWorkspace {
 /// Then finish().
 class LatticeForcePass {
  public:
-  LatticeForcePass(const LatticeModel& model, std::span<const Vec2> u, std::span<Vec2> f, RuptureState* rupture,
-                   bool want_energy, ForceWorkspace& workspace);
+  /// `layout` (null: none) says which pass runs: its runs, its indexed
+  /// slots, or without either the reference pass.
+  LatticeForcePass(const LatticeModel& model, const ForceLayout* layout, std::span<const Vec2> u, std::span<Vec2> f,
+                   RuptureState* rupture, bool want_energy, ForceWorkspace& workspace);
   [[nodiscard]] std::size_t bands() const { return schedule_->bands(); }
   [[nodiscard]] const BandSchedule& schedule() const { return *schedule_; }
   /// Springs and triangles with every node in band b.
@@ -70,6 +73,7 @@ class LatticeForcePass {
   void run(std::size_t slot, bool crossing, std::size_t b, RunEnds ends = RunEnds::both);
 
   const LatticeModel& m_;
+  const ForceLayout& layout_;
   std::span<const Vec2> u_;
   std::span<Vec2> f_;
   RuptureState* rupture_;
@@ -82,18 +86,13 @@ class LatticeForcePass {
   bool split_ = false;
 };
 
-/// Whether the indexed pass (indexed_springs.hpp) is faster than the run
-/// pass for a model whose runs are built: central springs without area terms
-/// whose runs hold fewer than kIndexedBelowSpringsPerRun springs on average.
-bool indexed_pass_pays(const LatticeModel& model);
-
 /// Overwrites f with the springs' and area terms' forces; returns the
 /// elastic energy (J) when want_energy. Runs the model's band schedule on
 /// the OpenMP threads; the result does not depend on their number. Breaks
 /// are appended to rupture->breaks in spring order.
 double compute_lattice_forces(const LatticeModel& model, std::span<const Vec2> u, std::span<Vec2> f,
                               RuptureState* rupture = nullptr, bool want_energy = false,
-                              ForceWorkspace* workspace = nullptr);
+                              ForceWorkspace* workspace = nullptr, const ForceLayout* layout = nullptr);
 
 /// Elastic energy of springs and area terms, J.
 double lattice_elastic_energy(const LatticeModel& model, std::span<const Vec2> u,

@@ -8,8 +8,6 @@
 
 #include "latdem/core/vec2.hpp"
 #include "latdem/dem/band_schedule.hpp"
-#include "latdem/dem/indexed_springs.hpp"
-#include "latdem/dem/spring_runs.hpp"
 #include "latdem/lattice/hex_lattice.hpp"
 #include "latdem/lattice/triangulation.hpp"
 #include "latdem/material/material.hpp"
@@ -83,14 +81,6 @@ struct LatticeModel {
   Kinematics kinematics = Kinematics::small;
   /// How the force pass shares the lattice among threads (empty: one band).
   BandSchedule schedule;
-  /// The springs as runs for the fast force pass (built by the Simulation
-  /// from `springs` and `schedule` once capacities are set; empty: the pass
-  /// reads `springs` one at a time).
-  SpringRuns runs;
-  /// The springs in slot order for the indexed pass of irregular lattices
-  /// (indexed_springs.hpp), which the Simulation builds instead of `runs`
-  /// where those would be short (indexed_pass_pays); empty otherwise.
-  IndexedSprings indexed;
 
   [[nodiscard]] std::size_t node_count() const { return mass.size(); }
   [[nodiscard]] SpringModelTerms terms() const { return spring_model_terms(spring_model); }

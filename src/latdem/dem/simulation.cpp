@@ -94,18 +94,7 @@ Simulation::Simulation(SimulationSetup setup)
     }
   }
   if (!internal_forces_ && model_.springs.size() > 0) {
-    // Softening springs have the one-spring-at-a-time pass alone: no runs to build.
-    if (peak_elongation_.empty()) model_.runs = build_spring_runs(model_.springs, model_.schedule);
-    if (indexed_pass_pays(model_)) {
-      // An irregular lattice: runs of about one spring; the indexed pass instead.
-      model_.indexed = build_indexed_springs(model_.springs, model_.couplings, model_.schedule, model_.kinematics);
-      model_.runs = {};
-      if (model_.indexed.capacity.empty() && !broken_.empty()) {
-        model_.indexed.capacity.assign(model_.indexed.slots(), std::numeric_limits<double>::infinity());
-      }
-    } else if (model_.runs.capacity.empty() && !broken_.empty()) {
-      model_.runs.capacity.assign(model_.runs.slots(), std::numeric_limits<double>::infinity());
-    }
+    layout_ = build_force_layout(model_, !peak_elongation_.empty(), !broken_.empty());
     sweep_ = setup.fused_step;
   }
   band_node_begin_ =
@@ -369,7 +358,7 @@ Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool aft
     const double energy = internal_forces_->compute(u_, f_, want_energy);
     if (want_energy) elastic_energy_ = energy;
   } else {
-    const double energy = compute_lattice_forces(model_, u_, f_, state, want_energy, &workspace_);
+    const double energy = compute_lattice_forces(model_, u_, f_, state, want_energy, &workspace_, &layout_);
     if (want_energy) elastic_energy_ = energy;
   }
   elastic_energy_current_ = want_energy;

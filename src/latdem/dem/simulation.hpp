@@ -103,6 +103,8 @@ class Simulation {
   [[nodiscard]] std::int64_t steps_done() const { return steps_; }
   [[nodiscard]] double dt() const { return dt_; }
   [[nodiscard]] const LatticeModel& model() const { return model_; }
+  /// How the step's force pass reads the model's springs (force_layout.hpp).
+  [[nodiscard]] const ForceLayout& layout() const { return layout_; }
   [[nodiscard]] const std::vector<RigidWall>& walls() const { return walls_; }
   [[nodiscard]] std::span<const Vec2> displacement() const { return u_; }
   [[nodiscard]] std::span<const Vec2> velocity() const { return v_; }
@@ -188,6 +190,7 @@ class Simulation {
   [[nodiscard]] double damping_power() const;
 
   LatticeModel model_;
+  ForceLayout layout_;
   std::shared_ptr<const InternalForces> internal_forces_;
   std::shared_ptr<StepDomain> domain_;
   std::vector<double> load_work_terms_;       ///< per load particle, in order (of the whole loads)

@@ -65,7 +65,7 @@ void Simulation::step_by_sweep(bool want_energy) {
 
   const std::size_t breaks_before = breaks_.size();
   RuptureState rupture = rupture_state(true);
-  LatticeForcePass pass(model_, u_, f_, broken_.empty() ? nullptr : &rupture, want_energy, workspace_);
+  LatticeForcePass pass(model_, &layout_, u_, f_, broken_.empty() ? nullptr : &rupture, want_energy, workspace_);
   const std::size_t bands = pass.bands();
   const std::vector<NodeId>& node_begin = band_node_begin_;
 
@@ -125,10 +125,10 @@ void Simulation::step_by_sweep(bool want_energy) {
     // what they measured, which then travels while the interior is computed.
     pass.inside(g0);
     if (g1 - 1 > g0) pass.inside(g1 - 1);
-    if (pass.indexed()) domain_->start_region_halo(pass.region_h(), model_.indexed);
+    if (pass.indexed()) domain_->start_region_halo(pass.region_h(), layout_.indexed);
     if (!broken_.empty() && model_.terms().triangle_terms()) {
       if (pass.indexed()) {
-        domain_->start_broken_slot_halo(workspace_.broken_indexed, broken_, model_.indexed);
+        domain_->start_broken_slot_halo(workspace_.broken_indexed, broken_, layout_.indexed);
       } else {
         domain_->start_broken_halo(broken_);
       }

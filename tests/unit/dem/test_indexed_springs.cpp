@@ -36,24 +36,29 @@ LatticeModel random_model(Kinematics kinematics, double length = 0.3, double hei
                              {SpringModel::triangle_springs, kinematics, BoundaryTreatment::consistent});
 }
 
-/// The model with its indexed springs (as the Simulation builds them).
-LatticeModel indexed_model(LatticeModel m) {
-  m.indexed = build_indexed_springs(m.springs, m.couplings, m.schedule, m.kinematics);
-  return m;
+/// A model with its indexed springs (as the Simulation lays them out).
+struct IndexedModel : LatticeModel {
+  ForceLayout layout;
+  [[nodiscard]] const IndexedSprings& indexed() const { return layout.indexed; }
+};
+IndexedModel indexed_model(LatticeModel m) {
+  IndexedModel r{std::move(m), {}};
+  r.layout.indexed = build_indexed_springs(r.springs, r.couplings, r.schedule, r.kinematics);
+  return r;
 }
 
 /// The scalar implementation of the indexed pass's arithmetic, spring by
 /// spring and triangle by triangle, from the SpringArrays and couplings in
-/// the slot order and slot groups of `m.indexed`. Returns the breaks in spring order.
+/// the slot order and slot groups of `m.indexed()`. Returns the breaks in spring order.
 struct Reference {
   std::vector<Vec2> f;
   std::vector<SpringBreak> breaks;
   double energy = 0.0;
 };
 
-Reference reference_pass(const LatticeModel& m, std::span<const Vec2> u, std::vector<std::uint8_t>* broken,
+Reference reference_pass(const IndexedModel& m, std::span<const Vec2> u, std::vector<std::uint8_t>* broken,
                          std::span<const Vec2> v, double dt) {
-  const IndexedSprings& I = m.indexed;
+  const IndexedSprings& I = m.indexed();
   const SpringArrays& s = m.springs;
   Reference r;
   r.f.assign(m.node_count(), {});
@@ -139,8 +144,8 @@ double max_norm(const std::vector<Vec2>& f) {
 }  // namespace
 
 TEST(IndexedSprings, HoldEverySpringOnceInItsBandsSlotGroups) {
-  const LatticeModel m = indexed_model(random_model(Kinematics::finite));
-  const IndexedSprings& I = m.indexed;
+  const IndexedModel m = indexed_model(random_model(Kinematics::finite));
+  const IndexedSprings& I = m.indexed();
   ASSERT_GE(I.bands(), 4u);
   ASSERT_EQ(I.slots(), m.springs.size());
   std::vector<int> seen(m.springs.size(), 0);
@@ -188,8 +193,8 @@ TEST(IndexedSprings, HoldEverySpringOnceInItsBandsSlotGroups) {
 // the region in crossing(b)), each node's in slot order, padded only with
 // the -0.0 pair after the pass's slots.
 TEST(IndexedSprings, ScatterRowsAddEachSpringEndOnceInSlotOrder) {
-  const LatticeModel m = indexed_model(random_model(Kinematics::small));
-  const IndexedSprings& I = m.indexed;
+  const IndexedModel m = indexed_model(random_model(Kinematics::small));
+  const IndexedSprings& I = m.indexed();
   ASSERT_EQ(I.row_begin.size(), 2 * I.bands() + 1);
   ASSERT_EQ(I.scatter_entry.size(), kScatterWidth * I.scatter_node.size());
   std::vector<int> ends(2 * I.slots(), 0);
@@ -232,27 +237,27 @@ TEST(IndexedSprings, ScatterRowsAddEachSpringEndOnceInSlotOrder) {
 
 // A scratch the pass cannot trust (not reserved, so no -0.0 pad) is refused.
 TEST(IndexedSprings, RefuseAScratchWithoutItsPad) {
-  const LatticeModel m = indexed_model(random_model(Kinematics::small));
+  const IndexedModel m = indexed_model(random_model(Kinematics::small));
   std::vector<Vec2> u(m.node_count()), f(m.node_count());
   IndexedScratch local, regions;
-  local.reserve(m.indexed.max_inside_slots);
-  regions.reserve(m.indexed.region_slots);
-  EXPECT_NO_THROW(add_indexed_inside(m.indexed, u, f, nullptr, 0, local, regions, false));
-  local.force[4 * m.indexed.max_inside_slots] = 0.0;  // +0.0: x + 0.0 turns -0.0 into +0.0
-  EXPECT_THROW(add_indexed_inside(m.indexed, u, f, nullptr, 0, local, regions, false), std::invalid_argument);
+  local.reserve(m.indexed().max_inside_slots);
+  regions.reserve(m.indexed().region_slots);
+  EXPECT_NO_THROW(add_indexed_inside(m.indexed(), u, f, nullptr, 0, local, regions, false));
+  local.force[4 * m.indexed().max_inside_slots] = 0.0;  // +0.0: x + 0.0 turns -0.0 into +0.0
+  EXPECT_THROW(add_indexed_inside(m.indexed(), u, f, nullptr, 0, local, regions, false), std::invalid_argument);
 }
 
 TEST(IndexedSprings, PassIsBitwiseTheScalarReferenceWithAndWithoutRupture) {
   for (const Kinematics kinematics : {Kinematics::small, Kinematics::finite}) {
-    LatticeModel m = random_model(kinematics);
+    LatticeModel built = random_model(kinematics);
     // Capacities that a random field breaks some of; some springs broken before.
     std::mt19937 gen(3);
     std::uniform_real_distribution<double> uni(0.0, 1.0);
     const double amplitude = 2e-4;  // 5 % of the spacing: finite kinematics is really nonlinear
-    m.springs.capacity.resize(m.springs.size());
-    for (std::size_t e = 0; e < m.springs.size(); ++e)
-      m.springs.capacity[e] = m.springs.stiffness_normal[e] * amplitude * (0.8 + 2.0 * uni(gen));
-    m = indexed_model(std::move(m));
+    built.springs.capacity.resize(built.springs.size());
+    for (std::size_t e = 0; e < built.springs.size(); ++e)
+      built.springs.capacity[e] = built.springs.stiffness_normal[e] * amplitude * (0.8 + 2.0 * uni(gen));
+    const IndexedModel m = indexed_model(std::move(built));
     const auto u = test::random_displacement(m.node_count(), amplitude, 11);
     const auto v = test::random_displacement(m.node_count(), 1.0, 12);
     for (const bool rupture : {false, true}) {
@@ -266,7 +271,7 @@ TEST(IndexedSprings, PassIsBitwiseTheScalarReferenceWithAndWithoutRupture) {
         RuptureState rs{m.springs.capacity, state, &breaks, v, 1e-6};
         std::vector<Vec2> f(m.node_count());
         ForceWorkspace ws;
-        const double energy = compute_lattice_forces(m, u, f, rupture ? &rs : nullptr, true, &ws);
+        const double energy = compute_lattice_forces(m, u, f, rupture ? &rs : nullptr, true, &ws, &m.layout);
         std::vector<std::uint8_t> state_ref = broken_ref;
         const Reference ref = reference_pass(m, u, rupture ? &state_ref : nullptr, v, 1e-6);
         expect_bitwise(f, ref.f);
@@ -282,7 +287,7 @@ TEST(IndexedSprings, PassIsBitwiseTheScalarReferenceWithAndWithoutRupture) {
           }
           // A second pass sees the new breaks (and the workspace's per-slot copy of them).
           std::vector<Vec2> f2(m.node_count());
-          compute_lattice_forces(m, u, f2, &rs, false, &ws);
+          compute_lattice_forces(m, u, f2, &rs, false, &ws, &m.layout);
           const Reference ref2 = reference_pass(m, u, &state_ref, v, 1e-6);
           expect_bitwise(f2, ref2.f);
           EXPECT_TRUE(ref2.breaks.empty());
@@ -295,10 +300,10 @@ TEST(IndexedSprings, PassIsBitwiseTheScalarReferenceWithAndWithoutRupture) {
 
 TEST(IndexedSprings, GiveTheForcesAndEnergyOfTheSpringAndCouplingReferencePasses) {
   for (const Kinematics kinematics : {Kinematics::small, Kinematics::finite}) {
-    const LatticeModel m = indexed_model(random_model(kinematics));
+    const IndexedModel m = indexed_model(random_model(kinematics));
     const auto u = test::random_displacement(m.node_count(), 2e-4, 7);
     std::vector<Vec2> f(m.node_count()), f_ref(m.node_count());
-    const double energy = compute_lattice_forces(m, u, f, nullptr, true);
+    const double energy = compute_lattice_forces(m, u, f, nullptr, true, nullptr, &m.layout);
     // One spring at a time, then the couplings as coupling_forces.cpp computes them.
     double energy_ref = compute_spring_forces_and_energy(m.springs, m.kinematics, u, f_ref);
     energy_ref +=
@@ -318,16 +323,16 @@ TEST(IndexedSprings, TheSimulationTakesThemOnARandomLatticeAndKeepsTheRunsOnTheR
   random.model = random_model(Kinematics::small);
   random.dt = 1e-7;
   const Simulation on_random(std::move(random));
-  EXPECT_FALSE(on_random.model().indexed.empty());
-  EXPECT_TRUE(on_random.model().runs.empty());
+  EXPECT_FALSE(on_random.layout().indexed.empty());
+  EXPECT_TRUE(on_random.layout().runs.empty());
 
   SimulationSetup hex;
   hex.model = build_lattice_model(test::small_lattice(60, 23), test::paper_material(0.25),
                                   {SpringModel::triangle_springs, Kinematics::finite, BoundaryTreatment::consistent});
   hex.dt = 1e-7;
   const Simulation on_hex(std::move(hex));
-  EXPECT_TRUE(on_hex.model().indexed.empty());
-  EXPECT_FALSE(on_hex.model().runs.empty());
+  EXPECT_TRUE(on_hex.layout().indexed.empty());
+  EXPECT_FALSE(on_hex.layout().runs.empty());
 }
 
 TEST(IndexedSprings, AnUndampedRandomLatticeKeepsItsEnergy) {
@@ -345,7 +350,7 @@ TEST(IndexedSprings, AnUndampedRandomLatticeKeepsItsEnergy) {
     const Eigen::VectorXd shape = inv_sqrt_m.asDiagonal() * modes.eigenvectors().col(3);  // 0-2: rigid motions
     const double scale = 1e-5 / shape.cwiseAbs().maxCoeff();
     Simulation sim(SimulationSetup{std::move(model), {}, {}, dt, 0.0});
-    ASSERT_FALSE(sim.model().indexed.empty());
+    ASSERT_FALSE(sim.layout().indexed.empty());
     auto u = sim.mutable_displacement();
     for (Eigen::Index k = 0; k < n; ++k) u[k] = {scale * shape[2 * k], scale * shape[2 * k + 1]};
     sim.refresh();

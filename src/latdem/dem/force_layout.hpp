@@ -1,0 +1,33 @@
+#pragma once
+// How the force passes lay out a model's springs: what the step reads, not
+// the physics, which stays in LatticeModel. The runs of the regular lattice
+// (spring_runs.hpp), or the indexed slots of an irregular one
+// (indexed_springs.hpp); neither, and the reference pass reads SpringArrays
+// one spring at a time. Built once from a model whose capacities are set,
+// and owned by whoever steps it (the Simulation).
+#include "latdem/dem/indexed_springs.hpp"
+#include "latdem/dem/lattice_model.hpp"
+#include "latdem/dem/spring_runs.hpp"
+
+namespace latdem {
+
+struct ForceLayout {
+  SpringRuns runs;
+  IndexedSprings indexed;
+
+  [[nodiscard]] bool empty() const { return runs.empty() && indexed.empty(); }
+};
+
+/// The layout the step of `model` reads: its runs, or its indexed slots
+/// where runs would be short (indexed_pass_pays); none for softening
+/// springs, which the reference pass alone takes. With `breakable` and no
+/// capacities in the model (springs broken at the start only), every slot
+/// gets an infinite one, so that the pass with rupture runs.
+ForceLayout build_force_layout(const LatticeModel& model, bool softening, bool breakable);
+
+/// Whether the indexed pass (indexed_springs.hpp) is faster than the run
+/// pass for a model whose runs are `runs`: central springs without area terms
+/// whose runs hold fewer than kIndexedBelowSpringsPerRun springs on average.
+bool indexed_pass_pays(const LatticeModel& model, const SpringRuns& runs);
+
+}  // namespace latdem
