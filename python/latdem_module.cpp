@@ -12,9 +12,9 @@
 #include <optional>
 #include <string>
 
-#include "latdem_io/case_error.hpp"
-#include "latdem_io/case_run.hpp"
-#include "latdem_io/case_schema.hpp"
+#include "latdem_io/case/case_error.hpp"
+#include "latdem_io/case/case_schema.hpp"
+#include "latdem_io/run/case_run.hpp"
 #include "py_case.hpp"
 #include "py_ranks.hpp"
 #include "py_simulation.hpp"

@@ -11,8 +11,8 @@
 #include <sstream>
 #include <string_view>
 
-#include "latdem_io/case_error.hpp"
-#include "latdem_io/case_table.hpp"
+#include "latdem_io/case/case_error.hpp"
+#include "latdem_io/case/case_table.hpp"
 #include "py_simulation.hpp"
 #include "py_values.hpp"
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "latdem_io/case_spec.hpp"
+#include "latdem_io/case/case_spec.hpp"
 
 namespace latdem::python {
 

@@ -5,7 +5,7 @@
 // process alone.
 #include <memory>
 
-#include "latdem_io/ranks.hpp"
+#include "latdem_io/run/ranks.hpp"
 
 namespace latdem::python {
 

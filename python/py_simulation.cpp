@@ -9,11 +9,11 @@
 #include <iterator>
 #include <map>
 
-#include "latdem_io/atomic_file.hpp"
-#include "latdem_io/case_error.hpp"
-#include "latdem_io/fracture_output.hpp"
-#include "latdem_io/resolved_case.hpp"
-#include "latdem_io/run_case.hpp"
+#include "latdem_io/case/case_error.hpp"
+#include "latdem_io/case/resolved_case.hpp"
+#include "latdem_io/output/atomic_file.hpp"
+#include "latdem_io/output/fracture_output.hpp"
+#include "latdem_io/run/run_case.hpp"
 #include "py_ranks.hpp"
 #include "py_values.hpp"
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "latdem_io/case_run.hpp"
-#include "latdem_io/checkpoint.hpp"
-#include "latdem_io/ranks.hpp"
+#include "latdem_io/run/case_run.hpp"
+#include "latdem_io/run/checkpoint.hpp"
+#include "latdem_io/run/ranks.hpp"
 #include "py_case.hpp"
 
 namespace latdem::python {

@@ -12,7 +12,7 @@
 #include <map>
 #include <thread>
 
-#include "latdem_io/case_run.hpp"
+#include "latdem_io/run/case_run.hpp"
 #include "py_case.hpp"
 #include "py_values.hpp"
 

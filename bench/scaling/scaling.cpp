@@ -42,7 +42,7 @@
 #include "latdem/dem/simulation.hpp"
 #include "latdem/dem/stability.hpp"
 #include "latdem/lattice/random_lattice.hpp"
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 
 namespace {
 

@@ -1,26 +1,30 @@
 # Case files, result writers and the run driver around the engine.
 add_library(latdem_io
-  atomic_file.cpp
-  toml_reader.cpp
-  case_schema.cpp
-  case_loader.cpp
-  case_setup.cpp
-  fem_partition.cpp
-  ranks.cpp
-  plausibility.cpp
-  case_description.cpp
-  resolved_case.cpp
-  history_csv.cpp
-  vtu_writer.cpp
-  snapshot_writer.cpp
-  case_run.cpp
-  run_case.cpp
-  checkpoint.cpp
-  fracture_output.cpp
-  crack_output.cpp
-  study.cpp
-  lammps_export.cpp
-  gmsh_mesh.cpp
+  # case/: the case file, its keys (case_schema), checks and write-back
+  case/toml_reader.cpp
+  case/case_schema.cpp
+  case/case_loader.cpp
+  case/plausibility.cpp
+  case/case_description.cpp
+  case/resolved_case.cpp
+  # setup/: the lattice, model, walls and loads a case builds
+  setup/case_setup.cpp
+  setup/fem_partition.cpp
+  setup/gmsh_mesh.cpp
+  # run/: the run driver, checkpoints, studies, the ranks a run is shared among
+  run/ranks.cpp
+  run/case_run.cpp
+  run/run_case.cpp
+  run/checkpoint.cpp
+  run/study.cpp
+  # output/: what a run writes
+  output/atomic_file.cpp
+  output/history_csv.cpp
+  output/vtu_writer.cpp
+  output/snapshot_writer.cpp
+  output/fracture_output.cpp
+  output/crack_output.cpp
+  output/lammps_export.cpp
 )
 add_library(latdem::io ALIAS latdem_io)
 target_include_directories(latdem_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
@@ -28,7 +32,7 @@ target_compile_options(latdem_io PRIVATE ${LATDEM_WARNINGS})
 target_link_libraries(latdem_io PUBLIC latdem latdem_fem tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
 # Gmsh (libgmsh, 4.8 or later) reads .msh/.geo files and meshes domains
-# (gmsh_module.cpp). Debian's libgmsh-dev ships no CMake config file: found by
+# (setup/gmsh_module.cpp). Debian's libgmsh-dev ships no CMake config file: found by
 # its header and library. Its header is a system header, so that its own
 # warnings do not meet -Werror.
 find_path(GMSH_INCLUDE_DIR gmsh.h)
@@ -40,9 +44,9 @@ if(NOT GMSH_INCLUDE_DIR OR NOT GMSH_LIBRARY)
 endif()
 # libgmsh pulls in about 95 shared libraries (OpenCASCADE, FLTK, ...) whose
 # start-up costs a few tenths of a second, so it lives in a module that
-# gmsh_mesh.cpp loads with dlopen only when a case needs a mesh. The module
+# setup/gmsh_mesh.cpp loads with dlopen only when a case needs a mesh. The module
 # carries its own copy of the triangulation code it calls.
-add_library(latdem_gmsh MODULE gmsh_module.cpp ${PROJECT_SOURCE_DIR}/src/latdem/lattice/triangulation.cpp)
+add_library(latdem_gmsh MODULE setup/gmsh_module.cpp ${PROJECT_SOURCE_DIR}/src/latdem/lattice/triangulation.cpp)
 target_include_directories(latdem_gmsh PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(latdem_gmsh SYSTEM PRIVATE ${GMSH_INCLUDE_DIR})
 target_compile_options(latdem_gmsh PRIVATE ${LATDEM_WARNINGS} -ffp-contract=off)

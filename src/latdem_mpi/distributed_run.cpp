@@ -5,8 +5,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "latdem_io/case_error.hpp"
-#include "latdem_io/fem_partition.hpp"
+#include "latdem_io/case/case_error.hpp"
+#include "latdem_io/setup/fem_partition.hpp"
 #include "latdem_mpi/mpi_domain.hpp"
 #include "latdem_mpi/rank_reductions.hpp"
 

@@ -8,7 +8,7 @@
 // is the run of one process.
 #include <memory>
 
-#include "latdem_io/ranks.hpp"
+#include "latdem_io/run/ranks.hpp"
 #include "latdem_mpi/mpi_session.hpp"
 
 namespace latdem::mpi {

@@ -3,7 +3,7 @@
 // on a checkpoint ask of the ranks, over an MPI communicator.
 #include <mpi.h>
 
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 
 namespace latdem::mpi {
 

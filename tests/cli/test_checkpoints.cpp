@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <fstream>
@@ -90,15 +91,19 @@ class Checkpoints : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     tmp_ = new latdem::test::TempDir("checkpoints");
+    const auto t0 = std::chrono::steady_clock::now();
     reference_status_ = wait_for(spawn_latdem(run_args(reference())));
+    reference_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
   static void TearDownTestSuite() { delete tmp_; }
   static fs::path reference() { return tmp_->path() / "reference"; }
   static latdem::test::TempDir* tmp_;
   static int reference_status_;
+  static double reference_ms_;  ///< the uninterrupted run's wall time on this machine, now
 };
 latdem::test::TempDir* Checkpoints::tmp_ = nullptr;
 int Checkpoints::reference_status_ = -1;
+double Checkpoints::reference_ms_ = 0.0;
 
 TEST_F(Checkpoints, TwelveKillNinesAtRandomMomentsThenResumesEndBitwiseAsTheUninterruptedRun) {
   ASSERT_EQ(reference_status_, 0);
@@ -106,7 +111,12 @@ TEST_F(Checkpoints, TwelveKillNinesAtRandomMomentsThenResumesEndBitwiseAsTheUnin
             100);
   const fs::path out = tmp_->path() / "killed";
   std::mt19937 gen(20071207);
-  std::uniform_int_distribution<int> delay_ms(20, 160);
+  // Kills 20 ms to a sixth of the whole run's time after each start: twelve
+  // of them then take about the run's time, less each start's (reading the
+  // case, building, loading the checkpoint), so the run is still going at the
+  // twelfth on a fast machine as on a slow or busy one (fixed delays of
+  // 20-160 ms let a quiet machine finish it after nine).
+  std::uniform_int_distribution<int> delay_ms(20, std::max(40, static_cast<int>(reference_ms_ / 6.0)));
   // Checkpoints every 40 steps: writes are frequent, so many kills land inside one.
   std::vector<std::string> first = run_args(out);
   first.insert(first.end(), {"--checkpoint-every", "40"});

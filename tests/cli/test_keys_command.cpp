@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "latdem_io/case_schema.hpp"
+#include "latdem_io/case/case_schema.hpp"
 #include "support/cli.hpp"
 
 using latdem::test::run_latdem;

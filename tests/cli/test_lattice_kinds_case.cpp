@@ -8,8 +8,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "latdem_io/case_setup.hpp"
-#include "latdem_io/resolved_case.hpp"
+#include "latdem_io/case/resolved_case.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 #include "support/cli.hpp"
 #include "support/lattice_fixtures.hpp"
 

@@ -13,8 +13,8 @@
 
 #include "latdem/dem/simulation.hpp"
 #include "latdem/fracture/fracture_energy.hpp"
-#include "latdem_io/case_setup.hpp"
-#include "latdem_io/resolved_case.hpp"
+#include "latdem_io/case/resolved_case.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 #include "support/cli.hpp"
 #include "support/energy_balance.hpp"
 #include "support/files.hpp"

@@ -16,9 +16,9 @@
 #include <string_view>
 
 #include "latdem/lattice/hex_lattice.hpp"
-#include "latdem_io/case_error.hpp"
-#include "latdem_io/case_setup.hpp"
-#include "latdem_io/case_spec.hpp"
+#include "latdem_io/case/case_error.hpp"
+#include "latdem_io/case/case_spec.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 
 namespace {
 

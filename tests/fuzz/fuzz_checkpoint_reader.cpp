@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <stdexcept>
 
-#include "latdem_io/checkpoint.hpp"
+#include "latdem_io/run/checkpoint.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <string>
 
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 #include "latdem_mpi/mpi_domain.hpp"
 
 namespace {

@@ -14,7 +14,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 
 using namespace latdem;
 

@@ -8,8 +8,8 @@
 #include <fstream>
 
 #include "latdem_fem/fem_model.hpp"
-#include "latdem_io/case_setup.hpp"
-#include "latdem_io/run_case.hpp"
+#include "latdem_io/run/run_case.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 #include "support/cli.hpp"
 #include "support/lattice_fixtures.hpp"
 #include "support/side_by_side.hpp"

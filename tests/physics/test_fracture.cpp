@@ -9,7 +9,7 @@
 
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/lattice/lattice_defects.hpp"
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 #include "support/energy_balance.hpp"
 #include "support/lattice_fixtures.hpp"
 

@@ -16,7 +16,7 @@
 #include "latdem/dem/simulation.hpp"
 #include "latdem/fracture/crack_tracker.hpp"
 #include "latdem/material/wave_speeds.hpp"
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 
 using namespace latdem;
 

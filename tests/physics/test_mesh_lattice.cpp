@@ -1,4 +1,4 @@
-// Physics on a Gmsh mesh lattice (latdem_io/gmsh_mesh.hpp): the
+// Physics on a Gmsh mesh lattice (latdem_io/setup/gmsh_mesh.hpp): the
 // triangle_springs model on a mesh of a plate with a hole, read from a .msh
 // file or meshed from the domain, passes the patch test for any Poisson's
 // ratio, plane stress and plane strain. A uniform strain leaves every interior
@@ -13,7 +13,7 @@
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/linear_statics.hpp"
 #include "latdem/lattice/domain.hpp"
-#include "latdem_io/gmsh_mesh.hpp"
+#include "latdem_io/setup/gmsh_mesh.hpp"
 #include "support/lattice_fixtures.hpp"
 
 using namespace latdem;

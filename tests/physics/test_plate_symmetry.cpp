@@ -3,7 +3,7 @@
 // too, ux(x, y) = ux(x, B' - y) and uy(x, y) = -uy(x, B' - y), for the whole run.
 #include <gtest/gtest.h>
 
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 
 using namespace latdem;
 

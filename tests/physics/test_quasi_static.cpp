@@ -12,7 +12,7 @@
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/linear_statics.hpp"
 #include "latdem/dem/simulation.hpp"
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 
 using namespace latdem;
 

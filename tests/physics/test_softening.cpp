@@ -13,7 +13,7 @@
 #include <cmath>
 
 #include "latdem/fracture/linear_softening.hpp"
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 #include "support/energy_balance.hpp"
 #include "support/simulation_outcome.hpp"
 

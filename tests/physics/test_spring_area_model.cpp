@@ -14,7 +14,7 @@
 #include "latdem/dem/stability.hpp"
 #include "latdem/lattice/lattice_defects.hpp"
 #include "latdem_fem/fem_model.hpp"
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 #include "support/lattice_fixtures.hpp"
 #include "support/side_by_side.hpp"
 

@@ -11,7 +11,7 @@
 
 #include <fmt/format.h>
 
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 #include "support/files.hpp"
 
 using namespace latdem;

@@ -8,7 +8,7 @@
 
 #include <omp.h>
 
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 #include "support/simulation_outcome.hpp"
 
 using namespace latdem;

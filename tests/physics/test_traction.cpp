@@ -6,7 +6,7 @@
 
 #include "latdem/dem/linear_statics.hpp"
 #include "latdem/dem/triangle_stress.hpp"
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 
 using namespace latdem;
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "latdem_io/atomic_file.hpp"
+#include "latdem_io/output/atomic_file.hpp"
 #include "support/cli.hpp"
 #include "support/files.hpp"
 

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "latdem_io/case_setup.hpp"
-#include "latdem_io/resolved_case.hpp"
-#include "latdem_io/toml_reader.hpp"
+#include "latdem_io/case/resolved_case.hpp"
+#include "latdem_io/case/toml_reader.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 
 using namespace latdem;
 using namespace latdem::io;

@@ -1,4 +1,4 @@
-// The case schema (latdem_io/case_schema.hpp) is the one description of the
+// The case schema (latdem_io/case/case_schema.hpp) is the one description of the
 // case file's keys: docs/case-files.md agrees with it, the enum words it
 // lists are the loader's, the resolved-case writer writes only its keys, and
 // the loader reads every one of them by its entry (a misspelled key is
@@ -13,10 +13,10 @@
 #include <sstream>
 
 #include "latdem/springs/spring_model.hpp"
-#include "latdem_io/case_names.hpp"
-#include "latdem_io/case_schema.hpp"
-#include "latdem_io/case_setup.hpp"
-#include "latdem_io/resolved_case.hpp"
+#include "latdem_io/case/case_names.hpp"
+#include "latdem_io/case/case_schema.hpp"
+#include "latdem_io/case/resolved_case.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 #include "support/files.hpp"
 
 using namespace latdem;

@@ -12,8 +12,8 @@
 #include <thread>
 
 #include "latdem/dem/model_window.hpp"
-#include "latdem_io/case_error.hpp"
-#include "latdem_io/case_setup.hpp"
+#include "latdem_io/case/case_error.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 #include "support/same_model.hpp"
 
 using namespace latdem;

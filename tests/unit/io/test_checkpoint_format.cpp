@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "latdem_io/checkpoint.hpp"
+#include "latdem_io/run/checkpoint.hpp"
 
 using namespace latdem;
 using namespace latdem::io;

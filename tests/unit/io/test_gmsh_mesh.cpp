@@ -1,11 +1,11 @@
-// Gmsh meshes as lattices (latdem_io/gmsh_mesh.hpp): the nodes and triangles
+// Gmsh meshes as lattices (latdem_io/setup/gmsh_mesh.hpp): the nodes and triangles
 // of a Gmsh mesh are those of the file, tile the geometry's area, come
 // numbered by bands of y, and carry the physical groups as node sets on their
 // curves; a domain meshed at a target size is tiled exactly, bitwise the same
 // every time; every bad file gets a MeshError naming the file and the problem.
 // Fixtures: tests/data/gmsh (the .msh files are its .geo files meshed by
 // gmsh 4.8.4: gmsh -2 plate_with_hole.geo -format msh41 -o plate_with_hole.msh, and so on).
-#include "latdem_io/gmsh_mesh.hpp"
+#include "latdem_io/setup/gmsh_mesh.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "latdem_io/case_setup.hpp"
-#include "latdem_io/case_spec.hpp"
-#include "latdem_io/plausibility.hpp"
+#include "latdem_io/case/case_spec.hpp"
+#include "latdem_io/case/plausibility.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 
 using namespace latdem::io;
 namespace fs = std::filesystem;

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "latdem_io/vtu_writer.hpp"
+#include "latdem_io/output/vtu_writer.hpp"
 
 namespace fs = std::filesystem;
 using latdem::NodeId;
@@ -413,8 +413,7 @@ TEST_F(VtuWriterTest, PvdListsFilesAndTimesInOrderAfterEveryAdd) {
       EXPECT_EQ(sets[k].at("file"), files[k]);
       EXPECT_EQ(std::stoi(sets[k].at("part")), parts[k]);
       // {:.17g} must give the same double back.
-      EXPECT_EQ(std::bit_cast<std::uint64_t>(std::stod(sets[k].at("timestep"))),
-                std::bit_cast<std::uint64_t>(times[k]))
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(std::stod(sets[k].at("timestep"))), std::bit_cast<std::uint64_t>(times[k]))
           << sets[k].at("timestep");
     }
   }

@@ -1,0 +1,112 @@
+#pragma once
+// A built case being run, with everything the run keeps beside the engine's
+// state: the history rows, the time averages of the probes and reactions,
+// the fracture and crack records, the VTU snapshots, checkpoints and the
+// summary. The command line (run_case.hpp) and the Python module both step
+// it, so a run from either gives the same rows, files and summary, bit for
+// bit. With no folder it writes nothing and keeps the history in memory.
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "latdem_io/setup/case_setup.hpp"
+
+namespace latdem::io {
+
+struct Checkpoint;
+
+/// The run's state stopped being finite or bounded (exit status 3).
+class BlowUpError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// history.csv's columns: step and time, each probe's displacement, each
+/// wall's reaction, the energy accounts, and with rupture its three.
+std::vector<std::string> history_columns(const BuiltCase& built, const Simulation& sim);
+
+class CaseRun {
+ public:
+  struct Options {
+    /// The result folder (prepared by prepare_output_dir); empty: no files.
+    std::filesystem::path dir;
+    /// Keep every history row in memory (history_rows()), and in checkpoints.
+    bool keep_history = false;
+    /// Continue from this checkpoint instead of t = 0 (the folder's files are cut back to it).
+    const Checkpoint* resume = nullptr;
+    /// The part of the lattice this process steps in a run over MPI ranks; null: all of it.
+    std::shared_ptr<StepDomain> domain;
+    /// Whether this process writes the folder's files (all but rank 0 of a
+    /// run over MPI ranks write only their pieces of the snapshots).
+    bool writes_shared_files = true;
+  };
+
+  /// `built.setup` moves into the simulation; the spec is copied.
+  CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options);
+  ~CaseRun();
+  CaseRun(const CaseRun&) = delete;
+  CaseRun& operator=(const CaseRun&) = delete;
+
+  /// One step and its bookkeeping: averages, breaks, the bound check, and on
+  /// history steps (every history_every-th, and the planned last) a history
+  /// row; VTU snapshots at their steps. Throws BlowUpError (writing
+  /// blowup.json and a last snapshot into the folder) when the state is no
+  /// longer finite or bounded.
+  void step();
+
+  [[nodiscard]] Simulation& simulation() { return sim_; }
+  [[nodiscard]] const Simulation& simulation() const { return sim_; }
+  [[nodiscard]] const BuiltCase& built() const { return built_; }
+  [[nodiscard]] std::int64_t planned_steps() const { return built_.steps; }
+  [[nodiscard]] const std::vector<std::string>& history_columns() const { return columns_; }
+  /// The history rows so far, row after row (keep_history only).
+  [[nodiscard]] const std::vector<double>& history_rows() const { return rows_; }
+
+  /// The full state, the folder's files made durable first; over MPI ranks,
+  /// what rank 0 writes and this rank's piece (Checkpoint::piece).
+  [[nodiscard]] Checkpoint checkpoint();
+  /// Why the run has failed and may end now ([stop]: its load fell below a
+  /// fraction of its peak, N springs broke, cracks span the specimen), or
+  /// nothing. Looked at by step(); the same on every MPI rank.
+  [[nodiscard]] const std::optional<std::string>& stop_reason() const { return stop_reason_; }
+  /// Ends a run that a [stop] ended before its planned last step: the
+  /// history row and VTU snapshot of the last step, where it had none.
+  void finish_early();
+
+  /// The summary (summary.json's content) now; with a folder it also
+  /// writes crack.csv for a run with rupture.
+  [[nodiscard]] nlohmann::json summary(const std::string& status, double seconds);
+
+ private:
+  void write_history_row();
+  /// Sets stop_reason_ when a [stop] condition is met (history_step: a step with a row).
+  void look_for_failure(bool history_step);
+  /// Whether the specimen is in two rigid pieces or more, each of >= 1 % of its triangles.
+  [[nodiscard]] bool specimen_in_pieces() const;
+
+  CaseSpec spec_;
+  BuiltCase built_;
+  std::string resolved_;  ///< of built_ before its setup moves into sim_
+  Simulation sim_;
+  std::filesystem::path dir_;        ///< where the shared files go; empty on ranks that write none
+  std::filesystem::path piece_dir_;  ///< where this process's snapshot pieces go
+  std::shared_ptr<StepDomain> domain_;
+  bool keep_history_;
+  const Checkpoint* resume_;
+  std::uint64_t case_hash_ = 0;
+  std::vector<std::string> columns_;
+  std::vector<double> rows_, row_, observed_;
+  std::int64_t last_row_step_ = -1;
+  std::optional<std::string> stop_reason_;
+  std::size_t stop_wall_ = 0;                   ///< [stop]'s load wall, an index of sim_.walls()
+  std::vector<std::uint8_t> initially_broken_;  ///< stop.crack_spans: the springs broken at t = 0
+  std::size_t breaks_looked_at_ = 0;            ///< stop.crack_spans: the breaks when it last looked
+  struct Records;                               ///< averages, history file, fracture, snapshots
+  std::unique_ptr<Records> records_;
+};
+
+}  // namespace latdem::io

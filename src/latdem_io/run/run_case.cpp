@@ -1,0 +1,111 @@
+#include "latdem_io/run/run_case.hpp"
+
+#include <fmt/format.h>
+#include <chrono>
+#include <fstream>
+#include <system_error>
+
+#include "latdem/dem/step_domain.hpp"
+#include "latdem_io/case/case_error.hpp"
+#include "latdem_io/case/case_schema.hpp"
+#include "latdem_io/output/atomic_file.hpp"
+#include "latdem_io/output/output_files.hpp"
+#include "latdem_io/run/checkpoint.hpp"
+
+namespace latdem::io {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& run_output_names() {
+  static const std::vector<std::string> names(output_files::all.begin(), output_files::all.end());
+  return names;
+}
+
+void prepare_output_dir(const fs::path& dir) {
+  prepare_output_dir(dir, std::string(output_files::resolved_case), run_output_names());
+}
+
+void prepare_output_dir(const fs::path& dir, const std::string& marker, const std::vector<std::string>& outputs) {
+  std::error_code ec;
+  const std::string where = "--out / output.dir";
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec))
+      throw CaseError(where, dotted_name(keys::dir), fmt::format("'{}' exists and is not a folder", dir.string()));
+    const bool empty = fs::is_empty(dir, ec);
+    if (!empty && !fs::exists(dir / marker, ec)) {
+      throw CaseError(where, dotted_name(keys::dir),
+                      fmt::format("'{}' holds files that no latdem run wrote; choose another folder with --out, "
+                                  "or empty it",
+                                  dir.string()));
+    }
+    for (const auto& name : outputs) fs::remove_all(dir / name, ec);
+  } else {
+    fs::create_directories(dir, ec);
+    if (ec)
+      throw CaseError(where, dotted_name(keys::dir), fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
+  }
+  const fs::path probe = dir / ".latdem-write-test";
+  {
+    std::ofstream out(probe);
+    if (!out) throw CaseError(where, dotted_name(keys::dir), fmt::format("cannot write into '{}'", dir.string()));
+  }
+  fs::remove(probe, ec);
+}
+
+nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  CaseRun run(spec, std::move(built),
+              {.dir = spec.output_dir,
+               .keep_history = false,
+               .resume = options.resume,
+               .domain = options.domain,
+               .writes_shared_files = options.writes_files});
+  const Simulation& sim = run.simulation();
+  const auto agree = [&](bool mine) { return options.agree ? options.agree(mine) : mine; };
+  const auto start = Clock::now();
+  auto last_report = start;
+  auto last_checkpoint = start;
+  const std::int64_t steps = run.planned_steps();
+  std::string status = "completed";
+  for (std::int64_t n = sim.steps_done() + 1; n <= steps; ++n) {
+    run.step();
+    if (run.stop_reason()) {
+      run.finish_early();
+      status = "stopped";
+      break;
+    }
+    // Over MPI ranks the stop is an agreement among them, looked at every 64 steps.
+    const bool stop =
+        (!options.agree || (n & 63) == 0) && agree(options.stop_requested != nullptr && options.stop_requested->load());
+    const bool by_time =
+        options.checkpoint_seconds > 0 && (n & 63) == 0 &&
+        agree(std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > options.checkpoint_seconds);
+    if (n < steps && (stop || (options.checkpoint_every > 0 && n % options.checkpoint_every == 0) || by_time)) {
+      const Checkpoint c = run.checkpoint();
+      // Over MPI ranks: every rank's piece, then (once all are in) rank 0's checkpoint naming them.
+      if (c.piece) write_checkpoint_piece(spec.output_dir, c);
+      if (options.domain) options.domain->barrier();
+      if (options.writes_files) write_checkpoint(spec.output_dir, c);
+      last_checkpoint = Clock::now();
+      if (stop) {
+        status = "interrupted";
+        break;
+      }
+    }
+    if (options.progress && (n & 255) == 0) {
+      const auto now = Clock::now();
+      if (now - last_report > std::chrono::milliseconds(250)) {
+        last_report = now;
+        options.progress({n, steps, std::chrono::duration<double>(now - start).count()});
+      }
+    }
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (options.progress && status != "interrupted") options.progress({steps, steps, seconds});
+
+  const nlohmann::json summary = run.summary(status, seconds);
+  if (options.writes_files) write_file_atomically(spec.output_dir / output_files::summary, summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace latdem::io

@@ -1,0 +1,837 @@
+#include "latdem_io/setup/case_setup.hpp"
+
+#include <fmt/format.h>
+#include <sys/resource.h>
+#include <unistd.h>
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include "latdem/dem/model_window.hpp"
+#include "latdem/dem/stability.hpp"
+#include "latdem/fracture/fracture_energy.hpp"
+#include "latdem/fracture/linear_softening.hpp"
+#include "latdem/lattice/clipped_hex_lattice.hpp"
+#include "latdem/lattice/lattice_defects.hpp"
+#include "latdem/lattice/random_lattice.hpp"
+#include "latdem_fem/fem_model.hpp"
+#include "latdem_io/case/case_error.hpp"
+#include "latdem_io/case/case_schema.hpp"
+#include "latdem_io/case/plausibility.hpp"
+
+namespace latdem::io {
+
+/// The memory this process may use: the machine's, or less where a limit
+/// says so (ulimit -v, a cgroup's memory.max: a batch job's or a container's).
+std::uint64_t usable_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page = sysconf(_SC_PAGESIZE);
+  std::uint64_t have = pages > 0 && page > 0 ? static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) : 0;
+  const auto at_most = [&](std::uint64_t limit) {
+    if (limit > 0 && (have == 0 || limit < have)) have = limit;
+  };
+  rlimit address_space{};
+  if (getrlimit(RLIMIT_AS, &address_space) == 0 && address_space.rlim_cur != RLIM_INFINITY)
+    at_most(static_cast<std::uint64_t>(address_space.rlim_cur));
+  if (std::ifstream cgroup("/sys/fs/cgroup/memory.max"); cgroup) {
+    std::string limit;
+    if (cgroup >> limit && limit != "max") {
+      try {
+        at_most(std::stoull(limit));
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  return have;
+}
+
+namespace {
+
+std::string_view plane_name(PlaneModel plane) {
+  return plane == PlaneModel::plane_stress ? "plane stress" : "plane strain";
+}
+
+/// Boundary parts are found within half a spacing unless the case says otherwise.
+double tolerance_or_half_spacing(const HexLattice& lat, const NodeSetSpec& s) {
+  return s.tolerance > 0.0 ? s.tolerance : 0.5 * lat.geometry.spacing;
+}
+
+NodeSet resolve_node_set(const HexLattice& lat, const NodeSetSpec& s) {
+  switch (s.kind) {
+    case NodeSetSpec::Kind::edge:
+      return edge_nodes(lat, s.edge);
+    case NodeSetSpec::Kind::all:
+      return all_nodes(lat);
+    case NodeSetSpec::Kind::box:
+      return nodes_in_box(lat, s.box_min, s.box_max);
+    case NodeSetSpec::Kind::circle:
+      return nodes_in_circle(lat, s.centre, s.radius);
+    case NodeSetSpec::Kind::boundary:
+      return boundary_nodes(lat);
+    case NodeSetSpec::Kind::segment:
+      return boundary_nodes_on_segment(lat, s.from, s.to, tolerance_or_half_spacing(lat, s));
+    case NodeSetSpec::Kind::arc:
+      return boundary_nodes_on_arc(lat, s.centre, s.radius, s.from_degrees, s.to_degrees,
+                                   tolerance_or_half_spacing(lat, s));
+  }
+  return {};
+}
+
+/// A traction t (Pa) on the boundary between a set's particles gives
+/// particle k the force t s l_k, with l_k half the length of each boundary
+/// edge (a spring bordering one triangle) that joins it to another particle
+/// of the set: the consistent load of linear edges under a uniform traction.
+std::vector<double> traction_weights(const HexLattice& lat, const NodeSet& nodes, double thickness,
+                                     const std::string& name, const KeyOrigin& origin,
+                                     std::pair<NodeId, NodeId> checked = {0, 0xffffffffu}) {
+  std::vector<std::int64_t> index(lat.node_count(), -1);
+  for (std::size_t k = 0; k < nodes.size(); ++k) index[nodes[k]] = static_cast<std::int64_t>(k);
+  std::vector<double> weight(nodes.size(), 0.0);
+  for (std::size_t e = 0; e < lat.spring_count(); ++e) {
+    const std::int64_t a = index[lat.spring_i[e]], b = index[lat.spring_j[e]];
+    if (lat.spring_triangles[e] != 1 || a < 0 || b < 0) continue;
+    const double half = 0.5 * norm(lat.position[lat.spring_j[e]] - lat.position[lat.spring_i[e]]) * thickness;
+    weight[static_cast<std::size_t>(a)] += half;
+    weight[static_cast<std::size_t>(b)] += half;
+  }
+  // (On a window only its own particles are checked: a halo particle's
+  // boundary edge may lie beyond the window, and its owner loads it.)
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    if (weight[k] == 0.0 && nodes[k] >= checked.first && nodes[k] < checked.second) {
+      throw CaseError(origin.where, origin.key,
+                      fmt::format("node set '{}' holds particle {} at ({:.6g}, {:.6g}) m, which no boundary edge joins "
+                                  "to another particle of the set: a traction acts on a stretch of boundary",
+                                  name, nodes[k], lat.position[nodes[k]].x, lat.position[nodes[k]].y));
+    }
+  }
+  return weight;
+}
+
+const NodeSet& used_node_set(const BuiltCase& built, const std::string& name, const KeyOrigin& origin) {
+  const NodeSet& set = built.node_sets.at(name);
+  if (set.empty()) throw CaseError(origin.where, origin.key, fmt::format("node set '{}' holds no lattice node", name));
+  return set;
+}
+
+}  // namespace
+
+std::uint64_t estimated_memory_bytes(const LatticeCounts& c) {
+  // State and model arrays per node and spring, the lattice kept beside them,
+  // and the temporary tables of the build.
+  return 160 * c.nodes + 96 * c.springs + 12 * c.triangles;
+}
+
+std::optional<std::string> spring_model_notice(SpringModel model, const Material& material) {
+  const auto mismatch = spring_model_mismatch(model, material);
+  if (!mismatch) return std::nullopt;
+  std::string honouring = "springs.model = \"central_area\"";
+  if (!spring_model_refusal(SpringModel::normal_shear, material)) honouring += " or \"normal_shear\"";
+  return fmt::format(
+      "springs.model = \"{}\" is a single-spring lattice, whose Poisson's ratio is {:.4g} ({}) whatever the "
+      "material: this one behaves as E = {:.4g} Pa, nu = {:.4g}, not as the case's E = {:.4g} Pa, nu = {:.4g}, and "
+      "its transverse displacements follow the lattice. {} honours nu = {:.4g} (docs/theory.md)",
+      spring_model_name(model), mismatch->lattice_poisson_ratio, plane_name(material.plane),
+      mismatch->lattice_youngs_modulus, mismatch->lattice_poisson_ratio, material.youngs_modulus,
+      material.poisson_ratio, honouring, material.poisson_ratio);
+}
+
+namespace {
+
+/// The regular lattice's geometry of the case, refused when it leaves one row.
+LatticeGeometry case_hex_geometry(const CaseSpec& spec) {
+  LatticeGeometry geometry;
+  // Refuse sizes whose counts would not even fit an int before computing them.
+  const double spacing = spec.subdivisions ? spec.length / *spec.subdivisions : *spec.spacing;
+  const double pitch = spacing * std::sqrt(3.0) / 2;
+  if (spec.length / spacing > 1e8 || spec.height / pitch > 1e8) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
+                    fmt::format("a lattice of {:.3g} x {:.3g} spacings is far too large (at most 1e8 each way)",
+                                spec.length / spacing, spec.height / pitch));
+  }
+  geometry = spec.subdivisions ? lattice_geometry_from_subdivisions(spec.length, spec.height, *spec.subdivisions)
+                               : lattice_geometry_from_spacing(spec.length, spec.height, *spec.spacing);
+  if (spec.rows) {
+    // An explicit row count may overshoot B by less than one row spacing
+    // (the paper's fine grid of Section 5 does: 71 rows span 101 mm).
+    if ((*spec.rows - 1) * pitch > spec.height + pitch * (1 - 1e-9)) {
+      throw CaseError(
+          spec.lattice_origin.where, dotted_name(keys::rows),
+          fmt::format("{} rows span {:.6g} m, more than plate.height = {} m plus one row spacing ({:.6g} m): at "
+                      "most {} rows fit",
+                      *spec.rows, (*spec.rows - 1) * pitch, spec.height, pitch,
+                      static_cast<long long>(std::floor((spec.height + pitch * (1 - 1e-9)) / pitch)) + 1));
+    }
+    geometry.rows = *spec.rows;
+  }
+  if (geometry.rows < 2) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
+                    fmt::format("spacing L = {} m leaves a single row: plate.height = {} m must be at least "
+                                "L sqrt(3)/2 = {} m",
+                                geometry.spacing, spec.height, geometry.spacing * std::sqrt(3.0) / 2));
+  }
+  return geometry;
+}
+
+/// Refuses `counts` (what this process will hold) when they would not fit in memory.
+void require_memory_for(const LatticeCounts& counts, const CaseSpec& spec) {
+  const std::uint64_t need = estimated_memory_bytes(counts);
+  const std::uint64_t have = usable_memory_bytes();
+  if (counts.nodes > 0xfffffff0ull || (have > 0 && need > have)) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
+                    fmt::format("a lattice of {} particles and {} springs needs about {:.1f} GiB, more than the "
+                                "{:.1f} GiB this process may use (a coarser lattice needs less)",
+                                counts.nodes, counts.springs, static_cast<double>(need) / (1ull << 30),
+                                static_cast<double>(have) / (1ull << 30)));
+  }
+}
+
+/// "the hole removes no particle", and why: it lies outside the plate, or
+/// falls between the lattice's particles.
+std::string hole_removes_nothing(const DefectSpec& d, const CaseSpec& spec, double spacing) {
+  const double nearest_x = std::clamp(d.centre.x, 0.0, spec.length),
+               nearest_y = std::clamp(d.centre.y, 0.0, spec.height);
+  const double gap = std::hypot(d.centre.x - nearest_x, d.centre.y - nearest_y);
+  if (gap >= d.radius) {
+    return fmt::format(
+        "the hole of radius {:.6g} m at ({:.6g}, {:.6g}) m removes no particle: it lies outside the "
+        "plate [0, {:.6g}] x [0, {:.6g}] m ({:.6g} m from it); move its centre onto the plate",
+        d.radius, d.centre.x, d.centre.y, spec.length, spec.height, gap - d.radius);
+  }
+  return fmt::format(
+      "the hole of radius {:.6g} m removes no particle: it falls between the lattice's particles "
+      "(spacing {:.6g} m); enlarge its radius or move it",
+      d.radius, spacing);
+}
+
+/// The regular lattice of the case, holes cut out.
+/// The plate of `geometry` less the case's holes, known row by row; refuses
+/// a hole that removes no particle or the last ones, as the whole build does.
+HexPlate case_hex_plate(const CaseSpec& spec, const LatticeGeometry& geometry) {
+  std::vector<CircularHole> holes;
+  std::vector<const DefectSpec*> of;
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::hole) continue;
+    holes.push_back({d.centre, d.radius});
+    of.push_back(&d);
+  }
+  HexPlate plate(geometry, std::move(holes));
+  std::uint64_t left = lattice_counts(geometry).nodes;
+  for (std::size_t h = 0; h < of.size(); ++h) {
+    const std::uint64_t removed = plate.removed_by_hole()[h];
+    if (removed == 0)
+      throw CaseError(of[h]->origin.where, of[h]->origin.key, hole_removes_nothing(*of[h], spec, geometry.spacing));
+    if (removed == left) throw CaseError(of[h]->origin.where, of[h]->origin.key, "the hole removes every particle");
+    left -= removed;
+  }
+  return plate;
+}
+
+HexLattice build_case_hex_lattice(const CaseSpec& spec, LatticeGeometry& geometry) {
+  geometry = case_hex_geometry(spec);
+  require_memory_for(lattice_counts(geometry), spec);
+  HexLattice lattice = build_hex_lattice(geometry);
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::hole) continue;
+    const NodeSet removed = nodes_in_circle(lattice, d.centre, d.radius);
+    if (removed.empty()) throw CaseError(d.origin.where, d.origin.key, hole_removes_nothing(d, spec, geometry.spacing));
+    if (removed.size() == lattice.node_count())
+      throw CaseError(d.origin.where, d.origin.key, "the hole removes every particle");
+    lattice = without_nodes(lattice, removed);
+  }
+  return lattice;
+}
+
+/// The boundary of the case's shape at the lattice's resolution: its
+/// [domain], or [plate]'s rectangle.
+DomainBoundary case_domain_boundary(const CaseSpec& spec) {
+  if (!spec.domain) {
+    const Vec2 corner[4] = {{0.0, 0.0}, {spec.length, 0.0}, {spec.length, spec.height}, {0.0, spec.height}};
+    return DomainBoundary{{{corner[0], corner[1], corner[2], corner[3]}}};
+  }
+  try {
+    return domain_boundary(*spec.domain, *spec.spacing);
+  } catch (const std::invalid_argument& e) {
+    // The part the message names, from where it was given (its line, or the --set that changed it).
+    std::string where = spec.domain_origin.where;
+    const std::string what = e.what();
+    if (const auto at = what.find("domain.parts["); at != std::string::npos) {
+      const std::size_t k = std::strtoull(what.c_str() + at + 13, nullptr, 10);
+      if (k < spec.domain_part_where.size()) where = spec.domain_part_where[k];
+    }
+    throw CaseError(where, dotted_name(keys::domain),
+                    fmt::format("{} (the domain's parts that add span [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] m)", what,
+                                spec.lower_left.x, spec.lower_left.x + spec.length, spec.lower_left.y,
+                                spec.lower_left.y + spec.height));
+  }
+}
+
+/// Refuses a lattice of about `nodes` particles that would not fit in memory.
+void require_memory_for(std::uint64_t nodes, const CaseSpec& spec) {
+  // A planar triangulation has about 3 edges and 2 triangles per node.
+  const LatticeCounts counts{nodes, 3 * nodes, 2 * nodes};
+  const std::uint64_t need = estimated_memory_bytes(counts);
+  const std::uint64_t have = usable_memory_bytes();
+  if (nodes > 0x3ffffff0ull || (have > 0 && need > have)) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
+                    fmt::format("a {} lattice of about {} particles needs about {:.1f} GiB, more than the "
+                                "{:.1f} GiB this process may use (a coarser lattice needs less)",
+                                lattice_kind_name(spec.lattice_kind), nodes, static_cast<double>(need) / (1ull << 30),
+                                static_cast<double>(have) / (1ull << 30)));
+  }
+}
+
+/// The lattice of a case that is_triangulated: random, clipped hex or mesh,
+/// refused before it is built when it would not fit in memory.
+Triangulation build_case_triangulation(const CaseSpec& spec) {
+  try {
+    switch (spec.lattice_kind) {
+      case LatticeKind::random: {
+        if (!spec.domain) {
+          const RandomLatticeSpec random{spec.length, spec.height, *spec.spacing, spec.lattice_seed};
+          require_memory_for(random_lattice_node_estimate(random), spec);
+          return build_random_lattice(random);
+        }
+        const DomainBoundary boundary = case_domain_boundary(spec);
+        require_memory_for(random_lattice_node_estimate(boundary, *spec.spacing), spec);
+        return build_random_lattice(boundary, *spec.spacing, spec.lattice_seed);
+      }
+      case LatticeKind::hex: {
+        const DomainBoundary boundary = case_domain_boundary(spec);
+        require_memory_for(clipped_hex_lattice_node_estimate(boundary, *spec.spacing), spec);
+        return build_clipped_hex_lattice(boundary, {*spec.spacing, spec.lattice_angle, spec.lattice_node});
+      }
+      case LatticeKind::mesh: {
+        if (spec.mesh) return spec.mesh->triangulation;
+        const DomainBoundary boundary = case_domain_boundary(spec);
+        // Gmsh's triangles are about equilateral at the target size.
+        const double nodes = domain_area(boundary) / (0.5 * std::sqrt(3.0) * *spec.spacing * *spec.spacing);
+        require_memory_for(!(nodes <= 1e18) ? ~0ull : static_cast<std::uint64_t>(nodes), spec);  // nan too
+        return mesh_domain(boundary, *spec.mesh_element_size, 0x3ffffff0ull).triangulation;
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key, e.what());
+  } catch (const MeshError& e) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key, e.what());
+  }
+  throw std::logic_error("unknown lattice kind");
+}
+
+/// A triangulation in the HexLattice the rest of the case setup reads: no
+/// rows (node sets then go by coordinates), the mean spacing as L.
+HexLattice as_lattice(const Triangulation& t, const CaseSpec& spec) {
+  HexLattice lattice;
+  lattice.geometry = {spec.length, spec.height, *spec.spacing, 0, 0};
+  lattice.position = t.position;
+  lattice.spring_i = t.spring_i;
+  lattice.spring_j = t.spring_j;
+  lattice.spring_triangles = t.spring_triangles;
+  lattice.triangle_nodes = t.triangle_nodes;
+  lattice.triangle_springs = t.triangle_springs;
+  return lattice;
+}
+
+/// The plate's edges and all of it, by name.
+void add_edge_node_sets(BuiltCase& built) {
+  const HexLattice& lat = built.lattice;
+  built.node_sets["left"] = edge_nodes(lat, LatticeEdge::left);
+  built.node_sets["right"] = edge_nodes(lat, LatticeEdge::right);
+  built.node_sets["bottom"] = edge_nodes(lat, LatticeEdge::bottom);
+  built.node_sets["top"] = edge_nodes(lat, LatticeEdge::top);
+  built.node_sets["all"] = all_nodes(lat);
+}
+
+/// Two walls may share a particle only if they prescribe different components.
+void refuse_shared_wall_components(const std::vector<RigidWall>& walls, const CaseSpec& spec, const HexLattice& lat) {
+  std::map<std::pair<NodeId, int>, std::string> owner;
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const RigidWall& wall = walls[k];
+    const KeyOrigin& origin = spec.walls[k].nodes_origin;
+    for (NodeId n : wall.nodes) {
+      for (int component : {0, 1}) {
+        if (!(component == 0 ? wall.ux : wall.uy)) continue;
+        auto [it, inserted] = owner.emplace(std::pair{n, component}, wall.name);
+        if (!inserted) {
+          throw CaseError(
+              origin.where, origin.key,
+              fmt::format("walls '{}' and '{}' both prescribe u{} of the particle at ({:.6g}, {:.6g}) m", it->second,
+                          wall.name, component == 0 ? 'x' : 'y', lat.position[n].x, lat.position[n].y));
+        }
+      }
+    }
+  }
+}
+
+/// dt (from the bound or the case), damping, steps and output intervals.
+void set_time_stepping(BuiltCase& built, const CaseSpec& spec) {
+  SimulationSetup& setup = built.setup;
+  if (spec.dt) {
+    if (*spec.dt > built.dt_bound) {
+      throw CaseError(spec.dt_origin.where, spec.dt_origin.key,
+                      fmt::format("dt = {:.6g} s is above the stability bound {:.6g} s of this lattice "
+                                  "(use dt <= {:.6g} s, or dt = \"auto\")",
+                                  *spec.dt, built.dt_bound, built.dt_bound));
+    }
+    setup.dt = *spec.dt;
+  } else {
+    setup.dt = spec.dt_safety * built.dt_bound;
+  }
+  setup.damping = spec.damping;
+
+  if (spec.steps) {
+    built.steps = *spec.steps;
+  } else {
+    const double steps = std::ceil(*spec.end_time / setup.dt - 1e-9);
+    if (!(steps <= 1e12)) {
+      throw CaseError(spec.dt_origin.where, dotted_name(keys::end_time),
+                      fmt::format("end_time = {:.6g} s at dt = {:.6g} s needs {:.3g} steps, more than 1e12",
+                                  *spec.end_time, setup.dt, steps));
+    }
+    built.steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(steps));
+  }
+  const auto every = [&](double interval, std::int64_t fallback) {
+    if (interval <= 0.0) return fallback;
+    return std::max<std::int64_t>(1, std::llround(interval / setup.dt));
+  };
+  built.history_every = every(spec.history_interval, std::max<std::int64_t>(1, built.steps / 1000));
+  built.snapshot_every = every(spec.snapshot_interval, 0);
+}
+
+}  // namespace
+
+namespace {
+
+/// Scales the capacity of each weak zone's springs by its factor; returns,
+/// per weak zone in the case's order, how many of its springs lie in
+/// `counted` (a window's own; every spring on one process).
+std::vector<std::uint64_t> scale_weak_zones(const CaseSpec& spec, const HexLattice& lat, std::vector<double>& capacity,
+                                            std::pair<std::uint64_t, std::uint64_t> counted) {
+  std::vector<std::uint64_t> springs;
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::weak_zone) continue;
+    const auto inside = d.box ? springs_in_box(lat, d.box_min, d.box_max) : springs_in_circle(lat, d.centre, d.radius);
+    std::uint64_t in = 0;
+    for (SpringId e : inside) {
+      capacity[e] *= d.factor;
+      in += e >= counted.first && e < counted.second;
+    }
+    springs.push_back(in);
+  }
+  return springs;
+}
+
+/// Refuses the first weak zone that holds no spring (`springs`: scale_weak_zones', over the whole lattice).
+void refuse_empty_weak_zones(const CaseSpec& spec, const std::vector<std::uint64_t>& springs) {
+  std::size_t zone = 0;
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::weak_zone) continue;
+    if (springs[zone++] == 0) throw CaseError(d.origin.where, d.origin.key, "the weak zone holds no spring");
+  }
+}
+
+/// Each spring's capacity R (and, softening, its critical elongation h_c)
+/// from fracture.*: spring e's strength is drawn for the whole lattice's
+/// spring first_spring + e, so a window's springs get the whole's; the
+/// calibrations read `lat`, which must hold every triangle of the springs
+/// [checked.first, checked.second). `weak_zones` scales the capacities
+/// before the softening takes them. Returns the strength a softening spring
+/// given G_F must stay below, the least over those springs (Pa; infinity
+/// where there is no such limit): refuse_strength_at_or_above checks it once
+/// the ranks agree on it.
+double set_fracture_capacities(LatticeModel& model, const HexLattice& lat, const CaseSpec& spec,
+                               std::uint64_t first_spring, std::pair<std::size_t, std::size_t> checked,
+                               const std::function<void(std::vector<double>&)>& weak_zones) {
+  const LatticeGeometry& geometry = lat.geometry;
+  std::vector<double>& capacity = model.springs.capacity;
+  capacity.resize(model.springs.size());
+  for (std::size_t e = 0; e < capacity.size(); ++e)
+    capacity[e] = spring_strength(spec.fracture.strength, first_spring + e);
+  const bool softening = spec.fracture.softening != Softening::none;
+  if (softening && !model.terms().softening()) {
+    throw CaseError(spec.fracture.softening_origin.where, dotted_name(keys::softening),
+                    fmt::format("softening springs are central springs alone: springs.model = \"{}\" has {} "
+                                "terms; use \"k1\" or \"k2\", or fracture.softening = \"none\"",
+                                spring_model_name(spec.spring_model), model.terms().shear ? "shear" : "three-body"));
+  }
+  const auto break_energies = [&] {
+    // Cracks along the hex lattice's rows, or straight cracks in the mean elsewhere, take G_F.
+    const CrackCalibration calibration =
+        spec.lattice_kind == LatticeKind::hex ? CrackCalibration::lattice_rows : CrackCalibration::isotropic;
+    return spring_break_energies(calibration, *spec.fracture.fracture_energy, spec.thickness, geometry.spacing,
+                                 lat.position, lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
+  };
+  // Each spring's cross-section A_e for R = sigma_0 A_e: its own s d_e, d_e
+  // its dual edge (on a regular lattice's interior the paper's A_eff), or
+  // A_eff (Eqs. 25-27).
+  std::vector<double> section;
+  if (spec.fracture.fracture_energy && !softening) {
+    // R = sqrt(2 K e) times the spring's strength factor.
+    const std::vector<double> energy = break_energies();
+    const std::vector<double>& K = model.springs.stiffness_normal;
+    for (std::size_t e = 0; e < capacity.size(); ++e) capacity[e] *= capacity_for_break_energy(K[e], energy[e]);
+  } else if (spec.fracture.tensile) {
+    // R = K l f_t / E': the spring's strain h / l reaches f_t / E', the
+    // uniaxial strain at f_t along it, when its tension K h reaches R.
+    const double modulus = plane_stress_constants(spec.material).youngs_modulus;
+    const SpringArrays& springs = model.springs;
+    section.resize(capacity.size());
+    for (std::size_t e = 0; e < capacity.size(); ++e)
+      section[e] = springs.stiffness_normal[e] * springs.rest_length[e] / modulus;
+  } else if (is_triangulated(spec)) {
+    section = dual_edge_lengths(lat.position, lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
+    for (double& a : section) a *= spec.thickness;
+  } else {
+    section.assign(capacity.size(), effective_area(geometry.spacing, spec.thickness));
+  }
+  if (!section.empty())
+    for (std::size_t e = 0; e < capacity.size(); ++e) capacity[e] *= section[e];
+  if (weak_zones) weak_zones(capacity);
+  double limit = std::numeric_limits<double>::infinity();  // Pa
+  if (softening) {
+    // From the peak R / K on, linearly to nothing at h_c (linear_softening.hpp).
+    const std::vector<double>& K = model.springs.stiffness_normal;
+    std::vector<double>& critical = model.springs.critical_elongation;
+    critical.resize(capacity.size());
+    if (spec.fracture.softening_length) {
+      for (std::size_t e = 0; e < capacity.size(); ++e)
+        critical[e] = capacity[e] / K[e] + *spec.fracture.softening_length;
+    } else {
+      // h_c = 2 e / R makes the spring dissipate e. A spring whose R is at or
+      // above sqrt(2 K e) cannot: it holds e before it softens at all. The
+      // given strength must stay below that; a drawn one above it breaks at
+      // once (h_c = R / K), taking R^2 / (2 K) > e.
+      const std::vector<double> energy = break_energies();
+      for (std::size_t e = 0; e < capacity.size(); ++e) {
+        if (e >= checked.first && e < checked.second)
+          limit = std::min(limit, capacity_for_break_energy(K[e], energy[e]) / section[e]);
+        critical[e] = capacity[e] > 0.0
+                          ? std::max(critical_elongation_for_energy(capacity[e], energy[e]), capacity[e] / K[e])
+                          : 0.0;  // a weak zone of factor 0: broken at the first tension
+      }
+    }
+  }
+  return limit;
+}
+
+void refuse_strength_at_or_above(const CaseSpec& spec, double limit) {
+  if (spec.fracture.strength.mean < limit) return;
+  throw CaseError(spec.fracture.origin.where,
+                  dotted_name(spec.fracture.tensile ? keys::tensile_strength : keys::strength),
+                  fmt::format("must be below {:.4g} Pa with fracture.softening = \"linear\" and this "
+                              "fracture_energy, got {:.4g} Pa: a spring that strong holds its share of G_F "
+                              "before it starts to soften (lower the strength or raise the fracture energy)",
+                              limit, spec.fracture.strength.mean));
+}
+
+}  // namespace
+
+BuiltCase build_case(const CaseSpec& spec) {
+  BuiltCase built;
+  LatticeGeometry geometry;
+  std::optional<Triangulation> irregular;
+  if (is_triangulated(spec)) {
+    irregular = build_case_triangulation(spec);
+    built.lattice = as_lattice(*irregular, spec);
+    geometry = built.lattice.geometry;
+  } else {
+    built.lattice = build_case_hex_lattice(spec, geometry);
+  }
+  const HexLattice& lat = built.lattice;
+  add_edge_node_sets(built);
+  built.node_sets["boundary"] = boundary_nodes(lat);
+  if (spec.mesh) {
+    // The mesh file's physical groups, by name (checked against the built-in
+    // and the case's own sets when the case was loaded).
+    for (const auto& [group, nodes] : spec.mesh->node_groups) built.node_sets[group] = nodes;
+  }
+  for (const auto& s : spec.node_sets) built.node_sets[s.name] = resolve_node_set(lat, s);
+
+  SimulationSetup& setup = built.setup;
+  if (spec.solver == Solver::fem) {
+    // Linear triangles on the lattice's own triangulation, lumped masses:
+    // the particles are the FEM's nodes and the elements replace the springs.
+    auto fem = std::make_shared<const fem::LinearTriangleModel>(
+        fem::LinearTriangleModel::setup(lat, spec.material, spec.kinematics));
+    setup.model.reference_position = lat.position;
+    setup.model.mass = fem->lumped_mass();
+    setup.model.inverse_mass.resize(setup.model.mass.size());
+    for (std::size_t n = 0; n < setup.model.mass.size(); ++n) setup.model.inverse_mass[n] = 1.0 / setup.model.mass[n];
+    setup.model.kinematics = spec.kinematics;
+    setup.internal_forces = std::move(fem);
+  } else {
+    try {
+      const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary,
+                                        static_cast<std::size_t>(spec.bands.value_or(0))};
+      setup.model = irregular ? build_lattice_model(*irregular, spec.material, options)
+                              : build_lattice_model(lat, spec.material, options);
+    } catch (const std::invalid_argument& e) {
+      throw CaseError(spec.spring_origin.where, dotted_name(keys::model), e.what());
+    }
+    if (auto notice = spring_model_notice(spec.spring_model, spec.material))
+      built.notices.push_back(std::move(*notice));
+  }
+
+  if (spec.fracture.enabled) {
+    const auto weak_zones = [&](std::vector<double>& capacity) {
+      refuse_empty_weak_zones(spec, scale_weak_zones(spec, lat, capacity, {0, capacity.size()}));
+    };
+    refuse_strength_at_or_above(
+        spec, set_fracture_capacities(setup.model, lat, spec, 0, {0, setup.model.springs.size()}, weak_zones));
+  }
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::slit) continue;
+    const auto cut = springs_crossing(lat, d.from, d.to);
+    if (cut.empty()) throw CaseError(d.origin.where, d.origin.key, "the slit crosses no spring");
+    setup.initially_broken.insert(setup.initially_broken.end(), cut.begin(), cut.end());
+  }
+
+  for (const WallSpec& w : spec.walls)
+    setup.walls.push_back({w.name, used_node_set(built, w.nodes, w.nodes_origin), w.ux, w.uy});
+  refuse_shared_wall_components(setup.walls, spec, lat);
+  for (const InitialVelocitySpec& v : spec.initial_velocities)
+    setup.initial_velocities.push_back({used_node_set(built, v.nodes, v.nodes_origin), v.velocity});
+  for (const LoadSpec& l : spec.loads) {
+    const NodeSet& nodes = used_node_set(built, l.nodes, l.nodes_origin);
+    if (l.traction) {
+      setup.loads.push_back({l.name,
+                             nodes,
+                             *l.traction,
+                             l.factor,
+                             traction_weights(lat, nodes, spec.thickness, l.nodes, l.nodes_origin),
+                             {},
+                             0});
+      continue;
+    }
+    setup.loads.push_back({l.name, nodes, l.force_per_node, l.factor, {}, {}, 0});
+  }
+  for (const ProbeSpec& p : spec.probes) {
+    const NodeSet& candidates = used_node_set(built, p.on, p.on_origin);
+    const NodeId node = *nearest_node(lat, candidates, p.at);
+    built.probes.push_back({p.name, node, lat.position[node]});
+  }
+
+  if (setup.internal_forces == nullptr && setup.model.springs.size() == 0) {
+    throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
+                    "the lattice has no spring left (a hole removed them all?): nothing holds the particles together");
+  }
+  built.dt_bound = setup.internal_forces
+                       ? 2.0 / std::sqrt(setup.internal_forces->max_frequency_squared_bound(setup.model.mass))
+                       : critical_time_step(setup.model);
+  set_time_stepping(built, spec);
+  built.counts = {lat.node_count(), lat.spring_count(), lat.triangle_count()};
+  for (std::string& notice : plausibility_notices(spec)) built.notices.push_back(std::move(notice));
+  return built;
+}
+
+std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
+  if (spec.solver != Solver::dem) return "the FEM";
+  if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
+  // Whether the specimen has come apart is a question about the whole lattice's intact springs.
+  if (spec.stop.crack_spans) return "stop.crack_spans";
+  return std::nullopt;
+}
+
+void agreed_over_ranks(const RankReductions& over, const std::function<void()>& work) {
+  std::optional<CaseError> error;
+  try {
+    work();
+  } catch (const CaseError& e) {
+    error = e;
+  }
+  const auto first = static_cast<int>(
+      over.min(error ? static_cast<std::uint64_t>(over.rank) : static_cast<std::uint64_t>(over.ranks)));
+  if (first == over.ranks) return;
+  const auto part = [&](const std::string& mine) { return over.broadcast(mine, first); };
+  const std::string where = part(error ? error->where() : ""), key = part(error ? error->key() : "");
+  const std::string message = part(error ? error->message() : "");
+  throw CaseError(where, key, message);
+}
+
+namespace {
+
+/// A double's bits as an integer: of the same order for non-negative doubles.
+std::uint64_t ordered_bits(double d) {
+  return std::bit_cast<std::uint64_t>(d);
+}
+
+}  // namespace
+
+BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
+  if (const auto why = window_build_refusal(spec)) throw std::logic_error("build_case_window: " + *why);
+  BuiltCase built;
+  CaseWindow window;
+  LatticeGeometry geometry;
+  std::size_t g0 = 0, g1 = 0;                           // this rank's bands
+  NodeId own_begin = 0, own_end = 0;                    // its particles, in the window's ids
+  std::pair<std::uint64_t, std::uint64_t> own_springs;  // its springs
+  double softening_limit = std::numeric_limits<double>::infinity();
+  std::vector<std::uint64_t> weak_zone_springs;  // of each weak zone, this rank's own
+  agreed_over_ranks(over, [&] {
+    geometry = case_hex_geometry(spec);
+    window.plate = std::make_shared<const HexPlate>(case_hex_plate(spec, geometry));
+    const HexPlate& plate = *window.plate;
+    const int rows_per_band = rows_per_band_for(geometry.rows, static_cast<std::size_t>(spec.bands.value_or(0)));
+    window.whole_schedule = band_schedule_of_rows(plate, rows_per_band, 0, geometry.rows);
+    std::vector<std::size_t> slabs;
+    try {
+      slabs = slab_bands(window.whole_schedule, over.ranks);
+    } catch (const std::invalid_argument& e) {
+      throw CaseError("mpirun -np " + std::to_string(over.ranks), "", e.what());
+    }
+    g0 = slabs[static_cast<std::size_t>(over.rank)];
+    g1 = slabs[static_cast<std::size_t>(over.rank) + 1];
+    // The slab's rows and one row of each neighbour's (the halo its crossings
+    // read), built from one more row on each side: the window's edge rows
+    // then have all their triangles, so their masses and springs are the
+    // whole lattice's (model_window.hpp).
+    const std::vector<int> first_rows = band_first_rows(geometry.rows, rows_per_band);
+    const int first = std::max(0, first_rows[g0] - 1), end = std::min(geometry.rows, first_rows[g1] + 1);
+    const int built_first = std::max(0, first - 1), built_end = std::min(geometry.rows, end + 1);
+    const HexLattice rows = plate.rows(built_first, built_end);
+    require_memory_for(LatticeCounts{rows.node_count(), rows.spring_count(), rows.triangle_count()}, spec);
+    const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary,
+                                      static_cast<std::size_t>(spec.bands.value_or(0))};
+    LatticeModel model;
+    try {
+      model = build_lattice_model(rows, spec.material, options);
+    } catch (const std::invalid_argument& e) {
+      throw CaseError(spec.spring_origin.where, dotted_name(keys::model), e.what());
+    }
+    // The rows built number their springs as the whole lattice does, less
+    // the springs below them: all but the top guard row's, which no window
+    // spring is.
+    const std::uint64_t built_spring_begin = plate.row_spring_begin(built_first);
+    const auto own_spring = [&](int row) { return plate.row_spring_begin(row) - built_spring_begin; };
+    own_springs = {own_spring(first_rows[g0]), own_spring(first_rows[g1])};
+    if (spec.fracture.enabled) {
+      // The ranks count their own springs in each weak zone.
+      const auto weak_zones = [&](std::vector<double>& capacity) {
+        weak_zone_springs = scale_weak_zones(spec, rows, capacity, own_springs);
+      };
+      softening_limit = set_fracture_capacities(model, rows, spec, built_spring_begin, own_springs, weak_zones);
+    }
+    // Own springs in the window's ids from here on.
+    const std::uint64_t window_spring_begin = plate.row_spring_begin(first) - built_spring_begin;
+    own_springs = {own_springs.first - window_spring_begin, own_springs.second - window_spring_begin};
+    ModelWindow kept;
+    built.setup.model =
+        model_window(model, rows.row_start[first - built_first], rows.row_start[end - built_first], &kept);
+    for (const SpringId e : kept.springs) {
+      const std::uint64_t whole = built_spring_begin + e;
+      if (window.springs.empty() || window.springs.back().second != whole) {
+        window.springs.emplace_back(whole, whole + 1);
+      } else {
+        ++window.springs.back().second;
+      }
+    }
+    built.lattice = plate.rows(first, end);
+    // Its springs' triangles as the whole lattice counts them (the rows built
+    // around it hold every triangle of its springs): its cut rows are no
+    // boundary, so the boundary's node sets and a traction's edges are the
+    // whole's.
+    if (built.lattice.spring_count() != kept.springs.size())
+      throw std::logic_error("build_case_window: the window's lattice and model hold different springs");
+    for (std::size_t k = 0; k < kept.springs.size(); ++k)
+      built.lattice.spring_triangles[k] = rows.spring_triangles[kept.springs[k]];
+    window.node_begin = static_cast<NodeId>(plate.row_node_begin(first));
+    own_begin = window.whole_schedule.node_begin[g0] - window.node_begin;
+    own_end = window.whole_schedule.node_begin[g1] - window.node_begin;
+    if (auto notice = spring_model_notice(spec.spring_model, spec.material))
+      built.notices.push_back(std::move(*notice));
+  });
+  const HexLattice& lat = built.lattice;
+  add_edge_node_sets(built);
+  built.node_sets["boundary"] = boundary_nodes(lat);
+  if (spec.fracture.enabled) {
+    for (std::uint64_t& springs : weak_zone_springs) springs = over.sum(springs);
+    refuse_empty_weak_zones(spec, weak_zone_springs);
+  }
+  // The least over the whole lattice's springs: the least of the ranks' own.
+  refuse_strength_at_or_above(spec, std::bit_cast<double>(over.min(ordered_bits(softening_limit))));
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::slit) continue;
+    // Every window spring across it starts broken (those of the crossing below too, which this rank
+    // computes for its own particles); the ranks count their own.
+    const auto cut = springs_crossing(lat, d.from, d.to);
+    std::uint64_t own = 0;
+    for (SpringId e : cut) own += e >= own_springs.first && e < own_springs.second;
+    if (over.sum(own) == 0) throw CaseError(d.origin.where, d.origin.key, "the slit crosses no spring");
+    built.setup.initially_broken.insert(built.setup.initially_broken.end(), cut.begin(), cut.end());
+    // The whole plate's, for the crack tracker: from the rows the slit spans.
+    const std::vector<std::uint64_t> whole = springs_crossing(*window.plate, d.from, d.to);
+    window.initially_broken.insert(window.initially_broken.end(), whole.begin(), whole.end());
+  }
+  std::sort(window.initially_broken.begin(), window.initially_broken.end());
+  window.initially_broken.erase(std::unique(window.initially_broken.begin(), window.initially_broken.end()),
+                                window.initially_broken.end());
+  for (const auto& set : spec.node_sets) built.node_sets[set.name] = resolve_node_set(lat, set);
+  // A set's particles over the whole lattice: each rank counts its own.
+  const auto whole_size = [&](const NodeSet& set) {
+    std::uint64_t mine = 0;
+    for (const NodeId n : set) mine += n >= own_begin && n < own_end;
+    return over.sum(mine);
+  };
+  const auto used = [&](const std::string& name, const KeyOrigin& origin) -> const NodeSet& {
+    const NodeSet& set = built.node_sets.at(name);
+    if (whole_size(set) == 0)
+      throw CaseError(origin.where, origin.key, fmt::format("node set '{}' holds no lattice node", name));
+    return set;
+  };
+
+  SimulationSetup& setup = built.setup;
+  for (const WallSpec& w : spec.walls) {
+    setup.walls.push_back({w.name, used(w.nodes, w.nodes_origin), w.ux, w.uy});
+    window.wall_particles.push_back(whole_size(setup.walls.back().nodes));
+  }
+  agreed_over_ranks(over, [&] { refuse_shared_wall_components(setup.walls, spec, lat); });
+  for (const InitialVelocitySpec& v : spec.initial_velocities)
+    setup.initial_velocities.push_back({used(v.nodes, v.nodes_origin), v.velocity});
+  for (const LoadSpec& l : spec.loads) {
+    NodalLoad load{l.name, used(l.nodes, l.nodes_origin), l.traction ? *l.traction : l.force_per_node, l.factor, {}, {},
+                   0};
+    if (l.traction) {
+      agreed_over_ranks(over, [&] {
+        load.weight = traction_weights(lat, load.nodes, spec.thickness, l.nodes, l.nodes_origin, {own_begin, own_end});
+      });
+    }
+    // Each own particle's place among the whole load's: after the ranks' below.
+    std::uint64_t own = 0;
+    for (const NodeId n : load.nodes) own += n >= own_begin && n < own_end;
+    std::uint64_t place = over.sum_below(own);
+    load.whole_count = over.sum(own);
+    for (const NodeId n : load.nodes)
+      load.whole_place.push_back(n >= own_begin && n < own_end ? static_cast<std::uint32_t>(place++)
+                                                               : NodalLoad::kNotOwned);
+    setup.loads.push_back(std::move(load));
+  }
+  for (const ProbeSpec& p : spec.probes) {
+    // The nearest of this rank's own candidates, then the nearest of those
+    // (ties to the lowest id, as nearest_node's scan gives them).
+    NodeSet own;
+    for (const NodeId n : used(p.on, p.on_origin))
+      if (n >= own_begin && n < own_end) own.push_back(n);
+    const std::optional<NodeId> mine = nearest_node(lat, own, p.at);
+    const double d2 =
+        mine ? dot(lat.position[*mine] - p.at, lat.position[*mine] - p.at) : std::numeric_limits<double>::infinity();
+    const std::uint64_t nearest = over.min(ordered_bits(d2));
+    const std::uint64_t global = mine ? *mine + window.node_begin : std::numeric_limits<std::uint64_t>::max();
+    const auto node = static_cast<NodeId>(over.min(ordered_bits(d2) == nearest ? global : ~0ull));
+    built.probes.push_back({p.name, node, {}});
+  }
+  for (Probe& p : built.probes) {
+    // Every rank learns the probe's position from the rank that holds it.
+    const bool holds = p.node >= window.node_begin + own_begin && p.node < window.node_begin + own_end;
+    const Vec2 x = holds ? lat.position[p.node - window.node_begin] : Vec2{};
+    p.position = {from_holder(over.min, holds, x.x), from_holder(over.min, holds, x.y)};
+  }
+
+  // The whole lattice's bound: the largest of the ranks' own particles' terms, exactly.
+  built.dt_bound = 2.0 / std::sqrt(over.max(max_frequency_squared_bound(setup.model, own_begin, own_end)));
+  set_time_stepping(built, spec);
+  built.counts = window.plate->counts();
+  built.window = std::move(window);
+  for (std::string& notice : plausibility_notices(spec)) built.notices.push_back(std::move(notice));
+  return built;
+}
+
+}  // namespace latdem::io

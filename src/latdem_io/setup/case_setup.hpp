@@ -1,0 +1,111 @@
+#pragma once
+// From a checked case to the objects the engine runs: the lattice, its node
+// sets, the DEM model, walls, loads, probes and the time step. Problems that
+// need the lattice to see (an empty node set, a dt above the stability bound,
+// a lattice too big for memory) are reported here, still as CaseError.
+#include <bit>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+
+#include "latdem/dem/simulation.hpp"
+#include "latdem/lattice/hex_plate.hpp"
+#include "latdem_io/case/case_spec.hpp"
+
+namespace latdem::io {
+
+struct Probe {
+  std::string name;
+  NodeId node = 0;  ///< the whole lattice's id
+  Vec2 position;    ///< its reference position, m
+};
+
+/// What one MPI rank built of a lattice it does not hold whole
+/// (build_case_window): its window, the slab it steps and the rows of its
+/// neighbours its crossings read, numbered from 0.
+struct CaseWindow {
+  NodeId node_begin = 0;                      ///< the whole lattice's id of the window's particle 0
+  BandSchedule whole_schedule;                ///< the whole lattice's bands, in its ids
+  std::vector<std::uint64_t> wall_particles;  ///< each wall's particles in the whole lattice
+  /// The whole lattice's ids of the window's springs, in ranges [first,
+  /// second) in the window's order: its springs from the row below its slab
+  /// to its slab's top row are one range, its top row's ones each.
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> springs;
+  /// The whole plate, row by row without building it (its holes' rows built once).
+  std::shared_ptr<const HexPlate> plate;
+  /// The whole plate's springs its slits cut (started broken), ascending.
+  std::vector<std::uint64_t> initially_broken;
+};
+
+struct BuiltCase {
+  /// The lattice, or with a window the rows of it this rank holds.
+  HexLattice lattice;
+  LatticeCounts counts;  ///< of the whole lattice
+  std::optional<CaseWindow> window;
+  std::map<std::string, NodeSet> node_sets;
+  SimulationSetup setup;
+  std::vector<Probe> probes;
+  double dt_bound = 0.0;  ///< s, the stability bound of the lattice
+  std::int64_t steps = 0;
+  std::int64_t history_every = 1;   ///< steps between history rows
+  std::int64_t snapshot_every = 0;  ///< steps between VTU snapshots; 0 = first and last only
+  /// What the user should know before trusting the results (a lattice whose
+  /// Poisson's ratio is not the material's), one sentence each.
+  std::vector<std::string> notices;
+};
+
+/// The notice for a single-spring model given a Poisson's ratio its lattice
+/// cannot have, naming the lattice's real E and nu and the models that honour
+/// the material's (empty when there is nothing to say).
+std::optional<std::string> spring_model_notice(SpringModel model, const Material& material);
+
+/// The bytes this process may hold: the machine's memory, or less where
+/// ulimit -v or a cgroup's memory.max says so (0: unknown).
+std::uint64_t usable_memory_bytes();
+
+/// Bytes a run of this lattice holds in memory (approximate, for refusing
+/// lattices too big for this machine before allocating them).
+std::uint64_t estimated_memory_bytes(const LatticeCounts& counts);
+
+BuiltCase build_case(const CaseSpec& spec);
+
+/// Why `spec` cannot be built a window per MPI rank (build_case_window), or
+/// nothing when it can: so far the DEM on the rectangular hex plate, with
+/// its defects, breaking or not.
+std::optional<std::string> window_build_refusal(const CaseSpec& spec);
+
+/// What the window build asks of the ranks: every rank calls each at the same points.
+struct RankReductions {
+  int rank = 0, ranks = 1;
+  std::function<double(double)> max;
+  std::function<std::uint64_t(std::uint64_t)> min;
+  std::function<std::uint64_t(std::uint64_t)> sum;
+  /// The sum over the ranks below this one (0 on rank 0).
+  std::function<std::uint64_t(std::uint64_t)> sum_below;
+  /// The text `root` has, on every rank.
+  std::function<std::string(const std::string&, int root)> broadcast;
+};
+
+/// Runs `work` on every rank; if it throws a CaseError on any, every rank
+/// throws the lowest such rank's (a rank that finds bad input the others do
+/// not see, and they, refuse it alike). Every rank calls it at the same point.
+void agreed_over_ranks(const RankReductions& over, const std::function<void()>& work);
+
+/// The value of the one rank that `holds` it, on every rank, bit for bit
+/// (NaN and -0 too): the others give all ones, which no value's bits are,
+/// and `min` (a minimum over the ranks of 64-bit integers) keeps the holder's.
+template <typename Min>
+double from_holder(Min&& min, bool holds, double value) {
+  return std::bit_cast<double>(min(holds ? std::bit_cast<std::uint64_t>(value) : ~std::uint64_t{0}));
+}
+
+/// The case as this rank of `over_ranks` holds it: the rows of its slab of
+/// the bands and one row of each neighbour's, built alone, never the whole
+/// lattice. The model is the whole model's window (model_window.hpp) bit for
+/// bit, walls and initial velocities hold the window's particles, probes the
+/// whole lattice's nearest particles, and dt the whole lattice's bound. Bad
+/// input is refused on every rank with the same CaseError.
+BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over_ranks);
+
+}  // namespace latdem::io
