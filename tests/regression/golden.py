@@ -16,7 +16,8 @@ displacements', reactions' and breaks' digests standing.
 What is compared: every file a run writes, byte for byte, except
 summary.json, compared field by field less the fields that depend on the
 machine (wall time, rate, threads, ranks), resolved-case.toml, less the
-result folder's name, and the checkpoint files, which no entry writes. Entries with `ranks` run under mpirun and must give the
+result folder's and the checkout's paths, and the checkpoint files, which
+no entry writes. Entries with `ranks` run under mpirun and must give the
 serial entry's bits (`same_as`), files split into pieces by rank aside.
 """
 import argparse
@@ -58,8 +59,10 @@ def digests(folder: Path) -> dict:
             for c, column in enumerate(rows[0]):
                 out[f"history.csv:{column}"] = sha("\n".join(r[c] for r in rows[1:]).encode())
         elif name == "resolved-case.toml":
-            # It names the result folder, which each run picks.
-            out[name] = sha(path.read_bytes().replace(str(folder).encode(), b"OUT"))
+            # It names the result folder, which each run picks, and files
+            # of the case (a mesh) by the checkout's absolute path.
+            text = path.read_bytes().replace(str(folder).encode(), b"OUT").replace(str(ROOT).encode(), b"ROOT")
+            out[name] = sha(text)
         else:
             out[name] = sha(path.read_bytes())
     return out
