@@ -13,6 +13,7 @@
 #include "latdem_io/case/resolved_case.hpp"
 #include "latdem_io/output/atomic_file.hpp"
 #include "latdem_io/output/fracture_output.hpp"
+#include "latdem_io/output/output_files.hpp"
 #include "latdem_io/run/run_case.hpp"
 #include "py_ranks.hpp"
 #include "py_values.hpp"
@@ -250,7 +251,7 @@ py::dict PySimulation::summary() {
                              : sim().steps_done() >= planned_steps_ ? "completed"
                                                                     : "partial";
   const nlohmann::json s = run_->summary(status, seconds_);
-  if (!dir_.empty() && writes_files_) io::write_file_atomically(dir_ / "summary.json", s.dump(2) + "\n");
+  if (!dir_.empty() && writes_files_) io::write_file_atomically(dir_ / io::output_files::summary, s.dump(2) + "\n");
   return to_python(s).cast<py::dict>();
 }
 

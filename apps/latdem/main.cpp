@@ -22,6 +22,7 @@
 #include "latdem_io/case/plausibility.hpp"
 #include "latdem_io/case/toml_reader.hpp"
 #include "latdem_io/output/lammps_export.hpp"
+#include "latdem_io/output/output_files.hpp"
 #include "latdem_io/run/checkpoint.hpp"
 #include "latdem_io/run/ranks.hpp"
 #include "latdem_io/run/run_case.hpp"
@@ -488,7 +489,8 @@ int main(int argc, char** argv) {
     latdem::io::CaseSpec spec;
     if (resuming) {
       // The run's own resolved case; its text must be the one the checkpoints were made for.
-      const std::filesystem::path resolved = std::filesystem::path(resume_dir) / "resolved-case.toml";
+      const std::filesystem::path resolved =
+          std::filesystem::path(resume_dir) / latdem::io::output_files::resolved_case;
       std::ifstream in(resolved, std::ios::binary);
       if (!in) throw latdem::io::CaseError(resolved.string(), "", "cannot open: is this a latdem result folder?");
       const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
