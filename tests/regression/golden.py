@@ -106,6 +106,8 @@ def main() -> int:
         parser.error("check needs the NAME of an entry (--list)")
     if args.name is not None and args.name not in entries:
         parser.error(f"no entry {args.name!r} (--list)")
+    if args.action == "record" and args.name is not None and "same_as" in entries[args.name]:
+        parser.error(f"{args.name} is checked against {entries[args.name]['same_as']}: record that one")
     names = [args.name] if args.name else [n for n in entries if "same_as" not in entries[n]]
     if any("ranks" in entries[n] for n in names) and shutil.which("mpirun") is None:
         print("mpirun not found: the entries over ranks are not run here")
@@ -117,8 +119,6 @@ def main() -> int:
         run(args.binary, entry, work / "out")
         got = digests(work / "out")
         if args.action == "record":
-            if "same_as" in entry:
-                parser.error(f"{name} is checked against {entry['same_as']}: record that one")
             manifest["digests"][name] = got
             shutil.rmtree(work)
             print(f"{name}: {len(got)} digests")

@@ -22,6 +22,7 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, const ForceLayout* lay
                                    std::span<Vec2> f, RuptureState* rupture, bool want_energy, ForceWorkspace& ws)
     : m_(m),
       layout_(layout != nullptr ? *layout : kNoLayout),
+      terms_(m.terms()),
       u_(u),
       f_(f),
       rupture_(rupture),
@@ -44,9 +45,8 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, const ForceLayout* lay
   // one, the one-spring-at-a-time pass).
   // Softening springs have the one-spring-at-a-time pass alone.
   const bool softening = rupture != nullptr && !rupture->peak_elongation.empty();
-  const SpringModelTerms terms = m.terms();
   use_indexed_ = !softening && !indexed.empty() && indexed.bands() == bands && indexed.kinematics == m.kinematics &&
-                 terms.indexed_pass() && (rupture == nullptr || indexed.capacity.size() == indexed.slots());
+                 terms_.indexed_pass() && (rupture == nullptr || indexed.capacity.size() == indexed.slots());
   use_runs_ = !softening && !use_indexed_ && !runs.empty() && runs.band_run_crossing.size() == bands &&
               (rupture == nullptr || runs.capacity.size() == runs.slots());
   if (use_indexed_) {
@@ -62,7 +62,7 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, const ForceLayout* lay
       ws.broken_slot_current = true;
     }
   }
-  split_ = use_runs_ && rupture == nullptr && terms.one_end_at_a_time();
+  split_ = use_runs_ && rupture == nullptr && terms_.one_end_at_a_time();
   if (use_runs_ && rupture != nullptr) {
     if (!ws.broken_slot_current || ws.broken_slot.size() != runs.slots()) {
       gather_slots(runs, rupture->broken, ws.broken_slot);
@@ -138,12 +138,11 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
       rupture_ ? std::span<const std::uint8_t>(rupture_->broken) : std::span<const std::uint8_t>();
   const std::size_t triangle_begin = crossing ? s.triangle_last_row[b] : s.triangle_begin[b];
   const std::size_t triangle_end = crossing ? s.triangle_begin[b + 1] : s.triangle_last_row[b];
-  const SpringModelTerms terms = m_.terms();
-  if (terms.area) {
+  if (terms_.area) {
     e += add_area_forces_range(m_.area, m_.reference_position, m_.kinematics, u_, f_, broken, triangle_begin,
                                triangle_end, want_energy_);
   }
-  if (terms.couplings) {
+  if (terms_.couplings) {
     e += add_coupling_forces_range(m_.couplings, m_.springs, m_.kinematics, u_, f_, broken, triangle_begin,
                                    triangle_end, want_energy_);
   }

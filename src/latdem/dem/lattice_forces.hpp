@@ -74,6 +74,7 @@ class LatticeForcePass {
 
   const LatticeModel& m_;
   const ForceLayout& layout_;
+  SpringModelTerms terms_;  ///< the model's, looked up once per pass
   std::span<const Vec2> u_;
   std::span<Vec2> f_;
   RuptureState* rupture_;

@@ -22,18 +22,20 @@ struct SpringModelTerms {
 
   /// Terms on triangles, which a broken edge takes with it.
   [[nodiscard]] constexpr bool triangle_terms() const { return area || couplings; }
+  /// Central springs and nothing else (k1, k2).
+  [[nodiscard]] constexpr bool central_springs_alone() const { return !shear && !triangle_terms(); }
   /// Finite kinematics (force along the current line): a shear spring,
   /// measured against fixed directions, has no such form.
   [[nodiscard]] constexpr bool finite_kinematics() const { return !shear; }
   /// Linear softening (linear_softening.hpp): central springs alone.
-  [[nodiscard]] constexpr bool softening() const { return !shear && !area && !couplings; }
+  [[nodiscard]] constexpr bool softening() const { return central_springs_alone(); }
   /// The vector passes (dem/spring_runs.hpp, dem/indexed_springs.hpp) take
   /// central springs, and the indexed pass their couplings; area terms go
   /// triangle by triangle after either (dem/area_forces.hpp).
   [[nodiscard]] constexpr bool indexed_pass() const { return !shear && !area; }
   /// A crossing's springs can give their forces one end at a time (two
   /// threads, each writing its own band): elastic central springs alone.
-  [[nodiscard]] constexpr bool one_end_at_a_time() const { return !shear && !area && !couplings; }
+  [[nodiscard]] constexpr bool one_end_at_a_time() const { return central_springs_alone(); }
 };
 
 struct SpringModelInfo {
