@@ -29,6 +29,7 @@ add_library(latdem
   dem/velocity_verlet.cpp
   dem/simulation.cpp
   dem/simulation_sweep.cpp
+  dem/serial_domain.cpp
   dem/force_layout.cpp
   dem/linear_statics.cpp
   core/counter_rng.cpp

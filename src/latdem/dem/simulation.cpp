@@ -10,6 +10,7 @@
 #include "latdem/dem/area_forces.hpp"
 #include "latdem/dem/coupling_forces.hpp"
 #include "latdem/dem/lattice_forces.hpp"
+#include "latdem/dem/serial_domain.hpp"
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/dem/step_domain.hpp"
 #include "latdem/dem/velocity_verlet.hpp"
@@ -149,6 +150,7 @@ Simulation::Simulation(SimulationSetup setup)
     load_nodes += load.whole_count > 0 ? load.whole_count : load.nodes.size();
   }
   load_work_terms_.assign(load_nodes, 0.0);
+  domain_ = std::make_shared<SerialDomain>(n, n_springs, band_node_begin_.size() - 1);
   wall_motion_.assign(walls_.size(), {});
   load_force_.assign(loads_.size(), {});
   for (const InitialVelocity& iv : setup.initial_velocities) {
@@ -207,24 +209,14 @@ void Simulation::release_couplings(std::size_t breaks_before, StepStage stage) {
     const auto pair = [&](std::size_t a, std::size_t z) { return 0.5 * (h0[a] * h1[z] + h1[a] * h0[z]); };
     return c.coupling[3 * t] * pair(0, 1) + c.coupling[3 * t + 1] * pair(1, 2) + c.coupling[3 * t + 2] * pair(2, 0);
   };
-  if (!domain_) {
-    for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
-      for (int k = 0; k < 2; ++k) {
-        const std::uint32_t t = coupling_triangles_of_spring_[2 * breaks_[b].spring + static_cast<std::size_t>(k)];
-        if (t == kNoTriangle || couplings_released_[t] != 0) continue;
-        couplings_released_[t] = 1;
-        breaks_[b].energy += released_energy(t);
-      }
-    }
-    return;
-  }
-  // Over MPI ranks every rank has the same new breaks (in the whole
-  // lattice's ids) and marks the triangles of them it holds; the owner of a
-  // triangle's lowest particle measures it, with its upper neighbour's
-  // particles' v and f of the step's end (which undo the step). Each break
-  // releases at most two triangles, in the order of their whole-lattice ids:
-  // where a window holds one alone, a spring along a row, the one below the
-  // row comes first. Every rank adds the energies in that order.
+  // Every process has the same new breaks (in the whole lattice's ids) and
+  // marks the triangles of them it holds; the owner of a triangle's lowest
+  // particle measures it, with its upper neighbour's particles' v and f of
+  // the step's end (which undo the step). Each break releases at most two
+  // triangles, in the order of their whole-lattice ids: where a window holds
+  // one alone, a spring along a row, the one below the row comes first.
+  // Every process adds the energies in that order (one process: each
+  // break's triangles in its order, the same sums).
   const std::size_t fresh = breaks_.size() - breaks_before;
   domain_->exchange_upper_halo(v_, f_);
   const auto [own_begin, own_end] = own_nodes();
@@ -272,7 +264,7 @@ int Simulation::step_threads() const {
   const int available = omp_get_max_threads();
   if (sweep_) {
     // As step_by_sweep decides: at least two of this process's bands per thread.
-    const std::size_t bands = domain_ ? domain_->end_band() - domain_->first_band() : band_node_begin_.size() - 1;
+    const std::size_t bands = domain_->end_band() - domain_->first_band();
     const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(available), bands / 2);
     return threads > 1 && threads_pay() ? static_cast<int>(threads) : 1;
   }
@@ -286,8 +278,11 @@ void Simulation::band_reactions(std::size_t band) {
   }
 }
 
+bool Simulation::spread_over_processes() const {
+  return domain_->ranks() > 1;
+}
+
 std::pair<NodeId, NodeId> Simulation::own_nodes() const {
-  if (!domain_) return {0, static_cast<NodeId>(u_.size())};
   const auto [begin, end] = domain_->owned_nodes(domain_->rank());
   return {begin - domain_->node_offset(), end - domain_->node_offset()};
 }
@@ -303,7 +298,6 @@ bool Simulation::threads_pay() const {
 }
 
 std::pair<std::size_t, std::size_t> Simulation::own_springs() const {
-  if (!domain_) return {0, model_.springs.size()};
   const auto [begin, end] = domain_->owned_springs(domain_->rank());
   return {begin - domain_->spring_offset(), end - domain_->spring_offset()};
 }
@@ -346,7 +340,7 @@ Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool aft
   const std::size_t breaks_before = breaks_.size();
   RuptureState rupture = rupture_state(after_drift);
   RuptureState* state = broken_.empty() ? nullptr : &rupture;
-  if (internal_forces_ && domain_) {
+  if (internal_forces_ && spread_over_processes()) {
     // Over MPI ranks (the FEM): this rank's particles' forces from their
     // elements, once the neighbours' u of those elements is in; the energy
     // summed through the ranks in the elements' order.
@@ -364,11 +358,7 @@ Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool aft
   elastic_energy_current_ = want_energy;
   // Reactions use spring forces alone: a load on a prescribed component goes
   // straight into the wall. Summed band by band, as the fused step does.
-  if (domain_) {
-    owned_reactions();
-  } else {
-    for (std::size_t b = 0; b + 1 < band_node_begin_.size(); ++b) band_reactions(b);
-  }
+  owned_reactions();
   sum_reactions();
   for (const NodalLoad& load : loads_) add_nodal_load(load, time_, f_);
   return {breaks_before, rupture.softening_dissipation};
@@ -387,11 +377,7 @@ void Simulation::step_by_passes(bool want_energy) {
   const double t_before = time_;
   // Over MPI ranks (the FEM) each rank kicks its own particles.
   const auto [own_begin, own_end] = own_nodes();
-  if (domain_) {
-    kick_first_half_and_drift(u_, v_, f_, model_.inverse_mass, dt_, damping_, own_begin, own_end);
-  } else {
-    kick_first_half_and_drift(u_, v_, f_, model_.inverse_mass, dt_, damping_);
-  }
+  kick_first_half_and_drift(u_, v_, f_, model_.inverse_mass, dt_, damping_, own_begin, own_end);
   ++steps_;
   time_ = static_cast<double>(steps_) * dt_;  // no drift of t from repeated additions
   // Work as force times displacement increment, with the force averaged over
@@ -402,12 +388,8 @@ void Simulation::step_by_passes(bool want_energy) {
   reactions_before_ = reactions_;
   const PendingBreaks pending = evaluate_forces(want_energy, true);
   energy_.external_work += wall_work(t_before);
-  if (domain_) {
-    kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_, own_begin, own_end);
-    domain_->complete_watched(u_);
-  } else {
-    kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_);
-  }
+  kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_, own_begin, own_end);
+  domain_->complete_watched(u_);
   for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
   // After the kick, as the fused step does: the same state, the same bits.
   account_breaks(pending.breaks_before, pending.softening_dissipation, StepStage::kicked);
@@ -446,17 +428,15 @@ void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
 
 void Simulation::count_broken() {
   broken_count_ = 0;
-  if (domain_ && !broken_.empty()) {
-    // Over processes, each counts its own springs (on a window it holds no other's flags, and its halo's
-    // may be another's too).
-    const auto [e0, e1] = own_springs();
-    broken_count_ = static_cast<std::size_t>(domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {
-      for (std::size_t e = e0; e < e1; ++e) running += broken_[e];
-      return running;
-    }));
-  } else {
-    for (std::uint8_t b : broken_) broken_count_ += b;
-  }
+  if (broken_.empty()) return;
+  // Over processes, each counts its own springs (on a window it holds no
+  // other's flags, and its halo's may be another's too): a count below 2^53,
+  // exact in the double the sum runs in.
+  const auto [e0, e1] = own_springs();
+  broken_count_ = static_cast<std::size_t>(domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {
+    for (std::size_t e = e0; e < e1; ++e) running += broken_[e];
+    return running;
+  }));
 }
 
 void Simulation::set_load_factor(std::size_t k, TimeFunction factor) {
@@ -504,13 +484,13 @@ double Simulation::load_work(double t_before) {
     const Vec2 mean = 0.5 * (load.force_at(t_before) + load.force_at(time_));
     for (std::size_t k = 0; k < load.nodes.size(); ++k) {
       const NodeId node = load.nodes[k];
-      if (domain_ && (node < begin || node >= end)) continue;
+      if (node < begin || node >= end) continue;
       const Vec2 force = load.on(k, mean);
       load_work_terms_[load_term(l, k)] =
           dt_ * (force.x * free_[node].x * v_[node].x + force.y * free_[node].y * v_[node].y);
     }
   }
-  if (domain_) domain_->sum_owned_terms(load_work_terms_);
+  domain_->sum_owned_terms(load_work_terms_);
   double w = 0.0;
   for (const double t : load_work_terms_) w += t;
   return w;
@@ -545,11 +525,11 @@ double Simulation::kinetic_energy() const {
     }
     return ke;
   };
-  return 0.5 * (domain_ ? domain_->ordered_sum(add) : add(0.0));
+  return 0.5 * domain_->ordered_sum(add);
 }
 
 double Simulation::elastic_energy() {
-  if (!elastic_energy_current_ && domain_) {
+  if (!elastic_energy_current_ && spread_over_processes()) {
     elastic_energy_ = distributed_elastic_energy();
     elastic_energy_current_ = true;
   }

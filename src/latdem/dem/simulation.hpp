@@ -129,7 +129,7 @@ class Simulation {
   /// 1 for each broken spring (empty without rupture).
   [[nodiscard]] std::span<const std::uint8_t> broken() const { return broken_; }
   [[nodiscard]] std::size_t broken_count() const { return broken_count_; }
-  /// The particles this process steps, [first, second), in its ids: all of them without a domain.
+  /// The particles this process steps, [first, second), in its ids: all of them on one process.
   [[nodiscard]] std::pair<NodeId, NodeId> own_nodes() const;
   /// Likewise the springs of those particles.
   [[nodiscard]] std::pair<std::size_t, std::size_t> own_springs() const;
@@ -167,6 +167,13 @@ class Simulation {
   void step_by_passes(bool want_energy);
   /// The same step as one sweep over the bands (simulation_sweep.cpp).
   void step_by_sweep(bool want_energy);
+  /// The sweep's schedule: this process's bands on its threads, and the
+  /// crossings at its edges once the neighbours' halo is in.
+  void sweep_bands(LatticeForcePass& pass);
+  /// Whether other processes step the rest of the lattice: then the FEM's
+  /// forces and the elastic energy are summed from this process's part, in
+  /// the serial order (on one process, whole, as they always were).
+  [[nodiscard]] bool spread_over_processes() const;
   /// Wall reactions from f (spring forces only): per band, then the bands in order.
   void sum_reactions();
   void band_reactions(std::size_t band);
@@ -192,6 +199,7 @@ class Simulation {
   LatticeModel model_;
   ForceLayout layout_;
   std::shared_ptr<const InternalForces> internal_forces_;
+  /// The processes this one steps beside: a SerialDomain until set_domain.
   std::shared_ptr<StepDomain> domain_;
   std::vector<double> load_work_terms_;       ///< per load particle, in order (of the whole loads)
   std::vector<std::size_t> load_term_begin_;  ///< where each load's terms start in load_work_terms_

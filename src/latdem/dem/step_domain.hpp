@@ -5,7 +5,8 @@
 // of every step, in the same order, so each particle still gets its forces
 // in the serial order and every sum is taken in the serial order: the
 // results are bitwise those of one process. The engine itself stays free of
-// MPI.
+// MPI: one process steps with a SerialDomain (serial_domain.hpp), whose
+// sums are its own and whose halos are empty, so the step is written once.
 //
 // A process steps its bands [first_band, end_band) and the two boundary
 // crossings beside them (the one below is computed by both neighbours, each

@@ -10,22 +10,22 @@
 namespace latdem {
 namespace {
 
-/// Runs body(begin, end) over [0, count): split in one contiguous block per
-/// OpenMP thread when the arrays are large enough to pay for a parallel
+/// Runs body(b, e) over [begin, end): split in one contiguous block per
+/// OpenMP thread when the range is large enough to pay for a parallel
 /// region, else in one call (an outlined region costs microseconds a step
 /// on small lattices). Each particle's update is independent of the others,
 /// so the split never changes a result.
 template <class Body>
-inline void for_particle_blocks(std::size_t count, Body&& body) {
-  const auto n = static_cast<std::ptrdiff_t>(count);
-  if (count >= kThreadsPayFromParticles && omp_get_max_threads() > 1) {
+inline void for_particle_blocks(std::size_t begin, std::size_t end, Body&& body) {
+  const auto first = static_cast<std::ptrdiff_t>(begin), n = static_cast<std::ptrdiff_t>(end - begin);
+  if (end - begin >= kThreadsPayFromParticles && omp_get_max_threads() > 1) {
 #pragma omp parallel
     {
       const std::ptrdiff_t threads = omp_get_num_threads(), t = omp_get_thread_num();
-      body(n * t / threads, n * (t + 1) / threads);
+      body(first + n * t / threads, first + n * (t + 1) / threads);
     }
   } else {
-    body(0, n);
+    body(first, first + n);
   }
 }
 
@@ -109,9 +109,15 @@ const double* components(std::span<const Vec2> a) {
 
 void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<const Vec2> f,
                                std::span<const double> inverse_mass, double dt, double damping) {
+  kick_first_half_and_drift(u, v, f, inverse_mass, dt, damping, 0, v.size());
+}
+
+void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<const Vec2> f,
+                               std::span<const double> inverse_mass, double dt, double damping, std::size_t begin,
+                               std::size_t end) {
   const double half_dt = 0.5 * dt;
   const double keep = 1.0 - damping * half_dt;
-  for_particle_blocks(v.size(), [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+  for_particle_blocks(begin, end, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
     first_half_kick_and_drift(components(u), components(v), components(f), inverse_mass.data(), b, e, half_dt, keep,
                               dt);
   });
@@ -119,33 +125,29 @@ void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<c
 
 void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
                       double damping) {
+  kick_second_half(v, f, inverse_mass, dt, damping, 0, v.size());
+}
+
+void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
+                      double damping, std::size_t begin, std::size_t end) {
   const double half_dt = 0.5 * dt;
   const double scale = 1.0 / (1.0 + damping * half_dt);
-  for_particle_blocks(v.size(), [&](std::ptrdiff_t b, std::ptrdiff_t e) {
+  for_particle_blocks(begin, end, [&](std::ptrdiff_t b, std::ptrdiff_t e) {
     second_half_kick(components(v), components(f), inverse_mass.data(), b, e, half_dt, scale);
   });
 }
 
-void kick_first_half_and_drift(std::span<Vec2> u, std::span<Vec2> v, std::span<const Vec2> f,
-                               std::span<const double> inverse_mass, double dt, double damping, std::size_t begin,
-                               std::size_t end) {
-  const double half_dt = 0.5 * dt;
-  first_half_kick_and_drift(components(u), components(v), components(f), inverse_mass.data(),
-                            static_cast<std::ptrdiff_t>(begin), static_cast<std::ptrdiff_t>(end), half_dt,
-                            1.0 - damping * half_dt, dt);
-}
-
-void kick_first_half_drift_and_clear_force(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f,
-                                           std::span<const double> inverse_mass, double dt, double damping,
-                                           std::size_t begin, std::size_t end) {
+void kick_band_first_half_drift_and_clear_force(std::span<Vec2> u, std::span<Vec2> v, std::span<Vec2> f,
+                                                std::span<const double> inverse_mass, double dt, double damping,
+                                                std::size_t begin, std::size_t end) {
   const double half_dt = 0.5 * dt;
   first_half_kick_drift_and_clear(components(u), components(v), components(f), inverse_mass.data(),
                                   static_cast<std::ptrdiff_t>(begin), static_cast<std::ptrdiff_t>(end), half_dt,
                                   1.0 - damping * half_dt, dt);
 }
 
-void kick_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
-                      double damping, std::size_t begin, std::size_t end) {
+void kick_band_second_half(std::span<Vec2> v, std::span<const Vec2> f, std::span<const double> inverse_mass, double dt,
+                           double damping, std::size_t begin, std::size_t end) {
   const double half_dt = 0.5 * dt;
   second_half_kick(components(v), components(f), inverse_mass.data(), static_cast<std::ptrdiff_t>(begin),
                    static_cast<std::ptrdiff_t>(end), half_dt, 1.0 / (1.0 + damping * half_dt));
