@@ -30,6 +30,7 @@ add_library(latdem
   dem/simulation.cpp
   dem/simulation_sweep.cpp
   dem/serial_domain.cpp
+  dem/boundary.cpp
   dem/force_layout.cpp
   dem/linear_statics.cpp
   core/counter_rng.cpp

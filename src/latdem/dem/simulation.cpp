@@ -27,8 +27,6 @@ constexpr std::uint32_t kNoTriangle = 0xffffffffu;
 Simulation::Simulation(SimulationSetup setup)
     : model_(std::move(setup.model)),
       internal_forces_(std::move(setup.internal_forces)),
-      walls_(std::move(setup.walls)),
-      loads_(std::move(setup.loads)),
       dt_(setup.dt),
       damping_(setup.damping),
       parallel_from_particles_(setup.parallel_from_particles) {
@@ -45,24 +43,9 @@ Simulation::Simulation(SimulationSetup setup)
   u_.assign(n, {});
   v_.assign(n, {});
   f_.assign(n, {});
-  free_.assign(n, {1.0, 1.0});
-  std::vector<int> owner_x(n, -1), owner_y(n, -1);
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    for (NodeId node : walls_[w].nodes) {
-      for (auto [prescribed, owner, flag] : {std::tuple{walls_[w].ux.has_value(), &owner_x, &free_[node].x},
-                                             std::tuple{walls_[w].uy.has_value(), &owner_y, &free_[node].y}}) {
-        if (!prescribed) continue;
-        if ((*owner)[node] >= 0 && (*owner)[node] != static_cast<int>(w)) {
-          throw std::invalid_argument(fmt::format("walls \"{}\" and \"{}\" both prescribe a displacement of node {}",
-                                                  walls_[(*owner)[node]].name, walls_[w].name, node));
-        }
-        (*owner)[node] = static_cast<int>(w);
-        *flag = 0.0;
-      }
-    }
-  }
-  reactions_.assign(walls_.size(), {});
-  reactions_before_.assign(walls_.size(), {});
+  band_node_begin_ =
+      model_.schedule.empty() ? std::vector<NodeId>{0, static_cast<NodeId>(n)} : model_.schedule.node_begin;
+  boundary_ = Boundary(std::move(setup.walls), std::move(setup.loads), n, band_node_begin_);
   const std::size_t n_springs = model_.springs.size();
   if (!model_.springs.capacity.empty() || !setup.initially_broken.empty()) {
     if (internal_forces_) throw std::invalid_argument("springs cannot break in a discretisation without springs");
@@ -98,72 +81,19 @@ Simulation::Simulation(SimulationSetup setup)
     layout_ = build_force_layout(model_, !peak_elongation_.empty(), !broken_.empty());
     sweep_ = setup.fused_step;
   }
-  band_node_begin_ =
-      model_.schedule.empty() ? std::vector<NodeId>{0, static_cast<NodeId>(n)} : model_.schedule.node_begin;
-  const auto by_band = [&](const NodeSet& nodes, std::vector<NodeId>& sorted, std::vector<std::size_t>& band_begin) {
-    sorted = nodes;
-    std::sort(sorted.begin(), sorted.end());
-    band_begin.clear();
-    for (NodeId first : band_node_begin_) {
-      band_begin.push_back(
-          static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), first) - sorted.begin()));
-    }
-  };
-  wall_nodes_.resize(walls_.size());
-  wall_band_begin_.resize(walls_.size());
-  for (std::size_t w = 0; w < walls_.size(); ++w) by_band(walls_[w].nodes, wall_nodes_[w], wall_band_begin_[w]);
-  load_nodes_.resize(loads_.size());
-  load_band_begin_.resize(loads_.size());
-  for (std::size_t l = 0; l < loads_.size(); ++l) {
-    NodalLoad& load = loads_[l];
-    if (!load.weight.empty() && load.weight.size() != load.nodes.size())
-      throw std::invalid_argument(
-          fmt::format("load \"{}\": {} weights for {} particles", load.name, load.weight.size(), load.nodes.size()));
-    if (!load.weight.empty() && !std::is_sorted(load.nodes.begin(), load.nodes.end())) {
-      // The sweep walks each load's particles in id order: keep the weights with them.
-      std::vector<std::size_t> order(load.nodes.size());
-      for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-      std::sort(order.begin(), order.end(),
-                [&](std::size_t a, std::size_t b) { return load.nodes[a] < load.nodes[b]; });
-      NodeSet nodes(order.size());
-      std::vector<double> weight(load.weight.empty() ? 0 : order.size());
-      std::vector<std::uint32_t> place(load.whole_place.empty() ? 0 : order.size());
-      for (std::size_t k = 0; k < order.size(); ++k) {
-        nodes[k] = load.nodes[order[k]];
-        if (!weight.empty()) weight[k] = load.weight[order[k]];
-        if (!place.empty()) place[k] = load.whole_place[order[k]];
-      }
-      load.nodes = std::move(nodes);
-      load.weight = std::move(weight);
-      load.whole_place = std::move(place);
-    }
-    by_band(load.nodes, load_nodes_[l], load_band_begin_[l]);
-  }
-  band_reactions_.assign((band_node_begin_.size() - 1) * reaction_stride(), {});
-  // One work term per particle of each whole load, in its order.
-  std::size_t load_nodes = 0;
-  for (const NodalLoad& load : loads_) {
-    if (load.whole_count > 0 && load.whole_place.size() != load.nodes.size())
-      throw std::invalid_argument(fmt::format("load \"{}\": {} places for {} particles", load.name,
-                                              load.whole_place.size(), load.nodes.size()));
-    load_term_begin_.push_back(load_nodes);
-    load_nodes += load.whole_count > 0 ? load.whole_count : load.nodes.size();
-  }
-  load_work_terms_.assign(load_nodes, 0.0);
   domain_ = std::make_shared<SerialDomain>(n, n_springs, band_node_begin_.size() - 1);
-  wall_motion_.assign(walls_.size(), {});
-  load_force_.assign(loads_.size(), {});
   for (const InitialVelocity& iv : setup.initial_velocities) {
     for (NodeId node : iv.nodes) {
       if (node >= n) throw std::invalid_argument(fmt::format("initial velocity: particle {} does not exist", node));
-      v_[node] = {free_[node].x * iv.velocity.x, free_[node].y * iv.velocity.y};
+      const Vec2 free = boundary_.free(node);
+      v_[node] = {free.x * iv.velocity.x, free.y * iv.velocity.y};
     }
   }
   refresh();
 }
 
 void Simulation::refresh() {
-  for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
+  boundary_.impose(time_, u_, v_);
   const PendingBreaks pending = evaluate_forces(false, false);
   account_breaks(pending.breaks_before, pending.softening_dissipation, StepStage::not_stepped);
   energy_.damping_power = damping_power();
@@ -186,7 +116,8 @@ Vec2 Simulation::displacement_before_step(NodeId node, StepStage stage) const {
   const double half_dt = 0.5 * dt_;
   const Vec2 v = v_[node];
   const Vec2 undone = (1.0 + damping_ * half_dt) * v - (half_dt * model_.inverse_mass[node]) * f_[node];
-  const Vec2 drift{free_[node].x != 0.0 ? undone.x : v.x, free_[node].y != 0.0 ? undone.y : v.y};
+  const Vec2 free = boundary_.free(node);
+  const Vec2 drift{free.x != 0.0 ? undone.x : v.x, free.y != 0.0 ? undone.y : v.y};
   return u_[node] - dt_ * drift;
 }
 
@@ -272,12 +203,6 @@ int Simulation::step_threads() const {
   return model_.node_count() >= kThreadsPayFromParticles ? available : 1;
 }
 
-void Simulation::band_reactions(std::size_t band) {
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    band_reactions_[band * reaction_stride() + w] = latdem::wall_reaction(wall_nodes_in_band(w, band), f_);
-  }
-}
-
 bool Simulation::spread_over_processes() const {
   return domain_->ranks() > 1;
 }
@@ -285,11 +210,6 @@ bool Simulation::spread_over_processes() const {
 std::pair<NodeId, NodeId> Simulation::own_nodes() const {
   const auto [begin, end] = domain_->owned_nodes(domain_->rank());
   return {begin - domain_->node_offset(), end - domain_->node_offset()};
-}
-
-std::size_t Simulation::load_term(std::size_t l, std::size_t k) const {
-  const NodalLoad& load = loads_[l];
-  return load_term_begin_[l] + (load.whole_place.empty() ? k : load.whole_place[k]);
 }
 
 bool Simulation::threads_pay() const {
@@ -300,40 +220,6 @@ bool Simulation::threads_pay() const {
 std::pair<std::size_t, std::size_t> Simulation::own_springs() const {
   const auto [begin, end] = domain_->owned_springs(domain_->rank());
   return {begin - domain_->spring_offset(), end - domain_->spring_offset()};
-}
-
-void Simulation::owned_reactions() {
-  // Each wall particle's force from its rank, the others' zero: summed over
-  // the ranks, every term is whole, and each band's reaction is summed from
-  // them in the serial order.
-  const auto [begin, end] = own_nodes();
-  reaction_terms_.clear();
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    for (const NodeId n : wall_nodes_[w]) {
-      const bool mine = n >= begin && n < end;
-      reaction_terms_.push_back(mine ? f_[n].x : 0.0);
-      reaction_terms_.push_back(mine ? f_[n].y : 0.0);
-    }
-  }
-  domain_->sum_owned_terms(reaction_terms_);
-  const double* term = reaction_terms_.data();
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    for (std::size_t b = 0; b + 1 < band_node_begin_.size(); ++b) {
-      Vec2 r;
-      for (std::size_t k = wall_band_begin_[w][b]; k < wall_band_begin_[w][b + 1]; ++k, term += 2)
-        r += {term[0], term[1]};
-      band_reactions_[b * reaction_stride() + w] = r;
-    }
-  }
-}
-
-void Simulation::sum_reactions() {
-  const std::size_t bands = band_node_begin_.size() - 1;
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    Vec2 r;
-    for (std::size_t b = 0; b < bands; ++b) r += band_reactions_[b * reaction_stride() + w];
-    reactions_[w] = r;
-  }
 }
 
 Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool after_drift) {
@@ -358,9 +244,10 @@ Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool aft
   elastic_energy_current_ = want_energy;
   // Reactions use spring forces alone: a load on a prescribed component goes
   // straight into the wall. Summed band by band, as the fused step does.
-  owned_reactions();
-  sum_reactions();
-  for (const NodalLoad& load : loads_) add_nodal_load(load, time_, f_);
+  const auto [begin, end] = own_nodes();
+  boundary_.measure_reactions(f_, begin, end, *domain_);
+  boundary_.sum_reactions();
+  boundary_.add_loads(time_, f_);
   return {breaks_before, rupture.softening_dissipation};
 }
 
@@ -383,14 +270,17 @@ void Simulation::step_by_passes(bool want_energy) {
   // Work as force times displacement increment, with the force averaged over
   // the step: exact for the piecewise-linear wall motions (a kink in a table
   // or the start of a ramp) where a power-based rule would not be.
-  energy_.external_work += load_work(t_before);
-  for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
-  reactions_before_ = reactions_;
+  // v holds v_{n+1/2}, so u_{n+1} - u_n = dt v.
+  boundary_.measure_load_work(t_before, time_, dt_, own_begin, own_end, [&](NodeId node) { return v_[node]; });
+  domain_->sum_owned_terms(boundary_.load_work_terms());
+  energy_.external_work += boundary_.load_work();
+  boundary_.impose(time_, u_, v_);
+  boundary_.keep_reactions_of_step_start();
   const PendingBreaks pending = evaluate_forces(want_energy, true);
-  energy_.external_work += wall_work(t_before);
+  energy_.external_work += boundary_.wall_work(t_before, time_);
   kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_, own_begin, own_end);
   domain_->complete_watched(u_);
-  for (const RigidWall& wall : walls_) impose_wall_motion(wall, time_, u_, v_);
+  boundary_.impose(time_, u_, v_);
   // After the kick, as the fused step does: the same state, the same bits.
   account_breaks(pending.breaks_before, pending.softening_dissipation, StepStage::kicked);
 }
@@ -416,12 +306,8 @@ void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
   // Each band's reaction from its owner (from the spring forces alone, as
   // refresh() found them), summed over the processes.
   if (sweep_) {
-    for (std::size_t b = 0; b < bands; ++b) {
-      if (b < domain_->first_band() || b >= domain_->end_band())
-        for (std::size_t w = 0; w < walls_.size(); ++w) band_reactions_[b * reaction_stride() + w] = {};
-    }
-    domain_->sum_owned_terms(std::span<double>(&band_reactions_.data()->x, 2 * band_reactions_.size()));
-    sum_reactions();
+    boundary_.keep_own_band_reactions(domain_->first_band(), domain_->end_band(), *domain_);
+    boundary_.sum_reactions();
   }
   count_broken();  // springs started broken (a slit): each once, by its owner
 }
@@ -440,17 +326,16 @@ void Simulation::count_broken() {
 }
 
 void Simulation::set_load_factor(std::size_t k, TimeFunction factor) {
-  if (k >= loads_.size()) throw std::out_of_range("set_load_factor: no load " + std::to_string(k));
-  loads_[k].factor = std::move(factor);
+  boundary_.set_load_factor(k, std::move(factor));
 }
 
 SimulationState Simulation::state() const {
-  return {steps_, u_, v_, f_, reactions_, energy_, broken_, breaks_, peak_elongation_};
+  return {steps_, u_, v_, f_, boundary_.reactions(), energy_, broken_, breaks_, peak_elongation_};
 }
 
 void Simulation::restore(const SimulationState& s) {
   if (s.u.size() != u_.size() || s.v.size() != v_.size() || s.f.size() != f_.size() ||
-      s.reactions.size() != reactions_.size() || s.broken.size() != broken_.size() ||
+      s.reactions.size() != boundary_.reactions().size() || s.broken.size() != broken_.size() ||
       s.peak_elongation.size() != peak_elongation_.size() || s.steps < 0) {
     throw std::invalid_argument("the saved state does not fit this model");
   }
@@ -459,7 +344,7 @@ void Simulation::restore(const SimulationState& s) {
   u_ = s.u;
   v_ = s.v;
   f_ = s.f;
-  reactions_ = s.reactions;
+  boundary_.restore_reactions(s.reactions);
   energy_ = s.energy;
   broken_ = s.broken;
   peak_elongation_ = s.peak_elongation;
@@ -472,40 +357,6 @@ void Simulation::restore(const SimulationState& s) {
       couplings_released_[t] |= broken_[model_.couplings.springs[3 * t + static_cast<std::size_t>(k)]];
   }
   elastic_energy_current_ = false;
-}
-
-double Simulation::load_work(double t_before) {
-  // Called after the drift: v holds v_{n+1/2}, so u_{n+1} - u_n = dt v. Over
-  // MPI ranks each term comes from its particle's rank, summed in order.
-  const auto [begin, end] = own_nodes();
-  std::fill(load_work_terms_.begin(), load_work_terms_.end(), 0.0);
-  for (std::size_t l = 0; l < loads_.size(); ++l) {
-    const NodalLoad& load = loads_[l];
-    const Vec2 mean = 0.5 * (load.force_at(t_before) + load.force_at(time_));
-    for (std::size_t k = 0; k < load.nodes.size(); ++k) {
-      const NodeId node = load.nodes[k];
-      if (node < begin || node >= end) continue;
-      const Vec2 force = load.on(k, mean);
-      load_work_terms_[load_term(l, k)] =
-          dt_ * (force.x * free_[node].x * v_[node].x + force.y * free_[node].y * v_[node].y);
-    }
-  }
-  domain_->sum_owned_terms(load_work_terms_);
-  double w = 0.0;
-  for (const double t : load_work_terms_) w += t;
-  return w;
-}
-
-double Simulation::wall_work(double t_before) const {
-  // The wall holds its particles against the springs with -R.
-  double w = 0.0;
-  for (std::size_t k = 0; k < walls_.size(); ++k) {
-    const RigidWall& wall = walls_[k];
-    const Vec2 r = 0.5 * (reactions_before_[k] + reactions_[k]);
-    if (wall.ux) w -= r.x * (wall.ux->value(time_) - wall.ux->value(t_before));
-    if (wall.uy) w -= r.y * (wall.uy->value(time_) - wall.uy->value(t_before));
-  }
-  return w;
 }
 
 double Simulation::damping_power() const {
@@ -521,7 +372,8 @@ double Simulation::kinetic_energy() const {
   const auto [first, last] = own_nodes();
   const auto add = [&, first = first, last = last](double ke) {
     for (std::size_t n = first; n < last; ++n) {
-      ke += model_.mass[n] * (free_[n].x * v_[n].x * v_[n].x + free_[n].y * v_[n].y * v_[n].y);
+      const Vec2 free = boundary_.free(static_cast<NodeId>(n));
+      ke += model_.mass[n] * (free.x * v_[n].x * v_[n].x + free.y * v_[n].y * v_[n].y);
     }
     return ke;
   };

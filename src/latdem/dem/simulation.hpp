@@ -10,6 +10,7 @@
 #include <string>
 
 #include "latdem/core/threads.hpp"
+#include "latdem/dem/boundary.hpp"
 #include "latdem/dem/energy_accounts.hpp"
 #include "latdem/dem/internal_forces.hpp"
 #include "latdem/dem/lattice_forces.hpp"
@@ -97,7 +98,7 @@ class Simulation {
   /// the new factor should agree with the old one at the present time.
   void set_load_factor(std::size_t k, TimeFunction factor);
   /// 1 for each of particle n's components that is free, 0 for one a wall prescribes.
-  [[nodiscard]] Vec2 free_components(NodeId n) const { return free_[n]; }
+  [[nodiscard]] Vec2 free_components(NodeId n) const { return boundary_.free(n); }
 
   [[nodiscard]] double time() const { return time_; }
   [[nodiscard]] std::int64_t steps_done() const { return steps_; }
@@ -105,14 +106,14 @@ class Simulation {
   [[nodiscard]] const LatticeModel& model() const { return model_; }
   /// How the step's force pass reads the model's springs (force_layout.hpp).
   [[nodiscard]] const ForceLayout& layout() const { return layout_; }
-  [[nodiscard]] const std::vector<RigidWall>& walls() const { return walls_; }
+  [[nodiscard]] const std::vector<RigidWall>& walls() const { return boundary_.walls(); }
   [[nodiscard]] std::span<const Vec2> displacement() const { return u_; }
   [[nodiscard]] std::span<const Vec2> velocity() const { return v_; }
   /// Total force on each particle (springs + external loads), N.
   [[nodiscard]] std::span<const Vec2> force() const { return f_; }
 
   /// Sum of spring forces on wall w's particles at the current time, N.
-  [[nodiscard]] Vec2 wall_reaction(std::size_t w) const { return reactions_[w]; }
+  [[nodiscard]] Vec2 wall_reaction(std::size_t w) const { return boundary_.reaction(w); }
   /// Kinetic energy of the free velocity components (wall components move as
   /// the wall prescribes and belong to it), J.
   [[nodiscard]] double kinetic_energy() const;
@@ -174,15 +175,11 @@ class Simulation {
   /// forces and the elastic energy are summed from this process's part, in
   /// the serial order (on one process, whole, as they always were).
   [[nodiscard]] bool spread_over_processes() const;
-  /// Wall reactions from f (spring forces only): per band, then the bands in order.
-  void sum_reactions();
-  void band_reactions(std::size_t band);
   [[nodiscard]] RuptureState rupture_state(bool after_drift);
   /// After a force evaluation: time stamps and energy of the new breaks.
   /// Times the new breaks and adds them, and the softening springs' damage
   /// (J), to the fracture energy.
   void account_breaks(std::size_t breaks_before, double softening_dissipation, StepStage stage);
-  [[nodiscard]] double load_work(double t_before);
   /// broken_count_ from the flags: over processes each counts its own springs.
   void count_broken();
   /// Whether this process has enough particles of its own for threads to pay (parallel_from_particles).
@@ -191,9 +188,6 @@ class Simulation {
   [[nodiscard]] double distributed_elastic_energy();
   /// The FEM over MPI ranks: half the sum of energy_terms_ (this rank's elements'), through the ranks in turn.
   [[nodiscard]] double element_energy_over_ranks() const;
-  /// Over MPI ranks (the FEM): the band reactions from each rank's wall particles' forces.
-  void owned_reactions();
-  [[nodiscard]] double wall_work(double t_before) const;
   [[nodiscard]] double damping_power() const;
 
   LatticeModel model_;
@@ -201,38 +195,14 @@ class Simulation {
   std::shared_ptr<const InternalForces> internal_forces_;
   /// The processes this one steps beside: a SerialDomain until set_domain.
   std::shared_ptr<StepDomain> domain_;
-  std::vector<double> load_work_terms_;       ///< per load particle, in order (of the whole loads)
-  std::vector<std::size_t> load_term_begin_;  ///< where each load's terms start in load_work_terms_
-  /// Where load l's particle k puts its work term.
-  [[nodiscard]] std::size_t load_term(std::size_t l, std::size_t k) const;
-  std::vector<double> energy_terms_;    ///< over MPI ranks, the FEM: this rank's elements' energy terms
-  std::vector<double> reaction_terms_;  ///< over MPI ranks, the FEM: per wall particle, x and y
-  std::vector<RigidWall> walls_;
-  std::vector<NodalLoad> loads_;
+  std::vector<double> energy_terms_;  ///< over MPI ranks, the FEM: this rank's elements' energy terms
+  Boundary boundary_;
   double dt_;
   double damping_;
   std::size_t parallel_from_particles_;
   std::vector<Vec2> u_, v_, f_;
-  std::vector<Vec2> free_;  ///< 1 for a free component, 0 for one a wall prescribes
-  std::vector<Vec2> reactions_, reactions_before_;
-  // Walls and loads by band of the model's schedule: node_begin of each
-  // band, each wall's (load's) nodes in ascending order, and where each band
-  // starts in them; the reactions of each band (band * reaction_stride() + wall).
-  bool sweep_ = false;
-  std::vector<NodeId> band_node_begin_;
-  std::vector<std::vector<NodeId>> wall_nodes_, load_nodes_;
-  std::vector<std::vector<std::size_t>> wall_band_begin_, load_band_begin_;
-  std::vector<Vec2> band_reactions_;
-  /// Entries per band in band_reactions_: 64 bytes apart, so that threads
-  /// finishing neighbouring bands never write the same cache line.
-  [[nodiscard]] std::size_t reaction_stride() const { return walls_.size() + 4; }
-  /// Wall w's particles in band b, ascending.
-  [[nodiscard]] std::span<const NodeId> wall_nodes_in_band(std::size_t w, std::size_t b) const {
-    return std::span<const NodeId>(wall_nodes_[w])
-        .subspan(wall_band_begin_[w][b], wall_band_begin_[w][b + 1] - wall_band_begin_[w][b]);
-  }
-  std::vector<WallMotion> wall_motion_;  ///< at the time of the step in progress
-  std::vector<Vec2> load_force_;         ///< likewise
+  bool sweep_ = false;                   ///< the fused step (step_by_sweep)
+  std::vector<NodeId> band_node_begin_;  ///< the first particle of each band of the model's schedule, then the count
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   EnergyAccounts energy_;

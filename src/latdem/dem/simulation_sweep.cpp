@@ -35,66 +35,44 @@ void Simulation::step_by_sweep(bool want_energy) {
   const double half_dt = 0.5 * dt_;
   const double keep = 1.0 - damping_ * half_dt;
   const auto [owned_begin, owned_end] = own_nodes();
-  std::fill(load_work_terms_.begin(), load_work_terms_.end(), 0.0);
-  for (std::size_t l = 0; l < loads_.size(); ++l) {
-    const NodalLoad& load = loads_[l];
-    const Vec2 mean = 0.5 * (load.force_at(t_before) + load.force_at(static_cast<double>(steps_ + 1) * dt_));
-    for (std::size_t k = 0; k < load.nodes.size(); ++k) {
-      const NodeId node = load.nodes[k];
-      if (node < owned_begin || node >= owned_end) continue;
-      const Vec2 force = load.on(k, mean);
-      const double a = half_dt * model_.inverse_mass[node];
-      const double vx = keep * v_[node].x + a * f_[node].x, vy = keep * v_[node].y + a * f_[node].y;
-      load_work_terms_[load_term(l, k)] = dt_ * (force.x * free_[node].x * vx + force.y * free_[node].y * vy);
-    }
-  }
+  boundary_.measure_load_work(t_before, static_cast<double>(steps_ + 1) * dt_, dt_, owned_begin, owned_end,
+                              [&](NodeId node) {
+                                const double a = half_dt * model_.inverse_mass[node];
+                                return Vec2{keep * v_[node].x + a * f_[node].x, keep * v_[node].y + a * f_[node].y};
+                              });
   ++steps_;
   time_ = static_cast<double>(steps_) * dt_;
-  reactions_before_ = reactions_;
-  // Walls and loads at the new time, evaluated once for all bands.
-  for (std::size_t w = 0; w < walls_.size(); ++w) wall_motion_[w] = wall_motion_at(walls_[w], time_);
-  for (std::size_t l = 0; l < loads_.size(); ++l) load_force_[l] = loads_[l].force_at(time_);
+  boundary_.keep_reactions_of_step_start();
+  boundary_.move_to(time_);  // the walls and loads at the new time, once for all bands
 
   const std::size_t breaks_before = breaks_.size();
   RuptureState rupture = rupture_state(true);
   LatticeForcePass pass(model_, &layout_, u_, f_, broken_.empty() ? nullptr : &rupture, want_energy, workspace_);
   sweep_bands(pass);
-  domain_->complete_step(workspace_.slots, band_reactions_, reaction_stride(), load_work_terms_, u_);
-
-  double load_work = 0.0;
-  for (const double w : load_work_terms_) load_work += w;
-  energy_.external_work += load_work;
+  domain_->complete_step(workspace_.slots, boundary_.band_reactions(), boundary_.stride(), boundary_.load_work_terms(),
+                         u_);
+  energy_.external_work += boundary_.load_work();
   const double energy = pass.finish();
   if (want_energy) elastic_energy_ = energy;
   elastic_energy_current_ = want_energy;
   account_breaks(breaks_before, rupture.softening_dissipation, StepStage::kicked);
-  sum_reactions();
-  energy_.external_work += wall_work(t_before);
+  boundary_.sum_reactions();
+  energy_.external_work += boundary_.wall_work(t_before, time_);
 }
 
 void Simulation::sweep_bands(LatticeForcePass& pass) {
   const std::size_t bands = pass.bands();
   const std::vector<NodeId>& node_begin = band_node_begin_;
-  const auto impose_walls = [&](std::size_t b) {
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      impose_wall_motion(walls_[w], wall_motion_[w], wall_nodes_in_band(w, b), u_, v_);
-    }
-  };
   const auto start_band = [&](std::size_t b) {
     kick_band_first_half_drift_and_clear_force(u_, v_, f_, model_.inverse_mass, dt_, damping_, node_begin[b],
                                                node_begin[b + 1]);
-    impose_walls(b);
+    boundary_.impose_in_band(b, u_, v_);
   };
   const auto finish_band = [&](std::size_t b) {
-    band_reactions(b);
-    for (std::size_t l = 0; l < loads_.size(); ++l) {
-      const std::vector<NodeId>& nodes = load_nodes_[l];
-      const NodalLoad& load = loads_[l];
-      for (std::size_t k = load_band_begin_[l][b]; k < load_band_begin_[l][b + 1]; ++k)
-        f_[nodes[k]] += load.on(k, load_force_[l]);
-    }
+    boundary_.measure_band_reactions(b, f_);
+    boundary_.add_loads_in_band(b, f_);
     kick_band_second_half(v_, f_, model_.inverse_mass, dt_, damping_, node_begin[b], node_begin[b + 1]);
-    impose_walls(b);
+    boundary_.impose_in_band(b, u_, v_);
   };
 
   // This process's bands [g0, g1): all of them on one process. Where other
