@@ -31,6 +31,7 @@ add_library(latdem
   dem/simulation_sweep.cpp
   dem/serial_domain.cpp
   dem/boundary.cpp
+  dem/rupture_record.cpp
   dem/force_layout.cpp
   dem/linear_statics.cpp
   core/counter_rng.cpp

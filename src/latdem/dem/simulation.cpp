@@ -18,12 +18,6 @@
 
 namespace latdem {
 
-namespace {
-
-constexpr std::uint32_t kNoTriangle = 0xffffffffu;
-
-}  // namespace
-
 Simulation::Simulation(SimulationSetup setup)
     : model_(std::move(setup.model)),
       internal_forces_(std::move(setup.internal_forces)),
@@ -46,42 +40,14 @@ Simulation::Simulation(SimulationSetup setup)
   band_node_begin_ =
       model_.schedule.empty() ? std::vector<NodeId>{0, static_cast<NodeId>(n)} : model_.schedule.node_begin;
   boundary_ = Boundary(std::move(setup.walls), std::move(setup.loads), n, band_node_begin_);
-  const std::size_t n_springs = model_.springs.size();
-  if (!model_.springs.capacity.empty() || !setup.initially_broken.empty()) {
-    if (internal_forces_) throw std::invalid_argument("springs cannot break in a discretisation without springs");
-    broken_.assign(n_springs, 0);
-    if (model_.springs.capacity.empty()) unbreakable_.assign(n_springs, std::numeric_limits<double>::infinity());
-    if (!model_.springs.critical_elongation.empty()) {
-      if (model_.springs.critical_elongation.size() != n_springs || model_.springs.capacity.size() != n_springs)
-        throw std::invalid_argument("softening springs need a capacity and a critical elongation each");
-      if (!model_.terms().softening())
-        throw std::invalid_argument("softening is for central springs alone (no shear, area or coupling terms)");
-      peak_elongation_.assign(n_springs, 0.0);
-    }
-    for (SpringId e : setup.initially_broken) {
-      if (e >= n_springs) throw std::invalid_argument(fmt::format("spring {} does not exist", e));
-      broken_count_ += broken_[e] == 0;
-      broken_[e] = 1;
-    }
-    if (model_.terms().couplings) {
-      const TriangleCouplingTerms& c = model_.couplings;
-      coupling_triangles_of_spring_.assign(2 * n_springs, kNoTriangle);
-      couplings_released_.assign(c.size(), 0);
-      for (std::uint32_t t = 0; t < c.size(); ++t) {
-        for (int k = 0; k < 3; ++k) {
-          const SpringId e = c.springs[3 * t + static_cast<std::size_t>(k)];
-          std::uint32_t* slot = &coupling_triangles_of_spring_[2 * e];
-          (slot[0] == kNoTriangle ? slot[0] : slot[1]) = t;
-          if (broken_[e] != 0) couplings_released_[t] = 1;  // never had them
-        }
-      }
-    }
-  }
+  if (internal_forces_ && (!model_.springs.capacity.empty() || !setup.initially_broken.empty()))
+    throw std::invalid_argument("springs cannot break in a discretisation without springs");
+  rupture_ = RuptureRecord(model_, setup.initially_broken);
   if (!internal_forces_ && model_.springs.size() > 0) {
-    layout_ = build_force_layout(model_, !peak_elongation_.empty(), !broken_.empty());
+    layout_ = build_force_layout(model_, rupture_.softening(), rupture_.enabled());
     sweep_ = setup.fused_step;
   }
-  domain_ = std::make_shared<SerialDomain>(n, n_springs, band_node_begin_.size() - 1);
+  domain_ = std::make_shared<SerialDomain>(n, model_.springs.size(), band_node_begin_.size() - 1);
   for (const InitialVelocity& iv : setup.initial_velocities) {
     for (NodeId node : iv.nodes) {
       if (node >= n) throw std::invalid_argument(fmt::format("initial velocity: particle {} does not exist", node));
@@ -99,16 +65,6 @@ void Simulation::refresh() {
   energy_.damping_power = damping_power();
 }
 
-RuptureState Simulation::rupture_state(bool after_drift) {
-  return {model_.springs.capacity.empty() ? std::span<const double>(unbreakable_)
-                                          : std::span<const double>(model_.springs.capacity),
-          broken_,
-          &breaks_,
-          after_drift ? std::span<const Vec2>(v_) : std::span<const Vec2>(),
-          dt_,
-          peak_elongation_};
-}
-
 Vec2 Simulation::displacement_before_step(NodeId node, StepStage stage) const {
   if (stage == StepStage::not_stepped) return u_[node];
   // Undo the second half kick of the free components:
@@ -121,74 +77,36 @@ Vec2 Simulation::displacement_before_step(NodeId node, StepStage stage) const {
   return u_[node] - dt_ * drift;
 }
 
-void Simulation::release_couplings(std::size_t breaks_before, StepStage stage) {
+double Simulation::released_coupling_energy(std::size_t t, StepStage stage) const {
   // The couplings M h_a h_b of a triangle that loses an edge act at the
   // step's start and not at its end: what velocity Verlet's balance needs
   // them to take with them is the trapezoid (1/2) M (h_a0 h_b1 + h_a1 h_b0),
   // as (1/2) K h0 h1 for the spring itself (tensile_rupture.hpp).
   const TriangleCouplingTerms& c = model_.couplings;
   const SpringArrays& s = model_.springs;
-  const auto released_energy = [&](std::size_t t) {
-    double h0[3], h1[3];
-    for (std::size_t edge = 0; edge < 3; ++edge) {
-      const SpringId e = c.springs[3 * t + edge];
-      h1[edge] = spring_elongation(s, model_.kinematics, u_, e);
-      h0[edge] = spring_elongation_for(
-          s, model_.kinematics, e,
-          displacement_before_step(s.node_j[e], stage) - displacement_before_step(s.node_i[e], stage));
-    }
-    const auto pair = [&](std::size_t a, std::size_t z) { return 0.5 * (h0[a] * h1[z] + h1[a] * h0[z]); };
-    return c.coupling[3 * t] * pair(0, 1) + c.coupling[3 * t + 1] * pair(1, 2) + c.coupling[3 * t + 2] * pair(2, 0);
-  };
-  // Every process has the same new breaks (in the whole lattice's ids) and
-  // marks the triangles of them it holds; the owner of a triangle's lowest
-  // particle measures it, with its upper neighbour's particles' v and f of
-  // the step's end (which undo the step). Each break releases at most two
-  // triangles, in the order of their whole-lattice ids: where a window holds
-  // one alone, a spring along a row, the one below the row comes first.
-  // Every process adds the energies in that order (one process: each
-  // break's triangles in its order, the same sums).
-  const std::size_t fresh = breaks_.size() - breaks_before;
-  domain_->exchange_upper_halo(v_, f_);
-  const auto [own_begin, own_end] = own_nodes();
-  released_energy_.assign(4 * fresh, 0.0);  // per break and side: the energy, and 1 where measured
-  for (std::size_t k = 0; k < fresh; ++k) {
-    const std::optional<std::size_t> e = domain_->local_spring(breaks_[breaks_before + k].spring);
-    if (!e) continue;  // nor any triangle of it: a window's triangles have their edges
-    const std::uint32_t* triangles = &coupling_triangles_of_spring_[2 * *e];
-    for (int side = 0; side < 2; ++side) {
-      const std::uint32_t t = triangles[side];
-      if (t == kNoTriangle || couplings_released_[t] != 0) continue;
-      couplings_released_[t] = 1;
-      NodeId lowest = s.node_i[c.springs[3 * t]];
-      for (std::size_t edge = 0; edge < 3; ++edge)
-        lowest = std::min({lowest, s.node_i[c.springs[3 * t + edge]], s.node_j[c.springs[3 * t + edge]]});
-      if (lowest < own_begin || lowest >= own_end) continue;
-      // Held alone, a spring along a row's triangle above it is its second.
-      const bool alone = triangles[1 - side] == kNoTriangle;
-      const double row_y = model_.reference_position[s.node_i[*e]].y;
-      const bool above =
-          model_.reference_position[s.node_j[*e]].y == row_y && model_.reference_position[lowest].y == row_y;
-      const std::size_t slot = alone ? (above ? 1 : 0) : static_cast<std::size_t>(side);
-      released_energy_[4 * k + 2 * slot] = released_energy(t);
-      released_energy_[4 * k + 2 * slot + 1] = 1.0;
-    }
+  double h0[3], h1[3];
+  for (std::size_t edge = 0; edge < 3; ++edge) {
+    const SpringId e = c.springs[3 * t + edge];
+    h1[edge] = spring_elongation(s, model_.kinematics, u_, e);
+    h0[edge] = spring_elongation_for(
+        s, model_.kinematics, e,
+        displacement_before_step(s.node_j[e], stage) - displacement_before_step(s.node_i[e], stage));
   }
-  domain_->sum_owned_terms(released_energy_);
-  for (std::size_t k = 0; k < fresh; ++k)
-    for (std::size_t slot = 0; slot < 2; ++slot)
-      if (released_energy_[4 * k + 2 * slot + 1] != 0.0)
-        breaks_[breaks_before + k].energy += released_energy_[4 * k + 2 * slot];
+  const auto pair = [&](std::size_t a, std::size_t z) { return 0.5 * (h0[a] * h1[z] + h1[a] * h0[z]); };
+  return c.coupling[3 * t] * pair(0, 1) + c.coupling[3 * t + 1] * pair(1, 2) + c.coupling[3 * t + 2] * pair(2, 0);
 }
 
 void Simulation::account_breaks(std::size_t breaks_before, double softening_dissipation, StepStage stage) {
   energy_.fracture_energy += softening_dissipation;
-  if (!couplings_released_.empty() && breaks_.size() > breaks_before) release_couplings(breaks_before, stage);
-  for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
-    breaks_[b].time = time_;
-    energy_.fracture_energy += breaks_[b].energy;
+  if (rupture_.couplings_to_release(breaks_before)) {
+    // A triangle's owner measures it with its upper neighbour's particles'
+    // v and f of the step's end (which undo the step).
+    domain_->exchange_upper_halo(v_, f_);
+    const auto [own_begin, own_end] = own_nodes();
+    rupture_.release_couplings(breaks_before, model_, *domain_, own_begin, own_end,
+                               [&](std::size_t t) { return released_coupling_energy(t, stage); });
   }
-  broken_count_ += breaks_.size() - breaks_before;
+  rupture_.account(breaks_before, time_, energy_);
 }
 
 int Simulation::step_threads() const {
@@ -223,9 +141,9 @@ std::pair<std::size_t, std::size_t> Simulation::own_springs() const {
 }
 
 Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool after_drift) {
-  const std::size_t breaks_before = breaks_.size();
-  RuptureState rupture = rupture_state(after_drift);
-  RuptureState* state = broken_.empty() ? nullptr : &rupture;
+  const std::size_t breaks_before = rupture_.breaks().size();
+  RuptureState rupture = rupture_.state(model_, after_drift ? std::span<const Vec2>(v_) : std::span<const Vec2>(), dt_);
+  RuptureState* state = rupture_.enabled() ? &rupture : nullptr;
   if (internal_forces_ && spread_over_processes()) {
     // Over MPI ranks (the FEM): this rank's particles' forces from their
     // elements, once the neighbours' u of those elements is in; the energy
@@ -313,16 +231,8 @@ void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
 }
 
 void Simulation::count_broken() {
-  broken_count_ = 0;
-  if (broken_.empty()) return;
-  // Over processes, each counts its own springs (on a window it holds no
-  // other's flags, and its halo's may be another's too): a count below 2^53,
-  // exact in the double the sum runs in.
   const auto [e0, e1] = own_springs();
-  broken_count_ = static_cast<std::size_t>(domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {
-    for (std::size_t e = e0; e < e1; ++e) running += broken_[e];
-    return running;
-  }));
+  rupture_.count(*domain_, e0, e1);
 }
 
 void Simulation::set_load_factor(std::size_t k, TimeFunction factor) {
@@ -330,13 +240,21 @@ void Simulation::set_load_factor(std::size_t k, TimeFunction factor) {
 }
 
 SimulationState Simulation::state() const {
-  return {steps_, u_, v_, f_, boundary_.reactions(), energy_, broken_, breaks_, peak_elongation_};
+  return {steps_,
+          u_,
+          v_,
+          f_,
+          boundary_.reactions(),
+          energy_,
+          {rupture_.broken().begin(), rupture_.broken().end()},
+          rupture_.breaks(),
+          {rupture_.peak_elongation().begin(), rupture_.peak_elongation().end()}};
 }
 
 void Simulation::restore(const SimulationState& s) {
   if (s.u.size() != u_.size() || s.v.size() != v_.size() || s.f.size() != f_.size() ||
-      s.reactions.size() != boundary_.reactions().size() || s.broken.size() != broken_.size() ||
-      s.peak_elongation.size() != peak_elongation_.size() || s.steps < 0) {
+      s.reactions.size() != boundary_.reactions().size() || s.broken.size() != rupture_.broken().size() ||
+      s.peak_elongation.size() != rupture_.peak_elongation().size() || s.steps < 0) {
     throw std::invalid_argument("the saved state does not fit this model");
   }
   steps_ = s.steps;
@@ -346,16 +264,9 @@ void Simulation::restore(const SimulationState& s) {
   f_ = s.f;
   boundary_.restore_reactions(s.reactions);
   energy_ = s.energy;
-  broken_ = s.broken;
-  peak_elongation_ = s.peak_elongation;
+  rupture_.restore(model_, s.broken, s.breaks, s.peak_elongation);
   workspace_.broken_slot_current = false;
-  breaks_ = s.breaks;
   count_broken();
-  for (std::size_t t = 0; t < couplings_released_.size(); ++t) {
-    couplings_released_[t] = 0;
-    for (int k = 0; k < 3; ++k)
-      couplings_released_[t] |= broken_[model_.couplings.springs[3 * t + static_cast<std::size_t>(k)]];
-  }
   elastic_energy_current_ = false;
 }
 
@@ -390,7 +301,7 @@ double Simulation::elastic_energy() {
       std::vector<Vec2> scratch(u_.size());
       elastic_energy_ = internal_forces_->compute(u_, scratch, true);
     } else {
-      elastic_energy_ = lattice_elastic_energy(model_, u_, broken_, peak_elongation_);
+      elastic_energy_ = lattice_elastic_energy(model_, u_, rupture_.broken(), rupture_.peak_elongation());
     }
     elastic_energy_current_ = true;
   }
@@ -417,7 +328,8 @@ double Simulation::distributed_elastic_energy() {
   }
   const auto [e0, e1] = own_springs();
   double energy = domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {
-    return elastic_energy_continued(model_.springs, model_.kinematics, u_, broken_, peak_elongation_, e0, e1, running);
+    return elastic_energy_continued(model_.springs, model_.kinematics, u_, rupture_.broken(),
+                                    rupture_.peak_elongation(), e0, e1, running);
   });
   const SpringModelTerms terms = model_.terms();
   if (!terms.triangle_terms()) return energy;
@@ -434,23 +346,21 @@ double Simulation::distributed_elastic_energy() {
   };
   if (terms.area) {
     energy += each_triangle([&](std::size_t t) {
-      return add_area_forces_range(model_.area, model_.reference_position, model_.kinematics, u_, scratch, broken_, t,
-                                   t + 1, true);
+      return add_area_forces_range(model_.area, model_.reference_position, model_.kinematics, u_, scratch,
+                                   rupture_.broken(), t, t + 1, true);
     });
   }
   if (terms.couplings) {
     energy += each_triangle([&](std::size_t t) {
-      return add_coupling_forces_range(model_.couplings, model_.springs, model_.kinematics, u_, scratch, broken_, t,
-                                       t + 1, true);
+      return add_coupling_forces_range(model_.couplings, model_.springs, model_.kinematics, u_, scratch,
+                                       rupture_.broken(), t, t + 1, true);
     });
   }
   return energy;
 }
 
 double Simulation::spring_damage(SpringId e) const {
-  if (!broken_.empty() && broken_[e] != 0) return 1.0;
-  if (peak_elongation_.empty()) return 0.0;
-  return softening_of(model_.springs, e).damage(peak_elongation_[e]);
+  return rupture_.damage(model_.springs, e);
 }
 
 }  // namespace latdem

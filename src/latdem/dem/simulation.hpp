@@ -17,6 +17,7 @@
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/dem/nodal_load.hpp"
 #include "latdem/dem/rigid_wall.hpp"
+#include "latdem/dem/rupture_record.hpp"
 #include "latdem/fracture/tensile_rupture.hpp"
 
 namespace latdem {
@@ -126,10 +127,10 @@ class Simulation {
   [[nodiscard]] double damping_work() const { return energy_.damping_work; }
 
   /// Whether springs can break (capacities given) or some started broken.
-  [[nodiscard]] bool has_rupture() const { return !broken_.empty(); }
+  [[nodiscard]] bool has_rupture() const { return rupture_.enabled(); }
   /// 1 for each broken spring (empty without rupture).
-  [[nodiscard]] std::span<const std::uint8_t> broken() const { return broken_; }
-  [[nodiscard]] std::size_t broken_count() const { return broken_count_; }
+  [[nodiscard]] std::span<const std::uint8_t> broken() const { return rupture_.broken(); }
+  [[nodiscard]] std::size_t broken_count() const { return rupture_.broken_count(); }
   /// The particles this process steps, [first, second), in its ids: all of them on one process.
   [[nodiscard]] std::pair<NodeId, NodeId> own_nodes() const;
   /// Likewise the springs of those particles.
@@ -138,11 +139,11 @@ class Simulation {
   /// spring past its peak (linear_softening.hpp).
   [[nodiscard]] double spring_damage(SpringId e) const;
   /// Softening springs' largest elongation so far, m (empty: brittle springs).
-  [[nodiscard]] std::span<const double> peak_elongation() const { return peak_elongation_; }
+  [[nodiscard]] std::span<const double> peak_elongation() const { return rupture_.peak_elongation(); }
   /// Every break so far, in time order (and spring order within a step),
   /// on every process, by the whole lattice's spring ids (a window's own
   /// ids plus StepDomain::spring_offset()).
-  [[nodiscard]] const std::vector<SpringBreak>& breaks() const { return breaks_; }
+  [[nodiscard]] const std::vector<SpringBreak>& breaks() const { return rupture_.breaks(); }
   /// Elastic energy the broken springs held when they broke, J: with it the
   /// balance kinetic + elastic + fracture + damping = external work closes.
   [[nodiscard]] double fracture_energy() const { return energy_.fracture_energy; }
@@ -175,12 +176,11 @@ class Simulation {
   /// forces and the elastic energy are summed from this process's part, in
   /// the serial order (on one process, whole, as they always were).
   [[nodiscard]] bool spread_over_processes() const;
-  [[nodiscard]] RuptureState rupture_state(bool after_drift);
   /// After a force evaluation: time stamps and energy of the new breaks.
   /// Times the new breaks and adds them, and the softening springs' damage
   /// (J), to the fracture energy.
   void account_breaks(std::size_t breaks_before, double softening_dissipation, StepStage stage);
-  /// broken_count_ from the flags: over processes each counts its own springs.
+  /// The broken count from the flags: over processes each counts its own springs.
   void count_broken();
   /// Whether this process has enough particles of its own for threads to pay (parallel_from_particles).
   [[nodiscard]] bool threads_pay() const;
@@ -209,24 +209,13 @@ class Simulation {
   double elastic_energy_ = 0.0;
   bool elastic_energy_current_ = false;
   ForceWorkspace workspace_;
-  std::vector<std::uint8_t> broken_;
-  std::vector<double> peak_elongation_;  ///< softening springs' largest elongation, m; empty: brittle
-  std::vector<double> unbreakable_;      ///< infinite capacities when only a slit breaks springs
-  // The edge couplings a break takes with it (triangle_springs): per spring
-  // its coupling triangles (2 slots, kNone where fewer), and per triangle
-  // whether its couplings are gone (an edge broken).
-  std::vector<std::uint32_t> coupling_triangles_of_spring_;
-  std::vector<std::uint8_t> couplings_released_;
-  std::vector<double> released_energy_;  ///< per triangle a step's breaks release, with a domain
-  /// The couplings of intact triangles with an edge among the new breaks,
-  /// at the positions the breaks were found at, go with the first such break.
-  void release_couplings(std::size_t breaks_before, StepStage stage);
+  RuptureRecord rupture_;
+  /// The energy the couplings of triangle t take with it when an edge breaks, J.
+  [[nodiscard]] double released_coupling_energy(std::size_t t, StepStage stage) const;
   /// Where a particle was at the step's start, from the present state: u
   /// itself before any step, and after the second kick u - dt v_{n+1/2}
   /// with that kick undone.
   [[nodiscard]] Vec2 displacement_before_step(NodeId node, StepStage stage) const;
-  std::vector<SpringBreak> breaks_;
-  std::size_t broken_count_ = 0;
 };
 
 }  // namespace latdem

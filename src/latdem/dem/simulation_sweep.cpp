@@ -45,9 +45,9 @@ void Simulation::step_by_sweep(bool want_energy) {
   boundary_.keep_reactions_of_step_start();
   boundary_.move_to(time_);  // the walls and loads at the new time, once for all bands
 
-  const std::size_t breaks_before = breaks_.size();
-  RuptureState rupture = rupture_state(true);
-  LatticeForcePass pass(model_, &layout_, u_, f_, broken_.empty() ? nullptr : &rupture, want_energy, workspace_);
+  const std::size_t breaks_before = rupture_.breaks().size();
+  RuptureState rupture = rupture_.state(model_, v_, dt_);
+  LatticeForcePass pass(model_, &layout_, u_, f_, rupture_.enabled() ? &rupture : nullptr, want_energy, workspace_);
   sweep_bands(pass);
   domain_->complete_step(workspace_.slots, boundary_.band_reactions(), boundary_.stride(), boundary_.load_work_terms(),
                          u_);
@@ -92,11 +92,11 @@ void Simulation::sweep_bands(LatticeForcePass& pass) {
     pass.inside(g0);
     if (g1 - 1 > g0) pass.inside(g1 - 1);
     if (pass.indexed()) domain_->start_region_halo(pass.region_h(), layout_.indexed);
-    if (!broken_.empty() && model_.terms().triangle_terms()) {
+    if (rupture_.enabled() && model_.terms().triangle_terms()) {
       if (pass.indexed()) {
-        domain_->start_broken_slot_halo(workspace_.broken_indexed, broken_, layout_.indexed);
+        domain_->start_broken_slot_halo(workspace_.broken_indexed, rupture_.broken_flags(), layout_.indexed);
       } else {
-        domain_->start_broken_halo(broken_);
+        domain_->start_broken_halo(rupture_.broken_flags());
       }
     }
   }
