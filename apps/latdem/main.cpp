@@ -47,12 +47,10 @@ extern "C" void request_stop(int) {
 
 /// The setup block of `run`, `check` and `export`: what was built, before anything runs.
 std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::BuiltCase& built) {
-  const auto& lat = built.lattice;
-  const auto& g = lat.geometry;
   std::string out = fmt::format("case        {}\n", spec.source.string());
   if (!spec.title.empty()) out += fmt::format("title       {}\n", spec.title);
   if (spec.lattice_kind == latdem::io::LatticeKind::random) {
-    out += fmt::format("lattice     random, mean spacing L = {:.6g} m, seed {}\n", g.spacing, spec.lattice_seed);
+    out += fmt::format("lattice     random, mean spacing L = {:.6g} m, seed {}\n", built.spacing, spec.lattice_seed);
   } else if (spec.lattice_kind == latdem::io::LatticeKind::mesh) {
     if (spec.mesh) {
       out += fmt::format("lattice     mesh {}, mean edge {:.6g} m\n", spec.mesh_file.string(),
@@ -64,12 +62,13 @@ std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::Built
       out += fmt::format("groups      {}\n",
                          groups.empty() ? std::string("none") : fmt::format("{}", fmt::join(groups, ", ")));
     } else {
-      out += fmt::format("lattice     mesh by Gmsh, element size {:.6g} m\n", g.spacing);
+      out += fmt::format("lattice     mesh by Gmsh, element size {:.6g} m\n", built.spacing);
     }
   } else if (latdem::io::is_triangulated(spec)) {
-    out += fmt::format("lattice     hex, L = {:.6g} m at {:.6g} degrees, clipped to the {}\n", g.spacing,
+    out += fmt::format("lattice     hex, L = {:.6g} m at {:.6g} degrees, clipped to the {}\n", built.spacing,
                        spec.lattice_angle, spec.domain ? "domain" : "plate");
   } else {
+    const latdem::LatticeGeometry& g = built.hex_rows->geometry;
     out += fmt::format("lattice     nx = {}, L = {:.6g} m, {} rows\n", g.subdivisions, g.spacing, g.rows);
   }
   const char* kinematics = latdem::io::case_name(latdem::io::kKinematicsNames, spec.kinematics);

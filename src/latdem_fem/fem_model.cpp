@@ -6,7 +6,7 @@
 
 namespace latdem::fem {
 
-LinearTriangleModel LinearTriangleModel::setup(const HexLattice& lattice, const Material& material,
+LinearTriangleModel LinearTriangleModel::setup(const Triangulation& lattice, const Material& material,
                                                Kinematics kinematics) {
   if (!(material.thickness > 0.0)) throw std::invalid_argument("FEM model needs a positive plate thickness");
   LinearTriangleModel model;

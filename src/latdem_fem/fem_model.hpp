@@ -21,7 +21,7 @@
 
 #include "latdem/dem/internal_forces.hpp"
 #include "latdem/dem/lattice_model.hpp"
-#include "latdem/lattice/hex_lattice.hpp"
+#include "latdem/lattice/triangulation.hpp"
 #include "latdem/material/material.hpp"
 #include "latdem_fem/linear_triangle.hpp"
 
@@ -33,7 +33,7 @@ class LinearTriangleModel final : public InternalForces {
   /// clockwise), D = elasticity_matrix(material) (plane stress or plane
   /// strain), thickness s = material.thickness. Throws std::invalid_argument
   /// for a non-positive thickness or a degenerate triangle.
-  static LinearTriangleModel setup(const HexLattice& lattice, const Material& material, Kinematics kinematics);
+  static LinearTriangleModel setup(const Triangulation& lattice, const Material& material, Kinematics kinematics);
 
   /// Overwrites f (N) with the internal nodal forces at displacement u (m);
   /// returns the elastic energy (J) when want_energy, 0 otherwise. Allocates

@@ -90,7 +90,8 @@ TEST(LatticeKindsCase, AngleZeroOnThePlateIsThePapersLatticeOnItsFastPath) {
   const io::CaseSpec zero = io::parse_case(plate_case("spacing = 0.005\nangle = 0.0\n"), "zero.toml");
   EXPECT_FALSE(io::is_triangulated(zero));
   const io::BuiltCase a = io::build_case(plain), b = io::build_case(zero);
-  EXPECT_GT(b.lattice.geometry.rows, 0) << "the regular lattice, with its rows";
+  ASSERT_TRUE(b.hex_rows) << "the regular lattice, with its rows";
+  EXPECT_GT(b.hex_rows->geometry.rows, 0);
   EXPECT_EQ(a.lattice.position.size(), b.lattice.position.size());
   EXPECT_EQ(a.setup.model.springs.stiffness_normal, b.setup.model.springs.stiffness_normal);
 }

@@ -61,7 +61,7 @@ TEST(BoundaryHalo, IsTheRowOnEachSideOfTheBoundaryOnTheHexLattice) {
     const auto built = plate({"springs.model=" + model, "material.poisson_ratio=0.25"});
     const latdem::LatticeModel& m = built.setup.model;
     const latdem::BandSchedule& s = m.schedule;
-    const NodeId row = static_cast<NodeId>(built.lattice.geometry.subdivisions);  // rows hold n or n + 1
+    const NodeId row = static_cast<NodeId>(built.hex_rows->geometry.subdivisions);  // rows hold n or n + 1
     for (std::size_t b = 0; b + 1 < s.bands(); ++b) {
       const auto h = latdem::mpi::boundary_halo(m, b);
       const NodeId cut = s.node_begin[b + 1];

@@ -66,19 +66,20 @@ TEST(FemReference, DampedStaticCompressionMatchesUniaxialStress) {
   io::BuiltCase built =
       plate_case({"solver=fem", "material.poisson_ratio=0.25", "walls[0].uy=free", "walls[1].uy=free",
                   "walls[1].ux={ velocity = -1.0, end_displacement = -2.0e-4 }", "time.dt=auto", "time.damping=2.0e4"});
-  const HexLattice& lat = built.lattice;
-  const int mid_row = lat.geometry.rows / 2;
-  built.setup.walls.push_back({"hold", {lat.row_start[mid_row]}, std::nullopt, TimeFunction::constant(0.0)});
+  const Triangulation& lat = built.lattice;
+  const HexRows& rows = *built.hex_rows;
+  const int mid_row = rows.geometry.rows / 2;
+  built.setup.walls.push_back({"hold", {rows.row_start[mid_row]}, std::nullopt, TimeFunction::constant(0.0)});
   Simulation damped(built.setup);
   while (damped.time() < 8e-3) damped.step();
 
-  const double L = lat.geometry.spacing;
-  const double H = lat.geometry.length - 0.5 * L;
-  const double B = (lat.geometry.rows - 1) * L * std::sqrt(3.0) / 2;
+  const double L = rows.geometry.spacing;
+  const double H = rows.geometry.length - 0.5 * L;
+  const double B = (rows.geometry.rows - 1) * L * std::sqrt(3.0) / 2;
   const double eps = delta / H;
   const double E = 17.1e9, s = 0.010;
   const NodeId e = built.probes[0].node;
-  const double y_hold = lat.position[lat.row_start[mid_row]].y;
+  const double y_hold = lat.position[rows.row_start[mid_row]].y;
   RecordProperty("reaction_ratio", std::to_string(damped.wall_reaction(0).x / (-E * eps * B * s)));
   RecordProperty("uE_ratio", std::to_string(damped.displacement()[e].x / (-0.5 * delta)));
   RecordProperty("qE_ratio", std::to_string(damped.displacement()[e].y / (nu * eps * (lat.position[e].y - y_hold))));

@@ -128,8 +128,8 @@ TEST(Fracture, EqualSeedsGiveIdenticalBreakLogsAndDifferentSeedsDifferentOnes) {
 TEST(Fracture, HomogeneousPlateBreaksInMirrorPairsAboutItsLongAxis) {
   const io::BuiltCase c = reduced_fracture_case("homogeneous");
   const auto breaks = run_to_end(c);
-  const HexLattice& lat = c.lattice;
-  const double axis = 9 * lat.geometry.spacing * std::sqrt(3.0) / 2;  // row 9 of 19
+  const Triangulation& lat = c.lattice;
+  const double axis = 9 * c.spacing * std::sqrt(3.0) / 2;  // row 9 of 19
   const auto mirror_of = [&](const SpringBreak& b) {
     const Vec2 m = 0.5 * (lat.position[lat.spring_i[b.spring]] + lat.position[lat.spring_j[b.spring]]);
     return Vec2{m.x, 2 * axis - m.y};
@@ -173,7 +173,7 @@ TEST(Fracture, EnergyBalanceWithReleasedEnergyClosesToOneMillionthOfTheWork) {
 TEST(Defects, AHoleRemovesTheParticlesInsideAndTheirSpringsAndTriangles) {
   const HexLattice lat = test::small_lattice(20, 15);
   const Vec2 centre{0.1, 0.06};
-  const NodeSet inside = nodes_in_circle(lat, centre, 0.025);
+  const NodeSet inside = nodes_in_circle(lat, centre, 0.025, lat.geometry.spacing);
   const HexLattice holed = without_nodes(lat, inside);
   EXPECT_EQ(holed.node_count(), lat.node_count() - inside.size());
   for (const Vec2& p : holed.position) EXPECT_GT(norm(p - centre), 0.025);
@@ -227,7 +227,7 @@ TEST(Defects, AWeakZoneScalesTheCapacityOfTheSpringsInside) {
        "defects[0]={ kind = \"weak_zone\", factor = 0.25, circle = { centre = [0.2, 0.05], radius = 0.02 } }"}));
   const auto inside = springs_in_circle(weak.lattice, {0.2, 0.05}, 0.02);
   ASSERT_FALSE(inside.empty());
-  const double full = 250e6 * effective_area(weak.lattice.geometry.spacing, 0.01);
+  const double full = 250e6 * effective_area(weak.spacing, 0.01);
   const auto& cap = weak.setup.model.springs.capacity;
   std::size_t weakened = 0;
   for (std::size_t e = 0; e < cap.size(); ++e) {

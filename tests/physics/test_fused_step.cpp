@@ -50,7 +50,7 @@ SimulationSetup strip_setup(const Options& o) {
                                            {o.spring_model, o.kinematics, BoundaryTreatment::consistent});
   if (o.fracture) give_weak_capacities(model, 2e-6);
   const NodeSet left = edge_nodes(lattice, LatticeEdge::left), right = edge_nodes(lattice, LatticeEdge::right);
-  NodeSet loaded = nodes_in_box(lattice, {0.2, 0.0}, {0.6, 0.05});
+  NodeSet loaded = nodes_in_box(lattice, {0.2, 0.0}, {0.6, 0.05}, lattice.geometry.spacing);
   loaded.push_back(left[3]);  // a load on a clamped particle goes into the wall
   SimulationSetup setup{std::move(model),
                         {{"clamp", left, TimeFunction::constant(0.0), TimeFunction::constant(0.0)},

@@ -12,8 +12,8 @@ namespace {
 void expect_mirror_symmetric_response(const std::vector<std::string>& overrides, std::int64_t steps) {
   const io::CaseSpec spec = io::load_case(std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml", overrides);
   io::BuiltCase built = io::build_case(spec);
-  const HexLattice& lat = built.lattice;
-  const int rows = lat.geometry.rows;
+  const HexRows& hex = *built.hex_rows;
+  const int rows = hex.geometry.rows;
   ASSERT_EQ(rows % 2, 1) << "an even row count is not mirror symmetric";
   Simulation sim(std::move(built.setup));
   double worst = 0.0, largest = 0.0;
@@ -23,8 +23,8 @@ void expect_mirror_symmetric_response(const std::vector<std::string>& overrides,
     const auto u = sim.displacement();
     for (int r = 0; r < rows / 2; ++r) {
       const int mirror = rows - 1 - r;
-      for (NodeId k = 0; k < lat.row_start[r + 1] - lat.row_start[r]; ++k) {
-        const Vec2 a = u[lat.row_start[r] + k], b = u[lat.row_start[mirror] + k];
+      for (NodeId k = 0; k < hex.row_start[r + 1] - hex.row_start[r]; ++k) {
+        const Vec2 a = u[hex.row_start[r] + k], b = u[hex.row_start[mirror] + k];
         worst = std::max({worst, std::abs(a.x - b.x), std::abs(a.y + b.y)});
         largest = std::max(largest, norm(a));
       }

@@ -33,7 +33,7 @@ std::vector<int> band_first_rows(int rows, int rows_per_band) {
   return first;
 }
 
-BandSchedule band_schedule(const HexLattice& lat, int rows_per_band) {
+BandSchedule band_schedule(const Triangulation& lat, const HexRows& rows, int rows_per_band) {
   BandSchedule s;
   // First spring / triangle owned by a node with id >= n (springs sorted by node_i,
   // triangles by their lowest node).
@@ -51,9 +51,9 @@ BandSchedule band_schedule(const HexLattice& lat, int rows_per_band) {
   };
   // Every band of the whole lattice, cut to the rows this one holds (all of
   // them, or a range: build_hex_lattice_rows).
-  const int first_held = lat.first_row, end_held = lat.first_row + static_cast<int>(lat.row_start.size()) - 1;
-  const auto row_begin = [&](int row) { return lat.row_start[std::clamp(row, first_held, end_held) - first_held]; };
-  const std::vector<int> first_rows = band_first_rows(lat.geometry.rows, rows_per_band);
+  const int first_held = rows.first_row, end_held = rows.first_row + static_cast<int>(rows.row_start.size()) - 1;
+  const auto row_begin = [&](int row) { return rows.row_start[std::clamp(row, first_held, end_held) - first_held]; };
+  const std::vector<int> first_rows = band_first_rows(rows.geometry.rows, rows_per_band);
   for (std::size_t b = 0; b + 1 < first_rows.size(); ++b) {
     const NodeId first = row_begin(first_rows[b]);
     const NodeId last_row = row_begin(first_rows[b + 1] - 1);

@@ -27,11 +27,11 @@ struct BandSchedule {
 };
 
 /// Bands of `rows_per_band` rows (>= 2) over a lattice whose springs are
-/// node-major and whose triangles are ordered by their lower row. For a
-/// range of a lattice's rows (build_hex_lattice_rows, HexPlate::rows) every
-/// band of the whole lattice, cut to the rows held, as band_schedule_of_rows
-/// finds without building them.
-BandSchedule band_schedule(const HexLattice& lattice, int rows_per_band);
+/// node-major and whose triangles are ordered by their lower row, cut where
+/// `rows` start. For a range of a lattice's rows (build_hex_lattice_rows,
+/// HexPlate::rows) every band of the whole lattice, cut to the rows held, as
+/// band_schedule_of_rows finds without building them.
+BandSchedule band_schedule(const Triangulation& lattice, const HexRows& rows, int rows_per_band);
 
 /// The first row of each band of `rows_per_band` rows over `rows` rows, then `rows`.
 std::vector<int> band_first_rows(int rows, int rows_per_band);

@@ -64,11 +64,12 @@ double particle_mass(double spacing, const Material& material) {
   return hexagon_area(spacing) * material.thickness * material.density;
 }
 
-LatticeModel build_lattice_model(const HexLattice& lat, const Material& material, const LatticeModelOptions& opt) {
+LatticeModel build_lattice_model(const Triangulation& lat, const HexRows& hex, const Material& material,
+                                 const LatticeModelOptions& opt) {
   check_model_options(material, opt);
   const std::size_t n_nodes = lat.node_count();
   const std::size_t n_springs = lat.spring_count();
-  const double L = lat.geometry.spacing;
+  const double L = hex.geometry.spacing;
 
   LatticeModel model;
   model.kinematics = opt.kinematics;
@@ -130,8 +131,7 @@ LatticeModel build_lattice_model(const HexLattice& lat, const Material& material
   if (is_per_triangle(opt.spring_model)) {
     add_triangle_springs(model, lat.position, lat.triangle_nodes, lat.triangle_springs, material);
   }
-  const int rows = lat.geometry.rows;
-  model.schedule = band_schedule(lat, rows_per_band_for(rows, opt.bands));
+  model.schedule = band_schedule(lat, hex, rows_per_band_for(hex.geometry.rows, opt.bands));
   return model;
 }
 

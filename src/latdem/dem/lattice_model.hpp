@@ -103,8 +103,14 @@ struct LatticeModelOptions {
 /// the model refuses the material (see spring_model_refusal) or when the
 /// normal+shear model is asked for finite kinematics, which it does not define
 /// (a shear spring measured against fixed directions is not rotation invariant).
-LatticeModel build_lattice_model(const HexLattice& lattice, const Material& material,
+/// The regular lattice's fast path: its springs of length L along the three
+/// row directions get those exactly, and its bands are cut by `rows`.
+LatticeModel build_lattice_model(const Triangulation& lattice, const HexRows& rows, const Material& material,
                                  const LatticeModelOptions& options);
+inline LatticeModel build_lattice_model(const HexLattice& lattice, const Material& material,
+                                        const LatticeModelOptions& options) {
+  return build_lattice_model(lattice, lattice, material, options);
+}
 
 /// The same on any triangulation (triangulation.hpp): masses rho s (1/3 of
 /// each triangle's area), springs along the edges. Only per-triangle models

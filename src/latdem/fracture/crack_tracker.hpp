@@ -47,7 +47,7 @@
 
 #include "latdem/core/vec2.hpp"
 #include "latdem/fracture/tensile_rupture.hpp"
-#include "latdem/lattice/hex_lattice.hpp"
+#include "latdem/lattice/triangulation.hpp"
 
 namespace latdem {
 
@@ -57,9 +57,9 @@ using TipId = std::uint32_t;
 inline constexpr CrackId kNoCrack = 0xffffffffu;
 inline constexpr TipId kNoTip = 0xffffffffu;
 
-/// The lattice arrays the tracker reads, of a HexLattice, a Triangulation or
-/// anything with the same arrays (crack_lattice_of). They are read once, in
-/// the constructor.
+/// The lattice arrays the tracker reads, of a Triangulation (any lattice,
+/// the hex one too) or anything with the same arrays (crack_lattice_of: a
+/// CrackNeighbourhood's). They are read once, in the constructor.
 struct CrackLattice {
   std::span<const Vec2> position;                  ///< reference node positions, m
   std::span<const NodeId> spring_i;                ///< each spring's one end

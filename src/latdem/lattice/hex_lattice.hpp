@@ -10,6 +10,7 @@
 
 #include "latdem/core/ids.hpp"
 #include "latdem/core/vec2.hpp"
+#include "latdem/lattice/triangulation.hpp"
 
 namespace latdem {
 
@@ -35,26 +36,26 @@ struct LatticeCounts {
 };
 LatticeCounts lattice_counts(const LatticeGeometry& geometry);
 
-struct HexLattice {
+/// What the regular lattice has beyond its triangulation: its rows, the
+/// fast path of spring runs and bands (band_schedule, edge_nodes by row),
+/// and the closed forms of its numbering (the geometry).
+struct HexRows {
   LatticeGeometry geometry;       ///< of the whole lattice, also when this holds a range of its rows
   int first_row = 0;              ///< the whole lattice's index of this one's row 0 (build_hex_lattice_rows)
-  std::vector<Vec2> position;     ///< reference node positions X, m
   std::vector<int> row_of;        ///< the whole lattice's row index of each node
   std::vector<NodeId> row_start;  ///< first node of each row held; row_start.back() = node count
-  std::vector<NodeId> spring_i;   ///< spring end i (i < j)
-  std::vector<NodeId> spring_j;   ///< spring end j
-  std::vector<std::uint8_t> spring_triangles;  ///< lattice triangles bordering the spring: 1 on a free edge, 2 inside
-  std::vector<NodeId> triangle_nodes;          ///< 3 nodes per triangle, counter-clockwise
-  std::vector<SpringId> triangle_springs;      ///< its 3 edges: (n0,n1), (n1,n2), (n2,n0)
 
-  [[nodiscard]] std::size_t node_count() const { return position.size(); }
-  [[nodiscard]] std::size_t spring_count() const { return spring_i.size(); }
-  [[nodiscard]] std::size_t triangle_count() const { return triangle_nodes.size() / 3; }
   /// Whether this holds every row of `geometry` (not a range of them).
   [[nodiscard]] bool whole() const {
     return first_row == 0 && row_start.size() == static_cast<std::size_t>(geometry.rows) + 1;
   }
 };
+
+/// The regular lattice: a triangulation (nodes row by row, springs
+/// node-major, triangles by their lower row) and its rows. It is passed as
+/// a `const Triangulation&` wherever any lattice will do, and as a
+/// `const HexRows&` where the rows are read.
+struct HexLattice : Triangulation, HexRows {};
 
 HexLattice build_hex_lattice(const LatticeGeometry& geometry);
 

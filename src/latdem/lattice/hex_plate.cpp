@@ -79,7 +79,7 @@ HexPlate::HexPlate(const LatticeGeometry& geometry, std::vector<CircularHole> ho
       const HexLattice built = build_hex_lattice_rows(g, row, std::min(row + 2, g.rows));
       gone.assign(built.node_count(), 0);
       for (std::size_t h = 0; h < holes_.size(); ++h) {
-        for (NodeId n : nodes_in_circle(built, holes_[h].centre, holes_[h].radius)) {
+        for (NodeId n : nodes_in_circle(built, holes_[h].centre, holes_[h].radius, built.geometry.spacing)) {
           if (gone[n] != 0) continue;
           gone[n] = 1;
           if (built.row_of[n] == row) ++removed_by_hole_[h];
@@ -130,7 +130,7 @@ HexLattice HexPlate::holed(HexLattice built) const {
   std::vector<std::uint8_t> gone(built.node_count(), 0);
   bool any = false;
   for (const CircularHole& hole : holes_) {
-    for (NodeId n : nodes_in_circle(built, hole.centre, hole.radius)) {
+    for (NodeId n : nodes_in_circle(built, hole.centre, hole.radius, built.geometry.spacing)) {
       gone[n] = 1;
       any = true;
     }

@@ -20,7 +20,7 @@ bool segments_cross(Vec2 p, Vec2 q, Vec2 a, Vec2 b) {
          (d4 == 0 && on_segment(p, q, b));
 }
 
-Vec2 midpoint(const HexLattice& lat, SpringId e) {
+Vec2 midpoint(const Triangulation& lat, SpringId e) {
   return 0.5 * (lat.position[lat.spring_i[e]] + lat.position[lat.spring_j[e]]);
 }
 
@@ -72,7 +72,7 @@ HexLattice without_nodes(const HexLattice& lat, const NodeSet& removed) {
   return out;
 }
 
-std::vector<SpringId> springs_crossing(const HexLattice& lat, Vec2 a, Vec2 b) {
+std::vector<SpringId> springs_crossing(const Triangulation& lat, Vec2 a, Vec2 b) {
   std::vector<SpringId> out;
   for (SpringId e = 0; e < lat.spring_count(); ++e)
     if (segments_cross(lat.position[lat.spring_i[e]], lat.position[lat.spring_j[e]], a, b)) out.push_back(e);
@@ -98,7 +98,7 @@ std::vector<std::uint64_t> springs_crossing(const HexPlate& plate, Vec2 a, Vec2 
   return out;
 }
 
-std::vector<SpringId> springs_in_box(const HexLattice& lat, Vec2 lo, Vec2 hi) {
+std::vector<SpringId> springs_in_box(const Triangulation& lat, Vec2 lo, Vec2 hi) {
   std::vector<SpringId> out;
   for (SpringId e = 0; e < lat.spring_count(); ++e) {
     const Vec2 m = midpoint(lat, e);
@@ -107,7 +107,7 @@ std::vector<SpringId> springs_in_box(const HexLattice& lat, Vec2 lo, Vec2 hi) {
   return out;
 }
 
-std::vector<SpringId> springs_in_circle(const HexLattice& lat, Vec2 centre, double radius) {
+std::vector<SpringId> springs_in_circle(const Triangulation& lat, Vec2 centre, double radius) {
   std::vector<SpringId> out;
   for (SpringId e = 0; e < lat.spring_count(); ++e)
     if (norm(midpoint(lat, e) - centre) <= radius) out.push_back(e);

@@ -16,13 +16,13 @@ HexLattice without_nodes(const HexLattice& lattice, const NodeSet& removed);
 
 /// Springs whose segment crosses the segment from a to b (touching an end
 /// counts), in spring order.
-std::vector<SpringId> springs_crossing(const HexLattice& lattice, Vec2 a, Vec2 b);
+std::vector<SpringId> springs_crossing(const Triangulation& lattice, Vec2 a, Vec2 b);
 /// The same of the whole plate, by its ids, from the rows the segment spans
 /// built a few at a time: what a rank holding one window finds of a slit.
 std::vector<std::uint64_t> springs_crossing(const HexPlate& plate, Vec2 a, Vec2 b);
 
 /// Springs whose midpoint is inside the box [lo, hi] or the circle (centre, radius).
-std::vector<SpringId> springs_in_box(const HexLattice& lattice, Vec2 lo, Vec2 hi);
-std::vector<SpringId> springs_in_circle(const HexLattice& lattice, Vec2 centre, double radius);
+std::vector<SpringId> springs_in_box(const Triangulation& lattice, Vec2 lo, Vec2 hi);
+std::vector<SpringId> springs_in_circle(const Triangulation& lattice, Vec2 centre, double radius);
 
 }  // namespace latdem

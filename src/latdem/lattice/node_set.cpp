@@ -7,63 +7,64 @@
 
 namespace latdem {
 
-NodeSet edge_nodes(const HexLattice& lat, LatticeEdge edge) {
+NodeSet edge_nodes(const Triangulation& lat, LatticeEdge edge, double spacing) {
   NodeSet set;
-  const int rows = lat.geometry.rows;
-  if (lat.row_start.empty()) {
-    // A lattice without rows (a random one): the nodes on the extreme lines.
-    const double tol = 1e-9 * lat.geometry.spacing;
-    double lo_x = 0.0, hi_x = 0.0, lo_y = 0.0, hi_y = 0.0;
-    for (std::size_t n = 0; n < lat.node_count(); ++n) {
-      const Vec2 p = lat.position[n];
-      if (n == 0 || p.x < lo_x) lo_x = p.x;
-      if (n == 0 || p.x > hi_x) hi_x = p.x;
-      if (n == 0 || p.y < lo_y) lo_y = p.y;
-      if (n == 0 || p.y > hi_y) hi_y = p.y;
-    }
-    for (NodeId n = 0; n < lat.node_count(); ++n) {
-      const Vec2 p = lat.position[n];
-      const bool on = edge == LatticeEdge::left     ? p.x <= lo_x + tol
-                      : edge == LatticeEdge::right  ? p.x >= hi_x - tol
-                      : edge == LatticeEdge::bottom ? p.y <= lo_y + tol
-                                                    : p.y >= hi_y - tol;
-      if (on) set.push_back(n);
-    }
-    return set;
+  const double tol = 1e-9 * spacing;
+  double lo_x = 0.0, hi_x = 0.0, lo_y = 0.0, hi_y = 0.0;
+  for (std::size_t n = 0; n < lat.node_count(); ++n) {
+    const Vec2 p = lat.position[n];
+    if (n == 0 || p.x < lo_x) lo_x = p.x;
+    if (n == 0 || p.x > hi_x) hi_x = p.x;
+    if (n == 0 || p.y < lo_y) lo_y = p.y;
+    if (n == 0 || p.y > hi_y) hi_y = p.y;
   }
+  for (NodeId n = 0; n < lat.node_count(); ++n) {
+    const Vec2 p = lat.position[n];
+    const bool on = edge == LatticeEdge::left     ? p.x <= lo_x + tol
+                    : edge == LatticeEdge::right  ? p.x >= hi_x - tol
+                    : edge == LatticeEdge::bottom ? p.y <= lo_y + tol
+                                                  : p.y >= hi_y - tol;
+    if (on) set.push_back(n);
+  }
+  return set;
+}
+
+NodeSet edge_nodes(const HexRows& hex, LatticeEdge edge) {
+  NodeSet set;
+  const int rows = hex.geometry.rows;
   // A range of the rows (build_hex_lattice_rows) has the bottom or top
   // edge only where it holds the whole lattice's first or last row.
-  const int held = static_cast<int>(lat.row_start.size()) - 1;
+  const int held = static_cast<int>(hex.row_start.size()) - 1;
   switch (edge) {
     // A row emptied by a hole has no edge node.
     case LatticeEdge::left:
       for (int r = 0; r < held; ++r)
-        if (lat.row_start[r + 1] > lat.row_start[r]) set.push_back(lat.row_start[r]);
+        if (hex.row_start[r + 1] > hex.row_start[r]) set.push_back(hex.row_start[r]);
       break;
     case LatticeEdge::right:
       for (int r = 0; r < held; ++r)
-        if (lat.row_start[r + 1] > lat.row_start[r]) set.push_back(lat.row_start[r + 1] - 1);
+        if (hex.row_start[r + 1] > hex.row_start[r]) set.push_back(hex.row_start[r + 1] - 1);
       break;
     case LatticeEdge::bottom:
-      if (lat.first_row == 0)
-        for (NodeId n = lat.row_start[0]; n < lat.row_start[1]; ++n) set.push_back(n);
+      if (hex.first_row == 0)
+        for (NodeId n = hex.row_start[0]; n < hex.row_start[1]; ++n) set.push_back(n);
       break;
     case LatticeEdge::top:
-      if (lat.first_row + held == rows)
-        for (NodeId n = lat.row_start[held - 1]; n < lat.row_start[held]; ++n) set.push_back(n);
+      if (hex.first_row + held == rows)
+        for (NodeId n = hex.row_start[held - 1]; n < hex.row_start[held]; ++n) set.push_back(n);
       break;
   }
   return set;
 }
 
-NodeSet all_nodes(const HexLattice& lat) {
+NodeSet all_nodes(const Triangulation& lat) {
   NodeSet set(lat.node_count());
   for (NodeId n = 0; n < set.size(); ++n) set[n] = n;
   return set;
 }
 
-NodeSet nodes_in_box(const HexLattice& lat, Vec2 lo, Vec2 hi) {
-  const double tol = 1e-9 * lat.geometry.spacing;
+NodeSet nodes_in_box(const Triangulation& lat, Vec2 lo, Vec2 hi, double spacing) {
+  const double tol = 1e-9 * spacing;
   NodeSet set;
   for (NodeId n = 0; n < lat.node_count(); ++n) {
     const Vec2 p = lat.position[n];
@@ -72,8 +73,8 @@ NodeSet nodes_in_box(const HexLattice& lat, Vec2 lo, Vec2 hi) {
   return set;
 }
 
-NodeSet nodes_in_circle(const HexLattice& lat, Vec2 centre, double radius) {
-  const double tol = 1e-9 * lat.geometry.spacing;
+NodeSet nodes_in_circle(const Triangulation& lat, Vec2 centre, double radius, double spacing) {
+  const double tol = 1e-9 * spacing;
   NodeSet set;
   for (NodeId n = 0; n < lat.node_count(); ++n) {
     if (norm(lat.position[n] - centre) <= radius + tol) set.push_back(n);
@@ -81,7 +82,7 @@ NodeSet nodes_in_circle(const HexLattice& lat, Vec2 centre, double radius) {
   return set;
 }
 
-NodeSet boundary_nodes(const HexLattice& lat) {
+NodeSet boundary_nodes(const Triangulation& lat) {
   std::vector<std::uint8_t> on(lat.node_count(), 0);
   for (std::size_t e = 0; e < lat.spring_count(); ++e) {
     if (lat.spring_triangles[e] == 1) on[lat.spring_i[e]] = on[lat.spring_j[e]] = 1;
@@ -92,7 +93,7 @@ NodeSet boundary_nodes(const HexLattice& lat) {
   return set;
 }
 
-NodeSet boundary_nodes_on_segment(const HexLattice& lat, Vec2 from, Vec2 to, double tolerance) {
+NodeSet boundary_nodes_on_segment(const Triangulation& lat, Vec2 from, Vec2 to, double tolerance) {
   const Vec2 d = to - from;
   const double length2 = dot(d, d);
   NodeSet set;
@@ -104,8 +105,8 @@ NodeSet boundary_nodes_on_segment(const HexLattice& lat, Vec2 from, Vec2 to, dou
   return set;
 }
 
-NodeSet boundary_nodes_on_arc(const HexLattice& lat, Vec2 centre, double radius, double from_degrees, double to_degrees,
-                              double tolerance) {
+NodeSet boundary_nodes_on_arc(const Triangulation& lat, Vec2 centre, double radius, double from_degrees,
+                              double to_degrees, double tolerance) {
   // Angles in [0, 360) and the range as a start and a counter-clockwise sweep.
   const auto wrap = [](double a) { return a - 360.0 * std::floor(a / 360.0); };
   const double start = wrap(from_degrees);
@@ -122,7 +123,7 @@ NodeSet boundary_nodes_on_arc(const HexLattice& lat, Vec2 centre, double radius,
   return set;
 }
 
-std::optional<NodeId> nearest_node(const HexLattice& lat, const NodeSet& candidates, Vec2 point) {
+std::optional<NodeId> nearest_node(const Triangulation& lat, const NodeSet& candidates, Vec2 point) {
   std::optional<NodeId> best;
   double best_d2 = std::numeric_limits<double>::infinity();
   for (NodeId n : candidates) {

@@ -61,10 +61,6 @@ Triangulation triangulation_from_triangles(std::vector<Vec2> position, std::vect
   return t;
 }
 
-Triangulation triangulation_of(const HexLattice& lattice) {
-  return triangulation_from_triangles(lattice.position, lattice.triangle_nodes);
-}
-
 std::vector<NodeId> isolated_nodes(const Triangulation& t) {
   std::vector<std::uint8_t> used(t.node_count(), 0);
   for (NodeId v : t.triangle_nodes) used[v] = 1;

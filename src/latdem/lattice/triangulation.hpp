@@ -1,13 +1,14 @@
 #pragma once
-// A lattice as the engine sees it when it is not the regular hexagonal one:
-// nodes and the triangles between them, with the edges (the springs) and
-// which triangles border each edge derived from the triangles. Any 2D
-// specimen on any lattice (random, meshed, clipped) reaches the engine as one.
+// A lattice as the engine sees it: nodes and the triangles between them,
+// with the edges (the springs) and which triangles border each edge derived
+// from the triangles. Any 2D specimen on any lattice (random, meshed,
+// clipped, and the regular one: a HexLattice is one with its rows,
+// hex_lattice.hpp) reaches the engine as one.
 #include <cstdint>
 #include <vector>
 
+#include "latdem/core/ids.hpp"
 #include "latdem/core/vec2.hpp"
-#include "latdem/lattice/hex_lattice.hpp"
 
 namespace latdem {
 
@@ -29,10 +30,6 @@ struct Triangulation {
 /// std::invalid_argument for a node id out of range, a triangle of zero
 /// area, or an edge shared by more than two triangles.
 Triangulation triangulation_from_triangles(std::vector<Vec2> position, std::vector<NodeId> triangles);
-
-/// The regular lattice as a triangulation: the same nodes and triangles, its
-/// edges in the triangulation's (i, j) order.
-Triangulation triangulation_of(const HexLattice& lattice);
 
 /// Nodes that belong to no triangle (they would have no spring and no mass).
 std::vector<NodeId> isolated_nodes(const Triangulation& t);

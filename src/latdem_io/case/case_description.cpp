@@ -41,13 +41,13 @@ std::string material_text(const CaseSpec& spec) {
 std::string fracture_text(const CaseSpec& spec, const BuiltCase& built) {
   const SpringArrays& s = built.setup.model.springs;
   if (!spec.fracture.enabled || s.capacity.empty() || built.window) return {};
-  const HexLattice& lat = built.lattice;
+  const Triangulation& lat = built.lattice;
   const double modulus = plane_stress_constants(spec.material).youngs_modulus;  // E'
   const CrackCalibration calibration =
       spec.lattice_kind == LatticeKind::hex ? CrackCalibration::lattice_rows : CrackCalibration::isotropic;
   const std::vector<double> energy_per_unit =
-      spring_break_energies(calibration, 1.0, spec.thickness, lat.geometry.spacing, lat.position, lat.spring_i,
-                            lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
+      spring_break_energies(calibration, 1.0, spec.thickness, built.spacing, lat.position, lat.spring_i, lat.spring_j,
+                            lat.triangle_nodes, lat.triangle_springs);
   std::vector<double> capacity, tensile, energy;
   for (std::size_t e = 0; e < s.size(); ++e) {
     const double R = s.capacity[e], K = s.stiffness_normal[e];

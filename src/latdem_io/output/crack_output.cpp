@@ -23,7 +23,7 @@ nlohmann::json point(Vec2 p) {
 
 namespace {
 
-CrackTracker whole_lattice_tracker(const HexLattice& lattice, const Simulation& sim) {
+CrackTracker whole_lattice_tracker(const Triangulation& lattice, const Simulation& sim) {
   std::vector<std::uint8_t> in_log(lattice.spring_count(), 0);
   for (const SpringBreak& b : sim.breaks()) in_log[b.spring] = 1;
   std::vector<SpringId> initially_broken;
@@ -53,8 +53,8 @@ CrackTracker window_tracker(const HexPlate& plate, const Simulation& sim,
 
 }  // namespace
 
-nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLattice& lattice, const Simulation& sim,
-                                  const Material& material, const HexPlate* window_plate,
+nlohmann::json write_crack_record(const std::filesystem::path& dir, const Triangulation& lattice, double spacing,
+                                  const Simulation& sim, const Material& material, const HexPlate* window_plate,
                                   std::span<const std::uint64_t> window_initially_broken) {
   const CrackTracker tracker = window_plate != nullptr ? window_tracker(*window_plate, sim, window_initially_broken)
                                                        : whole_lattice_tracker(lattice, sim);
@@ -115,7 +115,6 @@ nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLat
                   window - 1, most_advances, window);
   }
   // The front's speed from the breaks, which needs no tip to run long.
-  const double spacing = lattice.geometry.spacing;
   const CrackId longest = longest_reaching_crack(tracker);
   const auto front = longest == kNoCrack ? std::nullopt : crack_front_speed(tracker, longest, 4.0 * spacing);
   if (front) {

@@ -19,13 +19,15 @@ namespace latdem::io {
 /// Tracks the run's cracks from its breaks so far (the springs broken and
 /// not in the break log started broken: a slit), writes DIR/crack.csv
 /// (atomically; not with an empty `dir`) and returns the summary part.
-/// `window_plate`: where `lattice` holds an MPI rank's window of that plate
+/// `spacing`: the lattice's L (or mean spacing), the scale of the front
+/// speed's reach. `window_plate`: where `lattice` holds an MPI rank's window of that plate
 /// alone; the tracker then reads the broken springs' neighbourhood of the
 /// whole plate, built a few rows at a time (crack_neighbourhood.hpp), with
 /// the same results; `window_initially_broken` are the whole plate's
 /// springs that started broken (CaseWindow::initially_broken).
-nlohmann::json write_crack_record(const std::filesystem::path& dir, const HexLattice& lattice, const Simulation& sim,
-                                  const Material& material, const HexPlate* window_plate = nullptr,
+nlohmann::json write_crack_record(const std::filesystem::path& dir, const Triangulation& lattice, double spacing,
+                                  const Simulation& sim, const Material& material,
+                                  const HexPlate* window_plate = nullptr,
                                   std::span<const std::uint64_t> window_initially_broken = {});
 
 }  // namespace latdem::io

@@ -380,7 +380,7 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
     result.notes.push_back(fmt::format("{} distinct masses: given per atom (fix property/atom rmass), one atom type",
                                        mass_types.value.size()));
   }
-  const double max_rest_length = l_classes.value.empty() ? built.lattice.geometry.spacing : l_classes.value.back();
+  const double max_rest_length = l_classes.value.empty() ? built.spacing : l_classes.value.back();
 
   // Walls: initial displacement of their atoms and their motion.
   const std::size_t n_walls = built.setup.walls.size();
@@ -409,17 +409,16 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
   std::string data;
   data.reserve(96 * n_atoms + 48 * n_bonds + 80 * angles.size() + 4096);
   auto d = std::back_inserter(data);
-  const auto& g = built.lattice.geometry;
   const char* atom_style = with_angles ? "angle" : "bond";
   if (triangulated) {
     fmt::format_to(
         d,
         "LAMMPS data file (atom_style {}, units si, 2d) written by latdem export lammps: {}, {} lattice, L = {} m\n\n",
-        atom_style, spec.source.filename().string(), lattice_kind_name(spec.lattice_kind), num(g.spacing));
+        atom_style, spec.source.filename().string(), lattice_kind_name(spec.lattice_kind), num(built.spacing));
   } else {
     fmt::format_to(
         d, "LAMMPS data file (atom_style {}, units si, 2d) written by latdem export lammps: {}, nx = {}, L = {} m\n\n",
-        atom_style, spec.source.filename().string(), g.subdivisions, num(g.spacing));
+        atom_style, spec.source.filename().string(), built.hex_rows->geometry.subdivisions, num(built.spacing));
   }
   if (with_angles) {
     fmt::format_to(d, "{} atoms\n{} bonds\n{} angles\n{} atom types\n{} bond types\n{} angle types\n\n", n_atoms,
@@ -488,11 +487,11 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
   fmt::format_to(o, "# LAMMPS input written by `latdem export lammps` from {}\n", spec.source.string());
   if (!spec.title.empty()) fmt::format_to(o, "# title: {}\n", spec.title);
   const std::string lattice_text = triangulated ? fmt::format("{} lattice", lattice_kind_name(spec.lattice_kind))
-                                                : fmt::format("nx = {}", g.subdivisions);
+                                                : fmt::format("nx = {}", built.hex_rows->geometry.subdivisions);
   fmt::format_to(o,
                  "# {} atoms (particles) of {} type(s), {} harmonic bonds (springs {}) of {} type(s); {}, L = {} m\n",
                  n_atoms, result.atom_types, n_bonds, spring_model_name(spec.spring_model), result.bond_types,
-                 lattice_text, num(g.spacing));
+                 lattice_text, num(built.spacing));
   if (with_angles) {
     fmt::format_to(o, "# {} class2 angles (the triangles' edge couplings, bond-bond term only) of {} type(s)\n",
                    angles.size(), result.angle_types);

@@ -154,17 +154,16 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
                            const std::string& status, double seconds, const Checkpoint* resume,
                            const TimeAverage& averages, const FractureRecorder* fracture, const fs::path& dir) {
   const std::size_t node_count = built.counts.nodes;
-  const LatticeGeometry& geometry = built.lattice.geometry;
+  // The regular lattice's rows and subdivisions, on [plate]; any other
+  // lattice has none (null), and its spacing is its mean.
+  const LatticeGeometry* regular = built.hex_rows ? &built.hex_rows->geometry : nullptr;
   nlohmann::json summary;
   summary["case"] = spec.source.string();
   summary["title"] = spec.title;
-  // Rows and subdivisions are the regular lattice's on [plate]; any other
-  // lattice has none (null), and its spacing is its mean.
-  const bool regular = !is_triangulated(spec);
   summary["lattice"] = {{"kind", lattice_kind_name(spec.lattice_kind)},
-                        {"subdivisions", regular ? nlohmann::json(geometry.subdivisions) : nlohmann::json(nullptr)},
-                        {"spacing", geometry.spacing},
-                        {"rows", regular ? nlohmann::json(geometry.rows) : nlohmann::json(nullptr)},
+                        {"subdivisions", regular ? nlohmann::json(regular->subdivisions) : nlohmann::json(nullptr)},
+                        {"spacing", built.spacing},
+                        {"rows", regular ? nlohmann::json(regular->rows) : nlohmann::json(nullptr)},
                         {"particles", node_count},
                         {"springs", built.counts.springs},
                         {"triangles", built.counts.triangles},
@@ -221,9 +220,9 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
     summary["energy"]["fracture"] = sim.fracture_energy();
     summary["fracture"] = fracture->summary(sim);
     summary["fracture"]["cracks"] = built.window
-                                        ? write_crack_record(dir, built.lattice, sim, spec.material,
+                                        ? write_crack_record(dir, built.lattice, built.spacing, sim, spec.material,
                                                              built.window->plate.get(), built.window->initially_broken)
-                                        : write_crack_record(dir, built.lattice, sim, spec.material);
+                                        : write_crack_record(dir, built.lattice, built.spacing, sim, spec.material);
   }
   return summary;
 }
@@ -276,7 +275,7 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
   if (files && resume_ == nullptr) write_file_atomically(dir_ / output_files::resolved_case, resolved_);
   observed_.reserve(2 * (built_.probes.size() + sim_.walls().size()));
   row_.reserve(columns_.size());
-  const double a_eff = effective_area(built_.lattice.geometry.spacing, spec_.thickness);
+  const double a_eff = effective_area(built_.spacing, spec_.thickness);
   const HexPlate* window_plate = built_.window ? built_.window->plate.get() : nullptr;
   Records& r = *records_;
   if (resume_ != nullptr) {
@@ -339,7 +338,7 @@ bool CaseRun::specimen_in_pieces() const {
   // piece does (a chain of central springs is a mechanism), so it joins
   // nothing. The springs cut are those broken at the start and in the break
   // log (the same on every MPI rank).
-  const HexLattice& lat = built_.lattice;
+  const Triangulation& lat = built_.lattice;
   const std::size_t triangles = lat.triangle_count();
   std::vector<std::uint8_t> cut = initially_broken_;
   for (const SpringBreak& b : sim_.breaks()) cut[b.spring] = 1;

@@ -52,27 +52,34 @@ std::string_view plane_name(PlaneModel plane) {
 }
 
 /// Boundary parts are found within half a spacing unless the case says otherwise.
-double tolerance_or_half_spacing(const HexLattice& lat, const NodeSetSpec& s) {
-  return s.tolerance > 0.0 ? s.tolerance : 0.5 * lat.geometry.spacing;
+double tolerance_or_half_spacing(double spacing, const NodeSetSpec& s) {
+  return s.tolerance > 0.0 ? s.tolerance : 0.5 * spacing;
 }
 
-NodeSet resolve_node_set(const HexLattice& lat, const NodeSetSpec& s) {
+/// An edge of the case's lattice: by its rows on the regular lattice, by its
+/// extreme lines on any other.
+NodeSet case_edge_nodes(const BuiltCase& built, LatticeEdge edge) {
+  return built.hex_rows ? edge_nodes(*built.hex_rows, edge) : edge_nodes(built.lattice, edge, built.spacing);
+}
+
+NodeSet resolve_node_set(const BuiltCase& built, const NodeSetSpec& s) {
+  const Triangulation& lat = built.lattice;
   switch (s.kind) {
     case NodeSetSpec::Kind::edge:
-      return edge_nodes(lat, s.edge);
+      return case_edge_nodes(built, s.edge);
     case NodeSetSpec::Kind::all:
       return all_nodes(lat);
     case NodeSetSpec::Kind::box:
-      return nodes_in_box(lat, s.box_min, s.box_max);
+      return nodes_in_box(lat, s.box_min, s.box_max, built.spacing);
     case NodeSetSpec::Kind::circle:
-      return nodes_in_circle(lat, s.centre, s.radius);
+      return nodes_in_circle(lat, s.centre, s.radius, built.spacing);
     case NodeSetSpec::Kind::boundary:
       return boundary_nodes(lat);
     case NodeSetSpec::Kind::segment:
-      return boundary_nodes_on_segment(lat, s.from, s.to, tolerance_or_half_spacing(lat, s));
+      return boundary_nodes_on_segment(lat, s.from, s.to, tolerance_or_half_spacing(built.spacing, s));
     case NodeSetSpec::Kind::arc:
       return boundary_nodes_on_arc(lat, s.centre, s.radius, s.from_degrees, s.to_degrees,
-                                   tolerance_or_half_spacing(lat, s));
+                                   tolerance_or_half_spacing(built.spacing, s));
   }
   return {};
 }
@@ -81,7 +88,7 @@ NodeSet resolve_node_set(const HexLattice& lat, const NodeSetSpec& s) {
 /// particle k the force t s l_k, with l_k half the length of each boundary
 /// edge (a spring bordering one triangle) that joins it to another particle
 /// of the set: the consistent load of linear edges under a uniform traction.
-std::vector<double> traction_weights(const HexLattice& lat, const NodeSet& nodes, double thickness,
+std::vector<double> traction_weights(const Triangulation& lat, const NodeSet& nodes, double thickness,
                                      const std::string& name, const KeyOrigin& origin,
                                      std::pair<NodeId, NodeId> checked = {0, 0xffffffffu}) {
   std::vector<std::int64_t> index(lat.node_count(), -1);
@@ -226,13 +233,13 @@ HexPlate case_hex_plate(const CaseSpec& spec, const LatticeGeometry& geometry) {
   return plate;
 }
 
-HexLattice build_case_hex_lattice(const CaseSpec& spec, LatticeGeometry& geometry) {
-  geometry = case_hex_geometry(spec);
+HexLattice build_case_hex_lattice(const CaseSpec& spec) {
+  const LatticeGeometry geometry = case_hex_geometry(spec);
   require_memory_for(lattice_counts(geometry), spec);
   HexLattice lattice = build_hex_lattice(geometry);
   for (const DefectSpec& d : spec.defects) {
     if (d.kind != DefectSpec::Kind::hole) continue;
-    const NodeSet removed = nodes_in_circle(lattice, d.centre, d.radius);
+    const NodeSet removed = nodes_in_circle(lattice, d.centre, d.radius, geometry.spacing);
     if (removed.empty()) throw CaseError(d.origin.where, d.origin.key, hole_removes_nothing(d, spec, geometry.spacing));
     if (removed.size() == lattice.node_count())
       throw CaseError(d.origin.where, d.origin.key, "the hole removes every particle");
@@ -317,32 +324,26 @@ Triangulation build_case_triangulation(const CaseSpec& spec) {
   throw std::logic_error("unknown lattice kind");
 }
 
-/// A triangulation in the HexLattice the rest of the case setup reads: no
-/// rows (node sets then go by coordinates), the mean spacing as L.
-HexLattice as_lattice(const Triangulation& t, const CaseSpec& spec) {
-  HexLattice lattice;
-  lattice.geometry = {spec.length, spec.height, *spec.spacing, 0, 0};
-  lattice.position = t.position;
-  lattice.spring_i = t.spring_i;
-  lattice.spring_j = t.spring_j;
-  lattice.spring_triangles = t.spring_triangles;
-  lattice.triangle_nodes = t.triangle_nodes;
-  lattice.triangle_springs = t.triangle_springs;
-  return lattice;
+/// The regular lattice (or a range of its rows) as the case holds it: its
+/// triangulation, and its rows beside it.
+void hold_hex_lattice(BuiltCase& built, HexLattice&& hex) {
+  built.spacing = hex.geometry.spacing;
+  built.lattice = std::move(static_cast<Triangulation&>(hex));
+  built.hex_rows = std::move(static_cast<HexRows&>(hex));
 }
 
 /// The plate's edges and all of it, by name.
 void add_edge_node_sets(BuiltCase& built) {
-  const HexLattice& lat = built.lattice;
-  built.node_sets["left"] = edge_nodes(lat, LatticeEdge::left);
-  built.node_sets["right"] = edge_nodes(lat, LatticeEdge::right);
-  built.node_sets["bottom"] = edge_nodes(lat, LatticeEdge::bottom);
-  built.node_sets["top"] = edge_nodes(lat, LatticeEdge::top);
-  built.node_sets["all"] = all_nodes(lat);
+  built.node_sets["left"] = case_edge_nodes(built, LatticeEdge::left);
+  built.node_sets["right"] = case_edge_nodes(built, LatticeEdge::right);
+  built.node_sets["bottom"] = case_edge_nodes(built, LatticeEdge::bottom);
+  built.node_sets["top"] = case_edge_nodes(built, LatticeEdge::top);
+  built.node_sets["all"] = all_nodes(built.lattice);
 }
 
 /// Two walls may share a particle only if they prescribe different components.
-void refuse_shared_wall_components(const std::vector<RigidWall>& walls, const CaseSpec& spec, const HexLattice& lat) {
+void refuse_shared_wall_components(const std::vector<RigidWall>& walls, const CaseSpec& spec,
+                                   const Triangulation& lat) {
   std::map<std::pair<NodeId, int>, std::string> owner;
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const RigidWall& wall = walls[k];
@@ -404,7 +405,8 @@ namespace {
 /// Scales the capacity of each weak zone's springs by its factor; returns,
 /// per weak zone in the case's order, how many of its springs lie in
 /// `counted` (a window's own; every spring on one process).
-std::vector<std::uint64_t> scale_weak_zones(const CaseSpec& spec, const HexLattice& lat, std::vector<double>& capacity,
+std::vector<std::uint64_t> scale_weak_zones(const CaseSpec& spec, const Triangulation& lat,
+                                            std::vector<double>& capacity,
                                             std::pair<std::uint64_t, std::uint64_t> counted) {
   std::vector<std::uint64_t> springs;
   for (const DefectSpec& d : spec.defects) {
@@ -432,16 +434,15 @@ void refuse_empty_weak_zones(const CaseSpec& spec, const std::vector<std::uint64
 /// Each spring's capacity R (and, softening, its critical elongation h_c)
 /// from fracture.*: spring e's strength is drawn for the whole lattice's
 /// spring first_spring + e, so a window's springs get the whole's; the
-/// calibrations read `lat`, which must hold every triangle of the springs
+/// calibrations read `lat` (and `spacing`, BuiltCase::spacing), which must hold every triangle of the springs
 /// [checked.first, checked.second). `weak_zones` scales the capacities
 /// before the softening takes them. Returns the strength a softening spring
 /// given G_F must stay below, the least over those springs (Pa; infinity
 /// where there is no such limit): refuse_strength_at_or_above checks it once
 /// the ranks agree on it.
-double set_fracture_capacities(LatticeModel& model, const HexLattice& lat, const CaseSpec& spec,
+double set_fracture_capacities(LatticeModel& model, const Triangulation& lat, double spacing, const CaseSpec& spec,
                                std::uint64_t first_spring, std::pair<std::size_t, std::size_t> checked,
                                const std::function<void(std::vector<double>&)>& weak_zones) {
-  const LatticeGeometry& geometry = lat.geometry;
   std::vector<double>& capacity = model.springs.capacity;
   capacity.resize(model.springs.size());
   for (std::size_t e = 0; e < capacity.size(); ++e)
@@ -457,8 +458,8 @@ double set_fracture_capacities(LatticeModel& model, const HexLattice& lat, const
     // Cracks along the hex lattice's rows, or straight cracks in the mean elsewhere, take G_F.
     const CrackCalibration calibration =
         spec.lattice_kind == LatticeKind::hex ? CrackCalibration::lattice_rows : CrackCalibration::isotropic;
-    return spring_break_energies(calibration, *spec.fracture.fracture_energy, spec.thickness, geometry.spacing,
-                                 lat.position, lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
+    return spring_break_energies(calibration, *spec.fracture.fracture_energy, spec.thickness, spacing, lat.position,
+                                 lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
   };
   // Each spring's cross-section A_e for R = sigma_0 A_e: its own s d_e, d_e
   // its dual edge (on a regular lattice's interior the paper's A_eff), or
@@ -481,7 +482,7 @@ double set_fracture_capacities(LatticeModel& model, const HexLattice& lat, const
     section = dual_edge_lengths(lat.position, lat.spring_i, lat.spring_j, lat.triangle_nodes, lat.triangle_springs);
     for (double& a : section) a *= spec.thickness;
   } else {
-    section.assign(capacity.size(), effective_area(geometry.spacing, spec.thickness));
+    section.assign(capacity.size(), effective_area(spacing, spec.thickness));
   }
   if (!section.empty())
     for (std::size_t e = 0; e < capacity.size(); ++e) capacity[e] *= section[e];
@@ -527,16 +528,13 @@ void refuse_strength_at_or_above(const CaseSpec& spec, double limit) {
 
 BuiltCase build_case(const CaseSpec& spec) {
   BuiltCase built;
-  LatticeGeometry geometry;
-  std::optional<Triangulation> irregular;
   if (is_triangulated(spec)) {
-    irregular = build_case_triangulation(spec);
-    built.lattice = as_lattice(*irregular, spec);
-    geometry = built.lattice.geometry;
+    built.lattice = build_case_triangulation(spec);
+    built.spacing = *spec.spacing;
   } else {
-    built.lattice = build_case_hex_lattice(spec, geometry);
+    hold_hex_lattice(built, build_case_hex_lattice(spec));
   }
-  const HexLattice& lat = built.lattice;
+  const Triangulation& lat = built.lattice;
   add_edge_node_sets(built);
   built.node_sets["boundary"] = boundary_nodes(lat);
   if (spec.mesh) {
@@ -544,7 +542,7 @@ BuiltCase build_case(const CaseSpec& spec) {
     // and the case's own sets when the case was loaded).
     for (const auto& [group, nodes] : spec.mesh->node_groups) built.node_sets[group] = nodes;
   }
-  for (const auto& s : spec.node_sets) built.node_sets[s.name] = resolve_node_set(lat, s);
+  for (const auto& s : spec.node_sets) built.node_sets[s.name] = resolve_node_set(built, s);
 
   SimulationSetup& setup = built.setup;
   if (spec.solver == Solver::fem) {
@@ -562,8 +560,8 @@ BuiltCase build_case(const CaseSpec& spec) {
     try {
       const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary,
                                         static_cast<std::size_t>(spec.bands.value_or(0))};
-      setup.model = irregular ? build_lattice_model(*irregular, spec.material, options)
-                              : build_lattice_model(lat, spec.material, options);
+      setup.model = built.hex_rows ? build_lattice_model(lat, *built.hex_rows, spec.material, options)
+                                   : build_lattice_model(lat, spec.material, options);
     } catch (const std::invalid_argument& e) {
       throw CaseError(spec.spring_origin.where, dotted_name(keys::model), e.what());
     }
@@ -575,8 +573,8 @@ BuiltCase build_case(const CaseSpec& spec) {
     const auto weak_zones = [&](std::vector<double>& capacity) {
       refuse_empty_weak_zones(spec, scale_weak_zones(spec, lat, capacity, {0, capacity.size()}));
     };
-    refuse_strength_at_or_above(
-        spec, set_fracture_capacities(setup.model, lat, spec, 0, {0, setup.model.springs.size()}, weak_zones));
+    refuse_strength_at_or_above(spec, set_fracture_capacities(setup.model, lat, built.spacing, spec, 0,
+                                                              {0, setup.model.springs.size()}, weak_zones));
   }
   for (const DefectSpec& d : spec.defects) {
     if (d.kind != DefectSpec::Kind::slit) continue;
@@ -708,7 +706,8 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
       const auto weak_zones = [&](std::vector<double>& capacity) {
         weak_zone_springs = scale_weak_zones(spec, rows, capacity, own_springs);
       };
-      softening_limit = set_fracture_capacities(model, rows, spec, built_spring_begin, own_springs, weak_zones);
+      softening_limit = set_fracture_capacities(model, rows, rows.geometry.spacing, spec, built_spring_begin,
+                                                own_springs, weak_zones);
     }
     // Own springs in the window's ids from here on.
     const std::uint64_t window_spring_begin = plate.row_spring_begin(first) - built_spring_begin;
@@ -724,7 +723,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
         ++window.springs.back().second;
       }
     }
-    built.lattice = plate.rows(first, end);
+    hold_hex_lattice(built, plate.rows(first, end));
     // Its springs' triangles as the whole lattice counts them (the rows built
     // around it hold every triangle of its springs): its cut rows are no
     // boundary, so the boundary's node sets and a traction's edges are the
@@ -739,7 +738,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     if (auto notice = spring_model_notice(spec.spring_model, spec.material))
       built.notices.push_back(std::move(*notice));
   });
-  const HexLattice& lat = built.lattice;
+  const Triangulation& lat = built.lattice;
   add_edge_node_sets(built);
   built.node_sets["boundary"] = boundary_nodes(lat);
   if (spec.fracture.enabled) {
@@ -764,7 +763,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   std::sort(window.initially_broken.begin(), window.initially_broken.end());
   window.initially_broken.erase(std::unique(window.initially_broken.begin(), window.initially_broken.end()),
                                 window.initially_broken.end());
-  for (const auto& set : spec.node_sets) built.node_sets[set.name] = resolve_node_set(lat, set);
+  for (const auto& set : spec.node_sets) built.node_sets[set.name] = resolve_node_set(built, set);
   // A set's particles over the whole lattice: each rank counts its own.
   const auto whole_size = [&](const NodeSet& set) {
     std::uint64_t mine = 0;

@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "latdem/dem/simulation.hpp"
 #include "latdem/lattice/hex_plate.hpp"
@@ -39,8 +40,16 @@ struct CaseWindow {
 };
 
 struct BuiltCase {
-  /// The lattice, or with a window the rows of it this rank holds.
-  HexLattice lattice;
+  /// The lattice (any: hex, random, clipped, meshed), or with a window the
+  /// rows of it this rank holds.
+  Triangulation lattice;
+  /// The regular lattice's rows (a window's: the rows it holds), the fast
+  /// path of spring runs and bands; none on any other lattice.
+  std::optional<HexRows> hex_rows;
+  /// L, m: the regular lattice's spacing, or the mean spacing of any other
+  /// (lattice.spacing; a mesh's mean edge): what tolerances, calibrations
+  /// and the crack front's reach scale with.
+  double spacing = 0.0;
   LatticeCounts counts;  ///< of the whole lattice
   std::optional<CaseWindow> window;
   std::map<std::string, NodeSet> node_sets;

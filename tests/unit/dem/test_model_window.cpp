@@ -72,7 +72,8 @@ TEST(BandScheduleOfRows, IsTheWholeLatticesScheduleWithoutBuildingIt) {
     const HexLattice whole = build_hex_lattice(g);
     for (int rows_per_band : {2, 3, 4, 7}) {
       SCOPED_TRACE(testing::Message() << g.rows << " rows, " << rows_per_band << " per band");
-      expect_same_schedule(band_schedule_of_rows(g, rows_per_band, 0, g.rows), band_schedule(whole, rows_per_band));
+      expect_same_schedule(band_schedule_of_rows(g, rows_per_band, 0, g.rows),
+                           band_schedule(whole, whole, rows_per_band));
     }
   }
 }

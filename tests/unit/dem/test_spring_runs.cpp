@@ -26,7 +26,8 @@ double max_norm(const std::vector<Vec2>& f) {
 /// A lattice of 300 springs per row: long runs, several chunks each.
 LatticeModel wide_model(SpringModel spring_model, Kinematics kinematics, bool with_hole = false) {
   HexLattice lattice = test::small_lattice(300, 9);
-  if (with_hole) lattice = without_nodes(lattice, nodes_in_circle(lattice, {1.5, 0.04}, 0.025));
+  if (with_hole)
+    lattice = without_nodes(lattice, nodes_in_circle(lattice, {1.5, 0.04}, 0.025, lattice.geometry.spacing));
   return build_lattice_model(lattice, test::paper_material(0.25),
                              {spring_model, kinematics, BoundaryTreatment::consistent});
 }

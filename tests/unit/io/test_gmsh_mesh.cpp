@@ -82,19 +82,6 @@ Msh41Counts read_msh41_counts(const std::filesystem::path& file) {
   return out;
 }
 
-/// Nodes on an edge that borders one triangle only.
-std::vector<NodeId> boundary_nodes(const Triangulation& t) {
-  std::vector<NodeId> out;
-  for (std::size_t e = 0; e < t.spring_count(); ++e) {
-    if (t.spring_triangles[e] != 1) continue;
-    out.push_back(t.spring_i[e]);
-    out.push_back(t.spring_j[e]);
-  }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
-}
-
 /// The area of the polygon through `nodes` in the order of their angle about `centre`.
 double polygon_area_about(const Triangulation& t, const std::vector<NodeId>& nodes, Vec2 centre) {
   std::vector<Vec2> p;

@@ -113,8 +113,8 @@ TEST(NodeSets, BoxAndCircleSelectExactlyTheNodesInside) {
   const HexLattice lat = test::small_lattice(10, 9);
   const Vec2 c{0.05, 0.035};
   const double r = 0.021;
-  const NodeSet circle = nodes_in_circle(lat, c, r);
-  const NodeSet box = nodes_in_box(lat, {0.02, 0.01}, {0.06, 0.03});
+  const NodeSet circle = nodes_in_circle(lat, c, r, lat.geometry.spacing);
+  const NodeSet box = nodes_in_box(lat, {0.02, 0.01}, {0.06, 0.03}, lat.geometry.spacing);
   for (NodeId n = 0; n < lat.node_count(); ++n) {
     const Vec2 p = lat.position[n];
     const bool in_circle = norm(p - c) <= r;

@@ -35,7 +35,7 @@ struct Reference {
 Reference reference(const LatticeGeometry& g, const std::vector<CircularHole>& holes) {
   Reference ref{build_hex_lattice(g), {}};
   for (const CircularHole& hole : holes) {
-    const NodeSet removed = nodes_in_circle(ref.lattice, hole.centre, hole.radius);
+    const NodeSet removed = nodes_in_circle(ref.lattice, hole.centre, hole.radius, ref.lattice.geometry.spacing);
     ref.removed.push_back(removed.size());
     if (!removed.empty()) ref.lattice = without_nodes(ref.lattice, removed);
   }
@@ -388,7 +388,7 @@ TEST(HexPlate, ALargePlateIsCountedWithoutBuildingIt) {
   // whole lattice does (its top row's up-links are far from the hole).
   const int lo = 1985, hi = 2015;  // the hole reaches rows 1988 to 2012
   const HexLattice band = build_hex_lattice_rows(g, lo, hi);
-  const HexLattice holed = without_nodes(band, nodes_in_circle(band, centre, 10.0 * L));
+  const HexLattice holed = without_nodes(band, nodes_in_circle(band, centre, 10.0 * L, band.geometry.spacing));
   EXPECT_EQ(removed, band.node_count() - holed.node_count());
   EXPECT_EQ(counts.springs, whole.springs - (band.spring_count() - holed.spring_count()));
   EXPECT_EQ(counts.triangles, whole.triangles - (band.triangle_count() - holed.triangle_count()));
