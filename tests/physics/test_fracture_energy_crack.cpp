@@ -83,7 +83,7 @@ CrackRun run(double L, int rows, const std::string& rupture) {
   r.broken = sim.breaks().size();
   for (const auto& [line, count] : per_row_line) r.on_crack_row = std::max(r.on_crack_row, count);
   r.fracture_energy = sim.fracture_energy();
-  CrackTracker tracker(crack_lattice_of(b.lattice), slit);
+  CrackTracker tracker(b.lattice, slit);
   tracker.add(std::span<const SpringBreak>(sim.breaks()));
   for (const Crack& k : tracker.cracks()) r.peak_tip_speed = std::max(r.peak_tip_speed, k.peak_speed);
   r.rayleigh_speed = elastic_wave_speeds(spec.material).rayleigh;

@@ -61,23 +61,24 @@ CrackNeighbourhood assemble(Found found) {
               found.triangles.size() < std::numeric_limits<TriangleId>::max(),
           "too many springs, triangles or nodes for 32-bit ids");
   CrackNeighbourhood n;
+  Triangulation& held = n.lattice;
   for (const HeldNode& node : found.nodes) {
     n.node_ids.push_back(node.id);
-    n.position.push_back(node.position);
+    held.position.push_back(node.position);
   }
   for (const HeldSpring& s : found.springs) {
     n.spring_ids.push_back(s.id);
-    n.spring_i.push_back(compact_id<NodeId>(n.node_ids, s.i));
-    n.spring_j.push_back(compact_id<NodeId>(n.node_ids, s.j));
+    held.spring_i.push_back(compact_id<NodeId>(n.node_ids, s.i));
+    held.spring_j.push_back(compact_id<NodeId>(n.node_ids, s.j));
   }
-  n.spring_triangles.assign(n.spring_ids.size(), 0);
+  held.spring_triangles.assign(n.spring_ids.size(), 0);
   for (const HeldTriangle& t : found.triangles) {
     n.triangle_ids.push_back(t.id);
     for (int k = 0; k < 3; ++k) {
-      n.triangle_nodes.push_back(compact_id<NodeId>(n.node_ids, t.nodes[static_cast<std::size_t>(k)]));
+      held.triangle_nodes.push_back(compact_id<NodeId>(n.node_ids, t.nodes[static_cast<std::size_t>(k)]));
       const auto s = compact_id<SpringId>(n.spring_ids, t.springs[static_cast<std::size_t>(k)]);
-      n.triangle_springs.push_back(s);
-      ++n.spring_triangles[s];
+      held.triangle_springs.push_back(s);
+      ++held.spring_triangles[s];
     }
   }
   return n;
@@ -92,10 +93,6 @@ std::vector<std::uint64_t> sorted_distinct(std::span<const std::uint64_t> ids) {
 
 }  // namespace
 
-CrackLattice CrackNeighbourhood::lattice() const {
-  return {position, spring_i, spring_j, spring_triangles, triangle_nodes, triangle_springs};
-}
-
 SpringId CrackNeighbourhood::compact_spring(std::uint64_t spring) const {
   const auto it = std::lower_bound(spring_ids.begin(), spring_ids.end(), spring);
   require(it != spring_ids.end() && *it == spring, "spring " + std::to_string(spring) + " is not held");
@@ -108,7 +105,7 @@ std::vector<SpringBreak> CrackNeighbourhood::compact_breaks(std::span<const Spri
   return compact;
 }
 
-CrackNeighbourhood crack_neighbourhood(const CrackLattice& whole, std::span<const std::uint64_t> broken) {
+CrackNeighbourhood crack_neighbourhood(const Triangulation& whole, std::span<const std::uint64_t> broken) {
   const std::vector<std::uint64_t> cut = sorted_distinct(broken);
   const std::size_t nodes = whole.position.size(), springs = whole.spring_i.size();
   require(whole.spring_j.size() == springs && whole.triangle_nodes.size() % 3 == 0 &&

@@ -31,16 +31,13 @@ struct CrackNeighbourhood {
   std::vector<std::uint64_t> spring_ids;    ///< the whole lattice's id of each spring held, ascending
   std::vector<std::uint64_t> triangle_ids;  ///< likewise of each triangle
   std::vector<std::uint64_t> node_ids;      ///< likewise of each node
-  std::vector<Vec2> position;               ///< each node's, the whole lattice's bits, m
-  std::vector<NodeId> spring_i, spring_j;   ///< compact node ids, the whole's i and j
-  /// Of the triangles held: a broken spring's true count (1 on a free edge,
-  /// 2 inside), an intact edge's maybe fewer (the tracker never reads it).
-  std::vector<std::uint8_t> spring_triangles;
-  std::vector<NodeId> triangle_nodes;      ///< compact, in the whole's order of corners
-  std::vector<SpringId> triangle_springs;  ///< compact, in the whole's order of edges
+  /// What the tracker reads, in compact ids: each node's position (the
+  /// whole lattice's bits), each spring's ends (the whole's i and j), each
+  /// triangle's corners and edges in the whole's order. Its spring_triangles
+  /// counts the triangles held: a broken spring's true count (1 on a free
+  /// edge, 2 inside), an intact edge's maybe fewer (the tracker never reads it).
+  Triangulation lattice;
 
-  /// Spans over the arrays above: valid while this lives unchanged.
-  [[nodiscard]] CrackLattice lattice() const;
   /// The compact id of whole spring `spring`; throws std::invalid_argument if not held.
   [[nodiscard]] SpringId compact_spring(std::uint64_t spring) const;
   /// The breaks with compact spring ids; throws std::invalid_argument for a spring not held.
@@ -51,7 +48,7 @@ struct CrackNeighbourhood {
 /// over its triangles: for serial runs and tests. `broken` may hold
 /// duplicates and be in any order. Throws std::invalid_argument for a broken
 /// spring or a held triangle's corner or edge out of range.
-CrackNeighbourhood crack_neighbourhood(const CrackLattice& whole, std::span<const std::uint64_t> broken);
+CrackNeighbourhood crack_neighbourhood(const Triangulation& whole, std::span<const std::uint64_t> broken);
 
 /// Of the hex lattice of `geometry`, from the closed form and a few rows
 /// built at a time (rows around each row holding a broken spring's end i),

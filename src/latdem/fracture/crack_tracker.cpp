@@ -50,7 +50,7 @@ double windowed_slope(std::size_t newest, const std::vector<std::size_t>& previo
 
 }  // namespace
 
-CrackTracker::CrackTracker(const CrackLattice& lattice, std::span<const SpringId> initially_broken,
+CrackTracker::CrackTracker(const Triangulation& lattice, std::span<const SpringId> initially_broken,
                            CrackTrackerOptions options)
     : options_(options), last_time_(-std::numeric_limits<double>::infinity()) {
   const std::size_t nodes = lattice.position.size(), springs = lattice.spring_i.size();
@@ -411,7 +411,7 @@ std::vector<TipSample> CrackTracker::tip_history(CrackId id) const {
   return history;
 }
 
-CrackTracker track_cracks(const CrackLattice& lattice, std::span<const SpringBreak> breaks,
+CrackTracker track_cracks(const Triangulation& lattice, std::span<const SpringBreak> breaks,
                           std::span<const SpringId> initially_broken, CrackTrackerOptions options) {
   CrackTracker tracker(lattice, initially_broken, options);
   tracker.add(breaks);

@@ -57,24 +57,6 @@ using TipId = std::uint32_t;
 inline constexpr CrackId kNoCrack = 0xffffffffu;
 inline constexpr TipId kNoTip = 0xffffffffu;
 
-/// The lattice arrays the tracker reads, of a Triangulation (any lattice,
-/// the hex one too) or anything with the same arrays (crack_lattice_of: a
-/// CrackNeighbourhood's). They are read once, in the constructor.
-struct CrackLattice {
-  std::span<const Vec2> position;                  ///< reference node positions, m
-  std::span<const NodeId> spring_i;                ///< each spring's one end
-  std::span<const NodeId> spring_j;                ///< and its other
-  std::span<const std::uint8_t> spring_triangles;  ///< triangles bordering each spring: 1 on a free edge, 2 inside
-  std::span<const NodeId> triangle_nodes;          ///< 3 per triangle
-  std::span<const SpringId> triangle_springs;      ///< its 3 edges
-};
-
-template <class Lattice>
-CrackLattice crack_lattice_of(const Lattice& lattice) {
-  return {lattice.position,         lattice.spring_i,       lattice.spring_j,
-          lattice.spring_triangles, lattice.triangle_nodes, lattice.triangle_springs};
-}
-
 struct CrackTrackerOptions {
   /// A tip's speed is the least-squares slope of its travelled distance
   /// against time over the last speed_window points of its history (its
@@ -203,7 +185,7 @@ class CrackTracker {
   /// Throws std::invalid_argument for arrays of inconsistent sizes, an id out
   /// of range, a spring whose spring_triangles disagrees with the triangles
   /// that list it, a speed_window below 2, or a spring listed twice.
-  CrackTracker(const CrackLattice& lattice, std::span<const SpringId> initially_broken,
+  CrackTracker(const Triangulation& lattice, std::span<const SpringId> initially_broken,
                CrackTrackerOptions options = {});
 
   /// One break, later than (or at the time of) the previous one. Throws
@@ -292,7 +274,7 @@ class CrackTracker {
 };
 
 /// The cracks of a whole run: the tracker fed the breaks in order.
-CrackTracker track_cracks(const CrackLattice& lattice, std::span<const SpringBreak> breaks,
+CrackTracker track_cracks(const Triangulation& lattice, std::span<const SpringBreak> breaks,
                           std::span<const SpringId> initially_broken, CrackTrackerOptions options = {});
 
 }  // namespace latdem

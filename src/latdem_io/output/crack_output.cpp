@@ -30,7 +30,7 @@ CrackTracker whole_lattice_tracker(const Triangulation& lattice, const Simulatio
   const auto broken = sim.broken();
   for (SpringId e = 0; e < broken.size(); ++e)
     if (broken[e] != 0 && in_log[e] == 0) initially_broken.push_back(e);
-  CrackTracker tracker(crack_lattice_of(lattice), initially_broken);
+  CrackTracker tracker(lattice, initially_broken);
   tracker.add(std::span<const SpringBreak>(sim.breaks()));
   return tracker;
 }
@@ -46,7 +46,7 @@ CrackTracker window_tracker(const HexPlate& plate, const Simulation& sim,
   std::vector<SpringId> started;
   started.reserve(initially_broken.size());
   for (const std::uint64_t e : initially_broken) started.push_back(near.compact_spring(e));
-  CrackTracker tracker(near.lattice(), started);
+  CrackTracker tracker(near.lattice, started);
   tracker.add(std::span<const SpringBreak>(near.compact_breaks(sim.breaks())));
   return tracker;
 }

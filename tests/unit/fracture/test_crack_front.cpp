@@ -34,7 +34,7 @@ TEST(CrackFront, AShortRunningCrackHasNoTipSpeedButItsFrontSpeedIsTheImposedOne)
   const double dt = 2.5e-6, imposed = 0.5 * kSpacing / dt;  // 2000 m/s
   std::vector<SpringBreak> breaks;
   for (std::size_t k = 0; k < 12; ++k) breaks.push_back({static_cast<double>(k) * dt, row[10 + k]});
-  const CrackTracker tracker = track_cracks(crack_lattice_of(l), breaks, {});
+  const CrackTracker tracker = track_cracks(l, breaks, {});
   EXPECT_EQ(tracker.crack(0).peak_speed, 0.0) << "the tracker's window is not full";
   ASSERT_EQ(longest_reaching_crack(tracker), 0u);
   const auto front = crack_front_speed(tracker, 0, 4.0 * kSpacing);
@@ -54,7 +54,7 @@ TEST(CrackFront, ACrackGrowingAtBothEndsReadsItsFasterEnd) {
     breaks.push_back({static_cast<double>(k) * dt, row[40 + k]});
     if (k % 2 == 0) breaks.push_back({(static_cast<double>(k) + 0.25) * dt, row[40 - k / 2]});
   }
-  const CrackTracker tracker = track_cracks(crack_lattice_of(l), breaks, {});
+  const CrackTracker tracker = track_cracks(l, breaks, {});
   const auto front = crack_front_speed(tracker, 0, 4.0 * kSpacing);
   ASSERT_TRUE(front.has_value());
   EXPECT_NEAR(front->speed, fast, 0.02 * fast);
@@ -72,7 +72,7 @@ TEST(CrackFront, AFrontThatLinksACrackAheadOfItIsFasterThanEitherTipAndIsTheLong
     breaks.push_back({static_cast<double>(k) * dt, row[5 + k]});
     if (k >= 10 && k < 25) breaks.push_back({(static_cast<double>(k) + 0.5) * dt, row[40 + (k - 10)]});
   }
-  const CrackTracker tracker = track_cracks(crack_lattice_of(l), breaks, {});
+  const CrackTracker tracker = track_cracks(l, breaks, {});
   ASSERT_EQ(tracker.active_crack_count(), 1u);
   const CrackId longest = longest_reaching_crack(tracker);
   ASSERT_EQ(longest, 0u) << "the merged crack keeps the lower id";
@@ -87,12 +87,12 @@ TEST(CrackFront, ACrackShorterThanTheShortestReachOrBrokenAtOneTimeHasNone) {
   const auto row = middle_row(l);
   std::vector<SpringBreak> breaks;
   for (std::size_t k = 0; k < 6; ++k) breaks.push_back({static_cast<double>(k) * 1e-6, row[10 + k]});
-  const CrackTracker short_crack = track_cracks(crack_lattice_of(l), breaks, {});
+  const CrackTracker short_crack = track_cracks(l, breaks, {});
   EXPECT_FALSE(crack_front_speed(short_crack, 0, 4.0 * kSpacing).has_value()) << "reach 2.5 L < 4 L";
   for (auto& b : breaks) b.time = 1e-3;
   for (std::size_t k = 6; k < 20; ++k) breaks.push_back({1e-3, row[10 + k]});
-  const CrackTracker at_once = track_cracks(crack_lattice_of(l), breaks, {});
+  const CrackTracker at_once = track_cracks(l, breaks, {});
   EXPECT_FALSE(crack_front_speed(at_once, 0, 4.0 * kSpacing).has_value()) << "no time to fit a speed over";
-  const CrackTracker none = track_cracks(crack_lattice_of(l), {}, {});
+  const CrackTracker none = track_cracks(l, {}, {});
   EXPECT_EQ(longest_reaching_crack(none), kNoCrack);
 }

@@ -156,13 +156,14 @@ void expect_same_neighbourhood(const CrackNeighbourhood& a, const CrackNeighbour
   EXPECT_EQ(a.spring_ids, b.spring_ids);
   EXPECT_EQ(a.triangle_ids, b.triangle_ids);
   EXPECT_EQ(a.node_ids, b.node_ids);
-  ASSERT_EQ(a.position.size(), b.position.size());
-  for (std::size_t k = 0; k < a.position.size(); ++k) EXPECT_TRUE(same_point(a.position[k], b.position[k])) << k;
-  EXPECT_EQ(a.spring_i, b.spring_i);
-  EXPECT_EQ(a.spring_j, b.spring_j);
-  EXPECT_EQ(a.spring_triangles, b.spring_triangles);
-  EXPECT_EQ(a.triangle_nodes, b.triangle_nodes);
-  EXPECT_EQ(a.triangle_springs, b.triangle_springs);
+  const Triangulation &p = a.lattice, &q = b.lattice;
+  ASSERT_EQ(p.position.size(), q.position.size());
+  for (std::size_t k = 0; k < p.position.size(); ++k) EXPECT_TRUE(same_point(p.position[k], q.position[k])) << k;
+  EXPECT_EQ(p.spring_i, q.spring_i);
+  EXPECT_EQ(p.spring_j, q.spring_j);
+  EXPECT_EQ(p.spring_triangles, q.spring_triangles);
+  EXPECT_EQ(p.triangle_nodes, q.triangle_nodes);
+  EXPECT_EQ(p.triangle_springs, q.triangle_springs);
 }
 
 void expect_same_crack(const Crack& a, const Crack& b) {
@@ -296,8 +297,8 @@ void expect_same_cracks(const CrackTracker& whole, const CrackTracker& part, con
 template <class Lattice>
 CrackTracker expect_tracker_sees_the_same(const Lattice& l, const CrackNeighbourhood& n,
                                           const std::vector<SpringBreak>& breaks) {
-  CrackTracker whole = track_cracks(crack_lattice_of(l), breaks, {});
-  const CrackTracker part = track_cracks(n.lattice(), n.compact_breaks(breaks), {});
+  CrackTracker whole = track_cracks(l, breaks, {});
+  const CrackTracker part = track_cracks(n.lattice, n.compact_breaks(breaks), {});
   expect_same_cracks(whole, part, n, springs_of(breaks));
   return whole;
 }
@@ -312,23 +313,23 @@ TEST(CrackNeighbourhood, OfOneSpringIsItsTrianglesTheirEdgesAndCorners) {
   const HexLattice l = plate(15);
   for (SpringId s = 0; s < l.spring_count(); ++s) {
     const std::vector<std::uint64_t> broken{s};
-    const CrackNeighbourhood n = crack_neighbourhood(crack_lattice_of(l), broken);
+    const CrackNeighbourhood n = crack_neighbourhood(l, broken);
     // Inside, two triangles round a rhombus: its 4 sides and diagonal, its 4
     // corners; on a free edge, one triangle.
     const bool inside = l.spring_triangles[s] == 2;
     EXPECT_EQ(n.triangle_ids.size(), inside ? 2u : 1u) << s;
     EXPECT_EQ(n.spring_ids.size(), inside ? 5u : 3u) << s;
     EXPECT_EQ(n.node_ids.size(), inside ? 4u : 3u) << s;
-    EXPECT_EQ(n.spring_triangles[n.compact_spring(s)], l.spring_triangles[s]) << s;
-    EXPECT_EQ(l.spring_i[s], n.node_ids[n.spring_i[n.compact_spring(s)]]);
-    EXPECT_EQ(l.spring_j[s], n.node_ids[n.spring_j[n.compact_spring(s)]]);
+    EXPECT_EQ(n.lattice.spring_triangles[n.compact_spring(s)], l.spring_triangles[s]) << s;
+    EXPECT_EQ(l.spring_i[s], n.node_ids[n.lattice.spring_i[n.compact_spring(s)]]);
+    EXPECT_EQ(l.spring_j[s], n.node_ids[n.lattice.spring_j[n.compact_spring(s)]]);
   }
 }
 
 TEST(CrackNeighbourhood, HoldsTheWholeLatticesIdsAscendingAndItsPositionsAndConnectivityBitForBit) {
   const HexLattice l = plate(15);
   std::vector<std::uint64_t> broken{700, 3, 3, 250, 41, 700, 0, 523};
-  const CrackNeighbourhood n = crack_neighbourhood(crack_lattice_of(l), broken);
+  const CrackNeighbourhood n = crack_neighbourhood(l, broken);
   EXPECT_TRUE(std::is_sorted(n.spring_ids.begin(), n.spring_ids.end()));
   EXPECT_TRUE(std::adjacent_find(n.spring_ids.begin(), n.spring_ids.end()) == n.spring_ids.end());
   EXPECT_TRUE(std::is_sorted(n.triangle_ids.begin(), n.triangle_ids.end()));
@@ -336,18 +337,19 @@ TEST(CrackNeighbourhood, HoldsTheWholeLatticesIdsAscendingAndItsPositionsAndConn
   EXPECT_TRUE(std::is_sorted(n.node_ids.begin(), n.node_ids.end()));
   EXPECT_TRUE(std::adjacent_find(n.node_ids.begin(), n.node_ids.end()) == n.node_ids.end());
   for (std::size_t k = 0; k < n.node_ids.size(); ++k)
-    EXPECT_TRUE(same_point(n.position[k], l.position[n.node_ids[k]])) << k;
+    EXPECT_TRUE(same_point(n.lattice.position[k], l.position[n.node_ids[k]])) << k;
   for (std::size_t k = 0; k < n.spring_ids.size(); ++k) {
-    EXPECT_EQ(n.node_ids[n.spring_i[k]], l.spring_i[n.spring_ids[k]]);
-    EXPECT_EQ(n.node_ids[n.spring_j[k]], l.spring_j[n.spring_ids[k]]);
+    EXPECT_EQ(n.node_ids[n.lattice.spring_i[k]], l.spring_i[n.spring_ids[k]]);
+    EXPECT_EQ(n.node_ids[n.lattice.spring_j[k]], l.spring_j[n.spring_ids[k]]);
   }
   for (std::size_t t = 0; t < n.triangle_ids.size(); ++t) {
     for (std::size_t k = 0; k < 3; ++k) {
-      EXPECT_EQ(n.node_ids[n.triangle_nodes[3 * t + k]], l.triangle_nodes[3 * n.triangle_ids[t] + k]);
-      EXPECT_EQ(n.spring_ids[n.triangle_springs[3 * t + k]], l.triangle_springs[3 * n.triangle_ids[t] + k]);
+      EXPECT_EQ(n.node_ids[n.lattice.triangle_nodes[3 * t + k]], l.triangle_nodes[3 * n.triangle_ids[t] + k]);
+      EXPECT_EQ(n.spring_ids[n.lattice.triangle_springs[3 * t + k]], l.triangle_springs[3 * n.triangle_ids[t] + k]);
     }
   }
-  for (const std::uint64_t s : broken) EXPECT_EQ(n.spring_triangles[n.compact_spring(s)], l.spring_triangles[s]);
+  for (const std::uint64_t s : broken)
+    EXPECT_EQ(n.lattice.spring_triangles[n.compact_spring(s)], l.spring_triangles[s]);
 }
 
 TEST(CrackNeighbourhood, OfTheHexLatticeFromItsRowsIsTheOneCutFromTheWholeLatticeForEachSpringAlone) {
@@ -356,8 +358,7 @@ TEST(CrackNeighbourhood, OfTheHexLatticeFromItsRowsIsTheOneCutFromTheWholeLattic
     for (std::uint64_t s = 0; s < l.spring_count(); ++s) {
       SCOPED_TRACE("rows " + std::to_string(rows) + ", spring " + std::to_string(s));
       const std::vector<std::uint64_t> broken{s};
-      expect_same_neighbourhood(hex_crack_neighbourhood(l.geometry, broken),
-                                crack_neighbourhood(crack_lattice_of(l), broken));
+      expect_same_neighbourhood(hex_crack_neighbourhood(l.geometry, broken), crack_neighbourhood(l, broken));
     }
   }
 }
@@ -374,19 +375,19 @@ TEST(CrackNeighbourhood, OfTheHexLatticeFromItsRowsIsTheOneCutFromTheWholeLattic
     broken.insert(broken.end(), broken.begin(), broken.begin() + 40);
     std::shuffle(broken.begin(), broken.end(), std::mt19937_64(11));
     const CrackNeighbourhood n = hex_crack_neighbourhood(l.geometry, broken);
-    expect_same_neighbourhood(n, crack_neighbourhood(crack_lattice_of(l), broken));
+    expect_same_neighbourhood(n, crack_neighbourhood(l, broken));
     for (std::size_t k = 0; k < n.node_ids.size(); ++k)
-      EXPECT_TRUE(same_point(n.position[k], l.position[n.node_ids[k]])) << k;
+      EXPECT_TRUE(same_point(n.lattice.position[k], l.position[n.node_ids[k]])) << k;
   }
 }
 
 TEST(CrackNeighbourhood, OfNoBrokenSpringIsEmptyAndTheTrackerFindsNoCrack) {
   const HexLattice l = plate(15);
   const CrackNeighbourhood n = hex_crack_neighbourhood(l.geometry, {});
-  expect_same_neighbourhood(n, crack_neighbourhood(crack_lattice_of(l), {}));
+  expect_same_neighbourhood(n, crack_neighbourhood(l, {}));
   EXPECT_TRUE(n.spring_ids.empty());
   EXPECT_TRUE(n.triangle_ids.empty());
-  EXPECT_TRUE(CrackTracker(n.lattice(), {}).cracks().empty());
+  EXPECT_TRUE(CrackTracker(n.lattice, {}).cracks().empty());
 }
 
 TEST(CrackNeighbourhood, GivesTheTrackerTheWholeLatticesCracksTipsForksAndMergesBitForBit) {
@@ -434,7 +435,7 @@ TEST(CrackNeighbourhood, GivesTheTrackerTheWholeLatticesResultsForAFewHundredRan
 TEST(CrackNeighbourhood, GivesTheTrackerTheWholeResultsOnARandomLatticeToo) {
   const Triangulation t = build_random_lattice({0.2, 0.13, kSpacing, 7});
   const std::vector<SpringBreak> breaks = random_breaks(t.spring_count(), 400, 5);
-  const CrackNeighbourhood n = crack_neighbourhood(crack_lattice_of(t), springs_of(breaks));
+  const CrackNeighbourhood n = crack_neighbourhood(t, springs_of(breaks));
   const CrackTracker whole = expect_tracker_sees_the_same(t, n, breaks);
   EXPECT_FALSE(whole.merges().empty());
   EXPECT_FALSE(whole.branches().empty());
@@ -459,8 +460,8 @@ TEST(CrackNeighbourhood, GivesTheTrackerTheWholeResultsForACrackPresentAtTheStar
   std::vector<SpringId> compact_slit;
   for (const SpringId s : slit) compact_slit.push_back(n.compact_spring(s));
 
-  const CrackTracker whole = track_cracks(crack_lattice_of(l), log.breaks, slit);
-  const CrackTracker part = track_cracks(n.lattice(), n.compact_breaks(log.breaks), compact_slit);
+  const CrackTracker whole = track_cracks(l, log.breaks, slit);
+  const CrackTracker part = track_cracks(n.lattice, n.compact_breaks(log.breaks), compact_slit);
   expect_same_cracks(whole, part, n, broken);
   ASSERT_EQ(whole.cracks().size(), 2u);
   EXPECT_TRUE(whole.crack(0).initial);
@@ -478,5 +479,5 @@ TEST(CrackNeighbourhood, RefusesASpringItDoesNotHold) {
   // Nor is a spring beyond the lattice's a neighbourhood's.
   const std::vector<std::uint64_t> beyond{l.spring_count()};
   EXPECT_THROW((void)hex_crack_neighbourhood(l.geometry, beyond), std::invalid_argument);
-  EXPECT_THROW((void)crack_neighbourhood(crack_lattice_of(l), beyond), std::invalid_argument);
+  EXPECT_THROW((void)crack_neighbourhood(l, beyond), std::invalid_argument);
 }

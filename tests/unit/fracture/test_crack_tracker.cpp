@@ -97,7 +97,7 @@ TEST(CrackTracker, ARowCrackFromTheEdgeIsOneCrackWithOneTipAndItsGeometricLength
   ASSERT_EQ(row.size(), 80u);
   const std::vector<SpringId> cut(row.begin(), row.begin() + 40);
   const double dt = 1e-6;
-  const CrackTracker tracker = track_cracks(crack_lattice_of(l), breaks_at(cut, 1e-3, dt), {});
+  const CrackTracker tracker = track_cracks(l, breaks_at(cut, 1e-3, dt), {});
 
   ASSERT_EQ(tracker.cracks().size(), 1u);
   const Crack& crack = tracker.crack(0);
@@ -137,7 +137,7 @@ TEST(CrackTracker, ARowCrackBrokenAtConstantIntervalsRunsAtTheImposedSpeed) {
   const double dt = 2.5e-6;                    // one spring, L/2, every 2.5 us:
   const double imposed = 0.5 * kSpacing / dt;  // 2000 m/s
   const std::vector<SpringId> cut(row.begin(), row.begin() + 60);
-  const CrackTracker tracker = track_cracks(crack_lattice_of(l), breaks_at(cut, 0.0, dt), {});
+  const CrackTracker tracker = track_cracks(l, breaks_at(cut, 0.0, dt), {});
 
   const auto history = tracker.tip_history(0);
   ASSERT_EQ(history.size(), 60u);
@@ -168,7 +168,7 @@ TEST(CrackTracker, TheWindowedSpeedSmoothsBreaksQuantisedToTimeSteps) {
     const double due = static_cast<double>(k) * 0.5 * kSpacing / imposed;
     breaks.push_back({std::ceil(due / step - 1e-9) * step, row[k]});
   }
-  const CrackTracker tracker = track_cracks(crack_lattice_of(l), breaks, {});
+  const CrackTracker tracker = track_cracks(l, breaks, {});
   const auto history = tracker.tip_history(0);
   double raw_low = imposed, raw_high = imposed;
   for (std::size_t k = 1; k < history.size(); ++k) {
@@ -199,7 +199,7 @@ TEST(CrackTracker, AnEdgeCrackAtConstantSpeedIsOneTipThatAdvancesHalfASpacingABr
   const auto row = springs_along(l, {-kSpacing, y}, {l.geometry.length + kSpacing, y});
   ASSERT_EQ(row.size(), 80u);
   const double dt = 2.5e-6, v = 0.5 * kSpacing / dt;  // 2000 m/s
-  const CrackTracker tracker = track_cracks(crack_lattice_of(l), breaks_at(row, 0.0, dt), {});
+  const CrackTracker tracker = track_cracks(l, breaks_at(row, 0.0, dt), {});
 
   ASSERT_EQ(tracker.tip_tracks().size(), 1u);
   const TipTrack& tip = tracker.tip_track(0);
@@ -258,7 +258,7 @@ TEST(CrackTracker, ACrackStartedInThePlateGrowsByTwoTipsEachAtItsOwnSpeed) {
     breaks.push_back({static_cast<double>(k) * dt, row[40 + k]});
     breaks.push_back({(static_cast<double>(k) + 0.5) * dt, row[40 - k]});
   }
-  const CrackTracker tracker = track_cracks(crack_lattice_of(l), breaks, {});
+  const CrackTracker tracker = track_cracks(l, breaks, {});
   ASSERT_EQ(tracker.cracks().size(), 1u);
   EXPECT_EQ(tracker.crack(0).tips, 2u);
   ASSERT_EQ(tracker.tip_tracks().size(), 2u);
@@ -302,7 +302,7 @@ TEST(CrackTracker, AtAForkTheTipGoesOnAlongTheFirstArmAndANewTipRunsAlongTheOthe
                    [](const SpringBreak& p, const SpringBreak& q) { return p.time < q.time; });
   const double t_fork = t_arms + dt;
 
-  CrackTracker tracker(crack_lattice_of(l), {});
+  CrackTracker tracker(l, {});
   for (const SpringBreak& b : breaks) {
     tracker.add(b);
     if (b.time < t_fork) {
@@ -353,7 +353,7 @@ TEST(CrackTracker, ACrackAcrossThePlateHasNoTipAndTwoBoundaryEnds) {
   const HexLattice l = test::small_lattice(40, 9, kSpacing);
   const double y = 4.5 * kRowPitch;
   const auto row = springs_along(l, {-kSpacing, y}, {l.geometry.length + kSpacing, y});
-  const CrackTracker tracker = track_cracks(crack_lattice_of(l), breaks_at(row, 0.0, 1e-6), {});
+  const CrackTracker tracker = track_cracks(l, breaks_at(row, 0.0, 1e-6), {});
   const Crack& crack = tracker.crack(0);
   EXPECT_EQ(crack.tips, 0u);
   EXPECT_TRUE(tracker.tips(0).empty());
@@ -378,7 +378,7 @@ TEST(CrackTracker, ARowCrackThatForksIntoTheTwoOtherLatticeDirectionsBranchesOnc
   }
   const double t_fork = t_arms + dt;  // the down arm's first break completes the fork
 
-  CrackTracker tracker(crack_lattice_of(l), {});
+  CrackTracker tracker(l, {});
   for (const SpringBreak& b : breaks) {
     tracker.add(b);
     ASSERT_EQ(tracker.active_crack_count(), 1u);
@@ -426,7 +426,7 @@ TEST(CrackTracker, TwoCracksStartedApartKeepTheirIdsUntilTheyMeetAndMergeIntoThe
   const double t_merge = t;
   breaks.push_back({t_merge, row[15]});
 
-  CrackTracker tracker(crack_lattice_of(grid), {});
+  CrackTracker tracker(grid, {});
   tracker.add(std::span(breaks).first(breaks.size() - 1));
   ASSERT_EQ(tracker.active_crack_count(), 2u);
   EXPECT_EQ(tracker.crack_of(row[6]), 0u);
@@ -489,7 +489,7 @@ TEST(CrackTracker, TheTipsOfTwoCracksThatMeetDieMerged) {
   }
   const double t_merge = t;
   breaks.push_back({t_merge, row[15]});
-  const CrackTracker tracker = track_cracks(crack_lattice_of(grid), breaks, {});
+  const CrackTracker tracker = track_cracks(grid, breaks, {});
   ASSERT_EQ(tracker.merges().size(), 1u);
   ASSERT_EQ(tracker.tip_tracks().size(), 4u);
   // Each crack's two tips born at its first break, side by side.
@@ -522,7 +522,7 @@ TEST(CrackTracker, AnInitiallyBrokenSlitIsACrackAtTimeZeroButNoBreak) {
   // The slit as a case's [[defects]] gives it: in spring order, not along it.
   const auto slit = springs_crossing(l, {10.1 * kSpacing, y}, {15.1 * kSpacing, y});
   ASSERT_EQ(slit.size(), 10u);
-  CrackTracker tracker(crack_lattice_of(l), slit);
+  CrackTracker tracker(l, slit);
 
   ASSERT_EQ(tracker.cracks().size(), 1u) << "one crack, not pieces of it merged";
   const Crack crack = tracker.crack(0);
@@ -591,7 +591,7 @@ TEST(CrackTracker, AParticleKnockedLooseIsAClosedCrackWithNoTipAndNoBranch) {
     return std::atan2(d.y, d.x);
   };
   std::sort(spokes.begin(), spokes.end(), [&](SpringId p, SpringId q) { return angle(p) < angle(q); });
-  const CrackTracker tracker = track_cracks(crack_lattice_of(l), breaks_at(spokes, 0.0, 1e-6), {});
+  const CrackTracker tracker = track_cracks(l, breaks_at(spokes, 0.0, 1e-6), {});
   ASSERT_EQ(tracker.cracks().size(), 1u);
   EXPECT_EQ(tracker.crack(0).tips, 0u);
   EXPECT_EQ(tracker.crack(0).boundary_ends, 0u);
@@ -611,12 +611,12 @@ TEST(CrackTracker, AParticleKnockedLooseIsAClosedCrackWithNoTipAndNoBranch) {
 
 TEST(CrackTracker, RefusesBreaksOutOfOrderTwiceOrOfNoSpring) {
   const HexLattice l = test::small_lattice(10, 5, kSpacing);
-  CrackTracker tracker(crack_lattice_of(l), {});
+  CrackTracker tracker(l, {});
   tracker.add({1e-3, 4});
   EXPECT_THROW(tracker.add({2e-3, 4}), std::invalid_argument);
   EXPECT_THROW(tracker.add({0.5e-3, 5}), std::invalid_argument);
   EXPECT_THROW(tracker.add({2e-3, static_cast<SpringId>(l.spring_count())}), std::invalid_argument);
   const std::vector<SpringId> twice{3, 3};
-  EXPECT_THROW(CrackTracker(crack_lattice_of(l), twice), std::invalid_argument);
-  EXPECT_THROW(CrackTracker(crack_lattice_of(l), {}, {.speed_window = 1}), std::invalid_argument);
+  EXPECT_THROW(CrackTracker(l, twice), std::invalid_argument);
+  EXPECT_THROW(CrackTracker(l, {}, {.speed_window = 1}), std::invalid_argument);
 }
