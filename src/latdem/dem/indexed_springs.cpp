@@ -130,7 +130,6 @@ IndexedSprings build_indexed_springs(const SpringArrays& s, const TriangleCoupli
   r.node_i.resize(slots);
   r.node_j.resize(slots);
   r.rest.resize(2 * slots);
-  r.stiffness.resize(slots);
   if (kinematics == Kinematics::finite) r.rest_length.resize(slots);
   for (std::size_t k = 0; k < slots; ++k) {
     const SpringId e = r.spring_of_slot[k];
@@ -147,12 +146,8 @@ IndexedSprings build_indexed_springs(const SpringArrays& s, const TriangleCoupli
       r.rest[2 * k] = n0.x;
       r.rest[2 * k + 1] = n0.y;
     }
-    r.stiffness[k] = s.stiffness_normal[e];
   }
-  if (!s.capacity.empty()) {
-    r.capacity.resize(slots);
-    for (std::size_t k = 0; k < slots; ++k) r.capacity[k] = s.capacity[r.spring_of_slot[k]];
-  }
+  gather_law_parameters(s, r.spring_of_slot, r);
   for (std::size_t b = 0; b < bands; ++b) {
     r.region_offset.push_back(r.region_slots);
     if (b + 1 < bands) r.region_slots += r.inside_begin[b + 1] - r.deferred_begin[b];
@@ -243,7 +238,7 @@ template <Kinematics kKinematics>
   const NodeId* __restrict ni = S.node_i.data() + s0;
   const NodeId* __restrict nj = S.node_j.data() + s0;
   const double* __restrict R = S.rest.data() + 2 * s0;
-  const double* __restrict K = S.stiffness.data() + s0;
+  const double* __restrict K = S.stiffness_normal.data() + s0;
   const double* __restrict L = kKinematics == Kinematics::finite ? S.rest_length.data() + s0 : nullptr;
   const auto n = static_cast<std::ptrdiff_t>(s1 - s0);
   std::ptrdiff_t k = 0;
@@ -302,7 +297,7 @@ double elongation(const IndexedSprings& S, std::size_t slot, Vec2 du) {
 template <Kinematics kKinematics>
 [[gnu::noinline]] void record_break(const IndexedSprings& S, std::size_t slot, double h, double tension, const Vec2* u,
                                     IndexedRupture& R, std::vector<SpringBreak>& breaks) {
-  const double K = S.stiffness[slot];
+  const double K = S.stiffness_normal[slot];
   double energy = 0.0;
   if (R.drift_velocity.empty()) {
     energy = LinearSpring{K}.energy(h);
@@ -341,7 +336,7 @@ template <Kinematics kKinematics>
   }
   if ((breaking | broken) != 0) {
     const std::uint8_t* __restrict b = R.broken_slot.data() + s0;
-    const double* __restrict K = S.stiffness.data() + s0;
+    const double* __restrict K = S.stiffness_normal.data() + s0;
     for (std::ptrdiff_t k = 0; k < n; ++k) ax[k] = RupturedSpring{K[k], static_cast<double>(b[k])}.force(h[k]);
   }
 }
@@ -350,7 +345,7 @@ template <Kinematics kKinematics>
 template <bool kRupture>
 [[gnu::always_inline]] inline double spring_energy(const IndexedSprings& S, const IndexedRupture* R, std::size_t s0,
                                                    std::size_t s1, const double* __restrict h) {
-  const double* __restrict K = S.stiffness.data() + s0;
+  const double* __restrict K = S.stiffness_normal.data() + s0;
   double energy = 0.0;
   for (std::size_t k = 0; k < s1 - s0; ++k) {
     if constexpr (kRupture) {

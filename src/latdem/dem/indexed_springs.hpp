@@ -41,6 +41,7 @@
 #include "latdem/core/vec2.hpp"
 #include "latdem/dem/band_schedule.hpp"
 #include "latdem/fracture/tensile_rupture.hpp"
+#include "latdem/springs/spring_law_parameters.hpp"
 
 namespace latdem {
 
@@ -48,14 +49,14 @@ struct SpringArrays;
 struct TriangleCouplingTerms;
 enum class Kinematics;
 
-struct IndexedSprings {
+/// Per slot: the laws' parameters (SpringLawParameters: K; the capacity with
+/// rupture, infinite where only a slit breaks springs: force_layout.cpp) and
+/// the springs' geometry.
+struct IndexedSprings : SpringLawParameters {
   Kinematics kinematics{};
-  // Per slot.
   std::vector<NodeId> node_i, node_j;
   std::vector<double> rest;         ///< 2 per slot, x then y: n0 (small kinematics) or L n0 (finite), m
   std::vector<double> rest_length;  ///< L, m (finite kinematics only)
-  std::vector<double> stiffness;    ///< K, N/m
-  std::vector<double> capacity;     ///< N (with rupture: set by the Simulation)
   std::vector<SpringId> spring_of_slot;
   // Per band b (band_begin has bands + 1 entries): the slot groups above.
   std::vector<std::size_t> band_begin;      ///< D_lo(b)

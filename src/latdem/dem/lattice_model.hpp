@@ -11,6 +11,7 @@
 #include "latdem/lattice/hex_lattice.hpp"
 #include "latdem/lattice/triangulation.hpp"
 #include "latdem/material/material.hpp"
+#include "latdem/springs/spring_law_parameters.hpp"
 #include "latdem/springs/spring_model.hpp"
 
 namespace latdem {
@@ -27,17 +28,11 @@ enum class BoundaryTreatment {
   consistent,  ///< K/2 per bordering triangle; mass = rho s (1/3 of each triangle's area)
 };
 
-struct SpringArrays {
+struct SpringArrays : SpringLawParameters {
   std::vector<NodeId> node_i;
   std::vector<NodeId> node_j;
-  std::vector<Vec2> rest_direction;      ///< n0 = (X_j - X_i) / L, unit
-  std::vector<double> rest_length;       ///< L, m
-  std::vector<double> stiffness_normal;  ///< K or K_n, N/m
-  std::vector<double> stiffness_shear;   ///< K_s, N/m; empty for central-force models
-  std::vector<double> capacity;          ///< R = sigma_0 A_eff, N (Eq. 25); empty: springs never break
-  /// h_c, m, one per spring: the spring softens linearly from R at R/K to
-  /// nothing at h_c (linear_softening.hpp); empty: it breaks at R at once.
-  std::vector<double> critical_elongation;
+  std::vector<Vec2> rest_direction;  ///< n0 = (X_j - X_i) / L, unit
+  std::vector<double> rest_length;   ///< L, m
 
   [[nodiscard]] std::size_t size() const { return node_i.size(); }
   [[nodiscard]] bool has_shear() const { return !stiffness_shear.empty(); }

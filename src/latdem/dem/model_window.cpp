@@ -51,10 +51,7 @@ LatticeModel model_window(const LatticeModel& model, NodeId begin, NodeId end, M
   }
   ws.rest_direction = kept_entries(s.rest_direction, springs);
   ws.rest_length = kept_entries(s.rest_length, springs);
-  ws.stiffness_normal = kept_entries(s.stiffness_normal, springs);
-  ws.stiffness_shear = kept_entries(s.stiffness_shear, springs);
-  ws.capacity = kept_entries(s.capacity, springs);
-  ws.critical_elongation = kept_entries(s.critical_elongation, springs);
+  gather_law_parameters(s, springs, ws);
 
   // Triangle terms are in the lattice's triangle order (area and couplings
   // alike), and a triangle among the window's particles has its three edges there too.

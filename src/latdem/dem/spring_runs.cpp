@@ -22,10 +22,7 @@ SpringRuns build_spring_runs(const SpringArrays& s, const BandSchedule& schedule
   const BandSchedule local = schedule.empty() ? single_band(0, s.size(), 0) : BandSchedule{};
   const BandSchedule& bands = schedule.empty() ? local : schedule;
   SpringRuns r;
-  r.stiffness_normal.reserve(s.size());
   r.spring_of_slot.reserve(s.size());
-  if (s.has_shear()) r.stiffness_shear.reserve(s.size());
-  if (!s.capacity.empty()) r.capacity.reserve(s.size());
   // Springs of one run share j - i, n0 and L bit for bit; within a part they
   // are sorted by that, then by i, so each run is a stretch of the order.
   const auto geometry = [&](SpringId e) {
@@ -54,9 +51,6 @@ SpringRuns build_spring_runs(const SpringArrays& s, const BandSchedule& schedule
                           static_cast<std::uint32_t>(r.spring_of_slot.size()), s.rest_direction[e], s.rest_length[e]});
       }
       r.spring_of_slot.push_back(e);
-      r.stiffness_normal.push_back(s.stiffness_normal[e]);
-      if (s.has_shear()) r.stiffness_shear.push_back(s.stiffness_shear[e]);
-      if (!s.capacity.empty()) r.capacity.push_back(s.capacity[e]);
     }
   };
   for (std::size_t b = 0; b < bands.bands(); ++b) {
@@ -67,6 +61,7 @@ SpringRuns build_spring_runs(const SpringArrays& s, const BandSchedule& schedule
   }
   r.band_run_begin.push_back(r.runs.size());
   if (r.slots() != s.size()) throw std::logic_error("the band schedule does not cover every spring");
+  gather_law_parameters(s, r.spring_of_slot, r);
   return r;
 }
 

@@ -18,6 +18,7 @@
 #include "latdem/core/vec2.hpp"
 #include "latdem/dem/band_schedule.hpp"
 #include "latdem/fracture/tensile_rupture.hpp"
+#include "latdem/springs/spring_law_parameters.hpp"
 
 namespace latdem {
 
@@ -33,11 +34,10 @@ struct SpringRun {
   double rest_length = 0.0;      ///< L, m
 };
 
-struct SpringRuns {
+/// The laws' parameters (SpringLawParameters) per slot: K, K_s (normal_shear
+/// only), the capacity (fracture only).
+struct SpringRuns : SpringLawParameters {
   std::vector<SpringRun> runs;
-  std::vector<double> stiffness_normal;  ///< per slot, N/m
-  std::vector<double> stiffness_shear;   ///< per slot (normal_shear only), N/m
-  std::vector<double> capacity;          ///< per slot (fracture only), N
   std::vector<SpringId> spring_of_slot;
   /// Band b's runs inside it are [band_run_begin[b], band_run_crossing[b]);
   /// those from its last row into the next band, [band_run_crossing[b], band_run_begin[b+1]).

@@ -171,7 +171,7 @@ TEST(IndexedSprings, HoldEverySpringOnceInItsBandsSlotGroups) {
       ++seen[e];
       EXPECT_EQ(I.node_i[k], m.springs.node_i[e]);
       EXPECT_EQ(I.node_j[k], m.springs.node_j[e]);
-      EXPECT_EQ(I.stiffness[k], m.springs.stiffness_normal[e]);
+      EXPECT_EQ(I.stiffness_normal[k], m.springs.stiffness_normal[e]);
       EXPECT_EQ(band_of(m.springs.node_i[e]), b);
       const bool crosses = band_of(m.springs.node_j[e]) == b + 1;
       EXPECT_EQ(crosses, k >= I.crossing_begin[b]) << k;
