@@ -92,9 +92,10 @@ double held_bytes_per_particle(const latdem::Simulation& sim) {
   // Or the indexed pass's copy (irregular lattices), and the couplings.
   const auto& x = sim.layout().indexed;
   const auto bytes = [](const auto& v) { return static_cast<double>(v.size() * sizeof(v[0])); };
-  const double indexed = bytes(x.node_i) + bytes(x.node_j) + bytes(x.rest) + bytes(x.rest_length) + bytes(x.stiffness) +
-                         bytes(x.capacity) + bytes(x.spring_of_slot) + bytes(x.triangle_edges) + bytes(x.coupling) +
-                         bytes(m.couplings.springs) + bytes(m.couplings.coupling);
+  const double indexed = bytes(x.node_i) + bytes(x.node_j) + bytes(x.rest) + bytes(x.rest_length) +
+                         bytes(x.stiffness_normal) + bytes(x.capacity) + bytes(x.spring_of_slot) +
+                         bytes(x.triangle_edges) + bytes(x.coupling) + bytes(m.couplings.springs) +
+                         bytes(m.couplings.coupling);
   const double state = 4.0 * n * static_cast<double>(sizeof(latdem::Vec2));  // u, v, f and the free-component mask
   return (model + spring_arrays + runs + indexed + state) / n;
 }
