@@ -64,7 +64,7 @@ std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::Built
     } else {
       out += fmt::format("lattice     mesh by Gmsh, element size {:.6g} m\n", built.spacing);
     }
-  } else if (latdem::io::is_triangulated(spec)) {
+  } else if (!built.hex_rows) {
     out += fmt::format("lattice     hex, L = {:.6g} m at {:.6g} degrees, clipped to the {}\n", built.spacing,
                        spec.lattice_angle, spec.domain ? "domain" : "plate");
   } else {

@@ -350,14 +350,14 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   std::ostringstream out;
   out << "# latdem resolved case: the case as run, defaults filled in. SI units (m, kg, s, N, Pa).\n"
       << fmt::format("# source: {}\n", c.source.string())
-      << (is_triangulated(c) ? fmt::format("# lattice: {}, mean spacing L = {:.10g} m, {} particles, {} springs, {} "
-                                           "triangles\n",
-                                           lattice_kind_name(c.lattice_kind), b.spacing, b.counts.nodes,
-                                           b.counts.springs, b.counts.triangles)
-                             : fmt::format("# lattice: nx = {}, L = {:.10g} m, {} rows, {} particles, {} springs, {} "
-                                           "triangles\n",
-                                           b.hex_rows->geometry.subdivisions, b.spacing, b.hex_rows->geometry.rows,
-                                           b.counts.nodes, b.counts.springs, b.counts.triangles))
+      << (!b.hex_rows ? fmt::format("# lattice: {}, mean spacing L = {:.10g} m, {} particles, {} springs, {} "
+                                    "triangles\n",
+                                    lattice_kind_name(c.lattice_kind), b.spacing, b.counts.nodes, b.counts.springs,
+                                    b.counts.triangles)
+                      : fmt::format("# lattice: nx = {}, L = {:.10g} m, {} rows, {} particles, {} springs, {} "
+                                    "triangles\n",
+                                    b.hex_rows->geometry.subdivisions, b.spacing, b.hex_rows->geometry.rows,
+                                    b.counts.nodes, b.counts.springs, b.counts.triangles))
       << fmt::format("# stability bound dt_crit = {:.10g} s; dt = {:.10g} s ({:.4g} of it)\n", b.dt_bound, b.setup.dt,
                      b.setup.dt / b.dt_bound);
   for (const auto& p : b.probes) {

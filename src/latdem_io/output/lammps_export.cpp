@@ -369,7 +369,8 @@ LammpsExport export_lammps(const CaseSpec& spec, const BuiltCase& built, const f
   result.angles = angles.size();
   result.angle_types = angle_types.key.size();
   const bool with_angles = !angles.empty();
-  const bool triangulated = is_triangulated(spec);
+  // The regular lattice's nx where it has rows (BuiltCase::hex_rows), its kind's name where not.
+  const bool triangulated = !built.hex_rows;
   if (with_angles) {
     result.notes.push_back(fmt::format(
         "the triangles' couplings are {} class2 angles (bond-bond term only, E = M (r_ij - r1)(r_jk - r2)) of {} "
