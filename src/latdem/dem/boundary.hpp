@@ -5,6 +5,7 @@
 // the work both do. The fused step meets them band by band of the lattice's
 // schedule, the step by passes all at once, each particle in the same order:
 // the same bits.
+#include <algorithm>
 #include <cstddef>
 #include <span>
 #include <vector>

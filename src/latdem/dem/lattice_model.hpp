@@ -35,7 +35,6 @@ struct SpringArrays : SpringLawParameters {
   std::vector<double> rest_length;   ///< L, m
 
   [[nodiscard]] std::size_t size() const { return node_i.size(); }
-  [[nodiscard]] bool has_shear() const { return !stiffness_shear.empty(); }
 };
 
 /// Three-body terms on the lattice triangles (the central_area model):

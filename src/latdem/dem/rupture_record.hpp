@@ -6,16 +6,16 @@
 // broken it is empty: springs cannot break.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "latdem/dem/energy_accounts.hpp"
 #include "latdem/dem/lattice_model.hpp"
+#include "latdem/dem/step_domain.hpp"
 #include "latdem/fracture/tensile_rupture.hpp"
 
 namespace latdem {
-
-class StepDomain;
 
 class RuptureRecord {
  public:
@@ -86,12 +86,6 @@ class RuptureRecord {
   std::vector<SpringBreak> breaks_;
   std::size_t broken_count_ = 0;
 };
-
-}  // namespace latdem
-
-#include "latdem/dem/step_domain.hpp"
-
-namespace latdem {
 
 template <class ReleasedEnergy>
 void RuptureRecord::release_couplings(std::size_t breaks_before, const LatticeModel& model, StepDomain& domain,

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <omp.h>
 #include <algorithm>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -14,7 +13,6 @@
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/dem/step_domain.hpp"
 #include "latdem/dem/velocity_verlet.hpp"
-#include "latdem/fracture/linear_softening.hpp"
 
 namespace latdem {
 

@@ -12,13 +12,15 @@
 //
 // On T threads the bands are cut into T groups of at least two; each thread
 // sweeps its group, leaving the springs across group boundaries; after one
-// barrier each thread does the boundary above its group and finishes the two
-// bands beside it. A band's first and last rows differ (bands have two rows
-// or more), so each particle still gets its forces in the same order: the
-// result is bitwise the same for any number of threads.
+// barrier the springs across each boundary are done (each thread its own
+// particles' ends where the pass can split them, else the thread below the
+// boundary both) and the two bands beside it finished. A band's first and
+// last rows differ (bands have two rows or more), so each particle still
+// gets its forces in the same order: the result is bitwise the same for any
+// number of threads. Over processes the same holds for this process's bands,
+// whose edges wait for the neighbours' halo (sweep_bands).
 #include <omp.h>
 #include <algorithm>
-#include <cstring>
 
 #include "latdem/dem/simulation.hpp"
 #include "latdem/dem/step_domain.hpp"

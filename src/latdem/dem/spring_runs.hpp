@@ -46,7 +46,6 @@ struct SpringRuns : SpringLawParameters {
 
   [[nodiscard]] bool empty() const { return spring_of_slot.empty(); }
   [[nodiscard]] std::size_t slots() const { return spring_of_slot.size(); }
-  [[nodiscard]] bool has_shear() const { return !stiffness_shear.empty(); }
 };
 
 /// Groups the springs of each band of `schedule` into runs (the springs

@@ -21,6 +21,9 @@ struct SpringLawParameters {
   /// h_c, m, one per spring: the spring softens linearly from R at R/K to
   /// nothing at h_c (linear_softening.hpp); empty: it breaks at R at once.
   std::vector<double> critical_elongation;
+
+  /// Whether these springs have shear stiffnesses (normal_shear).
+  [[nodiscard]] bool has_shear() const { return !stiffness_shear.empty(); }
 };
 
 /// f(a's field, b's field) for each field of two parameter sets, in one order.
