@@ -7,7 +7,7 @@
 #include "latdem/core/simd.hpp"
 #include "latdem/core/vector_versions.hpp"
 #include "latdem/dem/lattice_model.hpp"
-#include "latdem/springs/spring_laws.hpp"
+#include "latdem/springs/central_laws.hpp"
 
 // The loops below exist in vector versions (vector_versions.hpp); this file
 // is built with -fno-math-errno (so that sqrt vectorises) and, as the whole
@@ -227,18 +227,40 @@ struct PassArgs {
   return __builtin_shufflevector(ab, cd, 0, 1, 2, 3, 4, 5, 6, 7);
 }
 
-/// Elongation h, axial force K h and (finite kinematics) unit direction of
-/// slots [s0, s1), into h[k], ax[k], dir[2k], dir[2k + 1] for k = slot - s0.
-/// Eight springs at a time on the interleaved x, y (simd.hpp), as the run
-/// pass does, with the same operations per spring as the scalar rest.
-template <Kinematics kKinematics>
+/// The central law of one slot (central_laws.hpp), with its rupture's
+/// parameters where kRupture.
+template <template <class> class Law, bool kRupture>
+inline Law<double> law_at(const IndexedSprings& S, std::size_t slot) {
+  return Law<double>::template load<kRupture>(S, [slot](const std::vector<double>& field) { return field[slot]; });
+}
+
+/// The intact laws of eight slots from `slot` on: two vectors of four, each
+/// value in both lanes of its spring's x and y (`pairs`), or one of eight.
+template <template <class> class Law>
+[[gnu::always_inline]] inline Law<v8> laws_at(const IndexedSprings& S, std::size_t slot) {
+  return Law<v8>::template load<false>(
+      S, [slot](const std::vector<double>& field)
+             __attribute__((always_inline)) { return simd::load(field.data() + slot); });
+}
+template <template <class> class Law>
+[[gnu::always_inline]] inline Law<v8> paired_laws_at(const IndexedSprings& S, std::size_t slot) {
+  return Law<v8>::template load<false>(
+      S, [slot](const std::vector<double>& field)
+             __attribute__((always_inline)) { return simd::pairs(simd::load4(field.data() + slot)); });
+}
+
+/// Elongation h, axial force (the intact law's, K h) and (finite
+/// kinematics) unit direction of slots [s0, s1), into h[k], ax[k], dir[2k],
+/// dir[2k + 1] for k = slot - s0. Eight springs at a time on the
+/// interleaved x, y (simd.hpp), as the run pass does, with the same
+/// operations per spring as the scalar rest.
+template <template <class> class Law, Kinematics kKinematics>
 [[gnu::always_inline]] inline void measure(const IndexedSprings& S, const double* __restrict u, std::size_t s0,
                                            std::size_t s1, double* __restrict h, double* __restrict ax,
                                            double* __restrict dir) {
   const NodeId* __restrict ni = S.node_i.data() + s0;
   const NodeId* __restrict nj = S.node_j.data() + s0;
   const double* __restrict R = S.rest.data() + 2 * s0;
-  const double* __restrict K = S.stiffness_normal.data() + s0;
   const double* __restrict L = kKinematics == Kinematics::finite ? S.rest_length.data() + s0 : nullptr;
   const auto n = static_cast<std::ptrdiff_t>(s1 - s0);
   std::ptrdiff_t k = 0;
@@ -247,16 +269,16 @@ template <Kinematics kKinematics>
     const v8 Ra = simd::load(R + 2 * k), Rb = simd::load(R + 2 * k + 8);
     if constexpr (kKinematics == Kinematics::small) {
       const v8 ha = simd::pair_sums(Ra * du_a), hb = simd::pair_sums(Rb * du_b);  // n0 . du
-      const v8 ka = simd::pairs(simd::load4(K + k)), kb = simd::pairs(simd::load4(K + k + 4));
+      const Law<v8> law_a = paired_laws_at<Law>(S, s0 + k), law_b = paired_laws_at<Law>(S, s0 + k + 4);
       simd::store(h + k, simd::evens(ha, hb));
-      simd::store(ax + k, simd::evens(LinearSpring<v8>{ka}.force(ha), LinearSpring<v8>{kb}.force(hb)));
+      simd::store(ax + k, simd::evens(law_a.force(ha), law_b.force(hb)));
     } else {
       const v8 da = Ra + du_a, db = Rb + du_b;  // L n0 + du
       const v8 len = simd::sqrt(simd::evens(simd::pair_sums(da * da), simd::pair_sums(db * db)));
       const v8 inv = 1.0 / len;
       const v8 H = len - simd::load(L + k);
       simd::store(h + k, H);
-      simd::store(ax + k, LinearSpring<v8>{simd::load(K + k)}.force(H));
+      simd::store(ax + k, laws_at<Law>(S, s0 + k).force(H));
       simd::store(dir + 2 * k, simd::low_pairs(inv) * da);
       simd::store(dir + 2 * k + 8, simd::high_pairs(inv) * db);
     }
@@ -267,14 +289,14 @@ template <Kinematics kKinematics>
     if constexpr (kKinematics == Kinematics::small) {
       const double H = R[2 * k] * dux + R[2 * k + 1] * duy;
       h[k] = H;
-      ax[k] = LinearSpring{K[k]}.force(H);
+      ax[k] = law_at<Law, false>(S, s0 + k).force(H);
     } else {
       const double dx = R[2 * k] + dux, dy = R[2 * k + 1] + duy;
       const double len = std::sqrt(dx * dx + dy * dy);
       const double inv = 1.0 / len;
       const double H = len - L[k];
       h[k] = H;
-      ax[k] = LinearSpring{K[k]}.force(H);
+      ax[k] = law_at<Law, false>(S, s0 + k).force(H);
       dir[2 * k] = inv * dx;
       dir[2 * k + 1] = inv * dy;
     }
@@ -294,64 +316,65 @@ double elongation(const IndexedSprings& S, std::size_t slot, Vec2 du) {
 }
 
 /// Breaks slot `slot` with elongation h and tension K h (as spring_forces.cpp does).
-template <Kinematics kKinematics>
+template <template <class> class Law, Kinematics kKinematics>
 [[gnu::noinline]] void record_break(const IndexedSprings& S, std::size_t slot, double h, double tension, const Vec2* u,
                                     IndexedRupture& R, std::vector<SpringBreak>& breaks) {
-  const double K = S.stiffness_normal[slot];
+  const Law<double> law = law_at<Law, true>(S, slot);
   double energy = 0.0;
   if (R.drift_velocity.empty()) {
-    energy = LinearSpring{K}.energy(h);
+    energy = law.energy(h);
   } else {
     const Vec2 du_before = end_difference_before_drift(u, R.drift_velocity, R.dt, S.node_i[slot], S.node_j[slot]);
-    energy = released_energy(K, elongation<kKinematics>(S, slot, du_before), h);
+    energy = law.released_energy(elongation<kKinematics>(S, slot, du_before), h);
   }
   R.broken_slot[slot] = 1;
   R.broken_spring[S.spring_of_slot[slot]] = 1;
   breaks.push_back({0.0, S.spring_of_slot[slot], tension, energy});
 }
 
-/// Rupture of slots [s0, s1) after measure: new breaks (tension K h reaching
-/// the capacity), then the broken springs' re-contact law: K h in
-/// compression, 0 in tension.
-template <Kinematics kKinematics>
+/// Rupture of slots [s0, s1) after measure: new breaks (the law's
+/// criterion: the paper's, tension K h reaching the capacity), then the
+/// broken springs' law (re-contact: K h in compression, 0 in tension).
+template <template <class> class Law, Kinematics kKinematics>
 [[gnu::always_inline]] inline void rupture_stage(const IndexedSprings& S, const Vec2* u, IndexedRupture& R,
                                                  std::vector<SpringBreak>& breaks, std::size_t s0, std::size_t s1,
                                                  const double* __restrict h, double* __restrict ax) {
-  const double* __restrict cap = S.capacity.data() + s0;
   const auto n = static_cast<std::ptrdiff_t>(s1 - s0);
   int breaking = 0, broken = 0;
   {
     const std::uint8_t* __restrict b = R.broken_slot.data() + s0;
     for (std::ptrdiff_t k = 0; k < n; ++k) {
-      breaking |= static_cast<int>(b[k] == 0) & static_cast<int>(TensileRupture{cap[k]}.breaks(ax[k]));
+      const auto slot = s0 + static_cast<std::size_t>(k);
+      breaking |= static_cast<int>(b[k] == 0) & static_cast<int>(law_at<Law, true>(S, slot).breaks(h[k]));
       broken |= b[k];
     }
   }
   if (breaking != 0) {
     // Rare: in slot order, so the records do not depend on the ISA.
     for (std::ptrdiff_t k = 0; k < n; ++k) {
-      if (R.broken_slot[s0 + static_cast<std::size_t>(k)] == 0 && TensileRupture{cap[k]}.breaks(ax[k]))
-        record_break<kKinematics>(S, s0 + static_cast<std::size_t>(k), h[k], ax[k], u, R, breaks);
+      const auto slot = s0 + static_cast<std::size_t>(k);
+      if (R.broken_slot[slot] == 0 && law_at<Law, true>(S, slot).breaks(h[k]))
+        record_break<Law, kKinematics>(S, slot, h[k], ax[k], u, R, breaks);
     }
   }
   if ((breaking | broken) != 0) {
     const std::uint8_t* __restrict b = R.broken_slot.data() + s0;
-    const double* __restrict K = S.stiffness_normal.data() + s0;
-    for (std::ptrdiff_t k = 0; k < n; ++k) ax[k] = RupturedSpring{K[k], static_cast<double>(b[k])}.force(h[k]);
+    for (std::ptrdiff_t k = 0; k < n; ++k)
+      ax[k] = law_at<Law, false>(S, s0 + static_cast<std::size_t>(k)).force(h[k], static_cast<double>(b[k]));
   }
 }
 
-/// Energy of slots [s0, s1): (1/2) K h^2, a broken spring's only in compression.
-template <bool kRupture>
+/// Energy of slots [s0, s1): the law's, a broken spring's across rupture.
+template <template <class> class Law, bool kRupture>
 [[gnu::always_inline]] inline double spring_energy(const IndexedSprings& S, const IndexedRupture* R, std::size_t s0,
                                                    std::size_t s1, const double* __restrict h) {
-  const double* __restrict K = S.stiffness_normal.data() + s0;
   double energy = 0.0;
   for (std::size_t k = 0; k < s1 - s0; ++k) {
+    const Law<double> law = law_at<Law, false>(S, s0 + k);
     if constexpr (kRupture) {
-      energy += RupturedSpring{K[k], static_cast<double>(R->broken_slot[s0 + k])}.energy(h[k]);
+      energy += law.energy(h[k], static_cast<double>(R->broken_slot[s0 + k]));
     } else {
-      energy += LinearSpring{K[k]}.energy(h[k]);
+      energy += law.energy(h[k]);
     }
   }
   return energy;
@@ -437,7 +460,7 @@ template <Kinematics kKinematics>
 }
 
 /// Measure, rupture and energy of slots [s0, s1) into scratch (h, ax, dir at s0).
-template <Kinematics kKinematics, bool kRupture, bool kEnergy>
+template <template <class> class Law, Kinematics kKinematics, bool kRupture, bool kEnergy>
 [[gnu::always_inline]] inline double measure_range(const PassArgs& a, std::vector<SpringBreak>* breaks, std::size_t s0,
                                                    std::size_t s1, double* h, double* ax, double* dir) {
   const IndexedSprings& S = *a.springs;
@@ -445,9 +468,9 @@ template <Kinematics kKinematics, bool kRupture, bool kEnergy>
   double energy = 0.0;
   for (std::size_t c0 = s0; c0 < s1; c0 += kChunk) {
     const std::size_t c1 = std::min(c0 + kChunk, s1), o = c0 - s0;
-    measure<kKinematics>(S, u, c0, c1, h + o, ax + o, dir + 2 * o);
-    if constexpr (kRupture) rupture_stage<kKinematics>(S, a.u, *a.rupture, *breaks, c0, c1, h + o, ax + o);
-    if constexpr (kEnergy) energy += spring_energy<kRupture>(S, a.rupture, c0, c1, h + o);
+    measure<Law, kKinematics>(S, u, c0, c1, h + o, ax + o, dir + 2 * o);
+    if constexpr (kRupture) rupture_stage<Law, kKinematics>(S, a.u, *a.rupture, *breaks, c0, c1, h + o, ax + o);
+    if constexpr (kEnergy) energy += spring_energy<Law, kRupture>(S, a.rupture, c0, c1, h + o);
   }
   return energy;
 }
@@ -460,7 +483,7 @@ inline void copy_slots(const IndexedScratch& from, std::size_t from0, IndexedScr
   if (directions) std::copy_n(from.dir.data() + 2 * from0, 2 * n, to.dir.data() + 2 * to0);
 }
 
-template <Kinematics kKinematics, bool kRupture, bool kEnergy>
+template <template <class> class Law, Kinematics kKinematics, bool kRupture, bool kEnergy>
 [[gnu::always_inline]] inline double inside_pass(const PassArgs& a) {
   const IndexedSprings& S = *a.springs;
   const std::size_t b = a.index;
@@ -468,7 +491,7 @@ template <Kinematics kKinematics, bool kRupture, bool kEnergy>
   IndexedScratch& L = *a.local;
   double *h = L.h.data(), *ax = L.axial.data(), *dir = L.dir.data();
   std::vector<SpringBreak>* breaks = kRupture ? a.rupture->breaks : nullptr;
-  double energy = measure_range<kKinematics, kRupture, kEnergy>(a, breaks, s0, s1, h, ax, dir);
+  double energy = measure_range<Law, kKinematics, kRupture, kEnergy>(a, breaks, s0, s1, h, ax, dir);
   if (!S.triangle_edges.empty()) {
     energy += coupling_stage<kRupture, kEnergy>(S, S.triangle_begin[b], S.triangle_crossing[b],
                                                 kRupture ? a.rupture->broken_slot.data() + s0 : nullptr, h, ax);
@@ -487,7 +510,7 @@ template <Kinematics kKinematics, bool kRupture, bool kEnergy>
   return energy;
 }
 
-template <Kinematics kKinematics, bool kRupture, bool kEnergy>
+template <template <class> class Law, Kinematics kKinematics, bool kRupture, bool kEnergy>
 [[gnu::always_inline]] inline double crossing_pass(const PassArgs& a) {
   const IndexedSprings& S = *a.springs;
   const std::size_t b = a.index;
@@ -498,7 +521,7 @@ template <Kinematics kKinematics, bool kRupture, bool kEnergy>
   std::vector<SpringBreak>* breaks = kRupture ? a.rupture->breaks : nullptr;
   const std::size_t c0 = S.crossing_begin[b] - r0, c1 = S.band_begin[b + 1] - r0;
   double energy =
-      measure_range<kKinematics, kRupture, kEnergy>(a, breaks, r0 + c0, r0 + c1, h + c0, ax + c0, dir + 2 * c0);
+      measure_range<Law, kKinematics, kRupture, kEnergy>(a, breaks, r0 + c0, r0 + c1, h + c0, ax + c0, dir + 2 * c0);
   if (!S.triangle_edges.empty()) {
     energy += coupling_stage<kRupture, kEnergy>(S, S.triangle_crossing[b], S.triangle_begin[b + 1],
                                                 kRupture ? a.rupture->broken_slot.data() + r0 : nullptr, h, ax);
@@ -508,36 +531,46 @@ template <Kinematics kKinematics, bool kRupture, bool kEnergy>
   return energy;
 }
 
-// One entry point per variant, each compiled in the vector versions.
-#define LATDEM_INDEXED_PASS(NAME, PASS, KIN, RUPTURE, ENERGY) \
-  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) {     \
-    return PASS<KIN, RUPTURE, ENERGY>(a);                     \
-  }
-LATDEM_INDEXED_PASS(inside_small, inside_pass, Kinematics::small, false, false)
-LATDEM_INDEXED_PASS(inside_small_energy, inside_pass, Kinematics::small, false, true)
-LATDEM_INDEXED_PASS(inside_small_rupture, inside_pass, Kinematics::small, true, false)
-LATDEM_INDEXED_PASS(inside_small_rupture_energy, inside_pass, Kinematics::small, true, true)
-LATDEM_INDEXED_PASS(inside_finite, inside_pass, Kinematics::finite, false, false)
-LATDEM_INDEXED_PASS(inside_finite_energy, inside_pass, Kinematics::finite, false, true)
-LATDEM_INDEXED_PASS(inside_finite_rupture, inside_pass, Kinematics::finite, true, false)
-LATDEM_INDEXED_PASS(inside_finite_rupture_energy, inside_pass, Kinematics::finite, true, true)
-LATDEM_INDEXED_PASS(crossing_small, crossing_pass, Kinematics::small, false, false)
-LATDEM_INDEXED_PASS(crossing_small_energy, crossing_pass, Kinematics::small, false, true)
-LATDEM_INDEXED_PASS(crossing_small_rupture, crossing_pass, Kinematics::small, true, false)
-LATDEM_INDEXED_PASS(crossing_small_rupture_energy, crossing_pass, Kinematics::small, true, true)
-LATDEM_INDEXED_PASS(crossing_finite, crossing_pass, Kinematics::finite, false, false)
-LATDEM_INDEXED_PASS(crossing_finite_energy, crossing_pass, Kinematics::finite, false, true)
-LATDEM_INDEXED_PASS(crossing_finite_rupture, crossing_pass, Kinematics::finite, true, false)
-LATDEM_INDEXED_PASS(crossing_finite_rupture_energy, crossing_pass, Kinematics::finite, true, true)
-#undef LATDEM_INDEXED_PASS
-
+// One entry point per law and variant, each compiled in the vector versions,
+// and their table, indexed by [law][crossing][finite][rupture][energy]
+// (CentralLaw's order is LATDEM_CENTRAL_LAWS').
 using Pass = double (*)(const PassArgs&);
-/// Indexed by [crossing][finite][rupture][energy].
-constexpr Pass kPasses[2][2][2][2] = {
-    {{{inside_small, inside_small_energy}, {inside_small_rupture, inside_small_rupture_energy}},
-     {{inside_finite, inside_finite_energy}, {inside_finite_rupture, inside_finite_rupture_energy}}},
-    {{{crossing_small, crossing_small_energy}, {crossing_small_rupture, crossing_small_rupture_energy}},
-     {{crossing_finite, crossing_finite_energy}, {crossing_finite_rupture, crossing_finite_rupture_energy}}}};
+using PassTable = Pass[2][2][2][2];
+#define LATDEM_INDEXED_PASS(NAME, PASS, LAW, KIN, RUPTURE, ENERGY) \
+  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) {          \
+    return PASS<LAW, KIN, RUPTURE, ENERGY>(a);                     \
+  }
+#define LATDEM_INDEXED_PASSES(LAW, NAME)                                                                         \
+  LATDEM_INDEXED_PASS(NAME##_inside_small, inside_pass, LAW, Kinematics::small, false, false)                    \
+  LATDEM_INDEXED_PASS(NAME##_inside_small_energy, inside_pass, LAW, Kinematics::small, false, true)              \
+  LATDEM_INDEXED_PASS(NAME##_inside_small_rupture, inside_pass, LAW, Kinematics::small, true, false)             \
+  LATDEM_INDEXED_PASS(NAME##_inside_small_rupture_energy, inside_pass, LAW, Kinematics::small, true, true)       \
+  LATDEM_INDEXED_PASS(NAME##_inside_finite, inside_pass, LAW, Kinematics::finite, false, false)                  \
+  LATDEM_INDEXED_PASS(NAME##_inside_finite_energy, inside_pass, LAW, Kinematics::finite, false, true)            \
+  LATDEM_INDEXED_PASS(NAME##_inside_finite_rupture, inside_pass, LAW, Kinematics::finite, true, false)           \
+  LATDEM_INDEXED_PASS(NAME##_inside_finite_rupture_energy, inside_pass, LAW, Kinematics::finite, true, true)     \
+  LATDEM_INDEXED_PASS(NAME##_crossing_small, crossing_pass, LAW, Kinematics::small, false, false)                \
+  LATDEM_INDEXED_PASS(NAME##_crossing_small_energy, crossing_pass, LAW, Kinematics::small, false, true)          \
+  LATDEM_INDEXED_PASS(NAME##_crossing_small_rupture, crossing_pass, LAW, Kinematics::small, true, false)         \
+  LATDEM_INDEXED_PASS(NAME##_crossing_small_rupture_energy, crossing_pass, LAW, Kinematics::small, true, true)   \
+  LATDEM_INDEXED_PASS(NAME##_crossing_finite, crossing_pass, LAW, Kinematics::finite, false, false)              \
+  LATDEM_INDEXED_PASS(NAME##_crossing_finite_energy, crossing_pass, LAW, Kinematics::finite, false, true)        \
+  LATDEM_INDEXED_PASS(NAME##_crossing_finite_rupture, crossing_pass, LAW, Kinematics::finite, true, false)       \
+  LATDEM_INDEXED_PASS(NAME##_crossing_finite_rupture_energy, crossing_pass, LAW, Kinematics::finite, true, true) \
+  constexpr PassTable NAME##_passes = {{{{NAME##_inside_small, NAME##_inside_small_energy},                      \
+                                         {NAME##_inside_small_rupture, NAME##_inside_small_rupture_energy}},     \
+                                        {{NAME##_inside_finite, NAME##_inside_finite_energy},                    \
+                                         {NAME##_inside_finite_rupture, NAME##_inside_finite_rupture_energy}}},  \
+                                       {{{NAME##_crossing_small, NAME##_crossing_small_energy},                  \
+                                         {NAME##_crossing_small_rupture, NAME##_crossing_small_rupture_energy}}, \
+                                        {{NAME##_crossing_finite, NAME##_crossing_finite_energy},                \
+                                         {NAME##_crossing_finite_rupture, NAME##_crossing_finite_rupture_energy}}}};
+LATDEM_CENTRAL_LAWS(LATDEM_INDEXED_PASSES)
+#define LATDEM_INDEXED_PASS_TABLE(LAW, NAME) &NAME##_passes,
+constexpr const PassTable* kPasses[] = {LATDEM_CENTRAL_LAWS(LATDEM_INDEXED_PASS_TABLE)};
+#undef LATDEM_INDEXED_PASS_TABLE
+#undef LATDEM_INDEXED_PASSES
+#undef LATDEM_INDEXED_PASS
 
 double dispatch(bool crossing, const IndexedSprings& S, std::span<const Vec2> u, std::span<Vec2> f,
                 IndexedRupture* rupture, std::size_t index, IndexedScratch* local, IndexedScratch& regions,
@@ -553,8 +586,9 @@ double dispatch(bool crossing, const IndexedSprings& S, std::span<const Vec2> u,
   if (rupture != nullptr && (rupture->broken_slot.size() != S.slots() || S.capacity.size() != S.slots()))
     throw std::invalid_argument("rupture state does not fit the indexed springs");
   const PassArgs a{&S, u.data(), f.data(), rupture, index, local, &regions};
-  return kPasses[crossing ? 1 : 0][S.kinematics == Kinematics::finite ? 1 : 0][rupture != nullptr ? 1 : 0]
-                [want_energy ? 1 : 0](a);
+  const PassTable& passes = *kPasses[static_cast<int>(S.central_law)];
+  return passes[crossing ? 1 : 0][S.kinematics == Kinematics::finite ? 1 : 0][rupture != nullptr ? 1 : 0]
+               [want_energy ? 1 : 0](a);
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "latdem/fracture/linear_softening.hpp"
-#include "latdem/springs/spring_laws.hpp"
+#include "latdem/springs/central_laws.hpp"
 
 namespace latdem {
 namespace {
@@ -41,18 +41,24 @@ struct SpringEvaluation {
   double energy;
 };
 
-/// The spring's law in its state (spring_laws.hpp, tensile_rupture.hpp):
-/// intact, a linear normal (and shear) spring; broken, contact in
-/// compression only.
-template <bool kShear>
-inline SpringEvaluation evaluate(const SpringArrays& s, std::size_t e, const SpringDeformation& d, bool broken) {
+/// Spring e's central law (central_laws.hpp), with its rupture's
+/// parameters where kRupture.
+template <class Law, bool kRupture>
+inline Law law_of(const LawFieldView& laws, std::size_t e) {
+  return Law::template load<kRupture>(laws, [e](std::span<const double> field) { return field[e]; });
+}
+
+/// The spring's laws in its state: the central law across rupture, and
+/// the shear spring's (tensile_rupture.hpp), nothing once broken.
+template <class Law, bool kShear>
+inline SpringEvaluation evaluate(const LawFieldView& laws, std::size_t e, const SpringDeformation& d, bool broken) {
   const double b = broken ? 1.0 : 0.0;
-  const RupturedSpring normal{s.stiffness_normal[e], b};
+  const Law normal = law_of<Law, false>(laws, e);
   if constexpr (kShear) {
-    const RupturedShear shear{s.stiffness_shear[e], b};
-    return {normal.force(d.h) * d.normal + shear.force(d.g) * d.tangent, normal.energy(d.h) + shear.energy(d.g)};
+    const RupturedShear shear{laws.stiffness_shear[e], b};
+    return {normal.force(d.h, b) * d.normal + shear.force(d.g) * d.tangent, normal.energy(d.h, b) + shear.energy(d.g)};
   } else {
-    return {normal.force(d.h) * d.normal, normal.energy(d.h)};
+    return {normal.force(d.h, b) * d.normal, normal.energy(d.h, b)};
   }
 }
 
@@ -67,12 +73,12 @@ SpringDeformation deformation_before(const SpringArrays& s, std::size_t e, const
 }
 
 /// Energy spring e takes with it as it breaks (see released_energy).
-template <Kinematics kKinematics, bool kShear>
-double released(const SpringArrays& s, std::size_t e, const SpringDeformation& now, std::span<const Vec2> u,
-                const RuptureState& r) {
-  if (r.drift_velocity.empty()) return evaluate<kShear>(s, e, now, false).energy;
+template <class Law, Kinematics kKinematics, bool kShear>
+double released(const SpringArrays& s, const LawFieldView& laws, std::size_t e, const SpringDeformation& now,
+                std::span<const Vec2> u, const RuptureState& r) {
+  if (r.drift_velocity.empty()) return evaluate<Law, kShear>(laws, e, now, false).energy;
   const SpringDeformation before = deformation_before<kKinematics, kShear>(s, e, now, u, r);
-  double energy = released_energy(s.stiffness_normal[e], before.h, now.h);
+  double energy = law_of<Law, false>(laws, e).released_energy(before.h, now.h);
   if constexpr (kShear) energy += released_energy(s.stiffness_shear[e], before.g, now.g);
   return energy;
 }
@@ -103,9 +109,9 @@ SpringEvaluation soften(const SpringArrays& s, std::size_t e, const SpringDeform
   return {softened_force(K, damage, d.h) * d.normal, softened_energy(K, damage, d.h)};
 }
 
-template <Kinematics kKinematics, bool kShear, bool kEnergy, bool kRupture, bool kSoftening, BandPart kPart>
-double force_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2> f, RuptureState* rupture,
-                  std::size_t begin, std::size_t end, NodeId node_limit) {
+template <class Law, Kinematics kKinematics, bool kShear, bool kEnergy, bool kRupture, bool kSoftening, BandPart kPart>
+double force_pass(const SpringArrays& s, const LawFieldView& laws, std::span<const Vec2> u, std::span<Vec2> f,
+                  RuptureState* rupture, std::size_t begin, std::size_t end, NodeId node_limit) {
   double energy = 0.0;
   const NodeId* node_i = s.node_i.data();
   const NodeId* node_j = s.node_j.data();
@@ -132,16 +138,18 @@ double force_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2
       broken = true;
     } else if constexpr (kRupture) {
       broken = rupture->broken[e] != 0;
-      const double tension = LinearSpring{s.stiffness_normal[e]}.force(d.h);
-      if (!broken && TensileRupture{rupture->capacity[e]}.breaks(tension)) {
-        // Decided on the positions of this step, before the force is applied.
-        rupture->broken[e] = 1;
-        rupture->breaks->push_back(
-            {0.0, static_cast<std::uint32_t>(e), tension, released<kKinematics, kShear>(s, e, d, u, *rupture)});
-        broken = true;
+      if (!broken) {
+        const Law law = law_of<Law, true>(laws, e);
+        if (law.breaks(d.h)) {
+          // Decided on the positions of this step, before the force is applied.
+          rupture->broken[e] = 1;
+          rupture->breaks->push_back({0.0, static_cast<std::uint32_t>(e), law.force(d.h),
+                                      released<Law, kKinematics, kShear>(s, laws, e, d, u, *rupture)});
+          broken = true;
+        }
       }
     }
-    const SpringEvaluation r = evaluate<kShear>(s, e, d, broken);
+    const SpringEvaluation r = evaluate<Law, kShear>(laws, e, d, broken);
     f[i] += r.force_on_i;
     f[j] -= r.force_on_i;
     if constexpr (kEnergy) energy += r.energy;
@@ -149,50 +157,62 @@ double force_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2
   return energy;
 }
 
-template <bool kEnergy, bool kRupture, BandPart kPart>
-double dispatch_kinematics(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f,
-                           RuptureState* rupture, std::size_t begin, std::size_t end, NodeId limit) {
+/// The pass's arguments beside its template parameters.
+struct PassArgs {
+  const SpringArrays& s;
+  LawFieldView laws;  ///< the springs', with the rupture state's capacities
+  std::span<const Vec2> u;
+  std::span<Vec2> f;
+  RuptureState* rupture;
+  std::size_t begin, end;
+  NodeId limit;
+};
+
+template <class Law, Kinematics kKinematics, bool kShear, bool kEnergy, bool kRupture, bool kSoftening, BandPart kPart>
+double run_pass(const PassArgs& a) {
+  return force_pass<Law, kKinematics, kShear, kEnergy, kRupture, kSoftening, kPart>(a.s, a.laws, a.u, a.f, a.rupture,
+                                                                                    a.begin, a.end, a.limit);
+}
+
+template <class Law, bool kEnergy, bool kRupture, BandPart kPart>
+double dispatch_kinematics(const PassArgs& a, Kinematics kin) {
   if constexpr (kRupture) {
     // build_lattice_model and the case refuse softening with shear springs.
-    if (!rupture->peak_elongation.empty()) {
-      return kin == Kinematics::small
-                 ? force_pass<Kinematics::small, false, kEnergy, true, true, kPart>(s, u, f, rupture, begin, end, limit)
-                 : force_pass<Kinematics::finite, false, kEnergy, true, true, kPart>(s, u, f, rupture, begin, end,
-                                                                                     limit);
+    if (!a.rupture->peak_elongation.empty()) {
+      return kin == Kinematics::small ? run_pass<Law, Kinematics::small, false, kEnergy, true, true, kPart>(a)
+                                      : run_pass<Law, Kinematics::finite, false, kEnergy, true, true, kPart>(a);
     }
   }
   if (kin == Kinematics::small) {
-    return s.has_shear() ? force_pass<Kinematics::small, true, kEnergy, kRupture, false, kPart>(s, u, f, rupture, begin,
-                                                                                                end, limit)
-                         : force_pass<Kinematics::small, false, kEnergy, kRupture, false, kPart>(s, u, f, rupture,
-                                                                                                 begin, end, limit);
+    return a.s.has_shear() ? run_pass<Law, Kinematics::small, true, kEnergy, kRupture, false, kPart>(a)
+                           : run_pass<Law, Kinematics::small, false, kEnergy, kRupture, false, kPart>(a);
   }
   // build_lattice_model refuses shear springs with finite kinematics.
-  return force_pass<Kinematics::finite, false, kEnergy, kRupture, false, kPart>(s, u, f, rupture, begin, end, limit);
+  return run_pass<Law, Kinematics::finite, false, kEnergy, kRupture, false, kPart>(a);
 }
 
-template <bool kEnergy, bool kRupture>
-double dispatch_part(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f,
-                     RuptureState* rupture, std::size_t begin, std::size_t end, NodeId limit, BandPart part) {
+template <class Law, bool kEnergy, bool kRupture>
+double dispatch_part(const PassArgs& a, Kinematics kin, BandPart part) {
   switch (part) {
     case BandPart::all:
-      return dispatch_kinematics<kEnergy, kRupture, BandPart::all>(s, kin, u, f, rupture, begin, end, limit);
+      return dispatch_kinematics<Law, kEnergy, kRupture, BandPart::all>(a, kin);
     case BandPart::inside:
-      return dispatch_kinematics<kEnergy, kRupture, BandPart::inside>(s, kin, u, f, rupture, begin, end, limit);
+      return dispatch_kinematics<Law, kEnergy, kRupture, BandPart::inside>(a, kin);
     case BandPart::crossing:
-      return dispatch_kinematics<kEnergy, kRupture, BandPart::crossing>(s, kin, u, f, rupture, begin, end, limit);
+      return dispatch_kinematics<Law, kEnergy, kRupture, BandPart::crossing>(a, kin);
   }
   return 0.0;
 }
 
 double dispatch(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f,
                 RuptureState* rupture, std::size_t begin, std::size_t end, NodeId limit, BandPart part, bool energy) {
-  if (rupture != nullptr) {
-    return energy ? dispatch_part<true, true>(s, kin, u, f, rupture, begin, end, limit, part)
-                  : dispatch_part<false, true>(s, kin, u, f, rupture, begin, end, limit, part);
-  }
-  return energy ? dispatch_part<true, false>(s, kin, u, f, nullptr, begin, end, limit, part)
-                : dispatch_part<false, false>(s, kin, u, f, nullptr, begin, end, limit, part);
+  PassArgs a{s, view_of(s), u, f, rupture, begin, end, limit};
+  if (rupture != nullptr) a.laws.capacity = rupture->capacity;
+  return with_central_law<double>(s.central_law, [&]<class Law>(std::type_identity<Law>) {
+    if (rupture != nullptr)
+      return energy ? dispatch_part<Law, true, true>(a, kin, part) : dispatch_part<Law, false, true>(a, kin, part);
+    return energy ? dispatch_part<Law, true, false>(a, kin, part) : dispatch_part<Law, false, false>(a, kin, part);
+  });
 }
 
 }  // namespace
@@ -240,11 +260,14 @@ namespace {
 SpringEvaluation evaluate_one(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::size_t e,
                               bool broken) {
   const Vec2 du = u[s.node_j[e]] - u[s.node_i[e]];
-  if (kin == Kinematics::small) {
-    return s.has_shear() ? evaluate<true>(s, e, deformation<Kinematics::small, true>(s, e, du), broken)
-                         : evaluate<false>(s, e, deformation<Kinematics::small, false>(s, e, du), broken);
-  }
-  return evaluate<false>(s, e, deformation<Kinematics::finite, false>(s, e, du), broken);
+  const LawFieldView laws = view_of(s);
+  return with_central_law<double>(s.central_law, [&]<class Law>(std::type_identity<Law>) {
+    if (kin == Kinematics::small) {
+      return s.has_shear() ? evaluate<Law, true>(laws, e, deformation<Kinematics::small, true>(s, e, du), broken)
+                           : evaluate<Law, false>(laws, e, deformation<Kinematics::small, false>(s, e, du), broken);
+    }
+    return evaluate<Law, false>(laws, e, deformation<Kinematics::finite, false>(s, e, du), broken);
+  });
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 #include "latdem/core/simd.hpp"
 #include "latdem/core/vector_versions.hpp"
 #include "latdem/dem/lattice_model.hpp"
-#include "latdem/springs/spring_laws.hpp"
+#include "latdem/springs/central_laws.hpp"
 
 // Each pass below exists in vector versions (vector_versions.hpp); this file
 // is built with -fno-math-errno too, so that sqrt vectorises. Every version
@@ -121,20 +121,39 @@ inline Vec2 central_force(double normal_force, const CentralDeformation& d) {
   return {normal_force * d.direction.x, normal_force * d.direction.y};
 }
 
+/// The central law of one slot (central_laws.hpp), with its rupture's
+/// parameters where kRupture.
+template <template <class> class Law, bool kRupture>
+inline Law<double> law_at(const SpringRuns& R, std::size_t slot) {
+  return Law<double>::template load<kRupture>(R, [slot](const std::vector<double>& field) { return field[slot]; });
+}
+
+/// The central laws of eight slots from `slot` on, as two vectors of four
+/// springs (each value in both lanes of its spring's x and y).
+template <template <class> class Law, bool kRupture>
+[[gnu::always_inline]] inline void laws_at(const SpringRuns& R, std::size_t slot, Law<simd::v8>& a, Law<simd::v8>& b) {
+  a = Law<simd::v8>::template load<kRupture>(
+      R, [slot](const std::vector<double>& field)
+             __attribute__((always_inline)) { return simd::pairs(simd::load4(field.data() + slot)); });
+  b = Law<simd::v8>::template load<kRupture>(
+      R, [slot](const std::vector<double>& field)
+             __attribute__((always_inline)) { return simd::pairs(simd::load4(field.data() + slot + 4)); });
+}
+
 /// Records the break of slot `slot` (spring i = first_i + k of `run`).
-template <Kinematics kKinematics, bool kShear>
+template <template <class> class Law, Kinematics kKinematics, bool kShear>
 void record_break(const SpringRuns& R, std::size_t run_index, const SpringRun& run, std::ptrdiff_t k, double h,
                   double g, const Vec2* u, RunRuptureState& rupture) {
   const std::size_t slot = run.first_slot + static_cast<std::size_t>(k);
-  const double K = R.stiffness_normal[slot];
+  const Law<double> law = law_at<Law, true>(R, slot);
   const NodeId i = run.first_i + static_cast<NodeId>(k), j = i + run.offset;
   double energy = 0.0;
   if (rupture.drift_velocity.empty()) {
-    energy = LinearSpring{K}.energy(h);
+    energy = law.energy(h);
     if constexpr (kShear) energy += LinearSpring{R.stiffness_shear[slot]}.energy(g);
   } else {
     const Vec2 du_before = end_difference_before_drift(u, rupture.drift_velocity, rupture.dt, i, j);
-    energy = released_energy(K, central_deformation<kKinematics>(run, du_before.x, du_before.y).h, h);
+    energy = law.released_energy(central_deformation<kKinematics>(run, du_before.x, du_before.y).h, h);
     if constexpr (kShear) {
       energy += released_energy(R.stiffness_shear[slot], dot(perpendicular(run.rest_direction), du_before), g);
     }
@@ -142,32 +161,33 @@ void record_break(const SpringRuns& R, std::size_t run_index, const SpringRun& r
   rupture.broken_slot[slot] = 1.0;
   if (!rupture.run_has_broken.empty()) rupture.run_has_broken[run_index] = 1;
   rupture.broken_spring[R.spring_of_slot[slot]] = 1;
-  rupture.breaks->push_back({0.0, R.spring_of_slot[slot], K * h, energy});
+  rupture.breaks->push_back({0.0, R.spring_of_slot[slot], law.force(h), energy});
 }
 
 /// One spring of central_pass outside its blocks of eight: the same operations.
-template <Kinematics kKinematics>
-inline Vec2 scalar_force(const SpringRun& run, double K, double dux, double duy, double& energy, bool want_energy) {
+template <template <class> class Law, Kinematics kKinematics>
+inline Vec2 scalar_force(const SpringRuns& R, const SpringRun& run, std::ptrdiff_t s, double dux, double duy,
+                         double& energy, bool want_energy) {
   const CentralDeformation d = central_deformation<kKinematics>(run, dux, duy);
-  const LinearSpring law{K};
+  const Law<double> law = law_at<Law, false>(R, run.first_slot + static_cast<std::size_t>(s));
   if (want_energy) energy += law.energy(d.h);
   return central_force(law.force(d.h), d);
 }
 
 /// scalar_force for a spring that can break (slot `first_slot + s` of run).
-template <Kinematics kKinematics>
+template <template <class> class Law, Kinematics kKinematics>
 inline Vec2 scalar_force_with_rupture(const SpringRuns& R, std::size_t run_index, const SpringRun& run,
                                       std::ptrdiff_t s, double dux, double duy, const PassArgs& a, double& energy,
                                       bool want_energy) {
   const std::size_t slot = run.first_slot + static_cast<std::size_t>(s);
-  const double K = R.stiffness_normal[slot];
+  const Law<double> law = law_at<Law, true>(R, slot);
   const CentralDeformation d = central_deformation<kKinematics>(run, dux, duy);
-  if (a.rupture->broken_slot[slot] == 0.0 && TensileRupture{R.capacity[slot]}.breaks(K * d.h)) {
-    record_break<kKinematics, false>(R, run_index, run, s, d.h, 0.0, a.u, *a.rupture);
+  if (a.rupture->broken_slot[slot] == 0.0 && law.breaks(d.h)) {
+    record_break<Law, kKinematics, false>(R, run_index, run, s, d.h, 0.0, a.u, *a.rupture);
   }
-  const RupturedSpring law{K, a.rupture->broken_slot[slot]};
-  if (want_energy) energy += law.energy(d.h);
-  return central_force(law.force(d.h), d);
+  const double broken = a.rupture->broken_slot[slot];
+  if (want_energy) energy += law.energy(d.h, broken);
+  return central_force(law.force(d.h, broken), d);
 }
 
 /// The pass of central springs (no shear), eight
@@ -176,7 +196,7 @@ inline Vec2 scalar_force_with_rupture(const SpringRuns& R, std::size_t run_index
 /// (or d . d), one to give K to both components; finite kinematics gathers
 /// the eight |d|^2 into one vector for the square root and the division.
 /// Each spring's force takes the same operations as in compute_spring_forces.
-template <Kinematics kKinematics, bool kEnergy, bool kRupture>
+template <template <class> class Law, Kinematics kKinematics, bool kEnergy, bool kRupture>
 [[gnu::always_inline]] inline double central_pass(const PassArgs& a) {
   using simd::v8;
   const SpringRuns& R = *a.runs;
@@ -191,7 +211,6 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
     const Vec2 d0 = L * n0;
     const v8 N = simd::splat2(n0.x, n0.y), D0 = simd::splat2(d0.x, d0.y), Lv = simd::splat(L);
     const std::ptrdiff_t count = run.count, off = 2 * static_cast<std::ptrdiff_t>(run.offset);
-    const double* K = R.stiffness_normal.data() + run.first_slot;
     const double* ui = u + 2 * static_cast<std::ptrdiff_t>(run.first_i);
     double* fi = f + 2 * static_cast<std::ptrdiff_t>(run.first_i);
     // Forces on the i ends of springs s .. s + 7, as two vectors of four.
@@ -201,14 +220,14 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
     const auto forces = [&](std::ptrdiff_t s, v8 & Fa, v8 & Fb) __attribute__((always_inline)) {
       const v8 du_a = simd::load(ui + 2 * s + off) - simd::load(ui + 2 * s);
       const v8 du_b = simd::load(ui + 2 * s + 8 + off) - simd::load(ui + 2 * s + 8);
-      const v8 ka = simd::pairs(simd::load4(K + s)), kb = simd::pairs(simd::load4(K + s + 4));
+      Law<v8> law_a, law_b;  // springs s .. s + 3 and s + 4 .. s + 7
+      laws_at<Law, kRupture>(R, run.first_slot + static_cast<std::size_t>(s), law_a, law_b);
       v8 ha, hb, Ea, Eb;  // elongations; unit directions (finite kinematics)
-      const LinearSpring<v8> intact_a{ka}, intact_b{kb};
       if constexpr (kKinematics == Kinematics::small) {
         ha = simd::pair_sums(N * du_a);
         hb = simd::pair_sums(N * du_b);
-        Fa = intact_a.force(ha) * N;
-        Fb = intact_b.force(hb) * N;
+        Fa = law_a.force(ha) * N;
+        Fb = law_b.force(hb) * N;
       } else {
         const v8 da = D0 + du_a, db = D0 + du_b;
         const v8 len = simd::sqrt(simd::evens(simd::pair_sums(da * da), simd::pair_sums(db * db)));
@@ -217,8 +236,8 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
         hb = simd::high_pairs(len) - Lv;
         Ea = simd::low_pairs(inv) * da;
         Eb = simd::high_pairs(inv) * db;
-        Fa = intact_a.force(ha) * Ea;
-        Fb = intact_b.force(hb) * Eb;
+        Fa = law_a.force(ha) * Ea;
+        Fb = law_b.force(hb) * Eb;
       }
       if constexpr (kRupture) {
         // Breaks are rare: the vector loop marks the springs that may break
@@ -227,23 +246,18 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
         // those before it makes the vector versions, for the baseline ISA,
         // one lane at a time; sign bits and exact arithmetic do the same.
         const std::size_t slot = run.first_slot + static_cast<std::size_t>(s);
-        const double* cap = R.capacity.data() + slot;
-        const v8 capacity = simd::load(cap);
-        const TensileRupture<v8> rupture_a{simd::low_pairs(capacity)}, rupture_b{simd::high_pairs(capacity)};
         if (!run_has_broken) {
           // All eight intact.
-          breaking |= rupture_a.breaks(intact_a.force(ha)) | rupture_b.breaks(intact_b.force(hb));
-          if constexpr (kEnergy) energy8 += intact_a.energy(ha) + intact_b.energy(hb);
+          breaking |= law_a.breaks(ha) | law_b.breaks(hb);
+          if constexpr (kEnergy) energy8 += law_a.energy(ha) + law_b.energy(hb);
           return;
         }
         const v8 broken = simd::load(a.rupture->broken_slot.data() + slot);
         const v8 broken_a = simd::low_pairs(broken), broken_b = simd::high_pairs(broken);
         // An intact spring (0.0 in `broken`) breaks.
-        breaking |= (rupture_a.breaks(intact_a.force(ha)) & simd::zero_lanes(broken_a)) |
-                    (rupture_b.breaks(intact_b.force(hb)) & simd::zero_lanes(broken_b));
-        // A broken one (1.0) pushes back in compression only: re-contact.
-        const RupturedSpring<v8> law_a{ka, broken_a}, law_b{kb, broken_b};
-        const v8 force_a = law_a.force(ha), force_b = law_b.force(hb);
+        breaking |= (law_a.breaks(ha) & simd::zero_lanes(broken_a)) | (law_b.breaks(hb) & simd::zero_lanes(broken_b));
+        // A broken one (1.0) follows the law once broken (re-contact).
+        const v8 force_a = law_a.force(ha, broken_a), force_b = law_b.force(hb, broken_b);
         if constexpr (kKinematics == Kinematics::small) {
           Fa = force_a * N;
           Fb = force_b * N;
@@ -251,9 +265,9 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
           Fa = force_a * Ea;
           Fb = force_b * Eb;
         }
-        if constexpr (kEnergy) energy8 += law_a.energy(ha) + law_b.energy(hb);
+        if constexpr (kEnergy) energy8 += law_a.energy(ha, broken_a) + law_b.energy(hb, broken_b);
       } else if constexpr (kEnergy) {
-        energy8 += intact_a.energy(ha) + intact_b.energy(hb);
+        energy8 += law_a.energy(ha) + law_b.energy(hb);
       }
     };
     // After the vector loop over springs [0, end): break the springs whose
@@ -263,17 +277,16 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
     const auto settle_breaks = [&](std::ptrdiff_t end) {
       if constexpr (kRupture) {
         if (!simd::any(breaking)) return;
-        const double* cap = R.capacity.data() + run.first_slot;
         for (std::ptrdiff_t k = 0; k < end; ++k) {
           const std::size_t slot = run.first_slot + static_cast<std::size_t>(k);
           if (a.rupture->broken_slot[slot] != 0.0) continue;
           const CentralDeformation d =
               central_deformation<kKinematics>(run, ui[2 * k + off] - ui[2 * k], ui[2 * k + off + 1] - ui[2 * k + 1]);
           const double h = d.h;
-          const LinearSpring intact{K[k]};
-          if (!TensileRupture{cap[k]}.breaks(intact.force(h))) continue;
+          const Law<double> intact = law_at<Law, true>(R, slot);
+          if (!intact.breaks(h)) continue;
           const Vec2 F = central_force(intact.force(h), d);
-          record_break<kKinematics, false>(R, r, run, k, h, 0.0, a.u, *a.rupture);
+          record_break<Law, kKinematics, false>(R, r, run, k, h, 0.0, a.u, *a.rupture);
           if (a.add_i) {
             fi[2 * k] -= F.x;
             fi[2 * k + 1] -= F.y;
@@ -288,11 +301,11 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
     };
     const auto scalar = [&](std::ptrdiff_t s) __attribute__((always_inline)) {
       if constexpr (kRupture) {
-        return scalar_force_with_rupture<kKinematics>(R, r, run, s, ui[2 * s + off] - ui[2 * s],
-                                                      ui[2 * s + off + 1] - ui[2 * s + 1], a, energy, kEnergy);
+        return scalar_force_with_rupture<Law, kKinematics>(R, r, run, s, ui[2 * s + off] - ui[2 * s],
+                                                           ui[2 * s + off + 1] - ui[2 * s + 1], a, energy, kEnergy);
       } else {
-        return scalar_force<kKinematics>(run, K[s], ui[2 * s + off] - ui[2 * s], ui[2 * s + off + 1] - ui[2 * s + 1],
-                                         energy, kEnergy);
+        return scalar_force<Law, kKinematics>(R, run, s, ui[2 * s + off] - ui[2 * s],
+                                              ui[2 * s + off + 1] - ui[2 * s + 1], energy, kEnergy);
       }
     };
     std::ptrdiff_t s = 0;
@@ -357,7 +370,7 @@ template <Kinematics kKinematics, bool kEnergy, bool kRupture>
 /// at a time: the deformation, the rupture test, the forces, each a loop the
 /// compiler vectorises, through buffers in L1. Slower than central_pass (the
 /// auto-vectoriser splits x and y), and the least used model.
-template <bool kRupture, bool kEnergy>
+template <template <class> class Law, bool kRupture, bool kEnergy>
 [[gnu::always_inline]] inline double shear_run_pass(const PassArgs& a) {
   const SpringRuns& R = *a.runs;
   double energy = 0.0;
@@ -371,7 +384,6 @@ template <bool kRupture, bool kEnergy>
       const std::size_t slot0 = run.first_slot + static_cast<std::size_t>(c0);
       const Vec2* __restrict ui = a.u + run.first_i + c0;
       const Vec2* __restrict uj = ui + run.offset;
-      const double* __restrict K = R.stiffness_normal.data() + slot0;
       const double* __restrict Ks = R.stiffness_shear.data() + slot0;
       // 1. Deformation: elongation h and slip g.
       for (std::ptrdiff_t s = 0; s < n; ++s) {
@@ -383,15 +395,14 @@ template <bool kRupture, bool kEnergy>
       // a vectorised test first and the bookkeeping only when one breaks.
       const double* broken = nullptr;
       if constexpr (kRupture) {
-        const double* __restrict cap = R.capacity.data() + slot0;
         const double* __restrict b = a.rupture->broken_slot.data() + slot0;
         int any = 0;
         for (std::ptrdiff_t s = 0; s < n; ++s)
-          any |= static_cast<int>(b[s] == 0) & static_cast<int>(TensileRupture{cap[s]}.breaks(K[s] * H[s]));
+          any |= static_cast<int>(b[s] == 0) & static_cast<int>(law_at<Law, true>(R, slot0 + s).breaks(H[s]));
         if (any != 0) {
           for (std::ptrdiff_t s = 0; s < n; ++s) {
-            if (b[s] == 0 && TensileRupture{cap[s]}.breaks(K[s] * H[s])) {
-              record_break<Kinematics::small, true>(R, r, run, c0 + s, H[s], G[s], a.u, *a.rupture);
+            if (b[s] == 0 && law_at<Law, true>(R, slot0 + s).breaks(H[s])) {
+              record_break<Law, Kinematics::small, true>(R, r, run, c0 + s, H[s], G[s], a.u, *a.rupture);
             }
           }
         }
@@ -403,12 +414,13 @@ template <bool kRupture, bool kEnergy>
       // dependence from each spring to the next.
       Vec2* __restrict fi = a.f + run.first_i + c0;
       for (std::ptrdiff_t s = 0; s < n; ++s) {
+        const Law<double> law = law_at<Law, false>(R, slot0 + s);
         double normal_force, shear_force;
         if constexpr (kRupture) {
-          normal_force = RupturedSpring{K[s], broken[s]}.force(H[s]);
+          normal_force = law.force(H[s], broken[s]);
           shear_force = RupturedShear{Ks[s], broken[s]}.force(G[s]);
         } else {
-          normal_force = LinearSpring{K[s]}.force(H[s]);
+          normal_force = law.force(H[s]);
           shear_force = LinearSpring{Ks[s]}.force(G[s]);
         }
         Fx[s] = normal_force * n0.x + shear_force * t0.x;
@@ -418,10 +430,11 @@ template <bool kRupture, bool kEnergy>
       }
       if constexpr (kEnergy) {
         for (std::ptrdiff_t s = 0; s < n; ++s) {
+          const Law<double> law = law_at<Law, false>(R, slot0 + s);
           if constexpr (kRupture) {
-            energy += RupturedSpring{K[s], broken[s]}.energy(H[s]) + RupturedShear{Ks[s], broken[s]}.energy(G[s]);
+            energy += law.energy(H[s], broken[s]) + RupturedShear{Ks[s], broken[s]}.energy(G[s]);
           } else {
-            energy += LinearSpring{K[s]}.energy(H[s]) + LinearSpring{Ks[s]}.energy(G[s]);
+            energy += law.energy(H[s]) + LinearSpring{Ks[s]}.energy(G[s]);
           }
         }
       }
@@ -436,27 +449,41 @@ template <bool kRupture, bool kEnergy>
   return energy;
 }
 
-// One entry point per variant, each compiled in the vector versions above.
-#define LATDEM_SHEAR_PASS(NAME, RUPTURE, ENERGY)          \
+// One entry point per law and variant, each compiled in the vector versions
+// above, and their table, indexed by [law][model][rupture][energy]
+// (CentralLaw's order is LATDEM_CENTRAL_LAWS').
+using Pass = double (*)(const PassArgs&);
+using PassTable = Pass[3][2][2];
+#define LATDEM_SHEAR_PASS(NAME, LAW, RUPTURE, ENERGY)     \
   LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { \
-    return shear_run_pass<RUPTURE, ENERGY>(a);            \
+    return shear_run_pass<LAW, RUPTURE, ENERGY>(a);       \
   }
-#define LATDEM_CENTRAL_PASS(NAME, KIN, ENERGY, RUPTURE)   \
-  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) { \
-    return central_pass<KIN, ENERGY, RUPTURE>(a);         \
+#define LATDEM_CENTRAL_PASS(NAME, LAW, KIN, ENERGY, RUPTURE) \
+  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) {    \
+    return central_pass<LAW, KIN, ENERGY, RUPTURE>(a);       \
   }
-LATDEM_CENTRAL_PASS(small_pass, Kinematics::small, false, false)
-LATDEM_CENTRAL_PASS(small_pass_energy, Kinematics::small, true, false)
-LATDEM_CENTRAL_PASS(small_pass_rupture, Kinematics::small, false, true)
-LATDEM_CENTRAL_PASS(small_pass_rupture_energy, Kinematics::small, true, true)
-LATDEM_SHEAR_PASS(shear_pass, false, false)
-LATDEM_SHEAR_PASS(shear_pass_energy, false, true)
-LATDEM_SHEAR_PASS(shear_pass_rupture, true, false)
-LATDEM_SHEAR_PASS(shear_pass_rupture_energy, true, true)
-LATDEM_CENTRAL_PASS(finite_pass, Kinematics::finite, false, false)
-LATDEM_CENTRAL_PASS(finite_pass_energy, Kinematics::finite, true, false)
-LATDEM_CENTRAL_PASS(finite_pass_rupture, Kinematics::finite, false, true)
-LATDEM_CENTRAL_PASS(finite_pass_rupture_energy, Kinematics::finite, true, true)
+#define LATDEM_RUN_PASSES(LAW, NAME)                                                              \
+  LATDEM_CENTRAL_PASS(NAME##_small, LAW, Kinematics::small, false, false)                         \
+  LATDEM_CENTRAL_PASS(NAME##_small_energy, LAW, Kinematics::small, true, false)                   \
+  LATDEM_CENTRAL_PASS(NAME##_small_rupture, LAW, Kinematics::small, false, true)                  \
+  LATDEM_CENTRAL_PASS(NAME##_small_rupture_energy, LAW, Kinematics::small, true, true)            \
+  LATDEM_SHEAR_PASS(NAME##_shear, LAW, false, false)                                              \
+  LATDEM_SHEAR_PASS(NAME##_shear_energy, LAW, false, true)                                        \
+  LATDEM_SHEAR_PASS(NAME##_shear_rupture, LAW, true, false)                                       \
+  LATDEM_SHEAR_PASS(NAME##_shear_rupture_energy, LAW, true, true)                                 \
+  LATDEM_CENTRAL_PASS(NAME##_finite, LAW, Kinematics::finite, false, false)                       \
+  LATDEM_CENTRAL_PASS(NAME##_finite_energy, LAW, Kinematics::finite, true, false)                 \
+  LATDEM_CENTRAL_PASS(NAME##_finite_rupture, LAW, Kinematics::finite, false, true)                \
+  LATDEM_CENTRAL_PASS(NAME##_finite_rupture_energy, LAW, Kinematics::finite, true, true)          \
+  constexpr PassTable NAME##_passes = {                                                           \
+      {{NAME##_small, NAME##_small_energy}, {NAME##_small_rupture, NAME##_small_rupture_energy}}, \
+      {{NAME##_shear, NAME##_shear_energy}, {NAME##_shear_rupture, NAME##_shear_rupture_energy}}, \
+      {{NAME##_finite, NAME##_finite_energy}, {NAME##_finite_rupture, NAME##_finite_rupture_energy}}};
+LATDEM_CENTRAL_LAWS(LATDEM_RUN_PASSES)
+#define LATDEM_RUN_PASS_TABLE(LAW, NAME) &NAME##_passes,
+constexpr const PassTable* kPasses[] = {LATDEM_CENTRAL_LAWS(LATDEM_RUN_PASS_TABLE)};
+#undef LATDEM_RUN_PASS_TABLE
+#undef LATDEM_RUN_PASSES
 #undef LATDEM_CENTRAL_PASS
 #undef LATDEM_SHEAR_PASS
 
@@ -474,15 +501,10 @@ double add_spring_run_forces(const SpringRuns& runs, Kinematics kinematics, std:
   // The j ends alone: the energy was counted with the i ends.
   if (ends == RunEnds::j) want_energy = false;
   const PassArgs a{&runs, u.data(), f.data(), rupture, run_begin, run_end, ends != RunEnds::j, ends != RunEnds::i};
-  // Indexed by [model][rupture][energy]; build_lattice_model refuses shear
-  // springs with finite kinematics.
-  using Pass = double (*)(const PassArgs&);
-  static constexpr Pass kPasses[3][2][2] = {
-      {{small_pass, small_pass_energy}, {small_pass_rupture, small_pass_rupture_energy}},
-      {{shear_pass, shear_pass_energy}, {shear_pass_rupture, shear_pass_rupture_energy}},
-      {{finite_pass, finite_pass_energy}, {finite_pass_rupture, finite_pass_rupture_energy}}};
+  // build_lattice_model refuses shear springs with finite kinematics.
   const int model = kinematics == Kinematics::finite ? 2 : runs.has_shear() ? 1 : 0;
-  return kPasses[model][rupture != nullptr ? 1 : 0][want_energy ? 1 : 0](a);
+  const PassTable& passes = *kPasses[static_cast<int>(runs.central_law)];
+  return passes[model][rupture != nullptr ? 1 : 0][want_energy ? 1 : 0](a);
 }
 
 }  // namespace latdem

@@ -6,25 +6,39 @@
 #include <vector>
 
 #include "latdem/core/ids.hpp"
+#include "latdem/springs/central_laws.hpp"
 
 namespace latdem {
 
-/// The springs' own parameters of their laws, one entry per spring (or per
-/// slot of a force pass's layout), each empty where the model has none. The
-/// layouts copy them per slot (spring_runs, indexed_springs) and a window
-/// keeps its springs' (model_window) through for_each_law_field alone: a
-/// law with a parameter of its own adds its field here and there.
-struct SpringLawParameters {
-  std::vector<double> stiffness_normal;  ///< K or K_n, N/m
-  std::vector<double> stiffness_shear;   ///< K_s, N/m; empty for central-force models
-  std::vector<double> capacity;          ///< R = sigma_0 A_eff, N (Eq. 25); empty: springs never break
+/// The fields of the springs' own parameters of their laws, each a Field:
+/// one entry per spring (or per slot of a force pass's layout), empty where
+/// the model has none.
+template <class Field>
+struct LawFields {
+  Field stiffness_normal;  ///< K or K_n, N/m
+  Field stiffness_shear;   ///< K_s, N/m; empty for central-force models
+  Field capacity;          ///< R = sigma_0 A_eff, N (Eq. 25); empty: springs never break
   /// h_c, m, one per spring: the spring softens linearly from R at R/K to
   /// nothing at h_c (linear_softening.hpp); empty: it breaks at R at once.
-  std::vector<double> critical_elongation;
+  Field critical_elongation;
+};
+
+/// The springs' parameters and the central law that reads them. The
+/// layouts copy them per slot (spring_runs, indexed_springs) and a window
+/// keeps its springs' (model_window) through for_each_law_field alone: a
+/// law with a parameter of its own adds its field to LawFields and
+/// for_each_law_field.
+struct SpringLawParameters : LawFields<std::vector<double>> {
+  /// Which law of springs/central_laws.hpp reads them.
+  CentralLaw central_law = CentralLaw::brittle_linear;
 
   /// Whether these springs have shear stiffnesses (normal_shear).
   [[nodiscard]] bool has_shear() const { return !stiffness_shear.empty(); }
 };
+
+/// A view of the parameters, for a pass that reads one field from elsewhere
+/// (the reference pass's capacities are its rupture state's).
+using LawFieldView = LawFields<std::span<const double>>;
 
 /// f(a's field, b's field) for each field of two parameter sets, in one order.
 template <class A, class B, class F>
@@ -39,12 +53,21 @@ void for_each_law_field(A& a, B& b, F&& f) {
 /// slot from per spring, or a window's springs from the whole's.
 inline void gather_law_parameters(const SpringLawParameters& from, std::span<const SpringId> spring_of_slot,
                                   SpringLawParameters& to) {
+  to.central_law = from.central_law;
   for_each_law_field(from, to, [&](const std::vector<double>& per_spring, std::vector<double>& per_slot) {
     per_slot.clear();
     if (per_spring.empty()) return;
     per_slot.resize(spring_of_slot.size());
     for (std::size_t k = 0; k < spring_of_slot.size(); ++k) per_slot[k] = per_spring[spring_of_slot[k]];
   });
+}
+
+/// The parameters as a view (the central law's choice aside).
+inline LawFieldView view_of(const SpringLawParameters& p) {
+  LawFieldView view;
+  for_each_law_field(p, view,
+                     [](const std::vector<double>& field, std::span<const double>& in_view) { in_view = field; });
+  return view;
 }
 
 }  // namespace latdem
