@@ -230,23 +230,21 @@ struct PassArgs {
 /// The central law of one slot (central_laws.hpp), with its rupture's
 /// parameters where kRupture.
 template <template <class> class Law, bool kRupture>
-inline Law<double> law_at(const IndexedSprings& S, std::size_t slot) {
-  return Law<double>::template load<kRupture>(S, [slot](const std::vector<double>& field) { return field[slot]; });
+inline Law<double> law_at(const LawFieldPointers& P, std::size_t slot) {
+  return Law<double>::template load<kRupture>(P, [slot](const double* field) { return field[slot]; });
 }
 
 /// The intact laws of eight slots from `slot` on: two vectors of four, each
 /// value in both lanes of its spring's x and y (`pairs`), or one of eight.
 template <template <class> class Law>
-[[gnu::always_inline]] inline Law<v8> laws_at(const IndexedSprings& S, std::size_t slot) {
+[[gnu::always_inline]] inline Law<v8> laws_at(const LawFieldPointers& P, std::size_t slot) {
   return Law<v8>::template load<false>(
-      S, [slot](const std::vector<double>& field)
-             __attribute__((always_inline)) { return simd::load(field.data() + slot); });
+      P, [slot](const double* field) __attribute__((always_inline)) { return simd::load(field + slot); });
 }
 template <template <class> class Law>
-[[gnu::always_inline]] inline Law<v8> paired_laws_at(const IndexedSprings& S, std::size_t slot) {
+[[gnu::always_inline]] inline Law<v8> paired_laws_at(const LawFieldPointers& P, std::size_t slot) {
   return Law<v8>::template load<false>(
-      S, [slot](const std::vector<double>& field)
-             __attribute__((always_inline)) { return simd::pairs(simd::load4(field.data() + slot)); });
+      P, [slot](const double* field) __attribute__((always_inline)) { return simd::pairs(simd::load4(field + slot)); });
 }
 
 /// Elongation h, axial force (the intact law's, K h) and (finite
@@ -261,6 +259,7 @@ template <template <class> class Law, Kinematics kKinematics>
   const NodeId* __restrict ni = S.node_i.data() + s0;
   const NodeId* __restrict nj = S.node_j.data() + s0;
   const double* __restrict R = S.rest.data() + 2 * s0;
+  const LawFieldPointers P = pointers_of(S);
   const double* __restrict L = kKinematics == Kinematics::finite ? S.rest_length.data() + s0 : nullptr;
   const auto n = static_cast<std::ptrdiff_t>(s1 - s0);
   std::ptrdiff_t k = 0;
@@ -269,7 +268,7 @@ template <template <class> class Law, Kinematics kKinematics>
     const v8 Ra = simd::load(R + 2 * k), Rb = simd::load(R + 2 * k + 8);
     if constexpr (kKinematics == Kinematics::small) {
       const v8 ha = simd::pair_sums(Ra * du_a), hb = simd::pair_sums(Rb * du_b);  // n0 . du
-      const Law<v8> law_a = paired_laws_at<Law>(S, s0 + k), law_b = paired_laws_at<Law>(S, s0 + k + 4);
+      const Law<v8> law_a = paired_laws_at<Law>(P, s0 + k), law_b = paired_laws_at<Law>(P, s0 + k + 4);
       simd::store(h + k, simd::evens(ha, hb));
       simd::store(ax + k, simd::evens(law_a.force(ha), law_b.force(hb)));
     } else {
@@ -278,7 +277,7 @@ template <template <class> class Law, Kinematics kKinematics>
       const v8 inv = 1.0 / len;
       const v8 H = len - simd::load(L + k);
       simd::store(h + k, H);
-      simd::store(ax + k, laws_at<Law>(S, s0 + k).force(H));
+      simd::store(ax + k, laws_at<Law>(P, s0 + k).force(H));
       simd::store(dir + 2 * k, simd::low_pairs(inv) * da);
       simd::store(dir + 2 * k + 8, simd::high_pairs(inv) * db);
     }
@@ -289,14 +288,14 @@ template <template <class> class Law, Kinematics kKinematics>
     if constexpr (kKinematics == Kinematics::small) {
       const double H = R[2 * k] * dux + R[2 * k + 1] * duy;
       h[k] = H;
-      ax[k] = law_at<Law, false>(S, s0 + k).force(H);
+      ax[k] = law_at<Law, false>(P, s0 + k).force(H);
     } else {
       const double dx = R[2 * k] + dux, dy = R[2 * k + 1] + duy;
       const double len = std::sqrt(dx * dx + dy * dy);
       const double inv = 1.0 / len;
       const double H = len - L[k];
       h[k] = H;
-      ax[k] = law_at<Law, false>(S, s0 + k).force(H);
+      ax[k] = law_at<Law, false>(P, s0 + k).force(H);
       dir[2 * k] = inv * dx;
       dir[2 * k + 1] = inv * dy;
     }
@@ -319,7 +318,7 @@ double elongation(const IndexedSprings& S, std::size_t slot, Vec2 du) {
 template <template <class> class Law, Kinematics kKinematics>
 [[gnu::noinline]] void record_break(const IndexedSprings& S, std::size_t slot, double h, double tension, const Vec2* u,
                                     IndexedRupture& R, std::vector<SpringBreak>& breaks) {
-  const Law<double> law = law_at<Law, true>(S, slot);
+  const Law<double> law = law_at<Law, true>(pointers_of(S), slot);
   double energy = 0.0;
   if (R.drift_velocity.empty()) {
     energy = law.energy(h);
@@ -339,13 +338,14 @@ template <template <class> class Law, Kinematics kKinematics>
 [[gnu::always_inline]] inline void rupture_stage(const IndexedSprings& S, const Vec2* u, IndexedRupture& R,
                                                  std::vector<SpringBreak>& breaks, std::size_t s0, std::size_t s1,
                                                  const double* __restrict h, double* __restrict ax) {
+  const LawFieldPointers P = pointers_of(S);
   const auto n = static_cast<std::ptrdiff_t>(s1 - s0);
   int breaking = 0, broken = 0;
   {
     const std::uint8_t* __restrict b = R.broken_slot.data() + s0;
     for (std::ptrdiff_t k = 0; k < n; ++k) {
       const auto slot = s0 + static_cast<std::size_t>(k);
-      breaking |= static_cast<int>(b[k] == 0) & static_cast<int>(law_at<Law, true>(S, slot).breaks(h[k]));
+      breaking |= static_cast<int>(b[k] == 0) & static_cast<int>(law_at<Law, true>(P, slot).breaks(h[k]));
       broken |= b[k];
     }
   }
@@ -353,14 +353,14 @@ template <template <class> class Law, Kinematics kKinematics>
     // Rare: in slot order, so the records do not depend on the ISA.
     for (std::ptrdiff_t k = 0; k < n; ++k) {
       const auto slot = s0 + static_cast<std::size_t>(k);
-      if (R.broken_slot[slot] == 0 && law_at<Law, true>(S, slot).breaks(h[k]))
+      if (R.broken_slot[slot] == 0 && law_at<Law, true>(P, slot).breaks(h[k]))
         record_break<Law, kKinematics>(S, slot, h[k], ax[k], u, R, breaks);
     }
   }
   if ((breaking | broken) != 0) {
     const std::uint8_t* __restrict b = R.broken_slot.data() + s0;
     for (std::ptrdiff_t k = 0; k < n; ++k)
-      ax[k] = law_at<Law, false>(S, s0 + static_cast<std::size_t>(k)).force(h[k], static_cast<double>(b[k]));
+      ax[k] = law_at<Law, false>(P, s0 + static_cast<std::size_t>(k)).force(h[k], static_cast<double>(b[k]));
   }
 }
 
@@ -368,9 +368,10 @@ template <template <class> class Law, Kinematics kKinematics>
 template <template <class> class Law, bool kRupture>
 [[gnu::always_inline]] inline double spring_energy(const IndexedSprings& S, const IndexedRupture* R, std::size_t s0,
                                                    std::size_t s1, const double* __restrict h) {
+  const LawFieldPointers P = pointers_of(S);
   double energy = 0.0;
   for (std::size_t k = 0; k < s1 - s0; ++k) {
-    const Law<double> law = law_at<Law, false>(S, s0 + k);
+    const Law<double> law = law_at<Law, false>(P, s0 + k);
     if constexpr (kRupture) {
       energy += law.energy(h[k], static_cast<double>(R->broken_slot[s0 + k]));
     } else {

@@ -74,6 +74,7 @@ LatticeModel build_lattice_model(const Triangulation& lat, const HexRows& hex, c
   LatticeModel model;
   model.kinematics = opt.kinematics;
   model.spring_model = opt.spring_model;
+  model.springs.central_law = spring_model_terms(opt.spring_model).central_law;
   model.reference_position = lat.position;
 
   if (opt.boundary == BoundaryTreatment::paper) {
@@ -150,6 +151,7 @@ LatticeModel build_lattice_model(const Triangulation& tri, const Material& mater
   LatticeModel model;
   model.kinematics = opt.kinematics;
   model.spring_model = opt.spring_model;
+  model.springs.central_law = spring_model_terms(opt.spring_model).central_law;
   model.reference_position = tri.position;
   model.mass = triangle_share_masses(tri.position, tri.triangle_nodes, material);
   model.inverse_mass.resize(model.mass.size());

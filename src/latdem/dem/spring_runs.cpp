@@ -124,20 +124,20 @@ inline Vec2 central_force(double normal_force, const CentralDeformation& d) {
 /// The central law of one slot (central_laws.hpp), with its rupture's
 /// parameters where kRupture.
 template <template <class> class Law, bool kRupture>
-inline Law<double> law_at(const SpringRuns& R, std::size_t slot) {
-  return Law<double>::template load<kRupture>(R, [slot](const std::vector<double>& field) { return field[slot]; });
+inline Law<double> law_at(const LawFieldPointers& P, std::size_t slot) {
+  return Law<double>::template load<kRupture>(P, [slot](const double* field) { return field[slot]; });
 }
 
 /// The central laws of eight slots from `slot` on, as two vectors of four
 /// springs (each value in both lanes of its spring's x and y).
 template <template <class> class Law, bool kRupture>
-[[gnu::always_inline]] inline void laws_at(const SpringRuns& R, std::size_t slot, Law<simd::v8>& a, Law<simd::v8>& b) {
+[[gnu::always_inline]] inline void laws_at(const LawFieldPointers& P, std::size_t slot, Law<simd::v8>& a,
+                                           Law<simd::v8>& b) {
   a = Law<simd::v8>::template load<kRupture>(
-      R, [slot](const std::vector<double>& field)
-             __attribute__((always_inline)) { return simd::pairs(simd::load4(field.data() + slot)); });
+      P, [slot](const double* field) __attribute__((always_inline)) { return simd::pairs(simd::load4(field + slot)); });
   b = Law<simd::v8>::template load<kRupture>(
-      R, [slot](const std::vector<double>& field)
-             __attribute__((always_inline)) { return simd::pairs(simd::load4(field.data() + slot + 4)); });
+      P, [slot](const double* field)
+             __attribute__((always_inline)) { return simd::pairs(simd::load4(field + slot + 4)); });
 }
 
 /// Records the break of slot `slot` (spring i = first_i + k of `run`).
@@ -145,7 +145,7 @@ template <template <class> class Law, Kinematics kKinematics, bool kShear>
 void record_break(const SpringRuns& R, std::size_t run_index, const SpringRun& run, std::ptrdiff_t k, double h,
                   double g, const Vec2* u, RunRuptureState& rupture) {
   const std::size_t slot = run.first_slot + static_cast<std::size_t>(k);
-  const Law<double> law = law_at<Law, true>(R, slot);
+  const Law<double> law = law_at<Law, true>(pointers_of(R), slot);
   const NodeId i = run.first_i + static_cast<NodeId>(k), j = i + run.offset;
   double energy = 0.0;
   if (rupture.drift_velocity.empty()) {
@@ -166,21 +166,21 @@ void record_break(const SpringRuns& R, std::size_t run_index, const SpringRun& r
 
 /// One spring of central_pass outside its blocks of eight: the same operations.
 template <template <class> class Law, Kinematics kKinematics>
-inline Vec2 scalar_force(const SpringRuns& R, const SpringRun& run, std::ptrdiff_t s, double dux, double duy,
+inline Vec2 scalar_force(const LawFieldPointers& P, const SpringRun& run, std::ptrdiff_t s, double dux, double duy,
                          double& energy, bool want_energy) {
   const CentralDeformation d = central_deformation<kKinematics>(run, dux, duy);
-  const Law<double> law = law_at<Law, false>(R, run.first_slot + static_cast<std::size_t>(s));
+  const Law<double> law = law_at<Law, false>(P, run.first_slot + static_cast<std::size_t>(s));
   if (want_energy) energy += law.energy(d.h);
   return central_force(law.force(d.h), d);
 }
 
 /// scalar_force for a spring that can break (slot `first_slot + s` of run).
 template <template <class> class Law, Kinematics kKinematics>
-inline Vec2 scalar_force_with_rupture(const SpringRuns& R, std::size_t run_index, const SpringRun& run,
-                                      std::ptrdiff_t s, double dux, double duy, const PassArgs& a, double& energy,
-                                      bool want_energy) {
+inline Vec2 scalar_force_with_rupture(const SpringRuns& R, const LawFieldPointers& P, std::size_t run_index,
+                                      const SpringRun& run, std::ptrdiff_t s, double dux, double duy, const PassArgs& a,
+                                      double& energy, bool want_energy) {
   const std::size_t slot = run.first_slot + static_cast<std::size_t>(s);
-  const Law<double> law = law_at<Law, true>(R, slot);
+  const Law<double> law = law_at<Law, true>(P, slot);
   const CentralDeformation d = central_deformation<kKinematics>(run, dux, duy);
   if (a.rupture->broken_slot[slot] == 0.0 && law.breaks(d.h)) {
     record_break<Law, kKinematics, false>(R, run_index, run, s, d.h, 0.0, a.u, *a.rupture);
@@ -200,6 +200,7 @@ template <template <class> class Law, Kinematics kKinematics, bool kEnergy, bool
 [[gnu::always_inline]] inline double central_pass(const PassArgs& a) {
   using simd::v8;
   const SpringRuns& R = *a.runs;
+  const LawFieldPointers P = pointers_of(R);
   v8 energy8 = simd::splat(0.0);  // each spring's energy in both its lanes
   double energy = 0.0;
   double* f = &a.f->x;
@@ -221,7 +222,7 @@ template <template <class> class Law, Kinematics kKinematics, bool kEnergy, bool
       const v8 du_a = simd::load(ui + 2 * s + off) - simd::load(ui + 2 * s);
       const v8 du_b = simd::load(ui + 2 * s + 8 + off) - simd::load(ui + 2 * s + 8);
       Law<v8> law_a, law_b;  // springs s .. s + 3 and s + 4 .. s + 7
-      laws_at<Law, kRupture>(R, run.first_slot + static_cast<std::size_t>(s), law_a, law_b);
+      laws_at<Law, kRupture>(P, run.first_slot + static_cast<std::size_t>(s), law_a, law_b);
       v8 ha, hb, Ea, Eb;  // elongations; unit directions (finite kinematics)
       if constexpr (kKinematics == Kinematics::small) {
         ha = simd::pair_sums(N * du_a);
@@ -283,7 +284,7 @@ template <template <class> class Law, Kinematics kKinematics, bool kEnergy, bool
           const CentralDeformation d =
               central_deformation<kKinematics>(run, ui[2 * k + off] - ui[2 * k], ui[2 * k + off + 1] - ui[2 * k + 1]);
           const double h = d.h;
-          const Law<double> intact = law_at<Law, true>(R, slot);
+          const Law<double> intact = law_at<Law, true>(P, slot);
           if (!intact.breaks(h)) continue;
           const Vec2 F = central_force(intact.force(h), d);
           record_break<Law, kKinematics, false>(R, r, run, k, h, 0.0, a.u, *a.rupture);
@@ -301,10 +302,10 @@ template <template <class> class Law, Kinematics kKinematics, bool kEnergy, bool
     };
     const auto scalar = [&](std::ptrdiff_t s) __attribute__((always_inline)) {
       if constexpr (kRupture) {
-        return scalar_force_with_rupture<Law, kKinematics>(R, r, run, s, ui[2 * s + off] - ui[2 * s],
+        return scalar_force_with_rupture<Law, kKinematics>(R, P, r, run, s, ui[2 * s + off] - ui[2 * s],
                                                            ui[2 * s + off + 1] - ui[2 * s + 1], a, energy, kEnergy);
       } else {
-        return scalar_force<Law, kKinematics>(R, run, s, ui[2 * s + off] - ui[2 * s],
+        return scalar_force<Law, kKinematics>(P, run, s, ui[2 * s + off] - ui[2 * s],
                                               ui[2 * s + off + 1] - ui[2 * s + 1], energy, kEnergy);
       }
     };
@@ -373,6 +374,7 @@ template <template <class> class Law, Kinematics kKinematics, bool kEnergy, bool
 template <template <class> class Law, bool kRupture, bool kEnergy>
 [[gnu::always_inline]] inline double shear_run_pass(const PassArgs& a) {
   const SpringRuns& R = *a.runs;
+  const LawFieldPointers P = pointers_of(R);
   double energy = 0.0;
   alignas(64) double Fx[kChunk], Fy[kChunk], H[kChunk], G[kChunk];
   for (std::size_t r = a.run_begin; r < a.run_end; ++r) {
@@ -398,10 +400,10 @@ template <template <class> class Law, bool kRupture, bool kEnergy>
         const double* __restrict b = a.rupture->broken_slot.data() + slot0;
         int any = 0;
         for (std::ptrdiff_t s = 0; s < n; ++s)
-          any |= static_cast<int>(b[s] == 0) & static_cast<int>(law_at<Law, true>(R, slot0 + s).breaks(H[s]));
+          any |= static_cast<int>(b[s] == 0) & static_cast<int>(law_at<Law, true>(P, slot0 + s).breaks(H[s]));
         if (any != 0) {
           for (std::ptrdiff_t s = 0; s < n; ++s) {
-            if (b[s] == 0 && law_at<Law, true>(R, slot0 + s).breaks(H[s])) {
+            if (b[s] == 0 && law_at<Law, true>(P, slot0 + s).breaks(H[s])) {
               record_break<Law, Kinematics::small, true>(R, r, run, c0 + s, H[s], G[s], a.u, *a.rupture);
             }
           }
@@ -414,7 +416,7 @@ template <template <class> class Law, bool kRupture, bool kEnergy>
       // dependence from each spring to the next.
       Vec2* __restrict fi = a.f + run.first_i + c0;
       for (std::ptrdiff_t s = 0; s < n; ++s) {
-        const Law<double> law = law_at<Law, false>(R, slot0 + s);
+        const Law<double> law = law_at<Law, false>(P, slot0 + s);
         double normal_force, shear_force;
         if constexpr (kRupture) {
           normal_force = law.force(H[s], broken[s]);
@@ -430,7 +432,7 @@ template <template <class> class Law, bool kRupture, bool kEnergy>
       }
       if constexpr (kEnergy) {
         for (std::ptrdiff_t s = 0; s < n; ++s) {
-          const Law<double> law = law_at<Law, false>(R, slot0 + s);
+          const Law<double> law = law_at<Law, false>(P, slot0 + s);
           if constexpr (kRupture) {
             energy += law.energy(H[s], broken[s]) + RupturedShear{Ks[s], broken[s]}.energy(G[s]);
           } else {

@@ -62,6 +62,20 @@ inline void gather_law_parameters(const SpringLawParameters& from, std::span<con
   });
 }
 
+/// The fields' first entries, null where empty: what a vector pass reads
+/// its laws from, a local copy that no store through a force array can be
+/// taken to change (a pass storing by memcpy would otherwise reload each
+/// field's address from the layout for every eight springs).
+using LawFieldPointers = LawFields<const double*>;
+
+inline LawFieldPointers pointers_of(const LawFields<std::vector<double>>& p) {
+  LawFieldPointers pointers{};
+  for_each_law_field(p, pointers, [](const std::vector<double>& field, const double*& first) {
+    first = field.empty() ? nullptr : field.data();
+  });
+  return pointers;
+}
+
 /// The parameters as a view (the central law's choice aside).
 inline LawFieldView view_of(const SpringLawParameters& p) {
   LawFieldView view;

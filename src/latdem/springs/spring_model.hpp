@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "latdem/material/material.hpp"
+#include "latdem/springs/central_laws.hpp"
 
 namespace latdem {
 
@@ -19,6 +20,8 @@ struct SpringModelTerms {
   bool shear = false;      ///< a shear spring beside each normal one (SpringArrays::stiffness_shear)
   bool area = false;       ///< a three-body area term per triangle (TriangleAreaTerms)
   bool couplings = false;  ///< couplings between each triangle's edges (TriangleCouplingTerms)
+  /// The law of its normal springs (central_laws.hpp), which every force pass calls.
+  CentralLaw central_law = CentralLaw::brittle_linear;
 
   /// Terms on triangles, which a broken edge takes with it.
   [[nodiscard]] constexpr bool triangle_terms() const { return area || couplings; }
