@@ -12,17 +12,9 @@
 #include <string_view>
 #include <vector>
 
-namespace latdem::io {
+#include "latdem_io/case/case_key.hpp"
 
-struct CaseKey {
-  std::string_view table;     ///< dotted table path: "" (top level), "lattice", "walls[]", "domain.parts[]"
-  std::string_view name;      ///< the key as the case file spells it
-  std::string_view type;      ///< "number", "string", "table", "array of tables", ...
-  std::string_view unit;      ///< SI unit, "-" for none
-  std::string_view fallback;  ///< "required", or the default
-  std::string_view allowed;   ///< the values accepted, in words
-  std::string_view meaning;
-};
+namespace latdem::io {
 
 namespace keys {
 
