@@ -9,12 +9,12 @@
 #include "latdem/lattice/clipped_hex_lattice.hpp"
 #include "latdem_io/case/case_names.hpp"
 #include "latdem_io/case/case_schema.hpp"
+#include "latdem_io/case/case_sections.hpp"
 #include "latdem_io/case/case_spec.hpp"
 #include "latdem_io/case/case_table.hpp"
 #include "latdem_io/case/toml_reader.hpp"
 
 namespace latdem::io {
-namespace {
 
 bool is_identifier(std::string_view name) {
   return !name.empty() &&
@@ -24,6 +24,8 @@ bool is_identifier(std::string_view name) {
 KeyOrigin origin_of(TableReader& r, std::string_view key) {
   return {r.sources().where(r.node(key), r.key_path(key)), r.key_path(key)};
 }
+
+namespace {
 
 // ---- --set overrides --------------------------------------------------------
 
@@ -122,22 +124,6 @@ void apply_override(toml::table& root, const std::string& text, SourceNames& sou
 
 void require_positive(TableReader& r, std::string_view key, double value) {
   if (!(value > 0.0)) r.fail(key, fmt::format("must be > 0, got {}", value));
-}
-
-template <class Fn>
-void for_each_table_in_array(TableReader& root, std::string_view key, Fn&& fn) {
-  const toml::array* array = root.optional_array(key);
-  if (array == nullptr) return;
-  for (std::size_t k = 0; k < array->size(); ++k) {
-    const auto* t = array->get(k)->as_table();
-    const std::string path = fmt::format("{}[{}]", root.key_path(key), k);
-    if (t == nullptr)
-      throw CaseError(root.sources().where(array->get(k), path), path,
-                      "expected a table ([[" + std::string(key) + "]])");
-    TableReader r(*t, path, root.sources());
-    fn(r);
-    r.finish();
-  }
 }
 
 /// The points of an array of [x, y] arrays (a polygon's vertices).
@@ -801,7 +787,9 @@ std::vector<std::string> known_node_sets(const CaseSpec& c) {
   return names;
 }
 
-std::string read_node_set_ref(TableReader& r, std::string_view key, const CaseSpec& c, std::string_view fallback = {}) {
+}  // namespace
+
+std::string read_node_set_ref(TableReader& r, std::string_view key, const CaseSpec& c, std::string_view fallback) {
   const auto known = known_node_sets(c);
   std::string name = fallback.empty() ? r.string(key) : r.optional_string(key).value_or(std::string(fallback));
   if (std::find(known.begin(), known.end(), name) == known.end())
@@ -826,6 +814,8 @@ TimeFunction read_table_function(TableReader& r, std::string_view key, const tom
   if (times.front() < 0.0) r.fail(key, "times must be >= 0");
   return TimeFunction::table(std::move(times), std::move(values));
 }
+
+namespace {
 
 /// A wall component: "free" (nullopt), "fixed", a number (held displacement),
 /// { velocity, end_displacement } or { table = [[t, u], ...] }.
@@ -861,17 +851,6 @@ std::optional<TimeFunction> read_motion(TableReader& r, std::string_view key) {
   }
   m.finish();
   return f;
-}
-
-/// The name every wall, load and probe has: an identifier, unique among its kind.
-template <class Spec>
-void read_entry_name(TableReader& r, const CaseKey& name_key, const std::vector<Spec>& earlier, Spec& spec,
-                     std::string_view what) {
-  spec.name = r.string(name_key.name);
-  if (!is_identifier(spec.name)) r.fail(name_key.name, "a name may hold only letters, digits, '_' and '-'");
-  for (const auto& e : earlier)
-    if (e.name == spec.name) r.fail(name_key.name, fmt::format("two {} are named '{}'", what, spec.name));
-  spec.origin = origin_of(r, name_key.name);
 }
 
 void read_walls(TableReader& root, CaseSpec& c) {

@@ -2,6 +2,7 @@
 
 #include "latdem_io/case/case_names.hpp"
 #include "latdem_io/case/case_schema.hpp"
+#include "latdem_io/case/case_sections.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -12,17 +13,18 @@
 #include <sstream>
 
 namespace latdem::io {
-namespace {
 
-toml::array point(Vec2 p) {
+toml::array toml_point(Vec2 p) {
   return toml::array{p.x, p.y};
 }
 
-toml::array rows(const std::vector<double>& t, const std::vector<double>& v) {
+toml::array toml_rows(const std::vector<double>& t, const std::vector<double>& v) {
   toml::array out;
   for (std::size_t k = 0; k < t.size(); ++k) out.push_back(toml::array{t[k], v[k]});
   return out;
 }
+
+namespace {
 
 /// A wall component the way the case file writes it.
 void put_motion(toml::table& wall, std::string_view key, const std::optional<TimeFunction>& f) {
@@ -41,7 +43,7 @@ void put_motion(toml::table& wall, std::string_view key, const std::optional<Tim
       wall.insert(key, toml::table{{"velocity", f->rate}, {"end_displacement", f->end}});
       return;
     case TimeFunction::Kind::table:
-      wall.insert(key, toml::table{{"table", rows(f->times, f->values)}});
+      wall.insert(key, toml::table{{"table", toml_rows(f->times, f->values)}});
       return;
   }
 }
@@ -124,25 +126,25 @@ toml::table domain_part(const DomainPrimitive& p) {
   switch (p.kind) {
     case DomainPrimitive::Kind::polygon: {
       toml::array vertices;
-      for (const Vec2 v : p.vertices) vertices.push_back(point(v));
+      for (const Vec2 v : p.vertices) vertices.push_back(toml_point(v));
       t.insert(keys::part_kind.name, "polygon");
       t.insert(keys::part_vertices.name, std::move(vertices));
       break;
     }
     case DomainPrimitive::Kind::rectangle:
       t.insert(keys::part_kind.name, "rectangle");
-      t.insert(keys::part_min.name, point(p.min));
-      t.insert(keys::part_max.name, point(p.max));
+      t.insert(keys::part_min.name, toml_point(p.min));
+      t.insert(keys::part_max.name, toml_point(p.max));
       break;
     case DomainPrimitive::Kind::disc:
       t.insert(keys::part_kind.name, "disc");
-      t.insert(keys::part_centre.name, point(p.centre));
+      t.insert(keys::part_centre.name, toml_point(p.centre));
       t.insert(keys::part_radius.name, p.radius);
       break;
     case DomainPrimitive::Kind::notch:
       t.insert(keys::part_kind.name, "notch");
-      t.insert(keys::part_from.name, point(p.from));
-      t.insert(keys::part_to.name, point(p.to));
+      t.insert(keys::part_from.name, toml_point(p.from));
+      t.insert(keys::part_to.name, toml_point(p.to));
       t.insert(keys::part_width.name, p.width);
       break;
   }
@@ -233,21 +235,22 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
       switch (d.kind) {
         case DefectSpec::Kind::hole:
           defects.push_back(toml::table{{keys::defect_kind.name, "hole"},
-                                        {keys::defect_centre.name, point(d.centre)},
+                                        {keys::defect_centre.name, toml_point(d.centre)},
                                         {keys::defect_radius.name, d.radius}});
           break;
         case DefectSpec::Kind::slit:
           defects.push_back(toml::table{{keys::defect_kind.name, "slit"},
-                                        {keys::defect_from.name, point(d.from)},
-                                        {keys::defect_to.name, point(d.to)}});
+                                        {keys::defect_from.name, toml_point(d.from)},
+                                        {keys::defect_to.name, toml_point(d.to)}});
           break;
         case DefectSpec::Kind::weak_zone: {
           toml::table t{{keys::defect_kind.name, "weak_zone"}, {keys::defect_factor.name, d.factor}};
           if (d.box)
-            t.insert(keys::defect_box.name, toml::table{{"min", point(d.box_min)}, {"max", point(d.box_max)}});
+            t.insert(keys::defect_box.name,
+                     toml::table{{"min", toml_point(d.box_min)}, {"max", toml_point(d.box_max)}});
           else
-            t.insert(keys::defect_circle.name,
-                     toml::table{{keys::defect_centre.name, point(d.centre)}, {keys::defect_radius.name, d.radius}});
+            t.insert(keys::defect_circle.name, toml::table{{keys::defect_centre.name, toml_point(d.centre)},
+                                                           {keys::defect_radius.name, d.radius}});
           defects.push_back(std::move(t));
           break;
         }
@@ -266,22 +269,25 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
           sets.insert(s.name, "all");
           break;
         case NodeSetSpec::Kind::box:
-          sets.insert(s.name, toml::table{{"box", toml::table{{"min", point(s.box_min)}, {"max", point(s.box_max)}}}});
+          sets.insert(
+              s.name,
+              toml::table{{"box", toml::table{{"min", toml_point(s.box_min)}, {"max", toml_point(s.box_max)}}}});
           break;
         case NodeSetSpec::Kind::circle:
-          sets.insert(s.name, toml::table{{"circle", toml::table{{"centre", point(s.centre)}, {"radius", s.radius}}}});
+          sets.insert(s.name,
+                      toml::table{{"circle", toml::table{{"centre", toml_point(s.centre)}, {"radius", s.radius}}}});
           break;
         case NodeSetSpec::Kind::boundary:
           sets.insert(s.name, "boundary");
           break;
         case NodeSetSpec::Kind::segment: {
-          toml::table segment{{"from", point(s.from)}, {"to", point(s.to)}};
+          toml::table segment{{"from", toml_point(s.from)}, {"to", toml_point(s.to)}};
           if (s.tolerance > 0.0) segment.insert("tolerance", s.tolerance);
           sets.insert(s.name, toml::table{{"segment", std::move(segment)}});
           break;
         }
         case NodeSetSpec::Kind::arc: {
-          toml::table arc{{"centre", point(s.centre)},
+          toml::table arc{{"centre", toml_point(s.centre)},
                           {"radius", s.radius},
                           {"from_degrees", s.from_degrees},
                           {"to_degrees", s.to_degrees}};
@@ -306,7 +312,8 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   if (!c.initial_velocities.empty()) {
     toml::array velocities;
     for (const auto& v : c.initial_velocities)
-      velocities.push_back(toml::table{{keys::velocity_nodes.name, v.nodes}, {keys::velocity.name, point(v.velocity)}});
+      velocities.push_back(
+          toml::table{{keys::velocity_nodes.name, v.nodes}, {keys::velocity.name, toml_point(v.velocity)}});
     root.insert(keys::initial_velocities.name, std::move(velocities));
   }
   if (!c.loads.empty()) {
@@ -314,12 +321,12 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
     for (const auto& l : c.loads) {
       toml::table t{{keys::load_name.name, l.name}, {keys::load_nodes.name, l.nodes}};
       if (l.traction) {
-        t.insert(keys::traction.name, point(*l.traction));
+        t.insert(keys::traction.name, toml_point(*l.traction));
       } else {
-        t.insert(keys::force.name, point(l.force_per_node));
+        t.insert(keys::force.name, toml_point(l.force_per_node));
       }
       if (l.factor.kind == TimeFunction::Kind::table)
-        t.insert(keys::load_factor.name, rows(l.factor.times, l.factor.values));
+        t.insert(keys::load_factor.name, toml_rows(l.factor.times, l.factor.values));
       loads.push_back(std::move(t));
     }
     root.insert(keys::loads.name, std::move(loads));
@@ -328,7 +335,7 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
     toml::array probes;
     for (const auto& p : c.probes)
       probes.push_back(
-          toml::table{{keys::probe_name.name, p.name}, {keys::at.name, point(p.at)}, {keys::on.name, p.on}});
+          toml::table{{keys::probe_name.name, p.name}, {keys::at.name, toml_point(p.at)}, {keys::on.name, p.on}});
     root.insert(keys::probes.name, std::move(probes));
   }
   if (c.stop.any()) {
