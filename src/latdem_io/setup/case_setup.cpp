@@ -114,12 +114,6 @@ std::vector<double> traction_weights(const Triangulation& lat, const NodeSet& no
   return weight;
 }
 
-const NodeSet& used_node_set(const BuiltCase& built, const std::string& name, const KeyOrigin& origin) {
-  const NodeSet& set = built.node_sets.at(name);
-  if (set.empty()) throw CaseError(origin.where, origin.key, fmt::format("node set '{}' holds no lattice node", name));
-  return set;
-}
-
 }  // namespace
 
 std::uint64_t estimated_memory_bytes(const LatticeCounts& c) {
@@ -583,13 +577,13 @@ BuiltCase build_case(const CaseSpec& spec) {
     setup.initially_broken.insert(setup.initially_broken.end(), cut.begin(), cut.end());
   }
 
-  for (const WallSpec& w : spec.walls)
-    setup.walls.push_back({w.name, used_node_set(built, w.nodes, w.nodes_origin), w.ux, w.uy});
+  const PartSite site(spec, built);
+  for (const WallSpec& w : spec.walls) setup.walls.push_back({w.name, site.used(w.nodes, w.nodes_origin), w.ux, w.uy});
   refuse_shared_wall_components(setup.walls, spec, lat);
   for (const InitialVelocitySpec& v : spec.initial_velocities)
-    setup.initial_velocities.push_back({used_node_set(built, v.nodes, v.nodes_origin), v.velocity});
+    setup.initial_velocities.push_back({site.used(v.nodes, v.nodes_origin), v.velocity});
   for (const LoadSpec& l : spec.loads) {
-    const NodeSet& nodes = used_node_set(built, l.nodes, l.nodes_origin);
+    const NodeSet& nodes = site.used(l.nodes, l.nodes_origin);
     if (l.traction) {
       setup.loads.push_back({l.name,
                              nodes,
@@ -603,7 +597,7 @@ BuiltCase build_case(const CaseSpec& spec) {
     setup.loads.push_back({l.name, nodes, l.force_per_node, l.factor, {}, {}, 0});
   }
   for (const ProbeSpec& p : spec.probes) {
-    const NodeSet& candidates = used_node_set(built, p.on, p.on_origin);
+    const NodeSet& candidates = site.used(p.on, p.on_origin);
     const NodeId node = *nearest_node(lat, candidates, p.at);
     built.probes.push_back({p.name, node, lat.position[node]});
   }
@@ -643,6 +637,29 @@ void agreed_over_ranks(const RankReductions& over, const std::function<void()>& 
   const std::string where = part(error ? error->where() : ""), key = part(error ? error->key() : "");
   const std::string message = part(error ? error->message() : "");
   throw CaseError(where, key, message);
+}
+
+std::uint64_t PartSite::whole_size(const NodeSet& set) const {
+  if (over == nullptr) return set.size();
+  // Each rank counts its own.
+  std::uint64_t mine = 0;
+  for (const NodeId n : set) mine += owns(n);
+  return over->sum(mine);
+}
+
+const NodeSet& PartSite::used(const std::string& name, const KeyOrigin& origin) const {
+  const NodeSet& set = built.node_sets.at(name);
+  if (whole_size(set) == 0)
+    throw CaseError(origin.where, origin.key, fmt::format("node set '{}' holds no lattice node", name));
+  return set;
+}
+
+void PartSite::agreed(const std::function<void()>& check) const {
+  if (over == nullptr) {
+    check();
+    return;
+  }
+  agreed_over_ranks(*over, check);
 }
 
 namespace {
@@ -764,30 +781,19 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   window.initially_broken.erase(std::unique(window.initially_broken.begin(), window.initially_broken.end()),
                                 window.initially_broken.end());
   for (const auto& set : spec.node_sets) built.node_sets[set.name] = resolve_node_set(built, set);
-  // A set's particles over the whole lattice: each rank counts its own.
-  const auto whole_size = [&](const NodeSet& set) {
-    std::uint64_t mine = 0;
-    for (const NodeId n : set) mine += n >= own_begin && n < own_end;
-    return over.sum(mine);
-  };
-  const auto used = [&](const std::string& name, const KeyOrigin& origin) -> const NodeSet& {
-    const NodeSet& set = built.node_sets.at(name);
-    if (whole_size(set) == 0)
-      throw CaseError(origin.where, origin.key, fmt::format("node set '{}' holds no lattice node", name));
-    return set;
-  };
 
   SimulationSetup& setup = built.setup;
+  const PartSite site(spec, built, over, window, own_begin, own_end);
   for (const WallSpec& w : spec.walls) {
-    setup.walls.push_back({w.name, used(w.nodes, w.nodes_origin), w.ux, w.uy});
-    window.wall_particles.push_back(whole_size(setup.walls.back().nodes));
+    setup.walls.push_back({w.name, site.used(w.nodes, w.nodes_origin), w.ux, w.uy});
+    window.wall_particles.push_back(site.whole_size(setup.walls.back().nodes));
   }
   agreed_over_ranks(over, [&] { refuse_shared_wall_components(setup.walls, spec, lat); });
   for (const InitialVelocitySpec& v : spec.initial_velocities)
-    setup.initial_velocities.push_back({used(v.nodes, v.nodes_origin), v.velocity});
+    setup.initial_velocities.push_back({site.used(v.nodes, v.nodes_origin), v.velocity});
   for (const LoadSpec& l : spec.loads) {
-    NodalLoad load{l.name, used(l.nodes, l.nodes_origin), l.traction ? *l.traction : l.force_per_node, l.factor, {}, {},
-                   0};
+    NodalLoad load{
+        l.name, site.used(l.nodes, l.nodes_origin), l.traction ? *l.traction : l.force_per_node, l.factor, {}, {}, 0};
     if (l.traction) {
       agreed_over_ranks(over, [&] {
         load.weight = traction_weights(lat, load.nodes, spec.thickness, l.nodes, l.nodes_origin, {own_begin, own_end});
@@ -807,7 +813,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     // The nearest of this rank's own candidates, then the nearest of those
     // (ties to the lowest id, as nearest_node's scan gives them).
     NodeSet own;
-    for (const NodeId n : used(p.on, p.on_origin))
+    for (const NodeId n : site.used(p.on, p.on_origin))
       if (n >= own_begin && n < own_end) own.push_back(n);
     const std::optional<NodeId> mine = nearest_node(lat, own, p.at);
     const double d2 =

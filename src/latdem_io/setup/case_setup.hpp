@@ -101,6 +101,40 @@ struct RankReductions {
 /// not see, and they, refuse it alike). Every rank calls it at the same point.
 void agreed_over_ranks(const RankReductions& over, const std::function<void()>& work);
 
+/// Where a case part (parts/: walls, loads, initial velocities) is set up:
+/// the whole lattice on one process (build_case), or one MPI rank's window
+/// of it (build_case_window). A part's setup is written once, against this;
+/// what differs between the two is here: how many of a node set's particles
+/// the whole lattice holds, how a check that may throw is agreed on, and
+/// the window's ranks and its record of the whole lattice.
+struct PartSite {
+  /// The whole lattice, `into` holding it all.
+  PartSite(const CaseSpec& of, BuiltCase& into) : spec(of), built(into) {}
+  /// Rank ranks.rank's window, `into` holding its rows, of which it steps
+  /// the particles [first, end) (the window's ids).
+  PartSite(const CaseSpec& of, BuiltCase& into, const RankReductions& ranks, CaseWindow& record, NodeId first,
+           NodeId end)
+      : spec(of), built(into), over(&ranks), window(&record), own_begin(first), own_end(end) {}
+
+  const CaseSpec& spec;
+  BuiltCase& built;                      ///< the lattice, its node sets and the setup the parts add to
+  const RankReductions* over = nullptr;  ///< the window's ranks; null on the whole lattice
+  CaseWindow* window = nullptr;          ///< what the window holds of the whole lattice; null on the whole lattice
+  /// The particles this process steps, in its lattice's ids: on the whole lattice all of them.
+  NodeId own_begin = 0, own_end = 0xffffffffu;
+
+  [[nodiscard]] bool owns(NodeId n) const { return n >= own_begin && n < own_end; }
+  /// How many of `set`'s particles the whole lattice holds: on a window each
+  /// rank counts its own (every rank calls it at the same point).
+  [[nodiscard]] std::uint64_t whole_size(const NodeSet& set) const;
+  /// Node set `name`, given at `origin`: refused when the whole lattice holds
+  /// none of its particles.
+  [[nodiscard]] const NodeSet& used(const std::string& name, const KeyOrigin& origin) const;
+  /// Runs `check`: on a window by agreed_over_ranks, so that every rank
+  /// throws the same CaseError if it throws on any.
+  void agreed(const std::function<void()>& check) const;
+};
+
 /// The value of the one rank that `holds` it, on every rank, bit for bit
 /// (NaN and -0 too): the others give all ones, which no value's bits are,
 /// and `min` (a minimum over the ranks of 64-bit integers) keeps the holder's.
