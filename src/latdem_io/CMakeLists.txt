@@ -11,6 +11,9 @@ add_library(latdem_io
   setup/case_setup.cpp
   setup/fem_partition.cpp
   setup/gmsh_mesh.cpp
+  # parts/: a case part per boundary kind (walls, loads, initial velocities):
+  # its keys, reading, write-back and setup
+  parts/wall_part.cpp
   # run/: the run driver, checkpoints, studies, the ranks a run is shared among
   run/ranks.cpp
   run/case_run.cpp

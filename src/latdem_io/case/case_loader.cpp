@@ -13,6 +13,7 @@
 #include "latdem_io/case/case_spec.hpp"
 #include "latdem_io/case/case_table.hpp"
 #include "latdem_io/case/toml_reader.hpp"
+#include "latdem_io/parts/wall_part.hpp"
 
 namespace latdem::io {
 
@@ -816,55 +817,6 @@ TimeFunction read_table_function(TableReader& r, std::string_view key, const tom
 }
 
 namespace {
-
-/// A wall component: "free" (nullopt), "fixed", a number (held displacement),
-/// { velocity, end_displacement } or { table = [[t, u], ...] }.
-std::optional<TimeFunction> read_motion(TableReader& r, std::string_view key) {
-  const toml::node* n = r.node(key);
-  if (n == nullptr || (n->is_string() && n->as_string()->get() == "free")) return std::nullopt;
-  if (const auto* s = n->as_string()) {
-    if (s->get() == "fixed") return TimeFunction::constant(0.0);
-    r.fail(key, fmt::format("'{}' is not one of: free, fixed, a displacement (m), {{ velocity, end_displacement }}, "
-                            "{{ table = [[t, u], ...] }}{}",
-                            s->get(), suggestion(s->get(), {"free", "fixed"})));
-  }
-  if (as_number(*n)) return TimeFunction::constant(r.number(key));
-  const auto* t = n->as_table();
-  if (t == nullptr)
-    r.fail(key, fmt::format("expected \"free\", \"fixed\", a number or a table, got {}", type_name(*n)));
-  TableReader m(*t, r.key_path(key), r.sources());
-  const toml::array* table = m.optional_array("table");
-  const bool has_velocity = m.has("velocity");
-  const bool has_end = m.has("end_displacement");
-  if (table && (has_velocity || has_end)) m.fail("table", "give either 'table' or 'velocity' with 'end_displacement'");
-  TimeFunction f;
-  if (table) {
-    f = read_table_function(m, "table", *table);
-  } else {
-    const double velocity = m.number("velocity");
-    const double end = m.number("end_displacement");
-    if (velocity == 0.0) m.fail("velocity", "must not be 0 (use \"fixed\" for a wall at rest)");
-    if (end == 0.0 || (end > 0.0) != (velocity > 0.0))
-      m.fail("end_displacement",
-             fmt::format("must be non-zero with the sign of velocity ({} m/s), got {} m", velocity, end));
-    f = TimeFunction::ramp(velocity, end);
-  }
-  m.finish();
-  return f;
-}
-
-void read_walls(TableReader& root, CaseSpec& c) {
-  for_each_table_in_array(root, keys::walls.name, [&](TableReader& r) {
-    WallSpec w;
-    read_entry_name(r, keys::wall_name, c.walls, w, "walls");
-    w.nodes = read_node_set_ref(r, keys::wall_nodes.name, c);
-    w.nodes_origin = origin_of(r, keys::wall_nodes.name);
-    w.ux = read_motion(r, keys::ux.name);
-    w.uy = read_motion(r, keys::uy.name);
-    if (!w.ux && !w.uy) r.fail("", "a wall must prescribe ux or uy (or both); both are free");
-    c.walls.push_back(std::move(w));
-  });
-}
 
 /// Whether a wall component's prescribed motion ever leaves 0.
 bool moves(const std::optional<TimeFunction>& f) {

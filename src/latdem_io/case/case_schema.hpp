@@ -13,6 +13,9 @@
 #include <vector>
 
 #include "latdem_io/case/case_key.hpp"
+// The case parts describe their own keys: each kind's keys::... are in its
+// header, listed in case_keys() with the rest.
+#include "latdem_io/parts/wall_part.hpp"
 
 namespace latdem::io {
 
@@ -56,8 +59,7 @@ inline constexpr CaseKey defects{
     "", "defects", "array of tables", "-", "optional, none", "", "Holes, slits and weak zones."};
 inline constexpr CaseKey node_sets{
     "", "node_sets", "table", "-", "optional", "", "Named node sets beside the built-in ones."};
-inline constexpr CaseKey walls{
-    "", "walls", "array of tables", "-", "optional, none", "", "Rigid walls bonded to node sets."};
+// (walls: in its case part's header, parts/)
 inline constexpr CaseKey loads{"", "loads", "array of tables", "-", "optional, none", "", "Forces on node sets."};
 inline constexpr CaseKey initial_velocities{
     "", "initial_velocities", "array of tables", "-", "optional, none", "", "Velocities of node sets at t = 0."};
@@ -473,34 +475,7 @@ inline constexpr CaseKey node_set_entry{
     "A node set named NAME (letters, digits, `_`, `-`; not a built-in name): the forms below."};
 
 // ---- [[walls]] --------------------------------------------------------------
-inline constexpr CaseKey wall_name{"walls[]",
-                                   "name",
-                                   "string",
-                                   "-",
-                                   "required",
-                                   "letters, digits, `_`, `-`; unique among walls",
-                                   "Names the wall's columns in `history.csv` and its entry in `summary.json`."};
-inline constexpr CaseKey wall_nodes{"walls[]",
-                                    "nodes",
-                                    "string",
-                                    "-",
-                                    "required",
-                                    "a built-in or defined node set, not empty",
-                                    "The particles bonded to the wall."};
-inline constexpr CaseKey ux{"walls[]",
-                            "ux",
-                            "motion (below)",
-                            "m",
-                            "`\"free\"`",
-                            "see Wall motion",
-                            "The x displacement of the wall's particles."};
-inline constexpr CaseKey uy{"walls[]",
-                            "uy",
-                            "motion (below)",
-                            "m",
-                            "`\"free\"`",
-                            "see Wall motion",
-                            "The y displacement of the wall's particles."};
+// The wall part's (parts/wall_part.hpp), with its top-level key.
 
 // ---- [[loads]] --------------------------------------------------------------
 inline constexpr CaseKey load_name{

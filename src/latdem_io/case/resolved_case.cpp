@@ -3,6 +3,7 @@
 #include "latdem_io/case/case_names.hpp"
 #include "latdem_io/case/case_schema.hpp"
 #include "latdem_io/case/case_sections.hpp"
+#include "latdem_io/parts/wall_part.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -25,28 +26,6 @@ toml::array toml_rows(const std::vector<double>& t, const std::vector<double>& v
 }
 
 namespace {
-
-/// A wall component the way the case file writes it.
-void put_motion(toml::table& wall, std::string_view key, const std::optional<TimeFunction>& f) {
-  if (!f) {
-    wall.insert(key, "free");
-    return;
-  }
-  switch (f->kind) {
-    case TimeFunction::Kind::constant:
-      if (f->value0 == 0.0)
-        wall.insert(key, "fixed");
-      else
-        wall.insert(key, f->value0);
-      return;
-    case TimeFunction::Kind::ramp:
-      wall.insert(key, toml::table{{"velocity", f->rate}, {"end_displacement", f->end}});
-      return;
-    case TimeFunction::Kind::table:
-      wall.insert(key, toml::table{{"table", toml_rows(f->times, f->values)}});
-      return;
-  }
-}
 
 std::string_view edge_name(LatticeEdge e) {
   switch (e) {
@@ -299,16 +278,7 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
     }
     root.insert(keys::node_sets.name, std::move(sets));
   }
-  if (!c.walls.empty()) {
-    toml::array walls;
-    for (const auto& w : c.walls) {
-      toml::table t{{keys::wall_name.name, w.name}, {keys::wall_nodes.name, w.nodes}};
-      put_motion(t, keys::ux.name, w.ux);
-      put_motion(t, keys::uy.name, w.uy);
-      walls.push_back(std::move(t));
-    }
-    root.insert(keys::walls.name, std::move(walls));
-  }
+  write_walls(root, c);
   if (!c.initial_velocities.empty()) {
     toml::array velocities;
     for (const auto& v : c.initial_velocities)

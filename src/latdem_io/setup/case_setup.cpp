@@ -18,6 +18,7 @@
 #include "latdem_io/case/case_error.hpp"
 #include "latdem_io/case/case_schema.hpp"
 #include "latdem_io/case/plausibility.hpp"
+#include "latdem_io/parts/wall_part.hpp"
 
 namespace latdem::io {
 
@@ -335,28 +336,6 @@ void add_edge_node_sets(BuiltCase& built) {
   built.node_sets["all"] = all_nodes(built.lattice);
 }
 
-/// Two walls may share a particle only if they prescribe different components.
-void refuse_shared_wall_components(const std::vector<RigidWall>& walls, const CaseSpec& spec,
-                                   const Triangulation& lat) {
-  std::map<std::pair<NodeId, int>, std::string> owner;
-  for (std::size_t k = 0; k < walls.size(); ++k) {
-    const RigidWall& wall = walls[k];
-    const KeyOrigin& origin = spec.walls[k].nodes_origin;
-    for (NodeId n : wall.nodes) {
-      for (int component : {0, 1}) {
-        if (!(component == 0 ? wall.ux : wall.uy)) continue;
-        auto [it, inserted] = owner.emplace(std::pair{n, component}, wall.name);
-        if (!inserted) {
-          throw CaseError(
-              origin.where, origin.key,
-              fmt::format("walls '{}' and '{}' both prescribe u{} of the particle at ({:.6g}, {:.6g}) m", it->second,
-                          wall.name, component == 0 ? 'x' : 'y', lat.position[n].x, lat.position[n].y));
-        }
-      }
-    }
-  }
-}
-
 /// dt (from the bound or the case), damping, steps and output intervals.
 void set_time_stepping(BuiltCase& built, const CaseSpec& spec) {
   SimulationSetup& setup = built.setup;
@@ -578,8 +557,7 @@ BuiltCase build_case(const CaseSpec& spec) {
   }
 
   const PartSite site(spec, built);
-  for (const WallSpec& w : spec.walls) setup.walls.push_back({w.name, site.used(w.nodes, w.nodes_origin), w.ux, w.uy});
-  refuse_shared_wall_components(setup.walls, spec, lat);
+  set_up_walls(site);
   for (const InitialVelocitySpec& v : spec.initial_velocities)
     setup.initial_velocities.push_back({site.used(v.nodes, v.nodes_origin), v.velocity});
   for (const LoadSpec& l : spec.loads) {
@@ -784,11 +762,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
 
   SimulationSetup& setup = built.setup;
   const PartSite site(spec, built, over, window, own_begin, own_end);
-  for (const WallSpec& w : spec.walls) {
-    setup.walls.push_back({w.name, site.used(w.nodes, w.nodes_origin), w.ux, w.uy});
-    window.wall_particles.push_back(site.whole_size(setup.walls.back().nodes));
-  }
-  agreed_over_ranks(over, [&] { refuse_shared_wall_components(setup.walls, spec, lat); });
+  set_up_walls(site);
   for (const InitialVelocitySpec& v : spec.initial_velocities)
     setup.initial_velocities.push_back({site.used(v.nodes, v.nodes_origin), v.velocity});
   for (const LoadSpec& l : spec.loads) {
