@@ -14,6 +14,7 @@ add_library(latdem_io
   # parts/: a case part per boundary kind (walls, loads, initial velocities):
   # its keys, reading, write-back and setup
   parts/wall_part.cpp
+  parts/load_part.cpp
   # run/: the run driver, checkpoints, studies, the ranks a run is shared among
   run/ranks.cpp
   run/case_run.cpp

@@ -13,6 +13,7 @@
 #include "latdem_io/case/case_spec.hpp"
 #include "latdem_io/case/case_table.hpp"
 #include "latdem_io/case/toml_reader.hpp"
+#include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 
 namespace latdem::io {
@@ -871,25 +872,6 @@ void read_stop(TableReader& root, CaseSpec& c) {
                     "ends a run that breaks: the case has no [fracture], so nothing can fail; remove [stop] or add "
                     "[fracture]");
   r.finish();
-}
-
-void read_loads(TableReader& root, CaseSpec& c) {
-  for_each_table_in_array(root, keys::loads.name, [&](TableReader& r) {
-    LoadSpec l;
-    read_entry_name(r, keys::load_name, c.loads, l, "loads");
-    l.nodes = read_node_set_ref(r, keys::load_nodes.name, c);
-    l.nodes_origin = origin_of(r, keys::load_nodes.name);
-    if (r.has(keys::force.name) == r.has(keys::traction.name))
-      r.fail("", "give exactly one of 'force' (N on each particle) or 'traction' (Pa on the set's boundary)");
-    if (r.has(keys::force.name)) {
-      l.force_per_node = r.point(keys::force.name);
-    } else {
-      l.traction = r.point(keys::traction.name);
-    }
-    if (const toml::array* factor = r.optional_array(keys::load_factor.name))
-      l.factor = read_table_function(r, keys::load_factor.name, *factor);
-    c.loads.push_back(std::move(l));
-  });
 }
 
 void read_defects(TableReader& root, CaseSpec& c) {

@@ -15,6 +15,7 @@
 #include "latdem_io/case/case_key.hpp"
 // The case parts describe their own keys: each kind's keys::... are in its
 // header, listed in case_keys() with the rest.
+#include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 
 namespace latdem::io {
@@ -59,8 +60,7 @@ inline constexpr CaseKey defects{
     "", "defects", "array of tables", "-", "optional, none", "", "Holes, slits and weak zones."};
 inline constexpr CaseKey node_sets{
     "", "node_sets", "table", "-", "optional", "", "Named node sets beside the built-in ones."};
-// (walls: in its case part's header, parts/)
-inline constexpr CaseKey loads{"", "loads", "array of tables", "-", "optional, none", "", "Forces on node sets."};
+// (walls, loads: in their case parts' headers, parts/)
 inline constexpr CaseKey initial_velocities{
     "", "initial_velocities", "array of tables", "-", "optional, none", "", "Velocities of node sets at t = 0."};
 inline constexpr CaseKey probes{
@@ -478,31 +478,7 @@ inline constexpr CaseKey node_set_entry{
 // The wall part's (parts/wall_part.hpp), with its top-level key.
 
 // ---- [[loads]] --------------------------------------------------------------
-inline constexpr CaseKey load_name{
-    "loads[]", "name", "string", "-", "required", "letters, digits, `_`, `-`; unique among loads", "The load's name."};
-inline constexpr CaseKey load_nodes{
-    "loads[]", "nodes", "string", "-", "required", "a node set, not empty", "The loaded particles."};
-inline constexpr CaseKey force{"loads[]",
-                               "force",
-                               "array [Fx, Fy]",
-                               "N",
-                               "one of `force`, `traction`",
-                               "finite numbers",
-                               "The force on each particle of the set."};
-inline constexpr CaseKey traction{"loads[]",
-                                  "traction",
-                                  "array [tx, ty]",
-                                  "Pa",
-                                  "one of `force`, `traction`",
-                                  "finite numbers",
-                                  "A traction on the boundary edges joining the set's particles."};
-inline constexpr CaseKey load_factor{"loads[]",
-                                     "factor",
-                                     "array of [t, f] rows",
-                                     "s, -",
-                                     "constant 1",
-                                     "as for a wall table: at least two rows, times >= 0 and strictly increasing",
-                                     "A multiplier of `force` or `traction`, piecewise linear in time."};
+// The load part's (parts/load_part.hpp), with its top-level key.
 
 // ---- [[initial_velocities]] -------------------------------------------------
 inline constexpr CaseKey velocity_nodes{

@@ -3,6 +3,7 @@
 #include "latdem_io/case/case_names.hpp"
 #include "latdem_io/case/case_schema.hpp"
 #include "latdem_io/case/case_sections.hpp"
+#include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 
 #include <fmt/format.h>
@@ -286,21 +287,7 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
           toml::table{{keys::velocity_nodes.name, v.nodes}, {keys::velocity.name, toml_point(v.velocity)}});
     root.insert(keys::initial_velocities.name, std::move(velocities));
   }
-  if (!c.loads.empty()) {
-    toml::array loads;
-    for (const auto& l : c.loads) {
-      toml::table t{{keys::load_name.name, l.name}, {keys::load_nodes.name, l.nodes}};
-      if (l.traction) {
-        t.insert(keys::traction.name, toml_point(*l.traction));
-      } else {
-        t.insert(keys::force.name, toml_point(l.force_per_node));
-      }
-      if (l.factor.kind == TimeFunction::Kind::table)
-        t.insert(keys::load_factor.name, toml_rows(l.factor.times, l.factor.values));
-      loads.push_back(std::move(t));
-    }
-    root.insert(keys::loads.name, std::move(loads));
-  }
+  write_loads(root, c);
   if (!c.probes.empty()) {
     toml::array probes;
     for (const auto& p : c.probes)

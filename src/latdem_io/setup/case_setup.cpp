@@ -18,6 +18,7 @@
 #include "latdem_io/case/case_error.hpp"
 #include "latdem_io/case/case_schema.hpp"
 #include "latdem_io/case/plausibility.hpp"
+#include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 
 namespace latdem::io {
@@ -83,36 +84,6 @@ NodeSet resolve_node_set(const BuiltCase& built, const NodeSetSpec& s) {
                                    tolerance_or_half_spacing(built.spacing, s));
   }
   return {};
-}
-
-/// A traction t (Pa) on the boundary between a set's particles gives
-/// particle k the force t s l_k, with l_k half the length of each boundary
-/// edge (a spring bordering one triangle) that joins it to another particle
-/// of the set: the consistent load of linear edges under a uniform traction.
-std::vector<double> traction_weights(const Triangulation& lat, const NodeSet& nodes, double thickness,
-                                     const std::string& name, const KeyOrigin& origin,
-                                     std::pair<NodeId, NodeId> checked = {0, 0xffffffffu}) {
-  std::vector<std::int64_t> index(lat.node_count(), -1);
-  for (std::size_t k = 0; k < nodes.size(); ++k) index[nodes[k]] = static_cast<std::int64_t>(k);
-  std::vector<double> weight(nodes.size(), 0.0);
-  for (std::size_t e = 0; e < lat.spring_count(); ++e) {
-    const std::int64_t a = index[lat.spring_i[e]], b = index[lat.spring_j[e]];
-    if (lat.spring_triangles[e] != 1 || a < 0 || b < 0) continue;
-    const double half = 0.5 * norm(lat.position[lat.spring_j[e]] - lat.position[lat.spring_i[e]]) * thickness;
-    weight[static_cast<std::size_t>(a)] += half;
-    weight[static_cast<std::size_t>(b)] += half;
-  }
-  // (On a window only its own particles are checked: a halo particle's
-  // boundary edge may lie beyond the window, and its owner loads it.)
-  for (std::size_t k = 0; k < nodes.size(); ++k) {
-    if (weight[k] == 0.0 && nodes[k] >= checked.first && nodes[k] < checked.second) {
-      throw CaseError(origin.where, origin.key,
-                      fmt::format("node set '{}' holds particle {} at ({:.6g}, {:.6g}) m, which no boundary edge joins "
-                                  "to another particle of the set: a traction acts on a stretch of boundary",
-                                  name, nodes[k], lat.position[nodes[k]].x, lat.position[nodes[k]].y));
-    }
-  }
-  return weight;
 }
 
 }  // namespace
@@ -560,20 +531,7 @@ BuiltCase build_case(const CaseSpec& spec) {
   set_up_walls(site);
   for (const InitialVelocitySpec& v : spec.initial_velocities)
     setup.initial_velocities.push_back({site.used(v.nodes, v.nodes_origin), v.velocity});
-  for (const LoadSpec& l : spec.loads) {
-    const NodeSet& nodes = site.used(l.nodes, l.nodes_origin);
-    if (l.traction) {
-      setup.loads.push_back({l.name,
-                             nodes,
-                             *l.traction,
-                             l.factor,
-                             traction_weights(lat, nodes, spec.thickness, l.nodes, l.nodes_origin),
-                             {},
-                             0});
-      continue;
-    }
-    setup.loads.push_back({l.name, nodes, l.force_per_node, l.factor, {}, {}, 0});
-  }
+  set_up_loads(site);
   for (const ProbeSpec& p : spec.probes) {
     const NodeSet& candidates = site.used(p.on, p.on_origin);
     const NodeId node = *nearest_node(lat, candidates, p.at);
@@ -765,24 +723,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   set_up_walls(site);
   for (const InitialVelocitySpec& v : spec.initial_velocities)
     setup.initial_velocities.push_back({site.used(v.nodes, v.nodes_origin), v.velocity});
-  for (const LoadSpec& l : spec.loads) {
-    NodalLoad load{
-        l.name, site.used(l.nodes, l.nodes_origin), l.traction ? *l.traction : l.force_per_node, l.factor, {}, {}, 0};
-    if (l.traction) {
-      agreed_over_ranks(over, [&] {
-        load.weight = traction_weights(lat, load.nodes, spec.thickness, l.nodes, l.nodes_origin, {own_begin, own_end});
-      });
-    }
-    // Each own particle's place among the whole load's: after the ranks' below.
-    std::uint64_t own = 0;
-    for (const NodeId n : load.nodes) own += n >= own_begin && n < own_end;
-    std::uint64_t place = over.sum_below(own);
-    load.whole_count = over.sum(own);
-    for (const NodeId n : load.nodes)
-      load.whole_place.push_back(n >= own_begin && n < own_end ? static_cast<std::uint32_t>(place++)
-                                                               : NodalLoad::kNotOwned);
-    setup.loads.push_back(std::move(load));
-  }
+  set_up_loads(site);
   for (const ProbeSpec& p : spec.probes) {
     // The nearest of this rank's own candidates, then the nearest of those
     // (ties to the lowest id, as nearest_node's scan gives them).
