@@ -15,6 +15,7 @@ add_library(latdem_io
   # its keys, reading, write-back and setup
   parts/wall_part.cpp
   parts/load_part.cpp
+  parts/initial_velocity_part.cpp
   # run/: the run driver, checkpoints, studies, the ranks a run is shared among
   run/ranks.cpp
   run/case_run.cpp

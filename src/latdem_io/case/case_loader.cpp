@@ -13,6 +13,7 @@
 #include "latdem_io/case/case_spec.hpp"
 #include "latdem_io/case/case_table.hpp"
 #include "latdem_io/case/toml_reader.hpp"
+#include "latdem_io/parts/initial_velocity_part.hpp"
 #include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 
@@ -982,13 +983,7 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   read_loads(r, c);
   read_stop(r, c);
   read_probes(r, c);
-  for_each_table_in_array(r, keys::initial_velocities.name, [&](TableReader& t) {
-    InitialVelocitySpec v;
-    v.nodes = read_node_set_ref(t, keys::velocity_nodes.name, c);
-    v.nodes_origin = origin_of(t, keys::velocity_nodes.name);
-    v.velocity = t.point(keys::velocity.name);
-    c.initial_velocities.push_back(std::move(v));
-  });
+  read_initial_velocities(r, c);
   read_output(r, c);
   // Every top-level key is a suggestion for a typo, also those this case did not read.
   std::vector<std::string> top_level;

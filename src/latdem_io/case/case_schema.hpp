@@ -15,6 +15,7 @@
 #include "latdem_io/case/case_key.hpp"
 // The case parts describe their own keys: each kind's keys::... are in its
 // header, listed in case_keys() with the rest.
+#include "latdem_io/parts/initial_velocity_part.hpp"
 #include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 
@@ -60,9 +61,7 @@ inline constexpr CaseKey defects{
     "", "defects", "array of tables", "-", "optional, none", "", "Holes, slits and weak zones."};
 inline constexpr CaseKey node_sets{
     "", "node_sets", "table", "-", "optional", "", "Named node sets beside the built-in ones."};
-// (walls, loads: in their case parts' headers, parts/)
-inline constexpr CaseKey initial_velocities{
-    "", "initial_velocities", "array of tables", "-", "optional, none", "", "Velocities of node sets at t = 0."};
+// (walls, loads, initial_velocities: in their case parts' headers, parts/)
 inline constexpr CaseKey probes{
     "", "probes", "array of tables", "-", "optional, none", "", "Particles whose displacement is recorded."};
 inline constexpr CaseKey output{
@@ -481,15 +480,8 @@ inline constexpr CaseKey node_set_entry{
 // The load part's (parts/load_part.hpp), with its top-level key.
 
 // ---- [[initial_velocities]] -------------------------------------------------
-inline constexpr CaseKey velocity_nodes{
-    "initial_velocities[]", "nodes", "string", "-", "required", "a node set, not empty", "The particles set moving."};
-inline constexpr CaseKey velocity{"initial_velocities[]",
-                                  "velocity",
-                                  "array [vx, vy]",
-                                  "m/s",
-                                  "required",
-                                  "finite numbers",
-                                  "The velocity of each of its particles at t = 0."};
+// The initial velocity part's (parts/initial_velocity_part.hpp), with its
+// top-level key.
 
 // ---- [[probes]] -------------------------------------------------------------
 inline constexpr CaseKey probe_name{"probes[]",

@@ -3,6 +3,7 @@
 #include "latdem_io/case/case_names.hpp"
 #include "latdem_io/case/case_schema.hpp"
 #include "latdem_io/case/case_sections.hpp"
+#include "latdem_io/parts/initial_velocity_part.hpp"
 #include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 
@@ -280,13 +281,7 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
     root.insert(keys::node_sets.name, std::move(sets));
   }
   write_walls(root, c);
-  if (!c.initial_velocities.empty()) {
-    toml::array velocities;
-    for (const auto& v : c.initial_velocities)
-      velocities.push_back(
-          toml::table{{keys::velocity_nodes.name, v.nodes}, {keys::velocity.name, toml_point(v.velocity)}});
-    root.insert(keys::initial_velocities.name, std::move(velocities));
-  }
+  write_initial_velocities(root, c);
   write_loads(root, c);
   if (!c.probes.empty()) {
     toml::array probes;

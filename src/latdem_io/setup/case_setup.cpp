@@ -18,6 +18,7 @@
 #include "latdem_io/case/case_error.hpp"
 #include "latdem_io/case/case_schema.hpp"
 #include "latdem_io/case/plausibility.hpp"
+#include "latdem_io/parts/initial_velocity_part.hpp"
 #include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 
@@ -529,8 +530,7 @@ BuiltCase build_case(const CaseSpec& spec) {
 
   const PartSite site(spec, built);
   set_up_walls(site);
-  for (const InitialVelocitySpec& v : spec.initial_velocities)
-    setup.initial_velocities.push_back({site.used(v.nodes, v.nodes_origin), v.velocity});
+  set_up_initial_velocities(site);
   set_up_loads(site);
   for (const ProbeSpec& p : spec.probes) {
     const NodeSet& candidates = site.used(p.on, p.on_origin);
@@ -721,8 +721,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   SimulationSetup& setup = built.setup;
   const PartSite site(spec, built, over, window, own_begin, own_end);
   set_up_walls(site);
-  for (const InitialVelocitySpec& v : spec.initial_velocities)
-    setup.initial_velocities.push_back({site.used(v.nodes, v.nodes_origin), v.velocity});
+  set_up_initial_velocities(site);
   set_up_loads(site);
   for (const ProbeSpec& p : spec.probes) {
     // The nearest of this rank's own candidates, then the nearest of those
