@@ -308,6 +308,14 @@ void add_edge_node_sets(BuiltCase& built) {
   built.node_sets["all"] = all_nodes(built.lattice);
 }
 
+/// The case parts (parts/) in the site's setup, in the order the builds
+/// have always refused their input: walls, initial velocities, loads.
+void set_up_parts(const PartSite& site) {
+  set_up_walls(site);
+  set_up_initial_velocities(site);
+  set_up_loads(site);
+}
+
 /// dt (from the bound or the case), damping, steps and output intervals.
 void set_time_stepping(BuiltCase& built, const CaseSpec& spec) {
   SimulationSetup& setup = built.setup;
@@ -529,9 +537,7 @@ BuiltCase build_case(const CaseSpec& spec) {
   }
 
   const PartSite site(spec, built);
-  set_up_walls(site);
-  set_up_initial_velocities(site);
-  set_up_loads(site);
+  set_up_parts(site);
   for (const ProbeSpec& p : spec.probes) {
     const NodeSet& candidates = site.used(p.on, p.on_origin);
     const NodeId node = *nearest_node(lat, candidates, p.at);
@@ -720,9 +726,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
 
   SimulationSetup& setup = built.setup;
   const PartSite site(spec, built, over, window, own_begin, own_end);
-  set_up_walls(site);
-  set_up_initial_velocities(site);
-  set_up_loads(site);
+  set_up_parts(site);
   for (const ProbeSpec& p : spec.probes) {
     // The nearest of this rank's own candidates, then the nearest of those
     // (ties to the lowest id, as nearest_node's scan gives them).
