@@ -7,7 +7,7 @@ add_library(latdem_io
   case/plausibility.cpp
   case/case_description.cpp
   case/resolved_case.cpp
-  # setup/: the lattice, model, walls and loads a case builds
+  # setup/: the lattice, model, probes and time step a case builds (its walls and loads: parts/)
   setup/case_setup.cpp
   setup/fem_partition.cpp
   setup/gmsh_mesh.cpp
