@@ -58,6 +58,14 @@ void read_entry_name(TableReader& r, const CaseKey& name_key, const std::vector<
 /// if any, when the key is not given.
 std::string read_node_set_ref(TableReader& r, std::string_view key, const CaseSpec& c, std::string_view fallback = {});
 
+/// The node set of a wall, load or initial velocity (its `nodes`) and where
+/// it was given (its `nodes_origin`), from key `key`.
+template <class Spec>
+void read_entry_nodes(TableReader& r, const CaseKey& key, const CaseSpec& c, Spec& spec) {
+  spec.nodes = read_node_set_ref(r, key.name, c);
+  spec.nodes_origin = origin_of(r, key.name);
+}
+
 /// A piecewise linear function of time from rows [t, value]: at least two,
 /// times >= 0 and strictly increasing (a wall's table, a load's factor).
 TimeFunction read_table_function(TableReader& r, std::string_view key, const toml::array& rows);
@@ -68,5 +76,15 @@ TimeFunction read_table_function(TableReader& r, std::string_view key, const tom
 toml::array toml_point(Vec2 p);
 /// Rows [t, v] of a table function.
 toml::array toml_rows(const std::vector<double>& t, const std::vector<double>& v);
+
+/// The array of tables `key` ([[walls]]) in `root`, the table `table_of`
+/// makes of each of `entries` in their order; none: no key at all.
+template <class Spec, class Fn>
+void write_array_of_tables(toml::table& root, const CaseKey& key, const std::vector<Spec>& entries, Fn&& table_of) {
+  if (entries.empty()) return;
+  toml::array tables;
+  for (const Spec& e : entries) tables.push_back(table_of(e));
+  root.insert(key.name, std::move(tables));
+}
 
 }  // namespace latdem::io

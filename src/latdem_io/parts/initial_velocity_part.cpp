@@ -8,20 +8,16 @@ namespace latdem::io {
 void read_initial_velocities(TableReader& root, CaseSpec& c) {
   for_each_table_in_array(root, keys::initial_velocities.name, [&](TableReader& t) {
     InitialVelocitySpec v;
-    v.nodes = read_node_set_ref(t, keys::velocity_nodes.name, c);
-    v.nodes_origin = origin_of(t, keys::velocity_nodes.name);
+    read_entry_nodes(t, keys::velocity_nodes, c, v);
     v.velocity = t.point(keys::velocity.name);
     c.initial_velocities.push_back(std::move(v));
   });
 }
 
 void write_initial_velocities(toml::table& root, const CaseSpec& c) {
-  if (c.initial_velocities.empty()) return;
-  toml::array velocities;
-  for (const auto& v : c.initial_velocities)
-    velocities.push_back(
-        toml::table{{keys::velocity_nodes.name, v.nodes}, {keys::velocity.name, toml_point(v.velocity)}});
-  root.insert(keys::initial_velocities.name, std::move(velocities));
+  write_array_of_tables(root, keys::initial_velocities, c.initial_velocities, [](const InitialVelocitySpec& v) {
+    return toml::table{{keys::velocity_nodes.name, v.nodes}, {keys::velocity.name, toml_point(v.velocity)}};
+  });
 }
 
 void set_up_initial_velocities(const PartSite& site) {

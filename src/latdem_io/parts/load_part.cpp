@@ -6,6 +6,45 @@
 #include "latdem_io/setup/case_setup.hpp"
 
 namespace latdem::io {
+
+// ---- reading ----------------------------------------------------------------
+
+void read_loads(TableReader& root, CaseSpec& c) {
+  for_each_table_in_array(root, keys::loads.name, [&](TableReader& r) {
+    LoadSpec l;
+    read_entry_name(r, keys::load_name, c.loads, l, "loads");
+    read_entry_nodes(r, keys::load_nodes, c, l);
+    if (r.has(keys::force.name) == r.has(keys::traction.name))
+      r.fail("", "give exactly one of 'force' (N on each particle) or 'traction' (Pa on the set's boundary)");
+    if (r.has(keys::force.name)) {
+      l.force_per_node = r.point(keys::force.name);
+    } else {
+      l.traction = r.point(keys::traction.name);
+    }
+    if (const toml::array* factor = r.optional_array(keys::load_factor.name))
+      l.factor = read_table_function(r, keys::load_factor.name, *factor);
+    c.loads.push_back(std::move(l));
+  });
+}
+
+// ---- write-back -------------------------------------------------------------
+
+void write_loads(toml::table& root, const CaseSpec& c) {
+  write_array_of_tables(root, keys::loads, c.loads, [](const LoadSpec& l) {
+    toml::table t{{keys::load_name.name, l.name}, {keys::load_nodes.name, l.nodes}};
+    if (l.traction) {
+      t.insert(keys::traction.name, toml_point(*l.traction));
+    } else {
+      t.insert(keys::force.name, toml_point(l.force_per_node));
+    }
+    if (l.factor.kind == TimeFunction::Kind::table)
+      t.insert(keys::load_factor.name, toml_rows(l.factor.times, l.factor.values));
+    return t;
+  });
+}
+
+// ---- setup ------------------------------------------------------------------
+
 namespace {
 
 /// A traction t (Pa) on the boundary between a set's particles gives
@@ -41,42 +80,6 @@ std::vector<double> traction_weights(const Triangulation& lat, const NodeSet& no
 }
 
 }  // namespace
-
-void read_loads(TableReader& root, CaseSpec& c) {
-  for_each_table_in_array(root, keys::loads.name, [&](TableReader& r) {
-    LoadSpec l;
-    read_entry_name(r, keys::load_name, c.loads, l, "loads");
-    l.nodes = read_node_set_ref(r, keys::load_nodes.name, c);
-    l.nodes_origin = origin_of(r, keys::load_nodes.name);
-    if (r.has(keys::force.name) == r.has(keys::traction.name))
-      r.fail("", "give exactly one of 'force' (N on each particle) or 'traction' (Pa on the set's boundary)");
-    if (r.has(keys::force.name)) {
-      l.force_per_node = r.point(keys::force.name);
-    } else {
-      l.traction = r.point(keys::traction.name);
-    }
-    if (const toml::array* factor = r.optional_array(keys::load_factor.name))
-      l.factor = read_table_function(r, keys::load_factor.name, *factor);
-    c.loads.push_back(std::move(l));
-  });
-}
-
-void write_loads(toml::table& root, const CaseSpec& c) {
-  if (c.loads.empty()) return;
-  toml::array loads;
-  for (const auto& l : c.loads) {
-    toml::table t{{keys::load_name.name, l.name}, {keys::load_nodes.name, l.nodes}};
-    if (l.traction) {
-      t.insert(keys::traction.name, toml_point(*l.traction));
-    } else {
-      t.insert(keys::force.name, toml_point(l.force_per_node));
-    }
-    if (l.factor.kind == TimeFunction::Kind::table)
-      t.insert(keys::load_factor.name, toml_rows(l.factor.times, l.factor.values));
-    loads.push_back(std::move(t));
-  }
-  root.insert(keys::loads.name, std::move(loads));
-}
 
 void set_up_loads(const PartSite& site) {
   const Triangulation& lat = site.built.lattice;

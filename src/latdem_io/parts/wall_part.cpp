@@ -7,6 +7,9 @@
 #include "latdem_io/setup/case_setup.hpp"
 
 namespace latdem::io {
+
+// ---- reading ----------------------------------------------------------------
+
 namespace {
 
 /// A wall component: "free" (nullopt), "fixed", a number (held displacement),
@@ -45,6 +48,24 @@ std::optional<TimeFunction> read_motion(TableReader& r, std::string_view key) {
   return f;
 }
 
+}  // namespace
+
+void read_walls(TableReader& root, CaseSpec& c) {
+  for_each_table_in_array(root, keys::walls.name, [&](TableReader& r) {
+    WallSpec w;
+    read_entry_name(r, keys::wall_name, c.walls, w, "walls");
+    read_entry_nodes(r, keys::wall_nodes, c, w);
+    w.ux = read_motion(r, keys::ux.name);
+    w.uy = read_motion(r, keys::uy.name);
+    if (!w.ux && !w.uy) r.fail("", "a wall must prescribe ux or uy (or both); both are free");
+    c.walls.push_back(std::move(w));
+  });
+}
+
+// ---- write-back -------------------------------------------------------------
+
+namespace {
+
 /// A wall component the way the case file writes it.
 void put_motion(toml::table& wall, std::string_view key, const std::optional<TimeFunction>& f) {
   if (!f) {
@@ -66,6 +87,21 @@ void put_motion(toml::table& wall, std::string_view key, const std::optional<Tim
       return;
   }
 }
+
+}  // namespace
+
+void write_walls(toml::table& root, const CaseSpec& c) {
+  write_array_of_tables(root, keys::walls, c.walls, [](const WallSpec& w) {
+    toml::table t{{keys::wall_name.name, w.name}, {keys::wall_nodes.name, w.nodes}};
+    put_motion(t, keys::ux.name, w.ux);
+    put_motion(t, keys::uy.name, w.uy);
+    return t;
+  });
+}
+
+// ---- setup ------------------------------------------------------------------
+
+namespace {
 
 /// Two walls may share a particle only if they prescribe different components.
 void refuse_shared_wall_components(const std::vector<RigidWall>& walls, const CaseSpec& spec,
@@ -90,31 +126,6 @@ void refuse_shared_wall_components(const std::vector<RigidWall>& walls, const Ca
 }
 
 }  // namespace
-
-void read_walls(TableReader& root, CaseSpec& c) {
-  for_each_table_in_array(root, keys::walls.name, [&](TableReader& r) {
-    WallSpec w;
-    read_entry_name(r, keys::wall_name, c.walls, w, "walls");
-    w.nodes = read_node_set_ref(r, keys::wall_nodes.name, c);
-    w.nodes_origin = origin_of(r, keys::wall_nodes.name);
-    w.ux = read_motion(r, keys::ux.name);
-    w.uy = read_motion(r, keys::uy.name);
-    if (!w.ux && !w.uy) r.fail("", "a wall must prescribe ux or uy (or both); both are free");
-    c.walls.push_back(std::move(w));
-  });
-}
-
-void write_walls(toml::table& root, const CaseSpec& c) {
-  if (c.walls.empty()) return;
-  toml::array walls;
-  for (const auto& w : c.walls) {
-    toml::table t{{keys::wall_name.name, w.name}, {keys::wall_nodes.name, w.nodes}};
-    put_motion(t, keys::ux.name, w.ux);
-    put_motion(t, keys::uy.name, w.uy);
-    walls.push_back(std::move(t));
-  }
-  root.insert(keys::walls.name, std::move(walls));
-}
 
 void set_up_walls(const PartSite& site) {
   SimulationSetup& setup = site.built.setup;
