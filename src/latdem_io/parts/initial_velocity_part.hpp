@@ -5,21 +5,10 @@
 // (listed in case_schema.cpp's table with the rest), its reading, its
 // write-back into resolved-case.toml and its setup as an InitialVelocity,
 // on the whole lattice and on an MPI rank's window alike.
-#include <toml++/toml.h>
-
-#include "latdem_io/case/case_key.hpp"
+#include "latdem_io/parts/case_part.hpp"
 
 namespace latdem::io {
-
-class TableReader;
-struct CaseSpec;
-struct PartSite;
-
 namespace keys {
-
-// ---- top level --------------------------------------------------------------
-inline constexpr CaseKey initial_velocities{
-    "", "initial_velocities", "array of tables", "-", "optional, none", "", "Velocities of node sets at t = 0."};
 
 // ---- [[initial_velocities]] -------------------------------------------------
 inline constexpr CaseKey velocity_nodes{
@@ -31,6 +20,10 @@ inline constexpr CaseKey velocity{"initial_velocities[]",
                                   "required",
                                   "finite numbers",
                                   "The velocity of each of its particles at t = 0."};
+
+// ---- top level --------------------------------------------------------------
+inline constexpr CaseKey initial_velocities{
+    "", "initial_velocities", "array of tables", "-", "optional, none", "", "Velocities of node sets at t = 0."};
 
 }  // namespace keys
 

@@ -5,20 +5,10 @@
 // (listed in case_schema.cpp's table with the rest), its reading, its
 // write-back into resolved-case.toml and its setup as a NodalLoad, on the
 // whole lattice and on an MPI rank's window alike.
-#include <toml++/toml.h>
-
-#include "latdem_io/case/case_key.hpp"
+#include "latdem_io/parts/case_part.hpp"
 
 namespace latdem::io {
-
-class TableReader;
-struct CaseSpec;
-struct PartSite;
-
 namespace keys {
-
-// ---- top level --------------------------------------------------------------
-inline constexpr CaseKey loads{"", "loads", "array of tables", "-", "optional, none", "", "Forces on node sets."};
 
 // ---- [[loads]] --------------------------------------------------------------
 inline constexpr CaseKey load_name{
@@ -46,6 +36,9 @@ inline constexpr CaseKey load_factor{"loads[]",
                                      "constant 1",
                                      "as for a wall table: at least two rows, times >= 0 and strictly increasing",
                                      "A multiplier of `force` or `traction`, piecewise linear in time."};
+
+// ---- top level --------------------------------------------------------------
+inline constexpr CaseKey loads{"", "loads", "array of tables", "-", "optional, none", "", "Forces on node sets."};
 
 }  // namespace keys
 

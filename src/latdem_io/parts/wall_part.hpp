@@ -5,16 +5,9 @@
 // here: its keys (listed in case_schema.cpp's table with the rest), its
 // reading, its write-back into resolved-case.toml and its setup as a
 // RigidWall, on the whole lattice and on an MPI rank's window alike.
-#include <toml++/toml.h>
-
-#include "latdem_io/case/case_key.hpp"
+#include "latdem_io/parts/case_part.hpp"
 
 namespace latdem::io {
-
-class TableReader;
-struct CaseSpec;
-struct PartSite;
-
 namespace keys {
 
 // ---- top level --------------------------------------------------------------
