@@ -7,10 +7,15 @@ add_library(latdem_io
   case/plausibility.cpp
   case/case_description.cpp
   case/resolved_case.cpp
-  # setup/: the lattice, model, walls and loads a case builds
+  # setup/: the lattice, model, probes and time step a case builds (its walls and loads: parts/)
   setup/case_setup.cpp
   setup/fem_partition.cpp
   setup/gmsh_mesh.cpp
+  # parts/: a case part per boundary kind (walls, loads, initial velocities):
+  # its keys, reading, write-back and setup
+  parts/wall_part.cpp
+  parts/load_part.cpp
+  parts/initial_velocity_part.cpp
   # run/: the run driver, checkpoints, studies, the ranks a run is shared among
   run/ranks.cpp
   run/case_run.cpp

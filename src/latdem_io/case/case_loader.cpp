@@ -9,12 +9,15 @@
 #include "latdem/lattice/clipped_hex_lattice.hpp"
 #include "latdem_io/case/case_names.hpp"
 #include "latdem_io/case/case_schema.hpp"
+#include "latdem_io/case/case_sections.hpp"
 #include "latdem_io/case/case_spec.hpp"
 #include "latdem_io/case/case_table.hpp"
 #include "latdem_io/case/toml_reader.hpp"
+#include "latdem_io/parts/initial_velocity_part.hpp"
+#include "latdem_io/parts/load_part.hpp"
+#include "latdem_io/parts/wall_part.hpp"
 
 namespace latdem::io {
-namespace {
 
 bool is_identifier(std::string_view name) {
   return !name.empty() &&
@@ -24,6 +27,8 @@ bool is_identifier(std::string_view name) {
 KeyOrigin origin_of(TableReader& r, std::string_view key) {
   return {r.sources().where(r.node(key), r.key_path(key)), r.key_path(key)};
 }
+
+namespace {
 
 // ---- --set overrides --------------------------------------------------------
 
@@ -122,22 +127,6 @@ void apply_override(toml::table& root, const std::string& text, SourceNames& sou
 
 void require_positive(TableReader& r, std::string_view key, double value) {
   if (!(value > 0.0)) r.fail(key, fmt::format("must be > 0, got {}", value));
-}
-
-template <class Fn>
-void for_each_table_in_array(TableReader& root, std::string_view key, Fn&& fn) {
-  const toml::array* array = root.optional_array(key);
-  if (array == nullptr) return;
-  for (std::size_t k = 0; k < array->size(); ++k) {
-    const auto* t = array->get(k)->as_table();
-    const std::string path = fmt::format("{}[{}]", root.key_path(key), k);
-    if (t == nullptr)
-      throw CaseError(root.sources().where(array->get(k), path), path,
-                      "expected a table ([[" + std::string(key) + "]])");
-    TableReader r(*t, path, root.sources());
-    fn(r);
-    r.finish();
-  }
 }
 
 /// The points of an array of [x, y] arrays (a polygon's vertices).
@@ -801,7 +790,9 @@ std::vector<std::string> known_node_sets(const CaseSpec& c) {
   return names;
 }
 
-std::string read_node_set_ref(TableReader& r, std::string_view key, const CaseSpec& c, std::string_view fallback = {}) {
+}  // namespace
+
+std::string read_node_set_ref(TableReader& r, std::string_view key, const CaseSpec& c, std::string_view fallback) {
   const auto known = known_node_sets(c);
   std::string name = fallback.empty() ? r.string(key) : r.optional_string(key).value_or(std::string(fallback));
   if (std::find(known.begin(), known.end(), name) == known.end())
@@ -827,65 +818,7 @@ TimeFunction read_table_function(TableReader& r, std::string_view key, const tom
   return TimeFunction::table(std::move(times), std::move(values));
 }
 
-/// A wall component: "free" (nullopt), "fixed", a number (held displacement),
-/// { velocity, end_displacement } or { table = [[t, u], ...] }.
-std::optional<TimeFunction> read_motion(TableReader& r, std::string_view key) {
-  const toml::node* n = r.node(key);
-  if (n == nullptr || (n->is_string() && n->as_string()->get() == "free")) return std::nullopt;
-  if (const auto* s = n->as_string()) {
-    if (s->get() == "fixed") return TimeFunction::constant(0.0);
-    r.fail(key, fmt::format("'{}' is not one of: free, fixed, a displacement (m), {{ velocity, end_displacement }}, "
-                            "{{ table = [[t, u], ...] }}{}",
-                            s->get(), suggestion(s->get(), {"free", "fixed"})));
-  }
-  if (as_number(*n)) return TimeFunction::constant(r.number(key));
-  const auto* t = n->as_table();
-  if (t == nullptr)
-    r.fail(key, fmt::format("expected \"free\", \"fixed\", a number or a table, got {}", type_name(*n)));
-  TableReader m(*t, r.key_path(key), r.sources());
-  const toml::array* table = m.optional_array("table");
-  const bool has_velocity = m.has("velocity");
-  const bool has_end = m.has("end_displacement");
-  if (table && (has_velocity || has_end)) m.fail("table", "give either 'table' or 'velocity' with 'end_displacement'");
-  TimeFunction f;
-  if (table) {
-    f = read_table_function(m, "table", *table);
-  } else {
-    const double velocity = m.number("velocity");
-    const double end = m.number("end_displacement");
-    if (velocity == 0.0) m.fail("velocity", "must not be 0 (use \"fixed\" for a wall at rest)");
-    if (end == 0.0 || (end > 0.0) != (velocity > 0.0))
-      m.fail("end_displacement",
-             fmt::format("must be non-zero with the sign of velocity ({} m/s), got {} m", velocity, end));
-    f = TimeFunction::ramp(velocity, end);
-  }
-  m.finish();
-  return f;
-}
-
-/// The name every wall, load and probe has: an identifier, unique among its kind.
-template <class Spec>
-void read_entry_name(TableReader& r, const CaseKey& name_key, const std::vector<Spec>& earlier, Spec& spec,
-                     std::string_view what) {
-  spec.name = r.string(name_key.name);
-  if (!is_identifier(spec.name)) r.fail(name_key.name, "a name may hold only letters, digits, '_' and '-'");
-  for (const auto& e : earlier)
-    if (e.name == spec.name) r.fail(name_key.name, fmt::format("two {} are named '{}'", what, spec.name));
-  spec.origin = origin_of(r, name_key.name);
-}
-
-void read_walls(TableReader& root, CaseSpec& c) {
-  for_each_table_in_array(root, keys::walls.name, [&](TableReader& r) {
-    WallSpec w;
-    read_entry_name(r, keys::wall_name, c.walls, w, "walls");
-    w.nodes = read_node_set_ref(r, keys::wall_nodes.name, c);
-    w.nodes_origin = origin_of(r, keys::wall_nodes.name);
-    w.ux = read_motion(r, keys::ux.name);
-    w.uy = read_motion(r, keys::uy.name);
-    if (!w.ux && !w.uy) r.fail("", "a wall must prescribe ux or uy (or both); both are free");
-    c.walls.push_back(std::move(w));
-  });
-}
+namespace {
 
 /// Whether a wall component's prescribed motion ever leaves 0.
 bool moves(const std::optional<TimeFunction>& f) {
@@ -940,25 +873,6 @@ void read_stop(TableReader& root, CaseSpec& c) {
                     "ends a run that breaks: the case has no [fracture], so nothing can fail; remove [stop] or add "
                     "[fracture]");
   r.finish();
-}
-
-void read_loads(TableReader& root, CaseSpec& c) {
-  for_each_table_in_array(root, keys::loads.name, [&](TableReader& r) {
-    LoadSpec l;
-    read_entry_name(r, keys::load_name, c.loads, l, "loads");
-    l.nodes = read_node_set_ref(r, keys::load_nodes.name, c);
-    l.nodes_origin = origin_of(r, keys::load_nodes.name);
-    if (r.has(keys::force.name) == r.has(keys::traction.name))
-      r.fail("", "give exactly one of 'force' (N on each particle) or 'traction' (Pa on the set's boundary)");
-    if (r.has(keys::force.name)) {
-      l.force_per_node = r.point(keys::force.name);
-    } else {
-      l.traction = r.point(keys::traction.name);
-    }
-    if (const toml::array* factor = r.optional_array(keys::load_factor.name))
-      l.factor = read_table_function(r, keys::load_factor.name, *factor);
-    c.loads.push_back(std::move(l));
-  });
 }
 
 void read_defects(TableReader& root, CaseSpec& c) {
@@ -1069,13 +983,7 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   read_loads(r, c);
   read_stop(r, c);
   read_probes(r, c);
-  for_each_table_in_array(r, keys::initial_velocities.name, [&](TableReader& t) {
-    InitialVelocitySpec v;
-    v.nodes = read_node_set_ref(t, keys::velocity_nodes.name, c);
-    v.nodes_origin = origin_of(t, keys::velocity_nodes.name);
-    v.velocity = t.point(keys::velocity.name);
-    c.initial_velocities.push_back(std::move(v));
-  });
+  read_initial_velocities(r, c);
   read_output(r, c);
   // Every top-level key is a suggestion for a typo, also those this case did not read.
   std::vector<std::string> top_level;

@@ -12,17 +12,14 @@
 #include <string_view>
 #include <vector>
 
-namespace latdem::io {
+#include "latdem_io/case/case_key.hpp"
+// The case parts describe their own keys: each kind's keys::... are in its
+// header, listed in case_keys() with the rest.
+#include "latdem_io/parts/initial_velocity_part.hpp"
+#include "latdem_io/parts/load_part.hpp"
+#include "latdem_io/parts/wall_part.hpp"
 
-struct CaseKey {
-  std::string_view table;     ///< dotted table path: "" (top level), "lattice", "walls[]", "domain.parts[]"
-  std::string_view name;      ///< the key as the case file spells it
-  std::string_view type;      ///< "number", "string", "table", "array of tables", ...
-  std::string_view unit;      ///< SI unit, "-" for none
-  std::string_view fallback;  ///< "required", or the default
-  std::string_view allowed;   ///< the values accepted, in words
-  std::string_view meaning;
-};
+namespace latdem::io {
 
 namespace keys {
 
@@ -64,11 +61,7 @@ inline constexpr CaseKey defects{
     "", "defects", "array of tables", "-", "optional, none", "", "Holes, slits and weak zones."};
 inline constexpr CaseKey node_sets{
     "", "node_sets", "table", "-", "optional", "", "Named node sets beside the built-in ones."};
-inline constexpr CaseKey walls{
-    "", "walls", "array of tables", "-", "optional, none", "", "Rigid walls bonded to node sets."};
-inline constexpr CaseKey loads{"", "loads", "array of tables", "-", "optional, none", "", "Forces on node sets."};
-inline constexpr CaseKey initial_velocities{
-    "", "initial_velocities", "array of tables", "-", "optional, none", "", "Velocities of node sets at t = 0."};
+// (walls, loads, initial_velocities: in their case parts' headers, parts/)
 inline constexpr CaseKey probes{
     "", "probes", "array of tables", "-", "optional, none", "", "Particles whose displacement is recorded."};
 inline constexpr CaseKey output{
@@ -481,72 +474,14 @@ inline constexpr CaseKey node_set_entry{
     "A node set named NAME (letters, digits, `_`, `-`; not a built-in name): the forms below."};
 
 // ---- [[walls]] --------------------------------------------------------------
-inline constexpr CaseKey wall_name{"walls[]",
-                                   "name",
-                                   "string",
-                                   "-",
-                                   "required",
-                                   "letters, digits, `_`, `-`; unique among walls",
-                                   "Names the wall's columns in `history.csv` and its entry in `summary.json`."};
-inline constexpr CaseKey wall_nodes{"walls[]",
-                                    "nodes",
-                                    "string",
-                                    "-",
-                                    "required",
-                                    "a built-in or defined node set, not empty",
-                                    "The particles bonded to the wall."};
-inline constexpr CaseKey ux{"walls[]",
-                            "ux",
-                            "motion (below)",
-                            "m",
-                            "`\"free\"`",
-                            "see Wall motion",
-                            "The x displacement of the wall's particles."};
-inline constexpr CaseKey uy{"walls[]",
-                            "uy",
-                            "motion (below)",
-                            "m",
-                            "`\"free\"`",
-                            "see Wall motion",
-                            "The y displacement of the wall's particles."};
+// The wall part's (parts/wall_part.hpp), with its top-level key.
 
 // ---- [[loads]] --------------------------------------------------------------
-inline constexpr CaseKey load_name{
-    "loads[]", "name", "string", "-", "required", "letters, digits, `_`, `-`; unique among loads", "The load's name."};
-inline constexpr CaseKey load_nodes{
-    "loads[]", "nodes", "string", "-", "required", "a node set, not empty", "The loaded particles."};
-inline constexpr CaseKey force{"loads[]",
-                               "force",
-                               "array [Fx, Fy]",
-                               "N",
-                               "one of `force`, `traction`",
-                               "finite numbers",
-                               "The force on each particle of the set."};
-inline constexpr CaseKey traction{"loads[]",
-                                  "traction",
-                                  "array [tx, ty]",
-                                  "Pa",
-                                  "one of `force`, `traction`",
-                                  "finite numbers",
-                                  "A traction on the boundary edges joining the set's particles."};
-inline constexpr CaseKey load_factor{"loads[]",
-                                     "factor",
-                                     "array of [t, f] rows",
-                                     "s, -",
-                                     "constant 1",
-                                     "as for a wall table: at least two rows, times >= 0 and strictly increasing",
-                                     "A multiplier of `force` or `traction`, piecewise linear in time."};
+// The load part's (parts/load_part.hpp), with its top-level key.
 
 // ---- [[initial_velocities]] -------------------------------------------------
-inline constexpr CaseKey velocity_nodes{
-    "initial_velocities[]", "nodes", "string", "-", "required", "a node set, not empty", "The particles set moving."};
-inline constexpr CaseKey velocity{"initial_velocities[]",
-                                  "velocity",
-                                  "array [vx, vy]",
-                                  "m/s",
-                                  "required",
-                                  "finite numbers",
-                                  "The velocity of each of its particles at t = 0."};
+// The initial velocity part's (parts/initial_velocity_part.hpp), with its
+// top-level key.
 
 // ---- [[probes]] -------------------------------------------------------------
 inline constexpr CaseKey probe_name{"probes[]",

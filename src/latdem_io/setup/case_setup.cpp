@@ -18,6 +18,9 @@
 #include "latdem_io/case/case_error.hpp"
 #include "latdem_io/case/case_schema.hpp"
 #include "latdem_io/case/plausibility.hpp"
+#include "latdem_io/parts/initial_velocity_part.hpp"
+#include "latdem_io/parts/load_part.hpp"
+#include "latdem_io/parts/wall_part.hpp"
 
 namespace latdem::io {
 
@@ -82,42 +85,6 @@ NodeSet resolve_node_set(const BuiltCase& built, const NodeSetSpec& s) {
                                    tolerance_or_half_spacing(built.spacing, s));
   }
   return {};
-}
-
-/// A traction t (Pa) on the boundary between a set's particles gives
-/// particle k the force t s l_k, with l_k half the length of each boundary
-/// edge (a spring bordering one triangle) that joins it to another particle
-/// of the set: the consistent load of linear edges under a uniform traction.
-std::vector<double> traction_weights(const Triangulation& lat, const NodeSet& nodes, double thickness,
-                                     const std::string& name, const KeyOrigin& origin,
-                                     std::pair<NodeId, NodeId> checked = {0, 0xffffffffu}) {
-  std::vector<std::int64_t> index(lat.node_count(), -1);
-  for (std::size_t k = 0; k < nodes.size(); ++k) index[nodes[k]] = static_cast<std::int64_t>(k);
-  std::vector<double> weight(nodes.size(), 0.0);
-  for (std::size_t e = 0; e < lat.spring_count(); ++e) {
-    const std::int64_t a = index[lat.spring_i[e]], b = index[lat.spring_j[e]];
-    if (lat.spring_triangles[e] != 1 || a < 0 || b < 0) continue;
-    const double half = 0.5 * norm(lat.position[lat.spring_j[e]] - lat.position[lat.spring_i[e]]) * thickness;
-    weight[static_cast<std::size_t>(a)] += half;
-    weight[static_cast<std::size_t>(b)] += half;
-  }
-  // (On a window only its own particles are checked: a halo particle's
-  // boundary edge may lie beyond the window, and its owner loads it.)
-  for (std::size_t k = 0; k < nodes.size(); ++k) {
-    if (weight[k] == 0.0 && nodes[k] >= checked.first && nodes[k] < checked.second) {
-      throw CaseError(origin.where, origin.key,
-                      fmt::format("node set '{}' holds particle {} at ({:.6g}, {:.6g}) m, which no boundary edge joins "
-                                  "to another particle of the set: a traction acts on a stretch of boundary",
-                                  name, nodes[k], lat.position[nodes[k]].x, lat.position[nodes[k]].y));
-    }
-  }
-  return weight;
-}
-
-const NodeSet& used_node_set(const BuiltCase& built, const std::string& name, const KeyOrigin& origin) {
-  const NodeSet& set = built.node_sets.at(name);
-  if (set.empty()) throw CaseError(origin.where, origin.key, fmt::format("node set '{}' holds no lattice node", name));
-  return set;
 }
 
 }  // namespace
@@ -341,26 +308,12 @@ void add_edge_node_sets(BuiltCase& built) {
   built.node_sets["all"] = all_nodes(built.lattice);
 }
 
-/// Two walls may share a particle only if they prescribe different components.
-void refuse_shared_wall_components(const std::vector<RigidWall>& walls, const CaseSpec& spec,
-                                   const Triangulation& lat) {
-  std::map<std::pair<NodeId, int>, std::string> owner;
-  for (std::size_t k = 0; k < walls.size(); ++k) {
-    const RigidWall& wall = walls[k];
-    const KeyOrigin& origin = spec.walls[k].nodes_origin;
-    for (NodeId n : wall.nodes) {
-      for (int component : {0, 1}) {
-        if (!(component == 0 ? wall.ux : wall.uy)) continue;
-        auto [it, inserted] = owner.emplace(std::pair{n, component}, wall.name);
-        if (!inserted) {
-          throw CaseError(
-              origin.where, origin.key,
-              fmt::format("walls '{}' and '{}' both prescribe u{} of the particle at ({:.6g}, {:.6g}) m", it->second,
-                          wall.name, component == 0 ? 'x' : 'y', lat.position[n].x, lat.position[n].y));
-        }
-      }
-    }
-  }
+/// The case parts (parts/) in the site's setup, in the order the builds
+/// have always refused their input: walls, initial velocities, loads.
+void set_up_parts(const PartSite& site) {
+  set_up_walls(site);
+  set_up_initial_velocities(site);
+  set_up_loads(site);
 }
 
 /// dt (from the bound or the case), damping, steps and output intervals.
@@ -583,27 +536,10 @@ BuiltCase build_case(const CaseSpec& spec) {
     setup.initially_broken.insert(setup.initially_broken.end(), cut.begin(), cut.end());
   }
 
-  for (const WallSpec& w : spec.walls)
-    setup.walls.push_back({w.name, used_node_set(built, w.nodes, w.nodes_origin), w.ux, w.uy});
-  refuse_shared_wall_components(setup.walls, spec, lat);
-  for (const InitialVelocitySpec& v : spec.initial_velocities)
-    setup.initial_velocities.push_back({used_node_set(built, v.nodes, v.nodes_origin), v.velocity});
-  for (const LoadSpec& l : spec.loads) {
-    const NodeSet& nodes = used_node_set(built, l.nodes, l.nodes_origin);
-    if (l.traction) {
-      setup.loads.push_back({l.name,
-                             nodes,
-                             *l.traction,
-                             l.factor,
-                             traction_weights(lat, nodes, spec.thickness, l.nodes, l.nodes_origin),
-                             {},
-                             0});
-      continue;
-    }
-    setup.loads.push_back({l.name, nodes, l.force_per_node, l.factor, {}, {}, 0});
-  }
+  const PartSite site(spec, built);
+  set_up_parts(site);
   for (const ProbeSpec& p : spec.probes) {
-    const NodeSet& candidates = used_node_set(built, p.on, p.on_origin);
+    const NodeSet& candidates = site.used(p.on, p.on_origin);
     const NodeId node = *nearest_node(lat, candidates, p.at);
     built.probes.push_back({p.name, node, lat.position[node]});
   }
@@ -643,6 +579,29 @@ void agreed_over_ranks(const RankReductions& over, const std::function<void()>& 
   const std::string where = part(error ? error->where() : ""), key = part(error ? error->key() : "");
   const std::string message = part(error ? error->message() : "");
   throw CaseError(where, key, message);
+}
+
+std::uint64_t PartSite::whole_size(const NodeSet& set) const {
+  if (over == nullptr) return set.size();
+  // Each rank counts its own.
+  std::uint64_t mine = 0;
+  for (const NodeId n : set) mine += owns(n);
+  return over->sum(mine);
+}
+
+const NodeSet& PartSite::used(const std::string& name, const KeyOrigin& origin) const {
+  const NodeSet& set = built.node_sets.at(name);
+  if (whole_size(set) == 0)
+    throw CaseError(origin.where, origin.key, fmt::format("node set '{}' holds no lattice node", name));
+  return set;
+}
+
+void PartSite::agreed(const std::function<void()>& check) const {
+  if (over == nullptr) {
+    check();
+    return;
+  }
+  agreed_over_ranks(*over, check);
 }
 
 namespace {
@@ -764,50 +723,15 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   window.initially_broken.erase(std::unique(window.initially_broken.begin(), window.initially_broken.end()),
                                 window.initially_broken.end());
   for (const auto& set : spec.node_sets) built.node_sets[set.name] = resolve_node_set(built, set);
-  // A set's particles over the whole lattice: each rank counts its own.
-  const auto whole_size = [&](const NodeSet& set) {
-    std::uint64_t mine = 0;
-    for (const NodeId n : set) mine += n >= own_begin && n < own_end;
-    return over.sum(mine);
-  };
-  const auto used = [&](const std::string& name, const KeyOrigin& origin) -> const NodeSet& {
-    const NodeSet& set = built.node_sets.at(name);
-    if (whole_size(set) == 0)
-      throw CaseError(origin.where, origin.key, fmt::format("node set '{}' holds no lattice node", name));
-    return set;
-  };
 
   SimulationSetup& setup = built.setup;
-  for (const WallSpec& w : spec.walls) {
-    setup.walls.push_back({w.name, used(w.nodes, w.nodes_origin), w.ux, w.uy});
-    window.wall_particles.push_back(whole_size(setup.walls.back().nodes));
-  }
-  agreed_over_ranks(over, [&] { refuse_shared_wall_components(setup.walls, spec, lat); });
-  for (const InitialVelocitySpec& v : spec.initial_velocities)
-    setup.initial_velocities.push_back({used(v.nodes, v.nodes_origin), v.velocity});
-  for (const LoadSpec& l : spec.loads) {
-    NodalLoad load{l.name, used(l.nodes, l.nodes_origin), l.traction ? *l.traction : l.force_per_node, l.factor, {}, {},
-                   0};
-    if (l.traction) {
-      agreed_over_ranks(over, [&] {
-        load.weight = traction_weights(lat, load.nodes, spec.thickness, l.nodes, l.nodes_origin, {own_begin, own_end});
-      });
-    }
-    // Each own particle's place among the whole load's: after the ranks' below.
-    std::uint64_t own = 0;
-    for (const NodeId n : load.nodes) own += n >= own_begin && n < own_end;
-    std::uint64_t place = over.sum_below(own);
-    load.whole_count = over.sum(own);
-    for (const NodeId n : load.nodes)
-      load.whole_place.push_back(n >= own_begin && n < own_end ? static_cast<std::uint32_t>(place++)
-                                                               : NodalLoad::kNotOwned);
-    setup.loads.push_back(std::move(load));
-  }
+  const PartSite site(spec, built, over, window, own_begin, own_end);
+  set_up_parts(site);
   for (const ProbeSpec& p : spec.probes) {
     // The nearest of this rank's own candidates, then the nearest of those
     // (ties to the lowest id, as nearest_node's scan gives them).
     NodeSet own;
-    for (const NodeId n : used(p.on, p.on_origin))
+    for (const NodeId n : site.used(p.on, p.on_origin))
       if (n >= own_begin && n < own_end) own.push_back(n);
     const std::optional<NodeId> mine = nearest_node(lat, own, p.at);
     const double d2 =
