@@ -281,6 +281,12 @@ double spring_elongation(const SpringArrays& s, Kinematics kin, std::span<const 
   return spring_elongation_for(s, kin, e, u[s.node_j[e]] - u[s.node_i[e]]);
 }
 
+double spring_tension(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::size_t e) {
+  const double h = spring_elongation(s, kin, u, e);
+  return with_central_law<double>(
+      s.central_law, [&]<class Law>(std::type_identity<Law>) { return law_of<Law, false>(view_of(s), e).force(h); });
+}
+
 double spring_energy(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::size_t e, bool broken) {
   return evaluate_one(s, kin, u, e, broken).energy;
 }

@@ -45,6 +45,8 @@ double elastic_energy_continued(const SpringArrays& springs, Kinematics kinemati
 
 /// Elongation h of spring e (Eq. 5 for small kinematics, |x_j - x_i| - L for finite), m.
 double spring_elongation(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u, std::size_t e);
+/// The tension of intact spring e by its central law (K h for the paper's), N.
+double spring_tension(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u, std::size_t e);
 /// The same for the relative displacement du = u_j - u_i of its ends, m.
 double spring_elongation_for(const SpringArrays& springs, Kinematics kinematics, std::size_t e, Vec2 du);
 

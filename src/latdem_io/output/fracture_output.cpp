@@ -155,7 +155,7 @@ FractureRecorder::Tension FractureRecorder::measure_tension(const Simulation& si
   const auto [first, end] = sim.own_springs();  // this process's ids
   for (std::size_t e = first; e < end; ++e) {
     if (broken[e] != 0) continue;
-    const double force = s.stiffness_normal[e] * spring_elongation(s, m.kinematics, sim.displacement(), e);
+    const double force = spring_tension(s, m.kinematics, sim.displacement(), e);
     if (force <= 0.0) continue;
     now.stress = std::max(now.stress, force / effective_area_);
     if (!s.capacity.empty() && force / s.capacity[e] > now.ratio) {
