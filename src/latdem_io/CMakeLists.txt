@@ -11,11 +11,16 @@ add_library(latdem_io
   setup/case_setup.cpp
   setup/fem_partition.cpp
   setup/gmsh_mesh.cpp
-  # parts/: a case part per boundary kind (walls, loads, initial velocities):
-  # its keys, reading, write-back and setup
+  # parts/: a case part per boundary kind (walls, loads, initial velocities)
+  # and a lattice part per triangulated lattice kind: its keys, reading,
+  # write-back and setup
   parts/wall_part.cpp
   parts/load_part.cpp
   parts/initial_velocity_part.cpp
+  parts/lattice_part.cpp
+  parts/random_lattice_part.cpp
+  parts/mesh_lattice_part.cpp
+  parts/clipped_hex_lattice_part.cpp
   # run/: the run driver, checkpoints, studies, the ranks a run is shared among
   run/ranks.cpp
   run/case_run.cpp

@@ -6,7 +6,6 @@
 #include <limits>
 #include <sstream>
 
-#include "latdem/lattice/clipped_hex_lattice.hpp"
 #include "latdem_io/case/case_names.hpp"
 #include "latdem_io/case/case_schema.hpp"
 #include "latdem_io/case/case_sections.hpp"
@@ -14,6 +13,7 @@
 #include "latdem_io/case/case_table.hpp"
 #include "latdem_io/case/toml_reader.hpp"
 #include "latdem_io/parts/initial_velocity_part.hpp"
+#include "latdem_io/parts/lattice_part.hpp"
 #include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 
@@ -26,6 +26,10 @@ bool is_identifier(std::string_view name) {
 
 KeyOrigin origin_of(TableReader& r, std::string_view key) {
   return {r.sources().where(r.node(key), r.key_path(key)), r.key_path(key)};
+}
+
+void require_positive(TableReader& r, std::string_view key, double value) {
+  if (!(value > 0.0)) r.fail(key, fmt::format("must be > 0, got {}", value));
 }
 
 namespace {
@@ -124,10 +128,6 @@ void apply_override(toml::table& root, const std::string& text, SourceNames& sou
 }
 
 // ---- sections -----------------------------------------------------------------
-
-void require_positive(TableReader& r, std::string_view key, double value) {
-  if (!(value > 0.0)) r.fail(key, fmt::format("must be > 0, got {}", value));
-}
 
 /// The points of an array of [x, y] arrays (a polygon's vertices).
 std::vector<Vec2> read_points(TableReader& r, std::string_view key) {
@@ -281,10 +281,8 @@ void read_plate(TableReader& root, CaseSpec& c, bool shape_from_mesh) {
   r.finish();
 }
 
-/// The length key of a lattice without rows (lattice.spacing or
-/// lattice.element_size): required (`missing` says why), positive, at most
-/// half the specimen's (`shape`'s) smaller side. It is also c.spacing, and
-/// where the lattice's errors point.
+}  // namespace
+
 double read_lattice_length(TableReader& r, CaseSpec& c, std::string_view key, const char* missing, const char* shape) {
   const std::optional<double> value = r.optional_number(key);
   if (!value) r.fail("", missing);
@@ -298,91 +296,7 @@ double read_lattice_length(TableReader& r, CaseSpec& c, std::string_view key, co
   return *value;
 }
 
-/// lattice.kind = "random": seeded points at a mean spacing, no rows.
-void read_random_lattice(TableReader& r, CaseSpec& c) {
-  read_lattice_length(r, c, keys::spacing.name,
-                      "missing key: a random lattice needs lattice.spacing (the mean spring length, m)", "plate");
-  if (const auto seed = r.optional_integer(keys::lattice_seed.name)) {
-    if (*seed < 0) r.fail(keys::lattice_seed.name, fmt::format("must be an integer >= 0, got {}", *seed));
-    c.lattice_seed = static_cast<std::uint64_t>(*seed);
-  }
-}
-
-/// lattice.kind = "mesh": a Gmsh file's triangles (the specimen's shape is
-/// the mesh's) or Gmsh's mesh of the [domain] at a target size.
-void read_mesh_lattice(TableReader& r, CaseSpec& c, const std::filesystem::path& case_dir) {
-  if (!r.has(keys::file.name) && !r.has(keys::element_size.name)) {
-    r.fail("",
-           "give lattice.file (a Gmsh .msh or .geo file; a .geo may take lattice.element_size beside it) or "
-           "lattice.element_size alone (m: Gmsh meshes the [domain] or [plate]'s rectangle)");
-  }
-  if (!r.has(keys::file.name)) {
-    c.mesh_element_size =
-        read_lattice_length(r, c, keys::element_size.name, "missing key: lattice.element_size (m)", "specimen");
-    return;
-  }
-  if (c.domain) {
-    throw CaseError(c.domain_origin.where, std::string(keys::domain.name),
-                    "a mesh file (lattice.file) is the specimen's shape: remove [domain], or use "
-                    "lattice.element_size to let Gmsh mesh the domain");
-  }
-  const std::filesystem::path file(r.string(keys::file.name));
-  c.mesh_file = file.is_absolute() || case_dir.empty() ? file : case_dir / file;
-  c.lattice_origin = origin_of(r, keys::file.name);
-  // Beside a .geo, the size Gmsh meshes it at (coarser or finer than its own).
-  std::optional<double> geo_size;
-  if (r.has(keys::element_size.name)) {
-    geo_size = r.number(keys::element_size.name);
-    require_positive(r, keys::element_size.name, *geo_size);
-    std::string extension = file.extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-    if (extension != ".geo")
-      r.fail(keys::element_size.name,
-             fmt::format("'{}' is a mesh already: an element size re-meshes a .geo only (remove "
-                         "lattice.element_size, or give the .geo the mesh was made from)",
-                         file.string()));
-  }
-  try {
-    c.mesh = std::make_shared<const MeshLattice>(read_gmsh_mesh(c.mesh_file, geo_size.value_or(0.0)));
-  } catch (const MeshError& e) {
-    r.fail(keys::file.name, e.what());
-  }
-  c.mesh_geo_size = geo_size;
-  const auto& position = c.mesh->triangulation.position;
-  Vec2 lo = position.front(), hi = position.front();
-  for (const Vec2 p : position) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
-  }
-  c.lower_left = lo;
-  c.length = hi.x - lo.x;
-  c.height = hi.y - lo.y;
-  c.spacing = c.mesh->mean_edge_length;
-}
-
-/// lattice.kind = "hex" at an angle or on a [domain]: the paper's lattice
-/// clipped to the shape.
-void read_clipped_hex_lattice(TableReader& r, CaseSpec& c) {
-  for (const std::string_view key : {keys::subdivisions.name, keys::rows.name}) {
-    if (r.has(key)) {
-      r.fail(key,
-             "a hex lattice at an angle or on a [domain] is clipped to the shape, without rows: give "
-             "lattice.spacing");
-    }
-  }
-  read_lattice_length(r, c, keys::spacing.name,
-                      "missing key: a hex lattice at an angle or on a [domain] needs lattice.spacing (L, m)",
-                      "specimen");
-  c.lattice_node = r.optional_point(keys::origin.name).value_or(c.lower_left);
-  const Vec2 upper_right = c.lower_left + Vec2{c.length, c.height};
-  const double far = clipped_hex_lattice_origin_spacings(c.lower_left, upper_right, {*c.spacing, 0.0, c.lattice_node});
-  if (!(far <= kMaxOriginSpacings)) {
-    r.fail(keys::origin.name, fmt::format("lies {:.3g} spacings from the specimen's bounding box; at most 1e6 are "
-                                          "allowed: put the node nearer the specimen",
-                                          far));
-  }
-}
+namespace {
 
 void read_lattice(TableReader& root, CaseSpec& c) {
   TableReader r(root.table(keys::lattice.name), std::string(keys::lattice.name), root.sources());
@@ -430,17 +344,7 @@ void read_lattice(TableReader& root, CaseSpec& c) {
              "\"paper\" is the regular lattice's uniform hexagon mass on [plate]'s rectangle");
     }
     c.boundary = BoundaryTreatment::consistent;
-    switch (c.lattice_kind) {
-      case LatticeKind::random:
-        read_random_lattice(r, c);
-        break;
-      case LatticeKind::mesh:
-        read_mesh_lattice(r, c, c.source.parent_path());
-        break;
-      case LatticeKind::hex:
-        read_clipped_hex_lattice(r, c);
-        break;
-    }
+    lattice_part(c).read(r, c);
     r.finish();
     return;
   }

@@ -13,10 +13,13 @@
 #include <vector>
 
 #include "latdem_io/case/case_key.hpp"
-// The case parts describe their own keys: each kind's keys::... are in its
-// header, listed in case_keys() with the rest.
+// The case parts and lattice parts describe their own keys: each kind's
+// keys::... are in its header, listed in case_keys() with the rest.
+#include "latdem_io/parts/clipped_hex_lattice_part.hpp"
 #include "latdem_io/parts/initial_velocity_part.hpp"
 #include "latdem_io/parts/load_part.hpp"
+#include "latdem_io/parts/mesh_lattice_part.hpp"
+#include "latdem_io/parts/random_lattice_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 
 namespace latdem::io {
@@ -193,40 +196,7 @@ inline constexpr CaseKey lattice_kind{"lattice",
                                       "`\"hex\"`, `\"random\"`, `\"mesh\"`",
                                       "`\"hex\"`: the regular lattice. `\"random\"`: a seeded random lattice. "
                                       "`\"mesh\"`: a Gmsh mesh's triangles."};
-inline constexpr CaseKey angle{"lattice",
-                               "angle",
-                               "number",
-                               "degrees",
-                               "`0`",
-                               "finite; `\"hex\"` only",
-                               "The direction of the lattice's first spring family, counter-clockwise from +x."};
-inline constexpr CaseKey origin{"lattice",
-                                "origin",
-                                "[x, y]",
-                                "m",
-                                "the specimen's lower left corner",
-                                "within 1e6 spacings of the specimen's bounding box; `\"hex\"` at an angle or on a "
-                                "[domain] only",
-                                "One lattice node; the lattice turns about it."};
-inline constexpr CaseKey file{
-    "lattice",
-    "file",
-    "string",
-    "-",
-    "`\"mesh\"`: `file`, `element_size` or both (a `.geo`)",
-    "a `.msh` (any version Gmsh reads, ASCII or binary) or `.geo` file, relative to the case file",
-    "The mesh, which is the specimen."};
-inline constexpr CaseKey element_size{"lattice",
-                                      "element_size",
-                                      "number",
-                                      "m",
-                                      "`\"mesh\"`: `file`, `element_size` or both (a `.geo`)",
-                                      "> 0, <= half the specimen's smaller side",
-                                      "Gmsh meshes the [domain] (or [plate]'s rectangle) at this target size; "
-                                      "beside a `.geo` `file`, the geometry at this size everywhere (its points' "
-                                      "sizes ignored)."};
-inline constexpr CaseKey lattice_seed{
-    "lattice", "seed", "integer", "-", "`0`", ">= 0; `\"random\"` only", "The random point set's seed."};
+// (angle, origin, file, element_size, seed: in their lattice parts' headers, parts/)
 
 // ---- [material] -------------------------------------------------------------
 inline constexpr CaseKey youngs_modulus{"material", "youngs_modulus", "number", "Pa", "required", "> 0", "E."};

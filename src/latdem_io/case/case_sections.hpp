@@ -24,6 +24,15 @@ bool is_identifier(std::string_view name);
 /// Where key `key` of table r was given: its line, or the --set that changed it.
 KeyOrigin origin_of(TableReader& r, std::string_view key);
 
+/// Refuses `value` of key `key` unless it is > 0.
+void require_positive(TableReader& r, std::string_view key, double value);
+
+/// The length key of a lattice without rows (lattice.spacing or
+/// lattice.element_size) from the [lattice] reader r: required (`missing`
+/// says why), positive, at most half the specimen's (`shape`'s) smaller
+/// side. It is also c.spacing, and where the lattice's errors point.
+double read_lattice_length(TableReader& r, CaseSpec& c, std::string_view key, const char* missing, const char* shape);
+
 /// Calls `fn` with a reader of each table of the array of tables `key`
 /// ([[walls]]), then refuses the keys `fn` did not read.
 template <class Fn>

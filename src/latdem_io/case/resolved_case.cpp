@@ -4,6 +4,7 @@
 #include "latdem_io/case/case_schema.hpp"
 #include "latdem_io/case/case_sections.hpp"
 #include "latdem_io/parts/initial_velocity_part.hpp"
+#include "latdem_io/parts/lattice_part.hpp"
 #include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 
@@ -153,24 +154,12 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
   }
   toml::table lattice;
   lattice.insert(keys::lattice_kind.name, case_name(kLatticeKindNames, c.lattice_kind));
-  if (c.lattice_kind == LatticeKind::random)
-    lattice.insert(keys::lattice_seed.name, static_cast<std::int64_t>(c.lattice_seed));
-  if (c.lattice_kind == LatticeKind::hex && is_triangulated(c)) {
-    lattice.insert(keys::angle.name, c.lattice_angle);
-    lattice.insert(keys::origin.name, toml::array{c.lattice_node.x, c.lattice_node.y});
-  }
-  if (c.lattice_kind == LatticeKind::mesh) {
-    // Absolute: the resolved case sits in the output folder, not beside the case.
-    if (c.mesh_element_size)
-      lattice.insert(keys::element_size.name, *c.mesh_element_size);
-    else
-      lattice.insert(keys::file.name, std::filesystem::absolute(c.mesh_file).lexically_normal().string());
-    if (c.mesh_geo_size) lattice.insert(keys::element_size.name, *c.mesh_geo_size);
-  } else if (c.subdivisions) {
+  if (is_triangulated(c))
+    lattice_part(c).write(lattice, c);
+  else if (c.subdivisions)
     lattice.insert(keys::subdivisions.name, *c.subdivisions);
-  } else {
+  else
     lattice.insert(keys::spacing.name, *c.spacing);
-  }
   if (c.rows) lattice.insert(keys::rows.name, *c.rows);
   if (c.bands) lattice.insert(keys::bands.name, *c.bands);
   lattice.insert(keys::boundary.name, case_name(kBoundaryNames, c.boundary));

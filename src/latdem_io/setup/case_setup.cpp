@@ -11,14 +11,13 @@
 #include "latdem/dem/stability.hpp"
 #include "latdem/fracture/fracture_energy.hpp"
 #include "latdem/fracture/linear_softening.hpp"
-#include "latdem/lattice/clipped_hex_lattice.hpp"
 #include "latdem/lattice/lattice_defects.hpp"
-#include "latdem/lattice/random_lattice.hpp"
 #include "latdem_fem/fem_model.hpp"
 #include "latdem_io/case/case_error.hpp"
 #include "latdem_io/case/case_schema.hpp"
 #include "latdem_io/case/plausibility.hpp"
 #include "latdem_io/parts/initial_velocity_part.hpp"
+#include "latdem_io/parts/lattice_part.hpp"
 #include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 
@@ -215,6 +214,8 @@ HexLattice build_case_hex_lattice(const CaseSpec& spec) {
   return lattice;
 }
 
+}  // namespace
+
 /// The boundary of the case's shape at the lattice's resolution: its
 /// [domain], or [plate]'s rectangle.
 DomainBoundary case_domain_boundary(const CaseSpec& spec) {
@@ -254,41 +255,18 @@ void require_memory_for(std::uint64_t nodes, const CaseSpec& spec) {
   }
 }
 
+namespace {
+
 /// The lattice of a case that is_triangulated: random, clipped hex or mesh,
 /// refused before it is built when it would not fit in memory.
 Triangulation build_case_triangulation(const CaseSpec& spec) {
   try {
-    switch (spec.lattice_kind) {
-      case LatticeKind::random: {
-        if (!spec.domain) {
-          const RandomLatticeSpec random{spec.length, spec.height, *spec.spacing, spec.lattice_seed};
-          require_memory_for(random_lattice_node_estimate(random), spec);
-          return build_random_lattice(random);
-        }
-        const DomainBoundary boundary = case_domain_boundary(spec);
-        require_memory_for(random_lattice_node_estimate(boundary, *spec.spacing), spec);
-        return build_random_lattice(boundary, *spec.spacing, spec.lattice_seed);
-      }
-      case LatticeKind::hex: {
-        const DomainBoundary boundary = case_domain_boundary(spec);
-        require_memory_for(clipped_hex_lattice_node_estimate(boundary, *spec.spacing), spec);
-        return build_clipped_hex_lattice(boundary, {*spec.spacing, spec.lattice_angle, spec.lattice_node});
-      }
-      case LatticeKind::mesh: {
-        if (spec.mesh) return spec.mesh->triangulation;
-        const DomainBoundary boundary = case_domain_boundary(spec);
-        // Gmsh's triangles are about equilateral at the target size.
-        const double nodes = domain_area(boundary) / (0.5 * std::sqrt(3.0) * *spec.spacing * *spec.spacing);
-        require_memory_for(!(nodes <= 1e18) ? ~0ull : static_cast<std::uint64_t>(nodes), spec);  // nan too
-        return mesh_domain(boundary, *spec.mesh_element_size, 0x3ffffff0ull).triangulation;
-      }
-    }
+    return lattice_part(spec).build(spec);
   } catch (const std::invalid_argument& e) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key, e.what());
   } catch (const MeshError& e) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key, e.what());
   }
-  throw std::logic_error("unknown lattice kind");
 }
 
 /// The regular lattice (or a range of its rows) as the case holds it: its

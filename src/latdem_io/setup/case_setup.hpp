@@ -135,6 +135,14 @@ struct PartSite {
   void agreed(const std::function<void()>& check) const;
 };
 
+/// The boundary of the case's shape at the lattice's resolution: its
+/// [domain], or [plate]'s rectangle (a lattice part clips or meshes it).
+DomainBoundary case_domain_boundary(const CaseSpec& spec);
+
+/// Refuses a lattice of about `nodes` particles that would not fit in memory
+/// (a lattice part's estimate, before it builds the lattice).
+void require_memory_for(std::uint64_t nodes, const CaseSpec& spec);
+
 /// The value of the one rank that `holds` it, on every rank, bit for bit
 /// (NaN and -0 too): the others give all ones, which no value's bits are,
 /// and `min` (a minimum over the ranks of 64-bit integers) keeps the holder's.
