@@ -227,13 +227,6 @@ struct PassArgs {
   return __builtin_shufflevector(ab, cd, 0, 1, 2, 3, 4, 5, 6, 7);
 }
 
-/// The central law of one slot (central_laws.hpp), with its rupture's
-/// parameters where kRupture.
-template <template <class> class Law, bool kRupture>
-inline Law<double> law_at(const LawFieldPointers& P, std::size_t slot) {
-  return Law<double>::template load<kRupture>(P, [slot](const double* field) { return field[slot]; });
-}
-
 /// The intact laws of eight slots from `slot` on: two vectors of four, each
 /// value in both lanes of its spring's x and y (`pairs`), or one of eight.
 template <template <class> class Law>
@@ -288,14 +281,14 @@ template <template <class> class Law, Kinematics kKinematics>
     if constexpr (kKinematics == Kinematics::small) {
       const double H = R[2 * k] * dux + R[2 * k + 1] * duy;
       h[k] = H;
-      ax[k] = law_at<Law, false>(P, s0 + k).force(H);
+      ax[k] = law_at<Law<double>, false>(P, s0 + k).force(H);
     } else {
       const double dx = R[2 * k] + dux, dy = R[2 * k + 1] + duy;
       const double len = std::sqrt(dx * dx + dy * dy);
       const double inv = 1.0 / len;
       const double H = len - L[k];
       h[k] = H;
-      ax[k] = law_at<Law, false>(P, s0 + k).force(H);
+      ax[k] = law_at<Law<double>, false>(P, s0 + k).force(H);
       dir[2 * k] = inv * dx;
       dir[2 * k + 1] = inv * dy;
     }
@@ -318,7 +311,7 @@ double elongation(const IndexedSprings& S, std::size_t slot, Vec2 du) {
 template <template <class> class Law, Kinematics kKinematics>
 [[gnu::noinline]] void record_break(const IndexedSprings& S, std::size_t slot, double h, double tension, const Vec2* u,
                                     IndexedRupture& R, std::vector<SpringBreak>& breaks) {
-  const Law<double> law = law_at<Law, true>(pointers_of(S), slot);
+  const Law<double> law = law_at<Law<double>, true>(pointers_of(S), slot);
   double energy = 0.0;
   if (R.drift_velocity.empty()) {
     energy = law.energy(h);
@@ -345,7 +338,7 @@ template <template <class> class Law, Kinematics kKinematics>
     const std::uint8_t* __restrict b = R.broken_slot.data() + s0;
     for (std::ptrdiff_t k = 0; k < n; ++k) {
       const auto slot = s0 + static_cast<std::size_t>(k);
-      breaking |= static_cast<int>(b[k] == 0) & static_cast<int>(law_at<Law, true>(P, slot).breaks(h[k]));
+      breaking |= static_cast<int>(b[k] == 0) & static_cast<int>(law_at<Law<double>, true>(P, slot).breaks(h[k]));
       broken |= b[k];
     }
   }
@@ -353,14 +346,14 @@ template <template <class> class Law, Kinematics kKinematics>
     // Rare: in slot order, so the records do not depend on the ISA.
     for (std::ptrdiff_t k = 0; k < n; ++k) {
       const auto slot = s0 + static_cast<std::size_t>(k);
-      if (R.broken_slot[slot] == 0 && law_at<Law, true>(P, slot).breaks(h[k]))
+      if (R.broken_slot[slot] == 0 && law_at<Law<double>, true>(P, slot).breaks(h[k]))
         record_break<Law, kKinematics>(S, slot, h[k], ax[k], u, R, breaks);
     }
   }
   if ((breaking | broken) != 0) {
     const std::uint8_t* __restrict b = R.broken_slot.data() + s0;
     for (std::ptrdiff_t k = 0; k < n; ++k)
-      ax[k] = law_at<Law, false>(P, s0 + static_cast<std::size_t>(k)).force(h[k], static_cast<double>(b[k]));
+      ax[k] = law_at<Law<double>, false>(P, s0 + static_cast<std::size_t>(k)).force(h[k], static_cast<double>(b[k]));
   }
 }
 
@@ -371,7 +364,7 @@ template <template <class> class Law, bool kRupture>
   const LawFieldPointers P = pointers_of(S);
   double energy = 0.0;
   for (std::size_t k = 0; k < s1 - s0; ++k) {
-    const Law<double> law = law_at<Law, false>(P, s0 + k);
+    const Law<double> law = law_at<Law<double>, false>(P, s0 + k);
     if constexpr (kRupture) {
       energy += law.energy(h[k], static_cast<double>(R->broken_slot[s0 + k]));
     } else {

@@ -41,19 +41,12 @@ struct SpringEvaluation {
   double energy;
 };
 
-/// Spring e's central law (central_laws.hpp), with its rupture's
-/// parameters where kRupture.
-template <class Law, bool kRupture>
-inline Law law_of(const LawFieldView& laws, std::size_t e) {
-  return Law::template load<kRupture>(laws, [e](std::span<const double> field) { return field[e]; });
-}
-
 /// The spring's laws in its state: the central law across rupture, and
 /// the shear spring's (tensile_rupture.hpp), nothing once broken.
 template <class Law, bool kShear>
-inline SpringEvaluation evaluate(const LawFieldView& laws, std::size_t e, const SpringDeformation& d, bool broken) {
+inline SpringEvaluation evaluate(const LawFieldPointers& laws, std::size_t e, const SpringDeformation& d, bool broken) {
   const double b = broken ? 1.0 : 0.0;
-  const Law normal = law_of<Law, false>(laws, e);
+  const Law normal = law_at<Law, false>(laws, e);
   if constexpr (kShear) {
     const RupturedShear shear{laws.stiffness_shear[e], b};
     return {normal.force(d.h, b) * d.normal + shear.force(d.g) * d.tangent, normal.energy(d.h, b) + shear.energy(d.g)};
@@ -74,11 +67,11 @@ SpringDeformation deformation_before(const SpringArrays& s, std::size_t e, const
 
 /// Energy spring e takes with it as it breaks (see released_energy).
 template <class Law, Kinematics kKinematics, bool kShear>
-double released(const SpringArrays& s, const LawFieldView& laws, std::size_t e, const SpringDeformation& now,
+double released(const SpringArrays& s, const LawFieldPointers& laws, std::size_t e, const SpringDeformation& now,
                 std::span<const Vec2> u, const RuptureState& r) {
   if (r.drift_velocity.empty()) return evaluate<Law, kShear>(laws, e, now, false).energy;
   const SpringDeformation before = deformation_before<kKinematics, kShear>(s, e, now, u, r);
-  double energy = law_of<Law, false>(laws, e).released_energy(before.h, now.h);
+  double energy = law_at<Law, false>(laws, e).released_energy(before.h, now.h);
   if constexpr (kShear) energy += released_energy(s.stiffness_shear[e], before.g, now.g);
   return energy;
 }
@@ -110,7 +103,7 @@ SpringEvaluation soften(const SpringArrays& s, std::size_t e, const SpringDeform
 }
 
 template <class Law, Kinematics kKinematics, bool kShear, bool kEnergy, bool kRupture, bool kSoftening, BandPart kPart>
-double force_pass(const SpringArrays& s, const LawFieldView& laws, std::span<const Vec2> u, std::span<Vec2> f,
+double force_pass(const SpringArrays& s, const LawFieldPointers& laws, std::span<const Vec2> u, std::span<Vec2> f,
                   RuptureState* rupture, std::size_t begin, std::size_t end, NodeId node_limit) {
   double energy = 0.0;
   const NodeId* node_i = s.node_i.data();
@@ -139,7 +132,7 @@ double force_pass(const SpringArrays& s, const LawFieldView& laws, std::span<con
     } else if constexpr (kRupture) {
       broken = rupture->broken[e] != 0;
       if (!broken) {
-        const Law law = law_of<Law, true>(laws, e);
+        const Law law = law_at<Law, true>(laws, e);
         if (law.breaks(d.h)) {
           // Decided on the positions of this step, before the force is applied.
           rupture->broken[e] = 1;
@@ -160,7 +153,7 @@ double force_pass(const SpringArrays& s, const LawFieldView& laws, std::span<con
 /// The pass's arguments beside its template parameters.
 struct PassArgs {
   const SpringArrays& s;
-  LawFieldView laws;  ///< the springs', with the rupture state's capacities
+  LawFieldPointers laws;  ///< the springs', with the rupture state's capacities
   std::span<const Vec2> u;
   std::span<Vec2> f;
   RuptureState* rupture;
@@ -206,8 +199,8 @@ double dispatch_part(const PassArgs& a, Kinematics kin, BandPart part) {
 
 double dispatch(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::span<Vec2> f,
                 RuptureState* rupture, std::size_t begin, std::size_t end, NodeId limit, BandPart part, bool energy) {
-  PassArgs a{s, view_of(s), u, f, rupture, begin, end, limit};
-  if (rupture != nullptr) a.laws.capacity = rupture->capacity;
+  PassArgs a{s, pointers_of(s), u, f, rupture, begin, end, limit};
+  if (rupture != nullptr) a.laws.capacity = rupture->capacity.data();
   return with_central_law<double>(s.central_law, [&]<class Law>(std::type_identity<Law>) {
     if (rupture != nullptr)
       return energy ? dispatch_part<Law, true, true>(a, kin, part) : dispatch_part<Law, false, true>(a, kin, part);
@@ -260,7 +253,7 @@ namespace {
 SpringEvaluation evaluate_one(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::size_t e,
                               bool broken) {
   const Vec2 du = u[s.node_j[e]] - u[s.node_i[e]];
-  const LawFieldView laws = view_of(s);
+  const LawFieldPointers laws = pointers_of(s);
   return with_central_law<double>(s.central_law, [&]<class Law>(std::type_identity<Law>) {
     if (kin == Kinematics::small) {
       return s.has_shear() ? evaluate<Law, true>(laws, e, deformation<Kinematics::small, true>(s, e, du), broken)
@@ -283,8 +276,9 @@ double spring_elongation(const SpringArrays& s, Kinematics kin, std::span<const 
 
 double spring_tension(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::size_t e) {
   const double h = spring_elongation(s, kin, u, e);
-  return with_central_law<double>(
-      s.central_law, [&]<class Law>(std::type_identity<Law>) { return law_of<Law, false>(view_of(s), e).force(h); });
+  return with_central_law<double>(s.central_law, [&]<class Law>(std::type_identity<Law>) {
+    return law_at<Law, false>(pointers_of(s), e).force(h);
+  });
 }
 
 double spring_energy(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u, std::size_t e, bool broken) {

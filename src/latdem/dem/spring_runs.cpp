@@ -121,13 +121,6 @@ inline Vec2 central_force(double normal_force, const CentralDeformation& d) {
   return {normal_force * d.direction.x, normal_force * d.direction.y};
 }
 
-/// The central law of one slot (central_laws.hpp), with its rupture's
-/// parameters where kRupture.
-template <template <class> class Law, bool kRupture>
-inline Law<double> law_at(const LawFieldPointers& P, std::size_t slot) {
-  return Law<double>::template load<kRupture>(P, [slot](const double* field) { return field[slot]; });
-}
-
 /// The central laws of eight slots from `slot` on, as two vectors of four
 /// springs (each value in both lanes of its spring's x and y).
 template <template <class> class Law, bool kRupture>
@@ -145,7 +138,7 @@ template <template <class> class Law, Kinematics kKinematics, bool kShear>
 void record_break(const SpringRuns& R, std::size_t run_index, const SpringRun& run, std::ptrdiff_t k, double h,
                   double g, const Vec2* u, RunRuptureState& rupture) {
   const std::size_t slot = run.first_slot + static_cast<std::size_t>(k);
-  const Law<double> law = law_at<Law, true>(pointers_of(R), slot);
+  const Law<double> law = law_at<Law<double>, true>(pointers_of(R), slot);
   const NodeId i = run.first_i + static_cast<NodeId>(k), j = i + run.offset;
   double energy = 0.0;
   if (rupture.drift_velocity.empty()) {
@@ -169,7 +162,7 @@ template <template <class> class Law, Kinematics kKinematics>
 inline Vec2 scalar_force(const LawFieldPointers& P, const SpringRun& run, std::ptrdiff_t s, double dux, double duy,
                          double& energy, bool want_energy) {
   const CentralDeformation d = central_deformation<kKinematics>(run, dux, duy);
-  const Law<double> law = law_at<Law, false>(P, run.first_slot + static_cast<std::size_t>(s));
+  const Law<double> law = law_at<Law<double>, false>(P, run.first_slot + static_cast<std::size_t>(s));
   if (want_energy) energy += law.energy(d.h);
   return central_force(law.force(d.h), d);
 }
@@ -180,7 +173,7 @@ inline Vec2 scalar_force_with_rupture(const SpringRuns& R, const LawFieldPointer
                                       const SpringRun& run, std::ptrdiff_t s, double dux, double duy, const PassArgs& a,
                                       double& energy, bool want_energy) {
   const std::size_t slot = run.first_slot + static_cast<std::size_t>(s);
-  const Law<double> law = law_at<Law, true>(P, slot);
+  const Law<double> law = law_at<Law<double>, true>(P, slot);
   const CentralDeformation d = central_deformation<kKinematics>(run, dux, duy);
   if (a.rupture->broken_slot[slot] == 0.0 && law.breaks(d.h)) {
     record_break<Law, kKinematics, false>(R, run_index, run, s, d.h, 0.0, a.u, *a.rupture);
@@ -284,7 +277,7 @@ template <template <class> class Law, Kinematics kKinematics, bool kEnergy, bool
           const CentralDeformation d =
               central_deformation<kKinematics>(run, ui[2 * k + off] - ui[2 * k], ui[2 * k + off + 1] - ui[2 * k + 1]);
           const double h = d.h;
-          const Law<double> intact = law_at<Law, true>(P, slot);
+          const Law<double> intact = law_at<Law<double>, true>(P, slot);
           if (!intact.breaks(h)) continue;
           const Vec2 F = central_force(intact.force(h), d);
           record_break<Law, kKinematics, false>(R, r, run, k, h, 0.0, a.u, *a.rupture);
@@ -400,10 +393,10 @@ template <template <class> class Law, bool kRupture, bool kEnergy>
         const double* __restrict b = a.rupture->broken_slot.data() + slot0;
         int any = 0;
         for (std::ptrdiff_t s = 0; s < n; ++s)
-          any |= static_cast<int>(b[s] == 0) & static_cast<int>(law_at<Law, true>(P, slot0 + s).breaks(H[s]));
+          any |= static_cast<int>(b[s] == 0) & static_cast<int>(law_at<Law<double>, true>(P, slot0 + s).breaks(H[s]));
         if (any != 0) {
           for (std::ptrdiff_t s = 0; s < n; ++s) {
-            if (b[s] == 0 && law_at<Law, true>(P, slot0 + s).breaks(H[s])) {
+            if (b[s] == 0 && law_at<Law<double>, true>(P, slot0 + s).breaks(H[s])) {
               record_break<Law, Kinematics::small, true>(R, r, run, c0 + s, H[s], G[s], a.u, *a.rupture);
             }
           }
@@ -416,7 +409,7 @@ template <template <class> class Law, bool kRupture, bool kEnergy>
       // dependence from each spring to the next.
       Vec2* __restrict fi = a.f + run.first_i + c0;
       for (std::ptrdiff_t s = 0; s < n; ++s) {
-        const Law<double> law = law_at<Law, false>(P, slot0 + s);
+        const Law<double> law = law_at<Law<double>, false>(P, slot0 + s);
         double normal_force, shear_force;
         if constexpr (kRupture) {
           normal_force = law.force(H[s], broken[s]);
@@ -432,7 +425,7 @@ template <template <class> class Law, bool kRupture, bool kEnergy>
       }
       if constexpr (kEnergy) {
         for (std::ptrdiff_t s = 0; s < n; ++s) {
-          const Law<double> law = law_at<Law, false>(P, slot0 + s);
+          const Law<double> law = law_at<Law<double>, false>(P, slot0 + s);
           if constexpr (kRupture) {
             energy += law.energy(H[s], broken[s]) + RupturedShear{Ks[s], broken[s]}.energy(G[s]);
           } else {

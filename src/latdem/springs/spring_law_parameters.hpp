@@ -36,10 +36,6 @@ struct SpringLawParameters : LawFields<std::vector<double>> {
   [[nodiscard]] bool has_shear() const { return !stiffness_shear.empty(); }
 };
 
-/// A view of the parameters, for a pass that reads one field from elsewhere
-/// (the reference pass's capacities are its rupture state's).
-using LawFieldView = LawFields<std::span<const double>>;
-
 /// f(a's field, b's field) for each field of two parameter sets, in one order.
 template <class A, class B, class F>
 void for_each_law_field(A& a, B& b, F&& f) {
@@ -62,10 +58,11 @@ inline void gather_law_parameters(const SpringLawParameters& from, std::span<con
   });
 }
 
-/// The fields' first entries, null where empty: what a vector pass reads
-/// its laws from, a local copy that no store through a force array can be
-/// taken to change (a pass storing by memcpy would otherwise reload each
-/// field's address from the layout for every eight springs).
+/// The fields' first entries, null where empty: what every pass reads its
+/// laws from. A local copy that no store through a force array can be taken
+/// to change (a vector pass storing by memcpy would otherwise reload each
+/// field's address from the layout for every eight springs); the reference
+/// pass points its capacities at its rupture state's.
 using LawFieldPointers = LawFields<const double*>;
 
 inline LawFieldPointers pointers_of(const LawFields<std::vector<double>>& p) {
@@ -76,12 +73,12 @@ inline LawFieldPointers pointers_of(const LawFields<std::vector<double>>& p) {
   return pointers;
 }
 
-/// The parameters as a view (the central law's choice aside).
-inline LawFieldView view_of(const SpringLawParameters& p) {
-  LawFieldView view;
-  for_each_law_field(p, view,
-                     [](const std::vector<double>& field, std::span<const double>& in_view) { in_view = field; });
-  return view;
+/// Entry k's law, a central law's type at one slot (Law<double>,
+/// central_laws.hpp), with its rupture's parameters where kRupture: how
+/// every pass reads one spring's law.
+template <class Law, bool kRupture>
+inline Law law_at(const LawFieldPointers& p, std::size_t k) {
+  return Law::template load<kRupture>(p, [k](const double* field) { return field[k]; });
 }
 
 }  // namespace latdem
