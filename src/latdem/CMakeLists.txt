@@ -32,6 +32,8 @@ add_library(latdem
   dem/serial_domain.cpp
   dem/boundary.cpp
   dem/rupture_record.cpp
+  dem/triangle_damage.cpp
+  dem/damaged_triangle_forces.cpp
   dem/force_layout.cpp
   dem/linear_statics.cpp
   core/counter_rng.cpp

@@ -196,9 +196,18 @@ TEST(FractureRun, SofteningInputIsChecked) {
        {"strength = 250e6\nsoftening = \"linear\"\nfracture_energy = 40.0", "",
         "fracture.strength: must be below 3.261e+07 Pa"},
        {linear + "fracture_energy = 600.0", "--set springs.model=central_area --set material.poisson_ratio=0.2",
-        "fracture.softening: softening springs are central springs alone"},
+        "fracture.softening: softening springs are central springs or triangle springs"},
+       // The other curves, and the other criteria, are the triangle springs'.
        {"strength = 20e6\nsoftening = \"exponential\"\nfracture_energy = 600.0", "",
-        "'exponential' is not one of: none, linear"}});
+        "fracture.softening: the \"exponential\" curve is for springs.model = \"triangle_springs\""},
+       {linear + "fracture_energy = 600.0\ncriterion = \"rankine\"", "",
+        "fracture.criterion: \"rankine\" is for softening triangle springs"},
+       {linear + "fracture_energy = 600.0\ncriterion = \"stress\"", "",
+        "'stress' is not one of: spring, energy, rankine"},
+       {linear + "fracture_energy = 600.0\nfriction_angle = 30.0", "",
+        "fracture.friction_angle: applies with fracture.compressive_strength (Pa) only"},
+       {linear + "fracture_energy = 600.0\ncompressive_strength = 30e6", "",
+        "fracture.compressive_strength: caps the \"rankine\" criterion of softening triangle springs only"}});
   for (const std::string& good : {linear + "fracture_energy = 600.0", linear + "softening_length = 2e-6"}) {
     const auto r = latdem::test::run_latdem("check '" + homogeneous_case_with_fracture(tmp.path(), good).string() + "'",
                                             LATDEM_SOURCE_DIR);

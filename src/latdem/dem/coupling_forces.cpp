@@ -1,25 +1,9 @@
 #include "latdem/dem/coupling_forces.hpp"
 
+#include "latdem/dem/edge_elongation.hpp"
+
 namespace latdem {
 namespace {
-
-/// Elongation of spring e and the unit vector from its node i to node j
-/// along which its axial force acts, as the spring pass measures them.
-template <Kinematics kKinematics>
-inline double edge_elongation(const SpringArrays& s, SpringId e, std::span<const Vec2> u, Vec2& direction) {
-  const Vec2 du = u[s.node_j[e]] - u[s.node_i[e]];
-  const Vec2 n0 = s.rest_direction[e];
-  if constexpr (kKinematics == Kinematics::small) {
-    direction = n0;
-    return dot(n0, du);
-  } else {
-    const double L = s.rest_length[e];
-    const Vec2 d = L * n0 + du;
-    const double len = norm(d);
-    direction = (1.0 / len) * d;
-    return len - L;
-  }
-}
 
 template <Kinematics kKinematics, bool kRupture, bool kEnergy>
 double coupling_pass(const TriangleCouplingTerms& c, const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2> f,
@@ -32,7 +16,8 @@ double coupling_pass(const TriangleCouplingTerms& c, const SpringArrays& s, std:
     }
     Vec2 direction[3];
     double h[3];
-    for (int k = 0; k < 3; ++k) h[k] = edge_elongation<kKinematics>(s, e[k], u, direction[k]);
+    for (int k = 0; k < 3; ++k)
+      h[k] = edge_elongation<kKinematics>(s, e[k], u[s.node_j[e[k]]] - u[s.node_i[e[k]]], direction[k]);
     const double m01 = c.coupling[3 * t], m12 = c.coupling[3 * t + 1], m20 = c.coupling[3 * t + 2];
     const double axial[3] = {m01 * h[1] + m20 * h[2], m01 * h[0] + m12 * h[2], m12 * h[1] + m20 * h[0]};
     for (int k = 0; k < 3; ++k) {

@@ -9,6 +9,7 @@
 #include "latdem/core/threads.hpp"
 #include "latdem/dem/area_forces.hpp"
 #include "latdem/dem/coupling_forces.hpp"
+#include "latdem/dem/damaged_triangle_forces.hpp"
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/dem/spring_runs.hpp"
 
@@ -44,7 +45,7 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, const ForceLayout* lay
   // springs' capacities in run order (the layout the caller gives; without
   // one, the one-spring-at-a-time pass).
   // Softening springs have the one-spring-at-a-time pass alone.
-  const bool softening = rupture != nullptr && !rupture->peak_elongation.empty();
+  const bool softening = rupture != nullptr && (!rupture->peak_elongation.empty() || !rupture->tension_scale.empty());
   use_indexed_ = !softening && !indexed.empty() && indexed.bands() == bands && indexed.kinematics == m.kinematics &&
                  terms_.indexed_pass() && (rupture == nullptr || indexed.capacity.size() == indexed.slots());
   use_runs_ = !softening && !use_indexed_ && !runs.empty() && runs.band_run_crossing.size() == bands &&
@@ -121,6 +122,22 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
     e = add_spring_run_forces(layout_.runs, m_.kinematics, u_, f_, rupture_ != nullptr ? &run_state : nullptr,
                               run_begin, run_end, want_energy_, ends);
     if (ends == RunEnds::j) return;  // the i ends' half holds the energy and the area terms: split_ has none
+  } else if (rupture_ != nullptr && !rupture_->tension_scale.empty()) {
+    // Softening triangle springs: their springs and couplings, with the damage of this step.
+    RuptureState local_state = *rupture_;
+    local_state.breaks = &ws_.slots[slot].breaks;
+    local_state.softening_dissipation = 0.0;
+    const std::size_t spring_begin = crossing ? s.spring_last_row[b] : s.spring_begin[b];
+    e = add_damaged_spring_forces_range(m_.springs, m_.kinematics, u_, f_, local_state, spring_begin,
+                                        s.spring_begin[b + 1], s.node_begin[b + 1],
+                                        crossing ? BandPart::crossing : BandPart::inside, want_energy_);
+    const std::size_t triangle_begin = crossing ? s.triangle_last_row[b] : s.triangle_begin[b];
+    const std::size_t triangle_end = crossing ? s.triangle_begin[b + 1] : s.triangle_last_row[b];
+    e += add_damaged_coupling_forces_range(m_.couplings, m_.springs, m_.kinematics, u_, f_, local_state, triangle_begin,
+                                           triangle_end, want_energy_);
+    ws_.slots[slot].softening_dissipation = local_state.softening_dissipation;
+    ws_.slots[slot].energy = e;
+    return;
   } else {
     RuptureState local_state;
     if (rupture_ != nullptr) {
@@ -193,7 +210,8 @@ double compute_lattice_forces(const LatticeModel& m, std::span<const Vec2> u, st
 }
 
 double lattice_elastic_energy(const LatticeModel& m, std::span<const Vec2> u, std::span<const std::uint8_t> broken,
-                              std::span<const double> peak_elongation) {
+                              std::span<const double> peak_elongation, std::span<const double> tension_scale) {
+  if (!tension_scale.empty()) return damaged_triangle_energy(m, u, tension_scale);
   double energy = elastic_energy(m.springs, m.kinematics, u, broken, peak_elongation);
   if (m.terms().triangle_terms()) {
     std::vector<Vec2> scratch(u.size());

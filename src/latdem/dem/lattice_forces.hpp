@@ -95,8 +95,11 @@ double compute_lattice_forces(const LatticeModel& model, std::span<const Vec2> u
                               RuptureState* rupture = nullptr, bool want_energy = false,
                               ForceWorkspace* workspace = nullptr, const ForceLayout* layout = nullptr);
 
-/// Elastic energy of springs and area terms, J.
+/// Elastic energy of springs and area terms, J (broken springs given by
+/// `broken`; softening central springs' damage by their peaks; softening
+/// triangle springs' by their tension scales, triangle_damage.hpp).
 double lattice_elastic_energy(const LatticeModel& model, std::span<const Vec2> u,
-                              std::span<const std::uint8_t> broken = {}, std::span<const double> peak_elongation = {});
+                              std::span<const std::uint8_t> broken = {}, std::span<const double> peak_elongation = {},
+                              std::span<const double> tension_scale = {});
 
 }  // namespace latdem

@@ -4,10 +4,12 @@
 // the hot loops read only what they need and a later GPU or MPI port can move
 // them as flat buffers.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "latdem/core/vec2.hpp"
 #include "latdem/dem/band_schedule.hpp"
+#include "latdem/fracture/damage_criterion.hpp"
 #include "latdem/lattice/hex_lattice.hpp"
 #include "latdem/lattice/triangulation.hpp"
 #include "latdem/material/material.hpp"
@@ -75,6 +77,9 @@ struct LatticeModel {
   Kinematics kinematics = Kinematics::small;
   /// How the force pass shares the lattice among threads (empty: one band).
   BandSchedule schedule;
+  /// Softening triangle springs (dem/triangle_damage.hpp): their curve and
+  /// criterion, with SpringArrays' capacity and softening_energy per spring.
+  std::optional<TriangleDamageLaw> triangle_damage;
 
   [[nodiscard]] std::size_t node_count() const { return mass.size(); }
   [[nodiscard]] SpringModelTerms terms() const { return spring_model_terms(spring_model); }

@@ -16,17 +16,22 @@ RuptureRecord::RuptureRecord(const LatticeModel& model, std::span<const SpringId
   if (springs.capacity.empty() && initially_broken.empty()) return;
   broken_.assign(n_springs, 0);
   if (springs.capacity.empty()) unbreakable_.assign(n_springs, std::numeric_limits<double>::infinity());
+  for (SpringId e : initially_broken) {
+    if (e >= n_springs) throw std::invalid_argument(fmt::format("spring {} does not exist", e));
+    broken_count_ += broken_[e] == 0;
+    broken_[e] = 1;
+  }
+  if (model.triangle_damage && !springs.capacity.empty()) {
+    // The damage takes the couplings with it, edge by edge: none to release.
+    triangle_damage_ = TriangleDamage(model, broken_);
+    return;
+  }
   if (!springs.critical_elongation.empty()) {
     if (springs.critical_elongation.size() != n_springs || springs.capacity.size() != n_springs)
       throw std::invalid_argument("softening springs need a capacity and a critical elongation each");
     if (!model.terms().softening())
       throw std::invalid_argument("softening is for central springs alone (no shear, area or coupling terms)");
     peak_elongation_.assign(n_springs, 0.0);
-  }
-  for (SpringId e : initially_broken) {
-    if (e >= n_springs) throw std::invalid_argument(fmt::format("spring {} does not exist", e));
-    broken_count_ += broken_[e] == 0;
-    broken_[e] = 1;
   }
   if (model.terms().couplings) {
     const TriangleCouplingTerms& c = model.couplings;
@@ -45,18 +50,23 @@ RuptureRecord::RuptureRecord(const LatticeModel& model, std::span<const SpringId
 
 double RuptureRecord::damage(const SpringArrays& springs, SpringId e) const {
   if (!broken_.empty() && broken_[e] != 0) return 1.0;
+  if (!triangle_damage_.empty()) return triangle_damage_.damage(e);
   if (peak_elongation_.empty()) return 0.0;
   return softening_of(springs, e).damage(peak_elongation_[e]);
 }
 
 RuptureState RuptureRecord::state(const LatticeModel& model, std::span<const Vec2> drift_velocity, double dt) {
-  return {model.springs.capacity.empty() ? std::span<const double>(unbreakable_)
-                                         : std::span<const double>(model.springs.capacity),
-          broken_,
-          &breaks_,
-          drift_velocity,
-          dt,
-          peak_elongation_};
+  RuptureState state{model.springs.capacity.empty() ? std::span<const double>(unbreakable_)
+                                                    : std::span<const double>(model.springs.capacity),
+                     broken_,
+                     &breaks_,
+                     drift_velocity,
+                     dt,
+                     peak_elongation_,
+                     0.0,
+                     triangle_damage_.scale(),
+                     triangle_damage_.scale_before()};
+  return state;
 }
 
 NodeId RuptureRecord::lowest_particle(const LatticeModel& model, std::uint32_t t) {
@@ -98,10 +108,15 @@ void RuptureRecord::count(StepDomain& domain, std::size_t e0, std::size_t e1) {
 }
 
 void RuptureRecord::restore(const LatticeModel& model, const std::vector<std::uint8_t>& broken,
-                            const std::vector<SpringBreak>& breaks, const std::vector<double>& peak_elongation) {
+                            const std::vector<SpringBreak>& breaks, const std::vector<double>& peak_elongation,
+                            const std::vector<double>& softening_onset) {
   broken_ = broken;
-  peak_elongation_ = peak_elongation;
   breaks_ = breaks;
+  if (!triangle_damage_.empty()) {
+    triangle_damage_.restore(model, peak_elongation, softening_onset, broken_);
+    return;
+  }
+  peak_elongation_ = peak_elongation;
   for (std::size_t t = 0; t < couplings_released_.size(); ++t) {
     couplings_released_[t] = 0;
     for (int k = 0; k < 3; ++k)

@@ -13,6 +13,7 @@
 #include "latdem/dem/energy_accounts.hpp"
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/dem/step_domain.hpp"
+#include "latdem/dem/triangle_damage.hpp"
 #include "latdem/fracture/tensile_rupture.hpp"
 
 namespace latdem {
@@ -33,9 +34,22 @@ class RuptureRecord {
   [[nodiscard]] std::span<std::uint8_t> broken_flags() { return broken_; }
   [[nodiscard]] std::size_t broken_count() const { return broken_count_; }
   [[nodiscard]] const std::vector<SpringBreak>& breaks() const { return breaks_; }
-  /// Softening springs' largest elongation so far, m (empty: brittle springs).
-  [[nodiscard]] std::span<const double> peak_elongation() const { return peak_elongation_; }
-  [[nodiscard]] bool softening() const { return !peak_elongation_.empty(); }
+  /// Softening springs' largest elongation so far, m (empty: brittle
+  /// springs); softening triangle springs' largest equivalent elongation.
+  [[nodiscard]] std::span<const double> peak_elongation() const {
+    return triangle_damage_.empty() ? std::span<const double>(peak_elongation_) : triangle_damage_.peak();
+  }
+  /// Softening triangle springs' equivalent elongation at their onset, m (empty otherwise).
+  [[nodiscard]] std::span<const double> softening_onset() const { return triangle_damage_.onset(); }
+  [[nodiscard]] bool softening() const { return !peak_elongation_.empty() || !triangle_damage_.empty(); }
+  /// Whether the springs are softening triangle springs (triangle_damage.hpp).
+  [[nodiscard]] bool triangle_damage() const { return !triangle_damage_.empty(); }
+  /// Their tension scales sqrt(1 - D) (empty otherwise).
+  [[nodiscard]] std::span<const double> tension_scale() const { return triangle_damage_.scale(); }
+  /// Softening triangle springs: their damage from u at a step's start (TriangleDamage::update).
+  void update_damage(const LatticeModel& model, std::span<const Vec2> u, int threads) {
+    triangle_damage_.update(model, u, broken_, breaks_, threads);
+  }
   /// Spring e's damage D: 1 broken, 0 intact, in between past a softening spring's peak.
   [[nodiscard]] double damage(const SpringArrays& springs, SpringId e) const;
 
@@ -62,7 +76,8 @@ class RuptureRecord {
   void count(StepDomain& domain, std::size_t e0, std::size_t e1);
   /// A saved state's flags, breaks and peaks; which triangles' couplings are gone follows the flags.
   void restore(const LatticeModel& model, const std::vector<std::uint8_t>& broken,
-               const std::vector<SpringBreak>& breaks, const std::vector<double>& peak_elongation);
+               const std::vector<SpringBreak>& breaks, const std::vector<double>& peak_elongation,
+               const std::vector<double>& softening_onset = {});
 
  private:
   static constexpr std::uint32_t kNoTriangle = 0xffffffffu;
@@ -76,6 +91,7 @@ class RuptureRecord {
 
   std::vector<std::uint8_t> broken_;
   std::vector<double> peak_elongation_;  ///< softening springs' largest elongation, m; empty: brittle
+  TriangleDamage triangle_damage_;       ///< softening triangle springs; empty otherwise
   std::vector<double> unbreakable_;      ///< infinite capacities when only a slit breaks springs
   // The edge couplings a break takes with it (triangle_springs): per spring
   // its coupling triangles (2 slots, kNoTriangle where fewer), and per

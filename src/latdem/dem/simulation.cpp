@@ -58,7 +58,7 @@ Simulation::Simulation(SimulationSetup setup)
 
 void Simulation::refresh() {
   boundary_.impose(time_, u_, v_);
-  const PendingBreaks pending = evaluate_forces(false, false);
+  const PendingBreaks pending = evaluate_forces(false, false, rupture_.breaks().size());
   account_breaks(pending.breaks_before, pending.softening_dissipation, StepStage::not_stepped);
   energy_.damping_power = damping_power();
 }
@@ -138,8 +138,7 @@ std::pair<std::size_t, std::size_t> Simulation::own_springs() const {
   return {begin - domain_->spring_offset(), end - domain_->spring_offset()};
 }
 
-Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool after_drift) {
-  const std::size_t breaks_before = rupture_.breaks().size();
+Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool after_drift, std::size_t breaks_before) {
   RuptureState rupture = rupture_.state(model_, after_drift ? std::span<const Vec2>(v_) : std::span<const Vec2>(), dt_);
   RuptureState* state = rupture_.enabled() ? &rupture : nullptr;
   if (internal_forces_ && spread_over_processes()) {
@@ -168,15 +167,18 @@ Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool aft
 }
 
 void Simulation::step(bool want_energy) {
+  const std::size_t breaks_before = rupture_.breaks().size();
+  // Softening triangle springs: the damage of the step's start, which its forces use.
+  if (rupture_.triangle_damage()) rupture_.update_damage(model_, u_, step_threads());
   if (sweep_) {
-    step_by_sweep(want_energy);
+    step_by_sweep(want_energy, breaks_before);
   } else {
-    step_by_passes(want_energy);
+    step_by_passes(want_energy, breaks_before);
   }
   energy_.add_damping_step(dt_, damping_power());
 }
 
-void Simulation::step_by_passes(bool want_energy) {
+void Simulation::step_by_passes(bool want_energy, std::size_t breaks_before) {
   const double t_before = time_;
   // Over MPI ranks (the FEM) each rank kicks its own particles.
   const auto [own_begin, own_end] = own_nodes();
@@ -192,7 +194,7 @@ void Simulation::step_by_passes(bool want_energy) {
   energy_.external_work += boundary_.load_work();
   boundary_.impose(time_, u_, v_);
   boundary_.keep_reactions_of_step_start();
-  const PendingBreaks pending = evaluate_forces(want_energy, true);
+  const PendingBreaks pending = evaluate_forces(want_energy, true, breaks_before);
   energy_.external_work += boundary_.wall_work(t_before, time_);
   kick_second_half(v_, f_, model_.inverse_mass, dt_, damping_, own_begin, own_end);
   domain_->complete_watched(u_);
@@ -206,6 +208,8 @@ std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup
   const bool springs = setup.model.springs.size() > 0;
   if (!springs || !setup.fused_step) return "a run over several processes needs the DEM's fused step";
   if (setup.model.schedule.bands() < 2) return "a run over several processes needs a lattice of two bands or more";
+  if (setup.model.triangle_damage && !setup.model.springs.capacity.empty())
+    return "softening triangle springs run on one process (their damage is not yet exchanged between processes)";
   return std::nullopt;
 }
 
@@ -246,13 +250,15 @@ SimulationState Simulation::state() const {
           energy_,
           {rupture_.broken().begin(), rupture_.broken().end()},
           rupture_.breaks(),
-          {rupture_.peak_elongation().begin(), rupture_.peak_elongation().end()}};
+          {rupture_.peak_elongation().begin(), rupture_.peak_elongation().end()},
+          {rupture_.softening_onset().begin(), rupture_.softening_onset().end()}};
 }
 
 void Simulation::restore(const SimulationState& s) {
   if (s.u.size() != u_.size() || s.v.size() != v_.size() || s.f.size() != f_.size() ||
       s.reactions.size() != boundary_.reactions().size() || s.broken.size() != rupture_.broken().size() ||
-      s.peak_elongation.size() != rupture_.peak_elongation().size() || s.steps < 0) {
+      s.peak_elongation.size() != rupture_.peak_elongation().size() ||
+      s.softening_onset.size() != rupture_.softening_onset().size() || s.steps < 0) {
     throw std::invalid_argument("the saved state does not fit this model");
   }
   steps_ = s.steps;
@@ -262,7 +268,7 @@ void Simulation::restore(const SimulationState& s) {
   f_ = s.f;
   boundary_.restore_reactions(s.reactions);
   energy_ = s.energy;
-  rupture_.restore(model_, s.broken, s.breaks, s.peak_elongation);
+  rupture_.restore(model_, s.broken, s.breaks, s.peak_elongation, s.softening_onset);
   workspace_.broken_slot_current = false;
   count_broken();
   elastic_energy_current_ = false;
@@ -299,7 +305,9 @@ double Simulation::elastic_energy() {
       std::vector<Vec2> scratch(u_.size());
       elastic_energy_ = internal_forces_->compute(u_, scratch, true);
     } else {
-      elastic_energy_ = lattice_elastic_energy(model_, u_, rupture_.broken(), rupture_.peak_elongation());
+      elastic_energy_ = rupture_.triangle_damage()
+                            ? lattice_elastic_energy(model_, u_, {}, {}, rupture_.tension_scale())
+                            : lattice_elastic_energy(model_, u_, rupture_.broken(), rupture_.peak_elongation());
     }
     elastic_energy_current_ = true;
   }

@@ -64,6 +64,7 @@ struct SimulationState {
   std::vector<std::uint8_t> broken;
   std::vector<SpringBreak> breaks;
   std::vector<double> peak_elongation;  ///< softening springs only, m
+  std::vector<double> softening_onset;  ///< softening triangle springs only, m (triangle_damage.hpp)
 };
 
 /// Why a run of `setup` cannot be spread over processes (a lattice of one
@@ -140,6 +141,7 @@ class Simulation {
   [[nodiscard]] double spring_damage(SpringId e) const;
   /// Softening springs' largest elongation so far, m (empty: brittle springs).
   [[nodiscard]] std::span<const double> peak_elongation() const { return rupture_.peak_elongation(); }
+  [[nodiscard]] std::span<const double> softening_onset() const { return rupture_.softening_onset(); }
   /// Every break so far, in time order (and spring order within a step),
   /// on every process, by the whole lattice's spring ids (a window's own
   /// ids plus StepDomain::spring_offset()).
@@ -163,12 +165,14 @@ class Simulation {
     double softening_dissipation;
   };
   /// after_drift: v holds the drift velocity v_{n+1/2} (inside step()).
-  [[nodiscard]] PendingBreaks evaluate_forces(bool want_energy, bool after_drift);
+  /// breaks_before: the break log's length before this step's (the damage
+  /// update's breaks, at the step's start, are the step's).
+  [[nodiscard]] PendingBreaks evaluate_forces(bool want_energy, bool after_drift, std::size_t breaks_before);
   /// The step as separate passes over the arrays (kick and drift, walls,
   /// forces, kick): for the FEM and for models without spring runs.
-  void step_by_passes(bool want_energy);
+  void step_by_passes(bool want_energy, std::size_t breaks_before);
   /// The same step as one sweep over the bands (simulation_sweep.cpp).
-  void step_by_sweep(bool want_energy);
+  void step_by_sweep(bool want_energy, std::size_t breaks_before);
   /// The sweep's schedule: this process's bands on its threads, and the
   /// crossings at its edges once the neighbours' halo is in.
   void sweep_bands(LatticeForcePass& pass);

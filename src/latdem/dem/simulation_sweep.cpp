@@ -28,7 +28,7 @@
 
 namespace latdem {
 
-void Simulation::step_by_sweep(bool want_energy) {
+void Simulation::step_by_sweep(bool want_energy, std::size_t breaks_before) {
   const double t_before = time_;
   // The loads' work uses the drift velocity v_{n+1/2} of their particles:
   // computed here, ahead of the kick, exactly as the kick will compute it.
@@ -47,7 +47,6 @@ void Simulation::step_by_sweep(bool want_energy) {
   boundary_.keep_reactions_of_step_start();
   boundary_.move_to(time_);  // the walls and loads at the new time, once for all bands
 
-  const std::size_t breaks_before = rupture_.breaks().size();
   RuptureState rupture = rupture_.state(model_, v_, dt_);
   LatticeForcePass pass(model_, &layout_, u_, f_, rupture_.enabled() ? &rupture : nullptr, want_energy, workspace_);
   sweep_bands(pass);

@@ -80,6 +80,11 @@ struct RuptureState {
   /// energy their damage dissipated in this pass, J, which it adds to.
   std::span<double> peak_elongation;
   double softening_dissipation = 0.0;
+  /// Softening triangle springs (dem/triangle_damage.hpp): each spring's
+  /// tension scale sqrt(1 - D) for this pass's forces and for the last
+  /// step's, which the pass reads (the damage changes between passes).
+  std::span<const double> tension_scale;
+  std::span<const double> tension_scale_before;
 };
 
 /// The energy a spring that breaks within a step takes with it, J, such that

@@ -21,6 +21,12 @@ struct LawFields {
   /// h_c, m, one per spring: the spring softens linearly from R at R/K to
   /// nothing at h_c (linear_softening.hpp); empty: it breaks at R at once.
   Field critical_elongation;
+  /// e, J, one per spring: what a softening triangle spring takes from
+  /// intact to broken, its share of G_F (dem/triangle_damage.hpp); empty otherwise.
+  Field softening_energy;
+  /// h_p, m, one per spring: the equivalent elongation at which a softening
+  /// triangle spring's damage starts (triangle_spring_onsets); empty otherwise.
+  Field onset_elongation;
 };
 
 /// The springs' parameters and the central law that reads them. The
@@ -43,6 +49,8 @@ void for_each_law_field(A& a, B& b, F&& f) {
   f(a.stiffness_shear, b.stiffness_shear);
   f(a.capacity, b.capacity);
   f(a.critical_elongation, b.critical_elongation);
+  f(a.softening_energy, b.softening_energy);
+  f(a.onset_elongation, b.onset_elongation);
 }
 
 /// Each field `from` fills, entry k that of spring spring_of_slot[k]: per

@@ -57,7 +57,8 @@ std::string fracture_text(const CaseSpec& spec, const BuiltCase& built) {
     energy.push_back(R * R / (2.0 * K * energy_per_unit[e]));
   }
   if (capacity.empty()) return "fracture    every spring has zero capacity\n";
-  const char* law = spec.fracture.softening == Softening::linear ? "linear softening" : "brittle";
+  const std::string law_name = fmt::format("{} softening", case_name(kSofteningNames, spec.fracture.softening));
+  const char* law = spec.fracture.softening != Softening::none ? law_name.c_str() : "brittle";
   std::string out = fmt::format("fracture    {} springs, capacities R = {}\n", law, spread_text(spread(capacity), "N"));
   out += fmt::format(
       "            they stand for a tensile strength f_t = {} (R E'/(K l): a spring along a "

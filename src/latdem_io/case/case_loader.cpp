@@ -468,6 +468,22 @@ void read_fracture(TableReader& root, CaseSpec& c) {
   f.softening = case_value(kSofteningNames, r.choice(keys::softening.name, case_names(kSofteningNames), "none"));
   f.fracture_energy = r.optional_number(keys::fracture_energy.name);
   f.softening_length = r.optional_number(keys::softening_length.name);
+  if (r.has(keys::criterion.name)) {
+    f.criterion = case_value(kCriterionNames, r.choice(keys::criterion.name, case_names(kCriterionNames), "spring"));
+    f.criterion_origin = origin_of(r, keys::criterion.name);
+  }
+  f.compressive_strength = r.optional_number(keys::compressive_strength.name);
+  if (f.compressive_strength) {
+    f.compressive_origin = origin_of(r, keys::compressive_strength.name);
+    require_positive(r, keys::compressive_strength.name, *f.compressive_strength);
+  }
+  if (const auto phi = r.optional_number(keys::friction_angle.name)) {
+    if (!f.compressive_strength)
+      r.fail(keys::friction_angle.name, "applies with fracture.compressive_strength (Pa) only: the cap it shapes");
+    if (!(*phi >= 0.0 && *phi < 90.0))
+      r.fail(keys::friction_angle.name, fmt::format("must be in [0, 90) degrees, got {}", *phi));
+    f.friction_angle = *phi;
+  }
   // The strength, as sigma_0 (R = sigma_0 A_eff) or as f_t (R = K l f_t / E'): one of them, if any.
   const bool spring_strength = r.has(keys::strength.name), tensile = r.has(keys::tensile_strength.name);
   if (spring_strength && tensile) {
@@ -481,13 +497,20 @@ void read_fracture(TableReader& root, CaseSpec& c) {
     s.mean = r.number(key.name);
     require_positive(r, key.name, s.mean);
   };
-  if (f.softening == Softening::linear) {
+  if (f.softening != Softening::none) {
     // The strength is the peak; G_F or a length says how far past it the spring softens.
+    const char* curve = case_name(kSofteningNames, f.softening);
     f.softening_origin = origin_of(r, keys::softening.name);
     if (!spring_strength && !tensile) {
-      r.fail("",
-             "missing key 'fracture.strength' or 'fracture.tensile_strength' (Pa): fracture.softening = "
-             "\"linear\" needs the strength at which springs start to soften");
+      r.fail("", fmt::format("missing key 'fracture.strength' or 'fracture.tensile_strength' (Pa): "
+                             "fracture.softening = \"{}\" needs the strength at which springs start to soften",
+                             curve));
+    }
+    if (f.softening != Softening::linear && f.softening_length) {
+      r.fail(keys::softening_length.name,
+             fmt::format("applies to fracture.softening = \"linear\" only; the \"{}\" curve is set by "
+                         "fracture.fracture_energy (J/m^2)",
+                         curve));
     }
     read_strength();
     if (f.fracture_energy && f.softening_length) {
@@ -495,9 +518,9 @@ void read_fracture(TableReader& root, CaseSpec& c) {
              "give fracture.fracture_energy (J/m^2) or fracture.softening_length (m), not both");
     }
     if (!f.fracture_energy && !f.softening_length) {
-      r.fail("",
-             "missing key 'fracture.fracture_energy' (J/m^2) or 'fracture.softening_length' (m): "
-             "fracture.softening = \"linear\" needs how far the springs soften");
+      r.fail("", fmt::format("missing key 'fracture.fracture_energy' (J/m^2){}: fracture.softening = \"{}\" "
+                             "needs the energy its springs take as they soften",
+                             f.softening == Softening::linear ? " or 'fracture.softening_length' (m)" : "", curve));
     }
     if (f.fracture_energy) require_positive(r, keys::fracture_energy.name, *f.fracture_energy);
     if (f.softening_length && !(*f.softening_length > 0.0 && std::isfinite(*f.softening_length))) {
@@ -513,7 +536,7 @@ void read_fracture(TableReader& root, CaseSpec& c) {
     if (spring_strength || tensile) {
       r.fail(tensile ? keys::tensile_strength.name : keys::strength.name,
              fmt::format("give fracture.{} (Pa) or fracture.fracture_energy (J/m^2), not both (both only with "
-                         "fracture.softening = \"linear\": the strength is then the peak)",
+                         "a softening curve: the strength is then the peak)",
                          tensile ? keys::tensile_strength.name : keys::strength.name));
     }
     require_positive(r, keys::fracture_energy.name, *f.fracture_energy);

@@ -31,7 +31,12 @@ inline constexpr CaseName<StrengthDistribution> kDistributionNames[] = {
     {StrengthDistribution::homogeneous, "homogeneous"},
     {StrengthDistribution::gaussian, "gaussian"},
     {StrengthDistribution::weibull, "weibull"}};
-inline constexpr CaseName<Softening> kSofteningNames[] = {{Softening::none, "none"}, {Softening::linear, "linear"}};
+inline constexpr CaseName<Softening> kSofteningNames[] = {{Softening::none, "none"},
+                                                          {Softening::linear, "linear"},
+                                                          {Softening::bilinear, "bilinear"},
+                                                          {Softening::exponential, "exponential"}};
+inline constexpr CaseName<RuptureCriterion> kCriterionNames[] = {
+    {RuptureCriterion::spring, "spring"}, {RuptureCriterion::energy, "energy"}, {RuptureCriterion::rankine, "rankine"}};
 inline constexpr CaseName<LatticeKind> kLatticeKindNames[] = {
     {LatticeKind::hex, "hex"}, {LatticeKind::random, "random"}, {LatticeKind::mesh, "mesh"}};
 

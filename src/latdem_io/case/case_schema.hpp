@@ -298,14 +298,40 @@ inline constexpr CaseKey tensile_strength{
     "> 0",
     "f_t: R = K l f_t / E′, so that every spring reaches R at the uniaxial strain of f_t along it (E′ = E, or "
     "E/(1−ν²) in plane strain); the distribution draws f_t like σ0."};
-inline constexpr CaseKey softening{"fracture",
-                                   "softening",
-                                   "string",
-                                   "-",
-                                   "`\"none\"`",
-                                   "`\"none\"`, `\"linear\"`",
-                                   "How a spring loses its force at its capacity R: at once, or linearly over a "
-                                   "critical elongation (docs/fracture.md)."};
+inline constexpr CaseKey softening{
+    "fracture",
+    "softening",
+    "string",
+    "-",
+    "`\"none\"`",
+    "`\"none\"`, `\"linear\"`, `\"bilinear\"`, `\"exponential\"` (the last two: `triangle_springs`)",
+    "How a spring loses its force at its capacity R: at once, or along a softening curve over a critical "
+    "elongation (docs/fracture.md)."};
+inline constexpr CaseKey criterion{
+    "fracture",
+    "criterion",
+    "string",
+    "-",
+    "`\"rankine\"` for softening `triangle_springs`, else `\"spring\"`",
+    "`\"spring\"`, `\"energy\"`, `\"rankine\"` (the last two: softening `triangle_springs`)",
+    "What starts a spring's rupture or softening: its own tension K h at R; the principal stress of its "
+    "triangles, resolved on it, at f_t; or the energy its damage releases (docs/fracture.md)."};
+inline constexpr CaseKey compressive_strength{
+    "fracture",
+    "compressive_strength",
+    "number",
+    "Pa",
+    "none (no cap)",
+    "> `tensile_strength`; `criterion = \"rankine\"` only",
+    "f_c of the Mohr–Coulomb cap on Rankine's criterion: a spring also starts to soften where "
+    "m σ1 − σ2 ≥ f_c, m = (1 + sin φ)/(1 − sin φ), so that a crushed region splits along the load."};
+inline constexpr CaseKey friction_angle{"fracture",
+                                        "friction_angle",
+                                        "number",
+                                        "degrees",
+                                        "30",
+                                        "[0, 90); with `compressive_strength`",
+                                        "φ of the Mohr–Coulomb cap."};
 inline constexpr CaseKey softening_length{"fracture",
                                           "softening_length",
                                           "number",

@@ -78,14 +78,30 @@ struct ProbeSpec {
 
 /// How a spring loses its force once its tension reaches its capacity.
 enum class Softening {
-  none,    ///< at once (the paper's brittle spring)
-  linear,  ///< linearly over a critical elongation (linear_softening.hpp)
+  none,         ///< at once (the paper's brittle spring)
+  linear,       ///< linearly over a critical elongation (linear_softening.hpp, softening_curve.hpp)
+  bilinear,     ///< Petersson's bilinear curve (softening_curve.hpp; triangle_springs)
+  exponential,  ///< Cornelissen, Hordijk & Reinhardt's (softening_curve.hpp; triangle_springs)
+};
+
+/// What starts a spring's rupture or softening (docs/fracture.md).
+enum class RuptureCriterion {
+  spring,   ///< its own tension K h reaches R (the paper's)
+  energy,   ///< softening triangle springs: the energy its damage releases (damage_criterion.hpp)
+  rankine,  ///< softening triangle springs: its triangles' principal stress, resolved on it, reaches f_t
 };
 
 /// Spring rupture (docs/model.md section 5): strengths and how they are drawn.
 struct FractureSpec {
   bool enabled = false;
   Softening softening = Softening::none;
+  /// Empty: the default of the law (rankine for softening triangle springs, spring otherwise).
+  std::optional<RuptureCriterion> criterion;
+  KeyOrigin criterion_origin;
+  /// The rankine criterion's Mohr-Coulomb cap: f_c (Pa) and the friction angle (degrees).
+  std::optional<double> compressive_strength;
+  double friction_angle = 30.0;
+  KeyOrigin compressive_origin;
   /// Linear softening: the elongation past the peak over which the force
   /// goes, m (instead of fracture_energy).
   std::optional<double> softening_length;
@@ -103,6 +119,13 @@ struct FractureSpec {
   StrengthSpec strength;
   KeyOrigin origin;
 };
+
+/// The criterion a fracture section's springs use: the given one, or its
+/// law's default (rankine for softening triangle springs, spring otherwise).
+inline RuptureCriterion rupture_criterion(const FractureSpec& f, bool triangle_springs) {
+  if (f.criterion) return *f.criterion;
+  return f.softening != Softening::none && triangle_springs ? RuptureCriterion::rankine : RuptureCriterion::spring;
+}
 
 /// [stop]: when a breaking run has failed and may end before its end time.
 /// Each condition is looked at after every step (crack_spans on history

@@ -50,7 +50,7 @@ std::vector<std::string> plausibility_notices(const CaseSpec& spec) {
   const FractureSpec& f = spec.fracture;
   if (f.enabled) {
     // With fracture_energy alone, `strength` is the factor's distribution about 1, no stress.
-    const bool strength_is_stress = !f.fracture_energy || f.softening == Softening::linear;
+    const bool strength_is_stress = !f.fracture_energy || f.softening != Softening::none;
     if (strength_is_stress) {
       const CaseKey& key = f.tensile ? keys::tensile_strength : keys::strength;
       const double s = f.strength.mean;

@@ -183,6 +183,13 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
       f.insert(keys::softening.name, case_name(kSofteningNames, c.fracture.softening));
       if (c.fracture.softening_length) f.insert(keys::softening_length.name, *c.fracture.softening_length);
     }
+    const RuptureCriterion criterion = rupture_criterion(c.fracture, c.spring_model == SpringModel::triangle_springs);
+    if (c.fracture.criterion || criterion != RuptureCriterion::spring)
+      f.insert(keys::criterion.name, case_name(kCriterionNames, criterion));
+    if (c.fracture.compressive_strength) {
+      f.insert(keys::compressive_strength.name, *c.fracture.compressive_strength);
+      f.insert(keys::friction_angle.name, c.fracture.friction_angle);
+    }
     f.insert(keys::distribution.name, case_name(kDistributionNames, st.distribution));
     switch (st.distribution) {
       case StrengthDistribution::homogeneous:

@@ -443,7 +443,8 @@ Checkpoint CaseRun::checkpoint() {
                     .energy = sim_.energy_accounts(),
                     .broken = {},
                     .breaks = sim_.breaks(),
-                    .peak_elongation = {}};
+                    .peak_elongation = {},
+                    .softening_onset = {}};
     for (int k = 0; k < domain_->ranks(); ++k) {
       c.piece_node_begin.push_back(domain_->owned_nodes(k).first);
       c.piece_spring_begin.push_back(domain_->owned_springs(k).first);
@@ -469,7 +470,8 @@ Checkpoint CaseRun::checkpoint() {
                               .v = part(sim_.velocity(), n0, n1, nodes_less),
                               .f = part(sim_.force(), n0, n1, nodes_less),
                               .broken = part(sim_.broken(), e0, e1, springs_less),
-                              .peak_elongation = part(sim_.peak_elongation(), e0, e1, springs_less)};
+                              .peak_elongation = part(sim_.peak_elongation(), e0, e1, springs_less),
+                              .softening_onset = part(sim_.softening_onset(), e0, e1, springs_less)};
   }
   r.averages.save(c.driver);
   if (r.history) {

@@ -107,6 +107,7 @@ std::vector<std::uint8_t> simulation_section(const SimulationState& s) {
     w.put(b.energy);
   }
   w.put_vector(s.peak_elongation);
+  w.put_vector(s.softening_onset);
   return std::move(w.bytes());
 }
 
@@ -132,6 +133,8 @@ SimulationState read_simulation(Reader& r) {
     b.energy = r.get<double>();
   }
   s.peak_elongation = r.get_vector<double>();
+  // Softening triangle springs' onsets: absent from checkpoints written before them.
+  if (r.left() > 0) s.softening_onset = r.get_vector<double>();
   return s;
 }
 
@@ -261,6 +264,7 @@ std::vector<std::uint8_t> piece_section(const CheckpointPiece& p) {
   w.put_vector(p.f);
   w.put_vector(p.broken);
   w.put_vector(p.peak_elongation);
+  w.put_vector(p.softening_onset);
   return std::move(w.bytes());
 }
 
@@ -276,6 +280,7 @@ CheckpointPiece read_piece(Reader& r) {
   p.f = r.get_vector<Vec2>();
   p.broken = r.get_vector<std::uint8_t>();
   p.peak_elongation = r.get_vector<double>();
+  if (r.left() > 0) p.softening_onset = r.get_vector<double>();
   return p;
 }
 
@@ -359,7 +364,8 @@ void read_pieces(const fs::path& dir, Checkpoint& c, const CheckpointReading& re
     const auto fits = [&](std::size_t got, std::size_t want) { return got == want || (want > 0 && got == 0); };
     if (!p || hash != c.case_hash || p->steps != s.steps || p->rank != r || p->ranks != ranks || p->node_begin != n0 ||
         p->spring_begin != e0 || p->u.size() != n1 - n0 || p->v.size() != n1 - n0 || p->f.size() != n1 - n0 ||
-        !fits(p->broken.size(), e1 - e0) || !fits(p->peak_elongation.size(), e1 - e0)) {
+        !fits(p->broken.size(), e1 - e0) || !fits(p->peak_elongation.size(), e1 - e0) ||
+        !fits(p->softening_onset.size(), e1 - e0)) {
       throw std::runtime_error(fmt::format("its piece {} does not fit it", file.filename().string()));
     }
     // The piece's particles among those asked for.
@@ -378,6 +384,10 @@ void read_pieces(const fs::path& dir, Checkpoint& c, const CheckpointReading& re
     if (!p->peak_elongation.empty()) {
       s.peak_elongation.resize(springs);
       copy_asked(p->peak_elongation, e0, asked, s.peak_elongation);
+    }
+    if (!p->softening_onset.empty()) {
+      s.softening_onset.resize(springs);
+      copy_asked(p->softening_onset, e0, asked, s.softening_onset);
     }
   }
 }
@@ -494,6 +504,7 @@ LoadedCheckpoint load_newest_checkpoint(const fs::path& run_dir, std::uint64_t c
         };
         cut(s.broken);
         cut(s.peak_elongation);
+        cut(s.softening_onset);
       }
       out.checkpoint = std::move(c);
       out.file = *it;

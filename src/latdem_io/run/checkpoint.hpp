@@ -58,6 +58,7 @@ struct CheckpointPiece {
   std::vector<Vec2> u, v, f;
   std::vector<std::uint8_t> broken;
   std::vector<double> peak_elongation;
+  std::vector<double> softening_onset;
 };
 
 struct Checkpoint {

@@ -9,11 +9,13 @@
 
 #include "latdem/dem/model_window.hpp"
 #include "latdem/dem/stability.hpp"
+#include "latdem/dem/triangle_damage.hpp"
 #include "latdem/fracture/fracture_energy.hpp"
 #include "latdem/fracture/linear_softening.hpp"
 #include "latdem/lattice/lattice_defects.hpp"
 #include "latdem_fem/fem_model.hpp"
 #include "latdem_io/case/case_error.hpp"
+#include "latdem_io/case/case_names.hpp"
 #include "latdem_io/case/case_schema.hpp"
 #include "latdem_io/case/plausibility.hpp"
 #include "latdem_io/parts/initial_velocity_part.hpp"
@@ -379,11 +381,55 @@ double set_fracture_capacities(LatticeModel& model, const Triangulation& lat, do
   for (std::size_t e = 0; e < capacity.size(); ++e)
     capacity[e] = spring_strength(spec.fracture.strength, first_spring + e);
   const bool softening = spec.fracture.softening != Softening::none;
-  if (softening && !model.terms().softening()) {
+  // Softening triangle springs degrade their couplings with them (dem/triangle_damage.hpp).
+  const bool triangle_softening = softening && spec.spring_model == SpringModel::triangle_springs;
+  const char* curve = case_name(kSofteningNames, spec.fracture.softening);
+  if (softening && !triangle_softening && !model.terms().softening()) {
     throw CaseError(spec.fracture.softening_origin.where, dotted_name(keys::softening),
-                    fmt::format("softening springs are central springs alone: springs.model = \"{}\" has {} "
-                                "terms; use \"k1\" or \"k2\", or fracture.softening = \"none\"",
+                    fmt::format("softening springs are central springs or triangle springs: springs.model = \"{}\" "
+                                "has {} terms; use \"k1\", \"k2\" or \"triangle_springs\", or "
+                                "fracture.softening = \"none\"",
                                 spring_model_name(spec.spring_model), model.terms().shear ? "shear" : "three-body"));
+  }
+  if (softening && !triangle_softening && spec.fracture.softening != Softening::linear) {
+    throw CaseError(spec.fracture.softening_origin.where, dotted_name(keys::softening),
+                    fmt::format("the \"{}\" curve is for springs.model = \"triangle_springs\"; central springs "
+                                "(\"{}\") soften \"linear\"",
+                                curve, spring_model_name(spec.spring_model)));
+  }
+  const RuptureCriterion criterion = rupture_criterion(spec.fracture, triangle_softening);
+  if (criterion != RuptureCriterion::spring && !triangle_softening) {
+    throw CaseError(spec.fracture.criterion_origin.where, dotted_name(keys::criterion),
+                    fmt::format("\"{}\" is for softening triangle springs (springs.model = \"triangle_springs\" "
+                                "with fracture.softening); these springs break by their own tension: \"spring\"",
+                                case_name(kCriterionNames, criterion)));
+  }
+  if (triangle_softening) {
+    if (criterion == RuptureCriterion::spring) {
+      throw CaseError(spec.fracture.criterion_origin.where, dotted_name(keys::criterion),
+                      "softening triangle springs start to soften by \"rankine\" (their triangles' stress) or "
+                      "\"energy\", not by their own tension alone");
+    }
+    if (!spec.fracture.tensile) {
+      throw CaseError(spec.fracture.origin.where, dotted_name(keys::strength),
+                      fmt::format("softening triangle springs take the material's fracture.tensile_strength f_t "
+                                  "(Pa), not a spring strength sigma_0"));
+    }
+    if (!spec.fracture.fracture_energy) {
+      throw CaseError(spec.fracture.softening_origin.where, dotted_name(keys::softening_length),
+                      "softening triangle springs need fracture.fracture_energy (J/m^2), not a softening length");
+    }
+  }
+  if (spec.fracture.compressive_strength) {
+    if (criterion != RuptureCriterion::rankine) {
+      throw CaseError(spec.fracture.compressive_origin.where, dotted_name(keys::compressive_strength),
+                      "caps the \"rankine\" criterion of softening triangle springs only");
+    }
+    if (!(*spec.fracture.compressive_strength > spec.fracture.strength.mean)) {
+      throw CaseError(spec.fracture.compressive_origin.where, dotted_name(keys::compressive_strength),
+                      fmt::format("must be above fracture.tensile_strength = {:.4g} Pa, got {:.4g} Pa",
+                                  spec.fracture.strength.mean, *spec.fracture.compressive_strength));
+    }
   }
   const auto break_energies = [&] {
     // Cracks along the hex lattice's rows, or straight cracks in the mean elsewhere, take G_F.
@@ -419,7 +465,30 @@ double set_fracture_capacities(LatticeModel& model, const Triangulation& lat, do
     for (std::size_t e = 0; e < capacity.size(); ++e) capacity[e] *= section[e];
   if (weak_zones) weak_zones(capacity);
   double limit = std::numeric_limits<double>::infinity();  // Pa
-  if (softening) {
+  if (triangle_softening) {
+    // Each spring takes its share e of G_F along its curve (triangle_damage.hpp);
+    // one that holds e at its onset (R >= sqrt(2 K e)) cannot.
+    model.springs.softening_energy = break_energies();
+    const SofteningCurveKind kinds[] = {SofteningCurveKind::linear, SofteningCurveKind::linear,
+                                        SofteningCurveKind::bilinear, SofteningCurveKind::exponential};
+    model.triangle_damage =
+        TriangleDamageLaw{kinds[static_cast<int>(spec.fracture.softening)],
+                          criterion == RuptureCriterion::energy ? DamageCriterion::energy : DamageCriterion::rankine,
+                          elasticity_matrix(spec.material),
+                          plane_stress_constants(spec.material).youngs_modulus,
+                          spec.fracture.compressive_strength.value_or(0.0),
+                          spec.fracture.strength.mean,
+                          friction_slope(spec.fracture.friction_angle),
+                          spec.thickness};
+    model.springs.onset_elongation = triangle_spring_onsets(model);
+    // Spring e holds K h_p^2 / 2 at its onset, h_p proportional to its strength.
+    const SpringArrays& springs = model.springs;
+    for (std::size_t e = checked.first; e < checked.second; ++e) {
+      const double h_p = springs.onset_elongation[e], K = springs.stiffness_normal[e];
+      if (capacity[e] > 0.0 && h_p > 0.0)
+        limit = std::min(limit, std::sqrt(2.0 * springs.softening_energy[e] / K) / h_p * capacity[e] / section[e]);
+    }
+  } else if (softening) {
     // From the peak R / K on, linearly to nothing at h_c (linear_softening.hpp).
     const std::vector<double>& K = model.springs.stiffness_normal;
     std::vector<double>& critical = model.springs.critical_elongation;
@@ -449,10 +518,10 @@ void refuse_strength_at_or_above(const CaseSpec& spec, double limit) {
   if (spec.fracture.strength.mean < limit) return;
   throw CaseError(spec.fracture.origin.where,
                   dotted_name(spec.fracture.tensile ? keys::tensile_strength : keys::strength),
-                  fmt::format("must be below {:.4g} Pa with fracture.softening = \"linear\" and this "
+                  fmt::format("must be below {:.4g} Pa with fracture.softening = \"{}\" and this "
                               "fracture_energy, got {:.4g} Pa: a spring that strong holds its share of G_F "
                               "before it starts to soften (lower the strength or raise the fracture energy)",
-                              limit, spec.fracture.strength.mean));
+                              limit, case_name(kSofteningNames, spec.fracture.softening), spec.fracture.strength.mean));
 }
 
 }  // namespace

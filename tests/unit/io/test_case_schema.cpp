@@ -389,6 +389,7 @@ std::vector<BaseCase> base_cases() {
       {"domain, random", replaced(kDomainCase, lattice, "kind = \"random\"\nspacing = 0.01\nseed = 4\n"), {}},
       {"domain, meshed", replaced(kDomainCase, lattice, "kind = \"mesh\"\nelement_size = 0.01\n"), {}},
       {"mesh file", {}, kSource / "cases/notched-beam-3pb-mesh.toml"},
+      {"softening triangle springs", {}, kSource / "cases/direct-tension-softening.toml"},
   };
 }
 
@@ -497,7 +498,7 @@ TEST(CaseSchema, AllowedWordsAreTheOnesTheLoaderAccepts) {
     }
     ++checked;
   }
-  EXPECT_EQ(checked, 10);
+  EXPECT_EQ(checked, 11);
 }
 
 TEST(CaseSchema, KeysMarkdownHasOneRowPerKey) {

@@ -1,0 +1,224 @@
+#include "latdem/dem/triangle_damage.hpp"
+
+#include <omp.h>
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "latdem/dem/spring_forces.hpp"
+
+namespace latdem {
+
+namespace {
+
+/// Triangle t's B (row-major, (eps_xx, eps_yy, gamma_xy) = B h: e_k = h_k / L_k = T_k eps,
+/// so B = T^-1 Lambda^-1, triangle_springs.hpp) and its area, m^2.
+double strain_of_elongations(const SpringArrays& s, const TriangleCouplingTerms& c, std::size_t t, double* B_out) {
+  Eigen::Matrix3d T;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Vec2 d = s.rest_direction[c.springs[3 * t + k]];
+    T.row(static_cast<Eigen::Index>(k)) << d.x * d.x, d.y * d.y, d.x * d.y;
+  }
+  Eigen::Matrix3d B = T.inverse();
+  for (std::size_t k = 0; k < 3; ++k) B.col(static_cast<Eigen::Index>(k)) /= s.rest_length[c.springs[3 * t + k]];
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) B_out[3 * r + k] = B(r, k);
+  const SpringId e0 = c.springs[3 * t], e1 = c.springs[3 * t + 1];
+  return 0.5 * std::abs(cross(s.rest_length[e0] * s.rest_direction[e0], s.rest_length[e1] * s.rest_direction[e1]));
+}
+
+}  // namespace
+
+std::vector<double> triangle_spring_onsets(const LatticeModel& m) {
+  const SpringArrays& s = m.springs;
+  const TriangleCouplingTerms& c = m.couplings;
+  if (!m.triangle_damage || s.capacity.size() != s.size())
+    throw std::invalid_argument("triangle_spring_onsets needs a softening triangle law and capacities");
+  // Per spring the edge force per unit of uniaxial stress along it.
+  std::vector<double> force_per_stress(s.size(), 0.0);
+  double B[9];
+  for (std::size_t t = 0; t < c.size(); ++t) {
+    const double area = strain_of_elongations(s, c, t, B);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const SpringId e = c.springs[3 * t + k];
+      const Vec2 n = s.rest_direction[e];
+      const double stress[3] = {n.x * n.x, n.y * n.y, n.x * n.y};
+      force_per_stress[e] +=
+          area * m.triangle_damage->thickness * (B[k] * stress[0] + B[3 + k] * stress[1] + B[6 + k] * stress[2]);
+    }
+  }
+  std::vector<double> onset(s.size(), 0.0);
+  for (std::size_t e = 0; e < s.size(); ++e) {
+    const double K = s.stiffness_normal[e], R = s.capacity[e];
+    const double strength = R * m.triangle_damage->modulus / (K * s.rest_length[e]);  // f_t,e
+    const double product = (R / K) * strength * force_per_stress[e] / K;
+    onset[e] = product > 0.0 ? std::sqrt(product) : R / K;
+  }
+  return onset;
+}
+
+TriangleDamage::TriangleDamage(const LatticeModel& m, std::span<const std::uint8_t> broken) {
+  const SpringArrays& s = m.springs;
+  const TriangleCouplingTerms& c = m.couplings;
+  const std::size_t n = s.size();
+  if (!m.triangle_damage || !m.terms().couplings || s.capacity.size() != n || s.softening_energy.size() != n ||
+      s.onset_elongation.size() != n)
+    throw std::invalid_argument(
+        "softening triangle springs need triangle couplings, their law, and a capacity, a softening energy and an "
+        "onset per spring");
+  peak_.assign(n, 0.0);
+  onset_.assign(n, 0.0);
+  scale_.assign(n, 1.0);
+  for (std::size_t e = 0; e < n && e < broken.size(); ++e)
+    if (broken[e] != 0) scale_[e] = 0.0;
+  scale_before_ = scale_;
+  slots_of_spring_.assign(2 * n, kNone);
+  const std::size_t triangles = c.size();
+  strain_of_elongations_.assign(9 * triangles, 0.0);
+  area_.assign(triangles, 0.0);
+  coupling_sum_.assign(3 * triangles, 0.0);
+  strain_.assign(3 * triangles, 0.0);
+  for (std::size_t t = 0; t < triangles; ++t) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      std::uint32_t* slot = &slots_of_spring_[2 * c.springs[3 * t + k]];
+      (slot[0] == kNone ? slot[0] : slot[1]) = static_cast<std::uint32_t>(3 * t + k);
+    }
+    area_[t] = strain_of_elongations(s, c, t, &strain_of_elongations_[9 * t]);
+  }
+}
+
+double TriangleDamage::scale_of(const LatticeModel& m, SpringId e, bool broken) const {
+  if (broken) return 0.0;
+  if (onset_[e] <= 0.0) return 1.0;
+  const SpringArrays& s = m.springs;
+  const SofteningEnvelope envelope =
+      SofteningEnvelope::for_energy(m.triangle_damage->curve, s.stiffness_normal[e], onset_[e], s.softening_energy[e]);
+  return std::sqrt(1.0 - envelope.damage(peak_[e]));
+}
+
+bool TriangleDamage::stress_criterion_met(const LatticeModel& m, SpringId e, double h, double s) const {
+  // The mean strain of its triangles with this edge intact (h, not s h),
+  // the other edges as damaged as they are, weighted by their areas.
+  double strain[3] = {0.0, 0.0, 0.0};
+  double area = 0.0;
+  for (int side = 0; side < 2; ++side) {
+    const std::uint32_t slot = slots_of_spring_[2 * e + static_cast<std::size_t>(side)];
+    if (slot == kNone) continue;
+    const std::size_t t = slot / 3, k = slot % 3;
+    const double intact = h - s * h;  // what the edge's own g lacks of h
+    for (std::size_t r = 0; r < 3; ++r)
+      strain[r] += area_[t] * (strain_[3 * t + r] + strain_of_elongations_[9 * t + 3 * r + k] * intact);
+    area += area_[t];
+  }
+  const TriangleDamageLaw& law = *m.triangle_damage;
+  const ElasticityMatrix2D& d = law.elasticity;
+  for (double& x : strain) x /= area;
+  const PlaneStress stress{d.d11 * strain[0] + d.d12 * strain[1], d.d12 * strain[0] + d.d11 * strain[1],
+                           d.d33 * strain[2]};
+  // Its strength f_t,e = R E' / (K l), and the cap in the same proportion.
+  const SpringArrays& springs = m.springs;
+  const double tensile = springs.capacity[e] * law.modulus / (springs.stiffness_normal[e] * springs.rest_length[e]);
+  const double compressive =
+      law.compressive_strength > 0.0 ? law.compressive_strength * (tensile / law.tensile_strength) : 0.0;
+  return rankine_mohr_coulomb_reached(stress, tensile, compressive, law.friction_slope);
+}
+
+void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std::span<std::uint8_t> broken,
+                            std::vector<SpringBreak>& breaks, int thread_count) {
+  const SpringArrays& s = m.springs;
+  const TriangleCouplingTerms& c = m.couplings;
+  const TriangleDamageLaw& law = *m.triangle_damage;
+  const bool rankine = law.criterion == DamageCriterion::rankine;
+  scale_before_ = scale_;
+  const auto triangles = static_cast<std::ptrdiff_t>(c.size());
+  const auto springs = static_cast<std::ptrdiff_t>(s.size());
+  const bool parallel = thread_count > 1;
+  const auto threads = static_cast<std::size_t>(std::max(thread_count, 1));
+  if (thread_breaks_.size() < threads) thread_breaks_.resize(threads);
+  for (auto& b : thread_breaks_) b.clear();
+
+#pragma omp parallel num_threads(static_cast <int>(threads)) if (parallel)
+  {
+    // Each triangle's coupling sums and strain in its edges' scaled elongations g.
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t ti = 0; ti < triangles; ++ti) {
+      const auto t = static_cast<std::size_t>(ti);
+      double g[3];
+      for (std::size_t k = 0; k < 3; ++k) {
+        const SpringId e = c.springs[3 * t + k];
+        const double h = spring_elongation(s, m.kinematics, u, e);
+        g[k] = h > 0.0 ? scale_[e] * h : h;
+      }
+      const double m01 = c.coupling[3 * t], m12 = c.coupling[3 * t + 1], m20 = c.coupling[3 * t + 2];
+      coupling_sum_[3 * t] = m01 * g[1] + m20 * g[2];
+      coupling_sum_[3 * t + 1] = m01 * g[0] + m12 * g[2];
+      coupling_sum_[3 * t + 2] = m12 * g[1] + m20 * g[0];
+      if (rankine) {
+        const double* B = &strain_of_elongations_[9 * t];
+        for (std::size_t r = 0; r < 3; ++r)
+          strain_[3 * t + r] = B[3 * r] * g[0] + B[3 * r + 1] * g[1] + B[3 * r + 2] * g[2];
+      }
+    }
+    // Each intact spring in tension: its equivalent elongation from the
+    // energy its damage would release, Y = h (M g)_k / (2 s), its onset and
+    // its damage. Static chunks in thread order: the breaks in spring order.
+    std::vector<SpringBreak>& local = thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t ei = 0; ei < springs; ++ei) {
+      const auto e = static_cast<SpringId>(ei);
+      if (broken[e] != 0) continue;
+      const double h = spring_elongation(s, m.kinematics, u, e);
+      if (h <= 0.0) continue;  // damage grows in tension alone
+      const double K = s.stiffness_normal[e];
+      const double scale = scale_[e];
+      double couplings = 0.0;
+      for (int side = 0; side < 2; ++side) {
+        const std::uint32_t slot = slots_of_spring_[2 * e + static_cast<std::size_t>(side)];
+        if (slot != kNone) couplings += coupling_sum_[slot];
+      }
+      const double twice_release = K * h * h + h * couplings / scale;
+      const double eta = twice_release > 0.0 ? std::sqrt(twice_release / K) : 0.0;
+      if (eta <= 0.0) continue;
+      const double h_p = s.onset_elongation[e];
+      if (!(h_p > 0.0)) {  // no strength (a weak zone of factor 0): broken at the first tension
+        broken[e] = 1;
+        scale_[e] = 0.0;
+        local.push_back({0.0, e, scale * scale * K * h, 0.0});
+        continue;
+      }
+      if (onset_[e] <= 0.0) {
+        // Its envelope starts at h_p either way; the stress criterion may hold it back.
+        if (rankine ? !stress_criterion_met(m, e, h, scale) : eta < h_p) continue;
+        onset_[e] = h_p;
+      }
+      if (eta <= peak_[e]) continue;
+      peak_[e] = eta;
+      const SofteningEnvelope envelope = SofteningEnvelope::for_energy(law.curve, K, onset_[e], s.softening_energy[e]);
+      if (envelope.breaks(eta)) {
+        broken[e] = 1;
+        scale_[e] = 0.0;
+        local.push_back({0.0, e, scale * scale * K * h, 0.0});
+      } else {
+        scale_[e] = std::sqrt(1.0 - envelope.damage(eta));
+      }
+    }
+  }
+  for (std::size_t t = 0; t < threads; ++t)
+    breaks.insert(breaks.end(), thread_breaks_[t].begin(), thread_breaks_[t].end());
+}
+
+void TriangleDamage::restore(const LatticeModel& m, std::span<const double> peak, std::span<const double> onset,
+                             std::span<const std::uint8_t> broken) {
+  const std::size_t n = scale_.size();
+  if ((!peak.empty() && peak.size() != n) || onset.size() != peak.size())
+    throw std::invalid_argument("the saved softening state does not fit this model");
+  std::fill(peak_.begin(), peak_.end(), 0.0);
+  std::fill(onset_.begin(), onset_.end(), 0.0);
+  std::copy(peak.begin(), peak.end(), peak_.begin());
+  std::copy(onset.begin(), onset.end(), onset_.begin());
+  for (std::size_t e = 0; e < n; ++e) scale_[e] = scale_of(m, static_cast<SpringId>(e), broken[e] != 0);
+  scale_before_ = scale_;
+}
+
+}  // namespace latdem

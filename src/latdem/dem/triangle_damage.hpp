@@ -1,0 +1,93 @@
+#pragma once
+// Softening triangle springs: the damage of every edge of a triangle_springs
+// lattice, and how it degrades the edge's spring and its share of the
+// triangle couplings together (docs/fracture.md, "Softening triangle
+// springs").
+//
+// Edge k of damage D_k has the tension scale s_k = sqrt(1 - D_k) (0 once
+// broken). A triangle's energy is that of its linear triangle law
+// (springs/triangle_springs.hpp) in the edges' scaled elongations,
+//
+//   W = (1/2) g^T M g,   g_k = a_k h_k,   a_k = s_k for h_k > 0, 1 for h_k <= 0,
+//
+// the congruent scaling S M S of the intact M: positive semi-definite for
+// any damage, central (each edge's force a_k (M g)_k acts along it),
+// degraded in tension only (a closed crack carries compression with the
+// intact triangle: contact), and on an edge alone (no coupling) the secant
+// law (1 - D) K h of a softening spring.
+//
+// The damage is updated at the start of each step from the positions there
+// (update), before the step's forces, which then use it: one step's lag, so
+// that the update sees whole triangles (both of an edge's, whatever band or
+// thread computes them) and the passes stay pure functions of u and the
+// scales. A step whose scales changed dissipates what velocity Verlet's
+// trapezoid leaves of the stored energy, (1/2) h_0^T (M_0 - M_1) h_1, with
+// M_0 the matrix of the last step's forces, M_1 this step's (the force
+// passes add it to the fracture account, damaged_triangle_forces.hpp): the
+// energy balance closes to velocity Verlet's own error.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "latdem/dem/lattice_model.hpp"
+#include "latdem/fracture/tensile_rupture.hpp"
+
+namespace latdem {
+
+/// Each spring's onset h_p (m): the equivalent elongation eta of the intact
+/// spring under the uniaxial stress of its strength f_t,e = R E' / (K l)
+/// along it, eta = sqrt(h N / K) with h = R / K and N = f_t,e sum over its
+/// triangles of A s (B^T n n)_k (the edge force of that stress), so that
+/// its damage starts at f_t,e along it, whatever its couplings. For a model
+/// with triangle couplings and its law; the springs' capacities.
+std::vector<double> triangle_spring_onsets(const LatticeModel& model);
+
+class TriangleDamage {
+ public:
+  TriangleDamage() = default;
+  /// For a model with triangle couplings, its law (model.triangle_damage)
+  /// and per spring a capacity, a softening energy and an onset. Throws
+  /// std::invalid_argument otherwise.
+  explicit TriangleDamage(const LatticeModel& model, std::span<const std::uint8_t> broken);
+
+  [[nodiscard]] bool empty() const { return scale_.empty(); }
+  /// Spring e's largest equivalent elongation since its onset, m (0 before).
+  [[nodiscard]] std::span<const double> peak() const { return peak_; }
+  /// Spring e's onset h_p = R / K once its criterion has been met, m (0 before).
+  [[nodiscard]] std::span<const double> onset() const { return onset_; }
+  /// The scales s = sqrt(1 - D) of this step's forces and of the last's.
+  [[nodiscard]] std::span<const double> scale() const { return scale_; }
+  [[nodiscard]] std::span<const double> scale_before() const { return scale_before_; }
+  [[nodiscard]] double damage(SpringId e) const { return 1.0 - scale_[e] * scale_[e]; }
+
+  /// The damage from the displacements u at a step's start: raises each
+  /// intact spring's peak in tension, starts it softening where its
+  /// criterion is met, breaks it (broken[e] = 1, a break appended, in spring
+  /// order, with its tension and no energy: its dissipation is the passes')
+  /// at the end of its envelope. The last scales become scale_before().
+  /// On `threads` OpenMP threads; the result does not depend on their number.
+  void update(const LatticeModel& model, std::span<const Vec2> u, std::span<std::uint8_t> broken,
+              std::vector<SpringBreak>& breaks, int threads);
+  /// A saved state's peaks and onsets (empty: none softening); the scales follow from them.
+  void restore(const LatticeModel& model, std::span<const double> peak, std::span<const double> onset,
+               std::span<const std::uint8_t> broken);
+
+ private:
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  [[nodiscard]] double scale_of(const LatticeModel& model, SpringId e, bool broken) const;
+  /// Whether the stress of spring e's triangles meets the law's criterion
+  /// (damage_criterion.hpp), e intact at elongation h, its scale s.
+  [[nodiscard]] bool stress_criterion_met(const LatticeModel& model, SpringId e, double h, double s) const;
+
+  std::vector<double> peak_, onset_, scale_, scale_before_;
+  /// Per spring its (up to) two triangles' edge slots 3 t + k, kNone where fewer.
+  std::vector<std::uint32_t> slots_of_spring_;
+  /// Per triangle: B (9, row-major) with (eps_xx, eps_yy, gamma_xy) = B g,
+  /// and its area, m^2 (the Rankine criterion's).
+  std::vector<double> strain_of_elongations_, area_;
+  /// Per triangle slot, the step's sum_{l != k} M_kl g_l, N; per triangle its strain B g.
+  std::vector<double> coupling_sum_, strain_;
+  std::vector<std::vector<SpringBreak>> thread_breaks_;
+};
+
+}  // namespace latdem

@@ -1,0 +1,112 @@
+// Softening triangle springs on a random lattice (docs/fracture.md,
+// "Softening triangle springs"): a bar pulled apart across a prescribed
+// straight crack (every spring outside a band about the line 100 times
+// stronger) dissipates G_F per unit area of the crack at any spacing, its
+// energy balance closes with the damage's dissipation in the fracture
+// account, and the run is bitwise the same on any number of threads and
+// across a save and restore.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "latdem_io/setup/case_setup.hpp"
+#include "support/simulation_outcome.hpp"
+
+using namespace latdem;
+
+namespace {
+
+constexpr double kWidth = 0.04, kHeight = 0.02, kThickness = 0.01;  ///< m
+constexpr double kTensileStrength = 3e6, kFractureEnergy = 100.0;   ///< Pa, J/m^2
+
+/// The bar at spacing L, its crack along y = kHeight / 2 (springs within
+/// 0.75 L of it keep their strength), pulled at 0.05 m/s between rollers.
+std::string bar(double L, int seed, const std::string& curve, double end_time = 2.4e-3) {
+  const double lo = 0.5 * kHeight - 0.75 * L, hi = 0.5 * kHeight + 0.75 * L;
+  return fmt::format(
+      "[plate]\nlength = {0}\nheight = {1}\nthickness = {2}\n"
+      "[lattice]\nkind = \"random\"\nspacing = {3}\nseed = {4}\n"
+      "[material]\nyoungs_modulus = 30e9\npoisson_ratio = 0.2\ndensity = 2400.0\n"
+      "[springs]\nmodel = \"triangle_springs\"\n"
+      "[time]\ndt = \"auto\"\nend_time = {10}\ndamping = 3000.0\n"
+      "[fracture]\ntensile_strength = {5}\nfracture_energy = {6}\nsoftening = \"{7}\"\n"
+      "[[defects]]\nkind = \"weak_zone\"\nfactor = 100.0\nbox = {{ min = [-1.0, -1.0], max = [1.0, {8}] }}\n"
+      "[[defects]]\nkind = \"weak_zone\"\nfactor = 100.0\nbox = {{ min = [-1.0, {9}], max = [1.0, 1.0] }}\n"
+      "[[walls]]\nname = \"bottom\"\nnodes = \"bottom\"\nux = \"free\"\nuy = \"fixed\"\n"
+      "[[walls]]\nname = \"top\"\nnodes = \"top\"\nux = \"free\"\n"
+      "uy = {{ velocity = 0.05, end_displacement = 1.0 }}\n",
+      kWidth, kHeight, kThickness, L, seed, kTensileStrength, kFractureEnergy, curve, lo, hi, end_time);
+}
+
+struct Pulled {
+  double fracture_per_area = 0.0;  ///< J/m^2
+  double balance = 0.0;            ///< (kinetic + elastic + fracture + damping - work) / work at the end
+  double final_over_peak = 0.0;    ///< the pull's force at the end over its peak
+};
+
+Pulled pull(double L, int seed, const std::string& curve = "linear", double end_time = 2.4e-3) {
+  io::BuiltCase c = io::build_case(io::parse_case(bar(L, seed, curve, end_time), "bar.toml"));
+  Simulation sim(c.setup);
+  double peak = 0.0;
+  for (std::int64_t n = 1; n <= c.steps; ++n) {
+    sim.step(n == c.steps);
+    peak = std::max(peak, -sim.wall_reaction(1).y);
+  }
+  const EnergyAccounts& a = sim.energy_accounts();
+  Pulled p;
+  p.fracture_per_area = a.fracture_energy / (kWidth * kThickness);
+  p.balance = (sim.kinetic_energy() + sim.elastic_energy() + a.fracture_energy + a.damping_work - a.external_work) /
+              a.external_work;
+  p.final_over_peak = -sim.wall_reaction(1).y / peak;
+  return p;
+}
+
+}  // namespace
+
+TEST(TriangleSoftening, AStraightCrackTakesGfPerUnitAreaAtLAndHalfL) {
+  const Pulled coarse = pull(0.002, 1), fine = pull(0.001, 1);
+  RecordProperty("G_over_GF_L2mm", fmt::format("{:.4f}", coarse.fracture_per_area / kFractureEnergy));
+  RecordProperty("G_over_GF_L1mm", fmt::format("{:.4f}", fine.fracture_per_area / kFractureEnergy));
+  for (const Pulled& p : {coarse, fine}) {
+    EXPECT_LT(p.final_over_peak, 0.02);  // pulled apart
+    EXPECT_NEAR(p.fracture_per_area / kFractureEnergy, 1.0, 0.05);
+    EXPECT_LT(std::abs(p.balance), 1e-4);
+  }
+  EXPECT_NEAR(fine.fracture_per_area / coarse.fracture_per_area, 1.0, 0.05);
+}
+
+TEST(TriangleSoftening, EveryCurveTakesGf) {
+  // Pulled to 1.5 of the opening at which each curve's stress is gone
+  // (3.6 and 5.136 G_F / f_t, against the linear curve's 2).
+  for (const auto& [curve, end_time] : {std::pair{"bilinear", 4.0e-3}, std::pair{"exponential", 5.6e-3}}) {
+    const Pulled p = pull(0.002, 2, curve, end_time);
+    RecordProperty(fmt::format("G_over_GF_{}", curve), fmt::format("{:.4f}", p.fracture_per_area / kFractureEnergy));
+    EXPECT_LT(p.final_over_peak, 0.02) << curve;
+    EXPECT_NEAR(p.fracture_per_area / kFractureEnergy, 1.0, 0.05) << curve;
+    EXPECT_LT(std::abs(p.balance), 1e-4) << curve;
+  }
+}
+
+TEST(TriangleSoftening, RunsAreBitwiseTheSameOnOneAndTwoThreadsAndAcrossARestore) {
+  const auto run = [](int threads, std::int64_t steps, const SimulationState* from) {
+    omp_set_num_threads(threads);
+    io::BuiltCase c = io::build_case(io::parse_case(bar(0.002, 3, "linear"), "bar.toml"));
+    c.setup.parallel_from_particles = 0;
+    Simulation sim(c.setup);
+    if (from != nullptr) sim.restore(*from);
+    for (std::int64_t n = 1; n <= steps; ++n) sim.step(n == steps);
+    omp_set_num_threads(1);
+    return std::pair{test::outcome_of(sim), sim.state()};
+  };
+  const auto [one, one_state] = run(1, 16000, nullptr);
+  ASSERT_GT(one.breaks.size(), 5u);
+  test::expect_bitwise_equal(one, run(2, 16000, nullptr).first);
+  // Half way, saved and restored into a fresh run, then on.
+  const auto [half, half_state] = run(1, 8000, nullptr);
+  const auto [resumed, resumed_state] = run(2, 8000, &half_state);
+  test::expect_bitwise_equal(one, resumed);
+  EXPECT_EQ(resumed_state.peak_elongation, one_state.peak_elongation);
+  EXPECT_EQ(resumed_state.softening_onset, one_state.softening_onset);
+  EXPECT_EQ(resumed_state.energy.fracture_energy, one_state.energy.fracture_energy);
+}
