@@ -389,7 +389,16 @@ void bind_simulation(py::module_& m) {
           "stiffness", [](py::object self) { return values(sim_of(self).model().springs.stiffness_normal, self); })
       .def_property_readonly("capacity",
                              [](py::object self) { return values(sim_of(self).model().springs.capacity, self); })
-      .def_property_readonly("broken", [](py::object self) { return values(sim_of(self).broken(), self); });
+      .def_property_readonly("broken", [](py::object self) { return values(sim_of(self).broken(), self); })
+      .def_property_readonly("damage", [](PySimulation& s) {
+        // D per spring: 1 broken, 0 intact, in between where a spring softens (a copy).
+        const std::size_t n = s.sim().model().springs.size();
+        py::array_t<double> d(static_cast<py::ssize_t>(n));
+        auto out = d.mutable_unchecked<1>();
+        for (std::size_t e = 0; e < n; ++e)
+          out(static_cast<py::ssize_t>(e)) = s.sim().spring_damage(static_cast<SpringId>(e));
+        return d;
+      });
 }
 
 }  // namespace latdem::python

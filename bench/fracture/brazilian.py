@@ -9,7 +9,11 @@ cross-section.
 
 Usage: bench/fracture/brazilian.py [--latdem build/bin/latdem] [--out results/brazilian]
                                    [--seeds 1,2,3,4,5] [--tensile-strength 3e6] [--arcs 2.5,5,10] [--jobs 2]
-About 10 s a run on one core of the 2-core VM of docs/performance.md.
+                                   [--softening linear|bilinear|exponential --fracture-energy 100]
+About 10 s a run on one core of the 2-core VM of docs/performance.md (brittle
+springs); with --softening every run's springs soften to G_F
+(fracture.softening, docs/fracture.md "Softening triangle springs", their
+default criterion rankine), about 2-3 times that.
 """
 import argparse
 import concurrent.futures
@@ -50,12 +54,15 @@ def loaded_length(folder, from_deg=80.0, to_deg=100.0, radius=D / 2, spacing=0.0
     return sum(math.hypot(b[1] - a[1], b[2] - a[2]) for a, b in zip(arc, arc[1:]))
 
 
+LAW = []  # --set options of the springs' law, for every run (main sets them)
+
+
 def run_traction(latdem, out, seed, strength):
     """The disc under rising tractions on its arcs (±10°): the splitting
     stress when the crack runs (a hundred springs broken) and at the first break."""
     folder = out / f"disc-traction-seed{seed}"
     subprocess.run([latdem, "run", str(TRACTION_DISC), "-q", "--threads", "1", "--out", str(folder),
-                    "--set", f"lattice.seed={seed}", "--set", f"fracture.tensile_strength={strength!r}"],
+                    "--set", f"lattice.seed={seed}", "--set", f"fracture.tensile_strength={strength!r}", *LAW],
                    check=True, stdout=subprocess.DEVNULL)
     rows = read_csv(folder / "history.csv")
     length = loaded_length(folder)
@@ -74,7 +81,7 @@ def run(latdem, out, kind, seed, strength, arc=None):
         return run_traction(latdem, out, seed, strength)
     folder = out / (f"{kind}-seed{seed}" if arc is None else f"{kind}-arc{arc:g}-seed{seed}")
     common = ["-q", "--threads", "1", "--out", str(folder), "--set", f"lattice.seed={seed}",
-              "--set", f"fracture.tensile_strength={strength!r}", "--set", "output.snapshot_interval=0.0"]
+              "--set", f"fracture.tensile_strength={strength!r}", "--set", "output.snapshot_interval=0.0", *LAW]
     if kind == "disc":
         # The platens hold the arcs within `arc` degrees of the poles.
         cmd = [latdem, "run", str(DISC), *common, "--set", "walls[0].uy={velocity=-0.01, end_displacement=-1e-3}",
@@ -107,7 +114,13 @@ def main(argv):
     p.add_argument("--tensile-strength", type=float, default=3e6, help="f_t, Pa")
     p.add_argument("--arcs", default="2.5,5,10", help="half-widths of the platens' arcs, degrees")
     p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--softening", choices=["linear", "bilinear", "exponential"],
+                   help="softening springs along this curve (default: brittle springs)")
+    p.add_argument("--fracture-energy", type=float, default=100.0, help="G_F with --softening, J/m^2")
     args = p.parse_args(argv[1:])
+    if args.softening:
+        LAW.extend(["--set", f"fracture.softening=\"{args.softening}\"",
+                    "--set", f"fracture.fracture_energy={args.fracture_energy!r}"])
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     seeds = [int(s) for s in args.seeds.split(",")]

@@ -8,12 +8,16 @@ finite-width correction), the log-log slope of sigma_c sqrt(sec) against a
 
 Usage: bench/fracture/griffith.py [--latdem build/bin/latdem] [--out results/griffith]
                                   [--spacings 0.002,0.001] [--a 0.01,0.015,0.02,0.03,0.04,0.05]
-                                  [--seeds 1,2,3,4,5 --random-a 0.02,0.04 --random-spacing 0.002]
+                                  [--seeds 1,2,3,4,5 --random-a 0.02,0.04 --random-spacing 0.002
+                                   --random-tensile-strength 10e6]
                                   [--softening 5e6,10e6,15e6,20e6 --softening-a ... --softening-spacing 0.002]
                                   [--guess 2.6] [--jobs 2]
 (--spacings "" skips the brittle hex runs.) Softening runs are linear
 softening springs (fracture.softening = "linear") of peak strength sigma_0 with
-the same G_F; their step costs several times the brittle one.
+the same G_F; their step costs several times the brittle one. With
+--random-tensile-strength f_t the random lattices' triangle springs soften
+(linear, to the same G_F, from f_t: docs/fracture.md "Softening triangle
+springs") instead of breaking at once.
 Each run takes 5-10 s at L = 2 mm and 30-60 s at L = 1 mm on one core of the
 2-core VM of docs/performance.md; runs go --jobs at a time, one thread each.
 """
@@ -37,11 +41,16 @@ def griffith(a):
     return math.sqrt(E * G_F / (math.pi * a)) / math.sqrt(1.0 / math.cos(math.pi * a / W))
 
 
+RANDOM_TENSILE = [None]  # --random-tensile-strength (main sets it)
+
+
 def run(latdem, out, spacing, a, guess_factor, seed=None, softening=None):
     """One run (seed: on a random lattice of that seed; softening: linear
     softening springs of that peak strength, Pa); returns its failure stresses, Pa."""
     lattice = "hex" if seed is None else f"random{seed}"
+    tensile = RANDOM_TENSILE[0] if seed is not None else None
     tag = "" if softening is None else f"-soft{softening / 1e6:g}MPa"
+    tag += "" if tensile is None else f"-soft-ft{tensile / 1e6:g}MPa"
     folder = out / f"{lattice}-L{spacing * 1e3:g}mm-a{a * 1e3:g}mm{tag}"
     # On the hex lattice the crack lies between two rows; a random lattice has none.
     y = crack_row_y(spacing, H) if seed is None else 0.5 * H
@@ -59,6 +68,8 @@ def run(latdem, out, spacing, a, guess_factor, seed=None, softening=None):
         cmd += ["--set", "fracture.softening=linear", "--set", f"fracture.strength={softening!r}"]
     if seed is not None:
         cmd += ["--set", "lattice.kind=random", "--set", f"lattice.seed={seed}", "--set", "springs.model=triangle_springs"]
+    if tensile is not None:
+        cmd += ["--set", "fracture.softening=linear", "--set", f"fracture.tensile_strength={tensile!r}"]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     rows = read_csv(folder / "history.csv")
     b0 = float(rows[0]["broken_springs"])
@@ -66,7 +77,9 @@ def run(latdem, out, spacing, a, guess_factor, seed=None, softening=None):
     first = next((r for r in rows if float(r["broken_springs"]) > b0), None)
     at_first = -float(first["top_Ry"]) / (W * S) if first else float("nan")
     summary = json.loads((folder / "summary.json").read_text())
-    return {"lattice": lattice + ("" if softening is None else f", softening σ0 = {softening / 1e6:g} MPa"),
+    law = "" if softening is None else f", softening σ0 = {softening / 1e6:g} MPa"
+    law += "" if tensile is None else f", softening f_t = {tensile / 1e6:g} MPa"
+    return {"lattice": lattice + law,
             "softening": softening, "seed": seed, "spacing": spacing, "a": a, "peak": peak, "first_break": at_first, "broke": first is not None,
             "lefm": griffith(a), "seconds": summary["wall_time_s"]}
 
@@ -88,6 +101,8 @@ def main(argv):
     p.add_argument("--seeds", default="", help="also random lattices of these seeds (e.g. 1,2,3,4,5), at --random-a")
     p.add_argument("--random-a", default="0.02,0.04")
     p.add_argument("--random-spacing", type=float, default=0.002)
+    p.add_argument("--random-tensile-strength", type=float, default=None,
+                   help="the random lattices' triangle springs soften from this f_t (Pa) instead of breaking at once")
     p.add_argument("--softening", default="",
                    help="also hex lattices of linear softening springs of these peak strengths σ0 (Pa), at --softening-a")
     p.add_argument("--softening-a", default="0.01,0.02,0.03,0.04,0.05")
@@ -97,6 +112,7 @@ def main(argv):
                    help="run nothing: the table and figure of earlier runs' griffith.json files, together")
     p.add_argument("--guess", type=float, default=2.6, help="end each run past this multiple of LEFM's stress")
     args = p.parse_args(argv[1:])
+    RANDOM_TENSILE[0] = args.random_tensile_strength
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     spacings = [float(s) for s in args.spacings.split(",") if s]

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import latdem
-from conftest import FRACTURE, FRACTURE_REDUCED, PLATE, run_cli
+from conftest import FRACTURE, FRACTURE_REDUCED, PLATE, ROOT, run_cli
 
 
 def test_keys_read_as_the_file_and_overrides_set_them():
@@ -120,6 +120,8 @@ def test_python_values_and_toml_text_run_bitwise_as_the_command_lines_set(tmp_pa
         sim = case.build(out=str(out))
         sim.run()
         assert sim.broken_count > 100  # the bits through breaks
+        # Brittle springs: damaged is broken.
+        assert np.array_equal(sim.damage, sim.broken.astype(float))
         for name in ("history.csv", "breaks.csv"):
             assert (out / name).read_bytes() == (cli / name).read_bytes(), (out, name)
 
@@ -223,3 +225,19 @@ def test_bad_keys_and_values_raise_naming_the_key():
     with pytest.raises(ValueError, match="'time.steps'.*64 bits"):
         case["time.steps"] = 2**70
     assert case.overrides == []
+
+
+def test_softening_triangle_springs_report_their_damage(tmp_path):
+    # cases/direct-tension-softening.toml pulled past its peak: every spring's
+    # damage in [0, 1], 1 exactly where broken, some softening in between,
+    # and what they dissipated in the fracture account.
+    case = latdem.load_case(str(ROOT / "cases/direct-tension-softening.toml"))
+    case.set("time.end_time=1.2e-3")
+    sim = case.build(out=str(tmp_path / "out"))
+    sim.run()
+    d = sim.damage
+    assert d.shape == sim.broken.shape
+    assert ((d >= 0.0) & (d <= 1.0)).all()
+    assert np.array_equal(d == 1.0, sim.broken == 1)
+    assert ((d > 0.0) & (d < 1.0)).sum() > 10
+

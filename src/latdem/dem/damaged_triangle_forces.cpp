@@ -33,7 +33,7 @@ double spring_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec
     const double h = edge_elongation<kKinematics>(s, e, u[j] - u[i], direction);
     const double K = s.stiffness_normal[e];
     const double a = tension_factor(h, r.tension_scale[e]);
-    const double force = a * a * K * h;
+    const double force = (a * a) * (K * h);  // the indexed pass's operations
     const Vec2 force_on_i = force * direction;
     f[i] += force_on_i;
     f[j] -= force_on_i;

@@ -9,11 +9,12 @@ bool indexed_pass_pays(const LatticeModel& m, const SpringRuns& runs) {
   return static_cast<double>(runs.slots()) < kIndexedBelowSpringsPerRun * static_cast<double>(runs.runs.size());
 }
 
-ForceLayout build_force_layout(const LatticeModel& m, bool softening, bool breakable) {
+ForceLayout build_force_layout(const LatticeModel& m, bool softening, bool breakable, bool triangle_damage) {
   ForceLayout layout;
   if (m.springs.size() == 0 || softening) return layout;
   layout.runs = build_spring_runs(m.springs, m.schedule);
-  if (indexed_pass_pays(m, layout.runs)) {
+  // Softening triangle springs have the indexed pass on any lattice.
+  if (triangle_damage || indexed_pass_pays(m, layout.runs)) {
     // An irregular lattice: runs of about one spring; the indexed pass instead.
     layout.indexed = build_indexed_springs(m.springs, m.couplings, m.schedule, m.kinematics);
     layout.runs = {};

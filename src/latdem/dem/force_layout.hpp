@@ -23,7 +23,7 @@ struct ForceLayout {
 /// springs, which the reference pass alone takes. With `breakable` and no
 /// capacities in the model (springs broken at the start only), every slot
 /// gets an infinite one, so that the pass with rupture runs.
-ForceLayout build_force_layout(const LatticeModel& model, bool softening, bool breakable);
+ForceLayout build_force_layout(const LatticeModel& model, bool softening, bool breakable, bool triangle_damage = false);
 
 /// Whether the indexed pass (indexed_springs.hpp) is faster than the run
 /// pass for a model whose runs are `runs`: central springs without area terms

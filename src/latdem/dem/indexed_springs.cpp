@@ -307,6 +307,42 @@ double elongation(const IndexedSprings& S, std::size_t slot, Vec2 du) {
   }
 }
 
+/// a of a damaged edge: its tension scale where it is stretched, 1 where it is not.
+inline double tension_factor(double h, double scale) {
+  return h > 0.0 ? scale : 1.0;
+}
+
+/// Slot `slot`'s elongation one step back (undoing the drift), or now before any step.
+template <Kinematics kKinematics>
+double elongation_before(const IndexedSprings& S, std::size_t slot, const Vec2* u, const IndexedRupture& R, double h) {
+  if (R.drift_velocity.empty()) return h;
+  return elongation<kKinematics>(
+      S, slot, end_difference_before_drift(u, R.drift_velocity, R.dt, S.node_i[slot], S.node_j[slot]));
+}
+
+/// damage_stage's sums, in slot order: the springs' energy (1/2) N h and
+/// the damaged ones' dissipation (1/2) K h0 h (a0^2 - a^2).
+template <Kinematics kKinematics, bool kEnergy>
+[[gnu::noinline]] double damage_sums(const IndexedSprings& S, const Vec2* u, IndexedRupture& R, std::size_t s0,
+                                     std::size_t s1, const double* __restrict h, const double* __restrict ax) {
+  IndexedDamage& D = *R.damage;
+  double energy = 0.0, dissipation = 0.0;
+  if constexpr (kEnergy)
+    for (std::size_t k = 0; k < s1 - s0; ++k) energy += 0.5 * ax[k] * h[k];
+  if (!R.drift_velocity.empty()) {
+    const double* scale = D.scale.data();
+    for (std::size_t k = 0; k < s1 - s0; ++k) {
+      const std::size_t slot = s0 + k;
+      if (scale[slot] == 1.0) continue;  // nor was it in the last step
+      const double h0 = elongation_before<kKinematics>(S, slot, u, R, h[k]);
+      const double a0 = tension_factor(h0, D.scale_before[slot]), a = D.factor[slot];
+      dissipation += 0.5 * S.stiffness_normal[slot] * h0 * h[k] * (a0 * a0 - a * a);
+    }
+  }
+  D.dissipation += dissipation;
+  return energy;
+}
+
 /// Breaks slot `slot` with elongation h and tension K h (as spring_forces.cpp does).
 template <template <class> class Law, Kinematics kKinematics>
 [[gnu::noinline]] void record_break(const IndexedSprings& S, std::size_t slot, double h, double tension, const Vec2* u,
@@ -411,6 +447,60 @@ LATDEM_SCALAR_LOOPS double coupling_stage(const IndexedSprings& S, std::size_t t
   return energy;
 }
 
+/// Softening triangle springs: the couplings of triangles [t0, t1) (edges
+/// as indices into h, slot = base + index) in the edges' scaled
+/// elongations g = a h: each edge's sum C_k of M_kl g_l + M_km g_m over its
+/// triangles (its axial force gets a_k C_k once complete, finish_damaged),
+/// and what a damaged triangle's change of law dissipates; their energy
+/// when kEnergy.
+template <Kinematics kKinematics, bool kEnergy>
+LATDEM_SCALAR_LOOPS double damaged_coupling_stage(const IndexedSprings& S, const Vec2* u, IndexedRupture& R,
+                                                  std::size_t t0, std::size_t t1, std::size_t base,
+                                                  const double* __restrict h) {
+  IndexedDamage& D = *R.damage;
+  const std::uint32_t* __restrict edges = S.triangle_edges.data();
+  const double* __restrict m = S.coupling.data();
+  const double* before = D.scale_before.data() + base;
+  const double* scale = D.scale.data() + base;
+  const double* factor = D.factor.data() + base;
+  const double* scaled = D.g.data() + base;
+  double* coupling = D.coupling.data() + base;
+  const bool stepped = !R.drift_velocity.empty();
+  double energy = 0.0, dissipation = 0.0;
+  for (std::size_t t = t0; t < t1; ++t) {
+    const std::uint32_t e[3] = {edges[3 * t], edges[3 * t + 1], edges[3 * t + 2]};
+    const double g[3] = {scaled[e[0]], scaled[e[1]], scaled[e[2]]};
+    const double m01 = m[3 * t], m12 = m[3 * t + 1], m20 = m[3 * t + 2];
+    const double sum[3] = {m01 * g[1] + m20 * g[2], m01 * g[0] + m12 * g[2], m12 * g[1] + m20 * g[0]};
+    for (int k = 0; k < 3; ++k) coupling[e[k]] += sum[k];
+    if constexpr (kEnergy) energy += m01 * g[0] * g[1] + m12 * g[1] * g[2] + m20 * g[2] * g[0];
+    // Damaged now or in the last step (scale <= scale_before).
+    if (stepped && (scale[e[0]] != 1.0 || scale[e[1]] != 1.0 || scale[e[2]] != 1.0)) [[unlikely]] {
+      const double a[3] = {factor[e[0]], factor[e[1]], factor[e[2]]};
+      double h0[3], b[3];
+      for (int k = 0; k < 3; ++k) {
+        h0[k] = elongation_before<kKinematics>(S, base + e[k], u, R, h[e[k]]);
+        b[k] = tension_factor(h0[k], before[e[k]]);
+      }
+      const auto pair = [&](int k, int l, double M) {
+        return M * (h0[k] * h[e[l]] + h0[l] * h[e[k]]) * (b[k] * b[l] - a[k] * a[l]);
+      };
+      dissipation += 0.5 * (pair(0, 1, m01) + pair(1, 2, m12) + pair(2, 0, m20));
+    }
+  }
+  D.dissipation += dissipation;
+  return energy;
+}
+
+/// Softening triangle springs, slots [s0, s1) complete (every triangle of
+/// theirs added): N = (a^2)(K h) + a C.
+[[gnu::always_inline]] inline void finish_damaged(const IndexedRupture& R, std::size_t s0, std::size_t s1,
+                                                  double* __restrict ax) {
+  const double* __restrict factor = R.damage->factor.data() + s0;
+  const double* __restrict coupling = R.damage->coupling.data() + s0;
+  for (std::size_t k = 0; k < s1 - s0; ++k) ax[k] += factor[k] * coupling[k];
+}
+
 /// The forces N e of slots [s0, s1) and their negatives: force[4k ..] =
 /// (N ex, N ey, -(N ex), -(N ey)).
 template <Kinematics kKinematics>
@@ -453,8 +543,37 @@ template <Kinematics kKinematics>
   }
 }
 
+/// Softening triangle springs, slots [s0, s1) after measure: h and a zero
+/// coupling sum for the damage update, the factor a, the scaled axial
+/// force (a^2)(K h), the energy, and what a damaged spring's change of law
+/// dissipates.
+template <Kinematics kKinematics, bool kEnergy>
+[[gnu::always_inline]] inline double damage_stage(const IndexedSprings& S, const Vec2* u, IndexedRupture& R,
+                                                  std::size_t s0, std::size_t s1, const double* __restrict h,
+                                                  double* __restrict ax) {
+  IndexedDamage& D = *R.damage;
+  const auto n = static_cast<std::ptrdiff_t>(s1 - s0);
+  {
+    // One spring per iteration, no sum: vectorises.
+    const double* __restrict scale = D.scale.data() + s0;
+    double* __restrict h_out = D.h.data() + s0;
+    double* __restrict coupling = D.coupling.data() + s0;
+    double* __restrict factor = D.factor.data() + s0;
+    double* __restrict g = D.g.data() + s0;
+    for (std::ptrdiff_t k = 0; k < n; ++k) {
+      const double a = h[k] > 0.0 ? scale[k] : 1.0;
+      h_out[k] = h[k];
+      coupling[k] = 0.0;
+      factor[k] = a;
+      g[k] = a * h[k];
+      ax[k] = (a * a) * ax[k];
+    }
+  }
+  return damage_sums<kKinematics, kEnergy>(S, u, R, s0, s1, h, ax);
+}
+
 /// Measure, rupture and energy of slots [s0, s1) into scratch (h, ax, dir at s0).
-template <template <class> class Law, Kinematics kKinematics, bool kRupture, bool kEnergy>
+template <template <class> class Law, Kinematics kKinematics, bool kRupture, bool kEnergy, bool kDamage>
 [[gnu::always_inline]] inline double measure_range(const PassArgs& a, std::vector<SpringBreak>* breaks, std::size_t s0,
                                                    std::size_t s1, double* h, double* ax, double* dir) {
   const IndexedSprings& S = *a.springs;
@@ -463,8 +582,12 @@ template <template <class> class Law, Kinematics kKinematics, bool kRupture, boo
   for (std::size_t c0 = s0; c0 < s1; c0 += kChunk) {
     const std::size_t c1 = std::min(c0 + kChunk, s1), o = c0 - s0;
     measure<Law, kKinematics>(S, u, c0, c1, h + o, ax + o, dir + 2 * o);
-    if constexpr (kRupture) rupture_stage<Law, kKinematics>(S, a.u, *a.rupture, *breaks, c0, c1, h + o, ax + o);
-    if constexpr (kEnergy) energy += spring_energy<Law, kRupture>(S, a.rupture, c0, c1, h + o);
+    if constexpr (kDamage) {
+      energy += damage_stage<kKinematics, kEnergy>(S, a.u, *a.rupture, c0, c1, h + o, ax + o);
+    } else {
+      if constexpr (kRupture) rupture_stage<Law, kKinematics>(S, a.u, *a.rupture, *breaks, c0, c1, h + o, ax + o);
+      if constexpr (kEnergy) energy += spring_energy<Law, kRupture>(S, a.rupture, c0, c1, h + o);
+    }
   }
   return energy;
 }
@@ -477,7 +600,7 @@ inline void copy_slots(const IndexedScratch& from, std::size_t from0, IndexedScr
   if (directions) std::copy_n(from.dir.data() + 2 * from0, 2 * n, to.dir.data() + 2 * to0);
 }
 
-template <template <class> class Law, Kinematics kKinematics, bool kRupture, bool kEnergy>
+template <template <class> class Law, Kinematics kKinematics, bool kRupture, bool kEnergy, bool kDamage = false>
 [[gnu::always_inline]] inline double inside_pass(const PassArgs& a) {
   const IndexedSprings& S = *a.springs;
   const std::size_t b = a.index;
@@ -485,14 +608,18 @@ template <template <class> class Law, Kinematics kKinematics, bool kRupture, boo
   IndexedScratch& L = *a.local;
   double *h = L.h.data(), *ax = L.axial.data(), *dir = L.dir.data();
   std::vector<SpringBreak>* breaks = kRupture ? a.rupture->breaks : nullptr;
-  double energy = measure_range<Law, kKinematics, kRupture, kEnergy>(a, breaks, s0, s1, h, ax, dir);
-  if (!S.triangle_edges.empty()) {
+  double energy = measure_range<Law, kKinematics, kRupture, kEnergy, kDamage>(a, breaks, s0, s1, h, ax, dir);
+  if (kDamage && !S.triangle_edges.empty()) {
+    energy += damaged_coupling_stage<kKinematics, kEnergy>(S, a.u, *a.rupture, S.triangle_begin[b],
+                                                           S.triangle_crossing[b], s0, h);
+  } else if (!S.triangle_edges.empty()) {
     energy += coupling_stage<kRupture, kEnergy>(S, S.triangle_begin[b], S.triangle_crossing[b],
                                                 kRupture ? a.rupture->broken_slot.data() + s0 : nullptr, h, ax);
   }
   // The springs no crossing triangle touches are complete: their forces to
   // the band's nodes.
   const std::size_t a0 = S.inside_begin[b] - s0, a1 = S.deferred_begin[b] - s0;
+  if constexpr (kDamage) finish_damaged(*a.rupture, s0 + a0, s0 + a1, ax + a0);
   forces<kKinematics>(S, s0 + a0, s0 + a1, ax + a0, dir + 2 * a0, L.force.data() + 4 * a0);
   scatter(S, 2 * b, L.force.data(), &a.f->x);
   // The others wait in their boundary's region.
@@ -504,7 +631,7 @@ template <template <class> class Law, Kinematics kKinematics, bool kRupture, boo
   return energy;
 }
 
-template <template <class> class Law, Kinematics kKinematics, bool kRupture, bool kEnergy>
+template <template <class> class Law, Kinematics kKinematics, bool kRupture, bool kEnergy, bool kDamage = false>
 [[gnu::always_inline]] inline double crossing_pass(const PassArgs& a) {
   const IndexedSprings& S = *a.springs;
   const std::size_t b = a.index;
@@ -514,12 +641,16 @@ template <template <class> class Law, Kinematics kKinematics, bool kRupture, boo
   double *h = R.h.data() + base, *ax = R.axial.data() + base, *dir = R.dir.data() + 2 * base;
   std::vector<SpringBreak>* breaks = kRupture ? a.rupture->breaks : nullptr;
   const std::size_t c0 = S.crossing_begin[b] - r0, c1 = S.band_begin[b + 1] - r0;
-  double energy =
-      measure_range<Law, kKinematics, kRupture, kEnergy>(a, breaks, r0 + c0, r0 + c1, h + c0, ax + c0, dir + 2 * c0);
-  if (!S.triangle_edges.empty()) {
+  double energy = measure_range<Law, kKinematics, kRupture, kEnergy, kDamage>(a, breaks, r0 + c0, r0 + c1, h + c0,
+                                                                              ax + c0, dir + 2 * c0);
+  if (kDamage && !S.triangle_edges.empty()) {
+    energy += damaged_coupling_stage<kKinematics, kEnergy>(S, a.u, *a.rupture, S.triangle_crossing[b],
+                                                           S.triangle_begin[b + 1], r0, h);
+  } else if (!S.triangle_edges.empty()) {
     energy += coupling_stage<kRupture, kEnergy>(S, S.triangle_crossing[b], S.triangle_begin[b + 1],
                                                 kRupture ? a.rupture->broken_slot.data() + r0 : nullptr, h, ax);
   }
+  if constexpr (kDamage) finish_damaged(*a.rupture, r0, r1, ax);
   forces<kKinematics>(S, r0, r1, ax, dir, R.force.data() + 4 * base);
   scatter(S, 2 * b + 1, R.force.data(), &a.f->x);
   return energy;
@@ -563,6 +694,25 @@ LATDEM_CENTRAL_LAWS(LATDEM_INDEXED_PASSES)
 #define LATDEM_INDEXED_PASS_TABLE(LAW, NAME) &NAME##_passes,
 constexpr const PassTable* kPasses[] = {LATDEM_CENTRAL_LAWS(LATDEM_INDEXED_PASS_TABLE)};
 #undef LATDEM_INDEXED_PASS_TABLE
+// Softening triangle springs (the paper's linear spring, scaled by its
+// damage), by [crossing][finite][energy].
+#define LATDEM_DAMAGE_PASS(NAME, PASS, KIN, ENERGY)                \
+  LATDEM_VECTOR_VERSIONS double NAME(const PassArgs& a) {          \
+    return PASS<BrittleLinearSpring, KIN, false, ENERGY, true>(a); \
+  }
+LATDEM_DAMAGE_PASS(damaged_inside_small, inside_pass, Kinematics::small, false)
+LATDEM_DAMAGE_PASS(damaged_inside_small_energy, inside_pass, Kinematics::small, true)
+LATDEM_DAMAGE_PASS(damaged_inside_finite, inside_pass, Kinematics::finite, false)
+LATDEM_DAMAGE_PASS(damaged_inside_finite_energy, inside_pass, Kinematics::finite, true)
+LATDEM_DAMAGE_PASS(damaged_crossing_small, crossing_pass, Kinematics::small, false)
+LATDEM_DAMAGE_PASS(damaged_crossing_small_energy, crossing_pass, Kinematics::small, true)
+LATDEM_DAMAGE_PASS(damaged_crossing_finite, crossing_pass, Kinematics::finite, false)
+LATDEM_DAMAGE_PASS(damaged_crossing_finite_energy, crossing_pass, Kinematics::finite, true)
+#undef LATDEM_DAMAGE_PASS
+constexpr Pass kDamagePasses[2][2][2] = {
+    {{damaged_inside_small, damaged_inside_small_energy}, {damaged_inside_finite, damaged_inside_finite_energy}},
+    {{damaged_crossing_small, damaged_crossing_small_energy},
+     {damaged_crossing_finite, damaged_crossing_finite_energy}}};
 #undef LATDEM_INDEXED_PASSES
 #undef LATDEM_INDEXED_PASS
 
@@ -580,6 +730,14 @@ double dispatch(bool crossing, const IndexedSprings& S, std::span<const Vec2> u,
   if (rupture != nullptr && (rupture->broken_slot.size() != S.slots() || S.capacity.size() != S.slots()))
     throw std::invalid_argument("rupture state does not fit the indexed springs");
   const PassArgs a{&S, u.data(), f.data(), rupture, index, local, &regions};
+  if (rupture != nullptr && rupture->damage != nullptr) {
+    const IndexedDamage& d = *rupture->damage;
+    if (d.scale.size() != S.slots() || d.scale_before.size() != S.slots() || d.h.size() != S.slots() ||
+        d.coupling.size() != S.slots() || d.factor.size() != S.slots() || d.g.size() != S.slots() ||
+        S.central_law != CentralLaw::brittle_linear)
+      throw std::invalid_argument("the damage state does not fit the indexed springs");
+    return kDamagePasses[crossing ? 1 : 0][S.kinematics == Kinematics::finite ? 1 : 0][want_energy ? 1 : 0](a);
+  }
   const PassTable& passes = *kPasses[static_cast<int>(S.central_law)];
   return passes[crossing ? 1 : 0][S.kinematics == Kinematics::finite ? 1 : 0][rupture != nullptr ? 1 : 0]
                [want_energy ? 1 : 0](a);

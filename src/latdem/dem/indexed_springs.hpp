@@ -127,14 +127,31 @@ struct IndexedScratch {
   void reserve(std::size_t slots);
 };
 
+/// Softening triangle springs as the indexed pass sees them
+/// (dem/triangle_damage.hpp), per slot: the tension scales of this pass and
+/// of the last step, and, written by the pass for the next damage update,
+/// each edge's elongation h and its couplings' sum over its triangles of
+/// sum_{l != k} M_kl g_l. The pass applies the scaled law and adds what a
+/// change of the law dissipates (damaged_triangle_forces.hpp: the same
+/// operations per spring and triangle, so the same bits).
+struct IndexedDamage {
+  std::span<const double> scale, scale_before;  ///< scale <= scale_before: damage never heals
+  std::span<double> h, coupling;
+  /// Scratch per slot: a, the tension scale where stretched (1 where not), and g = a h.
+  std::span<double> factor, g;
+  double dissipation = 0.0;  ///< J, added to by the pass
+};
+
 /// Rupture as the indexed pass sees it: capacities and state per slot; the
 /// state per spring id (what the rest of latdem reads) is kept equal to it.
+/// With `damage`, the springs soften instead and break in the damage update.
 struct IndexedRupture {
   std::span<std::uint8_t> broken_slot;    ///< per slot, 0 or 1
   std::span<std::uint8_t> broken_spring;  ///< per spring id
   std::vector<SpringBreak>* breaks = nullptr;
   std::span<const Vec2> drift_velocity;  ///< see RuptureState
   double dt = 0.0;
+  IndexedDamage* damage = nullptr;
 };
 
 /// inside(b) above: `local` needs max_inside_slots, `regions` region_slots

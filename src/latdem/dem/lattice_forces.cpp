@@ -44,12 +44,38 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, const ForceLayout* lay
   // The run pass needs runs over the same bands, and with rupture the
   // springs' capacities in run order (the layout the caller gives; without
   // one, the one-spring-at-a-time pass).
-  // Softening springs have the one-spring-at-a-time pass alone.
-  const bool softening = rupture != nullptr && (!rupture->peak_elongation.empty() || !rupture->tension_scale.empty());
+  // Softening central springs have the one-spring-at-a-time pass alone;
+  // softening triangle springs the indexed pass where their layout has one.
+  const bool damage = rupture != nullptr && !rupture->tension_scale.empty();
+  const bool softening = rupture != nullptr && !rupture->peak_elongation.empty();
   use_indexed_ = !softening && !indexed.empty() && indexed.bands() == bands && indexed.kinematics == m.kinematics &&
                  terms_.indexed_pass() && (rupture == nullptr || indexed.capacity.size() == indexed.slots());
-  use_runs_ = !softening && !use_indexed_ && !runs.empty() && runs.band_run_crossing.size() == bands &&
+  use_runs_ = !softening && !damage && !use_indexed_ && !runs.empty() && runs.band_run_crossing.size() == bands &&
               (rupture == nullptr || runs.capacity.size() == runs.slots());
+  use_damage_ = damage && use_indexed_;
+  ws.damage_measured = false;
+  if (use_damage_) {
+    const std::size_t slots = indexed.slots();
+    ws.damage_h.resize(slots);
+    ws.damage_coupling.resize(slots);
+    ws.damage_factor.resize(slots);
+    ws.damage_g.resize(slots);
+    if (rupture->tension_scale_in_slots.size() == slots) {
+      // The damage keeps them in this layout's order.
+      damage_scale_ = rupture->tension_scale_in_slots;
+      damage_scale_before_ = rupture->tension_scale_before_in_slots;
+    } else {
+      ws.damage_scale.resize(slots);
+      ws.damage_scale_before.resize(slots);
+      for (std::size_t k = 0; k < slots; ++k) {
+        const SpringId e = indexed.spring_of_slot[k];
+        ws.damage_scale[k] = rupture->tension_scale[e];
+        ws.damage_scale_before[k] = rupture->tension_scale_before[e];
+      }
+      damage_scale_ = ws.damage_scale;
+      damage_scale_before_ = ws.damage_scale_before;
+    }
+  }
   if (use_indexed_) {
     // Sized once (grown, never shrunk): the step allocates nothing after its first call.
     // One scratch per thread number the bands may run on: those of a region
@@ -95,8 +121,11 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
   double e = 0.0;
   if (use_indexed_) {
     IndexedRupture state;
+    IndexedDamage damage{damage_scale_,       damage_scale_before_, ws_.damage_h,
+                         ws_.damage_coupling, ws_.damage_factor,    ws_.damage_g};
     if (rupture_ != nullptr) {
-      state = {ws_.broken_indexed, rupture_->broken, &ws_.slots[slot].breaks, rupture_->drift_velocity, rupture_->dt};
+      state = {ws_.broken_indexed,       rupture_->broken, &ws_.slots[slot].breaks,
+               rupture_->drift_velocity, rupture_->dt,     use_damage_ ? &damage : nullptr};
     }
     IndexedRupture* r = rupture_ != nullptr ? &state : nullptr;
     if (crossing) {
@@ -109,6 +138,7 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
       e = add_indexed_inside(layout_.indexed, u_, f_, r, b, ws_.indexed_local[t], ws_.indexed_regions, want_energy_);
     }
     ws_.slots[slot].energy = e;  // the couplings are in the indexed pass; no area terms
+    ws_.slots[slot].softening_dissipation = damage.dissipation;
     return;
   }
   if (use_runs_) {
@@ -167,6 +197,7 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
 }
 
 double LatticeForcePass::finish() {
+  ws_.damage_measured = use_damage_;
   double energy = 0.0;
   for (const auto& slot : ws_.slots) energy += slot.energy;
   if (rupture_ != nullptr) {

@@ -32,6 +32,11 @@ struct ForceWorkspace {
   std::vector<std::uint8_t> broken_indexed;
   std::vector<IndexedScratch> indexed_local;
   IndexedScratch indexed_regions;
+  /// Softening triangle springs in the indexed pass: their scales per slot
+  /// (gathered by each pass), and what the pass measured for the next
+  /// damage update (IndexedDamage), current while damage_measured.
+  std::vector<double> damage_scale, damage_scale_before, damage_h, damage_coupling, damage_factor, damage_g;
+  bool damage_measured = false;
 };
 
 /// One evaluation of the lattice forces, band by band (band_schedule.hpp):
@@ -84,6 +89,8 @@ class LatticeForcePass {
   const BandSchedule* schedule_;
   bool use_runs_ = false;
   bool use_indexed_ = false;
+  bool use_damage_ = false;                                     ///< softening triangle springs in the indexed pass
+  std::span<const double> damage_scale_, damage_scale_before_;  ///< theirs, in slot order
   bool split_ = false;
 };
 

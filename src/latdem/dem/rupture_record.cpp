@@ -65,7 +65,9 @@ RuptureState RuptureRecord::state(const LatticeModel& model, std::span<const Vec
                      peak_elongation_,
                      0.0,
                      triangle_damage_.scale(),
-                     triangle_damage_.scale_before()};
+                     triangle_damage_.scale_before(),
+                     triangle_damage_.scale_in_slots(),
+                     triangle_damage_.scale_before_in_slots()};
   return state;
 }
 

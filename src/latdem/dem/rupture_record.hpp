@@ -44,11 +44,16 @@ class RuptureRecord {
   [[nodiscard]] bool softening() const { return !peak_elongation_.empty() || !triangle_damage_.empty(); }
   /// Whether the springs are softening triangle springs (triangle_damage.hpp).
   [[nodiscard]] bool triangle_damage() const { return !triangle_damage_.empty(); }
+  /// Softening triangle springs: their scales kept in a force layout's slot order too.
+  void set_damage_slot_order(std::span<const SpringId> spring_of_slot) {
+    triangle_damage_.set_slot_order(spring_of_slot);
+  }
   /// Their tension scales sqrt(1 - D) (empty otherwise).
   [[nodiscard]] std::span<const double> tension_scale() const { return triangle_damage_.scale(); }
   /// Softening triangle springs: their damage from u at a step's start (TriangleDamage::update).
-  void update_damage(const LatticeModel& model, std::span<const Vec2> u, int threads) {
-    triangle_damage_.update(model, u, broken_, breaks_, threads);
+  void update_damage(const LatticeModel& model, std::span<const Vec2> u, int threads,
+                     const EdgeMeasures* measured = nullptr) {
+    triangle_damage_.update(model, u, broken_, breaks_, threads, measured);
   }
   /// Spring e's damage D: 1 broken, 0 intact, in between past a softening spring's peak.
   [[nodiscard]] double damage(const SpringArrays& springs, SpringId e) const;

@@ -42,7 +42,9 @@ Simulation::Simulation(SimulationSetup setup)
     throw std::invalid_argument("springs cannot break in a discretisation without springs");
   rupture_ = RuptureRecord(model_, setup.initially_broken);
   if (!internal_forces_ && model_.springs.size() > 0) {
-    layout_ = build_force_layout(model_, rupture_.softening(), rupture_.enabled());
+    layout_ = build_force_layout(model_, rupture_.softening() && !rupture_.triangle_damage(), rupture_.enabled(),
+                                 rupture_.triangle_damage());
+    if (rupture_.triangle_damage()) rupture_.set_damage_slot_order(layout_.indexed.spring_of_slot);
     sweep_ = setup.fused_step;
   }
   domain_ = std::make_shared<SerialDomain>(n, model_.springs.size(), band_node_begin_.size() - 1);
@@ -169,7 +171,11 @@ Simulation::PendingBreaks Simulation::evaluate_forces(bool want_energy, bool aft
 void Simulation::step(bool want_energy) {
   const std::size_t breaks_before = rupture_.breaks().size();
   // Softening triangle springs: the damage of the step's start, which its forces use.
-  if (rupture_.triangle_damage()) rupture_.update_damage(model_, u_, step_threads());
+  if (rupture_.triangle_damage()) {
+    // What the last force pass measured at these u, where it was the indexed pass.
+    const EdgeMeasures measured{workspace_.damage_h, workspace_.damage_coupling, layout_.indexed.spring_of_slot};
+    rupture_.update_damage(model_, u_, step_threads(), workspace_.damage_measured ? &measured : nullptr);
+  }
   if (sweep_) {
     step_by_sweep(want_energy, breaks_before);
   } else {
@@ -270,6 +276,7 @@ void Simulation::restore(const SimulationState& s) {
   energy_ = s.energy;
   rupture_.restore(model_, s.broken, s.breaks, s.peak_elongation, s.softening_onset);
   workspace_.broken_slot_current = false;
+  workspace_.damage_measured = false;  // measured at other positions
   count_broken();
   elastic_energy_current_ = false;
 }

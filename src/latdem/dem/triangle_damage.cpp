@@ -78,7 +78,8 @@ TriangleDamage::TriangleDamage(const LatticeModel& m, std::span<const std::uint8
   strain_of_elongations_.assign(9 * triangles, 0.0);
   area_.assign(triangles, 0.0);
   coupling_sum_.assign(3 * triangles, 0.0);
-  strain_.assign(3 * triangles, 0.0);
+  h_.assign(n, 0.0);
+  coupling_of_spring_.assign(n, 0.0);
   for (std::size_t t = 0; t < triangles; ++t) {
     for (std::size_t k = 0; k < 3; ++k) {
       std::uint32_t* slot = &slots_of_spring_[2 * c.springs[3 * t + k]];
@@ -99,16 +100,27 @@ double TriangleDamage::scale_of(const LatticeModel& m, SpringId e, bool broken) 
 
 bool TriangleDamage::stress_criterion_met(const LatticeModel& m, SpringId e, double h, double s) const {
   // The mean strain of its triangles with this edge intact (h, not s h),
-  // the other edges as damaged as they are, weighted by their areas.
+  // the other edges as damaged as they were in the step's forces (their g
+  // at the last scales), weighted by the triangles' areas.
+  const TriangleCouplingTerms& c = m.couplings;
   double strain[3] = {0.0, 0.0, 0.0};
   double area = 0.0;
   for (int side = 0; side < 2; ++side) {
     const std::uint32_t slot = slots_of_spring_[2 * e + static_cast<std::size_t>(side)];
     if (slot == kNone) continue;
     const std::size_t t = slot / 3, k = slot % 3;
+    double g[3];
+    for (std::size_t l = 0; l < 3; ++l) {
+      const SpringId edge = c.springs[3 * t + l];
+      const double he = h_[edge];
+      g[l] = he > 0.0 ? scale_before_[edge] * he : he;
+    }
+    const double* B = &strain_of_elongations_[9 * t];
     const double intact = h - s * h;  // what the edge's own g lacks of h
-    for (std::size_t r = 0; r < 3; ++r)
-      strain[r] += area_[t] * (strain_[3 * t + r] + strain_of_elongations_[9 * t + 3 * r + k] * intact);
+    for (std::size_t r = 0; r < 3; ++r) {
+      const double triangle = B[3 * r] * g[0] + B[3 * r + 1] * g[1] + B[3 * r + 2] * g[2];
+      strain[r] += area_[t] * (triangle + B[3 * r + k] * intact);
+    }
     area += area_[t];
   }
   const TriangleDamageLaw& law = *m.triangle_damage;
@@ -125,39 +137,63 @@ bool TriangleDamage::stress_criterion_met(const LatticeModel& m, SpringId e, dou
 }
 
 void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std::span<std::uint8_t> broken,
-                            std::vector<SpringBreak>& breaks, int thread_count) {
+                            std::vector<SpringBreak>& breaks, int thread_count, const EdgeMeasures* measured) {
   const SpringArrays& s = m.springs;
   const TriangleCouplingTerms& c = m.couplings;
   const TriangleDamageLaw& law = *m.triangle_damage;
   const bool rankine = law.criterion == DamageCriterion::rankine;
   scale_before_ = scale_;
+  scale_before_slot_ = scale_slot_;
   const auto triangles = static_cast<std::ptrdiff_t>(c.size());
   const auto springs = static_cast<std::ptrdiff_t>(s.size());
   const bool parallel = thread_count > 1;
   const auto threads = static_cast<std::size_t>(std::max(thread_count, 1));
   if (thread_breaks_.size() < threads) thread_breaks_.resize(threads);
   for (auto& b : thread_breaks_) b.clear();
+  if (measured != nullptr &&
+      (measured->h.size() != measured->spring_of_slot.size() ||
+       measured->coupling.size() != measured->spring_of_slot.size() || measured->h.size() != s.size()))
+    throw std::invalid_argument("the force pass's edge measures do not fit the springs");
 
 #pragma omp parallel num_threads(static_cast <int>(threads)) if (parallel)
   {
-    // Each triangle's coupling sums and strain in its edges' scaled elongations g.
+    // Each edge's elongation h and its couplings' sum over its triangles of
+    // sum_{l != k} M_kl g_l, g = a h at the scales of the step's forces:
+    // the force pass's (the same operations), or measured here.
+    if (measured != nullptr) {
+      const auto slots = static_cast<std::ptrdiff_t>(measured->h.size());
 #pragma omp for schedule(static)
-    for (std::ptrdiff_t ti = 0; ti < triangles; ++ti) {
-      const auto t = static_cast<std::size_t>(ti);
-      double g[3];
-      for (std::size_t k = 0; k < 3; ++k) {
-        const SpringId e = c.springs[3 * t + k];
-        const double h = spring_elongation(s, m.kinematics, u, e);
-        g[k] = h > 0.0 ? scale_[e] * h : h;
+      for (std::ptrdiff_t k = 0; k < slots; ++k) {
+        const SpringId e = measured->spring_of_slot[static_cast<std::size_t>(k)];
+        h_[e] = measured->h[static_cast<std::size_t>(k)];
+        coupling_of_spring_[e] = measured->coupling[static_cast<std::size_t>(k)];
       }
-      const double m01 = c.coupling[3 * t], m12 = c.coupling[3 * t + 1], m20 = c.coupling[3 * t + 2];
-      coupling_sum_[3 * t] = m01 * g[1] + m20 * g[2];
-      coupling_sum_[3 * t + 1] = m01 * g[0] + m12 * g[2];
-      coupling_sum_[3 * t + 2] = m12 * g[1] + m20 * g[0];
-      if (rankine) {
-        const double* B = &strain_of_elongations_[9 * t];
-        for (std::size_t r = 0; r < 3; ++r)
-          strain_[3 * t + r] = B[3 * r] * g[0] + B[3 * r + 1] * g[1] + B[3 * r + 2] * g[2];
+    } else {
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t ei = 0; ei < springs; ++ei)
+        h_[static_cast<std::size_t>(ei)] = spring_elongation(s, m.kinematics, u, static_cast<std::size_t>(ei));
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t ti = 0; ti < triangles; ++ti) {
+        const auto t = static_cast<std::size_t>(ti);
+        double g[3];
+        for (std::size_t k = 0; k < 3; ++k) {
+          const SpringId e = c.springs[3 * t + k];
+          g[k] = h_[e] > 0.0 ? scale_before_[e] * h_[e] : h_[e];
+        }
+        const double m01 = c.coupling[3 * t], m12 = c.coupling[3 * t + 1], m20 = c.coupling[3 * t + 2];
+        coupling_sum_[3 * t] = m01 * g[1] + m20 * g[2];
+        coupling_sum_[3 * t + 1] = m01 * g[0] + m12 * g[2];
+        coupling_sum_[3 * t + 2] = m12 * g[1] + m20 * g[0];
+      }
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t ei = 0; ei < springs; ++ei) {
+        const auto e = static_cast<std::size_t>(ei);
+        double sum = 0.0;
+        for (int side = 0; side < 2; ++side) {
+          const std::uint32_t slot = slots_of_spring_[2 * e + static_cast<std::size_t>(side)];
+          if (slot != kNone) sum += coupling_sum_[slot];
+        }
+        coupling_of_spring_[e] = sum;
       }
     }
     // Each intact spring in tension: its equivalent elongation from the
@@ -168,28 +204,28 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
     for (std::ptrdiff_t ei = 0; ei < springs; ++ei) {
       const auto e = static_cast<SpringId>(ei);
       if (broken[e] != 0) continue;
-      const double h = spring_elongation(s, m.kinematics, u, e);
+      const double h = h_[e];
       if (h <= 0.0) continue;  // damage grows in tension alone
       const double K = s.stiffness_normal[e];
-      const double scale = scale_[e];
-      double couplings = 0.0;
-      for (int side = 0; side < 2; ++side) {
-        const std::uint32_t slot = slots_of_spring_[2 * e + static_cast<std::size_t>(side)];
-        if (slot != kNone) couplings += coupling_sum_[slot];
-      }
+      const double scale = scale_before_[e];
+      const double couplings = coupling_of_spring_[e];
       const double twice_release = K * h * h + h * couplings / scale;
-      const double eta = twice_release > 0.0 ? std::sqrt(twice_release / K) : 0.0;
-      if (eta <= 0.0) continue;
       const double h_p = s.onset_elongation[e];
+      // Nothing changes below its onset and its peak: most springs, most
+      // steps, leave here (short of both by more than rounding can move them).
+      const double threshold = std::max(h_p, peak_[e]);
+      if (!(twice_release > 0.0) || twice_release < K * threshold * threshold * (1.0 - 1e-9)) continue;
+      const double eta = std::sqrt(twice_release / K);
+      if (eta <= 0.0) continue;
       if (!(h_p > 0.0)) {  // no strength (a weak zone of factor 0): broken at the first tension
         broken[e] = 1;
-        scale_[e] = 0.0;
+        set_scale(e, 0.0);
         local.push_back({0.0, e, scale * scale * K * h, 0.0});
         continue;
       }
       if (onset_[e] <= 0.0) {
-        // Its envelope starts at h_p either way; the stress criterion may hold it back.
-        if (rankine ? !stress_criterion_met(m, e, h, scale) : eta < h_p) continue;
+        // It starts where its energy reaches its onset, and (rankine) its triangles' stress its strength.
+        if (eta < h_p || (rankine && !stress_criterion_met(m, e, h, scale))) continue;
         onset_[e] = h_p;
       }
       if (eta <= peak_[e]) continue;
@@ -197,15 +233,27 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
       const SofteningEnvelope envelope = SofteningEnvelope::for_energy(law.curve, K, onset_[e], s.softening_energy[e]);
       if (envelope.breaks(eta)) {
         broken[e] = 1;
-        scale_[e] = 0.0;
+        set_scale(e, 0.0);
         local.push_back({0.0, e, scale * scale * K * h, 0.0});
       } else {
-        scale_[e] = std::sqrt(1.0 - envelope.damage(eta));
+        set_scale(e, std::sqrt(1.0 - envelope.damage(eta)));
       }
     }
   }
   for (std::size_t t = 0; t < threads; ++t)
     breaks.insert(breaks.end(), thread_breaks_[t].begin(), thread_breaks_[t].end());
+}
+
+void TriangleDamage::set_slot_order(std::span<const SpringId> spring_of_slot) {
+  if (spring_of_slot.size() != scale_.size()) throw std::invalid_argument("a slot order of other springs");
+  slot_of_spring_.assign(scale_.size(), 0);
+  scale_slot_.resize(scale_.size());
+  for (std::size_t k = 0; k < spring_of_slot.size(); ++k) {
+    slot_of_spring_[spring_of_slot[k]] = static_cast<std::uint32_t>(k);
+    scale_slot_[k] = scale_[spring_of_slot[k]];
+  }
+  scale_before_slot_.resize(scale_.size());
+  for (std::size_t k = 0; k < spring_of_slot.size(); ++k) scale_before_slot_[k] = scale_before_[spring_of_slot[k]];
 }
 
 void TriangleDamage::restore(const LatticeModel& m, std::span<const double> peak, std::span<const double> onset,
@@ -217,8 +265,10 @@ void TriangleDamage::restore(const LatticeModel& m, std::span<const double> peak
   std::fill(onset_.begin(), onset_.end(), 0.0);
   std::copy(peak.begin(), peak.end(), peak_.begin());
   std::copy(onset.begin(), onset.end(), onset_.begin());
-  for (std::size_t e = 0; e < n; ++e) scale_[e] = scale_of(m, static_cast<SpringId>(e), broken[e] != 0);
+  for (std::size_t e = 0; e < n; ++e)
+    set_scale(static_cast<SpringId>(e), scale_of(m, static_cast<SpringId>(e), broken[e] != 0));
   scale_before_ = scale_;
+  scale_before_slot_ = scale_slot_;
 }
 
 }  // namespace latdem

@@ -42,6 +42,14 @@ namespace latdem {
 /// with triangle couplings and its law; the springs' capacities.
 std::vector<double> triangle_spring_onsets(const LatticeModel& model);
 
+/// What a force pass measured of the edges for the damage update, per slot
+/// of its layout: h, and the couplings' sum over the edge's triangles of
+/// sum_{l != k} M_kl g_l (indexed_springs.hpp's IndexedDamage).
+struct EdgeMeasures {
+  std::span<const double> h, coupling;
+  std::span<const SpringId> spring_of_slot;
+};
+
 class TriangleDamage {
  public:
   TriangleDamage() = default;
@@ -59,15 +67,22 @@ class TriangleDamage {
   [[nodiscard]] std::span<const double> scale() const { return scale_; }
   [[nodiscard]] std::span<const double> scale_before() const { return scale_before_; }
   [[nodiscard]] double damage(SpringId e) const { return 1.0 - scale_[e] * scale_[e]; }
+  /// Keeps the scales also in a force layout's slot order (spring_of_slot,
+  /// a permutation of the springs), for its pass to read as they are.
+  void set_slot_order(std::span<const SpringId> spring_of_slot);
+  [[nodiscard]] std::span<const double> scale_in_slots() const { return scale_slot_; }
+  [[nodiscard]] std::span<const double> scale_before_in_slots() const { return scale_before_slot_; }
 
   /// The damage from the displacements u at a step's start: raises each
   /// intact spring's peak in tension, starts it softening where its
   /// criterion is met, breaks it (broken[e] = 1, a break appended, in spring
   /// order, with its tension and no energy: its dissipation is the passes')
   /// at the end of its envelope. The last scales become scale_before().
-  /// On `threads` OpenMP threads; the result does not depend on their number.
+  /// On `threads` OpenMP threads; the result does not depend on their
+  /// number. `measured`: what the last force pass measured at these u
+  /// (null: measured here, the same bits).
   void update(const LatticeModel& model, std::span<const Vec2> u, std::span<std::uint8_t> broken,
-              std::vector<SpringBreak>& breaks, int threads);
+              std::vector<SpringBreak>& breaks, int threads, const EdgeMeasures* measured = nullptr);
   /// A saved state's peaks and onsets (empty: none softening); the scales follow from them.
   void restore(const LatticeModel& model, std::span<const double> peak, std::span<const double> onset,
                std::span<const std::uint8_t> broken);
@@ -76,17 +91,26 @@ class TriangleDamage {
   static constexpr std::uint32_t kNone = 0xffffffffu;
   [[nodiscard]] double scale_of(const LatticeModel& model, SpringId e, bool broken) const;
   /// Whether the stress of spring e's triangles meets the law's criterion
-  /// (damage_criterion.hpp), e intact at elongation h, its scale s.
+  /// (damage_criterion.hpp), e intact at elongation h, its scale s (after h_).
   [[nodiscard]] bool stress_criterion_met(const LatticeModel& model, SpringId e, double h, double s) const;
 
+  /// Sets spring e's scale, in slot order too.
+  void set_scale(SpringId e, double s) {
+    scale_[e] = s;
+    if (!slot_of_spring_.empty()) scale_slot_[slot_of_spring_[e]] = s;
+  }
+
   std::vector<double> peak_, onset_, scale_, scale_before_;
+  std::vector<std::uint32_t> slot_of_spring_;  ///< empty: no slot order
+  std::vector<double> scale_slot_, scale_before_slot_;
   /// Per spring its (up to) two triangles' edge slots 3 t + k, kNone where fewer.
   std::vector<std::uint32_t> slots_of_spring_;
   /// Per triangle: B (9, row-major) with (eps_xx, eps_yy, gamma_xy) = B g,
   /// and its area, m^2 (the Rankine criterion's).
   std::vector<double> strain_of_elongations_, area_;
-  /// Per triangle slot, the step's sum_{l != k} M_kl g_l, N; per triangle its strain B g.
-  std::vector<double> coupling_sum_, strain_;
+  /// Per triangle slot, the step's sum_{l != k} M_kl g_l, N; per spring
+  /// its elongation h (m) and the sum over its triangles, N.
+  std::vector<double> coupling_sum_, h_, coupling_of_spring_;
   std::vector<std::vector<SpringBreak>> thread_breaks_;
 };
 

@@ -85,6 +85,9 @@ struct RuptureState {
   /// step's, which the pass reads (the damage changes between passes).
   std::span<const double> tension_scale;
   std::span<const double> tension_scale_before;
+  /// The same in the force layout's slot order, where the damage keeps them so (empty: not).
+  std::span<const double> tension_scale_in_slots;
+  std::span<const double> tension_scale_before_in_slots;
 };
 
 /// The energy a spring that breaks within a step takes with it, J, such that
