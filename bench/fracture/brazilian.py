@@ -85,7 +85,8 @@ def run(latdem, out, kind, seed, strength, arc=None):
     if kind == "disc":
         # The platens hold the arcs within `arc` degrees of the poles.
         cmd = [latdem, "run", str(DISC), *common, "--set", "walls[0].uy={velocity=-0.01, end_displacement=-1e-3}",
-               "--set", "time.end_time=5e-3",
+               # Softening discs on narrow platens split later (±5°: past 5 ms).
+               "--set", f"time.end_time={8e-3 if LAW else 5e-3!r}",
                "--set", f"node_sets.top_arc.arc.from_degrees={90 - arc!r}",
                "--set", f"node_sets.top_arc.arc.to_degrees={90 + arc!r}",
                "--set", f"node_sets.bottom_arc.arc.from_degrees={270 - arc!r}",
