@@ -110,3 +110,48 @@ TEST(TriangleSoftening, RunsAreBitwiseTheSameOnOneAndTwoThreadsAndAcrossARestore
   EXPECT_EQ(resumed_state.softening_onset, one_state.softening_onset);
   EXPECT_EQ(resumed_state.energy.fracture_energy, one_state.energy.fracture_energy);
 }
+
+namespace {
+
+/// A 20 x 40 mm bar between rollers pushed at 0.1 m/s (compression); the
+/// peak stress, Pa, and how many springs softened.
+std::pair<double, std::size_t> push(const std::string& cap) {
+  const std::string text = fmt::format(
+      "[plate]\nlength = 0.02\nheight = 0.04\nthickness = 0.01\n"
+      "[lattice]\nkind = \"random\"\nspacing = 0.002\nseed = 4\n"
+      "[material]\nyoungs_modulus = 30e9\npoisson_ratio = 0.2\ndensity = 2400.0\n"
+      "[springs]\nmodel = \"triangle_springs\"\n"
+      "[time]\ndt = \"auto\"\nend_time = 1.0e-3\ndamping = 3000.0\n"
+      "[fracture]\ntensile_strength = 3e6\nfracture_energy = 100.0\nsoftening = \"linear\"\n{}"
+      "[[walls]]\nname = \"bottom\"\nnodes = \"bottom\"\nux = \"free\"\nuy = \"fixed\"\n"
+      "[[walls]]\nname = \"top\"\nnodes = \"top\"\nux = \"free\"\n"
+      "uy = {{ velocity = -0.1, end_displacement = -1.0 }}\n",
+      cap);
+  io::BuiltCase c = io::build_case(io::parse_case(text, "push.toml"));
+  Simulation sim(c.setup);
+  double peak = 0.0;
+  for (std::int64_t n = 1; n <= c.steps; ++n) {
+    sim.step();
+    peak = std::max(peak, sim.wall_reaction(1).y / (0.02 * 0.01));
+  }
+  std::size_t softened = 0;
+  for (SpringId e = 0; e < sim.model().springs.size(); ++e) softened += sim.spring_damage(e) > 0.0;
+  return {peak, softened};
+}
+
+}  // namespace
+
+TEST(TriangleSoftening, TheMohrCoulombCapCrushesABarInCompressionAndRankineAloneDoesNot) {
+  // Rankine alone: compression never starts a spring softening; the bar is
+  // pushed intact far past f_c = 30 MPa (to a strain of 2.5e-3, 75 MPa).
+  const auto [rankine_peak, rankine_softened] = push("");
+  EXPECT_EQ(rankine_softened, 0u);
+  EXPECT_GT(rankine_peak, 50e6);
+  // With the cap, it gives way near f_c: the springs the lateral expansion
+  // stretches soften (m sigma_1 - sigma_2 >= f_c, here sigma_1 ~ 0).
+  const auto [capped_peak, capped_softened] = push("compressive_strength = 30e6\nfriction_angle = 30.0\n");
+  RecordProperty("capped_peak_over_fc", fmt::format("{:.3f}", capped_peak / 30e6));
+  EXPECT_GT(capped_softened, 20u);
+  EXPECT_GT(capped_peak, 0.9 * 30e6);
+  EXPECT_LT(capped_peak, 1.5 * 30e6);
+}
