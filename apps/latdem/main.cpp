@@ -23,6 +23,7 @@
 #include "latdem_io/case/toml_reader.hpp"
 #include "latdem_io/output/lammps_export.hpp"
 #include "latdem_io/output/output_files.hpp"
+#include "latdem_io/run/calibration.hpp"
 #include "latdem_io/run/checkpoint.hpp"
 #include "latdem_io/run/ranks.hpp"
 #include "latdem_io/run/run_case.hpp"
@@ -414,6 +415,13 @@ int main(int argc, char** argv) {
   study->add_option("-j,--jobs", jobs, "runs at a time (default: the number of cores)")->check(CLI::Range(1u, 1024u));
   study->add_flag("--no-plots", no_plots, "tables only, no figures");
 
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate",
+      "run the virtual tests that define a case's E, nu, f_t and G_F on its own lattice and law, and print what they "
+      "achieve beside what it gives");
+  calibrate->add_option("case", case_file, "case file (TOML)")->required();
+  calibrate->add_option("--set", overrides, "override a case key (repeatable)")->expected(1)->take_all();
+
   CLI::App* export_command = app.add_subcommand("export", "write a case as input for another code (run nothing)");
   export_command->require_subcommand(1);
   CLI::App* export_lammps = export_command->add_subcommand(
@@ -464,6 +472,12 @@ int main(int argc, char** argv) {
   }
   if (threads > 0) omp_set_num_threads(threads);
   if (export_lammps->parsed()) return run_export_lammps_command(case_file, overrides, export_dir);
+  if (calibrate->parsed()) {
+    return with_exit_status([&] {
+      fmt::print("{}", latdem::io::calibration_text(latdem::io::calibrate_case(case_file, overrides)));
+      return 0;
+    });
+  }
 
   const bool resuming = run->parsed() && !resume_dir.empty();
   if (run->parsed() && resuming == !case_file.empty()) {

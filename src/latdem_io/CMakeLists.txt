@@ -27,6 +27,7 @@ add_library(latdem_io
   run/run_case.cpp
   run/checkpoint.cpp
   run/study.cpp
+  run/calibration.cpp
   # output/: what a run writes
   output/atomic_file.cpp
   output/history_csv.cpp
