@@ -65,7 +65,8 @@ Pulled pull(double L, int seed, const std::string& curve = "linear", double end_
 }  // namespace
 
 TEST(TriangleSoftening, AStraightCrackTakesGfPerUnitAreaAtLAndHalfL) {
-  const Pulled coarse = pull(0.002, 1), fine = pull(0.001, 1);
+  // To 3 ms: well past the opening w_c = 2 G_F / f_t = 67 um at 0.05 m/s.
+  const Pulled coarse = pull(0.002, 1, "linear", 3.0e-3), fine = pull(0.001, 1, "linear", 3.0e-3);
   RecordProperty("G_over_GF_L2mm", fmt::format("{:.4f}", coarse.fracture_per_area / kFractureEnergy));
   RecordProperty("G_over_GF_L1mm", fmt::format("{:.4f}", fine.fracture_per_area / kFractureEnergy));
   for (const Pulled& p : {coarse, fine}) {
