@@ -126,8 +126,8 @@ bool TriangleDamage::stress_criterion_met(const LatticeModel& m, SpringId e, dou
   const TriangleDamageLaw& law = *m.triangle_damage;
   const ElasticityMatrix2D& d = law.elasticity;
   for (double& x : strain) x /= area;
-  const PlaneStress stress{d.d11 * strain[0] + d.d12 * strain[1], d.d12 * strain[0] + d.d11 * strain[1],
-                           d.d33 * strain[2]};
+  const TriangleStress stress{d.d11 * strain[0] + d.d12 * strain[1], d.d12 * strain[0] + d.d11 * strain[1],
+                              d.d33 * strain[2]};
   // Its strength f_t,e = R E' / (K l), and the cap in the same proportion.
   const SpringArrays& springs = m.springs;
   const double tensile = springs.capacity[e] * law.modulus / (springs.stiffness_normal[e] * springs.rest_length[e]);

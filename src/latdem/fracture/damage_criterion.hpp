@@ -23,6 +23,7 @@
 #include <cmath>
 
 #include "latdem/core/portable_trig.hpp"
+#include "latdem/dem/triangle_stress.hpp"
 #include "latdem/fracture/softening_curve.hpp"
 #include "latdem/material/material.hpp"
 
@@ -47,16 +48,11 @@ struct TriangleDamageLaw {
   double thickness = 0.0;  ///< s, m
 };
 
-/// A plane stress state (sigma_xx, sigma_yy, tau_xy), Pa.
-struct PlaneStress {
-  double xx = 0.0, yy = 0.0, xy = 0.0;
-};
-
-/// Its principal stresses, sigma_1 >= sigma_2, Pa.
+/// The principal stresses of a plane stress state, sigma_1 >= sigma_2, Pa.
 struct PrincipalStresses {
   double first = 0.0, second = 0.0;
 };
-inline PrincipalStresses principal_stresses(const PlaneStress& s) {
+inline PrincipalStresses principal_stresses(const TriangleStress& s) {
   const double mean = 0.5 * (s.xx + s.yy);
   const double half_difference = 0.5 * (s.xx - s.yy);
   const double radius = std::sqrt(half_difference * half_difference + s.xy * s.xy);
@@ -65,7 +61,7 @@ inline PrincipalStresses principal_stresses(const PlaneStress& s) {
 
 /// Rankine's criterion with an optional Mohr-Coulomb cap: sigma_1 >= f_t, or
 /// m sigma_1 - sigma_2 >= f_c where f_c > 0 (m the friction slope).
-inline bool rankine_mohr_coulomb_reached(const PlaneStress& s, double tensile_strength, double compressive_strength,
+inline bool rankine_mohr_coulomb_reached(const TriangleStress& s, double tensile_strength, double compressive_strength,
                                          double friction_slope) {
   const PrincipalStresses p = principal_stresses(s);
   if (p.first >= tensile_strength) return true;

@@ -20,7 +20,7 @@ TEST(DamageCriterion, PrincipalStressesOfAHandComputedState) {
 }
 
 TEST(DamageCriterion, RankineIsReachedAtTheTensileStrengthAndNotBelow) {
-  const PlaneStress s{3e6, 1e6, 1e6};  // sigma_1 = 3.414 MPa
+  const TriangleStress s{3e6, 1e6, 1e6};  // sigma_1 = 3.414 MPa
   EXPECT_TRUE(rankine_mohr_coulomb_reached(s, 3.41e6, 0.0, 1.0));
   EXPECT_FALSE(rankine_mohr_coulomb_reached(s, 3.42e6, 0.0, 1.0));
   // Lateral compression does not lower it (a strain criterion's would).
