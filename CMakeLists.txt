@@ -22,6 +22,14 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
+# Eigen's scalar path in every target. Its packet paths (SSE2, or AVX2 and
+# FMA where -march allows) round differently, and a template that one file
+# compiles vectorised and another scalar is one function with two bodies:
+# the linker keeps either, and which depends on inlining. A 3x3 inverse in
+# the damage law picked up the vectorised body beside triangle_springs.cpp's
+# scalar one and moved the random lattice's stiffnesses in the sanitizer
+# build (-march=x86-64-v3, -O1). Eigen only builds small matrices here, once.
+add_compile_definitions(EIGEN_DONT_VECTORIZE)
 
 # AddressSanitizer + UndefinedBehaviorSanitizer on every target (scripts/test-sanitizers.sh).
 # float-cast-overflow is not part of "undefined" in GCC or clang: an

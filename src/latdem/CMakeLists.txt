@@ -82,9 +82,3 @@ endif()
 set_source_files_properties(dem/spring_runs.cpp dem/indexed_springs.cpp dem/velocity_verlet.cpp dem/simulation_sweep.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-Wno-psabi")
 
-# The per-triangle stiffness (3x3 products and an inverse): Eigen's scalar
-# path on every ISA. With AVX2 and FMA enabled for the whole build, Eigen
-# picks packet and fused multiply-add paths whose roundings differ from the
-# baseline build's, and a triangle_springs lattice's stiffnesses with them
-# (the golden digests, under the sanitizer build's -march=x86-64-v3).
-set_source_files_properties(springs/triangle_springs.cpp PROPERTIES COMPILE_DEFINITIONS EIGEN_DONT_VECTORIZE)

@@ -1,29 +1,29 @@
 #include "latdem/dem/triangle_damage.hpp"
 
 #include <omp.h>
-#include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
 #include "latdem/dem/spring_forces.hpp"
+#include "latdem/springs/triangle_springs.hpp"
 
 namespace latdem {
 
 namespace {
 
-/// Triangle t's B (row-major, (eps_xx, eps_yy, gamma_xy) = B h: e_k = h_k / L_k = T_k eps,
-/// so B = T^-1 Lambda^-1, triangle_springs.hpp) and its area, m^2.
+/// Triangle t's B ((eps_xx, eps_yy, gamma_xy) = B h, triangle_springs.hpp)
+/// into B_out, and its area, m^2.
 double strain_of_elongations(const SpringArrays& s, const TriangleCouplingTerms& c, std::size_t t, double* B_out) {
-  Eigen::Matrix3d T;
+  std::array<Vec2, 3> n;
+  std::array<double, 3> L;
   for (std::size_t k = 0; k < 3; ++k) {
-    const Vec2 d = s.rest_direction[c.springs[3 * t + k]];
-    T.row(static_cast<Eigen::Index>(k)) << d.x * d.x, d.y * d.y, d.x * d.y;
+    n[k] = s.rest_direction[c.springs[3 * t + k]];
+    L[k] = s.rest_length[c.springs[3 * t + k]];
   }
-  Eigen::Matrix3d B = T.inverse();
-  for (std::size_t k = 0; k < 3; ++k) B.col(static_cast<Eigen::Index>(k)) /= s.rest_length[c.springs[3 * t + k]];
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) B_out[3 * r + k] = B(r, k);
+  const std::array<double, 9> B = strain_of_edge_elongations(n, L);
+  std::copy(B.begin(), B.end(), B_out);
   const SpringId e0 = c.springs[3 * t], e1 = c.springs[3 * t + 1];
   return 0.5 * std::abs(cross(s.rest_length[e0] * s.rest_direction[e0], s.rest_length[e1] * s.rest_direction[e1]));
 }

@@ -31,4 +31,18 @@ TriangleEdgeStiffness triangle_edge_stiffness(Vec2 p0, Vec2 p1, Vec2 p2, const M
   return out;
 }
 
+std::array<double, 9> strain_of_edge_elongations(const std::array<Vec2, 3>& n, const std::array<double, 3>& L) {
+  Eigen::Matrix3d T;
+  for (int k = 0; k < 3; ++k) {
+    const Vec2 d = n[static_cast<std::size_t>(k)];
+    T.row(k) << d.x * d.x, d.y * d.y, d.x * d.y;
+  }
+  Eigen::Matrix3d B = T.inverse();
+  for (int k = 0; k < 3; ++k) B.col(k) /= L[static_cast<std::size_t>(k)];
+  std::array<double, 9> out;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) out[static_cast<std::size_t>(3 * r + k)] = B(r, k);
+  return out;
+}
+
 }  // namespace latdem

@@ -33,4 +33,9 @@ struct TriangleEdgeStiffness {
 /// through plane_stress_constants).
 TriangleEdgeStiffness triangle_edge_stiffness(Vec2 p0, Vec2 p1, Vec2 p2, const Material& material);
 
+/// The triangle's strain from its edges' elongations, (eps_xx, eps_yy,
+/// gamma_xy) = B h with B = T^-1 Lambda^-1 (row-major, 1/m), for edges along
+/// the unit vectors n_k (either sense) of rest lengths L_k, m.
+std::array<double, 9> strain_of_edge_elongations(const std::array<Vec2, 3>& n, const std::array<double, 3>& L);
+
 }  // namespace latdem
