@@ -88,8 +88,13 @@ def peak_front_speed(pts, window=2e-6, t_end=math.inf):
     return best
 
 
+RANDOM_LAW = [None, "linear"]  # --random-tensile-strength, --random-softening (main sets them)
+
+
 def run(latdem, out, spacing, sigma, gap, persist, seed=None):
     name = ("hex" if seed is None else f"random{seed}") + f"-L{spacing * 1e3:g}mm-s{sigma / 1e6:g}MPa"
+    if seed is not None and RANDOM_LAW[0] is not None:
+        name += f"-{RANDOM_LAW[1]}-ft{RANDOM_LAW[0] / 1e6:g}MPa"
     folder = out / name
     y = crack_row_y(spacing, H) if seed is None else 0.5 * H
     cmd = [latdem, "run", str(CASE), "-q", "--threads", "1", "--out", str(folder),
@@ -98,6 +103,10 @@ def run(latdem, out, spacing, sigma, gap, persist, seed=None):
            "--set", f"loads[0].traction=[0.0, {sigma!r}]", "--set", f"loads[1].traction=[0.0, {-sigma!r}]"]
     if seed is not None:
         cmd += ["--set", "lattice.kind=random", "--set", f"lattice.seed={seed}"]
+        tensile, curve = RANDOM_LAW
+        if tensile is not None:
+            # Softening triangle springs (docs/fracture.md): the material's f_t and G_F, the Rankine criterion.
+            cmd += ["--set", f"fracture.softening={curve}", "--set", f"fracture.tensile_strength={tensile!r}"]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     summary = json.loads((folder / "summary.json").read_text())
     cr = summary["fracture"]["cracks"]
@@ -156,16 +165,22 @@ def main(argv):
     p.add_argument("--latdem", default=str(ROOT / "build/bin/latdem"))
     p.add_argument("--out", default=str(ROOT / "results/branching"))
     p.add_argument("--seeds", default="1,2,3,4,5")
+    p.add_argument("--random-tensile-strength", type=float, default=None,
+                   help="f_t (Pa): the random lattices' triangle springs soften (fracture.softening) with this "
+                        "tensile strength and the case's G_F; brittle without it")
+    p.add_argument("--random-softening", default="linear", choices=["linear", "bilinear", "exponential"])
     p.add_argument("--sigma", type=float, default=2e6, help="the traction on the top and bottom edges, Pa")
     p.add_argument("--spacing", type=float, default=0.00025)
     p.add_argument("--gap", type=float, default=0.0015, help="a fork's arms are this far apart in y (m)")
     p.add_argument("--persist", type=float, default=0.005, help="... over this much of x (m)")
+    p.add_argument("--no-hex", action="store_true", help="the random lattices alone")
     p.add_argument("--figure", default=str(ROOT / "docs/figures/benchmark-branching.png"))
     args = p.parse_args(argv[1:])
+    RANDOM_LAW[:] = [args.random_tensile_strength, args.random_softening]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     seeds = [int(s) for s in args.seeds.split(",") if s]
-    results = [run(args.latdem, out, args.spacing, args.sigma, args.gap, args.persist)]
+    results = [] if args.no_hex else [run(args.latdem, out, args.spacing, args.sigma, args.gap, args.persist)]
     results += [run(args.latdem, out, args.spacing, args.sigma, args.gap, args.persist, s) for s in seeds]
 
     def f(v, scale=1.0, fmt=".1f"):
@@ -192,7 +207,8 @@ def main(argv):
     over = [r for r in results if max(r["peak_front_speed"], r["tracker_peak_speed"]) > c_r]
     lines.append(f"runs with a speed above c_R: {len(over)} of {len(results)}")
     text = "\n".join(lines) + "\n"
-    tag = f"s{args.sigma / 1e6:g}MPa"
+    tag = f"s{args.sigma / 1e6:g}MPa" + ("" if args.random_tensile_strength is None else
+                                         f"-{args.random_softening}-ft{args.random_tensile_strength / 1e6:g}MPa")
     write_report(out, f"branching-{tag}", text, results)
     if args.figure:
         figure(results, args.figure)

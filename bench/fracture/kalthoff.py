@@ -53,8 +53,13 @@ def crack_angle(breaks, tip, side, radius):
     return angle, min(b["time"] for b in pts), len(pts)
 
 
+RANDOM_LAW = [None, "linear"]  # --random-tensile-strength, --random-softening (main sets them)
+
+
 def run(latdem, out, spacing, g0, radius, angle=None, seed=None):
     name = (f"hex{angle:g}" if seed is None else f"random{seed}") + f"-L{spacing * 1e3:g}mm-G{g0:g}"
+    if seed is not None and RANDOM_LAW[0] is not None:
+        name += f"-{RANDOM_LAW[1]}-ft{RANDOM_LAW[0] / 1e6:g}MPa"
     folder = out / name
     cmd = [latdem, "run", str(CASE), "-q", "--threads", "1", "--out", str(folder),
            "--set", f"lattice.spacing={spacing!r}", "--set", f"fracture.fracture_energy={g0!r}",
@@ -64,6 +69,10 @@ def run(latdem, out, spacing, g0, radius, angle=None, seed=None):
         cmd += ["--set", f"lattice.angle={angle!r}", "--set", "lattice.origin=[0.0, 0.0]"]
     else:
         cmd += ["--set", "lattice.kind=random", "--set", f"lattice.seed={seed}"]
+        tensile, curve = RANDOM_LAW
+        if tensile is not None:
+            # Softening triangle springs (docs/fracture.md): the material's f_t and G_F, the Rankine criterion.
+            cmd += ["--set", f"fracture.softening={curve}", "--set", f"fracture.tensile_strength={tensile!r}"]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     summary = json.loads((folder / "summary.json").read_text())
     breaks = read_breaks(folder)
@@ -121,11 +130,16 @@ def main(argv):
     p.add_argument("--out", default=str(ROOT / "results/kalthoff"))
     p.add_argument("--angles", default="0,15,30", help="hex lattice angles, degrees")
     p.add_argument("--seeds", default="1,2,3,4,5")
+    p.add_argument("--random-tensile-strength", type=float, default=None,
+                   help="f_t (Pa): the random lattices' triangle springs soften (fracture.softening) with this "
+                        "tensile strength and the case's G_F; brittle without it")
+    p.add_argument("--random-softening", default="linear", choices=["linear", "bilinear", "exponential"])
     p.add_argument("--fracture-energy", type=float, default=22130.0, help="G_0, J/m^2")
     p.add_argument("--spacing", type=float, default=0.0005)
     p.add_argument("--radius", type=float, default=0.020, help="measure the angle within this distance of the tip (m)")
     p.add_argument("--figure", default=str(ROOT / "docs/figures/benchmark-kalthoff.png"))
     args = p.parse_args(argv[1:])
+    RANDOM_LAW[:] = [args.random_tensile_strength, args.random_softening]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     angles = [float(a) for a in args.angles.split(",") if a]
@@ -153,7 +167,8 @@ def main(argv):
             m, s, k = mean_sd([r[f"{side}_angle"] for r in group for side in TIPS])
             lines.append(f"{label}: crack angle {m:.1f} ± {s:.1f}° over {k} notch tips (experiment ≈ {EXPERIMENT:g}°)")
     text = "\n".join(lines) + "\n"
-    tag = f"G{args.fracture_energy:g}"
+    tag = f"G{args.fracture_energy:g}" + ("" if args.random_tensile_strength is None else
+                                          f"-{args.random_softening}-ft{args.random_tensile_strength / 1e6:g}MPa")
     write_report(out, f"kalthoff-{tag}", text, results)
     if args.figure:
         figure(results, args.figure, args.radius)

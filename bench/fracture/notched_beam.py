@@ -82,11 +82,17 @@ def crack_path(breaks, x_notch, w):
     return res
 
 
+RANDOM_LAW = [None, "linear"]  # --random-tensile-strength, --random-softening (main sets them)
+
+
 def run(latdem, out, end_time, spacing, seed=None, strength=None):
     lattice = "hex" if seed is None else "random"
     name = (f"hex-L{spacing * 1e3:g}mm" if seed is None else f"random{seed}-L{spacing * 1e3:g}mm")
     if strength:
         name += f"-soft{strength / 1e6:g}MPa"
+    tensile, curve = RANDOM_LAW if seed is not None else (None, None)
+    if tensile is not None:
+        name += f"-{curve}-ft{tensile / 1e6:g}MPa"
     folder = out / name
     # The notch between node columns on the hex lattice (x = 225 mm is a node of every other row); on a random lattice at mid-span.
     x_notch = X_LOAD + spacing / 4 if seed is None else X_LOAD
@@ -97,6 +103,9 @@ def run(latdem, out, end_time, spacing, seed=None, strength=None):
     if seed is not None:
         cmd += ["--set", "lattice.kind=random", "--set", f"lattice.seed={seed}", "--set", "springs.model=triangle_springs",
                 "--set", "material.poisson_ratio=0.2"]
+    if tensile is not None:
+        # Softening triangle springs (docs/fracture.md): the material's f_t and G_F, the Rankine criterion.
+        cmd += ["--set", f"fracture.softening={curve}", "--set", f"fracture.tensile_strength={tensile!r}"]
     if strength:
         cmd += ["--set", "fracture.softening=linear", "--set", f"fracture.strength={strength!r}"]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -124,7 +133,8 @@ def run(latdem, out, end_time, spacing, seed=None, strength=None):
     end = first if first is not None else i
     # Over the last 5 ms before it (softening: while the load is below half its peak, where the beam is still elastic).
     t_end = t[min(end, i)]
-    sel = [k for k in range(len(t)) if max(1e-3, t_end - 5e-3) <= t[k] < t_end and (strength is None or P[k] < 0.5 * P[i])]
+    soft = strength is not None or tensile is not None
+    sel = [k for k in range(len(t)) if max(1e-3, t_end - 5e-3) <= t[k] < t_end and (not soft or P[k] < 0.5 * P[i])]
     ring = float("nan")
     stiffness = float("nan")
     if len(sel) > 10:
@@ -135,6 +145,7 @@ def run(latdem, out, end_time, spacing, seed=None, strength=None):
         stiffness = slope / VELOCITY
     breaks = read_breaks(folder)
     res = {"lattice": lattice, "seed": seed, "spacing": spacing, "strength": strength, "folder": str(folder),
+           "tensile_strength": tensile, "curve": curve,
            "W": w, "x_notch": x_notch, "lefm": pc, "peak": P[j], "peak_deflection": VELOCITY * t[j], "raw_peak": P[i], "raw_peak_deflection": VELOCITY * t[i],
            "first_break": P[first] if first is not None else float("nan"),
            "first_break_deflection": VELOCITY * t[first] if first is not None else float("nan"),
@@ -224,6 +235,10 @@ def main(argv):
     p.add_argument("--hex-spacings", default="0.0025,0.00125", help="brittle hex lattices' spacings, m")
     p.add_argument("--seeds", default="1,2,3,4,5")
     p.add_argument("--softening", default="3e6,20e6", help="hex lattice with linear softening springs of these strengths, Pa ('' for none)")
+    p.add_argument("--random-tensile-strength", type=float, default=None,
+                   help="f_t (Pa): the random lattices' triangle springs soften (fracture.softening) with this "
+                        "tensile strength and the case's G_F; brittle without it")
+    p.add_argument("--random-softening", default="linear", choices=["linear", "bilinear", "exponential"])
     p.add_argument("--end-time", type=float, default=0.04, help="s; the load point moves 0.01 m/s")
     p.add_argument("--figure", default=str(ROOT / "docs/figures/benchmark-notched-beam.png"))
     p.add_argument("--figure-only", action="store_true", help="redraw the figure from OUT/notched-beam.json, run nothing")
@@ -234,6 +249,7 @@ def main(argv):
         print(args.figure)
         return 0
     out.mkdir(parents=True, exist_ok=True)
+    RANDOM_LAW[:] = [args.random_tensile_strength, args.random_softening]
     results = [run(args.latdem, out, args.end_time, float(L)) for L in args.hex_spacings.split(",") if L]
     results += [run(args.latdem, out, args.end_time, args.spacing, strength=float(s)) for s in args.softening.split(",") if s]
     results += [run(args.latdem, out, args.end_time, args.spacing, seed=int(s)) for s in args.seeds.split(",") if s]
@@ -266,7 +282,9 @@ def main(argv):
         mp, sp, _ = mean_sd([r["peak"] for r in rnd])
         mr, sr, _ = mean_sd([r["raw_peak"] / r["lefm"] for r in rnd])
         mf, sf, _ = mean_sd([r["first_break"] / r["lefm"] for r in rnd])
-        lines.append(f"random lattices, {len(rnd)} seeds: P_max = {mp:.0f} ± {sp:.0f} N, P_max / P_c = {m:.3f} ± {s:.3f} (mean ± standard deviation); "
+        law = ("brittle" if rnd[0]["tensile_strength"] is None else
+               f"softening triangle springs, {rnd[0]['curve']}, f_t = {rnd[0]['tensile_strength'] / 1e6:g} MPa, G_F = {G_F:g} J/m²")
+        lines.append(f"random lattices ({law}), {len(rnd)} seeds: P_max = {mp:.0f} ± {sp:.0f} N, P_max / P_c = {m:.3f} ± {s:.3f} (mean ± standard deviation); "
                      f"raw maximum / P_c = {mr:.3f} ± {sr:.3f}; first break / P_c = {mf:.3f} ± {sf:.3f}")
     for r in results:
         if r["other_breaks"]:
