@@ -156,6 +156,13 @@ def run(latdem, out, end_time, spacing, seed=None, strength=None):
     return res
 
 
+def law_cell(r):
+    """The table's law column: σ0 of hex softening springs, f_t of softening triangle springs, or brittle."""
+    if r.get("tensile_strength"):
+        return f"f_t = {r['tensile_strength'] / 1e6:g} ({r['curve']})"
+    return format(r["strength"] / 1e6, "g") if r["strength"] else "— (brittle)"
+
+
 def label(r):
     s = "hex" if r["seed"] is None else f"random {r['seed']}"
     s += f", L = {r['spacing'] * 1e3:g} mm"
@@ -259,14 +266,14 @@ def main(argv):
 
     lines = [f"LEFM: f(0.5) = {geometry_factor(0.5):.4f} (S/W = 4), K_IC = √(E G_F) = {math.sqrt(E * G_F) / 1e6:.3f} MPa√m, "
              f"P_c = {lefm_load(HEIGHT):.0f} N at W = 100 mm", "",
-             "| lattice | L (mm) | softening σ0 (MPa) | W (mm) | LEFM P_c (N) | P_max (N) | P_max / P_c | raw maximum (N) | at first break (N) | "
+             "| lattice | L (mm) | softening σ0 or f_t (MPa) | W (mm) | LEFM P_c (N) | P_max (N) | P_max / P_c | raw maximum (N) | at first break (N) | "
              "deflection at peak (µm) | ringing / P_c | crack top / W | crack x spread, max offset (mm) | mean x offset by fifth of the ligament, bottom to top (mm) | "
              "breaks: crack / elsewhere | run (s) |",
              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---:|"]
     for r in results:
         which = "hex" if r["seed"] is None else f"random {r['seed']}"
         bands = ", ".join("—" if b is None else f"{b:+.1f}" for b in r["bands"])
-        lines.append(f"| {which} | {r['spacing'] * 1e3:g} | {f(r['strength'], 1e-6, 'g') if r['strength'] else '— (brittle)'} | "
+        lines.append(f"| {which} | {r['spacing'] * 1e3:g} | {law_cell(r)} | "
                      f"{r['W'] * 1e3:.1f} | {r['lefm']:.0f} | {r['peak']:.0f} | {r['peak'] / r['lefm']:.3f} | {r['raw_peak']:.0f} | {f(r['first_break'], 1, '.0f')} | "
                      f"{r['peak_deflection'] * 1e6:.1f} | {f(r['ringing'], 1, '.3f')} | {f(r['top'])} | "
                      f"{f(r['spread'], 1e3, '.1f')}, {f(r['max_dev'], 1e3, '.1f')} | {bands} | "

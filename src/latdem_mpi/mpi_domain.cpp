@@ -414,16 +414,7 @@ void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<V
     send_.push_back(watched_u_[k].x);
     send_.push_back(watched_u_[k].y);
   }
-  const int mine = as_int(send_.size());
-  MPI_Allgather(&mine, 1, MPI_INT, counts_.data(), 1, MPI_INT, comm_);
-  std::size_t total = 0;
-  for (int r = 0; r < size_; ++r) {
-    displacements_[static_cast<std::size_t>(r)] = as_int(total);
-    total += static_cast<std::size_t>(counts_[static_cast<std::size_t>(r)]);
-  }
-  receive_.resize(total);
-  MPI_Allgatherv(send_.data(), mine, MPI_DOUBLE, receive_.data(), counts_.data(), displacements_.data(), MPI_DOUBLE,
-                 comm_);
+  gather_all(send_, receive_);  // rank r's part from displacements_[r]
   sum_owned_terms(load_work_terms);
   for (int r = 0; r < size_; ++r) {
     if (r == rank_) continue;
@@ -488,6 +479,18 @@ double MpiDomain::max(double mine) {
 std::uint64_t MpiDomain::min(std::uint64_t mine) {
   MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_UINT64_T, MPI_MIN, comm_);
   return mine;
+}
+
+void MpiDomain::gather_all(std::span<const double> mine, std::vector<double>& all) {
+  const int count = as_int(mine.size());
+  MPI_Allgather(&count, 1, MPI_INT, counts_.data(), 1, MPI_INT, comm_);
+  std::size_t total = 0;
+  for (int r = 0; r < size_; ++r) {
+    displacements_[static_cast<std::size_t>(r)] = as_int(total);
+    total += static_cast<std::size_t>(counts_[static_cast<std::size_t>(r)]);
+  }
+  all.resize(total);
+  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts_.data(), displacements_.data(), MPI_DOUBLE, comm_);
 }
 
 std::size_t MpiDomain::halo_bytes_per_step() const {

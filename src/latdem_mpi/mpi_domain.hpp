@@ -67,6 +67,7 @@ class MpiDomain : public StepDomain {
   [[nodiscard]] bool any(bool mine) override;
   [[nodiscard]] double max(double mine) override;
   [[nodiscard]] std::uint64_t min(std::uint64_t mine) override;
+  void gather_all(std::span<const double> mine, std::vector<double>& all) override;
   [[nodiscard]] std::size_t first_band() const override { return first_[static_cast<std::size_t>(rank_)]; }
   [[nodiscard]] std::size_t end_band() const override { return first_[static_cast<std::size_t>(rank_) + 1]; }
   void start_halo(std::span<Vec2> u, std::span<Vec2> v) override;

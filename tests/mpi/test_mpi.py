@@ -269,6 +269,51 @@ def test_loads_and_a_traction_spanning_ranks_are_bitwise_the_serial_run(tmp_path
     same_results(serial, parallel)
 
 
+SOFTENING_BAR = ROOT / "cases/direct-tension-softening.toml"
+# The bar pulled at 0.5 m/s (its wave softens it at once), with weak zones
+# across the slab boundaries of 2 and 3 ranks (y = 40 mm; 27 and 53 mm).
+SOFTENING_BAR_FAST = ["lattice.spacing=4e-3", "time.end_time=0.3e-3",
+                      "walls[1].uy={ velocity = 0.5, end_displacement = 1.0 }",
+                      'defects=[{ kind = "weak_zone", box = { min = [0.0, 0.034], max = [0.040, 0.046] }, '
+                      'factor = 0.5 }, { kind = "weak_zone", box = { min = [0.0, 0.050], max = [0.040, 0.058] }, '
+                      'factor = 0.6 }]']
+
+
+def test_softening_triangle_springs_resume_on_other_ranks_bitwise(tmp_path):
+    # Each rank's piece keeps its own springs' peaks and onsets; on resume every
+    # rank has every spring's, and the scales its passes read follow from them.
+    serial = tmp_path / "serial"
+    latdem(["run", SOFTENING_BAR, "-q", "--out", serial, *sets(SOFTENING_BAR_FAST)])
+    breaks = (serial / "breaks.csv").read_text().splitlines()[1:]
+    ys = [float(r.split(",")[5]) for r in breaks]
+    assert len(ys) >= 3 and all(0.03 < y < 0.05 for y in ys)  # in the weak zone across the 2 ranks' boundary
+    for first, then in ((2, 3), (3, None)):
+        run = tmp_path / f"from-{first}-on-{then}"
+        latdem(["run", SOFTENING_BAR, "-q", "--out", run, "--checkpoint-every", "1000", *sets(SOFTENING_BAR_FAST)],
+               ranks=first)
+        done = latdem(["run", "--resume", run, "-q"], ranks=then)
+        assert "resumed from step 1000" in done.stdout
+        for name in ("history.csv", "breaks.csv", "crack.csv"):
+            assert (run / name).read_bytes() == (serial / name).read_bytes(), (first, then, name)
+
+
+def test_softening_triangle_springs_on_the_hex_plate_run_whole_on_every_rank_bitwise(tmp_path):
+    # Not on windows yet: a spring's onset comes from both its triangles, and a window's edge row has one.
+    text = without_defects(HETEROGENEOUS, tmp_path).read_text()
+    text = text.replace("strength = 250.0e6", 'tensile_strength = 4e6\nfracture_energy = 100.0\nsoftening = "linear"')
+    case = tmp_path / "softening-windows.toml"
+    case.write_text(text)
+    # CD pulled at 5 m/s: the plate softens and breaks near it.
+    overrides = ["lattice.subdivisions=60", "lattice.rows=19", "time.end_time=1e-3", "time.safety=0.1",
+                 "springs.model=triangle_springs", "material.poisson_ratio=0.25",
+                 "walls[1].ux={ velocity = 5.0, end_displacement = 1.0 }"]
+    assert "windows do not take softening triangle springs yet" in latdem(["check", case, *sets(overrides)],
+                                                                          ranks=3).stdout
+    serial, parallel = run_both(tmp_path, case, overrides, 3)
+    same_results(serial, parallel)
+    assert len((serial / "breaks.csv").read_text().splitlines()) > 10
+
+
 def test_a_run_resumes_on_another_number_of_ranks_bitwise(tmp_path):
     overrides = FRACTURE_REDUCED
     serial = tmp_path / "serial"

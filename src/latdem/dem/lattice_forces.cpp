@@ -107,6 +107,21 @@ void LatticeForcePass::crossing(std::size_t b) {
   run(bands() + b, true, b);
 }
 
+void LatticeForcePass::complete_received_region(std::size_t b, bool from_below) {
+  if (!use_damage_) return;
+  const IndexedSprings& S = layout_.indexed;
+  const std::size_t k0 = from_below ? S.deferred_begin[b] : S.band_begin[b + 1];
+  const std::size_t k1 = from_below ? S.crossing_begin[b] : S.inside_begin[b + 1];
+  const std::vector<double>& region_h = ws_.indexed_regions.h;
+  for (std::size_t k = k0; k < k1; ++k) {
+    // The inside pass's damage stage (indexed_springs.cpp): a = s in tension, 1 in compression.
+    const double h = region_h[S.region_offset[b] + (k - S.deferred_begin[b])];
+    const double a = h > 0.0 ? damage_scale_[k] : 1.0;
+    ws_.damage_factor[k] = a;
+    ws_.damage_g[k] = a * h;
+  }
+}
+
 void LatticeForcePass::crossing_i_ends(std::size_t b) {
   run(bands() + b, true, b, RunEnds::i);
 }

@@ -68,6 +68,11 @@ class LatticeForcePass {
   /// scratch's h, which a crossing reads from the inside passes beside it.
   [[nodiscard]] bool indexed() const { return use_indexed_; }
   [[nodiscard]] std::span<double> region_h() { return ws_.indexed_regions.h; }
+  /// Softening triangle springs over processes, once the neighbours' region
+  /// halo is in: the scaled elongations g = a h of boundary b's region slots
+  /// that a neighbour's inside pass measured (from below: band b's, else
+  /// band b + 1's), as that pass found them, for the crossing to read.
+  void complete_received_region(std::size_t b, bool from_below);
   void crossing_i_ends(std::size_t b);
   void crossing_j_ends(std::size_t b);
   /// Appends the breaks to rupture->breaks in spring order; returns the

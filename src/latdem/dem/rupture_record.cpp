@@ -97,6 +97,39 @@ void RuptureRecord::account(std::size_t breaks_before, double time, EnergyAccoun
   broken_count_ += breaks_.size() - breaks_before;
 }
 
+void RuptureRecord::share_damage(StepDomain& domain, std::size_t breaks_before) {
+  // Per process: its changed springs (whole ids) and scales, then its new breaks.
+  const auto offset = static_cast<double>(domain.spring_offset());
+  const std::span<const SpringId> changed = triangle_damage_.changed();
+  const std::span<const double> scale = triangle_damage_.changed_scale();
+  damage_mine_.clear();
+  damage_mine_.push_back(static_cast<double>(changed.size()));
+  for (std::size_t k = 0; k < changed.size(); ++k) {
+    damage_mine_.push_back(static_cast<double>(changed[k]) + offset);
+    damage_mine_.push_back(scale[k]);
+  }
+  damage_mine_.push_back(static_cast<double>(breaks_.size() - breaks_before));
+  for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
+    const SpringBreak& k = breaks_[b];
+    damage_mine_.insert(damage_mine_.end(), {k.time, static_cast<double>(k.spring) + offset, k.force, k.energy});
+  }
+  domain.gather_all(damage_mine_, damage_all_);
+  breaks_.resize(breaks_before);
+  const double* p = damage_all_.data();
+  for (int r = 0; r < domain.ranks(); ++r) {
+    const auto changes = static_cast<std::size_t>(*p++);
+    for (std::size_t k = 0; k < changes; ++k, p += 2) {
+      if (r == domain.rank()) continue;
+      const std::optional<std::size_t> e = domain.local_spring(static_cast<std::uint64_t>(p[0]));
+      if (!e) continue;
+      triangle_damage_.adopt_scale(static_cast<SpringId>(*e), p[1]);
+      if (p[1] == 0.0) broken_[*e] = 1;
+    }
+    const auto breaks = static_cast<std::size_t>(*p++);
+    for (std::size_t k = 0; k < breaks; ++k, p += 4) breaks_.push_back({p[0], static_cast<SpringId>(p[1]), p[2], p[3]});
+  }
+}
+
 void RuptureRecord::count(StepDomain& domain, std::size_t e0, std::size_t e1) {
   broken_count_ = 0;
   if (broken_.empty()) return;

@@ -55,6 +55,15 @@ class RuptureRecord {
                      const EdgeMeasures* measured = nullptr) {
     triangle_damage_.update(model, u, broken_, breaks_, threads, measured);
   }
+  /// Over several processes: update_damage then updates springs [first, last) alone (TriangleDamage::set_own_springs).
+  void set_damage_own_springs(const LatticeModel& model, std::size_t first, std::size_t last) {
+    triangle_damage_.set_own_springs(model, first, last);
+  }
+  /// Over several processes, after update_damage: gives every process the
+  /// scales, flags and breaks each found for its own springs, the breaks
+  /// since `breaks_before` in spring order (the processes' in rank order)
+  /// and named by the whole lattice's ids, as one process logs them.
+  void share_damage(StepDomain& domain, std::size_t breaks_before);
   /// Spring e's damage D: 1 broken, 0 intact, in between past a softening spring's peak.
   [[nodiscard]] double damage(const SpringArrays& springs, SpringId e) const;
 
@@ -95,9 +104,10 @@ class RuptureRecord {
   [[nodiscard]] static NodeId lowest_particle(const LatticeModel& model, std::uint32_t t);
 
   std::vector<std::uint8_t> broken_;
-  std::vector<double> peak_elongation_;  ///< softening springs' largest elongation, m; empty: brittle
-  TriangleDamage triangle_damage_;       ///< softening triangle springs; empty otherwise
-  std::vector<double> unbreakable_;      ///< infinite capacities when only a slit breaks springs
+  std::vector<double> peak_elongation_;           ///< softening springs' largest elongation, m; empty: brittle
+  TriangleDamage triangle_damage_;                ///< softening triangle springs; empty otherwise
+  std::vector<double> damage_mine_, damage_all_;  ///< share_damage's messages
+  std::vector<double> unbreakable_;               ///< infinite capacities when only a slit breaks springs
   // The edge couplings a break takes with it (triangle_springs): per spring
   // its coupling triangles (2 slots, kNoTriangle where fewer), and per
   // triangle whether its couplings are gone (an edge broken).

@@ -33,6 +33,9 @@ class SerialDomain final : public StepDomain {
   [[nodiscard]] bool any(bool mine) override { return mine; }
   [[nodiscard]] double max(double mine) override { return mine; }
   [[nodiscard]] std::uint64_t min(std::uint64_t mine) override { return mine; }
+  void gather_all(std::span<const double> mine, std::vector<double>& all) override {
+    all.assign(mine.begin(), mine.end());
+  }
   [[nodiscard]] std::size_t first_band() const override { return 0; }
   [[nodiscard]] std::size_t end_band() const override { return bands_; }
   void start_halo(std::span<Vec2>, std::span<Vec2>) override {}

@@ -8,6 +8,7 @@
 
 #include "latdem/dem/area_forces.hpp"
 #include "latdem/dem/coupling_forces.hpp"
+#include "latdem/dem/damaged_triangle_forces.hpp"
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/serial_domain.hpp"
 #include "latdem/dem/spring_forces.hpp"
@@ -172,9 +173,13 @@ void Simulation::step(bool want_energy) {
   const std::size_t breaks_before = rupture_.breaks().size();
   // Softening triangle springs: the damage of the step's start, which its forces use.
   if (rupture_.triangle_damage()) {
-    // What the last force pass measured at these u, where it was the indexed pass.
+    // What the last force pass measured at these u, where it was the indexed
+    // pass of the whole lattice; over processes each updates its own springs
+    // from its particles and halo, and they share what changed.
+    const bool spread = spread_over_processes();
     const EdgeMeasures measured{workspace_.damage_h, workspace_.damage_coupling, layout_.indexed.spring_of_slot};
-    rupture_.update_damage(model_, u_, step_threads(), workspace_.damage_measured ? &measured : nullptr);
+    rupture_.update_damage(model_, u_, step_threads(), workspace_.damage_measured && !spread ? &measured : nullptr);
+    if (spread) rupture_.share_damage(*domain_, breaks_before);
   }
   if (sweep_) {
     step_by_sweep(want_energy, breaks_before);
@@ -214,8 +219,6 @@ std::optional<std::string> distributed_step_refusal(const SimulationSetup& setup
   const bool springs = setup.model.springs.size() > 0;
   if (!springs || !setup.fused_step) return "a run over several processes needs the DEM's fused step";
   if (setup.model.schedule.bands() < 2) return "a run over several processes needs a lattice of two bands or more";
-  if (setup.model.triangle_damage && !setup.model.springs.capacity.empty())
-    return "softening triangle springs run on one process (their damage is not yet exchanged between processes)";
   return std::nullopt;
 }
 
@@ -236,6 +239,10 @@ void Simulation::set_domain(std::shared_ptr<StepDomain> domain) {
     boundary_.sum_reactions();
   }
   count_broken();  // springs started broken (a slit): each once, by its owner
+  if (rupture_.triangle_damage() && spread_over_processes()) {
+    const auto [e0, e1] = own_springs();
+    rupture_.set_damage_own_springs(model_, e0, e1);
+  }
 }
 
 void Simulation::count_broken() {
@@ -321,6 +328,31 @@ double Simulation::elastic_energy() {
   return elastic_energy_;
 }
 
+double Simulation::distributed_damaged_energy(std::size_t e0, std::size_t e1) {
+  // As damaged_triangle_energy sums it on one process: the springs, then the
+  // couplings, each a running sum through the ranks' own in turn (one term
+  // at a time: a range's sum starts from 0, as the whole one's does).
+  RuptureState r;
+  r.tension_scale = rupture_.tension_scale();
+  r.tension_scale_before = r.tension_scale;
+  std::vector<Vec2> scratch(u_.size());
+  double energy = domain_->ordered_sum([&](double running) {
+    for (std::size_t e = e0; e < e1; ++e)
+      running += add_damaged_spring_forces_range(model_.springs, model_.kinematics, u_, scratch, r, e, e + 1, 0,
+                                                 BandPart::all, true);
+    return running;
+  });
+  const std::size_t t0 = model_.schedule.triangle_begin[domain_->first_band()];
+  const std::size_t t1 = model_.schedule.triangle_begin[domain_->end_band()];
+  energy += domain_->ordered_sum([&](double running) {
+    for (std::size_t t = t0; t < t1; ++t)
+      running += add_damaged_coupling_forces_range(model_.couplings, model_.springs, model_.kinematics, u_, scratch, r,
+                                                   t, t + 1, true);
+    return running;
+  });
+  return energy;
+}
+
 double Simulation::element_energy_over_ranks() const {
   return 0.5 * domain_->ordered_sum([&](double twice) {
     for (const double term : energy_terms_) twice += term;
@@ -340,6 +372,7 @@ double Simulation::distributed_elastic_energy() {
     return element_energy_over_ranks();
   }
   const auto [e0, e1] = own_springs();
+  if (rupture_.triangle_damage()) return distributed_damaged_energy(e0, e1);
   double energy = domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {
     return elastic_energy_continued(model_.springs, model_.kinematics, u_, rupture_.broken(),
                                     rupture_.peak_elongation(), e0, e1, running);

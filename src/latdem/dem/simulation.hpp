@@ -190,6 +190,8 @@ class Simulation {
   [[nodiscard]] bool threads_pay() const;
   /// Over MPI ranks: the elastic energy summed in one process's order from each rank's own terms.
   [[nodiscard]] double distributed_elastic_energy();
+  /// The same for softening triangle springs; [e0, e1): this process's own springs.
+  [[nodiscard]] double distributed_damaged_energy(std::size_t e0, std::size_t e1);
   /// The FEM over MPI ranks: half the sum of energy_terms_ (this rank's elements'), through the ranks in turn.
   [[nodiscard]] double element_energy_over_ranks() const;
   [[nodiscard]] double damping_power() const;

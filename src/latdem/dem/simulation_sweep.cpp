@@ -93,7 +93,8 @@ void Simulation::sweep_bands(LatticeForcePass& pass) {
     pass.inside(g0);
     if (g1 - 1 > g0) pass.inside(g1 - 1);
     if (pass.indexed()) domain_->start_region_halo(pass.region_h(), layout_.indexed);
-    if (rupture_.enabled() && model_.terms().triangle_terms()) {
+    // (Softening triangle springs read their scales, shared at the step's start, not the flags.)
+    if (rupture_.enabled() && model_.terms().triangle_terms() && !rupture_.triangle_damage()) {
       if (pass.indexed()) {
         domain_->start_broken_slot_halo(workspace_.broken_indexed, rupture_.broken_flags(), layout_.indexed);
       } else {
@@ -153,6 +154,8 @@ void Simulation::sweep_bands(LatticeForcePass& pass) {
     }
     if (t == 0 && remote) {
       domain_->finish_halo();
+      if (remote_below) pass.complete_received_region(g0 - 1, true);
+      if (remote_above) pass.complete_received_region(g1 - 1, false);
       if (remote_below) pass.crossing(g0 - 1);
       if (remote_above) pass.crossing(g1 - 1);
       if (remote_below) finish_band(g0);

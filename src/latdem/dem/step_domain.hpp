@@ -21,6 +21,7 @@
 #include <optional>
 #include <span>
 #include <utility>
+#include <vector>
 
 #include "latdem/core/vec2.hpp"
 #include "latdem/dem/indexed_springs.hpp"
@@ -74,6 +75,8 @@ class StepDomain {
   [[nodiscard]] virtual bool any(bool mine) = 0;
   [[nodiscard]] virtual double max(double mine) = 0;
   [[nodiscard]] virtual std::uint64_t min(std::uint64_t mine) = 0;
+  /// Every process's `mine` (of any length), concatenated in rank order, into `all` on every process.
+  virtual void gather_all(std::span<const double> mine, std::vector<double>& all) = 0;
   [[nodiscard]] virtual std::size_t first_band() const = 0;
   [[nodiscard]] virtual std::size_t end_band() const = 0;
   /// Starts sending this process's halo nodes' u and v to its neighbours and

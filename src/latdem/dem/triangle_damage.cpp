@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "latdem/dem/spring_forces.hpp"
@@ -87,6 +88,37 @@ TriangleDamage::TriangleDamage(const LatticeModel& m, std::span<const std::uint8
     }
     area_[t] = strain_of_elongations(s, c, t, &strain_of_elongations_[9 * t]);
   }
+  own_last_ = edge_last_ = n;
+  triangle_last_ = triangles;
+}
+
+void TriangleDamage::set_own_springs(const LatticeModel& m, std::size_t first, std::size_t last) {
+  if (first > last || last > scale_.size()) throw std::invalid_argument("own springs outside the lattice's");
+  own_range_ = true;
+  own_first_ = first;
+  own_last_ = last;
+  // The edges and triangles the update of [first, last) reads: those of their triangles.
+  edge_first_ = triangle_first_ = std::numeric_limits<std::size_t>::max();
+  edge_last_ = triangle_last_ = 0;
+  for (std::size_t e = first; e < last; ++e) {
+    for (int side = 0; side < 2; ++side) {
+      const std::uint32_t slot = slots_of_spring_[2 * e + static_cast<std::size_t>(side)];
+      if (slot == kNone) continue;
+      const std::size_t t = slot / 3;
+      triangle_first_ = std::min(triangle_first_, t);
+      triangle_last_ = std::max(triangle_last_, t + 1);
+    }
+    edge_first_ = std::min(edge_first_, e);
+    edge_last_ = std::max(edge_last_, e + 1);
+  }
+  const std::vector<SpringId>& springs_of = m.couplings.springs;
+  for (std::size_t t = triangle_first_; t < triangle_last_; ++t)
+    for (std::size_t k = 0; k < 3; ++k) {
+      edge_first_ = std::min<std::size_t>(edge_first_, springs_of[3 * t + k]);
+      edge_last_ = std::max<std::size_t>(edge_last_, springs_of[3 * t + k] + std::size_t{1});
+    }
+  if (edge_first_ > edge_last_) edge_first_ = edge_last_ = 0;
+  if (triangle_first_ > triangle_last_) triangle_first_ = triangle_last_ = 0;
 }
 
 double TriangleDamage::scale_of(const LatticeModel& m, SpringId e, bool broken) const {
@@ -144,12 +176,18 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
   const bool rankine = law.criterion == DamageCriterion::rankine;
   scale_before_ = scale_;
   scale_before_slot_ = scale_slot_;
-  const auto triangles = static_cast<std::ptrdiff_t>(c.size());
-  const auto springs = static_cast<std::ptrdiff_t>(s.size());
   const bool parallel = thread_count > 1;
   const auto threads = static_cast<std::size_t>(std::max(thread_count, 1));
   if (thread_breaks_.size() < threads) thread_breaks_.resize(threads);
   for (auto& b : thread_breaks_) b.clear();
+  if (measured != nullptr && own_range_)
+    throw std::invalid_argument("an update of some springs measures them itself, not from a pass");
+  if (thread_changes_.size() < threads) thread_changes_.resize(threads);
+  for (auto& list : thread_changes_) list.clear();
+  const auto edge_first = static_cast<std::ptrdiff_t>(edge_first_), edge_last = static_cast<std::ptrdiff_t>(edge_last_);
+  const auto own_first = static_cast<std::ptrdiff_t>(own_first_), own_last = static_cast<std::ptrdiff_t>(own_last_);
+  const auto triangle_first = static_cast<std::ptrdiff_t>(triangle_first_);
+  const auto triangle_last = static_cast<std::ptrdiff_t>(triangle_last_);
   if (measured != nullptr &&
       (measured->h.size() != measured->spring_of_slot.size() ||
        measured->coupling.size() != measured->spring_of_slot.size() || measured->h.size() != s.size()))
@@ -170,10 +208,10 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
       }
     } else {
 #pragma omp for schedule(static)
-      for (std::ptrdiff_t ei = 0; ei < springs; ++ei)
+      for (std::ptrdiff_t ei = edge_first; ei < edge_last; ++ei)
         h_[static_cast<std::size_t>(ei)] = spring_elongation(s, m.kinematics, u, static_cast<std::size_t>(ei));
 #pragma omp for schedule(static)
-      for (std::ptrdiff_t ti = 0; ti < triangles; ++ti) {
+      for (std::ptrdiff_t ti = triangle_first; ti < triangle_last; ++ti) {
         const auto t = static_cast<std::size_t>(ti);
         double g[3];
         for (std::size_t k = 0; k < 3; ++k) {
@@ -186,7 +224,7 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
         coupling_sum_[3 * t + 2] = m12 * g[1] + m20 * g[0];
       }
 #pragma omp for schedule(static)
-      for (std::ptrdiff_t ei = 0; ei < springs; ++ei) {
+      for (std::ptrdiff_t ei = own_first; ei < own_last; ++ei) {
         const auto e = static_cast<std::size_t>(ei);
         double sum = 0.0;
         for (int side = 0; side < 2; ++side) {
@@ -200,8 +238,9 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
     // energy its damage would release, Y = h (M g)_k / (2 s), its onset and
     // its damage. Static chunks in thread order: the breaks in spring order.
     std::vector<SpringBreak>& local = thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())];
+    std::vector<std::pair<SpringId, double>>& changes = thread_changes_[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(static)
-    for (std::ptrdiff_t ei = 0; ei < springs; ++ei) {
+    for (std::ptrdiff_t ei = own_first; ei < own_last; ++ei) {
       const auto e = static_cast<SpringId>(ei);
       if (broken[e] != 0) continue;
       const double h = h_[e];
@@ -220,6 +259,7 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
       if (!(h_p > 0.0)) {  // no strength (a weak zone of factor 0): broken at the first tension
         broken[e] = 1;
         set_scale(e, 0.0);
+        changes.emplace_back(e, 0.0);
         local.push_back({0.0, e, scale * scale * K * h, 0.0});
         continue;
       }
@@ -234,14 +274,23 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
       if (envelope.breaks(eta)) {
         broken[e] = 1;
         set_scale(e, 0.0);
+        changes.emplace_back(e, 0.0);
         local.push_back({0.0, e, scale * scale * K * h, 0.0});
       } else {
         set_scale(e, std::sqrt(1.0 - envelope.damage(eta)));
+        changes.emplace_back(e, scale_[e]);
       }
     }
   }
-  for (std::size_t t = 0; t < threads; ++t)
+  changed_.clear();
+  changed_scale_.clear();
+  for (std::size_t t = 0; t < threads; ++t) {
     breaks.insert(breaks.end(), thread_breaks_[t].begin(), thread_breaks_[t].end());
+    for (const auto& [e, scale] : thread_changes_[t]) {
+      changed_.push_back(e);
+      changed_scale_.push_back(scale);
+    }
+  }
 }
 
 void TriangleDamage::set_slot_order(std::span<const SpringId> spring_of_slot) {

@@ -27,6 +27,7 @@
 // energy balance closes to velocity Verlet's own error.
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "latdem/dem/lattice_model.hpp"
@@ -83,6 +84,16 @@ class TriangleDamage {
   /// (null: measured here, the same bits).
   void update(const LatticeModel& model, std::span<const Vec2> u, std::span<std::uint8_t> broken,
               std::vector<SpringBreak>& breaks, int threads, const EdgeMeasures* measured = nullptr);
+  /// Over several processes: update() then updates springs [first, last)
+  /// alone (this process's own), measuring them and their triangles from u
+  /// (current there: the own particles and the halo), never from a pass;
+  /// the other processes' springs take their scales by adopt_scale.
+  void set_own_springs(const LatticeModel& model, std::size_t first, std::size_t last);
+  /// The springs whose scale the last update changed (ascending) and their new scales.
+  [[nodiscard]] std::span<const SpringId> changed() const { return changed_; }
+  [[nodiscard]] std::span<const double> changed_scale() const { return changed_scale_; }
+  /// Spring e's scale as another process's update set it.
+  void adopt_scale(SpringId e, double s) { set_scale(e, s); }
   /// A saved state's peaks and onsets (empty: none softening); the scales follow from them.
   void restore(const LatticeModel& model, std::span<const double> peak, std::span<const double> onset,
                std::span<const std::uint8_t> broken);
@@ -112,6 +123,13 @@ class TriangleDamage {
   /// its elongation h (m) and the sum over its triangles, N.
   std::vector<double> coupling_sum_, h_, coupling_of_spring_;
   std::vector<std::vector<SpringBreak>> thread_breaks_;
+  /// Per thread, the springs whose scale it changed and their scales; all of them in spring order.
+  std::vector<std::vector<std::pair<SpringId, double>>> thread_changes_;
+  std::vector<SpringId> changed_;
+  std::vector<double> changed_scale_;
+  /// The springs update() updates, the edges and the triangles it measures for them.
+  bool own_range_ = false;
+  std::size_t own_first_ = 0, own_last_ = 0, edge_first_ = 0, edge_last_ = 0, triangle_first_ = 0, triangle_last_ = 0;
 };
 
 }  // namespace latdem

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "latdem/dem/damaged_triangle_forces.hpp"
@@ -184,4 +186,78 @@ TEST(TriangleDamage, UnderUniaxialStressAlongItASpringStartsAtItsStrength) {
     EXPECT_NEAR(std::sqrt(h * N / K), onset[e], 1e-9 * onset[e]) << "spring " << e;
   }
   EXPECT_GT(interior, 20u);
+}
+
+TEST(TriangleDamage, ProcessesUpdatingTheirOwnSpringsAndSharingWhatChangedHaveTheWholeUpdate) {
+  // Over MPI ranks each process updates its own springs (set_own_springs),
+  // reading its neighbours' scales of the last step, and takes theirs of
+  // this one (adopt_scale): two halves of the springs, stepped so, must give
+  // every scale, flag and break of one update of them all, bit for bit.
+  LatticeModel m = build_lattice_model(jittered_grid(11), concrete(), {SpringModel::triangle_springs});
+  const double ft = 3e6, E = 30e9;
+  const std::size_t n = m.springs.size();
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> spread(0.8, 1.2), jitter(-1.0, 1.0);
+  m.springs.capacity.resize(n);
+  for (std::size_t e = 0; e < n; ++e)
+    m.springs.capacity[e] = spread(rng) * m.springs.stiffness_normal[e] * m.springs.rest_length[e] * ft / E;
+  m.triangle_damage = TriangleDamageLaw{
+      SofteningCurveKind::linear, DamageCriterion::rankine, elasticity_matrix(concrete()), E, 0.0, ft, 1.0, 0.01};
+  m.springs.onset_elongation = triangle_spring_onsets(m);
+  m.springs.softening_energy.resize(n);
+  for (std::size_t e = 0; e < n; ++e)  // a softening length of 3 h_p: it breaks within the run
+    m.springs.softening_energy[e] = 1.5 * m.springs.stiffness_normal[e] * std::pow(m.springs.onset_elongation[e], 2);
+  // A growing tension along x with a jitter: springs start, soften and break at different steps.
+  std::vector<Vec2> u0(m.node_count());
+  for (std::size_t k = 0; k < u0.size(); ++k) {
+    const Vec2 X = m.reference_position[k];
+    u0[k] = {ft / E * X.x + 0.3 * ft / E * 0.002 * jitter(rng),
+             -0.2 * ft / E * X.y + 0.3 * ft / E * 0.002 * jitter(rng)};
+  }
+  const std::size_t half = n / 2;
+  std::vector<std::uint8_t> broken(n, 0), broken_low(n, 0), broken_high(n, 0);
+  TriangleDamage whole(m, broken), low(m, broken), high(m, broken);
+  low.set_own_springs(m, 0, half);
+  high.set_own_springs(m, half, n);
+  std::vector<SpringBreak> breaks, breaks_low, breaks_high;
+  std::size_t softening = 0;
+  for (int step = 1; step <= 40; ++step) {
+    std::vector<Vec2> u(u0.size());
+    for (std::size_t k = 0; k < u.size(); ++k) u[k] = (0.15 * step) * u0[k];
+    whole.update(m, u, broken, breaks, 1);
+    low.update(m, u, broken_low, breaks_low, 2);
+    high.update(m, u, broken_high, breaks_high, 1);
+    const auto share = [&](const TriangleDamage& from, TriangleDamage& to, std::vector<std::uint8_t>& flags) {
+      for (std::size_t k = 0; k < from.changed().size(); ++k) {
+        to.adopt_scale(from.changed()[k], from.changed_scale()[k]);
+        if (from.changed_scale()[k] == 0.0) flags[from.changed()[k]] = 1;
+      }
+    };
+    share(low, high, broken_high);
+    share(high, low, broken_low);
+    for (std::size_t e = 0; e < n; ++e) {
+      ASSERT_EQ(low.scale()[e], whole.scale()[e]) << "step " << step << ", spring " << e;
+      ASSERT_EQ(high.scale()[e], whole.scale()[e]) << "step " << step << ", spring " << e;
+      ASSERT_EQ(broken_low[e], broken[e]);
+      ASSERT_EQ(broken_high[e], broken[e]);
+    }
+    softening = std::max<std::size_t>(softening, std::count_if(whole.scale().begin(), whole.scale().end(),
+                                                               [](double s) { return s > 0.0 && s < 1.0; }));
+  }
+  // Each half logs its own breaks in spring order: the low half's, then the high half's, are the whole's.
+  std::vector<SpringBreak> both = breaks_low;
+  both.insert(both.end(), breaks_high.begin(), breaks_high.end());
+  std::sort(both.begin(), both.end(), [](const SpringBreak& a, const SpringBreak& b) { return a.spring < b.spring; });
+  std::vector<SpringBreak> sorted = breaks;
+  std::sort(sorted.begin(), sorted.end(),
+            [](const SpringBreak& a, const SpringBreak& b) { return a.spring < b.spring; });
+  ASSERT_EQ(both.size(), sorted.size());
+  for (std::size_t k = 0; k < both.size(); ++k) {
+    EXPECT_EQ(both[k].spring, sorted[k].spring);
+    EXPECT_EQ(both[k].force, sorted[k].force);
+  }
+  // The run exercised what it claims: springs softening, and breaks in both halves.
+  EXPECT_GT(softening, 10u);
+  EXPECT_GT(breaks_low.size(), 0u);
+  EXPECT_GT(breaks_high.size(), 0u);
 }
