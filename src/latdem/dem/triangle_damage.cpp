@@ -144,7 +144,7 @@ bool TriangleDamage::stress_criterion_met(const LatticeModel& m, SpringId e, dou
     double g[3];
     for (std::size_t l = 0; l < 3; ++l) {
       const SpringId edge = c.springs[3 * t + l];
-      const double he = h_[edge];
+      const double he = measured_h_ != nullptr ? measured_h_[slot_of_spring_[edge]] : h_[edge];
       g[l] = he > 0.0 ? scale_before_[edge] * he : he;
     }
     const double* B = &strain_of_elongations_[9 * t];
@@ -174,8 +174,15 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
   const TriangleCouplingTerms& c = m.couplings;
   const TriangleDamageLaw& law = *m.triangle_damage;
   const bool rankine = law.criterion == DamageCriterion::rankine;
-  scale_before_ = scale_;
-  scale_before_slot_ = scale_slot_;
+  // The last step's scales become the step before's: only those that
+  // changed since (its update's and those adopted) differ.
+  const auto sync = [&](SpringId e) {
+    scale_before_[e] = scale_[e];
+    if (!slot_of_spring_.empty()) scale_before_slot_[slot_of_spring_[e]] = scale_slot_[slot_of_spring_[e]];
+  };
+  for (const SpringId e : changed_) sync(e);
+  for (const SpringId e : adopted_) sync(e);
+  adopted_.clear();
   const bool parallel = thread_count > 1;
   const auto threads = static_cast<std::size_t>(std::max(thread_count, 1));
   if (thread_breaks_.size() < threads) thread_breaks_.resize(threads);
@@ -188,25 +195,19 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
   const auto own_first = static_cast<std::ptrdiff_t>(own_first_), own_last = static_cast<std::ptrdiff_t>(own_last_);
   const auto triangle_first = static_cast<std::ptrdiff_t>(triangle_first_);
   const auto triangle_last = static_cast<std::ptrdiff_t>(triangle_last_);
-  if (measured != nullptr &&
-      (measured->h.size() != measured->spring_of_slot.size() ||
-       measured->coupling.size() != measured->spring_of_slot.size() || measured->h.size() != s.size()))
-    throw std::invalid_argument("the force pass's edge measures do not fit the springs");
+  if (measured != nullptr && (measured->h.size() != measured->spring_of_slot.size() ||
+                              measured->coupling.size() != measured->spring_of_slot.size() ||
+                              measured->h.size() != s.size() || slot_of_spring_.size() != s.size()))
+    throw std::invalid_argument("the force pass's edge measures do not fit the springs or their slot order");
+  // The criterion reads the other edges' h where the pass left them.
+  measured_h_ = measured != nullptr ? measured->h.data() : nullptr;
 
 #pragma omp parallel num_threads(static_cast <int>(threads)) if (parallel)
   {
     // Each edge's elongation h and its couplings' sum over its triangles of
     // sum_{l != k} M_kl g_l, g = a h at the scales of the step's forces:
     // the force pass's (the same operations), or measured here.
-    if (measured != nullptr) {
-      const auto slots = static_cast<std::ptrdiff_t>(measured->h.size());
-#pragma omp for schedule(static)
-      for (std::ptrdiff_t k = 0; k < slots; ++k) {
-        const SpringId e = measured->spring_of_slot[static_cast<std::size_t>(k)];
-        h_[e] = measured->h[static_cast<std::size_t>(k)];
-        coupling_of_spring_[e] = measured->coupling[static_cast<std::size_t>(k)];
-      }
-    } else {
+    if (measured == nullptr) {
 #pragma omp for schedule(static)
       for (std::ptrdiff_t ei = edge_first; ei < edge_last; ++ei)
         h_[static_cast<std::size_t>(ei)] = spring_elongation(s, m.kinematics, u, static_cast<std::size_t>(ei));
@@ -236,18 +237,24 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
     }
     // Each intact spring in tension: its equivalent elongation from the
     // energy its damage would release, Y = h (M g)_k / (2 s), its onset and
-    // its damage. Static chunks in thread order: the breaks in spring order.
+    // its damage. Each spring's alone: in the pass's slot order where it
+    // measured them (then sorted: the breaks in spring order), else in
+    // spring order, static chunks in thread order.
     std::vector<SpringBreak>& local = thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())];
     std::vector<std::pair<SpringId, double>>& changes = thread_changes_[static_cast<std::size_t>(omp_get_thread_num())];
+    const auto slot_order = measured != nullptr;
+    const std::ptrdiff_t first = slot_order ? 0 : own_first;
+    const std::ptrdiff_t last = slot_order ? static_cast<std::ptrdiff_t>(measured->h.size()) : own_last;
 #pragma omp for schedule(static)
-    for (std::ptrdiff_t ei = own_first; ei < own_last; ++ei) {
-      const auto e = static_cast<SpringId>(ei);
+    for (std::ptrdiff_t ki = first; ki < last; ++ki) {
+      const auto k = static_cast<std::size_t>(ki);
+      const SpringId e = slot_order ? measured->spring_of_slot[k] : static_cast<SpringId>(k);
       if (broken[e] != 0) continue;
-      const double h = h_[e];
+      const double h = slot_order ? measured->h[k] : h_[e];
       if (h <= 0.0) continue;  // damage grows in tension alone
       const double K = s.stiffness_normal[e];
       const double scale = scale_before_[e];
-      const double couplings = coupling_of_spring_[e];
+      const double couplings = slot_order ? measured->coupling[k] : coupling_of_spring_[e];
       const double twice_release = K * h * h + h * couplings / scale;
       const double h_p = s.onset_elongation[e];
       // Nothing changes below its onset and its peak: most springs, most
@@ -282,14 +289,24 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
       }
     }
   }
+  measured_h_ = nullptr;
   changed_.clear();
   changed_scale_.clear();
+  const std::size_t breaks_before = breaks.size();
+  changes_.clear();
   for (std::size_t t = 0; t < threads; ++t) {
     breaks.insert(breaks.end(), thread_breaks_[t].begin(), thread_breaks_[t].end());
-    for (const auto& [e, scale] : thread_changes_[t]) {
-      changed_.push_back(e);
-      changed_scale_.push_back(scale);
-    }
+    changes_.insert(changes_.end(), thread_changes_[t].begin(), thread_changes_[t].end());
+  }
+  if (measured != nullptr) {
+    // Slot order: each spring once, so sorting by spring gives the spring order.
+    std::sort(breaks.begin() + static_cast<std::ptrdiff_t>(breaks_before), breaks.end(),
+              [](const SpringBreak& a, const SpringBreak& b) { return a.spring < b.spring; });
+    std::sort(changes_.begin(), changes_.end());
+  }
+  for (const auto& [e, scale] : changes_) {
+    changed_.push_back(e);
+    changed_scale_.push_back(scale);
   }
 }
 
@@ -318,6 +335,9 @@ void TriangleDamage::restore(const LatticeModel& m, std::span<const double> peak
     set_scale(static_cast<SpringId>(e), scale_of(m, static_cast<SpringId>(e), broken[e] != 0));
   scale_before_ = scale_;
   scale_before_slot_ = scale_slot_;
+  changed_.clear();
+  changed_scale_.clear();
+  adopted_.clear();
 }
 
 }  // namespace latdem

@@ -93,7 +93,10 @@ class TriangleDamage {
   [[nodiscard]] std::span<const SpringId> changed() const { return changed_; }
   [[nodiscard]] std::span<const double> changed_scale() const { return changed_scale_; }
   /// Spring e's scale as another process's update set it.
-  void adopt_scale(SpringId e, double s) { set_scale(e, s); }
+  void adopt_scale(SpringId e, double s) {
+    set_scale(e, s);
+    adopted_.push_back(e);
+  }
   /// A saved state's peaks and onsets (empty: none softening); the scales follow from them.
   void restore(const LatticeModel& model, std::span<const double> peak, std::span<const double> onset,
                std::span<const std::uint8_t> broken);
@@ -125,8 +128,10 @@ class TriangleDamage {
   std::vector<std::vector<SpringBreak>> thread_breaks_;
   /// Per thread, the springs whose scale it changed and their scales; all of them in spring order.
   std::vector<std::vector<std::pair<SpringId, double>>> thread_changes_;
-  std::vector<SpringId> changed_;
+  std::vector<std::pair<SpringId, double>> changes_;
+  std::vector<SpringId> changed_, adopted_;  ///< since the last update: its own changes, and others' it adopted
   std::vector<double> changed_scale_;
+  const double* measured_h_ = nullptr;  ///< during an update from a pass's measures: their h, in slot order
   /// The springs update() updates, the edges and the triangles it measures for them.
   bool own_range_ = false;
   std::size_t own_first_ = 0, own_last_ = 0, edge_first_ = 0, edge_last_ = 0, triangle_first_ = 0, triangle_last_ = 0;
