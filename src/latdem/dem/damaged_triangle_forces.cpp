@@ -11,11 +11,6 @@ inline Vec2 end_difference_before(const SpringArrays& s, SpringId e, std::span<c
   return end_difference_before_drift(u.data(), r.drift_velocity, r.dt, s.node_i[e], s.node_j[e]);
 }
 
-/// a: the tension scale where the edge is stretched, 1 where it is not.
-inline double tension_factor(double h, double scale) {
-  return h > 0.0 ? scale : 1.0;
-}
-
 template <Kinematics kKinematics, BandPart kPart, bool kEnergy>
 double spring_pass(const SpringArrays& s, std::span<const Vec2> u, std::span<Vec2> f, RuptureState& r,
                    std::size_t begin, std::size_t end, NodeId node_limit) {

@@ -307,11 +307,6 @@ double elongation(const IndexedSprings& S, std::size_t slot, Vec2 du) {
   }
 }
 
-/// a of a damaged edge: its tension scale where it is stretched, 1 where it is not.
-inline double tension_factor(double h, double scale) {
-  return h > 0.0 ? scale : 1.0;
-}
-
 /// Slot `slot`'s elongation one step back (undoing the drift), or now before any step.
 template <Kinematics kKinematics>
 double elongation_before(const IndexedSprings& S, std::size_t slot, const Vec2* u, const IndexedRupture& R, double h) {

@@ -114,9 +114,9 @@ void LatticeForcePass::complete_received_region(std::size_t b, bool from_below) 
   const std::size_t k1 = from_below ? S.crossing_begin[b] : S.inside_begin[b + 1];
   const std::vector<double>& region_h = ws_.indexed_regions.h;
   for (std::size_t k = k0; k < k1; ++k) {
-    // The inside pass's damage stage (indexed_springs.cpp): a = s in tension, 1 in compression.
+    // As the inside pass's damage stage (indexed_springs.cpp) finds them.
     const double h = region_h[S.region_offset[b] + (k - S.deferred_begin[b])];
-    const double a = h > 0.0 ? damage_scale_[k] : 1.0;
+    const double a = tension_factor(h, damage_scale_[k]);
     ws_.damage_factor[k] = a;
     ws_.damage_g[k] = a * h;
   }

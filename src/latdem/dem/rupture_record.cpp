@@ -100,14 +100,11 @@ void RuptureRecord::account(std::size_t breaks_before, double time, EnergyAccoun
 void RuptureRecord::share_damage(StepDomain& domain, std::size_t breaks_before) {
   // Per process: its changed springs (whole ids) and scales, then its new breaks.
   const auto offset = static_cast<double>(domain.spring_offset());
-  const std::span<const SpringId> changed = triangle_damage_.changed();
-  const std::span<const double> scale = triangle_damage_.changed_scale();
+  const auto changes = triangle_damage_.changes();
   damage_mine_.clear();
-  damage_mine_.push_back(static_cast<double>(changed.size()));
-  for (std::size_t k = 0; k < changed.size(); ++k) {
-    damage_mine_.push_back(static_cast<double>(changed[k]) + offset);
-    damage_mine_.push_back(scale[k]);
-  }
+  damage_mine_.push_back(static_cast<double>(changes.size()));
+  for (const auto& [e, scale] : changes)
+    damage_mine_.insert(damage_mine_.end(), {static_cast<double>(e) + offset, scale});
   damage_mine_.push_back(static_cast<double>(breaks_.size() - breaks_before));
   for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
     const SpringBreak& k = breaks_[b];
@@ -117,8 +114,8 @@ void RuptureRecord::share_damage(StepDomain& domain, std::size_t breaks_before) 
   breaks_.resize(breaks_before);
   const double* p = damage_all_.data();
   for (int r = 0; r < domain.ranks(); ++r) {
-    const auto changes = static_cast<std::size_t>(*p++);
-    for (std::size_t k = 0; k < changes; ++k, p += 2) {
+    const auto changed = static_cast<std::size_t>(*p++);
+    for (std::size_t k = 0; k < changed; ++k, p += 2) {
       if (r == domain.rank()) continue;
       const std::optional<std::size_t> e = domain.local_spring(static_cast<std::uint64_t>(p[0]));
       if (!e) continue;

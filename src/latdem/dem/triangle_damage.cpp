@@ -180,7 +180,7 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
     scale_before_[e] = scale_[e];
     if (!slot_of_spring_.empty()) scale_before_slot_[slot_of_spring_[e]] = scale_slot_[slot_of_spring_[e]];
   };
-  for (const SpringId e : changed_) sync(e);
+  for (const auto& change : changes_) sync(change.first);
   for (const SpringId e : adopted_) sync(e);
   adopted_.clear();
   const bool parallel = thread_count > 1;
@@ -242,6 +242,10 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
     // spring order, static chunks in thread order.
     std::vector<SpringBreak>& local = thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())];
     std::vector<std::pair<SpringId, double>>& changes = thread_changes_[static_cast<std::size_t>(omp_get_thread_num())];
+    const auto change = [&](SpringId e, double scale) {
+      set_scale(e, scale);
+      changes.emplace_back(e, scale);
+    };
     const auto slot_order = measured != nullptr;
     const std::ptrdiff_t first = slot_order ? 0 : own_first;
     const std::ptrdiff_t last = slot_order ? static_cast<std::ptrdiff_t>(measured->h.size()) : own_last;
@@ -265,8 +269,7 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
       if (eta <= 0.0) continue;
       if (!(h_p > 0.0)) {  // no strength (a weak zone of factor 0): broken at the first tension
         broken[e] = 1;
-        set_scale(e, 0.0);
-        changes.emplace_back(e, 0.0);
+        change(e, 0.0);
         local.push_back({0.0, e, scale * scale * K * h, 0.0});
         continue;
       }
@@ -280,18 +283,14 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
       const SofteningEnvelope envelope = SofteningEnvelope::for_energy(law.curve, K, onset_[e], s.softening_energy[e]);
       if (envelope.breaks(eta)) {
         broken[e] = 1;
-        set_scale(e, 0.0);
-        changes.emplace_back(e, 0.0);
+        change(e, 0.0);
         local.push_back({0.0, e, scale * scale * K * h, 0.0});
       } else {
-        set_scale(e, std::sqrt(1.0 - envelope.damage(eta)));
-        changes.emplace_back(e, scale_[e]);
+        change(e, std::sqrt(1.0 - envelope.damage(eta)));
       }
     }
   }
   measured_h_ = nullptr;
-  changed_.clear();
-  changed_scale_.clear();
   const std::size_t breaks_before = breaks.size();
   changes_.clear();
   for (std::size_t t = 0; t < threads; ++t) {
@@ -303,10 +302,6 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
     std::sort(breaks.begin() + static_cast<std::ptrdiff_t>(breaks_before), breaks.end(),
               [](const SpringBreak& a, const SpringBreak& b) { return a.spring < b.spring; });
     std::sort(changes_.begin(), changes_.end());
-  }
-  for (const auto& [e, scale] : changes_) {
-    changed_.push_back(e);
-    changed_scale_.push_back(scale);
   }
 }
 
@@ -335,8 +330,7 @@ void TriangleDamage::restore(const LatticeModel& m, std::span<const double> peak
     set_scale(static_cast<SpringId>(e), scale_of(m, static_cast<SpringId>(e), broken[e] != 0));
   scale_before_ = scale_;
   scale_before_slot_ = scale_slot_;
-  changed_.clear();
-  changed_scale_.clear();
+  changes_.clear();
   adopted_.clear();
 }
 

@@ -89,9 +89,8 @@ class TriangleDamage {
   /// (current there: the own particles and the halo), never from a pass;
   /// the other processes' springs take their scales by adopt_scale.
   void set_own_springs(const LatticeModel& model, std::size_t first, std::size_t last);
-  /// The springs whose scale the last update changed (ascending) and their new scales.
-  [[nodiscard]] std::span<const SpringId> changed() const { return changed_; }
-  [[nodiscard]] std::span<const double> changed_scale() const { return changed_scale_; }
+  /// The springs whose scale the last update changed (ascending), each with its new scale.
+  [[nodiscard]] std::span<const std::pair<SpringId, double>> changes() const { return changes_; }
   /// Spring e's scale as another process's update set it.
   void adopt_scale(SpringId e, double s) {
     set_scale(e, s);
@@ -128,9 +127,9 @@ class TriangleDamage {
   std::vector<std::vector<SpringBreak>> thread_breaks_;
   /// Per thread, the springs whose scale it changed and their scales; all of them in spring order.
   std::vector<std::vector<std::pair<SpringId, double>>> thread_changes_;
+  /// Since the last update: its own changes, and the springs whose scale it adopted from others.
   std::vector<std::pair<SpringId, double>> changes_;
-  std::vector<SpringId> changed_, adopted_;  ///< since the last update: its own changes, and others' it adopted
-  std::vector<double> changed_scale_;
+  std::vector<SpringId> adopted_;
   const double* measured_h_ = nullptr;  ///< during an update from a pass's measures: their h, in slot order
   /// The springs update() updates, the edges and the triangles it measures for them.
   bool own_range_ = false;

@@ -107,4 +107,10 @@ inline Vec2 end_difference_before_drift(const Vec2* u, std::span<const Vec2> dri
   return (u[j] - dt * drift_velocity[j]) - (u[i] - dt * drift_velocity[i]);
 }
 
+/// a of a softening triangle spring's edge of elongation h (triangle_damage.hpp):
+/// its tension scale where it is stretched, 1 where it is not.
+inline double tension_factor(double h, double scale) {
+  return h > 0.0 ? scale : 1.0;
+}
+
 }  // namespace latdem

@@ -228,9 +228,9 @@ TEST(TriangleDamage, ProcessesUpdatingTheirOwnSpringsAndSharingWhatChangedHaveTh
     low.update(m, u, broken_low, breaks_low, 2);
     high.update(m, u, broken_high, breaks_high, 1);
     const auto share = [&](const TriangleDamage& from, TriangleDamage& to, std::vector<std::uint8_t>& flags) {
-      for (std::size_t k = 0; k < from.changed().size(); ++k) {
-        to.adopt_scale(from.changed()[k], from.changed_scale()[k]);
-        if (from.changed_scale()[k] == 0.0) flags[from.changed()[k]] = 1;
+      for (const auto& [e, scale] : from.changes()) {
+        to.adopt_scale(e, scale);
+        if (scale == 0.0) flags[e] = 1;
       }
     };
     share(low, high, broken_high);
