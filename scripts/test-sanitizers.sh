@@ -63,12 +63,23 @@ built=$(date +%s)
 # The golden runs labelled golden-slow (tests/CMakeLists.txt) stay out too:
 # full fracture runs of 5-40 s each, several times that under ASan; the
 # fast golden runs stay in, and check the bits on this build's ISA.
-# Time on 2 cores: build about 4 minutes, the suite under 3 (quiet machine;
-# twice that with other jobs beside it). The slowest tests, the fracture
-# seeds and the DEM-vs-FEM plate (60 s, 40 s), stay in.
+# So do the longest accuracy runs (20-36 s each here), whose code shorter
+# tests below run too: the paper's plate against the FEM and against the
+# shipped results (golden.paper-plate, paper-plate-fem, plate-finite run its
+# DEM and FEM in both kinematics), the straight crack at L and L/2
+# (TriangleSoftening.EveryCurveTakesGf runs the same law and bar), the
+# quasi-static wall (golden.plate-damping, FemReference.DampedStatic...) and
+# the 65k random lattice breaking (golden.random-breaking; threads:
+# ThreadDeterminism.*). They kept CI above its 30 minutes.
+# Time on 2 cores: build about 8 minutes, the suite about 7.
 excluded=(
   'Checkpoints\.SigtermWritesACheckpointExitsZeroAndTheRunResumes'
   'Checkpoints\.TwelveKillNinesAtRandomMomentsThenResumesEndBitwiseAsTheUninterruptedRun'
+  'FemReference\.PapersDemAgreesWithFemAtNuOneThirdToTheMeasuredTolerance'
+  'PlateElasticExpected\.BothKinematicsReproduceTheShippedResults'
+  'TriangleSoftening\.AStraightCrackTakesGfPerUnitAreaAtLAndHalfL'
+  'QuasiStatic\.HalvingTheLoadingRateChangesThePeakReactionByLessThanTwoPercentAndGivesTheStaticOne'
+  'golden\.random-65k-breaking(-2-threads)?$'
 )
 exclude_args=()
 if [ ${#excluded[@]} -gt 0 ]; then
