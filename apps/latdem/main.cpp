@@ -90,6 +90,7 @@ std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::Built
   out += fmt::format("time step   dt = {:.6g} s, stability bound {:.6g} s ({:.3g} of it), {} steps to t = {:.6g} s\n",
                      built.setup.dt, built.dt_bound, built.setup.dt / built.dt_bound, built.steps,
                      static_cast<double>(built.steps) * built.setup.dt);
+  out += fmt::format("            the bound from {}\n", built.dt_bound_from);
   for (const auto& p : built.probes)
     out += fmt::format("probe       {} = node {} at ({:.6g}, {:.6g}) m\n", p.name, p.node, p.position.x, p.position.y);
   return out;

@@ -23,6 +23,7 @@ add_library(latdem
   dem/indexed_springs.cpp
   dem/lattice_forces.cpp
   dem/stability.cpp
+  dem/top_frequency.cpp
   dem/time_function.cpp
   dem/rigid_wall.cpp
   dem/nodal_load.cpp

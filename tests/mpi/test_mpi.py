@@ -289,10 +289,10 @@ def test_softening_triangle_springs_resume_on_other_ranks_bitwise(tmp_path):
     assert len(ys) >= 3 and all(0.03 < y < 0.05 for y in ys)  # in the weak zone across the 2 ranks' boundary
     for first, then in ((2, 3), (3, None)):
         run = tmp_path / f"from-{first}-on-{then}"
-        latdem(["run", SOFTENING_BAR, "-q", "--out", run, "--checkpoint-every", "1000", *sets(SOFTENING_BAR_FAST)],
+        latdem(["run", SOFTENING_BAR, "-q", "--out", run, "--checkpoint-every", "400", *sets(SOFTENING_BAR_FAST)],
                ranks=first)
         done = latdem(["run", "--resume", run, "-q"], ranks=then)
-        assert "resumed from step 1000" in done.stdout
+        assert "resumed from step 800" in done.stdout  # of 875
         for name in ("history.csv", "breaks.csv", "crack.csv"):
             assert (run / name).read_bytes() == (serial / name).read_bytes(), (first, then, name)
 

@@ -21,7 +21,9 @@ constexpr double kWidth = 0.04, kHeight = 0.02, kThickness = 0.01;  ///< m
 constexpr double kTensileStrength = 3e6, kFractureEnergy = 100.0;   ///< Pa, J/m^2
 
 /// The bar at spacing L, its crack along y = kHeight / 2 (springs within
-/// 0.75 L of it keep their strength), pulled at 0.05 m/s between rollers.
+/// 0.75 L of it keep their strength), pulled at 0.05 m/s between rollers,
+/// at 0.3 of the top frequency's dt (the balance's O(dt^2) error: 1.5e-4
+/// of the work at 0.5).
 std::string bar(double L, int seed, const std::string& curve, double end_time = 2.4e-3) {
   const double lo = 0.5 * kHeight - 0.75 * L, hi = 0.5 * kHeight + 0.75 * L;
   return fmt::format(
@@ -29,7 +31,7 @@ std::string bar(double L, int seed, const std::string& curve, double end_time = 
       "[lattice]\nkind = \"random\"\nspacing = {3}\nseed = {4}\n"
       "[material]\nyoungs_modulus = 30e9\npoisson_ratio = 0.2\ndensity = 2400.0\n"
       "[springs]\nmodel = \"triangle_springs\"\n"
-      "[time]\ndt = \"auto\"\nend_time = {10}\ndamping = 3000.0\n"
+      "[time]\ndt = \"auto\"\nsafety = 0.3\nend_time = {10}\ndamping = 3000.0\n"
       "[fracture]\ntensile_strength = {5}\nfracture_energy = {6}\nsoftening = \"{7}\"\n"
       "[[defects]]\nkind = \"weak_zone\"\nfactor = 100.0\nbox = {{ min = [-1.0, -1.0], max = [1.0, {8}] }}\n"
       "[[defects]]\nkind = \"weak_zone\"\nfactor = 100.0\nbox = {{ min = [-1.0, {9}], max = [1.0, 1.0] }}\n"
@@ -42,23 +44,30 @@ std::string bar(double L, int seed, const std::string& curve, double end_time = 
 struct Pulled {
   double fracture_per_area = 0.0;  ///< J/m^2
   double balance = 0.0;            ///< (kinetic + elastic + fracture + damping - work) / work at the end
-  double final_over_peak = 0.0;    ///< the pull's force at the end over its peak
+  /// The pull's mean force over the last tenth of the run over its peak
+  /// (once apart, the halves ring about zero: a tenth of the run is a few periods).
+  double final_over_peak = 0.0;
 };
 
 Pulled pull(double L, int seed, const std::string& curve = "linear", double end_time = 2.4e-3) {
   io::BuiltCase c = io::build_case(io::parse_case(bar(L, seed, curve, end_time), "bar.toml"));
   Simulation sim(c.setup);
-  double peak = 0.0;
+  double peak = 0.0, last_tenth = 0.0;
+  std::int64_t counted = 0;
   for (std::int64_t n = 1; n <= c.steps; ++n) {
     sim.step(n == c.steps);
     peak = std::max(peak, -sim.wall_reaction(1).y);
+    if (10 * n > 9 * c.steps) {
+      last_tenth += -sim.wall_reaction(1).y;
+      ++counted;
+    }
   }
   const EnergyAccounts& a = sim.energy_accounts();
   Pulled p;
   p.fracture_per_area = a.fracture_energy / (kWidth * kThickness);
   p.balance = (sim.kinetic_energy() + sim.elastic_energy() + a.fracture_energy + a.damping_work - a.external_work) /
               a.external_work;
-  p.final_over_peak = -sim.wall_reaction(1).y / peak;
+  p.final_over_peak = last_tenth / static_cast<double>(counted) / peak;
   return p;
 }
 

@@ -26,6 +26,7 @@
 #include "latdem_fem/linear_triangle.hpp"
 #include "support/domain_parts.hpp"
 #include "support/lattice_fixtures.hpp"
+#include "support/spectrum.hpp"
 
 using namespace latdem;
 
@@ -231,13 +232,7 @@ TEST(TriangleSprings, TheStabilityBoundHoldsTheLargestFrequency) {
   const Triangulation t = jittered_lattice(6, 5, 0.2, 9);
   for (const double nu : {0.0, 0.45}) {
     const LatticeModel model = triangle_springs_model(t, material(nu), Kinematics::small);
-    const Eigen::MatrixXd K(assemble_small_strain_stiffness(model));
-    Eigen::VectorXd inv_sqrt_m(K.rows());
-    for (std::size_t n = 0; n < model.node_count(); ++n)
-      inv_sqrt_m[2 * static_cast<Eigen::Index>(n)] = inv_sqrt_m[2 * static_cast<Eigen::Index>(n) + 1] =
-          1.0 / std::sqrt(model.mass[n]);
-    const Eigen::MatrixXd A = inv_sqrt_m.asDiagonal() * K * inv_sqrt_m.asDiagonal();
-    const double omega2 = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A).eigenvalues().maxCoeff();
+    const double omega2 = test::exact_max_frequency_squared(model);
     EXPECT_GE(max_frequency_squared_bound(model), omega2);
     EXPECT_LE(max_frequency_squared_bound(model), 4.0 * omega2) << "a bound too loose wastes steps";
   }

@@ -21,6 +21,11 @@ void check_model_options(const Material& material, const LatticeModelOptions& op
   }
 }
 
+/// A third of the triangle's mass, rho s A / 3, kg.
+double triangle_corner_mass(Vec2 a, Vec2 b, Vec2 c, const Material& material) {
+  return 0.5 * std::abs(cross(b - a, c - a)) * material.thickness * material.density / 3.0;
+}
+
 /// triangle_springs: each triangle adds M_kk to its edges' springs and keeps
 /// its three couplings (triangle_springs.hpp). Springs bordering one
 /// triangle (free edges) get one share, interior springs two.
@@ -32,14 +37,18 @@ void add_triangle_springs(LatticeModel& model, const std::vector<Vec2>& position
   TriangleCouplingTerms& c = model.couplings;
   c.springs = triangle_springs;
   c.coupling.resize(3 * triangles);
+  c.edge_stiffness.resize(3 * triangles);
+  c.corner_mass.resize(triangles);
   for (std::size_t t = 0; t < triangles; ++t) {
-    const TriangleEdgeStiffness m =
-        triangle_edge_stiffness(position[triangle_nodes[3 * t]], position[triangle_nodes[3 * t + 1]],
-                                position[triangle_nodes[3 * t + 2]], material);
+    const Vec2 a = position[triangle_nodes[3 * t]], b = position[triangle_nodes[3 * t + 1]],
+               d = position[triangle_nodes[3 * t + 2]];
+    const TriangleEdgeStiffness m = triangle_edge_stiffness(a, b, d, material);
     for (std::size_t k = 0; k < 3; ++k) {
       model.springs.stiffness_normal[triangle_springs[3 * t + k]] += m.spring[k];
       c.coupling[3 * t + k] = m.coupling[k];
+      c.edge_stiffness[3 * t + k] = m.spring[k];
     }
+    c.corner_mass[t] = triangle_corner_mass(a, b, d, material);
   }
 }
 
@@ -49,8 +58,7 @@ std::vector<double> triangle_share_masses(const std::vector<Vec2>& position, con
   std::vector<double> mass(position.size(), 0.0);
   for (std::size_t t = 0; 3 * t < triangle_nodes.size(); ++t) {
     const NodeId a = triangle_nodes[3 * t], b = triangle_nodes[3 * t + 1], c = triangle_nodes[3 * t + 2];
-    const double third = 0.5 * std::abs(cross(position[b] - position[a], position[c] - position[a])) *
-                         material.thickness * material.density / 3.0;
+    const double third = triangle_corner_mass(position[a], position[b], position[c], material);
     mass[a] += third;
     mass[b] += third;
     mass[c] += third;

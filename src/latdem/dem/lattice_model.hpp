@@ -59,6 +59,12 @@ struct TriangleAreaTerms {
 struct TriangleCouplingTerms {
   std::vector<SpringId> springs;  ///< 3 per triangle: edges 0, 1, 2
   std::vector<double> coupling;   ///< 3 per triangle: M_01, M_12, M_20, N/m (either sign)
+  /// 3 per triangle: M_00, M_11, M_22, N/m, its share of each edge's spring
+  /// (the spring's K is the sum over its triangles, in triangle order).
+  std::vector<double> edge_stiffness;
+  /// 1 per triangle: rho s A / 3, kg, the share of its mass each corner's
+  /// particle holds (no particle holds less than the sum of its triangles').
+  std::vector<double> corner_mass;
 
   [[nodiscard]] std::size_t size() const { return coupling.size() / 3; }
   [[nodiscard]] bool empty() const { return coupling.empty(); }

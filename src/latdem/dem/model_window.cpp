@@ -77,6 +77,8 @@ LatticeModel model_window(const LatticeModel& model, NodeId begin, NodeId end, M
     for (const SpringId e : kept_entries(model.couplings.springs, triangles, 3))
       w.couplings.springs.push_back(spring_index(e));
     w.couplings.coupling = kept_entries(model.couplings.coupling, triangles, 3);
+    w.couplings.edge_stiffness = kept_entries(model.couplings.edge_stiffness, triangles, 3);
+    w.couplings.corner_mass = kept_entries(model.couplings.corner_mass, triangles);
   }
 
   const BandSchedule& b = model.schedule;

@@ -9,6 +9,7 @@
 
 #include "latdem/dem/model_window.hpp"
 #include "latdem/dem/stability.hpp"
+#include "latdem/dem/top_frequency.hpp"
 #include "latdem/dem/triangle_damage.hpp"
 #include "latdem/fracture/fracture_energy.hpp"
 #include "latdem/fracture/linear_softening.hpp"
@@ -294,6 +295,26 @@ void set_up_parts(const PartSite& site) {
   set_up_walls(site);
   set_up_initial_velocities(site);
   set_up_loads(site);
+}
+
+/// omega_max^2 for dt: the node and element bounds (stability.hpp), and on
+/// a lattice that is_triangulated with edge couplings (triangle_springs) the
+/// Lanczos estimate of its spectrum's top (top_frequency.hpp), about half
+/// the bounds' dt there. Only there: those lattices are built whole on every
+/// rank, so every rank computes the same estimate; a hex lattice may be
+/// built in windows, whose ranks take the bounds' largest terms. `from` says
+/// which gave it.
+double dem_frequency_squared_bound(const CaseSpec& spec, const LatticeModel& model, std::string& from) {
+  const double bound = max_frequency_squared_bound(model);
+  from = "the node-by-node bound";
+  const SpringModelTerms terms = model.terms();
+  if (bound < node_frequency_squared_bound(model, 0, static_cast<NodeId>(model.node_count())))
+    from = "the triangles' element bound";
+  if (!is_triangulated(spec) || !terms.couplings || terms.area || model.springs.has_shear()) return bound;
+  const TopFrequencyEstimate top = estimate_top_frequency_squared(model);
+  if (top.bound >= bound) return bound;
+  from = fmt::format("{} Lanczos steps: the top frequency within 5 %, but for a 1e-12 chance", top.steps);
+  return top.bound;
 }
 
 /// dt (from the bound or the case), damping, steps and output intervals.
@@ -595,9 +616,12 @@ BuiltCase build_case(const CaseSpec& spec) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
                     "the lattice has no spring left (a hole removed them all?): nothing holds the particles together");
   }
-  built.dt_bound = setup.internal_forces
-                       ? 2.0 / std::sqrt(setup.internal_forces->max_frequency_squared_bound(setup.model.mass))
-                       : critical_time_step(setup.model);
+  if (setup.internal_forces) {
+    built.dt_bound = 2.0 / std::sqrt(setup.internal_forces->max_frequency_squared_bound(setup.model.mass));
+    built.dt_bound_from = "the elements' bound";
+  } else {
+    built.dt_bound = 2.0 / std::sqrt(dem_frequency_squared_bound(spec, setup.model, built.dt_bound_from));
+  }
   set_time_stepping(built, spec);
   built.counts = {lat.node_count(), lat.spring_count(), lat.triangle_count()};
   for (std::string& notice : plausibility_notices(spec)) built.notices.push_back(std::move(notice));
@@ -798,8 +822,11 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     p.position = {from_holder(over.min, holds, x.x), from_holder(over.min, holds, x.y)};
   }
 
-  // The whole lattice's bound: the largest of the ranks' own particles' terms, exactly.
-  built.dt_bound = 2.0 / std::sqrt(over.max(max_frequency_squared_bound(setup.model, own_begin, own_end)));
+  // The whole lattice's bounds: the largest of the ranks' own particles' terms, exactly.
+  const double node = over.max(node_frequency_squared_bound(setup.model, own_begin, own_end));
+  const double element = over.max(triangle_element_frequency_squared_bound(setup.model, own_begin, own_end));
+  built.dt_bound = 2.0 / std::sqrt(std::min(node, element));
+  built.dt_bound_from = element < node ? "the triangles' element bound" : "the node-by-node bound";
   set_time_stepping(built, spec);
   built.counts = window.plate->counts();
   built.window = std::move(window);

@@ -55,7 +55,8 @@ struct BuiltCase {
   std::map<std::string, NodeSet> node_sets;
   SimulationSetup setup;
   std::vector<Probe> probes;
-  double dt_bound = 0.0;  ///< s, the stability bound of the lattice
+  double dt_bound = 0.0;      ///< s, the stability bound of the lattice
+  std::string dt_bound_from;  ///< what gave it (stability.hpp's bounds, top_frequency.hpp's estimate)
   std::int64_t steps = 0;
   std::int64_t history_every = 1;   ///< steps between history rows
   std::int64_t snapshot_every = 0;  ///< steps between VTU snapshots; 0 = first and last only

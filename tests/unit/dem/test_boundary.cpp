@@ -42,7 +42,8 @@ bool same_bits(Vec2 a, Vec2 b) {
 
 std::vector<Vec2> some_forces() {
   std::vector<Vec2> f(kNodes);
-  for (std::size_t n = 0; n < kNodes; ++n) f[n] = {0.1 * static_cast<double>(n) - 0.37, std::sqrt(2.0 + static_cast<double>(n))};
+  for (std::size_t n = 0; n < kNodes; ++n)
+    f[n] = {0.1 * static_cast<double>(n) - 0.37, std::sqrt(2.0 + static_cast<double>(n))};
   return f;
 }
 

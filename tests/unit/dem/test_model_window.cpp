@@ -137,13 +137,15 @@ TEST(ModelWindow, StabilityBoundOverEachRanksOwnParticlesIsTheWholeBound) {
     const LatticeModelOptions options{model, Kinematics::small, BoundaryTreatment::consistent, 4};
     const LatticeModel whole = build_lattice_model(build_hex_lattice(g), test::paper_material(), options);
     const std::vector<NodeId>& node_begin = whole.schedule.node_begin;
-    double largest = 0.0;
+    double node = 0.0, element = 0.0;  // each bound's largest term over the ranks
     for (std::size_t b = 0; b + 1 < node_begin.size(); ++b) {
       // Band b's window: the band and the neighbouring bands (a superset of the halo).
       const NodeId begin = b > 0 ? node_begin[b - 1] : 0, end = node_begin[std::min(b + 2, node_begin.size() - 1)];
       const LatticeModel w = model_window(whole, begin, end);
-      largest = std::max(largest, max_frequency_squared_bound(w, node_begin[b] - begin, node_begin[b + 1] - begin));
+      const NodeId own_begin = node_begin[b] - begin, own_end = node_begin[b + 1] - begin;
+      node = std::max(node, node_frequency_squared_bound(w, own_begin, own_end));
+      element = std::max(element, triangle_element_frequency_squared_bound(w, own_begin, own_end));
     }
-    EXPECT_TRUE(same_bits(largest, max_frequency_squared_bound(whole))) << spring_model_name(model);
+    EXPECT_TRUE(same_bits(std::min(node, element), max_frequency_squared_bound(whole))) << spring_model_name(model);
   }
 }
