@@ -115,6 +115,8 @@ void print_notices(const latdem::io::BuiltCase& built) {
 /// not run the steps before its checkpoint.
 std::string steps_run_text(const nlohmann::json& summary) {
   const auto last = summary["steps"].get<long long>();
+  if (summary["solver"] == "static")
+    return fmt::format("the static equilibrium at t = {:.6g} s", summary["end_time"].get<double>());
   if (summary["resumed_from_step"].is_null()) return fmt::format("{} steps", last);
   const auto first = summary["resumed_from_step"].get<long long>();
   return fmt::format("{} steps ({} to {}, resumed from step {})", last - first, first + 1, last, first);
@@ -137,9 +139,13 @@ std::string result_values_text(const nlohmann::json& summary) {
 /// The block `run` ends with; it names the case and its folder, so runs side
 /// by side can be told apart.
 std::string result_text(const latdem::io::CaseSpec& spec, const nlohmann::json& summary) {
-  std::string out = fmt::format("done        {} -> {}: {} in {:.3f} s, {:.4g} particle-steps/s\n", spec.source.string(),
-                                spec.output_dir.string(), steps_run_text(summary), summary["wall_time_s"].get<double>(),
-                                summary["particle_steps_per_second"].get<double>());
+  const std::string rate =
+      summary["solver"] == "static"
+          ? std::string()
+          : fmt::format(", {:.4g} particle-steps/s", summary["particle_steps_per_second"].get<double>());
+  std::string out =
+      fmt::format("done        {} -> {}: {} in {:.3f} s{}\n", spec.source.string(), spec.output_dir.string(),
+                  steps_run_text(summary), summary["wall_time_s"].get<double>(), rate);
   if (summary["stop_reason"].is_string())
     out += fmt::format("stopped     at step {}, t = {:.6g} s: {}\n", summary["steps"].get<long long>(),
                        summary["end_time"].get<double>(), summary["stop_reason"].get<std::string>());
@@ -531,9 +537,13 @@ int main(int argc, char** argv) {
     // What the run will take, said before it starts: over ranks their threads add up.
     const int workers = omp_get_max_threads() * g_ranks;
     const auto estimate = latdem::io::estimated_run_time(spec, built, workers);
-    setup += fmt::format("estimate    about {} on {} core(s) ({:.3g} particle-steps a second assumed)\n",
-                         latdem::io::duration_words(estimate.seconds), workers, estimate.particle_steps_per_second);
-    for (std::string& notice : latdem::io::run_time_notices(estimate)) built.notices.push_back(std::move(notice));
+    if (spec.solver == latdem::io::Solver::statics)
+      setup += "solve       the static equilibrium at the end time: one sparse factorisation, no steps\n";
+    else
+      setup += fmt::format("estimate    about {} on {} core(s) ({:.3g} particle-steps a second assumed)\n",
+                           latdem::io::duration_words(estimate.seconds), workers, estimate.particle_steps_per_second);
+    if (spec.solver != latdem::io::Solver::statics)
+      for (std::string& notice : latdem::io::run_time_notices(estimate)) built.notices.push_back(std::move(notice));
     if (check->parsed()) {
       // What the capacities mean: the strength and fracture energy they stand for.
       setup += latdem::io::fracture_text(spec, built);

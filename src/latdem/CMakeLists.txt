@@ -37,6 +37,7 @@ add_library(latdem
   dem/damaged_triangle_forces.cpp
   dem/force_layout.cpp
   dem/linear_statics.cpp
+  dem/static_equilibrium.cpp
   core/counter_rng.cpp
   fracture/spring_strength.cpp
   fracture/fracture_energy.cpp

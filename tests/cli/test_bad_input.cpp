@@ -269,6 +269,24 @@ std::vector<BadInput> bad_inputs() {
        .edits = {insert_after("steps", marked("end_time = 1.0e-6"))},
        .expected = {"time.end_time", "time.steps", "not both"}});
   add({.name = "steps_zero", .edits = {set("steps", marked("steps = 0"))}, .expected = {"time.steps", "[1, 1e12]"}});
+  // ---- solver = "static" ---------------------------------------------------------
+  const auto statics = set("title", "solver = \"static\"");
+  add({.name = "static_finite_kinematics",
+       .edits = {statics, set("kinematics", marked("kinematics = \"finite\""))},
+       .expected = {"springs.kinematics", "solver = \"static\"", "small-kinematics"}});
+  add({.name = "static_damping",
+       .edits = {statics, insert_after("steps", marked("damping = 100.0"))},
+       .expected = {"time.damping", "solver = \"static\"", "no velocities"}});
+  add({.name = "static_initial_velocity",
+       .edits = {statics, append("[[initial_velocities]]\n" + marked("nodes = \"all\"") + "\nvelocity = [1.0, 0.0]")},
+       .expected = {"initial_velocities", "at rest"}});
+  add({.name = "static_rotation_free",
+       // A pin at (0, 0) and a roller at (0.4, 0) that holds ux alone: the rotation about the pin is free.
+       .edits = {statics, set("name", marked("name = \"AB\""), 1), set("nodes", "nodes = \"pin\"", 1),
+                 set("nodes", "nodes = \"pin2\"", 2), set("uy", "uy = \"free\"", 2),
+                 append("[node_sets]\npin = { circle = { centre = [0.0, 0.0], radius = 1e-4 } }\n"
+                        "pin2 = { circle = { centre = [0.4, 0.0], radius = 1e-4 } }")},
+       .expected = {"walls", "rotation or a mechanism free"}});
   add({.name = "damping_negative",
        .edits = {insert_after("steps", marked("damping = -1.0"))},
        .expected = {"time.damping", ">= 0"}});

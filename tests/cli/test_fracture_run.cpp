@@ -114,7 +114,8 @@ TEST(FractureRun, FractureInputIsChecked) {
            {"fracture.distribution=weibul", "did you mean 'weibull'"},
            {"defects[0].radius=1e-6", "removes no particle: it falls between"},
            {"defects[0].centre=[0.5,0.05]", "removes no particle: it lies outside the plate [0, 0.4] x [0, 0.1"},
-           {"solver=fem", "no springs to break"}}) {
+           {"solver=fem", "no springs to break"},
+           {"solver=static --set springs.kinematics=small", "sequentially linear analysis"}}) {
     const auto r = latdem::test::run_latdem(
         "run cases/plate-fracture-heterogeneous.toml --set " + b.set + " --out '" + (tmp.path() / "out").string() + "'",
         LATDEM_SOURCE_DIR);

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import latdem
-from conftest import FRACTURE, FRACTURE_REDUCED, PLATE, ROOT, run_cli
+from conftest import FRACTURE, FRACTURE_REDUCED, PLATE, ROOT, read_history, run_cli
 
 
 def test_keys_read_as_the_file_and_overrides_set_them():
@@ -241,3 +241,19 @@ def test_softening_triangle_springs_report_their_damage(tmp_path):
     assert np.array_equal(d == 1.0, sim.broken == 1)
     assert ((d > 0.0) & (d < 1.0)).sum() > 10
 
+
+
+def test_a_static_case_is_solved_when_built_and_is_the_command_lines(tmp_path):
+    # solver = "static" (docs/statics.md): the equilibrium at the end time, its
+    # steps done once built; the same bits as `latdem run`.
+    overrides = ["solver=static", "time.steps=2000"]
+    sim = latdem.load_case(PLATE, overrides).build()
+    assert sim.steps_done == sim.planned_steps
+    ab, cd = sim.wall_reaction("AB"), sim.wall_reaction("CD")
+    assert abs(ab[0] + cd[0]) < 1e-9 * abs(ab[0]) and abs(ab[0]) > 1e3  # in balance, and loaded
+    sim.run()  # nothing left to do
+    assert sim.steps_done == sim.planned_steps
+    history = sim.history()
+    assert len(history["time"]) == 2
+    cli = read_history(run_cli(PLATE, overrides, tmp_path / "cli"))
+    assert history["CD_Rx"].tolist() == cli["CD_Rx"]

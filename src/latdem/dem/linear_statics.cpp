@@ -85,8 +85,13 @@ Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& 
 
 std::vector<Vec2> solve_linear_static(const LatticeModel& model, std::span<const PrescribedComponent> prescribed,
                                       std::span<const Vec2> external_force) {
-  const std::size_t n = model.node_count();
-  const Eigen::SparseMatrix<double> K = assemble_small_strain_stiffness(model);
+  return solve_linear_static(assemble_small_strain_stiffness(model), prescribed, external_force);
+}
+
+std::vector<Vec2> solve_linear_static(const Eigen::SparseMatrix<double>& K,
+                                      std::span<const PrescribedComponent> prescribed,
+                                      std::span<const Vec2> external_force) {
+  const auto n = static_cast<std::size_t>(K.rows() / 2);
   const auto dofs = static_cast<Eigen::Index>(2 * n);
 
   Eigen::VectorXd u_full = Eigen::VectorXd::Zero(dofs);

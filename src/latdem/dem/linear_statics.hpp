@@ -26,5 +26,10 @@ struct PrescribedComponent {
 /// motion free (singular stiffness).
 std::vector<Vec2> solve_linear_static(const LatticeModel& model, std::span<const PrescribedComponent> prescribed,
                                       std::span<const Vec2> external_force);
+/// The same for a given stiffness of 2 dof per node (x then y), N/m: the
+/// FEM reference's (latdem_fem), say.
+std::vector<Vec2> solve_linear_static(const Eigen::SparseMatrix<double>& stiffness,
+                                      std::span<const PrescribedComponent> prescribed,
+                                      std::span<const Vec2> external_force);
 
 }  // namespace latdem

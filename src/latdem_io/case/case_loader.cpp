@@ -425,6 +425,11 @@ void read_springs(TableReader& root, CaseSpec& c) {
            "\"finite\" is not defined for springs.model = \"normal_shear\" (its shear spring is measured "
            "against fixed directions, so a rigid rotation would load it); use \"small\"");
   }
+  if (c.solver == Solver::statics && c.kinematics == Kinematics::finite) {
+    r.fail(keys::kinematics.name,
+           "solver = \"static\" solves the small-kinematics equilibrium: use \"small\", or solver = \"dem\" for "
+           "finite rotations");
+  }
   r.finish();
 }
 
@@ -455,6 +460,9 @@ void read_time(TableReader& root, CaseSpec& c) {
   if (c.end_time) require_positive(r, keys::end_time.name, *c.end_time);
   c.damping = r.optional_number(keys::damping.name).value_or(0.0);
   if (c.damping < 0.0) r.fail(keys::damping.name, fmt::format("must be >= 0 (1/s), got {}", c.damping));
+  if (c.solver == Solver::statics && c.damping != 0.0)
+    r.fail(keys::damping.name,
+           fmt::format("solver = \"static\" has no velocities to damp: remove it (got {} 1/s)", c.damping));
   r.finish();
 }
 
@@ -892,6 +900,11 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
     throw CaseError(c.fracture.origin.where, std::string(keys::fracture.name),
                     "the FEM reference has no springs to break: remove [fracture] or use solver = \"dem\"");
   }
+  if (c.solver == Solver::statics && c.fracture.enabled) {
+    throw CaseError(c.fracture.origin.where, std::string(keys::fracture.name),
+                    "solver = \"static\" solves the intact lattice; breaking springs one linear solve at a time "
+                    "(sequentially linear analysis) is not there yet: remove [fracture] or use solver = \"dem\"");
+  }
   read_defects(r, c);
   if (is_triangulated(c)) {
     // A hole removes particles from the regular lattice's rows; elsewhere the
@@ -911,6 +924,11 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   read_stop(r, c);
   read_probes(r, c);
   read_initial_velocities(r, c);
+  if (c.solver == Solver::statics && !c.initial_velocities.empty()) {
+    throw CaseError(c.initial_velocities.front().nodes_origin.where, "initial_velocities",
+                    "solver = \"static\" finds the state at rest: an initial velocity has no meaning there; remove "
+                    "[[initial_velocities]] or use solver = \"dem\"");
+  }
   read_output(r, c);
   // Every top-level key is a suggestion for a typo, also those this case did not read.
   std::vector<std::string> top_level;

@@ -20,7 +20,8 @@ struct CaseName {
   const char* name;
 };
 
-inline constexpr CaseName<Solver> kSolverNames[] = {{Solver::dem, "dem"}, {Solver::fem, "fem"}};
+inline constexpr CaseName<Solver> kSolverNames[] = {
+    {Solver::dem, "dem"}, {Solver::fem, "fem"}, {Solver::statics, "static"}};
 inline constexpr CaseName<Kinematics> kKinematicsNames[] = {{Kinematics::small, "small"},
                                                             {Kinematics::finite, "finite"}};
 inline constexpr CaseName<PlaneModel> kPlaneNames[] = {{PlaneModel::plane_stress, "stress"},

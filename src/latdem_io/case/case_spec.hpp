@@ -158,7 +158,15 @@ struct DefectSpec {
 
 /// Which discretisation runs the case: the lattice DEM, or the linear-triangle
 /// FEM reference on the same nodes (the paper's ANSYS comparison).
-enum class Solver { dem, fem };
+/// dem: the lattice stepped in time; fem: the FEM reference on its nodes,
+/// stepped in time; statics: the lattice's equilibrium at the end time
+/// (static_equilibrium.hpp), its springs as the DEM's.
+enum class Solver { dem, fem, statics };
+
+/// Whether the solver runs the lattice's springs (the DEM's or the static solve).
+inline bool uses_lattice_springs(Solver s) {
+  return s != Solver::fem;
+}
 
 /// How the specimen is covered: the paper's regular hexagonal lattice (on
 /// [plate]'s rectangle its own fast path; at an angle or on a [domain],

@@ -39,7 +39,8 @@ struct Specimen {
 };
 
 Specimen specimen_of(const CaseSpec& spec, const BuiltCase& built) {
-  if (spec.solver != Solver::dem) throw CaseError(spec.source.string(), "solver", "calibrate takes the DEM's lattices");
+  if (!uses_lattice_springs(spec.solver))
+    throw CaseError(spec.source.string(), "solver", "calibrate takes the DEM's lattices");
   if (spec.lattice_kind == LatticeKind::mesh)
     throw CaseError(spec.source.string(), "lattice.kind",
                     "calibrate takes hex and random lattices (a mesh lattice's bar would need a domain of its own)");

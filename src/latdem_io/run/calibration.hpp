@@ -27,7 +27,7 @@ struct CalibrationResult {
   std::optional<double> given_tensile_strength, given_fracture_energy;  ///< Pa, J/m^2
   double tensile_strength = 0.0;  ///< the direct tension's peak stress, Pa
   double fracture_energy = 0.0;   ///< the straight crack's fracture account per area, J/m^2
-  bool separated = false;         ///< whether the crack's bar came apart (force below 0.1 % of its peak)
+  bool separated = false;         ///< whether the crack's bar came apart (its mean pull below 2 % of its peak)
   double seconds = 0.0;           ///< wall time of the tests
 };
 

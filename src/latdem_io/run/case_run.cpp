@@ -169,7 +169,7 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
                         {"triangles", built.counts.triangles},
                         {"degrees_of_freedom", 2 * node_count}};
   summary["solver"] = case_name(kSolverNames, spec.solver);
-  summary["spring_model"] = spec.solver == Solver::dem
+  summary["spring_model"] = uses_lattice_springs(spec.solver)
                                 ? nlohmann::json(std::string(spring_model_name(spec.spring_model)))
                                 : nlohmann::json(nullptr);
   summary["kinematics"] = case_name(kKinematicsNames, spec.kinematics);
@@ -265,6 +265,12 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
     while (stop_wall_ < sim_.walls().size() && sim_.walls()[stop_wall_].name != spec_.stop.wall) ++stop_wall_;
     if (stop_wall_ == sim_.walls().size()) throw std::logic_error("stop.wall names no wall of the simulation");
   }
+  if (spec_.solver == Solver::statics && resume_ == nullptr) {
+    if (domain_) throw CaseError(spec_.source.string(), "solver", "solver = \"static\" runs on one process");
+    static_u_ = std::move(built_.static_displacement);
+    built_.static_displacement.clear();
+    if (static_u_.size() != sim_.displacement().size()) throw std::logic_error("a static case built without its solve");
+  }
   const bool files = !dir_.empty();
   const bool snapshots = spec_.write_vtu && !piece_dir_.empty();
   const auto start_snapshots = [&] {
@@ -306,6 +312,9 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
     r.averages.start(observed_);
     write_history_row();
     if (r.snapshots) r.snapshots->write(sim_);
+    // A static case is done once built: every driver (the command line,
+    // the Python module, a study) finds its steps done.
+    if (spec_.solver == Solver::statics) solve_static();
   }
 }
 
@@ -423,6 +432,29 @@ void CaseRun::step() {
   if (history_step) write_history_row();
   if (r.snapshots && snapshot_step) r.snapshots->write(sim_);
   look_for_failure(history_step);
+}
+
+void CaseRun::solve_static() {
+  if (static_u_.empty()) throw std::logic_error("solve_static: not a static case, or solved already");
+  const double t = static_cast<double>(built_.steps) * sim_.dt();
+  SimulationState state = sim_.state();
+  state.u = std::move(static_u_);
+  static_u_.clear();
+  state.steps = built_.steps;
+  std::fill(state.v.begin(), state.v.end(), Vec2{});
+  sim_.restore(state);
+  sim_.refresh();
+  state = sim_.state();
+  state.energy.external_work = sim_.elastic_energy();
+  sim_.restore(state);
+  sim_.refresh();
+  Records& r = *records_;
+  observe(sim_, built_, domain_.get(), observed_);
+  r.averages.start(observed_);
+  r.averages.add(observed_, t);
+  check_bounded(sim_, spec_.length + spec_.height, dir_, r.snapshots ? &*r.snapshots : nullptr, domain_.get());
+  write_history_row();
+  if (r.snapshots) r.snapshots->write(sim_);
 }
 
 Checkpoint CaseRun::checkpoint() {

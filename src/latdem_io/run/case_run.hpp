@@ -83,6 +83,15 @@ class CaseRun {
 
  private:
   void write_history_row();
+  /// solver = "static": the lattice's equilibrium at the planned end time
+  /// (static_equilibrium.hpp) as the run's last state, at rest: its forces,
+  /// reactions and elastic energy, the walls' and loads' work equal to it
+  /// (Clapeyron: brought in slowly, they do the work the lattice stores),
+  /// the history row and the snapshot of the end; the time averages are
+  /// the end's values. build_case solves it (refusing walls that leave
+  /// the lattice free before anything is written); the constructor calls
+  /// this: a static run's steps are done once it is built.
+  void solve_static();
   /// Sets stop_reason_ when a [stop] condition is met (history_step: a step with a row).
   void look_for_failure(bool history_step);
   /// Whether the specimen is in two rigid pieces or more, each of >= 1 % of its triangles.
@@ -105,6 +114,7 @@ class CaseRun {
   std::size_t stop_wall_ = 0;                   ///< [stop]'s load wall, an index of sim_.walls()
   std::vector<std::uint8_t> initially_broken_;  ///< stop.crack_spans: the springs broken at t = 0
   std::size_t breaks_looked_at_ = 0;            ///< stop.crack_spans: the breaks when it last looked
+  std::vector<Vec2> static_u_;                  ///< solver = "static": the equilibrium solve_static takes
   struct Records;                               ///< averages, history file, fracture, snapshots
   std::unique_ptr<Records> records_;
 };

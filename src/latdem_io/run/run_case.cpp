@@ -100,7 +100,8 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
       }
     }
   }
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  // A static case's solve was its run: built with the case (build_case).
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count() + run.built().static_solve_seconds;
   if (options.progress && status != "interrupted") options.progress({steps, steps, seconds});
 
   const nlohmann::json summary = run.summary(status, seconds);

@@ -219,7 +219,7 @@ std::vector<StudyRun> plan_study(const StudySpec& study) {
       StudyRun run{nu, model, study.output_dir / "runs" / run_name(model, nu), std::nullopt, std::nullopt, {}};
       try {
         const CaseSpec spec = load_case(study.base_case, run_overrides(study, run));
-        if (spec.solver == Solver::dem) run.notice = spring_model_notice(spec.spring_model, spec.material);
+        if (uses_lattice_springs(spec.solver)) run.notice = spring_model_notice(spec.spring_model, spec.material);
       } catch (const CaseError& e) {
         if (e.key() != "springs.model") throw;
         run.refused = e.message();

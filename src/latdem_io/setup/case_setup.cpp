@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 #include <sys/resource.h>
 #include <unistd.h>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <limits>
 
 #include "latdem/dem/model_window.hpp"
 #include "latdem/dem/stability.hpp"
+#include "latdem/dem/static_equilibrium.hpp"
 #include "latdem/dem/top_frequency.hpp"
 #include "latdem/dem/triangle_damage.hpp"
 #include "latdem/fracture/fracture_energy.hpp"
@@ -623,13 +625,24 @@ BuiltCase build_case(const CaseSpec& spec) {
     built.dt_bound = 2.0 / std::sqrt(dem_frequency_squared_bound(spec, setup.model, built.dt_bound_from));
   }
   set_time_stepping(built, spec);
+  if (spec.solver == Solver::statics) {
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      built.static_displacement = static_equilibrium(setup.model, setup.walls, setup.loads, setup.initially_broken,
+                                                     static_cast<double>(built.steps) * setup.dt);
+      built.static_solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    } catch (const FreeRigidMotion& e) {
+      throw CaseError(spec.walls.empty() ? spec.source.string() : spec.walls.front().origin.where, "walls", e.what());
+    }
+  }
   built.counts = {lat.node_count(), lat.spring_count(), lat.triangle_count()};
   for (std::string& notice : plausibility_notices(spec)) built.notices.push_back(std::move(notice));
   return built;
 }
 
 std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
-  if (spec.solver != Solver::dem) return "the FEM";
+  if (spec.solver == Solver::fem) return "the FEM";
+  if (spec.solver == Solver::statics) return "solver = \"static\"";
   if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
   // Whether the specimen has come apart is a question about the whole lattice's intact springs.
   if (spec.stop.crack_spans) return "stop.crack_spans";

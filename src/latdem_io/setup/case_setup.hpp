@@ -57,6 +57,10 @@ struct BuiltCase {
   std::vector<Probe> probes;
   double dt_bound = 0.0;      ///< s, the stability bound of the lattice
   std::string dt_bound_from;  ///< what gave it (stability.hpp's bounds, top_frequency.hpp's estimate)
+  /// solver = "static": the equilibrium at the end time (static_equilibrium.hpp),
+  /// solved here so that walls that leave the lattice free are refused before a run writes anything.
+  std::vector<Vec2> static_displacement;
+  double static_solve_seconds = 0.0;  ///< the wall time that solve took, s
   std::int64_t steps = 0;
   std::int64_t history_every = 1;   ///< steps between history rows
   std::int64_t snapshot_every = 0;  ///< steps between VTU snapshots; 0 = first and last only

@@ -1,0 +1,171 @@
+// solver = "static" (dem/static_equilibrium.hpp, docs/statics.md): the
+// lattice's equilibrium at the end time, against the closed form of a bar
+// pulled between rollers, against the FEM reference's static solution on the
+// same nodes, and against the end state of the damped dynamic run it
+// replaces.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "latdem/dem/linear_statics.hpp"
+#include "latdem/dem/static_equilibrium.hpp"
+#include "latdem_fem/fem_model.hpp"
+#include "latdem_io/case/case_error.hpp"
+#include "latdem_io/run/case_run.hpp"
+#include "latdem_io/setup/case_setup.hpp"
+
+using namespace latdem;
+
+namespace {
+
+constexpr double kE = 30e9, kNu = 0.2, kThickness = 0.01;  ///< Pa, -, m
+constexpr double kWidth = 0.04, kHeight = 0.08;            ///< m
+constexpr double kPull = 4e-6;                             ///< m: the top's displacement at the end
+
+/// A bar on a random lattice between rollers (the bottom's uy held, the top's
+/// pulled to kPull at the end time), no ux held anywhere.
+std::string bar(const std::string& solver, unsigned seed) {
+  return fmt::format(
+      "solver = \"{}\"\n"
+      "[plate]\nlength = {}\nheight = {}\nthickness = {}\n"
+      "[lattice]\nkind = \"random\"\nspacing = 0.004\nseed = {}\n"
+      "[material]\nyoungs_modulus = {}\npoisson_ratio = {}\ndensity = 2400.0\n"
+      "[springs]\nmodel = \"triangle_springs\"\n"
+      "[time]\ndt = \"auto\"\nend_time = 4e-4\n"
+      "[[walls]]\nname = \"bottom\"\nnodes = \"bottom\"\nux = \"free\"\nuy = \"fixed\"\n"
+      "[[walls]]\nname = \"top\"\nnodes = \"top\"\nux = \"free\"\n"
+      "uy = {{ velocity = 0.01, end_displacement = {} }}\n",
+      solver, kWidth, kHeight, kThickness, seed, kE, kNu, kPull);
+}
+
+io::CaseRun run_without_files(const std::string& text) {
+  const io::CaseSpec spec = io::parse_case(text, "case.toml");
+  return io::CaseRun(spec, io::build_case(spec), {});
+}
+
+}  // namespace
+
+TEST(StaticEquilibrium, ABarBetweenRollersIsUniaxialStressToRoundOffOnAnyRandomLattice) {
+  // triangle_springs are exact for a uniform strain: u_y = eps y, u_x = -nu
+  // eps (x - x_c) with the centre of mass x_c at rest, and the pull E eps W s.
+  const double eps = kPull / kHeight;
+  for (const unsigned seed : {1u, 2u, 3u}) {
+    io::CaseRun run = run_without_files(bar("static", seed));
+    Simulation& sim = run.simulation();
+    ASSERT_EQ(sim.steps_done(), run.planned_steps());
+    const auto u = sim.displacement();
+    const auto& X = sim.model().reference_position;
+    double mass = 0.0, x_c = 0.0, mean_ux = 0.0;
+    for (std::size_t n = 0; n < u.size(); ++n) {
+      mass += sim.model().mass[n];
+      x_c += sim.model().mass[n] * X[n].x;
+      mean_ux += sim.model().mass[n] * u[n].x;
+    }
+    x_c /= mass;
+    EXPECT_LT(std::abs(mean_ux / mass), 1e-12 * kPull) << "the centre of mass moved along x";
+    double worst = 0.0;
+    for (std::size_t n = 0; n < u.size(); ++n) {
+      worst = std::max(worst, std::abs(u[n].y - eps * X[n].y));
+      worst = std::max(worst, std::abs(u[n].x + kNu * eps * (X[n].x - x_c)));
+    }
+    EXPECT_LT(worst, 1e-12 * kPull) << "seed " << seed;  // measured: 4-8e-15
+    const double pull = kE * eps * kWidth * kThickness;
+    EXPECT_NEAR(-sim.wall_reaction(1).y, pull, 1e-9 * pull) << "seed " << seed;
+    EXPECT_NEAR(sim.wall_reaction(0).y, pull, 1e-9 * pull) << "seed " << seed;
+    // At rest, the walls' work the stored energy (Clapeyron).
+    EXPECT_NEAR(sim.elastic_energy(), 0.5 * pull * kPull, 1e-9 * pull * kPull);
+    EXPECT_EQ(sim.external_work(), sim.elastic_energy());
+    EXPECT_EQ(sim.kinetic_energy(), 0.0);
+  }
+}
+
+TEST(StaticEquilibrium, IsTheFemReferencesStaticSolutionOnTheSameNodes) {
+  // The plate with a hole (Kirsch) at 4 mm: the lattice's solve against
+  // K_fem of the linear triangles on its nodes, with the same walls.
+  const io::CaseSpec spec = io::load_case(LATDEM_SOURCE_DIR "/cases/plate-with-hole.toml",
+                                          {"solver=static", "time.damping=0", "lattice.spacing=0.004"});
+  io::BuiltCase built = io::build_case(spec);
+  const Triangulation lattice = built.lattice;
+  const NodeSet bottom = built.node_sets.at("bottom"), top = built.node_sets.at("top");
+  io::CaseRun run(spec, std::move(built), {});
+  const Simulation& sim = run.simulation();
+  const double t = sim.time(), d = 2e-5;  // the wall reaches 20 um before the end
+  std::vector<PrescribedComponent> held;
+  for (const NodeId n : bottom) held.push_back({n, 1, 0.0});
+  for (const NodeId n : top) held.push_back({n, 1, d});
+  held.push_back({0, 0, 0.0});  // then the centre of mass back to x = 0, as the static solve does
+  const Eigen::SparseMatrix<double> K_fem =
+      fem::LinearTriangleModel::setup(lattice, spec.material, Kinematics::small).assemble_stiffness();
+  std::vector<Vec2> u_fem = solve_linear_static(K_fem, held, std::vector<Vec2>(lattice.node_count()));
+  double mass = 0.0, moment = 0.0;
+  for (std::size_t n = 0; n < u_fem.size(); ++n) {
+    mass += sim.model().mass[n];
+    moment += sim.model().mass[n] * u_fem[n].x;
+  }
+  for (Vec2& x : u_fem) x.x -= moment / mass;
+  ASSERT_GT(t, 0.0);
+  double worst = 0.0;
+  for (std::size_t n = 0; n < u_fem.size(); ++n) worst = std::max(worst, norm(sim.displacement()[n] - u_fem[n]));
+  EXPECT_LT(worst, 1e-12 * d);  // measured: 4e-15
+}
+
+TEST(StaticEquilibrium, IsTheEndStateOfTheDampedDynamicRunWithinThatRunsOwnImbalance) {
+  // cases/plate-with-hole.toml at 4 mm: the wall reaches 20 um at 2 ms and
+  // holds, damping 4000/s; the dynamic run's end is static only to about
+  // 1e-4 (its top and bottom reactions differ by that much).
+  const std::vector<std::string> coarse = {"lattice.spacing=0.004"};
+  std::vector<std::string> statics = coarse;
+  statics.insert(statics.end(), {"solver=static", "time.damping=0"});
+  const io::CaseSpec dynamic_spec = io::load_case(LATDEM_SOURCE_DIR "/cases/plate-with-hole.toml", coarse);
+  io::CaseRun dynamic(dynamic_spec, io::build_case(dynamic_spec), {});
+  while (dynamic.simulation().steps_done() < dynamic.planned_steps()) dynamic.step();
+  const io::CaseSpec static_spec = io::load_case(LATDEM_SOURCE_DIR "/cases/plate-with-hole.toml", statics);
+  io::CaseRun run(static_spec, io::build_case(static_spec), {});
+  const Simulation &a = dynamic.simulation(), &b = run.simulation();
+  const double Ry = b.wall_reaction(0).y;
+  EXPECT_NEAR(b.wall_reaction(1).y, -Ry, 1e-9 * Ry) << "the static state is in balance";
+  const double imbalance = std::abs(a.wall_reaction(0).y + a.wall_reaction(1).y) / Ry;
+  EXPECT_LT(imbalance, 1e-3);
+  EXPECT_NEAR(a.wall_reaction(0).y, Ry, 3.0 * std::max(imbalance, 1e-5) * Ry);
+  double worst = 0.0, largest = 0.0;
+  for (std::size_t n = 0; n < b.displacement().size(); ++n) {
+    worst = std::max(worst, norm(a.displacement()[n] - b.displacement()[n]));
+    largest = std::max(largest, norm(b.displacement()[n]));
+  }
+  EXPECT_LT(worst, 5e-4 * largest);  // measured: 9e-5, with a reaction 1.1e-4 off and an imbalance of 2.5e-4
+}
+
+TEST(StaticEquilibrium, WallsThatLeaveARotationFreeAreRefused) {
+  // Rollers at the bottom and a pull at the top hold no x: a balanced load
+  // is fine there (the first test). Particles held in x and y around one
+  // point, with a pull at the top, leave the rotation about it free.
+  const std::string rotating = fmt::format(
+      "solver = \"static\"\n"
+      "[plate]\nlength = {}\nheight = {}\nthickness = {}\n"
+      "[lattice]\nkind = \"random\"\nspacing = 0.004\nseed = 1\n"
+      "[material]\nyoungs_modulus = {}\npoisson_ratio = {}\ndensity = 2400.0\n"
+      "[time]\ndt = \"auto\"\nend_time = 4e-4\n"
+      "[node_sets]\npin = {{ circle = {{ centre = [0.0, 0.0], radius = 0.0001 }} }}\n"
+      "[[walls]]\nname = \"pin\"\nnodes = \"pin\"\nux = \"fixed\"\nuy = \"fixed\"\n"
+      "[[loads]]\nname = \"pull\"\nnodes = \"top\"\nforce = [0.0, 1.0]\n",
+      kWidth, kHeight, kThickness, kE, kNu);
+  try {
+    (void)run_without_files(rotating);
+    ADD_FAILURE() << "a lattice held at one point was solved";
+  } catch (const io::CaseError& e) {
+    EXPECT_EQ(e.key(), "walls");
+    EXPECT_NE(std::string(e.what()).find("rotation"), std::string::npos) << e.what();
+  }
+  // And a load along a direction no wall holds has no equilibrium at all.
+  const std::string pushed = bar("static", 1) + "[[loads]]\nname = \"push\"\nnodes = \"left\"\nforce = [1.0, 0.0]\n";
+  try {
+    (void)run_without_files(pushed);
+    ADD_FAILURE() << "a lattice pushed along x with no x held was solved";
+  } catch (const io::CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("no equilibrium"), std::string::npos) << e.what();
+  }
+}
