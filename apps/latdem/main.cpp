@@ -116,7 +116,9 @@ void print_notices(const latdem::io::BuiltCase& built) {
 std::string steps_run_text(const nlohmann::json& summary) {
   const auto last = summary["steps"].get<long long>();
   if (summary["solver"] == "static")
-    return fmt::format("the static equilibrium at t = {:.6g} s", summary["end_time"].get<double>());
+    return summary.contains("fracture") && !summary["fracture"].is_null()
+               ? fmt::format("{} events of sequentially linear analysis", last)
+               : fmt::format("the static equilibrium at t = {:.6g} s", summary["end_time"].get<double>());
   if (summary["resumed_from_step"].is_null()) return fmt::format("{} steps", last);
   const auto first = summary["resumed_from_step"].get<long long>();
   return fmt::format("{} steps ({} to {}, resumed from step {})", last - first, first + 1, last, first);

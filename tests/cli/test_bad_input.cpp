@@ -287,6 +287,13 @@ std::vector<BadInput> bad_inputs() {
                  append("[node_sets]\npin = { circle = { centre = [0.0, 0.0], radius = 1e-4 } }\n"
                         "pin2 = { circle = { centre = [0.4, 0.0], radius = 1e-4 } }")},
        .expected = {"walls", "rotation or a mechanism free"}});
+  add({.name = "static_fracture_without_stop",
+       .edits = {statics, append("[fracture]\nstrength = 1.0e8")},
+       .expected = {"stop", "sequentially linear analysis", "stop.breaks"}});
+  add({.name = "static_softening",
+       .edits = {statics, append("[fracture]\nstrength = 1.0e8\nsoftening = \"linear\"\nsoftening_length = 1.0e-5\n"
+                                 "[stop]\nbreaks = 10")},
+       .expected = {"fracture.softening", "Rots"}});
   add({.name = "damping_negative",
        .edits = {insert_after("steps", marked("damping = -1.0"))},
        .expected = {"time.damping", ">= 0"}});

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -27,8 +28,8 @@ constexpr double kWidth = 0.04, kHeight = 0.08;            ///< m
 constexpr double kPull = 4e-6;                             ///< m: the top's displacement at the end
 
 /// A bar on a random lattice between rollers (the bottom's uy held, the top's
-/// pulled to kPull at the end time), no ux held anywhere.
-std::string bar(const std::string& solver, unsigned seed) {
+/// pulled to kPull at the end time, and on to end_displacement), no ux held anywhere.
+std::string bar(const std::string& solver, unsigned seed, double end_displacement = kPull) {
   return fmt::format(
       "solver = \"{}\"\n"
       "[plate]\nlength = {}\nheight = {}\nthickness = {}\n"
@@ -39,7 +40,7 @@ std::string bar(const std::string& solver, unsigned seed) {
       "[[walls]]\nname = \"bottom\"\nnodes = \"bottom\"\nux = \"free\"\nuy = \"fixed\"\n"
       "[[walls]]\nname = \"top\"\nnodes = \"top\"\nux = \"free\"\n"
       "uy = {{ velocity = 0.01, end_displacement = {} }}\n",
-      solver, kWidth, kHeight, kThickness, seed, kE, kNu, kPull);
+      solver, kWidth, kHeight, kThickness, seed, kE, kNu, end_displacement);
 }
 
 io::CaseRun run_without_files(const std::string& text) {
@@ -167,5 +168,49 @@ TEST(StaticEquilibrium, WallsThatLeaveARotationFreeAreRefused) {
     ADD_FAILURE() << "a lattice pushed along x with no x held was solved";
   } catch (const io::CaseError& e) {
     EXPECT_NE(std::string(e.what()).find("no equilibrium"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SequentiallyLinear, ABrittleBarBreaksFirstWhereItsMostAlignedSpringReachesFtAndComesApart) {
+  // Uniaxial stress sigma along y on triangle_springs strains a spring along
+  // n by (sigma / E) c, c = n_y^2 - nu n_x^2 (the lattice's strain is uniform,
+  // the first test): the spring of the largest c reaches its strength f_t
+  // first, at sigma = f_t / c. Then one spring an event until the bar is apart.
+  constexpr double kFt = 3e6;
+  for (const unsigned seed : {1u, 2u}) {
+    const std::string text =
+        bar("static", seed, 1.0) + fmt::format("[fracture]\ntensile_strength = {}\n[stop]\nbreaks = 400\n", kFt);
+    const io::CaseSpec spec = io::parse_case(text, "case.toml");
+    io::CaseRun run(spec, io::build_case(spec), {.keep_history = true});
+    Simulation& sim = run.simulation();
+    const SpringArrays& s = sim.model().springs;
+    double largest = 0.0;
+    for (std::size_t e = 0; e < s.size(); ++e)
+      largest = std::max(
+          largest, s.rest_direction[e].y * s.rest_direction[e].y - kNu * s.rest_direction[e].x * s.rest_direction[e].x);
+    ASSERT_TRUE(run.stop_reason().has_value());
+    EXPECT_NE(run.stop_reason()->find("come apart"), std::string::npos) << *run.stop_reason() << " seed " << seed;
+    // A history row an event (after t = 0's), at its peak; the first at f_t / c.
+    const std::vector<std::string>& columns = run.history_columns();
+    const auto top_Ry = static_cast<std::size_t>(std::find(columns.begin(), columns.end(), "top_Ry") - columns.begin());
+    const std::vector<double>& rows = run.history_rows();
+    ASSERT_EQ(rows.size(), columns.size() * static_cast<std::size_t>(sim.steps_done() + 1));
+    const double first_stress = -rows[columns.size() + top_Ry] / (kWidth * kThickness);
+    EXPECT_NEAR(first_stress, kFt / largest, 1e-8 * kFt) << "seed " << seed;
+    double peak = 0.0;
+    for (std::size_t k = 1; k < rows.size() / columns.size(); ++k)
+      peak = std::max(peak, -rows[k * columns.size() + top_Ry]);
+    EXPECT_EQ(peak, -rows[columns.size() + top_Ry]) << "a brittle bar in uniaxial stress fails at its first break";
+    // One spring an event, in the order of the events.
+    const auto& breaks = sim.breaks();
+    ASSERT_GE(breaks.size(), 10u);
+    EXPECT_EQ(static_cast<std::int64_t>(breaks.size()), sim.steps_done());
+    for (std::size_t k = 1; k < breaks.size(); ++k) EXPECT_GE(breaks[k].time, breaks[k - 1].time);
+    // What the breaks released is what the walls' work left over, and the
+    // bar apart carries nothing to the fixed wall. (The pulled one may feel
+    // the broken springs of the piece it carries pushing: the solve leaves
+    // broken springs out, the force pass lets them push in contact.)
+    EXPECT_NEAR(sim.external_work(), sim.elastic_energy() + sim.fracture_energy(), 1e-12 * sim.external_work());
+    EXPECT_LT(std::abs(sim.wall_reaction(0).y), 1e-3 * peak) << "seed " << seed;
   }
 }

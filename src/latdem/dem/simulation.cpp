@@ -66,6 +66,22 @@ void Simulation::refresh() {
   energy_.damping_power = damping_power();
 }
 
+void Simulation::set_static_state(std::span<const Vec2> u, std::int64_t steps, double t) {
+  if (u.size() != u_.size() || steps < 0) throw std::invalid_argument("a static state that does not fit this model");
+  steps_ = steps;
+  time_ = t;
+  std::copy(u.begin(), u.end(), u_.begin());
+  std::fill(v_.begin(), v_.end(), Vec2{});
+  workspace_.damage_measured = false;
+  elastic_energy_current_ = false;
+  // As refresh(), but the walls are where u has them (the solve prescribed them).
+  const PendingBreaks pending = evaluate_forces(false, false, rupture_.breaks().size());
+  account_breaks(pending.breaks_before, pending.softening_dissipation, StepStage::not_stepped);
+  energy_.damping_power = 0.0;
+  energy_.external_work = elastic_energy() + energy_.fracture_energy;
+  energy_.damping_work = 0.0;
+}
+
 Vec2 Simulation::displacement_before_step(NodeId node, StepStage stage) const {
   if (stage == StepStage::not_stepped) return u_[node];
   // Undo the second half kick of the free components:

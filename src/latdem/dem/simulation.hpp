@@ -90,6 +90,13 @@ class Simulation {
   std::span<Vec2> mutable_displacement() { return u_; }
   std::span<Vec2> mutable_velocity() { return v_; }
   void refresh();
+  /// A static solve's state (solver = "static", static_equilibrium.hpp): the
+  /// displacements u at rest, the walls' components included as the solve
+  /// prescribed them, as step `steps` at time t, with the forces, reactions
+  /// and breaks refresh() gives them, and the external work set to what the
+  /// lattice then stores and has dissipated (quasi-static loading: no
+  /// kinetic energy, no damping).
+  void set_static_state(std::span<const Vec2> u, std::int64_t steps, double t);
   /// Steps only the bands `domain` gives this process (step_domain.hpp),
   /// for a run spread over processes. Throws std::invalid_argument for what
   /// the distributed step does not do yet (distributed_step_refusal).

@@ -30,7 +30,11 @@ class FreeRigidMotion : public std::runtime_error {
 /// stays at rest, as in a run from rest. Throws FreeRigidMotion where the
 /// loads push along such a direction, or the walls leave a rotation or a
 /// mechanism free.
+/// `grounding` > 0 adds to every free component a spring to rest of that
+/// fraction of the stiffness's mean diagonal: a mechanism the breaks left
+/// (a particle on one spring) then stays put instead of making K singular.
 std::vector<Vec2> static_equilibrium(const LatticeModel& model, std::span<const RigidWall> walls,
-                                     std::span<const NodalLoad> loads, std::span<const SpringId> broken, double t);
+                                     std::span<const NodalLoad> loads, std::span<const SpringId> broken, double t,
+                                     double grounding = 0.0);
 
 }  // namespace latdem

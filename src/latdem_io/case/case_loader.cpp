@@ -755,6 +755,36 @@ TimeFunction read_table_function(TableReader& r, std::string_view key, const tom
 
 namespace {
 
+/// solver = "static" with [fracture] (sequentially linear analysis, docs/statics.md): brittle springs whose own
+/// tension breaks them, the walls' load in proportion to time, and a [stop].
+void refuse_what_sequentially_linear_analysis_lacks(const CaseSpec& c) {
+  const std::string fracture(keys::fracture.name);
+  if (c.fracture.softening != Softening::none)
+    throw CaseError(c.fracture.origin.where, fracture + ".softening",
+                    "solver = \"static\" breaks brittle springs one linear solve at a time; softening springs (Rots' "
+                    "saw-tooth) are not there yet: remove fracture.softening or use solver = \"dem\"");
+  if (c.spring_model != SpringModel::k1 && c.spring_model != SpringModel::k2 &&
+      c.spring_model != SpringModel::triangle_springs)
+    throw CaseError(c.spring_origin.where, "springs.model",
+                    fmt::format("solver = \"static\" with [fracture] breaks a spring where its own tension K h reaches "
+                                "its capacity: \"k1\", \"k2\" or \"triangle_springs\", not \"{}\"",
+                                spring_model_name(c.spring_model)));
+  if (!c.stop.any())
+    throw CaseError(c.fracture.origin.where, "stop",
+                    "a sequentially linear analysis breaks a spring an event and ends at a [stop]: give stop.breaks, "
+                    "stop.load_fraction or stop.crack_spans");
+  if (!c.loads.empty())
+    throw CaseError(c.loads.front().origin.where, "loads",
+                    "solver = \"static\" with [fracture] scales the walls' displacements: loads are not there yet");
+  for (const WallSpec& w : c.walls)
+    for (const auto& motion : {w.ux, w.uy})
+      if (motion && motion->kind == TimeFunction::Kind::table)
+        throw CaseError(w.origin.where, "walls",
+                        fmt::format("wall {}: solver = \"static\" with [fracture] scales the end time's displacements, "
+                                    "which a table of times does not keep in proportion: give a velocity",
+                                    w.name));
+}
+
 /// Whether a wall component's prescribed motion ever leaves 0.
 bool moves(const std::optional<TimeFunction>& f) {
   if (!f) return false;
@@ -900,11 +930,7 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
     throw CaseError(c.fracture.origin.where, std::string(keys::fracture.name),
                     "the FEM reference has no springs to break: remove [fracture] or use solver = \"dem\"");
   }
-  if (c.solver == Solver::statics && c.fracture.enabled) {
-    throw CaseError(c.fracture.origin.where, std::string(keys::fracture.name),
-                    "solver = \"static\" solves the intact lattice; breaking springs one linear solve at a time "
-                    "(sequentially linear analysis) is not there yet: remove [fracture] or use solver = \"dem\"");
-  }
+
   read_defects(r, c);
   if (is_triangulated(c)) {
     // A hole removes particles from the regular lattice's rows; elsewhere the
@@ -924,6 +950,7 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   read_stop(r, c);
   read_probes(r, c);
   read_initial_velocities(r, c);
+  if (c.solver == Solver::statics && c.fracture.enabled) refuse_what_sequentially_linear_analysis_lacks(c);
   if (c.solver == Solver::statics && !c.initial_velocities.empty()) {
     throw CaseError(c.initial_velocities.front().nodes_origin.where, "initial_velocities",
                     "solver = \"static\" finds the state at rest: an initial velocity has no meaning there; remove "

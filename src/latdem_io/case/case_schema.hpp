@@ -44,7 +44,8 @@ inline constexpr CaseKey solver{"",
                                 "`\"dem\"`: the lattice of particles and springs. `\"fem\"`: the linear-triangle "
                                 "finite-element reference on the same nodes. `\"static\"`: the lattice's equilibrium "
                                 "(small kinematics, no inertia) under the walls and loads as they are at the end "
-                                "time, solved directly (docs/statics.md)."};
+                                "time, solved directly; with [fracture], sequentially linear analysis "
+                                "(docs/statics.md)."};
 inline constexpr CaseKey plate{"", "plate", "table", "-", "required", "", "The plate."};
 inline constexpr CaseKey domain{
     "", "domain", "table", "-", "optional", "", "A specimen of any shape instead of `[plate]`'s rectangle."};

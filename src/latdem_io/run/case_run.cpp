@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 #include <omp.h>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "latdem/dem/spring_forces.hpp"
+#include "latdem/dem/static_equilibrium.hpp"
 #include "latdem/dem/step_domain.hpp"
 #include "latdem/dem/triangle_stress.hpp"
 #include "latdem_io/case/case_error.hpp"
@@ -314,7 +317,12 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
     if (r.snapshots) r.snapshots->write(sim_);
     // A static case is done once built: every driver (the command line,
     // the Python module, a study) finds its steps done.
-    if (spec_.solver == Solver::statics) solve_static();
+    if (spec_.solver == Solver::statics) {
+      const auto start = std::chrono::steady_clock::now();
+      solve_static();
+      static_seconds_ =
+          built_.static_solve_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
   }
 }
 
@@ -436,25 +444,121 @@ void CaseRun::step() {
 
 void CaseRun::solve_static() {
   if (static_u_.empty()) throw std::logic_error("solve_static: not a static case, or solved already");
-  const double t = static_cast<double>(built_.steps) * sim_.dt();
-  SimulationState state = sim_.state();
-  state.u = std::move(static_u_);
+  std::vector<Vec2> u = std::move(static_u_);
   static_u_.clear();
-  state.steps = built_.steps;
-  std::fill(state.v.begin(), state.v.end(), Vec2{});
-  sim_.restore(state);
-  sim_.refresh();
-  state = sim_.state();
-  state.energy.external_work = sim_.elastic_energy();
-  sim_.restore(state);
-  sim_.refresh();
   Records& r = *records_;
+  const double t_end = static_cast<double>(built_.steps) * sim_.dt();
+  if (!spec_.fracture.enabled) {
+    sim_.set_static_state(u, built_.steps, t_end);
+  } else {
+    solve_sequentially_linear(std::move(u), t_end);
+  }
   observe(sim_, built_, domain_.get(), observed_);
   r.averages.start(observed_);
-  r.averages.add(observed_, t);
+  r.averages.add(observed_, sim_.time());
   check_bounded(sim_, spec_.length + spec_.height, dir_, r.snapshots ? &*r.snapshots : nullptr, domain_.get());
-  write_history_row();
+  if (last_row_step_ != sim_.steps_done()) write_history_row();
   if (r.snapshots) r.snapshots->write(sim_);
+}
+
+void CaseRun::solve_sequentially_linear(std::vector<Vec2> u, double t_end) {
+  Records& r = *records_;
+  const LatticeModel& m = sim_.model();
+  const SpringArrays& s = m.springs;
+  // The walls' values at t stand for the load factor t / t_end: they must grow in proportion.
+  const auto proportional = [&](double t) {
+    for (const RigidWall& wall : sim_.walls()) {
+      const WallMotion end = wall_motion_at(wall, t_end), now = wall_motion_at(wall, t);
+      const double scale = std::max(std::abs(end.value.x), std::abs(end.value.y));
+      if (std::abs(now.value.x - (t / t_end) * end.value.x) > 1e-9 * scale ||
+          std::abs(now.value.y - (t / t_end) * end.value.y) > 1e-9 * scale)
+        return false;
+    }
+    return true;
+  };
+  std::vector<SpringId> broken_springs;
+  for (std::size_t e = 0; e < s.size(); ++e)
+    if (sim_.broken()[e] != 0) broken_springs.push_back(static_cast<SpringId>(e));
+  std::vector<Vec2> scaled(u.size());
+  std::int64_t event = 0;
+  // An event's time: the load path's length in end times, sum |factor_k -
+  // factor_(k-1)| t_end, which is factor t_end while the load rises and
+  // keeps the break log in order where it falls.
+  double path = 0.0, last_factor = 0.0, peak_factor = 0.0;
+  for (;;) {
+    // The least load factor: capacity over tension at the end time's load,
+    // intact springs alone; ties to the lowest spring (one break an event).
+    const auto broken = sim_.broken();
+    double lambda = std::numeric_limits<double>::infinity(), capacity = 0.0;
+    SpringId weakest = 0;
+    for (std::size_t e = 0; e < s.size(); ++e) {
+      if (broken[e] != 0 || !(s.capacity[e] < std::numeric_limits<double>::infinity())) continue;
+      const double tension = s.stiffness_normal[e] * dot(s.rest_direction[e], u[s.node_j[e]] - u[s.node_i[e]]);
+      if (tension > 0.0 && s.capacity[e] / tension < lambda) {
+        lambda = s.capacity[e] / tension;
+        capacity = s.capacity[e];
+        weakest = static_cast<SpringId>(e);
+      }
+    }
+    if (!(lambda < std::numeric_limits<double>::infinity())) {
+      stop_reason_ = "no intact spring is in tension: nothing more can break";
+      break;
+    }
+    if (event > 0 && lambda > 1e6 * peak_factor) {
+      stop_reason_ = fmt::format("the lattice has come apart: the next break needs {:.3g} times the peak's load",
+                                 lambda / peak_factor);
+      // The last state: the lattice apart at the last event's load, in equilibrium (it carries nothing).
+      for (std::size_t n = 0; n < u.size(); ++n) scaled[n] = last_factor * u[n];
+      sim_.set_static_state(scaled, event, path * t_end);
+      break;
+    }
+    peak_factor = std::max(peak_factor, lambda);
+    if (!proportional(lambda * t_end)) {
+      stop_reason_ = fmt::format(
+          "the next break needs {:.6g} of the end time's load, where a wall no longer moves in proportion "
+          "(its end_displacement)",
+          lambda);
+      break;
+    }
+    ++event;
+    // The branch's peak, just short of the break.
+    const double factor = lambda * (1.0 - 1e-9);
+    path += std::abs(factor - last_factor);
+    last_factor = factor;
+    const double t = path * t_end;
+    for (std::size_t n = 0; n < u.size(); ++n) scaled[n] = factor * u[n];
+    sim_.set_static_state(scaled, event, t);
+    if (r.fracture) r.fracture->after_step(sim_);
+    write_history_row();
+    // The break, at the same displacements: it dissipates what the lattice's
+    // energy drops by (its spring's and the couplings it takes with it).
+    const double before = sim_.elastic_energy();
+    SimulationState state = sim_.state();
+    state.broken[weakest] = 1;
+    state.breaks.push_back({t, weakest, capacity, 0.0});
+    sim_.restore(state);
+    sim_.set_static_state(scaled, event, t);
+    state = sim_.state();
+    const double released = before - sim_.elastic_energy();
+    state.breaks.back().energy = released;
+    state.energy.fracture_energy += released;
+    state.energy.external_work = before + state.energy.fracture_energy - released;
+    sim_.restore(state);
+    broken_springs.push_back(weakest);
+    if (r.fracture) r.fracture->after_step(sim_);
+    look_for_failure(true);
+    if (stop_reason_ || event >= static_cast<std::int64_t>(s.size())) break;
+    try {
+      // A particle or a triangle the breaks left a mechanism carries nothing:
+      // grounded by springs 1e-12 of the lattice's own, it stays put.
+      u = static_equilibrium(m, sim_.walls(), {}, broken_springs, t_end, 1e-12);
+    } catch (const FreeRigidMotion&) {
+      stop_reason_ = "the lattice has come apart: the walls no longer hold every piece";
+      break;
+    }
+  }
+  // Its events are its steps: the run is done at the last.
+  built_.steps = sim_.steps_done();
 }
 
 Checkpoint CaseRun::checkpoint() {

@@ -63,6 +63,9 @@ class CaseRun {
   [[nodiscard]] const BuiltCase& built() const { return built_; }
   [[nodiscard]] std::int64_t planned_steps() const { return built_.steps; }
   [[nodiscard]] const std::vector<std::string>& history_columns() const { return columns_; }
+  /// solver = "static": the wall time its solves took, s (its "run": the
+  /// equilibrium in build_case, the events of a sequentially linear one here).
+  [[nodiscard]] double static_solve_seconds() const { return static_seconds_; }
   /// The history rows so far, row after row (keep_history only).
   [[nodiscard]] const std::vector<double>& history_rows() const { return rows_; }
 
@@ -92,6 +95,13 @@ class CaseRun {
   /// the lattice free before anything is written); the constructor calls
   /// this: a static run's steps are done once it is built.
   void solve_static();
+  /// solver = "static" with [fracture]: sequentially linear analysis
+  /// (docs/statics.md). From the end time's equilibrium u (factor 1), each
+  /// event scales the load to the least capacity over tension among the
+  /// intact springs, records that branch's peak (a history row, its step
+  /// the event's number, its time the factor times t_end), breaks the
+  /// spring there and solves again, until a [stop] or the lattice is apart.
+  void solve_sequentially_linear(std::vector<Vec2> u, double t_end);
   /// Sets stop_reason_ when a [stop] condition is met (history_step: a step with a row).
   void look_for_failure(bool history_step);
   /// Whether the specimen is in two rigid pieces or more, each of >= 1 % of its triangles.
@@ -115,6 +125,7 @@ class CaseRun {
   std::vector<std::uint8_t> initially_broken_;  ///< stop.crack_spans: the springs broken at t = 0
   std::size_t breaks_looked_at_ = 0;            ///< stop.crack_spans: the breaks when it last looked
   std::vector<Vec2> static_u_;                  ///< solver = "static": the equilibrium solve_static takes
+  double static_seconds_ = 0.0;                 ///< solver = "static": the wall time of its solves, s
   struct Records;                               ///< averages, history file, fracture, snapshots
   std::unique_ptr<Records> records_;
 };

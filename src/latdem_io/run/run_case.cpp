@@ -66,7 +66,8 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   auto last_report = start;
   auto last_checkpoint = start;
   const std::int64_t steps = run.planned_steps();
-  std::string status = "completed";
+  // A static case ran when it was built; a sequentially linear one may have ended at its [stop].
+  std::string status = run.stop_reason() ? "stopped" : "completed";
   for (std::int64_t n = sim.steps_done() + 1; n <= steps; ++n) {
     run.step();
     if (run.stop_reason()) {
@@ -100,8 +101,8 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
       }
     }
   }
-  // A static case's solve was its run: built with the case (build_case).
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count() + run.built().static_solve_seconds;
+  // A static case's solves were its run, done when it was built.
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count() + run.static_solve_seconds();
   if (options.progress && status != "interrupted") options.progress({steps, steps, seconds});
 
   const nlohmann::json summary = run.summary(status, seconds);
