@@ -61,6 +61,10 @@ Simulation::Simulation(SimulationSetup setup)
 
 void Simulation::refresh() {
   boundary_.impose(time_, u_, v_);
+  refresh_forces();
+}
+
+void Simulation::refresh_forces() {
   const PendingBreaks pending = evaluate_forces(false, false, rupture_.breaks().size());
   account_breaks(pending.breaks_before, pending.softening_dissipation, StepStage::not_stepped);
   energy_.damping_power = damping_power();
@@ -74,10 +78,7 @@ void Simulation::set_static_state(std::span<const Vec2> u, std::int64_t steps, d
   std::fill(v_.begin(), v_.end(), Vec2{});
   workspace_.damage_measured = false;
   elastic_energy_current_ = false;
-  // As refresh(), but the walls are where u has them (the solve prescribed them).
-  const PendingBreaks pending = evaluate_forces(false, false, rupture_.breaks().size());
-  account_breaks(pending.breaks_before, pending.softening_dissipation, StepStage::not_stepped);
-  energy_.damping_power = 0.0;
+  refresh_forces();  // the walls are where u has them: the solve prescribed them
   energy_.external_work = elastic_energy() + energy_.fracture_energy;
   energy_.damping_work = 0.0;
 }

@@ -108,12 +108,16 @@ double triangle_frequency_squared(const std::array<double, 3>& spring, const std
   return x * (1.0 + 1e-6);
 }
 
+bool is_springs_and_couplings_alone(const LatticeModel& model) {
+  const SpringModelTerms terms = model.terms();
+  return terms.couplings && !terms.area && !model.springs.has_shear();
+}
+
 double triangle_element_frequency_squared_bound(const LatticeModel& model, NodeId begin, NodeId end) {
   constexpr double none = std::numeric_limits<double>::infinity();
   const SpringArrays& s = model.springs;
   const TriangleCouplingTerms& c = model.couplings;
-  const SpringModelTerms terms = model.terms();
-  if (!terms.couplings || terms.area || s.has_shear() || c.empty() || c.edge_stiffness.size() != 3 * c.size() ||
+  if (!is_springs_and_couplings_alone(model) || c.empty() || c.edge_stiffness.size() != 3 * c.size() ||
       c.corner_mass.size() != c.size())
     return none;
   double bound = 0.0;

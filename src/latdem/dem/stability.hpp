@@ -26,6 +26,11 @@ double max_frequency_squared_bound(const LatticeModel& model);
 /// whole bound.
 double node_frequency_squared_bound(const LatticeModel& model, NodeId begin, NodeId end);
 
+/// Whether the model's elements are central springs with edge couplings
+/// alone (triangle_springs: no shear spring, no area term), the one kind the
+/// element bound and the Lanczos estimate (top_frequency.hpp) take.
+bool is_springs_and_couplings_alone(const LatticeModel& model);
+
 /// A tighter bound where the lattice is an assembly of linear triangles
 /// (triangle_springs: every spring's K the sum of its triangles' edge
 /// springs, no other term): by Irons' element theorem, with each particle's

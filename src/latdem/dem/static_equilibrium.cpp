@@ -11,15 +11,13 @@ namespace latdem {
 
 namespace {
 
-/// The model less its broken springs: their stiffness, and the couplings
-/// and area terms of the triangles they border, set to zero.
-LatticeModel without_broken(const LatticeModel& model, std::span<const SpringId> broken_springs) {
+/// The model less its broken springs (flags, one a spring): their
+/// stiffness, and the couplings and area terms of the triangles they
+/// border, set to zero.
+LatticeModel without_broken(const LatticeModel& model, const std::vector<std::uint8_t>& broken) {
   LatticeModel m = model;
   m.kinematics = Kinematics::small;
   SpringArrays& s = m.springs;
-  std::vector<std::uint8_t> broken(s.size(), 0);
-  for (const SpringId e : broken_springs)
-    if (e < broken.size()) broken[e] = 1;
   const auto is_broken = [&](SpringId e) { return broken[e] != 0; };
   for (std::size_t e = 0; e < s.size(); ++e) {
     if (!is_broken(static_cast<SpringId>(e))) continue;
@@ -97,7 +95,7 @@ std::vector<Vec2> static_equilibrium(const LatticeModel& model, std::span<const 
   }
   std::vector<Vec2> u;
   try {
-    Eigen::SparseMatrix<double> K = assemble_small_strain_stiffness(without_broken(model, broken));
+    Eigen::SparseMatrix<double> K = assemble_small_strain_stiffness(without_broken(model, is_broken));
     if (grounding > 0.0) {
       const double ground = grounding * K.diagonal().mean();
       for (Eigen::Index d = 0; d < K.rows(); ++d) K.coeffRef(d, d) += ground;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "latdem/core/counter_rng.hpp"
+#include "latdem/dem/stability.hpp"
 
 namespace latdem {
 
@@ -102,8 +103,7 @@ int lanczos_steps_for(std::size_t order, double relative_error, double failure_p
 
 TopFrequencyEstimate estimate_top_frequency_squared(const LatticeModel& model, double relative_error,
                                                     double failure_probability) {
-  const SpringModelTerms terms = model.terms();
-  if (terms.area || model.springs.has_shear() || !terms.couplings)
+  if (!is_springs_and_couplings_alone(model))
     throw std::invalid_argument("the Lanczos estimate is for central springs with edge couplings (triangle_springs)");
   const std::size_t nodes = model.node_count(), order = 2 * nodes;
   const int steps = std::min(lanczos_steps_for(order, relative_error, failure_probability), static_cast<int>(order));

@@ -270,9 +270,8 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
   }
   if (spec_.solver == Solver::statics && resume_ == nullptr) {
     if (domain_) throw CaseError(spec_.source.string(), "solver", "solver = \"static\" runs on one process");
-    static_u_ = std::move(built_.static_displacement);
-    built_.static_displacement.clear();
-    if (static_u_.size() != sim_.displacement().size()) throw std::logic_error("a static case built without its solve");
+    if (built_.static_displacement.size() != sim_.displacement().size())
+      throw std::logic_error("a static case built without its solve");
   }
   const bool files = !dir_.empty();
   const bool snapshots = spec_.write_vtu && !piece_dir_.empty();
@@ -443,9 +442,9 @@ void CaseRun::step() {
 }
 
 void CaseRun::solve_static() {
-  if (static_u_.empty()) throw std::logic_error("solve_static: not a static case, or solved already");
-  std::vector<Vec2> u = std::move(static_u_);
-  static_u_.clear();
+  if (built_.static_displacement.empty()) throw std::logic_error("solve_static: not a static case, or solved already");
+  std::vector<Vec2> u = std::move(built_.static_displacement);
+  built_.static_displacement.clear();
   Records& r = *records_;
   const double t_end = static_cast<double>(built_.steps) * sim_.dt();
   if (!spec_.fracture.enabled) {
@@ -493,7 +492,7 @@ void CaseRun::solve_sequentially_linear(std::vector<Vec2> u, double t_end) {
     SpringId weakest = 0;
     for (std::size_t e = 0; e < s.size(); ++e) {
       if (broken[e] != 0 || !(s.capacity[e] < std::numeric_limits<double>::infinity())) continue;
-      const double tension = s.stiffness_normal[e] * dot(s.rest_direction[e], u[s.node_j[e]] - u[s.node_i[e]]);
+      const double tension = spring_tension(s, Kinematics::small, u, e);
       if (tension > 0.0 && s.capacity[e] / tension < lambda) {
         lambda = s.capacity[e] / tension;
         capacity = s.capacity[e];

@@ -124,7 +124,6 @@ class CaseRun {
   std::size_t stop_wall_ = 0;                   ///< [stop]'s load wall, an index of sim_.walls()
   std::vector<std::uint8_t> initially_broken_;  ///< stop.crack_spans: the springs broken at t = 0
   std::size_t breaks_looked_at_ = 0;            ///< stop.crack_spans: the breaks when it last looked
-  std::vector<Vec2> static_u_;                  ///< solver = "static": the equilibrium solve_static takes
   double static_seconds_ = 0.0;                 ///< solver = "static": the wall time of its solves, s
   struct Records;                               ///< averages, history file, fracture, snapshots
   std::unique_ptr<Records> records_;

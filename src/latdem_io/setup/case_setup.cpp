@@ -301,18 +301,18 @@ void set_up_parts(const PartSite& site) {
 
 /// omega_max^2 for dt: the node and element bounds (stability.hpp), and on
 /// a lattice that is_triangulated with edge couplings (triangle_springs) the
-/// Lanczos estimate of its spectrum's top (top_frequency.hpp), about half
+/// Lanczos estimate of its spectrum's top (top_frequency.hpp), about twice
 /// the bounds' dt there. Only there: those lattices are built whole on every
 /// rank, so every rank computes the same estimate; a hex lattice may be
 /// built in windows, whose ranks take the bounds' largest terms. `from` says
 /// which gave it.
 double dem_frequency_squared_bound(const CaseSpec& spec, const LatticeModel& model, std::string& from) {
-  const double bound = max_frequency_squared_bound(model);
-  from = "the node-by-node bound";
-  const SpringModelTerms terms = model.terms();
-  if (bound < node_frequency_squared_bound(model, 0, static_cast<NodeId>(model.node_count())))
-    from = "the triangles' element bound";
-  if (!is_triangulated(spec) || !terms.couplings || terms.area || model.springs.has_shear()) return bound;
+  const auto all = static_cast<NodeId>(model.node_count());
+  const double node = node_frequency_squared_bound(model, 0, all);
+  const double element = triangle_element_frequency_squared_bound(model, 0, all);
+  const double bound = std::min(node, element);  // max_frequency_squared_bound, each term once
+  from = element < node ? "the triangles' element bound" : "the node-by-node bound";
+  if (!is_triangulated(spec) || !is_springs_and_couplings_alone(model)) return bound;
   const TopFrequencyEstimate top = estimate_top_frequency_squared(model);
   if (top.bound >= bound) return bound;
   from = fmt::format("{} Lanczos steps: the top frequency within 5 %, but for a 1e-12 chance", top.steps);
