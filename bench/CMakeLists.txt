@@ -3,6 +3,7 @@
 #                   kernels, and a STREAM-like triad for the memory bandwidth
 #   bench/micro/bench_floor.cpp  the Section 4 plate's floor
 #   bench/scaling/  a full Simulation::step on plates of 1e4 ... 4e6 particles
+#   bench/statics/  the static solver at scale, SLA updated against refactorised
 # Built with the project's flags (Release: -O3, no -march=native), so they
 # time the code latdem runs.
 find_package(benchmark REQUIRED)
@@ -26,3 +27,11 @@ target_compile_options(latdem_bench_scaling PRIVATE ${LATDEM_WARNINGS})
 target_compile_definitions(latdem_bench_scaling PRIVATE LATDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(latdem_bench_scaling PRIVATE latdem_io)
 set_target_properties(latdem_bench_scaling PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# The static solver at scale, and sequentially linear analysis with the
+# factor updated against factorised afresh (bench/statics.sh).
+add_executable(latdem_bench_statics statics/statics.cpp)
+target_compile_options(latdem_bench_statics PRIVATE ${LATDEM_WARNINGS})
+target_compile_definitions(latdem_bench_statics PRIVATE LATDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(latdem_bench_statics PRIVATE latdem_io)
+set_target_properties(latdem_bench_statics PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -36,6 +36,7 @@ add_library(latdem
   dem/triangle_damage.cpp
   dem/damaged_triangle_forces.cpp
   dem/force_layout.cpp
+  dem/sparse_cholesky.cpp
   dem/linear_statics.cpp
   dem/static_equilibrium.cpp
   core/counter_rng.cpp
@@ -54,6 +55,13 @@ target_include_directories(latdem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # step by passes (which repeat each other's arithmetic in different files).
 target_compile_options(latdem PRIVATE ${LATDEM_WARNINGS} -ffp-contract=off)
 target_link_libraries(latdem PUBLIC fmt::fmt Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+# The static solver's sparse Cholesky (SuiteSparse's CHOLMOD, Debian's
+# libsuitesparse-dev; its 5.x ships no CMake package, so found by name).
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+target_include_directories(latdem SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(latdem PRIVATE ${CHOLMOD_LIBRARY})
 
 # The random lattice's constrained Delaunay triangulation and the domain's
 # Boolean operations (CGAL 5.5, header-only). Only lattice/random_lattice.cpp

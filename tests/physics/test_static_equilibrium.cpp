@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -171,6 +172,51 @@ TEST(StaticEquilibrium, WallsThatLeaveARotationFreeAreRefused) {
   }
 }
 
+TEST(StaticEquilibrium, ABreakByUpdatingTheFactorIsTheSolveWithoutThatSpringFromScratch) {
+  // A crack cut spring by spring into the middle of the bar, each break a
+  // rank <= 8 update of the factor (the spring, and the couplings or area
+  // terms of the triangles it borders): the same u as the stiffness without
+  // those springs factorised afresh, for every law whose K a break changes
+  // by more than its spring's K n n^T.
+  struct Law {
+    const char* model;
+    bool hex;
+  };
+  for (const Law law : {Law{"triangle_springs", false}, Law{"central_area", true}, Law{"k1", true}}) {
+    std::string text = bar("static", 2);
+    if (law.hex)
+      text.replace(text.find("kind = \"random\""), text.find("[material]") - text.find("kind = \"random\""),
+                   "kind = \"hex\"\nspacing = 0.004\n");
+    const io::CaseSpec spec = io::parse_case(text, "case.toml", {fmt::format("springs.model={}", law.model)});
+    const io::BuiltCase built = io::build_case(spec);
+    const LatticeModel& model = built.setup.model;
+    const double t = static_cast<double>(built.steps) * built.setup.dt;
+    std::vector<SpringId> crack;  // the springs across y = H/2 within the middle half of the width
+    for (std::size_t e = 0; e < model.springs.size(); ++e) {
+      const Vec2 a = model.reference_position[model.springs.node_i[e]],
+                 b = model.reference_position[model.springs.node_j[e]];
+      const double mid_x = 0.5 * (a.x + b.x);
+      if ((a.y - 0.5 * kHeight) * (b.y - 0.5 * kHeight) < 0.0 && std::abs(mid_x - 0.5 * kWidth) < 0.25 * kWidth)
+        crack.push_back(static_cast<SpringId>(e));
+    }
+    ASSERT_GE(crack.size(), 4u) << law.model;
+    StaticEquilibrium updated(model, built.setup.walls, built.setup.loads, {}, t);
+    for (const SpringId e : crack) updated.break_spring(e);
+    EXPECT_EQ(updated.factorisations(), 1u) << law.model << ": every break was an update";
+    EXPECT_EQ(updated.updates(), crack.size()) << law.model;
+    const std::vector<Vec2> fresh = static_equilibrium(model, built.setup.walls, built.setup.loads, crack, t);
+    const std::vector<Vec2> intact = static_equilibrium(model, built.setup.walls, built.setup.loads, {}, t);
+    double worst = 0.0, largest = 0.0, opened = 0.0;
+    for (std::size_t n = 0; n < fresh.size(); ++n) {
+      worst = std::max(worst, norm(updated.displacement()[n] - fresh[n]));
+      largest = std::max(largest, norm(fresh[n]));
+      opened = std::max(opened, norm(fresh[n] - intact[n]));
+    }
+    EXPECT_LT(worst, 1e-10 * largest) << law.model;
+    EXPECT_GT(opened, 1e-3 * largest) << law.model << ": the crack changes u";
+  }
+}
+
 TEST(SequentiallyLinear, ABrittleBarBreaksFirstWhereItsMostAlignedSpringReachesFtAndComesApart) {
   // Uniaxial stress sigma along y on triangle_springs strains a spring along
   // n by (sigma / E) c, c = n_y^2 - nu n_x^2 (the lattice's strain is uniform,
@@ -213,4 +259,28 @@ TEST(SequentiallyLinear, ABrittleBarBreaksFirstWhereItsMostAlignedSpringReachesF
     EXPECT_NEAR(sim.external_work(), sim.elastic_energy() + sim.fracture_energy(), 1e-12 * sim.external_work());
     EXPECT_LT(std::abs(sim.wall_reaction(0).y), 1e-3 * peak) << "seed " << seed;
   }
+}
+
+TEST(SequentiallyLinear, GivesTheSameEventsBitwiseOnOneAndThreeThreads) {
+  // The notched beam's first 40 events: the force pass (on threads from the
+  // first particle here) and CHOLMOD's factorisation, update and solves
+  // (with the reference BLAS) do their sums in an order the thread count
+  // does not change.
+  const auto run_on = [](int threads) {
+    omp_set_num_threads(threads);
+    const io::CaseSpec spec = io::load_case(std::string(LATDEM_SOURCE_DIR) + "/cases/notched-beam-3pb-fracture.toml",
+                                            {"solver=static", "time.damping=0", "stop.breaks=40"});
+    io::BuiltCase built = io::build_case(spec);
+    built.setup.parallel_from_particles = 0;
+    io::CaseRun run(spec, std::move(built), {.keep_history = true});
+    omp_set_num_threads(1);
+    std::vector<double> breaks;
+    for (const auto& b : run.simulation().breaks())
+      breaks.insert(breaks.end(), {b.time, static_cast<double>(b.spring), b.energy});
+    return std::make_pair(run.history_rows(), breaks);
+  };
+  const auto one = run_on(1), three = run_on(3);
+  ASSERT_EQ(one.second.size(), 3u * 40u);
+  EXPECT_EQ(one.first, three.first) << "history rows";
+  EXPECT_EQ(one.second, three.second) << "break log";
 }

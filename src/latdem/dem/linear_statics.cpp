@@ -1,6 +1,7 @@
 #include "latdem/dem/linear_statics.hpp"
 
-#include <Eigen/SparseCholesky>
+#include "latdem/dem/sparse_cholesky.hpp"
+
 #include <stdexcept>
 
 namespace latdem {
@@ -8,21 +9,8 @@ namespace latdem {
 Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const SpringArrays& s, std::size_t node_count) {
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(16 * s.size());
-  for (std::size_t e = 0; e < s.size(); ++e) {
-    const Vec2 n = s.rest_direction[e];
-    const Vec2 t = perpendicular(n);
-    const double kn = s.stiffness_normal[e];
-    const double ks = s.has_shear() ? s.stiffness_shear[e] : 0.0;
-    const double k[2][2] = {{kn * n.x * n.x + ks * t.x * t.x, kn * n.x * n.y + ks * t.x * t.y},
-                            {kn * n.y * n.x + ks * t.y * t.x, kn * n.y * n.y + ks * t.y * t.y}};
-    const int ends[2] = {static_cast<int>(s.node_i[e]), static_cast<int>(s.node_j[e])};
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) {
-        const double sign = a == b ? 1.0 : -1.0;
-        for (int r = 0; r < 2; ++r)
-          for (int c = 0; c < 2; ++c) entries.emplace_back(2 * ends[a] + r, 2 * ends[b] + c, sign * k[r][c]);
-      }
-  }
+  const auto add = [&](int r, int c, double v) { entries.emplace_back(r, c, v); };
+  for (std::size_t e = 0; e < s.size(); ++e) add_spring_stiffness(s, e, add);
   const auto dofs = static_cast<Eigen::Index>(2 * node_count);
   Eigen::SparseMatrix<double> K(dofs, dofs);
   K.setFromTriplets(entries.begin(), entries.end());
@@ -31,53 +19,20 @@ Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const SpringArrays& 
 
 Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& model) {
   Eigen::SparseMatrix<double> K = assemble_small_strain_stiffness(model.springs, model.node_count());
-  const TriangleCouplingTerms& couplings = model.couplings;
-  if (!couplings.empty()) {
-    // M_kl (b_k b_l^T + b_l b_k^T), with h_k = b_k . u = n_k . (u_j - u_i).
-    const SpringArrays& s = model.springs;
-    std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(3 * 32 * couplings.size());
-    const auto add_pair = [&](SpringId e, SpringId g, double m) {
-      const int ends_e[2] = {static_cast<int>(s.node_i[e]), static_cast<int>(s.node_j[e])};
-      const int ends_g[2] = {static_cast<int>(s.node_i[g]), static_cast<int>(s.node_j[g])};
-      const Vec2 ne = s.rest_direction[e], ng = s.rest_direction[g];
-      const double be[2] = {ne.x, ne.y}, bg[2] = {ng.x, ng.y};
-      for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b) {
-          const double sign = (a == 0 ? -1.0 : 1.0) * (b == 0 ? -1.0 : 1.0);
-          for (int r = 0; r < 2; ++r)
-            for (int q = 0; q < 2; ++q) {
-              entries.emplace_back(2 * ends_e[a] + r, 2 * ends_g[b] + q, sign * m * be[r] * bg[q]);
-              entries.emplace_back(2 * ends_g[b] + q, 2 * ends_e[a] + r, sign * m * be[r] * bg[q]);
-            }
-        }
-    };
-    for (std::size_t t = 0; t < couplings.size(); ++t) {
-      for (std::size_t k = 0; k < 3; ++k) {
-        add_pair(couplings.springs[3 * t + k], couplings.springs[3 * t + (k + 1) % 3], couplings.coupling[3 * t + k]);
-      }
-    }
+  std::vector<Eigen::Triplet<double>> entries;
+  const auto add = [&](int r, int c, double v) { entries.emplace_back(r, c, v); };
+  if (!model.couplings.empty()) {
+    entries.reserve(3 * 32 * model.couplings.size());
+    for (std::size_t t = 0; t < model.couplings.size(); ++t)
+      add_coupling_stiffness(model.springs, model.couplings, t, add);
     Eigen::SparseMatrix<double> KC(K.rows(), K.cols());
     KC.setFromTriplets(entries.begin(), entries.end());
     K += KC;
   }
-  const TriangleAreaTerms& a = model.area;
-  if (a.empty()) return K;
-  // (C / A0) g g^T with g the stacked area gradients of the triangle's corners.
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(36 * a.size());
-  for (std::size_t t = 0; t < a.size(); ++t) {
-    const NodeId n[3] = {a.nodes[3 * t], a.nodes[3 * t + 1], a.nodes[3 * t + 2]};
-    double g[6];
-    for (int k = 0; k < 3; ++k) {
-      const Vec2 pb = model.reference_position[n[(k + 1) % 3]], pc = model.reference_position[n[(k + 2) % 3]];
-      g[2 * k] = 0.5 * (pb.y - pc.y);
-      g[2 * k + 1] = 0.5 * (pc.x - pb.x);
-    }
-    const double c = a.stiffness[t] / a.rest_area[t];
-    for (int r = 0; r < 6; ++r)
-      for (int q = 0; q < 6; ++q) entries.emplace_back(2 * n[r / 2] + r % 2, 2 * n[q / 2] + q % 2, c * g[r] * g[q]);
-  }
+  if (model.area.empty()) return K;
+  entries.clear();
+  entries.reserve(36 * model.area.size());
+  for (std::size_t t = 0; t < model.area.size(); ++t) add_area_stiffness(model, t, add);
   Eigen::SparseMatrix<double> KA(K.rows(), K.cols());
   KA.setFromTriplets(entries.begin(), entries.end());
   return K + KA;
@@ -126,14 +81,13 @@ std::vector<Vec2> solve_linear_static(const Eigen::SparseMatrix<double>& K,
   }
   Eigen::SparseMatrix<double> K_ff(n_free, n_free);
   K_ff.setFromTriplets(free_entries.begin(), free_entries.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(K_ff);
-  if (solver.info() != Eigen::Success)
-    throw std::runtime_error("static stiffness is singular: constrain rigid motions");
-  const Eigen::VectorXd u_free = solver.solve(rhs);
-  if (solver.info() != Eigen::Success || !u_free.allFinite() ||
-      (solver.vectorD().array().abs() < 1e-12 * solver.vectorD().cwiseAbs().maxCoeff()).any()) {
+  Eigen::VectorXd u_free;
+  try {
+    u_free = SparseCholesky(K_ff).solve(rhs);
+  } catch (const std::runtime_error&) {
     throw std::runtime_error("static stiffness is singular: constrain rigid motions");
   }
+  if (!u_free.allFinite()) throw std::runtime_error("static stiffness is singular: constrain rigid motions");
   std::vector<Vec2> u(n);
   for (std::size_t node = 0; node < n; ++node) {
     for (int c = 0; c < 2; ++c) {

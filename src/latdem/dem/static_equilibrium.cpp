@@ -2,10 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <tuple>
 
 #include "latdem/dem/linear_statics.hpp"
+#include "latdem/dem/sparse_cholesky.hpp"
 
 namespace latdem {
 
@@ -35,17 +39,9 @@ LatticeModel without_broken(const LatticeModel& model, const std::vector<std::ui
   return m;
 }
 
-}  // namespace
-
-std::vector<Vec2> static_equilibrium(const LatticeModel& model, std::span<const RigidWall> walls,
-                                     std::span<const NodalLoad> loads, std::span<const SpringId> broken, double t,
-                                     double grounding) {
+/// Each particle's piece, by the intact springs (union-find): its root, the piece's lowest particle.
+std::vector<NodeId> piece_roots(const LatticeModel& model, const std::vector<std::uint8_t>& broken) {
   const std::size_t n_nodes = model.node_count();
-  // The pieces the intact springs hold together (a slit or breaks may cut
-  // some free): each is held, or balanced and kept at rest, on its own.
-  std::vector<std::uint8_t> is_broken(model.springs.size(), 0);
-  for (const SpringId e : broken)
-    if (e < is_broken.size()) is_broken[e] = 1;
   std::vector<NodeId> parent(n_nodes);
   for (std::size_t n = 0; n < n_nodes; ++n) parent[n] = static_cast<NodeId>(n);
   const auto root = [&](NodeId n) {
@@ -53,36 +49,76 @@ std::vector<Vec2> static_equilibrium(const LatticeModel& model, std::span<const 
     return n;
   };
   for (std::size_t e = 0; e < model.springs.size(); ++e) {
-    if (is_broken[e] != 0) continue;
+    if (broken[e] != 0) continue;
     const NodeId a = root(model.springs.node_i[e]), b = root(model.springs.node_j[e]);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // a piece's root: its lowest particle
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
   }
-  std::vector<PrescribedComponent> prescribed;
-  std::vector<std::array<bool, 2>> holds(n_nodes, {false, false});  // per piece's root
-  for (const RigidWall& wall : walls) {
+  for (std::size_t n = 0; n < n_nodes; ++n) parent[n] = root(static_cast<NodeId>(n));
+  return parent;
+}
+
+/// For each spring, the triangles (of `springs_of`, 3 a triangle) it is an edge of: CSR.
+void triangles_of_springs(const std::vector<SpringId>& springs_of, std::size_t spring_count,
+                          std::vector<std::uint32_t>& begin, std::vector<std::uint32_t>& triangles) {
+  begin.assign(spring_count + 1, 0);
+  for (const SpringId e : springs_of) ++begin[e + 1];
+  for (std::size_t e = 0; e < spring_count; ++e) begin[e + 1] += begin[e];
+  triangles.resize(springs_of.size());
+  std::vector<std::uint32_t> next(begin.begin(), begin.end() - 1);
+  for (std::size_t k = 0; k < springs_of.size(); ++k)
+    triangles[next[springs_of[k]]++] = static_cast<std::uint32_t>(k / 3);
+}
+
+}  // namespace
+
+StaticEquilibrium::StaticEquilibrium(const LatticeModel& model, std::span<const RigidWall> walls,
+                                     std::span<const NodalLoad> loads, std::span<const SpringId> broken, double t,
+                                     double grounding)
+    : model_(model), grounding_(grounding) {
+  const std::size_t n_nodes = model.node_count();
+  const auto dofs = static_cast<Eigen::Index>(2 * n_nodes);
+  // The pieces the intact springs hold together (a slit or breaks may cut
+  // some free): each is held, or balanced and kept at rest, on its own.
+  broken_.assign(model.springs.size(), 0);
+  for (const SpringId e : broken)
+    if (e < broken_.size()) broken_[e] = 1;
+  triangles_of_springs(model.couplings.springs, model.springs.size(), triangles_begin_, coupling_triangles_);
+  triangles_of_springs(model.area.springs, model.springs.size(), area_triangles_begin_, area_triangles_);
+  const std::vector<NodeId> root = piece_roots(model, broken_);
+  std::vector<bool> prescribed(2 * n_nodes, false);
+  prescribed_u_ = Eigen::VectorXd::Zero(dofs);
+  wall_holds_.assign(n_nodes, {false, false});
+  wall_of_.assign(n_nodes, -1);
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const RigidWall& wall = walls[w];
     const WallMotion motion = wall_motion_at(wall, t);
     for (const NodeId n : wall.nodes) {
-      if (wall.ux) prescribed.push_back({n, 0, motion.value.x});
-      if (wall.uy) prescribed.push_back({n, 1, motion.value.y});
-      holds[root(n)][0] = holds[root(n)][0] || wall.ux.has_value();
-      holds[root(n)][1] = holds[root(n)][1] || wall.uy.has_value();
+      if (wall_of_[n] < 0) wall_of_[n] = static_cast<std::int32_t>(w);
+      if (wall.ux) prescribed[2 * n] = true, prescribed_u_[2 * n] = motion.value.x, wall_holds_[n][0] = true;
+      if (wall.uy) prescribed[2 * n + 1] = true, prescribed_u_[2 * n + 1] = motion.value.y, wall_holds_[n][1] = true;
     }
   }
   std::vector<Vec2> force(n_nodes);
   for (const NodalLoad& load : loads) add_nodal_load(load, t, force);
+  force_.resize(dofs);
+  for (std::size_t n = 0; n < n_nodes; ++n)
+    force_[2 * static_cast<Eigen::Index>(n)] = force[n].x, force_[2 * static_cast<Eigen::Index>(n) + 1] = force[n].y;
   // Along a direction no wall holds a piece in (rollers hold no x), the
   // loads on it must balance, and its centre of mass stays where it was, as
   // in a run from rest: its lowest particle is held there for the solve,
-  // then the piece is moved back by its mass-weighted mean.
+  // then the piece is moved back by its mass-weighted mean (solve()).
+  std::vector<std::array<bool, 2>> holds(n_nodes, {false, false});
   std::vector<std::array<double, 2>> net(n_nodes, {0.0, 0.0});
   double scale = 0.0;
   for (std::size_t n = 0; n < n_nodes; ++n) {
-    net[root(static_cast<NodeId>(n))][0] += force[n].x;
-    net[root(static_cast<NodeId>(n))][1] += force[n].y;
+    holds[root[n]][0] = holds[root[n]][0] || wall_holds_[n][0];
+    holds[root[n]][1] = holds[root[n]][1] || wall_holds_[n][1];
+    net[root[n]][0] += force[n].x;
+    net[root[n]][1] += force[n].y;
     scale += std::abs(force[n].x) + std::abs(force[n].y);
   }
   for (std::size_t r = 0; r < n_nodes; ++r) {
-    if (parent[r] != r) continue;
+    if (root[r] != r) continue;
     for (int c = 0; c < 2; ++c) {
       if (holds[r][c]) continue;
       if (std::abs(net[r][c]) > 1e-12 * scale)
@@ -90,35 +126,184 @@ std::vector<Vec2> static_equilibrium(const LatticeModel& model, std::span<const 
             fmt::format("no wall holds a {0} component of the piece of particle {1} and the loads push it along {0} "
                         "with {2:.6g} N: there is no equilibrium",
                         c == 0 ? "x" : "y", r, net[r][c]));
-      prescribed.push_back({static_cast<NodeId>(r), c, 0.0});
+      prescribed[2 * r + c] = true;
     }
   }
-  std::vector<Vec2> u;
-  try {
-    Eigen::SparseMatrix<double> K = assemble_small_strain_stiffness(without_broken(model, is_broken));
-    if (grounding > 0.0) {
-      const double ground = grounding * K.diagonal().mean();
-      for (Eigen::Index d = 0; d < K.rows(); ++d) K.coeffRef(d, d) += ground;
+  free_index_.assign(2 * n_nodes, -1);
+  Eigen::Index n_free = 0;
+  for (std::size_t d = 0; d < 2 * n_nodes; ++d)
+    if (!prescribed[d]) free_index_[d] = n_free++;
+  K_ = assemble_small_strain_stiffness(without_broken(model, broken_));
+  if (grounding > 0.0) {
+    ground_ = grounding * K_.diagonal().mean();
+    for (Eigen::Index d = 0; d < K_.rows(); ++d) K_.coeffRef(d, d) += ground_;
+  }
+  factorise();
+  solve();
+}
+
+StaticEquilibrium::~StaticEquilibrium() = default;
+StaticEquilibrium::StaticEquilibrium(StaticEquilibrium&&) noexcept = default;
+
+void StaticEquilibrium::factorise() {
+  std::vector<Eigen::Triplet<double>> free_entries;
+  free_entries.reserve(static_cast<std::size_t>(K_.nonZeros()));
+  Eigen::Index n_free = 0;
+  for (const Eigen::Index f : free_index_) n_free += f >= 0 ? 1 : 0;
+  for (Eigen::Index col = 0; col < K_.outerSize(); ++col) {
+    const Eigen::Index c = free_index_[static_cast<std::size_t>(col)];
+    if (c < 0) continue;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K_, col); it; ++it) {
+      const Eigen::Index r = free_index_[static_cast<std::size_t>(it.row())];
+      if (r >= 0) free_entries.emplace_back(r, c, it.value());
     }
-    u = solve_linear_static(K, prescribed, force);
+  }
+  Eigen::SparseMatrix<double> K_ff(n_free, n_free);
+  K_ff.setFromTriplets(free_entries.begin(), free_entries.end());
+  try {
+    // Grounded, K_ff is positive definite however small its least pivot:
+    // a particle the breaks left on one spring has one of the grounding's size.
+    factor_ = std::make_unique<SparseCholesky>(K_ff, grounding_ > 0.0 ? 0.0 : 1e-12);
   } catch (const std::runtime_error&) {
     throw FreeRigidMotion(
         "the walls leave a rotation or a mechanism free (the stiffness is singular): hold the lattice at two points "
         "at least, and every part a slit cuts off");
   }
+  ++factorisations_;
+}
+
+void StaticEquilibrium::solve() {
+  const std::size_t n_nodes = model_.node_count();
+  const Eigen::Index n_free = factor_->size();
+  Eigen::VectorXd u_full = prescribed_u_;
+  // K_ff u_f = f_f - K_fp u_p.
+  const Eigen::VectorXd prescribed_force = K_ * u_full;
+  Eigen::VectorXd b(n_free);
+  for (std::size_t d = 0; d < free_index_.size(); ++d)
+    if (free_index_[d] >= 0)
+      b[free_index_[d]] = force_[static_cast<Eigen::Index>(d)] - prescribed_force[static_cast<Eigen::Index>(d)];
+  const Eigen::VectorXd x = factor_->solve(b);
+  for (std::size_t d = 0; d < free_index_.size(); ++d)
+    if (free_index_[d] >= 0) u_full[static_cast<Eigen::Index>(d)] = x[free_index_[d]];
+  // An updated factor drifts from K by the round-off of every update: where
+  // its residual shows it, K is factorised afresh.
+  const Eigen::VectorXd internal = K_ * u_full;
+  double residual = 0.0;
+  for (std::size_t d = 0; d < free_index_.size(); ++d)
+    if (free_index_[d] >= 0)
+      residual =
+          std::max(residual, std::abs(force_[static_cast<Eigen::Index>(d)] - internal[static_cast<Eigen::Index>(d)]));
+  if (!x.allFinite() || residual > 1e-10 * b.cwiseAbs().maxCoeff()) {
+    if (updates_since_factorisation_ > 0) {
+      factorise();
+      updates_since_factorisation_ = 0;
+      solve();
+      return;
+    }
+    if (!x.allFinite())
+      throw FreeRigidMotion("the static solve gave a non-finite displacement: the stiffness is singular");
+  }
+  stored_energy_ = 0.5 * (u_full.dot(internal) - ground_ * u_full.squaredNorm());
+  u_.assign(n_nodes, Vec2{});
+  for (std::size_t n = 0; n < n_nodes; ++n)
+    u_[n] = {u_full[2 * static_cast<Eigen::Index>(n)], u_full[2 * static_cast<Eigen::Index>(n) + 1]};
+  // Each piece along the directions no wall holds it in: its centre of mass at rest.
+  const std::vector<NodeId> root = piece_roots(model_, broken_);
+  std::vector<std::array<bool, 2>> holds(n_nodes, {false, false});
   std::vector<std::array<double, 3>> moment(n_nodes, {0.0, 0.0, 0.0});  // per piece: m u_x, m u_y, m
   for (std::size_t n = 0; n < n_nodes; ++n) {
-    std::array<double, 3>& p = moment[root(static_cast<NodeId>(n))];
-    p[0] += model.mass[n] * u[n].x;
-    p[1] += model.mass[n] * u[n].y;
-    p[2] += model.mass[n];
+    holds[root[n]][0] = holds[root[n]][0] || wall_holds_[n][0];
+    holds[root[n]][1] = holds[root[n]][1] || wall_holds_[n][1];
+    std::array<double, 3>& p = moment[root[n]];
+    p[0] += model_.mass[n] * u_[n].x;
+    p[1] += model_.mass[n] * u_[n].y;
+    p[2] += model_.mass[n];
   }
+  std::vector<std::int32_t> piece_wall(n_nodes, -1);
+  walls_joined_ = false;
   for (std::size_t n = 0; n < n_nodes; ++n) {
-    const NodeId r = root(static_cast<NodeId>(n));
-    if (!holds[r][0]) u[n].x -= moment[r][0] / moment[r][2];
-    if (!holds[r][1]) u[n].y -= moment[r][1] / moment[r][2];
+    const NodeId r = root[n];
+    if (!holds[r][0]) u_[n].x -= moment[r][0] / moment[r][2];
+    if (!holds[r][1]) u_[n].y -= moment[r][1] / moment[r][2];
+    if (wall_of_[n] < 0) continue;
+    if (piece_wall[r] < 0) piece_wall[r] = wall_of_[n];
+    walls_joined_ = walls_joined_ || piece_wall[r] != wall_of_[n];
   }
-  return u;
+}
+
+void StaticEquilibrium::break_spring(SpringId e, FactorChange how) {
+  if (e >= broken_.size() || broken_[e] != 0) return;
+  // What leaves K: the spring, and the couplings and area terms of the
+  // intact triangles it borders (a triangle with a broken edge has none left).
+  std::vector<std::tuple<int, int, double>> change;
+  const auto take = [&](int r, int c, double v) { change.emplace_back(r, c, -v); };
+  add_spring_stiffness(model_.springs, e, take);
+  const auto intact = [&](const std::vector<SpringId>& springs_of, std::uint32_t t) {
+    return broken_[springs_of[3 * t]] == 0 && broken_[springs_of[3 * t + 1]] == 0 &&
+           broken_[springs_of[3 * t + 2]] == 0;
+  };
+  for (std::uint32_t k = triangles_begin_[e]; k < triangles_begin_[e + 1]; ++k)
+    if (intact(model_.couplings.springs, coupling_triangles_[k]))
+      add_coupling_stiffness(model_.springs, model_.couplings, coupling_triangles_[k], take);
+  for (std::uint32_t k = area_triangles_begin_[e]; k < area_triangles_begin_[e + 1]; ++k)
+    if (intact(model_.area.springs, area_triangles_[k])) add_area_stiffness(model_, area_triangles_[k], take);
+  broken_[e] = 1;
+  for (const auto& [r, c, v] : change) K_.coeffRef(r, c) += v;
+  if (how == FactorChange::refactor) {
+    factorise();
+    updates_since_factorisation_ = 0;
+    solve();
+    return;
+  }
+  // The change on the free dofs (at most 4 particles': 8), split by its
+  // eigenvalues into C+ C+^T - C- C-^T: the update first, so that the factor
+  // stays positive definite between the two.
+  std::vector<Eigen::Index> rows;  // the local dofs' rows in K_ff
+  std::vector<int> local_dof;
+  for (const auto& [r, c, v] : change)
+    if (free_index_[static_cast<std::size_t>(r)] >= 0 &&
+        std::find(local_dof.begin(), local_dof.end(), r) == local_dof.end())
+      local_dof.push_back(r);
+  std::sort(local_dof.begin(), local_dof.end());
+  const auto local = [&](int d) { return std::find(local_dof.begin(), local_dof.end(), d) - local_dof.begin(); };
+  const auto m = static_cast<Eigen::Index>(local_dof.size());
+  Eigen::MatrixXd delta = Eigen::MatrixXd::Zero(m, m);
+  for (const auto& [r, c, v] : change)
+    if (free_index_[static_cast<std::size_t>(r)] >= 0 && free_index_[static_cast<std::size_t>(c)] >= 0)
+      delta(local(r), local(c)) += v;
+  for (const int d : local_dof) rows.push_back(free_index_[static_cast<std::size_t>(d)]);
+  if (m > 0) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> split(delta);
+    const Eigen::VectorXd& lambda = split.eigenvalues();
+    const double largest = lambda.cwiseAbs().maxCoeff();
+    std::vector<Eigen::Index> up, down;
+    for (Eigen::Index k = 0; k < m; ++k) {
+      // Below 1e-13 of the largest, an eigenvalue is the sum's round-off.
+      if (lambda[k] > 1e-13 * largest) up.push_back(k);
+      if (lambda[k] < -1e-13 * largest) down.push_back(k);
+    }
+    const auto columns = [&](const std::vector<Eigen::Index>& which) {
+      Eigen::MatrixXd C(m, static_cast<Eigen::Index>(which.size()));
+      for (std::size_t j = 0; j < which.size(); ++j)
+        C.col(static_cast<Eigen::Index>(j)) =
+            std::sqrt(std::abs(lambda[which[j]])) * split.eigenvectors().col(which[j]);
+      return C;
+    };
+    factor_->update(rows, columns(up), true);
+    factor_->update(rows, columns(down), false);
+    ++updates_;
+    ++updates_since_factorisation_;
+    if (grounding_ == 0.0 && !(factor_->pivot_ratio() >= 1e-12))
+      throw FreeRigidMotion(
+          fmt::format("breaking spring {} leaves a rotation or a mechanism free (the stiffness is singular)", e));
+  }
+  solve();
+}
+
+std::vector<Vec2> static_equilibrium(const LatticeModel& model, std::span<const RigidWall> walls,
+                                     std::span<const NodalLoad> loads, std::span<const SpringId> broken, double t,
+                                     double grounding) {
+  return StaticEquilibrium(model, walls, loads, broken, t, grounding).displacement();
 }
 
 }  // namespace latdem

@@ -3,8 +3,14 @@
 // solver = "static" gives instead of stepping there (docs/statics.md). The
 // small-kinematics stiffness of every law (springs, shear springs, area
 // terms, triangle couplings) is assembled once and factorised by sparse
-// Cholesky (linear_statics.hpp), with each wall's prescribed components at
-// their values at t and each load at its factor at t.
+// Cholesky (sparse_cholesky.hpp), with each wall's prescribed components at
+// their values at t and each load at its factor at t. StaticEquilibrium
+// keeps the factorisation, so that sequentially linear analysis can take a
+// spring out and solve again by a low-rank update of it.
+#include <Eigen/SparseCore>
+#include <array>
+#include <cstdint>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -36,5 +42,65 @@ class FreeRigidMotion : public std::runtime_error {
 std::vector<Vec2> static_equilibrium(const LatticeModel& model, std::span<const RigidWall> walls,
                                      std::span<const NodalLoad> loads, std::span<const SpringId> broken, double t,
                                      double grounding = 0.0);
+
+class SparseCholesky;
+
+/// The same equilibrium, kept with its factorisation so that springs can
+/// break one at a time: break_spring takes a spring out of K (with the
+/// couplings and area terms of the triangles it borders, as a slit's) by a
+/// rank <= 8 update and downdate of the factor (the change's positive and
+/// negative parts), and solves again. Where the updated factor's residual
+/// passes 1e-10 of the right-hand side, K is factorised afresh. The walls
+/// and loads stay those at t; the model must outlive this object.
+class StaticEquilibrium {
+ public:
+  StaticEquilibrium(const LatticeModel& model, std::span<const RigidWall> walls, std::span<const NodalLoad> loads,
+                    std::span<const SpringId> broken, double t, double grounding = 0.0);
+  ~StaticEquilibrium();
+  StaticEquilibrium(StaticEquilibrium&&) noexcept;
+  StaticEquilibrium& operator=(StaticEquilibrium&&) = delete;
+  StaticEquilibrium(const StaticEquilibrium&) = delete;
+  StaticEquilibrium& operator=(const StaticEquilibrium&) = delete;
+
+  /// u at t, m: one per particle.
+  [[nodiscard]] const std::vector<Vec2>& displacement() const { return u_; }
+  /// How break_spring changes the factor: by its update (the default), or
+  /// from scratch (what the update saves: the same u to round-off).
+  enum class FactorChange { update, refactor };
+  /// Spring e breaks (nothing where it is broken already); u is solved again.
+  /// Throws FreeRigidMotion where, without grounding, that frees a motion.
+  void break_spring(SpringId e, FactorChange how = FactorChange::update);
+  /// 1/2 u^T K u at u, the grounding left out, J: what the lattice stores,
+  /// which falls to round-off where only mechanisms join its pieces.
+  [[nodiscard]] double stored_energy() const { return stored_energy_; }
+  /// Whether a piece of intact springs holds particles of two walls: where
+  /// none does, the lattice has come apart between its walls.
+  [[nodiscard]] bool walls_joined() const { return walls_joined_; }
+  /// How many times K was factorised from scratch (1 at construction), and
+  /// updated instead.
+  [[nodiscard]] std::size_t factorisations() const { return factorisations_; }
+  [[nodiscard]] std::size_t updates() const { return updates_; }
+
+ private:
+  void factorise();
+  void solve();
+
+  const LatticeModel& model_;
+  double grounding_;
+  std::vector<std::uint8_t> broken_;
+  /// The coupling and area triangles each spring borders, CSR by spring.
+  std::vector<std::uint32_t> triangles_begin_, coupling_triangles_, area_triangles_begin_, area_triangles_;
+  std::vector<std::array<bool, 2>> wall_holds_;  ///< per particle: a wall prescribes its x, its y
+  std::vector<std::int32_t> wall_of_;            ///< per particle: the first wall it is on, -1 for none
+  bool walls_joined_ = false;
+  double ground_ = 0.0;  ///< the grounding springs' stiffness, N/m
+  double stored_energy_ = 0.0;
+  std::vector<Eigen::Index> free_index_;    ///< per dof: its row in K_ff, -1 where prescribed
+  Eigen::VectorXd prescribed_u_, force_;    ///< per dof: the prescribed values (0 where free), f(t)
+  Eigen::SparseMatrix<double> K_;           ///< every dof's, grounding included
+  std::unique_ptr<SparseCholesky> factor_;  ///< of K_ff
+  std::vector<Vec2> u_;
+  std::size_t factorisations_ = 0, updates_ = 0, updates_since_factorisation_ = 0;
+};
 
 }  // namespace latdem

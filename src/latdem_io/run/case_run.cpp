@@ -249,6 +249,7 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
       piece_dir_(options.dir),
       domain_(options.domain),
       keep_history_(options.keep_history),
+      refactor_each_event_(options.refactor_each_event),
       resume_(options.resume),
       columns_(io::history_columns(built_, sim_)),
       records_(std::make_unique<Records>(2 * (built_.probes.size() + sim_.walls().size()))) {
@@ -475,9 +476,15 @@ void CaseRun::solve_sequentially_linear(std::vector<Vec2> u, double t_end) {
     }
     return true;
   };
-  std::vector<SpringId> broken_springs;
+  // The equilibrium kept factorised, each break an update of it: a particle
+  // or a triangle the breaks leave a mechanism carries nothing, grounded by
+  // springs 1e-12 of the lattice's own it stays put.
+  std::vector<SpringId> slit;
   for (std::size_t e = 0; e < s.size(); ++e)
-    if (sim_.broken()[e] != 0) broken_springs.push_back(static_cast<SpringId>(e));
+    if (sim_.broken()[e] != 0) slit.push_back(static_cast<SpringId>(e));
+  StaticEquilibrium statics(m, sim_.walls(), {}, slit, t_end, 1e-12);
+  u = statics.displacement();
+  const double intact_energy = statics.stored_energy();
   std::vector<Vec2> scaled(u.size());
   std::int64_t event = 0;
   // An event's time: the load path's length in end times, sum |factor_k -
@@ -543,19 +550,34 @@ void CaseRun::solve_sequentially_linear(std::vector<Vec2> u, double t_end) {
     state.energy.fracture_energy += released;
     state.energy.external_work = before + state.energy.fracture_energy - released;
     sim_.restore(state);
-    broken_springs.push_back(weakest);
     if (r.fracture) r.fracture->after_step(sim_);
     look_for_failure(true);
     if (stop_reason_ || event >= static_cast<std::int64_t>(s.size())) break;
-    try {
-      // A particle or a triangle the breaks left a mechanism carries nothing:
-      // grounded by springs 1e-12 of the lattice's own, it stays put.
-      u = static_equilibrium(m, sim_.walls(), {}, broken_springs, t_end, 1e-12);
-    } catch (const FreeRigidMotion&) {
-      stop_reason_ = "the lattice has come apart: the walls no longer hold every piece";
+    statics.break_spring(weakest, refactor_each_event_ ? StaticEquilibrium::FactorChange::refactor
+                                                       : StaticEquilibrium::FactorChange::update);
+    u = statics.displacement();
+    // Apart: no piece of intact springs joins two walls, or only mechanisms
+    // (or nearly: chains of springs that turn about their ends) do. What the
+    // lattice stores at the end time's displacements tells: a last ligament of
+    // one spring stores 1e-4 of the intact lattice's or more (2.4e-4 on the
+    // bar of test_static_equilibrium.cpp, a tenth at the most for a square
+    // plate), a mechanism 1e-8 and less.
+    const bool held_by_mechanisms = statics.stored_energy() < 1e-6 * intact_energy;
+    if (!statics.walls_joined() || held_by_mechanisms) {
+      stop_reason_ = held_by_mechanisms
+                         ? fmt::format(
+                               "the lattice has come apart: only mechanisms join its pieces (at the end time's "
+                               "displacements it stores {:.3g} of what it stored intact, below 1e-6)",
+                               statics.stored_energy() / intact_energy)
+                         : "the lattice has come apart: no piece of intact springs joins two walls";
+      // The last state: the pieces at rest at the last event's load (they carry nothing).
+      for (std::size_t n = 0; n < u.size(); ++n) scaled[n] = last_factor * u[n];
+      sim_.set_static_state(scaled, event, t);
       break;
     }
   }
+  factorisations_ = statics.factorisations();
+  factor_updates_ = statics.updates();
   // Its events are its steps: the run is done at the last.
   built_.steps = sim_.steps_done();
 }

@@ -43,6 +43,10 @@ class CaseRun {
     /// Whether this process writes the folder's files (all but rank 0 of a
     /// run over MPI ranks write only their pieces of the snapshots).
     bool writes_shared_files = true;
+    /// Sequentially linear analysis factorises the stiffness from scratch
+    /// each event instead of updating it: the same events to round-off,
+    /// slower (bench/statics.py measures what the update saves).
+    bool refactor_each_event = false;
   };
 
   /// `built.setup` moves into the simulation; the spec is copied.
@@ -66,6 +70,10 @@ class CaseRun {
   /// solver = "static": the wall time its solves took, s (its "run": the
   /// equilibrium in build_case, the events of a sequentially linear one here).
   [[nodiscard]] double static_solve_seconds() const { return static_seconds_; }
+  /// Sequentially linear analysis: how often the stiffness was factorised
+  /// from scratch, and updated by a break instead.
+  [[nodiscard]] std::size_t factorisations() const { return factorisations_; }
+  [[nodiscard]] std::size_t factor_updates() const { return factor_updates_; }
   /// The history rows so far, row after row (keep_history only).
   [[nodiscard]] const std::vector<double>& history_rows() const { return rows_; }
 
@@ -115,6 +123,7 @@ class CaseRun {
   std::filesystem::path piece_dir_;  ///< where this process's snapshot pieces go
   std::shared_ptr<StepDomain> domain_;
   bool keep_history_;
+  bool refactor_each_event_;
   const Checkpoint* resume_;
   std::uint64_t case_hash_ = 0;
   std::vector<std::string> columns_;
@@ -124,8 +133,9 @@ class CaseRun {
   std::size_t stop_wall_ = 0;                   ///< [stop]'s load wall, an index of sim_.walls()
   std::vector<std::uint8_t> initially_broken_;  ///< stop.crack_spans: the springs broken at t = 0
   std::size_t breaks_looked_at_ = 0;            ///< stop.crack_spans: the breaks when it last looked
-  double static_seconds_ = 0.0;                 ///< solver = "static": the wall time of its solves, s
-  struct Records;                               ///< averages, history file, fracture, snapshots
+  std::size_t factorisations_ = 0, factor_updates_ = 0;
+  double static_seconds_ = 0.0;  ///< solver = "static": the wall time of its solves, s
+  struct Records;                ///< averages, history file, fracture, snapshots
   std::unique_ptr<Records> records_;
 };
 
