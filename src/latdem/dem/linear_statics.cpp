@@ -2,40 +2,68 @@
 
 #include "latdem/dem/sparse_cholesky.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace latdem {
 
-Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const SpringArrays& s, std::size_t node_count) {
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(16 * s.size());
-  const auto add = [&](int r, int c, double v) { entries.emplace_back(r, c, v); };
-  for (std::size_t e = 0; e < s.size(); ++e) add_spring_stiffness(s, e, add);
+Eigen::SparseMatrix<double> small_strain_stiffness_pattern(const SpringArrays& s, std::size_t node_count) {
+  // Each particle's neighbours by its springs, itself among them, in order.
+  std::vector<std::size_t> begin(node_count + 1, 0);
+  for (std::size_t e = 0; e < s.size(); ++e) ++begin[s.node_i[e] + 1], ++begin[s.node_j[e] + 1];
+  for (std::size_t n = 0; n < node_count; ++n) begin[n + 1] += begin[n] + 1;
+  std::vector<NodeId> neighbour(begin[node_count]);
+  std::vector<std::size_t> next(begin.begin(), begin.end() - 1);
+  for (std::size_t n = 0; n < node_count; ++n) neighbour[next[n]++] = static_cast<NodeId>(n);
+  for (std::size_t e = 0; e < s.size(); ++e) {
+    neighbour[next[s.node_i[e]]++] = s.node_j[e];
+    neighbour[next[s.node_j[e]]++] = s.node_i[e];
+  }
   const auto dofs = static_cast<Eigen::Index>(2 * node_count);
+  Eigen::VectorXi column_sizes(dofs);
+  std::vector<std::size_t> unique_end(node_count);
+  for (std::size_t n = 0; n < node_count; ++n) {
+    const auto first = neighbour.begin() + static_cast<std::ptrdiff_t>(begin[n]);
+    std::sort(first, neighbour.begin() + static_cast<std::ptrdiff_t>(begin[n + 1]));
+    unique_end[n] = static_cast<std::size_t>(
+        std::unique(first, neighbour.begin() + static_cast<std::ptrdiff_t>(begin[n + 1])) - neighbour.begin());
+    column_sizes[2 * static_cast<Eigen::Index>(n)] = column_sizes[2 * static_cast<Eigen::Index>(n) + 1] =
+        static_cast<int>(2 * (unique_end[n] - begin[n]));
+  }
   Eigen::SparseMatrix<double> K(dofs, dofs);
-  K.setFromTriplets(entries.begin(), entries.end());
+  K.reserve(column_sizes);
+  for (std::size_t n = 0; n < node_count; ++n)
+    for (int c = 0; c < 2; ++c)
+      for (std::size_t k = begin[n]; k < unique_end[n]; ++k)
+        for (int r = 0; r < 2; ++r)
+          K.insert(2 * static_cast<Eigen::Index>(neighbour[k]) + r, 2 * static_cast<Eigen::Index>(n) + c) = 0.0;
+  K.makeCompressed();
   return K;
 }
 
-Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& model) {
-  Eigen::SparseMatrix<double> K = assemble_small_strain_stiffness(model.springs, model.node_count());
-  std::vector<Eigen::Triplet<double>> entries;
-  const auto add = [&](int r, int c, double v) { entries.emplace_back(r, c, v); };
-  if (!model.couplings.empty()) {
-    entries.reserve(3 * 32 * model.couplings.size());
-    for (std::size_t t = 0; t < model.couplings.size(); ++t)
-      add_coupling_stiffness(model.springs, model.couplings, t, add);
-    Eigen::SparseMatrix<double> KC(K.rows(), K.cols());
-    KC.setFromTriplets(entries.begin(), entries.end());
-    K += KC;
-  }
-  if (model.area.empty()) return K;
-  entries.clear();
-  entries.reserve(36 * model.area.size());
-  for (std::size_t t = 0; t < model.area.size(); ++t) add_area_stiffness(model, t, add);
-  Eigen::SparseMatrix<double> KA(K.rows(), K.cols());
-  KA.setFromTriplets(entries.begin(), entries.end());
-  return K + KA;
+Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const SpringArrays& s, std::size_t node_count) {
+  Eigen::SparseMatrix<double> K = small_strain_stiffness_pattern(s, node_count);
+  const auto add = [&](int r, int c, double v) { K.coeffRef(r, c) += v; };
+  for (std::size_t e = 0; e < s.size(); ++e) add_spring_stiffness(s, e, add);
+  return K;
+}
+
+Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& model,
+                                                            std::span<const std::uint8_t> broken) {
+  const SpringArrays& s = model.springs;
+  Eigen::SparseMatrix<double> K = small_strain_stiffness_pattern(s, model.node_count());
+  const auto add = [&](int r, int c, double v) { K.coeffRef(r, c) += v; };
+  const auto is_broken = [&](SpringId e) { return !broken.empty() && broken[e] != 0; };
+  for (std::size_t e = 0; e < s.size(); ++e)
+    if (!is_broken(static_cast<SpringId>(e))) add_spring_stiffness(s, e, add);
+  const auto intact = [&](const std::vector<SpringId>& edges, std::size_t t) {
+    return !is_broken(edges[3 * t]) && !is_broken(edges[3 * t + 1]) && !is_broken(edges[3 * t + 2]);
+  };
+  for (std::size_t t = 0; t < model.couplings.size(); ++t)
+    if (intact(model.couplings.springs, t)) add_coupling_stiffness(s, model.couplings, t, add);
+  for (std::size_t t = 0; t < model.area.size(); ++t)
+    if (intact(model.area.springs, t)) add_area_stiffness(model, t, add);
+  return K;
 }
 
 std::vector<Vec2> solve_linear_static(const LatticeModel& model, std::span<const PrescribedComponent> prescribed,

@@ -3,6 +3,7 @@
 // directly (CHOLMOD's sparse Cholesky: sparse_cholesky.hpp). The reference for effective-modulus tests
 // and for checking long-time dynamic solutions.
 #include <Eigen/SparseCore>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -72,10 +73,18 @@ void add_area_stiffness(const LatticeModel& model, std::size_t t, Add&& add) {
       add(static_cast<int>(2 * n[r / 2] + r % 2), static_cast<int>(2 * n[q / 2] + q % 2), c * g[r] * g[q]);
 }
 
+/// The stiffness's pattern, values zero: the 2 x 2 block of every particle
+/// with itself and with each particle a spring joins it to, which holds every
+/// term above (a triangle's edges are springs). Compressed, rows in order.
+Eigen::SparseMatrix<double> small_strain_stiffness_pattern(const SpringArrays& springs, std::size_t node_count);
 /// Global stiffness (2 dof per node, x then y) of the small-kinematics springs, N/m.
 Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const SpringArrays& springs, std::size_t node_count);
-/// Same with the model's triangle area terms added.
-Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& model);
+/// Same with the model's triangle couplings and area terms added. Springs
+/// flagged `broken` (one flag a spring; empty: none) carry nothing, nor do
+/// the couplings and area terms of the triangles they border; their entries
+/// stay in the pattern, at zero.
+Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& model,
+                                                            std::span<const std::uint8_t> broken = {});
 
 struct PrescribedComponent {
   NodeId node;

@@ -15,30 +15,6 @@ namespace latdem {
 
 namespace {
 
-/// The model less its broken springs (flags, one a spring): their
-/// stiffness, and the couplings and area terms of the triangles they
-/// border, set to zero.
-LatticeModel without_broken(const LatticeModel& model, const std::vector<std::uint8_t>& broken) {
-  LatticeModel m = model;
-  m.kinematics = Kinematics::small;
-  SpringArrays& s = m.springs;
-  const auto is_broken = [&](SpringId e) { return broken[e] != 0; };
-  for (std::size_t e = 0; e < s.size(); ++e) {
-    if (!is_broken(static_cast<SpringId>(e))) continue;
-    s.stiffness_normal[e] = 0.0;
-    if (s.has_shear()) s.stiffness_shear[e] = 0.0;
-  }
-  TriangleCouplingTerms& c = m.couplings;
-  for (std::size_t t = 0; t < c.size(); ++t)
-    if (is_broken(c.springs[3 * t]) || is_broken(c.springs[3 * t + 1]) || is_broken(c.springs[3 * t + 2]))
-      c.coupling[3 * t] = c.coupling[3 * t + 1] = c.coupling[3 * t + 2] = 0.0;
-  TriangleAreaTerms& a = m.area;
-  for (std::size_t t = 0; t < a.size(); ++t)
-    if (is_broken(a.springs[3 * t]) || is_broken(a.springs[3 * t + 1]) || is_broken(a.springs[3 * t + 2]))
-      a.stiffness[t] = 0.0;
-  return m;
-}
-
 /// Each particle's piece, by the intact springs (union-find): its root, the piece's lowest particle.
 std::vector<NodeId> piece_roots(const LatticeModel& model, const std::vector<std::uint8_t>& broken) {
   const std::size_t n_nodes = model.node_count();
@@ -129,11 +105,8 @@ StaticEquilibrium::StaticEquilibrium(const LatticeModel& model, std::span<const 
       prescribed[2 * r + c] = true;
     }
   }
-  free_index_.assign(2 * n_nodes, -1);
-  Eigen::Index n_free = 0;
-  for (std::size_t d = 0; d < 2 * n_nodes; ++d)
-    if (!prescribed[d]) free_index_[d] = n_free++;
-  K_ = assemble_small_strain_stiffness(without_broken(model, broken_));
+  prescribed_ = std::move(prescribed);
+  K_ = assemble_small_strain_stiffness(model, broken_);
   if (grounding > 0.0) {
     ground_ = grounding * K_.diagonal().mean();
     for (Eigen::Index d = 0; d < K_.rows(); ++d) K_.coeffRef(d, d) += ground_;
@@ -146,24 +119,21 @@ StaticEquilibrium::~StaticEquilibrium() = default;
 StaticEquilibrium::StaticEquilibrium(StaticEquilibrium&&) noexcept = default;
 
 void StaticEquilibrium::factorise() {
-  std::vector<Eigen::Triplet<double>> free_entries;
-  free_entries.reserve(static_cast<std::size_t>(K_.nonZeros()));
-  Eigen::Index n_free = 0;
-  for (const Eigen::Index f : free_index_) n_free += f >= 0 ? 1 : 0;
-  for (Eigen::Index col = 0; col < K_.outerSize(); ++col) {
-    const Eigen::Index c = free_index_[static_cast<std::size_t>(col)];
-    if (c < 0) continue;
-    for (Eigen::SparseMatrix<double>::InnerIterator it(K_, col); it; ++it) {
-      const Eigen::Index r = free_index_[static_cast<std::size_t>(it.row())];
-      if (r >= 0) free_entries.emplace_back(r, c, it.value());
-    }
+  // K with the prescribed components' rows and columns replaced by a
+  // diagonal of K's mean: their equations say u_p = 0 (solve() adds the
+  // values), and the free ones are K_ff's, without a copy into new numbers.
+  Eigen::SparseMatrix<double> K_eliminated = K_;
+  const double diagonal = K_.diagonal().mean();
+  for (Eigen::Index col = 0; col < K_eliminated.outerSize(); ++col) {
+    const bool fixed_column = prescribed_[static_cast<std::size_t>(col)];
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K_eliminated, col); it; ++it)
+      if (fixed_column || prescribed_[static_cast<std::size_t>(it.row())])
+        it.valueRef() = it.row() == col ? diagonal : 0.0;
   }
-  Eigen::SparseMatrix<double> K_ff(n_free, n_free);
-  K_ff.setFromTriplets(free_entries.begin(), free_entries.end());
   try {
     // Grounded, K_ff is positive definite however small its least pivot:
     // a particle the breaks left on one spring has one of the grounding's size.
-    factor_ = std::make_unique<SparseCholesky>(K_ff, grounding_ > 0.0 ? 0.0 : 1e-12);
+    factor_ = std::make_unique<SparseCholesky>(K_eliminated, grounding_ > 0.0 ? 0.0 : 1e-12);
   } catch (const std::runtime_error&) {
     throw FreeRigidMotion(
         "the walls leave a rotation or a mechanism free (the stiffness is singular): hold the lattice at two points "
@@ -174,34 +144,29 @@ void StaticEquilibrium::factorise() {
 
 void StaticEquilibrium::solve() {
   const std::size_t n_nodes = model_.node_count();
-  const Eigen::Index n_free = factor_->size();
-  Eigen::VectorXd u_full = prescribed_u_;
-  // K_ff u_f = f_f - K_fp u_p.
-  const Eigen::VectorXd prescribed_force = K_ * u_full;
-  Eigen::VectorXd b(n_free);
-  for (std::size_t d = 0; d < free_index_.size(); ++d)
-    if (free_index_[d] >= 0)
-      b[free_index_[d]] = force_[static_cast<Eigen::Index>(d)] - prescribed_force[static_cast<Eigen::Index>(d)];
-  const Eigen::VectorXd x = factor_->solve(b);
-  for (std::size_t d = 0; d < free_index_.size(); ++d)
-    if (free_index_[d] >= 0) u_full[static_cast<Eigen::Index>(d)] = x[free_index_[d]];
+  // K_ff u_f = f_f - K_fp u_p; the prescribed rows' equations give 0, and u_p is added.
+  const Eigen::VectorXd prescribed_force = K_ * prescribed_u_;
+  Eigen::VectorXd b = force_ - prescribed_force;
+  for (std::size_t d = 0; d < prescribed_.size(); ++d)
+    if (prescribed_[d]) b[static_cast<Eigen::Index>(d)] = 0.0;
+  const Eigen::VectorXd u_full = factor_->solve(b) + prescribed_u_;
   // An updated factor drifts from K by the round-off of every update: where
   // its residual shows it, K is factorised afresh.
   const Eigen::VectorXd internal = K_ * u_full;
   double residual = 0.0;
-  for (std::size_t d = 0; d < free_index_.size(); ++d)
-    if (free_index_[d] >= 0)
+  for (std::size_t d = 0; d < prescribed_.size(); ++d)
+    if (!prescribed_[d])
       residual =
           std::max(residual, std::abs(force_[static_cast<Eigen::Index>(d)] - internal[static_cast<Eigen::Index>(d)]));
-  if (!x.allFinite() || residual > 1e-10 * b.cwiseAbs().maxCoeff()) {
+  const bool finite = u_full.allFinite();
+  if (!finite || residual > 1e-10 * b.cwiseAbs().maxCoeff()) {
     if (updates_since_factorisation_ > 0) {
       factorise();
       updates_since_factorisation_ = 0;
       solve();
       return;
     }
-    if (!x.allFinite())
-      throw FreeRigidMotion("the static solve gave a non-finite displacement: the stiffness is singular");
+    if (!finite) throw FreeRigidMotion("the static solve gave a non-finite displacement: the stiffness is singular");
   }
   stored_energy_ = 0.5 * (u_full.dot(internal) - ground_ * u_full.squaredNorm());
   u_.assign(n_nodes, Vec2{});
@@ -258,10 +223,9 @@ void StaticEquilibrium::break_spring(SpringId e, FactorChange how) {
   // The change on the free dofs (at most 4 particles': 8), split by its
   // eigenvalues into C+ C+^T - C- C-^T: the update first, so that the factor
   // stays positive definite between the two.
-  std::vector<Eigen::Index> rows;  // the local dofs' rows in K_ff
   std::vector<int> local_dof;
   for (const auto& [r, c, v] : change)
-    if (free_index_[static_cast<std::size_t>(r)] >= 0 &&
+    if (!prescribed_[static_cast<std::size_t>(r)] &&
         std::find(local_dof.begin(), local_dof.end(), r) == local_dof.end())
       local_dof.push_back(r);
   std::sort(local_dof.begin(), local_dof.end());
@@ -269,9 +233,9 @@ void StaticEquilibrium::break_spring(SpringId e, FactorChange how) {
   const auto m = static_cast<Eigen::Index>(local_dof.size());
   Eigen::MatrixXd delta = Eigen::MatrixXd::Zero(m, m);
   for (const auto& [r, c, v] : change)
-    if (free_index_[static_cast<std::size_t>(r)] >= 0 && free_index_[static_cast<std::size_t>(c)] >= 0)
+    if (!prescribed_[static_cast<std::size_t>(r)] && !prescribed_[static_cast<std::size_t>(c)])
       delta(local(r), local(c)) += v;
-  for (const int d : local_dof) rows.push_back(free_index_[static_cast<std::size_t>(d)]);
+  const std::vector<Eigen::Index> rows(local_dof.begin(), local_dof.end());
   if (m > 0) {
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> split(delta);
     const Eigen::VectorXd& lambda = split.eigenvalues();

@@ -95,10 +95,10 @@ class StaticEquilibrium {
   bool walls_joined_ = false;
   double ground_ = 0.0;  ///< the grounding springs' stiffness, N/m
   double stored_energy_ = 0.0;
-  std::vector<Eigen::Index> free_index_;    ///< per dof: its row in K_ff, -1 where prescribed
+  std::vector<bool> prescribed_;            ///< per dof: held by a wall, or a piece's pin
   Eigen::VectorXd prescribed_u_, force_;    ///< per dof: the prescribed values (0 where free), f(t)
   Eigen::SparseMatrix<double> K_;           ///< every dof's, grounding included
-  std::unique_ptr<SparseCholesky> factor_;  ///< of K_ff
+  std::unique_ptr<SparseCholesky> factor_;  ///< of K_ff, the prescribed rows an identity's
   std::vector<Vec2> u_;
   std::size_t factorisations_ = 0, updates_ = 0, updates_since_factorisation_ = 0;
 };
