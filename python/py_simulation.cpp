@@ -306,7 +306,19 @@ void bind_simulation(py::module_& m) {
            })
       .def(
           "step", [](py::object self, std::int64_t n) { self.cast<PySimulation&>().step(n, self); }, py::arg("n") = 1,
-          "n steps, the GIL released; Ctrl-C raises KeyboardInterrupt between steps.")
+          "n steps (in a sequentially linear analysis, n events), the GIL released; Ctrl-C raises KeyboardInterrupt "
+          "between steps.")
+      .def(
+          "next_event",
+          [](py::object self) {
+            PySimulation& s = self.cast<PySimulation&>();
+            if (!s.run().steps_are_events())
+              throw py::value_error(
+                  "next_event(): not a sequentially linear analysis (solver = \"static\" with [fracture]); use step()");
+            s.step(1, self);
+          },
+          "Sequentially linear analysis: the next event (the load scaled to the next break, the spring broken, "
+          "solved again); the same as step(1) there.")
       .def(
           "run",
           [](py::object self, std::optional<double> until, std::optional<std::int64_t> every, py::object callback) {

@@ -87,10 +87,14 @@ std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::Built
                            : "; springs.model not given: the default on the hex plate");
   }
   out += latdem::io::material_text(spec);
-  out += fmt::format("time step   dt = {:.6g} s, stability bound {:.6g} s ({:.3g} of it), {} steps to t = {:.6g} s\n",
-                     built.setup.dt, built.dt_bound, built.setup.dt / built.dt_bound, built.steps,
-                     static_cast<double>(built.steps) * built.setup.dt);
-  out += fmt::format("            the bound from {}\n", built.dt_bound_from);
+  if (spec.solver == latdem::io::Solver::statics)
+    out += fmt::format("end time    t = {:.6g} s: the walls and loads are taken there\n", built.static_end_time);
+  else
+    out += fmt::format("time step   dt = {:.6g} s, stability bound {:.6g} s ({:.3g} of it), {} steps to t = {:.6g} s\n",
+                       built.setup.dt, built.dt_bound, built.setup.dt / built.dt_bound, built.steps,
+                       static_cast<double>(built.steps) * built.setup.dt);
+  if (spec.solver != latdem::io::Solver::statics)
+    out += fmt::format("            the bound from {}\n", built.dt_bound_from);
   for (const auto& p : built.probes)
     out += fmt::format("probe       {} = node {} at ({:.6g}, {:.6g}) m\n", p.name, p.node, p.position.x, p.position.y);
   return out;
@@ -539,7 +543,12 @@ int main(int argc, char** argv) {
     // What the run will take, said before it starts: over ranks their threads add up.
     const int workers = omp_get_max_threads() * g_ranks;
     const auto estimate = latdem::io::estimated_run_time(spec, built, workers);
-    if (spec.solver == latdem::io::Solver::statics)
+    if (spec.solver == latdem::io::Solver::statics && spec.fracture.enabled)
+      setup += fmt::format(
+          "solve       sequentially linear analysis: one break an event, at most {}, each an update of the "
+          "factorisation\n",
+          built.steps);
+    else if (spec.solver == latdem::io::Solver::statics)
       setup += "solve       the static equilibrium at the end time: one sparse factorisation, no steps\n";
     else
       setup += fmt::format("estimate    about {} on {} core(s) ({:.3g} particle-steps a second assumed)\n",

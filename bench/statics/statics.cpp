@@ -65,6 +65,7 @@ int sla(const std::string& case_file, const std::string& events, bool refactor, 
   options.keep_history = true;
   options.refactor_each_event = refactor;
   latdem::io::CaseRun run(spec, std::move(built), options);
+  while (!run.stop_reason() && run.simulation().steps_done() < run.planned_steps()) run.step();
   const double seconds = seconds_since(sla_start);
   // The peak load: the largest |reaction| of any wall over the events.
   const std::vector<std::string>& columns = run.history_columns();

@@ -44,6 +44,13 @@ std::string bar(const std::string& solver, unsigned seed, double end_displacemen
       solver, kWidth, kHeight, kThickness, seed, kE, kNu, end_displacement);
 }
 
+/// Runs a sequentially linear analysis's events (its steps) to its [stop]
+/// or its planned last, as the command line's driver does.
+void run_events(io::CaseRun& run) {
+  while (!run.stop_reason() && run.simulation().steps_done() < run.planned_steps()) run.step();
+  if (run.stop_reason()) run.finish_early();
+}
+
 io::CaseRun run_without_files(const std::string& text) {
   const io::CaseSpec spec = io::parse_case(text, "case.toml");
   return io::CaseRun(spec, io::build_case(spec), {});
@@ -228,6 +235,9 @@ TEST(SequentiallyLinear, ABrittleBarBreaksFirstWhereItsMostAlignedSpringReachesF
         bar("static", seed, 1.0) + fmt::format("[fracture]\ntensile_strength = {}\n[stop]\nbreaks = 400\n", kFt);
     const io::CaseSpec spec = io::parse_case(text, "case.toml");
     io::CaseRun run(spec, io::build_case(spec), {.keep_history = true});
+    EXPECT_TRUE(run.steps_are_events());
+    EXPECT_EQ(run.simulation().steps_done(), 0) << "the events are stepped, not run when built";
+    run_events(run);
     Simulation& sim = run.simulation();
     const SpringArrays& s = sim.model().springs;
     double largest = 0.0;
@@ -273,6 +283,7 @@ TEST(SequentiallyLinear, GivesTheSameEventsBitwiseOnOneAndThreeThreads) {
     io::BuiltCase built = io::build_case(spec);
     built.setup.parallel_from_particles = 0;
     io::CaseRun run(spec, std::move(built), {.keep_history = true});
+    run_events(run);
     omp_set_num_threads(1);
     std::vector<double> breaks;
     for (const auto& b : run.simulation().breaks())

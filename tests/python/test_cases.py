@@ -257,3 +257,29 @@ def test_a_static_case_is_solved_when_built_and_is_the_command_lines(tmp_path):
     assert len(history["time"]) == 2
     cli = read_history(run_cli(PLATE, overrides, tmp_path / "cli"))
     assert history["CD_Rx"].tolist() == cli["CD_Rx"]
+
+
+def test_a_sequentially_linear_analysis_steps_one_event_at_a_time_as_the_command_line(tmp_path):
+    # solver = "static" with brittle [fracture] (docs/statics.md): each event
+    # breaks one spring at the load that brings it to its capacity; stepped
+    # from Python, the events and their bits are those of `latdem run`.
+    case = ROOT / "cases" / "notched-beam-3pb-fracture.toml"
+    overrides = ["solver=static", "time.damping=0", "stop.load_fraction=0.3"]
+    sim = latdem.load_case(str(case), overrides).build()
+    assert sim.steps_done == 0
+    slit = int(sim.broken.sum())
+    sim.next_event()
+    assert sim.steps_done == 1 and len(sim.breaks) == 1
+    first = sim.breaks[0]
+    assert sim.broken[first.spring] == 1 and sim.broken.sum() == slit + 1  # the view shows the break
+    sim.run()
+    assert sim.stop_reason is not None and "load_fraction" in sim.stop_reason
+    assert len(sim.breaks) == sim.steps_done
+    cli_dir = run_cli(case, overrides, tmp_path / "cli")
+    cli = read_history(cli_dir)
+    history = sim.history()
+    assert history["load_Ry"].tolist() == cli["load_Ry"]
+    with open(cli_dir / "breaks.csv") as f:
+        assert next(f) and next(f).split(",")[1] == str(first.spring)
+    with pytest.raises(ValueError, match="not a sequentially linear analysis"):
+        latdem.load_case(PLATE, []).build().next_event()

@@ -97,6 +97,9 @@ class Simulation {
   /// lattice then stores and has dissipated (quasi-static loading: no
   /// kinetic energy, no damping).
   void set_static_state(std::span<const Vec2> u, std::int64_t steps, double t);
+  /// A static state's time, which restore() sets to steps x dt: sequentially
+  /// linear analysis's is its load path's length (docs/statics.md), s.
+  void set_static_time(double t) { time_ = t; }
   /// Steps only the bands `domain` gives this process (step_domain.hpp),
   /// for a run spread over processes. Throws std::invalid_argument for what
   /// the distributed step does not do yet (distributed_step_refusal).

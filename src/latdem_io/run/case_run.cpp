@@ -38,6 +38,11 @@ class TimeAverage {
     for (std::size_t k = 0; k < values.size(); ++k) integral_[k] += 0.5 * dt * (last_[k] + values[k]);
     last_ = values;
   }
+  /// The values held over [0, duration]: their averages are they (a static state's).
+  void hold(const std::vector<double>& values, double duration) {
+    for (std::size_t k = 0; k < values.size(); ++k) integral_[k] = values[k] * duration;
+    last_ = values;
+  }
   [[nodiscard]] double average(std::size_t k, double duration) const { return integral_[k] / duration; }
   void save(DriverState& d) const {
     d.average_integral = integral_;
@@ -423,6 +428,10 @@ void CaseRun::finish_early() {
 }
 
 void CaseRun::step() {
+  if (sla_) {
+    next_event();
+    return;
+  }
   Records& r = *records_;
   const std::int64_t n = sim_.steps_done() + 1;
   const std::int64_t steps = built_.steps;
@@ -446,25 +455,74 @@ void CaseRun::solve_static() {
   if (built_.static_displacement.empty()) throw std::logic_error("solve_static: not a static case, or solved already");
   std::vector<Vec2> u = std::move(built_.static_displacement);
   built_.static_displacement.clear();
-  Records& r = *records_;
-  const double t_end = static_cast<double>(built_.steps) * sim_.dt();
-  if (!spec_.fracture.enabled) {
-    sim_.set_static_state(u, built_.steps, t_end);
-  } else {
-    solve_sequentially_linear(std::move(u), t_end);
+  if (spec_.fracture.enabled) {
+    begin_sequentially_linear();
+    return;
   }
+  Records& r = *records_;
+  sim_.set_static_state(u, built_.steps, built_.static_end_time);
   observe(sim_, built_, domain_.get(), observed_);
-  r.averages.start(observed_);
-  r.averages.add(observed_, sim_.time());
+  r.averages.hold(observed_, sim_.time());
   check_bounded(sim_, spec_.length + spec_.height, dir_, r.snapshots ? &*r.snapshots : nullptr, domain_.get());
   if (last_row_step_ != sim_.steps_done()) write_history_row();
   if (r.snapshots) r.snapshots->write(sim_);
 }
 
-void CaseRun::solve_sequentially_linear(std::vector<Vec2> u, double t_end) {
+struct CaseRun::SequentiallyLinear {
+  SequentiallyLinear(const LatticeModel& model, std::span<const RigidWall> walls, std::span<const SpringId> slit,
+                     double end_time)
+      // A particle or a triangle the breaks leave a mechanism carries
+      // nothing: grounded by springs 1e-12 of the lattice's own, it stays put.
+      : statics(model, walls, {}, slit, end_time, 1e-12),
+        t_end(end_time),
+        intact_energy(statics.stored_energy()),
+        u(statics.displacement()),
+        scaled(u.size()) {}
+  StaticEquilibrium statics;  ///< kept factorised, each break an update of it
+  double t_end;
+  double intact_energy;  ///< J, what the intact lattice stores at the end time's displacements
+  std::vector<Vec2> u;   ///< the equilibrium at the end time's load (factor 1) with the breaks so far
+  std::vector<Vec2> scaled;
+  // An event's time: the load path's length in end times, sum |factor_k -
+  // factor_(k-1)| t_end, which is factor t_end while the load rises and
+  // keeps the break log in order where it falls.
+  double path = 0.0, last_factor = 0.0, peak_factor = 0.0;
+};
+
+std::size_t CaseRun::factorisations() const {
+  return sla_ ? sla_->statics.factorisations() : 0;
+}
+std::size_t CaseRun::factor_updates() const {
+  return sla_ ? sla_->statics.updates() : 0;
+}
+
+void CaseRun::begin_sequentially_linear() {
+  const SpringArrays& s = sim_.model().springs;
+  std::vector<SpringId> slit;
+  for (std::size_t e = 0; e < s.size(); ++e)
+    if (sim_.broken()[e] != 0) slit.push_back(static_cast<SpringId>(e));
+  sla_ = std::make_unique<SequentiallyLinear>(sim_.model(), sim_.walls(), slit, built_.static_end_time);
+}
+
+void CaseRun::next_event() {
+  SequentiallyLinear& a = *sla_;
   Records& r = *records_;
   const LatticeModel& m = sim_.model();
   const SpringArrays& s = m.springs;
+  const double t_end = a.t_end;
+  // The last state where the lattice is apart: the pieces at rest at the
+  // last event's load, in equilibrium (they carry nothing).
+  // An event's averages are its own values: the summary's are the last state's.
+  const auto hold_averages = [&] {
+    observe(sim_, built_, domain_.get(), observed_);
+    r.averages.hold(observed_, sim_.time());
+  };
+  const auto come_apart = [&](std::string reason) {
+    stop_reason_ = std::move(reason);
+    for (std::size_t n = 0; n < a.u.size(); ++n) a.scaled[n] = a.last_factor * a.u[n];
+    sim_.set_static_state(a.scaled, sim_.steps_done(), sim_.time());
+    hold_averages();
+  };
   // The walls' values at t stand for the load factor t / t_end: they must grow in proportion.
   const auto proportional = [&](double t) {
     for (const RigidWall& wall : sim_.walls()) {
@@ -476,113 +534,93 @@ void CaseRun::solve_sequentially_linear(std::vector<Vec2> u, double t_end) {
     }
     return true;
   };
-  // The equilibrium kept factorised, each break an update of it: a particle
-  // or a triangle the breaks leave a mechanism carries nothing, grounded by
-  // springs 1e-12 of the lattice's own it stays put.
-  std::vector<SpringId> slit;
-  for (std::size_t e = 0; e < s.size(); ++e)
-    if (sim_.broken()[e] != 0) slit.push_back(static_cast<SpringId>(e));
-  StaticEquilibrium statics(m, sim_.walls(), {}, slit, t_end, 1e-12);
-  u = statics.displacement();
-  const double intact_energy = statics.stored_energy();
-  std::vector<Vec2> scaled(u.size());
-  std::int64_t event = 0;
-  // An event's time: the load path's length in end times, sum |factor_k -
-  // factor_(k-1)| t_end, which is factor t_end while the load rises and
-  // keeps the break log in order where it falls.
-  double path = 0.0, last_factor = 0.0, peak_factor = 0.0;
-  for (;;) {
-    // The least load factor: capacity over tension at the end time's load,
-    // intact springs alone; ties to the lowest spring (one break an event).
-    const auto broken = sim_.broken();
-    double lambda = std::numeric_limits<double>::infinity(), capacity = 0.0;
-    SpringId weakest = 0;
-    for (std::size_t e = 0; e < s.size(); ++e) {
-      if (broken[e] != 0 || !(s.capacity[e] < std::numeric_limits<double>::infinity())) continue;
-      const double tension = spring_tension(s, Kinematics::small, u, e);
-      if (tension > 0.0 && s.capacity[e] / tension < lambda) {
-        lambda = s.capacity[e] / tension;
-        capacity = s.capacity[e];
-        weakest = static_cast<SpringId>(e);
-      }
-    }
-    if (!(lambda < std::numeric_limits<double>::infinity())) {
-      stop_reason_ = "no intact spring is in tension: nothing more can break";
-      break;
-    }
-    if (event > 0 && lambda > 1e6 * peak_factor) {
-      stop_reason_ = fmt::format("the lattice has come apart: the next break needs {:.3g} times the peak's load",
-                                 lambda / peak_factor);
-      // The last state: the lattice apart at the last event's load, in equilibrium (it carries nothing).
-      for (std::size_t n = 0; n < u.size(); ++n) scaled[n] = last_factor * u[n];
-      sim_.set_static_state(scaled, event, path * t_end);
-      break;
-    }
-    peak_factor = std::max(peak_factor, lambda);
-    if (!proportional(lambda * t_end)) {
-      stop_reason_ = fmt::format(
-          "the next break needs {:.6g} of the end time's load, where a wall no longer moves in proportion "
-          "(its end_displacement)",
-          lambda);
-      break;
-    }
-    ++event;
-    // The branch's peak, just short of the break.
-    const double factor = lambda * (1.0 - 1e-9);
-    path += std::abs(factor - last_factor);
-    last_factor = factor;
-    const double t = path * t_end;
-    for (std::size_t n = 0; n < u.size(); ++n) scaled[n] = factor * u[n];
-    sim_.set_static_state(scaled, event, t);
-    if (r.fracture) r.fracture->after_step(sim_);
-    write_history_row();
-    // The break, at the same displacements: it dissipates what the lattice's
-    // energy drops by (its spring's and the couplings it takes with it).
-    const double before = sim_.elastic_energy();
-    SimulationState state = sim_.state();
-    state.broken[weakest] = 1;
-    state.breaks.push_back({t, weakest, capacity, 0.0});
-    sim_.restore(state);
-    sim_.set_static_state(scaled, event, t);
-    state = sim_.state();
-    const double released = before - sim_.elastic_energy();
-    state.breaks.back().energy = released;
-    state.energy.fracture_energy += released;
-    state.energy.external_work = before + state.energy.fracture_energy - released;
-    sim_.restore(state);
-    if (r.fracture) r.fracture->after_step(sim_);
-    look_for_failure(true);
-    if (stop_reason_ || event >= static_cast<std::int64_t>(s.size())) break;
-    statics.break_spring(weakest, refactor_each_event_ ? StaticEquilibrium::FactorChange::refactor
-                                                       : StaticEquilibrium::FactorChange::update);
-    u = statics.displacement();
-    // Apart: no piece of intact springs joins two walls, or only mechanisms
-    // (or nearly: chains of springs that turn about their ends) do. What the
-    // lattice stores at the end time's displacements tells: a last ligament of
-    // one spring stores 1e-4 of the intact lattice's or more (2.4e-4 on the
-    // bar of test_static_equilibrium.cpp, a tenth at the most for a square
-    // plate), a mechanism 1e-8 and less.
-    const bool held_by_mechanisms = statics.stored_energy() < 1e-6 * intact_energy;
-    if (!statics.walls_joined() || held_by_mechanisms) {
-      stop_reason_ = held_by_mechanisms
-                         ? fmt::format(
-                               "the lattice has come apart: only mechanisms join its pieces (at the end time's "
-                               "displacements it stores {:.3g} of what it stored intact, below 1e-6)",
-                               statics.stored_energy() / intact_energy)
-                         : "the lattice has come apart: no piece of intact springs joins two walls";
-      // The last state: the pieces at rest at the last event's load (they carry nothing).
-      for (std::size_t n = 0; n < u.size(); ++n) scaled[n] = last_factor * u[n];
-      sim_.set_static_state(scaled, event, t);
-      break;
+  // The least load factor: capacity over tension at the end time's load,
+  // intact springs alone; ties to the lowest spring (one break an event).
+  const auto broken = sim_.broken();
+  double lambda = std::numeric_limits<double>::infinity(), capacity = 0.0;
+  SpringId weakest = 0;
+  for (std::size_t e = 0; e < s.size(); ++e) {
+    if (broken[e] != 0 || !(s.capacity[e] < std::numeric_limits<double>::infinity())) continue;
+    const double tension = spring_tension(s, Kinematics::small, a.u, e);
+    if (tension > 0.0 && s.capacity[e] / tension < lambda) {
+      lambda = s.capacity[e] / tension;
+      capacity = s.capacity[e];
+      weakest = static_cast<SpringId>(e);
     }
   }
-  factorisations_ = statics.factorisations();
-  factor_updates_ = statics.updates();
-  // Its events are its steps: the run is done at the last.
-  built_.steps = sim_.steps_done();
+  if (!(lambda < std::numeric_limits<double>::infinity())) {
+    stop_reason_ = "no intact spring is in tension: nothing more can break";
+    return;
+  }
+  if (sim_.steps_done() > 0 && lambda > 1e6 * a.peak_factor) {
+    come_apart(fmt::format("the lattice has come apart: the next break needs {:.3g} times the peak's load",
+                           lambda / a.peak_factor));
+    return;
+  }
+  a.peak_factor = std::max(a.peak_factor, lambda);
+  if (!proportional(lambda * t_end)) {
+    stop_reason_ = fmt::format(
+        "the next break needs {:.6g} of the end time's load, where a wall no longer moves in proportion "
+        "(its end_displacement)",
+        lambda);
+    return;
+  }
+  const std::int64_t event = sim_.steps_done() + 1;
+  // The branch's peak, just short of the break.
+  const double factor = lambda * (1.0 - 1e-9);
+  a.path += std::abs(factor - a.last_factor);
+  a.last_factor = factor;
+  const double t = a.path * t_end;
+  for (std::size_t n = 0; n < a.u.size(); ++n) a.scaled[n] = factor * a.u[n];
+  sim_.set_static_state(a.scaled, event, t);
+  if (r.fracture) r.fracture->after_step(sim_);
+  write_history_row();
+  // The break, at the same displacements: it dissipates what the lattice's
+  // energy drops by (its spring's and the couplings it takes with it).
+  const double before = sim_.elastic_energy();
+  SimulationState state = sim_.state();
+  state.broken[weakest] = 1;
+  state.breaks.push_back({t, weakest, capacity, 0.0});
+  sim_.restore(state);
+  sim_.set_static_state(a.scaled, event, t);
+  state = sim_.state();
+  const double released = before - sim_.elastic_energy();
+  state.breaks.back().energy = released;
+  state.energy.fracture_energy += released;
+  state.energy.external_work = before + state.energy.fracture_energy - released;
+  sim_.restore(state);
+  sim_.set_static_time(t);
+  if (r.fracture) r.fracture->after_step(sim_);
+  hold_averages();
+  check_bounded(sim_, spec_.length + spec_.height, dir_, r.snapshots ? &*r.snapshots : nullptr, domain_.get());
+  look_for_failure(true);
+  if (stop_reason_) return;
+  a.statics.break_spring(weakest, refactor_each_event_ ? StaticEquilibrium::FactorChange::refactor
+                                                       : StaticEquilibrium::FactorChange::update);
+  a.u = a.statics.displacement();
+  // Apart: no piece of intact springs joins two walls, or only mechanisms
+  // (or nearly: chains of springs that turn about their ends) do. What the
+  // lattice stores at the end time's displacements tells: a last ligament of
+  // one spring stores 1e-4 of the intact lattice's or more (2.4e-4 on the
+  // bar of test_static_equilibrium.cpp, a tenth at the most for a square
+  // plate), a mechanism 1e-8 and less.
+  const bool held_by_mechanisms = a.statics.stored_energy() < 1e-6 * a.intact_energy;
+  if (!a.statics.walls_joined() || held_by_mechanisms) {
+    come_apart(held_by_mechanisms
+                   ? fmt::format("the lattice has come apart: only mechanisms join its pieces (at the end time's "
+                                 "displacements it stores {:.3g} of what it stored intact, below 1e-6)",
+                                 a.statics.stored_energy() / a.intact_energy)
+                   : "the lattice has come apart: no piece of intact springs joins two walls");
+    return;
+  }
+  // The planned last event with no [stop] met: the run ends here as a dynamic one at its last step.
+  if (event == built_.steps) finish_early();
 }
 
 Checkpoint CaseRun::checkpoint() {
+  if (sla_)
+    throw std::runtime_error(
+        "a sequentially linear analysis writes no checkpoint: run it again (its events take seconds, not hours)");
   Records& r = *records_;
   Checkpoint c;
   c.case_hash = case_hash_;

@@ -70,10 +70,13 @@ class CaseRun {
   /// solver = "static": the wall time its solves took, s (its "run": the
   /// equilibrium in build_case, the events of a sequentially linear one here).
   [[nodiscard]] double static_solve_seconds() const { return static_seconds_; }
+  /// Sequentially linear analysis: its steps are its events (step() breaks
+  /// one spring), and it writes no checkpoint.
+  [[nodiscard]] bool steps_are_events() const { return sla_ != nullptr; }
   /// Sequentially linear analysis: how often the stiffness was factorised
   /// from scratch, and updated by a break instead.
-  [[nodiscard]] std::size_t factorisations() const { return factorisations_; }
-  [[nodiscard]] std::size_t factor_updates() const { return factor_updates_; }
+  [[nodiscard]] std::size_t factorisations() const;
+  [[nodiscard]] std::size_t factor_updates() const;
   /// The history rows so far, row after row (keep_history only).
   [[nodiscard]] const std::vector<double>& history_rows() const { return rows_; }
 
@@ -104,12 +107,15 @@ class CaseRun {
   /// this: a static run's steps are done once it is built.
   void solve_static();
   /// solver = "static" with [fracture]: sequentially linear analysis
-  /// (docs/statics.md). From the end time's equilibrium u (factor 1), each
-  /// event scales the load to the least capacity over tension among the
-  /// intact springs, records that branch's peak (a history row, its step
-  /// the event's number, its time the factor times t_end), breaks the
-  /// spring there and solves again, until a [stop] or the lattice is apart.
-  void solve_sequentially_linear(std::vector<Vec2> u, double t_end);
+  /// (docs/statics.md), whose steps are its events. begin_ factorises the
+  /// stiffness at the end time's load (factor 1); each next_event scales the
+  /// load to the least capacity over tension among the intact springs,
+  /// records that branch's peak (a history row, its step the event's number,
+  /// its time the load path's length in end times), breaks the spring there
+  /// and solves again (an update of the factor), or sets stop_reason_ where
+  /// a [stop] is met or the lattice is apart.
+  void begin_sequentially_linear();
+  void next_event();
   /// Sets stop_reason_ when a [stop] condition is met (history_step: a step with a row).
   void look_for_failure(bool history_step);
   /// Whether the specimen is in two rigid pieces or more, each of >= 1 % of its triangles.
@@ -133,7 +139,8 @@ class CaseRun {
   std::size_t stop_wall_ = 0;                   ///< [stop]'s load wall, an index of sim_.walls()
   std::vector<std::uint8_t> initially_broken_;  ///< stop.crack_spans: the springs broken at t = 0
   std::size_t breaks_looked_at_ = 0;            ///< stop.crack_spans: the breaks when it last looked
-  std::size_t factorisations_ = 0, factor_updates_ = 0;
+  struct SequentiallyLinear;
+  std::unique_ptr<SequentiallyLinear> sla_;
   double static_seconds_ = 0.0;  ///< solver = "static": the wall time of its solves, s
   struct Records;                ///< averages, history file, fracture, snapshots
   std::unique_ptr<Records> records_;

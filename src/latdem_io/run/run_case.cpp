@@ -81,7 +81,14 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
     const bool by_time =
         options.checkpoint_seconds > 0 && (n & 63) == 0 &&
         agree(std::chrono::duration<double>(Clock::now() - last_checkpoint).count() > options.checkpoint_seconds);
-    if (n < steps && (stop || (options.checkpoint_every > 0 && n % options.checkpoint_every == 0) || by_time)) {
+    if (stop && run.steps_are_events()) {
+      // Sequentially linear analysis keeps no checkpoint: what ran is in the files.
+      run.finish_early();
+      status = "interrupted";
+      break;
+    }
+    if (n < steps && !run.steps_are_events() &&
+        (stop || (options.checkpoint_every > 0 && n % options.checkpoint_every == 0) || by_time)) {
       const Checkpoint c = run.checkpoint();
       // Over MPI ranks: every rank's piece, then (once all are in) rank 0's checkpoint naming them.
       if (c.piece) write_checkpoint_piece(spec.output_dir, c);

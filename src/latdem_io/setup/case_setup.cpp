@@ -628,11 +628,19 @@ BuiltCase build_case(const CaseSpec& spec) {
   if (spec.solver == Solver::statics) {
     const auto start = std::chrono::steady_clock::now();
     try {
-      built.static_displacement = static_equilibrium(setup.model, setup.walls, setup.loads, setup.initially_broken,
-                                                     static_cast<double>(built.steps) * setup.dt);
+      built.static_end_time = static_cast<double>(built.steps) * setup.dt;
+      built.static_displacement =
+          static_equilibrium(setup.model, setup.walls, setup.loads, setup.initially_broken, built.static_end_time);
       built.static_solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     } catch (const FreeRigidMotion& e) {
       throw CaseError(spec.walls.empty() ? spec.source.string() : spec.walls.front().origin.where, "walls", e.what());
+    }
+    // Sequentially linear analysis: its steps are its events, one break each.
+    if (spec.fracture.enabled) {
+      const auto springs = static_cast<std::int64_t>(setup.model.springs.size());
+      built.steps = spec.stop.breaks ? std::min(*spec.stop.breaks, springs) : springs;
+      built.history_every = 1;
+      built.snapshot_every = 0;
     }
   }
   built.counts = {lat.node_count(), lat.spring_count(), lat.triangle_count()};

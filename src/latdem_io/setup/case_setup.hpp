@@ -61,6 +61,10 @@ struct BuiltCase {
   /// solved here so that walls that leave the lattice free are refused before a run writes anything.
   std::vector<Vec2> static_displacement;
   double static_solve_seconds = 0.0;  ///< the wall time that solve took, s
+  /// solver = "static": the time its walls and loads are taken at (steps x dt), s.
+  double static_end_time = 0.0;
+  /// The steps a run plans; with solver = "static" and [fracture], its events
+  /// (one break each): at most stop.breaks, or the springs.
   std::int64_t steps = 0;
   std::int64_t history_every = 1;   ///< steps between history rows
   std::int64_t snapshot_every = 0;  ///< steps between VTU snapshots; 0 = first and last only
