@@ -56,6 +56,7 @@ class Kind:
     checkpointed: bool = False
     blow_up: bool = False
     ranks: int = 1
+    sequentially_linear: bool = False
 
 
 def mpi_build():
@@ -73,6 +74,8 @@ KINDS = [
     Kind("breaking", FRACTURE, tuple(FRACTURE_REDUCED), breaking=True),
     Kind("checkpointed", PLATE, tuple(SMALL), ("--checkpoint-every", "100"), checkpointed=True),
     Kind("blow-up", PLATE, tuple(BLOW_UP), blow_up=True),
+    Kind("sequentially-linear", ROOT / "cases/notched-beam-3pb-fracture.toml",
+         ("solver=static", "time.damping=0", "stop.breaks=5"), breaking=True, sequentially_linear=True),
 ]
 if mpi_build():
     KINDS.append(Kind("mpi", PLATE, tuple(SMALL), ("--checkpoint-every", "100"), checkpointed=True, ranks=2))
@@ -184,6 +187,7 @@ RUN_WORDS = {
     "breaking runs": lambda k: k.breaking,
     "checkpointed runs": lambda k: k.checkpointed,
     "a blow-up": lambda k: k.blow_up,
+    "sequentially linear analyses": lambda k: k.sequentially_linear,
 }
 STUDY_WORDS = {
     "every study": lambda plots: True,

@@ -3,6 +3,7 @@ checks (a refusal leaves the case as it was), from a Python value or from
 the TOML text --set takes, to runs bitwise the command line's; delete a key,
 a table or an array's entry; and build a case from a dict that runs bitwise
 like the file it came from."""
+import csv
 from pathlib import Path
 
 import numpy as np
@@ -281,5 +282,14 @@ def test_a_sequentially_linear_analysis_steps_one_event_at_a_time_as_the_command
     assert history["load_Ry"].tolist() == cli["load_Ry"]
     with open(cli_dir / "breaks.csv") as f:
         assert next(f) and next(f).split(",")[1] == str(first.spring)
+    # events.csv: an event a row, history.csv's after its t = 0 row; the load
+    # wall's displacement is the factor times its end time's (0.01 m/s down).
+    with open(cli_dir / "events.csv", newline="") as f:
+        events = list(csv.DictReader(f))
+    assert len(events) == len(cli["time"]) - 1 == sim.steps_done
+    end_time = float(events[0]["load_uy"]) / (-0.01 * float(events[0]["load_factor"]))
+    for row in events:
+        assert float(row["load_uy"]) == pytest.approx(-0.01 * end_time * float(row["load_factor"]), rel=1e-12)
+        assert float(row["left_support_uy"]) == 0.0
     with pytest.raises(ValueError, match="not a sequentially linear analysis"):
         latdem.load_case(PLATE, []).build().next_event()

@@ -19,13 +19,15 @@ inline constexpr std::string_view triangles_series = "triangles.pvd";
 inline constexpr std::string_view snapshots = "vtu";
 inline constexpr std::string_view breaks = "breaks.csv";
 inline constexpr std::string_view crack = "crack.csv";
+/// Sequentially linear analysis: each event's load factor and walls' displacements.
+inline constexpr std::string_view events = "events.csv";
 inline constexpr std::string_view particles = "particles.csv";
 inline constexpr std::string_view checkpoints = "checkpoints";
 inline constexpr std::string_view blowup = "blowup.json";
 
 /// Every name above.
-inline constexpr std::array all = {history,        summary,          resolved_case, particles_series,
-                                   springs_series, triangles_series, snapshots,     breaks,
-                                   crack,          particles,        checkpoints,   blowup};
+inline constexpr std::array all = {
+    history, summary, resolved_case, particles_series, springs_series, triangles_series, snapshots, breaks,
+    crack,   events,  particles,     checkpoints,      blowup};
 
 }  // namespace latdem::io::output_files

@@ -483,6 +483,9 @@ struct CaseRun::SequentiallyLinear {
   double intact_energy;  ///< J, what the intact lattice stores at the end time's displacements
   std::vector<Vec2> u;   ///< the equilibrium at the end time's load (factor 1) with the breaks so far
   std::vector<Vec2> scaled;
+  /// events.csv: each event's load factor and the walls' displacements (m)
+  /// at it, the load-displacement curve with history.csv's reactions.
+  std::optional<HistoryCsv> events;
   // An event's time: the load path's length in end times, sum |factor_k -
   // factor_(k-1)| t_end, which is factor t_end while the load rises and
   // keeps the break log in order where it falls.
@@ -502,6 +505,14 @@ void CaseRun::begin_sequentially_linear() {
   for (std::size_t e = 0; e < s.size(); ++e)
     if (sim_.broken()[e] != 0) slit.push_back(static_cast<SpringId>(e));
   sla_ = std::make_unique<SequentiallyLinear>(sim_.model(), sim_.walls(), slit, built_.static_end_time);
+  if (!dir_.empty()) {
+    std::vector<std::string> columns = {"event", "load_factor"};
+    for (const RigidWall& wall : sim_.walls()) {
+      columns.push_back(wall.name + "_ux");
+      columns.push_back(wall.name + "_uy");
+    }
+    sla_->events.emplace(dir_ / output_files::events, std::move(columns));
+  }
 }
 
 void CaseRun::next_event() {
@@ -575,6 +586,16 @@ void CaseRun::next_event() {
   sim_.set_static_state(a.scaled, event, t);
   if (r.fracture) r.fracture->after_step(sim_);
   write_history_row();
+  if (a.events) {
+    // The walls move in proportion (checked above): each is its end time's displacement times the factor.
+    std::vector<double> row = {static_cast<double>(event), factor};
+    for (const RigidWall& wall : sim_.walls()) {
+      const Vec2 end = wall_motion_at(wall, t_end).value;
+      row.push_back(wall.ux ? factor * end.x : 0.0);
+      row.push_back(wall.uy ? factor * end.y : 0.0);
+    }
+    a.events->write_row(row);
+  }
   // The break, at the same displacements: it dissipates what the lattice's
   // energy drops by (its spring's and the couplings it takes with it).
   const double before = sim_.elastic_energy();
