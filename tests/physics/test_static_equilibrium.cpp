@@ -207,6 +207,15 @@ TEST(StaticEquilibrium, ABreakByUpdatingTheFactorIsTheSolveWithoutThatSpringFrom
         crack.push_back(static_cast<SpringId>(e));
     }
     ASSERT_GE(crack.size(), 4u) << law.model;
+    // And three springs from the pulled wall's particles into the bar: their
+    // breaks change the right-hand side K_fp u_p too.
+    const std::vector<NodeId>& top = built.setup.walls[1].nodes;
+    const auto on_top = [&](NodeId n) { return std::find(top.begin(), top.end(), n) != top.end(); };
+    for (std::size_t e = 0, taken = 0; e < model.springs.size() && taken < 3; ++e)
+      if (on_top(model.springs.node_i[e]) != on_top(model.springs.node_j[e])) {
+        crack.push_back(static_cast<SpringId>(e));
+        ++taken;
+      }
     StaticEquilibrium updated(model, built.setup.walls, built.setup.loads, {}, t);
     for (const SpringId e : crack) updated.break_spring(e);
     EXPECT_EQ(updated.factorisations(), 1u) << law.model << ": every break was an update";

@@ -11,13 +11,17 @@ namespace latdem {
 struct SparseCholesky::Cholmod {
   cholmod_common common{};
   cholmod_factor* L = nullptr;
-  std::vector<int> position;  ///< position[i]: where row i of A is in P A P^T
+  std::vector<int> position;         ///< position[i]: where row i of A is in P A P^T
+  cholmod_dense* forward = nullptr;  ///< y = L^-1 P b, kept through the updates
+  cholmod_dense* delta = nullptr;    ///< the change of P b an update takes in (zero between them)
 
   Cholmod() {
     cholmod_start(&common);
     common.print = 0;  // its errors come back as exceptions, not lines on stderr
   }
   ~Cholmod() {
+    if (forward != nullptr) cholmod_free_dense(&forward, &common);
+    if (delta != nullptr) cholmod_free_dense(&delta, &common);
     if (L != nullptr) cholmod_free_factor(&L, &common);
     cholmod_finish(&common);
   }
@@ -99,10 +103,15 @@ Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
   return x;
 }
 
-void SparseCholesky::update(std::span<const Eigen::Index> rows, const Eigen::MatrixXd& C_local, bool add) {
-  if (static_cast<Eigen::Index>(rows.size()) != C_local.rows())
-    throw std::invalid_argument("SparseCholesky::update: one row index a row of C");
+void SparseCholesky::update(std::span<const Eigen::Index> rows, const Eigen::MatrixXd& C_local, bool add,
+                            std::span<const double> delta_b) {
+  if (static_cast<Eigen::Index>(rows.size()) != C_local.rows() || (!delta_b.empty() && delta_b.size() != rows.size()))
+    throw std::invalid_argument("SparseCholesky::update: one row index a row of C (and of delta_b)");
   const auto k = static_cast<std::size_t>(C_local.cols());
+  const bool changes_b = std::any_of(delta_b.begin(), delta_b.end(), [](double d) { return d != 0.0; });
+  if (changes_b && c_->forward == nullptr)
+    throw std::logic_error("SparseCholesky::update: a change of b without a kept solution");
+  if (changes_b && k == 0) throw std::logic_error("SparseCholesky::update: a change of b needs an update to carry it");
   if (k == 0) return;
   cholmod_common& cm = c_->common;
   // C's rows go where P puts them: CHOLMOD changes L D L^T = P A P^T.
@@ -125,9 +134,55 @@ void SparseCholesky::update(std::span<const Eigen::Index> rows, const Eigen::Mat
     }
   }
   p[k] = nz;
-  const int ok = cholmod_updown(add ? 1 : 0, C, c_->L, &cm);
+  int ok = 0;
+  if (c_->forward != nullptr) {
+    auto* d = static_cast<double*>(c_->delta->x);
+    for (std::size_t r = 0; r < delta_b.size(); ++r) d[c_->position[static_cast<std::size_t>(rows[r])]] = delta_b[r];
+    ok = cholmod_updown_solve(add ? 1 : 0, C, c_->L, c_->forward, c_->delta, &cm);  // zeroes delta again
+  } else {
+    ok = cholmod_updown(add ? 1 : 0, C, c_->L, &cm);
+  }
   cholmod_free_sparse(&C, &cm);
   if (ok == 0 || cm.status < CHOLMOD_OK) throw std::runtime_error("SparseCholesky::update: CHOLMOD's update failed");
+}
+
+void SparseCholesky::keep_solution_of(const Eigen::VectorXd& b) {
+  if (b.size() != size()) throw std::invalid_argument("SparseCholesky::keep_solution_of: b has the wrong size");
+  cholmod_common& cm = c_->common;
+  // The form CHOLMOD updates: simplicial L D L^T, L unit lower triangular.
+  if (c_->L->is_super || c_->L->is_ll)
+    if (cholmod_change_factor(CHOLMOD_REAL, 0, 0, 0, 0, c_->L, &cm) == 0)
+      throw std::runtime_error("SparseCholesky: CHOLMOD could not change the factor (out of memory?)");
+  cholmod_dense B{};
+  B.nrow = B.nzmax = B.d = static_cast<std::size_t>(b.size());
+  B.ncol = 1;
+  B.x = const_cast<double*>(b.data());
+  B.xtype = CHOLMOD_REAL;
+  B.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* Pb = cholmod_solve(CHOLMOD_P, c_->L, &B, &cm);
+  cholmod_dense* y = Pb == nullptr ? nullptr : cholmod_solve(CHOLMOD_L, c_->L, Pb, &cm);
+  if (Pb != nullptr) cholmod_free_dense(&Pb, &cm);
+  if (y == nullptr) throw std::runtime_error("SparseCholesky: CHOLMOD's solve failed (out of memory?)");
+  if (c_->forward != nullptr) cholmod_free_dense(&c_->forward, &cm);
+  c_->forward = y;
+  if (c_->delta == nullptr) c_->delta = cholmod_zeros(c_->L->n, 1, CHOLMOD_REAL, &cm);
+  if (c_->delta == nullptr) throw std::runtime_error("SparseCholesky: out of memory");
+}
+
+bool SparseCholesky::keeps_solution() const {
+  return c_->forward != nullptr;
+}
+
+Eigen::VectorXd SparseCholesky::solve_kept() const {
+  if (c_->forward == nullptr) throw std::logic_error("SparseCholesky::solve_kept: no kept solution");
+  cholmod_common& cm = c_->common;
+  cholmod_dense* z = cholmod_solve(CHOLMOD_DLt, c_->L, c_->forward, &cm);
+  cholmod_dense* x = z == nullptr ? nullptr : cholmod_solve(CHOLMOD_Pt, c_->L, z, &cm);
+  if (z != nullptr) cholmod_free_dense(&z, &cm);
+  if (x == nullptr) throw std::runtime_error("SparseCholesky::solve_kept: CHOLMOD's solve failed (out of memory?)");
+  Eigen::VectorXd out = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(x->x), size());
+  cholmod_free_dense(&x, &cm);
+  return out;
 }
 
 double SparseCholesky::pivot_ratio() const {

@@ -36,8 +36,20 @@ class SparseCholesky {
   [[nodiscard]] Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
   /// A + C C^T (`add`) or A - C C^T, C the n-by-k matrix (k <= 8) whose row
   /// rows[r] is C_local's row r and which is zero elsewhere. A downdate must
-  /// leave A positive definite (pivot_ratio() says how near it came).
-  void update(std::span<const Eigen::Index> rows, const Eigen::MatrixXd& C_local, bool add);
+  /// leave A positive definite (pivot_ratio() says how near it came). With
+  /// a kept solution (below), `delta_b` (one value a row, or empty: none) is
+  /// the change of its b at those rows, which the update takes in; k must
+  /// then be > 0 where delta_b is not zero.
+  void update(std::span<const Eigen::Index> rows, const Eigen::MatrixXd& C_local, bool add,
+              std::span<const double> delta_b = {});
+  /// Keeps the forward half of the solve of A x = b, y = L^-1 P b, up to date
+  /// through every update (CHOLMOD's update with its solution), so that
+  /// solve_kept() is the backward half alone: half a solve's work. Turns the
+  /// factor into a simplicial L D L^T, as an update would.
+  void keep_solution_of(const Eigen::VectorXd& b);
+  [[nodiscard]] bool keeps_solution() const;
+  /// x with A x = b + the delta_b of the updates since keep_solution_of(b).
+  [[nodiscard]] Eigen::VectorXd solve_kept() const;
   /// The smallest pivot over the largest (of D in L D L^T; squared L_jj in L L^T).
   [[nodiscard]] double pivot_ratio() const;
   /// Nonzeros of L, and the flops of the factorisation CHOLMOD counted.

@@ -149,7 +149,12 @@ void StaticEquilibrium::solve() {
   Eigen::VectorXd b = force_ - prescribed_force;
   for (std::size_t d = 0; d < prescribed_.size(); ++d)
     if (prescribed_[d]) b[static_cast<Eigen::Index>(d)] = 0.0;
-  const Eigen::VectorXd u_full = factor_->solve(b) + prescribed_u_;
+  // After a break, the kept forward half has taken the change in: the backward half is the solve.
+  if (refresh_kept_solution_) factor_->keep_solution_of(b);
+  refresh_kept_solution_ = false;
+  const Eigen::VectorXd u_full =
+      (factor_->keeps_solution() ? factor_->solve_kept() : factor_->solve(b)) + prescribed_u_;
+  b_ = b;
   // An updated factor drifts from K by the round-off of every update: where
   // its residual shows it, K is factorised afresh.
   const Eigen::VectorXd internal = K_ * u_full;
@@ -253,8 +258,19 @@ void StaticEquilibrium::break_spring(SpringId e, FactorChange how) {
             std::sqrt(std::abs(lambda[which[j]])) * split.eigenvectors().col(which[j]);
       return C;
     };
+    // b = f - K_fp u_p changes where the spring touched a wall's particle.
+    std::vector<double> delta_b(rows.size(), 0.0);
+    for (const auto& [r, c, v] : change)
+      if (!prescribed_[static_cast<std::size_t>(r)] && prescribed_[static_cast<std::size_t>(c)])
+        delta_b[static_cast<std::size_t>(local(r))] -= v * prescribed_u_[c];
+    if (!factor_->keeps_solution()) factor_->keep_solution_of(b_);
     factor_->update(rows, columns(up), true);
-    factor_->update(rows, columns(down), false);
+    if (down.empty()) {
+      factor_->update(rows, columns(down), false);
+      refresh_kept_solution_ = true;  // nothing carried the change of b: solve() keeps the new b's afresh
+    } else {
+      factor_->update(rows, columns(down), false, delta_b);
+    }
     ++updates_;
     ++updates_since_factorisation_;
     if (grounding_ == 0.0 && !(factor_->pivot_ratio() >= 1e-12))

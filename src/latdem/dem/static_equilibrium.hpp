@@ -100,6 +100,8 @@ class StaticEquilibrium {
   Eigen::SparseMatrix<double> K_;           ///< every dof's, grounding included
   std::unique_ptr<SparseCholesky> factor_;  ///< of K_ff, the prescribed rows an identity's
   std::vector<Vec2> u_;
+  Eigen::VectorXd b_;                   ///< the last solve's right-hand side (0 at the prescribed rows)
+  bool refresh_kept_solution_ = false;  ///< the factor's kept solution is not of b_'s successor
   std::size_t factorisations_ = 0, updates_ = 0, updates_since_factorisation_ = 0;
 };
 

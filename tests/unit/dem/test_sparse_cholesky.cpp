@@ -89,3 +89,32 @@ TEST(SparseCholesky, AnUpdateAndDowndateGiveTheFactorOfTheChangedMatrix) {
   EXPECT_GT((x_updated - SparseCholesky(grid_laplacian(40, 1e-2)).solve(b)).cwiseAbs().maxCoeff(),
             1e-3 * x_fresh.cwiseAbs().maxCoeff());
 }
+
+TEST(SparseCholesky, AKeptSolutionFollowsTheUpdatesAndTheChangeOfB) {
+  // The forward half y = L^-1 P b kept through an update and a downdate
+  // (with b changed at the rows they touch, as a spring at a wall changes
+  // K_fp u_p): the backward half alone then solves the changed system.
+  Eigen::SparseMatrix<double> A = grid_laplacian(40, 1e-2);
+  SparseCholesky kept(A);
+  Eigen::VectorXd b = some_vector(A.rows());
+  kept.keep_solution_of(b);
+  EXPECT_LT((kept.solve_kept() - kept.solve(b)).cwiseAbs().maxCoeff(), 1e-13 * kept.solve(b).cwiseAbs().maxCoeff());
+  const Eigen::Index k = 41 * 10, l = k + 1, p = 40 * 25 + 7, q = p + 40;
+  const std::vector<Eigen::Index> rows_up = {q, p}, rows_down = {k, l};
+  Eigen::MatrixXd up(2, 1), down(2, 1);
+  up << -2.0, 2.0;
+  down << 1.0, -1.0;
+  const std::vector<double> delta_b = {0.5, -0.25};  // at rows k, l
+  kept.update(rows_up, up, true);
+  kept.update(rows_down, down, false, delta_b);
+  A.coeffRef(k, k) -= 1.0, A.coeffRef(l, l) -= 1.0, A.coeffRef(k, l) += 1.0, A.coeffRef(l, k) += 1.0;
+  A.coeffRef(p, p) += 4.0, A.coeffRef(q, q) += 4.0, A.coeffRef(p, q) -= 4.0, A.coeffRef(q, p) -= 4.0;
+  b[k] += 0.5, b[l] -= 0.25;
+  const Eigen::VectorXd x_fresh = SparseCholesky(A).solve(b), x_kept = kept.solve_kept();
+  EXPECT_LT((x_kept - x_fresh).cwiseAbs().maxCoeff(), 1e-11 * x_fresh.cwiseAbs().maxCoeff());
+  EXPECT_LT((kept.solve(b) - x_fresh).cwiseAbs().maxCoeff(), 1e-11 * x_fresh.cwiseAbs().maxCoeff());
+  // A change of b with no kept solution, or with nothing to carry it, is a mistake.
+  SparseCholesky plain(A);
+  EXPECT_THROW(plain.update(rows_down, down, false, delta_b), std::logic_error);
+  EXPECT_THROW(kept.update(rows_down, Eigen::MatrixXd(2, 0), false, delta_b), std::logic_error);
+}
