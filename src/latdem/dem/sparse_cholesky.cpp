@@ -49,6 +49,17 @@ cholmod_sparse lower_triangle_view(const Eigen::SparseMatrix<double>& A) {
   return s;
 }
 
+/// b as CHOLMOD's one-column dense matrix, without a copy.
+cholmod_dense column_view(const Eigen::VectorXd& b) {
+  cholmod_dense B{};
+  B.nrow = B.nzmax = B.d = static_cast<std::size_t>(b.size());
+  B.ncol = 1;
+  B.x = const_cast<double*>(b.data());
+  B.xtype = CHOLMOD_REAL;
+  B.dtype = CHOLMOD_DOUBLE;
+  return B;
+}
+
 }  // namespace
 
 SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& A, double singular_below)
@@ -90,12 +101,7 @@ Eigen::Index SparseCholesky::size() const {
 
 Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
   if (b.size() != size()) throw std::invalid_argument("SparseCholesky::solve: b has the wrong size");
-  cholmod_dense B{};
-  B.nrow = B.nzmax = B.d = static_cast<std::size_t>(b.size());
-  B.ncol = 1;
-  B.x = const_cast<double*>(b.data());
-  B.xtype = CHOLMOD_REAL;
-  B.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense B = column_view(b);
   cholmod_dense* X = cholmod_solve(CHOLMOD_A, c_->L, &B, &c_->common);
   if (X == nullptr) throw std::runtime_error("SparseCholesky::solve: CHOLMOD's solve failed (out of memory?)");
   Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(X->x), b.size());
@@ -153,12 +159,7 @@ void SparseCholesky::keep_solution_of(const Eigen::VectorXd& b) {
   if (c_->L->is_super || c_->L->is_ll)
     if (cholmod_change_factor(CHOLMOD_REAL, 0, 0, 0, 0, c_->L, &cm) == 0)
       throw std::runtime_error("SparseCholesky: CHOLMOD could not change the factor (out of memory?)");
-  cholmod_dense B{};
-  B.nrow = B.nzmax = B.d = static_cast<std::size_t>(b.size());
-  B.ncol = 1;
-  B.x = const_cast<double*>(b.data());
-  B.xtype = CHOLMOD_REAL;
-  B.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense B = column_view(b);
   cholmod_dense* Pb = cholmod_solve(CHOLMOD_P, c_->L, &B, &cm);
   cholmod_dense* y = Pb == nullptr ? nullptr : cholmod_solve(CHOLMOD_L, c_->L, Pb, &cm);
   if (Pb != nullptr) cholmod_free_dense(&Pb, &cm);
