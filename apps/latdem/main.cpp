@@ -582,6 +582,11 @@ int main(int argc, char** argv) {
       return 0;
     }
 
+    // Before the folder is touched: nothing half-written.
+    if (checkpoint_every > 0 && spec.solver == latdem::io::Solver::statics && spec.fracture.enabled)
+      throw latdem::io::CaseError("--checkpoint-every", "",
+                                  "a sequentially linear analysis (solver = \"static\" with [fracture]) writes no "
+                                  "checkpoint: its events take seconds; run it without --checkpoint-every");
     latdem::io::RunOptions options;
     const std::string ranks_text = ranks.distribute(spec, built, options);
     if (!quiet) setup += ranks_text;

@@ -254,3 +254,19 @@ TEST(BlowUp, ARunThatLeavesThePlateStopsWithStatusThreeAndValidRows) {
   }
   EXPECT_GT(rows, 1);
 }
+
+TEST(SequentiallyLinearCheckpoints, AreRefusedByNameBeforeTheFolderIsTouched) {
+  // A sequentially linear analysis keeps its factorisation, not a checkpoint:
+  // asking for checkpoints is an input error, and nothing is written.
+  latdem::test::TempDir tmp("sla-checkpoint");
+  const fs::path out = tmp.path() / "out";
+  const auto r = latdem::test::run_latdem(
+      "run cases/notched-beam-3pb-fracture.toml --set solver=static --set time.damping=0 --set stop.breaks=3 "
+      "--checkpoint-every 2 -q --out '" +
+          out.string() + "'",
+      LATDEM_SOURCE_DIR);
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_NE(r.output.find("--checkpoint-every"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("sequentially linear analysis"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out)) << "nothing is written";
+}
