@@ -87,14 +87,14 @@ std::string setup_text(const latdem::io::CaseSpec& spec, const latdem::io::Built
                            : "; springs.model not given: the default on the hex plate");
   }
   out += latdem::io::material_text(spec);
-  if (spec.solver == latdem::io::Solver::statics)
+  if (spec.solver == latdem::io::Solver::statics) {
     out += fmt::format("end time    t = {:.6g} s: the walls and loads are taken there\n", built.static_end_time);
-  else
+  } else {
     out += fmt::format("time step   dt = {:.6g} s, stability bound {:.6g} s ({:.3g} of it), {} steps to t = {:.6g} s\n",
                        built.setup.dt, built.dt_bound, built.setup.dt / built.dt_bound, built.steps,
                        static_cast<double>(built.steps) * built.setup.dt);
-  if (spec.solver != latdem::io::Solver::statics)
     out += fmt::format("            the bound from {}\n", built.dt_bound_from);
+  }
   for (const auto& p : built.probes)
     out += fmt::format("probe       {} = node {} at ({:.6g}, {:.6g}) m\n", p.name, p.node, p.position.x, p.position.y);
   return out;

@@ -182,4 +182,14 @@ LatticeModel build_lattice_model(const Triangulation& tri, const Material& mater
   return model;
 }
 
+std::vector<std::uint32_t> triangles_bordering_springs(const std::vector<SpringId>& triangle_edges,
+                                                       std::size_t spring_count) {
+  std::vector<std::uint32_t> slots(2 * spring_count, kNoTriangle);
+  for (std::size_t k = 0; k < triangle_edges.size(); ++k) {
+    std::uint32_t* slot = &slots[2 * triangle_edges[k]];
+    (slot[0] == kNoTriangle ? slot[0] : slot[1]) = static_cast<std::uint32_t>(k / 3);
+  }
+  return slots;
+}
+
 }  // namespace latdem

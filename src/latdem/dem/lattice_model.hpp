@@ -128,4 +128,13 @@ LatticeModel build_lattice_model(const Triangulation& triangulation, const Mater
 /// Lumped particle mass m = sqrt(3)/2 L^2 s rho (Eq. 2), kg.
 double particle_mass(double spacing, const Material& material);
 
+/// No triangle: the second slot of a boundary edge's in triangles_bordering_springs.
+inline constexpr std::uint32_t kNoTriangle = 0xffffffffu;
+/// For each spring, the triangles among `triangle_edges` (3 springs a
+/// triangle: TriangleCouplingTerms::springs, TriangleAreaTerms::springs)
+/// that have it as an edge: 2 slots a spring, in triangle order, kNoTriangle
+/// where fewer (a planar lattice's edge borders two triangles at most).
+std::vector<std::uint32_t> triangles_bordering_springs(const std::vector<SpringId>& triangle_edges,
+                                                       std::size_t spring_count);
+
 }  // namespace latdem

@@ -35,16 +35,10 @@ RuptureRecord::RuptureRecord(const LatticeModel& model, std::span<const SpringId
   }
   if (model.terms().couplings) {
     const TriangleCouplingTerms& c = model.couplings;
-    coupling_triangles_of_spring_.assign(2 * n_springs, kNoTriangle);
+    coupling_triangles_of_spring_ = triangles_bordering_springs(c.springs, n_springs);
     couplings_released_.assign(c.size(), 0);
-    for (std::uint32_t t = 0; t < c.size(); ++t) {
-      for (int k = 0; k < 3; ++k) {
-        const SpringId e = c.springs[3 * t + static_cast<std::size_t>(k)];
-        std::uint32_t* slot = &coupling_triangles_of_spring_[2 * e];
-        (slot[0] == kNoTriangle ? slot[0] : slot[1]) = t;
-        if (broken_[e] != 0) couplings_released_[t] = 1;  // never had them
-      }
-    }
+    for (std::size_t k = 0; k < c.springs.size(); ++k)
+      if (broken_[c.springs[k]] != 0) couplings_released_[k / 3] = 1;  // never had them
   }
 }
 

@@ -94,7 +94,6 @@ class RuptureRecord {
                const std::vector<double>& softening_onset = {});
 
  private:
-  static constexpr std::uint32_t kNoTriangle = 0xffffffffu;
   /// Which of its two slots a break of spring e gives the energy of its
   /// side `side`'s triangle, whose lowest particle is `lowest`: the side,
   /// but where a window holds one triangle of e alone (a spring along a

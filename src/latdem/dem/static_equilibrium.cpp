@@ -33,16 +33,15 @@ std::vector<NodeId> piece_roots(const LatticeModel& model, const std::vector<std
   return parent;
 }
 
-/// For each spring, the triangles (of `springs_of`, 3 a triangle) it is an edge of: CSR.
-void triangles_of_springs(const std::vector<SpringId>& springs_of, std::size_t spring_count,
-                          std::vector<std::uint32_t>& begin, std::vector<std::uint32_t>& triangles) {
-  begin.assign(spring_count + 1, 0);
-  for (const SpringId e : springs_of) ++begin[e + 1];
-  for (std::size_t e = 0; e < spring_count; ++e) begin[e + 1] += begin[e];
-  triangles.resize(springs_of.size());
-  std::vector<std::uint32_t> next(begin.begin(), begin.end() - 1);
-  for (std::size_t k = 0; k < springs_of.size(); ++k)
-    triangles[next[springs_of[k]]++] = static_cast<std::uint32_t>(k / 3);
+/// Per piece (at its root): whether a wall holds its x, its y.
+std::vector<std::array<bool, 2>> held_components(const std::vector<NodeId>& root,
+                                                 const std::vector<std::array<bool, 2>>& wall_holds) {
+  std::vector<std::array<bool, 2>> holds(root.size(), {false, false});
+  for (std::size_t n = 0; n < root.size(); ++n) {
+    holds[root[n]][0] = holds[root[n]][0] || wall_holds[n][0];
+    holds[root[n]][1] = holds[root[n]][1] || wall_holds[n][1];
+  }
+  return holds;
 }
 
 }  // namespace
@@ -58,8 +57,8 @@ StaticEquilibrium::StaticEquilibrium(const LatticeModel& model, std::span<const 
   broken_.assign(model.springs.size(), 0);
   for (const SpringId e : broken)
     if (e < broken_.size()) broken_[e] = 1;
-  triangles_of_springs(model.couplings.springs, model.springs.size(), triangles_begin_, coupling_triangles_);
-  triangles_of_springs(model.area.springs, model.springs.size(), area_triangles_begin_, area_triangles_);
+  coupling_triangles_ = triangles_bordering_springs(model.couplings.springs, model.springs.size());
+  area_triangles_ = triangles_bordering_springs(model.area.springs, model.springs.size());
   const std::vector<NodeId> root = piece_roots(model, broken_);
   std::vector<bool> prescribed(2 * n_nodes, false);
   prescribed_u_ = Eigen::VectorXd::Zero(dofs);
@@ -83,12 +82,10 @@ StaticEquilibrium::StaticEquilibrium(const LatticeModel& model, std::span<const 
   // loads on it must balance, and its centre of mass stays where it was, as
   // in a run from rest: its lowest particle is held there for the solve,
   // then the piece is moved back by its mass-weighted mean (solve()).
-  std::vector<std::array<bool, 2>> holds(n_nodes, {false, false});
+  const std::vector<std::array<bool, 2>> holds = held_components(root, wall_holds_);
   std::vector<std::array<double, 2>> net(n_nodes, {0.0, 0.0});
   double scale = 0.0;
   for (std::size_t n = 0; n < n_nodes; ++n) {
-    holds[root[n]][0] = holds[root[n]][0] || wall_holds_[n][0];
-    holds[root[n]][1] = holds[root[n]][1] || wall_holds_[n][1];
     net[root[n]][0] += force[n].x;
     net[root[n]][1] += force[n].y;
     scale += std::abs(force[n].x) + std::abs(force[n].y);
@@ -179,11 +176,9 @@ void StaticEquilibrium::solve() {
     u_[n] = {u_full[2 * static_cast<Eigen::Index>(n)], u_full[2 * static_cast<Eigen::Index>(n) + 1]};
   // Each piece along the directions no wall holds it in: its centre of mass at rest.
   const std::vector<NodeId> root = piece_roots(model_, broken_);
-  std::vector<std::array<bool, 2>> holds(n_nodes, {false, false});
+  const std::vector<std::array<bool, 2>> holds = held_components(root, wall_holds_);
   std::vector<std::array<double, 3>> moment(n_nodes, {0.0, 0.0, 0.0});  // per piece: m u_x, m u_y, m
   for (std::size_t n = 0; n < n_nodes; ++n) {
-    holds[root[n]][0] = holds[root[n]][0] || wall_holds_[n][0];
-    holds[root[n]][1] = holds[root[n]][1] || wall_holds_[n][1];
     std::array<double, 3>& p = moment[root[n]];
     p[0] += model_.mass[n] * u_[n].x;
     p[1] += model_.mass[n] * u_[n].y;
@@ -212,11 +207,12 @@ void StaticEquilibrium::break_spring(SpringId e, FactorChange how) {
     return broken_[springs_of[3 * t]] == 0 && broken_[springs_of[3 * t + 1]] == 0 &&
            broken_[springs_of[3 * t + 2]] == 0;
   };
-  for (std::uint32_t k = triangles_begin_[e]; k < triangles_begin_[e + 1]; ++k)
-    if (intact(model_.couplings.springs, coupling_triangles_[k]))
-      add_coupling_stiffness(model_.springs, model_.couplings, coupling_triangles_[k], take);
-  for (std::uint32_t k = area_triangles_begin_[e]; k < area_triangles_begin_[e + 1]; ++k)
-    if (intact(model_.area.springs, area_triangles_[k])) add_area_stiffness(model_, area_triangles_[k], take);
+  for (int side = 0; side < 2; ++side) {
+    const std::uint32_t coupled = coupling_triangles_[2 * e + side], area = area_triangles_[2 * e + side];
+    if (coupled != kNoTriangle && intact(model_.couplings.springs, coupled))
+      add_coupling_stiffness(model_.springs, model_.couplings, coupled, take);
+    if (area != kNoTriangle && intact(model_.area.springs, area)) add_area_stiffness(model_, area, take);
+  }
   broken_[e] = 1;
   for (const auto& [r, c, v] : change) K_.coeffRef(r, c) += v;
   if (how == FactorChange::refactor) {

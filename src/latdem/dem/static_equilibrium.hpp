@@ -88,8 +88,8 @@ class StaticEquilibrium {
   const LatticeModel& model_;
   double grounding_;
   std::vector<std::uint8_t> broken_;
-  /// The coupling and area triangles each spring borders, CSR by spring.
-  std::vector<std::uint32_t> triangles_begin_, coupling_triangles_, area_triangles_begin_, area_triangles_;
+  /// The coupling and area triangles each spring borders, 2 a spring (triangles_bordering_springs).
+  std::vector<std::uint32_t> coupling_triangles_, area_triangles_;
   std::vector<std::array<bool, 2>> wall_holds_;  ///< per particle: a wall prescribes its x, its y
   std::vector<std::int32_t> wall_of_;            ///< per particle: the first wall it is on, -1 for none
   bool walls_joined_ = false;

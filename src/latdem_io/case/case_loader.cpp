@@ -930,7 +930,6 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
     throw CaseError(c.fracture.origin.where, std::string(keys::fracture.name),
                     "the FEM reference has no springs to break: remove [fracture] or use solver = \"dem\"");
   }
-
   read_defects(r, c);
   if (is_triangulated(c)) {
     // A hole removes particles from the regular lattice's rows; elsewhere the

@@ -521,13 +521,13 @@ void CaseRun::next_event() {
   const LatticeModel& m = sim_.model();
   const SpringArrays& s = m.springs;
   const double t_end = a.t_end;
-  // The last state where the lattice is apart: the pieces at rest at the
-  // last event's load, in equilibrium (they carry nothing).
   // An event's averages are its own values: the summary's are the last state's.
   const auto hold_averages = [&] {
     observe(sim_, built_, domain_.get(), observed_);
     r.averages.hold(observed_, sim_.time());
   };
+  // The last state where the lattice is apart: the pieces at rest at the
+  // last event's load, in equilibrium (they carry nothing).
   const auto come_apart = [&](std::string reason) {
     stop_reason_ = std::move(reason);
     for (std::size_t n = 0; n < a.u.size(); ++n) a.scaled[n] = a.last_factor * a.u[n];

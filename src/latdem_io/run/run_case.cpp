@@ -66,8 +66,7 @@ nlohmann::json run_case(const CaseSpec& spec, BuiltCase built, const RunOptions&
   auto last_report = start;
   auto last_checkpoint = start;
   const std::int64_t steps = run.planned_steps();
-  // A static case ran when it was built; a sequentially linear one may have ended at its [stop].
-  std::string status = run.stop_reason() ? "stopped" : "completed";
+  std::string status = "completed";
   for (std::int64_t n = sim.steps_done() + 1; n <= steps; ++n) {
     run.step();
     if (run.stop_reason()) {
