@@ -34,6 +34,7 @@ add_library(latdem
   dem/boundary.cpp
   dem/rupture_record.cpp
   dem/triangle_damage.cpp
+  dem/saw_tooth_damage.cpp
   dem/damaged_triangle_forces.cpp
   dem/force_layout.cpp
   dem/sparse_cholesky.cpp
@@ -42,6 +43,7 @@ add_library(latdem
   core/counter_rng.cpp
   fracture/spring_strength.cpp
   fracture/fracture_energy.cpp
+  fracture/saw_tooth.cpp
   fracture/crack_tracker.cpp
   fracture/crack_neighbourhood.cpp
   fracture/crack_front.cpp

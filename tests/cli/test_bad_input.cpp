@@ -294,6 +294,16 @@ std::vector<BadInput> bad_inputs() {
        .edits = {statics, append("[fracture]\nstrength = 1.0e8\nsoftening = \"linear\"\nsoftening_length = 1.0e-5\n"
                                  "[stop]\nbreaks = 10")},
        .expected = {"fracture.softening", "Rots"}});
+  add({.name = "static_fracture_dead_load",
+       .edits = {statics, append("[fracture]\nstrength = 1.0e8\n[stop]\nbreaks = 10\n[[loads]]\n" +
+                                 marked("name = \"P\"") + "\nnodes = \"left\"\nforce = [1.0, 0.0]")},
+       .expected = {"loads[0].factor", "must start at 0", "not at 1"}});
+  add({.name = "static_teeth_out_of_range",
+       .edits = {statics, append("[fracture]\nstrength = 1.0e8\n" + marked("teeth = 1") + "\n[stop]\nbreaks = 10")},
+       .expected = {"fracture.teeth", "[2, 1000]", "got 1"}});
+  add({.name = "teeth_without_a_saw_tooth",
+       .edits = {append("[fracture]\nstrength = 1.0e8\n" + marked("teeth = 20"))},
+       .expected = {"fracture.teeth", "solver = \"static\"", "triangle_springs"}});
   add({.name = "damping_negative",
        .edits = {insert_after("steps", marked("damping = -1.0"))},
        .expected = {"time.damping", ">= 0"}});

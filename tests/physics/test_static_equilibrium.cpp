@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "latdem/dem/linear_statics.hpp"
@@ -281,26 +282,41 @@ TEST(SequentiallyLinear, ABrittleBarBreaksFirstWhereItsMostAlignedSpringReachesF
 }
 
 TEST(SequentiallyLinear, GivesTheSameEventsBitwiseOnOneAndThreeThreads) {
-  // The notched beam's first 40 events: the force pass (on threads from the
-  // first particle here) and CHOLMOD's factorisation, update and solves
-  // (with the reference BLAS) do their sums in an order the thread count
-  // does not change.
-  const auto run_on = [](int threads) {
-    omp_set_num_threads(threads);
-    const io::CaseSpec spec = io::load_case(std::string(LATDEM_SOURCE_DIR) + "/cases/notched-beam-3pb-fracture.toml",
-                                            {"solver=static", "time.damping=0", "stop.breaks=40"});
-    io::BuiltCase built = io::build_case(spec);
-    built.setup.parallel_from_particles = 0;
-    io::CaseRun run(spec, std::move(built), {.keep_history = true});
-    run_events(run);
-    omp_set_num_threads(1);
-    std::vector<double> breaks;
-    for (const auto& b : run.simulation().breaks())
-      breaks.insert(breaks.end(), {b.time, static_cast<double>(b.spring), b.energy});
-    return std::make_pair(run.history_rows(), breaks);
-  };
-  const auto one = run_on(1), three = run_on(3);
-  ASSERT_EQ(one.second.size(), 3u * 40u);
-  EXPECT_EQ(one.first, three.first) << "history rows";
-  EXPECT_EQ(one.second, three.second) << "break log";
+  // The notched beam's first 40 events, brittle on the hex lattice and
+  // softening triangle springs by saw-tooth on a random one: the force pass
+  // (on threads from the first particle here) and CHOLMOD's factorisation,
+  // update and solves (with the reference BLAS) do their sums in an order
+  // the thread count does not change.
+  const std::vector<std::string> softening = {"lattice.kind=random",
+                                              "lattice.seed=2",
+                                              "springs.model=triangle_springs",
+                                              "material.poisson_ratio=0.2",
+                                              "fracture.softening=linear",
+                                              "fracture.tensile_strength=3e6",
+                                              "defects[0].from=[0.225,-0.001]",
+                                              "defects[0].to=[0.225,0.05]"};
+  for (const bool soft : {false, true}) {
+    const auto run_on = [&](int threads) {
+      omp_set_num_threads(threads);
+      std::vector<std::string> overrides = {"solver=static", "time.damping=0",
+                                            soft ? "stop.load_fraction=0.99" : "stop.breaks=40"};
+      if (soft) overrides.insert(overrides.end(), softening.begin(), softening.end());
+      const io::CaseSpec spec =
+          io::load_case(std::string(LATDEM_SOURCE_DIR) + "/cases/notched-beam-3pb-fracture.toml", overrides);
+      io::BuiltCase built = io::build_case(spec);
+      built.setup.parallel_from_particles = 0;
+      io::CaseRun run(spec, std::move(built), {.keep_history = true});
+      while (!run.stop_reason() && run.simulation().steps_done() < 40) run.step();
+      omp_set_num_threads(1);
+      std::vector<double> breaks;
+      for (const auto& b : run.simulation().breaks())
+        breaks.insert(breaks.end(), {b.time, static_cast<double>(b.spring), b.energy});
+      return std::make_tuple(run.history_rows(), breaks, run.simulation().steps_done());
+    };
+    const auto one = run_on(1), three = run_on(3);
+    EXPECT_EQ(std::get<2>(one), 40) << "softening " << soft;
+    if (!soft) EXPECT_EQ(std::get<1>(one).size(), 3u * 40u);
+    EXPECT_EQ(std::get<0>(one), std::get<0>(three)) << "history rows, softening " << soft;
+    EXPECT_EQ(std::get<1>(one), std::get<1>(three)) << "break log, softening " << soft;
+  }
 }

@@ -293,3 +293,27 @@ def test_a_sequentially_linear_analysis_steps_one_event_at_a_time_as_the_command
         assert float(row["left_support_uy"]) == 0.0
     with pytest.raises(ValueError, match="not a sequentially linear analysis"):
         latdem.load_case(PLATE, []).build().next_event()
+
+
+def test_softening_triangle_springs_step_a_tooth_an_event_as_the_command_line(tmp_path):
+    # Softening triangle_springs in a sequentially linear analysis
+    # (docs/statics.md, "Softening by saw-tooth"): an event takes one spring
+    # to its next tooth, so its damage rises without a break, and the events
+    # stepped from Python are `latdem run`'s, bit for bit.
+    case = ROOT / "cases" / "notched-beam-3pb-fracture.toml"
+    overrides = ["solver=static", "time.damping=0", "stop.load_fraction=0.3", "lattice.kind=random",
+                 "lattice.seed=1", "springs.model=triangle_springs", "material.poisson_ratio=0.2",
+                 "fracture.softening=linear", "fracture.tensile_strength=3e6", "fracture.teeth=5",
+                 "defects[0].from=[0.225,-0.001]", "defects[0].to=[0.225,0.05]"]
+    sim = latdem.load_case(str(case), overrides).build()
+    slit = sim.broken.astype(bool)
+    sim.next_event()
+    assert sim.steps_done == 1 and len(sim.breaks) == 0
+    softened = (sim.damage > 0) & ~slit
+    assert softened.sum() == 1  # one spring, on its second tooth
+    assert 0.0 < sim.damage[softened][0] < 1.0
+    sim.run()
+    assert sim.stop_reason is not None and "load_fraction" in sim.stop_reason
+    assert sim.steps_done > 2 * len(sim.breaks) > 0
+    cli = read_history(run_cli(case, overrides, tmp_path / "cli"))
+    assert sim.history()["load_Ry"].tolist() == cli["load_Ry"]

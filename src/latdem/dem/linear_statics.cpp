@@ -66,6 +66,24 @@ Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& 
   return K;
 }
 
+Eigen::SparseMatrix<double> assemble_secant_stiffness(const LatticeModel& model, std::span<const double> scale) {
+  const SpringArrays& s = model.springs;
+  if (scale.size() != s.size()) throw std::invalid_argument("a tension scale per spring");
+  Eigen::SparseMatrix<double> K = small_strain_stiffness_pattern(s, model.node_count());
+  for (std::size_t e = 0; e < s.size(); ++e) {
+    const double factor = scale[e] * scale[e];
+    if (factor != 0.0) add_spring_stiffness(s, e, [&](int r, int c, double v) { K.coeffRef(r, c) += factor * v; });
+  }
+  const TriangleCouplingTerms& c = model.couplings;
+  for (std::size_t t = 0; t < c.size(); ++t)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double factor = scale[c.springs[3 * t + k]] * scale[c.springs[3 * t + (k + 1) % 3]];
+      if (factor != 0.0)
+        add_coupling_pair_stiffness(s, c, t, k, factor, [&](int r, int q, double v) { K.coeffRef(r, q) += v; });
+    }
+  return K;
+}
+
 std::vector<Vec2> solve_linear_static(const LatticeModel& model, std::span<const PrescribedComponent> prescribed,
                                       std::span<const Vec2> external_force) {
   return solve_linear_static(assemble_small_strain_stiffness(model), prescribed, external_force);

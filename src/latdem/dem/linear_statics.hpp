@@ -33,27 +33,33 @@ void add_spring_stiffness(const SpringArrays& s, std::size_t e, Add&& add) {
     }
 }
 
-/// Triangle t's edge couplings: M_kl (b_k b_l^T + b_l b_k^T) for its three
-/// pairs, with h_k = b_k . u = n_k . (u_j - u_i).
+/// Pair k of triangle t's edge couplings (its edges k and k + 1 mod 3),
+/// times `factor`: factor M_kl (b_k b_l^T + b_l b_k^T), with
+/// h_k = b_k . u = n_k . (u_j - u_i).
+template <class Add>
+void add_coupling_pair_stiffness(const SpringArrays& s, const TriangleCouplingTerms& couplings, std::size_t t,
+                                 std::size_t k, double factor, Add&& add) {
+  const SpringId e = couplings.springs[3 * t + k], g = couplings.springs[3 * t + (k + 1) % 3];
+  const double m = factor * couplings.coupling[3 * t + k];
+  const int ends_e[2] = {static_cast<int>(s.node_i[e]), static_cast<int>(s.node_j[e])};
+  const int ends_g[2] = {static_cast<int>(s.node_i[g]), static_cast<int>(s.node_j[g])};
+  const Vec2 ne = s.rest_direction[e], ng = s.rest_direction[g];
+  const double be[2] = {ne.x, ne.y}, bg[2] = {ng.x, ng.y};
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) {
+      const double sign = (a == 0 ? -1.0 : 1.0) * (b == 0 ? -1.0 : 1.0);
+      for (int r = 0; r < 2; ++r)
+        for (int q = 0; q < 2; ++q) {
+          add(2 * ends_e[a] + r, 2 * ends_g[b] + q, sign * m * be[r] * bg[q]);
+          add(2 * ends_g[b] + q, 2 * ends_e[a] + r, sign * m * be[r] * bg[q]);
+        }
+    }
+}
+
+/// Triangle t's edge couplings, its three pairs.
 template <class Add>
 void add_coupling_stiffness(const SpringArrays& s, const TriangleCouplingTerms& couplings, std::size_t t, Add&& add) {
-  for (std::size_t k = 0; k < 3; ++k) {
-    const SpringId e = couplings.springs[3 * t + k], g = couplings.springs[3 * t + (k + 1) % 3];
-    const double m = couplings.coupling[3 * t + k];
-    const int ends_e[2] = {static_cast<int>(s.node_i[e]), static_cast<int>(s.node_j[e])};
-    const int ends_g[2] = {static_cast<int>(s.node_i[g]), static_cast<int>(s.node_j[g])};
-    const Vec2 ne = s.rest_direction[e], ng = s.rest_direction[g];
-    const double be[2] = {ne.x, ne.y}, bg[2] = {ng.x, ng.y};
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) {
-        const double sign = (a == 0 ? -1.0 : 1.0) * (b == 0 ? -1.0 : 1.0);
-        for (int r = 0; r < 2; ++r)
-          for (int q = 0; q < 2; ++q) {
-            add(2 * ends_e[a] + r, 2 * ends_g[b] + q, sign * m * be[r] * bg[q]);
-            add(2 * ends_g[b] + q, 2 * ends_e[a] + r, sign * m * be[r] * bg[q]);
-          }
-      }
-  }
+  for (std::size_t k = 0; k < 3; ++k) add_coupling_pair_stiffness(s, couplings, t, k, 1.0, add);
 }
 
 /// Triangle t's area term: (C / A0) g g^T, g the stacked area gradients of its corners.
@@ -85,6 +91,13 @@ Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const SpringArrays& 
 /// stay in the pattern, at zero.
 Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& model,
                                                             std::span<const std::uint8_t> broken = {});
+
+/// The secant stiffness of softening triangle springs (triangle_damage.hpp)
+/// at tension scales s, in tension and compression alike: each spring's
+/// s_e^2 K, each coupling pair's s_k s_l M_kl (the congruent scaling S M S),
+/// a scale of 0 a broken spring whose triangles keep their other pair.
+/// The terms of the springs and couplings only (the law has no area terms).
+Eigen::SparseMatrix<double> assemble_secant_stiffness(const LatticeModel& model, std::span<const double> tension_scale);
 
 struct PrescribedComponent {
   NodeId node;

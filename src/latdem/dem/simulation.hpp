@@ -119,6 +119,7 @@ class Simulation {
   /// How the step's force pass reads the model's springs (force_layout.hpp).
   [[nodiscard]] const ForceLayout& layout() const { return layout_; }
   [[nodiscard]] const std::vector<RigidWall>& walls() const { return boundary_.walls(); }
+  [[nodiscard]] const std::vector<NodalLoad>& loads() const { return boundary_.loads(); }
   [[nodiscard]] std::span<const Vec2> displacement() const { return u_; }
   [[nodiscard]] std::span<const Vec2> velocity() const { return v_; }
   /// Total force on each particle (springs + external loads), N.

@@ -57,6 +57,10 @@ StaticEquilibrium::StaticEquilibrium(const LatticeModel& model, std::span<const 
   broken_.assign(model.springs.size(), 0);
   for (const SpringId e : broken)
     if (e < broken_.size()) broken_[e] = 1;
+  secant_ = model.triangle_damage.has_value();
+  scale_.assign(model.springs.size(), 1.0);
+  for (std::size_t e = 0; e < broken_.size(); ++e)
+    if (broken_[e] != 0) scale_[e] = 0.0;
   coupling_triangles_ = triangles_bordering_springs(model.couplings.springs, model.springs.size());
   area_triangles_ = triangles_bordering_springs(model.area.springs, model.springs.size());
   const std::vector<NodeId> root = piece_roots(model, broken_);
@@ -103,7 +107,7 @@ StaticEquilibrium::StaticEquilibrium(const LatticeModel& model, std::span<const 
     }
   }
   prescribed_ = std::move(prescribed);
-  K_ = assemble_small_strain_stiffness(model, broken_);
+  K_ = secant_ ? assemble_secant_stiffness(model, scale_) : assemble_small_strain_stiffness(model, broken_);
   if (grounding > 0.0) {
     ground_ = grounding * K_.diagonal().mean();
     for (Eigen::Index d = 0; d < K_.rows(); ++d) K_.coeffRef(d, d) += ground_;
@@ -198,6 +202,10 @@ void StaticEquilibrium::solve() {
 
 void StaticEquilibrium::break_spring(SpringId e, FactorChange how) {
   if (e >= broken_.size() || broken_[e] != 0) return;
+  if (secant_) {
+    set_spring_scale(e, 0.0, how);
+    return;
+  }
   // What leaves K: the spring, and the couplings and area terms of the
   // intact triangles it borders (a triangle with a broken edge has none left).
   std::vector<std::tuple<int, int, double>> change;
@@ -214,6 +222,41 @@ void StaticEquilibrium::break_spring(SpringId e, FactorChange how) {
     if (area != kNoTriangle && intact(model_.area.springs, area)) add_area_stiffness(model_, area, take);
   }
   broken_[e] = 1;
+  scale_[e] = 0.0;
+  change_stiffness(change, e, how);
+}
+
+void StaticEquilibrium::set_spring_scale(SpringId e, double s, FactorChange how) {
+  if (!secant_) throw std::logic_error("set_spring_scale: the springs are not softening triangle springs");
+  if (e >= broken_.size() || !(s >= 0.0 && s <= 1.0))
+    throw std::invalid_argument("set_spring_scale: no such spring or scale");
+  const double before = scale_[e];
+  if (s == before || broken_[e] != 0) return;
+  // Its spring's s^2 K and each coupling pair it is in, s s_l M, from the old scale to the new.
+  std::vector<std::tuple<int, int, double>> change;
+  const double spring_factor = s * s - before * before;
+  add_spring_stiffness(model_.springs, e,
+                       [&](int r, int c, double v) { change.emplace_back(r, c, spring_factor * v); });
+  const TriangleCouplingTerms& c = model_.couplings;
+  for (int side = 0; side < 2; ++side) {
+    const std::uint32_t t = coupling_triangles_[2 * e + side];
+    if (t == kNoTriangle) continue;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const SpringId a = c.springs[3 * t + k], b = c.springs[3 * t + (k + 1) % 3];
+      if (a != e && b != e) continue;
+      const double factor = (s - before) * scale_[a == e ? b : a];
+      if (factor != 0.0)
+        add_coupling_pair_stiffness(model_.springs, c, t, k, factor,
+                                    [&](int r, int q, double v) { change.emplace_back(r, q, v); });
+    }
+  }
+  scale_[e] = s;
+  if (s == 0.0) broken_[e] = 1;
+  change_stiffness(change, e, how);
+}
+
+void StaticEquilibrium::change_stiffness(const std::vector<std::tuple<int, int, double>>& change, SpringId e,
+                                         FactorChange how) {
   for (const auto& [r, c, v] : change) K_.coeffRef(r, c) += v;
   if (how == FactorChange::refactor) {
     factorise();
@@ -271,7 +314,9 @@ void StaticEquilibrium::break_spring(SpringId e, FactorChange how) {
     ++updates_since_factorisation_;
     if (grounding_ == 0.0 && !(factor_->pivot_ratio() >= 1e-12))
       throw FreeRigidMotion(
-          fmt::format("breaking spring {} leaves a rotation or a mechanism free (the stiffness is singular)", e));
+          fmt::format("softening or breaking spring {} leaves a rotation or a mechanism free (the stiffness is "
+                      "singular)",
+                      e));
   }
   solve();
 }

@@ -14,6 +14,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "latdem/dem/lattice_model.hpp"
@@ -70,6 +71,14 @@ class StaticEquilibrium {
   /// Spring e breaks (nothing where it is broken already); u is solved again.
   /// Throws FreeRigidMotion where, without grounding, that frees a motion.
   void break_spring(SpringId e, FactorChange how = FactorChange::update);
+  /// Softening triangle springs (the model's triangle_damage): spring e's
+  /// tension scale becomes s in [0, 1] (0: broken), in K's secant law
+  /// (assemble_secant_stiffness: its spring s^2 K, its coupling pairs s s_l
+  /// M), by the same update, and u is solved again. break_spring is
+  /// set_spring_scale(e, 0) there.
+  void set_spring_scale(SpringId e, double s, FactorChange how = FactorChange::update);
+  /// The springs' tension scales: 1 intact, 0 broken (all 1 or 0 but for softening triangle springs).
+  [[nodiscard]] std::span<const double> tension_scale() const { return scale_; }
   /// 1/2 u^T K u at u, the grounding left out, J: what the lattice stores,
   /// which falls to round-off where only mechanisms join its pieces.
   [[nodiscard]] double stored_energy() const { return stored_energy_; }
@@ -84,10 +93,14 @@ class StaticEquilibrium {
  private:
   void factorise();
   void solve();
+  /// K += the entries of `change` (spring e's), and the factor with it, then solve.
+  void change_stiffness(const std::vector<std::tuple<int, int, double>>& change, SpringId e, FactorChange how);
 
   const LatticeModel& model_;
   double grounding_;
   std::vector<std::uint8_t> broken_;
+  bool secant_ = false;        ///< softening triangle springs: K is assemble_secant_stiffness's at scale_
+  std::vector<double> scale_;  ///< per spring: its tension scale
   /// The coupling and area triangles each spring borders, 2 a spring (triangles_bordering_springs).
   std::vector<std::uint32_t> coupling_triangles_, area_triangles_;
   std::vector<std::array<bool, 2>> wall_holds_;  ///< per particle: a wall prescribes its x, its y

@@ -12,10 +12,6 @@
 
 namespace latdem {
 
-namespace {
-
-/// Triangle t's B ((eps_xx, eps_yy, gamma_xy) = B h, triangle_springs.hpp)
-/// into B_out, and its area, m^2.
 double strain_of_elongations(const SpringArrays& s, const TriangleCouplingTerms& c, std::size_t t, double* B_out) {
   std::array<Vec2, 3> n;
   std::array<double, 3> L;
@@ -28,8 +24,6 @@ double strain_of_elongations(const SpringArrays& s, const TriangleCouplingTerms&
   const SpringId e0 = c.springs[3 * t], e1 = c.springs[3 * t + 1];
   return 0.5 * std::abs(cross(s.rest_length[e0] * s.rest_direction[e0], s.rest_length[e1] * s.rest_direction[e1]));
 }
-
-}  // namespace
 
 std::vector<double> triangle_spring_onsets(const LatticeModel& m) {
   const SpringArrays& s = m.springs;
@@ -156,16 +150,12 @@ bool TriangleDamage::stress_criterion_met(const LatticeModel& m, SpringId e, dou
     area += area_[t];
   }
   const TriangleDamageLaw& law = *m.triangle_damage;
-  const ElasticityMatrix2D& d = law.elasticity;
   for (double& x : strain) x /= area;
-  const TriangleStress stress{d.d11 * strain[0] + d.d12 * strain[1], d.d12 * strain[0] + d.d11 * strain[1],
-                              d.d33 * strain[2]};
-  // Its strength f_t,e = R E' / (K l), and the cap in the same proportion.
   const SpringArrays& springs = m.springs;
-  const double tensile = springs.capacity[e] * law.modulus / (springs.stiffness_normal[e] * springs.rest_length[e]);
-  const double compressive =
-      law.compressive_strength > 0.0 ? law.compressive_strength * (tensile / law.tensile_strength) : 0.0;
-  return rankine_mohr_coulomb_reached(stress, tensile, compressive, law.friction_slope);
+  const SpringStrengths strength =
+      spring_strengths(law, springs.capacity[e], springs.stiffness_normal[e], springs.rest_length[e]);
+  return rankine_mohr_coulomb_reached(stress_of_strain(law, strain), strength.tensile, strength.compressive,
+                                      law.friction_slope);
 }
 
 void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std::span<std::uint8_t> broken,

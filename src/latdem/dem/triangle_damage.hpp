@@ -35,6 +35,10 @@
 
 namespace latdem {
 
+/// Triangle t's B ((eps_xx, eps_yy, gamma_xy) = B h, triangle_springs.hpp)
+/// into B_out (9, row-major), and its area, m^2.
+double strain_of_elongations(const SpringArrays& s, const TriangleCouplingTerms& c, std::size_t t, double* B_out);
+
 /// Each spring's onset h_p (m): the equivalent elongation eta of the intact
 /// spring under the uniaxial stress of its strength f_t,e = R E' / (K l)
 /// along it, eta = sqrt(h N / K) with h = R / K and N = f_t,e sum over its

@@ -48,6 +48,24 @@ struct TriangleDamageLaw {
   double thickness = 0.0;  ///< s, m
 };
 
+/// The plane stress of a strain (eps_xx, eps_yy, gamma_xy) by the law's elasticity, Pa.
+inline TriangleStress stress_of_strain(const TriangleDamageLaw& law, const double (&strain)[3]) {
+  const ElasticityMatrix2D& d = law.elasticity;
+  return {d.d11 * strain[0] + d.d12 * strain[1], d.d12 * strain[0] + d.d11 * strain[1], d.d33 * strain[2]};
+}
+
+/// A spring's strength f_t,e = R E' / (K l) (R its capacity, K its
+/// stiffness, l its rest length), and the cap f_c in the same proportion to
+/// the material's (0: none), Pa.
+struct SpringStrengths {
+  double tensile = 0.0, compressive = 0.0;
+};
+inline SpringStrengths spring_strengths(const TriangleDamageLaw& law, double capacity, double stiffness,
+                                        double rest_length) {
+  const double tensile = capacity * law.modulus / (stiffness * rest_length);
+  return {tensile, law.compressive_strength > 0.0 ? law.compressive_strength * (tensile / law.tensile_strength) : 0.0};
+}
+
 /// The principal stresses of a plane stress state, sigma_1 >= sigma_2, Pa.
 struct PrincipalStresses {
   double first = 0.0, second = 0.0;

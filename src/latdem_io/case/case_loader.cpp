@@ -492,6 +492,14 @@ void read_fracture(TableReader& root, CaseSpec& c) {
       r.fail(keys::friction_angle.name, fmt::format("must be in [0, 90) degrees, got {}", *phi));
     f.friction_angle = *phi;
   }
+  if (const auto teeth = r.optional_integer(keys::teeth.name)) {
+    if (!(*teeth >= 2 && *teeth <= 1000))
+      r.fail(keys::teeth.name, fmt::format("must be an integer in [2, 1000] (one tooth would break each spring at "
+                                           "its onset), got {}",
+                                           *teeth));
+    f.teeth = static_cast<int>(*teeth);
+    f.teeth_origin = origin_of(r, keys::teeth.name);
+  }
   // The strength, as sigma_0 (R = sigma_0 A_eff) or as f_t (R = K l f_t / E'): one of them, if any.
   const bool spring_strength = r.has(keys::strength.name), tensile = r.has(keys::tensile_strength.name);
   if (spring_strength && tensile) {
@@ -756,13 +764,15 @@ TimeFunction read_table_function(TableReader& r, std::string_view key, const tom
 namespace {
 
 /// solver = "static" with [fracture] (sequentially linear analysis, docs/statics.md): brittle springs whose own
-/// tension breaks them, the walls' load in proportion to time, and a [stop].
+/// tension breaks them or softening triangle_springs, the walls and loads in proportion to time, and a [stop].
 void refuse_what_sequentially_linear_analysis_lacks(const CaseSpec& c) {
   const std::string fracture(keys::fracture.name);
-  if (c.fracture.softening != Softening::none)
-    throw CaseError(c.fracture.origin.where, fracture + ".softening",
-                    "solver = \"static\" breaks brittle springs one linear solve at a time; softening springs (Rots' "
-                    "saw-tooth) are not there yet: remove fracture.softening or use solver = \"dem\"");
+  if (c.fracture.softening != Softening::none && c.spring_model != SpringModel::triangle_springs)
+    throw CaseError(c.fracture.softening_origin.where, fracture + ".softening",
+                    fmt::format("solver = \"static\" softens triangle_springs by Rots' saw-tooth; softening \"{}\" "
+                                "springs are not there yet: use springs.model = \"triangle_springs\", remove "
+                                "fracture.softening, or use solver = \"dem\"",
+                                spring_model_name(c.spring_model)));
   if (c.spring_model != SpringModel::k1 && c.spring_model != SpringModel::k2 &&
       c.spring_model != SpringModel::triangle_springs)
     throw CaseError(c.spring_origin.where, "springs.model",
@@ -773,9 +783,13 @@ void refuse_what_sequentially_linear_analysis_lacks(const CaseSpec& c) {
     throw CaseError(c.fracture.origin.where, "stop",
                     "a sequentially linear analysis breaks a spring an event and ends at a [stop]: give stop.breaks, "
                     "stop.load_fraction or stop.crack_spans");
-  if (!c.loads.empty())
-    throw CaseError(c.loads.front().origin.where, "loads",
-                    "solver = \"static\" with [fracture] scales the walls' displacements: loads are not there yet");
+  for (std::size_t k = 0; k < c.loads.size(); ++k)
+    if (c.loads[k].factor.value(0.0) != 0.0)
+      throw CaseError(c.loads[k].origin.where, fmt::format("loads[{}].factor", k),
+                      fmt::format("solver = \"static\" with [fracture] scales every load with the walls from "
+                                  "nothing: load {} must start at 0 (a table from [0.0, 0.0] that grows in "
+                                  "proportion to time), not at {}",
+                                  c.loads[k].name, c.loads[k].factor.value(0.0)));
   for (const WallSpec& w : c.walls)
     for (const auto& motion : {w.ux, w.uy})
       if (motion && motion->kind == TimeFunction::Kind::table)
@@ -950,6 +964,11 @@ CaseSpec read_case(toml::table& root, SourceNames& sources, const std::filesyste
   read_probes(r, c);
   read_initial_velocities(r, c);
   if (c.solver == Solver::statics && c.fracture.enabled) refuse_what_sequentially_linear_analysis_lacks(c);
+  if (c.fracture.teeth && !(c.solver == Solver::statics && c.fracture.softening != Softening::none &&
+                            c.spring_model == SpringModel::triangle_springs))
+    throw CaseError(c.fracture.teeth_origin.where, std::string(keys::fracture.name) + ".teeth",
+                    "is the saw-tooth of a sequentially linear analysis: it applies with solver = \"static\" and a "
+                    "fracture.softening curve of triangle_springs only");
   if (c.solver == Solver::statics && !c.initial_velocities.empty()) {
     throw CaseError(c.initial_velocities.front().nodes_origin.where, "initial_velocities",
                     "solver = \"static\" finds the state at rest: an initial velocity has no meaning there; remove "

@@ -342,6 +342,15 @@ inline constexpr CaseKey softening_length{"fracture",
                                           "linear: one of `fracture_energy`, `softening_length`",
                                           "> 0; linear only",
                                           "The elongation past the peak R/K over which the force goes to nothing."};
+inline constexpr CaseKey teeth{"fracture",
+                               "teeth",
+                               "integer",
+                               "-",
+                               "40",
+                               "[2, 1000]; `solver = \"static\"` with softening `triangle_springs`",
+                               "Rots' saw-tooth: the linear teeth that replace each spring's softening curve in a "
+                               "sequentially linear analysis, each jump dropping the force by the same amount; they "
+                               "take the spring's energy exactly (docs/statics.md)."};
 inline constexpr CaseKey distribution{"fracture",
                                       "distribution",
                                       "string",

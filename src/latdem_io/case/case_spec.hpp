@@ -106,6 +106,11 @@ struct FractureSpec {
   /// goes, m (instead of fracture_energy).
   std::optional<double> softening_length;
   KeyOrigin softening_origin;
+  /// Rots' saw-tooth (solver = "static", softening triangle springs): the
+  /// teeth of each spring's curve (fracture/saw_tooth.hpp); empty: kDefaultTeeth.
+  std::optional<int> teeth;
+  KeyOrigin teeth_origin;
+  static constexpr int kDefaultTeeth = 40;
   /// G_F, J/m^2: each spring's capacity from the energy it takes with it
   /// (fracture_energy.hpp) times its strength factor, `strength` then being
   /// that factor's distribution about 1. Empty: R = sigma_0 A_eff (Eq. 25).

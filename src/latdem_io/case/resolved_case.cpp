@@ -182,6 +182,8 @@ std::string resolved_case_toml(const CaseSpec& c, const BuiltCase& b) {
     if (c.fracture.softening != Softening::none) {
       f.insert(keys::softening.name, case_name(kSofteningNames, c.fracture.softening));
       if (c.fracture.softening_length) f.insert(keys::softening_length.name, *c.fracture.softening_length);
+      if (c.solver == Solver::statics && c.spring_model == SpringModel::triangle_springs)
+        f.insert(keys::teeth.name, c.fracture.teeth.value_or(FractureSpec::kDefaultTeeth));
     }
     const RuptureCriterion criterion = rupture_criterion(c.fracture, c.spring_model == SpringModel::triangle_springs);
     if (c.fracture.criterion || criterion != RuptureCriterion::spring)

@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 
+#include "latdem/dem/saw_tooth_damage.hpp"
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/dem/static_equilibrium.hpp"
 #include "latdem/dem/step_domain.hpp"
@@ -469,17 +470,26 @@ void CaseRun::solve_static() {
 }
 
 struct CaseRun::SequentiallyLinear {
-  SequentiallyLinear(const LatticeModel& model, std::span<const RigidWall> walls, std::span<const SpringId> slit,
-                     double end_time)
+  SequentiallyLinear(const LatticeModel& model, std::span<const RigidWall> walls, std::span<const NodalLoad> loads,
+                     std::span<const SpringId> slit, double end_time)
       // A particle or a triangle the breaks leave a mechanism carries
       // nothing: grounded by springs 1e-12 of the lattice's own, it stays put.
-      : statics(model, walls, {}, slit, end_time, 1e-12),
+      : statics(model, walls, loads, slit, end_time, 1e-12),
         t_end(end_time),
+        load_factors([&] {
+          std::vector<TimeFunction> f;
+          for (const NodalLoad& load : loads) f.push_back(load.factor);
+          return f;
+        }()),
         intact_energy(statics.stored_energy()),
         u(statics.displacement()),
         scaled(u.size()) {}
   StaticEquilibrium statics;  ///< kept factorised, each break an update of it
   double t_end;
+  /// The case's factors of time of its loads: the force pass's are each event's, held.
+  std::vector<TimeFunction> load_factors;
+  /// Softening triangle springs: each spring's saw-tooth, an event a tooth.
+  std::optional<SawToothDamage> teeth;
   double intact_energy;  ///< J, what the intact lattice stores at the end time's displacements
   std::vector<Vec2> u;   ///< the equilibrium at the end time's load (factor 1) with the breaks so far
   std::vector<Vec2> scaled;
@@ -504,7 +514,9 @@ void CaseRun::begin_sequentially_linear() {
   std::vector<SpringId> slit;
   for (std::size_t e = 0; e < s.size(); ++e)
     if (sim_.broken()[e] != 0) slit.push_back(static_cast<SpringId>(e));
-  sla_ = std::make_unique<SequentiallyLinear>(sim_.model(), sim_.walls(), slit, built_.static_end_time);
+  sla_ = std::make_unique<SequentiallyLinear>(sim_.model(), sim_.walls(), sim_.loads(), slit, built_.static_end_time);
+  if (sim_.model().triangle_damage)
+    sla_->teeth.emplace(sim_.model(), sim_.broken(), spec_.fracture.teeth.value_or(FractureSpec::kDefaultTeeth));
   if (!dir_.empty()) {
     std::vector<std::string> columns = {"event", "load_factor"};
     for (const RigidWall& wall : sim_.walls()) {
@@ -534,7 +546,7 @@ void CaseRun::next_event() {
     sim_.set_static_state(a.scaled, sim_.steps_done(), sim_.time());
     hold_averages();
   };
-  // The walls' values at t stand for the load factor t / t_end: they must grow in proportion.
+  // The walls' values and the loads at t stand for the load factor t / t_end: they must grow in proportion.
   const auto proportional = [&](double t) {
     for (const RigidWall& wall : sim_.walls()) {
       const WallMotion end = wall_motion_at(wall, t_end), now = wall_motion_at(wall, t);
@@ -543,14 +555,29 @@ void CaseRun::next_event() {
           std::abs(now.value.y - (t / t_end) * end.value.y) > 1e-9 * scale)
         return false;
     }
+    for (const TimeFunction& factor : a.load_factors) {
+      const double end = factor.value(t_end);
+      if (std::abs(factor.value(t) - (t / t_end) * end) > 1e-9 * std::abs(end)) return false;
+    }
     return true;
   };
   // The least load factor: capacity over tension at the end time's load,
   // intact springs alone; ties to the lowest spring (one break an event).
+  // Softening springs: where a tooth ends (saw_tooth_damage.hpp).
   const auto broken = sim_.broken();
   double lambda = std::numeric_limits<double>::infinity(), capacity = 0.0;
   SpringId weakest = 0;
-  for (std::size_t e = 0; e < s.size(); ++e) {
+  double jump_release = 0.0;  // the saw-tooth's jump's, J
+  if (a.teeth) {
+    if (const auto next = a.teeth->next_event(m, a.u, a.statics.tension_scale())) {
+      lambda = next->load_factor;
+      weakest = next->spring;
+      jump_release = next->released;
+      // Its tension as the tooth ends.
+      capacity = (1.0 - a.teeth->damage(weakest)) * s.stiffness_normal[weakest] * next->elongation * lambda;
+    }
+  }
+  for (std::size_t e = 0; e < s.size() && !a.teeth; ++e) {
     if (broken[e] != 0 || !(s.capacity[e] < std::numeric_limits<double>::infinity())) continue;
     const double tension = spring_tension(s, Kinematics::small, a.u, e);
     if (tension > 0.0 && s.capacity[e] / tension < lambda) {
@@ -571,8 +598,8 @@ void CaseRun::next_event() {
   a.peak_factor = std::max(a.peak_factor, lambda);
   if (!proportional(lambda * t_end)) {
     stop_reason_ = fmt::format(
-        "the next break needs {:.6g} of the end time's load, where a wall no longer moves in proportion "
-        "(its end_displacement)",
+        "the next break needs {:.6g} of the end time's load, where a wall or a load no longer grows in "
+        "proportion (a wall's end_displacement, a load's table)",
         lambda);
     return;
   }
@@ -583,6 +610,9 @@ void CaseRun::next_event() {
   a.last_factor = factor;
   const double t = a.path * t_end;
   for (std::size_t n = 0; n < a.u.size(); ++n) a.scaled[n] = factor * a.u[n];
+  // The loads at the event's factor, whatever its time (the path's length).
+  for (std::size_t k = 0; k < a.load_factors.size(); ++k)
+    sim_.set_load_factor(k, TimeFunction::constant(factor * a.load_factors[k].value(t_end)));
   sim_.set_static_state(a.scaled, event, t);
   if (r.fracture) r.fracture->after_step(sim_);
   write_history_row();
@@ -596,17 +626,31 @@ void CaseRun::next_event() {
     }
     a.events->write_row(row);
   }
-  // The break, at the same displacements: it dissipates what the lattice's
-  // energy drops by (its spring's and the couplings it takes with it).
+  // The break (or the next tooth), at the same displacements: it dissipates
+  // what the lattice's energy drops by (its spring's and the couplings it
+  // takes with it).
   const double before = sim_.elastic_energy();
   SimulationState state = sim_.state();
-  state.broken[weakest] = 1;
-  state.breaks.push_back({t, weakest, capacity, 0.0});
+  // A tooth's jump at the row's displacements, just short of lambda's.
+  const double tooth_release = jump_release * (1.0 - 1e-9) * (1.0 - 1e-9);
+  const double scale = a.teeth ? a.teeth->advance(m, weakest, tooth_release) : 0.0;
+  const bool breaks = scale == 0.0;
+  if (breaks) {
+    state.broken[weakest] = 1;
+    state.breaks.push_back({t, weakest, capacity, 0.0});
+  } else {
+    // The dynamic law's peak and onset that give the tooth's scale.
+    state.peak_elongation[weakest] = a.teeth->peak(weakest);
+    state.softening_onset[weakest] = a.teeth->onset(m, weakest);
+  }
   sim_.restore(state);
   sim_.set_static_state(a.scaled, event, t);
   state = sim_.state();
-  const double released = before - sim_.elastic_energy();
-  state.breaks.back().energy = released;
+  // A tooth: what the secant law of the solve releases (the force pass's
+  // law lets damaged springs in compression push as intact ones, where the
+  // solve does not: its energy differs there).
+  const double released = a.teeth ? tooth_release : before - sim_.elastic_energy();
+  if (breaks) state.breaks.back().energy = released;
   state.energy.fracture_energy += released;
   state.energy.external_work = before + state.energy.fracture_energy - released;
   sim_.restore(state);
@@ -616,8 +660,12 @@ void CaseRun::next_event() {
   check_bounded(sim_, spec_.length + spec_.height, dir_, r.snapshots ? &*r.snapshots : nullptr, domain_.get());
   look_for_failure(true);
   if (stop_reason_) return;
-  a.statics.break_spring(weakest, refactor_each_event_ ? StaticEquilibrium::FactorChange::refactor
-                                                       : StaticEquilibrium::FactorChange::update);
+  const auto how =
+      refactor_each_event_ ? StaticEquilibrium::FactorChange::refactor : StaticEquilibrium::FactorChange::update;
+  if (a.teeth)
+    a.statics.set_spring_scale(weakest, scale, how);
+  else
+    a.statics.break_spring(weakest, how);
   a.u = a.statics.displacement();
   // Apart: no piece of intact springs joins two walls, or only mechanisms
   // (or nearly: chains of springs that turn about their ends) do. What the

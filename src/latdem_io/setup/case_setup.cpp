@@ -628,7 +628,10 @@ BuiltCase build_case(const CaseSpec& spec) {
   if (spec.solver == Solver::statics) {
     const auto start = std::chrono::steady_clock::now();
     try {
-      built.static_end_time = static_cast<double>(built.steps) * setup.dt;
+      // A sequentially linear analysis's unit load is the case's own end
+      // time's, where a load's table ends (not the step after it).
+      built.static_end_time =
+          spec.fracture.enabled && spec.end_time ? *spec.end_time : static_cast<double>(built.steps) * setup.dt;
       built.static_displacement =
           static_equilibrium(setup.model, setup.walls, setup.loads, setup.initially_broken, built.static_end_time);
       built.static_solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -638,7 +641,12 @@ BuiltCase build_case(const CaseSpec& spec) {
     // Sequentially linear analysis: its steps are its events, one break each.
     if (spec.fracture.enabled) {
       const auto springs = static_cast<std::int64_t>(setup.model.springs.size());
-      built.steps = spec.stop.breaks ? std::min(*spec.stop.breaks, springs) : springs;
+      // Softening by saw-tooth: an event a tooth, up to `teeth` a spring.
+      const std::int64_t most = spec.fracture.softening != Softening::none
+                                    ? springs * spec.fracture.teeth.value_or(FractureSpec::kDefaultTeeth)
+                                    : springs;
+      built.steps =
+          spec.stop.breaks && spec.fracture.softening == Softening::none ? std::min(*spec.stop.breaks, most) : most;
       built.history_every = 1;
       built.snapshot_every = 0;
     }

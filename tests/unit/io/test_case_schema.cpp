@@ -390,6 +390,43 @@ std::vector<BaseCase> base_cases() {
       {"domain, meshed", replaced(kDomainCase, lattice, "kind = \"mesh\"\nelement_size = 0.01\n"), {}},
       {"mesh file", {}, kSource / "cases/notched-beam-3pb-mesh.toml"},
       {"softening triangle springs", {}, kSource / "cases/direct-tension-softening.toml"},
+      {"softening triangle springs by saw-tooth", R"(solver = "static"
+[plate]
+length = 0.04
+height = 0.08
+thickness = 0.01
+[lattice]
+kind = "random"
+spacing = 0.008
+seed = 1
+[material]
+youngs_modulus = 30e9
+poisson_ratio = 0.2
+density = 2400.0
+[springs]
+model = "triangle_springs"
+[time]
+dt = "auto"
+end_time = 8e-3
+[fracture]
+tensile_strength = 3e6
+fracture_energy = 100.0
+softening = "linear"
+teeth = 10
+[stop]
+load_fraction = 0.3
+[[walls]]
+name = "bottom"
+nodes = "bottom"
+ux = "free"
+uy = "fixed"
+[[walls]]
+name = "top"
+nodes = "top"
+ux = "free"
+uy = { velocity = 0.02, end_displacement = 1.0 }
+)",
+       {}},
   };
 }
 
