@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libeigen3-dev
-  libgtest-dev libgmock-dev
+  libgtest-dev libgmock-dev libmpfr-dev
   libsuitesparse-dev libblas3
   libcgal-dev libgmsh-dev
   python3 python3-matplotlib python3-numpy

@@ -26,6 +26,9 @@ file(GLOB_RECURSE LATDEM_TEST_SOURCES CONFIGURE_DEPENDS
 foreach(source ${LATDEM_TEST_SOURCES})
   latdem_test(${source})
 endforeach()
+# The exact sum's reference is MPFR's correctly rounded mpfr_sum (Debian's libmpfr-dev).
+find_library(LATDEM_MPFR_LIBRARY mpfr REQUIRED)
+target_link_libraries(test_exact_sum PRIVATE ${LATDEM_MPFR_LIBRARY})
 
 # The Python module's tests (tests/python, pytest), where the module is built.
 if(LATDEM_PYTHON)

@@ -14,6 +14,11 @@ P slabs of rows (one band or more each):
 The halo can overlap the interior forces (the step posts it first); the
 model counts it in full, so its efficiency c N / P / (sum) is a lower bound.
 
+With viscous damping the step also sums the kinetic energy (the damping
+power): one MPI_Allreduce of an exact sum (core/exact_sum.hpp, 568 bytes),
+log2(P) (alpha + 568 / beta) by recursive doubling; before, a running sum
+passed from rank to rank, P alpha. The last table sets the two side by side.
+
 Usage: bench/mpi/scaling_model.py [--c 5.9e-9] [--alpha 1.5e-6] [--beta 1e10] [--band-bytes 144]
 """
 import argparse
@@ -25,6 +30,16 @@ def step_time(n, nx, p, c, alpha, beta, band_bytes):
     halo = (4 * alpha + 2 * 32 * nx / beta) if p > 1 else 0.0
     complete = (2 * math.log2(p) * alpha + (p - 1) * band_bytes / beta) if p > 1 else 0.0
     return compute, halo + complete
+
+
+EXACT_SUM_BYTES = 568
+
+
+def damping_sum(p, alpha, beta, exact=True):
+    """The kinetic energy's sum over P ranks: one all-reduce, or (before) P messages in a row."""
+    if p <= 1:
+        return 0.0
+    return math.log2(p) * (alpha + EXACT_SUM_BYTES / beta) if exact else p * alpha
 
 
 def plate_row(n):
@@ -67,6 +82,20 @@ def main():
         compute, comm = step_time(1e6 * r, 1861, r, a.c, a.alpha, a.beta, a.band_bytes)
         cells.append(f"{100 * comm / (compute + comm):.1f} % ({compute / (compute + comm):.3f})")
     print("| " + " | ".join(cells) + " |")
+    print("\nwith damping (the kinetic energy summed every step), efficiency: undamped / the running sum"
+          " through the ranks (before) / one all-reduce of an exact sum (now)")
+    print("| case | " + " | ".join(f"P = {r}" for r in ranks) + " |")
+    print("|---|" + "---|" * len(ranks))
+    for label, n_of, nx_of in (("strong, 1e8", lambda r: 1e8, lambda r: plate_row(1e8)),
+                               ("strong, 1e9", lambda r: 1e9, lambda r: plate_row(1e9)),
+                               ("weak, 1e6 a rank", lambda r: 1e6 * r, lambda r: 1861)):
+        cells = []
+        for r in ranks:
+            compute, comm = step_time(n_of(r), nx_of(r), r, a.c, a.alpha, a.beta, a.band_bytes)
+            eff = [compute / (compute + comm + extra) for extra in
+                   (0.0, damping_sum(r, a.alpha, a.beta, exact=False), damping_sum(r, a.alpha, a.beta))]
+            cells.append(" / ".join(f"{e:.3f}" for e in eff))
+        print(f"| {label} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":

@@ -28,6 +28,7 @@ add_library(latdem
   dem/rigid_wall.cpp
   dem/nodal_load.cpp
   dem/velocity_verlet.cpp
+  dem/kinetic_energy.cpp
   dem/simulation.cpp
   dem/simulation_sweep.cpp
   dem/serial_domain.cpp
@@ -41,6 +42,7 @@ add_library(latdem
   dem/linear_statics.cpp
   dem/static_equilibrium.cpp
   core/counter_rng.cpp
+  core/exact_sum.cpp
   fracture/spring_strength.cpp
   fracture/fracture_energy.cpp
   fracture/saw_tooth.cpp
@@ -91,6 +93,7 @@ endif()
 
 # The vector passes: sqrt must not set errno (or it does not vectorise).
 # -Wno-psabi: simd.hpp's vectors cross only inlined calls, never an ABI boundary.
-set_source_files_properties(dem/spring_runs.cpp dem/indexed_springs.cpp dem/velocity_verlet.cpp dem/simulation_sweep.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(dem/spring_runs.cpp dem/indexed_springs.cpp dem/velocity_verlet.cpp dem/simulation_sweep.cpp
+                            dem/kinetic_energy.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-Wno-psabi")
 

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "latdem/core/exact_sum.hpp"
+
 namespace latdem::fem {
 
 LinearTriangleModel LinearTriangleModel::setup(const Triangulation& lattice, const Material& material,
@@ -72,14 +74,20 @@ double LinearTriangleModel::element(std::size_t e, std::span<const Vec2> u, Subt
 }
 
 template <Kinematics K>
-double LinearTriangleModel::accumulate(std::span<const Vec2> u, std::span<Vec2> f) const {
-  double twice_energy = 0.0;
+double LinearTriangleModel::accumulate(std::span<const Vec2> u, std::span<Vec2> f, bool want_energy) const {
   const auto subtract = [&](NodeId n, double x, double y) {
     f[n].x -= x;
     f[n].y -= y;
   };
-  for (std::size_t e = 0; e < elements_.size(); ++e) twice_energy += element<K>(e, u, subtract);
-  return 0.5 * twice_energy;
+  if (!want_energy) {
+    for (std::size_t e = 0; e < elements_.size(); ++e) element<K>(e, u, subtract);
+    return 0.0;
+  }
+  // Each element's term added exactly: the sum the ranks of a run over MPI
+  // give too, whatever elements each holds.
+  ExactSum twice_energy;
+  for (std::size_t e = 0; e < elements_.size(); ++e) twice_energy.add(element<K>(e, u, subtract));
+  return 0.5 * twice_energy.rounded();
 }
 
 template <Kinematics K>
@@ -119,9 +127,8 @@ double LinearTriangleModel::compute(std::span<const Vec2> u, std::span<Vec2> f, 
     throw std::invalid_argument("FEM internal forces: u and f need one entry per node");
   }
   std::fill(f.begin(), f.end(), Vec2{});
-  const double energy =
-      kinematics_ == Kinematics::small ? accumulate<Kinematics::small>(u, f) : accumulate<Kinematics::finite>(u, f);
-  return want_energy ? energy : 0.0;
+  return kinematics_ == Kinematics::small ? accumulate<Kinematics::small>(u, f, want_energy)
+                                          : accumulate<Kinematics::finite>(u, f, want_energy);
 }
 
 double LinearTriangleModel::max_frequency_squared_bound(std::span<const double> mass) const {

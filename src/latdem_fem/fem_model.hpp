@@ -79,7 +79,7 @@ class LinearTriangleModel final : public InternalForces {
   template <Kinematics K, class Subtract>
   double element(std::size_t e, std::span<const Vec2> u, Subtract subtract) const;
   template <Kinematics K>
-  double accumulate(std::span<const Vec2> u, std::span<Vec2> f) const;
+  double accumulate(std::span<const Vec2> u, std::span<Vec2> f, bool want_energy) const;
   template <Kinematics K>
   void accumulate_part(std::span<const Vec2> u, std::span<Vec2> f, std::span<const std::uint32_t> elements,
                        NodeId begin, NodeId end, std::vector<double>* energy_terms) const;

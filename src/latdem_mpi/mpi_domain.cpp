@@ -15,7 +15,6 @@ namespace {
 enum Tag : int {
   kHalo = 0,  // u, then v
   kRegionHalo = 2,
-  kRunningSum = 3,
   kUpperHalo = 4,  // v, then f
   kBrokenHalo = 6,
   kElementHalo = 7,
@@ -443,13 +442,35 @@ void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<V
   completion_s_ += MPI_Wtime() - start;
 }
 
-double MpiDomain::ordered_sum(const std::function<double(double)>& add_own) {
-  double running = 0.0;
-  if (rank_ > 0) MPI_Recv(&running, 1, MPI_DOUBLE, rank_ - 1, kRunningSum, comm_, MPI_STATUS_IGNORE);
-  running = add_own(running);
-  if (rank_ + 1 < size_) MPI_Send(&running, 1, MPI_DOUBLE, rank_ + 1, kRunningSum, comm_);
-  MPI_Bcast(&running, 1, MPI_DOUBLE, size_ - 1, comm_);
-  return running;
+namespace {
+
+/// The MPI operation that adds exact sums (ExactSum::Words): exact, so
+/// commutative and associative, and the reduction's tree does not matter.
+void add_exact_sums(void* in, void* inout, int* count, MPI_Datatype*) {
+  auto* a = static_cast<ExactSum::Words*>(in);
+  auto* b = static_cast<ExactSum::Words*>(inout);
+  for (int k = 0; k < *count; ++k) {
+    ExactSum sum = ExactSum::of_words(b[k]);
+    sum.add(ExactSum::of_words(a[k]));
+    b[k] = sum.words();
+  }
+}
+
+}  // namespace
+
+double MpiDomain::exact_sum(const ExactSum& own) {
+  // The type and the operation once per process, as MPI's own are.
+  static const auto type_and_op = [] {
+    MPI_Datatype type;
+    MPI_Type_contiguous(static_cast<int>(sizeof(ExactSum::Words)), MPI_BYTE, &type);
+    MPI_Type_commit(&type);
+    MPI_Op op;
+    MPI_Op_create(add_exact_sums, 1, &op);
+    return std::pair{type, op};
+  }();
+  ExactSum::Words total;
+  MPI_Allreduce(&own.words(), &total, 1, type_and_op.first, type_and_op.second, comm_);
+  return ExactSum::of_words(total).rounded();
 }
 
 void MpiDomain::sum_owned_terms(std::span<double> terms) {

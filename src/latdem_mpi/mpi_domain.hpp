@@ -58,7 +58,7 @@ class MpiDomain : public StepDomain {
   [[nodiscard]] std::optional<std::size_t> local_spring(std::uint64_t whole) const override;
   [[nodiscard]] Vec2 watched_displacement(std::size_t k) const override { return watched_u_[k]; }
   void barrier() override { MPI_Barrier(comm_); }
-  [[nodiscard]] double ordered_sum(const std::function<double(double)>& add_own) override;
+  [[nodiscard]] double exact_sum(const ExactSum& own) override;
   void sum_owned_terms(std::span<double> terms) override;
   void exchange_upper_halo(std::span<Vec2> v, std::span<Vec2> f) override;
   [[nodiscard]] std::span<const std::uint32_t> elements() const override { return elements_; }

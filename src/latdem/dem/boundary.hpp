@@ -32,6 +32,7 @@ class Boundary {
   [[nodiscard]] const std::vector<NodalLoad>& loads() const { return loads_; }
   /// 1 for each of particle n's components that is free, 0 for one a wall prescribes.
   [[nodiscard]] Vec2 free(NodeId n) const { return free_[n]; }
+  [[nodiscard]] std::span<const Vec2> free_components() const { return free_; }
   /// Replaces load k's factor of time from the next step on.
   void set_load_factor(std::size_t k, TimeFunction factor);
 

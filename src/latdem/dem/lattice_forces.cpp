@@ -213,12 +213,14 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
 
 double LatticeForcePass::finish() {
   ws_.damage_measured = use_damage_;
-  double energy = 0.0;
-  for (const auto& slot : ws_.slots) energy += slot.energy;
-  if (rupture_ != nullptr) {
-    // In slot order, whatever the threads did them in.
-    for (const auto& slot : ws_.slots) rupture_->softening_dissipation += slot.softening_dissipation;
+  // Each band's and boundary's sums, added exactly (as every global sum):
+  // the same total whatever the threads, or the processes, that made them.
+  ExactSum energy, dissipation;
+  for (const auto& slot : ws_.slots) {
+    energy.add(slot.energy);
+    dissipation.add(slot.softening_dissipation);
   }
+  if (rupture_ != nullptr) rupture_->softening_dissipation += dissipation.rounded();
   if (rupture_ != nullptr && rupture_->breaks != nullptr) {
     const std::size_t before = rupture_->breaks->size();
     for (const auto& slot : ws_.slots)
@@ -226,7 +228,7 @@ double LatticeForcePass::finish() {
     std::sort(rupture_->breaks->begin() + static_cast<std::ptrdiff_t>(before), rupture_->breaks->end(),
               [](const SpringBreak& x, const SpringBreak& y) { return x.spring < y.spring; });
   }
-  return energy;
+  return energy.rounded();
 }
 
 double compute_lattice_forces(const LatticeModel& m, std::span<const Vec2> u, std::span<Vec2> f, RuptureState* rupture,
@@ -255,17 +257,42 @@ double compute_lattice_forces(const LatticeModel& m, std::span<const Vec2> u, st
   return pass.finish();
 }
 
+void add_lattice_energy_terms(const LatticeModel& m, std::span<const Vec2> u, const EnergyState& state,
+                              std::pair<std::size_t, std::size_t> springs,
+                              std::pair<std::size_t, std::size_t> triangles, ExactSum& sum) {
+  // Term by term: the range functions' sums of one term start from 0, so each
+  // term is the one a pass over the whole computes.
+  std::vector<Vec2> scratch(u.size());
+  const auto [e0, e1] = springs;
+  const auto [t0, t1] = triangles;
+  if (!state.tension_scale.empty()) {
+    RuptureState r;
+    r.tension_scale = state.tension_scale;
+    r.tension_scale_before = state.tension_scale;
+    for (std::size_t e = e0; e < e1; ++e)
+      sum.add(
+          add_damaged_spring_forces_range(m.springs, m.kinematics, u, scratch, r, e, e + 1, 0, BandPart::all, true));
+    for (std::size_t t = t0; t < t1; ++t)
+      sum.add(add_damaged_coupling_forces_range(m.couplings, m.springs, m.kinematics, u, scratch, r, t, t + 1, true));
+    return;
+  }
+  for (std::size_t e = e0; e < e1; ++e)
+    sum.add(elastic_energy_continued(m.springs, m.kinematics, u, state.broken, state.peak_elongation, e, e + 1, 0.0));
+  const SpringModelTerms terms = m.terms();
+  for (std::size_t t = t0; t < t1 && terms.area; ++t)
+    sum.add(
+        add_area_forces_range(m.area, m.reference_position, m.kinematics, u, scratch, state.broken, t, t + 1, true));
+  for (std::size_t t = t0; t < t1 && terms.couplings; ++t)
+    sum.add(add_coupling_forces_range(m.couplings, m.springs, m.kinematics, u, scratch, state.broken, t, t + 1, true));
+}
+
 double lattice_elastic_energy(const LatticeModel& m, std::span<const Vec2> u, std::span<const std::uint8_t> broken,
                               std::span<const double> peak_elongation, std::span<const double> tension_scale) {
-  if (!tension_scale.empty()) return damaged_triangle_energy(m, u, tension_scale);
-  double energy = elastic_energy(m.springs, m.kinematics, u, broken, peak_elongation);
-  if (m.terms().triangle_terms()) {
-    std::vector<Vec2> scratch(u.size());
-    energy += add_area_forces(m.area, m.reference_position, m.kinematics, u, scratch, broken, true);
-    energy += add_coupling_forces_range(m.couplings, m.springs, m.kinematics, u, scratch, broken, 0, m.couplings.size(),
-                                        true);
-  }
-  return energy;
+  const SpringModelTerms terms = m.terms();
+  const std::size_t triangles = terms.area ? m.area.size() : terms.couplings ? m.couplings.size() : 0;
+  ExactSum sum;
+  add_lattice_energy_terms(m, u, {broken, peak_elongation, tension_scale}, {0, m.springs.size()}, {0, triangles}, sum);
+  return sum.rounded();
 }
 
 }  // namespace latdem

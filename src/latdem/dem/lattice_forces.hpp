@@ -2,7 +2,9 @@
 // All internal forces of a lattice model: the spring pass (with rupture)
 // followed by the triangle area terms, which see the springs' new state.
 #include <span>
+#include <utility>
 
+#include "latdem/core/exact_sum.hpp"
 #include "latdem/dem/force_layout.hpp"
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/fracture/tensile_rupture.hpp"
@@ -107,9 +109,26 @@ double compute_lattice_forces(const LatticeModel& model, std::span<const Vec2> u
                               RuptureState* rupture = nullptr, bool want_energy = false,
                               ForceWorkspace* workspace = nullptr, const ForceLayout* layout = nullptr);
 
-/// Elastic energy of springs and area terms, J (broken springs given by
-/// `broken`; softening central springs' damage by their peaks; softening
-/// triangle springs' by their tension scales, triangle_damage.hpp).
+/// The state an elastic energy reads: broken springs given by `broken`;
+/// softening central springs' damage by their peaks; softening triangle
+/// springs' by their tension scales (triangle_damage.hpp), the others then
+/// ignored. Any may be empty.
+struct EnergyState {
+  std::span<const std::uint8_t> broken;
+  std::span<const double> peak_elongation, tension_scale;
+};
+
+/// Adds to `sum` the elastic energy (J) of springs [springs.first,
+/// springs.second) and of triangles [triangles.first, triangles.second)
+/// (area terms or couplings, which the model has), one term at a time: the
+/// exactly rounded sum of any split of a lattice into ranges is then that
+/// of the whole (one process's or several's).
+void add_lattice_energy_terms(const LatticeModel& model, std::span<const Vec2> u, const EnergyState& state,
+                              std::pair<std::size_t, std::size_t> springs,
+                              std::pair<std::size_t, std::size_t> triangles, ExactSum& sum);
+
+/// Elastic energy of springs and area terms, J (the state as EnergyState's):
+/// the exactly rounded sum of every spring's and triangle's.
 double lattice_elastic_energy(const LatticeModel& model, std::span<const Vec2> u,
                               std::span<const std::uint8_t> broken = {}, std::span<const double> peak_elongation = {},
                               std::span<const double> tension_scale = {});

@@ -126,11 +126,12 @@ void RuptureRecord::count(StepDomain& domain, std::size_t e0, std::size_t e1) {
   if (broken_.empty()) return;
   // Over processes, each counts its own springs (on a window it holds no
   // other's flags, and its halo's may be another's too): a count below 2^53,
-  // exact in the double the sum runs in.
-  broken_count_ = static_cast<std::size_t>(domain.ordered_sum([&](double running) {
-    for (std::size_t e = e0; e < e1; ++e) running += broken_[e];
-    return running;
-  }));
+  // exact in a double.
+  std::size_t own = 0;
+  for (std::size_t e = e0; e < e1; ++e) own += broken_[e];
+  ExactSum count;
+  count.add(static_cast<double>(own));
+  broken_count_ = static_cast<std::size_t>(domain.exact_sum(count));
 }
 
 void RuptureRecord::restore(const LatticeModel& model, const std::vector<std::uint8_t>& broken,

@@ -23,7 +23,7 @@ class SerialDomain final : public StepDomain {
   /// One process reads its own u: the I/O layer asks a domain only over several.
   [[nodiscard]] Vec2 watched_displacement(std::size_t) const override;
   void barrier() override {}
-  [[nodiscard]] double ordered_sum(const std::function<double(double)>& add_own) override { return add_own(0.0); }
+  [[nodiscard]] double exact_sum(const ExactSum& own) override { return own.rounded(); }
   void sum_owned_terms(std::span<double>) override {}
   void exchange_upper_halo(std::span<Vec2>, std::span<Vec2>) override {}
   /// One process steps the FEM's elements all at once (InternalForces::compute), not as a part.

@@ -9,6 +9,7 @@
 #include "latdem/dem/area_forces.hpp"
 #include "latdem/dem/coupling_forces.hpp"
 #include "latdem/dem/damaged_triangle_forces.hpp"
+#include "latdem/dem/kinetic_energy.hpp"
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/serial_domain.hpp"
 #include "latdem/dem/spring_forces.hpp"
@@ -39,6 +40,10 @@ Simulation::Simulation(SimulationSetup setup)
   band_node_begin_ =
       model_.schedule.empty() ? std::vector<NodeId>{0, static_cast<NodeId>(n)} : model_.schedule.node_begin;
   boundary_ = Boundary(std::move(setup.walls), std::move(setup.loads), n, band_node_begin_);
+  sum_band_node_begin_ = setup.sum_band_node_begin.empty() ? band_node_begin_ : std::move(setup.sum_band_node_begin);
+  if (sum_band_node_begin_.size() < 2 || sum_band_node_begin_.front() != 0 || sum_band_node_begin_.back() != n ||
+      !std::is_sorted(sum_band_node_begin_.begin(), sum_band_node_begin_.end()))
+    throw std::invalid_argument("the bands of the global sums must cut the particles [0, n) in order");
   if (internal_forces_ && (!model_.springs.capacity.empty() || !setup.initially_broken.empty()))
     throw std::invalid_argument("springs cannot break in a discretisation without springs");
   rupture_ = RuptureRecord(model_, setup.initially_broken);
@@ -47,6 +52,9 @@ Simulation::Simulation(SimulationSetup setup)
                                  rupture_.triangle_damage());
     if (rupture_.triangle_damage()) rupture_.set_damage_slot_order(layout_.indexed.spring_of_slot);
     sweep_ = setup.fused_step;
+    // The sweep adds each band's kinetic energy as it finishes the band.
+    if (sweep_ && sum_band_node_begin_ != band_node_begin_)
+      throw std::invalid_argument("the DEM's global sums go by the bands of its schedule");
   }
   domain_ = std::make_shared<SerialDomain>(n, model_.springs.size(), band_node_begin_.size() - 1);
   for (const InitialVelocity& iv : setup.initial_velocities) {
@@ -60,6 +68,7 @@ Simulation::Simulation(SimulationSetup setup)
 }
 
 void Simulation::refresh() {
+  band_kinetic_step_ = -1;  // v may have been changed
   boundary_.impose(time_, u_, v_);
   refresh_forces();
 }
@@ -72,6 +81,7 @@ void Simulation::refresh_forces() {
 
 void Simulation::set_static_state(std::span<const Vec2> u, std::int64_t steps, double t) {
   if (u.size() != u_.size() || steps < 0) throw std::invalid_argument("a static state that does not fit this model");
+  band_kinetic_step_ = -1;
   steps_ = steps;
   time_ = t;
   std::copy(u.begin(), u.end(), u_.begin());
@@ -291,6 +301,7 @@ void Simulation::restore(const SimulationState& s) {
       s.softening_onset.size() != rupture_.softening_onset().size() || s.steps < 0) {
     throw std::invalid_argument("the saved state does not fit this model");
   }
+  band_kinetic_step_ = -1;
   steps_ = s.steps;
   time_ = static_cast<double>(steps_) * dt_;
   u_ = s.u;
@@ -306,120 +317,80 @@ void Simulation::restore(const SimulationState& s) {
 }
 
 double Simulation::damping_power() const {
-  // Over MPI ranks a sum through the ranks in turn every step (kinetic_energy):
-  // P messages in a row a step, the price of the serial bits.
+  // Every step: over MPI ranks one reduction (kinetic_energy).
   if (damping_ == 0.0) return 0.0;
   return 2.0 * damping_ * kinetic_energy();
 }
 
+double Simulation::band_kinetic_energy(NodeId b0, NodeId b1) const {
+  return twice_kinetic_energy(model_.mass, v_, boundary_.free_components(), b0, b1);
+}
+
 double Simulation::kinetic_energy() const {
-  // Over MPI ranks each rank's particles' velocities are current on it alone:
-  // the sum runs through the ranks in turn, in the serial order.
+  // Each band's particles in order, then the bands' sums added exactly
+  // (core/exact_sum.hpp): the bands are fixed by the lattice and every
+  // process owns whole ones, so the bits are the same on any number of
+  // processes (and of threads), and over MPI ranks the total is one
+  // reduction. A band partly held is a window's halo, which its owner adds.
+  // The sweep of a damped step has each band's sum already (sweep_bands).
   const auto [first, last] = own_nodes();
-  const auto add = [&, first = first, last = last](double ke) {
-    for (std::size_t n = first; n < last; ++n) {
-      const Vec2 free = boundary_.free(static_cast<NodeId>(n));
-      ke += model_.mass[n] * (free.x * v_[n].x * v_[n].x + free.y * v_[n].y * v_[n].y);
-    }
-    return ke;
-  };
-  return 0.5 * domain_->ordered_sum(add);
+  const bool swept = band_kinetic_step_ == steps_;
+  ExactSum sum;
+  for (std::size_t b = 0; b + 1 < sum_band_node_begin_.size(); ++b) {
+    const NodeId b0 = std::max(sum_band_node_begin_[b], first), b1 = std::min(sum_band_node_begin_[b + 1], last);
+    if (b0 >= b1) continue;
+    if (b0 != sum_band_node_begin_[b] || b1 != sum_band_node_begin_[b + 1])
+      throw std::logic_error("a process owns part of a band of the global sums");
+    sum.add(swept ? band_kinetic_[b] : band_kinetic_energy(b0, b1));
+  }
+  return 0.5 * domain_->exact_sum(sum);
 }
 
 double Simulation::elastic_energy() {
-  if (!elastic_energy_current_ && spread_over_processes()) {
-    elastic_energy_ = distributed_elastic_energy();
-    elastic_energy_current_ = true;
-  }
   if (!elastic_energy_current_) {
-    if (internal_forces_) {
+    if (internal_forces_ && !spread_over_processes()) {
       std::vector<Vec2> scratch(u_.size());
       elastic_energy_ = internal_forces_->compute(u_, scratch, true);
+    } else if (internal_forces_) {
+      // The FEM: the u its elements read of the neighbours' particles is still the step's.
+      std::vector<Vec2> scratch(u_.size());
+      const auto [begin, end] = own_nodes();
+      internal_forces_->compute_part(u_, scratch, domain_->elements(), begin, end, &energy_terms_);
+      elastic_energy_ = element_energy_over_ranks();
     } else {
-      elastic_energy_ = rupture_.triangle_damage()
-                            ? lattice_elastic_energy(model_, u_, {}, {}, rupture_.tension_scale())
-                            : lattice_elastic_energy(model_, u_, rupture_.broken(), rupture_.peak_elongation());
+      elastic_energy_ = springs_elastic_energy();
     }
     elastic_energy_current_ = true;
   }
   return elastic_energy_;
 }
 
-double Simulation::distributed_damaged_energy(std::size_t e0, std::size_t e1) {
-  // As damaged_triangle_energy sums it on one process: the springs, then the
-  // couplings, each a running sum through the ranks' own in turn (one term
-  // at a time: a range's sum starts from 0, as the whole one's does).
-  RuptureState r;
-  r.tension_scale = rupture_.tension_scale();
-  r.tension_scale_before = r.tension_scale;
-  std::vector<Vec2> scratch(u_.size());
-  double energy = domain_->ordered_sum([&](double running) {
-    for (std::size_t e = e0; e < e1; ++e)
-      running += add_damaged_spring_forces_range(model_.springs, model_.kinematics, u_, scratch, r, e, e + 1, 0,
-                                                 BandPart::all, true);
-    return running;
-  });
-  const std::size_t t0 = model_.schedule.triangle_begin[domain_->first_band()];
-  const std::size_t t1 = model_.schedule.triangle_begin[domain_->end_band()];
-  energy += domain_->ordered_sum([&](double running) {
-    for (std::size_t t = t0; t < t1; ++t)
-      running += add_damaged_coupling_forces_range(model_.couplings, model_.springs, model_.kinematics, u_, scratch, r,
-                                                   t, t + 1, true);
-    return running;
-  });
-  return energy;
-}
-
 double Simulation::element_energy_over_ranks() const {
-  return 0.5 * domain_->ordered_sum([&](double twice) {
-    for (const double term : energy_terms_) twice += term;
-    return twice;
-  });
+  // Each term once, added exactly, as the FEM's own pass on one process does.
+  ExactSum twice;
+  for (const double term : energy_terms_) twice.add(term);
+  return 0.5 * domain_->exact_sum(twice);
 }
 
-double Simulation::distributed_elastic_energy() {
-  // As one process sums it (lattice_elastic_energy): the springs, then the
-  // area terms, then the couplings, each a running sum through the ranks'
-  // own springs and triangles in turn.
-  if (internal_forces_) {
-    // The FEM: the u its elements read of the neighbours' particles is still the step's.
-    std::vector<Vec2> scratch(u_.size());
-    const auto [begin, end] = own_nodes();
-    internal_forces_->compute_part(u_, scratch, domain_->elements(), begin, end, &energy_terms_);
-    return element_energy_over_ranks();
-  }
+double Simulation::springs_elastic_energy() const {
+  // Every spring and triangle of this process's bands once, added exactly
+  // (lattice_elastic_energy on one process): over MPI ranks one reduction,
+  // the halo's u being the step's (exchanged before its forces), so the
+  // triangles at a rank's edges read what one process would.
   const auto [e0, e1] = own_springs();
-  if (rupture_.triangle_damage()) return distributed_damaged_energy(e0, e1);
-  double energy = domain_->ordered_sum([&, e0 = e0, e1 = e1](double running) {
-    return elastic_energy_continued(model_.springs, model_.kinematics, u_, rupture_.broken(),
-                                    rupture_.peak_elongation(), e0, e1, running);
-  });
   const SpringModelTerms terms = model_.terms();
-  if (!terms.triangle_terms()) return energy;
-  // The halo's u is the step's (exchanged before its forces), so the
-  // triangles at this rank's edges read what one process would.
-  const std::size_t t0 = model_.schedule.triangle_begin[domain_->first_band()];
-  const std::size_t t1 = model_.schedule.triangle_begin[domain_->end_band()];
-  std::vector<Vec2> scratch(u_.size());
-  const auto each_triangle = [&](auto&& term_of) {
-    return domain_->ordered_sum([&](double running) {
-      for (std::size_t t = t0; t < t1; ++t) running += term_of(t);
-      return running;
-    });
-  };
-  if (terms.area) {
-    energy += each_triangle([&](std::size_t t) {
-      return add_area_forces_range(model_.area, model_.reference_position, model_.kinematics, u_, scratch,
-                                   rupture_.broken(), t, t + 1, true);
-    });
+  std::pair<std::size_t, std::size_t> triangles{0, 0};
+  if (terms.triangle_terms()) {
+    triangles = model_.schedule.empty()
+                    ? std::pair<std::size_t, std::size_t>{0, terms.area ? model_.area.size() : model_.couplings.size()}
+                    : std::pair{model_.schedule.triangle_begin[domain_->first_band()],
+                                model_.schedule.triangle_begin[domain_->end_band()]};
   }
-  if (terms.couplings) {
-    energy += each_triangle([&](std::size_t t) {
-      return add_coupling_forces_range(model_.couplings, model_.springs, model_.kinematics, u_, scratch,
-                                       rupture_.broken(), t, t + 1, true);
-    });
-  }
-  return energy;
+  const EnergyState state = rupture_.triangle_damage() ? EnergyState{{}, {}, rupture_.tension_scale()}
+                                                       : EnergyState{rupture_.broken(), rupture_.peak_elongation(), {}};
+  ExactSum sum;
+  add_lattice_energy_terms(model_, u_, state, {e0, e1}, triangles, sum);
+  return domain_->exact_sum(sum);
 }
 
 double Simulation::spring_damage(SpringId e) const {

@@ -53,6 +53,11 @@ struct SimulationSetup {
   /// The step as one sweep over the bands (false: as separate passes over the
   /// whole arrays; the same bits, slower; for tests and comparisons).
   bool fused_step = true;
+  /// The bands a global sum (the kinetic energy) adds up one by one, as the
+  /// first particle of each, then the count: the bands that the processes'
+  /// windows are made of (the FEM's partition over MPI ranks). Empty: the
+  /// model's schedule's.
+  std::vector<NodeId> sum_band_node_begin;
 };
 
 /// Everything that changes during a run: enough to continue it bitwise as
@@ -201,13 +206,14 @@ class Simulation {
   void count_broken();
   /// Whether this process has enough particles of its own for threads to pay (parallel_from_particles).
   [[nodiscard]] bool threads_pay() const;
-  /// Over MPI ranks: the elastic energy summed in one process's order from each rank's own terms.
-  [[nodiscard]] double distributed_elastic_energy();
-  /// The same for softening triangle springs; [e0, e1): this process's own springs.
-  [[nodiscard]] double distributed_damaged_energy(std::size_t e0, std::size_t e1);
-  /// The FEM over MPI ranks: half the sum of energy_terms_ (this rank's elements'), through the ranks in turn.
+  /// The springs' and triangles' elastic energy, term by term, exactly
+  /// rounded over all processes' own (lattice_forces.hpp).
+  [[nodiscard]] double springs_elastic_energy() const;
+  /// The FEM over MPI ranks: half the exact sum of energy_terms_ (this rank's elements') over the ranks.
   [[nodiscard]] double element_energy_over_ranks() const;
   [[nodiscard]] double damping_power() const;
+  /// Twice the kinetic energy of particles [b0, b1) (kinetic_energy.hpp).
+  [[nodiscard]] double band_kinetic_energy(NodeId b0, NodeId b1) const;
 
   LatticeModel model_;
   ForceLayout layout_;
@@ -222,6 +228,11 @@ class Simulation {
   std::vector<Vec2> u_, v_, f_;
   bool sweep_ = false;                   ///< the fused step (step_by_sweep)
   std::vector<NodeId> band_node_begin_;  ///< the first particle of each band of the model's schedule, then the count
+  std::vector<NodeId> sum_band_node_begin_;  ///< SimulationSetup::sum_band_node_begin, or band_node_begin_
+  /// A damped step's sweep: each band's twice kinetic energy at its end (the
+  /// damping power's), current while band_kinetic_step_ is steps_.
+  std::vector<double> band_kinetic_;
+  std::int64_t band_kinetic_step_ = -1;
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   EnergyAccounts energy_;

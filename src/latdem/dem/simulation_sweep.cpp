@@ -49,7 +49,9 @@ void Simulation::step_by_sweep(bool want_energy, std::size_t breaks_before) {
 
   RuptureState rupture = rupture_.state(model_, v_, dt_);
   LatticeForcePass pass(model_, &layout_, u_, f_, rupture_.enabled() ? &rupture : nullptr, want_energy, workspace_);
+  band_kinetic_.resize(band_node_begin_.size() - 1);
   sweep_bands(pass);
+  band_kinetic_step_ = damping_ != 0.0 ? steps_ : -1;
   domain_->complete_step(workspace_.slots, boundary_.band_reactions(), boundary_.stride(), boundary_.load_work_terms(),
                          u_);
   energy_.external_work += boundary_.load_work();
@@ -74,6 +76,8 @@ void Simulation::sweep_bands(LatticeForcePass& pass) {
     boundary_.add_loads_in_band(b, f_);
     kick_band_second_half(v_, f_, model_.inverse_mass, dt_, damping_, node_begin[b], node_begin[b + 1]);
     boundary_.impose_in_band(b, u_, v_);
+    // The damping power's kinetic energy, while the band's v is in cache.
+    if (damping_ != 0.0) band_kinetic_[b] = band_kinetic_energy(node_begin[b], node_begin[b + 1]);
   };
 
   // This process's bands [g0, g1): all of them on one process. Where other

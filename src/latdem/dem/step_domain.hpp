@@ -3,8 +3,9 @@
 // process owns, the halo of its two boundaries, and the completion of what
 // the other processes computed. Every process calls these at the same points
 // of every step, in the same order, so each particle still gets its forces
-// in the serial order and every sum is taken in the serial order: the
-// results are bitwise those of one process. The engine itself stays free of
+// in the serial order, and every global sum is an exactly rounded one
+// (core/exact_sum.hpp: one reduction, whatever the order): the results are
+// bitwise those of one process. The engine itself stays free of
 // MPI: one process steps with a SerialDomain (serial_domain.hpp), whose
 // sums are its own and whose halos are empty, so the step is written once.
 //
@@ -17,12 +18,12 @@
 // it never reads, or of its window alone (model_window.hpp): its slab and
 // that halo, its particle 0 the whole lattice's node_offset().
 #include <cstdint>
-#include <functional>
 #include <optional>
 #include <span>
 #include <utility>
 #include <vector>
 
+#include "latdem/core/exact_sum.hpp"
 #include "latdem/core/vec2.hpp"
 #include "latdem/dem/indexed_springs.hpp"
 #include "latdem/dem/lattice_forces.hpp"
@@ -53,10 +54,10 @@ class StepDomain {
   [[nodiscard]] virtual Vec2 watched_displacement(std::size_t k) const = 0;
   /// Returns once every process has called it.
   virtual void barrier() = 0;
-  /// A sum over all particles in the serial order, bit for bit: each process
-  /// in turn continues the running sum over its own particles
-  /// (`add_own(running)` returns it continued); every process gets the total.
-  [[nodiscard]] virtual double ordered_sum(const std::function<double(double)>& add_own) = 0;
+  /// The exactly rounded sum of every process's `own` (core/exact_sum.hpp),
+  /// on every process: one reduction (log P messages), and the same bits on
+  /// any number of processes.
+  [[nodiscard]] virtual double exact_sum(const ExactSum& own) = 0;
   /// Terms each computed by one process (zero on the others), made whole on
   /// every process: a term plus zeros is the term, exactly.
   virtual void sum_owned_terms(std::span<double> terms) = 0;

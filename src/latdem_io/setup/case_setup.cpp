@@ -25,6 +25,7 @@
 #include "latdem_io/parts/lattice_part.hpp"
 #include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
+#include "latdem_io/setup/fem_partition.hpp"
 
 namespace latdem::io {
 
@@ -579,6 +580,8 @@ BuiltCase build_case(const CaseSpec& spec) {
     for (std::size_t n = 0; n < setup.model.mass.size(); ++n) setup.model.inverse_mass[n] = 1.0 / setup.model.mass[n];
     setup.model.kinematics = spec.kinematics;
     setup.internal_forces = std::move(fem);
+    // Its global sums band by band, by the bands its MPI ranks own (fem_partition).
+    setup.sum_band_node_begin = fem_partition(spec, built).node_begin;
   } else {
     try {
       const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary,
