@@ -30,6 +30,7 @@
 #include "latdem_io/run/study.hpp"
 #include "latdem_io/setup/case_setup.hpp"
 #include "latdem_io/setup/fem_partition.hpp"
+#include "latdem_io/setup/rank_holdings.hpp"
 #ifdef LATDEM_WITH_MPI
 #include "latdem_mpi/distributed_run.hpp"
 #include "latdem_mpi/mpi_session.hpp"
@@ -414,6 +415,11 @@ int main(int argc, char** argv) {
   CLI::App* check = app.add_subcommand("check", "read and check a case, print its lattice and time step, run nothing");
   check->add_option("case", case_file, "case file (TOML)")->required();
   check->add_option("--set", overrides, "override a case key (repeatable)")->expected(1)->take_all();
+  int check_ranks = 0;
+  check
+      ->add_option("--ranks", check_ranks,
+                   "say what each of N MPI ranks will hold (bands, particles, memory) before a run over them")
+      ->check(CLI::Range(1, 1 << 20));
 
   CLI::App* study =
       app.add_subcommand("study", "run a case for several Poisson's ratios and models, tabulate and plot");
@@ -559,7 +565,9 @@ int main(int argc, char** argv) {
       // What the capacities mean: the strength and fracture energy they stand for.
       setup += latdem::io::fracture_text(spec, built);
       // How many MPI ranks the case can take: one a band at most (docs/parallel.md).
-      if (!quiet) {
+      if (check_ranks > 0) {
+        setup += latdem::io::rank_holdings_text(spec, latdem::io::rank_holdings(spec, built, check_ranks));
+      } else if (!quiet) {
         const auto refusal = latdem::distributed_step_refusal(built.setup);
         const std::size_t bands = built.setup.internal_forces ? latdem::io::fem_partition(spec, built).bands()
                                                               : built.setup.model.schedule.bands();

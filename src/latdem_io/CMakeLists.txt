@@ -10,6 +10,7 @@ add_library(latdem_io
   # setup/: the lattice, model, probes and time step a case builds (its walls and loads: parts/)
   setup/case_setup.cpp
   setup/fem_partition.cpp
+  setup/rank_holdings.cpp
   setup/gmsh_mesh.cpp
   # parts/: a case part per boundary kind (walls, loads, initial velocities)
   # and a lattice part per triangulated lattice kind: its keys, reading,

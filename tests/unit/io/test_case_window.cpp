@@ -14,6 +14,7 @@
 #include "latdem/dem/model_window.hpp"
 #include "latdem_io/case/case_error.hpp"
 #include "latdem_io/setup/case_setup.hpp"
+#include "latdem_io/setup/rank_holdings.hpp"
 #include "support/same_model.hpp"
 
 using namespace latdem;
@@ -390,4 +391,40 @@ TEST(CaseWindow, NodeSetsOnTheBoundaryHoldTheWholeCasesParticlesOnEveryWindow) {
   });
   // Each load particle owned by one rank, on each of the three rank counts.
   EXPECT_EQ(owned_load, 3 * whole.setup.loads[0].nodes.size());
+}
+
+TEST(CaseWindow, LatdemCheckSaysWhatEachRanksWindowHolds) {
+  // `latdem check --ranks P` (rank_holdings) counts, from the whole lattice
+  // one process builds, what each rank's window will hold: the same
+  // particles and springs that rank's own build holds, on the plain plate
+  // and on one with a hole across a slab boundary.
+  for (const bool holed : {false, true}) {
+    CaseSpec spec = load_case(kPlate, {"lattice.subdivisions=40"});
+    if (holed) {
+      DefectSpec d;
+      d.kind = DefectSpec::Kind::hole;
+      d.centre = {0.3, 0.035};
+      d.radius = 0.02;
+      spec.defects = {d};
+    }
+    const BuiltCase whole = build_case(spec);
+    for (const int ranks : {2, 3, 5}) {
+      const std::vector<RankHolding> holdings = rank_holdings(spec, whole, ranks);
+      const std::vector<RankBuild> builds = build_on_ranks(spec, ranks);
+      ASSERT_EQ(holdings.size(), static_cast<std::size_t>(ranks));
+      std::uint64_t owned = 0;
+      for (int r = 0; r < ranks; ++r) {
+        const BuiltCase& b = *builds[static_cast<std::size_t>(r)].built;
+        const RankHolding& h = holdings[static_cast<std::size_t>(r)];
+        EXPECT_EQ(h.held.nodes, b.setup.model.node_count()) << ranks << " ranks, rank " << r << ", hole " << holed;
+        EXPECT_EQ(h.held.springs, b.setup.model.springs.size()) << ranks << " ranks, rank " << r;
+        EXPECT_LT(h.bytes, estimated_memory_bytes(whole.counts));
+        owned += h.own_particles;
+      }
+      EXPECT_EQ(owned, whole.counts.nodes);
+    }
+  }
+  // More ranks than bands is refused by the option's name, as mpirun would be.
+  const CaseSpec spec = load_case(kPlate, {"lattice.subdivisions=40"});
+  EXPECT_THROW((void)rank_holdings(spec, build_case(spec), 1000), CaseError);
 }

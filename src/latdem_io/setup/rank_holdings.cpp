@@ -1,0 +1,104 @@
+#include "latdem_io/setup/rank_holdings.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "latdem/dem/simulation.hpp"
+#include "latdem_io/case/case_error.hpp"
+#include "latdem_io/setup/fem_partition.hpp"
+
+namespace latdem::io {
+
+namespace {
+
+/// Springs and triangles with every node in [begin, end).
+LatticeCounts counts_within(const Triangulation& lattice, NodeId begin, NodeId end) {
+  const auto in = [&](NodeId n) { return n >= begin && n < end; };
+  LatticeCounts c{end - begin, 0, 0};
+  for (std::size_t e = 0; e < lattice.spring_i.size(); ++e)
+    c.springs += in(lattice.spring_i[e]) && in(lattice.spring_j[e]) ? 1 : 0;
+  for (std::size_t t = 0; 3 * t < lattice.triangle_nodes.size(); ++t)
+    c.triangles += in(lattice.triangle_nodes[3 * t]) && in(lattice.triangle_nodes[3 * t + 1]) &&
+                           in(lattice.triangle_nodes[3 * t + 2])
+                       ? 1
+                       : 0;
+  return c;
+}
+
+}  // namespace
+
+std::vector<RankHolding> rank_holdings(const CaseSpec& spec, const BuiltCase& built, int ranks) {
+  const std::string key = "--ranks";
+  if (ranks < 1) throw CaseError(key, "", fmt::format("{} ranks: at least 1", ranks));
+  const Triangulation& lattice = built.lattice;
+  const auto whole = LatticeCounts{lattice.node_count(), lattice.spring_i.size(), lattice.triangle_nodes.size() / 3};
+  if (ranks == 1) return {{0, 1, whole.nodes, whole, estimated_memory_bytes(whole)}};
+  if (spec.solver == Solver::statics)
+    throw CaseError(key, "", "solver = \"static\" runs on one process (docs/statics.md)");
+  if (const auto refusal = distributed_step_refusal(built.setup))
+    throw CaseError(key, "", fmt::format("this case runs on one process: {}", *refusal));
+  const BandSchedule schedule = built.setup.internal_forces ? fem_partition(spec, built) : built.setup.model.schedule;
+  std::vector<std::size_t> slabs;
+  try {
+    slabs = slab_bands(schedule, ranks);
+  } catch (const std::invalid_argument& e) {
+    throw CaseError(key, "", fmt::format("{} (lattice.bands asks for more bands)", e.what()));
+  }
+  // A window holds its slab's rows and one row of each neighbour's.
+  const bool windows = !window_build_refusal(spec) && built.hex_rows;
+  std::vector<RankHolding> out;
+  for (int r = 0; r < ranks; ++r) {
+    RankHolding h;
+    h.first_band = slabs[static_cast<std::size_t>(r)];
+    h.end_band = slabs[static_cast<std::size_t>(r) + 1];
+    const NodeId own_begin = schedule.node_begin[h.first_band], own_end = schedule.node_begin[h.end_band];
+    h.own_particles = own_end - own_begin;
+    if (windows) {
+      const HexRows& rows = *built.hex_rows;
+      const int first_row = std::max(0, rows.row_of[own_begin] - 1);
+      const int end_row = std::min(static_cast<int>(rows.row_start.size()) - 1, rows.row_of[own_end - 1] + 2);
+      h.held = counts_within(lattice, rows.row_start[static_cast<std::size_t>(first_row)],
+                             rows.row_start[static_cast<std::size_t>(end_row)]);
+    } else {
+      h.held = whole;
+    }
+    h.bytes = estimated_memory_bytes(h.held);
+    out.push_back(h);
+  }
+  return out;
+}
+
+std::string rank_holdings_text(const CaseSpec& spec, const std::vector<RankHolding>& holdings) {
+  const auto mb = [](std::uint64_t bytes) { return static_cast<double>(bytes) / 1e6; };
+  const int ranks = static_cast<int>(holdings.size());
+  std::string text;
+  if (ranks == 1) {
+    text = fmt::format("ranks       1: one process holds the lattice ({} particles), about {:.3g} MB\n",
+                       holdings[0].held.nodes, mb(holdings[0].bytes));
+    return text;
+  }
+  const auto whole = window_build_refusal(spec);
+  text = whole ? fmt::format("ranks       {} over MPI: each holds the whole lattice (windows do not take {} yet)\n",
+                             ranks, *whole)
+               : fmt::format(
+                     "ranks       {} over MPI: each builds and holds only its window (its slab and a "
+                     "row of each neighbour's)\n",
+                     ranks);
+  std::uint64_t largest = 0;
+  for (int r = 0; r < ranks; ++r) {
+    const RankHolding& h = holdings[static_cast<std::size_t>(r)];
+    largest = std::max(largest, h.bytes);
+    text +=
+        fmt::format("  rank {:<4} bands {}-{}, owns {} particles, holds {} particles and {} springs, about {:.3g} MB\n",
+                    r, h.first_band, h.end_band - 1, h.own_particles, h.held.nodes, h.held.springs, mb(h.bytes));
+  }
+  text += fmt::format(
+      "            the largest rank about {:.3g} MB (the model's and the state's arrays; the MPI "
+      "library adds its own)\n",
+      mb(largest));
+  return text;
+}
+
+}  // namespace latdem::io
