@@ -70,7 +70,10 @@ built=$(date +%s)
 # (TriangleSoftening.EveryCurveTakesGf runs the same law and bar), the
 # quasi-static wall (golden.plate-damping, FemReference.DampedStatic...) and
 # the 65k random lattice breaking (golden.random-breaking; threads:
-# ThreadDeterminism.*). They kept CI above its 30 minutes.
+# ThreadDeterminism.*), and the saw-tooth's straight crack and its approach
+# to the dynamic peak (SawToothAnalysis.*: the saw-tooth's unit tests, the
+# static solver's and the threads' beam by saw-tooth run its code). They
+# kept CI above its 30 minutes.
 # Time on 2 cores: build about 8 minutes, the suite about 7.
 excluded=(
   'Checkpoints\.SigtermWritesACheckpointExitsZeroAndTheRunResumes'
@@ -78,6 +81,8 @@ excluded=(
   'FemReference\.PapersDemAgreesWithFemAtNuOneThirdToTheMeasuredTolerance'
   'PlateElasticExpected\.BothKinematicsReproduceTheShippedResults'
   'TriangleSoftening\.AStraightCrackTakesGfPerUnitAreaAtLAndHalfL'
+  'SawToothAnalysis\.AStraightCrackTakesGfPerUnitAreaAtLAndHalfL'
+  'SawToothAnalysis\.ApproachesTheSlowDynamicRunsPeakAsTheTeethGrowInNumber'
   'QuasiStatic\.HalvingTheLoadingRateChangesThePeakReactionByLessThanTwoPercentAndGivesTheStaticOne'
   'golden\.random-65k-breaking(-2-threads)?$'
 )

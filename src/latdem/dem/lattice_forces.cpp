@@ -258,40 +258,44 @@ double compute_lattice_forces(const LatticeModel& m, std::span<const Vec2> u, st
 }
 
 void add_lattice_energy_terms(const LatticeModel& m, std::span<const Vec2> u, const EnergyState& state,
-                              std::pair<std::size_t, std::size_t> springs,
-                              std::pair<std::size_t, std::size_t> triangles, ExactSum& sum) {
-  // Term by term: the range functions' sums of one term start from 0, so each
-  // term is the one a pass over the whole computes.
-  std::vector<Vec2> scratch(u.size());
-  const auto [e0, e1] = springs;
-  const auto [t0, t1] = triangles;
-  if (!state.tension_scale.empty()) {
-    RuptureState r;
-    r.tension_scale = state.tension_scale;
-    r.tension_scale_before = state.tension_scale;
-    for (std::size_t e = e0; e < e1; ++e)
-      sum.add(
-          add_damaged_spring_forces_range(m.springs, m.kinematics, u, scratch, r, e, e + 1, 0, BandPart::all, true));
-    for (std::size_t t = t0; t < t1; ++t)
-      sum.add(add_damaged_coupling_forces_range(m.couplings, m.springs, m.kinematics, u, scratch, r, t, t + 1, true));
-    return;
-  }
-  for (std::size_t e = e0; e < e1; ++e)
-    sum.add(elastic_energy_continued(m.springs, m.kinematics, u, state.broken, state.peak_elongation, e, e + 1, 0.0));
+                              std::size_t first_band, std::size_t end_band, ExactSum& sum) {
+  // A band's springs, then its triangles, each a running sum in order (the
+  // range functions'); the bands' sums then exactly.
   const SpringModelTerms terms = m.terms();
-  for (std::size_t t = t0; t < t1 && terms.area; ++t)
-    sum.add(
-        add_area_forces_range(m.area, m.reference_position, m.kinematics, u, scratch, state.broken, t, t + 1, true));
-  for (std::size_t t = t0; t < t1 && terms.couplings; ++t)
-    sum.add(add_coupling_forces_range(m.couplings, m.springs, m.kinematics, u, scratch, state.broken, t, t + 1, true));
+  const std::size_t triangles = terms.area ? m.area.size() : terms.couplings ? m.couplings.size() : 0;
+  const BandSchedule whole =
+      m.schedule.empty() ? single_band(m.node_count(), m.springs.size(), triangles) : BandSchedule{};
+  const BandSchedule& bands = m.schedule.empty() ? whole : m.schedule;
+  std::vector<Vec2> scratch(u.size());
+  RuptureState damaged;
+  damaged.tension_scale = state.tension_scale;
+  damaged.tension_scale_before = state.tension_scale;
+  for (std::size_t b = first_band; b < end_band; ++b) {
+    const std::size_t e0 = bands.spring_begin[b], e1 = bands.spring_begin[b + 1];
+    const std::size_t t0 = triangles == 0 ? 0 : bands.triangle_begin[b];
+    const std::size_t t1 = triangles == 0 ? 0 : bands.triangle_begin[b + 1];
+    if (!state.tension_scale.empty()) {
+      sum.add(add_damaged_spring_forces_range(m.springs, m.kinematics, u, scratch, damaged, e0, e1, 0, BandPart::all,
+                                              true));
+      if (t1 > t0)
+        sum.add(
+            add_damaged_coupling_forces_range(m.couplings, m.springs, m.kinematics, u, scratch, damaged, t0, t1, true));
+      continue;
+    }
+    sum.add(elastic_energy_continued(m.springs, m.kinematics, u, state.broken, state.peak_elongation, e0, e1, 0.0));
+    if (t1 > t0 && terms.area)
+      sum.add(
+          add_area_forces_range(m.area, m.reference_position, m.kinematics, u, scratch, state.broken, t0, t1, true));
+    if (t1 > t0 && terms.couplings)
+      sum.add(add_coupling_forces_range(m.couplings, m.springs, m.kinematics, u, scratch, state.broken, t0, t1, true));
+  }
 }
 
 double lattice_elastic_energy(const LatticeModel& m, std::span<const Vec2> u, std::span<const std::uint8_t> broken,
                               std::span<const double> peak_elongation, std::span<const double> tension_scale) {
-  const SpringModelTerms terms = m.terms();
-  const std::size_t triangles = terms.area ? m.area.size() : terms.couplings ? m.couplings.size() : 0;
   ExactSum sum;
-  add_lattice_energy_terms(m, u, {broken, peak_elongation, tension_scale}, {0, m.springs.size()}, {0, triangles}, sum);
+  add_lattice_energy_terms(m, u, {broken, peak_elongation, tension_scale}, 0,
+                           m.schedule.empty() ? 1 : m.schedule.bands(), sum);
   return sum.rounded();
 }
 

@@ -118,17 +118,16 @@ struct EnergyState {
   std::span<const double> peak_elongation, tension_scale;
 };
 
-/// Adds to `sum` the elastic energy (J) of springs [springs.first,
-/// springs.second) and of triangles [triangles.first, triangles.second)
-/// (area terms or couplings, which the model has), one term at a time: the
-/// exactly rounded sum of any split of a lattice into ranges is then that
-/// of the whole (one process's or several's).
+/// Adds to `sum` the elastic energy (J) of bands [first_band, end_band) of
+/// the model's schedule (one band without one): per band its springs' and
+/// its triangles' (area terms or couplings) running sums. The bands are the
+/// lattice's, and a process of a run over MPI owns whole ones, so the exact
+/// sum over the processes' is one process's.
 void add_lattice_energy_terms(const LatticeModel& model, std::span<const Vec2> u, const EnergyState& state,
-                              std::pair<std::size_t, std::size_t> springs,
-                              std::pair<std::size_t, std::size_t> triangles, ExactSum& sum);
+                              std::size_t first_band, std::size_t end_band, ExactSum& sum);
 
 /// Elastic energy of springs and area terms, J (the state as EnergyState's):
-/// the exactly rounded sum of every spring's and triangle's.
+/// every band's, added exactly (add_lattice_energy_terms).
 double lattice_elastic_energy(const LatticeModel& model, std::span<const Vec2> u,
                               std::span<const std::uint8_t> broken = {}, std::span<const double> peak_elongation = {},
                               std::span<const double> tension_scale = {});

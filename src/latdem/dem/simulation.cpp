@@ -373,23 +373,14 @@ double Simulation::element_energy_over_ranks() const {
 }
 
 double Simulation::springs_elastic_energy() const {
-  // Every spring and triangle of this process's bands once, added exactly
+  // This process's bands, each band's sums in order, added exactly
   // (lattice_elastic_energy on one process): over MPI ranks one reduction,
   // the halo's u being the step's (exchanged before its forces), so the
   // triangles at a rank's edges read what one process would.
-  const auto [e0, e1] = own_springs();
-  const SpringModelTerms terms = model_.terms();
-  std::pair<std::size_t, std::size_t> triangles{0, 0};
-  if (terms.triangle_terms()) {
-    triangles = model_.schedule.empty()
-                    ? std::pair<std::size_t, std::size_t>{0, terms.area ? model_.area.size() : model_.couplings.size()}
-                    : std::pair{model_.schedule.triangle_begin[domain_->first_band()],
-                                model_.schedule.triangle_begin[domain_->end_band()]};
-  }
   const EnergyState state = rupture_.triangle_damage() ? EnergyState{{}, {}, rupture_.tension_scale()}
                                                        : EnergyState{rupture_.broken(), rupture_.peak_elongation(), {}};
   ExactSum sum;
-  add_lattice_energy_terms(model_, u_, state, {e0, e1}, triangles, sum);
+  add_lattice_energy_terms(model_, u_, state, domain_->first_band(), domain_->end_band(), sum);
   return domain_->exact_sum(sum);
 }
 

@@ -206,8 +206,8 @@ class Simulation {
   void count_broken();
   /// Whether this process has enough particles of its own for threads to pay (parallel_from_particles).
   [[nodiscard]] bool threads_pay() const;
-  /// The springs' and triangles' elastic energy, term by term, exactly
-  /// rounded over all processes' own (lattice_forces.hpp).
+  /// The springs' and triangles' elastic energy: each band's of this process,
+  /// added exactly over all processes (lattice_forces.hpp).
   [[nodiscard]] double springs_elastic_energy() const;
   /// The FEM over MPI ranks: half the exact sum of energy_terms_ (this rank's elements') over the ranks.
   [[nodiscard]] double element_energy_over_ranks() const;
