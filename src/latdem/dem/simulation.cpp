@@ -73,8 +73,8 @@ void Simulation::refresh() {
   refresh_forces();
 }
 
-void Simulation::refresh_forces() {
-  const PendingBreaks pending = evaluate_forces(false, false, rupture_.breaks().size());
+void Simulation::refresh_forces(bool want_energy) {
+  const PendingBreaks pending = evaluate_forces(want_energy, false, rupture_.breaks().size());
   account_breaks(pending.breaks_before, pending.softening_dissipation, StepStage::not_stepped);
   energy_.damping_power = damping_power();
 }
@@ -88,7 +88,10 @@ void Simulation::set_static_state(std::span<const Vec2> u, std::int64_t steps, d
   std::fill(v_.begin(), v_.end(), Vec2{});
   workspace_.damage_measured = false;
   elastic_energy_current_ = false;
-  refresh_forces();  // the walls are where u has them: the solve prescribed them
+  // The walls are where u has them: the solve prescribed them. The elastic
+  // energy from the force pass (a sequentially linear analysis reads it two
+  // or three times an event; the pass is the fast one).
+  refresh_forces(true);
   energy_.external_work = elastic_energy() + energy_.fracture_energy;
   energy_.damping_work = 0.0;
 }

@@ -186,8 +186,9 @@ class Simulation {
   [[nodiscard]] PendingBreaks evaluate_forces(bool want_energy, bool after_drift, std::size_t breaks_before);
   /// The step as separate passes over the arrays (kick and drift, walls,
   /// forces, kick): for the FEM and for models without spring runs.
-  /// refresh() less the walls' imposing: forces, breaks and powers from u and v as they are.
-  void refresh_forces();
+  /// refresh() less the walls' imposing: forces, breaks and powers from u and
+  /// v as they are; with want_energy the force pass sums the elastic energy too.
+  void refresh_forces(bool want_energy = false);
   void step_by_passes(bool want_energy, std::size_t breaks_before);
   /// The same step as one sweep over the bands (simulation_sweep.cpp).
   void step_by_sweep(bool want_energy, std::size_t breaks_before);
