@@ -67,3 +67,25 @@ TEST(CheckCommand, ASpringStrengthOnThePapersLatticeStandsForTwoThirdsOfItAsATen
   EXPECT_NEAR(number_after(r.output, "tensile strength f_t = "), 40.0 * 2.0 / 3.0, 0.005)
       << r.output;  // 4 digits printed
 }
+
+TEST(CheckCommand, RanksSaysWhatEachRankHoldsAndRefusesMoreRanksThanBands) {
+  // The plate (18 bands) on 3 ranks: a line a rank, whose owned particles
+  // add up to the lattice's 4681, each holding its window, less than the whole.
+  const auto r = run_latdem("check cases/plate-elastic.toml --ranks 3", LATDEM_SOURCE_DIR);
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_NE(r.output.find("ranks       3 over MPI: each builds and holds only its window"), std::string::npos)
+      << r.output;
+  double owned = 0.0;
+  for (int rank = 0; rank < 3; ++rank) {
+    const auto at = r.output.find(fmt::format("  rank {:<4} bands ", rank));
+    ASSERT_NE(at, std::string::npos) << "rank " << rank << " in\n" << r.output;
+    const std::string line = r.output.substr(at, r.output.find('\n', at) - at);
+    owned += number_after(line, "owns ");
+    EXPECT_LT(number_after(line, "holds "), 4681.0) << line;
+  }
+  EXPECT_EQ(owned, 4681.0) << r.output;
+  // More ranks than bands: refused by the option, with a non-zero exit.
+  const auto too_many = run_latdem("check cases/plate-elastic.toml --ranks 40", LATDEM_SOURCE_DIR);
+  EXPECT_NE(too_many.exit_status, 0);
+  EXPECT_NE(too_many.output.find("--ranks: 40 ranks for a lattice of 18 slabs"), std::string::npos) << too_many.output;
+}
