@@ -55,8 +55,7 @@ class ExactSum {
   Words w_;
 };
 
-/// The exactly rounded sum of terms [begin, end) (the tests' and the
-/// reductions' convenience).
+/// The exactly rounded sum of terms [begin, end).
 template <class It>
 double exactly_rounded_sum(It begin, It end) {
   ExactSum s;

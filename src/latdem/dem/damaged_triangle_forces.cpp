@@ -130,16 +130,4 @@ double add_damaged_coupling_forces_range(const TriangleCouplingTerms& c, const S
                      : coupling_pass<Kinematics::finite, false>(c, s, u, f, r, begin, end);
 }
 
-double damaged_triangle_energy(const LatticeModel& m, std::span<const Vec2> u, std::span<const double> scale) {
-  std::vector<Vec2> scratch(u.size());
-  RuptureState r;
-  r.tension_scale = scale;
-  r.tension_scale_before = scale;
-  double energy = add_damaged_spring_forces_range(m.springs, m.kinematics, u, scratch, r, 0, m.springs.size(), 0,
-                                                  BandPart::all, true);
-  energy += add_damaged_coupling_forces_range(m.couplings, m.springs, m.kinematics, u, scratch, r, 0,
-                                              m.couplings.size(), true);
-  return energy;
-}
-
 }  // namespace latdem

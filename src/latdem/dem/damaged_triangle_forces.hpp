@@ -30,8 +30,4 @@ double add_damaged_coupling_forces_range(const TriangleCouplingTerms& couplings,
                                          Kinematics kinematics, std::span<const Vec2> u, std::span<Vec2> f,
                                          RuptureState& rupture, std::size_t begin, std::size_t end, bool want_energy);
 
-/// The stored energy of the springs and couplings with these scales, J.
-double damaged_triangle_energy(const LatticeModel& model, std::span<const Vec2> u,
-                               std::span<const double> tension_scale);
-
 }  // namespace latdem

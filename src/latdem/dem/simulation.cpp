@@ -55,6 +55,7 @@ Simulation::Simulation(SimulationSetup setup)
     // The sweep adds each band's kinetic energy as it finishes the band.
     if (sweep_ && sum_band_node_begin_ != band_node_begin_)
       throw std::invalid_argument("the DEM's global sums go by the bands of its schedule");
+    if (sweep_) band_kinetic_.resize(band_node_begin_.size() - 1);
   }
   domain_ = std::make_shared<SerialDomain>(n, model_.springs.size(), band_node_begin_.size() - 1);
   for (const InitialVelocity& iv : setup.initial_velocities) {

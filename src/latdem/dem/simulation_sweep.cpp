@@ -49,7 +49,6 @@ void Simulation::step_by_sweep(bool want_energy, std::size_t breaks_before) {
 
   RuptureState rupture = rupture_.state(model_, v_, dt_);
   LatticeForcePass pass(model_, &layout_, u_, f_, rupture_.enabled() ? &rupture : nullptr, want_energy, workspace_);
-  band_kinetic_.resize(band_node_begin_.size() - 1);
   sweep_bands(pass);
   band_kinetic_step_ = damping_ != 0.0 ? steps_ : -1;
   domain_->complete_step(workspace_.slots, boundary_.band_reactions(), boundary_.stride(), boundary_.load_work_terms(),

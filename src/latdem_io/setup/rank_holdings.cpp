@@ -34,7 +34,9 @@ std::vector<RankHolding> rank_holdings(const CaseSpec& spec, const BuiltCase& bu
   if (ranks < 1) throw CaseError(key, "", fmt::format("{} ranks: at least 1", ranks));
   const Triangulation& lattice = built.lattice;
   const auto whole = LatticeCounts{lattice.node_count(), lattice.spring_i.size(), lattice.triangle_nodes.size() / 3};
-  if (ranks == 1) return {{0, 1, whole.nodes, whole, estimated_memory_bytes(whole)}};
+  if (ranks == 1)
+    return {{0, std::max<std::size_t>(1, built.setup.model.schedule.bands()), whole.nodes, whole,
+             estimated_memory_bytes(whole)}};
   if (spec.solver == Solver::statics)
     throw CaseError(key, "", "solver = \"static\" runs on one process (docs/statics.md)");
   if (const auto refusal = distributed_step_refusal(built.setup))

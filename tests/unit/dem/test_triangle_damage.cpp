@@ -13,6 +13,7 @@
 #include <random>
 
 #include "latdem/dem/damaged_triangle_forces.hpp"
+#include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/triangle_damage.hpp"
 #include "latdem/lattice/triangulation.hpp"
 #include "latdem/springs/triangle_springs.hpp"
@@ -44,7 +45,7 @@ Triangulation jittered_grid(unsigned seed) {
 }
 
 double energy_with(const LatticeModel& m, const std::vector<Vec2>& u, const std::vector<double>& scale) {
-  return damaged_triangle_energy(m, u, scale);
+  return lattice_elastic_energy(m, u, {}, {}, scale);
 }
 
 std::vector<Vec2> forces_with(const LatticeModel& m, const std::vector<Vec2>& u, const std::vector<double>& scale) {
