@@ -19,34 +19,23 @@
 #include "latdem/dem/static_equilibrium.hpp"
 #include "latdem_io/run/case_run.hpp"
 #include "latdem_io/setup/case_setup.hpp"
+#include "support/softening_bar.hpp"
 
 using namespace latdem;
 
 namespace {
 
-constexpr double kWidth = 0.04, kHeight = 0.02, kThickness = 0.01;  ///< m
-constexpr double kTensileStrength = 3e6, kFractureEnergy = 100.0;   ///< Pa, J/m^2
-
-/// The bar of test_triangle_softening.cpp at spacing L: its crack along
-/// y = kHeight / 2 (springs within 0.75 L of it keep their strength, the
-/// others are 100 times stronger), the top pulled 10 um at the end time.
-std::string bar(double L, int seed, const std::string& curve, const std::string& bottom_ux = "free") {
-  const double lo = 0.5 * kHeight - 0.75 * L, hi = 0.5 * kHeight + 0.75 * L;
-  return fmt::format(
-      "solver = \"static\"\n"
-      "[plate]\nlength = {0}\nheight = {1}\nthickness = {2}\n"
-      "[lattice]\nkind = \"random\"\nspacing = {3}\nseed = {4}\n"
-      "[material]\nyoungs_modulus = 30e9\npoisson_ratio = 0.2\ndensity = 2400.0\n"
-      "[springs]\nmodel = \"triangle_springs\"\n"
-      "[time]\ndt = \"auto\"\nend_time = 2e-4\n"
-      "[fracture]\ntensile_strength = {5}\nfracture_energy = {6}\nsoftening = \"{7}\"\n"
-      "[stop]\nbreaks = 100000\n"
-      "[[defects]]\nkind = \"weak_zone\"\nfactor = 100.0\nbox = {{ min = [-1.0, -1.0], max = [1.0, {8}] }}\n"
-      "[[defects]]\nkind = \"weak_zone\"\nfactor = 100.0\nbox = {{ min = [-1.0, {9}], max = [1.0, 1.0] }}\n"
-      "[[walls]]\nname = \"bottom\"\nnodes = \"bottom\"\nux = \"{10}\"\nuy = \"fixed\"\n"
-      "[[walls]]\nname = \"top\"\nnodes = \"top\"\nux = \"free\"\n"
-      "uy = {{ velocity = 0.05, end_displacement = 1.0 }}\n",
-      kWidth, kHeight, kThickness, L, seed, kTensileStrength, kFractureEnergy, curve, lo, hi, bottom_ux);
+/// The softening bar (support/softening_bar.hpp) at spacing L, by sequentially
+/// linear analysis (or another solver): the top pulled 10 um at the end time.
+std::string bar(double L, int seed, const std::string& curve, const std::string& bottom_ux = "free",
+                const std::string& solver = "static") {
+  return test::softening_bar_case({.spacing = L,
+                                   .seed = seed,
+                                   .curve = curve,
+                                   .solver = solver,
+                                   .time = "dt = \"auto\"\nend_time = 2e-4\n",
+                                   .bottom_ux = bottom_ux,
+                                   .extra = "[stop]\nbreaks = 100000\n"});
 }
 
 struct Analysed {
@@ -67,9 +56,10 @@ Analysed analyse(double L, int seed, const std::string& curve, const std::vector
   const std::vector<double>& rows = run.history_rows();
   Analysed a;
   for (std::size_t k = 1; k < rows.size() / columns.size(); ++k)
-    a.peak_stress = std::max(a.peak_stress, -rows[k * columns.size() + top_Ry] / (kWidth * kThickness));
+    a.peak_stress =
+        std::max(a.peak_stress, -rows[k * columns.size() + top_Ry] / (test::kBarWidth * test::kBarThickness));
   const Simulation& sim = run.simulation();
-  a.fracture_per_area = sim.fracture_energy() / (kWidth * kThickness);
+  a.fracture_per_area = sim.fracture_energy() / (test::kBarWidth * test::kBarThickness);
   a.events = sim.steps_done();
   a.breaks = sim.breaks().size();
   a.stop = run.stop_reason().value_or("");
@@ -96,7 +86,7 @@ TEST(SawToothAnalysis, ASoftenedSpringByUpdatingTheFactorIsTheSecantStiffnessSol
   for (std::size_t e = 0; e < model.springs.size(); ++e) {
     const Vec2 a = model.reference_position[model.springs.node_i[e]],
                b = model.reference_position[model.springs.node_j[e]];
-    const bool across = (a.y - 0.5 * kHeight) * (b.y - 0.5 * kHeight) < 0.0;
+    const bool across = (a.y - 0.5 * test::kBarHeight) * (b.y - 0.5 * test::kBarHeight) < 0.0;
     const bool at_top = on_top(model.springs.node_i[e]) != on_top(model.springs.node_j[e]) && e % 5 == 0;
     if (!across && !at_top) continue;
     // Twice for some: a tooth after a tooth.
@@ -130,14 +120,14 @@ TEST(SawToothAnalysis, ASoftenedSpringByUpdatingTheFactorIsTheSecantStiffnessSol
 
 TEST(SawToothAnalysis, AStraightCrackTakesGfPerUnitAreaAtLAndHalfL) {
   const Analysed coarse = analyse(0.002, 1, "linear"), fine = analyse(0.001, 1, "linear");
-  RecordProperty("G_over_GF_L2mm", fmt::format("{:.4f}", coarse.fracture_per_area / kFractureEnergy));
-  RecordProperty("G_over_GF_L1mm", fmt::format("{:.4f}", fine.fracture_per_area / kFractureEnergy));
+  RecordProperty("G_over_GF_L2mm", fmt::format("{:.4f}", coarse.fracture_per_area / test::kBarFractureEnergy));
+  RecordProperty("G_over_GF_L1mm", fmt::format("{:.4f}", fine.fracture_per_area / test::kBarFractureEnergy));
   // Each spring that breaks takes exactly its share e of G_F (its jumps'
   // releases); the band's springs that soften and then unload add 1-8 %
   // (more at L/2, whose band holds more of them), the dynamic law's 0-3 %.
   for (const Analysed& a : {coarse, fine}) {
     EXPECT_NE(a.stop.find("come apart"), std::string::npos) << a.stop;
-    EXPECT_NEAR(a.fracture_per_area / kFractureEnergy, 1.0, 0.1);
+    EXPECT_NEAR(a.fracture_per_area / test::kBarFractureEnergy, 1.0, 0.1);
     // Teeth, not one break an event: most events soften a spring.
     EXPECT_GT(static_cast<double>(a.events), 5.0 * static_cast<double>(a.breaks));
   }
@@ -151,9 +141,7 @@ TEST(SawToothAnalysis, ApproachesTheSlowDynamicRunsPeakAsTheTeethGrowInNumber) {
   // same at 0.002 m/s to 0.4 %). Each tooth's jump drops the force by rho
   // of the peak (0.3 at 10 teeth, 0.09 at 40): the saw-tooth's peak comes
   // short of the curve's by about rho / 4, and less as the teeth grow.
-  std::string dynamic = bar(0.002, 1, "linear");
-  dynamic.replace(dynamic.find("solver = \"static\""), std::string("solver = \"static\"").size(), "solver = \"dem\"");
-  const io::CaseSpec spec = io::parse_case(dynamic, "bar.toml",
+  const io::CaseSpec spec = io::parse_case(bar(0.002, 1, "linear", "free", "dem"), "bar.toml",
                                            {"time.end_time=0.015", "time.damping=1000.0", "time.safety=0.3",
                                             "walls[1].uy.velocity=0.01", "stop.breaks=100000"});
   const io::BuiltCase built = io::build_case(spec);
@@ -161,12 +149,12 @@ TEST(SawToothAnalysis, ApproachesTheSlowDynamicRunsPeakAsTheTeethGrowInNumber) {
   double dynamic_peak = 0.0;
   for (std::int64_t n = 1; n <= built.steps; ++n) {
     sim.step(false);
-    dynamic_peak = std::max(dynamic_peak, -sim.wall_reaction(1).y / (kWidth * kThickness));
+    dynamic_peak = std::max(dynamic_peak, -sim.wall_reaction(1).y / (test::kBarWidth * test::kBarThickness));
   }
   ASSERT_GT(sim.breaks().size(), 30u) << "pulled apart";
   const Analysed ten = analyse(0.002, 1, "linear", {"fracture.teeth=10"});
   const Analysed forty = analyse(0.002, 1, "linear", {"fracture.teeth=40"});
-  RecordProperty("dynamic_peak_over_ft", fmt::format("{:.4f}", dynamic_peak / kTensileStrength));
+  RecordProperty("dynamic_peak_over_ft", fmt::format("{:.4f}", dynamic_peak / test::kBarTensileStrength));
   RecordProperty("teeth10_over_dynamic", fmt::format("{:.4f}", ten.peak_stress / dynamic_peak));
   RecordProperty("teeth40_over_dynamic", fmt::format("{:.4f}", forty.peak_stress / dynamic_peak));
   EXPECT_LT(ten.peak_stress, forty.peak_stress);
@@ -180,7 +168,7 @@ TEST(SawToothAnalysis, EveryCurveTakesGfWithAnyNumberOfTeeth) {
     for (const char* teeth : {"4", "20"}) {
       const Analysed a = analyse(0.002, 2, curve, {fmt::format("fracture.teeth={}", teeth)});
       RecordProperty(fmt::format("G_over_GF_{}_{}", curve, teeth),
-                     fmt::format("{:.4f}", a.fracture_per_area / kFractureEnergy));
-      EXPECT_NEAR(a.fracture_per_area / kFractureEnergy, 1.0, 0.1) << curve << " teeth " << teeth;
+                     fmt::format("{:.4f}", a.fracture_per_area / test::kBarFractureEnergy));
+      EXPECT_NEAR(a.fracture_per_area / test::kBarFractureEnergy, 1.0, 0.1) << curve << " teeth " << teeth;
     }
 }

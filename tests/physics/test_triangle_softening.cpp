@@ -12,33 +12,21 @@
 
 #include "latdem_io/setup/case_setup.hpp"
 #include "support/simulation_outcome.hpp"
+#include "support/softening_bar.hpp"
 
 using namespace latdem;
 
 namespace {
 
-constexpr double kWidth = 0.04, kHeight = 0.02, kThickness = 0.01;  ///< m
-constexpr double kTensileStrength = 3e6, kFractureEnergy = 100.0;   ///< Pa, J/m^2
-
-/// The bar at spacing L, its crack along y = kHeight / 2 (springs within
-/// 0.75 L of it keep their strength), pulled at 0.05 m/s between rollers,
-/// at 0.3 of the top frequency's dt (the balance's O(dt^2) error: 1.5e-4
-/// of the work at 0.5).
+/// The softening bar (support/softening_bar.hpp) at spacing L, pulled at
+/// 0.05 m/s between rollers, at 0.3 of the top frequency's dt (the balance's
+/// O(dt^2) error: 1.5e-4 of the work at 0.5).
 std::string bar(double L, int seed, const std::string& curve, double end_time = 2.4e-3) {
-  const double lo = 0.5 * kHeight - 0.75 * L, hi = 0.5 * kHeight + 0.75 * L;
-  return fmt::format(
-      "[plate]\nlength = {0}\nheight = {1}\nthickness = {2}\n"
-      "[lattice]\nkind = \"random\"\nspacing = {3}\nseed = {4}\n"
-      "[material]\nyoungs_modulus = 30e9\npoisson_ratio = 0.2\ndensity = 2400.0\n"
-      "[springs]\nmodel = \"triangle_springs\"\n"
-      "[time]\ndt = \"auto\"\nsafety = 0.3\nend_time = {10}\ndamping = 3000.0\n"
-      "[fracture]\ntensile_strength = {5}\nfracture_energy = {6}\nsoftening = \"{7}\"\n"
-      "[[defects]]\nkind = \"weak_zone\"\nfactor = 100.0\nbox = {{ min = [-1.0, -1.0], max = [1.0, {8}] }}\n"
-      "[[defects]]\nkind = \"weak_zone\"\nfactor = 100.0\nbox = {{ min = [-1.0, {9}], max = [1.0, 1.0] }}\n"
-      "[[walls]]\nname = \"bottom\"\nnodes = \"bottom\"\nux = \"free\"\nuy = \"fixed\"\n"
-      "[[walls]]\nname = \"top\"\nnodes = \"top\"\nux = \"free\"\n"
-      "uy = {{ velocity = 0.05, end_displacement = 1.0 }}\n",
-      kWidth, kHeight, kThickness, L, seed, kTensileStrength, kFractureEnergy, curve, lo, hi, end_time);
+  return test::softening_bar_case(
+      {.spacing = L,
+       .seed = seed,
+       .curve = curve,
+       .time = fmt::format("dt = \"auto\"\nsafety = 0.3\nend_time = {}\ndamping = 3000.0\n", end_time)});
 }
 
 struct Pulled {
@@ -64,7 +52,7 @@ Pulled pull(double L, int seed, const std::string& curve = "linear", double end_
   }
   const EnergyAccounts& a = sim.energy_accounts();
   Pulled p;
-  p.fracture_per_area = a.fracture_energy / (kWidth * kThickness);
+  p.fracture_per_area = a.fracture_energy / (test::kBarWidth * test::kBarThickness);
   p.balance = (sim.kinetic_energy() + sim.elastic_energy() + a.fracture_energy + a.damping_work - a.external_work) /
               a.external_work;
   p.final_over_peak = last_tenth / static_cast<double>(counted) / peak;
@@ -76,11 +64,11 @@ Pulled pull(double L, int seed, const std::string& curve = "linear", double end_
 TEST(TriangleSoftening, AStraightCrackTakesGfPerUnitAreaAtLAndHalfL) {
   // To 3 ms: well past the opening w_c = 2 G_F / f_t = 67 um at 0.05 m/s.
   const Pulled coarse = pull(0.002, 1, "linear", 3.0e-3), fine = pull(0.001, 1, "linear", 3.0e-3);
-  RecordProperty("G_over_GF_L2mm", fmt::format("{:.4f}", coarse.fracture_per_area / kFractureEnergy));
-  RecordProperty("G_over_GF_L1mm", fmt::format("{:.4f}", fine.fracture_per_area / kFractureEnergy));
+  RecordProperty("G_over_GF_L2mm", fmt::format("{:.4f}", coarse.fracture_per_area / test::kBarFractureEnergy));
+  RecordProperty("G_over_GF_L1mm", fmt::format("{:.4f}", fine.fracture_per_area / test::kBarFractureEnergy));
   for (const Pulled& p : {coarse, fine}) {
     EXPECT_LT(p.final_over_peak, 0.02);  // pulled apart
-    EXPECT_NEAR(p.fracture_per_area / kFractureEnergy, 1.0, 0.05);
+    EXPECT_NEAR(p.fracture_per_area / test::kBarFractureEnergy, 1.0, 0.05);
     EXPECT_LT(std::abs(p.balance), 1e-4);
   }
   EXPECT_NEAR(fine.fracture_per_area / coarse.fracture_per_area, 1.0, 0.05);
@@ -91,9 +79,10 @@ TEST(TriangleSoftening, EveryCurveTakesGf) {
   // (3.6 and 5.136 G_F / f_t, against the linear curve's 2).
   for (const auto& [curve, end_time] : {std::pair{"bilinear", 4.0e-3}, std::pair{"exponential", 5.6e-3}}) {
     const Pulled p = pull(0.002, 2, curve, end_time);
-    RecordProperty(fmt::format("G_over_GF_{}", curve), fmt::format("{:.4f}", p.fracture_per_area / kFractureEnergy));
+    RecordProperty(fmt::format("G_over_GF_{}", curve),
+                   fmt::format("{:.4f}", p.fracture_per_area / test::kBarFractureEnergy));
     EXPECT_LT(p.final_over_peak, 0.02) << curve;
-    EXPECT_NEAR(p.fracture_per_area / kFractureEnergy, 1.0, 0.05) << curve;
+    EXPECT_NEAR(p.fracture_per_area / test::kBarFractureEnergy, 1.0, 0.05) << curve;
     EXPECT_LT(std::abs(p.balance), 1e-4) << curve;
   }
 }
