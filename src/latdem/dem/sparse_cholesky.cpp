@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "latdem/dem/supernodal_kernels.hpp"
+
 namespace latdem {
 
 struct SparseCholesky::Cholmod {
@@ -74,6 +76,8 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& A, double sing
   }
   cholmod_sparse view = lower_triangle_view(*a);
   cholmod_common& cm = c_->common;
+  // The factorisation's dense kernels are latdem's: the reference BLAS's bits, faster.
+  if (!supernodal_kernels_linked()) throw std::logic_error("SparseCholesky: the supernodal kernels are missing");
   // CHOLMOD's default choice: AMD, and nested dissection (METIS) where
   // AMD's fill is large, as on a 2D lattice past 1e4 particles; supernodal
   // where the flops per entry of L pay for dense kernels.
