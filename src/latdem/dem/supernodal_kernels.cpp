@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 
 #include "latdem/core/simd.hpp"
 #include "latdem/core/vector_versions.hpp"
@@ -52,69 +53,111 @@ struct Scales {
   [[nodiscard]] double at(Index j, Index l) const { return b[j * column + l * term]; }
 };
 
+/// The scales of a block of W <= 4 columns, term by term: alpha b(j + q, l)
+/// at [4 l + q] (the reference's TEMP), and whether term l has a scale to
+/// skip (a zero b where the reference skips those).
+struct BlockScales {
+  const double* scaled;
+  const unsigned char* skips;
+};
+
 /// C(i, j) += (alpha b(j, l)) A(i, l) for l = 0 .. k-1 in order (the terms
 /// of a zero b(j, l) skipped where the reference skips them): the
-/// reference's operations on one element.
-/// Rows [i, i + 8) of columns [j, j + W) in registers.
-template <int W>
-[[gnu::always_inline]] inline void add_products_tile(double* c, Index ldc, const double* a, Index lda, Scales s,
-                                                     Index j, Index k, double alpha) {
-  v8 acc[W];
-  for (int q = 0; q < W; ++q) acc[q] = simd::load(c + q * ldc);
+/// reference's operations on one element. Rows [i, i + 8 R) of columns
+/// [j, j + W) in registers.
+template <int R, int W>
+[[gnu::always_inline]] inline void add_products_tile(double* c, Index ldc, const double* a, Index lda, BlockScales s,
+                                                     Index k) {
+  v8 acc[W][R];
+  for (int q = 0; q < W; ++q)
+    for (int r = 0; r < R; ++r) acc[q][r] = simd::load(c + q * ldc + 8 * r);
   for (Index l = 0; l < k; ++l) {
-    const v8 x = simd::load(a + l * lda);
-    double t[W];
-    bool all = true;
-    for (int q = 0; q < W; ++q) {
-      t[q] = s.at(j + q, l);
-      all = all && (t[q] != 0.0 || !s.skips_zeros);
-    }
-    if (all) {
-      for (int q = 0; q < W; ++q) acc[q] += simd::splat(alpha * t[q]) * x;
+    v8 x[R];
+    for (int r = 0; r < R; ++r) x[r] = simd::load(a + l * lda + 8 * r);
+    const double* t = s.scaled + 4 * l;
+    if (s.skips[l] == 0) {
+      for (int q = 0; q < W; ++q)
+        for (int r = 0; r < R; ++r) acc[q][r] += simd::splat(t[q]) * x[r];
     } else {
       for (int q = 0; q < W; ++q)
-        if (t[q] != 0.0) acc[q] += simd::splat(alpha * t[q]) * x;
+        if ((s.skips[l] >> q & 1) == 0)
+          for (int r = 0; r < R; ++r) acc[q][r] += simd::splat(t[q]) * x[r];
     }
   }
-  for (int q = 0; q < W; ++q) simd::store(c + q * ldc, acc[q]);
+  for (int q = 0; q < W; ++q)
+    for (int r = 0; r < R; ++r) simd::store(c + q * ldc + 8 * r, acc[q][r]);
 }
 
-/// The same for one element.
-[[gnu::always_inline]] inline void add_products_element(double* c, const double* a, Index lda, Scales s, Index j,
-                                                        Index k, double alpha) {
+/// The same for one element of column q of the block.
+[[gnu::always_inline]] inline void add_products_element(double* c, const double* a, Index lda, BlockScales s, int q,
+                                                        Index k) {
   double sum = *c;
-  for (Index l = 0; l < k; ++l) {
-    const double t = s.at(j, l);
-    if (t != 0.0 || !s.skips_zeros) sum += (alpha * t) * a[l * lda];
-  }
+  for (Index l = 0; l < k; ++l)
+    if ((s.skips[l] >> q & 1) == 0) sum += s.scaled[4 * l + q] * a[l * lda];
   *c = sum;
+}
+
+/// The block's scales into `buffer` (reused: no allocation once it has grown).
+BlockScales block_scales(std::vector<double>& scaled, std::vector<unsigned char>& skips, Scales s, Index j, int w,
+                         Index k, double alpha) {
+  scaled.resize(4 * static_cast<std::size_t>(k));
+  skips.resize(static_cast<std::size_t>(k));
+  for (Index l = 0; l < k; ++l) {
+    unsigned char skip = 0;
+    for (int q = 0; q < 4; ++q) {
+      const double b = q < w ? s.at(j + q, l) : 0.0;
+      scaled[static_cast<std::size_t>(4 * l + q)] = alpha * b;
+      if (q < w && s.skips_zeros && b == 0.0) skip = static_cast<unsigned char>(skip | 1u << q);
+    }
+    skips[static_cast<std::size_t>(l)] = skip;
+  }
+  return {scaled.data(), skips.data()};
 }
 
 /// Rows [row_begin, row_end) of columns [j, j + w), w <= 4, of C: A's rows
 /// from row_begin, C's too (c and a point at row 0 of column j and of A).
-LATDEM_VECTOR_VERSIONS void add_products(double* c, Index ldc, const double* a, Index lda, Scales s, Index j, int w,
-                                         Index row_begin, Index row_end, Index k, double alpha) {
+LATDEM_VECTOR_VERSIONS void add_products_rows(double* c, Index ldc, const double* a, Index lda, BlockScales s, int w,
+                                              Index row_begin, Index row_end, Index k) {
   Index i = row_begin;
+  if (w == 4)
+    for (; i + 16 <= row_end; i += 16) add_products_tile<2, 4>(c + i, ldc, a + i, lda, s, k);
   for (; i + 8 <= row_end; i += 8) {
     double* ci = c + i;
     const double* ai = a + i;
     switch (w) {
       case 4:
-        add_products_tile<4>(ci, ldc, ai, lda, s, j, k, alpha);
+        add_products_tile<1, 4>(ci, ldc, ai, lda, s, k);
         break;
       case 3:
-        add_products_tile<3>(ci, ldc, ai, lda, s, j, k, alpha);
+        add_products_tile<1, 3>(ci, ldc, ai, lda, s, k);
         break;
       case 2:
-        add_products_tile<2>(ci, ldc, ai, lda, s, j, k, alpha);
+        add_products_tile<1, 2>(ci, ldc, ai, lda, s, k);
         break;
       default:
-        add_products_tile<1>(ci, ldc, ai, lda, s, j, k, alpha);
+        add_products_tile<1, 1>(ci, ldc, ai, lda, s, k);
         break;
     }
   }
   for (int q = 0; q < w; ++q)
-    for (Index r = i; r < row_end; ++r) add_products_element(c + q * ldc + r, a + r, lda, s, j + q, k, alpha);
+    for (Index r = i; r < row_end; ++r) add_products_element(c + q * ldc + r, a + r, lda, s, q, k);
+}
+
+/// The block's own triangle, for dsyrk: rows [j + q, j + w) of column q.
+void add_products_triangle(double* c, Index ldc, const double* a, Index lda, BlockScales s, Index j, int w, Index k) {
+  for (int q = 0; q < w; ++q)
+    for (Index r = j + q; r < j + w; ++r) add_products_element(c + q * ldc + r, a + r, lda, s, q, k);
+}
+
+/// Columns [j, j + w) of C += alpha (the b of Scales) A, rows [row_begin,
+/// row_end), and for dsyrk first the block's own triangle.
+void add_products(double* c, Index ldc, const double* a, Index lda, Scales s, Index j, int w, Index row_begin,
+                  Index row_end, Index k, double alpha, bool triangle) {
+  thread_local std::vector<double> scaled;
+  thread_local std::vector<unsigned char> skips;
+  const BlockScales block = block_scales(scaled, skips, s, j, w, k, alpha);
+  if (triangle) add_products_triangle(c, ldc, a, lda, block, j, w, k);
+  add_products_rows(c, ldc, a, lda, block, w, row_begin, row_end, k);
 }
 
 /// C(rows, j) = 0 (beta 0) or beta C(rows, j) (beta not 1), as the reference does first.
@@ -189,7 +232,7 @@ extern "C" void dgemm_(const char* transa, const char* transb, const int* m, con
   for (Index j = 0; j < *n; j += 4) {
     const int w = static_cast<int>(std::min<Index>(4, *n - j));
     for (int q = 0; q < w; ++q) latdem::scale_column(c + (j + q) * ldc_, 0, *m, *beta);
-    latdem::add_products(c + j * ldc_, ldc_, a, lda_, s, j, w, 0, *m, *k, *alpha);
+    latdem::add_products(c + j * ldc_, ldc_, a, lda_, s, j, w, 0, *m, *k, *alpha, false);
   }
 }
 
@@ -210,10 +253,7 @@ extern "C" void dsyrk_(const char* uplo, const char* trans, const int* n, const 
     const int w = static_cast<int>(std::min<Index>(4, size - j));
     for (int q = 0; q < w; ++q) latdem::scale_column(c + (j + q) * ldc_, j + q, size, *beta);
     // The block's own triangle element by element, the rows below in tiles.
-    for (int q = 0; q < w; ++q)
-      for (Index r = j + q; r < j + w; ++r)
-        latdem::add_products_element(c + (j + q) * ldc_ + r, a + r, lda_, s, j + q, *k, *alpha);
-    latdem::add_products(c + j * ldc_, ldc_, a, lda_, s, j, w, j + w, size, *k, *alpha);
+    latdem::add_products(c + j * ldc_, ldc_, a, lda_, s, j, w, j + w, size, *k, *alpha, true);
   }
 }
 
