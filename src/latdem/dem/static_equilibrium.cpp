@@ -77,6 +77,8 @@ StaticEquilibrium::StaticEquilibrium(const LatticeModel& model, std::span<const 
       if (wall.uy) prescribed[2 * n + 1] = true, prescribed_u_[2 * n + 1] = motion.value.y, wall_holds_[n][1] = true;
     }
   }
+  for (Eigen::Index d = 0; d < prescribed_u_.size(); ++d)
+    if (prescribed_u_[d] != 0.0) moved_dofs_.push_back(d);
   std::vector<Vec2> force(n_nodes);
   for (const NodalLoad& load : loads) add_nodal_load(load, t, force);
   force_.resize(dofs);
@@ -146,7 +148,12 @@ void StaticEquilibrium::factorise() {
 void StaticEquilibrium::solve() {
   const std::size_t n_nodes = model_.node_count();
   // K_ff u_f = f_f - K_fp u_p; the prescribed rows' equations give 0, and u_p is added.
-  const Eigen::VectorXd prescribed_force = K_ * prescribed_u_;
+  // K u_p by the columns of the moved dofs alone: the same sums as K's
+  // product with the whole u_p, whose other terms add zeros.
+  Eigen::VectorXd prescribed_force = Eigen::VectorXd::Zero(K_.rows());
+  for (const Eigen::Index col : moved_dofs_)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K_, col); it; ++it)
+      prescribed_force[it.row()] += it.value() * prescribed_u_[col];
   Eigen::VectorXd b = force_ - prescribed_force;
   for (std::size_t d = 0; d < prescribed_.size(); ++d)
     if (prescribed_[d]) b[static_cast<Eigen::Index>(d)] = 0.0;
@@ -179,8 +186,13 @@ void StaticEquilibrium::solve() {
   for (std::size_t n = 0; n < n_nodes; ++n)
     u_[n] = {u_full[2 * static_cast<Eigen::Index>(n)], u_full[2 * static_cast<Eigen::Index>(n) + 1]};
   // Each piece along the directions no wall holds it in: its centre of mass at rest.
-  const std::vector<NodeId> root = piece_roots(model_, broken_);
-  const std::vector<std::array<bool, 2>> holds = held_components(root, wall_holds_);
+  if (!pieces_current_) {
+    piece_root_ = piece_roots(model_, broken_);
+    piece_holds_ = held_components(piece_root_, wall_holds_);
+    pieces_current_ = true;
+  }
+  const std::vector<NodeId>& root = piece_root_;
+  const std::vector<std::array<bool, 2>>& holds = piece_holds_;
   std::vector<std::array<double, 3>> moment(n_nodes, {0.0, 0.0, 0.0});  // per piece: m u_x, m u_y, m
   for (std::size_t n = 0; n < n_nodes; ++n) {
     std::array<double, 3>& p = moment[root[n]];
@@ -222,6 +234,7 @@ void StaticEquilibrium::break_spring(SpringId e, FactorChange how) {
     if (area != kNoTriangle && intact(model_.area.springs, area)) add_area_stiffness(model_, area, take);
   }
   broken_[e] = 1;
+  pieces_current_ = false;
   scale_[e] = 0.0;
   change_stiffness(change, e, how);
 }
@@ -251,7 +264,7 @@ void StaticEquilibrium::set_spring_scale(SpringId e, double s, FactorChange how)
     }
   }
   scale_[e] = s;
-  if (s == 0.0) broken_[e] = 1;
+  if (s == 0.0) broken_[e] = 1, pieces_current_ = false;
   change_stiffness(change, e, how);
 }
 

@@ -108,8 +108,14 @@ class StaticEquilibrium {
   bool walls_joined_ = false;
   double ground_ = 0.0;  ///< the grounding springs' stiffness, N/m
   double stored_energy_ = 0.0;
-  std::vector<bool> prescribed_;            ///< per dof: held by a wall, or a piece's pin
-  Eigen::VectorXd prescribed_u_, force_;    ///< per dof: the prescribed values (0 where free), f(t)
+  std::vector<bool> prescribed_;          ///< per dof: held by a wall, or a piece's pin
+  Eigen::VectorXd prescribed_u_, force_;  ///< per dof: the prescribed values (0 where free), f(t)
+  std::vector<Eigen::Index> moved_dofs_;  ///< the dofs whose prescribed value is not 0, ascending
+  /// The pieces the intact springs hold together (piece_roots) and which
+  /// components a wall holds each in, as of the last break (breaks alone change them).
+  std::vector<NodeId> piece_root_;
+  std::vector<std::array<bool, 2>> piece_holds_;
+  bool pieces_current_ = false;
   Eigen::SparseMatrix<double> K_;           ///< every dof's, grounding included
   std::unique_ptr<SparseCholesky> factor_;  ///< of K_ff, the prescribed rows an identity's
   std::vector<Vec2> u_;
