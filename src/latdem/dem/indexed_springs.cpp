@@ -328,10 +328,17 @@ template <Kinematics kKinematics, bool kEnergy>
     const double* scale = D.scale.data();
     for (std::size_t k = 0; k < s1 - s0; ++k) {
       const std::size_t slot = s0 + k;
-      if (scale[slot] == 1.0) continue;  // nor was it in the last step
+      if (scale[slot] == 1.0) {  // nor was it in the last step
+        D.changed[slot] = 0;
+        continue;
+      }
       const double h0 = elongation_before<kKinematics>(S, slot, u, R, h[k]);
       const double a0 = tension_factor(h0, D.scale_before[slot]), a = D.factor[slot];
-      dissipation += 0.5 * S.stiffness_normal[slot] * h0 * h[k] * (a0 * a0 - a * a);
+      // For its triangles (damaged_coupling_stage).
+      D.h0[slot] = h0;
+      D.changed[slot] = a0 != a ? 1 : 0;
+      // An unchanged law dissipates nothing: the term would add a zero.
+      if (a0 != a) dissipation += 0.5 * S.stiffness_normal[slot] * h0 * h[k] * (a0 * a0 - a * a);
     }
   }
   D.dissipation += dissipation;
@@ -455,11 +462,14 @@ LATDEM_SCALAR_LOOPS double damaged_coupling_stage(const IndexedSprings& S, const
   IndexedDamage& D = *R.damage;
   const std::uint32_t* __restrict edges = S.triangle_edges.data();
   const double* __restrict m = S.coupling.data();
-  const double* before = D.scale_before.data() + base;
-  const double* scale = D.scale.data() + base;
-  const double* factor = D.factor.data() + base;
-  const double* scaled = D.g.data() + base;
-  double* coupling = D.coupling.data() + base;
+  // Distinct arrays: the sums' loads need not wait for the stores before them.
+  const double* __restrict before = D.scale_before.data() + base;
+  const double* __restrict scale = D.scale.data() + base;
+  const double* __restrict factor = D.factor.data() + base;
+  const double* __restrict scaled = D.g.data() + base;
+  const double* __restrict earlier = D.h0.data() + base;
+  const std::uint8_t* __restrict changed = D.changed.data() + base;
+  double* __restrict coupling = D.coupling.data() + base;
   const bool stepped = !R.drift_velocity.empty();
   double energy = 0.0, dissipation = 0.0;
   for (std::size_t t = t0; t < t1; ++t) {
@@ -469,12 +479,16 @@ LATDEM_SCALAR_LOOPS double damaged_coupling_stage(const IndexedSprings& S, const
     const double sum[3] = {m01 * g[1] + m20 * g[2], m01 * g[0] + m12 * g[2], m12 * g[1] + m20 * g[0]};
     for (int k = 0; k < 3; ++k) coupling[e[k]] += sum[k];
     if constexpr (kEnergy) energy += m01 * g[0] * g[1] + m12 * g[1] * g[2] + m20 * g[2] * g[0];
-    // Damaged now or in the last step (scale <= scale_before).
-    if (stepped && (scale[e[0]] != 1.0 || scale[e[1]] != 1.0 || scale[e[2]] != 1.0)) [[unlikely]] {
+    // An edge's law changed since the last step (its tension factor then
+    // and now differ; the measure found which): the change dissipates.
+    // Where none did, the pairs below would add zeros: most damaged
+    // triangles, most steps (the springs that unloaded).
+    if (stepped && (changed[e[0]] | changed[e[1]] | changed[e[2]]) != 0) [[unlikely]] {
       const double a[3] = {factor[e[0]], factor[e[1]], factor[e[2]]};
+      // The damaged edges' h0 from the measure; an intact edge's factor is 1 either way.
       double h0[3], b[3];
       for (int k = 0; k < 3; ++k) {
-        h0[k] = elongation_before<kKinematics>(S, base + e[k], u, R, h[e[k]]);
+        h0[k] = scale[e[k]] != 1.0 ? earlier[e[k]] : elongation_before<kKinematics>(S, base + e[k], u, R, h[e[k]]);
         b[k] = tension_factor(h0[k], before[e[k]]);
       }
       const auto pair = [&](int k, int l, double M) {
@@ -739,6 +753,20 @@ double dispatch(bool crossing, const IndexedSprings& S, std::span<const Vec2> u,
 }
 
 }  // namespace
+
+void indexed_elongations_before(const IndexedSprings& S, std::span<const Vec2> u, IndexedRupture& R, std::size_t k0,
+                                std::size_t k1, const double* h) {
+  IndexedDamage& D = *R.damage;
+  for (std::size_t k = k0; k < k1; ++k) {
+    if (D.scale[k] == 1.0) {
+      D.changed[k] = 0;
+      continue;
+    }
+    D.h0[k] = S.kinematics == Kinematics::small ? elongation_before<Kinematics::small>(S, k, u.data(), R, h[k - k0])
+                                                : elongation_before<Kinematics::finite>(S, k, u.data(), R, h[k - k0]);
+    D.changed[k] = tension_factor(D.h0[k], D.scale_before[k]) != D.factor[k] ? 1 : 0;
+  }
+}
 
 double add_indexed_inside(const IndexedSprings& springs, std::span<const Vec2> u, std::span<Vec2> f,
                           IndexedRupture* rupture, std::size_t band, IndexedScratch& local, IndexedScratch& regions,

@@ -139,6 +139,14 @@ struct IndexedDamage {
   std::span<double> h, coupling;
   /// Scratch per slot: a, the tension scale where stretched (1 where not), and g = a h.
   std::span<double> factor, g;
+  /// Scratch per slot: a damaged slot's (scale < 1) elongation one step
+  /// back (elongation_before), found once a pass by its measure (or, over
+  /// ranks, for a received region by indexed_elongations_before) for its
+  /// triangles' dissipation.
+  std::span<double> h0;
+  /// Scratch per slot, beside h0: 1 where the slot's law changed since the
+  /// last step (its tension factor then and now differ), else 0.
+  std::span<std::uint8_t> changed;
   double dissipation = 0.0;  ///< J, added to by the pass
 };
 
@@ -153,6 +161,12 @@ struct IndexedRupture {
   double dt = 0.0;
   IndexedDamage* damage = nullptr;
 };
+
+/// The damaged slots' (scale < 1) of [k0, k1) elongations one step back
+/// into damage.h0, from u and the rupture's drift (h: their elongations
+/// now, at h[k - k0]; where no step was taken, h itself).
+void indexed_elongations_before(const IndexedSprings& springs, std::span<const Vec2> u, IndexedRupture& rupture,
+                                std::size_t k0, std::size_t k1, const double* h);
 
 /// inside(b) above: `local` needs max_inside_slots, `regions` region_slots
 /// (IndexedScratch::reserve).

@@ -60,6 +60,8 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, const ForceLayout* lay
     ws.damage_coupling.resize(slots);
     ws.damage_factor.resize(slots);
     ws.damage_g.resize(slots);
+    ws.damage_h0.resize(slots);
+    ws.damage_changed.assign(slots, 0);
     if (rupture->tension_scale_in_slots.size() == slots) {
       // The damage keeps them in this layout's order.
       damage_scale_ = rupture->tension_scale_in_slots;
@@ -113,12 +115,20 @@ void LatticeForcePass::complete_received_region(std::size_t b, bool from_below) 
   const std::size_t k0 = from_below ? S.deferred_begin[b] : S.band_begin[b + 1];
   const std::size_t k1 = from_below ? S.crossing_begin[b] : S.inside_begin[b + 1];
   const std::vector<double>& region_h = ws_.indexed_regions.h;
+  const double* h = region_h.data() + S.region_offset[b] + (k0 - S.deferred_begin[b]);
   for (std::size_t k = k0; k < k1; ++k) {
     // As the inside pass's damage stage (indexed_springs.cpp) finds them.
-    const double h = region_h[S.region_offset[b] + (k - S.deferred_begin[b])];
-    const double a = tension_factor(h, damage_scale_[k]);
+    const double a = tension_factor(h[k - k0], damage_scale_[k]);
     ws_.damage_factor[k] = a;
-    ws_.damage_g[k] = a * h;
+    ws_.damage_g[k] = a * h[k - k0];
+  }
+  // And the damaged ones' elongations one step back, for the crossing triangles' dissipation.
+  if (rupture_ != nullptr) {
+    IndexedDamage damage{damage_scale_,     damage_scale_before_, ws_.damage_h,  ws_.damage_coupling,
+                         ws_.damage_factor, ws_.damage_g,         ws_.damage_h0, ws_.damage_changed};
+    IndexedRupture state{ws_.broken_indexed,       rupture_->broken, nullptr,
+                         rupture_->drift_velocity, rupture_->dt,     &damage};
+    indexed_elongations_before(S, u_, state, k0, k1, h);
   }
 }
 
@@ -136,8 +146,8 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
   double e = 0.0;
   if (use_indexed_) {
     IndexedRupture state;
-    IndexedDamage damage{damage_scale_,       damage_scale_before_, ws_.damage_h,
-                         ws_.damage_coupling, ws_.damage_factor,    ws_.damage_g};
+    IndexedDamage damage{damage_scale_,     damage_scale_before_, ws_.damage_h,  ws_.damage_coupling,
+                         ws_.damage_factor, ws_.damage_g,         ws_.damage_h0, ws_.damage_changed};
     if (rupture_ != nullptr) {
       state = {ws_.broken_indexed,       rupture_->broken, &ws_.slots[slot].breaks,
                rupture_->drift_velocity, rupture_->dt,     use_damage_ ? &damage : nullptr};

@@ -37,7 +37,8 @@ struct ForceWorkspace {
   /// Softening triangle springs in the indexed pass: their scales per slot
   /// (gathered by each pass), and what the pass measured for the next
   /// damage update (IndexedDamage), current while damage_measured.
-  std::vector<double> damage_scale, damage_scale_before, damage_h, damage_coupling, damage_factor, damage_g;
+  std::vector<double> damage_scale, damage_scale_before, damage_h, damage_coupling, damage_factor, damage_g, damage_h0;
+  std::vector<std::uint8_t> damage_changed;
   bool damage_measured = false;
 };
 
