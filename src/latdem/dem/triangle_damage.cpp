@@ -115,6 +115,18 @@ void TriangleDamage::set_own_springs(const LatticeModel& m, std::size_t first, s
   if (triangle_first_ > triangle_last_) triangle_first_ = triangle_last_ = 0;
 }
 
+namespace {
+
+/// K max(h_p, peak)^2, a hair below: the twice-released energy K eta^2
+/// below which a spring's damage does not change (short of its onset and
+/// its peak by more than rounding can move them).
+double release_threshold(double stiffness, double onset, double peak) {
+  const double threshold = std::max(onset, peak);
+  return stiffness * threshold * threshold * (1.0 - 1e-9);
+}
+
+}  // namespace
+
 double TriangleDamage::scale_of(const LatticeModel& m, SpringId e, bool broken) const {
   if (broken) return 0.0;
   if (onset_[e] <= 0.0) return 1.0;
@@ -191,6 +203,20 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
     throw std::invalid_argument("the force pass's edge measures do not fit the springs or their slot order");
   // The criterion reads the other edges' h where the pass left them.
   measured_h_ = measured != nullptr ? measured->h.data() : nullptr;
+  if (measured == nullptr) {
+    slot_thresholds_current_ = false;  // peaks may change in spring order
+  } else if (!slot_thresholds_current_) {
+    // Per slot: K, and the twice-released energy below which nothing changes.
+    const std::size_t n = measured->spring_of_slot.size();
+    stiffness_slot_.resize(n);
+    release_threshold_slot_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const SpringId e = measured->spring_of_slot[k];
+      stiffness_slot_[k] = s.stiffness_normal[e];
+      release_threshold_slot_[k] = release_threshold(s.stiffness_normal[e], s.onset_elongation[e], peak_[e]);
+    }
+    slot_thresholds_current_ = true;
+  }
 
 #pragma omp parallel num_threads(static_cast <int>(threads)) if (parallel)
   {
@@ -242,6 +268,14 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
 #pragma omp for schedule(static)
     for (std::ptrdiff_t ki = first; ki < last; ++ki) {
       const auto k = static_cast<std::size_t>(ki);
+      if (slot_order) {
+        // Most slots, most steps: below their threshold, read in slot order
+        // (the same numbers as below in spring order).
+        const double hk = measured->h[k];
+        if (hk <= 0.0) continue;
+        const double release = stiffness_slot_[k] * hk * hk + hk * measured->coupling[k] / scale_before_slot_[k];
+        if (!(release > 0.0) || release < release_threshold_slot_[k]) continue;
+      }
       const SpringId e = slot_order ? measured->spring_of_slot[k] : static_cast<SpringId>(k);
       if (broken[e] != 0) continue;
       const double h = slot_order ? measured->h[k] : h_[e];
@@ -253,8 +287,7 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
       const double h_p = s.onset_elongation[e];
       // Nothing changes below its onset and its peak: most springs, most
       // steps, leave here (short of both by more than rounding can move them).
-      const double threshold = std::max(h_p, peak_[e]);
-      if (!(twice_release > 0.0) || twice_release < K * threshold * threshold * (1.0 - 1e-9)) continue;
+      if (!(twice_release > 0.0) || twice_release < release_threshold(K, h_p, peak_[e])) continue;
       const double eta = std::sqrt(twice_release / K);
       if (eta <= 0.0) continue;
       if (!(h_p > 0.0)) {  // no strength (a weak zone of factor 0): broken at the first tension
@@ -270,6 +303,7 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
       }
       if (eta <= peak_[e]) continue;
       peak_[e] = eta;
+      if (slot_order) release_threshold_slot_[k] = release_threshold(K, h_p, eta);
       const SofteningEnvelope envelope = SofteningEnvelope::for_energy(law.curve, K, onset_[e], s.softening_energy[e]);
       if (envelope.breaks(eta)) {
         broken[e] = 1;
@@ -296,6 +330,7 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
 }
 
 void TriangleDamage::set_slot_order(std::span<const SpringId> spring_of_slot) {
+  slot_thresholds_current_ = false;
   if (spring_of_slot.size() != scale_.size()) throw std::invalid_argument("a slot order of other springs");
   slot_of_spring_.assign(scale_.size(), 0);
   scale_slot_.resize(scale_.size());
@@ -316,6 +351,7 @@ void TriangleDamage::restore(const LatticeModel& m, std::span<const double> peak
   std::fill(onset_.begin(), onset_.end(), 0.0);
   std::copy(peak.begin(), peak.end(), peak_.begin());
   std::copy(onset.begin(), onset.end(), onset_.begin());
+  slot_thresholds_current_ = false;
   for (std::size_t e = 0; e < n; ++e)
     set_scale(static_cast<SpringId>(e), scale_of(m, static_cast<SpringId>(e), broken[e] != 0));
   scale_before_ = scale_;

@@ -120,6 +120,10 @@ class TriangleDamage {
   std::vector<double> peak_, onset_, scale_, scale_before_;
   std::vector<std::uint32_t> slot_of_spring_;  ///< empty: no slot order
   std::vector<double> scale_slot_, scale_before_slot_;
+  /// In the last measured update's slot order: K, and release_threshold of
+  /// each spring's onset and peak (current: kept so since that update).
+  std::vector<double> stiffness_slot_, release_threshold_slot_;
+  bool slot_thresholds_current_ = false;
   /// Per spring its (up to) two triangles' edge slots 3 t + k, kNone where fewer.
   std::vector<std::uint32_t> slots_of_spring_;
   /// Per triangle: B (9, row-major) with (eps_xx, eps_yy, gamma_xy) = B g,
