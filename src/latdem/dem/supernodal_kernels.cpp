@@ -44,8 +44,8 @@ Function next_definition(const char* name) {
 
 /// The operand whose entry b(j, l) scales column l of A into column j of C:
 /// at b[j * column + l * term]; whether the reference skips the terms of a
-/// zero b(j, l) (dsyrk does; dgemm no longer does since LAPACK 3.10, so
-/// that an Inf or NaN in A propagates).
+/// zero b(j, l) (dsyrk does; the dgemm of the reference Debian ships,
+/// 3.11, does not, so that an Inf or NaN in A propagates: the tests tell).
 struct Scales {
   const double* b;
   Index column, term;
