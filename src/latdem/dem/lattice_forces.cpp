@@ -109,6 +109,11 @@ void LatticeForcePass::crossing(std::size_t b) {
   run(bands() + b, true, b);
 }
 
+IndexedDamage LatticeForcePass::workspace_damage() {
+  return {damage_scale_,     damage_scale_before_, ws_.damage_h,  ws_.damage_coupling,
+          ws_.damage_factor, ws_.damage_g,         ws_.damage_h0, ws_.damage_changed};
+}
+
 void LatticeForcePass::complete_received_region(std::size_t b, bool from_below) {
   if (!use_damage_) return;
   const IndexedSprings& S = layout_.indexed;
@@ -124,8 +129,7 @@ void LatticeForcePass::complete_received_region(std::size_t b, bool from_below) 
   }
   // And the damaged ones' elongations one step back, for the crossing triangles' dissipation.
   if (rupture_ != nullptr) {
-    IndexedDamage damage{damage_scale_,     damage_scale_before_, ws_.damage_h,  ws_.damage_coupling,
-                         ws_.damage_factor, ws_.damage_g,         ws_.damage_h0, ws_.damage_changed};
+    IndexedDamage damage = workspace_damage();
     IndexedRupture state{ws_.broken_indexed,       rupture_->broken, nullptr,
                          rupture_->drift_velocity, rupture_->dt,     &damage};
     indexed_elongations_before(S, u_, state, k0, k1, h);
@@ -146,8 +150,7 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
   double e = 0.0;
   if (use_indexed_) {
     IndexedRupture state;
-    IndexedDamage damage{damage_scale_,     damage_scale_before_, ws_.damage_h,  ws_.damage_coupling,
-                         ws_.damage_factor, ws_.damage_g,         ws_.damage_h0, ws_.damage_changed};
+    IndexedDamage damage = workspace_damage();
     if (rupture_ != nullptr) {
       state = {ws_.broken_indexed,       rupture_->broken, &ws_.slots[slot].breaks,
                rupture_->drift_velocity, rupture_->dt,     use_damage_ ? &damage : nullptr};

@@ -84,6 +84,8 @@ class LatticeForcePass {
 
  private:
   void run(std::size_t slot, bool crossing, std::size_t b, RunEnds ends = RunEnds::both);
+  /// The softening springs' scales and the workspace's damage scratch, as the indexed pass reads them.
+  [[nodiscard]] IndexedDamage workspace_damage();
 
   const LatticeModel& m_;
   const ForceLayout& layout_;

@@ -208,7 +208,8 @@ void Simulation::step(bool want_energy) {
     // pass of the whole lattice; over processes each updates its own springs
     // from its particles and halo, and they share what changed.
     const bool spread = spread_over_processes();
-    const EdgeMeasures measured{workspace_.damage_h, workspace_.damage_coupling, layout_.indexed.spring_of_slot};
+    const EdgeMeasures measured{workspace_.damage_h, workspace_.damage_coupling, layout_.indexed.spring_of_slot,
+                                layout_.indexed.stiffness_normal};
     rupture_.update_damage(model_, u_, step_threads(), workspace_.damage_measured && !spread ? &measured : nullptr);
     if (spread) rupture_.share_damage(*domain_, breaks_before);
   }

@@ -63,7 +63,8 @@ StaticEquilibrium::StaticEquilibrium(const LatticeModel& model, std::span<const 
     if (broken_[e] != 0) scale_[e] = 0.0;
   coupling_triangles_ = triangles_bordering_springs(model.couplings.springs, model.springs.size());
   area_triangles_ = triangles_bordering_springs(model.area.springs, model.springs.size());
-  const std::vector<NodeId> root = piece_roots(model, broken_);
+  piece_root_ = piece_roots(model, broken_);
+  const std::vector<NodeId>& root = piece_root_;
   std::vector<bool> prescribed(2 * n_nodes, false);
   prescribed_u_ = Eigen::VectorXd::Zero(dofs);
   wall_holds_.assign(n_nodes, {false, false});
@@ -88,7 +89,9 @@ StaticEquilibrium::StaticEquilibrium(const LatticeModel& model, std::span<const 
   // loads on it must balance, and its centre of mass stays where it was, as
   // in a run from rest: its lowest particle is held there for the solve,
   // then the piece is moved back by its mass-weighted mean (solve()).
-  const std::vector<std::array<bool, 2>> holds = held_components(root, wall_holds_);
+  piece_holds_ = held_components(root, wall_holds_);
+  pieces_current_ = true;  // for solve(), until a break
+  const std::vector<std::array<bool, 2>>& holds = piece_holds_;
   std::vector<std::array<double, 2>> net(n_nodes, {0.0, 0.0});
   double scale = 0.0;
   for (std::size_t n = 0; n < n_nodes; ++n) {

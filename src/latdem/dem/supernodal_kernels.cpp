@@ -97,7 +97,7 @@ template <int R, int W>
   *c = sum;
 }
 
-/// The block's scales into `buffer` (reused: no allocation once it has grown).
+/// The block's scales into `scaled` and `skips` (reused: no allocation once they have grown).
 BlockScales block_scales(std::vector<double>& scaled, std::vector<unsigned char>& skips, Scales s, Index j, int w,
                          Index k, double alpha) {
   scaled.resize(4 * static_cast<std::size_t>(k));

@@ -13,8 +13,9 @@
 // reference's own operations in its own order (C(i,j) += (alpha B(j,l))
 // A(i,l) for l = 1, 2, ..., skipping the terms of a zero B(j,l) where it
 // does), so their results are the reference's bits, and they only change
-// the order in which elements are worked on: 8 rows a vector, 4 columns at
-// a time in registers (tests/unit/dem/test_supernodal_kernels.cpp compares
+// the order in which elements are worked on: 8 or 16 rows a tile, 4
+// columns at a time in registers, each column block's alpha B(j,l) found
+// once (tests/unit/dem/test_supernodal_kernels.cpp compares
 // them bit for bit with Debian's netlib libblas on random, zero-laden and
 // signed-zero operands).
 //

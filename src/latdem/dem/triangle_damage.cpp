@@ -199,6 +199,7 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
   const auto triangle_last = static_cast<std::ptrdiff_t>(triangle_last_);
   if (measured != nullptr && (measured->h.size() != measured->spring_of_slot.size() ||
                               measured->coupling.size() != measured->spring_of_slot.size() ||
+                              measured->stiffness.size() != measured->spring_of_slot.size() ||
                               measured->h.size() != s.size() || slot_of_spring_.size() != s.size()))
     throw std::invalid_argument("the force pass's edge measures do not fit the springs or their slot order");
   // The criterion reads the other edges' h where the pass left them.
@@ -206,13 +207,11 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
   if (measured == nullptr) {
     slot_thresholds_current_ = false;  // peaks may change in spring order
   } else if (!slot_thresholds_current_) {
-    // Per slot: K, and the twice-released energy below which nothing changes.
+    // Per slot: the twice-released energy below which nothing changes.
     const std::size_t n = measured->spring_of_slot.size();
-    stiffness_slot_.resize(n);
     release_threshold_slot_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       const SpringId e = measured->spring_of_slot[k];
-      stiffness_slot_[k] = s.stiffness_normal[e];
       release_threshold_slot_[k] = release_threshold(s.stiffness_normal[e], s.onset_elongation[e], peak_[e]);
     }
     slot_thresholds_current_ = true;
@@ -268,26 +267,22 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
 #pragma omp for schedule(static)
     for (std::ptrdiff_t ki = first; ki < last; ++ki) {
       const auto k = static_cast<std::size_t>(ki);
-      if (slot_order) {
-        // Most slots, most steps: below their threshold, read in slot order
-        // (the same numbers as below in spring order).
-        const double hk = measured->h[k];
-        if (hk <= 0.0) continue;
-        const double release = stiffness_slot_[k] * hk * hk + hk * measured->coupling[k] / scale_before_slot_[k];
-        if (!(release > 0.0) || release < release_threshold_slot_[k]) continue;
-      }
+      // In slot order every number of the common case below is read in
+      // that order (the same numbers as in spring order), contiguous.
       const SpringId e = slot_order ? measured->spring_of_slot[k] : static_cast<SpringId>(k);
-      if (broken[e] != 0) continue;
       const double h = slot_order ? measured->h[k] : h_[e];
       if (h <= 0.0) continue;  // damage grows in tension alone
-      const double K = s.stiffness_normal[e];
-      const double scale = scale_before_[e];
+      const double K = slot_order ? measured->stiffness[k] : s.stiffness_normal[e];
+      const double scale = slot_order ? scale_before_slot_[k] : scale_before_[e];
       const double couplings = slot_order ? measured->coupling[k] : coupling_of_spring_[e];
       const double twice_release = K * h * h + h * couplings / scale;
-      const double h_p = s.onset_elongation[e];
       // Nothing changes below its onset and its peak: most springs, most
       // steps, leave here (short of both by more than rounding can move them).
-      if (!(twice_release > 0.0) || twice_release < release_threshold(K, h_p, peak_[e])) continue;
+      const double threshold =
+          slot_order ? release_threshold_slot_[k] : release_threshold(K, s.onset_elongation[e], peak_[e]);
+      if (!(twice_release > 0.0) || twice_release < threshold) continue;
+      if (broken[e] != 0) continue;
+      const double h_p = s.onset_elongation[e];
       const double eta = std::sqrt(twice_release / K);
       if (eta <= 0.0) continue;
       if (!(h_p > 0.0)) {  // no strength (a weak zone of factor 0): broken at the first tension

@@ -49,10 +49,12 @@ std::vector<double> triangle_spring_onsets(const LatticeModel& model);
 
 /// What a force pass measured of the edges for the damage update, per slot
 /// of its layout: h, and the couplings' sum over the edge's triangles of
-/// sum_{l != k} M_kl g_l (indexed_springs.hpp's IndexedDamage).
+/// sum_{l != k} M_kl g_l (indexed_springs.hpp's IndexedDamage); and the
+/// layout's own per slot: its spring and that spring's K.
 struct EdgeMeasures {
   std::span<const double> h, coupling;
   std::span<const SpringId> spring_of_slot;
+  std::span<const double> stiffness;
 };
 
 class TriangleDamage {
@@ -120,9 +122,9 @@ class TriangleDamage {
   std::vector<double> peak_, onset_, scale_, scale_before_;
   std::vector<std::uint32_t> slot_of_spring_;  ///< empty: no slot order
   std::vector<double> scale_slot_, scale_before_slot_;
-  /// In the last measured update's slot order: K, and release_threshold of
-  /// each spring's onset and peak (current: kept so since that update).
-  std::vector<double> stiffness_slot_, release_threshold_slot_;
+  /// In the last measured update's slot order: release_threshold of each
+  /// spring's onset and peak (current: kept so since that update).
+  std::vector<double> release_threshold_slot_;
   bool slot_thresholds_current_ = false;
   /// Per spring its (up to) two triangles' edge slots 3 t + k, kNone where fewer.
   std::vector<std::uint32_t> slots_of_spring_;
