@@ -7,6 +7,55 @@
 
 namespace latdem {
 
+namespace {
+
+/// K's entry (row, col) in the pattern small_strain_stiffness_pattern made,
+/// found without a search for most terms: each term adds to one 2 x 2 block
+/// (a particle pair) four times in a row, and both columns of a particle
+/// hold the same rows, so a block's offset in its columns is looked up once
+/// and kept (two blocks, for a coupling's pair of edges, which alternate).
+/// The same += in the same order as coeffRef's: the same bits, in about a
+/// third of the time (1e6 particles: 144e6 terms).
+class PatternEntries {
+ public:
+  explicit PatternEntries(Eigen::SparseMatrix<double>& K)
+      : outer_(K.outerIndexPtr()), inner_(K.innerIndexPtr()), value_(K.valuePtr()) {}
+
+  double& operator()(int row, int col) {
+    const int row_node = row >> 1, col_node = col >> 1;
+    const Block* block = &block_[0];
+    if (block->row_node != row_node || block->col_node != col_node) {
+      block = &block_[1];
+      if (block->row_node != row_node || block->col_node != col_node) block = &find(row_node, col_node);
+    }
+    return value_[outer_[col] + block->offset + (row & 1)];
+  }
+
+ private:
+  struct Block {
+    int row_node = -1, col_node = -1, offset = 0;
+  };
+  Block& find(int row_node, int col_node) {
+    const int* first = inner_ + outer_[2 * col_node];
+    const int* last = inner_ + outer_[2 * col_node + 1];
+    const int* at = std::lower_bound(first, last, 2 * row_node);
+    if (at == last || *at != 2 * row_node)
+      throw std::logic_error("stiffness assembly: a term outside the springs' pattern");
+    Block& replaced = block_[next_];
+    next_ ^= 1;
+    replaced = {row_node, col_node, static_cast<int>(at - first)};
+    return replaced;
+  }
+
+  const int* outer_;
+  const int* inner_;
+  double* value_;
+  Block block_[2];
+  int next_ = 0;
+};
+
+}  // namespace
+
 Eigen::SparseMatrix<double> small_strain_stiffness_pattern(const SpringArrays& s, std::size_t node_count) {
   // Each particle's neighbours by its springs, itself among them, in order.
   std::vector<std::size_t> begin(node_count + 1, 0);
@@ -43,7 +92,8 @@ Eigen::SparseMatrix<double> small_strain_stiffness_pattern(const SpringArrays& s
 
 Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const SpringArrays& s, std::size_t node_count) {
   Eigen::SparseMatrix<double> K = small_strain_stiffness_pattern(s, node_count);
-  const auto add = [&](int r, int c, double v) { K.coeffRef(r, c) += v; };
+  PatternEntries entry(K);
+  const auto add = [&](int r, int c, double v) { entry(r, c) += v; };
   for (std::size_t e = 0; e < s.size(); ++e) add_spring_stiffness(s, e, add);
   return K;
 }
@@ -52,7 +102,8 @@ Eigen::SparseMatrix<double> assemble_small_strain_stiffness(const LatticeModel& 
                                                             std::span<const std::uint8_t> broken) {
   const SpringArrays& s = model.springs;
   Eigen::SparseMatrix<double> K = small_strain_stiffness_pattern(s, model.node_count());
-  const auto add = [&](int r, int c, double v) { K.coeffRef(r, c) += v; };
+  PatternEntries entry(K);
+  const auto add = [&](int r, int c, double v) { entry(r, c) += v; };
   const auto is_broken = [&](SpringId e) { return !broken.empty() && broken[e] != 0; };
   for (std::size_t e = 0; e < s.size(); ++e)
     if (!is_broken(static_cast<SpringId>(e))) add_spring_stiffness(s, e, add);
@@ -70,16 +121,17 @@ Eigen::SparseMatrix<double> assemble_secant_stiffness(const LatticeModel& model,
   const SpringArrays& s = model.springs;
   if (scale.size() != s.size()) throw std::invalid_argument("a tension scale per spring");
   Eigen::SparseMatrix<double> K = small_strain_stiffness_pattern(s, model.node_count());
+  PatternEntries entry(K);
   for (std::size_t e = 0; e < s.size(); ++e) {
     const double factor = scale[e] * scale[e];
-    if (factor != 0.0) add_spring_stiffness(s, e, [&](int r, int c, double v) { K.coeffRef(r, c) += factor * v; });
+    if (factor != 0.0) add_spring_stiffness(s, e, [&](int r, int c, double v) { entry(r, c) += factor * v; });
   }
   const TriangleCouplingTerms& c = model.couplings;
   for (std::size_t t = 0; t < c.size(); ++t)
     for (std::size_t k = 0; k < 3; ++k) {
       const double factor = scale[c.springs[3 * t + k]] * scale[c.springs[3 * t + (k + 1) % 3]];
       if (factor != 0.0)
-        add_coupling_pair_stiffness(s, c, t, k, factor, [&](int r, int q, double v) { K.coeffRef(r, q) += v; });
+        add_coupling_pair_stiffness(s, c, t, k, factor, [&](int r, int q, double v) { entry(r, q) += v; });
     }
   return K;
 }

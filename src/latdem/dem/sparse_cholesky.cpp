@@ -1,6 +1,7 @@
 #include "latdem/dem/sparse_cholesky.hpp"
 
 #include <cholmod.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <stdexcept>
@@ -32,6 +33,33 @@ struct SparseCholesky::Cholmod {
 };
 
 namespace {
+
+/// CHOLMOD's supernodal factorisation opens a team of threads for its
+/// scatter loops supernode by supernode (num_threads(4) in the library, not
+/// latdem's --threads): each loop is too short to pay for the wake-up, and a
+/// 1e6-particle solve made 3.8e5 futex waits for nothing. While one of
+/// these lives, CHOLMOD's parallel regions on this thread run on it alone
+/// (max-active-levels 0). Its loops write disjoint entries: the bits do not
+/// depend on it.
+class SerialOpenMp {
+ public:
+  SerialOpenMp() : levels_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
+  ~SerialOpenMp() { omp_set_max_active_levels(levels_); }
+  SerialOpenMp(const SerialOpenMp&) = delete;
+  SerialOpenMp& operator=(const SerialOpenMp&) = delete;
+
+ private:
+  int levels_;
+};
+
+/// Rows from which CHOLMOD's analysis goes straight to METIS's nested
+/// dissection. Below, it tries AMD first and METIS only where AMD's fill is
+/// large, keeping the better. On 2D lattices METIS's order won every time it
+/// was tried, from 3e5 particles up, by more as they grow (at 1e6 particles:
+/// 1.66e8 nonzeros of L and 1.0e11 flops, against AMD's 2.27e8 and 2.6e11),
+/// and AMD's try costs 1.6 s there for nothing. The same order, so the
+/// same bits, wherever METIS would have won.
+constexpr std::size_t kMetisAloneFromRows = 1'000'000;
 
 /// A's compressed columns as CHOLMOD reads them, without a copy: its lower triangle.
 cholmod_sparse lower_triangle_view(const Eigen::SparseMatrix<double>& A) {
@@ -81,6 +109,11 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& A, double sing
   // CHOLMOD's default choice: AMD, and nested dissection (METIS) where
   // AMD's fill is large, as on a 2D lattice past 1e4 particles; supernodal
   // where the flops per entry of L pay for dense kernels.
+  if (view.nrow >= kMetisAloneFromRows) {
+    cm.nmethods = 1;
+    cm.method[0].ordering = CHOLMOD_METIS;
+  }
+  const SerialOpenMp serial;
   c_->L = cholmod_analyze(&view, &cm);
   if (c_->L == nullptr) throw std::runtime_error("SparseCholesky: CHOLMOD's analysis failed (out of memory?)");
   cholmod_factorize(&view, c_->L, &cm);
@@ -106,6 +139,7 @@ Eigen::Index SparseCholesky::size() const {
 Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
   if (b.size() != size()) throw std::invalid_argument("SparseCholesky::solve: b has the wrong size");
   cholmod_dense B = column_view(b);
+  const SerialOpenMp serial;
   cholmod_dense* X = cholmod_solve(CHOLMOD_A, c_->L, &B, &c_->common);
   if (X == nullptr) throw std::runtime_error("SparseCholesky::solve: CHOLMOD's solve failed (out of memory?)");
   Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(X->x), b.size());
@@ -144,6 +178,7 @@ void SparseCholesky::update(std::span<const Eigen::Index> rows, const Eigen::Mat
     }
   }
   p[k] = nz;
+  const SerialOpenMp serial;
   int ok = 0;
   if (c_->forward != nullptr) {
     auto* d = static_cast<double*>(c_->delta->x);
@@ -158,6 +193,7 @@ void SparseCholesky::update(std::span<const Eigen::Index> rows, const Eigen::Mat
 
 void SparseCholesky::keep_solution_of(const Eigen::VectorXd& b) {
   if (b.size() != size()) throw std::invalid_argument("SparseCholesky::keep_solution_of: b has the wrong size");
+  const SerialOpenMp serial;
   cholmod_common& cm = c_->common;
   // The form CHOLMOD updates: simplicial L D L^T, L unit lower triangular.
   if (c_->L->is_super || c_->L->is_ll)
@@ -180,6 +216,7 @@ bool SparseCholesky::keeps_solution() const {
 
 Eigen::VectorXd SparseCholesky::solve_kept() const {
   if (c_->forward == nullptr) throw std::logic_error("SparseCholesky::solve_kept: no kept solution");
+  const SerialOpenMp serial;
   cholmod_common& cm = c_->common;
   cholmod_dense* z = cholmod_solve(CHOLMOD_DLt, c_->L, c_->forward, &cm);
   cholmod_dense* x = z == nullptr ? nullptr : cholmod_solve(CHOLMOD_Pt, c_->L, z, &cm);

@@ -128,23 +128,36 @@ void StaticEquilibrium::factorise() {
   // K with the prescribed components' rows and columns replaced by a
   // diagonal of K's mean: their equations say u_p = 0 (solve() adds the
   // values), and the free ones are K_ff's, without a copy into new numbers.
-  Eigen::SparseMatrix<double> K_eliminated = K_;
+  // K_ itself is changed for the factorisation and given its entries back
+  // after: the walls' few columns and rows, not a copy of the whole (340 MB
+  // at 1e6 particles).
   const double diagonal = K_.diagonal().mean();
-  for (Eigen::Index col = 0; col < K_eliminated.outerSize(); ++col) {
+  std::vector<std::pair<double*, double>> kept;
+  for (Eigen::Index col = 0; col < K_.outerSize(); ++col) {
     const bool fixed_column = prescribed_[static_cast<std::size_t>(col)];
-    for (Eigen::SparseMatrix<double>::InnerIterator it(K_eliminated, col); it; ++it)
-      if (fixed_column || prescribed_[static_cast<std::size_t>(it.row())])
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K_, col); it; ++it)
+      if (fixed_column || prescribed_[static_cast<std::size_t>(it.row())]) {
+        kept.emplace_back(&it.valueRef(), it.value());
         it.valueRef() = it.row() == col ? diagonal : 0.0;
+      }
   }
+  const auto give_back = [&] {
+    for (const auto& [entry, value] : kept) *entry = value;
+  };
   try {
     // Grounded, K_ff is positive definite however small its least pivot:
     // a particle the breaks left on one spring has one of the grounding's size.
-    factor_ = std::make_unique<SparseCholesky>(K_eliminated, grounding_ > 0.0 ? 0.0 : 1e-12);
+    factor_ = std::make_unique<SparseCholesky>(K_, grounding_ > 0.0 ? 0.0 : 1e-12);
   } catch (const std::runtime_error&) {
+    give_back();
     throw FreeRigidMotion(
         "the walls leave a rotation or a mechanism free (the stiffness is singular): hold the lattice at two points "
         "at least, and every part a slit cuts off");
+  } catch (...) {
+    give_back();
+    throw;
   }
+  give_back();
   ++factorisations_;
 }
 
