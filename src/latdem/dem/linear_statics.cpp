@@ -14,8 +14,8 @@ namespace {
 /// (a particle pair) four times in a row, and both columns of a particle
 /// hold the same rows, so a block's offset in its columns is looked up once
 /// and kept (two blocks, for a coupling's pair of edges, which alternate).
-/// The same += in the same order as coeffRef's: the same bits, in about a
-/// third of the time (1e6 particles: 144e6 terms).
+/// The same += in the same order as coeffRef's: the same bits (1e6
+/// particles: 144e6 terms, their adds 1.4 -> 1.1 s by perf).
 class PatternEntries {
  public:
   explicit PatternEntries(Eigen::SparseMatrix<double>& K)
