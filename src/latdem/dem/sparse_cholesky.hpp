@@ -6,10 +6,10 @@
 // follows a lattice that loses one spring an event without factorising it
 // again (docs/statics.md).
 //
-// Bits: CHOLMOD's arithmetic is its own and the BLAS's that libblas.so.3
-// names. With Debian's reference BLAS (libblas3, what scripts/install-deps.sh
-// installs) it is the same on every ISA and thread count; an optimised BLAS
-// (OpenBLAS, BLIS) picks kernels by CPU, and its last bits may differ.
+// Bits: CHOLMOD's arithmetic is its own C and its BLAS and LAPACK calls
+// latdem's (supernodal_kernels.hpp: the reference's operations in the
+// reference's order), so the same on every ISA, thread count and system
+// BLAS.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>

@@ -3,7 +3,10 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -15,6 +18,14 @@ namespace latdem {
 
 bool supernodal_kernels_linked() {
   return true;
+}
+
+namespace {
+std::atomic<std::uint64_t> kernel_calls{0}, kernel_forwards{0};
+}  // namespace
+
+KernelCalls supernodal_kernel_calls() {
+  return {kernel_calls.load(std::memory_order_relaxed), kernel_forwards.load(std::memory_order_relaxed)};
 }
 
 namespace {
@@ -216,12 +227,14 @@ using latdem::Index;
 extern "C" void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
                        const double* alpha, const double* a, const int* lda, const double* b, const int* ldb,
                        const double* beta, double* c, const int* ldc) {
+  latdem::kernel_calls.fetch_add(1, std::memory_order_relaxed);
   const bool b_transposed = latdem::is(transb, 'T') || latdem::is(transb, 'C');
   const bool fast = latdem::is(transa, 'N') && (b_transposed || latdem::is(transb, 'N')) && *m >= 0 && *n >= 0 &&
                     *k >= 0 && *lda >= std::max(1, *m) && *ldb >= std::max(1, b_transposed ? *n : *k) &&
                     *ldc >= std::max(1, *m) && *alpha != 0.0;
   if (!fast) {
     static const auto next = latdem::next_definition<latdem::FortranDgemm>("dgemm_");
+    latdem::kernel_forwards.fetch_add(1, std::memory_order_relaxed);
     next(transa, transb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc, 1, 1);
     return;
   }
@@ -238,10 +251,12 @@ extern "C" void dgemm_(const char* transa, const char* transb, const int* m, con
 
 extern "C" void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
                        const double* a, const int* lda, const double* beta, double* c, const int* ldc) {
+  latdem::kernel_calls.fetch_add(1, std::memory_order_relaxed);
   const bool fast = latdem::is(uplo, 'L') && latdem::is(trans, 'N') && *n >= 0 && *k >= 0 && *lda >= std::max(1, *n) &&
                     *ldc >= std::max(1, *n) && *alpha != 0.0;
   if (!fast) {
     static const auto next = latdem::next_definition<latdem::FortranDsyrk>("dsyrk_");
+    latdem::kernel_forwards.fetch_add(1, std::memory_order_relaxed);
     next(uplo, trans, n, k, alpha, a, lda, beta, c, ldc, 1, 1);
     return;
   }
@@ -259,11 +274,13 @@ extern "C" void dsyrk_(const char* uplo, const char* trans, const int* n, const 
 
 extern "C" void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
                        const int* n, const double* alpha, const double* a, const int* lda, double* b, const int* ldb) {
+  latdem::kernel_calls.fetch_add(1, std::memory_order_relaxed);
   const bool fast = latdem::is(side, 'R') && latdem::is(uplo, 'L') &&
                     (latdem::is(transa, 'T') || latdem::is(transa, 'C')) && latdem::is(diag, 'N') && *m >= 0 &&
                     *n >= 0 && *lda >= std::max(1, *n) && *ldb >= std::max(1, *m) && *alpha == 1.0;
   if (!fast) {
     static const auto next = latdem::next_definition<latdem::FortranDtrsm>("dtrsm_");
+    latdem::kernel_forwards.fetch_add(1, std::memory_order_relaxed);
     next(side, uplo, transa, diag, m, n, alpha, a, lda, b, ldb, 1, 1, 1, 1);
     return;
   }
@@ -272,4 +289,151 @@ extern "C" void dtrsm_(const char* side, const char* uplo, const char* transa, c
   Index i = 0;
   for (; i + 8 <= rows; i += 8) latdem::solve_rows(b + i, ldb_, a, lda_, *n);
   for (; i < rows; ++i) latdem::solve_row(b + i, ldb_, a, lda_, *n);
+}
+
+// The factorisation's diagonal blocks (LAPACK's dpotrf, which CHOLMOD calls
+// on each supernode) and the solve's kernels for one right-hand side
+// (dtrsv, dgemv), as the reference LAPACK 3.11 and BLAS compute them, so
+// that the static solve's bits are the reference's whichever BLAS and
+// LAPACK the system selects (OpenBLAS's dpotrf has its own blocking and
+// kernels). The same operations in the same order as the Fortran: the
+// comments name its loops.
+
+namespace latdem {
+namespace {
+
+/// The reference ilaenv's block size for DPOTRF.
+constexpr int kPotrfBlock = 64;
+
+/// DPOTRF2 for the lower triangle: recursive, halves n each time.
+void lower_cholesky_recursive(int n, double* a, int lda, int* info) {
+  *info = 0;
+  if (n == 0) return;
+  if (n == 1) {
+    // A(1,1).LE.ZERO .OR. DISNAN(A(1,1)): not positive definite.
+    if (a[0] <= 0.0 || a[0] != a[0]) {
+      *info = 1;
+      return;
+    }
+    a[0] = std::sqrt(a[0]);
+    return;
+  }
+  const int n1 = n / 2, n2 = n - n1;
+  const double one = 1.0, minus_one = -1.0;
+  lower_cholesky_recursive(n1, a, lda, info);
+  if (*info != 0) return;
+  double* a21 = a + n1;
+  double* a22 = a + n1 + static_cast<Index>(n1) * lda;
+  dtrsm_("R", "L", "T", "N", &n2, &n1, &one, a, &lda, a21, &lda);
+  dsyrk_("L", "N", &n2, &n1, &minus_one, a21, &lda, &one, a22, &lda);
+  lower_cholesky_recursive(n2, a22, lda, info);
+  if (*info != 0) *info += n1;
+}
+
+}  // namespace
+}  // namespace latdem
+
+extern "C" void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info) {
+  latdem::kernel_calls.fetch_add(1, std::memory_order_relaxed);
+  if (!latdem::is(uplo, 'L') || *n < 0 || *lda < std::max(1, *n)) {
+    static const auto next = latdem::next_definition<latdem::FortranDpotrf>("dpotrf_");
+    latdem::kernel_forwards.fetch_add(1, std::memory_order_relaxed);
+    next(uplo, n, a, lda, info, 1);
+    return;
+  }
+  *info = 0;
+  const int size = *n, ld = *lda;
+  if (size == 0) return;
+  if (latdem::kPotrfBlock >= size) {
+    latdem::lower_cholesky_recursive(size, a, ld, info);
+    return;
+  }
+  const double one = 1.0, minus_one = -1.0;
+  const auto at = [&](int i, int j) { return a + i + static_cast<Index>(j) * ld; };
+  // DO 20 J = 1, N, NB (from 0 here).
+  for (int j = 0; j < size; j += latdem::kPotrfBlock) {
+    const int jb = std::min(latdem::kPotrfBlock, size - j);
+    dsyrk_("L", "N", &jb, &j, &minus_one, at(j, 0), &ld, &one, at(j, j), &ld);
+    latdem::lower_cholesky_recursive(jb, at(j, j), ld, info);
+    if (*info != 0) {
+      *info += j;
+      return;
+    }
+    if (j + jb < size) {
+      const int below = size - j - jb;
+      dgemm_("N", "T", &below, &jb, &j, &minus_one, at(j + jb, 0), &ld, at(j, 0), &ld, &one, at(j + jb, j), &ld);
+      dtrsm_("R", "L", "T", "N", &below, &jb, &one, at(j, j), &ld, at(j + jb, j), &ld);
+    }
+  }
+}
+
+extern "C" void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n, const double* a,
+                       const int* lda, double* x, const int* incx) {
+  latdem::kernel_calls.fetch_add(1, std::memory_order_relaxed);
+  const bool transposed = latdem::is(trans, 'T') || latdem::is(trans, 'C');
+  if (!latdem::is(uplo, 'L') || !(transposed || latdem::is(trans, 'N')) || !latdem::is(diag, 'N') || *n < 0 ||
+      *lda < std::max(1, *n) || *incx != 1) {
+    static const auto next = latdem::next_definition<latdem::FortranDtrsv>("dtrsv_");
+    latdem::kernel_forwards.fetch_add(1, std::memory_order_relaxed);
+    next(uplo, trans, diag, n, a, lda, x, incx, 1, 1, 1);
+    return;
+  }
+  const Index size = *n, ld = *lda;
+  if (!transposed) {
+    // DO 60 J = 1,N: X(J) = X(J)/A(J,J), then X(I) = X(I) - TEMP*A(I,J) below it.
+    for (Index j = 0; j < size; ++j) {
+      if (x[j] == 0.0) continue;
+      x[j] = x[j] / a[j + j * ld];
+      const double temp = x[j];
+      const double* column = a + j * ld;
+      for (Index i = j + 1; i < size; ++i) x[i] = x[i] - temp * column[i];
+    }
+  } else {
+    // DO 140 J = N,1,-1: TEMP = X(J) - A(I,J)*X(I) for I = N .. J+1, then / A(J,J).
+    for (Index j = size - 1; j >= 0; --j) {
+      double temp = x[j];
+      const double* column = a + j * ld;
+      for (Index i = size - 1; i > j; --i) temp = temp - column[i] * x[i];
+      x[j] = temp / column[j];
+    }
+  }
+}
+
+extern "C" void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
+                       const int* lda, const double* x, const int* incx, const double* beta, double* y,
+                       const int* incy) {
+  latdem::kernel_calls.fetch_add(1, std::memory_order_relaxed);
+  const bool transposed = latdem::is(trans, 'T') || latdem::is(trans, 'C');
+  if (!(transposed || latdem::is(trans, 'N')) || *m < 0 || *n < 0 || *lda < std::max(1, *m) || *incx != 1 ||
+      *incy != 1) {
+    static const auto next = latdem::next_definition<latdem::FortranDgemv>("dgemv_");
+    latdem::kernel_forwards.fetch_add(1, std::memory_order_relaxed);
+    next(trans, m, n, alpha, a, lda, x, incx, beta, y, incy, 1);
+    return;
+  }
+  const Index rows = *m, columns = *n, ld = *lda;
+  if (rows == 0 || columns == 0 || (*alpha == 0.0 && *beta == 1.0)) return;
+  const Index length_y = transposed ? columns : rows;
+  // y := beta*y first.
+  if (*beta != 1.0) {
+    for (Index i = 0; i < length_y; ++i) y[i] = *beta == 0.0 ? 0.0 : *beta * y[i];
+  }
+  if (*alpha == 0.0) return;
+  if (!transposed) {
+    // DO 60 J = 1,N, every term (the reference Debian ships, 3.11, skips
+    // none for a zero X(J), as its dgemm: the tests tell).
+    for (Index j = 0; j < columns; ++j) {
+      const double temp = *alpha * x[j];
+      const double* column = a + j * ld;
+      for (Index i = 0; i < rows; ++i) y[i] = y[i] + temp * column[i];
+    }
+  } else {
+    // DO 100 J = 1,N: TEMP = sum of A(I,J)*X(I) from I = 1, then Y(J) + ALPHA*TEMP.
+    for (Index j = 0; j < columns; ++j) {
+      double temp = 0.0;
+      const double* column = a + j * ld;
+      for (Index i = 0; i < rows; ++i) temp = temp + column[i] * x[i];
+      y[j] = y[j] + *alpha * temp;
+    }
+  }
 }
