@@ -10,6 +10,11 @@
 //   KickFirstHalfAndDrift, KickSecondHalf /<particles>/<threads>   the
 //       velocity-Verlet kernels over the whole arrays (parallel from kThreadsPayFromParticles
 //       particles; the step runs them band by band)
+//   RandomLatticeForces/small/<particles>, TriangleElementForces/small/<particles>
+//       the same random plate (Poisson disc + Delaunay, triangle_springs,
+//       about 1e5 and 1e6 particles) by the step's pass (the indexed springs,
+//       then the couplings, then the scatter) and by the triangle-element
+//       kernel (triangle_elements.hpp), on one thread
 //   Triad/<elements>/<threads>               a[i] = b[i] + s c[i] (STREAM's triad)
 //       on arrays from cache size to far beyond it: the memory bandwidth the
 //       kernels above can hope for, measured in the same run
@@ -20,15 +25,19 @@
 
 #include <omp.h>
 #include <cmath>
+#include <map>
 #include <random>
 #include <vector>
 
+#include "latdem/dem/force_layout.hpp"
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/dem/spring_forces.hpp"
 #include "latdem/dem/spring_runs.hpp"
+#include "latdem/dem/triangle_elements.hpp"
 #include "latdem/dem/velocity_verlet.hpp"
 #include "latdem/lattice/hex_lattice.hpp"
+#include "latdem/lattice/random_lattice.hpp"
 #include "latdem/material/material.hpp"
 
 namespace {
@@ -51,13 +60,19 @@ struct Plate {
   std::vector<Vec2> u, v, f;
 };
 
-Plate make_plate(std::int64_t particles, Kinematics kinematics) {
-  const latdem::HexLattice lattice = plate_lattice(particles);
+/// The Section 4 plate's material (cases/plate-elastic.toml).
+latdem::Material plate_material() {
   latdem::Material material;
   material.youngs_modulus = 17.1e9;
   material.poisson_ratio = 0.33;
   material.density = 2500.0;
   material.thickness = 0.01;
+  return material;
+}
+
+Plate make_plate(std::int64_t particles, Kinematics kinematics) {
+  const latdem::HexLattice lattice = plate_lattice(particles);
+  const latdem::Material material = plate_material();
   Plate p;
   p.model = latdem::build_lattice_model(lattice, material,
                                         {latdem::SpringModel::k1, kinematics, latdem::BoundaryTreatment::paper});
@@ -115,6 +130,63 @@ void LatticeForces(benchmark::State& state) {
   }
   // f zeroed (16 B), u read (16), f read and written (32); per spring its K (8).
   set_counters(state, n, 64.0 + 8.0 * static_cast<double>(springs) / static_cast<double>(n));
+}
+
+/// The plate of the random lattice's rows in docs/performance.md, 0.4 x 0.1 m,
+/// with about `particles` particles (the density measured on a coarser one).
+struct RandomPlate {
+  latdem::LatticeModel model;
+  latdem::ForceLayout layout;
+  std::vector<Vec2> u, f;
+};
+
+const RandomPlate& random_plate(std::int64_t particles) {
+  static std::map<std::int64_t, RandomPlate> plates;
+  if (const auto it = plates.find(particles); it != plates.end()) return it->second;
+  const double guess = std::sqrt(0.04 / static_cast<double>(particles));
+  const latdem::Triangulation probe = latdem::build_random_lattice({0.4, 0.1, 10.0 * guess, 1});
+  const double spacing =
+      10.0 * guess * std::sqrt(static_cast<double>(probe.node_count()) / static_cast<double>(particles));
+  const latdem::Material material = plate_material();
+  RandomPlate p;
+  p.model = latdem::build_lattice_model(
+      latdem::build_random_lattice({0.4, 0.1, spacing, 1}), material,
+      {latdem::SpringModel::triangle_springs, Kinematics::small, latdem::BoundaryTreatment::consistent});
+  p.layout = latdem::build_force_layout(p.model, false, false);
+  std::mt19937_64 random(42);
+  std::uniform_real_distribution<double> jitter(-1e-4 * spacing, 1e-4 * spacing);
+  p.u.resize(p.model.node_count());
+  p.f.resize(p.model.node_count());
+  for (Vec2& x : p.u) x = {jitter(random), jitter(random)};
+  return plates.emplace(particles, std::move(p)).first->second;
+}
+
+void RandomLatticeForces(benchmark::State& state) {
+  const RandomPlate& p = random_plate(state.range(0));
+  omp_set_num_threads(1);
+  std::vector<Vec2> f(p.model.node_count());
+  latdem::ForceWorkspace workspace;
+  for (auto _ : state) {
+    latdem::compute_lattice_forces(p.model, p.u, f, nullptr, false, &workspace, &p.layout);
+    benchmark::DoNotOptimize(f.data());
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, p.model.node_count(), 0.0);
+  state.counters["triangles"] = static_cast<double>(p.model.couplings.size());
+}
+
+void TriangleElementForces(benchmark::State& state) {
+  const RandomPlate& p = random_plate(state.range(0));
+  const latdem::TriangleElements elements = latdem::build_triangle_elements(p.model);
+  std::vector<Vec2> f(p.model.node_count());
+  std::vector<double> corner;
+  for (auto _ : state) {
+    latdem::compute_triangle_element_forces(elements, p.u, f, corner, false);
+    benchmark::DoNotOptimize(f.data());
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, p.model.node_count(), 0.0);
+  state.counters["triangles"] = static_cast<double>(elements.triangles);
 }
 
 void KickFirstHalfAndDrift(benchmark::State& state) {
@@ -175,6 +247,16 @@ BENCHMARK(SpringForces<Kinematics::small>)->Name("SpringForces/small")->Apply(Si
 BENCHMARK(SpringForces<Kinematics::finite>)->Name("SpringForces/finite")->Apply(Sizes);
 BENCHMARK(LatticeForces<Kinematics::small>)->Name("LatticeForces/small")->Apply(SizesAndThreads)->UseRealTime();
 BENCHMARK(LatticeForces<Kinematics::finite>)->Name("LatticeForces/finite")->Apply(SizesAndThreads)->UseRealTime();
+BENCHMARK(RandomLatticeForces)
+    ->Name("RandomLatticeForces/small")
+    ->Arg(100'000)
+    ->Arg(1'000'000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(TriangleElementForces)
+    ->Name("TriangleElementForces/small")
+    ->Arg(100'000)
+    ->Arg(1'000'000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(KickFirstHalfAndDrift)->Apply(SizesAndThreads)->UseRealTime();
 BENCHMARK(KickSecondHalf)->Apply(SizesAndThreads)->UseRealTime();
 // 8 MiB per array (3 arrays: 24 MiB), 128 MiB and 1 GiB, on 1 and 2 threads.

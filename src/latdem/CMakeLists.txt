@@ -35,6 +35,7 @@ add_library(latdem
   dem/boundary.cpp
   dem/rupture_record.cpp
   dem/triangle_damage.cpp
+  dem/triangle_elements.cpp
   dem/saw_tooth_damage.cpp
   dem/damaged_triangle_forces.cpp
   dem/force_layout.cpp
@@ -95,6 +96,6 @@ endif()
 # The vector passes: sqrt must not set errno (or it does not vectorise).
 # -Wno-psabi: simd.hpp's vectors cross only inlined calls, never an ABI boundary.
 set_source_files_properties(dem/spring_runs.cpp dem/indexed_springs.cpp dem/velocity_verlet.cpp dem/simulation_sweep.cpp
-                            dem/kinetic_energy.cpp dem/supernodal_kernels.cpp PROPERTIES COMPILE_OPTIONS
+                            dem/kinetic_energy.cpp dem/supernodal_kernels.cpp dem/triangle_elements.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-Wno-psabi")
 

@@ -1,0 +1,231 @@
+#include "latdem/dem/triangle_elements.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <stdexcept>
+
+#include "latdem/core/simd.hpp"
+#include "latdem/core/vector_versions.hpp"
+#include "latdem/dem/indexed_springs.hpp"
+
+namespace latdem {
+
+namespace {
+
+using simd::v2;
+using simd::v8;
+
+/// The v2 index of corner c (0 A, 1 B, 2 C) of lane l of block b in the
+/// corner ring of `ring` blocks: each block's corners as the kernel stores
+/// them, the even lanes' (x, y) pairs then the odd lanes', corner by corner.
+std::uint32_t corner_slot(std::size_t b, std::size_t c, std::size_t l, std::size_t ring) {
+  const std::size_t v = 3 * kTriangleBlock * (b % ring) + kTriangleBlock * c + (kTriangleBlock / 2) * (l % 2) + l / 2;
+  if (v > UINT32_MAX) throw std::length_error("triangle elements: more than 2^32 corners");
+  return static_cast<std::uint32_t>(v);
+}
+
+/// The particle two edges share.
+NodeId shared_end(const SpringArrays& s, SpringId a, SpringId b) {
+  const NodeId ai = s.node_i[a], aj = s.node_j[a];
+  if (ai == s.node_i[b] || ai == s.node_j[b]) return ai;
+  if (aj == s.node_i[b] || aj == s.node_j[b]) return aj;
+  throw std::invalid_argument("triangle elements: a triangle's edges 0 and 2 share no particle");
+}
+
+/// Eight lanes of a gathered field: x[index[l]] for l = 0 .. 7.
+[[gnu::always_inline]] inline v8 gather(const double* x, const NodeId* index, std::size_t component) {
+  v8 r;
+  for (std::size_t l = 0; l < kTriangleBlock; ++l) r[l] = x[2 * static_cast<std::size_t>(index[l]) + component];
+  return r;
+}
+
+/// The (x, y) pairs of lanes 0, 2, 4, 6 then of 1, 3, 5, 7 (corner_slot's order).
+[[gnu::always_inline]] inline void store_corner(double* at, v8 x, v8 y) {
+  simd::store(at, __builtin_shufflevector(x, y, 0, 8, 2, 10, 4, 12, 6, 14));
+  simd::store(at + kTriangleBlock, __builtin_shufflevector(x, y, 1, 9, 3, 11, 5, 13, 7, 15));
+}
+
+[[gnu::always_inline]] inline double element_kernel(const TriangleElements& E, const double* __restrict u,
+                                                    double* __restrict corner, std::size_t b0, std::size_t b1,
+                                                    bool want_energy) {
+  double energy = 0.0;
+  for (std::size_t b = b0; b < b1; ++b) {
+    const NodeId* c = E.corner.data() + 3 * kTriangleBlock * b;
+    const double* d = E.direction.data() + 6 * kTriangleBlock * b;
+    const double* k = E.stiffness.data() + 6 * kTriangleBlock * b;
+    const v8 ax = gather(u, c, 0), ay = gather(u, c, 1);
+    const v8 bx = gather(u, c + kTriangleBlock, 0), by = gather(u, c + kTriangleBlock, 1);
+    const v8 cx = gather(u, c + 2 * kTriangleBlock, 0), cy = gather(u, c + 2 * kTriangleBlock, 1);
+    const v8 d0x = simd::load(d), d0y = simd::load(d + 8), d1x = simd::load(d + 16), d1y = simd::load(d + 24),
+             d2x = simd::load(d + 32), d2y = simd::load(d + 40);
+    // The springs' own elongations, bit for bit: d . (u_second - u_first).
+    const v8 h0 = d0x * (bx - ax) + d0y * (by - ay);
+    const v8 h1 = d1x * (cx - bx) + d1y * (cy - by);
+    const v8 h2 = d2x * (ax - cx) + d2y * (ay - cy);
+    const v8 k0 = simd::load(k), k1 = simd::load(k + 8), k2 = simd::load(k + 16), m01 = simd::load(k + 24),
+             m12 = simd::load(k + 32), m20 = simd::load(k + 40);
+    const v8 N0 = (k0 * h0 + m01 * h1) + m20 * h2;
+    const v8 N1 = (k1 * h1 + m01 * h0) + m12 * h2;
+    const v8 N2 = (k2 * h2 + m12 * h1) + m20 * h0;
+    const v8 F0x = N0 * d0x, F0y = N0 * d0y, F1x = N1 * d1x, F1y = N1 * d1y, F2x = N2 * d2x, F2y = N2 * d2y;
+    double* out = corner + 6 * kTriangleBlock * (b % E.ring_blocks);
+    store_corner(out, F0x - F2x, F0y - F2y);
+    store_corner(out + 2 * kTriangleBlock, F1x - F0x, F1y - F0y);
+    store_corner(out + 4 * kTriangleBlock, F2x - F1x, F2y - F1y);
+    if (want_energy) {
+      // Triangle by triangle in order (the padding's terms are zeros).
+      const v8 e =
+          0.5 * ((k0 * h0) * h0 + (k1 * h1) * h1 + (k2 * h2) * h2) + (m01 * h0 * h1 + m12 * h1 * h2) + m20 * h2 * h0;
+      for (std::size_t l = 0; l < kTriangleBlock; ++l) energy += e[l];
+    }
+  }
+  return energy;
+}
+
+[[gnu::always_inline]] inline void corner_scatter(const TriangleElements& E, const double* __restrict corner,
+                                                  double* __restrict f, std::size_t r0, std::size_t r1) {
+  const NodeId* node = E.row_node.data();
+  const std::uint32_t* entry = E.row_entry.data();
+  for (std::size_t row = r0; row < r1; ++row) {
+    const std::uint32_t* e = entry + kScatterWidth * row;
+    double* at = f + 2 * static_cast<std::size_t>(node[row]);
+    v2 sum = simd::load2(at);
+    for (std::size_t w = 0; w < kScatterWidth; ++w) sum += simd::load2(corner + 2 * static_cast<std::size_t>(e[w]));
+    simd::store2(at, sum);
+  }
+}
+
+/// The kernel chunk by chunk, each followed by the rows it completes.
+LATDEM_VECTOR_VERSIONS double element_pass(const TriangleElements& E, const double* __restrict u,
+                                           double* __restrict corner, double* __restrict f, bool want_energy) {
+  double energy = 0.0;
+  for (std::size_t k = 0; k < E.chunks(); ++k) {
+    energy +=
+        element_kernel(E, u, corner, k * kElementChunk, std::min(E.blocks(), (k + 1) * kElementChunk), want_energy);
+    corner_scatter(E, corner, f, E.row_chunk[k], E.row_chunk[k + 1]);
+  }
+  return energy;
+}
+
+}  // namespace
+
+TriangleElements build_triangle_elements(const LatticeModel& model) {
+  const SpringArrays& s = model.springs;
+  const TriangleCouplingTerms& c = model.couplings;
+  if (c.empty() || model.spring_model != SpringModel::triangle_springs)
+    throw std::invalid_argument("triangle elements: the model is not triangle_springs");
+  if (model.kinematics != Kinematics::small) throw std::invalid_argument("triangle elements: small kinematics only");
+  // Each spring's K must be its triangles' shares, summed as the model summed them.
+  std::vector<double> summed(s.size(), 0.0);
+  for (std::size_t t = 0; t < c.size(); ++t)
+    for (std::size_t k = 0; k < 3; ++k) summed[c.springs[3 * t + k]] += c.edge_stiffness[3 * t + k];
+  for (std::size_t e = 0; e < s.size(); ++e)
+    if (summed[e] != s.stiffness_normal[e])
+      throw std::invalid_argument("triangle elements: a spring's stiffness is not its triangles' shares");
+
+  TriangleElements E;
+  E.triangles = c.size();
+  const std::size_t blocks = E.blocks(), B = kTriangleBlock;
+  E.corner.assign(3 * B * blocks, 0);
+  E.direction.assign(6 * B * blocks, 0.0);
+  E.stiffness.assign(6 * B * blocks, 0.0);
+  // Each corner: its particle, block and lane (its ring slot once the ring is sized).
+  struct Corner {
+    NodeId node;
+    std::uint32_t block;
+    std::uint8_t corner, lane;
+  };
+  std::vector<Corner> corners_of;
+  corners_of.reserve(3 * c.size());
+  // The kernel's order: by lowest corner (then the model's order), so that
+  // a block's corners, and each particle's corners, lie near each other: a
+  // few rows of the lattice, not the model's triangle order across all of u.
+  std::vector<std::uint32_t> order(c.size());
+  std::vector<NodeId> lowest(c.size());
+  for (std::size_t t = 0; t < c.size(); ++t) {
+    order[t] = static_cast<std::uint32_t>(t);
+    const SpringId e0 = c.springs[3 * t], e1 = c.springs[3 * t + 1];
+    lowest[t] = std::min({s.node_i[e0], s.node_j[e0], s.node_i[e1], s.node_j[e1]});
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return lowest[a] < lowest[b]; });
+  for (std::size_t q = 0; q < c.size(); ++q) {
+    const std::size_t t = order[q], b = q / B, l = q % B;
+    const SpringId e0 = c.springs[3 * t], e1 = c.springs[3 * t + 1], e2 = c.springs[3 * t + 2];
+    const NodeId A = shared_end(s, e0, e2), Bn = shared_end(s, e0, e1), C = shared_end(s, e1, e2);
+    const NodeId corners[3] = {A, Bn, C};
+    const SpringId edges[3] = {e0, e1, e2};
+    for (std::size_t k = 0; k < 3; ++k) {
+      E.corner[3 * B * b + B * k + l] = corners[k];
+      // Edge k runs from corner k to corner k + 1: +n0 where that is i to j.
+      const Vec2 n0 = s.rest_direction[edges[k]];
+      const Vec2 d = s.node_i[edges[k]] == corners[k] ? n0 : Vec2{-n0.x, -n0.y};
+      E.direction[6 * B * b + B * (2 * k) + l] = d.x;
+      E.direction[6 * B * b + B * (2 * k + 1) + l] = d.y;
+      E.stiffness[6 * B * b + B * k + l] = c.edge_stiffness[3 * t + k];
+      E.stiffness[6 * B * b + B * (3 + k) + l] = c.coupling[3 * t + k];
+      corners_of.push_back(
+          {corners[k], static_cast<std::uint32_t>(b), static_cast<std::uint8_t>(k), static_cast<std::uint8_t>(l)});
+    }
+  }
+  // By particle, each one's corners in kernel order.
+  std::stable_sort(corners_of.begin(), corners_of.end(),
+                   [](const Corner& a, const Corner& b) { return a.node < b.node; });
+  // Each particle's blocks span: the ring must hold a particle's first
+  // corner until the chunk of its last is done.
+  std::size_t span = 0;
+  for (std::size_t e = 0; e < corners_of.size();) {
+    std::size_t f = e;
+    std::uint32_t first = corners_of[e].block, last = first;
+    for (; f < corners_of.size() && corners_of[f].node == corners_of[e].node; ++f) {
+      first = std::min(first, corners_of[f].block);
+      last = std::max(last, corners_of[f].block);
+    }
+    span = std::max<std::size_t>(span, last - first + 1);
+    e = f;
+  }
+  E.ring_blocks = std::min(blocks, std::bit_ceil(span + 2 * kElementChunk));
+  E.ring_blocks = std::max<std::size_t>(E.ring_blocks, 1);
+  // Rows, grouped by the chunk of each particle's last corner.
+  struct Row {
+    std::size_t chunk;
+    NodeId node;
+    std::array<std::uint32_t, kScatterWidth> entry;
+  };
+  std::vector<Row> rows;
+  const auto pad = static_cast<std::uint32_t>(3 * B * E.ring_blocks);
+  for (std::size_t e = 0; e < corners_of.size();) {
+    const NodeId node = corners_of[e].node;
+    std::size_t f = e;
+    std::uint32_t last = 0;
+    for (; f < corners_of.size() && corners_of[f].node == node; ++f) last = std::max(last, corners_of[f].block);
+    for (; e < f;) {
+      Row row{last / kElementChunk, node, {}};
+      for (std::size_t w = 0; w < kScatterWidth; ++w, e += e < f ? 1 : 0)
+        row.entry[w] =
+            e < f ? corner_slot(corners_of[e].block, corners_of[e].corner, corners_of[e].lane, E.ring_blocks) : pad;
+      rows.push_back(row);
+    }
+  }
+  // A particle's rows stay in order (stable), and each chunk's rows by particle.
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.chunk < b.chunk; });
+  E.row_chunk.assign(E.chunks() + 1, 0);
+  for (const Row& row : rows) {
+    E.row_node.push_back(row.node);
+    E.row_entry.insert(E.row_entry.end(), row.entry.begin(), row.entry.end());
+    ++E.row_chunk[row.chunk + 1];
+  }
+  for (std::size_t k = 0; k < E.chunks(); ++k) E.row_chunk[k + 1] += E.row_chunk[k];
+  return E;
+}
+
+double compute_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,
+                                       std::vector<double>& corner, bool want_energy) {
+  if (u.size() != f.size()) throw std::invalid_argument("triangle elements: u and f differ in size");
+  if (corner.size() < elements.scratch_size()) corner.resize(elements.scratch_size());
+  corner[elements.scratch_size() - 2] = corner[elements.scratch_size() - 1] = -0.0;
+  std::fill(f.begin(), f.end(), Vec2{0.0, 0.0});
+  return element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy);
+}
+
+}  // namespace latdem

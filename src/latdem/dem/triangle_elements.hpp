@@ -1,0 +1,80 @@
+#pragma once
+// The triangle_springs law triangle by triangle (issue 28's element pass,
+// measured here before it becomes the Simulation's: docs/performance.md,
+// "A triangle-element pass, measured"). A triangle's energy in its edges'
+// elongations h_k is
+//   E_T = 1/2 (k_0 h_0^2 + k_1 h_1^2 + k_2 h_2^2) + M_01 h_0 h_1 + M_12 h_1 h_2 + M_20 h_2 h_0,
+// k_k its share of edge k's spring (TriangleCouplingTerms::edge_stiffness;
+// the spring's K is the sum of its triangles' shares), so each edge's axial
+// force within it is N_k = dE_T/dh_k and the lattice's energy and forces are
+// the springs-and-couplings pass's, summed in another order: equal to
+// round-off, not to the bit.
+//
+// Small kinematics only: h_k = d_k . (u_second - u_first) along the edge's
+// rest direction d_k, signed so that edge 0 runs from corner A to B, edge 1
+// from B to C and edge 2 from C to A (d_k = +-n0 of its spring, which makes
+// h_k the spring's own elongation to the bit). Corner forces:
+//   f_A = N_0 d_0 - N_2 d_2,  f_B = N_1 d_1 - N_0 d_0,  f_C = N_2 d_2 - N_1 d_1.
+// One vector kernel computes eight triangles at a time from their corners'
+// u (gathered), with no per-spring pass before it: each edge is measured
+// in both its triangles. Each particle then adds its corners' forces in a
+// fixed order (rows of kScatterWidth, as the indexed pass's scatter), so
+// the result is the same on every ISA and independent of how the work is
+// split. No rupture, no damage, one band: what the kernel costs, not yet a
+// pass of the step.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "latdem/core/vec2.hpp"
+#include "latdem/dem/lattice_model.hpp"
+
+namespace latdem {
+
+/// Triangles a block: the kernel's vector width.
+inline constexpr std::size_t kTriangleBlock = 8;
+/// Blocks the kernel computes before the particles they complete add their
+/// corners: 512 triangles.
+inline constexpr std::size_t kElementChunk = 64;
+
+struct TriangleElements {
+  std::size_t triangles = 0;
+  // Per block of kTriangleBlock triangles, lane by lane (the last block
+  // padded with triangles of zero stiffness at particle 0, which no
+  // scatter row reads):
+  std::vector<NodeId> corner;     ///< 3 x 8 a block: A, B, C
+  std::vector<double> direction;  ///< 6 x 8: d_0 x, d_0 y, d_1 x, d_1 y, d_2 x, d_2 y
+  std::vector<double> stiffness;  ///< 6 x 8: k_0, k_1, k_2, M_01, M_12, M_20, N/m
+  // The triangles in the kernel's order: by lowest corner, ties in the
+  // model's order, so that each particle's corners come from a few rows of
+  // the lattice's triangles. The corner scratch is a ring of ring_blocks
+  // blocks (block b at b mod ring_blocks), a few rows' worth, in cache:
+  // after each chunk of kElementChunk blocks, the particles whose last
+  // corner it computed add theirs (rows [row_chunk[k], row_chunk[k + 1])
+  // after chunk k), before the ring overwrites their first. Each
+  // particle's corners: rows of kScatterWidth entries (v2 indices into the
+  // ring, padded with its -0.0 pair), in that order.
+  std::size_t ring_blocks = 0;
+  std::vector<NodeId> row_node;
+  std::vector<std::uint32_t> row_entry;
+  std::vector<std::size_t> row_chunk;
+
+  [[nodiscard]] std::size_t blocks() const { return (triangles + kTriangleBlock - 1) / kTriangleBlock; }
+  [[nodiscard]] std::size_t chunks() const { return (blocks() + kElementChunk - 1) / kElementChunk; }
+  /// Doubles of the corner scratch: 3 corners x 2 a triangle slot of the ring, and the pad pair.
+  [[nodiscard]] std::size_t scratch_size() const { return 6 * kTriangleBlock * ring_blocks + 2; }
+};
+
+/// The elements of a triangle_springs model in small kinematics. Throws
+/// std::invalid_argument where the model has no couplings, another law,
+/// finite kinematics, or a spring whose K is not its triangles' shares
+/// summed in triangle order (a spring stiffened apart from its triangles).
+TriangleElements build_triangle_elements(const LatticeModel& model);
+
+/// f = the elements' forces at u (every particle's entry overwritten);
+/// returns their energy (J) when want_energy. `corner` is scratch of
+/// elements.scratch_size() doubles (sized here once; nothing else allocated).
+double compute_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,
+                                       std::vector<double>& corner, bool want_energy);
+
+}  // namespace latdem
