@@ -33,11 +33,24 @@ NodeId shared_end(const SpringArrays& s, SpringId a, SpringId b) {
   throw std::invalid_argument("triangle elements: a triangle's edges 0 and 2 share no particle");
 }
 
-/// Eight lanes of a gathered field: x[index[l]] for l = 0 .. 7.
-[[gnu::always_inline]] inline v8 gather(const double* x, const NodeId* index, std::size_t component) {
-  v8 r;
-  for (std::size_t l = 0; l < kTriangleBlock; ++l) r[l] = x[2 * static_cast<std::size_t>(index[l]) + component];
-  return r;
+/// Blocks ahead of the kernel its parameters are fetched.
+constexpr std::size_t kPrefetchBlocks = 12;
+
+/// The x and y of eight particles' u, lane l from particle index[l]: each
+/// particle's (x, y) pair loaded once (half the loads of one lane at a
+/// time), then split into x lanes and y lanes.
+[[gnu::always_inline]] inline void gather_xy(const double* u, const NodeId* index, v8& x, v8& y) {
+  const auto pair = [&](int l) __attribute__((always_inline)) {
+    return simd::load2(u + 2 * static_cast<std::size_t>(index[l]));
+  };
+  const simd::v4 p01 = __builtin_shufflevector(pair(0), pair(1), 0, 1, 2, 3);
+  const simd::v4 p23 = __builtin_shufflevector(pair(2), pair(3), 0, 1, 2, 3);
+  const simd::v4 p45 = __builtin_shufflevector(pair(4), pair(5), 0, 1, 2, 3);
+  const simd::v4 p67 = __builtin_shufflevector(pair(6), pair(7), 0, 1, 2, 3);
+  const v8 lo = __builtin_shufflevector(p01, p23, 0, 1, 2, 3, 4, 5, 6, 7);  // x0 y0 x1 y1 x2 y2 x3 y3
+  const v8 hi = __builtin_shufflevector(p45, p67, 0, 1, 2, 3, 4, 5, 6, 7);
+  x = __builtin_shufflevector(lo, hi, 0, 2, 4, 6, 8, 10, 12, 14);
+  y = __builtin_shufflevector(lo, hi, 1, 3, 5, 7, 9, 11, 13, 15);
 }
 
 /// The (x, y) pairs of lanes 0, 2, 4, 6 then of 1, 3, 5, 7 (corner_slot's order).
@@ -54,9 +67,20 @@ NodeId shared_end(const SpringArrays& s, SpringId a, SpringId b) {
     const NodeId* c = E.corner.data() + 3 * kTriangleBlock * b;
     const double* d = E.direction.data() + 6 * kTriangleBlock * b;
     const double* k = E.stiffness.data() + 6 * kTriangleBlock * b;
-    const v8 ax = gather(u, c, 0), ay = gather(u, c, 1);
-    const v8 bx = gather(u, c + kTriangleBlock, 0), by = gather(u, c + kTriangleBlock, 1);
-    const v8 cx = gather(u, c + 2 * kTriangleBlock, 0), cy = gather(u, c + 2 * kTriangleBlock, 1);
+    // The parameters stream from memory at 1e6 particles: ask for them
+    // kPrefetchBlocks ahead (each block's 864 bytes, 14 lines): the 1e6
+    // plate's pass 19.9 ms without, 17.1, 15.5 and 15.9 ms at 6, 12 and 24.
+    const std::size_t ahead = std::min(b + kPrefetchBlocks, E.blocks() - 1);
+    for (std::size_t line = 0; line < 6 * kTriangleBlock; line += 8) {
+      __builtin_prefetch(E.direction.data() + 6 * kTriangleBlock * ahead + line);
+      __builtin_prefetch(E.stiffness.data() + 6 * kTriangleBlock * ahead + line);
+    }
+    __builtin_prefetch(E.corner.data() + 3 * kTriangleBlock * ahead);
+    __builtin_prefetch(E.corner.data() + 3 * kTriangleBlock * ahead + 16);
+    v8 ax, ay, bx, by, cx, cy;
+    gather_xy(u, c, ax, ay);
+    gather_xy(u, c + kTriangleBlock, bx, by);
+    gather_xy(u, c + 2 * kTriangleBlock, cx, cy);
     const v8 d0x = simd::load(d), d0y = simd::load(d + 8), d1x = simd::load(d + 16), d1y = simd::load(d + 24),
              d2x = simd::load(d + 32), d2y = simd::load(d + 40);
     // The springs' own elongations, bit for bit: d . (u_second - u_first).
