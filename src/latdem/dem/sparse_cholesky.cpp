@@ -4,8 +4,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 #include <vector>
 
@@ -115,10 +113,8 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& A, double sing
     cm.nmethods = 1;
     cm.method[0].ordering = CHOLMOD_METIS;
   }
-  if (std::getenv("METISONLY")) { cm.nmethods = 1; cm.method[0].ordering = CHOLMOD_METIS; }
   const SerialOpenMp serial;
   c_->L = cholmod_analyze(&view, &cm);
-  if (std::getenv("LNZ")) fprintf(stderr, "lnz %.4g fl %.4g\n", cm.lnz, cm.fl);
   if (c_->L == nullptr) throw std::runtime_error("SparseCholesky: CHOLMOD's analysis failed (out of memory?)");
   cholmod_factorize(&view, c_->L, &cm);
   if (cm.status == CHOLMOD_NOT_POSDEF || c_->L->minor < c_->L->n)
