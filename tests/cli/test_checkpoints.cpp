@@ -75,6 +75,19 @@ std::vector<std::string> run_args(const fs::path& out) {
   return a;
 }
 
+/// Whether a run in `out` has finished writing a checkpoint (a
+/// checkpoint-*.lck, which appears whole, by a rename). A kill can land
+/// after the folder exists and before the first is complete: a resume
+/// would then find none, so the run starts afresh instead.
+bool has_checkpoint(const fs::path& out) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out / "checkpoints", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with("checkpoint-") && e.path().extension() == ".lck") return true;
+  }
+  return false;
+}
+
 void expect_same_results(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(read_file(a / "history.csv"), read_file(b / "history.csv"));
   EXPECT_EQ(read_file(a / "breaks.csv"), read_file(b / "breaks.csv"));
@@ -123,7 +136,7 @@ TEST_F(Checkpoints, TwelveKillNinesAtRandomMomentsThenResumesEndBitwiseAsTheUnin
   const std::vector<std::string> again = {"run", "--resume", out.string(), "-q", "--checkpoint-every", "40"};
   int kills = 0, finished_early = 0;
   for (int attempt = 0; kills < 12 && attempt < 40; ++attempt) {
-    const pid_t pid = spawn_latdem(attempt == 0 || !fs::exists(out / "checkpoints") ? first : again);
+    const pid_t pid = spawn_latdem(attempt == 0 || !has_checkpoint(out) ? first : again);
     ASSERT_GT(pid, 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(gen)));
     if (kill(pid, SIGKILL) == 0) {
@@ -138,7 +151,7 @@ TEST_F(Checkpoints, TwelveKillNinesAtRandomMomentsThenResumesEndBitwiseAsTheUnin
   EXPECT_GE(kills, 10);
   if (!fs::exists(out / "summary.json") ||
       nlohmann::json::parse(read_file(out / "summary.json"))["status"] != "completed") {
-    ASSERT_EQ(wait_for(spawn_latdem(again)), 0);
+    ASSERT_EQ(wait_for(spawn_latdem(has_checkpoint(out) ? again : first)), 0);
   }
   expect_same_results(reference(), out);
 }

@@ -1,6 +1,8 @@
 #include "latdem_io/run/run_case.hpp"
 
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <system_error>
@@ -28,23 +30,38 @@ void prepare_output_dir(const fs::path& dir) {
 void prepare_output_dir(const fs::path& dir, const std::string& marker, const std::vector<std::string>& outputs) {
   std::error_code ec;
   const std::string where = "--out / output.dir";
+  const std::string probe_name = ".latdem-write-test";
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec))
       throw CaseError(where, dotted_name(keys::dir), fmt::format("'{}' exists and is not a folder", dir.string()));
-    const bool empty = fs::is_empty(dir, ec);
-    if (!empty && !fs::exists(dir / marker, ec)) {
+    // Its marker says a latdem run wrote it; so does holding nothing but
+    // the write probe and outputs' temporaries: what a run killed between
+    // clearing the folder (the marker last, below) and writing its marker
+    // again leaves. Anything else without the marker may be the user's.
+    const auto latdem_name = [&](const std::string& name) {
+      if (name == probe_name) return true;
+      return std::any_of(outputs.begin(), outputs.end(), [&](const std::string& o) { return name == o + ".tmp"; });
+    };
+    bool only_latdem_names = true;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      only_latdem_names = only_latdem_names && latdem_name(e.path().filename().string());
+    if (!fs::exists(dir / marker, ec) && !only_latdem_names) {
       throw CaseError(where, dotted_name(keys::dir),
                       fmt::format("'{}' holds files that no latdem run wrote; choose another folder with --out, "
                                   "or empty it",
                                   dir.string()));
     }
-    for (const auto& name : outputs) fs::remove_all(dir / name, ec);
+    // The marker last, so that a run killed while it clears keeps the folder marked as latdem's.
+    for (const auto& name : outputs)
+      if (name != marker) fs::remove_all(dir / name, ec);
+    for (const auto& name : outputs) fs::remove_all(dir / (name + ".tmp"), ec);
+    fs::remove(dir / marker, ec);
   } else {
     fs::create_directories(dir, ec);
     if (ec)
       throw CaseError(where, dotted_name(keys::dir), fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
   }
-  const fs::path probe = dir / ".latdem-write-test";
+  const fs::path probe = dir / probe_name;
   {
     std::ofstream out(probe);
     if (!out) throw CaseError(where, dotted_name(keys::dir), fmt::format("cannot write into '{}'", dir.string()));
