@@ -17,6 +17,7 @@
 #include <random>
 #include <thread>
 
+#include "latdem_io/run/checkpoint.hpp"
 #include "support/cli.hpp"
 #include "support/files.hpp"
 
@@ -75,17 +76,11 @@ std::vector<std::string> run_args(const fs::path& out) {
   return a;
 }
 
-/// Whether a run in `out` has finished writing a checkpoint (a
-/// checkpoint-*.lck, which appears whole, by a rename). A kill can land
-/// after the folder exists and before the first is complete: a resume
+/// Whether a run in `out` has finished writing a checkpoint. A kill can
+/// land after the folder exists and before the first is complete: a resume
 /// would then find none, so the run starts afresh instead.
 bool has_checkpoint(const fs::path& out) {
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(out / "checkpoints", ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.starts_with("checkpoint-") && e.path().extension() == ".lck") return true;
-  }
-  return false;
+  return !latdem::io::checkpoint_files(out / "checkpoints").empty();
 }
 
 void expect_same_results(const fs::path& a, const fs::path& b) {

@@ -132,32 +132,30 @@ void StaticEquilibrium::factorise() {
   // after: the walls' few columns and rows, not a copy of the whole (340 MB
   // at 1e6 particles).
   const double diagonal = K_.diagonal().mean();
-  std::vector<std::pair<double*, double>> kept;
+  // The entries changed and their values, given back however the factorisation ends.
+  struct GivenBack {
+    std::vector<std::pair<double*, double>> entries;
+    ~GivenBack() {
+      for (const auto& [entry, value] : entries) *entry = value;
+    }
+  } kept;
   for (Eigen::Index col = 0; col < K_.outerSize(); ++col) {
     const bool fixed_column = prescribed_[static_cast<std::size_t>(col)];
     for (Eigen::SparseMatrix<double>::InnerIterator it(K_, col); it; ++it)
       if (fixed_column || prescribed_[static_cast<std::size_t>(it.row())]) {
-        kept.emplace_back(&it.valueRef(), it.value());
+        kept.entries.emplace_back(&it.valueRef(), it.value());
         it.valueRef() = it.row() == col ? diagonal : 0.0;
       }
   }
-  const auto give_back = [&] {
-    for (const auto& [entry, value] : kept) *entry = value;
-  };
   try {
     // Grounded, K_ff is positive definite however small its least pivot:
     // a particle the breaks left on one spring has one of the grounding's size.
     factor_ = std::make_unique<SparseCholesky>(K_, grounding_ > 0.0 ? 0.0 : 1e-12);
   } catch (const std::runtime_error&) {
-    give_back();
     throw FreeRigidMotion(
         "the walls leave a rotation or a mechanism free (the stiffness is singular): hold the lattice at two points "
         "at least, and every part a slit cuts off");
-  } catch (...) {
-    give_back();
-    throw;
   }
-  give_back();
   ++factorisations_;
 }
 

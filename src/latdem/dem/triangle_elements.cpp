@@ -30,7 +30,7 @@ NodeId shared_end(const SpringArrays& s, SpringId a, SpringId b) {
   const NodeId ai = s.node_i[a], aj = s.node_j[a];
   if (ai == s.node_i[b] || ai == s.node_j[b]) return ai;
   if (aj == s.node_i[b] || aj == s.node_j[b]) return aj;
-  throw std::invalid_argument("triangle elements: a triangle's edges 0 and 2 share no particle");
+  throw std::invalid_argument("triangle elements: two of a triangle's edges share no particle");
 }
 
 /// Blocks ahead of the kernel its parameters are fetched.

@@ -176,6 +176,8 @@ DriverState read_driver(Reader& r) {
   return d;
 }
 
+}  // namespace
+
 std::vector<fs::path> checkpoint_files(const fs::path& dir) {
   std::vector<fs::path> files;
   std::error_code ec;
@@ -186,8 +188,6 @@ std::vector<fs::path> checkpoint_files(const fs::path& dir) {
   std::sort(files.begin(), files.end());  // zero-padded step numbers: oldest first
   return files;
 }
-
-}  // namespace
 
 std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h) {
   const auto* p = static_cast<const std::uint8_t*>(data);

@@ -92,6 +92,10 @@ Checkpoint decode_checkpoint(const std::uint8_t* data, std::size_t size);
 std::filesystem::path write_checkpoint(const std::filesystem::path& run_dir, const Checkpoint& c);
 /// Writes this rank's piece, c.piece, beside where write_checkpoint writes c.
 std::filesystem::path write_checkpoint_piece(const std::filesystem::path& run_dir, const Checkpoint& c);
+/// The complete checkpoints in a checkpoints folder (write_checkpoint's
+/// checkpoint-<step>.lck, each there whole or not at all), oldest first;
+/// none where the folder is missing.
+std::vector<std::filesystem::path> checkpoint_files(const std::filesystem::path& dir);
 
 struct LoadedCheckpoint {
   Checkpoint checkpoint;

@@ -42,10 +42,12 @@ void prepare_output_dir(const fs::path& dir, const std::string& marker, const st
       if (name == probe_name) return true;
       return std::any_of(outputs.begin(), outputs.end(), [&](const std::string& o) { return name == o + ".tmp"; });
     };
-    bool only_latdem_names = true;
-    for (const auto& e : fs::directory_iterator(dir, ec))
-      only_latdem_names = only_latdem_names && latdem_name(e.path().filename().string());
-    if (!fs::exists(dir / marker, ec) && !only_latdem_names) {
+    const auto only_latdem_names = [&] {
+      for (const auto& e : fs::directory_iterator(dir, ec))
+        if (!latdem_name(e.path().filename().string())) return false;
+      return true;
+    };
+    if (!fs::exists(dir / marker, ec) && !only_latdem_names()) {
       throw CaseError(where, dotted_name(keys::dir),
                       fmt::format("'{}' holds files that no latdem run wrote; choose another folder with --out, "
                                   "or empty it",

@@ -1,9 +1,9 @@
 // The triangle_springs law triangle by triangle (dem/triangle_elements.hpp):
 // the same forces and energy as the springs-and-couplings pass to
-// round-off on random and regular lattices, exact for a uniform strain
-// (the linear triangle's patch test: no force inside), the same bits on
-// every thread split of the work it has not got (it has none) and in any
-// ISA version, and refused for what it does not model.
+// round-off on random and regular lattices, the same forces to the bit with
+// and without the energy, exact for a uniform strain (the linear
+// triangle's patch test: no force inside, the whole in balance), and
+// refused for what it does not model.
 #include "latdem/dem/triangle_elements.hpp"
 
 #include <gtest/gtest.h>
