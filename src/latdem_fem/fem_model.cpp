@@ -132,7 +132,12 @@ double LinearTriangleModel::compute(std::span<const Vec2> u, std::span<Vec2> f, 
 }
 
 double LinearTriangleModel::max_frequency_squared_bound(std::span<const double> mass) const {
+  return max_frequency_squared_bound(mass, 0, static_cast<NodeId>(node_count_));
+}
+
+double LinearTriangleModel::max_frequency_squared_bound(std::span<const double> mass, NodeId begin, NodeId end) const {
   if (mass.size() != node_count_) throw std::invalid_argument("FEM stability bound: one mass per node");
+  if (begin > end || end > node_count_) throw std::invalid_argument("FEM stability bound: nodes out of range");
   const Eigen::Matrix3d D = elasticity();
   std::vector<double> node_sum(node_count_, 0.0);  // sum over a node's elements of lambda_max(K_e), N/m
   Eigen::SelfAdjointEigenSolver<ElementMatrix> solver;
@@ -142,7 +147,7 @@ double LinearTriangleModel::max_frequency_squared_bound(std::span<const double> 
     for (NodeId n : element_nodes_[e]) node_sum[n] += top;
   }
   double bound = 0.0;
-  for (std::size_t n = 0; n < node_count_; ++n) bound = std::max(bound, node_sum[n] / mass[n]);
+  for (std::size_t n = begin; n < end; ++n) bound = std::max(bound, node_sum[n] / mass[n]);
   return bound;
 }
 

@@ -54,6 +54,10 @@ class LinearTriangleModel final : public InternalForces {
   /// uniform mesh. It is the small-strain K; finite kinematics adds a
   /// geometric stiffness of order stress / E, negligible for an elastic solid.
   [[nodiscard]] double max_frequency_squared_bound(std::span<const double> mass) const override;
+  /// The same bound's largest term over the nodes [begin, end) alone: where
+  /// this model holds every element of those nodes (an MPI rank's window and
+  /// a guard row), the largest of the ranks' own is the whole mesh's, bit for bit.
+  [[nodiscard]] double max_frequency_squared_bound(std::span<const double> mass, NodeId begin, NodeId end) const;
 
   /// Row-sum lumped masses, kg: rho s A / 3 to each node of every element.
   /// Interior nodes get a whole hexagon, rho s sqrt(3)/2 L^2 (Eq. 2), edge

@@ -68,9 +68,13 @@ std::string DistributedRun::distribute(const io::CaseSpec& spec, io::BuiltCase& 
   for (const auto& p : built.probes) probes.push_back(p.node);
   try {
     if (built.setup.internal_forces) {
-      // The FEM: its elements are the lattice's triangles, in slabs of the lattice's bands.
-      domain_ = std::make_shared<MpiDomain>(MPI_COMM_WORLD, io::fem_partition(spec, built),
-                                            built.lattice.triangle_nodes, probes);
+      // The FEM: its elements are the lattice's triangles (a window's, or the whole's), in slabs of the lattice's
+      // bands.
+      domain_ = built.window
+                    ? std::make_shared<MpiDomain>(MPI_COMM_WORLD, built.window->whole_schedule,
+                                                  built.lattice.triangle_nodes, probes, built.window->node_begin)
+                    : std::make_shared<MpiDomain>(MPI_COMM_WORLD, io::fem_partition(spec, built),
+                                                  built.lattice.triangle_nodes, probes);
     } else if (built.window) {
       domain_ = std::make_shared<MpiDomain>(MPI_COMM_WORLD, built.setup.model, built.window->whole_schedule,
                                             built.window->node_begin, probes, built.window->springs);

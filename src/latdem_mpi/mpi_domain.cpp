@@ -100,6 +100,7 @@ MpiDomain::MpiDomain(MPI_Comm comm, const LatticeModel& window, const BandSchedu
                      std::vector<NodeId> watched, std::vector<std::pair<std::uint64_t, std::uint64_t>> whole_springs)
     : comm_(comm),
       node_offset_(window_begin),
+      window_(true),
       whole_springs_(std::move(whole_springs)),
       watched_(std::move(watched)),
       watched_u_(watched_.size()) {
@@ -153,8 +154,12 @@ void MpiDomain::find_halos(const LatticeModel& model) {
 }
 
 MpiDomain::MpiDomain(MPI_Comm comm, const BandSchedule& partition, std::span<const NodeId> element_nodes,
-                     std::vector<NodeId> watched)
-    : comm_(comm), watched_(std::move(watched)), watched_u_(watched_.size()) {
+                     std::vector<NodeId> watched, std::optional<NodeId> window_begin)
+    : comm_(comm),
+      node_offset_(window_begin.value_or(0)),
+      window_(window_begin.has_value()),
+      watched_(std::move(watched)),
+      watched_u_(watched_.size()) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &size_);
   if (partition.empty()) throw std::invalid_argument("this lattice has no bands to share among ranks");
@@ -169,6 +174,7 @@ MpiDomain::MpiDomain(MPI_Comm comm, const BandSchedule& partition, std::span<con
   const auto owner = [&](NodeId n) {
     return static_cast<int>(std::upper_bound(rank_begin.begin(), rank_begin.end(), n) - rank_begin.begin());
   };
+  // Owners by the whole mesh's ids; the lists in this rank's.
   const auto [begin, end] = owned_nodes(rank_);
   // Rank r reads the u of every particle of every element with a particle of
   // its own; each side finds both lists from the same elements.
@@ -176,19 +182,19 @@ MpiDomain::MpiDomain(MPI_Comm comm, const BandSchedule& partition, std::span<con
   int last_owner = 0;
   for (std::size_t e = 0; 3 * e < element_nodes.size(); ++e) {
     const NodeId* v = &element_nodes[3 * e];
-    const NodeId lowest = std::min({v[0], v[1], v[2]});
+    const NodeId lowest = std::min({v[0], v[1], v[2]}) + node_offset_;
     const int lo = owner(lowest);
     if (lo < last_owner) throw std::invalid_argument("elements not sorted by their lowest particle");
     last_owner = lo;
     int hi = lo;
-    for (int k = 0; k < 3; ++k) hi = std::max(hi, owner(v[k]));
+    for (int k = 0; k < 3; ++k) hi = std::max(hi, owner(v[k] + node_offset_));
     if (hi > lo + 1) throw std::invalid_argument("an element spans more than two ranks' slabs");
     if (lo != rank_ && hi != rank_) continue;
     elements_.push_back(static_cast<std::uint32_t>(e));
     if (lo == hi) continue;
     // An element across the boundary between ranks lo and hi = lo + 1: each reads the other's particles.
     for (int k = 0; k < 3; ++k) {
-      const bool mine = v[k] >= begin && v[k] < end;
+      const bool mine = v[k] + node_offset_ >= begin && v[k] + node_offset_ < end;
       if (rank_ == hi) lists[mine ? 0 : 1].push_back(v[k]);
       if (rank_ == lo) lists[mine ? 2 : 3].push_back(v[k]);
     }

@@ -41,9 +41,11 @@ class MpiDomain : public StepDomain {
             std::vector<NodeId> watched, std::vector<std::pair<std::uint64_t, std::uint64_t>> whole_springs);
   /// For the FEM (elements stepped by passes, not springs): slabs of the
   /// `partition`'s bands, and the elements `element_nodes` (3 particles each,
-  /// sorted by their lowest particle) of each slab's particles.
+  /// sorted by their lowest particle) of each slab's particles. On a rank
+  /// that holds only its window of the mesh, `element_nodes` are the
+  /// window's, in its ids, its particle 0 the whole's `window_begin`.
   MpiDomain(MPI_Comm comm, const BandSchedule& partition, std::span<const NodeId> element_nodes,
-            std::vector<NodeId> watched);
+            std::vector<NodeId> watched, std::optional<NodeId> window_begin = std::nullopt);
 
   [[nodiscard]] int rank() const override { return rank_; }
   [[nodiscard]] int ranks() const override { return size_; }
@@ -54,6 +56,7 @@ class MpiDomain : public StepDomain {
     return {spring_begin_of(rank), spring_begin_of(rank + 1)};
   }
   [[nodiscard]] NodeId node_offset() const override { return node_offset_; }
+  [[nodiscard]] bool holds_window() const override { return window_; }
   [[nodiscard]] std::size_t spring_offset() const override { return spring_offset_; }
   [[nodiscard]] std::optional<std::size_t> local_spring(std::uint64_t whole) const override;
   [[nodiscard]] Vec2 watched_displacement(std::size_t k) const override { return watched_u_[k]; }
@@ -111,6 +114,7 @@ class MpiDomain : public StepDomain {
   std::vector<std::size_t> spring_begin_;
   BoundaryHalo below_, above_;  ///< of this rank's lower and upper boundaries, in its own ids
   NodeId node_offset_ = 0;
+  bool window_ = false;
   std::size_t spring_offset_ = 0;
   std::vector<std::pair<std::uint64_t, std::uint64_t>> whole_springs_;  ///< a window's; empty: the whole's
   std::vector<std::size_t> whole_springs_before_;                       ///< the window's springs before each range

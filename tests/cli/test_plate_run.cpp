@@ -219,15 +219,14 @@ TEST(PlateCheck, CheckPrintsTheSetupAndWritesNothing) {
   EXPECT_NE(r.output.find("4681 particles, 13716 springs, 9362 degrees of freedom"), std::string::npos) << r.output;
   // 37 rows in bands of 2 rows: 18 bands, one MPI rank each at most.
   EXPECT_NE(r.output.find("ranks       up to 18 over MPI"), std::string::npos) << r.output;
-  // Over MPI each rank builds its window of the plate alone; the FEM's ranks hold the whole.
+  // Over MPI each rank builds its window of the plate alone, for the DEM and the FEM alike.
   EXPECT_NE(r.output.find("each rank builds and holds only its window"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::is_empty(tmp.path()));
   const auto fem = latdem::test::run_latdem(
       "check '" + std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml' --set solver=fem", tmp.path());
   // The FEM's elements go in slabs of the same bands.
   EXPECT_NE(fem.output.find("ranks       up to 18 over MPI"), std::string::npos) << fem.output;
-  EXPECT_NE(fem.output.find("each rank holds the whole lattice (windows do not take the FEM yet)"), std::string::npos)
-      << fem.output;
+  EXPECT_NE(fem.output.find("each rank builds and holds only its window"), std::string::npos) << fem.output;
 }
 
 TEST(PlateCheck, ASingleSpringGivenAPoissonRatioItCannotHaveSaysSo) {

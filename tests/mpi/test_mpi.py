@@ -443,9 +443,12 @@ def test_a_killed_rank_stops_the_job_and_resume_continues_bitwise(tmp_path):
     assert (run / "history.csv").read_bytes() == (serial / "history.csv").read_bytes()
 
 
-def test_each_rank_builds_and_holds_only_its_window_of_the_plate(tmp_path):
-    # The plate's rows are built rank by rank: each holds its slab and a row of each neighbour's, never the whole.
-    done = latdem(["run", PLATE, "--out", tmp_path / "np3", "--set", "time.steps=300"], ranks=3)
+@pytest.mark.parametrize("solver", ["dem", "fem"])
+def test_each_rank_builds_and_holds_only_its_window_of_the_plate(tmp_path, solver):
+    # The plate's rows are built rank by rank: each holds its slab and a row of each neighbour's, never the whole;
+    # the FEM's elements and masses too (test_the_fem_is_bitwise_the_serial_run has their bits).
+    done = latdem(["run", PLATE, "--out", tmp_path / "np3", "--set", "time.steps=300", "--set", f"solver={solver}"],
+                  ranks=3)
     line = next(l for l in done.stdout.splitlines() if l.startswith("memory"))
     held, whole = (int(w) for w in line.split("at most ")[1].split(" particles")[0].split(" of the "))
     assert whole == json.loads((tmp_path / "np3/summary.json").read_text())["lattice"]["particles"]
@@ -629,10 +632,10 @@ def test_windows_take_the_holed_plate_with_a_slit_and_a_weak_zone_bitwise(tmp_pa
 
 
 def test_what_windows_do_not_take_yet_runs_with_the_whole_lattice_and_says_why(tmp_path):
-    # A random lattice, and the FEM.
+    # A random lattice, and the FEM on one.
     for case, overrides, why in (
             (RANDOM, [], "a lattice other than the hex lattice on the rectangular plate"),
-            (PLATE, ["solver=fem"], "the FEM")):
+            (RANDOM, ["solver=fem"], "a lattice other than the hex lattice on the rectangular plate")):
         done = latdem(["check", case, *sets(overrides)])
         assert "each rank holds the whole lattice" in done.stdout and f"windows do not take {why} yet" in done.stdout
 

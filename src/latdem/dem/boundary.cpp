@@ -123,10 +123,14 @@ void Boundary::measure_band_reactions(std::size_t band, std::span<const Vec2> f)
 }
 
 void Boundary::measure_reactions(std::span<const Vec2> f, NodeId begin, NodeId end, StepDomain& domain) {
+  reaction_terms_.clear();
+  if (domain.holds_window()) {
+    measure_window_reactions(f, begin, end, domain);
+    return;
+  }
   // Each wall particle's force from its process, the others' zero: summed
   // over the processes, every term is whole, and each band's reaction is
   // summed from them in the serial order.
-  reaction_terms_.clear();
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     for (const NodeId n : wall_nodes_[w]) {
       const bool mine = n >= begin && n < end;
@@ -143,6 +147,37 @@ void Boundary::measure_reactions(std::span<const Vec2> f, NodeId begin, NodeId e
         r += {term[0], term[1]};
       band_reactions_[b * stride() + w] = r;
     }
+  }
+}
+
+void Boundary::measure_window_reactions(std::span<const Vec2> f, NodeId begin, NodeId end, StepDomain& domain) {
+  // The processes own ascending ranges of particles and a wall's particles
+  // are sorted: rank by rank, each one's own are the whole wall's in order.
+  if (band_node_begin_.size() != 2)
+    throw std::logic_error("a window's reactions are measured as one band's (the FEM's)");
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const auto first = std::lower_bound(wall_nodes_[w].begin(), wall_nodes_[w].end(), begin);
+    const auto last = std::lower_bound(first, wall_nodes_[w].end(), end);
+    reaction_terms_.push_back(static_cast<double>(last - first));  // exact below 2^53
+  }
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    for (const NodeId n : wall_nodes_[w]) {
+      if (n < begin || n >= end) continue;
+      reaction_terms_.push_back(f[n].x);
+      reaction_terms_.push_back(f[n].y);
+    }
+  }
+  domain.gather_all(reaction_terms_, gathered_terms_);
+  std::fill(band_reactions_.begin(), band_reactions_.end(), Vec2{});
+  // Wall by wall, each process's part in turn: the serial running sum.
+  const double* part = gathered_terms_.data();
+  const double* const gathered_end = part + gathered_terms_.size();
+  while (part < gathered_end) {
+    const double* term = part + walls_.size();
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+      for (std::size_t k = 0; k < static_cast<std::size_t>(part[w]); ++k, term += 2)
+        band_reactions_[w] += {term[0], term[1]};
+    part = term;
   }
 }
 

@@ -55,6 +55,9 @@ class Boundary {
   /// Every band's, where each process holds the forces of its own
   /// particles [begin, end) alone: each wall particle's force from its
   /// process, summed over the processes, then per band in the serial order.
+  /// Where each process holds only its window of the lattice (one band, the
+  /// FEM's), the walls' particles it owns, gathered in the processes'
+  /// order: the whole wall's, in the serial order.
   void measure_reactions(std::span<const Vec2> f, NodeId begin, NodeId end, StepDomain& domain);
   /// The bands [first_band, end_band) are this process's: the others' band
   /// reactions come from their processes (a run just spread over them).
@@ -84,6 +87,7 @@ class Boundary {
   [[nodiscard]] double wall_work(double t_before, double t) const;
 
  private:
+  void measure_window_reactions(std::span<const Vec2> f, NodeId begin, NodeId end, StepDomain& domain);
   /// Where load l's particle k puts its work term.
   [[nodiscard]] std::size_t load_term(std::size_t l, std::size_t k) const;
   /// Wall w's particles in band b, ascending.
@@ -105,6 +109,7 @@ class Boundary {
   std::vector<Vec2> reactions_, reactions_before_;
   std::vector<Vec2> band_reactions_;          ///< band * stride() + wall
   std::vector<double> reaction_terms_;        ///< over processes: per wall particle, x and y
+  std::vector<double> gathered_terms_;        ///< over windows: each process's counts per wall, then its terms
   std::vector<double> load_work_terms_;       ///< per load particle, in order (of the whole loads)
   std::vector<std::size_t> load_term_begin_;  ///< where each load's terms start in load_work_terms_
 };

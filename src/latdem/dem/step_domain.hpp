@@ -46,6 +46,9 @@ class StepDomain {
   /// own spring less its index here: its ids are the whole's less these.
   [[nodiscard]] virtual NodeId node_offset() const { return 0; }
   [[nodiscard]] virtual std::size_t spring_offset() const { return 0; }
+  /// Whether this process holds only its window of the lattice (its arrays
+  /// are the window's), not the whole lattice.
+  [[nodiscard]] virtual bool holds_window() const { return false; }
   /// This process's id of the whole lattice's spring `whole`, or none where it does not hold it.
   [[nodiscard]] virtual std::optional<std::size_t> local_spring(std::uint64_t whole) const {
     return static_cast<std::size_t>(whole);

@@ -660,7 +660,6 @@ BuiltCase build_case(const CaseSpec& spec) {
 }
 
 std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
-  if (spec.solver == Solver::fem) return "the FEM";
   if (spec.solver == Solver::statics) return "solver = \"static\"";
   if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
   // Whether the specimen has come apart is a question about the whole lattice's intact springs.
@@ -712,6 +711,60 @@ void PartSite::agreed(const std::function<void()>& check) const {
 
 namespace {
 
+/// The springs of `rows` with both ends among its particles [window.first, window.second), ascending.
+std::vector<SpringId> springs_among(const Triangulation& rows, std::pair<NodeId, NodeId> window) {
+  const auto inside = [&](NodeId n) { return n >= window.first && n < window.second; };
+  std::vector<SpringId> kept;
+  for (std::size_t e = 0; e < rows.spring_count(); ++e)
+    if (inside(rows.spring_i[e]) && inside(rows.spring_j[e])) kept.push_back(static_cast<SpringId>(e));
+  return kept;
+}
+
+/// Holds a window's rows as its lattice, `kept` the ids in `rows` (the
+/// window and a guard row on each side) of its springs: their triangles are
+/// counted as the whole lattice counts them (the guard rows hold every
+/// triangle of the window's springs), so that its cut rows are no boundary
+/// and the boundary's node sets and a traction's edges are the whole's.
+void hold_window_rows(BuiltCase& built, HexLattice&& window_rows, const Triangulation& rows,
+                      const std::vector<SpringId>& kept) {
+  hold_hex_lattice(built, std::move(window_rows));
+  if (built.lattice.spring_count() != kept.size())
+    throw std::logic_error("build_case_window: the window's lattice and model hold different springs");
+  for (std::size_t k = 0; k < kept.size(); ++k) built.lattice.spring_triangles[k] = rows.spring_triangles[kept[k]];
+}
+
+/// The FEM on a window (`window`, its particles in the ids of `rows`, the
+/// rows around it, which this consumes): its elements are the window's
+/// triangles, in the whole mesh's order, and its masses those of the rows
+/// around it, which hold every element of the window's particles, so both
+/// are the whole mesh's. Returns the stability bound's terms of the rank's
+/// own particles (`own`, in the ids of `rows`), whose largest over the
+/// ranks is the whole's. Each part is let go once the next is built, so
+/// that a rank's peak is about its window's share of one process's.
+double build_fem_window(BuiltCase& built, const CaseSpec& spec, HexLattice&& rows, HexLattice&& window_rows,
+                        std::pair<NodeId, NodeId> window, std::pair<NodeId, NodeId> own) {
+  std::vector<double> mass;
+  double bound = 0.0;
+  {
+    const auto guarded = fem::LinearTriangleModel::setup(rows, spec.material, spec.kinematics);
+    mass = guarded.lumped_mass();
+    bound = guarded.max_frequency_squared_bound(mass, own.first, own.second);
+  }
+  hold_window_rows(built, std::move(window_rows), rows, springs_among(rows, window));
+  rows = HexLattice{};
+  auto fem = std::make_shared<const fem::LinearTriangleModel>(
+      fem::LinearTriangleModel::setup(built.lattice, spec.material, spec.kinematics));
+  LatticeModel& model = built.setup.model;
+  model.reference_position = built.lattice.position;
+  model.mass.assign(mass.begin() + window.first, mass.begin() + window.second);
+  mass = {};
+  model.inverse_mass.resize(model.mass.size());
+  for (std::size_t n = 0; n < model.mass.size(); ++n) model.inverse_mass[n] = 1.0 / model.mass[n];
+  model.kinematics = spec.kinematics;
+  built.setup.internal_forces = std::move(fem);
+  return bound;
+}
+
 /// A double's bits as an integer: of the same order for non-negative doubles.
 std::uint64_t ordered_bits(double d) {
   return std::bit_cast<std::uint64_t>(d);
@@ -729,6 +782,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   std::pair<std::uint64_t, std::uint64_t> own_springs;  // its springs
   double softening_limit = std::numeric_limits<double>::infinity();
   std::vector<std::uint64_t> weak_zone_springs;  // of each weak zone, this rank's own
+  double fem_bound = 0.0;                        // the FEM's stability terms of this rank's particles, 1/s^2
   agreed_over_ranks(over, [&] {
     geometry = case_hex_geometry(spec);
     window.plate = std::make_shared<const HexPlate>(case_hex_plate(spec, geometry));
@@ -750,58 +804,55 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     const std::vector<int> first_rows = band_first_rows(geometry.rows, rows_per_band);
     const int first = std::max(0, first_rows[g0] - 1), end = std::min(geometry.rows, first_rows[g1] + 1);
     const int built_first = std::max(0, first - 1), built_end = std::min(geometry.rows, end + 1);
-    const HexLattice rows = plate.rows(built_first, built_end);
+    HexLattice rows = plate.rows(built_first, built_end);
     require_memory_for(LatticeCounts{rows.node_count(), rows.spring_count(), rows.triangle_count()}, spec);
-    const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary,
-                                      static_cast<std::size_t>(spec.bands.value_or(0))};
-    LatticeModel model;
-    try {
-      model = build_lattice_model(rows, spec.material, options);
-    } catch (const std::invalid_argument& e) {
-      throw CaseError(spec.spring_origin.where, dotted_name(keys::model), e.what());
-    }
-    // The rows built number their springs as the whole lattice does, less
-    // the springs below them: all but the top guard row's, which no window
-    // spring is.
-    const std::uint64_t built_spring_begin = plate.row_spring_begin(built_first);
-    const auto own_spring = [&](int row) { return plate.row_spring_begin(row) - built_spring_begin; };
-    own_springs = {own_spring(first_rows[g0]), own_spring(first_rows[g1])};
-    if (spec.fracture.enabled) {
-      // The ranks count their own springs in each weak zone.
-      const auto weak_zones = [&](std::vector<double>& capacity) {
-        weak_zone_springs = scale_weak_zones(spec, rows, capacity, own_springs);
-      };
-      softening_limit = set_fracture_capacities(model, rows, rows.geometry.spacing, spec, built_spring_begin,
-                                                own_springs, weak_zones);
-    }
-    // Own springs in the window's ids from here on.
-    const std::uint64_t window_spring_begin = plate.row_spring_begin(first) - built_spring_begin;
-    own_springs = {own_springs.first - window_spring_begin, own_springs.second - window_spring_begin};
-    ModelWindow kept;
-    built.setup.model =
-        model_window(model, rows.row_start[first - built_first], rows.row_start[end - built_first], &kept);
-    for (const SpringId e : kept.springs) {
-      const std::uint64_t whole = built_spring_begin + e;
-      if (window.springs.empty() || window.springs.back().second != whole) {
-        window.springs.emplace_back(whole, whole + 1);
-      } else {
-        ++window.springs.back().second;
-      }
-    }
-    hold_hex_lattice(built, plate.rows(first, end));
-    // Its springs' triangles as the whole lattice counts them (the rows built
-    // around it hold every triangle of its springs): its cut rows are no
-    // boundary, so the boundary's node sets and a traction's edges are the
-    // whole's.
-    if (built.lattice.spring_count() != kept.springs.size())
-      throw std::logic_error("build_case_window: the window's lattice and model hold different springs");
-    for (std::size_t k = 0; k < kept.springs.size(); ++k)
-      built.lattice.spring_triangles[k] = rows.spring_triangles[kept.springs[k]];
+    const NodeId window_first = rows.row_start[first - built_first], window_end = rows.row_start[end - built_first];
     window.node_begin = static_cast<NodeId>(plate.row_node_begin(first));
     own_begin = window.whole_schedule.node_begin[g0] - window.node_begin;
     own_end = window.whole_schedule.node_begin[g1] - window.node_begin;
-    if (auto notice = spring_model_notice(spec.spring_model, spec.material))
-      built.notices.push_back(std::move(*notice));
+    if (spec.solver == Solver::fem) {
+      fem_bound = build_fem_window(built, spec, std::move(rows), plate.rows(first, end), {window_first, window_end},
+                                   {window_first + own_begin, window_first + own_end});
+    } else {
+      const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary,
+                                        static_cast<std::size_t>(spec.bands.value_or(0))};
+      LatticeModel model;
+      try {
+        model = build_lattice_model(rows, spec.material, options);
+      } catch (const std::invalid_argument& e) {
+        throw CaseError(spec.spring_origin.where, dotted_name(keys::model), e.what());
+      }
+      // The rows built number their springs as the whole lattice does, less
+      // the springs below them: all but the top guard row's, which no window
+      // spring is.
+      const std::uint64_t built_spring_begin = plate.row_spring_begin(built_first);
+      const auto own_spring = [&](int row) { return plate.row_spring_begin(row) - built_spring_begin; };
+      own_springs = {own_spring(first_rows[g0]), own_spring(first_rows[g1])};
+      if (spec.fracture.enabled) {
+        // The ranks count their own springs in each weak zone.
+        const auto weak_zones = [&](std::vector<double>& capacity) {
+          weak_zone_springs = scale_weak_zones(spec, rows, capacity, own_springs);
+        };
+        softening_limit = set_fracture_capacities(model, rows, rows.geometry.spacing, spec, built_spring_begin,
+                                                  own_springs, weak_zones);
+      }
+      // Own springs in the window's ids from here on.
+      const std::uint64_t window_spring_begin = plate.row_spring_begin(first) - built_spring_begin;
+      own_springs = {own_springs.first - window_spring_begin, own_springs.second - window_spring_begin};
+      ModelWindow kept;
+      built.setup.model = model_window(model, window_first, window_end, &kept);
+      for (const SpringId e : kept.springs) {
+        const std::uint64_t whole = built_spring_begin + e;
+        if (window.springs.empty() || window.springs.back().second != whole) {
+          window.springs.emplace_back(whole, whole + 1);
+        } else {
+          ++window.springs.back().second;
+        }
+      }
+      hold_window_rows(built, plate.rows(first, end), rows, kept.springs);
+      if (auto notice = spring_model_notice(spec.spring_model, spec.material))
+        built.notices.push_back(std::move(*notice));
+    }
   });
   const Triangulation& lat = built.lattice;
   add_edge_node_sets(built);
@@ -855,10 +906,19 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   }
 
   // The whole lattice's bounds: the largest of the ranks' own particles' terms, exactly.
-  const double node = over.max(node_frequency_squared_bound(setup.model, own_begin, own_end));
-  const double element = over.max(triangle_element_frequency_squared_bound(setup.model, own_begin, own_end));
-  built.dt_bound = 2.0 / std::sqrt(std::min(node, element));
-  built.dt_bound_from = element < node ? "the triangles' element bound" : "the node-by-node bound";
+  if (spec.solver == Solver::fem) {
+    built.dt_bound = 2.0 / std::sqrt(over.max(fem_bound));
+    built.dt_bound_from = "the elements' bound";
+    // Its global sums band by band, as one process sums them (fem_partition's bands are the plate's).
+    for (const NodeId whole : window.whole_schedule.node_begin)
+      setup.sum_band_node_begin.push_back(static_cast<NodeId>(
+          std::clamp<std::int64_t>(static_cast<std::int64_t>(whole) - window.node_begin, 0, lat.node_count())));
+  } else {
+    const double node = over.max(node_frequency_squared_bound(setup.model, own_begin, own_end));
+    const double element = over.max(triangle_element_frequency_squared_bound(setup.model, own_begin, own_end));
+    built.dt_bound = 2.0 / std::sqrt(std::min(node, element));
+    built.dt_bound_from = element < node ? "the triangles' element bound" : "the node-by-node bound";
+  }
   set_time_stepping(built, spec);
   built.counts = window.plate->counts();
   built.window = std::move(window);

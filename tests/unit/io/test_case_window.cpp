@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "latdem/dem/model_window.hpp"
+#include "latdem_fem/fem_model.hpp"
 #include "latdem_io/case/case_error.hpp"
 #include "latdem_io/setup/case_setup.hpp"
 #include "latdem_io/setup/rank_holdings.hpp"
@@ -102,6 +103,22 @@ std::vector<RankBuild> build_on_ranks(const CaseSpec& spec, int ranks) {
   return out;
 }
 
+/// check(b, begin, end) on each of `ranks` ranks' window build `b` of
+/// `spec`, which holds the whole case's particles [begin, end).
+template <class Check>
+void for_each_window(const CaseSpec& spec, int ranks, Check&& check) {
+  const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
+  for (int r = 0; r < ranks; ++r) {
+    SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks);
+    const RankBuild& mine = built[static_cast<std::size_t>(r)];
+    ASSERT_TRUE(mine.built) << mine.error.value_or("");
+    const BuiltCase& b = *mine.built;
+    ASSERT_TRUE(b.window);
+    const NodeId begin = b.window->node_begin;
+    check(b, begin, begin + static_cast<NodeId>(b.setup.model.node_count()));
+  }
+}
+
 /// The particles of a window's load this rank owns, each at its place in
 /// the whole case's load: the same particle, the same traction weight.
 /// Returns how many it owns.
@@ -130,15 +147,8 @@ TEST(CaseWindow, TheRanksWindowsAreTheWholeCasesCutAtTheirSlabs) {
   ASSERT_FALSE(window_build_refusal(spec));
   const BuiltCase whole = build_case(spec);
   for (const int ranks : {1, 2, 3, 5}) {
-    const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
     std::uint64_t owned = 0;
-    for (int r = 0; r < ranks; ++r) {
-      SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks);
-      const RankBuild& mine = built[static_cast<std::size_t>(r)];
-      ASSERT_TRUE(mine.built) << mine.error.value_or("");
-      const BuiltCase& b = *mine.built;
-      ASSERT_TRUE(b.window);
-      const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
+    for_each_window(spec, ranks, [&](const BuiltCase& b, NodeId begin, NodeId end) {
       test::expect_same_model(b.setup.model, model_window(whole.setup.model, begin, end));
       if (ranks > 1) EXPECT_LT(10 * b.setup.model.node_count(), 7 * whole.setup.model.node_count());
       // dt, the counts and the probes are the whole case's.
@@ -169,8 +179,59 @@ TEST(CaseWindow, TheRanksWindowsAreTheWholeCasesCutAtTheirSlabs) {
       ASSERT_EQ(load.nodes, window_of(whole_load.nodes));
       EXPECT_EQ(load.whole_count, whole_load.nodes.size());
       owned += expect_owned_load_places(load, whole_load, begin);
-    }
+    });
     EXPECT_EQ(owned, whole.setup.loads[0].nodes.size()) << "each load particle owned by one rank";
+  }
+}
+
+TEST(CaseWindow, TheFemsWindowsHoldTheWholeMeshsElementsAndMassesAtTheirSlabs) {
+  // The paper's hole at the centre, so that some rows lose particles: each
+  // window's elements are the whole mesh's among its particles, in the
+  // whole's order and with the same shape-function gradients to the bit;
+  // its masses are the whole's, its edge rows included (the rows built
+  // around it hold every element of theirs); dt is the whole's.
+  CaseSpec spec = load_case(kPlate, {"solver=fem", "lattice.subdivisions=40", "time.dt=auto"});
+  DefectSpec hole;
+  hole.kind = DefectSpec::Kind::hole;
+  hole.centre = {0.2, 0.052};
+  hole.radius = 0.025;
+  spec.defects = {hole};
+  ASSERT_FALSE(window_build_refusal(spec));
+  const BuiltCase whole = build_case(spec);
+  const auto& whole_fem = dynamic_cast<const fem::LinearTriangleModel&>(*whole.setup.internal_forces);
+  for (const int ranks : {2, 3, 5}) {
+    std::uint64_t owned_elements = 0;
+    for_each_window(spec, ranks, [&](const BuiltCase& b, NodeId begin, NodeId end) {
+      EXPECT_LT(10 * b.setup.model.node_count(), 7 * whole.setup.model.node_count());
+      EXPECT_TRUE(test::same_bits(b.dt_bound, whole.dt_bound));
+      EXPECT_TRUE(test::same_bits(b.setup.dt, whole.setup.dt));
+      for (NodeId n = begin; n < end; ++n) {
+        ASSERT_TRUE(test::same_bits(b.setup.model.mass[n - begin], whole.setup.model.mass[n])) << "particle " << n;
+        ASSERT_TRUE(
+            test::same_bits(b.setup.model.reference_position[n - begin], whole.setup.model.reference_position[n]));
+      }
+      // The whole's elements with all three particles in the window, in order.
+      const auto& fem = dynamic_cast<const fem::LinearTriangleModel&>(*b.setup.internal_forces);
+      std::size_t k = 0;
+      for (std::size_t e = 0; e < whole_fem.element_count(); ++e) {
+        const auto& v = whole_fem.element_nodes(e);
+        if (!std::all_of(v.begin(), v.end(), [&](NodeId n) { return n >= begin && n < end; })) continue;
+        ASSERT_LT(k, fem.element_count());
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(fem.element_nodes(k)[c] + begin, v[c]);
+        EXPECT_TRUE(test::same_bits(fem.element(k).area, whole_fem.element(e).area));
+        for (int g = 0; g < 3; ++g)
+          EXPECT_TRUE(test::same_bits(fem.element(k).shape_gradient[g], whole_fem.element(e).shape_gradient[g]));
+        ++k;
+      }
+      EXPECT_EQ(k, fem.element_count());
+      // The rank's slab: the sums of the global bands are cut at its edges.
+      const auto& bands = b.setup.sum_band_node_begin;
+      ASSERT_EQ(bands.size(), b.window->whole_schedule.node_begin.size());
+      EXPECT_EQ(bands.front(), 0u);
+      EXPECT_EQ(bands.back(), b.setup.model.node_count());
+      owned_elements += k;
+    });
+    EXPECT_GT(owned_elements, whole_fem.element_count());  // the windows overlap by a row
   }
 }
 
@@ -238,13 +299,7 @@ template <class Also>
 void expect_windows_are_the_whole_cut(const CaseSpec& spec, const BuiltCase& whole, Also&& also) {
   ASSERT_FALSE(window_build_refusal(spec));
   for (const int ranks : {2, 3, 5}) {
-    const std::vector<RankBuild> built = build_on_ranks(spec, ranks);
-    for (int r = 0; r < ranks; ++r) {
-      SCOPED_TRACE(testing::Message() << "rank " << r << " of " << ranks);
-      const RankBuild& mine = built[static_cast<std::size_t>(r)];
-      ASSERT_TRUE(mine.built) << mine.error.value_or("");
-      const BuiltCase& b = *mine.built;
-      const NodeId begin = b.window->node_begin, end = begin + static_cast<NodeId>(b.setup.model.node_count());
+    for_each_window(spec, ranks, [&](const BuiltCase& b, NodeId begin, NodeId end) {
       test::expect_same_model(b.setup.model, model_window(whole.setup.model, begin, end));
       EXPECT_EQ(b.counts.nodes, whole.counts.nodes);
       EXPECT_EQ(b.counts.springs, whole.counts.springs);
@@ -261,7 +316,7 @@ void expect_windows_are_the_whole_cut(const CaseSpec& spec, const BuiltCase& who
         ASSERT_EQ(b.setup.model.springs.node_j[k] + begin, whole.setup.model.springs.node_j[ids[k]]);
       }
       also(b, ids);
-    }
+    });
   }
 }
 
