@@ -1,5 +1,6 @@
 #include "latdem/dem/spring_forces.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include "latdem/fracture/linear_softening.hpp"
@@ -278,6 +279,39 @@ double spring_tension(const SpringArrays& s, Kinematics kin, std::span<const Vec
   const double h = spring_elongation(s, kin, u, e);
   return with_central_law<double>(s.central_law, [&]<class Law>(std::type_identity<Law>) {
     return law_at<Law, false>(pointers_of(s), e).force(h);
+  });
+}
+
+namespace {
+
+template <class Law, Kinematics kKinematics>
+PeakSpringTension peak_tension_of(const SpringArrays& s, std::span<const Vec2> u, std::span<const std::uint8_t> broken,
+                                  std::size_t first, std::size_t end) {
+  // spring_tension's operations spring by spring, inlined.
+  const LawFieldPointers laws = pointers_of(s);
+  const double* capacity = s.capacity.empty() ? nullptr : s.capacity.data();
+  PeakSpringTension peak{0.0, 0.0, first};
+  for (std::size_t e = first; e < end; ++e) {
+    if (broken[e] != 0) continue;
+    const double h = deformation<kKinematics, false>(s, e, u[s.node_j[e]] - u[s.node_i[e]]).h;
+    const double force = law_at<Law, false>(laws, e).force(h);
+    if (force <= 0.0) continue;
+    peak.force = std::max(peak.force, force);
+    if (capacity != nullptr && force / capacity[e] > peak.ratio) {
+      peak.ratio = force / capacity[e];
+      peak.spring = e;
+    }
+  }
+  return peak;
+}
+
+}  // namespace
+
+PeakSpringTension peak_spring_tension(const SpringArrays& s, Kinematics kin, std::span<const Vec2> u,
+                                      std::span<const std::uint8_t> broken, std::size_t first, std::size_t end) {
+  return with_central_law<double>(s.central_law, [&]<class Law>(std::type_identity<Law>) {
+    return kin == Kinematics::small ? peak_tension_of<Law, Kinematics::small>(s, u, broken, first, end)
+                                    : peak_tension_of<Law, Kinematics::finite>(s, u, broken, first, end);
   });
 }
 

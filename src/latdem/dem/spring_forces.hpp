@@ -47,6 +47,18 @@ double elastic_energy_continued(const SpringArrays& springs, Kinematics kinemati
 double spring_elongation(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u, std::size_t e);
 /// The tension of intact spring e by its central law (K h for the paper's), N.
 double spring_tension(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u, std::size_t e);
+/// The largest tension among the intact springs [first, end) (spring_tension,
+/// 0 where none is in tension), N, and the largest ratio of a tension to the
+/// spring's capacity with the first spring that has it (0 and `first` where
+/// the springs have no capacities or none is in tension): the history's
+/// peak tension, in one pass whose law and kinematics are chosen once.
+struct PeakSpringTension {
+  double force = 0.0;
+  double ratio = 0.0;
+  std::size_t spring = 0;
+};
+PeakSpringTension peak_spring_tension(const SpringArrays& springs, Kinematics kinematics, std::span<const Vec2> u,
+                                      std::span<const std::uint8_t> broken, std::size_t first, std::size_t end);
 /// The same for the relative displacement du = u_j - u_i of its ends, m.
 double spring_elongation_for(const SpringArrays& springs, Kinematics kinematics, std::size_t e, Vec2 du);
 

@@ -150,19 +150,13 @@ FractureRecorder::Tension FractureRecorder::measure_tension(const Simulation& si
   const LatticeModel& m = sim.model();
   const SpringArrays& s = m.springs;
   const auto broken = sim.broken();
-  Tension now;
-  SpringId where = 0;
   const auto [first, end] = sim.own_springs();  // this process's ids
-  for (std::size_t e = first; e < end; ++e) {
-    if (broken[e] != 0) continue;
-    const double force = spring_tension(s, m.kinematics, sim.displacement(), e);
-    if (force <= 0.0) continue;
-    now.stress = std::max(now.stress, force / effective_area_);
-    if (!s.capacity.empty() && force / s.capacity[e] > now.ratio) {
-      now.ratio = force / s.capacity[e];
-      where = static_cast<SpringId>(e);
-    }
-  }
+  const PeakSpringTension peak = peak_spring_tension(s, m.kinematics, sim.displacement(), broken, first, end);
+  Tension now;
+  // The largest force over the area is the largest of each over it: x / A rounds monotonically.
+  now.stress = peak.force / effective_area_;
+  now.ratio = peak.ratio;
+  SpringId where = peak.ratio > 0.0 ? static_cast<SpringId>(peak.spring) : 0;
   if (domain != nullptr) {
     // The largest of each, and the first spring with the largest ratio, as one process finds them.
     now.stress = domain->max(now.stress);
