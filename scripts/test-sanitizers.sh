@@ -72,8 +72,11 @@ built=$(date +%s)
 # the 65k random lattice breaking (golden.random-breaking; threads:
 # ThreadDeterminism.*), and the saw-tooth's straight crack and its approach
 # to the dynamic peak (SawToothAnalysis.*: the saw-tooth's unit tests, the
-# static solver's and the threads' beam by saw-tooth run its code). They
-# kept CI above its 30 minutes.
+# static solver's and the threads' beam by saw-tooth run its code), the
+# paper's plate by the FEM (golden.paper-plate-fem, 24 s here: the
+# FemReference tests run the same elements) and the two seeds' plates
+# broken twice each (Fracture.EqualSeeds..., 34 s: the other Fracture
+# tests break the same plate). They kept CI above its 30 minutes.
 # Time on 2 cores: build about 8 minutes, the suite about 7.
 excluded=(
   'Checkpoints\.SigtermWritesACheckpointExitsZeroAndTheRunResumes'
@@ -85,6 +88,8 @@ excluded=(
   'SawToothAnalysis\.ApproachesTheSlowDynamicRunsPeakAsTheTeethGrowInNumber'
   'QuasiStatic\.HalvingTheLoadingRateChangesThePeakReactionByLessThanTwoPercentAndGivesTheStaticOne'
   'golden\.random-65k-breaking(-2-threads)?$'
+  'golden\.paper-plate-fem$'
+  'Fracture\.EqualSeedsGiveIdenticalBreakLogsAndDifferentSeedsDifferentOnes'
 )
 exclude_args=()
 if [ ${#excluded[@]} -gt 0 ]; then

@@ -12,8 +12,12 @@ in a fixed number of steps, so that most of the run is spent damaging it:
 One thread each, one run at a time (their times are compared).
 
 Usage: bench/fracture/softening_speed.py [--latdem build/bin/latdem] [--out results/softening-speed]
-                                         [--spacings 0.00025,0.00008] [--steps 4000]
+                                         [--spacings 0.00025,0.00008] [--steps 4000] [--history-every 50]
 (0.00025 m gives about 1e5 particles, 0.00008 m about 1e6: 1-5 min a run.)
+A history row every --history-every steps, as the case's own run has them
+(every 49 of its 49 854 steps): the default of 1000 rows a run would put
+one every 4 of these steps, and a row costs about a step (its peak tension
+and its bound check pass over every spring and particle).
 """
 import argparse
 import json
@@ -46,10 +50,10 @@ def elastic_case(out):
     return path
 
 
-def run(latdem, case, folder, spacing, end_time, speed, extra):
+def run(latdem, case, folder, spacing, end_time, speed, history_interval, extra):
     cmd = [latdem, "run", str(case), "-q", "--threads", "1", "--out", str(folder),
            "--set", f"lattice.spacing={spacing!r}", "--set", f"time.end_time={end_time!r}",
-           "--set", f"walls[1].uy.velocity={speed!r}"] + extra
+           "--set", f"walls[1].uy.velocity={speed!r}", "--set", f"output.history_interval={history_interval!r}"] + extra
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     summary = json.loads((folder / "summary.json").read_text())
     fracture = summary.get("fracture") or {}
@@ -64,6 +68,7 @@ def main(argv):
     p.add_argument("--out", default="results/softening-speed")
     p.add_argument("--spacings", default="0.00025,0.00008")
     p.add_argument("--steps", type=int, default=4000)
+    p.add_argument("--history-every", type=int, default=50)
     args = p.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -83,7 +88,8 @@ def main(argv):
         speed = 3.0 * 1.05 * F_T / E * HEIGHT / end_time
         row = {"spacing": spacing, "dt": dt, "speed": speed}
         for name, case, extra in variants:
-            row[name] = run(args.latdem, case, out / f"{name}-L{spacing * 1e3:g}mm", spacing, end_time, speed, extra)
+            row[name] = run(args.latdem, case, out / f"{name}-L{spacing * 1e3:g}mm", spacing, end_time, speed,
+                            args.history_every * dt, extra)
         results.append(row)
         e, b, s = row["elastic"], row["brittle"], row["softening"]
         lines.append(f"| {e['particles']} | {e['steps']} | {e['seconds']:.2f} | {b['seconds']:.2f}, {b['broken']} | "

@@ -19,15 +19,28 @@ power): one MPI_Allreduce of an exact sum (core/exact_sum.hpp, 568 bytes),
 log2(P) (alpha + 568 / beta) by recursive doubling; before, a running sum
 passed from rank to rank, P alpha. The last table sets the two side by side.
 
+The random lattice (triangle_springs, the indexed pass) sends more a step:
+u and v of the particles its crossings read (about 2.5 rows of it) and the
+region's elongations, 3 messages to each neighbour; the bytes measured on
+the Section 4 plate as a random lattice of 1 240 365 particles on 2 ranks
+(`mpi ... it sent its neighbours at most 178160 B a step`) grow as the
+boundary, sqrt(N), and its step costs c_random (measured: 2.3-2.5e-8 s on
+one thread at 1e6). Its last table assumes a rank holds only its window,
+which random lattices do not do yet (docs/parallel.md).
+
 Usage: bench/mpi/scaling_model.py [--c 5.9e-9] [--alpha 1.5e-6] [--beta 1e10] [--band-bytes 144]
+                                  [--c-random 2.4e-8] [--random-bytes 178160] [--random-particles 1240365]
 """
 import argparse
 import math
 
 
-def step_time(n, nx, p, c, alpha, beta, band_bytes):
+def step_time(n, nx, p, c, alpha, beta, band_bytes, halo_bytes=None, messages=4):
+    """Compute and communication of one step; the halo 32 B a particle of a row to each of two neighbours,
+    or `halo_bytes` to each."""
     compute = c * n / p
-    halo = (4 * alpha + 2 * 32 * nx / beta) if p > 1 else 0.0
+    to_each = 32 * nx if halo_bytes is None else halo_bytes
+    halo = (messages * alpha + 2 * to_each / beta) if p > 1 else 0.0
     complete = (2 * math.log2(p) * alpha + (p - 1) * band_bytes / beta) if p > 1 else 0.0
     return compute, halo + complete
 
@@ -54,6 +67,10 @@ def main():
     p.add_argument("--beta", type=float, default=1.0e10, help="bandwidth, B/s (assumed)")
     p.add_argument("--band-bytes", type=float, default=144.0,
                    help="completion bytes of a rank with one band (3 + 3 doubles of slots, 12 of reactions)")
+    p.add_argument("--c-random", type=float, default=2.4e-8, help="s per particle-step, random lattice (measured)")
+    p.add_argument("--random-bytes", type=float, default=178160.0,
+                   help="B a rank sent one neighbour a step, random lattice (measured)")
+    p.add_argument("--random-particles", type=float, default=1240365.0, help="the lattice those bytes were measured on")
     a = p.parse_args()
     ranks = [64, 128, 256, 512, 1024, 2048, 4096]
     print(f"c = {a.c:.3g} s, alpha = {a.alpha:.3g} s, beta = {a.beta:.3g} B/s, {a.band_bytes:.0f} B a rank")
@@ -97,6 +114,20 @@ def main():
             cells.append(" / ".join(f"{e:.3f}" for e in eff))
         print(f"| {label} | " + " | ".join(cells) + " |")
 
+    print("\nthe random lattice (triangle_springs): efficiency, its halo of"
+          f" {a.random_bytes:.0f} B to each neighbour at {a.random_particles:.3g} particles, as sqrt(N)")
+    print("| case | halo to each neighbour | " + " | ".join(f"P = {r}" for r in ranks) + " |")
+    print("|---|---|" + "---|" * len(ranks))
+    random_halo = lambda n: a.random_bytes * math.sqrt(n / a.random_particles)
+    # Strong: the plate of N particles; weak: the plate grows in rows, its boundary that of 1e6 particles.
+    for label, n_of, width_of in (("strong, 1e8", 1e8, 1e8), ("strong, 1e9", 1e9, 1e9), ("weak, 1e6 a rank", None, 1e6)):
+        halo = random_halo(width_of)
+        cells = []
+        for r in ranks:
+            compute, comm = step_time(n_of or 1e6 * r, 0, r, a.c_random, a.alpha, a.beta, a.band_bytes,
+                                      halo_bytes=halo, messages=6)
+            cells.append(f"{compute / (compute + comm):.3f}")
+        print(f"| {label} | {halo / 1e6:.2f} MB | " + " | ".join(cells) + " |")
 
 if __name__ == "__main__":
     main()

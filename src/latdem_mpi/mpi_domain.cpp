@@ -210,6 +210,7 @@ MpiDomain::MpiDomain(MPI_Comm comm, const BandSchedule& partition, std::span<con
 }
 
 void MpiDomain::exchange_element_halo(std::span<Vec2> u) {
+  ++halo_rounds_;
   const double start = MPI_Wtime();
   std::vector<double>&out_below = element_out_below_, &out_above = element_out_above_;
   std::vector<double>&in_below = element_in_below_, &in_above = element_in_above_;
@@ -225,7 +226,7 @@ void MpiDomain::exchange_element_halo(std::span<Vec2> u) {
   std::vector<MPI_Request>& requests = requests_;
   const auto post = [&](std::vector<double>& out, std::vector<double>& in, int peer) {
     if (!out.empty())
-      MPI_Isend(out.data(), as_int(out.size()), MPI_DOUBLE, peer, kElementHalo, comm_, &requests.emplace_back());
+      send(out.data(), as_int(out.size()), MPI_DOUBLE, sizeof(double), peer, kElementHalo, requests.emplace_back());
     if (!in.empty())
       MPI_Irecv(in.data(), as_int(in.size()), MPI_DOUBLE, peer, kElementHalo, comm_, &requests.emplace_back());
   };
@@ -261,6 +262,12 @@ std::size_t MpiDomain::spring_begin_of(int rank) const {
   return spring_begin_[first_[static_cast<std::size_t>(rank)]];
 }
 
+void MpiDomain::send(const void* data, int count, MPI_Datatype type, std::size_t size, int peer, int tag,
+                     MPI_Request& request) {
+  MPI_Isend(data, count, type, peer, tag, comm_, &request);
+  neighbour_bytes_ += static_cast<std::uint64_t>(count) * size;
+}
+
 void MpiDomain::post_nodes(bool receive, std::initializer_list<std::span<Vec2>> fields, NodeId begin, NodeId end,
                            int peer, int tag) {
   if (end <= begin) return;
@@ -271,13 +278,14 @@ void MpiDomain::post_nodes(bool receive, std::initializer_list<std::span<Vec2>> 
     if (receive) {
       MPI_Irecv(data, count, MPI_DOUBLE, peer, tag, comm_, &r);
     } else {
-      MPI_Isend(data, count, MPI_DOUBLE, peer, tag, comm_, &r);
+      send(data, count, MPI_DOUBLE, sizeof(double), peer, tag, r);
     }
     ++tag;
   }
 }
 
 void MpiDomain::start_halo(std::span<Vec2> u, std::span<Vec2> v) {
+  ++halo_rounds_;
   requests_.clear();
   const auto post = [&](bool receive, NodeId begin, NodeId end, int peer) {
     post_nodes(receive, {u, v}, begin, end, peer, kHalo);
@@ -302,7 +310,7 @@ void MpiDomain::start_region_halo(std::span<double> region_h, const IndexedSprin
     if (receive) {
       MPI_Irecv(data, as_int(part.slots), MPI_DOUBLE, peer, kRegionHalo, comm_, &r);
     } else {
-      MPI_Isend(data, as_int(part.slots), MPI_DOUBLE, peer, kRegionHalo, comm_, &r);
+      send(data, as_int(part.slots), MPI_DOUBLE, sizeof(double), peer, kRegionHalo, r);
     }
   };
   if (first_band() > 0) {
@@ -323,7 +331,7 @@ void MpiDomain::start_broken_halo(std::span<std::uint8_t> broken) {
     for (std::size_t k = 0; k < out.size(); ++k) out_flags[k] = broken[out[k]];
     in_flags.resize(in.size());
     if (!out.empty())
-      MPI_Isend(out_flags.data(), as_int(out.size()), MPI_BYTE, peer, kBrokenHalo, comm_, &requests_.emplace_back());
+      send(out_flags.data(), as_int(out.size()), MPI_BYTE, 1, peer, kBrokenHalo, requests_.emplace_back());
     if (!in.empty())
       MPI_Irecv(in_flags.data(), as_int(in.size()), MPI_BYTE, peer, kBrokenHalo, comm_, &requests_.emplace_back());
   };
@@ -340,8 +348,8 @@ void MpiDomain::start_broken_slot_halo(std::span<std::uint8_t> broken_slot, std:
   const auto post = [&](std::size_t out_begin, std::size_t out_end, std::size_t in_begin, std::size_t in_end,
                         int peer) {
     if (out_end > out_begin)
-      MPI_Isend(broken_slot.data() + out_begin, as_int(out_end - out_begin), MPI_BYTE, peer, kBrokenHalo, comm_,
-                &requests_.emplace_back());
+      send(broken_slot.data() + out_begin, as_int(out_end - out_begin), MPI_BYTE, 1, peer, kBrokenHalo,
+           requests_.emplace_back());
     if (in_end > in_begin) {
       MPI_Irecv(broken_slot.data() + in_begin, as_int(in_end - in_begin), MPI_BYTE, peer, kBrokenHalo, comm_,
                 &requests_.emplace_back());
@@ -547,12 +555,15 @@ std::size_t MpiDomain::completion_doubles_per_step(std::size_t walls) const {
 }
 
 std::string MpiDomain::time_report(double loop_seconds) {
-  double most[2] = {halo_wait_s_, completion_s_};
-  MPI_Reduce(rank_ == 0 ? MPI_IN_PLACE : most, most, 2, MPI_DOUBLE, MPI_MAX, 0, comm_);
+  double most[3] = {
+      halo_wait_s_, completion_s_,
+      halo_rounds_ == 0 ? 0.0 : static_cast<double>(neighbour_bytes_) / static_cast<double>(halo_rounds_)};
+  MPI_Reduce(rank_ == 0 ? MPI_IN_PLACE : most, most, 3, MPI_DOUBLE, MPI_MAX, 0, comm_);
   return fmt::format(
       "mpi         of the {:.3f} s step loop, a rank waited at most {:.3f} s for its halos and spent {:.3f} s "
-      "completing steps (waiting for the slowest included)",
-      loop_seconds, most[0], most[1]);
+      "completing steps (waiting for the slowest included); it sent its neighbours at most {:.0f} B a step "
+      "(halos, measured over {} exchanges)",
+      loop_seconds, most[0], most[1], most[2], halo_rounds_);
 }
 
 std::string MpiDomain::describe(std::size_t walls) const {

@@ -105,6 +105,8 @@ class MpiDomain : public StepDomain {
   void post_nodes(bool receive, std::initializer_list<std::span<Vec2>> fields, NodeId begin, NodeId end, int peer,
                   int tag);
   [[nodiscard]] std::size_t spring_begin_of(int rank) const;
+  /// MPI_Isend of `count` items of `size` bytes each, counted in neighbour_bytes_.
+  void send(const void* data, int count, MPI_Datatype type, std::size_t size, int peer, int tag, MPI_Request& request);
 
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
@@ -133,6 +135,8 @@ class MpiDomain : public StepDomain {
   std::vector<std::pair<std::size_t, std::size_t>> slots_in_;
   std::vector<int> counts_, displacements_;
   double halo_wait_s_ = 0.0, completion_s_ = 0.0;  ///< this rank's, so far
+  /// What this rank has sent its neighbours (halos, regions, flags), and in how many exchanges (steps).
+  std::uint64_t neighbour_bytes_ = 0, halo_rounds_ = 0;
   // The FEM: this rank's elements, and the particles whose u it sends to and
   // receives from the neighbours below and above.
   std::vector<std::uint32_t> elements_;
