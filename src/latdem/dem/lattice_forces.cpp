@@ -48,6 +48,16 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, const ForceLayout* lay
   // softening triangle springs the indexed pass where their layout has one.
   const bool damage = rupture != nullptr && !rupture->tension_scale.empty();
   const bool softening = rupture != nullptr && !rupture->peak_elongation.empty();
+  use_elements_ = rupture == nullptr && !layout_.elements.empty() && layout_.elements.size() == 2 * bands;
+  if (use_elements_) {
+    // Sized once (grown, never shrunk), one per thread number the bands may run on.
+    const auto threads = static_cast<std::size_t>(std::max({1, omp_get_max_threads(), omp_get_num_threads()}));
+    if (ws.element_corner.size() < threads) ws.element_corner.resize(threads);
+    std::size_t most = 0;
+    for (const TriangleElements& e : layout_.elements) most = std::max(most, e.scratch_size());
+    for (auto& corner : ws.element_corner)
+      if (corner.size() < most) corner.resize(most);
+  }
   use_indexed_ = !softening && !indexed.empty() && indexed.bands() == bands && indexed.kinematics == m.kinematics &&
                  terms_.indexed_pass() && (rupture == nullptr || indexed.capacity.size() == indexed.slots());
   use_runs_ = !softening && !damage && !use_indexed_ && !runs.empty() && runs.band_run_crossing.size() == bands &&
@@ -148,6 +158,15 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
   // Each task writes only its own workspace slot.
   const BandSchedule& s = *schedule_;
   double e = 0.0;
+  if (use_elements_) {
+    // The band's scratch is the thread's: bands on one thread run one after the other.
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    if (t >= ws_.element_corner.size())
+      throw std::logic_error("more OpenMP threads than the force pass was set up for");
+    ws_.slots[slot].energy = add_triangle_element_forces(layout_.elements[2 * b + (crossing ? 1 : 0)], u_, f_,
+                                                         ws_.element_corner[t], want_energy_);
+    return;
+  }
   if (use_indexed_) {
     IndexedRupture state;
     IndexedDamage damage = workspace_damage();

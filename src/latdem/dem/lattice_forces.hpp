@@ -34,6 +34,8 @@ struct ForceWorkspace {
   std::vector<std::uint8_t> broken_indexed;
   std::vector<IndexedScratch> indexed_local;
   IndexedScratch indexed_regions;
+  /// The triangles' elements (layout.elements): one corner scratch per OpenMP thread.
+  std::vector<std::vector<double>> element_corner;
   /// Softening triangle springs in the indexed pass: their scales per slot
   /// (gathered by each pass), and what the pass measured for the next
   /// damage update (IndexedDamage), current while damage_measured.
@@ -99,6 +101,7 @@ class LatticeForcePass {
   const BandSchedule* schedule_;
   bool use_runs_ = false;
   bool use_indexed_ = false;
+  bool use_elements_ = false;                                   ///< the triangles' elements (layout.elements)
   bool use_damage_ = false;                                     ///< softening triangle springs in the indexed pass
   std::span<const double> damage_scale_, damage_scale_before_;  ///< theirs, in slot order
   bool split_ = false;

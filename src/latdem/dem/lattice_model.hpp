@@ -86,6 +86,10 @@ struct LatticeModel {
   /// Softening triangle springs (dem/triangle_damage.hpp): their curve and
   /// criterion, with SpringArrays' capacity and softening_energy per spring.
   std::optional<TriangleDamageLaw> triangle_damage;
+  /// A window of a larger model (model_window.hpp): the springs along its
+  /// edge rows lack their triangles beyond it (their stiffness is the
+  /// whole's); they join particles whose forces it never uses.
+  bool window = false;
 
   [[nodiscard]] std::size_t node_count() const { return mass.size(); }
   [[nodiscard]] SpringModelTerms terms() const { return spring_model_terms(spring_model); }

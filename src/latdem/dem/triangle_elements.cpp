@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "latdem/core/simd.hpp"
 #include "latdem/core/vector_versions.hpp"
@@ -134,22 +136,40 @@ LATDEM_VECTOR_VERSIONS double element_pass(const TriangleElements& E, const doub
 
 }  // namespace
 
-TriangleElements build_triangle_elements(const LatticeModel& model) {
+std::optional<std::string> triangle_elements_refusal(const LatticeModel& model) {
   const SpringArrays& s = model.springs;
   const TriangleCouplingTerms& c = model.couplings;
-  if (c.empty() || model.spring_model != SpringModel::triangle_springs)
-    throw std::invalid_argument("triangle elements: the model is not triangle_springs");
-  if (model.kinematics != Kinematics::small) throw std::invalid_argument("triangle elements: small kinematics only");
-  // Each spring's K must be its triangles' shares, summed as the model summed them.
+  if (c.empty() || model.spring_model != SpringModel::triangle_springs) return "the model is not triangle_springs";
+  if (model.kinematics != Kinematics::small) return "small kinematics only";
+  // Each spring's K must be its triangles' shares, summed as the model
+  // summed them; in a window, those of its springs with both triangles (its
+  // edge rows' lack the one beyond it, model_window.hpp).
   std::vector<double> summed(s.size(), 0.0);
-  for (std::size_t t = 0; t < c.size(); ++t)
-    for (std::size_t k = 0; k < 3; ++k) summed[c.springs[3 * t + k]] += c.edge_stiffness[3 * t + k];
+  std::vector<std::uint8_t> triangles(s.size(), 0);
+  for (std::size_t t = 0; t < c.size(); ++t) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      summed[c.springs[3 * t + k]] += c.edge_stiffness[3 * t + k];
+      ++triangles[c.springs[3 * t + k]];
+    }
+  }
   for (std::size_t e = 0; e < s.size(); ++e)
-    if (summed[e] != s.stiffness_normal[e])
-      throw std::invalid_argument("triangle elements: a spring's stiffness is not its triangles' shares");
+    if (summed[e] != s.stiffness_normal[e] && !(model.window && triangles[e] < 2))
+      return "a spring's stiffness is not its triangles' shares";
+  return std::nullopt;
+}
 
+TriangleElements build_triangle_elements(const LatticeModel& model) {
+  if (const auto why = triangle_elements_refusal(model)) throw std::invalid_argument("triangle elements: " + *why);
+  std::vector<std::uint32_t> all(model.couplings.size());
+  for (std::size_t t = 0; t < all.size(); ++t) all[t] = static_cast<std::uint32_t>(t);
+  return build_triangle_elements(model, all);
+}
+
+TriangleElements build_triangle_elements(const LatticeModel& model, std::span<const std::uint32_t> triangles) {
+  const SpringArrays& s = model.springs;
+  const TriangleCouplingTerms& c = model.couplings;
   TriangleElements E;
-  E.triangles = c.size();
+  E.triangles = triangles.size();
   const std::size_t blocks = E.blocks(), B = kTriangleBlock;
   E.corner.assign(3 * B * blocks, 0);
   E.direction.assign(6 * B * blocks, 0.0);
@@ -161,19 +181,20 @@ TriangleElements build_triangle_elements(const LatticeModel& model) {
     std::uint8_t corner, lane;
   };
   std::vector<Corner> corners_of;
-  corners_of.reserve(3 * c.size());
+  corners_of.reserve(3 * triangles.size());
   // The kernel's order: by lowest corner (then the model's order), so that
   // a block's corners, and each particle's corners, lie near each other: a
   // few rows of the lattice, not the model's triangle order across all of u.
-  std::vector<std::uint32_t> order(c.size());
-  std::vector<NodeId> lowest(c.size());
-  for (std::size_t t = 0; t < c.size(); ++t) {
-    order[t] = static_cast<std::uint32_t>(t);
+  std::vector<std::uint32_t> order(triangles.begin(), triangles.end());
+  const auto lowest = [&](std::uint32_t t) {
     const SpringId e0 = c.springs[3 * t], e1 = c.springs[3 * t + 1];
-    lowest[t] = std::min({s.node_i[e0], s.node_j[e0], s.node_i[e1], s.node_j[e1]});
-  }
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return lowest[a] < lowest[b]; });
-  for (std::size_t q = 0; q < c.size(); ++q) {
+    return std::min({s.node_i[e0], s.node_j[e0], s.node_i[e1], s.node_j[e1]});
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return lowest(a) < lowest(b); });
+  // The last block's padding: triangles of zero stiffness at the first's first corner.
+  const NodeId pad_node = order.empty() ? 0 : shared_end(s, c.springs[3 * order[0]], c.springs[3 * order[0] + 2]);
+  std::fill(E.corner.begin(), E.corner.end(), pad_node);
+  for (std::size_t q = 0; q < order.size(); ++q) {
     const std::size_t t = order[q], b = q / B, l = q % B;
     const SpringId e0 = c.springs[3 * t], e1 = c.springs[3 * t + 1], e2 = c.springs[3 * t + 2];
     const NodeId A = shared_end(s, e0, e2), Bn = shared_end(s, e0, e1), C = shared_end(s, e1, e2);
@@ -243,13 +264,19 @@ TriangleElements build_triangle_elements(const LatticeModel& model) {
   return E;
 }
 
-double compute_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,
-                                       std::vector<double>& corner, bool want_energy) {
+double add_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,
+                                   std::vector<double>& corner, bool want_energy) {
   if (u.size() != f.size()) throw std::invalid_argument("triangle elements: u and f differ in size");
+  if (elements.triangles == 0) return 0.0;
   if (corner.size() < elements.scratch_size()) corner.resize(elements.scratch_size());
   corner[elements.scratch_size() - 2] = corner[elements.scratch_size() - 1] = -0.0;
-  std::fill(f.begin(), f.end(), Vec2{0.0, 0.0});
   return element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy);
+}
+
+double compute_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,
+                                       std::vector<double>& corner, bool want_energy) {
+  std::fill(f.begin(), f.end(), Vec2{0.0, 0.0});
+  return add_triangle_element_forces(elements, u, f, corner, want_energy);
 }
 
 }  // namespace latdem

@@ -20,10 +20,13 @@
 // in both its triangles. Each particle then adds its corners' forces in a
 // fixed order (rows of kScatterWidth, as the indexed pass's scatter), so
 // the result is the same on every ISA and independent of how the work is
-// split. No rupture, no damage, one band: what the kernel costs, not yet a
-// pass of the step.
+// split. No rupture, no damage: the step's pass for elastic triangle_springs
+// in small kinematics (ForceLayout::elements, per band and boundary), each
+// particle getting its band's triangles' corners, then its boundary's.
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "latdem/core/vec2.hpp"
@@ -65,16 +68,27 @@ struct TriangleElements {
   [[nodiscard]] std::size_t scratch_size() const { return 6 * kTriangleBlock * ring_blocks + 2; }
 };
 
+/// Why a model's forces cannot be its triangles' elements, or none: no
+/// couplings or another law, finite kinematics, or a spring whose K is not
+/// its triangles' shares summed in triangle order (a spring stiffened apart
+/// from its triangles).
+std::optional<std::string> triangle_elements_refusal(const LatticeModel& model);
 /// The elements of a triangle_springs model in small kinematics. Throws
-/// std::invalid_argument where the model has no couplings, another law,
-/// finite kinematics, or a spring whose K is not its triangles' shares
-/// summed in triangle order (a spring stiffened apart from its triangles).
+/// std::invalid_argument for a model triangle_elements_refusal refuses.
 TriangleElements build_triangle_elements(const LatticeModel& model);
+/// Those of the model's coupling triangles `triangles` (ids, in the model's
+/// order) alone, for a model triangle_elements_refusal takes: the scatter
+/// rows reach the particles they touch.
+TriangleElements build_triangle_elements(const LatticeModel& model, std::span<const std::uint32_t> triangles);
 
 /// f = the elements' forces at u (every particle's entry overwritten);
 /// returns their energy (J) when want_energy. `corner` is scratch of
 /// elements.scratch_size() doubles (sized here once; nothing else allocated).
 double compute_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,
                                        std::vector<double>& corner, bool want_energy);
+/// The same added to f: each touched particle's f plus its corners' forces,
+/// in their fixed order (f of the others unchanged).
+double add_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,
+                                   std::vector<double>& corner, bool want_energy);
 
 }  // namespace latdem

@@ -318,13 +318,23 @@ TEST(IndexedSprings, GiveTheForcesAndEnergyOfTheSpringAndCouplingReferencePasses
   }
 }
 
-TEST(IndexedSprings, TheSimulationTakesThemOnARandomLatticeAndKeepsTheRunsOnTheRegularOne) {
-  SimulationSetup random;
-  random.model = random_model(Kinematics::small);
-  random.dt = 1e-7;
-  const Simulation on_random(std::move(random));
-  EXPECT_FALSE(on_random.layout().indexed.empty());
-  EXPECT_TRUE(on_random.layout().runs.empty());
+TEST(IndexedSprings, TheSimulationTakesThemOnARandomLatticeInFiniteKinematicsOrBreakingAndKeepsTheRunsOnTheRegularOne) {
+  // Small kinematics and nothing to break: the triangles' elements instead (triangle_elements.hpp).
+  for (const bool breaking : {false, true}) {
+    for (const Kinematics kinematics : {Kinematics::small, Kinematics::finite}) {
+      SCOPED_TRACE(testing::Message() << (breaking ? "breaking" : "elastic") << ", "
+                                      << (kinematics == Kinematics::small ? "small" : "finite"));
+      SimulationSetup random;
+      random.model = random_model(kinematics);
+      if (breaking) random.model.springs.capacity.assign(random.model.springs.size(), 1e9);
+      random.dt = 1e-7;
+      const Simulation on_random(std::move(random));
+      const bool elements = !breaking && kinematics == Kinematics::small;
+      EXPECT_EQ(on_random.layout().indexed.empty(), elements);
+      EXPECT_EQ(on_random.layout().elements.empty(), !elements);
+      EXPECT_TRUE(on_random.layout().runs.empty());
+    }
+  }
 
   SimulationSetup hex;
   hex.model = build_lattice_model(test::small_lattice(60, 23), test::paper_material(0.25),
@@ -350,7 +360,8 @@ TEST(IndexedSprings, AnUndampedRandomLatticeKeepsItsEnergy) {
     const Eigen::VectorXd shape = inv_sqrt_m.asDiagonal() * modes.eigenvectors().col(3);  // 0-2: rigid motions
     const double scale = 1e-5 / shape.cwiseAbs().maxCoeff();
     Simulation sim(SimulationSetup{std::move(model), {}, {}, dt, 0.0});
-    ASSERT_FALSE(sim.layout().indexed.empty());
+    // The triangles' elements in small kinematics, the indexed pass in finite.
+    ASSERT_FALSE(kinematics == Kinematics::small ? sim.layout().elements.empty() : sim.layout().indexed.empty());
     auto u = sim.mutable_displacement();
     for (Eigen::Index k = 0; k < n; ++k) u[k] = {scale * shape[2 * k], scale * shape[2 * k + 1]};
     sim.refresh();

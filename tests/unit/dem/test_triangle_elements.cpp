@@ -3,14 +3,21 @@
 // round-off on random and regular lattices, the same forces to the bit with
 // and without the energy, exact for a uniform strain (the linear
 // triangle's patch test: no force inside, the whole in balance), and
-// refused for what it does not model.
+// refused for what it does not model; as the step's pass, band by band
+// (ForceLayout::elements), the reference forces to round-off and the same
+// bits on any number of threads.
 #include "latdem/dem/triangle_elements.hpp"
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
+#include "latdem/core/threads.hpp"
+#include "latdem/dem/force_layout.hpp"
 #include "latdem/dem/lattice_forces.hpp"
 #include "latdem/dem/linear_statics.hpp"
 #include "latdem/lattice/random_lattice.hpp"
@@ -109,4 +116,54 @@ TEST(TriangleElements, RefuseWhatTheyDoNotModel) {
   const LatticeModel paper = build_lattice_model(test::small_lattice(20, 9), test::paper_material(0.25),
                                                  {SpringModel::k1, Kinematics::small, BoundaryTreatment::paper});
   EXPECT_THROW(build_triangle_elements(paper), std::invalid_argument);
+}
+
+TEST(TriangleElements, AsTheStepsPassBandByBandGiveTheReferenceForcesAndTheSameBitsOnAnyThreads) {
+  // A random lattice large enough for the pass to take threads, in its
+  // bands: each band's triangles, then each boundary's, every particle's
+  // corners in a fixed order, whoever computes them.
+  const LatticeModel model = triangle_model(build_random_lattice({0.3, 0.1, 0.0011, 4}));
+  ASSERT_GE(model.node_count(), kThreadsPayFromParticles);
+  ASSERT_GT(model.schedule.bands(), 8u);
+  const ForceLayout layout = build_force_layout(model, false, false);
+  ASSERT_EQ(layout.elements.size(), 2 * model.schedule.bands());
+  EXPECT_TRUE(layout.indexed.empty() && layout.runs.empty());
+  std::size_t triangles = 0;
+  for (const TriangleElements& e : layout.elements) triangles += e.triangles;
+  EXPECT_EQ(triangles, model.couplings.size());
+  // What can break, or finite kinematics, keeps the indexed pass.
+  EXPECT_TRUE(build_force_layout(model, false, true).elements.empty());
+  EXPECT_TRUE(
+      build_force_layout(triangle_model(build_random_lattice({0.1, 0.05, 0.005, 2}), Kinematics::finite), false, false)
+          .elements.empty());
+
+  const auto u = test::random_displacement(model.node_count(), 2e-5, 11);
+  std::vector<Vec2> f_ref(model.node_count());
+  const double energy_ref = compute_lattice_forces(model, u, f_ref, nullptr, true);
+  const double scale = max_norm(f_ref);
+  const int threads_before = omp_get_max_threads();
+  std::vector<Vec2> first;
+  double first_energy = 0.0;
+  for (const int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    ForceWorkspace workspace;
+    std::vector<Vec2> f(model.node_count());
+    const double energy = compute_lattice_forces(model, u, f, nullptr, true, &workspace, &layout);
+    for (std::size_t n = 0; n < f.size(); ++n) {
+      ASSERT_NEAR(f[n].x, f_ref[n].x, 1e-13 * scale) << n;
+      ASSERT_NEAR(f[n].y, f_ref[n].y, 1e-13 * scale) << n;
+    }
+    EXPECT_NEAR(energy, energy_ref, 1e-13 * energy_ref);
+    if (first.empty()) {
+      first = f;
+      first_energy = energy;
+      continue;
+    }
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(energy), std::bit_cast<std::uint64_t>(first_energy)) << threads;
+    for (std::size_t n = 0; n < f.size(); ++n)
+      ASSERT_TRUE(std::bit_cast<std::uint64_t>(f[n].x) == std::bit_cast<std::uint64_t>(first[n].x) &&
+                  std::bit_cast<std::uint64_t>(f[n].y) == std::bit_cast<std::uint64_t>(first[n].y))
+          << n << " on " << threads << " threads";
+  }
+  omp_set_num_threads(threads_before);
 }
