@@ -22,8 +22,10 @@ passed from rank to rank, P alpha. The last table sets the two side by side.
 The random lattice (triangle_springs, the indexed pass) sends more a step:
 u and v of the particles its crossings read (about 2.5 rows of it) and the
 region's elongations, 3 messages to each neighbour; the bytes measured on
-the Section 4 plate as a random lattice of 1 240 365 particles on 2 ranks
-(`mpi ... it sent its neighbours at most 178160 B a step`) grow as the
+the Section 4 plate as a random lattice of 1 240 365 particles on 2 ranks,
+in its finite kinematics (`mpi ... it sent its neighbours at most 178160 B
+a step`; 159136 B in small, where the triangles' elements need no region
+elongations) grow as the
 boundary, sqrt(N), and its step costs c_random (measured: 2.3-2.5e-8 s on
 one thread at 1e6). Its last table assumes a rank holds only its window,
 which random lattices do not do yet (docs/parallel.md).
