@@ -34,7 +34,7 @@ target_link_libraries(test_exact_sum PRIVATE ${LATDEM_MPFR_LIBRARY})
 if(LATDEM_PYTHON)
   add_test(NAME python.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python.pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LATDEM_BINARY=$<TARGET_FILE:latdem_cli>")
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LATDEM_BINARY=$<TARGET_FILE:latdem_cli>" COST 30)
 endif()
 
 # The docs against the program (tests/docs, pytest): the files, columns and
@@ -90,7 +90,9 @@ foreach(k RANGE ${golden_last})
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/golden.py
             --binary $<TARGET_FILE:latdem_cli> check ${golden_name})
   if(slow_missing STREQUAL "NOTFOUND")
-    set_tests_properties(golden.${golden_name} PROPERTIES LABELS golden-slow)
+    # COST: ctest starts the long runs first on a fresh build, which has no
+    # timings of its own yet, so that they do not end the suite alone.
+    set_tests_properties(golden.${golden_name} PROPERTIES LABELS golden-slow COST 30)
   else()
     set_tests_properties(golden.${golden_name} PROPERTIES LABELS golden)
   endif()
