@@ -1,8 +1,7 @@
 #pragma once
-// The triangle_springs law triangle by triangle (issue 28's element pass,
-// measured here before it becomes the Simulation's: docs/performance.md,
-// "A triangle-element pass, measured"). A triangle's energy in its edges'
-// elongations h_k is
+// The triangle_springs law triangle by triangle (issue 28's element pass:
+// docs/performance.md, "A triangle-element pass, measured" and "The element
+// pass in the step"). A triangle's energy in its edges' elongations h_k is
 //   E_T = 1/2 (k_0 h_0^2 + k_1 h_1^2 + k_2 h_2^2) + M_01 h_0 h_1 + M_12 h_1 h_2 + M_20 h_2 h_0,
 // k_k its share of edge k's spring (TriangleCouplingTerms::edge_stiffness;
 // the spring's K is the sum of its triangles' shares), so each edge's axial
