@@ -225,8 +225,7 @@ void MpiDomain::exchange_element_halo(std::span<Vec2> u) {
   requests_.clear();
   std::vector<MPI_Request>& requests = requests_;
   const auto post = [&](std::vector<double>& out, std::vector<double>& in, int peer) {
-    if (!out.empty())
-      send(out.data(), as_int(out.size()), MPI_DOUBLE, sizeof(double), peer, kElementHalo, requests.emplace_back());
+    if (!out.empty()) send(out.data(), as_int(out.size()), MPI_DOUBLE, peer, kElementHalo, requests.emplace_back());
     if (!in.empty())
       MPI_Irecv(in.data(), as_int(in.size()), MPI_DOUBLE, peer, kElementHalo, comm_, &requests.emplace_back());
   };
@@ -262,10 +261,11 @@ std::size_t MpiDomain::spring_begin_of(int rank) const {
   return spring_begin_[first_[static_cast<std::size_t>(rank)]];
 }
 
-void MpiDomain::send(const void* data, int count, MPI_Datatype type, std::size_t size, int peer, int tag,
-                     MPI_Request& request) {
+void MpiDomain::send(const void* data, int count, MPI_Datatype type, int peer, int tag, MPI_Request& request) {
   MPI_Isend(data, count, type, peer, tag, comm_, &request);
-  neighbour_bytes_ += static_cast<std::uint64_t>(count) * size;
+  int size = 0;
+  MPI_Type_size(type, &size);
+  neighbour_bytes_ += static_cast<std::uint64_t>(count) * static_cast<std::uint64_t>(size);
 }
 
 void MpiDomain::post_nodes(bool receive, std::initializer_list<std::span<Vec2>> fields, NodeId begin, NodeId end,
@@ -278,7 +278,7 @@ void MpiDomain::post_nodes(bool receive, std::initializer_list<std::span<Vec2>> 
     if (receive) {
       MPI_Irecv(data, count, MPI_DOUBLE, peer, tag, comm_, &r);
     } else {
-      send(data, count, MPI_DOUBLE, sizeof(double), peer, tag, r);
+      send(data, count, MPI_DOUBLE, peer, tag, r);
     }
     ++tag;
   }
@@ -310,7 +310,7 @@ void MpiDomain::start_region_halo(std::span<double> region_h, const IndexedSprin
     if (receive) {
       MPI_Irecv(data, as_int(part.slots), MPI_DOUBLE, peer, kRegionHalo, comm_, &r);
     } else {
-      send(data, as_int(part.slots), MPI_DOUBLE, sizeof(double), peer, kRegionHalo, r);
+      send(data, as_int(part.slots), MPI_DOUBLE, peer, kRegionHalo, r);
     }
   };
   if (first_band() > 0) {
@@ -330,8 +330,7 @@ void MpiDomain::start_broken_halo(std::span<std::uint8_t> broken) {
     out_flags.resize(out.size());
     for (std::size_t k = 0; k < out.size(); ++k) out_flags[k] = broken[out[k]];
     in_flags.resize(in.size());
-    if (!out.empty())
-      send(out_flags.data(), as_int(out.size()), MPI_BYTE, 1, peer, kBrokenHalo, requests_.emplace_back());
+    if (!out.empty()) send(out_flags.data(), as_int(out.size()), MPI_BYTE, peer, kBrokenHalo, requests_.emplace_back());
     if (!in.empty())
       MPI_Irecv(in_flags.data(), as_int(in.size()), MPI_BYTE, peer, kBrokenHalo, comm_, &requests_.emplace_back());
   };
@@ -348,7 +347,7 @@ void MpiDomain::start_broken_slot_halo(std::span<std::uint8_t> broken_slot, std:
   const auto post = [&](std::size_t out_begin, std::size_t out_end, std::size_t in_begin, std::size_t in_end,
                         int peer) {
     if (out_end > out_begin)
-      send(broken_slot.data() + out_begin, as_int(out_end - out_begin), MPI_BYTE, 1, peer, kBrokenHalo,
+      send(broken_slot.data() + out_begin, as_int(out_end - out_begin), MPI_BYTE, peer, kBrokenHalo,
            requests_.emplace_back());
     if (in_end > in_begin) {
       MPI_Irecv(broken_slot.data() + in_begin, as_int(in_end - in_begin), MPI_BYTE, peer, kBrokenHalo, comm_,

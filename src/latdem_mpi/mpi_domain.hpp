@@ -105,8 +105,8 @@ class MpiDomain : public StepDomain {
   void post_nodes(bool receive, std::initializer_list<std::span<Vec2>> fields, NodeId begin, NodeId end, int peer,
                   int tag);
   [[nodiscard]] std::size_t spring_begin_of(int rank) const;
-  /// MPI_Isend of `count` items of `size` bytes each, counted in neighbour_bytes_.
-  void send(const void* data, int count, MPI_Datatype type, std::size_t size, int peer, int tag, MPI_Request& request);
+  /// MPI_Isend, its bytes counted in neighbour_bytes_.
+  void send(const void* data, int count, MPI_Datatype type, int peer, int tag, MPI_Request& request);
 
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;

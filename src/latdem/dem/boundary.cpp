@@ -155,17 +155,13 @@ void Boundary::measure_window_reactions(std::span<const Vec2> f, NodeId begin, N
   // are sorted: rank by rank, each one's own are the whole wall's in order.
   if (band_node_begin_.size() != 2)
     throw std::logic_error("a window's reactions are measured as one band's (the FEM's)");
+  // This process's part: each wall's count of its own particles, then their forces, wall by wall.
+  reaction_terms_.assign(walls_.size(), 0.0);
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const auto first = std::lower_bound(wall_nodes_[w].begin(), wall_nodes_[w].end(), begin);
     const auto last = std::lower_bound(first, wall_nodes_[w].end(), end);
-    reaction_terms_.push_back(static_cast<double>(last - first));  // exact below 2^53
-  }
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    for (const NodeId n : wall_nodes_[w]) {
-      if (n < begin || n >= end) continue;
-      reaction_terms_.push_back(f[n].x);
-      reaction_terms_.push_back(f[n].y);
-    }
+    reaction_terms_[w] = static_cast<double>(last - first);  // exact below 2^53
+    for (auto n = first; n != last; ++n) reaction_terms_.insert(reaction_terms_.end(), {f[*n].x, f[*n].y});
   }
   domain.gather_all(reaction_terms_, gathered_terms_);
   std::fill(band_reactions_.begin(), band_reactions_.end(), Vec2{});
