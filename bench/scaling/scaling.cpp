@@ -7,7 +7,7 @@
 //
 //   latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite]
 //                        [--threads 1,2] [--step fused,passes] [--min-time SECONDS]
-//                        [--triad-mib MIB] [--lattice hex,hex-triangles,random]
+//                        [--triad-mib MIB] [--lattice hex,hex-triangles,random,random-breakable]
 //
 // --lattice random runs the same plate on a random lattice
 // (build_random_lattice, springs.model = "triangle_springs" with its edge
@@ -16,7 +16,8 @@
 // the regular lattice with that law (springs.model = "triangle_springs"),
 // so that one law is timed on both lattices. With hex and random, the
 // table ends with the ratios random / hex (and random / hex-triangles) of
-// particle-steps/s.
+// particle-steps/s. random-breakable is the random plate whose springs can
+// break (capacities too high to be reached): what the rupture test costs.
 //
 // --step passes times the same step as separate passes over the whole arrays
 // (SimulationSetup::fused_step = false): what the fused sweep saves.
@@ -73,7 +74,7 @@ double others_cpu_seconds() {
   return all - mine;
 }
 
-/// Bytes the step's arrays hold per particle (LatticeModel, SpringArrays, Simulation state).
+/// Bytes the step's arrays hold per particle (LatticeModel, SpringArrays, the force layout, Simulation state).
 double held_bytes_per_particle(const latdem::Simulation& sim) {
   const auto& m = sim.model();
   const double n = static_cast<double>(m.node_count());
@@ -96,8 +97,18 @@ double held_bytes_per_particle(const latdem::Simulation& sim) {
                          bytes(x.stiffness_normal) + bytes(x.capacity) + bytes(x.spring_of_slot) +
                          bytes(x.triangle_edges) + bytes(x.coupling) + bytes(m.couplings.springs) +
                          bytes(m.couplings.coupling);
+  // Or the triangles' elements (their corners, directions, stiffnesses,
+  // scatter rows; where springs can break, each edge's spring and the
+  // recorders, and the pass's state beside them: a float onset an edge and
+  // a mask a block).
+  double elements = 0.0;
+  for (const auto& e : sim.layout().elements) {
+    elements += bytes(e.corner) + bytes(e.direction) + bytes(e.stiffness) + bytes(e.row_node) + bytes(e.row_entry) +
+                bytes(e.row_chunk) + bytes(e.spring) + bytes(e.recorder);
+    if (e.breakable()) elements += bytes(e.spring) + bytes(e.recorder);  // the state: as many floats and masks
+  }
   const double state = 4.0 * n * static_cast<double>(sizeof(latdem::Vec2));  // u, v, f and the free-component mask
-  return (model + spring_arrays + runs + indexed + state) / n;
+  return (model + spring_arrays + runs + indexed + elements + state) / n;
 }
 
 /// Best triad bandwidth a[i] = b[i] + s c[i] on `threads` OpenMP threads over
@@ -163,7 +174,8 @@ double random_spacing_for(double length, double height, double target) {
 /// The case's plate on a random lattice of about `target` particles:
 /// triangle_springs (with couplings), the consistent boundary, AB clamped,
 /// CD pushed as in the case, dt at the case's safety factor of the bound.
-latdem::SimulationSetup random_plate(const latdem::io::CaseSpec& spec, double target, std::size_t& springs) {
+latdem::SimulationSetup random_plate(const latdem::io::CaseSpec& spec, double target, std::size_t& springs,
+                                     bool breakable) {
   const double spacing = random_spacing_for(spec.length, spec.height, target);
   const latdem::Triangulation t = latdem::build_random_lattice({spec.length, spec.height, spacing, 1});
   springs = t.spring_count();
@@ -179,6 +191,7 @@ latdem::SimulationSetup random_plate(const latdem::io::CaseSpec& spec, double ta
   setup.walls = {{"AB", left, latdem::TimeFunction::constant(0.0), latdem::TimeFunction::constant(0.0)},
                  {"CD", right, latdem::TimeFunction::ramp(-1.0, -2.0e-3), latdem::TimeFunction::constant(0.0)}};
   setup.dt = spec.dt_safety * latdem::critical_time_step(setup.model);
+  if (breakable) setup.model.springs.capacity.assign(springs, 1e30);
   return setup;
 }
 
@@ -223,7 +236,8 @@ int main(int argc, char** argv) {
     } else {
       fmt::print(stderr,
                  "usage: latdem_bench_scaling [--sizes 1e4,1e5,1e6,4e6] [--kinematics small,finite] [--threads 1,2] "
-                 "[--step fused,passes] [--min-time S] [--triad-mib MIB] [--lattice hex,hex-triangles,random]\n");
+                 "[--step fused,passes] [--min-time S] [--triad-mib MIB] [--lattice "
+                 "hex,hex-triangles,random,random-breakable]\n");
       return 2;
     }
   }
@@ -253,13 +267,13 @@ int main(int argc, char** argv) {
           latdem::io::CaseSpec spec = latdem::io::load_case(case_file, overrides);
           std::size_t springs = 0;
           latdem::SimulationSetup setup;
-          if (lattice_kind == "random") {
+          if (lattice_kind == "random" || lattice_kind == "random-breakable") {
             // As many particles as the regular lattice of this size.
             setup = random_plate(
                 spec,
                 static_cast<double>(
                     latdem::lattice_counts(latdem::lattice_geometry_from_subdivisions(0.4, 0.1, nx)).nodes),
-                springs);
+                springs, lattice_kind == "random-breakable");
           } else {
             latdem::io::BuiltCase built = latdem::io::build_case(spec);
             springs = built.lattice.spring_count();

@@ -177,10 +177,13 @@ def test_triangle_terms_with_breaks_across_the_ranks_boundaries_are_bitwise_the_
     assert len(ys) > 500 and min(ys) < 0.02 and max(ys) > 0.08
 
 
-@pytest.mark.parametrize("ranks", [2, 3])
-def test_a_random_lattice_breaking_is_bitwise_the_serial_run(tmp_path, ranks):
-    # The indexed pass: the broken flags of the springs a crossing's region shares with the inside passes travel.
-    serial, parallel = run_both(tmp_path, RANDOM, ["fracture.strength=5e6", "time.end_time=4e-4"], ranks)
+@pytest.mark.parametrize("kinematics, ranks", [("finite", 2), ("finite", 3), ("small", 2), ("small", 3)])
+def test_a_random_lattice_breaking_is_bitwise_the_serial_run(tmp_path, kinematics, ranks):
+    # Finite: the indexed pass, the broken flags of the springs a crossing's region shares with the inside passes
+    # travel. Small: the triangles' elements, each edge deciding its spring's break from its own h, no flags sent,
+    # one edge recording it (in the lowest pass, which the rank owning that pass holds with all its edges).
+    serial, parallel = run_both(tmp_path, RANDOM, ["fracture.strength=5e6", "time.end_time=4e-4",
+                                                   f"springs.kinematics={kinematics}"], ranks)
     same_results(serial, parallel)
     assert len((serial / "breaks.csv").read_text().splitlines()) > 1000
 
@@ -233,10 +236,12 @@ def test_a_random_lattice_is_bitwise_the_serial_run(tmp_path, ranks):
     # A wall at 20 m/s into a weak random lattice: breaks in every thread's bands.
     (RANDOM, ["lattice.spacing=0.88e-3", "time.end_time=3e-5", "fracture.strength=5e6",
               "walls[1].ux={ velocity = -20.0, end_displacement = -2.0e-3 }"]),
+    (RANDOM, ["lattice.spacing=0.88e-3", "time.end_time=3e-5", "fracture.strength=5e6", "springs.kinematics=small",
+              "walls[1].ux={ velocity = -20.0, end_displacement = -2.0e-3 }"]),
     # The holed plate's windows, a wall at 20 m/s into weak springs: breaks in every thread's bands.
     (FRACTURE, ["lattice.subdivisions=470", "lattice.rows=137", "fracture.strength=5e6", "time.safety=0.1",
                 "time.end_time=3e-5", "walls[1].ux={ velocity = -20.0, end_displacement = -2.0e-3 }"]),
-], ids=["plate-63k", "random-65k", "random-65k-breaking", "holed-plate-63k-breaking"])
+], ids=["plate-63k", "random-65k", "random-65k-breaking", "random-65k-breaking-elements", "holed-plate-63k-breaking"])
 def test_threads_within_ranks_are_bitwise_the_serial_run(tmp_path, case, overrides):
     # More than the 30 000 particles a rank uses threads from: each rank sweeps its bands on 2 threads.
     serial, parallel = tmp_path / "serial", tmp_path / "np2x2"
@@ -584,7 +589,10 @@ def test_windows_break_across_the_ranks_boundaries_bitwise(tmp_path, ranks):
     ["springs.model=central_area", "material.poisson_ratio=0.25", "fracture.strength=6e6"],
     ["fracture.softening=linear", "fracture.softening_length=1e-5", "fracture.strength=6e6"],
     ["springs.model=triangle_springs", "material.poisson_ratio=0.25", "fracture.strength=3e6"],
-], ids=["central_area", "softening", "triangle_springs"])
+    # Small kinematics: the triangles' elements, breaking per edge on each window.
+    ["springs.model=triangle_springs", "material.poisson_ratio=0.25", "fracture.strength=1.5e6",
+     "springs.kinematics=small"],
+], ids=["central_area", "softening", "triangle_springs", "triangle_springs-elements"])
 def test_windows_break_bitwise_with_area_terms_softening_and_edge_couplings(tmp_path, overrides):
     # Area terms read their edges' broken flags across the windows' edges; softening springs keep their peak
     # elongations on both ranks beside a crossing; a break releases its triangles' couplings, each measured by
@@ -592,7 +600,9 @@ def test_windows_break_bitwise_with_area_terms_softening_and_edge_couplings(tmp_
     case = without_defects(HETEROGENEOUS, tmp_path)
     serial, parallel = run_both(tmp_path, case, WINDOW_FRACTURE + overrides, 3)
     same_results(serial, parallel)
-    assert len((serial / "breaks.csv").read_text().splitlines()) > 1000
+    # Small kinematics breaks fewer: no fragment's rotation stretches its neighbours.
+    assert len((serial / "breaks.csv").read_text().splitlines()) > (500 if "springs.kinematics=small" in overrides
+                                                                     else 1000)
 
 
 def test_breaking_windows_resume_on_other_ranks_and_from_one_process_bitwise(tmp_path):

@@ -171,7 +171,8 @@ namespace {
 
 /// The random lattice of run_random in small kinematics, with springs broken
 /// before the start (a slit: contact only) and, optionally, weak springs:
-/// the indexed pass's re-contact law and its dropped couplings.
+/// the triangles' elements' re-contact law and dropped couplings, each edge
+/// breaking on its own.
 Outcome run_random_small(bool fracture, bool fused, int threads, int steps) {
   const Triangulation& t = random_plate();
   LatticeModel model = random_plate_model(Kinematics::small);
@@ -190,7 +191,8 @@ Outcome run_random_small(bool fracture, bool fused, int threads, int steps) {
   for (SpringId e = 0; e < setup.model.springs.size(); e += 13) setup.initially_broken.push_back(e);
   setup.dt = 0.4 * critical_time_step(setup.model);
   setup.parallel_from_particles = 0;
-  EXPECT_FALSE(Simulation(setup).layout().indexed.empty()) << "the indexed pass";
+  const Simulation probe(setup);
+  EXPECT_TRUE(!probe.layout().elements.empty() && probe.layout().elements.front().breakable()) << "the elements";
   return run_setup(std::move(setup), fused, threads, steps);
 }
 

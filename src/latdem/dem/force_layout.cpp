@@ -15,7 +15,7 @@ namespace {
 
 /// The model's coupling triangles by the band of their corners: inside band
 /// b at 2 b, across boundary b (corners in b and b + 1) at 2 b + 1.
-std::vector<TriangleElements> band_triangle_elements(const LatticeModel& m) {
+std::vector<TriangleElements> band_triangle_elements(const LatticeModel& m, bool breakable) {
   const std::vector<NodeId> node_begin =
       m.schedule.empty() ? std::vector<NodeId>{0, static_cast<NodeId>(m.node_count())} : m.schedule.node_begin;
   const std::size_t bands = node_begin.size() - 1;
@@ -38,7 +38,12 @@ std::vector<TriangleElements> band_triangle_elements(const LatticeModel& m) {
   }
   std::vector<TriangleElements> elements;
   elements.reserve(sets.size());
-  for (const auto& set : sets) elements.push_back(build_triangle_elements(m, set));
+  for (const auto& set : sets) elements.push_back(build_triangle_elements(m, set, breakable));
+  // Pass 2 b (band b's) runs before 2 b + 1 (boundary b's), so a spring's
+  // recording edge is in the lowest pass that holds it: over processes a
+  // process holds every edge of the springs in the passes it owns, which
+  // makes every process choose the same one there (sweep_bands).
+  if (breakable) mark_break_recorders(elements, s.size());
   return elements;
 }
 
@@ -47,8 +52,8 @@ std::vector<TriangleElements> band_triangle_elements(const LatticeModel& m) {
 ForceLayout build_force_layout(const LatticeModel& m, bool softening, bool breakable, bool triangle_damage) {
   ForceLayout layout;
   if (m.springs.size() == 0 || softening) return layout;
-  if (!breakable && !triangle_damage && !triangle_elements_refusal(m)) {
-    layout.elements = band_triangle_elements(m);
+  if (!triangle_damage && !triangle_elements_refusal(m)) {
+    layout.elements = band_triangle_elements(m, breakable);
     return layout;
   }
   layout.runs = build_spring_runs(m.springs, m.schedule);

@@ -17,8 +17,8 @@ namespace latdem {
 struct ForceLayout {
   SpringRuns runs;
   IndexedSprings indexed;
-  /// triangle_springs that cannot break, in small kinematics, triangle by
-  /// triangle (triangle_elements.hpp): band b's triangles (all three
+  /// triangle_springs in small kinematics, brittle or unbreakable, triangle
+  /// by triangle (triangle_elements.hpp): band b's triangles (all three
   /// corners in it) at 2 b, those across boundary b at 2 b + 1.
   std::vector<TriangleElements> elements;
 
@@ -26,8 +26,8 @@ struct ForceLayout {
 };
 
 /// The layout the step of `model` reads: the triangles' elements of
-/// triangle_springs that cannot break (small kinematics, each spring's K its
-/// triangles' shares); else its runs, or its indexed slots where runs would
+/// triangle_springs without damage (small kinematics, each spring's K its
+/// triangles' shares; breakable where `breakable`); else its runs, or its indexed slots where runs would
 /// be short (indexed_pass_pays); none for softening springs, which the
 /// reference pass alone takes. With `breakable` and no capacities in the
 /// model (springs broken at the start only), every slot gets an infinite

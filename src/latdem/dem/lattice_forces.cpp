@@ -48,7 +48,17 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, const ForceLayout* lay
   // softening triangle springs the indexed pass where their layout has one.
   const bool damage = rupture != nullptr && !rupture->tension_scale.empty();
   const bool softening = rupture != nullptr && !rupture->peak_elongation.empty();
-  use_elements_ = rupture == nullptr && !layout_.elements.empty() && layout_.elements.size() == 2 * bands;
+  use_elements_ = !layout_.elements.empty() && layout_.elements.size() == 2 * bands &&
+                  (rupture == nullptr || (!damage && !softening && layout_.elements.front().breakable()));
+  if (use_elements_ && rupture != nullptr &&
+      (!ws.broken_slot_current || ws.element_breaks.size() != layout_.elements.size())) {
+    if (ws.element_onset.size() != m.springs.size())
+      ws.element_onset = spring_break_onsets(m.springs, rupture->capacity);
+    ws.element_breaks.resize(layout_.elements.size());
+    for (std::size_t p = 0; p < layout_.elements.size(); ++p)
+      gather_element_breaks(layout_.elements[p], ws.element_onset, rupture->broken, ws.element_breaks[p]);
+    ws.broken_slot_current = true;
+  }
   if (use_elements_) {
     // Sized once (grown, never shrunk), one per thread number the bands may run on.
     const auto threads = static_cast<std::size_t>(std::max({1, omp_get_max_threads(), omp_get_num_threads()}));
@@ -163,8 +173,14 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     if (t >= ws_.element_corner.size())
       throw std::logic_error("more OpenMP threads than the force pass was set up for");
-    ws_.slots[slot].energy = add_triangle_element_forces(layout_.elements[2 * b + (crossing ? 1 : 0)], u_, f_,
-                                                         ws_.element_corner[t], want_energy_);
+    const std::size_t pass = 2 * b + (crossing ? 1 : 0);
+    ElementRupture state;
+    if (rupture_ != nullptr) {
+      state = {&ws_.element_breaks[pass], &m_.springs, rupture_->capacity, rupture_->broken, &ws_.slots[slot].breaks,
+               rupture_->drift_velocity,  rupture_->dt};
+    }
+    ws_.slots[slot].energy = add_triangle_element_forces(layout_.elements[pass], u_, f_, ws_.element_corner[t],
+                                                         want_energy_, rupture_ != nullptr ? &state : nullptr);
     return;
   }
   if (use_indexed_) {

@@ -34,8 +34,12 @@ struct ForceWorkspace {
   std::vector<std::uint8_t> broken_indexed;
   std::vector<IndexedScratch> indexed_local;
   IndexedScratch indexed_regions;
-  /// The triangles' elements (layout.elements): one corner scratch per OpenMP thread.
+  /// The triangles' elements (layout.elements): one corner scratch per
+  /// OpenMP thread, and with rupture each pass's break state (kept like
+  /// broken_slot, with broken_slot_current).
   std::vector<std::vector<double>> element_corner;
+  std::vector<ElementBreakState> element_breaks;
+  std::vector<float> element_onset;  ///< per spring (spring_break_onsets): the capacities do not change
   /// Softening triangle springs in the indexed pass: their scales per slot
   /// (gathered by each pass), and what the pass measured for the next
   /// damage update (IndexedDamage), current while damage_measured.
@@ -73,6 +77,9 @@ class LatticeForcePass {
   /// scratch's h, which a crossing reads from the inside passes beside it.
   [[nodiscard]] bool indexed() const { return use_indexed_; }
   [[nodiscard]] std::span<double> region_h() { return ws_.indexed_regions.h; }
+  /// Whether the triangles' elements run: with rupture each edge of theirs
+  /// keeps its own state, so a process needs no flags from its neighbours.
+  [[nodiscard]] bool elements() const { return use_elements_; }
   /// Softening triangle springs over processes, once the neighbours' region
   /// halo is in: the scaled elongations g = a h of boundary b's region slots
   /// that a neighbour's inside pass measured (from below: band b's, else

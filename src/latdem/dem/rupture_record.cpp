@@ -83,6 +83,11 @@ std::size_t RuptureRecord::release_slot(const LatticeModel& model, SpringId e, N
   return x[model.springs.node_j[e]].y == row_y && x[lowest].y == row_y ? 1 : 0;
 }
 
+void RuptureRecord::mark_broken(std::size_t breaks_before, const StepDomain& domain) {
+  for (std::size_t b = breaks_before; b < breaks_.size(); ++b)
+    if (const std::optional<std::size_t> e = domain.local_spring(breaks_[b].spring)) broken_[*e] = 1;
+}
+
 void RuptureRecord::account(std::size_t breaks_before, double time, EnergyAccounts& energy) {
   for (std::size_t b = breaks_before; b < breaks_.size(); ++b) {
     breaks_[b].time = time;

@@ -83,6 +83,9 @@ class RuptureRecord {
   template <class ReleasedEnergy>
   void release_couplings(std::size_t breaks_before, const LatticeModel& model, StepDomain& domain, NodeId own_begin,
                          NodeId own_end, ReleasedEnergy&& released_energy);
+  /// The flags of the springs of the breaks since `breaks_before` (the
+  /// whole lattice's ids) that this process holds: 1.
+  void mark_broken(std::size_t breaks_before, const StepDomain& domain);
   /// The breaks since `breaks_before` happened at `time`: stamps them, adds
   /// their energy to the fracture energy, and counts them.
   void account(std::size_t breaks_before, double time, EnergyAccounts& energy);

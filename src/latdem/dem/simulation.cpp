@@ -130,6 +130,9 @@ double Simulation::released_coupling_energy(std::size_t t, StepStage stage) cons
 
 void Simulation::account_breaks(std::size_t breaks_before, double softening_dissipation, StepStage stage) {
   energy_.fracture_energy += softening_dissipation;
+  // The triangles' elements set the flag of a spring whose break they
+  // record; over processes the others learn of it from the log.
+  if (!layout_.elements.empty()) rupture_.mark_broken(breaks_before, *domain_);
   if (rupture_.couplings_to_release(breaks_before)) {
     // A triangle's owner measures it with its upper neighbour's particles'
     // v and f of the step's end (which undo the step).

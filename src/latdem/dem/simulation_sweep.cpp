@@ -96,8 +96,9 @@ void Simulation::sweep_bands(LatticeForcePass& pass) {
     pass.inside(g0);
     if (g1 - 1 > g0) pass.inside(g1 - 1);
     if (pass.indexed()) domain_->start_region_halo(pass.region_h(), layout_.indexed);
-    // (Softening triangle springs read their scales, shared at the step's start, not the flags.)
-    if (rupture_.enabled() && model_.terms().triangle_terms() && !rupture_.triangle_damage()) {
+    // (Softening triangle springs read their scales, shared at the step's
+    // start, not the flags; the triangles' elements their edges' own states.)
+    if (rupture_.enabled() && model_.terms().triangle_terms() && !rupture_.triangle_damage() && !pass.elements()) {
       if (pass.indexed()) {
         domain_->start_broken_slot_halo(workspace_.broken_indexed, rupture_.broken_flags(), layout_.indexed);
       } else {

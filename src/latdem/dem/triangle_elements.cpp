@@ -3,13 +3,18 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "latdem/core/lanes.hpp"
 #include "latdem/core/simd.hpp"
 #include "latdem/core/vector_versions.hpp"
 #include "latdem/dem/indexed_springs.hpp"
+#include "latdem/springs/central_laws.hpp"
 
 namespace latdem {
 
@@ -61,9 +66,64 @@ constexpr std::size_t kPrefetchBlocks = 12;
   simd::store(at + kTriangleBlock, __builtin_shufflevector(x, y, 1, 9, 3, 11, 5, 13, 7, 15));
 }
 
+/// Lanes a, where m is set, else b, bit for bit.
+[[gnu::always_inline]] inline v8 select(simd::m8 m, v8 a, v8 b) {
+  const simd::m8 r = (simd::bits(a) & m) | (simd::bits(b) & ~m);
+  v8 x;
+  std::memcpy(&x, &r, sizeof x);
+  return x;
+}
+
+/// Block b's edges that reached their onsets (hit, all ones per lane and
+/// edge, at h): broken from now on, and their springs' breaks recorded by
+/// their recording edges, in lane order. Rare: out of line, in scalars.
+[[gnu::noinline]] void break_edges(const TriangleElements& E, ElementRupture& R, std::size_t b, const double* h,
+                                   const long long* hit, const double* u) {
+  const SpringArrays& s = *R.springs;
+  for (std::size_t k = 0; k < 3; ++k) {
+    for (std::size_t l = 0; l < kTriangleBlock; ++l) {
+      const std::size_t lane = kTriangleBlock * k + l;
+      if (hit[lane] == 0) continue;
+      // The law's own test (the onset is a float just below its h_R).
+      const SpringId e = E.spring[3 * kTriangleBlock * b + lane];
+      const double capacity = R.capacity.empty() ? std::numeric_limits<double>::infinity() : R.capacity[e];
+      const BrittleLinearSpring<double> law{s.stiffness_normal[e], capacity};
+      if (!law.breaks(h[lane])) continue;
+      R.state->onset[3 * kTriangleBlock * b + lane] = std::numeric_limits<float>::infinity();
+      R.state->broken[b] |= std::uint32_t{1} << lane;
+      if ((E.recorder[b] >> lane & 1U) == 0) continue;
+      // As the indexed pass records it (its record_break): K h, and what the spring held.
+      double energy = law.energy(h[lane]);
+      if (!R.drift_velocity.empty()) {
+        const Vec2 du = end_difference_before_drift(reinterpret_cast<const Vec2*>(u), R.drift_velocity, R.dt,
+                                                    s.node_i[e], s.node_j[e]);
+        energy = law.released_energy(dot(s.rest_direction[e], du), h[lane]);
+      }
+      R.broken_spring[e] = 1;
+      R.breaks->push_back({0.0, e, law.force(h[lane]), energy});
+    }
+  }
+}
+
+/// Eight floats as doubles (exactly).
+[[gnu::always_inline]] inline v8 load_widened(const float* p) {
+  using f8 = float __attribute__((vector_size(32)));
+  f8 x;
+  std::memcpy(&x, p, sizeof x);
+  return __builtin_convertvector(x, v8);
+}
+
+/// Per lane, 1.0 where edge k (bits k * 8 on) of a block's broken mask is broken, else 0.0.
+[[gnu::always_inline]] inline v8 broken_lanes(std::uint32_t mask, std::size_t k) {
+  v8 b;
+  for (std::size_t l = 0; l < kTriangleBlock; ++l) b[l] = static_cast<double>(mask >> (kTriangleBlock * k + l) & 1U);
+  return b;
+}
+
+template <bool kRupture>
 [[gnu::always_inline]] inline double element_kernel(const TriangleElements& E, const double* __restrict u,
                                                     double* __restrict corner, std::size_t b0, std::size_t b1,
-                                                    bool want_energy) {
+                                                    bool want_energy, ElementRupture* R) {
   double energy = 0.0;
   for (std::size_t b = b0; b < b1; ++b) {
     const NodeId* c = E.corner.data() + 3 * kTriangleBlock * b;
@@ -79,6 +139,10 @@ constexpr std::size_t kPrefetchBlocks = 12;
     }
     __builtin_prefetch(E.corner.data() + 3 * kTriangleBlock * ahead);
     __builtin_prefetch(E.corner.data() + 3 * kTriangleBlock * ahead + 16);
+    if constexpr (kRupture) {
+      for (std::size_t line = 0; line < 3 * kTriangleBlock; line += 16)
+        __builtin_prefetch(R->state->onset.data() + 3 * kTriangleBlock * ahead + line);
+    }
     v8 ax, ay, bx, by, cx, cy;
     gather_xy(u, c, ax, ay);
     gather_xy(u, c + kTriangleBlock, bx, by);
@@ -91,20 +155,51 @@ constexpr std::size_t kPrefetchBlocks = 12;
     const v8 h2 = d2x * (ax - cx) + d2y * (ay - cy);
     const v8 k0 = simd::load(k), k1 = simd::load(k + 8), k2 = simd::load(k + 16), m01 = simd::load(k + 24),
              m12 = simd::load(k + 32), m20 = simd::load(k + 40);
-    const v8 N0 = (k0 * h0 + m01 * h1) + m20 * h2;
-    const v8 N1 = (k1 * h1 + m01 * h0) + m12 * h2;
-    const v8 N2 = (k2 * h2 + m12 * h1) + m20 * h0;
+    v8 N0 = (k0 * h0 + m01 * h1) + m20 * h2;
+    v8 N1 = (k1 * h1 + m01 * h0) + m12 * h2;
+    v8 N2 = (k2 * h2 + m12 * h1) + m20 * h0;
+    v8 e{};
+    if (want_energy)
+      e = 0.5 * ((k0 * h0) * h0 + (k1 * h1) * h1 + (k2 * h2) * h2) + (m01 * h0 * h1 + m12 * h1 * h2) + m20 * h2 * h0;
+    if constexpr (kRupture) {
+      const float* onset = R->state->onset.data() + 3 * kTriangleBlock * b;
+      const simd::m8 hit0 = lanes::at_least(h0, load_widened(onset)),
+                     hit1 = lanes::at_least(h1, load_widened(onset + 8)),
+                     hit2 = lanes::at_least(h2, load_widened(onset + 16));
+      if (simd::any(hit0 | hit1 | hit2)) [[unlikely]] {
+        alignas(64) double h[3 * kTriangleBlock];
+        alignas(64) long long hit[3 * kTriangleBlock];
+        simd::store(h, h0);
+        simd::store(h + 8, h1);
+        simd::store(h + 16, h2);
+        std::memcpy(hit, &hit0, sizeof hit0);
+        std::memcpy(hit + 8, &hit1, sizeof hit1);
+        std::memcpy(hit + 16, &hit2, sizeof hit2);
+        break_edges(E, *R, b, h, hit, u);
+      }
+      if (const std::uint32_t mask = R->state->broken[b]; mask != 0) [[unlikely]] {
+        // A triangle with a broken edge: each edge its share's law across
+        // rupture (RupturedSpring), no couplings; the others as above.
+        const v8 g0 = broken_lanes(mask, 0), g1 = broken_lanes(mask, 1), g2 = broken_lanes(mask, 2);
+        const simd::m8 cut = ~simd::zero_lanes(g0 + g1 + g2);
+        N0 = select(cut, RupturedSpring<v8>{k0, g0}.force(h0), N0);
+        N1 = select(cut, RupturedSpring<v8>{k1, g1}.force(h1), N1);
+        N2 = select(cut, RupturedSpring<v8>{k2, g2}.force(h2), N2);
+        if (want_energy) {
+          const v8 cut_energy = (RupturedSpring<v8>{k0, g0}.energy(h0) + RupturedSpring<v8>{k1, g1}.energy(h1)) +
+                                RupturedSpring<v8>{k2, g2}.energy(h2);
+          e = select(cut, cut_energy, e);
+        }
+      }
+    }
     const v8 F0x = N0 * d0x, F0y = N0 * d0y, F1x = N1 * d1x, F1y = N1 * d1y, F2x = N2 * d2x, F2y = N2 * d2y;
     double* out = corner + 6 * kTriangleBlock * (b % E.ring_blocks);
     store_corner(out, F0x - F2x, F0y - F2y);
     store_corner(out + 2 * kTriangleBlock, F1x - F0x, F1y - F0y);
     store_corner(out + 4 * kTriangleBlock, F2x - F1x, F2y - F1y);
-    if (want_energy) {
-      // Triangle by triangle in order (the padding's terms are zeros).
-      const v8 e =
-          0.5 * ((k0 * h0) * h0 + (k1 * h1) * h1 + (k2 * h2) * h2) + (m01 * h0 * h1 + m12 * h1 * h2) + m20 * h2 * h0;
+    // Triangle by triangle in order (the padding's terms are zeros).
+    if (want_energy)
       for (std::size_t l = 0; l < kTriangleBlock; ++l) energy += e[l];
-    }
   }
   return energy;
 }
@@ -123,15 +218,28 @@ constexpr std::size_t kPrefetchBlocks = 12;
 }
 
 /// The kernel chunk by chunk, each followed by the rows it completes.
-LATDEM_VECTOR_VERSIONS double element_pass(const TriangleElements& E, const double* __restrict u,
-                                           double* __restrict corner, double* __restrict f, bool want_energy) {
+template <bool kRupture>
+[[gnu::always_inline]] inline double chunked_pass(const TriangleElements& E, const double* __restrict u,
+                                                  double* __restrict corner, double* __restrict f, bool want_energy,
+                                                  ElementRupture* R) {
   double energy = 0.0;
   for (std::size_t k = 0; k < E.chunks(); ++k) {
-    energy +=
-        element_kernel(E, u, corner, k * kElementChunk, std::min(E.blocks(), (k + 1) * kElementChunk), want_energy);
+    energy += element_kernel<kRupture>(E, u, corner, k * kElementChunk, std::min(E.blocks(), (k + 1) * kElementChunk),
+                                       want_energy, R);
     corner_scatter(E, corner, f, E.row_chunk[k], E.row_chunk[k + 1]);
   }
   return energy;
+}
+
+LATDEM_VECTOR_VERSIONS double element_pass(const TriangleElements& E, const double* __restrict u,
+                                           double* __restrict corner, double* __restrict f, bool want_energy) {
+  return chunked_pass<false>(E, u, corner, f, want_energy, nullptr);
+}
+
+LATDEM_VECTOR_VERSIONS double breaking_element_pass(const TriangleElements& E, const double* __restrict u,
+                                                    double* __restrict corner, double* __restrict f, bool want_energy,
+                                                    ElementRupture& R) {
+  return chunked_pass<true>(E, u, corner, f, want_energy, &R);
 }
 
 }  // namespace
@@ -165,7 +273,8 @@ TriangleElements build_triangle_elements(const LatticeModel& model) {
   return build_triangle_elements(model, all);
 }
 
-TriangleElements build_triangle_elements(const LatticeModel& model, std::span<const std::uint32_t> triangles) {
+TriangleElements build_triangle_elements(const LatticeModel& model, std::span<const std::uint32_t> triangles,
+                                         bool breakable) {
   const SpringArrays& s = model.springs;
   const TriangleCouplingTerms& c = model.couplings;
   TriangleElements E;
@@ -174,6 +283,10 @@ TriangleElements build_triangle_elements(const LatticeModel& model, std::span<co
   E.corner.assign(3 * B * blocks, 0);
   E.direction.assign(6 * B * blocks, 0.0);
   E.stiffness.assign(6 * B * blocks, 0.0);
+  if (breakable) {
+    E.spring.assign(3 * B * blocks, kNoElementSpring);
+    E.recorder.assign(blocks, 0);
+  }
   // Each corner: its particle, block and lane (its ring slot once the ring is sized).
   struct Corner {
     NodeId node;
@@ -209,6 +322,10 @@ TriangleElements build_triangle_elements(const LatticeModel& model, std::span<co
       E.direction[6 * B * b + B * (2 * k + 1) + l] = d.y;
       E.stiffness[6 * B * b + B * k + l] = c.edge_stiffness[3 * t + k];
       E.stiffness[6 * B * b + B * (3 + k) + l] = c.coupling[3 * t + k];
+      if (breakable) {
+        E.spring[3 * B * b + B * k + l] = edges[k];
+        E.recorder[b] |= std::uint32_t{1} << (B * k + l);
+      }
       corners_of.push_back(
           {corners[k], static_cast<std::uint32_t>(b), static_cast<std::uint8_t>(k), static_cast<std::uint8_t>(l)});
     }
@@ -265,12 +382,85 @@ TriangleElements build_triangle_elements(const LatticeModel& model, std::span<co
 }
 
 double add_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,
-                                   std::vector<double>& corner, bool want_energy) {
+                                   std::vector<double>& corner, bool want_energy, ElementRupture* rupture) {
   if (u.size() != f.size()) throw std::invalid_argument("triangle elements: u and f differ in size");
   if (elements.triangles == 0) return 0.0;
   if (corner.size() < elements.scratch_size()) corner.resize(elements.scratch_size());
   corner[elements.scratch_size() - 2] = corner[elements.scratch_size() - 1] = -0.0;
-  return element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy);
+  if (rupture == nullptr) return element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy);
+  const std::size_t lanes = 3 * kTriangleBlock * elements.blocks();
+  if (!elements.breakable() || rupture->state == nullptr || rupture->state->onset.size() != lanes ||
+      rupture->state->broken.size() != elements.blocks() || rupture->springs == nullptr || rupture->breaks == nullptr)
+    throw std::invalid_argument("triangle elements: rupture without its state, or elements built unbreakable");
+  return breaking_element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy, *rupture);
+}
+
+double break_onset(double stiffness, double capacity) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const auto reaches = [&](double h) { return stiffness * h >= capacity; };
+  if (!(stiffness > 0.0)) return capacity <= 0.0 ? -kInf : kInf;
+  if (reaches(-kInf)) return -kInf;
+  if (!reaches(kInf)) return kInf;
+  // R / K is within an ulp or two of the onset (for an infinite R, the
+  // product's overflow is near DBL_MAX / K); then step to it: K h rounded
+  // is monotone in h.
+  double h = std::isinf(capacity) ? std::numeric_limits<double>::max() / stiffness : capacity / stiffness;
+  while (!reaches(h)) h = std::nextafter(h, kInf);
+  while (reaches(std::nextafter(h, -kInf))) h = std::nextafter(h, -kInf);
+  return h;
+}
+
+float float_below(double h) {
+  const auto f = static_cast<float>(h);
+  return static_cast<double>(f) > h ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+}
+
+std::vector<float> spring_break_onsets(const SpringArrays& s, std::span<const double> capacity) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (!capacity.empty() && capacity.size() != s.size())
+    throw std::invalid_argument("triangle elements: a capacity per spring, or none");
+  std::vector<float> onset(s.size());
+  for (std::size_t e = 0; e < s.size(); ++e)
+    onset[e] = float_below(break_onset(s.stiffness_normal[e], capacity.empty() ? kInf : capacity[e]));
+  return onset;
+}
+
+void gather_element_breaks(const TriangleElements& E, std::span<const float> onset,
+                           std::span<const std::uint8_t> broken, ElementBreakState& state) {
+  if (!E.breakable()) throw std::invalid_argument("triangle elements: built unbreakable");
+  if (onset.size() != broken.size()) throw std::invalid_argument("triangle elements: onsets and flags differ in size");
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  state.onset.assign(3 * kTriangleBlock * E.blocks(), kInf);
+  state.broken.assign(E.blocks(), 0);
+  for (std::size_t b = 0; b < E.blocks(); ++b) {
+    for (std::size_t lane = 0; lane < 3 * kTriangleBlock; ++lane) {
+      const SpringId e = E.spring[3 * kTriangleBlock * b + lane];
+      if (e == kNoElementSpring) continue;
+      if (broken[e] != 0) {
+        state.broken[b] |= std::uint32_t{1} << lane;
+        continue;
+      }
+      state.onset[3 * kTriangleBlock * b + lane] = onset[e];
+    }
+  }
+}
+
+void mark_break_recorders(std::span<TriangleElements> passes, std::size_t springs) {
+  std::vector<std::uint8_t> seen(springs, 0);
+  for (TriangleElements& E : passes) {
+    if (!E.breakable()) throw std::invalid_argument("triangle elements: built unbreakable");
+    for (std::size_t b = 0; b < E.blocks(); ++b) {
+      E.recorder[b] = 0;
+      for (std::size_t l = 0; l < kTriangleBlock; ++l)
+        for (std::size_t k = 0; k < 3; ++k) {
+          const std::size_t lane = kTriangleBlock * k + l;
+          const SpringId e = E.spring[3 * kTriangleBlock * b + lane];
+          if (e == kNoElementSpring || seen[e] != 0) continue;
+          seen[e] = 1;
+          E.recorder[b] |= std::uint32_t{1} << lane;
+        }
+    }
+  }
 }
 
 double compute_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,

@@ -19,9 +19,24 @@
 // in both its triangles. Each particle then adds its corners' forces in a
 // fixed order (rows of kScatterWidth, as the indexed pass's scatter), so
 // the result is the same on every ISA and independent of how the work is
-// split. No rupture, no damage: the step's pass for elastic triangle_springs
-// in small kinematics (ForceLayout::elements, per band and boundary), each
-// particle getting its band's triangles' corners, then its boundary's.
+// split. The step's pass for triangle_springs in small kinematics
+// (ForceLayout::elements, per band and boundary), each particle getting its
+// band's triangles' corners, then its boundary's.
+//
+// Brittle rupture (ElementRupture), the indexed pass's law per edge: an
+// edge's spring breaks when its tension K h reaches its capacity R, K the
+// whole spring's; a broken edge keeps its share's compression,
+// k_k h_k - k_k max(h_k, 0), and a triangle with a broken edge loses its
+// couplings. Both triangles of a spring measure the same h, so each decides
+// the same break in the same step with nothing shared between them: each
+// edge of each triangle keeps its own state (ElementBreakState), and one of
+// the spring's edges (in the lowest pass, band b's at 2 b before boundary
+// b's at 2 b + 1, then in kernel order) records the break. The kernel
+// tests h >= h_f, h_f a float at or below h_R, the least elongation at
+// which the double K h reaches R (break_onset), and only the few edges that
+// pass take the law's own test K h >= R: the law's decision, with 4 bytes
+// an edge streamed instead of K and R. No softening: the damage stays in
+// the indexed pass.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -30,6 +45,7 @@
 
 #include "latdem/core/vec2.hpp"
 #include "latdem/dem/lattice_model.hpp"
+#include "latdem/fracture/tensile_rupture.hpp"
 
 namespace latdem {
 
@@ -60,11 +76,59 @@ struct TriangleElements {
   std::vector<NodeId> row_node;
   std::vector<std::uint32_t> row_entry;
   std::vector<std::size_t> row_chunk;
+  // Where springs can break (build_triangle_elements with `breakable`),
+  // per block, read only as the state is gathered and a spring breaks:
+  std::vector<SpringId> spring;         ///< 3 x 8: edge k's spring (the padding's kNoElementSpring)
+  std::vector<std::uint32_t> recorder;  ///< bit 8 k + l where lane l's edge k records its spring's break
 
+  [[nodiscard]] bool breakable() const { return spring.size() == 3 * kTriangleBlock * blocks(); }
   [[nodiscard]] std::size_t blocks() const { return (triangles + kTriangleBlock - 1) / kTriangleBlock; }
   [[nodiscard]] std::size_t chunks() const { return (blocks() + kElementChunk - 1) / kElementChunk; }
   /// Doubles of the corner scratch: 3 corners x 2 a triangle slot of the ring, and the pad pair.
   [[nodiscard]] std::size_t scratch_size() const { return 6 * kTriangleBlock * ring_blocks + 2; }
+};
+
+/// The padding's spring in TriangleElements::spring.
+inline constexpr SpringId kNoElementSpring = ~SpringId{0};
+
+/// What rupture changes of a set of elements, per block: a float at or just
+/// below each edge's break onset h_R (break_onset, float_below; +inf once
+/// broken, so that it breaks once), 3 x 8, and the broken edges, bit 8 k + l
+/// for lane l's edge k. The padding's onsets are +inf. Kept by whoever steps
+/// the elements.
+struct ElementBreakState {
+  std::vector<float> onset;
+  std::vector<std::uint32_t> broken;
+};
+
+/// The least double h with K h (rounded) >= R, for K > 0 (-inf where every
+/// h reaches R, +inf where none does): h >= break_onset(K, R) exactly when
+/// K h >= R, for every double h but NaN.
+double break_onset(double stiffness, double capacity);
+
+/// The largest float <= h.
+float float_below(double h);
+/// Each spring's break_onset from its K and its capacity, as float_below,
+/// one per spring (the force pass's capacities, RuptureState::capacity;
+/// none: infinite, only a slit breaks springs).
+std::vector<float> spring_break_onsets(const SpringArrays& springs, std::span<const double> capacity);
+/// The state of `elements` from the springs' flags (1 broken) and onsets
+/// (spring_break_onsets).
+void gather_element_breaks(const TriangleElements& elements, std::span<const float> onset,
+                           std::span<const std::uint8_t> broken, ElementBreakState& state);
+
+/// Brittle rupture in a pass of the elements: its state, and where a
+/// recording edge's break goes (SpringBreak: K h and the energy the spring
+/// held, as the indexed pass records it; the spring's flag set to 1), with
+/// the drift velocity that led to u (empty: none) and dt for that energy.
+struct ElementRupture {
+  ElementBreakState* state = nullptr;
+  const SpringArrays* springs = nullptr;
+  std::span<const double> capacity;  ///< per spring (none: infinite)
+  std::span<std::uint8_t> broken_spring;
+  std::vector<SpringBreak>* breaks = nullptr;
+  std::span<const Vec2> drift_velocity;
+  double dt = 0.0;
 };
 
 /// Why a model's forces cannot be its triangles' elements, or none: no
@@ -77,8 +141,13 @@ std::optional<std::string> triangle_elements_refusal(const LatticeModel& model);
 TriangleElements build_triangle_elements(const LatticeModel& model);
 /// Those of the model's coupling triangles `triangles` (ids, in the model's
 /// order) alone, for a model triangle_elements_refusal takes: the scatter
-/// rows reach the particles they touch.
-TriangleElements build_triangle_elements(const LatticeModel& model, std::span<const std::uint32_t> triangles);
+/// rows reach the particles they touch. With `breakable`, each edge's
+/// spring, every edge a recorder (mark_break_recorders chooses).
+TriangleElements build_triangle_elements(const LatticeModel& model, std::span<const std::uint32_t> triangles,
+                                         bool breakable = false);
+/// Of breakable elements taken in this order (the passes of a step in
+/// their order), each spring's first edge records its breaks.
+void mark_break_recorders(std::span<TriangleElements> passes, std::size_t springs);
 
 /// f = the elements' forces at u (every particle's entry overwritten);
 /// returns their energy (J) when want_energy. `corner` is scratch of
@@ -87,7 +156,8 @@ double compute_triangle_element_forces(const TriangleElements& elements, std::sp
                                        std::vector<double>& corner, bool want_energy);
 /// The same added to f: each touched particle's f plus its corners' forces,
 /// in their fixed order (f of the others unchanged).
+/// With `rupture` (elements built breakable), brittle rupture as above.
 double add_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,
-                                   std::vector<double>& corner, bool want_energy);
+                                   std::vector<double>& corner, bool want_energy, ElementRupture* rupture = nullptr);
 
 }  // namespace latdem

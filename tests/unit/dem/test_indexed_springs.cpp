@@ -318,8 +318,9 @@ TEST(IndexedSprings, GiveTheForcesAndEnergyOfTheSpringAndCouplingReferencePasses
   }
 }
 
-TEST(IndexedSprings, TheSimulationTakesThemOnARandomLatticeInFiniteKinematicsOrBreakingAndKeepsTheRunsOnTheRegularOne) {
-  // Small kinematics and nothing to break: the triangles' elements instead (triangle_elements.hpp).
+TEST(IndexedSprings, TheSimulationTakesThemOnARandomLatticeInFiniteKinematicsAndKeepsTheRunsOnTheRegularOne) {
+  // Small kinematics, brittle or unbreakable: the triangles' elements
+  // instead (triangle_elements.hpp), breakable where springs can break.
   for (const bool breaking : {false, true}) {
     for (const Kinematics kinematics : {Kinematics::small, Kinematics::finite}) {
       SCOPED_TRACE(testing::Message() << (breaking ? "breaking" : "elastic") << ", "
@@ -329,9 +330,10 @@ TEST(IndexedSprings, TheSimulationTakesThemOnARandomLatticeInFiniteKinematicsOrB
       if (breaking) random.model.springs.capacity.assign(random.model.springs.size(), 1e9);
       random.dt = 1e-7;
       const Simulation on_random(std::move(random));
-      const bool elements = !breaking && kinematics == Kinematics::small;
+      const bool elements = kinematics == Kinematics::small;
       EXPECT_EQ(on_random.layout().indexed.empty(), elements);
       EXPECT_EQ(on_random.layout().elements.empty(), !elements);
+      if (elements) EXPECT_EQ(on_random.layout().elements.front().breakable(), breaking);
       EXPECT_TRUE(on_random.layout().runs.empty());
     }
   }

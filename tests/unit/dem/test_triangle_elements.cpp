@@ -5,7 +5,9 @@
 // triangle's patch test: no force inside, the whole in balance), and
 // refused for what it does not model; as the step's pass, band by band
 // (ForceLayout::elements), the reference forces to round-off and the same
-// bits on any number of threads.
+// bits on any number of threads; with brittle rupture, the reference
+// pass's breaks (the same springs, tensions and energies, each once), its
+// forces to round-off, and the same bits on any number of threads.
 #include "latdem/dem/triangle_elements.hpp"
 
 #include <gtest/gtest.h>
@@ -15,6 +17,8 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
+#include <random>
 
 #include "latdem/core/threads.hpp"
 #include "latdem/dem/force_layout.hpp"
@@ -131,8 +135,13 @@ TEST(TriangleElements, AsTheStepsPassBandByBandGiveTheReferenceForcesAndTheSameB
   std::size_t triangles = 0;
   for (const TriangleElements& e : layout.elements) triangles += e.triangles;
   EXPECT_EQ(triangles, model.couplings.size());
-  // What can break, or finite kinematics, keeps the indexed pass.
-  EXPECT_TRUE(build_force_layout(model, false, true).elements.empty());
+  // What can break takes them too, each edge with its spring; softening
+  // (damage) or finite kinematics keeps the indexed pass.
+  const ForceLayout breakable = build_force_layout(model, false, true);
+  ASSERT_EQ(breakable.elements.size(), layout.elements.size());
+  EXPECT_TRUE(breakable.elements.front().breakable());
+  EXPECT_FALSE(layout.elements.front().breakable());
+  EXPECT_TRUE(build_force_layout(model, false, true, true).elements.empty());
   EXPECT_TRUE(
       build_force_layout(triangle_model(build_random_lattice({0.1, 0.05, 0.005, 2}), Kinematics::finite), false, false)
           .elements.empty());
@@ -163,6 +172,123 @@ TEST(TriangleElements, AsTheStepsPassBandByBandGiveTheReferenceForcesAndTheSameB
     for (std::size_t n = 0; n < f.size(); ++n)
       ASSERT_TRUE(std::bit_cast<std::uint64_t>(f[n].x) == std::bit_cast<std::uint64_t>(first[n].x) &&
                   std::bit_cast<std::uint64_t>(f[n].y) == std::bit_cast<std::uint64_t>(first[n].y))
+          << n << " on " << threads << " threads";
+  }
+  omp_set_num_threads(threads_before);
+}
+
+TEST(TriangleElements, BreakOnsetIsTheLeastElongationWhoseTensionReachesTheCapacity) {
+  // h >= break_onset(K, R) exactly when the double K h >= R: the kernel's
+  // test is the law's, bit for bit.
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> exponent(-3.0, 12.0), unit(0.5, 1.0);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double K = unit(gen) * std::pow(10.0, exponent(gen));
+    const double R = trial % 100 == 0 ? kInf : unit(gen) * std::pow(10.0, exponent(gen) - 6.0);
+    const double h = break_onset(K, R);
+    ASSERT_TRUE(K * h >= R) << K << " " << R;
+    ASSERT_FALSE(K * std::nextafter(h, -kInf) >= R) << K << " " << R;
+  }
+  EXPECT_EQ(break_onset(1e6, -kInf), -kInf);  // everything reaches it
+  EXPECT_EQ(break_onset(0.0, 1.0), kInf);     // nothing does
+}
+
+namespace {
+
+struct BrokenRun {
+  std::vector<Vec2> f;
+  double energy = 0.0;
+  std::vector<std::uint8_t> broken;
+  std::vector<SpringBreak> breaks;
+  std::size_t first_breaks = 0;  ///< of the first evaluation
+};
+
+/// Two force evaluations with rupture from `broken` (a drift that led to u
+/// for the first), the second at u2: what breaks, the flags and forces after.
+BrokenRun break_twice(const LatticeModel& model, const ForceLayout* layout, std::span<const Vec2> u,
+                      std::span<const Vec2> u2, std::span<const Vec2> drift, std::vector<std::uint8_t> broken) {
+  BrokenRun run;
+  run.f.resize(model.node_count());
+  ForceWorkspace workspace;
+  RuptureState state;
+  state.capacity = model.springs.capacity;
+  state.broken = broken;
+  state.breaks = &run.breaks;
+  state.drift_velocity = drift;
+  state.dt = 1e-7;
+  compute_lattice_forces(model, u, run.f, &state, true, &workspace, layout);
+  run.first_breaks = run.breaks.size();
+  state.drift_velocity = {};
+  run.energy = compute_lattice_forces(model, u2, run.f, &state, true, &workspace, layout);
+  run.broken = broken;
+  return run;
+}
+
+}  // namespace
+
+TEST(TriangleElements, BreakTheSpringsTheReferencePassBreaksEachOnceAndGiveItsForcesOnAnyThreads) {
+  // A random lattice stretched along x with noise on top, springs of
+  // random capacities, some broken from the start (a slit), so that a few
+  // per cent break in the first evaluation and more in the second: the
+  // elements must break exactly the springs the reference pass breaks,
+  // record each once with its K h and the energy it held, and then give
+  // the reference forces to round-off (re-contact in compression, broken
+  // triangles without couplings), the same bits on 1, 2 and 3 threads.
+  LatticeModel model = triangle_model(build_random_lattice({0.3, 0.1, 0.0011, 6}));
+  ASSERT_GE(model.node_count(), kThreadsPayFromParticles);
+  const std::size_t springs = model.springs.size();
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> spread(0.6, 1.4);
+  const double strain = 2e-4;
+  model.springs.capacity.resize(springs);
+  for (std::size_t e = 0; e < springs; ++e) {
+    const double L = model.springs.rest_length[e];
+    model.springs.capacity[e] = spread(gen) * model.springs.stiffness_normal[e] * L * strain;
+  }
+  std::vector<std::uint8_t> broken(springs, 0);
+  for (std::size_t e = 0; e < springs; e += 97) broken[e] = 1;
+  const auto noise = test::random_displacement(model.node_count(), 2e-8, 4);
+  const auto noise2 = test::random_displacement(model.node_count(), 2e-8, 5);
+  const auto drift = test::random_displacement(model.node_count(), 1e-1, 6);
+  std::vector<Vec2> u(model.node_count()), u2(model.node_count());
+  for (std::size_t n = 0; n < u.size(); ++n) {
+    const Vec2 X = model.reference_position[n];
+    u[n] = Vec2{0.8 * strain * X.x, -0.2 * strain * X.y} + noise[n];
+    u2[n] = Vec2{1.1 * strain * X.x, -0.3 * strain * X.y} + noise2[n];
+  }
+  const ForceLayout layout = build_force_layout(model, false, true);
+  ASSERT_FALSE(layout.elements.empty());
+  const BrokenRun ref = break_twice(model, nullptr, u, u2, drift, broken);
+  ASSERT_GT(ref.first_breaks, springs / 100);
+  ASSERT_GT(ref.breaks.size() - ref.first_breaks, springs / 100);
+  ASSERT_LT(ref.breaks.size(), springs / 3);
+  const double scale = max_norm(ref.f);
+  const int threads_before = omp_get_max_threads();
+  std::vector<Vec2> first;
+  for (const int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    const BrokenRun run = break_twice(model, &layout, u, u2, drift, broken);
+    ASSERT_EQ(run.breaks.size(), ref.breaks.size()) << threads;
+    EXPECT_EQ(run.first_breaks, ref.first_breaks);
+    for (std::size_t k = 0; k < run.breaks.size(); ++k) {
+      ASSERT_EQ(run.breaks[k].spring, ref.breaks[k].spring) << k;
+      EXPECT_EQ(run.breaks[k].force, ref.breaks[k].force) << k;
+      EXPECT_EQ(run.breaks[k].energy, ref.breaks[k].energy) << k;
+    }
+    EXPECT_EQ(run.broken, ref.broken);
+    for (std::size_t n = 0; n < run.f.size(); ++n) {
+      ASSERT_NEAR(run.f[n].x, ref.f[n].x, 1e-13 * scale) << n;
+      ASSERT_NEAR(run.f[n].y, ref.f[n].y, 1e-13 * scale) << n;
+    }
+    EXPECT_NEAR(run.energy, ref.energy, 1e-13 * ref.energy);
+    if (first.empty()) {
+      first = run.f;
+      continue;
+    }
+    for (std::size_t n = 0; n < run.f.size(); ++n)
+      ASSERT_TRUE(std::bit_cast<std::uint64_t>(run.f[n].x) == std::bit_cast<std::uint64_t>(first[n].x) &&
+                  std::bit_cast<std::uint64_t>(run.f[n].y) == std::bit_cast<std::uint64_t>(first[n].y))
           << n << " on " << threads << " threads";
   }
   omp_set_num_threads(threads_before);
