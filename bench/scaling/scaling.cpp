@@ -103,8 +103,8 @@ double held_bytes_per_particle(const latdem::Simulation& sim) {
   // a mask a block).
   double elements = 0.0;
   for (const auto& e : sim.layout().elements) {
-    elements += bytes(e.corner) + bytes(e.direction) + bytes(e.stiffness) + bytes(e.row_node) + bytes(e.row_entry) +
-                bytes(e.row_chunk) + bytes(e.spring) + bytes(e.recorder);
+    elements += bytes(e.corner) + bytes(e.direction) + bytes(e.stiffness) + bytes(e.rest_length) + bytes(e.row_node) +
+                bytes(e.row_entry) + bytes(e.row_chunk) + bytes(e.spring) + bytes(e.recorder);
     if (e.breakable()) elements += bytes(e.spring) + bytes(e.recorder);  // the state: as many floats and masks
   }
   const double state = 4.0 * n * static_cast<double>(sizeof(latdem::Vec2));  // u, v, f and the free-component mask

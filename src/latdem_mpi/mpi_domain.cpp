@@ -136,6 +136,14 @@ std::optional<std::size_t> MpiDomain::local_spring(std::uint64_t whole) const {
   return whole_springs_before_[k] + static_cast<std::size_t>(whole - whole_springs_[k].first);
 }
 
+std::uint64_t MpiDomain::whole_spring(std::size_t local) const {
+  if (whole_springs_.empty()) return local;
+  // The last range whose first spring is at or below it in the window.
+  const auto it = std::upper_bound(whole_springs_before_.begin(), whole_springs_before_.end(), local);
+  const auto k = static_cast<std::size_t>(it - whole_springs_before_.begin()) - 1;
+  return whole_springs_[k].first + (local - whole_springs_before_[k]);
+}
+
 void MpiDomain::find_halos(const LatticeModel& model) {
   if (first_band() > 0) below_ = boundary_halo(model, first_band() - 1);
   if (end_band() < bands_) above_ = boundary_halo(model, end_band() - 1);
@@ -403,10 +411,13 @@ void MpiDomain::complete_step(std::span<ForceWorkspace::Slot> slots, std::span<V
     for (std::size_t b = g0; b < g1 && b + 1 < bands_; ++b) visit(slots[bands_ + b]);
   };
   const auto owns_node = [&](int r, NodeId n) { return n >= node_begin_of(r) && n < node_begin_of(r + 1); };
-  // Every rank's log names the breaks by the whole lattice's ids (a window's are its own less spring_offset).
-  if (spring_offset_ != 0) {
+  // Every rank's log names the breaks by the whole lattice's ids. A window's
+  // own springs are the whole's less spring_offset, but its halo rows' are
+  // not (their springs out of the window are missing between them), and the
+  // triangles' elements may record a halo spring's break: each by its range.
+  if (window_) {
     owned_slots(rank_, [&](ForceWorkspace::Slot& s) {
-      for (SpringBreak& b : s.breaks) b.spring += static_cast<SpringId>(spring_offset_);
+      for (SpringBreak& b : s.breaks) b.spring = static_cast<SpringId>(whole_spring(b.spring));
     });
   }
   send_.clear();

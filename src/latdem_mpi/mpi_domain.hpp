@@ -59,6 +59,8 @@ class MpiDomain : public StepDomain {
   [[nodiscard]] bool holds_window() const override { return window_; }
   [[nodiscard]] std::size_t spring_offset() const override { return spring_offset_; }
   [[nodiscard]] std::optional<std::size_t> local_spring(std::uint64_t whole) const override;
+  /// The whole lattice's id of this process's spring `local`.
+  [[nodiscard]] std::uint64_t whole_spring(std::size_t local) const;
   [[nodiscard]] Vec2 watched_displacement(std::size_t k) const override { return watched_u_[k]; }
   void barrier() override { MPI_Barrier(comm_); }
   [[nodiscard]] double exact_sum(const ExactSum& own) override;

@@ -165,12 +165,17 @@ def test_viscous_damping_is_bitwise_the_serial_run(tmp_path, ranks):
     assert damping_work > 0.0
 
 
-@pytest.mark.parametrize("model", ["central_area", "triangle_springs"])
-def test_triangle_terms_with_breaks_across_the_ranks_boundaries_are_bitwise_the_serial_run(tmp_path, model):
+@pytest.mark.parametrize("model, kinematics", [("central_area", "finite"), ("triangle_springs", "finite"),
+                                               ("triangle_springs", "small")])
+def test_triangle_terms_with_breaks_across_the_ranks_boundaries_are_bitwise_the_serial_run(tmp_path, model,
+                                                                                          kinematics):
     # A crossing's triangles read edges that the inside passes beside it may just have broken, on the other
     # rank: their flags travel with the halo. A broken edge takes its triangle's couplings with it, measured by
     # the rank of the triangle's lowest particle, which may hold the edge in its halo row alone (windows).
-    overrides = FRACTURE_REDUCED + [f"springs.model={model}", "material.poisson_ratio=0.25"]
+    # triangle_springs take the triangles' elements: a halo row's spring may be recorded by the rank below,
+    # whose log must name it by the whole lattice's id (its window's springs are not one range there).
+    overrides = FRACTURE_REDUCED + [f"springs.model={model}", "material.poisson_ratio=0.25",
+                                    f"springs.kinematics={kinematics}"]
     serial, parallel = run_both(tmp_path, FRACTURE, overrides, 3)
     same_results(serial, parallel)
     ys = [float(r.split(",")[5]) for r in (serial / "breaks.csv").read_text().splitlines()[1:]]

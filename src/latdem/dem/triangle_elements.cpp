@@ -13,6 +13,7 @@
 #include "latdem/core/lanes.hpp"
 #include "latdem/core/simd.hpp"
 #include "latdem/core/vector_versions.hpp"
+#include "latdem/dem/edge_elongation.hpp"
 #include "latdem/dem/indexed_springs.hpp"
 #include "latdem/springs/central_laws.hpp"
 
@@ -77,6 +78,7 @@ constexpr std::size_t kPrefetchBlocks = 12;
 /// Block b's edges that reached their onsets (hit, all ones per lane and
 /// edge, at h): broken from now on, and their springs' breaks recorded by
 /// their recording edges, in lane order. Rare: out of line, in scalars.
+template <Kinematics kKinematics>
 [[gnu::noinline]] void break_edges(const TriangleElements& E, ElementRupture& R, std::size_t b, const double* h,
                                    const long long* hit, const double* u) {
   const SpringArrays& s = *R.springs;
@@ -97,7 +99,8 @@ constexpr std::size_t kPrefetchBlocks = 12;
       if (!R.drift_velocity.empty()) {
         const Vec2 du = end_difference_before_drift(reinterpret_cast<const Vec2*>(u), R.drift_velocity, R.dt,
                                                     s.node_i[e], s.node_j[e]);
-        energy = law.released_energy(dot(s.rest_direction[e], du), h[lane]);
+        Vec2 direction;
+        energy = law.released_energy(edge_elongation<kKinematics>(s, e, du, direction), h[lane]);
       }
       R.broken_spring[e] = 1;
       R.breaks->push_back({0.0, e, law.force(h[lane]), energy});
@@ -120,7 +123,19 @@ constexpr std::size_t kPrefetchBlocks = 12;
   return b;
 }
 
-template <bool kRupture>
+/// Finite kinematics: edge k's elongation |r + du| - L and its unit
+/// direction, r = L d its signed rest vector (as the indexed pass measures
+/// it: the same operations, so the spring's own h, and its direction signed).
+[[gnu::always_inline]] inline v8 finite_elongation(v8 rx, v8 ry, v8 dux, v8 duy, v8 L, v8& ex, v8& ey) {
+  const v8 dx = rx + dux, dy = ry + duy;
+  const v8 len = simd::sqrt(dx * dx + dy * dy);
+  const v8 inv = 1.0 / len;
+  ex = inv * dx;
+  ey = inv * dy;
+  return len - L;
+}
+
+template <bool kRupture, Kinematics kKinematics>
 [[gnu::always_inline]] inline double element_kernel(const TriangleElements& E, const double* __restrict u,
                                                     double* __restrict corner, std::size_t b0, std::size_t b1,
                                                     bool want_energy, ElementRupture* R) {
@@ -143,16 +158,29 @@ template <bool kRupture>
       for (std::size_t line = 0; line < 3 * kTriangleBlock; line += 16)
         __builtin_prefetch(R->state->onset.data() + 3 * kTriangleBlock * ahead + line);
     }
+    if constexpr (kKinematics == Kinematics::finite) {
+      for (std::size_t line = 0; line < 3 * kTriangleBlock; line += 8)
+        __builtin_prefetch(E.rest_length.data() + 3 * kTriangleBlock * ahead + line);
+    }
     v8 ax, ay, bx, by, cx, cy;
     gather_xy(u, c, ax, ay);
     gather_xy(u, c + kTriangleBlock, bx, by);
     gather_xy(u, c + 2 * kTriangleBlock, cx, cy);
-    const v8 d0x = simd::load(d), d0y = simd::load(d + 8), d1x = simd::load(d + 16), d1y = simd::load(d + 24),
-             d2x = simd::load(d + 32), d2y = simd::load(d + 40);
-    // The springs' own elongations, bit for bit: d . (u_second - u_first).
-    const v8 h0 = d0x * (bx - ax) + d0y * (by - ay);
-    const v8 h1 = d1x * (cx - bx) + d1y * (cy - by);
-    const v8 h2 = d2x * (ax - cx) + d2y * (ay - cy);
+    v8 d0x = simd::load(d), d0y = simd::load(d + 8), d1x = simd::load(d + 16), d1y = simd::load(d + 24),
+       d2x = simd::load(d + 32), d2y = simd::load(d + 40);
+    v8 h0, h1, h2;
+    if constexpr (kKinematics == Kinematics::small) {
+      // The springs' own elongations, bit for bit: d . (u_second - u_first).
+      h0 = d0x * (bx - ax) + d0y * (by - ay);
+      h1 = d1x * (cx - bx) + d1y * (cy - by);
+      h2 = d2x * (ax - cx) + d2y * (ay - cy);
+    } else {
+      // d holds r = L d: the forces act along the edges' current directions.
+      const double* L = E.rest_length.data() + 3 * kTriangleBlock * b;
+      h0 = finite_elongation(d0x, d0y, bx - ax, by - ay, simd::load(L), d0x, d0y);
+      h1 = finite_elongation(d1x, d1y, cx - bx, cy - by, simd::load(L + 8), d1x, d1y);
+      h2 = finite_elongation(d2x, d2y, ax - cx, ay - cy, simd::load(L + 16), d2x, d2y);
+    }
     const v8 k0 = simd::load(k), k1 = simd::load(k + 8), k2 = simd::load(k + 16), m01 = simd::load(k + 24),
              m12 = simd::load(k + 32), m20 = simd::load(k + 40);
     v8 N0 = (k0 * h0 + m01 * h1) + m20 * h2;
@@ -175,7 +203,7 @@ template <bool kRupture>
         std::memcpy(hit, &hit0, sizeof hit0);
         std::memcpy(hit + 8, &hit1, sizeof hit1);
         std::memcpy(hit + 16, &hit2, sizeof hit2);
-        break_edges(E, *R, b, h, hit, u);
+        break_edges<kKinematics>(E, *R, b, h, hit, u);
       }
       if (const std::uint32_t mask = R->state->broken[b]; mask != 0) [[unlikely]] {
         // A triangle with a broken edge: each edge its share's law across
@@ -218,14 +246,14 @@ template <bool kRupture>
 }
 
 /// The kernel chunk by chunk, each followed by the rows it completes.
-template <bool kRupture>
+template <bool kRupture, Kinematics kKinematics>
 [[gnu::always_inline]] inline double chunked_pass(const TriangleElements& E, const double* __restrict u,
                                                   double* __restrict corner, double* __restrict f, bool want_energy,
                                                   ElementRupture* R) {
   double energy = 0.0;
   for (std::size_t k = 0; k < E.chunks(); ++k) {
-    energy += element_kernel<kRupture>(E, u, corner, k * kElementChunk, std::min(E.blocks(), (k + 1) * kElementChunk),
-                                       want_energy, R);
+    energy += element_kernel<kRupture, kKinematics>(E, u, corner, k * kElementChunk,
+                                                    std::min(E.blocks(), (k + 1) * kElementChunk), want_energy, R);
     corner_scatter(E, corner, f, E.row_chunk[k], E.row_chunk[k + 1]);
   }
   return energy;
@@ -233,13 +261,24 @@ template <bool kRupture>
 
 LATDEM_VECTOR_VERSIONS double element_pass(const TriangleElements& E, const double* __restrict u,
                                            double* __restrict corner, double* __restrict f, bool want_energy) {
-  return chunked_pass<false>(E, u, corner, f, want_energy, nullptr);
+  return chunked_pass<false, Kinematics::small>(E, u, corner, f, want_energy, nullptr);
 }
 
 LATDEM_VECTOR_VERSIONS double breaking_element_pass(const TriangleElements& E, const double* __restrict u,
                                                     double* __restrict corner, double* __restrict f, bool want_energy,
                                                     ElementRupture& R) {
-  return chunked_pass<true>(E, u, corner, f, want_energy, &R);
+  return chunked_pass<true, Kinematics::small>(E, u, corner, f, want_energy, &R);
+}
+
+LATDEM_VECTOR_VERSIONS double finite_element_pass(const TriangleElements& E, const double* __restrict u,
+                                                  double* __restrict corner, double* __restrict f, bool want_energy) {
+  return chunked_pass<false, Kinematics::finite>(E, u, corner, f, want_energy, nullptr);
+}
+
+LATDEM_VECTOR_VERSIONS double finite_breaking_element_pass(const TriangleElements& E, const double* __restrict u,
+                                                           double* __restrict corner, double* __restrict f,
+                                                           bool want_energy, ElementRupture& R) {
+  return chunked_pass<true, Kinematics::finite>(E, u, corner, f, want_energy, &R);
 }
 
 }  // namespace
@@ -248,7 +287,6 @@ std::optional<std::string> triangle_elements_refusal(const LatticeModel& model) 
   const SpringArrays& s = model.springs;
   const TriangleCouplingTerms& c = model.couplings;
   if (c.empty() || model.spring_model != SpringModel::triangle_springs) return "the model is not triangle_springs";
-  if (model.kinematics != Kinematics::small) return "small kinematics only";
   // Each spring's K must be its triangles' shares, summed as the model
   // summed them; in a window, those of its springs with both triangles (its
   // edge rows' lack the one beyond it, model_window.hpp).
@@ -283,6 +321,16 @@ TriangleElements build_triangle_elements(const LatticeModel& model, std::span<co
   E.corner.assign(3 * B * blocks, 0);
   E.direction.assign(6 * B * blocks, 0.0);
   E.stiffness.assign(6 * B * blocks, 0.0);
+  E.kinematics = model.kinematics;
+  const bool finite = model.kinematics == Kinematics::finite;
+  // The padding's edges in finite kinematics: rest vectors (1, 0) of length
+  // 1, so that they measure h = 0 along (1, 0) (not 0 / 0), at zero stiffness.
+  if (finite) {
+    E.rest_length.assign(3 * B * blocks, 1.0);
+    for (std::size_t b = 0; b < blocks; ++b)
+      for (std::size_t k = 0; k < 3; ++k)
+        for (std::size_t l = 0; l < B; ++l) E.direction[6 * B * b + B * (2 * k) + l] = 1.0;
+  }
   if (breakable) {
     E.spring.assign(3 * B * blocks, kNoElementSpring);
     E.recorder.assign(blocks, 0);
@@ -317,7 +365,11 @@ TriangleElements build_triangle_elements(const LatticeModel& model, std::span<co
       E.corner[3 * B * b + B * k + l] = corners[k];
       // Edge k runs from corner k to corner k + 1: +n0 where that is i to j.
       const Vec2 n0 = s.rest_direction[edges[k]];
-      const Vec2 d = s.node_i[edges[k]] == corners[k] ? n0 : Vec2{-n0.x, -n0.y};
+      // Finite kinematics: the rest vector L n0 (the indexed pass's product), signed.
+      const double L = s.rest_length[edges[k]];
+      const Vec2 r = finite ? Vec2{L * n0.x, L * n0.y} : n0;
+      const Vec2 d = s.node_i[edges[k]] == corners[k] ? r : Vec2{-r.x, -r.y};
+      if (finite) E.rest_length[3 * B * b + B * k + l] = L;
       E.direction[6 * B * b + B * (2 * k) + l] = d.x;
       E.direction[6 * B * b + B * (2 * k + 1) + l] = d.y;
       E.stiffness[6 * B * b + B * k + l] = c.edge_stiffness[3 * t + k];
@@ -387,12 +439,18 @@ double add_triangle_element_forces(const TriangleElements& elements, std::span<c
   if (elements.triangles == 0) return 0.0;
   if (corner.size() < elements.scratch_size()) corner.resize(elements.scratch_size());
   corner[elements.scratch_size() - 2] = corner[elements.scratch_size() - 1] = -0.0;
-  if (rupture == nullptr) return element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy);
+  const bool finite = elements.kinematics == Kinematics::finite;
+  if (rupture == nullptr) {
+    return finite ? finite_element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy)
+                  : element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy);
+  }
   const std::size_t lanes = 3 * kTriangleBlock * elements.blocks();
   if (!elements.breakable() || rupture->state == nullptr || rupture->state->onset.size() != lanes ||
       rupture->state->broken.size() != elements.blocks() || rupture->springs == nullptr || rupture->breaks == nullptr)
     throw std::invalid_argument("triangle elements: rupture without its state, or elements built unbreakable");
-  return breaking_element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy, *rupture);
+  return finite
+             ? finite_breaking_element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy, *rupture)
+             : breaking_element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy, *rupture);
 }
 
 double break_onset(double stiffness, double capacity) {

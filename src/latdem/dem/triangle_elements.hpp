@@ -9,17 +9,22 @@
 // the springs-and-couplings pass's, summed in another order: equal to
 // round-off, not to the bit.
 //
-// Small kinematics only: h_k = d_k . (u_second - u_first) along the edge's
-// rest direction d_k, signed so that edge 0 runs from corner A to B, edge 1
-// from B to C and edge 2 from C to A (d_k = +-n0 of its spring, which makes
-// h_k the spring's own elongation to the bit). Corner forces:
+// Small kinematics: h_k = d_k . (u_second - u_first) along the edge's rest
+// direction d_k, signed so that edge 0 runs from corner A to B, edge 1 from
+// B to C and edge 2 from C to A (d_k = +-n0 of its spring, which makes h_k
+// the spring's own elongation to the bit). Corner forces:
 //   f_A = N_0 d_0 - N_2 d_2,  f_B = N_1 d_1 - N_0 d_0,  f_C = N_2 d_2 - N_1 d_1.
+// Finite kinematics: h_k = |r_k + u_second - u_first| - L_k, r_k = +-L n0
+// the signed rest vector, and the forces along the edges' current unit
+// directions in place of d_k (each edge's h and direction its spring's,
+// signed, to the bit: the indexed pass's operations; a square root and a
+// division an edge a triangle, so twice a spring's).
 // One vector kernel computes eight triangles at a time from their corners'
 // u (gathered), with no per-spring pass before it: each edge is measured
 // in both its triangles. Each particle then adds its corners' forces in a
 // fixed order (rows of kScatterWidth, as the indexed pass's scatter), so
 // the result is the same on every ISA and independent of how the work is
-// split. The step's pass for triangle_springs in small kinematics
+// split. The step's pass for triangle_springs without softening
 // (ForceLayout::elements, per band and boundary), each particle getting its
 // band's triangles' corners, then its boundary's.
 //
@@ -61,8 +66,10 @@ struct TriangleElements {
   // padded with triangles of zero stiffness at particle 0, which no
   // scatter row reads):
   std::vector<NodeId> corner;     ///< 3 x 8 a block: A, B, C
-  std::vector<double> direction;  ///< 6 x 8: d_0 x, d_0 y, d_1 x, d_1 y, d_2 x, d_2 y
+  std::vector<double> direction;  ///< 6 x 8: d_0 x, d_0 y, d_1 x, d_1 y, d_2 x, d_2 y (finite: r = L d)
   std::vector<double> stiffness;  ///< 6 x 8: k_0, k_1, k_2, M_01, M_12, M_20, N/m
+  Kinematics kinematics = Kinematics::small;
+  std::vector<double> rest_length;  ///< finite kinematics: 3 x 8, L_0, L_1, L_2, m (the padding's 1)
   // The triangles in the kernel's order: by lowest corner, ties in the
   // model's order, so that each particle's corners come from a few rows of
   // the lattice's triangles. The corner scratch is a ring of ring_blocks
@@ -132,11 +139,11 @@ struct ElementRupture {
 };
 
 /// Why a model's forces cannot be its triangles' elements, or none: no
-/// couplings or another law, finite kinematics, or a spring whose K is not
+/// couplings or another law, or a spring whose K is not
 /// its triangles' shares summed in triangle order (a spring stiffened apart
 /// from its triangles).
 std::optional<std::string> triangle_elements_refusal(const LatticeModel& model);
-/// The elements of a triangle_springs model in small kinematics. Throws
+/// The elements of a triangle_springs model, in its kinematics. Throws
 /// std::invalid_argument for a model triangle_elements_refusal refuses.
 TriangleElements build_triangle_elements(const LatticeModel& model);
 /// Those of the model's coupling triangles `triangles` (ids, in the model's

@@ -4,8 +4,9 @@
 // (each spring's K h, then the couplings of the inside triangles, then
 // those of the crossing ones, then f_i += N e, f_j -= N e in scatter order),
 // to the bit; close to the one-spring-at-a-time reference (spring pass,
-// then coupling pass); and the Simulation takes it on a random lattice and
-// keeps the runs on the regular one.
+// then coupling pass); and the Simulation takes it on a random lattice
+// where the triangles' elements do not fit, and keeps the runs on the
+// regular one.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -318,9 +319,12 @@ TEST(IndexedSprings, GiveTheForcesAndEnergyOfTheSpringAndCouplingReferencePasses
   }
 }
 
-TEST(IndexedSprings, TheSimulationTakesThemOnARandomLatticeInFiniteKinematicsAndKeepsTheRunsOnTheRegularOne) {
-  // Small kinematics, brittle or unbreakable: the triangles' elements
-  // instead (triangle_elements.hpp), breakable where springs can break.
+TEST(IndexedSprings, TheSimulationTakesTheElementsForTriangleSpringsAndThemWhereTheElementsDoNotFit) {
+  // triangle_springs without softening, on any lattice, in either
+  // kinematics, brittle or unbreakable: the triangles' elements
+  // (triangle_elements.hpp), breakable where springs can break; where a
+  // spring's K is not its triangles' shares, the indexed pass on a random
+  // lattice. Central springs on the regular lattice: runs.
   for (const bool breaking : {false, true}) {
     for (const Kinematics kinematics : {Kinematics::small, Kinematics::finite}) {
       SCOPED_TRACE(testing::Message() << (breaking ? "breaking" : "elastic") << ", "
@@ -330,21 +334,34 @@ TEST(IndexedSprings, TheSimulationTakesThemOnARandomLatticeInFiniteKinematicsAnd
       if (breaking) random.model.springs.capacity.assign(random.model.springs.size(), 1e9);
       random.dt = 1e-7;
       const Simulation on_random(std::move(random));
-      const bool elements = kinematics == Kinematics::small;
-      EXPECT_EQ(on_random.layout().indexed.empty(), elements);
-      EXPECT_EQ(on_random.layout().elements.empty(), !elements);
-      if (elements) EXPECT_EQ(on_random.layout().elements.front().breakable(), breaking);
+      EXPECT_TRUE(on_random.layout().indexed.empty());
+      ASSERT_FALSE(on_random.layout().elements.empty());
+      EXPECT_EQ(on_random.layout().elements.front().breakable(), breaking);
+      EXPECT_EQ(on_random.layout().elements.front().kinematics, kinematics);
       EXPECT_TRUE(on_random.layout().runs.empty());
+
+      // A spring stiffened apart from its triangles' shares: the indexed pass.
+      SimulationSetup stiffened;
+      stiffened.model = random_model(kinematics);
+      stiffened.model.springs.stiffness_normal[5] *= 2.0;
+      if (breaking) stiffened.model.springs.capacity.assign(stiffened.model.springs.size(), 1e9);
+      stiffened.dt = 1e-7;
+      const Simulation on_stiffened(std::move(stiffened));
+      EXPECT_FALSE(on_stiffened.layout().indexed.empty());
+      EXPECT_TRUE(on_stiffened.layout().elements.empty() && on_stiffened.layout().runs.empty());
     }
   }
 
-  SimulationSetup hex;
-  hex.model = build_lattice_model(test::small_lattice(60, 23), test::paper_material(0.25),
-                                  {SpringModel::triangle_springs, Kinematics::finite, BoundaryTreatment::consistent});
-  hex.dt = 1e-7;
-  const Simulation on_hex(std::move(hex));
-  EXPECT_TRUE(on_hex.layout().indexed.empty());
-  EXPECT_FALSE(on_hex.layout().runs.empty());
+  for (const SpringModel law : {SpringModel::triangle_springs, SpringModel::k1}) {
+    SimulationSetup hex;
+    hex.model = build_lattice_model(test::small_lattice(60, 23), test::paper_material(0.25),
+                                    {law, Kinematics::finite, BoundaryTreatment::consistent});
+    hex.dt = 1e-7;
+    const Simulation on_hex(std::move(hex));
+    EXPECT_TRUE(on_hex.layout().indexed.empty());
+    EXPECT_EQ(on_hex.layout().runs.empty(), law == SpringModel::triangle_springs);
+    EXPECT_EQ(on_hex.layout().elements.empty(), law == SpringModel::k1);
+  }
 }
 
 TEST(IndexedSprings, AnUndampedRandomLatticeKeepsItsEnergy) {
@@ -362,8 +379,8 @@ TEST(IndexedSprings, AnUndampedRandomLatticeKeepsItsEnergy) {
     const Eigen::VectorXd shape = inv_sqrt_m.asDiagonal() * modes.eigenvectors().col(3);  // 0-2: rigid motions
     const double scale = 1e-5 / shape.cwiseAbs().maxCoeff();
     Simulation sim(SimulationSetup{std::move(model), {}, {}, dt, 0.0});
-    // The triangles' elements in small kinematics, the indexed pass in finite.
-    ASSERT_FALSE(kinematics == Kinematics::small ? sim.layout().elements.empty() : sim.layout().indexed.empty());
+    // The triangles' elements, in either kinematics.
+    ASSERT_FALSE(sim.layout().elements.empty());
     auto u = sim.mutable_displacement();
     for (Eigen::Index k = 0; k < n; ++k) u[k] = {scale * shape[2 * k], scale * shape[2 * k + 1]};
     sim.refresh();

@@ -46,12 +46,14 @@ double max_norm(const std::vector<Vec2>& f) {
 
 TEST(TriangleElements, GiveTheForcesAndEnergyOfTheSpringsAndCouplingsPassToRoundOff) {
   std::vector<LatticeModel> models;
-  models.push_back(triangle_model(build_random_lattice({0.3, 0.08, 0.004, 3})));
-  models.push_back(triangle_model(build_random_lattice({0.2, 0.1, 0.003, 8})));
-  models.push_back(
-      build_lattice_model(test::small_lattice(40, 17), test::paper_material(0.25),
-                          {SpringModel::triangle_springs, Kinematics::small, BoundaryTreatment::consistent}));
+  for (const Kinematics kinematics : {Kinematics::small, Kinematics::finite}) {
+    models.push_back(triangle_model(build_random_lattice({0.3, 0.08, 0.004, 3}), kinematics));
+    models.push_back(triangle_model(build_random_lattice({0.2, 0.1, 0.003, 8}), kinematics));
+    models.push_back(build_lattice_model(test::small_lattice(40, 17), test::paper_material(0.25),
+                                         {SpringModel::triangle_springs, kinematics, BoundaryTreatment::consistent}));
+  }
   for (const LatticeModel& model : models) {
+    SCOPED_TRACE(model.kinematics == Kinematics::small ? "small" : "finite");
     const TriangleElements elements = build_triangle_elements(model);
     EXPECT_EQ(elements.triangles, model.couplings.size());
     for (const unsigned seed : {7u, 8u}) {
@@ -111,9 +113,40 @@ TEST(TriangleElements, AUniformStrainLeavesNoForceInsideAndTheEdgeForcesBalance)
   EXPECT_LT(std::abs(moment), 1e-12 * scale * 0.2 * static_cast<double>(f.size()));
 }
 
+TEST(TriangleElements, InFiniteKinematicsARigidRotationLeavesNoForceAndTheyFollowTheReferenceThroughIt) {
+  // Frame invariance: turned 0.4 rad as a rigid body the lattice holds no
+  // force (to round-off of the edges' lengths); turned and strained, the
+  // reference pass's forces along the edges' current directions.
+  const LatticeModel model = triangle_model(build_random_lattice({0.2, 0.1, 0.003, 9}), Kinematics::finite);
+  const TriangleElements elements = build_triangle_elements(model);
+  const double c = std::cos(0.4), s = std::sin(0.4);
+  const auto noise = test::random_displacement(model.node_count(), 2e-5, 3);
+  std::vector<Vec2> turned(model.node_count()), strained(model.node_count());
+  for (std::size_t n = 0; n < turned.size(); ++n) {
+    const Vec2 X = model.reference_position[n];
+    turned[n] = Vec2{c * X.x - s * X.y - X.x, s * X.x + c * X.y - X.y};
+    strained[n] = turned[n] + noise[n];
+  }
+  std::vector<Vec2> f(model.node_count()), f_ref(model.node_count());
+  std::vector<double> corner;
+  const double energy_ref = compute_lattice_forces(model, strained, f_ref, nullptr, true);
+  const double energy = compute_triangle_element_forces(elements, strained, f, corner, true);
+  const double scale = max_norm(f_ref);
+  ASSERT_GT(scale, 0.0);
+  for (std::size_t n = 0; n < f.size(); ++n) {
+    ASSERT_NEAR(f[n].x, f_ref[n].x, 1e-12 * scale) << n;
+    ASSERT_NEAR(f[n].y, f_ref[n].y, 1e-12 * scale) << n;
+  }
+  EXPECT_NEAR(energy, energy_ref, 1e-12 * energy_ref);
+  compute_triangle_element_forces(elements, turned, f, corner, false);
+  EXPECT_LT(max_norm(f), 1e-10 * scale);
+}
+
 TEST(TriangleElements, RefuseWhatTheyDoNotModel) {
   const Triangulation t = build_random_lattice({0.1, 0.05, 0.005, 2});
-  EXPECT_THROW(build_triangle_elements(triangle_model(t, Kinematics::finite)), std::invalid_argument);
+  const TriangleElements finite = build_triangle_elements(triangle_model(t, Kinematics::finite));
+  EXPECT_EQ(finite.kinematics, Kinematics::finite);
+  EXPECT_EQ(finite.rest_length.size(), 3 * kTriangleBlock * finite.blocks());
   LatticeModel stiffened = triangle_model(t);
   stiffened.springs.stiffness_normal[3] *= 2.0;  // a spring stiffer than its triangles
   EXPECT_THROW(build_triangle_elements(stiffened), std::invalid_argument);
@@ -135,14 +168,14 @@ TEST(TriangleElements, AsTheStepsPassBandByBandGiveTheReferenceForcesAndTheSameB
   std::size_t triangles = 0;
   for (const TriangleElements& e : layout.elements) triangles += e.triangles;
   EXPECT_EQ(triangles, model.couplings.size());
-  // What can break takes them too, each edge with its spring; softening
-  // (damage) or finite kinematics keeps the indexed pass.
+  // What can break takes them too, each edge with its spring, and so does
+  // finite kinematics; softening (damage) keeps the indexed pass.
   const ForceLayout breakable = build_force_layout(model, false, true);
   ASSERT_EQ(breakable.elements.size(), layout.elements.size());
   EXPECT_TRUE(breakable.elements.front().breakable());
   EXPECT_FALSE(layout.elements.front().breakable());
   EXPECT_TRUE(build_force_layout(model, false, true, true).elements.empty());
-  EXPECT_TRUE(
+  EXPECT_FALSE(
       build_force_layout(triangle_model(build_random_lattice({0.1, 0.05, 0.005, 2}), Kinematics::finite), false, false)
           .elements.empty());
 
@@ -234,62 +267,66 @@ TEST(TriangleElements, BreakTheSpringsTheReferencePassBreaksEachOnceAndGiveItsFo
   // elements must break exactly the springs the reference pass breaks,
   // record each once with its K h and the energy it held, and then give
   // the reference forces to round-off (re-contact in compression, broken
-  // triangles without couplings), the same bits on 1, 2 and 3 threads.
-  LatticeModel model = triangle_model(build_random_lattice({0.3, 0.1, 0.0011, 6}));
-  ASSERT_GE(model.node_count(), kThreadsPayFromParticles);
-  const std::size_t springs = model.springs.size();
-  std::mt19937 gen(3);
-  std::uniform_real_distribution<double> spread(0.6, 1.4);
-  const double strain = 2e-4;
-  model.springs.capacity.resize(springs);
-  for (std::size_t e = 0; e < springs; ++e) {
-    const double L = model.springs.rest_length[e];
-    model.springs.capacity[e] = spread(gen) * model.springs.stiffness_normal[e] * L * strain;
-  }
-  std::vector<std::uint8_t> broken(springs, 0);
-  for (std::size_t e = 0; e < springs; e += 97) broken[e] = 1;
-  const auto noise = test::random_displacement(model.node_count(), 2e-8, 4);
-  const auto noise2 = test::random_displacement(model.node_count(), 2e-8, 5);
-  const auto drift = test::random_displacement(model.node_count(), 1e-1, 6);
-  std::vector<Vec2> u(model.node_count()), u2(model.node_count());
-  for (std::size_t n = 0; n < u.size(); ++n) {
-    const Vec2 X = model.reference_position[n];
-    u[n] = Vec2{0.8 * strain * X.x, -0.2 * strain * X.y} + noise[n];
-    u2[n] = Vec2{1.1 * strain * X.x, -0.3 * strain * X.y} + noise2[n];
-  }
-  const ForceLayout layout = build_force_layout(model, false, true);
-  ASSERT_FALSE(layout.elements.empty());
-  const BrokenRun ref = break_twice(model, nullptr, u, u2, drift, broken);
-  ASSERT_GT(ref.first_breaks, springs / 100);
-  ASSERT_GT(ref.breaks.size() - ref.first_breaks, springs / 100);
-  ASSERT_LT(ref.breaks.size(), springs / 3);
-  const double scale = max_norm(ref.f);
-  const int threads_before = omp_get_max_threads();
-  std::vector<Vec2> first;
-  for (const int threads : {1, 2, 3}) {
-    omp_set_num_threads(threads);
-    const BrokenRun run = break_twice(model, &layout, u, u2, drift, broken);
-    ASSERT_EQ(run.breaks.size(), ref.breaks.size()) << threads;
-    EXPECT_EQ(run.first_breaks, ref.first_breaks);
-    for (std::size_t k = 0; k < run.breaks.size(); ++k) {
-      ASSERT_EQ(run.breaks[k].spring, ref.breaks[k].spring) << k;
-      EXPECT_EQ(run.breaks[k].force, ref.breaks[k].force) << k;
-      EXPECT_EQ(run.breaks[k].energy, ref.breaks[k].energy) << k;
+  // triangles without couplings), the same bits on 1, 2 and 3 threads; in
+  // small and in finite kinematics.
+  for (const Kinematics kinematics : {Kinematics::small, Kinematics::finite}) {
+    SCOPED_TRACE(kinematics == Kinematics::small ? "small" : "finite");
+    LatticeModel model = triangle_model(build_random_lattice({0.3, 0.1, 0.0011, 6}), kinematics);
+    ASSERT_GE(model.node_count(), kThreadsPayFromParticles);
+    const std::size_t springs = model.springs.size();
+    std::mt19937 gen(3);
+    std::uniform_real_distribution<double> spread(0.6, 1.4);
+    const double strain = 2e-4;
+    model.springs.capacity.resize(springs);
+    for (std::size_t e = 0; e < springs; ++e) {
+      const double L = model.springs.rest_length[e];
+      model.springs.capacity[e] = spread(gen) * model.springs.stiffness_normal[e] * L * strain;
     }
-    EXPECT_EQ(run.broken, ref.broken);
-    for (std::size_t n = 0; n < run.f.size(); ++n) {
-      ASSERT_NEAR(run.f[n].x, ref.f[n].x, 1e-13 * scale) << n;
-      ASSERT_NEAR(run.f[n].y, ref.f[n].y, 1e-13 * scale) << n;
+    std::vector<std::uint8_t> broken(springs, 0);
+    for (std::size_t e = 0; e < springs; e += 97) broken[e] = 1;
+    const auto noise = test::random_displacement(model.node_count(), 2e-8, 4);
+    const auto noise2 = test::random_displacement(model.node_count(), 2e-8, 5);
+    const auto drift = test::random_displacement(model.node_count(), 1e-1, 6);
+    std::vector<Vec2> u(model.node_count()), u2(model.node_count());
+    for (std::size_t n = 0; n < u.size(); ++n) {
+      const Vec2 X = model.reference_position[n];
+      u[n] = Vec2{0.8 * strain * X.x, -0.2 * strain * X.y} + noise[n];
+      u2[n] = Vec2{1.1 * strain * X.x, -0.3 * strain * X.y} + noise2[n];
     }
-    EXPECT_NEAR(run.energy, ref.energy, 1e-13 * ref.energy);
-    if (first.empty()) {
-      first = run.f;
-      continue;
+    const ForceLayout layout = build_force_layout(model, false, true);
+    ASSERT_FALSE(layout.elements.empty());
+    const BrokenRun ref = break_twice(model, nullptr, u, u2, drift, broken);
+    ASSERT_GT(ref.first_breaks, springs / 100);
+    ASSERT_GT(ref.breaks.size() - ref.first_breaks, springs / 100);
+    ASSERT_LT(ref.breaks.size(), springs / 3);
+    const double scale = max_norm(ref.f);
+    const int threads_before = omp_get_max_threads();
+    std::vector<Vec2> first;
+    for (const int threads : {1, 2, 3}) {
+      omp_set_num_threads(threads);
+      const BrokenRun run = break_twice(model, &layout, u, u2, drift, broken);
+      ASSERT_EQ(run.breaks.size(), ref.breaks.size()) << threads;
+      EXPECT_EQ(run.first_breaks, ref.first_breaks);
+      for (std::size_t k = 0; k < run.breaks.size(); ++k) {
+        ASSERT_EQ(run.breaks[k].spring, ref.breaks[k].spring) << k;
+        EXPECT_EQ(run.breaks[k].force, ref.breaks[k].force) << k;
+        EXPECT_EQ(run.breaks[k].energy, ref.breaks[k].energy) << k;
+      }
+      EXPECT_EQ(run.broken, ref.broken);
+      for (std::size_t n = 0; n < run.f.size(); ++n) {
+        ASSERT_NEAR(run.f[n].x, ref.f[n].x, 1e-13 * scale) << n;
+        ASSERT_NEAR(run.f[n].y, ref.f[n].y, 1e-13 * scale) << n;
+      }
+      EXPECT_NEAR(run.energy, ref.energy, 1e-13 * ref.energy);
+      if (first.empty()) {
+        first = run.f;
+        continue;
+      }
+      for (std::size_t n = 0; n < run.f.size(); ++n)
+        ASSERT_TRUE(std::bit_cast<std::uint64_t>(run.f[n].x) == std::bit_cast<std::uint64_t>(first[n].x) &&
+                    std::bit_cast<std::uint64_t>(run.f[n].y) == std::bit_cast<std::uint64_t>(first[n].y))
+            << n << " on " << threads << " threads";
     }
-    for (std::size_t n = 0; n < run.f.size(); ++n)
-      ASSERT_TRUE(std::bit_cast<std::uint64_t>(run.f[n].x) == std::bit_cast<std::uint64_t>(first[n].x) &&
-                  std::bit_cast<std::uint64_t>(run.f[n].y) == std::bit_cast<std::uint64_t>(first[n].y))
-          << n << " on " << threads << " threads";
+    omp_set_num_threads(threads_before);
   }
-  omp_set_num_threads(threads_before);
 }
