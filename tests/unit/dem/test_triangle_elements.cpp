@@ -42,6 +42,25 @@ double max_norm(const std::vector<Vec2>& f) {
   return m;
 }
 
+/// The elements' forces at u, and the reference pass's: each component of
+/// theirs within `tolerance` of the largest reference force, the energies
+/// within `tolerance` of the reference's. Returns that largest force.
+double expect_reference_forces(const LatticeModel& model, const TriangleElements& elements, std::span<const Vec2> u,
+                               double tolerance) {
+  std::vector<Vec2> f(model.node_count()), f_ref(model.node_count());
+  std::vector<double> corner;
+  const double energy = compute_triangle_element_forces(elements, u, f, corner, true);
+  const double energy_ref = compute_lattice_forces(model, u, f_ref, nullptr, true);
+  const double scale = max_norm(f_ref);
+  EXPECT_GT(scale, 0.0);
+  double worst = 0.0;
+  for (std::size_t n = 0; n < f.size(); ++n)
+    worst = std::max({worst, std::abs(f[n].x - f_ref[n].x), std::abs(f[n].y - f_ref[n].y)});
+  EXPECT_LE(worst, tolerance * scale);
+  EXPECT_NEAR(energy, energy_ref, tolerance * energy_ref);
+  return scale;
+}
+
 }  // namespace
 
 TEST(TriangleElements, GiveTheForcesAndEnergyOfTheSpringsAndCouplingsPassToRoundOff) {
@@ -58,17 +77,10 @@ TEST(TriangleElements, GiveTheForcesAndEnergyOfTheSpringsAndCouplingsPassToRound
     EXPECT_EQ(elements.triangles, model.couplings.size());
     for (const unsigned seed : {7u, 8u}) {
       const auto u = test::random_displacement(model.node_count(), 2e-5, seed);
-      std::vector<Vec2> f(model.node_count()), f_ref(model.node_count());
+      expect_reference_forces(model, elements, u, 1e-13);
+      std::vector<Vec2> f(model.node_count());
       std::vector<double> corner;
       const double energy = compute_triangle_element_forces(elements, u, f, corner, true);
-      const double energy_ref = compute_lattice_forces(model, u, f_ref, nullptr, true);
-      const double scale = max_norm(f_ref);
-      ASSERT_GT(scale, 0.0);
-      for (std::size_t n = 0; n < f.size(); ++n) {
-        ASSERT_NEAR(f[n].x, f_ref[n].x, 1e-13 * scale) << n;
-        ASSERT_NEAR(f[n].y, f_ref[n].y, 1e-13 * scale) << n;
-      }
-      EXPECT_NEAR(energy, energy_ref, 1e-13 * energy_ref);
       // u^T K u = 2 E: the energy is the quadratic form of the assembled stiffness.
       EXPECT_NEAR(energy, lattice_elastic_energy(model, u), 1e-12 * energy);
       // Without the energy, the same forces to the bit.
@@ -127,17 +139,9 @@ TEST(TriangleElements, InFiniteKinematicsARigidRotationLeavesNoForceAndTheyFollo
     turned[n] = Vec2{c * X.x - s * X.y - X.x, s * X.x + c * X.y - X.y};
     strained[n] = turned[n] + noise[n];
   }
-  std::vector<Vec2> f(model.node_count()), f_ref(model.node_count());
+  const double scale = expect_reference_forces(model, elements, strained, 1e-12);
+  std::vector<Vec2> f(model.node_count());
   std::vector<double> corner;
-  const double energy_ref = compute_lattice_forces(model, strained, f_ref, nullptr, true);
-  const double energy = compute_triangle_element_forces(elements, strained, f, corner, true);
-  const double scale = max_norm(f_ref);
-  ASSERT_GT(scale, 0.0);
-  for (std::size_t n = 0; n < f.size(); ++n) {
-    ASSERT_NEAR(f[n].x, f_ref[n].x, 1e-12 * scale) << n;
-    ASSERT_NEAR(f[n].y, f_ref[n].y, 1e-12 * scale) << n;
-  }
-  EXPECT_NEAR(energy, energy_ref, 1e-12 * energy_ref);
   compute_triangle_element_forces(elements, turned, f, corner, false);
   EXPECT_LT(max_norm(f), 1e-10 * scale);
 }
