@@ -97,16 +97,15 @@ RunTimeEstimate estimated_run_time(const CaseSpec& spec, const BuiltCase& built,
   // benchmarks ran on (docs/performance.md), a little below what was
   // measured: the hex plate's fused step (the Section 4 plate: 3.2e8), the
   // irregular path of per-triangle springs (plate-elastic-random: 5.2e7,
-  // brazilian-disc: 6.3e7; in small kinematics without softening, as
-  // triangle elements: plate-with-hole 1.1e8, the 1e6 random plate 5.9e7,
-  // 5.1e7 where it can break), the FEM's element loop (the plate: 7.3e7).
+  // brazilian-disc: 6.3e7; without softening, as triangle elements:
+  // plate-with-hole 1.1e8, the 1e6 random plate 5.4-5.9e7, 5.0-5.3e7 where
+  // it can break), the FEM's element loop (the plate: 7.3e7).
   double rate = 2.5e8;
   if (spec.solver == Solver::fem) {
     rate = 6.0e7;
   } else if (is_triangulated(spec)) {
     const bool softening = spec.fracture.enabled && spec.fracture.softening != Softening::none;
-    const bool elements =
-        spec.spring_model == SpringModel::triangle_springs && spec.kinematics == Kinematics::small && !softening;
+    const bool elements = spec.spring_model == SpringModel::triangle_springs && !softening;
     rate = elements ? 8.0e7 : 5.0e7;
   }
   const int used = built.counts.nodes >= 30000 ? std::max(1, threads) : 1;  // threads from 30 000 particles
