@@ -19,19 +19,19 @@ power): one MPI_Allreduce of an exact sum (core/exact_sum.hpp, 568 bytes),
 log2(P) (alpha + 568 / beta) by recursive doubling; before, a running sum
 passed from rank to rank, P alpha. The last table sets the two side by side.
 
-The random lattice (triangle_springs, the indexed pass) sends more a step:
-u and v of the particles its crossings read (about 2.5 rows of it) and the
-region's elongations, 3 messages to each neighbour; the bytes measured on
-the Section 4 plate as a random lattice of 1 240 365 particles on 2 ranks,
-in its finite kinematics (`mpi ... it sent its neighbours at most 178160 B
-a step`; 159136 B in small, where the triangles' elements need no region
-elongations) grow as the
-boundary, sqrt(N), and its step costs c_random (measured: 2.3-2.5e-8 s on
-one thread at 1e6). Its last table assumes a rank holds only its window,
+The random lattice (triangle_springs, the triangles' elements) sends more a
+step: u and v of the particles its boundaries' triangles read (about 2.5
+rows of it), 2 messages to each neighbour; the bytes measured on the
+Section 4 plate as a random lattice of 1 240 365 particles on 2 ranks, in
+either kinematics (`mpi ... it sent its neighbours at most 159136 B a
+step`; 178160 B with the indexed pass, which also sent its region's
+elongations) grow as the boundary, sqrt(N), and its step costs c_random
+(measured: 1.84-1.88e-8 s on one thread at 1e6 in finite kinematics,
+1.74e-8 in small; 2.3-2.5e-8 with the indexed pass). Its last table assumes a rank holds only its window,
 which random lattices do not do yet (docs/parallel.md).
 
 Usage: bench/mpi/scaling_model.py [--c 5.9e-9] [--alpha 1.5e-6] [--beta 1e10] [--band-bytes 144]
-                                  [--c-random 2.4e-8] [--random-bytes 178160] [--random-particles 1240365]
+                                  [--c-random 1.85e-8] [--random-bytes 159136] [--random-particles 1240365]
 """
 import argparse
 import math
@@ -69,8 +69,8 @@ def main():
     p.add_argument("--beta", type=float, default=1.0e10, help="bandwidth, B/s (assumed)")
     p.add_argument("--band-bytes", type=float, default=144.0,
                    help="completion bytes of a rank with one band (3 + 3 doubles of slots, 12 of reactions)")
-    p.add_argument("--c-random", type=float, default=2.4e-8, help="s per particle-step, random lattice (measured)")
-    p.add_argument("--random-bytes", type=float, default=178160.0,
+    p.add_argument("--c-random", type=float, default=1.85e-8, help="s per particle-step, random lattice (measured)")
+    p.add_argument("--random-bytes", type=float, default=159136.0,
                    help="B a rank sent one neighbour a step, random lattice (measured)")
     p.add_argument("--random-particles", type=float, default=1240365.0, help="the lattice those bytes were measured on")
     a = p.parse_args()
