@@ -7,6 +7,7 @@ another number of ranks with the same bits; bad input and too many ranks are
 refused once, by rank 0, with exit 2 on every rank. Run by ctest (mpi.pytest)
 with LATDEM_BINARY set to bin/latdem. Small lattices: CI has two cores."""
 import json
+import re
 import os
 import subprocess
 from pathlib import Path
@@ -610,16 +611,22 @@ def test_windows_break_bitwise_with_area_terms_softening_and_edge_couplings(tmp_
                                                                      else 1000)
 
 
-def test_breaking_windows_resume_on_other_ranks_and_from_one_process_bitwise(tmp_path):
-    # Each rank reads its window's springs' flags alone, from whichever pieces hold them.
+@pytest.mark.parametrize("overrides", [[], ["springs.model=triangle_springs", "material.poisson_ratio=0.25",
+                                              "fracture.strength=3e6"]], ids=["k1", "triangle_springs"])
+def test_breaking_windows_resume_on_other_ranks_and_from_one_process_bitwise(tmp_path, overrides):
+    # Each rank reads its window's springs' flags alone, from whichever pieces hold them. The triangles'
+    # elements (triangle_springs) gather each edge's state afresh from those flags.
     case = without_defects(HETEROGENEOUS, tmp_path)
     serial = tmp_path / "serial"
-    latdem(["run", case, "-q", "--out", serial, *sets(WINDOW_FRACTURE)])
+    overrides = WINDOW_FRACTURE + overrides
+    latdem(["run", case, "-q", "--out", serial, *sets(overrides)])
     for first, then in ((2, 3), (3, None), (None, 2)):
         run = tmp_path / f"from-{first}-on-{then}"
-        latdem(["run", case, "-q", "--out", run, "--checkpoint-every", "4000", *sets(WINDOW_FRACTURE)], ranks=first)
+        latdem(["run", case, "-q", "--out", run, "--checkpoint-every", "4000", *sets(overrides)], ranks=first)
         done = latdem(["run", "--resume", run, "-q"], ranks=then)
-        assert "resumed from step 8000" in done.stdout
+        # From the last checkpoint: a multiple of 4000 steps (8000 for k1).
+        resumed = re.search(r"resumed from step (\d+)", done.stdout)
+        assert resumed and int(resumed.group(1)) > 0 and int(resumed.group(1)) % 4000 == 0, done.stdout
         for name in ("history.csv", "breaks.csv", "crack.csv"):
             assert (run / name).read_bytes() == (serial / name).read_bytes(), (first, then, name)
         summary = json.loads((run / "summary.json").read_text())
