@@ -75,6 +75,11 @@ constexpr std::size_t kPrefetchBlocks = 12;
   return x;
 }
 
+/// Spring e's capacity, N: infinite where the pass has none (only a slit breaks springs).
+double capacity_of(std::span<const double> capacity, SpringId e) {
+  return capacity.empty() ? std::numeric_limits<double>::infinity() : capacity[e];
+}
+
 /// Block b's edges that reached their onsets (hit, all ones per lane and
 /// edge, at h): broken from now on, and their springs' breaks recorded by
 /// their recording edges, in lane order. Rare: out of line, in scalars.
@@ -88,8 +93,7 @@ template <Kinematics kKinematics>
       if (hit[lane] == 0) continue;
       // The law's own test (the onset is a float just below its h_R).
       const SpringId e = E.spring[3 * kTriangleBlock * b + lane];
-      const double capacity = R.capacity.empty() ? std::numeric_limits<double>::infinity() : R.capacity[e];
-      const BrittleLinearSpring<double> law{s.stiffness_normal[e], capacity};
+      const BrittleLinearSpring<double> law{s.stiffness_normal[e], capacity_of(R.capacity, e)};
       if (!law.breaks(h[lane])) continue;
       R.state->onset[3 * kTriangleBlock * b + lane] = std::numeric_limits<float>::infinity();
       R.state->broken[b] |= std::uint32_t{1} << lane;
@@ -374,10 +378,7 @@ TriangleElements build_triangle_elements(const LatticeModel& model, std::span<co
       E.direction[6 * B * b + B * (2 * k + 1) + l] = d.y;
       E.stiffness[6 * B * b + B * k + l] = c.edge_stiffness[3 * t + k];
       E.stiffness[6 * B * b + B * (3 + k) + l] = c.coupling[3 * t + k];
-      if (breakable) {
-        E.spring[3 * B * b + B * k + l] = edges[k];
-        E.recorder[b] |= std::uint32_t{1} << (B * k + l);
-      }
+      if (breakable) E.spring[3 * B * b + B * k + l] = edges[k];
       corners_of.push_back(
           {corners[k], static_cast<std::uint32_t>(b), static_cast<std::uint8_t>(k), static_cast<std::uint8_t>(l)});
     }
@@ -474,12 +475,11 @@ float float_below(double h) {
 }
 
 std::vector<float> spring_break_onsets(const SpringArrays& s, std::span<const double> capacity) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   if (!capacity.empty() && capacity.size() != s.size())
     throw std::invalid_argument("triangle elements: a capacity per spring, or none");
   std::vector<float> onset(s.size());
   for (std::size_t e = 0; e < s.size(); ++e)
-    onset[e] = float_below(break_onset(s.stiffness_normal[e], capacity.empty() ? kInf : capacity[e]));
+    onset[e] = float_below(break_onset(s.stiffness_normal[e], capacity_of(capacity, static_cast<SpringId>(e))));
   return onset;
 }
 

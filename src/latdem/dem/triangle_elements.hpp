@@ -149,7 +149,8 @@ TriangleElements build_triangle_elements(const LatticeModel& model);
 /// Those of the model's coupling triangles `triangles` (ids, in the model's
 /// order) alone, for a model triangle_elements_refusal takes: the scatter
 /// rows reach the particles they touch. With `breakable`, each edge's
-/// spring, every edge a recorder (mark_break_recorders chooses).
+/// spring, and no edge records a break until mark_break_recorders has
+/// chosen which do.
 TriangleElements build_triangle_elements(const LatticeModel& model, std::span<const std::uint32_t> triangles,
                                          bool breakable = false);
 /// Of breakable elements taken in this order (the passes of a step in
