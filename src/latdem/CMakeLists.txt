@@ -36,6 +36,7 @@ add_library(latdem
   dem/rupture_record.cpp
   dem/triangle_damage.cpp
   dem/triangle_elements.cpp
+  dem/element_damage.cpp
   dem/saw_tooth_damage.cpp
   dem/damaged_triangle_forces.cpp
   dem/force_layout.cpp

@@ -52,12 +52,12 @@ std::vector<TriangleElements> band_triangle_elements(const LatticeModel& m, bool
 ForceLayout build_force_layout(const LatticeModel& m, bool softening, bool breakable, bool triangle_damage) {
   ForceLayout layout;
   if (m.springs.size() == 0 || softening) return layout;
-  if (!triangle_damage && !triangle_elements_refusal(m)) {
-    layout.elements = band_triangle_elements(m, breakable);
+  if (!triangle_elements_refusal(m)) {
+    layout.elements = band_triangle_elements(m, breakable || triangle_damage);
     return layout;
   }
   layout.runs = build_spring_runs(m.springs, m.schedule);
-  // Softening triangle springs have the indexed pass on any lattice.
+  // Softening triangle springs whose elements are refused have the indexed pass on any lattice.
   if (triangle_damage || indexed_pass_pays(m, layout.runs)) {
     // An irregular lattice: runs of about one spring; the indexed pass instead.
     layout.indexed = build_indexed_springs(m.springs, m.couplings, m.schedule, m.kinematics);

@@ -17,7 +17,7 @@ namespace latdem {
 struct ForceLayout {
   SpringRuns runs;
   IndexedSprings indexed;
-  /// triangle_springs in small kinematics, brittle or unbreakable, triangle
+  /// triangle_springs, elastic, brittle or softening, triangle
   /// by triangle (triangle_elements.hpp): band b's triangles (all three
   /// corners in it) at 2 b, those across boundary b at 2 b + 1.
   std::vector<TriangleElements> elements;
@@ -26,10 +26,11 @@ struct ForceLayout {
 };
 
 /// The layout the step of `model` reads: the triangles' elements of
-/// triangle_springs without damage (small kinematics, each spring's K its
-/// triangles' shares; breakable where `breakable`); else its runs, or its indexed slots where runs would
-/// be short (indexed_pass_pays); none for softening springs, which the
-/// reference pass alone takes. With `breakable` and no capacities in the
+/// triangle_springs (each spring's K its triangles' shares; breakable
+/// where `breakable` or `triangle_damage`, softening); else its runs, or
+/// its indexed slots where runs would be short (indexed_pass_pays) or the
+/// elements refuse softening triangle springs; none for softening central
+/// springs, which the reference pass alone takes. With `breakable` and no capacities in the
 /// model (springs broken at the start only), every slot gets an infinite
 /// one, so that the pass with rupture runs.
 ForceLayout build_force_layout(const LatticeModel& model, bool softening, bool breakable, bool triangle_damage = false);

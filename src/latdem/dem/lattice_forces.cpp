@@ -45,12 +45,21 @@ LatticeForcePass::LatticeForcePass(const LatticeModel& m, const ForceLayout* lay
   // springs' capacities in run order (the layout the caller gives; without
   // one, the one-spring-at-a-time pass).
   // Softening central springs have the one-spring-at-a-time pass alone;
-  // softening triangle springs the indexed pass where their layout has one.
+  // softening triangle springs the triangles' elements or the indexed pass,
+  // whichever their layout has.
   const bool damage = rupture != nullptr && !rupture->tension_scale.empty();
   const bool softening = rupture != nullptr && !rupture->peak_elongation.empty();
   use_elements_ = !layout_.elements.empty() && layout_.elements.size() == 2 * bands &&
-                  (rupture == nullptr || (!damage && !softening && layout_.elements.front().breakable()));
-  if (use_elements_ && rupture != nullptr &&
+                  (rupture == nullptr ||
+                   (!softening && layout_.elements.front().breakable() && (!damage || rupture->damage != nullptr)));
+  element_damage_ = use_elements_ && damage;
+  ws.damage_named = false;
+  if (element_damage_) {
+    ws.element_damage.sync(layout_.elements, m, *rupture->damage);
+    ws.element_candidates.resize(layout_.elements.size());
+    for (auto& names : ws.element_candidates) names.clear();
+  }
+  if (use_elements_ && rupture != nullptr && !element_damage_ &&
       (!ws.broken_slot_current || ws.element_breaks.size() != layout_.elements.size())) {
     if (ws.element_onset.size() != m.springs.size())
       ws.element_onset = spring_break_onsets(m.springs, rupture->capacity);
@@ -174,6 +183,19 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
     if (t >= ws_.element_corner.size())
       throw std::logic_error("more OpenMP threads than the force pass was set up for");
     const std::size_t pass = 2 * b + (crossing ? 1 : 0);
+    if (element_damage_) {
+      ElementDamage damage{&ws_.element_damage.states()[pass],
+                           &m_.springs,
+                           rupture_->tension_scale,
+                           rupture_->tension_scale_before,
+                           rupture_->drift_velocity,
+                           rupture_->dt,
+                           &ws_.element_candidates[pass]};
+      ws_.slots[slot].energy =
+          add_triangle_element_forces(layout_.elements[pass], u_, f_, ws_.element_corner[t], want_energy_, damage);
+      ws_.slots[slot].softening_dissipation = damage.dissipation;
+      return;
+    }
     ElementRupture state;
     if (rupture_ != nullptr) {
       state = {&ws_.element_breaks[pass], &m_.springs, rupture_->capacity, rupture_->broken, &ws_.slots[slot].breaks,
@@ -261,6 +283,7 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
 
 double LatticeForcePass::finish() {
   ws_.damage_measured = use_damage_;
+  ws_.damage_named = element_damage_;
   // Each band's and boundary's sums, added exactly (as every global sum):
   // the same total whatever the threads, or the processes, that made them.
   ExactSum energy, dissipation;

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "latdem/core/exact_sum.hpp"
+#include "latdem/dem/element_damage.hpp"
 #include "latdem/dem/force_layout.hpp"
 #include "latdem/dem/lattice_model.hpp"
 #include "latdem/fracture/tensile_rupture.hpp"
@@ -46,6 +47,12 @@ struct ForceWorkspace {
   std::vector<double> damage_scale, damage_scale_before, damage_h, damage_coupling, damage_factor, damage_g, damage_h0;
   std::vector<std::uint8_t> damage_changed;
   bool damage_measured = false;
+  /// Softening triangle springs in the triangles' elements: each pass's
+  /// copy of the damage, and the springs each pass named for the next
+  /// damage update (ElementDamage::candidates), current while damage_named.
+  ElementDamageStates element_damage;
+  std::vector<std::vector<SpringId>> element_candidates;
+  bool damage_named = false;
 };
 
 /// One evaluation of the lattice forces, band by band (band_schedule.hpp):
@@ -110,6 +117,7 @@ class LatticeForcePass {
   bool use_indexed_ = false;
   bool use_elements_ = false;                                   ///< the triangles' elements (layout.elements)
   bool use_damage_ = false;                                     ///< softening triangle springs in the indexed pass
+  bool element_damage_ = false;                                 ///< softening triangle springs in the elements
   std::span<const double> damage_scale_, damage_scale_before_;  ///< theirs, in slot order
   bool split_ = false;
 };

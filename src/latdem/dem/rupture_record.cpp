@@ -61,7 +61,8 @@ RuptureState RuptureRecord::state(const LatticeModel& model, std::span<const Vec
                      triangle_damage_.scale(),
                      triangle_damage_.scale_before(),
                      triangle_damage_.scale_in_slots(),
-                     triangle_damage_.scale_before_in_slots()};
+                     triangle_damage_.scale_before_in_slots(),
+                     triangle_damage_.empty() ? nullptr : &triangle_damage_};
   return state;
 }
 

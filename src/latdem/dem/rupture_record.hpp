@@ -55,6 +55,11 @@ class RuptureRecord {
                      const EdgeMeasures* measured = nullptr) {
     triangle_damage_.update(model, u, broken_, breaks_, threads, measured);
   }
+  /// The same where the last force pass named every spring whose damage can change (TriangleDamage::update_named).
+  void update_damage_named(const LatticeModel& model, std::span<const Vec2> u,
+                           std::span<const std::vector<SpringId>> named) {
+    triangle_damage_.update_named(model, u, broken_, breaks_, named);
+  }
   /// Over several processes: update_damage then updates springs [first, last) alone (TriangleDamage::set_own_springs).
   void set_damage_own_springs(const LatticeModel& model, std::size_t first, std::size_t last) {
     triangle_damage_.set_own_springs(model, first, last);

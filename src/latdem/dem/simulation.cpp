@@ -50,7 +50,8 @@ Simulation::Simulation(SimulationSetup setup)
   if (!internal_forces_ && model_.springs.size() > 0) {
     layout_ = build_force_layout(model_, rupture_.softening() && !rupture_.triangle_damage(), rupture_.enabled(),
                                  rupture_.triangle_damage());
-    if (rupture_.triangle_damage()) rupture_.set_damage_slot_order(layout_.indexed.spring_of_slot);
+    if (rupture_.triangle_damage() && !layout_.indexed.empty())
+      rupture_.set_damage_slot_order(layout_.indexed.spring_of_slot);
     sweep_ = setup.fused_step;
     // The sweep adds each band's kinetic energy as it finishes the band.
     if (sweep_ && sum_band_node_begin_ != band_node_begin_)
@@ -88,6 +89,7 @@ void Simulation::set_static_state(std::span<const Vec2> u, std::int64_t steps, d
   std::copy(u.begin(), u.end(), u_.begin());
   std::fill(v_.begin(), v_.end(), Vec2{});
   workspace_.damage_measured = false;
+  workspace_.damage_named = false;
   elastic_energy_current_ = false;
   // The walls are where u has them: the solve prescribed them. The elastic
   // energy from the force pass (a sequentially linear analysis reads it two
@@ -213,7 +215,12 @@ void Simulation::step(bool want_energy) {
     const bool spread = spread_over_processes();
     const EdgeMeasures measured{workspace_.damage_h, workspace_.damage_coupling, layout_.indexed.spring_of_slot,
                                 layout_.indexed.stiffness_normal};
-    rupture_.update_damage(model_, u_, step_threads(), workspace_.damage_measured && !spread ? &measured : nullptr);
+    if (workspace_.damage_named && !spread) {
+      // The triangles' elements named the springs whose damage can change.
+      rupture_.update_damage_named(model_, u_, workspace_.element_candidates);
+    } else {
+      rupture_.update_damage(model_, u_, step_threads(), workspace_.damage_measured && !spread ? &measured : nullptr);
+    }
     if (spread) rupture_.share_damage(*domain_, breaks_before);
   }
   if (sweep_) {
@@ -320,6 +327,7 @@ void Simulation::restore(const SimulationState& s) {
   rupture_.restore(model_, s.broken, s.breaks, s.peak_elongation, s.softening_onset);
   workspace_.broken_slot_current = false;
   workspace_.damage_measured = false;  // measured at other positions
+  workspace_.damage_named = false;
   count_broken();
   elastic_energy_current_ = false;
 }

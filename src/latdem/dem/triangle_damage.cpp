@@ -3,11 +3,13 @@
 #include <omp.h>
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "latdem/dem/spring_forces.hpp"
+#include "latdem/dem/triangle_elements.hpp"
 #include "latdem/springs/triangle_springs.hpp"
 
 namespace latdem {
@@ -25,6 +27,29 @@ double strain_of_elongations(const SpringArrays& s, const TriangleCouplingTerms&
   return 0.5 * std::abs(cross(s.rest_length[e0] * s.rest_direction[e0], s.rest_length[e1] * s.rest_direction[e1]));
 }
 
+namespace {
+
+/// Per triangle slot 3 t + k, the force of edge k of triangle t under a
+/// unit uniaxial stress along its spring, N/Pa: A t_h (B^T n n)_k.
+std::vector<double> edge_force_per_stress(const LatticeModel& m) {
+  const SpringArrays& s = m.springs;
+  const TriangleCouplingTerms& c = m.couplings;
+  std::vector<double> force(3 * c.size(), 0.0);
+  double B[9];
+  for (std::size_t t = 0; t < c.size(); ++t) {
+    const double area = strain_of_elongations(s, c, t, B);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Vec2 n = s.rest_direction[c.springs[3 * t + k]];
+      const double stress[3] = {n.x * n.x, n.y * n.y, n.x * n.y};
+      force[3 * t + k] =
+          area * m.triangle_damage->thickness * (B[k] * stress[0] + B[3 + k] * stress[1] + B[6 + k] * stress[2]);
+    }
+  }
+  return force;
+}
+
+}  // namespace
+
 std::vector<double> triangle_spring_onsets(const LatticeModel& m) {
   const SpringArrays& s = m.springs;
   const TriangleCouplingTerms& c = m.couplings;
@@ -32,17 +57,8 @@ std::vector<double> triangle_spring_onsets(const LatticeModel& m) {
     throw std::invalid_argument("triangle_spring_onsets needs a softening triangle law and capacities");
   // Per spring the edge force per unit of uniaxial stress along it.
   std::vector<double> force_per_stress(s.size(), 0.0);
-  double B[9];
-  for (std::size_t t = 0; t < c.size(); ++t) {
-    const double area = strain_of_elongations(s, c, t, B);
-    for (std::size_t k = 0; k < 3; ++k) {
-      const SpringId e = c.springs[3 * t + k];
-      const Vec2 n = s.rest_direction[e];
-      const double stress[3] = {n.x * n.x, n.y * n.y, n.x * n.y};
-      force_per_stress[e] +=
-          area * m.triangle_damage->thickness * (B[k] * stress[0] + B[3 + k] * stress[1] + B[6 + k] * stress[2]);
-    }
-  }
+  const std::vector<double> per_edge = edge_force_per_stress(m);
+  for (std::size_t k = 0; k < per_edge.size(); ++k) force_per_stress[c.springs[k]] += per_edge[k];
   std::vector<double> onset(s.size(), 0.0);
   for (std::size_t e = 0; e < s.size(); ++e) {
     const double K = s.stiffness_normal[e], R = s.capacity[e];
@@ -81,6 +97,18 @@ TriangleDamage::TriangleDamage(const LatticeModel& m, std::span<const std::uint8
       (slot[0] == kNone ? slot[0] : slot[1]) = static_cast<std::uint32_t>(3 * t + k);
     }
     area_[t] = strain_of_elongations(s, c, t, &strain_of_elongations_[9 * t]);
+  }
+  // Each edge's share of its spring's force under uniaxial stress along
+  // it; evenly where that is not a split into positive parts.
+  const std::vector<double> per_edge = edge_force_per_stress(m);
+  release_share_.assign(3 * triangles, 1.0);
+  for (std::size_t e = 0; e < n; ++e) {
+    const std::uint32_t a = slots_of_spring_[2 * e], b = slots_of_spring_[2 * e + 1];
+    if (a == kNone || b == kNone) continue;
+    const double fa = per_edge[a], fb = per_edge[b];
+    const bool split = fa > 0.0 && fb > 0.0;
+    release_share_[a] = split ? fa / (fa + fb) : 0.5;
+    release_share_[b] = split ? fb / (fa + fb) : 0.5;
   }
   own_last_ = edge_last_ = n;
   triangle_last_ = triangles;
@@ -170,12 +198,7 @@ bool TriangleDamage::stress_criterion_met(const LatticeModel& m, SpringId e, dou
                                       law.friction_slope);
 }
 
-void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std::span<std::uint8_t> broken,
-                            std::vector<SpringBreak>& breaks, int thread_count, const EdgeMeasures* measured) {
-  const SpringArrays& s = m.springs;
-  const TriangleCouplingTerms& c = m.couplings;
-  const TriangleDamageLaw& law = *m.triangle_damage;
-  const bool rankine = law.criterion == DamageCriterion::rankine;
+void TriangleDamage::start_update() {
   // The last step's scales become the step before's: only those that
   // changed since (its update's and those adopted) differ.
   const auto sync = [&](SpringId e) {
@@ -185,6 +208,55 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
   for (const auto& change : changes_) sync(change.first);
   for (const SpringId e : adopted_) sync(e);
   adopted_.clear();
+  update_start_version_ = version_;
+}
+
+void TriangleDamage::decide(const LatticeModel& m, SpringId e, double h, double K, double scale, double couplings,
+                            double threshold, std::span<std::uint8_t> broken, std::vector<SpringBreak>& found,
+                            std::vector<std::pair<SpringId, double>>& changes, double* slot_threshold) {
+  const SpringArrays& s = m.springs;
+  const TriangleDamageLaw& law = *m.triangle_damage;
+  const auto change = [&](double new_scale) {
+    set_scale(e, new_scale);
+    changes.emplace_back(e, new_scale);
+  };
+  const double twice_release = K * h * h + h * couplings / scale;
+  // Nothing changes below its onset and its peak: most springs, most
+  // steps, leave here (short of both by more than rounding can move them).
+  if (!(twice_release > 0.0) || twice_release < threshold) return;
+  if (broken[e] != 0) return;
+  const double h_p = s.onset_elongation[e];
+  const double eta = std::sqrt(twice_release / K);
+  if (eta <= 0.0) return;
+  if (!(h_p > 0.0)) {  // no strength (a weak zone of factor 0): broken at the first tension
+    broken[e] = 1;
+    change(0.0);
+    found.push_back({0.0, e, scale * scale * K * h, 0.0});
+    return;
+  }
+  if (onset_[e] <= 0.0) {
+    // It starts where its energy reaches its onset, and (rankine) its triangles' stress its strength.
+    if (eta < h_p || (law.criterion == DamageCriterion::rankine && !stress_criterion_met(m, e, h, scale))) return;
+    onset_[e] = h_p;
+  }
+  if (eta <= peak_[e]) return;
+  peak_[e] = eta;
+  if (slot_threshold != nullptr) *slot_threshold = release_threshold(K, h_p, eta);
+  const SofteningEnvelope envelope = SofteningEnvelope::for_energy(law.curve, K, onset_[e], s.softening_energy[e]);
+  if (envelope.breaks(eta)) {
+    broken[e] = 1;
+    change(0.0);
+    found.push_back({0.0, e, scale * scale * K * h, 0.0});
+  } else {
+    change(std::sqrt(1.0 - envelope.damage(eta)));
+  }
+}
+
+void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std::span<std::uint8_t> broken,
+                            std::vector<SpringBreak>& breaks, int thread_count, const EdgeMeasures* measured) {
+  const SpringArrays& s = m.springs;
+  const TriangleCouplingTerms& c = m.couplings;
+  start_update();
   const bool parallel = thread_count > 1;
   const auto threads = static_cast<std::size_t>(std::max(thread_count, 1));
   if (thread_breaks_.size() < threads) thread_breaks_.resize(threads);
@@ -227,27 +299,12 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
       for (std::ptrdiff_t ei = edge_first; ei < edge_last; ++ei)
         h_[static_cast<std::size_t>(ei)] = spring_elongation(s, m.kinematics, u, static_cast<std::size_t>(ei));
 #pragma omp for schedule(static)
-      for (std::ptrdiff_t ti = triangle_first; ti < triangle_last; ++ti) {
-        const auto t = static_cast<std::size_t>(ti);
-        double g[3];
-        for (std::size_t k = 0; k < 3; ++k) {
-          const SpringId e = c.springs[3 * t + k];
-          g[k] = h_[e] > 0.0 ? scale_before_[e] * h_[e] : h_[e];
-        }
-        const double m01 = c.coupling[3 * t], m12 = c.coupling[3 * t + 1], m20 = c.coupling[3 * t + 2];
-        coupling_sum_[3 * t] = m01 * g[1] + m20 * g[2];
-        coupling_sum_[3 * t + 1] = m01 * g[0] + m12 * g[2];
-        coupling_sum_[3 * t + 2] = m12 * g[1] + m20 * g[0];
-      }
+      for (std::ptrdiff_t ti = triangle_first; ti < triangle_last; ++ti)
+        measure_couplings(c, static_cast<std::size_t>(ti));
 #pragma omp for schedule(static)
       for (std::ptrdiff_t ei = own_first; ei < own_last; ++ei) {
         const auto e = static_cast<std::size_t>(ei);
-        double sum = 0.0;
-        for (int side = 0; side < 2; ++side) {
-          const std::uint32_t slot = slots_of_spring_[2 * e + static_cast<std::size_t>(side)];
-          if (slot != kNone) sum += coupling_sum_[slot];
-        }
-        coupling_of_spring_[e] = sum;
+        coupling_of_spring_[e] = couplings_of_spring(e);
       }
     }
     // Each intact spring in tension: its equivalent elongation from the
@@ -257,10 +314,6 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
     // spring order, static chunks in thread order.
     std::vector<SpringBreak>& local = thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())];
     std::vector<std::pair<SpringId, double>>& changes = thread_changes_[static_cast<std::size_t>(omp_get_thread_num())];
-    const auto change = [&](SpringId e, double scale) {
-      set_scale(e, scale);
-      changes.emplace_back(e, scale);
-    };
     const auto slot_order = measured != nullptr;
     const std::ptrdiff_t first = slot_order ? 0 : own_first;
     const std::ptrdiff_t last = slot_order ? static_cast<std::ptrdiff_t>(measured->h.size()) : own_last;
@@ -275,38 +328,10 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
       const double K = slot_order ? measured->stiffness[k] : s.stiffness_normal[e];
       const double scale = slot_order ? scale_before_slot_[k] : scale_before_[e];
       const double couplings = slot_order ? measured->coupling[k] : coupling_of_spring_[e];
-      const double twice_release = K * h * h + h * couplings / scale;
-      // Nothing changes below its onset and its peak: most springs, most
-      // steps, leave here (short of both by more than rounding can move them).
       const double threshold =
           slot_order ? release_threshold_slot_[k] : release_threshold(K, s.onset_elongation[e], peak_[e]);
-      if (!(twice_release > 0.0) || twice_release < threshold) continue;
-      if (broken[e] != 0) continue;
-      const double h_p = s.onset_elongation[e];
-      const double eta = std::sqrt(twice_release / K);
-      if (eta <= 0.0) continue;
-      if (!(h_p > 0.0)) {  // no strength (a weak zone of factor 0): broken at the first tension
-        broken[e] = 1;
-        change(e, 0.0);
-        local.push_back({0.0, e, scale * scale * K * h, 0.0});
-        continue;
-      }
-      if (onset_[e] <= 0.0) {
-        // It starts where its energy reaches its onset, and (rankine) its triangles' stress its strength.
-        if (eta < h_p || (rankine && !stress_criterion_met(m, e, h, scale))) continue;
-        onset_[e] = h_p;
-      }
-      if (eta <= peak_[e]) continue;
-      peak_[e] = eta;
-      if (slot_order) release_threshold_slot_[k] = release_threshold(K, h_p, eta);
-      const SofteningEnvelope envelope = SofteningEnvelope::for_energy(law.curve, K, onset_[e], s.softening_energy[e]);
-      if (envelope.breaks(eta)) {
-        broken[e] = 1;
-        change(e, 0.0);
-        local.push_back({0.0, e, scale * scale * K * h, 0.0});
-      } else {
-        change(e, std::sqrt(1.0 - envelope.damage(eta)));
-      }
+      decide(m, e, h, K, scale, couplings, threshold, broken, local, changes,
+             slot_order ? &release_threshold_slot_[k] : nullptr);
     }
   }
   measured_h_ = nullptr;
@@ -322,6 +347,85 @@ void TriangleDamage::update(const LatticeModel& m, std::span<const Vec2> u, std:
               [](const SpringBreak& a, const SpringBreak& b) { return a.spring < b.spring; });
     std::sort(changes_.begin(), changes_.end());
   }
+  ++version_;
+}
+
+template <class Measure>
+void TriangleDamage::update_named_spring(const LatticeModel& m, SpringId e, std::span<std::uint8_t> broken,
+                                         std::vector<SpringBreak>& found, Measure& measure) {
+  const SpringArrays& s = m.springs;
+  const TriangleCouplingTerms& c = m.couplings;
+  // What update() measures of e, the same operations: its h, and those of
+  // its triangles' edges (the criterion reads them) for their couplings.
+  const double h = measure(e);
+  if (h <= 0.0) return;
+  for (int side = 0; side < 2; ++side) {
+    const std::uint32_t slot = slots_of_spring_[2 * e + static_cast<std::size_t>(side)];
+    if (slot == kNone) continue;
+    const std::size_t t = slot / 3;
+    if (triangle_stamp_[t] == stamp_) continue;
+    triangle_stamp_[t] = stamp_;
+    for (std::size_t k = 0; k < 3; ++k) measure(c.springs[3 * t + k]);
+    measure_couplings(c, t);
+  }
+  const double K = s.stiffness_normal[e];
+  decide(m, e, h, K, scale_before_[e], couplings_of_spring(e), release_threshold(K, s.onset_elongation[e], peak_[e]),
+         broken, found, changes_, nullptr);
+}
+
+void TriangleDamage::update_named(const LatticeModel& m, std::span<const Vec2> u, std::span<std::uint8_t> broken,
+                                  std::vector<SpringBreak>& breaks, std::span<const std::vector<SpringId>> named) {
+  if (own_range_) throw std::invalid_argument("an update of some springs measures them all itself");
+  const SpringArrays& s = m.springs;
+  const TriangleCouplingTerms& c = m.couplings;
+  start_update();
+  slot_thresholds_current_ = false;  // peaks change in spring order
+  changes_.clear();
+  if (thread_breaks_.empty()) thread_breaks_.resize(1);
+  std::vector<SpringBreak>& found = thread_breaks_.front();
+  found.clear();
+  // This update's stamp: what it measured (each spring's h, each
+  // triangle's coupling sums) and decided once, whichever name asks first.
+  if (++stamp_ == 0) {
+    std::fill(spring_stamp_.begin(), spring_stamp_.end(), 0);
+    std::fill(triangle_stamp_.begin(), triangle_stamp_.end(), 0);
+    stamp_ = 1;
+  }
+  spring_stamp_.resize(s.size(), 0);
+  triangle_stamp_.resize(c.size(), 0);
+  const auto measure = [&](SpringId e) {
+    if (spring_stamp_[e] == stamp_) return h_[e];
+    spring_stamp_[e] = stamp_;
+    return h_[e] = spring_elongation(s, m.kinematics, u, e);
+  };
+  // The names as bits (a bit a spring: in cache), then read in spring
+  // order: each spring once, the springs' arrays walked forwards, the
+  // changes and breaks in spring order.
+  named_bits_.resize((s.size() + 63) / 64, 0);
+  for (const std::vector<SpringId>& list : named) {
+    for (const SpringId e : list) {
+      if (e >= s.size()) throw std::out_of_range("a named spring the lattice does not have");
+      named_bits_[e / 64] |= std::uint64_t{1} << (e % 64);
+    }
+  }
+  for (std::size_t word = 0; word < named_bits_.size(); ++word) {
+    for (std::uint64_t bits = named_bits_[word]; bits != 0; bits &= bits - 1) {
+      const auto e = static_cast<SpringId>(64 * word + static_cast<std::size_t>(std::countr_zero(bits)));
+      update_named_spring(m, e, broken, found, measure);
+    }
+    named_bits_[word] = 0;
+  }
+  breaks.insert(breaks.end(), found.begin(), found.end());
+  ++version_;
+}
+
+float TriangleDamage::element_threshold(const LatticeModel& m, std::size_t slot) const {
+  const SpringId e = m.couplings.springs[slot];
+  if (scale_[e] == 0.0) return std::numeric_limits<float>::infinity();
+  const SpringArrays& s = m.springs;
+  // Below it by more than the parts' rounding can move them.
+  const double threshold = release_threshold(s.stiffness_normal[e], s.onset_elongation[e], peak_[e]);
+  return float_below(threshold * release_share_[slot] * (1.0 - 1e-6));
 }
 
 void TriangleDamage::set_slot_order(std::span<const SpringId> spring_of_slot) {
@@ -347,6 +451,8 @@ void TriangleDamage::restore(const LatticeModel& m, std::span<const double> peak
   std::copy(peak.begin(), peak.end(), peak_.begin());
   std::copy(onset.begin(), onset.end(), onset_.begin());
   slot_thresholds_current_ = false;
+  ++version_;
+  update_start_version_ = version_;  // every spring may differ from a copy made before
   for (std::size_t e = 0; e < n; ++e)
     set_scale(static_cast<SpringId>(e), scale_of(m, static_cast<SpringId>(e), broken[e] != 0));
   scale_before_ = scale_;

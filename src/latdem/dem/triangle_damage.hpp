@@ -95,13 +95,39 @@ class TriangleDamage {
   /// (current there: the own particles and the halo), never from a pass;
   /// the other processes' springs take their scales by adopt_scale.
   void set_own_springs(const LatticeModel& model, std::size_t first, std::size_t last);
-  /// The springs whose scale the last update changed (ascending), each with its new scale.
+  /// The springs whose scale the last update changed, each with its new
+  /// scale, ascending.
   [[nodiscard]] std::span<const std::pair<SpringId, double>> changes() const { return changes_; }
   /// Spring e's scale as another process's update set it.
   void adopt_scale(SpringId e, double s) {
     set_scale(e, s);
     adopted_.push_back(e);
+    ++version_;
   }
+  /// update() where the last force pass at these u named every spring
+  /// whose damage can change (the triangles' elements'
+  /// ElementDamage::candidates, lists of them in any order, repeated): the same result, the others neither measured nor
+  /// looked at. On one process (not after set_own_springs).
+  void update_named(const LatticeModel& model, std::span<const Vec2> u, std::span<std::uint8_t> broken,
+                    std::vector<SpringBreak>& breaks, std::span<const std::vector<SpringId>> named);
+
+  /// Counts the changes of the scales and peaks (each update, adopted
+  /// scale and restore adds one), for a copy of them kept elsewhere.
+  [[nodiscard]] std::uint64_t version() const { return version_; }
+  /// Whether every spring whose state changed since version v is in
+  /// changes() or adopted(): v at or after the last update's start.
+  [[nodiscard]] bool changes_cover(std::uint64_t v) const { return v >= update_start_version_; }
+  [[nodiscard]] std::span<const SpringId> adopted() const { return adopted_; }
+  /// The share of its spring's release threshold (J, the twice-released
+  /// energy below which its damage does not change) that the edge of
+  /// triangle slot 3 t + k tests in the triangles' elements, a float at or
+  /// below it (+inf where the spring is broken): the spring's shares sum
+  /// to at most its threshold. Each triangle's share is its part of the
+  /// spring's edge force under uniaxial stress along the spring (the
+  /// common case's split: two triangles of a uniform strain reach their
+  /// shares together).
+  [[nodiscard]] float element_threshold(const LatticeModel& model, std::size_t slot) const;
+
   /// A saved state's peaks and onsets (empty: none softening); the scales follow from them.
   void restore(const LatticeModel& model, std::span<const double> peak, std::span<const double> onset,
                std::span<const std::uint8_t> broken);
@@ -112,6 +138,42 @@ class TriangleDamage {
   /// Whether the stress of spring e's triangles meets the law's criterion
   /// (damage_criterion.hpp), e intact at elongation h, its scale s (after h_).
   [[nodiscard]] bool stress_criterion_met(const LatticeModel& model, SpringId e, double h, double s) const;
+  /// Spring e's damage from its elongation h > 0, K, the scale of the
+  /// step's forces and its couplings' sum over its triangles (update's
+  /// measures): its onset, peak and scale, a break (into `found`) or a
+  /// change (into `changes`); its release threshold in slot order too
+  /// where slot_threshold is given.
+  void decide(const LatticeModel& model, SpringId e, double h, double K, double scale, double couplings,
+              double threshold, std::span<std::uint8_t> broken, std::vector<SpringBreak>& found,
+              std::vector<std::pair<SpringId, double>>& changes, double* slot_threshold);
+  /// update_named for spring e, its measures by `measure` (h_, stamped).
+  template <class Measure>
+  void update_named_spring(const LatticeModel& model, SpringId e, std::span<std::uint8_t> broken,
+                           std::vector<SpringBreak>& found, Measure& measure);
+  /// The last scales become the step before's: only those that changed since differ.
+  void start_update();
+  /// Triangle t's sum_{l != k} M_kl g_l of each edge k, g = a h at h_ and the
+  /// scales of the step's forces, into coupling_sum_.
+  void measure_couplings(const TriangleCouplingTerms& c, std::size_t t) {
+    double g[3];
+    for (std::size_t k = 0; k < 3; ++k) {
+      const SpringId e = c.springs[3 * t + k];
+      g[k] = h_[e] > 0.0 ? scale_before_[e] * h_[e] : h_[e];
+    }
+    const double m01 = c.coupling[3 * t], m12 = c.coupling[3 * t + 1], m20 = c.coupling[3 * t + 2];
+    coupling_sum_[3 * t] = m01 * g[1] + m20 * g[2];
+    coupling_sum_[3 * t + 1] = m01 * g[0] + m12 * g[2];
+    coupling_sum_[3 * t + 2] = m12 * g[1] + m20 * g[0];
+  }
+  /// Spring e's couplings' sum over its triangles, from coupling_sum_.
+  [[nodiscard]] double couplings_of_spring(std::size_t e) const {
+    double sum = 0.0;
+    for (int side = 0; side < 2; ++side) {
+      const std::uint32_t slot = slots_of_spring_[2 * e + static_cast<std::size_t>(side)];
+      if (slot != kNone) sum += coupling_sum_[slot];
+    }
+    return sum;
+  }
 
   /// Sets spring e's scale, in slot order too.
   void set_scale(SpringId e, double s) {
@@ -140,7 +202,17 @@ class TriangleDamage {
   /// Since the last update: its own changes, and the springs whose scale it adopted from others.
   std::vector<std::pair<SpringId, double>> changes_;
   std::vector<SpringId> adopted_;
-  const double* measured_h_ = nullptr;  ///< during an update from a pass's measures: their h, in slot order
+  /// Per triangle slot 3 t + k: its part of the edge force of spring
+  /// c.springs[3 t + k] under uniaxial stress along it, over the spring's
+  /// (element_threshold's share).
+  std::vector<double> release_share_;
+  std::uint64_t version_ = 1, update_start_version_ = 1;
+  /// update_named's stamps: per spring, this update's where it measured
+  /// h_ and where it decided; per triangle, where it measured coupling_sum_.
+  std::uint32_t stamp_ = 0;
+  std::vector<std::uint32_t> spring_stamp_, triangle_stamp_;
+  std::vector<std::uint64_t> named_bits_;  ///< update_named's names, a bit a spring (all clear between updates)
+  const double* measured_h_ = nullptr;     ///< during an update from a pass's measures: their h, in slot order
   /// The springs update() updates, the edges and the triangles it measures for them.
   bool own_range_ = false;
   std::size_t own_first_ = 0, own_last_ = 0, edge_first_ = 0, edge_last_ = 0, triangle_first_ = 0, triangle_last_ = 0;

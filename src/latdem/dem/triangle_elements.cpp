@@ -75,6 +75,9 @@ constexpr std::size_t kPrefetchBlocks = 12;
   return x;
 }
 
+/// What the kernel computes beside the elastic law.
+enum class ElementMode { elastic, breaking, softening };
+
 /// Spring e's capacity, N: infinite where the pass has none (only a slit breaks springs).
 double capacity_of(std::span<const double> capacity, SpringId e) {
   return capacity.empty() ? std::numeric_limits<double>::infinity() : capacity[e];
@@ -112,6 +115,14 @@ template <Kinematics kKinematics>
   }
 }
 
+/// The springs of block b's edges that reached their thresholds (hit, all
+/// ones per lane and edge), for the damage update. Out of line.
+[[gnu::noinline]] void name_candidates(const TriangleElements& E, ElementDamage& D, std::size_t b,
+                                       const long long* hit) {
+  for (std::size_t lane = 0; lane < 3 * kTriangleBlock; ++lane)
+    if (hit[lane] != 0) D.candidates->push_back(E.spring[3 * kTriangleBlock * b + lane]);
+}
+
 /// Eight floats as doubles (exactly).
 [[gnu::always_inline]] inline v8 load_widened(const float* p) {
   using f8 = float __attribute__((vector_size(32)));
@@ -139,10 +150,12 @@ template <Kinematics kKinematics>
   return len - L;
 }
 
-template <bool kRupture, Kinematics kKinematics>
+template <ElementMode kMode, Kinematics kKinematics>
 [[gnu::always_inline]] inline double element_kernel(const TriangleElements& E, const double* __restrict u,
                                                     double* __restrict corner, std::size_t b0, std::size_t b1,
-                                                    bool want_energy, ElementRupture* R) {
+                                                    bool want_energy, ElementRupture* R, ElementDamage* D) {
+  constexpr bool kRupture = kMode == ElementMode::breaking;
+  constexpr bool kDamage = kMode == ElementMode::softening;
   double energy = 0.0;
   for (std::size_t b = b0; b < b1; ++b) {
     const NodeId* c = E.corner.data() + 3 * kTriangleBlock * b;
@@ -161,6 +174,10 @@ template <bool kRupture, Kinematics kKinematics>
     if constexpr (kRupture) {
       for (std::size_t line = 0; line < 3 * kTriangleBlock; line += 16)
         __builtin_prefetch(R->state->onset.data() + 3 * kTriangleBlock * ahead + line);
+    }
+    if constexpr (kDamage) {
+      for (std::size_t line = 0; line < 3 * kTriangleBlock; line += 16)
+        __builtin_prefetch(D->state->threshold.data() + 3 * kTriangleBlock * ahead + line);
     }
     if constexpr (kKinematics == Kinematics::finite) {
       for (std::size_t line = 0; line < 3 * kTriangleBlock; line += 8)
@@ -224,6 +241,111 @@ template <bool kRupture, Kinematics kKinematics>
         }
       }
     }
+    if constexpr (kDamage) {
+      // The triangles with a damaged edge (dm: all ones in their lanes)
+      // take their edges' tension factors; each edge's part of its spring's
+      // twice-released energy meets its share of the threshold (h N in an
+      // intact triangle) or names the spring.
+      const std::uint32_t mask = D->state->damaged[b];
+      simd::m8 dm{};
+      simd::m8 hit0{}, hit1{}, hit2{};
+      const bool naming = D->candidates != nullptr;
+      const float* threshold = D->state->threshold.data() + 3 * kTriangleBlock * b;
+      const v8 t0 = load_widened(threshold), t1 = load_widened(threshold + 8), t2 = load_widened(threshold + 16);
+      if (naming) {
+        hit0 = lanes::at_least(h0 * N0, t0) & simd::nonnegative(h0);
+        hit1 = lanes::at_least(h1 * N1, t1) & simd::nonnegative(h1);
+        hit2 = lanes::at_least(h2 * N2, t2) & simd::nonnegative(h2);
+      }
+      if (mask != 0) [[unlikely]] {
+        const unsigned damaged_lanes = (mask | mask >> 8 | mask >> 16) & 0xffU;
+        for (std::size_t l = 0; l < kTriangleBlock; ++l) dm[l] = (damaged_lanes >> l & 1U) != 0 ? -1 : 0;
+        // Each edge's scale of this pass and of the last step's (the padding's 1).
+        v8 s0, s1, s2, sb0, sb1, sb2;
+        const SpringId* spring = E.spring.data() + 3 * kTriangleBlock * b;
+        const auto scales = [&](std::size_t edge, v8 & now, v8 & before) __attribute__((always_inline)) {
+          for (std::size_t l = 0; l < kTriangleBlock; ++l) {
+            const SpringId id = spring[kTriangleBlock * edge + l];
+            now[l] = id == kNoElementSpring ? 1.0 : D->scale[id];
+            before[l] = id == kNoElementSpring ? 1.0 : D->scale_before[id];
+          }
+        };
+        scales(0, s0, sb0);
+        scales(1, s1, sb1);
+        scales(2, s2, sb2);
+        const auto positive = [](v8 x) __attribute__((always_inline)) {
+          return simd::nonnegative(x) & ~simd::zero_lanes(x);
+        };
+        const v8 one = simd::splat(1.0);
+        const v8 a0 = select(positive(h0), s0, one), a1 = select(positive(h1), s1, one),
+                 a2 = select(positive(h2), s2, one);
+        const v8 g0 = a0 * h0, g1 = a1 * h1, g2 = a2 * h2;
+        const v8 c0 = m01 * g1 + m20 * g2, c1 = m01 * g0 + m12 * g2, c2 = m12 * g1 + m20 * g0;
+        N0 = select(dm, a0 * (k0 * g0 + c0), N0);
+        N1 = select(dm, a1 * (k1 * g1 + c1), N1);
+        N2 = select(dm, a2 * (k2 * g2 + c2), N2);
+        if (want_energy) {
+          const v8 damaged_energy = 0.5 * ((k0 * g0) * g0 + (k1 * g1) * g1 + (k2 * g2) * g2) +
+                                    (m01 * g0 * g1 + m12 * g1 * g2) + m20 * g2 * g0;
+          e = select(dm, damaged_energy, e);
+        }
+        if (naming) {
+          // k h^2 + h c / s where stretched and not broken.
+          const auto part_hit = [&](v8 k_, v8 h, v8 c_, v8 s_, v8 t) __attribute__((always_inline)) {
+            return lanes::at_least((k_ * h) * h + (h * c_) / s_, t) & positive(h) & ~simd::zero_lanes(s_) & dm;
+          };
+          hit0 = (hit0 & ~dm) | part_hit(k0, h0, c0, s0, t0);
+          hit1 = (hit1 & ~dm) | part_hit(k1, h1, c1, s1, t1);
+          hit2 = (hit2 & ~dm) | part_hit(k2, h2, c2, s2, t2);
+        }
+        if (!D->drift_velocity.empty()) {
+          // (1/2) h0^T (M_0 - M_1) h: the springs' shares, then the couplings'
+          // pairs M_kl (p_k h_l + p_l h_k)(f_k f_l - a_k a_l), p the edges'
+          // elongations one step back (undoing the drift), f the last step's
+          // factors (its scales at their signs).
+          const double* v = &D->drift_velocity.data()->x;
+          v8 vax, vay, vbx, vby, vcx, vcy;
+          gather_xy(v, c, vax, vay);
+          gather_xy(v, c + kTriangleBlock, vbx, vby);
+          gather_xy(v, c + 2 * kTriangleBlock, vcx, vcy);
+          const v8 dt = simd::splat(D->dt);
+          const v8 pax = ax - dt * vax, pay = ay - dt * vay, pbx = bx - dt * vbx, pby = by - dt * vby,
+                   pcx = cx - dt * vcx, pcy = cy - dt * vcy;
+          v8 p0, p1, p2;
+          if constexpr (kKinematics == Kinematics::small) {
+            p0 = d0x * (pbx - pax) + d0y * (pby - pay);
+            p1 = d1x * (pcx - pbx) + d1y * (pcy - pby);
+            p2 = d2x * (pax - pcx) + d2y * (pay - pcy);
+          } else {
+            const double* L = E.rest_length.data() + 3 * kTriangleBlock * b;
+            v8 unused_x, unused_y;
+            p0 = finite_elongation(simd::load(d), simd::load(d + 8), pbx - pax, pby - pay, simd::load(L), unused_x,
+                                   unused_y);
+            p1 = finite_elongation(simd::load(d + 16), simd::load(d + 24), pcx - pbx, pcy - pby, simd::load(L + 8),
+                                   unused_x, unused_y);
+            p2 = finite_elongation(simd::load(d + 32), simd::load(d + 40), pax - pcx, pay - pcy, simd::load(L + 16),
+                                   unused_x, unused_y);
+          }
+          const v8 f0 = select(positive(p0), sb0, one), f1 = select(positive(p1), sb1, one),
+                   f2 = select(positive(p2), sb2, one);
+          const v8 springs = ((0.5 * k0) * p0 * h0) * (f0 * f0 - a0 * a0) +
+                             ((0.5 * k1) * p1 * h1) * (f1 * f1 - a1 * a1) +
+                             ((0.5 * k2) * p2 * h2) * (f2 * f2 - a2 * a2);
+          const v8 pairs = (m01 * (p0 * h1 + p1 * h0)) * (f0 * f1 - a0 * a1) +
+                           (m12 * (p1 * h2 + p2 * h1)) * (f1 * f2 - a1 * a2) +
+                           (m20 * (p2 * h0 + p0 * h2)) * (f2 * f0 - a2 * a0);
+          const v8 dissipation = select(dm, springs + 0.5 * pairs, v8{});
+          for (std::size_t l = 0; l < kTriangleBlock; ++l) D->dissipation += dissipation[l];
+        }
+      }
+      if (naming && simd::any(hit0 | hit1 | hit2)) [[unlikely]] {
+        alignas(64) long long hit[3 * kTriangleBlock];
+        std::memcpy(hit, &hit0, sizeof hit0);
+        std::memcpy(hit + 8, &hit1, sizeof hit1);
+        std::memcpy(hit + 16, &hit2, sizeof hit2);
+        name_candidates(E, *D, b, hit);
+      }
+    }
     const v8 F0x = N0 * d0x, F0y = N0 * d0y, F1x = N1 * d1x, F1y = N1 * d1y, F2x = N2 * d2x, F2y = N2 * d2y;
     double* out = corner + 6 * kTriangleBlock * (b % E.ring_blocks);
     store_corner(out, F0x - F2x, F0y - F2y);
@@ -250,14 +372,14 @@ template <bool kRupture, Kinematics kKinematics>
 }
 
 /// The kernel chunk by chunk, each followed by the rows it completes.
-template <bool kRupture, Kinematics kKinematics>
+template <ElementMode kMode, Kinematics kKinematics>
 [[gnu::always_inline]] inline double chunked_pass(const TriangleElements& E, const double* __restrict u,
                                                   double* __restrict corner, double* __restrict f, bool want_energy,
-                                                  ElementRupture* R) {
+                                                  ElementRupture* R, ElementDamage* D = nullptr) {
   double energy = 0.0;
   for (std::size_t k = 0; k < E.chunks(); ++k) {
-    energy += element_kernel<kRupture, kKinematics>(E, u, corner, k * kElementChunk,
-                                                    std::min(E.blocks(), (k + 1) * kElementChunk), want_energy, R);
+    energy += element_kernel<kMode, kKinematics>(E, u, corner, k * kElementChunk,
+                                                 std::min(E.blocks(), (k + 1) * kElementChunk), want_energy, R, D);
     corner_scatter(E, corner, f, E.row_chunk[k], E.row_chunk[k + 1]);
   }
   return energy;
@@ -265,24 +387,36 @@ template <bool kRupture, Kinematics kKinematics>
 
 LATDEM_VECTOR_VERSIONS double element_pass(const TriangleElements& E, const double* __restrict u,
                                            double* __restrict corner, double* __restrict f, bool want_energy) {
-  return chunked_pass<false, Kinematics::small>(E, u, corner, f, want_energy, nullptr);
+  return chunked_pass<ElementMode::elastic, Kinematics::small>(E, u, corner, f, want_energy, nullptr);
 }
 
 LATDEM_VECTOR_VERSIONS double breaking_element_pass(const TriangleElements& E, const double* __restrict u,
                                                     double* __restrict corner, double* __restrict f, bool want_energy,
                                                     ElementRupture& R) {
-  return chunked_pass<true, Kinematics::small>(E, u, corner, f, want_energy, &R);
+  return chunked_pass<ElementMode::breaking, Kinematics::small>(E, u, corner, f, want_energy, &R);
 }
 
 LATDEM_VECTOR_VERSIONS double finite_element_pass(const TriangleElements& E, const double* __restrict u,
                                                   double* __restrict corner, double* __restrict f, bool want_energy) {
-  return chunked_pass<false, Kinematics::finite>(E, u, corner, f, want_energy, nullptr);
+  return chunked_pass<ElementMode::elastic, Kinematics::finite>(E, u, corner, f, want_energy, nullptr);
 }
 
 LATDEM_VECTOR_VERSIONS double finite_breaking_element_pass(const TriangleElements& E, const double* __restrict u,
                                                            double* __restrict corner, double* __restrict f,
                                                            bool want_energy, ElementRupture& R) {
-  return chunked_pass<true, Kinematics::finite>(E, u, corner, f, want_energy, &R);
+  return chunked_pass<ElementMode::breaking, Kinematics::finite>(E, u, corner, f, want_energy, &R);
+}
+
+LATDEM_VECTOR_VERSIONS double softening_element_pass(const TriangleElements& E, const double* __restrict u,
+                                                     double* __restrict corner, double* __restrict f, bool want_energy,
+                                                     ElementDamage& D) {
+  return chunked_pass<ElementMode::softening, Kinematics::small>(E, u, corner, f, want_energy, nullptr, &D);
+}
+
+LATDEM_VECTOR_VERSIONS double finite_softening_element_pass(const TriangleElements& E, const double* __restrict u,
+                                                            double* __restrict corner, double* __restrict f,
+                                                            bool want_energy, ElementDamage& D) {
+  return chunked_pass<ElementMode::softening, Kinematics::finite>(E, u, corner, f, want_energy, nullptr, &D);
 }
 
 }  // namespace
@@ -338,6 +472,7 @@ TriangleElements build_triangle_elements(const LatticeModel& model, std::span<co
   if (breakable) {
     E.spring.assign(3 * B * blocks, kNoElementSpring);
     E.recorder.assign(blocks, 0);
+    E.triangle.assign(B * blocks, ~std::uint32_t{0});
   }
   // Each corner: its particle, block and lane (its ring slot once the ring is sized).
   struct Corner {
@@ -364,6 +499,7 @@ TriangleElements build_triangle_elements(const LatticeModel& model, std::span<co
     const SpringId e0 = c.springs[3 * t], e1 = c.springs[3 * t + 1], e2 = c.springs[3 * t + 2];
     const NodeId A = shared_end(s, e0, e2), Bn = shared_end(s, e0, e1), C = shared_end(s, e1, e2);
     const NodeId corners[3] = {A, Bn, C};
+    if (breakable) E.triangle[B * b + l] = static_cast<std::uint32_t>(t);
     const SpringId edges[3] = {e0, e1, e2};
     for (std::size_t k = 0; k < 3; ++k) {
       E.corner[3 * B * b + B * k + l] = corners[k];
@@ -452,6 +588,22 @@ double add_triangle_element_forces(const TriangleElements& elements, std::span<c
   return finite
              ? finite_breaking_element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy, *rupture)
              : breaking_element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy, *rupture);
+}
+
+double add_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,
+                                   std::vector<double>& corner, bool want_energy, ElementDamage& damage) {
+  if (u.size() != f.size()) throw std::invalid_argument("triangle elements: u and f differ in size");
+  if (elements.triangles == 0) return 0.0;
+  const std::size_t lanes = 3 * kTriangleBlock * elements.blocks();
+  if (!elements.breakable() || damage.state == nullptr || damage.state->threshold.size() != lanes ||
+      damage.state->damaged.size() != elements.blocks() || damage.springs == nullptr ||
+      damage.scale.size() != damage.springs->size() || damage.scale_before.size() != damage.springs->size())
+    throw std::invalid_argument("triangle elements: softening without its state, or elements built unbreakable");
+  if (corner.size() < elements.scratch_size()) corner.resize(elements.scratch_size());
+  corner[elements.scratch_size() - 2] = corner[elements.scratch_size() - 1] = -0.0;
+  return elements.kinematics == Kinematics::finite
+             ? finite_softening_element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy, damage)
+             : softening_element_pass(elements, &u.data()->x, corner.data(), &f.data()->x, want_energy, damage);
 }
 
 double break_onset(double stiffness, double capacity) {

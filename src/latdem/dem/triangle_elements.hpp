@@ -24,7 +24,7 @@
 // in both its triangles. Each particle then adds its corners' forces in a
 // fixed order (rows of kScatterWidth, as the indexed pass's scatter), so
 // the result is the same on every ISA and independent of how the work is
-// split. The step's pass for triangle_springs without softening
+// split. The step's pass for triangle_springs
 // (ForceLayout::elements, per band and boundary), each particle getting its
 // band's triangles' corners, then its boundary's.
 //
@@ -40,8 +40,20 @@
 // tests h >= h_f, h_f a float at or below h_R, the least elongation at
 // which the double K h reaches R (break_onset), and only the few edges that
 // pass take the law's own test K h >= R: the law's decision, with 4 bytes
-// an edge streamed instead of K and R. No softening: the damage stays in
-// the indexed pass.
+// an edge streamed instead of K and R.
+//
+// Softening (ElementDamage, dem/triangle_damage.hpp's law): a triangle with
+// a damaged edge (scale s != 1) takes its edges' tension factors a_k in a
+// scalar path out of line, N_k = a_k (k_k g_k + sum_l M_kl g_l), g = a h, its
+// energy in g, and what the change of its factors since the last step
+// takes out of velocity Verlet's balance (its share of
+// damaged_triangle_forces.hpp's dissipation); the others stay in the
+// vector kernel. The damage update needs only the springs whose damage can
+// change: each edge tests its own part of the spring's twice-released
+// energy, q = k h^2 + h (sum_{l != k} M_kl g_l) / s (h N in an intact
+// triangle), against its share of the spring's threshold (shares that sum
+// to at most the threshold, so that a spring whose two parts reach it has
+// an edge that reaches its share), and names its spring where it does.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -87,6 +99,7 @@ struct TriangleElements {
   // per block, read only as the state is gathered and a spring breaks:
   std::vector<SpringId> spring;         ///< 3 x 8: edge k's spring (the padding's kNoElementSpring)
   std::vector<std::uint32_t> recorder;  ///< bit 8 k + l where lane l's edge k records its spring's break
+  std::vector<std::uint32_t> triangle;  ///< 8 a block: the model's id of each lane's triangle (the padding's ~0)
 
   [[nodiscard]] bool breakable() const { return spring.size() == 3 * kTriangleBlock * blocks(); }
   [[nodiscard]] std::size_t blocks() const { return (triangles + kTriangleBlock - 1) / kTriangleBlock; }
@@ -138,6 +151,31 @@ struct ElementRupture {
   double dt = 0.0;
 };
 
+/// What softening changes of a set of elements, per block: each edge's
+/// share of its spring's release threshold (J, a float at or below it; +inf
+/// where the spring is broken, and for the padding), 3 x 8, and the
+/// damaged edges (scale != 1, which damage never undoes), bit 8 k + l. Kept
+/// by whoever steps the elements, from the damage (dem/element_damage.hpp).
+struct ElementDamageState {
+  std::vector<float> threshold;
+  std::vector<std::uint32_t> damaged;
+};
+
+/// Softening in a pass of the elements: its state, the springs' scales of
+/// this pass's forces and of the last step's (per spring), the drift
+/// velocity that led to u (empty: none, no dissipation) and dt; where the
+/// edges that reach their thresholds name their springs (in kernel order,
+/// a spring up to twice), and the dissipation, J, which the pass adds to.
+struct ElementDamage {
+  ElementDamageState* state = nullptr;
+  const SpringArrays* springs = nullptr;
+  std::span<const double> scale, scale_before;
+  std::span<const Vec2> drift_velocity;
+  double dt = 0.0;
+  std::vector<SpringId>* candidates = nullptr;
+  double dissipation = 0.0;
+};
+
 /// Why a model's forces cannot be its triangles' elements, or none: no
 /// couplings or another law, or a spring whose K is not
 /// its triangles' shares summed in triangle order (a spring stiffened apart
@@ -167,5 +205,8 @@ double compute_triangle_element_forces(const TriangleElements& elements, std::sp
 /// With `rupture` (elements built breakable), brittle rupture as above.
 double add_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,
                                    std::vector<double>& corner, bool want_energy, ElementRupture* rupture = nullptr);
+/// The same with softening (elements built breakable).
+double add_triangle_element_forces(const TriangleElements& elements, std::span<const Vec2> u, std::span<Vec2> f,
+                                   std::vector<double>& corner, bool want_energy, ElementDamage& damage);
 
 }  // namespace latdem

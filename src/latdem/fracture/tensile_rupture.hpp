@@ -16,6 +16,8 @@
 
 namespace latdem {
 
+class TriangleDamage;
+
 /// Whether a spring breaks: its tensile force has reached its capacity
 /// (over T = double or simd::v8, core/lanes.hpp: a bool or a lane mask).
 template <class T>
@@ -88,6 +90,8 @@ struct RuptureState {
   /// The same in the force layout's slot order, where the damage keeps them so (empty: not).
   std::span<const double> tension_scale_in_slots;
   std::span<const double> tension_scale_before_in_slots;
+  /// Their damage itself, for the triangles' elements' copy of it (dem/element_damage.hpp).
+  const TriangleDamage* damage = nullptr;
 };
 
 /// The energy a spring that breaks within a step takes with it, J, such that

@@ -104,9 +104,7 @@ RunTimeEstimate estimated_run_time(const CaseSpec& spec, const BuiltCase& built,
   if (spec.solver == Solver::fem) {
     rate = 6.0e7;
   } else if (is_triangulated(spec)) {
-    const bool softening = spec.fracture.enabled && spec.fracture.softening != Softening::none;
-    const bool elements = spec.spring_model == SpringModel::triangle_springs && !softening;
-    rate = elements ? 8.0e7 : 5.0e7;
+    rate = spec.spring_model == SpringModel::triangle_springs ? 8.0e7 : 5.0e7;
   }
   const int used = built.counts.nodes >= 30000 ? std::max(1, threads) : 1;  // threads from 30 000 particles
   rate *= 1.0 + 0.8 * (used - 1);

@@ -173,12 +173,12 @@ TEST(TriangleElements, AsTheStepsPassBandByBandGiveTheReferenceForcesAndTheSameB
   for (const TriangleElements& e : layout.elements) triangles += e.triangles;
   EXPECT_EQ(triangles, model.couplings.size());
   // What can break takes them too, each edge with its spring, and so does
-  // finite kinematics; softening (damage) keeps the indexed pass.
+  // finite kinematics, and softening (damage).
   const ForceLayout breakable = build_force_layout(model, false, true);
   ASSERT_EQ(breakable.elements.size(), layout.elements.size());
   EXPECT_TRUE(breakable.elements.front().breakable());
   EXPECT_FALSE(layout.elements.front().breakable());
-  EXPECT_TRUE(build_force_layout(model, false, true, true).elements.empty());
+  EXPECT_TRUE(build_force_layout(model, false, true, true).elements.front().breakable());
   EXPECT_FALSE(
       build_force_layout(triangle_model(build_random_lattice({0.1, 0.05, 0.005, 2}), Kinematics::finite), false, false)
           .elements.empty());
