@@ -22,8 +22,17 @@ void ElementDamageStates::sync(std::span<const TriangleElements> passes, const L
   const bool same_passes = states_.size() == passes.size() && !passes.empty() && first_pass_ == passes.data() &&
                            pass_of_edge_.size() == 2 * springs;
   if (same_passes && version_ != 0 && damage.changes_cover(version_)) {
-    // The springs the last update changed, and those adopted from other processes.
+    // The springs the last update changed, and those adopted from other
+    // processes: where they went from intact to damaged or to broken, and
+    // where their peak grew by 1 % since their thresholds were set (a
+    // threshold a little low names its spring a little more often, never
+    // less: the update of a softening spring, every step, need not set it).
     const auto refresh = [&](SpringId e) {
+      const double scale = damage.scale()[e], peak = damage.peak()[e];
+      const std::uint8_t now = scale == 0.0 ? 2 : scale != 1.0 ? 1 : 0;
+      if (now == marked_[e] && peak <= kPeakGrowth * marked_peak_[e]) return;
+      marked_[e] = now;
+      marked_peak_[e] = peak;
       for (std::size_t side = 0; side < 2; ++side) {
         const std::uint32_t p = pass_of_edge_[2 * e + side];
         if (p != kNone) set_lane(passes[p], m, damage, lane_of_edge_[2 * e + side], states_[p]);
@@ -35,6 +44,13 @@ void ElementDamageStates::sync(std::span<const TriangleElements> passes, const L
     return;
   }
   states_.resize(passes.size());
+  marked_.resize(springs);
+  marked_peak_.resize(springs);
+  for (std::size_t e = 0; e < springs; ++e) {
+    const double scale = damage.scale()[e];
+    marked_[e] = scale == 0.0 ? 2 : scale != 1.0 ? 1 : 0;
+    marked_peak_[e] = damage.peak()[e];
+  }
   pass_of_edge_.assign(2 * springs, kNone);
   lane_of_edge_.assign(2 * springs, kNone);
   for (std::size_t p = 0; p < passes.size(); ++p) {

@@ -97,9 +97,11 @@ RunTimeEstimate estimated_run_time(const CaseSpec& spec, const BuiltCase& built,
   // benchmarks ran on (docs/performance.md), a little below what was
   // measured: the hex plate's fused step (the Section 4 plate: 3.2e8), the
   // irregular path of per-triangle springs (plate-elastic-random: 5.2e7,
-  // brazilian-disc: 6.3e7; without softening, as triangle elements:
-  // plate-with-hole 1.1e8, the 1e6 random plate 5.4-5.9e7, 5.0-5.3e7 where
-  // it can break), the FEM's element loop (the plate: 7.3e7).
+  // brazilian-disc: 6.3e7; as triangle elements: plate-with-hole 1.1e8,
+  // the 1e6 random plate 5.4-5.9e7, 5.0-5.3e7 where it can break, softening
+  // about 1.2-1.5 times the brittle run where the damage localises, 3-7
+  // times where all of a specimen softens), the FEM's element loop (the
+  // plate: 7.3e7).
   double rate = 2.5e8;
   if (spec.solver == Solver::fem) {
     rate = 6.0e7;
