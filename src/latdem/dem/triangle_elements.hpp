@@ -42,13 +42,13 @@
 // pass take the law's own test K h >= R: the law's decision, with 4 bytes
 // an edge streamed instead of K and R.
 //
-// Softening (ElementDamage, dem/triangle_damage.hpp's law): a triangle with
-// a damaged edge (scale s != 1) takes its edges' tension factors a_k in a
-// scalar path out of line, N_k = a_k (k_k g_k + sum_l M_kl g_l), g = a h, its
-// energy in g, and what the change of its factors since the last step
-// takes out of velocity Verlet's balance (its share of
-// damaged_triangle_forces.hpp's dissipation); the others stay in the
-// vector kernel. The damage update needs only the springs whose damage can
+// Softening (ElementDamage, dem/triangle_damage.hpp's law): in a block
+// with a damaged edge (scale s != 1), the triangles with one take their
+// edges' tension factors a_k, N_k = a_k (k_k g_k + sum_l M_kl g_l), g = a h,
+// their energy in g, and what the change of their factors since the last
+// step takes out of velocity Verlet's balance (their share of
+// damaged_triangle_forces.hpp's dissipation, from the corners' u - dt v);
+// the intact triangles keep the elastic kernel's bits. The damage update needs only the springs whose damage can
 // change: each edge tests its own part of the spring's twice-released
 // energy, q = k h^2 + h (sum_{l != k} M_kl g_l) / s (h N in an intact
 // triangle), against its share of the spring's threshold (shares that sum
