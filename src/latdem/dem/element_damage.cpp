@@ -21,6 +21,7 @@ void ElementDamageStates::sync(std::span<const TriangleElements> passes, const L
   const std::size_t springs = m.springs.size();
   const bool same_passes = states_.size() == passes.size() && !passes.empty() && first_pass_ == passes.data() &&
                            pass_of_edge_.size() == 2 * springs;
+  if (same_passes && version_ == damage.version()) return;  // a second pass at the same damage
   if (same_passes && version_ != 0 && damage.changes_cover(version_)) {
     // The springs the last update changed, and those adopted from other
     // processes: where they went from intact to damaged or to broken, and

@@ -185,7 +185,6 @@ void LatticeForcePass::run(std::size_t slot, bool crossing, std::size_t b, RunEn
     const std::size_t pass = 2 * b + (crossing ? 1 : 0);
     if (element_damage_) {
       ElementDamage damage{&ws_.element_damage.states()[pass],
-                           &m_.springs,
                            rupture_->tension_scale,
                            rupture_->tension_scale_before,
                            rupture_->drift_velocity,

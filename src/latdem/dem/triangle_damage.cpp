@@ -385,7 +385,7 @@ void TriangleDamage::update_named(const LatticeModel& m, std::span<const Vec2> u
   std::vector<SpringBreak>& found = thread_breaks_.front();
   found.clear();
   // This update's stamp: what it measured (each spring's h, each
-  // triangle's coupling sums) and decided once, whichever name asks first.
+  // triangle's coupling sums), once, whichever name asks first.
   if (++stamp_ == 0) {
     std::fill(spring_stamp_.begin(), spring_stamp_.end(), 0);
     std::fill(triangle_stamp_.begin(), triangle_stamp_.end(), 0);

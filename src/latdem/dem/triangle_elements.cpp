@@ -150,6 +150,28 @@ template <Kinematics kKinematics>
   return len - L;
 }
 
+/// Block b's three edges' elongations h at corners (ax, ay), (bx, by),
+/// (cx, cy) and the directions their forces act along, e: small
+/// kinematics, h = d . (second - first) along the rest direction d (each
+/// spring's own h, bit for bit); finite, h = |r + second - first| - L and
+/// the current unit direction, r = L d the signed rest vector.
+template <Kinematics kKinematics>
+[[gnu::always_inline]] inline void edge_elongations(const TriangleElements& E, std::size_t b, v8 ax, v8 ay, v8 bx,
+                                                    v8 by, v8 cx, v8 cy, v8 (&h)[3], v8 (&ex)[3], v8 (&ey)[3]) {
+  const double* d = E.direction.data() + 6 * kTriangleBlock * b;
+  const v8 dux[3] = {bx - ax, cx - bx, ax - cx}, duy[3] = {by - ay, cy - by, ay - cy};
+  for (std::size_t k = 0; k < 3; ++k) {
+    ex[k] = simd::load(d + 16 * k);
+    ey[k] = simd::load(d + 16 * k + 8);
+    if constexpr (kKinematics == Kinematics::small) {
+      h[k] = ex[k] * dux[k] + ey[k] * duy[k];
+    } else {
+      const v8 L = simd::load(E.rest_length.data() + 3 * kTriangleBlock * b + kTriangleBlock * k);
+      h[k] = finite_elongation(ex[k], ey[k], dux[k], duy[k], L, ex[k], ey[k]);
+    }
+  }
+}
+
 template <ElementMode kMode, Kinematics kKinematics>
 [[gnu::always_inline]] inline double element_kernel(const TriangleElements& E, const double* __restrict u,
                                                     double* __restrict corner, std::size_t b0, std::size_t b1,
@@ -159,7 +181,6 @@ template <ElementMode kMode, Kinematics kKinematics>
   double energy = 0.0;
   for (std::size_t b = b0; b < b1; ++b) {
     const NodeId* c = E.corner.data() + 3 * kTriangleBlock * b;
-    const double* d = E.direction.data() + 6 * kTriangleBlock * b;
     const double* k = E.stiffness.data() + 6 * kTriangleBlock * b;
     // The parameters stream from memory at 1e6 particles: ask for them
     // kPrefetchBlocks ahead (each block's 864 bytes, 14 lines): the 1e6
@@ -187,21 +208,10 @@ template <ElementMode kMode, Kinematics kKinematics>
     gather_xy(u, c, ax, ay);
     gather_xy(u, c + kTriangleBlock, bx, by);
     gather_xy(u, c + 2 * kTriangleBlock, cx, cy);
-    v8 d0x = simd::load(d), d0y = simd::load(d + 8), d1x = simd::load(d + 16), d1y = simd::load(d + 24),
-       d2x = simd::load(d + 32), d2y = simd::load(d + 40);
-    v8 h0, h1, h2;
-    if constexpr (kKinematics == Kinematics::small) {
-      // The springs' own elongations, bit for bit: d . (u_second - u_first).
-      h0 = d0x * (bx - ax) + d0y * (by - ay);
-      h1 = d1x * (cx - bx) + d1y * (cy - by);
-      h2 = d2x * (ax - cx) + d2y * (ay - cy);
-    } else {
-      // d holds r = L d: the forces act along the edges' current directions.
-      const double* L = E.rest_length.data() + 3 * kTriangleBlock * b;
-      h0 = finite_elongation(d0x, d0y, bx - ax, by - ay, simd::load(L), d0x, d0y);
-      h1 = finite_elongation(d1x, d1y, cx - bx, cy - by, simd::load(L + 8), d1x, d1y);
-      h2 = finite_elongation(d2x, d2y, ax - cx, ay - cy, simd::load(L + 16), d2x, d2y);
-    }
+    v8 elongation[3], dx[3], dy[3];
+    edge_elongations<kKinematics>(E, b, ax, ay, bx, by, cx, cy, elongation, dx, dy);
+    const v8 h0 = elongation[0], h1 = elongation[1], h2 = elongation[2];
+    const v8 d0x = dx[0], d0y = dy[0], d1x = dx[1], d1y = dy[1], d2x = dx[2], d2y = dy[2];
     const v8 k0 = simd::load(k), k1 = simd::load(k + 8), k2 = simd::load(k + 16), m01 = simd::load(k + 24),
              m12 = simd::load(k + 32), m20 = simd::load(k + 40);
     v8 N0 = (k0 * h0 + m01 * h1) + m20 * h2;
@@ -311,21 +321,9 @@ template <ElementMode kMode, Kinematics kKinematics>
           const v8 dt = simd::splat(D->dt);
           const v8 pax = ax - dt * vax, pay = ay - dt * vay, pbx = bx - dt * vbx, pby = by - dt * vby,
                    pcx = cx - dt * vcx, pcy = cy - dt * vcy;
-          v8 p0, p1, p2;
-          if constexpr (kKinematics == Kinematics::small) {
-            p0 = d0x * (pbx - pax) + d0y * (pby - pay);
-            p1 = d1x * (pcx - pbx) + d1y * (pcy - pby);
-            p2 = d2x * (pax - pcx) + d2y * (pay - pcy);
-          } else {
-            const double* L = E.rest_length.data() + 3 * kTriangleBlock * b;
-            v8 unused_x, unused_y;
-            p0 = finite_elongation(simd::load(d), simd::load(d + 8), pbx - pax, pby - pay, simd::load(L), unused_x,
-                                   unused_y);
-            p1 = finite_elongation(simd::load(d + 16), simd::load(d + 24), pcx - pbx, pcy - pby, simd::load(L + 8),
-                                   unused_x, unused_y);
-            p2 = finite_elongation(simd::load(d + 32), simd::load(d + 40), pax - pcx, pay - pcy, simd::load(L + 16),
-                                   unused_x, unused_y);
-          }
+          v8 p[3], unused_x[3], unused_y[3];
+          edge_elongations<kKinematics>(E, b, pax, pay, pbx, pby, pcx, pcy, p, unused_x, unused_y);
+          const v8 p0 = p[0], p1 = p[1], p2 = p[2];
           const v8 f0 = select(positive(p0), sb0, one), f1 = select(positive(p1), sb1, one),
                    f2 = select(positive(p2), sb2, one);
           const v8 springs = ((0.5 * k0) * p0 * h0) * (f0 * f0 - a0 * a0) +
@@ -596,8 +594,7 @@ double add_triangle_element_forces(const TriangleElements& elements, std::span<c
   if (elements.triangles == 0) return 0.0;
   const std::size_t lanes = 3 * kTriangleBlock * elements.blocks();
   if (!elements.breakable() || damage.state == nullptr || damage.state->threshold.size() != lanes ||
-      damage.state->damaged.size() != elements.blocks() || damage.springs == nullptr ||
-      damage.scale.size() != damage.springs->size() || damage.scale_before.size() != damage.springs->size())
+      damage.state->damaged.size() != elements.blocks() || damage.scale.size() != damage.scale_before.size())
     throw std::invalid_argument("triangle elements: softening without its state, or elements built unbreakable");
   if (corner.size() < elements.scratch_size()) corner.resize(elements.scratch_size());
   corner[elements.scratch_size() - 2] = corner[elements.scratch_size() - 1] = -0.0;

@@ -168,7 +168,6 @@ struct ElementDamageState {
 /// a spring up to twice), and the dissipation, J, which the pass adds to.
 struct ElementDamage {
   ElementDamageState* state = nullptr;
-  const SpringArrays* springs = nullptr;
   std::span<const double> scale, scale_before;
   std::span<const Vec2> drift_velocity;
   double dt = 0.0;
