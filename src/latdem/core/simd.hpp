@@ -77,8 +77,16 @@ using m8 = long long __attribute__((vector_size(64)));
   return ~(bits(x) >> 63);
 }
 /// All ones where x is +0.0, zero where x > 0 (x >= +0).
+/// In unsigned arithmetic: -0.0's bits less one wrap (to a clear sign, not
+/// a zero lane), which in signed arithmetic would be an overflow.
 [[gnu::always_inline]] inline m8 zero_lanes(v8 x) {
-  return (bits(x) - 1) >> 63;
+  using u8 = unsigned long long __attribute__((vector_size(64)));
+  u8 u;
+  std::memcpy(&u, &x, sizeof u);
+  u -= 1;
+  m8 below;
+  std::memcpy(&below, &u, sizeof below);
+  return below >> 63;
 }
 /// Whether any lane of a mask is set.
 [[gnu::always_inline]] inline bool any(m8 m) {
