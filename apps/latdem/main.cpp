@@ -30,6 +30,7 @@
 #include "latdem_io/run/study.hpp"
 #include "latdem_io/setup/case_setup.hpp"
 #include "latdem_io/setup/fem_partition.hpp"
+#include "latdem_io/setup/memory_estimate.hpp"
 #include "latdem_io/setup/rank_holdings.hpp"
 #ifdef LATDEM_WITH_MPI
 #include "latdem_mpi/distributed_run.hpp"
@@ -574,15 +575,20 @@ int main(int argc, char** argv) {
         setup += refusal
                      ? fmt::format("ranks       one process: {}\n", *refusal)
                      : fmt::format("ranks       up to {} over MPI (a band each; lattice.bands asks for more)\n", bands);
-        if (!refusal) {
+        // What one process will hold at its peak (the figure a too large lattice is refused by).
+        const std::string memory = latdem::io::memory_words(latdem::io::estimated_memory_bytes(built.counts, spec));
+        if (refusal) {
+          setup += fmt::format("memory      about {}\n", memory);
+        } else {
           const auto whole = latdem::io::window_build_refusal(spec);
           setup += whole ? fmt::format(
-                               "memory      over MPI each rank holds the whole lattice (windows do not take "
-                               "{} yet)\n",
-                               *whole)
-                         : std::string(
-                               "memory      over MPI each rank builds and holds only its window of the "
-                               "lattice\n");
+                               "memory      about {} on one process; over MPI each rank holds the whole "
+                               "lattice (windows do not take {} yet)\n",
+                               memory, *whole)
+                         : fmt::format(
+                               "memory      about {} on one process; over MPI each rank builds and holds "
+                               "only its window of the lattice (--ranks N says each one's)\n",
+                               memory);
         }
       }
       print_block(stdout, setup);

@@ -9,6 +9,7 @@ add_library(latdem_io
   case/resolved_case.cpp
   # setup/: the lattice, model, probes and time step a case builds (its walls and loads: parts/)
   setup/case_setup.cpp
+  setup/memory_estimate.cpp
   setup/fem_partition.cpp
   setup/rank_holdings.cpp
   setup/gmsh_mesh.cpp

@@ -7,6 +7,7 @@
 
 #include "latdem_io/case/case_error.hpp"
 #include "latdem_io/setup/fem_partition.hpp"
+#include "latdem_io/setup/memory_estimate.hpp"
 #include "latdem_mpi/mpi_domain.hpp"
 #include "latdem_mpi/rank_reductions.hpp"
 
@@ -100,7 +101,8 @@ std::string DistributedRun::distribute(const io::CaseSpec& spec, io::BuiltCase& 
   std::string out = fmt::format("mpi         {}\n", domain_->describe(built.setup.walls.size()));
   const auto why = io::window_build_refusal(spec);
   out += built.window
-             ? fmt::format("memory      each rank holds its window: at most {} of the {} particles\n", most, particles)
+             ? fmt::format("memory      each rank holds its window: at most {} of the {} particles, about {}\n", most,
+                           particles, io::memory_words(io::estimated_memory_bytes(LatticeCounts{most, 0, 0}, spec)))
              : fmt::format(
                    "memory      each rank holds the whole lattice ({} particles): "
                    "windows do not take {} yet\n",

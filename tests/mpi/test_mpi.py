@@ -86,7 +86,7 @@ def same_results(serial, parallel):
     for name in ("history.csv", "breaks.csv", "crack.csv"):
         if (serial / name).exists():
             assert (parallel / name).read_bytes() == (serial / name).read_bytes(), name
-    drop = ("wall_time_s", "particle_steps_per_second", "threads", "threads_available", "ranks")
+    drop = ("wall_time_s", "particle_steps_per_second", "threads", "threads_available", "ranks", "memory")
     a, b = (json.loads((d / "summary.json").read_text()) for d in (serial, parallel))
     assert {k: v for k, v in a.items() if k not in drop} == {k: v for k, v in b.items() if k not in drop}
     pieces = any((parallel / "vtu").glob("*.pvtu"))  # not on one rank: that is one process
@@ -732,7 +732,7 @@ def test_a_case_run_from_python_under_mpirun_is_bitwise_the_serial_run(tmp_path,
     same_results(serial, parallel)
     assert len(list((parallel / "vtu").glob("particles_000001_p*.vtu"))) == ranks
     # Every rank returns the summary rank 0 wrote, and the whole run's breaks, as breaks.csv has them.
-    drop = ("wall_time_s", "particle_steps_per_second")
+    drop = ("wall_time_s", "particle_steps_per_second", "memory")
     written = {k: v for k, v in json.loads((parallel / "summary.json").read_text()).items() if k not in drop}
     assert written["ranks"] == ranks
     breaks = serial / "breaks.csv"  # none without fracture

@@ -36,7 +36,7 @@ def read_summary(folder):
 
 
 # What differs between two runs of the same case: how long they took and where from.
-RUN_SPECIFIC = ("wall_time_s", "particle_steps_per_second", "case", "threads", "threads_available")
+RUN_SPECIFIC = ("wall_time_s", "particle_steps_per_second", "case", "threads", "threads_available", "memory")
 
 
 def comparable(summary):

@@ -34,7 +34,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 MANIFEST = HERE / "golden.json"
 # What a summary holds that the machine decides, not the model.
-MACHINE_FIELDS = {"wall_time_s", "particle_steps_per_second", "threads", "threads_available", "ranks"}
+MACHINE_FIELDS = {"wall_time_s", "particle_steps_per_second", "threads", "threads_available", "ranks", "memory"}
 MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
            "OMPI_MCA_mpi_yield_when_idle": "1", "OMPI_MCA_rmaps_base_oversubscribe": "1"}
 

@@ -24,6 +24,7 @@
 #include "latdem_io/output/snapshot_writer.hpp"
 #include "latdem_io/output/vtu_writer.hpp"
 #include "latdem_io/run/checkpoint.hpp"
+#include "latdem_io/setup/memory_estimate.hpp"
 
 namespace latdem::io {
 namespace {
@@ -198,6 +199,12 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
   summary["ranks"] = domain != nullptr ? domain->ranks() : 1;
   const double steps_run = static_cast<double>(sim.steps_done() - (resume != nullptr ? resume->simulation.steps : 0));
   summary["particle_steps_per_second"] = seconds > 0 ? static_cast<double>(node_count) * steps_run / seconds : 0.0;
+  // What this process held at its peak, beside what the build estimated it
+  // would (the figure it refuses a too large lattice by): over MPI rank 0's,
+  // for the particles it holds (its window, or the whole lattice).
+  const LatticeCounts held{built.lattice.node_count(), built.lattice.spring_count(), built.lattice.triangle_count()};
+  summary["memory"] = {{"peak_resident_bytes", peak_resident_bytes()},
+                       {"estimated_bytes", estimated_memory_bytes(held, spec)}};
   std::vector<double> last;
   observe(sim, built, domain, last);
   std::size_t k = 0;

@@ -26,6 +26,7 @@
 #include "latdem_io/parts/load_part.hpp"
 #include "latdem_io/parts/wall_part.hpp"
 #include "latdem_io/setup/fem_partition.hpp"
+#include "latdem_io/setup/memory_estimate.hpp"
 
 namespace latdem::io {
 
@@ -94,12 +95,6 @@ NodeSet resolve_node_set(const BuiltCase& built, const NodeSetSpec& s) {
 
 }  // namespace
 
-std::uint64_t estimated_memory_bytes(const LatticeCounts& c) {
-  // State and model arrays per node and spring, the lattice kept beside them,
-  // and the temporary tables of the build.
-  return 160 * c.nodes + 96 * c.springs + 12 * c.triangles;
-}
-
 std::optional<std::string> spring_model_notice(SpringModel model, const Material& material) {
   const auto mismatch = spring_model_mismatch(model, material);
   if (!mismatch) return std::nullopt;
@@ -153,7 +148,7 @@ LatticeGeometry case_hex_geometry(const CaseSpec& spec) {
 
 /// Refuses `counts` (what this process will hold) when they would not fit in memory.
 void require_memory_for(const LatticeCounts& counts, const CaseSpec& spec) {
-  const std::uint64_t need = estimated_memory_bytes(counts);
+  const std::uint64_t need = estimated_memory_bytes(counts, spec);
   const std::uint64_t have = usable_memory_bytes();
   if (counts.nodes > 0xfffffff0ull || (have > 0 && need > have)) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
@@ -250,7 +245,7 @@ DomainBoundary case_domain_boundary(const CaseSpec& spec) {
 void require_memory_for(std::uint64_t nodes, const CaseSpec& spec) {
   // A planar triangulation has about 3 edges and 2 triangles per node.
   const LatticeCounts counts{nodes, 3 * nodes, 2 * nodes};
-  const std::uint64_t need = estimated_memory_bytes(counts);
+  const std::uint64_t need = estimated_memory_bytes(counts, spec);
   const std::uint64_t have = usable_memory_bytes();
   if (nodes > 0x3ffffff0ull || (have > 0 && need > have)) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,

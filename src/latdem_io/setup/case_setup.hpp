@@ -82,10 +82,6 @@ std::optional<std::string> spring_model_notice(SpringModel model, const Material
 /// ulimit -v or a cgroup's memory.max says so (0: unknown).
 std::uint64_t usable_memory_bytes();
 
-/// Bytes a run of this lattice holds in memory (approximate, for refusing
-/// lattices too big for this machine before allocating them).
-std::uint64_t estimated_memory_bytes(const LatticeCounts& counts);
-
 BuiltCase build_case(const CaseSpec& spec);
 
 /// Why `spec` cannot be built a window per MPI rank (build_case_window), or

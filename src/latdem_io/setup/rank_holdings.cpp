@@ -8,6 +8,7 @@
 #include "latdem/dem/simulation.hpp"
 #include "latdem_io/case/case_error.hpp"
 #include "latdem_io/setup/fem_partition.hpp"
+#include "latdem_io/setup/memory_estimate.hpp"
 
 namespace latdem::io {
 
@@ -36,7 +37,7 @@ std::vector<RankHolding> rank_holdings(const CaseSpec& spec, const BuiltCase& bu
   const auto whole = LatticeCounts{lattice.node_count(), lattice.spring_i.size(), lattice.triangle_nodes.size() / 3};
   if (ranks == 1)
     return {{0, std::max<std::size_t>(1, built.setup.model.schedule.bands()), whole.nodes, whole,
-             estimated_memory_bytes(whole)}};
+             estimated_memory_bytes(whole, spec)}};
   if (spec.solver == Solver::statics)
     throw CaseError(key, "", "solver = \"static\" runs on one process (docs/statics.md)");
   if (const auto refusal = distributed_step_refusal(built.setup))
@@ -66,19 +67,18 @@ std::vector<RankHolding> rank_holdings(const CaseSpec& spec, const BuiltCase& bu
     } else {
       h.held = whole;
     }
-    h.bytes = estimated_memory_bytes(h.held);
+    h.bytes = estimated_memory_bytes(h.held, spec);
     out.push_back(h);
   }
   return out;
 }
 
 std::string rank_holdings_text(const CaseSpec& spec, const std::vector<RankHolding>& holdings) {
-  const auto mb = [](std::uint64_t bytes) { return static_cast<double>(bytes) / 1e6; };
   const int ranks = static_cast<int>(holdings.size());
   std::string text;
   if (ranks == 1) {
-    text = fmt::format("ranks       1: one process holds the lattice ({} particles), about {:.3g} MB\n",
-                       holdings[0].held.nodes, mb(holdings[0].bytes));
+    text = fmt::format("ranks       1: one process holds the lattice ({} particles), about {}\n",
+                       holdings[0].held.nodes, memory_words(holdings[0].bytes));
     return text;
   }
   const auto whole = window_build_refusal(spec);
@@ -93,13 +93,11 @@ std::string rank_holdings_text(const CaseSpec& spec, const std::vector<RankHoldi
     const RankHolding& h = holdings[static_cast<std::size_t>(r)];
     largest = std::max(largest, h.bytes);
     text +=
-        fmt::format("  rank {:<4} bands {}-{}, owns {} particles, holds {} particles and {} springs, about {:.3g} MB\n",
-                    r, h.first_band, h.end_band - 1, h.own_particles, h.held.nodes, h.held.springs, mb(h.bytes));
+        fmt::format("  rank {:<4} bands {}-{}, owns {} particles, holds {} particles and {} springs, about {}\n", r,
+                    h.first_band, h.end_band - 1, h.own_particles, h.held.nodes, h.held.springs, memory_words(h.bytes));
   }
-  text += fmt::format(
-      "            the largest rank about {:.3g} MB (the model's and the state's arrays; the MPI "
-      "library adds its own)\n",
-      mb(largest));
+  text += fmt::format("            the largest rank about {} at its peak (the MPI library adds its own)\n",
+                      memory_words(largest));
   return text;
 }
 

@@ -15,6 +15,7 @@
 #include "latdem_fem/fem_model.hpp"
 #include "latdem_io/case/case_error.hpp"
 #include "latdem_io/setup/case_setup.hpp"
+#include "latdem_io/setup/memory_estimate.hpp"
 #include "latdem_io/setup/rank_holdings.hpp"
 #include "support/same_model.hpp"
 
@@ -473,7 +474,7 @@ TEST(CaseWindow, LatdemCheckSaysWhatEachRanksWindowHolds) {
         const RankHolding& h = holdings[static_cast<std::size_t>(r)];
         EXPECT_EQ(h.held.nodes, b.setup.model.node_count()) << ranks << " ranks, rank " << r << ", hole " << holed;
         EXPECT_EQ(h.held.springs, b.setup.model.springs.size()) << ranks << " ranks, rank " << r;
-        EXPECT_LT(h.bytes, estimated_memory_bytes(whole.counts));
+        EXPECT_LT(h.bytes, estimated_memory_bytes(whole.counts, spec));
         owned += h.own_particles;
       }
       EXPECT_EQ(owned, whole.counts.nodes);

@@ -1,0 +1,31 @@
+#pragma once
+// What a run holds in memory, before it allocates anything: the figure the
+// build refuses a too large lattice by, `latdem check --ranks N` says a rank
+// will hold, and summary.json sets beside the run's measured peak. It is a
+// process's peak resident set (the build's temporary tables, the model, the
+// passes' layouts and the state), bytes a particle by the solver and the law,
+// measured (memory_estimate.cpp).
+#include <cstdint>
+#include <string>
+
+#include "latdem/lattice/hex_lattice.hpp"
+#include "latdem_io/case/case_spec.hpp"
+
+namespace latdem::io {
+
+/// Bytes a particle of a run of `spec` holds at its peak (the program's own
+/// and Gmsh's apart): by the solver, the spring law, the kinematics and the
+/// fracture law.
+std::uint64_t memory_bytes_per_particle(const CaseSpec& spec);
+
+/// Bytes a run of `spec` on a lattice (or an MPI rank's window) of `counts`
+/// holds at its peak, the program's own included.
+std::uint64_t estimated_memory_bytes(const LatticeCounts& counts, const CaseSpec& spec);
+
+/// Bytes in words: "12.7 MB", "1.07 GB" (decimal units, 3 digits).
+std::string memory_words(std::uint64_t bytes);
+
+/// This process's peak resident set so far, bytes (getrusage; 0 where unknown).
+std::uint64_t peak_resident_bytes();
+
+}  // namespace latdem::io
