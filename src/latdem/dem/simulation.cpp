@@ -215,8 +215,9 @@ void Simulation::step(bool want_energy) {
     const bool spread = spread_over_processes();
     const EdgeMeasures measured{workspace_.damage_h, workspace_.damage_coupling, layout_.indexed.spring_of_slot,
                                 layout_.indexed.stiffness_normal};
-    if (workspace_.damage_named && !spread) {
-      // The triangles' elements named the springs whose damage can change.
+    if (workspace_.damage_named) {
+      // The triangles' elements named the springs whose damage can change
+      // (over processes, this one's passes its own springs).
       rupture_.update_damage_named(model_, u_, workspace_.element_candidates);
     } else {
       rupture_.update_damage(model_, u_, step_threads(), workspace_.damage_measured && !spread ? &measured : nullptr);

@@ -375,7 +375,6 @@ void TriangleDamage::update_named_spring(const LatticeModel& m, SpringId e, std:
 
 void TriangleDamage::update_named(const LatticeModel& m, std::span<const Vec2> u, std::span<std::uint8_t> broken,
                                   std::vector<SpringBreak>& breaks, std::span<const std::vector<SpringId>> named) {
-  if (own_range_) throw std::invalid_argument("an update of some springs measures them all itself");
   const SpringArrays& s = m.springs;
   const TriangleCouplingTerms& c = m.couplings;
   start_update();
@@ -411,7 +410,9 @@ void TriangleDamage::update_named(const LatticeModel& m, std::span<const Vec2> u
   for (std::size_t word = 0; word < named_bits_.size(); ++word) {
     for (std::uint64_t bits = named_bits_[word]; bits != 0; bits &= bits - 1) {
       const auto e = static_cast<SpringId>(64 * word + static_cast<std::size_t>(std::countr_zero(bits)));
-      update_named_spring(m, e, broken, found, measure);
+      // Over processes, this one's own springs alone (another's passes name
+      // them too: its passes hold every triangle of its own springs).
+      if (e >= own_first_ && e < own_last_) update_named_spring(m, e, broken, found, measure);
     }
     named_bits_[word] = 0;
   }

@@ -106,8 +106,11 @@ class TriangleDamage {
   }
   /// update() where the last force pass at these u named every spring
   /// whose damage can change (the triangles' elements'
-  /// ElementDamage::candidates, lists of them in any order, repeated): the same result, the others neither measured nor
-  /// looked at. On one process (not after set_own_springs).
+  /// ElementDamage::candidates, lists of them in any order, repeated): the
+  /// same result, the others neither measured nor looked at. After
+  /// set_own_springs, the named springs of [first, last) alone: the passes
+  /// of a process's bands and the crossings beside them hold every
+  /// triangle of its own springs, so they name each of them that can change.
   void update_named(const LatticeModel& model, std::span<const Vec2> u, std::span<std::uint8_t> broken,
                     std::vector<SpringBreak>& breaks, std::span<const std::vector<SpringId>> named);
 

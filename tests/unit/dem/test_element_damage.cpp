@@ -225,3 +225,50 @@ TEST(ElementDamage, NameEverySpringWhoseDamageChangesSoThatTheirUpdateIsTheWhole
                 most_softening, breaks_all.size(), most_named);
   }
 }
+
+TEST(ElementDamage, OverProcessesTheNamedOwnSpringsGiveTheUpdateOfAllOwnSprings) {
+  // A process's damage updates its own springs alone (set_own_springs: the
+  // middle third here, as a rank's slab), the others' scales coming from
+  // their processes (none here: they stay intact in both). From the names,
+  // it updates the named springs among its own: the same scales, peaks,
+  // flags and breaks, to the bit, as its update of all its own springs,
+  // and nothing outside them changes.
+  const LatticeModel model = softening_model(Kinematics::small, DamageCriterion::rankine);
+  const std::size_t springs = model.springs.size(), first = springs / 3, last = 2 * springs / 3;
+  const ForceLayout layout = build_force_layout(model, false, true, true);
+  std::vector<std::uint8_t> broken_all(springs, 0), broken_named(springs, 0);
+  TriangleDamage all(model, broken_all), named(model, broken_named);
+  all.set_own_springs(model, first, last);
+  named.set_own_springs(model, first, last);
+  std::vector<SpringBreak> breaks_all, breaks_named;
+  ForceWorkspace workspace;
+  std::vector<Vec2> f(model.node_count());
+  for (int step = 1; step <= 40; ++step) {
+    const std::vector<Vec2> u = stretched(model, 3.0 * kStrength / kE * step / 40.0, 300 + step);
+    RuptureState r;
+    r.capacity = model.springs.capacity;
+    r.broken = broken_named;
+    r.breaks = &breaks_named;
+    r.tension_scale = named.scale();
+    r.tension_scale_before = named.scale_before();
+    r.damage = &named;
+    compute_lattice_forces(model, u, f, &r, false, &workspace, &layout);
+    ASSERT_TRUE(workspace.damage_named);
+    named.update_named(model, u, broken_named, breaks_named, workspace.element_candidates);
+    all.update(model, u, broken_all, breaks_all, 1);
+    for (std::size_t e = 0; e < springs; ++e) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(named.scale()[e]), std::bit_cast<std::uint64_t>(all.scale()[e]))
+          << "step " << step << ", spring " << e;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(named.peak()[e]), std::bit_cast<std::uint64_t>(all.peak()[e]));
+      ASSERT_EQ(broken_named[e], broken_all[e]);
+      if (e < first || e >= last) ASSERT_EQ(named.scale()[e], 1.0) << "spring " << e << " is another process's";
+    }
+  }
+  ASSERT_EQ(breaks_named.size(), breaks_all.size());
+  EXPECT_GT(breaks_all.size(), springs / 300);
+  for (std::size_t k = 0; k < breaks_all.size(); ++k) {
+    EXPECT_EQ(breaks_named[k].spring, breaks_all[k].spring);
+    EXPECT_GE(breaks_all[k].spring, first);
+    EXPECT_LT(breaks_all[k].spring, last);
+  }
+}
