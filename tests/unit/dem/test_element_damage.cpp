@@ -167,6 +167,31 @@ TEST(ElementDamage, GiveTheReferencePassForcesEnergyAndDissipationOnAnyThreads) 
   }
 }
 
+namespace {
+
+/// The elements' pass at u with `named`'s damage, then named's update from
+/// the springs the pass named; returns how many names it gave.
+std::size_t update_from_names(const LatticeModel& model, const ForceLayout& layout, std::span<const Vec2> u,
+                              TriangleDamage& named, std::vector<std::uint8_t>& broken,
+                              std::vector<SpringBreak>& breaks, ForceWorkspace& workspace) {
+  std::vector<Vec2> f(model.node_count());
+  RuptureState r;
+  r.capacity = model.springs.capacity;
+  r.broken = broken;
+  r.breaks = &breaks;
+  r.tension_scale = named.scale();
+  r.tension_scale_before = named.scale_before();
+  r.damage = &named;
+  compute_lattice_forces(model, u, f, &r, false, &workspace, &layout);
+  EXPECT_TRUE(workspace.damage_named);
+  std::size_t names = 0;
+  for (const auto& list : workspace.element_candidates) names += list.size();
+  named.update_named(model, u, broken, breaks, workspace.element_candidates);
+  return names;
+}
+
+}  // namespace
+
 TEST(ElementDamage, NameEverySpringWhoseDamageChangesSoThatTheirUpdateIsTheWholeOne) {
   // A tension growing to three times the peak strain over 40 updates, a
   // new jitter each: one damage updated over all springs, another from
@@ -183,22 +208,10 @@ TEST(ElementDamage, NameEverySpringWhoseDamageChangesSoThatTheirUpdateIsTheWhole
     TriangleDamage all(model, broken_all), named(model, broken_named);
     std::vector<SpringBreak> breaks_all, breaks_named;
     ForceWorkspace workspace;
-    std::vector<Vec2> f(model.node_count());
     std::size_t most_softening = 0, most_named = 0;
     for (int step = 1; step <= 40; ++step) {
       const std::vector<Vec2> u = stretched(model, 3.0 * kStrength / kE * step / 40.0, 100 + step);
-      RuptureState r;
-      r.capacity = model.springs.capacity;
-      r.broken = broken_named;
-      r.breaks = &breaks_named;
-      r.tension_scale = named.scale();
-      r.tension_scale_before = named.scale_before();
-      r.damage = &named;
-      compute_lattice_forces(model, u, f, &r, false, &workspace, &layout);
-      ASSERT_TRUE(workspace.damage_named);
-      std::size_t names = 0;
-      for (const auto& list : workspace.element_candidates) names += list.size();
-      named.update_named(model, u, broken_named, breaks_named, workspace.element_candidates);
+      const std::size_t names = update_from_names(model, layout, u, named, broken_named, breaks_named, workspace);
       all.update(model, u, broken_all, breaks_all, 1);
       most_named = std::max(most_named, names);
       // Far below the peak strain (at most 0.45 of it, 1.6 times that
@@ -242,19 +255,9 @@ TEST(ElementDamage, OverProcessesTheNamedOwnSpringsGiveTheUpdateOfAllOwnSprings)
   named.set_own_springs(model, first, last);
   std::vector<SpringBreak> breaks_all, breaks_named;
   ForceWorkspace workspace;
-  std::vector<Vec2> f(model.node_count());
   for (int step = 1; step <= 40; ++step) {
     const std::vector<Vec2> u = stretched(model, 3.0 * kStrength / kE * step / 40.0, 300 + step);
-    RuptureState r;
-    r.capacity = model.springs.capacity;
-    r.broken = broken_named;
-    r.breaks = &breaks_named;
-    r.tension_scale = named.scale();
-    r.tension_scale_before = named.scale_before();
-    r.damage = &named;
-    compute_lattice_forces(model, u, f, &r, false, &workspace, &layout);
-    ASSERT_TRUE(workspace.damage_named);
-    named.update_named(model, u, broken_named, breaks_named, workspace.element_candidates);
+    update_from_names(model, layout, u, named, broken_named, breaks_named, workspace);
     all.update(model, u, broken_all, breaks_all, 1);
     for (std::size_t e = 0; e < springs; ++e) {
       ASSERT_EQ(std::bit_cast<std::uint64_t>(named.scale()[e]), std::bit_cast<std::uint64_t>(all.scale()[e]))
