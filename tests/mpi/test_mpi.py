@@ -308,19 +308,23 @@ def test_softening_triangle_springs_resume_on_other_ranks_bitwise(tmp_path):
             assert (run / name).read_bytes() == (serial / name).read_bytes(), (first, then, name)
 
 
-def test_softening_triangle_springs_on_the_hex_plate_run_whole_on_every_rank_bitwise(tmp_path):
-    # Not on windows yet: a spring's onset comes from both its triangles, and a window's edge row has one.
+@pytest.mark.parametrize("ranks,kinematics", [(2, "small"), (3, "small"), (3, "finite")])
+def test_softening_triangle_springs_on_the_hex_plate_run_on_windows_bitwise(tmp_path, ranks, kinematics):
+    # Each rank builds its window from one more row on each side, so its springs' onsets are calibrated on
+    # both their triangles; it updates its own springs (those the elements name), and the ranks share the
+    # scales that changed by the whole lattice's ids.
     text = without_defects(HETEROGENEOUS, tmp_path).read_text()
     text = text.replace("strength = 250.0e6", 'tensile_strength = 4e6\nfracture_energy = 100.0\nsoftening = "linear"')
     case = tmp_path / "softening-windows.toml"
     case.write_text(text)
     # CD pulled at 5 m/s: the plate softens and breaks near it.
     overrides = ["lattice.subdivisions=60", "lattice.rows=19", "time.end_time=1e-3", "time.safety=0.1",
-                 "springs.model=triangle_springs", "material.poisson_ratio=0.25",
+                 "springs.model=triangle_springs", "material.poisson_ratio=0.25", f"springs.kinematics={kinematics}",
                  "walls[1].ux={ velocity = 5.0, end_displacement = 1.0 }"]
-    assert "windows do not take softening triangle springs yet" in latdem(["check", case, *sets(overrides)],
-                                                                          ranks=3).stdout
-    serial, parallel = run_both(tmp_path, case, overrides, 3)
+    serial, parallel = tmp_path / "serial", tmp_path / f"np{ranks}"
+    latdem(["run", case, "-q", "--out", serial, *sets(overrides)])
+    done = latdem(["run", case, "--out", parallel, *sets(overrides)], ranks=ranks)
+    assert "each rank holds its window" in memory_line(done.stdout)
     same_results(serial, parallel)
     assert len((serial / "breaks.csv").read_text().splitlines()) > 10
 

@@ -51,12 +51,32 @@ inline void expect_same_model(const LatticeModel& a, const LatticeModel& b) {
   expect_same(a.springs.stiffness_shear, b.springs.stiffness_shear, "stiffness_shear");
   expect_same(a.springs.capacity, b.springs.capacity, "capacity");
   expect_same(a.springs.critical_elongation, b.springs.critical_elongation, "critical_elongation");
+  expect_same(a.springs.softening_energy, b.springs.softening_energy, "softening_energy");
+  expect_same(a.springs.onset_elongation, b.springs.onset_elongation, "onset_elongation");
   expect_same(a.area.nodes, b.area.nodes, "area.nodes");
   expect_same(a.area.springs, b.area.springs, "area.springs");
   expect_same(a.area.rest_area, b.area.rest_area, "area.rest_area");
   expect_same(a.area.stiffness, b.area.stiffness, "area.stiffness");
   expect_same(a.couplings.springs, b.couplings.springs, "couplings.springs");
   expect_same(a.couplings.coupling, b.couplings.coupling, "couplings.coupling");
+  expect_same(a.couplings.edge_stiffness, b.couplings.edge_stiffness, "couplings.edge_stiffness");
+  expect_same(a.couplings.corner_mass, b.couplings.corner_mass, "couplings.corner_mass");
+  // The softening law (one per model): the same curve, criterion and constants.
+  ASSERT_EQ(a.triangle_damage.has_value(), b.triangle_damage.has_value()) << "triangle_damage";
+  if (a.triangle_damage) {
+    const TriangleDamageLaw &x = *a.triangle_damage, &y = *b.triangle_damage;
+    EXPECT_EQ(x.curve, y.curve);
+    EXPECT_EQ(x.criterion, y.criterion);
+    for (const auto& [p, q] : {std::pair{x.elasticity.d11, y.elasticity.d11},
+                               {x.elasticity.d12, y.elasticity.d12},
+                               {x.elasticity.d33, y.elasticity.d33},
+                               {x.modulus, y.modulus},
+                               {x.compressive_strength, y.compressive_strength},
+                               {x.tensile_strength, y.tensile_strength},
+                               {x.friction_slope, y.friction_slope},
+                               {x.thickness, y.thickness}})
+      EXPECT_TRUE(same_bits(p, q)) << "triangle_damage";
+  }
   expect_same_schedule(a.schedule, b.schedule);
 }
 

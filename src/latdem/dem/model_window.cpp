@@ -36,6 +36,7 @@ LatticeModel model_window(const LatticeModel& model, NodeId begin, NodeId end, M
   LatticeModel w;
   w.kinematics = model.kinematics;
   w.spring_model = model.spring_model;
+  w.triangle_damage = model.triangle_damage;
   w.window = true;
   w.reference_position.assign(model.reference_position.begin() + begin, model.reference_position.begin() + end);
   w.mass.assign(model.mass.begin() + begin, model.mass.begin() + end);

@@ -659,9 +659,6 @@ std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
   if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
   // Whether the specimen has come apart is a question about the whole lattice's intact springs.
   if (spec.stop.crack_spans) return "stop.crack_spans";
-  // Their onsets come from both triangles of every spring, which a window's edge row lacks.
-  if (spec.fracture.softening != Softening::none && spec.spring_model == SpringModel::triangle_springs)
-    return "softening triangle springs";
   return std::nullopt;
 }
 

@@ -302,6 +302,8 @@ void expect_windows_are_the_whole_cut(const CaseSpec& spec, const BuiltCase& who
   for (const int ranks : {2, 3, 5}) {
     for_each_window(spec, ranks, [&](const BuiltCase& b, NodeId begin, NodeId end) {
       test::expect_same_model(b.setup.model, model_window(whole.setup.model, begin, end));
+      // The law the whole model's springs soften by, on every window.
+      EXPECT_EQ(b.setup.model.triangle_damage.has_value(), whole.setup.model.triangle_damage.has_value());
       EXPECT_EQ(b.counts.nodes, whole.counts.nodes);
       EXPECT_EQ(b.counts.springs, whole.counts.springs);
       EXPECT_EQ(b.counts.triangles, whole.counts.triangles);
@@ -325,8 +327,9 @@ void expect_windows_are_the_whole_cut(const CaseSpec& spec, const BuiltCase& who
 
 TEST(CaseWindow, ABreakingPlatesWindowsHoldTheWholeCasesStrengthsAndNameTheirSpringsByTheWholesIds) {
   // Strengths drawn per spring by the whole lattice's id; the calibrations
-  // (G_F per spring, the softening's h_c) from the rows built around each
-  // window, whose edge rows have all their triangles.
+  // (G_F per spring, the softening's h_c, the softening triangle springs'
+  // onsets) from the rows built around each window, whose edge rows have
+  // all their triangles.
   const std::string gaussian = "distribution = \"gaussian\"\nalpha = 0.2\nstandard_deviation = 25e6\nseed = 7\n";
   const std::vector<std::pair<std::string, std::string>> variants = {
       {"strength = 250e6\n" + gaussian, "k1"},
@@ -335,6 +338,10 @@ TEST(CaseWindow, ABreakingPlatesWindowsHoldTheWholeCasesStrengthsAndNameTheirSpr
       {"tensile_strength = 5e6\ndistribution = \"weibull\"\nweibull_modulus = 6.0\nseed = 3\n", "k2"},
       {"softening = \"linear\"\nfracture_energy = 40.0\nstrength = 10e6\n" + gaussian, "k1"},
       {"softening = \"linear\"\nsoftening_length = 2e-5\nstrength = 250e6\n", "k1"},
+      // Softening triangle springs: each spring's onset from both its triangles, and the law.
+      {"softening = \"linear\"\ntensile_strength = 4e6\nfracture_energy = 100.0\n", "triangle_springs"},
+      {"softening = \"exponential\"\ntensile_strength = 4e6\nfracture_energy = 100.0\ncriterion = \"energy\"\n",
+       "triangle_springs"},
   };
   for (const auto& [fracture, springs] : variants) {
     SCOPED_TRACE(springs + ", " + fracture);
