@@ -204,7 +204,9 @@ def main(argv):
             lines.append(f"random lattices, {key}: {m * scale:.2f} ± {s * scale:.2f} {unit} ({k} of {len(rnd)} seeds)")
         m, s, k = mean_sd([r["mean_speed_before_fork"] / c_r for r in rnd])
         lines.append(f"random lattices, front speed before the fork / c_R: {m:.3f} ± {s:.3f}")
-    over = [r for r in results if max(r["peak_front_speed"], r["tracker_peak_speed"]) > c_r]
+    # A speed not measured (None: no tip ran long enough, no front reached 4 spacings) is none above c_R.
+    over = [r for r in results
+            if any(v is not None and v > c_r for v in (r["peak_front_speed"], r["tracker_peak_speed"]))]
     lines.append(f"runs with a speed above c_R: {len(over)} of {len(results)}")
     text = "\n".join(lines) + "\n"
     tag = f"s{args.sigma / 1e6:g}MPa" + ("" if args.random_tensile_strength is None else
