@@ -327,6 +327,18 @@ def test_softening_triangle_springs_on_the_hex_plate_run_on_windows_bitwise(tmp_
     assert "each rank holds its window" in memory_line(done.stdout)
     same_results(serial, parallel)
     assert len((serial / "breaks.csv").read_text().splitlines()) > 10
+    # Stopped on these windows while springs soften and break (steps 31-123), resumed on others: each rank
+    # reads its window's peaks and onsets.
+    short = overrides + ["time.end_time=3e-5"]  # 153 steps
+    whole, run = tmp_path / "serial-short", tmp_path / f"from-{ranks}"
+    latdem(["run", case, "-q", "--out", whole, *sets(short)])
+    latdem(["run", case, "-q", "--out", run, "--checkpoint-every", "80", *sets(short)], ranks=ranks)
+    resumed = latdem(["run", "--resume", run, "-q"], ranks=5 - ranks)
+    assert "resumed from step 80" in resumed.stdout, resumed.stdout
+    breaks = (whole / "breaks.csv").read_text().splitlines()[1:]
+    assert any(float(r.split(",")[0]) > 80 * 1.9e-7 for r in breaks)  # some after the checkpoint
+    for name in ("history.csv", "breaks.csv", "crack.csv"):
+        assert (run / name).read_bytes() == (whole / name).read_bytes(), name
 
 
 def test_a_run_resumes_on_another_number_of_ranks_bitwise(tmp_path):
