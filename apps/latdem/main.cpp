@@ -576,7 +576,8 @@ int main(int argc, char** argv) {
                      ? fmt::format("ranks       one process: {}\n", *refusal)
                      : fmt::format("ranks       up to {} over MPI (a band each; lattice.bands asks for more)\n", bands);
         // What one process will hold at its peak (the figure a too large lattice is refused by).
-        const std::string memory = latdem::io::memory_words(latdem::io::estimated_memory_bytes(built.counts, spec));
+        const std::string memory =
+            latdem::io::memory_words(latdem::io::estimated_memory_bytes(built.counts.nodes, spec));
         if (refusal) {
           setup += fmt::format("memory      about {}\n", memory);
         } else {

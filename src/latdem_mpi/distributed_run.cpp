@@ -102,7 +102,7 @@ std::string DistributedRun::distribute(const io::CaseSpec& spec, io::BuiltCase& 
   const auto why = io::window_build_refusal(spec);
   out += built.window
              ? fmt::format("memory      each rank holds its window: at most {} of the {} particles, about {}\n", most,
-                           particles, io::memory_words(io::estimated_memory_bytes(LatticeCounts{most, 0, 0}, spec)))
+                           particles, io::memory_words(io::estimated_memory_bytes(most, spec)))
              : fmt::format(
                    "memory      each rank holds the whole lattice ({} particles): "
                    "windows do not take {} yet\n",

@@ -202,9 +202,8 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
   // What this process held at its peak, beside what the build estimated it
   // would (the figure it refuses a too large lattice by): over MPI rank 0's,
   // for the particles it holds (its window, or the whole lattice).
-  const LatticeCounts held{built.lattice.node_count(), built.lattice.spring_count(), built.lattice.triangle_count()};
   summary["memory"] = {{"peak_resident_bytes", peak_resident_bytes()},
-                       {"estimated_bytes", estimated_memory_bytes(held, spec)}};
+                       {"estimated_bytes", estimated_memory_bytes(built.lattice.node_count(), spec)}};
   std::vector<double> last;
   observe(sim, built, domain, last);
   std::size_t k = 0;

@@ -148,7 +148,7 @@ LatticeGeometry case_hex_geometry(const CaseSpec& spec) {
 
 /// Refuses `counts` (what this process will hold) when they would not fit in memory.
 void require_memory_for(const LatticeCounts& counts, const CaseSpec& spec) {
-  const std::uint64_t need = estimated_memory_bytes(counts, spec);
+  const std::uint64_t need = estimated_memory_bytes(counts.nodes, spec);
   const std::uint64_t have = usable_memory_bytes();
   if (counts.nodes > 0xfffffff0ull || (have > 0 && need > have)) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
@@ -243,9 +243,7 @@ DomainBoundary case_domain_boundary(const CaseSpec& spec) {
 
 /// Refuses a lattice of about `nodes` particles that would not fit in memory.
 void require_memory_for(std::uint64_t nodes, const CaseSpec& spec) {
-  // A planar triangulation has about 3 edges and 2 triangles per node.
-  const LatticeCounts counts{nodes, 3 * nodes, 2 * nodes};
-  const std::uint64_t need = estimated_memory_bytes(counts, spec);
+  const std::uint64_t need = estimated_memory_bytes(nodes, spec);
   const std::uint64_t have = usable_memory_bytes();
   if (nodes > 0x3ffffff0ull || (have > 0 && need > have)) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,

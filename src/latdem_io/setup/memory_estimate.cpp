@@ -34,12 +34,6 @@ constexpr std::uint64_t kTriangleSpringsFiniteBytes = 850;
 // triangle_springs + 786-790 B (the damage a spring and a triangle edge, its
 // couplings' measures, the elements' thresholds).
 constexpr std::uint64_t kBrittleBytes = 270;
-// A sequentially linear analysis (solver = "static" with [fracture]) keeps
-// the factor's update workspace and the state before each event beside the
-// factor: brittle hex k1 3 800 B at 2.1e5, 4 230 at 5.2e4 (a fixed workspace
-// spread thinner); softening triangle_springs (random) 4 850 B at 5.6e4.
-constexpr std::uint64_t kSequentiallyLinearBrittleBytes = 1000;
-constexpr std::uint64_t kSequentiallyLinearSofteningBytes = 1600;
 constexpr std::uint64_t kSofteningSpringBytes = 200;
 constexpr std::uint64_t kSofteningTriangleSpringsBytes = 800;
 // solver = "fem": hex 353-355 B, random 380-391 B.
@@ -47,6 +41,12 @@ constexpr std::uint64_t kFemBytes = 400;
 // solver = "static": the stiffness and CHOLMOD's supernodal factor (hex 2 922
 // at 2.9e5, 3 214 at 1.0e6; random 2 871 at 3.6e5).
 constexpr std::uint64_t kStaticBytes = 3300;
+// A sequentially linear analysis (solver = "static" with [fracture]) keeps
+// the factor's update workspace and the state before each event beside the
+// factor: brittle hex k1 3 800 B at 2.1e5, 4 230 at 5.2e4 (a fixed workspace
+// spread thinner); softening triangle_springs (random) 4 850 B at 5.6e4.
+constexpr std::uint64_t kSequentiallyLinearBrittleBytes = 1000;
+constexpr std::uint64_t kSequentiallyLinearSofteningBytes = 1600;
 // output.vtu = true: the snapshot writer's buffers of a piece (its points,
 // springs or elements and their fields), written at the first step: hex k1
 // + 206 B at 4.2e5 particles (245.7 against 159.9 MB), random
@@ -95,17 +95,18 @@ std::uint64_t held_bytes_per_particle(const CaseSpec& spec) {
   return bytes;
 }
 
-}  // namespace
-
-std::uint64_t memory_bytes_per_particle(const CaseSpec& spec) {
+/// Bytes a particle holds at its peak, the program's own and Gmsh's apart.
+std::uint64_t bytes_per_particle(const CaseSpec& spec) {
   if (spec.solver == Solver::fem) return kFemBytes + (spec.write_vtu ? kFemSnapshotBytes : 0);
   return held_bytes_per_particle(spec) + (spec.write_vtu ? kSnapshotBytes : 0);
 }
 
-std::uint64_t estimated_memory_bytes(const LatticeCounts& counts, const CaseSpec& spec) {
+}  // namespace
+
+std::uint64_t estimated_memory_bytes(std::uint64_t particles, const CaseSpec& spec) {
   const bool gmsh = spec.lattice_kind == LatticeKind::mesh;
   return kProgramBytes + (gmsh ? kGmshProgramBytes : 0) +
-         (memory_bytes_per_particle(spec) + (gmsh ? kGmshBytes : 0)) * counts.nodes;
+         (bytes_per_particle(spec) + (gmsh ? kGmshBytes : 0)) * particles;
 }
 
 std::string memory_words(std::uint64_t bytes) {

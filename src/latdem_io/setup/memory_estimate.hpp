@@ -8,19 +8,16 @@
 #include <cstdint>
 #include <string>
 
-#include "latdem/lattice/hex_lattice.hpp"
 #include "latdem_io/case/case_spec.hpp"
 
 namespace latdem::io {
 
-/// Bytes a particle of a run of `spec` holds at its peak (the program's own
-/// and Gmsh's apart): by the solver, the spring law, the kinematics and the
-/// fracture law.
-std::uint64_t memory_bytes_per_particle(const CaseSpec& spec);
-
-/// Bytes a run of `spec` on a lattice (or an MPI rank's window) of `counts`
-/// holds at its peak, the program's own included.
-std::uint64_t estimated_memory_bytes(const LatticeCounts& counts, const CaseSpec& spec);
+/// Bytes a run of `spec` on a lattice (or an MPI rank's window) of
+/// `particles` holds at its peak, the program's own included: bytes a
+/// particle by the solver, the spring law, the kinematics, the fracture law
+/// and the snapshots (the springs and triangles a particle are about the
+/// same on every lattice).
+std::uint64_t estimated_memory_bytes(std::uint64_t particles, const CaseSpec& spec);
 
 /// Bytes in words: "12.7 MB", "1.07 GB" (decimal units, 3 digits).
 std::string memory_words(std::uint64_t bytes);

@@ -37,7 +37,7 @@ std::vector<RankHolding> rank_holdings(const CaseSpec& spec, const BuiltCase& bu
   const auto whole = LatticeCounts{lattice.node_count(), lattice.spring_i.size(), lattice.triangle_nodes.size() / 3};
   if (ranks == 1)
     return {{0, std::max<std::size_t>(1, built.setup.model.schedule.bands()), whole.nodes, whole,
-             estimated_memory_bytes(whole, spec)}};
+             estimated_memory_bytes(whole.nodes, spec)}};
   if (spec.solver == Solver::statics)
     throw CaseError(key, "", "solver = \"static\" runs on one process (docs/statics.md)");
   if (const auto refusal = distributed_step_refusal(built.setup))
@@ -67,7 +67,7 @@ std::vector<RankHolding> rank_holdings(const CaseSpec& spec, const BuiltCase& bu
     } else {
       h.held = whole;
     }
-    h.bytes = estimated_memory_bytes(h.held, spec);
+    h.bytes = estimated_memory_bytes(h.held.nodes, spec);
     out.push_back(h);
   }
   return out;

@@ -481,7 +481,7 @@ TEST(CaseWindow, LatdemCheckSaysWhatEachRanksWindowHolds) {
         const RankHolding& h = holdings[static_cast<std::size_t>(r)];
         EXPECT_EQ(h.held.nodes, b.setup.model.node_count()) << ranks << " ranks, rank " << r << ", hole " << holed;
         EXPECT_EQ(h.held.springs, b.setup.model.springs.size()) << ranks << " ranks, rank " << r;
-        EXPECT_LT(h.bytes, estimated_memory_bytes(whole.counts, spec));
+        EXPECT_LT(h.bytes, estimated_memory_bytes(whole.counts.nodes, spec));
         owned += h.own_particles;
       }
       EXPECT_EQ(owned, whole.counts.nodes);
