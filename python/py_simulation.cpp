@@ -156,9 +156,10 @@ void PySimulation::refresh_hooks() {
 }
 
 BreakRecord PySimulation::break_record(const SpringBreak& b) const {
-  // A rank holding its window names the spring and its ends by the whole plate's ids, as breaks.csv does.
-  const auto& window = run_->built().window;
-  const io::SpringPlace at = io::spring_place(run_->simulation(), window ? window->plate.get() : nullptr, b.spring);
+  // A rank holding its window names the spring and its ends by the whole lattice's ids, as breaks.csv does
+  // (on an irregular lattice's windows rank 0 alone holds their places: the others' are NaN).
+  const io::WholeLattice whole = io::whole_lattice(run_->built());
+  const io::SpringPlace at = io::spring_place(run_->simulation(), whole, b.spring);
   return {b.time,  b.spring, static_cast<NodeId>(at.i), static_cast<NodeId>(at.j), at.midpoint.x, at.midpoint.y,
           b.force, b.energy};
 }

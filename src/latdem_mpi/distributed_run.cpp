@@ -96,13 +96,20 @@ std::string DistributedRun::distribute(const io::CaseSpec& spec, io::BuiltCase& 
                     "work it shares (docs/parallel.md); run it without mpirun, or use --threads",
                     particles, ranks(), particles / ranks_u64, kLeastParticlesPerRank));
   // What each rank holds: its window, or the whole lattice (and why).
-  const auto most = static_cast<std::uint64_t>(
-      rank_reductions(MPI_COMM_WORLD).max(static_cast<double>(built.setup.model.node_count())));  // exact below 2^53
+  const auto over = rank_reductions(MPI_COMM_WORLD);
+  const auto held = static_cast<std::uint64_t>(built.setup.model.node_count());
+  const auto most = static_cast<std::uint64_t>(over.max(static_cast<double>(held)));  // exact below 2^53
+  // An irregular lattice's windows: every rank built the whole triangulation first, and rank 0 may keep it.
+  const auto bytes = built.window && !built.window->plate
+                         ? static_cast<std::uint64_t>(over.max(static_cast<double>(
+                               io::estimated_window_bytes(held, particles, spec, built.window->lattice != nullptr))))
+                         : io::estimated_memory_bytes(most, spec);
   std::string out = fmt::format("mpi         {}\n", domain_->describe(built.setup.walls.size()));
   const auto why = io::window_build_refusal(spec);
   out += built.window
-             ? fmt::format("memory      each rank holds its window: at most {} of the {} particles, about {}\n", most,
-                           particles, io::memory_words(io::estimated_memory_bytes(most, spec)))
+             ? fmt::format("memory      each rank holds its window: at most {} of the {} particles, about {}{}\n", most,
+                           particles, io::memory_words(bytes),
+                           built.window->plate ? "" : " at its peak (the whole triangulation it builds first)")
              : fmt::format(
                    "memory      each rank holds the whole lattice ({} particles): "
                    "windows do not take {} yet\n",

@@ -1,5 +1,9 @@
 #include "latdem_mpi/rank_reductions.hpp"
 
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
 namespace latdem::mpi {
 
 io::RankReductions rank_reductions(MPI_Comm comm) {
@@ -29,6 +33,23 @@ io::RankReductions rank_reductions(MPI_Comm comm) {
     std::string text = rank == root ? mine : std::string(static_cast<std::size_t>(size), '\0');
     MPI_Bcast(text.data(), size, MPI_CHAR, root, comm);
     return text;
+  };
+  r.all_gather = [comm, ranks = r.ranks](std::span<const double> mine, std::vector<double>& all) {
+    const auto count = [](std::size_t n) {
+      if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+        throw std::length_error("an MPI all-gather of more than 2^31 doubles");
+      return static_cast<int>(n);
+    };
+    int own = count(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(ranks)), displacements(static_cast<std::size_t>(ranks));
+    MPI_Allgather(&own, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+    std::size_t total = 0;
+    for (std::size_t k = 0; k < counts.size(); ++k) {
+      displacements[k] = count(total);
+      total += static_cast<std::size_t>(counts[k]);
+    }
+    all.resize(total);
+    MPI_Allgatherv(mine.data(), own, MPI_DOUBLE, all.data(), counts.data(), displacements.data(), MPI_DOUBLE, comm);
   };
   return r;
 }

@@ -670,12 +670,97 @@ def test_windows_take_the_holed_plate_with_a_slit_and_a_weak_zone_bitwise(tmp_pa
 
 
 def test_what_windows_do_not_take_yet_runs_with_the_whole_lattice_and_says_why(tmp_path):
-    # A random lattice, and the FEM on one.
-    for case, overrides, why in (
-            (RANDOM, [], "a lattice other than the hex lattice on the rectangular plate"),
-            (RANDOM, ["solver=fem"], "a lattice other than the hex lattice on the rectangular plate")):
-        done = latdem(["check", case, *sets(overrides)])
-        assert "each rank holds the whole lattice" in done.stdout and f"windows do not take {why} yet" in done.stdout
+    # The FEM on a random lattice (on the plate it has windows).
+    done = latdem(["check", RANDOM, *sets(["solver=fem"])])
+    assert "each rank holds the whole lattice" in done.stdout, done.stdout
+    assert "windows do not take the FEM on a lattice other than the hex plate's yet" in done.stdout, done.stdout
+    done = latdem(["run", RANDOM, "--out", tmp_path / "np2", *sets(["solver=fem", "time.end_time=2e-5"])], ranks=2)
+    assert "each rank holds the whole lattice" in memory_line(done.stdout)
+
+
+def held_of_whole(stdout):
+    line = memory_line(stdout)
+    assert "each rank holds its window" in line, line
+    return tuple(int(w) for w in line.split("at most ")[1].split(" particles")[0].split(" of the "))
+
+
+MESH_BEAM = ROOT / "cases/notched-beam-3pb-mesh.toml"
+DIRECT_TENSION_SOFTENING = ROOT / "cases/direct-tension-softening.toml"
+GRIFFITH = ROOT / "cases/griffith-centre-crack.toml"
+# The centre crack on a coarse random lattice with triangle springs: a slit, breaks from its tips to the edges.
+GRIFFITH_RANDOM = ["lattice.kind=random", "lattice.seed=3", "springs.model=triangle_springs", "lattice.spacing=2e-3"]
+
+
+@pytest.mark.parametrize("case, overrides, ranks", [
+    (RANDOM, ["lattice.spacing=2e-3", "time.end_time=5e-5"], 3),
+    (MESH_BEAM, ["time.end_time=5e-4"], 2),
+    (ROOT / "cases/plate-with-hole.toml", ["time.end_time=5e-4"], 3),
+], ids=["random", "mesh", "random-domain-with-a-hole"])
+def test_each_rank_holds_only_its_window_of_an_irregular_lattice_bitwise(tmp_path, case, overrides, ranks):
+    # Each rank builds the whole triangulation (the sampling, the Delaunay or the mesh are whole), then the
+    # model of its slab and the particles its edges' crossings join, and lets the whole go; the Lanczos dt of
+    # the whole from the ranks' windows together. `latdem check --ranks` says what each will hold.
+    serial, parallel = run_both(tmp_path, case, overrides, ranks)
+    same_results(serial, parallel)
+    done = latdem(["run", case, "--out", tmp_path / "again", *sets(overrides)], ranks=ranks)
+    held, whole = held_of_whole(done.stdout)
+    assert whole == json.loads((serial / "summary.json").read_text())["lattice"]["particles"]
+    assert held < (0.7 if ranks == 2 else 0.5) * whole, (held, whole)
+    check = latdem(["check", case, "--ranks", str(ranks), *sets(overrides)]).stdout
+    assert "each builds the whole triangulation" in check and "then holds only its window" in check, check
+    largest = max(int(l.split("holds ")[1].split(" particles")[0]) for l in check.splitlines()
+                  if l.lstrip().startswith("rank "))
+    assert largest == held, check
+
+
+@pytest.mark.parametrize("case, overrides, ranks", [
+    (GRIFFITH, GRIFFITH_RANDOM, 3),
+    (DIRECT_TENSION_SOFTENING, [], 2),
+    (ROOT / "cases/brazilian-disc.toml", ["lattice.spacing=3e-3", "fracture.tensile_strength=1e6"], 3),
+], ids=["random-slit-brittle", "random-softening-bilinear", "disc-brittle"])
+def test_irregular_windows_break_and_soften_bitwise(tmp_path, case, overrides, ranks):
+    # Strengths and break energies by the whole's spring ids on each window; the slit's springs start broken
+    # where a window holds them; rank 0 keeps the whole triangulation for breaks.csv's ends and midpoints,
+    # particles.csv and the crack tracker, which the other ranks do not hold.
+    serial, parallel = run_both(tmp_path, case, overrides, ranks)
+    same_results(serial, parallel)
+    assert (parallel / "particles.csv").read_bytes() == (serial / "particles.csv").read_bytes()
+    assert len((serial / "breaks.csv").read_text().splitlines()) > 10
+
+
+def test_breaking_irregular_windows_resume_on_other_ranks_and_from_one_process_bitwise(tmp_path):
+    overrides = GRIFFITH_RANDOM
+    serial = tmp_path / "serial"
+    latdem(["run", GRIFFITH, "-q", "--out", serial, *sets(overrides)])
+    steps = json.loads((serial / "summary.json").read_text())["steps"]
+    every = steps // 3
+    for first, then in ((3, 2), (2, None), (None, 3)):
+        run = tmp_path / f"from-{first}-on-{then}"
+        latdem(["run", GRIFFITH, "-q", "--out", run, "--checkpoint-every", str(every), *sets(overrides)], ranks=first)
+        done = latdem(["run", "--resume", run, "-q"], ranks=then)
+        resumed = re.search(r"resumed from step (\d+)", done.stdout)
+        assert resumed and int(resumed.group(1)) > 0 and int(resumed.group(1)) % every == 0, done.stdout
+        for name in ("history.csv", "breaks.csv", "crack.csv"):
+            assert (run / name).read_bytes() == (serial / name).read_bytes(), (first, then, name)
+    assert len((serial / "breaks.csv").read_text().splitlines()) > 10
+
+
+def test_irregular_windows_find_node_sets_loads_and_probes_as_one_process(tmp_path):
+    # Sets found on the whole triangulation and cut to each window: a box, a circle, a segment of the boundary
+    # with a traction on it, a probe on the boundary; velocities given to a box across the ranks.
+    case = tmp_path / "sets.toml"
+    text = RANDOM.read_text().replace("[[walls]]", '[node_sets]\nimpactor = { box = { min = [0.15, 0.02], max = '
+                                      '[0.25, 0.08] } }\ncore = { circle = { centre = [0.2, 0.05], radius = 0.01 } '
+                                      '}\ntop_right = { segment = { from = [0.2, 0.1], to = [0.4, 0.1] } }\n\n'
+                                      '[[walls]]', 1)
+    text += ('\n[[probes]]\nname = "C"\nat = [0.2, 0.051]\non = "core"\n\n[[probes]]\nname = "B"\n'
+             'at = [0.0, 0.05]\non = "boundary"\n\n[[loads]]\nname = "T"\nnodes = "top_right"\n'
+             'traction = [0.0, -3.0e6]\n\n[[initial_velocities]]\nnodes = "impactor"\nvelocity = [0.0, -5.0]\n')
+    case.write_text(text)
+    overrides = ["lattice.spacing=2e-3", "time.end_time=1e-4"]
+    serial, parallel = run_both(tmp_path, case, overrides, 3)
+    same_results(serial, parallel)
+    assert json.loads((serial / "summary.json").read_text())["energy"]["kinetic"] > 0
 
 
 def test_springs_breaking_at_t0_on_windows_are_refused_once_writing_nothing(tmp_path):

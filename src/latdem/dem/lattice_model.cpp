@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "latdem/dem/model_window.hpp"
 #include "latdem/springs/triangle_springs.hpp"
 
 namespace latdem {
@@ -64,6 +65,29 @@ std::vector<double> triangle_share_masses(const std::vector<Vec2>& position, con
     mass[c] += third;
   }
   return mass;
+}
+
+LatticeModel triangle_model(const Triangulation& tri, const Material& material, const LatticeModelOptions& opt) {
+  LatticeModel model;
+  model.kinematics = opt.kinematics;
+  model.spring_model = opt.spring_model;
+  model.springs.central_law = spring_model_terms(opt.spring_model).central_law;
+  model.reference_position = tri.position;
+  model.mass = triangle_share_masses(tri.position, tri.triangle_nodes, material);
+  model.inverse_mass.resize(model.mass.size());
+  for (std::size_t n = 0; n < model.mass.size(); ++n) model.inverse_mass[n] = 1.0 / model.mass[n];
+  SpringArrays& s = model.springs;
+  s.node_i = tri.spring_i;
+  s.node_j = tri.spring_j;
+  s.rest_direction.resize(tri.spring_count());
+  s.rest_length.resize(tri.spring_count());
+  for (std::size_t e = 0; e < tri.spring_count(); ++e) {
+    const Vec2 d = tri.position[s.node_j[e]] - tri.position[s.node_i[e]];
+    s.rest_length[e] = norm(d);
+    s.rest_direction[e] = (1.0 / s.rest_length[e]) * d;
+  }
+  add_triangle_springs(model, tri.position, tri.triangle_nodes, tri.triangle_springs, material);
+  return model;
 }
 
 }  // namespace
@@ -156,29 +180,23 @@ LatticeModel build_lattice_model(const Triangulation& tri, const Material& mater
     throw std::invalid_argument(
         fmt::format("node {} belongs to no triangle: it would have no mass and no spring", lonely.front()));
   }
-  LatticeModel model;
-  model.kinematics = opt.kinematics;
-  model.spring_model = opt.spring_model;
-  model.springs.central_law = spring_model_terms(opt.spring_model).central_law;
-  model.reference_position = tri.position;
-  model.mass = triangle_share_masses(tri.position, tri.triangle_nodes, material);
-  model.inverse_mass.resize(model.mass.size());
-  for (std::size_t n = 0; n < model.mass.size(); ++n) model.inverse_mass[n] = 1.0 / model.mass[n];
-  SpringArrays& s = model.springs;
-  s.node_i = tri.spring_i;
-  s.node_j = tri.spring_j;
-  s.rest_direction.resize(tri.spring_count());
-  s.rest_length.resize(tri.spring_count());
-  for (std::size_t e = 0; e < tri.spring_count(); ++e) {
-    const Vec2 d = tri.position[s.node_j[e]] - tri.position[s.node_i[e]];
-    s.rest_length[e] = norm(d);
-    s.rest_direction[e] = (1.0 / s.rest_length[e]) * d;
-  }
-  add_triangle_springs(model, tri.position, tri.triangle_nodes, tri.triangle_springs, material);
+  LatticeModel model = triangle_model(tri, material, opt);
   // About 64 bands, as on the regular lattice (default_rows_per_band), where
   // the numbering allows: slabs of y for the random lattice.
   model.schedule = band_schedule_by_connectivity(tri.node_count(), tri.spring_i, tri.spring_j, tri.triangle_nodes,
                                                  nodes_per_band_for(tri.node_count(), opt.bands));
+  return model;
+}
+
+LatticeModel build_lattice_model_part(const TriangulationPart& part, const BandSchedule& whole_schedule,
+                                      const Material& material, const LatticeModelOptions& opt) {
+  check_model_options(material, opt);
+  if (!is_per_triangle(opt.spring_model))
+    throw std::invalid_argument("a lattice model part is built per triangle (springs.model = \"triangle_springs\")");
+  LatticeModel model = triangle_model(part.lattice, material, opt);
+  model.schedule = band_schedule_part(whole_schedule, part.node_begin,
+                                      static_cast<NodeId>(part.node_begin + part.lattice.node_count()), part.springs,
+                                      part.triangles);
   return model;
 }
 

@@ -83,16 +83,100 @@ LatticeModel model_window(const LatticeModel& model, NodeId begin, NodeId end, M
     w.couplings.corner_mass = kept_entries(model.couplings.corner_mass, triangles);
   }
 
-  const BandSchedule& b = model.schedule;
-  BandSchedule& wb = w.schedule;
-  for (const NodeId n : b.node_begin) wb.node_begin.push_back(local(std::clamp(n, begin, end)));
+  w.schedule = band_schedule_part(model.schedule, begin, end, springs, triangles);
+
+  if (ids != nullptr) *ids = {begin, std::move(springs), std::move(triangles)};
+  return w;
+}
+
+BandSchedule band_schedule_part(const BandSchedule& b, NodeId begin, NodeId end,
+                                const std::vector<std::uint32_t>& springs,
+                                const std::vector<std::uint32_t>& triangles) {
+  BandSchedule wb;
+  for (const NodeId n : b.node_begin) wb.node_begin.push_back(static_cast<NodeId>(std::clamp(n, begin, end) - begin));
   for (const std::size_t e : b.spring_begin) wb.spring_begin.push_back(kept_below(springs, e));
   for (const std::size_t e : b.spring_last_row) wb.spring_last_row.push_back(kept_below(springs, e));
   for (const std::size_t t : b.triangle_begin) wb.triangle_begin.push_back(kept_below(triangles, t));
   for (const std::size_t t : b.triangle_last_row) wb.triangle_last_row.push_back(kept_below(triangles, t));
+  return wb;
+}
 
-  if (ids != nullptr) *ids = {begin, std::move(springs), std::move(triangles)};
-  return w;
+std::pair<NodeId, NodeId> window_particles(const Triangulation& lattice, const BandSchedule& s, std::size_t first_band,
+                                           std::size_t end_band) {
+  if (!(first_band < end_band && end_band <= s.bands()))
+    throw std::invalid_argument("window_particles: bands [" + std::to_string(first_band) + ", " +
+                                std::to_string(end_band) + ") of " + std::to_string(s.bands()));
+  NodeId lo = s.node_begin[first_band], hi = s.node_begin[end_band];
+  const auto touch = [&](NodeId n) {
+    lo = std::min(lo, n);
+    hi = std::max(hi, static_cast<NodeId>(n + 1));
+  };
+  // The crossing of boundary b: its springs and triangles (the schedule's
+  // ranges from band b's last row on), with the particles they join.
+  const auto crossing = [&](std::size_t b) {
+    for (std::size_t e = s.spring_last_row[b]; e < s.spring_begin[b + 1]; ++e) {
+      touch(lattice.spring_i[e]);
+      touch(lattice.spring_j[e]);
+    }
+    for (std::size_t t = s.triangle_last_row[b]; t < s.triangle_begin[b + 1]; ++t)
+      for (std::size_t k = 0; k < 3; ++k) touch(lattice.triangle_nodes[3 * t + k]);
+  };
+  if (first_band > 0) crossing(first_band - 1);
+  if (end_band < s.bands()) crossing(end_band - 1);
+  return {lo, hi};
+}
+
+std::pair<NodeId, NodeId> triangle_closure(const Triangulation& whole, NodeId begin, NodeId end) {
+  NodeId lo = begin, hi = end;
+  const std::vector<NodeId>& v = whole.triangle_nodes;
+  for (std::size_t t = 0; 3 * t < v.size(); ++t) {
+    const NodeId a = v[3 * t], b = v[3 * t + 1], c = v[3 * t + 2];
+    const NodeId least = std::min({a, b, c}), most = std::max({a, b, c});
+    if (most < begin || least >= end) continue;
+    lo = std::min(lo, least);
+    hi = std::max(hi, static_cast<NodeId>(most + 1));
+  }
+  return {lo, hi};
+}
+
+TriangulationPart triangulation_part(const Triangulation& whole, NodeId begin, NodeId end, PartSprings which) {
+  if (!(begin < end && end <= whole.node_count()))
+    throw std::invalid_argument("a triangulation part must be a non-empty range of its " +
+                                std::to_string(whole.node_count()) + " particles");
+  const auto inside = [&](NodeId n) { return n >= begin && n < end; };
+  TriangulationPart p;
+  p.node_begin = begin;
+  Triangulation& t = p.lattice;
+  t.position.assign(whole.position.begin() + begin, whole.position.begin() + end);
+  const auto triangle_inside = [&](std::size_t k) {
+    const NodeId* n = &whole.triangle_nodes[3 * k];
+    return inside(n[0]) && inside(n[1]) && inside(n[2]);
+  };
+  std::vector<bool> bordered;  // of_triangles: the springs a triangle of the part borders
+  if (which == PartSprings::of_triangles) {
+    bordered.assign(whole.spring_count(), false);
+    for (std::size_t k = 0; 3 * k < whole.triangle_nodes.size(); ++k)
+      if (triangle_inside(k))
+        for (std::size_t c = 0; c < 3; ++c) bordered[whole.triangle_springs[3 * k + c]] = true;
+  }
+  for (std::size_t e = 0; e < whole.spring_count(); ++e) {
+    if (!inside(whole.spring_i[e]) || !inside(whole.spring_j[e])) continue;
+    if (!bordered.empty() && !bordered[e]) continue;
+    p.springs.push_back(static_cast<std::uint32_t>(e));
+    t.spring_i.push_back(whole.spring_i[e] - begin);
+    t.spring_j.push_back(whole.spring_j[e] - begin);
+    t.spring_triangles.push_back(whole.spring_triangles[e]);
+  }
+  for (std::size_t k = 0; 3 * k < whole.triangle_nodes.size(); ++k) {
+    if (!triangle_inside(k)) continue;
+    const NodeId* n = &whole.triangle_nodes[3 * k];
+    p.triangles.push_back(static_cast<std::uint32_t>(k));
+    for (std::size_t c = 0; c < 3; ++c) {
+      t.triangle_nodes.push_back(n[c] - begin);
+      t.triangle_springs.push_back(static_cast<SpringId>(kept_below(p.springs, whole.triangle_springs[3 * k + c])));
+    }
+  }
+  return p;
 }
 
 }  // namespace latdem

@@ -101,15 +101,14 @@ int lanczos_steps_for(std::size_t order, double relative_error, double failure_p
   return static_cast<int>(std::ceil(0.5 * (exponent / std::sqrt(relative_error) + 1.0)));
 }
 
-TopFrequencyEstimate estimate_top_frequency_squared(const LatticeModel& model, double relative_error,
-                                                    double failure_probability) {
-  if (!is_springs_and_couplings_alone(model))
-    throw std::invalid_argument("the Lanczos estimate is for central springs with edge couplings (triangle_springs)");
-  const std::size_t nodes = model.node_count(), order = 2 * nodes;
-  const int steps = std::min(lanczos_steps_for(order, relative_error, failure_probability), static_cast<int>(order));
-  std::vector<double> inverse_root_mass(nodes);
-  for (std::size_t a = 0; a < nodes; ++a) inverse_root_mass[a] = 1.0 / std::sqrt(model.mass[a]);
+namespace {
 
+/// Lanczos on a matrix of order `order` (2 entries a particle of the whole
+/// lattice) that `apply` multiplies a whole vector by.
+template <class Apply>
+TopFrequencyEstimate lanczos_top(std::size_t order, double relative_error, double failure_probability,
+                                 const Apply& apply) {
+  const int steps = std::min(lanczos_steps_for(order, relative_error, failure_probability), static_cast<int>(order));
   // A Gaussian start vector (Marsaglia's polar method on the counter generator's uniforms).
   std::vector<double> v(order), previous(order, 0.0), w(order);
   constexpr std::uint64_t kSeed = 0x1a2c705;  // any fixed seed: the estimate's bits are part of a run's
@@ -127,11 +126,10 @@ TopFrequencyEstimate estimate_top_frequency_squared(const LatticeModel& model, d
   const double norm0 = std::sqrt(dot(v, v));
   for (double& x : v) x /= norm0;
 
-  std::vector<double> h(model.springs.size()), edge_force(model.springs.size());
   std::vector<double> alpha, beta{0.0};
   double beta_k = 0.0;
   for (int k = 0; k < steps; ++k) {
-    apply_scaled_stiffness(model, inverse_root_mass, v, w, h, edge_force);
+    apply(v, w);
     for (std::size_t a = 0; a < order; ++a) w[a] -= beta_k * previous[a];
     const double alpha_k = dot(w, v);
     for (std::size_t a = 0; a < order; ++a) w[a] -= alpha_k * v[a];
@@ -151,6 +149,44 @@ TopFrequencyEstimate estimate_top_frequency_squared(const LatticeModel& model, d
   e.ritz = largest_eigenvalue(alpha, beta);
   e.bound = e.ritz / (1.0 - relative_error);
   return e;
+}
+
+std::vector<double> inverse_root_masses(const LatticeModel& model) {
+  if (!is_springs_and_couplings_alone(model))
+    throw std::invalid_argument("the Lanczos estimate is for central springs with edge couplings (triangle_springs)");
+  std::vector<double> inverse_root_mass(model.node_count());
+  for (std::size_t a = 0; a < inverse_root_mass.size(); ++a) inverse_root_mass[a] = 1.0 / std::sqrt(model.mass[a]);
+  return inverse_root_mass;
+}
+
+}  // namespace
+
+TopFrequencyEstimate estimate_top_frequency_squared(const LatticeModel& model, double relative_error,
+                                                    double failure_probability) {
+  const std::vector<double> inverse_root_mass = inverse_root_masses(model);
+  std::vector<double> h(model.springs.size()), edge_force(model.springs.size());
+  return lanczos_top(2 * model.node_count(), relative_error, failure_probability,
+                     [&](const std::vector<double>& v, std::vector<double>& w) {
+                       apply_scaled_stiffness(model, inverse_root_mass, v, w, h, edge_force);
+                     });
+}
+
+TopFrequencyEstimate estimate_top_frequency_squared(const LatticeModel& window, const WindowOfWhole& of,
+                                                    double relative_error, double failure_probability) {
+  const std::vector<double> inverse_root_mass = inverse_root_masses(window);
+  const std::size_t held = 2 * window.node_count();
+  if (!(of.own_begin <= of.own_end && of.own_end <= window.node_count()) ||
+      of.node_begin + window.node_count() > of.whole_nodes)
+    throw std::invalid_argument("the Lanczos estimate's window does not lie in the whole lattice");
+  std::vector<double> h(window.springs.size()), edge_force(window.springs.size()), x(held), y(held);
+  return lanczos_top(2 * of.whole_nodes, relative_error, failure_probability,
+                     [&](const std::vector<double>& v, std::vector<double>& w) {
+                       const auto first = v.begin() + 2 * static_cast<std::ptrdiff_t>(of.node_begin);
+                       std::copy(first, first + static_cast<std::ptrdiff_t>(held), x.begin());
+                       apply_scaled_stiffness(window, inverse_root_mass, x, y, h, edge_force);
+                       of.gather(std::span<const double>(y).subspan(2 * of.own_begin, 2 * (of.own_end - of.own_begin)),
+                                 w);
+                     });
 }
 
 }  // namespace latdem

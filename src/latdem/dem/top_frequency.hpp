@@ -16,6 +16,10 @@
 // counter generator's (core/counter_rng.hpp), Gaussian by Marsaglia's polar
 // method, and every operation is an IEEE +, -, *, / or sqrt in a fixed
 // order, one thread: the same bits on every ISA, thread and rank count.
+#include <functional>
+#include <span>
+#include <vector>
+
 #include "latdem/dem/lattice_model.hpp"
 
 namespace latdem {
@@ -31,6 +35,26 @@ struct TopFrequencyEstimate {
 /// omega_max^2 (walls only lower it). std::invalid_argument for other models.
 TopFrequencyEstimate estimate_top_frequency_squared(const LatticeModel& model, double relative_error = 0.05,
                                                     double failure_probability = 1e-12);
+
+/// What a rank holding a window of the lattice (model_window.hpp) knows of
+/// the whole: its window's place, the particles it owns (all of whose
+/// springs and triangles it holds) and how to gather every rank's own.
+struct WindowOfWhole {
+  NodeId node_begin = 0;              ///< the whole's id of the window's particle 0
+  std::size_t whole_nodes = 0;        ///< particles of the whole lattice
+  NodeId own_begin = 0, own_end = 0;  ///< this rank's own particles, in the window's ids
+  /// Every rank's `own` (2 entries a particle, x then y), in rank order,
+  /// the whole vector, into `whole` on every rank (an MPI all-gather).
+  std::function<void(std::span<const double> own, std::vector<double>& whole)> gather;
+};
+
+/// The same estimate of the whole lattice, bit for bit, by the ranks that
+/// each hold a window of it: every rank keeps the whole Lanczos vectors
+/// (three of 2 doubles a particle) and applies the stiffness to its own
+/// particles alone, so that every dot product and update is the one
+/// process's, in its order. Every rank calls it at once.
+TopFrequencyEstimate estimate_top_frequency_squared(const LatticeModel& window, const WindowOfWhole& of,
+                                                    double relative_error = 0.05, double failure_probability = 1e-12);
 
 /// The Lanczos steps after which the relative error exceeds delta with at
 /// most the given probability for a matrix of order `order`.

@@ -37,12 +37,13 @@ CrackTracker whole_lattice_tracker(const Triangulation& lattice, const Simulatio
 
 /// The springs that started broken (ascending, as the whole lattice's
 /// tracker gets them) and those in the log, in their neighbourhood.
-CrackTracker window_tracker(const HexPlate& plate, const Simulation& sim,
+CrackTracker window_tracker(const WholeLattice& whole, const Simulation& sim,
                             std::span<const std::uint64_t> initially_broken) {
   std::vector<std::uint64_t> broken(initially_broken.begin(), initially_broken.end());
   broken.reserve(broken.size() + sim.breaks().size());
   for (const SpringBreak& b : sim.breaks()) broken.push_back(b.spring);
-  const CrackNeighbourhood near = hex_crack_neighbourhood(plate, broken);
+  const CrackNeighbourhood near = whole.plate != nullptr ? hex_crack_neighbourhood(*whole.plate, broken)
+                                                         : crack_neighbourhood(*whole.lattice, broken);
   std::vector<SpringId> started;
   started.reserve(initially_broken.size());
   for (const std::uint64_t e : initially_broken) started.push_back(near.compact_spring(e));
@@ -54,10 +55,11 @@ CrackTracker window_tracker(const HexPlate& plate, const Simulation& sim,
 }  // namespace
 
 nlohmann::json write_crack_record(const std::filesystem::path& dir, const Triangulation& lattice, double spacing,
-                                  const Simulation& sim, const Material& material, const HexPlate* window_plate,
+                                  const Simulation& sim, const Material& material, const WholeLattice& whole,
                                   std::span<const std::uint64_t> window_initially_broken) {
-  const CrackTracker tracker = window_plate != nullptr ? window_tracker(*window_plate, sim, window_initially_broken)
-                                                       : whole_lattice_tracker(lattice, sim);
+  if (!whole.placed()) return nullptr;
+  const CrackTracker tracker =
+      whole.window ? window_tracker(whole, sim, window_initially_broken) : whole_lattice_tracker(lattice, sim);
 
   // tip: the tip the break moved or made (empty if none); speed: that tip's,
   // empty until its window is full.

@@ -21,20 +21,28 @@ namespace {
 constexpr double kFractureEndFraction = 0.05;
 }  // namespace
 
-SpringPlace spring_place(const Simulation& sim, const HexPlate* window_plate, std::uint64_t spring) {
-  if (window_plate != nullptr) {
-    const HexSpringEnds ends = window_plate->spring_ends(spring);
-    return {ends.i, ends.j, 0.5 * (window_plate->node_position(ends.i) + window_plate->node_position(ends.j))};
+SpringPlace spring_place(const Simulation& sim, const WholeLattice& whole, std::uint64_t spring) {
+  if (whole.plate != nullptr) {
+    const HexSpringEnds ends = whole.plate->spring_ends(spring);
+    return {ends.i, ends.j, 0.5 * (whole.plate->node_position(ends.i) + whole.plate->node_position(ends.j))};
   }
+  if (whole.lattice != nullptr) {
+    const Triangulation& t = *whole.lattice;
+    const NodeId i = t.spring_i[spring], j = t.spring_j[spring];
+    return {i, j, 0.5 * (t.position[i] + t.position[j])};
+  }
+  if (whole.window) return {0, 0, {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()}};
   const LatticeModel& m = sim.model();
   const auto e = static_cast<SpringId>(spring);
   return {m.springs.node_i[e], m.springs.node_j[e], m.spring_midpoint(e)};
 }
 
 FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
-                                   const HexPlate* window_plate)
-    : walls_(sim.walls().size()), effective_area_(effective_area) {
-  if (window_plate != nullptr) window_plate_ = *window_plate;
+                                   const WholeLattice& whole)
+    : whole_(whole), walls_(sim.walls().size()), effective_area_(effective_area) {
+  if (whole.plate != nullptr) plate_ = *whole.plate;
+  if (!dir.empty() && !whole.placed())
+    throw std::logic_error("FractureRecorder: a window's records need the whole lattice's geometry");
   if (dir.empty()) {
     after_step(sim);
     return;
@@ -48,12 +56,14 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
     const auto put = [&](std::uint64_t n, Vec2 x) {
       std::fprintf(particles, "%llu,%.17g,%.17g\n", static_cast<unsigned long long>(n), x.x, x.y);
     };
-    if (window_plate_) {
+    if (plate_) {
       // The whole plate's, a row at a time: this rank holds its window alone.
       std::uint64_t n = 0;
-      for (int row = 0; row < window_plate_->geometry().rows; ++row) {
-        for (const Vec2& x : window_plate_->rows(row, row + 1).position) put(n++, x);
+      for (int row = 0; row < plate_->geometry().rows; ++row) {
+        for (const Vec2& x : plate_->rows(row, row + 1).position) put(n++, x);
       }
+    } else if (whole_.lattice != nullptr) {
+      for (std::size_t n = 0; n < whole_.lattice->node_count(); ++n) put(n, whole_.lattice->position[n]);
     } else {
       const LatticeModel& m = sim.model();
       for (std::size_t n = 0; n < m.node_count(); ++n) put(n, m.reference_position[n]);
@@ -69,9 +79,11 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
 }
 
 FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
-                                   const DriverState& saved, const HexPlate* window_plate)
-    : walls_(sim.walls().size()), effective_area_(effective_area) {
-  if (window_plate != nullptr) window_plate_ = *window_plate;
+                                   const DriverState& saved, const WholeLattice& whole)
+    : whole_(whole), walls_(sim.walls().size()), effective_area_(effective_area) {
+  if (whole.plate != nullptr) plate_ = *whole.plate;
+  if (!dir.empty() && !whole.placed())
+    throw std::logic_error("FractureRecorder: a window's records need the whole lattice's geometry");
   if (!dir.empty()) {
     breaks_path_ = dir / output_files::breaks;
     std::error_code ec;

@@ -10,6 +10,7 @@
 
 #include "latdem/dem/simulation.hpp"
 #include "latdem/lattice/hex_plate.hpp"
+#include "latdem_io/output/whole_lattice.hpp"
 
 namespace latdem::io {
 
@@ -18,21 +19,24 @@ struct SpringPlace {
   std::uint64_t i = 0, j = 0;
   Vec2 midpoint{};
 };
-/// `window_plate`: the plate where `sim` holds a window of it alone (an MPI
-/// rank's), whose springs are named by the whole plate's ids; null: `sim`'s own.
-[[nodiscard]] SpringPlace spring_place(const Simulation& sim, const HexPlate* window_plate, std::uint64_t spring);
+/// `whole`: where `sim` holds a window alone (an MPI rank's), whose springs
+/// are named by the whole lattice's ids, what places them. A window's rank
+/// that holds no whole geometry (WholeLattice::placed) gets ends 0 and a
+/// NaN midpoint: it writes no record.
+[[nodiscard]] SpringPlace spring_place(const Simulation& sim, const WholeLattice& whole, std::uint64_t spring);
 
 class FractureRecorder {
  public:
   /// `effective_area`: A_eff of Eq. 27, to turn spring forces into stresses.
-  /// An empty `dir`: no files, only the summary's records. `window_plate`:
-  /// the plate (with its holes) where `sim` holds a window of it alone (an
-  /// MPI rank's): it places the springs and particles, row by row.
+  /// An empty `dir`: no files, only the summary's records. `whole`: where
+  /// `sim` holds a window alone (an MPI rank's), what places the whole's
+  /// springs and particles (a `dir` needs it placed); its triangulation, if
+  /// any, must outlive the recorder.
   FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
-                   const HexPlate* window_plate = nullptr);
+                   const WholeLattice& whole = {});
   /// Continues from a checkpoint: breaks.csv cut back to what it held then.
   FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
-                   const struct DriverState& saved, const HexPlate* window_plate = nullptr);
+                   const struct DriverState& saved, const WholeLattice& whole = {});
   /// Its part of a checkpoint; makes breaks.csv durable first.
   void save(struct DriverState& out);
   ~FractureRecorder();
@@ -61,10 +65,11 @@ class FractureRecorder {
     double fell_below_at = -1.0;  ///< first time after the peak with |R| < 5 % of it; -1: not yet
   };
   [[nodiscard]] SpringPlace place(const Simulation& sim, std::uint64_t spring) const {
-    return spring_place(sim, window_plate_ ? &*window_plate_ : nullptr, spring);
+    return spring_place(sim, {whole_.window, plate_ ? &*plate_ : nullptr, whole_.lattice}, spring);
   }
 
-  std::optional<HexPlate> window_plate_;
+  WholeLattice whole_;
+  std::optional<HexPlate> plate_;  ///< a copy of whole_.plate's
   std::FILE* breaks_ = nullptr;
   std::filesystem::path breaks_path_;
   std::size_t written_ = 0;

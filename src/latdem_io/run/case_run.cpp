@@ -236,7 +236,7 @@ nlohmann::json run_summary(const CaseSpec& spec, const BuiltCase& built, Simulat
     summary["fracture"] = fracture->summary(sim);
     summary["fracture"]["cracks"] = built.window
                                         ? write_crack_record(dir, built.lattice, built.spacing, sim, spec.material,
-                                                             built.window->plate.get(), built.window->initially_broken)
+                                                             whole_lattice(built), built.window->initially_broken)
                                         : write_crack_record(dir, built.lattice, built.spacing, sim, spec.material);
   }
   return summary;
@@ -297,7 +297,7 @@ CaseRun::CaseRun(const CaseSpec& spec, BuiltCase built, const Options& options)
   observed_.reserve(2 * (built_.probes.size() + sim_.walls().size()));
   row_.reserve(columns_.size());
   const double a_eff = effective_area(built_.spacing, spec_.thickness);
-  const HexPlate* window_plate = built_.window ? built_.window->plate.get() : nullptr;
+  const WholeLattice window_plate = whole_lattice(built_);
   Records& r = *records_;
   if (resume_ != nullptr) {
     const DriverState& saved = resume_->driver;

@@ -296,18 +296,25 @@ void set_up_parts(const PartSite& site) {
 /// omega_max^2 for dt: the node and element bounds (stability.hpp), and on
 /// a lattice that is_triangulated with edge couplings (triangle_springs) the
 /// Lanczos estimate of its spectrum's top (top_frequency.hpp), about twice
-/// the bounds' dt there. Only there: those lattices are built whole on every
-/// rank, so every rank computes the same estimate; a hex lattice may be
-/// built in windows, whose ranks take the bounds' largest terms. `from` says
-/// which gave it.
-double dem_frequency_squared_bound(const CaseSpec& spec, const LatticeModel& model, std::string& from) {
-  const auto all = static_cast<NodeId>(model.node_count());
-  const double node = node_frequency_squared_bound(model, 0, all);
-  const double element = triangle_element_frequency_squared_bound(model, 0, all);
+/// the bounds' dt there. On a rank's window (`over`, `of`) the bounds are
+/// the largest of the ranks' own particles' terms and the estimate the
+/// ranks' together, both the whole lattice's bits. `from` says which gave it.
+double dem_frequency_squared_bound(const CaseSpec& spec, const LatticeModel& model, std::string& from,
+                                   const RankReductions* over = nullptr, const WindowOfWhole* of = nullptr) {
+  // On a window, the largest of the ranks' own particles' terms: the whole's, exactly.
+  const NodeId begin = of != nullptr ? of->own_begin : 0;
+  const NodeId end = of != nullptr ? of->own_end : static_cast<NodeId>(model.node_count());
+  double node = node_frequency_squared_bound(model, begin, end);
+  double element = triangle_element_frequency_squared_bound(model, begin, end);
+  if (over != nullptr) {
+    node = over->max(node);
+    element = over->max(element);
+  }
   const double bound = std::min(node, element);  // max_frequency_squared_bound, each term once
   from = element < node ? "the triangles' element bound" : "the node-by-node bound";
   if (!is_triangulated(spec) || !is_springs_and_couplings_alone(model)) return bound;
-  const TopFrequencyEstimate top = estimate_top_frequency_squared(model);
+  const TopFrequencyEstimate top =
+      of != nullptr ? estimate_top_frequency_squared(model, *of) : estimate_top_frequency_squared(model);
   if (top.bound >= bound) return bound;
   from = fmt::format("{} Lanczos steps: the top frequency within 5 %, but for a 1e-12 chance", top.steps);
   return top.bound;
@@ -383,7 +390,7 @@ void refuse_empty_weak_zones(const CaseSpec& spec, const std::vector<std::uint64
 
 /// Each spring's capacity R (and, softening, its critical elongation h_c)
 /// from fracture.*: spring e's strength is drawn for the whole lattice's
-/// spring first_spring + e, so a window's springs get the whole's; the
+/// spring whole_spring(e), so a window's springs get the whole's; the
 /// calibrations read `lat` (and `spacing`, BuiltCase::spacing), which must hold every triangle of the springs
 /// [checked.first, checked.second). `weak_zones` scales the capacities
 /// before the softening takes them. Returns the strength a softening spring
@@ -391,12 +398,13 @@ void refuse_empty_weak_zones(const CaseSpec& spec, const std::vector<std::uint64
 /// where there is no such limit): refuse_strength_at_or_above checks it once
 /// the ranks agree on it.
 double set_fracture_capacities(LatticeModel& model, const Triangulation& lat, double spacing, const CaseSpec& spec,
-                               std::uint64_t first_spring, std::pair<std::size_t, std::size_t> checked,
+                               const std::function<std::uint64_t(std::size_t)>& whole_spring,
+                               std::pair<std::size_t, std::size_t> checked,
                                const std::function<void(std::vector<double>&)>& weak_zones) {
   std::vector<double>& capacity = model.springs.capacity;
   capacity.resize(model.springs.size());
   for (std::size_t e = 0; e < capacity.size(); ++e)
-    capacity[e] = spring_strength(spec.fracture.strength, first_spring + e);
+    capacity[e] = spring_strength(spec.fracture.strength, whole_spring(e));
   const bool softening = spec.fracture.softening != Softening::none;
   // Softening triangle springs degrade their couplings with them (dem/triangle_damage.hpp).
   const bool triangle_softening = softening && spec.spring_model == SpringModel::triangle_springs;
@@ -592,8 +600,10 @@ BuiltCase build_case(const CaseSpec& spec) {
     const auto weak_zones = [&](std::vector<double>& capacity) {
       refuse_empty_weak_zones(spec, scale_weak_zones(spec, lat, capacity, {0, capacity.size()}));
     };
-    refuse_strength_at_or_above(spec, set_fracture_capacities(setup.model, lat, built.spacing, spec, 0,
-                                                              {0, setup.model.springs.size()}, weak_zones));
+    refuse_strength_at_or_above(
+        spec, set_fracture_capacities(
+                  setup.model, lat, built.spacing, spec, [](std::size_t e) { return std::uint64_t{e}; },
+                  {0, setup.model.springs.size()}, weak_zones));
   }
   for (const DefectSpec& d : spec.defects) {
     if (d.kind != DefectSpec::Kind::slit) continue;
@@ -652,9 +662,14 @@ BuiltCase build_case(const CaseSpec& spec) {
   return built;
 }
 
+WholeLattice whole_lattice(const BuiltCase& built) {
+  if (!built.window) return {};
+  return {true, built.window->plate.get(), built.window->lattice.get()};
+}
+
 std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
   if (spec.solver == Solver::statics) return "solver = \"static\"";
-  if (is_triangulated(spec)) return "a lattice other than the hex lattice on the rectangular plate";
+  if (is_triangulated(spec) && spec.solver == Solver::fem) return "the FEM on a lattice other than the hex plate's";
   // Whether the specimen has come apart is a question about the whole lattice's intact springs.
   if (spec.stop.crack_spans) return "stop.crack_spans";
   return std::nullopt;
@@ -755,6 +770,128 @@ double build_fem_window(BuiltCase& built, const CaseSpec& spec, HexLattice&& row
   return bound;
 }
 
+/// What a rank's window of an irregular lattice holds beyond its BuiltCase.
+struct TriangulatedWindow {
+  NodeId own_begin = 0, own_end = 0;             ///< its particles, in the window's ids
+  std::vector<std::uint64_t> weak_zone_springs;  ///< of each weak zone, this rank's own
+  double softening_limit = std::numeric_limits<double>::infinity();
+  LatticeCounts whole_counts;
+};
+
+/// Rank over.rank's window of an irregular lattice (random, meshed, clipped,
+/// turned, any [domain]). Every rank builds the whole triangulation, which
+/// the Poisson-disc sampling and the Delaunay (or the mesh file) give whole,
+/// and the whole's bands and node sets from it; then its slab's part with
+/// every triangle of its window's particles (triangle_closure), the model
+/// and the fracture data of that part (the whole's bits there: sums in
+/// triangle order), cut to the window; and lets the whole go (rank 0 of a
+/// case that breaks keeps it, for the break log and the crack record).
+TriangulatedWindow build_triangulated_window(const CaseSpec& spec, const RankReductions& over, BuiltCase& built,
+                                             CaseWindow& window) {
+  TriangulatedWindow out;
+  BuiltCase whole;  // the whole triangulation and its node sets
+  whole.lattice = build_case_triangulation(spec);
+  whole.spacing = built.spacing = *spec.spacing;
+  const Triangulation& lat = whole.lattice;
+  if (const auto lonely = isolated_nodes(lat); !lonely.empty()) {
+    throw CaseError(spec.spring_origin.where, dotted_name(keys::model),
+                    fmt::format("node {} belongs to no triangle: it would have no mass and no spring", lonely.front()));
+  }
+  out.whole_counts = {lat.node_count(), lat.spring_count(), lat.triangle_count()};
+  add_edge_node_sets(whole);
+  whole.node_sets["boundary"] = boundary_nodes(lat);
+  if (spec.mesh)
+    for (const auto& [group, nodes] : spec.mesh->node_groups) whole.node_sets[group] = nodes;
+  for (const auto& set : spec.node_sets) whole.node_sets[set.name] = resolve_node_set(whole, set);
+
+  // The whole model's bands (build_lattice_model's), and this rank's slab of them.
+  window.whole_schedule = band_schedule_by_connectivity(
+      lat.node_count(), lat.spring_i, lat.spring_j, lat.triangle_nodes,
+      nodes_per_band_for(lat.node_count(), static_cast<std::size_t>(spec.bands.value_or(0))));
+  const BandSchedule& schedule = window.whole_schedule;
+  std::vector<std::size_t> slabs;
+  try {
+    slabs = slab_bands(schedule, over.ranks);
+  } catch (const std::invalid_argument& e) {
+    throw CaseError("mpirun -np " + std::to_string(over.ranks), "", e.what());
+  }
+  const std::size_t g0 = slabs[static_cast<std::size_t>(over.rank)],
+                    g1 = slabs[static_cast<std::size_t>(over.rank) + 1];
+  const NodeId own_first = schedule.node_begin[g0], own_end = schedule.node_begin[g1];  // the whole's ids
+  const auto [first, end] = window_particles(lat, schedule, g0, g1);
+  const auto [part_first, part_end] = triangle_closure(lat, first, end);
+  require_memory_for(LatticeCounts{part_end - part_first, 0, 0}, spec);
+
+  const TriangulationPart part = triangulation_part(lat, part_first, part_end, PartSprings::of_triangles);
+  const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary,
+                                    static_cast<std::size_t>(spec.bands.value_or(0))};
+  LatticeModel model;
+  try {
+    model = build_lattice_model_part(part, schedule, spec.material, options);
+  } catch (const std::invalid_argument& e) {
+    throw CaseError(spec.spring_origin.where, dotted_name(keys::model), e.what());
+  }
+  // Its own springs (node i its own: springs are node-major), in the part's ids.
+  const std::vector<NodeId>& part_i = part.lattice.spring_i;
+  const auto part_spring = [&](NodeId whole_node) {
+    return static_cast<std::size_t>(std::lower_bound(part_i.begin(), part_i.end(), whole_node - part_first) -
+                                    part_i.begin());
+  };
+  const std::pair<std::size_t, std::size_t> own_springs{part_spring(own_first), part_spring(own_end)};
+  if (spec.fracture.enabled) {
+    const auto weak_zones = [&](std::vector<double>& capacity) {
+      out.weak_zone_springs = scale_weak_zones(spec, part.lattice, capacity, own_springs);
+    };
+    out.softening_limit = set_fracture_capacities(
+        model, part.lattice, built.spacing, spec, [&](std::size_t e) { return std::uint64_t{part.springs[e]}; },
+        own_springs, weak_zones);
+  }
+  ModelWindow kept;
+  built.setup.model = model_window(model, first - part_first, end - part_first, &kept);
+  model = LatticeModel{};
+  std::vector<std::uint64_t> whole_springs;  // of the window's springs
+  whole_springs.reserve(kept.springs.size());
+  for (const SpringId e : kept.springs) {
+    const std::uint64_t id = part.springs[e];
+    whole_springs.push_back(id);
+    if (window.springs.empty() || window.springs.back().second != id) {
+      window.springs.emplace_back(id, id + 1);
+    } else {
+      ++window.springs.back().second;
+    }
+  }
+  built.lattice = std::move(triangulation_part(lat, first, end).lattice);
+  if (built.lattice.spring_count() != whole_springs.size())
+    throw std::logic_error("build_case_window: the window's lattice and model hold different springs");
+  window.node_begin = first;
+  out.own_begin = own_first - first;
+  out.own_end = own_end - first;
+
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::slit) continue;
+    const auto cut = springs_crossing(lat, d.from, d.to);  // the whole's
+    if (cut.empty()) throw CaseError(d.origin.where, d.origin.key, "the slit crosses no spring");
+    for (const SpringId e : cut) {
+      window.initially_broken.push_back(e);
+      const auto at = std::lower_bound(whole_springs.begin(), whole_springs.end(), std::uint64_t{e});
+      if (at != whole_springs.end() && *at == e)
+        built.setup.initially_broken.push_back(static_cast<SpringId>(at - whole_springs.begin()));
+    }
+  }
+  std::sort(built.setup.initially_broken.begin(), built.setup.initially_broken.end());
+  built.setup.initially_broken.erase(
+      std::unique(built.setup.initially_broken.begin(), built.setup.initially_broken.end()),
+      built.setup.initially_broken.end());
+  for (auto& [name, set] : whole.node_sets) {
+    NodeSet& held = built.node_sets[name];
+    for (const NodeId n : set)
+      if (n >= first && n < end) held.push_back(n - first);
+  }
+  if (spec.fracture.enabled && over.rank == 0)
+    window.lattice = std::make_shared<const Triangulation>(std::move(whole.lattice));
+  return out;
+}
+
 /// A double's bits as an integer: of the same order for non-negative doubles.
 std::uint64_t ordered_bits(double d) {
   return std::bit_cast<std::uint64_t>(d);
@@ -773,7 +910,20 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   double softening_limit = std::numeric_limits<double>::infinity();
   std::vector<std::uint64_t> weak_zone_springs;  // of each weak zone, this rank's own
   double fem_bound = 0.0;                        // the FEM's stability terms of this rank's particles, 1/s^2
+  const bool triangulated = is_triangulated(spec);
+  LatticeCounts whole_counts;
   agreed_over_ranks(over, [&] {
+    if (triangulated) {
+      TriangulatedWindow w = build_triangulated_window(spec, over, built, window);
+      own_begin = w.own_begin;
+      own_end = w.own_end;
+      weak_zone_springs = std::move(w.weak_zone_springs);
+      softening_limit = w.softening_limit;
+      whole_counts = w.whole_counts;
+      if (auto notice = spring_model_notice(spec.spring_model, spec.material))
+        built.notices.push_back(std::move(*notice));
+      return;
+    }
     geometry = case_hex_geometry(spec);
     window.plate = std::make_shared<const HexPlate>(case_hex_plate(spec, geometry));
     const HexPlate& plate = *window.plate;
@@ -823,8 +973,9 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
         const auto weak_zones = [&](std::vector<double>& capacity) {
           weak_zone_springs = scale_weak_zones(spec, rows, capacity, own_springs);
         };
-        softening_limit = set_fracture_capacities(model, rows, rows.geometry.spacing, spec, built_spring_begin,
-                                                  own_springs, weak_zones);
+        softening_limit = set_fracture_capacities(
+            model, rows, rows.geometry.spacing, spec, [&](std::size_t e) { return built_spring_begin + e; },
+            own_springs, weak_zones);
       }
       // Own springs in the window's ids from here on.
       const std::uint64_t window_spring_begin = plate.row_spring_begin(first) - built_spring_begin;
@@ -845,8 +996,10 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
     }
   });
   const Triangulation& lat = built.lattice;
-  add_edge_node_sets(built);
-  built.node_sets["boundary"] = boundary_nodes(lat);
+  if (!triangulated) {
+    add_edge_node_sets(built);
+    built.node_sets["boundary"] = boundary_nodes(lat);
+  }
   if (spec.fracture.enabled) {
     for (std::uint64_t& springs : weak_zone_springs) springs = over.sum(springs);
     refuse_empty_weak_zones(spec, weak_zone_springs);
@@ -854,7 +1007,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   // The least over the whole lattice's springs: the least of the ranks' own.
   refuse_strength_at_or_above(spec, std::bit_cast<double>(over.min(ordered_bits(softening_limit))));
   for (const DefectSpec& d : spec.defects) {
-    if (d.kind != DefectSpec::Kind::slit) continue;
+    if (triangulated || d.kind != DefectSpec::Kind::slit) continue;  // an irregular lattice's: in its window's build
     // Every window spring across it starts broken (those of the crossing below too, which this rank
     // computes for its own particles); the ranks count their own.
     const auto cut = springs_crossing(lat, d.from, d.to);
@@ -869,7 +1022,8 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   std::sort(window.initially_broken.begin(), window.initially_broken.end());
   window.initially_broken.erase(std::unique(window.initially_broken.begin(), window.initially_broken.end()),
                                 window.initially_broken.end());
-  for (const auto& set : spec.node_sets) built.node_sets[set.name] = resolve_node_set(built, set);
+  if (!triangulated)
+    for (const auto& set : spec.node_sets) built.node_sets[set.name] = resolve_node_set(built, set);
 
   SimulationSetup& setup = built.setup;
   const PartSite site(spec, built, over, window, own_begin, own_end);
@@ -904,13 +1058,13 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
       setup.sum_band_node_begin.push_back(static_cast<NodeId>(
           std::clamp<std::int64_t>(static_cast<std::int64_t>(whole) - window.node_begin, 0, lat.node_count())));
   } else {
-    const double node = over.max(node_frequency_squared_bound(setup.model, own_begin, own_end));
-    const double element = over.max(triangle_element_frequency_squared_bound(setup.model, own_begin, own_end));
-    built.dt_bound = 2.0 / std::sqrt(std::min(node, element));
-    built.dt_bound_from = element < node ? "the triangles' element bound" : "the node-by-node bound";
+    const WindowOfWhole of{window.node_begin, triangulated ? whole_counts.nodes : window.plate->counts().nodes,
+                           own_begin, own_end,
+                           [&](std::span<const double> own, std::vector<double>& all) { over.all_gather(own, all); }};
+    built.dt_bound = 2.0 / std::sqrt(dem_frequency_squared_bound(spec, setup.model, built.dt_bound_from, &over, &of));
   }
   set_time_stepping(built, spec);
-  built.counts = window.plate->counts();
+  built.counts = triangulated ? whole_counts : window.plate->counts();
   built.window = std::move(window);
   for (std::string& notice : plausibility_notices(spec)) built.notices.push_back(std::move(notice));
   return built;

@@ -9,10 +9,13 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
+#include <vector>
 
 #include "latdem/dem/simulation.hpp"
 #include "latdem/lattice/hex_plate.hpp"
 #include "latdem_io/case/case_spec.hpp"
+#include "latdem_io/output/whole_lattice.hpp"
 
 namespace latdem::io {
 
@@ -35,7 +38,11 @@ struct CaseWindow {
   std::vector<std::pair<std::uint64_t, std::uint64_t>> springs;
   /// The whole plate, row by row without building it (its holes' rows built once).
   std::shared_ptr<const HexPlate> plate;
-  /// The whole plate's springs its slits cut (started broken), ascending.
+  /// The whole lattice where it is not the hex plate (random, meshed,
+  /// clipped...), on the rank that writes the break log and the crack record
+  /// (rank 0) of a case that breaks; null on the others and on the plate.
+  std::shared_ptr<const Triangulation> lattice;
+  /// The whole lattice's springs its slits cut (started broken), ascending.
   std::vector<std::uint64_t> initially_broken;
 };
 
@@ -84,6 +91,11 @@ std::uint64_t usable_memory_bytes();
 
 BuiltCase build_case(const CaseSpec& spec);
 
+/// What `built` knows of the whole lattice's geometry for the fracture
+/// records: none needed on the whole lattice; on a window its plate, or
+/// (rank 0 of a case that breaks) the whole triangulation.
+WholeLattice whole_lattice(const BuiltCase& built);
+
 /// Why `spec` cannot be built a window per MPI rank (build_case_window), or
 /// nothing when it can: so far the DEM on the rectangular hex plate, with
 /// its defects, breaking or not.
@@ -99,6 +111,8 @@ struct RankReductions {
   std::function<std::uint64_t(std::uint64_t)> sum_below;
   /// The text `root` has, on every rank.
   std::function<std::string(const std::string&, int root)> broadcast;
+  /// Every rank's `mine`, in rank order, into `all` on every rank.
+  std::function<void(std::span<const double> mine, std::vector<double>& all)> all_gather;
 };
 
 /// Runs `work` on every rank; if it throws a CaseError on any, every rank

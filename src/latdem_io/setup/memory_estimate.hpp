@@ -19,6 +19,14 @@ namespace latdem::io {
 /// same on every lattice).
 std::uint64_t estimated_memory_bytes(std::uint64_t particles, const CaseSpec& spec);
 
+/// Bytes an MPI rank's window of an irregular lattice (random, meshed,
+/// clipped: build_case_window) of `window_particles` peaks at: the whole
+/// triangulation of `whole_particles` that every rank builds first, or its
+/// window's run (estimated_memory_bytes), and with `keeps_whole` (rank 0 of
+/// a case that breaks) the whole triangulation it keeps, the larger.
+std::uint64_t estimated_window_bytes(std::uint64_t window_particles, std::uint64_t whole_particles,
+                                     const CaseSpec& spec, bool keeps_whole);
+
 /// Bytes in words: "12.7 MB", "1.07 GB" (decimal units, 3 digits).
 std::string memory_words(std::uint64_t bytes);
 

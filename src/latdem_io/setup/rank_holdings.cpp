@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "latdem/dem/model_window.hpp"
 #include "latdem/dem/simulation.hpp"
 #include "latdem_io/case/case_error.hpp"
 #include "latdem_io/setup/fem_partition.hpp"
@@ -49,8 +50,9 @@ std::vector<RankHolding> rank_holdings(const CaseSpec& spec, const BuiltCase& bu
   } catch (const std::invalid_argument& e) {
     throw CaseError(key, "", fmt::format("{} (lattice.bands asks for more bands)", e.what()));
   }
-  // A window holds its slab's rows and one row of each neighbour's.
-  const bool windows = !window_build_refusal(spec) && built.hex_rows;
+  // A window holds its slab's rows and one row of each neighbour's, or on an
+  // irregular lattice its slab and the particles of its edges' crossings.
+  const bool windows = !window_build_refusal(spec);
   std::vector<RankHolding> out;
   for (int r = 0; r < ranks; ++r) {
     RankHolding h;
@@ -58,16 +60,21 @@ std::vector<RankHolding> rank_holdings(const CaseSpec& spec, const BuiltCase& bu
     h.end_band = slabs[static_cast<std::size_t>(r) + 1];
     const NodeId own_begin = schedule.node_begin[h.first_band], own_end = schedule.node_begin[h.end_band];
     h.own_particles = own_end - own_begin;
-    if (windows) {
+    if (windows && built.hex_rows) {
       const HexRows& rows = *built.hex_rows;
       const int first_row = std::max(0, rows.row_of[own_begin] - 1);
       const int end_row = std::min(static_cast<int>(rows.row_start.size()) - 1, rows.row_of[own_end - 1] + 2);
       h.held = counts_within(lattice, rows.row_start[static_cast<std::size_t>(first_row)],
                              rows.row_start[static_cast<std::size_t>(end_row)]);
+      h.bytes = estimated_memory_bytes(h.held.nodes, spec);
+    } else if (windows) {
+      const auto [first, end] = window_particles(lattice, schedule, h.first_band, h.end_band);
+      h.held = counts_within(lattice, first, end);
+      h.bytes = estimated_window_bytes(h.held.nodes, whole.nodes, spec, r == 0 && spec.fracture.enabled);
     } else {
       h.held = whole;
+      h.bytes = estimated_memory_bytes(h.held.nodes, spec);
     }
-    h.bytes = estimated_memory_bytes(h.held.nodes, spec);
     out.push_back(h);
   }
   return out;
@@ -82,12 +89,20 @@ std::string rank_holdings_text(const CaseSpec& spec, const std::vector<RankHoldi
     return text;
   }
   const auto whole = window_build_refusal(spec);
-  text = whole ? fmt::format("ranks       {} over MPI: each holds the whole lattice (windows do not take {} yet)\n",
-                             ranks, *whole)
-               : fmt::format(
-                     "ranks       {} over MPI: each builds and holds only its window (its slab and a "
-                     "row of each neighbour's)\n",
-                     ranks);
+  if (whole) {
+    text = fmt::format("ranks       {} over MPI: each holds the whole lattice (windows do not take {} yet)\n", ranks,
+                       *whole);
+  } else if (is_triangulated(spec)) {
+    text = fmt::format(
+        "ranks       {} over MPI: each builds the whole triangulation{}, then holds only its window (its slab and "
+        "the particles its edges' crossings join){}\n",
+        ranks, spec.lattice_kind == LatticeKind::mesh ? " from the mesh" : "",
+        spec.fracture.enabled ? "; rank 0 keeps the whole triangulation for the break log and the crack record" : "");
+  } else {
+    text = fmt::format(
+        "ranks       {} over MPI: each builds and holds only its window (its slab and a row of each neighbour's)\n",
+        ranks);
+  }
   std::uint64_t largest = 0;
   for (int r = 0; r < ranks; ++r) {
     const RankHolding& h = holdings[static_cast<std::size_t>(r)];

@@ -8,6 +8,7 @@
 #include <barrier>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -25,12 +26,15 @@ using namespace latdem::io;
 namespace {
 
 const std::string kPlate = std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic.toml";
+const std::string kRandomPlate = std::string(LATDEM_SOURCE_DIR) + "/cases/plate-elastic-random.toml";
+const std::string kGriffith = std::string(LATDEM_SOURCE_DIR) + "/cases/griffith-centre-crack.toml";
+const std::string kPlateWithHole = std::string(LATDEM_SOURCE_DIR) + "/cases/plate-with-hole.toml";
 
 /// Reductions over `ranks` threads: each writes its value, all meet, each
 /// reads every value, all meet again before the next.
 class ThreadRanks {
  public:
-  explicit ThreadRanks(int ranks) : ranks_(ranks), meet_(ranks), numbers_(ranks), texts_(ranks) {}
+  explicit ThreadRanks(int ranks) : ranks_(ranks), meet_(ranks), numbers_(ranks), texts_(ranks), spans_(ranks) {}
 
   RankReductions of(int rank) {
     RankReductions r;
@@ -64,6 +68,13 @@ class ThreadRanks {
       meet_.arrive_and_wait();
       return out;
     };
+    r.all_gather = [this, rank](std::span<const double> mine, std::vector<double>& all) {
+      spans_[static_cast<std::size_t>(rank)] = mine;
+      meet_.arrive_and_wait();
+      all.clear();
+      for (const std::span<const double> part : spans_) all.insert(all.end(), part.begin(), part.end());
+      meet_.arrive_and_wait();
+    };
     return r;
   }
 
@@ -80,6 +91,7 @@ class ThreadRanks {
   std::barrier<> meet_;
   std::vector<std::uint64_t> numbers_;
   std::vector<std::string> texts_;
+  std::vector<std::span<const double>> spans_;
 };
 
 /// Each of `ranks` ranks' window build of `spec` (or the CaseError each threw).
@@ -182,6 +194,77 @@ TEST(CaseWindow, TheRanksWindowsAreTheWholeCasesCutAtTheirSlabs) {
       owned += expect_owned_load_places(load, whole_load, begin);
     });
     EXPECT_EQ(owned, whole.setup.loads[0].nodes.size()) << "each load particle owned by one rank";
+  }
+}
+
+TEST(CaseWindow, AnIrregularLatticesWindowsAreTheWholeCasesCutAtTheirSlabsWithItsLanczosDt) {
+  // Random lattices (a rectangle, a domain with a hole), elastic, brittle with a slit, softening: every rank
+  // holds the whole model's window of its slab and its edges' halo (masses, stiffnesses, couplings, strengths,
+  // softening energies and onsets), the Lanczos dt of the whole lattice bit for bit, and the whole's walls,
+  // probes and node sets cut to it.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {kRandomPlate, {"lattice.spacing=4e-3"}},
+      {kRandomPlate, {"lattice.spacing=4e-3", "springs.kinematics=small", "lattice.seed=7"}},
+      {kPlateWithHole, {"lattice.spacing=4e-3"}},
+      {kGriffith, {"lattice.kind=random", "lattice.seed=3", "springs.model=triangle_springs", "lattice.spacing=4e-3"}},
+      {kGriffith,
+       {"lattice.kind=random", "lattice.seed=5", "springs.model=triangle_springs", "lattice.spacing=4e-3",
+        "fracture.softening=exponential", "fracture.tensile_strength=3e6", "fracture.fracture_energy=100"}},
+  };
+  for (const auto& [path, overrides] : cases) {
+    SCOPED_TRACE(path + " " + (overrides.empty() ? "" : overrides.back()));
+    CaseSpec spec;
+    try {
+      spec = load_case(path, overrides);
+    } catch (const CaseError& e) {
+      FAIL() << e.what();
+    }
+    ASSERT_TRUE(is_triangulated(spec));
+    ASSERT_FALSE(window_build_refusal(spec));
+    const BuiltCase whole = build_case(spec);
+    for (const int ranks : {1, 2, 3}) {
+      std::set<SpringId> held_slit;  // the whole's slit springs some window holds
+      for_each_window(spec, ranks, [&](const BuiltCase& b, NodeId begin, NodeId end) {
+        test::expect_same_model(b.setup.model, model_window(whole.setup.model, begin, end));
+        EXPECT_TRUE(test::same_bits(b.dt_bound, whole.dt_bound));
+        EXPECT_EQ(b.dt_bound_from, whole.dt_bound_from);
+        EXPECT_EQ(b.steps, whole.steps);
+        EXPECT_EQ(b.counts.nodes, whole.counts.nodes);
+        EXPECT_EQ(b.counts.springs, whole.counts.springs);
+        EXPECT_EQ(b.counts.triangles, whole.counts.triangles);
+        if (ranks > 1) EXPECT_LT(10 * b.setup.model.node_count(), 8 * whole.setup.model.node_count());
+        for (std::size_t k = 0; k < b.lattice.node_count(); ++k)
+          ASSERT_TRUE(test::same_bits(b.lattice.position[k], whole.lattice.position[k + begin]));
+        ASSERT_EQ(b.probes.size(), whole.probes.size());
+        for (std::size_t p = 0; p < b.probes.size(); ++p) EXPECT_EQ(b.probes[p].node, whole.probes[p].node);
+        const auto window_of = [&](const NodeSet& set) {
+          NodeSet in;
+          for (const NodeId n : set)
+            if (n >= begin && n < end) in.push_back(n - begin);
+          return in;
+        };
+        for (const auto& [name, set] : whole.node_sets) EXPECT_EQ(b.node_sets.at(name), window_of(set)) << name;
+        for (std::size_t w = 0; w < whole.setup.walls.size(); ++w) {
+          EXPECT_EQ(b.setup.walls[w].nodes, window_of(whole.setup.walls[w].nodes));
+          EXPECT_EQ(b.window->wall_particles[w], whole.setup.walls[w].nodes.size());
+        }
+        // The slit's springs start broken where the window holds them: the whole's, by its ids.
+        EXPECT_EQ(b.window->initially_broken.size(), whole.setup.initially_broken.size());
+        const SpringArrays& s = b.setup.model.springs;
+        const SpringArrays& w = whole.setup.model.springs;
+        for (const SpringId e : b.setup.initially_broken) {
+          SpringId in_whole = ~0u;
+          for (const SpringId k : whole.setup.initially_broken)
+            if (w.node_i[k] == s.node_i[e] + begin && w.node_j[k] == s.node_j[e] + begin) in_whole = k;
+          EXPECT_NE(in_whole, ~0u) << "window spring " << e;
+          held_slit.insert(in_whole);
+        }
+        // Rank 0 of a case that breaks keeps the whole triangulation, for the records.
+        EXPECT_EQ(b.window->lattice != nullptr, spec.fracture.enabled && b.window->node_begin == 0);
+        if (b.window->lattice) EXPECT_EQ(b.window->lattice->spring_count(), whole.lattice.spring_count());
+      });
+      EXPECT_EQ(held_slit.size(), whole.setup.initially_broken.size());
+    }
   }
 }
 
