@@ -26,6 +26,11 @@ FRACTURE_REDUCED = ["lattice.subdivisions=60", "lattice.rows=19", "defects[0].ra
                     "defects[0].centre=[0.2, 0.05196152422706632]", "fracture.strength=40e6",
                     "time.end_time=2.5e-3", "time.safety=0.1"]
 HETEROGENEOUS = ROOT / "cases/plate-fracture-heterogeneous.toml"
+MESH_BEAM = ROOT / "cases/notched-beam-3pb-mesh.toml"
+DIRECT_TENSION_SOFTENING = ROOT / "cases/direct-tension-softening.toml"
+GRIFFITH = ROOT / "cases/griffith-centre-crack.toml"
+# The centre crack on a coarse random lattice with triangle springs: a slit, breaks from its tips to the edges.
+GRIFFITH_RANDOM = ["lattice.kind=random", "lattice.seed=3", "springs.model=triangle_springs", "lattice.spacing=2e-3"]
 # The heterogeneous plate without its hole (windows take no defects yet), weak enough to break all over.
 WINDOW_FRACTURE = ["lattice.subdivisions=60", "lattice.rows=19", "fracture.strength=12e6", "time.end_time=2.5e-3",
                    "time.safety=0.1"]
@@ -670,12 +675,35 @@ def test_windows_take_the_holed_plate_with_a_slit_and_a_weak_zone_bitwise(tmp_pa
 
 
 def test_what_windows_do_not_take_yet_runs_with_the_whole_lattice_and_says_why(tmp_path):
-    # The FEM on a random lattice (on the plate it has windows).
-    done = latdem(["check", RANDOM, *sets(["solver=fem"])])
+    # Whether the specimen has come apart asks about the whole lattice's intact springs.
+    overrides = GRIFFITH_RANDOM + ["stop.crack_spans=true", "time.end_time=1e-3"]
+    done = latdem(["check", GRIFFITH, *sets(overrides)])
     assert "each rank holds the whole lattice" in done.stdout, done.stdout
-    assert "windows do not take the FEM on a lattice other than the hex plate's yet" in done.stdout, done.stdout
-    done = latdem(["run", RANDOM, "--out", tmp_path / "np2", *sets(["solver=fem", "time.end_time=2e-5"])], ranks=2)
+    assert "windows do not take stop.crack_spans yet" in done.stdout, done.stdout
+    done = latdem(["run", GRIFFITH, "--out", tmp_path / "np2", *sets(overrides)], ranks=2)
     assert "each rank holds the whole lattice" in memory_line(done.stdout)
+
+
+@pytest.mark.parametrize("case, overrides", [
+    (RANDOM, ["solver=fem", "lattice.spacing=3e-3", "time.end_time=2e-4", "output.snapshot_interval=5e-5"]),
+    (MESH_BEAM, ["solver=fem", "time.end_time=3e-4"]),
+], ids=["random", "mesh"])
+def test_the_fem_on_an_irregular_lattices_windows_is_bitwise_the_serial_run_and_resumes_on_other_ranks(
+        tmp_path, case, overrides):
+    # Each rank holds its elements with a particle of its own and their particles, their masses from every element
+    # of theirs; the VTU pieces, and a resume from 3 ranks on 2.
+    serial, parallel = run_both(tmp_path, case, overrides, 3)
+    same_results(serial, parallel)
+    done = latdem(["run", case, "--out", tmp_path / "again", *sets(overrides)], ranks=3)
+    held, whole = held_of_whole(done.stdout)
+    assert held < 0.6 * whole, (held, whole)
+    steps = json.loads((serial / "summary.json").read_text())["steps"]
+    run = tmp_path / "resumed"
+    latdem(["run", case, "-q", "--out", run, "--checkpoint-every", str(steps // 2), *sets(overrides)], ranks=3)
+    done = latdem(["run", "--resume", run, "-q"], ranks=2)
+    resumed = re.search(r"resumed from step (\d+)", done.stdout)
+    assert resumed and int(resumed.group(1)) > 0 and int(resumed.group(1)) % (steps // 2) == 0, done.stdout
+    assert (run / "history.csv").read_bytes() == (serial / "history.csv").read_bytes()
 
 
 def held_of_whole(stdout):
@@ -684,11 +712,6 @@ def held_of_whole(stdout):
     return tuple(int(w) for w in line.split("at most ")[1].split(" particles")[0].split(" of the "))
 
 
-MESH_BEAM = ROOT / "cases/notched-beam-3pb-mesh.toml"
-DIRECT_TENSION_SOFTENING = ROOT / "cases/direct-tension-softening.toml"
-GRIFFITH = ROOT / "cases/griffith-centre-crack.toml"
-# The centre crack on a coarse random lattice with triangle springs: a slit, breaks from its tips to the edges.
-GRIFFITH_RANDOM = ["lattice.kind=random", "lattice.seed=3", "springs.model=triangle_springs", "lattice.spacing=2e-3"]
 
 
 @pytest.mark.parametrize("case, overrides, ranks", [

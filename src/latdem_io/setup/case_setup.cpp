@@ -669,7 +669,6 @@ WholeLattice whole_lattice(const BuiltCase& built) {
 
 std::optional<std::string> window_build_refusal(const CaseSpec& spec) {
   if (spec.solver == Solver::statics) return "solver = \"static\"";
-  if (is_triangulated(spec) && spec.solver == Solver::fem) return "the FEM on a lattice other than the hex plate's";
   // Whether the specimen has come apart is a question about the whole lattice's intact springs.
   if (spec.stop.crack_spans) return "stop.crack_spans";
   return std::nullopt;
@@ -776,6 +775,7 @@ struct TriangulatedWindow {
   std::vector<std::uint64_t> weak_zone_springs;  ///< of each weak zone, this rank's own
   double softening_limit = std::numeric_limits<double>::infinity();
   LatticeCounts whole_counts;
+  double fem_bound = 0.0;  ///< the FEM's stability terms of its own particles, 1/s^2
 };
 
 /// Rank over.rank's window of an irregular lattice (random, meshed, clipped,
@@ -818,6 +818,40 @@ TriangulatedWindow build_triangulated_window(const CaseSpec& spec, const RankRed
   const std::size_t g0 = slabs[static_cast<std::size_t>(over.rank)],
                     g1 = slabs[static_cast<std::size_t>(over.rank) + 1];
   const NodeId own_first = schedule.node_begin[g0], own_end = schedule.node_begin[g1];  // the whole's ids
+  const auto map_node_sets = [&](NodeId first, NodeId end) {
+    for (auto& [name, set] : whole.node_sets) {
+      NodeSet& held = built.node_sets[name];
+      for (const NodeId n : set)
+        if (n >= first && n < end) held.push_back(n - first);
+    }
+  };
+  if (spec.solver == Solver::fem) {
+    // Its elements with a particle of its own and their particles; their
+    // masses and the stability terms of its own from every element of theirs.
+    const auto [first, end] = triangle_closure(lat, own_first, own_end);
+    const auto [guard_first, guard_end] = triangle_closure(lat, first, end);
+    require_memory_for(LatticeCounts{guard_end - guard_first, 0, 0}, spec);
+    LatticeModel& model = built.setup.model;
+    {
+      const TriangulationPart guarded = triangulation_part(lat, guard_first, guard_end, PartSprings::of_triangles);
+      const auto fem = fem::LinearTriangleModel::setup(guarded.lattice, spec.material, spec.kinematics);
+      const std::vector<double> mass = fem.lumped_mass();
+      out.fem_bound = fem.max_frequency_squared_bound(mass, own_first - guard_first, own_end - guard_first);
+      model.mass.assign(mass.begin() + (first - guard_first), mass.begin() + (end - guard_first));
+    }
+    built.lattice = std::move(triangulation_part(lat, first, end).lattice);
+    built.setup.internal_forces = std::make_shared<const fem::LinearTriangleModel>(
+        fem::LinearTriangleModel::setup(built.lattice, spec.material, spec.kinematics));
+    model.reference_position = built.lattice.position;
+    model.inverse_mass.resize(model.mass.size());
+    for (std::size_t n = 0; n < model.mass.size(); ++n) model.inverse_mass[n] = 1.0 / model.mass[n];
+    model.kinematics = spec.kinematics;
+    window.node_begin = first;
+    out.own_begin = own_first - first;
+    out.own_end = own_end - first;
+    map_node_sets(first, end);
+    return out;
+  }
   const auto [first, end] = window_particles(lat, schedule, g0, g1);
   const auto [part_first, part_end] = triangle_closure(lat, first, end);
   require_memory_for(LatticeCounts{part_end - part_first, 0, 0}, spec);
@@ -882,11 +916,7 @@ TriangulatedWindow build_triangulated_window(const CaseSpec& spec, const RankRed
   built.setup.initially_broken.erase(
       std::unique(built.setup.initially_broken.begin(), built.setup.initially_broken.end()),
       built.setup.initially_broken.end());
-  for (auto& [name, set] : whole.node_sets) {
-    NodeSet& held = built.node_sets[name];
-    for (const NodeId n : set)
-      if (n >= first && n < end) held.push_back(n - first);
-  }
+  map_node_sets(first, end);
   if (spec.fracture.enabled && over.rank == 0)
     window.lattice = std::make_shared<const Triangulation>(std::move(whole.lattice));
   return out;
@@ -920,6 +950,8 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
       weak_zone_springs = std::move(w.weak_zone_springs);
       softening_limit = w.softening_limit;
       whole_counts = w.whole_counts;
+      fem_bound = w.fem_bound;
+      if (spec.solver == Solver::fem) return;
       if (auto notice = spring_model_notice(spec.spring_model, spec.material))
         built.notices.push_back(std::move(*notice));
       return;

@@ -68,7 +68,10 @@ std::vector<RankHolding> rank_holdings(const CaseSpec& spec, const BuiltCase& bu
                              rows.row_start[static_cast<std::size_t>(end_row)]);
       h.bytes = estimated_memory_bytes(h.held.nodes, spec);
     } else if (windows) {
-      const auto [first, end] = window_particles(lattice, schedule, h.first_band, h.end_band);
+      // The FEM's: its elements with a particle of its own and their particles.
+      const auto [first, end] = built.setup.internal_forces
+                                    ? triangle_closure(lattice, own_begin, own_end)
+                                    : window_particles(lattice, schedule, h.first_band, h.end_band);
       h.held = counts_within(lattice, first, end);
       h.bytes = estimated_window_bytes(h.held.nodes, whole.nodes, spec, r == 0 && spec.fracture.enabled);
     } else {

@@ -274,48 +274,54 @@ TEST(CaseWindow, TheFemsWindowsHoldTheWholeMeshsElementsAndMassesAtTheirSlabs) {
   // whole's order and with the same shape-function gradients to the bit;
   // its masses are the whole's, its edge rows included (the rows built
   // around it hold every element of theirs); dt is the whole's.
-  CaseSpec spec = load_case(kPlate, {"solver=fem", "lattice.subdivisions=40", "time.dt=auto"});
+  // On irregular lattices (a random rectangle, a random domain with a hole)
+  // each window holds its elements with a particle of its own and theirs.
+  CaseSpec plate = load_case(kPlate, {"solver=fem", "lattice.subdivisions=40", "time.dt=auto"});
   DefectSpec hole;
   hole.kind = DefectSpec::Kind::hole;
   hole.centre = {0.2, 0.052};
   hole.radius = 0.025;
-  spec.defects = {hole};
-  ASSERT_FALSE(window_build_refusal(spec));
-  const BuiltCase whole = build_case(spec);
-  const auto& whole_fem = dynamic_cast<const fem::LinearTriangleModel&>(*whole.setup.internal_forces);
-  for (const int ranks : {2, 3, 5}) {
-    std::uint64_t owned_elements = 0;
-    for_each_window(spec, ranks, [&](const BuiltCase& b, NodeId begin, NodeId end) {
-      EXPECT_LT(10 * b.setup.model.node_count(), 7 * whole.setup.model.node_count());
-      EXPECT_TRUE(test::same_bits(b.dt_bound, whole.dt_bound));
-      EXPECT_TRUE(test::same_bits(b.setup.dt, whole.setup.dt));
-      for (NodeId n = begin; n < end; ++n) {
-        ASSERT_TRUE(test::same_bits(b.setup.model.mass[n - begin], whole.setup.model.mass[n])) << "particle " << n;
-        ASSERT_TRUE(
-            test::same_bits(b.setup.model.reference_position[n - begin], whole.setup.model.reference_position[n]));
-      }
-      // The whole's elements with all three particles in the window, in order.
-      const auto& fem = dynamic_cast<const fem::LinearTriangleModel&>(*b.setup.internal_forces);
-      std::size_t k = 0;
-      for (std::size_t e = 0; e < whole_fem.element_count(); ++e) {
-        const auto& v = whole_fem.element_nodes(e);
-        if (!std::all_of(v.begin(), v.end(), [&](NodeId n) { return n >= begin && n < end; })) continue;
-        ASSERT_LT(k, fem.element_count());
-        for (int c = 0; c < 3; ++c) EXPECT_EQ(fem.element_nodes(k)[c] + begin, v[c]);
-        EXPECT_TRUE(test::same_bits(fem.element(k).area, whole_fem.element(e).area));
-        for (int g = 0; g < 3; ++g)
-          EXPECT_TRUE(test::same_bits(fem.element(k).shape_gradient[g], whole_fem.element(e).shape_gradient[g]));
-        ++k;
-      }
-      EXPECT_EQ(k, fem.element_count());
-      // The rank's slab: the sums of the global bands are cut at its edges.
-      const auto& bands = b.setup.sum_band_node_begin;
-      ASSERT_EQ(bands.size(), b.window->whole_schedule.node_begin.size());
-      EXPECT_EQ(bands.front(), 0u);
-      EXPECT_EQ(bands.back(), b.setup.model.node_count());
-      owned_elements += k;
-    });
-    EXPECT_GT(owned_elements, whole_fem.element_count());  // the windows overlap by a row
+  plate.defects = {hole};
+  for (const CaseSpec& spec : {plate, load_case(kRandomPlate, {"solver=fem", "lattice.spacing=4e-3"}),
+                               load_case(kPlateWithHole, {"solver=fem", "lattice.spacing=4e-3"})}) {
+    SCOPED_TRACE(spec.source.string());
+    ASSERT_FALSE(window_build_refusal(spec));
+    const BuiltCase whole = build_case(spec);
+    const auto& whole_fem = dynamic_cast<const fem::LinearTriangleModel&>(*whole.setup.internal_forces);
+    for (const int ranks : {2, 3, 5}) {
+      std::uint64_t owned_elements = 0;
+      for_each_window(spec, ranks, [&](const BuiltCase& b, NodeId begin, NodeId end) {
+        EXPECT_LT(10 * b.setup.model.node_count(), 7 * whole.setup.model.node_count());
+        EXPECT_TRUE(test::same_bits(b.dt_bound, whole.dt_bound));
+        EXPECT_TRUE(test::same_bits(b.setup.dt, whole.setup.dt));
+        for (NodeId n = begin; n < end; ++n) {
+          ASSERT_TRUE(test::same_bits(b.setup.model.mass[n - begin], whole.setup.model.mass[n])) << "particle " << n;
+          ASSERT_TRUE(
+              test::same_bits(b.setup.model.reference_position[n - begin], whole.setup.model.reference_position[n]));
+        }
+        // The whole's elements with all three particles in the window, in order.
+        const auto& fem = dynamic_cast<const fem::LinearTriangleModel&>(*b.setup.internal_forces);
+        std::size_t k = 0;
+        for (std::size_t e = 0; e < whole_fem.element_count(); ++e) {
+          const auto& v = whole_fem.element_nodes(e);
+          if (!std::all_of(v.begin(), v.end(), [&](NodeId n) { return n >= begin && n < end; })) continue;
+          ASSERT_LT(k, fem.element_count());
+          for (int c = 0; c < 3; ++c) EXPECT_EQ(fem.element_nodes(k)[c] + begin, v[c]);
+          EXPECT_TRUE(test::same_bits(fem.element(k).area, whole_fem.element(e).area));
+          for (int g = 0; g < 3; ++g)
+            EXPECT_TRUE(test::same_bits(fem.element(k).shape_gradient[g], whole_fem.element(e).shape_gradient[g]));
+          ++k;
+        }
+        EXPECT_EQ(k, fem.element_count());
+        // The rank's slab: the sums of the global bands are cut at its edges.
+        const auto& bands = b.setup.sum_band_node_begin;
+        ASSERT_EQ(bands.size(), b.window->whole_schedule.node_begin.size());
+        EXPECT_EQ(bands.front(), 0u);
+        EXPECT_EQ(bands.back(), b.setup.model.node_count());
+        owned_elements += k;
+      });
+      EXPECT_GT(owned_elements, whole_fem.element_count());  // the windows overlap by a row
+    }
   }
 }
 
