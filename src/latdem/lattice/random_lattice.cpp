@@ -58,6 +58,11 @@ constexpr int kCandidatesPerNode = 30;
 // so a lattice and its springs' strengths drawn from one seed are unrelated.
 constexpr std::uint64_t kPositionStream = 0xffffffff00000001ull;
 
+// Lattices of fewer nodes are triangulated whole (CGAL holds about 200 B a
+// node while it works); larger ones strip by strip of at least this many rows.
+constexpr std::size_t kWholeDelaunayNodes = 200000;
+constexpr std::size_t kLeastStripRows = 64;
+
 constexpr double kMaxNodes = 1073741824.0;  // 2^30
 // A square of 2^30 nodes needs 3.7 * 2^30 sampling cells; a domain whose
 // bounding box is mostly empty (a thin diagonal strip) may need more.
@@ -445,6 +450,230 @@ std::vector<NodeId> constrained_delaunay_triangles(const std::vector<Vec2>& node
   return out;
 }
 
+/// One strip of constrained_delaunay_triangles_by_strips: the triangulation
+/// of the nodes `held` (whole ids, ascending) constrained by `constraints`;
+/// into `out` (sorted, each counter-clockwise from its lowest id) its inside
+/// faces whose lowest node is in [core_begin, core_end). False where a face
+/// with a core node is not certified a face of the whole's: its circumcircle
+/// reaches `below` or `above` (where nodes were left out) or the seed's ray
+/// is not decided.
+bool strip_triangles(const std::vector<Vec2>& nodes, const std::vector<NodeId>& held,
+                     const std::vector<std::array<NodeId, 2>>& constraints, NodeId core_begin, NodeId core_end,
+                     double below, double above, double spacing, std::vector<NodeId>& out) {
+  ConstrainedDelaunay dt;
+  {
+    std::vector<std::pair<Kernel::Point_2, NodeId>> points;
+    points.reserve(held.size());
+    for (const NodeId n : held) points.emplace_back(Kernel::Point_2(nodes[n].x, nodes[n].y), n);
+    dt.insert(points.begin(), points.end());
+  }
+  std::vector<ConstrainedDelaunay::Vertex_handle> vertex(held.size());
+  const auto local = [&](NodeId n) {
+    return static_cast<std::size_t>(std::lower_bound(held.begin(), held.end(), n) - held.begin());
+  };
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) vertex[local(v->info())] = v;
+  try {
+    for (const auto& c : constraints) dt.insert_constraint(vertex[local(c[0])], vertex[local(c[1])]);
+  } catch (const ConstrainedDelaunay::Intersection_of_constraints_exception&) {
+    throw std::invalid_argument("random lattice: the domain's boundary crosses itself");
+  }
+  canonical_cocircular_diagonals(dt);
+
+  const auto in_core = [&](NodeId n) { return n >= core_begin && n < core_end; };
+  const auto touches_core = [&](ConstrainedDelaunay::Face_handle f) {
+    return in_core(f->vertex(0)->info()) || in_core(f->vertex(1)->info()) || in_core(f->vertex(2)->info());
+  };
+  const auto corner = [](ConstrainedDelaunay::Face_handle f, int k) {
+    return Vec2{f->vertex(k)->point().x(), f->vertex(k)->point().y()};
+  };
+  // The best-shaped face with a core node seeds the nesting parity.
+  ConstrainedDelaunay::Face_handle seed;
+  double seed_quality = 0.0;
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+    if (!touches_core(f)) continue;
+    const Vec2 ab = corner(f, 1) - corner(f, 0), ac = corner(f, 2) - corner(f, 0), bc = corner(f, 2) - corner(f, 1);
+    const double quality = std::abs(cross(ab, ac)) / (dot(ab, ab) + dot(ac, ac) + dot(bc, bc));
+    if (quality > seed_quality) {
+      seed_quality = quality;
+      seed = f;
+    }
+  }
+  if (seed == ConstrainedDelaunay::Face_handle()) return false;
+  // The seed's parity: the boundary edges a ray from its centroid towards +x
+  // crosses (half-open in y, so an end on the ray counts once), exactly.
+  const auto orientation = dt.geom_traits().orientation_2_object();
+  const Kernel::Point_2 p(
+      (seed->vertex(0)->point().x() + seed->vertex(1)->point().x() + seed->vertex(2)->point().x()) / 3.0,
+      (seed->vertex(0)->point().y() + seed->vertex(1)->point().y() + seed->vertex(2)->point().y()) / 3.0);
+  for (int k = 0; k < 3; ++k)
+    if (orientation(seed->vertex(k)->point(), seed->vertex((k + 1) % 3)->point(), p) != CGAL::LEFT_TURN) return false;
+  int crossings = 0;
+  for (const auto& c : constraints) {
+    Kernel::Point_2 low = vertex[local(c[0])]->point(), high = vertex[local(c[1])]->point();
+    if (low.y() > high.y()) std::swap(low, high);
+    if (!(low.y() <= p.y() && p.y() < high.y())) continue;
+    const CGAL::Orientation side = orientation(low, high, p);
+    if (side == CGAL::COLLINEAR) return false;
+    crossings += side == CGAL::LEFT_TURN ? 1 : 0;
+  }
+  // Carried face to face, flipping across each constrained edge; a face
+  // reached twice with two parities would mean the held boundary is not
+  // closed where it matters: not certified.
+  for (auto f = dt.all_faces_begin(); f != dt.all_faces_end(); ++f) f->info().level = -1;
+  seed->info().level = crossings % 2;
+  std::vector<ConstrainedDelaunay::Face_handle> stack{seed};
+  while (!stack.empty()) {
+    const ConstrainedDelaunay::Face_handle f = stack.back();
+    stack.pop_back();
+    for (int i = 0; i < 3; ++i) {
+      const ConstrainedDelaunay::Face_handle g = f->neighbor(i);
+      if (dt.is_infinite(g)) continue;
+      const int parity = f->info().level ^ (f->is_constrained(i) ? 1 : 0);
+      if (g->info().level == -1) {
+        g->info().level = parity;
+        stack.push_back(g);
+      } else if (g->info().level != parity) {
+        return false;
+      }
+    }
+  }
+  // Certified: each inside face with a core node has a circumcircle of at
+  // most 4 spacings (computed well) clear of the nodes left out. (Its
+  // outside faces need not be: they may span a hole.)
+  const double largest = 4.0 * spacing;
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+    if (f->info().level != 1 || !touches_core(f)) continue;
+    const Vec2 a = corner(f, 0), ab = corner(f, 1) - a, ac = corner(f, 2) - a;
+    const double d = 2.0 * cross(ab, ac);
+    if (!(std::abs(d) > 0.0)) return false;
+    const double ab2 = dot(ab, ab), ac2 = dot(ac, ac);
+    const Vec2 centre = a + (1.0 / d) * Vec2{ac.y * ab2 - ab.y * ac2, ab.x * ac2 - ac.x * ab2};
+    const double radius = norm(centre - a);
+    const double slack = 1e-9 * spacing + 1e-12 * (std::abs(centre.y) + radius);
+    if (!(radius < largest) || !(centre.y - radius - slack > below) || !(centre.y + radius + slack < above))
+      return false;
+  }
+  struct Triangle {
+    NodeId n[3];
+  };
+  std::vector<Triangle> triangles;
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+    if (f->info().level != 1) continue;
+    Triangle t{{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()}};  // CGAL: counter-clockwise
+    std::rotate(t.n, std::min_element(t.n, t.n + 3), t.n + 3);
+    if (in_core(t.n[0])) triangles.push_back(t);
+  }
+  std::sort(triangles.begin(), triangles.end(), [](const Triangle& x, const Triangle& y) {
+    return std::lexicographical_compare(x.n, x.n + 3, y.n, y.n + 3);
+  });
+  out.clear();
+  out.reserve(3 * triangles.size());
+  for (const Triangle& t : triangles) out.insert(out.end(), t.n, t.n + 3);
+  return true;
+}
+
+/// The same triangles, found strip by strip of the row bands floor(y /
+/// spacing) that sort_by_band orders `nodes` by, so that no more than a
+/// strip's nodes are ever in CGAL's triangulation at once (a whole one takes
+/// about 200 B a node, more than the lattice itself).
+///
+/// A strip's core is `strip_rows` rows; its triangulation is of the core,
+/// `guard` rows on each side and the ends of every boundary edge near them,
+/// constrained by those edges. A face of it whose circumcircle lies inside
+/// the rows held (clear of every node left out) is a face of the whole's:
+/// every node inside that circle is held and so is every boundary edge that
+/// could hide one, so it is empty there as in the whole; and the faces round
+/// a core node, all of them such faces, close its star, which is therefore
+/// the whole's. Which faces are inside (the whole's nesting parity) is the
+/// parity of the boundary edges a horizontal ray crosses from one well-shaped
+/// face, with CGAL's exact orientation, carried to the others across the
+/// constrained edges. A strip whose core faces are not all certified so (a
+/// circumcircle wider than the guard) is done again with twice the guard,
+/// up to the whole lattice, which is constrained_delaunay_triangles itself.
+/// strip_rows 0: the whole at once.
+std::vector<NodeId> constrained_delaunay_triangles_by_strips(const std::vector<Vec2>& nodes,
+                                                             const std::vector<std::array<Vec2, 2>>& edges,
+                                                             double spacing, std::size_t strip_rows) {
+  if (strip_rows == 0 || nodes.empty()) return constrained_delaunay_triangles(nodes, edges);
+  // The rows: runs of one band value, in id order.
+  std::vector<NodeId> row_start{0};
+  std::vector<double> row_band{std::floor(nodes[0].y / spacing)};
+  for (std::size_t k = 1; k < nodes.size(); ++k) {
+    const double band = std::floor(nodes[k].y / spacing);
+    if (band != row_band.back()) {
+      row_start.push_back(static_cast<NodeId>(k));
+      row_band.push_back(band);
+    }
+  }
+  const std::size_t rows = row_band.size();
+  row_start.push_back(static_cast<NodeId>(nodes.size()));
+  if (rows <= strip_rows) return constrained_delaunay_triangles(nodes, edges);
+
+  // The boundary edges by their ends' ids, with their extent in y.
+  std::vector<NodeId> by_position(nodes.size());
+  for (std::size_t k = 0; k < nodes.size(); ++k) by_position[k] = static_cast<NodeId>(k);
+  const auto less = [](Vec2 a, Vec2 b) { return a.x != b.x ? a.x < b.x : a.y < b.y; };
+  std::sort(by_position.begin(), by_position.end(), [&](NodeId a, NodeId b) { return less(nodes[a], nodes[b]); });
+  const auto id_of = [&](Vec2 p) {
+    return *std::lower_bound(by_position.begin(), by_position.end(), p,
+                             [&](NodeId a, Vec2 q) { return less(nodes[a], q); });
+  };
+  struct Edge {
+    NodeId a, b;
+    double y_low, y_high;
+  };
+  std::vector<Edge> boundary;
+  boundary.reserve(edges.size());
+  for (const auto& e : edges)
+    boundary.push_back({id_of(e[0]), id_of(e[1]), std::min(e[0].y, e[1].y), std::max(e[0].y, e[1].y)});
+  by_position = {};
+
+  const double r = random_lattice_min_distance(spacing);
+  constexpr std::size_t kFirstGuardRows = 8;
+  std::vector<NodeId> out;
+  out.reserve(6 * nodes.size());
+  for (std::size_t core_first = 0; core_first < rows; core_first += strip_rows) {
+    const std::size_t core_end = std::min(rows, core_first + strip_rows);
+    for (std::size_t guard = kFirstGuardRows;; guard *= 2) {
+      const std::size_t held_first = core_first > guard ? core_first - guard : 0;
+      const std::size_t held_end = std::min(rows, core_end + guard);
+      if (held_first == 0 && held_end == rows) {
+        // The whole lattice: its own triangles, those of this core (and on).
+        const std::vector<NodeId> all = constrained_delaunay_triangles(nodes, edges);
+        for (std::size_t t = 0; t < all.size(); t += 3)
+          if (all[t] >= row_start[core_first]) out.insert(out.end(), all.begin() + t, all.begin() + t + 3);
+        return out;
+      }
+      // The nodes left out lie below `below` or above `above` (in y, with a
+      // margin for the rounding of floor(y / spacing)).
+      const double below =
+          held_first == 0 ? -std::numeric_limits<double>::infinity() : (row_band[held_first] - 1e-6) * spacing;
+      const double above =
+          held_end == rows ? std::numeric_limits<double>::infinity() : (row_band[held_end] + 1e-6) * spacing;
+      // Held: the rows, and the ends of the boundary edges within 4 r of them.
+      std::vector<NodeId> held;
+      std::vector<std::array<NodeId, 2>> constraints;
+      for (NodeId n = row_start[held_first]; n < row_start[held_end]; ++n) held.push_back(n);
+      const double reach_low = below - 4.0 * r, reach_high = above + 4.0 * r;
+      for (const Edge& e : boundary) {
+        if (e.y_high < reach_low || e.y_low > reach_high) continue;
+        constraints.push_back({e.a, e.b});
+        for (const NodeId n : {e.a, e.b})
+          if (n < row_start[held_first] || n >= row_start[held_end]) held.push_back(n);
+      }
+      std::sort(held.begin(), held.end());
+      held.erase(std::unique(held.begin(), held.end()), held.end());
+      std::vector<NodeId> strip;
+      if (strip_triangles(nodes, held, constraints, row_start[core_first], row_start[core_end], below, above, spacing,
+                          strip)) {
+        out.insert(out.end(), strip.begin(), strip.end());
+        break;
+      }
+    }
+  }
+  return out;
+}
+
 /// Drops nodes that no triangle uses, keeping the others' order (so ids still
 /// increase by band, and the triangles' canonical order holds). A safeguard:
 /// every interior node is strictly inside and every boundary node on a
@@ -469,7 +698,7 @@ void drop_unused_nodes(std::vector<Vec2>& nodes, std::vector<NodeId>& triangles)
 /// sampling region (the grid's box and the inside test).
 template <class Inside>
 Triangulation random_lattice(BoundaryChain chain, Vec2 lower_left, Vec2 upper_right, const Inside& inside,
-                             double spacing, std::uint64_t seed) {
+                             double spacing, std::uint64_t seed, std::size_t strip_rows) {
   const double r = random_lattice_min_distance(spacing);
   std::vector<Vec2> nodes = std::move(chain.nodes);
   {
@@ -477,7 +706,15 @@ Triangulation random_lattice(BoundaryChain chain, Vec2 lower_left, Vec2 upper_ri
     fill_poisson_disc(seed, r, grid, inside, nodes);
   }
   sort_by_band(nodes, spacing);
-  std::vector<NodeId> triangles = constrained_delaunay_triangles(nodes, chain.edges);
+  if (strip_rows == kAutomaticStripRows) {
+    // A whole triangulation below kWholeDelaunayNodes (its CGAL peak a few tens of MB), or 16 strips or more.
+    strip_rows = 0;
+    if (nodes.size() >= kWholeDelaunayNodes) {
+      const double rows = std::floor(nodes.back().y / spacing) - std::floor(nodes.front().y / spacing) + 1.0;
+      strip_rows = std::max<std::size_t>(kLeastStripRows, static_cast<std::size_t>(rows / 16.0));
+    }
+  }
+  std::vector<NodeId> triangles = constrained_delaunay_triangles_by_strips(nodes, chain.edges, spacing, strip_rows);
   drop_unused_nodes(nodes, triangles);
   return triangulation_from_triangles(std::move(nodes), std::move(triangles));
 }
@@ -548,7 +785,7 @@ std::uint64_t random_lattice_node_estimate(const DomainBoundary& boundary, doubl
   return static_cast<std::uint64_t>(nodes);
 }
 
-Triangulation build_random_lattice(const RandomLatticeSpec& spec) {
+Triangulation build_random_lattice(const RandomLatticeSpec& spec, std::size_t strip_rows) {
   check(spec);
   const double H = spec.length, B = spec.height;
   const double r = random_lattice_min_distance(spec.spacing);
@@ -560,17 +797,18 @@ Triangulation build_random_lattice(const RandomLatticeSpec& spec) {
   BoundaryChain chain = boundary_chain(rectangle, spec.spacing, r);
   chain.nodes = boundary_nodes(spec, r);
   const auto inside = [H, B](Vec2 q) { return q.x > 0.0 && q.x < H && q.y > 0.0 && q.y < B; };
-  return random_lattice(std::move(chain), {0.0, 0.0}, {H, B}, inside, spec.spacing, spec.seed);
+  return random_lattice(std::move(chain), {0.0, 0.0}, {H, B}, inside, spec.spacing, spec.seed, strip_rows);
 }
 
-Triangulation build_random_lattice(const DomainBoundary& boundary, double spacing, std::uint64_t seed) {
+Triangulation build_random_lattice(const DomainBoundary& boundary, double spacing, std::uint64_t seed,
+                                   std::size_t strip_rows) {
   check(boundary, spacing);
   const double r = random_lattice_min_distance(spacing);
   const DomainLocator locator(boundary);
   const double clearance = kBoundaryClearance * r;
   const auto inside = [&](Vec2 q) { return locator.locate(q, clearance) == DomainLocator::Where::inside; };
   return random_lattice(boundary_chain(boundary, spacing, r), locator.lower_left(), locator.upper_right(), inside,
-                        spacing, seed);
+                        spacing, seed, strip_rows);
 }
 
 }  // namespace latdem

@@ -6,6 +6,7 @@
 // bitwise the same lattice on any IEEE-754 machine: positions come from the
 // counter-based generator and IEEE +, -, *, / and sqrt only, and the
 // triangles are put in a canonical order.
+#include <cstddef>
 #include <cstdint>
 
 #include "latdem/lattice/domain.hpp"
@@ -36,7 +37,14 @@ std::uint64_t random_lattice_node_estimate(const RandomLatticeSpec& spec);
 /// naming the parameter and its allowed range, for a length, height or
 /// spacing that is not finite and positive, a spacing larger than the length
 /// or the height, or more than 2^30 nodes.
-Triangulation build_random_lattice(const RandomLatticeSpec& spec);
+/// `strip_rows`: how the Delaunay is taken: 0 whole, or strip by strip of
+/// that many row bands floor(y / spacing), each strip's nodes alone in
+/// CGAL's triangulation (a whole one holds about 200 B a node); the
+/// lattice is the same to the bit either way (random_lattice.cpp says why;
+/// test_random_lattice.cpp checks). By default whole below 2e5 nodes, else
+/// in 16 strips or more.
+inline constexpr std::size_t kAutomaticStripRows = ~std::size_t{0};
+Triangulation build_random_lattice(const RandomLatticeSpec& spec, std::size_t strip_rows = kAutomaticStripRows);
 
 /// About how many nodes build_random_lattice makes on the domain, from its
 /// area and perimeter by the rectangle's fit (random_lattice.cpp). Does not
@@ -64,6 +72,7 @@ std::uint64_t random_lattice_node_estimate(const DomainBoundary& boundary, doubl
 /// loops whose signed area is not positive, more than 2^30 nodes (or a
 /// bounding box needing more than 2^32 sampling cells), or a boundary whose
 /// edges cross.
-Triangulation build_random_lattice(const DomainBoundary& boundary, double spacing, std::uint64_t seed);
+Triangulation build_random_lattice(const DomainBoundary& boundary, double spacing, std::uint64_t seed,
+                                   std::size_t strip_rows = kAutomaticStripRows);
 
 }  // namespace latdem

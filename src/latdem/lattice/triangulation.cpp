@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -15,15 +16,12 @@ Triangulation triangulation_from_triangles(std::vector<Vec2> position, std::vect
   t.triangle_nodes = std::move(triangles);
   const std::size_t n = t.position.size();
   const std::size_t count = t.triangle_count();
-  // Every triangle's edges as (i < j, triangle, corner), sorted: the edges are
-  // the distinct pairs, and each pair's triangles sit next to each other.
-  struct Corner {
-    NodeId i, j;
-    std::uint32_t triangle;
-    std::uint8_t edge;
-  };
-  std::vector<Corner> corners;
-  corners.reserve(3 * count);
+  // Every triangle's edges as (i < j, triangle), bucketed by i and sorted
+  // within the bucket by (j, triangle): the edges are the distinct pairs in
+  // (i, j) order, and each pair's triangles sit next to each other. Buckets
+  // of 8 bytes an edge rather than one sort of all: the lattice's largest
+  // temporary, about 50 B a node.
+  std::vector<std::size_t> bucket(n + 1, 0);
   for (std::size_t k = 0; k < count; ++k) {
     NodeId* v = &t.triangle_nodes[3 * k];
     for (int c = 0; c < 3; ++c) {
@@ -34,29 +32,51 @@ Triangulation triangulation_from_triangles(std::vector<Vec2> position, std::vect
     const double twice_area = cross(t.position[v[1]] - t.position[v[0]], t.position[v[2]] - t.position[v[0]]);
     if (!(twice_area != 0.0)) throw std::invalid_argument("triangle " + std::to_string(k) + " has zero area");
     if (twice_area < 0.0) std::swap(v[1], v[2]);
-    for (std::uint8_t e = 0; e < 3; ++e) {
-      const NodeId a = v[e], b = v[(e + 1) % 3];
-      corners.push_back({std::min(a, b), std::max(a, b), static_cast<std::uint32_t>(k), e});
+    for (int e = 0; e < 3; ++e) ++bucket[std::min(v[e], v[(e + 1) % 3]) + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) bucket[i + 1] += bucket[i];
+  std::vector<std::uint64_t> corners(3 * count);  // (j << 32) | triangle
+  {
+    std::vector<std::size_t> next(bucket.begin(), bucket.end() - 1);
+    for (std::size_t k = 0; k < count; ++k) {
+      const NodeId* v = &t.triangle_nodes[3 * k];
+      for (int e = 0; e < 3; ++e) {
+        const NodeId a = v[e], b = v[(e + 1) % 3];
+        corners[next[std::min(a, b)]++] = (std::uint64_t{std::max(a, b)} << 32) | k;
+      }
     }
   }
-  std::sort(corners.begin(), corners.end(), [](const Corner& x, const Corner& y) {
-    return x.i != y.i ? x.i < y.i : x.j != y.j ? x.j < y.j : x.triangle < y.triangle;
-  });
+  // A planar triangulation has at most 3 F / 2 + N / 2 edges (the boundary's fewer than N).
+  const std::size_t most = 3 * count / 2 + n / 2 + 1;
+  t.spring_i.reserve(most);
+  t.spring_j.reserve(most);
+  t.spring_triangles.reserve(most);
   t.triangle_springs.assign(3 * count, 0);
-  for (std::size_t c = 0; c < corners.size();) {
-    std::size_t d = c;
-    while (d < corners.size() && corners[d].i == corners[c].i && corners[d].j == corners[c].j) ++d;
-    if (d - c > 2) {
-      throw std::invalid_argument("the edge between nodes " + std::to_string(corners[c].i) + " and " +
-                                  std::to_string(corners[c].j) + " borders " + std::to_string(d - c) +
-                                  " triangles: triangles overlap");
+  for (std::size_t i = 0; i < n; ++i) {
+    std::sort(corners.begin() + static_cast<std::ptrdiff_t>(bucket[i]),
+              corners.begin() + static_cast<std::ptrdiff_t>(bucket[i + 1]));
+    for (std::size_t c = bucket[i]; c < bucket[i + 1];) {
+      const auto j = static_cast<NodeId>(corners[c] >> 32);
+      std::size_t d = c;
+      while (d < bucket[i + 1] && static_cast<NodeId>(corners[d] >> 32) == j) ++d;
+      if (d - c > 2) {
+        throw std::invalid_argument("the edge between nodes " + std::to_string(i) + " and " + std::to_string(j) +
+                                    " borders " + std::to_string(d - c) + " triangles: triangles overlap");
+      }
+      const auto id = static_cast<SpringId>(t.spring_i.size());
+      t.spring_i.push_back(static_cast<NodeId>(i));
+      t.spring_j.push_back(j);
+      t.spring_triangles.push_back(static_cast<std::uint8_t>(d - c));
+      for (std::size_t k = c; k < d; ++k) {
+        const std::size_t triangle = corners[k] & 0xffffffffu;
+        const NodeId* v = &t.triangle_nodes[3 * triangle];
+        for (std::size_t e = 0; e < 3; ++e) {
+          const NodeId a = v[e], b = v[(e + 1) % 3];
+          if (std::min(a, b) == i && std::max(a, b) == j) t.triangle_springs[3 * triangle + e] = id;
+        }
+      }
+      c = d;
     }
-    const auto id = static_cast<SpringId>(t.spring_i.size());
-    t.spring_i.push_back(corners[c].i);
-    t.spring_j.push_back(corners[c].j);
-    t.spring_triangles.push_back(static_cast<std::uint8_t>(d - c));
-    for (std::size_t k = c; k < d; ++k) t.triangle_springs[3 * corners[k].triangle + corners[k].edge] = id;
-    c = d;
   }
   return t;
 }

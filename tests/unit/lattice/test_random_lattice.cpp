@@ -622,3 +622,56 @@ TEST(DomainLattice, RefusesBadBoundariesNamingTheRule) {
   EXPECT_NE(message(DomainBoundary{{{{0.0, 0.0}, {1.0, 1.0}, {1.0, 0.0}, {0.0, 2.0}}}}, 0.2).find("crosses itself"),
             std::string::npos);
 }
+
+// Strip by strip: the Delaunay of each strip of row bands with its guard
+// rows, certified face by face, gives the whole triangulation's triangles to
+// the bit (random_lattice.cpp), on rectangles and on every domain above:
+// holes, notches narrower than a sampling cell, pinched corners, pieces apart.
+
+namespace {
+
+void expect_same_lattice(const Triangulation& a, const Triangulation& b) {
+  ASSERT_EQ(a.node_count(), b.node_count());
+  for (std::size_t n = 0; n < a.node_count(); ++n) {
+    ASSERT_EQ(a.position[n].x, b.position[n].x) << "node " << n;
+    ASSERT_EQ(a.position[n].y, b.position[n].y) << "node " << n;
+  }
+  ASSERT_EQ(a.triangle_nodes, b.triangle_nodes);
+  EXPECT_EQ(a.spring_i, b.spring_i);
+  EXPECT_EQ(a.spring_j, b.spring_j);
+  EXPECT_EQ(a.spring_triangles, b.spring_triangles);
+  EXPECT_EQ(a.triangle_springs, b.triangle_springs);
+}
+
+}  // namespace
+
+TEST(RandomLattice, StripByStripIsTheWholeDelaunayToTheBit) {
+  // Strips of a few rows, so that every strip's guard is tested; a rectangle
+  // one spacing high has cocircular quads on its sides.
+  for (const RandomLatticeSpec& spec :
+       {RandomLatticeSpec{0.4, 0.1, 0.002, 1}, RandomLatticeSpec{0.1, 0.3, 0.003, 2},
+        RandomLatticeSpec{0.05, 0.05, 0.001, 3}, RandomLatticeSpec{0.5, 0.005, 0.005, 1},
+        RandomLatticeSpec{0.2, 0.2, 0.0047, 11}}) {
+    SCOPED_TRACE(testing::Message() << spec.length << " x " << spec.height << " at " << spec.spacing << ", seed "
+                                    << spec.seed);
+    const Triangulation whole = build_random_lattice(spec, 0);
+    for (const std::size_t rows : {1, 2, 5, 13, 40}) {
+      SCOPED_TRACE(testing::Message() << rows << " rows a strip");
+      expect_same_lattice(build_random_lattice(spec, rows), whole);
+    }
+  }
+}
+
+TEST(DomainLattice, StripByStripIsTheWholeDelaunayToTheBit) {
+  for (const DomainCase& c : domain_cases()) {
+    SCOPED_TRACE(c.name);
+    const DomainBoundary b = domain_boundary(c.domain, c.spacing);
+    for (const std::uint64_t seed : {1, 4}) {
+      const Triangulation whole = build_random_lattice(b, c.spacing, seed, 0);
+      for (const std::size_t rows : {1, 3, 8}) {
+        SCOPED_TRACE(testing::Message() << "seed " << seed << ", " << rows << " rows a strip");
+        expect_same_lattice(build_random_lattice(b, c.spacing, seed, rows), whole);
+      }
+    }
+  }
+}
