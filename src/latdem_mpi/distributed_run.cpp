@@ -107,9 +107,10 @@ std::string DistributedRun::distribute(const io::CaseSpec& spec, io::BuiltCase& 
   std::string out = fmt::format("mpi         {}\n", domain_->describe(built.setup.walls.size()));
   const auto why = io::window_build_refusal(spec);
   out += built.window
-             ? fmt::format("memory      each rank holds its window: at most {} of the {} particles, about {}{}\n", most,
-                           particles, io::memory_words(bytes),
-                           built.window->plate ? "" : " at its peak (the whole triangulation it builds first)")
+             ? fmt::format(
+                   "memory      each rank holds its window: at most {} of the {} particles, about {}{}\n", most,
+                   particles, io::memory_words(bytes),
+                   built.window->plate ? "" : " at its peak (each built the whole triangulation first, then let it go)")
              : fmt::format(
                    "memory      each rank holds the whole lattice ({} particles): "
                    "windows do not take {} yet\n",

@@ -855,8 +855,24 @@ TriangulatedWindow build_triangulated_window(const CaseSpec& spec, const RankRed
   const auto [first, end] = window_particles(lat, schedule, g0, g1);
   const auto [part_first, part_end] = triangle_closure(lat, first, end);
   require_memory_for(LatticeCounts{part_end - part_first, 0, 0}, spec);
-
+  // What needs the whole, before it goes: the part, the window's lattice,
+  // node sets and slits (by the whole's spring ids).
   const TriangulationPart part = triangulation_part(lat, part_first, part_end, PartSprings::of_triangles);
+  built.lattice = std::move(triangulation_part(lat, first, end).lattice);
+  map_node_sets(first, end);
+  std::vector<SpringId> slit_springs;  // the whole's
+  for (const DefectSpec& d : spec.defects) {
+    if (d.kind != DefectSpec::Kind::slit) continue;
+    const auto cut = springs_crossing(lat, d.from, d.to);
+    if (cut.empty()) throw CaseError(d.origin.where, d.origin.key, "the slit crosses no spring");
+    slit_springs.insert(slit_springs.end(), cut.begin(), cut.end());
+  }
+  window.initially_broken.assign(slit_springs.begin(), slit_springs.end());
+  if (spec.fracture.enabled && over.rank == 0) {
+    window.lattice = std::make_shared<const Triangulation>(std::move(whole.lattice));
+  }
+  whole = BuiltCase{};
+
   const LatticeModelOptions options{spec.spring_model, spec.kinematics, spec.boundary,
                                     static_cast<std::size_t>(spec.bands.value_or(0))};
   LatticeModel model;
@@ -894,31 +910,20 @@ TriangulatedWindow build_triangulated_window(const CaseSpec& spec, const RankRed
       ++window.springs.back().second;
     }
   }
-  built.lattice = std::move(triangulation_part(lat, first, end).lattice);
   if (built.lattice.spring_count() != whole_springs.size())
     throw std::logic_error("build_case_window: the window's lattice and model hold different springs");
   window.node_begin = first;
   out.own_begin = own_first - first;
   out.own_end = own_end - first;
-
-  for (const DefectSpec& d : spec.defects) {
-    if (d.kind != DefectSpec::Kind::slit) continue;
-    const auto cut = springs_crossing(lat, d.from, d.to);  // the whole's
-    if (cut.empty()) throw CaseError(d.origin.where, d.origin.key, "the slit crosses no spring");
-    for (const SpringId e : cut) {
-      window.initially_broken.push_back(e);
-      const auto at = std::lower_bound(whole_springs.begin(), whole_springs.end(), std::uint64_t{e});
-      if (at != whole_springs.end() && *at == e)
-        built.setup.initially_broken.push_back(static_cast<SpringId>(at - whole_springs.begin()));
-    }
+  for (const SpringId e : slit_springs) {
+    const auto at = std::lower_bound(whole_springs.begin(), whole_springs.end(), std::uint64_t{e});
+    if (at != whole_springs.end() && *at == e)
+      built.setup.initially_broken.push_back(static_cast<SpringId>(at - whole_springs.begin()));
   }
   std::sort(built.setup.initially_broken.begin(), built.setup.initially_broken.end());
   built.setup.initially_broken.erase(
       std::unique(built.setup.initially_broken.begin(), built.setup.initially_broken.end()),
       built.setup.initially_broken.end());
-  map_node_sets(first, end);
-  if (spec.fracture.enabled && over.rank == 0)
-    window.lattice = std::make_shared<const Triangulation>(std::move(whole.lattice));
   return out;
 }
 

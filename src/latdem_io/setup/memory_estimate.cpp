@@ -64,15 +64,14 @@ constexpr std::uint64_t kGmshProgramBytes = 45'000'000;
 constexpr std::uint64_t kGmshBytes = 1100;
 
 // A rank's window of an irregular lattice (build_case_window): every rank
-// builds the whole triangulation first. Its peak, a particle of the whole:
-// the Poisson-disc sample and CGAL's Delaunay of it, 274-281 B measured
-// (cases/plate-elastic-random.toml at 4.1e5 and 1.6e6 particles; the
-// largest of 4 ranks 489-524 MB, less Open MPI's own); a clipped hex
-// lattice builds no Delaunay (its triangles from the rows): about half.
-// Rank 0 of a case that breaks then keeps the whole triangulation: its
-// positions, triangles and edges, 91 B a particle.
-constexpr std::uint64_t kWholeRandomTriangulationBuildBytes = 280;
-constexpr std::uint64_t kWholeClippedTriangulationBuildBytes = 140;
+// builds the whole triangulation first (the Delaunay strip by strip, then
+// its edges), lets it go, then builds its window's model. The build's peak,
+// a particle of the whole: 146-149 B measured (cases/plate-elastic-random.toml
+// at 4.1e5 and 4.1e6 particles: 61 MB, and 611 MB on each of 4 ranks); a
+// clipped hex lattice's is taken the same (not measured: such lattices
+// mostly come as one band). Rank 0 of a case that breaks keeps the whole
+// triangulation: its positions, triangles and edges, 91 B a particle.
+constexpr std::uint64_t kWholeTriangulationBuildBytes = 150;
 constexpr std::uint64_t kKeptTriangulationBytes = 91;
 
 /// The model's, the passes' and the state's, the snapshots' buffers apart.
@@ -126,11 +125,9 @@ std::uint64_t estimated_memory_bytes(std::uint64_t particles, const CaseSpec& sp
 std::uint64_t estimated_window_bytes(std::uint64_t window_particles, std::uint64_t whole_particles,
                                      const CaseSpec& spec, bool keeps_whole) {
   const bool gmsh = spec.lattice_kind == LatticeKind::mesh;
-  const bool clipped = spec.lattice_kind == LatticeKind::hex;  // a hex lattice clipped to a [domain]
   // The whole's build (with Gmsh's copy of the mesh), then the window's run.
-  const std::uint64_t build =
-      kProgramBytes + (gmsh ? kGmshProgramBytes + kGmshBytes * whole_particles : 0) +
-      (clipped ? kWholeClippedTriangulationBuildBytes : kWholeRandomTriangulationBuildBytes) * whole_particles;
+  const std::uint64_t build = kProgramBytes + (gmsh ? kGmshProgramBytes + kGmshBytes * whole_particles : 0) +
+                              kWholeTriangulationBuildBytes * whole_particles;
   const std::uint64_t run = kProgramBytes + bytes_per_particle(spec) * window_particles +
                             (keeps_whole ? kKeptTriangulationBytes * whole_particles : 0);
   return std::max(build, run);
