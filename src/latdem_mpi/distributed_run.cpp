@@ -22,7 +22,7 @@ constexpr std::uint64_t kLeastParticlesPerRank = 10000;
 
 io::BuiltCase DistributedRun::build(const io::CaseSpec& spec) const {
   if (ranks() > 1 && !io::window_build_refusal(spec))
-    return io::build_case_window(spec, rank_reductions(MPI_COMM_WORLD));
+    return io::build_case_window(spec, rank_reductions(MPI_COMM_WORLD), places_);
   return io::build_case(spec);
 }
 

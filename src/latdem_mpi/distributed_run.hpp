@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "latdem_io/run/ranks.hpp"
+#include "latdem_io/setup/case_setup.hpp"
 #include "latdem_mpi/mpi_session.hpp"
 
 namespace latdem::mpi {
@@ -18,7 +19,10 @@ class MpiDomain;
 class DistributedRun : public io::Ranks {
  public:
   /// The ranks of `session`'s job (MPI_COMM_WORLD); `session` outlives this.
-  explicit DistributedRun(const Session& session) : session_(&session) {}
+  /// `places`: which ranks place breaks on an irregular lattice's windows
+  /// (the Python module's every rank returns them).
+  explicit DistributedRun(const Session& session, io::BreakPlaces places = io::BreakPlaces::rank_zero)
+      : session_(&session), places_(places) {}
 
   [[nodiscard]] int rank() const override { return session_->rank(); }
   [[nodiscard]] int ranks() const override { return session_->size(); }
@@ -45,6 +49,7 @@ class DistributedRun : public io::Ranks {
 
  private:
   const Session* session_;
+  io::BreakPlaces places_;
   std::shared_ptr<MpiDomain> domain_;  ///< over several ranks, once distributed
 };
 

@@ -844,7 +844,8 @@ def python_over_ranks(ranks, script, *args, cwd=None):
 
 
 @pytest.mark.parametrize("case, overrides", [(PLATE, ["time.steps=3000", "output.snapshot_interval=2e-5"]),
-                                             (FRACTURE, FRACTURE_REDUCED)], ids=["elastic", "fracture"])
+                                             (FRACTURE, FRACTURE_REDUCED),
+                                             (GRIFFITH, GRIFFITH_RANDOM)], ids=["elastic", "fracture", "random-slit"])
 @pytest.mark.parametrize("ranks", [2, 3])
 def test_a_case_run_from_python_under_mpirun_is_bitwise_the_serial_run(tmp_path, case, overrides, ranks):
     serial, parallel = tmp_path / "serial", tmp_path / f"python-np{ranks}"
@@ -868,6 +869,8 @@ def test_a_case_run_from_python_under_mpirun_is_bitwise_the_serial_run(tmp_path,
         assert [[float(x) for x in b] for b in got["breaks"]] == rows, rank
     if case == FRACTURE:
         assert len(rows) > 500
+    if case == GRIFFITH:
+        assert len(rows) > 100
 
 
 def test_what_python_does_not_share_among_ranks_yet_is_refused_on_every_rank(tmp_path):

@@ -785,9 +785,10 @@ struct TriangulatedWindow {
 /// every triangle of its window's particles (triangle_closure), the model
 /// and the fracture data of that part (the whole's bits there: sums in
 /// triangle order), cut to the window; and lets the whole go (rank 0 of a
-/// case that breaks keeps it, for the break log and the crack record).
+/// case that breaks keeps it, for the break log and the crack record;
+/// every rank with BreakPlaces::every_rank).
 TriangulatedWindow build_triangulated_window(const CaseSpec& spec, const RankReductions& over, BuiltCase& built,
-                                             CaseWindow& window) {
+                                             CaseWindow& window, BreakPlaces places) {
   TriangulatedWindow out;
   BuiltCase whole;  // the whole triangulation and its node sets
   whole.lattice = build_case_triangulation(spec);
@@ -868,7 +869,7 @@ TriangulatedWindow build_triangulated_window(const CaseSpec& spec, const RankRed
     slit_springs.insert(slit_springs.end(), cut.begin(), cut.end());
   }
   window.initially_broken.assign(slit_springs.begin(), slit_springs.end());
-  if (spec.fracture.enabled && over.rank == 0) {
+  if (spec.fracture.enabled && (over.rank == 0 || places == BreakPlaces::every_rank)) {
     window.lattice = std::make_shared<const Triangulation>(std::move(whole.lattice));
   }
   whole = BuiltCase{};
@@ -934,7 +935,7 @@ std::uint64_t ordered_bits(double d) {
 
 }  // namespace
 
-BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
+BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over, BreakPlaces places) {
   if (const auto why = window_build_refusal(spec)) throw std::logic_error("build_case_window: " + *why);
   BuiltCase built;
   CaseWindow window;
@@ -949,7 +950,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over) {
   LatticeCounts whole_counts;
   agreed_over_ranks(over, [&] {
     if (triangulated) {
-      TriangulatedWindow w = build_triangulated_window(spec, over, built, window);
+      TriangulatedWindow w = build_triangulated_window(spec, over, built, window, places);
       own_begin = w.own_begin;
       own_end = w.own_end;
       weak_zone_springs = std::move(w.weak_zone_springs);

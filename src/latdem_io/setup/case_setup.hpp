@@ -170,12 +170,21 @@ double from_holder(Min&& min, bool holds, double value) {
   return std::bit_cast<double>(min(holds ? std::bit_cast<std::uint64_t>(value) : ~std::uint64_t{0}));
 }
 
-/// The case as this rank of `over_ranks` holds it: the rows of its slab of
-/// the bands and one row of each neighbour's, built alone, never the whole
-/// lattice. The model is the whole model's window (model_window.hpp) bit for
-/// bit, walls and initial velocities hold the window's particles, probes the
-/// whole lattice's nearest particles, and dt the whole lattice's bound. Bad
-/// input is refused on every rank with the same CaseError.
-BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over_ranks);
+/// Which ranks of an irregular lattice's breaking case keep the whole
+/// triangulation (CaseWindow::lattice) to place breaks: rank 0, which
+/// writes the records, or every rank (the Python module, whose every rank
+/// returns the breaks and the summary).
+enum class BreakPlaces { rank_zero, every_rank };
+
+/// The case as this rank of `over_ranks` holds it: on the hex plate the rows
+/// of its slab of the bands and one row of each neighbour's, built alone,
+/// never the whole lattice; on any other lattice its window of the whole
+/// triangulation, which it builds first and lets go. The model is the whole
+/// model's window (model_window.hpp) bit for bit, walls and initial
+/// velocities hold the window's particles, probes the whole lattice's
+/// nearest particles, and dt the whole lattice's. Bad input is refused on
+/// every rank with the same CaseError.
+BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over_ranks,
+                            BreakPlaces places = BreakPlaces::rank_zero);
 
 }  // namespace latdem::io
