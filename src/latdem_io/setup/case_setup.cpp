@@ -241,9 +241,19 @@ DomainBoundary case_domain_boundary(const CaseSpec& spec) {
   }
 }
 
+namespace {
+
+/// Set while this thread builds the whole triangulation an irregular
+/// lattice's window is cut from (build_triangulated_window): the lattice
+/// parts' refusal then asks for that build's memory, not a whole run's.
+thread_local bool building_whole_for_a_window = false;
+
+}  // namespace
+
 /// Refuses a lattice of about `nodes` particles that would not fit in memory.
 void require_memory_for(std::uint64_t nodes, const CaseSpec& spec) {
-  const std::uint64_t need = estimated_memory_bytes(nodes, spec);
+  const std::uint64_t need =
+      building_whole_for_a_window ? estimated_whole_build_bytes(nodes, spec) : estimated_memory_bytes(nodes, spec);
   const std::uint64_t have = usable_memory_bytes();
   if (nodes > 0x3ffffff0ull || (have > 0 && need > have)) {
     throw CaseError(spec.lattice_origin.where, spec.lattice_origin.key,
@@ -791,7 +801,14 @@ TriangulatedWindow build_triangulated_window(const CaseSpec& spec, const RankRed
                                              CaseWindow& window, BreakPlaces places) {
   TriangulatedWindow out;
   BuiltCase whole;  // the whole triangulation and its node sets
-  whole.lattice = build_case_triangulation(spec);
+  {
+    // Refused if even the whole's build would not fit (the window's own is checked below).
+    building_whole_for_a_window = true;
+    struct Reset {
+      ~Reset() { building_whole_for_a_window = false; }
+    } reset;
+    whole.lattice = build_case_triangulation(spec);
+  }
   whole.spacing = built.spacing = *spec.spacing;
   const Triangulation& lat = whole.lattice;
   if (const auto lonely = isolated_nodes(lat); !lonely.empty()) {

@@ -122,12 +122,16 @@ std::uint64_t estimated_memory_bytes(std::uint64_t particles, const CaseSpec& sp
          (bytes_per_particle(spec) + (gmsh ? kGmshBytes : 0)) * particles;
 }
 
+std::uint64_t estimated_whole_build_bytes(std::uint64_t whole_particles, const CaseSpec& spec) {
+  const bool gmsh = spec.lattice_kind == LatticeKind::mesh;
+  return kProgramBytes + (gmsh ? kGmshProgramBytes + kGmshBytes * whole_particles : 0) +
+         kWholeTriangulationBuildBytes * whole_particles;
+}
+
 std::uint64_t estimated_window_bytes(std::uint64_t window_particles, std::uint64_t whole_particles,
                                      const CaseSpec& spec, bool keeps_whole) {
-  const bool gmsh = spec.lattice_kind == LatticeKind::mesh;
   // The whole's build (with Gmsh's copy of the mesh), then the window's run.
-  const std::uint64_t build = kProgramBytes + (gmsh ? kGmshProgramBytes + kGmshBytes * whole_particles : 0) +
-                              kWholeTriangulationBuildBytes * whole_particles;
+  const std::uint64_t build = estimated_whole_build_bytes(whole_particles, spec);
   const std::uint64_t run = kProgramBytes + bytes_per_particle(spec) * window_particles +
                             (keeps_whole ? kKeptTriangulationBytes * whole_particles : 0);
   return std::max(build, run);

@@ -19,6 +19,11 @@ namespace latdem::io {
 /// same on every lattice).
 std::uint64_t estimated_memory_bytes(std::uint64_t particles, const CaseSpec& spec);
 
+/// Bytes building the whole triangulation of `whole_particles` takes at its
+/// peak (with Gmsh's copy of a mesh), the program's own included: what each
+/// rank of an irregular lattice's windows builds first.
+std::uint64_t estimated_whole_build_bytes(std::uint64_t whole_particles, const CaseSpec& spec);
+
 /// Bytes an MPI rank's window of an irregular lattice (random, meshed,
 /// clipped: build_case_window) of `window_particles` peaks at: the whole
 /// triangulation of `whole_particles` that every rank builds first, or its
