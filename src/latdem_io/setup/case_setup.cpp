@@ -871,7 +871,9 @@ TriangulatedWindow build_triangulated_window(const CaseSpec& spec, const RankRed
     return out;
   }
   const auto [first, end] = window_particles(lat, schedule, g0, g1);
-  const auto [part_first, part_end] = triangle_closure(lat, first, end);
+  // Plain names, not a structured binding: a lambda below reads it (clang's C++20 refuses a binding's capture).
+  const std::pair<NodeId, NodeId> closure = triangle_closure(lat, first, end);
+  const NodeId part_first = closure.first, part_end = closure.second;
   require_memory_for(LatticeCounts{part_end - part_first, 0, 0}, spec);
   // What needs the whole, before it goes: the part, the window's lattice,
   // node sets and slits (by the whole's spring ids).
