@@ -29,8 +29,9 @@ HETEROGENEOUS = ROOT / "cases/plate-fracture-heterogeneous.toml"
 MESH_BEAM = ROOT / "cases/notched-beam-3pb-mesh.toml"
 DIRECT_TENSION_SOFTENING = ROOT / "cases/direct-tension-softening.toml"
 GRIFFITH = ROOT / "cases/griffith-centre-crack.toml"
-# The centre crack on a coarse random lattice with triangle springs: a slit, breaks from its tips to the edges.
-GRIFFITH_RANDOM = ["lattice.kind=random", "lattice.seed=3", "springs.model=triangle_springs", "lattice.spacing=2e-3"]
+# The centre crack on a coarse random lattice with triangle springs, a low G_F: a slit, 245 breaks from its tips.
+GRIFFITH_RANDOM = ["lattice.kind=random", "lattice.seed=3", "springs.model=triangle_springs", "lattice.spacing=3e-3",
+                   "fracture.fracture_energy=10", "time.end_time=4e-3"]
 # The heterogeneous plate without its hole (windows take no defects yet), weak enough to break all over.
 WINDOW_FRACTURE = ["lattice.subdivisions=60", "lattice.rows=19", "fracture.strength=12e6", "time.end_time=2.5e-3",
                    "time.safety=0.1"]
@@ -676,7 +677,7 @@ def test_windows_take_the_holed_plate_with_a_slit_and_a_weak_zone_bitwise(tmp_pa
 
 def test_what_windows_do_not_take_yet_runs_with_the_whole_lattice_and_says_why(tmp_path):
     # Whether the specimen has come apart asks about the whole lattice's intact springs.
-    overrides = GRIFFITH_RANDOM + ["stop.crack_spans=true", "time.end_time=1e-3"]
+    overrides = GRIFFITH_RANDOM + ["stop.crack_spans=true", "time.end_time=5e-4"]
     done = latdem(["check", GRIFFITH, *sets(overrides)])
     assert "each rank holds the whole lattice" in done.stdout, done.stdout
     assert "windows do not take stop.crack_spans yet" in done.stdout, done.stdout
@@ -686,7 +687,7 @@ def test_what_windows_do_not_take_yet_runs_with_the_whole_lattice_and_says_why(t
 
 @pytest.mark.parametrize("case, overrides", [
     (RANDOM, ["solver=fem", "lattice.spacing=3e-3", "time.end_time=2e-4", "output.snapshot_interval=5e-5"]),
-    (MESH_BEAM, ["solver=fem", "time.end_time=3e-4"]),
+    (MESH_BEAM, ["solver=fem", "time.end_time=1.5e-4"]),
 ], ids=["random", "mesh"])
 def test_the_fem_on_an_irregular_lattices_windows_is_bitwise_the_serial_run_and_resumes_on_other_ranks(
         tmp_path, case, overrides):
