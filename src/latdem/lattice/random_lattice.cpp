@@ -397,70 +397,29 @@ void mark_nesting(ConstrainedDelaunay& dt) {
   }
 }
 
-/// The constrained Delaunay triangles of `nodes` (ids into it) with the
-/// boundary edges `edges` as constraints, those inside the domain (an odd
-/// nesting level), each counter-clockwise from its lowest id, sorted: a
-/// function of the node set and the edges alone.
-std::vector<NodeId> constrained_delaunay_triangles(const std::vector<Vec2>& nodes,
-                                                   const std::vector<std::array<Vec2, 2>>& edges) {
-  std::vector<std::pair<Kernel::Point_2, NodeId>> points;
-  points.reserve(nodes.size());
-  for (std::size_t k = 0; k < nodes.size(); ++k)
-    points.emplace_back(Kernel::Point_2(nodes[k].x, nodes[k].y), static_cast<NodeId>(k));
-  ConstrainedDelaunay dt;
-  dt.insert(points.begin(), points.end());
-  points = {};
-
-  // The edges' ends by position: nodes sorted by (x, y), searched.
-  std::vector<ConstrainedDelaunay::Vertex_handle> vertex(nodes.size());
-  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) vertex[v->info()] = v;
+/// The ids of each boundary edge's ends in `nodes` (by position: nodes
+/// sorted by (x, y), searched).
+std::vector<std::array<NodeId, 2>> boundary_edge_ids(const std::vector<Vec2>& nodes,
+                                                     const std::vector<std::array<Vec2, 2>>& edges) {
   std::vector<NodeId> by_position(nodes.size());
   for (std::size_t k = 0; k < nodes.size(); ++k) by_position[k] = static_cast<NodeId>(k);
   const auto less = [](Vec2 a, Vec2 b) { return a.x != b.x ? a.x < b.x : a.y < b.y; };
   std::sort(by_position.begin(), by_position.end(), [&](NodeId a, NodeId b) { return less(nodes[a], nodes[b]); });
-  auto id_of = [&](Vec2 p) {
+  const auto id_of = [&](Vec2 p) {
     return *std::lower_bound(by_position.begin(), by_position.end(), p,
                              [&](NodeId a, Vec2 q) { return less(nodes[a], q); });
   };
-  try {
-    for (const auto& e : edges) dt.insert_constraint(vertex[id_of(e[0])], vertex[id_of(e[1])]);
-  } catch (const ConstrainedDelaunay::Intersection_of_constraints_exception&) {
-    throw std::invalid_argument("random lattice: the domain's boundary crosses itself");
-  }
-  canonical_cocircular_diagonals(dt);
-  mark_nesting(dt);
-
-  struct Triangle {
-    NodeId n[3];
-  };
-  std::vector<Triangle> triangles;
-  triangles.reserve(static_cast<std::size_t>(dt.number_of_faces()));
-  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
-    if (f->info().level % 2 == 0) continue;
-    Triangle t{{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()}};  // CGAL: counter-clockwise
-    std::rotate(t.n, std::min_element(t.n, t.n + 3), t.n + 3);
-    triangles.push_back(t);
-  }
-  std::sort(triangles.begin(), triangles.end(), [](const Triangle& x, const Triangle& y) {
-    return std::lexicographical_compare(x.n, x.n + 3, y.n, y.n + 3);
-  });
-  std::vector<NodeId> out;
-  out.reserve(3 * triangles.size());
-  for (const Triangle& t : triangles) out.insert(out.end(), t.n, t.n + 3);
-  return out;
+  std::vector<std::array<NodeId, 2>> ids;
+  ids.reserve(edges.size());
+  for (const auto& e : edges) ids.push_back({id_of(e[0]), id_of(e[1])});
+  return ids;
 }
 
-/// One strip of constrained_delaunay_triangles_by_strips: the triangulation
-/// of the nodes `held` (whole ids, ascending) constrained by `constraints`;
-/// into `out` (sorted, each counter-clockwise from its lowest id) its inside
-/// faces whose lowest node is in [core_begin, core_end). False where a face
-/// with a core node is not certified a face of the whole's: its circumcircle
-/// reaches `below` or `above` (where nodes were left out) or the seed's ray
-/// is not decided.
-bool strip_triangles(const std::vector<Vec2>& nodes, const std::vector<NodeId>& held,
-                     const std::vector<std::array<NodeId, 2>>& constraints, NodeId core_begin, NodeId core_end,
-                     double below, double above, double spacing, std::vector<NodeId>& out) {
-  ConstrainedDelaunay dt;
+/// The constrained Delaunay triangulation of the nodes `held` (ids into
+/// `nodes`, ascending; each vertex's info its id) with the boundary edges
+/// `constraints` (ids of held nodes), its cocircular diagonals made canonical.
+void triangulate_constrained(ConstrainedDelaunay& dt, const std::vector<Vec2>& nodes, const std::vector<NodeId>& held,
+                             const std::vector<std::array<NodeId, 2>>& constraints) {
   {
     std::vector<std::pair<Kernel::Point_2, NodeId>> points;
     points.reserve(held.size());
@@ -478,6 +437,59 @@ bool strip_triangles(const std::vector<Vec2>& nodes, const std::vector<NodeId>& 
     throw std::invalid_argument("random lattice: the domain's boundary crosses itself");
   }
   canonical_cocircular_diagonals(dt);
+}
+
+/// The inside faces (an odd nesting level) whose lowest node `keep` takes,
+/// each counter-clockwise from its lowest id, sorted: a function of the node
+/// set and the edges alone.
+template <class Keep>
+std::vector<NodeId> inside_triangles(const ConstrainedDelaunay& dt, const Keep& keep) {
+  struct Triangle {
+    NodeId n[3];
+  };
+  std::vector<Triangle> triangles;
+  triangles.reserve(static_cast<std::size_t>(dt.number_of_faces()));
+  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+    if (f->info().level % 2 != 1) continue;
+    Triangle t{{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()}};  // CGAL: counter-clockwise
+    std::rotate(t.n, std::min_element(t.n, t.n + 3), t.n + 3);
+    if (keep(t.n[0])) triangles.push_back(t);
+  }
+  std::sort(triangles.begin(), triangles.end(), [](const Triangle& x, const Triangle& y) {
+    return std::lexicographical_compare(x.n, x.n + 3, y.n, y.n + 3);
+  });
+  std::vector<NodeId> out;
+  out.reserve(3 * triangles.size());
+  for (const Triangle& t : triangles) out.insert(out.end(), t.n, t.n + 3);
+  return out;
+}
+
+/// The constrained Delaunay triangles of `nodes` (ids into it) with the
+/// boundary edges `edges` as constraints, those inside the domain (an odd
+/// nesting level), each counter-clockwise from its lowest id, sorted: a
+/// function of the node set and the edges alone.
+std::vector<NodeId> constrained_delaunay_triangles(const std::vector<Vec2>& nodes,
+                                                   const std::vector<std::array<Vec2, 2>>& edges) {
+  std::vector<NodeId> all(nodes.size());
+  for (std::size_t k = 0; k < nodes.size(); ++k) all[k] = static_cast<NodeId>(k);
+  ConstrainedDelaunay dt;
+  triangulate_constrained(dt, nodes, all, boundary_edge_ids(nodes, edges));
+  mark_nesting(dt);
+  return inside_triangles(dt, [](NodeId) { return true; });
+}
+
+/// One strip of constrained_delaunay_triangles_by_strips: the triangulation
+/// of the nodes `held` (whole ids, ascending) constrained by `constraints`;
+/// into `out` (sorted, each counter-clockwise from its lowest id) its inside
+/// faces whose lowest node is in [core_begin, core_end). False where a face
+/// with a core node is not certified a face of the whole's: its circumcircle
+/// reaches `below` or `above` (where nodes were left out) or the seed's ray
+/// is not decided.
+bool strip_triangles(const std::vector<Vec2>& nodes, const std::vector<NodeId>& held,
+                     const std::vector<std::array<NodeId, 2>>& constraints, NodeId core_begin, NodeId core_end,
+                     double below, double above, double spacing, std::vector<NodeId>& out) {
+  ConstrainedDelaunay dt;
+  triangulate_constrained(dt, nodes, held, constraints);
 
   const auto in_core = [&](NodeId n) { return n >= core_begin && n < core_end; };
   const auto touches_core = [&](ConstrainedDelaunay::Face_handle f) {
@@ -509,7 +521,7 @@ bool strip_triangles(const std::vector<Vec2>& nodes, const std::vector<NodeId>& 
     if (orientation(seed->vertex(k)->point(), seed->vertex((k + 1) % 3)->point(), p) != CGAL::LEFT_TURN) return false;
   int crossings = 0;
   for (const auto& c : constraints) {
-    Kernel::Point_2 low = vertex[local(c[0])]->point(), high = vertex[local(c[1])]->point();
+    Kernel::Point_2 low(nodes[c[0]].x, nodes[c[0]].y), high(nodes[c[1]].x, nodes[c[1]].y);
     if (low.y() > high.y()) std::swap(low, high);
     if (!(low.y() <= p.y() && p.y() < high.y())) continue;
     const CGAL::Orientation side = orientation(low, high, p);
@@ -553,22 +565,7 @@ bool strip_triangles(const std::vector<Vec2>& nodes, const std::vector<NodeId>& 
     if (!(radius < largest) || !(centre.y - radius - slack > below) || !(centre.y + radius + slack < above))
       return false;
   }
-  struct Triangle {
-    NodeId n[3];
-  };
-  std::vector<Triangle> triangles;
-  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
-    if (f->info().level != 1) continue;
-    Triangle t{{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()}};  // CGAL: counter-clockwise
-    std::rotate(t.n, std::min_element(t.n, t.n + 3), t.n + 3);
-    if (in_core(t.n[0])) triangles.push_back(t);
-  }
-  std::sort(triangles.begin(), triangles.end(), [](const Triangle& x, const Triangle& y) {
-    return std::lexicographical_compare(x.n, x.n + 3, y.n, y.n + 3);
-  });
-  out.clear();
-  out.reserve(3 * triangles.size());
-  for (const Triangle& t : triangles) out.insert(out.end(), t.n, t.n + 3);
+  out = inside_triangles(dt, in_core);
   return true;
 }
 
@@ -590,11 +587,13 @@ bool strip_triangles(const std::vector<Vec2>& nodes, const std::vector<NodeId>& 
 /// constrained edges. A strip whose core faces are not all certified so (a
 /// circumcircle wider than the guard) is done again with twice the guard,
 /// up to the whole lattice, which is constrained_delaunay_triangles itself.
-/// strip_rows 0: the whole at once.
+/// strip_rows 0: the whole at once; kAutomaticStripRows: whole below
+/// kWholeDelaunayNodes (CGAL's peak a few tens of MB), else 16 strips or more.
 std::vector<NodeId> constrained_delaunay_triangles_by_strips(const std::vector<Vec2>& nodes,
                                                              const std::vector<std::array<Vec2, 2>>& edges,
                                                              double spacing, std::size_t strip_rows) {
-  if (strip_rows == 0 || nodes.empty()) return constrained_delaunay_triangles(nodes, edges);
+  if (strip_rows == 0 || nodes.empty() || (strip_rows == kAutomaticStripRows && nodes.size() < kWholeDelaunayNodes))
+    return constrained_delaunay_triangles(nodes, edges);
   // The rows: runs of one band value, in id order.
   std::vector<NodeId> row_start{0};
   std::vector<double> row_band{std::floor(nodes[0].y / spacing)};
@@ -607,26 +606,19 @@ std::vector<NodeId> constrained_delaunay_triangles_by_strips(const std::vector<V
   }
   const std::size_t rows = row_band.size();
   row_start.push_back(static_cast<NodeId>(nodes.size()));
+  // Automatic: 16 strips or more, of kLeastStripRows rows at least.
+  if (strip_rows == kAutomaticStripRows) strip_rows = std::max(kLeastStripRows, rows / 16);
   if (rows <= strip_rows) return constrained_delaunay_triangles(nodes, edges);
 
   // The boundary edges by their ends' ids, with their extent in y.
-  std::vector<NodeId> by_position(nodes.size());
-  for (std::size_t k = 0; k < nodes.size(); ++k) by_position[k] = static_cast<NodeId>(k);
-  const auto less = [](Vec2 a, Vec2 b) { return a.x != b.x ? a.x < b.x : a.y < b.y; };
-  std::sort(by_position.begin(), by_position.end(), [&](NodeId a, NodeId b) { return less(nodes[a], nodes[b]); });
-  const auto id_of = [&](Vec2 p) {
-    return *std::lower_bound(by_position.begin(), by_position.end(), p,
-                             [&](NodeId a, Vec2 q) { return less(nodes[a], q); });
-  };
   struct Edge {
     NodeId a, b;
     double y_low, y_high;
   };
   std::vector<Edge> boundary;
   boundary.reserve(edges.size());
-  for (const auto& e : edges)
-    boundary.push_back({id_of(e[0]), id_of(e[1]), std::min(e[0].y, e[1].y), std::max(e[0].y, e[1].y)});
-  by_position = {};
+  for (const auto& [a, b] : boundary_edge_ids(nodes, edges))
+    boundary.push_back({a, b, std::min(nodes[a].y, nodes[b].y), std::max(nodes[a].y, nodes[b].y)});
 
   const double r = random_lattice_min_distance(spacing);
   constexpr std::size_t kFirstGuardRows = 8;
@@ -706,14 +698,6 @@ Triangulation random_lattice(BoundaryChain chain, Vec2 lower_left, Vec2 upper_ri
     fill_poisson_disc(seed, r, grid, inside, nodes);
   }
   sort_by_band(nodes, spacing);
-  if (strip_rows == kAutomaticStripRows) {
-    // A whole triangulation below kWholeDelaunayNodes (its CGAL peak a few tens of MB), or 16 strips or more.
-    strip_rows = 0;
-    if (nodes.size() >= kWholeDelaunayNodes) {
-      const double rows = std::floor(nodes.back().y / spacing) - std::floor(nodes.front().y / spacing) + 1.0;
-      strip_rows = std::max<std::size_t>(kLeastStripRows, static_cast<std::size_t>(rows / 16.0));
-    }
-  }
   std::vector<NodeId> triangles = constrained_delaunay_triangles_by_strips(nodes, chain.edges, spacing, strip_rows);
   drop_unused_nodes(nodes, triangles);
   return triangulation_from_triangles(std::move(nodes), std::move(triangles));

@@ -37,10 +37,18 @@ SpringPlace spring_place(const Simulation& sim, const WholeLattice& whole, std::
   return {m.springs.node_i[e], m.springs.node_j[e], m.spring_midpoint(e)};
 }
 
+void FractureRecorder::hold(const WholeLattice& whole) {
+  whole_ = whole;
+  if (whole.plate != nullptr) {
+    plate_ = *whole.plate;
+    whole_.plate = &*plate_;
+  }
+}
+
 FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
                                    const WholeLattice& whole)
-    : whole_(whole), walls_(sim.walls().size()), effective_area_(effective_area) {
-  if (whole.plate != nullptr) plate_ = *whole.plate;
+    : walls_(sim.walls().size()), effective_area_(effective_area) {
+  hold(whole);
   if (!dir.empty() && !whole.placed())
     throw std::logic_error("FractureRecorder: a window's records need the whole lattice's geometry");
   if (dir.empty()) {
@@ -56,11 +64,11 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
     const auto put = [&](std::uint64_t n, Vec2 x) {
       std::fprintf(particles, "%llu,%.17g,%.17g\n", static_cast<unsigned long long>(n), x.x, x.y);
     };
-    if (plate_) {
+    if (whole_.plate != nullptr) {
       // The whole plate's, a row at a time: this rank holds its window alone.
       std::uint64_t n = 0;
-      for (int row = 0; row < plate_->geometry().rows; ++row) {
-        for (const Vec2& x : plate_->rows(row, row + 1).position) put(n++, x);
+      for (int row = 0; row < whole_.plate->geometry().rows; ++row) {
+        for (const Vec2& x : whole_.plate->rows(row, row + 1).position) put(n++, x);
       }
     } else if (whole_.lattice != nullptr) {
       for (std::size_t n = 0; n < whole_.lattice->node_count(); ++n) put(n, whole_.lattice->position[n]);
@@ -80,8 +88,8 @@ FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simul
 
 FractureRecorder::FractureRecorder(const std::filesystem::path& dir, const Simulation& sim, double effective_area,
                                    const DriverState& saved, const WholeLattice& whole)
-    : whole_(whole), walls_(sim.walls().size()), effective_area_(effective_area) {
-  if (whole.plate != nullptr) plate_ = *whole.plate;
+    : walls_(sim.walls().size()), effective_area_(effective_area) {
+  hold(whole);
   if (!dir.empty() && !whole.placed())
     throw std::logic_error("FractureRecorder: a window's records need the whole lattice's geometry");
   if (!dir.empty()) {

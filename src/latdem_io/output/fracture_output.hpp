@@ -65,11 +65,13 @@ class FractureRecorder {
     double fell_below_at = -1.0;  ///< first time after the peak with |R| < 5 % of it; -1: not yet
   };
   [[nodiscard]] SpringPlace place(const Simulation& sim, std::uint64_t spring) const {
-    return spring_place(sim, {whole_.window, plate_ ? &*plate_ : nullptr, whole_.lattice}, spring);
+    return spring_place(sim, whole_, spring);
   }
+  /// Takes `whole`, its plate copied into plate_ (whole_.plate then points there).
+  void hold(const WholeLattice& whole);
 
   WholeLattice whole_;
-  std::optional<HexPlate> plate_;  ///< a copy of whole_.plate's
+  std::optional<HexPlate> plate_;  ///< a copy of the plate given (the recorder is neither copied nor moved)
   std::FILE* breaks_ = nullptr;
   std::filesystem::path breaks_path_;
   std::size_t written_ = 0;

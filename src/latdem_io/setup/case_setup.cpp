@@ -286,6 +286,20 @@ void hold_hex_lattice(BuiltCase& built, HexLattice&& hex) {
   built.hex_rows = std::move(static_cast<HexRows&>(hex));
 }
 
+/// The FEM's linear triangles `fem` on built.lattice as the case's internal
+/// forces: the particles are its nodes, with the lumped masses `mass` (the
+/// whole mesh's, on a window), and the elements replace the springs.
+void hold_fem(BuiltCase& built, const CaseSpec& spec, std::shared_ptr<const fem::LinearTriangleModel> fem,
+              std::vector<double> mass) {
+  LatticeModel& model = built.setup.model;
+  model.reference_position = built.lattice.position;
+  model.mass = std::move(mass);
+  model.inverse_mass.resize(model.mass.size());
+  for (std::size_t n = 0; n < model.mass.size(); ++n) model.inverse_mass[n] = 1.0 / model.mass[n];
+  model.kinematics = spec.kinematics;
+  built.setup.internal_forces = std::move(fem);
+}
+
 /// The plate's edges and all of it, by name.
 void add_edge_node_sets(BuiltCase& built) {
   built.node_sets["left"] = case_edge_nodes(built, LatticeEdge::left);
@@ -585,12 +599,8 @@ BuiltCase build_case(const CaseSpec& spec) {
     // the particles are the FEM's nodes and the elements replace the springs.
     auto fem = std::make_shared<const fem::LinearTriangleModel>(
         fem::LinearTriangleModel::setup(lat, spec.material, spec.kinematics));
-    setup.model.reference_position = lat.position;
-    setup.model.mass = fem->lumped_mass();
-    setup.model.inverse_mass.resize(setup.model.mass.size());
-    for (std::size_t n = 0; n < setup.model.mass.size(); ++n) setup.model.inverse_mass[n] = 1.0 / setup.model.mass[n];
-    setup.model.kinematics = spec.kinematics;
-    setup.internal_forces = std::move(fem);
+    std::vector<double> mass = fem->lumped_mass();
+    hold_fem(built, spec, std::move(fem), std::move(mass));
     // Its global sums band by band, by the bands its MPI ranks own (fem_partition).
     setup.sum_band_node_begin = fem_partition(spec, built).node_begin;
   } else {
@@ -725,6 +735,15 @@ void PartSite::agreed(const std::function<void()>& check) const {
 
 namespace {
 
+/// Appends whole spring `id` to a window's ranges of the whole's ids (CaseWindow::springs), ascending.
+void append_whole_spring(std::vector<std::pair<std::uint64_t, std::uint64_t>>& ranges, std::uint64_t id) {
+  if (ranges.empty() || ranges.back().second != id) {
+    ranges.emplace_back(id, id + 1);
+  } else {
+    ++ranges.back().second;
+  }
+}
+
 /// The springs of `rows` with both ends among its particles [window.first, window.second), ascending.
 std::vector<SpringId> springs_among(const Triangulation& rows, std::pair<NodeId, NodeId> window) {
   const auto inside = [&](NodeId n) { return n >= window.first && n < window.second; };
@@ -766,16 +785,12 @@ double build_fem_window(BuiltCase& built, const CaseSpec& spec, HexLattice&& row
   }
   hold_window_rows(built, std::move(window_rows), rows, springs_among(rows, window));
   rows = HexLattice{};
-  auto fem = std::make_shared<const fem::LinearTriangleModel>(
-      fem::LinearTriangleModel::setup(built.lattice, spec.material, spec.kinematics));
-  LatticeModel& model = built.setup.model;
-  model.reference_position = built.lattice.position;
-  model.mass.assign(mass.begin() + window.first, mass.begin() + window.second);
-  mass = {};
-  model.inverse_mass.resize(model.mass.size());
-  for (std::size_t n = 0; n < model.mass.size(); ++n) model.inverse_mass[n] = 1.0 / model.mass[n];
-  model.kinematics = spec.kinematics;
-  built.setup.internal_forces = std::move(fem);
+  mass.erase(mass.begin() + window.second, mass.end());
+  mass.erase(mass.begin(), mass.begin() + window.first);
+  hold_fem(built, spec,
+           std::make_shared<const fem::LinearTriangleModel>(
+               fem::LinearTriangleModel::setup(built.lattice, spec.material, spec.kinematics)),
+           std::move(mass));
   return bound;
 }
 
@@ -849,21 +864,19 @@ TriangulatedWindow build_triangulated_window(const CaseSpec& spec, const RankRed
     const auto [first, end] = triangle_closure(lat, own_first, own_end);
     const auto [guard_first, guard_end] = triangle_closure(lat, first, end);
     require_memory_for(LatticeCounts{guard_end - guard_first, 0, 0}, spec);
-    LatticeModel& model = built.setup.model;
+    std::vector<double> mass;
     {
       const TriangulationPart guarded = triangulation_part(lat, guard_first, guard_end, PartSprings::of_triangles);
       const auto fem = fem::LinearTriangleModel::setup(guarded.lattice, spec.material, spec.kinematics);
-      const std::vector<double> mass = fem.lumped_mass();
-      out.fem_bound = fem.max_frequency_squared_bound(mass, own_first - guard_first, own_end - guard_first);
-      model.mass.assign(mass.begin() + (first - guard_first), mass.begin() + (end - guard_first));
+      const std::vector<double> guarded_mass = fem.lumped_mass();
+      out.fem_bound = fem.max_frequency_squared_bound(guarded_mass, own_first - guard_first, own_end - guard_first);
+      mass.assign(guarded_mass.begin() + (first - guard_first), guarded_mass.begin() + (end - guard_first));
     }
     built.lattice = std::move(triangulation_part(lat, first, end).lattice);
-    built.setup.internal_forces = std::make_shared<const fem::LinearTriangleModel>(
-        fem::LinearTriangleModel::setup(built.lattice, spec.material, spec.kinematics));
-    model.reference_position = built.lattice.position;
-    model.inverse_mass.resize(model.mass.size());
-    for (std::size_t n = 0; n < model.mass.size(); ++n) model.inverse_mass[n] = 1.0 / model.mass[n];
-    model.kinematics = spec.kinematics;
+    hold_fem(built, spec,
+             std::make_shared<const fem::LinearTriangleModel>(
+                 fem::LinearTriangleModel::setup(built.lattice, spec.material, spec.kinematics)),
+             std::move(mass));
     window.node_begin = first;
     out.own_begin = own_first - first;
     out.own_end = own_end - first;
@@ -922,13 +935,8 @@ TriangulatedWindow build_triangulated_window(const CaseSpec& spec, const RankRed
   std::vector<std::uint64_t> whole_springs;  // of the window's springs
   whole_springs.reserve(kept.springs.size());
   for (const SpringId e : kept.springs) {
-    const std::uint64_t id = part.springs[e];
-    whole_springs.push_back(id);
-    if (window.springs.empty() || window.springs.back().second != id) {
-      window.springs.emplace_back(id, id + 1);
-    } else {
-      ++window.springs.back().second;
-    }
+    whole_springs.push_back(part.springs[e]);
+    append_whole_spring(window.springs, part.springs[e]);
   }
   if (built.lattice.spring_count() != whole_springs.size())
     throw std::logic_error("build_case_window: the window's lattice and model hold different springs");
@@ -1039,14 +1047,7 @@ BuiltCase build_case_window(const CaseSpec& spec, const RankReductions& over, Br
       own_springs = {own_springs.first - window_spring_begin, own_springs.second - window_spring_begin};
       ModelWindow kept;
       built.setup.model = model_window(model, window_first, window_end, &kept);
-      for (const SpringId e : kept.springs) {
-        const std::uint64_t whole = built_spring_begin + e;
-        if (window.springs.empty() || window.springs.back().second != whole) {
-          window.springs.emplace_back(whole, whole + 1);
-        } else {
-          ++window.springs.back().second;
-        }
-      }
+      for (const SpringId e : kept.springs) append_whole_spring(window.springs, built_spring_begin + e);
       hold_window_rows(built, plate.rows(first, end), rows, kept.springs);
       if (auto notice = spring_model_notice(spec.spring_model, spec.material))
         built.notices.push_back(std::move(*notice));
